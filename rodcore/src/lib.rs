@@ -1,0 +1,9 @@
+//! `rodcore`: the rod model, the kernel interface, the num-dual reference kernels
+//! and (later) the sparse Newton solver of spanrod.
+//!
+//! The equations are fixed in `docs/discretisation.md`; the mechanics in
+//! `MODEL.md`. Units are SI (m, N, N m, rad).
+
+pub mod kernel;
+pub mod layout;
+pub mod reference;
