@@ -1,1 +1,29 @@
-fn main(){}
+//! The `spanrod` command line.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// spanrod: static equilibrium of single-span elastic rods. Units are SI
+/// (m, N, N m, rad) everywhere.
+#[derive(Parser)]
+#[command(name = "spanrod", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check every generated kernel against the num-dual reference and finite
+    /// differences, and time both.
+    Kernels(cli::kernels::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Kernels(args) => cli::kernels::run(&args),
+    }
+}

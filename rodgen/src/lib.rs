@@ -1,1 +1,36 @@
-pub fn x(){}
+//! `rodgen`: spanrod's symbolic-to-code generator.
+//!
+//! The rod's element equations, end-condition rows and load effects are written
+//! once, symbolically ([`model`]), over a hash-consed expression DAG ([`expr`]).
+//! rodgen differentiates them on the DAG ([`diff`]), keeps only the structural
+//! nonzeros of each Jacobian ([`kernel`]), schedules shared temporaries ([`cse`])
+//! and emits one Rust module per kernel ([`emit`]): a residual function and a
+//! residual-plus-Jacobian function that share their temporaries. Kernels are per
+//! element and per end row, so the generated code does not grow with the mesh.
+//!
+//! The root crate's `build.rs` calls [`generate`] and writes the result into
+//! `OUT_DIR`; a formatted copy is committed at `rodgen/golden/kernels.rs` so that
+//! every change to the emitted code shows up in review (`cargo run -p rodgen --
+//! check` fails when it is stale).
+
+pub mod cse;
+pub mod diff;
+pub mod emit;
+pub mod expr;
+pub mod kernel;
+pub mod model;
+
+pub use emit::REGENERATE;
+
+/// Path of the committed copy of the generated kernels, relative to the workspace.
+pub const GOLDEN: &str = "rodgen/golden/kernels.rs";
+
+/// The generated kernel file, formatted.
+pub fn generate() -> String {
+    emit::file(&model::all_kernels())
+}
+
+/// The committed copy's path, absolute.
+pub fn golden_path() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden").join("kernels.rs")
+}

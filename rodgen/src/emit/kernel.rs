@@ -1,0 +1,172 @@
+//! One kernel as a module: its metadata (`NAME`, `PARAMS`, `NNZ`, `PATTERN`) and
+//! two functions, `eval` (residual and Jacobian sharing one schedule of
+//! temporaries) and `residual` (the residual alone, for line searches).
+
+use super::expr::{Names, definition, tokens};
+use crate::cse::schedule;
+use crate::expr::{Id, Node};
+use crate::kernel::{Family, Kernel};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+
+fn ident(s: &str) -> Ident {
+    Ident::new(s, Span::call_site())
+}
+
+/// The body shared by both functions: input and parameter bindings, then the
+/// temporaries needed by `roots`, in schedule order.
+fn prelude(k: &Kernel, roots: &[Id]) -> (TokenStream, Names, bool) {
+    let g = &k.graph;
+    let s = schedule(g, roots);
+    let mut names = Names::new(g.len());
+    let inputs = k.family.input_names();
+    let mut binds = Vec::new();
+    let mut uses_params = false;
+    for i in 0..g.len() {
+        let id = Id(i as u32);
+        if !s.reachable[i] {
+            continue;
+        }
+        match g.node(id) {
+            Node::Var(v) => {
+                let n = &inputs[v as usize];
+                names.set(id, n);
+                let (name, idx) = (ident(n), Literal::usize_unsuffixed(v as usize));
+                binds.push(quote!(let #name = x[#idx];));
+            }
+            Node::Param(p) => {
+                let n = k.params[p as usize];
+                names.set(id, n);
+                let (name, idx) = (ident(n), Literal::usize_unsuffixed(p as usize));
+                binds.push(quote!(let #name = p[#idx];));
+                uses_params = true;
+            }
+            _ => {}
+        }
+    }
+    let mut lets = Vec::new();
+    for (j, &t) in s.temps.iter().enumerate() {
+        let (def, _) = definition(g, t, &names);
+        let name = format_ident!("t{}", j);
+        lets.push(quote!(let #name = #def;));
+        names.set(t, &name.to_string());
+    }
+    (quote!(#(#binds)* #(#lets)*), names, uses_params)
+}
+
+/// The module for one kernel.
+pub fn kernel_module(k: &Kernel) -> TokenStream {
+    let g = &k.graph;
+    let name_str = k.name;
+    let modname = ident(k.name);
+    let np = Literal::usize_unsuffixed(k.params.len());
+    let nnz_n = k.jacobian.len();
+    let nnz = Literal::usize_unsuffixed(nnz_n);
+    let params = &k.params;
+    let doc = k.doc;
+    let active: Vec<(usize, Id)> = k.active_rows().collect();
+    let res_roots: Vec<Id> = active.iter().map(|&(_, id)| id).collect();
+    let mut all_roots = res_roots.clone();
+    all_roots.extend(k.jacobian.iter().map(|e| e.value));
+
+    let (pre_eval, names_eval, p_eval) = prelude(k, &all_roots);
+    let (pre_res, names_res, p_res) = prelude(k, &res_roots);
+    let p_slice = |used: bool| {
+        if used { quote!(let p = &p[..#np];) } else { quote!(let _ = p;) }
+    };
+    let (ps_eval, ps_res) = (p_slice(p_eval), p_slice(p_res));
+    let jac_stmts: Vec<TokenStream> = k
+        .jacobian
+        .iter()
+        .enumerate()
+        .map(|(j, e)| {
+            let v = tokens(g, e.value, &names_eval).0;
+            let j = Literal::usize_unsuffixed(j);
+            quote!(jac[#j] = #v;)
+        })
+        .collect();
+    let jac_slice = if nnz_n > 0 { quote!(let jac = &mut jac[..#nnz];) } else { quote!(let _ = jac;) };
+
+    match k.family {
+        Family::Element => {
+            let res_stmts = |names: &Names| -> Vec<TokenStream> {
+                active
+                    .iter()
+                    .map(|&(row, id)| {
+                        let v = tokens(g, id, names).0;
+                        let row = Literal::usize_unsuffixed(row);
+                        quote!(res[#row] += #v;)
+                    })
+                    .collect()
+            };
+            let (re, rr) = (res_stmts(&names_eval), res_stmts(&names_res));
+            let pattern = k.jacobian.iter().map(|e| {
+                let (r, c) = (Literal::u8_unsuffixed(e.row), Literal::u8_unsuffixed(e.col));
+                quote!((#r, #c))
+            });
+            let res_unused = if active.is_empty() { quote!(let _ = (x, res);) } else { quote!() };
+            quote! {
+                #[doc = #doc]
+                #[allow(non_snake_case, unused_variables, clippy::all)]
+                pub mod #modname {
+                    use super::super::support::*;
+                    pub const NAME: &str = #name_str;
+                    pub const PARAMS: [&str; #np] = [#(#params),*];
+                    pub const NNZ: usize = #nnz;
+                    /// Structural nonzeros `(row, column)`, row-major.
+                    pub const PATTERN: [(u8, u8); #nnz] = [#(#pattern),*];
+                    /// Adds the residual contribution to `res`, writes the Jacobian entries.
+                    pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+                        #ps_eval
+                        #jac_slice
+                        #res_unused
+                        #pre_eval
+                        #(#re)*
+                        #(#jac_stmts)*
+                    }
+                    /// Adds the residual contribution to `res`.
+                    pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
+                        #ps_res
+                        #res_unused
+                        #pre_res
+                        #(#rr)*
+                    }
+                }
+            }
+        }
+        Family::End => {
+            let value = |names: &Names| match active.first() {
+                Some(&(_, id)) => tokens(g, id, names).0,
+                None => quote!(0.0),
+            };
+            let (ve, vr) = (value(&names_eval), value(&names_res));
+            let pattern = k.jacobian.iter().map(|e| Literal::u8_unsuffixed(e.col));
+            quote! {
+                #[doc = #doc]
+                #[allow(non_snake_case, unused_variables, clippy::all)]
+                pub mod #modname {
+                    use super::super::support::*;
+                    pub const NAME: &str = #name_str;
+                    pub const PARAMS: [&str; #np] = [#(#params),*];
+                    pub const NNZ: usize = #nnz;
+                    /// Structural nonzeros: columns (14 node unknowns, then `tau`).
+                    pub const PATTERN: [u8; #nnz] = [#(#pattern),*];
+                    /// Returns the row's value and writes its Jacobian entries.
+                    pub fn eval(x: &[f64; 15], p: &[f64], jac: &mut [f64]) -> f64 {
+                        #ps_eval
+                        #jac_slice
+                        #pre_eval
+                        #(#jac_stmts)*
+                        #ve
+                    }
+                    /// Returns the row's value.
+                    pub fn residual(x: &[f64; 15], p: &[f64]) -> f64 {
+                        #ps_res
+                        #pre_res
+                        #vr
+                    }
+                }
+            }
+        }
+    }
+}

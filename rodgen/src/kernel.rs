@@ -1,0 +1,113 @@
+//! A kernel: a named set of residual outputs over named inputs and parameters,
+//! with its structurally sparse Jacobian, ready to schedule and emit.
+
+use crate::diff::Differentiator;
+use crate::expr::{self, Ex, Graph, Id};
+
+/// Which calling convention a kernel follows (`docs/discretisation.md`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    /// 28 inputs (node a, node b), 14 residual rows, added to.
+    Element,
+    /// 15 inputs (the end node, then `tau`), one residual row, returned.
+    End,
+}
+
+impl Family {
+    pub fn inputs(self) -> usize {
+        match self {
+            Family::Element => 28,
+            Family::End => 15,
+        }
+    }
+
+    pub fn rows(self) -> usize {
+        match self {
+            Family::Element => 14,
+            Family::End => 1,
+        }
+    }
+
+    /// Names of the inputs, after the model's symbols.
+    pub fn input_names(self) -> Vec<String> {
+        const NODE: [&str; 14] = [
+            "r1", "r2", "r3", "q1", "q2", "q3", "q4", "dq1", "dq2", "dq3", "dq4", "n1", "n2",
+            "n3",
+        ];
+        match self {
+            Family::Element => ["a", "b"]
+                .iter()
+                .flat_map(|side| NODE.iter().map(move |s| format!("{s}_{side}")))
+                .collect(),
+            Family::End => NODE.iter().map(|s| s.to_string()).chain(["tau".to_string()]).collect(),
+        }
+    }
+}
+
+/// One Jacobian entry: row, column and the node holding its value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Entry {
+    pub row: u8,
+    pub col: u8,
+    pub value: Id,
+}
+
+/// A kernel after differentiation.
+#[derive(Clone, Debug)]
+pub struct Kernel {
+    pub name: &'static str,
+    pub family: Family,
+    pub doc: &'static str,
+    pub params: Vec<&'static str>,
+    pub graph: Graph,
+    /// One node per residual row (a constant 0 where the kernel does not contribute).
+    pub residual: Vec<Id>,
+    /// Structural nonzeros, sorted row-major.
+    pub jacobian: Vec<Entry>,
+}
+
+impl Kernel {
+    /// Builds a kernel from model code: `model` receives the input and parameter
+    /// handles and returns the residual rows.
+    pub fn new(
+        name: &'static str,
+        family: Family,
+        doc: &'static str,
+        params: &[&'static str],
+        model: impl FnOnce(&[Ex], &[Ex]) -> Vec<Ex>,
+    ) -> Kernel {
+        let (mut graph, rows) = expr::build(|| {
+            let x: Vec<Ex> = (0..family.inputs()).map(|i| expr::var(i as u16)).collect();
+            let p: Vec<Ex> = (0..params.len()).map(|i| expr::param(i as u16)).collect();
+            model(&x, &p)
+        });
+        assert_eq!(rows.len(), family.rows(), "kernel {name}: wrong number of rows");
+        let residual: Vec<Id> = rows.iter().map(|e| e.id()).collect();
+        let mut diff = Differentiator::new();
+        let mut jacobian = Vec::new();
+        for (row, &r) in residual.iter().enumerate() {
+            let mask = graph.deps(r);
+            for col in 0..family.inputs() as u16 {
+                if mask & (1u64 << col) == 0 {
+                    continue;
+                }
+                let value = diff.d(&mut graph, r, col);
+                // A derivative that simplified to an exact 0 is not a structural nonzero.
+                if graph.as_const(value) == Some(0.0) {
+                    continue;
+                }
+                jacobian.push(Entry { row: row as u8, col: col as u8, value });
+            }
+        }
+        Kernel { name, family, doc, params: params.to_vec(), graph, residual, jacobian }
+    }
+
+    /// Residual rows that are not identically zero.
+    pub fn active_rows(&self) -> impl Iterator<Item = (usize, Id)> + '_ {
+        self.residual
+            .iter()
+            .copied()
+            .enumerate()
+            .filter(|&(_, id)| self.graph.as_const(id) != Some(0.0))
+    }
+}

@@ -1,0 +1,180 @@
+//! Element effects (`docs/discretisation.md`, "Element effects"): each one an
+//! additive contribution to the element residual, emitted as its own kernel, so
+//! a scene that does not name an effect never runs its code.
+
+use super::algebra::*;
+use super::element::mean_tangent;
+use super::{NodeVars, stiff};
+use crate::expr::{Ex, c, norm_times};
+use crate::kernel::{Family, Kernel};
+use std::f64::consts::PI;
+
+/// Rows of an element contribution: zero except where set.
+struct Rows([Ex; 14]);
+
+impl Rows {
+    fn new() -> Self {
+        Rows(zero())
+    }
+    fn set(mut self, start: usize, v: &[Ex]) -> Self {
+        self.0[start..start + v.len()].copy_from_slice(v);
+        self
+    }
+    fn done(self) -> Vec<Ex> {
+        self.0.to_vec()
+    }
+}
+
+const POSITION: usize = 0;
+const FORCE: usize = 8;
+const MOMENT: usize = 11;
+
+fn weight(_x: &[Ex], p: &[Ex]) -> Vec<Ex> {
+    let h = p[0];
+    Rows::new().set(FORCE, &scale(h, v3(&p[1..4]))).done()
+}
+
+fn intrinsic_curvature(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
+    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+    let kw0 = stiff(v3(&p[0..3]), v3(&p[3..6]));
+    let m = sub(mat_vec(rot(a.q), kw0), mat_vec(rot(b.q), kw0));
+    Rows::new().set(MOMENT, &m).done()
+}
+
+fn extensible(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
+    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+    let (h, ea) = (p[0], p[1]);
+    let t = mean_tangent(&a, &b);
+    let axial = dot(mean(a.n, b.n), t);
+    let stretch = -(h * (axial / ea));
+    Rows::new().set(POSITION, &scale(stretch, t)).done()
+}
+
+fn distributed_moment(_x: &[Ex], p: &[Ex]) -> Vec<Ex> {
+    Rows::new().set(MOMENT, &scale(p[0], v3(&p[1..4]))).done()
+}
+
+fn distributed_moment_body(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
+    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+    let qbar = mean(a.q, b.q);
+    let nq = dot(qbar, qbar);
+    let mu = mat_vec(rot(qbar), v3(&p[1..4]));
+    let hn = p[0] / nq;
+    Rows::new().set(MOMENT, &scale(hn, mu)).done()
+}
+
+fn point_force(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
+    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+    let force = v3(&p[0..3]);
+    let arm = cross(sub(b.r, a.r), force);
+    Rows::new().set(FORCE, &force).set(MOMENT, &scale(c(0.5), arm)).done()
+}
+
+fn point_moment(_x: &[Ex], p: &[Ex]) -> Vec<Ex> {
+    Rows::new().set(MOMENT, &v3(&p[0..3])).done()
+}
+
+/// Which parts of the water velocity field a hydrodynamic kernel carries.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Water {
+    Current,
+    Wave,
+    Both,
+}
+
+const HYDRO_PARAMS: [&str; 18] = [
+    "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz", "depth", "zs", "uw", "aw", "k",
+    "bx", "by", "phi0",
+];
+
+/// Morison's equation on the element midpoint, normal components, with one drag
+/// term on the summed (current + wave) velocity.
+fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
+    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+    let [h, rho, cd, cm, dia, vm, vd, cx, cy, cz, depth, zs, uw, aw, k, bx, by, phi0] =
+        std::array::from_fn(|i| p[i]);
+    let t = mean_tangent(&a, &b);
+    let rbar = mean(a.r, b.r);
+    let d = zs - rbar[2];
+    let wet = d.step();
+    let current = || {
+        let speed = vd + (vm - vd) * ((depth - d) / depth);
+        scale(speed, [cx, cy, cz])
+    };
+    let wave = || {
+        let chi = k * (bx * rbar[0] + by * rbar[1]) + phi0;
+        let e1 = (-(k * d)).exp();
+        let e2 = (-(k * (2.0 * depth - d))).exp();
+        let den = 1.0 - (-(2.0 * k * depth)).exp();
+        let ch = (e1 + e2) / den;
+        let sh = (e1 - e2) / den;
+        let (cc, sc) = (chi.cos(), chi.sin());
+        let u = [uw * (ch * cc * bx), uw * (ch * cc * by), uw * (sh * sc)];
+        let acc = [aw * (ch * sc * bx), aw * (ch * sc * by), -(aw * (sh * cc))];
+        (u, acc)
+    };
+    let normal = |v: V3| sub(v, scale(dot(v, t), t));
+    let (u, acc) = match water {
+        Water::Current => (current(), None),
+        Water::Wave => {
+            let (u, acc) = wave();
+            (u, Some(acc))
+        }
+        Water::Both => {
+            let (u, acc) = wave();
+            (add(current(), u), Some(acc))
+        }
+    };
+    let drag_coef = 0.5 * rho * cd * dia;
+    let mut f = scale(drag_coef, norm_times(normal(u)));
+    if let Some(acc) = acc {
+        let inertia_coef = rho * cm * (PI / 4.0 * (dia * dia));
+        f = add(f, scale(inertia_coef, normal(acc)));
+    }
+    let hw = h * wet;
+    Rows::new().set(FORCE, &scale(hw, f)).done()
+}
+
+pub fn kernels() -> Vec<Kernel> {
+    use Family::Element as E;
+    vec![
+        Kernel::new("weight", E, "Uniform dead load per length (weight, buoyed weight).", &["h", "wx", "wy", "wz"], weight),
+        Kernel::new(
+            "intrinsic_curvature",
+            E,
+            "Intrinsic (stress-free) curvature w0: m = A(q) K (w - w0).",
+            &["A", "B", "C", "w01", "w02", "w03"],
+            intrinsic_curvature,
+        ),
+        Kernel::new("extensible", E, "Axial extensibility: r' = (1 + N / EA) d3.", &["h", "EA"], extensible),
+        Kernel::new(
+            "distributed_moment",
+            E,
+            "Distributed moment per length, inertial axes.",
+            &["h", "mux", "muy", "muz"],
+            distributed_moment,
+        ),
+        Kernel::new(
+            "distributed_moment_body",
+            E,
+            "Distributed moment per length, body axes (follower).",
+            &["h", "mu1", "mu2", "mu3"],
+            distributed_moment_body,
+        ),
+        Kernel::new("point_force", E, "Dead point force applied at the element's node b.", &["Px", "Py", "Pz"], point_force),
+        Kernel::new("point_moment", E, "Dead point moment applied at the element's node b.", &["Mx", "My", "Mz"], point_moment),
+        Kernel::new("hydro_current", E, "Morison drag on a current (normal velocity components).", &HYDRO_PARAMS, |x, p| {
+            hydro(x, p, Water::Current)
+        }),
+        Kernel::new("hydro_wave", E, "Morison drag and inertia in Airy waves (normal components).", &HYDRO_PARAMS, |x, p| {
+            hydro(x, p, Water::Wave)
+        }),
+        Kernel::new(
+            "hydro",
+            E,
+            "Morison drag on the summed current and wave velocity, plus wave inertia (normal components).",
+            &HYDRO_PARAMS,
+            |x, p| hydro(x, p, Water::Both),
+        ),
+    ]
+}

@@ -1,0 +1,44 @@
+//! The rod model, symbolically: the only part of rodgen that knows about rods.
+//!
+//! Every kernel here follows `docs/discretisation.md` to the letter; the num-dual
+//! reference in `rodcore` is written independently from the same page.
+
+pub mod algebra;
+pub mod effects;
+pub mod element;
+pub mod ends;
+
+use crate::expr::Ex;
+use crate::kernel::Kernel;
+use algebra::{Quat, V3, quat, v3};
+
+/// The unknowns of one node, as expression handles.
+#[derive(Clone, Copy)]
+pub struct NodeVars {
+    pub r: V3,
+    pub q: Quat,
+    pub dq: Quat,
+    pub n: V3,
+}
+
+impl NodeVars {
+    /// The node whose 14 unknowns start at `x[offset]`.
+    pub fn at(x: &[Ex], offset: usize) -> NodeVars {
+        let s = &x[offset..offset + 14];
+        NodeVars { r: v3(&s[0..3]), q: quat(&s[3..7]), dq: quat(&s[7..11]), n: v3(&s[11..14]) }
+    }
+}
+
+/// Stiffness `K = diag(A, B, C)` times a body vector.
+pub fn stiff(k: V3, w: V3) -> V3 {
+    [k[0] * w[0], k[1] * w[1], k[2] * w[2]]
+}
+
+/// Every kernel, element terms first, in the order of `rodcore`'s `ElementTerm`
+/// and `EndRow`.
+pub fn all_kernels() -> Vec<Kernel> {
+    let mut v = element::kernels();
+    v.extend(effects::kernels());
+    v.extend(ends::kernels());
+    v
+}

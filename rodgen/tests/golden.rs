@@ -1,0 +1,38 @@
+//! The emitted code is pinned: any change to the model or the emitter changes
+//! `rodgen/golden/kernels.rs`, and the change must be reviewed and committed.
+//! On a mismatch outside CI the file is rewritten (so `git diff` shows what
+//! changed) and the test fails.
+
+#[test]
+fn golden_copy_is_current() {
+    let fresh = rodgen::generate();
+    let path = rodgen::golden_path();
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    if committed != fresh {
+        if std::env::var_os("CI").is_none() {
+            std::fs::write(&path, &fresh).expect("rewrite golden copy");
+        }
+        panic!(
+            "{} is stale (rewritten outside CI; review `git diff` and commit it). Regenerate with `{}`.",
+            rodgen::GOLDEN,
+            rodgen::REGENERATE
+        );
+    }
+}
+
+#[test]
+fn emitted_code_is_headed_generated_and_parses() {
+    let code = rodgen::generate();
+    assert!(code.starts_with("// @generated"));
+    syn::parse_file(&code).expect("emitted code parses");
+}
+
+#[test]
+fn generated_size_is_per_kernel_not_per_element() {
+    // Kernels are per element and per end row: the file has one module per kernel
+    // and no loop over elements, whatever mesh the solver later uses.
+    let code = rodgen::generate();
+    let kernels = rodgen::model::all_kernels();
+    assert_eq!(code.matches("pub fn eval(").count(), kernels.len());
+    assert_eq!(code.matches("pub fn residual(").count(), kernels.len());
+}

@@ -1,0 +1,3 @@
+//! Subcommands of the `spanrod` binary.
+
+pub mod kernels;
