@@ -1,1 +1,49 @@
-fn main(){}
+//! Per element: residual + Jacobian (and residual alone), generated kernels
+//! against the num-dual reference with fixed-size duals, for the bare rod and for
+//! each effect. Run: `cargo bench --bench kernels`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rodcore::kernel::{ElementTerm, EndRow, KernelSet};
+use rodcore::reference::Reference;
+use spanrod::check::{self, Rng, Special};
+use spanrod::kernels::Generated;
+use std::hint::black_box;
+
+fn elements(c: &mut Criterion) {
+    let mut rng = Rng::new(1);
+    for term in ElementTerm::ALL {
+        let (x, p) = check::element_state(&mut rng, term, Special::None);
+        let mut g = c.benchmark_group(format!("element/{}", term.name()));
+        for set in [&Generated as &dyn KernelSet, &Reference] {
+            let k = set.element(term);
+            let mut res = [0.0; 14];
+            let mut jac = vec![0.0; k.pattern.len()];
+            g.bench_function(format!("{}/residual+jacobian", set.name()), |b| {
+                b.iter(|| (k.eval)(black_box(&x), black_box(&p), &mut res, &mut jac))
+            });
+            g.bench_function(format!("{}/residual", set.name()), |b| {
+                b.iter(|| (k.residual)(black_box(&x), black_box(&p), &mut res))
+            });
+        }
+        g.finish();
+    }
+}
+
+fn end_rows(c: &mut Criterion) {
+    let mut rng = Rng::new(2);
+    for row in [EndRow::Rotation, EndRow::Moment, EndRow::SpringRotation] {
+        let (x, p) = check::end_state(&mut rng, row, Special::None);
+        let mut g = c.benchmark_group(format!("end/{}", row.name()));
+        for set in [&Generated as &dyn KernelSet, &Reference] {
+            let k = set.end_row(row);
+            let mut jac = vec![0.0; k.pattern.len()];
+            g.bench_function(format!("{}/residual+jacobian", set.name()), |b| {
+                b.iter(|| (k.eval)(black_box(&x), black_box(&p), &mut jac))
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, elements, end_rows);
+criterion_main!(benches);

@@ -53,7 +53,11 @@ impl Rng {
     }
 
     pub fn vec3(&mut self, scale: f64) -> [f64; 3] {
-        [self.range(-scale, scale), self.range(-scale, scale), self.range(-scale, scale)]
+        [
+            self.range(-scale, scale),
+            self.range(-scale, scale),
+            self.range(-scale, scale),
+        ]
     }
 
     pub fn unit_vec3(&mut self) -> [f64; 3] {
@@ -146,14 +150,28 @@ fn random_node(rng: &mut Rng, q: [f64; 4], curvature: f64) -> [f64; NODE_UNKNOWN
 fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64> {
     let h = rng.range(0.05, 2.0);
     match term {
-        ElementTerm::Base => vec![h, rng.range(10.0, 1e3), rng.range(10.0, 1e3), rng.range(10.0, 1e3)],
-        ElementTerm::Weight | ElementTerm::DistributedMoment | ElementTerm::DistributedMomentBody => {
+        ElementTerm::Base => vec![
+            h,
+            rng.range(10.0, 1e3),
+            rng.range(10.0, 1e3),
+            rng.range(10.0, 1e3),
+        ],
+        ElementTerm::Weight
+        | ElementTerm::DistributedMoment
+        | ElementTerm::DistributedMomentBody => {
             let v = rng.vec3(100.0);
             vec![h, v[0], v[1], v[2]]
         }
         ElementTerm::IntrinsicCurvature => {
             let w0 = rng.vec3(0.5);
-            vec![rng.range(10.0, 1e3), rng.range(10.0, 1e3), rng.range(10.0, 1e3), w0[0], w0[1], w0[2]]
+            vec![
+                rng.range(10.0, 1e3),
+                rng.range(10.0, 1e3),
+                rng.range(10.0, 1e3),
+                w0[0],
+                w0[1],
+                w0[2],
+            ]
         }
         ElementTerm::Extensible => vec![h, rng.range(1e3, 1e6)],
         ElementTerm::PointForce | ElementTerm::PointMoment => rng.vec3(100.0).to_vec(),
@@ -167,7 +185,12 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
             let (vm, vd, uw, aw) = if still {
                 (0.0, 0.0, 0.0, 0.0)
             } else {
-                (rng.range(0.0, 2.0), rng.range(0.0, 1.0), rng.range(0.0, 3.0), rng.range(0.0, 2.0))
+                (
+                    rng.range(0.0, 2.0),
+                    rng.range(0.0, 1.0),
+                    rng.range(0.0, 3.0),
+                    rng.range(0.0, 2.0),
+                )
             };
             vec![
                 h,
@@ -194,14 +217,22 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
 }
 
 /// A random element state and parameters for `term`.
-pub fn element_state(rng: &mut Rng, term: ElementTerm, special: Special) -> ([f64; ELEMENT_INPUTS], Vec<f64>) {
+pub fn element_state(
+    rng: &mut Rng,
+    term: ElementTerm,
+    special: Special,
+) -> ([f64; ELEMENT_INPUTS], Vec<f64>) {
     let p = element_params(rng, term, special);
     let qa = rng.unit_quat();
     let qb = match special {
         Special::AtReference => qa,
         _ => near(rng, qa, 0.5),
     };
-    let curv = if special == Special::ZeroCurvature { 0.0 } else { rng.range(0.0, 0.5) };
+    let curv = if special == Special::ZeroCurvature {
+        0.0
+    } else {
+        rng.range(0.0, 0.5)
+    };
     let a = random_node(rng, qa, curv);
     let mut b = random_node(rng, qb, curv);
     if let ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro = term {
@@ -239,7 +270,11 @@ pub fn end_state(rng: &mut Rng, row: EndRow, special: Special) -> ([f64; END_INP
             _ => near(rng, qr, 2.5).map(|v| -v),
         },
     };
-    let curv = if special == Special::ZeroCurvature { 0.0 } else { rng.range(0.0, 0.5) };
+    let curv = if special == Special::ZeroCurvature {
+        0.0
+    } else {
+        rng.range(0.0, 0.5)
+    };
     let node = random_node(rng, q, curv);
     let mut x = [0.0; END_INPUTS];
     x[..14].copy_from_slice(&node);
@@ -247,7 +282,11 @@ pub fn end_state(rng: &mut Rng, row: EndRow, special: Special) -> ([f64; END_INP
     let s = rng.sign();
     let a = rng.unit_vec3();
     let v = rng.range(-2.0, 2.0);
-    let stiff = [rng.range(10.0, 1e3), rng.range(10.0, 1e3), rng.range(10.0, 1e3)];
+    let stiff = [
+        rng.range(10.0, 1e3),
+        rng.range(10.0, 1e3),
+        rng.range(10.0, 1e3),
+    ];
     let w0 = rng.vec3(0.5);
     let k = rng.range(1.0, 1e4);
     let d0 = rng.range(-1.0, 1.0);
@@ -256,7 +295,9 @@ pub fn end_state(rng: &mut Rng, row: EndRow, special: Special) -> ([f64; END_INP
         EndRow::Rotation => vec![qr[0], qr[1], qr[2], qr[3], a[0], a[1], a[2], v],
         EndRow::RotationZero => vec![qr[0], qr[1], qr[2], qr[3], a[0], a[1], a[2]],
         EndRow::Force | EndRow::ForceBody => vec![s, a[0], a[1], a[2], v],
-        EndRow::Moment | EndRow::MomentBody => vec![s, a[0], a[1], a[2], v, stiff[0], stiff[1], stiff[2]],
+        EndRow::Moment | EndRow::MomentBody => {
+            vec![s, a[0], a[1], a[2], v, stiff[0], stiff[1], stiff[2]]
+        }
         EndRow::SpringTranslation => vec![s, a[0], a[1], a[2], k, d0],
         EndRow::SpringRotation => vec![
             s, qr[0], qr[1], qr[2], qr[3], a[0], a[1], a[2], k, d0, stiff[0], stiff[1], stiff[2],
@@ -264,7 +305,9 @@ pub fn end_state(rng: &mut Rng, row: EndRow, special: Special) -> ([f64; END_INP
         EndRow::UnitNorm | EndRow::QDotDq => vec![],
         EndRow::RollGauge => vec![qr[0], qr[1], qr[2], qr[3], v],
         EndRow::MomentW0 | EndRow::MomentBodyW0 => {
-            vec![s, a[0], a[1], a[2], stiff[0], stiff[1], stiff[2], w0[0], w0[1], w0[2]]
+            vec![
+                s, a[0], a[1], a[2], stiff[0], stiff[1], stiff[2], w0[0], w0[1], w0[2],
+            ]
         }
         EndRow::GaugeTorque | EndRow::GaugeTorqueBody => vec![a[0], a[1], a[2]],
     };
@@ -272,7 +315,11 @@ pub fn end_state(rng: &mut Rng, row: EndRow, special: Special) -> ([f64; END_INP
 }
 
 /// Dense residual and Jacobian of an element kernel at one state.
-pub fn element_dense(k: &ElementKernel, x: &[f64; ELEMENT_INPUTS], p: &[f64]) -> ([f64; 14], Vec<[f64; ELEMENT_INPUTS]>) {
+pub fn element_dense(
+    k: &ElementKernel,
+    x: &[f64; ELEMENT_INPUTS],
+    p: &[f64],
+) -> ([f64; 14], Vec<[f64; ELEMENT_INPUTS]>) {
     let mut res = [0.0; 14];
     let mut jac = vec![0.0; k.pattern.len()];
     (k.eval)(x, p, &mut res, &mut jac);
@@ -317,7 +364,10 @@ impl Discrepancy {
 
     /// Does it pass at relative tolerance `rtol`?
     pub fn passes(&self, rtol: f64) -> bool {
-        self.residual <= rtol && self.jacobian <= rtol && self.outside_pattern == 0 && !self.non_finite
+        self.residual <= rtol
+            && self.jacobian <= rtol
+            && self.outside_pattern == 0
+            && !self.non_finite
     }
 }
 
@@ -327,13 +377,25 @@ fn normalised(a: f64, b: f64, scale: f64) -> f64 {
 }
 
 fn compare_rows(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().chain(a).fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
-    a.iter().zip(b).map(|(x, y)| normalised(*x, *y, scale)).fold(0.0, f64::max)
+    let scale = b
+        .iter()
+        .chain(a)
+        .fold(0.0f64, |m, v| m.max(v.abs()))
+        .max(f64::MIN_POSITIVE);
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| normalised(*x, *y, scale))
+        .fold(0.0, f64::max)
 }
 
 /// Compares element term `term` of `a` against `b` at one state; entries that `b`
 /// finds nonzero must lie in `a`'s pattern.
-pub fn compare_element(a: &ElementKernel, b: &ElementKernel, x: &[f64; ELEMENT_INPUTS], p: &[f64]) -> Discrepancy {
+pub fn compare_element(
+    a: &ElementKernel,
+    b: &ElementKernel,
+    x: &[f64; ELEMENT_INPUTS],
+    p: &[f64],
+) -> Discrepancy {
     let (ra, ja) = element_dense(a, x, p);
     let (rb, jb) = element_dense(b, x, p);
     let mut d = Discrepancy {
@@ -358,17 +420,24 @@ pub fn compare_element(a: &ElementKernel, b: &ElementKernel, x: &[f64; ELEMENT_I
 }
 
 /// Compares end row `row` of `a` against `b` at one state.
-pub fn compare_end(a: &EndRowKernel, b: &EndRowKernel, x: &[f64; END_INPUTS], p: &[f64]) -> Discrepancy {
+pub fn compare_end(
+    a: &EndRowKernel,
+    b: &EndRowKernel,
+    x: &[f64; END_INPUTS],
+    p: &[f64],
+) -> Discrepancy {
     let (va, ja) = end_dense(a, x, p);
     let (vb, jb) = end_dense(b, x, p);
     let mut d = Discrepancy {
         residual: compare_rows(&[va], &[vb]),
         jacobian: compare_rows(&ja, &jb),
-        non_finite: !va.is_finite() || !vb.is_finite() || ja.iter().chain(&jb).any(|v| !v.is_finite()),
+        non_finite: !va.is_finite()
+            || !vb.is_finite()
+            || ja.iter().chain(&jb).any(|v| !v.is_finite()),
         ..Default::default()
     };
-    for col in 0..END_INPUTS {
-        if jb[col] != 0.0 && !a.pattern.contains(&(col as u8)) {
+    for (col, &v) in jb.iter().enumerate() {
+        if v != 0.0 && !a.pattern.contains(&(col as u8)) {
             d.outside_pattern += 1;
         }
     }
@@ -376,7 +445,11 @@ pub fn compare_end(a: &EndRowKernel, b: &EndRowKernel, x: &[f64; END_INPUTS], p:
 }
 
 /// Central finite differences of an element kernel's residual.
-pub fn element_fd(k: &ElementKernel, x: &[f64; ELEMENT_INPUTS], p: &[f64]) -> Vec<[f64; ELEMENT_INPUTS]> {
+pub fn element_fd(
+    k: &ElementKernel,
+    x: &[f64; ELEMENT_INPUTS],
+    p: &[f64],
+) -> Vec<[f64; ELEMENT_INPUTS]> {
     let mut out = vec![[0.0; ELEMENT_INPUTS]; 14];
     for col in 0..ELEMENT_INPUTS {
         let step = 1e-6 * (1.0 + x[col].abs());
@@ -410,7 +483,9 @@ pub fn end_fd(k: &EndRowKernel, x: &[f64; END_INPUTS], p: &[f64]) -> [f64; END_I
 pub fn element_fd_discrepancy(k: &ElementKernel, x: &[f64; ELEMENT_INPUTS], p: &[f64]) -> f64 {
     let (_, j) = element_dense(k, x, p);
     let fd = element_fd(k, x, p);
-    (0..14).map(|r| compare_rows(&fd[r], &j[r])).fold(0.0, f64::max)
+    (0..14)
+        .map(|r| compare_rows(&fd[r], &j[r]))
+        .fold(0.0, f64::max)
 }
 
 /// Worst normalised difference between an end row's gradient and finite differences.
@@ -424,7 +499,10 @@ pub fn element_special_applies(term: ElementTerm, s: Special) -> bool {
     match s {
         Special::None | Special::AtReference | Special::ZeroCurvature => true,
         Special::AtReferenceNegated => false,
-        Special::StillWater => matches!(term, ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro),
+        Special::StillWater => matches!(
+            term,
+            ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro
+        ),
     }
 }
 
@@ -448,7 +526,14 @@ pub struct KernelReport {
 /// Checks every element term and end row of `a` against `b`: `random` seeded
 /// random states per kernel plus `special` states of each applicable kind, and
 /// finite differences at `fd_states` random states.
-pub fn check_all(a: &dyn KernelSet, b: &dyn KernelSet, seed: u64, random: usize, special: usize, fd_states: usize) -> Vec<KernelReport> {
+pub fn check_all(
+    a: &dyn KernelSet,
+    b: &dyn KernelSet,
+    seed: u64,
+    random: usize,
+    special: usize,
+    fd_states: usize,
+) -> Vec<KernelReport> {
     let mut out = Vec::new();
     let mut rng = Rng::new(seed);
     for term in ElementTerm::ALL {
@@ -471,8 +556,10 @@ pub fn check_all(a: &dyn KernelSet, b: &dyn KernelSet, seed: u64, random: usize,
         while done < fd_states {
             let (x, p) = element_state(&mut rng, term, Special::None);
             // Finite differences straddling the waterline step are meaningless.
-            if matches!(term, ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro)
-                && (p[11] - 0.5 * (x[2] + x[16])).abs() < 1e-3
+            if matches!(
+                term,
+                ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro
+            ) && (p[11] - 0.5 * (x[2] + x[16])).abs() < 1e-3
             {
                 continue;
             }
@@ -480,7 +567,14 @@ pub fn check_all(a: &dyn KernelSet, b: &dyn KernelSet, seed: u64, random: usize,
             fb = fb.max(element_fd_discrepancy(kb, &x, &p));
             done += 1;
         }
-        out.push(KernelReport { name: ka.name, states, nnz: ka.pattern.len(), versus_reference: d, fd_first: fa, fd_second: fb });
+        out.push(KernelReport {
+            name: ka.name,
+            states,
+            nnz: ka.pattern.len(),
+            versus_reference: d,
+            fd_first: fa,
+            fd_second: fb,
+        });
     }
     for row in EndRow::ALL {
         let (ka, kb) = (a.end_row(row), b.end_row(row));
@@ -503,7 +597,14 @@ pub fn check_all(a: &dyn KernelSet, b: &dyn KernelSet, seed: u64, random: usize,
             fa = fa.max(end_fd_discrepancy(ka, &x, &p));
             fb = fb.max(end_fd_discrepancy(kb, &x, &p));
         }
-        out.push(KernelReport { name: ka.name, states, nnz: ka.pattern.len(), versus_reference: d, fd_first: fa, fd_second: fb });
+        out.push(KernelReport {
+            name: ka.name,
+            states,
+            nnz: ka.pattern.len(),
+            versus_reference: d,
+            fd_first: fa,
+            fd_second: fb,
+        });
     }
     out
 }

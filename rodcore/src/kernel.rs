@@ -14,9 +14,11 @@ use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS};
 
 /// Adds an element kernel's residual contribution to `res` and writes its Jacobian
 /// entries (in the order of the kernel's pattern) into `jac`.
-pub type ElementEvalFn = fn(x: &[f64; ELEMENT_INPUTS], p: &[f64], res: &mut [f64; NODE_UNKNOWNS], jac: &mut [f64]);
+pub type ElementEvalFn =
+    fn(x: &[f64; ELEMENT_INPUTS], p: &[f64], res: &mut [f64; NODE_UNKNOWNS], jac: &mut [f64]);
 /// Adds an element kernel's residual contribution to `res`.
-pub type ElementResidualFn = fn(x: &[f64; ELEMENT_INPUTS], p: &[f64], res: &mut [f64; NODE_UNKNOWNS]);
+pub type ElementResidualFn =
+    fn(x: &[f64; ELEMENT_INPUTS], p: &[f64], res: &mut [f64; NODE_UNKNOWNS]);
 /// Returns an end row's value and writes its Jacobian entries into `jac`.
 pub type EndEvalFn = fn(x: &[f64; END_INPUTS], p: &[f64], jac: &mut [f64]) -> f64;
 /// Returns an end row's value.

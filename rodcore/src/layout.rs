@@ -83,7 +83,11 @@ mod tests {
     fn layout_is_square() {
         for gauge in [false, true] {
             for p0_rows in 0..=NODE_UNKNOWNS {
-                let l = Layout { elements: 7, p0_rows, gauge };
+                let l = Layout {
+                    elements: 7,
+                    p0_rows,
+                    gauge,
+                };
                 let pl_rows = NODE_UNKNOWNS - p0_rows;
                 assert_eq!(l.pl_row() + pl_rows, l.unknowns());
                 assert_eq!(l.node_offset(l.elements) + NODE_UNKNOWNS, l.unknowns());

@@ -82,7 +82,6 @@ pub mod element {
     ///The bare Kirchhoff rod: position, attitude, normalisation, force and moment balance.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod base {
-        use super::super::support::*;
         pub const NAME: &str = "base";
         pub const PARAMS: [&str; 4] = ["h", "A", "B", "C"];
         pub const NNZ: usize = 140;
@@ -777,7 +776,6 @@ pub mod element {
     ///Uniform dead load per length (weight, buoyed weight).
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod weight {
-        use super::super::support::*;
         pub const NAME: &str = "weight";
         pub const PARAMS: [&str; 4] = ["h", "wx", "wy", "wz"];
         pub const NNZ: usize = 0;
@@ -810,7 +808,6 @@ pub mod element {
     ///Intrinsic (stress-free) curvature w0: m = A(q) K (w - w0).
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod intrinsic_curvature {
-        use super::super::support::*;
         pub const NAME: &str = "intrinsic_curvature";
         pub const PARAMS: [&str; 6] = ["A", "B", "C", "w01", "w02", "w03"];
         pub const NNZ: usize = 24;
@@ -1026,7 +1023,6 @@ pub mod element {
     ///Axial extensibility: r' = (1 + N / EA) d3.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod extensible {
-        use super::super::support::*;
         pub const NAME: &str = "extensible";
         pub const PARAMS: [&str; 2] = ["h", "EA"];
         pub const NNZ: usize = 42;
@@ -1251,7 +1247,6 @@ pub mod element {
     ///Distributed moment per length, inertial axes.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod distributed_moment {
-        use super::super::support::*;
         pub const NAME: &str = "distributed_moment";
         pub const PARAMS: [&str; 4] = ["h", "mux", "muy", "muz"];
         pub const NNZ: usize = 0;
@@ -1284,7 +1279,6 @@ pub mod element {
     ///Distributed moment per length, body axes (follower).
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod distributed_moment_body {
-        use super::super::support::*;
         pub const NAME: &str = "distributed_moment_body";
         pub const PARAMS: [&str; 4] = ["h", "mu1", "mu2", "mu3"];
         pub const NNZ: usize = 24;
@@ -1469,7 +1463,6 @@ pub mod element {
     ///Dead point force applied at the element's node b.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod point_force {
-        use super::super::support::*;
         pub const NAME: &str = "point_force";
         pub const PARAMS: [&str; 3] = ["Px", "Py", "Pz"];
         pub const NNZ: usize = 12;
@@ -1555,7 +1548,6 @@ pub mod element {
     ///Dead point moment applied at the element's node b.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod point_moment {
-        use super::super::support::*;
         pub const NAME: &str = "point_moment";
         pub const PARAMS: [&str; 3] = ["Mx", "My", "Mz"];
         pub const NNZ: usize = 0;
@@ -2728,7 +2720,6 @@ pub mod end {
     ///Position component: a · r - v.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod position {
-        use super::super::support::*;
         pub const NAME: &str = "position";
         pub const PARAMS: [&str; 4] = ["a1", "a2", "a3", "v"];
         pub const NNZ: usize = 3;
@@ -2868,7 +2859,6 @@ pub mod end {
     ///A zero rotation-vector component without the Log: vec(q ⊗ conj(qr)) · a.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod rotation_zero {
-        use super::super::support::*;
         pub const NAME: &str = "rotation_zero";
         pub const PARAMS: [&str; 7] = ["qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3"];
         pub const NNZ: usize = 4;
@@ -2919,7 +2909,6 @@ pub mod end {
     ///Applied force component, inertial axes: s n · a - v.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod force {
-        use super::super::support::*;
         pub const NAME: &str = "force";
         pub const PARAMS: [&str; 5] = ["s", "a1", "a2", "a3", "v"];
         pub const NNZ: usize = 3;
@@ -2959,7 +2948,6 @@ pub mod end {
     ///Applied force component, body axes (follower): s (A(q)ᵀ n) · a - v.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod force_body {
-        use super::super::support::*;
         pub const NAME: &str = "force_body";
         pub const PARAMS: [&str; 5] = ["s", "a1", "a2", "a3", "v"];
         pub const NNZ: usize = 7;
@@ -3082,7 +3070,6 @@ pub mod end {
     ///Applied moment component, inertial axes: s m · a - v.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod moment {
-        use super::super::support::*;
         pub const NAME: &str = "moment";
         pub const PARAMS: [&str; 8] = ["s", "a1", "a2", "a3", "v", "A", "B", "C"];
         pub const NNZ: usize = 8;
@@ -3278,7 +3265,6 @@ pub mod end {
     ///Applied moment component, body axes (follower): s M · a - v.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod moment_body {
-        use super::super::support::*;
         pub const NAME: &str = "moment_body";
         pub const PARAMS: [&str; 8] = ["s", "a1", "a2", "a3", "v", "A", "B", "C"];
         pub const NNZ: usize = 8;
@@ -3353,7 +3339,6 @@ pub mod end {
     ///Elastic support in translation: s n · a + k (a · r - d0).
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod spring_translation {
-        use super::super::support::*;
         pub const NAME: &str = "spring_translation";
         pub const PARAMS: [&str; 6] = ["s", "a1", "a2", "a3", "k", "d0"];
         pub const NNZ: usize = 6;
@@ -3679,7 +3664,6 @@ pub mod end {
     ///Quaternion closure: q · q - 1.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod unit_norm {
-        use super::super::support::*;
         pub const NAME: &str = "unit_norm";
         pub const PARAMS: [&str; 0] = [];
         pub const NNZ: usize = 4;
@@ -3712,7 +3696,6 @@ pub mod end {
     ///Quaternion closure: q · Q.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod q_dot_dq {
-        use super::super::support::*;
         pub const NAME: &str = "q_dot_dq";
         pub const PARAMS: [&str; 0] = [];
         pub const NNZ: usize = 8;
@@ -3757,7 +3740,6 @@ pub mod end {
     ///Roll gauge: body-z component of conj(qr) ⊗ q, minus v.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod roll_gauge {
-        use super::super::support::*;
         pub const NAME: &str = "roll_gauge";
         pub const PARAMS: [&str; 5] = ["qr1", "qr2", "qr3", "qr4", "v"];
         pub const NNZ: usize = 4;
@@ -3800,7 +3782,6 @@ pub mod end {
     ///Intrinsic-curvature part of an inertial moment row: -s (A(q) K w0) · a.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod moment_w0 {
-        use super::super::support::*;
         pub const NAME: &str = "moment_w0";
         pub const PARAMS: [&str; 10] = [
             "s",
@@ -3938,7 +3919,6 @@ pub mod end {
     ///Intrinsic-curvature part of a body moment row: -s (K w0) · a.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod moment_body_w0 {
-        use super::super::support::*;
         pub const NAME: &str = "moment_body_w0";
         pub const PARAMS: [&str; 10] = [
             "s",
@@ -3990,7 +3970,6 @@ pub mod end {
     ///Roll-gauge torque in an inertial P0 moment row: tau d3(q) · a.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod gauge_torque {
-        use super::super::support::*;
         pub const NAME: &str = "gauge_torque";
         pub const PARAMS: [&str; 3] = ["a1", "a2", "a3"];
         pub const NNZ: usize = 5;
@@ -4040,7 +4019,6 @@ pub mod end {
     ///Roll-gauge torque in a body P0 moment row: tau a3.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod gauge_torque_body {
-        use super::super::support::*;
         pub const NAME: &str = "gauge_torque_body";
         pub const PARAMS: [&str; 3] = ["a1", "a2", "a3"];
         pub const NNZ: usize = 1;

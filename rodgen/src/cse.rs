@@ -49,7 +49,11 @@ pub fn schedule(g: &Graph, roots: &[Id]) -> Schedule {
             temps.push(id);
         }
     }
-    Schedule { temps, reachable, is_temp }
+    Schedule {
+        temps,
+        reachable,
+        is_temp,
+    }
 }
 
 /// Evaluates `roots` the way the emitted code does: temporaries first, in
@@ -97,5 +101,8 @@ pub fn evaluate_scheduled(
         };
         temp_val[t.index()] = Some(v);
     }
-    roots.iter().map(|&r| inline(g, r, &temp_val, vars, params)).collect()
+    roots
+        .iter()
+        .map(|&r| inline(g, r, &temp_val, vars, params))
+        .collect()
 }

@@ -137,9 +137,9 @@ impl Differentiator {
                 let q = g.make(Div(dw, den));
                 g.make(Sub(t1, q))
             }
-            AtanRatioDs(..) => panic!(
-                "rodgen: second derivatives of the rotation-vector Log are not supported"
-            ),
+            AtanRatioDs(..) => {
+                panic!("rodgen: second derivatives of the rotation-vector Log are not supported")
+            }
             MagMul(s, x) => {
                 // d(s x) = s dx + x ds, with ds = dσ / (2 s) and the guard
                 // x / (2 s) -> 0 at s = 0 (|x| <= s there).

@@ -31,15 +31,18 @@ impl Family {
     /// Names of the inputs, after the model's symbols.
     pub fn input_names(self) -> Vec<String> {
         const NODE: [&str; 14] = [
-            "r1", "r2", "r3", "q1", "q2", "q3", "q4", "dq1", "dq2", "dq3", "dq4", "n1", "n2",
-            "n3",
+            "r1", "r2", "r3", "q1", "q2", "q3", "q4", "dq1", "dq2", "dq3", "dq4", "n1", "n2", "n3",
         ];
         match self {
             Family::Element => ["a", "b"]
                 .iter()
                 .flat_map(|side| NODE.iter().map(move |s| format!("{s}_{side}")))
                 .collect(),
-            Family::End => NODE.iter().map(|s| s.to_string()).chain(["tau".to_string()]).collect(),
+            Family::End => NODE
+                .iter()
+                .map(|s| s.to_string())
+                .chain(["tau".to_string()])
+                .collect(),
         }
     }
 }
@@ -81,7 +84,11 @@ impl Kernel {
             let p: Vec<Ex> = (0..params.len()).map(|i| expr::param(i as u16)).collect();
             model(&x, &p)
         });
-        assert_eq!(rows.len(), family.rows(), "kernel {name}: wrong number of rows");
+        assert_eq!(
+            rows.len(),
+            family.rows(),
+            "kernel {name}: wrong number of rows"
+        );
         let residual: Vec<Id> = rows.iter().map(|e| e.id()).collect();
         let mut diff = Differentiator::new();
         let mut jacobian = Vec::new();
@@ -96,10 +103,22 @@ impl Kernel {
                 if graph.as_const(value) == Some(0.0) {
                     continue;
                 }
-                jacobian.push(Entry { row: row as u8, col: col as u8, value });
+                jacobian.push(Entry {
+                    row: row as u8,
+                    col: col as u8,
+                    value,
+                });
             }
         }
-        Kernel { name, family, doc, params: params.to_vec(), graph, residual, jacobian }
+        Kernel {
+            name,
+            family,
+            doc,
+            params: params.to_vec(),
+            graph,
+            residual,
+            jacobian,
+        }
     }
 
     /// Residual rows that are not identically zero.

@@ -32,5 +32,7 @@ pub fn generate() -> String {
 
 /// The committed copy's path, absolute.
 pub fn golden_path() -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden").join("kernels.rs")
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("golden")
+        .join("kernels.rs")
 }

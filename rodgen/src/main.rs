@@ -12,10 +12,14 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("emit") => {
-            let Some(dir) = args.get(1) else { return usage() };
+            let Some(dir) = args.get(1) else {
+                return usage();
+            };
             let dir = std::path::Path::new(dir);
             let path = dir.join("kernels.rs");
-            if let Err(e) = std::fs::create_dir_all(dir).and_then(|_| std::fs::write(&path, rodgen::generate())) {
+            if let Err(e) =
+                std::fs::create_dir_all(dir).and_then(|_| std::fs::write(&path, rodgen::generate()))
+            {
                 eprintln!("rodgen: cannot write {}: {e}", path.display());
                 return ExitCode::FAILURE;
             }
@@ -39,13 +43,20 @@ fn main() -> ExitCode {
                     ExitCode::FAILURE
                 }
                 Err(e) => {
-                    eprintln!("rodgen: cannot read {}: {e}. Create it with `{}`.", path.display(), rodgen::REGENERATE);
+                    eprintln!(
+                        "rodgen: cannot read {}: {e}. Create it with `{}`.",
+                        path.display(),
+                        rodgen::REGENERATE
+                    );
                     ExitCode::FAILURE
                 }
             }
         }
         Some("stats") => {
-            println!("{:<26} {:>6} {:>7} {:>6} {:>6}", "kernel", "params", "nodes", "rows", "nnz");
+            println!(
+                "{:<26} {:>6} {:>7} {:>6} {:>6}",
+                "kernel", "params", "nodes", "rows", "nnz"
+            );
             for k in rodgen::model::all_kernels() {
                 println!(
                     "{:<26} {:>6} {:>7} {:>6} {:>6}",

@@ -162,28 +162,40 @@ fn hash_consing_shares_identical_subtrees() {
 #[test]
 fn atan_ratio_matches_closed_form_and_is_continuous() {
     for &w in &[1e-3, 0.3, 1.0, 7.0] {
-        for &t in &[0.0, 1e-12, 1e-6, 1e-3, 0.5e-2, 0.999e-2, 1.001e-2, 0.1, 1.0, 10.0] {
+        for &t in &[
+            0.0, 1e-12, 1e-6, 1e-3, 0.5e-2, 0.999e-2, 1.001e-2, 0.1, 1.0, 10.0,
+        ] {
             let s = t * w * w;
             let g = support::atan_ratio(s, w);
             if s > 0.0 {
                 let exact = s.sqrt().atan2(w) / s.sqrt();
-                assert!((g - exact).abs() <= 1e-15 * exact.abs(), "w {w} t {t}: {g} vs {exact}");
+                assert!(
+                    (g - exact).abs() <= 1e-15 * exact.abs(),
+                    "w {w} t {t}: {g} vs {exact}"
+                );
             } else {
                 assert_eq!(g, 1.0 / w);
             }
             // ds against central differences of the value, where they resolve it.
             if t >= 1e-3 {
                 let h = 1e-5 * s;
-                let fd = (support::atan_ratio(s + h, w) - support::atan_ratio(s - h, w)) / (2.0 * h);
+                let fd =
+                    (support::atan_ratio(s + h, w) - support::atan_ratio(s - h, w)) / (2.0 * h);
                 let ds = support::atan_ratio_ds(s, w);
-                assert!((ds - fd).abs() <= 1e-6 * ds.abs(), "w {w} t {t}: ds {ds} fd {fd}");
+                assert!(
+                    (ds - fd).abs() <= 1e-6 * ds.abs(),
+                    "w {w} t {t}: ds {ds} fd {fd}"
+                );
             }
         }
         // Continuity of the derivative across the series threshold.
         // (Points 2e-14 apart in t: the function itself changes by ~1e-14 relative.)
         let below = support::atan_ratio_ds(1e-2 * w * w * (1.0 - 1e-14), w);
         let above = support::atan_ratio_ds(1e-2 * w * w * (1.0 + 1e-14), w);
-        assert!((below - above).abs() <= 1e-12 * below.abs(), "{below} vs {above}");
+        assert!(
+            (below - above).abs() <= 1e-12 * below.abs(),
+            "{below} vs {above}"
+        );
     }
     // At the identity: the limit -1/(3 w³).
     assert_eq!(support::atan_ratio_ds(0.0, 2.0), -1.0 / 3.0 / 8.0);

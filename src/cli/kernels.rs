@@ -41,19 +41,37 @@ pub fn run(args: &Args) -> ExitCode {
     let start = Instant::now();
     let reports = check::check_all(&gen_set, &ref_set, args.seed, args.states, args.special, 20);
     let elapsed = start.elapsed().as_secs_f64();
-    println!("spanrod kernels: generated kernels against the num-dual reference (fixed-size duals)");
+    println!(
+        "spanrod kernels: generated kernels against the num-dual reference (fixed-size duals)"
+    );
     println!(
         "{} random states per kernel (seed {}), {} per special kind ({}), finite differences at 20 states",
         args.states,
         args.seed,
         args.special,
-        Special::ALL[1..].iter().map(|s| s.name()).collect::<Vec<_>>().join(", ")
+        Special::ALL[1..]
+            .iter()
+            .map(|s| s.name())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
-    println!("discrepancies are |a - b| / (|b| + row scale); pass: <= {RTOL:e} (reference), <= {FD_RTOL:e} (finite differences)");
+    println!(
+        "discrepancies are |a - b| / (|b| + row scale); pass: <= {RTOL:e} (reference), <= {FD_RTOL:e} (finite differences)"
+    );
     println!();
     println!(
         "{:<26} {:>6} {:>5} {:>11} {:>11} {:>8} {:>10} {:>10} {:>10} {:>10} {:>7}  result",
-        "kernel", "states", "nnz", "residual", "jacobian", "outside", "fd gen", "fd ref", "gen ns", "ref ns", "ratio"
+        "kernel",
+        "states",
+        "nnz",
+        "residual",
+        "jacobian",
+        "outside",
+        "fd gen",
+        "fd ref",
+        "gen ns",
+        "ref ns",
+        "ratio"
     );
     let mut rng = Rng::new(args.seed ^ 0x5EED);
     let mut failures = 0;
@@ -63,17 +81,37 @@ pub fn run(args: &Args) -> ExitCode {
             let term = ElementTerm::ALL[i];
             let (x, p) = check::element_state(&mut rng, term, Special::None);
             let (kg, kr) = (gen_set.element(term), ref_set.element(term));
-            let (mut res, mut jg, mut jr) = ([0.0; 14], vec![0.0; kg.pattern.len()], vec![0.0; kr.pattern.len()]);
-            let tg = time_ns(|| (kg.eval)(black_box(&x), black_box(&p), &mut res, &mut jg), 2000, 7);
-            let tr = time_ns(|| (kr.eval)(black_box(&x), black_box(&p), &mut res, &mut jr), 200, 7);
+            let (mut res, mut jg, mut jr) = (
+                [0.0; 14],
+                vec![0.0; kg.pattern.len()],
+                vec![0.0; kr.pattern.len()],
+            );
+            let tg = time_ns(
+                || (kg.eval)(black_box(&x), black_box(&p), &mut res, &mut jg),
+                2000,
+                7,
+            );
+            let tr = time_ns(
+                || (kr.eval)(black_box(&x), black_box(&p), &mut res, &mut jr),
+                200,
+                7,
+            );
             (tg, tr)
         } else {
             let row = EndRow::ALL[i - ElementTerm::ALL.len()];
             let (x, p) = check::end_state(&mut rng, row, Special::None);
             let (kg, kr) = (gen_set.end_row(row), ref_set.end_row(row));
             let (mut jg, mut jr) = (vec![0.0; kg.pattern.len()], vec![0.0; kr.pattern.len()]);
-            let tg = time_ns(|| _ = black_box((kg.eval)(black_box(&x), black_box(&p), &mut jg)), 5000, 7);
-            let tr = time_ns(|| _ = black_box((kr.eval)(black_box(&x), black_box(&p), &mut jr)), 1000, 7);
+            let tg = time_ns(
+                || _ = black_box((kg.eval)(black_box(&x), black_box(&p), &mut jg)),
+                5000,
+                7,
+            );
+            let tr = time_ns(
+                || _ = black_box((kr.eval)(black_box(&x), black_box(&p), &mut jr)),
+                1000,
+                7,
+            );
             (tg, tr)
         };
         let ok = r.versus_reference.passes(RTOL) && r.fd_first <= FD_RTOL && r.fd_second <= FD_RTOL;
@@ -97,6 +135,13 @@ pub fn run(args: &Args) -> ExitCode {
         );
     }
     println!();
-    println!("checked {} kernels in {elapsed:.2} s; {failures} failed", reports.len());
-    if failures == 0 { ExitCode::SUCCESS } else { ExitCode::FAILURE }
+    println!(
+        "checked {} kernels in {elapsed:.2} s; {failures} failed",
+        reports.len()
+    );
+    if failures == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    }
 }

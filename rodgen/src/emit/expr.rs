@@ -22,7 +22,9 @@ pub struct Names {
 
 impl Names {
     pub fn new(len: usize) -> Self {
-        Names { names: vec![None; len] }
+        Names {
+            names: vec![None; len],
+        }
     }
     pub fn set(&mut self, id: Id, name: &str) {
         self.names[id.index()] = Some(Ident::new(name, Span::call_site()));
@@ -53,7 +55,11 @@ pub fn definition(g: &Graph, id: Id, names: &Names) -> (TokenStream, u8) {
         Const(bits) => {
             let v = f64::from_bits(bits);
             let lit = Literal::f64_unsuffixed(v.abs());
-            if v < 0.0 { (quote!(-#lit), UNARY) } else { (quote!(#lit), ATOM) }
+            if v < 0.0 {
+                (quote!(-#lit), UNARY)
+            } else {
+                (quote!(#lit), ATOM)
+            }
         }
         Var(_) | Param(_) => panic!("rodgen: input {id:?} has no name"),
         Add(a, b) => {

@@ -64,6 +64,24 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     let nnz = Literal::usize_unsuffixed(nnz_n);
     let params = &k.params;
     let doc = k.doc;
+    // Import the guarded primitives only where the kernel calls one.
+    let uses_support = (0..g.len()).any(|i| {
+        matches!(
+            g.node(Id(i as u32)),
+            Node::Sign(_)
+                | Node::Step(_)
+                | Node::AtanRatio(..)
+                | Node::AtanRatioDs(..)
+                | Node::GuardDiv(..)
+        )
+    });
+    let support = if uses_support {
+        quote!(
+            use super::super::support::*;
+        )
+    } else {
+        quote!()
+    };
     let active: Vec<(usize, Id)> = k.active_rows().collect();
     let res_roots: Vec<Id> = active.iter().map(|&(_, id)| id).collect();
     let mut all_roots = res_roots.clone();
@@ -72,7 +90,11 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     let (pre_eval, names_eval, p_eval) = prelude(k, &all_roots);
     let (pre_res, names_res, p_res) = prelude(k, &res_roots);
     let p_slice = |used: bool| {
-        if used { quote!(let p = &p[..#np];) } else { quote!(let _ = p;) }
+        if used {
+            quote!(let p = &p[..#np];)
+        } else {
+            quote!(let _ = p;)
+        }
     };
     let (ps_eval, ps_res) = (p_slice(p_eval), p_slice(p_res));
     let jac_stmts: Vec<TokenStream> = k
@@ -85,7 +107,11 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
             quote!(jac[#j] = #v;)
         })
         .collect();
-    let jac_slice = if nnz_n > 0 { quote!(let jac = &mut jac[..#nnz];) } else { quote!(let _ = jac;) };
+    let jac_slice = if nnz_n > 0 {
+        quote!(let jac = &mut jac[..#nnz];)
+    } else {
+        quote!(let _ = jac;)
+    };
 
     match k.family {
         Family::Element => {
@@ -104,12 +130,16 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                 let (r, c) = (Literal::u8_unsuffixed(e.row), Literal::u8_unsuffixed(e.col));
                 quote!((#r, #c))
             });
-            let res_unused = if active.is_empty() { quote!(let _ = (x, res);) } else { quote!() };
+            let res_unused = if active.is_empty() {
+                quote!(let _ = (x, res);)
+            } else {
+                quote!()
+            };
             quote! {
                 #[doc = #doc]
                 #[allow(non_snake_case, unused_variables, clippy::all)]
                 pub mod #modname {
-                    use super::super::support::*;
+                    #support
                     pub const NAME: &str = #name_str;
                     pub const PARAMS: [&str; #np] = [#(#params),*];
                     pub const NNZ: usize = #nnz;
@@ -145,7 +175,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                 #[doc = #doc]
                 #[allow(non_snake_case, unused_variables, clippy::all)]
                 pub mod #modname {
-                    use super::super::support::*;
+                    #support
                     pub const NAME: &str = #name_str;
                     pub const PARAMS: [&str; #np] = [#(#params),*];
                     pub const NNZ: usize = #nnz;

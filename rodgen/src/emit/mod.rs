@@ -15,8 +15,16 @@ const SUPPORT: &str = include_str!("../expr/support.rs");
 
 fn table(kernels: &[&Kernel], family: Family) -> TokenStream {
     let (modpath, ty, name) = match family {
-        Family::Element => (quote!(element), quote!(rodcore::kernel::ElementKernel), "ELEMENT_KERNELS"),
-        Family::End => (quote!(end), quote!(rodcore::kernel::EndRowKernel), "END_KERNELS"),
+        Family::Element => (
+            quote!(element),
+            quote!(rodcore::kernel::ElementKernel),
+            "ELEMENT_KERNELS",
+        ),
+        Family::End => (
+            quote!(end),
+            quote!(rodcore::kernel::EndRowKernel),
+            "END_KERNELS",
+        ),
     };
     let name = Ident::new(name, Span::call_site());
     let n = proc_macro2::Literal::usize_unsuffixed(kernels.len());
@@ -35,7 +43,10 @@ fn table(kernels: &[&Kernel], family: Family) -> TokenStream {
 pub fn file(kernels: &[Kernel]) -> String {
     let support: syn::File = syn::parse_str(SUPPORT).expect("support.rs must parse");
     let support_items = &support.items;
-    let elements: Vec<&Kernel> = kernels.iter().filter(|k| k.family == Family::Element).collect();
+    let elements: Vec<&Kernel> = kernels
+        .iter()
+        .filter(|k| k.family == Family::Element)
+        .collect();
     let ends: Vec<&Kernel> = kernels.iter().filter(|k| k.family == Family::End).collect();
     let elem_mods = elements.iter().map(|k| kernel::kernel_module(k));
     let end_mods = ends.iter().map(|k| kernel::kernel_module(k));

@@ -26,7 +26,9 @@ pub fn build<R>(f: impl FnOnce() -> R) -> (Graph, R) {
         *slot = Some(Graph::new());
     });
     let r = f();
-    let g = CURRENT.with(|c| c.borrow_mut().take()).expect("graph vanished during build");
+    let g = CURRENT
+        .with(|c| c.borrow_mut().take())
+        .expect("graph vanished during build");
     (g, r)
 }
 
@@ -34,7 +36,9 @@ pub fn build<R>(f: impl FnOnce() -> R) -> (Graph, R) {
 pub fn with_graph<R>(f: impl FnOnce(&mut Graph) -> R) -> R {
     CURRENT.with(|c| {
         let mut slot = c.borrow_mut();
-        let g = slot.as_mut().expect("no graph under construction: use rodgen::expr::build");
+        let g = slot
+            .as_mut()
+            .expect("no graph under construction: use rodgen::expr::build");
         f(g)
     })
 }

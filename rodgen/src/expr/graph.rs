@@ -70,10 +70,27 @@ impl Node {
         use Node::*;
         match *self {
             Const(_) | Var(_) | Param(_) => vec![],
-            Neg(a) | Powi(a, _) | Sqrt(a) | Sin(a) | Cos(a) | Exp(a) | Cosh(a) | Sinh(a)
-            | Tanh(a) | Abs(a) | Sign(a) | Step(a) => vec![a],
-            Add(a, b) | Sub(a, b) | Mul(a, b) | Div(a, b) | Atan2(a, b) | AtanRatio(a, b)
-            | AtanRatioDs(a, b) | MagMul(a, b) | GuardDiv(a, b) => vec![a, b],
+            Neg(a)
+            | Powi(a, _)
+            | Sqrt(a)
+            | Sin(a)
+            | Cos(a)
+            | Exp(a)
+            | Cosh(a)
+            | Sinh(a)
+            | Tanh(a)
+            | Abs(a)
+            | Sign(a)
+            | Step(a) => vec![a],
+            Add(a, b)
+            | Sub(a, b)
+            | Mul(a, b)
+            | Div(a, b)
+            | Atan2(a, b)
+            | AtanRatio(a, b)
+            | AtanRatioDs(a, b)
+            | MagMul(a, b)
+            | GuardDiv(a, b) => vec![a, b],
         }
     }
 
@@ -84,7 +101,11 @@ impl Node {
 
 /// Normalise `-0.0` to `0.0` so that equal constants intern to one node.
 fn const_bits(v: f64) -> u64 {
-    if v == 0.0 { 0.0f64.to_bits() } else { v.to_bits() }
+    if v == 0.0 {
+        0.0f64.to_bits()
+    } else {
+        v.to_bits()
+    }
 }
 
 /// An arena of interned nodes, with, for each node, the set of variables it
@@ -140,7 +161,10 @@ impl Graph {
                 assert!(i < 64, "rodgen supports at most 64 variables per kernel");
                 1u64 << i
             }
-            _ => node.children().iter().fold(0, |m, c| m | self.deps[c.index()]),
+            _ => node
+                .children()
+                .iter()
+                .fold(0, |m, c| m | self.deps[c.index()]),
         };
         let id = Id(u32::try_from(self.nodes.len()).expect("graph too large"));
         self.nodes.push(node);
@@ -305,23 +329,21 @@ impl Graph {
                 }
                 self.intern(MagMul(s, x))
             }
-            Sqrt(a) | Sin(a) | Cos(a) | Exp(a) | Cosh(a) | Sinh(a) | Tanh(a) | Abs(a)
-            | Sign(a) | Step(a) => match c(self, a) {
+            Sqrt(a) | Sin(a) | Cos(a) | Exp(a) | Cosh(a) | Sinh(a) | Tanh(a) | Abs(a) | Sign(a)
+            | Step(a) => match c(self, a) {
                 Some(x) => {
                     let v = crate::expr::eval::apply_unary(node, x);
                     self.constant(v)
                 }
                 None => self.intern(node),
             },
-            Atan2(a, b) | AtanRatio(a, b) | AtanRatioDs(a, b) => {
-                match (c(self, a), c(self, b)) {
-                    (Some(x), Some(y)) => {
-                        let v = crate::expr::eval::apply_binary(node, x, y);
-                        self.constant(v)
-                    }
-                    _ => self.intern(node),
+            Atan2(a, b) | AtanRatio(a, b) | AtanRatioDs(a, b) => match (c(self, a), c(self, b)) {
+                (Some(x), Some(y)) => {
+                    let v = crate::expr::eval::apply_binary(node, x, y);
+                    self.constant(v)
                 }
-            }
+                _ => self.intern(node),
+            },
             Const(_) | Var(_) | Param(_) => self.intern(node),
         }
     }

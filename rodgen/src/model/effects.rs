@@ -67,7 +67,10 @@ fn point_force(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
     let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
     let force = v3(&p[0..3]);
     let arm = cross(sub(b.r, a.r), force);
-    Rows::new().set(FORCE, &force).set(MOMENT, &scale(c(0.5), arm)).done()
+    Rows::new()
+        .set(FORCE, &force)
+        .set(MOMENT, &scale(c(0.5), arm))
+        .done()
 }
 
 fn point_moment(_x: &[Ex], p: &[Ex]) -> Vec<Ex> {
@@ -91,8 +94,26 @@ const HYDRO_PARAMS: [&str; 18] = [
 /// term on the summed (current + wave) velocity.
 fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
     let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
-    let [h, rho, cd, cm, dia, vm, vd, cx, cy, cz, depth, zs, uw, aw, k, bx, by, phi0] =
-        std::array::from_fn(|i| p[i]);
+    let [
+        h,
+        rho,
+        cd,
+        cm,
+        dia,
+        vm,
+        vd,
+        cx,
+        cy,
+        cz,
+        depth,
+        zs,
+        uw,
+        aw,
+        k,
+        bx,
+        by,
+        phi0,
+    ] = std::array::from_fn(|i| p[i]);
     let t = mean_tangent(&a, &b);
     let rbar = mean(a.r, b.r);
     let d = zs - rbar[2];
@@ -138,7 +159,13 @@ fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
 pub fn kernels() -> Vec<Kernel> {
     use Family::Element as E;
     vec![
-        Kernel::new("weight", E, "Uniform dead load per length (weight, buoyed weight).", &["h", "wx", "wy", "wz"], weight),
+        Kernel::new(
+            "weight",
+            E,
+            "Uniform dead load per length (weight, buoyed weight).",
+            &["h", "wx", "wy", "wz"],
+            weight,
+        ),
         Kernel::new(
             "intrinsic_curvature",
             E,
@@ -146,7 +173,13 @@ pub fn kernels() -> Vec<Kernel> {
             &["A", "B", "C", "w01", "w02", "w03"],
             intrinsic_curvature,
         ),
-        Kernel::new("extensible", E, "Axial extensibility: r' = (1 + N / EA) d3.", &["h", "EA"], extensible),
+        Kernel::new(
+            "extensible",
+            E,
+            "Axial extensibility: r' = (1 + N / EA) d3.",
+            &["h", "EA"],
+            extensible,
+        ),
         Kernel::new(
             "distributed_moment",
             E,
@@ -161,14 +194,34 @@ pub fn kernels() -> Vec<Kernel> {
             &["h", "mu1", "mu2", "mu3"],
             distributed_moment_body,
         ),
-        Kernel::new("point_force", E, "Dead point force applied at the element's node b.", &["Px", "Py", "Pz"], point_force),
-        Kernel::new("point_moment", E, "Dead point moment applied at the element's node b.", &["Mx", "My", "Mz"], point_moment),
-        Kernel::new("hydro_current", E, "Morison drag on a current (normal velocity components).", &HYDRO_PARAMS, |x, p| {
-            hydro(x, p, Water::Current)
-        }),
-        Kernel::new("hydro_wave", E, "Morison drag and inertia in Airy waves (normal components).", &HYDRO_PARAMS, |x, p| {
-            hydro(x, p, Water::Wave)
-        }),
+        Kernel::new(
+            "point_force",
+            E,
+            "Dead point force applied at the element's node b.",
+            &["Px", "Py", "Pz"],
+            point_force,
+        ),
+        Kernel::new(
+            "point_moment",
+            E,
+            "Dead point moment applied at the element's node b.",
+            &["Mx", "My", "Mz"],
+            point_moment,
+        ),
+        Kernel::new(
+            "hydro_current",
+            E,
+            "Morison drag on a current (normal velocity components).",
+            &HYDRO_PARAMS,
+            |x, p| hydro(x, p, Water::Current),
+        ),
+        Kernel::new(
+            "hydro_wave",
+            E,
+            "Morison drag and inertia in Airy waves (normal components).",
+            &HYDRO_PARAMS,
+            |x, p| hydro(x, p, Water::Wave),
+        ),
         Kernel::new(
             "hydro",
             E,

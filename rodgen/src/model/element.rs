@@ -30,7 +30,10 @@ fn base(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
     let attitude = sub(sub(b.q, a.q), scale(h, dqbar));
     let normalisation = dot(qbar, dqbar);
     let force = sub(b.n, a.n);
-    let m = add(sub(moment(&b, k), moment(&a, k)), cross(sub(b.r, a.r), nbar));
+    let m = add(
+        sub(moment(&b, k), moment(&a, k)),
+        cross(sub(b.r, a.r), nbar),
+    );
     let mut rows = Vec::with_capacity(14);
     rows.extend(position);
     rows.extend(attitude);

@@ -118,7 +118,13 @@ pub fn kernels() -> Vec<Kernel> {
     let mom = ["s", "a1", "a2", "a3", "v", "A", "B", "C"];
     let w0 = ["s", "a1", "a2", "a3", "A", "B", "C", "w01", "w02", "w03"];
     vec![
-        Kernel::new("position", F, "Position component: a · r - v.", &AXIS_V, position),
+        Kernel::new(
+            "position",
+            F,
+            "Position component: a · r - v.",
+            &AXIS_V,
+            position,
+        ),
         Kernel::new(
             "rotation",
             F,
@@ -133,10 +139,34 @@ pub fn kernels() -> Vec<Kernel> {
             &["qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3"],
             rotation_zero,
         ),
-        Kernel::new("force", F, "Applied force component, inertial axes: s n · a - v.", &sav, force),
-        Kernel::new("force_body", F, "Applied force component, body axes (follower): s (A(q)ᵀ n) · a - v.", &sav, force_body),
-        Kernel::new("moment", F, "Applied moment component, inertial axes: s m · a - v.", &mom, moment_row),
-        Kernel::new("moment_body", F, "Applied moment component, body axes (follower): s M · a - v.", &mom, moment_body),
+        Kernel::new(
+            "force",
+            F,
+            "Applied force component, inertial axes: s n · a - v.",
+            &sav,
+            force,
+        ),
+        Kernel::new(
+            "force_body",
+            F,
+            "Applied force component, body axes (follower): s (A(q)ᵀ n) · a - v.",
+            &sav,
+            force_body,
+        ),
+        Kernel::new(
+            "moment",
+            F,
+            "Applied moment component, inertial axes: s m · a - v.",
+            &mom,
+            moment_row,
+        ),
+        Kernel::new(
+            "moment_body",
+            F,
+            "Applied moment component, body axes (follower): s M · a - v.",
+            &mom,
+            moment_body,
+        ),
         Kernel::new(
             "spring_translation",
             F,
@@ -148,10 +178,18 @@ pub fn kernels() -> Vec<Kernel> {
             "spring_rotation",
             F,
             "Elastic support in rotation: s m · a + k (phi · a - d0).",
-            &["s", "qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3", "k", "d0", "A", "B", "C"],
+            &[
+                "s", "qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3", "k", "d0", "A", "B", "C",
+            ],
             spring_rotation,
         ),
-        Kernel::new("unit_norm", F, "Quaternion closure: q · q - 1.", &[], unit_norm),
+        Kernel::new(
+            "unit_norm",
+            F,
+            "Quaternion closure: q · q - 1.",
+            &[],
+            unit_norm,
+        ),
         Kernel::new("q_dot_dq", F, "Quaternion closure: q · Q.", &[], q_dot_dq),
         Kernel::new(
             "roll_gauge",
@@ -160,9 +198,33 @@ pub fn kernels() -> Vec<Kernel> {
             &["qr1", "qr2", "qr3", "qr4", "v"],
             roll_gauge,
         ),
-        Kernel::new("moment_w0", F, "Intrinsic-curvature part of an inertial moment row: -s (A(q) K w0) · a.", &w0, moment_w0),
-        Kernel::new("moment_body_w0", F, "Intrinsic-curvature part of a body moment row: -s (K w0) · a.", &w0, moment_body_w0),
-        Kernel::new("gauge_torque", F, "Roll-gauge torque in an inertial P0 moment row: tau d3(q) · a.", &["a1", "a2", "a3"], gauge_torque),
-        Kernel::new("gauge_torque_body", F, "Roll-gauge torque in a body P0 moment row: tau a3.", &["a1", "a2", "a3"], gauge_torque_body),
+        Kernel::new(
+            "moment_w0",
+            F,
+            "Intrinsic-curvature part of an inertial moment row: -s (A(q) K w0) · a.",
+            &w0,
+            moment_w0,
+        ),
+        Kernel::new(
+            "moment_body_w0",
+            F,
+            "Intrinsic-curvature part of a body moment row: -s (K w0) · a.",
+            &w0,
+            moment_body_w0,
+        ),
+        Kernel::new(
+            "gauge_torque",
+            F,
+            "Roll-gauge torque in an inertial P0 moment row: tau d3(q) · a.",
+            &["a1", "a2", "a3"],
+            gauge_torque,
+        ),
+        Kernel::new(
+            "gauge_torque_body",
+            F,
+            "Roll-gauge torque in a body P0 moment row: tau a3.",
+            &["a1", "a2", "a3"],
+            gauge_torque_body,
+        ),
     ]
 }

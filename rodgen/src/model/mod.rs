@@ -25,7 +25,12 @@ impl NodeVars {
     /// The node whose 14 unknowns start at `x[offset]`.
     pub fn at(x: &[Ex], offset: usize) -> NodeVars {
         let s = &x[offset..offset + 14];
-        NodeVars { r: v3(&s[0..3]), q: quat(&s[3..7]), dq: quat(&s[7..11]), n: v3(&s[11..14]) }
+        NodeVars {
+            r: v3(&s[0..3]),
+            q: quat(&s[3..7]),
+            dq: quat(&s[7..11]),
+            n: v3(&s[11..14]),
+        }
     }
 }
 

@@ -1,0 +1,125 @@
+//! Every generated kernel against the independent num-dual reference: residuals
+//! and Jacobians at 1,000 seeded random states per kernel plus the special states
+//! (q = q_ref, q = -q_ref, zero curvature, still water), every entry num-dual
+//! finds nonzero inside the generated pattern, and finite differences as a third
+//! opinion on both.
+
+use rodcore::kernel::{ElementTerm, EndRow, KernelSet};
+use rodcore::reference::Reference;
+use spanrod::check::{self, FD_RTOL, RTOL, Rng, Special};
+use spanrod::kernels::Generated;
+
+#[test]
+fn tables_follow_the_model_order_and_the_contract() {
+    for term in ElementTerm::ALL {
+        let (g, r) = (Generated.element(term), Reference.element(term));
+        assert_eq!(g.name, term.name());
+        assert_eq!(r.name, term.name());
+        // Parameter lists were written independently from docs/discretisation.md.
+        assert_eq!(
+            g.params,
+            r.params,
+            "{}: parameter lists differ",
+            term.name()
+        );
+        assert_eq!(g.params.len(), term.param_count());
+    }
+    for row in EndRow::ALL {
+        let (g, r) = (Generated.end_row(row), Reference.end_row(row));
+        assert_eq!(g.name, row.name());
+        assert_eq!(r.name, row.name());
+        assert_eq!(g.params, r.params, "{}: parameter lists differ", row.name());
+        assert_eq!(g.params.len(), row.param_count());
+    }
+}
+
+#[test]
+fn generated_matches_reference_everywhere() {
+    let reports = check::check_all(&Generated, &Reference, 20261213, 1000, 50, 20);
+    let mut failed = Vec::new();
+    for r in &reports {
+        let ok = r.versus_reference.passes(RTOL) && r.fd_first <= FD_RTOL && r.fd_second <= FD_RTOL;
+        if !ok {
+            failed.push(format!("{r:?}"));
+        }
+        // Special states were part of it.
+        assert!(
+            r.states >= 1000 + 2 * 50,
+            "{}: only {} states",
+            r.name,
+            r.states
+        );
+    }
+    assert!(failed.is_empty(), "kernels failing:\n{}", failed.join("\n"));
+}
+
+#[test]
+fn residual_function_equals_eval_residual() {
+    let mut rng = Rng::new(7);
+    for term in ElementTerm::ALL {
+        let k = Generated.element(term);
+        for _ in 0..50 {
+            let (x, p) = check::element_state(&mut rng, term, Special::None);
+            let (mut r1, mut r2) = ([0.0; 14], [0.0; 14]);
+            let mut jac = vec![0.0; k.pattern.len()];
+            (k.eval)(&x, &p, &mut r1, &mut jac);
+            (k.residual)(&x, &p, &mut r2);
+            assert_eq!(r1, r2, "{}", k.name);
+        }
+    }
+    for row in EndRow::ALL {
+        let k = Generated.end_row(row);
+        for _ in 0..50 {
+            let (x, p) = check::end_state(&mut rng, row, Special::None);
+            let mut jac = vec![0.0; k.pattern.len()];
+            assert_eq!(
+                (k.eval)(&x, &p, &mut jac),
+                (k.residual)(&x, &p),
+                "{}",
+                k.name
+            );
+        }
+    }
+}
+
+#[test]
+fn log_at_the_identity_is_exact() {
+    // q = q_ref exactly: phi = 0 and dphi/dq = 2 d vec(q ⊗ conj(q_ref)) / dq, with
+    // no NaN, the state of every clamped end at a straight start.
+    let k = Generated.end_row(EndRow::Rotation);
+    let kz = Generated.end_row(EndRow::RotationZero);
+    let mut rng = Rng::new(99);
+    for _ in 0..100 {
+        let (x, mut p) = check::end_state(&mut rng, EndRow::Rotation, Special::AtReference);
+        p[7] = 0.0;
+        let (v, j) = check::end_dense(k, &x, &p);
+        let (vz, jz) = check::end_dense(kz, &x, &p[..7]);
+        assert!(v.abs() < 1e-15 && vz.abs() < 1e-15);
+        for c in 0..15 {
+            assert!(
+                (j[c] - 2.0 * jz[c]).abs() < 1e-14,
+                "column {c}: {} vs 2 x {}",
+                j[c],
+                jz[c]
+            );
+        }
+    }
+}
+
+#[test]
+fn still_water_gives_zero_load_and_finite_jacobian() {
+    let mut rng = Rng::new(5);
+    for term in [
+        ElementTerm::HydroCurrent,
+        ElementTerm::HydroWave,
+        ElementTerm::Hydro,
+    ] {
+        let k = Generated.element(term);
+        for _ in 0..100 {
+            let (x, p) = check::element_state(&mut rng, term, Special::StillWater);
+            let (res, jac) = check::element_dense(k, &x, &p);
+            assert!(res.iter().all(|v| *v == 0.0), "{}: {res:?}", k.name);
+            assert!(jac.iter().flatten().all(|v| v.is_finite() && *v == 0.0));
+        }
+    }
+}
