@@ -7,3 +7,5 @@
 pub mod kernel;
 pub mod layout;
 pub mod reference;
+pub mod ends;
+pub mod error;
