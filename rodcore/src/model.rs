@@ -1,0 +1,460 @@
+//! A rod, its end conditions and its effects, turned into kernel instances: the
+//! element terms with their parameters per element, the end rows with theirs, the
+//! unknown layout and the load-aware scales (`MODEL.md` section 4).
+//!
+//! Parameters depend on the load factor `λ`: distributed and point loads scale
+//! with `λ`; every end row's prescribed value moves from its value in the start
+//! state (`λ = 0`) to its target (`λ = 1`), so the start state solves the `λ = 0`
+//! problem and the load path follows from it.
+
+use crate::effects::Effect;
+use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
+use crate::kernel::{ElementTerm, EndRow};
+use crate::layout::Layout;
+use crate::rod::Rod;
+
+/// One element term applied on some elements, with `p(λ) = fixed + λ load`.
+#[derive(Clone, Debug)]
+pub struct TermBlock {
+    pub term: ElementTerm,
+    pub elements: Vec<usize>,
+    pub fixed: Vec<Vec<f64>>,
+    pub load: Vec<Vec<f64>>,
+}
+
+/// What an end row prescribes, for scaling and reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    Position,
+    Rotation,
+    Force,
+    Moment,
+    /// `q · q - 1`
+    UnitNorm,
+    /// `q · Q`
+    QDotDq,
+    /// The roll-gauge condition.
+    Roll,
+}
+
+/// Where the prescribed value of an end row lives, and how it ramps.
+#[derive(Clone, Copy, Debug)]
+pub struct Ramp {
+    /// Term of the row and parameter index holding the value.
+    pub term: usize,
+    pub index: usize,
+    /// The row is `g(x) - coef * value` (`coef` is `k` for a spring's rest value).
+    pub coef: f64,
+    pub target: f64,
+    /// Value in the start state (set by [`Model::anchor_start`]).
+    pub start: f64,
+}
+
+/// One end row: a sum of end-row kernels.
+#[derive(Clone, Debug)]
+pub struct EndRowInstance {
+    pub end: End,
+    /// Direction index 0..6, or `None` for the closures and the gauge row.
+    pub direction: Option<usize>,
+    pub quantity: Quantity,
+    pub terms: Vec<(EndRow, Vec<f64>)>,
+    pub ramp: Option<Ramp>,
+}
+
+/// Characteristic scales: length (m), force (N), moment (N m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scales {
+    pub length: f64,
+    pub force: f64,
+    pub moment: f64,
+}
+
+/// The assembled description of a problem, independent of the kernel set.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub rod: Rod,
+    pub ends: EndConditions,
+    pub effects: Vec<Effect>,
+    pub layout: Layout,
+    pub blocks: Vec<TermBlock>,
+    pub p0_rows: Vec<EndRowInstance>,
+    pub pl_rows: Vec<EndRowInstance>,
+    pub scales: Scales,
+}
+
+fn end_rows(
+    spec: &EndSpec,
+    end: End,
+    rod: &Rod,
+    w0: Option<[f64; 3]>,
+    gauge: bool,
+) -> Vec<EndRowInstance> {
+    let s = end.side();
+    let e = match end {
+        End::P0 => 0,
+        End::PL => rod.elements() - 1,
+    };
+    let k = rod.section(e).as_array();
+    let qr = spec.attitude;
+    let mut rows = Vec::new();
+    for (d, cond) in spec.conditions.iter().enumerate() {
+        let axis = spec.axes[d % 3];
+        let body_axis = {
+            let mut a = [0.0; 3];
+            a[d % 3] = 1.0;
+            a
+        };
+        let rotation = d >= 3;
+        let gauge_here = gauge && end == End::P0 && rotation;
+        let (quantity, terms, ramp): (
+            Quantity,
+            Vec<(EndRow, Vec<f64>)>,
+            Option<(usize, f64, f64)>,
+        ) = match (*cond, rotation) {
+            (Condition::Displacement(v), false) => (
+                Quantity::Position,
+                vec![(EndRow::Position, vec![axis[0], axis[1], axis[2], v])],
+                Some((3, 1.0, v)),
+            ),
+            (Condition::Displacement(v), true) => (
+                Quantity::Rotation,
+                vec![(
+                    EndRow::Rotation,
+                    vec![qr[0], qr[1], qr[2], qr[3], axis[0], axis[1], axis[2], v],
+                )],
+                Some((7, 1.0, v)),
+            ),
+            (
+                Condition::Load {
+                    value,
+                    frame: LoadFrame::Dead,
+                },
+                false,
+            ) => (
+                Quantity::Force,
+                vec![(EndRow::Force, vec![s, axis[0], axis[1], axis[2], value])],
+                Some((4, 1.0, value)),
+            ),
+            (
+                Condition::Load {
+                    value,
+                    frame: LoadFrame::Follower,
+                },
+                false,
+            ) => (
+                Quantity::Force,
+                vec![(
+                    EndRow::ForceBody,
+                    vec![s, body_axis[0], body_axis[1], body_axis[2], value],
+                )],
+                Some((4, 1.0, value)),
+            ),
+            (Condition::Load { value, frame }, true) => {
+                let (row, a, w0row, gauge_row) = match frame {
+                    LoadFrame::Dead => {
+                        (EndRow::Moment, axis, EndRow::MomentW0, EndRow::GaugeTorque)
+                    }
+                    LoadFrame::Follower => (
+                        EndRow::MomentBody,
+                        body_axis,
+                        EndRow::MomentBodyW0,
+                        EndRow::GaugeTorqueBody,
+                    ),
+                };
+                let mut terms = vec![(row, vec![s, a[0], a[1], a[2], value, k[0], k[1], k[2]])];
+                if let Some(w) = w0 {
+                    terms.push((
+                        w0row,
+                        vec![s, a[0], a[1], a[2], k[0], k[1], k[2], w[0], w[1], w[2]],
+                    ));
+                }
+                if gauge_here {
+                    terms.push((gauge_row, vec![a[0], a[1], a[2]]));
+                }
+                (Quantity::Moment, terms, Some((4, 1.0, value)))
+            }
+            (Condition::Spring { stiffness, rest }, false) => (
+                Quantity::Force,
+                vec![(
+                    EndRow::SpringTranslation,
+                    vec![s, axis[0], axis[1], axis[2], stiffness, rest],
+                )],
+                Some((5, stiffness, rest)),
+            ),
+            (Condition::Spring { stiffness, rest }, true) => {
+                let mut terms = vec![(
+                    EndRow::SpringRotation,
+                    vec![
+                        s, qr[0], qr[1], qr[2], qr[3], axis[0], axis[1], axis[2], stiffness, rest,
+                        k[0], k[1], k[2],
+                    ],
+                )];
+                if let Some(w) = w0 {
+                    terms.push((
+                        EndRow::MomentW0,
+                        vec![
+                            s, axis[0], axis[1], axis[2], k[0], k[1], k[2], w[0], w[1], w[2],
+                        ],
+                    ));
+                }
+                if gauge_here {
+                    terms.push((EndRow::GaugeTorque, vec![axis[0], axis[1], axis[2]]));
+                }
+                (Quantity::Moment, terms, Some((9, stiffness, rest)))
+            }
+        };
+        rows.push(EndRowInstance {
+            end,
+            direction: Some(d),
+            quantity,
+            terms,
+            ramp: ramp.map(|(index, coef, target)| Ramp {
+                term: 0,
+                index,
+                coef,
+                target,
+                start: target,
+            }),
+        });
+    }
+    if end == End::P0 {
+        rows.push(EndRowInstance {
+            end,
+            direction: None,
+            quantity: Quantity::UnitNorm,
+            terms: vec![(EndRow::UnitNorm, vec![])],
+            ramp: None,
+        });
+        rows.push(EndRowInstance {
+            end,
+            direction: None,
+            quantity: Quantity::QDotDq,
+            terms: vec![(EndRow::QDotDq, vec![])],
+            ramp: None,
+        });
+        if gauge {
+            rows.push(EndRowInstance {
+                end,
+                direction: None,
+                quantity: Quantity::Roll,
+                terms: vec![(EndRow::RollGauge, vec![qr[0], qr[1], qr[2], qr[3], 0.0])],
+                ramp: None,
+            });
+        }
+    }
+    rows
+}
+
+fn norm3(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+impl Model {
+    /// Builds the kernel instances for a rod, validated end conditions and effects.
+    pub fn new(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Model {
+        let n = rod.elements();
+        let all: Vec<usize> = (0..n).collect();
+        let mut blocks = vec![TermBlock {
+            term: ElementTerm::Base,
+            elements: all.clone(),
+            fixed: (0..n)
+                .map(|e| {
+                    let s = rod.section(e);
+                    vec![rod.element_length(e), s.a, s.b, s.c]
+                })
+                .collect(),
+            load: vec![vec![0.0; 4]; n],
+        }];
+        let mut w0 = None;
+        let mut distributed = [0.0f64; 3];
+        let mut hydro_force = 0.0f64;
+        let mut point_force = 0.0f64;
+        for effect in &effects {
+            let per_element = |f: &dyn Fn(usize) -> (Vec<f64>, Vec<f64>)| {
+                let (fixed, load): (Vec<_>, Vec<_>) = (0..n).map(f).unzip();
+                (fixed, load)
+            };
+            match effect {
+                Effect::Weight { per_length } => {
+                    for i in 0..3 {
+                        distributed[i] += per_length[i];
+                    }
+                    let (fixed, load) = per_element(&|e| {
+                        (
+                            vec![rod.element_length(e), 0.0, 0.0, 0.0],
+                            vec![0.0, per_length[0], per_length[1], per_length[2]],
+                        )
+                    });
+                    blocks.push(TermBlock {
+                        term: ElementTerm::Weight,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
+                Effect::IntrinsicCurvature { curvature } => {
+                    w0 = Some(*curvature);
+                    let (fixed, load) = per_element(&|e| {
+                        let s = rod.section(e);
+                        (
+                            vec![s.a, s.b, s.c, curvature[0], curvature[1], curvature[2]],
+                            vec![0.0; 6],
+                        )
+                    });
+                    blocks.push(TermBlock {
+                        term: ElementTerm::IntrinsicCurvature,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
+                Effect::Extensible { axial_stiffness } => {
+                    let (fixed, load) = per_element(&|e| {
+                        (vec![rod.element_length(e), *axial_stiffness], vec![0.0; 2])
+                    });
+                    blocks.push(TermBlock {
+                        term: ElementTerm::Extensible,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
+                Effect::DistributedMoment { per_length, frame } => {
+                    let term = match frame {
+                        LoadFrame::Dead => ElementTerm::DistributedMoment,
+                        LoadFrame::Follower => ElementTerm::DistributedMomentBody,
+                    };
+                    let (fixed, load) = per_element(&|e| {
+                        (
+                            vec![rod.element_length(e), 0.0, 0.0, 0.0],
+                            vec![0.0, per_length[0], per_length[1], per_length[2]],
+                        )
+                    });
+                    blocks.push(TermBlock {
+                        term,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
+                Effect::PointForce { node, force } => {
+                    point_force = point_force.max(norm3(*force));
+                    blocks.push(TermBlock {
+                        term: ElementTerm::PointForce,
+                        elements: vec![node.saturating_sub(1)],
+                        fixed: vec![vec![0.0; 3]],
+                        load: vec![force.to_vec()],
+                    });
+                }
+                Effect::PointMoment { node, moment } => {
+                    blocks.push(TermBlock {
+                        term: ElementTerm::PointMoment,
+                        elements: vec![node.saturating_sub(1)],
+                        fixed: vec![vec![0.0; 3]],
+                        load: vec![moment.to_vec()],
+                    });
+                }
+                Effect::Hydro(h) => {
+                    let term = match (h.has_current(), h.has_waves()) {
+                        (true, true) => ElementTerm::Hydro,
+                        (false, true) => ElementTerm::HydroWave,
+                        _ => ElementTerm::HydroCurrent,
+                    };
+                    let v = h.current_surface.abs().max(h.current_mudline.abs())
+                        + std::f64::consts::PI * h.wave_height / h.wave_period;
+                    hydro_force =
+                        hydro_force.max(0.5 * h.rho * h.drag_coefficient * h.diameter * v * v);
+                    let (fixed, load) = per_element(&|e| {
+                        let mut fixed = h.params(rod.element_length(e));
+                        let mut load = vec![0.0; fixed.len()];
+                        // The load factor scales the water density: f = λ f(ρ).
+                        load[1] = fixed[1];
+                        fixed[1] = 0.0;
+                        (fixed, load)
+                    });
+                    blocks.push(TermBlock {
+                        term,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
+            }
+        }
+        let gauge = ends.gauge;
+        let p0_rows = end_rows(&ends.p0, End::P0, &rod, w0, gauge);
+        let pl_rows = end_rows(&ends.pl, End::PL, &rod, w0, gauge);
+        // Load-aware scales (MODEL.md section 4).
+        let length = rod.length();
+        let a = rod.max_bending();
+        let mut end_force = 0.0f64;
+        let mut end_moment = 0.0f64;
+        for spec in [&ends.p0, &ends.pl] {
+            let (mut f, mut m) = ([0.0; 3], [0.0; 3]);
+            for (d, c) in spec.conditions.iter().enumerate() {
+                if let Condition::Load { value, .. } = c {
+                    if d < 3 {
+                        f[d] = *value
+                    } else {
+                        m[d - 3] = *value
+                    }
+                }
+            }
+            end_force = end_force.max(norm3(f));
+            end_moment = end_moment.max(norm3(m));
+        }
+        let force = (a / (length * length))
+            .max(end_force)
+            .max(norm3(distributed) * length)
+            .max(hydro_force * length)
+            .max(point_force);
+        let moment = (a / length).max((a * force).sqrt()).max(end_moment);
+        let layout = Layout {
+            elements: rod.elements(),
+            p0_rows: 8,
+            gauge,
+        };
+        Model {
+            rod,
+            ends,
+            effects,
+            layout,
+            blocks,
+            p0_rows,
+            pl_rows,
+            scales: Scales {
+                length,
+                force,
+                moment,
+            },
+        }
+    }
+
+    /// All end rows in equation order: P0 rows (closures and gauge last), then PL.
+    pub fn end_rows(&self) -> impl Iterator<Item = &EndRowInstance> {
+        self.p0_rows.iter().chain(self.pl_rows.iter())
+    }
+
+    /// Parameters of block `b`, element slot `i`, at load factor `lambda`.
+    pub fn element_params(&self, b: usize, i: usize, lambda: f64, out: &mut Vec<f64>) {
+        let block = &self.blocks[b];
+        out.clear();
+        out.extend(
+            block.fixed[i]
+                .iter()
+                .zip(&block.load[i])
+                .map(|(f, l)| f + lambda * l),
+        );
+    }
+
+    /// Parameters of an end row's term `t` at load factor `lambda`.
+    pub fn end_params(row: &EndRowInstance, t: usize, lambda: f64, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend_from_slice(&row.terms[t].1);
+        if let Some(r) = row.ramp
+            && r.term == t
+        {
+            out[r.index] = r.start + lambda * (r.target - r.start);
+        }
+    }
+}

@@ -1,0 +1,155 @@
+//! Termination as data: what the solver did, why it stopped, and the errors that
+//! carry that record when it did not converge.
+
+/// One Newton iteration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Iteration {
+    /// Load factor of the continuation step this iteration belongs to.
+    pub lambda: f64,
+    /// Scaled residual (infinity norm) before the step.
+    pub residual: f64,
+    /// Scaled step (infinity norm) taken, and its line-search factor.
+    pub step: f64,
+    pub damping: f64,
+}
+
+/// A change of the sign of `det J` between two converged points of the path: a
+/// fold or a bifurcation was crossed, and the equilibrium beyond may be unstable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SignChange {
+    pub from_lambda: f64,
+    pub to_lambda: f64,
+}
+
+/// Why the solver stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopReason {
+    /// Scaled residual below tolerance at full load.
+    Converged,
+    /// Newton reached the iteration limit at the smallest load step.
+    MaxIterations,
+    /// The Jacobian was singular and no smaller load step helped.
+    Singular,
+    /// The line search could not reduce the residual.
+    LineSearch,
+    /// A NaN or infinity appeared in the residual.
+    NonFinite,
+}
+
+/// The record of one solve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolveReport {
+    pub iterations: Vec<Iteration>,
+    /// Converged load factors along the path, in order.
+    pub path: Vec<f64>,
+    pub rejected_steps: usize,
+    pub factorizations: usize,
+    pub sign_changes: Vec<SignChange>,
+    pub stop: StopReason,
+    /// Final scaled residual.
+    pub residual: f64,
+    /// Wall time of the solve (s).
+    pub seconds: f64,
+}
+
+impl SolveReport {
+    pub fn new() -> SolveReport {
+        SolveReport {
+            iterations: Vec::new(),
+            path: Vec::new(),
+            rejected_steps: 0,
+            factorizations: 0,
+            sign_changes: Vec::new(),
+            stop: StopReason::MaxIterations,
+            residual: f64::INFINITY,
+            seconds: 0.0,
+        }
+    }
+
+    /// The residual history as text, one iteration a line.
+    pub fn history(&self) -> String {
+        self.iterations
+            .iter()
+            .map(|it| {
+                format!(
+                    "lambda {:.4}  residual {:.3e}  step {:.3e}  damping {:.3}",
+                    it.lambda, it.residual, it.step, it.damping
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+    }
+}
+
+impl Default for SolveReport {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// A solve that did not produce an equilibrium. Each variant carries the report.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolveError {
+    /// Newton did not converge even at the smallest load step.
+    NotConverged {
+        lambda: f64,
+        report: Box<SolveReport>,
+    },
+    /// The Jacobian is singular (a limit point or a free mode) at load factor `lambda`.
+    Singular {
+        lambda: f64,
+        report: Box<SolveReport>,
+    },
+    /// A non-finite value appeared at load factor `lambda`.
+    NonFinite {
+        lambda: f64,
+        report: Box<SolveReport>,
+    },
+    /// Both ends pinned and the gauge torque does not vanish: the prescribed end
+    /// moments about the tangent are inconsistent (the coordination criterion).
+    Coordination {
+        torque: f64,
+        report: Box<SolveReport>,
+    },
+    /// The pattern could not be analysed.
+    Analysis,
+}
+
+impl SolveError {
+    pub fn report(&self) -> Option<&SolveReport> {
+        match self {
+            SolveError::NotConverged { report, .. }
+            | SolveError::Singular { report, .. }
+            | SolveError::NonFinite { report, .. }
+            | SolveError::Coordination { report, .. } => Some(report),
+            SolveError::Analysis => None,
+        }
+    }
+}
+
+impl std::fmt::Display for SolveError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SolveError::NotConverged { lambda, report } => write!(
+                f,
+                "Newton did not converge at load fraction {lambda:.4} (scaled residual {:.3e} after {} iterations)",
+                report.residual,
+                report.iterations.len()
+            ),
+            SolveError::Singular { lambda, .. } => write!(
+                f,
+                "singular Jacobian at load fraction {lambda:.4}: a limit point of the load path or a free mode"
+            ),
+            SolveError::NonFinite { lambda, .. } => {
+                write!(f, "non-finite residual at load fraction {lambda:.4}")
+            }
+            SolveError::Coordination { torque, .. } => write!(
+                f,
+                "coordination: both ends pinned, the end moments about the tangent are inconsistent (gauge torque {torque:.3e} N m does not vanish)"
+            ),
+            SolveError::Analysis => write!(f, "the Jacobian pattern could not be analysed"),
+        }
+    }
+}
+
+impl std::error::Error for SolveError {}

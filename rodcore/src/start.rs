@@ -1,0 +1,300 @@
+//! Starting states for the load path (issue: a strategy per type).
+//!
+//! - From the stress-free shape: a rod leaving the end that carries the most
+//!   displacements, along that end's reference attitude (straight, or integrated
+//!   from a constant intrinsic curvature).
+//! - When x, y and z are prescribed at both ends a straight rod is exactly
+//!   singular (its span is stationary, `MODEL.md` section 4): a circular arc of
+//!   the rod's length between the prescribed end positions, sagged along the net
+//!   distributed load (or a fixed perpendicular when there is none).
+
+use crate::effects::Effect;
+use crate::ends::{Condition, End};
+use crate::layout::NODE_UNKNOWNS;
+use crate::model::Model;
+
+/// Which starting state was used.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StartKind {
+    /// Stress-free shape leaving P0.
+    FromP0,
+    /// Stress-free shape leaving PL.
+    FromPL,
+    /// Arc between the prescribed end positions.
+    Arc,
+}
+
+fn qmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+/// Rotation of `angle` about unit `axis`.
+fn axis_angle(axis: [f64; 3], angle: f64) -> [f64; 4] {
+    let (s, c) = (0.5 * angle).sin_cos();
+    [c, s * axis[0], s * axis[1], s * axis[2]]
+}
+
+/// The tangent `d3(q)`.
+pub fn tangent(q: [f64; 4]) -> [f64; 3] {
+    let [q1, q2, q3, q4] = q;
+    [
+        2.0 * (q2 * q4 + q1 * q3),
+        2.0 * (q3 * q4 - q1 * q2),
+        q1 * q1 - q2 * q2 - q3 * q3 + q4 * q4,
+    ]
+}
+
+/// `Q = (1/2) q ⊗ (0, w)` for body curvature `w`.
+fn dq_of(q: [f64; 4], w: [f64; 3]) -> [f64; 4] {
+    qmul(q, [0.0, w[0], w[1], w[2]]).map(|v| 0.5 * v)
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+fn write_node(x: &mut [f64], o: usize, r: [f64; 3], q: [f64; 4], w: [f64; 3]) {
+    x[o..o + 3].copy_from_slice(&r);
+    x[o + 3..o + 7].copy_from_slice(&q);
+    x[o + 7..o + 11].copy_from_slice(&dq_of(q, w));
+    x[o + 11..o + 14].fill(0.0);
+}
+
+fn intrinsic(model: &Model) -> [f64; 3] {
+    model
+        .effects
+        .iter()
+        .find_map(|e| match e {
+            Effect::IntrinsicCurvature { curvature } => Some(*curvature),
+            _ => None,
+        })
+        .unwrap_or([0.0; 3])
+}
+
+/// The stress-free shape leaving `end` at its reference position and attitude.
+pub fn stress_free(model: &Model, end: End) -> Vec<f64> {
+    let layout = model.layout;
+    let mut x = vec![0.0; layout.unknowns()];
+    let w0 = intrinsic(model);
+    let s = model.rod.node_s();
+    let length = model.rod.length();
+    let spec = match end {
+        End::P0 => &model.ends.p0,
+        End::PL => &model.ends.pl,
+    };
+    let wn = norm(w0);
+    let axis = if wn > 0.0 {
+        w0.map(|v| v / wn)
+    } else {
+        [1.0, 0.0, 0.0]
+    };
+    // q(s) = q_end ⊗ exp((s - s_end) w0 / 2); r by midpoint quadrature from the end.
+    let q_at = |si: f64| {
+        let s_end = if end == End::P0 { 0.0 } else { length };
+        qmul(spec.attitude, axis_angle(axis, wn * (si - s_end)))
+    };
+    let nodes = layout.nodes();
+    let order: Vec<usize> = if end == End::P0 {
+        (0..nodes).collect()
+    } else {
+        (0..nodes).rev().collect()
+    };
+    let mut r = spec.position;
+    let mut prev: Option<usize> = None;
+    for &i in &order {
+        if let Some(p) = prev {
+            let mid = 0.5 * (s[i] + s[p]);
+            let t = tangent(q_at(mid));
+            let ds = s[i] - s[p];
+            for k in 0..3 {
+                r[k] += ds * t[k];
+            }
+        }
+        write_node(&mut x, layout.node_offset(i), r, q_at(s[i]), w0);
+        prev = Some(i);
+    }
+    x
+}
+
+/// The end's prescribed position when its x, y and z are all displacements.
+fn prescribed_position(model: &Model, end: End) -> Option<[f64; 3]> {
+    let spec = match end {
+        End::P0 => &model.ends.p0,
+        End::PL => &model.ends.pl,
+    };
+    let mut p = [0.0; 3];
+    for d in 0..3 {
+        let Condition::Displacement(v) = spec.conditions[d] else {
+            return None;
+        };
+        for k in 0..3 {
+            p[k] += v * spec.axes[d][k];
+        }
+    }
+    Some(p)
+}
+
+/// A circular arc of the rod's length from `a` to `b`, sagging toward `sag`.
+pub fn arc(model: &Model, a: [f64; 3], b: [f64; 3], sag: [f64; 3]) -> Vec<f64> {
+    let layout = model.layout;
+    let length = model.rod.length();
+    let mut x = vec![0.0; layout.unknowns()];
+    let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let c = norm(chord);
+    let u = if c > 0.0 {
+        chord.map(|v| v / c)
+    } else {
+        [0.0, 0.0, 1.0]
+    };
+    // Bending direction: the sag direction made perpendicular to the chord.
+    let mut v = {
+        let d = sag[0] * u[0] + sag[1] * u[1] + sag[2] * u[2];
+        [sag[0] - d * u[0], sag[1] - d * u[1], sag[2] - d * u[2]]
+    };
+    if norm(v) < 1e-9 {
+        let pick = if u[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let d = pick[0] * u[0] + pick[1] * u[1] + pick[2] * u[2];
+        v = [pick[0] - d * u[0], pick[1] - d * u[1], pick[2] - d * u[2]];
+    }
+    let vn = norm(v);
+    let v = v.map(|t| t / vn);
+    let bvec = [
+        u[1] * v[2] - u[2] * v[1],
+        u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0],
+    ];
+    // Half-angle th of the arc: sin(th) / th = c / L (bisection; c < L).
+    let ratio = (c / length).clamp(0.0, 1.0 - 1e-9);
+    let (mut lo, mut hi) = (1e-9f64, std::f64::consts::PI);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if mid.sin() / mid > ratio {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let th = 0.5 * (lo + hi);
+    let radius = length / (2.0 * th);
+    let mid = [
+        0.5 * (a[0] + b[0]),
+        0.5 * (a[1] + b[1]),
+        0.5 * (a[2] + b[2]),
+    ];
+    // Frame at s = 0: d1 = -binormal so that the body curvature is +1/R about d1.
+    let t0 = [
+        th.cos() * u[0] + th.sin() * v[0],
+        th.cos() * u[1] + th.sin() * v[1],
+        th.cos() * u[2] + th.sin() * v[2],
+    ];
+    let d1 = bvec.map(|t| -t);
+    let d2 = [
+        t0[1] * d1[2] - t0[2] * d1[1],
+        t0[2] * d1[0] - t0[0] * d1[2],
+        t0[0] * d1[1] - t0[1] * d1[0],
+    ];
+    let q0 = quat_from_axes(d1, d2, t0);
+    let w = [1.0 / radius, 0.0, 0.0];
+    let s = model.rod.node_s();
+    for (i, &si) in s.iter().enumerate() {
+        let phi = -th + si / radius;
+        let r = [
+            mid[0] + radius * phi.sin() * u[0] + radius * (phi.cos() - th.cos()) * v[0],
+            mid[1] + radius * phi.sin() * u[1] + radius * (phi.cos() - th.cos()) * v[1],
+            mid[2] + radius * phi.sin() * u[2] + radius * (phi.cos() - th.cos()) * v[2],
+        ];
+        let q = qmul(axis_angle(bvec, -si / radius), q0);
+        write_node(&mut x, layout.node_offset(i), r, q, w);
+    }
+    x
+}
+
+/// The unit quaternion whose rotation matrix has columns `d1, d2, d3`.
+pub fn quat_from_axes(d1: [f64; 3], d2: [f64; 3], d3: [f64; 3]) -> [f64; 4] {
+    let m = [
+        [d1[0], d2[0], d3[0]],
+        [d1[1], d2[1], d3[1]],
+        [d1[2], d2[2], d3[2]],
+    ];
+    let tr = m[0][0] + m[1][1] + m[2][2];
+    let q = if tr > 0.0 {
+        let s = (tr + 1.0).sqrt() * 2.0;
+        [
+            0.25 * s,
+            (m[2][1] - m[1][2]) / s,
+            (m[0][2] - m[2][0]) / s,
+            (m[1][0] - m[0][1]) / s,
+        ]
+    } else if m[0][0] > m[1][1] && m[0][0] > m[2][2] {
+        let s = (1.0 + m[0][0] - m[1][1] - m[2][2]).sqrt() * 2.0;
+        [
+            (m[2][1] - m[1][2]) / s,
+            0.25 * s,
+            (m[0][1] + m[1][0]) / s,
+            (m[0][2] + m[2][0]) / s,
+        ]
+    } else if m[1][1] > m[2][2] {
+        let s = (1.0 + m[1][1] - m[0][0] - m[2][2]).sqrt() * 2.0;
+        [
+            (m[0][2] - m[2][0]) / s,
+            (m[0][1] + m[1][0]) / s,
+            0.25 * s,
+            (m[1][2] + m[2][1]) / s,
+        ]
+    } else {
+        let s = (1.0 + m[2][2] - m[0][0] - m[1][1]).sqrt() * 2.0;
+        [
+            (m[1][0] - m[0][1]) / s,
+            (m[0][2] + m[2][0]) / s,
+            (m[1][2] + m[2][1]) / s,
+            0.25 * s,
+        ]
+    };
+    let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    q.map(|v| v / n)
+}
+
+/// The starting state the strategy picks for this model's end conditions.
+pub fn strategy(model: &Model) -> (Vec<f64>, StartKind) {
+    if let (Some(a), Some(b)) = (
+        prescribed_position(model, End::P0),
+        prescribed_position(model, End::PL),
+    ) {
+        let mut sag = [0.0; 3];
+        for e in &model.effects {
+            if let Effect::Weight { per_length } = e {
+                for k in 0..3 {
+                    sag[k] += per_length[k];
+                }
+            }
+        }
+        if norm(sag) == 0.0 {
+            // No distributed load: sag along P0's reference d1.
+            let q = model.ends.p0.attitude;
+            sag = [
+                q[0] * q[0] + q[1] * q[1] - q[2] * q[2] - q[3] * q[3],
+                2.0 * (q[1] * q[2] + q[0] * q[3]),
+                2.0 * (q[1] * q[3] - q[0] * q[2]),
+            ];
+        }
+        return (arc(model, a, b, sag), StartKind::Arc);
+    }
+    let count = |c: &[Condition; 6]| c.iter().filter(|c| c.restrains()).count();
+    if count(&model.ends.p0.conditions) >= count(&model.ends.pl.conditions) {
+        (stress_free(model, End::P0), StartKind::FromP0)
+    } else {
+        (stress_free(model, End::PL), StartKind::FromPL)
+    }
+}
+
+/// Number of unknowns per node, re-exported for callers building states by hand.
+pub const NODE: usize = NODE_UNKNOWNS;

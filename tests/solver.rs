@@ -1,0 +1,330 @@
+//! The solver on closed-form cases of MODEL.md section 8, through the public API,
+//! with the generated and with the reference kernels.
+
+use rodcore::assembly::System;
+use rodcore::effects::Effect;
+use rodcore::ends::{Condition, EndConditions, EndSpec, LoadFrame};
+use rodcore::kernel::KernelSet;
+use rodcore::model::Model;
+use rodcore::newton::{Newton, Options, SolveReport};
+use rodcore::reference::Reference;
+use rodcore::rod::{Rod, Section};
+use rodcore::start::{self, quat_from_axes};
+use spanrod::kernels::Generated;
+
+const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
+    let mut conditions = [Condition::Displacement(0.0); 6];
+    for k in 0..3 {
+        conditions[k] = Condition::Displacement(position[k]);
+    }
+    EndSpec {
+        position,
+        attitude,
+        axes: I3,
+        conditions,
+        preset: None,
+    }
+}
+
+fn loaded(
+    position: [f64; 3],
+    attitude: [f64; 4],
+    force: [f64; 3],
+    moment: [f64; 3],
+    moment_frame: LoadFrame,
+) -> EndSpec {
+    let mut conditions = [Condition::Load {
+        value: 0.0,
+        frame: LoadFrame::Dead,
+    }; 6];
+    for k in 0..3 {
+        conditions[k] = Condition::Load {
+            value: force[k],
+            frame: LoadFrame::Dead,
+        };
+        conditions[3 + k] = Condition::Load {
+            value: moment[k],
+            frame: moment_frame,
+        };
+    }
+    EndSpec {
+        position,
+        attitude,
+        axes: I3,
+        conditions,
+        preset: None,
+    }
+}
+
+fn solve(model: Model, set: &dyn KernelSet) -> (Vec<f64>, SolveReport, Model) {
+    let (x0, _) = start::strategy(&model);
+    let mut sys = System::new(model, set);
+    let mut newton = Newton::new(&mut sys, Options::default()).expect("analysis");
+    match newton.solve(&x0) {
+        Ok((x, report)) => {
+            let m = newton.system.model.clone();
+            (x, report, m)
+        }
+        Err(e) => panic!(
+            "{e}\n{}",
+            e.report().map(|r| r.history()).unwrap_or_default()
+        ),
+    }
+}
+
+fn positions(model: &Model, x: &[f64]) -> Vec<[f64; 3]> {
+    (0..model.layout.nodes())
+        .map(|i| {
+            let o = model.layout.node_offset(i);
+            [x[o], x[o + 1], x[o + 2]]
+        })
+        .collect()
+}
+
+fn circle(m: f64, n: usize, set: &dyn KernelSet) -> f64 {
+    let (a, c, l) = (100.0, 80.0, 40.0);
+    let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: loaded(
+            [0.0, l, 0.0],
+            q0,
+            [0.0; 3],
+            [m, 0.0, 0.0],
+            LoadFrame::Follower,
+        ),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
+    let s = rod.node_s();
+    let (x, report, model) = solve(Model::new(rod, ends, vec![]), set);
+    let radius = a / m.abs();
+    let err = positions(&model, &x)
+        .iter()
+        .zip(&s)
+        .map(|(p, &si)| {
+            let exact = [
+                0.0,
+                radius * (si / radius).sin(),
+                m.signum() * (radius - radius * (si / radius).cos()),
+            ];
+            ((p[0] - exact[0]).powi(2) + (p[1] - exact[1]).powi(2) + (p[2] - exact[2]).powi(2))
+                .sqrt()
+        })
+        .fold(0.0, f64::max);
+    assert!(report.residual <= 1e-10, "{}", report.history());
+    err
+}
+
+#[test]
+fn circle_beats_the_paper_at_n_40() {
+    // Goal (verification issue): M = 2.5 N m below 1 cm at n = 40. Measured:
+    // 1.07e-3 m. (M = 7.5 and 10 give 1.02e-2 and 1.67e-2 m at n = 40 with
+    // these parameters: the error grows like the curvature squared.)
+    let e = circle(2.5, 40, &Generated);
+    assert!(e < 0.01, "M = 2.5: max error {e} m at n = 40");
+}
+
+#[test]
+fn circle_converges_at_second_order() {
+    for m in [2.5, 5.0, 7.5, 10.0] {
+        let e1 = circle(m, 20, &Generated);
+        let e2 = circle(m, 40, &Generated);
+        let order = (e1 / e2).log2();
+        assert!(
+            (order - 2.0).abs() < 0.1,
+            "M = {m}: observed order {order} ({e1} -> {e2})"
+        );
+    }
+}
+
+#[test]
+fn generated_and_reference_kernels_give_the_same_answer() {
+    let eg = circle(5.0, 20, &Generated);
+    let er = circle(5.0, 20, &Reference);
+    assert!(
+        (eg - er).abs() <= 1e-10 * eg.abs().max(1e-3),
+        "{eg} vs {er}"
+    );
+}
+
+#[test]
+fn cantilever_under_weight_balances_globally() {
+    let (a, c, l) = (100.0, 80.0, 10.0);
+    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, 30, Section::isotropic(a, c)).unwrap();
+    let w = [0.0, 0.0, -5.0];
+    let (x, report, model) = solve(
+        Model::new(rod, ends, vec![Effect::Weight { per_length: w }]),
+        &Generated,
+    );
+    // Global force balance: the clamp carries the whole weight (inertial force unknown).
+    let n0 = [x[11], x[12], x[13]];
+    assert!(
+        (n0[2] - w[2] * l).abs() < 1e-9 * w[2].abs() * l,
+        "n(0) = {n0:?}, {}",
+        report.history()
+    );
+    let tip = positions(&model, &x)[model.layout.elements];
+    assert!(tip[2] < -1.0, "a heavy cantilever hangs: tip {tip:?}");
+}
+
+/// The paper's helix (MODEL.md section 8): force-controlled PL, started warm
+/// from the exact continuum field, plain Newton at full load; returns the largest
+/// nodal distance to the exact helix.
+fn helix(radius: f64, th_deg: f64, n: usize, set: &dyn KernelSet) -> (f64, SolveReport) {
+    let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
+    let th = th_deg.to_radians();
+    let om = th.sin() / radius;
+    let kappa = th.sin().powi(2) / radius;
+    let tau = om * th.cos();
+    let frame = |s: f64| {
+        let t = [
+            -th.sin() * (om * s).sin(),
+            th.sin() * (om * s).cos(),
+            th.cos(),
+        ];
+        let nn = [-(om * s).cos(), -(om * s).sin(), 0.0];
+        let b = [
+            th.cos() * (om * s).sin(),
+            -th.cos() * (om * s).cos(),
+            th.sin(),
+        ];
+        let psi = (w3 - tau) * s;
+        let d1: [f64; 3] = std::array::from_fn(|k| psi.cos() * nn[k] + psi.sin() * b[k]);
+        let d2: [f64; 3] = std::array::from_fn(|k| -psi.sin() * nn[k] + psi.cos() * b[k]);
+        (d1, d2, t, b, psi)
+    };
+    let (d1, d2, d3, _, _) = frame(0.0);
+    let q0 = quat_from_axes(d1, d2, d3);
+    let (e1, e2, e3, bl, _) = frame(l);
+    let ql = quat_from_axes(e1, e2, e3);
+    let force = c * om * w3 - a * om * om * th.cos();
+    let moment: [f64; 3] = std::array::from_fn(|k| a * kappa * bl[k] + c * w3 * e3[k]);
+    let ends = EndConditions {
+        p0: clamped([radius, 0.0, 0.0], q0),
+        pl: loaded([0.0; 3], ql, [0.0, 0.0, force], moment, LoadFrame::Dead),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
+    let s = rod.node_s();
+    let model = Model::new(rod, ends, vec![]);
+    let exact = |si: f64| {
+        [
+            radius * (om * si).cos(),
+            radius * (om * si).sin(),
+            si * th.cos(),
+        ]
+    };
+    let mut x0 = vec![0.0; model.layout.unknowns()];
+    let mut prev = q0;
+    for (i, &si) in s.iter().enumerate() {
+        let (d1, d2, d3, _, psi) = frame(si);
+        let mut q = quat_from_axes(d1, d2, d3);
+        // One continuous branch of the quaternion field (q and -q are one attitude).
+        if (0..4).map(|k| q[k] * prev[k]).sum::<f64>() < 0.0 {
+            q = q.map(|v| -v);
+        }
+        prev = q;
+        let w = [kappa * psi.sin(), kappa * psi.cos(), w3];
+        let o = model.layout.node_offset(i);
+        x0[o..o + 3].copy_from_slice(&exact(si));
+        x0[o + 3..o + 7].copy_from_slice(&q);
+        // Q = (1/2) q ⊗ (0, w)
+        let dq = [
+            -q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
+            q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
+            q[0] * w[1] - q[1] * w[2] + q[3] * w[0],
+            q[0] * w[2] + q[1] * w[1] - q[2] * w[0],
+        ];
+        for k in 0..4 {
+            x0[o + 7 + k] = 0.5 * dq[k];
+        }
+        x0[o + 13] = force;
+    }
+    let mut sys = System::new(model, set);
+    let options = Options {
+        strategy: rodcore::newton::Strategy::Direct,
+        ..Options::default()
+    };
+    let mut newton = Newton::new(&mut sys, options).expect("analysis");
+    let (x, report) = match newton.solve(&x0) {
+        Ok(v) => v,
+        Err(e) => panic!(
+            "{e}\n{}",
+            e.report().map(|r| r.history()).unwrap_or_default()
+        ),
+    };
+    let model = &newton.system.model;
+    let err = positions(model, &x)
+        .iter()
+        .zip(&s)
+        .map(|(p, &si)| {
+            let ex = exact(si);
+            ((p[0] - ex[0]).powi(2) + (p[1] - ex[1]).powi(2) + (p[2] - ex[2]).powi(2)).sqrt()
+        })
+        .fold(0.0, f64::max);
+    (err, report)
+}
+
+#[test]
+fn helix_beats_the_paper_at_n_40() {
+    // Goal: R = 5 m, th = 60 deg below 5 cm at n = 40 (paper: 5-7 cm).
+    let (e, report) = helix(5.0, 60.0, 40, &Generated);
+    assert!(e < 0.05, "helix error {e} m at n = 40");
+    // Quadratic convergence near the solution: the last residuals fall at least
+    // like the square of the previous ones (scaled, so O(1) constants).
+    let r: Vec<f64> = report
+        .iterations
+        .iter()
+        .map(|i| i.residual)
+        .filter(|r| *r > 1e-14)
+        .collect();
+    for w in r.windows(2).skip(1) {
+        if w[0] < 1e-3 {
+            assert!(
+                w[1] <= 10.0 * w[0] * w[0] + 1e-14,
+                "not quadratic:\n{}",
+                report.history()
+            );
+        }
+    }
+}
+
+#[test]
+fn helix_converges_at_second_order() {
+    for (r, th) in [(2.0, 15.0), (3.0, 30.0), (4.0, 45.0), (5.0, 60.0)] {
+        let (e1, _) = helix(r, th, 40, &Generated);
+        let (e2, _) = helix(r, th, 80, &Generated);
+        let order = (e1 / e2).log2();
+        assert!(
+            (order - 2.0).abs() < 0.1,
+            "helix ({r}, {th}): order {order} ({e1} -> {e2})"
+        );
+    }
+}
+
+#[test]
+#[ignore]
+fn print_circle_errors() {
+    for (r, th) in [(2.0, 15.0), (3.0, 30.0), (4.0, 45.0), (5.0, 60.0)] {
+        for n in [20, 40, 80, 160] {
+            println!(
+                "helix R {r} th {th} n {n} err {:.6e}",
+                helix(r, th, n, &Generated).0
+            );
+        }
+    }
+    for m in [2.5, 5.0, 7.5, 10.0] {
+        for n in [20, 40, 80, 160] {
+            println!("M {m} n {n} err {:.6e}", circle(m, n, &Generated));
+        }
+    }
+}
