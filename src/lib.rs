@@ -20,6 +20,7 @@
 //! assert!(res.iter().all(|r| r.abs() < 1e-15));
 //! ```
 
+pub mod bcs;
 pub mod check;
 pub mod kernels;
 

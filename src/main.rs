@@ -19,11 +19,14 @@ enum Command {
     /// Check every generated kernel against the num-dual reference and finite
     /// differences, and time both.
     Kernels(cli::kernels::Args),
+    /// The 7 end-condition types and their 729 combinations; `--check` solves them all.
+    Bcs(cli::bcs::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Kernels(args) => cli::kernels::run(&args),
+        Command::Bcs(args) => cli::bcs::run(&args),
     }
 }

@@ -4,6 +4,10 @@
 //! The equations are fixed in `docs/discretisation.md`; the mechanics in
 //! `MODEL.md`. Units are SI (m, N, N m, rad).
 
+// Numeric code here indexes several arrays in lockstep; iterator chains would
+// hide the formulas.
+#![allow(clippy::needless_range_loop)]
+
 pub mod kernel;
 pub mod layout;
 pub mod reference;
@@ -15,3 +19,4 @@ pub mod model;
 pub mod rod;
 pub mod newton;
 pub mod start;
+pub mod values;

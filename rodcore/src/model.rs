@@ -82,6 +82,9 @@ pub struct Model {
     pub scales: Scales,
 }
 
+/// A row's quantity, its kernel terms, and its ramp (value index, coefficient, target).
+type RowParts = (Quantity, Vec<(EndRow, Vec<f64>)>, Option<(usize, f64, f64)>);
+
 fn end_rows(
     spec: &EndSpec,
     end: End,
@@ -106,11 +109,7 @@ fn end_rows(
         };
         let rotation = d >= 3;
         let gauge_here = gauge && end == End::P0 && rotation;
-        let (quantity, terms, ramp): (
-            Quantity,
-            Vec<(EndRow, Vec<f64>)>,
-            Option<(usize, f64, f64)>,
-        ) = match (*cond, rotation) {
+        let (quantity, terms, ramp): RowParts = match (*cond, rotation) {
             (Condition::Displacement(v), false) => (
                 Quantity::Position,
                 vec![(EndRow::Position, vec![axis[0], axis[1], axis[2], v])],

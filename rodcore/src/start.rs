@@ -298,3 +298,24 @@ pub fn strategy(model: &Model) -> (Vec<f64>, StartKind) {
 
 /// Number of unknowns per node, re-exported for callers building states by hand.
 pub const NODE: usize = NODE_UNKNOWNS;
+
+/// Starting states in the order the strategy tries them: its first choice, then
+/// the stress-free shape from the other end, then an arc between the ends of the
+/// first choice's shape (a curved start where a straight one is singular).
+pub fn candidates(model: &Model) -> Vec<(Vec<f64>, StartKind)> {
+    let first = strategy(model);
+    let mut out = vec![];
+    let kind = first.1;
+    out.push(first);
+    for other in [StartKind::FromP0, StartKind::FromPL] {
+        if other != kind {
+            let end = if other == StartKind::FromP0 {
+                End::P0
+            } else {
+                End::PL
+            };
+            out.push((stress_free(model, end), other));
+        }
+    }
+    out
+}

@@ -1,3 +1,4 @@
 //! Subcommands of the `spanrod` binary.
 
+pub mod bcs;
 pub mod kernels;

@@ -1,0 +1,102 @@
+//! Quantities read off a solved state: end poses and the loads the supports
+//! apply, in inertial axes.
+
+use crate::layout::NODE_UNKNOWNS;
+use crate::model::Model;
+
+fn qmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+/// `Log(q ⊗ conj(qr))` in inertial axes (rad), `q` and `-q` alike.
+pub fn rotation_vector(q: [f64; 4], qr: [f64; 4]) -> [f64; 3] {
+    let p = qmul(q, [qr[0], -qr[1], -qr[2], -qr[3]]);
+    let sign = if p[0] >= 0.0 { 1.0 } else { -1.0 };
+    let u = [p[1], p[2], p[3]];
+    let s = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+    if s == 0.0 {
+        return [0.0; 3];
+    }
+    let k = 2.0 * sign * s.atan2(p[0].abs()) / s;
+    u.map(|v| k * v)
+}
+
+/// `A(q) v`.
+pub fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+    let r = qmul(
+        qmul(q, [0.0, v[0], v[1], v[2]]),
+        [q[0], -q[1], -q[2], -q[3]],
+    );
+    [r[1], r[2], r[3]]
+}
+
+/// Inertial internal moment at node `i`: `m = A(q) K (2 G(q) Q - w0)`.
+pub fn moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> [f64; 3] {
+    let o = model.layout.node_offset(i);
+    let q = [x[o + 3], x[o + 4], x[o + 5], x[o + 6]];
+    let dq = [x[o + 7], x[o + 8], x[o + 9], x[o + 10]];
+    // w = 2 vec(conj(q) ⊗ Q)
+    let p = qmul([q[0], -q[1], -q[2], -q[3]], dq);
+    let e = if i == 0 { 0 } else { i - 1 };
+    let k = model
+        .rod
+        .section(e.min(model.rod.elements() - 1))
+        .as_array();
+    let mb = [
+        k[0] * (2.0 * p[1] - w0[0]),
+        k[1] * (2.0 * p[2] - w0[1]),
+        k[2] * (2.0 * p[3] - w0[2]),
+    ];
+    rotate(q, mb)
+}
+
+/// The 24 end values of a state: for P0 and PL, position (m), rotation vector
+/// relative to the end's reference attitude (rad), and the force (N) and moment
+/// (N m) the support applies, all in inertial axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EndValues {
+    pub position: [[f64; 3]; 2],
+    pub rotation: [[f64; 3]; 2],
+    pub force: [[f64; 3]; 2],
+    pub moment: [[f64; 3]; 2],
+}
+
+impl EndValues {
+    pub fn of(model: &Model, x: &[f64]) -> EndValues {
+        let layout = model.layout;
+        let w0 = model
+            .effects
+            .iter()
+            .find_map(|e| match e {
+                crate::effects::Effect::IntrinsicCurvature { curvature } => Some(*curvature),
+                _ => None,
+            })
+            .unwrap_or([0.0; 3]);
+        let mut v = EndValues {
+            position: [[0.0; 3]; 2],
+            rotation: [[0.0; 3]; 2],
+            force: [[0.0; 3]; 2],
+            moment: [[0.0; 3]; 2],
+        };
+        for (j, (node, qr, side)) in [
+            (0, model.ends.p0.attitude, -1.0),
+            (layout.elements, model.ends.pl.attitude, 1.0),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let o = layout.node_offset(node);
+            let s = &x[o..o + NODE_UNKNOWNS];
+            v.position[j] = [s[0], s[1], s[2]];
+            v.rotation[j] = rotation_vector([s[3], s[4], s[5], s[6]], qr);
+            v.force[j] = [side * s[11], side * s[12], side * s[13]];
+            v.moment[j] = moment(model, x, node, w0).map(|m| side * m);
+        }
+        v
+    }
+}

@@ -1,0 +1,223 @@
+//! The 729 test of `MODEL.md` section 8: one generic loaded configuration, its 24
+//! end values read off, and every admissible combination of 12 of them solved
+//! again, (a) from the reference with 1% noise on the scaled unknowns and (b)
+//! from the type's own starting strategy, knowing nothing of the answer.
+
+use rodcore::assembly::System;
+use rodcore::effects::Effect;
+use rodcore::ends::{Combination, Condition, EndConditions, EndSpec, LoadFrame};
+use rodcore::kernel::KernelSet;
+use rodcore::model::Model;
+use rodcore::newton::{Newton, Options, Strategy};
+use rodcore::rod::{Rod, Section};
+use rodcore::values::EndValues;
+
+/// One solve of the check.
+#[derive(Clone, Debug)]
+pub struct Record {
+    pub combination: Combination,
+    /// "perturbed" or "strategy".
+    pub start: &'static str,
+    pub converged: bool,
+    /// Back to the reference configuration (largest nodal distance below 1e-8 L).
+    pub returned: bool,
+    pub iterations: usize,
+    /// Largest nodal distance to the reference (m).
+    pub distance: f64,
+    pub error: Option<String>,
+}
+
+/// The generic configuration: its model, solution and end values.
+pub struct Reference {
+    pub model: Model,
+    pub x: Vec<f64>,
+    pub values: EndValues,
+}
+
+const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+fn unit_quat(v: [f64; 4]) -> [f64; 4] {
+    let n = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    v.map(|x| x / n)
+}
+
+/// Rod, effects and reference attitudes of the generic configuration: a
+/// 12-element rod (A = B = 100, C = 80 N m², L = 10 m), a distributed load in a
+/// generic direction, generic reference attitudes at both ends.
+fn setup(elements: usize) -> (Rod, Vec<Effect>, [f64; 4], [f64; 4]) {
+    let rod = Rod::uniform(10.0, elements, Section::isotropic(100.0, 80.0)).expect("valid rod");
+    let effects = vec![Effect::Weight {
+        per_length: [1.0, -0.5, -2.0],
+    }];
+    let q0 = unit_quat([0.9, 0.2, -0.3, 0.25]);
+    let ql = unit_quat([0.4, -0.6, 0.5, 0.45]);
+    (rod, effects, q0, ql)
+}
+
+fn spec(position: [f64; 3], attitude: [f64; 4], conditions: [Condition; 6]) -> EndSpec {
+    EndSpec {
+        position,
+        attitude,
+        axes: I3,
+        conditions,
+        preset: None,
+    }
+}
+
+/// Solves the generic configuration: clamped at P0 (generic attitude), a generic
+/// tip force and moment at PL, large deflection.
+pub fn reference(set: &dyn KernelSet, elements: usize) -> Result<Reference, String> {
+    let (rod, effects, q0, ql) = setup(elements);
+    let mut c0 = [Condition::Displacement(0.0); 6];
+    c0[0] = Condition::Displacement(0.5);
+    c0[1] = Condition::Displacement(-0.3);
+    c0[2] = Condition::Displacement(0.2);
+    let tip = [3.0, 2.0, -4.0, 5.0, -6.0, 4.0];
+    let cl = tip.map(|value| Condition::Load {
+        value,
+        frame: LoadFrame::Dead,
+    });
+    let ends = EndConditions {
+        p0: spec([0.5, -0.3, 0.2], q0, c0),
+        pl: spec([0.0; 3], ql, cl),
+        gauge: false,
+    };
+    let model = Model::new(rod, ends, effects);
+    let (x0, _) = rodcore::start::strategy(&model);
+    let mut sys = System::new(model, set);
+    let mut newton = Newton::new(&mut sys, Options::default()).map_err(|e| e.to_string())?;
+    let (x, _) = newton.solve(&x0).map_err(|e| e.to_string())?;
+    let model = newton.system.model.clone();
+    let values = EndValues::of(&model, &x);
+    Ok(Reference { model, x, values })
+}
+
+/// End conditions prescribing, for `comb`, the displacements it names and the
+/// dead loads elsewhere, all read off the reference.
+pub fn conditions(r: &Reference, comb: &Combination) -> EndConditions {
+    let v = &r.values;
+    let end = |j: usize, disp: &[bool; 6], attitude: [f64; 4]| {
+        let c: [Condition; 6] = std::array::from_fn(|d| {
+            let (k, rot) = (d % 3, d >= 3);
+            match (disp[d], rot) {
+                (true, false) => Condition::Displacement(v.position[j][k]),
+                (true, true) => Condition::Displacement(v.rotation[j][k]),
+                (false, false) => Condition::Load {
+                    value: v.force[j][k],
+                    frame: LoadFrame::Dead,
+                },
+                (false, true) => Condition::Load {
+                    value: v.moment[j][k],
+                    frame: LoadFrame::Dead,
+                },
+            }
+        });
+        spec(v.position[j], attitude, c)
+    };
+    EndConditions {
+        p0: end(0, &comb.p0, r.model.ends.p0.attitude),
+        pl: end(1, &comb.pl, r.model.ends.pl.attitude),
+        gauge: false,
+    }
+}
+
+fn distance(model: &Model, a: &[f64], b: &[f64]) -> f64 {
+    (0..model.layout.nodes())
+        .map(|i| {
+            let o = model.layout.node_offset(i);
+            ((a[o] - b[o]).powi(2) + (a[o + 1] - b[o + 1]).powi(2) + (a[o + 2] - b[o + 2]).powi(2))
+                .sqrt()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Solves one combination from one start.
+pub fn solve_one(
+    set: &dyn KernelSet,
+    r: &Reference,
+    comb: &Combination,
+    perturbed: bool,
+    seed: u64,
+) -> Record {
+    let (rod, effects, _, _) = setup(r.model.layout.elements);
+    let model = Model::new(rod, conditions(r, comb), effects);
+    let mut sys = System::new(model, set);
+    let (starts, strategy) = if perturbed {
+        let mut rng = crate::check::Rng::new(seed);
+        let x0: Vec<f64> =
+            r.x.iter()
+                .zip(&sys.col_scale)
+                .map(|(x, c)| x + 0.01 * rng.normal() * c)
+                .collect();
+        (vec![x0], Strategy::Direct)
+    } else {
+        (
+            rodcore::start::candidates(&sys.model)
+                .into_iter()
+                .map(|c| c.0)
+                .collect(),
+            Strategy::LoadPath,
+        )
+    };
+    let options = Options {
+        strategy,
+        ..Options::default()
+    };
+    let start = if perturbed { "perturbed" } else { "strategy" };
+    let mut newton = match Newton::new(&mut sys, options) {
+        Ok(n) => n,
+        Err(e) => {
+            return Record {
+                combination: *comb,
+                start,
+                converged: false,
+                returned: false,
+                iterations: 0,
+                distance: f64::NAN,
+                error: Some(e.to_string()),
+            };
+        }
+    };
+    let mut result = newton.solve(&starts[0]);
+    for x0 in &starts[1..] {
+        if result.is_ok() {
+            break;
+        }
+        result = newton.solve(x0);
+    }
+    match result {
+        Ok((x, report)) => {
+            let d = distance(&newton.system.model, &x, &r.x);
+            let length = newton.system.model.rod.length();
+            Record {
+                combination: *comb,
+                start,
+                converged: true,
+                returned: d < 1e-8 * length,
+                iterations: report.iterations.len(),
+                distance: d,
+                error: None,
+            }
+        }
+        Err(e) => Record {
+            combination: *comb,
+            start,
+            converged: false,
+            returned: false,
+            iterations: e.report().map(|r| r.iterations.len()).unwrap_or(0),
+            distance: f64::NAN,
+            error: Some(e.to_string()),
+        },
+    }
+}
+
+/// Runs every combination from both starts.
+pub fn check(set: &dyn KernelSet, elements: usize) -> Result<(Reference, Vec<Record>), String> {
+    let r = reference(set, elements)?;
+    let mut out = Vec::with_capacity(2 * 729);
+    for (i, comb) in Combination::all().enumerate() {
+        out.push(solve_one(set, &r, &comb, true, 1000 + i as u64));
+        out.push(solve_one(set, &r, &comb, false, 0));
+    }
+    Ok((r, out))
+}

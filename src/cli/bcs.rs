@@ -1,0 +1,144 @@
+//! `spanrod bcs`: the 7 types of end-condition combinations, the degree of
+//! freedom count of an assembled system, and with `--check` the 729 test.
+
+use rodcore::ends::{BcType, Combination, Direction};
+use spanrod::kernels::Generated;
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Solve all 729 combinations from a perturbed reference and from each type's
+    /// starting strategy.
+    #[arg(long)]
+    check: bool,
+    /// With --check: write one JSON record per combination and start.
+    #[arg(long)]
+    json: Option<std::path::PathBuf>,
+    /// Elements of the generic configuration.
+    #[arg(long, default_value_t = 12)]
+    elements: usize,
+}
+
+fn dirs(d: &[bool; 6]) -> Vec<&'static str> {
+    Direction::ALL
+        .iter()
+        .filter(|x| d[x.index()])
+        .map(|x| x.name())
+        .collect()
+}
+
+fn median(v: &mut [usize]) -> usize {
+    v.sort_unstable();
+    v.get(v.len() / 2).copied().unwrap_or(0)
+}
+
+pub fn run(args: &Args) -> ExitCode {
+    println!("end-condition types (type i: i displacement directions at P0)");
+    println!("{:<6} {:>6}  familiar member", "type", "count");
+    let mut total = 0;
+    for t in BcType::ALL {
+        let counted = Combination::all().filter(|c| c.bc_type() == t).count();
+        total += counted;
+        println!("{:<6} {:>6}  {}", t.0, counted, t.familiar());
+    }
+    println!("{:<6} {:>6}", "total", total);
+    if !args.check {
+        return ExitCode::SUCCESS;
+    }
+    println!();
+    println!(
+        "729 check: generic configuration with {} elements (L = 10 m, A = B = 100, C = 80 N m^2, weight, tip load)",
+        args.elements
+    );
+    let (_, records) = match spanrod::bcs::check(&Generated, args.elements) {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!("spanrod bcs: the reference configuration did not solve: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    println!(
+        "{:<6} {:<10} {:>6} {:>10} {:>9} {:>9} {:>9}",
+        "type", "start", "count", "converged", "returned", "med it", "max it"
+    );
+    for t in BcType::ALL {
+        for start in ["perturbed", "strategy"] {
+            let rs: Vec<_> = records
+                .iter()
+                .filter(|r| r.start == start && r.combination.bc_type() == t)
+                .collect();
+            let mut its: Vec<usize> = rs
+                .iter()
+                .filter(|r| r.converged)
+                .map(|r| r.iterations)
+                .collect();
+            let max = its.iter().copied().max().unwrap_or(0);
+            println!(
+                "{:<6} {:<10} {:>6} {:>10} {:>9} {:>9} {:>9}",
+                t.0,
+                start,
+                rs.len(),
+                rs.iter().filter(|r| r.converged).count(),
+                rs.iter().filter(|r| r.returned).count(),
+                median(&mut its),
+                max
+            );
+        }
+    }
+    for start in ["perturbed", "strategy"] {
+        let failed: Vec<_> = records
+            .iter()
+            .filter(|r| r.start == start && !r.returned)
+            .collect();
+        println!(
+            "\n{start}: {} of 729 did not return to the reference",
+            failed.len()
+        );
+        for r in failed.iter().take(40) {
+            println!(
+                "  {}  {}",
+                r.combination.label(),
+                r.error
+                    .as_deref()
+                    .unwrap_or("converged to a different equilibrium")
+            );
+        }
+        if failed.len() > 40 {
+            println!("  ... and {} more (see --json)", failed.len() - 40);
+        }
+    }
+    if let Some(path) = &args.json {
+        let mut out = String::from("[\n");
+        for (i, r) in records.iter().enumerate() {
+            let list = |d: &[bool; 6]| {
+                dirs(d)
+                    .iter()
+                    .map(|s| format!("\"{s}\""))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let error = match &r.error {
+                Some(e) => format!("\"{}\"", e.replace('\\', "\\\\").replace('"', "\\\"")),
+                None => "null".to_string(),
+            };
+            out.push_str(&format!(
+                "  {{\"p0\": [{}], \"pl\": [{}], \"type\": {}, \"start\": \"{}\", \"converged\": {}, \"returned\": {}, \"iterations\": {}, \"error\": {}}}{}\n",
+                list(&r.combination.p0),
+                list(&r.combination.pl),
+                r.combination.bc_type().0,
+                r.start,
+                r.converged,
+                r.returned,
+                r.iterations,
+                error,
+                if i + 1 < records.len() { "," } else { "" }
+            ));
+        }
+        out.push_str("]\n");
+        if let Err(e) = std::fs::write(path, out) {
+            eprintln!("spanrod bcs: cannot write {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
+}
