@@ -1,5 +1,478 @@
 //! Errors of the model layer, with the context a user needs to fix the input.
 
-/// An end-condition set that breaks one of the paper's admissibility criteria.
+use std::fmt;
+
+use crate::ends::{Direction, End};
+
+/// An end-condition set that breaks one of the paper's admissibility criteria
+/// (`MODEL.md` section 5), or is not a valid input at all. Each variant names
+/// the end and direction concerned so that a message can point at the one
+/// entry to change. Coordination is not checked here: it needs the loads and
+/// the solution, so the solver reports it.
 #[derive(Clone, Debug, PartialEq)]
-pub enum EndConditionError {}
+pub enum EndConditionError {
+    /// Correspondence and exclusion: `count` (two or more) quantities were given
+    /// in one direction at one end, e.g. a displacement and its force.
+    Exclusion {
+        end: End,
+        direction: Direction,
+        count: usize,
+    },
+    /// No quantity in a direction and no preset to supply one.
+    Incomplete { end: End, direction: Direction },
+    /// Necessity: a direction restrained (displacement or spring) at neither
+    /// end, i.e. a force at both ends, which leaves a rigid motion free.
+    Necessity { direction: Direction },
+    /// Both end positions are prescribed `distance` apart, more than the
+    /// inextensible rod's `length`.
+    Unreachable { distance: f64, length: f64 },
+    /// The reference attitude's norm is more than 1e-6 away from 1 (or zero).
+    NotUnit { end: End, norm: f64 },
+    /// A preset axis is zero or not finite, a frame was given together with a
+    /// preset that sets its own, or a frame is not orthonormal.
+    BadAxis { end: End, what: &'static str },
+    /// A NaN or infinity in `what` (in `direction`'s entry when given).
+    NonFinite {
+        end: End,
+        direction: Option<Direction>,
+        what: &'static str,
+    },
+    /// A spring whose stiffness is not positive and finite: zero is no spring
+    /// at all and a negative one is unstable.
+    NegativeStiffness {
+        end: End,
+        direction: Direction,
+        value: f64,
+    },
+    /// The rod length given for the reachability check is not positive and
+    /// finite.
+    BadLength { length: f64 },
+}
+
+impl fmt::Display for EndConditionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        use EndConditionError as E;
+        match self {
+            E::Exclusion {
+                end,
+                direction,
+                count,
+            } => write!(
+                f,
+                "{end}, direction {direction}: correspondence and exclusion: {count} quantities \
+                 given, exactly one of a displacement, a load or a spring is allowed"
+            ),
+            E::Incomplete { end, direction } => write!(
+                f,
+                "{end}, direction {direction}: incomplete end: no quantity given and no preset \
+                 to supply one"
+            ),
+            E::Necessity { direction } => write!(
+                f,
+                "direction {direction}: necessity: no displacement or spring at either end \
+                 (force at both ends is forbidden)"
+            ),
+            E::Unreachable { distance, length } => write!(
+                f,
+                "unreachable: the prescribed end positions are {distance} m apart, farther than \
+                 the inextensible rod's length {length} m"
+            ),
+            E::NotUnit { end, norm } => write!(
+                f,
+                "{end}: reference attitude has norm {norm}, not 1 (a unit quaternion within 1e-6 \
+                 is required)"
+            ),
+            E::BadAxis { end, what } => write!(f, "{end}: bad axis: {what}"),
+            E::NonFinite {
+                end,
+                direction: None,
+                what,
+            } => {
+                write!(f, "{end}: non-finite {what} (NaN or infinity)")
+            }
+            E::NonFinite {
+                end,
+                direction: Some(direction),
+                what,
+            } => {
+                write!(
+                    f,
+                    "{end}, direction {direction}: non-finite {what} (NaN or infinity)"
+                )
+            }
+            E::NegativeStiffness {
+                end,
+                direction,
+                value,
+            } => write!(
+                f,
+                "{end}, direction {direction}: spring stiffness {value} must be positive and finite"
+            ),
+            E::BadLength { length } => write!(
+                f,
+                "rod length {length} m must be positive and finite (needed for the reachability \
+                 check)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for EndConditionError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ends::{Condition, EndInput, Preset, resolve};
+
+    const Q1: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
+
+    fn at(position: [f64; 3], preset: Preset) -> EndInput {
+        EndInput::new(position, Q1, Some(preset))
+    }
+
+    /// The first error of the pair (inextensible, L = 10) and its message.
+    fn message(p0: &EndInput, pl: &EndInput) -> (EndConditionError, String) {
+        match resolve(p0, pl, true, 10.0) {
+            Ok(c) => panic!("unexpected success: {}", c.combination()),
+            Err(e) => {
+                let m = e.to_string();
+                (e, m)
+            }
+        }
+    }
+
+    fn clamped0() -> EndInput {
+        at([0.0; 3], Preset::Clamped)
+    }
+
+    fn free_l() -> EndInput {
+        at([0.0, 0.0, 10.0], Preset::Free)
+    }
+
+    #[test]
+    fn exclusion() {
+        let p0 = clamped0()
+            .with(Direction::X, Condition::Displacement(0.0))
+            .with(
+                Direction::X,
+                Condition::Load {
+                    value: 1.0,
+                    frame: crate::ends::LoadFrame::Dead,
+                },
+            );
+        let (e, m) = message(&p0, &free_l());
+        assert_eq!(
+            e,
+            EndConditionError::Exclusion {
+                end: End::P0,
+                direction: Direction::X,
+                count: 2
+            }
+        );
+        assert_eq!(
+            m,
+            "p0, direction x: correspondence and exclusion: 2 quantities given, exactly one of a \
+             displacement, a load or a spring is allowed"
+        );
+    }
+
+    #[test]
+    fn incomplete() {
+        let mut pl = EndInput::new([0.0, 0.0, 10.0], Q1, None);
+        for d in &Direction::ALL[..5] {
+            pl = pl.with(*d, Condition::FREE);
+        }
+        let (e, m) = message(&clamped0(), &pl);
+        assert_eq!(
+            e,
+            EndConditionError::Incomplete {
+                end: End::PL,
+                direction: Direction::Rz
+            }
+        );
+        assert_eq!(
+            m,
+            "pl, direction rz: incomplete end: no quantity given and no preset to supply one"
+        );
+    }
+
+    #[test]
+    fn necessity() {
+        let p0 = clamped0().with(Direction::Ry, Condition::FREE);
+        let (e, m) = message(&p0, &free_l());
+        assert_eq!(
+            e,
+            EndConditionError::Necessity {
+                direction: Direction::Ry
+            }
+        );
+        assert_eq!(
+            m,
+            "direction ry: necessity: no displacement or spring at either end (force at both \
+             ends is forbidden)"
+        );
+    }
+
+    #[test]
+    fn unreachable() {
+        let (e, m) = message(&clamped0(), &at([0.0, 0.0, 12.5], Preset::Pinned));
+        assert_eq!(
+            e,
+            EndConditionError::Unreachable {
+                distance: 12.5,
+                length: 10.0
+            }
+        );
+        assert_eq!(
+            m,
+            "unreachable: the prescribed end positions are 12.5 m apart, farther than the \
+             inextensible rod's length 10 m"
+        );
+    }
+
+    #[test]
+    fn bad_length() {
+        let e = resolve(&clamped0(), &free_l(), true, 0.0);
+        assert_eq!(e, Err(EndConditionError::BadLength { length: 0.0 }));
+        assert_eq!(
+            EndConditionError::BadLength { length: -1.5 }.to_string(),
+            "rod length -1.5 m must be positive and finite (needed for the reachability check)"
+        );
+    }
+
+    #[test]
+    fn not_unit() {
+        let mut pl = free_l();
+        pl.attitude = [0.0, 0.0, 0.0, 2.0];
+        let (e, m) = message(&clamped0(), &pl);
+        assert_eq!(
+            e,
+            EndConditionError::NotUnit {
+                end: End::PL,
+                norm: 2.0
+            }
+        );
+        assert_eq!(
+            m,
+            "pl: reference attitude has norm 2, not 1 (a unit quaternion within 1e-6 is required)"
+        );
+        pl.attitude = [1.0 + 2e-6, 0.0, 0.0, 0.0];
+        let (_, m) = message(&clamped0(), &pl);
+        assert_eq!(
+            m,
+            "pl: reference attitude has norm 1.000002, not 1 (a unit quaternion within 1e-6 is \
+             required)"
+        );
+    }
+
+    #[test]
+    fn bad_axis() {
+        let (_, m) = message(&at([0.0; 3], Preset::Hinge { axis: [0.0; 3] }), &free_l());
+        assert_eq!(m, "p0: bad axis: the hinge axis is zero or not finite");
+        let sleeve = at(
+            [0.0; 3],
+            Preset::SlidingSleeve {
+                axis: [f64::NAN, 0.0, 0.0],
+            },
+        );
+        let (_, m) = message(&sleeve, &free_l());
+        assert_eq!(
+            m,
+            "p0: bad axis: the sliding-sleeve axis is zero or not finite"
+        );
+        let swivel = at(
+            [0.0; 3],
+            Preset::Swivel {
+                axis: [0.0; 3],
+                torque: 1.0,
+            },
+        );
+        let (_, m) = message(&swivel, &free_l());
+        assert_eq!(m, "p0: bad axis: the swivel axis is zero or not finite");
+
+        let mut hinge = at(
+            [0.0; 3],
+            Preset::Hinge {
+                axis: [0.0, 0.0, 1.0],
+            },
+        );
+        hinge.frame = Some([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+        let (e, m) = message(&hinge, &free_l());
+        assert!(matches!(e, EndConditionError::BadAxis { end: End::P0, .. }));
+        assert_eq!(
+            m,
+            "p0: bad axis: a frame and a hinge axis were both given; the hinge sets the frame"
+        );
+        let mut sleeve = at(
+            [0.0; 3],
+            Preset::SlidingSleeve {
+                axis: [0.0, 0.0, 1.0],
+            },
+        );
+        sleeve.frame = hinge.frame;
+        let (_, m) = message(&sleeve, &free_l());
+        assert_eq!(
+            m,
+            "p0: bad axis: a frame and a sliding-sleeve axis were both given; the sleeve sets \
+             the frame"
+        );
+        let mut swivel = at(
+            [0.0; 3],
+            Preset::Swivel {
+                axis: [0.0, 0.0, 1.0],
+                torque: 0.0,
+            },
+        );
+        swivel.frame = hinge.frame;
+        let (_, m) = message(&swivel, &free_l());
+        assert_eq!(
+            m,
+            "p0: bad axis: a frame and a swivel axis were both given; the swivel sets the frame"
+        );
+
+        let mut p0 = clamped0();
+        p0.frame = Some([[1.0, 0.0, 0.0], [0.6, 0.8, 0.0], [0.0, 0.0, 1.0]]);
+        let (_, m) = message(&p0, &free_l());
+        assert_eq!(
+            m,
+            "p0: bad axis: the end frame's rows are not orthonormal (tolerance 1e-6)"
+        );
+    }
+
+    #[test]
+    fn non_finite() {
+        let mut p0 = clamped0();
+        p0.attitude[3] = f64::NAN;
+        let (e, m) = message(&p0, &free_l());
+        assert_eq!(
+            e,
+            EndConditionError::NonFinite {
+                end: End::P0,
+                direction: None,
+                what: "reference attitude"
+            }
+        );
+        assert_eq!(m, "p0: non-finite reference attitude (NaN or infinity)");
+
+        let mut p0 = clamped0();
+        p0.position[0] = f64::NEG_INFINITY;
+        assert_eq!(
+            message(&p0, &free_l()).1,
+            "p0: non-finite position (NaN or infinity)"
+        );
+
+        let mut p0 = clamped0();
+        p0.frame = Some([[1.0, 0.0, 0.0], [0.0, f64::NAN, 0.0], [0.0, 0.0, 1.0]]);
+        assert_eq!(
+            message(&p0, &free_l()).1,
+            "p0: non-finite end frame (NaN or infinity)"
+        );
+
+        let swivel = at(
+            [0.0; 3],
+            Preset::Swivel {
+                axis: [0.0, 0.0, 1.0],
+                torque: f64::NAN,
+            },
+        );
+        assert_eq!(
+            message(&swivel, &free_l()).1,
+            "p0: non-finite swivel torque (NaN or infinity)"
+        );
+
+        let pl = free_l().with(
+            Direction::Rx,
+            Condition::Load {
+                value: f64::INFINITY,
+                frame: crate::ends::LoadFrame::Follower,
+            },
+        );
+        let (e, m) = message(&clamped0(), &pl);
+        assert_eq!(
+            e,
+            EndConditionError::NonFinite {
+                end: End::PL,
+                direction: Some(Direction::Rx),
+                what: "load"
+            }
+        );
+        assert_eq!(m, "pl, direction rx: non-finite load (NaN or infinity)");
+
+        let p0 = clamped0().with(Direction::Y, Condition::Displacement(f64::NAN));
+        assert_eq!(
+            message(&p0, &free_l()).1,
+            "p0, direction y: non-finite displacement (NaN or infinity)"
+        );
+        let p0 = clamped0().with(
+            Direction::Z,
+            Condition::Spring {
+                stiffness: 1.0,
+                rest: f64::NAN,
+            },
+        );
+        assert_eq!(
+            message(&p0, &free_l()).1,
+            "p0, direction z: non-finite spring rest value (NaN or infinity)"
+        );
+    }
+
+    #[test]
+    fn negative_stiffness() {
+        let p0 = clamped0().with(
+            Direction::Rz,
+            Condition::Spring {
+                stiffness: -2.5,
+                rest: 0.0,
+            },
+        );
+        let (e, m) = message(&p0, &free_l());
+        assert_eq!(
+            e,
+            EndConditionError::NegativeStiffness {
+                end: End::P0,
+                direction: Direction::Rz,
+                value: -2.5
+            }
+        );
+        assert_eq!(
+            m,
+            "p0, direction rz: spring stiffness -2.5 must be positive and finite"
+        );
+        for bad in [0.0, f64::NAN, f64::INFINITY] {
+            let p0 = clamped0().with(
+                Direction::X,
+                Condition::Spring {
+                    stiffness: bad,
+                    rest: 0.0,
+                },
+            );
+            assert!(matches!(
+                message(&p0, &free_l()).0,
+                EndConditionError::NegativeStiffness {
+                    end: End::P0,
+                    direction: Direction::X,
+                    ..
+                }
+            ));
+        }
+        let p0 = clamped0().with(
+            Direction::X,
+            Condition::Spring {
+                stiffness: 0.0,
+                rest: 0.0,
+            },
+        );
+        assert_eq!(
+            message(&p0, &free_l()).1,
+            "p0, direction x: spring stiffness 0 must be positive and finite"
+        );
+    }
+
+    #[test]
+    fn is_a_std_error() {
+        fn takes(_: &dyn std::error::Error) {}
+        takes(&EndConditionError::Necessity {
+            direction: Direction::X,
+        });
+    }
+}

@@ -8,15 +8,15 @@
 // hide the formulas.
 #![allow(clippy::needless_range_loop)]
 
-pub mod kernel;
-pub mod layout;
-pub mod reference;
-pub mod ends;
-pub mod error;
 pub mod assembly;
 pub mod effects;
+pub mod ends;
+pub mod error;
+pub mod kernel;
+pub mod layout;
 pub mod model;
-pub mod rod;
 pub mod newton;
+pub mod reference;
+pub mod rod;
 pub mod start;
 pub mod values;
