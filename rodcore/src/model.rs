@@ -46,7 +46,7 @@ pub struct Ramp {
     /// The row is `g(x) - coef * value` (`coef` is `k` for a spring's rest value).
     pub coef: f64,
     pub target: f64,
-    /// Value in the start state (set by [`Model::anchor_start`]).
+    /// Value in the start state (set by `System::anchor_start` (in `assembly`)).
     pub start: f64,
 }
 
