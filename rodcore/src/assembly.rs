@@ -15,6 +15,21 @@ use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
 use crate::model::{EndRowInstance, Model, Quantity};
 use std::collections::BTreeSet;
 
+/// The end node's unknowns followed by the gauge torque (0 without gauge).
+fn end_input(layout: &crate::layout::Layout, row: &EndRowInstance, x: &[f64]) -> [f64; END_INPUTS] {
+    let node_index = match row.end {
+        crate::ends::End::P0 => 0,
+        crate::ends::End::PL => layout.elements,
+    };
+    let o = layout.node_offset(node_index);
+    let mut xl = [0.0; END_INPUTS];
+    xl[..NODE_UNKNOWNS].copy_from_slice(&x[o..o + NODE_UNKNOWNS]);
+    if let Some(t) = layout.tau_index() {
+        xl[NODE_UNKNOWNS] = x[t];
+    }
+    xl
+}
+
 /// The assembled system of one problem with one kernel set.
 pub struct System<'k> {
     pub model: Model,
@@ -220,21 +235,6 @@ impl<'k> System<'k> {
         self.elem_pattern.len()
     }
 
-    fn end_input(&self, row: &EndRowInstance, x: &[f64]) -> [f64; END_INPUTS] {
-        let layout = self.model.layout;
-        let node_index = match row.end {
-            crate::ends::End::P0 => 0,
-            crate::ends::End::PL => layout.elements,
-        };
-        let o = layout.node_offset(node_index);
-        let mut xl = [0.0; END_INPUTS];
-        xl[..NODE_UNKNOWNS].copy_from_slice(&x[o..o + NODE_UNKNOWNS]);
-        if let Some(t) = layout.tau_index() {
-            xl[NODE_UNKNOWNS] = x[t];
-        }
-        xl
-    }
-
     /// Unscaled residual, and (when `vals` is given) unscaled Jacobian values, at
     /// `x` and load factor `lambda`.
     pub fn evaluate_raw(
@@ -280,21 +280,33 @@ impl<'k> System<'k> {
                 }
             }
         }
-        let rows: Vec<EndRowInstance> = self.model.end_rows().cloned().collect();
-        for (i, row) in rows.iter().enumerate() {
-            let xl = self.end_input(row, x);
-            let gr = self.end_row_index[i];
-            for (t, k) in self.end_kernels[i].iter().enumerate() {
-                Model::end_params(row, t, lambda, &mut self.params);
+        // Split borrows: the model is read while the parameter buffer is written,
+        // so no row is cloned inside the Newton loop.
+        let System {
+            model,
+            end_kernels,
+            end_maps,
+            end_row_index,
+            params,
+            jac,
+            ..
+        } = self;
+        let n_p0 = model.p0_rows.len();
+        for (i, row) in model.p0_rows.iter().chain(model.pl_rows.iter()).enumerate() {
+            debug_assert!(i < n_p0 || row.end == crate::ends::End::PL);
+            let xl = end_input(&layout, row, x);
+            let gr = end_row_index[i];
+            for (t, k) in end_kernels[i].iter().enumerate() {
+                Model::end_params(row, t, lambda, params);
                 match vals.as_deref_mut() {
                     Some(v) => {
-                        let jac = &mut self.jac[..k.pattern.len()];
-                        res[gr] += (k.eval)(&xl, &self.params, jac);
-                        for (j, &m) in jac.iter().zip(&self.end_maps[i][t]) {
+                        let jac = &mut jac[..k.pattern.len()];
+                        res[gr] += (k.eval)(&xl, params, jac);
+                        for (j, &m) in jac.iter().zip(&end_maps[i][t]) {
                             v[m] += j;
                         }
                     }
-                    None => res[gr] += (k.residual)(&xl, &self.params),
+                    None => res[gr] += (k.residual)(&xl, params),
                 }
             }
         }
@@ -331,7 +343,7 @@ impl<'k> System<'k> {
                 self.model.pl_rows[i - n_p0].clone()
             };
             let Some(ramp) = row.ramp else { continue };
-            let xl = self.end_input(&row, x);
+            let xl = end_input(&self.model.layout, &row, x);
             // Row = g(x) - coef * value: evaluate with value 0 to get g(x).
             let mut g = 0.0;
             for (t, k) in self.end_kernels[i].iter().enumerate() {
