@@ -5,6 +5,26 @@
 //! This crate links the kernels that `rodgen` generates at build time into
 //! `rodcore`'s model and solver. Units are SI everywhere (m, N, N m, rad).
 //!
+//! A cantilever, clamped at the origin along `e_z`, with a dead tip force of
+//! 0.01 N along `x`: the tip deflection is close to `P L³ / 3 EI`.
+//!
+//! ```
+//! use spanrod::rodcore::ends::{resolve, Condition, Direction, EndInput, LoadFrame, Preset};
+//! use spanrod::rodcore::{model::Model, rod::{Rod, Section}};
+//! let rod = Rod::uniform(10.0, 40, Section::isotropic(100.0, 80.0))?; // m, N m²
+//! let identity = [1.0, 0.0, 0.0, 0.0];
+//! let p0 = EndInput::new([0.0; 3], identity, Some(Preset::Clamped));
+//! let tip = Condition::Load { value: 0.01, frame: LoadFrame::Dead }; // N
+//! let pl = EndInput::new([0.0; 3], identity, Some(Preset::Free)).with(Direction::X, tip);
+//! let ends = resolve(&p0, &pl, true, rod.length())?;
+//! let solution = spanrod::solve(Model::new(rod, ends, vec![]))?;
+//! let deflection = solution.nodes().last().unwrap().r[0];
+//! assert!((deflection - 0.01 * 1000.0 / 300.0).abs() < 1e-3 * deflection);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! The kernels can be called on their own:
+//!
 //! ```
 //! use rodcore::kernel::{ElementTerm, KernelSet};
 //! use spanrod::kernels::Generated;
@@ -25,3 +45,11 @@ pub mod check;
 pub mod kernels;
 
 pub use rodcore;
+pub use rodcore::newton::{Options, SolveError};
+pub use rodcore::solution::{NodeResult, Solution};
+
+/// Solves `model` with the generated kernels from the type's starting strategy
+/// along the load path (`rodcore::solution::solve`).
+pub fn solve(model: rodcore::model::Model) -> Result<Solution, SolveError> {
+    rodcore::solution::solve(model, &kernels::Generated, Options::default())
+}

@@ -12,6 +12,7 @@ use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
 use crate::kernel::{ElementTerm, EndRow};
 use crate::layout::Layout;
 use crate::rod::Rod;
+use crate::scheme::Scheme;
 
 /// One element term applied on some elements, with `p(λ) = fixed + λ load`.
 #[derive(Clone, Debug)]
@@ -80,6 +81,8 @@ pub struct Model {
     pub p0_rows: Vec<EndRowInstance>,
     pub pl_rows: Vec<EndRowInstance>,
     pub scales: Scales,
+    /// The discretisation scheme of every element.
+    pub scheme: Scheme,
 }
 
 /// A row's quantity, its kernel terms, and its ramp (value index, coefficient, target).
@@ -426,6 +429,7 @@ impl Model {
                 force,
                 moment,
             },
+            scheme: Scheme::Midpoint,
         }
     }
 

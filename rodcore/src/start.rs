@@ -12,6 +12,7 @@ use crate::effects::Effect;
 use crate::ends::{Condition, End};
 use crate::layout::NODE_UNKNOWNS;
 use crate::model::Model;
+use crate::quat;
 
 /// Which starting state was used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -22,21 +23,6 @@ pub enum StartKind {
     FromPL,
     /// Arc between the prescribed end positions.
     Arc,
-}
-
-fn qmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
-    [
-        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
-    ]
-}
-
-/// Rotation of `angle` about unit `axis`.
-fn axis_angle(axis: [f64; 3], angle: f64) -> [f64; 4] {
-    let (s, c) = (0.5 * angle).sin_cos();
-    [c, s * axis[0], s * axis[1], s * axis[2]]
 }
 
 /// The tangent `d3(q)`.
@@ -51,7 +37,7 @@ pub fn tangent(q: [f64; 4]) -> [f64; 3] {
 
 /// `Q = (1/2) q ⊗ (0, w)` for body curvature `w`.
 fn dq_of(q: [f64; 4], w: [f64; 3]) -> [f64; 4] {
-    qmul(q, [0.0, w[0], w[1], w[2]]).map(|v| 0.5 * v)
+    quat::mul(q, [0.0, w[0], w[1], w[2]]).map(|v| 0.5 * v)
 }
 
 fn norm(v: [f64; 3]) -> f64 {
@@ -96,7 +82,7 @@ pub fn stress_free(model: &Model, end: End) -> Vec<f64> {
     // q(s) = q_end ⊗ exp((s - s_end) w0 / 2); r by midpoint quadrature from the end.
     let q_at = |si: f64| {
         let s_end = if end == End::P0 { 0.0 } else { length };
-        qmul(spec.attitude, axis_angle(axis, wn * (si - s_end)))
+        quat::mul(spec.attitude, quat::axis_angle(axis, wn * (si - s_end)))
     };
     let nodes = layout.nodes();
     let order: Vec<usize> = if end == End::P0 {
@@ -212,7 +198,7 @@ pub fn arc(model: &Model, a: [f64; 3], b: [f64; 3], sag: [f64; 3]) -> Vec<f64> {
             mid[1] + radius * phi.sin() * u[1] + radius * (phi.cos() - th.cos()) * v[1],
             mid[2] + radius * phi.sin() * u[2] + radius * (phi.cos() - th.cos()) * v[2],
         ];
-        let q = qmul(axis_angle(bvec, -si / radius), q0);
+        let q = quat::mul(quat::axis_angle(bvec, -si / radius), q0);
         write_node(&mut x, layout.node_offset(i), r, q, w);
     }
     x
@@ -220,47 +206,7 @@ pub fn arc(model: &Model, a: [f64; 3], b: [f64; 3], sag: [f64; 3]) -> Vec<f64> {
 
 /// The unit quaternion whose rotation matrix has columns `d1, d2, d3`.
 pub fn quat_from_axes(d1: [f64; 3], d2: [f64; 3], d3: [f64; 3]) -> [f64; 4] {
-    let m = [
-        [d1[0], d2[0], d3[0]],
-        [d1[1], d2[1], d3[1]],
-        [d1[2], d2[2], d3[2]],
-    ];
-    let tr = m[0][0] + m[1][1] + m[2][2];
-    let q = if tr > 0.0 {
-        let s = (tr + 1.0).sqrt() * 2.0;
-        [
-            0.25 * s,
-            (m[2][1] - m[1][2]) / s,
-            (m[0][2] - m[2][0]) / s,
-            (m[1][0] - m[0][1]) / s,
-        ]
-    } else if m[0][0] > m[1][1] && m[0][0] > m[2][2] {
-        let s = (1.0 + m[0][0] - m[1][1] - m[2][2]).sqrt() * 2.0;
-        [
-            (m[2][1] - m[1][2]) / s,
-            0.25 * s,
-            (m[0][1] + m[1][0]) / s,
-            (m[0][2] + m[2][0]) / s,
-        ]
-    } else if m[1][1] > m[2][2] {
-        let s = (1.0 + m[1][1] - m[0][0] - m[2][2]).sqrt() * 2.0;
-        [
-            (m[0][2] - m[2][0]) / s,
-            (m[0][1] + m[1][0]) / s,
-            0.25 * s,
-            (m[1][2] + m[2][1]) / s,
-        ]
-    } else {
-        let s = (1.0 + m[2][2] - m[0][0] - m[1][1]).sqrt() * 2.0;
-        [
-            (m[1][0] - m[0][1]) / s,
-            (m[0][2] + m[2][0]) / s,
-            (m[1][2] + m[2][1]) / s,
-            0.25 * s,
-        ]
-    };
-    let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
-    q.map(|v| v / n)
+    quat::from_axes(d1, d2, d3)
 }
 
 /// The starting state the strategy picks for this model's end conditions.

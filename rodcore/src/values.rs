@@ -3,19 +3,11 @@
 
 use crate::layout::NODE_UNKNOWNS;
 use crate::model::Model;
-
-fn qmul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
-    [
-        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
-    ]
-}
+use crate::quat;
 
 /// `Log(q ⊗ conj(qr))` in inertial axes (rad), `q` and `-q` alike.
 pub fn rotation_vector(q: [f64; 4], qr: [f64; 4]) -> [f64; 3] {
-    let p = qmul(q, [qr[0], -qr[1], -qr[2], -qr[3]]);
+    let p = quat::mul(q, [qr[0], -qr[1], -qr[2], -qr[3]]);
     let sign = if p[0] >= 0.0 { 1.0 } else { -1.0 };
     let u = [p[1], p[2], p[3]];
     let s = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
@@ -28,11 +20,7 @@ pub fn rotation_vector(q: [f64; 4], qr: [f64; 4]) -> [f64; 3] {
 
 /// `A(q) v`.
 pub fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
-    let r = qmul(
-        qmul(q, [0.0, v[0], v[1], v[2]]),
-        [q[0], -q[1], -q[2], -q[3]],
-    );
-    [r[1], r[2], r[3]]
+    quat::rotate(q, v)
 }
 
 /// Inertial internal moment at node `i`: `m = A(q) K (2 G(q) Q - w0)`.
@@ -41,7 +29,7 @@ pub fn moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> [f64; 3] {
     let q = [x[o + 3], x[o + 4], x[o + 5], x[o + 6]];
     let dq = [x[o + 7], x[o + 8], x[o + 9], x[o + 10]];
     // w = 2 vec(conj(q) ⊗ Q)
-    let p = qmul([q[0], -q[1], -q[2], -q[3]], dq);
+    let p = quat::mul([q[0], -q[1], -q[2], -q[3]], dq);
     let e = if i == 0 { 0 } else { i - 1 };
     let k = model
         .rod

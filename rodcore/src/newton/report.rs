@@ -113,6 +113,8 @@ pub enum SolveError {
     },
     /// The pattern could not be analysed.
     Analysis,
+    /// A start state of the wrong length was given.
+    StartLength { expected: usize, got: usize },
 }
 
 impl SolveError {
@@ -122,7 +124,7 @@ impl SolveError {
             | SolveError::Singular { report, .. }
             | SolveError::NonFinite { report, .. }
             | SolveError::Coordination { report, .. } => Some(report),
-            SolveError::Analysis => None,
+            SolveError::Analysis | SolveError::StartLength { .. } => None,
         }
     }
 }
@@ -148,6 +150,10 @@ impl std::fmt::Display for SolveError {
                 "coordination: both ends pinned, the end moments about the tangent are inconsistent (gauge torque {torque:.3e} N m does not vanish)"
             ),
             SolveError::Analysis => write!(f, "the Jacobian pattern could not be analysed"),
+            SolveError::StartLength { expected, got } => write!(
+                f,
+                "start state has {got} unknowns, the model has {expected}"
+            ),
         }
     }
 }

@@ -1,0 +1,98 @@
+//! Discretisation schemes: how an element relates the unknowns of its two nodes.
+//!
+//! Every scheme uses the same unknown layout and the same 14 element rows
+//! (`docs/discretisation.md`), so the end conditions, the assembly and the solver
+//! do not know which one runs. `Midpoint` is the paper's second-order box scheme
+//! and the default.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// A discretisation scheme, selected per scene by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub enum Scheme {
+    /// The paper's scheme: midpoint averages and central differences, order 2.
+    #[default]
+    Midpoint,
+}
+
+impl Scheme {
+    /// Every scheme, the default first.
+    pub const ALL: [Scheme; 1] = [Scheme::Midpoint];
+
+    /// The name used in scenes, on the command line and in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Midpoint => "midpoint",
+        }
+    }
+
+    /// The design order of accuracy in the element length.
+    pub fn order(self) -> u32 {
+        match self {
+            Scheme::Midpoint => 2,
+        }
+    }
+
+    /// One line on what the scheme is.
+    pub fn description(self) -> &'static str {
+        match self {
+            Scheme::Midpoint => {
+                "midpoint averages and central differences (the paper's box scheme), order 2"
+            }
+        }
+    }
+}
+
+impl fmt::Display for Scheme {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// An unknown scheme name.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownScheme(pub String);
+
+impl fmt::Display for UnknownScheme {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let names: Vec<&str> = Scheme::ALL.iter().map(|s| s.name()).collect();
+        write!(
+            f,
+            "unknown scheme \"{}\": expected one of {}",
+            self.0,
+            names.join(", ")
+        )
+    }
+}
+
+impl std::error::Error for UnknownScheme {}
+
+impl FromStr for Scheme {
+    type Err = UnknownScheme;
+
+    fn from_str(s: &str) -> Result<Scheme, UnknownScheme> {
+        Scheme::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| UnknownScheme(s.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip_and_default_first() {
+        assert_eq!(Scheme::ALL[0], Scheme::default());
+        for s in Scheme::ALL {
+            assert_eq!(s.name().parse::<Scheme>(), Ok(s));
+        }
+        let e = "rk4".parse::<Scheme>().unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("unknown scheme \"rk4\": expected one of midpoint")
+        );
+    }
+}

@@ -1,0 +1,171 @@
+//! Solving a model and reading the equilibrium off the solved state.
+//!
+//! [`solve`] is the entry point most callers want: the type's starting strategy
+//! (with its fallbacks), the load path, and a [`Solution`] that knows how to turn
+//! the raw unknowns into per-node results. A Newton run that does not converge is
+//! a [`SolveError`] carrying the full report, never a shape.
+
+use crate::assembly::System;
+use crate::effects::Effect;
+use crate::kernel::KernelSet;
+use crate::model::Model;
+use crate::newton::{Newton, Options, SolveError, SolveReport, Strategy};
+use crate::quat;
+use crate::start::{self, StartKind};
+use crate::values::EndValues;
+
+/// The equilibrium at one node, SI units. Internal force and moment are the
+/// action of the part beyond `s` on the part before `s` (`MODEL.md` section 2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeResult {
+    /// Arc length (m).
+    pub s: f64,
+    /// Position (m).
+    pub r: [f64; 3],
+    /// Unit attitude quaternion (w, x, y, z), body to inertial.
+    pub q: [f64; 4],
+    /// Internal force (N) and moment (N m), inertial axes.
+    pub force: [f64; 3],
+    pub moment: [f64; 3],
+    /// The same in body axes (d1, d2, d3).
+    pub force_body: [f64; 3],
+    pub moment_body: [f64; 3],
+    /// Curvature-twist `w`, body axes (1/m).
+    pub curvature: [f64; 3],
+}
+
+/// A converged equilibrium.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    pub model: Model,
+    /// The raw unknowns in the layout of `docs/discretisation.md`.
+    pub x: Vec<f64>,
+    pub report: SolveReport,
+    /// The start the solve began from (`None`: a state the caller gave).
+    pub start: Option<StartKind>,
+}
+
+impl Solution {
+    /// Per-node results, P0 first.
+    pub fn nodes(&self) -> Vec<NodeResult> {
+        let model = &self.model;
+        let layout = model.layout;
+        let s = model.rod.node_s();
+        let w0 = intrinsic_curvature(model);
+        (0..layout.nodes())
+            .map(|i| {
+                let o = layout.node_offset(i);
+                let x = &self.x[o..o + 14];
+                let qraw = [x[3], x[4], x[5], x[6]];
+                let q2: f64 = qraw.iter().map(|v| v * v).sum();
+                let q = quat::normalised(qraw);
+                let dq = [x[7], x[8], x[9], x[10]];
+                // w = 2 vec(conj(q) ⊗ Q) / |q|², exact for the unnormalised unknown.
+                let p = quat::mul(quat::conj(qraw), dq);
+                let w = [2.0 * p[1] / q2, 2.0 * p[2] / q2, 2.0 * p[3] / q2];
+                // The section of the element the node belongs to (P0 side first).
+                let e = i.min(layout.elements - 1);
+                let k = model.rod.section(e).as_array();
+                let moment_body = [
+                    k[0] * (w[0] - w0[0]),
+                    k[1] * (w[1] - w0[1]),
+                    k[2] * (w[2] - w0[2]),
+                ];
+                let force = [x[11], x[12], x[13]];
+                NodeResult {
+                    s: s[i],
+                    r: [x[0], x[1], x[2]],
+                    q,
+                    force,
+                    moment: quat::rotate(q, moment_body),
+                    force_body: quat::rotate_inverse(q, force),
+                    moment_body,
+                    curvature: w,
+                }
+            })
+            .collect()
+    }
+
+    /// End poses and the loads the supports apply (inertial axes).
+    pub fn end_values(&self) -> EndValues {
+        EndValues::of(&self.model, &self.x)
+    }
+
+    /// Whether the both-pinned roll gauge was closed with the extra torque unknown.
+    pub fn gauge(&self) -> bool {
+        self.model.layout.gauge
+    }
+}
+
+fn intrinsic_curvature(model: &Model) -> [f64; 3] {
+    model
+        .effects
+        .iter()
+        .find_map(|e| match e {
+            Effect::IntrinsicCurvature { curvature } => Some(*curvature),
+            _ => None,
+        })
+        .unwrap_or([0.0; 3])
+}
+
+/// Solves `model` with `set` from the type's starting strategy: the first choice,
+/// then its fallbacks, each along the load path (or directly, if
+/// `options.strategy` says so). The error returned is the first start's.
+pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solution, SolveError> {
+    let candidates = start::candidates(&model);
+    let mut system = System::new(model, set);
+    let mut newton = Newton::new(&mut system, options)?;
+    let mut first_error = None;
+    for (x0, kind) in candidates {
+        match newton.solve(&x0) {
+            Ok((x, report)) => {
+                return Ok(Solution {
+                    model: newton.system.model.clone(),
+                    x,
+                    report,
+                    start: Some(kind),
+                });
+            }
+            Err(e) => {
+                if first_error.is_none() {
+                    first_error = Some(e);
+                }
+            }
+        }
+    }
+    Err(first_error.unwrap_or(SolveError::Analysis))
+}
+
+/// Solves `model` from a state the caller gives (a warm start), with plain
+/// Newton at full load unless `options.strategy` asks for the load path.
+pub fn solve_from(
+    model: Model,
+    set: &dyn KernelSet,
+    options: Options,
+    start: &[f64],
+) -> Result<Solution, SolveError> {
+    let expected = model.layout.unknowns();
+    if start.len() != expected {
+        return Err(SolveError::StartLength {
+            expected,
+            got: start.len(),
+        });
+    }
+    let mut system = System::new(model, set);
+    let mut newton = Newton::new(&mut system, options)?;
+    let (x, report) = newton.solve(start)?;
+    Ok(Solution {
+        model: newton.system.model.clone(),
+        x,
+        report,
+        start: None,
+    })
+}
+
+/// Options for a warm start: plain Newton at full load.
+pub fn direct() -> Options {
+    Options {
+        strategy: Strategy::Direct,
+        ..Options::default()
+    }
+}
