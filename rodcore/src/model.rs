@@ -12,7 +12,7 @@ use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
 use crate::kernel::{ElementTerm, EndRow};
 use crate::layout::Layout;
 use crate::rod::Rod;
-use crate::scheme::Scheme;
+use crate::scheme::{Scheme, SchemeError};
 
 /// One element term applied on some elements, with `p(λ) = fixed + λ load`.
 #[derive(Clone, Debug)]
@@ -252,6 +252,20 @@ fn norm3(v: [f64; 3]) -> f64 {
 }
 
 impl Model {
+    /// Builds the model with the elements of `scheme`. Every scheme takes the
+    /// same end conditions; a scheme that does not implement one of the named
+    /// effects is an error that names both.
+    pub fn with_scheme(
+        rod: Rod,
+        ends: EndConditions,
+        effects: Vec<Effect>,
+        scheme: Scheme,
+    ) -> Result<Model, SchemeError> {
+        match scheme {
+            Scheme::Midpoint => Ok(Model::new(rod, ends, effects)),
+        }
+    }
+
     /// Builds the kernel instances for a rod, validated end conditions and effects.
     pub fn new(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Model {
         let n = rod.elements();

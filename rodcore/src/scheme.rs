@@ -68,6 +68,29 @@ impl fmt::Display for UnknownScheme {
 
 impl std::error::Error for UnknownScheme {}
 
+/// A scheme that cannot build the requested model.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SchemeError {
+    /// The scheme has no element for this effect.
+    UnsupportedEffect {
+        scheme: Scheme,
+        effect: &'static str,
+    },
+}
+
+impl fmt::Display for SchemeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SchemeError::UnsupportedEffect { scheme, effect } => write!(
+                f,
+                "scheme \"{scheme}\" does not implement the effect \"{effect}\"; use \"midpoint\""
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SchemeError {}
+
 impl FromStr for Scheme {
     type Err = UnknownScheme;
 
