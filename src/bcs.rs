@@ -7,6 +7,7 @@ use rodcore::assembly::System;
 use rodcore::effects::Effect;
 use rodcore::ends::{Combination, Condition, EndConditions, EndSpec, LoadFrame};
 use rodcore::kernel::KernelSet;
+use rodcore::layout::NODE_UNKNOWNS;
 use rodcore::model::Model;
 use rodcore::newton::{Newton, Options, Strategy};
 use rodcore::rod::{Rod, Section};
@@ -141,60 +142,33 @@ pub fn solve_one(
 ) -> Record {
     let (rod, effects, _, _) = setup(r.model.layout.elements);
     let model = Model::new(rod, conditions(r, comb), effects);
-    let mut sys = System::new(model, set);
-    let (starts, strategy) = if perturbed {
+    let start = if perturbed { "perturbed" } else { "strategy" };
+    let result = if perturbed {
+        let sys = System::new(model.clone(), set);
         let mut rng = crate::check::Rng::new(seed);
         let x0: Vec<f64> =
             r.x.iter()
                 .zip(&sys.col_scale)
                 .map(|(x, c)| x + 0.01 * rng.normal() * c)
                 .collect();
-        (vec![x0], Strategy::Direct)
+        let options = Options {
+            strategy: Strategy::Direct,
+            ..Options::default()
+        };
+        rodcore::solution::solve_from(model, set, options, &x0)
     } else {
-        (
-            rodcore::start::candidates(&sys.model)
-                .into_iter()
-                .map(|c| c.0)
-                .collect(),
-            Strategy::LoadPath,
-        )
+        rodcore::solution::solve(model, set, Options::default())
     };
-    let options = Options {
-        strategy,
-        ..Options::default()
-    };
-    let start = if perturbed { "perturbed" } else { "strategy" };
-    let mut newton = match Newton::new(&mut sys, options) {
-        Ok(n) => n,
-        Err(e) => {
-            return Record {
-                combination: *comb,
-                start,
-                converged: false,
-                returned: false,
-                iterations: 0,
-                distance: f64::NAN,
-                error: Some(e.to_string()),
-            };
-        }
-    };
-    let mut result = newton.solve(&starts[0]);
-    for x0 in &starts[1..] {
-        if result.is_ok() {
-            break;
-        }
-        result = newton.solve(x0);
-    }
     match result {
-        Ok((x, report)) => {
-            let d = distance(&newton.system.model, &x, &r.x);
-            let length = newton.system.model.rod.length();
+        Ok(sol) => {
+            let d = distance(&sol.model, &sol.x, &r.x);
+            let length = sol.model.rod.length();
             Record {
                 combination: *comb,
                 start,
                 converged: true,
                 returned: d < 1e-8 * length,
-                iterations: report.iterations.len(),
+                iterations: sol.report.iterations.len(),
                 distance: d,
                 error: None,
             }
@@ -220,4 +194,60 @@ pub fn check(set: &dyn KernelSet, elements: usize) -> Result<(Reference, Vec<Rec
         out.push(solve_one(set, &r, &comb, false, 0));
     }
     Ok((r, out))
+}
+
+/// The degree-of-freedom count of an assembled system, shown rather than
+/// asserted: the element equations leave `unknowns - rank` parameters free, two
+/// of which the quaternion closures (`|q| = 1`, `q · Q = 0` at P0) take, so the
+/// rest is what the 12 end conditions must fix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Dof {
+    pub unknowns: usize,
+    pub element_equations: usize,
+    /// Numerical rank of the element-equation Jacobian (singular values above
+    /// `1e-10` of the largest, columns scaled).
+    pub rank: usize,
+    pub closures: usize,
+    pub free_end_parameters: usize,
+    /// Smallest and largest singular value counted in the rank.
+    pub sigma_min: f64,
+    pub sigma_max: f64,
+}
+
+/// Counts the free parameters of the element equations at the reference state.
+pub fn degrees_of_freedom(set: &dyn KernelSet, r: &Reference) -> Dof {
+    let mut sys = System::new(r.model.clone(), set);
+    let n = sys.unknowns();
+    let mut res = vec![0.0; n];
+    let mut vals = vec![0.0; sys.nnz()];
+    sys.evaluate_raw(&r.x, 1.0, &mut res, Some(&mut vals));
+    let elements = sys.model.layout.elements;
+    let first = sys.element_rows(0).start;
+    let m = NODE_UNKNOWNS * elements;
+    let mut dense = nalgebra::DMatrix::<f64>::zeros(m, n);
+    for row in first..first + m {
+        let span = sys.row_ptr[row]..sys.row_ptr[row + 1];
+        for (&c, &v) in sys.col_idx[span.clone()].iter().zip(&vals[span]) {
+            dense[(row - first, c)] = v * sys.col_scale[c];
+        }
+    }
+    let sv = dense.singular_values();
+    let sigma_max = sv.iter().copied().fold(0.0, f64::max);
+    let kept: Vec<f64> = sv
+        .iter()
+        .copied()
+        .filter(|s| *s > 1e-10 * sigma_max)
+        .collect();
+    let rank = kept.len();
+    let sigma_min = kept.iter().copied().fold(f64::INFINITY, f64::min);
+    let closures = 2;
+    Dof {
+        unknowns: n,
+        element_equations: m,
+        rank,
+        closures,
+        free_end_parameters: n.saturating_sub(rank + closures),
+        sigma_min,
+        sigma_max,
+    }
 }

@@ -49,7 +49,8 @@ fn all_729_combinations() {
     );
     // The goal is 729 of 729 for both. Measured on this commit: every perturbed
     // start converges, 727 return (the other two converge to an equilibrium
-    // 0.14 m away); 520 strategy starts converge. These assertions guard that
+    // 0.14 m away); 660 strategy starts converge (520 before pseudo-arclength
+    // continuation and the boundary-condition homotopy). These assertions guard that
     // measured state against regressions; they are not the goal.
     assert!(
         perturbed.iter().all(|r| r.converged),
@@ -62,8 +63,19 @@ fn all_729_combinations() {
         not_returned.join("\n")
     );
     assert!(
-        not_converged.len() <= 729 - 520,
+        not_converged.len() <= 729 - 660,
         "{} strategy starts did not converge",
         not_converged.len()
     );
+}
+
+#[test]
+fn element_equations_leave_twelve_end_parameters() {
+    let r = spanrod::bcs::reference(&Generated, 12).expect("reference solves");
+    let dof = spanrod::bcs::degrees_of_freedom(&Generated, &r);
+    assert_eq!(dof.unknowns, 14 * 13);
+    assert_eq!(dof.element_equations, 14 * 12);
+    // Full row rank, measured: the element equations are independent.
+    assert_eq!(dof.rank, dof.element_equations);
+    assert_eq!(dof.free_end_parameters, 12);
 }

@@ -180,6 +180,18 @@ fn cantilever_under_weight_balances_globally() {
 /// from the exact continuum field, plain Newton at full load; returns the largest
 /// nodal distance to the exact helix.
 fn helix(radius: f64, th_deg: f64, n: usize, set: &dyn KernelSet) -> (f64, SolveReport) {
+    helix_from(radius, th_deg, n, set, true)
+}
+
+/// The helix, warm (from the exact field, plain Newton) or from the solver's own
+/// strategy along the load path.
+fn helix_from(
+    radius: f64,
+    th_deg: f64,
+    n: usize,
+    set: &dyn KernelSet,
+    warm: bool,
+) -> (f64, SolveReport) {
     let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
     let th = th_deg.to_radians();
     let om = th.sin() / radius;
@@ -249,9 +261,16 @@ fn helix(radius: f64, th_deg: f64, n: usize, set: &dyn KernelSet) -> (f64, Solve
         }
         x0[o + 13] = force;
     }
+    if !warm {
+        x0 = start::strategy(&model).0;
+    }
     let mut sys = System::new(model, set);
     let options = Options {
-        strategy: rodcore::newton::Strategy::Direct,
+        strategy: if warm {
+            rodcore::newton::Strategy::Direct
+        } else {
+            rodcore::newton::Strategy::LoadPath
+        },
         ..Options::default()
     };
     let mut newton = Newton::new(&mut sys, options).expect("analysis");
@@ -307,6 +326,21 @@ fn helix_converges_at_second_order() {
         assert!(
             (order - 2.0).abs() < 0.1,
             "helix ({r}, {th}): order {order} ({e1} -> {e2})"
+        );
+    }
+}
+
+#[test]
+#[ignore]
+fn print_helix_from_strategy() {
+    for (r, th) in [(2.0, 15.0), (3.0, 30.0), (4.0, 45.0), (5.0, 60.0)] {
+        let (e, rep) = helix_from(r, th, 40, &Generated, false);
+        println!(
+            "helix R {r} th {th}: distance {e:.4e} m, {} iterations, {} steps, arclength from {:?}, sign changes {:?}",
+            rep.iterations.len(),
+            rep.continuation_steps,
+            rep.arclength_from,
+            rep.sign_changes
         );
     }
 }

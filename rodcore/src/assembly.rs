@@ -56,6 +56,9 @@ pub struct System<'k> {
     /// Kernel evaluations per term, counted for tests that check an absent effect
     /// is never evaluated.
     pub evaluations: Vec<usize>,
+    /// Hold the distributed loads at full value and let `lambda` ramp only the
+    /// end rows (the boundary-condition homotopy of `solution::solve`).
+    pub hold_distributed_loads: bool,
 }
 
 impl<'k> System<'k> {
@@ -217,6 +220,7 @@ impl<'k> System<'k> {
             params: Vec::with_capacity(32),
             jac: vec![0.0; max_nnz],
             evaluations,
+            hold_distributed_loads: false,
         }
     }
 
@@ -256,7 +260,12 @@ impl<'k> System<'k> {
             self.evaluations[b] += count;
             for i in 0..count {
                 let e = self.model.blocks[b].elements[i];
-                self.model.element_params(b, i, lambda, &mut self.params);
+                let le = if self.hold_distributed_loads {
+                    1.0
+                } else {
+                    lambda
+                };
+                self.model.element_params(b, i, le, &mut self.params);
                 let o = layout.node_offset(e);
                 let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                     continue;

@@ -247,6 +247,33 @@ fn end_rows(
     rows
 }
 
+/// Whether the roll of the material frame about the tangent is a gauge: A = B
+/// in every section, `w0` along `e3` (or absent), no distributed moment, and no
+/// follower (body-axis) end load.
+pub fn roll_is_gauge(rod: &Rod, ends: &EndConditions, effects: &[Effect]) -> bool {
+    let isotropic = (0..rod.elements()).all(|e| {
+        let s = rod.section(e);
+        (s.a - s.b).abs() <= 1e-12 * s.a.abs().max(s.b.abs())
+    });
+    let effects_ok = effects.iter().all(|e| match e {
+        Effect::IntrinsicCurvature { curvature } => curvature[0] == 0.0 && curvature[1] == 0.0,
+        Effect::DistributedMoment { .. } => false,
+        _ => true,
+    });
+    let dead = |spec: &EndSpec| {
+        spec.conditions.iter().all(|c| {
+            !matches!(
+                c,
+                Condition::Load {
+                    frame: LoadFrame::Follower,
+                    ..
+                }
+            )
+        })
+    };
+    isotropic && effects_ok && dead(&ends.p0) && dead(&ends.pl)
+}
+
 fn norm3(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
@@ -397,7 +424,12 @@ impl Model {
                 }
             }
         }
-        let gauge = ends.gauge;
+        // Both ends pinned: the roll about the tangent is a gauge only when m . d3
+        // is a first integral (MODEL.md section 5); otherwise the rod is determined
+        // and the system is square without the extra unknown.
+        let gauge = ends.gauge && roll_is_gauge(&rod, &ends, &effects);
+        let mut ends = ends;
+        ends.gauge = gauge;
         let p0_rows = end_rows(&ends.p0, End::P0, &rod, w0, gauge);
         let pl_rows = end_rows(&ends.pl, End::PL, &rod, w0, gauge);
         // Load-aware scales (MODEL.md section 4).
@@ -445,6 +477,52 @@ impl Model {
             },
             scheme: Scheme::Midpoint,
         }
+    }
+
+    /// A rigid motion no condition or load restrains, if the end conditions and
+    /// effects leave one: with x, y, z displacements and only loads in the
+    /// rotation directions at both ends (pinned-pinned), the spin about the chord
+    /// is free unless a distributed or point load acts across the chord (a heavy
+    /// cable hangs) or an end moment acts (coordination then decides).
+    pub fn free_mode(&self) -> Option<&'static str> {
+        let (Some(a), Some(b)) = (
+            self.ends.p0.prescribed_position(),
+            self.ends.pl.prescribed_position(),
+        ) else {
+            return None;
+        };
+        let loads_only = |spec: &EndSpec| {
+            spec.conditions[3..]
+                .iter()
+                .all(|c| matches!(c, Condition::Load { .. }))
+        };
+        if !(loads_only(&self.ends.p0) && loads_only(&self.ends.pl)) {
+            return None;
+        }
+        let moments = [&self.ends.p0, &self.ends.pl].iter().any(|spec| {
+            spec.conditions[3..]
+                .iter()
+                .any(|c| matches!(c, Condition::Load { value, .. } if *value != 0.0))
+        });
+        let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let c = norm3(chord);
+        let across = |v: &[f64; 3]| {
+            if c == 0.0 {
+                return norm3(*v) > 0.0;
+            }
+            let d = (v[0] * chord[0] + v[1] * chord[1] + v[2] * chord[2]) / c;
+            let perp = (norm3(*v).powi(2) - d * d).max(0.0).sqrt();
+            perp > 1e-12 * norm3(*v)
+        };
+        let restrained = self.effects.iter().any(|e| match e {
+            Effect::Weight { per_length } => across(per_length),
+            Effect::PointForce { force, .. } => across(force),
+            Effect::Hydro(_) | Effect::DistributedMoment { .. } | Effect::PointMoment { .. } => {
+                true
+            }
+            Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => false,
+        });
+        (!restrained && !moments).then_some("rigid rotation about the chord through P0 and PL")
     }
 
     /// All end rows in equation order: P0 rows (closures and gauge last), then PL.

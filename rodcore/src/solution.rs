@@ -117,7 +117,10 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
     let mut newton = Newton::new(&mut system, options)?;
     let mut first_error = None;
     for (x0, kind) in candidates {
-        match newton.solve(&x0) {
+        match newton
+            .solve(&x0)
+            .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
+        {
             Ok((x, report)) => {
                 return Ok(Solution {
                     model: newton.system.model.clone(),
@@ -133,7 +136,39 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
             }
         }
     }
-    Err(first_error.unwrap_or(SolveError::Analysis))
+    // Last resort: a boundary-condition homotopy. Solve the cantilever grown from
+    // the strategy's end under the full distributed loads, then ramp the real end
+    // rows from their values on it to their targets with the loads held.
+    let end = start::anchor_end(&newton.system.model);
+    let layout = newton.system.model.layout;
+    if let Some(x1) = start::cantilever(&newton.system.model, end).and_then(|c| {
+        let x0 = start::stress_free(&c, end);
+        let mut sys = System::new(c, set);
+        let mut n1 = Newton::new(&mut sys, options).ok()?;
+        let (xc, _) = n1.solve(&x0).ok()?;
+        // The cantilever has no gauge unknown; the real model may (tau = 0).
+        let mut x1 = vec![0.0; layout.unknowns()];
+        let o = layout.node_offset(0);
+        x1[o..].copy_from_slice(&xc);
+        Some(x1)
+    }) {
+        newton.system.hold_distributed_loads = true;
+        let result = newton.solve(&x1);
+        newton.system.hold_distributed_loads = false;
+        let result = result.and_then(|(x, r)| check_free_mode(&mut newton, x, r));
+        if let Ok((x, report)) = result {
+            return Ok(Solution {
+                model: newton.system.model.clone(),
+                x,
+                report,
+                start: Some(StartKind::Homotopy),
+            });
+        }
+    }
+    Err(name_free_mode(
+        &newton.system.model,
+        first_error.unwrap_or(SolveError::Analysis),
+    ))
 }
 
 /// Solves `model` from a state the caller gives (a warm start), with plain
@@ -153,13 +188,104 @@ pub fn solve_from(
     }
     let mut system = System::new(model, set);
     let mut newton = Newton::new(&mut system, options)?;
-    let (x, report) = newton.solve(start)?;
+    let (x, report) = match newton
+        .solve(start)
+        .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
+    {
+        Ok(v) => v,
+        Err(e) => return Err(name_free_mode(&newton.system.model, e)),
+    };
     Ok(Solution {
         model: newton.system.model.clone(),
         x,
         report,
         start: None,
     })
+}
+
+/// A singular Jacobian where the model leaves a rigid motion free becomes the
+/// error that names it.
+fn name_free_mode(model: &Model, error: SolveError) -> SolveError {
+    match (error, model.free_mode()) {
+        (SolveError::Singular { lambda, report }, Some(mode)) => SolveError::FreeMode {
+            mode,
+            lambda,
+            report,
+        },
+        (e, _) => e,
+    }
+}
+
+/// A converged state of a model that leaves a rigid motion free is not an
+/// answer: the same motion of it is another equilibrium, so the Jacobian is
+/// singular there even when rounding hides it from the pivots. Verified by
+/// moving the solution along the mode and evaluating the residual again.
+fn check_free_mode(
+    newton: &mut Newton<'_, '_>,
+    x: Vec<f64>,
+    report: SolveReport,
+) -> Result<(Vec<f64>, SolveReport), SolveError> {
+    let model = &newton.system.model;
+    let Some(mode) = model.free_mode() else {
+        return Ok((x, report));
+    };
+    let (Some(a), Some(b)) = (
+        model.ends.p0.prescribed_position(),
+        model.ends.pl.prescribed_position(),
+    ) else {
+        return Ok((x, report));
+    };
+    let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let c = (chord[0] * chord[0] + chord[1] * chord[1] + chord[2] * chord[2]).sqrt();
+    if c == 0.0 {
+        return Ok((x, report));
+    }
+    let g = quat::axis_angle(chord.map(|v| v / c), 1e-2);
+    let layout = model.layout;
+    let mut moved = x.clone();
+    for i in 0..layout.nodes() {
+        let o = layout.node_offset(i);
+        let r = [x[o] - a[0], x[o + 1] - a[1], x[o + 2] - a[2]];
+        let r = quat::rotate(g, r);
+        let q = quat::mul(g, [x[o + 3], x[o + 4], x[o + 5], x[o + 6]]);
+        let dq = quat::mul(g, [x[o + 7], x[o + 8], x[o + 9], x[o + 10]]);
+        let n = quat::rotate(g, [x[o + 11], x[o + 12], x[o + 13]]);
+        for k in 0..3 {
+            moved[o + k] = r[k] + a[k];
+            moved[o + 11 + k] = n[k];
+        }
+        moved[o + 3..o + 7].copy_from_slice(&q);
+        moved[o + 7..o + 11].copy_from_slice(&dq);
+    }
+    // Solve again from the moved state: a restrained spin comes back, a free
+    // one stays where it was put (another equilibrium).
+    let shift = |y: &[f64]| {
+        (0..layout.nodes())
+            .map(|i| {
+                let o = layout.node_offset(i);
+                (0..3)
+                    .map(|k| (y[o + k] - x[o + k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .fold(0.0f64, f64::max)
+    };
+    let moved_by = shift(&moved);
+    let saved = newton.options;
+    newton.options.strategy = crate::newton::Strategy::Direct;
+    let again = newton.solve(&moved);
+    newton.options = saved;
+    if let Ok((y, _)) = again
+        && moved_by > 0.0
+        && shift(&y) > 0.5 * moved_by
+    {
+        return Err(SolveError::FreeMode {
+            mode,
+            lambda: 1.0,
+            report: Box::new(report),
+        });
+    }
+    Ok((x, report))
 }
 
 /// Options for a warm start: plain Newton at full load.

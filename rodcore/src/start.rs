@@ -23,6 +23,9 @@ pub enum StartKind {
     FromPL,
     /// Arc between the prescribed end positions.
     Arc,
+    /// The equilibrium of a cantilever grown from the strategy's end, then the
+    /// real end conditions ramped from its values (boundary-condition homotopy).
+    Homotopy,
 }
 
 /// The tangent `d3(q)`.
@@ -264,4 +267,51 @@ pub fn candidates(model: &Model) -> Vec<(Vec<f64>, StartKind)> {
         }
     }
     out
+}
+
+/// The cantilever a boundary-condition homotopy starts from: `end` clamped at its
+/// reference pose, the other end free, the same rod, effects and scheme. Its
+/// equilibrium under the full distributed loads is the start from which the real
+/// end rows are ramped (`solution::solve`).
+pub fn cantilever(model: &Model, end: End) -> Option<Model> {
+    use crate::ends::{EndConditions, LoadFrame};
+    let mut ends = model.ends.clone();
+    let (held, other) = match end {
+        End::P0 => (&mut ends.p0, End::PL),
+        End::PL => (&mut ends.pl, End::P0),
+    };
+    for d in 0..6 {
+        held.conditions[d] = if d < 3 {
+            let a = held.axes[d];
+            Condition::Displacement(
+                a[0] * held.position[0] + a[1] * held.position[1] + a[2] * held.position[2],
+            )
+        } else {
+            Condition::Displacement(0.0)
+        };
+    }
+    let free = match other {
+        End::P0 => &mut ends.p0,
+        End::PL => &mut ends.pl,
+    };
+    free.conditions = [Condition::Load {
+        value: 0.0,
+        frame: LoadFrame::Dead,
+    }; 6];
+    let ends = EndConditions {
+        p0: ends.p0,
+        pl: ends.pl,
+        gauge: false,
+    };
+    Model::with_scheme(model.rod.clone(), ends, model.effects.clone(), model.scheme).ok()
+}
+
+/// The end the strategy grows the rod from (the one with more displacements).
+pub fn anchor_end(model: &Model) -> End {
+    let count = |c: &[Condition; 6]| c.iter().filter(|c| c.restrains()).count();
+    if count(&model.ends.p0.conditions) >= count(&model.ends.pl.conditions) {
+        End::P0
+    } else {
+        End::PL
+    }
 }

@@ -42,6 +42,36 @@ pub fn run(args: &Args) -> ExitCode {
         println!("{:<6} {:>6}  {}", t.0, counted, t.familiar());
     }
     println!("{:<6} {:>6}", "total", total);
+    println!();
+    let reference = match spanrod::bcs::reference(&Generated, args.elements) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("spanrod bcs: the reference configuration did not solve: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    let dof = spanrod::bcs::degrees_of_freedom(&Generated, &reference);
+    println!(
+        "degrees of freedom, generic configuration ({} elements, L = 10 m, A = B = 100, C = 80 N m^2, weight, tip load):",
+        args.elements
+    );
+    println!("  unknowns                          {:>6}", dof.unknowns);
+    println!(
+        "  element equations                 {:>6}",
+        dof.element_equations
+    );
+    println!(
+        "  rank of their Jacobian            {:>6}  (singular values {:.3e} .. {:.3e}, cut at 1e-10 of the largest)",
+        dof.rank, dof.sigma_min, dof.sigma_max
+    );
+    println!(
+        "  quaternion closures at P0         {:>6}  (|q| = 1, q . Q = 0)",
+        dof.closures
+    );
+    println!(
+        "  free end parameters               {:>6}  (fixed by the 12 end conditions)",
+        dof.free_end_parameters
+    );
     if !args.check {
         return ExitCode::SUCCESS;
     }

@@ -34,6 +34,8 @@ pub enum StopReason {
     LineSearch,
     /// A NaN or infinity appeared in the residual.
     NonFinite,
+    /// The continuation path returned below zero load.
+    TurnedBack,
 }
 
 /// The record of one solve.
@@ -43,6 +45,10 @@ pub struct SolveReport {
     /// Converged load factors along the path, in order.
     pub path: Vec<f64>,
     pub rejected_steps: usize,
+    /// Continuation steps attempted (natural and arclength).
+    pub continuation_steps: usize,
+    /// Load factor at which the path switched to pseudo-arclength, if it did.
+    pub arclength_from: Option<f64>,
     pub factorizations: usize,
     pub sign_changes: Vec<SignChange>,
     pub stop: StopReason,
@@ -58,6 +64,8 @@ impl SolveReport {
             iterations: Vec::new(),
             path: Vec::new(),
             rejected_steps: 0,
+            continuation_steps: 0,
+            arclength_from: None,
             factorizations: 0,
             sign_changes: Vec::new(),
             stop: StopReason::MaxIterations,
@@ -111,6 +119,19 @@ pub enum SolveError {
         torque: f64,
         report: Box<SolveReport>,
     },
+    /// The Jacobian is singular because a rigid motion is not restrained: the
+    /// error names the free mode.
+    FreeMode {
+        mode: &'static str,
+        lambda: f64,
+        report: Box<SolveReport>,
+    },
+    /// Pseudo-arclength continuation followed the path around a fold and back
+    /// below zero load: from this start the path does not reach full load.
+    PathTurnedBack {
+        lambda: f64,
+        report: Box<SolveReport>,
+    },
     /// The pattern could not be analysed.
     Analysis,
     /// A start state of the wrong length was given.
@@ -123,7 +144,9 @@ impl SolveError {
             SolveError::NotConverged { report, .. }
             | SolveError::Singular { report, .. }
             | SolveError::NonFinite { report, .. }
-            | SolveError::Coordination { report, .. } => Some(report),
+            | SolveError::Coordination { report, .. }
+            | SolveError::FreeMode { report, .. }
+            | SolveError::PathTurnedBack { report, .. } => Some(report),
             SolveError::Analysis | SolveError::StartLength { .. } => None,
         }
     }
@@ -148,6 +171,14 @@ impl std::fmt::Display for SolveError {
             SolveError::Coordination { torque, .. } => write!(
                 f,
                 "coordination: both ends pinned, the end moments about the tangent are inconsistent (gauge torque {torque:.3e} N m does not vanish)"
+            ),
+            SolveError::FreeMode { mode, lambda, .. } => write!(
+                f,
+                "singular Jacobian at load fraction {lambda:.4}: free mode, {mode}; restrain it (a displacement in that direction) or load it"
+            ),
+            SolveError::PathTurnedBack { lambda, .. } => write!(
+                f,
+                "the load path turned back below zero load (load fraction {lambda:.4}) after a fold: from this start it does not reach full load"
             ),
             SolveError::Analysis => write!(f, "the Jacobian pattern could not be analysed"),
             SolveError::StartLength { expected, got } => write!(
