@@ -6,6 +6,9 @@
 //! The assembled values are the CSR of `J`, i.e. the CSC of `Jᵀ`; faer factors
 //! `Jᵀ` and the step solves with its transpose.
 
+/// Pivots below this fraction of the largest count as zero.
+pub const PIVOT_RTOL: f64 = 1e-14;
+
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::perm::PermRef;
 use faer::sparse::linalg::lu::simplicial::{self, SimplicialLu};
@@ -111,6 +114,7 @@ impl LinearSolver {
         let u = self.lu.u_factor_unsorted();
         let (cp, ri, val) = (u.col_ptr(), u.row_idx(), u.val());
         let mut sign = perm_sign(&self.row_perm) * self.col_perm_sign;
+        let (mut smallest, mut largest, mut at) = (f64::INFINITY, 0.0f64, 0);
         for j in 0..cp.len().saturating_sub(1) {
             let mut diag = 0.0;
             for k in cp[j]..cp[j + 1] {
@@ -121,9 +125,20 @@ impl LinearSolver {
             if diag == 0.0 || !diag.is_finite() {
                 return Err(LinearError::Singular { index: j });
             }
+            if diag.abs() < smallest {
+                smallest = diag.abs();
+                at = j;
+            }
+            largest = largest.max(diag.abs());
             if diag < 0.0 {
                 sign = -sign;
             }
+        }
+        // A pivot at rounding level relative to the largest: the matrix is
+        // singular in exact arithmetic (the system is scaled, so pivots are O(1)
+        // when it is not). Solving with it would return a step of noise.
+        if smallest <= PIVOT_RTOL * largest {
+            return Err(LinearError::Singular { index: at });
         }
         Ok(sign)
     }
