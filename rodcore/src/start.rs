@@ -23,6 +23,8 @@ pub enum StartKind {
     FromPL,
     /// Arc between the prescribed end positions.
     Arc,
+    /// Cubic Hermite curve between the prescribed end poses.
+    Hermite,
     /// The equilibrium of a cantilever grown from the strategy's end, then the
     /// real end conditions ramped from its values (boundary-condition homotopy).
     Homotopy,
@@ -249,8 +251,8 @@ pub fn strategy(model: &Model) -> (Vec<f64>, StartKind) {
 pub const NODE: usize = NODE_UNKNOWNS;
 
 /// Starting states in the order the strategy tries them: its first choice, then
-/// the stress-free shape from the other end, then an arc between the ends of the
-/// first choice's shape (a curved start where a straight one is singular).
+/// the stress-free shape from the other end, then (when both ends prescribe
+/// some position) the Hermite curve between the prescribed poses.
 pub fn candidates(model: &Model) -> Vec<(Vec<f64>, StartKind)> {
     let first = strategy(model);
     let mut out = vec![];
@@ -265,6 +267,20 @@ pub fn candidates(model: &Model) -> Vec<(Vec<f64>, StartKind)> {
             };
             out.push((stress_free(model, end), other));
         }
+    }
+    // Positions prescribed at both ends but not all three at both (the arc's
+    // case): a curve between the prescribed poses.
+    let prescribes = |c: &[Condition; 6]| {
+        c[..3]
+            .iter()
+            .any(|c| matches!(c, Condition::Displacement(_)))
+    };
+    if kind != StartKind::Arc
+        && prescribes(&model.ends.p0.conditions)
+        && prescribes(&model.ends.pl.conditions)
+        && let Some(x) = hermite(model)
+    {
+        out.push((x, StartKind::Hermite));
     }
     out
 }
@@ -314,4 +330,212 @@ pub fn anchor_end(model: &Model) -> End {
     } else {
         End::PL
     }
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The shortest rotation taking unit `a` to unit `b`.
+fn shortest(a: [f64; 3], b: [f64; 3]) -> [f64; 4] {
+    let c = dot(a, b);
+    let x = [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ];
+    if c < -1.0 + 1e-12 {
+        // Half turn about any axis perpendicular to a.
+        let p = if a[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let d = dot(p, a);
+        let axis = sub(p, a.map(|v| v * d));
+        let n = norm(axis);
+        return quat::axis_angle(axis.map(|v| v / n), std::f64::consts::PI);
+    }
+    quat::normalised([1.0 + c, x[0], x[1], x[2]])
+}
+
+/// The end's reference position with each prescribed translation component
+/// replaced by its target (components along the end's axes).
+fn target_position(model: &Model, end: End, from: [f64; 3]) -> [f64; 3] {
+    let spec = match end {
+        End::P0 => &model.ends.p0,
+        End::PL => &model.ends.pl,
+    };
+    let mut p = from;
+    for d in 0..3 {
+        if let Condition::Displacement(v) = spec.conditions[d] {
+            let a = spec.axes[d];
+            let cur = dot(a, p);
+            for k in 0..3 {
+                p[k] += (v - cur) * a[k];
+            }
+        }
+    }
+    p
+}
+
+/// A cubic Hermite curve between the end poses the conditions prescribe (the
+/// stress-free shape supplies what they leave open), with the end tangents of
+/// the reference attitudes, sagged along the net distributed load (or a fixed
+/// perpendicular) and rescaled so that its length is the rod's. Attitudes follow
+/// by parallel transport from P0's reference attitude. `None` when no such curve
+/// of length L exists (the ends farther apart than the rod is long).
+pub fn hermite(model: &Model) -> Option<Vec<f64>> {
+    let layout = model.layout;
+    let length = model.rod.length();
+    let base = stress_free(model, anchor_end(model));
+    let o_l = layout.node_offset(layout.elements);
+    let a = target_position(model, End::P0, {
+        let o = layout.node_offset(0);
+        [base[o], base[o + 1], base[o + 2]]
+    });
+    let b = target_position(model, End::PL, [base[o_l], base[o_l + 1], base[o_l + 2]]);
+    let t0 = tangent(model.ends.p0.attitude);
+    let t1 = tangent(model.ends.pl.attitude);
+    let mut sag = [0.0; 3];
+    for e in &model.effects {
+        if let Effect::Weight { per_length } = e {
+            for k in 0..3 {
+                sag[k] += per_length[k];
+            }
+        }
+    }
+    let chord = sub(b, a);
+    let c = norm(chord);
+    if c > length {
+        return None;
+    }
+    let u_chord = if c > 0.0 { chord.map(|v| v / c) } else { t0 };
+    let mut v = sub(sag, u_chord.map(|x| x * dot(sag, u_chord)));
+    if norm(v) < 1e-9 * (1.0 + norm(sag)) {
+        let pick = if u_chord[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        v = sub(pick, u_chord.map(|x| x * dot(pick, u_chord)));
+    }
+    let vn = norm(v);
+    let v = v.map(|x| x / vn);
+    let curve = |tl: f64, sigma: f64, u: f64| -> [f64; 3] {
+        let (h00, h10, h01, h11) = (
+            2.0 * u * u * u - 3.0 * u * u + 1.0,
+            u * u * u - 2.0 * u * u + u,
+            -2.0 * u * u * u + 3.0 * u * u,
+            u * u * u - u * u,
+        );
+        let bump = 4.0 * u * (1.0 - u) * sigma;
+        std::array::from_fn(|k| {
+            h00 * a[k] + h10 * tl * t0[k] + h01 * b[k] + h11 * tl * t1[k] + bump * v[k]
+        })
+    };
+    let samples = 2000;
+    let arc = |tl: f64, sigma: f64| -> f64 {
+        let mut s = 0.0;
+        let mut prev = curve(tl, sigma, 0.0);
+        for i in 1..=samples {
+            let p = curve(tl, sigma, i as f64 / samples as f64);
+            s += norm(sub(p, prev));
+            prev = p;
+        }
+        s
+    };
+    // Tangent scale: the chord (at least a tenth of L); then the sag that makes
+    // the length L, or a shorter tangent scale when even no sag is too long.
+    let mut tl = c.max(0.1 * length);
+    let sigma;
+    if arc(tl, 0.0) > length {
+        let (mut lo, mut hi) = (0.0, tl);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if arc(mid, 0.0) > length {
+                hi = mid
+            } else {
+                lo = mid
+            }
+        }
+        tl = lo;
+        sigma = 0.0;
+        if (arc(tl, 0.0) - length).abs() > 1e-6 * length {
+            return None;
+        }
+    } else {
+        let (mut lo, mut hi) = (0.0, length);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if arc(tl, mid) < length {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        sigma = 0.5 * (lo + hi);
+    }
+    // Arc-length table, then nodes at the rod's s values.
+    let mut table = Vec::with_capacity(samples + 1);
+    let mut s_acc = 0.0;
+    let mut prev = curve(tl, sigma, 0.0);
+    table.push((0.0, 0.0));
+    for i in 1..=samples {
+        let u = i as f64 / samples as f64;
+        let p = curve(tl, sigma, u);
+        s_acc += norm(sub(p, prev));
+        prev = p;
+        table.push((s_acc, u));
+    }
+    let scale = length / s_acc;
+    let u_at = |s: f64| -> f64 {
+        let target = s / scale;
+        let j = table
+            .partition_point(|(si, _)| *si < target)
+            .clamp(1, samples);
+        let (s0, u0) = table[j - 1];
+        let (s1, u1) = table[j];
+        if s1 > s0 {
+            u0 + (target - s0) / (s1 - s0) * (u1 - u0)
+        } else {
+            u1
+        }
+    };
+    let s = model.rod.node_s();
+    let du = 1e-6;
+    let mut x = vec![0.0; layout.unknowns()];
+    let mut q = model.ends.p0.attitude;
+    let mut d_prev = tangent(q);
+    let mut qs = Vec::with_capacity(s.len());
+    let mut rs = Vec::with_capacity(s.len());
+    for &si in &s {
+        let u = u_at(si).clamp(0.0, 1.0);
+        let (ua, ub) = ((u - du).max(0.0), (u + du).min(1.0));
+        let d = sub(curve(tl, sigma, ub), curve(tl, sigma, ua));
+        let dn = norm(d);
+        let d3 = if dn > 0.0 { d.map(|v| v / dn) } else { d_prev };
+        q = quat::normalised(quat::mul(shortest(d_prev, d3), q));
+        d_prev = d3;
+        qs.push(q);
+        rs.push(curve(tl, sigma, u));
+    }
+    for i in 0..s.len() {
+        let (j0, j1) = (i.saturating_sub(1), (i + 1).min(s.len() - 1));
+        let ds = s[j1] - s[j0];
+        let mut dq: [f64; 4] = std::array::from_fn(|k| (qs[j1][k] - qs[j0][k]) / ds);
+        let along: f64 = (0..4).map(|k| dq[k] * qs[i][k]).sum();
+        for k in 0..4 {
+            dq[k] -= along * qs[i][k];
+        }
+        let o = layout.node_offset(i);
+        x[o..o + 3].copy_from_slice(&rs[i]);
+        x[o + 3..o + 7].copy_from_slice(&qs[i]);
+        x[o + 7..o + 11].copy_from_slice(&dq);
+    }
+    Some(x)
 }

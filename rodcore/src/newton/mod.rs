@@ -300,7 +300,7 @@ impl<'s, 'k> Newton<'s, 'k> {
         let mut dl = self.options.initial_step;
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
-        let max_steps = 2000;
+        let max_steps = 400;
         let mut steps = 0;
         while lambda < 1.0 {
             steps += 1;
