@@ -51,8 +51,8 @@ fn all_729_combinations() {
     // start converges, 727 return (the other two converge to an equilibrium
     // 0.14 m away); 675 strategy starts converge (520 before pseudo-arclength
     // continuation, the boundary-condition homotopy and the Hermite start). These
-    // assertions guard that
-    // measured state against regressions; they are not the goal.
+    // assertions guard that measured state against regressions; they are not the
+    // goal.
     assert!(
         perturbed.iter().all(|r| r.converged),
         "a perturbed start failed to converge"
