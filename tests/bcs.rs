@@ -49,7 +49,7 @@ fn all_729_combinations() {
     );
     // The goal is 729 of 729 for both. Measured on this commit: every perturbed
     // start converges, 727 return (the other two converge to an equilibrium
-    // 0.14 m away); 675 strategy starts converge (520 before pseudo-arclength
+    // 0.14 m away); 715 strategy starts converge (520 before pseudo-arclength
     // continuation, the boundary-condition homotopy and the Hermite start). These
     // assertions guard that measured state against regressions; they are not the
     // goal.
@@ -64,7 +64,7 @@ fn all_729_combinations() {
         not_returned.join("\n")
     );
     assert!(
-        not_converged.len() <= 729 - 675,
+        not_converged.len() <= 729 - 715,
         "{} strategy starts did not converge",
         not_converged.len()
     );

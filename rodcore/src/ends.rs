@@ -24,6 +24,13 @@ impl End {
             End::PL => "pl",
         }
     }
+    /// The opposite end.
+    pub fn other(self) -> End {
+        match self {
+            End::P0 => End::PL,
+            End::PL => End::P0,
+        }
+    }
     /// `-1` at P0, `+1` at PL: `side * n` is the force the support applies.
     pub fn side(self) -> f64 {
         match self {

@@ -139,19 +139,22 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
     // Last resort: a boundary-condition homotopy. Solve the cantilever grown from
     // the strategy's end under the full distributed loads, then ramp the real end
     // rows from their values on it to their targets with the loads held.
-    let end = start::anchor_end(&newton.system.model);
+    let first = start::anchor_end(&newton.system.model);
     let layout = newton.system.model.layout;
-    if let Some(x1) = start::cantilever(&newton.system.model, end).and_then(|c| {
-        let x0 = start::stress_free(&c, end);
-        let mut sys = System::new(c, set);
-        let mut n1 = Newton::new(&mut sys, options).ok()?;
-        let (xc, _) = n1.solve(&x0).ok()?;
-        // The cantilever has no gauge unknown; the real model may (tau = 0).
-        let mut x1 = vec![0.0; layout.unknowns()];
-        let o = layout.node_offset(0);
-        x1[o..].copy_from_slice(&xc);
-        Some(x1)
-    }) {
+    for end in [first, first.other()] {
+        let Some(x1) = start::cantilever(&newton.system.model, end).and_then(|c| {
+            let x0 = start::stress_free(&c, end);
+            let mut sys = System::new(c, set);
+            let mut n1 = Newton::new(&mut sys, options).ok()?;
+            let (xc, _) = n1.solve(&x0).ok()?;
+            // The cantilever has no gauge unknown; the real model may (tau = 0).
+            let mut x1 = vec![0.0; layout.unknowns()];
+            let o = layout.node_offset(0);
+            x1[o..].copy_from_slice(&xc);
+            Some(x1)
+        }) else {
+            continue;
+        };
         newton.system.hold_distributed_loads = true;
         let result = newton.solve(&x1);
         newton.system.hold_distributed_loads = false;
