@@ -53,3 +53,5 @@ pub use rodcore::solution::{NodeResult, Solution};
 pub fn solve(model: rodcore::model::Model) -> Result<Solution, SolveError> {
     rodcore::solution::solve(model, &kernels::Generated, Options::default())
 }
+pub mod output;
+pub mod scene;

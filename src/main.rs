@@ -21,6 +21,10 @@ enum Command {
     Kernels(cli::kernels::Args),
     /// The 7 end-condition types and their 729 combinations; `--check` solves them all.
     Bcs(cli::bcs::Args),
+    /// Solve a scene file: summary, and JSON / CSV / VTK / SVG plots.
+    Solve(cli::solve::Args),
+    /// Solve a scene over a grid of one or two parameters.
+    Sweep(cli::sweep::Args),
 }
 
 fn main() -> ExitCode {
@@ -28,5 +32,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Kernels(args) => cli::kernels::run(&args),
         Command::Bcs(args) => cli::bcs::run(&args),
+        Command::Solve(args) => cli::solve::run(&args),
+        Command::Sweep(args) => cli::sweep::run(&args),
     }
 }

@@ -90,4 +90,10 @@ pub enum Effect {
     PointMoment { node: usize, moment: [f64; 3] },
     /// Current and waves (Morison).
     Hydro(Hydro),
+    /// A dead load per length that varies by element (N/m, inertial, one vector
+    /// per element): the buoyed weight of a string built from segments.
+    WeightProfile { per_length: Vec<[f64; 3]> },
+    /// Current and waves with a hydrodynamic diameter per element (m): a string
+    /// whose segments differ in outer diameter. `hydro.diameter` is unused.
+    HydroProfile { hydro: Hydro, diameters: Vec<f64> },
 }

@@ -395,6 +395,57 @@ impl Model {
                         load,
                     });
                 }
+                Effect::WeightProfile { per_length } => {
+                    let mut largest = [0.0f64; 3];
+                    for w in per_length {
+                        if norm3(*w) > norm3(largest) {
+                            largest = *w;
+                        }
+                    }
+                    for i in 0..3 {
+                        distributed[i] += largest[i];
+                    }
+                    let (fixed, load) = per_element(&|e| {
+                        let w = per_length.get(e).copied().unwrap_or([0.0; 3]);
+                        (
+                            vec![rod.element_length(e), 0.0, 0.0, 0.0],
+                            vec![0.0, w[0], w[1], w[2]],
+                        )
+                    });
+                    blocks.push(TermBlock {
+                        term: ElementTerm::Weight,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
+                Effect::HydroProfile { hydro: h, diameters } => {
+                    let term = match (h.has_current(), h.has_waves()) {
+                        (true, true) => ElementTerm::Hydro,
+                        (false, true) => ElementTerm::HydroWave,
+                        _ => ElementTerm::HydroCurrent,
+                    };
+                    let diameter = diameters.iter().copied().fold(0.0, f64::max);
+                    let v = h.current_surface.abs().max(h.current_mudline.abs())
+                        + std::f64::consts::PI * h.wave_height / h.wave_period;
+                    hydro_force =
+                        hydro_force.max(0.5 * h.rho * h.drag_coefficient * diameter * v * v);
+                    let (fixed, load) = per_element(&|e| {
+                        let mut fixed = h.params(rod.element_length(e));
+                        // Parameter 4 is the hydrodynamic diameter.
+                        fixed[4] = diameters.get(e).copied().unwrap_or(h.diameter);
+                        let mut load = vec![0.0; fixed.len()];
+                        load[1] = fixed[1];
+                        fixed[1] = 0.0;
+                        (fixed, load)
+                    });
+                    blocks.push(TermBlock {
+                        term,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
             }
         }
         let gauge = ends.gauge;

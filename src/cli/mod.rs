@@ -2,3 +2,5 @@
 
 pub mod bcs;
 pub mod kernels;
+pub mod solve;
+pub mod sweep;

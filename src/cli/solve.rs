@@ -1,0 +1,194 @@
+//! `spanrod solve SCENE`: a summary table, and per-node results as JSON, CSV,
+//! VTK and SVG plots. Everything is rendered before anything is written, and
+//! every file goes through a temporary file and a rename: an error leaves no
+//! output behind.
+
+use rodcore::newton::Options;
+use spanrod::kernels::Generated;
+use spanrod::output::{self, table::Results};
+use spanrod::scene::Scene;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The scene file (TOML, docs/scene.md).
+    scene: PathBuf,
+    /// Per-node results as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Per-node results as CSV.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// The deformed rod as a VTK polyline with point data.
+    #[arg(long)]
+    vtk: Option<PathBuf>,
+    /// A directory for SVG plots (shape, forces, moments, stress).
+    #[arg(long)]
+    plots: Option<PathBuf>,
+}
+
+fn fail(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("spanrod solve: {msg}");
+    ExitCode::FAILURE
+}
+
+fn v3(v: [f64; 3]) -> String {
+    format!("[{:>12.5e}, {:>12.5e}, {:>12.5e}]", v[0], v[1], v[2])
+}
+
+pub fn run(args: &Args) -> ExitCode {
+    let text = match std::fs::read_to_string(&args.scene) {
+        Ok(t) => t,
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
+    };
+    let scene = match Scene::from_toml_str(&text) {
+        Ok(s) => s,
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
+    };
+    let model = match scene.model() {
+        Ok(m) => m,
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
+    };
+    let t0 = Instant::now();
+    let solution = match rodcore::solution::solve(model, &Generated, Options::default()) {
+        Ok(s) => s,
+        Err(e) => {
+            let history = e.report().map(|r| r.history()).unwrap_or_default();
+            return fail(format!(
+                "{}: {e}\nresidual history (scaled):\n{history}",
+                args.scene.display()
+            ));
+        }
+    };
+    let seconds = t0.elapsed().as_secs_f64();
+    let nodes = solution.nodes();
+    let stresses = scene.stresses(&nodes);
+    let results = Results {
+        nodes: &nodes,
+        stresses: stresses.as_deref(),
+        report: &solution.report,
+        seconds,
+        ends: solution.end_values(),
+        pressures: scene.fluids.is_some(),
+    };
+    // Render everything first.
+    let title = args
+        .scene
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut files: Vec<(PathBuf, String)> = vec![];
+    if let Some(p) = &args.json {
+        files.push((p.clone(), output::json::render(&results)));
+    }
+    if let Some(p) = &args.csv {
+        files.push((p.clone(), output::csv::render(&results)));
+    }
+    if let Some(p) = &args.vtk {
+        files.push((p.clone(), output::vtk::render(&results)));
+    }
+    if let Some(dir) = &args.plots {
+        match output::plot::solve_plots(&results, &title) {
+            Ok(plots) => {
+                if let Err(e) = std::fs::create_dir_all(dir) {
+                    return fail(format!("{}: {e}", dir.display()));
+                }
+                for (name, svg) in plots {
+                    files.push((dir.join(name), svg));
+                }
+            }
+            Err(e) => return fail(e),
+        }
+    }
+
+    let r = &solution.report;
+    println!("scene      {}", args.scene.display());
+    println!(
+        "rod        {} elements, L = {} m, scheme {}, effects: {}",
+        scene.rod.elements(),
+        scene.rod.length(),
+        scene.scheme,
+        if scene.effects.is_empty() {
+            "none".to_string()
+        } else {
+            model_effects(&scene)
+        }
+    );
+    println!(
+        "converged  yes: {} Newton iterations over {} load steps ({} rejected), scaled residual {:.3e}, {:.4} s",
+        r.iterations.len(),
+        r.path.len(),
+        r.rejected_steps,
+        r.residual,
+        seconds
+    );
+    if !r.sign_changes.is_empty() {
+        println!(
+            "warning    det J changed sign {} time(s) along the load path: a fold or bifurcation was crossed",
+            r.sign_changes.len()
+        );
+    }
+    let e = results.ends;
+    println!("reactions  (loads the supports apply to the rod, inertial axes)");
+    println!("           P0 force (N)    {}", v3(e.force[0]));
+    println!("           P0 moment (N m) {}", v3(e.moment[0]));
+    println!("           PL force (N)    {}", v3(e.force[1]));
+    println!("           PL moment (N m) {}", v3(e.moment[1]));
+    println!("ends       P0 at {} m", v3(e.position[0]));
+    println!("           PL at {} m", v3(e.position[1]));
+    if let Some((i, v)) = results.max_mises() {
+        println!(
+            "stress     max mises {:.3} MPa at s = {:.3} m (Eq. 39 corrected, true wall tension); at P0 {:.3} MPa",
+            v / 1e6,
+            nodes[i].s,
+            stresses.as_ref().map(|s| s[0].mises).unwrap_or(f64::NAN) / 1e6
+        );
+        if results.pressures
+            && let Some((j, t)) = results.max_mises_triaxial()
+        {
+            println!(
+                "           max mises_triaxial {:.3} MPa at s = {:.3} m (Lame hoop and radial stresses)",
+                t / 1e6,
+                nodes[j].s
+            );
+        }
+    } else {
+        let (i, m) = nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| (i, output::table::norm(n.moment)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((0, 0.0));
+        println!(
+            "moment     max |m| {:.5e} N m at s = {:.3} m (no pipe section: no stresses)",
+            m, nodes[i].s
+        );
+    }
+    for (path, body) in &files {
+        if let Err(e) = output::write_atomic(path, body.as_bytes()) {
+            return fail(format!("{}: {e}", path.display()));
+        }
+        println!("wrote      {}", path.display());
+    }
+    ExitCode::SUCCESS
+}
+
+fn model_effects(scene: &Scene) -> String {
+    use rodcore::effects::Effect as E;
+    scene
+        .effects
+        .iter()
+        .map(|e| match e {
+            E::Weight { .. } | E::WeightProfile { .. } => "weight",
+            E::IntrinsicCurvature { .. } => "intrinsic_curvature",
+            E::Extensible { .. } => "extensible",
+            E::DistributedMoment { .. } => "distributed_moment",
+            E::PointForce { .. } => "point_force",
+            E::PointMoment { .. } => "point_moment",
+            E::Hydro(_) | E::HydroProfile { .. } => "hydro",
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}

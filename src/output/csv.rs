@@ -1,0 +1,40 @@
+//! The per-node CSV file: one row per node, SI units (`docs/scene.md`).
+
+use super::table::Results;
+use std::fmt::Write;
+
+pub fn render(r: &Results) -> String {
+    let mut out = String::new();
+    let mut head = vec![
+        "s", "x", "y", "z", "qw", "qx", "qy", "qz", "fx", "fy", "fz", "mx", "my", "mz",
+        "fx_body", "fy_body", "fz_body", "mx_body", "my_body", "mz_body", "curvature_1",
+        "curvature_2", "curvature_3",
+    ];
+    if r.stresses.is_some() {
+        head.extend(["effective_tension", "true_tension", "mises"]);
+        if r.pressures {
+            head.push("mises_triaxial");
+        }
+    }
+    out.push_str(&head.join(","));
+    out.push('\n');
+    for (i, n) in r.nodes.iter().enumerate() {
+        let mut row: Vec<f64> = vec![n.s];
+        row.extend(n.r);
+        row.extend(n.q);
+        row.extend(n.force);
+        row.extend(n.moment);
+        row.extend(n.force_body);
+        row.extend(n.moment_body);
+        row.extend(n.curvature);
+        if let Some(st) = r.stresses {
+            row.extend([st[i].effective_tension, st[i].true_tension, st[i].mises]);
+            if r.pressures {
+                row.push(st[i].mises_triaxial.unwrap_or(f64::NAN));
+            }
+        }
+        let cells: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
+        let _ = writeln!(out, "{}", cells.join(","));
+    }
+    out
+}

@@ -1,0 +1,54 @@
+//! The JSON result file: `converged`, `iterations`, `residual`, `seconds` and a
+//! `nodes` array (`docs/scene.md` lists the keys and their units).
+
+use super::table::Results;
+use serde_json::{Value, json};
+
+pub fn render(r: &Results) -> String {
+    let nodes: Vec<Value> = r
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            let mut o = json!({
+                "s": n.s,
+                "r": n.r,
+                "q": n.q,
+                "force": n.force,
+                "moment": n.moment,
+                "force_body": n.force_body,
+                "moment_body": n.moment_body,
+                "curvature": n.curvature,
+            });
+            if let (Some(st), Some(map)) = (r.stresses, o.as_object_mut()) {
+                let s = st[i];
+                map.insert("effective_tension".into(), json!(s.effective_tension));
+                map.insert("true_tension".into(), json!(s.true_tension));
+                map.insert("mises".into(), json!(s.mises));
+                if r.pressures
+                    && let Some(t) = s.mises_triaxial
+                {
+                    map.insert("mises_triaxial".into(), json!(t));
+                }
+            }
+            o
+        })
+        .collect();
+    let e = r.ends;
+    let doc = json!({
+        "units": "SI: m, N, N m, rad, Pa, s",
+        "converged": true,
+        "iterations": r.iterations(),
+        "residual": r.report.residual,
+        "seconds": r.seconds,
+        "load_steps": r.report.path.len(),
+        "reactions": {
+            "p0": { "force": e.force[0], "moment": e.moment[0] },
+            "pl": { "force": e.force[1], "moment": e.moment[1] },
+        },
+        "nodes": nodes,
+    });
+    let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
+    s.push('\n');
+    s
+}

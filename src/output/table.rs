@@ -1,0 +1,47 @@
+//! The per-node results of one solve, with stresses for pipes, as every writer
+//! sees them.
+
+use crate::scene::section::Stress;
+use rodcore::newton::SolveReport;
+use rodcore::solution::NodeResult;
+use rodcore::values::EndValues;
+
+/// Everything a writer needs from one converged solve.
+pub struct Results<'a> {
+    pub nodes: &'a [NodeResult],
+    pub stresses: Option<&'a [Stress]>,
+    pub report: &'a SolveReport,
+    /// Wall time of the solve itself (s): parsing and output excluded.
+    pub seconds: f64,
+    pub ends: EndValues,
+    /// Whether pressures were given (then `mises_triaxial` is written).
+    pub pressures: bool,
+}
+
+impl Results<'_> {
+    /// Newton iterations in all (every load step).
+    pub fn iterations(&self) -> usize {
+        self.report.iterations.len()
+    }
+
+    /// The node of largest `mises` and its value (Pa).
+    pub fn max_mises(&self) -> Option<(usize, f64)> {
+        let st = self.stresses?;
+        st.iter()
+            .enumerate()
+            .map(|(i, s)| (i, s.mises))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+
+    pub fn max_mises_triaxial(&self) -> Option<(usize, f64)> {
+        let st = self.stresses?;
+        st.iter()
+            .enumerate()
+            .filter_map(|(i, s)| s.mises_triaxial.map(|v| (i, v)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}
+
+pub fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}

@@ -1,0 +1,258 @@
+//! The sea state of a `hydro` effect turned into the Morison kernel's
+//! parameters (`MODEL.md` section 6): the dispersion relation, the linear
+//! current profile, the wave direction at angle `direction` to the current, and
+//! the phase of largest load.
+
+use super::error::{SceneError, show};
+use super::read::Table;
+use super::section::Fluids;
+use rodcore::effects::Hydro;
+use std::f64::consts::{PI, TAU};
+
+/// How the wavenumber follows from the period.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dispersion {
+    /// `ω² = g k tanh(k h)`.
+    Full,
+    /// The paper's deep-water wavelength `l = g T² / 2π`.
+    Deep,
+}
+
+/// The phase of the wave at the horizontal origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Phase {
+    /// The phase (deg) of the largest horizontal load on a vertical cylinder at
+    /// the still water line above the origin.
+    Max,
+    Degrees(f64),
+}
+
+/// A sea state as the scene gives it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeaState {
+    pub water_depth: f64,
+    pub current_surface: f64,
+    pub current_mudline: f64,
+    /// Unit horizontal direction of the current.
+    pub current_direction: [f64; 2],
+    pub wave_height: f64,
+    pub wave_period: f64,
+    /// Angle of the wave direction to the current, about +Z (deg).
+    pub direction: f64,
+    pub phase: Phase,
+    pub drag_coefficient: f64,
+    pub inertia_coefficient: f64,
+    /// Hydrodynamic diameter (m); `None`: the pipe's outer diameter.
+    pub diameter: Option<f64>,
+    pub dispersion: Dispersion,
+}
+
+pub const KEYS: [&str; 13] = [
+    "kind",
+    "water_depth",
+    "current_surface",
+    "current_mudline",
+    "current_direction",
+    "wave_height",
+    "wave_period",
+    "direction",
+    "phase",
+    "drag_coefficient",
+    "inertia_coefficient",
+    "diameter",
+    "dispersion",
+];
+
+impl SeaState {
+    pub fn read(t: &Table) -> Result<SeaState, SceneError> {
+        t.allow(&KEYS)?;
+        let water_depth = t.required_positive("water_depth", "m")?;
+        let current_surface = t.real("current_surface")?.unwrap_or(0.0);
+        let current_mudline = t.real("current_mudline")?.unwrap_or(current_surface);
+        let current_direction = match t.array::<3>("current_direction")? {
+            None => [1.0, 0.0],
+            Some(c) => {
+                let n = c[0].hypot(c[1]);
+                if c[2] != 0.0 || n == 0.0 {
+                    return Err(SceneError::new(
+                        t.path("current_direction"),
+                        format!(
+                            "[{}, {}, {}] must be a nonzero horizontal vector (z component 0)",
+                            show(c[0]),
+                            show(c[1]),
+                            show(c[2])
+                        ),
+                    ));
+                }
+                [c[0] / n, c[1] / n]
+            }
+        };
+        let wave_height = t.non_negative("wave_height", "m")?.unwrap_or(0.0);
+        let wave_period = match t.positive("wave_period", "s")? {
+            Some(p) => p,
+            None if wave_height > 0.0 => {
+                return Err(SceneError::new(
+                    t.path("wave_period"),
+                    "missing: waves (wave_height > 0) need a wave_period (s)",
+                ));
+            }
+            None => 1.0,
+        };
+        let direction = t.real("direction")?.unwrap_or(0.0);
+        let phase = match t.value("phase") {
+            None => Phase::Max,
+            Some(toml::Value::String(s)) if s == "max" => Phase::Max,
+            Some(toml::Value::String(s)) => {
+                return Err(SceneError::new(
+                    t.path("phase"),
+                    format!("\"{s}\" is not a phase: give a number (deg) or \"max\""),
+                ));
+            }
+            Some(v) => Phase::Degrees(super::read::number(&t.path("phase"), v)?),
+        };
+        let drag_coefficient = t.non_negative("drag_coefficient", "-")?.unwrap_or(1.2);
+        let inertia_coefficient = t.non_negative("inertia_coefficient", "-")?.unwrap_or(2.0);
+        let diameter = t.positive("diameter", "m")?;
+        let dispersion = match t.string("dispersion")? {
+            None | Some("full") => Dispersion::Full,
+            Some("deep") => Dispersion::Deep,
+            Some(other) => {
+                return Err(SceneError::new(
+                    t.path("dispersion"),
+                    format!("\"{other}\" is not a dispersion relation: expected full or deep"),
+                ));
+            }
+        };
+        Ok(SeaState {
+            water_depth,
+            current_surface,
+            current_mudline,
+            current_direction,
+            wave_height,
+            wave_period,
+            direction,
+            phase,
+            drag_coefficient,
+            inertia_coefficient,
+            diameter,
+            dispersion,
+        })
+    }
+
+    /// Wavenumber (1/m).
+    pub fn wavenumber(&self, g: f64) -> f64 {
+        let omega = TAU / self.wave_period;
+        let deep = omega * omega / g;
+        match self.dispersion {
+            Dispersion::Deep => deep,
+            Dispersion::Full => dispersion(omega, g, self.water_depth),
+        }
+    }
+
+    /// Unit horizontal wave direction: the current's turned by `direction`.
+    pub fn wave_direction(&self) -> [f64; 2] {
+        let (s, c) = self.direction.to_radians().sin_cos();
+        let [cx, cy] = self.current_direction;
+        [c * cx - s * cy, s * cx + c * cy]
+    }
+
+    /// The kernel parameters for hydrodynamic diameter `diameter`.
+    pub fn hydro(&self, fluids: &Fluids, diameter: f64) -> Hydro {
+        let k = self.wavenumber(fluids.g);
+        let wave_direction = self.wave_direction();
+        let phase = match self.phase {
+            Phase::Degrees(p) => p.to_radians(),
+            Phase::Max => self.phase_of_max(fluids, diameter),
+        };
+        Hydro {
+            rho: fluids.sea_density,
+            drag_coefficient: self.drag_coefficient,
+            inertia_coefficient: self.inertia_coefficient,
+            diameter,
+            current_surface: self.current_surface,
+            current_mudline: self.current_mudline,
+            current_direction: [self.current_direction[0], self.current_direction[1], 0.0],
+            depth: self.water_depth,
+            still_water_z: fluids.still_water_z,
+            wave_height: self.wave_height,
+            wave_period: self.wave_period,
+            wavenumber: k,
+            wave_direction,
+            phase,
+        }
+    }
+
+    /// The horizontal Morison load per length (N/m) on a vertical cylinder at
+    /// the still water line above the origin, at wave phase `chi` (rad).
+    pub fn surface_load(&self, fluids: &Fluids, diameter: f64, chi: f64) -> f64 {
+        let omega = TAU / self.wave_period;
+        let uw = 0.5 * omega * self.wave_height;
+        let aw = 0.5 * omega * omega * self.wave_height;
+        let b = self.wave_direction();
+        let c = self.current_direction;
+        let u = [
+            self.current_surface * c[0] + uw * chi.cos() * b[0],
+            self.current_surface * c[1] + uw * chi.cos() * b[1],
+        ];
+        let a = [aw * chi.sin() * b[0], aw * chi.sin() * b[1]];
+        let speed = u[0].hypot(u[1]);
+        let rho = fluids.sea_density;
+        let drag = 0.5 * rho * self.drag_coefficient * diameter * speed;
+        let inertia = rho * self.inertia_coefficient * PI * diameter * diameter / 4.0;
+        (drag * u[0] + inertia * a[0]).hypot(drag * u[1] + inertia * a[1])
+    }
+
+    /// The phase offset (rad) whose surface load above the origin is largest, on a
+    /// grid of 0.1 deg (ties: the smallest phase).
+    pub fn phase_of_max(&self, fluids: &Fluids, diameter: f64) -> f64 {
+        if self.wave_height == 0.0 {
+            return 0.0;
+        }
+        let mut best = (f64::NEG_INFINITY, 0.0);
+        for i in 0..3600 {
+            let chi = (i as f64 * 0.1).to_radians();
+            let f = self.surface_load(fluids, diameter, chi);
+            if f > best.0 + 1e-12 * f.abs() {
+                best = (f, chi);
+            }
+        }
+        best.1
+    }
+}
+
+/// Solves `ω² = g k tanh(k h)` for `k` by Newton from the deep-water value.
+pub fn dispersion(omega: f64, g: f64, depth: f64) -> f64 {
+    let mut k = (omega * omega / g).max(omega / (g * depth).sqrt());
+    for _ in 0..100 {
+        let t = (k * depth).tanh();
+        let f = g * k * t - omega * omega;
+        let df = g * t + g * k * depth * (1.0 - t * t);
+        let step = f / df;
+        k -= step;
+        if step.abs() <= 1e-15 * k {
+            break;
+        }
+    }
+    k
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dispersion_limits() {
+        let g = 9.81;
+        let omega = TAU / 10.0;
+        // Deep water: k -> ω²/g.
+        let k = dispersion(omega, g, 5000.0);
+        assert!((k - omega * omega / g).abs() < 1e-12 * k);
+        // Shallow water: k -> ω / sqrt(g h).
+        let k = dispersion(omega, g, 1.0);
+        assert!((k - omega / (g * 1.0f64).sqrt()).abs() < 0.01 * k);
+        // The relation itself.
+        let h = 40.0;
+        let k = dispersion(omega, g, h);
+        assert!((g * k * (k * h).tanh() - omega * omega).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,654 @@
+//! Scene files: a rod, its ends and the effects that act on it, in TOML
+//! (`docs/scene.md`). [`Scene::from_toml_str`] checks every key and value and
+//! builds the rod, the end conditions and exactly the effects the scene names;
+//! [`Scene::model`] turns them into a [`Model`].
+//!
+//! ```
+//! let scene = spanrod::scene::Scene::from_toml_str(r#"
+//!     [rod]
+//!     length = 10.0
+//!     elements = 20
+//!     [section]
+//!     bending_stiffness = 100.0
+//!     torsional_stiffness = 80.0
+//!     [ends.p0]
+//!     preset = "clamped"
+//!     [ends.pl]
+//!     preset = "free"
+//!     x = { force = 0.01 }
+//! "#)?;
+//! let solution = spanrod::solve(scene.model()?)?;
+//! let tip = solution.nodes().last().unwrap().r;
+//! assert!((tip[0] - 0.01 * 1000.0 / 300.0).abs() < 1e-3 * tip[0]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod error;
+pub mod hydro;
+pub mod mesh;
+pub mod path;
+pub mod read;
+pub mod section;
+
+pub use error::SceneError;
+
+use error::show;
+use hydro::SeaState;
+use read::Table;
+use rodcore::effects::Effect;
+use rodcore::ends::{
+    Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset, UNIT_TOLERANCE,
+    resolve,
+};
+use rodcore::error::EndConditionError;
+use rodcore::model::Model;
+use rodcore::rod::Rod;
+use rodcore::scheme::Scheme;
+use rodcore::solution::NodeResult;
+use section::{Fluids, Pipe, SectionInput, Stress};
+
+/// A checked scene, ready to build a model.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The parsed file, kept so that `spanrod sweep` can override numbers in it.
+    pub source: toml::Value,
+    pub rod: Rod,
+    pub scheme: Scheme,
+    pub ends: EndConditions,
+    pub effects: Vec<Effect>,
+    /// The section input of every element (pipes give stresses).
+    pub sections: Vec<SectionInput>,
+    /// The water in and around the rod, when the scene has any.
+    pub fluids: Option<Fluids>,
+    /// The sea state of the hydro effect, when there is one.
+    pub sea: Option<SeaState>,
+}
+
+const ROOT_KEYS: [&str; 6] = ["rod", "section", "segments", "ends", "effects", "fluids"];
+const ROD_KEYS: [&str; 7] = [
+    "length",
+    "elements",
+    "element_length",
+    "end_element_length",
+    "growth",
+    "graded_toward",
+    "scheme",
+];
+
+impl Scene {
+    /// Parses and checks a scene.
+    pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            SceneError::new("", format!("not valid TOML: {}", e.message()))
+        })?;
+        Scene::from_value(toml::Value::Table(table))
+    }
+
+    /// Checks a scene given as a TOML value (a table).
+    pub fn from_value(source: toml::Value) -> Result<Scene, SceneError> {
+        let toml::Value::Table(root_table) = &source else {
+            return Err(SceneError::new("", "a scene must be a TOML table"));
+        };
+        let root = Table::root(root_table);
+        root.allow(&ROOT_KEYS)?;
+        let fluids_table = root.table("fluids")?;
+        let mut fluids = fluids_table.as_ref().map(Fluids::read).transpose()?;
+
+        // Rod, sections and segments.
+        let rod_t = root
+            .table("rod")?
+            .ok_or_else(|| SceneError::new("rod", "missing table [rod]"))?;
+        rod_t.allow(&ROD_KEYS)?;
+        let segments = root.tables("segments")?;
+        let section_t = root.table("section")?;
+        let mut pieces: Vec<(f64, SectionInput)> = vec![];
+        let length = match (section_t, segments.is_empty()) {
+            (Some(_), false) => {
+                return Err(SceneError::new(
+                    "segments",
+                    "give either [section] (one section) or [[segments]], not both",
+                ));
+            }
+            (None, true) => {
+                return Err(SceneError::new(
+                    "section",
+                    "missing: give a [section] table or [[segments]]",
+                ));
+            }
+            (Some(s), true) => {
+                let length = rod_t.required_positive("length", "m")?;
+                pieces.push((length, section::read(&s)?));
+                length
+            }
+            (None, false) => {
+                for seg in &segments {
+                    seg.allow(&["length", "section"])?;
+                    let l = seg.required_positive("length", "m")?;
+                    let s = seg.table("section")?.ok_or_else(|| {
+                        SceneError::new(seg.path("section"), "missing: a segment needs a section")
+                    })?;
+                    pieces.push((l, section::read(&s)?));
+                }
+                let total: f64 = pieces.iter().map(|p| p.0).sum();
+                if let Some(l) = rod_t.positive("length", "m")?
+                    && (l - total).abs() > 1e-9 * total
+                {
+                    return Err(SceneError::new(
+                        "rod.length",
+                        format!(
+                            "{} m differs from the sum of the segment lengths, {} m",
+                            show(l),
+                            show(total)
+                        ),
+                    ));
+                }
+                total
+            }
+        };
+        let mesh = mesh::Mesh::read(&rod_t, length)?;
+        let mut boundaries = vec![];
+        let mut acc = 0.0;
+        for (l, _) in &pieces[..pieces.len() - 1] {
+            acc += l;
+            boundaries.push(acc);
+        }
+        let lengths = mesh.lengths(length, &boundaries);
+        // The segment of each element, by its midpoint.
+        let mut sections = Vec::with_capacity(lengths.len());
+        let mut s = 0.0;
+        for h in &lengths {
+            let mid = s + 0.5 * h;
+            s += h;
+            let i = boundaries.iter().filter(|&&b| b < mid).count();
+            sections.push(pieces[i].1);
+        }
+        let rod = Rod::new(lengths, sections.iter().map(|s| s.section()).collect())
+            .map_err(|e| SceneError::new("rod", e.to_string()))?;
+        let scheme = match rod_t.string("scheme")? {
+            None => Scheme::default(),
+            Some(name) => name
+                .parse::<Scheme>()
+                .map_err(|e| SceneError::new("rod.scheme", e.to_string()))?,
+        };
+
+        // Effects.
+        let effect_tables = root.tables("effects")?;
+        let mut sea = None;
+        if effect_tables
+            .iter()
+            .any(|t| matches!(t.value("kind"), Some(toml::Value::String(k)) if k == "hydro"))
+            && fluids.is_none()
+        {
+            // A sea state implies sea water around the rod.
+            fluids = Some(Fluids::default());
+        }
+        let mut effects = vec![];
+        let mut extensible = false;
+        let mut seen: Vec<(String, String)> = vec![];
+        for t in &effect_tables {
+            let kind = t.string("kind")?.ok_or_else(|| {
+                SceneError::new(
+                    t.path("kind"),
+                    "missing: every effect needs a kind (weight, intrinsic_curvature, hydro, \
+                     extensible, distributed_moment, point_force, point_moment)",
+                )
+            })?;
+            if matches!(kind, "intrinsic_curvature" | "hydro" | "extensible")
+                && let Some((first, _)) = seen.iter().find(|(_, k)| k == kind)
+            {
+                return Err(SceneError::new(
+                    t.key.clone(),
+                    format!("a second {kind} effect (the first is {first}); give it once"),
+                ));
+            }
+            seen.push((t.key.clone(), kind.to_string()));
+            let effect = match kind {
+                "weight" => {
+                    t.allow(&["kind", "per_length"])?;
+                    match t.array::<3>("per_length")? {
+                        Some(w) => Effect::Weight { per_length: w },
+                        None => {
+                            let fl = fluids.unwrap_or(Fluids {
+                                sea_density: 0.0,
+                                internal_density: 0.0,
+                                ..Fluids::default()
+                            });
+                            let mut per_length = vec![];
+                            for sec in &sections {
+                                let Some(p) = sec.pipe() else {
+                                    return Err(SceneError::new(
+                                        t.path("per_length"),
+                                        "missing: required unless every section is a pipe \
+                                         (then the buoyed weight is used)",
+                                    ));
+                                };
+                                per_length.push([0.0, 0.0, -p.buoyed_weight(&fl)]);
+                            }
+                            if per_length.iter().all(|w| *w == per_length[0]) {
+                                Effect::Weight {
+                                    per_length: per_length[0],
+                                }
+                            } else {
+                                Effect::WeightProfile { per_length }
+                            }
+                        }
+                    }
+                }
+                "intrinsic_curvature" => {
+                    t.allow(&["kind", "curvature"])?;
+                    let curvature = t.array::<3>("curvature")?.ok_or_else(|| {
+                        SceneError::new(t.path("curvature"), "missing (3 numbers, 1/m)")
+                    })?;
+                    Effect::IntrinsicCurvature { curvature }
+                }
+                "hydro" => {
+                    let state = SeaState::read(t)?;
+                    let fl = fluids.unwrap_or_default();
+                    let diameters: Vec<f64> = match state.diameter {
+                        Some(d) => vec![d; sections.len()],
+                        None => sections
+                            .iter()
+                            .map(|s| s.pipe().map(|p| p.outer_diameter))
+                            .collect::<Option<Vec<f64>>>()
+                            .ok_or_else(|| {
+                                SceneError::new(
+                                    t.path("diameter"),
+                                    "missing: required unless every section is a pipe (then \
+                                     its outer diameter is used)",
+                                )
+                            })?,
+                    };
+                    sea = Some(state);
+                    let hydro = state.hydro(&fl, diameters[0]);
+                    if diameters.iter().all(|d| *d == diameters[0]) {
+                        Effect::Hydro(hydro)
+                    } else {
+                        Effect::HydroProfile { hydro, diameters }
+                    }
+                }
+                "extensible" => {
+                    t.allow(&["kind", "axial_stiffness"])?;
+                    extensible = true;
+                    let axial_stiffness = match t.positive("axial_stiffness", "N")? {
+                        Some(v) => v,
+                        None => {
+                            let ea: Option<Vec<f64>> = sections
+                                .iter()
+                                .map(|s| s.pipe().map(|p| p.axial_stiffness()))
+                                .collect();
+                            match ea {
+                                Some(v) if v.iter().all(|x| *x == v[0]) => v[0],
+                                _ => {
+                                    return Err(SceneError::new(
+                                        t.path("axial_stiffness"),
+                                        "missing: required unless the rod is one pipe (then E S \
+                                         is used)",
+                                    ));
+                                }
+                            }
+                        }
+                    };
+                    Effect::Extensible { axial_stiffness }
+                }
+                "distributed_moment" => {
+                    t.allow(&["kind", "per_length", "frame"])?;
+                    let per_length = t.array::<3>("per_length")?.ok_or_else(|| {
+                        SceneError::new(t.path("per_length"), "missing (3 numbers, N m/m)")
+                    })?;
+                    Effect::DistributedMoment {
+                        per_length,
+                        frame: load_frame(t)?,
+                    }
+                }
+                "point_force" | "point_moment" => {
+                    let what = if kind == "point_force" {
+                        "force"
+                    } else {
+                        "moment"
+                    };
+                    t.allow(&["kind", "s", what])?;
+                    let s = t.required("s", "m")?;
+                    let node_s = rod.node_s();
+                    if !(s > 0.0 && s < length) {
+                        return Err(SceneError::new(
+                            t.path("s"),
+                            format!(
+                                "{} must lie strictly inside the rod, in (0, {}) m (end loads \
+                                 belong in [ends])",
+                                show(s),
+                                show(length)
+                            ),
+                        ));
+                    }
+                    let node = (1..node_s.len() - 1)
+                        .min_by(|&a, &b| (node_s[a] - s).abs().total_cmp(&(node_s[b] - s).abs()))
+                        .ok_or_else(|| {
+                            SceneError::new(
+                                t.path("s"),
+                                "the rod has a single element and so no interior node",
+                            )
+                        })?;
+                    let v = t.array::<3>(what)?.ok_or_else(|| {
+                        SceneError::new(t.path(what), "missing (3 numbers, inertial axes)")
+                    })?;
+                    if kind == "point_force" {
+                        Effect::PointForce { node, force: v }
+                    } else {
+                        Effect::PointMoment { node, moment: v }
+                    }
+                }
+                other => {
+                    return Err(SceneError::new(
+                        t.path("kind"),
+                        format!(
+                            "unknown effect \"{other}\" (expected weight, intrinsic_curvature, \
+                             hydro, extensible, distributed_moment, point_force or point_moment)"
+                        ),
+                    ));
+                }
+            };
+            effects.push(effect);
+        }
+
+        // Ends.
+        let ends_t = root
+            .table("ends")?
+            .ok_or_else(|| SceneError::new("ends", "missing tables [ends.p0] and [ends.pl]"))?;
+        ends_t.allow(&["p0", "pl"])?;
+        let mut inputs = vec![];
+        for end in [End::P0, End::PL] {
+            let t = ends_t.table(end.name())?.ok_or_else(|| {
+                SceneError::new(ends_t.path(end.name()), "missing end table")
+            })?;
+            inputs.push(read_end(&t)?);
+        }
+        let ends = resolve(&inputs[0], &inputs[1], !extensible, length).map_err(end_error)?;
+        Ok(Scene {
+            source,
+            rod,
+            scheme,
+            ends,
+            effects,
+            sections,
+            fluids,
+            sea,
+        })
+    }
+
+    /// The model of the scene, with its scheme's elements.
+    pub fn model(&self) -> Result<Model, SceneError> {
+        Model::with_scheme(
+            self.rod.clone(),
+            self.ends.clone(),
+            self.effects.clone(),
+            self.scheme,
+        )
+        .map_err(|e| SceneError::new("rod.scheme", e.to_string()))
+    }
+
+    /// Whether every element is a pipe (stresses are defined).
+    pub fn is_pipe(&self) -> bool {
+        self.sections.iter().all(|s| s.pipe().is_some())
+    }
+
+    /// The pipe of the element node `i` belongs to (P0 side first).
+    pub fn node_pipe(&self, i: usize) -> Option<Pipe> {
+        self.sections[i.min(self.sections.len() - 1)].pipe()
+    }
+
+    /// Stresses at every node, for pipes.
+    pub fn stresses(&self, nodes: &[NodeResult]) -> Option<Vec<Stress>> {
+        if !self.is_pipe() {
+            return None;
+        }
+        nodes
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                let pipe = self.node_pipe(i)?;
+                let pressures = self.fluids.map(|f| f.pressures(n.r[2]));
+                Some(section::stress(&pipe, n.force_body, n.moment_body, pressures))
+            })
+            .collect()
+    }
+}
+
+fn load_frame(t: &Table) -> Result<LoadFrame, SceneError> {
+    match t.string("frame")? {
+        None | Some("dead") | Some("inertial") => Ok(LoadFrame::Dead),
+        Some("body") => Ok(LoadFrame::Follower),
+        Some(other) => Err(SceneError::new(
+            t.path("frame"),
+            format!("\"{other}\" is not a load frame: expected inertial (dead, the default) or body"),
+        )),
+    }
+}
+
+/// The scene key an end-condition error points at, and its message.
+fn end_error(e: EndConditionError) -> SceneError {
+    use EndConditionError as E;
+    let key = match &e {
+        E::Exclusion { end, direction, .. }
+        | E::Incomplete { end, direction }
+        | E::NonFinite {
+            end,
+            direction: Some(direction),
+            ..
+        } => format!("ends.{end}.{direction}"),
+        E::NegativeStiffness { end, direction, .. } => {
+            format!("ends.{end}.{direction}.stiffness")
+        }
+        E::NotUnit { end, .. } => format!("ends.{end}.attitude"),
+        E::BadAxis { end, .. } => format!("ends.{end}.axis"),
+        E::NonFinite { end, .. } => format!("ends.{end}"),
+        E::Necessity { .. } | E::Unreachable { .. } => "ends".to_string(),
+        E::BadLength { .. } => "rod.length".to_string(),
+    };
+    SceneError::new(key, e.to_string())
+}
+
+const END_KEYS: [&str; 14] = [
+    "preset", "axis", "torque", "position", "attitude", "tangent", "roll", "axes", "x", "y", "z",
+    "rx", "ry", "rz",
+];
+
+fn read_end(t: &Table) -> Result<EndInput, SceneError> {
+    t.allow(&END_KEYS)?;
+    let position = t.array::<3>("position")?.unwrap_or([0.0; 3]);
+    let attitude = match (t.array::<4>("attitude")?, t.array::<3>("tangent")?) {
+        (Some(_), Some(_)) => {
+            return Err(SceneError::new(
+                t.path("tangent"),
+                "give attitude or tangent (with roll), not both",
+            ));
+        }
+        (Some(q), None) => {
+            if t.has("roll") {
+                return Err(SceneError::new(
+                    t.path("roll"),
+                    "roll goes with tangent, not with attitude",
+                ));
+            }
+            let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if norm == 0.0 || (norm - 1.0).abs() > UNIT_TOLERANCE {
+                return Err(SceneError::new(
+                    t.path("attitude"),
+                    format!(
+                        "norm {} is not 1: a unit quaternion (w, x, y, z) within 1e-6 is required",
+                        show(norm)
+                    ),
+                ));
+            }
+            q.map(|v| v / norm)
+        }
+        (None, Some(tangent)) => {
+            let roll = t.real("roll")?.unwrap_or(0.0);
+            rodcore::quat::from_tangent_roll(tangent, roll).ok_or_else(|| {
+                SceneError::new(t.path("tangent"), "must be a nonzero vector")
+            })?
+        }
+        (None, None) => {
+            if t.has("roll") {
+                return Err(SceneError::new(
+                    t.path("roll"),
+                    "roll goes with tangent, which is missing",
+                ));
+            }
+            [1.0, 0.0, 0.0, 0.0]
+        }
+    };
+    let axis_or = |what: &str| -> Result<[f64; 3], SceneError> {
+        t.array::<3>("axis")?.ok_or_else(|| {
+            SceneError::new(
+                t.path("axis"),
+                format!("missing: the {what} preset needs an axis (3 numbers)"),
+            )
+        })
+    };
+    let preset = match t.string("preset")? {
+        None => None,
+        Some("clamped") => Some(Preset::Clamped),
+        Some("free") => Some(Preset::Free),
+        Some("pinned") => Some(Preset::Pinned),
+        Some("hinge") => Some(Preset::Hinge {
+            axis: axis_or("hinge")?,
+        }),
+        Some("sliding_sleeve") => Some(Preset::SlidingSleeve {
+            axis: axis_or("sliding_sleeve")?,
+        }),
+        Some("swivel") => Some(Preset::Swivel {
+            axis: axis_or("swivel")?,
+            torque: t.real("torque")?.unwrap_or(0.0),
+        }),
+        Some(other) => {
+            return Err(SceneError::new(
+                t.path("preset"),
+                format!(
+                    "unknown preset \"{other}\" (expected clamped, free, pinned, hinge, \
+                     sliding_sleeve or swivel)"
+                ),
+            ));
+        }
+    };
+    for (k, needs) in [("axis", "hinge, sliding_sleeve or swivel"), ("torque", "swivel")] {
+        let ok = match (k, &preset) {
+            ("axis", Some(p)) => p.axis().is_some(),
+            ("torque", Some(Preset::Swivel { .. })) => true,
+            _ => false,
+        };
+        if t.has(k) && !ok {
+            return Err(SceneError::new(
+                t.path(k),
+                format!("only meaningful with the {needs} preset"),
+            ));
+        }
+    }
+    let mut input = EndInput::new(position, attitude, preset);
+    if let Some(v) = t.value("axes") {
+        let key = t.path("axes");
+        let rows = match v {
+            toml::Value::Array(rows) if rows.len() == 3 => rows,
+            _ => {
+                return Err(SceneError::new(
+                    key,
+                    "expected three rows of three numbers (the end frame's axes)",
+                ));
+            }
+        };
+        let mut frame = [[0.0; 3]; 3];
+        for (i, row) in rows.iter().enumerate() {
+            let toml::Value::Array(items) = row else {
+                return Err(SceneError::new(
+                    format!("{key}.{i}"),
+                    format!("expected 3 numbers, found {}", read::kind(row)),
+                ));
+            };
+            if items.len() != 3 {
+                return Err(SceneError::new(
+                    format!("{key}.{i}"),
+                    format!("expected 3 numbers, found {}", items.len()),
+                ));
+            }
+            for (j, item) in items.iter().enumerate() {
+                frame[i][j] = read::number(&format!("{key}.{i}.{j}"), item)?;
+            }
+        }
+        input.frame = Some(frame);
+    }
+    for d in Direction::ALL {
+        if let Some(e) = t.table(d.name())? {
+            input = input.with(d, read_entry(&e, d)?);
+        }
+    }
+    Ok(input)
+}
+
+/// One direction's entry: exactly one quantity that belongs to the direction.
+fn read_entry(t: &Table, d: Direction) -> Result<Condition, SceneError> {
+    t.allow(&[
+        "position",
+        "rotation",
+        "force",
+        "moment",
+        "frame",
+        "stiffness",
+        "rest",
+    ])?;
+    let (disp, load, kinds) = if d.is_rotation() {
+        ("rotation", "moment", "rx, ry, rz take rotation, moment or stiffness")
+    } else {
+        ("position", "force", "x, y, z take position, force or stiffness")
+    };
+    for wrong in ["position", "rotation", "force", "moment"] {
+        if wrong != disp && wrong != load && t.has(wrong) {
+            return Err(SceneError::new(
+                t.path(wrong),
+                format!("a {wrong} does not belong to direction {d} ({kinds})"),
+            ));
+        }
+    }
+    let given: Vec<&str> = [disp, load, "stiffness"]
+        .into_iter()
+        .filter(|k| t.has(k))
+        .collect();
+    if given.len() != 1 {
+        return Err(SceneError::new(
+            t.key.clone(),
+            format!(
+                "exactly one quantity per direction is allowed ({kinds}); {} given",
+                if given.is_empty() {
+                    "none".to_string()
+                } else {
+                    given.join(" and ")
+                }
+            ),
+        ));
+    }
+    if t.has("frame") && given[0] != load {
+        return Err(SceneError::new(
+            t.path("frame"),
+            format!("only meaningful with a {load}"),
+        ));
+    }
+    if t.has("rest") && given[0] != "stiffness" {
+        return Err(SceneError::new(
+            t.path("rest"),
+            "only meaningful with a stiffness",
+        ));
+    }
+    let k = given[0];
+    Ok(if k == disp {
+        Condition::Displacement(t.required(k, "m or rad")?)
+    } else if k == load {
+        Condition::Load {
+            value: t.required(k, "N or N m")?,
+            frame: load_frame(t)?,
+        }
+    } else {
+        let stiffness = t.required_positive("stiffness", "N/m or N m/rad")?;
+        Condition::Spring {
+            stiffness,
+            rest: t.real("rest")?.unwrap_or(0.0),
+        }
+    })
+}

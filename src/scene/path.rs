@@ -1,0 +1,98 @@
+//! Dotted key paths into a scene (`ends.p0.position.0`, `effects.1.direction`):
+//! how `spanrod sweep` overrides one number of a scene.
+
+use super::error::{SceneError, show};
+use super::read::kind;
+use toml::Value;
+
+/// Sets the number at `path` in `scene` to `v`. Tables and arrays on the way
+/// must exist; the last key may be new in an existing table (a default being
+/// overridden). An integer entry stays an integer when `v` is integral.
+pub fn set(scene: &mut Value, path: &str, v: f64) -> Result<(), SceneError> {
+    let parts: Vec<&str> = path.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(SceneError::new(
+            path,
+            "not a key path (expected dotted names and indices, e.g. ends.p0.position.0)",
+        ));
+    }
+    let mut here = scene;
+    let mut walked = String::new();
+    for (i, part) in parts.iter().enumerate() {
+        let last = i + 1 == parts.len();
+        if !walked.is_empty() {
+            walked.push('.');
+        }
+        walked.push_str(part);
+        here = match here {
+            Value::Table(t) => {
+                if last && !t.contains_key(*part) {
+                    t.insert((*part).to_string(), Value::Float(v));
+                    return Ok(());
+                }
+                t.get_mut(*part).ok_or_else(|| {
+                    SceneError::new(walked.clone(), "no such key in the scene")
+                })?
+            }
+            Value::Array(items) => {
+                let len = items.len();
+                let index: usize = part.parse().map_err(|_| {
+                    SceneError::new(
+                        walked.clone(),
+                        format!("\"{part}\" is not an index into an array of {len}"),
+                    )
+                })?;
+                items.get_mut(index).ok_or_else(|| {
+                    SceneError::new(
+                        walked.clone(),
+                        format!("index {index} is out of range (the array has {len} entries)"),
+                    )
+                })?
+            }
+            other => {
+                return Err(SceneError::new(
+                    walked.clone(),
+                    format!("cannot index into {}", kind(other)),
+                ));
+            }
+        };
+    }
+    match here {
+        Value::Integer(_) if v == v.trunc() && v.abs() < 9e15 => *here = Value::Integer(v as i64),
+        Value::Integer(_) | Value::Float(_) => *here = Value::Float(v),
+        other => {
+            return Err(SceneError::new(
+                path,
+                format!("holds {}, not a number; cannot set it to {}", kind(other), show(v)),
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sets_nested_numbers() {
+        let mut v: Value = toml::from_str(
+            "[ends.p0]\nposition = [0, 0, 1.5]\n[[effects]]\nkind = \"weight\"\n[[effects]]\nkind = \"hydro\"\n",
+        )
+        .unwrap();
+        set(&mut v, "ends.p0.position.0", 2.5).unwrap();
+        set(&mut v, "effects.1.direction", 30.0).unwrap();
+        assert_eq!(v["ends"]["p0"]["position"][0].as_float(), Some(2.5));
+        assert_eq!(v["effects"][1]["direction"].as_float(), Some(30.0));
+        let e = set(&mut v, "effects.5.direction", 1.0).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "effects.5: index 5 is out of range (the array has 2 entries)"
+        );
+        let e = set(&mut v, "effects.0.kind", 1.0).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "effects.0.kind: holds a string, not a number; cannot set it to 1"
+        );
+    }
+}
