@@ -130,6 +130,32 @@ pub fn run(args: &Args) -> ExitCode {
             r.sign_changes.len()
         );
     }
+    if let Some(sea) = scene.sea {
+        let fluids = scene.fluids.unwrap_or_default();
+        let d = scene.sections[0]
+            .pipe()
+            .map_or(0.0, |p| p.outer_diameter);
+        let d = sea.diameter.unwrap_or(d);
+        let p0 = scene.ends.p0.position;
+        let hydro = sea.hydro(&fluids, d, [p0[0], p0[1]]);
+        println!(
+            "sea        depth {} m, current {} -> {} m/s, waves H = {} m, T = {} s, k = {:.5} 1/m (wavelength {:.2} m), beta = {} deg, phase offset {:.1} deg, surface load {:.2} N/m above the phase reference",
+            sea.water_depth,
+            sea.current_surface,
+            sea.current_mudline,
+            sea.wave_height,
+            sea.wave_period,
+            hydro.wavenumber,
+            std::f64::consts::TAU / hydro.wavenumber,
+            sea.direction,
+            hydro.phase.to_degrees(),
+            sea.surface_load(&fluids, d, {
+                let b = hydro.wave_direction;
+                let r = if sea.phase_at_top { [p0[0], p0[1]] } else { [0.0; 2] };
+                hydro.phase + hydro.wavenumber * (b[0] * r[0] + b[1] * r[1])
+            })
+        );
+    }
     let e = results.ends;
     println!("reactions  (loads the supports apply to the rod, inertial axes)");
     println!("           P0 force (N)    {}", v3(e.force[0]));

@@ -1,2 +1,224 @@
-pub fn run(_a:&Args)->std::process::ExitCode{std::process::ExitCode::FAILURE}
-#[derive(clap::Args)] pub struct Args{}
+//! `spanrod sweep SCENE --vary KEY=START:STOP:STEP [--vary ...]`: one or two
+//! parameters over a grid (STOP included), warm-started chains in parallel, a
+//! progress bar, a CSV with one row per point and a line plot or heat map.
+
+use indicatif::{ProgressBar, ProgressStyle};
+use spanrod::output;
+use spanrod::scene::Scene;
+use spanrod::scene::sweep::{self, Vary};
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The scene file (TOML, docs/scene.md).
+    scene: PathBuf,
+    /// KEY=START:STOP:STEP, KEY a dotted scene path (ends.p0.position.0,
+    /// effects.1.direction); once or twice.
+    #[arg(long, required = true)]
+    vary: Vec<String>,
+    /// One row per point: the varied keys, `converged`, then the outputs.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// An SVG line plot (one key) or heat map (two keys) of `--output`.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// The output to plot (default: mises_p0 for pipes, else moment_p0).
+    #[arg(long)]
+    output: Option<String>,
+    /// Parallel chains (default: the available cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+fn fail(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("spanrod sweep: {msg}");
+    ExitCode::FAILURE
+}
+
+pub fn run(args: &Args) -> ExitCode {
+    if args.vary.len() > 2 {
+        return fail(format!(
+            "{} --vary given; a sweep varies one or two keys",
+            args.vary.len()
+        ));
+    }
+    let mut vary = vec![];
+    for v in &args.vary {
+        match Vary::parse(v) {
+            Ok(v) => vary.push(v),
+            Err(e) => return fail(e),
+        }
+    }
+    let text = match std::fs::read_to_string(&args.scene) {
+        Ok(t) => t,
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
+    };
+    let base = match Scene::from_toml_str(&text) {
+        Ok(s) => s,
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
+    };
+    let names = sweep::output_names(&base);
+    let plotted = args.output.clone().unwrap_or_else(|| {
+        if base.is_pipe() {
+            "mises_p0".to_string()
+        } else {
+            "moment_p0".to_string()
+        }
+    });
+    let Some(column) = names.iter().position(|n| *n == plotted) else {
+        return fail(format!(
+            "--output {plotted}: not an output of this scene (expected one of {})",
+            names.join(", ")
+        ));
+    };
+    let scenes = match sweep::scenes(&base.source, &vary) {
+        Ok(s) => s,
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
+    };
+    let threads = args.threads.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let bar = ProgressBar::new(scenes.len() as u64);
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:40} {pos}/{len} points, {elapsed} elapsed, eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    let t0 = Instant::now();
+    let tick = || bar.inc(1);
+    let points = sweep::run(&scenes, &vary, threads, &tick);
+    let seconds = t0.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+
+    let converged = points.iter().filter(|p| p.converged).count();
+    let warm = points.iter().filter(|p| p.converged && p.warm).count();
+    let iterations: usize = points.iter().map(|p| p.iterations).sum();
+    println!(
+        "sweep      {} points ({}), {} chains on {} threads, {:.3} s",
+        points.len(),
+        vary.iter()
+            .map(|v| format!("{} x {}", v.key, v.values.len()))
+            .collect::<Vec<_>>()
+            .join(", "),
+        sweep::chains(
+            vary[0].values.len(),
+            vary.get(1).map_or(1, |v| v.values.len()),
+            threads
+        )
+        .len(),
+        threads,
+        seconds
+    );
+    println!(
+        "converged  {converged} of {} ({warm} by warm start, {} by the full strategy); {iterations} Newton iterations in all",
+        points.len(),
+        converged - warm
+    );
+    for p in points.iter().filter(|p| !p.converged).take(5) {
+        println!(
+            "failed     at {:?}: {}",
+            p.values,
+            p.error.as_deref().unwrap_or("")
+        );
+    }
+    let finite = points
+        .iter()
+        .filter(|p| p.converged && p.outputs[column].is_finite());
+    let min = finite
+        .clone()
+        .min_by(|a, b| a.outputs[column].total_cmp(&b.outputs[column]));
+    let max = finite.max_by(|a, b| a.outputs[column].total_cmp(&b.outputs[column]));
+    let mpa = plotted.starts_with("mises");
+    let (scale, unit) = if mpa { (1e-6, "MPa") } else { (1.0, "SI") };
+    for (what, p) in [("min", min), ("max", max)] {
+        if let Some(p) = p {
+            println!(
+                "{what:<10} {plotted} = {:.4} {unit} at {}",
+                p.outputs[column] * scale,
+                vary.iter()
+                    .zip(&p.values)
+                    .map(|(v, x)| format!("{} = {x}", v.key))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+    }
+
+    let mut files: Vec<(PathBuf, String)> = vec![];
+    if let Some(path) = &args.csv {
+        let mut s = String::new();
+        let mut head: Vec<String> = vary.iter().map(|v| v.key.clone()).collect();
+        head.push("converged".into());
+        head.extend(names.iter().map(|n| n.to_string()));
+        head.extend(["iterations".into(), "warm".into()]);
+        let _ = writeln!(s, "{}", head.join(","));
+        for p in &points {
+            let mut row: Vec<String> = p.values.iter().map(|v| v.to_string()).collect();
+            row.push(p.converged.to_string());
+            row.extend(p.outputs.iter().map(|v| format!("{v:e}")));
+            row.push(p.iterations.to_string());
+            row.push(p.warm.to_string());
+            let _ = writeln!(s, "{}", row.join(","));
+        }
+        files.push((path.clone(), s));
+    }
+    if let Some(path) = &args.plot {
+        let z_desc = format!("{plotted} ({unit})");
+        let title = format!(
+            "{}: {plotted}",
+            args.scene
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        );
+        let value = |p: &sweep::Point| {
+            if p.converged {
+                p.outputs[column] * scale
+            } else {
+                f64::NAN
+            }
+        };
+        let svg = if vary.len() == 1 {
+            let pts: Vec<(f64, f64)> = points.iter().map(|p| (p.values[0], value(p))).collect();
+            output::plot::sweep_line(&title, &vary[0].key, &z_desc, &pts)
+        } else {
+            let (n0, n1) = (vary[0].values.len(), vary[1].values.len());
+            let z: Vec<Vec<f64>> = (0..n1)
+                .map(|j| (0..n0).map(|i| value(&points[j * n0 + i])).collect())
+                .collect();
+            output::plot::sweep_heat(
+                &title,
+                &vary[0].key,
+                &vary[1].key,
+                &vary[0].values,
+                &vary[1].values,
+                &z,
+                &z_desc,
+            )
+        };
+        match svg {
+            Ok(svg) => files.push((path.clone(), svg)),
+            Err(e) => return fail(e),
+        }
+    }
+    for (path, body) in &files {
+        if let Err(e) = output::write_atomic(path, body.as_bytes()) {
+            return fail(format!("{}: {e}", path.display()));
+        }
+        println!("wrote      {}", path.display());
+    }
+    if converged < points.len() {
+        // Recorded, not hidden: those rows carry converged = false and NaN outputs.
+        eprintln!(
+            "spanrod sweep: warning: {} of {} points did not converge (rows with converged = false)",
+            points.len() - converged,
+            points.len()
+        );
+    }
+    ExitCode::SUCCESS
+}

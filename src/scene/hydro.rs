@@ -22,7 +22,8 @@ pub enum Dispersion {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Phase {
     /// The phase (deg) of the largest horizontal load on a vertical cylinder at
-    /// the still water line above the origin.
+    /// the still water line above the phase reference point (the origin, or the top
+    /// with `phase_at = "top"`).
     Max,
     Degrees(f64),
 }
@@ -40,6 +41,9 @@ pub struct SeaState {
     /// Angle of the wave direction to the current, about +Z (deg).
     pub direction: f64,
     pub phase: Phase,
+    /// Where the phase is given: above the origin, or above the top P0 (so that
+    /// it moves with the platform).
+    pub phase_at_top: bool,
     pub drag_coefficient: f64,
     pub inertia_coefficient: f64,
     /// Hydrodynamic diameter (m); `None`: the pipe's outer diameter.
@@ -47,7 +51,8 @@ pub struct SeaState {
     pub dispersion: Dispersion,
 }
 
-pub const KEYS: [&str; 13] = [
+pub const KEYS: [&str; 14] = [
+    "phase_at",
     "kind",
     "water_depth",
     "current_surface",
@@ -110,6 +115,16 @@ impl SeaState {
             }
             Some(v) => Phase::Degrees(super::read::number(&t.path("phase"), v)?),
         };
+        let phase_at_top = match t.string("phase_at")? {
+            None | Some("origin") => false,
+            Some("top") => true,
+            Some(other) => {
+                return Err(SceneError::new(
+                    t.path("phase_at"),
+                    format!("\"{other}\" is not a phase reference: expected origin or top"),
+                ));
+            }
+        };
         let drag_coefficient = t.non_negative("drag_coefficient", "-")?.unwrap_or(1.2);
         let inertia_coefficient = t.non_negative("inertia_coefficient", "-")?.unwrap_or(2.0);
         let diameter = t.positive("diameter", "m")?;
@@ -132,6 +147,7 @@ impl SeaState {
             wave_period,
             direction,
             phase,
+            phase_at_top,
             drag_coefficient,
             inertia_coefficient,
             diameter,
@@ -156,13 +172,20 @@ impl SeaState {
         [c * cx - s * cy, s * cx + c * cy]
     }
 
-    /// The kernel parameters for hydrodynamic diameter `diameter`.
-    pub fn hydro(&self, fluids: &Fluids, diameter: f64) -> Hydro {
+    /// The kernel parameters for hydrodynamic diameter `diameter`, with the top
+    /// P0 at horizontal position `top` (used when the phase is given there).
+    pub fn hydro(&self, fluids: &Fluids, diameter: f64, top: [f64; 2]) -> Hydro {
         let k = self.wavenumber(fluids.g);
         let wave_direction = self.wave_direction();
         let phase = match self.phase {
             Phase::Degrees(p) => p.to_radians(),
             Phase::Max => self.phase_of_max(fluids, diameter),
+        };
+        // chi = k (b . x) + phi0 takes the given phase at the reference point.
+        let phase = if self.phase_at_top {
+            phase - k * (wave_direction[0] * top[0] + wave_direction[1] * top[1])
+        } else {
+            phase
         };
         Hydro {
             rho: fluids.sea_density,

@@ -29,6 +29,7 @@ pub mod mesh;
 pub mod path;
 pub mod read;
 pub mod section;
+pub mod sweep;
 
 pub use error::SceneError;
 
@@ -259,7 +260,8 @@ impl Scene {
                             })?,
                     };
                     sea = Some(state);
-                    let hydro = state.hydro(&fl, diameters[0]);
+                    let top = top_position(&root)?;
+                    let hydro = state.hydro(&fl, diameters[0], top);
                     if diameters.iter().all(|d| *d == diameters[0]) {
                         Effect::Hydro(hydro)
                     } else {
@@ -411,6 +413,18 @@ impl Scene {
             })
             .collect()
     }
+}
+
+/// The horizontal position of P0 as written (for a wave phase given at the top).
+fn top_position(root: &Table) -> Result<[f64; 2], SceneError> {
+    let p = match root.table("ends")? {
+        Some(ends) => match ends.table("p0")? {
+            Some(p0) => p0.array::<3>("position")?.unwrap_or([0.0; 3]),
+            None => [0.0; 3],
+        },
+        None => [0.0; 3],
+    };
+    Ok([p[0], p[1]])
 }
 
 fn load_frame(t: &Table) -> Result<LoadFrame, SceneError> {

@@ -1,0 +1,377 @@
+//! Sweeps: a scene solved over a grid of one or two parameters given by dotted
+//! key paths. Points are solved in chains, each point warm-started from its
+//! neighbour by plain Newton on the same assembled system (the symbolic
+//! factorisation is analysed once per chain), falling back to the full starting
+//! strategy and load path when a warm start fails. Chains run in parallel.
+
+use super::error::{SceneError, show};
+use super::{Scene, path};
+use crate::kernels::Generated;
+use rodcore::assembly::System;
+use rodcore::model::Model;
+use rodcore::newton::{Newton, Options};
+use rodcore::solution::{Solution, direct};
+
+/// One varied key and its values (STOP included).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vary {
+    pub key: String,
+    pub values: Vec<f64>,
+}
+
+impl Vary {
+    /// Parses `KEY=START:STOP:STEP`.
+    pub fn parse(text: &str) -> Result<Vary, String> {
+        let rule = "expected KEY=START:STOP:STEP, e.g. ends.p0.position.0=-20:20:1";
+        let (key, range) = text
+            .split_once('=')
+            .ok_or_else(|| format!("--vary {text}: {rule}"))?;
+        let parts: Vec<&str> = range.split(':').collect();
+        if key.is_empty() || parts.len() != 3 {
+            return Err(format!("--vary {text}: {rule}"));
+        }
+        let mut n = [0.0; 3];
+        for (i, p) in parts.iter().enumerate() {
+            n[i] = p
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("--vary {text}: \"{p}\" is not a finite number ({rule})"))?;
+        }
+        let [start, stop, step] = n;
+        if step == 0.0 || (stop - start) * step < 0.0 {
+            return Err(format!(
+                "--vary {text}: step {} does not lead from {} to {}",
+                show(step),
+                show(start),
+                show(stop)
+            ));
+        }
+        let count = ((stop - start) / step + 1e-9).floor() as usize + 1;
+        if count > 100_000 {
+            return Err(format!("--vary {text}: {count} values; at most 100000"));
+        }
+        // Values by index, not accumulation, so that STOP is hit exactly.
+        let values = (0..count)
+            .map(|i| {
+                let v = start + step * i as f64;
+                if (v - stop).abs() <= 1e-9 * step.abs() {
+                    stop
+                } else {
+                    v
+                }
+            })
+            .collect();
+        Ok(Vary {
+            key: key.to_string(),
+            values,
+        })
+    }
+}
+
+/// The outcome of one grid point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Indices into the first and second varied key's values.
+    pub index: [usize; 2],
+    pub values: Vec<f64>,
+    pub converged: bool,
+    /// Solved by a warm start (true) or by the full strategy (false).
+    pub warm: bool,
+    pub iterations: usize,
+    /// Outputs in the order of [`output_names`]; NaN where not converged.
+    pub outputs: Vec<f64>,
+    pub error: Option<String>,
+}
+
+/// The output columns for a scene.
+pub fn output_names(scene: &Scene) -> Vec<&'static str> {
+    let mut v = vec![
+        "force_p0",
+        "moment_p0",
+        "moment_max",
+        "x_pl",
+        "y_pl",
+        "z_pl",
+    ];
+    if scene.is_pipe() {
+        v.extend(["tension_p0", "mises_p0", "mises_max"]);
+        if scene.fluids.is_some() {
+            v.extend(["mises_triaxial_p0", "mises_triaxial_max"]);
+        }
+    }
+    v
+}
+
+fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
+    let nodes = solution.nodes();
+    let ends = solution.end_values();
+    let norm = crate::output::table::norm;
+    let last = nodes[nodes.len() - 1].r;
+    let mut v = vec![
+        norm(ends.force[0]),
+        norm(ends.moment[0]),
+        nodes.iter().map(|n| norm(n.moment)).fold(0.0, f64::max),
+        last[0],
+        last[1],
+        last[2],
+    ];
+    if let Some(st) = scene.stresses(&nodes) {
+        v.push(st[0].true_tension);
+        v.push(st[0].mises);
+        v.push(st.iter().map(|s| s.mises).fold(0.0, f64::max));
+        if scene.fluids.is_some() {
+            v.push(st[0].mises_triaxial.unwrap_or(f64::NAN));
+            v.push(
+                st.iter()
+                    .filter_map(|s| s.mises_triaxial)
+                    .fold(0.0, f64::max),
+            );
+        }
+    }
+    v
+}
+
+/// Whether two models have the same kernels on the same elements and end rows,
+/// so that one assembled system (and its analysed pattern) serves both.
+pub fn same_structure(a: &Model, b: &Model) -> bool {
+    a.layout.unknowns() == b.layout.unknowns()
+        && a.layout.gauge == b.layout.gauge
+        && a.blocks.len() == b.blocks.len()
+        && a
+            .blocks
+            .iter()
+            .zip(&b.blocks)
+            .all(|(x, y)| x.term == y.term && x.elements == y.elements)
+        && a.p0_rows.len() == b.p0_rows.len()
+        && a.pl_rows.len() == b.pl_rows.len()
+        && a.end_rows().zip(b.end_rows()).all(|(x, y)| {
+            x.terms.len() == y.terms.len()
+                && x.terms.iter().zip(&y.terms).all(|(s, t)| s.0 == t.0)
+        })
+}
+
+/// The scenes of every grid point, in grid order (first key fastest), checked
+/// before anything is solved.
+pub fn scenes(base: &toml::Value, vary: &[Vary]) -> Result<Vec<(Scene, [usize; 2])>, SceneError> {
+    let n0 = vary.first().map_or(1, |v| v.values.len());
+    let n1 = vary.get(1).map_or(1, |v| v.values.len());
+    let mut out = Vec::with_capacity(n0 * n1);
+    for j in 0..n1 {
+        for i in 0..n0 {
+            let mut value = base.clone();
+            for (k, v) in vary.iter().enumerate() {
+                let x = v.values[if k == 0 { i } else { j }];
+                path::set(&mut value, &v.key, x)?;
+            }
+            let scene = Scene::from_value(value).map_err(|e| {
+                let at: Vec<String> = vary
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| format!("{} = {}", v.key, show(v.values[if k == 0 { i } else { j }])))
+                    .collect();
+                SceneError::new(e.key, format!("{} (at {})", e.message, at.join(", ")))
+            })?;
+            out.push((scene, [i, j]));
+        }
+    }
+    Ok(out)
+}
+
+/// The chains: contiguous blocks of rows (of points, for one key), traversed as
+/// a snake so that each point neighbours the one before.
+pub fn chains(n0: usize, n1: usize, threads: usize) -> Vec<Vec<usize>> {
+    let threads = threads.max(1);
+    let id = |i: usize, j: usize| j * n0 + i;
+    if n1 == 1 {
+        let per = n0.div_ceil(threads);
+        return (0..n0)
+            .collect::<Vec<_>>()
+            .chunks(per.max(1))
+            .map(|c| c.to_vec())
+            .collect();
+    }
+    let per = n1.div_ceil(threads);
+    (0..n1)
+        .collect::<Vec<_>>()
+        .chunks(per.max(1))
+        .map(|rows| {
+            let mut chain = vec![];
+            for (k, &j) in rows.iter().enumerate() {
+                if k % 2 == 0 {
+                    chain.extend((0..n0).map(|i| id(i, j)));
+                } else {
+                    chain.extend((0..n0).rev().map(|i| id(i, j)));
+                }
+            }
+            chain
+        })
+        .collect()
+}
+
+fn solve_chain(
+    scenes: &[(Scene, [usize; 2])],
+    chain: &[usize],
+    vary: &[Vary],
+    tick: &(dyn Fn() + Sync),
+) -> Vec<(usize, Point)> {
+    let mut out = Vec::with_capacity(chain.len());
+    let Some(&first) = chain.first() else {
+        return out;
+    };
+    let values = |p: usize| -> Vec<f64> {
+        let [i, j] = scenes[p].1;
+        vary.iter()
+            .enumerate()
+            .map(|(k, v)| v.values[if k == 0 { i } else { j }])
+            .collect()
+    };
+    let failed = |p: usize, names: usize, e: String| Point {
+        index: scenes[p].1,
+        values: values(p),
+        converged: false,
+        warm: false,
+        iterations: 0,
+        outputs: vec![f64::NAN; names],
+        error: Some(e),
+    };
+    let names = output_names(&scenes[first].0).len();
+    let models: Vec<Result<Model, SceneError>> = chain.iter().map(|&p| scenes[p].0.model()).collect();
+    let Ok(model0) = models[0].clone() else {
+        for &p in chain {
+            out.push((p, failed(p, names, "model".to_string())));
+            tick();
+        }
+        return out;
+    };
+    let mut system = System::new(model0, &Generated);
+    let Ok(mut newton) = Newton::new(&mut system, direct()) else {
+        for &p in chain {
+            out.push((p, failed(p, names, "analysis".to_string())));
+            tick();
+        }
+        return out;
+    };
+    let mut previous: Option<Vec<f64>> = None;
+    for (k, &p) in chain.iter().enumerate() {
+        let scene = &scenes[p].0;
+        let model = match &models[k] {
+            Ok(m) => m.clone(),
+            Err(e) => {
+                out.push((p, failed(p, names, e.to_string())));
+                tick();
+                continue;
+            }
+        };
+        let mut solved: Option<(Solution, bool)> = None;
+        if let Some(x0) = &previous
+            && same_structure(&newton.system.model, &model)
+        {
+            newton.system.model = model.clone();
+            if let Ok((x, report)) = newton.solve(x0) {
+                solved = Some((
+                    Solution {
+                        model: model.clone(),
+                        x,
+                        report,
+                        start: None,
+                    },
+                    true,
+                ));
+            }
+        }
+        let result = match solved {
+            Some(s) => Ok(s),
+            None => rodcore::solution::solve(model, &Generated, Options::default()).map(|s| (s, false)),
+        };
+        match result {
+            Ok((solution, warm)) => {
+                previous = Some(solution.x.clone());
+                out.push((
+                    p,
+                    Point {
+                        index: scenes[p].1,
+                        values: values(p),
+                        converged: true,
+                        warm,
+                        iterations: solution.report.iterations.len(),
+                        outputs: outputs(scene, &solution),
+                        error: None,
+                    },
+                ));
+            }
+            Err(e) => out.push((p, failed(p, names, e.to_string()))),
+        }
+        tick();
+    }
+    out
+}
+
+/// Solves every point; `tick` is called once per point (from any thread).
+pub fn run(
+    scenes: &[(Scene, [usize; 2])],
+    vary: &[Vary],
+    threads: usize,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<Point> {
+    let n0 = vary.first().map_or(1, |v| v.values.len());
+    let n1 = vary.get(1).map_or(1, |v| v.values.len());
+    let chains = chains(n0, n1, threads);
+    let mut results: Vec<Option<Point>> = vec![None; scenes.len()];
+    std::thread::scope(|s| {
+        let handles: Vec<_> = chains
+            .iter()
+            .map(|c| s.spawn(move || solve_chain(scenes, c, vary, tick)))
+            .collect();
+        for h in handles {
+            if let Ok(points) = h.join() {
+                for (p, point) in points {
+                    results[p] = Some(point);
+                }
+            }
+        }
+    });
+    results
+        .into_iter()
+        .enumerate()
+        .map(|(p, r)| {
+            r.unwrap_or_else(|| Point {
+                index: scenes[p].1,
+                values: vec![],
+                converged: false,
+                warm: false,
+                iterations: 0,
+                outputs: vec![],
+                error: Some("the chain's thread panicked".to_string()),
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vary_includes_stop_and_chains_cover_the_grid() {
+        let v = Vary::parse("effects.1.direction=-180:180:30").unwrap();
+        assert_eq!(v.values.len(), 13);
+        assert_eq!(v.values[12], 180.0);
+        let v = Vary::parse("a=0:1:0.1").unwrap();
+        assert_eq!(v.values.len(), 11);
+        assert_eq!(v.values[10], 1.0);
+        assert!(Vary::parse("a=0:1:-1").is_err());
+        let c = chains(41, 41, 2);
+        let mut all: Vec<usize> = c.concat();
+        all.sort();
+        assert_eq!(all, (0..41 * 41).collect::<Vec<_>>());
+        // Neighbours: consecutive points of a chain differ by one grid step.
+        for chain in &c {
+            for w in chain.windows(2) {
+                let (a, b) = ((w[0] % 41, w[0] / 41), (w[1] % 41, w[1] / 41));
+                assert_eq!(a.0.abs_diff(b.0) + a.1.abs_diff(b.1), 1);
+            }
+        }
+    }
+}
