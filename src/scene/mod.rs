@@ -153,6 +153,14 @@ impl Scene {
             acc += l;
             boundaries.push(acc);
         }
+        let segment_ends = boundaries.clone();
+        // A node at the still water line: the Morison load switches on there, and
+        // an element straddling it would be loaded all or nothing by its midpoint.
+        if let Some(s_w) = still_water_crossing(&root, fluids_table.as_ref(), length)
+            && boundaries.iter().all(|b| (b - s_w).abs() > 1e-9 * length)
+        {
+            boundaries.push(s_w);
+        }
         let lengths = mesh.lengths(length, &boundaries);
         // The segment of each element, by its midpoint.
         let mut sections = Vec::with_capacity(lengths.len());
@@ -160,7 +168,7 @@ impl Scene {
         for h in &lengths {
             let mid = s + 0.5 * h;
             s += h;
-            let i = boundaries.iter().filter(|&&b| b < mid).count();
+            let i = segment_ends.iter().filter(|&&b| b < mid).count();
             sections.push(pieces[i].1);
         }
         let rod = Rod::new(lengths, sections.iter().map(|s| s.section()).collect())
@@ -413,6 +421,30 @@ impl Scene {
             })
             .collect()
     }
+}
+
+/// Where the straight reference line from P0 along its reference tangent
+/// crosses the still water line, for scenes with a hydro effect; `None` when it
+/// does not cross inside the rod (errors are left to the full checks).
+fn still_water_crossing(root: &Table, fluids: Option<&Table>, length: f64) -> Option<f64> {
+    let hydro = root.tables("effects").ok()?.iter().any(
+        |t| matches!(t.value("kind"), Some(toml::Value::String(k)) if k == "hydro"),
+    );
+    if !hydro {
+        return None;
+    }
+    let zs = fluids
+        .and_then(|f| f.real("still_water_z").ok().flatten())
+        .unwrap_or(0.0);
+    let p0 = root.table("ends").ok()??.table("p0").ok()??;
+    let z0 = p0.array::<3>("position").ok()?.unwrap_or([0.0; 3])[2];
+    let tz = match (p0.array::<3>("tangent").ok()?, p0.array::<4>("attitude").ok()?) {
+        (Some(t), _) => t[2] / (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt(),
+        (None, Some(q)) => rodcore::quat::director(rodcore::quat::normalised(q), 2)[2],
+        (None, None) => 1.0,
+    };
+    let s = (zs - z0) / tz;
+    (s.is_finite() && s > 1e-9 * length && s < length * (1.0 - 1e-9)).then_some(s)
 }
 
 /// The horizontal position of P0 as written (for a wave phase given at the top).
