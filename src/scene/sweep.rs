@@ -253,7 +253,11 @@ fn solve_chain(
         }
         return out;
     };
+    // The last two solved points (grid index, state), for a secant predictor
+    // along straight runs of the chain.
     let mut previous: Option<Vec<f64>> = None;
+    let mut history: Vec<([usize; 2], Vec<f64>)> = vec![];
+    let mut guess = vec![];
     for (k, &p) in chain.iter().enumerate() {
         let scene = &scenes[p].0;
         let model = match &models[k] {
@@ -269,7 +273,19 @@ fn solve_chain(
             && same_structure(&newton.system.model, &model)
         {
             newton.system.model = model.clone();
-            if let Ok((x, report)) = newton.solve(x0) {
+            guess.clone_from(x0);
+            if let [(a, xa), (b, xb)] = &history[..] {
+                let here = scenes[p].1;
+                let collinear = (0..2).all(|d| {
+                    here[d] as i64 - b[d] as i64 == b[d] as i64 - a[d] as i64
+                });
+                if collinear && xa.len() == guess.len() {
+                    for i in 0..guess.len() {
+                        guess[i] += xb[i] - xa[i];
+                    }
+                }
+            }
+            if let Ok((x, report)) = newton.solve(&guess) {
                 solved = Some((
                     Solution {
                         model: model.clone(),
@@ -288,6 +304,10 @@ fn solve_chain(
         match result {
             Ok((solution, warm)) => {
                 previous = Some(solution.x.clone());
+                history.push((scenes[p].1, solution.x.clone()));
+                if history.len() > 2 {
+                    history.remove(0);
+                }
                 out.push((
                     p,
                     Point {
