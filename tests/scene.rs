@@ -1,0 +1,315 @@
+//! Scenes: parsing, the meanings the scene format promises, the examples, the
+//! JSON and CSV contracts, and that an absent effect is never evaluated.
+
+use rodcore::assembly::System;
+use rodcore::ends::{Condition, LoadFrame};
+use rodcore::kernel::ElementTerm;
+use rodcore::newton::{Newton, Options};
+use rodcore::start;
+use spanrod::kernels::Generated;
+use spanrod::scene::Scene;
+use std::process::Command;
+
+fn example(name: &str) -> Scene {
+    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    Scene::from_toml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+fn solve(scene: &Scene) -> spanrod::Solution {
+    spanrod::solve(scene.model().unwrap()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+const STRAIGHT: &str = r#"
+[rod]
+length = 10.0
+elements = 20
+[section]
+bending_stiffness = 100.0
+torsional_stiffness = 80.0
+[ends.p0]
+preset = "clamped"
+[ends.pl]
+preset = "free"
+"#;
+
+#[test]
+fn circle_matches_its_closed_form() {
+    let scene = example("circle");
+    let nodes = solve(&scene).nodes();
+    let r = 100.0 / 2.5;
+    let worst = nodes
+        .iter()
+        .map(|n| {
+            let exact = [0.0, r * (n.s / r).sin(), r * (1.0 - (n.s / r).cos())];
+            (0..3).map(|k| (n.r[k] - exact[k]).powi(2)).sum::<f64>().sqrt()
+        })
+        .fold(0.0, f64::max);
+    assert!(worst < 0.01, "circle error {worst} m at n = 40");
+}
+
+#[test]
+fn helix_solves_near_the_exact_helix() {
+    let scene = example("helix");
+    let nodes = solve(&scene).nodes();
+    let (radius, th) = (5.0f64, 60f64.to_radians());
+    let om = th.sin() / radius;
+    let worst = nodes
+        .iter()
+        .map(|n| {
+            let e = [
+                radius * (om * n.s).cos(),
+                radius * (om * n.s).sin(),
+                n.s * th.cos(),
+            ];
+            (0..3).map(|k| (n.r[k] - e[k]).powi(2)).sum::<f64>().sqrt()
+        })
+        .fold(0.0, f64::max);
+    assert!(worst < 0.07, "helix error {worst} m at n = 40");
+}
+
+#[test]
+fn cantilever_and_catenary_balance_their_loads() {
+    let scene = example("cantilever");
+    let ends = solve(&scene).end_values();
+    // Weight 0.5 N/m over 10 m and a 2 N tip load: the clamp carries 7 N upward.
+    assert!((ends.force[0][2] - 7.0).abs() < 1e-9, "{:?}", ends.force[0]);
+    let scene = example("catenary");
+    assert!(scene.ends.gauge, "two pinned ends take the gauge path");
+    let solution = solve(&scene);
+    let ends = solution.end_values();
+    assert!((ends.force[0][2] - 500.0).abs() < 1e-6);
+    assert!((ends.force[0][0] + ends.force[1][0]).abs() < 1e-6);
+    let nodes = solution.nodes();
+    let mid = &nodes[nodes.len() / 2];
+    assert!((mid.r[0] - 40.0).abs() < 1e-6, "symmetric sag: {:?}", mid.r);
+    assert!(mid.r[2] < -20.0);
+}
+
+#[test]
+fn tangent_and_roll_give_the_documented_attitude() {
+    let text = STRAIGHT.replace(
+        "preset = \"clamped\"\n[ends.pl]",
+        "preset = \"clamped\"\ntangent = [0, 0, -1]\n[ends.pl]",
+    );
+    let scene = Scene::from_toml_str(&text).unwrap();
+    let q = scene.ends.p0.attitude;
+    let half_turn_about_x = [0.0, 1.0, 0.0, 0.0];
+    assert!((0..4).all(|k| (q[k] - half_turn_about_x[k]).abs() < 1e-15), "{q:?}");
+    let text = STRAIGHT.replace(
+        "preset = \"clamped\"\n[ends.pl]",
+        "preset = \"clamped\"\ntangent = [1, 0, 0]\nroll = 0.5\n[ends.pl]",
+    );
+    let scene = Scene::from_toml_str(&text).unwrap();
+    let q = scene.ends.p0.attitude;
+    let d3 = rodcore::quat::director(q, 2);
+    assert!((d3[0] - 1.0).abs() < 1e-15);
+    // Roll 0.5 about the tangent after the shortest rotation (about +Y): d1 was -Z.
+    let d1 = rodcore::quat::director(q, 0);
+    assert!((d1[2] + 0.5f64.cos()).abs() < 1e-14 && (d1[1] - 0.5f64.sin()).abs() < 1e-14);
+}
+
+#[test]
+fn nearly_unit_attitudes_are_normalised() {
+    let text = STRAIGHT.replace(
+        "preset = \"clamped\"\n[ends.pl]",
+        "preset = \"clamped\"\nattitude = [1.0000005, 0, 0, 0]\n[ends.pl]",
+    );
+    let scene = Scene::from_toml_str(&text).unwrap();
+    assert_eq!(scene.ends.p0.attitude, [1.0, 0.0, 0.0, 0.0]);
+}
+
+#[test]
+fn entries_override_presets_with_their_meanings() {
+    let text = STRAIGHT.replace(
+        "preset = \"free\"",
+        "preset = \"free\"\nx = { force = -5 }\nrz = { moment = 2, frame = \"body\" }",
+    );
+    let scene = Scene::from_toml_str(&text).unwrap();
+    let c = scene.ends.pl.conditions;
+    assert_eq!(
+        c[0],
+        Condition::Load {
+            value: -5.0,
+            frame: LoadFrame::Dead
+        }
+    );
+    assert_eq!(
+        c[5],
+        Condition::Load {
+            value: 2.0,
+            frame: LoadFrame::Follower
+        }
+    );
+    assert_eq!(c[1], Condition::FREE);
+    // A rotation entry is relative to the reference attitude: a clamped end
+    // turned by 0.3 rad about Z carries the straight rod round with it.
+    let text = STRAIGHT.replace(
+        "preset = \"clamped\"\n[ends.pl]",
+        "preset = \"clamped\"\ntangent = [1, 0, 0]\nrz = { rotation = 0.3 }\n[ends.pl]",
+    );
+    let solution = solve(&Scene::from_toml_str(&text).unwrap());
+    let ends = solution.end_values();
+    assert!((ends.rotation[0][2] - 0.3).abs() < 1e-10, "{:?}", ends.rotation[0]);
+    let tip = solution.nodes().last().unwrap().r;
+    assert!((tip[0] - 10.0 * 0.3f64.cos()).abs() < 1e-9 && (tip[1] - 10.0 * 0.3f64.sin()).abs() < 1e-9);
+}
+
+#[test]
+fn pipes_segments_and_meshes() {
+    let text = r#"
+[rod]
+element_length = 10.0
+end_element_length = 1.0
+growth = 1.5
+[[segments]]
+length = 95.0
+section = { outer_diameter = 0.2, inner_diameter = 0.16, youngs_modulus = 2e11, poisson_ratio = 0.3, density = 7850 }
+[[segments]]
+length = 5.0
+section = { outer_diameter = 0.25, inner_diameter = 0.1, youngs_modulus = 2e11, shear_modulus = 8e10, density = 7850 }
+[fluids]
+[ends.p0]
+preset = "clamped"
+tangent = [0, 0, -1]
+[ends.pl]
+preset = "free"
+[[effects]]
+kind = "weight"
+"#;
+    let scene = Scene::from_toml_str(text).unwrap();
+    let s = scene.rod.node_s();
+    assert!(s.iter().any(|v| (v - 95.0).abs() < 1e-9), "a node at the segment boundary");
+    assert!((scene.rod.element_length(0) - 1.0).abs() < 1e-12);
+    let pipe = scene.sections[0].pipe().unwrap();
+    let ia = std::f64::consts::PI / 64.0 * (0.2f64.powi(4) - 0.16f64.powi(4));
+    assert!((scene.rod.section(0).a - 2e11 * ia).abs() < 1e-6 * 2e11 * ia);
+    assert!((scene.rod.section(0).c - 2e11 / 2.6 * 2.0 * ia).abs() < 1e-6 * 2e11 * ia);
+    let last = scene.rod.elements() - 1;
+    assert!((scene.rod.section(last).c - 8e10 * scene.sections[last].pipe().unwrap().polar_moment()).abs() < 1.0);
+    // Buoyed weight per element, heavier at the bottom.
+    let fluids = scene.fluids.unwrap();
+    match &scene.effects[0] {
+        rodcore::effects::Effect::WeightProfile { per_length } => {
+            assert!((per_length[0][2] + pipe.buoyed_weight(&fluids)).abs() < 1e-9);
+            assert!(per_length[last][2] < per_length[0][2]);
+        }
+        other => panic!("expected a weight profile, got {other:?}"),
+    }
+    // Hanging in still water: the clamp carries the buoyed weight, and the
+    // true wall tension at the top (above the water line) equals the effective.
+    let solution = solve(&scene);
+    let total: f64 = (0..scene.rod.elements())
+        .map(|e| {
+            scene.rod.element_length(e) * scene.sections[e].pipe().unwrap().buoyed_weight(&fluids)
+        })
+        .sum();
+    let ends = solution.end_values();
+    assert!((ends.force[0][2] - total).abs() < 1e-6 * total);
+    let nodes = solution.nodes();
+    let st = scene.stresses(&nodes).unwrap();
+    assert!((st[0].effective_tension - total).abs() < 1e-6 * total);
+    // Below the water line the true wall tension differs by p_i A_i - p_o A_o.
+    let k = nodes.len() / 2;
+    let (po, pi) = fluids.pressures(nodes[k].r[2]);
+    let p = scene.node_pipe(k).unwrap();
+    let expect = st[k].effective_tension + pi * p.inner_area() - po * p.outer_area();
+    assert!((st[k].true_tension - expect).abs() < 1e-6 * expect.abs());
+    assert!(st[k].mises_triaxial.is_some());
+}
+
+#[test]
+fn a_scene_without_waves_never_evaluates_a_wave_kernel() {
+    let text = r#"
+[rod]
+length = 100.0
+elements = 20
+[section]
+outer_diameter = 0.2
+inner_diameter = 0.16
+youngs_modulus = 2e11
+poisson_ratio = 0.3
+density = 7850
+[ends.p0]
+preset = "clamped"
+tangent = [0, 0, -1]
+position = [0, 0, 10]
+[ends.pl]
+preset = "free"
+[[effects]]
+kind = "weight"
+[[effects]]
+kind = "hydro"
+water_depth = 500
+current_surface = 1.0
+"#;
+    let scene = Scene::from_toml_str(text).unwrap();
+    let model = scene.model().unwrap();
+    let terms: Vec<ElementTerm> = model.blocks.iter().map(|b| b.term).collect();
+    assert_eq!(
+        terms,
+        vec![ElementTerm::Base, ElementTerm::Weight, ElementTerm::HydroCurrent]
+    );
+    let (x0, _) = start::strategy(&model);
+    let mut system = System::new(model, &Generated);
+    let mut newton = Newton::new(&mut system, Options::default()).unwrap();
+    let (x, _) = newton.solve(&x0).unwrap();
+    assert!(x.iter().all(|v| v.is_finite()));
+    let evaluations = &newton.system.evaluations;
+    for (b, block) in newton.system.model.blocks.iter().enumerate() {
+        assert!(evaluations[b] > 0, "{:?} never evaluated", block.term);
+        assert!(
+            !matches!(block.term, ElementTerm::HydroWave | ElementTerm::Hydro),
+            "a wave kernel in a scene without waves"
+        );
+    }
+    // The bare rod has no effect blocks at all.
+    let bare = Scene::from_toml_str(STRAIGHT).unwrap().model().unwrap();
+    assert_eq!(bare.blocks.len(), 1);
+}
+
+#[test]
+fn solve_writes_the_json_and_csv_contracts() {
+    let dir = std::env::temp_dir().join(format!("spanrod-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let json = dir.join("ls.json");
+    let csv = dir.join("ls.csv");
+    let vtk = dir.join("ls.vtk");
+    let plots = dir.join("plots");
+    let scene = format!("{}/examples/landing_string.toml", env!("CARGO_MANIFEST_DIR"));
+    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .args(["solve", &scene, "--json"])
+        .arg(&json)
+        .arg("--csv")
+        .arg(&csv)
+        .arg("--vtk")
+        .arg(&vtk)
+        .arg("--plots")
+        .arg(&plots)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["converged"], serde_json::Value::Bool(true));
+    assert!(doc["iterations"].as_u64().unwrap() > 0);
+    assert!(doc["residual"].as_f64().unwrap() <= 1e-10);
+    assert!(doc["seconds"].as_f64().unwrap() > 0.0);
+    let nodes = doc["nodes"].as_array().unwrap();
+    for key in [
+        "s", "r", "q", "force", "moment", "force_body", "moment_body", "curvature", "mises",
+        "mises_triaxial",
+    ] {
+        assert!(nodes[0].get(key).is_some(), "node key {key} missing");
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let head = text.lines().next().unwrap();
+    assert!(head.starts_with("s,x,y,z,qw,qx,qy,qz,fx,fy,fz,mx,my,mz,"), "{head}");
+    assert!(head.ends_with("mises,mises_triaxial"), "{head}");
+    assert_eq!(text.lines().count(), nodes.len() + 1);
+    assert!(std::fs::read_to_string(&vtk).unwrap().contains("POINTS"));
+    for f in ["shape.svg", "forces.svg", "moments.svg", "stress.svg"] {
+        assert!(plots.join(f).exists(), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
