@@ -28,6 +28,9 @@ pub struct Args {
     /// The output to plot (default: mises_p0 for pipes, else moment_p0).
     #[arg(long)]
     output: Option<String>,
+    /// KEY=VALUE: set a scene number before sweeping (e.g. effects.1.direction=30).
+    #[arg(long)]
+    set: Vec<String>,
     /// Parallel chains (default: the available cores).
     #[arg(long)]
     threads: Option<usize>,
@@ -56,7 +59,30 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(t) => t,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let base = match Scene::from_toml_str(&text) {
+    let mut source: toml::Value = match text.parse::<toml::Table>() {
+        Ok(t) => toml::Value::Table(t),
+        Err(e) => {
+            return fail(format!(
+                "{}: not valid TOML: {}",
+                args.scene.display(),
+                e.message()
+            ));
+        }
+    };
+    for s in &args.set {
+        let parsed = s
+            .split_once('=')
+            .and_then(|(k, v)| v.trim().parse::<f64>().ok().map(|v| (k, v)));
+        let Some((key, value)) = parsed else {
+            return fail(format!(
+                "--set {s}: expected KEY=NUMBER, e.g. effects.1.direction=30"
+            ));
+        };
+        if let Err(e) = spanrod::scene::path::set(&mut source, key, value) {
+            return fail(format!("--set {s}: {e}"));
+        }
+    }
+    let base = match Scene::from_value(source) {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
