@@ -121,7 +121,10 @@ fn main() {
     println!(
         "cost per element per iteration (residual + exact Jacobian), {n} elements, best of 9 x 400"
     );
-    println!("{:<28} {:>12} {:>14}", "scene", "ns/element", "effect alone");
+    println!(
+        "{:<28} {:>12} {:>14}",
+        "scene", "ns/element", "effect alone"
+    );
     for (name, t) in rows {
         let t = if name == "bare rod" { bare } else { t };
         let per = t / n as f64 * 1e9;

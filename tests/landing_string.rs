@@ -7,7 +7,10 @@ use spanrod::scene::sweep::{self, Vary};
 use std::process::Command;
 
 fn scene() -> Scene {
-    let path = format!("{}/examples/landing_string.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/examples/landing_string.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     Scene::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
@@ -37,7 +40,11 @@ fn the_string_hangs_with_the_paper_boundary_conditions() {
     assert!(bottom.r[0].abs() < 1e-9 && bottom.r[1].abs() < 1e-9);
     let down = |q: [f64; 4]| rodcore::quat::director(q, 2)[2];
     assert!((down(nodes[0].q) + 1.0).abs() < 1e-12 && (down(bottom.q) + 1.0).abs() < 1e-12);
-    assert!(bottom.r[2] > -1500.0 && bottom.r[2] < -1499.0, "{:?}", bottom.r);
+    assert!(
+        bottom.r[2] > -1500.0 && bottom.r[2] < -1499.0,
+        "{:?}",
+        bottom.r
+    );
     // The current (along +X) deflects the string downstream, far more than the
     // transverse direction.
     let x_max = nodes.iter().map(|n| n.r[0]).fold(f64::MIN, f64::max);
@@ -49,7 +56,11 @@ fn the_string_hangs_with_the_paper_boundary_conditions() {
     let w = scene.sections[0].pipe().unwrap().buoyed_weight(&fluids);
     let ends = solution.end_values();
     let expect = w * scene.rod.length() + 2e5;
-    assert!((ends.force[0][2] - expect).abs() < 1e-3 * expect, "{} vs {expect}", ends.force[0][2]);
+    assert!(
+        (ends.force[0][2] - expect).abs() < 1e-3 * expect,
+        "{} vs {expect}",
+        ends.force[0][2]
+    );
     // The largest stress is at the top (paper Fig. 14-15).
     let st = scene.stresses(&nodes).unwrap();
     let top = st[0].mises;
@@ -60,19 +71,16 @@ fn the_string_hangs_with_the_paper_boundary_conditions() {
 fn wave_direction_trend_max_at_0_min_at_180() {
     let points = sweep_mises(&[Vary::parse("effects.1.direction=-180:180:45").unwrap()]);
     let m = column("mises_p0");
-    let at = |deg: f64| {
-        points
-            .iter()
-            .find(|p| p.values[0] == deg)
-            .unwrap()
-            .outputs[m]
-    };
+    let at = |deg: f64| points.iter().find(|p| p.values[0] == deg).unwrap().outputs[m];
     let max = points.iter().map(|p| p.outputs[m]).fold(f64::MIN, f64::max);
     let min = points.iter().map(|p| p.outputs[m]).fold(f64::MAX, f64::min);
     assert_eq!(at(0.0), max);
     assert!(at(180.0) <= min * (1.0 + 1e-12));
     assert!((at(180.0) - at(-180.0)).abs() < 1e-9 * min);
-    assert!((at(45.0) - at(-45.0)).abs() < 1e-6 * min, "symmetric about beta = 0");
+    assert!(
+        (at(45.0) - at(-45.0)).abs() < 1e-6 * min,
+        "symmetric about beta = 0"
+    );
 }
 
 #[test]
@@ -83,18 +91,15 @@ fn offset_along_the_current_lowers_the_top_stress() {
     ];
     let points = sweep_mises(&vary);
     let m = column("mises_p0");
-    let at = |x: f64, y: f64| {
-        points
-            .iter()
-            .find(|p| p.values == [x, y])
-            .unwrap()
-            .outputs[m]
-    };
+    let at = |x: f64, y: f64| points.iter().find(|p| p.values == [x, y]).unwrap().outputs[m];
     assert!(at(10.0, 0.0) < at(0.0, 0.0) && at(0.0, 0.0) < at(-10.0, 0.0));
     assert!(at(20.0, 0.0) < at(10.0, 0.0));
     // beta = 0: symmetric about Y = 0.
     for x in [-10.0, 0.0, 10.0, 20.0] {
-        assert!((at(x, 10.0) - at(x, -10.0)).abs() < 1e-6 * at(x, 0.0), "x = {x}");
+        assert!(
+            (at(x, 10.0) - at(x, -10.0)).abs() < 1e-6 * at(x, 0.0),
+            "x = {x}"
+        );
         assert!(at(x, 0.0) < at(x, 10.0));
     }
     // Warm starts carried most points.
@@ -107,15 +112,28 @@ fn sweep_csv_has_the_contract_columns() {
     std::fs::create_dir_all(&dir).unwrap();
     let csv = dir.join("beta.csv");
     let plot = dir.join("beta.svg");
-    let scene = format!("{}/examples/landing_string.toml", env!("CARGO_MANIFEST_DIR"));
+    let scene = format!(
+        "{}/examples/landing_string.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
-        .args(["sweep", &scene, "--vary", "effects.1.direction=0:180:90", "--csv"])
+        .args([
+            "sweep",
+            &scene,
+            "--vary",
+            "effects.1.direction=0:180:90",
+            "--csv",
+        ])
         .arg(&csv)
         .arg("--plot")
         .arg(&plot)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();

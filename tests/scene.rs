@@ -42,7 +42,10 @@ fn circle_matches_its_closed_form() {
         .iter()
         .map(|n| {
             let exact = [0.0, r * (n.s / r).sin(), r * (1.0 - (n.s / r).cos())];
-            (0..3).map(|k| (n.r[k] - exact[k]).powi(2)).sum::<f64>().sqrt()
+            (0..3)
+                .map(|k| (n.r[k] - exact[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
         })
         .fold(0.0, f64::max);
     assert!(worst < 0.01, "circle error {worst} m at n = 40");
@@ -95,7 +98,10 @@ fn tangent_and_roll_give_the_documented_attitude() {
     let scene = Scene::from_toml_str(&text).unwrap();
     let q = scene.ends.p0.attitude;
     let half_turn_about_x = [0.0, 1.0, 0.0, 0.0];
-    assert!((0..4).all(|k| (q[k] - half_turn_about_x[k]).abs() < 1e-15), "{q:?}");
+    assert!(
+        (0..4).all(|k| (q[k] - half_turn_about_x[k]).abs() < 1e-15),
+        "{q:?}"
+    );
     let text = STRAIGHT.replace(
         "preset = \"clamped\"\n[ends.pl]",
         "preset = \"clamped\"\ntangent = [1, 0, 0]\nroll = 0.5\n[ends.pl]",
@@ -150,9 +156,15 @@ fn entries_override_presets_with_their_meanings() {
     );
     let solution = solve(&Scene::from_toml_str(&text).unwrap());
     let ends = solution.end_values();
-    assert!((ends.rotation[0][2] - 0.3).abs() < 1e-10, "{:?}", ends.rotation[0]);
+    assert!(
+        (ends.rotation[0][2] - 0.3).abs() < 1e-10,
+        "{:?}",
+        ends.rotation[0]
+    );
     let tip = solution.nodes().last().unwrap().r;
-    assert!((tip[0] - 10.0 * 0.3f64.cos()).abs() < 1e-9 && (tip[1] - 10.0 * 0.3f64.sin()).abs() < 1e-9);
+    assert!(
+        (tip[0] - 10.0 * 0.3f64.cos()).abs() < 1e-9 && (tip[1] - 10.0 * 0.3f64.sin()).abs() < 1e-9
+    );
 }
 
 #[test]
@@ -179,14 +191,21 @@ kind = "weight"
 "#;
     let scene = Scene::from_toml_str(text).unwrap();
     let s = scene.rod.node_s();
-    assert!(s.iter().any(|v| (v - 95.0).abs() < 1e-9), "a node at the segment boundary");
+    assert!(
+        s.iter().any(|v| (v - 95.0).abs() < 1e-9),
+        "a node at the segment boundary"
+    );
     assert!((scene.rod.element_length(0) - 1.0).abs() < 1e-12);
     let pipe = scene.sections[0].pipe().unwrap();
     let ia = std::f64::consts::PI / 64.0 * (0.2f64.powi(4) - 0.16f64.powi(4));
     assert!((scene.rod.section(0).a - 2e11 * ia).abs() < 1e-6 * 2e11 * ia);
     assert!((scene.rod.section(0).c - 2e11 / 2.6 * 2.0 * ia).abs() < 1e-6 * 2e11 * ia);
     let last = scene.rod.elements() - 1;
-    assert!((scene.rod.section(last).c - 8e10 * scene.sections[last].pipe().unwrap().polar_moment()).abs() < 1.0);
+    assert!(
+        (scene.rod.section(last).c - 8e10 * scene.sections[last].pipe().unwrap().polar_moment())
+            .abs()
+            < 1.0
+    );
     // Buoyed weight per element, heavier at the bottom.
     let fluids = scene.fluids.unwrap();
     match &scene.effects[0] {
@@ -248,7 +267,11 @@ current_surface = 1.0
     let terms: Vec<ElementTerm> = model.blocks.iter().map(|b| b.term).collect();
     assert_eq!(
         terms,
-        vec![ElementTerm::Base, ElementTerm::Weight, ElementTerm::HydroCurrent]
+        vec![
+            ElementTerm::Base,
+            ElementTerm::Weight,
+            ElementTerm::HydroCurrent
+        ]
     );
     let (x0, _) = start::strategy(&model);
     let mut system = System::new(model, &Generated);
@@ -276,7 +299,10 @@ fn solve_writes_the_json_and_csv_contracts() {
     let csv = dir.join("ls.csv");
     let vtk = dir.join("ls.vtk");
     let plots = dir.join("plots");
-    let scene = format!("{}/examples/landing_string.toml", env!("CARGO_MANIFEST_DIR"));
+    let scene = format!(
+        "{}/examples/landing_string.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
     let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
         .args(["solve", &scene, "--json"])
         .arg(&json)
@@ -288,7 +314,11 @@ fn solve_writes_the_json_and_csv_contracts() {
         .arg(&plots)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(doc["converged"], serde_json::Value::Bool(true));
@@ -297,14 +327,25 @@ fn solve_writes_the_json_and_csv_contracts() {
     assert!(doc["seconds"].as_f64().unwrap() > 0.0);
     let nodes = doc["nodes"].as_array().unwrap();
     for key in [
-        "s", "r", "q", "force", "moment", "force_body", "moment_body", "curvature", "mises",
+        "s",
+        "r",
+        "q",
+        "force",
+        "moment",
+        "force_body",
+        "moment_body",
+        "curvature",
+        "mises",
         "mises_triaxial",
     ] {
         assert!(nodes[0].get(key).is_some(), "node key {key} missing");
     }
     let text = std::fs::read_to_string(&csv).unwrap();
     let head = text.lines().next().unwrap();
-    assert!(head.starts_with("s,x,y,z,qw,qx,qy,qz,fx,fy,fz,mx,my,mz,"), "{head}");
+    assert!(
+        head.starts_with("s,x,y,z,qw,qx,qy,qz,fx,fy,fz,mx,my,mz,"),
+        "{head}"
+    );
     assert!(head.ends_with("mises,mises_triaxial"), "{head}");
     assert_eq!(text.lines().count(), nodes.len() + 1);
     assert!(std::fs::read_to_string(&vtk).unwrap().contains("POINTS"));

@@ -21,7 +21,10 @@ x = { force = 0.5 }
 
 /// The base scene with `from` replaced by `to` (which must occur).
 fn with(from: &str, to: &str) -> String {
-    assert!(BASE.contains(from), "test case: {from:?} is not in the base scene");
+    assert!(
+        BASE.contains(from),
+        "test case: {from:?} is not in the base scene"
+    );
     BASE.replacen(from, to, 1)
 }
 
@@ -67,7 +70,10 @@ fn cases() -> Vec<(String, &'static str)> {
             "section.torsional_stiffness: 0 must be positive (N m^2)",
         ),
         (
-            with("torsional_stiffness = 80.0", "torsional_stiffness = 80.0\nouter_diameter = 0.1"),
+            with(
+                "torsional_stiffness = 80.0",
+                "torsional_stiffness = 80.0\nouter_diameter = 0.1",
+            ),
             "section.outer_diameter: a section is either stiffnesses or a pipe; `bending_stiffness` and `outer_diameter` were both given",
         ),
         (
@@ -89,19 +95,31 @@ fn cases() -> Vec<(String, &'static str)> {
             "ends.p0.preset: unknown preset \"welded\" (expected clamped, free, pinned, hinge, sliding_sleeve or swivel)",
         ),
         (
-            with("preset = \"clamped\"", "preset = \"clamped\"\nattitude = [1.0, 0.1, 0.0, 0.0]"),
+            with(
+                "preset = \"clamped\"",
+                "preset = \"clamped\"\nattitude = [1.0, 0.1, 0.0, 0.0]",
+            ),
             "ends.p0.attitude: norm 1.004987562112089 is not 1: a unit quaternion (w, x, y, z) within 1e-6 is required",
         ),
         (
-            with("preset = \"clamped\"", "preset = \"clamped\"\nattitude = [0, 0, 0, 0]"),
+            with(
+                "preset = \"clamped\"",
+                "preset = \"clamped\"\nattitude = [0, 0, 0, 0]",
+            ),
             "ends.p0.attitude: norm 0 is not 1: a unit quaternion (w, x, y, z) within 1e-6 is required",
         ),
         (
-            with("preset = \"clamped\"", "preset = \"clamped\"\ntangent = [0, 0, 0]"),
+            with(
+                "preset = \"clamped\"",
+                "preset = \"clamped\"\ntangent = [0, 0, 0]",
+            ),
             "ends.p0.tangent: must be a nonzero vector",
         ),
         (
-            with("preset = \"clamped\"", "preset = \"clamped\"\nposition = [0, 0]"),
+            with(
+                "preset = \"clamped\"",
+                "preset = \"clamped\"\nposition = [0, 0]",
+            ),
             "ends.p0.position: expected 3 numbers, found 2",
         ),
         (
@@ -117,15 +135,24 @@ fn cases() -> Vec<(String, &'static str)> {
             "ends.pl.x.force: expected a number, found a string",
         ),
         (
-            with("x = { force = 0.5 }", "x = { position = 1.0, frame = \"body\" }"),
+            with(
+                "x = { force = 0.5 }",
+                "x = { position = 1.0, frame = \"body\" }",
+            ),
             "ends.pl.x.frame: only meaningful with a force",
         ),
         (
-            with("x = { force = 0.5 }", "rx = { moment = 1.0, frame = \"local\" }"),
+            with(
+                "x = { force = 0.5 }",
+                "rx = { moment = 1.0, frame = \"local\" }",
+            ),
             "ends.pl.rx.frame: \"local\" is not a load frame: expected inertial (dead, the default) or body",
         ),
         (
-            with("preset = \"free\"", "preset = \"free\"\nrz = { stiffness = -5 }"),
+            with(
+                "preset = \"free\"",
+                "preset = \"free\"\nrz = { stiffness = -5 }",
+            ),
             "ends.pl.rz.stiffness: -5 must be positive (N/m or N m/rad)",
         ),
         (
@@ -140,7 +167,10 @@ fn cases() -> Vec<(String, &'static str)> {
             "ends: unreachable: the prescribed end positions are 20 m apart, farther than the inextensible rod's length 10 m",
         ),
         (
-            with("preset = \"free\"\nx = { force = 0.5 }", "x = { force = 0.5 }"),
+            with(
+                "preset = \"free\"\nx = { force = 0.5 }",
+                "x = { force = 0.5 }",
+            ),
             "ends.pl.y: pl, direction y: incomplete end: no quantity given and no preset to supply one",
         ),
         (
@@ -152,19 +182,27 @@ fn cases() -> Vec<(String, &'static str)> {
             "effects.0.per_length: missing: required unless every section is a pipe (then the buoyed weight is used)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"weight\"\nper_length = [0, 0, -1]\ncolour = \"red\"\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"weight\"\nper_length = [0, 0, -1]\ncolour = \"red\"\n"
+            ),
             "effects.0.colour: unknown key (expected one of kind, per_length)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"intrinsic_curvature\"\ncurvature = [0, 0.1, 0]\n[[effects]]\nkind = \"intrinsic_curvature\"\ncurvature = [0, 0.2, 0]\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"intrinsic_curvature\"\ncurvature = [0, 0.1, 0]\n[[effects]]\nkind = \"intrinsic_curvature\"\ncurvature = [0, 0.2, 0]\n"
+            ),
             "effects.1: a second intrinsic_curvature effect (the first is effects.0); give it once",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\nwave_height = 2\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\nwave_height = 2\n"
+            ),
             "effects.0.wave_period: missing: waves (wave_height > 0) need a wave_period (s)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\nphase = \"min\"\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\nphase = \"min\"\n"
+            ),
             "effects.0.phase: \"min\" is not a phase: give a number (deg) or \"max\"",
         ),
         (

@@ -419,7 +419,10 @@ impl Model {
                         load,
                     });
                 }
-                Effect::HydroProfile { hydro: h, diameters } => {
+                Effect::HydroProfile {
+                    hydro: h,
+                    diameters,
+                } => {
                     let term = match (h.has_current(), h.has_waves()) {
                         (true, true) => ElementTerm::Hydro,
                         (false, true) => ElementTerm::HydroWave,

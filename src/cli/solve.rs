@@ -132,9 +132,7 @@ pub fn run(args: &Args) -> ExitCode {
     }
     if let Some(sea) = scene.sea {
         let fluids = scene.fluids.unwrap_or_default();
-        let d = scene.sections[0]
-            .pipe()
-            .map_or(0.0, |p| p.outer_diameter);
+        let d = scene.sections[0].pipe().map_or(0.0, |p| p.outer_diameter);
         let d = sea.diameter.unwrap_or(d);
         let p0 = scene.ends.p0.position;
         let hydro = sea.hydro(&fluids, d, [p0[0], p0[1]]);
@@ -151,7 +149,11 @@ pub fn run(args: &Args) -> ExitCode {
             hydro.phase.to_degrees(),
             sea.surface_load(&fluids, d, {
                 let b = hydro.wave_direction;
-                let r = if sea.phase_at_top { [p0[0], p0[1]] } else { [0.0; 2] };
+                let r = if sea.phase_at_top {
+                    [p0[0], p0[1]]
+                } else {
+                    [0.0; 2]
+                };
                 hydro.phase + hydro.wavenumber * (b[0] * r[0] + b[1] * r[1])
             })
         );

@@ -6,9 +6,29 @@ use std::fmt::Write;
 pub fn render(r: &Results) -> String {
     let mut out = String::new();
     let mut head = vec![
-        "s", "x", "y", "z", "qw", "qx", "qy", "qz", "fx", "fy", "fz", "mx", "my", "mz",
-        "fx_body", "fy_body", "fz_body", "mx_body", "my_body", "mz_body", "curvature_1",
-        "curvature_2", "curvature_3",
+        "s",
+        "x",
+        "y",
+        "z",
+        "qw",
+        "qx",
+        "qy",
+        "qz",
+        "fx",
+        "fy",
+        "fz",
+        "mx",
+        "my",
+        "mz",
+        "fx_body",
+        "fy_body",
+        "fz_body",
+        "mx_body",
+        "my_body",
+        "mz_body",
+        "curvature_1",
+        "curvature_2",
+        "curvature_3",
     ];
     if r.stresses.is_some() {
         head.extend(["effective_tension", "true_tension", "mises"]);

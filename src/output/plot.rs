@@ -29,7 +29,12 @@ fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
-const COLOURS: [RGBColor; 4] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44), RGBColor(0, 0, 0)];
+const COLOURS: [RGBColor; 4] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(0, 0, 0),
+];
 
 /// Curves `(label, points)` on one chart.
 fn lines(
@@ -98,7 +103,10 @@ pub fn solve_plots(r: &Results, title: &str) -> Result<Vec<(&'static str, String
         let root = SVGBackend::with_string(&mut svg, (1200, 480)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let areas = root.split_evenly((1, 3));
-        for (k, (a, b, name)) in [(0, 2, "X-Z"), (1, 2, "Y-Z"), (0, 1, "X-Y")].iter().enumerate() {
+        for (k, (a, b, name)) in [(0, 2, "X-Z"), (1, 2, "Y-Z"), (0, 1, "X-Y")]
+            .iter()
+            .enumerate()
+        {
             let pts: Vec<(f64, f64)> = n.iter().map(|p| (p.r[*a], p.r[*b])).collect();
             let axes = ["X (m)", "Y (m)", "Z (m)"];
             lines(
@@ -165,7 +173,10 @@ pub fn solve_plots(r: &Results, title: &str) -> Result<Vec<(&'static str, String
             root.fill(&WHITE).map_err(err)?;
             let mut curves = vec![(
                 "mises (Eq. 39 corrected, true wall tension)".to_string(),
-                n.iter().zip(st).map(|(p, s)| (p.s, s.mises / 1e6)).collect(),
+                n.iter()
+                    .zip(st)
+                    .map(|(p, s)| (p.s, s.mises / 1e6))
+                    .collect(),
             )];
             if r.pressures {
                 curves.push((
@@ -176,7 +187,14 @@ pub fn solve_plots(r: &Results, title: &str) -> Result<Vec<(&'static str, String
                         .collect(),
                 ));
             }
-            lines(&root, &format!("{title}: von Mises stress"), "s (m)", "stress (MPa)", &curves, false)?;
+            lines(
+                &root,
+                &format!("{title}: von Mises stress"),
+                "s (m)",
+                "stress (MPa)",
+                &curves,
+                false,
+            )?;
             root.present().map_err(err)?;
         }
         out.push(("stress.svg", svg));
@@ -196,11 +214,22 @@ pub fn sweep_line(title: &str, x_desc: &str, y_desc: &str, pts: &[(f64, f64)]) -
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(70)
-            .build_cartesian_2d(range(pts.iter().map(|p| p.0)), range(finite.iter().map(|p| p.1)))
+            .build_cartesian_2d(
+                range(pts.iter().map(|p| p.0)),
+                range(finite.iter().map(|p| p.1)),
+            )
             .map_err(err)?;
-        chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw().map_err(err)?;
         chart
-            .draw_series(LineSeries::new(finite.iter().copied(), COLOURS[0].stroke_width(2)))
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(LineSeries::new(
+                finite.iter().copied(),
+                COLOURS[0].stroke_width(2),
+            ))
             .map_err(err)?;
         let max = finite.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
         let min = finite.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
@@ -265,7 +294,12 @@ pub fn sweep_heat(
         let hi_x = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max) + hx;
         let lo_y = ys.iter().copied().fold(f64::INFINITY, f64::min) - hy;
         let hi_y = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max) + hy;
-        let vals: Vec<f64> = z.iter().flatten().copied().filter(|v| v.is_finite()).collect();
+        let vals: Vec<f64> = z
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|v| v.is_finite())
+            .collect();
         let zmin = vals.iter().copied().fold(f64::INFINITY, f64::min);
         let zmax = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let span = if zmax > zmin { zmax - zmin } else { 1.0 };
@@ -296,7 +330,10 @@ pub fn sweep_heat(
                 } else {
                     RGBColor(160, 160, 160)
                 };
-                cells.push(Rectangle::new([(x - hx, y - hy), (x + hx, y + hy)], c.filled()));
+                cells.push(Rectangle::new(
+                    [(x - hx, y - hy), (x + hx, y + hy)],
+                    c.filled(),
+                ));
             }
         }
         chart.draw_series(cells).map_err(err)?;

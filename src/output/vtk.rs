@@ -32,16 +32,32 @@ pub fn render(r: &Results) -> String {
     scalar(&mut o, "s", &mut r.nodes.iter().map(|p| p.s));
     vector(&mut o, "force", &mut r.nodes.iter().map(|p| p.force));
     vector(&mut o, "moment", &mut r.nodes.iter().map(|p| p.moment));
-    vector(&mut o, "force_body", &mut r.nodes.iter().map(|p| p.force_body));
-    vector(&mut o, "moment_body", &mut r.nodes.iter().map(|p| p.moment_body));
-    vector(&mut o, "curvature", &mut r.nodes.iter().map(|p| p.curvature));
+    vector(
+        &mut o,
+        "force_body",
+        &mut r.nodes.iter().map(|p| p.force_body),
+    );
+    vector(
+        &mut o,
+        "moment_body",
+        &mut r.nodes.iter().map(|p| p.moment_body),
+    );
+    vector(
+        &mut o,
+        "curvature",
+        &mut r.nodes.iter().map(|p| p.curvature),
+    );
     vector(
         &mut o,
         "tangent",
         &mut r.nodes.iter().map(|p| rodcore::quat::director(p.q, 2)),
     );
     if let Some(st) = r.stresses {
-        scalar(&mut o, "true_tension", &mut st.iter().map(|s| s.true_tension));
+        scalar(
+            &mut o,
+            "true_tension",
+            &mut st.iter().map(|s| s.true_tension),
+        );
         scalar(&mut o, "mises", &mut st.iter().map(|s| s.mises));
         if r.pressures {
             scalar(

@@ -26,8 +26,7 @@ impl Mesh {
     /// Reads `elements` or `element_length`, and the optional grading keys, from
     /// the `[rod]` table.
     pub fn read(t: &Table, length: f64) -> Result<Mesh, SceneError> {
-        let element_length = match (t.integer("elements")?, t.positive("element_length", "m")?)
-        {
+        let element_length = match (t.integer("elements")?, t.positive("element_length", "m")?) {
             (Some(_), Some(_)) => {
                 return Err(SceneError::new(
                     t.path("element_length"),

@@ -38,8 +38,7 @@ use hydro::SeaState;
 use read::Table;
 use rodcore::effects::Effect;
 use rodcore::ends::{
-    Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset, UNIT_TOLERANCE,
-    resolve,
+    Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset, UNIT_TOLERANCE, resolve,
 };
 use rodcore::error::EndConditionError;
 use rodcore::model::Model;
@@ -367,9 +366,9 @@ impl Scene {
         ends_t.allow(&["p0", "pl"])?;
         let mut inputs = vec![];
         for end in [End::P0, End::PL] {
-            let t = ends_t.table(end.name())?.ok_or_else(|| {
-                SceneError::new(ends_t.path(end.name()), "missing end table")
-            })?;
+            let t = ends_t
+                .table(end.name())?
+                .ok_or_else(|| SceneError::new(ends_t.path(end.name()), "missing end table"))?;
             inputs.push(read_end(&t)?);
         }
         let ends = resolve(&inputs[0], &inputs[1], !extensible, length).map_err(end_error)?;
@@ -417,7 +416,12 @@ impl Scene {
             .map(|(i, n)| {
                 let pipe = self.node_pipe(i)?;
                 let pressures = self.fluids.map(|f| f.pressures(n.r[2]));
-                Some(section::stress(&pipe, n.force_body, n.moment_body, pressures))
+                Some(section::stress(
+                    &pipe,
+                    n.force_body,
+                    n.moment_body,
+                    pressures,
+                ))
             })
             .collect()
     }
@@ -427,9 +431,11 @@ impl Scene {
 /// crosses the still water line, for scenes with a hydro effect; `None` when it
 /// does not cross inside the rod (errors are left to the full checks).
 fn still_water_crossing(root: &Table, fluids: Option<&Table>, length: f64) -> Option<f64> {
-    let hydro = root.tables("effects").ok()?.iter().any(
-        |t| matches!(t.value("kind"), Some(toml::Value::String(k)) if k == "hydro"),
-    );
+    let hydro = root
+        .tables("effects")
+        .ok()?
+        .iter()
+        .any(|t| matches!(t.value("kind"), Some(toml::Value::String(k)) if k == "hydro"));
     if !hydro {
         return None;
     }
@@ -438,7 +444,10 @@ fn still_water_crossing(root: &Table, fluids: Option<&Table>, length: f64) -> Op
         .unwrap_or(0.0);
     let p0 = root.table("ends").ok()??.table("p0").ok()??;
     let z0 = p0.array::<3>("position").ok()?.unwrap_or([0.0; 3])[2];
-    let tz = match (p0.array::<3>("tangent").ok()?, p0.array::<4>("attitude").ok()?) {
+    let tz = match (
+        p0.array::<3>("tangent").ok()?,
+        p0.array::<4>("attitude").ok()?,
+    ) {
         (Some(t), _) => t[2] / (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt(),
         (None, Some(q)) => rodcore::quat::director(rodcore::quat::normalised(q), 2)[2],
         (None, None) => 1.0,
@@ -465,7 +474,9 @@ fn load_frame(t: &Table) -> Result<LoadFrame, SceneError> {
         Some("body") => Ok(LoadFrame::Follower),
         Some(other) => Err(SceneError::new(
             t.path("frame"),
-            format!("\"{other}\" is not a load frame: expected inertial (dead, the default) or body"),
+            format!(
+                "\"{other}\" is not a load frame: expected inertial (dead, the default) or body"
+            ),
         )),
     }
 }
@@ -529,9 +540,8 @@ fn read_end(t: &Table) -> Result<EndInput, SceneError> {
         }
         (None, Some(tangent)) => {
             let roll = t.real("roll")?.unwrap_or(0.0);
-            rodcore::quat::from_tangent_roll(tangent, roll).ok_or_else(|| {
-                SceneError::new(t.path("tangent"), "must be a nonzero vector")
-            })?
+            rodcore::quat::from_tangent_roll(tangent, roll)
+                .ok_or_else(|| SceneError::new(t.path("tangent"), "must be a nonzero vector"))?
         }
         (None, None) => {
             if t.has("roll") {
@@ -576,7 +586,10 @@ fn read_end(t: &Table) -> Result<EndInput, SceneError> {
             ));
         }
     };
-    for (k, needs) in [("axis", "hinge, sliding_sleeve or swivel"), ("torque", "swivel")] {
+    for (k, needs) in [
+        ("axis", "hinge, sliding_sleeve or swivel"),
+        ("torque", "swivel"),
+    ] {
         let ok = match (k, &preset) {
             ("axis", Some(p)) => p.axis().is_some(),
             ("torque", Some(Preset::Swivel { .. })) => true,
@@ -641,9 +654,17 @@ fn read_entry(t: &Table, d: Direction) -> Result<Condition, SceneError> {
         "rest",
     ])?;
     let (disp, load, kinds) = if d.is_rotation() {
-        ("rotation", "moment", "rx, ry, rz take rotation, moment or stiffness")
+        (
+            "rotation",
+            "moment",
+            "rx, ry, rz take rotation, moment or stiffness",
+        )
     } else {
-        ("position", "force", "x, y, z take position, force or stiffness")
+        (
+            "position",
+            "force",
+            "x, y, z take position, force or stiffness",
+        )
     };
     for wrong in ["position", "rotation", "force", "moment"] {
         if wrong != disp && wrong != load && t.has(wrong) {

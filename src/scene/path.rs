@@ -30,9 +30,8 @@ pub fn set(scene: &mut Value, path: &str, v: f64) -> Result<(), SceneError> {
                     t.insert((*part).to_string(), Value::Float(v));
                     return Ok(());
                 }
-                t.get_mut(*part).ok_or_else(|| {
-                    SceneError::new(walked.clone(), "no such key in the scene")
-                })?
+                t.get_mut(*part)
+                    .ok_or_else(|| SceneError::new(walked.clone(), "no such key in the scene"))?
             }
             Value::Array(items) => {
                 let len = items.len();
@@ -63,7 +62,11 @@ pub fn set(scene: &mut Value, path: &str, v: f64) -> Result<(), SceneError> {
         other => {
             return Err(SceneError::new(
                 path,
-                format!("holds {}, not a number; cannot set it to {}", kind(other), show(v)),
+                format!(
+                    "holds {}, not a number; cannot set it to {}",
+                    kind(other),
+                    show(v)
+                ),
             ));
         }
     }

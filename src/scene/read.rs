@@ -83,12 +83,18 @@ impl<'a> Table<'a> {
     }
 
     pub fn real(&self, k: &str) -> Result<Option<f64>, SceneError> {
-        self.table.get(k).map(|v| number(&self.path(k), v)).transpose()
+        self.table
+            .get(k)
+            .map(|v| number(&self.path(k), v))
+            .transpose()
     }
 
     pub fn required(&self, k: &str, unit: &str) -> Result<f64, SceneError> {
         self.real(k)?.ok_or_else(|| {
-            SceneError::new(self.path(k), format!("missing (a number, {unit}, is required)"))
+            SceneError::new(
+                self.path(k),
+                format!("missing (a number, {unit}, is required)"),
+            )
         })
     }
 

@@ -106,9 +106,7 @@ pub fn read(t: &Table) -> Result<SectionInput, SceneError> {
     match (stiff, pipe) {
         (Some(a), Some(b)) => Err(SceneError::new(
             t.path(b),
-            format!(
-                "a section is either stiffnesses or a pipe; `{a}` and `{b}` were both given"
-            ),
+            format!("a section is either stiffnesses or a pipe; `{a}` and `{b}` were both given"),
         )),
         (None, None) => Err(SceneError::new(
             t.key.clone(),
@@ -152,10 +150,8 @@ pub fn read(t: &Table) -> Result<SectionInput, SceneError> {
                 ));
             }
             let youngs_modulus = t.required_positive("youngs_modulus", "Pa")?;
-            let shear_modulus = match (
-                t.positive("shear_modulus", "Pa")?,
-                t.real("poisson_ratio")?,
-            ) {
+            let shear_modulus = match (t.positive("shear_modulus", "Pa")?, t.real("poisson_ratio")?)
+            {
                 (Some(_), Some(_)) => {
                     return Err(SceneError::new(
                         t.path("poisson_ratio"),
@@ -232,7 +228,9 @@ impl Fluids {
         ])?;
         let d = Fluids::default();
         let g = t.positive("g", "m/s^2")?.unwrap_or(d.g);
-        let sea_density = t.non_negative("sea_density", "kg/m^3")?.unwrap_or(d.sea_density);
+        let sea_density = t
+            .non_negative("sea_density", "kg/m^3")?
+            .unwrap_or(d.sea_density);
         let internal_density = t
             .non_negative("internal_density", "kg/m^3")?
             .unwrap_or(sea_density);
@@ -287,10 +285,9 @@ pub fn stress(pipe: &Pipe, f: [f64; 3], m: [f64; 3], pressures: Option<(f64, f64
     // Eq. 39 with |F3| so that compression does not lower the stress; the
     // transverse shear is V / S (a thin tube's peak is 2 V / S).
     let axial = true_tension.abs() / s + d_o * bending / (2.0 * ia);
-    let mises = (axial.powi(2)
-        + 3.0 * (shear / s).powi(2)
-        + 3.0 * (m[2] * d_o / (2.0 * iz)).powi(2))
-    .sqrt();
+    let mises =
+        (axial.powi(2) + 3.0 * (shear / s).powi(2) + 3.0 * (m[2] * d_o / (2.0 * iz)).powi(2))
+            .sqrt();
     let mises_triaxial = pressures.map(|(po, pi)| {
         let (ro, ri) = (0.5 * d_o, 0.5 * pipe.inner_diameter);
         let mut worst = 0.0f64;

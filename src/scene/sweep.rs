@@ -139,16 +139,14 @@ pub fn same_structure(a: &Model, b: &Model) -> bool {
     a.layout.unknowns() == b.layout.unknowns()
         && a.layout.gauge == b.layout.gauge
         && a.blocks.len() == b.blocks.len()
-        && a
-            .blocks
+        && a.blocks
             .iter()
             .zip(&b.blocks)
             .all(|(x, y)| x.term == y.term && x.elements == y.elements)
         && a.p0_rows.len() == b.p0_rows.len()
         && a.pl_rows.len() == b.pl_rows.len()
         && a.end_rows().zip(b.end_rows()).all(|(x, y)| {
-            x.terms.len() == y.terms.len()
-                && x.terms.iter().zip(&y.terms).all(|(s, t)| s.0 == t.0)
+            x.terms.len() == y.terms.len() && x.terms.iter().zip(&y.terms).all(|(s, t)| s.0 == t.0)
         })
 }
 
@@ -169,7 +167,9 @@ pub fn scenes(base: &toml::Value, vary: &[Vary]) -> Result<Vec<(Scene, [usize; 2
                 let at: Vec<String> = vary
                     .iter()
                     .enumerate()
-                    .map(|(k, v)| format!("{} = {}", v.key, show(v.values[if k == 0 { i } else { j }])))
+                    .map(|(k, v)| {
+                        format!("{} = {}", v.key, show(v.values[if k == 0 { i } else { j }]))
+                    })
                     .collect();
                 SceneError::new(e.key, format!("{} (at {})", e.message, at.join(", ")))
             })?;
@@ -237,7 +237,8 @@ fn solve_chain(
         error: Some(e),
     };
     let names = output_names(&scenes[first].0).len();
-    let models: Vec<Result<Model, SceneError>> = chain.iter().map(|&p| scenes[p].0.model()).collect();
+    let models: Vec<Result<Model, SceneError>> =
+        chain.iter().map(|&p| scenes[p].0.model()).collect();
     let Ok(model0) = models[0].clone() else {
         for &p in chain {
             out.push((p, failed(p, names, "model".to_string())));
@@ -276,9 +277,8 @@ fn solve_chain(
             guess.clone_from(x0);
             if let [(a, xa), (b, xb)] = &history[..] {
                 let here = scenes[p].1;
-                let collinear = (0..2).all(|d| {
-                    here[d] as i64 - b[d] as i64 == b[d] as i64 - a[d] as i64
-                });
+                let collinear =
+                    (0..2).all(|d| here[d] as i64 - b[d] as i64 == b[d] as i64 - a[d] as i64);
                 if collinear && xa.len() == guess.len() {
                     for i in 0..guess.len() {
                         guess[i] += xb[i] - xa[i];
@@ -299,7 +299,9 @@ fn solve_chain(
         }
         let result = match solved {
             Some(s) => Ok(s),
-            None => rodcore::solution::solve(model, &Generated, Options::default()).map(|s| (s, false)),
+            None => {
+                rodcore::solution::solve(model, &Generated, Options::default()).map(|s| (s, false))
+            }
         };
         match result {
             Ok((solution, warm)) => {
