@@ -160,7 +160,15 @@ pub fn run(args: &Args) -> ExitCode {
         .min_by(|a, b| a.outputs[column].total_cmp(&b.outputs[column]));
     let max = finite.max_by(|a, b| a.outputs[column].total_cmp(&b.outputs[column]));
     let mpa = plotted.starts_with("mises");
-    let (scale, unit) = if mpa { (1e-6, "MPa") } else { (1.0, "SI") };
+    let (scale, unit) = if mpa {
+        (1e-6, "MPa")
+    } else if plotted.starts_with("moment") {
+        (1.0, "N m")
+    } else if plotted.ends_with("_pl") {
+        (1.0, "m")
+    } else {
+        (1.0, "N")
+    };
     for (what, p) in [("min", min), ("max", max)] {
         if let Some(p) = p {
             println!(
