@@ -349,7 +349,13 @@ fn solve_writes_the_json_and_csv_contracts() {
     assert!(head.ends_with("mises,mises_triaxial"), "{head}");
     assert_eq!(text.lines().count(), nodes.len() + 1);
     assert!(std::fs::read_to_string(&vtk).unwrap().contains("POINTS"));
-    for f in ["shape.svg", "forces.svg", "moments.svg", "stress.svg"] {
+    for f in [
+        "shape.svg",
+        "lateral.svg",
+        "forces.svg",
+        "moments.svg",
+        "stress.svg",
+    ] {
         assert!(plots.join(f).exists(), "{f}");
     }
     let _ = std::fs::remove_dir_all(&dir);

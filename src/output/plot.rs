@@ -121,6 +121,27 @@ pub fn solve_plots(r: &Results, title: &str) -> Result<Vec<(&'static str, String
         root.present().map_err(err)?;
     }
     out.push(("shape.svg", svg));
+    // The lateral displacement profiles, not to scale (a long string's drift
+    // is invisible in the projections).
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let curves = vec![
+            ("X".to_string(), n.iter().map(|p| (p.s, p.r[0])).collect()),
+            ("Y".to_string(), n.iter().map(|p| (p.s, p.r[1])).collect()),
+        ];
+        lines(
+            &root,
+            &format!("{title}: lateral displacement"),
+            "s (m)",
+            "position (m)",
+            &curves,
+            false,
+        )?;
+        root.present().map_err(err)?;
+    }
+    out.push(("lateral.svg", svg));
     for (file, what, unit, pick) in [
         ("forces.svg", "internal force", "N", 0usize),
         ("moments.svg", "internal moment", "N m", 1),
