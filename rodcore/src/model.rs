@@ -575,6 +575,8 @@ impl Model {
                 true
             }
             Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => false,
+            Effect::WeightProfile { per_length } => per_length.iter().any(across),
+            Effect::HydroProfile { .. } => true,
         });
         (!restrained && !moments).then_some("rigid rotation about the chord through P0 and PL")
     }
