@@ -94,6 +94,30 @@ impl Mesh {
                 Some((h0, growth, toward))
             }
         };
+        // Bound the element count before any allocation: a typo in a length
+        // must be an error, not an out-of-memory abort.
+        let smallest = grading.map_or(element_length, |(h0, _, _)| h0);
+        let count = length / smallest;
+        if count.is_nan() || count > 1_000_000.0 {
+            let key = if grading.is_some() {
+                "end_element_length"
+            } else if t.has("element_length") {
+                "element_length"
+            } else {
+                "elements"
+            };
+            return Err(SceneError::new(
+                t.path(key),
+                format!(
+                    "gives {count:.3e} elements over the rod's {} m: at most 1000000",
+                    if length.abs() < 1e9 {
+                        show(length)
+                    } else {
+                        format!("{length:e}")
+                    }
+                ),
+            ));
+        }
         Ok(Mesh {
             element_length,
             grading,
