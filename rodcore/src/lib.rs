@@ -12,6 +12,7 @@ pub mod assembly;
 pub mod effects;
 pub mod ends;
 pub mod error;
+pub mod exact;
 pub mod kernel;
 pub mod layout;
 pub mod model;
