@@ -43,6 +43,7 @@
 pub mod bcs;
 pub mod check;
 pub mod kernels;
+pub mod verify;
 
 pub use rodcore;
 pub use rodcore::newton::{Options, SolveError};

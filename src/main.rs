@@ -21,6 +21,9 @@ enum Command {
     Kernels(cli::kernels::Args),
     /// The 7 end-condition types and their 729 combinations; `--check` solves them all.
     Bcs(cli::bcs::Args),
+    /// The discrete solutions against the closed forms (circle, helix, cantilever
+    /// elastica, catenary), every scheme, observed orders and the price of accuracy.
+    Verify(cli::verify::Args),
 }
 
 fn main() -> ExitCode {
@@ -28,5 +31,6 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Kernels(args) => cli::kernels::run(&args),
         Command::Bcs(args) => cli::bcs::run(&args),
+        Command::Verify(args) => cli::verify::run(&args),
     }
 }

@@ -1,0 +1,101 @@
+//! `spanrod verify [CASE...] [--json FILE] [--plots DIR] [--quick]`: the discrete
+//! solutions against the closed forms, every scheme, with observed orders and
+//! the price of accuracy. SI units.
+
+use spanrod::verify::report::{orders_table, runs_table, JsonTarget};
+use spanrod::verify::{self, plots, Settings, Study};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// Cases to run: circle, helix, convergence, price, cantilever, catenary, or
+    /// all (the default).
+    cases: Vec<String>,
+    /// Write one JSON object with `runs` and `orders` to FILE.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+    /// Write SVG plots into DIR (created if missing).
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
+    /// Fewer meshes and repetitions.
+    #[arg(long)]
+    quick: bool,
+}
+
+fn studies(names: &[String]) -> Result<Vec<Study>, String> {
+    if names.is_empty() {
+        return Ok(Study::ALL.to_vec());
+    }
+    let mut out: Vec<Study> = Vec::new();
+    for name in names {
+        let add: Vec<Study> = if name == "all" {
+            Study::ALL.to_vec()
+        } else {
+            vec![name.parse::<Study>().map_err(|e| format!("CASE: {e}"))?]
+        };
+        for s in add {
+            if !out.contains(&s) {
+                out.push(s);
+            }
+        }
+    }
+    Ok(out)
+}
+
+pub fn run(args: &Args) -> ExitCode {
+    let fail = |msg: String| {
+        eprintln!("spanrod verify: {msg}");
+        ExitCode::FAILURE
+    };
+    let studies = match studies(&args.cases) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let json = match args.json.as_deref().map(JsonTarget::claim).transpose() {
+        Ok(j) => j,
+        Err(e) => return fail(e),
+    };
+    if let Some(dir) = &args.plots
+        && dir.exists()
+        && !dir.is_dir()
+    {
+        return fail(format!("--plots {}: exists and is not a directory", dir.display()));
+    }
+    let settings = Settings { quick: args.quick };
+    println!(
+        "spanrod verify{}: A = B = 100 N m^2, C = 80 N m^2, L = 40 m, helix twist 0.05 1/m; \
+         errors are distances to the exact position at the same arc length (m), times are wall \
+         times (s)",
+        if args.quick { " --quick" } else { "" }
+    );
+    println!();
+    let doc = verify::verify(&studies, settings, &mut |study, runs| {
+        println!("{}", runs_table(study, runs));
+    });
+    println!("{}", orders_table(&doc.orders, &doc.runs));
+    let failed = doc.runs.iter().filter(|r| !r.converged).count();
+    println!(
+        "{} runs, {} did not converge (reported above, not hidden); verify took {:.2} s",
+        doc.runs.len(),
+        failed,
+        doc.seconds
+    );
+    if let Some(json) = json {
+        if let Err(e) = json.write(&doc) {
+            return fail(e);
+        }
+        println!("wrote {}", args.json.as_ref().expect("json path").display());
+    }
+    if let Some(dir) = &args.plots {
+        match plots::write_all(dir, &doc) {
+            Ok(files) => {
+                for f in files {
+                    println!("wrote {}", f.display());
+                }
+            }
+            Err(e) => return fail(e),
+        }
+    }
+    ExitCode::SUCCESS
+}
