@@ -265,16 +265,19 @@ impl Case {
     }
 
     /// The exact continuum field at the nodes, in the unknown layout: a warm
-    /// start (`None` for the catenary, which has no attitude field).
-    pub fn warm_start(&self, model: &Model) -> Option<Vec<f64>> {
-        let Exact::Rod(exact) = self.exact() else {
-            return None;
-        };
+    /// start. For the catenary the attitude is the tangent's with d1 along
+    /// `up × horizontal` (so the roll relative to the pinned ends' reference
+    /// attitude is zero and the gauge torque starts at zero).
+    pub fn warm_start(&self, model: &Model) -> Vec<f64> {
+        let exact = self.exact();
         let layout = model.layout;
         let mut x = vec![0.0; layout.unknowns()];
         let mut prev: Option<[f64; 4]> = None;
         for (i, s) in model.rod.node_s().into_iter().enumerate() {
-            let p = exact.pose(s);
+            let p = match &exact {
+                Exact::Rod(rod) => rod.pose(s),
+                Exact::Cable(cable) => cable_pose(cable, s),
+            };
             let mut q = p.q;
             // One continuous branch of the quaternion field (q and -q are one attitude).
             if let Some(prev) = prev
@@ -291,7 +294,35 @@ impl Case {
             x[o + 7..o + 11].copy_from_slice(&dq);
             x[o + 11..o + 14].copy_from_slice(&p.force);
         }
-        Some(x)
+        x
+    }
+}
+
+/// The catenary as a rod state: tangent attitude, curvature about d1, force `T t`
+/// (the moment `A κ` of a rod along the catenary is left to Newton).
+fn cable_pose(cable: &Catenary, s: f64) -> rodcore::exact::Pose {
+    let p = cable.at(s);
+    let up = cable.down.map(|d| -d);
+    let h = cable.horizontal();
+    let d1 = [
+        up[1] * h[2] - up[2] * h[1],
+        up[2] * h[0] - up[0] * h[2],
+        up[0] * h[1] - up[1] * h[0],
+    ];
+    let t = p.tangent;
+    let d2 = [
+        t[1] * d1[2] - t[2] * d1[1],
+        t[2] * d1[0] - t[0] * d1[2],
+        t[0] * d1[1] - t[1] * d1[0],
+    ];
+    rodcore::exact::Pose {
+        s,
+        r: p.r,
+        q: quat::from_axes(d1, d2, t),
+        // The tangent turns toward up about horizontal × up = -d1.
+        curvature: [-p.curvature, 0.0, 0.0],
+        force: p.force,
+        moment: [0.0; 3],
     }
 }
 

@@ -206,6 +206,13 @@ impl Settings {
         }
     }
 
+    /// Meshes of the helix's strategy runs: a run that does not reach the helix
+    /// spends its whole load path (seconds at n = 160), so only the paper's
+    /// coarse meshes, n = 40 being the goal's.
+    pub fn helix_strategy_meshes(&self) -> &'static [usize] {
+        if self.quick { &[40] } else { &[20, 40] }
+    }
+
     pub fn convergence_meshes(&self) -> &'static [usize] {
         if self.quick {
             &[10, 20, 40, 80, 160]
@@ -241,8 +248,9 @@ pub const CIRCLE_MOMENTS: [f64; 4] = [2.5, 5.0, 7.5, 10.0];
 pub const HELIX_PAIRS: [(f64, f64); 4] = [(2.0, 15.0), (3.0, 30.0), (4.0, 45.0), (5.0, 60.0)];
 /// Cantilever load parameters `P L² / EI`.
 pub const CANTILEVER_LOADS: [f64; 4] = [1.0, 2.0, 5.0, 10.0];
-/// Catenary weight per length (N/m).
-pub const CATENARY_WEIGHT: f64 = 100.0;
+/// Catenary weights per length (N/m): the heavier, the more cable-like the rod
+/// (bending length `sqrt(A / H)` from 0.30 m to 0.095 m).
+pub const CATENARY_WEIGHTS: [f64; 2] = [100.0, 1000.0];
 /// The convergence and price cases.
 pub const CONVERGENCE_CASES: [Case; 2] = [
     Case::Circle { moment: 2.5 },
@@ -251,6 +259,20 @@ pub const CONVERGENCE_CASES: [Case; 2] = [
         nutation_deg: 60.0,
     },
 ];
+
+/// Scaled-residual tolerance of warm runs. The exact continuum field already
+/// satisfies the discrete equations to `O(h³)` per element: with the default
+/// 1e-10 a fine mesh (circle, n = 1280) "converges" at the start without a single
+/// Newton step and reports the continuum's zero error. Near round-off instead,
+/// the measured error is the discrete solution's.
+pub const WARM_TOLERANCE: f64 = 1e-13;
+
+fn warm_options() -> Options {
+    Options {
+        tolerance: WARM_TOLERANCE,
+        ..direct()
+    }
+}
 
 /// One solve of `case` with `scheme` on `n` elements.
 pub fn run_one(
@@ -298,10 +320,10 @@ pub fn run_one(
     let t0 = Instant::now();
     let result = match start {
         Start::Strategy => solve(model, kernels.set(), Options::default()),
-        Start::Warm => match case.warm_start(&model) {
-            Some(x0) => solve_from(model, kernels.set(), direct(), &x0),
-            None => solve(model, kernels.set(), Options::default()),
-        },
+        Start::Warm => {
+            let x0 = case.warm_start(&model);
+            solve_from(model, kernels.set(), warm_options(), &x0)
+        }
     };
     run.seconds = t0.elapsed().as_secs_f64();
     match result {
@@ -387,6 +409,10 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                     for &n in settings.paper_meshes() {
                         let (warm, _) =
                             run_one(study, case, scheme, n, Kernels::Generated, Start::Warm);
+                        if !settings.helix_strategy_meshes().contains(&n) {
+                            push(warm, &mut runs);
+                            continue;
+                        }
                         let (mut strategy, _) =
                             run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
                         strategy.distance_to_warm_m = distance(&strategy, &warm);
@@ -457,14 +483,20 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
             }
         }
         Study::Catenary => {
-            let case = Case::Catenary {
-                weight: CATENARY_WEIGHT,
-            };
-            for scheme in Scheme::ALL {
-                for &n in settings.catenary_meshes() {
-                    let (run, _) =
-                        run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
-                    push(run, &mut runs);
+            // The strategy's arc start is not an equilibrium of the weightless
+            // pinned-pinned rod (which buckles), so the load path cannot begin
+            // from it; the strategy runs are reported as data, the warm runs
+            // (the catenary field, plain Newton) measure the error.
+            for weight in CATENARY_WEIGHTS {
+                let case = Case::Catenary { weight };
+                for scheme in Scheme::ALL {
+                    for start in [Start::Warm, Start::Strategy] {
+                        for &n in settings.catenary_meshes() {
+                            let (run, _) =
+                                run_one(study, case, scheme, n, Kernels::Generated, start);
+                            push(run, &mut runs);
+                        }
+                    }
                 }
             }
         }

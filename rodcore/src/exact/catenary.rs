@@ -46,6 +46,9 @@ pub struct CablePoint {
     pub tension: f64,
     /// Internal force `T t` (N), inertial axes (`MODEL.md` section 2).
     pub force: [f64; 3],
+    /// Curvature `1 / (c cosh² u)` (1/m); the tangent turns from the horizontal
+    /// toward `up` (about `horizontal × up`).
+    pub curvature: f64,
 }
 
 /// `ln(sinh ξ / ξ)`, with its series near 0.
@@ -120,6 +123,11 @@ impl Catenary {
         self.weight * self.c
     }
 
+    /// Unit horizontal direction from the first support toward the second.
+    pub fn horizontal(&self) -> [f64; 3] {
+        self.horizontal
+    }
+
     /// The catenary parameter `c = H / w` (m).
     pub fn parameter(&self) -> f64 {
         self.c
@@ -142,6 +150,7 @@ impl Catenary {
             tangent,
             tension,
             force: tangent.map(|t| t * tension),
+            curvature: 1.0 / (c * ch * ch),
         }
     }
 }
