@@ -4,7 +4,7 @@
 
 use rodcore::exact::catenary::Catenary;
 use rodcore::exact::circle::Circle;
-use rodcore::exact::column::{amplified_tip_deflection, critical_load, BuckledColumn};
+use rodcore::exact::column::{BuckledColumn, amplified_tip_deflection, critical_load};
 use rodcore::exact::elastica::Elastica;
 use rodcore::exact::helix::Helix;
 use rodcore::exact::taut_cable::TautCable;
@@ -28,7 +28,12 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 }
 
 /// One classical RK4 step of `y' = f(s, y)`.
-fn rk4<const N: usize>(f: &dyn Fn(f64, &[f64; N]) -> [f64; N], s: f64, y: &[f64; N], h: f64) -> [f64; N] {
+fn rk4<const N: usize>(
+    f: &dyn Fn(f64, &[f64; N]) -> [f64; N],
+    s: f64,
+    y: &[f64; N],
+    h: f64,
+) -> [f64; N] {
     let k1 = f(s, y);
     let y2: [f64; N] = std::array::from_fn(|i| y[i] + 0.5 * h * k1[i]);
     let k2 = f(s + 0.5 * h, &y2);
@@ -82,7 +87,10 @@ fn check_continuum(sol: &dyn RodSolution, stiffness: [f64; 3], tol: f64) {
         let (a, p, b): (Pose, Pose, Pose) = (sol.pose(s - h), sol.pose(s), sol.pose(s + h));
         let d3 = quat::director(p.q, 2);
         let dr: [f64; 3] = std::array::from_fn(|k| (b.r[k] - a.r[k]) / (2.0 * h));
-        assert!(norm(sub(dr, d3)) < tol, "r' != d3 at s = {s}: {dr:?} vs {d3:?}");
+        assert!(
+            norm(sub(dr, d3)) < tol,
+            "r' != d3 at s = {s}: {dr:?} vs {d3:?}"
+        );
         // Continuous quaternion branch for the difference.
         let sign = |q: [f64; 4]| {
             if (0..4).map(|k| q[k] * p.q[k]).sum::<f64>() < 0.0 {
@@ -95,14 +103,27 @@ fn check_continuum(sol: &dyn RodSolution, stiffness: [f64; 3], tol: f64) {
         let dq: [f64; 4] = std::array::from_fn(|k| (qb[k] - qa[k]) / (2.0 * h));
         let w = quat::mul(quat::conj(p.q), dq);
         let w = [2.0 * w[1], 2.0 * w[2], 2.0 * w[3]];
-        assert!(norm(sub(w, p.curvature)) < tol, "curvature at s = {s}: {w:?} vs {:?}", p.curvature);
+        assert!(
+            norm(sub(w, p.curvature)) < tol,
+            "curvature at s = {s}: {w:?} vs {:?}",
+            p.curvature
+        );
         let m = quat::rotate(p.q, std::array::from_fn(|k| stiffness[k] * p.curvature[k]));
-        assert!(norm(sub(m, p.moment)) < tol * norm(m).max(1.0), "moment at s = {s}");
+        assert!(
+            norm(sub(m, p.moment)) < tol * norm(m).max(1.0),
+            "moment at s = {s}"
+        );
         let dn: [f64; 3] = std::array::from_fn(|k| (b.force[k] - a.force[k]) / (2.0 * h));
-        assert!(norm(dn) < tol * norm(p.force).max(1.0), "n' != 0 at s = {s}");
+        assert!(
+            norm(dn) < tol * norm(p.force).max(1.0),
+            "n' != 0 at s = {s}"
+        );
         let dm: [f64; 3] = std::array::from_fn(|k| (b.moment[k] - a.moment[k]) / (2.0 * h));
         let balance: [f64; 3] = std::array::from_fn(|k| dm[k] + cross(d3, p.force)[k]);
-        assert!(norm(balance) < tol * norm(p.force).max(1.0), "m' + d3 x n at s = {s}: {balance:?}");
+        assert!(
+            norm(balance) < tol * norm(p.force).max(1.0),
+            "m' + d3 x n at s = {s}: {balance:?}"
+        );
     }
 }
 
@@ -134,11 +155,15 @@ fn circle_and_helix_satisfy_the_continuum_equations() {
         // The clamp pose of MODEL.md section 8.
         let p = h.pose(0.0);
         let t = th.to_radians();
-        let want = [[-1.0, 0.0, 0.0], [0.0, -t.cos(), t.sin()], [0.0, t.sin(), t.cos()]];
-        for k in 0..3 {
-            let d = quat::director(p.q, k);
-            for j in 0..3 {
-                assert!((d[j] - want[j][k]).abs() < 1e-12, "A[{j}][{k}]");
+        let want = [
+            [-1.0, 0.0, 0.0],
+            [0.0, -t.cos(), t.sin()],
+            [0.0, t.sin(), t.cos()],
+        ];
+        for (j, row) in want.iter().enumerate() {
+            for (k, value) in row.iter().enumerate() {
+                let d = quat::director(p.q, k);
+                assert!((d[j] - value).abs() < 1e-12, "A[{j}][{k}]");
             }
         }
         assert_eq!(p.r, [radius, 0.0, 0.0]);
@@ -172,17 +197,39 @@ fn elastica_matches_rk4_shooting_to_1e_10() {
         let e = Elastica::new(length, 1.0, load, clamp, [1.0, 0.0, 0.0]).unwrap();
         let steps = 4000;
         let (k0, states) = shoot_cantilever(load, length, steps);
-        assert!((e.clamp_moment() - k0).abs() < 1e-10, "load {load}: clamp moment {} vs {k0}", e.clamp_moment());
+        assert!(
+            (e.clamp_moment() - k0).abs() < 1e-10,
+            "load {load}: clamp moment {} vs {k0}",
+            e.clamp_moment()
+        );
         for (i, y) in states.iter().enumerate().step_by(400) {
             let s = i as f64 * length / steps as f64;
             let (theta, [x, yy], dtheta) = e.plane(s);
-            assert!((theta - y[0]).abs() < 1e-10, "load {load} s {s}: theta {theta} vs {}", y[0]);
-            assert!((dtheta - y[1]).abs() < 1e-10, "load {load} s {s}: curvature");
-            assert!((x - y[2]).abs() < 1e-10, "load {load} s {s}: x {x} vs {}", y[2]);
-            assert!((yy - y[3]).abs() < 1e-10, "load {load} s {s}: y {yy} vs {}", y[3]);
+            assert!(
+                (theta - y[0]).abs() < 1e-10,
+                "load {load} s {s}: theta {theta} vs {}",
+                y[0]
+            );
+            assert!(
+                (dtheta - y[1]).abs() < 1e-10,
+                "load {load} s {s}: curvature"
+            );
+            assert!(
+                (x - y[2]).abs() < 1e-10,
+                "load {load} s {s}: x {x} vs {}",
+                y[2]
+            );
+            assert!(
+                (yy - y[3]).abs() < 1e-10,
+                "load {load} s {s}: y {yy} vs {}",
+                y[3]
+            );
         }
         let tip = states.last().unwrap();
-        assert!((e.tip_angle() - tip[0]).abs() < 1e-10, "load {load}: tip angle");
+        assert!(
+            (e.tip_angle() - tip[0]).abs() < 1e-10,
+            "load {load}: tip angle"
+        );
         // Statics: the clamp moment is P times the tip's lever arm along e_t.
         assert!((e.clamp_moment() - load * e.tip()[0]).abs() < 1e-12 * load.max(1.0));
         assert!((e.load_parameter() - load).abs() < 1e-12 * load);
@@ -197,11 +244,29 @@ fn elastica_limits_and_symmetries() {
     let p = 1e-4 * bending / (length * length);
     let e = Elastica::new(length, bending, p, clamp, [0.0, 0.0, 1.0]).unwrap();
     let linear = p * length.powi(3) / (3.0 * bending);
-    assert!((e.tip()[1] / linear - 1.0).abs() < 1e-6, "{} vs {linear}", e.tip()[1]);
+    assert!(
+        (e.tip()[1] / linear - 1.0).abs() < 1e-6,
+        "{} vs {linear}",
+        e.tip()[1]
+    );
     assert!((e.pose(length).r[2] - e.tip()[1]).abs() < 1e-14 * length);
     // Reversing the force mirrors the shape.
-    let f = Elastica::new(length, bending, 5.0 * bending / 1600.0, clamp, [0.0, 0.0, 1.0]).unwrap();
-    let g = Elastica::new(length, bending, 5.0 * bending / 1600.0, clamp, [0.0, 0.0, -1.0]).unwrap();
+    let f = Elastica::new(
+        length,
+        bending,
+        5.0 * bending / 1600.0,
+        clamp,
+        [0.0, 0.0, 1.0],
+    )
+    .unwrap();
+    let g = Elastica::new(
+        length,
+        bending,
+        5.0 * bending / 1600.0,
+        clamp,
+        [0.0, 0.0, -1.0],
+    )
+    .unwrap();
     for s in [0.0, 7.0, 40.0] {
         let (a, b) = (f.pose(s).r, g.pose(s).r);
         assert!((a[1] - b[1]).abs() < 1e-12 && (a[2] + b[2]).abs() < 1e-12);
@@ -239,7 +304,10 @@ fn column_amplification_and_buckled_elastica() {
         let (g0, g1) = (shot(0.0), shot(1.0));
         let delta = -g0 / (g1 - g0);
         let exact = amplified_tip_deflection(length, bending, p, 1.0).unwrap();
-        assert!((exact - delta).abs() < 1e-10 * exact, "P {p}: {exact} vs {delta}");
+        assert!(
+            (exact - delta).abs() < 1e-10 * exact,
+            "P {p}: {exact} vs {delta}"
+        );
     }
     assert!(amplified_tip_deflection(length, bending, 0.99 * pcr, 1.0).unwrap() > 10.0 * d0);
     assert!(amplified_tip_deflection(length, bending, pcr, 1.0).is_err());
@@ -250,13 +318,26 @@ fn column_amplification_and_buckled_elastica() {
         let c = BuckledColumn::new(length, bending, p, clamp, [0.0, 1.0, 0.0]).unwrap();
         let f = move |_s: f64, y: &[f64; 4]| [y[1], -p * y[0].sin(), y[0].cos(), y[0].sin()];
         let steps = 4000;
-        let end = |k0: f64| integrate(&f, [0.0, k0, 0.0, 0.0], length, steps).last().unwrap()[1];
+        let end = |k0: f64| {
+            integrate(&f, [0.0, k0, 0.0, 0.0], length, steps)
+                .last()
+                .unwrap()[1]
+        };
         let k0 = bisect(end, 1e-6, 2.0 * p.sqrt() * (1.0 - 1e-9));
         let states = integrate(&f, [0.0, k0, 0.0, 0.0], length, steps);
         let tip = states.last().unwrap();
-        assert!((c.tip_angle() - tip[0]).abs() < 1e-9, "P/Pcr {ratio}: tip angle");
-        assert!((c.tip_deflection() - tip[3]).abs() < 1e-10, "P/Pcr {ratio}: deflection");
-        assert!((c.tip_drop() - (length - tip[2])).abs() < 1e-10, "P/Pcr {ratio}: drop");
+        assert!(
+            (c.tip_angle() - tip[0]).abs() < 1e-9,
+            "P/Pcr {ratio}: tip angle"
+        );
+        assert!(
+            (c.tip_deflection() - tip[3]).abs() < 1e-10,
+            "P/Pcr {ratio}: deflection"
+        );
+        assert!(
+            (c.tip_drop() - (length - tip[2])).abs() < 1e-10,
+            "P/Pcr {ratio}: drop"
+        );
         let (_, [x, y], _) = c.plane(0.3);
         let mid = states[1200];
         assert!((x - mid[2]).abs() < 1e-10 && (y - mid[3]).abs() < 1e-10);
@@ -288,7 +369,10 @@ fn catenary_identities_and_rk4() {
         let dn: [f64; 3] = std::array::from_fn(|k| (q.force[k] - p.force[k]) / (2.0 * h));
         assert!(norm(sub(dn, [0.0, 0.0, w])) < 1e-6, "n' at {s}: {dn:?}");
         let hz = (m.force[0] * m.force[0] + m.force[1] * m.force[1]).sqrt();
-        assert!((hz - horizontal).abs() < 1e-10 * horizontal, "horizontal tension at {s}");
+        assert!(
+            (hz - horizontal).abs() < 1e-10 * horizontal,
+            "horizontal tension at {s}"
+        );
     }
     assert!((end.force[2] - start.force[2] - w * length).abs() < 1e-10 * w * length);
     // RK4 of r' = n / |n|, n' = w e_Z from the exact force at a.
@@ -296,9 +380,19 @@ fn catenary_identities_and_rk4() {
         let t = norm([y[3], y[4], y[5]]);
         [y[3] / t, y[4] / t, y[5] / t, 0.0, 0.0, w]
     };
-    let y0 = [a[0], a[1], a[2], start.force[0], start.force[1], start.force[2]];
+    let y0 = [
+        a[0],
+        a[1],
+        a[2],
+        start.force[0],
+        start.force[1],
+        start.force[2],
+    ];
     let tip = *integrate(&f, y0, length, 4000).last().unwrap();
-    assert!(norm(sub([tip[0], tip[1], tip[2]], b)) < 1e-10, "RK4 end {tip:?}");
+    assert!(
+        norm(sub([tip[0], tip[1], tip[2]], b)) < 1e-10,
+        "RK4 end {tip:?}"
+    );
     // A nearly taut and a very slack cable stay finite and exact at the ends.
     for len in [norm(sub(b, a)) * (1.0 + 1e-8), 5000.0] {
         let c = Catenary::new(a, b, len, w, [0.0, 0.0, -1.0]).unwrap();
@@ -315,7 +409,11 @@ fn taut_cable_boundary_conditions_ode_and_rk4() {
     let bending = tension * (length / 5.0).powi(2);
     let t = TautCable::new(length, tension, weight, bending).unwrap();
     let f = move |_x: f64, y: &[f64; 4]| [y[1], y[2], y[3], (tension * y[2] - weight) / bending];
-    let end = |a: f64, b: f64| *integrate(&f, [0.0, 0.0, a, b], length, 4000).last().unwrap();
+    let end = |a: f64, b: f64| {
+        *integrate(&f, [0.0, 0.0, a, b], length, 4000)
+            .last()
+            .unwrap()
+    };
     let (e0, ea, eb) = (end(0.0, 0.0), end(1.0, 0.0), end(0.0, 1.0));
     // Solve [ea - e0, eb - e0] [a, b] = -e0 for rows y(L) and y''(L).
     let (m11, m12, m21, m22) = (ea[0] - e0[0], eb[0] - e0[0], ea[2] - e0[2], eb[2] - e0[2]);
@@ -326,7 +424,13 @@ fn taut_cable_boundary_conditions_ode_and_rk4() {
     for i in (0..=4000).step_by(500) {
         let d = t.at(i as f64 * length / 4000.0);
         let scale = weight * length * length / tension;
-        assert!((d.y - states[i][0]).abs() < 1e-10 * scale, "x {}: {} vs {}", d.x, d.y, states[i][0]);
+        assert!(
+            (d.y - states[i][0]).abs() < 1e-10 * scale,
+            "x {}: {} vs {}",
+            d.x,
+            d.y,
+            states[i][0]
+        );
         assert!((d.moment - bending * states[i][2]).abs() < 1e-8 * weight * length * length);
     }
     // The cable limit of MODEL.md section 4: A = 1e-4, T = 1e4, L = 100 (kL = 1e6).
@@ -343,12 +447,19 @@ fn taut_cable_boundary_conditions_ode_and_rk4() {
             // Away from the clamp's boundary layer, the taut string w x (x - L) / (2T).
             if x > 40.0 / k && x < length - 40.0 / k {
                 let string = weight * x * (x - length) / (2.0 * tension);
-                assert!((d.y - string).abs() < 2.0 * weight * length / (tension * k), "A {bending} x {x}");
+                assert!(
+                    (d.y - string).abs() < 2.0 * weight * length / (tension * k),
+                    "A {bending} x {x}"
+                );
             }
         }
         // Clamp moment -sqrt(A T) w L / (2T) (1 + O(1/kL)).
         let m0 = -(bending * tension).sqrt() * weight * length / (2.0 * tension);
-        assert!((ends.0.moment / m0 - 1.0).abs() < 2.0 / (k * length), "A {bending}: {} vs {m0}", ends.0.moment);
+        assert!(
+            (ends.0.moment / m0 - 1.0).abs() < 2.0 / (k * length),
+            "A {bending}: {} vs {m0}",
+            ends.0.moment
+        );
     }
     assert!(TautCable::new(length, tension, weight, 1e12).is_err());
 }

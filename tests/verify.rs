@@ -5,8 +5,8 @@
 
 use rodcore::scheme::Scheme;
 use spanrod::verify::cases::Case;
-use spanrod::verify::study::{run_one, Kernels, Run, Start, Study};
-use spanrod::verify::{verify, Settings};
+use spanrod::verify::study::{Kernels, Run, Start, Study, run_one};
+use spanrod::verify::{Settings, verify};
 
 /// Documented bounds (docs/verification.md): the midpoint scheme's measured
 /// maximum position error (m) at each mesh, rounded up by 1%.
@@ -22,13 +22,27 @@ const CATENARY_100_N40: f64 = 4.04e-3;
 const CATENARY_1000_N160: f64 = 2.80e-4;
 
 fn warm(case: Case, scheme: Scheme, n: usize) -> Run {
-    let (run, _) = run_one(Study::Convergence, case, scheme, n, Kernels::Generated, Start::Warm);
+    let (run, _) = run_one(
+        Study::Convergence,
+        case,
+        scheme,
+        n,
+        Kernels::Generated,
+        Start::Warm,
+    );
     assert!(run.converged, "{case:?} {scheme} n = {n}: {:?}", run.error);
     run
 }
 
 fn strategy(case: Case, scheme: Scheme, n: usize) -> Run {
-    let (run, _) = run_one(Study::Cantilever, case, scheme, n, Kernels::Generated, Start::Strategy);
+    let (run, _) = run_one(
+        Study::Cantilever,
+        case,
+        scheme,
+        n,
+        Kernels::Generated,
+        Start::Strategy,
+    );
     assert!(run.converged, "{case:?} {scheme} n = {n}: {:?}", run.error);
     run
 }
@@ -49,9 +63,19 @@ fn check_orders(what: &str, scheme: Scheme, runs: &[Run]) {
         }
         let p = order(&w[0], &w[1]);
         let design = f64::from(scheme.order());
-        assert!(p > design - 0.1, "{what} {scheme}: order {p} between n = {} and {}", w[0].n, w[1].n);
+        assert!(
+            p > design - 0.1,
+            "{what} {scheme}: order {p} between n = {} and {}",
+            w[0].n,
+            w[1].n
+        );
         if scheme == Scheme::Midpoint {
-            assert!((p - 2.0).abs() < 0.1, "{what}: midpoint order {p} between n = {} and {}", w[0].n, w[1].n);
+            assert!(
+                (p - 2.0).abs() < 0.1,
+                "{what}: midpoint order {p} between n = {} and {}",
+                w[0].n,
+                w[1].n
+            );
         }
     }
 }
@@ -64,11 +88,25 @@ fn circle_and_helix_meet_their_bounds_and_order() {
         nutation_deg: 60.0,
     };
     for scheme in Scheme::ALL {
-        let c: Vec<Run> = CIRCLE_25.iter().map(|&(n, _)| warm(circle, scheme, n)).collect();
-        let h: Vec<Run> = HELIX_5_60.iter().map(|&(n, _)| warm(helix, scheme, n)).collect();
+        let c: Vec<Run> = CIRCLE_25
+            .iter()
+            .map(|&(n, _)| warm(circle, scheme, n))
+            .collect();
+        let h: Vec<Run> = HELIX_5_60
+            .iter()
+            .map(|&(n, _)| warm(helix, scheme, n))
+            .collect();
         // The goals at n = 40, for every scheme: beat the paper.
-        assert!(c[1].max_error_m.unwrap() < 0.01, "{scheme}: circle {:?}", c[1].max_error_m);
-        assert!(h[1].max_error_m.unwrap() < 0.05, "{scheme}: helix {:?}", h[1].max_error_m);
+        assert!(
+            c[1].max_error_m.unwrap() < 0.01,
+            "{scheme}: circle {:?}",
+            c[1].max_error_m
+        );
+        assert!(
+            h[1].max_error_m.unwrap() < 0.05,
+            "{scheme}: helix {:?}",
+            h[1].max_error_m
+        );
         // Every station is a node at n = 40 (h = 1 m).
         assert!(c[1].station_errors.iter().all(|s| s.error_m.is_some()));
         check_orders("circle", scheme, &c);
@@ -77,7 +115,11 @@ fn circle_and_helix_meet_their_bounds_and_order() {
             for (run, (n, bound)) in c.iter().zip(CIRCLE_25).chain(h.iter().zip(HELIX_5_60)) {
                 assert_eq!(run.n, n);
                 let e = run.max_error_m.unwrap();
-                assert!(e <= bound, "{} n = {n}: {e} m above the documented {bound} m", run.case);
+                assert!(
+                    e <= bound,
+                    "{} n = {n}: {e} m above the documented {bound} m",
+                    run.case
+                );
             }
         }
     }
@@ -88,18 +130,27 @@ fn cantilever_converges_to_the_elliptic_integral_elastica() {
     for scheme in Scheme::ALL {
         for (load, bounds) in CANTILEVER {
             let case = Case::Cantilever { load };
-            let runs: Vec<Run> = bounds.iter().map(|&(n, _)| strategy(case, scheme, n)).collect();
+            let runs: Vec<Run> = bounds
+                .iter()
+                .map(|&(n, _)| strategy(case, scheme, n))
+                .collect();
             check_orders(&format!("cantilever P L^2/EI = {load}"), scheme, &runs);
             // The discrete solution and the elastica differ by no more than the
             // scheme's documented discretisation error at that mesh.
             if scheme == Scheme::Midpoint {
                 for (run, (n, bound)) in runs.iter().zip(bounds) {
                     let e = run.max_error_m.unwrap();
-                    assert!(e <= bound, "load {load} n = {n}: {e} m above the documented {bound} m");
+                    assert!(
+                        e <= bound,
+                        "load {load} n = {n}: {e} m above the documented {bound} m"
+                    );
                 }
             } else {
                 let e = runs[2].max_error_m.unwrap();
-                assert!(e <= bounds[2].1, "{scheme} load {load} n = 40: {e} m, worse than midpoint");
+                assert!(
+                    e <= bounds[2].1,
+                    "{scheme} load {load} n = 40: {e} m, worse than midpoint"
+                );
             }
         }
     }
@@ -108,13 +159,19 @@ fn cantilever_converges_to_the_elliptic_integral_elastica() {
 #[test]
 fn catenary_plateaus_at_the_bending_length_effect() {
     let scheme = Scheme::Midpoint;
-    let e100 = warm(Case::Catenary { weight: 100.0 }, scheme, 40).max_error_m.unwrap();
+    let e100 = warm(Case::Catenary { weight: 100.0 }, scheme, 40)
+        .max_error_m
+        .unwrap();
     assert!(e100 <= CATENARY_100_N40, "w = 100 n = 40: {e100} m");
-    let e1000 = warm(Case::Catenary { weight: 1000.0 }, scheme, 160).max_error_m.unwrap();
+    let e1000 = warm(Case::Catenary { weight: 1000.0 }, scheme, 160)
+        .max_error_m
+        .unwrap();
     assert!(e1000 <= CATENARY_1000_N160, "w = 1000 n = 160: {e1000} m");
     // The heavier, the more cable-like: at n = 160 the w = 1000 rod is closer to
     // the catenary than the w = 100 rod, whose error is its bending plateau.
-    let e100_160 = warm(Case::Catenary { weight: 100.0 }, scheme, 160).max_error_m.unwrap();
+    let e100_160 = warm(Case::Catenary { weight: 100.0 }, scheme, 160)
+        .max_error_m
+        .unwrap();
     assert!(e1000 < 0.5 * e100_160, "{e1000} vs {e100_160}");
 }
 
@@ -124,8 +181,24 @@ fn generated_and_reference_kernels_agree() {
         radius: 5.0,
         nutation_deg: 60.0,
     };
-    let g = run_one(Study::Price, case, Scheme::Midpoint, 20, Kernels::Generated, Start::Warm).0;
-    let r = run_one(Study::Price, case, Scheme::Midpoint, 20, Kernels::Reference, Start::Warm).0;
+    let g = run_one(
+        Study::Price,
+        case,
+        Scheme::Midpoint,
+        20,
+        Kernels::Generated,
+        Start::Warm,
+    )
+    .0;
+    let r = run_one(
+        Study::Price,
+        case,
+        Scheme::Midpoint,
+        20,
+        Kernels::Reference,
+        Start::Warm,
+    )
+    .0;
     let (a, b) = (g.max_error_m.unwrap(), r.max_error_m.unwrap());
     assert!((a - b).abs() <= 1e-10 * a, "{a} vs {b}");
 }
@@ -138,8 +211,17 @@ fn json_document_has_the_contract_keys() {
     assert_eq!(runs.len(), 4 * Scheme::ALL.len() * 2);
     for r in runs {
         for key in [
-            "case", "study", "params", "scheme", "n", "max_error_m", "station_errors", "seconds",
-            "iterations", "kernels", "start",
+            "case",
+            "study",
+            "params",
+            "scheme",
+            "n",
+            "max_error_m",
+            "station_errors",
+            "seconds",
+            "iterations",
+            "kernels",
+            "start",
         ] {
             assert!(r.get(key).is_some(), "run without {key}: {r}");
         }
@@ -167,8 +249,14 @@ fn helix_strategy_runs_say_which_equilibrium_they_found() {
     for r in strategy {
         let said = r.equilibrium.as_deref().unwrap_or_default();
         if r.converged {
-            assert!(r.distance_to_warm_m.is_some() && r.max_error_m.is_some(), "{r:?}");
-            assert!(said.starts_with("the discrete helix") || said.starts_with("another"), "{said}");
+            assert!(
+                r.distance_to_warm_m.is_some() && r.max_error_m.is_some(),
+                "{r:?}"
+            );
+            assert!(
+                said.starts_with("the discrete helix") || said.starts_with("another"),
+                "{said}"
+            );
         } else {
             assert!(r.error.is_some() && said.starts_with("none"), "{r:?}");
         }
@@ -189,10 +277,16 @@ fn cli_rejects_bad_input_and_leaves_no_partial_file() {
         .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("--json") && err.contains("does not exist"), "{err}");
+    assert!(
+        err.contains("--json") && err.contains("does not exist"),
+        "{err}"
+    );
     assert!(!bad.exists());
     // An unknown case names the field and the choices.
-    let out = std::process::Command::new(exe).args(["verify", "spiral"]).output().unwrap();
+    let out = std::process::Command::new(exe)
+        .args(["verify", "spiral"])
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("CASE: unknown case \"spiral\""), "{err}");
@@ -203,11 +297,18 @@ fn cli_rejects_bad_input_and_leaves_no_partial_file() {
         .arg(&good)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = std::fs::read_to_string(&good).unwrap();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert!(v["runs"].is_array() && v["orders"].is_array());
-    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(left, vec![std::ffi::OsString::from("out.json")], "{left:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -2,8 +2,8 @@
 //! solutions against the closed forms, every scheme, with observed orders and
 //! the price of accuracy. SI units.
 
-use spanrod::verify::report::{orders_table, runs_table, JsonTarget};
-use spanrod::verify::{self, plots, Settings, Study};
+use spanrod::verify::report::{JsonTarget, orders_table, runs_table};
+use spanrod::verify::{self, Settings, Study, plots};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -60,7 +60,10 @@ pub fn run(args: &Args) -> ExitCode {
         && dir.exists()
         && !dir.is_dir()
     {
-        return fail(format!("--plots {}: exists and is not a directory", dir.display()));
+        return fail(format!(
+            "--plots {}: exists and is not a directory",
+            dir.display()
+        ));
     }
     let settings = Settings { quick: args.quick };
     println!(

@@ -4,12 +4,12 @@
 //! C = 80 N m², L = 40 m, helix twist 0.05 1/m).
 
 use rodcore::effects::Effect;
-use rodcore::ends::{resolve, Condition, EndConditions, EndInput, EndSpec, LoadFrame, Preset};
+use rodcore::ends::{Condition, EndConditions, EndInput, EndSpec, LoadFrame, Preset, resolve};
+use rodcore::exact::RodSolution;
 use rodcore::exact::catenary::Catenary;
 use rodcore::exact::circle::Circle;
 use rodcore::exact::elastica::Elastica;
 use rodcore::exact::helix::Helix;
-use rodcore::exact::RodSolution;
 use rodcore::model::Model;
 use rodcore::quat;
 use rodcore::rod::{Rod, Section};

@@ -2,13 +2,16 @@
 //! log-log error against the mesh, and the price-of-accuracy front (error
 //! against wall time).
 
+use super::Verification;
 use super::cases::{Case, Exact, LENGTH};
 use super::study::Run;
-use super::Verification;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
 type Series = (String, Vec<(f64, f64)>);
+
+/// A case's label, its exact curve and its computed nodes, in the plot plane.
+type Curve = (String, Vec<(f64, f64)>, Vec<(f64, f64)>);
 
 fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
@@ -31,7 +34,13 @@ fn bounds(series: &[Series]) -> Option<((f64, f64), (f64, f64))> {
 }
 
 /// A log-log chart of `series` (lines with points).
-fn loglog(path: &Path, title: &str, xdesc: &str, ydesc: &str, series: &[Series]) -> Result<(), String> {
+fn loglog(
+    path: &Path,
+    title: &str,
+    xdesc: &str,
+    ydesc: &str,
+    series: &[Series],
+) -> Result<(), String> {
     let Some(((x0, x1), (y0, y1))) = bounds(series) else {
         return Ok(());
     };
@@ -54,12 +63,18 @@ fn loglog(path: &Path, title: &str, xdesc: &str, ydesc: &str, series: &[Series])
         .map_err(err)?;
     for (i, (name, pts)) in series.iter().enumerate() {
         let color = Palette99::pick(i).to_rgba();
-        let pts: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
+        let pts: Vec<(f64, f64)> = pts
+            .iter()
+            .copied()
+            .filter(|p| p.0 > 0.0 && p.1 > 0.0)
+            .collect();
         chart
             .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
             .map_err(err)?
             .label(name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
             .map_err(err)?;
@@ -76,7 +91,9 @@ fn loglog(path: &Path, title: &str, xdesc: &str, ydesc: &str, series: &[Series])
 
 /// The two inertial axes along which the exact curve spans most.
 fn plane(exact: &Exact) -> (usize, usize) {
-    let pts: Vec<[f64; 3]> = (0..=100).map(|i| exact.position(LENGTH * i as f64 / 100.0)).collect();
+    let pts: Vec<[f64; 3]> = (0..=100)
+        .map(|i| exact.position(LENGTH * i as f64 / 100.0))
+        .collect();
     let mut range: Vec<(f64, usize)> = (0..3)
         .map(|k| {
             let lo = pts.iter().map(|p| p[k]).fold(f64::MAX, f64::min);
@@ -108,7 +125,7 @@ fn shapes(path: &Path, case: &str, runs: &[&Run]) -> Result<(), String> {
     };
     let (a, b) = plane(&first.exact());
     let names = ["X (m)", "Y (m)", "Z (m)"];
-    let mut curves: Vec<(String, Vec<(f64, f64)>, Vec<(f64, f64)>)> = Vec::new();
+    let mut curves: Vec<Curve> = Vec::new();
     for c in &cases {
         let exact = c.exact();
         let line = (0..=400)
@@ -147,7 +164,10 @@ fn shapes(path: &Path, case: &str, runs: &[&Run]) -> Result<(), String> {
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(60)
-        .build_cartesian_2d(cx - 0.5 * span..cx + 0.5 * span, cy - 0.5 * span..cy + 0.5 * span)
+        .build_cartesian_2d(
+            cx - 0.5 * span..cx + 0.5 * span,
+            cy - 0.5 * span..cy + 0.5 * span,
+        )
         .map_err(err)?;
     chart
         .configure_mesh()
@@ -232,7 +252,10 @@ pub fn write_all(dir: &Path, doc: &Verification) -> Result<Vec<PathBuf>, String>
             .and_then(|r| r.physical)
             .map(|c| c.label())
             .unwrap_or_default();
-        series.push((format!("{} {label}, {} ({})", o.case, o.scheme, o.start), pts));
+        series.push((
+            format!("{} {label}, {} ({})", o.case, o.scheme, o.start),
+            pts,
+        ));
     }
     if !series.is_empty() {
         let path = dir.join("error_vs_n.svg");
@@ -248,12 +271,7 @@ pub fn write_all(dir: &Path, doc: &Verification) -> Result<Vec<PathBuf>, String>
     // The price of accuracy.
     let mut series: Vec<Series> = Vec::new();
     for r in doc.runs.iter().filter(|r| r.study == "price") {
-        let name = format!(
-            "{} {}, {} kernels",
-            r.case,
-            r.scheme,
-            r.kernels
-        );
+        let name = format!("{} {}, {} kernels", r.case, r.scheme, r.kernels);
         let point = r.max_error_m.map(|e| (r.seconds, e));
         match series.iter_mut().find(|(n, _)| *n == name) {
             Some((_, pts)) => pts.extend(point),

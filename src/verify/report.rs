@@ -1,14 +1,15 @@
 //! Aligned tables (units in the headers) and the JSON document of a
 //! verification run.
 
-use super::study::{Orders, Run, Study};
 use super::Verification;
+use super::study::{Orders, Run, Study};
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 fn sci(v: Option<f64>) -> String {
-    v.map(|v| format!("{v:.3e}")).unwrap_or_else(|| "-".to_string())
+    v.map(|v| format!("{v:.3e}"))
+        .unwrap_or_else(|| "-".to_string())
 }
 
 fn label(run: &Run) -> String {
@@ -157,8 +158,13 @@ impl JsonTarget {
             name.to_string_lossy(),
             std::process::id()
         ));
-        let file = std::fs::File::create(&temp)
-            .map_err(|e| format!("--json {}: cannot write in {}: {e}", path.display(), dir.display()))?;
+        let file = std::fs::File::create(&temp).map_err(|e| {
+            format!(
+                "--json {}: cannot write in {}: {e}",
+                path.display(),
+                dir.display()
+            )
+        })?;
         Ok(JsonTarget {
             path: path.to_path_buf(),
             temp,

@@ -1,13 +1,13 @@
 //! The studies of `spanrod verify`: which cases, schemes, meshes, starts and
 //! kernel sets each one runs, and the solve of one run.
 
-use super::cases::{errors, Case, STATIONS};
+use super::cases::{Case, STATIONS, errors};
 use crate::kernels::Generated;
 use rodcore::kernel::KernelSet;
 use rodcore::newton::Options;
 use rodcore::reference::Reference;
 use rodcore::scheme::Scheme;
-use rodcore::solution::{direct, solve, solve_from, Solution};
+use rodcore::solution::{Solution, direct, solve, solve_from};
 use serde::Serialize;
 use std::fmt;
 use std::str::FromStr;
@@ -416,18 +416,19 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                         let (mut strategy, _) =
                             run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
                         strategy.distance_to_warm_m = distance(&strategy, &warm);
-                        strategy.equilibrium = Some(match (strategy.converged, strategy.distance_to_warm_m) {
-                            (false, _) => "none: the solve did not converge".to_string(),
-                            (true, Some(d)) if d <= SAME_EQUILIBRIUM_M => {
-                                "the discrete helix (the warm-started equilibrium)".to_string()
-                            }
-                            (true, Some(d)) => format!(
-                                "another equilibrium, {d:.4} m from the discrete helix"
-                            ),
-                            (true, None) => {
-                                "unknown: the warm-started helix did not converge".to_string()
-                            }
-                        });
+                        strategy.equilibrium =
+                            Some(match (strategy.converged, strategy.distance_to_warm_m) {
+                                (false, _) => "none: the solve did not converge".to_string(),
+                                (true, Some(d)) if d <= SAME_EQUILIBRIUM_M => {
+                                    "the discrete helix (the warm-started equilibrium)".to_string()
+                                }
+                                (true, Some(d)) => {
+                                    format!("another equilibrium, {d:.4} m from the discrete helix")
+                                }
+                                (true, None) => {
+                                    "unknown: the warm-started helix did not converge".to_string()
+                                }
+                            });
                         push(warm, &mut runs);
                         push(strategy, &mut runs);
                     }
@@ -453,7 +454,8 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                             let mut times = Vec::new();
                             let mut last = None;
                             for _ in 0..settings.repetitions() {
-                                let (run, _) = run_one(study, case, scheme, n, kernels, Start::Warm);
+                                let (run, _) =
+                                    run_one(study, case, scheme, n, kernels, Start::Warm);
                                 times.push(run.seconds);
                                 let failed = !run.converged;
                                 last = Some(run);

@@ -14,7 +14,7 @@
 //!   without cancellation);
 //! - tension `T = H cosh u`, internal force `n = T t` (`t` the unit tangent).
 
-use super::{dot, norm, positive, root, unit, ExactError};
+use super::{ExactError, dot, norm, positive, root, unit};
 
 /// The solved catenary.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,7 +80,7 @@ impl Catenary {
         let rise = -dot(chord, down);
         let flat: [f64; 3] = std::array::from_fn(|k| chord[k] + rise * down[k]);
         let span = norm(flat);
-        if !(span > 1e-12 * length) {
+        if span.is_nan() || span <= 1e-12 * length {
             return Err(ExactError::Invalid {
                 field: "horizontal span",
                 value: span,
@@ -88,7 +88,7 @@ impl Catenary {
             });
         }
         let distance = norm(chord);
-        if !(length > distance) {
+        if distance.is_nan() || length <= distance {
             return Err(ExactError::Invalid {
                 field: "cable length",
                 value: length,

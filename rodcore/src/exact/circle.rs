@@ -51,7 +51,10 @@ impl RodSolution for Circle {
         Pose {
             s,
             r: [0.0, y, z],
-            q: quat::mul(quat::axis_angle([1.0, 0.0, 0.0], angle), Self::clamp_attitude()),
+            q: quat::mul(
+                quat::axis_angle([1.0, 0.0, 0.0], angle),
+                Self::clamp_attitude(),
+            ),
             curvature: [kappa, 0.0, 0.0],
             force: [0.0; 3],
             moment: [self.moment, 0.0, 0.0],

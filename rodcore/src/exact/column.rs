@@ -11,7 +11,7 @@
 //!   tip deflection `2 k / sqrt λ`, tip drop `L - (2 E(k) - K(k)) / sqrt λ`.
 
 use super::elliptic::{self, Modulus};
-use super::{cross, dot, positive, root, unit, ExactError, Pose, RodSolution};
+use super::{ExactError, Pose, RodSolution, cross, dot, positive, root, unit};
 use crate::quat;
 
 /// The critical (Euler) load of the clamped-free column, `π² EI / (4 L²)` (N).
@@ -137,7 +137,8 @@ impl BuckledColumn {
     /// Tip drop `L - x_L` (m), `x_L = (2 E(k) - K(k)) / sqrt λ`.
     pub fn tip_drop(&self) -> f64 {
         let m = self.modulus;
-        self.length - (2.0 * elliptic::complete_second(m) - elliptic::complete_first(m)) / self.root_lambda
+        self.length
+            - (2.0 * elliptic::complete_second(m) - elliptic::complete_first(m)) / self.root_lambda
     }
 
     /// Angle `θ(s)` (rad), position `(x, y)` along `e_t`, `e_l` (m), curvature (1/m).

@@ -18,8 +18,8 @@
 //! through the shift `u → K - u`: with `τ = sqrt(λ) (L - s)`,
 //! `sin φ = cn τ / dn τ`, `cos φ = k' sn τ / dn τ`, `Δ = k' / dn τ`.
 
-use super::elliptic::{self, carlson_rf, Modulus};
-use super::{cross, dot, positive, root, unit, ExactError, Pose, RodSolution};
+use super::elliptic::{self, Modulus, carlson_rf};
+use super::{ExactError, Pose, RodSolution, cross, dot, positive, root, unit};
 use crate::quat;
 
 /// The solved elastica.
@@ -49,7 +49,12 @@ fn scaled_length(g: f64) -> f64 {
     let cos_chi = 1.0 / (std::f64::consts::SQRT_2 * k);
     let sin_chi = g.cos().max(0.0).sqrt() / (std::f64::consts::SQRT_2 * k);
     let kc2 = kc * kc;
-    sin_chi * carlson_rf(kc2 * cos_chi * cos_chi, kc2 + k * k * sin_chi * sin_chi, kc2)
+    sin_chi
+        * carlson_rf(
+            kc2 * cos_chi * cos_chi,
+            kc2 + k * k * sin_chi * sin_chi,
+            kc2,
+        )
 }
 
 impl Elastica {
@@ -99,8 +104,12 @@ impl Elastica {
                     });
                 }
             }
-            root::bracketed(|g| scaled_length(g) - target, lo, std::f64::consts::FRAC_PI_2)
-                .expect("G(lo) >= target > 0 = G(π/2)")
+            root::bracketed(
+                |g| scaled_length(g) - target,
+                lo,
+                std::f64::consts::FRAC_PI_2,
+            )
+            .expect("G(lo) >= target > 0 = G(π/2)")
         };
         let modulus = Modulus {
             k: (0.5 * g).cos(),
@@ -162,7 +171,8 @@ impl Elastica {
         let x = 2.0 * m.k / rl * (self.cos0 - cos_phi);
         let y = s - 2.0 * (elliptic::second_kind(phi, m) - self.e0) / rl;
         // sin θ = 2 k² sin² φ - 1 = k² sin² φ - Δ², cos θ = 2 k sin φ Δ.
-        let theta = (m.k * m.k * sin_phi * sin_phi - delta * delta).atan2(2.0 * m.k * sin_phi * delta);
+        let theta =
+            (m.k * m.k * sin_phi * sin_phi - delta * delta).atan2(2.0 * m.k * sin_phi * delta);
         (theta, [x, y], 2.0 * m.k * rl * cos_phi)
     }
 

@@ -132,7 +132,8 @@ pub fn second_kind(phi: f64, m: Modulus) -> f64 {
     let (j, r) = reduce(phi);
     let (s, c) = r.sin_cos();
     let d2 = m.delta2(r);
-    let part = s * carlson_rf(c * c, d2, 1.0) - m.k * m.k / 3.0 * s * s * s * carlson_rd(c * c, d2, 1.0);
+    let part =
+        s * carlson_rf(c * c, d2, 1.0) - m.k * m.k / 3.0 * s * s * s * carlson_rd(c * c, d2, 1.0);
     part + 2.0 * j * complete_second(m)
 }
 
@@ -222,10 +223,7 @@ mod tests {
     fn legendre_relation_holds() {
         for k in [0.05, 0.3, 0.7071, 0.95, 0.9999] {
             let m = Modulus::from_k(k);
-            let mc = Modulus {
-                k: m.kc,
-                kc: m.k,
-            };
+            let mc = Modulus { k: m.kc, kc: m.k };
             let (kk, ee, kp, ep) = (
                 complete_first(m),
                 complete_second(m),

@@ -6,7 +6,7 @@
 //! end loads that hold it: a force `(C Ω w3 - B Ω² cos th) e_Z` and the dead moment
 //! `m(L) = B κ b(L) + C w3 d3(L)`.
 
-use super::{cross, Pose, RodSolution};
+use super::{Pose, RodSolution, cross};
 use crate::quat;
 
 /// A helix of radius `radius` (m) and nutation angle `nutation` (rad) on a rod of

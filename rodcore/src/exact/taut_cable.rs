@@ -13,7 +13,7 @@
 //! The denominator vanishes like `(kL)³` for `kL → 0` (the pure beam), so the form
 //! is for `kL >= 0.1`: the cable-like regime it is written for.
 
-use super::{positive, ExactError};
+use super::{ExactError, positive};
 
 /// The solved beam-cable.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,7 +37,12 @@ pub struct Deflection {
 }
 
 impl TautCable {
-    pub fn new(length: f64, tension: f64, weight: f64, bending: f64) -> Result<TautCable, ExactError> {
+    pub fn new(
+        length: f64,
+        tension: f64,
+        weight: f64,
+        bending: f64,
+    ) -> Result<TautCable, ExactError> {
         positive("length", length)?;
         positive("tension", tension)?;
         positive("bending stiffness", bending)?;
