@@ -57,6 +57,8 @@ fn loglog(
         .configure_mesh()
         .x_desc(xdesc)
         .y_desc(ydesc)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .x_label_formatter(&|v| format!("{v:.3}"))
         .draw()
@@ -83,6 +85,7 @@ fn loglog(
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
+        .label_font(("sans-serif", 13))
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(err)?;
@@ -173,6 +176,8 @@ fn shapes(path: &Path, case: &str, runs: &[&Run]) -> Result<(), String> {
         .configure_mesh()
         .x_desc(names[a])
         .y_desc(names[b])
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
         .draw()
         .map_err(err)?;
     for (i, (name, line, nodes)) in curves.iter().enumerate() {
@@ -190,6 +195,7 @@ fn shapes(path: &Path, case: &str, runs: &[&Run]) -> Result<(), String> {
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
+        .label_font(("sans-serif", 13))
         .draw()
         .map_err(err)?;
     root.present().map_err(err)
