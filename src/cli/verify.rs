@@ -11,6 +11,7 @@ use std::process::ExitCode;
 pub struct Args {
     /// Cases to run: circle, helix, convergence, price, cantilever, catenary, or
     /// all (the default).
+    #[arg(value_name = "CASE")]
     cases: Vec<String>,
     /// Write one JSON object with `runs` and `orders` to FILE.
     #[arg(long, value_name = "FILE")]
