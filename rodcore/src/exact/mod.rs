@@ -13,6 +13,19 @@
 //!   [`taut_cable`]: the linear beam-cable with bending, clamped at one end.
 //! - [`elliptic`]: Carlson's `RF`, `RD`, Legendre's `F`, `E`, `K`, Jacobi `am`,
 //!   `sn`, `cn`, `dn`.
+//!
+//! A cantilever of length 1 m, EI = 1 N m², clamped along +Z, under a small tip
+//! force of 1e-4 N along X: the tip deflection is `P L³ / 3EI` to first order.
+//!
+//! ```
+//! use rodcore::exact::elastica::Elastica;
+//! use rodcore::exact::RodSolution;
+//! let e = Elastica::new(1.0, 1.0, 1e-4, [1.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0])?;
+//! let tip = e.pose(1.0).r; // m
+//! assert!((tip[0] / (1e-4 / 3.0) - 1.0).abs() < 1e-6);
+//! assert!((e.clamp_moment() - 1e-4 * tip[2]).abs() < 1e-15); // P times the lever arm
+//! # Ok::<(), rodcore::exact::ExactError>(())
+//! ```
 
 pub mod catenary;
 pub mod circle;
