@@ -25,6 +25,9 @@ enum Command {
     Solve(cli::solve::Args),
     /// Solve a scene over a grid of one or two parameters.
     Sweep(cli::sweep::Args),
+    /// The discrete solutions against the closed forms (circle, helix, cantilever
+    /// elastica, catenary), every scheme, observed orders and the price of accuracy.
+    Verify(cli::verify::Args),
 }
 
 fn main() -> ExitCode {
@@ -34,5 +37,6 @@ fn main() -> ExitCode {
         Command::Bcs(args) => cli::bcs::run(&args),
         Command::Solve(args) => cli::solve::run(&args),
         Command::Sweep(args) => cli::sweep::run(&args),
+        Command::Verify(args) => cli::verify::run(&args),
     }
 }

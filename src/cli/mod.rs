@@ -4,3 +4,4 @@ pub mod bcs;
 pub mod kernels;
 pub mod solve;
 pub mod sweep;
+pub mod verify;
