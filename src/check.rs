@@ -150,12 +150,24 @@ fn random_node(rng: &mut Rng, q: [f64; 4], curvature: f64) -> [f64; NODE_UNKNOWN
 fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64> {
     let h = rng.range(0.05, 2.0);
     match term {
-        ElementTerm::Base => vec![
+        ElementTerm::Base | ElementTerm::Hermite4 | ElementTerm::Hermite6 => vec![
             h,
             rng.range(10.0, 1e3),
             rng.range(10.0, 1e3),
             rng.range(10.0, 1e3),
         ],
+        ElementTerm::Hermite4Weight | ElementTerm::Hermite6Weight => {
+            let v = rng.vec3(100.0);
+            vec![
+                h,
+                rng.range(10.0, 1e3),
+                rng.range(10.0, 1e3),
+                rng.range(10.0, 1e3),
+                v[0],
+                v[1],
+                v[2],
+            ]
+        }
         ElementTerm::Weight
         | ElementTerm::DistributedMoment
         | ElementTerm::DistributedMomentBody => {

@@ -93,10 +93,19 @@ pub enum ElementTerm {
     HydroWave,
     /// Morison drag on current plus wave velocity, and wave inertia.
     Hydro,
+    /// Hermite–Obreschkoff element, order 4: the bare rod (a whole element, not
+    /// an additive effect; see `Scheme`).
+    Hermite4,
+    /// Hermite–Obreschkoff element, order 4, with a dead load per length.
+    Hermite4Weight,
+    /// Hermite–Obreschkoff element, order 6: the bare rod.
+    Hermite6,
+    /// Hermite–Obreschkoff element, order 6, with a dead load per length.
+    Hermite6Weight,
 }
 
 impl ElementTerm {
-    pub const ALL: [ElementTerm; 11] = [
+    pub const ALL: [ElementTerm; 15] = [
         ElementTerm::Base,
         ElementTerm::Weight,
         ElementTerm::IntrinsicCurvature,
@@ -108,6 +117,10 @@ impl ElementTerm {
         ElementTerm::HydroCurrent,
         ElementTerm::HydroWave,
         ElementTerm::Hydro,
+        ElementTerm::Hermite4,
+        ElementTerm::Hermite4Weight,
+        ElementTerm::Hermite6,
+        ElementTerm::Hermite6Weight,
     ];
 
     /// The kernel's name in `docs/discretisation.md` and in the generated code.
@@ -124,6 +137,10 @@ impl ElementTerm {
             ElementTerm::HydroCurrent => "hydro_current",
             ElementTerm::HydroWave => "hydro_wave",
             ElementTerm::Hydro => "hydro",
+            ElementTerm::Hermite4 => "hermite4",
+            ElementTerm::Hermite4Weight => "hermite4_weight",
+            ElementTerm::Hermite6 => "hermite6",
+            ElementTerm::Hermite6Weight => "hermite6_weight",
         }
     }
 
@@ -137,6 +154,8 @@ impl ElementTerm {
             ElementTerm::DistributedMoment | ElementTerm::DistributedMomentBody => 4,
             ElementTerm::PointForce | ElementTerm::PointMoment => 3,
             ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro => 18,
+            ElementTerm::Hermite4 | ElementTerm::Hermite6 => 4,
+            ElementTerm::Hermite4Weight | ElementTerm::Hermite6Weight => 7,
         }
     }
 }

@@ -11,6 +11,7 @@
 
 mod element;
 mod end;
+mod hermite;
 mod math;
 #[cfg(test)]
 mod tests;
@@ -195,6 +196,10 @@ element_kernels! {
         "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
         "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0"
     ],
+    11 => "hermite4" ["h", "A", "B", "C"],
+    12 => "hermite4_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
+    13 => "hermite6" ["h", "A", "B", "C"],
+    14 => "hermite6_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
 }
 
 end_row_kernels! {

@@ -6,6 +6,7 @@
 
 use num_dual::DualNum;
 
+use super::hermite;
 use super::math::*;
 use crate::kernel::ElementTerm;
 use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
@@ -71,6 +72,16 @@ pub fn element_residual<D: DualNum<Primitive = f64> + Copy>(
         ElementTerm::HydroCurrent => hydro(x, p, Hydro::Current),
         ElementTerm::HydroWave => hydro(x, p, Hydro::Wave),
         ElementTerm::Hydro => hydro(x, p, Hydro::Both),
+        ElementTerm::Hermite4 | ElementTerm::Hermite4Weight => {
+            let weight = term == ElementTerm::Hermite4Weight;
+            let derivatives = 2;
+            hermite::residual(hermite::Fused { derivatives, weight }, x, p)
+        }
+        ElementTerm::Hermite6 | ElementTerm::Hermite6Weight => {
+            let weight = term == ElementTerm::Hermite6Weight;
+            let derivatives = 3;
+            hermite::residual(hermite::Fused { derivatives, weight }, x, p)
+        }
     }
 }
 

@@ -7,6 +7,7 @@ pub mod algebra;
 pub mod effects;
 pub mod element;
 pub mod ends;
+pub mod hermite;
 
 use crate::expr::Ex;
 use crate::kernel::Kernel;
@@ -44,6 +45,7 @@ pub fn stiff(k: V3, w: V3) -> V3 {
 pub fn all_kernels() -> Vec<Kernel> {
     let mut v = element::kernels();
     v.extend(effects::kernels());
+    v.extend(hermite::kernels());
     v.extend(ends::kernels());
     v
 }

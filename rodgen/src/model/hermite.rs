@@ -1,0 +1,221 @@
+//! Hermite–Obreschkoff elements (`docs/discretisation.md`, "Higher-order schemes").
+//!
+//! The rod is written as an explicit first-order ODE `y' = f(y)` in the 14 nodal
+//! unknowns `y = (r, q, Q, n)`; the element residual is the two-point
+//! Hermite–Obreschkoff formula with `j` derivatives at both nodes,
+//!
+//! ```text
+//! y_b - y_a - Σ_{i=1..j} c_i h^i (y_a^(i) + (-1)^(i+1) y_b^(i)),
+//! c_i = j! (2j-i)! / ((2j)! i! (j-i)!),
+//! ```
+//!
+//! of order `2j`. The node derivatives `y'' = D f`, `y''' = D² f` (`D` the
+//! derivative along `f`) are built symbolically with [`Tangent`], so each is a
+//! function of its node's 14 unknowns only; the kernel's exact Jacobian is then
+//! the ordinary symbolic derivative of the residual.
+//!
+//! Loads enter `y''` and `y'''` through derivatives of `f`, so the residual is not
+//! additive over effects: every supported effect set is its own fused kernel.
+
+use super::algebra::*;
+use super::{NodeVars, stiff};
+use crate::diff::Tangent;
+use crate::expr::{Ex, c, with_graph};
+use crate::kernel::{Family, Kernel};
+
+/// The effects a fused Hermite kernel carries.
+#[derive(Clone, Copy)]
+struct Loads {
+    /// Dead load per length (N/m, inertial): `n' = -w`.
+    weight: Option<V3>,
+    /// Intrinsic curvature (1/m, body, constant): `M = K (w - w0)`.
+    curvature: Option<V3>,
+}
+
+/// The rod's ODE at one node: `(r', q', Q', n')` as 14 expressions.
+///
+/// Off the manifold `|q| = 1` the rotation is taken as `A(q) / |q|²` (a rotation
+/// for any `q != 0`) and `w = 2 G(q) Q / |q|²`; the exact flow keeps `|q|` and
+/// `q · Q = 0`, so on the solution these are the usual forms.
+fn flow(y: &NodeVars, k: V3, loads: Loads) -> [Ex; 14] {
+    let (q, dq) = (y.q, y.dq);
+    let inv = 1.0 / dot(q, q);
+    let a = rot(q);
+    let tangent = scale(inv, col(a, 2));
+    let w = scale(inv, curvature(q, dq));
+    let force = scale(inv, mat_t_vec(a, y.n));
+    let elastic = match loads.curvature {
+        Some(w0) => sub(w, w0),
+        None => w,
+    };
+    let m = stiff(k, elastic);
+    // Body moment balance M' + w × M + e3 × F = 0, with e3 × F = (-F2, F1, 0).
+    let wm = cross(w, m);
+    let rate = [-wm[0] + force[1], -wm[1] - force[0], -wm[2]];
+    let dw: V3 = std::array::from_fn(|i| rate[i] / k[i]);
+    let pure = |v: V3| [c(0.0), v[0], v[1], v[2]];
+    let ddq = add(
+        scale(c(0.5), qmul(dq, pure(w))),
+        scale(c(0.5), qmul(q, pure(dw))),
+    );
+    let dn = match loads.weight {
+        Some(f) => f.map(|x| -x),
+        None => zero(),
+    };
+    let mut out = [c(0.0); 14];
+    out[0..3].copy_from_slice(&tangent);
+    out[3..7].copy_from_slice(&dq);
+    out[7..11].copy_from_slice(&ddq);
+    out[11..14].copy_from_slice(&dn);
+    out
+}
+
+/// `y', y'', ..., y^(j)` at the node whose unknowns start at `x[offset]`.
+fn derivatives(x: &[Ex], offset: usize, k: V3, loads: Loads, j: usize) -> Vec<[Ex; 14]> {
+    let node = NodeVars::at(x, offset);
+    let first = flow(&node, k, loads);
+    let seeds: Vec<(u16, crate::expr::Id)> = (0..14)
+        .map(|i| ((offset + i) as u16, first[i].id()))
+        .collect();
+    let mut along = Tangent::new(&seeds);
+    let mut out = vec![first];
+    while out.len() < j {
+        let last = out[out.len() - 1];
+        let next = last.map(|e| Ex(with_graph(|g| along.d(g, e.id()))));
+        out.push(next);
+    }
+    out
+}
+
+/// `c_i = j! (2j-i)! / ((2j)! i! (j-i)!)`, `i = 1..=j`.
+pub fn coefficients(j: usize) -> Vec<f64> {
+    let fact = |n: usize| (1..=n).map(|v| v as f64).product::<f64>();
+    (1..=j)
+        .map(|i| fact(j) * fact(2 * j - i) / (fact(2 * j) * fact(i) * fact(j - i)))
+        .collect()
+}
+
+/// The 14 element rows of the Hermite–Obreschkoff formula with `j` derivatives.
+///
+/// Row mapping (the element row slots of `docs/discretisation.md`): position rows
+/// take `Δr`, attitude rows `Δq`, force rows `Δn`; the four `ΔQ` components are
+/// mapped by the nonsingular `[q_aᵀ; 2 K G(q_a)]` (4 x 4, `|q_a|` times an
+/// orthogonal matrix scaled by `K`): the normalisation row takes `q_a · ΔQ`
+/// (1/m) and the moment rows `2 K G(q_a) ΔQ` (N m), so each row has the units the
+/// solver's row scales expect.
+fn residual(x: &[Ex], p: &[Ex], j: usize, loads: Loads) -> Vec<Ex> {
+    let h = p[0];
+    let k = [p[1], p[2], p[3]];
+    let ya = derivatives(x, 0, k, loads, j);
+    let yb = derivatives(x, 14, k, loads, j);
+    let coef = coefficients(j);
+    let delta: [Ex; 14] = std::array::from_fn(|comp| {
+        let mut r = x[14 + comp] - x[comp];
+        let mut hi = h;
+        for i in 1..=j {
+            let sum = if i % 2 == 1 {
+                ya[i - 1][comp] + yb[i - 1][comp]
+            } else {
+                ya[i - 1][comp] - yb[i - 1][comp]
+            };
+            r = r - coef[i - 1] * (hi * sum);
+            hi = hi * h;
+        }
+        r
+    });
+    let qa = NodeVars::at(x, 0).q;
+    let dq = quat(&delta[7..11]);
+    let moment = stiff(k, curvature(qa, dq));
+    let mut rows = Vec::with_capacity(14);
+    rows.extend_from_slice(&delta[0..7]);
+    rows.push(dot(qa, dq));
+    rows.extend_from_slice(&delta[11..14]);
+    rows.extend(moment);
+    rows
+}
+
+/// Parameters: `[h, A, B, C]`, then `[wx, wy, wz]` with weight, then
+/// `[w01, w02, w03]` with intrinsic curvature.
+fn loads(p: &[Ex], weight: bool, curvature: bool) -> Loads {
+    let mut at = 4;
+    let mut take = |on: bool| {
+        on.then(|| {
+            let v = v3(&p[at..at + 3]);
+            at += 3;
+            v
+        })
+    };
+    let weight = take(weight);
+    let curvature = take(curvature);
+    Loads { weight, curvature }
+}
+
+/// One fused kernel: name, derivatives per node, doc, parameters, effects.
+type Fused = (
+    &'static str,
+    usize,
+    &'static str,
+    &'static [&'static str],
+    bool,
+    bool,
+);
+
+/// Every Hermite kernel, in the order of `rodcore`'s `ElementTerm`.
+const FUSED: [Fused; 4] = [
+    (
+        "hermite4",
+        2,
+        "Hermite-Obreschkoff element, 2 derivatives per node (order 4): the bare rod.",
+        &["h", "A", "B", "C"],
+        false,
+        false,
+    ),
+    (
+        "hermite4_weight",
+        2,
+        "Hermite-Obreschkoff element, 2 derivatives per node (order 4): the rod under a dead load per length.",
+        &["h", "A", "B", "C", "wx", "wy", "wz"],
+        true,
+        false,
+    ),
+    (
+        "hermite6",
+        3,
+        "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the bare rod.",
+        &["h", "A", "B", "C"],
+        false,
+        false,
+    ),
+    (
+        "hermite6_weight",
+        3,
+        "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the rod under a dead load per length.",
+        &["h", "A", "B", "C", "wx", "wy", "wz"],
+        true,
+        false,
+    ),
+];
+
+pub fn kernels() -> Vec<Kernel> {
+    FUSED
+        .iter()
+        .map(|&(name, j, doc, params, weight, curvature)| {
+            Kernel::new(name, Family::Element, doc, params, move |x, p| {
+                residual(x, p, j, loads(p, weight, curvature))
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn coefficients_are_the_diagonal_pade_ones() {
+        let c2 = super::coefficients(2);
+        assert!((c2[0] - 0.5).abs() < 1e-15 && (c2[1] - 1.0 / 12.0).abs() < 1e-15);
+        let c3 = super::coefficients(3);
+        assert!((c3[0] - 0.5).abs() < 1e-15);
+        assert!((c3[1] - 0.1).abs() < 1e-15);
+        assert!((c3[2] - 1.0 / 120.0).abs() < 1e-15);
+    }
+}
