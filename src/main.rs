@@ -21,6 +21,8 @@ enum Command {
     Kernels(cli::kernels::Args),
     /// The 7 end-condition types and their 729 combinations; `--check` solves them all.
     Bcs(cli::bcs::Args),
+    /// The discretisation schemes, one per line, the default first.
+    Schemes(cli::schemes::Args),
 }
 
 fn main() -> ExitCode {
@@ -28,5 +30,6 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Kernels(args) => cli::kernels::run(&args),
         Command::Bcs(args) => cli::bcs::run(&args),
+        Command::Schemes(args) => cli::schemes::run(&args),
     }
 }

@@ -251,19 +251,92 @@ fn norm3(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
+/// The element kernel name of an effect (`docs/discretisation.md`), for errors.
+fn effect_name(effect: &Effect) -> &'static str {
+    match effect {
+        Effect::Weight { .. } => "weight",
+        Effect::IntrinsicCurvature { .. } => "intrinsic_curvature",
+        Effect::Extensible { .. } => "extensible",
+        Effect::DistributedMoment {
+            frame: LoadFrame::Dead,
+            ..
+        } => "distributed_moment",
+        Effect::DistributedMoment {
+            frame: LoadFrame::Follower,
+            ..
+        } => "distributed_moment_body",
+        Effect::PointForce { .. } => "point_force",
+        Effect::PointMoment { .. } => "point_moment",
+        Effect::Hydro(_) => "hydro",
+    }
+}
+
 impl Model {
     /// Builds the model with the elements of `scheme`. Every scheme takes the
     /// same end conditions; a scheme that does not implement one of the named
     /// effects is an error that names both.
+    ///
+    /// The Hermite schemes are not additive over effects (loads enter the node
+    /// derivatives `y''`, `y'''`), so each element is one fused kernel for the
+    /// scene's whole effect set: the bare rod's kernel has no load parameters at
+    /// all, and a scene with weight gets the kernel with weight built in.
     pub fn with_scheme(
         rod: Rod,
         ends: EndConditions,
         effects: Vec<Effect>,
         scheme: Scheme,
     ) -> Result<Model, SchemeError> {
-        match scheme {
-            Scheme::Midpoint => Ok(Model::new(rod, ends, effects)),
+        let (bare, weighted) = match scheme {
+            Scheme::Midpoint => return Ok(Model::new(rod, ends, effects)),
+            Scheme::Hermite4 => (ElementTerm::Hermite4, ElementTerm::Hermite4Weight),
+            Scheme::Hermite6 => (ElementTerm::Hermite6, ElementTerm::Hermite6Weight),
+        };
+        let mut weight: Option<[f64; 3]> = None;
+        for effect in &effects {
+            match effect {
+                Effect::Weight { per_length } => {
+                    let w = weight.get_or_insert([0.0; 3]);
+                    for i in 0..3 {
+                        w[i] += per_length[i];
+                    }
+                }
+                other => {
+                    return Err(SchemeError::UnsupportedEffect {
+                        scheme,
+                        effect: effect_name(other),
+                    });
+                }
+            }
         }
+        // End rows, layout and load-aware scales are the scheme's too: only the
+        // element blocks differ.
+        let mut model = Model::new(rod, ends, effects);
+        let rod = &model.rod;
+        let n = rod.elements();
+        let fixed = |e: usize| {
+            let s = rod.section(e);
+            let mut p = vec![rod.element_length(e), s.a, s.b, s.c];
+            if weight.is_some() {
+                p.extend([0.0; 3]);
+            }
+            p
+        };
+        let load = |_: usize| {
+            let mut p = vec![0.0; 4];
+            if let Some(w) = weight {
+                p.extend(w);
+            }
+            p
+        };
+        let block = TermBlock {
+            term: if weight.is_some() { weighted } else { bare },
+            elements: (0..n).collect(),
+            fixed: (0..n).map(fixed).collect(),
+            load: (0..n).map(load).collect(),
+        };
+        model.blocks = vec![block];
+        model.scheme = scheme;
+        Ok(model)
     }
 
     /// Builds the kernel instances for a rod, validated end conditions and effects.

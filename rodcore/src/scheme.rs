@@ -3,7 +3,9 @@
 //! Every scheme uses the same unknown layout and the same 14 element rows
 //! (`docs/discretisation.md`), so the end conditions, the assembly and the solver
 //! do not know which one runs. `Midpoint` is the paper's second-order box scheme
-//! and the default.
+//! and the default; `Hermite4` and `Hermite6` are Hermite–Obreschkoff two-point
+//! elements of orders 4 and 6 on the rod written as a first-order ODE
+//! (`docs/discretisation.md`, "Higher-order schemes").
 
 use std::fmt;
 use std::str::FromStr;
@@ -14,16 +16,22 @@ pub enum Scheme {
     /// The paper's scheme: midpoint averages and central differences, order 2.
     #[default]
     Midpoint,
+    /// Hermite–Obreschkoff with `y'` and `y''` at both nodes, order 4.
+    Hermite4,
+    /// Hermite–Obreschkoff with `y'`, `y''` and `y'''` at both nodes, order 6.
+    Hermite6,
 }
 
 impl Scheme {
     /// Every scheme, the default first.
-    pub const ALL: [Scheme; 1] = [Scheme::Midpoint];
+    pub const ALL: [Scheme; 3] = [Scheme::Midpoint, Scheme::Hermite4, Scheme::Hermite6];
 
     /// The name used in scenes, on the command line and in reports.
     pub fn name(self) -> &'static str {
         match self {
             Scheme::Midpoint => "midpoint",
+            Scheme::Hermite4 => "hermite4",
+            Scheme::Hermite6 => "hermite6",
         }
     }
 
@@ -31,6 +39,8 @@ impl Scheme {
     pub fn order(self) -> u32 {
         match self {
             Scheme::Midpoint => 2,
+            Scheme::Hermite4 => 4,
+            Scheme::Hermite6 => 6,
         }
     }
 
@@ -40,6 +50,30 @@ impl Scheme {
             Scheme::Midpoint => {
                 "midpoint averages and central differences (the paper's box scheme), order 2"
             }
+            Scheme::Hermite4 => {
+                "Hermite-Obreschkoff two-point element with y' and y'' at both nodes, order 4"
+            }
+            Scheme::Hermite6 => {
+                "Hermite-Obreschkoff two-point element with y', y'' and y''' at both nodes, order 6"
+            }
+        }
+    }
+
+    /// The effects the scheme's elements implement (element kernel names of
+    /// `docs/discretisation.md`); a scene naming any other is a [`SchemeError`].
+    pub fn effects(self) -> &'static [&'static str] {
+        match self {
+            Scheme::Midpoint => &[
+                "weight",
+                "intrinsic_curvature",
+                "extensible",
+                "distributed_moment",
+                "distributed_moment_body",
+                "point_force",
+                "point_moment",
+                "hydro",
+            ],
+            Scheme::Hermite4 | Scheme::Hermite6 => &["weight"],
         }
     }
 }
@@ -117,5 +151,14 @@ mod tests {
             e.to_string()
                 .starts_with("unknown scheme \"rk4\": expected one of midpoint")
         );
+    }
+
+    #[test]
+    fn orders_and_effects() {
+        assert_eq!(Scheme::ALL.map(|s| s.order()), [2, 4, 6]);
+        for s in Scheme::ALL {
+            assert!(s.description().ends_with(&format!("order {}", s.order())));
+            assert!(s.effects().contains(&"weight"));
+        }
     }
 }

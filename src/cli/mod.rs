@@ -2,3 +2,4 @@
 
 pub mod bcs;
 pub mod kernels;
+pub mod schemes;

@@ -1,0 +1,480 @@
+//! The discretisation schemes on closed-form cases (MODEL.md section 8) and on a
+//! cantilever by mesh self-convergence: maximum nodal position errors (m) and the
+//! observed orders, printed as a table (`cargo test --release --test schemes --
+//! --nocapture`) and asserted against each scheme's design order.
+//!
+//! Orders are measured only between meshes whose errors are both well above the
+//! round-off floor (~1e-11 m here); refinement stops once the error reaches it.
+
+use rodcore::assembly::System;
+use rodcore::effects::Effect;
+use rodcore::ends::{Condition, EndConditions, EndSpec, LoadFrame};
+use rodcore::kernel::{ElementTerm, KernelSet};
+use rodcore::model::Model;
+use rodcore::newton::{Newton, Options, SolveReport, Strategy};
+use rodcore::reference::Reference;
+use rodcore::rod::{Rod, Section};
+use rodcore::scheme::{Scheme, SchemeError};
+use rodcore::start::{self, quat_from_axes};
+use spanrod::kernels::Generated;
+
+const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+const MESHES: [usize; 4] = [10, 20, 40, 80];
+/// Errors below this are round-off, not discretisation error (m).
+const FLOOR: f64 = 1e-10;
+/// Orders are measured between errors both above this (m).
+const MEASURABLE: f64 = 1e-9;
+
+fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
+    let mut conditions = [Condition::Displacement(0.0); 6];
+    for k in 0..3 {
+        conditions[k] = Condition::Displacement(position[k]);
+    }
+    EndSpec {
+        position,
+        attitude,
+        axes: I3,
+        conditions,
+        preset: None,
+    }
+}
+
+fn loaded(
+    position: [f64; 3],
+    attitude: [f64; 4],
+    force: [f64; 3],
+    moment: [f64; 3],
+    moment_frame: LoadFrame,
+) -> EndSpec {
+    let mut conditions = [Condition::Load {
+        value: 0.0,
+        frame: LoadFrame::Dead,
+    }; 6];
+    for k in 0..3 {
+        conditions[k] = Condition::Load {
+            value: force[k],
+            frame: LoadFrame::Dead,
+        };
+        conditions[3 + k] = Condition::Load {
+            value: moment[k],
+            frame: moment_frame,
+        };
+    }
+    EndSpec {
+        position,
+        attitude,
+        axes: I3,
+        conditions,
+        preset: None,
+    }
+}
+
+/// Solves from `start` (or the model's own starting strategy along the load
+/// path), tightly enough that the solution's error is the scheme's, not Newton's.
+fn solve(model: Model, set: &dyn KernelSet, start: Option<Vec<f64>>) -> (Vec<f64>, Model) {
+    let (x0, strategy) = match start {
+        Some(x) => (x, Strategy::Direct),
+        None => (start::strategy(&model).0, Strategy::LoadPath),
+    };
+    let scheme = model.scheme;
+    let mut sys = System::new(model, set);
+    let options = Options {
+        tolerance: 1e-12,
+        strategy,
+        ..Options::default()
+    };
+    let mut newton = Newton::new(&mut sys, options).expect("analysis");
+    let result: Result<(Vec<f64>, SolveReport), _> = newton.solve(&x0);
+    match result {
+        Ok((x, _)) => (x, newton.system.model.clone()),
+        Err(e) => panic!(
+            "{scheme}: {e}\n{}",
+            e.report().map(|r| r.history()).unwrap_or_default()
+        ),
+    }
+}
+
+fn positions(model: &Model, x: &[f64]) -> Vec<[f64; 3]> {
+    (0..model.layout.nodes())
+        .map(|i| {
+            let o = model.layout.node_offset(i);
+            [x[o], x[o + 1], x[o + 2]]
+        })
+        .collect()
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// The circle: P0 clamped at O (body z along Y, body x along X), PL loaded only by
+/// a follower moment `m` about body x; the exact shape is a circle of radius A/m.
+fn circle(scheme: Scheme, n: usize, set: &dyn KernelSet) -> f64 {
+    let (a, c, l, m) = (100.0, 80.0, 40.0, 2.5);
+    let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: loaded(
+            [0.0, l, 0.0],
+            q0,
+            [0.0; 3],
+            [m, 0.0, 0.0],
+            LoadFrame::Follower,
+        ),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
+    let s = rod.node_s();
+    let model = Model::with_scheme(rod, ends, vec![], scheme).unwrap();
+    let (x, model) = solve(model, set, None);
+    let radius = a / m;
+    positions(&model, &x)
+        .iter()
+        .zip(&s)
+        .map(|(p, &si)| {
+            let exact = [
+                0.0,
+                radius * (si / radius).sin(),
+                radius - radius * (si / radius).cos(),
+            ];
+            distance(*p, exact)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The paper's helix (R = 5 m, th = 60 deg, A = B = 100, C = 80 N m², L = 40 m,
+/// twist 0.05 1/m): force-controlled PL, warm-started from the exact field, plain
+/// Newton at full load.
+fn helix(scheme: Scheme, n: usize) -> f64 {
+    let (radius, th_deg) = (5.0f64, 60.0f64);
+    let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
+    let th = th_deg.to_radians();
+    let om = th.sin() / radius;
+    let kappa = th.sin().powi(2) / radius;
+    let tau = om * th.cos();
+    let frame = |s: f64| {
+        let t = [
+            -th.sin() * (om * s).sin(),
+            th.sin() * (om * s).cos(),
+            th.cos(),
+        ];
+        let nn = [-(om * s).cos(), -(om * s).sin(), 0.0];
+        let b = [
+            th.cos() * (om * s).sin(),
+            -th.cos() * (om * s).cos(),
+            th.sin(),
+        ];
+        let psi = (w3 - tau) * s;
+        let d1: [f64; 3] = std::array::from_fn(|k| psi.cos() * nn[k] + psi.sin() * b[k]);
+        let d2: [f64; 3] = std::array::from_fn(|k| -psi.sin() * nn[k] + psi.cos() * b[k]);
+        (d1, d2, t, b, psi)
+    };
+    let (d1, d2, d3, _, _) = frame(0.0);
+    let q0 = quat_from_axes(d1, d2, d3);
+    let (e1, e2, e3, bl, _) = frame(l);
+    let ql = quat_from_axes(e1, e2, e3);
+    let force = c * om * w3 - a * om * om * th.cos();
+    let moment: [f64; 3] = std::array::from_fn(|k| a * kappa * bl[k] + c * w3 * e3[k]);
+    let ends = EndConditions {
+        p0: clamped([radius, 0.0, 0.0], q0),
+        pl: loaded([0.0; 3], ql, [0.0, 0.0, force], moment, LoadFrame::Dead),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
+    let s = rod.node_s();
+    let model = Model::with_scheme(rod, ends, vec![], scheme).unwrap();
+    let exact = |si: f64| {
+        [
+            radius * (om * si).cos(),
+            radius * (om * si).sin(),
+            si * th.cos(),
+        ]
+    };
+    let mut x0 = vec![0.0; model.layout.unknowns()];
+    let mut prev = q0;
+    for (i, &si) in s.iter().enumerate() {
+        let (d1, d2, d3, _, psi) = frame(si);
+        let mut q = quat_from_axes(d1, d2, d3);
+        if (0..4).map(|k| q[k] * prev[k]).sum::<f64>() < 0.0 {
+            q = q.map(|v| -v);
+        }
+        prev = q;
+        let w = [kappa * psi.sin(), kappa * psi.cos(), w3];
+        let o = model.layout.node_offset(i);
+        x0[o..o + 3].copy_from_slice(&exact(si));
+        x0[o + 3..o + 7].copy_from_slice(&q);
+        // Q = (1/2) q ⊗ (0, w)
+        let dq = [
+            -q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
+            q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
+            q[0] * w[1] - q[1] * w[2] + q[3] * w[0],
+            q[0] * w[2] + q[1] * w[1] - q[2] * w[0],
+        ];
+        for k in 0..4 {
+            x0[o + 7 + k] = 0.5 * dq[k];
+        }
+        x0[o + 13] = force;
+    }
+    let (x, model) = solve(model, &Generated, Some(x0));
+    positions(&model, &x)
+        .iter()
+        .zip(&s)
+        .map(|(p, &si)| distance(*p, exact(si)))
+        .fold(0.0, f64::max)
+}
+
+/// A clamped-free cantilever along X (L = 10 m, A = B = 100, C = 80 N m²) under
+/// a dead tip load along -Z with `P L² / A = 5`, and optionally its own weight;
+/// returns the nodal positions.
+fn cantilever(scheme: Scheme, n: usize, weight: Option<[f64; 3]>) -> Vec<[f64; 3]> {
+    let (a, c, l) = (100.0, 80.0, 10.0);
+    let p = 5.0 * a / (l * l);
+    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: loaded([l, 0.0, 0.0], q0, [0.0, 0.0, -p], [0.0; 3], LoadFrame::Dead),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
+    let effects = weight
+        .map(|w| vec![Effect::Weight { per_length: w }])
+        .unwrap_or_default();
+    let model = Model::with_scheme(rod, ends, effects, scheme).unwrap();
+    let (x, model) = solve(model, &Generated, None);
+    positions(&model, &x)
+}
+
+/// Observed orders between successive meshes (each doubling) whose errors are
+/// both measurable.
+fn orders(errors: &[(usize, f64)]) -> Vec<f64> {
+    errors
+        .windows(2)
+        .filter(|w| w[0].1 > MEASURABLE && w[1].1 > MEASURABLE)
+        .map(|w| (w[0].1 / w[1].1).log2() / (w[1].0 as f64 / w[0].0 as f64).log2())
+        .collect()
+}
+
+/// Errors on the meshes, stopping once one reaches the round-off floor.
+fn refine(mut error: impl FnMut(usize) -> f64) -> Vec<(usize, f64)> {
+    let mut out = Vec::new();
+    for n in MESHES {
+        let e = error(n);
+        out.push((n, e));
+        if e < FLOOR {
+            break;
+        }
+    }
+    out
+}
+
+fn print_table(case: &str, scheme: Scheme, errors: &[(usize, f64)]) {
+    for (i, (n, e)) in errors.iter().enumerate() {
+        let o = if i == 0 {
+            String::new()
+        } else if errors[i - 1].1 > MEASURABLE && *e > MEASURABLE {
+            format!("{:.2}", (errors[i - 1].1 / e).log2())
+        } else {
+            "round-off".to_string()
+        };
+        println!(
+            "{case:<22} {:<9} n {n:>3}  max position error {e:.3e} m  order {o}",
+            scheme.name()
+        );
+    }
+}
+
+/// Asserts every measurable order is within `tol` of the design order and that
+/// there is at least one.
+fn assert_orders(case: &str, scheme: Scheme, errors: &[(usize, f64)]) {
+    let ord = orders(errors);
+    let design = f64::from(scheme.order());
+    let tol = match scheme {
+        Scheme::Midpoint => 0.1,
+        Scheme::Hermite4 => 0.3,
+        Scheme::Hermite6 => 0.5,
+    };
+    assert!(
+        !ord.is_empty(),
+        "{case} {scheme}: no two meshes above round-off: {errors:?}"
+    );
+    for o in &ord {
+        assert!(
+            (o - design).abs() <= tol,
+            "{case} {scheme}: observed order {o:.2}, design {design} ± {tol}: {errors:?}"
+        );
+    }
+}
+
+#[test]
+fn circle_converges_at_the_design_order() {
+    for scheme in Scheme::ALL {
+        let errors = refine(|n| circle(scheme, n, &Generated));
+        print_table("circle M = 2.5 N m", scheme, &errors);
+        assert_orders("circle", scheme, &errors);
+    }
+}
+
+#[test]
+fn helix_converges_at_the_design_order_and_hermite6_meets_the_goal() {
+    for scheme in Scheme::ALL {
+        let errors = refine(|n| helix(scheme, n));
+        print_table("helix R 5 th 60", scheme, &errors);
+        assert_orders("helix", scheme, &errors);
+        if scheme == Scheme::Hermite6 {
+            let at40 = errors.iter().find(|(n, _)| *n == 40).map(|e| e.1);
+            let e40 = at40.unwrap_or_else(|| helix(scheme, 40));
+            assert!(e40 < 1e-6, "hermite6 helix at n = 40: {e40:e} m");
+        }
+    }
+}
+
+/// Largest distance between the nodes of an `n`-element solution and the same
+/// arc-length stations of a finer one.
+fn self_error(coarse: &[[f64; 3]], fine: &[[f64; 3]]) -> f64 {
+    let n = coarse.len() - 1;
+    let stride = (fine.len() - 1) / n;
+    assert_eq!(stride * n, fine.len() - 1);
+    coarse
+        .iter()
+        .enumerate()
+        .map(|(i, p)| distance(*p, fine[i * stride]))
+        .fold(0.0, f64::max)
+}
+
+fn cantilever_orders(case: &str, weight: Option<[f64; 3]>) {
+    // The reference: hermite6 on 4 times the finest mesh measured below (its own
+    // error is below 1e-3 of the hermite6 error it is compared with).
+    let fine = cantilever(Scheme::Hermite6, 320, weight);
+    let tip = fine[fine.len() - 1];
+    println!("{case:<22} reference hermite6 n 320: tip {tip:?} m");
+    for scheme in Scheme::ALL {
+        let errors = refine(|n| self_error(&cantilever(scheme, n, weight), &fine));
+        print_table(case, scheme, &errors);
+        assert_orders(case, scheme, &errors);
+    }
+}
+
+#[test]
+fn cantilever_under_a_dead_tip_load_converges_at_the_design_order() {
+    cantilever_orders("cantilever PL²/EI = 5", None);
+}
+
+#[test]
+fn cantilever_under_tip_load_and_weight_converges_at_the_design_order() {
+    cantilever_orders("cantilever + weight", Some([0.0, 0.0, -10.0]));
+}
+
+#[test]
+fn weight_balances_globally_with_every_scheme() {
+    // The force unknown is inertial and n' = -w exactly: the clamp carries the
+    // whole weight and the tip load, whatever the scheme.
+    let (a, c, l, n) = (100.0, 80.0, 10.0, 8);
+    let w = [0.0, 1.0, -10.0];
+    for scheme in Scheme::ALL {
+        let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        let ends = EndConditions {
+            p0: clamped([0.0; 3], q0),
+            pl: loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+            gauge: false,
+        };
+        let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
+        let effects = vec![Effect::Weight { per_length: w }];
+        let model = Model::with_scheme(rod, ends, effects, scheme).unwrap();
+        let (x, _) = solve(model, &Generated, None);
+        for k in 0..3 {
+            assert!(
+                (x[11 + k] - w[k] * l).abs() < 1e-9 * 10.0 * l,
+                "{scheme}: n(0) = {:?}",
+                &x[11..14]
+            );
+        }
+    }
+}
+
+#[test]
+fn generated_and_reference_kernels_give_the_same_answer() {
+    for scheme in [Scheme::Hermite4, Scheme::Hermite6] {
+        let eg = circle(scheme, 10, &Generated);
+        let er = circle(scheme, 10, &Reference);
+        assert!(
+            (eg - er).abs() <= 1e-9 * eg.abs().max(1e-9),
+            "{scheme}: {eg} vs {er}"
+        );
+    }
+}
+
+#[test]
+fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
+    let section = Section::isotropic(100.0, 80.0);
+    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    let ends = || EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: loaded([10.0, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+        gauge: false,
+    };
+    let rod = || Rod::uniform(10.0, 4, section).unwrap();
+    let weight = Effect::Weight {
+        per_length: [0.0, 0.0, -1.0],
+    };
+    for (scheme, bare, weighted) in [
+        (
+            Scheme::Hermite4,
+            ElementTerm::Hermite4,
+            ElementTerm::Hermite4Weight,
+        ),
+        (
+            Scheme::Hermite6,
+            ElementTerm::Hermite6,
+            ElementTerm::Hermite6Weight,
+        ),
+    ] {
+        let m = Model::with_scheme(rod(), ends(), vec![], scheme).unwrap();
+        assert_eq!(m.scheme, scheme);
+        let terms: Vec<ElementTerm> = m.blocks.iter().map(|b| b.term).collect();
+        assert_eq!(terms, vec![bare]);
+        // The bare kernel has no load parameters at all.
+        assert_eq!(Generated.element(bare).params, ["h", "A", "B", "C"]);
+        let m = Model::with_scheme(rod(), ends(), vec![weight.clone()], scheme).unwrap();
+        let terms: Vec<ElementTerm> = m.blocks.iter().map(|b| b.term).collect();
+        assert_eq!(terms, vec![weighted]);
+        // The load ramps with the load factor; the fixed part carries none.
+        assert_eq!(m.blocks[0].fixed[0][4..], [0.0; 3]);
+        assert_eq!(m.blocks[0].load[0][4..], [0.0, 0.0, -1.0]);
+        for (effect, name) in [
+            (
+                Effect::IntrinsicCurvature {
+                    curvature: [0.1, 0.0, 0.0],
+                },
+                "intrinsic_curvature",
+            ),
+            (
+                Effect::PointForce {
+                    node: 2,
+                    force: [0.0, 0.0, 1.0],
+                },
+                "point_force",
+            ),
+            (
+                Effect::Extensible {
+                    axial_stiffness: 1e6,
+                },
+                "extensible",
+            ),
+        ] {
+            let e = Model::with_scheme(rod(), ends(), vec![weight.clone(), effect], scheme)
+                .unwrap_err();
+            assert_eq!(
+                e,
+                SchemeError::UnsupportedEffect {
+                    scheme,
+                    effect: name
+                }
+            );
+            let text = e.to_string();
+            assert!(text.contains(scheme.name()) && text.contains(name), "{text}");
+        }
+    }
+    let m = Model::with_scheme(rod(), ends(), vec![weight], Scheme::Midpoint).unwrap();
+    let terms: Vec<ElementTerm> = m.blocks.iter().map(|b| b.term).collect();
+    assert_eq!(terms, vec![ElementTerm::Base, ElementTerm::Weight]);
+}
