@@ -4,7 +4,9 @@
 //! --nocapture`) and asserted against each scheme's design order.
 //!
 //! Orders are measured only between meshes whose errors are both well above the
-//! round-off floor (~1e-11 m here); refinement stops once the error reaches it.
+//! round-off floor (below 1e-12 m on these 10 m to 40 m rods: the generated and
+//! reference kernels agree to that); refinement stops once the error is below
+//! 1e-11 m.
 
 use rodcore::assembly::System;
 use rodcore::effects::Effect;
@@ -20,10 +22,11 @@ use spanrod::kernels::Generated;
 
 const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 const MESHES: [usize; 4] = [10, 20, 40, 80];
-/// Errors below this are round-off, not discretisation error (m).
-const FLOOR: f64 = 1e-10;
-/// Orders are measured between errors both above this (m).
-const MEASURABLE: f64 = 1e-9;
+/// Refinement stops once the error is below this (m).
+const FLOOR: f64 = 1e-11;
+/// Orders are measured between errors both above this (m), several times the
+/// round-off floor.
+const MEASURABLE: f64 = 3e-12;
 
 fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
     let mut conditions = [Condition::Displacement(0.0); 6];
@@ -144,7 +147,7 @@ fn circle(scheme: Scheme, n: usize, set: &dyn KernelSet) -> f64 {
 
 /// The paper's helix (R = 5 m, th = 60 deg, A = B = 100, C = 80 N m², L = 40 m,
 /// twist 0.05 1/m): force-controlled PL, warm-started from the exact field, plain
-/// Newton at full load.
+/// Newton at full load (from 1 µm off the exact field, see below).
 fn helix(scheme: Scheme, n: usize) -> f64 {
     let (radius, th_deg) = (5.0f64, 60.0f64);
     let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
@@ -214,6 +217,10 @@ fn helix(scheme: Scheme, n: usize) -> f64 {
             x0[o + 7 + k] = 0.5 * dq[k];
         }
         x0[o + 13] = force;
+        // Off the exact field by 1 µm: on fine meshes the exact field already
+        // satisfies a high-order element to the tolerance, and Newton would stop
+        // at the start instead of at the discrete solution.
+        x0[o] += 1e-6;
     }
     let (x, model) = solve(model, &Generated, Some(x0));
     positions(&model, &x)
@@ -394,12 +401,11 @@ fn weight_balances_globally_with_every_scheme() {
 #[test]
 fn generated_and_reference_kernels_give_the_same_answer() {
     for scheme in [Scheme::Hermite4, Scheme::Hermite6] {
+        // Both errors are ~1e-10 m or more; the two kernel sets agree to
+        // round-off, far below them.
         let eg = circle(scheme, 10, &Generated);
         let er = circle(scheme, 10, &Reference);
-        assert!(
-            (eg - er).abs() <= 1e-9 * eg.abs().max(1e-9),
-            "{scheme}: {eg} vs {er}"
-        );
+        assert!((eg - er).abs() <= 1e-13, "{scheme}: {eg} vs {er}");
     }
 }
 
