@@ -477,7 +477,10 @@ fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
                 }
             );
             let text = e.to_string();
-            assert!(text.contains(scheme.name()) && text.contains(name), "{text}");
+            assert!(
+                text.contains(scheme.name()) && text.contains(name),
+                "{text}"
+            );
         }
     }
     let m = Model::with_scheme(rod(), ends(), vec![weight], Scheme::Midpoint).unwrap();

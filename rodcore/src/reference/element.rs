@@ -75,12 +75,26 @@ pub fn element_residual<D: DualNum<Primitive = f64> + Copy>(
         ElementTerm::Hermite4 | ElementTerm::Hermite4Weight => {
             let weight = term == ElementTerm::Hermite4Weight;
             let derivatives = 2;
-            hermite::residual(hermite::Fused { derivatives, weight }, x, p)
+            hermite::residual(
+                hermite::Fused {
+                    derivatives,
+                    weight,
+                },
+                x,
+                p,
+            )
         }
         ElementTerm::Hermite6 | ElementTerm::Hermite6Weight => {
             let weight = term == ElementTerm::Hermite6Weight;
             let derivatives = 3;
-            hermite::residual(hermite::Fused { derivatives, weight }, x, p)
+            hermite::residual(
+                hermite::Fused {
+                    derivatives,
+                    weight,
+                },
+                x,
+                p,
+            )
         }
     }
 }
