@@ -156,17 +156,37 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
             rng.range(10.0, 1e3),
             rng.range(10.0, 1e3),
         ],
-        ElementTerm::Hermite4Weight | ElementTerm::Hermite6Weight => {
-            let v = rng.vec3(100.0);
-            vec![
+        ElementTerm::Hermite4Weight
+        | ElementTerm::Hermite6Weight
+        | ElementTerm::Hermite4Curvature
+        | ElementTerm::Hermite6Curvature
+        | ElementTerm::Hermite4WeightCurvature
+        | ElementTerm::Hermite6WeightCurvature => {
+            let mut p = vec![
                 h,
                 rng.range(10.0, 1e3),
                 rng.range(10.0, 1e3),
                 rng.range(10.0, 1e3),
-                v[0],
-                v[1],
-                v[2],
-            ]
+            ];
+            if matches!(
+                term,
+                ElementTerm::Hermite4Weight
+                    | ElementTerm::Hermite6Weight
+                    | ElementTerm::Hermite4WeightCurvature
+                    | ElementTerm::Hermite6WeightCurvature
+            ) {
+                p.extend(rng.vec3(100.0));
+            }
+            if matches!(
+                term,
+                ElementTerm::Hermite4Curvature
+                    | ElementTerm::Hermite6Curvature
+                    | ElementTerm::Hermite4WeightCurvature
+                    | ElementTerm::Hermite6WeightCurvature
+            ) {
+                p.extend(rng.vec3(0.5));
+            }
+            p
         }
         ElementTerm::Weight
         | ElementTerm::DistributedMoment

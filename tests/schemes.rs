@@ -321,6 +321,79 @@ fn circle_converges_at_the_design_order() {
     }
 }
 
+/// The stress-free circle: the same rod and clamp as [`circle`], PL free, with
+/// intrinsic curvature `w0 = (1/R, 0, 0)`, R = 40 m; the exact shape is that circle.
+fn curved(scheme: Scheme, n: usize) -> f64 {
+    let (a, c, l, radius) = (100.0, 80.0, 40.0, 40.0);
+    let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: loaded([0.0, l, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
+    let s = rod.node_s();
+    let effects = vec![Effect::IntrinsicCurvature {
+        curvature: [1.0 / radius, 0.0, 0.0],
+    }];
+    let model = Model::with_scheme(rod, ends, effects, scheme).unwrap();
+    let (x, model) = solve(model, &Generated, None);
+    positions(&model, &x)
+        .iter()
+        .zip(&s)
+        .map(|(p, &si)| {
+            let exact = [
+                0.0,
+                radius * (si / radius).sin(),
+                radius - radius * (si / radius).cos(),
+            ];
+            distance(*p, exact)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn stress_free_circle_by_intrinsic_curvature_converges_at_the_design_order() {
+    for scheme in Scheme::ALL {
+        let errors = refine(|n| curved(scheme, n));
+        print_table("intrinsic circle", scheme, &errors);
+        assert_orders("intrinsic circle", scheme, &errors);
+    }
+}
+
+#[test]
+fn cantilever_with_intrinsic_curvature_and_weight_converges_at_the_design_order() {
+    // No closed form: self-convergence against hermite6 on 320 elements.
+    let case = "curved cantilever + w";
+    let run = |scheme: Scheme, n: usize| {
+        let (a, c, l) = (100.0, 80.0, 10.0);
+        let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        let ends = EndConditions {
+            p0: clamped([0.0; 3], q0),
+            pl: loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+            gauge: false,
+        };
+        let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
+        let effects = vec![
+            Effect::IntrinsicCurvature {
+                curvature: [0.05, 0.02, 0.01],
+            },
+            Effect::Weight {
+                per_length: [0.0, 0.0, -5.0],
+            },
+        ];
+        let model = Model::with_scheme(rod, ends, effects, scheme).unwrap();
+        let (x, model) = solve(model, &Generated, None);
+        positions(&model, &x)
+    };
+    let fine = run(Scheme::Hermite6, 320);
+    for scheme in Scheme::ALL {
+        let errors = refine(|n| self_error(&run(scheme, n), &fine));
+        print_table(case, scheme, &errors);
+        assert_orders(case, scheme, &errors);
+    }
+}
+
 #[test]
 fn helix_converges_at_the_design_order_and_hermite6_meets_the_goal() {
     for scheme in Scheme::ALL {
@@ -446,12 +519,29 @@ fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
         // The load ramps with the load factor; the fixed part carries none.
         assert_eq!(m.blocks[0].fixed[0][4..], [0.0; 3]);
         assert_eq!(m.blocks[0].load[0][4..], [0.0, 0.0, -1.0]);
+        let curvature = Effect::IntrinsicCurvature {
+            curvature: [0.1, 0.0, 0.0],
+        };
+        let m = Model::with_scheme(rod(), ends(), vec![curvature.clone()], scheme).unwrap();
+        assert_eq!(m.blocks.len(), 1);
+        assert_eq!(m.blocks[0].term.name(), format!("{scheme}_curvature"));
+        assert_eq!(m.blocks[0].fixed[0][4..], [0.1, 0.0, 0.0]);
+        let both = vec![curvature, weight.clone()];
+        let m = Model::with_scheme(rod(), ends(), both, scheme).unwrap();
+        assert_eq!(m.blocks.len(), 1);
+        assert_eq!(
+            m.blocks[0].term.name(),
+            format!("{scheme}_weight_curvature")
+        );
+        assert_eq!(m.blocks[0].fixed[0][4..], [0.0, 0.0, 0.0, 0.1, 0.0, 0.0]);
+        assert_eq!(m.blocks[0].load[0][4..], [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]);
         for (effect, name) in [
             (
-                Effect::IntrinsicCurvature {
-                    curvature: [0.1, 0.0, 0.0],
+                Effect::DistributedMoment {
+                    per_length: [0.0, 0.0, 1.0],
+                    frame: LoadFrame::Dead,
                 },
-                "intrinsic_curvature",
+                "distributed_moment",
             ),
             (
                 Effect::PointForce {

@@ -98,14 +98,24 @@ pub enum ElementTerm {
     Hermite4,
     /// Hermite–Obreschkoff element, order 4, with a dead load per length.
     Hermite4Weight,
+    /// Hermite–Obreschkoff element, order 4, with intrinsic curvature.
+    Hermite4Curvature,
+    /// Hermite–Obreschkoff element, order 4, with intrinsic curvature and a dead
+    /// load per length.
+    Hermite4WeightCurvature,
     /// Hermite–Obreschkoff element, order 6: the bare rod.
     Hermite6,
     /// Hermite–Obreschkoff element, order 6, with a dead load per length.
     Hermite6Weight,
+    /// Hermite–Obreschkoff element, order 6, with intrinsic curvature.
+    Hermite6Curvature,
+    /// Hermite–Obreschkoff element, order 6, with intrinsic curvature and a dead
+    /// load per length.
+    Hermite6WeightCurvature,
 }
 
 impl ElementTerm {
-    pub const ALL: [ElementTerm; 15] = [
+    pub const ALL: [ElementTerm; 19] = [
         ElementTerm::Base,
         ElementTerm::Weight,
         ElementTerm::IntrinsicCurvature,
@@ -119,8 +129,12 @@ impl ElementTerm {
         ElementTerm::Hydro,
         ElementTerm::Hermite4,
         ElementTerm::Hermite4Weight,
+        ElementTerm::Hermite4Curvature,
+        ElementTerm::Hermite4WeightCurvature,
         ElementTerm::Hermite6,
         ElementTerm::Hermite6Weight,
+        ElementTerm::Hermite6Curvature,
+        ElementTerm::Hermite6WeightCurvature,
     ];
 
     /// The kernel's name in `docs/discretisation.md` and in the generated code.
@@ -139,8 +153,12 @@ impl ElementTerm {
             ElementTerm::Hydro => "hydro",
             ElementTerm::Hermite4 => "hermite4",
             ElementTerm::Hermite4Weight => "hermite4_weight",
+            ElementTerm::Hermite4Curvature => "hermite4_curvature",
+            ElementTerm::Hermite4WeightCurvature => "hermite4_weight_curvature",
             ElementTerm::Hermite6 => "hermite6",
             ElementTerm::Hermite6Weight => "hermite6_weight",
+            ElementTerm::Hermite6Curvature => "hermite6_curvature",
+            ElementTerm::Hermite6WeightCurvature => "hermite6_weight_curvature",
         }
     }
 
@@ -155,7 +173,11 @@ impl ElementTerm {
             ElementTerm::PointForce | ElementTerm::PointMoment => 3,
             ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro => 18,
             ElementTerm::Hermite4 | ElementTerm::Hermite6 => 4,
-            ElementTerm::Hermite4Weight | ElementTerm::Hermite6Weight => 7,
+            ElementTerm::Hermite4Weight
+            | ElementTerm::Hermite6Weight
+            | ElementTerm::Hermite4Curvature
+            | ElementTerm::Hermite6Curvature => 7,
+            ElementTerm::Hermite4WeightCurvature | ElementTerm::Hermite6WeightCurvature => 10,
         }
     }
 }

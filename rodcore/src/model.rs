@@ -286,12 +286,24 @@ impl Model {
         effects: Vec<Effect>,
         scheme: Scheme,
     ) -> Result<Model, SchemeError> {
-        let (bare, weighted) = match scheme {
+        // Fused terms by effect set: [bare, weight, curvature, weight + curvature].
+        let terms = match scheme {
             Scheme::Midpoint => return Ok(Model::new(rod, ends, effects)),
-            Scheme::Hermite4 => (ElementTerm::Hermite4, ElementTerm::Hermite4Weight),
-            Scheme::Hermite6 => (ElementTerm::Hermite6, ElementTerm::Hermite6Weight),
+            Scheme::Hermite4 => [
+                ElementTerm::Hermite4,
+                ElementTerm::Hermite4Weight,
+                ElementTerm::Hermite4Curvature,
+                ElementTerm::Hermite4WeightCurvature,
+            ],
+            Scheme::Hermite6 => [
+                ElementTerm::Hermite6,
+                ElementTerm::Hermite6Weight,
+                ElementTerm::Hermite6Curvature,
+                ElementTerm::Hermite6WeightCurvature,
+            ],
         };
         let mut weight: Option<[f64; 3]> = None;
+        let mut w0: Option<[f64; 3]> = None;
         for effect in &effects {
             match effect {
                 Effect::Weight { per_length } => {
@@ -300,6 +312,8 @@ impl Model {
                         w[i] += per_length[i];
                     }
                 }
+                // The last one, as for the end rows `Model::new` builds.
+                Effect::IntrinsicCurvature { curvature } => w0 = Some(*curvature),
                 other => {
                     return Err(SchemeError::UnsupportedEffect {
                         scheme,
@@ -313,11 +327,16 @@ impl Model {
         let mut model = Model::new(rod, ends, effects);
         let rod = &model.rod;
         let n = rod.elements();
+        // Parameters `[h, A, B, C]`, `[wx, wy, wz]` (ramped by the load factor),
+        // `[w01, w02, w03]` (fixed), in the kernels' order.
         let fixed = |e: usize| {
             let s = rod.section(e);
             let mut p = vec![rod.element_length(e), s.a, s.b, s.c];
             if weight.is_some() {
                 p.extend([0.0; 3]);
+            }
+            if let Some(w) = w0 {
+                p.extend(w);
             }
             p
         };
@@ -326,10 +345,13 @@ impl Model {
             if let Some(w) = weight {
                 p.extend(w);
             }
+            if w0.is_some() {
+                p.extend([0.0; 3]);
+            }
             p
         };
         let block = TermBlock {
-            term: if weight.is_some() { weighted } else { bare },
+            term: terms[usize::from(weight.is_some()) + 2 * usize::from(w0.is_some())],
             elements: (0..n).collect(),
             fixed: (0..n).map(fixed).collect(),
             load: (0..n).map(load).collect(),

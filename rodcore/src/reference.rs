@@ -198,8 +198,16 @@ element_kernels! {
     ],
     11 => "hermite4" ["h", "A", "B", "C"],
     12 => "hermite4_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
-    13 => "hermite6" ["h", "A", "B", "C"],
-    14 => "hermite6_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
+    13 => "hermite4_curvature" ["h", "A", "B", "C", "w01", "w02", "w03"],
+    14 => "hermite4_weight_curvature" [
+        "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
+    ],
+    15 => "hermite6" ["h", "A", "B", "C"],
+    16 => "hermite6_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
+    17 => "hermite6_curvature" ["h", "A", "B", "C", "w01", "w02", "w03"],
+    18 => "hermite6_weight_curvature" [
+        "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
+    ],
 }
 
 end_row_kernels! {

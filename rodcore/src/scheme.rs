@@ -73,7 +73,7 @@ impl Scheme {
                 "point_moment",
                 "hydro",
             ],
-            Scheme::Hermite4 | Scheme::Hermite6 => &["weight"],
+            Scheme::Hermite4 | Scheme::Hermite6 => &["weight", "intrinsic_curvature"],
         }
     }
 }

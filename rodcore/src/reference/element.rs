@@ -72,30 +72,14 @@ pub fn element_residual<D: DualNum<Primitive = f64> + Copy>(
         ElementTerm::HydroCurrent => hydro(x, p, Hydro::Current),
         ElementTerm::HydroWave => hydro(x, p, Hydro::Wave),
         ElementTerm::Hydro => hydro(x, p, Hydro::Both),
-        ElementTerm::Hermite4 | ElementTerm::Hermite4Weight => {
-            let weight = term == ElementTerm::Hermite4Weight;
-            let derivatives = 2;
-            hermite::residual(
-                hermite::Fused {
-                    derivatives,
-                    weight,
-                },
-                x,
-                p,
-            )
-        }
-        ElementTerm::Hermite6 | ElementTerm::Hermite6Weight => {
-            let weight = term == ElementTerm::Hermite6Weight;
-            let derivatives = 3;
-            hermite::residual(
-                hermite::Fused {
-                    derivatives,
-                    weight,
-                },
-                x,
-                p,
-            )
-        }
+        ElementTerm::Hermite4
+        | ElementTerm::Hermite4Weight
+        | ElementTerm::Hermite4Curvature
+        | ElementTerm::Hermite4WeightCurvature
+        | ElementTerm::Hermite6
+        | ElementTerm::Hermite6Weight
+        | ElementTerm::Hermite6Curvature
+        | ElementTerm::Hermite6WeightCurvature => hermite::residual(hermite::Fused::of(term), x, p),
     }
 }
 

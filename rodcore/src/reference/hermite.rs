@@ -12,6 +12,7 @@
 use num_dual::{Dual3, DualNum};
 
 use super::math::*;
+use crate::kernel::ElementTerm;
 use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 
 /// The effects a fused Hermite element carries (parameter layout in the doc).
@@ -20,16 +21,52 @@ pub struct Fused {
     /// Derivatives per node: 2 (order 4) or 3 (order 6).
     pub derivatives: usize,
     pub weight: bool,
+    pub curvature: bool,
+}
+
+impl Fused {
+    /// The fused element of a Hermite term (`derivatives` 0 for other terms).
+    pub fn of(term: ElementTerm) -> Fused {
+        use ElementTerm::*;
+        let derivatives = match term {
+            Hermite4 | Hermite4Weight | Hermite4Curvature | Hermite4WeightCurvature => 2,
+            Hermite6 | Hermite6Weight | Hermite6Curvature | Hermite6WeightCurvature => 3,
+            _ => 0,
+        };
+        let weight = matches!(
+            term,
+            Hermite4Weight | Hermite4WeightCurvature | Hermite6Weight | Hermite6WeightCurvature
+        );
+        let curvature = matches!(
+            term,
+            Hermite4Curvature
+                | Hermite4WeightCurvature
+                | Hermite6Curvature
+                | Hermite6WeightCurvature
+        );
+        Fused {
+            derivatives,
+            weight,
+            curvature,
+        }
+    }
+}
+
+/// Loads of a fused element: dead load per length, intrinsic curvature.
+#[derive(Clone, Copy)]
+struct Loads {
+    weight: Option<[f64; 3]>,
+    w0: Option<[f64; 3]>,
 }
 
 /// `y' = f(y)` at one node: `r' = A(q) e3 / |q|²`, `q' = Q`,
 /// `Q' = ½ Q ⊗ (0, w) + ½ q ⊗ (0, w')`, `n' = -w_load`, with
 /// `w = 2 vec(conj(q) ⊗ Q) / |q|²` and `w'` from `M' + w × M + e3 × F = 0`,
-/// `M = K w`, `F = A(q)ᵀ n / |q|²`.
+/// `M = K (w - w0)`, `F = A(q)ᵀ n / |q|²`.
 fn flow<D: DualNum<Primitive = f64> + Copy>(
     y: &[D; NODE_UNKNOWNS],
     k: [f64; 3],
-    load: Option<[f64; 3]>,
+    loads: Loads,
 ) -> [D; NODE_UNKNOWNS] {
     let q = q4(y, 3);
     let dq = q4(y, 7);
@@ -40,7 +77,10 @@ fn flow<D: DualNum<Primitive = f64> + Copy>(
     let rt = rot(q);
     let tangent = scale3(d3(q), inv);
     let f = scale3(mat_t_vec(rt, n), inv);
-    let m = diag_mul(k, w);
+    let m = match loads.w0 {
+        Some(w0) => diag_mul(k, sub3(w, [c(w0[0]), c(w0[1]), c(w0[2])])),
+        None => diag_mul(k, w),
+    };
     let wm = cross3(w, m);
     let e3f = cross3([zero(), zero(), c(1.0)], f);
     let dw = [
@@ -55,7 +95,7 @@ fn flow<D: DualNum<Primitive = f64> + Copy>(
     out[0..3].copy_from_slice(&tangent);
     out[3..7].copy_from_slice(&dq);
     out[7..11].copy_from_slice(&ddq);
-    if let Some(l) = load {
+    if let Some(l) = loads.weight {
         out[11..14].copy_from_slice(&[c(-l[0]), c(-l[1]), c(-l[2])]);
     }
     out
@@ -65,18 +105,18 @@ fn flow<D: DualNum<Primitive = f64> + Copy>(
 fn node_derivatives<D: DualNum<Primitive = f64> + Copy>(
     y: &[D; NODE_UNKNOWNS],
     k: [f64; 3],
-    load: Option<[f64; 3]>,
+    loads: Loads,
     j: usize,
 ) -> [[D; NODE_UNKNOWNS]; 3] {
-    let y1 = flow(y, k, load);
+    let y1 = flow(y, k, loads);
     let curve = |y2: &[D; NODE_UNKNOWNS]| -> [Dual3<D>; NODE_UNKNOWNS] {
         std::array::from_fn(|i| Dual3::new(y[i], y1[i], y2[i], D::zero()))
     };
     let zeros = [D::zero(); NODE_UNKNOWNS];
-    let f1 = flow(&curve(&zeros), k, load);
+    let f1 = flow(&curve(&zeros), k, loads);
     let y2: [D; NODE_UNKNOWNS] = std::array::from_fn(|i| f1[i].v1);
     let y3 = if j >= 3 {
-        let f2 = flow(&curve(&y2), k, load);
+        let f2 = flow(&curve(&y2), k, loads);
         std::array::from_fn(|i| f2[i].v2)
     } else {
         zeros
@@ -100,12 +140,15 @@ pub fn residual<D: DualNum<Primitive = f64> + Copy>(
 ) -> [D; NODE_UNKNOWNS] {
     let h = p[0];
     let k = [p[1], p[2], p[3]];
-    let load = fused.weight.then(|| [p[4], p[5], p[6]]);
+    let weight = fused.weight.then(|| [p[4], p[5], p[6]]);
+    let at = if fused.weight { 7 } else { 4 };
+    let w0 = fused.curvature.then(|| [p[at], p[at + 1], p[at + 2]]);
+    let loads = Loads { weight, w0 };
     let j = fused.derivatives;
     let ya: [D; NODE_UNKNOWNS] = std::array::from_fn(|i| x[i]);
     let yb: [D; NODE_UNKNOWNS] = std::array::from_fn(|i| x[NODE_UNKNOWNS + i]);
-    let da = node_derivatives(&ya, k, load, j);
-    let db = node_derivatives(&yb, k, load, j);
+    let da = node_derivatives(&ya, k, loads, j);
+    let db = node_derivatives(&yb, k, loads, j);
     let cs = coefficients(j);
     let delta: [D; NODE_UNKNOWNS] = std::array::from_fn(|comp| {
         let mut r = yb[comp] - ya[comp];

@@ -161,7 +161,7 @@ type Fused = (
 );
 
 /// Every Hermite kernel, in the order of `rodcore`'s `ElementTerm`.
-const FUSED: [Fused; 4] = [
+const FUSED: [Fused; 8] = [
     (
         "hermite4",
         2,
@@ -179,6 +179,22 @@ const FUSED: [Fused; 4] = [
         false,
     ),
     (
+        "hermite4_curvature",
+        2,
+        "Hermite-Obreschkoff element, 2 derivatives per node (order 4): the rod with intrinsic curvature.",
+        &["h", "A", "B", "C", "w01", "w02", "w03"],
+        false,
+        true,
+    ),
+    (
+        "hermite4_weight_curvature",
+        2,
+        "Hermite-Obreschkoff element, 2 derivatives per node (order 4): the rod with intrinsic curvature under a dead load per length.",
+        &["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
+        true,
+        true,
+    ),
+    (
         "hermite6",
         3,
         "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the bare rod.",
@@ -193,6 +209,22 @@ const FUSED: [Fused; 4] = [
         &["h", "A", "B", "C", "wx", "wy", "wz"],
         true,
         false,
+    ),
+    (
+        "hermite6_curvature",
+        3,
+        "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the rod with intrinsic curvature.",
+        &["h", "A", "B", "C", "w01", "w02", "w03"],
+        false,
+        true,
+    ),
+    (
+        "hermite6_weight_curvature",
+        3,
+        "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the rod with intrinsic curvature under a dead load per length.",
+        &["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
+        true,
+        true,
     ),
 ];
 
