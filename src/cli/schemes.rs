@@ -34,3 +34,18 @@ pub fn run(_args: &Args) -> ExitCode {
     }
     ExitCode::SUCCESS
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_line_per_scheme_name_first_default_first() {
+        let l = lines();
+        assert_eq!(l.len(), Scheme::ALL.len());
+        assert!(l[0].starts_with("midpoint ") && l[0].ends_with("(default)"));
+        for (line, s) in l.iter().zip(Scheme::ALL) {
+            assert_eq!(line.split_whitespace().next(), Some(s.name()));
+        }
+    }
+}
