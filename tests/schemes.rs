@@ -149,6 +149,11 @@ fn circle(scheme: Scheme, n: usize, set: &dyn KernelSet) -> f64 {
 /// twist 0.05 1/m): force-controlled PL, warm-started from the exact field, plain
 /// Newton at full load (from 1 µm off the exact field, see below).
 fn helix(scheme: Scheme, n: usize) -> f64 {
+    helix_solution(scheme, n).0
+}
+
+/// The helix's max nodal position error (m) and max `| |q|² - 1 |`.
+fn helix_solution(scheme: Scheme, n: usize) -> (f64, f64) {
     let (radius, th_deg) = (5.0f64, 60.0f64);
     let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
     let th = th_deg.to_radians();
@@ -223,11 +228,18 @@ fn helix(scheme: Scheme, n: usize) -> f64 {
         x0[o] += 1e-6;
     }
     let (x, model) = solve(model, &Generated, Some(x0));
-    positions(&model, &x)
+    let err = positions(&model, &x)
         .iter()
         .zip(&s)
         .map(|(p, &si)| distance(*p, exact(si)))
-        .fold(0.0, f64::max)
+        .fold(0.0, f64::max);
+    let drift = (0..model.layout.nodes())
+        .map(|i| {
+            let q = &x[model.layout.node_offset(i) + 3..][..4];
+            (q.iter().map(|v| v * v).sum::<f64>() - 1.0).abs()
+        })
+        .fold(0.0, f64::max);
+    (err, drift)
 }
 
 /// A clamped-free cantilever along X (L = 10 m, A = B = 100, C = 80 N m²) under
@@ -391,6 +403,26 @@ fn cantilever_with_intrinsic_curvature_and_weight_converges_at_the_design_order(
         let errors = refine(|n| self_error(&run(scheme, n), &fine));
         print_table(case, scheme, &errors);
         assert_orders(case, scheme, &errors);
+    }
+}
+
+#[test]
+fn unit_norm_holds_to_the_truncation_error_away_from_p0() {
+    // |q| = 1 is imposed at P0 only; the Hermite elements keep it to their order.
+    // (On the planar circle they keep it to round-off: there `w` is constant, the
+    // quaternion ODE is the linear oscillator `q'' = -|w|² q / 4`, and a diagonal
+    // Padé map of an oscillator is an exact rotation of its phase plane.)
+    for scheme in [Scheme::Hermite4, Scheme::Hermite6] {
+        let (d1, d2) = (helix_solution(scheme, 10).1, helix_solution(scheme, 20).1);
+        println!("{scheme}: max | |q|² - 1 | = {d1:.3e} (n 10), {d2:.3e} (n 20)");
+        assert!(d1 < 1e-4, "{scheme}: drift {d1:e} at n = 10");
+        if d2 > MEASURABLE {
+            let order = (d1 / d2).log2();
+            assert!(
+                order > f64::from(scheme.order()) - 0.5,
+                "{scheme}: drift falls at order {order:.2}"
+            );
+        }
     }
 }
 
