@@ -1,6 +1,7 @@
 //! Per element: residual + Jacobian (and residual alone), generated kernels
-//! against the num-dual reference with fixed-size duals, for the bare rod and for
-//! each effect. Run: `cargo bench --bench kernels`.
+//! against the num-dual reference with fixed-size duals, for the bare rod, for
+//! each effect and for every fused Hermite element (`hermite4*`, `hermite6*`).
+//! Run: `cargo bench --bench kernels` (a filter such as `hermite6` narrows it).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rodcore::kernel::{ElementTerm, EndRow, KernelSet};
