@@ -28,6 +28,8 @@ enum Command {
     /// The discrete solutions against the closed forms (circle, helix, cantilever
     /// elastica, catenary), every scheme, observed orders and the price of accuracy.
     Verify(cli::verify::Args),
+    /// The discretisation schemes, one per line, the default first.
+    Schemes(cli::schemes::Args),
 }
 
 fn main() -> ExitCode {
@@ -38,5 +40,6 @@ fn main() -> ExitCode {
         Command::Solve(args) => cli::solve::run(&args),
         Command::Sweep(args) => cli::sweep::run(&args),
         Command::Verify(args) => cli::verify::run(&args),
+        Command::Schemes(args) => cli::schemes::run(&args),
     }
 }

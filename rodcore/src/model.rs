@@ -278,19 +278,116 @@ fn norm3(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
+/// The element kernel name of an effect (`docs/discretisation.md`), for errors.
+fn effect_name(effect: &Effect) -> &'static str {
+    match effect {
+        Effect::Weight { .. } => "weight",
+        Effect::IntrinsicCurvature { .. } => "intrinsic_curvature",
+        Effect::Extensible { .. } => "extensible",
+        Effect::DistributedMoment {
+            frame: LoadFrame::Dead,
+            ..
+        } => "distributed_moment",
+        Effect::DistributedMoment {
+            frame: LoadFrame::Follower,
+            ..
+        } => "distributed_moment_body",
+        Effect::PointForce { .. } => "point_force",
+        Effect::PointMoment { .. } => "point_moment",
+        Effect::Hydro(_) => "hydro",
+        Effect::WeightProfile { .. } => "weight (varying along the rod)",
+        Effect::HydroProfile { .. } => "hydro (varying along the rod)",
+    }
+}
+
 impl Model {
     /// Builds the model with the elements of `scheme`. Every scheme takes the
     /// same end conditions; a scheme that does not implement one of the named
     /// effects is an error that names both.
+    ///
+    /// The Hermite schemes are not additive over effects (loads enter the node
+    /// derivatives `y''`, `y'''`), so each element is one fused kernel for the
+    /// scene's whole effect set: the bare rod's kernel has no load parameters at
+    /// all, and a scene with weight gets the kernel with weight built in.
     pub fn with_scheme(
         rod: Rod,
         ends: EndConditions,
         effects: Vec<Effect>,
         scheme: Scheme,
     ) -> Result<Model, SchemeError> {
-        match scheme {
-            Scheme::Midpoint => Ok(Model::new(rod, ends, effects)),
+        // Fused terms by effect set: [bare, weight, curvature, weight + curvature].
+        let terms = match scheme {
+            Scheme::Midpoint => return Ok(Model::new(rod, ends, effects)),
+            Scheme::Hermite4 => [
+                ElementTerm::Hermite4,
+                ElementTerm::Hermite4Weight,
+                ElementTerm::Hermite4Curvature,
+                ElementTerm::Hermite4WeightCurvature,
+            ],
+            Scheme::Hermite6 => [
+                ElementTerm::Hermite6,
+                ElementTerm::Hermite6Weight,
+                ElementTerm::Hermite6Curvature,
+                ElementTerm::Hermite6WeightCurvature,
+            ],
+        };
+        let mut weight: Option<[f64; 3]> = None;
+        let mut w0: Option<[f64; 3]> = None;
+        for effect in &effects {
+            match effect {
+                Effect::Weight { per_length } => {
+                    let w = weight.get_or_insert([0.0; 3]);
+                    for i in 0..3 {
+                        w[i] += per_length[i];
+                    }
+                }
+                // The last one, as for the end rows `Model::new` builds.
+                Effect::IntrinsicCurvature { curvature } => w0 = Some(*curvature),
+                other => {
+                    return Err(SchemeError::UnsupportedEffect {
+                        scheme,
+                        effect: effect_name(other),
+                    });
+                }
+            }
         }
+        // End rows, layout and load-aware scales are the scheme's too: only the
+        // element blocks differ.
+        let mut model = Model::new(rod, ends, effects);
+        let rod = &model.rod;
+        let n = rod.elements();
+        // Parameters `[h, A, B, C]`, `[wx, wy, wz]` (ramped by the load factor),
+        // `[w01, w02, w03]` (fixed), in the kernels' order.
+        let fixed = |e: usize| {
+            let s = rod.section(e);
+            let mut p = vec![rod.element_length(e), s.a, s.b, s.c];
+            if weight.is_some() {
+                p.extend([0.0; 3]);
+            }
+            if let Some(w) = w0 {
+                p.extend(w);
+            }
+            p
+        };
+        let load = |_: usize| {
+            let mut p = vec![0.0; 4];
+            if let Some(w) = weight {
+                p.extend(w);
+            }
+            if w0.is_some() {
+                p.extend([0.0; 3]);
+            }
+            p
+        };
+        let block = TermBlock {
+            term: terms[usize::from(weight.is_some()) + 2 * usize::from(w0.is_some())],
+            elements: (0..n).collect(),
+            fixed: (0..n).map(fixed).collect(),
+            load: (0..n).map(load).collect(),
+        };
+        model.blocks = vec![block];
+        model.scheme = scheme;
+        Ok(model)
     }
 
     /// Builds the kernel instances for a rod, validated end conditions and effects.

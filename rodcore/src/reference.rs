@@ -11,6 +11,7 @@
 
 mod element;
 mod end;
+mod hermite;
 mod math;
 #[cfg(test)]
 mod tests;
@@ -194,6 +195,18 @@ element_kernels! {
     10 => "hydro" [
         "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
         "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0"
+    ],
+    11 => "hermite4" ["h", "A", "B", "C"],
+    12 => "hermite4_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
+    13 => "hermite4_curvature" ["h", "A", "B", "C", "w01", "w02", "w03"],
+    14 => "hermite4_weight_curvature" [
+        "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
+    ],
+    15 => "hermite6" ["h", "A", "B", "C"],
+    16 => "hermite6_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
+    17 => "hermite6_curvature" ["h", "A", "B", "C", "w01", "w02", "w03"],
+    18 => "hermite6_weight_curvature" [
+        "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
     ],
 }
 

@@ -2,6 +2,7 @@
 
 pub mod bcs;
 pub mod kernels;
+pub mod schemes;
 pub mod solve;
 pub mod sweep;
 pub mod verify;

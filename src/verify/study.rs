@@ -319,7 +319,17 @@ pub fn run_one(
     };
     let t0 = Instant::now();
     let result = match start {
-        Start::Strategy => solve(model, kernels.set(), Options::default()),
+        // Verification measures discretisation error down to 1e-10 m and below
+        // (hermite6): the default tolerance's effect on positions (~1e-10 L)
+        // would be a floor, so strategy runs converge as tightly as warm ones.
+        Start::Strategy => solve(
+            model,
+            kernels.set(),
+            Options {
+                tolerance: WARM_TOLERANCE,
+                ..Options::default()
+            },
+        ),
         Start::Warm => {
             let x0 = case.warm_start(&model);
             solve_from(model, kernels.set(), warm_options(), &x0)

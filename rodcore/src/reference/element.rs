@@ -6,6 +6,7 @@
 
 use num_dual::DualNum;
 
+use super::hermite;
 use super::math::*;
 use crate::kernel::ElementTerm;
 use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
@@ -71,6 +72,14 @@ pub fn element_residual<D: DualNum<Primitive = f64> + Copy>(
         ElementTerm::HydroCurrent => hydro(x, p, Hydro::Current),
         ElementTerm::HydroWave => hydro(x, p, Hydro::Wave),
         ElementTerm::Hydro => hydro(x, p, Hydro::Both),
+        ElementTerm::Hermite4
+        | ElementTerm::Hermite4Weight
+        | ElementTerm::Hermite4Curvature
+        | ElementTerm::Hermite4WeightCurvature
+        | ElementTerm::Hermite6
+        | ElementTerm::Hermite6Weight
+        | ElementTerm::Hermite6Curvature
+        | ElementTerm::Hermite6WeightCurvature => hermite::residual(hermite::Fused::of(term), x, p),
     }
 }
 
