@@ -289,7 +289,12 @@ impl Case {
             let w = p.curvature;
             let dq = quat::mul(q, [0.0, w[0], w[1], w[2]]).map(|v| 0.5 * v);
             let o = layout.node_offset(i);
-            x[o..o + 3].copy_from_slice(&p.r);
+            // Moved off the exact field by 1 um: on fine meshes the continuum
+            // already satisfies a high-order scheme's equations to the tolerance,
+            // and Newton would stop at the start and report the continuum's zero
+            // error instead of the discrete solution's.
+            let nudge = 1e-6 * ((i % 3) as f64 - 1.0);
+            x[o..o + 3].copy_from_slice(&p.r.map(|v| v + nudge));
             x[o + 3..o + 7].copy_from_slice(&q);
             x[o + 7..o + 11].copy_from_slice(&dq);
             x[o + 11..o + 14].copy_from_slice(&p.force);
