@@ -8,6 +8,7 @@
 //! quick); the sign of `det J` is tracked along the path. The same solver runs
 //! with any [`KernelSet`](crate::kernel::KernelSet).
 
+pub mod banded;
 pub mod linear;
 pub mod report;
 
