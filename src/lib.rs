@@ -41,6 +41,7 @@
 //! ```
 
 pub mod bcs;
+pub mod bench;
 pub mod check;
 pub mod kernels;
 

@@ -21,6 +21,9 @@ enum Command {
     Kernels(cli::kernels::Args),
     /// The 7 end-condition types and their 729 combinations; `--check` solves them all.
     Bcs(cli::bcs::Args),
+    /// Time the generated kernels against the reference and the Newton solver's
+    /// phases, and report the ratios measured side by side in this run.
+    Bench(cli::bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -28,5 +31,6 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Kernels(args) => cli::kernels::run(&args),
         Command::Bcs(args) => cli::bcs::run(&args),
+        Command::Bench(args) => cli::bench::run(&args),
     }
 }

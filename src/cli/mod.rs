@@ -1,4 +1,5 @@
 //! Subcommands of the `spanrod` binary.
 
 pub mod bcs;
+pub mod bench;
 pub mod kernels;

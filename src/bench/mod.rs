@@ -1,0 +1,321 @@
+//! `spanrod bench`: a short, single-process version of the criterion benches
+//! (`benches/`), with every ratio measured side by side in the same run.
+//! Times are seconds (s), memory bytes, ratios dimensionless.
+
+pub mod scenes;
+pub mod timing;
+
+use crate::kernels::Generated;
+use rodcore::assembly::System;
+use rodcore::kernel::ElementTerm;
+use rodcore::newton::banded::BandedSolver;
+use rodcore::reference::Reference;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::hint::black_box;
+use std::time::Instant;
+use timing::{Linear, Split};
+
+/// The mesh sizes of the Newton benchmarks.
+pub const SIZES: [usize; 7] = [10, 40, 160, 640, 2560, 10240, 40960];
+/// Mesh of the kernel-share and solve-speedup figures.
+pub const SHARE_ELEMENTS: usize = 640;
+
+/// Element kernel times, seconds per call.
+#[derive(Clone, Debug, Serialize)]
+pub struct ElementTimes {
+    pub generated: f64,
+    pub reference: f64,
+    pub generated_residual: f64,
+    pub reference_residual: f64,
+}
+
+/// One measured iteration split.
+#[derive(Clone, Debug, Serialize)]
+pub struct SplitRecord {
+    pub scene: &'static str,
+    pub elements: usize,
+    pub linear: &'static str,
+    #[serde(flatten)]
+    pub split: Split,
+    pub iteration: f64,
+}
+
+/// Figures for one linear solver.
+#[derive(Clone, Debug, Serialize)]
+pub struct LinearFigures {
+    pub kernel_share: f64,
+    pub scaling_exponent: f64,
+    pub per_element_iteration_seconds: BTreeMap<usize, f64>,
+    /// VmHWM (bytes) of the process after the largest mesh, reset before it.
+    pub peak_memory_bytes: Option<u64>,
+    pub iteration_seconds_at_largest: f64,
+}
+
+/// The cost floor of one element per Newton iteration (section "floor" of
+/// `benches/README.md`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Floor {
+    /// Generated kernels of the scene's terms, residual + Jacobian, plus the
+    /// residual alone for the line search (s per element).
+    pub kernel_seconds: f64,
+    /// Multiply-adds per element of a dense elimination of the band (factor)
+    /// and of its forward and back substitution.
+    pub dense_factor_fma: f64,
+    pub dense_solve_fma: f64,
+    /// Rate of the elimination's inner loop (a 28-wide row update in L1), FMA/s.
+    pub fma_per_second: f64,
+    pub seconds: f64,
+    /// Measured seconds per element per iteration over the floor, at the largest mesh.
+    pub ratio_faer: f64,
+    pub ratio_banded: f64,
+}
+
+/// Everything `spanrod bench` reports.
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    pub units: &'static str,
+    pub quick: bool,
+    /// Bare rod element, residual + Jacobian: reference (fixed-size num-dual)
+    /// time over generated time.
+    pub element_speedup: f64,
+    pub element_speedup_by_effect: BTreeMap<&'static str, f64>,
+    pub element_residual_speedup: f64,
+    pub element_seconds: BTreeMap<&'static str, ElementTimes>,
+    /// Full `Newton` solve of the helix at `solve_elements`: reference time over
+    /// generated time (same solver, analysis included).
+    pub solve_speedup: f64,
+    pub solve_elements: usize,
+    pub solve_seconds_generated: f64,
+    pub solve_seconds_reference: f64,
+    /// The linear solver of the headline figures below: faer, what `Newton` uses.
+    pub linear_solver: &'static str,
+    /// Fraction of a Newton iteration (generated kernels) spent evaluating
+    /// kernels and assembling, landing-string proxy at n = 640.
+    pub kernel_share: f64,
+    /// Fitted exponent of the iteration time in n, helix, n = 640 .. largest.
+    pub scaling_exponent: f64,
+    /// Seconds per element per Newton iteration, helix, keyed by n.
+    pub per_element_iteration_seconds: BTreeMap<usize, f64>,
+    pub faer: LinearFigures,
+    pub banded: LinearFigures,
+    /// Factorisation time, faer over banded, helix at the largest mesh.
+    pub factor_speedup_banded: f64,
+    pub splits: Vec<SplitRecord>,
+    pub sweep_elements: usize,
+    pub sweep_solves_per_second: f64,
+    pub sweep_newton_iterations: usize,
+    pub floor: Floor,
+    pub seconds: f64,
+}
+
+fn vm_hwm() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Resets VmHWM to the current RSS (Linux `clear_refs` 5); false if unsupported.
+fn reset_hwm() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// Least-squares slope of `ln t` against `ln n`.
+pub fn fit_exponent(points: &[(usize, f64)]) -> f64 {
+    let m = points.len() as f64;
+    let xs: Vec<f64> = points.iter().map(|p| (p.0 as f64).ln()).collect();
+    let ys: Vec<f64> = points.iter().map(|p| p.1.ln()).collect();
+    let (mx, my) = (xs.iter().sum::<f64>() / m, ys.iter().sum::<f64>() / m);
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+/// Multiply-adds per second of a 28-wide row update `x -= l u`, the inner loop
+/// of the block elimination, in L1.
+fn fma_rate() -> f64 {
+    let mut rows = vec![1.0f64; 20 * 28];
+    let u = vec![1e-9f64; 28];
+    let reps = 200_000;
+    let t = timing::time_call(
+        || {
+            for row in rows.chunks_exact_mut(28) {
+                let l = black_box(0.5);
+                for (x, u) in row.iter_mut().zip(&u) {
+                    *x -= l * u;
+                }
+            }
+            black_box(&mut rows);
+        },
+        reps / 20,
+        5,
+    );
+    (20 * 28) as f64 / t
+}
+
+/// Progress lines go to stderr so that `--json -` style use keeps stdout clean.
+fn note(msg: &str) {
+    eprintln!("bench: {msg}");
+}
+
+/// Runs the benchmark (`quick`: fewer repetitions and meshes up to 40960 only
+/// for the scaling fit).
+pub fn run(quick: bool) -> Result<Report, String> {
+    let t_all = Instant::now();
+    let (batch, reps) = if quick { (2_000, 5) } else { (20_000, 15) };
+    // Element kernels.
+    let mut element_seconds = BTreeMap::new();
+    for term in ElementTerm::ALL {
+        let (g, gr) = timing::element_seconds(&Generated, term, batch, reps);
+        let (r, rr) = timing::element_seconds(&Reference, term, batch / 4, reps);
+        element_seconds.insert(
+            term.name(),
+            ElementTimes {
+                generated: g,
+                reference: r,
+                generated_residual: gr,
+                reference_residual: rr,
+            },
+        );
+    }
+    let base = &element_seconds["base"];
+    let element_speedup = base.reference / base.generated;
+    let element_residual_speedup = base.reference_residual / base.generated_residual;
+    let element_speedup_by_effect = ElementTerm::ALL[1..]
+        .iter()
+        .map(|t| {
+            let e = &element_seconds[t.name()];
+            (t.name(), e.reference / e.generated)
+        })
+        .collect();
+    note(&format!("element kernels done, bare rod speedup {element_speedup:.1}"));
+
+    // Full solves, generated against reference kernels.
+    let solve_elements = if quick { 160 } else { SHARE_ELEMENTS };
+    let helix = scenes::helix(solve_elements);
+    let solve_reps = if quick { 3 } else { 7 };
+    let (sg, _) = timing::solve_seconds(&helix, &Generated, solve_reps).map_err(|e| e.to_string())?;
+    let (sr, _) = timing::solve_seconds(&helix, &Reference, solve_reps).map_err(|e| e.to_string())?;
+    note(&format!("full solves done, speedup {:.1}", sr / sg));
+
+    // Iteration splits.
+    let mut splits = Vec::new();
+    let mut per = |scene: &scenes::Scene, linear: Linear, reps: usize| -> Result<Split, String> {
+        let x = timing::converge(scene, &Generated).map_err(|e| format!("{}: {e}", scene.name))?;
+        let mut system = System::new(scene.model.clone(), &Generated);
+        let split = timing::iteration_split(&mut system, &x, linear, reps)?;
+        splits.push(SplitRecord {
+            scene: scene.name,
+            elements: scene.model.layout.elements,
+            linear: linear.name(),
+            split,
+            iteration: split.iteration(),
+        });
+        Ok(split)
+    };
+    let landing = scenes::landing_string(SHARE_ELEMENTS, scenes::LANDING_OFFSET);
+    let share_reps = if quick { 9 } else { 31 };
+    let share_faer = per(&landing, Linear::Faer, share_reps)?.kernel_share();
+    let share_banded = per(&landing, Linear::Banded, share_reps)?.kernel_share();
+    note(&format!("kernel share at n = 640: faer {share_faer:.3}, banded {share_banded:.3}"));
+
+    let mut figures = BTreeMap::new();
+    let mut largest_split = BTreeMap::new();
+    for linear in [Linear::Faer, Linear::Banded] {
+        let mut per_element = BTreeMap::new();
+        let mut fit = Vec::new();
+        let mut peak = None;
+        let mut at_largest = 0.0;
+        for &n in &SIZES {
+            let scene = scenes::helix(n);
+            let reps = match (quick, n) {
+                (_, n) if n >= 40960 => 3,
+                (true, n) if n >= 10240 => 3,
+                (true, _) => 7,
+                (false, n) if n >= 10240 => 7,
+                (false, _) => 21,
+            };
+            let largest = n == *SIZES.last().unwrap_or(&n);
+            let hwm_reset = largest && reset_hwm();
+            let split = per(&scene, linear, reps)?;
+            if largest {
+                peak = if hwm_reset { vm_hwm() } else { None };
+                at_largest = split.iteration();
+                largest_split.insert(linear.name(), split);
+            }
+            per_element.insert(n, split.iteration() / n as f64);
+            if n >= 640 {
+                fit.push((n, split.iteration()));
+            }
+        }
+        note(&format!("{} scaling done", linear.name()));
+        figures.insert(
+            linear.name(),
+            LinearFigures {
+                kernel_share: if linear == Linear::Faer { share_faer } else { share_banded },
+                scaling_exponent: fit_exponent(&fit),
+                per_element_iteration_seconds: per_element,
+                peak_memory_bytes: peak,
+                iteration_seconds_at_largest: at_largest,
+            },
+        );
+    }
+    let faer = figures.remove("faer").ok_or("no faer figures")?;
+    let banded = figures.remove("banded").ok_or("no banded figures")?;
+
+    // Sweep.
+    let sweep_elements = if quick { 160 } else { SHARE_ELEMENTS };
+    let (sweep_rate, sweep_iterations) =
+        timing::sweep(sweep_elements, &Generated, if quick { 10 } else { 40 }).map_err(|e| e.to_string())?;
+    note(&format!("sweep: {sweep_rate:.1} solves/s"));
+
+    // Floor: kernel evaluation plus a dense elimination of the same band.
+    let n_floor = *SIZES.last().unwrap_or(&640);
+    let probe = System::new(scenes::helix(n_floor).model, &Generated);
+    let banded_probe = BandedSolver::new(probe.model.layout, &probe.row_ptr, &probe.col_idx)
+        .map_err(|e| e.to_string())?;
+    let dense_factor_fma = banded_probe.dense_factor_flops() as f64 / n_floor as f64;
+    let dense_solve_fma = banded_probe.dense_solve_flops() as f64 / n_floor as f64;
+    let fma_per_second = fma_rate();
+    let b = &element_seconds["base"];
+    let kernel_seconds = b.generated + b.generated_residual;
+    let floor_seconds = kernel_seconds + (dense_factor_fma + dense_solve_fma) / fma_per_second;
+    let ratio = |name: &str| largest_split[name].iteration() / n_floor as f64 / floor_seconds;
+    let floor = Floor {
+        kernel_seconds,
+        dense_factor_fma,
+        dense_solve_fma,
+        fma_per_second,
+        seconds: floor_seconds,
+        ratio_faer: ratio("faer"),
+        ratio_banded: ratio("banded"),
+    };
+    let factor_speedup_banded = largest_split["faer"].factor / largest_split["banded"].factor;
+
+    Ok(Report {
+        units: "seconds (s), bytes, ratios dimensionless",
+        quick,
+        element_speedup,
+        element_speedup_by_effect,
+        element_residual_speedup,
+        element_seconds,
+        solve_speedup: sr / sg,
+        solve_elements,
+        solve_seconds_generated: sg,
+        solve_seconds_reference: sr,
+        linear_solver: "faer",
+        kernel_share: faer.kernel_share,
+        scaling_exponent: faer.scaling_exponent,
+        per_element_iteration_seconds: faer.per_element_iteration_seconds.clone(),
+        faer,
+        banded,
+        factor_speedup_banded,
+        splits,
+        sweep_elements,
+        sweep_solves_per_second: sweep_rate,
+        sweep_newton_iterations: sweep_iterations,
+        floor,
+        seconds: t_all.elapsed().as_secs_f64(),
+    })
+}

@@ -1,0 +1,211 @@
+//! The problems the benchmarks solve, SI units: the paper's helix, a proxy for
+//! the landing string, and the tip-loaded cantilever of the scipy baseline.
+
+use rodcore::effects::{Effect, Hydro};
+use rodcore::ends::{Condition, EndConditions, EndSpec, LoadFrame};
+use rodcore::model::Model;
+use rodcore::newton::{Options, Strategy};
+use rodcore::rod::{Rod, Section};
+use rodcore::start::{self, quat_from_axes};
+
+const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+/// A model with the state a solve starts from and how it is solved.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub name: &'static str,
+    pub model: Model,
+    pub start: Vec<f64>,
+    pub options: Options,
+}
+
+fn spec(position: [f64; 3], attitude: [f64; 4], conditions: [Condition; 6]) -> EndSpec {
+    EndSpec {
+        position,
+        attitude,
+        axes: I3,
+        conditions,
+        preset: None,
+    }
+}
+
+fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
+    let mut c = [Condition::Displacement(0.0); 6];
+    for k in 0..3 {
+        c[k] = Condition::Displacement(position[k]);
+    }
+    spec(position, attitude, c)
+}
+
+fn dead(value: f64) -> Condition {
+    Condition::Load {
+        value,
+        frame: LoadFrame::Dead,
+    }
+}
+
+/// The paper's helix (`MODEL.md` section 8, R = 5 m, 60°, A = B = 100, C = 80
+/// N m², L = 40 m): clamped at P0, the exact end force and moment at PL,
+/// started from the exact continuum field and solved by plain Newton at full
+/// load, as in `tests/solver.rs`.
+pub fn helix(elements: usize) -> Scene {
+    let (radius, th) = (5.0f64, 60.0f64.to_radians());
+    let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
+    let om = th.sin() / radius;
+    let kappa = th.sin().powi(2) / radius;
+    let tau = om * th.cos();
+    let frame = |s: f64| {
+        let t = [
+            -th.sin() * (om * s).sin(),
+            th.sin() * (om * s).cos(),
+            th.cos(),
+        ];
+        let nn = [-(om * s).cos(), -(om * s).sin(), 0.0];
+        let b = [
+            th.cos() * (om * s).sin(),
+            -th.cos() * (om * s).cos(),
+            th.sin(),
+        ];
+        let psi = (w3 - tau) * s;
+        let d1: [f64; 3] = std::array::from_fn(|k| psi.cos() * nn[k] + psi.sin() * b[k]);
+        let d2: [f64; 3] = std::array::from_fn(|k| -psi.sin() * nn[k] + psi.cos() * b[k]);
+        (d1, d2, t, b, psi)
+    };
+    let (d1, d2, d3, _, _) = frame(0.0);
+    let q0 = quat_from_axes(d1, d2, d3);
+    let (e1, e2, e3, bl, _) = frame(l);
+    let ql = quat_from_axes(e1, e2, e3);
+    let force = c * om * w3 - a * om * om * th.cos();
+    let moment: [f64; 3] = std::array::from_fn(|k| a * kappa * bl[k] + c * w3 * e3[k]);
+    let mut cl = [dead(0.0); 6];
+    cl[2] = dead(force);
+    for k in 0..3 {
+        cl[3 + k] = dead(moment[k]);
+    }
+    let ends = EndConditions {
+        p0: clamped([radius, 0.0, 0.0], q0),
+        pl: spec([0.0; 3], ql, cl),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, elements, Section::isotropic(a, c)).expect("valid rod");
+    let s = rod.node_s();
+    let model = Model::new(rod, ends, vec![]);
+    let mut x0 = vec![0.0; model.layout.unknowns()];
+    let mut prev = q0;
+    for (i, &si) in s.iter().enumerate() {
+        let (d1, d2, d3, _, psi) = frame(si);
+        let mut q = quat_from_axes(d1, d2, d3);
+        // One continuous branch of the quaternion field.
+        if (0..4).map(|k| q[k] * prev[k]).sum::<f64>() < 0.0 {
+            q = q.map(|v| -v);
+        }
+        prev = q;
+        let w = [kappa * psi.sin(), kappa * psi.cos(), w3];
+        let o = model.layout.node_offset(i);
+        x0[o..o + 3].copy_from_slice(&[
+            radius * (om * si).cos(),
+            radius * (om * si).sin(),
+            si * th.cos(),
+        ]);
+        x0[o + 3..o + 7].copy_from_slice(&q);
+        let dq = [
+            -q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
+            q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
+            q[0] * w[1] - q[1] * w[2] + q[3] * w[0],
+            q[0] * w[2] + q[1] * w[1] - q[2] * w[0],
+        ];
+        for k in 0..4 {
+            x0[o + 7 + k] = 0.5 * dq[k];
+        }
+        x0[o + 13] = force;
+    }
+    Scene {
+        name: "helix",
+        model,
+        start: x0,
+        options: Options {
+            strategy: Strategy::Direct,
+            ..Options::default()
+        },
+    }
+}
+
+/// Bottom lateral offset of the landing-string proxy (m), the sweep's variable.
+pub const LANDING_OFFSET: f64 = 10.0;
+
+/// A proxy for the landing string (the real scene is built on another branch):
+/// 1500 m of 5.5 in drill pipe (EI = 1.93e6 N m², GJ = 1.48e6 N m²) hanging
+/// from a clamped top at z = 0, buoyed weight 250 N/m, Morison drag on a sheared
+/// current (1 m/s at the surface, 0.2 m/s at the mudline, along y, 2000 m of
+/// water); at the bottom the position is held `offset` m off along x and 0 along
+/// y, with a 100 kN axial pull (dead, along -z) and no moment. Solved along the
+/// load path from the straight hanging string.
+pub fn landing_string(elements: usize, offset: f64) -> Scene {
+    let (l, ei, gj) = (1500.0, 1.93e6, 1.48e6);
+    // d3 points down the string.
+    let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]);
+    let mut cl = [dead(0.0); 6];
+    cl[0] = Condition::Displacement(offset);
+    cl[1] = Condition::Displacement(0.0);
+    cl[2] = dead(-1.0e5);
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: spec([offset, 0.0, -l], q0, cl),
+        gauge: false,
+    };
+    let hydro = Hydro {
+        rho: 1025.0,
+        drag_coefficient: 1.2,
+        inertia_coefficient: 2.0,
+        diameter: 0.1397,
+        current_surface: 1.0,
+        current_mudline: 0.2,
+        current_direction: [0.0, 1.0, 0.0],
+        depth: 2000.0,
+        still_water_z: 0.0,
+        wave_height: 0.0,
+        wave_period: 10.0,
+        wavenumber: 0.04,
+        wave_direction: [1.0, 0.0],
+        phase: 0.0,
+    };
+    let effects = vec![
+        Effect::Weight {
+            per_length: [0.0, 0.0, -250.0],
+        },
+        Effect::Hydro(hydro),
+    ];
+    let rod = Rod::uniform(l, elements, Section::isotropic(ei, gj)).expect("valid rod");
+    let model = Model::new(rod, ends, effects);
+    let (start, _) = start::strategy(&model);
+    Scene {
+        name: "landing_string",
+        model,
+        start,
+        options: Options::default(),
+    }
+}
+
+/// The cantilever of the scipy baseline: L = 1 m, EI = 1 N m² (GJ = 1 N m²),
+/// clamped at the origin along x, a dead tip force perpendicular to the axis
+/// (along -z) with `P L² / EI = load`. Solved along the load path.
+pub fn cantilever(elements: usize, load: f64) -> Scene {
+    let (l, ei) = (1.0, 1.0);
+    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    let mut cl = [dead(0.0); 6];
+    cl[2] = dead(-load * ei / (l * l));
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: spec([l, 0.0, 0.0], q0, cl),
+        gauge: false,
+    };
+    let rod = Rod::uniform(l, elements, Section::isotropic(ei, ei)).expect("valid rod");
+    let model = Model::new(rod, ends, vec![]);
+    let (start, _) = start::strategy(&model);
+    Scene {
+        name: "cantilever",
+        model,
+        start,
+        options: Options::default(),
+    }
+}

@@ -1,0 +1,235 @@
+//! Measurements: element kernels, the phases of one Newton iteration driven
+//! from outside `Newton` (in the order it runs them), full solves and sweeps.
+//! Every figure is the median of repetitions, in seconds.
+
+use super::scenes::Scene;
+use rodcore::assembly::System;
+use rodcore::kernel::{ElementTerm, KernelSet};
+use rodcore::newton::banded::BandedSolver;
+use rodcore::newton::linear::LinearSolver;
+use rodcore::newton::{Newton, SolveError};
+use rodcore::solution::solve_from;
+use crate::check::{self, Rng, Special};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Median of `v` (sorted in place); NaN for an empty slice.
+pub fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median seconds of one call of `f`, timed in `reps` batches of `batch` calls.
+pub fn time_call(mut f: impl FnMut(), batch: usize, reps: usize) -> f64 {
+    let mut t: Vec<f64> = (0..reps)
+        .map(|_| {
+            let start = Instant::now();
+            for _ in 0..batch {
+                f();
+            }
+            start.elapsed().as_secs_f64() / batch as f64
+        })
+        .collect();
+    median(&mut t)
+}
+
+/// Seconds per element evaluation: (residual + Jacobian, residual alone).
+pub fn element_seconds(set: &dyn KernelSet, term: ElementTerm, batch: usize, reps: usize) -> (f64, f64) {
+    let mut rng = Rng::new(7);
+    let (x, p) = check::element_state(&mut rng, term, Special::None);
+    let k = set.element(term);
+    let mut res = [0.0; 14];
+    let mut jac = vec![0.0; k.pattern.len()];
+    let both = time_call(
+        || (k.eval)(black_box(&x), black_box(&p), &mut res, &mut jac),
+        batch,
+        reps,
+    );
+    let residual = time_call(
+        || (k.residual)(black_box(&x), black_box(&p), &mut res),
+        batch,
+        reps,
+    );
+    (both, residual)
+}
+
+/// The linear solver of an iteration.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Linear {
+    /// faer's simplicial sparse LU, COLAMD (`rodcore::newton::linear`, what `Newton` uses).
+    Faer,
+    /// The almost-block-diagonal LU (`rodcore::newton::banded`).
+    Banded,
+}
+
+impl Linear {
+    pub fn name(self) -> &'static str {
+        match self {
+            Linear::Faer => "faer",
+            Linear::Banded => "banded",
+        }
+    }
+}
+
+/// Either linear solver behind one interface.
+pub enum Solver {
+    Faer(LinearSolver),
+    Banded(BandedSolver),
+}
+
+impl Solver {
+    /// Analyses the system's pattern.
+    pub fn new(linear: Linear, system: &System) -> Result<Solver, String> {
+        match linear {
+            Linear::Faer => LinearSolver::new(system.unknowns(), &system.row_ptr, &system.col_idx)
+                .map(Solver::Faer)
+                .map_err(|e| format!("faer analysis failed: {e:?}")),
+            Linear::Banded => {
+                BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx)
+                    .map(Solver::Banded)
+                    .map_err(|e| e.to_string())
+            }
+        }
+    }
+
+    /// Factors; returns the sign of `det J`.
+    pub fn factor(&mut self, vals: &[f64]) -> Result<f64, String> {
+        match self {
+            Solver::Faer(s) => s.factor(vals),
+            Solver::Banded(s) => s.factor(vals),
+        }
+        .map_err(|e| format!("factorisation failed: {e:?}"))
+    }
+
+    pub fn solve(&mut self, rhs: &mut [f64]) {
+        match self {
+            Solver::Faer(s) => s.solve(rhs),
+            Solver::Banded(s) => s.solve(rhs),
+        }
+    }
+}
+
+/// Seconds of each phase of one Newton iteration.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct Split {
+    /// Kernel evaluation and assembly: the residual with the Jacobian, plus the
+    /// residual alone at the trial point of the line search (one, a full step).
+    pub kernels: f64,
+    /// Numeric factorisation.
+    pub factor: f64,
+    /// Triangular solves (one right-hand side).
+    pub solve: f64,
+    /// Symbolic analysis, once per pattern (not part of an iteration).
+    pub symbolic: f64,
+}
+
+impl Split {
+    /// One iteration: kernels, factorisation and solve.
+    pub fn iteration(&self) -> f64 {
+        self.kernels + self.factor + self.solve
+    }
+
+    /// Fraction of an iteration spent on kernel evaluation and assembly.
+    pub fn kernel_share(&self) -> f64 {
+        self.kernels / self.iteration()
+    }
+}
+
+/// Times the phases of a Newton iteration at state `x`, `reps` times, in the
+/// order `Newton` runs them: evaluate residual + Jacobian, factor, solve for
+/// the step, evaluate the residual at the full step.
+pub fn iteration_split(system: &mut System, x: &[f64], linear: Linear, reps: usize) -> Result<Split, String> {
+    let n = system.unknowns();
+    let mut symbolic = Vec::with_capacity(reps.min(5));
+    for _ in 0..reps.clamp(1, 5) {
+        let t = Instant::now();
+        let s = Solver::new(linear, system)?;
+        symbolic.push(t.elapsed().as_secs_f64());
+        drop(black_box(s));
+    }
+    let mut solver = Solver::new(linear, system)?;
+    let (mut res, mut trial, mut dx, mut x_try) =
+        (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut vals = vec![0.0; system.nnz()];
+    let (mut tk, mut tf, mut ts) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..reps.max(1) {
+        let t0 = Instant::now();
+        system.evaluate(x, 1.0, &mut res, Some(&mut vals));
+        let t1 = Instant::now();
+        solver.factor(&vals)?;
+        let t2 = Instant::now();
+        for (d, r) in dx.iter_mut().zip(&res) {
+            *d = -r;
+        }
+        solver.solve(&mut dx);
+        let t3 = Instant::now();
+        for i in 0..n {
+            x_try[i] = x[i] + dx[i] * system.col_scale[i];
+        }
+        system.evaluate(&x_try, 1.0, &mut trial, None);
+        let t4 = Instant::now();
+        tk.push((t1 - t0).as_secs_f64() + (t4 - t3).as_secs_f64());
+        tf.push((t2 - t1).as_secs_f64());
+        ts.push((t3 - t2).as_secs_f64());
+        black_box(&trial);
+    }
+    Ok(Split {
+        kernels: median(&mut tk),
+        factor: median(&mut tf),
+        solve: median(&mut ts),
+        symbolic: median(&mut symbolic),
+    })
+}
+
+/// The converged state of a scene.
+pub fn converge(scene: &Scene, set: &dyn KernelSet) -> Result<Vec<f64>, SolveError> {
+    solve_from(scene.model.clone(), set, scene.options, &scene.start).map(|s| s.x)
+}
+
+/// Median seconds of a full solve of the scene with `Newton` (analysis
+/// included), and the Newton iterations it took.
+pub fn solve_seconds(scene: &Scene, set: &dyn KernelSet, reps: usize) -> Result<(f64, usize), SolveError> {
+    let mut t = Vec::new();
+    let mut iterations = 0;
+    for _ in 0..reps.max(1) {
+        let start = Instant::now();
+        let mut system = System::new(scene.model.clone(), set);
+        let mut newton = Newton::new(&mut system, scene.options)?;
+        let (_, report) = newton.solve(&scene.start)?;
+        t.push(start.elapsed().as_secs_f64());
+        iterations = report.iterations.len();
+    }
+    Ok((median(&mut t), iterations))
+}
+
+/// A warm-started sweep of the landing-string proxy's bottom offset: `count`
+/// solves, each from the previous solution, one `Newton` (so one symbolic
+/// analysis) for all. Returns solves per second and Newton iterations in all.
+pub fn sweep(elements: usize, set: &dyn KernelSet, count: usize) -> Result<(f64, usize), SolveError> {
+    let scene = super::scenes::landing_string(elements, super::scenes::LANDING_OFFSET);
+    let x0 = converge(&scene, set)?;
+    let mut system = System::new(scene.model.clone(), set);
+    let offset_row = system
+        .model
+        .pl_rows
+        .iter()
+        .position(|r| r.direction == Some(0))
+        .expect("the proxy prescribes x at PL");
+    let mut newton = Newton::new(&mut system, rodcore::solution::direct())?;
+    let mut x = x0;
+    let mut iterations = 0;
+    let start = Instant::now();
+    for i in 0..count {
+        let offset = super::scenes::LANDING_OFFSET + 0.1 * (i + 1) as f64;
+        if let Some(ramp) = newton.system.model.pl_rows[offset_row].ramp.as_mut() {
+            ramp.target = offset;
+        }
+        let (next, report) = newton.solve(&x)?;
+        iterations += report.iterations.len();
+        x = next;
+    }
+    Ok((count as f64 / start.elapsed().as_secs_f64(), iterations))
+}

@@ -1,0 +1,105 @@
+//! `spanrod bench`: kernels, Newton iterations and sweeps timed in one process.
+
+use spanrod::bench::{self, Report};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A short run (within 60 s on 2 cores): fewer repetitions, smaller full solves.
+    #[arg(long)]
+    quick: bool,
+    /// Also write the report as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+}
+
+fn print(r: &Report) {
+    println!("spanrod bench{}: times in seconds (s), ratios dimensionless", if r.quick { " --quick" } else { "" });
+    println!();
+    println!("element kernels, residual + Jacobian, reference (fixed-size num-dual) / generated:");
+    println!("  {:<24} {:>12} {:>12} {:>8}", "term", "generated s", "reference s", "ratio");
+    for (name, e) in &r.element_seconds {
+        println!(
+            "  {:<24} {:>12.3e} {:>12.3e} {:>8.1}",
+            name,
+            e.generated,
+            e.reference,
+            e.reference / e.generated
+        );
+    }
+    println!("  element_speedup (bare rod): {:.1}; residual alone: {:.1}", r.element_speedup, r.element_residual_speedup);
+    println!();
+    println!(
+        "full solve, helix n = {}: generated {:.3e} s, reference {:.3e} s, solve_speedup {:.1}",
+        r.solve_elements, r.solve_seconds_generated, r.solve_seconds_reference, r.solve_speedup
+    );
+    println!();
+    println!("one Newton iteration (generated kernels), s:");
+    println!(
+        "  {:<15} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}",
+        "scene", "n", "linear", "kernels", "factor", "solve", "iteration", "symbolic", "share"
+    );
+    for s in &r.splits {
+        println!(
+            "  {:<15} {:>6} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>7.3}",
+            s.scene,
+            s.elements,
+            s.linear,
+            s.split.kernels,
+            s.split.factor,
+            s.split.solve,
+            s.iteration,
+            s.split.symbolic,
+            s.split.kernels / s.iteration
+        );
+    }
+    for (name, f) in [("faer", &r.faer), ("banded", &r.banded)] {
+        println!(
+            "  {name}: kernel_share {:.3} (landing-string proxy, n = 640), scaling_exponent {:.3} (helix, n = 640..40960), iteration at n = 40960 {:.3e} s, peak memory {}",
+            f.kernel_share,
+            f.scaling_exponent,
+            f.iteration_seconds_at_largest,
+            f.peak_memory_bytes
+                .map(|b| format!("{:.1} MiB", b as f64 / 1048576.0))
+                .unwrap_or_else(|| "unavailable".into())
+        );
+    }
+    println!("  numeric factorisation at n = 40960, faer / banded: {:.2}", r.factor_speedup_banded);
+    println!();
+    let f = &r.floor;
+    println!(
+        "floor per element per iteration: kernels {:.3e} s + dense band elimination ({:.0} + {:.0} FMA at {:.2e} FMA/s) = {:.3e} s; measured / floor: faer {:.2}, banded {:.2}",
+        f.kernel_seconds, f.dense_factor_fma, f.dense_solve_fma, f.fma_per_second, f.seconds, f.ratio_faer, f.ratio_banded
+    );
+    println!(
+        "sweep (landing-string proxy, n = {}, warm started, symbolic LU reused): {:.1} solves/s, {} Newton iterations",
+        r.sweep_elements, r.sweep_solves_per_second, r.sweep_newton_iterations
+    );
+    println!("total {:.1} s", r.seconds);
+}
+
+pub fn run(args: &Args) -> ExitCode {
+    let report = match bench::run(args.quick) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("spanrod bench: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    print(&report);
+    if let Some(path) = &args.json {
+        let text = match serde_json::to_string_pretty(&report) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("spanrod bench: cannot encode the report: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        if let Err(e) = std::fs::write(path, text + "\n") {
+            eprintln!("spanrod bench: cannot write --json {}: {e}", path.display());
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
+}
