@@ -189,14 +189,18 @@ pub fn run(quick: bool) -> Result<Report, String> {
             (t.name(), e.reference / e.generated)
         })
         .collect();
-    note(&format!("element kernels done, bare rod speedup {element_speedup:.1}"));
+    note(&format!(
+        "element kernels done, bare rod speedup {element_speedup:.1}"
+    ));
 
     // Full solves, generated against reference kernels.
     let solve_elements = if quick { 160 } else { SHARE_ELEMENTS };
     let helix = scenes::helix(solve_elements);
     let solve_reps = if quick { 3 } else { 7 };
-    let (sg, _) = timing::solve_seconds(&helix, &Generated, solve_reps).map_err(|e| e.to_string())?;
-    let (sr, _) = timing::solve_seconds(&helix, &Reference, solve_reps).map_err(|e| e.to_string())?;
+    let (sg, _) =
+        timing::solve_seconds(&helix, &Generated, solve_reps).map_err(|e| e.to_string())?;
+    let (sr, _) =
+        timing::solve_seconds(&helix, &Reference, solve_reps).map_err(|e| e.to_string())?;
     note(&format!("full solves done, speedup {:.1}", sr / sg));
 
     // Iteration splits.
@@ -218,7 +222,9 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let share_reps = if quick { 9 } else { 31 };
     let share_faer = per(&landing, Linear::Faer, share_reps)?.kernel_share();
     let share_banded = per(&landing, Linear::Banded, share_reps)?.kernel_share();
-    note(&format!("kernel share at n = 640: faer {share_faer:.3}, banded {share_banded:.3}"));
+    note(&format!(
+        "kernel share at n = 640: faer {share_faer:.3}, banded {share_banded:.3}"
+    ));
 
     let mut figures = BTreeMap::new();
     let mut largest_split = BTreeMap::new();
@@ -253,7 +259,11 @@ pub fn run(quick: bool) -> Result<Report, String> {
         figures.insert(
             linear.name(),
             LinearFigures {
-                kernel_share: if linear == Linear::Faer { share_faer } else { share_banded },
+                kernel_share: if linear == Linear::Faer {
+                    share_faer
+                } else {
+                    share_banded
+                },
                 scaling_exponent: fit_exponent(&fit),
                 per_element_iteration_seconds: per_element,
                 peak_memory_bytes: peak,
@@ -267,7 +277,8 @@ pub fn run(quick: bool) -> Result<Report, String> {
     // Sweep.
     let sweep_elements = if quick { 160 } else { SHARE_ELEMENTS };
     let (sweep_rate, sweep_iterations) =
-        timing::sweep(sweep_elements, &Generated, if quick { 10 } else { 40 }).map_err(|e| e.to_string())?;
+        timing::sweep(sweep_elements, &Generated, if quick { 10 } else { 40 })
+            .map_err(|e| e.to_string())?;
     note(&format!("sweep: {sweep_rate:.1} solves/s"));
 
     // Floor: kernel evaluation plus a dense elimination of the same band.

@@ -3,13 +3,13 @@
 //! Every figure is the median of repetitions, in seconds.
 
 use super::scenes::Scene;
+use crate::check::{self, Rng, Special};
 use rodcore::assembly::System;
 use rodcore::kernel::{ElementTerm, KernelSet};
 use rodcore::newton::banded::BandedSolver;
 use rodcore::newton::linear::LinearSolver;
 use rodcore::newton::{Newton, SolveError};
 use rodcore::solution::solve_from;
-use crate::check::{self, Rng, Special};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -37,7 +37,12 @@ pub fn time_call(mut f: impl FnMut(), batch: usize, reps: usize) -> f64 {
 }
 
 /// Seconds per element evaluation: (residual + Jacobian, residual alone).
-pub fn element_seconds(set: &dyn KernelSet, term: ElementTerm, batch: usize, reps: usize) -> (f64, f64) {
+pub fn element_seconds(
+    set: &dyn KernelSet,
+    term: ElementTerm,
+    batch: usize,
+    reps: usize,
+) -> (f64, f64) {
     let mut rng = Rng::new(7);
     let (x, p) = check::element_state(&mut rng, term, Special::None);
     let k = set.element(term);
@@ -141,7 +146,12 @@ impl Split {
 /// Times the phases of a Newton iteration at state `x`, `reps` times, in the
 /// order `Newton` runs them: evaluate residual + Jacobian, factor, solve for
 /// the step, evaluate the residual at the full step.
-pub fn iteration_split(system: &mut System, x: &[f64], linear: Linear, reps: usize) -> Result<Split, String> {
+pub fn iteration_split(
+    system: &mut System,
+    x: &[f64],
+    linear: Linear,
+    reps: usize,
+) -> Result<Split, String> {
     let n = system.unknowns();
     let mut symbolic = Vec::with_capacity(reps.min(5));
     for _ in 0..reps.clamp(1, 5) {
@@ -191,7 +201,11 @@ pub fn converge(scene: &Scene, set: &dyn KernelSet) -> Result<Vec<f64>, SolveErr
 
 /// Median seconds of a full solve of the scene with `Newton` (analysis
 /// included), and the Newton iterations it took.
-pub fn solve_seconds(scene: &Scene, set: &dyn KernelSet, reps: usize) -> Result<(f64, usize), SolveError> {
+pub fn solve_seconds(
+    scene: &Scene,
+    set: &dyn KernelSet,
+    reps: usize,
+) -> Result<(f64, usize), SolveError> {
     let mut t = Vec::new();
     let mut iterations = 0;
     for _ in 0..reps.max(1) {
@@ -208,7 +222,11 @@ pub fn solve_seconds(scene: &Scene, set: &dyn KernelSet, reps: usize) -> Result<
 /// A warm-started sweep of the landing-string proxy's bottom offset: `count`
 /// solves, each from the previous solution, one `Newton` (so one symbolic
 /// analysis) for all. Returns solves per second and Newton iterations in all.
-pub fn sweep(elements: usize, set: &dyn KernelSet, count: usize) -> Result<(f64, usize), SolveError> {
+pub fn sweep(
+    elements: usize,
+    set: &dyn KernelSet,
+    count: usize,
+) -> Result<(f64, usize), SolveError> {
     let scene = super::scenes::landing_string(elements, super::scenes::LANDING_OFFSET);
     let x0 = converge(&scene, set)?;
     let mut system = System::new(scene.model.clone(), set);

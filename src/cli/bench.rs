@@ -15,10 +15,16 @@ pub struct Args {
 }
 
 fn print(r: &Report) {
-    println!("spanrod bench{}: times in seconds (s), ratios dimensionless", if r.quick { " --quick" } else { "" });
+    println!(
+        "spanrod bench{}: times in seconds (s), ratios dimensionless",
+        if r.quick { " --quick" } else { "" }
+    );
     println!();
     println!("element kernels, residual + Jacobian, reference (fixed-size num-dual) / generated:");
-    println!("  {:<24} {:>12} {:>12} {:>8}", "term", "generated s", "reference s", "ratio");
+    println!(
+        "  {:<24} {:>12} {:>12} {:>8}",
+        "term", "generated s", "reference s", "ratio"
+    );
     for (name, e) in &r.element_seconds {
         println!(
             "  {:<24} {:>12.3e} {:>12.3e} {:>8.1}",
@@ -28,7 +34,10 @@ fn print(r: &Report) {
             e.reference / e.generated
         );
     }
-    println!("  element_speedup (bare rod): {:.1}; residual alone: {:.1}", r.element_speedup, r.element_residual_speedup);
+    println!(
+        "  element_speedup (bare rod): {:.1}; residual alone: {:.1}",
+        r.element_speedup, r.element_residual_speedup
+    );
     println!();
     println!(
         "full solve, helix n = {}: generated {:.3e} s, reference {:.3e} s, solve_speedup {:.1}",
@@ -65,12 +74,21 @@ fn print(r: &Report) {
                 .unwrap_or_else(|| "unavailable".into())
         );
     }
-    println!("  numeric factorisation at n = 40960, faer / banded: {:.2}", r.factor_speedup_banded);
+    println!(
+        "  numeric factorisation at n = 40960, faer / banded: {:.2}",
+        r.factor_speedup_banded
+    );
     println!();
     let f = &r.floor;
     println!(
         "floor per element per iteration: kernels {:.3e} s + dense band elimination ({:.0} + {:.0} FMA at {:.2e} FMA/s) = {:.3e} s; measured / floor: faer {:.2}, banded {:.2}",
-        f.kernel_seconds, f.dense_factor_fma, f.dense_solve_fma, f.fma_per_second, f.seconds, f.ratio_faer, f.ratio_banded
+        f.kernel_seconds,
+        f.dense_factor_fma,
+        f.dense_solve_fma,
+        f.fma_per_second,
+        f.seconds,
+        f.ratio_faer,
+        f.ratio_banded
     );
     println!(
         "sweep (landing-string proxy, n = {}, warm started, symbolic LU reused): {:.1} solves/s, {} Newton iterations",

@@ -117,7 +117,13 @@ impl BandedSolver {
         let ne = layout.elements;
         // Column block k: tau and node 0 for k = 0, node k after.
         let block_start = |k: usize| if k == 0 { 0 } else { layout.node_offset(k) };
-        let block_width = |k: usize| if k == 0 { NODE_UNKNOWNS + g } else { NODE_UNKNOWNS };
+        let block_width = |k: usize| {
+            if k == 0 {
+                NODE_UNKNOWNS + g
+            } else {
+                NODE_UNKNOWNS
+            }
+        };
         let mut panels = Vec::with_capacity(ne + 1);
         let (mut offset, mut pivot_offset, mut carry) = (0, 0, 0);
         for k in 0..=ne {
@@ -231,7 +237,8 @@ impl BandedSolver {
                 let q = self.panels[k - 1];
                 let prev = &before[q.offset..q.offset + q.rows * q.cols];
                 for i in 0..p.carry {
-                    let src = &prev[(q.pivots + i) * q.cols + q.pivots..(q.pivots + i + 1) * q.cols];
+                    let src =
+                        &prev[(q.pivots + i) * q.cols + q.pivots..(q.pivots + i + 1) * q.cols];
                     a[i * p.cols..i * p.cols + src.len()].copy_from_slice(src);
                 }
             }
@@ -240,8 +247,11 @@ impl BandedSolver {
                 a[d as usize] += v;
             }
             let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
-            sign *= factor_panel(a, p.rows, p.cols, p.pivots, piv)
-                .map_err(|j| LinearError::Singular { index: p.first_col + j })?;
+            sign *= factor_panel(a, p.rows, p.cols, p.pivots, piv).map_err(|j| {
+                LinearError::Singular {
+                    index: p.first_col + j,
+                }
+            })?;
         }
         Ok(sign)
     }
@@ -374,7 +384,9 @@ mod tests {
                 }
                 let mut s = 12345u64;
                 let mut rand = || {
-                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    s = s
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
                     ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
                 };
                 let vals: Vec<f64> = col_idx.iter().map(|_| rand()).collect();
@@ -388,7 +400,11 @@ mod tests {
                 let mut solver = BandedSolver::new(layout, &row_ptr, &col_idx).unwrap();
                 solver.factor(&vals).unwrap();
                 solver.solve(&mut b);
-                let err = b.iter().zip(&x).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                let err = b
+                    .iter()
+                    .zip(&x)
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
                 assert!(err < 1e-8, "gauge {gauge} p0 {p0_rows}: error {err}");
             }
         }
