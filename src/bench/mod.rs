@@ -2,6 +2,7 @@
 //! (`benches/`), with every ratio measured side by side in the same run.
 //! Times are seconds (s), memory bytes, ratios dimensionless.
 
+pub mod cantilever;
 pub mod scenes;
 pub mod timing;
 
@@ -106,6 +107,8 @@ pub struct Report {
     pub sweep_solves_per_second: f64,
     pub sweep_newton_iterations: usize,
     pub floor: Floor,
+    /// The spanrod side of the scipy `solve_bvp` comparison (`benches/baseline/`).
+    pub cantilever: cantilever::Comparison,
     pub seconds: f64,
 }
 
@@ -133,25 +136,44 @@ pub fn fit_exponent(points: &[(usize, f64)]) -> f64 {
 }
 
 /// Multiply-adds per second of a 28-wide row update `x -= l u`, the inner loop
-/// of the block elimination, in L1.
+/// of the block elimination, in L1, with the widest vectors the banded LU uses
+/// (AVX2 where the CPU has it).
 fn fma_rate() -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 was just detected.
+        return unsafe { fma_rate_avx2() };
+    }
+    fma_rate_in()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn fma_rate_avx2() -> f64 {
+    fma_rate_in()
+}
+
+#[inline(always)]
+fn fma_rate_in() -> f64 {
     let mut rows = vec![1.0f64; 20 * 28];
     let u = vec![1e-9f64; 28];
-    let reps = 200_000;
-    let t = timing::time_call(
-        || {
-            for row in rows.chunks_exact_mut(28) {
+    let batch = 10_000;
+    let mut t: Vec<f64> = (0..5)
+        .map(|_| {
+            let start = Instant::now();
+            for _ in 0..batch {
                 let l = black_box(0.5);
-                for (x, u) in row.iter_mut().zip(&u) {
-                    *x -= l * u;
+                for row in rows.chunks_exact_mut(28) {
+                    for (x, u) in row.iter_mut().zip(&u) {
+                        *x -= l * u;
+                    }
                 }
+                black_box(&mut rows);
             }
-            black_box(&mut rows);
-        },
-        reps / 20,
-        5,
-    );
-    (20 * 28) as f64 / t
+            start.elapsed().as_secs_f64() / batch as f64
+        })
+        .collect();
+    (20 * 28) as f64 / timing::median(&mut t)
 }
 
 /// Progress lines go to stderr so that `--json -` style use keeps stdout clean.
@@ -203,76 +225,72 @@ pub fn run(quick: bool) -> Result<Report, String> {
         timing::solve_seconds(&helix, &Reference, solve_reps).map_err(|e| e.to_string())?;
     note(&format!("full solves done, speedup {:.1}", sr / sg));
 
-    // Iteration splits.
+    // Iteration splits, each at the scene's converged state.
     let mut splits = Vec::new();
-    let mut per = |scene: &scenes::Scene, linear: Linear, reps: usize| -> Result<Split, String> {
-        let x = timing::converge(scene, &Generated).map_err(|e| format!("{}: {e}", scene.name))?;
-        let mut system = System::new(scene.model.clone(), &Generated);
-        let split = timing::iteration_split(&mut system, &x, linear, reps)?;
-        splits.push(SplitRecord {
-            scene: scene.name,
-            elements: scene.model.layout.elements,
-            linear: linear.name(),
-            split,
-            iteration: split.iteration(),
-        });
-        Ok(split)
+    let mut per =
+        |scene: &scenes::Scene, x: &[f64], linear: Linear, reps: usize| -> Result<Split, String> {
+            let mut system = System::new(scene.model.clone(), &Generated);
+            let split = timing::iteration_split(&mut system, x, linear, reps)?;
+            splits.push(SplitRecord {
+                scene: scene.name,
+                elements: scene.model.layout.elements,
+                linear: linear.name(),
+                split,
+                iteration: split.iteration(),
+            });
+            Ok(split)
+        };
+    let converged = |scene: &scenes::Scene| {
+        timing::converge(scene, &Generated).map_err(|e| format!("{}: {e}", scene.name))
     };
     let landing = scenes::landing_string(SHARE_ELEMENTS, scenes::LANDING_OFFSET);
+    let x = converged(&landing)?;
     let share_reps = if quick { 9 } else { 31 };
-    let share_faer = per(&landing, Linear::Faer, share_reps)?.kernel_share();
-    let share_banded = per(&landing, Linear::Banded, share_reps)?.kernel_share();
+    let share_faer = per(&landing, &x, Linear::Faer, share_reps)?.kernel_share();
+    let share_banded = per(&landing, &x, Linear::Banded, share_reps)?.kernel_share();
     note(&format!(
         "kernel share at n = 640: faer {share_faer:.3}, banded {share_banded:.3}"
     ));
 
-    let mut figures = BTreeMap::new();
+    let linears = [Linear::Faer, Linear::Banded];
+    let mut per_element: [BTreeMap<usize, f64>; 2] = Default::default();
+    let mut fit: [Vec<(usize, f64)>; 2] = Default::default();
+    let mut peak = [None, None];
     let mut largest_split = BTreeMap::new();
-    for linear in [Linear::Faer, Linear::Banded] {
-        let mut per_element = BTreeMap::new();
-        let mut fit = Vec::new();
-        let mut peak = None;
-        let mut at_largest = 0.0;
-        for &n in &SIZES {
-            let scene = scenes::helix(n);
-            let reps = match (quick, n) {
-                (_, n) if n >= 40960 => 3,
-                (true, n) if n >= 10240 => 3,
-                (true, _) => 7,
-                (false, n) if n >= 10240 => 7,
-                (false, _) => 21,
-            };
-            let largest = n == *SIZES.last().unwrap_or(&n);
-            let hwm_reset = largest && reset_hwm();
-            let split = per(&scene, linear, reps)?;
-            if largest {
-                peak = if hwm_reset { vm_hwm() } else { None };
-                at_largest = split.iteration();
+    let largest = *SIZES.last().unwrap_or(&640);
+    for &n in &SIZES {
+        let scene = scenes::helix(n);
+        let x = converged(&scene)?;
+        let reps = match (quick, n) {
+            (_, n) if n >= 40960 => 3,
+            (true, n) if n >= 10240 => 3,
+            (true, _) => 7,
+            (false, n) if n >= 10240 => 7,
+            (false, _) => 21,
+        };
+        for (i, &linear) in linears.iter().enumerate() {
+            let hwm_reset = n == largest && reset_hwm();
+            let split = per(&scene, &x, linear, reps)?;
+            if n == largest {
+                peak[i] = if hwm_reset { vm_hwm() } else { None };
                 largest_split.insert(linear.name(), split);
             }
-            per_element.insert(n, split.iteration() / n as f64);
+            per_element[i].insert(n, split.iteration() / n as f64);
             if n >= 640 {
-                fit.push((n, split.iteration()));
+                fit[i].push((n, split.iteration()));
             }
         }
-        note(&format!("{} scaling done", linear.name()));
-        figures.insert(
-            linear.name(),
-            LinearFigures {
-                kernel_share: if linear == Linear::Faer {
-                    share_faer
-                } else {
-                    share_banded
-                },
-                scaling_exponent: fit_exponent(&fit),
-                per_element_iteration_seconds: per_element,
-                peak_memory_bytes: peak,
-                iteration_seconds_at_largest: at_largest,
-            },
-        );
+        note(&format!("helix n = {n} done"));
     }
-    let faer = figures.remove("faer").ok_or("no faer figures")?;
-    let banded = figures.remove("banded").ok_or("no banded figures")?;
+    let figures = |i: usize, share: f64| LinearFigures {
+        kernel_share: share,
+        scaling_exponent: fit_exponent(&fit[i]),
+        per_element_iteration_seconds: per_element[i].clone(),
+        peak_memory_bytes: peak[i],
+        iteration_seconds_at_largest: largest_split[linears[i].name()].iteration(),
+    };
+    let faer = figures(0, share_faer);
+    let banded = figures(1, share_banded);
 
     // Sweep.
     let sweep_elements = if quick { 160 } else { SHARE_ELEMENTS };
@@ -282,7 +300,8 @@ pub fn run(quick: bool) -> Result<Report, String> {
     note(&format!("sweep: {sweep_rate:.1} solves/s"));
 
     // Floor: kernel evaluation plus a dense elimination of the same band.
-    let n_floor = *SIZES.last().unwrap_or(&640);
+    // Operation counts per element do not depend on n (but for the ends).
+    let n_floor = SHARE_ELEMENTS;
     let probe = System::new(scenes::helix(n_floor).model, &Generated);
     let banded_probe = BandedSolver::new(probe.model.layout, &probe.row_ptr, &probe.col_idx)
         .map_err(|e| e.to_string())?;
@@ -292,7 +311,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let b = &element_seconds["base"];
     let kernel_seconds = b.generated + b.generated_residual;
     let floor_seconds = kernel_seconds + (dense_factor_fma + dense_solve_fma) / fma_per_second;
-    let ratio = |name: &str| largest_split[name].iteration() / n_floor as f64 / floor_seconds;
+    let ratio = |name: &str| largest_split[name].iteration() / largest as f64 / floor_seconds;
     let floor = Floor {
         kernel_seconds,
         dense_factor_fma,
@@ -303,6 +322,17 @@ pub fn run(quick: bool) -> Result<Report, String> {
         ratio_banded: ratio("banded"),
     };
     let factor_speedup_banded = largest_split["faer"].factor / largest_split["banded"].factor;
+
+    let meshes: &[usize] = if quick {
+        &[40, 160, 640, 1280]
+    } else {
+        &[40, 80, 160, 320, 640, 1280, 2560, 5120]
+    };
+    let cantilever = cantilever::compare(meshes, if quick { 1 } else { 3 })?;
+    note(&format!(
+        "cantilever: {:?} elements for tip error < 1e-6 m",
+        cantilever.elements_needed
+    ));
 
     Ok(Report {
         units: "seconds (s), bytes, ratios dimensionless",
@@ -327,6 +357,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         sweep_solves_per_second: sweep_rate,
         sweep_newton_iterations: sweep_iterations,
         floor,
+        cantilever,
         seconds: t_all.elapsed().as_secs_f64(),
     })
 }

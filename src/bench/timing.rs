@@ -153,8 +153,10 @@ pub fn iteration_split(
     reps: usize,
 ) -> Result<Split, String> {
     let n = system.unknowns();
-    let mut symbolic = Vec::with_capacity(reps.min(5));
-    for _ in 0..reps.clamp(1, 5) {
+    let mut symbolic = Vec::new();
+    // Large patterns: one analysis is enough (and costs seconds with faer).
+    let symbolic_reps = if n > 100_000 { 1 } else { reps.clamp(1, 5) };
+    for _ in 0..symbolic_reps {
         let t = Instant::now();
         let s = Solver::new(linear, system)?;
         symbolic.push(t.elapsed().as_secs_f64());

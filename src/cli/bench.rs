@@ -94,6 +94,21 @@ fn print(r: &Report) {
         "sweep (landing-string proxy, n = {}, warm started, symbolic LU reused): {:.1} solves/s, {} Newton iterations",
         r.sweep_elements, r.sweep_solves_per_second, r.sweep_newton_iterations
     );
+    let c = &r.cantilever;
+    println!(
+        "cantilever P L^2/EI = {} ({} scheme) against scipy's solve_bvp (benches/baseline/), tip error (m) and median solve time (s):",
+        c.load, c.scheme
+    );
+    for m in &c.runs {
+        println!(
+            "  n = {:>5}: tip error {:.3e} m, {:.3e} s, {} Newton iterations",
+            m.elements, m.tip_error, m.seconds, m.iterations
+        );
+    }
+    match (c.elements_needed, c.seconds_needed) {
+        (Some(n), Some(t)) => println!("  tip error < 1e-6 m first at n = {n}: {t:.3e} s"),
+        _ => println!("  tip error < 1e-6 m not reached on these meshes"),
+    }
     println!("total {:.1} s", r.seconds);
 }
 

@@ -91,8 +91,20 @@ pub struct BandedSolver {
     z: Vec<f64>,
     /// One window of the right-hand side.
     y: Vec<f64>,
+    /// The CPU has AVX2: the panel updates run in a copy compiled for it.
+    wide: bool,
     /// Factorisations done.
     pub factorizations: usize,
+}
+
+#[cfg(target_arch = "x86_64")]
+fn wide_vectors() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
+#[cfg(not(target_arch = "x86_64"))]
+fn wide_vectors() -> bool {
+    false
 }
 
 impl BandedSolver {
@@ -182,6 +194,7 @@ impl BandedSolver {
             dest,
             z: vec![0.0; n],
             y: vec![0.0; max_rows],
+            wide: wide_vectors(),
             factorizations: 0,
         })
     }
@@ -247,7 +260,7 @@ impl BandedSolver {
                 a[d as usize] += v;
             }
             let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
-            sign *= factor_panel(a, p.rows, p.cols, p.pivots, piv).map_err(|j| {
+            sign *= factor_panel(self.wide, a, p.rows, p.cols, p.pivots, piv).map_err(|j| {
                 LinearError::Singular {
                     index: p.first_col + j,
                 }
@@ -298,11 +311,43 @@ impl BandedSolver {
     }
 }
 
+/// [`factor_panel_in`], in a copy compiled for AVX2 when `wide` (the same
+/// operations in the same order: no fused multiply-adds, identical results).
+fn factor_panel(
+    wide: bool,
+    a: &mut [f64],
+    rows: usize,
+    cols: usize,
+    pivots: usize,
+    piv: &mut [u32],
+) -> Result<f64, usize> {
+    #[cfg(target_arch = "x86_64")]
+    if wide {
+        // SAFETY: `wide` is set only when the CPU reports AVX2.
+        return unsafe { factor_panel_avx2(a, rows, cols, pivots, piv) };
+    }
+    let _ = wide;
+    factor_panel_in(a, rows, cols, pivots, piv)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn factor_panel_avx2(
+    a: &mut [f64],
+    rows: usize,
+    cols: usize,
+    pivots: usize,
+    piv: &mut [u32],
+) -> Result<f64, usize> {
+    factor_panel_in(a, rows, cols, pivots, piv)
+}
+
 /// Unblocked right-looking LU with partial pivoting of the first `pivots`
 /// columns of a row-major `rows × cols` panel, updating the remaining columns
 /// (and so forming the Schur complement in the non-pivot rows). Returns the sign
 /// of the product of the pivots and row swaps, or the local index of a zero pivot.
-fn factor_panel(
+#[inline(always)]
+fn factor_panel_in(
     a: &mut [f64],
     rows: usize,
     cols: usize,

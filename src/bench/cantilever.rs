@@ -1,0 +1,114 @@
+//! The accuracy-matched comparison with scipy's `solve_bvp`
+//! (`benches/baseline/`): the cantilever with `P L² / EI = 5`, solved by
+//! `spanrod::solve` on finer and finer meshes until the tip error is below
+//! 1e-6 m, against an independent reference (shooting on the planar elastica).
+
+use super::scenes;
+use super::timing::median;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Tip error goal (m).
+pub const GOAL: f64 = 1e-6;
+
+/// The planar elastica `x' = cos θ, z' = sin θ, θ' = m / EI, m' = P cos θ`
+/// (tip force `P` along -z; `θ` measured from x towards z), RK4 with `steps`
+/// steps from the clamp with `m(0) = m0`: the tip `(x, z)` and `m(L)`.
+fn shoot(load: f64, m0: f64, steps: usize) -> ([f64; 2], f64) {
+    let h = 1.0 / steps as f64;
+    let f = |u: [f64; 4]| [u[2].cos(), u[2].sin(), u[3], load * u[2].cos()];
+    let mut u = [0.0, 0.0, 0.0, m0];
+    for _ in 0..steps {
+        let k1 = f(u);
+        let k2 = f(std::array::from_fn(|i| u[i] + 0.5 * h * k1[i]));
+        let k3 = f(std::array::from_fn(|i| u[i] + 0.5 * h * k2[i]));
+        let k4 = f(std::array::from_fn(|i| u[i] + h * k3[i]));
+        u = std::array::from_fn(|i| u[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    }
+    ([u[0], u[1]], u[3])
+}
+
+/// The reference tip (m) of the cantilever with `P L² / EI = load` (L = 1 m,
+/// EI = 1 N m²): bisection on `m(0)` so that `m(L) = 0`, RK4 with 20000 steps
+/// (error far below 1e-10 m).
+pub fn reference_tip(load: f64) -> [f64; 2] {
+    // A downward tip force bends the rod down: m(0) in [-P L, 0].
+    let (mut lo, mut hi) = (-load, 0.0);
+    let steps = 20_000;
+    let g = |m0: f64| shoot(load, m0, steps).1;
+    let glo = g(lo);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if (g(mid) > 0.0) == (glo > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    shoot(load, 0.5 * (lo + hi), steps).0
+}
+
+/// One mesh of the comparison.
+#[derive(Clone, Debug, Serialize)]
+pub struct MeshRun {
+    pub elements: usize,
+    pub tip_error: f64,
+    /// Median seconds of `spanrod::solve` (model built, load path, analysis included).
+    pub seconds: f64,
+    pub iterations: usize,
+}
+
+/// The comparison's spanrod side.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    pub scheme: &'static str,
+    pub load: f64,
+    pub reference_tip: [f64; 2],
+    pub runs: Vec<MeshRun>,
+    /// The coarsest mesh meeting the goal, if any.
+    pub elements_needed: Option<usize>,
+    pub seconds_needed: Option<f64>,
+}
+
+/// Solves on `meshes` (coarse first), stopping at the first that meets the goal.
+pub fn compare(meshes: &[usize], reps: usize) -> Result<Comparison, String> {
+    let load = 5.0;
+    let reference = reference_tip(load);
+    let mut runs = Vec::new();
+    let mut needed = None;
+    for &n in meshes {
+        let mut times = Vec::new();
+        let mut last = None;
+        for _ in 0..reps.max(1) {
+            let scene = scenes::cantilever(n, load);
+            let t = Instant::now();
+            let solution =
+                crate::solve(scene.model).map_err(|e| format!("cantilever n = {n}: {e}"))?;
+            times.push(t.elapsed().as_secs_f64());
+            last = Some(solution);
+        }
+        let solution = last.ok_or("no run")?;
+        let tip = solution.nodes().last().map(|r| r.r).ok_or("no nodes")?;
+        let err =
+            ((tip[0] - reference[0]).powi(2) + tip[1].powi(2) + (tip[2] - reference[1]).powi(2))
+                .sqrt();
+        runs.push(MeshRun {
+            elements: n,
+            tip_error: err,
+            seconds: median(&mut times),
+            iterations: solution.report.iterations.len(),
+        });
+        if err < GOAL {
+            needed = runs.last().map(|r| (r.elements, r.seconds));
+            break;
+        }
+    }
+    Ok(Comparison {
+        scheme: "midpoint",
+        load,
+        reference_tip: reference,
+        runs,
+        elements_needed: needed.map(|n| n.0),
+        seconds_needed: needed.map(|n| n.1),
+    })
+}
