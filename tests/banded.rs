@@ -166,9 +166,9 @@ fn compare(name: &str, sys: &System, vals: &[f64], rhs: &[f64]) {
     assert!(rel <= 1e-10, "{name}: relative difference {rel:e}");
     // And the banded solution solves the system (scaled residual).
     let mut r = rhs.to_vec();
-    for row in 0..n {
+    for (row, ri) in r.iter_mut().enumerate() {
         for k in sys.row_ptr[row]..sys.row_ptr[row + 1] {
-            r[row] -= vals[k] * xb[sys.col_idx[k]];
+            *ri -= vals[k] * xb[sys.col_idx[k]];
         }
     }
     let scale = inf(vals) * inf(&xb) + inf(rhs);

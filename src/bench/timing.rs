@@ -81,7 +81,7 @@ impl Linear {
 
 /// Either linear solver behind one interface.
 pub enum Solver {
-    Faer(LinearSolver),
+    Faer(Box<LinearSolver>),
     Banded(BandedSolver),
 }
 
@@ -90,7 +90,7 @@ impl Solver {
     pub fn new(linear: Linear, system: &System) -> Result<Solver, String> {
         match linear {
             Linear::Faer => LinearSolver::new(system.unknowns(), &system.row_ptr, &system.col_idx)
-                .map(Solver::Faer)
+                .map(|s| Solver::Faer(Box::new(s)))
                 .map_err(|e| format!("faer analysis failed: {e:?}")),
             Linear::Banded => {
                 BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx)
