@@ -1,6 +1,6 @@
 //! Full Newton solves of the helix and of the landing-string proxy for
 //! n = 10 .. 40960, with the generated and the reference kernels; and the split
-//! of one iteration (kernel evaluation + assembly, numeric factorisation,
+//! of one iteration (kernel evaluation + assembly, and the kernels alone; numeric factorisation,
 //! triangular solves) with faer's sparse LU and with the block-banded LU, the
 //! symbolic analysis of each timed on its own. Run: `cargo bench --bench newton`
 //! (`SPANROD_BENCH_MAX_N` caps the meshes, e.g. 2560 for a short run).
@@ -74,6 +74,9 @@ fn iteration_split(c: &mut Criterion) {
                     system.evaluate(&x, 1.0, &mut res, Some(&mut vals));
                     system.evaluate(&x, 1.0, &mut trial, None);
                 })
+            });
+            g.bench_function(label("kernel-evaluation"), |b| {
+                b.iter(|| timing::kernel_evaluation(&system, &Generated, &x, 1))
             });
             system.evaluate(&x, 1.0, &mut res, Some(&mut vals));
             for linear in [Linear::Faer, Linear::Banded] {

@@ -230,7 +230,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let mut per =
         |scene: &scenes::Scene, x: &[f64], linear: Linear, reps: usize| -> Result<Split, String> {
             let mut system = System::new(scene.model.clone(), &Generated);
-            let split = timing::iteration_split(&mut system, x, linear, reps)?;
+            let split = timing::iteration_split(&mut system, &Generated, x, linear, reps)?;
             splits.push(SplitRecord {
                 scene: scene.name,
                 elements: scene.model.layout.elements,

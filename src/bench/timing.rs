@@ -6,6 +6,7 @@ use super::scenes::Scene;
 use crate::check::{self, Rng, Special};
 use rodcore::assembly::System;
 use rodcore::kernel::{ElementTerm, KernelSet};
+use rodcore::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 use rodcore::newton::banded::BandedSolver;
 use rodcore::newton::linear::LinearSolver;
 use rodcore::newton::{Newton, SolveError};
@@ -123,6 +124,9 @@ pub struct Split {
     /// Kernel evaluation and assembly: the residual with the Jacobian, plus the
     /// residual alone at the trial point of the line search (one, a full step).
     pub kernels: f64,
+    /// Of `kernels`: the element kernels alone (the same calls into scratch
+    /// buffers, no scatter, no scaling, end rows left out); the rest is assembly.
+    pub kernel_evaluation: f64,
     /// Numeric factorisation.
     pub factor: f64,
     /// Triangular solves (one right-hand side).
@@ -143,11 +147,42 @@ impl Split {
     }
 }
 
+/// Seconds of the element kernels alone at `x`: for every element term of
+/// every element, residual + Jacobian and then the residual alone, into
+/// scratch buffers.
+pub fn kernel_evaluation(system: &System, set: &dyn KernelSet, x: &[f64], reps: usize) -> f64 {
+    let model = &system.model;
+    let layout = model.layout;
+    let mut params = Vec::with_capacity(32);
+    let mut res = [0.0; NODE_UNKNOWNS];
+    let mut jac = vec![0.0; ELEMENT_INPUTS * NODE_UNKNOWNS];
+    let mut t = Vec::new();
+    for _ in 0..reps.max(1) {
+        let start = Instant::now();
+        for (b, block) in model.blocks.iter().enumerate() {
+            let k = set.element(block.term);
+            for (i, &e) in block.elements.iter().enumerate() {
+                model.element_params(b, i, 1.0, &mut params);
+                let o = layout.node_offset(e);
+                let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
+                    continue;
+                };
+                (k.eval)(xl, &params, &mut res, &mut jac[..k.pattern.len()]);
+                (k.residual)(xl, &params, &mut res);
+            }
+        }
+        t.push(start.elapsed().as_secs_f64());
+        black_box((&res, &jac));
+    }
+    median(&mut t)
+}
+
 /// Times the phases of a Newton iteration at state `x`, `reps` times, in the
 /// order `Newton` runs them: evaluate residual + Jacobian, factor, solve for
 /// the step, evaluate the residual at the full step.
 pub fn iteration_split(
     system: &mut System,
+    set: &dyn KernelSet,
     x: &[f64],
     linear: Linear,
     reps: usize,
@@ -190,6 +225,7 @@ pub fn iteration_split(
     }
     Ok(Split {
         kernels: median(&mut tk),
+        kernel_evaluation: kernel_evaluation(system, set, x, reps),
         factor: median(&mut tf),
         solve: median(&mut ts),
         symbolic: median(&mut symbolic),

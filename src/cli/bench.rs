@@ -44,18 +44,30 @@ fn print(r: &Report) {
         r.solve_elements, r.solve_seconds_generated, r.solve_seconds_reference, r.solve_speedup
     );
     println!();
-    println!("one Newton iteration (generated kernels), s:");
     println!(
-        "  {:<15} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}",
-        "scene", "n", "linear", "kernels", "factor", "solve", "iteration", "symbolic", "share"
+        "one Newton iteration (generated kernels), s; kernels = kernel evaluation + assembly, of which eval = the kernels alone:"
+    );
+    println!(
+        "  {:<15} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}",
+        "scene",
+        "n",
+        "linear",
+        "kernels",
+        "eval",
+        "factor",
+        "solve",
+        "iteration",
+        "symbolic",
+        "share"
     );
     for s in &r.splits {
         println!(
-            "  {:<15} {:>6} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>7.3}",
+            "  {:<15} {:>6} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>7.3}",
             s.scene,
             s.elements,
             s.linear,
             s.split.kernels,
+            s.split.kernel_evaluation,
             s.split.factor,
             s.split.solve,
             s.iteration,

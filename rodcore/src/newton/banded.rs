@@ -271,6 +271,22 @@ impl BandedSolver {
 
     /// Solves `J x = rhs` in place with the last factorisation.
     pub fn solve(&mut self, rhs: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only when the CPU reports AVX2.
+            return unsafe { self.solve_avx2(rhs) };
+        }
+        self.solve_in(rhs)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn solve_avx2(&mut self, rhs: &mut [f64]) {
+        self.solve_in(rhs)
+    }
+
+    #[inline(always)]
+    fn solve_in(&mut self, rhs: &mut [f64]) {
         let y = &mut self.y;
         // Forward: P, then L, window by window; the non-pivot rows carry on.
         for (k, p) in self.panels.iter().enumerate() {
@@ -288,8 +304,7 @@ impl BandedSolver {
             for i in 1..m {
                 let w = i.min(p.pivots);
                 let l = &a[i * p.cols..i * p.cols + w];
-                let s: f64 = l.iter().zip(&y[..w]).map(|(l, y)| l * y).sum();
-                y[i] -= s;
+                y[i] -= dot(l, &y[..w]);
             }
             self.z[p.first_col..p.first_col + p.pivots].copy_from_slice(&y[..p.pivots]);
         }
@@ -300,15 +315,31 @@ impl BandedSolver {
             for j in (0..p.pivots).rev() {
                 let row = &a[j * p.cols..(j + 1) * p.cols];
                 let c0 = p.first_col;
-                let s: f64 = row[j + 1..]
-                    .iter()
-                    .zip(&rhs[c0 + j + 1..c0 + p.cols])
-                    .map(|(u, x)| u * x)
-                    .sum();
+                let s = dot(&row[j + 1..], &rhs[c0 + j + 1..c0 + p.cols]);
                 rhs[c0 + j] = (self.z[c0 + j] - s) / row[j];
             }
         }
     }
+}
+
+/// `a · b` with four partial sums: the substitutions' dot products are short
+/// (at most 28) and a single running sum would wait on every addition.
+#[inline(always)]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    let mut acc = [0.0; 4];
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// [`factor_panel_in`], in a copy compiled for AVX2 when `wide` (the same
