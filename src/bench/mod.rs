@@ -89,6 +89,11 @@ pub struct Report {
     pub solve_elements: usize,
     pub solve_seconds_generated: f64,
     pub solve_seconds_reference: f64,
+    /// The same helix by plain Newton with one driver, faer against banded:
+    /// seconds each and faer / banded.
+    pub direct_solve_seconds_faer: f64,
+    pub direct_solve_seconds_banded: f64,
+    pub direct_solve_speedup_banded: f64,
     /// The linear solver of the headline figures below: faer, what `Newton` uses.
     pub linear_solver: &'static str,
     /// Fraction of a Newton iteration (generated kernels) spent evaluating
@@ -223,7 +228,13 @@ pub fn run(quick: bool) -> Result<Report, String> {
         timing::solve_seconds(&helix, &Generated, solve_reps).map_err(|e| e.to_string())?;
     let (sr, _) =
         timing::solve_seconds(&helix, &Reference, solve_reps).map_err(|e| e.to_string())?;
-    note(&format!("full solves done, speedup {:.1}", sr / sg));
+    let (df, _) = timing::direct_solve_seconds(&helix, &Generated, Linear::Faer, solve_reps)?;
+    let (db, _) = timing::direct_solve_seconds(&helix, &Generated, Linear::Banded, solve_reps)?;
+    note(&format!(
+        "full solves done, speedup {:.1}; banded against faer {:.1}",
+        sr / sg,
+        df / db
+    ));
 
     // Iteration splits, each at the scene's converged state.
     let mut splits = Vec::new();
@@ -345,6 +356,9 @@ pub fn run(quick: bool) -> Result<Report, String> {
         solve_elements,
         solve_seconds_generated: sg,
         solve_seconds_reference: sr,
+        direct_solve_seconds_faer: df,
+        direct_solve_seconds_banded: db,
+        direct_solve_speedup_banded: df / db,
         linear_solver: "faer",
         kernel_share: faer.kernel_share,
         scaling_exponent: faer.scaling_exponent,

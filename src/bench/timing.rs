@@ -289,3 +289,53 @@ pub fn sweep(
     }
     Ok((count as f64 / start.elapsed().as_secs_f64(), iterations))
 }
+
+/// Median seconds of a plain Newton solve (full steps, no line search, at full
+/// load) of a scene that converges that way from its start (the helix from its
+/// exact field), with either linear solver and the same driver, analysis
+/// included; and the iterations it took. Compares the linear solvers inside a
+/// whole solve while `Newton` itself still uses faer.
+pub fn direct_solve_seconds(
+    scene: &Scene,
+    set: &dyn KernelSet,
+    linear: Linear,
+    reps: usize,
+) -> Result<(f64, usize), String> {
+    let mut t = Vec::new();
+    let mut iterations = 0;
+    for _ in 0..reps.max(1) {
+        let start = Instant::now();
+        let mut system = System::new(scene.model.clone(), set);
+        let n = system.unknowns();
+        let mut solver = Solver::new(linear, &system)?;
+        let mut x = scene.start.clone();
+        let (mut res, mut vals) = (vec![0.0; n], vec![0.0; system.nnz()]);
+        let mut converged = false;
+        for it in 0..=scene.options.max_iterations {
+            system.evaluate(&x, 1.0, &mut res, Some(&mut vals));
+            let norm = res.iter().fold(0.0f64, |m, r| m.max(r.abs()));
+            if !norm.is_finite() {
+                return Err(format!("{}: non-finite residual", scene.name));
+            }
+            if norm <= scene.options.tolerance {
+                iterations = it;
+                converged = true;
+                break;
+            }
+            solver.factor(&vals)?;
+            for r in res.iter_mut() {
+                *r = -*r;
+            }
+            solver.solve(&mut res);
+            for i in 0..n {
+                x[i] += res[i] * system.col_scale[i];
+            }
+        }
+        if !converged {
+            return Err(format!("{}: plain Newton did not converge", scene.name));
+        }
+        t.push(start.elapsed().as_secs_f64());
+        black_box(&x);
+    }
+    Ok((median(&mut t), iterations))
+}

@@ -43,6 +43,10 @@ fn print(r: &Report) {
         "full solve, helix n = {}: generated {:.3e} s, reference {:.3e} s, solve_speedup {:.1}",
         r.solve_elements, r.solve_seconds_generated, r.solve_seconds_reference, r.solve_speedup
     );
+    println!(
+        "plain Newton, same helix, one driver: faer {:.3e} s, banded {:.3e} s, faer / banded {:.1}",
+        r.direct_solve_seconds_faer, r.direct_solve_seconds_banded, r.direct_solve_speedup_banded
+    );
     println!();
     println!(
         "one Newton iteration (generated kernels), s; kernels = kernel evaluation + assembly, of which eval = the kernels alone:"
