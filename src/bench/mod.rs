@@ -316,8 +316,8 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let probe = System::new(scenes::helix(n_floor).model, &Generated);
     let banded_probe = BandedSolver::new(probe.model.layout, &probe.row_ptr, &probe.col_idx)
         .map_err(|e| e.to_string())?;
-    let dense_factor_fma = banded_probe.dense_factor_flops() as f64 / n_floor as f64;
-    let dense_solve_fma = banded_probe.dense_solve_flops() as f64 / n_floor as f64;
+    let dense_factor_fma = banded_probe.dense_factor_multiply_adds() as f64 / n_floor as f64;
+    let dense_solve_fma = banded_probe.dense_solve_multiply_adds() as f64 / n_floor as f64;
     let fma_per_second = fma_rate();
     let b = &element_seconds["base"];
     let kernel_seconds = b.generated + b.generated_residual;

@@ -211,7 +211,7 @@ impl BandedSolver {
 
     /// Multiply-adds of one factorisation if every panel entry were nonzero:
     /// the dense block-banded elimination of this band, for the cost floor.
-    pub fn dense_factor_flops(&self) -> usize {
+    pub fn dense_factor_multiply_adds(&self) -> usize {
         self.panels
             .iter()
             .map(|p| {
@@ -223,7 +223,7 @@ impl BandedSolver {
     }
 
     /// Multiply-adds of one dense solve (forward and back substitution).
-    pub fn dense_solve_flops(&self) -> usize {
+    pub fn dense_solve_multiply_adds(&self) -> usize {
         self.panels
             .iter()
             .map(|p| {
