@@ -1,6 +1,7 @@
 //! `spanrod bench`: kernels, Newton iterations and sweeps timed in one process.
 
 use spanrod::bench::{self, Report};
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -129,6 +130,20 @@ fn print(r: &Report) {
 }
 
 pub fn run(args: &Args) -> ExitCode {
+    // Open the JSON file first: a bad path is reported before a minute of timing.
+    let mut json = match &args.json {
+        Some(path) => match std::fs::File::create(path) {
+            Ok(f) => Some((path, f)),
+            Err(e) => {
+                eprintln!(
+                    "spanrod bench: --json {}: cannot create the file: {e}",
+                    path.display()
+                );
+                return ExitCode::FAILURE;
+            }
+        },
+        None => None,
+    };
     let report = match bench::run(args.quick) {
         Ok(r) => r,
         Err(e) => {
@@ -137,7 +152,7 @@ pub fn run(args: &Args) -> ExitCode {
         }
     };
     print(&report);
-    if let Some(path) = &args.json {
+    if let Some((path, file)) = json.as_mut() {
         let text = match serde_json::to_string_pretty(&report) {
             Ok(t) => t,
             Err(e) => {
@@ -145,8 +160,11 @@ pub fn run(args: &Args) -> ExitCode {
                 return ExitCode::FAILURE;
             }
         };
-        if let Err(e) = std::fs::write(path, text + "\n") {
-            eprintln!("spanrod bench: cannot write --json {}: {e}", path.display());
+        if let Err(e) = writeln!(file, "{text}") {
+            eprintln!(
+                "spanrod bench: --json {}: cannot write the file: {e}",
+                path.display()
+            );
             return ExitCode::FAILURE;
         }
     }
