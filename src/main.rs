@@ -21,6 +21,10 @@ enum Command {
     Kernels(cli::kernels::Args),
     /// The 7 end-condition types and their 729 combinations; `--check` solves them all.
     Bcs(cli::bcs::Args),
+    /// Solve a scene file: summary, and JSON / CSV / VTK / SVG plots.
+    Solve(cli::solve::Args),
+    /// Solve a scene over a grid of one or two parameters.
+    Sweep(cli::sweep::Args),
     /// Time the generated kernels against the reference and the Newton solver's
     /// phases, and report the ratios measured side by side in this run.
     Bench(cli::bench::Args),
@@ -31,6 +35,8 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Kernels(args) => cli::kernels::run(&args),
         Command::Bcs(args) => cli::bcs::run(&args),
+        Command::Solve(args) => cli::solve::run(&args),
+        Command::Sweep(args) => cli::sweep::run(&args),
         Command::Bench(args) => cli::bench::run(&args),
     }
 }

@@ -49,8 +49,10 @@ fn all_729_combinations() {
     );
     // The goal is 729 of 729 for both. Measured on this commit: every perturbed
     // start converges, 727 return (the other two converge to an equilibrium
-    // 0.14 m away); 520 strategy starts converge. These assertions guard that
-    // measured state against regressions; they are not the goal.
+    // 0.14 m away); 715 strategy starts converge (520 before pseudo-arclength
+    // continuation, the boundary-condition homotopy and the Hermite start). These
+    // assertions guard that measured state against regressions; they are not the
+    // goal.
     assert!(
         perturbed.iter().all(|r| r.converged),
         "a perturbed start failed to converge"
@@ -62,8 +64,19 @@ fn all_729_combinations() {
         not_returned.join("\n")
     );
     assert!(
-        not_converged.len() <= 729 - 520,
+        not_converged.len() <= 729 - 715,
         "{} strategy starts did not converge",
         not_converged.len()
     );
+}
+
+#[test]
+fn element_equations_leave_twelve_end_parameters() {
+    let r = spanrod::bcs::reference(&Generated, 12).expect("reference solves");
+    let dof = spanrod::bcs::degrees_of_freedom(&Generated, &r);
+    assert_eq!(dof.unknowns, 14 * 13);
+    assert_eq!(dof.element_equations, 14 * 12);
+    // Full row rank, measured: the element equations are independent.
+    assert_eq!(dof.rank, dof.element_equations);
+    assert_eq!(dof.free_end_parameters, 12);
 }

@@ -247,6 +247,33 @@ fn end_rows(
     rows
 }
 
+/// Whether the roll of the material frame about the tangent is a gauge: A = B
+/// in every section, `w0` along `e3` (or absent), no distributed moment, and no
+/// follower (body-axis) end load.
+pub fn roll_is_gauge(rod: &Rod, ends: &EndConditions, effects: &[Effect]) -> bool {
+    let isotropic = (0..rod.elements()).all(|e| {
+        let s = rod.section(e);
+        (s.a - s.b).abs() <= 1e-12 * s.a.abs().max(s.b.abs())
+    });
+    let effects_ok = effects.iter().all(|e| match e {
+        Effect::IntrinsicCurvature { curvature } => curvature[0] == 0.0 && curvature[1] == 0.0,
+        Effect::DistributedMoment { .. } => false,
+        _ => true,
+    });
+    let dead = |spec: &EndSpec| {
+        spec.conditions.iter().all(|c| {
+            !matches!(
+                c,
+                Condition::Load {
+                    frame: LoadFrame::Follower,
+                    ..
+                }
+            )
+        })
+    };
+    isotropic && effects_ok && dead(&ends.p0) && dead(&ends.pl)
+}
+
 fn norm3(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
@@ -395,9 +422,68 @@ impl Model {
                         load,
                     });
                 }
+                Effect::WeightProfile { per_length } => {
+                    let mut largest = [0.0f64; 3];
+                    for w in per_length {
+                        if norm3(*w) > norm3(largest) {
+                            largest = *w;
+                        }
+                    }
+                    for i in 0..3 {
+                        distributed[i] += largest[i];
+                    }
+                    let (fixed, load) = per_element(&|e| {
+                        let w = per_length.get(e).copied().unwrap_or([0.0; 3]);
+                        (
+                            vec![rod.element_length(e), 0.0, 0.0, 0.0],
+                            vec![0.0, w[0], w[1], w[2]],
+                        )
+                    });
+                    blocks.push(TermBlock {
+                        term: ElementTerm::Weight,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
+                Effect::HydroProfile {
+                    hydro: h,
+                    diameters,
+                } => {
+                    let term = match (h.has_current(), h.has_waves()) {
+                        (true, true) => ElementTerm::Hydro,
+                        (false, true) => ElementTerm::HydroWave,
+                        _ => ElementTerm::HydroCurrent,
+                    };
+                    let diameter = diameters.iter().copied().fold(0.0, f64::max);
+                    let v = h.current_surface.abs().max(h.current_mudline.abs())
+                        + std::f64::consts::PI * h.wave_height / h.wave_period;
+                    hydro_force =
+                        hydro_force.max(0.5 * h.rho * h.drag_coefficient * diameter * v * v);
+                    let (fixed, load) = per_element(&|e| {
+                        let mut fixed = h.params(rod.element_length(e));
+                        // Parameter 4 is the hydrodynamic diameter.
+                        fixed[4] = diameters.get(e).copied().unwrap_or(h.diameter);
+                        let mut load = vec![0.0; fixed.len()];
+                        load[1] = fixed[1];
+                        fixed[1] = 0.0;
+                        (fixed, load)
+                    });
+                    blocks.push(TermBlock {
+                        term,
+                        elements: all.clone(),
+                        fixed,
+                        load,
+                    });
+                }
             }
         }
-        let gauge = ends.gauge;
+        // Both ends pinned: the roll about the tangent is a gauge only when m . d3
+        // is a first integral (MODEL.md section 5); otherwise the rod is determined
+        // and the system is square without the extra unknown.
+        let gauge = ends.gauge && roll_is_gauge(&rod, &ends, &effects);
+        let mut ends = ends;
+        ends.gauge = gauge;
         let p0_rows = end_rows(&ends.p0, End::P0, &rod, w0, gauge);
         let pl_rows = end_rows(&ends.pl, End::PL, &rod, w0, gauge);
         // Load-aware scales (MODEL.md section 4).
@@ -445,6 +531,54 @@ impl Model {
             },
             scheme: Scheme::Midpoint,
         }
+    }
+
+    /// A rigid motion no condition or load restrains, if the end conditions and
+    /// effects leave one: with x, y, z displacements and only loads in the
+    /// rotation directions at both ends (pinned-pinned), the spin about the chord
+    /// is free unless a distributed or point load acts across the chord (a heavy
+    /// cable hangs) or an end moment acts (coordination then decides).
+    pub fn free_mode(&self) -> Option<&'static str> {
+        let (Some(a), Some(b)) = (
+            self.ends.p0.prescribed_position(),
+            self.ends.pl.prescribed_position(),
+        ) else {
+            return None;
+        };
+        let loads_only = |spec: &EndSpec| {
+            spec.conditions[3..]
+                .iter()
+                .all(|c| matches!(c, Condition::Load { .. }))
+        };
+        if !(loads_only(&self.ends.p0) && loads_only(&self.ends.pl)) {
+            return None;
+        }
+        let moments = [&self.ends.p0, &self.ends.pl].iter().any(|spec| {
+            spec.conditions[3..]
+                .iter()
+                .any(|c| matches!(c, Condition::Load { value, .. } if *value != 0.0))
+        });
+        let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let c = norm3(chord);
+        let across = |v: &[f64; 3]| {
+            if c == 0.0 {
+                return norm3(*v) > 0.0;
+            }
+            let d = (v[0] * chord[0] + v[1] * chord[1] + v[2] * chord[2]) / c;
+            let perp = (norm3(*v).powi(2) - d * d).max(0.0).sqrt();
+            perp > 1e-12 * norm3(*v)
+        };
+        let restrained = self.effects.iter().any(|e| match e {
+            Effect::Weight { per_length } => across(per_length),
+            Effect::PointForce { force, .. } => across(force),
+            Effect::Hydro(_) | Effect::DistributedMoment { .. } | Effect::PointMoment { .. } => {
+                true
+            }
+            Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => false,
+            Effect::WeightProfile { per_length } => per_length.iter().any(across),
+            Effect::HydroProfile { .. } => true,
+        });
+        (!restrained && !moments).then_some("rigid rotation about the chord through P0 and PL")
     }
 
     /// All end rows in equation order: P0 rows (closures and gauge last), then PL.

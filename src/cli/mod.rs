@@ -3,3 +3,5 @@
 pub mod bcs;
 pub mod bench;
 pub mod kernels;
+pub mod solve;
+pub mod sweep;

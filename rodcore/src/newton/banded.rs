@@ -20,7 +20,7 @@
 //! solve buffers) is allocated by [`BandedSolver::new`]; `factor` and `solve`
 //! allocate nothing.
 
-use super::linear::LinearError;
+use super::linear::{LinearError, PIVOT_RTOL};
 use crate::layout::{Layout, NODE_UNKNOWNS};
 use std::fmt;
 
@@ -235,10 +235,13 @@ impl BandedSolver {
     }
 
     /// Factors the matrix with these values (CSR of `J`, the pattern given to
-    /// [`BandedSolver::new`]); returns the sign of `det J` (`+1`, `-1`).
+    /// [`BandedSolver::new`]); returns the sign of `det J` (`+1`, `-1`). As in
+    /// [`super::linear`], a pivot at or below [`PIVOT_RTOL`] times the largest
+    /// counts as zero: the matrix is singular.
     pub fn factor(&mut self, vals: &[f64]) -> Result<f64, LinearError> {
         self.factorizations += 1;
         let mut sign = 1.0;
+        let mut pivots = Pivots::default();
         for k in 0..self.panels.len() {
             let p = self.panels[k];
             let (before, rest) = self.store.split_at_mut(p.offset);
@@ -260,11 +263,20 @@ impl BandedSolver {
                 a[d as usize] += v;
             }
             let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
-            sign *= factor_panel(self.wide, a, p.rows, p.cols, p.pivots, piv).map_err(|j| {
+            let range = factor_panel(self.wide, a, p.rows, p.cols, p.pivots, piv).map_err(|j| {
                 LinearError::Singular {
                     index: p.first_col + j,
                 }
             })?;
+            sign *= range.sign;
+            if range.smallest < pivots.smallest {
+                pivots.smallest = range.smallest;
+                pivots.at = p.first_col + range.at;
+            }
+            pivots.largest = pivots.largest.max(range.largest);
+        }
+        if pivots.smallest <= PIVOT_RTOL * pivots.largest {
+            return Err(LinearError::Singular { index: pivots.at });
         }
         Ok(sign)
     }
@@ -322,6 +334,27 @@ impl BandedSolver {
     }
 }
 
+/// Sign and magnitude range of a set of pivots.
+#[derive(Clone, Copy, Debug)]
+struct Pivots {
+    sign: f64,
+    smallest: f64,
+    largest: f64,
+    /// Index of the smallest.
+    at: usize,
+}
+
+impl Default for Pivots {
+    fn default() -> Self {
+        Pivots {
+            sign: 1.0,
+            smallest: f64::INFINITY,
+            largest: 0.0,
+            at: 0,
+        }
+    }
+}
+
 /// `a · b` with four partial sums: the substitutions' dot products are short
 /// (at most 28) and a single running sum would wait on every addition.
 #[inline(always)]
@@ -351,7 +384,7 @@ fn factor_panel(
     cols: usize,
     pivots: usize,
     piv: &mut [u32],
-) -> Result<f64, usize> {
+) -> Result<Pivots, usize> {
     #[cfg(target_arch = "x86_64")]
     if wide {
         // SAFETY: `wide` is set only when the CPU reports AVX2.
@@ -369,14 +402,15 @@ fn factor_panel_avx2(
     cols: usize,
     pivots: usize,
     piv: &mut [u32],
-) -> Result<f64, usize> {
+) -> Result<Pivots, usize> {
     factor_panel_in(a, rows, cols, pivots, piv)
 }
 
 /// Unblocked right-looking LU with partial pivoting of the first `pivots`
 /// columns of a row-major `rows × cols` panel, updating the remaining columns
 /// (and so forming the Schur complement in the non-pivot rows). Returns the sign
-/// of the product of the pivots and row swaps, or the local index of a zero pivot.
+/// of the product of the pivots and row swaps and the pivots' range, or the
+/// local index of a zero pivot.
 #[inline(always)]
 fn factor_panel_in(
     a: &mut [f64],
@@ -384,8 +418,8 @@ fn factor_panel_in(
     cols: usize,
     pivots: usize,
     piv: &mut [u32],
-) -> Result<f64, usize> {
-    let mut sign = 1.0;
+) -> Result<Pivots, usize> {
+    let mut range = Pivots::default();
     for j in 0..pivots {
         let mut p = j;
         let mut best = a[j * cols + j].abs();
@@ -403,12 +437,17 @@ fn factor_panel_in(
         if p != j {
             let (upper, lower) = a.split_at_mut(p * cols);
             upper[j * cols..(j + 1) * cols].swap_with_slice(&mut lower[..cols]);
-            sign = -sign;
+            range.sign = -range.sign;
         }
         let d = a[j * cols + j];
         if d < 0.0 {
-            sign = -sign;
+            range.sign = -range.sign;
         }
+        if best < range.smallest {
+            range.smallest = best;
+            range.at = j;
+        }
+        range.largest = range.largest.max(best);
         let inv = 1.0 / d;
         let (upper, lower) = a.split_at_mut((j + 1) * cols);
         let pivot_row = &upper[j * cols + j + 1..(j + 1) * cols];
@@ -423,7 +462,7 @@ fn factor_panel_in(
             }
         }
     }
-    Ok(sign)
+    Ok(range)
 }
 
 #[cfg(test)]
