@@ -1,12 +1,12 @@
-//! Full Newton solves of the helix and of the landing-string proxy for
+//! Full Newton solves of the helix and of the landing string for
 //! n = 10 .. 40960, with the generated and the reference kernels; and the split
 //! of one iteration (kernel evaluation + assembly, and the kernels alone; numeric factorisation,
 //! triangular solves) with faer's sparse LU and with the block-banded LU, the
 //! symbolic analysis of each timed on its own. Run: `cargo bench --bench newton`
 //! (`SPANROD_BENCH_MAX_N` caps the meshes, e.g. 2560 for a short run).
 //!
-//! The landing string is a proxy until the real scene lands: see
-//! `spanrod::bench::scenes::landing_string`.
+//! The landing string is `examples/landing_string.toml` on a uniform mesh of
+//! n elements (n + 1: the scene adds a node at the still water line).
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, criterion_group, criterion_main};
 use rodcore::assembly::System;
@@ -30,7 +30,7 @@ fn max_n() -> usize {
 fn scenes(n: usize) -> [Scene; 2] {
     [
         scenes::helix(n),
-        scenes::landing_string(n, scenes::LANDING_OFFSET),
+        scenes::landing_string_scene(n).expect("the landing-string scene"),
     ]
 }
 

@@ -97,7 +97,8 @@ pub struct Report {
     /// The linear solver of the headline figures below: faer, what `Newton` uses.
     pub linear_solver: &'static str,
     /// Fraction of a Newton iteration (generated kernels) spent evaluating
-    /// kernels and assembling, landing-string proxy at n = 640.
+    /// kernels and assembling, the landing string of `examples/landing_string.toml`
+    /// on a uniform mesh of 640 (+ 1) elements.
     pub kernel_share: f64,
     /// Fitted exponent of the iteration time in n, helix, n = 640 .. largest.
     pub scaling_exponent: f64,
@@ -254,7 +255,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let converged = |scene: &scenes::Scene| {
         timing::converge(scene, &Generated).map_err(|e| format!("{}: {e}", scene.name))
     };
-    let landing = scenes::landing_string(SHARE_ELEMENTS, scenes::LANDING_OFFSET);
+    let landing = scenes::landing_string_scene(SHARE_ELEMENTS)?;
     let x = converged(&landing)?;
     let share_reps = if quick { 9 } else { 31 };
     let share_faer = per(&landing, &x, Linear::Faer, share_reps)?.kernel_share();

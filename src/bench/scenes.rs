@@ -209,3 +209,37 @@ pub fn cantilever(elements: usize, load: f64) -> Scene {
         options: Options::default(),
     }
 }
+
+/// The landing string of `examples/landing_string.toml` (`docs/landing-string.md`)
+/// on a uniform mesh of about `elements` elements (the scene adds a node at the
+/// still water line), in place of its graded mesh; solved by `rodcore::solution::solve`'s
+/// start strategy along the load path.
+pub fn landing_string_scene(elements: usize) -> Result<Scene, String> {
+    let text = include_str!("../../examples/landing_string.toml");
+    let mut source: toml::Value = text
+        .parse::<toml::Table>()
+        .map(toml::Value::Table)
+        .map_err(|e| format!("examples/landing_string.toml: {e}"))?;
+    let rod = source
+        .get_mut("rod")
+        .and_then(|r| r.as_table_mut())
+        .ok_or("examples/landing_string.toml: no [rod]")?;
+    for key in [
+        "element_length",
+        "end_element_length",
+        "growth",
+        "graded_toward",
+    ] {
+        rod.remove(key);
+    }
+    rod.insert("elements".into(), toml::Value::Integer(elements as i64));
+    let scene = crate::scene::Scene::from_value(source).map_err(|e| e.to_string())?;
+    let model = scene.model().map_err(|e| e.to_string())?;
+    let (start, _) = start::strategy(&model);
+    Ok(Scene {
+        name: "landing_string_scene",
+        model,
+        start,
+        options: Options::default(),
+    })
+}

@@ -53,7 +53,7 @@ fn print(r: &Report) {
         "one Newton iteration (generated kernels), s; kernels = kernel evaluation + assembly, of which eval = the kernels alone:"
     );
     println!(
-        "  {:<15} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}",
+        "  {:<20} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}",
         "scene",
         "n",
         "linear",
@@ -67,7 +67,7 @@ fn print(r: &Report) {
     );
     for s in &r.splits {
         println!(
-            "  {:<15} {:>6} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>7.3}",
+            "  {:<20} {:>6} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>7.3}",
             s.scene,
             s.elements,
             s.linear,
@@ -82,7 +82,7 @@ fn print(r: &Report) {
     }
     for (name, f) in [("faer", &r.faer), ("banded", &r.banded)] {
         println!(
-            "  {name}: kernel_share {:.3} (landing-string proxy, n = 640), scaling_exponent {:.3} (helix, n = 640..40960), iteration at n = 40960 {:.3e} s, peak memory {}",
+            "  {name}: kernel_share {:.3} (landing string, n = 641), scaling_exponent {:.3} (helix, n = 640..40960), iteration at n = 40960 {:.3e} s, peak memory {}",
             f.kernel_share,
             f.scaling_exponent,
             f.iteration_seconds_at_largest,
