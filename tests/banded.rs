@@ -1,6 +1,7 @@
 //! The block-banded LU against faer's sparse LU on the same patterns: random
 //! values, and the assembled Jacobians of real models (the circle and the
-//! cantilever of `tests/solver.rs`, the landing-string proxy, a both-pinned rod
+//! cantilever of `tests/solver.rs`, the landing string of
+//! `examples/landing_string.toml` and its proxy, the helix, a both-pinned rod
 //! with the roll gauge), solutions to 1e-10 relative and the sign of `det J`;
 //! and no allocation inside a Newton iteration after the first (kernel
 //! evaluation and assembly, both linear solvers), counted by a global
@@ -119,6 +120,12 @@ fn models() -> Vec<(&'static str, Model)> {
             scenes::landing_string(24, scenes::LANDING_OFFSET).model,
         ),
         ("helix", scenes::helix(12).model),
+        (
+            "landing_string_scene",
+            scenes::landing_string_scene(24)
+                .expect("examples/landing_string.toml")
+                .model,
+        ),
     ]
 }
 
