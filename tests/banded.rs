@@ -203,14 +203,7 @@ fn assembled_jacobians_match_faer() {
     let mut rng = Rng::new(11);
     for (name, model) in models() {
         let (x0, _) = start::strategy(&model);
-        // The both-pinned rod does not converge from its arc start (reported,
-        // not this test's subject: the arc has the rigid rotation about the
-        // chord as an exact null mode), so it is compared near that start.
-        let x_star = if name == "pinned_pinned" {
-            x0.clone()
-        } else {
-            solved(name, &model)
-        };
+        let x_star = solved(name, &model);
         let mut sys = System::new(model, &Generated);
         let n = sys.unknowns();
         let near: Vec<f64> = x_star
@@ -218,9 +211,27 @@ fn assembled_jacobians_match_faer() {
             .zip(&sys.col_scale)
             .map(|(v, s)| v + 0.05 * s * rng.normal())
             .collect();
-        let mut states = vec![("near the solution", near, 0.7)];
-        if name != "pinned_pinned" {
-            states.push(("solution", x_star.clone(), 1.0));
+        let mut states = vec![
+            ("near the solution", near, 0.7),
+            ("solution", x_star.clone(), 1.0),
+        ];
+        if name == "pinned_pinned" {
+            // The both-pinned start has the rigid rotation about the chord as
+            // an exact null mode: both solvers must call it singular.
+            let (mut res, mut vals) = (vec![0.0; n], vec![0.0; sys.nnz()]);
+            sys.evaluate(&x0, 0.5, &mut res, Some(&mut vals));
+            let mut faer = LinearSolver::new(n, &sys.row_ptr, &sys.col_idx).expect("analysis");
+            let mut banded =
+                BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx).expect("pattern");
+            assert!(matches!(
+                faer.factor(&vals),
+                Err(LinearError::Singular { .. })
+            ));
+            assert!(matches!(
+                banded.factor(&vals),
+                Err(LinearError::Singular { .. })
+            ));
+        } else {
             states.push(("start", x0, 0.5));
         }
         for (label, x, lambda) in states {
