@@ -30,6 +30,9 @@ enum Command {
     Verify(cli::verify::Args),
     /// The discretisation schemes, one per line, the default first.
     Schemes(cli::schemes::Args),
+    /// Time the generated kernels against the reference and the Newton solver's
+    /// phases, and report the ratios measured side by side in this run.
+    Bench(cli::bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -41,5 +44,6 @@ fn main() -> ExitCode {
         Command::Sweep(args) => cli::sweep::run(&args),
         Command::Verify(args) => cli::verify::run(&args),
         Command::Schemes(args) => cli::schemes::run(&args),
+        Command::Bench(args) => cli::bench::run(&args),
     }
 }

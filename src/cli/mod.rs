@@ -1,6 +1,7 @@
 //! Subcommands of the `spanrod` binary.
 
 pub mod bcs;
+pub mod bench;
 pub mod kernels;
 pub mod schemes;
 pub mod solve;

@@ -1,0 +1,397 @@
+//! The block-banded LU against faer's sparse LU on the same patterns: random
+//! values, and the assembled Jacobians of real models (the circle and the
+//! cantilever of `tests/solver.rs`, the landing string of
+//! `examples/landing_string.toml` and its proxy, the helix, a both-pinned rod
+//! with the roll gauge), solutions to 1e-10 relative and the sign of `det J`;
+//! and no allocation inside a Newton iteration after the first (kernel
+//! evaluation and assembly, both linear solvers), counted by a global
+//! allocator per thread so that parallel tests do not interfere.
+
+use rodcore::assembly::System;
+use rodcore::effects::Effect;
+use rodcore::ends::{Condition, EndConditions, EndInput, EndSpec, LoadFrame, Preset, resolve};
+use rodcore::model::Model;
+use rodcore::newton::Options;
+use rodcore::newton::banded::BandedSolver;
+use rodcore::newton::linear::{LinearError, LinearSolver};
+use rodcore::rod::{Rod, Section};
+use rodcore::start::{self, quat_from_axes};
+use spanrod::bench::scenes;
+use spanrod::check::Rng;
+use spanrod::kernels::Generated;
+use std::alloc::{GlobalAlloc, Layout, System as Heap};
+use std::cell::Cell;
+
+const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
+    let mut conditions = [Condition::Displacement(0.0); 6];
+    for k in 0..3 {
+        conditions[k] = Condition::Displacement(position[k]);
+    }
+    EndSpec {
+        position,
+        attitude,
+        axes: I3,
+        conditions,
+        preset: None,
+    }
+}
+
+fn loaded(position: [f64; 3], attitude: [f64; 4], load: [f64; 6], frame: LoadFrame) -> EndSpec {
+    let mut conditions = [Condition::Load {
+        value: 0.0,
+        frame: LoadFrame::Dead,
+    }; 6];
+    for k in 0..6 {
+        conditions[k] = Condition::Load {
+            value: load[k],
+            frame: if k < 3 { LoadFrame::Dead } else { frame },
+        };
+    }
+    EndSpec {
+        position,
+        attitude,
+        axes: I3,
+        conditions,
+        preset: None,
+    }
+}
+
+/// The circle of `tests/solver.rs`: clamped, a follower end moment.
+fn circle(n: usize) -> Model {
+    let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: loaded(
+            [0.0, 40.0, 0.0],
+            q0,
+            [0.0, 0.0, 0.0, 5.0, 0.0, 0.0],
+            LoadFrame::Follower,
+        ),
+        gauge: false,
+    };
+    let rod = Rod::uniform(40.0, n, Section::isotropic(100.0, 80.0)).unwrap();
+    Model::new(rod, ends, vec![])
+}
+
+/// The heavy cantilever of `tests/solver.rs`.
+fn cantilever(n: usize) -> Model {
+    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    let ends = EndConditions {
+        p0: clamped([0.0; 3], q0),
+        pl: loaded([10.0, 0.0, 0.0], q0, [0.0; 6], LoadFrame::Dead),
+        gauge: false,
+    };
+    let rod = Rod::uniform(10.0, n, Section::isotropic(100.0, 80.0)).unwrap();
+    Model::new(
+        rod,
+        ends,
+        vec![Effect::Weight {
+            per_length: [0.0, 0.0, -5.0],
+        }],
+    )
+}
+
+/// Pinned at both ends (the roll gauge `tau` is unknown 0), with a weight.
+fn pinned_pinned(n: usize) -> Model {
+    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Pinned));
+    let pl = EndInput::new([9.0, 0.0, 0.0], q0, Some(Preset::Pinned));
+    let ends = resolve(&p0, &pl, true, 10.0).expect("both pinned resolves");
+    assert!(ends.gauge, "the case must exercise the gauge unknown");
+    let rod = Rod::uniform(10.0, n, Section::isotropic(100.0, 80.0)).unwrap();
+    Model::new(
+        rod,
+        ends,
+        vec![Effect::Weight {
+            per_length: [0.0, 0.0, -5.0],
+        }],
+    )
+}
+
+fn models() -> Vec<(&'static str, Model)> {
+    vec![
+        ("circle", circle(20)),
+        ("cantilever", cantilever(30)),
+        ("pinned_pinned", pinned_pinned(16)),
+        (
+            "landing_string",
+            scenes::landing_string(24, scenes::LANDING_OFFSET).model,
+        ),
+        ("helix", scenes::helix(12).model),
+        (
+            "landing_string_scene",
+            scenes::landing_string_scene(24)
+                .expect("examples/landing_string.toml")
+                .model,
+        ),
+    ]
+}
+
+fn inf(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Factors and solves with both solvers; asserts equal signs and solutions.
+fn compare(name: &str, sys: &System, vals: &[f64], rhs: &[f64]) {
+    let n = sys.unknowns();
+    let mut faer = LinearSolver::new(n, &sys.row_ptr, &sys.col_idx).expect("faer analysis");
+    let mut banded = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let sf = faer
+        .factor(vals)
+        .unwrap_or_else(|e| panic!("{name}: faer {e:?}"));
+    let sb = banded
+        .factor(vals)
+        .unwrap_or_else(|e| panic!("{name}: banded {e:?}"));
+    if n <= 400 {
+        let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
+        for row in 0..n {
+            for k in sys.row_ptr[row]..sys.row_ptr[row + 1] {
+                dense[(row, sys.col_idx[k])] += vals[k];
+            }
+        }
+        let sv = dense.clone().svd(false, false).singular_values;
+        assert!(
+            sv.min() > 1e-12 * sv.max(),
+            "{name}: numerically singular, the sign means nothing"
+        );
+        let det = dense.lu().determinant();
+        assert_eq!(
+            det.signum(),
+            sb,
+            "{name}: banded sign against dense LU ({det:e})"
+        );
+        assert_eq!(
+            det.signum(),
+            sf,
+            "{name}: faer sign against dense LU ({det:e})"
+        );
+    }
+    assert_eq!(sf, sb, "{name}: sign of det J");
+    let (mut xf, mut xb) = (rhs.to_vec(), rhs.to_vec());
+    faer.solve(&mut xf);
+    banded.solve(&mut xb);
+    let diff: Vec<f64> = xf.iter().zip(&xb).map(|(a, b)| a - b).collect();
+    let rel = inf(&diff) / inf(&xf);
+    assert!(rel <= 1e-10, "{name}: relative difference {rel:e}");
+    // And the banded solution solves the system (scaled residual).
+    let mut r = rhs.to_vec();
+    for (row, ri) in r.iter_mut().enumerate() {
+        for k in sys.row_ptr[row]..sys.row_ptr[row + 1] {
+            *ri -= vals[k] * xb[sys.col_idx[k]];
+        }
+    }
+    let scale = inf(vals) * inf(&xb) + inf(rhs);
+    assert!(inf(&r) <= 1e-12 * scale, "{name}: residual {:e}", inf(&r));
+}
+
+/// The converged state of a model (the helix from its exact field).
+fn solved(name: &str, model: &Model) -> Vec<f64> {
+    let solution = if name == "helix" {
+        let scene = scenes::helix(model.layout.elements);
+        rodcore::solution::solve_from(model.clone(), &Generated, scene.options, &scene.start)
+    } else {
+        rodcore::solution::solve(model.clone(), &Generated, Options::default())
+    };
+    solution.unwrap_or_else(|e| panic!("{name}: {e}")).x
+}
+
+#[test]
+fn assembled_jacobians_match_faer() {
+    let mut rng = Rng::new(11);
+    for (name, model) in models() {
+        let (x0, _) = start::strategy(&model);
+        let x_star = solved(name, &model);
+        let mut sys = System::new(model, &Generated);
+        let n = sys.unknowns();
+        let near: Vec<f64> = x_star
+            .iter()
+            .zip(&sys.col_scale)
+            .map(|(v, s)| v + 0.05 * s * rng.normal())
+            .collect();
+        let mut states = vec![
+            ("near the solution", near, 0.7),
+            ("solution", x_star.clone(), 1.0),
+        ];
+        if name == "pinned_pinned" {
+            // The both-pinned start has the rigid rotation about the chord as
+            // an exact null mode: both solvers must call it singular.
+            let (mut res, mut vals) = (vec![0.0; n], vec![0.0; sys.nnz()]);
+            sys.evaluate(&x0, 0.5, &mut res, Some(&mut vals));
+            let mut faer = LinearSolver::new(n, &sys.row_ptr, &sys.col_idx).expect("analysis");
+            let mut banded =
+                BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx).expect("pattern");
+            assert!(matches!(
+                faer.factor(&vals),
+                Err(LinearError::Singular { .. })
+            ));
+            assert!(matches!(
+                banded.factor(&vals),
+                Err(LinearError::Singular { .. })
+            ));
+        } else {
+            states.push(("start", x0, 0.5));
+        }
+        for (label, x, lambda) in states {
+            let (mut res, mut vals) = (vec![0.0; n], vec![0.0; sys.nnz()]);
+            sys.evaluate(&x, lambda, &mut res, Some(&mut vals));
+            compare(&format!("{name} ({label})"), &sys, &vals, &res);
+        }
+    }
+}
+
+#[test]
+fn random_values_on_the_patterns_match_faer() {
+    let mut rng = Rng::new(5);
+    for (name, model) in models() {
+        let (x0, _) = start::strategy(&model);
+        let mut sys = System::new(model, &Generated);
+        let mut res = vec![0.0; sys.unknowns()];
+        let mut base = vec![0.0; sys.nnz()];
+        sys.evaluate(&x0, 1.0, &mut res, Some(&mut base));
+        for trial in 0..4 {
+            // Random values near the assembled Jacobian (every stored entry
+            // scaled by 1 ± 0.2, plus noise of 1% of the largest entry on
+            // stored entries that are zero there): the same pattern, well
+            // conditioned like the real Jacobian.
+            let mut vals = base.clone();
+            let big = inf(&base);
+            for v in vals.iter_mut() {
+                *v = *v * (1.0 + rng.range(-0.2, 0.2)) + 0.01 * big * rng.range(-1.0, 1.0);
+            }
+            let rhs: Vec<f64> = (0..sys.unknowns()).map(|_| rng.normal()).collect();
+            compare(&format!("{name} (random {trial})"), &sys, &vals, &rhs);
+        }
+    }
+}
+
+#[test]
+fn a_singular_jacobian_is_reported() {
+    let sys = System::new(cantilever(8), &Generated);
+    let (x0, _) = start::strategy(&sys.model);
+    let mut sys = sys;
+    let n = sys.unknowns();
+    let (mut res, mut vals) = (vec![0.0; n], vec![0.0; sys.nnz()]);
+    sys.evaluate(&x0, 1.0, &mut res, Some(&mut vals));
+    // Zero one unknown's column: the matrix is exactly singular.
+    let col = sys.model.layout.node_offset(4) + 12;
+    for (k, &c) in sys.col_idx.iter().enumerate() {
+        if c == col {
+            vals[k] = 0.0;
+        }
+    }
+    let mut banded = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx).unwrap();
+    assert!(matches!(
+        banded.factor(&vals),
+        Err(LinearError::Singular { .. })
+    ));
+}
+
+// Allocation counting.
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: the thread-local may already be gone while a thread exits.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { Heap.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { Heap.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { Heap.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+/// Allocations made by `iterate` on its second and third calls.
+fn steady_allocations(mut iterate: impl FnMut()) -> usize {
+    iterate();
+    let before = allocations();
+    iterate();
+    iterate();
+    allocations() - before
+}
+
+/// Buffers of one iteration at the landing-string proxy's start state.
+struct Iteration {
+    system: System<'static>,
+    x: Vec<f64>,
+    res: Vec<f64>,
+    trial: Vec<f64>,
+    dx: Vec<f64>,
+    vals: Vec<f64>,
+}
+
+fn iteration() -> Iteration {
+    let scene = scenes::landing_string(40, scenes::LANDING_OFFSET);
+    let system = System::new(scene.model.clone(), &Generated);
+    let n = system.unknowns();
+    let nnz = system.nnz();
+    Iteration {
+        system,
+        x: scene.start,
+        res: vec![0.0; n],
+        trial: vec![0.0; n],
+        dx: vec![0.0; n],
+        vals: vec![0.0; nnz],
+    }
+}
+
+#[test]
+fn evaluation_and_the_banded_solver_do_not_allocate() {
+    let mut it = iteration();
+    let evaluate = steady_allocations(|| {
+        it.system
+            .evaluate(&it.x, 0.5, &mut it.res, Some(&mut it.vals));
+        it.system.evaluate(&it.x, 0.5, &mut it.trial, None);
+    });
+    let s = &it.system;
+    let mut banded =
+        BandedSolver::new(s.model.layout, &s.row_ptr, &s.col_idx).expect("the layout's pattern");
+    let banded_count = steady_allocations(|| {
+        banded.factor(&it.vals).expect("nonsingular");
+        it.dx.copy_from_slice(&it.res);
+        banded.solve(&mut it.dx);
+    });
+    assert_eq!(
+        (evaluate, banded_count),
+        (0, 0),
+        "allocations in two steady iterations: (evaluate, banded)"
+    );
+}
+
+#[test]
+#[ignore = "fails today: LinearSolver::factor allocates perm_sign's scratch on every call (rodcore/src/newton/linear.rs)"]
+fn the_faer_solver_does_not_allocate() {
+    let mut it = iteration();
+    it.system
+        .evaluate(&it.x, 0.5, &mut it.res, Some(&mut it.vals));
+    let s = &it.system;
+    let mut faer = LinearSolver::new(s.unknowns(), &s.row_ptr, &s.col_idx).expect("analysis");
+    let faer_count = steady_allocations(|| {
+        faer.factor(&it.vals).expect("nonsingular");
+        it.dx.copy_from_slice(&it.res);
+        faer.solve(&mut it.dx);
+    });
+    assert_eq!(faer_count, 0, "allocations in two steady faer iterations");
+}
