@@ -130,7 +130,7 @@ mod tests {
             [0.3, -0.4, 0.5],
             [0.0, 0.0, -1.0],
         ] {
-            let n = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]) as f64;
+            let n: f64 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
             let u = t.map(|v| v / n.sqrt());
             let q = from_tangent_roll(t, 0.7).unwrap();
             assert!(close(director(q, 2), u));

@@ -274,14 +274,29 @@ fn check_free_mode(
             .fold(0.0f64, f64::max)
     };
     let moved_by = shift(&moved);
+    // The moved state may already be an equilibrium (the residual is invariant
+    // when no gauge row pins the roll): then the mode is free.
+    let mut res = vec![0.0; x.len()];
+    newton.system.evaluate(&moved, 1.0, &mut res, None);
+    let residual = res.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if moved_by > 0.0 && residual <= 1e3 * newton.options.tolerance {
+        return Err(SolveError::FreeMode {
+            mode,
+            lambda: 1.0,
+            report: Box::new(report),
+        });
+    }
     let saved = newton.options;
     newton.options.strategy = crate::newton::Strategy::Direct;
     let again = newton.solve(&moved);
     newton.options = saved;
-    if let Ok((y, _)) = again
-        && moved_by > 0.0
-        && shift(&y) > 0.5 * moved_by
-    {
+    let stays = match &again {
+        Ok((y, _)) => moved_by > 0.0 && shift(y) > 0.5 * moved_by,
+        // Singular a small rigid rotation away: the structural free mode shows.
+        Err(SolveError::Singular { .. }) => true,
+        Err(_) => false,
+    };
+    if stays {
         return Err(SolveError::FreeMode {
             mode,
             lambda: 1.0,

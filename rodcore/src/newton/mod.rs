@@ -13,6 +13,7 @@ pub mod linear;
 pub mod report;
 
 use crate::assembly::System;
+use banded::BandedSolver;
 use linear::{LinearError, LinearSolver};
 pub use report::{Iteration, SignChange, SolveError, SolveReport, StopReason};
 use std::time::Instant;
@@ -24,6 +25,48 @@ pub enum Strategy {
     LoadPath,
     /// Plain Newton at full load from the given start.
     Direct,
+}
+
+/// Which factorisation solves the Newton steps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LinearChoice {
+    /// The block-banded solver when the pattern fits the layout's band (it
+    /// always does for assembled models), else faer's general sparse LU.
+    #[default]
+    Auto,
+    /// faer's simplicial sparse LU (the general path).
+    Faer,
+    /// The specialised almost-block-diagonal elimination (`banded`).
+    Banded,
+}
+
+/// The factorisation in use, behind one interface.
+enum Linear {
+    Faer(Box<LinearSolver>),
+    Banded(Box<BandedSolver>),
+}
+
+impl Linear {
+    fn factor(&mut self, vals: &[f64]) -> Result<f64, LinearError> {
+        match self {
+            Linear::Faer(l) => l.factor(vals),
+            Linear::Banded(b) => b.factor(vals),
+        }
+    }
+
+    fn solve(&mut self, rhs: &mut [f64]) {
+        match self {
+            Linear::Faer(l) => l.solve(rhs),
+            Linear::Banded(b) => b.solve(rhs),
+        }
+    }
+
+    fn factorizations(&self) -> usize {
+        match self {
+            Linear::Faer(l) => l.factorizations,
+            Linear::Banded(b) => b.factorizations,
+        }
+    }
 }
 
 /// Solver settings.
@@ -41,6 +84,8 @@ pub struct Options {
     /// A natural load step shorter than this switches to pseudo-arclength
     /// continuation (a fold of the load path).
     pub arclength_switch: f64,
+    /// The factorisation of the Newton steps.
+    pub linear: LinearChoice,
 }
 
 impl Default for Options {
@@ -53,6 +98,7 @@ impl Default for Options {
             min_step: 1.0 / 4096.0,
             max_step: 0.5,
             arclength_switch: 1.0 / 64.0,
+            linear: LinearChoice::Auto,
         }
     }
 }
@@ -79,7 +125,7 @@ enum Fail {
 /// and the buffers are reused by every iteration and every later solve.
 pub struct Newton<'s, 'k> {
     pub system: &'s mut System<'k>,
-    linear: LinearSolver,
+    linear: Linear,
     res: Vec<f64>,
     trial: Vec<f64>,
     vals: Vec<f64>,
@@ -97,8 +143,23 @@ pub struct Newton<'s, 'k> {
 impl<'s, 'k> Newton<'s, 'k> {
     pub fn new(system: &'s mut System<'k>, options: Options) -> Result<Self, SolveError> {
         let n = system.unknowns();
-        let linear = LinearSolver::new(n, &system.row_ptr, &system.col_idx)
-            .map_err(|_| SolveError::Analysis)?;
+        let faer = |system: &System<'k>| {
+            LinearSolver::new(n, &system.row_ptr, &system.col_idx)
+                .map(|l| Linear::Faer(Box::new(l)))
+                .map_err(|_| SolveError::Analysis)
+        };
+        let banded = |system: &System<'k>| {
+            BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx)
+                .map(|b| Linear::Banded(Box::new(b)))
+        };
+        let linear = match options.linear {
+            LinearChoice::Faer => faer(system)?,
+            LinearChoice::Banded => banded(system).map_err(|_| SolveError::Analysis)?,
+            LinearChoice::Auto => match banded(system) {
+                Ok(l) => l,
+                Err(_) => faer(system)?,
+            },
+        };
         let nnz = system.nnz();
         Ok(Newton {
             system,
@@ -461,33 +522,32 @@ impl<'s, 'k> Newton<'s, 'k> {
         let t0 = Instant::now();
         let mut report = SolveReport::new();
         let mut x = start.to_vec();
-        let finish = |mut report: SolveReport, linear: &LinearSolver, stop: StopReason| {
-            report.factorizations = linear.factorizations;
+        let finish = |mut report: SolveReport, linear: &Linear, stop: StopReason| {
+            report.factorizations = linear.factorizations();
             report.stop = stop;
             report.seconds = t0.elapsed().as_secs_f64();
             report
         };
-        let fail =
-            |f: Fail, lambda: f64, report: SolveReport, linear: &LinearSolver| -> SolveError {
-                match f {
-                    Fail::Singular => SolveError::Singular {
-                        lambda,
-                        report: Box::new(finish(report, linear, StopReason::Singular)),
-                    },
-                    Fail::NonFinite => SolveError::NonFinite {
-                        lambda,
-                        report: Box::new(finish(report, linear, StopReason::NonFinite)),
-                    },
-                    Fail::TurnedBack => SolveError::PathTurnedBack {
-                        lambda,
-                        report: Box::new(finish(report, linear, StopReason::TurnedBack)),
-                    },
-                    Fail::NotConverged => SolveError::NotConverged {
-                        lambda,
-                        report: Box::new(finish(report, linear, StopReason::MaxIterations)),
-                    },
-                }
-            };
+        let fail = |f: Fail, lambda: f64, report: SolveReport, linear: &Linear| -> SolveError {
+            match f {
+                Fail::Singular => SolveError::Singular {
+                    lambda,
+                    report: Box::new(finish(report, linear, StopReason::Singular)),
+                },
+                Fail::NonFinite => SolveError::NonFinite {
+                    lambda,
+                    report: Box::new(finish(report, linear, StopReason::NonFinite)),
+                },
+                Fail::TurnedBack => SolveError::PathTurnedBack {
+                    lambda,
+                    report: Box::new(finish(report, linear, StopReason::TurnedBack)),
+                },
+                Fail::NotConverged => SolveError::NotConverged {
+                    lambda,
+                    report: Box::new(finish(report, linear, StopReason::MaxIterations)),
+                },
+            }
+        };
         match self.options.strategy {
             Strategy::Direct => {
                 if let Err(f) = self.newton(&mut x, 1.0, &mut report) {
