@@ -179,7 +179,7 @@ length = 95.0
 section = { outer_diameter = 0.2, inner_diameter = 0.16, youngs_modulus = 2e11, poisson_ratio = 0.3, density = 7850 }
 [[segments]]
 length = 5.0
-section = { outer_diameter = 0.25, inner_diameter = 0.1, youngs_modulus = 2e11, shear_modulus = 8e10, density = 7850 }
+section = { outer_diameter = 0.2, inner_diameter = 0.16, youngs_modulus = 2e11, poisson_ratio = 0.3, density = 12000 }
 [fluids]
 [ends.p0]
 preset = "clamped"
@@ -201,11 +201,7 @@ kind = "weight"
     assert!((scene.rod.section(0).a - 2e11 * ia).abs() < 1e-6 * 2e11 * ia);
     assert!((scene.rod.section(0).c - 2e11 / 2.6 * 2.0 * ia).abs() < 1e-6 * 2e11 * ia);
     let last = scene.rod.elements() - 1;
-    assert!(
-        (scene.rod.section(last).c - 8e10 * scene.sections[last].pipe().unwrap().polar_moment())
-            .abs()
-            < 1.0
-    );
+    assert_eq!(scene.rod.section(last), scene.rod.section(0));
     // Buoyed weight per element, heavier at the bottom.
     let fluids = scene.fluids.unwrap();
     match &scene.effects[0] {
@@ -359,4 +355,29 @@ fn solve_writes_the_json_and_csv_contracts() {
         assert!(plots.join(f).exists(), "{f}");
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn segments_of_different_stiffness_are_refused_not_solved_wrong() {
+    let text = r#"
+[rod]
+elements = 10
+[[segments]]
+length = 5.0
+section = { bending_stiffness = 100.0, torsional_stiffness = 80.0 }
+[[segments]]
+length = 5.0
+section = { bending_stiffness = 100.0, torsional_stiffness = 240.0 }
+[ends.p0]
+preset = "clamped"
+[ends.pl]
+preset = "free"
+"#;
+    let e = Scene::from_toml_str(text).map(|_| ()).unwrap_err();
+    assert!(
+        e.to_string().starts_with(
+            "segments.1.section: a change of bending or torsional stiffness along the rod is not supported"
+        ),
+        "{e}"
+    );
 }

@@ -63,7 +63,7 @@ fn cases() -> Vec<(String, &'static str)> {
         ),
         (
             with("elements = 10", "elements = 10\nscheme = \"rk4\""),
-            "rod.scheme: unknown scheme \"rk4\": expected one of midpoint",
+            "rod.scheme: unknown scheme \"rk4\": expected one of midpoint, hermite4, hermite6",
         ),
         (
             with("torsional_stiffness = 80.0", "torsional_stiffness = 0"),

@@ -129,6 +129,20 @@ impl Scene {
                     })?;
                     pieces.push((l, section::read(&s)?));
                 }
+                // Refused rather than solved wrong: at a change of stiffness the
+                // element's nodal curvature makes the moment jump (docs/scene.md,
+                // known defect), so moments and stresses would be silently wrong.
+                let k0 = pieces[0].1.section();
+                for (i, (_, sec)) in pieces.iter().enumerate().skip(1) {
+                    let k = sec.section();
+                    let differs = |a: f64, b: f64| (a - b).abs() > 1e-12 * a.abs().max(b.abs());
+                    if differs(k.a, k0.a) || differs(k.b, k0.b) || differs(k.c, k0.c) {
+                        return Err(SceneError::new(
+                            format!("segments.{i}.section"),
+                            "a change of bending or torsional stiffness along the rod is not supported in this version: the discrete moment would jump at the joint (docs/scene.md, known defect); segments may differ in weight and diameter only",
+                        ));
+                    }
+                }
                 let total: f64 = pieces.iter().map(|p| p.0).sum();
                 if let Some(l) = rod_t.positive("length", "m")?
                     && (l - total).abs() > 1e-9 * total

@@ -221,7 +221,7 @@ mod tests {
 
     #[test]
     fn legendre_relation_holds() {
-        for k in [0.05, 0.3, 0.7071, 0.95, 0.9999] {
+        for k in [0.05, 0.3, 0.7, 0.95, 0.9999] {
             let m = Modulus::from_k(k);
             let mc = Modulus { k: m.kc, kc: m.k };
             let (kk, ee, kp, ep) = (
