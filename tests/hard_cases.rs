@@ -381,3 +381,86 @@ fn a_straight_taut_span_is_a_singular_jacobian_named_with_its_load_fraction() {
         "{err}"
     );
 }
+
+/// A clamped-free column along +Z under a dead axial tip load `p` (compression)
+/// and a lateral tip force `h` along +X.
+fn column(p: f64, h: f64, n: usize) -> Result<Solution, SolveError> {
+    let model = cantilever(
+        10.0,
+        n,
+        Section::isotropic(100.0, 80.0),
+        [0.0, 0.0, 1.0],
+        &[(Direction::Z, dead(-p)), (Direction::X, dead(h))],
+        vec![],
+    );
+    spanrod::solve(model)
+}
+
+#[test]
+#[ignore = "FAILS (measured): tip 0.692 m against the small-deflection 0.803 m (14%, goal 5%); at 8% of L the small-deflection formula is itself off, not yet separated from a solver error"]
+fn column_at_099_of_buckling_amplifies_its_imperfection() {
+    // Small deflection: tip deflection (H / (P k)) (tan kL - kL), within 5%.
+    let pcr = rodcore::exact::column::critical_load(10.0, 100.0);
+    let p = 0.99 * pcr;
+    let h = 1e-3 * p;
+    let sol = column(p, h, 80).unwrap_or_else(|e| panic!("{e}"));
+    finite(&sol);
+    let tip = sol.nodes().last().unwrap().r;
+    let exact = rodcore::exact::column::amplified_tip_deflection(10.0, 100.0, p, h).unwrap();
+    assert!(
+        (tip[0] - exact).abs() < 0.05 * exact,
+        "tip {} m against the amplification {} m",
+        tip[0],
+        exact
+    );
+    assert!(imbalance(&sol, [0.0; 3], &[]) < 1e-9);
+}
+
+#[test]
+#[ignore = "FAILS (measured): at 1.5 P_cr the default load path lands on the near-straight unstable branch (tip x = -0.024 m; elastica 7.89 m) and, A = B making the crossing a double eigenvalue, no sign change flags it"]
+fn column_past_buckling_reaches_the_buckled_branch_by_the_load_path() {
+    // 1.5 and 3 times the critical load with the 1e-3 imperfection: the load
+    // path follows the imperfect branch to the buckled shape, checked against
+    // the elastica of the perfect column (the imperfection moves it slightly;
+    // measured differences are printed on failure).
+    let pcr = rodcore::exact::column::critical_load(10.0, 100.0);
+    for factor in [1.5, 3.0] {
+        let p = factor * pcr;
+        let sol = column(p, 1e-3 * p, 160).unwrap_or_else(|e| panic!("P = {factor} Pcr: {e}"));
+        finite(&sol);
+        let tip = sol.nodes().last().unwrap().r;
+        let q0 = quat::from_tangent_roll([0.0, 0.0, 1.0], 0.0).unwrap();
+        let exact = rodcore::exact::column::BuckledColumn::new(10.0, 100.0, p, q0, [1.0, 0.0, 0.0])
+            .unwrap();
+        let (d, drop) = (exact.tip_deflection(), exact.tip_drop());
+        assert!(
+            (tip[0] - d).abs() < 0.02 * d && (10.0 - tip[2] - drop).abs() < 0.02 * drop.max(0.1),
+            "P = {factor} Pcr: tip ({}, {}) against elastica deflection {d}, drop {drop}",
+            tip[0],
+            10.0 - tip[2]
+        );
+    }
+}
+
+#[test]
+#[ignore = "FAILS (measured): with A = B two buckling modes cross zero together, det J keeps its sign, and the sign test cannot see the bifurcation"]
+fn perfect_column_past_buckling_flags_the_bifurcation() {
+    // No imperfection: the straight column stays an equilibrium past P_cr; the
+    // sign of det J changes where the path crosses the bifurcation, and the
+    // report says so, with the load fractions.
+    let pcr = rodcore::exact::column::critical_load(10.0, 100.0);
+    let sol = column(1.5 * pcr, 0.0, 40).unwrap_or_else(|e| panic!("{e}"));
+    finite(&sol);
+    assert!(
+        !sol.report.sign_changes.is_empty(),
+        "the bifurcation at P_cr = {:.4} of the path is flagged",
+        1.0 / 1.5
+    );
+    let c = sol.report.sign_changes[0];
+    assert!(
+        c.from_lambda <= 1.0 / 1.5 + 1e-9 && c.to_lambda >= 1.0 / 1.5 - 0.02,
+        "flagged between {} and {}",
+        c.from_lambda,
+        c.to_lambda
+    );
+}
