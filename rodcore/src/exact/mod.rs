@@ -7,7 +7,7 @@
 //!
 //! - [`circle`], [`helix`]: the paper's two cases (`MODEL.md` section 8).
 //! - [`elastica`]: the cantilever under a dead tip force perpendicular to the
-//!   clamp, from elliptic integrals; [`column`]: the clamped-free column, linear
+//!   clamp, from elliptic integrals; [`column`](mod@column): the clamped-free column, linear
 //!   amplification and buckled elastica.
 //! - [`catenary`]: the perfectly flexible heavy cable between two points;
 //!   [`taut_cable`]: the linear beam-cable with bending, clamped at one end.
