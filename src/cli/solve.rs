@@ -124,6 +124,12 @@ pub fn run(args: &Args) -> ExitCode {
         r.residual,
         seconds
     );
+    if let Some(t) = solution.model.layout.tau_index() {
+        println!(
+            "gauge      both ends pinned: the roll about the tangent is a gauge, closed by a torque along d3(0) (tau = {:.3e} N m, must vanish) and a roll condition at P0",
+            solution.x[t]
+        );
+    }
     if !r.sign_changes.is_empty() {
         println!(
             "warning    det J changed sign {} time(s) along the load path: a fold or bifurcation was crossed",
