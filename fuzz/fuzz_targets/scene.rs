@@ -1,6 +1,8 @@
 //! Scene parsing and validation on arbitrary input: either a model or an error
 //! with a message, never a panic or an abort. Run with
-//! `RUSTC_BOOTSTRAP=1 cargo fuzz run scene` from the repository root.
+//! `RUST_MIN_STACK=1073741824 RUSTC_BOOTSTRAP=1 cargo fuzz run -O scene fuzz/corpus/scene`
+//! from the repository root (rustc needs the large stack for the generated kernels
+//! under ASAN instrumentation).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
