@@ -49,8 +49,9 @@ fn all_729_combinations() {
     );
     // The goal is 729 of 729 for both. Measured on this commit: every perturbed
     // start converges, 727 return (the other two converge to an equilibrium
-    // 0.14 m away); 715 strategy starts converge (520 before pseudo-arclength
-    // continuation, the boundary-condition homotopy and the Hermite start). These
+    // 0.14 m away); 718 strategy starts converge (520 before pseudo-arclength
+    // continuation, the boundary-condition homotopy and the Hermite start; 715
+    // before steps were shortened across critical points). These
     // assertions guard that measured state against regressions; they are not the
     // goal.
     assert!(
@@ -64,7 +65,7 @@ fn all_729_combinations() {
         not_returned.join("\n")
     );
     assert!(
-        not_converged.len() <= 729 - 715,
+        not_converged.len() <= 729 - 718,
         "{} strategy starts did not converge",
         not_converged.len()
     );

@@ -130,10 +130,21 @@ pub fn run(args: &Args) -> ExitCode {
             solution.x[t]
         );
     }
-    if !r.sign_changes.is_empty() {
+    for c in &r.sign_changes {
+        let how = match c.crossing {
+            rodcore::newton::Crossing::Determinant => "det J changed sign",
+            rodcore::newton::Crossing::PairedEigenvalues => {
+                "a pair of eigenvalues of J passed through zero"
+            }
+        };
         println!(
-            "warning    det J changed sign {} time(s) along the load path: a fold or bifurcation was crossed",
-            r.sign_changes.len()
+            "warning    {how} between load fractions {:.4} and {:.4}: a fold or bifurcation was crossed, the equilibrium may be unstable",
+            c.from_lambda, c.to_lambda
+        );
+    }
+    if r.crossings_relaxed {
+        println!(
+            "warning    the load path that stops at critical points did not reach full load; this one steps across them and may have left the branch a slowly loaded rod follows"
         );
     }
     if let Some(sea) = scene.sea {

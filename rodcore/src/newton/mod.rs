@@ -11,11 +11,13 @@
 pub mod banded;
 pub mod linear;
 pub mod report;
+pub mod spectrum;
 
 use crate::assembly::System;
 use banded::BandedSolver;
 use linear::{LinearError, LinearSolver};
-pub use report::{Iteration, SignChange, SolveError, SolveReport, StopReason};
+pub use report::{Crossing, Iteration, SignChange, SolveError, SolveReport, StopReason};
+use spectrum::Spectrum;
 use std::time::Instant;
 
 /// How to reach full load.
@@ -84,6 +86,12 @@ pub struct Options {
     /// A natural load step shorter than this switches to pseudo-arclength
     /// continuation (a fold of the load path).
     pub arclength_switch: f64,
+    /// A natural step across which a critical point was seen (a sign change of
+    /// `det J`, or of a pair of eigenvalues nearest zero) is retried shorter
+    /// until it is no longer than this: a long step can jump over a critical
+    /// point onto another branch. A crossing that persists on a step this short
+    /// lies on the path, and is reported.
+    pub crossing_step: f64,
     /// The factorisation of the Newton steps.
     pub linear: LinearChoice,
 }
@@ -98,6 +106,7 @@ impl Default for Options {
             min_step: 1.0 / 4096.0,
             max_step: 0.5,
             arclength_switch: 1.0 / 64.0,
+            crossing_step: 1.0 / 64.0,
             linear: LinearChoice::Auto,
         }
     }
@@ -112,6 +121,19 @@ fn inf_norm(v: &[f64]) -> f64 {
 
 fn two_norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The crossing seen between two converged points: a sign change of `det J`,
+/// or else eigenvalues nearest zero that passed through it in a pair
+/// (`spectrum`).
+fn crossing(sign: f64, sign_now: f64, eigen_crossed: bool) -> Option<Crossing> {
+    if sign_now != sign {
+        Some(Crossing::Determinant)
+    } else if eigen_crossed {
+        Some(Crossing::PairedEigenvalues)
+    } else {
+        None
+    }
 }
 
 enum Fail {
@@ -137,6 +159,9 @@ pub struct Newton<'s, 'k> {
     guess: Vec<f64>,
     tangent: Vec<f64>,
     d_lambda: Vec<f64>,
+    /// The eigenvalues nearest zero, followed along the path when a section has
+    /// `A = B` (where the bending modes cross zero in pairs).
+    spectrum: Option<Spectrum>,
     pub options: Options,
 }
 
@@ -161,6 +186,11 @@ impl<'s, 'k> Newton<'s, 'k> {
             },
         };
         let nnz = system.nnz();
+        let rod = &system.model.rod;
+        let degenerate = (0..rod.elements()).any(|e| {
+            let s = rod.section(e);
+            (s.a - s.b).abs() <= 1e-12 * s.a.abs().max(s.b.abs())
+        });
         Ok(Newton {
             system,
             linear,
@@ -173,6 +203,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             guess: vec![0.0; n],
             tangent: vec![0.0; n],
             d_lambda: vec![0.0; n],
+            spectrum: degenerate.then(|| Spectrum::new(n)),
             options,
         })
     }
@@ -251,6 +282,28 @@ impl<'s, 'k> Newton<'s, 'k> {
             x.copy_from_slice(&self.x_try);
         }
         Err(Fail::NotConverged)
+    }
+
+    /// Whether eigenvalues of `J` passed through zero between the last accepted
+    /// point and the one whose factors `linear` holds (`spectrum`); `false`
+    /// when they are not followed (no section with `A = B`) or the iteration
+    /// failed.
+    fn eigen_crossed(&mut self) -> bool {
+        let linear = &mut self.linear;
+        let Some(spectrum) = self.spectrum.as_mut() else {
+            return false;
+        };
+        spectrum
+            .near_zero(|v| linear.solve(v))
+            .map(|z| z.crossed())
+            .unwrap_or(false)
+    }
+
+    /// The point just computed is accepted on the path.
+    fn commit_spectrum(&mut self) {
+        if let Some(s) = self.spectrum.as_mut() {
+            s.commit();
+        }
     }
 
     /// Weighted inner product of two scaled path vectors `(z, lambda)`: the
@@ -357,6 +410,8 @@ impl<'s, 'k> Newton<'s, 'k> {
         let n = x.len();
         self.system.anchor_start(x);
         let mut sign = self.newton(x, 0.0, report).map_err(|f| (f, 0.0))?;
+        self.eigen_crossed();
+        self.commit_spectrum();
         report.path.push(0.0);
         let (mut lambda, mut lambda_prev, mut have_prev) = (0.0f64, 0.0f64, false);
         let mut dl = self.options.initial_step;
@@ -386,13 +441,24 @@ impl<'s, 'k> Newton<'s, 'k> {
                     self.guess = guess;
                     match result {
                         Ok(s) => {
-                            if s != sign {
+                            let crossed = self.eigen_crossed();
+                            let crossing = crossing(sign, s, crossed);
+                            if crossing.is_some() && target - lambda > self.options.crossing_step {
+                                // Retry shorter: see `Options::crossing_step`.
+                                report.rejected_steps += 1;
+                                report.crossing_rejections += 1;
+                                dl = 0.5 * (target - lambda);
+                                continue;
+                            }
+                            if let Some(crossing) = crossing {
                                 report.sign_changes.push(SignChange {
                                     from_lambda: lambda,
                                     to_lambda: target,
+                                    crossing,
                                 });
-                                sign = s;
                             }
+                            sign = s;
+                            self.commit_spectrum();
                             self.x_prev.copy_from_slice(x);
                             x.copy_from_slice(&self.guess);
                             lambda_prev = lambda;
@@ -455,10 +521,17 @@ impl<'s, 'k> Newton<'s, 'k> {
                             let result = self.newton(&mut landing, 1.0, report);
                             match result {
                                 Ok(s1) => {
-                                    if s1 != sign || s != sign {
+                                    let crossed = self.eigen_crossed();
+                                    let seen = if s != sign {
+                                        Some(Crossing::Determinant)
+                                    } else {
+                                        crossing(sign, s1, crossed)
+                                    };
+                                    if let Some(crossing) = seen {
                                         report.sign_changes.push(SignChange {
                                             from_lambda: lambda,
                                             to_lambda: 1.0,
+                                            crossing,
                                         });
                                     }
                                     x.copy_from_slice(&landing);
@@ -478,13 +551,29 @@ impl<'s, 'k> Newton<'s, 'k> {
                             }
                         }
                         Ok(s) => {
-                            if s != sign {
+                            let crossed = self.eigen_crossed();
+                            let seen = crossing(sign, s, crossed);
+                            if seen.is_some()
+                                && (l_new - lambda).abs() > self.options.crossing_step
+                                && 0.5 * step >= self.options.min_step
+                            {
+                                // As for natural steps (`Options::crossing_step`):
+                                // a long arclength step can also cut across to
+                                // another branch near a critical point.
+                                report.rejected_steps += 1;
+                                report.crossing_rejections += 1;
+                                ds = Some(0.5 * step);
+                                continue;
+                            }
+                            if let Some(crossing) = seen {
                                 report.sign_changes.push(SignChange {
                                     from_lambda: lambda,
                                     to_lambda: l_new,
+                                    crossing,
                                 });
-                                sign = s;
                             }
+                            sign = s;
+                            self.commit_spectrum();
                             if l_new < 0.0 {
                                 // The path came back below zero load: it does not
                                 // reach full load from this start.
@@ -556,7 +645,29 @@ impl<'s, 'k> Newton<'s, 'k> {
                 report.path.push(1.0);
             }
             Strategy::LoadPath => {
-                if let Err(f) = self.load_path(&mut x, &mut report) {
+                let mut result = self.load_path(&mut x, &mut report);
+                if result.is_err() && report.crossing_rejections > 0 {
+                    // The path that stops at every critical point (folds into
+                    // arclength continuation, shortens steps across crossings)
+                    // did not reach full load. Follow it again with long steps
+                    // allowed across crossings: an equilibrium reached that way
+                    // may lie on another branch, and the report says so
+                    // (`crossings_relaxed`, and the crossings it records).
+                    let saved = self.options.crossing_step;
+                    self.options.crossing_step = f64::INFINITY;
+                    let mut retry = SolveReport::new();
+                    retry.crossings_relaxed = true;
+                    x.copy_from_slice(start);
+                    let second = self.load_path(&mut x, &mut retry);
+                    self.options.crossing_step = saved;
+                    if second.is_ok() {
+                        retry.rejected_steps += report.rejected_steps;
+                        retry.crossing_rejections = report.crossing_rejections;
+                        report = retry;
+                        result = second;
+                    }
+                }
+                if let Err(f) = result {
                     let (f, lambda) = f;
                     return Err(fail(f, lambda, report, &self.linear));
                 }

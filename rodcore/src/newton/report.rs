@@ -13,12 +13,26 @@ pub struct Iteration {
     pub damping: f64,
 }
 
-/// A change of the sign of `det J` between two converged points of the path: a
-/// fold or a bifurcation was crossed, and the equilibrium beyond may be unstable.
+/// A critical point crossed between two converged points of the path: a fold or
+/// a bifurcation, and the equilibrium beyond may be unstable.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SignChange {
     pub from_lambda: f64,
     pub to_lambda: f64,
+    /// How the crossing was seen.
+    pub crossing: Crossing,
+}
+
+/// The test that saw a crossing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Crossing {
+    /// The sign of `det J` (from the LU pivots) changed: an odd number of real
+    /// eigenvalues crossed zero.
+    Determinant,
+    /// `det J` kept its sign but an even number of the eigenvalues of `J`
+    /// nearest zero changed sign: a double crossing, as when the two bending
+    /// modes of a section with `A = B` buckle at the same load.
+    PairedEigenvalues,
 }
 
 /// Why the solver stopped.
@@ -45,6 +59,14 @@ pub struct SolveReport {
     /// Converged load factors along the path, in order.
     pub path: Vec<f64>,
     pub rejected_steps: usize,
+    /// Steps rejected because a critical point lay inside them
+    /// (`Options::crossing_step`).
+    pub crossing_rejections: usize,
+    /// The load path that shortens steps across critical points failed, and
+    /// this solve is the second attempt, which steps across them: the
+    /// equilibrium may lie on another branch than the one a slowly loaded rod
+    /// follows. The crossings are in `sign_changes`.
+    pub crossings_relaxed: bool,
     /// Continuation steps attempted (natural and arclength).
     pub continuation_steps: usize,
     /// Load factor at which the path switched to pseudo-arclength, if it did.
@@ -64,6 +86,8 @@ impl SolveReport {
             iterations: Vec::new(),
             path: Vec::new(),
             rejected_steps: 0,
+            crossing_rejections: 0,
+            crossings_relaxed: false,
             continuation_steps: 0,
             arclength_from: None,
             factorizations: 0,

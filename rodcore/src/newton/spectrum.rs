@@ -1,0 +1,250 @@
+//! The eigenvalues of the scaled Jacobian nearest zero, by subspace iteration
+//! on `J⁻¹` with the factors Newton already holds at a converged point.
+//!
+//! The sign of `det J` sees an odd number of real eigenvalues crossing zero.
+//! When a section has `A = B`, the two bending modes are degenerate: a column
+//! buckles through a double crossing and `det J` keeps its sign. Measured on the
+//! clamped-free column, the two eigenvalues nearest zero are then a complex pair
+//! `a ± ib` with `|a| << |b|`, and at the bifurcation `b` passes through zero: the
+//! set of eigenvalues looks the same on both sides, so no count of signs can see
+//! it. What does change is the compression `H = Vᵀ J⁻¹ V` of `J⁻¹` onto the
+//! followed basis, carried continuously along the path: its dominant part, the
+//! inverse of the near-zero block, changes sign. The test is therefore the
+//! sign of the Frobenius product of `H` at two neighbouring points, in a common
+//! basis (the new `H` rotated into the old basis). A smooth approach to a
+//! critical point that does not reach it (an imperfect column's knee) keeps it
+//! positive.
+
+use nalgebra::SMatrix;
+
+/// How many eigenvalues nearest zero are followed.
+pub const MODES: usize = 6;
+/// Subspace sweeps per point; the basis is carried from the previous point, so
+/// a few sweeps suffice for the eigenvalues that matter (those nearest zero,
+/// which converge fastest).
+const SWEEPS: usize = 3;
+
+/// The eigenvalues of `J` nearest zero at one point of the path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NearZero {
+    /// Real and imaginary parts, ordered by magnitude.
+    pub values: [(f64, f64); MODES],
+    pub count: usize,
+    /// Cosine between this point's compression of `J⁻¹` and the last accepted
+    /// point's, in the old basis; negative when eigenvalues passed through zero
+    /// in between. `None` at the first point.
+    pub alignment: Option<f64>,
+}
+
+impl NearZero {
+    /// Whether eigenvalues passed through zero since the last accepted point.
+    pub fn crossed(&self) -> bool {
+        self.alignment.is_some_and(|c| c < 0.0)
+    }
+}
+
+/// The carried orthonormal basis and its scratch space; allocated once.
+pub struct Spectrum {
+    n: usize,
+    k: usize,
+    basis: Vec<f64>,
+    image: Vec<f64>,
+    seeded: bool,
+    /// The last accepted point's basis and compression, to compare against.
+    committed: Option<(Vec<f64>, SMatrix<f64, MODES, MODES>)>,
+    trial: SMatrix<f64, MODES, MODES>,
+}
+
+impl Spectrum {
+    pub fn new(n: usize) -> Spectrum {
+        let k = MODES.min(n);
+        Spectrum {
+            n,
+            k,
+            basis: vec![0.0; k * n],
+            image: vec![0.0; k * n],
+            seeded: false,
+            committed: None,
+            trial: SMatrix::zeros(),
+        }
+    }
+
+    /// A deterministic, well-spread start (the same run gives the same bytes).
+    fn seed(&mut self, column: usize, salt: u64) {
+        let mut state =
+            0x9E37_79B9_7F4A_7C15u64 ^ ((column as u64 + 1) * 0xD1B5_4A32_D192_ED03 + salt);
+        for v in &mut self.basis[column * self.n..(column + 1) * self.n] {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            *v = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        }
+    }
+
+    /// Modified Gram-Schmidt, twice; a column that collapses is re-seeded.
+    fn orthonormalise(&mut self) {
+        let n = self.n;
+        for j in 0..self.k {
+            for attempt in 0..3u64 {
+                for _pass in 0..2 {
+                    for i in 0..j {
+                        let (done, rest) = self.basis.split_at_mut(j * n);
+                        let vi = &done[i * n..(i + 1) * n];
+                        let vj = &mut rest[..n];
+                        let d: f64 = vi.iter().zip(vj.iter()).map(|(a, b)| a * b).sum();
+                        vj.iter_mut().zip(vi).for_each(|(b, a)| *b -= d * a);
+                    }
+                }
+                let vj = &mut self.basis[j * n..(j + 1) * n];
+                let norm = vj.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if norm.is_finite() && norm > 1e-200 {
+                    vj.iter_mut().for_each(|v| *v /= norm);
+                    break;
+                }
+                self.seed(j, attempt + 1);
+            }
+        }
+    }
+
+    /// The eigenvalues nearest zero of the matrix whose inverse `solve` applies
+    /// in place. `None` when the iteration produced a non-finite value.
+    pub fn near_zero(&mut self, mut solve: impl FnMut(&mut [f64])) -> Option<NearZero> {
+        let (n, k) = (self.n, self.k);
+        if !self.seeded {
+            for j in 0..k {
+                self.seed(j, 0);
+            }
+            self.seeded = true;
+        }
+        // Start from the accepted point's basis, so that a rejected trial point
+        // does not move the frame the next comparison is made in.
+        if let Some((basis, _)) = &self.committed {
+            self.basis.copy_from_slice(basis);
+        }
+        self.orthonormalise();
+        for _ in 0..SWEEPS {
+            for j in 0..k {
+                solve(&mut self.basis[j * n..(j + 1) * n]);
+            }
+            self.orthonormalise();
+        }
+        // Rayleigh-Ritz on J⁻¹: H = Vᵀ J⁻¹ V; the eigenvalues of J nearest zero
+        // are the reciprocals of H's largest.
+        self.image.copy_from_slice(&self.basis);
+        for j in 0..k {
+            solve(&mut self.image[j * n..(j + 1) * n]);
+        }
+        let mut h = SMatrix::<f64, MODES, MODES>::identity();
+        for i in 0..k {
+            for j in 0..k {
+                let vi = &self.basis[i * n..(i + 1) * n];
+                let wj = &self.image[j * n..(j + 1) * n];
+                h[(i, j)] = vi.iter().zip(wj).map(|(a, b)| a * b).sum();
+            }
+        }
+        if h.iter().any(|v| !v.is_finite()) {
+            self.seeded = false;
+            return None;
+        }
+        self.trial = h;
+        let alignment = self.committed.as_ref().map(|(old, h_old)| {
+            // T = V_oldᵀ V_new; the new compression in the old basis is T H Tᵀ.
+            let mut t = SMatrix::<f64, MODES, MODES>::zeros();
+            for i in 0..k {
+                for j in 0..k {
+                    let vi = &old[i * n..(i + 1) * n];
+                    let vj = &self.basis[j * n..(j + 1) * n];
+                    t[(i, j)] = vi.iter().zip(vj).map(|(a, b)| a * b).sum();
+                }
+            }
+            let rotated = t * h * t.transpose();
+            let dot = h_old.component_mul(&rotated).sum();
+            dot / (h_old.norm() * rotated.norm()).max(1e-300)
+        });
+        let nu = h.complex_eigenvalues();
+        let mut values = [(f64::INFINITY, 0.0); MODES];
+        let mut m = 0;
+        for z in nu.iter().take(k) {
+            // Padding rows of H (k < MODES) are the identity: skip none, since
+            // k = MODES whenever n >= 6, which every assembled model has.
+            let d = z.re * z.re + z.im * z.im;
+            if d > 0.0 && d.is_finite() {
+                values[m] = (z.re / d, -z.im / d);
+                m += 1;
+            }
+        }
+        values[..m].sort_by(|a, b| {
+            let (ma, mb) = (a.0.hypot(a.1), b.0.hypot(b.1));
+            ma.total_cmp(&mb)
+        });
+        Some(NearZero {
+            values,
+            count: m,
+            alignment,
+        })
+    }
+
+    /// Makes the last computed point the one later points are compared with
+    /// (call when the continuation accepts it).
+    pub fn commit(&mut self) {
+        match &mut self.committed {
+            Some((basis, h)) => {
+                basis.copy_from_slice(&self.basis);
+                *h = self.trial;
+            }
+            None => self.committed = Some((self.basis.clone(), self.trial)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `J` = a 2x2 block `[[a, -b], [b, a]]` (eigenvalues `a ± ib`, the shape
+    /// measured for a column with `A = B`) beside a diagonal of values far from
+    /// zero; `solve` applies `J⁻¹`.
+    fn point(spectrum: &mut Spectrum, a: f64, b: f64) -> NearZero {
+        let far = [2.0, -3.0, 5.0, 7.0, -11.0, 13.0, 17.0, -19.0];
+        spectrum
+            .near_zero(|v| {
+                let det = a * a + b * b;
+                let (x, y) = (v[0], v[1]);
+                v[0] = (a * x + b * y) / det;
+                v[1] = (-b * x + a * y) / det;
+                for (vi, d) in v[2..].iter_mut().zip(far) {
+                    *vi /= d;
+                }
+            })
+            .unwrap()
+    }
+
+    #[test]
+    fn a_pair_passing_through_zero_flips_the_compression() {
+        let mut s = Spectrum::new(10);
+        point(&mut s, -1e-3, 0.05);
+        s.commit();
+        // Approaching zero without reaching it: no crossing.
+        let near = point(&mut s, -1e-3, 0.01);
+        assert!(!near.crossed(), "{near:?}");
+        // The nearest eigenvalues are the pair, whatever the sign of b.
+        let (re, im) = near.values[0];
+        assert!((re + 1e-3).abs() < 1e-9 && (im.abs() - 0.01).abs() < 1e-9);
+        s.commit();
+        // b through zero: the same eigenvalue set, but a crossing.
+        let past = point(&mut s, -1e-3, -0.02);
+        assert!(past.crossed(), "{past:?}");
+        // ...and the sign of the real part, which a count would read, did not change.
+        assert!(past.values[0].0 < 0.0 && near.values[0].0 < 0.0);
+    }
+
+    #[test]
+    fn a_real_eigenvalue_through_zero_is_seen_too() {
+        let mut s = Spectrum::new(10);
+        point(&mut s, 0.02, 0.0);
+        s.commit();
+        assert!(!point(&mut s, 0.01, 0.0).crossed());
+        s.commit();
+        assert!(point(&mut s, -0.01, 0.0).crossed());
+    }
+}
