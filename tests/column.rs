@@ -239,3 +239,53 @@ fn perfect_column_past_buckling_flags_the_bifurcation() {
     );
     assert_eq!(c.crossing, Crossing::PairedEigenvalues, "{c:?}");
 }
+
+#[test]
+fn spanrod_solve_reports_the_crossing_in_its_json() {
+    // The same perfect column as a scene: 1.5 P_cr = 3.7011 N.
+    let dir = std::env::temp_dir().join(format!("spanrod-column-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("column.toml");
+    let p = 1.5 * critical_load(L, EI);
+    std::fs::write(
+        &scene,
+        format!(
+            "[rod]\nlength = {L}\nelements = 40\n[section]\nbending_stiffness = {EI}\n\
+             torsional_stiffness = 80.0\n[ends.p0]\npreset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\n\
+             tangent = [0.0, 0.0, 1.0]\nroll = 0.0\n[ends.pl]\npreset = \"free\"\n\
+             position = [0.0, 0.0, {L}]\ntangent = [0.0, 0.0, 1.0]\nroll = 0.0\nz = {{ force = {} }}\n",
+            -p
+        ),
+    )
+    .unwrap();
+    let json = dir.join("column.json");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .arg("solve")
+        .arg(&scene)
+        .arg("--json")
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("a pair of eigenvalues of J passed through zero"),
+        "{stdout}"
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let points = doc["critical_points"].as_array().unwrap();
+    assert_eq!(points.len(), 1, "{doc:#}");
+    assert_eq!(points[0]["test"], "paired_eigenvalues");
+    let (from, to) = (
+        points[0]["from_lambda"].as_f64().unwrap(),
+        points[0]["to_lambda"].as_f64().unwrap(),
+    );
+    assert!(from <= 1.0 / 1.5 + 1e-3 && to >= 1.0 / 1.5, "{from} {to}");
+    assert_eq!(doc["crossings_relaxed"], false);
+    std::fs::remove_dir_all(&dir).ok();
+}

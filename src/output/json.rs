@@ -35,6 +35,22 @@ pub fn render(r: &Results) -> String {
         })
         .collect();
     let e = r.ends;
+    // Critical points the load path crossed: the equilibrium may be unstable.
+    let crossings: Vec<Value> = r
+        .report
+        .sign_changes
+        .iter()
+        .map(|c| {
+            json!({
+                "from_lambda": c.from_lambda,
+                "to_lambda": c.to_lambda,
+                "test": match c.crossing {
+                    rodcore::newton::Crossing::Determinant => "determinant",
+                    rodcore::newton::Crossing::PairedEigenvalues => "paired_eigenvalues",
+                },
+            })
+        })
+        .collect();
     let doc = json!({
         "units": "SI: m, N, N m, rad, Pa, s",
         "converged": true,
@@ -42,6 +58,8 @@ pub fn render(r: &Results) -> String {
         "residual": r.report.residual,
         "seconds": r.seconds,
         "load_steps": r.report.path.len(),
+        "critical_points": crossings,
+        "crossings_relaxed": r.report.crossings_relaxed,
         "reactions": {
             "p0": { "force": e.force[0], "moment": e.moment[0] },
             "pl": { "force": e.force[1], "moment": e.moment[1] },
