@@ -37,6 +37,8 @@ fn hydro(current: f64, wave: f64) -> Hydro {
         diameter: 0.17,
         current_surface: current,
         current_mudline: 0.1 * current,
+        current_table: None,
+        superposition: Default::default(),
         current_direction: [1.0, 0.0, 0.0],
         depth: 1000.0,
         still_water_z: 0.0,

@@ -206,6 +206,16 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
             ]
         }
         ElementTerm::Extensible => vec![h, rng.range(1e3, 1e6)],
+        ElementTerm::Joint => {
+            // Two unrelated sections, and w0 zero in the zero-curvature states.
+            let mut p: Vec<f64> = (0..6).map(|_| rng.range(10.0, 1e3)).collect();
+            if special == Special::ZeroCurvature {
+                p.extend([0.0; 3]);
+            } else {
+                p.extend(rng.vec3(0.5));
+            }
+            p
+        }
         ElementTerm::PointForce | ElementTerm::PointMoment => rng.vec3(100.0).to_vec(),
         ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro => {
             let still = special == Special::StillWater;

@@ -265,11 +265,12 @@ impl<'k> System<'k> {
                 } else {
                     lambda
                 };
-                self.model.element_params(b, i, le, &mut self.params);
                 let o = layout.node_offset(e);
                 let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                     continue;
                 };
+                self.model
+                    .element_params_at(b, i, le, xl, &mut self.params);
                 let r0 = layout.element_row(e);
                 let Ok(rl) =
                     <&mut [f64; NODE_UNKNOWNS]>::try_from(&mut res[r0..r0 + NODE_UNKNOWNS])

@@ -4,9 +4,154 @@
 
 use crate::ends::LoadFrame;
 
+/// How the current and the waves make one load (`MODEL.md` section 6).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Superposition {
+    /// One Morison drag term on the summed velocity, `|u_n| u_n` with
+    /// `u = u_current + u_wave`: drag is quadratic, so this is the load.
+    #[default]
+    SummedVelocity,
+    /// The paper's Eq. 37: the current force and the wave load computed
+    /// separately and added, `|u_c,n| u_c,n + |u_w,n| u_w,n` (plus the wave
+    /// inertia). For collinear velocities of one sign it drops the cross term
+    /// `2 u_c u_w` of `(u_c + u_w)²`; offered only to reproduce the paper.
+    SeparateLoads,
+}
+
+/// A tabulated current profile: speed (m/s) at depths below the still water
+/// line (m), linearly interpolated, constant beyond the first and last depth.
+///
+/// The Morison kernels take a linear profile `speed = vm + (vd - vm) d / depth`;
+/// a table is fed to them as the linear piece of the interval that holds the
+/// element's midpoint depth in the current state ([`CurrentTable::linearise`]),
+/// so the Jacobian is exact inside an interval and one-sided at its kinks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurrentTable {
+    depths: Vec<f64>,
+    speeds: Vec<f64>,
+}
+
+/// Why a current table was refused.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CurrentTableError {
+    /// Fewer than two points, or depths and speeds of different lengths.
+    Points { depths: usize, speeds: usize },
+    /// A depth or speed that is not finite.
+    NonFinite { index: usize, depth: f64, speed: f64 },
+    /// Depths not strictly increasing at `index`.
+    NotIncreasing { index: usize, previous: f64, depth: f64 },
+}
+
+impl std::fmt::Display for CurrentTableError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CurrentTableError::Points { depths, speeds } => write!(
+                f,
+                "{depths} depths and {speeds} speeds: a table needs at least 2 points, as many depths as speeds"
+            ),
+            CurrentTableError::NonFinite {
+                index,
+                depth,
+                speed,
+            } => write!(
+                f,
+                "point {index} (depth {depth} m, speed {speed} m/s) is not finite"
+            ),
+            CurrentTableError::NotIncreasing {
+                index,
+                previous,
+                depth,
+            } => write!(
+                f,
+                "depth {depth} m at point {index} does not exceed {previous} m before it: depths must increase strictly"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for CurrentTableError {}
+
+impl CurrentTable {
+    /// A table from depths below the still water line (m, strictly increasing)
+    /// and speeds (m/s).
+    pub fn new(depths: Vec<f64>, speeds: Vec<f64>) -> Result<CurrentTable, CurrentTableError> {
+        if depths.len() < 2 || depths.len() != speeds.len() {
+            return Err(CurrentTableError::Points {
+                depths: depths.len(),
+                speeds: speeds.len(),
+            });
+        }
+        for (index, (&depth, &speed)) in depths.iter().zip(&speeds).enumerate() {
+            if !(depth.is_finite() && speed.is_finite()) {
+                return Err(CurrentTableError::NonFinite {
+                    index,
+                    depth,
+                    speed,
+                });
+            }
+            if index > 0 && depth <= depths[index - 1] {
+                return Err(CurrentTableError::NotIncreasing {
+                    index,
+                    previous: depths[index - 1],
+                    depth,
+                });
+            }
+        }
+        Ok(CurrentTable { depths, speeds })
+    }
+
+    pub fn depths(&self) -> &[f64] {
+        &self.depths
+    }
+
+    pub fn speeds(&self) -> &[f64] {
+        &self.speeds
+    }
+
+    /// `(c0, c1)` of the linear piece `speed = c0 + c1 d` that holds depth `d`
+    /// (constant beyond the ends; at a tabulated depth, the piece below it).
+    pub fn piece(&self, d: f64) -> (f64, f64) {
+        let last = self.depths.len() - 1;
+        if d <= self.depths[0] {
+            return (self.speeds[0], 0.0);
+        }
+        if d >= self.depths[last] {
+            return (self.speeds[last], 0.0);
+        }
+        let j = self.depths.partition_point(|&x| x <= d).clamp(1, last);
+        let (d0, d1) = (self.depths[j - 1], self.depths[j]);
+        let (v0, v1) = (self.speeds[j - 1], self.speeds[j]);
+        let c1 = (v1 - v0) / (d1 - d0);
+        (v0 - c1 * d0, c1)
+    }
+
+    /// The interpolated speed at depth `d` (m/s).
+    pub fn speed(&self, d: f64) -> f64 {
+        let (c0, c1) = self.piece(d);
+        c0 + c1 * d
+    }
+
+    /// The largest |speed| in the table (for scaling).
+    pub fn max_speed(&self) -> f64 {
+        self.speeds.iter().fold(0.0, |m, v| m.max(v.abs()))
+    }
+
+    /// Rewrites the linear-profile parameters `vm`, `vd` of a Morison kernel's
+    /// parameters `p` (the order of [`Hydro::params`]) to the piece of the table
+    /// at the midpoint depth of the element state `x` (node a, node b).
+    pub fn linearise(&self, x: &[f64], p: &mut [f64]) {
+        let (depth, zs) = (p[10], p[11]);
+        let d = zs - 0.5 * (x[2] + x[16]);
+        let (c0, c1) = self.piece(d);
+        // The kernel's speed is vm + (vd - vm) d / depth.
+        p[5] = c0;
+        p[6] = c0 + c1 * depth;
+    }
+}
+
 /// Parameters of the hydrodynamic (Morison) effect, SI units. See
 /// `docs/discretisation.md` for the meaning and order of the kernel parameters.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Hydro {
     /// Water density (kg/m³).
     pub rho: f64,
@@ -14,9 +159,15 @@ pub struct Hydro {
     pub inertia_coefficient: f64,
     /// Hydrodynamic diameter (m).
     pub diameter: f64,
-    /// Current speed at the still water line and at the mudline (m/s).
+    /// Current speed at the still water line and at the mudline (m/s), linear
+    /// in between; unused when `current_table` is given.
     pub current_surface: f64,
     pub current_mudline: f64,
+    /// A tabulated current profile instead of the linear one.
+    pub current_table: Option<CurrentTable>,
+    /// How current and wave loads combine (default: one drag term on the
+    /// summed velocity).
+    pub superposition: Superposition,
     /// Unit current direction.
     pub current_direction: [f64; 3],
     /// Water depth (m) and z of the still water line (m).
@@ -33,7 +184,18 @@ pub struct Hydro {
 
 impl Hydro {
     pub fn has_current(&self) -> bool {
-        self.current_surface != 0.0 || self.current_mudline != 0.0
+        match &self.current_table {
+            Some(t) => t.max_speed() != 0.0,
+            None => self.current_surface != 0.0 || self.current_mudline != 0.0,
+        }
+    }
+
+    /// The largest current speed anywhere in the profile (m/s, for scaling).
+    pub fn max_current(&self) -> f64 {
+        match &self.current_table {
+            Some(t) => t.max_speed(),
+            None => self.current_surface.abs().max(self.current_mudline.abs()),
+        }
     }
 
     pub fn has_waves(&self) -> bool {
@@ -91,9 +253,11 @@ pub enum Effect {
     /// Current and waves (Morison).
     Hydro(Hydro),
     /// A dead load per length that varies by element (N/m, inertial, one vector
-    /// per element): the buoyed weight of a string built from segments.
+    /// per element as given to `Rod::new`, joints not counted): the buoyed
+    /// weight of a string built from segments.
     WeightProfile { per_length: Vec<[f64; 3]> },
-    /// Current and waves with a hydrodynamic diameter per element (m): a string
-    /// whose segments differ in outer diameter. `hydro.diameter` is unused.
+    /// Current and waves with a hydrodynamic diameter per element (m, indexed
+    /// like `WeightProfile`): a string whose segments differ in outer diameter.
+    /// `hydro.diameter` is unused.
     HydroProfile { hydro: Hydro, diameters: Vec<f64> },
 }

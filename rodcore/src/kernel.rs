@@ -112,10 +112,14 @@ pub enum ElementTerm {
     /// Hermite–Obreschkoff element, order 6, with intrinsic curvature and a dead
     /// load per length.
     Hermite6WeightCurvature,
+    /// A zero-length joint between two coincident nodes where the section
+    /// changes: position, attitude, force and internal moment continuous (every
+    /// scheme; see `Rod`).
+    Joint,
 }
 
 impl ElementTerm {
-    pub const ALL: [ElementTerm; 19] = [
+    pub const ALL: [ElementTerm; 20] = [
         ElementTerm::Base,
         ElementTerm::Weight,
         ElementTerm::IntrinsicCurvature,
@@ -135,6 +139,7 @@ impl ElementTerm {
         ElementTerm::Hermite6Weight,
         ElementTerm::Hermite6Curvature,
         ElementTerm::Hermite6WeightCurvature,
+        ElementTerm::Joint,
     ];
 
     /// The kernel's name in `docs/discretisation.md` and in the generated code.
@@ -159,6 +164,7 @@ impl ElementTerm {
             ElementTerm::Hermite6Weight => "hermite6_weight",
             ElementTerm::Hermite6Curvature => "hermite6_curvature",
             ElementTerm::Hermite6WeightCurvature => "hermite6_weight_curvature",
+            ElementTerm::Joint => "joint",
         }
     }
 
@@ -178,6 +184,7 @@ impl ElementTerm {
             | ElementTerm::Hermite4Curvature
             | ElementTerm::Hermite6Curvature => 7,
             ElementTerm::Hermite4WeightCurvature | ElementTerm::Hermite6WeightCurvature => 10,
+            ElementTerm::Joint => 9,
         }
     }
 }

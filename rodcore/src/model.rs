@@ -7,7 +7,7 @@
 //! state (`λ = 0`) to its target (`λ = 1`), so the start state solves the `λ = 0`
 //! problem and the load path follows from it.
 
-use crate::effects::Effect;
+use crate::effects::{CurrentTable, Effect, Hydro, Superposition};
 use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
 use crate::kernel::{ElementTerm, EndRow};
 use crate::layout::Layout;
@@ -21,6 +21,9 @@ pub struct TermBlock {
     pub elements: Vec<usize>,
     pub fixed: Vec<Vec<f64>>,
     pub load: Vec<Vec<f64>>,
+    /// A tabulated current (Morison blocks only): its linear piece at each
+    /// element's midpoint depth replaces `vm`, `vd` at every evaluation.
+    pub current: Option<CurrentTable>,
 }
 
 /// What an end row prescribes, for scaling and reports.
@@ -300,6 +303,85 @@ fn effect_name(effect: &Effect) -> &'static str {
     }
 }
 
+/// The Morison blocks of a hydrodynamic effect on the element slots `all`
+/// (diameters per given element, or the effect's one), and the largest load per
+/// length it can make (N/m, for scaling).
+///
+/// With the paper's Eq. 37 superposition and both current and waves, the
+/// current-only and the wave-only kernels run side by side on the same
+/// parameters: their sum is exactly the separately computed loads added.
+fn hydro_blocks(
+    rod: &Rod,
+    all: &[usize],
+    h: &Hydro,
+    diameters: Option<&[f64]>,
+) -> (Vec<TermBlock>, f64) {
+    let terms = match (h.has_current(), h.has_waves(), h.superposition) {
+        (true, true, Superposition::SummedVelocity) => vec![ElementTerm::Hydro],
+        (true, true, Superposition::SeparateLoads) => {
+            vec![ElementTerm::HydroCurrent, ElementTerm::HydroWave]
+        }
+        (false, true, _) => vec![ElementTerm::HydroWave],
+        _ => vec![ElementTerm::HydroCurrent],
+    };
+    let diameter = diameters.map_or(h.diameter, |d| d.iter().copied().fold(0.0, f64::max));
+    let v = h.max_current() + std::f64::consts::PI * h.wave_height / h.wave_period;
+    let force = 0.5 * h.rho * h.drag_coefficient * diameter * v * v;
+    let (fixed, load): (Vec<_>, Vec<_>) = all
+        .iter()
+        .map(|&e| {
+            let mut fixed = h.params(rod.element_length(e));
+            if let Some(d) = diameters {
+                // Parameter 4 is the hydrodynamic diameter.
+                fixed[4] = d.get(rod.given_element(e)).copied().unwrap_or(h.diameter);
+            }
+            let mut load = vec![0.0; fixed.len()];
+            // The load factor scales the water density: f = λ f(ρ).
+            load[1] = fixed[1];
+            fixed[1] = 0.0;
+            (fixed, load)
+        })
+        .unzip();
+    let blocks = terms
+        .into_iter()
+        .map(|term| TermBlock {
+            term,
+            elements: all.to_vec(),
+            fixed: fixed.clone(),
+            load: load.clone(),
+            current: h.current_table.clone(),
+        })
+        .collect();
+    (blocks, force)
+}
+
+/// The joints of a rod as one block (`None` without joints): parameters
+/// `[A_a, B_a, C_a, A_b, B_b, C_b, w01, w02, w03]`, none of them ramped.
+fn joint_block(rod: &Rod, w0: [f64; 3]) -> Option<TermBlock> {
+    let joints = rod.joint_slots();
+    if joints.is_empty() {
+        return None;
+    }
+    let fixed = joints
+        .iter()
+        .filter_map(|&e| rod.joint_sections(e))
+        .map(|(a, b)| {
+            let mut p = Vec::with_capacity(9);
+            p.extend(a.as_array());
+            p.extend(b.as_array());
+            p.extend(w0);
+            p
+        })
+        .collect();
+    Some(TermBlock {
+        term: ElementTerm::Joint,
+        load: vec![vec![0.0; 9]; joints.len()],
+        elements: joints,
+        fixed,
+    current: None,
+})
+}
+
 impl Model {
     /// Builds the model with the elements of `scheme`. Every scheme takes the
     /// same end conditions; a scheme that does not implement one of the named
@@ -355,7 +437,7 @@ impl Model {
         // element blocks differ.
         let mut model = Model::new(rod, ends, effects);
         let rod = &model.rod;
-        let n = rod.elements();
+        let slots = rod.element_slots();
         // Parameters `[h, A, B, C]`, `[wx, wy, wz]` (ramped by the load factor),
         // `[w01, w02, w03]` (fixed), in the kernels' order.
         let fixed = |e: usize| {
@@ -381,37 +463,45 @@ impl Model {
         };
         let block = TermBlock {
             term: terms[usize::from(weight.is_some()) + 2 * usize::from(w0.is_some())],
-            elements: (0..n).collect(),
-            fixed: (0..n).map(fixed).collect(),
-            load: (0..n).map(load).collect(),
-        };
-        model.blocks = vec![block];
+            elements: slots.clone(),
+            fixed: slots.iter().map(|&e| fixed(e)).collect(),
+            load: slots.iter().map(|&e| load(e)).collect(),
+        current: None,
+};
+        // Joints take no load, so they are the same kernel in every scheme.
+        let joints = joint_block(rod, w0.unwrap_or([0.0; 3]));
+        model.blocks = std::iter::once(block).chain(joints).collect();
         model.scheme = scheme;
         Ok(model)
     }
 
     /// Builds the kernel instances for a rod, validated end conditions and effects.
     pub fn new(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Model {
-        let n = rod.elements();
-        let all: Vec<usize> = (0..n).collect();
+        // Distributed terms act on the elements; joints have no length and
+        // carry none (a point load at a joint's node goes to the element before).
+        let all: Vec<usize> = rod.element_slots();
+        let n = all.len();
         let mut blocks = vec![TermBlock {
             term: ElementTerm::Base,
             elements: all.clone(),
-            fixed: (0..n)
-                .map(|e| {
+            fixed: all
+                .iter()
+                .map(|&e| {
                     let s = rod.section(e);
                     vec![rod.element_length(e), s.a, s.b, s.c]
                 })
                 .collect(),
             load: vec![vec![0.0; 4]; n],
-        }];
+        current: None,
+}];
         let mut w0 = None;
+        let mut w0_sum = [0.0f64; 3];
         let mut distributed = [0.0f64; 3];
         let mut hydro_force = 0.0f64;
         let mut point_force = 0.0f64;
         for effect in &effects {
             let per_element = |f: &dyn Fn(usize) -> (Vec<f64>, Vec<f64>)| {
-                let (fixed, load): (Vec<_>, Vec<_>) = (0..n).map(f).unzip();
+                let (fixed, load): (Vec<_>, Vec<_>) = all.iter().map(|&e| f(e)).unzip();
                 (fixed, load)
             };
             match effect {
@@ -430,10 +520,14 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    });
+                    current: None,
+});
                 }
                 Effect::IntrinsicCurvature { curvature } => {
                     w0 = Some(*curvature);
+                    for i in 0..3 {
+                        w0_sum[i] += curvature[i];
+                    }
                     let (fixed, load) = per_element(&|e| {
                         let s = rod.section(e);
                         (
@@ -446,7 +540,8 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    });
+                    current: None,
+});
                 }
                 Effect::Extensible { axial_stiffness } => {
                     let (fixed, load) = per_element(&|e| {
@@ -457,7 +552,8 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    });
+                    current: None,
+});
                 }
                 Effect::DistributedMoment { per_length, frame } => {
                     let term = match frame {
@@ -475,7 +571,8 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    });
+                    current: None,
+});
                 }
                 Effect::PointForce { node, force } => {
                     point_force = point_force.max(norm3(*force));
@@ -484,7 +581,8 @@ impl Model {
                         elements: vec![node.saturating_sub(1)],
                         fixed: vec![vec![0.0; 3]],
                         load: vec![force.to_vec()],
-                    });
+                    current: None,
+});
                 }
                 Effect::PointMoment { node, moment } => {
                     blocks.push(TermBlock {
@@ -492,32 +590,13 @@ impl Model {
                         elements: vec![node.saturating_sub(1)],
                         fixed: vec![vec![0.0; 3]],
                         load: vec![moment.to_vec()],
-                    });
+                    current: None,
+});
                 }
                 Effect::Hydro(h) => {
-                    let term = match (h.has_current(), h.has_waves()) {
-                        (true, true) => ElementTerm::Hydro,
-                        (false, true) => ElementTerm::HydroWave,
-                        _ => ElementTerm::HydroCurrent,
-                    };
-                    let v = h.current_surface.abs().max(h.current_mudline.abs())
-                        + std::f64::consts::PI * h.wave_height / h.wave_period;
-                    hydro_force =
-                        hydro_force.max(0.5 * h.rho * h.drag_coefficient * h.diameter * v * v);
-                    let (fixed, load) = per_element(&|e| {
-                        let mut fixed = h.params(rod.element_length(e));
-                        let mut load = vec![0.0; fixed.len()];
-                        // The load factor scales the water density: f = λ f(ρ).
-                        load[1] = fixed[1];
-                        fixed[1] = 0.0;
-                        (fixed, load)
-                    });
-                    blocks.push(TermBlock {
-                        term,
-                        elements: all.clone(),
-                        fixed,
-                        load,
-                    });
+                    let (hb, force) = hydro_blocks(&rod, &all, h, None);
+                    hydro_force = hydro_force.max(force);
+                    blocks.extend(hb);
                 }
                 Effect::WeightProfile { per_length } => {
                     let mut largest = [0.0f64; 3];
@@ -530,7 +609,10 @@ impl Model {
                         distributed[i] += largest[i];
                     }
                     let (fixed, load) = per_element(&|e| {
-                        let w = per_length.get(e).copied().unwrap_or([0.0; 3]);
+                        let w = per_length
+                            .get(rod.given_element(e))
+                            .copied()
+                            .unwrap_or([0.0; 3]);
                         (
                             vec![rod.element_length(e), 0.0, 0.0, 0.0],
                             vec![0.0, w[0], w[1], w[2]],
@@ -541,40 +623,22 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    });
+                    current: None,
+});
                 }
                 Effect::HydroProfile {
                     hydro: h,
                     diameters,
                 } => {
-                    let term = match (h.has_current(), h.has_waves()) {
-                        (true, true) => ElementTerm::Hydro,
-                        (false, true) => ElementTerm::HydroWave,
-                        _ => ElementTerm::HydroCurrent,
-                    };
-                    let diameter = diameters.iter().copied().fold(0.0, f64::max);
-                    let v = h.current_surface.abs().max(h.current_mudline.abs())
-                        + std::f64::consts::PI * h.wave_height / h.wave_period;
-                    hydro_force =
-                        hydro_force.max(0.5 * h.rho * h.drag_coefficient * diameter * v * v);
-                    let (fixed, load) = per_element(&|e| {
-                        let mut fixed = h.params(rod.element_length(e));
-                        // Parameter 4 is the hydrodynamic diameter.
-                        fixed[4] = diameters.get(e).copied().unwrap_or(h.diameter);
-                        let mut load = vec![0.0; fixed.len()];
-                        load[1] = fixed[1];
-                        fixed[1] = 0.0;
-                        (fixed, load)
-                    });
-                    blocks.push(TermBlock {
-                        term,
-                        elements: all.clone(),
-                        fixed,
-                        load,
-                    });
+                    let (hb, force) = hydro_blocks(&rod, &all, h, Some(diameters));
+                    hydro_force = hydro_force.max(force);
+                    blocks.extend(hb);
                 }
             }
         }
+        // The element blocks add up their intrinsic curvatures; the joints must
+        // see the same w0 to keep the moment, not K w, continuous.
+        blocks.extend(joint_block(&rod, w0_sum));
         // Both ends pinned: the roll about the tangent is a gauge only when m . d3
         // is a first integral (MODEL.md section 5); otherwise the rod is determined
         // and the system is square without the extra unknown.
@@ -693,6 +757,16 @@ impl Model {
                 .zip(&block.load[i])
                 .map(|(f, l)| f + lambda * l),
         );
+    }
+
+    /// Parameters of block `b`, element slot `i`, at load factor `lambda` and
+    /// element state `x` (node a, node b): [`Model::element_params`], with a
+    /// tabulated current's piece at the element's midpoint depth.
+    pub fn element_params_at(&self, b: usize, i: usize, lambda: f64, x: &[f64], out: &mut Vec<f64>) {
+        self.element_params(b, i, lambda, out);
+        if let Some(table) = &self.blocks[b].current {
+            table.linearise(x, out);
+        }
     }
 
     /// Parameters of an end row's term `t` at load factor `lambda`.

@@ -208,6 +208,7 @@ element_kernels! {
     18 => "hermite6_weight_curvature" [
         "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
     ],
+    19 => "joint" ["A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03"],
 }
 
 end_row_kernels! {

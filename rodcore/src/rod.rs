@@ -1,4 +1,15 @@
-//! The rod: its mesh (element lengths) and its sections (stiffnesses per element).
+//! The rod: its mesh (element lengths), its sections (stiffnesses per element),
+//! and the joints where the section changes.
+//!
+//! The discrete element takes the curvature (`Q`) as its nodal unknown and
+//! computes each end moment with its own stiffness, so two elements of different
+//! stiffness must not share a node: the moment would jump there by
+//! `(K_right - K_left) w`, a spurious point moment. [`Rod::new`] therefore puts a
+//! zero-length joint between any two neighbouring elements whose sections differ:
+//! two coincident nodes tied by continuity of position, attitude, force and
+//! internal moment (`docs/discretisation.md`, "Joints"). To the layout a joint is
+//! one more element slot (it joins nodes `e` and `e + 1` and has 14 rows), so the
+//! unknown ordering and the block-banded structure are unchanged.
 
 /// Stiffnesses of a section: bending `A` about body x, `B` about body y (N m²),
 /// torsion `C` (N m²).
@@ -66,11 +77,21 @@ impl std::fmt::Display for RodError {
 
 impl std::error::Error for RodError {}
 
-/// A meshed rod: element `e` joins nodes `e` and `e + 1`.
+/// A meshed rod: element slot `e` joins nodes `e` and `e + 1`. A slot is an
+/// element of positive length or a zero-length joint between two sections of
+/// different stiffness (see the module documentation).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rod {
+    /// Per slot; 0 for a joint.
     element_lengths: Vec<f64>,
+    /// Per slot; a joint holds the section on its P0 side (the section of the
+    /// node it starts from).
     sections: Vec<Section>,
+    /// Per slot: the index of the element in the lengths given to [`Rod::new`]
+    /// (for a joint, the element on its P0 side).
+    given: Vec<usize>,
+    /// Per slot: whether it is a joint.
+    joints: Vec<bool>,
 }
 
 impl Rod {
@@ -80,7 +101,9 @@ impl Rod {
         Rod::new(vec![h; elements], vec![section; elements])
     }
 
-    /// A rod from its element lengths and per-element sections.
+    /// A rod from its element lengths and per-element sections, with a joint
+    /// between every two neighbouring elements whose sections differ (so
+    /// [`Rod::elements`] then counts more slots than `element_lengths` has).
     pub fn new(element_lengths: Vec<f64>, sections: Vec<Section>) -> Result<Rod, RodError> {
         if element_lengths.is_empty() || element_lengths.len() != sections.len() {
             return Err(RodError::Elements {
@@ -107,29 +130,77 @@ impl Rod {
                 }
             }
         }
-        Ok(Rod {
-            element_lengths,
-            sections,
-        })
+        let mut rod = Rod {
+            element_lengths: Vec::with_capacity(element_lengths.len()),
+            sections: Vec::with_capacity(sections.len()),
+            given: Vec::with_capacity(sections.len()),
+            joints: Vec::with_capacity(sections.len()),
+        };
+        for (e, (&h, &section)) in element_lengths.iter().zip(&sections).enumerate() {
+            // Any difference at all: a joint between equal sections would be
+            // the identity, so there is no tolerance to choose.
+            if e > 0 && section != sections[e - 1] {
+                rod.element_lengths.push(0.0);
+                rod.sections.push(sections[e - 1]);
+                rod.given.push(e - 1);
+                rod.joints.push(true);
+            }
+            rod.element_lengths.push(h);
+            rod.sections.push(section);
+            rod.given.push(e);
+            rod.joints.push(false);
+        }
+        Ok(rod)
     }
 
+    /// Number of element slots (elements and joints): the layout's elements.
     pub fn elements(&self) -> usize {
         self.element_lengths.len()
     }
 
+    /// Length of slot `e` (m); 0 for a joint.
     pub fn element_length(&self, e: usize) -> f64 {
         self.element_lengths[e]
     }
 
+    /// The section of slot `e`; for a joint, the section on its P0 side. This is
+    /// the section of node `e` as the start of slot `e`.
     pub fn section(&self, e: usize) -> Section {
         self.sections[e]
+    }
+
+    /// Whether slot `e` is a joint.
+    pub fn is_joint(&self, e: usize) -> bool {
+        self.joints[e]
+    }
+
+    /// The sections on the P0 and PL sides of slot `e`, when it is a joint.
+    pub fn joint_sections(&self, e: usize) -> Option<(Section, Section)> {
+        (self.joints[e] && e + 1 < self.sections.len())
+            .then(|| (self.sections[e], self.sections[e + 1]))
+    }
+
+    /// The slots that are elements (positive length), in order.
+    pub fn element_slots(&self) -> Vec<usize> {
+        (0..self.elements()).filter(|&e| !self.joints[e]).collect()
+    }
+
+    /// The slots that are joints, in order.
+    pub fn joint_slots(&self) -> Vec<usize> {
+        (0..self.elements()).filter(|&e| self.joints[e]).collect()
+    }
+
+    /// The index, in the lengths given to [`Rod::new`], of the element of slot
+    /// `e` (for a joint, of the element on its P0 side).
+    pub fn given_element(&self, e: usize) -> usize {
+        self.given[e]
     }
 
     pub fn length(&self) -> f64 {
         self.element_lengths.iter().sum()
     }
 
-    /// Arc length of every node, from P0.
+    /// Arc length of every node, from P0 (the two nodes of a joint share theirs).
     pub fn node_s(&self) -> Vec<f64> {
         let mut s = Vec::with_capacity(self.elements() + 1);
         let mut acc = 0.0;

@@ -48104,6 +48104,587 @@ pub mod element {
                 += C * (2.0 * (q3_a * t413 - q4_a * t412 - q2_a * t414 + q1_a * t415));
         }
     }
+    ///Zero-length joint at a change of section: r, q, n and the internal moment continuous.
+    #[allow(non_snake_case, unused_variables, clippy::all)]
+    pub mod joint {
+        pub const NAME: &str = "joint";
+        pub const PARAMS: [&str; 9] = [
+            "A_a",
+            "B_a",
+            "C_a",
+            "A_b",
+            "B_b",
+            "C_b",
+            "w01",
+            "w02",
+            "w03",
+        ];
+        pub const NNZ: usize = 84;
+        /// Structural nonzeros `(row, column)`, row-major.
+        pub const PATTERN: [(u8, u8); 84] = [
+            (0, 0),
+            (0, 14),
+            (1, 1),
+            (1, 15),
+            (2, 2),
+            (2, 16),
+            (3, 3),
+            (3, 17),
+            (4, 4),
+            (4, 18),
+            (5, 5),
+            (5, 19),
+            (6, 6),
+            (6, 20),
+            (7, 3),
+            (7, 4),
+            (7, 5),
+            (7, 6),
+            (7, 7),
+            (7, 8),
+            (7, 9),
+            (7, 10),
+            (7, 17),
+            (7, 18),
+            (7, 19),
+            (7, 20),
+            (7, 21),
+            (7, 22),
+            (7, 23),
+            (7, 24),
+            (8, 11),
+            (8, 25),
+            (9, 12),
+            (9, 26),
+            (10, 13),
+            (10, 27),
+            (11, 3),
+            (11, 4),
+            (11, 5),
+            (11, 6),
+            (11, 7),
+            (11, 8),
+            (11, 9),
+            (11, 10),
+            (11, 17),
+            (11, 18),
+            (11, 19),
+            (11, 20),
+            (11, 21),
+            (11, 22),
+            (11, 23),
+            (11, 24),
+            (12, 3),
+            (12, 4),
+            (12, 5),
+            (12, 6),
+            (12, 7),
+            (12, 8),
+            (12, 9),
+            (12, 10),
+            (12, 17),
+            (12, 18),
+            (12, 19),
+            (12, 20),
+            (12, 21),
+            (12, 22),
+            (12, 23),
+            (12, 24),
+            (13, 3),
+            (13, 4),
+            (13, 5),
+            (13, 6),
+            (13, 7),
+            (13, 8),
+            (13, 9),
+            (13, 10),
+            (13, 17),
+            (13, 18),
+            (13, 19),
+            (13, 20),
+            (13, 21),
+            (13, 22),
+            (13, 23),
+            (13, 24),
+        ];
+        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let p = &p[..9];
+            let jac = &mut jac[..84];
+            let r1_a = x[0];
+            let r2_a = x[1];
+            let r3_a = x[2];
+            let q1_a = x[3];
+            let q2_a = x[4];
+            let q3_a = x[5];
+            let q4_a = x[6];
+            let dq1_a = x[7];
+            let dq2_a = x[8];
+            let dq3_a = x[9];
+            let dq4_a = x[10];
+            let n1_a = x[11];
+            let n2_a = x[12];
+            let n3_a = x[13];
+            let r1_b = x[14];
+            let r2_b = x[15];
+            let r3_b = x[16];
+            let q1_b = x[17];
+            let q2_b = x[18];
+            let q3_b = x[19];
+            let q4_b = x[20];
+            let dq1_b = x[21];
+            let dq2_b = x[22];
+            let dq3_b = x[23];
+            let dq4_b = x[24];
+            let n1_b = x[25];
+            let n2_b = x[26];
+            let n3_b = x[27];
+            let A_a = p[0];
+            let B_a = p[1];
+            let C_a = p[2];
+            let A_b = p[3];
+            let B_b = p[4];
+            let C_b = p[5];
+            let w01 = p[6];
+            let w02 = p[7];
+            let w03 = p[8];
+            let t0 = A_b * w01;
+            let t1 = B_b * w02;
+            let t2 = C_b * w03;
+            let t3 = q1_b * q1_b;
+            let t4 = q2_b * q2_b;
+            let t5 = q3_b * q3_b;
+            let t6 = q4_b * q4_b;
+            let t7 = t3 + t4 - t5 - t6;
+            let t8 = q2_b * q3_b;
+            let t9 = q1_b * q4_b;
+            let t10 = 2.0 * (t8 - t9);
+            let t11 = q2_b * q4_b;
+            let t12 = q1_b * q3_b;
+            let t13 = 2.0 * (t11 + t12);
+            let t14 = 2.0 * (t8 + t9);
+            let t15 = t3 - t4;
+            let t16 = t5 + t15 - t6;
+            let t17 = q3_b * q4_b;
+            let t18 = q1_b * q2_b;
+            let t19 = 2.0 * (t17 - t18);
+            let t20 = 2.0 * (t11 - t12);
+            let t21 = 2.0 * (t17 + t18);
+            let t22 = t6 + (t15 - t5);
+            let t23 = A_b
+                * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
+            let t24 = B_b
+                * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
+            let t25 = C_b
+                * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
+            let t26 = A_a * w01;
+            let t27 = B_a * w02;
+            let t28 = C_a * w03;
+            let t29 = q1_a * q1_a;
+            let t30 = q2_a * q2_a;
+            let t31 = q3_a * q3_a;
+            let t32 = q4_a * q4_a;
+            let t33 = t29 + t30 - t31 - t32;
+            let t34 = q2_a * q3_a;
+            let t35 = q1_a * q4_a;
+            let t36 = 2.0 * (t34 - t35);
+            let t37 = q2_a * q4_a;
+            let t38 = q1_a * q3_a;
+            let t39 = 2.0 * (t37 + t38);
+            let t40 = 2.0 * (t34 + t35);
+            let t41 = t29 - t30;
+            let t42 = t31 + t41 - t32;
+            let t43 = q3_a * q4_a;
+            let t44 = q1_a * q2_a;
+            let t45 = 2.0 * (t43 - t44);
+            let t46 = 2.0 * (t37 - t38);
+            let t47 = 2.0 * (t43 + t44);
+            let t48 = t32 + (t41 - t31);
+            let t49 = A_a
+                * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
+            let t50 = B_a
+                * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
+            let t51 = C_a
+                * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
+            let t52 = q1_a + q1_a;
+            let t53 = 2.0 * dq2_a;
+            let t54 = A_a * t53;
+            let t55 = 2.0 * q4_a;
+            let t56 = 2.0 * dq3_a;
+            let t57 = B_a * t56;
+            let t58 = t50 * t55;
+            let t59 = 2.0 * q3_a;
+            let t60 = 2.0 * dq4_a;
+            let t61 = C_a * t60;
+            let t62 = t51 * t59;
+            let t63 = t27 * t55;
+            let t64 = t28 * t59;
+            let t65 = q2_a + q2_a;
+            let t66 = 2.0 * dq1_a;
+            let t67 = A_a * t66;
+            let t68 = B_a * t60;
+            let t69 = t50 * t59;
+            let t70 = C_a * t56;
+            let t71 = t51 * t55;
+            let t72 = t27 * t59;
+            let t73 = t28 * t55;
+            let t74 = q3_a + q3_a;
+            let t75 = A_a * t60;
+            let t76 = 2.0 * q2_a;
+            let t77 = B_a * t66;
+            let t78 = t50 * t76;
+            let t79 = 2.0 * q1_a;
+            let t80 = C_a * t53;
+            let t81 = t51 * t79;
+            let t82 = t27 * t76;
+            let t83 = t28 * t79;
+            let t84 = q4_a + q4_a;
+            let t85 = A_a * t56;
+            let t86 = B_a * t53;
+            let t87 = t50 * t79;
+            let t88 = C_a * t66;
+            let t89 = t51 * t76;
+            let t90 = t27 * t79;
+            let t91 = t28 * t76;
+            let t92 = A_a * t76;
+            let t93 = B_a * t59;
+            let t94 = C_a * t55;
+            let t95 = A_a * t79;
+            let t96 = B_a * t55;
+            let t97 = C_a * t59;
+            let t98 = A_a * t55;
+            let t99 = B_a * t79;
+            let t100 = C_a * t76;
+            let t101 = A_a * t59;
+            let t102 = B_a * t76;
+            let t103 = C_a * t79;
+            let t104 = q1_b + q1_b;
+            let t105 = 2.0 * dq2_b;
+            let t106 = A_b * t105;
+            let t107 = 2.0 * q4_b;
+            let t108 = 2.0 * dq3_b;
+            let t109 = B_b * t108;
+            let t110 = t24 * t107;
+            let t111 = 2.0 * q3_b;
+            let t112 = 2.0 * dq4_b;
+            let t113 = C_b * t112;
+            let t114 = t25 * t111;
+            let t115 = t1 * t107;
+            let t116 = t2 * t111;
+            let t117 = q2_b + q2_b;
+            let t118 = 2.0 * dq1_b;
+            let t119 = A_b * t118;
+            let t120 = B_b * t112;
+            let t121 = t24 * t111;
+            let t122 = C_b * t108;
+            let t123 = t25 * t107;
+            let t124 = t1 * t111;
+            let t125 = t2 * t107;
+            let t126 = q3_b + q3_b;
+            let t127 = A_b * t112;
+            let t128 = 2.0 * q2_b;
+            let t129 = B_b * t118;
+            let t130 = t24 * t128;
+            let t131 = 2.0 * q1_b;
+            let t132 = C_b * t105;
+            let t133 = t25 * t131;
+            let t134 = t1 * t128;
+            let t135 = t2 * t131;
+            let t136 = q4_b + q4_b;
+            let t137 = A_b * t108;
+            let t138 = B_b * t105;
+            let t139 = t24 * t131;
+            let t140 = C_b * t118;
+            let t141 = t25 * t128;
+            let t142 = t1 * t131;
+            let t143 = t2 * t128;
+            let t144 = A_b * t128;
+            let t145 = B_b * t111;
+            let t146 = C_b * t107;
+            let t147 = A_b * t131;
+            let t148 = B_b * t107;
+            let t149 = C_b * t111;
+            let t150 = A_b * t107;
+            let t151 = B_b * t131;
+            let t152 = C_b * t128;
+            let t153 = A_b * t111;
+            let t154 = B_b * t128;
+            let t155 = C_b * t131;
+            let t156 = t49 * t55;
+            let t157 = t26 * t55;
+            let t158 = t49 * t59;
+            let t159 = t26 * t59;
+            let t160 = t49 * t76;
+            let t161 = t26 * t76;
+            let t162 = t49 * t79;
+            let t163 = t26 * t79;
+            let t164 = t23 * t107;
+            let t165 = t0 * t107;
+            let t166 = t23 * t111;
+            let t167 = t0 * t111;
+            let t168 = t23 * t128;
+            let t169 = t0 * t128;
+            let t170 = t23 * t131;
+            let t171 = t0 * t131;
+            res[0] += r1_b - r1_a;
+            res[1] += r2_b - r2_a;
+            res[2] += r3_b - r3_a;
+            res[3] += q1_b - q1_a;
+            res[4] += q2_b - q2_a;
+            res[5] += q3_b - q3_a;
+            res[6] += q4_b - q4_a;
+            res[7]
+                += q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b
+                    - (q1_a * dq1_a + q2_a * dq2_a + q3_a * dq3_a + q4_a * dq4_a);
+            res[8] += n1_b - n1_a;
+            res[9] += n2_b - n2_a;
+            res[10] += n3_b - n3_a;
+            res[11]
+                += t7 * t23 + t10 * t24 + t13 * t25 - (t0 * t7 + t1 * t10 + t2 * t13)
+                    - (t33 * t49 + t36 * t50 + t39 * t51
+                        - (t26 * t33 + t27 * t36 + t28 * t39));
+            res[12]
+                += t14 * t23 + t16 * t24 + t19 * t25 - (t0 * t14 + t1 * t16 + t2 * t19)
+                    - (t40 * t49 + t42 * t50 + t45 * t51
+                        - (t26 * t40 + t27 * t42 + t28 * t45));
+            res[13]
+                += t20 * t23 + t21 * t24 + t22 * t25 - (t0 * t20 + t1 * t21 + t2 * t22)
+                    - (t46 * t49 + t47 * t50 + t48 * t51
+                        - (t26 * t46 + t27 * t47 + t28 * t48));
+            jac[0] = -1.0;
+            jac[1] = 1.0;
+            jac[2] = -1.0;
+            jac[3] = 1.0;
+            jac[4] = -1.0;
+            jac[5] = 1.0;
+            jac[6] = -1.0;
+            jac[7] = 1.0;
+            jac[8] = -1.0;
+            jac[9] = 1.0;
+            jac[10] = -1.0;
+            jac[11] = 1.0;
+            jac[12] = -1.0;
+            jac[13] = 1.0;
+            jac[14] = -dq1_a;
+            jac[15] = -dq2_a;
+            jac[16] = -dq3_a;
+            jac[17] = -dq4_a;
+            jac[18] = -q1_a;
+            jac[19] = -q2_a;
+            jac[20] = -q3_a;
+            jac[21] = -q4_a;
+            jac[22] = dq1_b;
+            jac[23] = dq2_b;
+            jac[24] = dq3_b;
+            jac[25] = dq4_b;
+            jac[26] = q1_b;
+            jac[27] = q2_b;
+            jac[28] = q3_b;
+            jac[29] = q4_b;
+            jac[30] = -1.0;
+            jac[31] = 1.0;
+            jac[32] = -1.0;
+            jac[33] = 1.0;
+            jac[34] = -1.0;
+            jac[35] = 1.0;
+            jac[36] = t26 * t52 - t63 + t64
+                - (t49 * t52 + t33 * t54 + (t36 * t57 - t58) + (t62 + t39 * t61));
+            jac[37] = t26 * t65 + t72 + t73
+                - (t49 * t65 - t33 * t67 + (t69 + t36 * t68) + (t71 - t39 * t70));
+            jac[38] = t82 - t26 * t74 + t83
+                - (-(t49 * t74) - t33 * t75 + (t78 - t36 * t77) + (t81 + t39 * t80));
+            jac[39] = -(t26 * t84) - t90 + t91
+                - (t33 * t85 - t49 * t84 + (-t87 - t36 * t86) + (t89 - t39 * t88));
+            jac[40] = t39 * t94 - (-(t33 * t92) - t36 * t93);
+            jac[41] = -(t33 * t95 - t36 * t96 + t39 * t97);
+            jac[42] = t39 * t100 - (t33 * t98 + t36 * t99);
+            jac[43] = -(t36 * t102 - t33 * t101 + t39 * t103);
+            jac[44] = t23 * t104 + t7 * t106 + (t10 * t109 - t110) + (t114 + t13 * t113)
+                - (t0 * t104 - t115 + t116);
+            jac[45] = t23 * t117 - t7 * t119 + (t121 + t10 * t120) + (t123 - t13 * t122)
+                - (t0 * t117 + t124 + t125);
+            jac[46] = -(t23 * t126) - t7 * t127 + (t130 - t10 * t129)
+                + (t133 + t13 * t132) - (t134 - t0 * t126 + t135);
+            jac[47] = t7 * t137 - t23 * t136 + (-t139 - t10 * t138) + (t141 - t13 * t140)
+                - (-(t0 * t136) - t142 + t143);
+            jac[48] = -(t7 * t144) - t10 * t145 - t13 * t146;
+            jac[49] = t7 * t147 - t10 * t148 + t13 * t149;
+            jac[50] = t7 * t150 + t10 * t151 - t13 * t152;
+            jac[51] = t10 * t154 - t7 * t153 + t13 * t155;
+            jac[52] = t157 + t27 * t52 - t91
+                - (t156 + t40 * t54 + (t50 * t52 + t42 * t57) + (t45 * t61 - t89));
+            jac[53] = t159 - t27 * t65 - t83
+                - (t158 - t40 * t67 + (t42 * t68 - t50 * t65) + (-t81 - t45 * t70));
+            jac[54] = t73 + (t161 + t27 * t74)
+                - (t160 - t40 * t75 + (t50 * t74 - t42 * t77) + (t71 + t45 * t80));
+            jac[55] = t64 + (t163 - t27 * t84)
+                - (t162 + t40 * t85 + (-(t50 * t84) - t42 * t86) + (t62 - t45 * t88));
+            jac[56] = t45 * t94 - (-(t40 * t92) - t42 * t93);
+            jac[57] = -(t40 * t95 - t42 * t96 + t45 * t97);
+            jac[58] = t45 * t100 - (t40 * t98 + t42 * t99);
+            jac[59] = -(t42 * t102 - t40 * t101 + t45 * t103);
+            jac[60] = t164 + t14 * t106 + (t24 * t104 + t16 * t109) + (t19 * t113 - t141)
+                - (t165 + t1 * t104 - t143);
+            jac[61] = t166 - t14 * t119 + (t16 * t120 - t24 * t117)
+                + (-t133 - t19 * t122) - (t167 - t1 * t117 - t135);
+            jac[62] = t168 - t14 * t127 + (t24 * t126 - t16 * t129) + (t123 + t19 * t132)
+                - (t125 + (t169 + t1 * t126));
+            jac[63] = t170 + t14 * t137 + (-(t24 * t136) - t16 * t138)
+                + (t114 - t19 * t140) - (t116 + (t171 - t1 * t136));
+            jac[64] = -(t14 * t144) - t16 * t145 - t19 * t146;
+            jac[65] = t14 * t147 - t16 * t148 + t19 * t149;
+            jac[66] = t14 * t150 + t16 * t151 - t19 * t152;
+            jac[67] = t16 * t154 - t14 * t153 + t19 * t155;
+            jac[68] = t82 - t159 + t28 * t52
+                - (t46 * t54 - t158 + (t78 + t47 * t57) + (t51 * t52 + t48 * t61));
+            jac[69] = t90 + t157 - t28 * t65
+                - (t156 - t46 * t67 + (t87 + t47 * t68) + (-(t51 * t65) - t48 * t70));
+            jac[70] = t63 - t163 - t28 * t74
+                - (-t162 - t46 * t75 + (t58 - t47 * t77) + (t48 * t80 - t51 * t74));
+            jac[71] = t72 + t161 + t28 * t84
+                - (t160 + t46 * t85 + (t69 - t47 * t86) + (t51 * t84 - t48 * t88));
+            jac[72] = t48 * t94 - (-(t46 * t92) - t47 * t93);
+            jac[73] = -(t46 * t95 - t47 * t96 + t48 * t97);
+            jac[74] = t48 * t100 - (t46 * t98 + t47 * t99);
+            jac[75] = -(t47 * t102 - t46 * t101 + t48 * t103);
+            jac[76] = t20 * t106 - t166 + (t130 + t21 * t109) + (t25 * t104 + t22 * t113)
+                - (t134 - t167 + t2 * t104);
+            jac[77] = t164 - t20 * t119 + (t139 + t21 * t120)
+                + (-(t25 * t117) - t22 * t122) - (t142 + t165 - t2 * t117);
+            jac[78] = -t170 - t20 * t127 + (t110 - t21 * t129)
+                + (t22 * t132 - t25 * t126) - (t115 - t171 - t2 * t126);
+            jac[79] = t168 + t20 * t137 + (t121 - t21 * t138) + (t25 * t136 - t22 * t140)
+                - (t124 + t169 + t2 * t136);
+            jac[80] = -(t20 * t144) - t21 * t145 - t22 * t146;
+            jac[81] = t20 * t147 - t21 * t148 + t22 * t149;
+            jac[82] = t20 * t150 + t21 * t151 - t22 * t152;
+            jac[83] = t21 * t154 - t20 * t153 + t22 * t155;
+        }
+        /// Adds the residual contribution to `res`.
+        pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
+            let p = &p[..9];
+            let r1_a = x[0];
+            let r2_a = x[1];
+            let r3_a = x[2];
+            let q1_a = x[3];
+            let q2_a = x[4];
+            let q3_a = x[5];
+            let q4_a = x[6];
+            let dq1_a = x[7];
+            let dq2_a = x[8];
+            let dq3_a = x[9];
+            let dq4_a = x[10];
+            let n1_a = x[11];
+            let n2_a = x[12];
+            let n3_a = x[13];
+            let r1_b = x[14];
+            let r2_b = x[15];
+            let r3_b = x[16];
+            let q1_b = x[17];
+            let q2_b = x[18];
+            let q3_b = x[19];
+            let q4_b = x[20];
+            let dq1_b = x[21];
+            let dq2_b = x[22];
+            let dq3_b = x[23];
+            let dq4_b = x[24];
+            let n1_b = x[25];
+            let n2_b = x[26];
+            let n3_b = x[27];
+            let A_a = p[0];
+            let B_a = p[1];
+            let C_a = p[2];
+            let A_b = p[3];
+            let B_b = p[4];
+            let C_b = p[5];
+            let w01 = p[6];
+            let w02 = p[7];
+            let w03 = p[8];
+            let t0 = A_b * w01;
+            let t1 = B_b * w02;
+            let t2 = C_b * w03;
+            let t3 = q1_b * q1_b;
+            let t4 = q2_b * q2_b;
+            let t5 = q3_b * q3_b;
+            let t6 = q4_b * q4_b;
+            let t7 = t3 + t4 - t5 - t6;
+            let t8 = q2_b * q3_b;
+            let t9 = q1_b * q4_b;
+            let t10 = 2.0 * (t8 - t9);
+            let t11 = q2_b * q4_b;
+            let t12 = q1_b * q3_b;
+            let t13 = 2.0 * (t11 + t12);
+            let t14 = 2.0 * (t8 + t9);
+            let t15 = t3 - t4;
+            let t16 = t5 + t15 - t6;
+            let t17 = q3_b * q4_b;
+            let t18 = q1_b * q2_b;
+            let t19 = 2.0 * (t17 - t18);
+            let t20 = 2.0 * (t11 - t12);
+            let t21 = 2.0 * (t17 + t18);
+            let t22 = t6 + (t15 - t5);
+            let t23 = A_b
+                * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
+            let t24 = B_b
+                * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
+            let t25 = C_b
+                * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
+            let t26 = A_a * w01;
+            let t27 = B_a * w02;
+            let t28 = C_a * w03;
+            let t29 = q1_a * q1_a;
+            let t30 = q2_a * q2_a;
+            let t31 = q3_a * q3_a;
+            let t32 = q4_a * q4_a;
+            let t33 = t29 + t30 - t31 - t32;
+            let t34 = q2_a * q3_a;
+            let t35 = q1_a * q4_a;
+            let t36 = 2.0 * (t34 - t35);
+            let t37 = q2_a * q4_a;
+            let t38 = q1_a * q3_a;
+            let t39 = 2.0 * (t37 + t38);
+            let t40 = 2.0 * (t34 + t35);
+            let t41 = t29 - t30;
+            let t42 = t31 + t41 - t32;
+            let t43 = q3_a * q4_a;
+            let t44 = q1_a * q2_a;
+            let t45 = 2.0 * (t43 - t44);
+            let t46 = 2.0 * (t37 - t38);
+            let t47 = 2.0 * (t43 + t44);
+            let t48 = t32 + (t41 - t31);
+            let t49 = A_a
+                * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
+            let t50 = B_a
+                * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
+            let t51 = C_a
+                * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
+            res[0] += r1_b - r1_a;
+            res[1] += r2_b - r2_a;
+            res[2] += r3_b - r3_a;
+            res[3] += q1_b - q1_a;
+            res[4] += q2_b - q2_a;
+            res[5] += q3_b - q3_a;
+            res[6] += q4_b - q4_a;
+            res[7]
+                += q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b
+                    - (q1_a * dq1_a + q2_a * dq2_a + q3_a * dq3_a + q4_a * dq4_a);
+            res[8] += n1_b - n1_a;
+            res[9] += n2_b - n2_a;
+            res[10] += n3_b - n3_a;
+            res[11]
+                += t7 * t23 + t10 * t24 + t13 * t25 - (t0 * t7 + t1 * t10 + t2 * t13)
+                    - (t33 * t49 + t36 * t50 + t39 * t51
+                        - (t26 * t33 + t27 * t36 + t28 * t39));
+            res[12]
+                += t14 * t23 + t16 * t24 + t19 * t25 - (t0 * t14 + t1 * t16 + t2 * t19)
+                    - (t40 * t49 + t42 * t50 + t45 * t51
+                        - (t26 * t40 + t27 * t42 + t28 * t45));
+            res[13]
+                += t20 * t23 + t21 * t24 + t22 * t25 - (t0 * t20 + t1 * t21 + t2 * t22)
+                    - (t46 * t49 + t47 * t50 + t48 * t51
+                        - (t26 * t46 + t27 * t47 + t28 * t48));
+        }
+    }
 }
 /// End-row kernels: 15 inputs (end node, `tau`), one row.
 pub mod end {
@@ -49433,7 +50014,7 @@ pub mod end {
     }
 }
 /// Every kernel of this family, in the model's order.
-pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 19] = [
+pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
     rodcore::kernel::ElementKernel {
         name: element::base::NAME,
         params: &element::base::PARAMS,
@@ -49566,6 +50147,13 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 19] = [
         pattern: &element::hermite6_weight_curvature::PATTERN,
         eval: element::hermite6_weight_curvature::eval,
         residual: element::hermite6_weight_curvature::residual,
+    },
+    rodcore::kernel::ElementKernel {
+        name: element::joint::NAME,
+        params: &element::joint::PARAMS,
+        pattern: &element::joint::PATTERN,
+        eval: element::joint::eval,
+        residual: element::joint::residual,
     },
 ];
 /// Every kernel of this family, in the model's order.

@@ -160,6 +160,8 @@ pub fn landing_string(elements: usize, offset: f64) -> Scene {
         diameter: 0.1397,
         current_surface: 1.0,
         current_mudline: 0.2,
+        current_table: None,
+        superposition: Default::default(),
         current_direction: [0.0, 1.0, 0.0],
         depth: 2000.0,
         still_water_z: 0.0,

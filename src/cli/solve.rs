@@ -105,9 +105,15 @@ pub fn run(args: &Args) -> ExitCode {
 
     let r = &solution.report;
     println!("scene      {}", args.scene.display());
+    let joints = scene.rod.joint_slots().len();
     println!(
-        "rod        {} elements, L = {} m, scheme {}, effects: {}",
-        scene.rod.elements(),
+        "rod        {} elements{}, L = {} m, scheme {}, effects: {}",
+        scene.rod.elements() - joints,
+        match joints {
+            0 => String::new(),
+            1 => " and 1 joint (a change of section)".to_string(),
+            j => format!(" and {j} joints (changes of section)"),
+        },
         scene.rod.length(),
         scene.scheme,
         if scene.effects.is_empty() {
@@ -136,17 +142,21 @@ pub fn run(args: &Args) -> ExitCode {
             r.sign_changes.len()
         );
     }
-    if let Some(sea) = scene.sea {
+    if let Some(sea) = &scene.sea {
         let fluids = scene.fluids.unwrap_or_default();
         let d = scene.sections[0].pipe().map_or(0.0, |p| p.outer_diameter);
         let d = sea.diameter.unwrap_or(d);
         let p0 = scene.ends.p0.position;
         let hydro = sea.hydro(&fluids, d, [p0[0], p0[1]]);
         println!(
-            "sea        depth {} m, current {} -> {} m/s, waves H = {} m, T = {} s, k = {:.5} 1/m (wavelength {:.2} m), beta = {} deg, phase offset {:.1} deg, surface load {:.2} N/m above the phase reference",
+            "sea        depth {} m, current {} -> {} m/s{}, waves H = {} m, T = {} s, k = {:.5} 1/m (wavelength {:.2} m), beta = {} deg, phase offset {:.1} deg, surface load {:.2} N/m above the phase reference{}",
             sea.water_depth,
-            sea.current_surface,
-            sea.current_mudline,
+            sea.surface_current(),
+            sea.mudline_current(),
+            match &sea.current_table {
+                Some(t) => format!(" (table of {} points)", t.depths().len()),
+                None => String::new(),
+            },
             sea.wave_height,
             sea.wave_period,
             hydro.wavenumber,
@@ -161,7 +171,12 @@ pub fn run(args: &Args) -> ExitCode {
                     [0.0; 2]
                 };
                 hydro.phase + hydro.wavenumber * (b[0] * r[0] + b[1] * r[1])
-            })
+            }),
+            match sea.superposition {
+                rodcore::effects::Superposition::SummedVelocity => "",
+                rodcore::effects::Superposition::SeparateLoads =>
+                    ", current and wave loads superposed as in the paper's Eq. 37",
+            }
         );
     }
     let e = results.ends;

@@ -145,13 +145,6 @@ pub fn run(args: &Args) -> ExitCode {
         points.len(),
         converged - warm
     );
-    for p in points.iter().filter(|p| !p.converged).take(5) {
-        println!(
-            "failed     at {:?}: {}",
-            p.values,
-            p.error.as_deref().unwrap_or("")
-        );
-    }
     let finite = points
         .iter()
         .filter(|p| p.converged && p.outputs[column].is_finite());
@@ -247,12 +240,36 @@ pub fn run(args: &Args) -> ExitCode {
         println!("wrote      {}", path.display());
     }
     if converged < points.len() {
-        // Recorded, not hidden: those rows carry converged = false and NaN outputs.
+        // The files above are complete (failed points are rows with converged =
+        // false and NaN outputs), but a sweep with failed points is not a
+        // success: a script must not mistake a partial grid for a whole one.
+        for p in points.iter().filter(|p| !p.converged) {
+            eprintln!(
+                "spanrod sweep: failed at {}: {}",
+                point_name(&vary, p),
+                p.error.as_deref().unwrap_or("no result")
+            );
+        }
         eprintln!(
-            "spanrod sweep: warning: {} of {} points did not converge (rows with converged = false)",
+            "spanrod sweep: {} of {} points did not converge (rows with converged = false); exit status {}",
             points.len() - converged,
-            points.len()
+            points.len(),
+            NOT_CONVERGED
         );
+        return ExitCode::from(NOT_CONVERGED);
     }
     ExitCode::SUCCESS
+}
+
+/// Exit status when every file was written but some points did not converge
+/// (1 is an input or I/O error, with nothing written).
+pub const NOT_CONVERGED: u8 = 3;
+
+/// `KEY = VALUE, KEY = VALUE` of a point.
+fn point_name(vary: &[Vary], p: &sweep::Point) -> String {
+    vary.iter()
+        .zip(&p.values)
+        .map(|(v, x)| format!("{} = {x}", v.key))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -1,12 +1,12 @@
 //! The sea state of a `hydro` effect turned into the Morison kernel's
-//! parameters (`MODEL.md` section 6): the dispersion relation, the linear
-//! current profile, the wave direction at angle `direction` to the current, and
-//! the phase of largest load.
+//! parameters (`MODEL.md` section 6): the dispersion relation, the linear or
+//! tabulated current profile, the wave direction at angle `direction` to the
+//! current, the phase of largest load, and how current and waves combine.
 
 use super::error::{SceneError, show};
 use super::read::Table;
 use super::section::Fluids;
-use rodcore::effects::Hydro;
+use rodcore::effects::{CurrentTable, CurrentTableError, Hydro, Superposition};
 use std::f64::consts::{PI, TAU};
 
 /// How the wavenumber follows from the period.
@@ -29,11 +29,16 @@ pub enum Phase {
 }
 
 /// A sea state as the scene gives it.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SeaState {
     pub water_depth: f64,
     pub current_surface: f64,
     pub current_mudline: f64,
+    /// A tabulated current profile (depths below the still water line), when
+    /// the scene gives `current_table` instead of the linear profile.
+    pub current_table: Option<CurrentTable>,
+    /// How current and wave loads combine (`superposition`).
+    pub superposition: Superposition,
     /// Unit horizontal direction of the current.
     pub current_direction: [f64; 2],
     pub wave_height: f64,
@@ -51,12 +56,14 @@ pub struct SeaState {
     pub dispersion: Dispersion,
 }
 
-pub const KEYS: [&str; 14] = [
+pub const KEYS: [&str; 16] = [
     "phase_at",
     "kind",
     "water_depth",
     "current_surface",
     "current_mudline",
+    "current_table",
+    "superposition",
     "current_direction",
     "wave_height",
     "wave_period",
@@ -69,11 +76,41 @@ pub const KEYS: [&str; 14] = [
 ];
 
 impl SeaState {
-    pub fn read(t: &Table) -> Result<SeaState, SceneError> {
+    /// Reads a `hydro` effect table; `still_water_z` (m) turns a table by `z`
+    /// into depths.
+    pub fn read(t: &Table, still_water_z: f64) -> Result<SeaState, SceneError> {
         t.allow(&KEYS)?;
         let water_depth = t.required_positive("water_depth", "m")?;
         let current_surface = t.real("current_surface")?.unwrap_or(0.0);
         let current_mudline = t.real("current_mudline")?.unwrap_or(current_surface);
+        let current_table = match t.table("current_table")? {
+            None => None,
+            Some(table) => {
+                for linear in ["current_surface", "current_mudline"] {
+                    if t.has(linear) {
+                        return Err(SceneError::new(
+                            t.path("current_table"),
+                            format!(
+                                "give a linear profile (current_surface, current_mudline) or current_table, not both ({linear} is given)"
+                            ),
+                        ));
+                    }
+                }
+                Some(read_current_table(&table, still_water_z, water_depth)?)
+            }
+        };
+        let superposition = match t.string("superposition")? {
+            None | Some("summed_velocity") => Superposition::SummedVelocity,
+            Some("separate_loads") => Superposition::SeparateLoads,
+            Some(other) => {
+                return Err(SceneError::new(
+                    t.path("superposition"),
+                    format!(
+                        "\"{other}\" is not a superposition: expected summed_velocity (the default: one drag term on current plus wave velocity) or separate_loads (the paper's Eq. 37)"
+                    ),
+                ));
+            }
+        };
         let current_direction = match t.array::<3>("current_direction")? {
             None => [1.0, 0.0],
             Some(c) => {
@@ -142,6 +179,8 @@ impl SeaState {
             water_depth,
             current_surface,
             current_mudline,
+            current_table,
+            superposition,
             current_direction,
             wave_height,
             wave_period,
@@ -194,6 +233,8 @@ impl SeaState {
             diameter,
             current_surface: self.current_surface,
             current_mudline: self.current_mudline,
+            current_table: self.current_table.clone(),
+            superposition: self.superposition,
             current_direction: [self.current_direction[0], self.current_direction[1], 0.0],
             depth: self.water_depth,
             still_water_z: fluids.still_water_z,
@@ -213,16 +254,40 @@ impl SeaState {
         let aw = 0.5 * omega * omega * self.wave_height;
         let b = self.wave_direction();
         let c = self.current_direction;
-        let u = [
-            self.current_surface * c[0] + uw * chi.cos() * b[0],
-            self.current_surface * c[1] + uw * chi.cos() * b[1],
-        ];
+        let vc = self.surface_current();
+        let uc = [vc * c[0], vc * c[1]];
+        let uwv = [uw * chi.cos() * b[0], uw * chi.cos() * b[1]];
         let a = [aw * chi.sin() * b[0], aw * chi.sin() * b[1]];
-        let speed = u[0].hypot(u[1]);
         let rho = fluids.sea_density;
-        let drag = 0.5 * rho * self.drag_coefficient * diameter * speed;
+        let drag = |u: [f64; 2]| {
+            let k = 0.5 * rho * self.drag_coefficient * diameter * u[0].hypot(u[1]);
+            [k * u[0], k * u[1]]
+        };
+        let f = match self.superposition {
+            Superposition::SummedVelocity => drag([uc[0] + uwv[0], uc[1] + uwv[1]]),
+            Superposition::SeparateLoads => {
+                let (fc, fw) = (drag(uc), drag(uwv));
+                [fc[0] + fw[0], fc[1] + fw[1]]
+            }
+        };
         let inertia = rho * self.inertia_coefficient * PI * diameter * diameter / 4.0;
-        (drag * u[0] + inertia * a[0]).hypot(drag * u[1] + inertia * a[1])
+        (f[0] + inertia * a[0]).hypot(f[1] + inertia * a[1])
+    }
+
+    /// The current speed at the still water line (m/s).
+    pub fn surface_current(&self) -> f64 {
+        match &self.current_table {
+            Some(t) => t.speed(0.0),
+            None => self.current_surface,
+        }
+    }
+
+    /// The current speed at the mudline (m/s).
+    pub fn mudline_current(&self) -> f64 {
+        match &self.current_table {
+            Some(t) => t.speed(self.water_depth),
+            None => self.current_mudline,
+        }
     }
 
     /// The phase offset (rad) whose surface load above the origin is largest, on a
@@ -241,6 +306,93 @@ impl SeaState {
         }
         best.1
     }
+}
+
+/// Reads `current_table = { depth = [...], speed = [...] }` (depths below the
+/// still water line, m) or `{ z = [...], speed = [...] }` (absolute z, m): at
+/// least two points, finite, strictly monotone (either way), covering the water
+/// column from the still water line (depth 0) to the mudline (`water_depth`).
+fn read_current_table(
+    t: &Table,
+    still_water_z: f64,
+    water_depth: f64,
+) -> Result<CurrentTable, SceneError> {
+    t.allow(&["depth", "z", "speed"])?;
+    let (axis, depths) = match (t.value("depth"), t.value("z")) {
+        (Some(_), Some(_)) => {
+            return Err(SceneError::new(
+                t.path("z"),
+                "give depth (m below the still water line) or z (m), not both",
+            ));
+        }
+        (Some(v), None) => ("depth", numbers(&t.path("depth"), v)?),
+        (None, Some(v)) => (
+            "z",
+            numbers(&t.path("z"), v)?
+                .into_iter()
+                .map(|z| still_water_z - z)
+                .collect(),
+        ),
+        (None, None) => {
+            return Err(SceneError::new(
+                t.path("depth"),
+                "missing: a current table needs depth (m below the still water line) or z (m), and speed (m/s)",
+            ));
+        }
+    };
+    let speeds = match t.value("speed") {
+        Some(v) => numbers(&t.path("speed"), v)?,
+        None => {
+            return Err(SceneError::new(
+                t.path("speed"),
+                "missing (m/s, one per depth)",
+            ));
+        }
+    };
+    // Either order is a profile; the table itself runs downward.
+    let (mut depths, mut speeds) = (depths, speeds);
+    if depths.len() >= 2 && depths[0] > depths[depths.len() - 1] {
+        depths.reverse();
+        speeds.reverse();
+    }
+    let key = t.path(axis);
+    let table = CurrentTable::new(depths, speeds).map_err(|e| {
+        let rule = match e {
+            CurrentTableError::NotIncreasing { .. } => {
+                format!("{e} (the {axis} values must be strictly monotone, downward or upward)")
+            }
+            _ => e.to_string(),
+        };
+        SceneError::new(key.clone(), rule)
+    })?;
+    let (top, bottom) = (table.depths()[0], table.depths()[table.depths().len() - 1]);
+    if top > 0.0 || bottom < water_depth {
+        return Err(SceneError::new(
+            key,
+            format!(
+                "the table spans depths {} to {} m; it must cover the water column from the still water line (depth 0) to the mudline (depth {} m)",
+                show(top),
+                show(bottom),
+                show(water_depth)
+            ),
+        ));
+    }
+    Ok(table)
+}
+
+/// An array of numbers (integers accepted, each finite).
+fn numbers(key: &str, v: &toml::Value) -> Result<Vec<f64>, SceneError> {
+    let toml::Value::Array(items) = v else {
+        return Err(SceneError::new(
+            key,
+            format!("expected an array of numbers, found {}", super::read::kind(v)),
+        ));
+    };
+    items
+        .iter()
+        .enumerate()
+        .map(|(i, item)| super::read::number(&format!("{key}.{i}"), item))
+        .collect()
 }
 
 /// Solves `ω² = g k tanh(k h)` for `k` by Newton from the deep-water value.

@@ -56,7 +56,9 @@ pub struct Scene {
     pub scheme: Scheme,
     pub ends: EndConditions,
     pub effects: Vec<Effect>,
-    /// The section input of every element (pipes give stresses).
+    /// The section input of every element, indexed like the element lengths
+    /// given to `Rod::new` (joints not counted; `Rod::given_element` maps a
+    /// slot to its entry). Pipes give stresses.
     pub sections: Vec<SectionInput>,
     /// The water in and around the rod, when the scene has any.
     pub fluids: Option<Fluids>,
@@ -128,20 +130,6 @@ impl Scene {
                         SceneError::new(seg.path("section"), "missing: a segment needs a section")
                     })?;
                     pieces.push((l, section::read(&s)?));
-                }
-                // Refused rather than solved wrong: at a change of stiffness the
-                // element's nodal curvature makes the moment jump (docs/scene.md,
-                // known defect), so moments and stresses would be silently wrong.
-                let k0 = pieces[0].1.section();
-                for (i, (_, sec)) in pieces.iter().enumerate().skip(1) {
-                    let k = sec.section();
-                    let differs = |a: f64, b: f64| (a - b).abs() > 1e-12 * a.abs().max(b.abs());
-                    if differs(k.a, k0.a) || differs(k.b, k0.b) || differs(k.c, k0.c) {
-                        return Err(SceneError::new(
-                            format!("segments.{i}.section"),
-                            "a change of bending or torsional stiffness along the rod is not supported in this version: the discrete moment would jump at the joint (docs/scene.md, known defect); segments may differ in weight and diameter only",
-                        ));
-                    }
                 }
                 let total: f64 = pieces.iter().map(|p| p.0).sum();
                 if let Some(l) = rod_t.positive("length", "m")?
@@ -264,8 +252,8 @@ impl Scene {
                     Effect::IntrinsicCurvature { curvature }
                 }
                 "hydro" => {
-                    let state = SeaState::read(t)?;
                     let fl = fluids.unwrap_or_default();
+                    let state = SeaState::read(t, fl.still_water_z)?;
                     let diameters: Vec<f64> = match state.diameter {
                         Some(d) => vec![d; sections.len()],
                         None => sections
@@ -280,9 +268,9 @@ impl Scene {
                                 )
                             })?,
                     };
-                    sea = Some(state);
                     let top = top_position(&root)?;
                     let hydro = state.hydro(&fl, diameters[0], top);
+                    sea = Some(state);
                     if diameters.iter().all(|d| *d == diameters[0]) {
                         Effect::Hydro(hydro)
                     } else {
@@ -414,9 +402,13 @@ impl Scene {
         self.sections.iter().all(|s| s.pipe().is_some())
     }
 
-    /// The pipe of the element node `i` belongs to (P0 side first).
+    /// The pipe of the element node `i` belongs to (P0 side first: node `i`
+    /// starts slot `i`; the two nodes of a joint take the pipe on their side).
     pub fn node_pipe(&self, i: usize) -> Option<Pipe> {
-        self.sections[i.min(self.sections.len() - 1)].pipe()
+        let slot = i.min(self.rod.elements() - 1);
+        self.sections
+            .get(self.rod.given_element(slot))
+            .and_then(|s| s.pipe())
     }
 
     /// Stresses at every node, for pipes.

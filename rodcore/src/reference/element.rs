@@ -80,7 +80,36 @@ pub fn element_residual<D: DualNum<Primitive = f64> + Copy>(
         | ElementTerm::Hermite6Weight
         | ElementTerm::Hermite6Curvature
         | ElementTerm::Hermite6WeightCurvature => hermite::residual(hermite::Fused::of(term), x, p),
+        ElementTerm::Joint => joint(x, p),
     }
+}
+
+/// `[A_a, B_a, C_a, A_b, B_b, C_b, w01, w02, w03]`: the zero-length joint at a
+/// change of section. Rows 0..3 `rb - ra`, 3..7 `qb - qa`, 7 `qb·Qb - qa·Qa`,
+/// 8..11 `nb - na`, 11..14 `mb - ma` with each side's own stiffness,
+/// `m = A(q) K (2 G(q) Q - w0)`.
+fn joint<D: DualNum<Primitive = f64> + Copy>(
+    x: &[D; ELEMENT_INPUTS],
+    p: &[f64],
+) -> [D; NODE_UNKNOWNS] {
+    let (a, b) = (node(x, false), node(x, true));
+    let side = |n: &Node<D>, k: [f64; 3]| {
+        let w = g_mul(n.q, n.dq);
+        let w = scale3f(w, 2.0);
+        let mb: V3<D> = std::array::from_fn(|i| (w[i] - p[6 + i]) * k[i]);
+        mat_vec(rot(n.q), mb)
+    };
+    let mut res = [zero(); NODE_UNKNOWNS];
+    put3(&mut res, 0, sub3(b.r, a.r));
+    res[3..7].copy_from_slice(&sub4(b.q, a.q));
+    res[7] = dot4(b.q, b.dq) - dot4(a.q, a.dq);
+    put3(&mut res, 8, sub3(b.n, a.n));
+    put3(
+        &mut res,
+        11,
+        sub3(side(&b, [p[3], p[4], p[5]]), side(&a, [p[0], p[1], p[2]])),
+    );
+    res
 }
 
 /// `[h, A, B, C]`.

@@ -8,6 +8,7 @@ pub mod effects;
 pub mod element;
 pub mod ends;
 pub mod hermite;
+pub mod joint;
 
 use crate::expr::Ex;
 use crate::kernel::Kernel;
@@ -46,6 +47,7 @@ pub fn all_kernels() -> Vec<Kernel> {
     let mut v = element::kernels();
     v.extend(effects::kernels());
     v.extend(hermite::kernels());
+    v.extend(joint::kernels());
     v.extend(ends::kernels());
     v
 }
