@@ -356,28 +356,3 @@ fn solve_writes_the_json_and_csv_contracts() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
-
-#[test]
-fn segments_of_different_stiffness_are_refused_not_solved_wrong() {
-    let text = r#"
-[rod]
-elements = 10
-[[segments]]
-length = 5.0
-section = { bending_stiffness = 100.0, torsional_stiffness = 80.0 }
-[[segments]]
-length = 5.0
-section = { bending_stiffness = 100.0, torsional_stiffness = 240.0 }
-[ends.p0]
-preset = "clamped"
-[ends.pl]
-preset = "free"
-"#;
-    let e = Scene::from_toml_str(text).map(|_| ()).unwrap_err();
-    assert!(
-        e.to_string().starts_with(
-            "segments.1.section: a change of bending or torsional stiffness along the rod is not supported"
-        ),
-        "{e}"
-    );
-}

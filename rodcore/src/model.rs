@@ -414,6 +414,9 @@ impl Model {
             ],
         };
         let mut weight: Option<[f64; 3]> = None;
+        // A weight that varies by element (segments of different pipe), per
+        // element as given to `Rod::new`; the kernel takes its weight per element.
+        let mut profile: Option<Vec<[f64; 3]>> = None;
         let mut w0: Option<[f64; 3]> = None;
         for effect in &effects {
             match effect {
@@ -422,6 +425,10 @@ impl Model {
                     for i in 0..3 {
                         w[i] += per_length[i];
                     }
+                }
+                Effect::WeightProfile { per_length } if profile.is_none() => {
+                    weight.get_or_insert([0.0; 3]);
+                    profile = Some(per_length.clone());
                 }
                 // The last one, as for the end rows `Model::new` builds.
                 Effect::IntrinsicCurvature { curvature } => w0 = Some(*curvature),
@@ -451,9 +458,14 @@ impl Model {
             }
             p
         };
-        let load = |_: usize| {
+        let load = |e: usize| {
             let mut p = vec![0.0; 4];
-            if let Some(w) = weight {
+            if let Some(mut w) = weight {
+                if let Some(v) = profile.as_ref().and_then(|v| v.get(rod.given_element(e))) {
+                    for i in 0..3 {
+                        w[i] += v[i];
+                    }
+                }
                 p.extend(w);
             }
             if w0.is_some() {
@@ -466,8 +478,8 @@ impl Model {
             elements: slots.clone(),
             fixed: slots.iter().map(|&e| fixed(e)).collect(),
             load: slots.iter().map(|&e| load(e)).collect(),
-        current: None,
-};
+            current: None,
+        };
         // Joints take no load, so they are the same kernel in every scheme.
         let joints = joint_block(rod, w0.unwrap_or([0.0; 3]));
         model.blocks = std::iter::once(block).chain(joints).collect();
