@@ -356,3 +356,252 @@ fn solve_writes_the_json_and_csv_contracts() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A pipe hanging from P0 at z = 10 m through the still water line into 500 m
+/// of water, clamped at the top, free at the bottom; `HYDRO` is replaced by the
+/// hydro effect's extra keys.
+const HANGING: &str = r#"
+[rod]
+length = 100.0
+elements = 20
+[section]
+outer_diameter = 0.2
+inner_diameter = 0.16
+youngs_modulus = 2e11
+poisson_ratio = 0.3
+density = 7850
+[ends.p0]
+preset = "clamped"
+tangent = [0, 0, -1]
+position = [0, 0, 10]
+[ends.pl]
+preset = "free"
+[[effects]]
+kind = "hydro"
+water_depth = 500
+diameter = 0.2
+HYDRO
+"#;
+
+/// The force rows of every element at the straight start (a vertical pipe, no
+/// internal force): exactly `h f` of the hydro blocks, with the element's
+/// midpoint depth `d` and length `h`.
+fn hydro_force_rows(text: &str) -> Vec<(f64, f64, [f64; 3])> {
+    let scene = Scene::from_toml_str(text).unwrap_or_else(|e| panic!("{e}"));
+    let model = scene.model().unwrap();
+    let x = start::stress_free(&model, rodcore::ends::End::P0);
+    let layout = model.layout;
+    let mut system = System::new(model, &Generated);
+    let mut res = vec![0.0; system.unknowns()];
+    system.evaluate_raw(&x, 1.0, &mut res, None);
+    (0..layout.elements)
+        .map(|e| {
+            let (a, b) = (layout.node_offset(e), layout.node_offset(e + 1));
+            let d = -0.5 * (x[a + 2] + x[b + 2]);
+            let h = x[a + 2] - x[b + 2];
+            let r = layout.element_row(e) + 8;
+            (d, h, [res[r], res[r + 1], res[r + 2]])
+        })
+        .collect()
+}
+
+#[test]
+fn a_tabulated_current_is_interpolated_at_each_element_midpoint() {
+    // A kinked profile: 1.2 m/s at the surface, 0.5 at 30 m, 0.1 from 60 m down.
+    let table = "current_table = { depth = [0, 30, 60, 500], speed = [1.2, 0.5, 0.1, 0.1] }";
+    let speed = |d: f64| {
+        let (ds, vs) = ([0.0, 30.0, 60.0, 500.0], [1.2, 0.5, 0.1, 0.1]);
+        let j = (1..4).find(|&j| d <= ds[j]).unwrap_or(3);
+        vs[j - 1] + (vs[j] - vs[j - 1]) * (d - ds[j - 1]) / (ds[j] - ds[j - 1])
+    };
+    let drag = 0.5 * 1025.0 * 1.2 * 0.2;
+    let rows = hydro_force_rows(&HANGING.replace("HYDRO", table));
+    let mut wet = 0;
+    for (d, h, f) in rows {
+        let v = if d >= 0.0 { speed(d) } else { 0.0 };
+        wet += usize::from(d >= 0.0);
+        let expected = h * drag * v * v;
+        assert!(
+            (f[0] - expected).abs() <= 1e-12 * expected.max(1.0) && f[1] == 0.0,
+            "depth {d}: force row {f:?}, expected {expected}"
+        );
+    }
+    assert!(wet >= 15, "{wet} wet elements");
+    // Given by z (in either order) it is the same table.
+    let by_z = "current_table = { z = [-500, -60, -30, 0], speed = [0.1, 0.1, 0.5, 1.2] }";
+    assert_eq!(
+        hydro_force_rows(&HANGING.replace("HYDRO", by_z)),
+        hydro_force_rows(&HANGING.replace("HYDRO", table))
+    );
+    // A two-point table is the linear profile: the same solution.
+    let linear = Scene::from_toml_str(
+        &HANGING.replace("HYDRO", "current_surface = 1.0\ncurrent_mudline = 0.2"),
+    )
+    .unwrap();
+    let tabulated = Scene::from_toml_str(&HANGING.replace(
+        "HYDRO",
+        "current_table = { depth = [0, 500], speed = [1.0, 0.2] }",
+    ))
+    .unwrap();
+    let (a, b) = (solve(&linear), solve(&tabulated));
+    let tip = |s: &spanrod::Solution| s.nodes().last().unwrap().r;
+    assert!(tip(&a)[0] > 0.1, "the current moves the tip: {:?}", tip(&a));
+    for k in 0..3 {
+        assert!((tip(&a)[k] - tip(&b)[k]).abs() <= 1e-9, "{:?} {:?}", tip(&a), tip(&b));
+    }
+}
+
+#[test]
+fn a_tabulated_current_has_the_exact_jacobian_inside_its_intervals() {
+    let text = HANGING.replace(
+        "HYDRO",
+        "current_table = { depth = [0, 33, 71, 500], speed = [1.2, 0.5, 0.1, 0.1] }",
+    );
+    let scene = Scene::from_toml_str(&text).unwrap();
+    let model = scene.model().unwrap();
+    let mut x = start::stress_free(&model, rodcore::ends::End::P0);
+    let layout = model.layout;
+    // Tilt the pipe so that every velocity component and depth matters.
+    for i in 0..layout.nodes() {
+        let o = layout.node_offset(i);
+        x[o] += 0.01 * (10.0 - x[o + 2]);
+    }
+    let mut system = System::new(model, &Generated);
+    let n = system.unknowns();
+    let mut res = vec![0.0; n];
+    let mut vals = vec![0.0; system.nnz()];
+    system.evaluate_raw(&x, 1.0, &mut res, Some(&mut vals));
+    // d(res)/dz of every node by central differences (no midpoint is within
+    // 1e-4 m of a kink of the table: the kinks are off the 5 m node grid).
+    for i in 1..layout.nodes() {
+        let c = layout.node_offset(i) + 2;
+        let eps = 1e-6;
+        let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+        let mut xp = x.clone();
+        xp[c] += eps;
+        system.evaluate_raw(&xp, 1.0, &mut rp, None);
+        xp[c] -= 2.0 * eps;
+        system.evaluate_raw(&xp, 1.0, &mut rm, None);
+        for r in 0..n {
+            let fd = (rp[r] - rm[r]) / (2.0 * eps);
+            let exact = (system.row_ptr[r]..system.row_ptr[r + 1])
+                .find(|&k| system.col_idx[k] == c)
+                .map_or(0.0, |k| vals[k]);
+            assert!(
+                (fd - exact).abs() <= 1e-6 * (1.0 + exact.abs()),
+                "row {r}, z of node {i}: finite difference {fd}, Jacobian {exact}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_papers_eq37_superposition_drops_the_cross_term() {
+    // Current and a wave along it (beta = 0), phase 0 above the pipe: at the
+    // pipe the wave velocity is horizontal along +X, uw cosh(k (h - d)) /
+    // sinh(k h), and its acceleration horizontal component vanishes.
+    let (h_wave, period, depth) = (6.0, 10.0, 500.0);
+    let sea = format!(
+        "current_surface = 1.0\nwave_height = {h_wave}\nwave_period = {period}\ndirection = 0\nphase = 0\ndispersion = \"deep\""
+    );
+    let summed = HANGING.replace("HYDRO", &sea);
+    let separate = HANGING.replace("HYDRO", &format!("{sea}\nsuperposition = \"separate_loads\""));
+    let terms = |text: &str| -> Vec<ElementTerm> {
+        let model = Scene::from_toml_str(text).unwrap().model().unwrap();
+        model.blocks.iter().map(|b| b.term).collect()
+    };
+    assert_eq!(terms(&summed), [ElementTerm::Base, ElementTerm::Hydro]);
+    assert_eq!(
+        terms(&separate),
+        [
+            ElementTerm::Base,
+            ElementTerm::HydroCurrent,
+            ElementTerm::HydroWave
+        ]
+    );
+    let omega = std::f64::consts::TAU / period;
+    let k = omega * omega / 9.81;
+    let uw = std::f64::consts::PI * h_wave / period;
+    let drag = 0.5 * 1025.0 * 1.2 * 0.2;
+    let (a, b) = (hydro_force_rows(&summed), hydro_force_rows(&separate));
+    let mut largest = 0.0f64;
+    for ((d, h, fs), (_, _, fp)) in a.into_iter().zip(b) {
+        if d < 0.0 {
+            assert!(fs == [0.0; 3] && fp == [0.0; 3]);
+            continue;
+        }
+        let u = uw * (k * (depth - d)).cosh() / (k * depth).sinh();
+        let (sum, sep) = (h * drag * (1.0 + u).powi(2), h * drag * (1.0 + u * u));
+        assert!((fs[0] - sum).abs() <= 1e-10 * sum, "summed at {d}: {fs:?} against {sum}");
+        assert!((fp[0] - sep).abs() <= 1e-10 * sep, "Eq. 37 at {d}: {fp:?} against {sep}");
+        largest = largest.max((fs[0] - fp[0]) / (h * drag));
+    }
+    // The dropped term 2 uc uw is large near the surface.
+    assert!(largest > 1.0, "cross term {largest}");
+}
+
+#[test]
+fn a_sweep_with_failed_points_writes_every_row_and_exits_3() {
+    let dir = std::env::temp_dir().join(format!("spanrod-sweep-fail-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Clamped at both ends: at x = 10 the ends are exactly L apart and the
+    // straight span is singular (MODEL.md section 4); 9.5 and 9.75 solve.
+    let scene = dir.join("span.toml");
+    std::fs::write(
+        &scene,
+        r#"
+[rod]
+length = 10.0
+elements = 10
+[section]
+bending_stiffness = 100.0
+torsional_stiffness = 80.0
+[ends.p0]
+preset = "clamped"
+tangent = [1.0, 0.0, 0.0]
+[ends.pl]
+preset = "clamped"
+tangent = [1.0, 0.0, 0.0]
+position = [9.0, 0.0, 0.0]
+[[effects]]
+kind = "weight"
+per_length = [0.0, 0.0, -1.0]
+"#,
+    )
+    .unwrap();
+    let (csv, plot) = (dir.join("span.csv"), dir.join("span.svg"));
+    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .arg("sweep")
+        .arg(&scene)
+        .args(["--vary", "ends.pl.position.0=9.5:10:0.25", "--csv"])
+        .arg(&csv)
+        .arg("--plot")
+        .arg(&plot)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    assert!(
+        stderr.contains("spanrod sweep: failed at ends.pl.position.0 = 10: "),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("1 of 3 points did not converge"),
+        "{stderr}"
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows.len(), 4, "{text}");
+    assert!(rows[1].starts_with("9.5,true,") && rows[2].starts_with("9.75,true,"));
+    assert!(rows[3].starts_with("10,false,NaN"), "{text}");
+    assert!(plot.exists());
+    // The same scene over solvable points only: exit 0.
+    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .arg("sweep")
+        .arg(&scene)
+        .args(["--vary", "ends.pl.position.0=9.5:9.75:0.25"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}
