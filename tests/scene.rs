@@ -447,7 +447,12 @@ fn a_tabulated_current_is_interpolated_at_each_element_midpoint() {
     let tip = |s: &spanrod::Solution| s.nodes().last().unwrap().r;
     assert!(tip(&a)[0] > 0.1, "the current moves the tip: {:?}", tip(&a));
     for k in 0..3 {
-        assert!((tip(&a)[k] - tip(&b)[k]).abs() <= 1e-9, "{:?} {:?}", tip(&a), tip(&b));
+        assert!(
+            (tip(&a)[k] - tip(&b)[k]).abs() <= 1e-9,
+            "{:?} {:?}",
+            tip(&a),
+            tip(&b)
+        );
     }
 }
 
@@ -505,7 +510,10 @@ fn the_papers_eq37_superposition_drops_the_cross_term() {
         "current_surface = 1.0\nwave_height = {h_wave}\nwave_period = {period}\ndirection = 0\nphase = 0\ndispersion = \"deep\""
     );
     let summed = HANGING.replace("HYDRO", &sea);
-    let separate = HANGING.replace("HYDRO", &format!("{sea}\nsuperposition = \"separate_loads\""));
+    let separate = HANGING.replace(
+        "HYDRO",
+        &format!("{sea}\nsuperposition = \"separate_loads\""),
+    );
     let terms = |text: &str| -> Vec<ElementTerm> {
         let model = Scene::from_toml_str(text).unwrap().model().unwrap();
         model.blocks.iter().map(|b| b.term).collect()
@@ -532,8 +540,14 @@ fn the_papers_eq37_superposition_drops_the_cross_term() {
         }
         let u = uw * (k * (depth - d)).cosh() / (k * depth).sinh();
         let (sum, sep) = (h * drag * (1.0 + u).powi(2), h * drag * (1.0 + u * u));
-        assert!((fs[0] - sum).abs() <= 1e-10 * sum, "summed at {d}: {fs:?} against {sum}");
-        assert!((fp[0] - sep).abs() <= 1e-10 * sep, "Eq. 37 at {d}: {fp:?} against {sep}");
+        assert!(
+            (fs[0] - sum).abs() <= 1e-10 * sum,
+            "summed at {d}: {fs:?} against {sum}"
+        );
+        assert!(
+            (fp[0] - sep).abs() <= 1e-10 * sep,
+            "Eq. 37 at {d}: {fp:?} against {sep}"
+        );
         largest = largest.max((fs[0] - fp[0]) / (h * drag));
     }
     // The dropped term 2 uc uw is large near the surface.
@@ -602,6 +616,10 @@ per_length = [0.0, 0.0, -1.0]
         .args(["--vary", "ends.pl.position.0=9.5:9.75:0.25"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -206,47 +206,69 @@ fn cases() -> Vec<(String, &'static str)> {
             "effects.0.phase: \"min\" is not a phase: give a number (deg) or \"max\"",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 50, 40, 100], speed = [1, 0.8, 0.6, 0.2] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 50, 40, 100], speed = [1, 0.8, 0.6, 0.2] }}\n"
+            ),
             "effects.0.current_table.depth: depth 40 m at point 2 does not exceed 50 m before it: depths must increase strictly (the depth values must be strictly monotone, downward or upward)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 100], speed = [1, 0.8, 0.6] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 100], speed = [1, 0.8, 0.6] }}\n"
+            ),
             "effects.0.current_table.depth: 2 depths and 3 speeds: a table needs at least 2 points, as many depths as speeds",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 60], speed = [1, 0.5] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 60], speed = [1, 0.5] }}\n"
+            ),
             "effects.0.current_table.depth: the table spans depths 0 to 60 m; it must cover the water column from the still water line (depth 0) to the mudline (depth 100 m)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ z = [-100, -10], speed = [0.2, 1] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ z = [-100, -10], speed = [0.2, 1] }}\n"
+            ),
             "effects.0.current_table.z: the table spans depths 10 to 100 m; it must cover the water column from the still water line (depth 0) to the mudline (depth 100 m)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_surface = 1\ncurrent_table = {{ depth = [0, 100], speed = [1, 0.5] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_surface = 1\ncurrent_table = {{ depth = [0, 100], speed = [1, 0.5] }}\n"
+            ),
             "effects.0.current_table: give a linear profile (current_surface, current_mudline) or current_table, not both (current_surface is given)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 100], z = [0, -100], speed = [1, 0.5] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 100], z = [0, -100], speed = [1, 0.5] }}\n"
+            ),
             "effects.0.current_table.z: give depth (m below the still water line) or z (m), not both",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 100] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 100] }}\n"
+            ),
             "effects.0.current_table.speed: missing (m/s, one per depth)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, \"deep\"], speed = [1, 0.5] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, \"deep\"], speed = [1, 0.5] }}\n"
+            ),
             "effects.0.current_table.depth.1: expected a number, found a string",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = 100, speed = [1, 0.5] }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = 100, speed = [1, 0.5] }}\n"
+            ),
             "effects.0.current_table.depth: expected an array of numbers, found an integer",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 100], speed = [1, 0.5], unit = \"knots\" }}\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\ncurrent_table = {{ depth = [0, 100], speed = [1, 0.5], unit = \"knots\" }}\n"
+            ),
             "effects.0.current_table.unit: unknown key (expected one of depth, z, speed)",
         ),
         (
-            format!("{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\nsuperposition = \"eq37\"\n"),
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\nsuperposition = \"eq37\"\n"
+            ),
             "effects.0.superposition: \"eq37\" is not a superposition: expected summed_velocity (the default: one drag term on current plus wave velocity) or separate_loads (the paper's Eq. 37)",
         ),
         (

@@ -80,8 +80,7 @@ fn a_torque_through_two_torsional_stiffnesses_is_carried_whole() {
             // The box scheme maps a constant twist rate w over an element of length
             // h to the Cayley rotation 4 atan(h w / 4): exact to round-off.
             let h = l1 / per as f64;
-            let cayley =
-                per as f64 * 4.0 * ((h * t / c1 / 4.0).atan() + (h * t / c2 / 4.0).atan());
+            let cayley = per as f64 * 4.0 * ((h * t / c1 / 4.0).atan() + (h * t / c2 / 4.0).atan());
             assert!(
                 (twist - cayley).abs() <= 1e-13 * exact,
                 "{scheme}: twist {twist}, Cayley {cayley}"
@@ -407,7 +406,11 @@ fn solve_outputs_show_both_nodes_of_a_joint() {
         .arg(&vtk)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("4 elements and 1 joint"), "{stdout}");
     // 4 elements and 1 joint: 6 nodes, two of them at s = 5.
@@ -424,11 +427,12 @@ fn solve_outputs_show_both_nodes_of_a_joint() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<&str> = text.lines().skip(1).collect();
     assert_eq!(rows.len(), 6);
-    assert!(rows[2].starts_with("5e0,") && rows[3].starts_with("5e0,"), "{text}");
     assert!(
-        std::fs::read_to_string(&vtk)
-            .unwrap()
-            .contains("POINTS 6 "),
+        rows[2].starts_with("5e0,") && rows[3].starts_with("5e0,"),
+        "{text}"
+    );
+    assert!(
+        std::fs::read_to_string(&vtk).unwrap().contains("POINTS 6 "),
         "VTK points"
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -37,9 +37,17 @@ pub enum CurrentTableError {
     /// Fewer than two points, or depths and speeds of different lengths.
     Points { depths: usize, speeds: usize },
     /// A depth or speed that is not finite.
-    NonFinite { index: usize, depth: f64, speed: f64 },
+    NonFinite {
+        index: usize,
+        depth: f64,
+        speed: f64,
+    },
     /// Depths not strictly increasing at `index`.
-    NotIncreasing { index: usize, previous: f64, depth: f64 },
+    NotIncreasing {
+        index: usize,
+        previous: f64,
+        depth: f64,
+    },
 }
 
 impl std::fmt::Display for CurrentTableError {
@@ -260,4 +268,35 @@ pub enum Effect {
     /// like `WeightProfile`): a string whose segments differ in outer diameter.
     /// `hydro.diameter` is unused.
     HydroProfile { hydro: Hydro, diameters: Vec<f64> },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_current_table_interpolates_and_holds_its_end_values() {
+        let t = CurrentTable::new(vec![0.0, 10.0, 30.0], vec![1.0, 0.6, 0.2]).unwrap();
+        assert_eq!(t.speed(0.0), 1.0);
+        assert!((t.speed(5.0) - 0.8).abs() < 1e-15);
+        assert!((t.speed(10.0) - 0.6).abs() < 1e-15);
+        assert!((t.speed(20.0) - 0.4).abs() < 1e-15);
+        assert_eq!(t.speed(-3.0), 1.0);
+        assert_eq!(t.speed(100.0), 0.2);
+        assert!((t.piece(20.0).1 + 0.02).abs() < 1e-15);
+        assert_eq!(t.max_speed(), 1.0);
+        // The kernel's linear form vm + (vd - vm) d / depth reproduces the piece.
+        let mut p = vec![0.0; 18];
+        p[10] = 50.0;
+        let mut x = [0.0; 28];
+        (x[2], x[16]) = (-18.0, -22.0);
+        t.linearise(&x, &mut p);
+        assert!((p[5] + (p[6] - p[5]) * 20.0 / 50.0 - 0.4).abs() < 1e-15);
+        assert!(matches!(
+            CurrentTable::new(vec![0.0, 5.0, 5.0], vec![1.0; 3]),
+            Err(CurrentTableError::NotIncreasing { index: 2, .. })
+        ));
+        assert!(CurrentTable::new(vec![0.0], vec![1.0]).is_err());
+        assert!(CurrentTable::new(vec![0.0, f64::NAN], vec![1.0, 1.0]).is_err());
+    }
 }

@@ -378,8 +378,8 @@ fn joint_block(rod: &Rod, w0: [f64; 3]) -> Option<TermBlock> {
         load: vec![vec![0.0; 9]; joints.len()],
         elements: joints,
         fixed,
-    current: None,
-})
+        current: None,
+    })
 }
 
 impl Model {
@@ -504,8 +504,8 @@ impl Model {
                 })
                 .collect(),
             load: vec![vec![0.0; 4]; n],
-        current: None,
-}];
+            current: None,
+        }];
         let mut w0 = None;
         let mut w0_sum = [0.0f64; 3];
         let mut distributed = [0.0f64; 3];
@@ -532,8 +532,8 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    current: None,
-});
+                        current: None,
+                    });
                 }
                 Effect::IntrinsicCurvature { curvature } => {
                     w0 = Some(*curvature);
@@ -552,8 +552,8 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    current: None,
-});
+                        current: None,
+                    });
                 }
                 Effect::Extensible { axial_stiffness } => {
                     let (fixed, load) = per_element(&|e| {
@@ -564,8 +564,8 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    current: None,
-});
+                        current: None,
+                    });
                 }
                 Effect::DistributedMoment { per_length, frame } => {
                     let term = match frame {
@@ -583,8 +583,8 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    current: None,
-});
+                        current: None,
+                    });
                 }
                 Effect::PointForce { node, force } => {
                     point_force = point_force.max(norm3(*force));
@@ -593,8 +593,8 @@ impl Model {
                         elements: vec![node.saturating_sub(1)],
                         fixed: vec![vec![0.0; 3]],
                         load: vec![force.to_vec()],
-                    current: None,
-});
+                        current: None,
+                    });
                 }
                 Effect::PointMoment { node, moment } => {
                     blocks.push(TermBlock {
@@ -602,8 +602,8 @@ impl Model {
                         elements: vec![node.saturating_sub(1)],
                         fixed: vec![vec![0.0; 3]],
                         load: vec![moment.to_vec()],
-                    current: None,
-});
+                        current: None,
+                    });
                 }
                 Effect::Hydro(h) => {
                     let (hb, force) = hydro_blocks(&rod, &all, h, None);
@@ -635,8 +635,8 @@ impl Model {
                         elements: all.clone(),
                         fixed,
                         load,
-                    current: None,
-});
+                        current: None,
+                    });
                 }
                 Effect::HydroProfile {
                     hydro: h,
@@ -774,7 +774,14 @@ impl Model {
     /// Parameters of block `b`, element slot `i`, at load factor `lambda` and
     /// element state `x` (node a, node b): [`Model::element_params`], with a
     /// tabulated current's piece at the element's midpoint depth.
-    pub fn element_params_at(&self, b: usize, i: usize, lambda: f64, x: &[f64], out: &mut Vec<f64>) {
+    pub fn element_params_at(
+        &self,
+        b: usize,
+        i: usize,
+        lambda: f64,
+        x: &[f64],
+        out: &mut Vec<f64>,
+    ) {
         self.element_params(b, i, lambda, out);
         if let Some(table) = &self.blocks[b].current {
             table.linearise(x, out);

@@ -220,3 +220,34 @@ impl Rod {
             .fold(0.0, f64::max)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_joint_goes_between_different_sections_only() {
+        let (s1, s2) = (
+            Section::isotropic(100.0, 80.0),
+            Section::isotropic(100.0, 240.0),
+        );
+        let rod = Rod::new(vec![1.0, 2.0, 3.0, 4.0], vec![s1, s1, s2, s2]).unwrap();
+        assert_eq!(rod.elements(), 5);
+        assert_eq!(rod.joint_slots(), [2]);
+        assert_eq!(rod.element_slots(), [0, 1, 3, 4]);
+        assert_eq!(rod.joint_sections(2), Some((s1, s2)));
+        assert_eq!(rod.joint_sections(1), None);
+        // The joint's section is its P0 side's, as for the node it starts from.
+        assert_eq!(rod.section(2), s1);
+        assert_eq!(rod.element_length(2), 0.0);
+        assert_eq!(rod.node_s(), [0.0, 1.0, 3.0, 3.0, 6.0, 10.0]);
+        assert_eq!(
+            (0..5).map(|e| rod.given_element(e)).collect::<Vec<_>>(),
+            [0, 1, 1, 2, 3]
+        );
+        assert_eq!(rod.length(), 10.0);
+        // One section: no joints, the slots are the elements.
+        let uniform = Rod::uniform(10.0, 4, s1).unwrap();
+        assert!(uniform.joint_slots().is_empty() && uniform.elements() == 4);
+    }
+}

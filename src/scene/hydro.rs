@@ -385,7 +385,10 @@ fn numbers(key: &str, v: &toml::Value) -> Result<Vec<f64>, SceneError> {
     let toml::Value::Array(items) = v else {
         return Err(SceneError::new(
             key,
-            format!("expected an array of numbers, found {}", super::read::kind(v)),
+            format!(
+                "expected an array of numbers, found {}",
+                super::read::kind(v)
+            ),
         ));
     };
     items

@@ -154,7 +154,9 @@ fn params_by_name(rng: &mut Rng, names: &[&str], h: f64) -> Vec<f64> {
         .iter()
         .map(|&name| match name {
             "h" => h,
-            "A" | "B" | "C" => rng.uniform(1.0, 100.0),
+            "A" | "B" | "C" | "A_a" | "B_a" | "C_a" | "A_b" | "B_b" | "C_b" => {
+                rng.uniform(1.0, 100.0)
+            }
             "EA" => rng.uniform(1e3, 1e5),
             "s" => rng.sign(),
             "k" => rng.uniform(1.0, 100.0),

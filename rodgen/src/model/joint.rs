@@ -48,7 +48,9 @@ pub fn kernels() -> Vec<Kernel> {
         "joint",
         Family::Element,
         "Zero-length joint at a change of section: r, q, n and the internal moment continuous.",
-        &["A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03"],
+        &[
+            "A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03",
+        ],
         joint,
     )]
 }
