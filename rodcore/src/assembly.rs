@@ -9,11 +9,56 @@
 //! entry lands at `offset(e) + map[k]`: no search, no sort, no per-element
 //! branching in the loop. Scaling (`MODEL.md` section 4, load-aware) is applied
 //! as the values are written.
+//!
+//! [`System::evaluate`] and [`System::evaluate_into`] run element by element:
+//! every term of one element is accumulated into a dense 14 × 28 block that
+//! stays in L1 (its structural zeros written there, never in the large stores),
+//! scaled there, and handed to a [`JacobianSink`]: the CSR values gather it,
+//! the block-banded solver copies it into the rows of its elimination window
+//! (and may eliminate that window at once, while it is still in cache). Every
+//! stored value is written exactly once per evaluation; nothing is zeroed first.
 
 use crate::kernel::{ElementKernel, EndRowKernel, KernelSet};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
 use crate::model::{EndRowInstance, Model, Quantity};
 use std::collections::BTreeSet;
+use std::ops::Range;
+
+/// Entries of an element's dense Jacobian block: its 14 rows against the 28
+/// unknowns of nodes `e` and `e + 1`, row-major.
+pub const ELEMENT_BLOCK: usize = NODE_UNKNOWNS * ELEMENT_INPUTS;
+
+/// Receives the scaled Jacobian from [`System::evaluate_into`]: every end row
+/// first (P0 rows, then PL rows), then every element block in element order.
+pub trait JacobianSink {
+    /// End row `row` (global index): the values of its CSR entries `entries`
+    /// (`System::row_ptr[row]..System::row_ptr[row + 1]`), scaled.
+    fn end_row(&mut self, row: usize, entries: Range<usize>, vals: &[f64]);
+    /// Element `e`'s block, scaled; structural zeros are zero.
+    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK]);
+}
+
+/// The CSR values of [`System::evaluate`] as a sink.
+struct CsrSink<'a> {
+    vals: &'a mut [f64],
+    elem_base: usize,
+    /// Per element-pattern entry, its position in the dense block.
+    gather: &'a [u16],
+}
+
+impl JacobianSink for CsrSink<'_> {
+    fn end_row(&mut self, _row: usize, entries: Range<usize>, vals: &[f64]) {
+        self.vals[entries].copy_from_slice(vals);
+    }
+
+    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK]) {
+        let enz = self.gather.len();
+        let base = self.elem_base + e * enz;
+        for (v, &g) in self.vals[base..base + enz].iter_mut().zip(self.gather) {
+            *v = block[usize::from(g)];
+        }
+    }
+}
 
 /// The end node's unknowns followed by the gauge torque (0 without gauge).
 fn end_input(layout: &crate::layout::Layout, row: &EndRowInstance, x: &[f64]) -> [f64; END_INPUTS] {
@@ -53,6 +98,19 @@ pub struct System<'k> {
     entry_scale: Vec<f64>,
     params: Vec<f64>,
     jac: Vec<f64>,
+    /// The element-by-element loop: each element's `(block, index in block)`
+    /// pairs, blocks ascending, and where each element's pairs start.
+    element_terms: Vec<(usize, usize)>,
+    element_terms_ptr: Vec<usize>,
+    /// Per term block: kernel entry → position in the dense element block.
+    dense_maps: Vec<Vec<u16>>,
+    /// Per element-pattern entry: position in the dense element block.
+    elem_gather: Vec<u16>,
+    /// Scale of each dense block position (`col_scale / row_scale`) and of each
+    /// element row, shared by all elements when `uniform_scales`.
+    dense_scale: Vec<f64>,
+    elem_row_scale: [f64; NODE_UNKNOWNS],
+    uniform_scales: bool,
     /// Kernel evaluations per term, counted for tests that check an absent effect
     /// is never evaluated.
     pub evaluations: Vec<usize>,
@@ -202,6 +260,49 @@ impl<'k> System<'k> {
             .max()
             .unwrap_or(0);
         let evaluations = vec![0; model.blocks.len()];
+
+        // Element-by-element order of the term blocks.
+        let ne = layout.elements;
+        let mut element_terms_ptr = vec![0usize; ne + 1];
+        for block in &model.blocks {
+            for &e in block.elements.iter().filter(|&&e| e < ne) {
+                element_terms_ptr[e + 1] += 1;
+            }
+        }
+        for e in 0..ne {
+            element_terms_ptr[e + 1] += element_terms_ptr[e];
+        }
+        let mut element_terms = vec![(0, 0); element_terms_ptr[ne]];
+        let mut fill = element_terms_ptr.clone();
+        for (b, block) in model.blocks.iter().enumerate() {
+            for (i, &e) in block.elements.iter().enumerate().filter(|(_, e)| **e < ne) {
+                element_terms[fill[e]] = (b, i);
+                fill[e] += 1;
+            }
+        }
+        let dense = |&(r, c): &(u8, u8)| u16::from(r) * ELEMENT_INPUTS as u16 + u16::from(c);
+        let dense_maps = kernels
+            .iter()
+            .map(|k| k.pattern.iter().map(dense).collect())
+            .collect();
+        let elem_gather = elem_pattern.iter().map(dense).collect();
+        // Scales are per field and per equation, so every element shares one
+        // set; checked rather than assumed.
+        let (o0, r0) = (layout.node_offset(0), layout.element_row(0));
+        let uniform_scales = (0..ne).all(|e| {
+            let (o, r) = (layout.node_offset(e), layout.element_row(e));
+            col_scale[o..o + ELEMENT_INPUTS] == col_scale[o0..o0 + ELEMENT_INPUTS]
+                && row_scale[r..r + NODE_UNKNOWNS] == row_scale[r0..r0 + NODE_UNKNOWNS]
+        });
+        let mut dense_scale = vec![0.0; ELEMENT_BLOCK];
+        let mut elem_row_scale = [1.0; NODE_UNKNOWNS];
+        if ne > 0 {
+            for (pos, s) in dense_scale.iter_mut().enumerate() {
+                let (r, c) = (pos / ELEMENT_INPUTS, pos % ELEMENT_INPUTS);
+                *s = col_scale[o0 + c] / row_scale[r0 + r];
+            }
+            elem_row_scale.copy_from_slice(&row_scale[r0..r0 + NODE_UNKNOWNS]);
+        }
         System {
             model,
             kernels,
@@ -219,6 +320,13 @@ impl<'k> System<'k> {
             entry_scale,
             params: Vec::with_capacity(32),
             jac: vec![0.0; max_nnz],
+            element_terms,
+            element_terms_ptr,
+            dense_maps,
+            elem_gather,
+            dense_scale,
+            elem_row_scale,
+            uniform_scales,
             evaluations,
             hold_distributed_loads: false,
         }
@@ -321,21 +429,147 @@ impl<'k> System<'k> {
         }
     }
 
-    /// Scaled residual (and scaled Jacobian values): `R⁻¹ r` and `R⁻¹ J C`.
-    pub fn evaluate(
+    /// Scaled residual (and scaled Jacobian values, CSR in the order of
+    /// `row_ptr` / `col_idx`): `R⁻¹ r` and `R⁻¹ J C`. The same numbers as
+    /// [`System::evaluate_raw`] followed by the scaling, to the last bit.
+    pub fn evaluate(&mut self, x: &[f64], lambda: f64, res: &mut [f64], vals: Option<&mut [f64]>) {
+        match vals {
+            Some(vals) => {
+                let gather = std::mem::take(&mut self.elem_gather);
+                let mut sink = CsrSink {
+                    vals,
+                    elem_base: self.elem_base,
+                    gather: &gather,
+                };
+                self.assemble(x, lambda, res, Some(&mut sink));
+                self.elem_gather = gather;
+            }
+            None => self.assemble::<CsrSink>(x, lambda, res, None),
+        }
+    }
+
+    /// Scaled residual, and the scaled Jacobian handed to `sink` (end rows,
+    /// then element blocks in element order).
+    pub fn evaluate_into<S: JacobianSink>(
         &mut self,
         x: &[f64],
         lambda: f64,
         res: &mut [f64],
-        mut vals: Option<&mut [f64]>,
+        sink: &mut S,
     ) {
-        self.evaluate_raw(x, lambda, res, vals.as_deref_mut());
-        for (r, s) in res.iter_mut().zip(&self.row_scale) {
-            *r /= s;
+        self.assemble(x, lambda, res, Some(sink));
+    }
+
+    /// The element-by-element loop of [`System::evaluate`] and
+    /// [`System::evaluate_into`]; without a sink, the residual alone.
+    fn assemble<S: JacobianSink>(
+        &mut self,
+        x: &[f64],
+        lambda: f64,
+        res: &mut [f64],
+        mut sink: Option<&mut S>,
+    ) {
+        let layout = self.model.layout;
+        for (count, block) in self.evaluations.iter_mut().zip(&self.model.blocks) {
+            *count += block.elements.len();
         }
-        if let Some(v) = vals {
-            for (v, s) in v.iter_mut().zip(&self.entry_scale) {
-                *v *= s;
+        let le = if self.hold_distributed_loads {
+            1.0
+        } else {
+            lambda
+        };
+        let System {
+            model,
+            kernels,
+            end_kernels,
+            row_ptr,
+            end_maps,
+            end_row_index,
+            row_scale,
+            col_scale,
+            entry_scale,
+            params,
+            jac,
+            element_terms,
+            element_terms_ptr,
+            dense_maps,
+            dense_scale,
+            elem_row_scale,
+            uniform_scales,
+            ..
+        } = self;
+        // End rows first: a sink may eliminate the P0 rows with element 0.
+        for (i, row) in model.p0_rows.iter().chain(model.pl_rows.iter()).enumerate() {
+            let xl = end_input(&layout, row, x);
+            let gr = end_row_index[i];
+            let entries = row_ptr[gr]..row_ptr[gr + 1];
+            let mut v = [0.0; END_INPUTS];
+            let mut r = 0.0;
+            for (t, k) in end_kernels[i].iter().enumerate() {
+                Model::end_params(row, t, lambda, params);
+                if sink.is_some() {
+                    let jac = &mut jac[..k.pattern.len()];
+                    r += (k.eval)(&xl, params, jac);
+                    for (j, &m) in jac.iter().zip(&end_maps[i][t]) {
+                        v[m - entries.start] += j;
+                    }
+                } else {
+                    r += (k.residual)(&xl, params);
+                }
+            }
+            res[gr] = r / row_scale[gr];
+            if let Some(sink) = sink.as_deref_mut() {
+                let v = &mut v[..entries.len()];
+                for (v, s) in v.iter_mut().zip(&entry_scale[entries.clone()]) {
+                    *v *= s;
+                }
+                sink.end_row(gr, entries, v);
+            }
+        }
+        let mut block = [0.0; ELEMENT_BLOCK];
+        for e in 0..layout.elements {
+            let o = layout.node_offset(e);
+            let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
+                continue;
+            };
+            let mut rl = [0.0; NODE_UNKNOWNS];
+            if sink.is_some() {
+                block.fill(0.0);
+            }
+            for &(b, i) in &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]] {
+                let k = kernels[b];
+                model.element_params(b, i, le, params);
+                if sink.is_some() {
+                    let jac = &mut jac[..k.pattern.len()];
+                    (k.eval)(xl, params, &mut rl, jac);
+                    for (j, &d) in jac.iter().zip(&dense_maps[b]) {
+                        block[usize::from(d)] += j;
+                    }
+                } else {
+                    (k.residual)(xl, params, &mut rl);
+                }
+            }
+            let r0 = layout.element_row(e);
+            let scales = if *uniform_scales {
+                &elem_row_scale[..]
+            } else {
+                &row_scale[r0..r0 + NODE_UNKNOWNS]
+            };
+            for ((out, r), s) in res[r0..r0 + NODE_UNKNOWNS].iter_mut().zip(&rl).zip(scales) {
+                *out = r / s;
+            }
+            if let Some(sink) = sink.as_deref_mut() {
+                if *uniform_scales {
+                    for (v, s) in block.iter_mut().zip(dense_scale.iter()) {
+                        *v *= s;
+                    }
+                } else {
+                    for (pos, v) in block.iter_mut().enumerate() {
+                        let (r, c) = (pos / ELEMENT_INPUTS, pos % ELEMENT_INPUTS);
+                        *v *= col_scale[o + c] / row_scale[r0 + r];
+                    }
+                }
+                sink.element(e, &block);
             }
         }
     }
@@ -378,5 +612,76 @@ impl<'k> System<'k> {
     pub fn element_rows(&self, e: usize) -> std::ops::Range<usize> {
         let r0 = self.model.layout.element_row(e);
         r0..r0 + NODE_UNKNOWNS
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::effects::Effect;
+    use crate::ends::{EndInput, Preset, resolve};
+    use crate::reference::Reference;
+    use crate::rod::{Rod, Section};
+    use crate::start::{self, quat_from_axes};
+
+    /// Pinned at both ends with weight (the gauge unknown) or clamped-free with
+    /// weight and intrinsic curvature (three term blocks),
+    /// at a state off equilibrium so every entry is exercised.
+    fn system(gauge: bool) -> (System<'static>, Vec<f64>) {
+        let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        let (a, b) = if gauge {
+            (Preset::Pinned, Preset::Pinned)
+        } else {
+            (Preset::Clamped, Preset::Free)
+        };
+        let p0 = EndInput::new([0.0; 3], q0, Some(a));
+        let pl = EndInput::new([9.0, 0.0, 0.0], q0, Some(b));
+        let ends = resolve(&p0, &pl, true, 10.0).expect("ends resolve");
+        assert_eq!(ends.gauge, gauge);
+        let rod = Rod::uniform(10.0, 9, Section::isotropic(100.0, 80.0)).expect("rod");
+        let mut effects = vec![Effect::Weight {
+            per_length: [0.0, 0.3, -5.0],
+        }];
+        if !gauge {
+            // (With the gauge, curvature puts tau into the PL rows, outside the band.)
+            effects.push(Effect::IntrinsicCurvature {
+                curvature: [0.01, -0.02, 0.03],
+            });
+        }
+        let model = Model::new(rod, ends, effects);
+        let (mut x, _) = start::strategy(&model);
+        for (i, v) in x.iter_mut().enumerate() {
+            *v += 1e-3 * ((i * 7919) % 13) as f64;
+        }
+        (System::new(model, &Reference), x)
+    }
+
+    #[test]
+    fn element_by_element_evaluation_matches_the_raw_one_scaled_bit_for_bit() {
+        for gauge in [false, true] {
+            let (mut sys, x) = system(gauge);
+            let (n, nnz) = (sys.unknowns(), sys.nnz());
+            let (mut raw_res, mut raw_vals) = (vec![0.0; n], vec![0.0; nnz]);
+            sys.evaluate_raw(&x, 0.7, &mut raw_res, Some(&mut raw_vals));
+            for (r, s) in raw_res.iter_mut().zip(&sys.row_scale) {
+                *r /= s;
+            }
+            for (v, s) in raw_vals.iter_mut().zip(&sys.entry_scale) {
+                *v *= s;
+            }
+            // Stale values in the output buffers must not leak through.
+            let (mut res, mut vals) = (vec![f64::NAN; n], vec![f64::NAN; nnz]);
+            sys.evaluate(&x, 0.7, &mut res, Some(&mut vals));
+            assert_eq!(res, raw_res, "gauge {gauge}: residual");
+            assert_eq!(vals, raw_vals, "gauge {gauge}: Jacobian");
+            let mut alone = vec![f64::NAN; n];
+            sys.evaluate(&x, 0.7, &mut alone, None);
+            let worst = alone
+                .iter()
+                .zip(&res)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-12, "gauge {gauge}: residual alone off by {worst}");
+        }
     }
 }

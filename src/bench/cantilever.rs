@@ -1,9 +1,12 @@
 //! The accuracy-matched comparison with scipy's `solve_bvp`
 //! (`benches/baseline/`): the cantilever with `P L² / EI = 5`, solved by
 //! `spanrod::solve` on finer and finer meshes until the tip error is below
-//! 1e-6 m, against an independent reference (shooting on the planar elastica).
+//! 1e-6 m, against an independent reference (shooting on the planar elastica),
+//! with each scheme. The solve is what `spanrod solve` runs on a scene: the
+//! start strategy (straight stress-free rod) and the load path.
 
 use super::scenes;
+use rodcore::scheme::Scheme;
 use super::timing::median;
 use serde::Serialize;
 use std::time::Instant;
@@ -70,8 +73,9 @@ pub struct Comparison {
     pub seconds_needed: Option<f64>,
 }
 
-/// Solves on `meshes` (coarse first), stopping at the first that meets the goal.
-pub fn compare(meshes: &[usize], reps: usize) -> Result<Comparison, String> {
+/// Solves with `scheme` on `meshes` (coarse first), stopping at the first that
+/// meets the goal.
+pub fn compare(scheme: Scheme, meshes: &[usize], reps: usize) -> Result<Comparison, String> {
     let load = 5.0;
     let reference = reference_tip(load);
     let mut runs = Vec::new();
@@ -80,7 +84,7 @@ pub fn compare(meshes: &[usize], reps: usize) -> Result<Comparison, String> {
         let mut times = Vec::new();
         let mut last = None;
         for _ in 0..reps.max(1) {
-            let scene = scenes::cantilever(n, load);
+            let scene = scenes::cantilever_scheme(n, load, scheme)?;
             let t = Instant::now();
             let solution =
                 crate::solve(scene.model).map_err(|e| format!("cantilever n = {n}: {e}"))?;
@@ -104,7 +108,7 @@ pub fn compare(meshes: &[usize], reps: usize) -> Result<Comparison, String> {
         }
     }
     Ok(Comparison {
-        scheme: "midpoint",
+        scheme: scheme.name(),
         load,
         reference_tip: reference,
         runs,

@@ -11,6 +11,7 @@ use rodcore::assembly::System;
 use rodcore::kernel::ElementTerm;
 use rodcore::newton::banded::BandedSolver;
 use rodcore::reference::Reference;
+use rodcore::scheme::Scheme;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::hint::black_box;
@@ -50,7 +51,10 @@ pub struct LinearFigures {
     pub per_element_iteration_seconds: BTreeMap<usize, f64>,
     /// VmHWM (bytes) of the process after the largest mesh, reset before it.
     pub peak_memory_bytes: Option<u64>,
+    /// Sum of the phases timed apart (kernels, factor, solve) at the largest mesh.
     pub iteration_seconds_at_largest: f64,
+    /// One iteration timed as `Newton` runs it, at the largest mesh.
+    pub newton_iteration_seconds_at_largest: f64,
 }
 
 /// The cost floor of one element per Newton iteration (section "floor" of
@@ -94,15 +98,18 @@ pub struct Report {
     pub direct_solve_seconds_faer: f64,
     pub direct_solve_seconds_banded: f64,
     pub direct_solve_speedup_banded: f64,
-    /// The linear solver of the headline figures below: faer, what `Newton` uses.
+    /// The linear solver of the headline figures below: the block-banded LU,
+    /// what `Newton` uses by default (`LinearChoice::Auto`).
     pub linear_solver: &'static str,
     /// Fraction of a Newton iteration (generated kernels) spent evaluating
     /// kernels and assembling, the landing string of `examples/landing_string.toml`
-    /// on a uniform mesh of 640 (+ 1) elements.
+    /// on a uniform mesh of 640 (+ 1) elements; the phases timed apart.
     pub kernel_share: f64,
-    /// Fitted exponent of the iteration time in n, helix, n = 640 .. largest.
+    /// Fitted exponent of the iteration time (as `Newton` runs it) in n, helix,
+    /// n = 640 .. largest.
     pub scaling_exponent: f64,
-    /// Seconds per element per Newton iteration, helix, keyed by n.
+    /// Seconds per element per Newton iteration (as `Newton` runs it), helix,
+    /// keyed by n.
     pub per_element_iteration_seconds: BTreeMap<usize, f64>,
     pub faer: LinearFigures,
     pub banded: LinearFigures,
@@ -113,8 +120,11 @@ pub struct Report {
     pub sweep_solves_per_second: f64,
     pub sweep_newton_iterations: usize,
     pub floor: Floor,
-    /// The spanrod side of the scipy `solve_bvp` comparison (`benches/baseline/`).
+    /// The spanrod side of the scipy `solve_bvp` comparison (`benches/baseline/`),
+    /// midpoint scheme.
     pub cantilever: cantilever::Comparison,
+    /// The same for every scheme, keyed by scheme name.
+    pub cantilever_by_scheme: BTreeMap<&'static str, cantilever::Comparison>,
     pub seconds: f64,
 }
 
@@ -142,25 +152,26 @@ pub fn fit_exponent(points: &[(usize, f64)]) -> f64 {
 }
 
 /// Multiply-adds per second of a 28-wide row update `x -= l u`, the inner loop
-/// of the block elimination, in L1, with the widest vectors the banded LU uses
-/// (AVX2 where the CPU has it).
+/// of the block elimination, in L1, with the instructions the banded LU uses
+/// (AVX2 and fused multiply-adds where the CPU has them).
 fn fma_rate() -> f64 {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: AVX2 was just detected.
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    {
+        // SAFETY: AVX2 and FMA were just detected.
         return unsafe { fma_rate_avx2() };
     }
-    fma_rate_in()
+    fma_rate_in::<false>()
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn fma_rate_avx2() -> f64 {
-    fma_rate_in()
+    fma_rate_in::<true>()
 }
 
 #[inline(always)]
-fn fma_rate_in() -> f64 {
+fn fma_rate_in<const FUSED: bool>() -> f64 {
     let mut rows = vec![1.0f64; 20 * 28];
     let u = vec![1e-9f64; 28];
     let batch = 10_000;
@@ -168,10 +179,10 @@ fn fma_rate_in() -> f64 {
         .map(|_| {
             let start = Instant::now();
             for _ in 0..batch {
-                let l = black_box(0.5);
+                let l: f64 = black_box(0.5);
                 for row in rows.chunks_exact_mut(28) {
                     for (x, u) in row.iter_mut().zip(&u) {
-                        *x -= l * u;
+                        *x = if FUSED { (-l).mul_add(*u, *x) } else { *x - l * u };
                     }
                 }
                 black_box(&mut rows);
@@ -287,9 +298,9 @@ pub fn run(quick: bool) -> Result<Report, String> {
                 peak[i] = if hwm_reset { vm_hwm() } else { None };
                 largest_split.insert(linear.name(), split);
             }
-            per_element[i].insert(n, split.iteration() / n as f64);
+            per_element[i].insert(n, split.newton_iteration / n as f64);
             if n >= 640 {
-                fit[i].push((n, split.iteration()));
+                fit[i].push((n, split.newton_iteration));
             }
         }
         note(&format!("helix n = {n} done"));
@@ -300,6 +311,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         per_element_iteration_seconds: per_element[i].clone(),
         peak_memory_bytes: peak[i],
         iteration_seconds_at_largest: largest_split[linears[i].name()].iteration(),
+        newton_iteration_seconds_at_largest: largest_split[linears[i].name()].newton_iteration,
     };
     let faer = figures(0, share_faer);
     let banded = figures(1, share_banded);
@@ -323,7 +335,8 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let b = &element_seconds["base"];
     let kernel_seconds = b.generated + b.generated_residual;
     let floor_seconds = kernel_seconds + (dense_factor_fma + dense_solve_fma) / fma_per_second;
-    let ratio = |name: &str| largest_split[name].iteration() / largest as f64 / floor_seconds;
+    let ratio =
+        |name: &str| largest_split[name].newton_iteration / largest as f64 / floor_seconds;
     let floor = Floor {
         kernel_seconds,
         dense_factor_fma,
@@ -335,16 +348,32 @@ pub fn run(quick: bool) -> Result<Report, String> {
     };
     let factor_speedup_banded = largest_split["faer"].factor / largest_split["banded"].factor;
 
-    let meshes: &[usize] = if quick {
-        &[40, 160, 640, 1280]
-    } else {
-        &[40, 80, 160, 320, 640, 1280, 2560, 5120]
-    };
-    let cantilever = cantilever::compare(meshes, if quick { 1 } else { 3 })?;
-    note(&format!(
-        "cantilever: {:?} elements for tip error < 1e-6 m",
-        cantilever.elements_needed
-    ));
+    let mut cantilever_by_scheme = BTreeMap::new();
+    for scheme in Scheme::ALL {
+        let meshes: &[usize] = match (scheme, quick) {
+            (Scheme::Midpoint, true) => &[40, 160, 640, 1280],
+            (Scheme::Midpoint, false) => &[40, 80, 160, 320, 640, 1280, 2560, 5120],
+            _ => &[1, 2, 3, 4, 5, 6, 8, 10, 12, 16, 20, 24, 32, 48, 64, 96, 128],
+        };
+        let reps = match (scheme, quick) {
+            (Scheme::Midpoint, true) => 1,
+            (Scheme::Midpoint, false) => 3,
+            (_, true) => 5,
+            (_, false) => 21,
+        };
+        let c = cantilever::compare(scheme, meshes, reps)?;
+        note(&format!(
+            "cantilever, {}: {:?} elements for tip error < 1e-6 m, {:?} s",
+            scheme.name(),
+            c.elements_needed,
+            c.seconds_needed
+        ));
+        cantilever_by_scheme.insert(scheme.name(), c);
+    }
+    let cantilever = cantilever_by_scheme
+        .get(Scheme::Midpoint.name())
+        .cloned()
+        .ok_or("no midpoint cantilever")?;
 
     Ok(Report {
         units: "seconds (s), bytes, ratios dimensionless",
@@ -360,10 +389,10 @@ pub fn run(quick: bool) -> Result<Report, String> {
         direct_solve_seconds_faer: df,
         direct_solve_seconds_banded: db,
         direct_solve_speedup_banded: df / db,
-        linear_solver: "faer",
-        kernel_share: faer.kernel_share,
-        scaling_exponent: faer.scaling_exponent,
-        per_element_iteration_seconds: faer.per_element_iteration_seconds.clone(),
+        linear_solver: "banded",
+        kernel_share: banded.kernel_share,
+        scaling_exponent: banded.scaling_exponent,
+        per_element_iteration_seconds: banded.per_element_iteration_seconds.clone(),
         faer,
         banded,
         factor_speedup_banded,
@@ -373,6 +402,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         sweep_newton_iterations: sweep_iterations,
         floor,
         cantilever,
+        cantilever_by_scheme,
         seconds: t_all.elapsed().as_secs_f64(),
     })
 }

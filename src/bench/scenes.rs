@@ -6,6 +6,7 @@ use rodcore::ends::{Condition, EndConditions, EndSpec, LoadFrame};
 use rodcore::model::Model;
 use rodcore::newton::{Options, Strategy};
 use rodcore::rod::{Rod, Section};
+use rodcore::scheme::Scheme;
 use rodcore::start::{self, quat_from_axes};
 
 const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
@@ -208,6 +209,19 @@ pub fn cantilever(elements: usize, load: f64) -> Scene {
         start,
         options: Options::default(),
     }
+}
+
+/// [`cantilever`] with the elements of `scheme`.
+pub fn cantilever_scheme(elements: usize, load: f64, scheme: Scheme) -> Result<Scene, String> {
+    let c = cantilever(elements, load);
+    let m = c.model;
+    let model = Model::with_scheme(m.rod, m.ends, m.effects, scheme).map_err(|e| e.to_string())?;
+    let (start, _) = start::strategy(&model);
+    Ok(Scene {
+        model,
+        start,
+        ..c
+    })
 }
 
 /// The landing string of `examples/landing_string.toml` (`docs/landing-string.md`)

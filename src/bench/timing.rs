@@ -116,6 +116,48 @@ impl Solver {
             Solver::Banded(s) => s.solve(rhs),
         }
     }
+
+    /// Residual and Jacobian at `x` into the solver's input: the CSR values for
+    /// faer, the panels for the banded LU (assembled straight into them, not
+    /// eliminated).
+    pub fn assemble(&mut self, system: &mut System, x: &[f64], res: &mut [f64], vals: &mut [f64]) {
+        match self {
+            Solver::Faer(_) => system.evaluate(x, 1.0, res, Some(vals)),
+            Solver::Banded(s) => system.evaluate_into(x, 1.0, res, &mut s.assembly(false)),
+        }
+    }
+
+    /// Factors what [`Solver::assemble`] wrote.
+    pub fn factor_assembled(&mut self, vals: &[f64]) -> Result<f64, String> {
+        match self {
+            Solver::Faer(s) => s.factor(vals),
+            Solver::Banded(s) => s.factor_assembled(),
+        }
+        .map_err(|e| format!("factorisation failed: {e:?}"))
+    }
+
+    /// Residual and Jacobian at `x`, factored, as `Newton` does it: the banded
+    /// LU eliminates each window as soon as its element is written.
+    pub fn evaluate_factor(
+        &mut self,
+        system: &mut System,
+        x: &[f64],
+        res: &mut [f64],
+        vals: &mut [f64],
+    ) -> Result<f64, String> {
+        match self {
+            Solver::Faer(s) => {
+                system.evaluate(x, 1.0, res, Some(vals));
+                s.factor(vals)
+            }
+            Solver::Banded(s) => {
+                let mut sink = s.assembly(true);
+                system.evaluate_into(x, 1.0, res, &mut sink);
+                sink.finish()
+            }
+        }
+        .map_err(|e| format!("factorisation failed: {e:?}"))
+    }
 }
 
 /// Seconds of each phase of one Newton iteration.
@@ -133,10 +175,16 @@ pub struct Split {
     pub solve: f64,
     /// Symbolic analysis, once per pattern (not part of an iteration).
     pub symbolic: f64,
+    /// One whole iteration timed as `Newton` runs it (residual + Jacobian and
+    /// factorisation, solve, residual at the full step). For the banded LU the
+    /// assembly and the elimination are interleaved window by window, so this
+    /// is less than the sum of the phases above, which are timed apart.
+    pub newton_iteration: f64,
 }
 
 impl Split {
-    /// One iteration: kernels, factorisation and solve.
+    /// One iteration as the sum of the phases timed apart: kernels,
+    /// factorisation and solve.
     pub fn iteration(&self) -> f64 {
         self.kernels + self.factor + self.solve
     }
@@ -201,12 +249,12 @@ pub fn iteration_split(
     let (mut res, mut trial, mut dx, mut x_try) =
         (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut vals = vec![0.0; system.nnz()];
-    let (mut tk, mut tf, mut ts) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut tk, mut tf, mut ts, mut tn) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for _ in 0..reps.max(1) {
         let t0 = Instant::now();
-        system.evaluate(x, 1.0, &mut res, Some(&mut vals));
+        solver.assemble(system, x, &mut res, &mut vals);
         let t1 = Instant::now();
-        solver.factor(&vals)?;
+        solver.factor_assembled(&vals)?;
         let t2 = Instant::now();
         for (d, r) in dx.iter_mut().zip(&res) {
             *d = -r;
@@ -223,12 +271,27 @@ pub fn iteration_split(
         ts.push((t3 - t2).as_secs_f64());
         black_box(&trial);
     }
+    for _ in 0..reps.max(1) {
+        let t0 = Instant::now();
+        solver.evaluate_factor(system, x, &mut res, &mut vals)?;
+        for (d, r) in dx.iter_mut().zip(&res) {
+            *d = -r;
+        }
+        solver.solve(&mut dx);
+        for i in 0..n {
+            x_try[i] = x[i] + dx[i] * system.col_scale[i];
+        }
+        system.evaluate(&x_try, 1.0, &mut trial, None);
+        tn.push(t0.elapsed().as_secs_f64());
+        black_box(&trial);
+    }
     Ok(Split {
         kernels: median(&mut tk),
         kernel_evaluation: kernel_evaluation(system, set, x, reps),
         factor: median(&mut tf),
         solve: median(&mut ts),
         symbolic: median(&mut symbolic),
+        newton_iteration: median(&mut tn),
     })
 }
 
@@ -292,9 +355,9 @@ pub fn sweep(
 
 /// Median seconds of a plain Newton solve (full steps, no line search, at full
 /// load) of a scene that converges that way from its start (the helix from its
-/// exact field), with either linear solver and the same driver, analysis
-/// included; and the iterations it took. Compares the linear solvers inside a
-/// whole solve while `Newton` itself still uses faer.
+/// exact field), with either linear solver and the same driver (the
+/// evaluation and factorisation of each as `Newton` runs them), analysis
+/// included; and the iterations it took.
 pub fn direct_solve_seconds(
     scene: &Scene,
     set: &dyn KernelSet,
@@ -312,7 +375,7 @@ pub fn direct_solve_seconds(
         let (mut res, mut vals) = (vec![0.0; n], vec![0.0; system.nnz()]);
         let mut converged = false;
         for it in 0..=scene.options.max_iterations {
-            system.evaluate(&x, 1.0, &mut res, Some(&mut vals));
+            let factored = solver.evaluate_factor(&mut system, &x, &mut res, &mut vals);
             let norm = res.iter().fold(0.0f64, |m, r| m.max(r.abs()));
             if !norm.is_finite() {
                 return Err(format!("{}: non-finite residual", scene.name));
@@ -322,7 +385,7 @@ pub fn direct_solve_seconds(
                 converged = true;
                 break;
             }
-            solver.factor(&vals)?;
+            factored?;
             for r in res.iter_mut() {
                 *r = -*r;
             }

@@ -16,13 +16,23 @@
 //! window, so there is no fill outside the band and the row permutation is a
 //! product of swaps inside windows, which gives the sign of `det J` directly.
 //!
+//! The assembly can write straight into the panels ([`BandedSolver::assembly`],
+//! a [`JacobianSink`]): an element's dense block is the lower 14 rows of its
+//! window, copied in one piece, and the window can be eliminated right after,
+//! while it is still in cache. The panel kernels are compiled for fixed row
+//! widths (28 columns; 29 in the first window with the gauge; 14 in the last),
+//! and, on x86_64 CPUs with AVX2 and FMA, in a copy using fused multiply-adds
+//! (so results differ from the portable copy at rounding level).
+//!
 //! All storage (panels, pivots, the scatter map from the assembly's CSR order,
-//! solve buffers) is allocated by [`BandedSolver::new`]; `factor` and `solve`
-//! allocate nothing.
+//! solve buffers) is allocated by [`BandedSolver::new`]; assembling, `factor`
+//! and `solve` allocate nothing.
 
 use super::linear::{LinearError, PIVOT_RTOL};
-use crate::layout::{Layout, NODE_UNKNOWNS};
+use crate::assembly::{ELEMENT_BLOCK, JacobianSink};
+use crate::layout::{ELEMENT_INPUTS, Layout, NODE_UNKNOWNS};
 use std::fmt;
+use std::ops::Range;
 
 /// The pattern handed to [`BandedSolver::new`] does not have the layout's
 /// almost-block-diagonal shape.
@@ -91,20 +101,50 @@ pub struct BandedSolver {
     z: Vec<f64>,
     /// One window of the right-hand side.
     y: Vec<f64>,
-    /// The CPU has AVX2: the panel updates run in a copy compiled for it.
-    wide: bool,
+    /// The instruction set the panel kernels run with.
+    isa: Isa,
+    /// Elimination state while panels are factored one by one.
+    progress: Progress,
     /// Factorisations done.
     pub factorizations: usize,
 }
 
-#[cfg(target_arch = "x86_64")]
-fn wide_vectors() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
+/// Which copy of the panel kernels runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Isa {
+    /// Portable code, separate multiply and subtract.
+    Portable,
+    /// AVX2 with fused multiply-adds (x86_64 CPUs that report both).
+    Avx2Fma,
 }
 
-#[cfg(not(target_arch = "x86_64"))]
-fn wide_vectors() -> bool {
-    false
+fn detect_isa() -> Isa {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        return Isa::Avx2Fma;
+    }
+    Isa::Portable
+}
+
+/// Where a factorisation stands: panels done, sign and pivot range so far, the
+/// first failure.
+#[derive(Clone, Copy, Debug)]
+struct Progress {
+    next: usize,
+    sign: f64,
+    pivots: Pivots,
+    error: Option<LinearError>,
+}
+
+impl Progress {
+    fn new() -> Progress {
+        Progress {
+            next: 0,
+            sign: 1.0,
+            pivots: Pivots::default(),
+            error: None,
+        }
+    }
 }
 
 impl BandedSolver {
@@ -194,7 +234,8 @@ impl BandedSolver {
             dest,
             z: vec![0.0; n],
             y: vec![0.0; max_rows],
-            wide: wide_vectors(),
+            isa: detect_isa(),
+            progress: Progress::new(),
             factorizations: 0,
         })
     }
@@ -239,41 +280,54 @@ impl BandedSolver {
     /// [`super::linear`], a pivot at or below [`PIVOT_RTOL`] times the largest
     /// counts as zero: the matrix is singular.
     pub fn factor(&mut self, vals: &[f64]) -> Result<f64, LinearError> {
-        self.factorizations += 1;
-        let mut sign = 1.0;
-        let mut pivots = Pivots::default();
-        for k in 0..self.panels.len() {
-            let p = self.panels[k];
-            let (before, rest) = self.store.split_at_mut(p.offset);
-            let a = &mut rest[..p.rows * p.cols];
-            a.fill(0.0);
-            if p.carry > 0 {
-                // The previous panel's Schur complement: its non-pivot rows,
-                // restricted to its second column block (this panel's first).
-                let q = self.panels[k - 1];
-                let prev = &before[q.offset..q.offset + q.rows * q.cols];
-                for i in 0..p.carry {
-                    let src =
-                        &prev[(q.pivots + i) * q.cols + q.pivots..(q.pivots + i + 1) * q.cols];
-                    a[i * p.cols..i * p.cols + src.len()].copy_from_slice(src);
-                }
-            }
+        // Every row but the carried ones comes from `vals`.
+        for p in &self.panels {
+            self.store[p.offset + p.carry * p.cols..p.offset + p.rows * p.cols].fill(0.0);
+        }
+        for p in &self.panels {
             let (e0, e1) = p.entries;
+            let a = &mut self.store[p.offset..p.offset + p.rows * p.cols];
             for (v, &d) in vals[e0..e1].iter().zip(&self.dest[e0..e1]) {
                 a[d as usize] += v;
             }
-            let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
-            let range = factor_panel(self.wide, a, p.rows, p.cols, p.pivots, piv).map_err(|j| {
-                LinearError::Singular {
-                    index: p.first_col + j,
-                }
-            })?;
-            sign *= range.sign;
-            if range.smallest < pivots.smallest {
-                pivots.smallest = range.smallest;
-                pivots.at = p.first_col + range.at;
-            }
-            pivots.largest = pivots.largest.max(range.largest);
+        }
+        self.factor_assembled()
+    }
+
+    /// Factors the values last written by an [`Assembly`] sink (or by
+    /// [`BandedSolver::factor`]).
+    pub fn factor_assembled(&mut self) -> Result<f64, LinearError> {
+        self.progress = Progress::new();
+        self.finish()
+    }
+
+    /// A sink for [`System::evaluate_into`](crate::assembly::System::evaluate_into)
+    /// that writes the assembled rows straight into the panels. With
+    /// `eliminate`, each window is factored as soon as its element has been
+    /// written (while it is in cache) and [`Assembly::finish`] completes the
+    /// factorisation; without, [`BandedSolver::factor_assembled`] factors later.
+    pub fn assembly(&mut self, eliminate: bool) -> Assembly<'_> {
+        self.progress = Progress::new();
+        Assembly {
+            solver: self,
+            eliminate,
+        }
+    }
+
+    /// Factors the remaining panels and checks the pivots.
+    fn finish(&mut self) -> Result<f64, LinearError> {
+        while self.progress.next < self.panels.len() && self.progress.error.is_none() {
+            self.factor_next();
+        }
+        self.factorizations += 1;
+        let Progress {
+            sign,
+            pivots,
+            error,
+            ..
+        } = self.progress;
+        if let Some(e) = error {
+            return Err(e);
         }
         if pivots.smallest <= PIVOT_RTOL * pivots.largest {
             return Err(LinearError::Singular { index: pivots.at });
@@ -281,18 +335,59 @@ impl BandedSolver {
         Ok(sign)
     }
 
+    /// Factors panel `progress.next`: its carried rows from the previous
+    /// panel's Schur complement, then the elimination of its block.
+    fn factor_next(&mut self) {
+        let k = self.progress.next;
+        self.progress.next += 1;
+        let p = self.panels[k];
+        let (before, rest) = self.store.split_at_mut(p.offset);
+        let a = &mut rest[..p.rows * p.cols];
+        if p.carry > 0 {
+            // The previous panel's non-pivot rows, restricted to its second
+            // column block (this panel's first); zero beyond it.
+            let q = self.panels[k - 1];
+            let prev = &before[q.offset..q.offset + q.rows * q.cols];
+            let w = q.cols - q.pivots;
+            for (dst, src) in a[..p.carry * p.cols]
+                .chunks_exact_mut(p.cols)
+                .zip(prev[q.pivots * q.cols..].chunks_exact(q.cols))
+            {
+                dst[..w].copy_from_slice(&src[q.pivots..]);
+                dst[w..].fill(0.0);
+            }
+        }
+        let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
+        match factor_panel(self.isa, a, p.cols, p.pivots, piv) {
+            Ok(range) => {
+                let pr = &mut self.progress;
+                pr.sign *= range.sign;
+                if range.smallest < pr.pivots.smallest {
+                    pr.pivots.smallest = range.smallest;
+                    pr.pivots.at = p.first_col + range.at;
+                }
+                pr.pivots.largest = pr.pivots.largest.max(range.largest);
+            }
+            Err(j) => {
+                self.progress.error = Some(LinearError::Singular {
+                    index: p.first_col + j,
+                });
+            }
+        }
+    }
+
     /// Solves `J x = rhs` in place with the last factorisation.
     pub fn solve(&mut self, rhs: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: `wide` is set only when the CPU reports AVX2.
+        if self.isa == Isa::Avx2Fma {
+            // SAFETY: `Avx2Fma` is chosen only when the CPU reports AVX2 and FMA.
             return unsafe { self.solve_avx2(rhs) };
         }
         self.solve_in(rhs)
     }
 
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn solve_avx2(&mut self, rhs: &mut [f64]) {
         self.solve_in(rhs)
     }
@@ -313,22 +408,85 @@ impl BandedSolver {
                 y.swap(j, r as usize);
             }
             let a = &self.store[p.offset..p.offset + m * p.cols];
-            for i in 1..m {
+            let y = &mut y[..m];
+            for (i, row) in a.chunks_exact(p.cols).enumerate().skip(1) {
                 let w = i.min(p.pivots);
-                let l = &a[i * p.cols..i * p.cols + w];
-                y[i] -= dot(l, &y[..w]);
+                let (done, rest) = y.split_at_mut(i);
+                rest[0] -= dot(&row[..w], &done[..w]);
             }
             self.z[p.first_col..p.first_col + p.pivots].copy_from_slice(&y[..p.pivots]);
         }
         // Back: U, last window first; a window's columns are its block and the
         // next, contiguous in the unknowns.
         for p in self.panels.iter().rev() {
-            let a = &self.store[p.offset..p.offset + p.rows * p.cols];
-            for j in (0..p.pivots).rev() {
-                let row = &a[j * p.cols..(j + 1) * p.cols];
-                let c0 = p.first_col;
-                let s = dot(&row[j + 1..], &rhs[c0 + j + 1..c0 + p.cols]);
-                rhs[c0 + j] = (self.z[c0 + j] - s) / row[j];
+            let a = &self.store[p.offset..p.offset + p.pivots * p.cols];
+            let x = &mut rhs[p.first_col..p.first_col + p.cols];
+            let z = &self.z[p.first_col..p.first_col + p.pivots];
+            for (j, row) in a.chunks_exact(p.cols).enumerate().rev() {
+                let (head, tail) = x.split_at_mut(j + 1);
+                head[j] = (z[j] - dot(&row[j + 1..], tail)) / row[j];
+            }
+        }
+    }
+}
+
+/// The [`JacobianSink`] of a [`BandedSolver`] (see [`BandedSolver::assembly`]).
+pub struct Assembly<'a> {
+    solver: &'a mut BandedSolver,
+    eliminate: bool,
+}
+
+impl Assembly<'_> {
+    /// With elimination: factors what is left (the PL window) and returns the
+    /// sign of `det J`, as [`BandedSolver::factor`]. Without: factors all.
+    pub fn finish(self) -> Result<f64, LinearError> {
+        if !self.eliminate {
+            self.solver.progress = Progress::new();
+        }
+        self.solver.finish()
+    }
+}
+
+impl JacobianSink for Assembly<'_> {
+    fn end_row(&mut self, row: usize, entries: Range<usize>, vals: &[f64]) {
+        let s = &mut *self.solver;
+        // P0 rows open the first window, PL rows close the last.
+        let p = if row < s.panels[0].rows - NODE_UNKNOWNS {
+            s.panels[0]
+        } else {
+            s.panels[s.panels.len() - 1]
+        };
+        let local = p.carry + row - p.first_row;
+        let a = &mut s.store[p.offset..p.offset + p.rows * p.cols];
+        a[local * p.cols..(local + 1) * p.cols].fill(0.0);
+        for (v, &d) in vals.iter().zip(&s.dest[entries]) {
+            a[d as usize] = *v;
+        }
+    }
+
+    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK]) {
+        let s = &mut *self.solver;
+        let p = s.panels[e];
+        let top = p.offset + (p.rows - NODE_UNKNOWNS) * p.cols;
+        let a = &mut s.store[top..top + NODE_UNKNOWNS * p.cols];
+        if p.cols == ELEMENT_INPUTS {
+            a.copy_from_slice(block);
+        } else {
+            // The first window with the gauge: column 0 is tau, which no
+            // element row touches.
+            let shift = p.cols - ELEMENT_INPUTS;
+            for (dst, src) in a
+                .chunks_exact_mut(p.cols)
+                .zip(block.chunks_exact(ELEMENT_INPUTS))
+            {
+                dst[..shift].fill(0.0);
+                dst[shift..].copy_from_slice(src);
+            }
+        }
+        if self.eliminate && s.progress.error.is_none() {
+            // Element e completes window e (its P0 rows came first).
+            while s.progress.next <= e && s.progress.error.is_none() {
+                s.factor_next();
             }
         }
     }
@@ -375,50 +533,120 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
-/// [`factor_panel_in`], in a copy compiled for AVX2 when `wide` (the same
-/// operations in the same order: no fused multiply-adds, identical results).
+/// Factors one row-major panel of width `cols` (rows = `a.len() / cols`) in
+/// the copy for the CPU: the widths of the layout (28, 29 with the gauge, 14
+/// at PL) as fixed-size rows, anything else generically.
 fn factor_panel(
-    wide: bool,
+    isa: Isa,
     a: &mut [f64],
-    rows: usize,
     cols: usize,
     pivots: usize,
     piv: &mut [u32],
 ) -> Result<Pivots, usize> {
     #[cfg(target_arch = "x86_64")]
-    if wide {
-        // SAFETY: `wide` is set only when the CPU reports AVX2.
-        return unsafe { factor_panel_avx2(a, rows, cols, pivots, piv) };
+    if isa == Isa::Avx2Fma {
+        // SAFETY: `Avx2Fma` is chosen only when the CPU reports AVX2 and FMA.
+        return unsafe { factor_panel_avx2(a, cols, pivots, piv) };
     }
-    let _ = wide;
-    factor_panel_in(a, rows, cols, pivots, piv)
+    let _ = isa;
+    factor_panel_widths::<false>(a, cols, pivots, piv)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 fn factor_panel_avx2(
     a: &mut [f64],
-    rows: usize,
     cols: usize,
     pivots: usize,
     piv: &mut [u32],
 ) -> Result<Pivots, usize> {
-    factor_panel_in(a, rows, cols, pivots, piv)
+    factor_panel_widths::<true>(a, cols, pivots, piv)
+}
+
+#[inline(always)]
+fn factor_panel_widths<const FUSED: bool>(
+    a: &mut [f64],
+    cols: usize,
+    pivots: usize,
+    piv: &mut [u32],
+) -> Result<Pivots, usize> {
+    const W: usize = ELEMENT_INPUTS;
+    match cols {
+        W => factor_rows::<W, FUSED>(a.as_chunks_mut::<W>().0, pivots, piv),
+        NODE_UNKNOWNS => {
+            factor_rows::<NODE_UNKNOWNS, FUSED>(a.as_chunks_mut::<NODE_UNKNOWNS>().0, pivots, piv)
+        }
+        29 => factor_rows::<29, FUSED>(a.as_chunks_mut::<29>().0, pivots, piv),
+        _ => factor_generic(a, cols, pivots, piv),
+    }
 }
 
 /// Unblocked right-looking LU with partial pivoting of the first `pivots`
-/// columns of a row-major `rows × cols` panel, updating the remaining columns
-/// (and so forming the Schur complement in the non-pivot rows). Returns the sign
-/// of the product of the pivots and row swaps and the pivots' range, or the
-/// local index of a zero pivot.
+/// columns of a panel of `C`-wide rows, updating the remaining columns (and so
+/// forming the Schur complement in the non-pivot rows). Each row update runs
+/// over the whole fixed width against a copy of the pivot row whose first
+/// `j + 1` entries are zero, so it is branch-free and fully unrolled; rows with
+/// a zero multiplier (most, the element rows are sparse) are skipped. Returns
+/// the sign of the product of the pivots and row swaps and the pivots' range,
+/// or the local index of a zero pivot.
 #[inline(always)]
-fn factor_panel_in(
+fn factor_rows<const C: usize, const FUSED: bool>(
+    a: &mut [[f64; C]],
+    pivots: usize,
+    piv: &mut [u32],
+) -> Result<Pivots, usize> {
+    let mut range = Pivots::default();
+    for (j, pj) in piv.iter_mut().enumerate().take(pivots) {
+        let mut p = j;
+        let mut best = a[j][j].abs();
+        for (i, row) in a.iter().enumerate().skip(j + 1) {
+            let v = row[j].abs();
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best == 0.0 || !best.is_finite() {
+            return Err(j);
+        }
+        *pj = p as u32;
+        if p != j {
+            a.swap(j, p);
+            range.sign = -range.sign;
+        }
+        let d = a[j][j];
+        if d < 0.0 {
+            range.sign = -range.sign;
+        }
+        if best < range.smallest {
+            range.smallest = best;
+            range.at = j;
+        }
+        range.largest = range.largest.max(best);
+        let inv = 1.0 / d;
+        let mut u = a[j];
+        u[..=j].fill(0.0);
+        for row in &mut a[j + 1..] {
+            let l = row[j] * inv;
+            if l != 0.0 {
+                for (x, u) in row.iter_mut().zip(&u) {
+                    *x = if FUSED { (-l).mul_add(*u, *x) } else { *x - l * u };
+                }
+            }
+            row[j] = l;
+        }
+    }
+    Ok(range)
+}
+
+/// [`factor_rows`] for a width the layout does not produce.
+fn factor_generic(
     a: &mut [f64],
-    rows: usize,
     cols: usize,
     pivots: usize,
     piv: &mut [u32],
 ) -> Result<Pivots, usize> {
+    let rows = a.len() / cols;
     let mut range = Pivots::default();
     for j in 0..pivots {
         let mut p = j;
@@ -454,7 +682,6 @@ fn factor_panel_in(
         for row in lower[..(rows - j - 1) * cols].chunks_exact_mut(cols) {
             let l = row[j] * inv;
             row[j] = l;
-            // Element rows are sparse: most multipliers of a window are zero.
             if l != 0.0 {
                 for (x, u) in row[j + 1..].iter_mut().zip(pivot_row) {
                     *x -= l * u;

@@ -34,13 +34,17 @@ pub struct LinearSolver {
     row_perm: Vec<usize>,
     row_perm_inv: Vec<usize>,
     mem: MemBuffer,
+    /// Scratch of [`perm_sign`], kept so that `factor` does not allocate it.
+    seen: Vec<bool>,
     col_perm_sign: f64,
     /// Factorisations done.
     pub factorizations: usize,
 }
 
-fn perm_sign(fwd: &[usize]) -> f64 {
-    let mut seen = vec![false; fwd.len()];
+/// Sign of a permutation from its cycle lengths; `seen` is scratch of the
+/// same length.
+fn perm_sign(fwd: &[usize], seen: &mut [bool]) -> f64 {
+    seen.fill(false);
     let mut sign = 1.0;
     for i in 0..fwd.len() {
         if seen[i] {
@@ -76,7 +80,8 @@ impl LinearSolver {
         let symbolic =
             factorize_symbolic_lu(pattern.as_ref(), params).map_err(|_| LinearError::Failed)?;
         let fwd = symbolic.col_perm().arrays().0.to_vec();
-        let col_perm_sign = perm_sign(&fwd);
+        let mut seen = vec![false; n];
+        let col_perm_sign = perm_sign(&fwd, &mut seen);
         let req = StackReq::any_of(&[
             simplicial::factorize_simplicial_numeric_lu_scratch::<usize, f64>(n, n),
             simplicial::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq),
@@ -88,6 +93,7 @@ impl LinearSolver {
             row_perm: vec![0; n],
             row_perm_inv: vec![0; n],
             mem: MemBuffer::new(req),
+            seen,
             col_perm_sign,
             factorizations: 0,
         })
@@ -113,7 +119,7 @@ impl LinearSolver {
         })?;
         let u = self.lu.u_factor_unsorted();
         let (cp, ri, val) = (u.col_ptr(), u.row_idx(), u.val());
-        let mut sign = perm_sign(&self.row_perm) * self.col_perm_sign;
+        let mut sign = perm_sign(&self.row_perm, &mut self.seen) * self.col_perm_sign;
         let (mut smallest, mut largest, mut at) = (f64::INFINITY, 0.0f64, 0);
         for j in 0..cp.len().saturating_sub(1) {
             let mut diag = 0.0;

@@ -61,6 +61,30 @@ impl Linear {
         }
     }
 
+    /// Residual and Jacobian at `x`, factored: the banded solver takes the
+    /// assembled rows straight into its panels and eliminates each window as
+    /// its element is written; faer factors the CSR values.
+    fn evaluate_factor(
+        &mut self,
+        system: &mut System,
+        x: &[f64],
+        lambda: f64,
+        res: &mut [f64],
+        vals: &mut [f64],
+    ) -> Result<f64, LinearError> {
+        match self {
+            Linear::Faer(l) => {
+                system.evaluate(x, lambda, res, Some(vals));
+                l.factor(vals)
+            }
+            Linear::Banded(b) => {
+                let mut sink = b.assembly(true);
+                system.evaluate_into(x, lambda, res, &mut sink);
+                sink.finish()
+            }
+        }
+    }
+
     fn factorizations(&self) -> usize {
         match self {
             Linear::Faer(l) => l.factorizations,
@@ -177,7 +201,9 @@ impl<'s, 'k> Newton<'s, 'k> {
         })
     }
 
-    /// Newton at fixed `lambda`; returns the sign of `det J` at the solution.
+    /// Newton at fixed `lambda`; returns the sign of `det J` at the solution
+    /// (from the last factorisation: when the residual measured after a step is
+    /// within tolerance, the point is not factored again).
     fn newton(
         &mut self,
         x: &mut [f64],
@@ -185,15 +211,38 @@ impl<'s, 'k> Newton<'s, 'k> {
         report: &mut SolveReport,
     ) -> Result<f64, Fail> {
         let tol = self.options.tolerance;
-        for _ in 0..=self.options.max_iterations {
-            self.system
-                .evaluate(x, lambda, &mut self.res, Some(&mut self.vals));
+        // One record per iteration: reserved here, so the loop does not allocate.
+        report.iterations.reserve(self.options.max_iterations + 1);
+        let mut sign = None;
+        for k in 0..=self.options.max_iterations {
+            if k > 0 {
+                // The line search left the residual at the new x in `res`.
+                let norm = inf_norm(&self.res);
+                report.residual = norm;
+                if !norm.is_finite() {
+                    return Err(Fail::NonFinite);
+                }
+                if let Some(s) = sign
+                    && norm <= tol
+                {
+                    report.iterations.push(Iteration {
+                        lambda,
+                        residual: norm,
+                        step: 0.0,
+                        damping: 0.0,
+                    });
+                    return Ok(s);
+                }
+            }
+            let factored =
+                self.linear
+                    .evaluate_factor(self.system, x, lambda, &mut self.res, &mut self.vals);
             let norm = inf_norm(&self.res);
             report.residual = norm;
             if !norm.is_finite() {
                 return Err(Fail::NonFinite);
             }
-            let sign = match self.linear.factor(&self.vals) {
+            let s = match factored {
                 Ok(s) => s,
                 Err(LinearError::Singular { .. }) | Err(LinearError::Failed) => {
                     report.iterations.push(Iteration {
@@ -205,6 +254,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                     return Err(Fail::Singular);
                 }
             };
+            sign = Some(s);
             if norm <= tol {
                 report.iterations.push(Iteration {
                     lambda,
@@ -212,7 +262,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                     step: 0.0,
                     damping: 0.0,
                 });
-                return Ok(sign);
+                return Ok(s);
             }
             for (d, r) in self.dx.iter_mut().zip(&self.res) {
                 *d = -r;
@@ -249,6 +299,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 damping: alpha,
             });
             x.copy_from_slice(&self.x_try);
+            std::mem::swap(&mut self.res, &mut self.trial);
         }
         Err(Fail::NotConverged)
     }

@@ -1,0 +1,164 @@
+//! Nothing allocates inside the Newton loop after the first iteration.
+//!
+//! A counting global allocator (per thread, so that parallel tests do not
+//! interfere) measures whole `Newton::solve` calls that stop after
+//! `max_iterations + 1` iterations (tolerance 0, so none converges early; the
+//! line search backtracks in full once the residual is at rounding level). Every
+//! call does the same work outside the loop (start copy, report, the error it
+//! returns), so the difference between a 1-iteration and a (k + 1)-iteration
+//! call is what iterations 2 ..= k + 1 allocate: it must be zero.
+
+use rodcore::assembly::System;
+use rodcore::effects::Effect;
+use rodcore::ends::{EndInput, Preset, resolve};
+use rodcore::model::Model;
+use rodcore::newton::{LinearChoice, Newton, Options, SolveError, Strategy};
+use rodcore::rod::{Rod, Section};
+use rodcore::start::quat_from_axes;
+use spanrod::bench::scenes;
+use spanrod::kernels::Generated;
+use std::alloc::{GlobalAlloc, Layout, System as Heap};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // `try_with`: the thread-local may already be gone while a thread exits.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { Heap.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { Heap.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { Heap.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static COUNTING: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+/// Pinned at both ends with a weight: the roll-gauge unknown, so the first
+/// elimination window is 29 columns wide.
+fn pinned_pinned(n: usize) -> Model {
+    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Pinned));
+    let pl = EndInput::new([9.0, 0.0, 0.0], q0, Some(Preset::Pinned));
+    let ends = resolve(&p0, &pl, true, 10.0).expect("both pinned resolves");
+    assert!(ends.gauge, "the case must exercise the gauge unknown");
+    let rod = Rod::uniform(10.0, n, Section::isotropic(100.0, 80.0)).expect("rod");
+    Model::new(
+        rod,
+        ends,
+        vec![Effect::Weight {
+            per_length: [0.0, 0.0, -5.0],
+        }],
+    )
+}
+
+/// Models, each with a regular start near its solution (solved, then nudged
+/// by up to 1.2e-3 in every unknown), so that full-load Newton steps are sane.
+fn cases() -> Vec<(&'static str, Model, Vec<f64>)> {
+    let models = vec![
+        ("helix", scenes::helix(40).model),
+        (
+            "landing_string_scene",
+            scenes::landing_string_scene(40)
+                .expect("examples/landing_string.toml")
+                .model,
+        ),
+        ("pinned_pinned", pinned_pinned(16)),
+    ];
+    models
+        .into_iter()
+        .map(|(name, model)| {
+            let solution = rodcore::solution::solve(model.clone(), &Generated, Options::default())
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            let mut x = solution.x;
+            for (i, v) in x.iter_mut().enumerate() {
+                *v += 1e-4 * ((i * 7919) % 13) as f64;
+            }
+            (name, model, x)
+        })
+        .collect()
+}
+
+/// Allocations of one `Newton::solve` that runs `max_iterations + 1` iterations
+/// at full load (the `Newton` and its buffers are built before counting).
+fn solve_allocations(
+    model: &Model,
+    start: &[f64],
+    linear: LinearChoice,
+    max_iterations: usize,
+) -> usize {
+    let mut system = System::new(model.clone(), &Generated);
+    let options = Options {
+        strategy: Strategy::Direct,
+        tolerance: 0.0,
+        max_iterations,
+        linear,
+        ..Options::default()
+    };
+    let mut newton = Newton::new(&mut system, options).expect("analysis");
+    let before = allocations();
+    let result = newton.solve(start);
+    let after = allocations();
+    match result {
+        Err(SolveError::NotConverged { report, .. }) => {
+            assert_eq!(report.iterations.len(), max_iterations + 1, "{report:?}");
+        }
+        Err(e) => panic!("expected to stop at the iteration limit, got {e}"),
+        Ok(_) => panic!("tolerance 0 cannot converge"),
+    }
+    after - before
+}
+
+/// (allocations of iterations 2 ..= k + 1, allocations of a 1-iteration solve).
+fn loop_allocations(linear: LinearChoice) -> Vec<(&'static str, usize, usize)> {
+    cases()
+        .into_iter()
+        .map(|(name, model, start)| {
+            let one = solve_allocations(&model, &start, linear, 0);
+            let many = solve_allocations(&model, &start, linear, 5);
+            (name, many.saturating_sub(one), one)
+        })
+        .collect()
+}
+
+#[test]
+fn banded_newton_iterations_after_the_first_do_not_allocate() {
+    for (name, extra, one) in loop_allocations(LinearChoice::Banded) {
+        // The counter sees the solve's own allocations (start copy, report).
+        assert!(one > 0, "{name}: the counting allocator saw nothing");
+        assert_eq!(
+            extra, 0,
+            "{name}: iterations 2..=6 allocated {extra} times (a 1-iteration solve: {one})"
+        );
+    }
+}
+
+#[test]
+fn faer_newton_iterations_after_the_first_do_not_allocate() {
+    for (name, extra, one) in loop_allocations(LinearChoice::Faer) {
+        // The counter sees the solve's own allocations (start copy, report).
+        assert!(one > 0, "{name}: the counting allocator saw nothing");
+        assert_eq!(
+            extra, 0,
+            "{name}: iterations 2..=6 allocated {extra} times (a 1-iteration solve: {one})"
+        );
+    }
+}
