@@ -74,7 +74,9 @@ fn panels_assembled_in_place_factor_as_the_csr_values() {
         sys.evaluate(&x, 1.0, &mut res, Some(&mut vals));
         let mut csr = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx)
             .unwrap_or_else(|e| panic!("{name}: {e}"));
-        let sign = csr.factor(&vals).unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        let sign = csr
+            .factor(&vals)
+            .unwrap_or_else(|e| panic!("{name}: {e:?}"));
         let mut expected = res.clone();
         csr.solve(&mut expected);
         for eliminate in [true, false] {
@@ -114,6 +116,9 @@ fn newton_with_the_banded_lu_reaches_the_faer_solution() {
             .zip(&banded.x)
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        assert!(worst < 1e-8 * scale, "{name}: banded differs from faer by {worst}");
+        assert!(
+            worst < 1e-8 * scale,
+            "{name}: banded differs from faer by {worst}"
+        );
     }
 }

@@ -10,8 +10,8 @@ m (N m):
     x(0) = y(0) = theta(0) = 0, m(L) = 0.
 
 The reference tip is solve_ivp shooting at rtol = atol = 1e-13 (checked against
-solve_bvp at tol 1e-10 on a fine mesh). For each tolerance, loosest first, the
-script reports the tip error and the median solve time, and picks the loosest
+solve_bvp at tol 1e-10 on a fine mesh). For each tolerance, loosest first (5, 2 and 1
+times each power of ten from 1e-1 to 1e-10), the script reports the tip error and the median solve time, and picks the loosest
 tolerance whose tip error is below 1e-6 m: the time to compare spanrod with.
 
 Not run by CI. Needs scipy (`pip install scipy`). Run:
@@ -89,8 +89,10 @@ def main():
     rows = []
     chosen = None
     print(f"{'tol':>8} {'status':>6} {'nodes':>6} {'tip error m':>12} {'median s':>10}")
-    for k in range(1, 11):
-        tol = 10.0 ** -k
+    # Loosest first, three tolerances a decade, so that the loosest one meeting
+    # the goal is found to within a factor of 2.5.
+    tols = [m * 10.0 ** -k for k in range(1, 11) for m in (5.0, 2.0, 1.0)]
+    for tol in tols:
         r = solve(tol)
         err = float(np.hypot(*(r.sol(L)[:2] - tip_ref))) if r.success else float("nan")
         t = median_time(tol, args.reps)

@@ -681,7 +681,10 @@ mod tests {
                 .zip(&res)
                 .map(|(a, b)| (a - b).abs())
                 .fold(0.0, f64::max);
-            assert!(worst < 1e-12, "gauge {gauge}: residual alone off by {worst}");
+            assert!(
+                worst < 1e-12,
+                "gauge {gauge}: residual alone off by {worst}"
+            );
         }
     }
 }

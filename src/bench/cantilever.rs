@@ -6,8 +6,8 @@
 //! start strategy (straight stress-free rod) and the load path.
 
 use super::scenes;
-use rodcore::scheme::Scheme;
 use super::timing::median;
+use rodcore::scheme::Scheme;
 use serde::Serialize;
 use std::time::Instant;
 

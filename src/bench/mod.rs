@@ -55,6 +55,9 @@ pub struct LinearFigures {
     pub iteration_seconds_at_largest: f64,
     /// One iteration timed as `Newton` runs it, at the largest mesh.
     pub newton_iteration_seconds_at_largest: f64,
+    /// The same iteration, time on the CPU (excludes time the thread waited
+    /// for a CPU on the shared machine), where the OS reports it.
+    pub newton_iteration_cpu_seconds_at_largest: Option<f64>,
 }
 
 /// The cost floor of one element per Newton iteration (section "floor" of
@@ -152,12 +155,12 @@ pub fn fit_exponent(points: &[(usize, f64)]) -> f64 {
 }
 
 /// Multiply-adds per second of a 28-wide row update `x -= l u`, the inner loop
-/// of the block elimination, in L1, with the instructions the banded LU uses
-/// (AVX2 and fused multiply-adds where the CPU has them).
+/// of the block elimination, in L1, with AVX2 and fused multiply-adds where
+/// the CPU has them (the banded LU also has an AVX-512 copy; the floor uses the
+/// AVX2 rate).
 fn fma_rate() -> f64 {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    {
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: AVX2 and FMA were just detected.
         return unsafe { fma_rate_avx2() };
     }
@@ -172,25 +175,32 @@ fn fma_rate_avx2() -> f64 {
 
 #[inline(always)]
 fn fma_rate_in<const FUSED: bool>() -> f64 {
+    // Plain loops, no closures: a closure would not inherit the caller's
+    // target features and would call a library `fma`.
     let mut rows = vec![1.0f64; 20 * 28];
     let u = vec![1e-9f64; 28];
-    let batch = 10_000;
-    let mut t: Vec<f64> = (0..5)
-        .map(|_| {
-            let start = Instant::now();
-            for _ in 0..batch {
-                let l: f64 = black_box(0.5);
-                for row in rows.chunks_exact_mut(28) {
-                    for (x, u) in row.iter_mut().zip(&u) {
-                        *x = if FUSED { (-l).mul_add(*u, *x) } else { *x - l * u };
-                    }
+    // Many short repetitions and the fastest: the peak rate, so that on a
+    // loaded machine the floor is not raised by time spent waiting for a CPU.
+    let batch = 1_000;
+    let mut t = Vec::with_capacity(41);
+    for _ in 0..41 {
+        let start = Instant::now();
+        for _ in 0..batch {
+            let l: f64 = black_box(0.5);
+            for row in rows.chunks_exact_mut(28) {
+                for (x, u) in row.iter_mut().zip(&u) {
+                    *x = if FUSED {
+                        (-l).mul_add(*u, *x)
+                    } else {
+                        *x - l * u
+                    };
                 }
-                black_box(&mut rows);
             }
-            start.elapsed().as_secs_f64() / batch as f64
-        })
-        .collect();
-    (20 * 28) as f64 / timing::median(&mut t)
+            black_box(&mut rows);
+        }
+        t.push(start.elapsed().as_secs_f64() / batch as f64);
+    }
+    (20 * 28) as f64 / t.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 /// Progress lines go to stderr so that `--json -` style use keeps stdout clean.
@@ -207,7 +217,14 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let mut element_seconds = BTreeMap::new();
     for term in ElementTerm::ALL {
         let (g, gr) = timing::element_seconds(&Generated, term, batch, reps);
-        let (r, rr) = timing::element_seconds(&Reference, term, batch / 4, reps);
+        // The Hermite reference kernels take ~1 ms a call: fewer calls a batch
+        // keep the full run in minutes.
+        let reference_batch = if term.name().starts_with("hermite") {
+            (batch / 200).max(1)
+        } else {
+            batch / 4
+        };
+        let (r, rr) = timing::element_seconds(&Reference, term, reference_batch, reps);
         element_seconds.insert(
             term.name(),
             ElementTimes {
@@ -312,6 +329,8 @@ pub fn run(quick: bool) -> Result<Report, String> {
         peak_memory_bytes: peak[i],
         iteration_seconds_at_largest: largest_split[linears[i].name()].iteration(),
         newton_iteration_seconds_at_largest: largest_split[linears[i].name()].newton_iteration,
+        newton_iteration_cpu_seconds_at_largest: largest_split[linears[i].name()]
+            .newton_iteration_cpu,
     };
     let faer = figures(0, share_faer);
     let banded = figures(1, share_banded);
@@ -335,8 +354,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let b = &element_seconds["base"];
     let kernel_seconds = b.generated + b.generated_residual;
     let floor_seconds = kernel_seconds + (dense_factor_fma + dense_solve_fma) / fma_per_second;
-    let ratio =
-        |name: &str| largest_split[name].newton_iteration / largest as f64 / floor_seconds;
+    let ratio = |name: &str| largest_split[name].newton_iteration / largest as f64 / floor_seconds;
     let floor = Floor {
         kernel_seconds,
         dense_factor_fma,

@@ -217,11 +217,7 @@ pub fn cantilever_scheme(elements: usize, load: f64, scheme: Scheme) -> Result<S
     let m = c.model;
     let model = Model::with_scheme(m.rod, m.ends, m.effects, scheme).map_err(|e| e.to_string())?;
     let (start, _) = start::strategy(&model);
-    Ok(Scene {
-        model,
-        start,
-        ..c
-    })
+    Ok(Scene { model, start, ..c })
 }
 
 /// The landing string of `examples/landing_string.toml` (`docs/landing-string.md`)

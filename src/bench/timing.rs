@@ -23,6 +23,16 @@ pub fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
+/// Seconds this thread has run on a CPU (Linux `schedstat`, nanoseconds), or
+/// `None` where the OS does not say. Unlike wall time it leaves out the time
+/// the thread waited for a CPU on a loaded machine (not the slowdown from
+/// sharing caches and memory bandwidth).
+pub fn thread_cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 /// Median seconds of one call of `f`, timed in `reps` batches of `batch` calls.
 pub fn time_call(mut f: impl FnMut(), batch: usize, reps: usize) -> f64 {
     let mut t: Vec<f64> = (0..reps)
@@ -180,6 +190,8 @@ pub struct Split {
     /// assembly and the elimination are interleaved window by window, so this
     /// is less than the sum of the phases above, which are timed apart.
     pub newton_iteration: f64,
+    /// `newton_iteration` as time on the CPU (see [`thread_cpu_seconds`]).
+    pub newton_iteration_cpu: Option<f64>,
 }
 
 impl Split {
@@ -271,7 +283,9 @@ pub fn iteration_split(
         ts.push((t3 - t2).as_secs_f64());
         black_box(&trial);
     }
+    let mut tc = Vec::new();
     for _ in 0..reps.max(1) {
+        let c0 = thread_cpu_seconds();
         let t0 = Instant::now();
         solver.evaluate_factor(system, x, &mut res, &mut vals)?;
         for (d, r) in dx.iter_mut().zip(&res) {
@@ -283,6 +297,9 @@ pub fn iteration_split(
         }
         system.evaluate(&x_try, 1.0, &mut trial, None);
         tn.push(t0.elapsed().as_secs_f64());
+        if let (Some(c0), Some(c1)) = (c0, thread_cpu_seconds()) {
+            tc.push(c1 - c0);
+        }
         black_box(&trial);
     }
     Ok(Split {
@@ -292,6 +309,7 @@ pub fn iteration_split(
         solve: median(&mut ts),
         symbolic: median(&mut symbolic),
         newton_iteration: median(&mut tn),
+        newton_iteration_cpu: (!tc.is_empty()).then(|| median(&mut tc)),
     })
 }
 

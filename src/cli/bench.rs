@@ -80,11 +80,25 @@ fn print(r: &Report) {
             s.split.kernels / s.iteration
         );
     }
+    for s in r.splits.iter().filter(|s| s.scene == "helix") {
+        println!(
+            "  helix n = {:>6} {:>7}: one iteration as Newton runs it {:.3e} s ({:.3e} s per element){}",
+            s.elements,
+            s.linear,
+            s.split.newton_iteration,
+            s.split.newton_iteration / s.elements as f64,
+            s.split
+                .newton_iteration_cpu
+                .map(|c| format!(", on the CPU {c:.3e} s"))
+                .unwrap_or_default()
+        );
+    }
     for (name, f) in [("faer", &r.faer), ("banded", &r.banded)] {
         println!(
-            "  {name}: kernel_share {:.3} (landing string, n = 641), scaling_exponent {:.3} (helix, n = 640..40960), iteration at n = 40960 {:.3e} s, peak memory {}",
+            "  {name}: kernel_share {:.3} (landing string, n = 641), scaling_exponent {:.3} (helix, n = 640..40960), iteration at n = 40960 {:.3e} s as Newton runs it ({:.3e} s the phases apart), peak memory {}",
             f.kernel_share,
             f.scaling_exponent,
+            f.newton_iteration_seconds_at_largest,
             f.iteration_seconds_at_largest,
             f.peak_memory_bytes
                 .map(|b| format!("{:.1} MiB", b as f64 / 1048576.0))
@@ -111,20 +125,21 @@ fn print(r: &Report) {
         "sweep (landing-string proxy, n = {}, warm started, symbolic LU reused): {:.1} solves/s, {} Newton iterations",
         r.sweep_elements, r.sweep_solves_per_second, r.sweep_newton_iterations
     );
-    let c = &r.cantilever;
-    println!(
-        "cantilever P L^2/EI = {} ({} scheme) against scipy's solve_bvp (benches/baseline/), tip error (m) and median solve time (s):",
-        c.load, c.scheme
-    );
-    for m in &c.runs {
+    for c in r.cantilever_by_scheme.values() {
         println!(
-            "  n = {:>5}: tip error {:.3e} m, {:.3e} s, {} Newton iterations",
-            m.elements, m.tip_error, m.seconds, m.iterations
+            "cantilever P L^2/EI = {} ({} scheme) against scipy's solve_bvp (benches/baseline/), tip error (m) and median solve time (s):",
+            c.load, c.scheme
         );
-    }
-    match (c.elements_needed, c.seconds_needed) {
-        (Some(n), Some(t)) => println!("  tip error < 1e-6 m first at n = {n}: {t:.3e} s"),
-        _ => println!("  tip error < 1e-6 m not reached on these meshes"),
+        for m in &c.runs {
+            println!(
+                "  n = {:>5}: tip error {:.3e} m, {:.3e} s, {} Newton iterations",
+                m.elements, m.tip_error, m.seconds, m.iterations
+            );
+        }
+        match (c.elements_needed, c.seconds_needed) {
+            (Some(n), Some(t)) => println!("  tip error < 1e-6 m first at n = {n}: {t:.3e} s"),
+            _ => println!("  tip error < 1e-6 m not reached on these meshes"),
+        }
     }
     println!("total {:.1} s", r.seconds);
 }

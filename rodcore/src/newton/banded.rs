@@ -21,8 +21,9 @@
 //! window, copied in one piece, and the window can be eliminated right after,
 //! while it is still in cache. The panel kernels are compiled for fixed row
 //! widths (28 columns; 29 in the first window with the gauge; 14 in the last),
-//! and, on x86_64 CPUs with AVX2 and FMA, in a copy using fused multiply-adds
-//! (so results differ from the portable copy at rounding level).
+//! and, on x86_64 CPUs with AVX2 and FMA (and AVX-512F where present), in a
+//! copy using fused multiply-adds (so results differ from the portable copy at
+//! rounding level).
 //!
 //! All storage (panels, pivots, the scatter map from the assembly's CSR order,
 //! solve buffers) is allocated by [`BandedSolver::new`]; assembling, `factor`
@@ -116,11 +117,16 @@ enum Isa {
     Portable,
     /// AVX2 with fused multiply-adds (x86_64 CPUs that report both).
     Avx2Fma,
+    /// The same with AVX-512F: a 28-wide row is four vector registers, not seven.
+    Avx512,
 }
 
 fn detect_isa() -> Isa {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return Isa::Avx512;
+        }
         return Isa::Avx2Fma;
     }
     Isa::Portable
@@ -238,6 +244,23 @@ impl BandedSolver {
             progress: Progress::new(),
             factorizations: 0,
         })
+    }
+
+    /// Name of the copy of the panel kernels in use ("portable", "avx2+fma",
+    /// "avx512"), for benchmark reports.
+    pub fn instruction_set(&self) -> &'static str {
+        match self.isa {
+            Isa::Portable => "portable",
+            Isa::Avx2Fma => "avx2+fma",
+            Isa::Avx512 => "avx512",
+        }
+    }
+
+    /// Uses the AVX2 copy even where AVX-512 is there (benchmarks compare them).
+    pub fn prefer_avx2(&mut self) {
+        if self.isa == Isa::Avx512 {
+            self.isa = Isa::Avx2Fma;
+        }
     }
 
     /// Number of unknowns.
@@ -379,9 +402,11 @@ impl BandedSolver {
     /// Solves `J x = rhs` in place with the last factorisation.
     pub fn solve(&mut self, rhs: &mut [f64]) {
         #[cfg(target_arch = "x86_64")]
-        if self.isa == Isa::Avx2Fma {
-            // SAFETY: `Avx2Fma` is chosen only when the CPU reports AVX2 and FMA.
-            return unsafe { self.solve_avx2(rhs) };
+        match self.isa {
+            // SAFETY: each copy is chosen only when the CPU reports its features.
+            Isa::Avx2Fma => return unsafe { self.solve_avx2(rhs) },
+            Isa::Avx512 => return unsafe { self.solve_avx512(rhs) },
+            Isa::Portable => {}
         }
         self.solve_in(rhs)
     }
@@ -389,6 +414,12 @@ impl BandedSolver {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn solve_avx2(&mut self, rhs: &mut [f64]) {
+        self.solve_in(rhs)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn solve_avx512(&mut self, rhs: &mut [f64]) {
         self.solve_in(rhs)
     }
 
@@ -544,12 +575,25 @@ fn factor_panel(
     piv: &mut [u32],
 ) -> Result<Pivots, usize> {
     #[cfg(target_arch = "x86_64")]
-    if isa == Isa::Avx2Fma {
-        // SAFETY: `Avx2Fma` is chosen only when the CPU reports AVX2 and FMA.
-        return unsafe { factor_panel_avx2(a, cols, pivots, piv) };
+    match isa {
+        // SAFETY: each copy is chosen only when the CPU reports its features.
+        Isa::Avx2Fma => return unsafe { factor_panel_avx2(a, cols, pivots, piv) },
+        Isa::Avx512 => return unsafe { factor_panel_avx512(a, cols, pivots, piv) },
+        Isa::Portable => {}
     }
     let _ = isa;
     factor_panel_widths::<false>(a, cols, pivots, piv)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+fn factor_panel_avx512(
+    a: &mut [f64],
+    cols: usize,
+    pivots: usize,
+    piv: &mut [u32],
+) -> Result<Pivots, usize> {
+    factor_panel_widths::<true>(a, cols, pivots, piv)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -630,7 +674,11 @@ fn factor_rows<const C: usize, const FUSED: bool>(
             let l = row[j] * inv;
             if l != 0.0 {
                 for (x, u) in row.iter_mut().zip(&u) {
-                    *x = if FUSED { (-l).mul_add(*u, *x) } else { *x - l * u };
+                    *x = if FUSED {
+                        (-l).mul_add(*u, *x)
+                    } else {
+                        *x - l * u
+                    };
                 }
             }
             row[j] = l;
