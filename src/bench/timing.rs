@@ -93,7 +93,7 @@ impl Linear {
 /// Either linear solver behind one interface.
 pub enum Solver {
     Faer(Box<LinearSolver>),
-    Banded(BandedSolver),
+    Banded(Box<BandedSolver>),
 }
 
 impl Solver {
@@ -105,7 +105,7 @@ impl Solver {
                 .map_err(|e| format!("faer analysis failed: {e:?}")),
             Linear::Banded => {
                 BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx)
-                    .map(Solver::Banded)
+                    .map(|s| Solver::Banded(Box::new(s)))
                     .map_err(|e| e.to_string())
             }
         }
