@@ -538,7 +538,7 @@ impl<'k> System<'k> {
             }
             for &(b, i) in &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]] {
                 let k = kernels[b];
-                model.element_params(b, i, le, params);
+                model.element_params_at(b, i, le, xl, params);
                 if sink.is_some() {
                     let jac = &mut jac[..k.pattern.len()];
                     (k.eval)(xl, params, &mut rl, jac);
