@@ -119,6 +119,39 @@ impl fmt::Display for EndConditionError {
 
 impl std::error::Error for EndConditionError {}
 
+/// An effect that cannot act on the rod it was given with (`Model::try_new`):
+/// effect number `index` (0-based, in the order given), its kernel `name`, the
+/// offending `field` and `value`, and the `rule` it breaks.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    Effect {
+        index: usize,
+        name: &'static str,
+        field: &'static str,
+        value: f64,
+        rule: String,
+    },
+    /// The scheme has no element for one of the effects.
+    Scheme(crate::scheme::SchemeError),
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::Effect {
+                index,
+                name,
+                field,
+                value,
+                rule,
+            } => write!(f, "effect {index} ({name}): {field} = {value}: {rule}"),
+            ModelError::Scheme(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,6 +9,7 @@
 
 use crate::effects::Effect;
 use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
+use crate::error::ModelError;
 use crate::kernel::{ElementTerm, EndRow};
 use crate::layout::Layout;
 use crate::rod::Rod;
@@ -300,7 +301,140 @@ fn effect_name(effect: &Effect) -> &'static str {
     }
 }
 
+/// Checks that every effect can act on `rod`: finite values, point loads at
+/// interior nodes, one value per element in the profiles, a positive axial
+/// stiffness, and sea parameters a Morison load can be evaluated with.
+pub fn check_effects(rod: &Rod, effects: &[Effect]) -> Result<(), ModelError> {
+    let n = rod.elements();
+    for (index, effect) in effects.iter().enumerate() {
+        let name = effect_name(effect);
+        let bad = |field: &'static str, value: f64, rule: String| ModelError::Effect {
+            index,
+            name,
+            field,
+            value,
+            rule,
+        };
+        let finite = |field: &'static str, v: &[f64]| match v.iter().find(|x| !x.is_finite()) {
+            Some(&x) => Err(bad(field, x, "must be finite".into())),
+            None => Ok(()),
+        };
+        match effect {
+            Effect::Weight { per_length } => finite("per_length (N/m)", per_length)?,
+            Effect::IntrinsicCurvature { curvature } => finite("curvature (1/m)", curvature)?,
+            Effect::Extensible { axial_stiffness } => {
+                if !(axial_stiffness.is_finite() && *axial_stiffness > 0.0) {
+                    return Err(bad(
+                        "axial_stiffness (N)",
+                        *axial_stiffness,
+                        "must be positive and finite".into(),
+                    ));
+                }
+            }
+            Effect::DistributedMoment { per_length, .. } => {
+                finite("per_length (N m/m)", per_length)?
+            }
+            Effect::PointForce { node, force: v } | Effect::PointMoment { node, moment: v } => {
+                if *node == 0 || *node >= n {
+                    return Err(bad(
+                        "node",
+                        *node as f64,
+                        format!(
+                            "must be an interior node, 1 to {} on a rod of {n} elements (end \
+                             loads are end conditions)",
+                            n.saturating_sub(1)
+                        ),
+                    ));
+                }
+                let field = if matches!(effect, Effect::PointForce { .. }) {
+                    "force (N)"
+                } else {
+                    "moment (N m)"
+                };
+                finite(field, v)?;
+            }
+            Effect::WeightProfile { per_length } => {
+                if per_length.len() != n {
+                    return Err(bad(
+                        "per_length entries",
+                        per_length.len() as f64,
+                        format!("must be one per element, {n}"),
+                    ));
+                }
+                for w in per_length {
+                    finite("per_length (N/m)", w)?;
+                }
+            }
+            Effect::Hydro(h) | Effect::HydroProfile { hydro: h, .. } => {
+                let fields = [
+                    ("rho (kg/m^3)", h.rho),
+                    ("drag_coefficient", h.drag_coefficient),
+                    ("inertia_coefficient", h.inertia_coefficient),
+                    ("diameter (m)", h.diameter),
+                    ("current_surface (m/s)", h.current_surface),
+                    ("current_mudline (m/s)", h.current_mudline),
+                    ("current_direction", h.current_direction[0]),
+                    ("current_direction", h.current_direction[1]),
+                    ("current_direction", h.current_direction[2]),
+                    ("depth (m)", h.depth),
+                    ("still_water_z (m)", h.still_water_z),
+                    ("wave_height (m)", h.wave_height),
+                    ("wavenumber (1/m)", h.wavenumber),
+                    ("wave_direction", h.wave_direction[0]),
+                    ("wave_direction", h.wave_direction[1]),
+                    ("phase (rad)", h.phase),
+                ];
+                if let Some(&(field, x)) = fields.iter().find(|(_, x)| !x.is_finite()) {
+                    return Err(bad(field, x, "must be finite".into()));
+                }
+                if h.has_waves() && !(h.wave_period > 0.0) {
+                    return Err(bad(
+                        "wave_period (s)",
+                        h.wave_period,
+                        "must be positive when there are waves".into(),
+                    ));
+                }
+                if let Effect::HydroProfile { diameters, .. } = effect {
+                    if diameters.len() != n {
+                        return Err(bad(
+                            "diameters",
+                            diameters.len() as f64,
+                            format!("must be one per element, {n}"),
+                        ));
+                    }
+                    if let Some(&d) = diameters.iter().find(|d| !(d.is_finite() && **d > 0.0)) {
+                        return Err(bad("diameter (m)", d, "must be positive and finite".into()));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 impl Model {
+    /// [`Model::new`] for effects that may come from a user: checked first
+    /// ([`check_effects`]), so a bad effect is an error, never a panic.
+    pub fn try_new(
+        rod: Rod,
+        ends: EndConditions,
+        effects: Vec<Effect>,
+    ) -> Result<Model, ModelError> {
+        check_effects(&rod, &effects)?;
+        Ok(Model::new(rod, ends, effects))
+    }
+
+    /// [`Model::with_scheme`] with the effects checked first.
+    pub fn try_with_scheme(
+        rod: Rod,
+        ends: EndConditions,
+        effects: Vec<Effect>,
+        scheme: Scheme,
+    ) -> Result<Model, ModelError> {
+        check_effects(&rod, &effects)?;
+        Model::with_scheme(rod, ends, effects, scheme).map_err(ModelError::Scheme)
+    }
+
     /// Builds the model with the elements of `scheme`. Every scheme takes the
     /// same end conditions; a scheme that does not implement one of the named
     /// effects is an error that names both.
@@ -390,8 +524,19 @@ impl Model {
         Ok(model)
     }
 
-    /// Builds the kernel instances for a rod, validated end conditions and effects.
+    /// Builds the kernel instances for a rod, validated end conditions and
+    /// effects that [`check_effects`] accepts (use [`Model::try_new`] for
+    /// effects nobody checked).
+    ///
+    /// # Panics
+    ///
+    /// With the [`ModelError`]'s message when an effect fails
+    /// [`check_effects`] (a point load outside the rod would otherwise index
+    /// past the mesh later, in the solver).
     pub fn new(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Model {
+        if let Err(e) = check_effects(&rod, &effects) {
+            panic!("{e}");
+        }
         let n = rod.elements();
         let all: Vec<usize> = (0..n).collect();
         let mut blocks = vec![TermBlock {

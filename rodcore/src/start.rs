@@ -9,7 +9,7 @@
 //!   distributed load (or a fixed perpendicular when there is none).
 
 use crate::effects::Effect;
-use crate::ends::{Condition, End};
+use crate::ends::{Condition, End, LoadFrame};
 use crate::layout::NODE_UNKNOWNS;
 use crate::model::Model;
 use crate::quat;
@@ -181,20 +181,22 @@ pub fn arc(model: &Model, a: [f64; 3], b: [f64; 3], sag: [f64; 3]) -> Vec<f64> {
         0.5 * (a[1] + b[1]),
         0.5 * (a[2] + b[2]),
     ];
-    // Frame at s = 0: d1 = -binormal so that the body curvature is +1/R about d1.
+    // Frame at s = 0: P0's reference attitude turned by the shortest rotation
+    // onto the arc's tangent, so that the start's roll about the tangent is the
+    // reference's. A frame fixed to the arc's binormal instead can sit half a turn
+    // of roll away from the reference, where the roll-gauge row of a both-pinned
+    // rod, (conj(q_ref) ⊗ q)₄, has no derivative along the roll: the start's
+    // Jacobian is then exactly singular (the heavy cable between two pins).
     let t0 = [
         th.cos() * u[0] + th.sin() * v[0],
         th.cos() * u[1] + th.sin() * v[1],
         th.cos() * u[2] + th.sin() * v[2],
     ];
-    let d1 = bvec.map(|t| -t);
-    let d2 = [
-        t0[1] * d1[2] - t0[2] * d1[1],
-        t0[2] * d1[0] - t0[0] * d1[2],
-        t0[0] * d1[1] - t0[1] * d1[0],
-    ];
-    let q0 = quat_from_axes(d1, d2, t0);
-    let w = [1.0 / radius, 0.0, 0.0];
+    let qref = model.ends.p0.attitude;
+    let q0 = quat::normalised(quat::mul(shortest(tangent(qref), t0), qref));
+    // The tangent turns about the fixed inertial axis -b at the rate 1 / R, a
+    // constant body curvature in any frame carried along rigidly.
+    let w = quat::rotate_inverse(q0, bvec.map(|t| -t / radius));
     let s = model.rod.node_s();
     for (i, &si) in s.iter().enumerate() {
         let phi = -th + si / radius;
@@ -241,10 +243,65 @@ pub fn strategy(model: &Model) -> (Vec<f64>, StartKind) {
     }
     let count = |c: &[Condition; 6]| c.iter().filter(|c| c.restrains()).count();
     if count(&model.ends.p0.conditions) >= count(&model.ends.pl.conditions) {
-        (stress_free(model, End::P0), StartKind::FromP0)
+        (tensioned(model, End::P0), StartKind::FromP0)
     } else {
-        (stress_free(model, End::PL), StartKind::FromPL)
+        (tensioned(model, End::PL), StartKind::FromPL)
     }
+}
+
+/// The axial tension `N` (N) of a straight rod along the unit `tangent` that
+/// best meets the prescribed end forces along it (least squares over the force
+/// rows: `n(L) · a` at PL, `-n(0) · a` at P0, dead or follower along the
+/// tangent), when that tension is positive.
+fn end_tension(model: &Model, tangent_dir: [f64; 3]) -> Option<f64> {
+    let (mut num, mut den) = (0.0, 0.0);
+    for (spec, side) in [(&model.ends.p0, -1.0), (&model.ends.pl, 1.0)] {
+        for d in 0..3 {
+            let Condition::Load { value, frame } = spec.conditions[d] else {
+                continue;
+            };
+            let c = side
+                * match frame {
+                    LoadFrame::Dead => dot(tangent_dir, spec.axes[d]),
+                    // Body axes of a straight rod: only d3 is along the tangent.
+                    LoadFrame::Follower => f64::from(u8::from(d == 2)),
+                };
+            num += c * value;
+            den += c * c;
+        }
+    }
+    let tension = num / den;
+    (den > 0.0 && tension.is_finite() && tension > 0.0).then_some(tension)
+}
+
+/// The stress-free shape leaving `end`, carrying the end forces' axial tension
+/// when the shape is straight and that tension is positive. A straight rod
+/// under a uniform tension along its tangent is an exact equilibrium of the
+/// unloaded problem, so the load path may start from it: the tension then
+/// stays on (its end rows start at their targets) while the other loads ramp.
+/// Ramping the tension from zero instead starts a taut cable (`T L² / A` up to
+/// 1e12 in `tests/cable.rs`) as a floppy beam whose scaled Jacobian is
+/// numerically singular at zero load.
+pub fn tensioned(model: &Model, end: End) -> Vec<f64> {
+    let mut x = stress_free(model, end);
+    if norm(intrinsic(model)) > 0.0 {
+        return x;
+    }
+    let spec = match end {
+        End::P0 => &model.ends.p0,
+        End::PL => &model.ends.pl,
+    };
+    let t = tangent(spec.attitude);
+    if let Some(tension) = end_tension(model, t) {
+        let layout = model.layout;
+        for i in 0..layout.nodes() {
+            let o = layout.node_offset(i);
+            for k in 0..3 {
+                x[o + 11 + k] = tension * t[k];
+            }
+        }
+    }
+    x
 }
 
 /// Number of unknowns per node, re-exported for callers building states by hand.
@@ -265,7 +322,7 @@ pub fn candidates(model: &Model) -> Vec<(Vec<f64>, StartKind)> {
             } else {
                 End::PL
             };
-            out.push((stress_free(model, end), other));
+            out.push((tensioned(model, end), other));
         }
     }
     // Positions prescribed at both ends but not all three at both (the arc's

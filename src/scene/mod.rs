@@ -400,13 +400,18 @@ impl Scene {
 
     /// The model of the scene, with its scheme's elements.
     pub fn model(&self) -> Result<Model, SceneError> {
-        Model::with_scheme(
+        // The effects are checked again by the model (a scene builds only valid
+        // ones): a slip there is an error naming the effect, never a panic.
+        Model::try_with_scheme(
             self.rod.clone(),
             self.ends.clone(),
             self.effects.clone(),
             self.scheme,
         )
-        .map_err(|e| SceneError::new("rod.scheme", e.to_string()))
+        .map_err(|e| match e {
+            rodcore::error::ModelError::Scheme(e) => SceneError::new("rod.scheme", e.to_string()),
+            other => SceneError::new("effects", other.to_string()),
+        })
     }
 
     /// Whether every element is a pipe (stresses are defined).

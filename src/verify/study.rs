@@ -495,23 +495,17 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
             }
         }
         Study::Catenary => {
-            // The warm runs (the catenary field, plain Newton) measure the error.
-            // The strategy's arc start is not an equilibrium of the weightless
-            // pinned-pinned rod (which buckles), and its fallbacks can spend a
-            // minute before failing on finer meshes (docs/verification.md), so the
-            // strategy is probed on the coarsest mesh only, as data.
+            // From the type's own starting strategy, knowing nothing of the
+            // answer: the sagged arc between the pins, whose attitude keeps the
+            // reference's roll, then the load path (rodcore::start::arc).
             for weight in CATENARY_WEIGHTS {
                 let case = Case::Catenary { weight };
                 for scheme in Scheme::ALL {
                     for &n in settings.catenary_meshes() {
                         let (run, _) =
-                            run_one(study, case, scheme, n, Kernels::Generated, Start::Warm);
+                            run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
                         push(run, &mut runs);
                     }
-                    let n = settings.catenary_meshes()[0];
-                    let (run, _) =
-                        run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
-                    push(run, &mut runs);
                 }
             }
         }

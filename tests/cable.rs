@@ -1,0 +1,270 @@
+//! The cable limit (`MODEL.md` section 4) and the slack heavy rod between two
+//! pins, against `rodcore::exact::taut_cable` and `rodcore::exact::catenary`.
+//!
+//! Taut cable (issue 7): L = 100 m, weight w = 10 N/m along -Z, clamped at P0
+//! with its tangent along X; at PL the y and z positions are fixed, a dead
+//! tension T = 1e4 N acts along X and the moments are zero; A = 1e4 down to
+//! 1e-4 N m^2, so L sqrt(T / A) runs from 100 to 1e6.
+//!
+//! What the box (midpoint) scheme does: its element damps the bending boundary
+//! layer `e^{-kx}` (`k = sqrt(T / A)`) by `(1 - kh/2) / (1 + kh/2)` per
+//! element, which is negative for `kh > 2` and tends to -1: on a uniform mesh
+//! (kh = 2.5 ... 2.5e4 at n = 40) the layer at the clamp and at PL leaves an
+//! alternating nodal curvature along the whole rod, and the clamp moment is
+//! wrong by up to 99 % (measured at A = 1e-4) while the shape is right. The
+//! remedy chosen and measured here: the scene's graded mesh toward both ends
+//! (`end_element_length` = sqrt(A / T) / 4, growth 1.2, interior 2.5 m).
+//!
+//! The criterion for "nodal curvature does not alternate": the signed bending
+//! moment `M_i = -m_y` (N m, inertial; positive sagging) at the nodes 0 .. n - 1
+//! changes sign exactly once, as the exact `A y''` does (hogging at the clamp,
+//! sagging along the span). Node n is left out: there the exact moment is zero
+//! and the computed one is rounding.
+
+use rodcore::effects::Effect;
+use rodcore::ends::{Condition, Direction, EndInput, LoadFrame, Preset, resolve};
+use rodcore::exact::catenary::Catenary;
+use rodcore::exact::taut_cable::TautCable;
+use rodcore::kernel::KernelSet;
+use rodcore::model::Model;
+use rodcore::newton::Options;
+use rodcore::quat;
+use rodcore::reference::Reference;
+use rodcore::rod::{Rod, Section};
+use rodcore::scheme::Scheme;
+use rodcore::solution::Solution;
+use rodcore::start::StartKind;
+use spanrod::kernels::Generated;
+use spanrod::scene::mesh::{Mesh, Toward};
+use spanrod::verify::cases::Case;
+
+const LENGTH: f64 = 100.0;
+const TENSION: f64 = 1e4;
+const WEIGHT: f64 = 10.0;
+/// Slope of the cable at its ends, w L / (2T).
+const SLOPE: f64 = WEIGHT * LENGTH / (2.0 * TENSION);
+/// Midspan sag of the cable, w L^2 / (8T) (m).
+const SAG: f64 = WEIGHT * LENGTH * LENGTH / (8.0 * TENSION);
+
+/// Element lengths: uniform `n`, or graded toward both ends from a quarter of
+/// the boundary-layer width sqrt(A / T) by the scene's mesh.
+fn mesh(bending: f64, graded: bool) -> Vec<f64> {
+    let interior = LENGTH / 40.0;
+    let grading = graded.then(|| (0.25 * (bending / TENSION).sqrt(), 1.2, Toward::Both));
+    Mesh {
+        element_length: interior,
+        grading,
+    }
+    .lengths(LENGTH, &[])
+}
+
+fn taut_cable(bending: f64, graded: bool) -> Model {
+    let lengths = mesh(bending, graded);
+    let n = lengths.len();
+    let rod = Rod::new(lengths, vec![Section::isotropic(bending, bending); n]).unwrap();
+    let q0 = quat::from_tangent_roll([1.0, 0.0, 0.0], 0.0).unwrap();
+    let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Clamped));
+    let pl = EndInput::new([LENGTH, 0.0, 0.0], q0, Some(Preset::Free))
+        .with(
+            Direction::X,
+            Condition::Load {
+                value: TENSION,
+                frame: LoadFrame::Dead,
+            },
+        )
+        .with(Direction::Y, Condition::Displacement(0.0))
+        .with(Direction::Z, Condition::Displacement(0.0));
+    let ends = resolve(&p0, &pl, true, LENGTH).unwrap();
+    Model::new(
+        rod,
+        ends,
+        vec![Effect::Weight {
+            per_length: [0.0, 0.0, -WEIGHT],
+        }],
+    )
+}
+
+fn solve(model: Model) -> Solution {
+    solve_with(model, &Generated)
+}
+
+/// The default strategy and load path with the kernel set `set`.
+fn solve_with(model: Model, set: &dyn KernelSet) -> Solution {
+    match rodcore::solution::solve(model, set, Options::default()) {
+        Ok(s) => s,
+        Err(e) => panic!(
+            "{e}\n{}",
+            e.report().map(|r| r.history()).unwrap_or_default()
+        ),
+    }
+}
+
+/// What one solve measured against the small-sag solution.
+#[derive(Debug)]
+struct Measured {
+    /// Largest |z - y(x)| (m) at the nodes (x the node's abscissa).
+    shape: f64,
+    /// Largest |M_i - A y''(x_i)| over the nodes, relative to |A y''(0)|.
+    moment: f64,
+    /// Sign changes of M_i over nodes 0 .. n - 1.
+    sign_changes: usize,
+}
+
+fn measure(bending: f64, graded: bool) -> Measured {
+    measure_with(bending, graded, &Generated)
+}
+
+fn measure_with(bending: f64, graded: bool, set: &dyn KernelSet) -> Measured {
+    let sol = solve_with(taut_cable(bending, graded), set);
+    assert!(
+        sol.x.iter().all(|v| v.is_finite()),
+        "A = {bending}: a NaN or infinity in the state"
+    );
+    let exact = TautCable::new(LENGTH, TENSION, WEIGHT, bending).unwrap();
+    let clamp = exact.at(0.0).moment.abs();
+    let nodes = sol.nodes();
+    let moments: Vec<f64> = nodes.iter().map(|nd| -nd.moment[1]).collect();
+    let mut shape = 0.0f64;
+    let mut moment = 0.0f64;
+    for (nd, m) in nodes.iter().zip(&moments) {
+        let e = exact.at(nd.r[0]);
+        shape = shape.max((nd.r[2] - e.y).abs());
+        moment = moment.max((m - e.moment).abs() / clamp);
+    }
+    let inner = &moments[..moments.len() - 1];
+    let sign_changes = inner
+        .windows(2)
+        .filter(|p| (p[0] < 0.0) != (p[1] < 0.0))
+        .count();
+    Measured {
+        shape,
+        moment,
+        sign_changes,
+    }
+}
+
+const BENDINGS: [f64; 9] = [1e4, 1e3, 1e2, 1e1, 1.0, 1e-1, 1e-2, 1e-3, 1e-4];
+
+/// Shape: the small-sag theory drops terms of relative order slope^2
+/// (= 2.5e-3 here: the tension along the tangent is T / cos, the span of the
+/// inextensible rod is shorter than L by about L slope^2 / 6), so the nonlinear
+/// rod may differ from it by up to slope^2 of the sag; measured 1.93e-3 ...
+/// 2.08e-3 m (1.5 to 1.7e-3 of the sag) for every A. Moment: the discretisation
+/// error of the second-order scheme at the clamp, (k h0)^2 / 12 = 5e-3 with
+/// k h0 = 1/4, plus the same slope^2 model difference; measured 4.4e-3 of
+/// the clamp moment for every A, asserted below 1e-2.
+fn check(a: f64, m: &Measured) {
+    assert!(
+        m.shape <= SLOPE * SLOPE * SAG,
+        "A = {a:e}: shape error {} m above slope^2 sag: {m:?}",
+        m.shape
+    );
+    assert!(m.moment <= 1e-2, "A = {a:e}: moment error: {m:?}");
+}
+
+#[test]
+fn taut_cable_on_the_graded_mesh_for_a_from_1e4_to_1e_minus_1() {
+    for a in &BENDINGS[..6] {
+        let m = measure(*a, true);
+        check(*a, &m);
+        assert_eq!(m.sign_changes, 1, "A = {a:e}: {m:?}");
+    }
+}
+
+/// The same solves with the num-dual reference kernels, which reach every A:
+/// converged, no NaN, shape and moment within the bounds above; the nodal
+/// moment does not alternate at A = 1e-2 (at 1e-3 and 1e-4 it does, below).
+#[test]
+fn taut_cable_with_the_reference_kernels_down_to_a_1e_minus_4() {
+    for a in &BENDINGS[6..] {
+        let m = measure_with(*a, true, &Reference);
+        check(*a, &m);
+        if *a >= 1e-2 {
+            assert_eq!(m.sign_changes, 1, "A = {a:e}: {m:?}");
+        }
+    }
+}
+
+#[test]
+#[ignore = "FAILS (measured): with the generated kernels the default solve stops at load fraction 0 with a singular Jacobian for A = 1e-2, 1e-3 and 1e-4 on the graded mesh (the smallest LU pivot at or below 1e-14 of the largest); the reference kernels on the same model converge (test above); not yet separated"]
+fn taut_cable_with_the_generated_kernels_down_to_a_1e_minus_4() {
+    for a in &BENDINGS[6..] {
+        let m = measure(*a, true);
+        check(*a, &m);
+    }
+}
+
+#[test]
+#[ignore = "FAILS (measured): on the graded mesh the nodal moment changes sign 47 times at A = 1e-3 and 101 times at A = 1e-4 (reference kernels); the odd-even amplitude in the interior is 2.1 and 6.7 times the cable's own moment A w / T, grows like slope^2 L sqrt(T / A) and does not fall with a finer interior mesh (n = 20 ... 640); it is made where the elements grow past kh = 2, where the box scheme no longer damps"]
+fn nodal_curvature_does_not_alternate_on_the_graded_mesh_at_a_1e_minus_3_and_1e_minus_4() {
+    for a in &BENDINGS[7..] {
+        let m = measure_with(*a, true, &Reference);
+        assert_eq!(m.sign_changes, 1, "A = {a:e}: {m:?}");
+    }
+}
+
+#[test]
+fn the_box_scheme_on_a_uniform_mesh_alternates_and_gets_the_moments_wrong() {
+    // The MODEL.md regression case: A = 1e2, n = 40 (kh = 25). Measured: the
+    // nodal moment changes sign at all 39 interior nodes, the moment error is
+    // 0.85 of the clamp moment, while the shape is as good as on the graded mesh.
+    let m = measure(1e2, false);
+    assert!(m.sign_changes > 30, "{m:?}");
+    assert!(m.moment > 0.5, "{m:?}");
+    assert!(m.shape <= 2.0 * SLOPE * SLOPE * SAG, "{m:?}");
+    let g = measure(1e2, true);
+    assert_eq!(g.sign_changes, 1, "{g:?}");
+}
+
+/// The catenary case of `spanrod verify` (pins at (0, 0, 0) and (30, 0, 5) m,
+/// L = 40 m, A = 100 N m^2) from the default strategy, and the largest nodal
+/// distance to the catenary and to the solution reached from the exact field.
+fn catenary(weight: f64, scheme: Scheme, n: usize) -> (f64, f64) {
+    let case = Case::Catenary { weight };
+    let model = case.model(scheme, n).unwrap();
+    let sol = solve(model.clone());
+    assert_eq!(sol.start, Some(StartKind::Arc));
+    assert!(sol.gauge(), "both pinned: the roll gauge path");
+    assert!(sol.x.iter().all(|v| v.is_finite()));
+    let exact = Catenary::new([0.0; 3], [30.0, 0.0, 5.0], 40.0, weight, [0.0, 0.0, -1.0]).unwrap();
+    let warm = rodcore::solution::solve_from(
+        model.clone(),
+        &Generated,
+        rodcore::solution::direct(),
+        &case.warm_start(&model),
+    )
+    .unwrap();
+    let dist = |a: [f64; 3], b: [f64; 3]| (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt();
+    let (mut to_exact, mut to_warm) = (0.0f64, 0.0f64);
+    for (a, b) in sol.nodes().iter().zip(warm.nodes()) {
+        to_exact = to_exact.max(dist(a.r, exact.at(a.s).r));
+        to_warm = to_warm.max(dist(a.r, b.r));
+    }
+    (to_exact, to_warm)
+}
+
+#[test]
+fn slack_heavy_rod_between_two_pins_from_the_strategy_is_the_catenary() {
+    // Bounds: midpoint at n = 40 is dominated by its h^2 error (measured
+    // 4.00e-3 m at w = 100, 4.06e-3 m at w = 1000, the same as from the exact
+    // field); hermite6 reaches the rod's own distance from the cable, its
+    // bending layer of width sqrt(A / H) (measured 1.16e-3 m at w = 100,
+    // 1.28e-4 m at w = 1000).
+    for (weight, scheme, bound) in [
+        (100.0, Scheme::Midpoint, 4.1e-3),
+        (1000.0, Scheme::Midpoint, 4.1e-3),
+        (100.0, Scheme::Hermite6, 1.2e-3),
+        (1000.0, Scheme::Hermite6, 1.3e-4),
+    ] {
+        let (to_exact, to_warm) = catenary(weight, scheme, 40);
+        assert!(
+            to_exact <= bound,
+            "w = {weight}, {scheme}: {to_exact} m from the catenary"
+        );
+        // The same equilibrium as the one reached from the exact field.
+        assert!(
+            to_warm <= 1e-8 * 40.0,
+            "w = {weight}, {scheme}: {to_warm} m from the warm solution"
+        );
+    }
+}
