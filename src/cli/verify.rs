@@ -85,11 +85,11 @@ pub fn run(args: &Args) -> ExitCode {
         failed,
         doc.seconds
     );
-    if let Some(json) = json {
+    if let (Some(json), Some(path)) = (json, &args.json) {
         if let Err(e) = json.write(&doc) {
             return fail(e);
         }
-        println!("wrote {}", args.json.as_ref().expect("json path").display());
+        println!("wrote {}", path.display());
     }
     if let Some(dir) = &args.plots {
         match plots::write_all(dir, &doc) {

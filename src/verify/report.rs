@@ -173,7 +173,9 @@ impl JsonTarget {
     }
 
     pub fn write(mut self, doc: &Verification) -> Result<(), String> {
-        let mut file = self.file.take().expect("claimed");
+        let Some(mut file) = self.file.take() else {
+            return Err(format!("--json {}: already written", self.path.display()));
+        };
         let text = serde_json::to_string_pretty(doc).map_err(|e| e.to_string())?;
         file.write_all(text.as_bytes())
             .and_then(|_| file.write_all(b"\n"))
