@@ -387,7 +387,7 @@ pub fn check_effects(rod: &Rod, effects: &[Effect]) -> Result<(), ModelError> {
                 if let Some(&(field, x)) = fields.iter().find(|(_, x)| !x.is_finite()) {
                     return Err(bad(field, x, "must be finite".into()));
                 }
-                if h.has_waves() && !(h.wave_period > 0.0) {
+                if h.has_waves() && (h.wave_period.is_nan() || h.wave_period <= 0.0) {
                     return Err(bad(
                         "wave_period (s)",
                         h.wave_period,
