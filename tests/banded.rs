@@ -215,25 +215,11 @@ fn assembled_jacobians_match_faer() {
             ("near the solution", near, 0.7),
             ("solution", x_star.clone(), 1.0),
         ];
-        if name == "pinned_pinned" {
-            // The both-pinned start has the rigid rotation about the chord as
-            // an exact null mode: both solvers must call it singular.
-            let (mut res, mut vals) = (vec![0.0; n], vec![0.0; sys.nnz()]);
-            sys.evaluate(&x0, 0.5, &mut res, Some(&mut vals));
-            let mut faer = LinearSolver::new(n, &sys.row_ptr, &sys.col_idx).expect("analysis");
-            let mut banded =
-                BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx).expect("pattern");
-            assert!(matches!(
-                faer.factor(&vals),
-                Err(LinearError::Singular { .. })
-            ));
-            assert!(matches!(
-                banded.factor(&vals),
-                Err(LinearError::Singular { .. })
-            ));
-        } else {
-            states.push(("start", x0, 0.5));
-        }
+        // The both-pinned start is regular since the arc keeps the reference
+        // roll (rodcore::start::arc): before, its frame sat half a turn of roll
+        // away, where the roll-gauge row has no derivative along the roll, and
+        // both solvers called it singular.
+        states.push(("start", x0, 0.5));
         for (label, x, lambda) in states {
             let (mut res, mut vals) = (vec![0.0; n], vec![0.0; sys.nnz()]);
             sys.evaluate(&x, lambda, &mut res, Some(&mut vals));
