@@ -367,7 +367,6 @@ fn evaluation_and_the_banded_solver_do_not_allocate() {
 }
 
 #[test]
-#[ignore = "fails today: LinearSolver::factor allocates perm_sign's scratch on every call (rodcore/src/newton/linear.rs)"]
 fn the_faer_solver_does_not_allocate() {
     let mut it = iteration();
     it.system

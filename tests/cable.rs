@@ -186,7 +186,9 @@ fn taut_cable_with_the_reference_kernels_down_to_a_1e_minus_4() {
 }
 
 #[test]
-#[ignore = "FAILS (measured): with the generated kernels the default solve stops at load fraction 0 with a singular Jacobian for A = 1e-2, 1e-3 and 1e-4 on the graded mesh (the smallest LU pivot at or below 1e-14 of the largest); the reference kernels on the same model converge (test above); not yet separated"]
+// The banded LU met a pivot below 1e-14 of the largest at A <= 1e-2 (its row
+// pivoting stays within the band's windows); faer's LU, asked before the matrix
+// is called singular, factors it, and the generated kernels reach every A.
 fn taut_cable_with_the_generated_kernels_down_to_a_1e_minus_4() {
     for a in &BENDINGS[6..] {
         let m = measure(*a, true);

@@ -33,7 +33,9 @@ pub enum Strategy {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum LinearChoice {
     /// The block-banded solver when the pattern fits the layout's band (it
-    /// always does for assembled models), else faer's general sparse LU.
+    /// always does for assembled models), else faer's general sparse LU. A
+    /// pivot the banded solver finds too small is checked by faer's LU on the
+    /// same values before the matrix is called singular (`SecondOpinion`).
     #[default]
     Auto,
     /// faer's simplicial sparse LU (the general path).
@@ -45,21 +47,63 @@ pub enum LinearChoice {
 /// The factorisation in use, behind one interface.
 enum Linear {
     Faer(Box<LinearSolver>),
-    Banded(Box<BandedSolver>),
+    Banded(Box<BandedSolver>, Option<SecondOpinion>),
+}
+
+/// faer's LU behind the banded one (`LinearChoice::Auto`). The banded solver
+/// pivots within windows of the band, so on a badly conditioned matrix (a taut
+/// cable with a stiffness ratio T L² / A of 1e10) it can meet a pivot below
+/// `linear::PIVOT_RTOL` where partial pivoting over whole columns does not.
+/// A matrix is only called singular when faer agrees; until then faer's
+/// factors serve. Its symbolic analysis is made the first time it is needed.
+struct SecondOpinion {
+    faer: Option<Box<LinearSolver>>,
+    /// The last factorisation is faer's (the banded one met a small pivot).
+    active: bool,
+    /// How many factorisations faer took over.
+    taken: usize,
+}
+
+impl SecondOpinion {
+    fn factor(&mut self, system: &System, vals: &[f64]) -> Result<f64, LinearError> {
+        if self.faer.is_none() {
+            let l = LinearSolver::new(system.unknowns(), &system.row_ptr, &system.col_idx)
+                .map_err(|_| LinearError::Failed)?;
+            self.faer = Some(Box::new(l));
+        }
+        let faer = self.faer.as_mut().ok_or(LinearError::Failed)?;
+        let sign = faer.factor(vals)?;
+        self.active = true;
+        self.taken += 1;
+        Ok(sign)
+    }
 }
 
 impl Linear {
-    fn factor(&mut self, vals: &[f64]) -> Result<f64, LinearError> {
+    fn factor(&mut self, system: &System, vals: &[f64]) -> Result<f64, LinearError> {
         match self {
             Linear::Faer(l) => l.factor(vals),
-            Linear::Banded(b) => b.factor(vals),
+            Linear::Banded(b, second) => match (b.factor(vals), second) {
+                (Err(LinearError::Singular { .. }), Some(o)) => o.factor(system, vals),
+                (r, o) => {
+                    if let Some(o) = o {
+                        o.active = false;
+                    }
+                    r
+                }
+            },
         }
     }
 
     fn solve(&mut self, rhs: &mut [f64]) {
         match self {
             Linear::Faer(l) => l.solve(rhs),
-            Linear::Banded(b) => b.solve(rhs),
+            Linear::Banded(_, Some(o)) if o.active => {
+                if let Some(f) = o.faer.as_mut() {
+                    f.solve(rhs)
+                }
+            }
+            Linear::Banded(b, _) => b.solve(rhs),
         }
     }
 
@@ -79,10 +123,22 @@ impl Linear {
                 system.evaluate(x, lambda, res, Some(vals));
                 l.factor(vals)
             }
-            Linear::Banded(b) => {
+            Linear::Banded(b, second) => {
                 let mut sink = b.assembly(true);
                 system.evaluate_into(x, lambda, res, &mut sink);
-                sink.finish()
+                match (sink.finish(), second) {
+                    (Err(LinearError::Singular { .. }), Some(o)) => {
+                        // faer needs the CSR values the panels bypassed.
+                        system.evaluate(x, lambda, res, Some(vals));
+                        o.factor(system, vals)
+                    }
+                    (r, o) => {
+                        if let Some(o) = o {
+                            o.active = false;
+                        }
+                        r
+                    }
+                }
             }
         }
     }
@@ -90,7 +146,7 @@ impl Linear {
     fn factorizations(&self) -> usize {
         match self {
             Linear::Faer(l) => l.factorizations,
-            Linear::Banded(b) => b.factorizations,
+            Linear::Banded(b, o) => b.factorizations + o.as_ref().map_or(0, |o| o.taken),
         }
     }
 }
@@ -197,14 +253,20 @@ impl<'s, 'k> Newton<'s, 'k> {
                 .map(|l| Linear::Faer(Box::new(l)))
                 .map_err(|_| SolveError::Analysis)
         };
-        let banded = |system: &System<'k>| {
-            BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx)
-                .map(|b| Linear::Banded(Box::new(b)))
+        let banded = |system: &System<'k>, second: bool| {
+            BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx).map(|b| {
+                let second = second.then_some(SecondOpinion {
+                    faer: None,
+                    active: false,
+                    taken: 0,
+                });
+                Linear::Banded(Box::new(b), second)
+            })
         };
         let linear = match options.linear {
             LinearChoice::Faer => faer(system)?,
-            LinearChoice::Banded => banded(system).map_err(|_| SolveError::Analysis)?,
-            LinearChoice::Auto => match banded(system) {
+            LinearChoice::Banded => banded(system, false).map_err(|_| SolveError::Analysis)?,
+            LinearChoice::Auto => match banded(system, true) {
                 Ok(l) => l,
                 Err(_) => faer(system)?,
             },
@@ -393,7 +455,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 return Err(Fail::NotConverged);
             }
             previous = norm;
-            let sign = match self.linear.factor(&self.vals) {
+            let sign = match self.linear.factor(self.system, &self.vals) {
                 Ok(s) => s,
                 Err(_) => return Err(Fail::Singular),
             };
