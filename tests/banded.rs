@@ -24,20 +24,6 @@ use std::cell::Cell;
 
 const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
-fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
-    let mut conditions = [Condition::Displacement(0.0); 6];
-    for k in 0..3 {
-        conditions[k] = Condition::Displacement(position[k]);
-    }
-    EndSpec {
-        position,
-        attitude,
-        axes: I3,
-        conditions,
-        preset: None,
-    }
-}
-
 fn loaded(position: [f64; 3], attitude: [f64; 4], load: [f64; 6], frame: LoadFrame) -> EndSpec {
     let mut conditions = [Condition::Load {
         value: 0.0,
@@ -62,7 +48,7 @@ fn loaded(position: [f64; 3], attitude: [f64; 4], load: [f64; 6], frame: LoadFra
 fn circle(n: usize) -> Model {
     let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
+        p0: EndSpec::clamped([0.0; 3], q0),
         pl: loaded(
             [0.0, 40.0, 0.0],
             q0,
@@ -79,7 +65,7 @@ fn circle(n: usize) -> Model {
 fn cantilever(n: usize) -> Model {
     let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
+        p0: EndSpec::clamped([0.0; 3], q0),
         pl: loaded([10.0, 0.0, 0.0], q0, [0.0; 6], LoadFrame::Dead),
         gauge: false,
     };

@@ -10,7 +10,7 @@
 
 use rodcore::assembly::System;
 use rodcore::effects::Effect;
-use rodcore::ends::{Condition, EndConditions, EndSpec, LoadFrame};
+use rodcore::ends::{EndConditions, EndSpec, LoadFrame};
 use rodcore::kernel::{ElementTerm, KernelSet};
 use rodcore::model::Model;
 use rodcore::newton::{Newton, Options, SolveReport, Strategy};
@@ -20,57 +20,12 @@ use rodcore::scheme::{Scheme, SchemeError};
 use rodcore::start::{self, quat_from_axes};
 use spanrod::kernels::Generated;
 
-const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 const MESHES: [usize; 4] = [10, 20, 40, 80];
 /// Refinement stops once the error is below this (m).
 const FLOOR: f64 = 1e-11;
 /// Orders are measured between errors both above this (m), several times the
 /// round-off floor.
 const MEASURABLE: f64 = 3e-12;
-
-fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
-    let mut conditions = [Condition::Displacement(0.0); 6];
-    for k in 0..3 {
-        conditions[k] = Condition::Displacement(position[k]);
-    }
-    EndSpec {
-        position,
-        attitude,
-        axes: I3,
-        conditions,
-        preset: None,
-    }
-}
-
-fn loaded(
-    position: [f64; 3],
-    attitude: [f64; 4],
-    force: [f64; 3],
-    moment: [f64; 3],
-    moment_frame: LoadFrame,
-) -> EndSpec {
-    let mut conditions = [Condition::Load {
-        value: 0.0,
-        frame: LoadFrame::Dead,
-    }; 6];
-    for k in 0..3 {
-        conditions[k] = Condition::Load {
-            value: force[k],
-            frame: LoadFrame::Dead,
-        };
-        conditions[3 + k] = Condition::Load {
-            value: moment[k],
-            frame: moment_frame,
-        };
-    }
-    EndSpec {
-        position,
-        attitude,
-        axes: I3,
-        conditions,
-        preset: None,
-    }
-}
 
 /// Solves from `start` (or the model's own starting strategy along the load
 /// path), tightly enough that the solution's error is the scheme's, not Newton's.
@@ -116,8 +71,8 @@ fn circle(scheme: Scheme, n: usize, set: &dyn KernelSet) -> f64 {
     let (a, c, l, m) = (100.0, 80.0, 40.0, 2.5);
     let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
-        pl: loaded(
+        p0: EndSpec::clamped([0.0; 3], q0),
+        pl: EndSpec::loaded(
             [0.0, l, 0.0],
             q0,
             [0.0; 3],
@@ -184,8 +139,8 @@ fn helix_solution(scheme: Scheme, n: usize) -> (f64, f64) {
     let force = c * om * w3 - a * om * om * th.cos();
     let moment: [f64; 3] = std::array::from_fn(|k| a * kappa * bl[k] + c * w3 * e3[k]);
     let ends = EndConditions {
-        p0: clamped([radius, 0.0, 0.0], q0),
-        pl: loaded([0.0; 3], ql, [0.0, 0.0, force], moment, LoadFrame::Dead),
+        p0: EndSpec::clamped([radius, 0.0, 0.0], q0),
+        pl: EndSpec::loaded([0.0; 3], ql, [0.0, 0.0, force], moment, LoadFrame::Dead),
         gauge: false,
     };
     let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
@@ -250,8 +205,8 @@ fn cantilever(scheme: Scheme, n: usize, weight: Option<[f64; 3]>) -> Vec<[f64; 3
     let p = 5.0 * a / (l * l);
     let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
-        pl: loaded([l, 0.0, 0.0], q0, [0.0, 0.0, -p], [0.0; 3], LoadFrame::Dead),
+        p0: EndSpec::clamped([0.0; 3], q0),
+        pl: EndSpec::loaded([l, 0.0, 0.0], q0, [0.0, 0.0, -p], [0.0; 3], LoadFrame::Dead),
         gauge: false,
     };
     let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
@@ -339,8 +294,8 @@ fn curved(scheme: Scheme, n: usize) -> f64 {
     let (a, c, l, radius) = (100.0, 80.0, 40.0, 40.0);
     let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
-        pl: loaded([0.0, l, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+        p0: EndSpec::clamped([0.0; 3], q0),
+        pl: EndSpec::loaded([0.0, l, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
         gauge: false,
     };
     let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
@@ -381,8 +336,8 @@ fn cantilever_with_intrinsic_curvature_and_weight_converges_at_the_design_order(
         let (a, c, l) = (100.0, 80.0, 10.0);
         let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
         let ends = EndConditions {
-            p0: clamped([0.0; 3], q0),
-            pl: loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+            p0: EndSpec::clamped([0.0; 3], q0),
+            pl: EndSpec::loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
             gauge: false,
         };
         let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
@@ -485,8 +440,8 @@ fn weight_balances_globally_with_every_scheme() {
     for scheme in Scheme::ALL {
         let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
         let ends = EndConditions {
-            p0: clamped([0.0; 3], q0),
-            pl: loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+            p0: EndSpec::clamped([0.0; 3], q0),
+            pl: EndSpec::loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
             gauge: false,
         };
         let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
@@ -519,8 +474,8 @@ fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
     let section = Section::isotropic(100.0, 80.0);
     let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
     let ends = || EndConditions {
-        p0: clamped([0.0; 3], q0),
-        pl: loaded([10.0, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+        p0: EndSpec::clamped([0.0; 3], q0),
+        pl: EndSpec::loaded([10.0, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
         gauge: false,
     };
     let rod = || Rod::uniform(10.0, 4, section).unwrap();

@@ -3,7 +3,7 @@
 
 use rodcore::assembly::System;
 use rodcore::effects::Effect;
-use rodcore::ends::{Condition, EndConditions, EndSpec, LoadFrame};
+use rodcore::ends::{EndConditions, EndSpec, LoadFrame};
 use rodcore::kernel::KernelSet;
 use rodcore::model::Model;
 use rodcore::newton::{Newton, Options, SolveReport};
@@ -11,52 +11,6 @@ use rodcore::reference::Reference;
 use rodcore::rod::{Rod, Section};
 use rodcore::start::{self, quat_from_axes};
 use spanrod::kernels::Generated;
-
-const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
-
-fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
-    let mut conditions = [Condition::Displacement(0.0); 6];
-    for k in 0..3 {
-        conditions[k] = Condition::Displacement(position[k]);
-    }
-    EndSpec {
-        position,
-        attitude,
-        axes: I3,
-        conditions,
-        preset: None,
-    }
-}
-
-fn loaded(
-    position: [f64; 3],
-    attitude: [f64; 4],
-    force: [f64; 3],
-    moment: [f64; 3],
-    moment_frame: LoadFrame,
-) -> EndSpec {
-    let mut conditions = [Condition::Load {
-        value: 0.0,
-        frame: LoadFrame::Dead,
-    }; 6];
-    for k in 0..3 {
-        conditions[k] = Condition::Load {
-            value: force[k],
-            frame: LoadFrame::Dead,
-        };
-        conditions[3 + k] = Condition::Load {
-            value: moment[k],
-            frame: moment_frame,
-        };
-    }
-    EndSpec {
-        position,
-        attitude,
-        axes: I3,
-        conditions,
-        preset: None,
-    }
-}
 
 fn solve(model: Model, set: &dyn KernelSet) -> (Vec<f64>, SolveReport, Model) {
     let (x0, _) = start::strategy(&model);
@@ -87,8 +41,8 @@ fn circle(m: f64, n: usize, set: &dyn KernelSet) -> f64 {
     let (a, c, l) = (100.0, 80.0, 40.0);
     let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
-        pl: loaded(
+        p0: EndSpec::clamped([0.0; 3], q0),
+        pl: EndSpec::loaded(
             [0.0, l, 0.0],
             q0,
             [0.0; 3],
@@ -155,8 +109,8 @@ fn cantilever_under_weight_balances_globally() {
     let (a, c, l) = (100.0, 80.0, 10.0);
     let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
-        pl: loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
+        p0: EndSpec::clamped([0.0; 3], q0),
+        pl: EndSpec::loaded([l, 0.0, 0.0], q0, [0.0; 3], [0.0; 3], LoadFrame::Dead),
         gauge: false,
     };
     let rod = Rod::uniform(l, 30, Section::isotropic(a, c)).unwrap();
@@ -221,8 +175,8 @@ fn helix_from(
     let force = c * om * w3 - a * om * om * th.cos();
     let moment: [f64; 3] = std::array::from_fn(|k| a * kappa * bl[k] + c * w3 * e3[k]);
     let ends = EndConditions {
-        p0: clamped([radius, 0.0, 0.0], q0),
-        pl: loaded([0.0; 3], ql, [0.0, 0.0, force], moment, LoadFrame::Dead),
+        p0: EndSpec::clamped([radius, 0.0, 0.0], q0),
+        pl: EndSpec::loaded([0.0; 3], ql, [0.0, 0.0, force], moment, LoadFrame::Dead),
         gauge: false,
     };
     let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();

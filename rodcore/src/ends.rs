@@ -557,6 +557,51 @@ fn end_conditions(
 }
 
 impl EndSpec {
+    /// A clamped end in inertial axes: all six displacements, at `position`
+    /// (m) and the reference `attitude` (body to inertial).
+    pub fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
+        let mut conditions = [Condition::Displacement(0.0); 6];
+        for k in 0..3 {
+            conditions[k] = Condition::Displacement(position[k]);
+        }
+        EndSpec {
+            position,
+            attitude,
+            axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            conditions,
+            preset: Some(Preset::Clamped),
+        }
+    }
+
+    /// A free end loaded by the dead force `force` (N, inertial axes) and the
+    /// moment `moment` (N m) in `moment_frame`: all six loads prescribed.
+    pub fn loaded(
+        position: [f64; 3],
+        attitude: [f64; 4],
+        force: [f64; 3],
+        moment: [f64; 3],
+        moment_frame: LoadFrame,
+    ) -> EndSpec {
+        let mut conditions = [Condition::FREE; 6];
+        for k in 0..3 {
+            conditions[k] = Condition::Load {
+                value: force[k],
+                frame: LoadFrame::Dead,
+            };
+            conditions[3 + k] = Condition::Load {
+                value: moment[k],
+                frame: moment_frame,
+            };
+        }
+        EndSpec {
+            position,
+            attitude,
+            axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            conditions,
+            preset: None,
+        }
+    }
+
     /// The end position fixed by the conditions, `Σ v_k a_k`, when all three
     /// translations are displacements (a spring leaves it to the solution).
     pub fn prescribed_position(&self) -> Option<[f64; 3]> {

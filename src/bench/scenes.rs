@@ -30,14 +30,6 @@ fn spec(position: [f64; 3], attitude: [f64; 4], conditions: [Condition; 6]) -> E
     }
 }
 
-fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
-    let mut c = [Condition::Displacement(0.0); 6];
-    for k in 0..3 {
-        c[k] = Condition::Displacement(position[k]);
-    }
-    spec(position, attitude, c)
-}
-
 fn dead(value: f64) -> Condition {
     Condition::Load {
         value,
@@ -84,7 +76,7 @@ pub fn helix(elements: usize) -> Scene {
         cl[3 + k] = dead(moment[k]);
     }
     let ends = EndConditions {
-        p0: clamped([radius, 0.0, 0.0], q0),
+        p0: EndSpec::clamped([radius, 0.0, 0.0], q0),
         pl: spec([0.0; 3], ql, cl),
         gauge: false,
     };
@@ -150,7 +142,7 @@ pub fn landing_string(elements: usize, offset: f64) -> Scene {
     cl[1] = Condition::Displacement(0.0);
     cl[2] = dead(-1.0e5);
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
+        p0: EndSpec::clamped([0.0; 3], q0),
         pl: spec([offset, 0.0, -l], q0, cl),
         gauge: false,
     };
@@ -198,7 +190,7 @@ pub fn cantilever(elements: usize, load: f64) -> Scene {
     let mut cl = [dead(0.0); 6];
     cl[2] = dead(-load * ei / (l * l));
     let ends = EndConditions {
-        p0: clamped([0.0; 3], q0),
+        p0: EndSpec::clamped([0.0; 3], q0),
         pl: spec([l, 0.0, 0.0], q0, cl),
         gauge: false,
     };

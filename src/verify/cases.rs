@@ -4,7 +4,7 @@
 //! C = 80 N m², L = 40 m, helix twist 0.05 1/m).
 
 use rodcore::effects::Effect;
-use rodcore::ends::{Condition, EndConditions, EndInput, EndSpec, LoadFrame, Preset, resolve};
+use rodcore::ends::{EndConditions, EndInput, EndSpec, LoadFrame, Preset, resolve};
 use rodcore::exact::RodSolution;
 use rodcore::exact::catenary::Catenary;
 use rodcore::exact::circle::Circle;
@@ -29,8 +29,6 @@ pub const STATIONS: [f64; 4] = [10.0, 20.0, 30.0, 40.0];
 /// Catenary case: supports (m), weight per length (N/m) along -Z.
 pub const CATENARY_P0: [f64; 3] = [0.0, 0.0, 0.0];
 pub const CATENARY_PL: [f64; 3] = [30.0, 0.0, 5.0];
-
-const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
 /// One physical case with its parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -58,47 +56,6 @@ impl Exact {
             Exact::Rod(r) => r.pose(s).r,
             Exact::Cable(c) => c.at(s).r,
         }
-    }
-}
-
-fn clamped(position: [f64; 3], attitude: [f64; 4]) -> EndSpec {
-    let mut conditions = [Condition::Displacement(0.0); 6];
-    for k in 0..3 {
-        conditions[k] = Condition::Displacement(position[k]);
-    }
-    EndSpec {
-        position,
-        attitude,
-        axes: I3,
-        conditions,
-        preset: Some(Preset::Clamped),
-    }
-}
-
-fn loaded(
-    position: [f64; 3],
-    attitude: [f64; 4],
-    force: [f64; 3],
-    moment: [f64; 3],
-    moment_frame: LoadFrame,
-) -> EndSpec {
-    let mut conditions = [Condition::FREE; 6];
-    for k in 0..3 {
-        conditions[k] = Condition::Load {
-            value: force[k],
-            frame: LoadFrame::Dead,
-        };
-        conditions[3 + k] = Condition::Load {
-            value: moment[k],
-            frame: moment_frame,
-        };
-    }
-    EndSpec {
-        position,
-        attitude,
-        axes: I3,
-        conditions,
-        preset: None,
     }
 }
 
@@ -193,8 +150,8 @@ impl Case {
                 let q0 = Circle::clamp_attitude();
                 (
                     EndConditions {
-                        p0: clamped([0.0; 3], q0),
-                        pl: loaded(
+                        p0: EndSpec::clamped([0.0; 3], q0),
+                        pl: EndSpec::loaded(
                             [0.0, LENGTH, 0.0],
                             q0,
                             [0.0; 3],
@@ -214,10 +171,10 @@ impl Case {
                 let (start, end) = (h.pose(0.0), h.pose(LENGTH));
                 (
                     EndConditions {
-                        p0: clamped(start.r, start.q),
+                        p0: EndSpec::clamped(start.r, start.q),
                         // Force-controlled PL: the axial force along Z and the dead
                         // moment B κ b(L) + C w3 d3(L) (MODEL.md section 8).
-                        pl: loaded(end.r, end.q, end.force, end.moment, LoadFrame::Dead),
+                        pl: EndSpec::loaded(end.r, end.q, end.force, end.moment, LoadFrame::Dead),
                         gauge: false,
                     },
                     vec![],
@@ -228,8 +185,8 @@ impl Case {
                 let p = load * BENDING / (LENGTH * LENGTH);
                 (
                     EndConditions {
-                        p0: clamped([0.0; 3], q0),
-                        pl: loaded(
+                        p0: EndSpec::clamped([0.0; 3], q0),
+                        pl: EndSpec::loaded(
                             [0.0, LENGTH, 0.0],
                             q0,
                             [0.0, 0.0, p],
