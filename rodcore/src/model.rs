@@ -255,10 +255,7 @@ fn end_rows(
 /// in every section, `w0` along `e3` (or absent), no distributed moment, and no
 /// follower (body-axis) end load.
 pub fn roll_is_gauge(rod: &Rod, ends: &EndConditions, effects: &[Effect]) -> bool {
-    let isotropic = (0..rod.elements()).all(|e| {
-        let s = rod.section(e);
-        (s.a - s.b).abs() <= 1e-12 * s.a.abs().max(s.b.abs())
-    });
+    let isotropic = (0..rod.elements()).all(|e| rod.section(e).is_isotropic());
     let effects_ok = effects.iter().all(|e| match e {
         Effect::IntrinsicCurvature { curvature } => curvature[0] == 0.0 && curvature[1] == 0.0,
         Effect::DistributedMoment { .. } => false,

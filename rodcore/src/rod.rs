@@ -33,6 +33,12 @@ impl Section {
     pub fn as_array(&self) -> [f64; 3] {
         [self.a, self.b, self.c]
     }
+
+    /// `A = B` to round-off: the two bending modes are degenerate (the roll
+    /// gauge of both-pinned rods, and buckling through a double eigenvalue).
+    pub fn is_isotropic(&self) -> bool {
+        (self.a - self.b).abs() <= 1e-12 * self.a.abs().max(self.b.abs())
+    }
 }
 
 /// Why a rod description was refused.

@@ -273,10 +273,7 @@ impl<'s, 'k> Newton<'s, 'k> {
         };
         let nnz = system.nnz();
         let rod = &system.model.rod;
-        let degenerate = (0..rod.elements()).any(|e| {
-            let s = rod.section(e);
-            (s.a - s.b).abs() <= 1e-12 * s.a.abs().max(s.b.abs())
-        });
+        let degenerate = (0..rod.elements()).any(|e| rod.section(e).is_isotropic());
         Ok(Newton {
             system,
             linear,
