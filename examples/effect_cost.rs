@@ -53,7 +53,7 @@ fn hydro(current: f64, wave: f64) -> Hydro {
 /// Seconds per evaluation (residual and Jacobian) of the whole system.
 fn time(effects: Vec<Effect>) -> (f64, usize) {
     let scene = Scene::from_toml_str(BASE).unwrap();
-    let model = Model::new(scene.rod.clone(), scene.ends.clone(), effects);
+    let model = Model::new(scene.rod.clone(), scene.ends.clone(), effects).unwrap();
     let (mut x, _) = start::strategy(&model);
     // A gently bent state, so that no term sits at a special point.
     for i in 0..model.layout.nodes() {

@@ -83,7 +83,7 @@ pub fn reference(set: &dyn KernelSet, elements: usize) -> Result<Reference, Stri
         pl: spec([0.0; 3], ql, cl),
         gauge: false,
     };
-    let model = Model::new(rod, ends, effects);
+    let model = Model::new(rod, ends, effects).map_err(|e| e.to_string())?;
     let (x0, _) = rodcore::start::strategy(&model);
     let mut sys = System::new(model, set);
     let mut newton = Newton::new(&mut sys, Options::default()).map_err(|e| e.to_string())?;
@@ -141,7 +141,8 @@ pub fn solve_one(
     seed: u64,
 ) -> Record {
     let (rod, effects, _, _) = setup(r.model.layout.elements);
-    let model = Model::new(rod, conditions(r, comb), effects);
+    let model = Model::new(rod, conditions(r, comb), effects)
+        .expect("the same effects built the reference model");
     let start = if perturbed { "perturbed" } else { "strategy" };
     let result = if perturbed {
         let sys = System::new(model.clone(), set);

@@ -17,7 +17,7 @@
 //! let tip = Condition::Load { value: 0.01, frame: LoadFrame::Dead }; // N
 //! let pl = EndInput::new([0.0; 3], identity, Some(Preset::Free)).with(Direction::X, tip);
 //! let ends = resolve(&p0, &pl, true, rod.length())?;
-//! let solution = spanrod::solve(Model::new(rod, ends, vec![]))?;
+//! let solution = spanrod::solve(Model::new(rod, ends, vec![])?)?;
 //! let deflection = solution.nodes().last().unwrap().r[0];
 //! assert!((deflection - 0.01 * 1000.0 / 300.0).abs() < 1e-3 * deflection);
 //! # Ok::<(), Box<dyn std::error::Error>>(())

@@ -27,10 +27,10 @@ fn ends() -> EndConditions {
     resolve(&p0, &pl, true, 10.0).unwrap()
 }
 
-/// The message of `Model::try_new` on a 4-element, 10 m cantilever.
+/// The message of `Model::new` on a 4-element, 10 m cantilever.
 fn model_error(effects: Vec<Effect>) -> String {
     let rod = Rod::uniform(10.0, 4, section()).unwrap();
-    Model::try_new(rod, ends(), effects)
+    Model::new(rod, ends(), effects)
         .expect_err("the effects must be refused")
         .to_string()
 }
@@ -167,7 +167,7 @@ fn effect_cases() {
 #[test]
 fn scheme_and_solver_cases() {
     let rod = Rod::uniform(10.0, 4, section()).unwrap();
-    let e = Model::try_with_scheme(
+    let e = Model::with_scheme(
         rod.clone(),
         ends(),
         vec![Effect::PointForce {
@@ -185,7 +185,7 @@ fn scheme_and_solver_cases() {
         "rk4".parse::<Scheme>().unwrap_err().to_string(),
         "unknown scheme \"rk4\": expected one of midpoint, hermite4, hermite6"
     );
-    let model = Model::try_new(rod, ends(), vec![]).unwrap();
+    let model = Model::new(rod, ends(), vec![]).unwrap();
     let e =
         rodcore::solution::solve_from(model, &Generated, rodcore::solution::direct(), &[0.0; 3])
             .unwrap_err();
@@ -212,15 +212,19 @@ fn exact_solution_cases() {
 }
 
 #[test]
-#[should_panic(expected = "effect 0 (point_force): node = 7: must be an interior node")]
-fn model_new_panics_with_the_same_message_not_an_index_error() {
+fn with_scheme_checks_the_effects_before_the_scheme() {
+    // A point load outside the mesh is refused by every constructor with the
+    // same message, before it could index past the mesh in the solver.
     let rod = Rod::uniform(10.0, 4, section()).unwrap();
-    let _ = Model::new(
-        rod,
-        ends(),
-        vec![Effect::PointForce {
-            node: 7,
-            force: [1.0, 0.0, 0.0],
-        }],
-    );
+    let bad = vec![Effect::PointForce {
+        node: 7,
+        force: [1.0, 0.0, 0.0],
+    }];
+    let want = "effect 0 (point_force): node = 7: must be an interior node";
+    for scheme in [Scheme::Midpoint, Scheme::Hermite4, Scheme::Hermite6] {
+        let e = Model::with_scheme(rod.clone(), ends(), bad.clone(), scheme).unwrap_err();
+        assert!(e.to_string().starts_with(want), "{scheme}: {e}");
+    }
+    let e = Model::new(rod, ends(), bad).unwrap_err();
+    assert!(e.to_string().starts_with(want), "{e}");
 }

@@ -58,7 +58,7 @@ fn circle(n: usize) -> Model {
         gauge: false,
     };
     let rod = Rod::uniform(40.0, n, Section::isotropic(100.0, 80.0)).unwrap();
-    Model::new(rod, ends, vec![])
+    Model::new(rod, ends, vec![]).unwrap()
 }
 
 /// The heavy cantilever of `tests/solver.rs`.
@@ -77,6 +77,7 @@ fn cantilever(n: usize) -> Model {
             per_length: [0.0, 0.0, -5.0],
         }],
     )
+    .unwrap()
 }
 
 /// Pinned at both ends (the roll gauge `tau` is unknown 0), with a weight.
@@ -94,6 +95,7 @@ fn pinned_pinned(n: usize) -> Model {
             per_length: [0.0, 0.0, -5.0],
         }],
     )
+    .unwrap()
 }
 
 fn models() -> Vec<(&'static str, Model)> {

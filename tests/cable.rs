@@ -82,6 +82,7 @@ fn taut_cable(bending: f64, graded: bool) -> Model {
             per_length: [0.0, 0.0, -WEIGHT],
         }],
     )
+    .unwrap()
 }
 
 fn solve(model: Model) -> Solution {

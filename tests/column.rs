@@ -41,7 +41,7 @@ fn column(p: f64, h: f64, n: usize) -> Result<Solution, SolveError> {
         .with(Direction::Z, dead(-p))
         .with(Direction::X, dead(h));
     let ends = resolve(&p0, &pl, true, rod.length()).unwrap();
-    spanrod::solve(Model::new(rod, ends, vec![]))
+    spanrod::solve(Model::new(rod, ends, vec![]).unwrap())
 }
 
 fn solved(p: f64, h: f64, n: usize) -> Solution {

@@ -46,7 +46,7 @@ fn cantilever(
         pl = pl.with(*d, *c);
     }
     let ends = resolve(&p0, &pl, true, rod.length()).unwrap();
-    Model::new(rod, ends, effects)
+    Model::new(rod, ends, effects).unwrap()
 }
 
 fn solve(model: Model) -> Solution {
@@ -190,7 +190,7 @@ fn three_turns(n: usize) -> (f64, [f64; 3]) {
     let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Clamped));
     let pl = EndInput::new([0.0; 3], q0, Some(Preset::Free)).with(Direction::Rx, follower(m));
     let ends = resolve(&p0, &pl, true, l).unwrap();
-    let sol = solve(Model::new(rod, ends, vec![]));
+    let sol = solve(Model::new(rod, ends, vec![]).unwrap());
     finite(&sol);
     let err = sol
         .nodes()
@@ -258,14 +258,17 @@ fn twisted_rod_near_the_greenhill_limit_keeps_its_twist() {
         .with(Direction::Rz, dead(torque));
     let ends = resolve(&p0, &pl, true, l).unwrap();
     let bump = [1e-4, 0.0, 0.0];
-    let sol = solve(Model::new(
-        rod,
-        ends,
-        vec![Effect::PointForce {
-            node: n / 2,
-            force: bump,
-        }],
-    ));
+    let sol = solve(
+        Model::new(
+            rod,
+            ends,
+            vec![Effect::PointForce {
+                node: n / 2,
+                force: bump,
+            }],
+        )
+        .unwrap(),
+    );
     finite(&sol);
     // m . d3 is a first integral (A = B): the twist stays M / C everywhere.
     for nd in sol.nodes() {
@@ -370,7 +373,8 @@ fn a_straight_taut_span_is_a_singular_jacobian_named_with_its_load_fraction() {
         vec![Effect::Weight {
             per_length: [0.0, 0.0, -1.0],
         }],
-    );
+    )
+    .unwrap();
     let x0 = rodcore::start::stress_free(&model, rodcore::ends::End::P0);
     let err = rodcore::solution::solve_from(model, &Generated, rodcore::solution::direct(), &x0)
         .expect_err("no equilibrium can be reached from a singular start");

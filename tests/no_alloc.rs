@@ -68,6 +68,7 @@ fn pinned_pinned(n: usize) -> Model {
             per_length: [0.0, 0.0, -5.0],
         }],
     )
+    .unwrap()
 }
 
 /// Models, each with a regular start near its solution (solved, then nudged

@@ -30,6 +30,7 @@ fn pinned_pinned(n: usize) -> Model {
             per_length: [0.0, 0.0, -5.0],
         }],
     )
+    .unwrap()
 }
 
 fn models() -> Vec<(&'static str, Model)> {

@@ -33,7 +33,7 @@ fn pinned_span(section: Section, rx_moment_at_pl: Option<f64>, weight: Option<[f
     let effects = weight
         .map(|w| vec![Effect::Weight { per_length: w }])
         .unwrap_or_default();
-    Model::new(rod, ends, effects)
+    Model::new(rod, ends, effects).unwrap()
 }
 
 #[test]

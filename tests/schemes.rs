@@ -11,6 +11,7 @@
 use rodcore::assembly::System;
 use rodcore::effects::Effect;
 use rodcore::ends::{EndConditions, EndSpec, LoadFrame};
+use rodcore::error::ModelError;
 use rodcore::kernel::{ElementTerm, KernelSet};
 use rodcore::model::Model;
 use rodcore::newton::{Newton, Options, SolveReport, Strategy};
@@ -548,10 +549,10 @@ fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
                 .unwrap_err();
             assert_eq!(
                 e,
-                SchemeError::UnsupportedEffect {
+                ModelError::Scheme(SchemeError::UnsupportedEffect {
                     scheme,
                     effect: name
-                }
+                })
             );
             let text = e.to_string();
             assert!(

@@ -53,7 +53,7 @@ fn circle(m: f64, n: usize, set: &dyn KernelSet) -> f64 {
     };
     let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
     let s = rod.node_s();
-    let (x, report, model) = solve(Model::new(rod, ends, vec![]), set);
+    let (x, report, model) = solve(Model::new(rod, ends, vec![]).unwrap(), set);
     let radius = a / m.abs();
     let err = positions(&model, &x)
         .iter()
@@ -116,7 +116,7 @@ fn cantilever_under_weight_balances_globally() {
     let rod = Rod::uniform(l, 30, Section::isotropic(a, c)).unwrap();
     let w = [0.0, 0.0, -5.0];
     let (x, report, model) = solve(
-        Model::new(rod, ends, vec![Effect::Weight { per_length: w }]),
+        Model::new(rod, ends, vec![Effect::Weight { per_length: w }]).unwrap(),
         &Generated,
     );
     // Global force balance: the clamp carries the whole weight (inertial force unknown).
@@ -181,7 +181,7 @@ fn helix_from(
     };
     let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
     let s = rod.node_s();
-    let model = Model::new(rod, ends, vec![]);
+    let model = Model::new(rod, ends, vec![]).unwrap();
     let exact = |si: f64| {
         [
             radius * (om * si).cos(),

@@ -648,7 +648,7 @@ mod tests {
                 curvature: [0.01, -0.02, 0.03],
             });
         }
-        let model = Model::new(rod, ends, effects);
+        let model = Model::new(rod, ends, effects).unwrap();
         let (mut x, _) = start::strategy(&model);
         for (i, v) in x.iter_mut().enumerate() {
             *v += 1e-3 * ((i * 7919) % 13) as f64;

@@ -119,7 +119,7 @@ impl fmt::Display for EndConditionError {
 
 impl std::error::Error for EndConditionError {}
 
-/// An effect that cannot act on the rod it was given with (`Model::try_new`):
+/// An effect that cannot act on the rod it was given with (`Model::new`):
 /// effect number `index` (0-based, in the order given), its kernel `name`, the
 /// offending `field` and `value`, and the `rule` it breaks.
 #[derive(Clone, Debug, PartialEq)]

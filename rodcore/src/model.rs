@@ -495,28 +495,6 @@ pub fn check_effects(rod: &Rod, effects: &[Effect]) -> Result<(), ModelError> {
 }
 
 impl Model {
-    /// [`Model::new`] for effects that may come from a user: checked first
-    /// ([`check_effects`]), so a bad effect is an error, never a panic.
-    pub fn try_new(
-        rod: Rod,
-        ends: EndConditions,
-        effects: Vec<Effect>,
-    ) -> Result<Model, ModelError> {
-        check_effects(&rod, &effects)?;
-        Ok(Model::new(rod, ends, effects))
-    }
-
-    /// [`Model::with_scheme`] with the effects checked first.
-    pub fn try_with_scheme(
-        rod: Rod,
-        ends: EndConditions,
-        effects: Vec<Effect>,
-        scheme: Scheme,
-    ) -> Result<Model, ModelError> {
-        check_effects(&rod, &effects)?;
-        Model::with_scheme(rod, ends, effects, scheme).map_err(ModelError::Scheme)
-    }
-
     /// Builds the model with the elements of `scheme`. Every scheme takes the
     /// same end conditions; a scheme that does not implement one of the named
     /// effects is an error that names both.
@@ -525,15 +503,19 @@ impl Model {
     /// derivatives `y''`, `y'''`), so each element is one fused kernel for the
     /// scene's whole effect set: the bare rod's kernel has no load parameters at
     /// all, and a scene with weight gets the kernel with weight built in.
+    ///
+    /// The effects are checked first ([`check_effects`]), so a bad effect is an
+    /// error, never a panic.
     pub fn with_scheme(
         rod: Rod,
         ends: EndConditions,
         effects: Vec<Effect>,
         scheme: Scheme,
-    ) -> Result<Model, SchemeError> {
+    ) -> Result<Model, ModelError> {
+        check_effects(&rod, &effects)?;
         // Fused terms by effect set: [bare, weight, curvature, weight + curvature].
         let terms = match scheme {
-            Scheme::Midpoint => return Ok(Model::new(rod, ends, effects)),
+            Scheme::Midpoint => return Ok(Model::build(rod, ends, effects)),
             Scheme::Hermite4 => [
                 ElementTerm::Hermite4,
                 ElementTerm::Hermite4Weight,
@@ -567,16 +549,16 @@ impl Model {
                 // The last one, as for the end rows `Model::new` builds.
                 Effect::IntrinsicCurvature { curvature } => w0 = Some(*curvature),
                 other => {
-                    return Err(SchemeError::UnsupportedEffect {
+                    return Err(ModelError::Scheme(SchemeError::UnsupportedEffect {
                         scheme,
                         effect: effect_name(other),
-                    });
+                    }));
                 }
             }
         }
         // End rows, layout and load-aware scales are the scheme's too: only the
         // element blocks differ.
-        let mut model = Model::new(rod, ends, effects);
+        let mut model = Model::build(rod, ends, effects);
         let rod = &model.rod;
         let slots = rod.element_slots();
         // Parameters `[h, A, B, C]`, `[wx, wy, wz]` (ramped by the load factor),
@@ -621,19 +603,18 @@ impl Model {
         Ok(model)
     }
 
-    /// Builds the kernel instances for a rod, validated end conditions and
-    /// effects that [`check_effects`] accepts (use [`Model::try_new`] for
-    /// effects nobody checked).
-    ///
-    /// # Panics
-    ///
-    /// With the [`ModelError`]'s message when an effect fails
-    /// [`check_effects`] (a point load outside the rod would otherwise index
-    /// past the mesh later, in the solver).
-    pub fn new(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Model {
-        if let Err(e) = check_effects(&rod, &effects) {
-            panic!("{e}");
-        }
+    /// Builds the midpoint-scheme kernel instances for a rod, validated end
+    /// conditions and effects. The effects are checked first
+    /// ([`check_effects`]): a point load outside the rod, a negative diameter
+    /// or a non-finite value is a [`ModelError`] that names the effect, the
+    /// field, the value and the rule, never a panic later in the solver.
+    pub fn new(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Result<Model, ModelError> {
+        check_effects(&rod, &effects)?;
+        Ok(Model::build(rod, ends, effects))
+    }
+
+    /// [`Model::new`] after the effects have been checked.
+    fn build(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Model {
         // Distributed terms act on the elements; joints have no length and
         // carry none (a point load at a joint's node goes to the element before).
         let all: Vec<usize> = rod.element_slots();

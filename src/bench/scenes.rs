@@ -82,7 +82,7 @@ pub fn helix(elements: usize) -> Scene {
     };
     let rod = Rod::uniform(l, elements, Section::isotropic(a, c)).expect("valid rod");
     let s = rod.node_s();
-    let model = Model::new(rod, ends, vec![]);
+    let model = Model::new(rod, ends, vec![]).expect("a bench scene with no effects");
     let mut x0 = vec![0.0; model.layout.unknowns()];
     let mut prev = q0;
     for (i, &si) in s.iter().enumerate() {
@@ -171,7 +171,7 @@ pub fn landing_string(elements: usize, offset: f64) -> Scene {
         Effect::Hydro(hydro),
     ];
     let rod = Rod::uniform(l, elements, Section::isotropic(ei, gj)).expect("valid rod");
-    let model = Model::new(rod, ends, effects);
+    let model = Model::new(rod, ends, effects).expect("the bench scene's effects are valid");
     let (start, _) = start::strategy(&model);
     Scene {
         name: "landing_string",
@@ -195,7 +195,7 @@ pub fn cantilever(elements: usize, load: f64) -> Scene {
         gauge: false,
     };
     let rod = Rod::uniform(l, elements, Section::isotropic(ei, ei)).expect("valid rod");
-    let model = Model::new(rod, ends, vec![]);
+    let model = Model::new(rod, ends, vec![]).expect("a bench scene with no effects");
     let (start, _) = start::strategy(&model);
     Scene {
         name: "cantilever",

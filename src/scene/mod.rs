@@ -390,7 +390,7 @@ impl Scene {
     pub fn model(&self) -> Result<Model, SceneError> {
         // The effects are checked again by the model (a scene builds only valid
         // ones): a slip there is an error naming the effect, never a panic.
-        Model::try_with_scheme(
+        Model::with_scheme(
             self.rod.clone(),
             self.ends.clone(),
             self.effects.clone(),
