@@ -49,11 +49,10 @@ fn all_729_combinations() {
     );
     // The goal is 729 of 729 for both. Measured on this commit: every perturbed
     // start converges, 727 return (the other two converge to an equilibrium
-    // 0.14 m away); 718 strategy starts converge (520 before pseudo-arclength
+    // 0.14 m away); all 729 strategy starts converge (520 before pseudo-arclength
     // continuation, the boundary-condition homotopy and the Hermite start; 715
-    // before steps were shortened across critical points). These
-    // assertions guard that measured state against regressions; they are not the
-    // goal.
+    // before steps were shortened across critical points; 719 before prescribed
+    // rotations were measured from a moving reference along the path).
     assert!(
         perturbed.iter().all(|r| r.converged),
         "a perturbed start failed to converge"
@@ -65,7 +64,7 @@ fn all_729_combinations() {
         not_returned.join("\n")
     );
     assert!(
-        not_converged.len() <= 729 - 718,
+        not_converged.is_empty(),
         "{} strategy starts did not converge",
         not_converged.len()
     );

@@ -18,9 +18,10 @@
 //! (and may eliminate that window at once, while it is still in cache). Every
 //! stored value is written exactly once per evaluation; nothing is zeroed first.
 
-use crate::kernel::{ElementKernel, EndRowKernel, KernelSet};
+use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
-use crate::model::{EndRowInstance, Model, Quantity};
+use crate::model::{EndRowInstance, Model, MovingReference, Quantity};
+use crate::quat;
 use std::collections::BTreeSet;
 use std::ops::Range;
 
@@ -587,6 +588,18 @@ impl<'k> System<'k> {
             };
             let Some(ramp) = row.ramp else { continue };
             let xl = end_input(&self.model.layout, &row, x);
+            // A prescribed rotation is measured from the start's own end
+            // attitude along the path (`MovingReference`), so it starts at 0.
+            let reference = match row.terms.as_slice() {
+                [(EndRow::Rotation, p)] => {
+                    let q = quat::normalised([xl[3], xl[4], xl[5], xl[6]]);
+                    let to = [p[0], p[1], p[2], p[3]];
+                    q.iter()
+                        .all(|v| v.is_finite())
+                        .then_some(MovingReference { from: q, to })
+                }
+                _ => None,
+            };
             // Row = g(x) - coef * value: evaluate with value 0 to get g(x).
             let mut g = 0.0;
             for (t, k) in self.end_kernels[i].iter().enumerate() {
@@ -594,6 +607,9 @@ impl<'k> System<'k> {
                 self.params.extend_from_slice(&row.terms[t].1);
                 if t == ramp.term {
                     self.params[ramp.index] = 0.0;
+                    if let Some(m) = reference {
+                        self.params[..4].copy_from_slice(&m.from);
+                    }
                 }
                 g += (k.residual)(&xl, &self.params);
             }
@@ -604,6 +620,7 @@ impl<'k> System<'k> {
             };
             if let Some(r) = target.ramp.as_mut() {
                 r.start = g / r.coef;
+                r.reference = reference;
             }
         }
     }

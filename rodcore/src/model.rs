@@ -53,6 +53,28 @@ pub struct Ramp {
     pub target: f64,
     /// Value in the start state (set by `System::anchor_start` (in `assembly`)).
     pub start: f64,
+    /// For a prescribed rotation along the load path: the reference attitude
+    /// the row measures from, moved with the load factor (set by
+    /// `System::anchor_start`; `None` at full load and for every other row).
+    pub reference: Option<MovingReference>,
+}
+
+/// The reference attitude of a prescribed rotation row while the load path is
+/// followed: `slerp(from, to, lambda)`, written into the row's first four
+/// parameters, with the prescribed component ramped from 0 to its target.
+///
+/// Why: the rotation vector `Log(q ⊗ conj(q_ref))` is defined for rotations up
+/// to a half turn. A start whose end attitude is far from `q_ref` (the far end
+/// of a straight rod, 2.75 rad from it in the 729 check) begins the ramp near
+/// that limit, where a prescribed nonzero component ends the admissible set of
+/// attitudes; 10 of the 729 strategy solves followed the path into it and
+/// stopped there (`docs/solver.md`). Measured from the start's own end attitude
+/// instead, the ramp begins at rotation zero, and at `lambda = 1` the row is the
+/// user's condition exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MovingReference {
+    pub from: [f64; 4],
+    pub to: [f64; 4],
 }
 
 /// One end row: a sum of end-row kernels.
@@ -220,6 +242,7 @@ fn end_rows(
                 coef,
                 target,
                 start: target,
+                reference: None,
             }),
         });
     }
@@ -922,6 +945,9 @@ impl Model {
             && r.term == t
         {
             out[r.index] = r.start + lambda * (r.target - r.start);
+            if let Some(m) = r.reference {
+                out[..4].copy_from_slice(&crate::quat::slerp(m.from, m.to, lambda));
+            }
         }
     }
 }

@@ -24,6 +24,26 @@ pub fn normalised(q: [f64; 4]) -> [f64; 4] {
     q.map(|v| v / n)
 }
 
+/// Spherical linear interpolation from unit `a` (`t = 0`) to unit `b` (`t = 1`),
+/// along the shorter arc (`a` and `-a` are one attitude). Smooth in `t`; near
+/// `a = ±b` it falls back to the normalised chord, which is then as accurate.
+pub fn slerp(a: [f64; 4], b: [f64; 4], t: f64) -> [f64; 4] {
+    let mut d: f64 = (0..4).map(|i| a[i] * b[i]).sum();
+    let a = if d < 0.0 {
+        d = -d;
+        a.map(|v| -v)
+    } else {
+        a
+    };
+    if d > 1.0 - 1e-12 {
+        return normalised(std::array::from_fn(|i| a[i] + t * (b[i] - a[i])));
+    }
+    let theta = d.min(1.0).acos();
+    let s = theta.sin();
+    let (wa, wb) = (((1.0 - t) * theta).sin() / s, (t * theta).sin() / s);
+    std::array::from_fn(|i| wa * a[i] + wb * b[i])
+}
+
 /// Rotation of `angle` (rad) about the unit `axis`.
 pub fn axis_angle(axis: [f64; 3], angle: f64) -> [f64; 4] {
     let (s, c) = (0.5 * angle).sin_cos();
