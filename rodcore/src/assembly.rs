@@ -591,7 +591,7 @@ impl<'k> System<'k> {
             // A prescribed rotation is measured from the start's own end
             // attitude along the path (`MovingReference`), so it starts at 0.
             let reference = match row.terms.as_slice() {
-                [(EndRow::Rotation, p)] => {
+                [(EndRow::Rotation | EndRow::RotationZero, p)] => {
                     let q = quat::normalised([xl[3], xl[4], xl[5], xl[6]]);
                     let to = [p[0], p[1], p[2], p[3]];
                     q.iter()

@@ -144,10 +144,19 @@ fn end_rows(
                 vec![(EndRow::Position, vec![axis[0], axis[1], axis[2], v])],
                 Some((3, 1.0, v)),
             ),
+            // A zero component is `vec(q ⊗ conj(q_ref)) · a = 0` (`MODEL.md`
+            // section 5): the same attitudes, with no half-turn limit, where the
+            // rotation vector's sign normalisation would flip the row (and the
+            // sign of det J, a false critical point) as the end turns past it.
+            // Its eighth parameter only keeps the ramp's slot: the value stays 0.
             (Condition::Displacement(v), true) => (
                 Quantity::Rotation,
                 vec![(
-                    EndRow::Rotation,
+                    if v == 0.0 {
+                        EndRow::RotationZero
+                    } else {
+                        EndRow::Rotation
+                    },
                     vec![qr[0], qr[1], qr[2], qr[3], axis[0], axis[1], axis[2], v],
                 )],
                 Some((7, 1.0, v)),
