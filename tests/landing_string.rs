@@ -50,12 +50,19 @@ fn the_string_hangs_with_the_paper_boundary_conditions() {
     let x_max = nodes.iter().map(|n| n.r[0]).fold(f64::MIN, f64::max);
     let y_max = nodes.iter().map(|n| n.r[1].abs()).fold(0.0, f64::max);
     assert!(x_max > 1.0 && y_max < 1e-3 * x_max, "x {x_max}, y {y_max}");
-    // The top carries the buoyed weight and the 200 kN wellhead pull (the
-    // Morison load on a nearly vertical string adds almost nothing vertically).
+    // The top carries the buoyed weight of every section and the 200 kN
+    // wellhead pull (the Morison load on a nearly vertical string adds almost
+    // nothing vertically).
     let fluids = scene.fluids.unwrap();
-    let w = scene.sections[0].pipe().unwrap().buoyed_weight(&fluids);
+    let rod = &scene.rod;
+    let weight: f64 = (0..rod.elements())
+        .map(|e| {
+            let pipe = scene.sections[rod.given_element(e)].pipe().unwrap();
+            rod.element_length(e) * pipe.buoyed_weight(&fluids)
+        })
+        .sum();
     let ends = solution.end_values();
-    let expect = w * scene.rod.length() + 2e5;
+    let expect = weight + 2e5;
     assert!(
         (ends.force[0][2] - expect).abs() < 1e-3 * expect,
         "{} vs {expect}",
@@ -65,6 +72,67 @@ fn the_string_hangs_with_the_paper_boundary_conditions() {
     let st = scene.stresses(&nodes).unwrap();
     let top = st[0].mises;
     assert!(st.iter().all(|s| s.mises <= top * (1.0 + 1e-12)));
+}
+
+/// The example is a string of three sections: landing joints, landing string
+/// pipe and the subsea test tree; each change of section is a joint that keeps
+/// the internal force and moment and lets the stress jump.
+#[test]
+fn the_string_has_three_sections_joined_by_continuous_moments() {
+    let scene = scene();
+    let rod = &scene.rod;
+    let joints = rod.joint_slots();
+    assert_eq!(joints.len(), 2, "landing joints / pipe / test tree");
+    let node_s = rod.node_s();
+    let at: Vec<f64> = joints.iter().map(|&j| node_s[j]).collect();
+    assert!(
+        (at[0] - 40.0).abs() < 1e-9 && (at[1] - 1495.0).abs() < 1e-9,
+        "{at:?}"
+    );
+    // Three different pipes, heaviest at the bottom.
+    let fluids = scene.fluids.unwrap();
+    let pipes: Vec<_> = [0, joints[0] + 1, joints[1] + 1]
+        .iter()
+        .map(|&slot| scene.sections[rod.given_element(slot)].pipe().unwrap())
+        .collect();
+    let w: Vec<f64> = pipes.iter().map(|p| p.buoyed_weight(&fluids)).collect();
+    assert!(w[1] < w[0] && w[0] < w[2], "buoyed weights {w:?} N/m");
+    let solution = spanrod::solve(scene.model().unwrap()).unwrap();
+    let nodes = solution.nodes();
+    let st = scene.stresses(&nodes).unwrap();
+    for &j in &joints {
+        let (a, b) = (&nodes[j], &nodes[j + 1]);
+        assert_eq!(a.s, b.s);
+        let scale = rodcore_norm(a.force).max(1.0);
+        for k in 0..3 {
+            assert!((a.r[k] - b.r[k]).abs() < 1e-9, "position at s = {}", a.s);
+            assert!(
+                (a.force[k] - b.force[k]).abs() < 1e-9 * scale,
+                "force at s = {}",
+                a.s
+            );
+            assert!(
+                (a.moment[k] - b.moment[k]).abs() < 1e-9 * scale,
+                "moment at s = {}",
+                a.s
+            );
+        }
+        // The thinner wall below the landing joints carries the same tension
+        // on less steel; the test tree's thick wall carries it on more.
+        assert!(
+            (st[j].mises - st[j + 1].mises).abs() > 1e6,
+            "no stress jump at s = {}: {} and {} Pa",
+            a.s,
+            st[j].mises,
+            st[j + 1].mises
+        );
+    }
+    assert!(st[joints[0] + 1].mises > st[joints[0]].mises);
+    assert!(st[joints[1] + 1].mises < st[joints[1]].mises);
+}
+
+fn rodcore_norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
 #[test]

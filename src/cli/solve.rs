@@ -1,10 +1,11 @@
 //! `spanrod solve SCENE`: a summary table, and per-node results as JSON, CSV,
-//! VTK and SVG plots. Everything is rendered before anything is written, and
+//! VTK and plots (each as SVG and PNG). Everything is rendered before anything is written, and
 //! every file goes through a temporary file and a rename: an error leaves no
 //! output behind.
 
 use rodcore::newton::Options;
 use spanrod::kernels::Generated;
+use spanrod::output::picture::Picture;
 use spanrod::output::{self, table::Results};
 use spanrod::scene::Scene;
 use std::path::PathBuf;
@@ -24,7 +25,8 @@ pub struct Args {
     /// The deformed rod as a VTK polyline with point data.
     #[arg(long)]
     vtk: Option<PathBuf>,
-    /// A directory for SVG plots (shape, forces, moments, stress).
+    /// A directory for plots, each as SVG and PNG (shape, lateral, forces,
+    /// moments, stress); created if missing.
     #[arg(long)]
     plots: Option<PathBuf>,
 }
@@ -39,6 +41,16 @@ fn v3(v: [f64; 3]) -> String {
 }
 
 pub fn run(args: &Args) -> ExitCode {
+    // A plot directory that cannot be one fails before the solve.
+    if let Some(dir) = &args.plots
+        && dir.exists()
+        && !dir.is_dir()
+    {
+        return fail(format!(
+            "--plots {}: exists and is not a directory",
+            dir.display()
+        ));
+    }
     let text = match std::fs::read_to_string(&args.scene) {
         Ok(t) => t,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
@@ -80,6 +92,7 @@ pub fn run(args: &Args) -> ExitCode {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
     let mut files: Vec<(PathBuf, String)> = vec![];
+    let mut pictures: Vec<(PathBuf, Picture)> = vec![];
     if let Some(p) = &args.json {
         files.push((p.clone(), output::json::render(&results)));
     }
@@ -93,10 +106,10 @@ pub fn run(args: &Args) -> ExitCode {
         match output::plot::solve_plots(&results, &title) {
             Ok(plots) => {
                 if let Err(e) = std::fs::create_dir_all(dir) {
-                    return fail(format!("{}: {e}", dir.display()));
+                    return fail(format!("--plots {}: {e}", dir.display()));
                 }
-                for (name, svg) in plots {
-                    files.push((dir.join(name), svg));
+                for (name, picture) in plots {
+                    pictures.push((dir.join(name), picture));
                 }
             }
             Err(e) => return fail(e),
@@ -229,6 +242,12 @@ pub fn run(args: &Args) -> ExitCode {
     for (path, body) in &files {
         if let Err(e) = output::write_atomic(path, body.as_bytes()) {
             return fail(format!("{}: {e}", path.display()));
+        }
+        println!("wrote      {}", path.display());
+    }
+    for (path, picture) in &pictures {
+        if let Err(e) = picture.write(path) {
+            return fail(e);
         }
         println!("wrote      {}", path.display());
     }

@@ -1,9 +1,11 @@
 //! `spanrod sweep SCENE --vary KEY=START:STOP:STEP [--vary ...]`: one or two
 //! parameters over a grid (STOP included), warm-started chains in parallel, a
-//! progress bar, a CSV with one row per point and a line plot or heat map.
+//! progress bar, a CSV with one row per point and a line plot or heat map
+//! (SVG or PNG, by the plot file's extension).
 
 use indicatif::{ProgressBar, ProgressStyle};
 use spanrod::output;
+use spanrod::output::picture::Format;
 use spanrod::scene::Scene;
 use spanrod::scene::sweep::{self, Vary};
 use std::fmt::Write;
@@ -22,7 +24,8 @@ pub struct Args {
     /// One row per point: the varied keys, `converged`, then the outputs.
     #[arg(long)]
     csv: Option<PathBuf>,
-    /// An SVG line plot (one key) or heat map (two keys) of `--output`.
+    /// A line plot (one key) or heat map (two keys) of `--output`; the format
+    /// follows the extension, .png or .svg.
     #[arg(long)]
     plot: Option<PathBuf>,
     /// The output to plot (default: mises_p0 for pipes, else moment_p0).
@@ -42,6 +45,11 @@ fn fail(msg: impl std::fmt::Display) -> ExitCode {
 }
 
 pub fn run(args: &Args) -> ExitCode {
+    // The plot format is checked before anything is solved.
+    let plot_format = match args.plot.as_deref().map(plot_format).transpose() {
+        Ok(f) => f,
+        Err(e) => return fail(e),
+    };
     if args.vary.len() > 2 {
         return fail(format!(
             "{} --vary given; a sweep varies one or two keys",
@@ -194,7 +202,8 @@ pub fn run(args: &Args) -> ExitCode {
         }
         files.push((path.clone(), s));
     }
-    if let Some(path) = &args.plot {
+    let mut picture = None;
+    if let (Some(path), Some(format)) = (&args.plot, plot_format) {
         let z_desc = format!("{plotted} ({unit})");
         let title = format!(
             "{}: {plotted}",
@@ -210,9 +219,9 @@ pub fn run(args: &Args) -> ExitCode {
                 f64::NAN
             }
         };
-        let svg = if vary.len() == 1 {
+        let rendered = if vary.len() == 1 {
             let pts: Vec<(f64, f64)> = points.iter().map(|p| (p.values[0], value(p))).collect();
-            output::plot::sweep_line(&title, &vary[0].key, &z_desc, &pts)
+            output::plot::sweep_line(&title, &vary[0].key, &z_desc, &pts, format)
         } else {
             let (n0, n1) = (vary[0].values.len(), vary[1].values.len());
             let z: Vec<Vec<f64>> = (0..n1)
@@ -226,16 +235,23 @@ pub fn run(args: &Args) -> ExitCode {
                 &vary[1].values,
                 &z,
                 &z_desc,
+                format,
             )
         };
-        match svg {
-            Ok(svg) => files.push((path.clone(), svg)),
+        match rendered {
+            Ok(p) => picture = Some((path, p)),
             Err(e) => return fail(e),
         }
     }
     for (path, body) in &files {
         if let Err(e) = output::write_atomic(path, body.as_bytes()) {
             return fail(format!("{}: {e}", path.display()));
+        }
+        println!("wrote      {}", path.display());
+    }
+    if let Some((path, picture)) = &picture {
+        if let Err(e) = picture.write(path) {
+            return fail(e);
         }
         println!("wrote      {}", path.display());
     }
@@ -259,6 +275,16 @@ pub fn run(args: &Args) -> ExitCode {
         return ExitCode::from(NOT_CONVERGED);
     }
     ExitCode::SUCCESS
+}
+
+/// The picture format of `--plot PATH`, by its extension.
+fn plot_format(path: &std::path::Path) -> Result<Format, String> {
+    Format::of_path(path).ok_or_else(|| {
+        format!(
+            "--plot {}: the extension must be .png or .svg (the plot format follows it)",
+            path.display()
+        )
+    })
 }
 
 /// Exit status when every file was written but some points did not converge

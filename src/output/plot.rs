@@ -1,15 +1,13 @@
-//! SVG plots (plotters' SVG backend): the shape in three projections, internal
-//! forces, moments and stresses along `s`, and sweep plots (a line plot, or a
-//! heat map with the minimum marked).
+//! Plots of a solve and of a sweep: the shape in three projections, the
+//! lateral displacement, internal forces, moments and stresses along `s`, and
+//! sweep plots (a line plot with the extremes marked, or a heat map with the
+//! minimum marked). Each is a [`Figure`], rendered as SVG or PNG by
+//! [`picture::render`](super::picture::render).
 
+use super::picture::{self, Figure, Format, Picture, err};
 use super::table::Results;
+use plotters::coord::Shift;
 use plotters::prelude::*;
-
-type Plot = Result<String, String>;
-
-fn err<E: std::fmt::Display>(e: E) -> String {
-    format!("plot: {e}")
-}
 
 /// Axis range of `v` with a margin (a flat series gets a unit-sized range).
 fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
@@ -37,8 +35,8 @@ const COLOURS: [RGBColor; 4] = [
 ];
 
 /// Curves `(label, points)` on one chart.
-fn lines(
-    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+fn lines<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     title: &str,
     x_desc: &str,
     y_desc: &str,
@@ -61,7 +59,7 @@ fn lines(
         }
     }
     let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 18))
+        .caption(title, (FONT, 18))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
@@ -94,144 +92,225 @@ fn lines(
     Ok(())
 }
 
-/// The four plots of one solve: (file name, SVG).
-pub fn solve_plots(r: &Results, title: &str) -> Result<Vec<(&'static str, String)>, String> {
-    let mut out = vec![];
-    let n = r.nodes;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1200, 480)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+/// The file stems of [`solve_plots`], in order (`stress` for pipes only).
+pub const SOLVE_PLOTS: [&str; 5] = ["shape", "lateral", "forces", "moments", "stress"];
+
+const FONT: &str = super::font::FAMILY;
+
+/// The shape in three projections, each to scale.
+struct Shape<'a> {
+    r: &'a Results<'a>,
+    title: &'a str,
+}
+
+impl Figure for Shape<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1200, 480)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let areas = root.split_evenly((1, 3));
         for (k, (a, b, name)) in [(0, 2, "X-Z"), (1, 2, "Y-Z"), (0, 1, "X-Y")]
             .iter()
             .enumerate()
         {
-            let pts: Vec<(f64, f64)> = n.iter().map(|p| (p.r[*a], p.r[*b])).collect();
+            let pts: Vec<(f64, f64)> = self.r.nodes.iter().map(|p| (p.r[*a], p.r[*b])).collect();
             let axes = ["X (m)", "Y (m)", "Z (m)"];
             lines(
                 &areas[k],
-                &format!("{title}: shape, {name} plane"),
+                &format!("{}: shape, {name} plane", self.title),
                 axes[*a],
                 axes[*b],
                 &[(String::new(), pts)],
                 true,
             )?;
         }
-        root.present().map_err(err)?;
+        Ok(())
     }
-    out.push(("shape.svg", svg));
-    // The lateral displacement profiles, not to scale (a long string's drift
-    // is invisible in the projections).
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (800, 480)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+}
+
+/// The lateral displacement profiles, not to scale (a long string's drift is
+/// invisible in the projections).
+struct Lateral<'a> {
+    r: &'a Results<'a>,
+    title: &'a str,
+}
+
+impl Figure for Lateral<'_> {
+    fn size(&self) -> (u32, u32) {
+        (800, 480)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let n = self.r.nodes;
         let curves = vec![
             ("X".to_string(), n.iter().map(|p| (p.s, p.r[0])).collect()),
             ("Y".to_string(), n.iter().map(|p| (p.s, p.r[1])).collect()),
         ];
         lines(
-            &root,
-            &format!("{title}: lateral displacement"),
+            root,
+            &format!("{}: lateral displacement", self.title),
             "s (m)",
             "position (m)",
             &curves,
             false,
-        )?;
-        root.present().map_err(err)?;
+        )
     }
-    out.push(("lateral.svg", svg));
-    for (file, what, unit, pick) in [
-        ("forces.svg", "internal force", "N", 0usize),
-        ("moments.svg", "internal moment", "N m", 1),
-    ] {
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (1000, 480)).into_drawing_area();
-            root.fill(&WHITE).map_err(err)?;
-            let halves = root.split_evenly((1, 2));
-            for (h, frame) in ["inertial", "body"].iter().enumerate() {
-                let labels: [&str; 3] = if h == 0 {
-                    ["X", "Y", "Z"]
-                } else {
-                    ["1", "2", "3 (axial)"]
-                };
-                let curves: Vec<(String, Vec<(f64, f64)>)> = (0..3)
-                    .map(|c| {
-                        let pts = n
-                            .iter()
-                            .map(|p| {
-                                let v = match (pick, h) {
-                                    (0, 0) => p.force,
-                                    (0, _) => p.force_body,
-                                    (_, 0) => p.moment,
-                                    _ => p.moment_body,
-                                };
-                                (p.s, v[c])
-                            })
-                            .collect();
-                        (labels[c].to_string(), pts)
-                    })
-                    .collect();
-                lines(
-                    &halves[h],
-                    &format!("{title}: {what}, {frame} axes"),
-                    "s (m)",
-                    &format!("{what} ({unit})"),
-                    &curves,
-                    false,
-                )?;
-            }
-            root.present().map_err(err)?;
-        }
-        out.push((file, svg));
+}
+
+/// Internal forces (`moments = false`) or moments along `s`, in inertial and
+/// body axes side by side.
+struct Loads<'a> {
+    r: &'a Results<'a>,
+    title: &'a str,
+    moments: bool,
+}
+
+impl Figure for Loads<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 480)
     }
-    if let Some(st) = r.stresses {
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (800, 480)).into_drawing_area();
-            root.fill(&WHITE).map_err(err)?;
-            let mut curves = vec![(
-                "mises (Eq. 39 corrected, true wall tension)".to_string(),
-                n.iter()
-                    .zip(st)
-                    .map(|(p, s)| (p.s, s.mises / 1e6))
-                    .collect(),
-            )];
-            if r.pressures {
-                curves.push((
-                    "mises_triaxial (Lame)".to_string(),
-                    n.iter()
-                        .zip(st)
-                        .map(|(p, s)| (p.s, s.mises_triaxial.unwrap_or(f64::NAN) / 1e6))
-                        .collect(),
-                ));
-            }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let (what, unit) = if self.moments {
+            ("internal moment", "N m")
+        } else {
+            ("internal force", "N")
+        };
+        let halves = root.split_evenly((1, 2));
+        for (h, frame) in ["inertial", "body"].iter().enumerate() {
+            let labels: [&str; 3] = if h == 0 {
+                ["X", "Y", "Z"]
+            } else {
+                ["1", "2", "3 (axial)"]
+            };
+            let curves: Vec<(String, Vec<(f64, f64)>)> = (0..3)
+                .map(|c| {
+                    let pts = self
+                        .r
+                        .nodes
+                        .iter()
+                        .map(|p| {
+                            let v = match (self.moments, h) {
+                                (false, 0) => p.force,
+                                (false, _) => p.force_body,
+                                (true, 0) => p.moment,
+                                (true, _) => p.moment_body,
+                            };
+                            (p.s, v[c])
+                        })
+                        .collect();
+                    (labels[c].to_string(), pts)
+                })
+                .collect();
             lines(
-                &root,
-                &format!("{title}: von Mises stress"),
+                &halves[h],
+                &format!("{}: {what}, {frame} axes", self.title),
                 "s (m)",
-                "stress (MPa)",
+                &format!("{what} ({unit})"),
                 &curves,
                 false,
             )?;
-            root.present().map_err(err)?;
         }
-        out.push(("stress.svg", svg));
+        Ok(())
+    }
+}
+
+/// The von Mises stresses along `s`, for pipes.
+struct Stress<'a> {
+    r: &'a Results<'a>,
+    stresses: &'a [crate::scene::section::Stress],
+    title: &'a str,
+}
+
+impl Figure for Stress<'_> {
+    fn size(&self) -> (u32, u32) {
+        (800, 480)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let n = self.r.nodes;
+        let st = self.stresses;
+        let mut curves = vec![(
+            "mises (Eq. 39 corrected, true wall tension)".to_string(),
+            n.iter()
+                .zip(st)
+                .map(|(p, s)| (p.s, s.mises / 1e6))
+                .collect(),
+        )];
+        if self.r.pressures {
+            curves.push((
+                "mises_triaxial (Lame)".to_string(),
+                n.iter()
+                    .zip(st)
+                    .map(|(p, s)| (p.s, s.mises_triaxial.unwrap_or(f64::NAN) / 1e6))
+                    .collect(),
+            ));
+        }
+        lines(
+            root,
+            &format!("{}: von Mises stress", self.title),
+            "s (m)",
+            "stress (MPa)",
+            &curves,
+            false,
+        )
+    }
+}
+
+/// The plots of one solve, each as SVG and as PNG: (file name, picture), with
+/// the file stems of [`SOLVE_PLOTS`].
+pub fn solve_plots(r: &Results, title: &str) -> Result<Vec<(String, Picture)>, String> {
+    let mut out = vec![];
+    let mut add = |stem: &str, figure: &dyn Fn(Format) -> Result<Picture, String>| {
+        for format in Format::ALL {
+            out.push((format!("{stem}.{}", format.extension()), figure(format)?));
+        }
+        Ok::<(), String>(())
+    };
+    add("shape", &|f| picture::render(&Shape { r, title }, f))?;
+    add("lateral", &|f| picture::render(&Lateral { r, title }, f))?;
+    add("forces", &|f| {
+        picture::render(
+            &Loads {
+                r,
+                title,
+                moments: false,
+            },
+            f,
+        )
+    })?;
+    add("moments", &|f| {
+        picture::render(
+            &Loads {
+                r,
+                title,
+                moments: true,
+            },
+            f,
+        )
+    })?;
+    if let Some(stresses) = r.stresses {
+        add("stress", &|f| {
+            picture::render(&Stress { r, stresses, title }, f)
+        })?;
     }
     Ok(out)
 }
 
 /// A line plot of `y` over `x` with the maximum and the minimum marked.
-pub fn sweep_line(title: &str, x_desc: &str, y_desc: &str, pts: &[(f64, f64)]) -> Plot {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (800, 500)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+struct SweepLine<'a> {
+    title: &'a str,
+    x_desc: &'a str,
+    y_desc: &'a str,
+    pts: &'a [(f64, f64)],
+}
+
+impl Figure for SweepLine<'_> {
+    fn size(&self) -> (u32, u32) {
+        (800, 500)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let pts = self.pts;
         let finite: Vec<(f64, f64)> = pts.iter().copied().filter(|p| p.1.is_finite()).collect();
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 18))
+        let mut chart = ChartBuilder::on(root)
+            .caption(self.title, (FONT, 18))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(70)
@@ -242,8 +321,8 @@ pub fn sweep_line(title: &str, x_desc: &str, y_desc: &str, pts: &[(f64, f64)]) -
             .map_err(err)?;
         chart
             .configure_mesh()
-            .x_desc(x_desc)
-            .y_desc(y_desc)
+            .x_desc(self.x_desc)
+            .y_desc(self.y_desc)
             .draw()
             .map_err(err)?;
         chart
@@ -269,9 +348,27 @@ pub fn sweep_line(title: &str, x_desc: &str, y_desc: &str, pts: &[(f64, f64)]) -
             .border_style(BLACK)
             .draw()
             .map_err(err)?;
-        root.present().map_err(err)?;
+        Ok(())
     }
-    Ok(svg)
+}
+
+/// A line plot of `y` over `x` with the maximum and the minimum marked.
+pub fn sweep_line(
+    title: &str,
+    x_desc: &str,
+    y_desc: &str,
+    pts: &[(f64, f64)],
+    format: Format,
+) -> Result<Picture, String> {
+    picture::render(
+        &SweepLine {
+            title,
+            x_desc,
+            y_desc,
+            pts,
+        },
+        format,
+    )
 }
 
 /// A colour between blue (`t = 0`) and red (`t = 1`) through yellow.
@@ -289,6 +386,19 @@ fn heat(t: f64) -> RGBColor {
 
 /// A heat map of `z` on the grid `xs` x `ys` (`z[j][i]` at `(xs[i], ys[j])`),
 /// with the minimum marked; failed points (NaN) are grey.
+struct SweepHeat<'a> {
+    title: &'a str,
+    x_desc: &'a str,
+    y_desc: &'a str,
+    xs: &'a [f64],
+    ys: &'a [f64],
+    z: &'a [Vec<f64>],
+    z_desc: &'a str,
+}
+
+/// A heat map of `z` on the grid `xs` x `ys` (`z[j][i]` at `(xs[i], ys[j])`),
+/// with the minimum marked; failed points (NaN) are grey.
+#[allow(clippy::too_many_arguments)]
 pub fn sweep_heat(
     title: &str,
     x_desc: &str,
@@ -297,11 +407,36 @@ pub fn sweep_heat(
     ys: &[f64],
     z: &[Vec<f64>],
     z_desc: &str,
-) -> Plot {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (860, 720)).into_drawing_area();
-        root.fill(&WHITE).map_err(err)?;
+    format: Format,
+) -> Result<Picture, String> {
+    picture::render(
+        &SweepHeat {
+            title,
+            x_desc,
+            y_desc,
+            xs,
+            ys,
+            z,
+            z_desc,
+        },
+        format,
+    )
+}
+
+impl Figure for SweepHeat<'_> {
+    fn size(&self) -> (u32, u32) {
+        (860, 720)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let SweepHeat {
+            title,
+            x_desc,
+            y_desc,
+            xs,
+            ys,
+            z,
+            z_desc,
+        } = *self;
         let (main, bar) = root.split_horizontally(740);
         let half = |v: &[f64]| {
             if v.len() > 1 {
@@ -321,11 +456,12 @@ pub fn sweep_heat(
             .copied()
             .filter(|v| v.is_finite())
             .collect();
-        let zmin = vals.iter().copied().fold(f64::INFINITY, f64::min);
-        let zmax = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        // No finite value at all (every point failed): an all-grey map on a unit bar.
+        let zmin = vals.iter().copied().reduce(f64::min).unwrap_or(0.0);
+        let zmax = vals.iter().copied().reduce(f64::max).unwrap_or(1.0);
         let span = if zmax > zmin { zmax - zmin } else { 1.0 };
         let mut chart = ChartBuilder::on(&main)
-            .caption(title, ("sans-serif", 18))
+            .caption(title, (FONT, 18))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(60)
@@ -342,7 +478,11 @@ pub fn sweep_heat(
         let mut best: Option<(f64, f64, f64)> = None;
         for (j, y) in ys.iter().enumerate() {
             for (i, x) in xs.iter().enumerate() {
-                let v = z[j][i];
+                let v = z
+                    .get(j)
+                    .and_then(|row| row.get(i))
+                    .copied()
+                    .unwrap_or(f64::NAN);
                 let c = if v.is_finite() {
                     if best.is_none_or(|b| v < b.2) {
                         best = Some((*x, *y, v));
@@ -369,7 +509,7 @@ pub fn sweep_heat(
                 .draw_series(std::iter::once(Text::new(
                     format!("min {v:.4} at ({x}, {y})"),
                     (x, y),
-                    ("sans-serif", 15).into_font().color(&BLACK),
+                    (FONT, 15).into_font().color(&BLACK),
                 )))
                 .map_err(err)?;
         }
@@ -395,7 +535,6 @@ pub fn sweep_heat(
             Rectangle::new([(0.0, a), (1.0, b)], heat(k as f64 / steps as f64).filled())
         }))
         .map_err(err)?;
-        root.present().map_err(err)?;
+        Ok(())
     }
-    Ok(svg)
 }

@@ -1,10 +1,13 @@
-//! SVG plots of a verification run: each shape beside its exact curve, the
-//! log-log error against the mesh, and the price-of-accuracy front (error
-//! against wall time).
+//! Plots of a verification run, each as SVG and PNG: each shape beside its
+//! exact curve, the log-log error against the mesh, and the price-of-accuracy
+//! front (error against wall time).
 
 use super::Verification;
 use super::cases::{Case, Exact, LENGTH};
 use super::study::Run;
+use crate::output::font::FAMILY as FONT;
+use crate::output::picture::{self, Figure, Format};
+use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -15,6 +18,17 @@ type Curve = (String, Vec<(f64, f64)>, Vec<(f64, f64)>);
 
 fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
+}
+
+/// Writes `figure` as `dir/STEM.svg` and `dir/STEM.png`; returns the paths.
+fn write_both<F: Figure>(dir: &Path, stem: &str, figure: &F) -> Result<Vec<PathBuf>, String> {
+    let mut files = vec![];
+    for format in Format::ALL {
+        let path = dir.join(format!("{stem}.{}", format.extension()));
+        picture::render(figure, format)?.write(&path)?;
+        files.push(path);
+    }
+    Ok(files)
 }
 
 fn bounds(series: &[Series]) -> Option<((f64, f64), (f64, f64))> {
@@ -33,63 +47,97 @@ fn bounds(series: &[Series]) -> Option<((f64, f64), (f64, f64))> {
     any.then_some(((x0 / 1.5, x1 * 1.5), (y0 / 3.0, y1 * 3.0)))
 }
 
-/// A log-log chart of `series` (lines with points).
+/// A log-log chart of `series` (lines with points) within `bounds`.
+struct LogLog<'a> {
+    title: &'a str,
+    xdesc: &'a str,
+    ydesc: &'a str,
+    series: &'a [Series],
+    bounds: ((f64, f64), (f64, f64)),
+}
+
+impl Figure for LogLog<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 650)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let LogLog {
+            title,
+            xdesc,
+            ydesc,
+            series,
+            bounds: ((x0, x1), (y0, y1)),
+        } = *self;
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, (FONT, 20))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(75)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(xdesc)
+            .y_desc(ydesc)
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 16))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .x_label_formatter(&|v| format!("{v:.3}"))
+            .draw()
+            .map_err(err)?;
+        for (i, (name, pts)) in series.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            let pts: Vec<(f64, f64)> = pts
+                .iter()
+                .copied()
+                .filter(|p| p.0 > 0.0 && p.1 > 0.0)
+                .collect();
+            chart
+                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                .map_err(err)?
+                .label(name.as_str())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                .map_err(err)?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 13))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(err)
+    }
+}
+
+/// Writes the log-log chart of `series` as `dir/STEM.{svg,png}`; nothing when
+/// no point is positive.
 fn loglog(
-    path: &Path,
+    dir: &Path,
+    stem: &str,
     title: &str,
     xdesc: &str,
     ydesc: &str,
     series: &[Series],
-) -> Result<(), String> {
-    let Some(((x0, x1), (y0, y1))) = bounds(series) else {
-        return Ok(());
+) -> Result<Vec<PathBuf>, String> {
+    let Some(bounds) = bounds(series) else {
+        return Ok(vec![]);
     };
-    let root = SVGBackend::new(path, (900, 650)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(75)
-        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(xdesc)
-        .y_desc(ydesc)
-        .label_style(("sans-serif", 14))
-        .axis_desc_style(("sans-serif", 16))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
-        .x_label_formatter(&|v| format!("{v:.3}"))
-        .draw()
-        .map_err(err)?;
-    for (i, (name, pts)) in series.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        let pts: Vec<(f64, f64)> = pts
-            .iter()
-            .copied()
-            .filter(|p| p.0 > 0.0 && p.1 > 0.0)
-            .collect();
-        chart
-            .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-            .map_err(err)?
-            .label(name.as_str())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-        chart
-            .draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled())))
-            .map_err(err)?;
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)
+    write_both(
+        dir,
+        stem,
+        &LogLog {
+            title,
+            xdesc,
+            ydesc,
+            series,
+            bounds,
+        },
+    )
 }
 
 /// The two inertial axes along which the exact curve spans most.
@@ -109,9 +157,21 @@ fn plane(exact: &Exact) -> (usize, usize) {
     (a.min(b), a.max(b))
 }
 
+/// The nodes of the runs at one `n` (points) on the exact curves (lines),
+/// projected on the plane `(a, b)`, on equal scales centred at `centre`.
+struct Shapes<'a> {
+    case: &'a str,
+    runs: &'a [&'a Run],
+    curves: Vec<Curve>,
+    plane: (usize, usize),
+    centre: (f64, f64),
+    span: f64,
+}
+
 /// One chart per physical case: the nodes of the runs at `n` (points) on the
-/// exact curves (lines), projected on the plane of the two largest extents.
-fn shapes(path: &Path, case: &str, runs: &[&Run]) -> Result<(), String> {
+/// exact curves (lines), projected on the plane of the two largest extents,
+/// as `dir/shape_CASE.{svg,png}`.
+fn shapes(dir: &Path, case: &str, runs: &[&Run]) -> Result<Vec<PathBuf>, String> {
     let cases: Vec<Case> = {
         let mut v: Vec<Case> = Vec::new();
         for r in runs {
@@ -124,10 +184,9 @@ fn shapes(path: &Path, case: &str, runs: &[&Run]) -> Result<(), String> {
         v
     };
     let Some(first) = cases.first() else {
-        return Ok(());
+        return Ok(vec![]);
     };
     let (a, b) = plane(&first.exact());
-    let names = ["X (m)", "Y (m)", "Z (m)"];
     let mut curves: Vec<Curve> = Vec::new();
     for c in &cases {
         let exact = c.exact();
@@ -155,50 +214,76 @@ fn shapes(path: &Path, case: &str, runs: &[&Run]) -> Result<(), String> {
     // Equal scales on both axes, so that a circle looks like one.
     let span = (x1 - x0).max(y1 - y0) * 1.1 + 1e-9;
     let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    let root = SVGBackend::new(path, (800, 800)).into_drawing_area();
-    root.fill(&WHITE).map_err(err)?;
-    let n = runs.first().map(|r| r.n).unwrap_or(0);
-    let scheme = runs.first().map(|r| r.scheme.clone()).unwrap_or_default();
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("{case}: nodes ({scheme}, n = {n}) and exact curves"),
-            ("sans-serif", 20),
-        )
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(
-            cx - 0.5 * span..cx + 0.5 * span,
-            cy - 0.5 * span..cy + 0.5 * span,
-        )
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc(names[a])
-        .y_desc(names[b])
-        .label_style(("sans-serif", 14))
-        .axis_desc_style(("sans-serif", 16))
-        .draw()
-        .map_err(err)?;
-    for (i, (name, line, nodes)) in curves.iter().enumerate() {
-        let color = Palette99::pick(i).to_rgba();
-        chart
-            .draw_series(LineSeries::new(line.clone(), color.stroke_width(1)))
-            .map_err(err)?
-            .label(format!("{name}: exact"))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
-        chart
-            .draw_series(nodes.iter().map(|&p| Circle::new(p, 3, color.filled())))
-            .map_err(err)?;
+    write_both(
+        dir,
+        &format!("shape_{case}"),
+        &Shapes {
+            case,
+            runs,
+            curves,
+            plane: (a, b),
+            centre: (cx, cy),
+            span,
+        },
+    )
+}
+
+impl Figure for Shapes<'_> {
+    fn size(&self) -> (u32, u32) {
+        (800, 800)
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(err)?;
-    root.present().map_err(err)
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let Shapes {
+            case,
+            runs,
+            ref curves,
+            plane: (a, b),
+            centre: (cx, cy),
+            span,
+        } = *self;
+        let names = ["X (m)", "Y (m)", "Z (m)"];
+        let n = runs.first().map(|r| r.n).unwrap_or(0);
+        let scheme = runs.first().map(|r| r.scheme.clone()).unwrap_or_default();
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                format!("{case}: nodes ({scheme}, n = {n}) and exact curves"),
+                (FONT, 20),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                cx - 0.5 * span..cx + 0.5 * span,
+                cy - 0.5 * span..cy + 0.5 * span,
+            )
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(names[a])
+            .y_desc(names[b])
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 16))
+            .draw()
+            .map_err(err)?;
+        for (i, (name, line, nodes)) in curves.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            chart
+                .draw_series(LineSeries::new(line.clone(), color.stroke_width(1)))
+                .map_err(err)?
+                .label(format!("{name}: exact"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            chart
+                .draw_series(nodes.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                .map_err(err)?;
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 13))
+            .draw()
+            .map_err(err)
+    }
 }
 
 /// Writes every plot of `doc` into `dir` (created if missing); returns the files.
@@ -229,9 +314,7 @@ pub fn write_all(dir: &Path, doc: &Verification) -> Result<Vec<PathBuf>, String>
             .filter(|r| r.n == n && r.scheme == scheme)
             .collect();
         pick.sort_by_key(|r| (r.study != case, r.start != "strategy"));
-        let path = dir.join(format!("shape_{case}.svg"));
-        shapes(&path, case, &pick)?;
-        files.push(path);
+        files.extend(shapes(dir, case, &pick)?);
     }
     // Error against n.
     let mut series: Vec<Series> = Vec::new();
@@ -264,15 +347,14 @@ pub fn write_all(dir: &Path, doc: &Verification) -> Result<Vec<PathBuf>, String>
         ));
     }
     if !series.is_empty() {
-        let path = dir.join("error_vs_n.svg");
-        loglog(
-            &path,
+        files.extend(loglog(
+            dir,
+            "error_vs_n",
             "maximum position error against the mesh",
             "n (elements)",
             "max position error (m)",
             &series,
-        )?;
-        files.push(path);
+        )?);
     }
     // The price of accuracy.
     let mut series: Vec<Series> = Vec::new();
@@ -285,15 +367,14 @@ pub fn write_all(dir: &Path, doc: &Verification) -> Result<Vec<PathBuf>, String>
         }
     }
     if !series.is_empty() {
-        let path = dir.join("price.svg");
-        loglog(
-            &path,
+        files.extend(loglog(
+            dir,
+            "price",
             "price of accuracy: error against median wall time of a warm solve",
             "wall time (s)",
             "max position error (m)",
             &series,
-        )?;
-        files.push(path);
+        )?);
     }
     Ok(files)
 }
