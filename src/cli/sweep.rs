@@ -221,7 +221,7 @@ pub fn run(args: &Args) -> ExitCode {
         };
         let rendered = if vary.len() == 1 {
             let pts: Vec<(f64, f64)> = points.iter().map(|p| (p.values[0], value(p))).collect();
-            output::plot::sweep_line(&title, &vary[0].key, &z_desc, &pts, format)
+            output::plot::sweep_line(&title, &axis_label(&vary[0].key), &z_desc, &pts, format)
         } else {
             let (n0, n1) = (vary[0].values.len(), vary[1].values.len());
             let z: Vec<Vec<f64>> = (0..n1)
@@ -229,8 +229,8 @@ pub fn run(args: &Args) -> ExitCode {
                 .collect();
             output::plot::sweep_heat(
                 &title,
-                &vary[0].key,
-                &vary[1].key,
+                &axis_label(&vary[0].key),
+                &axis_label(&vary[1].key),
                 &vary[0].values,
                 &vary[1].values,
                 &z,
@@ -275,6 +275,36 @@ pub fn run(args: &Args) -> ExitCode {
         return ExitCode::from(NOT_CONVERGED);
     }
     ExitCode::SUCCESS
+}
+
+/// A plot axis label for a varied scene key: the key and, where its last name
+/// has one, its unit (docs/scene.md), e.g. `ends.p0.position.0 (m)`.
+fn axis_label(key: &str) -> String {
+    let name = key
+        .rsplit('.')
+        .find(|part| part.parse::<usize>().is_err())
+        .unwrap_or(key);
+    let unit = match name {
+        "position" | "length" | "element_length" | "end_element_length" | "water_depth"
+        | "wave_height" | "diameter" | "outer_diameter" | "inner_diameter" | "still_water_z"
+        | "internal_level_z" | "s" => "m",
+        "direction" | "phase" => "deg",
+        "rotation" | "roll" => "rad",
+        "force" => "N",
+        "moment" | "torque" => "N m",
+        "wave_period" => "s",
+        "current_surface" | "current_mudline" | "speed" => "m/s",
+        "curvature" => "1/m",
+        "bending_stiffness"
+        | "bending_stiffness_1"
+        | "bending_stiffness_2"
+        | "torsional_stiffness" => "N m^2",
+        "youngs_modulus" | "shear_modulus" | "internal_surface_pressure" => "Pa",
+        "density" | "sea_density" | "internal_density" => "kg/m^3",
+        "g" => "m/s^2",
+        _ => return key.to_string(),
+    };
+    format!("{key} ({unit})")
 }
 
 /// The picture format of `--plot PATH`, by its extension.

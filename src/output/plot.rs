@@ -8,6 +8,7 @@ use super::picture::{self, Figure, Format, Picture, err};
 use super::table::Results;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Axis range of `v` with a margin (a flat series gets a unit-sized range).
 fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
@@ -505,12 +506,22 @@ impl Figure for SweepHeat<'_> {
                     Circle::new((x, y), 3, WHITE.filled()),
                 ])
                 .map_err(err)?;
+            // The label beside the mark, on the side with more room, so that
+            // it stays inside the map.
+            let (dx, anchor) = if x > 0.5 * (lo_x + hi_x) {
+                (-12, HPos::Right)
+            } else {
+                (12, HPos::Left)
+            };
+            let style = (FONT, 15)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(anchor, VPos::Center));
             chart
-                .draw_series(std::iter::once(Text::new(
-                    format!("min {v:.4} at ({x}, {y})"),
-                    (x, y),
-                    (FONT, 15).into_font().color(&BLACK),
-                )))
+                .draw_series(std::iter::once(
+                    EmptyElement::at((x, y))
+                        + Text::new(format!("min {v:.4} at ({x}, {y})"), (dx, 0), style),
+                ))
                 .map_err(err)?;
         }
         // Colour bar.
@@ -519,12 +530,14 @@ impl Figure for SweepHeat<'_> {
             .margin_bottom(52)
             .margin_right(8)
             .y_label_area_size(0)
-            .right_y_label_area_size(60)
+            .right_y_label_area_size(72)
             .build_cartesian_2d(0.0..1.0, zmin..(zmin + span))
             .map_err(err)?;
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
+            .label_style((FONT, 13))
+            .axis_desc_style((FONT, 14))
             .y_desc(z_desc)
             .draw()
             .map_err(err)?;
