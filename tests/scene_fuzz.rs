@@ -123,8 +123,13 @@ proptest! {
 #[test]
 fn a_huge_length_is_an_error_not_an_abort() {
     // Found by `mutated_numbers_never_panic`: the landing string's length set to
-    // 1e308 asked for ~1e305 elements and aborted on allocation.
-    let text = EXAMPLES[4].replace("length = 1520.0", "length = 1e308");
+    // 1e308 asked for ~1e305 elements and aborted on allocation. The string is
+    // built of segments: its length is their sum, so the pipe segment is set.
+    let text = EXAMPLES[4].replace("length = 1455.0", "length = 1e308");
+    assert_ne!(
+        text, EXAMPLES[4],
+        "the pipe segment's length is no longer in the example"
+    );
     let e = Scene::from_toml_str(&text)
         .and_then(|s| s.model())
         .expect_err("too many elements");

@@ -2,7 +2,7 @@
 //! lateral displacement, internal forces, moments and stresses along `s`, and
 //! sweep plots (a line plot with the extremes marked, or a heat map with the
 //! minimum marked). Each is a [`Figure`], rendered as SVG or PNG by
-//! [`picture::render`](super::picture::render).
+//! [`picture::render`].
 
 use super::picture::{self, Figure, Format, Picture, err};
 use super::table::Results;
