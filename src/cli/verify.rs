@@ -16,7 +16,7 @@ pub struct Args {
     /// Write one JSON object with `runs` and `orders` to FILE.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
-    /// Write SVG plots into DIR (created if missing).
+    /// Write the plots into DIR as PNG and SVG (created if missing).
     #[arg(long, value_name = "DIR")]
     plots: Option<PathBuf>,
     /// Fewer meshes and repetitions.
