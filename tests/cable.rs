@@ -279,7 +279,8 @@ fn the_component_of_q_dot_along_q_alternates_and_drives_the_odd_even_moment() {
 
 #[test]
 #[ignore = "FAILS (measured): on the graded mesh the nodal moment changes sign 47 times at A = 1e-3 and 101 times at A = 1e-4, and the interior moment is off by 0.37, 1.24 and 3.98 times A w / T at A = 1e-2, 1e-3, 1e-4: the odd-even mode of the nodal q . Q, which the midpoint rows leave neutral (see the module doc); the prototype rows of nodal_closure remove it (the test below); adopting them is a change of the midpoint element (rodgen, reference, golden file)"]
-fn nodal_curvature_does_not_alternate_on_the_graded_mesh_at_a_1e_minus_3_and_1e_minus_4() {
+fn nodal_curvature_does_not_alternate_and_the_interior_moment_is_right_at_a_1e_minus_2_to_1e_minus_4()
+ {
     for a in &BENDINGS[6..] {
         let m = measure_with(*a, true, &Reference);
         assert_eq!(m.sign_changes, 1, "A = {a:e}: {m:?}");
@@ -441,7 +442,8 @@ mod nodal_closure {
     #[test]
     fn the_prototype_jacobian_is_the_derivative_of_its_residual() {
         let k = tables().kernel;
-        let x: [f64; 28] = std::array::from_fn(|i| 0.3 + 0.1 * ((i * 7 % 11) as f64) - 0.05 * i as f64);
+        let x: [f64; 28] =
+            std::array::from_fn(|i| 0.3 + 0.1 * ((i * 7 % 11) as f64) - 0.05 * i as f64);
         let p = [0.7, 2.0, 3.0, 1.5];
         let mut r0 = [0.0; 14];
         let mut jac = vec![0.0; k.pattern.len()];

@@ -20,6 +20,7 @@ use rodcore::rod::{Rod, Section};
 use rodcore::scheme::{Scheme, SchemeError};
 use rodcore::start::{self, quat_from_axes};
 use spanrod::kernels::Generated;
+use spanrod::verify::cases::Case;
 
 const MESHES: [usize; 4] = [10, 20, 40, 80];
 /// Refinement stops once the error is below this (m).
@@ -66,38 +67,19 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
-/// The circle: P0 clamped at O (body z along Y, body x along X), PL loaded only by
-/// a follower moment `m` about body x; the exact shape is a circle of radius A/m.
+/// The circle of `spanrod verify` (M = 2.5 N m): P0 clamped at O (body z along
+/// Y, body x along X), PL loaded only by a follower moment about body x; the
+/// exact shape is a circle of radius A/M.
 fn circle(scheme: Scheme, n: usize, set: &dyn KernelSet) -> f64 {
-    let (a, c, l, m) = (100.0, 80.0, 40.0, 2.5);
-    let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
-    let ends = EndConditions {
-        p0: EndSpec::clamped([0.0; 3], q0),
-        pl: EndSpec::loaded(
-            [0.0, l, 0.0],
-            q0,
-            [0.0; 3],
-            [m, 0.0, 0.0],
-            LoadFrame::Follower,
-        ),
-        gauge: false,
-    };
-    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
-    let s = rod.node_s();
-    let model = Model::with_scheme(rod, ends, vec![], scheme).unwrap();
+    let case = Case::Circle { moment: 2.5 };
+    let model = case.model(scheme, n).unwrap();
+    let s = model.rod.node_s();
     let (x, model) = solve(model, set, None);
-    let radius = a / m;
+    let exact = case.exact();
     positions(&model, &x)
         .iter()
         .zip(&s)
-        .map(|(p, &si)| {
-            let exact = [
-                0.0,
-                radius * (si / radius).sin(),
-                radius - radius * (si / radius).cos(),
-            ];
-            distance(*p, exact)
-        })
+        .map(|(p, &si)| distance(*p, exact.position(si)))
         .fold(0.0, f64::max)
 }
 
@@ -108,86 +90,25 @@ fn helix(scheme: Scheme, n: usize) -> f64 {
     helix_solution(scheme, n).0
 }
 
-/// The helix's max nodal position error (m) and max `| |q|² - 1 |`.
+/// The helix's max nodal position error (m) and max `| |q|² - 1 |`, from the
+/// exact field of `spanrod verify`'s helix case (moved 1 µm off it: on fine
+/// meshes the exact field already satisfies a high-order element to the
+/// tolerance, and Newton would stop at the start instead of at the discrete
+/// solution).
 fn helix_solution(scheme: Scheme, n: usize) -> (f64, f64) {
-    let (radius, th_deg) = (5.0f64, 60.0f64);
-    let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
-    let th = th_deg.to_radians();
-    let om = th.sin() / radius;
-    let kappa = th.sin().powi(2) / radius;
-    let tau = om * th.cos();
-    let frame = |s: f64| {
-        let t = [
-            -th.sin() * (om * s).sin(),
-            th.sin() * (om * s).cos(),
-            th.cos(),
-        ];
-        let nn = [-(om * s).cos(), -(om * s).sin(), 0.0];
-        let b = [
-            th.cos() * (om * s).sin(),
-            -th.cos() * (om * s).cos(),
-            th.sin(),
-        ];
-        let psi = (w3 - tau) * s;
-        let d1: [f64; 3] = std::array::from_fn(|k| psi.cos() * nn[k] + psi.sin() * b[k]);
-        let d2: [f64; 3] = std::array::from_fn(|k| -psi.sin() * nn[k] + psi.cos() * b[k]);
-        (d1, d2, t, b, psi)
+    let case = Case::Helix {
+        radius: 5.0,
+        nutation_deg: 60.0,
     };
-    let (d1, d2, d3, _, _) = frame(0.0);
-    let q0 = quat_from_axes(d1, d2, d3);
-    let (e1, e2, e3, bl, _) = frame(l);
-    let ql = quat_from_axes(e1, e2, e3);
-    let force = c * om * w3 - a * om * om * th.cos();
-    let moment: [f64; 3] = std::array::from_fn(|k| a * kappa * bl[k] + c * w3 * e3[k]);
-    let ends = EndConditions {
-        p0: EndSpec::clamped([radius, 0.0, 0.0], q0),
-        pl: EndSpec::loaded([0.0; 3], ql, [0.0, 0.0, force], moment, LoadFrame::Dead),
-        gauge: false,
-    };
-    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
-    let s = rod.node_s();
-    let model = Model::with_scheme(rod, ends, vec![], scheme).unwrap();
-    let exact = |si: f64| {
-        [
-            radius * (om * si).cos(),
-            radius * (om * si).sin(),
-            si * th.cos(),
-        ]
-    };
-    let mut x0 = vec![0.0; model.layout.unknowns()];
-    let mut prev = q0;
-    for (i, &si) in s.iter().enumerate() {
-        let (d1, d2, d3, _, psi) = frame(si);
-        let mut q = quat_from_axes(d1, d2, d3);
-        if (0..4).map(|k| q[k] * prev[k]).sum::<f64>() < 0.0 {
-            q = q.map(|v| -v);
-        }
-        prev = q;
-        let w = [kappa * psi.sin(), kappa * psi.cos(), w3];
-        let o = model.layout.node_offset(i);
-        x0[o..o + 3].copy_from_slice(&exact(si));
-        x0[o + 3..o + 7].copy_from_slice(&q);
-        // Q = (1/2) q ⊗ (0, w)
-        let dq = [
-            -q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
-            q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
-            q[0] * w[1] - q[1] * w[2] + q[3] * w[0],
-            q[0] * w[2] + q[1] * w[1] - q[2] * w[0],
-        ];
-        for k in 0..4 {
-            x0[o + 7 + k] = 0.5 * dq[k];
-        }
-        x0[o + 13] = force;
-        // Off the exact field by 1 µm: on fine meshes the exact field already
-        // satisfies a high-order element to the tolerance, and Newton would stop
-        // at the start instead of at the discrete solution.
-        x0[o] += 1e-6;
-    }
+    let model = case.model(scheme, n).unwrap();
+    let s = model.rod.node_s();
+    let x0 = case.warm_start(&model);
     let (x, model) = solve(model, &Generated, Some(x0));
+    let exact = case.exact();
     let err = positions(&model, &x)
         .iter()
         .zip(&s)
-        .map(|(p, &si)| distance(*p, exact(si)))
+        .map(|(p, &si)| distance(*p, exact.position(si)))
         .fold(0.0, f64::max);
     let drift = (0..model.layout.nodes())
         .map(|i| {

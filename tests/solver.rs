@@ -9,8 +9,10 @@ use rodcore::model::Model;
 use rodcore::newton::{Newton, Options, SolveReport};
 use rodcore::reference::Reference;
 use rodcore::rod::{Rod, Section};
+use rodcore::scheme::Scheme;
 use rodcore::start::{self, quat_from_axes};
 use spanrod::kernels::Generated;
+use spanrod::verify::cases::Case;
 
 fn solve(model: Model, set: &dyn KernelSet) -> (Vec<f64>, SolveReport, Model) {
     let (x0, _) = start::strategy(&model);
@@ -37,35 +39,20 @@ fn positions(model: &Model, x: &[f64]) -> Vec<[f64; 3]> {
         .collect()
 }
 
+/// The circle of `spanrod verify` with end moment `m` (N m) on `n` elements:
+/// the largest nodal distance to the exact circle (m).
 fn circle(m: f64, n: usize, set: &dyn KernelSet) -> f64 {
-    let (a, c, l) = (100.0, 80.0, 40.0);
-    let q0 = quat_from_axes([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]);
-    let ends = EndConditions {
-        p0: EndSpec::clamped([0.0; 3], q0),
-        pl: EndSpec::loaded(
-            [0.0, l, 0.0],
-            q0,
-            [0.0; 3],
-            [m, 0.0, 0.0],
-            LoadFrame::Follower,
-        ),
-        gauge: false,
-    };
-    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
-    let s = rod.node_s();
-    let (x, report, model) = solve(Model::new(rod, ends, vec![]).unwrap(), set);
-    let radius = a / m.abs();
+    let case = Case::Circle { moment: m };
+    let model = case.model(Scheme::Midpoint, n).unwrap();
+    let s = model.rod.node_s();
+    let (x, report, model) = solve(model, set);
+    let exact = case.exact();
     let err = positions(&model, &x)
         .iter()
         .zip(&s)
         .map(|(p, &si)| {
-            let exact = [
-                0.0,
-                radius * (si / radius).sin(),
-                m.signum() * (radius - radius * (si / radius).cos()),
-            ];
-            ((p[0] - exact[0]).powi(2) + (p[1] - exact[1]).powi(2) + (p[2] - exact[2]).powi(2))
-                .sqrt()
+            let e = exact.position(si);
+            ((p[0] - e[0]).powi(2) + (p[1] - e[1]).powi(2) + (p[2] - e[2]).powi(2)).sqrt()
         })
         .fold(0.0, f64::max);
     assert!(report.residual <= 1e-10, "{}", report.history());
@@ -137,8 +124,8 @@ fn helix(radius: f64, th_deg: f64, n: usize, set: &dyn KernelSet) -> (f64, Solve
     helix_from(radius, th_deg, n, set, true)
 }
 
-/// The helix, warm (from the exact field, plain Newton) or from the solver's own
-/// strategy along the load path.
+/// The helix of `spanrod verify`, warm (from its exact field, moved 1 µm off
+/// it, plain Newton) or from the solver's own strategy along the load path.
 fn helix_from(
     radius: f64,
     th_deg: f64,
@@ -146,78 +133,17 @@ fn helix_from(
     set: &dyn KernelSet,
     warm: bool,
 ) -> (f64, SolveReport) {
-    let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
-    let th = th_deg.to_radians();
-    let om = th.sin() / radius;
-    let kappa = th.sin().powi(2) / radius;
-    let tau = om * th.cos();
-    let frame = |s: f64| {
-        let t = [
-            -th.sin() * (om * s).sin(),
-            th.sin() * (om * s).cos(),
-            th.cos(),
-        ];
-        let nn = [-(om * s).cos(), -(om * s).sin(), 0.0];
-        let b = [
-            th.cos() * (om * s).sin(),
-            -th.cos() * (om * s).cos(),
-            th.sin(),
-        ];
-        let psi = (w3 - tau) * s;
-        let d1: [f64; 3] = std::array::from_fn(|k| psi.cos() * nn[k] + psi.sin() * b[k]);
-        let d2: [f64; 3] = std::array::from_fn(|k| -psi.sin() * nn[k] + psi.cos() * b[k]);
-        (d1, d2, t, b, psi)
+    let case = Case::Helix {
+        radius,
+        nutation_deg: th_deg,
     };
-    let (d1, d2, d3, _, _) = frame(0.0);
-    let q0 = quat_from_axes(d1, d2, d3);
-    let (e1, e2, e3, bl, _) = frame(l);
-    let ql = quat_from_axes(e1, e2, e3);
-    let force = c * om * w3 - a * om * om * th.cos();
-    let moment: [f64; 3] = std::array::from_fn(|k| a * kappa * bl[k] + c * w3 * e3[k]);
-    let ends = EndConditions {
-        p0: EndSpec::clamped([radius, 0.0, 0.0], q0),
-        pl: EndSpec::loaded([0.0; 3], ql, [0.0, 0.0, force], moment, LoadFrame::Dead),
-        gauge: false,
+    let model = case.model(Scheme::Midpoint, n).unwrap();
+    let s = model.rod.node_s();
+    let x0 = if warm {
+        case.warm_start(&model)
+    } else {
+        start::strategy(&model).0
     };
-    let rod = Rod::uniform(l, n, Section::isotropic(a, c)).unwrap();
-    let s = rod.node_s();
-    let model = Model::new(rod, ends, vec![]).unwrap();
-    let exact = |si: f64| {
-        [
-            radius * (om * si).cos(),
-            radius * (om * si).sin(),
-            si * th.cos(),
-        ]
-    };
-    let mut x0 = vec![0.0; model.layout.unknowns()];
-    let mut prev = q0;
-    for (i, &si) in s.iter().enumerate() {
-        let (d1, d2, d3, _, psi) = frame(si);
-        let mut q = quat_from_axes(d1, d2, d3);
-        // One continuous branch of the quaternion field (q and -q are one attitude).
-        if (0..4).map(|k| q[k] * prev[k]).sum::<f64>() < 0.0 {
-            q = q.map(|v| -v);
-        }
-        prev = q;
-        let w = [kappa * psi.sin(), kappa * psi.cos(), w3];
-        let o = model.layout.node_offset(i);
-        x0[o..o + 3].copy_from_slice(&exact(si));
-        x0[o + 3..o + 7].copy_from_slice(&q);
-        // Q = (1/2) q ⊗ (0, w)
-        let dq = [
-            -q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
-            q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
-            q[0] * w[1] - q[1] * w[2] + q[3] * w[0],
-            q[0] * w[2] + q[1] * w[1] - q[2] * w[0],
-        ];
-        for k in 0..4 {
-            x0[o + 7 + k] = 0.5 * dq[k];
-        }
-        x0[o + 13] = force;
-    }
-    if !warm {
-        x0 = start::strategy(&model).0;
-    }
     let mut sys = System::new(model, set);
     let options = Options {
         strategy: if warm {
@@ -236,11 +162,12 @@ fn helix_from(
         ),
     };
     let model = &newton.system.model;
+    let exact = case.exact();
     let err = positions(model, &x)
         .iter()
         .zip(&s)
         .map(|(p, &si)| {
-            let ex = exact(si);
+            let ex = exact.position(si);
             ((p[0] - ex[0]).powi(2) + (p[1] - ex[1]).powi(2) + (p[2] - ex[2]).powi(2)).sqrt()
         })
         .fold(0.0, f64::max);
