@@ -33,6 +33,14 @@ preset = "clamped"
 preset = "free"
 "#;
 
+/// [`STRAIGHT`] with `keys` (TOML lines) added to its `[ends.p0]` table.
+fn straight_with_p0(keys: &str) -> String {
+    STRAIGHT.replace(
+        "preset = \"clamped\"\n[ends.pl]",
+        &format!("preset = \"clamped\"\n{keys}\n[ends.pl]"),
+    )
+}
+
 #[test]
 fn circle_matches_its_closed_form() {
     let scene = example("circle");
@@ -91,10 +99,7 @@ fn cantilever_and_catenary_balance_their_loads() {
 
 #[test]
 fn tangent_and_roll_give_the_documented_attitude() {
-    let text = STRAIGHT.replace(
-        "preset = \"clamped\"\n[ends.pl]",
-        "preset = \"clamped\"\ntangent = [0, 0, -1]\n[ends.pl]",
-    );
+    let text = straight_with_p0("tangent = [0, 0, -1]");
     let scene = Scene::from_toml_str(&text).unwrap();
     let q = scene.ends.p0.attitude;
     let half_turn_about_x = [0.0, 1.0, 0.0, 0.0];
@@ -102,10 +107,7 @@ fn tangent_and_roll_give_the_documented_attitude() {
         (0..4).all(|k| (q[k] - half_turn_about_x[k]).abs() < 1e-15),
         "{q:?}"
     );
-    let text = STRAIGHT.replace(
-        "preset = \"clamped\"\n[ends.pl]",
-        "preset = \"clamped\"\ntangent = [1, 0, 0]\nroll = 0.5\n[ends.pl]",
-    );
+    let text = straight_with_p0("tangent = [1, 0, 0]\nroll = 0.5");
     let scene = Scene::from_toml_str(&text).unwrap();
     let q = scene.ends.p0.attitude;
     let d3 = rodcore::quat::director(q, 2);
@@ -117,10 +119,7 @@ fn tangent_and_roll_give_the_documented_attitude() {
 
 #[test]
 fn nearly_unit_attitudes_are_normalised() {
-    let text = STRAIGHT.replace(
-        "preset = \"clamped\"\n[ends.pl]",
-        "preset = \"clamped\"\nattitude = [1.0000005, 0, 0, 0]\n[ends.pl]",
-    );
+    let text = straight_with_p0("attitude = [1.0000005, 0, 0, 0]");
     let scene = Scene::from_toml_str(&text).unwrap();
     assert_eq!(scene.ends.p0.attitude, [1.0, 0.0, 0.0, 0.0]);
 }
@@ -150,10 +149,7 @@ fn entries_override_presets_with_their_meanings() {
     assert_eq!(c[1], Condition::FREE);
     // A rotation entry is relative to the reference attitude: a clamped end
     // turned by 0.3 rad about Z carries the straight rod round with it.
-    let text = STRAIGHT.replace(
-        "preset = \"clamped\"\n[ends.pl]",
-        "preset = \"clamped\"\ntangent = [1, 0, 0]\nrz = { rotation = 0.3 }\n[ends.pl]",
-    );
+    let text = straight_with_p0("tangent = [1, 0, 0]\nrz = { rotation = 0.3 }");
     let solution = solve(&Scene::from_toml_str(&text).unwrap());
     let ends = solution.end_values();
     assert!(
@@ -235,30 +231,14 @@ kind = "weight"
 
 #[test]
 fn a_scene_without_waves_never_evaluates_a_wave_kernel() {
-    let text = r#"
-[rod]
-length = 100.0
-elements = 20
-[section]
-outer_diameter = 0.2
-inner_diameter = 0.16
-youngs_modulus = 2e11
-poisson_ratio = 0.3
-density = 7850
-[ends.p0]
-preset = "clamped"
-tangent = [0, 0, -1]
-position = [0, 0, 10]
-[ends.pl]
-preset = "free"
-[[effects]]
-kind = "weight"
-[[effects]]
-kind = "hydro"
-water_depth = 500
-current_surface = 1.0
-"#;
-    let scene = Scene::from_toml_str(text).unwrap();
+    // The hanging pipe under its weight and a current only.
+    let text = HANGING
+        .replace(
+            "[[effects]]\nkind = \"hydro\"",
+            "[[effects]]\nkind = \"weight\"\n[[effects]]\nkind = \"hydro\"",
+        )
+        .replace("HYDRO", "current_surface = 1.0");
+    let scene = Scene::from_toml_str(&text).unwrap();
     let model = scene.model().unwrap();
     let terms: Vec<ElementTerm> = model.blocks.iter().map(|b| b.term).collect();
     assert_eq!(
