@@ -143,6 +143,8 @@ struct Measured {
     odd_even: f64,
     /// Largest nodal |q . Q| / |q|^2 (1/m): the component of Q along q.
     q_dot: f64,
+    /// Smallest and largest |q . Q| / |q|^2 (1/m) at the interior nodes.
+    q_dot_interior: (f64, f64),
     /// Largest nodal | |q|^2 - 1 |.
     unit: f64,
     /// Sign changes of M_i over nodes 0 .. n - 1.
@@ -173,6 +175,7 @@ fn measure_with(bending: f64, graded: bool, set: &dyn KernelSet) -> Measured {
         interior: 0.0,
         odd_even: 0.0,
         q_dot: 0.0,
+        q_dot_interior: (f64::INFINITY, 0.0),
         unit: 0.0,
         sign_changes: moments[..n]
             .windows(2)
@@ -184,18 +187,19 @@ fn measure_with(bending: f64, graded: bool, set: &dyn KernelSet) -> Measured {
         let e = exact.at(nd.r[0]);
         m.shape = m.shape.max((nd.r[2] - e.y).abs());
         m.moment = m.moment.max((mi - e.moment).abs() / clamp);
+        let o = layout.node_offset(i);
+        let (q, dq) = (&sol.x[o + 3..o + 7], &sol.x[o + 7..o + 11]);
+        let q2: f64 = q.iter().map(|v| v * v).sum();
+        let c = (q.iter().zip(dq).map(|(a, b)| a * b).sum::<f64>() / q2).abs();
+        m.q_dot = m.q_dot.max(c);
+        m.unit = m.unit.max((q2 - 1.0).abs());
         let x = nd.r[0] * LENGTH / span;
         if k * x.min(LENGTH - x) >= 20.0 && i > 0 && i < n {
             m.interior = m.interior.max((mi - exact.at(x).moment).abs() / cable);
             let second = moments[i - 1] - 2.0 * mi + moments[i + 1];
             m.odd_even = m.odd_even.max(0.25 * second.abs() / cable);
+            m.q_dot_interior = (m.q_dot_interior.0.min(c), m.q_dot_interior.1.max(c));
         }
-        let o = layout.node_offset(i);
-        let (q, dq) = (&sol.x[o + 3..o + 7], &sol.x[o + 7..o + 11]);
-        let q2: f64 = q.iter().map(|v| v * v).sum();
-        let qdq: f64 = q.iter().zip(dq).map(|(a, b)| a * b).sum();
-        m.q_dot = m.q_dot.max((qdq / q2).abs());
-        m.unit = m.unit.max((q2 - 1.0).abs());
     }
     m
 }
@@ -264,15 +268,22 @@ fn taut_cable_with_the_generated_kernels_down_to_a_1e_minus_4() {
     }
 }
 
-/// The cause of the alternation, on the product's midpoint rows: the nodal
-/// `q . Q` is a neutral odd-even mode of constant amplitude, set by the clamp
-/// layer (`±8.23e-3 1/m` at A = 1e-2, ten times that at A = 1e-4), and the
-/// interior nodal moment alternates with it.
+/// The cause of the alternation, on the product's midpoint rows: at every
+/// interior node `|q . Q|` is the same to three digits (a neutral odd-even
+/// mode, set by the clamp layer: measured 8.2348e-3 ... 8.2372e-3 1/m at
+/// A = 1e-2, ten times that at A = 1e-4, like k), and the interior nodal moment
+/// alternates with it. This pins the defect: once the element rows set
+/// `q . Q = 0` at every node (the prototype below), it is to be replaced by the
+/// prototype's test on the product kernels.
 #[test]
 fn the_component_of_q_dot_along_q_alternates_and_drives_the_odd_even_moment() {
-    for (a, q_dot, odd_even) in [(1e-2, 8.2e-3, 0.3), (1e-4, 8.2e-2, 3.0)] {
+    for (a, q_dot, odd_even) in [(1e-2, 8.23e-3, 0.3), (1e-4, 8.23e-2, 3.0)] {
         let m = measure(a, true);
-        assert!(m.q_dot > q_dot, "A = {a:e}: {m:?}");
+        let (low, high) = m.q_dot_interior;
+        assert!(
+            low >= 0.999 * q_dot && high <= 1.002 * q_dot,
+            "A = {a:e}: {m:?}"
+        );
         assert!(m.odd_even > odd_even, "A = {a:e}: {m:?}");
     }
 }

@@ -9,6 +9,8 @@ use rodcore::rod::{Rod, Section};
 use rodcore::scheme::Scheme;
 use rodcore::start::{self, quat_from_axes};
 
+use crate::verify::cases::Case;
+
 const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
 /// A model with the state a solve starts from and how it is solved.
@@ -38,84 +40,23 @@ fn dead(value: f64) -> Condition {
 }
 
 /// The paper's helix (`MODEL.md` section 8, R = 5 m, 60°, A = B = 100, C = 80
-/// N m², L = 40 m): clamped at P0, the exact end force and moment at PL,
-/// started from the exact continuum field and solved by plain Newton at full
-/// load, as in `tests/solver.rs`.
+/// N m², L = 40 m): the helix case of `spanrod verify`, clamped at P0, the
+/// exact end force and moment at PL, started from its exact continuum field
+/// (moved 1 µm off it) and solved by plain Newton at full load, as in
+/// `tests/solver.rs`.
 pub fn helix(elements: usize) -> Scene {
-    let (radius, th) = (5.0f64, 60.0f64.to_radians());
-    let (a, c, l, w3) = (100.0, 80.0, 40.0, 0.05);
-    let om = th.sin() / radius;
-    let kappa = th.sin().powi(2) / radius;
-    let tau = om * th.cos();
-    let frame = |s: f64| {
-        let t = [
-            -th.sin() * (om * s).sin(),
-            th.sin() * (om * s).cos(),
-            th.cos(),
-        ];
-        let nn = [-(om * s).cos(), -(om * s).sin(), 0.0];
-        let b = [
-            th.cos() * (om * s).sin(),
-            -th.cos() * (om * s).cos(),
-            th.sin(),
-        ];
-        let psi = (w3 - tau) * s;
-        let d1: [f64; 3] = std::array::from_fn(|k| psi.cos() * nn[k] + psi.sin() * b[k]);
-        let d2: [f64; 3] = std::array::from_fn(|k| -psi.sin() * nn[k] + psi.cos() * b[k]);
-        (d1, d2, t, b, psi)
+    let case = Case::Helix {
+        radius: 5.0,
+        nutation_deg: 60.0,
     };
-    let (d1, d2, d3, _, _) = frame(0.0);
-    let q0 = quat_from_axes(d1, d2, d3);
-    let (e1, e2, e3, bl, _) = frame(l);
-    let ql = quat_from_axes(e1, e2, e3);
-    let force = c * om * w3 - a * om * om * th.cos();
-    let moment: [f64; 3] = std::array::from_fn(|k| a * kappa * bl[k] + c * w3 * e3[k]);
-    let mut cl = [dead(0.0); 6];
-    cl[2] = dead(force);
-    for k in 0..3 {
-        cl[3 + k] = dead(moment[k]);
-    }
-    let ends = EndConditions {
-        p0: EndSpec::clamped([radius, 0.0, 0.0], q0),
-        pl: spec([0.0; 3], ql, cl),
-        gauge: false,
-    };
-    let rod = Rod::uniform(l, elements, Section::isotropic(a, c)).expect("valid rod");
-    let s = rod.node_s();
-    let model = Model::new(rod, ends, vec![]).expect("a bench scene with no effects");
-    let mut x0 = vec![0.0; model.layout.unknowns()];
-    let mut prev = q0;
-    for (i, &si) in s.iter().enumerate() {
-        let (d1, d2, d3, _, psi) = frame(si);
-        let mut q = quat_from_axes(d1, d2, d3);
-        // One continuous branch of the quaternion field.
-        if (0..4).map(|k| q[k] * prev[k]).sum::<f64>() < 0.0 {
-            q = q.map(|v| -v);
-        }
-        prev = q;
-        let w = [kappa * psi.sin(), kappa * psi.cos(), w3];
-        let o = model.layout.node_offset(i);
-        x0[o..o + 3].copy_from_slice(&[
-            radius * (om * si).cos(),
-            radius * (om * si).sin(),
-            si * th.cos(),
-        ]);
-        x0[o + 3..o + 7].copy_from_slice(&q);
-        let dq = [
-            -q[1] * w[0] - q[2] * w[1] - q[3] * w[2],
-            q[0] * w[0] + q[2] * w[2] - q[3] * w[1],
-            q[0] * w[1] - q[1] * w[2] + q[3] * w[0],
-            q[0] * w[2] + q[1] * w[1] - q[2] * w[0],
-        ];
-        for k in 0..4 {
-            x0[o + 7 + k] = 0.5 * dq[k];
-        }
-        x0[o + 13] = force;
-    }
+    let model = case
+        .model(Scheme::Midpoint, elements)
+        .expect("a valid helix on a positive number of elements");
+    let start = case.warm_start(&model);
     Scene {
         name: "helix",
         model,
-        start: x0,
+        start,
         options: Options {
             strategy: Strategy::Direct,
             ..Options::default()
