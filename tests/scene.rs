@@ -8,6 +8,7 @@ use rodcore::newton::{Newton, Options};
 use rodcore::start;
 use spanrod::kernels::Generated;
 use spanrod::scene::Scene;
+use spanrod::verify::cases::Case;
 use std::process::Command;
 
 fn example(name: &str) -> Scene {
@@ -41,41 +42,35 @@ fn straight_with_p0(keys: &str) -> String {
     )
 }
 
-#[test]
-fn circle_matches_its_closed_form() {
-    let scene = example("circle");
-    let nodes = solve(&scene).nodes();
-    let r = 100.0 / 2.5;
-    let worst = nodes
+/// Largest distance (m) of the nodes from the exact solution of a
+/// `spanrod verify` case, by arc length.
+fn worst_distance(nodes: &[spanrod::NodeResult], case: Case) -> f64 {
+    let exact = case.exact();
+    nodes
         .iter()
         .map(|n| {
-            let exact = [0.0, r * (n.s / r).sin(), r * (1.0 - (n.s / r).cos())];
-            (0..3)
-                .map(|k| (n.r[k] - exact[k]).powi(2))
-                .sum::<f64>()
-                .sqrt()
+            let e = exact.position(n.s);
+            (0..3).map(|k| (n.r[k] - e[k]).powi(2)).sum::<f64>().sqrt()
         })
-        .fold(0.0, f64::max);
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn circle_matches_its_closed_form() {
+    // The example is the verify circle: A = 100 N m^2, M = 2.5 N m, L = 40 m.
+    let nodes = solve(&example("circle")).nodes();
+    let worst = worst_distance(&nodes, Case::Circle { moment: 2.5 });
     assert!(worst < 0.01, "circle error {worst} m at n = 40");
 }
 
 #[test]
 fn helix_solves_near_the_exact_helix() {
-    let scene = example("helix");
-    let nodes = solve(&scene).nodes();
-    let (radius, th) = (5.0f64, 60f64.to_radians());
-    let om = th.sin() / radius;
-    let worst = nodes
-        .iter()
-        .map(|n| {
-            let e = [
-                radius * (om * n.s).cos(),
-                radius * (om * n.s).sin(),
-                n.s * th.cos(),
-            ];
-            (0..3).map(|k| (n.r[k] - e[k]).powi(2)).sum::<f64>().sqrt()
-        })
-        .fold(0.0, f64::max);
+    let nodes = solve(&example("helix")).nodes();
+    let helix = Case::Helix {
+        radius: 5.0,
+        nutation_deg: 60.0,
+    };
+    let worst = worst_distance(&nodes, helix);
     assert!(worst < 0.07, "helix error {worst} m at n = 40");
 }
 
