@@ -8,6 +8,7 @@ use rodcore::newton::{Newton, Options};
 use rodcore::start;
 use spanrod::kernels::Generated;
 use spanrod::scene::Scene;
+use spanrod::verify::cases::Case;
 use std::process::Command;
 
 fn example(name: &str) -> Scene {
@@ -33,41 +34,43 @@ preset = "clamped"
 preset = "free"
 "#;
 
-#[test]
-fn circle_matches_its_closed_form() {
-    let scene = example("circle");
-    let nodes = solve(&scene).nodes();
-    let r = 100.0 / 2.5;
-    let worst = nodes
+/// [`STRAIGHT`] with `keys` (TOML lines) added to its `[ends.p0]` table.
+fn straight_with_p0(keys: &str) -> String {
+    STRAIGHT.replace(
+        "preset = \"clamped\"\n[ends.pl]",
+        &format!("preset = \"clamped\"\n{keys}\n[ends.pl]"),
+    )
+}
+
+/// Largest distance (m) of the nodes from the exact solution of a
+/// `spanrod verify` case, by arc length.
+fn worst_distance(nodes: &[spanrod::NodeResult], case: Case) -> f64 {
+    let exact = case.exact();
+    nodes
         .iter()
         .map(|n| {
-            let exact = [0.0, r * (n.s / r).sin(), r * (1.0 - (n.s / r).cos())];
-            (0..3)
-                .map(|k| (n.r[k] - exact[k]).powi(2))
-                .sum::<f64>()
-                .sqrt()
+            let e = exact.position(n.s);
+            (0..3).map(|k| (n.r[k] - e[k]).powi(2)).sum::<f64>().sqrt()
         })
-        .fold(0.0, f64::max);
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn circle_matches_its_closed_form() {
+    // The example is the verify circle: A = 100 N m^2, M = 2.5 N m, L = 40 m.
+    let nodes = solve(&example("circle")).nodes();
+    let worst = worst_distance(&nodes, Case::Circle { moment: 2.5 });
     assert!(worst < 0.01, "circle error {worst} m at n = 40");
 }
 
 #[test]
 fn helix_solves_near_the_exact_helix() {
-    let scene = example("helix");
-    let nodes = solve(&scene).nodes();
-    let (radius, th) = (5.0f64, 60f64.to_radians());
-    let om = th.sin() / radius;
-    let worst = nodes
-        .iter()
-        .map(|n| {
-            let e = [
-                radius * (om * n.s).cos(),
-                radius * (om * n.s).sin(),
-                n.s * th.cos(),
-            ];
-            (0..3).map(|k| (n.r[k] - e[k]).powi(2)).sum::<f64>().sqrt()
-        })
-        .fold(0.0, f64::max);
+    let nodes = solve(&example("helix")).nodes();
+    let helix = Case::Helix {
+        radius: 5.0,
+        nutation_deg: 60.0,
+    };
+    let worst = worst_distance(&nodes, helix);
     assert!(worst < 0.07, "helix error {worst} m at n = 40");
 }
 
@@ -91,10 +94,7 @@ fn cantilever_and_catenary_balance_their_loads() {
 
 #[test]
 fn tangent_and_roll_give_the_documented_attitude() {
-    let text = STRAIGHT.replace(
-        "preset = \"clamped\"\n[ends.pl]",
-        "preset = \"clamped\"\ntangent = [0, 0, -1]\n[ends.pl]",
-    );
+    let text = straight_with_p0("tangent = [0, 0, -1]");
     let scene = Scene::from_toml_str(&text).unwrap();
     let q = scene.ends.p0.attitude;
     let half_turn_about_x = [0.0, 1.0, 0.0, 0.0];
@@ -102,10 +102,7 @@ fn tangent_and_roll_give_the_documented_attitude() {
         (0..4).all(|k| (q[k] - half_turn_about_x[k]).abs() < 1e-15),
         "{q:?}"
     );
-    let text = STRAIGHT.replace(
-        "preset = \"clamped\"\n[ends.pl]",
-        "preset = \"clamped\"\ntangent = [1, 0, 0]\nroll = 0.5\n[ends.pl]",
-    );
+    let text = straight_with_p0("tangent = [1, 0, 0]\nroll = 0.5");
     let scene = Scene::from_toml_str(&text).unwrap();
     let q = scene.ends.p0.attitude;
     let d3 = rodcore::quat::director(q, 2);
@@ -117,10 +114,7 @@ fn tangent_and_roll_give_the_documented_attitude() {
 
 #[test]
 fn nearly_unit_attitudes_are_normalised() {
-    let text = STRAIGHT.replace(
-        "preset = \"clamped\"\n[ends.pl]",
-        "preset = \"clamped\"\nattitude = [1.0000005, 0, 0, 0]\n[ends.pl]",
-    );
+    let text = straight_with_p0("attitude = [1.0000005, 0, 0, 0]");
     let scene = Scene::from_toml_str(&text).unwrap();
     assert_eq!(scene.ends.p0.attitude, [1.0, 0.0, 0.0, 0.0]);
 }
@@ -150,10 +144,7 @@ fn entries_override_presets_with_their_meanings() {
     assert_eq!(c[1], Condition::FREE);
     // A rotation entry is relative to the reference attitude: a clamped end
     // turned by 0.3 rad about Z carries the straight rod round with it.
-    let text = STRAIGHT.replace(
-        "preset = \"clamped\"\n[ends.pl]",
-        "preset = \"clamped\"\ntangent = [1, 0, 0]\nrz = { rotation = 0.3 }\n[ends.pl]",
-    );
+    let text = straight_with_p0("tangent = [1, 0, 0]\nrz = { rotation = 0.3 }");
     let solution = solve(&Scene::from_toml_str(&text).unwrap());
     let ends = solution.end_values();
     assert!(
@@ -235,30 +226,14 @@ kind = "weight"
 
 #[test]
 fn a_scene_without_waves_never_evaluates_a_wave_kernel() {
-    let text = r#"
-[rod]
-length = 100.0
-elements = 20
-[section]
-outer_diameter = 0.2
-inner_diameter = 0.16
-youngs_modulus = 2e11
-poisson_ratio = 0.3
-density = 7850
-[ends.p0]
-preset = "clamped"
-tangent = [0, 0, -1]
-position = [0, 0, 10]
-[ends.pl]
-preset = "free"
-[[effects]]
-kind = "weight"
-[[effects]]
-kind = "hydro"
-water_depth = 500
-current_surface = 1.0
-"#;
-    let scene = Scene::from_toml_str(text).unwrap();
+    // The hanging pipe under its weight and a current only.
+    let text = HANGING
+        .replace(
+            "[[effects]]\nkind = \"hydro\"",
+            "[[effects]]\nkind = \"weight\"\n[[effects]]\nkind = \"hydro\"",
+        )
+        .replace("HYDRO", "current_surface = 1.0");
+    let scene = Scene::from_toml_str(&text).unwrap();
     let model = scene.model().unwrap();
     let terms: Vec<ElementTerm> = model.blocks.iter().map(|b| b.term).collect();
     assert_eq!(
