@@ -2,10 +2,9 @@
 //! values, and the assembled Jacobians of real models (the circle and the
 //! cantilever of `tests/solver.rs`, the landing string of
 //! `examples/landing_string.toml` and its proxy, the helix, a both-pinned rod
-//! with the roll gauge), solutions to 1e-10 relative and the sign of `det J`;
-//! and no allocation inside a Newton iteration after the first (kernel
-//! evaluation and assembly, both linear solvers), counted by a global
-//! allocator per thread so that parallel tests do not interfere.
+//! with the roll gauge), solutions to 1e-10 relative and the sign of `det J`.
+//! (That the factorisations allocate nothing is checked in `tests/no_alloc.rs`,
+//! which owns the counting allocator.)
 
 use rodcore::assembly::System;
 use rodcore::effects::Effect;
@@ -19,8 +18,6 @@ use rodcore::start::{self, quat_from_axes};
 use spanrod::bench::scenes;
 use spanrod::check::Rng;
 use spanrod::kernels::Generated;
-use std::alloc::{GlobalAlloc, Layout, System as Heap};
-use std::cell::Cell;
 
 const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
@@ -261,110 +258,4 @@ fn a_singular_jacobian_is_reported() {
         banded.factor(&vals),
         Err(LinearError::Singular { .. })
     ));
-}
-
-// Allocation counting.
-
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    // `try_with`: the thread-local may already be gone while a thread exits.
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { Heap.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { Heap.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { Heap.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static COUNTING: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(|c| c.get())
-}
-
-/// Allocations made by `iterate` on its second and third calls.
-fn steady_allocations(mut iterate: impl FnMut()) -> usize {
-    iterate();
-    let before = allocations();
-    iterate();
-    iterate();
-    allocations() - before
-}
-
-/// Buffers of one iteration at the landing-string proxy's start state.
-struct Iteration {
-    system: System<'static>,
-    x: Vec<f64>,
-    res: Vec<f64>,
-    trial: Vec<f64>,
-    dx: Vec<f64>,
-    vals: Vec<f64>,
-}
-
-fn iteration() -> Iteration {
-    let scene = scenes::landing_string(40, scenes::LANDING_OFFSET);
-    let system = System::new(scene.model.clone(), &Generated);
-    let n = system.unknowns();
-    let nnz = system.nnz();
-    Iteration {
-        system,
-        x: scene.start,
-        res: vec![0.0; n],
-        trial: vec![0.0; n],
-        dx: vec![0.0; n],
-        vals: vec![0.0; nnz],
-    }
-}
-
-#[test]
-fn evaluation_and_the_banded_solver_do_not_allocate() {
-    let mut it = iteration();
-    let evaluate = steady_allocations(|| {
-        it.system
-            .evaluate(&it.x, 0.5, &mut it.res, Some(&mut it.vals));
-        it.system.evaluate(&it.x, 0.5, &mut it.trial, None);
-    });
-    let s = &it.system;
-    let mut banded =
-        BandedSolver::new(s.model.layout, &s.row_ptr, &s.col_idx).expect("the layout's pattern");
-    let banded_count = steady_allocations(|| {
-        banded.factor(&it.vals).expect("nonsingular");
-        it.dx.copy_from_slice(&it.res);
-        banded.solve(&mut it.dx);
-    });
-    assert_eq!(
-        (evaluate, banded_count),
-        (0, 0),
-        "allocations in two steady iterations: (evaluate, banded)"
-    );
-}
-
-#[test]
-fn the_faer_solver_does_not_allocate() {
-    let mut it = iteration();
-    it.system
-        .evaluate(&it.x, 0.5, &mut it.res, Some(&mut it.vals));
-    let s = &it.system;
-    let mut faer = LinearSolver::new(s.unknowns(), &s.row_ptr, &s.col_idx).expect("analysis");
-    let faer_count = steady_allocations(|| {
-        faer.factor(&it.vals).expect("nonsingular");
-        it.dx.copy_from_slice(&it.res);
-        faer.solve(&mut it.dx);
-    });
-    assert_eq!(faer_count, 0, "allocations in two steady faer iterations");
 }

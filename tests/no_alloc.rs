@@ -6,12 +6,16 @@
 //! line search backtracks in full once the residual is at rounding level). Every
 //! call does the same work outside the loop (start copy, report, the error it
 //! returns), so the difference between a 1-iteration and a (k + 1)-iteration
-//! call is what iterations 2 ..= k + 1 allocate: it must be zero.
+//! call is what iterations 2 ..= k + 1 allocate: it must be zero. The
+//! pieces of an iteration are also counted on their own (evaluation, each
+//! linear solver's factorisation and solve), from outside `Newton`.
 
 use rodcore::assembly::System;
 use rodcore::effects::Effect;
 use rodcore::ends::{EndInput, Preset, resolve};
 use rodcore::model::Model;
+use rodcore::newton::banded::BandedSolver;
+use rodcore::newton::linear::LinearSolver;
 use rodcore::newton::{LinearChoice, Newton, Options, SolveError, Strategy};
 use rodcore::rod::{Rod, Section};
 use rodcore::start::quat_from_axes;
@@ -162,4 +166,84 @@ fn faer_newton_iterations_after_the_first_do_not_allocate() {
             "{name}: iterations 2..=6 allocated {extra} times (a 1-iteration solve: {one})"
         );
     }
+}
+
+/// Allocations made by `iterate` on its second and third calls.
+fn steady_allocations(mut iterate: impl FnMut()) -> usize {
+    iterate();
+    let before = allocations();
+    iterate();
+    iterate();
+    allocations() - before
+}
+
+/// Buffers of one iteration at the landing-string proxy's start state.
+struct Iteration {
+    system: System<'static>,
+    x: Vec<f64>,
+    res: Vec<f64>,
+    trial: Vec<f64>,
+    dx: Vec<f64>,
+    vals: Vec<f64>,
+}
+
+fn iteration() -> Iteration {
+    let scene = scenes::landing_string(40, scenes::LANDING_OFFSET);
+    let system = System::new(scene.model.clone(), &Generated);
+    let n = system.unknowns();
+    let nnz = system.nnz();
+    Iteration {
+        system,
+        x: scene.start,
+        res: vec![0.0; n],
+        trial: vec![0.0; n],
+        dx: vec![0.0; n],
+        vals: vec![0.0; nnz],
+    }
+}
+
+#[test]
+fn evaluation_and_the_banded_solver_do_not_allocate() {
+    let mut it = iteration();
+    let evaluate = steady_allocations(|| {
+        it.system
+            .evaluate(&it.x, 0.5, &mut it.res, Some(&mut it.vals));
+        it.system.evaluate(&it.x, 0.5, &mut it.trial, None);
+    });
+    let s = &it.system;
+    let mut banded =
+        BandedSolver::new(s.model.layout, &s.row_ptr, &s.col_idx).expect("the layout's pattern");
+    let banded_count = steady_allocations(|| {
+        banded.factor(&it.vals).expect("nonsingular");
+        it.dx.copy_from_slice(&it.res);
+        banded.solve(&mut it.dx);
+    });
+    // As `Newton` runs it: assembled into the windows, eliminated with the
+    // step's forward substitution, then the back substitution.
+    let fused_count = steady_allocations(|| {
+        let mut sink = banded.assembly_forward();
+        it.system.evaluate_into(&it.x, 0.5, &mut it.res, &mut sink);
+        sink.finish().expect("nonsingular");
+        assert!(banded.solve_forwarded(&mut it.dx));
+    });
+    assert_eq!(
+        (evaluate, banded_count, fused_count),
+        (0, 0, 0),
+        "allocations in two steady iterations: (evaluate, banded, banded fused)"
+    );
+}
+
+#[test]
+fn the_faer_solver_does_not_allocate() {
+    let mut it = iteration();
+    it.system
+        .evaluate(&it.x, 0.5, &mut it.res, Some(&mut it.vals));
+    let s = &it.system;
+    let mut faer = LinearSolver::new(s.unknowns(), &s.row_ptr, &s.col_idx).expect("analysis");
+    let faer_count = steady_allocations(|| {
+        faer.factor(&it.vals).expect("nonsingular");
+        it.dx.copy_from_slice(&it.res);
+        faer.solve(&mut it.dx);
+    });
+    assert_eq!(faer_count, 0, "allocations in two steady faer iterations");
 }

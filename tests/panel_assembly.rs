@@ -95,6 +95,27 @@ fn panels_assembled_in_place_factor_as_the_csr_values() {
             direct.solve(&mut res2);
             assert_eq!(res2, expected, "{name}, eliminate {eliminate}: step");
         }
+        // As `Newton` runs it: the step's forward substitution done during
+        // the elimination, then only the back substitution.
+        let mut forward = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut dx = vec![f64::NAN; n];
+        assert!(
+            !forward.solve_forwarded(&mut dx),
+            "{name}: no residual was forward-substituted yet"
+        );
+        let mut res3 = vec![f64::NAN; n];
+        let mut sink = forward.assembly_forward();
+        sys.evaluate_into(&x, 1.0, &mut res3, &mut sink);
+        let sign3 = sink.finish().unwrap_or_else(|e| panic!("{name}: {e:?}"));
+        assert_eq!(sign3, sign, "{name}: sign of det J, forward");
+        assert!(forward.solve_forwarded(&mut dx), "{name}: forwarded");
+        let minus: Vec<f64> = expected.iter().map(|v| -v).collect();
+        assert_eq!(dx, minus, "{name}: step by back substitution alone");
+        // A later plain solve overwrites what was forward-substituted.
+        let mut other = res.clone();
+        forward.solve(&mut other);
+        assert!(!forward.solve_forwarded(&mut dx), "{name}: stale forward");
     }
 }
 

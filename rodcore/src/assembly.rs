@@ -32,10 +32,13 @@ pub const ELEMENT_BLOCK: usize = NODE_UNKNOWNS * ELEMENT_INPUTS;
 /// first (P0 rows, then PL rows), then every element block in element order.
 pub trait JacobianSink {
     /// End row `row` (global index): the values of its CSR entries `entries`
-    /// (`System::row_ptr[row]..System::row_ptr[row + 1]`), scaled.
-    fn end_row(&mut self, row: usize, entries: Range<usize>, vals: &[f64]);
-    /// Element `e`'s block, scaled; structural zeros are zero.
-    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK]);
+    /// (`System::row_ptr[row]..System::row_ptr[row + 1]`), scaled, and the
+    /// row's scaled residual `res` (a solver may reduce the Newton step's
+    /// right-hand side as it eliminates).
+    fn end_row(&mut self, row: usize, entries: Range<usize>, vals: &[f64], res: f64);
+    /// Element `e`'s block, scaled (structural zeros are zero), and its 14
+    /// rows' scaled residual.
+    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK], res: &[f64; NODE_UNKNOWNS]);
 }
 
 /// The CSR values of [`System::evaluate`] as a sink.
@@ -47,11 +50,11 @@ struct CsrSink<'a> {
 }
 
 impl JacobianSink for CsrSink<'_> {
-    fn end_row(&mut self, _row: usize, entries: Range<usize>, vals: &[f64]) {
+    fn end_row(&mut self, _row: usize, entries: Range<usize>, vals: &[f64], _res: f64) {
         self.vals[entries].copy_from_slice(vals);
     }
 
-    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK]) {
+    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK], _res: &[f64; NODE_UNKNOWNS]) {
         let enz = self.gather.len();
         let base = self.elem_base + e * enz;
         for (v, &g) in self.vals[base..base + enz].iter_mut().zip(self.gather) {
@@ -523,7 +526,7 @@ impl<'k> System<'k> {
                 for (v, s) in v.iter_mut().zip(&entry_scale[entries.clone()]) {
                     *v *= s;
                 }
-                sink.end_row(gr, entries, v);
+                sink.end_row(gr, entries, v, res[gr]);
             }
         }
         let mut block = [0.0; ELEMENT_BLOCK];
@@ -555,9 +558,10 @@ impl<'k> System<'k> {
             } else {
                 &row_scale[r0..r0 + NODE_UNKNOWNS]
             };
-            for ((out, r), s) in res[r0..r0 + NODE_UNKNOWNS].iter_mut().zip(&rl).zip(scales) {
-                *out = r / s;
+            for (r, s) in rl.iter_mut().zip(scales) {
+                *r /= s;
             }
+            res[r0..r0 + NODE_UNKNOWNS].copy_from_slice(&rl);
             if let Some(sink) = sink.as_deref_mut() {
                 if *uniform_scales {
                     for (v, s) in block.iter_mut().zip(dense_scale.iter()) {
@@ -569,7 +573,7 @@ impl<'k> System<'k> {
                         *v *= col_scale[o + c] / row_scale[r0 + r];
                     }
                 }
-                sink.element(e, &block);
+                sink.element(e, &block, &rl);
             }
         }
     }

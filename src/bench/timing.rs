@@ -161,12 +161,27 @@ impl Solver {
                 s.factor(vals)
             }
             Solver::Banded(s) => {
-                let mut sink = s.assembly(true);
+                let mut sink = s.assembly_forward();
                 system.evaluate_into(x, 1.0, res, &mut sink);
                 sink.finish()
             }
         }
         .map_err(|e| format!("factorisation failed: {e:?}"))
+    }
+
+    /// The Newton step `dx = -J⁻¹ res` after [`Solver::evaluate_factor`] at
+    /// `res`, as `Newton` takes it: the banded LU reduced `-res` during the
+    /// elimination and only substitutes back.
+    pub fn step(&mut self, res: &[f64], dx: &mut [f64]) {
+        if let Solver::Banded(s) = self
+            && s.solve_forwarded(dx)
+        {
+            return;
+        }
+        for (d, r) in dx.iter_mut().zip(res) {
+            *d = -r;
+        }
+        self.solve(dx);
     }
 }
 
@@ -288,10 +303,7 @@ pub fn iteration_split(
         let c0 = thread_cpu_seconds();
         let t0 = Instant::now();
         solver.evaluate_factor(system, x, &mut res, &mut vals)?;
-        for (d, r) in dx.iter_mut().zip(&res) {
-            *d = -r;
-        }
-        solver.solve(&mut dx);
+        solver.step(&res, &mut dx);
         for i in 0..n {
             x_try[i] = x[i] + dx[i] * system.col_scale[i];
         }
@@ -390,7 +402,7 @@ pub fn direct_solve_seconds(
         let n = system.unknowns();
         let mut solver = Solver::new(linear, &system)?;
         let mut x = scene.start.clone();
-        let (mut res, mut vals) = (vec![0.0; n], vec![0.0; system.nnz()]);
+        let (mut res, mut dx, mut vals) = (vec![0.0; n], vec![0.0; n], vec![0.0; system.nnz()]);
         let mut converged = false;
         for it in 0..=scene.options.max_iterations {
             let factored = solver.evaluate_factor(&mut system, &x, &mut res, &mut vals);
@@ -404,12 +416,9 @@ pub fn direct_solve_seconds(
                 break;
             }
             factored?;
-            for r in res.iter_mut() {
-                *r = -*r;
-            }
-            solver.solve(&mut res);
+            solver.step(&res, &mut dx);
             for i in 0..n {
-                x[i] += res[i] * system.col_scale[i];
+                x[i] += dx[i] * system.col_scale[i];
             }
         }
         if !converged {

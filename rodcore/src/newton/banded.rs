@@ -16,18 +16,25 @@
 //! window, so there is no fill outside the band and the row permutation is a
 //! product of swaps inside windows, which gives the sign of `det J` directly.
 //!
-//! The assembly can write straight into the panels ([`BandedSolver::assembly`],
-//! a [`JacobianSink`]): an element's dense block is the lower 14 rows of its
-//! window, copied in one piece, and the window can be eliminated right after,
-//! while it is still in cache. The panel kernels are compiled for fixed row
-//! widths (28 columns; 29 in the first window with the gauge; 14 in the last),
-//! and, on x86_64 CPUs with AVX2 and FMA (and AVX-512F where present), in a
-//! copy using fused multiply-adds (so results differ from the portable copy at
-//! rounding level).
+//! Each window is assembled and eliminated in one small dense buffer that stays
+//! in L1 (`work`); only what the triangular solves need is written out: the
+//! pivot rows (`L` below the diagonal of the eliminated block, `U` on and
+//! above) and the multipliers of the carried rows. The carried rows' Schur
+//! complement moves to the top of `work` for the next window and is never
+//! stored. The assembly can hand its element blocks straight to the
+//! elimination ([`BandedSolver::assembly`], a [`JacobianSink`]), so a window is
+//! eliminated while its element is in cache; with
+//! [`BandedSolver::assembly_forward`] the Newton step's forward substitution
+//! runs in the same pass and [`BandedSolver::solve_forwarded`] only
+//! substitutes back. The panel kernels are compiled for fixed row widths (28
+//! columns; 29 in the first window with the gauge; 14 in the last), and, on
+//! x86_64 CPUs with AVX2 and FMA (and AVX-512F where present), in a copy using
+//! fused multiply-adds (so results differ from the portable copy at rounding
+//! level).
 //!
-//! All storage (panels, pivots, the scatter map from the assembly's CSR order,
-//! solve buffers) is allocated by [`BandedSolver::new`]; assembling, `factor`
-//! and `solve` allocate nothing.
+//! All storage (factors, raw rows, pivots, the scatter map from the
+//! assembly's CSR order, the window, solve buffers) is allocated by
+//! [`BandedSolver::new`]; assembling, `factor` and `solve` allocate nothing.
 
 use super::linear::{LinearError, PIVOT_RTOL};
 use crate::assembly::{ELEMENT_BLOCK, JacobianSink};
@@ -70,38 +77,64 @@ impl std::error::Error for PatternError {}
 struct Panel {
     /// Rows carried in from the previous window (reduced to this window's block).
     carry: usize,
-    /// Rows of the panel: `carry` + the global rows `first_row..first_row + (rows - carry)`.
+    /// Rows of the window: `carry` + the global rows `first_row..first_row + (rows - carry)`.
     rows: usize,
     /// Pivots taken here (width of the eliminated column block).
     pivots: usize,
-    /// Columns of the panel: the eliminated block and the next one.
+    /// Columns of the window: the eliminated block and the next one.
     cols: usize,
-    /// First global equation scattered into the panel (after the carry rows).
+    /// First global equation of the window (after the carry rows).
     first_row: usize,
-    /// First global unknown of the panel's columns.
+    /// First global unknown of the window's columns.
     first_col: usize,
-    /// Offset of the panel in the value store and in the pivot store.
+    /// Offset of the window's factors in the value store and in the pivot store.
     offset: usize,
     pivot_offset: usize,
-    /// Range of CSR entries scattered into this panel.
-    entries: (usize, usize),
+}
+
+impl Panel {
+    /// Rows left over after the pivots: carried into the next window.
+    fn carry_out(&self) -> usize {
+        self.rows - self.pivots
+    }
 }
 
 /// Factor-and-solve state of the block-banded LU for one layout and pattern.
+///
+/// A window is assembled and eliminated in `work`, a dense row-major buffer
+/// that stays in L1; only what the triangular solves need leaves it: the
+/// pivot rows (`pivots × cols`: `L` below the diagonal of the eliminated
+/// block, `U` on and above it) and the multipliers of the carried rows
+/// (`carry_out × pivots`). The carried rows' Schur complement is moved to the
+/// top of `work` for the next window, never stored. Until a window is
+/// factored, its slot in the store holds the element's raw rows (assembled
+/// for a later [`BandedSolver::factor_assembled`], or scattered by
+/// [`BandedSolver::factor`]); the end rows wait in their own rows of the store.
 pub struct BandedSolver {
     n: usize,
     panels: Vec<Panel>,
-    /// Dense panels, row-major, one after the other: `L` (unit, below the
-    /// diagonal of the eliminated block) and `U` (the pivot rows) in place.
+    /// Per window: pivot rows, then the carried rows' multipliers.
     store: Vec<f64>,
+    /// Raw P0 rows (`p0_end_rows × panels[0].cols`) then raw PL rows (`× 14`).
+    ends_offset: usize,
+    p0_end_rows: usize,
+    /// First PL row (global).
+    pl_row: usize,
+    /// The window being eliminated.
+    work: Vec<f64>,
     /// Per panel, LAPACK-style: row `j` was swapped with row `pivot[j]` (local).
     pivot: Vec<u32>,
-    /// Per CSR entry, its index inside its panel.
+    /// Per CSR entry, its index in the store (raw rows).
     dest: Vec<u32>,
     /// Forward-substitution results, indexed by unknown.
     z: Vec<f64>,
     /// One window of the right-hand side.
     y: Vec<f64>,
+    /// The negated scaled residual of the end rows, for the forward substitution
+    /// done during the elimination ([`BandedSolver::assembly_forward`]).
+    end_rhs: Vec<f64>,
+    /// `z` holds the forward substitution of the last assembled residual.
+    forwarded: bool,
     /// The instruction set the panel kernels run with.
     isa: Isa,
     /// Elimination state while panels are factored one by one.
@@ -211,35 +244,65 @@ impl BandedSolver {
                 first_col: block_start(k),
                 offset,
                 pivot_offset,
-                entries: (row_ptr[first_row], row_ptr[last_row]),
             });
-            offset += rows * cols;
+            // An element window's slot also holds its raw rows before it is
+            // factored: 14 rows of `cols` fit in its `pivots` rows.
+            offset += pivots * cols + (rows - pivots) * pivots;
             pivot_offset += pivots;
             carry = rows - pivots;
         }
+        let p0_end_rows = layout.element_row(0);
+        let pl_end_rows = n - layout.pl_row();
+        let ends_offset = offset;
+        let store_len = offset + p0_end_rows * panels[0].cols + pl_end_rows * NODE_UNKNOWNS;
+        if store_len > u32::MAX as usize {
+            return Err(PatternError::Size {
+                expected: u32::MAX as usize,
+                got: store_len,
+            });
+        }
         let mut dest = vec![0u32; col_idx.len()];
-        for p in &panels {
-            let last_row = p.first_row + p.rows - p.carry;
-            for r in p.first_row..last_row {
-                let local_row = p.carry + r - p.first_row;
-                for e in row_ptr[r]..row_ptr[r + 1] {
-                    let c = col_idx[e];
-                    if c < p.first_col || c >= p.first_col + p.cols {
-                        return Err(PatternError::OutsideBand { row: r, col: c });
-                    }
-                    dest[e] = (local_row * p.cols + c - p.first_col) as u32;
+        for r in 0..n {
+            // Window, local row and start of the raw row in the store.
+            let (p, base) = if r < p0_end_rows {
+                let p = panels[0];
+                (p, ends_offset + r * p.cols)
+            } else if r >= layout.pl_row() {
+                let p = panels[ne];
+                let local = r - layout.pl_row();
+                (
+                    p,
+                    ends_offset + p0_end_rows * panels[0].cols + local * NODE_UNKNOWNS,
+                )
+            } else {
+                let e = (r - p0_end_rows) / NODE_UNKNOWNS;
+                let p = panels[e];
+                (p, p.offset + (r - layout.element_row(e)) * p.cols)
+            };
+            for e in row_ptr[r]..row_ptr[r + 1] {
+                let c = col_idx[e];
+                if c < p.first_col || c >= p.first_col + p.cols {
+                    return Err(PatternError::OutsideBand { row: r, col: c });
                 }
+                dest[e] = (base + c - p.first_col) as u32;
             }
         }
         let max_rows = panels.iter().map(|p| p.rows).max().unwrap_or(0);
+        let max_cols = panels.iter().map(|p| p.cols).max().unwrap_or(0);
         Ok(BandedSolver {
             n,
             panels,
-            store: vec![0.0; offset],
+            store: vec![0.0; store_len],
+            ends_offset,
+            p0_end_rows,
+            pl_row: layout.pl_row(),
+            work: vec![0.0; max_rows * max_cols],
             pivot: vec![0; pivot_offset],
             dest,
             z: vec![0.0; n],
             y: vec![0.0; max_rows],
+            end_rhs: vec![0.0; p0_end_rows + pl_end_rows],
+            forwarded: false,
             isa: detect_isa(),
             progress: Progress::new(),
             factorizations: 0,
@@ -303,16 +366,14 @@ impl BandedSolver {
     /// [`super::linear`], a pivot at or below [`PIVOT_RTOL`] times the largest
     /// counts as zero: the matrix is singular.
     pub fn factor(&mut self, vals: &[f64]) -> Result<f64, LinearError> {
-        // Every row but the carried ones comes from `vals`.
-        for p in &self.panels {
-            self.store[p.offset + p.carry * p.cols..p.offset + p.rows * p.cols].fill(0.0);
+        // Every raw row gets its structural zeros, then the values.
+        let ne = self.panels.len() - 1;
+        for p in &self.panels[..ne] {
+            self.store[p.offset..p.offset + NODE_UNKNOWNS * p.cols].fill(0.0);
         }
-        for p in &self.panels {
-            let (e0, e1) = p.entries;
-            let a = &mut self.store[p.offset..p.offset + p.rows * p.cols];
-            for (v, &d) in vals[e0..e1].iter().zip(&self.dest[e0..e1]) {
-                a[d as usize] += v;
-            }
+        self.store[self.ends_offset..].fill(0.0);
+        for (v, &d) in vals.iter().zip(&self.dest) {
+            self.store[d as usize] += v;
         }
         self.factor_assembled()
     }
@@ -321,26 +382,69 @@ impl BandedSolver {
     /// [`BandedSolver::factor`]).
     pub fn factor_assembled(&mut self) -> Result<f64, LinearError> {
         self.progress = Progress::new();
-        self.finish()
+        self.forwarded = false;
+        self.finish(false)
     }
 
     /// A sink for [`System::evaluate_into`](crate::assembly::System::evaluate_into)
-    /// that writes the assembled rows straight into the panels. With
-    /// `eliminate`, each window is factored as soon as its element has been
-    /// written (while it is in cache) and [`Assembly::finish`] completes the
-    /// factorisation; without, [`BandedSolver::factor_assembled`] factors later.
+    /// that writes the assembled rows into the solver. With `eliminate`, each
+    /// window is factored as soon as its element has been written (while it
+    /// is in cache) and [`Assembly::finish`] completes the factorisation;
+    /// without, the rows wait in the store and
+    /// [`BandedSolver::factor_assembled`] factors later.
     pub fn assembly(&mut self, eliminate: bool) -> Assembly<'_> {
         self.progress = Progress::new();
+        self.forwarded = false;
         Assembly {
             solver: self,
             eliminate,
+            forward: false,
         }
     }
 
+    /// [`BandedSolver::assembly`] with elimination, which also runs the
+    /// forward substitution of the Newton step `J dx = -r` (`r` the scaled
+    /// residual handed over with the rows) while each window is in cache;
+    /// [`BandedSolver::solve_forwarded`] then only substitutes back.
+    pub fn assembly_forward(&mut self) -> Assembly<'_> {
+        self.progress = Progress::new();
+        self.forwarded = false;
+        Assembly {
+            solver: self,
+            eliminate: true,
+            forward: true,
+        }
+    }
+
+    /// The Newton step `dx = -J⁻¹ r` for the residual `r` of the last
+    /// [`BandedSolver::assembly_forward`], by back substitution; `false` (and
+    /// `dx` untouched) when the last factorisation did not forward-substitute
+    /// a residual. The same numbers as `dx = -r` and [`BandedSolver::solve`].
+    pub fn solve_forwarded(&mut self, dx: &mut [f64]) -> bool {
+        if !self.forwarded || dx.len() != self.n {
+            return false;
+        }
+        #[cfg(target_arch = "x86_64")]
+        match self.isa {
+            // SAFETY: each copy is chosen only when the CPU reports its features.
+            Isa::Avx2Fma => {
+                unsafe { self.back_avx2(dx) };
+                return true;
+            }
+            Isa::Avx512 => {
+                unsafe { self.back_avx512(dx) };
+                return true;
+            }
+            Isa::Portable => {}
+        }
+        self.back(dx);
+        true
+    }
+
     /// Factors the remaining panels and checks the pivots.
-    fn finish(&mut self) -> Result<f64, LinearError> {
+    fn finish(&mut self, forward: bool) -> Result<f64, LinearError> {
         while self.progress.next < self.panels.len() && self.progress.error.is_none() {
-            self.factor_next();
+            self.factor_next(None, forward);
         }
         self.factorizations += 1;
         let Progress {
@@ -355,33 +459,67 @@ impl BandedSolver {
         if pivots.smallest <= PIVOT_RTOL * pivots.largest {
             return Err(LinearError::Singular { index: pivots.at });
         }
+        self.forwarded = forward;
         Ok(sign)
     }
 
-    /// Factors panel `progress.next`: its carried rows from the previous
-    /// panel's Schur complement, then the elimination of its block.
-    fn factor_next(&mut self) {
+    /// Factors panel `progress.next` in `work`: its carried rows are already
+    /// at the top (the previous window's Schur complement); its new rows come
+    /// from `block` (the element block handed over by the assembly) or else
+    /// from the raw rows in the store, and, for the first and last windows,
+    /// the end rows. With `forward`, the right-hand side in `y` is reduced
+    /// alongside.
+    fn factor_next(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
         let k = self.progress.next;
         self.progress.next += 1;
         let p = self.panels[k];
-        let (before, rest) = self.store.split_at_mut(p.offset);
-        let a = &mut rest[..p.rows * p.cols];
-        if p.carry > 0 {
-            // The previous panel's non-pivot rows, restricted to its second
-            // column block (this panel's first); zero beyond it.
-            let q = self.panels[k - 1];
-            let prev = &before[q.offset..q.offset + q.rows * q.cols];
-            let w = q.cols - q.pivots;
-            for (dst, src) in a[..p.carry * p.cols]
-                .chunks_exact_mut(p.cols)
-                .zip(prev[q.pivots * q.cols..].chunks_exact(q.cols))
-            {
-                dst[..w].copy_from_slice(&src[q.pivots..]);
-                dst[w..].fill(0.0);
+        let ne = self.panels.len() - 1;
+        let c = p.cols;
+        let work = &mut self.work[..p.rows * c];
+        // New rows: P0 rows, element rows, PL rows, as the window has them.
+        let mut at = p.carry;
+        if k == 0 {
+            let m = self.p0_end_rows;
+            let raw = &self.store[self.ends_offset..self.ends_offset + m * c];
+            work[..m * c].copy_from_slice(raw);
+            if forward {
+                self.y[..m].copy_from_slice(&self.end_rhs[..m]);
+            }
+            at = m;
+        }
+        if k < ne {
+            let rows = &mut work[at * c..(at + NODE_UNKNOWNS) * c];
+            match block {
+                None => {
+                    rows.copy_from_slice(&self.store[p.offset..p.offset + NODE_UNKNOWNS * c]);
+                }
+                Some(block) => {
+                    if c == ELEMENT_INPUTS {
+                        rows.copy_from_slice(block);
+                    } else {
+                        // The first window with the gauge: column 0 is tau,
+                        // which no element row touches.
+                        let shift = c - ELEMENT_INPUTS;
+                        for (dst, src) in rows
+                            .chunks_exact_mut(c)
+                            .zip(block.chunks_exact(ELEMENT_INPUTS))
+                        {
+                            dst[..shift].fill(0.0);
+                            dst[shift..].copy_from_slice(src);
+                        }
+                    }
+                }
+            }
+        } else {
+            let m = p.rows - p.carry;
+            let start = self.ends_offset + self.p0_end_rows * self.panels[0].cols;
+            work[at * c..(at + m) * c].copy_from_slice(&self.store[start..start + m * c]);
+            if forward {
+                self.y[at..at + m].copy_from_slice(&self.end_rhs[self.p0_end_rows..]);
             }
         }
         let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
-        match factor_panel(self.isa, a, p.cols, p.pivots, piv) {
+        match factor_panel(self.isa, work, c, p.pivots, piv) {
             Ok(range) => {
                 let pr = &mut self.progress;
                 pr.sign *= range.sign;
@@ -395,12 +533,47 @@ impl BandedSolver {
                 self.progress.error = Some(LinearError::Singular {
                     index: p.first_col + j,
                 });
+                return;
+            }
+        }
+        // What the solves need leaves the window: the pivot rows, the
+        // multipliers of the carried rows.
+        let out = p.carry_out();
+        let (u, lc) = self.store[p.offset..p.offset + p.pivots * c + out * p.pivots]
+            .split_at_mut(p.pivots * c);
+        u.copy_from_slice(&work[..p.pivots * c]);
+        for (dst, src) in lc
+            .chunks_exact_mut(p.pivots)
+            .zip(work[p.pivots * c..].chunks_exact(c))
+        {
+            dst.copy_from_slice(&src[..p.pivots]);
+        }
+        if forward {
+            forward_window(
+                &p,
+                &self.pivot[p.pivot_offset..p.pivot_offset + p.pivots],
+                work,
+                &mut self.y,
+                &mut self.z,
+            );
+        }
+        // The carried rows' Schur complement becomes the top of the next
+        // window: its first column block, zero beyond.
+        if k < ne {
+            let q = self.panels[k + 1];
+            let w = c - p.pivots;
+            for i in 0..out {
+                let src = (p.pivots + i) * c + p.pivots;
+                self.work.copy_within(src..src + w, i * q.cols);
+                self.work[i * q.cols + w..(i + 1) * q.cols].fill(0.0);
             }
         }
     }
 
     /// Solves `J x = rhs` in place with the last factorisation.
     pub fn solve(&mut self, rhs: &mut [f64]) {
+        // `z` is about to hold this right-hand side's forward substitution.
+        self.forwarded = false;
         #[cfg(target_arch = "x86_64")]
         match self.isa {
             // SAFETY: each copy is chosen only when the CPU reports its features.
@@ -423,6 +596,18 @@ impl BandedSolver {
         self.solve_in(rhs)
     }
 
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn back_avx2(&mut self, x: &mut [f64]) {
+        self.back(x)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn back_avx512(&mut self, x: &mut [f64]) {
+        self.back(x)
+    }
+
     #[inline(always)]
     fn solve_in(&mut self, rhs: &mut [f64]) {
         let y = &mut self.y;
@@ -438,20 +623,30 @@ impl BandedSolver {
             for (j, &r) in piv.iter().enumerate() {
                 y.swap(j, r as usize);
             }
-            let a = &self.store[p.offset..p.offset + m * p.cols];
+            let (u, lc) = self.store
+                [p.offset..p.offset + p.pivots * p.cols + p.carry_out() * p.pivots]
+                .split_at(p.pivots * p.cols);
             let y = &mut y[..m];
-            for (i, row) in a.chunks_exact(p.cols).enumerate().skip(1) {
-                let w = i.min(p.pivots);
+            for (i, row) in u.chunks_exact(p.cols).enumerate().skip(1) {
                 let (done, rest) = y.split_at_mut(i);
-                rest[0] -= dot(&row[..w], &done[..w]);
+                rest[0] -= dot(&row[..i], done);
+            }
+            let (done, rest) = y.split_at_mut(p.pivots);
+            for (row, yi) in lc.chunks_exact(p.pivots).zip(rest.iter_mut()) {
+                *yi -= dot(row, done);
             }
             self.z[p.first_col..p.first_col + p.pivots].copy_from_slice(&y[..p.pivots]);
         }
-        // Back: U, last window first; a window's columns are its block and the
-        // next, contiguous in the unknowns.
+        self.back(rhs);
+    }
+
+    /// Back substitution with `U` from `z`, last window first; a window's
+    /// columns are its block and the next, contiguous in the unknowns.
+    #[inline(always)]
+    fn back(&self, x: &mut [f64]) {
         for p in self.panels.iter().rev() {
             let a = &self.store[p.offset..p.offset + p.pivots * p.cols];
-            let x = &mut rhs[p.first_col..p.first_col + p.cols];
+            let x = &mut x[p.first_col..p.first_col + p.cols];
             let z = &self.z[p.first_col..p.first_col + p.pivots];
             for (j, row) in a.chunks_exact(p.cols).enumerate().rev() {
                 let (head, tail) = x.split_at_mut(j + 1);
@@ -461,10 +656,43 @@ impl BandedSolver {
     }
 }
 
+/// The forward substitution of one factored window (in `work`) on `y`: the
+/// row swaps, then `L`; stores the pivot rows' results in `z` and moves the
+/// carried rows' to the front of `y` for the next window. The same
+/// operations, in the same order, as the forward sweep of
+/// [`BandedSolver::solve`].
+#[inline(always)]
+fn forward_window(p: &Panel, piv: &[u32], work: &[f64], y: &mut [f64], z: &mut [f64]) {
+    for (j, &r) in piv.iter().enumerate() {
+        y.swap(j, r as usize);
+    }
+    {
+        let y = &mut y[..p.rows];
+        for (i, row) in work[..p.pivots * p.cols]
+            .chunks_exact(p.cols)
+            .enumerate()
+            .skip(1)
+        {
+            let (done, rest) = y.split_at_mut(i);
+            rest[0] -= dot(&row[..i], done);
+        }
+        let (done, rest) = y.split_at_mut(p.pivots);
+        for (row, yi) in work[p.pivots * p.cols..]
+            .chunks_exact(p.cols)
+            .zip(rest.iter_mut())
+        {
+            *yi -= dot(&row[..p.pivots], done);
+        }
+    }
+    z[p.first_col..p.first_col + p.pivots].copy_from_slice(&y[..p.pivots]);
+    y.copy_within(p.pivots..p.rows, 0);
+}
+
 /// The [`JacobianSink`] of a [`BandedSolver`] (see [`BandedSolver::assembly`]).
 pub struct Assembly<'a> {
     solver: &'a mut BandedSolver,
     eliminate: bool,
+    forward: bool,
 }
 
 impl Assembly<'_> {
@@ -474,52 +702,69 @@ impl Assembly<'_> {
         if !self.eliminate {
             self.solver.progress = Progress::new();
         }
-        self.solver.finish()
+        self.solver.finish(self.forward)
     }
 }
 
 impl JacobianSink for Assembly<'_> {
-    fn end_row(&mut self, row: usize, entries: Range<usize>, vals: &[f64]) {
+    fn end_row(&mut self, row: usize, entries: Range<usize>, vals: &[f64], res: f64) {
         let s = &mut *self.solver;
-        // P0 rows open the first window, PL rows close the last.
-        let p = if row < s.panels[0].rows - NODE_UNKNOWNS {
-            s.panels[0]
+        // P0 rows open the first window, PL rows close the last; both wait in
+        // their raw rows until their window is eliminated.
+        let (start, width, index) = if row < s.p0_end_rows {
+            let c = s.panels[0].cols;
+            (s.ends_offset + row * c, c, row)
         } else {
-            s.panels[s.panels.len() - 1]
+            let local = row - s.pl_row;
+            (
+                s.ends_offset + s.p0_end_rows * s.panels[0].cols + local * NODE_UNKNOWNS,
+                NODE_UNKNOWNS,
+                s.p0_end_rows + local,
+            )
         };
-        let local = p.carry + row - p.first_row;
-        let a = &mut s.store[p.offset..p.offset + p.rows * p.cols];
-        a[local * p.cols..(local + 1) * p.cols].fill(0.0);
+        s.store[start..start + width].fill(0.0);
         for (v, &d) in vals.iter().zip(&s.dest[entries]) {
-            a[d as usize] = *v;
+            s.store[d as usize] = *v;
         }
+        s.end_rhs[index] = -res;
     }
 
-    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK]) {
+    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK], res: &[f64; NODE_UNKNOWNS]) {
         let s = &mut *self.solver;
-        let p = s.panels[e];
-        let top = p.offset + (p.rows - NODE_UNKNOWNS) * p.cols;
-        let a = &mut s.store[top..top + NODE_UNKNOWNS * p.cols];
-        if p.cols == ELEMENT_INPUTS {
-            a.copy_from_slice(block);
-        } else {
-            // The first window with the gauge: column 0 is tau, which no
-            // element row touches.
-            let shift = p.cols - ELEMENT_INPUTS;
-            for (dst, src) in a
-                .chunks_exact_mut(p.cols)
-                .zip(block.chunks_exact(ELEMENT_INPUTS))
-            {
-                dst[..shift].fill(0.0);
-                dst[shift..].copy_from_slice(src);
+        if !self.eliminate {
+            let p = s.panels[e];
+            let a = &mut s.store[p.offset..p.offset + NODE_UNKNOWNS * p.cols];
+            if p.cols == ELEMENT_INPUTS {
+                a.copy_from_slice(block);
+            } else {
+                let shift = p.cols - ELEMENT_INPUTS;
+                for (dst, src) in a
+                    .chunks_exact_mut(p.cols)
+                    .zip(block.chunks_exact(ELEMENT_INPUTS))
+                {
+                    dst[..shift].fill(0.0);
+                    dst[shift..].copy_from_slice(src);
+                }
+            }
+            return;
+        }
+        if s.progress.error.is_some() {
+            return;
+        }
+        if s.progress.next != e {
+            // Elements arrive in order, each once; anything else is a bug
+            // in the caller, reported rather than factored wrongly.
+            s.progress.error = Some(LinearError::Failed);
+            return;
+        }
+        if self.forward {
+            let p = s.panels[e];
+            let at = if e == 0 { s.p0_end_rows } else { p.carry };
+            for (y, r) in s.y[at..at + NODE_UNKNOWNS].iter_mut().zip(res) {
+                *y = -r;
             }
         }
-        if self.eliminate && s.progress.error.is_none() {
-            // Element e completes window e (its P0 rows came first).
-            while s.progress.next <= e && s.progress.error.is_none() {
-                s.factor_next();
-            }
-        }
+        s.factor_next(Some(block), self.forward);
     }
 }
 
@@ -640,16 +885,22 @@ fn factor_rows<const C: usize, const FUSED: bool>(
     piv: &mut [u32],
 ) -> Result<Pivots, usize> {
     let mut range = Pivots::default();
-    for (j, pj) in piv.iter_mut().enumerate().take(pivots) {
-        let mut p = j;
-        let mut best = a[j][j].abs();
-        for (i, row) in a.iter().enumerate().skip(j + 1) {
-            let v = row[j].abs();
+    // Pivot row of column 0; for the later columns it is found while the
+    // previous step updates the rows (one pass over the window, not two).
+    let mut next = 0;
+    if pivots > 0 {
+        let mut best = a.first().map_or(0.0, |r| r[0].abs());
+        for (i, row) in a.iter().enumerate().skip(1) {
+            let v = row[0].abs();
             if v > best {
                 best = v;
-                p = i;
+                next = i;
             }
         }
+    }
+    for (j, pj) in piv.iter_mut().enumerate().take(pivots) {
+        let p = next;
+        let best = a[p][j].abs();
         if best == 0.0 || !best.is_finite() {
             return Err(j);
         }
@@ -668,9 +919,17 @@ fn factor_rows<const C: usize, const FUSED: bool>(
         }
         range.largest = range.largest.max(best);
         let inv = 1.0 / d;
-        let mut u = a[j];
-        u[..=j].fill(0.0);
-        for row in &mut a[j + 1..] {
+        // The pivot row with its first j + 1 entries zero, selected lane by
+        // lane (no scalar stores into a vector that is loaded right after).
+        let src = a[j];
+        let mut u = [0.0; C];
+        for (c, (u, s)) in u.iter_mut().zip(&src).enumerate() {
+            *u = if c > j { *s } else { 0.0 };
+        }
+        let track = j + 1 < pivots;
+        let mut best_next = 0.0;
+        next = j + 1;
+        for (i, row) in a.iter_mut().enumerate().skip(j + 1) {
             let l = row[j] * inv;
             if l != 0.0 {
                 for (x, u) in row.iter_mut().zip(&u) {
@@ -682,6 +941,14 @@ fn factor_rows<const C: usize, const FUSED: bool>(
                 }
             }
             row[j] = l;
+            if track {
+                // As a separate search would: the first row, then strictly larger.
+                let v = row[j + 1].abs();
+                if i == j + 1 || v > best_next {
+                    best_next = v;
+                    next = i;
+                }
+            }
         }
     }
     Ok(range)

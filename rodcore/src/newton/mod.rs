@@ -124,7 +124,7 @@ impl Linear {
                 l.factor(vals)
             }
             Linear::Banded(b, second) => {
-                let mut sink = b.assembly(true);
+                let mut sink = b.assembly_forward();
                 system.evaluate_into(x, lambda, res, &mut sink);
                 match (sink.finish(), second) {
                     (Err(LinearError::Singular { .. }), Some(o)) => {
@@ -141,6 +141,22 @@ impl Linear {
                 }
             }
         }
+    }
+
+    /// The Newton step `dx = -J⁻¹ res` after [`Linear::evaluate_factor`]
+    /// at `res`: the banded solver reduced `-res` while it eliminated, so only
+    /// the back substitution is left.
+    fn step(&mut self, res: &[f64], dx: &mut [f64]) {
+        if let Linear::Banded(b, second) = self
+            && !second.as_ref().is_some_and(|o| o.active)
+            && b.solve_forwarded(dx)
+        {
+            return;
+        }
+        for (d, r) in dx.iter_mut().zip(res) {
+            *d = -r;
+        }
+        self.solve(dx);
     }
 
     fn factorizations(&self) -> usize {
@@ -354,10 +370,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 });
                 return Ok(s);
             }
-            for (d, r) in self.dx.iter_mut().zip(&self.res) {
-                *d = -r;
-            }
-            self.linear.solve(&mut self.dx);
+            self.linear.step(&self.res, &mut self.dx);
             let step = inf_norm(&self.dx);
             if !step.is_finite() {
                 return Err(Fail::Singular);
