@@ -7,6 +7,7 @@
 
 use super::scenes;
 use super::timing::median;
+use rodcore::newton::Options;
 use rodcore::scheme::Scheme;
 use serde::Serialize;
 use std::time::Instant;
@@ -76,6 +77,20 @@ pub struct Comparison {
 /// Solves with `scheme` on `meshes` (coarse first), stopping at the first that
 /// meets the goal.
 pub fn compare(scheme: Scheme, meshes: &[usize], reps: usize) -> Result<Comparison, String> {
+    compare_with(scheme, meshes, reps, Options::default())
+}
+
+/// [`compare`] with explicit solver options (`rodcore::solution::solve` with
+/// the generated kernels: the same start strategy, the given load strategy).
+/// The bench uses it for a labelled what-if beside the default: plain Newton
+/// at full load from the straight rod (`Strategy::Direct`), which is not what
+/// `spanrod solve` does.
+pub fn compare_with(
+    scheme: Scheme,
+    meshes: &[usize],
+    reps: usize,
+    options: Options,
+) -> Result<Comparison, String> {
     let load = 5.0;
     let reference = reference_tip(load);
     let mut runs = Vec::new();
@@ -87,7 +102,8 @@ pub fn compare(scheme: Scheme, meshes: &[usize], reps: usize) -> Result<Comparis
             let scene = scenes::cantilever_scheme(n, load, scheme)?;
             let t = Instant::now();
             let solution =
-                crate::solve(scene.model).map_err(|e| format!("cantilever n = {n}: {e}"))?;
+                rodcore::solution::solve(scene.model, &crate::kernels::Generated, options)
+                    .map_err(|e| format!("cantilever n = {n}: {e}"))?;
             times.push(t.elapsed().as_secs_f64());
             last = Some(solution);
         }

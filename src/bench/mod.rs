@@ -128,6 +128,10 @@ pub struct Report {
     pub cantilever: cantilever::Comparison,
     /// The same for every scheme, keyed by scheme name.
     pub cantilever_by_scheme: BTreeMap<&'static str, cantilever::Comparison>,
+    /// Not the default solver path, a labelled what-if: the Hermite schemes
+    /// solved by plain Newton at full load from the straight rod
+    /// (`Strategy::Direct`, no load path), keyed by scheme name.
+    pub cantilever_by_scheme_direct: BTreeMap<&'static str, cantilever::Comparison>,
     pub seconds: f64,
 }
 
@@ -388,6 +392,27 @@ pub fn run(quick: bool) -> Result<Report, String> {
         ));
         cantilever_by_scheme.insert(scheme.name(), c);
     }
+    let mut cantilever_by_scheme_direct = BTreeMap::new();
+    for scheme in Scheme::ALL.into_iter().filter(|s| *s != Scheme::Midpoint) {
+        let meshes = [1, 2, 3, 4, 5, 6, 8, 10, 12, 16, 20, 24, 32];
+        let reps = if quick { 5 } else { 21 };
+        match cantilever::compare_with(scheme, &meshes, reps, rodcore::solution::direct()) {
+            Ok(c) => {
+                note(&format!(
+                    "cantilever, {}, plain Newton at full load (not the default): {:?} elements, {:?} s",
+                    scheme.name(),
+                    c.elements_needed,
+                    c.seconds_needed
+                ));
+                cantilever_by_scheme_direct.insert(scheme.name(), c);
+            }
+            // A what-if that does not converge is reported, not fatal.
+            Err(e) => note(&format!(
+                "cantilever, {}, plain Newton at full load: {e}",
+                scheme.name()
+            )),
+        }
+    }
     let cantilever = cantilever_by_scheme
         .get(Scheme::Midpoint.name())
         .cloned()
@@ -421,6 +446,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         floor,
         cantilever,
         cantilever_by_scheme,
+        cantilever_by_scheme_direct,
         seconds: t_all.elapsed().as_secs_f64(),
     })
 }

@@ -885,22 +885,16 @@ fn factor_rows<const C: usize, const FUSED: bool>(
     piv: &mut [u32],
 ) -> Result<Pivots, usize> {
     let mut range = Pivots::default();
-    // Pivot row of column 0; for the later columns it is found while the
-    // previous step updates the rows (one pass over the window, not two).
-    let mut next = 0;
-    if pivots > 0 {
-        let mut best = a.first().map_or(0.0, |r| r[0].abs());
-        for (i, row) in a.iter().enumerate().skip(1) {
-            let v = row[0].abs();
+    for (j, pj) in piv.iter_mut().enumerate().take(pivots) {
+        let mut p = j;
+        let mut best = a[j][j].abs();
+        for (i, row) in a.iter().enumerate().skip(j + 1) {
+            let v = row[j].abs();
             if v > best {
                 best = v;
-                next = i;
+                p = i;
             }
         }
-    }
-    for (j, pj) in piv.iter_mut().enumerate().take(pivots) {
-        let p = next;
-        let best = a[p][j].abs();
         if best == 0.0 || !best.is_finite() {
             return Err(j);
         }
@@ -926,10 +920,7 @@ fn factor_rows<const C: usize, const FUSED: bool>(
         for (c, (u, s)) in u.iter_mut().zip(&src).enumerate() {
             *u = if c > j { *s } else { 0.0 };
         }
-        let track = j + 1 < pivots;
-        let mut best_next = 0.0;
-        next = j + 1;
-        for (i, row) in a.iter_mut().enumerate().skip(j + 1) {
+        for row in &mut a[j + 1..] {
             let l = row[j] * inv;
             if l != 0.0 {
                 for (x, u) in row.iter_mut().zip(&u) {
@@ -941,14 +932,6 @@ fn factor_rows<const C: usize, const FUSED: bool>(
                 }
             }
             row[j] = l;
-            if track {
-                // As a separate search would: the first row, then strictly larger.
-                let v = row[j + 1].abs();
-                if i == j + 1 || v > best_next {
-                    best_next = v;
-                    next = i;
-                }
-            }
         }
     }
     Ok(range)
