@@ -2,8 +2,10 @@
 //! each window as its element arrives, as `Newton` does) gives the same
 //! factorisation as factoring the CSR values, bit for bit, on the generated
 //! kernels: with and without the roll-gauge unknown (a 29- or 28-column first
-//! window), with effects; and `Newton` with the banded LU reaches faer's
-//! solution.
+//! window), with effects; the Newton step from the forward substitution done
+//! during the elimination (`assembly_forward`, `solve_forwarded`) is the
+//! step solved afterwards, bit for bit; and `Newton` with the banded LU
+//! reaches faer's solution.
 
 use rodcore::assembly::System;
 use rodcore::effects::Effect;
