@@ -224,7 +224,6 @@ fn three_full_turns_by_an_end_moment() {
 #[test]
 fn torsion_to_bending_ratios_from_1e_minus_3_to_1e3() {
     for ratio in [1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3] {
-        println!("C/A = {ratio}");
         let section = Section::isotropic(100.0, 100.0 * ratio);
         let sol = solve(cantilever(
             10.0,

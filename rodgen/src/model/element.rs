@@ -31,14 +31,9 @@ fn base(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
     // and the attitude rows step along the part of `Qbar` normal to `qbar`,
     // which keeps `|qb| = |qa|` exactly. The element average `qbar · Qbar = 0`
     // left the nodal `q · Q` an undamped odd-even mode that alternated the
-    // nodal moment of a taut cable (docs/discretisation.md). The attitude rows
-    // are multiplied through by `|qbar|²`: polynomial rows kept Newton
-    // converging from a straight start where the quotient did not.
-    let nq = dot(qbar, qbar);
-    let attitude = sub(
-        scale(nq, sub(b.q, a.q)),
-        scale(h, sub(scale(nq, dqbar), scale(dot(qbar, dqbar), qbar))),
-    );
+    // nodal moment of a taut cable (docs/discretisation.md).
+    let along = dot(qbar, dqbar) / dot(qbar, qbar);
+    let attitude = sub(sub(b.q, a.q), scale(h, sub(dqbar, scale(along, qbar))));
     let normalisation = dot(b.q, b.dq);
     let force = sub(b.n, a.n);
     let m = add(
