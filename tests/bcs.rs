@@ -49,14 +49,10 @@ fn all_729_combinations() {
     );
     // The goal is 729 of 729 for both. Measured on this commit: every perturbed
     // start converges, 727 return (the other two converge to an equilibrium
-    // 0.14 m away); 727 strategy starts converge (520 before pseudo-arclength
+    // 0.14 m away); all 729 strategy starts converge (520 before pseudo-arclength
     // continuation, the boundary-condition homotopy and the Hermite start; 715
     // before steps were shortened across critical points; 719 before prescribed
-    // rotations were measured from a moving reference along the path, which
-    // brought all 729; 727 since the midpoint element holds q . Q = 0 at every
-    // node: p0[x y z rx] pl[x z ry rz] and p0[x z rx] pl[x y z ry rz], whose
-    // arclength paths creep at almost constant load until the 400-step limit).
-    // These assertions guard that measured state; they are not the goal.
+    // rotations were measured from a moving reference along the path).
     assert!(
         perturbed.iter().all(|r| r.converged),
         "a perturbed start failed to converge"
@@ -68,7 +64,7 @@ fn all_729_combinations() {
         not_returned.join("\n")
     );
     assert!(
-        not_converged.len() <= 2,
+        not_converged.is_empty(),
         "{} strategy starts did not converge",
         not_converged.len()
     );

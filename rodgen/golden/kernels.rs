@@ -84,9 +84,9 @@ pub mod element {
     pub mod base {
         pub const NAME: &str = "base";
         pub const PARAMS: [&str; 4] = ["h", "A", "B", "C"];
-        pub const NNZ: usize = 180;
+        pub const NNZ: usize = 140;
         /// Structural nonzeros `(row, column)`, row-major.
-        pub const PATTERN: [(u8, u8); 180] = [
+        pub const PATTERN: [(u8, u8); 140] = [
             (0, 0),
             (0, 3),
             (0, 4),
@@ -118,69 +118,29 @@ pub mod element {
             (2, 19),
             (2, 20),
             (3, 3),
-            (3, 4),
-            (3, 5),
-            (3, 6),
             (3, 7),
-            (3, 8),
-            (3, 9),
-            (3, 10),
             (3, 17),
-            (3, 18),
-            (3, 19),
-            (3, 20),
             (3, 21),
-            (3, 22),
-            (3, 23),
-            (3, 24),
-            (4, 3),
             (4, 4),
-            (4, 5),
-            (4, 6),
-            (4, 7),
             (4, 8),
-            (4, 9),
-            (4, 10),
-            (4, 17),
             (4, 18),
-            (4, 19),
-            (4, 20),
-            (4, 21),
             (4, 22),
-            (4, 23),
-            (4, 24),
-            (5, 3),
-            (5, 4),
             (5, 5),
-            (5, 6),
-            (5, 7),
-            (5, 8),
             (5, 9),
-            (5, 10),
-            (5, 17),
-            (5, 18),
             (5, 19),
-            (5, 20),
-            (5, 21),
-            (5, 22),
             (5, 23),
-            (5, 24),
-            (6, 3),
-            (6, 4),
-            (6, 5),
             (6, 6),
-            (6, 7),
-            (6, 8),
-            (6, 9),
             (6, 10),
-            (6, 17),
-            (6, 18),
-            (6, 19),
             (6, 20),
-            (6, 21),
-            (6, 22),
-            (6, 23),
             (6, 24),
+            (7, 3),
+            (7, 4),
+            (7, 5),
+            (7, 6),
+            (7, 7),
+            (7, 8),
+            (7, 9),
+            (7, 10),
             (7, 17),
             (7, 18),
             (7, 19),
@@ -271,7 +231,7 @@ pub mod element {
         /// Adds the residual contribution to `res`, writes the Jacobian entries.
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let p = &p[..4];
-            let jac = &mut jac[..180];
+            let jac = &mut jac[..140];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -326,453 +286,376 @@ pub mod element {
             let t19 = r1_b - r1_a;
             let t20 = r2_b - r2_a;
             let t21 = r3_b - r3_a;
-            let t22 = (t0 * t12 + t1 * t13 + t2 * t14 + t3 * t15) / t8;
-            let t23 = q1_b * q1_b;
-            let t24 = q2_b * q2_b;
-            let t25 = q3_b * q3_b;
-            let t26 = q4_b * q4_b;
-            let t27 = t23 + t24 - t25 - t26;
-            let t28 = q2_b * q3_b;
-            let t29 = q1_b * q4_b;
-            let t30 = 2.0 * (t28 - t29);
-            let t31 = q2_b * q4_b;
-            let t32 = q1_b * q3_b;
-            let t33 = 2.0 * (t31 + t32);
-            let t34 = 2.0 * (t28 + t29);
-            let t35 = t23 - t24;
-            let t36 = t25 + t35 - t26;
-            let t37 = q3_b * q4_b;
-            let t38 = q1_b * q2_b;
-            let t39 = 2.0 * (t37 - t38);
-            let t40 = 2.0 * (t31 - t32);
-            let t41 = 2.0 * (t37 + t38);
-            let t42 = t26 + (t35 - t25);
-            let t43 = A
+            let t22 = q1_b * q1_b;
+            let t23 = q2_b * q2_b;
+            let t24 = q3_b * q3_b;
+            let t25 = q4_b * q4_b;
+            let t26 = t22 + t23 - t24 - t25;
+            let t27 = q2_b * q3_b;
+            let t28 = q1_b * q4_b;
+            let t29 = 2.0 * (t27 - t28);
+            let t30 = q2_b * q4_b;
+            let t31 = q1_b * q3_b;
+            let t32 = 2.0 * (t30 + t31);
+            let t33 = 2.0 * (t27 + t28);
+            let t34 = t22 - t23;
+            let t35 = t24 + t34 - t25;
+            let t36 = q3_b * q4_b;
+            let t37 = q1_b * q2_b;
+            let t38 = 2.0 * (t36 - t37);
+            let t39 = 2.0 * (t30 - t31);
+            let t40 = 2.0 * (t36 + t37);
+            let t41 = t25 + (t34 - t24);
+            let t42 = A
                 * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
-            let t44 = B
+            let t43 = B
                 * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
-            let t45 = C
+            let t44 = C
                 * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let t46 = q1_a * q1_a;
-            let t47 = q2_a * q2_a;
-            let t48 = q3_a * q3_a;
-            let t49 = q4_a * q4_a;
-            let t50 = t46 + t47 - t48 - t49;
-            let t51 = q2_a * q3_a;
-            let t52 = q1_a * q4_a;
-            let t53 = 2.0 * (t51 - t52);
-            let t54 = q2_a * q4_a;
-            let t55 = q1_a * q3_a;
-            let t56 = 2.0 * (t54 + t55);
-            let t57 = 2.0 * (t51 + t52);
-            let t58 = t46 - t47;
-            let t59 = t48 + t58 - t49;
-            let t60 = q3_a * q4_a;
-            let t61 = q1_a * q2_a;
-            let t62 = 2.0 * (t60 - t61);
-            let t63 = 2.0 * (t54 - t55);
-            let t64 = 2.0 * (t60 + t61);
-            let t65 = t49 + (t58 - t48);
-            let t66 = A
+            let t45 = q1_a * q1_a;
+            let t46 = q2_a * q2_a;
+            let t47 = q3_a * q3_a;
+            let t48 = q4_a * q4_a;
+            let t49 = t45 + t46 - t47 - t48;
+            let t50 = q2_a * q3_a;
+            let t51 = q1_a * q4_a;
+            let t52 = 2.0 * (t50 - t51);
+            let t53 = q2_a * q4_a;
+            let t54 = q1_a * q3_a;
+            let t55 = 2.0 * (t53 + t54);
+            let t56 = 2.0 * (t50 + t51);
+            let t57 = t45 - t46;
+            let t58 = t47 + t57 - t48;
+            let t59 = q3_a * q4_a;
+            let t60 = q1_a * q2_a;
+            let t61 = 2.0 * (t59 - t60);
+            let t62 = 2.0 * (t53 - t54);
+            let t63 = 2.0 * (t59 + t60);
+            let t64 = t48 + (t57 - t47);
+            let t65 = A
                 * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
-            let t67 = B
+            let t66 = B
                 * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
-            let t68 = C
+            let t67 = C
                 * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
-            let t69 = 0.5 * t2;
-            let t70 = 2.0 * t69;
-            let t71 = 0.5 * t0;
-            let t72 = t71 + t71;
-            let t73 = -(h * ((t70 - t9 * t72) / t8));
-            let t74 = 0.5 * t3;
-            let t75 = 2.0 * t74;
-            let t76 = 0.5 * t1;
-            let t77 = t76 + t76;
-            let t78 = -(h * ((t75 - t9 * t77) / t8));
-            let t79 = 2.0 * t71;
-            let t80 = t69 + t69;
-            let t81 = -(h * ((t79 - t9 * t80) / t8));
-            let t82 = 2.0 * t76;
-            let t83 = t74 + t74;
-            let t84 = -(h * ((t82 - t9 * t83) / t8));
-            let t85 = -(h * ((-t82 - t10 * t72) / t8));
-            let t86 = -(h * ((-t79 - t10 * t77) / t8));
-            let t87 = -(h * ((t75 - t10 * t80) / t8));
-            let t88 = -(h * ((t70 - t10 * t83) / t8));
-            let t89 = -(h * ((t72 - t11 * t72) / t8));
-            let t90 = -(h * ((-t77 - t11 * t77) / t8));
-            let t91 = -(h * ((-t80 - t11 * t80) / t8));
-            let t92 = -(h * ((t83 - t11 * t83) / t8));
-            let t93 = (0.5 * t12 - t22 * t72) / t8;
-            let t94 = 0.5 * t22;
-            let t95 = h * (t94 + t0 * t93);
-            let t96 = (0.5 * t13 - t22 * t77) / t8;
-            let t97 = h * (t0 * t96);
-            let t98 = (0.5 * t14 - t22 * t80) / t8;
-            let t99 = h * (t0 * t98);
-            let t100 = (0.5 * t15 - t22 * t83) / t8;
-            let t101 = h * (t0 * t100);
-            let t102 = t71 / t8;
-            let t103 = -(h * (0.5 - t0 * t102));
-            let t104 = t76 / t8;
-            let t105 = h * (t0 * t104);
-            let t106 = t69 / t8;
-            let t107 = h * (t0 * t106);
-            let t108 = t74 / t8;
-            let t109 = h * (t0 * t108);
-            let t110 = h * (t1 * t93);
-            let t111 = h * (t94 + t1 * t96);
-            let t112 = h * (t1 * t98);
-            let t113 = h * (t1 * t100);
-            let t114 = h * (t1 * t102);
-            let t115 = -(h * (0.5 - t1 * t104));
-            let t116 = h * (t1 * t106);
-            let t117 = h * (t1 * t108);
-            let t118 = h * (t2 * t93);
-            let t119 = h * (t2 * t96);
-            let t120 = h * (t94 + t2 * t98);
-            let t121 = h * (t2 * t100);
-            let t122 = h * (t2 * t102);
-            let t123 = h * (t2 * t104);
-            let t124 = -(h * (0.5 - t2 * t106));
-            let t125 = h * (t2 * t108);
-            let t126 = h * (t3 * t93);
-            let t127 = h * (t3 * t96);
-            let t128 = h * (t3 * t98);
-            let t129 = h * (t94 + t3 * t100);
-            let t130 = h * (t3 * t102);
-            let t131 = h * (t3 * t104);
-            let t132 = h * (t3 * t106);
-            let t133 = -(h * (0.5 - t3 * t108));
-            let t134 = -t18;
-            let t135 = -t17;
-            let t136 = q1_a + q1_a;
-            let t137 = 2.0 * dq2_a;
-            let t138 = A * t137;
-            let t139 = 2.0 * q4_a;
-            let t140 = 2.0 * dq3_a;
-            let t141 = B * t140;
-            let t142 = t67 * t139;
-            let t143 = 2.0 * q3_a;
-            let t144 = 2.0 * dq4_a;
-            let t145 = C * t144;
-            let t146 = t68 * t143;
-            let t147 = q2_a + q2_a;
-            let t148 = 2.0 * dq1_a;
-            let t149 = A * t148;
-            let t150 = B * t144;
-            let t151 = t67 * t143;
-            let t152 = C * t140;
-            let t153 = t68 * t139;
-            let t154 = q3_a + q3_a;
-            let t155 = A * t144;
-            let t156 = 2.0 * q2_a;
-            let t157 = B * t148;
-            let t158 = t67 * t156;
-            let t159 = 2.0 * q1_a;
-            let t160 = C * t137;
-            let t161 = t68 * t159;
-            let t162 = q4_a + q4_a;
-            let t163 = A * t140;
-            let t164 = B * t137;
-            let t165 = t67 * t159;
-            let t166 = C * t148;
-            let t167 = t68 * t156;
-            let t168 = A * t156;
-            let t169 = B * t143;
-            let t170 = C * t139;
-            let t171 = A * t159;
-            let t172 = B * t139;
-            let t173 = C * t143;
-            let t174 = A * t139;
-            let t175 = B * t159;
-            let t176 = C * t156;
-            let t177 = A * t143;
-            let t178 = B * t156;
-            let t179 = C * t159;
-            let t180 = 0.5 * t21;
-            let t181 = -t180;
-            let t182 = 0.5 * t20;
-            let t183 = q1_b + q1_b;
-            let t184 = 2.0 * dq2_b;
-            let t185 = A * t184;
-            let t186 = 2.0 * q4_b;
-            let t187 = 2.0 * dq3_b;
-            let t188 = B * t187;
-            let t189 = t44 * t186;
-            let t190 = 2.0 * q3_b;
-            let t191 = 2.0 * dq4_b;
-            let t192 = C * t191;
-            let t193 = t45 * t190;
-            let t194 = q2_b + q2_b;
-            let t195 = 2.0 * dq1_b;
-            let t196 = A * t195;
-            let t197 = B * t191;
-            let t198 = t44 * t190;
-            let t199 = C * t187;
-            let t200 = t45 * t186;
-            let t201 = q3_b + q3_b;
-            let t202 = A * t191;
-            let t203 = 2.0 * q2_b;
-            let t204 = B * t195;
-            let t205 = t44 * t203;
-            let t206 = 2.0 * q1_b;
-            let t207 = C * t184;
-            let t208 = t45 * t206;
-            let t209 = q4_b + q4_b;
-            let t210 = A * t187;
-            let t211 = B * t184;
-            let t212 = t44 * t206;
-            let t213 = C * t195;
-            let t214 = t45 * t203;
-            let t215 = A * t203;
-            let t216 = B * t190;
-            let t217 = C * t186;
-            let t218 = A * t206;
-            let t219 = B * t186;
-            let t220 = C * t190;
-            let t221 = A * t186;
-            let t222 = B * t206;
-            let t223 = C * t203;
-            let t224 = A * t190;
-            let t225 = B * t203;
-            let t226 = C * t206;
-            let t227 = -t16;
-            let t228 = t66 * t139;
-            let t229 = t66 * t143;
-            let t230 = t66 * t156;
-            let t231 = t66 * t159;
-            let t232 = 0.5 * t19;
-            let t233 = -t232;
-            let t234 = t43 * t186;
-            let t235 = t43 * t190;
-            let t236 = t43 * t203;
-            let t237 = t43 * t206;
-            let t238 = -t182;
+            let t68 = 0.5 * t2;
+            let t69 = 2.0 * t68;
+            let t70 = 0.5 * t0;
+            let t71 = t70 + t70;
+            let t72 = -(h * ((t69 - t9 * t71) / t8));
+            let t73 = 0.5 * t3;
+            let t74 = 2.0 * t73;
+            let t75 = 0.5 * t1;
+            let t76 = t75 + t75;
+            let t77 = -(h * ((t74 - t9 * t76) / t8));
+            let t78 = 2.0 * t70;
+            let t79 = t68 + t68;
+            let t80 = -(h * ((t78 - t9 * t79) / t8));
+            let t81 = 2.0 * t75;
+            let t82 = t73 + t73;
+            let t83 = -(h * ((t81 - t9 * t82) / t8));
+            let t84 = -(h * ((-t81 - t10 * t71) / t8));
+            let t85 = -(h * ((-t78 - t10 * t76) / t8));
+            let t86 = -(h * ((t74 - t10 * t79) / t8));
+            let t87 = -(h * ((t69 - t10 * t82) / t8));
+            let t88 = -(h * ((t71 - t11 * t71) / t8));
+            let t89 = -(h * ((-t76 - t11 * t76) / t8));
+            let t90 = -(h * ((-t79 - t11 * t79) / t8));
+            let t91 = -(h * ((t82 - t11 * t82) / t8));
+            let t92 = -(0.5 * h);
+            let t93 = 0.5 * t12;
+            let t94 = 0.5 * t13;
+            let t95 = 0.5 * t14;
+            let t96 = 0.5 * t15;
+            let t97 = -t18;
+            let t98 = -t17;
+            let t99 = q1_a + q1_a;
+            let t100 = 2.0 * dq2_a;
+            let t101 = A * t100;
+            let t102 = 2.0 * q4_a;
+            let t103 = 2.0 * dq3_a;
+            let t104 = B * t103;
+            let t105 = t66 * t102;
+            let t106 = 2.0 * q3_a;
+            let t107 = 2.0 * dq4_a;
+            let t108 = C * t107;
+            let t109 = t67 * t106;
+            let t110 = q2_a + q2_a;
+            let t111 = 2.0 * dq1_a;
+            let t112 = A * t111;
+            let t113 = B * t107;
+            let t114 = t66 * t106;
+            let t115 = C * t103;
+            let t116 = t67 * t102;
+            let t117 = q3_a + q3_a;
+            let t118 = A * t107;
+            let t119 = 2.0 * q2_a;
+            let t120 = B * t111;
+            let t121 = t66 * t119;
+            let t122 = 2.0 * q1_a;
+            let t123 = C * t100;
+            let t124 = t67 * t122;
+            let t125 = q4_a + q4_a;
+            let t126 = A * t103;
+            let t127 = B * t100;
+            let t128 = t66 * t122;
+            let t129 = C * t111;
+            let t130 = t67 * t119;
+            let t131 = A * t119;
+            let t132 = B * t106;
+            let t133 = C * t102;
+            let t134 = A * t122;
+            let t135 = B * t102;
+            let t136 = C * t106;
+            let t137 = A * t102;
+            let t138 = B * t122;
+            let t139 = C * t119;
+            let t140 = A * t106;
+            let t141 = B * t119;
+            let t142 = C * t122;
+            let t143 = 0.5 * t21;
+            let t144 = -t143;
+            let t145 = 0.5 * t20;
+            let t146 = q1_b + q1_b;
+            let t147 = 2.0 * dq2_b;
+            let t148 = A * t147;
+            let t149 = 2.0 * q4_b;
+            let t150 = 2.0 * dq3_b;
+            let t151 = B * t150;
+            let t152 = t43 * t149;
+            let t153 = 2.0 * q3_b;
+            let t154 = 2.0 * dq4_b;
+            let t155 = C * t154;
+            let t156 = t44 * t153;
+            let t157 = q2_b + q2_b;
+            let t158 = 2.0 * dq1_b;
+            let t159 = A * t158;
+            let t160 = B * t154;
+            let t161 = t43 * t153;
+            let t162 = C * t150;
+            let t163 = t44 * t149;
+            let t164 = q3_b + q3_b;
+            let t165 = A * t154;
+            let t166 = 2.0 * q2_b;
+            let t167 = B * t158;
+            let t168 = t43 * t166;
+            let t169 = 2.0 * q1_b;
+            let t170 = C * t147;
+            let t171 = t44 * t169;
+            let t172 = q4_b + q4_b;
+            let t173 = A * t150;
+            let t174 = B * t147;
+            let t175 = t43 * t169;
+            let t176 = C * t158;
+            let t177 = t44 * t166;
+            let t178 = A * t166;
+            let t179 = B * t153;
+            let t180 = C * t149;
+            let t181 = A * t169;
+            let t182 = B * t149;
+            let t183 = C * t153;
+            let t184 = A * t149;
+            let t185 = B * t169;
+            let t186 = C * t166;
+            let t187 = A * t153;
+            let t188 = B * t166;
+            let t189 = C * t169;
+            let t190 = -t16;
+            let t191 = t65 * t102;
+            let t192 = t65 * t106;
+            let t193 = t65 * t119;
+            let t194 = t65 * t122;
+            let t195 = 0.5 * t19;
+            let t196 = -t195;
+            let t197 = t42 * t149;
+            let t198 = t42 * t153;
+            let t199 = t42 * t166;
+            let t200 = t42 * t169;
+            let t201 = -t145;
             res[0] += t19 - h * t9;
             res[1] += t20 - h * t10;
             res[2] += t21 - h * t11;
-            res[3] += q1_b - q1_a - h * (t12 - t0 * t22);
-            res[4] += q2_b - q2_a - h * (t13 - t1 * t22);
-            res[5] += q3_b - q3_a - h * (t14 - t2 * t22);
-            res[6] += q4_b - q4_a - h * (t15 - t3 * t22);
-            res[7] += q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b;
+            res[3] += q1_b - q1_a - h * t12;
+            res[4] += q2_b - q2_a - h * t13;
+            res[5] += q3_b - q3_a - h * t14;
+            res[6] += q4_b - q4_a - h * t15;
+            res[7] += t0 * t12 + t1 * t13 + t2 * t14 + t3 * t15;
             res[8] += n1_b - n1_a;
             res[9] += n2_b - n2_a;
             res[10] += n3_b - n3_a;
             res[11]
-                += t27 * t43 + t30 * t44 + t33 * t45
-                    - (t50 * t66 + t53 * t67 + t56 * t68) + (t18 * t20 - t17 * t21);
+                += t26 * t42 + t29 * t43 + t32 * t44
+                    - (t49 * t65 + t52 * t66 + t55 * t67) + (t18 * t20 - t17 * t21);
             res[12]
-                += t34 * t43 + t36 * t44 + t39 * t45
-                    - (t57 * t66 + t59 * t67 + t62 * t68) + (t16 * t21 - t18 * t19);
+                += t33 * t42 + t35 * t43 + t38 * t44
+                    - (t56 * t65 + t58 * t66 + t61 * t67) + (t16 * t21 - t18 * t19);
             res[13]
-                += t40 * t43 + t41 * t44 + t42 * t45
-                    - (t63 * t66 + t64 * t67 + t65 * t68) + (t17 * t19 - t16 * t20);
+                += t39 * t42 + t40 * t43 + t41 * t44
+                    - (t62 * t65 + t63 * t66 + t64 * t67) + (t17 * t19 - t16 * t20);
             jac[0] = -1.0;
-            jac[1] = t73;
-            jac[2] = t78;
-            jac[3] = t81;
-            jac[4] = t84;
+            jac[1] = t72;
+            jac[2] = t77;
+            jac[3] = t80;
+            jac[4] = t83;
             jac[5] = 1.0;
-            jac[6] = t73;
-            jac[7] = t78;
-            jac[8] = t81;
-            jac[9] = t84;
+            jac[6] = t72;
+            jac[7] = t77;
+            jac[8] = t80;
+            jac[9] = t83;
             jac[10] = -1.0;
-            jac[11] = t85;
-            jac[12] = t86;
-            jac[13] = t87;
-            jac[14] = t88;
+            jac[11] = t84;
+            jac[12] = t85;
+            jac[13] = t86;
+            jac[14] = t87;
             jac[15] = 1.0;
-            jac[16] = t85;
-            jac[17] = t86;
-            jac[18] = t87;
-            jac[19] = t88;
+            jac[16] = t84;
+            jac[17] = t85;
+            jac[18] = t86;
+            jac[19] = t87;
             jac[20] = -1.0;
-            jac[21] = t89;
-            jac[22] = t90;
-            jac[23] = t91;
-            jac[24] = t92;
+            jac[21] = t88;
+            jac[22] = t89;
+            jac[23] = t90;
+            jac[24] = t91;
             jac[25] = 1.0;
-            jac[26] = t89;
-            jac[27] = t90;
-            jac[28] = t91;
-            jac[29] = t92;
-            jac[30] = -1.0 + t95;
-            jac[31] = t97;
-            jac[32] = t99;
-            jac[33] = t101;
-            jac[34] = t103;
-            jac[35] = t105;
-            jac[36] = t107;
-            jac[37] = t109;
-            jac[38] = 1.0 + t95;
-            jac[39] = t97;
-            jac[40] = t99;
-            jac[41] = t101;
-            jac[42] = t103;
-            jac[43] = t105;
-            jac[44] = t107;
-            jac[45] = t109;
-            jac[46] = t110;
-            jac[47] = -1.0 + t111;
-            jac[48] = t112;
-            jac[49] = t113;
-            jac[50] = t114;
-            jac[51] = t115;
-            jac[52] = t116;
-            jac[53] = t117;
-            jac[54] = t110;
-            jac[55] = 1.0 + t111;
-            jac[56] = t112;
-            jac[57] = t113;
-            jac[58] = t114;
-            jac[59] = t115;
-            jac[60] = t116;
-            jac[61] = t117;
-            jac[62] = t118;
-            jac[63] = t119;
-            jac[64] = -1.0 + t120;
-            jac[65] = t121;
-            jac[66] = t122;
-            jac[67] = t123;
-            jac[68] = t124;
-            jac[69] = t125;
-            jac[70] = t118;
-            jac[71] = t119;
-            jac[72] = 1.0 + t120;
-            jac[73] = t121;
-            jac[74] = t122;
-            jac[75] = t123;
-            jac[76] = t124;
-            jac[77] = t125;
-            jac[78] = t126;
-            jac[79] = t127;
-            jac[80] = t128;
-            jac[81] = -1.0 + t129;
-            jac[82] = t130;
-            jac[83] = t131;
-            jac[84] = t132;
-            jac[85] = t133;
-            jac[86] = t126;
-            jac[87] = t127;
-            jac[88] = t128;
-            jac[89] = 1.0 + t129;
-            jac[90] = t130;
-            jac[91] = t131;
-            jac[92] = t132;
-            jac[93] = t133;
-            jac[94] = dq1_b;
-            jac[95] = dq2_b;
-            jac[96] = dq3_b;
-            jac[97] = dq4_b;
-            jac[98] = q1_b;
-            jac[99] = q2_b;
-            jac[100] = q3_b;
-            jac[101] = q4_b;
-            jac[102] = -1.0;
-            jac[103] = 1.0;
-            jac[104] = -1.0;
-            jac[105] = 1.0;
-            jac[106] = -1.0;
-            jac[107] = 1.0;
-            jac[108] = t134;
-            jac[109] = t17;
-            jac[110] = -(t66 * t136 + t50 * t138 + (t53 * t141 - t142)
-                + (t146 + t56 * t145));
-            jac[111] = -(t66 * t147 - t50 * t149 + (t151 + t53 * t150)
-                + (t153 - t56 * t152));
-            jac[112] = -(-(t66 * t154) - t50 * t155 + (t158 - t53 * t157)
-                + (t161 + t56 * t160));
-            jac[113] = -(t50 * t163 - t66 * t162 + (-t165 - t53 * t164)
-                + (t167 - t56 * t166));
-            jac[114] = t56 * t170 - (-(t50 * t168) - t53 * t169);
-            jac[115] = -(t50 * t171 - t53 * t172 + t56 * t173);
-            jac[116] = t56 * t176 - (t50 * t174 + t53 * t175);
-            jac[117] = -(t53 * t178 - t50 * t177 + t56 * t179);
-            jac[118] = t181;
-            jac[119] = t182;
-            jac[120] = t18;
-            jac[121] = t135;
-            jac[122] = t43 * t183 + t27 * t185 + (t30 * t188 - t189)
-                + (t193 + t33 * t192);
-            jac[123] = t43 * t194 - t27 * t196 + (t198 + t30 * t197)
-                + (t200 - t33 * t199);
-            jac[124] = -(t43 * t201) - t27 * t202 + (t205 - t30 * t204)
-                + (t208 + t33 * t207);
-            jac[125] = t27 * t210 - t43 * t209 + (-t212 - t30 * t211)
-                + (t214 - t33 * t213);
-            jac[126] = -(t27 * t215) - t30 * t216 - t33 * t217;
-            jac[127] = t27 * t218 - t30 * t219 + t33 * t220;
-            jac[128] = t27 * t221 + t30 * t222 - t33 * t223;
-            jac[129] = t30 * t225 - t27 * t224 + t33 * t226;
-            jac[130] = t181;
-            jac[131] = t182;
-            jac[132] = t18;
-            jac[133] = t227;
-            jac[134] = -(t228 + t57 * t138 + (t67 * t136 + t59 * t141)
-                + (t62 * t145 - t167));
-            jac[135] = -(t229 - t57 * t149 + (t59 * t150 - t67 * t147)
-                + (-t161 - t62 * t152));
-            jac[136] = -(t230 - t57 * t155 + (t67 * t154 - t59 * t157)
-                + (t153 + t62 * t160));
-            jac[137] = -(t231 + t57 * t163 + (-(t67 * t162) - t59 * t164)
-                + (t146 - t62 * t166));
-            jac[138] = t62 * t170 - (-(t57 * t168) - t59 * t169);
-            jac[139] = -(t57 * t171 - t59 * t172 + t62 * t173);
-            jac[140] = t62 * t176 - (t57 * t174 + t59 * t175);
-            jac[141] = -(t59 * t178 - t57 * t177 + t62 * t179);
-            jac[142] = t180;
-            jac[143] = t233;
-            jac[144] = t134;
-            jac[145] = t16;
-            jac[146] = t234 + t34 * t185 + (t44 * t183 + t36 * t188)
-                + (t39 * t192 - t214);
-            jac[147] = t235 - t34 * t196 + (t36 * t197 - t44 * t194)
-                + (-t208 - t39 * t199);
-            jac[148] = t236 - t34 * t202 + (t44 * t201 - t36 * t204)
-                + (t200 + t39 * t207);
-            jac[149] = t237 + t34 * t210 + (-(t44 * t209) - t36 * t211)
-                + (t193 - t39 * t213);
-            jac[150] = -(t34 * t215) - t36 * t216 - t39 * t217;
-            jac[151] = t34 * t218 - t36 * t219 + t39 * t220;
-            jac[152] = t34 * t221 + t36 * t222 - t39 * t223;
-            jac[153] = t36 * t225 - t34 * t224 + t39 * t226;
-            jac[154] = t180;
-            jac[155] = t233;
-            jac[156] = t135;
-            jac[157] = t16;
-            jac[158] = -(t63 * t138 - t229 + (t158 + t64 * t141)
-                + (t68 * t136 + t65 * t145));
-            jac[159] = -(t228 - t63 * t149 + (t165 + t64 * t150)
-                + (-(t68 * t147) - t65 * t152));
-            jac[160] = -(-t231 - t63 * t155 + (t142 - t64 * t157)
-                + (t65 * t160 - t68 * t154));
-            jac[161] = -(t230 + t63 * t163 + (t151 - t64 * t164)
-                + (t68 * t162 - t65 * t166));
-            jac[162] = t65 * t170 - (-(t63 * t168) - t64 * t169);
-            jac[163] = -(t63 * t171 - t64 * t172 + t65 * t173);
-            jac[164] = t65 * t176 - (t63 * t174 + t64 * t175);
-            jac[165] = -(t64 * t178 - t63 * t177 + t65 * t179);
-            jac[166] = t238;
-            jac[167] = t232;
-            jac[168] = t17;
-            jac[169] = t227;
-            jac[170] = t40 * t185 - t235 + (t205 + t41 * t188)
-                + (t45 * t183 + t42 * t192);
-            jac[171] = t234 - t40 * t196 + (t212 + t41 * t197)
-                + (-(t45 * t194) - t42 * t199);
-            jac[172] = -t237 - t40 * t202 + (t189 - t41 * t204)
-                + (t42 * t207 - t45 * t201);
-            jac[173] = t236 + t40 * t210 + (t198 - t41 * t211)
-                + (t45 * t209 - t42 * t213);
-            jac[174] = -(t40 * t215) - t41 * t216 - t42 * t217;
-            jac[175] = t40 * t218 - t41 * t219 + t42 * t220;
-            jac[176] = t40 * t221 + t41 * t222 - t42 * t223;
-            jac[177] = t41 * t225 - t40 * t224 + t42 * t226;
-            jac[178] = t238;
-            jac[179] = t232;
+            jac[26] = t88;
+            jac[27] = t89;
+            jac[28] = t90;
+            jac[29] = t91;
+            jac[30] = -1.0;
+            jac[31] = t92;
+            jac[32] = 1.0;
+            jac[33] = t92;
+            jac[34] = -1.0;
+            jac[35] = t92;
+            jac[36] = 1.0;
+            jac[37] = t92;
+            jac[38] = -1.0;
+            jac[39] = t92;
+            jac[40] = 1.0;
+            jac[41] = t92;
+            jac[42] = -1.0;
+            jac[43] = t92;
+            jac[44] = 1.0;
+            jac[45] = t92;
+            jac[46] = t93;
+            jac[47] = t94;
+            jac[48] = t95;
+            jac[49] = t96;
+            jac[50] = t70;
+            jac[51] = t75;
+            jac[52] = t68;
+            jac[53] = t73;
+            jac[54] = t93;
+            jac[55] = t94;
+            jac[56] = t95;
+            jac[57] = t96;
+            jac[58] = t70;
+            jac[59] = t75;
+            jac[60] = t68;
+            jac[61] = t73;
+            jac[62] = -1.0;
+            jac[63] = 1.0;
+            jac[64] = -1.0;
+            jac[65] = 1.0;
+            jac[66] = -1.0;
+            jac[67] = 1.0;
+            jac[68] = t97;
+            jac[69] = t17;
+            jac[70] = -(t65 * t99 + t49 * t101 + (t52 * t104 - t105)
+                + (t109 + t55 * t108));
+            jac[71] = -(t65 * t110 - t49 * t112 + (t114 + t52 * t113)
+                + (t116 - t55 * t115));
+            jac[72] = -(-(t65 * t117) - t49 * t118 + (t121 - t52 * t120)
+                + (t124 + t55 * t123));
+            jac[73] = -(t49 * t126 - t65 * t125 + (-t128 - t52 * t127)
+                + (t130 - t55 * t129));
+            jac[74] = t55 * t133 - (-(t49 * t131) - t52 * t132);
+            jac[75] = -(t49 * t134 - t52 * t135 + t55 * t136);
+            jac[76] = t55 * t139 - (t49 * t137 + t52 * t138);
+            jac[77] = -(t52 * t141 - t49 * t140 + t55 * t142);
+            jac[78] = t144;
+            jac[79] = t145;
+            jac[80] = t18;
+            jac[81] = t98;
+            jac[82] = t42 * t146 + t26 * t148 + (t29 * t151 - t152)
+                + (t156 + t32 * t155);
+            jac[83] = t42 * t157 - t26 * t159 + (t161 + t29 * t160)
+                + (t163 - t32 * t162);
+            jac[84] = -(t42 * t164) - t26 * t165 + (t168 - t29 * t167)
+                + (t171 + t32 * t170);
+            jac[85] = t26 * t173 - t42 * t172 + (-t175 - t29 * t174)
+                + (t177 - t32 * t176);
+            jac[86] = -(t26 * t178) - t29 * t179 - t32 * t180;
+            jac[87] = t26 * t181 - t29 * t182 + t32 * t183;
+            jac[88] = t26 * t184 + t29 * t185 - t32 * t186;
+            jac[89] = t29 * t188 - t26 * t187 + t32 * t189;
+            jac[90] = t144;
+            jac[91] = t145;
+            jac[92] = t18;
+            jac[93] = t190;
+            jac[94] = -(t191 + t56 * t101 + (t66 * t99 + t58 * t104)
+                + (t61 * t108 - t130));
+            jac[95] = -(t192 - t56 * t112 + (t58 * t113 - t66 * t110)
+                + (-t124 - t61 * t115));
+            jac[96] = -(t193 - t56 * t118 + (t66 * t117 - t58 * t120)
+                + (t116 + t61 * t123));
+            jac[97] = -(t194 + t56 * t126 + (-(t66 * t125) - t58 * t127)
+                + (t109 - t61 * t129));
+            jac[98] = t61 * t133 - (-(t56 * t131) - t58 * t132);
+            jac[99] = -(t56 * t134 - t58 * t135 + t61 * t136);
+            jac[100] = t61 * t139 - (t56 * t137 + t58 * t138);
+            jac[101] = -(t58 * t141 - t56 * t140 + t61 * t142);
+            jac[102] = t143;
+            jac[103] = t196;
+            jac[104] = t97;
+            jac[105] = t16;
+            jac[106] = t197 + t33 * t148 + (t43 * t146 + t35 * t151)
+                + (t38 * t155 - t177);
+            jac[107] = t198 - t33 * t159 + (t35 * t160 - t43 * t157)
+                + (-t171 - t38 * t162);
+            jac[108] = t199 - t33 * t165 + (t43 * t164 - t35 * t167)
+                + (t163 + t38 * t170);
+            jac[109] = t200 + t33 * t173 + (-(t43 * t172) - t35 * t174)
+                + (t156 - t38 * t176);
+            jac[110] = -(t33 * t178) - t35 * t179 - t38 * t180;
+            jac[111] = t33 * t181 - t35 * t182 + t38 * t183;
+            jac[112] = t33 * t184 + t35 * t185 - t38 * t186;
+            jac[113] = t35 * t188 - t33 * t187 + t38 * t189;
+            jac[114] = t143;
+            jac[115] = t196;
+            jac[116] = t98;
+            jac[117] = t16;
+            jac[118] = -(t62 * t101 - t192 + (t121 + t63 * t104)
+                + (t67 * t99 + t64 * t108));
+            jac[119] = -(t191 - t62 * t112 + (t128 + t63 * t113)
+                + (-(t67 * t110) - t64 * t115));
+            jac[120] = -(-t194 - t62 * t118 + (t105 - t63 * t120)
+                + (t64 * t123 - t67 * t117));
+            jac[121] = -(t193 + t62 * t126 + (t114 - t63 * t127)
+                + (t67 * t125 - t64 * t129));
+            jac[122] = t64 * t133 - (-(t62 * t131) - t63 * t132);
+            jac[123] = -(t62 * t134 - t63 * t135 + t64 * t136);
+            jac[124] = t64 * t139 - (t62 * t137 + t63 * t138);
+            jac[125] = -(t63 * t141 - t62 * t140 + t64 * t142);
+            jac[126] = t201;
+            jac[127] = t195;
+            jac[128] = t17;
+            jac[129] = t190;
+            jac[130] = t39 * t148 - t198 + (t168 + t40 * t151)
+                + (t44 * t146 + t41 * t155);
+            jac[131] = t197 - t39 * t159 + (t175 + t40 * t160)
+                + (-(t44 * t157) - t41 * t162);
+            jac[132] = -t200 - t39 * t165 + (t152 - t40 * t167)
+                + (t41 * t170 - t44 * t164);
+            jac[133] = t199 + t39 * t173 + (t161 - t40 * t174)
+                + (t44 * t172 - t41 * t176);
+            jac[134] = -(t39 * t178) - t40 * t179 - t41 * t180;
+            jac[135] = t39 * t181 - t40 * t182 + t41 * t183;
+            jac[136] = t39 * t184 + t40 * t185 - t41 * t186;
+            jac[137] = t40 * t188 - t39 * t187 + t41 * t189;
+            jac[138] = t201;
+            jac[139] = t195;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -828,67 +711,66 @@ pub mod element {
             let t16 = r1_b - r1_a;
             let t17 = r2_b - r2_a;
             let t18 = r3_b - r3_a;
-            let t19 = (t0 * t9 + t1 * t10 + t2 * t11 + t3 * t12) / t8;
-            let t20 = q1_b * q1_b;
-            let t21 = q2_b * q2_b;
-            let t22 = q3_b * q3_b;
-            let t23 = q4_b * q4_b;
-            let t24 = q2_b * q3_b;
-            let t25 = q1_b * q4_b;
-            let t26 = q2_b * q4_b;
-            let t27 = q1_b * q3_b;
-            let t28 = t20 - t21;
-            let t29 = q3_b * q4_b;
-            let t30 = q1_b * q2_b;
-            let t31 = A
+            let t19 = q1_b * q1_b;
+            let t20 = q2_b * q2_b;
+            let t21 = q3_b * q3_b;
+            let t22 = q4_b * q4_b;
+            let t23 = q2_b * q3_b;
+            let t24 = q1_b * q4_b;
+            let t25 = q2_b * q4_b;
+            let t26 = q1_b * q3_b;
+            let t27 = t19 - t20;
+            let t28 = q3_b * q4_b;
+            let t29 = q1_b * q2_b;
+            let t30 = A
                 * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
-            let t32 = B
+            let t31 = B
                 * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
-            let t33 = C
+            let t32 = C
                 * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let t34 = q1_a * q1_a;
-            let t35 = q2_a * q2_a;
-            let t36 = q3_a * q3_a;
-            let t37 = q4_a * q4_a;
-            let t38 = q2_a * q3_a;
-            let t39 = q1_a * q4_a;
-            let t40 = q2_a * q4_a;
-            let t41 = q1_a * q3_a;
-            let t42 = t34 - t35;
-            let t43 = q3_a * q4_a;
-            let t44 = q1_a * q2_a;
-            let t45 = A
+            let t33 = q1_a * q1_a;
+            let t34 = q2_a * q2_a;
+            let t35 = q3_a * q3_a;
+            let t36 = q4_a * q4_a;
+            let t37 = q2_a * q3_a;
+            let t38 = q1_a * q4_a;
+            let t39 = q2_a * q4_a;
+            let t40 = q1_a * q3_a;
+            let t41 = t33 - t34;
+            let t42 = q3_a * q4_a;
+            let t43 = q1_a * q2_a;
+            let t44 = A
                 * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
-            let t46 = B
+            let t45 = B
                 * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
-            let t47 = C
+            let t46 = C
                 * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
             res[0] += t16 - h * (2.0 * (t1 * t3 + t0 * t2) / t8);
             res[1] += t17 - h * (2.0 * (t2 * t3 - t0 * t1) / t8);
             res[2] += t18 - h * ((t7 + (t4 - t5 - t6)) / t8);
-            res[3] += q1_b - q1_a - h * (t9 - t0 * t19);
-            res[4] += q2_b - q2_a - h * (t10 - t1 * t19);
-            res[5] += q3_b - q3_a - h * (t11 - t2 * t19);
-            res[6] += q4_b - q4_a - h * (t12 - t3 * t19);
-            res[7] += q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b;
+            res[3] += q1_b - q1_a - h * t9;
+            res[4] += q2_b - q2_a - h * t10;
+            res[5] += q3_b - q3_a - h * t11;
+            res[6] += q4_b - q4_a - h * t12;
+            res[7] += t0 * t9 + t1 * t10 + t2 * t11 + t3 * t12;
             res[8] += n1_b - n1_a;
             res[9] += n2_b - n2_a;
             res[10] += n3_b - n3_a;
             res[11]
-                += (t20 + t21 - t22 - t23) * t31 + 2.0 * (t24 - t25) * t32
-                    + 2.0 * (t26 + t27) * t33
-                    - ((t34 + t35 - t36 - t37) * t45 + 2.0 * (t38 - t39) * t46
-                        + 2.0 * (t40 + t41) * t47) + (t15 * t17 - t14 * t18);
+                += (t19 + t20 - t21 - t22) * t30 + 2.0 * (t23 - t24) * t31
+                    + 2.0 * (t25 + t26) * t32
+                    - ((t33 + t34 - t35 - t36) * t44 + 2.0 * (t37 - t38) * t45
+                        + 2.0 * (t39 + t40) * t46) + (t15 * t17 - t14 * t18);
             res[12]
-                += 2.0 * (t24 + t25) * t31 + (t22 + t28 - t23) * t32
-                    + 2.0 * (t29 - t30) * t33
-                    - (2.0 * (t38 + t39) * t45 + (t36 + t42 - t37) * t46
-                        + 2.0 * (t43 - t44) * t47) + (t13 * t18 - t15 * t16);
+                += 2.0 * (t23 + t24) * t30 + (t21 + t27 - t22) * t31
+                    + 2.0 * (t28 - t29) * t32
+                    - (2.0 * (t37 + t38) * t44 + (t35 + t41 - t36) * t45
+                        + 2.0 * (t42 - t43) * t46) + (t13 * t18 - t15 * t16);
             res[13]
-                += 2.0 * (t26 - t27) * t31 + 2.0 * (t29 + t30) * t32
-                    + (t23 + (t28 - t22)) * t33
-                    - (2.0 * (t40 - t41) * t45 + 2.0 * (t43 + t44) * t46
-                        + (t37 + (t42 - t36)) * t47) + (t14 * t16 - t13 * t17);
+                += 2.0 * (t25 - t26) * t30 + 2.0 * (t28 + t29) * t31
+                    + (t22 + (t27 - t21)) * t32
+                    - (2.0 * (t39 - t40) * t44 + 2.0 * (t42 + t43) * t45
+                        + (t36 + (t41 - t35)) * t46) + (t14 * t16 - t13 * t17);
         }
     }
     ///Uniform dead load per length (weight, buoyed weight).
