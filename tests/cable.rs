@@ -289,7 +289,7 @@ fn the_component_of_q_dot_along_q_alternates_and_drives_the_odd_even_moment() {
 }
 
 #[test]
-#[ignore = "FAILS (measured): on the graded mesh the nodal moment changes sign 47 times at A = 1e-3 and 101 times at A = 1e-4, and the interior moment is off by 0.37, 1.24 and 3.98 times A w / T at A = 1e-2, 1e-3, 1e-4: the odd-even mode of the nodal q . Q, which the midpoint rows leave neutral (see the module doc); the prototype rows of nodal_closure remove it (the test below); adopting them is a change of the midpoint element (rodgen, reference, golden file)"]
+#[ignore = "FAILS (measured): on the graded mesh the nodal moment changes sign 47 times at A = 1e-3 and 101 times at A = 1e-4, and the interior moment is off by 0.37, 1.24 and 3.98 times A w / T at A = 1e-2, 1e-3, 1e-4: the odd-even mode of the nodal q . Q, which the midpoint rows leave neutral (see the module doc); the prototype rows of nodal_closure remove it (the test below); adopting them is a change of the midpoint element (rodgen, reference, golden file); tried in the product and reverted: it broke the C/A = 1e-3 hard case (fixed by polynomial rows), two 729 strategy starts and the midpoint order at n = 10..20 of tests/schemes.rs"]
 fn nodal_curvature_does_not_alternate_and_the_interior_moment_is_right_at_a_1e_minus_2_to_1e_minus_4()
  {
     for a in &BENDINGS[6..] {

@@ -67,7 +67,7 @@ pub struct Ramp {
 /// to a half turn. A start whose end attitude is far from `q_ref` (the far end
 /// of a straight rod, 2.75 rad from it in the 729 check) begins the ramp near
 /// that limit, where a prescribed nonzero component ends the admissible set of
-/// attitudes; 10 of the 729 strategy solves followed the path into it and
+/// attitudes; strategy solves of the 729 check followed the path into it and
 /// stopped there (`docs/solver.md`). Measured from the start's own end attitude
 /// instead, the ramp begins at rotation zero, and at `lambda = 1` the row is the
 /// user's condition exactly.
