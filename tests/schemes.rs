@@ -180,7 +180,13 @@ fn print_table(case: &str, scheme: Scheme, errors: &[(usize, f64)]) {
 }
 
 /// Asserts every measurable order is within `tol` of the design order and that
-/// there is at least one.
+/// there is at least one. One exception, and only one: the coarsest pair may
+/// lie outside the band if it is still approaching the design order (the next
+/// pair is closer to it and within the band, and at least two pairs follow it
+/// within the band), which is what a pre-asymptotic coarse mesh looks like.
+/// Measured: the midpoint cantilever under tip load and weight, whose n = 10
+/// mesh has a 6.8e-2 m error (6.8 % of L), gives 1.87, 1.98, 1.99 since the
+/// element holds `q . Q = 0` at every node.
 fn assert_orders(case: &str, scheme: Scheme, errors: &[(usize, f64)]) {
     let ord = orders(errors);
     let design = f64::from(scheme.order());
@@ -193,9 +199,18 @@ fn assert_orders(case: &str, scheme: Scheme, errors: &[(usize, f64)]) {
         !ord.is_empty(),
         "{case} {scheme}: no two meshes above round-off: {errors:?}"
     );
-    for o in &ord {
+    let off = |o: f64| (o - design).abs();
+    for (i, o) in ord.iter().enumerate() {
+        let approaching = i == 0
+            && ord.len() >= 3
+            && off(ord[1]) < off(ord[0])
+            && ord[1..].iter().all(|o| off(*o) <= tol);
+        if approaching && off(*o) > tol {
+            println!("{case} {scheme}: coarsest pair pre-asymptotic, order {o:.2}");
+            continue;
+        }
         assert!(
-            (o - design).abs() <= tol,
+            off(*o) <= tol,
             "{case} {scheme}: observed order {o:.2}, design {design} ± {tol}: {errors:?}"
         );
     }

@@ -84,9 +84,9 @@ pub mod element {
     pub mod base {
         pub const NAME: &str = "base";
         pub const PARAMS: [&str; 4] = ["h", "A", "B", "C"];
-        pub const NNZ: usize = 140;
+        pub const NNZ: usize = 180;
         /// Structural nonzeros `(row, column)`, row-major.
-        pub const PATTERN: [(u8, u8); 140] = [
+        pub const PATTERN: [(u8, u8); 180] = [
             (0, 0),
             (0, 3),
             (0, 4),
@@ -118,29 +118,69 @@ pub mod element {
             (2, 19),
             (2, 20),
             (3, 3),
+            (3, 4),
+            (3, 5),
+            (3, 6),
             (3, 7),
+            (3, 8),
+            (3, 9),
+            (3, 10),
             (3, 17),
+            (3, 18),
+            (3, 19),
+            (3, 20),
             (3, 21),
+            (3, 22),
+            (3, 23),
+            (3, 24),
+            (4, 3),
             (4, 4),
+            (4, 5),
+            (4, 6),
+            (4, 7),
             (4, 8),
+            (4, 9),
+            (4, 10),
+            (4, 17),
             (4, 18),
+            (4, 19),
+            (4, 20),
+            (4, 21),
             (4, 22),
+            (4, 23),
+            (4, 24),
+            (5, 3),
+            (5, 4),
             (5, 5),
+            (5, 6),
+            (5, 7),
+            (5, 8),
             (5, 9),
+            (5, 10),
+            (5, 17),
+            (5, 18),
             (5, 19),
+            (5, 20),
+            (5, 21),
+            (5, 22),
             (5, 23),
+            (5, 24),
+            (6, 3),
+            (6, 4),
+            (6, 5),
             (6, 6),
+            (6, 7),
+            (6, 8),
+            (6, 9),
             (6, 10),
+            (6, 17),
+            (6, 18),
+            (6, 19),
             (6, 20),
+            (6, 21),
+            (6, 22),
+            (6, 23),
             (6, 24),
-            (7, 3),
-            (7, 4),
-            (7, 5),
-            (7, 6),
-            (7, 7),
-            (7, 8),
-            (7, 9),
-            (7, 10),
             (7, 17),
             (7, 18),
             (7, 19),
@@ -231,7 +271,7 @@ pub mod element {
         /// Adds the residual contribution to `res`, writes the Jacobian entries.
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let p = &p[..4];
-            let jac = &mut jac[..140];
+            let jac = &mut jac[..180];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -286,376 +326,458 @@ pub mod element {
             let t19 = r1_b - r1_a;
             let t20 = r2_b - r2_a;
             let t21 = r3_b - r3_a;
-            let t22 = q1_b * q1_b;
-            let t23 = q2_b * q2_b;
-            let t24 = q3_b * q3_b;
-            let t25 = q4_b * q4_b;
-            let t26 = t22 + t23 - t24 - t25;
-            let t27 = q2_b * q3_b;
-            let t28 = q1_b * q4_b;
-            let t29 = 2.0 * (t27 - t28);
-            let t30 = q2_b * q4_b;
-            let t31 = q1_b * q3_b;
-            let t32 = 2.0 * (t30 + t31);
-            let t33 = 2.0 * (t27 + t28);
-            let t34 = t22 - t23;
-            let t35 = t24 + t34 - t25;
-            let t36 = q3_b * q4_b;
-            let t37 = q1_b * q2_b;
-            let t38 = 2.0 * (t36 - t37);
-            let t39 = 2.0 * (t30 - t31);
-            let t40 = 2.0 * (t36 + t37);
-            let t41 = t25 + (t34 - t24);
-            let t42 = A
+            let t22 = q1_b - q1_a;
+            let t23 = q2_b - q2_a;
+            let t24 = q3_b - q3_a;
+            let t25 = q4_b - q4_a;
+            let t26 = t0 * t12 + t1 * t13 + t2 * t14 + t3 * t15;
+            let t27 = q1_b * q1_b;
+            let t28 = q2_b * q2_b;
+            let t29 = q3_b * q3_b;
+            let t30 = q4_b * q4_b;
+            let t31 = t27 + t28 - t29 - t30;
+            let t32 = q2_b * q3_b;
+            let t33 = q1_b * q4_b;
+            let t34 = 2.0 * (t32 - t33);
+            let t35 = q2_b * q4_b;
+            let t36 = q1_b * q3_b;
+            let t37 = 2.0 * (t35 + t36);
+            let t38 = 2.0 * (t32 + t33);
+            let t39 = t27 - t28;
+            let t40 = t29 + t39 - t30;
+            let t41 = q3_b * q4_b;
+            let t42 = q1_b * q2_b;
+            let t43 = 2.0 * (t41 - t42);
+            let t44 = 2.0 * (t35 - t36);
+            let t45 = 2.0 * (t41 + t42);
+            let t46 = t30 + (t39 - t29);
+            let t47 = A
                 * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
-            let t43 = B
+            let t48 = B
                 * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
-            let t44 = C
+            let t49 = C
                 * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let t45 = q1_a * q1_a;
-            let t46 = q2_a * q2_a;
-            let t47 = q3_a * q3_a;
-            let t48 = q4_a * q4_a;
-            let t49 = t45 + t46 - t47 - t48;
-            let t50 = q2_a * q3_a;
-            let t51 = q1_a * q4_a;
-            let t52 = 2.0 * (t50 - t51);
-            let t53 = q2_a * q4_a;
-            let t54 = q1_a * q3_a;
-            let t55 = 2.0 * (t53 + t54);
-            let t56 = 2.0 * (t50 + t51);
-            let t57 = t45 - t46;
-            let t58 = t47 + t57 - t48;
-            let t59 = q3_a * q4_a;
-            let t60 = q1_a * q2_a;
-            let t61 = 2.0 * (t59 - t60);
-            let t62 = 2.0 * (t53 - t54);
-            let t63 = 2.0 * (t59 + t60);
-            let t64 = t48 + (t57 - t47);
-            let t65 = A
+            let t50 = q1_a * q1_a;
+            let t51 = q2_a * q2_a;
+            let t52 = q3_a * q3_a;
+            let t53 = q4_a * q4_a;
+            let t54 = t50 + t51 - t52 - t53;
+            let t55 = q2_a * q3_a;
+            let t56 = q1_a * q4_a;
+            let t57 = 2.0 * (t55 - t56);
+            let t58 = q2_a * q4_a;
+            let t59 = q1_a * q3_a;
+            let t60 = 2.0 * (t58 + t59);
+            let t61 = 2.0 * (t55 + t56);
+            let t62 = t50 - t51;
+            let t63 = t52 + t62 - t53;
+            let t64 = q3_a * q4_a;
+            let t65 = q1_a * q2_a;
+            let t66 = 2.0 * (t64 - t65);
+            let t67 = 2.0 * (t58 - t59);
+            let t68 = 2.0 * (t64 + t65);
+            let t69 = t53 + (t62 - t52);
+            let t70 = A
                 * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
-            let t66 = B
+            let t71 = B
                 * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
-            let t67 = C
+            let t72 = C
                 * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
-            let t68 = 0.5 * t2;
-            let t69 = 2.0 * t68;
-            let t70 = 0.5 * t0;
-            let t71 = t70 + t70;
-            let t72 = -(h * ((t69 - t9 * t71) / t8));
-            let t73 = 0.5 * t3;
+            let t73 = 0.5 * t2;
             let t74 = 2.0 * t73;
-            let t75 = 0.5 * t1;
+            let t75 = 0.5 * t0;
             let t76 = t75 + t75;
             let t77 = -(h * ((t74 - t9 * t76) / t8));
-            let t78 = 2.0 * t70;
-            let t79 = t68 + t68;
-            let t80 = -(h * ((t78 - t9 * t79) / t8));
-            let t81 = 2.0 * t75;
-            let t82 = t73 + t73;
-            let t83 = -(h * ((t81 - t9 * t82) / t8));
-            let t84 = -(h * ((-t81 - t10 * t71) / t8));
-            let t85 = -(h * ((-t78 - t10 * t76) / t8));
-            let t86 = -(h * ((t74 - t10 * t79) / t8));
-            let t87 = -(h * ((t69 - t10 * t82) / t8));
-            let t88 = -(h * ((t71 - t11 * t71) / t8));
-            let t89 = -(h * ((-t76 - t11 * t76) / t8));
-            let t90 = -(h * ((-t79 - t11 * t79) / t8));
-            let t91 = -(h * ((t82 - t11 * t82) / t8));
-            let t92 = -(0.5 * h);
-            let t93 = 0.5 * t12;
-            let t94 = 0.5 * t13;
-            let t95 = 0.5 * t14;
-            let t96 = 0.5 * t15;
-            let t97 = -t18;
-            let t98 = -t17;
-            let t99 = q1_a + q1_a;
-            let t100 = 2.0 * dq2_a;
-            let t101 = A * t100;
-            let t102 = 2.0 * q4_a;
-            let t103 = 2.0 * dq3_a;
-            let t104 = B * t103;
-            let t105 = t66 * t102;
-            let t106 = 2.0 * q3_a;
-            let t107 = 2.0 * dq4_a;
-            let t108 = C * t107;
-            let t109 = t67 * t106;
-            let t110 = q2_a + q2_a;
-            let t111 = 2.0 * dq1_a;
-            let t112 = A * t111;
-            let t113 = B * t107;
-            let t114 = t66 * t106;
-            let t115 = C * t103;
-            let t116 = t67 * t102;
-            let t117 = q3_a + q3_a;
-            let t118 = A * t107;
-            let t119 = 2.0 * q2_a;
-            let t120 = B * t111;
-            let t121 = t66 * t119;
-            let t122 = 2.0 * q1_a;
-            let t123 = C * t100;
-            let t124 = t67 * t122;
-            let t125 = q4_a + q4_a;
-            let t126 = A * t103;
-            let t127 = B * t100;
-            let t128 = t66 * t122;
-            let t129 = C * t111;
-            let t130 = t67 * t119;
-            let t131 = A * t119;
-            let t132 = B * t106;
-            let t133 = C * t102;
-            let t134 = A * t122;
-            let t135 = B * t102;
-            let t136 = C * t106;
-            let t137 = A * t102;
-            let t138 = B * t122;
-            let t139 = C * t119;
-            let t140 = A * t106;
-            let t141 = B * t119;
-            let t142 = C * t122;
-            let t143 = 0.5 * t21;
-            let t144 = -t143;
-            let t145 = 0.5 * t20;
-            let t146 = q1_b + q1_b;
-            let t147 = 2.0 * dq2_b;
-            let t148 = A * t147;
-            let t149 = 2.0 * q4_b;
-            let t150 = 2.0 * dq3_b;
-            let t151 = B * t150;
-            let t152 = t43 * t149;
-            let t153 = 2.0 * q3_b;
-            let t154 = 2.0 * dq4_b;
-            let t155 = C * t154;
-            let t156 = t44 * t153;
-            let t157 = q2_b + q2_b;
-            let t158 = 2.0 * dq1_b;
-            let t159 = A * t158;
-            let t160 = B * t154;
-            let t161 = t43 * t153;
-            let t162 = C * t150;
-            let t163 = t44 * t149;
-            let t164 = q3_b + q3_b;
-            let t165 = A * t154;
-            let t166 = 2.0 * q2_b;
-            let t167 = B * t158;
-            let t168 = t43 * t166;
-            let t169 = 2.0 * q1_b;
-            let t170 = C * t147;
-            let t171 = t44 * t169;
-            let t172 = q4_b + q4_b;
-            let t173 = A * t150;
-            let t174 = B * t147;
-            let t175 = t43 * t169;
-            let t176 = C * t158;
-            let t177 = t44 * t166;
-            let t178 = A * t166;
-            let t179 = B * t153;
-            let t180 = C * t149;
-            let t181 = A * t169;
-            let t182 = B * t149;
-            let t183 = C * t153;
-            let t184 = A * t149;
-            let t185 = B * t169;
-            let t186 = C * t166;
-            let t187 = A * t153;
-            let t188 = B * t166;
-            let t189 = C * t169;
-            let t190 = -t16;
-            let t191 = t65 * t102;
-            let t192 = t65 * t106;
-            let t193 = t65 * t119;
-            let t194 = t65 * t122;
-            let t195 = 0.5 * t19;
-            let t196 = -t195;
-            let t197 = t42 * t149;
-            let t198 = t42 * t153;
-            let t199 = t42 * t166;
-            let t200 = t42 * t169;
-            let t201 = -t145;
+            let t78 = 0.5 * t3;
+            let t79 = 2.0 * t78;
+            let t80 = 0.5 * t1;
+            let t81 = t80 + t80;
+            let t82 = -(h * ((t79 - t9 * t81) / t8));
+            let t83 = 2.0 * t75;
+            let t84 = t73 + t73;
+            let t85 = -(h * ((t83 - t9 * t84) / t8));
+            let t86 = 2.0 * t80;
+            let t87 = t78 + t78;
+            let t88 = -(h * ((t86 - t9 * t87) / t8));
+            let t89 = -(h * ((-t86 - t10 * t76) / t8));
+            let t90 = -(h * ((-t83 - t10 * t81) / t8));
+            let t91 = -(h * ((t79 - t10 * t84) / t8));
+            let t92 = -(h * ((t74 - t10 * t87) / t8));
+            let t93 = -(h * ((t76 - t11 * t76) / t8));
+            let t94 = -(h * ((-t81 - t11 * t81) / t8));
+            let t95 = -(h * ((-t84 - t11 * t84) / t8));
+            let t96 = -(h * ((t87 - t11 * t87) / t8));
+            let t97 = t22 * t76;
+            let t98 = 0.5 * t12;
+            let t99 = 0.5 * t26;
+            let t100 = h * (t12 * t76 - (t99 + t0 * t98));
+            let t101 = 0.5 * t13;
+            let t102 = t22 * t81 - h * (t12 * t81 - t0 * t101);
+            let t103 = 0.5 * t14;
+            let t104 = t22 * t84 - h * (t12 * t84 - t0 * t103);
+            let t105 = 0.5 * t15;
+            let t106 = t22 * t87 - h * (t12 * t87 - t0 * t105);
+            let t107 = 0.5 * t8;
+            let t108 = -(h * (t107 - t0 * t75));
+            let t109 = h * (t0 * t80);
+            let t110 = h * (t0 * t73);
+            let t111 = h * (t0 * t78);
+            let t112 = t23 * t76 - h * (t13 * t76 - t1 * t98);
+            let t113 = t23 * t81;
+            let t114 = h * (t13 * t81 - (t99 + t1 * t101));
+            let t115 = t23 * t84 - h * (t13 * t84 - t1 * t103);
+            let t116 = t23 * t87 - h * (t13 * t87 - t1 * t105);
+            let t117 = h * (t1 * t75);
+            let t118 = -(h * (t107 - t1 * t80));
+            let t119 = h * (t1 * t73);
+            let t120 = h * (t1 * t78);
+            let t121 = t24 * t76 - h * (t14 * t76 - t2 * t98);
+            let t122 = t24 * t81 - h * (t14 * t81 - t2 * t101);
+            let t123 = t24 * t84;
+            let t124 = h * (t14 * t84 - (t99 + t2 * t103));
+            let t125 = t24 * t87 - h * (t14 * t87 - t2 * t105);
+            let t126 = h * (t2 * t75);
+            let t127 = h * (t2 * t80);
+            let t128 = -(h * (t107 - t2 * t73));
+            let t129 = h * (t2 * t78);
+            let t130 = t25 * t76 - h * (t15 * t76 - t3 * t98);
+            let t131 = t25 * t81 - h * (t15 * t81 - t3 * t101);
+            let t132 = t25 * t84 - h * (t15 * t84 - t3 * t103);
+            let t133 = t25 * t87;
+            let t134 = h * (t15 * t87 - (t99 + t3 * t105));
+            let t135 = h * (t3 * t75);
+            let t136 = h * (t3 * t80);
+            let t137 = h * (t3 * t73);
+            let t138 = -(h * (t107 - t3 * t78));
+            let t139 = -t18;
+            let t140 = -t17;
+            let t141 = q1_a + q1_a;
+            let t142 = 2.0 * dq2_a;
+            let t143 = A * t142;
+            let t144 = 2.0 * q4_a;
+            let t145 = 2.0 * dq3_a;
+            let t146 = B * t145;
+            let t147 = t71 * t144;
+            let t148 = 2.0 * q3_a;
+            let t149 = 2.0 * dq4_a;
+            let t150 = C * t149;
+            let t151 = t72 * t148;
+            let t152 = q2_a + q2_a;
+            let t153 = 2.0 * dq1_a;
+            let t154 = A * t153;
+            let t155 = B * t149;
+            let t156 = t71 * t148;
+            let t157 = C * t145;
+            let t158 = t72 * t144;
+            let t159 = q3_a + q3_a;
+            let t160 = A * t149;
+            let t161 = 2.0 * q2_a;
+            let t162 = B * t153;
+            let t163 = t71 * t161;
+            let t164 = 2.0 * q1_a;
+            let t165 = C * t142;
+            let t166 = t72 * t164;
+            let t167 = q4_a + q4_a;
+            let t168 = A * t145;
+            let t169 = B * t142;
+            let t170 = t71 * t164;
+            let t171 = C * t153;
+            let t172 = t72 * t161;
+            let t173 = A * t161;
+            let t174 = B * t148;
+            let t175 = C * t144;
+            let t176 = A * t164;
+            let t177 = B * t144;
+            let t178 = C * t148;
+            let t179 = A * t144;
+            let t180 = B * t164;
+            let t181 = C * t161;
+            let t182 = A * t148;
+            let t183 = B * t161;
+            let t184 = C * t164;
+            let t185 = 0.5 * t21;
+            let t186 = -t185;
+            let t187 = 0.5 * t20;
+            let t188 = q1_b + q1_b;
+            let t189 = 2.0 * dq2_b;
+            let t190 = A * t189;
+            let t191 = 2.0 * q4_b;
+            let t192 = 2.0 * dq3_b;
+            let t193 = B * t192;
+            let t194 = t48 * t191;
+            let t195 = 2.0 * q3_b;
+            let t196 = 2.0 * dq4_b;
+            let t197 = C * t196;
+            let t198 = t49 * t195;
+            let t199 = q2_b + q2_b;
+            let t200 = 2.0 * dq1_b;
+            let t201 = A * t200;
+            let t202 = B * t196;
+            let t203 = t48 * t195;
+            let t204 = C * t192;
+            let t205 = t49 * t191;
+            let t206 = q3_b + q3_b;
+            let t207 = A * t196;
+            let t208 = 2.0 * q2_b;
+            let t209 = B * t200;
+            let t210 = t48 * t208;
+            let t211 = 2.0 * q1_b;
+            let t212 = C * t189;
+            let t213 = t49 * t211;
+            let t214 = q4_b + q4_b;
+            let t215 = A * t192;
+            let t216 = B * t189;
+            let t217 = t48 * t211;
+            let t218 = C * t200;
+            let t219 = t49 * t208;
+            let t220 = A * t208;
+            let t221 = B * t195;
+            let t222 = C * t191;
+            let t223 = A * t211;
+            let t224 = B * t191;
+            let t225 = C * t195;
+            let t226 = A * t191;
+            let t227 = B * t211;
+            let t228 = C * t208;
+            let t229 = A * t195;
+            let t230 = B * t208;
+            let t231 = C * t211;
+            let t232 = -t16;
+            let t233 = t70 * t144;
+            let t234 = t70 * t148;
+            let t235 = t70 * t161;
+            let t236 = t70 * t164;
+            let t237 = 0.5 * t19;
+            let t238 = -t237;
+            let t239 = t47 * t191;
+            let t240 = t47 * t195;
+            let t241 = t47 * t208;
+            let t242 = t47 * t211;
+            let t243 = -t187;
             res[0] += t19 - h * t9;
             res[1] += t20 - h * t10;
             res[2] += t21 - h * t11;
-            res[3] += q1_b - q1_a - h * t12;
-            res[4] += q2_b - q2_a - h * t13;
-            res[5] += q3_b - q3_a - h * t14;
-            res[6] += q4_b - q4_a - h * t15;
-            res[7] += t0 * t12 + t1 * t13 + t2 * t14 + t3 * t15;
+            res[3] += t8 * t22 - h * (t8 * t12 - t0 * t26);
+            res[4] += t8 * t23 - h * (t8 * t13 - t1 * t26);
+            res[5] += t8 * t24 - h * (t8 * t14 - t2 * t26);
+            res[6] += t8 * t25 - h * (t8 * t15 - t3 * t26);
+            res[7] += q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b;
             res[8] += n1_b - n1_a;
             res[9] += n2_b - n2_a;
             res[10] += n3_b - n3_a;
             res[11]
-                += t26 * t42 + t29 * t43 + t32 * t44
-                    - (t49 * t65 + t52 * t66 + t55 * t67) + (t18 * t20 - t17 * t21);
+                += t31 * t47 + t34 * t48 + t37 * t49
+                    - (t54 * t70 + t57 * t71 + t60 * t72) + (t18 * t20 - t17 * t21);
             res[12]
-                += t33 * t42 + t35 * t43 + t38 * t44
-                    - (t56 * t65 + t58 * t66 + t61 * t67) + (t16 * t21 - t18 * t19);
+                += t38 * t47 + t40 * t48 + t43 * t49
+                    - (t61 * t70 + t63 * t71 + t66 * t72) + (t16 * t21 - t18 * t19);
             res[13]
-                += t39 * t42 + t40 * t43 + t41 * t44
-                    - (t62 * t65 + t63 * t66 + t64 * t67) + (t17 * t19 - t16 * t20);
+                += t44 * t47 + t45 * t48 + t46 * t49
+                    - (t67 * t70 + t68 * t71 + t69 * t72) + (t17 * t19 - t16 * t20);
             jac[0] = -1.0;
-            jac[1] = t72;
-            jac[2] = t77;
-            jac[3] = t80;
-            jac[4] = t83;
+            jac[1] = t77;
+            jac[2] = t82;
+            jac[3] = t85;
+            jac[4] = t88;
             jac[5] = 1.0;
-            jac[6] = t72;
-            jac[7] = t77;
-            jac[8] = t80;
-            jac[9] = t83;
+            jac[6] = t77;
+            jac[7] = t82;
+            jac[8] = t85;
+            jac[9] = t88;
             jac[10] = -1.0;
-            jac[11] = t84;
-            jac[12] = t85;
-            jac[13] = t86;
-            jac[14] = t87;
+            jac[11] = t89;
+            jac[12] = t90;
+            jac[13] = t91;
+            jac[14] = t92;
             jac[15] = 1.0;
-            jac[16] = t84;
-            jac[17] = t85;
-            jac[18] = t86;
-            jac[19] = t87;
+            jac[16] = t89;
+            jac[17] = t90;
+            jac[18] = t91;
+            jac[19] = t92;
             jac[20] = -1.0;
-            jac[21] = t88;
-            jac[22] = t89;
-            jac[23] = t90;
-            jac[24] = t91;
+            jac[21] = t93;
+            jac[22] = t94;
+            jac[23] = t95;
+            jac[24] = t96;
             jac[25] = 1.0;
-            jac[26] = t88;
-            jac[27] = t89;
-            jac[28] = t90;
-            jac[29] = t91;
-            jac[30] = -1.0;
-            jac[31] = t92;
-            jac[32] = 1.0;
-            jac[33] = t92;
-            jac[34] = -1.0;
-            jac[35] = t92;
-            jac[36] = 1.0;
-            jac[37] = t92;
-            jac[38] = -1.0;
-            jac[39] = t92;
-            jac[40] = 1.0;
-            jac[41] = t92;
-            jac[42] = -1.0;
-            jac[43] = t92;
-            jac[44] = 1.0;
-            jac[45] = t92;
-            jac[46] = t93;
-            jac[47] = t94;
-            jac[48] = t95;
-            jac[49] = t96;
-            jac[50] = t70;
-            jac[51] = t75;
-            jac[52] = t68;
-            jac[53] = t73;
-            jac[54] = t93;
-            jac[55] = t94;
-            jac[56] = t95;
-            jac[57] = t96;
-            jac[58] = t70;
-            jac[59] = t75;
-            jac[60] = t68;
-            jac[61] = t73;
-            jac[62] = -1.0;
-            jac[63] = 1.0;
-            jac[64] = -1.0;
-            jac[65] = 1.0;
-            jac[66] = -1.0;
-            jac[67] = 1.0;
-            jac[68] = t97;
-            jac[69] = t17;
-            jac[70] = -(t65 * t99 + t49 * t101 + (t52 * t104 - t105)
-                + (t109 + t55 * t108));
-            jac[71] = -(t65 * t110 - t49 * t112 + (t114 + t52 * t113)
-                + (t116 - t55 * t115));
-            jac[72] = -(-(t65 * t117) - t49 * t118 + (t121 - t52 * t120)
-                + (t124 + t55 * t123));
-            jac[73] = -(t49 * t126 - t65 * t125 + (-t128 - t52 * t127)
-                + (t130 - t55 * t129));
-            jac[74] = t55 * t133 - (-(t49 * t131) - t52 * t132);
-            jac[75] = -(t49 * t134 - t52 * t135 + t55 * t136);
-            jac[76] = t55 * t139 - (t49 * t137 + t52 * t138);
-            jac[77] = -(t52 * t141 - t49 * t140 + t55 * t142);
-            jac[78] = t144;
-            jac[79] = t145;
-            jac[80] = t18;
-            jac[81] = t98;
-            jac[82] = t42 * t146 + t26 * t148 + (t29 * t151 - t152)
-                + (t156 + t32 * t155);
-            jac[83] = t42 * t157 - t26 * t159 + (t161 + t29 * t160)
-                + (t163 - t32 * t162);
-            jac[84] = -(t42 * t164) - t26 * t165 + (t168 - t29 * t167)
-                + (t171 + t32 * t170);
-            jac[85] = t26 * t173 - t42 * t172 + (-t175 - t29 * t174)
-                + (t177 - t32 * t176);
-            jac[86] = -(t26 * t178) - t29 * t179 - t32 * t180;
-            jac[87] = t26 * t181 - t29 * t182 + t32 * t183;
-            jac[88] = t26 * t184 + t29 * t185 - t32 * t186;
-            jac[89] = t29 * t188 - t26 * t187 + t32 * t189;
-            jac[90] = t144;
-            jac[91] = t145;
-            jac[92] = t18;
-            jac[93] = t190;
-            jac[94] = -(t191 + t56 * t101 + (t66 * t99 + t58 * t104)
-                + (t61 * t108 - t130));
-            jac[95] = -(t192 - t56 * t112 + (t58 * t113 - t66 * t110)
-                + (-t124 - t61 * t115));
-            jac[96] = -(t193 - t56 * t118 + (t66 * t117 - t58 * t120)
-                + (t116 + t61 * t123));
-            jac[97] = -(t194 + t56 * t126 + (-(t66 * t125) - t58 * t127)
-                + (t109 - t61 * t129));
-            jac[98] = t61 * t133 - (-(t56 * t131) - t58 * t132);
-            jac[99] = -(t56 * t134 - t58 * t135 + t61 * t136);
-            jac[100] = t61 * t139 - (t56 * t137 + t58 * t138);
-            jac[101] = -(t58 * t141 - t56 * t140 + t61 * t142);
-            jac[102] = t143;
-            jac[103] = t196;
-            jac[104] = t97;
-            jac[105] = t16;
-            jac[106] = t197 + t33 * t148 + (t43 * t146 + t35 * t151)
-                + (t38 * t155 - t177);
-            jac[107] = t198 - t33 * t159 + (t35 * t160 - t43 * t157)
-                + (-t171 - t38 * t162);
-            jac[108] = t199 - t33 * t165 + (t43 * t164 - t35 * t167)
-                + (t163 + t38 * t170);
-            jac[109] = t200 + t33 * t173 + (-(t43 * t172) - t35 * t174)
-                + (t156 - t38 * t176);
-            jac[110] = -(t33 * t178) - t35 * t179 - t38 * t180;
-            jac[111] = t33 * t181 - t35 * t182 + t38 * t183;
-            jac[112] = t33 * t184 + t35 * t185 - t38 * t186;
-            jac[113] = t35 * t188 - t33 * t187 + t38 * t189;
-            jac[114] = t143;
-            jac[115] = t196;
-            jac[116] = t98;
-            jac[117] = t16;
-            jac[118] = -(t62 * t101 - t192 + (t121 + t63 * t104)
-                + (t67 * t99 + t64 * t108));
-            jac[119] = -(t191 - t62 * t112 + (t128 + t63 * t113)
-                + (-(t67 * t110) - t64 * t115));
-            jac[120] = -(-t194 - t62 * t118 + (t105 - t63 * t120)
-                + (t64 * t123 - t67 * t117));
-            jac[121] = -(t193 + t62 * t126 + (t114 - t63 * t127)
-                + (t67 * t125 - t64 * t129));
-            jac[122] = t64 * t133 - (-(t62 * t131) - t63 * t132);
-            jac[123] = -(t62 * t134 - t63 * t135 + t64 * t136);
-            jac[124] = t64 * t139 - (t62 * t137 + t63 * t138);
-            jac[125] = -(t63 * t141 - t62 * t140 + t64 * t142);
-            jac[126] = t201;
-            jac[127] = t195;
-            jac[128] = t17;
-            jac[129] = t190;
-            jac[130] = t39 * t148 - t198 + (t168 + t40 * t151)
-                + (t44 * t146 + t41 * t155);
-            jac[131] = t197 - t39 * t159 + (t175 + t40 * t160)
-                + (-(t44 * t157) - t41 * t162);
-            jac[132] = -t200 - t39 * t165 + (t152 - t40 * t167)
-                + (t41 * t170 - t44 * t164);
-            jac[133] = t199 + t39 * t173 + (t161 - t40 * t174)
-                + (t44 * t172 - t41 * t176);
-            jac[134] = -(t39 * t178) - t40 * t179 - t41 * t180;
-            jac[135] = t39 * t181 - t40 * t182 + t41 * t183;
-            jac[136] = t39 * t184 + t40 * t185 - t41 * t186;
-            jac[137] = t40 * t188 - t39 * t187 + t41 * t189;
-            jac[138] = t201;
-            jac[139] = t195;
+            jac[26] = t93;
+            jac[27] = t94;
+            jac[28] = t95;
+            jac[29] = t96;
+            jac[30] = t97 - t8 - t100;
+            jac[31] = t102;
+            jac[32] = t104;
+            jac[33] = t106;
+            jac[34] = t108;
+            jac[35] = t109;
+            jac[36] = t110;
+            jac[37] = t111;
+            jac[38] = t8 + t97 - t100;
+            jac[39] = t102;
+            jac[40] = t104;
+            jac[41] = t106;
+            jac[42] = t108;
+            jac[43] = t109;
+            jac[44] = t110;
+            jac[45] = t111;
+            jac[46] = t112;
+            jac[47] = t113 - t8 - t114;
+            jac[48] = t115;
+            jac[49] = t116;
+            jac[50] = t117;
+            jac[51] = t118;
+            jac[52] = t119;
+            jac[53] = t120;
+            jac[54] = t112;
+            jac[55] = t8 + t113 - t114;
+            jac[56] = t115;
+            jac[57] = t116;
+            jac[58] = t117;
+            jac[59] = t118;
+            jac[60] = t119;
+            jac[61] = t120;
+            jac[62] = t121;
+            jac[63] = t122;
+            jac[64] = t123 - t8 - t124;
+            jac[65] = t125;
+            jac[66] = t126;
+            jac[67] = t127;
+            jac[68] = t128;
+            jac[69] = t129;
+            jac[70] = t121;
+            jac[71] = t122;
+            jac[72] = t8 + t123 - t124;
+            jac[73] = t125;
+            jac[74] = t126;
+            jac[75] = t127;
+            jac[76] = t128;
+            jac[77] = t129;
+            jac[78] = t130;
+            jac[79] = t131;
+            jac[80] = t132;
+            jac[81] = t133 - t8 - t134;
+            jac[82] = t135;
+            jac[83] = t136;
+            jac[84] = t137;
+            jac[85] = t138;
+            jac[86] = t130;
+            jac[87] = t131;
+            jac[88] = t132;
+            jac[89] = t8 + t133 - t134;
+            jac[90] = t135;
+            jac[91] = t136;
+            jac[92] = t137;
+            jac[93] = t138;
+            jac[94] = dq1_b;
+            jac[95] = dq2_b;
+            jac[96] = dq3_b;
+            jac[97] = dq4_b;
+            jac[98] = q1_b;
+            jac[99] = q2_b;
+            jac[100] = q3_b;
+            jac[101] = q4_b;
+            jac[102] = -1.0;
+            jac[103] = 1.0;
+            jac[104] = -1.0;
+            jac[105] = 1.0;
+            jac[106] = -1.0;
+            jac[107] = 1.0;
+            jac[108] = t139;
+            jac[109] = t17;
+            jac[110] = -(t70 * t141 + t54 * t143 + (t57 * t146 - t147)
+                + (t151 + t60 * t150));
+            jac[111] = -(t70 * t152 - t54 * t154 + (t156 + t57 * t155)
+                + (t158 - t60 * t157));
+            jac[112] = -(-(t70 * t159) - t54 * t160 + (t163 - t57 * t162)
+                + (t166 + t60 * t165));
+            jac[113] = -(t54 * t168 - t70 * t167 + (-t170 - t57 * t169)
+                + (t172 - t60 * t171));
+            jac[114] = t60 * t175 - (-(t54 * t173) - t57 * t174);
+            jac[115] = -(t54 * t176 - t57 * t177 + t60 * t178);
+            jac[116] = t60 * t181 - (t54 * t179 + t57 * t180);
+            jac[117] = -(t57 * t183 - t54 * t182 + t60 * t184);
+            jac[118] = t186;
+            jac[119] = t187;
+            jac[120] = t18;
+            jac[121] = t140;
+            jac[122] = t47 * t188 + t31 * t190 + (t34 * t193 - t194)
+                + (t198 + t37 * t197);
+            jac[123] = t47 * t199 - t31 * t201 + (t203 + t34 * t202)
+                + (t205 - t37 * t204);
+            jac[124] = -(t47 * t206) - t31 * t207 + (t210 - t34 * t209)
+                + (t213 + t37 * t212);
+            jac[125] = t31 * t215 - t47 * t214 + (-t217 - t34 * t216)
+                + (t219 - t37 * t218);
+            jac[126] = -(t31 * t220) - t34 * t221 - t37 * t222;
+            jac[127] = t31 * t223 - t34 * t224 + t37 * t225;
+            jac[128] = t31 * t226 + t34 * t227 - t37 * t228;
+            jac[129] = t34 * t230 - t31 * t229 + t37 * t231;
+            jac[130] = t186;
+            jac[131] = t187;
+            jac[132] = t18;
+            jac[133] = t232;
+            jac[134] = -(t233 + t61 * t143 + (t71 * t141 + t63 * t146)
+                + (t66 * t150 - t172));
+            jac[135] = -(t234 - t61 * t154 + (t63 * t155 - t71 * t152)
+                + (-t166 - t66 * t157));
+            jac[136] = -(t235 - t61 * t160 + (t71 * t159 - t63 * t162)
+                + (t158 + t66 * t165));
+            jac[137] = -(t236 + t61 * t168 + (-(t71 * t167) - t63 * t169)
+                + (t151 - t66 * t171));
+            jac[138] = t66 * t175 - (-(t61 * t173) - t63 * t174);
+            jac[139] = -(t61 * t176 - t63 * t177 + t66 * t178);
+            jac[140] = t66 * t181 - (t61 * t179 + t63 * t180);
+            jac[141] = -(t63 * t183 - t61 * t182 + t66 * t184);
+            jac[142] = t185;
+            jac[143] = t238;
+            jac[144] = t139;
+            jac[145] = t16;
+            jac[146] = t239 + t38 * t190 + (t48 * t188 + t40 * t193)
+                + (t43 * t197 - t219);
+            jac[147] = t240 - t38 * t201 + (t40 * t202 - t48 * t199)
+                + (-t213 - t43 * t204);
+            jac[148] = t241 - t38 * t207 + (t48 * t206 - t40 * t209)
+                + (t205 + t43 * t212);
+            jac[149] = t242 + t38 * t215 + (-(t48 * t214) - t40 * t216)
+                + (t198 - t43 * t218);
+            jac[150] = -(t38 * t220) - t40 * t221 - t43 * t222;
+            jac[151] = t38 * t223 - t40 * t224 + t43 * t225;
+            jac[152] = t38 * t226 + t40 * t227 - t43 * t228;
+            jac[153] = t40 * t230 - t38 * t229 + t43 * t231;
+            jac[154] = t185;
+            jac[155] = t238;
+            jac[156] = t140;
+            jac[157] = t16;
+            jac[158] = -(t67 * t143 - t234 + (t163 + t68 * t146)
+                + (t72 * t141 + t69 * t150));
+            jac[159] = -(t233 - t67 * t154 + (t170 + t68 * t155)
+                + (-(t72 * t152) - t69 * t157));
+            jac[160] = -(-t236 - t67 * t160 + (t147 - t68 * t162)
+                + (t69 * t165 - t72 * t159));
+            jac[161] = -(t235 + t67 * t168 + (t156 - t68 * t169)
+                + (t72 * t167 - t69 * t171));
+            jac[162] = t69 * t175 - (-(t67 * t173) - t68 * t174);
+            jac[163] = -(t67 * t176 - t68 * t177 + t69 * t178);
+            jac[164] = t69 * t181 - (t67 * t179 + t68 * t180);
+            jac[165] = -(t68 * t183 - t67 * t182 + t69 * t184);
+            jac[166] = t243;
+            jac[167] = t237;
+            jac[168] = t17;
+            jac[169] = t232;
+            jac[170] = t44 * t190 - t240 + (t210 + t45 * t193)
+                + (t49 * t188 + t46 * t197);
+            jac[171] = t239 - t44 * t201 + (t217 + t45 * t202)
+                + (-(t49 * t199) - t46 * t204);
+            jac[172] = -t242 - t44 * t207 + (t194 - t45 * t209)
+                + (t46 * t212 - t49 * t206);
+            jac[173] = t241 + t44 * t215 + (t203 - t45 * t216)
+                + (t49 * t214 - t46 * t218);
+            jac[174] = -(t44 * t220) - t45 * t221 - t46 * t222;
+            jac[175] = t44 * t223 - t45 * t224 + t46 * t225;
+            jac[176] = t44 * t226 + t45 * t227 - t46 * t228;
+            jac[177] = t45 * t230 - t44 * t229 + t46 * t231;
+            jac[178] = t243;
+            jac[179] = t237;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -711,66 +833,67 @@ pub mod element {
             let t16 = r1_b - r1_a;
             let t17 = r2_b - r2_a;
             let t18 = r3_b - r3_a;
-            let t19 = q1_b * q1_b;
-            let t20 = q2_b * q2_b;
-            let t21 = q3_b * q3_b;
-            let t22 = q4_b * q4_b;
-            let t23 = q2_b * q3_b;
-            let t24 = q1_b * q4_b;
-            let t25 = q2_b * q4_b;
-            let t26 = q1_b * q3_b;
-            let t27 = t19 - t20;
-            let t28 = q3_b * q4_b;
-            let t29 = q1_b * q2_b;
-            let t30 = A
+            let t19 = t0 * t9 + t1 * t10 + t2 * t11 + t3 * t12;
+            let t20 = q1_b * q1_b;
+            let t21 = q2_b * q2_b;
+            let t22 = q3_b * q3_b;
+            let t23 = q4_b * q4_b;
+            let t24 = q2_b * q3_b;
+            let t25 = q1_b * q4_b;
+            let t26 = q2_b * q4_b;
+            let t27 = q1_b * q3_b;
+            let t28 = t20 - t21;
+            let t29 = q3_b * q4_b;
+            let t30 = q1_b * q2_b;
+            let t31 = A
                 * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
-            let t31 = B
+            let t32 = B
                 * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
-            let t32 = C
+            let t33 = C
                 * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let t33 = q1_a * q1_a;
-            let t34 = q2_a * q2_a;
-            let t35 = q3_a * q3_a;
-            let t36 = q4_a * q4_a;
-            let t37 = q2_a * q3_a;
-            let t38 = q1_a * q4_a;
-            let t39 = q2_a * q4_a;
-            let t40 = q1_a * q3_a;
-            let t41 = t33 - t34;
-            let t42 = q3_a * q4_a;
-            let t43 = q1_a * q2_a;
-            let t44 = A
+            let t34 = q1_a * q1_a;
+            let t35 = q2_a * q2_a;
+            let t36 = q3_a * q3_a;
+            let t37 = q4_a * q4_a;
+            let t38 = q2_a * q3_a;
+            let t39 = q1_a * q4_a;
+            let t40 = q2_a * q4_a;
+            let t41 = q1_a * q3_a;
+            let t42 = t34 - t35;
+            let t43 = q3_a * q4_a;
+            let t44 = q1_a * q2_a;
+            let t45 = A
                 * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
-            let t45 = B
+            let t46 = B
                 * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
-            let t46 = C
+            let t47 = C
                 * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
             res[0] += t16 - h * (2.0 * (t1 * t3 + t0 * t2) / t8);
             res[1] += t17 - h * (2.0 * (t2 * t3 - t0 * t1) / t8);
             res[2] += t18 - h * ((t7 + (t4 - t5 - t6)) / t8);
-            res[3] += q1_b - q1_a - h * t9;
-            res[4] += q2_b - q2_a - h * t10;
-            res[5] += q3_b - q3_a - h * t11;
-            res[6] += q4_b - q4_a - h * t12;
-            res[7] += t0 * t9 + t1 * t10 + t2 * t11 + t3 * t12;
+            res[3] += t8 * (q1_b - q1_a) - h * (t8 * t9 - t0 * t19);
+            res[4] += t8 * (q2_b - q2_a) - h * (t8 * t10 - t1 * t19);
+            res[5] += t8 * (q3_b - q3_a) - h * (t8 * t11 - t2 * t19);
+            res[6] += t8 * (q4_b - q4_a) - h * (t8 * t12 - t3 * t19);
+            res[7] += q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b;
             res[8] += n1_b - n1_a;
             res[9] += n2_b - n2_a;
             res[10] += n3_b - n3_a;
             res[11]
-                += (t19 + t20 - t21 - t22) * t30 + 2.0 * (t23 - t24) * t31
-                    + 2.0 * (t25 + t26) * t32
-                    - ((t33 + t34 - t35 - t36) * t44 + 2.0 * (t37 - t38) * t45
-                        + 2.0 * (t39 + t40) * t46) + (t15 * t17 - t14 * t18);
+                += (t20 + t21 - t22 - t23) * t31 + 2.0 * (t24 - t25) * t32
+                    + 2.0 * (t26 + t27) * t33
+                    - ((t34 + t35 - t36 - t37) * t45 + 2.0 * (t38 - t39) * t46
+                        + 2.0 * (t40 + t41) * t47) + (t15 * t17 - t14 * t18);
             res[12]
-                += 2.0 * (t23 + t24) * t30 + (t21 + t27 - t22) * t31
-                    + 2.0 * (t28 - t29) * t32
-                    - (2.0 * (t37 + t38) * t44 + (t35 + t41 - t36) * t45
-                        + 2.0 * (t42 - t43) * t46) + (t13 * t18 - t15 * t16);
+                += 2.0 * (t24 + t25) * t31 + (t22 + t28 - t23) * t32
+                    + 2.0 * (t29 - t30) * t33
+                    - (2.0 * (t38 + t39) * t45 + (t36 + t42 - t37) * t46
+                        + 2.0 * (t43 - t44) * t47) + (t13 * t18 - t15 * t16);
             res[13]
-                += 2.0 * (t25 - t26) * t30 + 2.0 * (t28 + t29) * t31
-                    + (t22 + (t27 - t21)) * t32
-                    - (2.0 * (t39 - t40) * t44 + 2.0 * (t42 + t43) * t45
-                        + (t36 + (t41 - t35)) * t46) + (t14 * t16 - t13 * t17);
+                += 2.0 * (t26 - t27) * t31 + 2.0 * (t29 + t30) * t32
+                    + (t23 + (t28 - t22)) * t33
+                    - (2.0 * (t40 - t41) * t45 + 2.0 * (t43 + t44) * t46
+                        + (t37 + (t42 - t36)) * t47) + (t14 * t16 - t13 * t17);
         }
     }
     ///Uniform dead load per length (weight, buoyed weight).

@@ -174,6 +174,12 @@ pub struct Options {
     pub tolerance: f64,
     /// Newton iterations per load step.
     pub max_iterations: usize,
+    /// Newton iterations of the first solve of a load path, at `lambda = 0`
+    /// (at least `max_iterations`). A start strategy's shape (an arc or a
+    /// Hermite curve between the end poses) is rarely an equilibrium of the
+    /// unloaded rod: that solve is fully nonlinear, from far away, and its
+    /// first steps are heavily damped (`docs/solver.md`, "The start solve").
+    pub start_iterations: usize,
     pub strategy: Strategy,
     /// First load step, and the smallest one tried before giving up.
     pub initial_step: f64,
@@ -197,6 +203,7 @@ impl Default for Options {
         Options {
             tolerance: 1e-10,
             max_iterations: 25,
+            start_iterations: 100,
             strategy: Strategy::LoadPath,
             initial_step: 0.25,
             min_step: 1.0 / 4096.0,
@@ -532,7 +539,11 @@ impl<'s, 'k> Newton<'s, 'k> {
     fn load_path(&mut self, x: &mut [f64], report: &mut SolveReport) -> Result<(), (Fail, f64)> {
         let n = x.len();
         self.system.anchor_start(x);
-        let mut sign = self.newton(x, 0.0, report).map_err(|f| (f, 0.0))?;
+        let per_step = self.options.max_iterations;
+        self.options.max_iterations = self.options.start_iterations.max(per_step);
+        let first = self.newton(x, 0.0, report);
+        self.options.max_iterations = per_step;
+        let mut sign = first.map_err(|f| (f, 0.0))?;
         self.eigen_crossed();
         self.commit_spectrum();
         report.path.push(0.0);

@@ -127,9 +127,14 @@ fn base<D: DualNum<Primitive = f64> + Copy>(
 
     let mut res = [zero(); NODE_UNKNOWNS];
     put3(&mut res, 0, sub3(dr, scale3f(dbar3(qm), h)));
-    let att = sub4(sub4(b.q, a.q), scale4f(dqm, h));
+    // The part of `Qbar` along `qbar` is not curvature: it is projected out of
+    // the step, and `q · Q = 0` is held at node b (docs/discretisation.md).
+    let nq = dot4(qm, qm);
+    let along = dot4(qm, dqm);
+    let normal = sub4(dqm.map(|v| v * nq), qm.map(|v| v * along));
+    let att = sub4(sub4(b.q, a.q).map(|v| v * nq), scale4f(normal, h));
     res[3..7].copy_from_slice(&att);
-    res[7] = dot4(qm, dqm);
+    res[7] = dot4(b.q, b.dq);
     put3(&mut res, 8, sub3(b.n, a.n));
     let ma = inertial_moment(k, a.q, a.dq);
     let mb = inertial_moment(k, b.q, b.dq);

@@ -27,8 +27,19 @@ fn base(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
     let dqbar = mean(a.dq, b.dq);
     let nbar = mean(a.n, b.n);
     let position = sub(sub(b.r, a.r), scale(h, t));
-    let attitude = sub(sub(b.q, a.q), scale(h, dqbar));
-    let normalisation = dot(qbar, dqbar);
+    // `q · Q = 0` at every node (row 7 at node b; the P0 closure holds node 0),
+    // and the attitude rows step along the part of `Qbar` normal to `qbar`,
+    // which keeps `|qb| = |qa|` exactly. The element average `qbar · Qbar = 0`
+    // left the nodal `q · Q` an undamped odd-even mode that alternated the
+    // nodal moment of a taut cable (docs/discretisation.md). The attitude rows
+    // are multiplied through by `|qbar|²`: polynomial rows kept Newton
+    // converging from a straight start where the quotient did not.
+    let nq = dot(qbar, qbar);
+    let attitude = sub(
+        scale(nq, sub(b.q, a.q)),
+        scale(h, sub(scale(nq, dqbar), scale(dot(qbar, dqbar), qbar))),
+    );
+    let normalisation = dot(b.q, b.dq);
     let force = sub(b.n, a.n);
     let m = add(
         sub(moment(&b, k), moment(&a, k)),
