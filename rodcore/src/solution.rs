@@ -11,6 +11,7 @@ use crate::kernel::KernelSet;
 use crate::model::Model;
 use crate::newton::{Newton, Options, SolveError, SolveReport, Strategy};
 use crate::quat;
+use crate::scheme::Scheme;
 use crate::start::{self, StartKind};
 use crate::values::EndValues;
 
@@ -43,6 +44,24 @@ pub struct Solution {
     pub report: SolveReport,
     /// The start the solve began from (`None`: a state the caller gave).
     pub start: Option<StartKind>,
+    /// Set when the load path was followed with another scheme's elements
+    /// than the model's (see [`solve`]): that path's record and the
+    /// correction's. `report` then holds both, the path's iterations first.
+    pub predictor: Option<Predictor>,
+}
+
+/// How a Hermite model was solved by [`solve`]: the load path followed with the
+/// midpoint elements on the same nodes, then plain Newton at full load with the
+/// model's own elements from that path's end.
+#[derive(Clone, Debug)]
+pub struct Predictor {
+    /// The scheme of the elements the load path was followed with.
+    pub scheme: Scheme,
+    /// That path's own record. Its critical points (`sign_changes`) are those
+    /// of the predictor scheme's discrete problem, not of the model's.
+    pub path: SolveReport,
+    /// The correction: the model's scheme, plain Newton at `lambda = 1`.
+    pub correction: SolveReport,
 }
 
 impl Solution {
@@ -108,10 +127,93 @@ fn intrinsic_curvature(model: &Model) -> [f64; 3] {
         .unwrap_or([0.0; 3])
 }
 
+/// Newton iterations the correction of a predicted solve may take; more, or a
+/// damped step, means the predictor's end is not in the model's own basin of
+/// quadratic convergence, and the model's own load path is followed instead.
+/// On the bench cantilever (n = 5 .. 8, hermite6) the correction takes 3.
+pub const CORRECTION_ITERATIONS: usize = 6;
+
 /// Solves `model` with `set` from the type's starting strategy: the first choice,
 /// then its fallbacks, each along the load path (or directly, if
 /// `options.strategy` says so). The error returned is the first start's.
+///
+/// A Hermite model along the load path is solved in two stages, because one
+/// Hermite element's residual and Jacobian cost 10 to 30 midpoint elements'
+/// and following the path takes 2 to 3 times the iterations of one Newton solve:
+/// the path is followed with the midpoint elements on the same nodes (same
+/// rod, ends and effects, [`solve_on_own_path`]), then the model's own equations
+/// are solved by plain Newton at full load from that equilibrium (the
+/// correction). The correction is accepted only if every step is a full Newton
+/// step and it converges within [`CORRECTION_ITERATIONS`]: from a point that
+/// close, Newton reaches the model's equilibrium next to the predictor's, on the
+/// same branch. Otherwise (or if the predictor fails) the model's own load path
+/// is followed, as [`solve_on_own_path`] does. The critical points reported
+/// along a predicted path are the midpoint discretisation's; the returned
+/// [`Solution::predictor`] says that this was done.
 pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solution, SolveError> {
+    if model.scheme != Scheme::Midpoint
+        && options.strategy == Strategy::LoadPath
+        && let Some(solution) = solve_predicted(&model, set, options)
+    {
+        return Ok(solution);
+    }
+    solve_on_own_path(model, set, options)
+}
+
+/// The two-stage solve of [`solve`]; `None` when either stage fails or the
+/// correction is not accepted.
+fn solve_predicted(model: &Model, set: &dyn KernelSet, options: Options) -> Option<Solution> {
+    let predictor =
+        Model::new(model.rod.clone(), model.ends.clone(), model.effects.clone()).ok()?;
+    if predictor.layout != model.layout {
+        return None;
+    }
+    let path = solve_on_own_path(predictor, set, options).ok()?;
+    let correct = Options {
+        strategy: Strategy::Direct,
+        max_iterations: options.max_iterations.min(CORRECTION_ITERATIONS),
+        ..options
+    };
+    let mut system = System::new(model.clone(), set);
+    let mut newton = Newton::new(&mut system, correct).ok()?;
+    let (x, correction) = newton.solve(&path.x).ok()?;
+    // The last record is the converged point's (no step taken from it).
+    let steps = correction.iterations.len().saturating_sub(1);
+    if correction.iterations[..steps]
+        .iter()
+        .any(|it| it.damping != 1.0)
+    {
+        return None;
+    }
+    newton.options = options;
+    let (x, correction) = check_free_mode(&mut newton, x, correction).ok()?;
+    let mut report = path.report.clone();
+    report.iterations.extend_from_slice(&correction.iterations);
+    report.factorizations += correction.factorizations;
+    report.stop = correction.stop;
+    report.residual = correction.residual;
+    report.seconds += correction.seconds;
+    Some(Solution {
+        model: model.clone(),
+        x,
+        report,
+        start: path.start,
+        predictor: Some(Predictor {
+            scheme: Scheme::Midpoint,
+            path: path.report,
+            correction,
+        }),
+    })
+}
+
+/// [`solve`] with the model's own elements all along the load path (what
+/// [`solve`] falls back to for a Hermite model, and what it does for every
+/// other).
+pub fn solve_on_own_path(
+    model: Model,
+    set: &dyn KernelSet,
+    options: Options,
+) -> Result<Solution, SolveError> {
     let candidates = start::candidates(&model);
     let mut system = System::new(model, set);
     let mut newton = Newton::new(&mut system, options)?;
@@ -127,6 +229,7 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
                     x,
                     report,
                     start: Some(kind),
+                    predictor: None,
                 });
             }
             Err(e) => {
@@ -165,6 +268,7 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
                 x,
                 report,
                 start: Some(StartKind::Homotopy),
+                predictor: None,
             });
         }
     }
@@ -203,6 +307,7 @@ pub fn solve_from(
         x,
         report,
         start: None,
+        predictor: None,
     })
 }
 

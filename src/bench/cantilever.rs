@@ -3,11 +3,14 @@
 //! `spanrod::solve` on finer and finer meshes until the tip error is below
 //! 1e-6 m, against an independent reference (shooting on the planar elastica),
 //! with each scheme. The solve is what `spanrod solve` runs on a scene: the
-//! start strategy (straight stress-free rod) and the load path.
+//! start strategy (straight stress-free rod) and the load path (for a Hermite
+//! scheme: followed with the midpoint elements, then corrected, see
+//! `rodcore::solution::solve`; the Hermite solve along its own path is timed
+//! beside it).
 
 use super::scenes;
 use super::timing::median;
-use rodcore::newton::Options;
+use rodcore::newton::{Options, Strategy};
 use rodcore::scheme::Scheme;
 use serde::Serialize;
 use std::time::Instant;
@@ -60,6 +63,19 @@ pub struct MeshRun {
     /// Median seconds of `spanrod::solve` (model built, load path, analysis included).
     pub seconds: f64,
     pub iterations: usize,
+    /// Whether the load path was followed with the midpoint elements and the
+    /// scheme's own equations solved from its end (`rodcore::solution::solve`
+    /// on a Hermite model); then the two stages' Newton iterations.
+    pub predicted: bool,
+    pub path_iterations: Option<usize>,
+    pub correction_iterations: Option<usize>,
+    /// Hermite schemes along the load path: the same solve with the scheme's
+    /// own elements all along the path (`rodcore::solution::solve_on_own_path`,
+    /// what `solve` did before the predictor), timed in the same loop,
+    /// alternating with the default, so the two medians are side by side.
+    pub own_path_seconds: Option<f64>,
+    pub own_path_iterations: Option<usize>,
+    pub own_path_tip_error: Option<f64>,
 }
 
 /// The comparison's spanrod side.
@@ -95,9 +111,20 @@ pub fn compare_with(
     let reference = reference_tip(load);
     let mut runs = Vec::new();
     let mut needed = None;
+    // The previous default, beside the default, where they differ.
+    let own_path = scheme != Scheme::Midpoint && options.strategy == Strategy::LoadPath;
+    let tip_error = |solution: &rodcore::solution::Solution| -> Result<f64, String> {
+        let tip = solution.nodes().last().map(|r| r.r).ok_or("no nodes")?;
+        Ok(
+            ((tip[0] - reference[0]).powi(2) + tip[1].powi(2) + (tip[2] - reference[1]).powi(2))
+                .sqrt(),
+        )
+    };
     for &n in meshes {
         let mut times = Vec::new();
+        let mut own_times = Vec::new();
         let mut last = None;
+        let mut own_last = None;
         for _ in 0..reps.max(1) {
             let scene = scenes::cantilever_scheme(n, load, scheme)?;
             let t = Instant::now();
@@ -106,17 +133,36 @@ pub fn compare_with(
                     .map_err(|e| format!("cantilever n = {n}: {e}"))?;
             times.push(t.elapsed().as_secs_f64());
             last = Some(solution);
+            if own_path {
+                let scene = scenes::cantilever_scheme(n, load, scheme)?;
+                let t = Instant::now();
+                let solution = rodcore::solution::solve_on_own_path(
+                    scene.model,
+                    &crate::kernels::Generated,
+                    options,
+                )
+                .map_err(|e| format!("cantilever n = {n}, own path: {e}"))?;
+                own_times.push(t.elapsed().as_secs_f64());
+                own_last = Some(solution);
+            }
         }
         let solution = last.ok_or("no run")?;
-        let tip = solution.nodes().last().map(|r| r.r).ok_or("no nodes")?;
-        let err =
-            ((tip[0] - reference[0]).powi(2) + tip[1].powi(2) + (tip[2] - reference[1]).powi(2))
-                .sqrt();
+        let err = tip_error(&solution)?;
+        let own_path_tip_error = own_last.as_ref().map(tip_error).transpose()?;
         runs.push(MeshRun {
             elements: n,
             tip_error: err,
             seconds: median(&mut times),
             iterations: solution.report.iterations.len(),
+            predicted: solution.predictor.is_some(),
+            path_iterations: solution.predictor.as_ref().map(|p| p.path.iterations.len()),
+            correction_iterations: solution
+                .predictor
+                .as_ref()
+                .map(|p| p.correction.iterations.len()),
+            own_path_seconds: own_last.as_ref().map(|_| median(&mut own_times)),
+            own_path_iterations: own_last.as_ref().map(|s| s.report.iterations.len()),
+            own_path_tip_error,
         });
         if err < GOAL {
             needed = runs.last().map(|r| (r.elements, r.seconds));

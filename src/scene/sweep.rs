@@ -292,6 +292,7 @@ fn solve_chain(
                         x,
                         report,
                         start: None,
+                        predictor: None,
                     },
                     true,
                 ));
