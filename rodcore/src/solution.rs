@@ -138,8 +138,10 @@ pub const CORRECTION_ITERATIONS: usize = 6;
 /// `options.strategy` says so). The error returned is the first start's.
 ///
 /// A Hermite model along the load path is solved in two stages, because one
-/// Hermite element's residual and Jacobian cost 10 to 30 midpoint elements'
-/// and following the path takes 2 to 3 times the iterations of one Newton solve:
+/// Hermite element's residual and Jacobian cost 13 (hermite4) to 33 (hermite6)
+/// midpoint elements' (`benches/README.md`) and following the path takes about
+/// 2.5 times the iterations of one Newton solve (15 against 6 on the bench
+/// cantilever):
 /// the path is followed with the midpoint elements on the same nodes (same
 /// rod, ends and effects, [`solve_on_own_path`]), then the model's own equations
 /// are solved by plain Newton at full load from that equilibrium (the
