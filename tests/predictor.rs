@@ -119,3 +119,58 @@ fn midpoint_and_direct_solves_are_not_predicted() {
     assert!(s.predictor.is_none());
     assert_eq!(s.report.path, vec![1.0]);
 }
+
+/// `spanrod solve` says which scheme followed the path: the text line and the
+/// JSON keys `load_path_scheme` and `correction_iterations` (`docs/scene.md`).
+#[test]
+fn the_cli_reports_the_predictor_path() {
+    let dir = std::env::temp_dir().join(format!("spanrod_predictor_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (scheme, path_scheme, corrected) in [
+        ("hermite6", "midpoint", true),
+        ("hermite4", "midpoint", true),
+        ("midpoint", "midpoint", false),
+    ] {
+        let scene = dir.join(format!("{scheme}.toml"));
+        std::fs::write(
+            &scene,
+            format!(
+                "[rod]\nlength = 1.0\nelements = 8\nscheme = \"{scheme}\"\n\
+                 [section]\nbending_stiffness = 1.0\ntorsional_stiffness = 0.8\n\
+                 [ends.p0]\npreset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\ntangent = [1.0, 0.0, 0.0]\n\
+                 [ends.pl]\npreset = \"free\"\ny = {{ force = -5 }}\n"
+            ),
+        )
+        .unwrap();
+        let json = dir.join(format!("{scheme}.json"));
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_spanrod"))
+            .arg("solve")
+            .arg(&scene)
+            .arg("--json")
+            .arg(&json)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(
+            stdout.contains("load path  followed with midpoint elements"),
+            corrected,
+            "{scheme}: {stdout}"
+        );
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(doc["load_path_scheme"], path_scheme, "{scheme}");
+        let correction = &doc["correction_iterations"];
+        if corrected {
+            let k = correction.as_u64().unwrap();
+            assert!((1..=6).contains(&k), "{scheme}: {k}");
+        } else {
+            assert!(correction.is_null(), "{scheme}: {correction}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

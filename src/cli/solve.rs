@@ -84,6 +84,15 @@ pub fn run(args: &Args) -> ExitCode {
         seconds,
         ends: solution.end_values(),
         pressures: scene.fluids.is_some(),
+        load_path_scheme: solution
+            .predictor
+            .as_ref()
+            .map_or(scene.scheme, |p| p.scheme)
+            .name(),
+        correction_iterations: solution
+            .predictor
+            .as_ref()
+            .map(|p| p.correction.iterations.len()),
     };
     // Render everything first.
     let title = args
@@ -143,6 +152,16 @@ pub fn run(args: &Args) -> ExitCode {
         r.residual,
         seconds
     );
+    if let Some(p) = &solution.predictor {
+        println!(
+            "load path  followed with {} elements on the same nodes ({} iterations), then {} Newton iterations of {} at full load; critical points below are the {} path's",
+            p.scheme,
+            p.path.iterations.len(),
+            p.correction.iterations.len(),
+            scene.scheme,
+            p.scheme
+        );
+    }
     if let Some(t) = solution.model.layout.tau_index() {
         println!(
             "gauge      both ends pinned: the roll about the tangent is a gauge, closed by a torque along d3(0) (tau = {:.3e} N m, must vanish) and a roll condition at P0",

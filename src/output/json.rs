@@ -60,6 +60,8 @@ pub fn render(r: &Results) -> String {
         "load_steps": r.report.path.len(),
         "critical_points": crossings,
         "crossings_relaxed": r.report.crossings_relaxed,
+        "load_path_scheme": r.load_path_scheme,
+        "correction_iterations": r.correction_iterations,
         "reactions": {
             "p0": { "force": e.force[0], "moment": e.moment[0] },
             "pl": { "force": e.force[1], "moment": e.moment[1] },

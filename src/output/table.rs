@@ -16,6 +16,12 @@ pub struct Results<'a> {
     pub ends: EndValues,
     /// Whether pressures were given (then `mises_triaxial` is written).
     pub pressures: bool,
+    /// The scheme whose elements the load path was followed with (the model's
+    /// own, or the predictor's: `rodcore::solution::Predictor`).
+    pub load_path_scheme: &'static str,
+    /// Newton iterations of the model's own scheme at full load after a
+    /// predictor path; `None` when the path was the model's own.
+    pub correction_iterations: Option<usize>,
 }
 
 impl Results<'_> {
