@@ -42,6 +42,25 @@ pub trait JacobianSink {
     fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK], res: &[f64; NODE_UNKNOWNS]);
 }
 
+/// Which rows one call of [`System::evaluate_part`] assembles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// Every row, as [`System::evaluate`].
+    All,
+    /// The P0 rows and elements `0..elements`, in order.
+    Top { elements: usize },
+    /// The PL rows and elements `from..`, the last element first (the
+    /// bottom-up half of the two-sided elimination takes them in that order).
+    Bottom { from: usize },
+}
+
+/// Per-thread buffers of the kernel calls: parameters and one term's Jacobian.
+#[derive(Default)]
+pub struct Scratch {
+    params: Vec<f64>,
+    jac: Vec<f64>,
+}
+
 /// The CSR values of [`System::evaluate`] as a sink.
 struct CsrSink<'a> {
     vals: &'a mut [f64],
@@ -100,8 +119,8 @@ pub struct System<'k> {
     pub row_scale: Vec<f64>,
     pub col_scale: Vec<f64>,
     entry_scale: Vec<f64>,
-    params: Vec<f64>,
-    jac: Vec<f64>,
+    /// The calling thread's kernel scratch.
+    scratch: Scratch,
     /// The element-by-element loop: each element's `(block, index in block)`
     /// pairs, blocks ascending, and where each element's pairs start.
     element_terms: Vec<(usize, usize)>,
@@ -322,8 +341,10 @@ impl<'k> System<'k> {
             row_scale,
             col_scale,
             entry_scale,
-            params: Vec::with_capacity(32),
-            jac: vec![0.0; max_nnz],
+            scratch: Scratch {
+                params: Vec::with_capacity(32),
+                jac: vec![0.0; max_nnz],
+            },
             element_terms,
             element_terms_ptr,
             dense_maps,
@@ -381,7 +402,7 @@ impl<'k> System<'k> {
                 let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                     continue;
                 };
-                self.model.element_params_at(b, i, le, xl, &mut self.params);
+                self.model.element_params_at(b, i, le, xl, &mut self.scratch.params);
                 let r0 = layout.element_row(e);
                 let Ok(rl) =
                     <&mut [f64; NODE_UNKNOWNS]>::try_from(&mut res[r0..r0 + NODE_UNKNOWNS])
@@ -390,14 +411,14 @@ impl<'k> System<'k> {
                 };
                 match vals.as_deref_mut() {
                     Some(v) => {
-                        let jac = &mut self.jac[..k.pattern.len()];
-                        (k.eval)(xl, &self.params, rl, jac);
+                        let jac = &mut self.scratch.jac[..k.pattern.len()];
+                        (k.eval)(xl, &self.scratch.params, rl, jac);
                         let base = self.elem_base + e * enz;
                         for (j, &m) in jac.iter().zip(&self.block_maps[b]) {
                             v[base + m] += j;
                         }
                     }
-                    None => (k.residual)(xl, &self.params, rl),
+                    None => (k.residual)(xl, &self.scratch.params, rl),
                 }
             }
         }
@@ -408,8 +429,7 @@ impl<'k> System<'k> {
             end_kernels,
             end_maps,
             end_row_index,
-            params,
-            jac,
+            scratch: Scratch { params, jac },
             ..
         } = self;
         let n_p0 = model.p0_rows.len();
@@ -471,12 +491,69 @@ impl<'k> System<'k> {
         x: &[f64],
         lambda: f64,
         res: &mut [f64],
-        mut sink: Option<&mut S>,
+        sink: Option<&mut S>,
     ) {
-        let layout = self.model.layout;
+        self.count_evaluations();
+        let mut scratch = std::mem::take(&mut self.scratch);
+        self.assemble_part(&mut scratch, x, lambda, Part::All, res, sink);
+        self.scratch = scratch;
+    }
+
+    /// Counts one evaluation of every element term.
+    fn count_evaluations(&mut self) {
         for (count, block) in self.evaluations.iter_mut().zip(&self.model.blocks) {
             *count += block.elements.len();
         }
+    }
+
+    /// Scratch buffers for [`System::evaluate_part`] on another thread.
+    pub fn scratch(&self) -> Scratch {
+        Scratch {
+            params: Vec::with_capacity(self.scratch.params.capacity()),
+            jac: vec![0.0; self.scratch.jac.len()],
+        }
+    }
+
+    /// The first global row of [`Part::Bottom`] `{ from }`: element `from`'s
+    /// first row (every row before it belongs to [`Part::Top`] `{ elements: from }`).
+    pub fn part_row(&self, from: usize) -> usize {
+        self.model.layout.element_row(from)
+    }
+
+    /// [`System::evaluate`] / [`System::evaluate_into`] for one part of the
+    /// rows, with the caller's scratch buffers, so that two parts can be
+    /// assembled at once on two threads. `res` holds the part's rows only
+    /// (`0..part_row(from)` for the top, `part_row(from)..n` for the bottom).
+    /// The same numbers, row by row, as the whole evaluation. Evaluation
+    /// counts are left to [`System::count_part_evaluations`].
+    pub fn evaluate_part<S: JacobianSink>(
+        &self,
+        scratch: &mut Scratch,
+        x: &[f64],
+        lambda: f64,
+        part: Part,
+        res: &mut [f64],
+        sink: Option<&mut S>,
+    ) {
+        self.assemble_part(scratch, x, lambda, part, res, sink);
+    }
+
+    /// Counts one evaluation of every element term, for a whole evaluation
+    /// done by parts with [`System::evaluate_part`].
+    pub fn count_part_evaluations(&mut self) {
+        self.count_evaluations();
+    }
+
+    fn assemble_part<S: JacobianSink>(
+        &self,
+        scratch: &mut Scratch,
+        x: &[f64],
+        lambda: f64,
+        part: Part,
+        res: &mut [f64],
+        mut sink: Option<&mut S>,
+    ) {
+        let layout = self.model.layout;
         let le = if self.hold_distributed_loads {
             1.0
         } else {
@@ -492,8 +569,6 @@ impl<'k> System<'k> {
             row_scale,
             col_scale,
             entry_scale,
-            params,
-            jac,
             element_terms,
             element_terms_ptr,
             dense_maps,
@@ -502,8 +577,30 @@ impl<'k> System<'k> {
             uniform_scales,
             ..
         } = self;
-        // End rows first: a sink may eliminate the P0 rows with element 0.
-        for (i, row) in model.p0_rows.iter().chain(model.pl_rows.iter()).enumerate() {
+        let Scratch { params, jac } = scratch;
+        let ne = layout.elements;
+        let n_p0 = model.p0_rows.len();
+        // Which end rows and elements, and the first global row `res` holds.
+        let (ends, elements, row0, descending) = match part {
+            Part::All => (0..n_p0 + model.pl_rows.len(), 0..ne, 0, false),
+            Part::Top { elements } => (0..n_p0, 0..elements.min(ne), 0, false),
+            Part::Bottom { from } => (
+                n_p0..n_p0 + model.pl_rows.len(),
+                from.min(ne)..ne,
+                layout.element_row(from.min(ne)),
+                true,
+            ),
+        };
+        // End rows first: a sink may eliminate the P0 rows with element 0
+        // (and the PL rows with the last element, from the bottom).
+        for (i, row) in model
+            .p0_rows
+            .iter()
+            .chain(model.pl_rows.iter())
+            .enumerate()
+            .skip(ends.start)
+            .take(ends.len())
+        {
             let xl = end_input(&layout, row, x);
             let gr = end_row_index[i];
             let entries = row_ptr[gr]..row_ptr[gr + 1];
@@ -521,17 +618,23 @@ impl<'k> System<'k> {
                     r += (k.residual)(&xl, params);
                 }
             }
-            res[gr] = r / row_scale[gr];
+            res[gr - row0] = r / row_scale[gr];
             if let Some(sink) = sink.as_deref_mut() {
                 let v = &mut v[..entries.len()];
                 for (v, s) in v.iter_mut().zip(&entry_scale[entries.clone()]) {
                     *v *= s;
                 }
-                sink.end_row(gr, entries, v, res[gr]);
+                sink.end_row(gr, entries, v, res[gr - row0]);
             }
         }
         let mut block = [0.0; ELEMENT_BLOCK];
-        for e in 0..layout.elements {
+        for j in 0..elements.len() {
+            // The bottom part hands its elements over last first.
+            let e = if descending {
+                elements.end - 1 - j
+            } else {
+                elements.start + j
+            };
             let o = layout.node_offset(e);
             let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                 continue;
@@ -562,7 +665,7 @@ impl<'k> System<'k> {
             for (r, s) in rl.iter_mut().zip(scales) {
                 *r /= s;
             }
-            res[r0..r0 + NODE_UNKNOWNS].copy_from_slice(&rl);
+            res[r0 - row0..r0 - row0 + NODE_UNKNOWNS].copy_from_slice(&rl);
             if let Some(sink) = sink.as_deref_mut() {
                 if *uniform_scales {
                     for (v, s) in block.iter_mut().zip(dense_scale.iter()) {
@@ -607,15 +710,15 @@ impl<'k> System<'k> {
             // Row = g(x) - coef * value: evaluate with value 0 to get g(x).
             let mut g = 0.0;
             for (t, k) in self.end_kernels[i].iter().enumerate() {
-                self.params.clear();
-                self.params.extend_from_slice(&row.terms[t].1);
+                self.scratch.params.clear();
+                self.scratch.params.extend_from_slice(&row.terms[t].1);
                 if t == ramp.term {
-                    self.params[ramp.index] = 0.0;
+                    self.scratch.params[ramp.index] = 0.0;
                     if let Some(m) = reference {
-                        self.params[..4].copy_from_slice(&m.from);
+                        self.scratch.params[..4].copy_from_slice(&m.from);
                     }
                 }
-                g += (k.residual)(&xl, &self.params);
+                g += (k.residual)(&xl, &self.scratch.params);
             }
             let target = if i < n_p0 {
                 &mut self.model.p0_rows[i]

@@ -10,6 +10,7 @@ use crate::kernels::Generated;
 use rodcore::assembly::System;
 use rodcore::kernel::ElementTerm;
 use rodcore::newton::banded::BandedSolver;
+use rodcore::newton::{Elimination, Options};
 use rodcore::reference::Reference;
 use rodcore::scheme::Scheme;
 use serde::Serialize;
@@ -60,6 +61,24 @@ pub struct LinearFigures {
     pub newton_iteration_cpu_seconds_at_largest: Option<f64>,
 }
 
+/// One iteration as `Newton` runs it by default (`Options::default()`:
+/// the banded LU, two-sided on two threads from
+/// `rodcore::newton::TWO_SIDED_MIN_ELEMENTS` elements, top-down below), helix.
+#[derive(Clone, Debug, Serialize)]
+pub struct DefaultPath {
+    /// Threads of the two-sided elimination keyed by n (0: top-down).
+    pub threads: BTreeMap<usize, usize>,
+    pub scaling_exponent: f64,
+    pub per_element_iteration_seconds: BTreeMap<usize, f64>,
+    /// Wall seconds of one iteration at the largest mesh.
+    pub newton_iteration_seconds_at_largest: f64,
+    /// The same two-sided elimination with both halves on one thread
+    /// (`threads: 1`; bit for bit the same numbers), at the largest mesh.
+    pub two_sided_one_thread_seconds_at_largest: f64,
+    /// VmHWM (bytes) after the largest mesh's default-path runs, reset before.
+    pub peak_memory_bytes: Option<u64>,
+}
+
 /// The cost floor of one element per Newton iteration (section "floor" of
 /// `benches/README.md`).
 #[derive(Clone, Debug, Serialize)]
@@ -108,12 +127,14 @@ pub struct Report {
     /// kernels and assembling, the landing string of `examples/landing_string.toml`
     /// on a uniform mesh of 640 (+ 1) elements; the phases timed apart.
     pub kernel_share: f64,
-    /// Fitted exponent of the iteration time (as `Newton` runs it) in n, helix,
-    /// n = 640 .. largest.
+    /// Fitted exponent of the iteration time (as `Newton` runs it by
+    /// default, `default_path`) in n, helix, n = 640 .. largest.
     pub scaling_exponent: f64,
-    /// Seconds per element per Newton iteration (as `Newton` runs it), helix,
-    /// keyed by n.
+    /// Seconds per element per Newton iteration (as `Newton` runs it by
+    /// default, wall time), helix, keyed by n.
     pub per_element_iteration_seconds: BTreeMap<usize, f64>,
+    /// What `Newton` runs by default, behind the two figures above.
+    pub default_path: DefaultPath,
     pub faer: LinearFigures,
     pub banded: LinearFigures,
     /// Factorisation time, faer over banded, helix at the largest mesh.
@@ -302,6 +323,15 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let mut peak = [None, None];
     let mut largest_split = BTreeMap::new();
     let largest = *SIZES.last().unwrap_or(&640);
+    let mut default_path = DefaultPath {
+        threads: BTreeMap::new(),
+        scaling_exponent: f64::NAN,
+        per_element_iteration_seconds: BTreeMap::new(),
+        newton_iteration_seconds_at_largest: f64::NAN,
+        two_sided_one_thread_seconds_at_largest: f64::NAN,
+        peak_memory_bytes: None,
+    };
+    let mut default_fit = Vec::new();
     for &n in &SIZES {
         let scene = scenes::helix(n);
         let x = converged(&scene)?;
@@ -324,6 +354,28 @@ pub fn run(quick: bool) -> Result<Report, String> {
                 fit[i].push((n, split.newton_iteration));
             }
         }
+        let mut system = System::new(scene.model.clone(), &Generated);
+        let hwm_reset = n == largest && reset_hwm();
+        let (t, threads) =
+            timing::newton_iteration_seconds(&mut system, &x, Options::default(), reps)?;
+        if n == largest {
+            default_path.peak_memory_bytes = if hwm_reset { vm_hwm() } else { None };
+            default_path.newton_iteration_seconds_at_largest = t;
+            let one = Options {
+                elimination: Elimination::TwoSided,
+                threads: 1,
+                ..Options::default()
+            };
+            default_path.two_sided_one_thread_seconds_at_largest =
+                timing::newton_iteration_seconds(&mut system, &x, one, reps)?.0;
+        }
+        default_path.threads.insert(n, threads.unwrap_or(0));
+        default_path
+            .per_element_iteration_seconds
+            .insert(n, t / n as f64);
+        if n >= 640 {
+            default_fit.push((n, t));
+        }
         note(&format!("helix n = {n} done"));
     }
     let figures = |i: usize, share: f64| LinearFigures {
@@ -336,6 +388,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         newton_iteration_cpu_seconds_at_largest: largest_split[linears[i].name()]
             .newton_iteration_cpu,
     };
+    default_path.scaling_exponent = fit_exponent(&default_fit);
     let faer = figures(0, share_faer);
     let banded = figures(1, share_banded);
 
@@ -434,8 +487,9 @@ pub fn run(quick: bool) -> Result<Report, String> {
         direct_solve_speedup_banded: df / db,
         linear_solver: "banded",
         kernel_share: banded.kernel_share,
-        scaling_exponent: banded.scaling_exponent,
-        per_element_iteration_seconds: banded.per_element_iteration_seconds.clone(),
+        scaling_exponent: default_path.scaling_exponent,
+        per_element_iteration_seconds: default_path.per_element_iteration_seconds.clone(),
+        default_path,
         faer,
         banded,
         factor_speedup_banded,

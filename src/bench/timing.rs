@@ -325,6 +325,32 @@ pub fn iteration_split(
     })
 }
 
+/// Median wall seconds of one Newton iteration at `x` (full load) as
+/// `Newton` runs it with `options` ([`Newton::iteration`]: residual and
+/// Jacobian, factorisation, step, the residual at the full step), after one
+/// untimed iteration; and the threads of its two-sided elimination (`None`:
+/// top-down).
+pub fn newton_iteration_seconds(
+    system: &mut System,
+    x: &[f64],
+    options: rodcore::newton::Options,
+    reps: usize,
+) -> Result<(f64, Option<usize>), String> {
+    let mut newton = Newton::new(system, options).map_err(|e| e.to_string())?;
+    let threads = newton.elimination_threads();
+    newton
+        .iteration(x, 1.0)
+        .map_err(|e| format!("factorisation failed: {e:?}"))?;
+    let mut t = Vec::new();
+    for _ in 0..reps.max(1) {
+        let t0 = Instant::now();
+        let r = newton.iteration(x, 1.0);
+        t.push(t0.elapsed().as_secs_f64());
+        black_box(r.map_err(|e| format!("factorisation failed: {e:?}"))?);
+    }
+    Ok((median(&mut t), threads))
+}
+
 /// The converged state of a scene.
 pub fn converge(scene: &Scene, set: &dyn KernelSet) -> Result<Vec<f64>, SolveError> {
     solve_from(scene.model.clone(), set, scene.options, &scene.start).map(|s| s.x)

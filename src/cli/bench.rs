@@ -105,6 +105,26 @@ fn print(r: &Report) {
                 .unwrap_or_else(|| "unavailable".into())
         );
     }
+    let d = &r.default_path;
+    for (n, t) in &d.per_element_iteration_seconds {
+        println!(
+            "  helix n = {n:>6} default: one iteration as Newton runs it by default {:.3e} s ({t:.3e} s per element), {}",
+            t * *n as f64,
+            match d.threads.get(n) {
+                Some(0) | None => "top-down".to_string(),
+                Some(k) => format!("two-sided on {k} thread(s)"),
+            }
+        );
+    }
+    println!(
+        "  default: scaling_exponent {:.3} (helix, n = 640..40960, wall), iteration at n = 40960 {:.3e} s (both halves on one thread {:.3e} s), peak memory {}",
+        d.scaling_exponent,
+        d.newton_iteration_seconds_at_largest,
+        d.two_sided_one_thread_seconds_at_largest,
+        d.peak_memory_bytes
+            .map(|b| format!("{:.1} MiB", b as f64 / 1048576.0))
+            .unwrap_or_else(|| "unavailable".into())
+    );
     println!(
         "  numeric factorisation at n = 40960, faer / banded: {:.2}",
         r.factor_speedup_banded

@@ -12,13 +12,15 @@ pub mod banded;
 pub mod linear;
 pub mod report;
 pub mod spectrum;
+pub mod worker;
 
-use crate::assembly::System;
+use crate::assembly::{Part, Scratch, System};
 use banded::BandedSolver;
 use linear::{LinearError, LinearSolver};
 pub use report::{Crossing, Iteration, SignChange, SolveError, SolveReport, StopReason};
 use spectrum::Spectrum;
 use std::time::Instant;
+use worker::Worker;
 
 /// How to reach full load.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,6 +44,53 @@ pub enum LinearChoice {
     Faer,
     /// The specialised almost-block-diagonal elimination (`banded`).
     Banded,
+}
+
+/// How the block-banded LU eliminates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Elimination {
+    /// Two-sided when `Options::threads` is at least 2 and the rod has at
+    /// least [`TWO_SIDED_MIN_ELEMENTS`] elements, else top-down.
+    #[default]
+    Auto,
+    /// One pass from P0 to PL (one thread).
+    TopDown,
+    /// From both ends at once, meeting at the middle node: the halves'
+    /// assembly, elimination, back substitution and the line search's
+    /// residual run on two threads when `Options::threads` is at least 2,
+    /// one after the other on the calling thread otherwise (the same
+    /// numbers, bit for bit). It pivots in other windows than
+    /// [`Elimination::TopDown`], so its factors, steps and solutions differ
+    /// from those at rounding level.
+    TwoSided,
+}
+
+/// Below this many elements [`Elimination::Auto`] stays top-down: handing
+/// work to the second thread costs a few microseconds, a whole iteration of
+/// a short rod not much more.
+pub const TWO_SIDED_MIN_ELEMENTS: usize = 256;
+
+/// The second thread and the per-thread kernel scratch of a two-sided
+/// elimination.
+struct Halves {
+    /// `None`: both halves on the calling thread.
+    worker: Option<Worker>,
+    scratch: [Scratch; 2],
+}
+
+impl Halves {
+    /// Runs `a` here and `b` on the worker (or both here, `a` first).
+    fn join<A: FnOnce(), B: FnOnce() + Send>(worker: &Option<Worker>, a: A, b: B) {
+        match worker {
+            Some(w) => {
+                w.join(a, b);
+            }
+            None => {
+                a();
+                b();
+            }
+        }
+    }
 }
 
 /// The factorisation in use, behind one interface.
@@ -117,11 +166,48 @@ impl Linear {
         lambda: f64,
         res: &mut [f64],
         vals: &mut [f64],
+        halves: &mut Option<Halves>,
     ) -> Result<f64, LinearError> {
         match self {
             Linear::Faer(l) => {
                 system.evaluate(x, lambda, res, Some(vals));
                 l.factor(vals)
+            }
+            Linear::Banded(b, second) if halves.is_some() && b.two_sided_split().is_some() => {
+                let Some(h) = halves.as_mut() else {
+                    return Err(LinearError::Failed);
+                };
+                let from = b.two_sided_split().unwrap_or(0);
+                system.count_part_evaluations();
+                let sys: &System = system;
+                let (res_top, res_bottom) = res.split_at_mut(sys.part_row(from));
+                let [s0, s1] = &mut h.scratch;
+                let worker = &h.worker;
+                let result = b.two_sided_assembly(|mut top, mut bottom| {
+                    Halves::join(
+                        worker,
+                        || {
+                            let part = Part::Top { elements: from };
+                            sys.evaluate_part(s0, x, lambda, part, res_top, Some(&mut top));
+                        },
+                        || {
+                            let part = Part::Bottom { from };
+                            sys.evaluate_part(s1, x, lambda, part, res_bottom, Some(&mut bottom));
+                        },
+                    )
+                });
+                match (result, second) {
+                    (Err(LinearError::Singular { .. }), Some(o)) => {
+                        system.evaluate(x, lambda, res, Some(vals));
+                        o.factor(system, vals)
+                    }
+                    (r, o) => {
+                        if let Some(o) = o {
+                            o.active = false;
+                        }
+                        r
+                    }
+                }
             }
             Linear::Banded(b, second) => {
                 let mut sink = b.assembly_forward();
@@ -146,12 +232,20 @@ impl Linear {
     /// The Newton step `dx = -J⁻¹ res` after [`Linear::evaluate_factor`]
     /// at `res`: the banded solver reduced `-res` while it eliminated, so only
     /// the back substitution is left.
-    fn step(&mut self, res: &[f64], dx: &mut [f64]) {
+    fn step(&mut self, res: &[f64], dx: &mut [f64], halves: &Option<Halves>) {
         if let Linear::Banded(b, second) = self
             && !second.as_ref().is_some_and(|o| o.active)
-            && b.solve_forwarded(dx)
         {
-            return;
+            if let Some(h) = halves
+                && b.solve_forwarded_two_sided(dx, |top, bottom| {
+                    Halves::join(&h.worker, || top.run(), || bottom.run())
+                })
+            {
+                return;
+            }
+            if b.solve_forwarded(dx) {
+                return;
+            }
         }
         for (d, r) in dx.iter_mut().zip(res) {
             *d = -r;
@@ -190,6 +284,11 @@ pub struct Options {
     pub crossing_step: f64,
     /// The factorisation of the Newton steps.
     pub linear: LinearChoice,
+    /// How the block-banded LU eliminates (see [`Elimination`]).
+    pub elimination: Elimination,
+    /// Threads one solve may use (1 or 2; more count as 2): the two-sided
+    /// elimination's halves run on two.
+    pub threads: usize,
 }
 
 impl Default for Options {
@@ -204,6 +303,8 @@ impl Default for Options {
             arclength_switch: 1.0 / 64.0,
             crossing_step: 1.0 / 64.0,
             linear: LinearChoice::Auto,
+            elimination: Elimination::Auto,
+            threads: 2,
         }
     }
 }
@@ -258,6 +359,8 @@ pub struct Newton<'s, 'k> {
     /// The eigenvalues nearest zero, followed along the path when a section has
     /// `A = B` (where the bending modes cross zero in pairs).
     spectrum: Option<Spectrum>,
+    /// The two-sided elimination's second thread and scratch, when it runs.
+    halves: Option<Halves>,
     pub options: Options,
 }
 
@@ -279,13 +382,36 @@ impl<'s, 'k> Newton<'s, 'k> {
                 Linear::Banded(Box::new(b), second)
             })
         };
-        let linear = match options.linear {
+        let mut linear = match options.linear {
             LinearChoice::Faer => faer(system)?,
             LinearChoice::Banded => banded(system, false).map_err(|_| SolveError::Analysis)?,
             LinearChoice::Auto => match banded(system, true) {
                 Ok(l) => l,
                 Err(_) => faer(system)?,
             },
+        };
+        let two_sided = match options.elimination {
+            Elimination::TopDown => false,
+            Elimination::TwoSided => true,
+            Elimination::Auto => {
+                options.threads >= 2 && system.model.layout.elements >= TWO_SIDED_MIN_ELEMENTS
+            }
+        };
+        let enabled = match &mut linear {
+            Linear::Banded(b, _) => two_sided && b.enable_two_sided(),
+            Linear::Faer(_) => false,
+        };
+        let halves = match enabled {
+            true => Some(Halves {
+                // No second thread to be had: both halves on this one.
+                worker: if options.threads >= 2 {
+                    Worker::new()
+                } else {
+                    None
+                },
+                scratch: [system.scratch(), system.scratch()],
+            }),
+            _ => None,
         };
         let nnz = system.nnz();
         let rod = &system.model.rod;
@@ -303,8 +429,73 @@ impl<'s, 'k> Newton<'s, 'k> {
             tangent: vec![0.0; n],
             d_lambda: vec![0.0; n],
             spectrum: degenerate.then(|| Spectrum::new(n)),
+            halves,
             options,
         })
+    }
+
+    /// Whether the two-sided elimination runs, and on how many threads.
+    pub fn elimination_threads(&self) -> Option<usize> {
+        self.halves
+            .as_ref()
+            .map(|h| if h.worker.is_some() { 2 } else { 1 })
+    }
+
+    /// One Newton iteration at `x` and `lambda` as [`Newton`] runs it
+    /// (residual and Jacobian, factorisation, step, the line search's first
+    /// trial: the residual at the full step), leaving `x` as it is; for
+    /// benchmarks and tests. Returns the 2-norm of the trial residual; the
+    /// step is [`Newton::last_step`].
+    pub fn iteration(&mut self, x: &[f64], lambda: f64) -> Result<f64, LinearError> {
+        self.linear.evaluate_factor(
+            self.system,
+            x,
+            lambda,
+            &mut self.res,
+            &mut self.vals,
+            &mut self.halves,
+        )?;
+        self.linear.step(&self.res, &mut self.dx, &self.halves);
+        for i in 0..x.len() {
+            self.x_try[i] = x[i] + self.dx[i] * self.system.col_scale[i];
+        }
+        self.trial_residual(lambda);
+        Ok(two_norm(&self.trial))
+    }
+
+    /// The scaled step of the last [`Newton::iteration`] (or Newton iteration).
+    pub fn last_step(&self) -> &[f64] {
+        &self.dx
+    }
+
+    /// The residual at `x_try` into `trial`: by halves on two threads when
+    /// the two-sided elimination runs (the same numbers as one evaluation).
+    fn trial_residual(&mut self, lambda: f64) {
+        let from = match (&self.linear, &self.halves) {
+            (Linear::Banded(b, _), Some(_)) => b.two_sided_split(),
+            _ => None,
+        };
+        let (Some(from), Some(h)) = (from, self.halves.as_mut()) else {
+            self.system
+                .evaluate(&self.x_try, lambda, &mut self.trial, None);
+            return;
+        };
+        self.system.count_part_evaluations();
+        let sys: &System = self.system;
+        let x = &self.x_try;
+        let (top, bottom) = self.trial.split_at_mut(sys.part_row(from));
+        let [s0, s1] = &mut h.scratch;
+        Halves::join(
+            &h.worker,
+            || {
+                let part = Part::Top { elements: from };
+                sys.evaluate_part::<banded::Assembly>(s0, x, lambda, part, top, None)
+            },
+            || {
+                let part = Part::Bottom { from };
+                sys.evaluate_part::<banded::Assembly>(s1, x, lambda, part, bottom, None)
+            },
+        );
     }
 
     /// Newton at fixed `lambda`; returns the sign of `det J` at the solution
@@ -340,9 +531,14 @@ impl<'s, 'k> Newton<'s, 'k> {
                     return Ok(s);
                 }
             }
-            let factored =
-                self.linear
-                    .evaluate_factor(self.system, x, lambda, &mut self.res, &mut self.vals);
+            let factored = self.linear.evaluate_factor(
+                self.system,
+                x,
+                lambda,
+                &mut self.res,
+                &mut self.vals,
+                &mut self.halves,
+            );
             let norm = inf_norm(&self.res);
             report.residual = norm;
             if !norm.is_finite() {
@@ -370,7 +566,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 });
                 return Ok(s);
             }
-            self.linear.step(&self.res, &mut self.dx);
+            self.linear.step(&self.res, &mut self.dx, &self.halves);
             let step = inf_norm(&self.dx);
             if !step.is_finite() {
                 return Err(Fail::Singular);
@@ -382,8 +578,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 for i in 0..x.len() {
                     self.x_try[i] = x[i] + alpha * self.dx[i] * self.system.col_scale[i];
                 }
-                self.system
-                    .evaluate(&self.x_try, lambda, &mut self.trial, None);
+                self.trial_residual(lambda);
                 let r1 = two_norm(&self.trial);
                 if r1.is_finite() && r1 <= (1.0 - 1e-4 * alpha) * r0 {
                     break;
