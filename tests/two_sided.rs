@@ -118,16 +118,23 @@ fn one_iteration_on_two_threads_is_the_one_thread_iteration_bit_for_bit() {
 
 #[test]
 fn solves_on_two_threads_agree_with_one_thread_and_with_top_down() {
-    assert!(ELEMENTS >= TWO_SIDED_MIN_ELEMENTS, "the default must pick two-sided here");
+    assert!(
+        ELEMENTS >= TWO_SIDED_MIN_ELEMENTS,
+        "`Auto` with two threads must pick two-sided here"
+    );
     for (name, model) in models() {
         let solve = |options: Options| {
             rodcore::solution::solve(model.clone(), &Generated, options)
                 .unwrap_or_else(|e| panic!("{name}: {e}"))
         };
-        // The default: two-sided on two threads at this size.
-        let two = solve(Options::default());
+        // `Auto` with two threads: two-sided at this size.
+        let two = solve(Options {
+            threads: 2,
+            ..Options::default()
+        });
         let one = solve(options(Elimination::TwoSided, 1));
-        let top_down = solve(options(Elimination::TopDown, 2));
+        // The default: top-down on one thread.
+        let top_down = solve(Options::default());
         assert_eq!(two.x, one.x, "{name}: solution, two threads against one");
         assert_eq!(
             two.report.iterations.len(),

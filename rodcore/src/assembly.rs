@@ -402,7 +402,8 @@ impl<'k> System<'k> {
                 let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                     continue;
                 };
-                self.model.element_params_at(b, i, le, xl, &mut self.scratch.params);
+                self.model
+                    .element_params_at(b, i, le, xl, &mut self.scratch.params);
                 let r0 = layout.element_row(e);
                 let Ok(rl) =
                     <&mut [f64; NODE_UNKNOWNS]>::try_from(&mut res[r0..r0 + NODE_UNKNOWNS])

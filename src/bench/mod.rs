@@ -61,21 +61,25 @@ pub struct LinearFigures {
     pub newton_iteration_cpu_seconds_at_largest: Option<f64>,
 }
 
-/// One iteration as `Newton` runs it by default (`Options::default()`:
-/// the banded LU, two-sided on two threads from
+/// One iteration as `Newton` runs it with two threads (`Options { threads:
+/// 2, .. }`, not the default: the banded LU, two-sided from
 /// `rodcore::newton::TWO_SIDED_MIN_ELEMENTS` elements, top-down below), helix.
 #[derive(Clone, Debug, Serialize)]
-pub struct DefaultPath {
+pub struct TwoThreads {
     /// Threads of the two-sided elimination keyed by n (0: top-down).
     pub threads: BTreeMap<usize, usize>,
     pub scaling_exponent: f64,
     pub per_element_iteration_seconds: BTreeMap<usize, f64>,
     /// Wall seconds of one iteration at the largest mesh.
     pub newton_iteration_seconds_at_largest: f64,
+    /// The calling thread's time on the CPU in that iteration: its half and
+    /// the serial parts, what the wall time would be if the helper thread
+    /// always had a CPU of its own and memory were not shared.
+    pub calling_thread_cpu_seconds_at_largest: Option<f64>,
     /// The same two-sided elimination with both halves on one thread
     /// (`threads: 1`; bit for bit the same numbers), at the largest mesh.
     pub two_sided_one_thread_seconds_at_largest: f64,
-    /// VmHWM (bytes) after the largest mesh's default-path runs, reset before.
+    /// VmHWM (bytes) after the largest mesh's two-thread runs, reset before.
     pub peak_memory_bytes: Option<u64>,
 }
 
@@ -127,14 +131,14 @@ pub struct Report {
     /// kernels and assembling, the landing string of `examples/landing_string.toml`
     /// on a uniform mesh of 640 (+ 1) elements; the phases timed apart.
     pub kernel_share: f64,
-    /// Fitted exponent of the iteration time (as `Newton` runs it by
-    /// default, `default_path`) in n, helix, n = 640 .. largest.
+    /// Fitted exponent of the iteration time (as `Newton` runs it) in n, helix,
+    /// n = 640 .. largest.
     pub scaling_exponent: f64,
-    /// Seconds per element per Newton iteration (as `Newton` runs it by
-    /// default, wall time), helix, keyed by n.
+    /// Seconds per element per Newton iteration (as `Newton` runs it), helix,
+    /// keyed by n.
     pub per_element_iteration_seconds: BTreeMap<usize, f64>,
-    /// What `Newton` runs by default, behind the two figures above.
-    pub default_path: DefaultPath,
+    /// The same iteration with two threads (the two-sided elimination).
+    pub two_threads: TwoThreads,
     pub faer: LinearFigures,
     pub banded: LinearFigures,
     /// Factorisation time, faer over banded, helix at the largest mesh.
@@ -323,11 +327,12 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let mut peak = [None, None];
     let mut largest_split = BTreeMap::new();
     let largest = *SIZES.last().unwrap_or(&640);
-    let mut default_path = DefaultPath {
+    let mut two_threads = TwoThreads {
         threads: BTreeMap::new(),
         scaling_exponent: f64::NAN,
         per_element_iteration_seconds: BTreeMap::new(),
         newton_iteration_seconds_at_largest: f64::NAN,
+        calling_thread_cpu_seconds_at_largest: None,
         two_sided_one_thread_seconds_at_largest: f64::NAN,
         peak_memory_bytes: None,
     };
@@ -356,21 +361,25 @@ pub fn run(quick: bool) -> Result<Report, String> {
         }
         let mut system = System::new(scene.model.clone(), &Generated);
         let hwm_reset = n == largest && reset_hwm();
-        let (t, threads) =
-            timing::newton_iteration_seconds(&mut system, &x, Options::default(), reps)?;
+        let two = Options {
+            threads: 2,
+            ..Options::default()
+        };
+        let (t, cpu, threads) = timing::newton_iteration_seconds(&mut system, &x, two, reps)?;
         if n == largest {
-            default_path.peak_memory_bytes = if hwm_reset { vm_hwm() } else { None };
-            default_path.newton_iteration_seconds_at_largest = t;
+            two_threads.peak_memory_bytes = if hwm_reset { vm_hwm() } else { None };
+            two_threads.newton_iteration_seconds_at_largest = t;
+            two_threads.calling_thread_cpu_seconds_at_largest = cpu;
             let one = Options {
                 elimination: Elimination::TwoSided,
                 threads: 1,
                 ..Options::default()
             };
-            default_path.two_sided_one_thread_seconds_at_largest =
+            two_threads.two_sided_one_thread_seconds_at_largest =
                 timing::newton_iteration_seconds(&mut system, &x, one, reps)?.0;
         }
-        default_path.threads.insert(n, threads.unwrap_or(0));
-        default_path
+        two_threads.threads.insert(n, threads.unwrap_or(0));
+        two_threads
             .per_element_iteration_seconds
             .insert(n, t / n as f64);
         if n >= 640 {
@@ -388,7 +397,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         newton_iteration_cpu_seconds_at_largest: largest_split[linears[i].name()]
             .newton_iteration_cpu,
     };
-    default_path.scaling_exponent = fit_exponent(&default_fit);
+    two_threads.scaling_exponent = fit_exponent(&default_fit);
     let faer = figures(0, share_faer);
     let banded = figures(1, share_banded);
 
@@ -487,9 +496,9 @@ pub fn run(quick: bool) -> Result<Report, String> {
         direct_solve_speedup_banded: df / db,
         linear_solver: "banded",
         kernel_share: banded.kernel_share,
-        scaling_exponent: default_path.scaling_exponent,
-        per_element_iteration_seconds: default_path.per_element_iteration_seconds.clone(),
-        default_path,
+        scaling_exponent: banded.scaling_exponent,
+        per_element_iteration_seconds: banded.per_element_iteration_seconds.clone(),
+        two_threads,
         faer,
         banded,
         factor_speedup_banded,

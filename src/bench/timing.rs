@@ -328,27 +328,37 @@ pub fn iteration_split(
 /// Median wall seconds of one Newton iteration at `x` (full load) as
 /// `Newton` runs it with `options` ([`Newton::iteration`]: residual and
 /// Jacobian, factorisation, step, the residual at the full step), after one
-/// untimed iteration; and the threads of its two-sided elimination (`None`:
-/// top-down).
+/// untimed iteration; the median time on the CPU of the calling thread (see
+/// [`thread_cpu_seconds`]; with two threads, the caller's half and the
+/// serial parts, not the helper's half); and the threads of its two-sided
+/// elimination (`None`: top-down).
 pub fn newton_iteration_seconds(
     system: &mut System,
     x: &[f64],
     options: rodcore::newton::Options,
     reps: usize,
-) -> Result<(f64, Option<usize>), String> {
+) -> Result<(f64, Option<f64>, Option<usize>), String> {
     let mut newton = Newton::new(system, options).map_err(|e| e.to_string())?;
     let threads = newton.elimination_threads();
     newton
         .iteration(x, 1.0)
         .map_err(|e| format!("factorisation failed: {e:?}"))?;
-    let mut t = Vec::new();
+    let (mut t, mut c) = (Vec::new(), Vec::new());
     for _ in 0..reps.max(1) {
+        let c0 = thread_cpu_seconds();
         let t0 = Instant::now();
         let r = newton.iteration(x, 1.0);
         t.push(t0.elapsed().as_secs_f64());
+        if let (Some(c0), Some(c1)) = (c0, thread_cpu_seconds()) {
+            c.push(c1 - c0);
+        }
         black_box(r.map_err(|e| format!("factorisation failed: {e:?}"))?);
     }
-    Ok((median(&mut t), threads))
+    Ok((
+        median(&mut t),
+        (!c.is_empty()).then(|| median(&mut c)),
+        threads,
+    ))
 }
 
 /// The converged state of a scene.

@@ -105,10 +105,10 @@ fn print(r: &Report) {
                 .unwrap_or_else(|| "unavailable".into())
         );
     }
-    let d = &r.default_path;
+    let d = &r.two_threads;
     for (n, t) in &d.per_element_iteration_seconds {
         println!(
-            "  helix n = {n:>6} default: one iteration as Newton runs it by default {:.3e} s ({t:.3e} s per element), {}",
+            "  helix n = {n:>6} threads 2: one iteration as Newton runs it with threads = 2 {:.3e} s ({t:.3e} s per element), {}",
             t * *n as f64,
             match d.threads.get(n) {
                 Some(0) | None => "top-down".to_string(),
@@ -117,9 +117,12 @@ fn print(r: &Report) {
         );
     }
     println!(
-        "  default: scaling_exponent {:.3} (helix, n = 640..40960, wall), iteration at n = 40960 {:.3e} s (both halves on one thread {:.3e} s), peak memory {}",
+        "  threads 2: scaling_exponent {:.3} (helix, n = 640..40960, wall), iteration at n = 40960 {:.3e} s ({} on the calling thread's CPU; both halves on one thread {:.3e} s), peak memory {}",
         d.scaling_exponent,
         d.newton_iteration_seconds_at_largest,
+        d.calling_thread_cpu_seconds_at_largest
+            .map(|c| format!("{c:.3e} s"))
+            .unwrap_or_else(|| "unavailable".into()),
         d.two_sided_one_thread_seconds_at_largest,
         d.peak_memory_bytes
             .map(|b| format!("{:.1} MiB", b as f64 / 1048576.0))

@@ -1755,7 +1755,13 @@ mod tests {
                         let sign2 = two
                             .two_sided_assembly(|mut top, mut bottom| {
                                 feed(
-                                    layout, &row_ptr, &col_idx, &vals, &res, from, &mut top,
+                                    layout,
+                                    &row_ptr,
+                                    &col_idx,
+                                    &vals,
+                                    &res,
+                                    from,
+                                    &mut top,
                                     &mut bottom,
                                 )
                             })

@@ -49,8 +49,9 @@ pub enum LinearChoice {
 /// How the block-banded LU eliminates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Elimination {
-    /// Two-sided when `Options::threads` is at least 2 and the rod has at
-    /// least [`TWO_SIDED_MIN_ELEMENTS`] elements, else top-down.
+    /// Two-sided when `Options::threads` is at least 2 (not the default)
+    /// and the rod has at least [`TWO_SIDED_MIN_ELEMENTS`] elements, else
+    /// top-down.
     #[default]
     Auto,
     /// One pass from P0 to PL (one thread).
@@ -287,7 +288,10 @@ pub struct Options {
     /// How the block-banded LU eliminates (see [`Elimination`]).
     pub elimination: Elimination,
     /// Threads one solve may use (1 or 2; more count as 2): the two-sided
-    /// elimination's halves run on two.
+    /// elimination's halves run on two. The default is 1: on the shared
+    /// 2-CPU machine of `benches/README.md` two threads were not faster
+    /// (the second thread seldom had a CPU of its own), and callers that
+    /// already run solves in parallel (`spanrod sweep`) would oversubscribe.
     pub threads: usize,
 }
 
@@ -304,7 +308,7 @@ impl Default for Options {
             crossing_step: 1.0 / 64.0,
             linear: LinearChoice::Auto,
             elimination: Elimination::Auto,
-            threads: 2,
+            threads: 1,
         }
     }
 }
@@ -401,8 +405,8 @@ impl<'s, 'k> Newton<'s, 'k> {
             Linear::Banded(b, _) => two_sided && b.enable_two_sided(),
             Linear::Faer(_) => false,
         };
-        let halves = match enabled {
-            true => Some(Halves {
+        let halves = if enabled {
+            Some(Halves {
                 // No second thread to be had: both halves on this one.
                 worker: if options.threads >= 2 {
                     Worker::new()
@@ -410,8 +414,9 @@ impl<'s, 'k> Newton<'s, 'k> {
                     None
                 },
                 scratch: [system.scratch(), system.scratch()],
-            }),
-            _ => None,
+            })
+        } else {
+            None
         };
         let nnz = system.nnz();
         let rod = &system.model.rod;
