@@ -118,11 +118,27 @@ fn one_iteration_on_two_threads_is_the_one_thread_iteration_bit_for_bit() {
 
 #[test]
 fn solves_on_two_threads_agree_with_one_thread_and_with_top_down() {
-    assert!(
-        ELEMENTS >= TWO_SIDED_MIN_ELEMENTS,
-        "`Auto` with two threads must pick two-sided here"
-    );
     for (name, model) in models() {
+        let mut system = System::new(model.clone(), &Generated);
+        let auto = Options {
+            threads: 2,
+            ..Options::default()
+        };
+        let picked = Newton::new(&mut system, auto)
+            .unwrap()
+            .elimination_threads();
+        assert_eq!(
+            picked,
+            Some(2),
+            "{name}: `Auto` with two threads at {ELEMENTS} elements (from {TWO_SIDED_MIN_ELEMENTS})"
+        );
+        let mut system = System::new(model.clone(), &Generated);
+        let default = Newton::new(&mut system, Options::default()).unwrap();
+        assert_eq!(
+            default.elimination_threads(),
+            None,
+            "{name}: the default is top-down"
+        );
         let solve = |options: Options| {
             rodcore::solution::solve(model.clone(), &Generated, options)
                 .unwrap_or_else(|e| panic!("{name}: {e}"))

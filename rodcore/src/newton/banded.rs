@@ -1680,9 +1680,7 @@ mod tests {
     /// then elements: top in order, bottom last first), with residual `res`.
     fn feed(
         layout: Layout,
-        row_ptr: &[usize],
-        col_idx: &[usize],
-        vals: &[f64],
+        (row_ptr, col_idx, vals): (&[usize], &[usize], &[f64]),
         res: &[f64],
         from: usize,
         top: &mut Assembly<'_>,
@@ -1756,9 +1754,7 @@ mod tests {
                             .two_sided_assembly(|mut top, mut bottom| {
                                 feed(
                                     layout,
-                                    &row_ptr,
-                                    &col_idx,
-                                    &vals,
+                                    (&row_ptr, &col_idx, &vals),
                                     &res,
                                     from,
                                     &mut top,
