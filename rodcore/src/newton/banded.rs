@@ -32,6 +32,16 @@
 //! fused multiply-adds (so results differ from the portable copy at rounding
 //! level).
 //!
+//! The same windows can also be eliminated from both ends at once
+//! ([`BandedSolver::enable_two_sided`], [`BandedSolver::two_sided_assembly`]):
+//! top-down from P0 over the elements before the middle node, bottom-up from
+//! PL ([`Bottom`]: a window's columns are its own node, then the node above)
+//! over the rest, each half in its own window buffer, so that two threads can
+//! run them; the halves meet in a 14 × 14 window on the middle node. The
+//! back substitution splits the same way ([`BackHalf`]). Its pivots lie in
+//! other windows than the top-down ones, so its factors differ at rounding
+//! level; run on one thread or two, it gives the same numbers.
+//!
 //! All storage (factors, raw rows, pivots, the scatter map from the
 //! assembly's CSR order, the window, solve buffers) is allocated by
 //! [`BandedSolver::new`]; assembling, `factor` and `solve` allocate nothing.
