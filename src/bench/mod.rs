@@ -10,6 +10,7 @@ use crate::kernels::Generated;
 use rodcore::assembly::System;
 use rodcore::kernel::ElementTerm;
 use rodcore::newton::banded::BandedSolver;
+use rodcore::newton::{Elimination, Options};
 use rodcore::reference::Reference;
 use rodcore::scheme::Scheme;
 use serde::Serialize;
@@ -58,6 +59,28 @@ pub struct LinearFigures {
     /// The same iteration, time on the CPU (excludes time the thread waited
     /// for a CPU on the shared machine), where the OS reports it.
     pub newton_iteration_cpu_seconds_at_largest: Option<f64>,
+}
+
+/// One iteration as `Newton` runs it with two threads (`Options { threads:
+/// 2, .. }`, not the default: the banded LU, two-sided from
+/// `rodcore::newton::TWO_SIDED_MIN_ELEMENTS` elements, top-down below), helix.
+#[derive(Clone, Debug, Serialize)]
+pub struct TwoThreads {
+    /// Threads of the two-sided elimination keyed by n (0: top-down).
+    pub threads: BTreeMap<usize, usize>,
+    pub scaling_exponent: f64,
+    pub per_element_iteration_seconds: BTreeMap<usize, f64>,
+    /// Wall seconds of one iteration at the largest mesh.
+    pub newton_iteration_seconds_at_largest: f64,
+    /// The calling thread's time on the CPU in that iteration: its half and
+    /// the serial parts, what the wall time would be if the helper thread
+    /// always had a CPU of its own and memory were not shared.
+    pub calling_thread_cpu_seconds_at_largest: Option<f64>,
+    /// The same two-sided elimination with both halves on one thread
+    /// (`threads: 1`; bit for bit the same numbers), at the largest mesh.
+    pub two_sided_one_thread_seconds_at_largest: f64,
+    /// VmHWM (bytes) after the largest mesh's two-thread runs, reset before.
+    pub peak_memory_bytes: Option<u64>,
 }
 
 /// The cost floor of one element per Newton iteration (section "floor" of
@@ -114,6 +137,8 @@ pub struct Report {
     /// Seconds per element per Newton iteration (as `Newton` runs it), helix,
     /// keyed by n.
     pub per_element_iteration_seconds: BTreeMap<usize, f64>,
+    /// The same iteration with two threads (the two-sided elimination).
+    pub two_threads: TwoThreads,
     pub faer: LinearFigures,
     pub banded: LinearFigures,
     /// Factorisation time, faer over banded, helix at the largest mesh.
@@ -302,6 +327,16 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let mut peak = [None, None];
     let mut largest_split = BTreeMap::new();
     let largest = *SIZES.last().unwrap_or(&640);
+    let mut two_threads = TwoThreads {
+        threads: BTreeMap::new(),
+        scaling_exponent: f64::NAN,
+        per_element_iteration_seconds: BTreeMap::new(),
+        newton_iteration_seconds_at_largest: f64::NAN,
+        calling_thread_cpu_seconds_at_largest: None,
+        two_sided_one_thread_seconds_at_largest: f64::NAN,
+        peak_memory_bytes: None,
+    };
+    let mut default_fit = Vec::new();
     for &n in &SIZES {
         let scene = scenes::helix(n);
         let x = converged(&scene)?;
@@ -324,6 +359,32 @@ pub fn run(quick: bool) -> Result<Report, String> {
                 fit[i].push((n, split.newton_iteration));
             }
         }
+        let mut system = System::new(scene.model.clone(), &Generated);
+        let hwm_reset = n == largest && reset_hwm();
+        let two = Options {
+            threads: 2,
+            ..Options::default()
+        };
+        let (t, cpu, threads) = timing::newton_iteration_seconds(&mut system, &x, two, reps)?;
+        if n == largest {
+            two_threads.peak_memory_bytes = if hwm_reset { vm_hwm() } else { None };
+            two_threads.newton_iteration_seconds_at_largest = t;
+            two_threads.calling_thread_cpu_seconds_at_largest = cpu;
+            let one = Options {
+                elimination: Elimination::TwoSided,
+                threads: 1,
+                ..Options::default()
+            };
+            two_threads.two_sided_one_thread_seconds_at_largest =
+                timing::newton_iteration_seconds(&mut system, &x, one, reps)?.0;
+        }
+        two_threads.threads.insert(n, threads.unwrap_or(0));
+        two_threads
+            .per_element_iteration_seconds
+            .insert(n, t / n as f64);
+        if n >= 640 {
+            default_fit.push((n, t));
+        }
         note(&format!("helix n = {n} done"));
     }
     let figures = |i: usize, share: f64| LinearFigures {
@@ -336,6 +397,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         newton_iteration_cpu_seconds_at_largest: largest_split[linears[i].name()]
             .newton_iteration_cpu,
     };
+    two_threads.scaling_exponent = fit_exponent(&default_fit);
     let faer = figures(0, share_faer);
     let banded = figures(1, share_banded);
 
@@ -436,6 +498,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         kernel_share: banded.kernel_share,
         scaling_exponent: banded.scaling_exponent,
         per_element_iteration_seconds: banded.per_element_iteration_seconds.clone(),
+        two_threads,
         faer,
         banded,
         factor_speedup_banded,
