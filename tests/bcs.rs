@@ -99,3 +99,56 @@ fn element_equations_leave_twelve_end_parameters() {
     assert_eq!(dof.rank, dof.element_equations);
     assert_eq!(dof.free_end_parameters, 12);
 }
+
+/// A load path that creeps is reported as such: the known combination's start
+/// from P0 takes the whole continuation budget with every point converged
+/// (docs/solver.md, "Paths that do not reach full load"), and the error says
+/// so instead of "Newton did not converge".
+#[test]
+fn a_creeping_load_path_is_a_step_limit_error() {
+    use rodcore::assembly::System;
+    use rodcore::ends::Combination;
+    use rodcore::newton::{MAX_CONTINUATION_STEPS, Newton, Options, SolveError};
+    use rodcore::start::StartKind;
+    let r = spanrod::bcs::reference(&Generated, 12).expect("reference solves");
+    let pick = |names: &[&str]| {
+        let all = ["x", "y", "z", "rx", "ry", "rz"];
+        std::array::from_fn(|i| names.contains(&all[i]))
+    };
+    let comb = Combination {
+        p0: pick(&["x", "z", "rx"]),
+        pl: pick(&["x", "y", "z", "ry", "rz"]),
+    };
+    assert_eq!(comb.label(), "p0[x z rx] pl[x y z ry rz]");
+    let model = rodcore::model::Model::new(
+        r.model.rod.clone(),
+        spanrod::bcs::conditions(&r, &comb),
+        r.model.effects.clone(),
+    )
+    .expect("model");
+    let (x0, _) = rodcore::start::candidates(&model)
+        .into_iter()
+        .find(|(_, kind)| *kind == StartKind::FromP0)
+        .expect("a start from P0");
+    let mut system = System::new(model, &Generated);
+    let mut newton = Newton::new(&mut system, Options::default()).expect("analysis");
+    let err = newton
+        .solve(&x0)
+        .expect_err("this path does not reach full load");
+    let SolveError::StepLimit {
+        lambda,
+        steps,
+        ref report,
+    } = err
+    else {
+        panic!("expected a step-limit error, got: {err}");
+    };
+    assert_eq!(steps, MAX_CONTINUATION_STEPS);
+    assert!((0.0..1.0).contains(&lambda), "{lambda}");
+    assert!(report.residual <= Options::default().tolerance, "{err}");
+    assert!(
+        err.to_string()
+            .contains("did not reach full load within 400 continuation steps"),
+        "{err}"
+    );
+}

@@ -349,7 +349,14 @@ enum Fail {
     Singular,
     NotConverged,
     NonFinite,
+    /// The continuation took `MAX_CONTINUATION_STEPS` steps without reaching
+    /// full load; every point it reached had converged.
+    StepLimit,
 }
+
+/// Continuation steps of one load path before it is given up
+/// ([`SolveError::StepLimit`]).
+pub const MAX_CONTINUATION_STEPS: usize = 400;
 
 /// A Newton solver bound to one assembled system: the pattern is analysed once
 /// and the buffers are reused by every iteration and every later solve.
@@ -751,12 +758,11 @@ impl<'s, 'k> Newton<'s, 'k> {
         let mut dl = self.options.initial_step;
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
-        let max_steps = 400;
         let mut steps = 0;
         while lambda < 1.0 {
             steps += 1;
-            if steps > max_steps {
-                return Err((Fail::NotConverged, lambda));
+            if steps > MAX_CONTINUATION_STEPS {
+                return Err((Fail::StepLimit, lambda));
             }
             report.continuation_steps += 1;
             let before = report.iterations.len();
@@ -968,6 +974,11 @@ impl<'s, 'k> Newton<'s, 'k> {
                 Fail::NotConverged => SolveError::NotConverged {
                     lambda,
                     report: Box::new(finish(report, linear, StopReason::MaxIterations)),
+                },
+                Fail::StepLimit => SolveError::StepLimit {
+                    lambda,
+                    steps: MAX_CONTINUATION_STEPS,
+                    report: Box::new(finish(report, linear, StopReason::StepLimit)),
                 },
             }
         };

@@ -50,6 +50,8 @@ pub enum StopReason {
     NonFinite,
     /// The continuation path returned below zero load.
     TurnedBack,
+    /// The continuation reached its step limit before full load.
+    StepLimit,
 }
 
 /// The record of one solve.
@@ -156,6 +158,15 @@ pub enum SolveError {
         lambda: f64,
         report: Box<SolveReport>,
     },
+    /// The load path took `steps` continuation steps, each converged, and
+    /// reached only load fraction `lambda`: it creeps (an internal force or
+    /// curvature growing without bound as the load approaches a limit, or a
+    /// path wandering between folds; `docs/solver.md`).
+    StepLimit {
+        lambda: f64,
+        steps: usize,
+        report: Box<SolveReport>,
+    },
     /// The pattern could not be analysed.
     Analysis,
     /// A start state of the wrong length was given.
@@ -170,7 +181,8 @@ impl SolveError {
             | SolveError::NonFinite { report, .. }
             | SolveError::Coordination { report, .. }
             | SolveError::FreeMode { report, .. }
-            | SolveError::PathTurnedBack { report, .. } => Some(report),
+            | SolveError::PathTurnedBack { report, .. }
+            | SolveError::StepLimit { report, .. } => Some(report),
             SolveError::Analysis | SolveError::StartLength { .. } => None,
         }
     }
@@ -203,6 +215,15 @@ impl std::fmt::Display for SolveError {
             SolveError::PathTurnedBack { lambda, .. } => write!(
                 f,
                 "the load path turned back below zero load (load fraction {lambda:.4}) after a fold: from this start it does not reach full load"
+            ),
+            SolveError::StepLimit {
+                lambda,
+                steps,
+                report,
+            } => write!(
+                f,
+                "the load path did not reach full load within {steps} continuation steps: it reached load fraction {lambda:.4}, every point converged (scaled residual {:.3e}); the path creeps toward a limit or wanders between folds",
+                report.residual
             ),
             SolveError::Analysis => write!(f, "the Jacobian pattern could not be analysed"),
             SolveError::StartLength { expected, got } => write!(
