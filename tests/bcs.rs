@@ -49,7 +49,8 @@ fn all_729_combinations() {
     );
     // The goal is 729 of 729 for both. Measured on this commit: every perturbed
     // start converges, 728 return (`p0[x y ry rz] pl[x z rx ry]` converges to an
-    // equilibrium 0.14 m away, from 2 of 12 seeds of the noise); 728 strategy
+    // equilibrium 0.14 m away; with the average closure it did so from 2 of 12
+    // seeds of the noise, not re-measured since); 728 strategy
     // starts converge (520 before pseudo-arclength continuation, the
     // boundary-condition homotopy and the Hermite start; 715 before steps were
     // shortened across critical points; 719 before prescribed rotations were
