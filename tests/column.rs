@@ -13,6 +13,8 @@
 //!   0.99 `P_cr` the tip moves 7% of L and the small-deflection formula is itself
 //!   16% off the exact answer.
 
+mod support;
+
 use rodcore::ends::{Condition, Direction, EndInput, LoadFrame, Preset, resolve};
 use rodcore::exact::column::{BuckledColumn, amplified_tip_deflection, critical_load};
 use rodcore::model::Model;
@@ -259,19 +261,7 @@ fn spanrod_solve_reports_the_crossing_in_its_json() {
     )
     .unwrap();
     let json = dir.join("column.json");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_spanrod"))
-        .arg("solve")
-        .arg(&scene)
-        .arg("--json")
-        .arg(&json)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stdout = support::spanrod_ok(&[&"solve", &scene, &"--json", &json]);
     assert!(
         stdout.contains("a pair of eigenvalues of J passed through zero"),
         "{stdout}"

@@ -2,9 +2,10 @@
 //! equilibrium and the trends of the paper's sweeps, on coarse grids (the full
 //! grids are run by `spanrod sweep` and reported in docs/landing-string.md).
 
+mod support;
+
 use spanrod::scene::Scene;
 use spanrod::scene::sweep::{self, Vary};
-use std::process::Command;
 
 fn scene() -> Scene {
     let path = format!(
@@ -184,24 +185,16 @@ fn sweep_csv_has_the_contract_columns() {
         "{}/examples/landing_string.toml",
         env!("CARGO_MANIFEST_DIR")
     );
-    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
-        .args([
-            "sweep",
-            &scene,
-            "--vary",
-            "effects.1.direction=0:180:90",
-            "--csv",
-        ])
-        .arg(&csv)
-        .arg("--plot")
-        .arg(&plot)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"effects.1.direction=0:180:90",
+        &"--csv",
+        &csv,
+        &"--plot",
+        &plot,
+    ]);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();

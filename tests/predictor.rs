@@ -4,6 +4,8 @@
 //! model's own load path reaches (`solve_on_own_path`), that it says so in the
 //! solution, and that a midpoint model is solved as before.
 
+mod support;
+
 use rodcore::effects::Effect;
 use rodcore::ends::{EndConditions, EndSpec, LoadFrame};
 use rodcore::model::Model;
@@ -143,19 +145,7 @@ fn the_cli_reports_the_predictor_path() {
         )
         .unwrap();
         let json = dir.join(format!("{scheme}.json"));
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_spanrod"))
-            .arg("solve")
-            .arg(&scene)
-            .arg("--json")
-            .arg(&json)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let stdout = String::from_utf8_lossy(&out.stdout);
+        let stdout = support::spanrod_ok(&[&"solve", &scene, &"--json", &json]);
         assert_eq!(
             stdout.contains("load path  followed with midpoint elements"),
             corrected,

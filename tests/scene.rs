@@ -1,6 +1,8 @@
 //! Scenes: parsing, the meanings the scene format promises, the examples, the
 //! JSON and CSV contracts, and that an absent effect is never evaluated.
 
+mod support;
+
 use rodcore::assembly::System;
 use rodcore::ends::{Condition, LoadFrame};
 use rodcore::kernel::ElementTerm;
@@ -9,7 +11,6 @@ use rodcore::start;
 use spanrod::kernels::Generated;
 use spanrod::scene::Scene;
 use spanrod::verify::cases::Case;
-use std::process::Command;
 
 fn example(name: &str) -> Scene {
     let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
@@ -274,22 +275,9 @@ fn solve_writes_the_json_and_csv_contracts() {
         "{}/examples/landing_string.toml",
         env!("CARGO_MANIFEST_DIR")
     );
-    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
-        .args(["solve", &scene, "--json"])
-        .arg(&json)
-        .arg("--csv")
-        .arg(&csv)
-        .arg("--vtk")
-        .arg(&vtk)
-        .arg("--plots")
-        .arg(&plots)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::spanrod_ok(&[
+        &"solve", &scene, &"--json", &json, &"--csv", &csv, &"--vtk", &vtk, &"--plots", &plots,
+    ]);
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert_eq!(doc["converged"], serde_json::Value::Bool(true));
@@ -559,15 +547,16 @@ per_length = [0.0, 0.0, -1.0]
     )
     .unwrap();
     let (csv, plot) = (dir.join("span.csv"), dir.join("span.svg"));
-    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
-        .arg("sweep")
-        .arg(&scene)
-        .args(["--vary", "ends.pl.position.0=9.5:10:0.25", "--csv"])
-        .arg(&csv)
-        .arg("--plot")
-        .arg(&plot)
-        .output()
-        .unwrap();
+    let out = support::spanrod(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"ends.pl.position.0=9.5:10:0.25",
+        &"--csv",
+        &csv,
+        &"--plot",
+        &plot,
+    ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(3), "{stderr}");
     assert!(
@@ -585,16 +574,11 @@ per_length = [0.0, 0.0, -1.0]
     assert!(rows[3].starts_with("10,false,NaN"), "{text}");
     assert!(plot.exists());
     // The same scene over solvable points only: exit 0.
-    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
-        .arg("sweep")
-        .arg(&scene)
-        .args(["--vary", "ends.pl.position.0=9.5:9.75:0.25"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    support::spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"ends.pl.position.0=9.5:9.75:0.25",
+    ]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -4,10 +4,11 @@
 //! Before the joint existed, a 1 N m torque through two segments with C = 80 and
 //! 240 N m² gave a P0 reaction of 1/3 N m; these tests fail on that defect.
 
+mod support;
+
 use spanrod::rodcore::quat::director;
 use spanrod::rodcore::solution::{NodeResult, Solution};
 use spanrod::scene::Scene;
-use std::process::Command;
 
 const SCHEMES: [&str; 3] = ["midpoint", "hermite4", "hermite6"];
 
@@ -395,23 +396,9 @@ fn solve_outputs_show_both_nodes_of_a_joint() {
     )
     .unwrap();
     let (json, csv, vtk) = (dir.join("t.json"), dir.join("t.csv"), dir.join("t.vtk"));
-    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
-        .arg("solve")
-        .arg(&scene)
-        .arg("--json")
-        .arg(&json)
-        .arg("--csv")
-        .arg(&csv)
-        .arg("--vtk")
-        .arg(&vtk)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stdout = support::spanrod_ok(&[
+        &"solve", &scene, &"--json", &json, &"--csv", &csv, &"--vtk", &vtk,
+    ]);
     assert!(stdout.contains("4 elements and 1 joint"), "{stdout}");
     // 4 elements and 1 joint: 6 nodes, two of them at s = 5.
     let doc: serde_json::Value =
