@@ -18,9 +18,10 @@ fn elements(c: &mut Criterion) {
         for set in [&Generated as &dyn KernelSet, &Reference] {
             let k = set.element(term);
             let mut res = [0.0; 14];
-            let mut jac = vec![0.0; k.pattern.len()];
+            let mut block = [0.0; 392];
+            // The Jacobian as the assembly asks for it: added into the dense block.
             g.bench_function(format!("{}/residual+jacobian", set.name()), |b| {
-                b.iter(|| (k.eval)(black_box(&x), black_box(&p), &mut res, &mut jac))
+                b.iter(|| (k.add_block)(black_box(&x), black_box(&p), &mut res, &mut block))
             });
             g.bench_function(format!("{}/residual", set.name()), |b| {
                 b.iter(|| (k.residual)(black_box(&x), black_box(&p), &mut res))

@@ -82,6 +82,39 @@ fn residual_function_equals_eval_residual() {
     }
 }
 
+/// `add_block` is what the assembly calls (on this machine its AVX-512 copy):
+/// the same residual and the same Jacobian entries as `eval`, bit for bit,
+/// added at their dense positions, and nothing outside the pattern. Also for
+/// the reference set, whose `add_block` wraps its dense `eval`.
+#[test]
+fn add_block_equals_eval_scattered_bit_for_bit() {
+    let mut rng = Rng::new(11);
+    for set in [&Generated as &dyn KernelSet, &Reference] {
+        for term in ElementTerm::ALL {
+            let k = set.element(term);
+            for _ in 0..50 {
+                let (x, p) = check::element_state(&mut rng, term, Special::None);
+                let (mut r1, mut r2) = ([0.0; 14], [0.5; 14]);
+                let mut jac = vec![0.0; k.pattern.len()];
+                (k.eval)(&x, &p, &mut r1, &mut jac);
+                // Accumulation onto a block that already holds values: `add_block` adds.
+                let mut block = [0.25; 392];
+                (k.add_block)(&x, &p, &mut r2, &mut block);
+                let mut expected = [0.25; 392];
+                for (&(r, c), j) in k.pattern.iter().zip(&jac) {
+                    expected[usize::from(r) * 28 + usize::from(c)] += j;
+                }
+                for (a, b) in r2.iter().zip(&r1) {
+                    assert_eq!(a.to_bits(), (b + 0.5).to_bits(), "{}: residual", k.name);
+                }
+                for (pos, (a, b)) in block.iter().zip(&expected).enumerate() {
+                    assert_eq!(a.to_bits(), b.to_bits(), "{}: entry {pos}", k.name);
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn log_at_the_identity_is_exact() {
     // q = q_ref exactly: phi = 0 and dphi/dq = 2 d vec(q ⊗ conj(q_ref)) / dq, with

@@ -83,6 +83,64 @@ impl JacobianSink for CsrSink<'_> {
     }
 }
 
+/// Instruction set of [`scale_out`], detected once per [`System`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Isa {
+    Portable,
+    /// x86_64 with AVX-512F: the pass is 49 iterations of full-width vectors.
+    Avx512,
+}
+
+fn detect_isa() -> Isa {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        return Isa::Avx512;
+    }
+    Isa::Portable
+}
+
+/// `out = raw * scale` entry by entry, and `raw = 0`: the scaled block for the
+/// sink and a clean accumulator for the next element, in one pass over the
+/// block (a separate zeroing and scaling pass cost about as much as the bare
+/// rod's kernel on the landing string).
+#[inline(always)]
+fn scale_out_body(
+    raw: &mut [f64; ELEMENT_BLOCK],
+    scale: &[f64; ELEMENT_BLOCK],
+    out: &mut [f64; ELEMENT_BLOCK],
+) {
+    for ((r, s), o) in raw.iter_mut().zip(scale).zip(out.iter_mut()) {
+        *o = *r * s;
+        *r = 0.0;
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn scale_out_avx512(
+    raw: &mut [f64; ELEMENT_BLOCK],
+    scale: &[f64; ELEMENT_BLOCK],
+    out: &mut [f64; ELEMENT_BLOCK],
+) {
+    scale_out_body(raw, scale, out);
+}
+
+fn scale_out(
+    isa: Isa,
+    raw: &mut [f64; ELEMENT_BLOCK],
+    scale: &[f64; ELEMENT_BLOCK],
+    out: &mut [f64; ELEMENT_BLOCK],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if isa == Isa::Avx512 {
+        // SAFETY: `Isa::Avx512` is only ever detected on a CPU that reports
+        // AVX-512F (`detect_isa`).
+        return unsafe { scale_out_avx512(raw, scale, out) };
+    }
+    let _ = isa;
+    scale_out_body(raw, scale, out);
+}
+
 /// The end node's unknowns followed by the gauge torque (0 without gauge).
 fn end_input(layout: &crate::layout::Layout, row: &EndRowInstance, x: &[f64]) -> [f64; END_INPUTS] {
     let node_index = match row.end {
@@ -125,15 +183,14 @@ pub struct System<'k> {
     /// pairs, blocks ascending, and where each element's pairs start.
     element_terms: Vec<(usize, usize)>,
     element_terms_ptr: Vec<usize>,
-    /// Per term block: kernel entry → position in the dense element block.
-    dense_maps: Vec<Vec<u16>>,
     /// Per element-pattern entry: position in the dense element block.
     elem_gather: Vec<u16>,
     /// Scale of each dense block position (`col_scale / row_scale`) and of each
     /// element row, shared by all elements when `uniform_scales`.
-    dense_scale: Vec<f64>,
+    dense_scale: Box<[f64; ELEMENT_BLOCK]>,
     elem_row_scale: [f64; NODE_UNKNOWNS],
     uniform_scales: bool,
+    isa: Isa,
     /// Kernel evaluations per term, counted for tests that check an absent effect
     /// is never evaluated.
     pub evaluations: Vec<usize>,
@@ -304,10 +361,6 @@ impl<'k> System<'k> {
             }
         }
         let dense = |&(r, c): &(u8, u8)| u16::from(r) * ELEMENT_INPUTS as u16 + u16::from(c);
-        let dense_maps = kernels
-            .iter()
-            .map(|k| k.pattern.iter().map(dense).collect())
-            .collect();
         let elem_gather = elem_pattern.iter().map(dense).collect();
         // Scales are per field and per equation, so every element shares one
         // set; checked rather than assumed.
@@ -317,7 +370,7 @@ impl<'k> System<'k> {
             col_scale[o..o + ELEMENT_INPUTS] == col_scale[o0..o0 + ELEMENT_INPUTS]
                 && row_scale[r..r + NODE_UNKNOWNS] == row_scale[r0..r0 + NODE_UNKNOWNS]
         });
-        let mut dense_scale = vec![0.0; ELEMENT_BLOCK];
+        let mut dense_scale = Box::new([0.0; ELEMENT_BLOCK]);
         let mut elem_row_scale = [1.0; NODE_UNKNOWNS];
         if ne > 0 {
             for (pos, s) in dense_scale.iter_mut().enumerate() {
@@ -347,11 +400,11 @@ impl<'k> System<'k> {
             },
             element_terms,
             element_terms_ptr,
-            dense_maps,
             elem_gather,
             dense_scale,
             elem_row_scale,
             uniform_scales,
+            isa: detect_isa(),
             evaluations,
             hold_distributed_loads: false,
         }
@@ -572,10 +625,10 @@ impl<'k> System<'k> {
             entry_scale,
             element_terms,
             element_terms_ptr,
-            dense_maps,
             dense_scale,
             elem_row_scale,
             uniform_scales,
+            isa,
             ..
         } = self;
         let Scratch { params, jac } = scratch;
@@ -628,7 +681,12 @@ impl<'k> System<'k> {
                 sink.end_row(gr, entries, v, res[gr - row0]);
             }
         }
+        // `raw` sums the element's terms; `scale_out` writes it scaled into
+        // `block` for the sink and leaves `raw` zero for the next element, so
+        // no pass zeroes or scales the block on its own.
+        let mut raw = [0.0; ELEMENT_BLOCK];
         let mut block = [0.0; ELEMENT_BLOCK];
+        let mut element_scale = [0.0; ELEMENT_BLOCK];
         for j in 0..elements.len() {
             // The bottom part hands its elements over last first.
             let e = if descending {
@@ -641,18 +699,11 @@ impl<'k> System<'k> {
                 continue;
             };
             let mut rl = [0.0; NODE_UNKNOWNS];
-            if sink.is_some() {
-                block.fill(0.0);
-            }
             for &(b, i) in &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]] {
                 let k = kernels[b];
                 model.element_params_at(b, i, le, xl, params);
                 if sink.is_some() {
-                    let jac = &mut jac[..k.pattern.len()];
-                    (k.eval)(xl, params, &mut rl, jac);
-                    for (j, &d) in jac.iter().zip(&dense_maps[b]) {
-                        block[usize::from(d)] += j;
-                    }
+                    (k.add_block)(xl, params, &mut rl, &mut raw);
                 } else {
                     (k.residual)(xl, params, &mut rl);
                 }
@@ -668,16 +719,16 @@ impl<'k> System<'k> {
             }
             res[r0 - row0..r0 - row0 + NODE_UNKNOWNS].copy_from_slice(&rl);
             if let Some(sink) = sink.as_deref_mut() {
-                if *uniform_scales {
-                    for (v, s) in block.iter_mut().zip(dense_scale.iter()) {
-                        *v *= s;
-                    }
+                let scale = if *uniform_scales {
+                    dense_scale
                 } else {
-                    for (pos, v) in block.iter_mut().enumerate() {
+                    for (pos, s) in element_scale.iter_mut().enumerate() {
                         let (r, c) = (pos / ELEMENT_INPUTS, pos % ELEMENT_INPUTS);
-                        *v *= col_scale[o + c] / row_scale[r0 + r];
+                        *s = col_scale[o + c] / row_scale[r0 + r];
                     }
-                }
+                    &element_scale
+                };
+                scale_out(*isa, &mut raw, scale, &mut block);
                 sink.element(e, &block, &rl);
             }
         }

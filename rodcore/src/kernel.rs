@@ -16,6 +16,15 @@ use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS};
 /// entries (in the order of the kernel's pattern) into `jac`.
 pub type ElementEvalFn =
     fn(x: &[f64; ELEMENT_INPUTS], p: &[f64], res: &mut [f64; NODE_UNKNOWNS], jac: &mut [f64]);
+/// Adds an element kernel's residual contribution to `res` and each of its
+/// Jacobian entries to its position in the dense 14 × 28 row-major element
+/// block (row `r`, column `c` at `r * 28 + c`).
+pub type ElementBlockFn = fn(
+    x: &[f64; ELEMENT_INPUTS],
+    p: &[f64],
+    res: &mut [f64; NODE_UNKNOWNS],
+    block: &mut [f64; NODE_UNKNOWNS * ELEMENT_INPUTS],
+);
 /// Adds an element kernel's residual contribution to `res`.
 pub type ElementResidualFn =
     fn(x: &[f64; ELEMENT_INPUTS], p: &[f64], res: &mut [f64; NODE_UNKNOWNS]);
@@ -34,6 +43,9 @@ pub struct ElementKernel {
     /// Structural nonzeros `(row in 0..14, column in 0..28)`, sorted row-major.
     pub pattern: &'static [(u8, u8)],
     pub eval: ElementEvalFn,
+    /// The same as `eval`, the Jacobian added into the dense element block:
+    /// what the assembly calls (no scatter map between kernel and block).
+    pub add_block: ElementBlockFn,
     pub residual: ElementResidualFn,
 }
 

@@ -139,6 +139,22 @@ fn end_eval<const R: usize>(x: &[f64; END_INPUTS], p: &[f64], jac: &mut [f64]) -
     value
 }
 
+/// The kernel-interface `add_block` of term `ElementTerm::ALL[T]`: the dense
+/// Jacobian of [`element_eval`] added into the block (the reference's pattern
+/// is the whole block, in the block's order).
+fn element_add_block<const T: usize>(
+    x: &[f64; ELEMENT_INPUTS],
+    p: &[f64],
+    res: &mut [f64; NODE_UNKNOWNS],
+    block: &mut [f64; ELEMENT_NNZ],
+) {
+    let mut jac = [0.0; ELEMENT_NNZ];
+    element_eval::<T>(x, p, res, &mut jac);
+    for (b, j) in block.iter_mut().zip(jac) {
+        *b += j;
+    }
+}
+
 /// The kernel-interface `residual` of row `EndRow::ALL[R]` (plain `f64`).
 fn end_residual_f64<const R: usize>(x: &[f64; END_INPUTS], p: &[f64]) -> f64 {
     end_residual(EndRow::ALL[R], x, p)
@@ -154,6 +170,7 @@ macro_rules! element_kernels {
                 params: &[$($p),*],
                 pattern: &ELEMENT_PATTERN,
                 eval: element_eval::<$i>,
+                add_block: element_add_block::<$i>,
                 residual: element_residual_f64::<$i>,
             }
         ),*];

@@ -268,10 +268,56 @@ pub mod element {
             (13, 25),
             (13, 26),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..4];
-            let jac = &mut jac[..180];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -574,210 +620,225 @@ pub mod element {
             res[13]
                 += t44 * t47 + t45 * t48 + t46 * t49
                     - (t67 * t70 + t68 * t71 + t69 * t72) + (t17 * t19 - t16 * t20);
-            jac[0] = -1.0;
-            jac[1] = t77;
-            jac[2] = t82;
-            jac[3] = t85;
-            jac[4] = t88;
-            jac[5] = 1.0;
-            jac[6] = t77;
-            jac[7] = t82;
-            jac[8] = t85;
-            jac[9] = t88;
-            jac[10] = -1.0;
-            jac[11] = t89;
-            jac[12] = t90;
-            jac[13] = t91;
-            jac[14] = t92;
-            jac[15] = 1.0;
-            jac[16] = t89;
-            jac[17] = t90;
-            jac[18] = t91;
-            jac[19] = t92;
-            jac[20] = -1.0;
-            jac[21] = t93;
-            jac[22] = t94;
-            jac[23] = t95;
-            jac[24] = t96;
-            jac[25] = 1.0;
-            jac[26] = t93;
-            jac[27] = t94;
-            jac[28] = t95;
-            jac[29] = t96;
-            jac[30] = t97 - t8 - t100;
-            jac[31] = t102;
-            jac[32] = t104;
-            jac[33] = t106;
-            jac[34] = t108;
-            jac[35] = t109;
-            jac[36] = t110;
-            jac[37] = t111;
-            jac[38] = t8 + t97 - t100;
-            jac[39] = t102;
-            jac[40] = t104;
-            jac[41] = t106;
-            jac[42] = t108;
-            jac[43] = t109;
-            jac[44] = t110;
-            jac[45] = t111;
-            jac[46] = t112;
-            jac[47] = t113 - t8 - t114;
-            jac[48] = t115;
-            jac[49] = t116;
-            jac[50] = t117;
-            jac[51] = t118;
-            jac[52] = t119;
-            jac[53] = t120;
-            jac[54] = t112;
-            jac[55] = t8 + t113 - t114;
-            jac[56] = t115;
-            jac[57] = t116;
-            jac[58] = t117;
-            jac[59] = t118;
-            jac[60] = t119;
-            jac[61] = t120;
-            jac[62] = t121;
-            jac[63] = t122;
-            jac[64] = t123 - t8 - t124;
-            jac[65] = t125;
-            jac[66] = t126;
-            jac[67] = t127;
-            jac[68] = t128;
-            jac[69] = t129;
-            jac[70] = t121;
-            jac[71] = t122;
-            jac[72] = t8 + t123 - t124;
-            jac[73] = t125;
-            jac[74] = t126;
-            jac[75] = t127;
-            jac[76] = t128;
-            jac[77] = t129;
-            jac[78] = t130;
-            jac[79] = t131;
-            jac[80] = t132;
-            jac[81] = t133 - t8 - t134;
-            jac[82] = t135;
-            jac[83] = t136;
-            jac[84] = t137;
-            jac[85] = t138;
-            jac[86] = t130;
-            jac[87] = t131;
-            jac[88] = t132;
-            jac[89] = t8 + t133 - t134;
-            jac[90] = t135;
-            jac[91] = t136;
-            jac[92] = t137;
-            jac[93] = t138;
-            jac[94] = dq1_b;
-            jac[95] = dq2_b;
-            jac[96] = dq3_b;
-            jac[97] = dq4_b;
-            jac[98] = q1_b;
-            jac[99] = q2_b;
-            jac[100] = q3_b;
-            jac[101] = q4_b;
-            jac[102] = -1.0;
-            jac[103] = 1.0;
-            jac[104] = -1.0;
-            jac[105] = 1.0;
-            jac[106] = -1.0;
-            jac[107] = 1.0;
-            jac[108] = t139;
-            jac[109] = t17;
-            jac[110] = -(t70 * t141 + t54 * t143 + (t57 * t146 - t147)
-                + (t151 + t60 * t150));
-            jac[111] = -(t70 * t152 - t54 * t154 + (t156 + t57 * t155)
-                + (t158 - t60 * t157));
-            jac[112] = -(-(t70 * t159) - t54 * t160 + (t163 - t57 * t162)
-                + (t166 + t60 * t165));
-            jac[113] = -(t54 * t168 - t70 * t167 + (-t170 - t57 * t169)
-                + (t172 - t60 * t171));
-            jac[114] = t60 * t175 - (-(t54 * t173) - t57 * t174);
-            jac[115] = -(t54 * t176 - t57 * t177 + t60 * t178);
-            jac[116] = t60 * t181 - (t54 * t179 + t57 * t180);
-            jac[117] = -(t57 * t183 - t54 * t182 + t60 * t184);
-            jac[118] = t186;
-            jac[119] = t187;
-            jac[120] = t18;
-            jac[121] = t140;
-            jac[122] = t47 * t188 + t31 * t190 + (t34 * t193 - t194)
-                + (t198 + t37 * t197);
-            jac[123] = t47 * t199 - t31 * t201 + (t203 + t34 * t202)
-                + (t205 - t37 * t204);
-            jac[124] = -(t47 * t206) - t31 * t207 + (t210 - t34 * t209)
-                + (t213 + t37 * t212);
-            jac[125] = t31 * t215 - t47 * t214 + (-t217 - t34 * t216)
-                + (t219 - t37 * t218);
-            jac[126] = -(t31 * t220) - t34 * t221 - t37 * t222;
-            jac[127] = t31 * t223 - t34 * t224 + t37 * t225;
-            jac[128] = t31 * t226 + t34 * t227 - t37 * t228;
-            jac[129] = t34 * t230 - t31 * t229 + t37 * t231;
-            jac[130] = t186;
-            jac[131] = t187;
-            jac[132] = t18;
-            jac[133] = t232;
-            jac[134] = -(t233 + t61 * t143 + (t71 * t141 + t63 * t146)
-                + (t66 * t150 - t172));
-            jac[135] = -(t234 - t61 * t154 + (t63 * t155 - t71 * t152)
-                + (-t166 - t66 * t157));
-            jac[136] = -(t235 - t61 * t160 + (t71 * t159 - t63 * t162)
-                + (t158 + t66 * t165));
-            jac[137] = -(t236 + t61 * t168 + (-(t71 * t167) - t63 * t169)
-                + (t151 - t66 * t171));
-            jac[138] = t66 * t175 - (-(t61 * t173) - t63 * t174);
-            jac[139] = -(t61 * t176 - t63 * t177 + t66 * t178);
-            jac[140] = t66 * t181 - (t61 * t179 + t63 * t180);
-            jac[141] = -(t63 * t183 - t61 * t182 + t66 * t184);
-            jac[142] = t185;
-            jac[143] = t238;
-            jac[144] = t139;
-            jac[145] = t16;
-            jac[146] = t239 + t38 * t190 + (t48 * t188 + t40 * t193)
-                + (t43 * t197 - t219);
-            jac[147] = t240 - t38 * t201 + (t40 * t202 - t48 * t199)
-                + (-t213 - t43 * t204);
-            jac[148] = t241 - t38 * t207 + (t48 * t206 - t40 * t209)
-                + (t205 + t43 * t212);
-            jac[149] = t242 + t38 * t215 + (-(t48 * t214) - t40 * t216)
-                + (t198 - t43 * t218);
-            jac[150] = -(t38 * t220) - t40 * t221 - t43 * t222;
-            jac[151] = t38 * t223 - t40 * t224 + t43 * t225;
-            jac[152] = t38 * t226 + t40 * t227 - t43 * t228;
-            jac[153] = t40 * t230 - t38 * t229 + t43 * t231;
-            jac[154] = t185;
-            jac[155] = t238;
-            jac[156] = t140;
-            jac[157] = t16;
-            jac[158] = -(t67 * t143 - t234 + (t163 + t68 * t146)
-                + (t72 * t141 + t69 * t150));
-            jac[159] = -(t233 - t67 * t154 + (t170 + t68 * t155)
-                + (-(t72 * t152) - t69 * t157));
-            jac[160] = -(-t236 - t67 * t160 + (t147 - t68 * t162)
-                + (t69 * t165 - t72 * t159));
-            jac[161] = -(t235 + t67 * t168 + (t156 - t68 * t169)
-                + (t72 * t167 - t69 * t171));
-            jac[162] = t69 * t175 - (-(t67 * t173) - t68 * t174);
-            jac[163] = -(t67 * t176 - t68 * t177 + t69 * t178);
-            jac[164] = t69 * t181 - (t67 * t179 + t68 * t180);
-            jac[165] = -(t68 * t183 - t67 * t182 + t69 * t184);
-            jac[166] = t243;
-            jac[167] = t237;
-            jac[168] = t17;
-            jac[169] = t232;
-            jac[170] = t44 * t190 - t240 + (t210 + t45 * t193)
-                + (t49 * t188 + t46 * t197);
-            jac[171] = t239 - t44 * t201 + (t217 + t45 * t202)
-                + (-(t49 * t199) - t46 * t204);
-            jac[172] = -t242 - t44 * t207 + (t194 - t45 * t209)
-                + (t46 * t212 - t49 * t206);
-            jac[173] = t241 + t44 * t215 + (t203 - t45 * t216)
-                + (t49 * t214 - t46 * t218);
-            jac[174] = -(t44 * t220) - t45 * t221 - t46 * t222;
-            jac[175] = t44 * t223 - t45 * t224 + t46 * t225;
-            jac[176] = t44 * t226 + t45 * t227 - t46 * t228;
-            jac[177] = t45 * t230 - t44 * t229 + t46 * t231;
-            jac[178] = t243;
-            jac[179] = t237;
+            block[0] += -1.0;
+            block[3] += t77;
+            block[4] += t82;
+            block[5] += t85;
+            block[6] += t88;
+            block[14] += 1.0;
+            block[17] += t77;
+            block[18] += t82;
+            block[19] += t85;
+            block[20] += t88;
+            block[29] += -1.0;
+            block[31] += t89;
+            block[32] += t90;
+            block[33] += t91;
+            block[34] += t92;
+            block[43] += 1.0;
+            block[45] += t89;
+            block[46] += t90;
+            block[47] += t91;
+            block[48] += t92;
+            block[58] += -1.0;
+            block[59] += t93;
+            block[60] += t94;
+            block[61] += t95;
+            block[62] += t96;
+            block[72] += 1.0;
+            block[73] += t93;
+            block[74] += t94;
+            block[75] += t95;
+            block[76] += t96;
+            block[87] += t97 - t8 - t100;
+            block[88] += t102;
+            block[89] += t104;
+            block[90] += t106;
+            block[91] += t108;
+            block[92] += t109;
+            block[93] += t110;
+            block[94] += t111;
+            block[101] += t8 + t97 - t100;
+            block[102] += t102;
+            block[103] += t104;
+            block[104] += t106;
+            block[105] += t108;
+            block[106] += t109;
+            block[107] += t110;
+            block[108] += t111;
+            block[115] += t112;
+            block[116] += t113 - t8 - t114;
+            block[117] += t115;
+            block[118] += t116;
+            block[119] += t117;
+            block[120] += t118;
+            block[121] += t119;
+            block[122] += t120;
+            block[129] += t112;
+            block[130] += t8 + t113 - t114;
+            block[131] += t115;
+            block[132] += t116;
+            block[133] += t117;
+            block[134] += t118;
+            block[135] += t119;
+            block[136] += t120;
+            block[143] += t121;
+            block[144] += t122;
+            block[145] += t123 - t8 - t124;
+            block[146] += t125;
+            block[147] += t126;
+            block[148] += t127;
+            block[149] += t128;
+            block[150] += t129;
+            block[157] += t121;
+            block[158] += t122;
+            block[159] += t8 + t123 - t124;
+            block[160] += t125;
+            block[161] += t126;
+            block[162] += t127;
+            block[163] += t128;
+            block[164] += t129;
+            block[171] += t130;
+            block[172] += t131;
+            block[173] += t132;
+            block[174] += t133 - t8 - t134;
+            block[175] += t135;
+            block[176] += t136;
+            block[177] += t137;
+            block[178] += t138;
+            block[185] += t130;
+            block[186] += t131;
+            block[187] += t132;
+            block[188] += t8 + t133 - t134;
+            block[189] += t135;
+            block[190] += t136;
+            block[191] += t137;
+            block[192] += t138;
+            block[213] += dq1_b;
+            block[214] += dq2_b;
+            block[215] += dq3_b;
+            block[216] += dq4_b;
+            block[217] += q1_b;
+            block[218] += q2_b;
+            block[219] += q3_b;
+            block[220] += q4_b;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[309] += t139;
+            block[310] += t17;
+            block[311]
+                += -(t70 * t141 + t54 * t143 + (t57 * t146 - t147)
+                    + (t151 + t60 * t150));
+            block[312]
+                += -(t70 * t152 - t54 * t154 + (t156 + t57 * t155)
+                    + (t158 - t60 * t157));
+            block[313]
+                += -(-(t70 * t159) - t54 * t160 + (t163 - t57 * t162)
+                    + (t166 + t60 * t165));
+            block[314]
+                += -(t54 * t168 - t70 * t167 + (-t170 - t57 * t169)
+                    + (t172 - t60 * t171));
+            block[315] += t60 * t175 - (-(t54 * t173) - t57 * t174);
+            block[316] += -(t54 * t176 - t57 * t177 + t60 * t178);
+            block[317] += t60 * t181 - (t54 * t179 + t57 * t180);
+            block[318] += -(t57 * t183 - t54 * t182 + t60 * t184);
+            block[320] += t186;
+            block[321] += t187;
+            block[323] += t18;
+            block[324] += t140;
+            block[325]
+                += t47 * t188 + t31 * t190 + (t34 * t193 - t194) + (t198 + t37 * t197);
+            block[326]
+                += t47 * t199 - t31 * t201 + (t203 + t34 * t202) + (t205 - t37 * t204);
+            block[327]
+                += -(t47 * t206) - t31 * t207 + (t210 - t34 * t209)
+                    + (t213 + t37 * t212);
+            block[328]
+                += t31 * t215 - t47 * t214 + (-t217 - t34 * t216) + (t219 - t37 * t218);
+            block[329] += -(t31 * t220) - t34 * t221 - t37 * t222;
+            block[330] += t31 * t223 - t34 * t224 + t37 * t225;
+            block[331] += t31 * t226 + t34 * t227 - t37 * t228;
+            block[332] += t34 * t230 - t31 * t229 + t37 * t231;
+            block[334] += t186;
+            block[335] += t187;
+            block[336] += t18;
+            block[338] += t232;
+            block[339]
+                += -(t233 + t61 * t143 + (t71 * t141 + t63 * t146)
+                    + (t66 * t150 - t172));
+            block[340]
+                += -(t234 - t61 * t154 + (t63 * t155 - t71 * t152)
+                    + (-t166 - t66 * t157));
+            block[341]
+                += -(t235 - t61 * t160 + (t71 * t159 - t63 * t162)
+                    + (t158 + t66 * t165));
+            block[342]
+                += -(t236 + t61 * t168 + (-(t71 * t167) - t63 * t169)
+                    + (t151 - t66 * t171));
+            block[343] += t66 * t175 - (-(t61 * t173) - t63 * t174);
+            block[344] += -(t61 * t176 - t63 * t177 + t66 * t178);
+            block[345] += t66 * t181 - (t61 * t179 + t63 * t180);
+            block[346] += -(t63 * t183 - t61 * t182 + t66 * t184);
+            block[347] += t185;
+            block[349] += t238;
+            block[350] += t139;
+            block[352] += t16;
+            block[353]
+                += t239 + t38 * t190 + (t48 * t188 + t40 * t193) + (t43 * t197 - t219);
+            block[354]
+                += t240 - t38 * t201 + (t40 * t202 - t48 * t199) + (-t213 - t43 * t204);
+            block[355]
+                += t241 - t38 * t207 + (t48 * t206 - t40 * t209) + (t205 + t43 * t212);
+            block[356]
+                += t242 + t38 * t215 + (-(t48 * t214) - t40 * t216)
+                    + (t198 - t43 * t218);
+            block[357] += -(t38 * t220) - t40 * t221 - t43 * t222;
+            block[358] += t38 * t223 - t40 * t224 + t43 * t225;
+            block[359] += t38 * t226 + t40 * t227 - t43 * t228;
+            block[360] += t40 * t230 - t38 * t229 + t43 * t231;
+            block[361] += t185;
+            block[363] += t238;
+            block[364] += t140;
+            block[365] += t16;
+            block[367]
+                += -(t67 * t143 - t234 + (t163 + t68 * t146)
+                    + (t72 * t141 + t69 * t150));
+            block[368]
+                += -(t233 - t67 * t154 + (t170 + t68 * t155)
+                    + (-(t72 * t152) - t69 * t157));
+            block[369]
+                += -(-t236 - t67 * t160 + (t147 - t68 * t162)
+                    + (t69 * t165 - t72 * t159));
+            block[370]
+                += -(t235 + t67 * t168 + (t156 - t68 * t169)
+                    + (t72 * t167 - t69 * t171));
+            block[371] += t69 * t175 - (-(t67 * t173) - t68 * t174);
+            block[372] += -(t67 * t176 - t68 * t177 + t69 * t178);
+            block[373] += t69 * t181 - (t67 * t179 + t68 * t180);
+            block[374] += -(t68 * t183 - t67 * t182 + t69 * t184);
+            block[375] += t243;
+            block[376] += t237;
+            block[378] += t17;
+            block[379] += t232;
+            block[381]
+                += t44 * t190 - t240 + (t210 + t45 * t193) + (t49 * t188 + t46 * t197);
+            block[382]
+                += t239 - t44 * t201 + (t217 + t45 * t202)
+                    + (-(t49 * t199) - t46 * t204);
+            block[383]
+                += -t242 - t44 * t207 + (t194 - t45 * t209) + (t46 * t212 - t49 * t206);
+            block[384]
+                += t241 + t44 * t215 + (t203 - t45 * t216) + (t49 * t214 - t46 * t218);
+            block[385] += -(t44 * t220) - t45 * t221 - t46 * t222;
+            block[386] += t44 * t223 - t45 * t224 + t46 * t225;
+            block[387] += t44 * t226 + t45 * t227 - t46 * t228;
+            block[388] += t45 * t230 - t44 * t229 + t46 * t231;
+            block[389] += t243;
+            block[390] += t237;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -904,10 +965,56 @@ pub mod element {
         pub const NNZ: usize = 0;
         /// Structural nonzeros `(row, column)`, row-major.
         pub const PATTERN: [(u8, u8); 0] = [];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..4];
-            let _ = jac;
             let h = p[0];
             let wx = p[1];
             let wy = p[2];
@@ -961,10 +1068,56 @@ pub mod element {
             (13, 19),
             (13, 20),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..6];
-            let jac = &mut jac[..24];
             let q1_a = x[3];
             let q2_a = x[4];
             let q3_a = x[5];
@@ -1059,30 +1212,30 @@ pub mod element {
                     + t2 * (t6 + (t11 - t5))
                     - (t0 * (2.0 * (t20 - t21)) + t1 * (2.0 * (t23 + t24))
                         + t2 * (t17 + (t22 - t16)));
-            jac[0] = t0 * t25 - t27 + t29;
-            jac[1] = t0 * t30 + t31 + t32;
-            jac[2] = t35 - t0 * t33 + t37;
-            jac[3] = -(t0 * t38) - t39 + t40;
-            jac[4] = -(t0 * t41 - t43 + t45);
-            jac[5] = -(t0 * t46 + t47 + t48);
-            jac[6] = -(t51 - t0 * t49 + t53);
-            jac[7] = -(-(t0 * t54) - t55 + t56);
-            jac[8] = t57 + t1 * t25 - t40;
-            jac[9] = t58 - t1 * t30 - t37;
-            jac[10] = t32 + (t59 + t1 * t33);
-            jac[11] = t29 + (t60 - t1 * t38);
-            jac[12] = t56 - (t61 + t1 * t41);
-            jac[13] = t53 - (t62 - t1 * t46);
-            jac[14] = -(t48 + (t63 + t1 * t49));
-            jac[15] = -(t45 + (t64 - t1 * t54));
-            jac[16] = t35 - t58 + t2 * t25;
-            jac[17] = t39 + t57 - t2 * t30;
-            jac[18] = t27 - t60 - t2 * t33;
-            jac[19] = t31 + t59 + t2 * t38;
-            jac[20] = -(t51 - t62 + t2 * t41);
-            jac[21] = t2 * t46 - (t55 + t61);
-            jac[22] = t2 * t49 - (t43 - t64);
-            jac[23] = -(t47 + t63 + t2 * t54);
+            block[311] += t0 * t25 - t27 + t29;
+            block[312] += t0 * t30 + t31 + t32;
+            block[313] += t35 - t0 * t33 + t37;
+            block[314] += -(t0 * t38) - t39 + t40;
+            block[325] += -(t0 * t41 - t43 + t45);
+            block[326] += -(t0 * t46 + t47 + t48);
+            block[327] += -(t51 - t0 * t49 + t53);
+            block[328] += -(-(t0 * t54) - t55 + t56);
+            block[339] += t57 + t1 * t25 - t40;
+            block[340] += t58 - t1 * t30 - t37;
+            block[341] += t32 + (t59 + t1 * t33);
+            block[342] += t29 + (t60 - t1 * t38);
+            block[353] += t56 - (t61 + t1 * t41);
+            block[354] += t53 - (t62 - t1 * t46);
+            block[355] += -(t48 + (t63 + t1 * t49));
+            block[356] += -(t45 + (t64 - t1 * t54));
+            block[367] += t35 - t58 + t2 * t25;
+            block[368] += t39 + t57 - t2 * t30;
+            block[369] += t27 - t60 - t2 * t33;
+            block[370] += t31 + t59 + t2 * t38;
+            block[381] += -(t51 - t62 + t2 * t41);
+            block[382] += t2 * t46 - (t55 + t61);
+            block[383] += t2 * t49 - (t43 - t64);
+            block[384] += -(t47 + t63 + t2 * t54);
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -1194,10 +1347,56 @@ pub mod element {
             (2, 26),
             (2, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..2];
-            let jac = &mut jac[..42];
             let q1_a = x[3];
             let q2_a = x[4];
             let q3_a = x[5];
@@ -1285,48 +1484,48 @@ pub mod element {
             res[0] += -(t9 * t15);
             res[1] += -(t10 * t15);
             res[2] += -(t11 * t15);
-            jac[0] = t26;
-            jac[1] = t35;
-            jac[2] = t41;
-            jac[3] = t47;
-            jac[4] = t49;
-            jac[5] = t51;
-            jac[6] = t53;
-            jac[7] = t26;
-            jac[8] = t35;
-            jac[9] = t41;
-            jac[10] = t47;
-            jac[11] = t49;
-            jac[12] = t51;
-            jac[13] = t53;
-            jac[14] = t54;
-            jac[15] = t55;
-            jac[16] = t56;
-            jac[17] = t57;
-            jac[18] = t58;
-            jac[19] = t59;
-            jac[20] = t60;
-            jac[21] = t54;
-            jac[22] = t55;
-            jac[23] = t56;
-            jac[24] = t57;
-            jac[25] = t58;
-            jac[26] = t59;
-            jac[27] = t60;
-            jac[28] = t61;
-            jac[29] = t62;
-            jac[30] = t63;
-            jac[31] = t64;
-            jac[32] = t65;
-            jac[33] = t66;
-            jac[34] = t67;
-            jac[35] = t61;
-            jac[36] = t62;
-            jac[37] = t63;
-            jac[38] = t64;
-            jac[39] = t65;
-            jac[40] = t66;
-            jac[41] = t67;
+            block[3] += t26;
+            block[4] += t35;
+            block[5] += t41;
+            block[6] += t47;
+            block[11] += t49;
+            block[12] += t51;
+            block[13] += t53;
+            block[17] += t26;
+            block[18] += t35;
+            block[19] += t41;
+            block[20] += t47;
+            block[25] += t49;
+            block[26] += t51;
+            block[27] += t53;
+            block[31] += t54;
+            block[32] += t55;
+            block[33] += t56;
+            block[34] += t57;
+            block[39] += t58;
+            block[40] += t59;
+            block[41] += t60;
+            block[45] += t54;
+            block[46] += t55;
+            block[47] += t56;
+            block[48] += t57;
+            block[53] += t58;
+            block[54] += t59;
+            block[55] += t60;
+            block[59] += t61;
+            block[60] += t62;
+            block[61] += t63;
+            block[62] += t64;
+            block[67] += t65;
+            block[68] += t66;
+            block[69] += t67;
+            block[73] += t61;
+            block[74] += t62;
+            block[75] += t63;
+            block[76] += t64;
+            block[81] += t65;
+            block[82] += t66;
+            block[83] += t67;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -1375,10 +1574,56 @@ pub mod element {
         pub const NNZ: usize = 0;
         /// Structural nonzeros `(row, column)`, row-major.
         pub const PATTERN: [(u8, u8); 0] = [];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..4];
-            let _ = jac;
             let h = p[0];
             let mux = p[1];
             let muy = p[2];
@@ -1432,10 +1677,56 @@ pub mod element {
             (13, 19),
             (13, 20),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..4];
-            let jac = &mut jac[..24];
             let q1_a = x[3];
             let q2_a = x[4];
             let q3_a = x[5];
@@ -1515,30 +1806,30 @@ pub mod element {
             res[11] += t17 * t20;
             res[12] += t18 * t20;
             res[13] += t19 * t20;
-            jac[0] = t30;
-            jac[1] = t36;
-            jac[2] = t43;
-            jac[3] = t48;
-            jac[4] = t30;
-            jac[5] = t36;
-            jac[6] = t43;
-            jac[7] = t48;
-            jac[8] = t50;
-            jac[9] = t52;
-            jac[10] = t54;
-            jac[11] = t56;
-            jac[12] = t50;
-            jac[13] = t52;
-            jac[14] = t54;
-            jac[15] = t56;
-            jac[16] = t57;
-            jac[17] = t58;
-            jac[18] = t59;
-            jac[19] = t60;
-            jac[20] = t57;
-            jac[21] = t58;
-            jac[22] = t59;
-            jac[23] = t60;
+            block[311] += t30;
+            block[312] += t36;
+            block[313] += t43;
+            block[314] += t48;
+            block[325] += t30;
+            block[326] += t36;
+            block[327] += t43;
+            block[328] += t48;
+            block[339] += t50;
+            block[340] += t52;
+            block[341] += t54;
+            block[342] += t56;
+            block[353] += t50;
+            block[354] += t52;
+            block[355] += t54;
+            block[356] += t56;
+            block[367] += t57;
+            block[368] += t58;
+            block[369] += t59;
+            block[370] += t60;
+            block[381] += t57;
+            block[382] += t58;
+            block[383] += t59;
+            block[384] += t60;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -1604,10 +1895,56 @@ pub mod element {
             (13, 14),
             (13, 15),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..3];
-            let jac = &mut jac[..12];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -1632,18 +1969,18 @@ pub mod element {
             res[11] += 0.5 * (Pz * t1 - Py * t2);
             res[12] += 0.5 * (Px * t2 - Pz * t0);
             res[13] += 0.5 * (Py * t0 - Px * t1);
-            jac[0] = t4;
-            jac[1] = t5;
-            jac[2] = t3;
-            jac[3] = t6;
-            jac[4] = t3;
-            jac[5] = t8;
-            jac[6] = t4;
-            jac[7] = t7;
-            jac[8] = t6;
-            jac[9] = t7;
-            jac[10] = t5;
-            jac[11] = t8;
+            block[309] += t4;
+            block[310] += t5;
+            block[323] += t3;
+            block[324] += t6;
+            block[336] += t3;
+            block[338] += t8;
+            block[350] += t4;
+            block[352] += t7;
+            block[364] += t6;
+            block[365] += t7;
+            block[378] += t5;
+            block[379] += t8;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -1676,10 +2013,56 @@ pub mod element {
         pub const NNZ: usize = 0;
         /// Structural nonzeros `(row, column)`, row-major.
         pub const PATTERN: [(u8, u8); 0] = [];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..3];
-            let _ = jac;
             let Mx = p[0];
             let My = p[1];
             let Mz = p[2];
@@ -1757,10 +2140,56 @@ pub mod element {
             (10, 19),
             (10, 20),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..18];
-            let jac = &mut jac[..30];
             let r3_a = x[2];
             let q1_a = x[3];
             let q2_a = x[4];
@@ -1897,36 +2326,36 @@ pub mod element {
             res[8] += t18 * (t23 * t20) * t24;
             res[9] += t18 * (t23 * t21) * t24;
             res[10] += t18 * (t23 * t22) * t24;
-            jac[0] = t39;
-            jac[1] = t57;
-            jac[2] = t73;
-            jac[3] = t86;
-            jac[4] = t99;
-            jac[5] = t39;
-            jac[6] = t57;
-            jac[7] = t73;
-            jac[8] = t86;
-            jac[9] = t99;
-            jac[10] = t101;
-            jac[11] = t102;
-            jac[12] = t103;
-            jac[13] = t104;
-            jac[14] = t105;
-            jac[15] = t101;
-            jac[16] = t102;
-            jac[17] = t103;
-            jac[18] = t104;
-            jac[19] = t105;
-            jac[20] = t107;
-            jac[21] = t108;
-            jac[22] = t109;
-            jac[23] = t110;
-            jac[24] = t111;
-            jac[25] = t107;
-            jac[26] = t108;
-            jac[27] = t109;
-            jac[28] = t110;
-            jac[29] = t111;
+            block[226] += t39;
+            block[227] += t57;
+            block[228] += t73;
+            block[229] += t86;
+            block[230] += t99;
+            block[240] += t39;
+            block[241] += t57;
+            block[242] += t73;
+            block[243] += t86;
+            block[244] += t99;
+            block[254] += t101;
+            block[255] += t102;
+            block[256] += t103;
+            block[257] += t104;
+            block[258] += t105;
+            block[268] += t101;
+            block[269] += t102;
+            block[270] += t103;
+            block[271] += t104;
+            block[272] += t105;
+            block[282] += t107;
+            block[283] += t108;
+            block[284] += t109;
+            block[285] += t110;
+            block[286] += t111;
+            block[296] += t107;
+            block[297] += t108;
+            block[298] += t109;
+            block[299] += t110;
+            block[300] += t111;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -2052,10 +2481,56 @@ pub mod element {
             (10, 19),
             (10, 20),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..18];
-            let jac = &mut jac[..42];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -2285,48 +2760,48 @@ pub mod element {
             res[8] += (t29 * (t34 * t31) + t35 * (t26 - t9 * t36)) * t37;
             res[9] += (t29 * (t34 * t32) + t35 * (t27 - t10 * t36)) * t37;
             res[10] += (t29 * (t34 * t33) + t35 * (-t28 - t11 * t36)) * t37;
-            jac[0] = t60;
-            jac[1] = t81;
-            jac[2] = t103;
-            jac[3] = t122;
-            jac[4] = t139;
-            jac[5] = t153;
-            jac[6] = t167;
-            jac[7] = t60;
-            jac[8] = t81;
-            jac[9] = t103;
-            jac[10] = t122;
-            jac[11] = t139;
-            jac[12] = t153;
-            jac[13] = t167;
-            jac[14] = t169;
-            jac[15] = t170;
-            jac[16] = t171;
-            jac[17] = t172;
-            jac[18] = t173;
-            jac[19] = t174;
-            jac[20] = t175;
-            jac[21] = t169;
-            jac[22] = t170;
-            jac[23] = t171;
-            jac[24] = t172;
-            jac[25] = t173;
-            jac[26] = t174;
-            jac[27] = t175;
-            jac[28] = t177;
-            jac[29] = t178;
-            jac[30] = t179;
-            jac[31] = t180;
-            jac[32] = t181;
-            jac[33] = t182;
-            jac[34] = t183;
-            jac[35] = t177;
-            jac[36] = t178;
-            jac[37] = t179;
-            jac[38] = t180;
-            jac[39] = t181;
-            jac[40] = t182;
-            jac[41] = t183;
+            block[224] += t60;
+            block[225] += t81;
+            block[226] += t103;
+            block[227] += t122;
+            block[228] += t139;
+            block[229] += t153;
+            block[230] += t167;
+            block[238] += t60;
+            block[239] += t81;
+            block[240] += t103;
+            block[241] += t122;
+            block[242] += t139;
+            block[243] += t153;
+            block[244] += t167;
+            block[252] += t169;
+            block[253] += t170;
+            block[254] += t171;
+            block[255] += t172;
+            block[256] += t173;
+            block[257] += t174;
+            block[258] += t175;
+            block[266] += t169;
+            block[267] += t170;
+            block[268] += t171;
+            block[269] += t172;
+            block[270] += t173;
+            block[271] += t174;
+            block[272] += t175;
+            block[280] += t177;
+            block[281] += t178;
+            block[282] += t179;
+            block[283] += t180;
+            block[284] += t181;
+            block[285] += t182;
+            block[286] += t183;
+            block[294] += t177;
+            block[295] += t178;
+            block[296] += t179;
+            block[297] += t180;
+            block[298] += t181;
+            block[299] += t182;
+            block[300] += t183;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -2473,10 +2948,56 @@ pub mod element {
             (10, 19),
             (10, 20),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..18];
-            let jac = &mut jac[..42];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -2714,48 +3235,48 @@ pub mod element {
             res[8] += (t31 * (t36 * t33) + t37 * (t23 - t9 * t38)) * t39;
             res[9] += (t31 * (t36 * t34) + t37 * (t24 - t10 * t38)) * t39;
             res[10] += (t31 * (t36 * t35) + t37 * (-t25 - t11 * t38)) * t39;
-            jac[0] = t62;
-            jac[1] = t83;
-            jac[2] = t106;
-            jac[3] = t125;
-            jac[4] = t142;
-            jac[5] = t156;
-            jac[6] = t170;
-            jac[7] = t62;
-            jac[8] = t83;
-            jac[9] = t106;
-            jac[10] = t125;
-            jac[11] = t142;
-            jac[12] = t156;
-            jac[13] = t170;
-            jac[14] = t172;
-            jac[15] = t173;
-            jac[16] = t174;
-            jac[17] = t175;
-            jac[18] = t176;
-            jac[19] = t177;
-            jac[20] = t178;
-            jac[21] = t172;
-            jac[22] = t173;
-            jac[23] = t174;
-            jac[24] = t175;
-            jac[25] = t176;
-            jac[26] = t177;
-            jac[27] = t178;
-            jac[28] = t180;
-            jac[29] = t181;
-            jac[30] = t182;
-            jac[31] = t183;
-            jac[32] = t184;
-            jac[33] = t185;
-            jac[34] = t186;
-            jac[35] = t180;
-            jac[36] = t181;
-            jac[37] = t182;
-            jac[38] = t183;
-            jac[39] = t184;
-            jac[40] = t185;
-            jac[41] = t186;
+            block[224] += t62;
+            block[225] += t83;
+            block[226] += t106;
+            block[227] += t125;
+            block[228] += t142;
+            block[229] += t156;
+            block[230] += t170;
+            block[238] += t62;
+            block[239] += t83;
+            block[240] += t106;
+            block[241] += t125;
+            block[242] += t142;
+            block[243] += t156;
+            block[244] += t170;
+            block[252] += t172;
+            block[253] += t173;
+            block[254] += t174;
+            block[255] += t175;
+            block[256] += t176;
+            block[257] += t177;
+            block[258] += t178;
+            block[266] += t172;
+            block[267] += t173;
+            block[268] += t174;
+            block[269] += t175;
+            block[270] += t176;
+            block[271] += t177;
+            block[272] += t178;
+            block[280] += t180;
+            block[281] += t181;
+            block[282] += t182;
+            block[283] += t183;
+            block[284] += t184;
+            block[285] += t185;
+            block[286] += t186;
+            block[294] += t180;
+            block[295] += t181;
+            block[296] += t182;
+            block[297] += t183;
+            block[298] += t184;
+            block[299] += t185;
+            block[300] += t186;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -3082,10 +3603,56 @@ pub mod element {
             (13, 26),
             (13, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..4];
-            let jac = &mut jac[..236];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -5378,369 +5945,458 @@ pub mod element {
                     * (2.0 * (-(q3_a * t201) - q4_a * t202 + q1_a * t203 + q2_a * t204));
             res[13]
                 += C * (2.0 * (q3_a * t202 - q4_a * t201 - q2_a * t203 + q1_a * t204));
-            jac[0] = -1.0;
-            jac[1] = -(0.5 * (h * t210))
-                - 0.08333333333333333
-                    * (t200 * (t212 - t66 * t207 - (t217 + t13 * t216)));
-            jac[2] = -(0.5 * (h * t223))
-                - 0.08333333333333333
-                    * (t200 * (t225 - t66 * t220 - (t230 + t13 * t229)));
-            jac[3] = -(0.5 * (h * t236))
-                - 0.08333333333333333
-                    * (t200 * (t238 - t66 * t233 - (t243 + t13 * t242)));
-            jac[4] = -(0.5 * (h * t249))
-                - 0.08333333333333333
-                    * (t200 * (t251 - t66 * t246 - (t256 + t13 * t255)));
-            jac[5] = -(0.08333333333333333 * (t200 * t210));
-            jac[6] = -(0.08333333333333333 * (t200 * t223));
-            jac[7] = -(0.08333333333333333 * (t200 * t236));
-            jac[8] = -(0.08333333333333333 * (t200 * t249));
-            jac[9] = 1.0;
-            jac[10] = -(0.5 * (h * (t262 - t261)))
-                - 0.08333333333333333
-                    * (t200 * (t269 + t113 * t268 - (t264 - t166 * t259)));
-            jac[11] = -(0.5 * (h * (t275 - t274)))
-                - 0.08333333333333333
-                    * (t200 * (t282 + t113 * t281 - (t277 - t166 * t272)));
-            jac[12] = -(0.5 * (h * (t288 - t287)))
-                - 0.08333333333333333
-                    * (t200 * (t295 + t113 * t294 - (t290 - t166 * t285)));
-            jac[13] = -(0.5 * (h * (t301 - t300)))
-                - 0.08333333333333333
-                    * (t200 * (t308 + t113 * t307 - (t303 - t166 * t298)));
-            jac[14] = -(0.08333333333333333 * (t200 * (t261 - t262)));
-            jac[15] = -(0.08333333333333333 * (t200 * (t274 - t275)));
-            jac[16] = -(0.08333333333333333 * (t200 * (t287 - t288)));
-            jac[17] = -(0.08333333333333333 * (t200 * (t300 - t301)));
-            jac[18] = -1.0;
-            jac[19] = -(0.5 * (h * (-t309 - t248)))
-                - 0.08333333333333333
-                    * (t200 * (-(t69 * t207) - t251 - (t19 * t216 - t256)));
-            jac[20] = -(0.5 * (h * (-t310 - t235)))
-                - 0.08333333333333333
-                    * (t200 * (-(t69 * t220) - t238 - (t19 * t229 - t243)));
-            jac[21] = -(0.5 * (h * t311))
-                - 0.08333333333333333
-                    * (t200 * (t225 - t69 * t233 - (t230 + t19 * t242)));
-            jac[22] = -(0.5 * (h * t312))
-                - 0.08333333333333333
-                    * (t200 * (t212 - t69 * t246 - (t217 + t19 * t255)));
-            jac[23] = -(0.08333333333333333 * (t200 * (-t248 - t309)));
-            jac[24] = -(0.08333333333333333 * (t200 * (-t235 - t310)));
-            jac[25] = -(0.08333333333333333 * (t200 * t311));
-            jac[26] = -(0.08333333333333333 * (t200 * t312));
-            jac[27] = 1.0;
-            jac[28] = -(0.5 * (h * (-t313 - t301)))
-                - 0.08333333333333333
-                    * (t200 * (t119 * t268 - t308 - (-(t169 * t259) - t303)));
-            jac[29] = -(0.5 * (h * (-t314 - t288)))
-                - 0.08333333333333333
-                    * (t200 * (t119 * t281 - t295 - (-(t169 * t272) - t290)));
-            jac[30] = -(0.5 * (h * (t275 - t315)))
-                - 0.08333333333333333
-                    * (t200 * (t282 + t119 * t294 - (t277 - t169 * t285)));
-            jac[31] = -(0.5 * (h * (t262 - t316)))
-                - 0.08333333333333333
-                    * (t200 * (t269 + t119 * t307 - (t264 - t169 * t298)));
-            jac[32] = -(0.08333333333333333 * (t200 * (t301 + t313)));
-            jac[33] = -(0.08333333333333333 * (t200 * (t288 + t314)));
-            jac[34] = -(0.08333333333333333 * (t200 * (t315 - t275)));
-            jac[35] = -(0.08333333333333333 * (t200 * (t316 - t262)));
-            jac[36] = -1.0;
-            jac[37] = -(0.5 * (h * t317))
-                - 0.08333333333333333
-                    * (t200 * (t214 - t71 * t207 - (t215 + t22 * t216)));
-            jac[38] = -(0.5 * (h * (-t318 - t219)))
-                - 0.08333333333333333
-                    * (t200 * (-(t71 * t220) - t227 - (t22 * t229 - t228)));
-            jac[39] = -(0.5 * (h * (-t319 - t232)))
-                - 0.08333333333333333
-                    * (t200 * (-(t71 * t233) - t240 - (t22 * t242 - t241)));
-            jac[40] = -(0.5 * (h * t320))
-                - 0.08333333333333333
-                    * (t200 * (t253 - t71 * t246 - (t254 + t22 * t255)));
-            jac[41] = -(0.08333333333333333 * (t200 * t317));
-            jac[42] = -(0.08333333333333333 * (t200 * (-t219 - t318)));
-            jac[43] = -(0.08333333333333333 * (t200 * (-t232 - t319)));
-            jac[44] = -(0.08333333333333333 * (t200 * t320));
-            jac[45] = 1.0;
-            jac[46] = -(0.5 * (h * (t258 - t321)))
-                - 0.08333333333333333
-                    * (t200 * (t267 + t122 * t268 - (t266 - t171 * t259)));
-            jac[47] = -(0.5 * (h * (-t322 - t271)))
-                - 0.08333333333333333
-                    * (t200 * (t122 * t281 - t280 - (-(t171 * t272) - t279)));
-            jac[48] = -(0.5 * (h * (-t323 - t284)))
-                - 0.08333333333333333
-                    * (t200 * (t122 * t294 - t293 - (-(t171 * t285) - t292)));
-            jac[49] = -(0.5 * (h * (t297 - t324)))
-                - 0.08333333333333333
-                    * (t200 * (t306 + t122 * t307 - (t305 - t171 * t298)));
-            jac[50] = -(0.08333333333333333 * (t200 * (t321 - t258)));
-            jac[51] = -(0.08333333333333333 * (t200 * (t271 + t322)));
-            jac[52] = -(0.08333333333333333 * (t200 * (t284 + t323)));
-            jac[53] = -(0.08333333333333333 * (t200 * (t324 - t297)));
-            jac[54] = -1.0 - 0.08333333333333333 * (t200 * t343);
-            jac[55] = -(0.08333333333333333 * (t200 * t362));
-            jac[56] = -(0.08333333333333333 * (t200 * t379));
-            jac[57] = -(0.08333333333333333 * (t200 * t396));
-            jac[58] = t398 - 0.08333333333333333 * (t200 * t414);
-            jac[59] = -(0.08333333333333333 * (t200 * t428));
-            jac[60] = -(0.08333333333333333 * (t200 * t440));
-            jac[61] = -(0.08333333333333333 * (t200 * t451));
-            jac[62] = 0.08333333333333333 * (t200 * t454);
-            jac[63] = 0.08333333333333333 * (t200 * t457);
-            jac[64] = 0.08333333333333333 * (t200 * t460);
-            jac[65] = 1.0 - 0.08333333333333333 * (t200 * (t467 + t480));
-            jac[66] = -(0.08333333333333333 * (t200 * (t488 + t501)));
-            jac[67] = -(0.08333333333333333 * (t200 * (t509 + t520)));
-            jac[68] = -(0.08333333333333333 * (t200 * (t528 + t539)));
-            jac[69] = t398 - 0.08333333333333333 * (t200 * (t544 + t557));
-            jac[70] = -(0.08333333333333333 * (t200 * (t562 + t573)));
-            jac[71] = -(0.08333333333333333 * (t200 * (t578 + t587)));
-            jac[72] = -(0.08333333333333333 * (t200 * (t593 + t600)));
-            jac[73] = -(0.08333333333333333 * (t200 * t604));
-            jac[74] = -(0.08333333333333333 * (t200 * t607));
-            jac[75] = -(0.08333333333333333 * (t200 * t610));
-            jac[76] = -(0.08333333333333333 * (t200 * t611));
-            jac[77] = -1.0 - 0.08333333333333333 * (t200 * t612);
-            jac[78] = -(0.08333333333333333 * (t200 * t613));
-            jac[79] = -(0.08333333333333333 * (t200 * t614));
-            jac[80] = -(0.08333333333333333 * (t200 * t616));
-            jac[81] = t398 - 0.08333333333333333 * (t200 * t618);
-            jac[82] = -(0.08333333333333333 * (t200 * t620));
-            jac[83] = -(0.08333333333333333 * (t200 * t622));
-            jac[84] = -(0.08333333333333333 * (t200 * t623));
-            jac[85] = -(0.08333333333333333 * (t200 * t624));
-            jac[86] = -(0.08333333333333333 * (t200 * t625));
-            jac[87] = 0.08333333333333333 * (t200 * t626);
-            jac[88] = 1.0 + 0.08333333333333333 * (t200 * t627);
-            jac[89] = 0.08333333333333333 * (t200 * t628);
-            jac[90] = 0.08333333333333333 * (t200 * t629);
-            jac[91] = 0.08333333333333333 * (t200 * t631);
-            jac[92] = 0.08333333333333333 * (t200 * t633) - t397;
-            jac[93] = 0.08333333333333333 * (t200 * t635);
-            jac[94] = 0.08333333333333333 * (t200 * t637);
-            jac[95] = 0.08333333333333333 * (t200 * t638);
-            jac[96] = 0.08333333333333333 * (t200 * t639);
-            jac[97] = 0.08333333333333333 * (t200 * t640);
-            jac[98] = -(0.08333333333333333 * (t200 * t641));
-            jac[99] = -(0.08333333333333333 * (t200 * t642));
-            jac[100] = -1.0 - 0.08333333333333333 * (t200 * t643);
-            jac[101] = -(0.08333333333333333 * (t200 * t644));
-            jac[102] = -(0.08333333333333333 * (t200 * t645));
-            jac[103] = -(0.08333333333333333 * (t200 * t646));
-            jac[104] = t398 - 0.08333333333333333 * (t200 * t647);
-            jac[105] = -(0.08333333333333333 * (t200 * t648));
-            jac[106] = -(0.08333333333333333 * (t200 * t649));
-            jac[107] = -(0.08333333333333333 * (t200 * t650));
-            jac[108] = -(0.08333333333333333 * (t200 * t651));
-            jac[109] = 0.08333333333333333 * (t200 * t652);
-            jac[110] = 0.08333333333333333 * (t200 * t653);
-            jac[111] = 1.0 + 0.08333333333333333 * (t200 * t654);
-            jac[112] = 0.08333333333333333 * (t200 * t655);
-            jac[113] = 0.08333333333333333 * (t200 * t656);
-            jac[114] = 0.08333333333333333 * (t200 * t657);
-            jac[115] = 0.08333333333333333 * (t200 * t658) - t397;
-            jac[116] = 0.08333333333333333 * (t200 * t659);
-            jac[117] = 0.08333333333333333 * (t200 * t660);
-            jac[118] = 0.08333333333333333 * (t200 * t661);
-            jac[119] = 0.08333333333333333 * (t200 * t662);
-            jac[120] = -(0.08333333333333333 * (t200 * t663));
-            jac[121] = -(0.08333333333333333 * (t200 * t664));
-            jac[122] = -(0.08333333333333333 * (t200 * t665));
-            jac[123] = -1.0 - 0.08333333333333333 * (t200 * t666);
-            jac[124] = -(0.08333333333333333 * (t200 * t667));
-            jac[125] = -(0.08333333333333333 * (t200 * t668));
-            jac[126] = -(0.08333333333333333 * (t200 * t669));
-            jac[127] = t398 - 0.08333333333333333 * (t200 * t670);
-            jac[128] = -(0.08333333333333333 * (t200 * t671));
-            jac[129] = -(0.08333333333333333 * (t200 * t672));
-            jac[130] = -(0.08333333333333333 * (t200 * t673));
-            jac[131] = 0.08333333333333333 * (t200 * t674);
-            jac[132] = 0.08333333333333333 * (t200 * t675);
-            jac[133] = 0.08333333333333333 * (t200 * t676);
-            jac[134] = 1.0 + 0.08333333333333333 * (t200 * t677);
-            jac[135] = 0.08333333333333333 * (t200 * t678);
-            jac[136] = 0.08333333333333333 * (t200 * t679);
-            jac[137] = 0.08333333333333333 * (t200 * t680);
-            jac[138] = 0.08333333333333333 * (t200 * t681) - t397;
-            jac[139] = 0.08333333333333333 * (t200 * t682);
-            jac[140] = 0.08333333333333333 * (t200 * t683);
-            jac[141] = 0.08333333333333333 * (t200 * t684);
-            jac[142] = t201 + q1_a * t699 + q2_a * t700 + q3_a * t701 + q4_a * t702;
-            jac[143] = q1_a * t715 + (t202 + q2_a * t716) + q3_a * t717 + q4_a * t718;
-            jac[144] = q1_a * t728 + q2_a * t729 + (t203 + q3_a * t730) + q4_a * t731;
-            jac[145] = q1_a * t741 + q2_a * t742 + q3_a * t743 + (t204 + q4_a * t744);
-            jac[146] = q1_a * t763 + q2_a * t767 + q3_a * t771 + q4_a * t775;
-            jac[147] = q1_a * t790 + q2_a * t792 + q3_a * t794 + q4_a * t796;
-            jac[148] = q1_a * t808 + q2_a * t809 + q3_a * t810 + q4_a * t811;
-            jac[149] = q1_a * t821 + q2_a * t822 + q3_a * t823 + q4_a * t824;
-            jac[150] = q1_a * t834 + q2_a * t835 + q3_a * t836 + q4_a * t837;
-            jac[151] = q1_a * t847 + q2_a * t848 + q3_a * t849 + q4_a * t850;
-            jac[152] = q1_a * t860 + q2_a * t861 + q3_a * t862 + q4_a * t863;
-            jac[153] = q1_a * t878 + q2_a * t879 + q3_a * t880 + q4_a * t881;
-            jac[154] = q1_a * t894 + q2_a * t895 + q3_a * t896 + q4_a * t897;
-            jac[155] = q1_a * t907 + q2_a * t908 + q3_a * t909 + q4_a * t910;
-            jac[156] = q1_a * t920 + q2_a * t921 + q3_a * t922 + q4_a * t923;
-            jac[157] = q1_a * t942 + q2_a * t946 + q3_a * t950 + q4_a * t954;
-            jac[158] = q1_a * t969 + q2_a * t971 + q3_a * t973 + q4_a * t975;
-            jac[159] = q1_a * t987 + q2_a * t988 + q3_a * t989 + q4_a * t990;
-            jac[160] = q1_a * t1000 + q2_a * t1001 + q3_a * t1002 + q4_a * t1003;
-            jac[161] = q1_a * t1013 + q2_a * t1014 + q3_a * t1015 + q4_a * t1016;
-            jac[162] = q1_a * t1026 + q2_a * t1027 + q3_a * t1028 + q4_a * t1029;
-            jac[163] = q1_a * t1039 + q2_a * t1040 + q3_a * t1041 + q4_a * t1042;
-            jac[164] = -1.0;
-            jac[165] = 1.0;
-            jac[166] = -1.0;
-            jac[167] = 1.0;
-            jac[168] = -1.0;
-            jac[169] = 1.0;
-            jac[170] = A
-                * (2.0 * (t202 + q1_a * t700 - q2_a * t699 + q4_a * t701 - q3_a * t702));
-            jac[171] = A
-                * (2.0
-                    * (q1_a * t716 - (t201 + q2_a * t715) + q4_a * t717 - q3_a * t718));
-            jac[172] = A
-                * (2.0
-                    * (q1_a * t729 - q2_a * t728 + q4_a * t730 - (t204 + q3_a * t731)));
-            jac[173] = A
-                * (2.0
-                    * (q1_a * t742 - q2_a * t741 + (t203 + q4_a * t743) - q3_a * t744));
-            jac[174] = A
-                * (2.0 * (q1_a * t767 - q2_a * t763 + q4_a * t771 - q3_a * t775));
-            jac[175] = A
-                * (2.0 * (q1_a * t792 - q2_a * t790 + q4_a * t794 - q3_a * t796));
-            jac[176] = A
-                * (2.0 * (q1_a * t809 - q2_a * t808 + q4_a * t810 - q3_a * t811));
-            jac[177] = A
-                * (2.0 * (q1_a * t822 - q2_a * t821 + q4_a * t823 - q3_a * t824));
-            jac[178] = A
-                * (2.0 * (q1_a * t835 - q2_a * t834 + q4_a * t836 - q3_a * t837));
-            jac[179] = A
-                * (2.0 * (q1_a * t848 - q2_a * t847 + q4_a * t849 - q3_a * t850));
-            jac[180] = A
-                * (2.0 * (q1_a * t861 - q2_a * t860 + q4_a * t862 - q3_a * t863));
-            jac[181] = A
-                * (2.0 * (q1_a * t879 - q2_a * t878 + q4_a * t880 - q3_a * t881));
-            jac[182] = A
-                * (2.0 * (q1_a * t895 - q2_a * t894 + q4_a * t896 - q3_a * t897));
-            jac[183] = A
-                * (2.0 * (q1_a * t908 - q2_a * t907 + q4_a * t909 - q3_a * t910));
-            jac[184] = A
-                * (2.0 * (q1_a * t921 - q2_a * t920 + q4_a * t922 - q3_a * t923));
-            jac[185] = A
-                * (2.0 * (q1_a * t946 - q2_a * t942 + q4_a * t950 - q3_a * t954));
-            jac[186] = A
-                * (2.0 * (q1_a * t971 - q2_a * t969 + q4_a * t973 - q3_a * t975));
-            jac[187] = A
-                * (2.0 * (q1_a * t988 - q2_a * t987 + q4_a * t989 - q3_a * t990));
-            jac[188] = A
-                * (2.0 * (q1_a * t1001 - q2_a * t1000 + q4_a * t1002 - q3_a * t1003));
-            jac[189] = A
-                * (2.0 * (q1_a * t1014 - q2_a * t1013 + q4_a * t1015 - q3_a * t1016));
-            jac[190] = A
-                * (2.0 * (q1_a * t1027 - q2_a * t1026 + q4_a * t1028 - q3_a * t1029));
-            jac[191] = A
-                * (2.0 * (q1_a * t1040 - q2_a * t1039 + q4_a * t1041 - q3_a * t1042));
-            jac[192] = B
-                * (2.0
-                    * (-(q3_a * t699) - q4_a * t700 + (t203 + q1_a * t701)
-                        + q2_a * t702));
-            jac[193] = B
-                * (2.0
-                    * (-(q3_a * t715) - q4_a * t716 + q1_a * t717
-                        + (t204 + q2_a * t718)));
-            jac[194] = B
-                * (2.0
-                    * (-(t201 + q3_a * t728) - q4_a * t729 + q1_a * t730 + q2_a * t731));
-            jac[195] = B
-                * (2.0
-                    * (-(q3_a * t741) - (t202 + q4_a * t742) + q1_a * t743
-                        + q2_a * t744));
-            jac[196] = B
-                * (2.0 * (-(q3_a * t763) - q4_a * t767 + q1_a * t771 + q2_a * t775));
-            jac[197] = B
-                * (2.0 * (-(q3_a * t790) - q4_a * t792 + q1_a * t794 + q2_a * t796));
-            jac[198] = B
-                * (2.0 * (-(q3_a * t808) - q4_a * t809 + q1_a * t810 + q2_a * t811));
-            jac[199] = B
-                * (2.0 * (-(q3_a * t821) - q4_a * t822 + q1_a * t823 + q2_a * t824));
-            jac[200] = B
-                * (2.0 * (-(q3_a * t834) - q4_a * t835 + q1_a * t836 + q2_a * t837));
-            jac[201] = B
-                * (2.0 * (-(q3_a * t847) - q4_a * t848 + q1_a * t849 + q2_a * t850));
-            jac[202] = B
-                * (2.0 * (-(q3_a * t860) - q4_a * t861 + q1_a * t862 + q2_a * t863));
-            jac[203] = B
-                * (2.0 * (-(q3_a * t878) - q4_a * t879 + q1_a * t880 + q2_a * t881));
-            jac[204] = B
-                * (2.0 * (-(q3_a * t894) - q4_a * t895 + q1_a * t896 + q2_a * t897));
-            jac[205] = B
-                * (2.0 * (-(q3_a * t907) - q4_a * t908 + q1_a * t909 + q2_a * t910));
-            jac[206] = B
-                * (2.0 * (-(q3_a * t920) - q4_a * t921 + q1_a * t922 + q2_a * t923));
-            jac[207] = B
-                * (2.0 * (-(q3_a * t942) - q4_a * t946 + q1_a * t950 + q2_a * t954));
-            jac[208] = B
-                * (2.0 * (-(q3_a * t969) - q4_a * t971 + q1_a * t973 + q2_a * t975));
-            jac[209] = B
-                * (2.0 * (-(q3_a * t987) - q4_a * t988 + q1_a * t989 + q2_a * t990));
-            jac[210] = B
-                * (2.0 * (-(q3_a * t1000) - q4_a * t1001 + q1_a * t1002 + q2_a * t1003));
-            jac[211] = B
-                * (2.0 * (-(q3_a * t1013) - q4_a * t1014 + q1_a * t1015 + q2_a * t1016));
-            jac[212] = B
-                * (2.0 * (-(q3_a * t1026) - q4_a * t1027 + q1_a * t1028 + q2_a * t1029));
-            jac[213] = B
-                * (2.0 * (-(q3_a * t1039) - q4_a * t1040 + q1_a * t1041 + q2_a * t1042));
-            jac[214] = C
-                * (2.0
-                    * (q3_a * t700 - q4_a * t699 - q2_a * t701 + (t204 + q1_a * t702)));
-            jac[215] = C
-                * (2.0
-                    * (q3_a * t716 - q4_a * t715 - (t203 + q2_a * t717) + q1_a * t718));
-            jac[216] = C
-                * (2.0 * (t202 + q3_a * t729 - q4_a * t728 - q2_a * t730 + q1_a * t731));
-            jac[217] = C
-                * (2.0
-                    * (q3_a * t742 - (t201 + q4_a * t741) - q2_a * t743 + q1_a * t744));
-            jac[218] = C
-                * (2.0 * (q3_a * t767 - q4_a * t763 - q2_a * t771 + q1_a * t775));
-            jac[219] = C
-                * (2.0 * (q3_a * t792 - q4_a * t790 - q2_a * t794 + q1_a * t796));
-            jac[220] = C
-                * (2.0 * (q3_a * t809 - q4_a * t808 - q2_a * t810 + q1_a * t811));
-            jac[221] = C
-                * (2.0 * (q3_a * t822 - q4_a * t821 - q2_a * t823 + q1_a * t824));
-            jac[222] = C
-                * (2.0 * (q3_a * t835 - q4_a * t834 - q2_a * t836 + q1_a * t837));
-            jac[223] = C
-                * (2.0 * (q3_a * t848 - q4_a * t847 - q2_a * t849 + q1_a * t850));
-            jac[224] = C
-                * (2.0 * (q3_a * t861 - q4_a * t860 - q2_a * t862 + q1_a * t863));
-            jac[225] = C
-                * (2.0 * (q3_a * t879 - q4_a * t878 - q2_a * t880 + q1_a * t881));
-            jac[226] = C
-                * (2.0 * (q3_a * t895 - q4_a * t894 - q2_a * t896 + q1_a * t897));
-            jac[227] = C
-                * (2.0 * (q3_a * t908 - q4_a * t907 - q2_a * t909 + q1_a * t910));
-            jac[228] = C
-                * (2.0 * (q3_a * t921 - q4_a * t920 - q2_a * t922 + q1_a * t923));
-            jac[229] = C
-                * (2.0 * (q3_a * t946 - q4_a * t942 - q2_a * t950 + q1_a * t954));
-            jac[230] = C
-                * (2.0 * (q3_a * t971 - q4_a * t969 - q2_a * t973 + q1_a * t975));
-            jac[231] = C
-                * (2.0 * (q3_a * t988 - q4_a * t987 - q2_a * t989 + q1_a * t990));
-            jac[232] = C
-                * (2.0 * (q3_a * t1001 - q4_a * t1000 - q2_a * t1002 + q1_a * t1003));
-            jac[233] = C
-                * (2.0 * (q3_a * t1014 - q4_a * t1013 - q2_a * t1015 + q1_a * t1016));
-            jac[234] = C
-                * (2.0 * (q3_a * t1027 - q4_a * t1026 - q2_a * t1028 + q1_a * t1029));
-            jac[235] = C
-                * (2.0 * (q3_a * t1040 - q4_a * t1039 - q2_a * t1041 + q1_a * t1042));
+            block[0] += -1.0;
+            block[3]
+                += -(0.5 * (h * t210))
+                    - 0.08333333333333333
+                        * (t200 * (t212 - t66 * t207 - (t217 + t13 * t216)));
+            block[4]
+                += -(0.5 * (h * t223))
+                    - 0.08333333333333333
+                        * (t200 * (t225 - t66 * t220 - (t230 + t13 * t229)));
+            block[5]
+                += -(0.5 * (h * t236))
+                    - 0.08333333333333333
+                        * (t200 * (t238 - t66 * t233 - (t243 + t13 * t242)));
+            block[6]
+                += -(0.5 * (h * t249))
+                    - 0.08333333333333333
+                        * (t200 * (t251 - t66 * t246 - (t256 + t13 * t255)));
+            block[7] += -(0.08333333333333333 * (t200 * t210));
+            block[8] += -(0.08333333333333333 * (t200 * t223));
+            block[9] += -(0.08333333333333333 * (t200 * t236));
+            block[10] += -(0.08333333333333333 * (t200 * t249));
+            block[14] += 1.0;
+            block[17]
+                += -(0.5 * (h * (t262 - t261)))
+                    - 0.08333333333333333
+                        * (t200 * (t269 + t113 * t268 - (t264 - t166 * t259)));
+            block[18]
+                += -(0.5 * (h * (t275 - t274)))
+                    - 0.08333333333333333
+                        * (t200 * (t282 + t113 * t281 - (t277 - t166 * t272)));
+            block[19]
+                += -(0.5 * (h * (t288 - t287)))
+                    - 0.08333333333333333
+                        * (t200 * (t295 + t113 * t294 - (t290 - t166 * t285)));
+            block[20]
+                += -(0.5 * (h * (t301 - t300)))
+                    - 0.08333333333333333
+                        * (t200 * (t308 + t113 * t307 - (t303 - t166 * t298)));
+            block[21] += -(0.08333333333333333 * (t200 * (t261 - t262)));
+            block[22] += -(0.08333333333333333 * (t200 * (t274 - t275)));
+            block[23] += -(0.08333333333333333 * (t200 * (t287 - t288)));
+            block[24] += -(0.08333333333333333 * (t200 * (t300 - t301)));
+            block[29] += -1.0;
+            block[31]
+                += -(0.5 * (h * (-t309 - t248)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t69 * t207) - t251 - (t19 * t216 - t256)));
+            block[32]
+                += -(0.5 * (h * (-t310 - t235)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t69 * t220) - t238 - (t19 * t229 - t243)));
+            block[33]
+                += -(0.5 * (h * t311))
+                    - 0.08333333333333333
+                        * (t200 * (t225 - t69 * t233 - (t230 + t19 * t242)));
+            block[34]
+                += -(0.5 * (h * t312))
+                    - 0.08333333333333333
+                        * (t200 * (t212 - t69 * t246 - (t217 + t19 * t255)));
+            block[35] += -(0.08333333333333333 * (t200 * (-t248 - t309)));
+            block[36] += -(0.08333333333333333 * (t200 * (-t235 - t310)));
+            block[37] += -(0.08333333333333333 * (t200 * t311));
+            block[38] += -(0.08333333333333333 * (t200 * t312));
+            block[43] += 1.0;
+            block[45]
+                += -(0.5 * (h * (-t313 - t301)))
+                    - 0.08333333333333333
+                        * (t200 * (t119 * t268 - t308 - (-(t169 * t259) - t303)));
+            block[46]
+                += -(0.5 * (h * (-t314 - t288)))
+                    - 0.08333333333333333
+                        * (t200 * (t119 * t281 - t295 - (-(t169 * t272) - t290)));
+            block[47]
+                += -(0.5 * (h * (t275 - t315)))
+                    - 0.08333333333333333
+                        * (t200 * (t282 + t119 * t294 - (t277 - t169 * t285)));
+            block[48]
+                += -(0.5 * (h * (t262 - t316)))
+                    - 0.08333333333333333
+                        * (t200 * (t269 + t119 * t307 - (t264 - t169 * t298)));
+            block[49] += -(0.08333333333333333 * (t200 * (t301 + t313)));
+            block[50] += -(0.08333333333333333 * (t200 * (t288 + t314)));
+            block[51] += -(0.08333333333333333 * (t200 * (t315 - t275)));
+            block[52] += -(0.08333333333333333 * (t200 * (t316 - t262)));
+            block[58] += -1.0;
+            block[59]
+                += -(0.5 * (h * t317))
+                    - 0.08333333333333333
+                        * (t200 * (t214 - t71 * t207 - (t215 + t22 * t216)));
+            block[60]
+                += -(0.5 * (h * (-t318 - t219)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t71 * t220) - t227 - (t22 * t229 - t228)));
+            block[61]
+                += -(0.5 * (h * (-t319 - t232)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t71 * t233) - t240 - (t22 * t242 - t241)));
+            block[62]
+                += -(0.5 * (h * t320))
+                    - 0.08333333333333333
+                        * (t200 * (t253 - t71 * t246 - (t254 + t22 * t255)));
+            block[63] += -(0.08333333333333333 * (t200 * t317));
+            block[64] += -(0.08333333333333333 * (t200 * (-t219 - t318)));
+            block[65] += -(0.08333333333333333 * (t200 * (-t232 - t319)));
+            block[66] += -(0.08333333333333333 * (t200 * t320));
+            block[72] += 1.0;
+            block[73]
+                += -(0.5 * (h * (t258 - t321)))
+                    - 0.08333333333333333
+                        * (t200 * (t267 + t122 * t268 - (t266 - t171 * t259)));
+            block[74]
+                += -(0.5 * (h * (-t322 - t271)))
+                    - 0.08333333333333333
+                        * (t200 * (t122 * t281 - t280 - (-(t171 * t272) - t279)));
+            block[75]
+                += -(0.5 * (h * (-t323 - t284)))
+                    - 0.08333333333333333
+                        * (t200 * (t122 * t294 - t293 - (-(t171 * t285) - t292)));
+            block[76]
+                += -(0.5 * (h * (t297 - t324)))
+                    - 0.08333333333333333
+                        * (t200 * (t306 + t122 * t307 - (t305 - t171 * t298)));
+            block[77] += -(0.08333333333333333 * (t200 * (t321 - t258)));
+            block[78] += -(0.08333333333333333 * (t200 * (t271 + t322)));
+            block[79] += -(0.08333333333333333 * (t200 * (t284 + t323)));
+            block[80] += -(0.08333333333333333 * (t200 * (t324 - t297)));
+            block[87] += -1.0 - 0.08333333333333333 * (t200 * t343);
+            block[88] += -(0.08333333333333333 * (t200 * t362));
+            block[89] += -(0.08333333333333333 * (t200 * t379));
+            block[90] += -(0.08333333333333333 * (t200 * t396));
+            block[91] += t398 - 0.08333333333333333 * (t200 * t414);
+            block[92] += -(0.08333333333333333 * (t200 * t428));
+            block[93] += -(0.08333333333333333 * (t200 * t440));
+            block[94] += -(0.08333333333333333 * (t200 * t451));
+            block[95] += 0.08333333333333333 * (t200 * t454);
+            block[96] += 0.08333333333333333 * (t200 * t457);
+            block[97] += 0.08333333333333333 * (t200 * t460);
+            block[101] += 1.0 - 0.08333333333333333 * (t200 * (t467 + t480));
+            block[102] += -(0.08333333333333333 * (t200 * (t488 + t501)));
+            block[103] += -(0.08333333333333333 * (t200 * (t509 + t520)));
+            block[104] += -(0.08333333333333333 * (t200 * (t528 + t539)));
+            block[105] += t398 - 0.08333333333333333 * (t200 * (t544 + t557));
+            block[106] += -(0.08333333333333333 * (t200 * (t562 + t573)));
+            block[107] += -(0.08333333333333333 * (t200 * (t578 + t587)));
+            block[108] += -(0.08333333333333333 * (t200 * (t593 + t600)));
+            block[109] += -(0.08333333333333333 * (t200 * t604));
+            block[110] += -(0.08333333333333333 * (t200 * t607));
+            block[111] += -(0.08333333333333333 * (t200 * t610));
+            block[115] += -(0.08333333333333333 * (t200 * t611));
+            block[116] += -1.0 - 0.08333333333333333 * (t200 * t612);
+            block[117] += -(0.08333333333333333 * (t200 * t613));
+            block[118] += -(0.08333333333333333 * (t200 * t614));
+            block[119] += -(0.08333333333333333 * (t200 * t616));
+            block[120] += t398 - 0.08333333333333333 * (t200 * t618);
+            block[121] += -(0.08333333333333333 * (t200 * t620));
+            block[122] += -(0.08333333333333333 * (t200 * t622));
+            block[123] += -(0.08333333333333333 * (t200 * t623));
+            block[124] += -(0.08333333333333333 * (t200 * t624));
+            block[125] += -(0.08333333333333333 * (t200 * t625));
+            block[129] += 0.08333333333333333 * (t200 * t626);
+            block[130] += 1.0 + 0.08333333333333333 * (t200 * t627);
+            block[131] += 0.08333333333333333 * (t200 * t628);
+            block[132] += 0.08333333333333333 * (t200 * t629);
+            block[133] += 0.08333333333333333 * (t200 * t631);
+            block[134] += 0.08333333333333333 * (t200 * t633) - t397;
+            block[135] += 0.08333333333333333 * (t200 * t635);
+            block[136] += 0.08333333333333333 * (t200 * t637);
+            block[137] += 0.08333333333333333 * (t200 * t638);
+            block[138] += 0.08333333333333333 * (t200 * t639);
+            block[139] += 0.08333333333333333 * (t200 * t640);
+            block[143] += -(0.08333333333333333 * (t200 * t641));
+            block[144] += -(0.08333333333333333 * (t200 * t642));
+            block[145] += -1.0 - 0.08333333333333333 * (t200 * t643);
+            block[146] += -(0.08333333333333333 * (t200 * t644));
+            block[147] += -(0.08333333333333333 * (t200 * t645));
+            block[148] += -(0.08333333333333333 * (t200 * t646));
+            block[149] += t398 - 0.08333333333333333 * (t200 * t647);
+            block[150] += -(0.08333333333333333 * (t200 * t648));
+            block[151] += -(0.08333333333333333 * (t200 * t649));
+            block[152] += -(0.08333333333333333 * (t200 * t650));
+            block[153] += -(0.08333333333333333 * (t200 * t651));
+            block[157] += 0.08333333333333333 * (t200 * t652);
+            block[158] += 0.08333333333333333 * (t200 * t653);
+            block[159] += 1.0 + 0.08333333333333333 * (t200 * t654);
+            block[160] += 0.08333333333333333 * (t200 * t655);
+            block[161] += 0.08333333333333333 * (t200 * t656);
+            block[162] += 0.08333333333333333 * (t200 * t657);
+            block[163] += 0.08333333333333333 * (t200 * t658) - t397;
+            block[164] += 0.08333333333333333 * (t200 * t659);
+            block[165] += 0.08333333333333333 * (t200 * t660);
+            block[166] += 0.08333333333333333 * (t200 * t661);
+            block[167] += 0.08333333333333333 * (t200 * t662);
+            block[171] += -(0.08333333333333333 * (t200 * t663));
+            block[172] += -(0.08333333333333333 * (t200 * t664));
+            block[173] += -(0.08333333333333333 * (t200 * t665));
+            block[174] += -1.0 - 0.08333333333333333 * (t200 * t666);
+            block[175] += -(0.08333333333333333 * (t200 * t667));
+            block[176] += -(0.08333333333333333 * (t200 * t668));
+            block[177] += -(0.08333333333333333 * (t200 * t669));
+            block[178] += t398 - 0.08333333333333333 * (t200 * t670);
+            block[179] += -(0.08333333333333333 * (t200 * t671));
+            block[180] += -(0.08333333333333333 * (t200 * t672));
+            block[181] += -(0.08333333333333333 * (t200 * t673));
+            block[185] += 0.08333333333333333 * (t200 * t674);
+            block[186] += 0.08333333333333333 * (t200 * t675);
+            block[187] += 0.08333333333333333 * (t200 * t676);
+            block[188] += 1.0 + 0.08333333333333333 * (t200 * t677);
+            block[189] += 0.08333333333333333 * (t200 * t678);
+            block[190] += 0.08333333333333333 * (t200 * t679);
+            block[191] += 0.08333333333333333 * (t200 * t680);
+            block[192] += 0.08333333333333333 * (t200 * t681) - t397;
+            block[193] += 0.08333333333333333 * (t200 * t682);
+            block[194] += 0.08333333333333333 * (t200 * t683);
+            block[195] += 0.08333333333333333 * (t200 * t684);
+            block[199] += t201 + q1_a * t699 + q2_a * t700 + q3_a * t701 + q4_a * t702;
+            block[200] += q1_a * t715 + (t202 + q2_a * t716) + q3_a * t717 + q4_a * t718;
+            block[201] += q1_a * t728 + q2_a * t729 + (t203 + q3_a * t730) + q4_a * t731;
+            block[202] += q1_a * t741 + q2_a * t742 + q3_a * t743 + (t204 + q4_a * t744);
+            block[203] += q1_a * t763 + q2_a * t767 + q3_a * t771 + q4_a * t775;
+            block[204] += q1_a * t790 + q2_a * t792 + q3_a * t794 + q4_a * t796;
+            block[205] += q1_a * t808 + q2_a * t809 + q3_a * t810 + q4_a * t811;
+            block[206] += q1_a * t821 + q2_a * t822 + q3_a * t823 + q4_a * t824;
+            block[207] += q1_a * t834 + q2_a * t835 + q3_a * t836 + q4_a * t837;
+            block[208] += q1_a * t847 + q2_a * t848 + q3_a * t849 + q4_a * t850;
+            block[209] += q1_a * t860 + q2_a * t861 + q3_a * t862 + q4_a * t863;
+            block[213] += q1_a * t878 + q2_a * t879 + q3_a * t880 + q4_a * t881;
+            block[214] += q1_a * t894 + q2_a * t895 + q3_a * t896 + q4_a * t897;
+            block[215] += q1_a * t907 + q2_a * t908 + q3_a * t909 + q4_a * t910;
+            block[216] += q1_a * t920 + q2_a * t921 + q3_a * t922 + q4_a * t923;
+            block[217] += q1_a * t942 + q2_a * t946 + q3_a * t950 + q4_a * t954;
+            block[218] += q1_a * t969 + q2_a * t971 + q3_a * t973 + q4_a * t975;
+            block[219] += q1_a * t987 + q2_a * t988 + q3_a * t989 + q4_a * t990;
+            block[220] += q1_a * t1000 + q2_a * t1001 + q3_a * t1002 + q4_a * t1003;
+            block[221] += q1_a * t1013 + q2_a * t1014 + q3_a * t1015 + q4_a * t1016;
+            block[222] += q1_a * t1026 + q2_a * t1027 + q3_a * t1028 + q4_a * t1029;
+            block[223] += q1_a * t1039 + q2_a * t1040 + q3_a * t1041 + q4_a * t1042;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += A
+                    * (2.0
+                        * (t202 + q1_a * t700 - q2_a * t699 + q4_a * t701
+                            - q3_a * t702));
+            block[312]
+                += A
+                    * (2.0
+                        * (q1_a * t716 - (t201 + q2_a * t715) + q4_a * t717
+                            - q3_a * t718));
+            block[313]
+                += A
+                    * (2.0
+                        * (q1_a * t729 - q2_a * t728 + q4_a * t730
+                            - (t204 + q3_a * t731)));
+            block[314]
+                += A
+                    * (2.0
+                        * (q1_a * t742 - q2_a * t741 + (t203 + q4_a * t743)
+                            - q3_a * t744));
+            block[315]
+                += A * (2.0 * (q1_a * t767 - q2_a * t763 + q4_a * t771 - q3_a * t775));
+            block[316]
+                += A * (2.0 * (q1_a * t792 - q2_a * t790 + q4_a * t794 - q3_a * t796));
+            block[317]
+                += A * (2.0 * (q1_a * t809 - q2_a * t808 + q4_a * t810 - q3_a * t811));
+            block[318]
+                += A * (2.0 * (q1_a * t822 - q2_a * t821 + q4_a * t823 - q3_a * t824));
+            block[319]
+                += A * (2.0 * (q1_a * t835 - q2_a * t834 + q4_a * t836 - q3_a * t837));
+            block[320]
+                += A * (2.0 * (q1_a * t848 - q2_a * t847 + q4_a * t849 - q3_a * t850));
+            block[321]
+                += A * (2.0 * (q1_a * t861 - q2_a * t860 + q4_a * t862 - q3_a * t863));
+            block[325]
+                += A * (2.0 * (q1_a * t879 - q2_a * t878 + q4_a * t880 - q3_a * t881));
+            block[326]
+                += A * (2.0 * (q1_a * t895 - q2_a * t894 + q4_a * t896 - q3_a * t897));
+            block[327]
+                += A * (2.0 * (q1_a * t908 - q2_a * t907 + q4_a * t909 - q3_a * t910));
+            block[328]
+                += A * (2.0 * (q1_a * t921 - q2_a * t920 + q4_a * t922 - q3_a * t923));
+            block[329]
+                += A * (2.0 * (q1_a * t946 - q2_a * t942 + q4_a * t950 - q3_a * t954));
+            block[330]
+                += A * (2.0 * (q1_a * t971 - q2_a * t969 + q4_a * t973 - q3_a * t975));
+            block[331]
+                += A * (2.0 * (q1_a * t988 - q2_a * t987 + q4_a * t989 - q3_a * t990));
+            block[332]
+                += A
+                    * (2.0
+                        * (q1_a * t1001 - q2_a * t1000 + q4_a * t1002 - q3_a * t1003));
+            block[333]
+                += A
+                    * (2.0
+                        * (q1_a * t1014 - q2_a * t1013 + q4_a * t1015 - q3_a * t1016));
+            block[334]
+                += A
+                    * (2.0
+                        * (q1_a * t1027 - q2_a * t1026 + q4_a * t1028 - q3_a * t1029));
+            block[335]
+                += A
+                    * (2.0
+                        * (q1_a * t1040 - q2_a * t1039 + q4_a * t1041 - q3_a * t1042));
+            block[339]
+                += B
+                    * (2.0
+                        * (-(q3_a * t699) - q4_a * t700 + (t203 + q1_a * t701)
+                            + q2_a * t702));
+            block[340]
+                += B
+                    * (2.0
+                        * (-(q3_a * t715) - q4_a * t716 + q1_a * t717
+                            + (t204 + q2_a * t718)));
+            block[341]
+                += B
+                    * (2.0
+                        * (-(t201 + q3_a * t728) - q4_a * t729 + q1_a * t730
+                            + q2_a * t731));
+            block[342]
+                += B
+                    * (2.0
+                        * (-(q3_a * t741) - (t202 + q4_a * t742) + q1_a * t743
+                            + q2_a * t744));
+            block[343]
+                += B
+                    * (2.0 * (-(q3_a * t763) - q4_a * t767 + q1_a * t771 + q2_a * t775));
+            block[344]
+                += B
+                    * (2.0 * (-(q3_a * t790) - q4_a * t792 + q1_a * t794 + q2_a * t796));
+            block[345]
+                += B
+                    * (2.0 * (-(q3_a * t808) - q4_a * t809 + q1_a * t810 + q2_a * t811));
+            block[346]
+                += B
+                    * (2.0 * (-(q3_a * t821) - q4_a * t822 + q1_a * t823 + q2_a * t824));
+            block[347]
+                += B
+                    * (2.0 * (-(q3_a * t834) - q4_a * t835 + q1_a * t836 + q2_a * t837));
+            block[348]
+                += B
+                    * (2.0 * (-(q3_a * t847) - q4_a * t848 + q1_a * t849 + q2_a * t850));
+            block[349]
+                += B
+                    * (2.0 * (-(q3_a * t860) - q4_a * t861 + q1_a * t862 + q2_a * t863));
+            block[353]
+                += B
+                    * (2.0 * (-(q3_a * t878) - q4_a * t879 + q1_a * t880 + q2_a * t881));
+            block[354]
+                += B
+                    * (2.0 * (-(q3_a * t894) - q4_a * t895 + q1_a * t896 + q2_a * t897));
+            block[355]
+                += B
+                    * (2.0 * (-(q3_a * t907) - q4_a * t908 + q1_a * t909 + q2_a * t910));
+            block[356]
+                += B
+                    * (2.0 * (-(q3_a * t920) - q4_a * t921 + q1_a * t922 + q2_a * t923));
+            block[357]
+                += B
+                    * (2.0 * (-(q3_a * t942) - q4_a * t946 + q1_a * t950 + q2_a * t954));
+            block[358]
+                += B
+                    * (2.0 * (-(q3_a * t969) - q4_a * t971 + q1_a * t973 + q2_a * t975));
+            block[359]
+                += B
+                    * (2.0 * (-(q3_a * t987) - q4_a * t988 + q1_a * t989 + q2_a * t990));
+            block[360]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1000) - q4_a * t1001 + q1_a * t1002
+                            + q2_a * t1003));
+            block[361]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1013) - q4_a * t1014 + q1_a * t1015
+                            + q2_a * t1016));
+            block[362]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1026) - q4_a * t1027 + q1_a * t1028
+                            + q2_a * t1029));
+            block[363]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1039) - q4_a * t1040 + q1_a * t1041
+                            + q2_a * t1042));
+            block[367]
+                += C
+                    * (2.0
+                        * (q3_a * t700 - q4_a * t699 - q2_a * t701
+                            + (t204 + q1_a * t702)));
+            block[368]
+                += C
+                    * (2.0
+                        * (q3_a * t716 - q4_a * t715 - (t203 + q2_a * t717)
+                            + q1_a * t718));
+            block[369]
+                += C
+                    * (2.0
+                        * (t202 + q3_a * t729 - q4_a * t728 - q2_a * t730
+                            + q1_a * t731));
+            block[370]
+                += C
+                    * (2.0
+                        * (q3_a * t742 - (t201 + q4_a * t741) - q2_a * t743
+                            + q1_a * t744));
+            block[371]
+                += C * (2.0 * (q3_a * t767 - q4_a * t763 - q2_a * t771 + q1_a * t775));
+            block[372]
+                += C * (2.0 * (q3_a * t792 - q4_a * t790 - q2_a * t794 + q1_a * t796));
+            block[373]
+                += C * (2.0 * (q3_a * t809 - q4_a * t808 - q2_a * t810 + q1_a * t811));
+            block[374]
+                += C * (2.0 * (q3_a * t822 - q4_a * t821 - q2_a * t823 + q1_a * t824));
+            block[375]
+                += C * (2.0 * (q3_a * t835 - q4_a * t834 - q2_a * t836 + q1_a * t837));
+            block[376]
+                += C * (2.0 * (q3_a * t848 - q4_a * t847 - q2_a * t849 + q1_a * t850));
+            block[377]
+                += C * (2.0 * (q3_a * t861 - q4_a * t860 - q2_a * t862 + q1_a * t863));
+            block[381]
+                += C * (2.0 * (q3_a * t879 - q4_a * t878 - q2_a * t880 + q1_a * t881));
+            block[382]
+                += C * (2.0 * (q3_a * t895 - q4_a * t894 - q2_a * t896 + q1_a * t897));
+            block[383]
+                += C * (2.0 * (q3_a * t908 - q4_a * t907 - q2_a * t909 + q1_a * t910));
+            block[384]
+                += C * (2.0 * (q3_a * t921 - q4_a * t920 - q2_a * t922 + q1_a * t923));
+            block[385]
+                += C * (2.0 * (q3_a * t946 - q4_a * t942 - q2_a * t950 + q1_a * t954));
+            block[386]
+                += C * (2.0 * (q3_a * t971 - q4_a * t969 - q2_a * t973 + q1_a * t975));
+            block[387]
+                += C * (2.0 * (q3_a * t988 - q4_a * t987 - q2_a * t989 + q1_a * t990));
+            block[388]
+                += C
+                    * (2.0
+                        * (q3_a * t1001 - q4_a * t1000 - q2_a * t1002 + q1_a * t1003));
+            block[389]
+                += C
+                    * (2.0
+                        * (q3_a * t1014 - q4_a * t1013 - q2_a * t1015 + q1_a * t1016));
+            block[390]
+                += C
+                    * (2.0
+                        * (q3_a * t1027 - q4_a * t1026 - q2_a * t1028 + q1_a * t1029));
+            block[391]
+                += C
+                    * (2.0
+                        * (q3_a * t1040 - q4_a * t1039 - q2_a * t1041 + q1_a * t1042));
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -6326,10 +6982,56 @@ pub mod element {
             (13, 26),
             (13, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..7];
-            let jac = &mut jac[..236];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -8648,369 +9350,458 @@ pub mod element {
                     * (2.0 * (-(q3_a * t201) - q4_a * t202 + q1_a * t203 + q2_a * t204));
             res[13]
                 += C * (2.0 * (q3_a * t202 - q4_a * t201 - q2_a * t203 + q1_a * t204));
-            jac[0] = -1.0;
-            jac[1] = -(0.5 * (h * t210))
-                - 0.08333333333333333
-                    * (t200 * (t212 - t66 * t207 - (t217 + t13 * t216)));
-            jac[2] = -(0.5 * (h * t223))
-                - 0.08333333333333333
-                    * (t200 * (t225 - t66 * t220 - (t230 + t13 * t229)));
-            jac[3] = -(0.5 * (h * t236))
-                - 0.08333333333333333
-                    * (t200 * (t238 - t66 * t233 - (t243 + t13 * t242)));
-            jac[4] = -(0.5 * (h * t249))
-                - 0.08333333333333333
-                    * (t200 * (t251 - t66 * t246 - (t256 + t13 * t255)));
-            jac[5] = -(0.08333333333333333 * (t200 * t210));
-            jac[6] = -(0.08333333333333333 * (t200 * t223));
-            jac[7] = -(0.08333333333333333 * (t200 * t236));
-            jac[8] = -(0.08333333333333333 * (t200 * t249));
-            jac[9] = 1.0;
-            jac[10] = -(0.5 * (h * (t262 - t261)))
-                - 0.08333333333333333
-                    * (t200 * (t269 + t113 * t268 - (t264 - t166 * t259)));
-            jac[11] = -(0.5 * (h * (t275 - t274)))
-                - 0.08333333333333333
-                    * (t200 * (t282 + t113 * t281 - (t277 - t166 * t272)));
-            jac[12] = -(0.5 * (h * (t288 - t287)))
-                - 0.08333333333333333
-                    * (t200 * (t295 + t113 * t294 - (t290 - t166 * t285)));
-            jac[13] = -(0.5 * (h * (t301 - t300)))
-                - 0.08333333333333333
-                    * (t200 * (t308 + t113 * t307 - (t303 - t166 * t298)));
-            jac[14] = -(0.08333333333333333 * (t200 * (t261 - t262)));
-            jac[15] = -(0.08333333333333333 * (t200 * (t274 - t275)));
-            jac[16] = -(0.08333333333333333 * (t200 * (t287 - t288)));
-            jac[17] = -(0.08333333333333333 * (t200 * (t300 - t301)));
-            jac[18] = -1.0;
-            jac[19] = -(0.5 * (h * (-t309 - t248)))
-                - 0.08333333333333333
-                    * (t200 * (-(t69 * t207) - t251 - (t19 * t216 - t256)));
-            jac[20] = -(0.5 * (h * (-t310 - t235)))
-                - 0.08333333333333333
-                    * (t200 * (-(t69 * t220) - t238 - (t19 * t229 - t243)));
-            jac[21] = -(0.5 * (h * t311))
-                - 0.08333333333333333
-                    * (t200 * (t225 - t69 * t233 - (t230 + t19 * t242)));
-            jac[22] = -(0.5 * (h * t312))
-                - 0.08333333333333333
-                    * (t200 * (t212 - t69 * t246 - (t217 + t19 * t255)));
-            jac[23] = -(0.08333333333333333 * (t200 * (-t248 - t309)));
-            jac[24] = -(0.08333333333333333 * (t200 * (-t235 - t310)));
-            jac[25] = -(0.08333333333333333 * (t200 * t311));
-            jac[26] = -(0.08333333333333333 * (t200 * t312));
-            jac[27] = 1.0;
-            jac[28] = -(0.5 * (h * (-t313 - t301)))
-                - 0.08333333333333333
-                    * (t200 * (t119 * t268 - t308 - (-(t169 * t259) - t303)));
-            jac[29] = -(0.5 * (h * (-t314 - t288)))
-                - 0.08333333333333333
-                    * (t200 * (t119 * t281 - t295 - (-(t169 * t272) - t290)));
-            jac[30] = -(0.5 * (h * (t275 - t315)))
-                - 0.08333333333333333
-                    * (t200 * (t282 + t119 * t294 - (t277 - t169 * t285)));
-            jac[31] = -(0.5 * (h * (t262 - t316)))
-                - 0.08333333333333333
-                    * (t200 * (t269 + t119 * t307 - (t264 - t169 * t298)));
-            jac[32] = -(0.08333333333333333 * (t200 * (t301 + t313)));
-            jac[33] = -(0.08333333333333333 * (t200 * (t288 + t314)));
-            jac[34] = -(0.08333333333333333 * (t200 * (t315 - t275)));
-            jac[35] = -(0.08333333333333333 * (t200 * (t316 - t262)));
-            jac[36] = -1.0;
-            jac[37] = -(0.5 * (h * t317))
-                - 0.08333333333333333
-                    * (t200 * (t214 - t71 * t207 - (t215 + t22 * t216)));
-            jac[38] = -(0.5 * (h * (-t318 - t219)))
-                - 0.08333333333333333
-                    * (t200 * (-(t71 * t220) - t227 - (t22 * t229 - t228)));
-            jac[39] = -(0.5 * (h * (-t319 - t232)))
-                - 0.08333333333333333
-                    * (t200 * (-(t71 * t233) - t240 - (t22 * t242 - t241)));
-            jac[40] = -(0.5 * (h * t320))
-                - 0.08333333333333333
-                    * (t200 * (t253 - t71 * t246 - (t254 + t22 * t255)));
-            jac[41] = -(0.08333333333333333 * (t200 * t317));
-            jac[42] = -(0.08333333333333333 * (t200 * (-t219 - t318)));
-            jac[43] = -(0.08333333333333333 * (t200 * (-t232 - t319)));
-            jac[44] = -(0.08333333333333333 * (t200 * t320));
-            jac[45] = 1.0;
-            jac[46] = -(0.5 * (h * (t258 - t321)))
-                - 0.08333333333333333
-                    * (t200 * (t267 + t122 * t268 - (t266 - t171 * t259)));
-            jac[47] = -(0.5 * (h * (-t322 - t271)))
-                - 0.08333333333333333
-                    * (t200 * (t122 * t281 - t280 - (-(t171 * t272) - t279)));
-            jac[48] = -(0.5 * (h * (-t323 - t284)))
-                - 0.08333333333333333
-                    * (t200 * (t122 * t294 - t293 - (-(t171 * t285) - t292)));
-            jac[49] = -(0.5 * (h * (t297 - t324)))
-                - 0.08333333333333333
-                    * (t200 * (t306 + t122 * t307 - (t305 - t171 * t298)));
-            jac[50] = -(0.08333333333333333 * (t200 * (t321 - t258)));
-            jac[51] = -(0.08333333333333333 * (t200 * (t271 + t322)));
-            jac[52] = -(0.08333333333333333 * (t200 * (t284 + t323)));
-            jac[53] = -(0.08333333333333333 * (t200 * (t324 - t297)));
-            jac[54] = -1.0 - 0.08333333333333333 * (t200 * t343);
-            jac[55] = -(0.08333333333333333 * (t200 * t362));
-            jac[56] = -(0.08333333333333333 * (t200 * t379));
-            jac[57] = -(0.08333333333333333 * (t200 * t396));
-            jac[58] = t398 - 0.08333333333333333 * (t200 * t414);
-            jac[59] = -(0.08333333333333333 * (t200 * t428));
-            jac[60] = -(0.08333333333333333 * (t200 * t440));
-            jac[61] = -(0.08333333333333333 * (t200 * t451));
-            jac[62] = 0.08333333333333333 * (t200 * t454);
-            jac[63] = 0.08333333333333333 * (t200 * t457);
-            jac[64] = 0.08333333333333333 * (t200 * t460);
-            jac[65] = 1.0 - 0.08333333333333333 * (t200 * (t467 + t480));
-            jac[66] = -(0.08333333333333333 * (t200 * (t488 + t501)));
-            jac[67] = -(0.08333333333333333 * (t200 * (t509 + t520)));
-            jac[68] = -(0.08333333333333333 * (t200 * (t528 + t539)));
-            jac[69] = t398 - 0.08333333333333333 * (t200 * (t544 + t557));
-            jac[70] = -(0.08333333333333333 * (t200 * (t562 + t573)));
-            jac[71] = -(0.08333333333333333 * (t200 * (t578 + t587)));
-            jac[72] = -(0.08333333333333333 * (t200 * (t593 + t600)));
-            jac[73] = -(0.08333333333333333 * (t200 * t604));
-            jac[74] = -(0.08333333333333333 * (t200 * t607));
-            jac[75] = -(0.08333333333333333 * (t200 * t610));
-            jac[76] = -(0.08333333333333333 * (t200 * t611));
-            jac[77] = -1.0 - 0.08333333333333333 * (t200 * t612);
-            jac[78] = -(0.08333333333333333 * (t200 * t613));
-            jac[79] = -(0.08333333333333333 * (t200 * t614));
-            jac[80] = -(0.08333333333333333 * (t200 * t616));
-            jac[81] = t398 - 0.08333333333333333 * (t200 * t618);
-            jac[82] = -(0.08333333333333333 * (t200 * t620));
-            jac[83] = -(0.08333333333333333 * (t200 * t622));
-            jac[84] = -(0.08333333333333333 * (t200 * t623));
-            jac[85] = -(0.08333333333333333 * (t200 * t624));
-            jac[86] = -(0.08333333333333333 * (t200 * t625));
-            jac[87] = 0.08333333333333333 * (t200 * t626);
-            jac[88] = 1.0 + 0.08333333333333333 * (t200 * t627);
-            jac[89] = 0.08333333333333333 * (t200 * t628);
-            jac[90] = 0.08333333333333333 * (t200 * t629);
-            jac[91] = 0.08333333333333333 * (t200 * t631);
-            jac[92] = 0.08333333333333333 * (t200 * t633) - t397;
-            jac[93] = 0.08333333333333333 * (t200 * t635);
-            jac[94] = 0.08333333333333333 * (t200 * t637);
-            jac[95] = 0.08333333333333333 * (t200 * t638);
-            jac[96] = 0.08333333333333333 * (t200 * t639);
-            jac[97] = 0.08333333333333333 * (t200 * t640);
-            jac[98] = -(0.08333333333333333 * (t200 * t641));
-            jac[99] = -(0.08333333333333333 * (t200 * t642));
-            jac[100] = -1.0 - 0.08333333333333333 * (t200 * t643);
-            jac[101] = -(0.08333333333333333 * (t200 * t644));
-            jac[102] = -(0.08333333333333333 * (t200 * t645));
-            jac[103] = -(0.08333333333333333 * (t200 * t646));
-            jac[104] = t398 - 0.08333333333333333 * (t200 * t647);
-            jac[105] = -(0.08333333333333333 * (t200 * t648));
-            jac[106] = -(0.08333333333333333 * (t200 * t649));
-            jac[107] = -(0.08333333333333333 * (t200 * t650));
-            jac[108] = -(0.08333333333333333 * (t200 * t651));
-            jac[109] = 0.08333333333333333 * (t200 * t652);
-            jac[110] = 0.08333333333333333 * (t200 * t653);
-            jac[111] = 1.0 + 0.08333333333333333 * (t200 * t654);
-            jac[112] = 0.08333333333333333 * (t200 * t655);
-            jac[113] = 0.08333333333333333 * (t200 * t656);
-            jac[114] = 0.08333333333333333 * (t200 * t657);
-            jac[115] = 0.08333333333333333 * (t200 * t658) - t397;
-            jac[116] = 0.08333333333333333 * (t200 * t659);
-            jac[117] = 0.08333333333333333 * (t200 * t660);
-            jac[118] = 0.08333333333333333 * (t200 * t661);
-            jac[119] = 0.08333333333333333 * (t200 * t662);
-            jac[120] = -(0.08333333333333333 * (t200 * t663));
-            jac[121] = -(0.08333333333333333 * (t200 * t664));
-            jac[122] = -(0.08333333333333333 * (t200 * t665));
-            jac[123] = -1.0 - 0.08333333333333333 * (t200 * t666);
-            jac[124] = -(0.08333333333333333 * (t200 * t667));
-            jac[125] = -(0.08333333333333333 * (t200 * t668));
-            jac[126] = -(0.08333333333333333 * (t200 * t669));
-            jac[127] = t398 - 0.08333333333333333 * (t200 * t670);
-            jac[128] = -(0.08333333333333333 * (t200 * t671));
-            jac[129] = -(0.08333333333333333 * (t200 * t672));
-            jac[130] = -(0.08333333333333333 * (t200 * t673));
-            jac[131] = 0.08333333333333333 * (t200 * t674);
-            jac[132] = 0.08333333333333333 * (t200 * t675);
-            jac[133] = 0.08333333333333333 * (t200 * t676);
-            jac[134] = 1.0 + 0.08333333333333333 * (t200 * t677);
-            jac[135] = 0.08333333333333333 * (t200 * t678);
-            jac[136] = 0.08333333333333333 * (t200 * t679);
-            jac[137] = 0.08333333333333333 * (t200 * t680);
-            jac[138] = 0.08333333333333333 * (t200 * t681) - t397;
-            jac[139] = 0.08333333333333333 * (t200 * t682);
-            jac[140] = 0.08333333333333333 * (t200 * t683);
-            jac[141] = 0.08333333333333333 * (t200 * t684);
-            jac[142] = t201 + q1_a * t700 + q2_a * t701 + q3_a * t702 + q4_a * t703;
-            jac[143] = q1_a * t717 + (t202 + q2_a * t718) + q3_a * t719 + q4_a * t720;
-            jac[144] = q1_a * t730 + q2_a * t731 + (t203 + q3_a * t732) + q4_a * t733;
-            jac[145] = q1_a * t743 + q2_a * t744 + q3_a * t745 + (t204 + q4_a * t746);
-            jac[146] = q1_a * t765 + q2_a * t769 + q3_a * t773 + q4_a * t777;
-            jac[147] = q1_a * t792 + q2_a * t794 + q3_a * t796 + q4_a * t798;
-            jac[148] = q1_a * t810 + q2_a * t811 + q3_a * t812 + q4_a * t813;
-            jac[149] = q1_a * t823 + q2_a * t824 + q3_a * t825 + q4_a * t826;
-            jac[150] = q1_a * t836 + q2_a * t837 + q3_a * t838 + q4_a * t839;
-            jac[151] = q1_a * t849 + q2_a * t850 + q3_a * t851 + q4_a * t852;
-            jac[152] = q1_a * t862 + q2_a * t863 + q3_a * t864 + q4_a * t865;
-            jac[153] = q1_a * t881 + q2_a * t882 + q3_a * t883 + q4_a * t884;
-            jac[154] = q1_a * t898 + q2_a * t899 + q3_a * t900 + q4_a * t901;
-            jac[155] = q1_a * t911 + q2_a * t912 + q3_a * t913 + q4_a * t914;
-            jac[156] = q1_a * t924 + q2_a * t925 + q3_a * t926 + q4_a * t927;
-            jac[157] = q1_a * t946 + q2_a * t950 + q3_a * t954 + q4_a * t958;
-            jac[158] = q1_a * t973 + q2_a * t975 + q3_a * t977 + q4_a * t979;
-            jac[159] = q1_a * t991 + q2_a * t992 + q3_a * t993 + q4_a * t994;
-            jac[160] = q1_a * t1004 + q2_a * t1005 + q3_a * t1006 + q4_a * t1007;
-            jac[161] = q1_a * t1017 + q2_a * t1018 + q3_a * t1019 + q4_a * t1020;
-            jac[162] = q1_a * t1030 + q2_a * t1031 + q3_a * t1032 + q4_a * t1033;
-            jac[163] = q1_a * t1043 + q2_a * t1044 + q3_a * t1045 + q4_a * t1046;
-            jac[164] = -1.0;
-            jac[165] = 1.0;
-            jac[166] = -1.0;
-            jac[167] = 1.0;
-            jac[168] = -1.0;
-            jac[169] = 1.0;
-            jac[170] = A
-                * (2.0 * (t202 + q1_a * t701 - q2_a * t700 + q4_a * t702 - q3_a * t703));
-            jac[171] = A
-                * (2.0
-                    * (q1_a * t718 - (t201 + q2_a * t717) + q4_a * t719 - q3_a * t720));
-            jac[172] = A
-                * (2.0
-                    * (q1_a * t731 - q2_a * t730 + q4_a * t732 - (t204 + q3_a * t733)));
-            jac[173] = A
-                * (2.0
-                    * (q1_a * t744 - q2_a * t743 + (t203 + q4_a * t745) - q3_a * t746));
-            jac[174] = A
-                * (2.0 * (q1_a * t769 - q2_a * t765 + q4_a * t773 - q3_a * t777));
-            jac[175] = A
-                * (2.0 * (q1_a * t794 - q2_a * t792 + q4_a * t796 - q3_a * t798));
-            jac[176] = A
-                * (2.0 * (q1_a * t811 - q2_a * t810 + q4_a * t812 - q3_a * t813));
-            jac[177] = A
-                * (2.0 * (q1_a * t824 - q2_a * t823 + q4_a * t825 - q3_a * t826));
-            jac[178] = A
-                * (2.0 * (q1_a * t837 - q2_a * t836 + q4_a * t838 - q3_a * t839));
-            jac[179] = A
-                * (2.0 * (q1_a * t850 - q2_a * t849 + q4_a * t851 - q3_a * t852));
-            jac[180] = A
-                * (2.0 * (q1_a * t863 - q2_a * t862 + q4_a * t864 - q3_a * t865));
-            jac[181] = A
-                * (2.0 * (q1_a * t882 - q2_a * t881 + q4_a * t883 - q3_a * t884));
-            jac[182] = A
-                * (2.0 * (q1_a * t899 - q2_a * t898 + q4_a * t900 - q3_a * t901));
-            jac[183] = A
-                * (2.0 * (q1_a * t912 - q2_a * t911 + q4_a * t913 - q3_a * t914));
-            jac[184] = A
-                * (2.0 * (q1_a * t925 - q2_a * t924 + q4_a * t926 - q3_a * t927));
-            jac[185] = A
-                * (2.0 * (q1_a * t950 - q2_a * t946 + q4_a * t954 - q3_a * t958));
-            jac[186] = A
-                * (2.0 * (q1_a * t975 - q2_a * t973 + q4_a * t977 - q3_a * t979));
-            jac[187] = A
-                * (2.0 * (q1_a * t992 - q2_a * t991 + q4_a * t993 - q3_a * t994));
-            jac[188] = A
-                * (2.0 * (q1_a * t1005 - q2_a * t1004 + q4_a * t1006 - q3_a * t1007));
-            jac[189] = A
-                * (2.0 * (q1_a * t1018 - q2_a * t1017 + q4_a * t1019 - q3_a * t1020));
-            jac[190] = A
-                * (2.0 * (q1_a * t1031 - q2_a * t1030 + q4_a * t1032 - q3_a * t1033));
-            jac[191] = A
-                * (2.0 * (q1_a * t1044 - q2_a * t1043 + q4_a * t1045 - q3_a * t1046));
-            jac[192] = B
-                * (2.0
-                    * (-(q3_a * t700) - q4_a * t701 + (t203 + q1_a * t702)
-                        + q2_a * t703));
-            jac[193] = B
-                * (2.0
-                    * (-(q3_a * t717) - q4_a * t718 + q1_a * t719
-                        + (t204 + q2_a * t720)));
-            jac[194] = B
-                * (2.0
-                    * (-(t201 + q3_a * t730) - q4_a * t731 + q1_a * t732 + q2_a * t733));
-            jac[195] = B
-                * (2.0
-                    * (-(q3_a * t743) - (t202 + q4_a * t744) + q1_a * t745
-                        + q2_a * t746));
-            jac[196] = B
-                * (2.0 * (-(q3_a * t765) - q4_a * t769 + q1_a * t773 + q2_a * t777));
-            jac[197] = B
-                * (2.0 * (-(q3_a * t792) - q4_a * t794 + q1_a * t796 + q2_a * t798));
-            jac[198] = B
-                * (2.0 * (-(q3_a * t810) - q4_a * t811 + q1_a * t812 + q2_a * t813));
-            jac[199] = B
-                * (2.0 * (-(q3_a * t823) - q4_a * t824 + q1_a * t825 + q2_a * t826));
-            jac[200] = B
-                * (2.0 * (-(q3_a * t836) - q4_a * t837 + q1_a * t838 + q2_a * t839));
-            jac[201] = B
-                * (2.0 * (-(q3_a * t849) - q4_a * t850 + q1_a * t851 + q2_a * t852));
-            jac[202] = B
-                * (2.0 * (-(q3_a * t862) - q4_a * t863 + q1_a * t864 + q2_a * t865));
-            jac[203] = B
-                * (2.0 * (-(q3_a * t881) - q4_a * t882 + q1_a * t883 + q2_a * t884));
-            jac[204] = B
-                * (2.0 * (-(q3_a * t898) - q4_a * t899 + q1_a * t900 + q2_a * t901));
-            jac[205] = B
-                * (2.0 * (-(q3_a * t911) - q4_a * t912 + q1_a * t913 + q2_a * t914));
-            jac[206] = B
-                * (2.0 * (-(q3_a * t924) - q4_a * t925 + q1_a * t926 + q2_a * t927));
-            jac[207] = B
-                * (2.0 * (-(q3_a * t946) - q4_a * t950 + q1_a * t954 + q2_a * t958));
-            jac[208] = B
-                * (2.0 * (-(q3_a * t973) - q4_a * t975 + q1_a * t977 + q2_a * t979));
-            jac[209] = B
-                * (2.0 * (-(q3_a * t991) - q4_a * t992 + q1_a * t993 + q2_a * t994));
-            jac[210] = B
-                * (2.0 * (-(q3_a * t1004) - q4_a * t1005 + q1_a * t1006 + q2_a * t1007));
-            jac[211] = B
-                * (2.0 * (-(q3_a * t1017) - q4_a * t1018 + q1_a * t1019 + q2_a * t1020));
-            jac[212] = B
-                * (2.0 * (-(q3_a * t1030) - q4_a * t1031 + q1_a * t1032 + q2_a * t1033));
-            jac[213] = B
-                * (2.0 * (-(q3_a * t1043) - q4_a * t1044 + q1_a * t1045 + q2_a * t1046));
-            jac[214] = C
-                * (2.0
-                    * (q3_a * t701 - q4_a * t700 - q2_a * t702 + (t204 + q1_a * t703)));
-            jac[215] = C
-                * (2.0
-                    * (q3_a * t718 - q4_a * t717 - (t203 + q2_a * t719) + q1_a * t720));
-            jac[216] = C
-                * (2.0 * (t202 + q3_a * t731 - q4_a * t730 - q2_a * t732 + q1_a * t733));
-            jac[217] = C
-                * (2.0
-                    * (q3_a * t744 - (t201 + q4_a * t743) - q2_a * t745 + q1_a * t746));
-            jac[218] = C
-                * (2.0 * (q3_a * t769 - q4_a * t765 - q2_a * t773 + q1_a * t777));
-            jac[219] = C
-                * (2.0 * (q3_a * t794 - q4_a * t792 - q2_a * t796 + q1_a * t798));
-            jac[220] = C
-                * (2.0 * (q3_a * t811 - q4_a * t810 - q2_a * t812 + q1_a * t813));
-            jac[221] = C
-                * (2.0 * (q3_a * t824 - q4_a * t823 - q2_a * t825 + q1_a * t826));
-            jac[222] = C
-                * (2.0 * (q3_a * t837 - q4_a * t836 - q2_a * t838 + q1_a * t839));
-            jac[223] = C
-                * (2.0 * (q3_a * t850 - q4_a * t849 - q2_a * t851 + q1_a * t852));
-            jac[224] = C
-                * (2.0 * (q3_a * t863 - q4_a * t862 - q2_a * t864 + q1_a * t865));
-            jac[225] = C
-                * (2.0 * (q3_a * t882 - q4_a * t881 - q2_a * t883 + q1_a * t884));
-            jac[226] = C
-                * (2.0 * (q3_a * t899 - q4_a * t898 - q2_a * t900 + q1_a * t901));
-            jac[227] = C
-                * (2.0 * (q3_a * t912 - q4_a * t911 - q2_a * t913 + q1_a * t914));
-            jac[228] = C
-                * (2.0 * (q3_a * t925 - q4_a * t924 - q2_a * t926 + q1_a * t927));
-            jac[229] = C
-                * (2.0 * (q3_a * t950 - q4_a * t946 - q2_a * t954 + q1_a * t958));
-            jac[230] = C
-                * (2.0 * (q3_a * t975 - q4_a * t973 - q2_a * t977 + q1_a * t979));
-            jac[231] = C
-                * (2.0 * (q3_a * t992 - q4_a * t991 - q2_a * t993 + q1_a * t994));
-            jac[232] = C
-                * (2.0 * (q3_a * t1005 - q4_a * t1004 - q2_a * t1006 + q1_a * t1007));
-            jac[233] = C
-                * (2.0 * (q3_a * t1018 - q4_a * t1017 - q2_a * t1019 + q1_a * t1020));
-            jac[234] = C
-                * (2.0 * (q3_a * t1031 - q4_a * t1030 - q2_a * t1032 + q1_a * t1033));
-            jac[235] = C
-                * (2.0 * (q3_a * t1044 - q4_a * t1043 - q2_a * t1045 + q1_a * t1046));
+            block[0] += -1.0;
+            block[3]
+                += -(0.5 * (h * t210))
+                    - 0.08333333333333333
+                        * (t200 * (t212 - t66 * t207 - (t217 + t13 * t216)));
+            block[4]
+                += -(0.5 * (h * t223))
+                    - 0.08333333333333333
+                        * (t200 * (t225 - t66 * t220 - (t230 + t13 * t229)));
+            block[5]
+                += -(0.5 * (h * t236))
+                    - 0.08333333333333333
+                        * (t200 * (t238 - t66 * t233 - (t243 + t13 * t242)));
+            block[6]
+                += -(0.5 * (h * t249))
+                    - 0.08333333333333333
+                        * (t200 * (t251 - t66 * t246 - (t256 + t13 * t255)));
+            block[7] += -(0.08333333333333333 * (t200 * t210));
+            block[8] += -(0.08333333333333333 * (t200 * t223));
+            block[9] += -(0.08333333333333333 * (t200 * t236));
+            block[10] += -(0.08333333333333333 * (t200 * t249));
+            block[14] += 1.0;
+            block[17]
+                += -(0.5 * (h * (t262 - t261)))
+                    - 0.08333333333333333
+                        * (t200 * (t269 + t113 * t268 - (t264 - t166 * t259)));
+            block[18]
+                += -(0.5 * (h * (t275 - t274)))
+                    - 0.08333333333333333
+                        * (t200 * (t282 + t113 * t281 - (t277 - t166 * t272)));
+            block[19]
+                += -(0.5 * (h * (t288 - t287)))
+                    - 0.08333333333333333
+                        * (t200 * (t295 + t113 * t294 - (t290 - t166 * t285)));
+            block[20]
+                += -(0.5 * (h * (t301 - t300)))
+                    - 0.08333333333333333
+                        * (t200 * (t308 + t113 * t307 - (t303 - t166 * t298)));
+            block[21] += -(0.08333333333333333 * (t200 * (t261 - t262)));
+            block[22] += -(0.08333333333333333 * (t200 * (t274 - t275)));
+            block[23] += -(0.08333333333333333 * (t200 * (t287 - t288)));
+            block[24] += -(0.08333333333333333 * (t200 * (t300 - t301)));
+            block[29] += -1.0;
+            block[31]
+                += -(0.5 * (h * (-t309 - t248)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t69 * t207) - t251 - (t19 * t216 - t256)));
+            block[32]
+                += -(0.5 * (h * (-t310 - t235)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t69 * t220) - t238 - (t19 * t229 - t243)));
+            block[33]
+                += -(0.5 * (h * t311))
+                    - 0.08333333333333333
+                        * (t200 * (t225 - t69 * t233 - (t230 + t19 * t242)));
+            block[34]
+                += -(0.5 * (h * t312))
+                    - 0.08333333333333333
+                        * (t200 * (t212 - t69 * t246 - (t217 + t19 * t255)));
+            block[35] += -(0.08333333333333333 * (t200 * (-t248 - t309)));
+            block[36] += -(0.08333333333333333 * (t200 * (-t235 - t310)));
+            block[37] += -(0.08333333333333333 * (t200 * t311));
+            block[38] += -(0.08333333333333333 * (t200 * t312));
+            block[43] += 1.0;
+            block[45]
+                += -(0.5 * (h * (-t313 - t301)))
+                    - 0.08333333333333333
+                        * (t200 * (t119 * t268 - t308 - (-(t169 * t259) - t303)));
+            block[46]
+                += -(0.5 * (h * (-t314 - t288)))
+                    - 0.08333333333333333
+                        * (t200 * (t119 * t281 - t295 - (-(t169 * t272) - t290)));
+            block[47]
+                += -(0.5 * (h * (t275 - t315)))
+                    - 0.08333333333333333
+                        * (t200 * (t282 + t119 * t294 - (t277 - t169 * t285)));
+            block[48]
+                += -(0.5 * (h * (t262 - t316)))
+                    - 0.08333333333333333
+                        * (t200 * (t269 + t119 * t307 - (t264 - t169 * t298)));
+            block[49] += -(0.08333333333333333 * (t200 * (t301 + t313)));
+            block[50] += -(0.08333333333333333 * (t200 * (t288 + t314)));
+            block[51] += -(0.08333333333333333 * (t200 * (t315 - t275)));
+            block[52] += -(0.08333333333333333 * (t200 * (t316 - t262)));
+            block[58] += -1.0;
+            block[59]
+                += -(0.5 * (h * t317))
+                    - 0.08333333333333333
+                        * (t200 * (t214 - t71 * t207 - (t215 + t22 * t216)));
+            block[60]
+                += -(0.5 * (h * (-t318 - t219)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t71 * t220) - t227 - (t22 * t229 - t228)));
+            block[61]
+                += -(0.5 * (h * (-t319 - t232)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t71 * t233) - t240 - (t22 * t242 - t241)));
+            block[62]
+                += -(0.5 * (h * t320))
+                    - 0.08333333333333333
+                        * (t200 * (t253 - t71 * t246 - (t254 + t22 * t255)));
+            block[63] += -(0.08333333333333333 * (t200 * t317));
+            block[64] += -(0.08333333333333333 * (t200 * (-t219 - t318)));
+            block[65] += -(0.08333333333333333 * (t200 * (-t232 - t319)));
+            block[66] += -(0.08333333333333333 * (t200 * t320));
+            block[72] += 1.0;
+            block[73]
+                += -(0.5 * (h * (t258 - t321)))
+                    - 0.08333333333333333
+                        * (t200 * (t267 + t122 * t268 - (t266 - t171 * t259)));
+            block[74]
+                += -(0.5 * (h * (-t322 - t271)))
+                    - 0.08333333333333333
+                        * (t200 * (t122 * t281 - t280 - (-(t171 * t272) - t279)));
+            block[75]
+                += -(0.5 * (h * (-t323 - t284)))
+                    - 0.08333333333333333
+                        * (t200 * (t122 * t294 - t293 - (-(t171 * t285) - t292)));
+            block[76]
+                += -(0.5 * (h * (t297 - t324)))
+                    - 0.08333333333333333
+                        * (t200 * (t306 + t122 * t307 - (t305 - t171 * t298)));
+            block[77] += -(0.08333333333333333 * (t200 * (t321 - t258)));
+            block[78] += -(0.08333333333333333 * (t200 * (t271 + t322)));
+            block[79] += -(0.08333333333333333 * (t200 * (t284 + t323)));
+            block[80] += -(0.08333333333333333 * (t200 * (t324 - t297)));
+            block[87] += -1.0 - 0.08333333333333333 * (t200 * t343);
+            block[88] += -(0.08333333333333333 * (t200 * t362));
+            block[89] += -(0.08333333333333333 * (t200 * t379));
+            block[90] += -(0.08333333333333333 * (t200 * t396));
+            block[91] += t398 - 0.08333333333333333 * (t200 * t414);
+            block[92] += -(0.08333333333333333 * (t200 * t428));
+            block[93] += -(0.08333333333333333 * (t200 * t440));
+            block[94] += -(0.08333333333333333 * (t200 * t451));
+            block[95] += 0.08333333333333333 * (t200 * t454);
+            block[96] += 0.08333333333333333 * (t200 * t457);
+            block[97] += 0.08333333333333333 * (t200 * t460);
+            block[101] += 1.0 - 0.08333333333333333 * (t200 * (t467 + t480));
+            block[102] += -(0.08333333333333333 * (t200 * (t488 + t501)));
+            block[103] += -(0.08333333333333333 * (t200 * (t509 + t520)));
+            block[104] += -(0.08333333333333333 * (t200 * (t528 + t539)));
+            block[105] += t398 - 0.08333333333333333 * (t200 * (t544 + t557));
+            block[106] += -(0.08333333333333333 * (t200 * (t562 + t573)));
+            block[107] += -(0.08333333333333333 * (t200 * (t578 + t587)));
+            block[108] += -(0.08333333333333333 * (t200 * (t593 + t600)));
+            block[109] += -(0.08333333333333333 * (t200 * t604));
+            block[110] += -(0.08333333333333333 * (t200 * t607));
+            block[111] += -(0.08333333333333333 * (t200 * t610));
+            block[115] += -(0.08333333333333333 * (t200 * t611));
+            block[116] += -1.0 - 0.08333333333333333 * (t200 * t612);
+            block[117] += -(0.08333333333333333 * (t200 * t613));
+            block[118] += -(0.08333333333333333 * (t200 * t614));
+            block[119] += -(0.08333333333333333 * (t200 * t616));
+            block[120] += t398 - 0.08333333333333333 * (t200 * t618);
+            block[121] += -(0.08333333333333333 * (t200 * t620));
+            block[122] += -(0.08333333333333333 * (t200 * t622));
+            block[123] += -(0.08333333333333333 * (t200 * t623));
+            block[124] += -(0.08333333333333333 * (t200 * t624));
+            block[125] += -(0.08333333333333333 * (t200 * t625));
+            block[129] += 0.08333333333333333 * (t200 * t626);
+            block[130] += 1.0 + 0.08333333333333333 * (t200 * t627);
+            block[131] += 0.08333333333333333 * (t200 * t628);
+            block[132] += 0.08333333333333333 * (t200 * t629);
+            block[133] += 0.08333333333333333 * (t200 * t631);
+            block[134] += 0.08333333333333333 * (t200 * t633) - t397;
+            block[135] += 0.08333333333333333 * (t200 * t635);
+            block[136] += 0.08333333333333333 * (t200 * t637);
+            block[137] += 0.08333333333333333 * (t200 * t638);
+            block[138] += 0.08333333333333333 * (t200 * t639);
+            block[139] += 0.08333333333333333 * (t200 * t640);
+            block[143] += -(0.08333333333333333 * (t200 * t641));
+            block[144] += -(0.08333333333333333 * (t200 * t642));
+            block[145] += -1.0 - 0.08333333333333333 * (t200 * t643);
+            block[146] += -(0.08333333333333333 * (t200 * t644));
+            block[147] += -(0.08333333333333333 * (t200 * t645));
+            block[148] += -(0.08333333333333333 * (t200 * t646));
+            block[149] += t398 - 0.08333333333333333 * (t200 * t647);
+            block[150] += -(0.08333333333333333 * (t200 * t648));
+            block[151] += -(0.08333333333333333 * (t200 * t649));
+            block[152] += -(0.08333333333333333 * (t200 * t650));
+            block[153] += -(0.08333333333333333 * (t200 * t651));
+            block[157] += 0.08333333333333333 * (t200 * t652);
+            block[158] += 0.08333333333333333 * (t200 * t653);
+            block[159] += 1.0 + 0.08333333333333333 * (t200 * t654);
+            block[160] += 0.08333333333333333 * (t200 * t655);
+            block[161] += 0.08333333333333333 * (t200 * t656);
+            block[162] += 0.08333333333333333 * (t200 * t657);
+            block[163] += 0.08333333333333333 * (t200 * t658) - t397;
+            block[164] += 0.08333333333333333 * (t200 * t659);
+            block[165] += 0.08333333333333333 * (t200 * t660);
+            block[166] += 0.08333333333333333 * (t200 * t661);
+            block[167] += 0.08333333333333333 * (t200 * t662);
+            block[171] += -(0.08333333333333333 * (t200 * t663));
+            block[172] += -(0.08333333333333333 * (t200 * t664));
+            block[173] += -(0.08333333333333333 * (t200 * t665));
+            block[174] += -1.0 - 0.08333333333333333 * (t200 * t666);
+            block[175] += -(0.08333333333333333 * (t200 * t667));
+            block[176] += -(0.08333333333333333 * (t200 * t668));
+            block[177] += -(0.08333333333333333 * (t200 * t669));
+            block[178] += t398 - 0.08333333333333333 * (t200 * t670);
+            block[179] += -(0.08333333333333333 * (t200 * t671));
+            block[180] += -(0.08333333333333333 * (t200 * t672));
+            block[181] += -(0.08333333333333333 * (t200 * t673));
+            block[185] += 0.08333333333333333 * (t200 * t674);
+            block[186] += 0.08333333333333333 * (t200 * t675);
+            block[187] += 0.08333333333333333 * (t200 * t676);
+            block[188] += 1.0 + 0.08333333333333333 * (t200 * t677);
+            block[189] += 0.08333333333333333 * (t200 * t678);
+            block[190] += 0.08333333333333333 * (t200 * t679);
+            block[191] += 0.08333333333333333 * (t200 * t680);
+            block[192] += 0.08333333333333333 * (t200 * t681) - t397;
+            block[193] += 0.08333333333333333 * (t200 * t682);
+            block[194] += 0.08333333333333333 * (t200 * t683);
+            block[195] += 0.08333333333333333 * (t200 * t684);
+            block[199] += t201 + q1_a * t700 + q2_a * t701 + q3_a * t702 + q4_a * t703;
+            block[200] += q1_a * t717 + (t202 + q2_a * t718) + q3_a * t719 + q4_a * t720;
+            block[201] += q1_a * t730 + q2_a * t731 + (t203 + q3_a * t732) + q4_a * t733;
+            block[202] += q1_a * t743 + q2_a * t744 + q3_a * t745 + (t204 + q4_a * t746);
+            block[203] += q1_a * t765 + q2_a * t769 + q3_a * t773 + q4_a * t777;
+            block[204] += q1_a * t792 + q2_a * t794 + q3_a * t796 + q4_a * t798;
+            block[205] += q1_a * t810 + q2_a * t811 + q3_a * t812 + q4_a * t813;
+            block[206] += q1_a * t823 + q2_a * t824 + q3_a * t825 + q4_a * t826;
+            block[207] += q1_a * t836 + q2_a * t837 + q3_a * t838 + q4_a * t839;
+            block[208] += q1_a * t849 + q2_a * t850 + q3_a * t851 + q4_a * t852;
+            block[209] += q1_a * t862 + q2_a * t863 + q3_a * t864 + q4_a * t865;
+            block[213] += q1_a * t881 + q2_a * t882 + q3_a * t883 + q4_a * t884;
+            block[214] += q1_a * t898 + q2_a * t899 + q3_a * t900 + q4_a * t901;
+            block[215] += q1_a * t911 + q2_a * t912 + q3_a * t913 + q4_a * t914;
+            block[216] += q1_a * t924 + q2_a * t925 + q3_a * t926 + q4_a * t927;
+            block[217] += q1_a * t946 + q2_a * t950 + q3_a * t954 + q4_a * t958;
+            block[218] += q1_a * t973 + q2_a * t975 + q3_a * t977 + q4_a * t979;
+            block[219] += q1_a * t991 + q2_a * t992 + q3_a * t993 + q4_a * t994;
+            block[220] += q1_a * t1004 + q2_a * t1005 + q3_a * t1006 + q4_a * t1007;
+            block[221] += q1_a * t1017 + q2_a * t1018 + q3_a * t1019 + q4_a * t1020;
+            block[222] += q1_a * t1030 + q2_a * t1031 + q3_a * t1032 + q4_a * t1033;
+            block[223] += q1_a * t1043 + q2_a * t1044 + q3_a * t1045 + q4_a * t1046;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += A
+                    * (2.0
+                        * (t202 + q1_a * t701 - q2_a * t700 + q4_a * t702
+                            - q3_a * t703));
+            block[312]
+                += A
+                    * (2.0
+                        * (q1_a * t718 - (t201 + q2_a * t717) + q4_a * t719
+                            - q3_a * t720));
+            block[313]
+                += A
+                    * (2.0
+                        * (q1_a * t731 - q2_a * t730 + q4_a * t732
+                            - (t204 + q3_a * t733)));
+            block[314]
+                += A
+                    * (2.0
+                        * (q1_a * t744 - q2_a * t743 + (t203 + q4_a * t745)
+                            - q3_a * t746));
+            block[315]
+                += A * (2.0 * (q1_a * t769 - q2_a * t765 + q4_a * t773 - q3_a * t777));
+            block[316]
+                += A * (2.0 * (q1_a * t794 - q2_a * t792 + q4_a * t796 - q3_a * t798));
+            block[317]
+                += A * (2.0 * (q1_a * t811 - q2_a * t810 + q4_a * t812 - q3_a * t813));
+            block[318]
+                += A * (2.0 * (q1_a * t824 - q2_a * t823 + q4_a * t825 - q3_a * t826));
+            block[319]
+                += A * (2.0 * (q1_a * t837 - q2_a * t836 + q4_a * t838 - q3_a * t839));
+            block[320]
+                += A * (2.0 * (q1_a * t850 - q2_a * t849 + q4_a * t851 - q3_a * t852));
+            block[321]
+                += A * (2.0 * (q1_a * t863 - q2_a * t862 + q4_a * t864 - q3_a * t865));
+            block[325]
+                += A * (2.0 * (q1_a * t882 - q2_a * t881 + q4_a * t883 - q3_a * t884));
+            block[326]
+                += A * (2.0 * (q1_a * t899 - q2_a * t898 + q4_a * t900 - q3_a * t901));
+            block[327]
+                += A * (2.0 * (q1_a * t912 - q2_a * t911 + q4_a * t913 - q3_a * t914));
+            block[328]
+                += A * (2.0 * (q1_a * t925 - q2_a * t924 + q4_a * t926 - q3_a * t927));
+            block[329]
+                += A * (2.0 * (q1_a * t950 - q2_a * t946 + q4_a * t954 - q3_a * t958));
+            block[330]
+                += A * (2.0 * (q1_a * t975 - q2_a * t973 + q4_a * t977 - q3_a * t979));
+            block[331]
+                += A * (2.0 * (q1_a * t992 - q2_a * t991 + q4_a * t993 - q3_a * t994));
+            block[332]
+                += A
+                    * (2.0
+                        * (q1_a * t1005 - q2_a * t1004 + q4_a * t1006 - q3_a * t1007));
+            block[333]
+                += A
+                    * (2.0
+                        * (q1_a * t1018 - q2_a * t1017 + q4_a * t1019 - q3_a * t1020));
+            block[334]
+                += A
+                    * (2.0
+                        * (q1_a * t1031 - q2_a * t1030 + q4_a * t1032 - q3_a * t1033));
+            block[335]
+                += A
+                    * (2.0
+                        * (q1_a * t1044 - q2_a * t1043 + q4_a * t1045 - q3_a * t1046));
+            block[339]
+                += B
+                    * (2.0
+                        * (-(q3_a * t700) - q4_a * t701 + (t203 + q1_a * t702)
+                            + q2_a * t703));
+            block[340]
+                += B
+                    * (2.0
+                        * (-(q3_a * t717) - q4_a * t718 + q1_a * t719
+                            + (t204 + q2_a * t720)));
+            block[341]
+                += B
+                    * (2.0
+                        * (-(t201 + q3_a * t730) - q4_a * t731 + q1_a * t732
+                            + q2_a * t733));
+            block[342]
+                += B
+                    * (2.0
+                        * (-(q3_a * t743) - (t202 + q4_a * t744) + q1_a * t745
+                            + q2_a * t746));
+            block[343]
+                += B
+                    * (2.0 * (-(q3_a * t765) - q4_a * t769 + q1_a * t773 + q2_a * t777));
+            block[344]
+                += B
+                    * (2.0 * (-(q3_a * t792) - q4_a * t794 + q1_a * t796 + q2_a * t798));
+            block[345]
+                += B
+                    * (2.0 * (-(q3_a * t810) - q4_a * t811 + q1_a * t812 + q2_a * t813));
+            block[346]
+                += B
+                    * (2.0 * (-(q3_a * t823) - q4_a * t824 + q1_a * t825 + q2_a * t826));
+            block[347]
+                += B
+                    * (2.0 * (-(q3_a * t836) - q4_a * t837 + q1_a * t838 + q2_a * t839));
+            block[348]
+                += B
+                    * (2.0 * (-(q3_a * t849) - q4_a * t850 + q1_a * t851 + q2_a * t852));
+            block[349]
+                += B
+                    * (2.0 * (-(q3_a * t862) - q4_a * t863 + q1_a * t864 + q2_a * t865));
+            block[353]
+                += B
+                    * (2.0 * (-(q3_a * t881) - q4_a * t882 + q1_a * t883 + q2_a * t884));
+            block[354]
+                += B
+                    * (2.0 * (-(q3_a * t898) - q4_a * t899 + q1_a * t900 + q2_a * t901));
+            block[355]
+                += B
+                    * (2.0 * (-(q3_a * t911) - q4_a * t912 + q1_a * t913 + q2_a * t914));
+            block[356]
+                += B
+                    * (2.0 * (-(q3_a * t924) - q4_a * t925 + q1_a * t926 + q2_a * t927));
+            block[357]
+                += B
+                    * (2.0 * (-(q3_a * t946) - q4_a * t950 + q1_a * t954 + q2_a * t958));
+            block[358]
+                += B
+                    * (2.0 * (-(q3_a * t973) - q4_a * t975 + q1_a * t977 + q2_a * t979));
+            block[359]
+                += B
+                    * (2.0 * (-(q3_a * t991) - q4_a * t992 + q1_a * t993 + q2_a * t994));
+            block[360]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1004) - q4_a * t1005 + q1_a * t1006
+                            + q2_a * t1007));
+            block[361]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1017) - q4_a * t1018 + q1_a * t1019
+                            + q2_a * t1020));
+            block[362]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1030) - q4_a * t1031 + q1_a * t1032
+                            + q2_a * t1033));
+            block[363]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1043) - q4_a * t1044 + q1_a * t1045
+                            + q2_a * t1046));
+            block[367]
+                += C
+                    * (2.0
+                        * (q3_a * t701 - q4_a * t700 - q2_a * t702
+                            + (t204 + q1_a * t703)));
+            block[368]
+                += C
+                    * (2.0
+                        * (q3_a * t718 - q4_a * t717 - (t203 + q2_a * t719)
+                            + q1_a * t720));
+            block[369]
+                += C
+                    * (2.0
+                        * (t202 + q3_a * t731 - q4_a * t730 - q2_a * t732
+                            + q1_a * t733));
+            block[370]
+                += C
+                    * (2.0
+                        * (q3_a * t744 - (t201 + q4_a * t743) - q2_a * t745
+                            + q1_a * t746));
+            block[371]
+                += C * (2.0 * (q3_a * t769 - q4_a * t765 - q2_a * t773 + q1_a * t777));
+            block[372]
+                += C * (2.0 * (q3_a * t794 - q4_a * t792 - q2_a * t796 + q1_a * t798));
+            block[373]
+                += C * (2.0 * (q3_a * t811 - q4_a * t810 - q2_a * t812 + q1_a * t813));
+            block[374]
+                += C * (2.0 * (q3_a * t824 - q4_a * t823 - q2_a * t825 + q1_a * t826));
+            block[375]
+                += C * (2.0 * (q3_a * t837 - q4_a * t836 - q2_a * t838 + q1_a * t839));
+            block[376]
+                += C * (2.0 * (q3_a * t850 - q4_a * t849 - q2_a * t851 + q1_a * t852));
+            block[377]
+                += C * (2.0 * (q3_a * t863 - q4_a * t862 - q2_a * t864 + q1_a * t865));
+            block[381]
+                += C * (2.0 * (q3_a * t882 - q4_a * t881 - q2_a * t883 + q1_a * t884));
+            block[382]
+                += C * (2.0 * (q3_a * t899 - q4_a * t898 - q2_a * t900 + q1_a * t901));
+            block[383]
+                += C * (2.0 * (q3_a * t912 - q4_a * t911 - q2_a * t913 + q1_a * t914));
+            block[384]
+                += C * (2.0 * (q3_a * t925 - q4_a * t924 - q2_a * t926 + q1_a * t927));
+            block[385]
+                += C * (2.0 * (q3_a * t950 - q4_a * t946 - q2_a * t954 + q1_a * t958));
+            block[386]
+                += C * (2.0 * (q3_a * t975 - q4_a * t973 - q2_a * t977 + q1_a * t979));
+            block[387]
+                += C * (2.0 * (q3_a * t992 - q4_a * t991 - q2_a * t993 + q1_a * t994));
+            block[388]
+                += C
+                    * (2.0
+                        * (q3_a * t1005 - q4_a * t1004 - q2_a * t1006 + q1_a * t1007));
+            block[389]
+                += C
+                    * (2.0
+                        * (q3_a * t1018 - q4_a * t1017 - q2_a * t1019 + q1_a * t1020));
+            block[390]
+                += C
+                    * (2.0
+                        * (q3_a * t1031 - q4_a * t1030 - q2_a * t1032 + q1_a * t1033));
+            block[391]
+                += C
+                    * (2.0
+                        * (q3_a * t1044 - q4_a * t1043 - q2_a * t1045 + q1_a * t1046));
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -9612,10 +10403,56 @@ pub mod element {
             (13, 26),
             (13, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..7];
-            let jac = &mut jac[..236];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -11911,369 +12748,458 @@ pub mod element {
                     * (2.0 * (-(q3_a * t201) - q4_a * t202 + q1_a * t203 + q2_a * t204));
             res[13]
                 += C * (2.0 * (q3_a * t202 - q4_a * t201 - q2_a * t203 + q1_a * t204));
-            jac[0] = -1.0;
-            jac[1] = -(0.5 * (h * t210))
-                - 0.08333333333333333
-                    * (t200 * (t212 - t66 * t207 - (t217 + t13 * t216)));
-            jac[2] = -(0.5 * (h * t223))
-                - 0.08333333333333333
-                    * (t200 * (t225 - t66 * t220 - (t230 + t13 * t229)));
-            jac[3] = -(0.5 * (h * t236))
-                - 0.08333333333333333
-                    * (t200 * (t238 - t66 * t233 - (t243 + t13 * t242)));
-            jac[4] = -(0.5 * (h * t249))
-                - 0.08333333333333333
-                    * (t200 * (t251 - t66 * t246 - (t256 + t13 * t255)));
-            jac[5] = -(0.08333333333333333 * (t200 * t210));
-            jac[6] = -(0.08333333333333333 * (t200 * t223));
-            jac[7] = -(0.08333333333333333 * (t200 * t236));
-            jac[8] = -(0.08333333333333333 * (t200 * t249));
-            jac[9] = 1.0;
-            jac[10] = -(0.5 * (h * (t262 - t261)))
-                - 0.08333333333333333
-                    * (t200 * (t269 + t113 * t268 - (t264 - t166 * t259)));
-            jac[11] = -(0.5 * (h * (t275 - t274)))
-                - 0.08333333333333333
-                    * (t200 * (t282 + t113 * t281 - (t277 - t166 * t272)));
-            jac[12] = -(0.5 * (h * (t288 - t287)))
-                - 0.08333333333333333
-                    * (t200 * (t295 + t113 * t294 - (t290 - t166 * t285)));
-            jac[13] = -(0.5 * (h * (t301 - t300)))
-                - 0.08333333333333333
-                    * (t200 * (t308 + t113 * t307 - (t303 - t166 * t298)));
-            jac[14] = -(0.08333333333333333 * (t200 * (t261 - t262)));
-            jac[15] = -(0.08333333333333333 * (t200 * (t274 - t275)));
-            jac[16] = -(0.08333333333333333 * (t200 * (t287 - t288)));
-            jac[17] = -(0.08333333333333333 * (t200 * (t300 - t301)));
-            jac[18] = -1.0;
-            jac[19] = -(0.5 * (h * (-t309 - t248)))
-                - 0.08333333333333333
-                    * (t200 * (-(t69 * t207) - t251 - (t19 * t216 - t256)));
-            jac[20] = -(0.5 * (h * (-t310 - t235)))
-                - 0.08333333333333333
-                    * (t200 * (-(t69 * t220) - t238 - (t19 * t229 - t243)));
-            jac[21] = -(0.5 * (h * t311))
-                - 0.08333333333333333
-                    * (t200 * (t225 - t69 * t233 - (t230 + t19 * t242)));
-            jac[22] = -(0.5 * (h * t312))
-                - 0.08333333333333333
-                    * (t200 * (t212 - t69 * t246 - (t217 + t19 * t255)));
-            jac[23] = -(0.08333333333333333 * (t200 * (-t248 - t309)));
-            jac[24] = -(0.08333333333333333 * (t200 * (-t235 - t310)));
-            jac[25] = -(0.08333333333333333 * (t200 * t311));
-            jac[26] = -(0.08333333333333333 * (t200 * t312));
-            jac[27] = 1.0;
-            jac[28] = -(0.5 * (h * (-t313 - t301)))
-                - 0.08333333333333333
-                    * (t200 * (t119 * t268 - t308 - (-(t169 * t259) - t303)));
-            jac[29] = -(0.5 * (h * (-t314 - t288)))
-                - 0.08333333333333333
-                    * (t200 * (t119 * t281 - t295 - (-(t169 * t272) - t290)));
-            jac[30] = -(0.5 * (h * (t275 - t315)))
-                - 0.08333333333333333
-                    * (t200 * (t282 + t119 * t294 - (t277 - t169 * t285)));
-            jac[31] = -(0.5 * (h * (t262 - t316)))
-                - 0.08333333333333333
-                    * (t200 * (t269 + t119 * t307 - (t264 - t169 * t298)));
-            jac[32] = -(0.08333333333333333 * (t200 * (t301 + t313)));
-            jac[33] = -(0.08333333333333333 * (t200 * (t288 + t314)));
-            jac[34] = -(0.08333333333333333 * (t200 * (t315 - t275)));
-            jac[35] = -(0.08333333333333333 * (t200 * (t316 - t262)));
-            jac[36] = -1.0;
-            jac[37] = -(0.5 * (h * t317))
-                - 0.08333333333333333
-                    * (t200 * (t214 - t71 * t207 - (t215 + t22 * t216)));
-            jac[38] = -(0.5 * (h * (-t318 - t219)))
-                - 0.08333333333333333
-                    * (t200 * (-(t71 * t220) - t227 - (t22 * t229 - t228)));
-            jac[39] = -(0.5 * (h * (-t319 - t232)))
-                - 0.08333333333333333
-                    * (t200 * (-(t71 * t233) - t240 - (t22 * t242 - t241)));
-            jac[40] = -(0.5 * (h * t320))
-                - 0.08333333333333333
-                    * (t200 * (t253 - t71 * t246 - (t254 + t22 * t255)));
-            jac[41] = -(0.08333333333333333 * (t200 * t317));
-            jac[42] = -(0.08333333333333333 * (t200 * (-t219 - t318)));
-            jac[43] = -(0.08333333333333333 * (t200 * (-t232 - t319)));
-            jac[44] = -(0.08333333333333333 * (t200 * t320));
-            jac[45] = 1.0;
-            jac[46] = -(0.5 * (h * (t258 - t321)))
-                - 0.08333333333333333
-                    * (t200 * (t267 + t122 * t268 - (t266 - t171 * t259)));
-            jac[47] = -(0.5 * (h * (-t322 - t271)))
-                - 0.08333333333333333
-                    * (t200 * (t122 * t281 - t280 - (-(t171 * t272) - t279)));
-            jac[48] = -(0.5 * (h * (-t323 - t284)))
-                - 0.08333333333333333
-                    * (t200 * (t122 * t294 - t293 - (-(t171 * t285) - t292)));
-            jac[49] = -(0.5 * (h * (t297 - t324)))
-                - 0.08333333333333333
-                    * (t200 * (t306 + t122 * t307 - (t305 - t171 * t298)));
-            jac[50] = -(0.08333333333333333 * (t200 * (t321 - t258)));
-            jac[51] = -(0.08333333333333333 * (t200 * (t271 + t322)));
-            jac[52] = -(0.08333333333333333 * (t200 * (t284 + t323)));
-            jac[53] = -(0.08333333333333333 * (t200 * (t324 - t297)));
-            jac[54] = -1.0 - 0.08333333333333333 * (t200 * t343);
-            jac[55] = -(0.08333333333333333 * (t200 * t362));
-            jac[56] = -(0.08333333333333333 * (t200 * t379));
-            jac[57] = -(0.08333333333333333 * (t200 * t396));
-            jac[58] = t398 - 0.08333333333333333 * (t200 * t414);
-            jac[59] = -(0.08333333333333333 * (t200 * t428));
-            jac[60] = -(0.08333333333333333 * (t200 * t440));
-            jac[61] = -(0.08333333333333333 * (t200 * t451));
-            jac[62] = 0.08333333333333333 * (t200 * t454);
-            jac[63] = 0.08333333333333333 * (t200 * t457);
-            jac[64] = 0.08333333333333333 * (t200 * t460);
-            jac[65] = 1.0 - 0.08333333333333333 * (t200 * (t467 + t480));
-            jac[66] = -(0.08333333333333333 * (t200 * (t488 + t501)));
-            jac[67] = -(0.08333333333333333 * (t200 * (t509 + t520)));
-            jac[68] = -(0.08333333333333333 * (t200 * (t528 + t539)));
-            jac[69] = t398 - 0.08333333333333333 * (t200 * (t544 + t557));
-            jac[70] = -(0.08333333333333333 * (t200 * (t562 + t573)));
-            jac[71] = -(0.08333333333333333 * (t200 * (t578 + t587)));
-            jac[72] = -(0.08333333333333333 * (t200 * (t593 + t600)));
-            jac[73] = -(0.08333333333333333 * (t200 * t604));
-            jac[74] = -(0.08333333333333333 * (t200 * t607));
-            jac[75] = -(0.08333333333333333 * (t200 * t610));
-            jac[76] = -(0.08333333333333333 * (t200 * t611));
-            jac[77] = -1.0 - 0.08333333333333333 * (t200 * t612);
-            jac[78] = -(0.08333333333333333 * (t200 * t613));
-            jac[79] = -(0.08333333333333333 * (t200 * t614));
-            jac[80] = -(0.08333333333333333 * (t200 * t616));
-            jac[81] = t398 - 0.08333333333333333 * (t200 * t618);
-            jac[82] = -(0.08333333333333333 * (t200 * t620));
-            jac[83] = -(0.08333333333333333 * (t200 * t622));
-            jac[84] = -(0.08333333333333333 * (t200 * t623));
-            jac[85] = -(0.08333333333333333 * (t200 * t624));
-            jac[86] = -(0.08333333333333333 * (t200 * t625));
-            jac[87] = 0.08333333333333333 * (t200 * t626);
-            jac[88] = 1.0 + 0.08333333333333333 * (t200 * t627);
-            jac[89] = 0.08333333333333333 * (t200 * t628);
-            jac[90] = 0.08333333333333333 * (t200 * t629);
-            jac[91] = 0.08333333333333333 * (t200 * t631);
-            jac[92] = 0.08333333333333333 * (t200 * t633) - t397;
-            jac[93] = 0.08333333333333333 * (t200 * t635);
-            jac[94] = 0.08333333333333333 * (t200 * t637);
-            jac[95] = 0.08333333333333333 * (t200 * t638);
-            jac[96] = 0.08333333333333333 * (t200 * t639);
-            jac[97] = 0.08333333333333333 * (t200 * t640);
-            jac[98] = -(0.08333333333333333 * (t200 * t641));
-            jac[99] = -(0.08333333333333333 * (t200 * t642));
-            jac[100] = -1.0 - 0.08333333333333333 * (t200 * t643);
-            jac[101] = -(0.08333333333333333 * (t200 * t644));
-            jac[102] = -(0.08333333333333333 * (t200 * t645));
-            jac[103] = -(0.08333333333333333 * (t200 * t646));
-            jac[104] = t398 - 0.08333333333333333 * (t200 * t647);
-            jac[105] = -(0.08333333333333333 * (t200 * t648));
-            jac[106] = -(0.08333333333333333 * (t200 * t649));
-            jac[107] = -(0.08333333333333333 * (t200 * t650));
-            jac[108] = -(0.08333333333333333 * (t200 * t651));
-            jac[109] = 0.08333333333333333 * (t200 * t652);
-            jac[110] = 0.08333333333333333 * (t200 * t653);
-            jac[111] = 1.0 + 0.08333333333333333 * (t200 * t654);
-            jac[112] = 0.08333333333333333 * (t200 * t655);
-            jac[113] = 0.08333333333333333 * (t200 * t656);
-            jac[114] = 0.08333333333333333 * (t200 * t657);
-            jac[115] = 0.08333333333333333 * (t200 * t658) - t397;
-            jac[116] = 0.08333333333333333 * (t200 * t659);
-            jac[117] = 0.08333333333333333 * (t200 * t660);
-            jac[118] = 0.08333333333333333 * (t200 * t661);
-            jac[119] = 0.08333333333333333 * (t200 * t662);
-            jac[120] = -(0.08333333333333333 * (t200 * t663));
-            jac[121] = -(0.08333333333333333 * (t200 * t664));
-            jac[122] = -(0.08333333333333333 * (t200 * t665));
-            jac[123] = -1.0 - 0.08333333333333333 * (t200 * t666);
-            jac[124] = -(0.08333333333333333 * (t200 * t667));
-            jac[125] = -(0.08333333333333333 * (t200 * t668));
-            jac[126] = -(0.08333333333333333 * (t200 * t669));
-            jac[127] = t398 - 0.08333333333333333 * (t200 * t670);
-            jac[128] = -(0.08333333333333333 * (t200 * t671));
-            jac[129] = -(0.08333333333333333 * (t200 * t672));
-            jac[130] = -(0.08333333333333333 * (t200 * t673));
-            jac[131] = 0.08333333333333333 * (t200 * t674);
-            jac[132] = 0.08333333333333333 * (t200 * t675);
-            jac[133] = 0.08333333333333333 * (t200 * t676);
-            jac[134] = 1.0 + 0.08333333333333333 * (t200 * t677);
-            jac[135] = 0.08333333333333333 * (t200 * t678);
-            jac[136] = 0.08333333333333333 * (t200 * t679);
-            jac[137] = 0.08333333333333333 * (t200 * t680);
-            jac[138] = 0.08333333333333333 * (t200 * t681) - t397;
-            jac[139] = 0.08333333333333333 * (t200 * t682);
-            jac[140] = 0.08333333333333333 * (t200 * t683);
-            jac[141] = 0.08333333333333333 * (t200 * t684);
-            jac[142] = t201 + q1_a * t699 + q2_a * t700 + q3_a * t701 + q4_a * t702;
-            jac[143] = q1_a * t715 + (t202 + q2_a * t716) + q3_a * t717 + q4_a * t718;
-            jac[144] = q1_a * t728 + q2_a * t729 + (t203 + q3_a * t730) + q4_a * t731;
-            jac[145] = q1_a * t741 + q2_a * t742 + q3_a * t743 + (t204 + q4_a * t744);
-            jac[146] = q1_a * t763 + q2_a * t767 + q3_a * t771 + q4_a * t775;
-            jac[147] = q1_a * t790 + q2_a * t792 + q3_a * t794 + q4_a * t796;
-            jac[148] = q1_a * t808 + q2_a * t809 + q3_a * t810 + q4_a * t811;
-            jac[149] = q1_a * t821 + q2_a * t822 + q3_a * t823 + q4_a * t824;
-            jac[150] = q1_a * t834 + q2_a * t835 + q3_a * t836 + q4_a * t837;
-            jac[151] = q1_a * t847 + q2_a * t848 + q3_a * t849 + q4_a * t850;
-            jac[152] = q1_a * t860 + q2_a * t861 + q3_a * t862 + q4_a * t863;
-            jac[153] = q1_a * t878 + q2_a * t879 + q3_a * t880 + q4_a * t881;
-            jac[154] = q1_a * t894 + q2_a * t895 + q3_a * t896 + q4_a * t897;
-            jac[155] = q1_a * t907 + q2_a * t908 + q3_a * t909 + q4_a * t910;
-            jac[156] = q1_a * t920 + q2_a * t921 + q3_a * t922 + q4_a * t923;
-            jac[157] = q1_a * t942 + q2_a * t946 + q3_a * t950 + q4_a * t954;
-            jac[158] = q1_a * t969 + q2_a * t971 + q3_a * t973 + q4_a * t975;
-            jac[159] = q1_a * t987 + q2_a * t988 + q3_a * t989 + q4_a * t990;
-            jac[160] = q1_a * t1000 + q2_a * t1001 + q3_a * t1002 + q4_a * t1003;
-            jac[161] = q1_a * t1013 + q2_a * t1014 + q3_a * t1015 + q4_a * t1016;
-            jac[162] = q1_a * t1026 + q2_a * t1027 + q3_a * t1028 + q4_a * t1029;
-            jac[163] = q1_a * t1039 + q2_a * t1040 + q3_a * t1041 + q4_a * t1042;
-            jac[164] = -1.0;
-            jac[165] = 1.0;
-            jac[166] = -1.0;
-            jac[167] = 1.0;
-            jac[168] = -1.0;
-            jac[169] = 1.0;
-            jac[170] = A
-                * (2.0 * (t202 + q1_a * t700 - q2_a * t699 + q4_a * t701 - q3_a * t702));
-            jac[171] = A
-                * (2.0
-                    * (q1_a * t716 - (t201 + q2_a * t715) + q4_a * t717 - q3_a * t718));
-            jac[172] = A
-                * (2.0
-                    * (q1_a * t729 - q2_a * t728 + q4_a * t730 - (t204 + q3_a * t731)));
-            jac[173] = A
-                * (2.0
-                    * (q1_a * t742 - q2_a * t741 + (t203 + q4_a * t743) - q3_a * t744));
-            jac[174] = A
-                * (2.0 * (q1_a * t767 - q2_a * t763 + q4_a * t771 - q3_a * t775));
-            jac[175] = A
-                * (2.0 * (q1_a * t792 - q2_a * t790 + q4_a * t794 - q3_a * t796));
-            jac[176] = A
-                * (2.0 * (q1_a * t809 - q2_a * t808 + q4_a * t810 - q3_a * t811));
-            jac[177] = A
-                * (2.0 * (q1_a * t822 - q2_a * t821 + q4_a * t823 - q3_a * t824));
-            jac[178] = A
-                * (2.0 * (q1_a * t835 - q2_a * t834 + q4_a * t836 - q3_a * t837));
-            jac[179] = A
-                * (2.0 * (q1_a * t848 - q2_a * t847 + q4_a * t849 - q3_a * t850));
-            jac[180] = A
-                * (2.0 * (q1_a * t861 - q2_a * t860 + q4_a * t862 - q3_a * t863));
-            jac[181] = A
-                * (2.0 * (q1_a * t879 - q2_a * t878 + q4_a * t880 - q3_a * t881));
-            jac[182] = A
-                * (2.0 * (q1_a * t895 - q2_a * t894 + q4_a * t896 - q3_a * t897));
-            jac[183] = A
-                * (2.0 * (q1_a * t908 - q2_a * t907 + q4_a * t909 - q3_a * t910));
-            jac[184] = A
-                * (2.0 * (q1_a * t921 - q2_a * t920 + q4_a * t922 - q3_a * t923));
-            jac[185] = A
-                * (2.0 * (q1_a * t946 - q2_a * t942 + q4_a * t950 - q3_a * t954));
-            jac[186] = A
-                * (2.0 * (q1_a * t971 - q2_a * t969 + q4_a * t973 - q3_a * t975));
-            jac[187] = A
-                * (2.0 * (q1_a * t988 - q2_a * t987 + q4_a * t989 - q3_a * t990));
-            jac[188] = A
-                * (2.0 * (q1_a * t1001 - q2_a * t1000 + q4_a * t1002 - q3_a * t1003));
-            jac[189] = A
-                * (2.0 * (q1_a * t1014 - q2_a * t1013 + q4_a * t1015 - q3_a * t1016));
-            jac[190] = A
-                * (2.0 * (q1_a * t1027 - q2_a * t1026 + q4_a * t1028 - q3_a * t1029));
-            jac[191] = A
-                * (2.0 * (q1_a * t1040 - q2_a * t1039 + q4_a * t1041 - q3_a * t1042));
-            jac[192] = B
-                * (2.0
-                    * (-(q3_a * t699) - q4_a * t700 + (t203 + q1_a * t701)
-                        + q2_a * t702));
-            jac[193] = B
-                * (2.0
-                    * (-(q3_a * t715) - q4_a * t716 + q1_a * t717
-                        + (t204 + q2_a * t718)));
-            jac[194] = B
-                * (2.0
-                    * (-(t201 + q3_a * t728) - q4_a * t729 + q1_a * t730 + q2_a * t731));
-            jac[195] = B
-                * (2.0
-                    * (-(q3_a * t741) - (t202 + q4_a * t742) + q1_a * t743
-                        + q2_a * t744));
-            jac[196] = B
-                * (2.0 * (-(q3_a * t763) - q4_a * t767 + q1_a * t771 + q2_a * t775));
-            jac[197] = B
-                * (2.0 * (-(q3_a * t790) - q4_a * t792 + q1_a * t794 + q2_a * t796));
-            jac[198] = B
-                * (2.0 * (-(q3_a * t808) - q4_a * t809 + q1_a * t810 + q2_a * t811));
-            jac[199] = B
-                * (2.0 * (-(q3_a * t821) - q4_a * t822 + q1_a * t823 + q2_a * t824));
-            jac[200] = B
-                * (2.0 * (-(q3_a * t834) - q4_a * t835 + q1_a * t836 + q2_a * t837));
-            jac[201] = B
-                * (2.0 * (-(q3_a * t847) - q4_a * t848 + q1_a * t849 + q2_a * t850));
-            jac[202] = B
-                * (2.0 * (-(q3_a * t860) - q4_a * t861 + q1_a * t862 + q2_a * t863));
-            jac[203] = B
-                * (2.0 * (-(q3_a * t878) - q4_a * t879 + q1_a * t880 + q2_a * t881));
-            jac[204] = B
-                * (2.0 * (-(q3_a * t894) - q4_a * t895 + q1_a * t896 + q2_a * t897));
-            jac[205] = B
-                * (2.0 * (-(q3_a * t907) - q4_a * t908 + q1_a * t909 + q2_a * t910));
-            jac[206] = B
-                * (2.0 * (-(q3_a * t920) - q4_a * t921 + q1_a * t922 + q2_a * t923));
-            jac[207] = B
-                * (2.0 * (-(q3_a * t942) - q4_a * t946 + q1_a * t950 + q2_a * t954));
-            jac[208] = B
-                * (2.0 * (-(q3_a * t969) - q4_a * t971 + q1_a * t973 + q2_a * t975));
-            jac[209] = B
-                * (2.0 * (-(q3_a * t987) - q4_a * t988 + q1_a * t989 + q2_a * t990));
-            jac[210] = B
-                * (2.0 * (-(q3_a * t1000) - q4_a * t1001 + q1_a * t1002 + q2_a * t1003));
-            jac[211] = B
-                * (2.0 * (-(q3_a * t1013) - q4_a * t1014 + q1_a * t1015 + q2_a * t1016));
-            jac[212] = B
-                * (2.0 * (-(q3_a * t1026) - q4_a * t1027 + q1_a * t1028 + q2_a * t1029));
-            jac[213] = B
-                * (2.0 * (-(q3_a * t1039) - q4_a * t1040 + q1_a * t1041 + q2_a * t1042));
-            jac[214] = C
-                * (2.0
-                    * (q3_a * t700 - q4_a * t699 - q2_a * t701 + (t204 + q1_a * t702)));
-            jac[215] = C
-                * (2.0
-                    * (q3_a * t716 - q4_a * t715 - (t203 + q2_a * t717) + q1_a * t718));
-            jac[216] = C
-                * (2.0 * (t202 + q3_a * t729 - q4_a * t728 - q2_a * t730 + q1_a * t731));
-            jac[217] = C
-                * (2.0
-                    * (q3_a * t742 - (t201 + q4_a * t741) - q2_a * t743 + q1_a * t744));
-            jac[218] = C
-                * (2.0 * (q3_a * t767 - q4_a * t763 - q2_a * t771 + q1_a * t775));
-            jac[219] = C
-                * (2.0 * (q3_a * t792 - q4_a * t790 - q2_a * t794 + q1_a * t796));
-            jac[220] = C
-                * (2.0 * (q3_a * t809 - q4_a * t808 - q2_a * t810 + q1_a * t811));
-            jac[221] = C
-                * (2.0 * (q3_a * t822 - q4_a * t821 - q2_a * t823 + q1_a * t824));
-            jac[222] = C
-                * (2.0 * (q3_a * t835 - q4_a * t834 - q2_a * t836 + q1_a * t837));
-            jac[223] = C
-                * (2.0 * (q3_a * t848 - q4_a * t847 - q2_a * t849 + q1_a * t850));
-            jac[224] = C
-                * (2.0 * (q3_a * t861 - q4_a * t860 - q2_a * t862 + q1_a * t863));
-            jac[225] = C
-                * (2.0 * (q3_a * t879 - q4_a * t878 - q2_a * t880 + q1_a * t881));
-            jac[226] = C
-                * (2.0 * (q3_a * t895 - q4_a * t894 - q2_a * t896 + q1_a * t897));
-            jac[227] = C
-                * (2.0 * (q3_a * t908 - q4_a * t907 - q2_a * t909 + q1_a * t910));
-            jac[228] = C
-                * (2.0 * (q3_a * t921 - q4_a * t920 - q2_a * t922 + q1_a * t923));
-            jac[229] = C
-                * (2.0 * (q3_a * t946 - q4_a * t942 - q2_a * t950 + q1_a * t954));
-            jac[230] = C
-                * (2.0 * (q3_a * t971 - q4_a * t969 - q2_a * t973 + q1_a * t975));
-            jac[231] = C
-                * (2.0 * (q3_a * t988 - q4_a * t987 - q2_a * t989 + q1_a * t990));
-            jac[232] = C
-                * (2.0 * (q3_a * t1001 - q4_a * t1000 - q2_a * t1002 + q1_a * t1003));
-            jac[233] = C
-                * (2.0 * (q3_a * t1014 - q4_a * t1013 - q2_a * t1015 + q1_a * t1016));
-            jac[234] = C
-                * (2.0 * (q3_a * t1027 - q4_a * t1026 - q2_a * t1028 + q1_a * t1029));
-            jac[235] = C
-                * (2.0 * (q3_a * t1040 - q4_a * t1039 - q2_a * t1041 + q1_a * t1042));
+            block[0] += -1.0;
+            block[3]
+                += -(0.5 * (h * t210))
+                    - 0.08333333333333333
+                        * (t200 * (t212 - t66 * t207 - (t217 + t13 * t216)));
+            block[4]
+                += -(0.5 * (h * t223))
+                    - 0.08333333333333333
+                        * (t200 * (t225 - t66 * t220 - (t230 + t13 * t229)));
+            block[5]
+                += -(0.5 * (h * t236))
+                    - 0.08333333333333333
+                        * (t200 * (t238 - t66 * t233 - (t243 + t13 * t242)));
+            block[6]
+                += -(0.5 * (h * t249))
+                    - 0.08333333333333333
+                        * (t200 * (t251 - t66 * t246 - (t256 + t13 * t255)));
+            block[7] += -(0.08333333333333333 * (t200 * t210));
+            block[8] += -(0.08333333333333333 * (t200 * t223));
+            block[9] += -(0.08333333333333333 * (t200 * t236));
+            block[10] += -(0.08333333333333333 * (t200 * t249));
+            block[14] += 1.0;
+            block[17]
+                += -(0.5 * (h * (t262 - t261)))
+                    - 0.08333333333333333
+                        * (t200 * (t269 + t113 * t268 - (t264 - t166 * t259)));
+            block[18]
+                += -(0.5 * (h * (t275 - t274)))
+                    - 0.08333333333333333
+                        * (t200 * (t282 + t113 * t281 - (t277 - t166 * t272)));
+            block[19]
+                += -(0.5 * (h * (t288 - t287)))
+                    - 0.08333333333333333
+                        * (t200 * (t295 + t113 * t294 - (t290 - t166 * t285)));
+            block[20]
+                += -(0.5 * (h * (t301 - t300)))
+                    - 0.08333333333333333
+                        * (t200 * (t308 + t113 * t307 - (t303 - t166 * t298)));
+            block[21] += -(0.08333333333333333 * (t200 * (t261 - t262)));
+            block[22] += -(0.08333333333333333 * (t200 * (t274 - t275)));
+            block[23] += -(0.08333333333333333 * (t200 * (t287 - t288)));
+            block[24] += -(0.08333333333333333 * (t200 * (t300 - t301)));
+            block[29] += -1.0;
+            block[31]
+                += -(0.5 * (h * (-t309 - t248)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t69 * t207) - t251 - (t19 * t216 - t256)));
+            block[32]
+                += -(0.5 * (h * (-t310 - t235)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t69 * t220) - t238 - (t19 * t229 - t243)));
+            block[33]
+                += -(0.5 * (h * t311))
+                    - 0.08333333333333333
+                        * (t200 * (t225 - t69 * t233 - (t230 + t19 * t242)));
+            block[34]
+                += -(0.5 * (h * t312))
+                    - 0.08333333333333333
+                        * (t200 * (t212 - t69 * t246 - (t217 + t19 * t255)));
+            block[35] += -(0.08333333333333333 * (t200 * (-t248 - t309)));
+            block[36] += -(0.08333333333333333 * (t200 * (-t235 - t310)));
+            block[37] += -(0.08333333333333333 * (t200 * t311));
+            block[38] += -(0.08333333333333333 * (t200 * t312));
+            block[43] += 1.0;
+            block[45]
+                += -(0.5 * (h * (-t313 - t301)))
+                    - 0.08333333333333333
+                        * (t200 * (t119 * t268 - t308 - (-(t169 * t259) - t303)));
+            block[46]
+                += -(0.5 * (h * (-t314 - t288)))
+                    - 0.08333333333333333
+                        * (t200 * (t119 * t281 - t295 - (-(t169 * t272) - t290)));
+            block[47]
+                += -(0.5 * (h * (t275 - t315)))
+                    - 0.08333333333333333
+                        * (t200 * (t282 + t119 * t294 - (t277 - t169 * t285)));
+            block[48]
+                += -(0.5 * (h * (t262 - t316)))
+                    - 0.08333333333333333
+                        * (t200 * (t269 + t119 * t307 - (t264 - t169 * t298)));
+            block[49] += -(0.08333333333333333 * (t200 * (t301 + t313)));
+            block[50] += -(0.08333333333333333 * (t200 * (t288 + t314)));
+            block[51] += -(0.08333333333333333 * (t200 * (t315 - t275)));
+            block[52] += -(0.08333333333333333 * (t200 * (t316 - t262)));
+            block[58] += -1.0;
+            block[59]
+                += -(0.5 * (h * t317))
+                    - 0.08333333333333333
+                        * (t200 * (t214 - t71 * t207 - (t215 + t22 * t216)));
+            block[60]
+                += -(0.5 * (h * (-t318 - t219)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t71 * t220) - t227 - (t22 * t229 - t228)));
+            block[61]
+                += -(0.5 * (h * (-t319 - t232)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t71 * t233) - t240 - (t22 * t242 - t241)));
+            block[62]
+                += -(0.5 * (h * t320))
+                    - 0.08333333333333333
+                        * (t200 * (t253 - t71 * t246 - (t254 + t22 * t255)));
+            block[63] += -(0.08333333333333333 * (t200 * t317));
+            block[64] += -(0.08333333333333333 * (t200 * (-t219 - t318)));
+            block[65] += -(0.08333333333333333 * (t200 * (-t232 - t319)));
+            block[66] += -(0.08333333333333333 * (t200 * t320));
+            block[72] += 1.0;
+            block[73]
+                += -(0.5 * (h * (t258 - t321)))
+                    - 0.08333333333333333
+                        * (t200 * (t267 + t122 * t268 - (t266 - t171 * t259)));
+            block[74]
+                += -(0.5 * (h * (-t322 - t271)))
+                    - 0.08333333333333333
+                        * (t200 * (t122 * t281 - t280 - (-(t171 * t272) - t279)));
+            block[75]
+                += -(0.5 * (h * (-t323 - t284)))
+                    - 0.08333333333333333
+                        * (t200 * (t122 * t294 - t293 - (-(t171 * t285) - t292)));
+            block[76]
+                += -(0.5 * (h * (t297 - t324)))
+                    - 0.08333333333333333
+                        * (t200 * (t306 + t122 * t307 - (t305 - t171 * t298)));
+            block[77] += -(0.08333333333333333 * (t200 * (t321 - t258)));
+            block[78] += -(0.08333333333333333 * (t200 * (t271 + t322)));
+            block[79] += -(0.08333333333333333 * (t200 * (t284 + t323)));
+            block[80] += -(0.08333333333333333 * (t200 * (t324 - t297)));
+            block[87] += -1.0 - 0.08333333333333333 * (t200 * t343);
+            block[88] += -(0.08333333333333333 * (t200 * t362));
+            block[89] += -(0.08333333333333333 * (t200 * t379));
+            block[90] += -(0.08333333333333333 * (t200 * t396));
+            block[91] += t398 - 0.08333333333333333 * (t200 * t414);
+            block[92] += -(0.08333333333333333 * (t200 * t428));
+            block[93] += -(0.08333333333333333 * (t200 * t440));
+            block[94] += -(0.08333333333333333 * (t200 * t451));
+            block[95] += 0.08333333333333333 * (t200 * t454);
+            block[96] += 0.08333333333333333 * (t200 * t457);
+            block[97] += 0.08333333333333333 * (t200 * t460);
+            block[101] += 1.0 - 0.08333333333333333 * (t200 * (t467 + t480));
+            block[102] += -(0.08333333333333333 * (t200 * (t488 + t501)));
+            block[103] += -(0.08333333333333333 * (t200 * (t509 + t520)));
+            block[104] += -(0.08333333333333333 * (t200 * (t528 + t539)));
+            block[105] += t398 - 0.08333333333333333 * (t200 * (t544 + t557));
+            block[106] += -(0.08333333333333333 * (t200 * (t562 + t573)));
+            block[107] += -(0.08333333333333333 * (t200 * (t578 + t587)));
+            block[108] += -(0.08333333333333333 * (t200 * (t593 + t600)));
+            block[109] += -(0.08333333333333333 * (t200 * t604));
+            block[110] += -(0.08333333333333333 * (t200 * t607));
+            block[111] += -(0.08333333333333333 * (t200 * t610));
+            block[115] += -(0.08333333333333333 * (t200 * t611));
+            block[116] += -1.0 - 0.08333333333333333 * (t200 * t612);
+            block[117] += -(0.08333333333333333 * (t200 * t613));
+            block[118] += -(0.08333333333333333 * (t200 * t614));
+            block[119] += -(0.08333333333333333 * (t200 * t616));
+            block[120] += t398 - 0.08333333333333333 * (t200 * t618);
+            block[121] += -(0.08333333333333333 * (t200 * t620));
+            block[122] += -(0.08333333333333333 * (t200 * t622));
+            block[123] += -(0.08333333333333333 * (t200 * t623));
+            block[124] += -(0.08333333333333333 * (t200 * t624));
+            block[125] += -(0.08333333333333333 * (t200 * t625));
+            block[129] += 0.08333333333333333 * (t200 * t626);
+            block[130] += 1.0 + 0.08333333333333333 * (t200 * t627);
+            block[131] += 0.08333333333333333 * (t200 * t628);
+            block[132] += 0.08333333333333333 * (t200 * t629);
+            block[133] += 0.08333333333333333 * (t200 * t631);
+            block[134] += 0.08333333333333333 * (t200 * t633) - t397;
+            block[135] += 0.08333333333333333 * (t200 * t635);
+            block[136] += 0.08333333333333333 * (t200 * t637);
+            block[137] += 0.08333333333333333 * (t200 * t638);
+            block[138] += 0.08333333333333333 * (t200 * t639);
+            block[139] += 0.08333333333333333 * (t200 * t640);
+            block[143] += -(0.08333333333333333 * (t200 * t641));
+            block[144] += -(0.08333333333333333 * (t200 * t642));
+            block[145] += -1.0 - 0.08333333333333333 * (t200 * t643);
+            block[146] += -(0.08333333333333333 * (t200 * t644));
+            block[147] += -(0.08333333333333333 * (t200 * t645));
+            block[148] += -(0.08333333333333333 * (t200 * t646));
+            block[149] += t398 - 0.08333333333333333 * (t200 * t647);
+            block[150] += -(0.08333333333333333 * (t200 * t648));
+            block[151] += -(0.08333333333333333 * (t200 * t649));
+            block[152] += -(0.08333333333333333 * (t200 * t650));
+            block[153] += -(0.08333333333333333 * (t200 * t651));
+            block[157] += 0.08333333333333333 * (t200 * t652);
+            block[158] += 0.08333333333333333 * (t200 * t653);
+            block[159] += 1.0 + 0.08333333333333333 * (t200 * t654);
+            block[160] += 0.08333333333333333 * (t200 * t655);
+            block[161] += 0.08333333333333333 * (t200 * t656);
+            block[162] += 0.08333333333333333 * (t200 * t657);
+            block[163] += 0.08333333333333333 * (t200 * t658) - t397;
+            block[164] += 0.08333333333333333 * (t200 * t659);
+            block[165] += 0.08333333333333333 * (t200 * t660);
+            block[166] += 0.08333333333333333 * (t200 * t661);
+            block[167] += 0.08333333333333333 * (t200 * t662);
+            block[171] += -(0.08333333333333333 * (t200 * t663));
+            block[172] += -(0.08333333333333333 * (t200 * t664));
+            block[173] += -(0.08333333333333333 * (t200 * t665));
+            block[174] += -1.0 - 0.08333333333333333 * (t200 * t666);
+            block[175] += -(0.08333333333333333 * (t200 * t667));
+            block[176] += -(0.08333333333333333 * (t200 * t668));
+            block[177] += -(0.08333333333333333 * (t200 * t669));
+            block[178] += t398 - 0.08333333333333333 * (t200 * t670);
+            block[179] += -(0.08333333333333333 * (t200 * t671));
+            block[180] += -(0.08333333333333333 * (t200 * t672));
+            block[181] += -(0.08333333333333333 * (t200 * t673));
+            block[185] += 0.08333333333333333 * (t200 * t674);
+            block[186] += 0.08333333333333333 * (t200 * t675);
+            block[187] += 0.08333333333333333 * (t200 * t676);
+            block[188] += 1.0 + 0.08333333333333333 * (t200 * t677);
+            block[189] += 0.08333333333333333 * (t200 * t678);
+            block[190] += 0.08333333333333333 * (t200 * t679);
+            block[191] += 0.08333333333333333 * (t200 * t680);
+            block[192] += 0.08333333333333333 * (t200 * t681) - t397;
+            block[193] += 0.08333333333333333 * (t200 * t682);
+            block[194] += 0.08333333333333333 * (t200 * t683);
+            block[195] += 0.08333333333333333 * (t200 * t684);
+            block[199] += t201 + q1_a * t699 + q2_a * t700 + q3_a * t701 + q4_a * t702;
+            block[200] += q1_a * t715 + (t202 + q2_a * t716) + q3_a * t717 + q4_a * t718;
+            block[201] += q1_a * t728 + q2_a * t729 + (t203 + q3_a * t730) + q4_a * t731;
+            block[202] += q1_a * t741 + q2_a * t742 + q3_a * t743 + (t204 + q4_a * t744);
+            block[203] += q1_a * t763 + q2_a * t767 + q3_a * t771 + q4_a * t775;
+            block[204] += q1_a * t790 + q2_a * t792 + q3_a * t794 + q4_a * t796;
+            block[205] += q1_a * t808 + q2_a * t809 + q3_a * t810 + q4_a * t811;
+            block[206] += q1_a * t821 + q2_a * t822 + q3_a * t823 + q4_a * t824;
+            block[207] += q1_a * t834 + q2_a * t835 + q3_a * t836 + q4_a * t837;
+            block[208] += q1_a * t847 + q2_a * t848 + q3_a * t849 + q4_a * t850;
+            block[209] += q1_a * t860 + q2_a * t861 + q3_a * t862 + q4_a * t863;
+            block[213] += q1_a * t878 + q2_a * t879 + q3_a * t880 + q4_a * t881;
+            block[214] += q1_a * t894 + q2_a * t895 + q3_a * t896 + q4_a * t897;
+            block[215] += q1_a * t907 + q2_a * t908 + q3_a * t909 + q4_a * t910;
+            block[216] += q1_a * t920 + q2_a * t921 + q3_a * t922 + q4_a * t923;
+            block[217] += q1_a * t942 + q2_a * t946 + q3_a * t950 + q4_a * t954;
+            block[218] += q1_a * t969 + q2_a * t971 + q3_a * t973 + q4_a * t975;
+            block[219] += q1_a * t987 + q2_a * t988 + q3_a * t989 + q4_a * t990;
+            block[220] += q1_a * t1000 + q2_a * t1001 + q3_a * t1002 + q4_a * t1003;
+            block[221] += q1_a * t1013 + q2_a * t1014 + q3_a * t1015 + q4_a * t1016;
+            block[222] += q1_a * t1026 + q2_a * t1027 + q3_a * t1028 + q4_a * t1029;
+            block[223] += q1_a * t1039 + q2_a * t1040 + q3_a * t1041 + q4_a * t1042;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += A
+                    * (2.0
+                        * (t202 + q1_a * t700 - q2_a * t699 + q4_a * t701
+                            - q3_a * t702));
+            block[312]
+                += A
+                    * (2.0
+                        * (q1_a * t716 - (t201 + q2_a * t715) + q4_a * t717
+                            - q3_a * t718));
+            block[313]
+                += A
+                    * (2.0
+                        * (q1_a * t729 - q2_a * t728 + q4_a * t730
+                            - (t204 + q3_a * t731)));
+            block[314]
+                += A
+                    * (2.0
+                        * (q1_a * t742 - q2_a * t741 + (t203 + q4_a * t743)
+                            - q3_a * t744));
+            block[315]
+                += A * (2.0 * (q1_a * t767 - q2_a * t763 + q4_a * t771 - q3_a * t775));
+            block[316]
+                += A * (2.0 * (q1_a * t792 - q2_a * t790 + q4_a * t794 - q3_a * t796));
+            block[317]
+                += A * (2.0 * (q1_a * t809 - q2_a * t808 + q4_a * t810 - q3_a * t811));
+            block[318]
+                += A * (2.0 * (q1_a * t822 - q2_a * t821 + q4_a * t823 - q3_a * t824));
+            block[319]
+                += A * (2.0 * (q1_a * t835 - q2_a * t834 + q4_a * t836 - q3_a * t837));
+            block[320]
+                += A * (2.0 * (q1_a * t848 - q2_a * t847 + q4_a * t849 - q3_a * t850));
+            block[321]
+                += A * (2.0 * (q1_a * t861 - q2_a * t860 + q4_a * t862 - q3_a * t863));
+            block[325]
+                += A * (2.0 * (q1_a * t879 - q2_a * t878 + q4_a * t880 - q3_a * t881));
+            block[326]
+                += A * (2.0 * (q1_a * t895 - q2_a * t894 + q4_a * t896 - q3_a * t897));
+            block[327]
+                += A * (2.0 * (q1_a * t908 - q2_a * t907 + q4_a * t909 - q3_a * t910));
+            block[328]
+                += A * (2.0 * (q1_a * t921 - q2_a * t920 + q4_a * t922 - q3_a * t923));
+            block[329]
+                += A * (2.0 * (q1_a * t946 - q2_a * t942 + q4_a * t950 - q3_a * t954));
+            block[330]
+                += A * (2.0 * (q1_a * t971 - q2_a * t969 + q4_a * t973 - q3_a * t975));
+            block[331]
+                += A * (2.0 * (q1_a * t988 - q2_a * t987 + q4_a * t989 - q3_a * t990));
+            block[332]
+                += A
+                    * (2.0
+                        * (q1_a * t1001 - q2_a * t1000 + q4_a * t1002 - q3_a * t1003));
+            block[333]
+                += A
+                    * (2.0
+                        * (q1_a * t1014 - q2_a * t1013 + q4_a * t1015 - q3_a * t1016));
+            block[334]
+                += A
+                    * (2.0
+                        * (q1_a * t1027 - q2_a * t1026 + q4_a * t1028 - q3_a * t1029));
+            block[335]
+                += A
+                    * (2.0
+                        * (q1_a * t1040 - q2_a * t1039 + q4_a * t1041 - q3_a * t1042));
+            block[339]
+                += B
+                    * (2.0
+                        * (-(q3_a * t699) - q4_a * t700 + (t203 + q1_a * t701)
+                            + q2_a * t702));
+            block[340]
+                += B
+                    * (2.0
+                        * (-(q3_a * t715) - q4_a * t716 + q1_a * t717
+                            + (t204 + q2_a * t718)));
+            block[341]
+                += B
+                    * (2.0
+                        * (-(t201 + q3_a * t728) - q4_a * t729 + q1_a * t730
+                            + q2_a * t731));
+            block[342]
+                += B
+                    * (2.0
+                        * (-(q3_a * t741) - (t202 + q4_a * t742) + q1_a * t743
+                            + q2_a * t744));
+            block[343]
+                += B
+                    * (2.0 * (-(q3_a * t763) - q4_a * t767 + q1_a * t771 + q2_a * t775));
+            block[344]
+                += B
+                    * (2.0 * (-(q3_a * t790) - q4_a * t792 + q1_a * t794 + q2_a * t796));
+            block[345]
+                += B
+                    * (2.0 * (-(q3_a * t808) - q4_a * t809 + q1_a * t810 + q2_a * t811));
+            block[346]
+                += B
+                    * (2.0 * (-(q3_a * t821) - q4_a * t822 + q1_a * t823 + q2_a * t824));
+            block[347]
+                += B
+                    * (2.0 * (-(q3_a * t834) - q4_a * t835 + q1_a * t836 + q2_a * t837));
+            block[348]
+                += B
+                    * (2.0 * (-(q3_a * t847) - q4_a * t848 + q1_a * t849 + q2_a * t850));
+            block[349]
+                += B
+                    * (2.0 * (-(q3_a * t860) - q4_a * t861 + q1_a * t862 + q2_a * t863));
+            block[353]
+                += B
+                    * (2.0 * (-(q3_a * t878) - q4_a * t879 + q1_a * t880 + q2_a * t881));
+            block[354]
+                += B
+                    * (2.0 * (-(q3_a * t894) - q4_a * t895 + q1_a * t896 + q2_a * t897));
+            block[355]
+                += B
+                    * (2.0 * (-(q3_a * t907) - q4_a * t908 + q1_a * t909 + q2_a * t910));
+            block[356]
+                += B
+                    * (2.0 * (-(q3_a * t920) - q4_a * t921 + q1_a * t922 + q2_a * t923));
+            block[357]
+                += B
+                    * (2.0 * (-(q3_a * t942) - q4_a * t946 + q1_a * t950 + q2_a * t954));
+            block[358]
+                += B
+                    * (2.0 * (-(q3_a * t969) - q4_a * t971 + q1_a * t973 + q2_a * t975));
+            block[359]
+                += B
+                    * (2.0 * (-(q3_a * t987) - q4_a * t988 + q1_a * t989 + q2_a * t990));
+            block[360]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1000) - q4_a * t1001 + q1_a * t1002
+                            + q2_a * t1003));
+            block[361]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1013) - q4_a * t1014 + q1_a * t1015
+                            + q2_a * t1016));
+            block[362]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1026) - q4_a * t1027 + q1_a * t1028
+                            + q2_a * t1029));
+            block[363]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1039) - q4_a * t1040 + q1_a * t1041
+                            + q2_a * t1042));
+            block[367]
+                += C
+                    * (2.0
+                        * (q3_a * t700 - q4_a * t699 - q2_a * t701
+                            + (t204 + q1_a * t702)));
+            block[368]
+                += C
+                    * (2.0
+                        * (q3_a * t716 - q4_a * t715 - (t203 + q2_a * t717)
+                            + q1_a * t718));
+            block[369]
+                += C
+                    * (2.0
+                        * (t202 + q3_a * t729 - q4_a * t728 - q2_a * t730
+                            + q1_a * t731));
+            block[370]
+                += C
+                    * (2.0
+                        * (q3_a * t742 - (t201 + q4_a * t741) - q2_a * t743
+                            + q1_a * t744));
+            block[371]
+                += C * (2.0 * (q3_a * t767 - q4_a * t763 - q2_a * t771 + q1_a * t775));
+            block[372]
+                += C * (2.0 * (q3_a * t792 - q4_a * t790 - q2_a * t794 + q1_a * t796));
+            block[373]
+                += C * (2.0 * (q3_a * t809 - q4_a * t808 - q2_a * t810 + q1_a * t811));
+            block[374]
+                += C * (2.0 * (q3_a * t822 - q4_a * t821 - q2_a * t823 + q1_a * t824));
+            block[375]
+                += C * (2.0 * (q3_a * t835 - q4_a * t834 - q2_a * t836 + q1_a * t837));
+            block[376]
+                += C * (2.0 * (q3_a * t848 - q4_a * t847 - q2_a * t849 + q1_a * t850));
+            block[377]
+                += C * (2.0 * (q3_a * t861 - q4_a * t860 - q2_a * t862 + q1_a * t863));
+            block[381]
+                += C * (2.0 * (q3_a * t879 - q4_a * t878 - q2_a * t880 + q1_a * t881));
+            block[382]
+                += C * (2.0 * (q3_a * t895 - q4_a * t894 - q2_a * t896 + q1_a * t897));
+            block[383]
+                += C * (2.0 * (q3_a * t908 - q4_a * t907 - q2_a * t909 + q1_a * t910));
+            block[384]
+                += C * (2.0 * (q3_a * t921 - q4_a * t920 - q2_a * t922 + q1_a * t923));
+            block[385]
+                += C * (2.0 * (q3_a * t946 - q4_a * t942 - q2_a * t950 + q1_a * t954));
+            block[386]
+                += C * (2.0 * (q3_a * t971 - q4_a * t969 - q2_a * t973 + q1_a * t975));
+            block[387]
+                += C * (2.0 * (q3_a * t988 - q4_a * t987 - q2_a * t989 + q1_a * t990));
+            block[388]
+                += C
+                    * (2.0
+                        * (q3_a * t1001 - q4_a * t1000 - q2_a * t1002 + q1_a * t1003));
+            block[389]
+                += C
+                    * (2.0
+                        * (q3_a * t1014 - q4_a * t1013 - q2_a * t1015 + q1_a * t1016));
+            block[390]
+                += C
+                    * (2.0
+                        * (q3_a * t1027 - q4_a * t1026 - q2_a * t1028 + q1_a * t1029));
+            block[391]
+                += C
+                    * (2.0
+                        * (q3_a * t1040 - q4_a * t1039 - q2_a * t1041 + q1_a * t1042));
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -12873,10 +13799,56 @@ pub mod element {
             (13, 26),
             (13, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..10];
-            let jac = &mut jac[..236];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -15198,369 +16170,458 @@ pub mod element {
                     * (2.0 * (-(q3_a * t201) - q4_a * t202 + q1_a * t203 + q2_a * t204));
             res[13]
                 += C * (2.0 * (q3_a * t202 - q4_a * t201 - q2_a * t203 + q1_a * t204));
-            jac[0] = -1.0;
-            jac[1] = -(0.5 * (h * t210))
-                - 0.08333333333333333
-                    * (t200 * (t212 - t66 * t207 - (t217 + t13 * t216)));
-            jac[2] = -(0.5 * (h * t223))
-                - 0.08333333333333333
-                    * (t200 * (t225 - t66 * t220 - (t230 + t13 * t229)));
-            jac[3] = -(0.5 * (h * t236))
-                - 0.08333333333333333
-                    * (t200 * (t238 - t66 * t233 - (t243 + t13 * t242)));
-            jac[4] = -(0.5 * (h * t249))
-                - 0.08333333333333333
-                    * (t200 * (t251 - t66 * t246 - (t256 + t13 * t255)));
-            jac[5] = -(0.08333333333333333 * (t200 * t210));
-            jac[6] = -(0.08333333333333333 * (t200 * t223));
-            jac[7] = -(0.08333333333333333 * (t200 * t236));
-            jac[8] = -(0.08333333333333333 * (t200 * t249));
-            jac[9] = 1.0;
-            jac[10] = -(0.5 * (h * (t262 - t261)))
-                - 0.08333333333333333
-                    * (t200 * (t269 + t113 * t268 - (t264 - t166 * t259)));
-            jac[11] = -(0.5 * (h * (t275 - t274)))
-                - 0.08333333333333333
-                    * (t200 * (t282 + t113 * t281 - (t277 - t166 * t272)));
-            jac[12] = -(0.5 * (h * (t288 - t287)))
-                - 0.08333333333333333
-                    * (t200 * (t295 + t113 * t294 - (t290 - t166 * t285)));
-            jac[13] = -(0.5 * (h * (t301 - t300)))
-                - 0.08333333333333333
-                    * (t200 * (t308 + t113 * t307 - (t303 - t166 * t298)));
-            jac[14] = -(0.08333333333333333 * (t200 * (t261 - t262)));
-            jac[15] = -(0.08333333333333333 * (t200 * (t274 - t275)));
-            jac[16] = -(0.08333333333333333 * (t200 * (t287 - t288)));
-            jac[17] = -(0.08333333333333333 * (t200 * (t300 - t301)));
-            jac[18] = -1.0;
-            jac[19] = -(0.5 * (h * (-t309 - t248)))
-                - 0.08333333333333333
-                    * (t200 * (-(t69 * t207) - t251 - (t19 * t216 - t256)));
-            jac[20] = -(0.5 * (h * (-t310 - t235)))
-                - 0.08333333333333333
-                    * (t200 * (-(t69 * t220) - t238 - (t19 * t229 - t243)));
-            jac[21] = -(0.5 * (h * t311))
-                - 0.08333333333333333
-                    * (t200 * (t225 - t69 * t233 - (t230 + t19 * t242)));
-            jac[22] = -(0.5 * (h * t312))
-                - 0.08333333333333333
-                    * (t200 * (t212 - t69 * t246 - (t217 + t19 * t255)));
-            jac[23] = -(0.08333333333333333 * (t200 * (-t248 - t309)));
-            jac[24] = -(0.08333333333333333 * (t200 * (-t235 - t310)));
-            jac[25] = -(0.08333333333333333 * (t200 * t311));
-            jac[26] = -(0.08333333333333333 * (t200 * t312));
-            jac[27] = 1.0;
-            jac[28] = -(0.5 * (h * (-t313 - t301)))
-                - 0.08333333333333333
-                    * (t200 * (t119 * t268 - t308 - (-(t169 * t259) - t303)));
-            jac[29] = -(0.5 * (h * (-t314 - t288)))
-                - 0.08333333333333333
-                    * (t200 * (t119 * t281 - t295 - (-(t169 * t272) - t290)));
-            jac[30] = -(0.5 * (h * (t275 - t315)))
-                - 0.08333333333333333
-                    * (t200 * (t282 + t119 * t294 - (t277 - t169 * t285)));
-            jac[31] = -(0.5 * (h * (t262 - t316)))
-                - 0.08333333333333333
-                    * (t200 * (t269 + t119 * t307 - (t264 - t169 * t298)));
-            jac[32] = -(0.08333333333333333 * (t200 * (t301 + t313)));
-            jac[33] = -(0.08333333333333333 * (t200 * (t288 + t314)));
-            jac[34] = -(0.08333333333333333 * (t200 * (t315 - t275)));
-            jac[35] = -(0.08333333333333333 * (t200 * (t316 - t262)));
-            jac[36] = -1.0;
-            jac[37] = -(0.5 * (h * t317))
-                - 0.08333333333333333
-                    * (t200 * (t214 - t71 * t207 - (t215 + t22 * t216)));
-            jac[38] = -(0.5 * (h * (-t318 - t219)))
-                - 0.08333333333333333
-                    * (t200 * (-(t71 * t220) - t227 - (t22 * t229 - t228)));
-            jac[39] = -(0.5 * (h * (-t319 - t232)))
-                - 0.08333333333333333
-                    * (t200 * (-(t71 * t233) - t240 - (t22 * t242 - t241)));
-            jac[40] = -(0.5 * (h * t320))
-                - 0.08333333333333333
-                    * (t200 * (t253 - t71 * t246 - (t254 + t22 * t255)));
-            jac[41] = -(0.08333333333333333 * (t200 * t317));
-            jac[42] = -(0.08333333333333333 * (t200 * (-t219 - t318)));
-            jac[43] = -(0.08333333333333333 * (t200 * (-t232 - t319)));
-            jac[44] = -(0.08333333333333333 * (t200 * t320));
-            jac[45] = 1.0;
-            jac[46] = -(0.5 * (h * (t258 - t321)))
-                - 0.08333333333333333
-                    * (t200 * (t267 + t122 * t268 - (t266 - t171 * t259)));
-            jac[47] = -(0.5 * (h * (-t322 - t271)))
-                - 0.08333333333333333
-                    * (t200 * (t122 * t281 - t280 - (-(t171 * t272) - t279)));
-            jac[48] = -(0.5 * (h * (-t323 - t284)))
-                - 0.08333333333333333
-                    * (t200 * (t122 * t294 - t293 - (-(t171 * t285) - t292)));
-            jac[49] = -(0.5 * (h * (t297 - t324)))
-                - 0.08333333333333333
-                    * (t200 * (t306 + t122 * t307 - (t305 - t171 * t298)));
-            jac[50] = -(0.08333333333333333 * (t200 * (t321 - t258)));
-            jac[51] = -(0.08333333333333333 * (t200 * (t271 + t322)));
-            jac[52] = -(0.08333333333333333 * (t200 * (t284 + t323)));
-            jac[53] = -(0.08333333333333333 * (t200 * (t324 - t297)));
-            jac[54] = -1.0 - 0.08333333333333333 * (t200 * t343);
-            jac[55] = -(0.08333333333333333 * (t200 * t362));
-            jac[56] = -(0.08333333333333333 * (t200 * t379));
-            jac[57] = -(0.08333333333333333 * (t200 * t396));
-            jac[58] = t398 - 0.08333333333333333 * (t200 * t414);
-            jac[59] = -(0.08333333333333333 * (t200 * t428));
-            jac[60] = -(0.08333333333333333 * (t200 * t440));
-            jac[61] = -(0.08333333333333333 * (t200 * t451));
-            jac[62] = 0.08333333333333333 * (t200 * t454);
-            jac[63] = 0.08333333333333333 * (t200 * t457);
-            jac[64] = 0.08333333333333333 * (t200 * t460);
-            jac[65] = 1.0 - 0.08333333333333333 * (t200 * (t467 + t480));
-            jac[66] = -(0.08333333333333333 * (t200 * (t488 + t501)));
-            jac[67] = -(0.08333333333333333 * (t200 * (t509 + t520)));
-            jac[68] = -(0.08333333333333333 * (t200 * (t528 + t539)));
-            jac[69] = t398 - 0.08333333333333333 * (t200 * (t544 + t557));
-            jac[70] = -(0.08333333333333333 * (t200 * (t562 + t573)));
-            jac[71] = -(0.08333333333333333 * (t200 * (t578 + t587)));
-            jac[72] = -(0.08333333333333333 * (t200 * (t593 + t600)));
-            jac[73] = -(0.08333333333333333 * (t200 * t604));
-            jac[74] = -(0.08333333333333333 * (t200 * t607));
-            jac[75] = -(0.08333333333333333 * (t200 * t610));
-            jac[76] = -(0.08333333333333333 * (t200 * t611));
-            jac[77] = -1.0 - 0.08333333333333333 * (t200 * t612);
-            jac[78] = -(0.08333333333333333 * (t200 * t613));
-            jac[79] = -(0.08333333333333333 * (t200 * t614));
-            jac[80] = -(0.08333333333333333 * (t200 * t616));
-            jac[81] = t398 - 0.08333333333333333 * (t200 * t618);
-            jac[82] = -(0.08333333333333333 * (t200 * t620));
-            jac[83] = -(0.08333333333333333 * (t200 * t622));
-            jac[84] = -(0.08333333333333333 * (t200 * t623));
-            jac[85] = -(0.08333333333333333 * (t200 * t624));
-            jac[86] = -(0.08333333333333333 * (t200 * t625));
-            jac[87] = 0.08333333333333333 * (t200 * t626);
-            jac[88] = 1.0 + 0.08333333333333333 * (t200 * t627);
-            jac[89] = 0.08333333333333333 * (t200 * t628);
-            jac[90] = 0.08333333333333333 * (t200 * t629);
-            jac[91] = 0.08333333333333333 * (t200 * t631);
-            jac[92] = 0.08333333333333333 * (t200 * t633) - t397;
-            jac[93] = 0.08333333333333333 * (t200 * t635);
-            jac[94] = 0.08333333333333333 * (t200 * t637);
-            jac[95] = 0.08333333333333333 * (t200 * t638);
-            jac[96] = 0.08333333333333333 * (t200 * t639);
-            jac[97] = 0.08333333333333333 * (t200 * t640);
-            jac[98] = -(0.08333333333333333 * (t200 * t641));
-            jac[99] = -(0.08333333333333333 * (t200 * t642));
-            jac[100] = -1.0 - 0.08333333333333333 * (t200 * t643);
-            jac[101] = -(0.08333333333333333 * (t200 * t644));
-            jac[102] = -(0.08333333333333333 * (t200 * t645));
-            jac[103] = -(0.08333333333333333 * (t200 * t646));
-            jac[104] = t398 - 0.08333333333333333 * (t200 * t647);
-            jac[105] = -(0.08333333333333333 * (t200 * t648));
-            jac[106] = -(0.08333333333333333 * (t200 * t649));
-            jac[107] = -(0.08333333333333333 * (t200 * t650));
-            jac[108] = -(0.08333333333333333 * (t200 * t651));
-            jac[109] = 0.08333333333333333 * (t200 * t652);
-            jac[110] = 0.08333333333333333 * (t200 * t653);
-            jac[111] = 1.0 + 0.08333333333333333 * (t200 * t654);
-            jac[112] = 0.08333333333333333 * (t200 * t655);
-            jac[113] = 0.08333333333333333 * (t200 * t656);
-            jac[114] = 0.08333333333333333 * (t200 * t657);
-            jac[115] = 0.08333333333333333 * (t200 * t658) - t397;
-            jac[116] = 0.08333333333333333 * (t200 * t659);
-            jac[117] = 0.08333333333333333 * (t200 * t660);
-            jac[118] = 0.08333333333333333 * (t200 * t661);
-            jac[119] = 0.08333333333333333 * (t200 * t662);
-            jac[120] = -(0.08333333333333333 * (t200 * t663));
-            jac[121] = -(0.08333333333333333 * (t200 * t664));
-            jac[122] = -(0.08333333333333333 * (t200 * t665));
-            jac[123] = -1.0 - 0.08333333333333333 * (t200 * t666);
-            jac[124] = -(0.08333333333333333 * (t200 * t667));
-            jac[125] = -(0.08333333333333333 * (t200 * t668));
-            jac[126] = -(0.08333333333333333 * (t200 * t669));
-            jac[127] = t398 - 0.08333333333333333 * (t200 * t670);
-            jac[128] = -(0.08333333333333333 * (t200 * t671));
-            jac[129] = -(0.08333333333333333 * (t200 * t672));
-            jac[130] = -(0.08333333333333333 * (t200 * t673));
-            jac[131] = 0.08333333333333333 * (t200 * t674);
-            jac[132] = 0.08333333333333333 * (t200 * t675);
-            jac[133] = 0.08333333333333333 * (t200 * t676);
-            jac[134] = 1.0 + 0.08333333333333333 * (t200 * t677);
-            jac[135] = 0.08333333333333333 * (t200 * t678);
-            jac[136] = 0.08333333333333333 * (t200 * t679);
-            jac[137] = 0.08333333333333333 * (t200 * t680);
-            jac[138] = 0.08333333333333333 * (t200 * t681) - t397;
-            jac[139] = 0.08333333333333333 * (t200 * t682);
-            jac[140] = 0.08333333333333333 * (t200 * t683);
-            jac[141] = 0.08333333333333333 * (t200 * t684);
-            jac[142] = t201 + q1_a * t700 + q2_a * t701 + q3_a * t702 + q4_a * t703;
-            jac[143] = q1_a * t717 + (t202 + q2_a * t718) + q3_a * t719 + q4_a * t720;
-            jac[144] = q1_a * t730 + q2_a * t731 + (t203 + q3_a * t732) + q4_a * t733;
-            jac[145] = q1_a * t743 + q2_a * t744 + q3_a * t745 + (t204 + q4_a * t746);
-            jac[146] = q1_a * t765 + q2_a * t769 + q3_a * t773 + q4_a * t777;
-            jac[147] = q1_a * t792 + q2_a * t794 + q3_a * t796 + q4_a * t798;
-            jac[148] = q1_a * t810 + q2_a * t811 + q3_a * t812 + q4_a * t813;
-            jac[149] = q1_a * t823 + q2_a * t824 + q3_a * t825 + q4_a * t826;
-            jac[150] = q1_a * t836 + q2_a * t837 + q3_a * t838 + q4_a * t839;
-            jac[151] = q1_a * t849 + q2_a * t850 + q3_a * t851 + q4_a * t852;
-            jac[152] = q1_a * t862 + q2_a * t863 + q3_a * t864 + q4_a * t865;
-            jac[153] = q1_a * t881 + q2_a * t882 + q3_a * t883 + q4_a * t884;
-            jac[154] = q1_a * t898 + q2_a * t899 + q3_a * t900 + q4_a * t901;
-            jac[155] = q1_a * t911 + q2_a * t912 + q3_a * t913 + q4_a * t914;
-            jac[156] = q1_a * t924 + q2_a * t925 + q3_a * t926 + q4_a * t927;
-            jac[157] = q1_a * t946 + q2_a * t950 + q3_a * t954 + q4_a * t958;
-            jac[158] = q1_a * t973 + q2_a * t975 + q3_a * t977 + q4_a * t979;
-            jac[159] = q1_a * t991 + q2_a * t992 + q3_a * t993 + q4_a * t994;
-            jac[160] = q1_a * t1004 + q2_a * t1005 + q3_a * t1006 + q4_a * t1007;
-            jac[161] = q1_a * t1017 + q2_a * t1018 + q3_a * t1019 + q4_a * t1020;
-            jac[162] = q1_a * t1030 + q2_a * t1031 + q3_a * t1032 + q4_a * t1033;
-            jac[163] = q1_a * t1043 + q2_a * t1044 + q3_a * t1045 + q4_a * t1046;
-            jac[164] = -1.0;
-            jac[165] = 1.0;
-            jac[166] = -1.0;
-            jac[167] = 1.0;
-            jac[168] = -1.0;
-            jac[169] = 1.0;
-            jac[170] = A
-                * (2.0 * (t202 + q1_a * t701 - q2_a * t700 + q4_a * t702 - q3_a * t703));
-            jac[171] = A
-                * (2.0
-                    * (q1_a * t718 - (t201 + q2_a * t717) + q4_a * t719 - q3_a * t720));
-            jac[172] = A
-                * (2.0
-                    * (q1_a * t731 - q2_a * t730 + q4_a * t732 - (t204 + q3_a * t733)));
-            jac[173] = A
-                * (2.0
-                    * (q1_a * t744 - q2_a * t743 + (t203 + q4_a * t745) - q3_a * t746));
-            jac[174] = A
-                * (2.0 * (q1_a * t769 - q2_a * t765 + q4_a * t773 - q3_a * t777));
-            jac[175] = A
-                * (2.0 * (q1_a * t794 - q2_a * t792 + q4_a * t796 - q3_a * t798));
-            jac[176] = A
-                * (2.0 * (q1_a * t811 - q2_a * t810 + q4_a * t812 - q3_a * t813));
-            jac[177] = A
-                * (2.0 * (q1_a * t824 - q2_a * t823 + q4_a * t825 - q3_a * t826));
-            jac[178] = A
-                * (2.0 * (q1_a * t837 - q2_a * t836 + q4_a * t838 - q3_a * t839));
-            jac[179] = A
-                * (2.0 * (q1_a * t850 - q2_a * t849 + q4_a * t851 - q3_a * t852));
-            jac[180] = A
-                * (2.0 * (q1_a * t863 - q2_a * t862 + q4_a * t864 - q3_a * t865));
-            jac[181] = A
-                * (2.0 * (q1_a * t882 - q2_a * t881 + q4_a * t883 - q3_a * t884));
-            jac[182] = A
-                * (2.0 * (q1_a * t899 - q2_a * t898 + q4_a * t900 - q3_a * t901));
-            jac[183] = A
-                * (2.0 * (q1_a * t912 - q2_a * t911 + q4_a * t913 - q3_a * t914));
-            jac[184] = A
-                * (2.0 * (q1_a * t925 - q2_a * t924 + q4_a * t926 - q3_a * t927));
-            jac[185] = A
-                * (2.0 * (q1_a * t950 - q2_a * t946 + q4_a * t954 - q3_a * t958));
-            jac[186] = A
-                * (2.0 * (q1_a * t975 - q2_a * t973 + q4_a * t977 - q3_a * t979));
-            jac[187] = A
-                * (2.0 * (q1_a * t992 - q2_a * t991 + q4_a * t993 - q3_a * t994));
-            jac[188] = A
-                * (2.0 * (q1_a * t1005 - q2_a * t1004 + q4_a * t1006 - q3_a * t1007));
-            jac[189] = A
-                * (2.0 * (q1_a * t1018 - q2_a * t1017 + q4_a * t1019 - q3_a * t1020));
-            jac[190] = A
-                * (2.0 * (q1_a * t1031 - q2_a * t1030 + q4_a * t1032 - q3_a * t1033));
-            jac[191] = A
-                * (2.0 * (q1_a * t1044 - q2_a * t1043 + q4_a * t1045 - q3_a * t1046));
-            jac[192] = B
-                * (2.0
-                    * (-(q3_a * t700) - q4_a * t701 + (t203 + q1_a * t702)
-                        + q2_a * t703));
-            jac[193] = B
-                * (2.0
-                    * (-(q3_a * t717) - q4_a * t718 + q1_a * t719
-                        + (t204 + q2_a * t720)));
-            jac[194] = B
-                * (2.0
-                    * (-(t201 + q3_a * t730) - q4_a * t731 + q1_a * t732 + q2_a * t733));
-            jac[195] = B
-                * (2.0
-                    * (-(q3_a * t743) - (t202 + q4_a * t744) + q1_a * t745
-                        + q2_a * t746));
-            jac[196] = B
-                * (2.0 * (-(q3_a * t765) - q4_a * t769 + q1_a * t773 + q2_a * t777));
-            jac[197] = B
-                * (2.0 * (-(q3_a * t792) - q4_a * t794 + q1_a * t796 + q2_a * t798));
-            jac[198] = B
-                * (2.0 * (-(q3_a * t810) - q4_a * t811 + q1_a * t812 + q2_a * t813));
-            jac[199] = B
-                * (2.0 * (-(q3_a * t823) - q4_a * t824 + q1_a * t825 + q2_a * t826));
-            jac[200] = B
-                * (2.0 * (-(q3_a * t836) - q4_a * t837 + q1_a * t838 + q2_a * t839));
-            jac[201] = B
-                * (2.0 * (-(q3_a * t849) - q4_a * t850 + q1_a * t851 + q2_a * t852));
-            jac[202] = B
-                * (2.0 * (-(q3_a * t862) - q4_a * t863 + q1_a * t864 + q2_a * t865));
-            jac[203] = B
-                * (2.0 * (-(q3_a * t881) - q4_a * t882 + q1_a * t883 + q2_a * t884));
-            jac[204] = B
-                * (2.0 * (-(q3_a * t898) - q4_a * t899 + q1_a * t900 + q2_a * t901));
-            jac[205] = B
-                * (2.0 * (-(q3_a * t911) - q4_a * t912 + q1_a * t913 + q2_a * t914));
-            jac[206] = B
-                * (2.0 * (-(q3_a * t924) - q4_a * t925 + q1_a * t926 + q2_a * t927));
-            jac[207] = B
-                * (2.0 * (-(q3_a * t946) - q4_a * t950 + q1_a * t954 + q2_a * t958));
-            jac[208] = B
-                * (2.0 * (-(q3_a * t973) - q4_a * t975 + q1_a * t977 + q2_a * t979));
-            jac[209] = B
-                * (2.0 * (-(q3_a * t991) - q4_a * t992 + q1_a * t993 + q2_a * t994));
-            jac[210] = B
-                * (2.0 * (-(q3_a * t1004) - q4_a * t1005 + q1_a * t1006 + q2_a * t1007));
-            jac[211] = B
-                * (2.0 * (-(q3_a * t1017) - q4_a * t1018 + q1_a * t1019 + q2_a * t1020));
-            jac[212] = B
-                * (2.0 * (-(q3_a * t1030) - q4_a * t1031 + q1_a * t1032 + q2_a * t1033));
-            jac[213] = B
-                * (2.0 * (-(q3_a * t1043) - q4_a * t1044 + q1_a * t1045 + q2_a * t1046));
-            jac[214] = C
-                * (2.0
-                    * (q3_a * t701 - q4_a * t700 - q2_a * t702 + (t204 + q1_a * t703)));
-            jac[215] = C
-                * (2.0
-                    * (q3_a * t718 - q4_a * t717 - (t203 + q2_a * t719) + q1_a * t720));
-            jac[216] = C
-                * (2.0 * (t202 + q3_a * t731 - q4_a * t730 - q2_a * t732 + q1_a * t733));
-            jac[217] = C
-                * (2.0
-                    * (q3_a * t744 - (t201 + q4_a * t743) - q2_a * t745 + q1_a * t746));
-            jac[218] = C
-                * (2.0 * (q3_a * t769 - q4_a * t765 - q2_a * t773 + q1_a * t777));
-            jac[219] = C
-                * (2.0 * (q3_a * t794 - q4_a * t792 - q2_a * t796 + q1_a * t798));
-            jac[220] = C
-                * (2.0 * (q3_a * t811 - q4_a * t810 - q2_a * t812 + q1_a * t813));
-            jac[221] = C
-                * (2.0 * (q3_a * t824 - q4_a * t823 - q2_a * t825 + q1_a * t826));
-            jac[222] = C
-                * (2.0 * (q3_a * t837 - q4_a * t836 - q2_a * t838 + q1_a * t839));
-            jac[223] = C
-                * (2.0 * (q3_a * t850 - q4_a * t849 - q2_a * t851 + q1_a * t852));
-            jac[224] = C
-                * (2.0 * (q3_a * t863 - q4_a * t862 - q2_a * t864 + q1_a * t865));
-            jac[225] = C
-                * (2.0 * (q3_a * t882 - q4_a * t881 - q2_a * t883 + q1_a * t884));
-            jac[226] = C
-                * (2.0 * (q3_a * t899 - q4_a * t898 - q2_a * t900 + q1_a * t901));
-            jac[227] = C
-                * (2.0 * (q3_a * t912 - q4_a * t911 - q2_a * t913 + q1_a * t914));
-            jac[228] = C
-                * (2.0 * (q3_a * t925 - q4_a * t924 - q2_a * t926 + q1_a * t927));
-            jac[229] = C
-                * (2.0 * (q3_a * t950 - q4_a * t946 - q2_a * t954 + q1_a * t958));
-            jac[230] = C
-                * (2.0 * (q3_a * t975 - q4_a * t973 - q2_a * t977 + q1_a * t979));
-            jac[231] = C
-                * (2.0 * (q3_a * t992 - q4_a * t991 - q2_a * t993 + q1_a * t994));
-            jac[232] = C
-                * (2.0 * (q3_a * t1005 - q4_a * t1004 - q2_a * t1006 + q1_a * t1007));
-            jac[233] = C
-                * (2.0 * (q3_a * t1018 - q4_a * t1017 - q2_a * t1019 + q1_a * t1020));
-            jac[234] = C
-                * (2.0 * (q3_a * t1031 - q4_a * t1030 - q2_a * t1032 + q1_a * t1033));
-            jac[235] = C
-                * (2.0 * (q3_a * t1044 - q4_a * t1043 - q2_a * t1045 + q1_a * t1046));
+            block[0] += -1.0;
+            block[3]
+                += -(0.5 * (h * t210))
+                    - 0.08333333333333333
+                        * (t200 * (t212 - t66 * t207 - (t217 + t13 * t216)));
+            block[4]
+                += -(0.5 * (h * t223))
+                    - 0.08333333333333333
+                        * (t200 * (t225 - t66 * t220 - (t230 + t13 * t229)));
+            block[5]
+                += -(0.5 * (h * t236))
+                    - 0.08333333333333333
+                        * (t200 * (t238 - t66 * t233 - (t243 + t13 * t242)));
+            block[6]
+                += -(0.5 * (h * t249))
+                    - 0.08333333333333333
+                        * (t200 * (t251 - t66 * t246 - (t256 + t13 * t255)));
+            block[7] += -(0.08333333333333333 * (t200 * t210));
+            block[8] += -(0.08333333333333333 * (t200 * t223));
+            block[9] += -(0.08333333333333333 * (t200 * t236));
+            block[10] += -(0.08333333333333333 * (t200 * t249));
+            block[14] += 1.0;
+            block[17]
+                += -(0.5 * (h * (t262 - t261)))
+                    - 0.08333333333333333
+                        * (t200 * (t269 + t113 * t268 - (t264 - t166 * t259)));
+            block[18]
+                += -(0.5 * (h * (t275 - t274)))
+                    - 0.08333333333333333
+                        * (t200 * (t282 + t113 * t281 - (t277 - t166 * t272)));
+            block[19]
+                += -(0.5 * (h * (t288 - t287)))
+                    - 0.08333333333333333
+                        * (t200 * (t295 + t113 * t294 - (t290 - t166 * t285)));
+            block[20]
+                += -(0.5 * (h * (t301 - t300)))
+                    - 0.08333333333333333
+                        * (t200 * (t308 + t113 * t307 - (t303 - t166 * t298)));
+            block[21] += -(0.08333333333333333 * (t200 * (t261 - t262)));
+            block[22] += -(0.08333333333333333 * (t200 * (t274 - t275)));
+            block[23] += -(0.08333333333333333 * (t200 * (t287 - t288)));
+            block[24] += -(0.08333333333333333 * (t200 * (t300 - t301)));
+            block[29] += -1.0;
+            block[31]
+                += -(0.5 * (h * (-t309 - t248)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t69 * t207) - t251 - (t19 * t216 - t256)));
+            block[32]
+                += -(0.5 * (h * (-t310 - t235)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t69 * t220) - t238 - (t19 * t229 - t243)));
+            block[33]
+                += -(0.5 * (h * t311))
+                    - 0.08333333333333333
+                        * (t200 * (t225 - t69 * t233 - (t230 + t19 * t242)));
+            block[34]
+                += -(0.5 * (h * t312))
+                    - 0.08333333333333333
+                        * (t200 * (t212 - t69 * t246 - (t217 + t19 * t255)));
+            block[35] += -(0.08333333333333333 * (t200 * (-t248 - t309)));
+            block[36] += -(0.08333333333333333 * (t200 * (-t235 - t310)));
+            block[37] += -(0.08333333333333333 * (t200 * t311));
+            block[38] += -(0.08333333333333333 * (t200 * t312));
+            block[43] += 1.0;
+            block[45]
+                += -(0.5 * (h * (-t313 - t301)))
+                    - 0.08333333333333333
+                        * (t200 * (t119 * t268 - t308 - (-(t169 * t259) - t303)));
+            block[46]
+                += -(0.5 * (h * (-t314 - t288)))
+                    - 0.08333333333333333
+                        * (t200 * (t119 * t281 - t295 - (-(t169 * t272) - t290)));
+            block[47]
+                += -(0.5 * (h * (t275 - t315)))
+                    - 0.08333333333333333
+                        * (t200 * (t282 + t119 * t294 - (t277 - t169 * t285)));
+            block[48]
+                += -(0.5 * (h * (t262 - t316)))
+                    - 0.08333333333333333
+                        * (t200 * (t269 + t119 * t307 - (t264 - t169 * t298)));
+            block[49] += -(0.08333333333333333 * (t200 * (t301 + t313)));
+            block[50] += -(0.08333333333333333 * (t200 * (t288 + t314)));
+            block[51] += -(0.08333333333333333 * (t200 * (t315 - t275)));
+            block[52] += -(0.08333333333333333 * (t200 * (t316 - t262)));
+            block[58] += -1.0;
+            block[59]
+                += -(0.5 * (h * t317))
+                    - 0.08333333333333333
+                        * (t200 * (t214 - t71 * t207 - (t215 + t22 * t216)));
+            block[60]
+                += -(0.5 * (h * (-t318 - t219)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t71 * t220) - t227 - (t22 * t229 - t228)));
+            block[61]
+                += -(0.5 * (h * (-t319 - t232)))
+                    - 0.08333333333333333
+                        * (t200 * (-(t71 * t233) - t240 - (t22 * t242 - t241)));
+            block[62]
+                += -(0.5 * (h * t320))
+                    - 0.08333333333333333
+                        * (t200 * (t253 - t71 * t246 - (t254 + t22 * t255)));
+            block[63] += -(0.08333333333333333 * (t200 * t317));
+            block[64] += -(0.08333333333333333 * (t200 * (-t219 - t318)));
+            block[65] += -(0.08333333333333333 * (t200 * (-t232 - t319)));
+            block[66] += -(0.08333333333333333 * (t200 * t320));
+            block[72] += 1.0;
+            block[73]
+                += -(0.5 * (h * (t258 - t321)))
+                    - 0.08333333333333333
+                        * (t200 * (t267 + t122 * t268 - (t266 - t171 * t259)));
+            block[74]
+                += -(0.5 * (h * (-t322 - t271)))
+                    - 0.08333333333333333
+                        * (t200 * (t122 * t281 - t280 - (-(t171 * t272) - t279)));
+            block[75]
+                += -(0.5 * (h * (-t323 - t284)))
+                    - 0.08333333333333333
+                        * (t200 * (t122 * t294 - t293 - (-(t171 * t285) - t292)));
+            block[76]
+                += -(0.5 * (h * (t297 - t324)))
+                    - 0.08333333333333333
+                        * (t200 * (t306 + t122 * t307 - (t305 - t171 * t298)));
+            block[77] += -(0.08333333333333333 * (t200 * (t321 - t258)));
+            block[78] += -(0.08333333333333333 * (t200 * (t271 + t322)));
+            block[79] += -(0.08333333333333333 * (t200 * (t284 + t323)));
+            block[80] += -(0.08333333333333333 * (t200 * (t324 - t297)));
+            block[87] += -1.0 - 0.08333333333333333 * (t200 * t343);
+            block[88] += -(0.08333333333333333 * (t200 * t362));
+            block[89] += -(0.08333333333333333 * (t200 * t379));
+            block[90] += -(0.08333333333333333 * (t200 * t396));
+            block[91] += t398 - 0.08333333333333333 * (t200 * t414);
+            block[92] += -(0.08333333333333333 * (t200 * t428));
+            block[93] += -(0.08333333333333333 * (t200 * t440));
+            block[94] += -(0.08333333333333333 * (t200 * t451));
+            block[95] += 0.08333333333333333 * (t200 * t454);
+            block[96] += 0.08333333333333333 * (t200 * t457);
+            block[97] += 0.08333333333333333 * (t200 * t460);
+            block[101] += 1.0 - 0.08333333333333333 * (t200 * (t467 + t480));
+            block[102] += -(0.08333333333333333 * (t200 * (t488 + t501)));
+            block[103] += -(0.08333333333333333 * (t200 * (t509 + t520)));
+            block[104] += -(0.08333333333333333 * (t200 * (t528 + t539)));
+            block[105] += t398 - 0.08333333333333333 * (t200 * (t544 + t557));
+            block[106] += -(0.08333333333333333 * (t200 * (t562 + t573)));
+            block[107] += -(0.08333333333333333 * (t200 * (t578 + t587)));
+            block[108] += -(0.08333333333333333 * (t200 * (t593 + t600)));
+            block[109] += -(0.08333333333333333 * (t200 * t604));
+            block[110] += -(0.08333333333333333 * (t200 * t607));
+            block[111] += -(0.08333333333333333 * (t200 * t610));
+            block[115] += -(0.08333333333333333 * (t200 * t611));
+            block[116] += -1.0 - 0.08333333333333333 * (t200 * t612);
+            block[117] += -(0.08333333333333333 * (t200 * t613));
+            block[118] += -(0.08333333333333333 * (t200 * t614));
+            block[119] += -(0.08333333333333333 * (t200 * t616));
+            block[120] += t398 - 0.08333333333333333 * (t200 * t618);
+            block[121] += -(0.08333333333333333 * (t200 * t620));
+            block[122] += -(0.08333333333333333 * (t200 * t622));
+            block[123] += -(0.08333333333333333 * (t200 * t623));
+            block[124] += -(0.08333333333333333 * (t200 * t624));
+            block[125] += -(0.08333333333333333 * (t200 * t625));
+            block[129] += 0.08333333333333333 * (t200 * t626);
+            block[130] += 1.0 + 0.08333333333333333 * (t200 * t627);
+            block[131] += 0.08333333333333333 * (t200 * t628);
+            block[132] += 0.08333333333333333 * (t200 * t629);
+            block[133] += 0.08333333333333333 * (t200 * t631);
+            block[134] += 0.08333333333333333 * (t200 * t633) - t397;
+            block[135] += 0.08333333333333333 * (t200 * t635);
+            block[136] += 0.08333333333333333 * (t200 * t637);
+            block[137] += 0.08333333333333333 * (t200 * t638);
+            block[138] += 0.08333333333333333 * (t200 * t639);
+            block[139] += 0.08333333333333333 * (t200 * t640);
+            block[143] += -(0.08333333333333333 * (t200 * t641));
+            block[144] += -(0.08333333333333333 * (t200 * t642));
+            block[145] += -1.0 - 0.08333333333333333 * (t200 * t643);
+            block[146] += -(0.08333333333333333 * (t200 * t644));
+            block[147] += -(0.08333333333333333 * (t200 * t645));
+            block[148] += -(0.08333333333333333 * (t200 * t646));
+            block[149] += t398 - 0.08333333333333333 * (t200 * t647);
+            block[150] += -(0.08333333333333333 * (t200 * t648));
+            block[151] += -(0.08333333333333333 * (t200 * t649));
+            block[152] += -(0.08333333333333333 * (t200 * t650));
+            block[153] += -(0.08333333333333333 * (t200 * t651));
+            block[157] += 0.08333333333333333 * (t200 * t652);
+            block[158] += 0.08333333333333333 * (t200 * t653);
+            block[159] += 1.0 + 0.08333333333333333 * (t200 * t654);
+            block[160] += 0.08333333333333333 * (t200 * t655);
+            block[161] += 0.08333333333333333 * (t200 * t656);
+            block[162] += 0.08333333333333333 * (t200 * t657);
+            block[163] += 0.08333333333333333 * (t200 * t658) - t397;
+            block[164] += 0.08333333333333333 * (t200 * t659);
+            block[165] += 0.08333333333333333 * (t200 * t660);
+            block[166] += 0.08333333333333333 * (t200 * t661);
+            block[167] += 0.08333333333333333 * (t200 * t662);
+            block[171] += -(0.08333333333333333 * (t200 * t663));
+            block[172] += -(0.08333333333333333 * (t200 * t664));
+            block[173] += -(0.08333333333333333 * (t200 * t665));
+            block[174] += -1.0 - 0.08333333333333333 * (t200 * t666);
+            block[175] += -(0.08333333333333333 * (t200 * t667));
+            block[176] += -(0.08333333333333333 * (t200 * t668));
+            block[177] += -(0.08333333333333333 * (t200 * t669));
+            block[178] += t398 - 0.08333333333333333 * (t200 * t670);
+            block[179] += -(0.08333333333333333 * (t200 * t671));
+            block[180] += -(0.08333333333333333 * (t200 * t672));
+            block[181] += -(0.08333333333333333 * (t200 * t673));
+            block[185] += 0.08333333333333333 * (t200 * t674);
+            block[186] += 0.08333333333333333 * (t200 * t675);
+            block[187] += 0.08333333333333333 * (t200 * t676);
+            block[188] += 1.0 + 0.08333333333333333 * (t200 * t677);
+            block[189] += 0.08333333333333333 * (t200 * t678);
+            block[190] += 0.08333333333333333 * (t200 * t679);
+            block[191] += 0.08333333333333333 * (t200 * t680);
+            block[192] += 0.08333333333333333 * (t200 * t681) - t397;
+            block[193] += 0.08333333333333333 * (t200 * t682);
+            block[194] += 0.08333333333333333 * (t200 * t683);
+            block[195] += 0.08333333333333333 * (t200 * t684);
+            block[199] += t201 + q1_a * t700 + q2_a * t701 + q3_a * t702 + q4_a * t703;
+            block[200] += q1_a * t717 + (t202 + q2_a * t718) + q3_a * t719 + q4_a * t720;
+            block[201] += q1_a * t730 + q2_a * t731 + (t203 + q3_a * t732) + q4_a * t733;
+            block[202] += q1_a * t743 + q2_a * t744 + q3_a * t745 + (t204 + q4_a * t746);
+            block[203] += q1_a * t765 + q2_a * t769 + q3_a * t773 + q4_a * t777;
+            block[204] += q1_a * t792 + q2_a * t794 + q3_a * t796 + q4_a * t798;
+            block[205] += q1_a * t810 + q2_a * t811 + q3_a * t812 + q4_a * t813;
+            block[206] += q1_a * t823 + q2_a * t824 + q3_a * t825 + q4_a * t826;
+            block[207] += q1_a * t836 + q2_a * t837 + q3_a * t838 + q4_a * t839;
+            block[208] += q1_a * t849 + q2_a * t850 + q3_a * t851 + q4_a * t852;
+            block[209] += q1_a * t862 + q2_a * t863 + q3_a * t864 + q4_a * t865;
+            block[213] += q1_a * t881 + q2_a * t882 + q3_a * t883 + q4_a * t884;
+            block[214] += q1_a * t898 + q2_a * t899 + q3_a * t900 + q4_a * t901;
+            block[215] += q1_a * t911 + q2_a * t912 + q3_a * t913 + q4_a * t914;
+            block[216] += q1_a * t924 + q2_a * t925 + q3_a * t926 + q4_a * t927;
+            block[217] += q1_a * t946 + q2_a * t950 + q3_a * t954 + q4_a * t958;
+            block[218] += q1_a * t973 + q2_a * t975 + q3_a * t977 + q4_a * t979;
+            block[219] += q1_a * t991 + q2_a * t992 + q3_a * t993 + q4_a * t994;
+            block[220] += q1_a * t1004 + q2_a * t1005 + q3_a * t1006 + q4_a * t1007;
+            block[221] += q1_a * t1017 + q2_a * t1018 + q3_a * t1019 + q4_a * t1020;
+            block[222] += q1_a * t1030 + q2_a * t1031 + q3_a * t1032 + q4_a * t1033;
+            block[223] += q1_a * t1043 + q2_a * t1044 + q3_a * t1045 + q4_a * t1046;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += A
+                    * (2.0
+                        * (t202 + q1_a * t701 - q2_a * t700 + q4_a * t702
+                            - q3_a * t703));
+            block[312]
+                += A
+                    * (2.0
+                        * (q1_a * t718 - (t201 + q2_a * t717) + q4_a * t719
+                            - q3_a * t720));
+            block[313]
+                += A
+                    * (2.0
+                        * (q1_a * t731 - q2_a * t730 + q4_a * t732
+                            - (t204 + q3_a * t733)));
+            block[314]
+                += A
+                    * (2.0
+                        * (q1_a * t744 - q2_a * t743 + (t203 + q4_a * t745)
+                            - q3_a * t746));
+            block[315]
+                += A * (2.0 * (q1_a * t769 - q2_a * t765 + q4_a * t773 - q3_a * t777));
+            block[316]
+                += A * (2.0 * (q1_a * t794 - q2_a * t792 + q4_a * t796 - q3_a * t798));
+            block[317]
+                += A * (2.0 * (q1_a * t811 - q2_a * t810 + q4_a * t812 - q3_a * t813));
+            block[318]
+                += A * (2.0 * (q1_a * t824 - q2_a * t823 + q4_a * t825 - q3_a * t826));
+            block[319]
+                += A * (2.0 * (q1_a * t837 - q2_a * t836 + q4_a * t838 - q3_a * t839));
+            block[320]
+                += A * (2.0 * (q1_a * t850 - q2_a * t849 + q4_a * t851 - q3_a * t852));
+            block[321]
+                += A * (2.0 * (q1_a * t863 - q2_a * t862 + q4_a * t864 - q3_a * t865));
+            block[325]
+                += A * (2.0 * (q1_a * t882 - q2_a * t881 + q4_a * t883 - q3_a * t884));
+            block[326]
+                += A * (2.0 * (q1_a * t899 - q2_a * t898 + q4_a * t900 - q3_a * t901));
+            block[327]
+                += A * (2.0 * (q1_a * t912 - q2_a * t911 + q4_a * t913 - q3_a * t914));
+            block[328]
+                += A * (2.0 * (q1_a * t925 - q2_a * t924 + q4_a * t926 - q3_a * t927));
+            block[329]
+                += A * (2.0 * (q1_a * t950 - q2_a * t946 + q4_a * t954 - q3_a * t958));
+            block[330]
+                += A * (2.0 * (q1_a * t975 - q2_a * t973 + q4_a * t977 - q3_a * t979));
+            block[331]
+                += A * (2.0 * (q1_a * t992 - q2_a * t991 + q4_a * t993 - q3_a * t994));
+            block[332]
+                += A
+                    * (2.0
+                        * (q1_a * t1005 - q2_a * t1004 + q4_a * t1006 - q3_a * t1007));
+            block[333]
+                += A
+                    * (2.0
+                        * (q1_a * t1018 - q2_a * t1017 + q4_a * t1019 - q3_a * t1020));
+            block[334]
+                += A
+                    * (2.0
+                        * (q1_a * t1031 - q2_a * t1030 + q4_a * t1032 - q3_a * t1033));
+            block[335]
+                += A
+                    * (2.0
+                        * (q1_a * t1044 - q2_a * t1043 + q4_a * t1045 - q3_a * t1046));
+            block[339]
+                += B
+                    * (2.0
+                        * (-(q3_a * t700) - q4_a * t701 + (t203 + q1_a * t702)
+                            + q2_a * t703));
+            block[340]
+                += B
+                    * (2.0
+                        * (-(q3_a * t717) - q4_a * t718 + q1_a * t719
+                            + (t204 + q2_a * t720)));
+            block[341]
+                += B
+                    * (2.0
+                        * (-(t201 + q3_a * t730) - q4_a * t731 + q1_a * t732
+                            + q2_a * t733));
+            block[342]
+                += B
+                    * (2.0
+                        * (-(q3_a * t743) - (t202 + q4_a * t744) + q1_a * t745
+                            + q2_a * t746));
+            block[343]
+                += B
+                    * (2.0 * (-(q3_a * t765) - q4_a * t769 + q1_a * t773 + q2_a * t777));
+            block[344]
+                += B
+                    * (2.0 * (-(q3_a * t792) - q4_a * t794 + q1_a * t796 + q2_a * t798));
+            block[345]
+                += B
+                    * (2.0 * (-(q3_a * t810) - q4_a * t811 + q1_a * t812 + q2_a * t813));
+            block[346]
+                += B
+                    * (2.0 * (-(q3_a * t823) - q4_a * t824 + q1_a * t825 + q2_a * t826));
+            block[347]
+                += B
+                    * (2.0 * (-(q3_a * t836) - q4_a * t837 + q1_a * t838 + q2_a * t839));
+            block[348]
+                += B
+                    * (2.0 * (-(q3_a * t849) - q4_a * t850 + q1_a * t851 + q2_a * t852));
+            block[349]
+                += B
+                    * (2.0 * (-(q3_a * t862) - q4_a * t863 + q1_a * t864 + q2_a * t865));
+            block[353]
+                += B
+                    * (2.0 * (-(q3_a * t881) - q4_a * t882 + q1_a * t883 + q2_a * t884));
+            block[354]
+                += B
+                    * (2.0 * (-(q3_a * t898) - q4_a * t899 + q1_a * t900 + q2_a * t901));
+            block[355]
+                += B
+                    * (2.0 * (-(q3_a * t911) - q4_a * t912 + q1_a * t913 + q2_a * t914));
+            block[356]
+                += B
+                    * (2.0 * (-(q3_a * t924) - q4_a * t925 + q1_a * t926 + q2_a * t927));
+            block[357]
+                += B
+                    * (2.0 * (-(q3_a * t946) - q4_a * t950 + q1_a * t954 + q2_a * t958));
+            block[358]
+                += B
+                    * (2.0 * (-(q3_a * t973) - q4_a * t975 + q1_a * t977 + q2_a * t979));
+            block[359]
+                += B
+                    * (2.0 * (-(q3_a * t991) - q4_a * t992 + q1_a * t993 + q2_a * t994));
+            block[360]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1004) - q4_a * t1005 + q1_a * t1006
+                            + q2_a * t1007));
+            block[361]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1017) - q4_a * t1018 + q1_a * t1019
+                            + q2_a * t1020));
+            block[362]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1030) - q4_a * t1031 + q1_a * t1032
+                            + q2_a * t1033));
+            block[363]
+                += B
+                    * (2.0
+                        * (-(q3_a * t1043) - q4_a * t1044 + q1_a * t1045
+                            + q2_a * t1046));
+            block[367]
+                += C
+                    * (2.0
+                        * (q3_a * t701 - q4_a * t700 - q2_a * t702
+                            + (t204 + q1_a * t703)));
+            block[368]
+                += C
+                    * (2.0
+                        * (q3_a * t718 - q4_a * t717 - (t203 + q2_a * t719)
+                            + q1_a * t720));
+            block[369]
+                += C
+                    * (2.0
+                        * (t202 + q3_a * t731 - q4_a * t730 - q2_a * t732
+                            + q1_a * t733));
+            block[370]
+                += C
+                    * (2.0
+                        * (q3_a * t744 - (t201 + q4_a * t743) - q2_a * t745
+                            + q1_a * t746));
+            block[371]
+                += C * (2.0 * (q3_a * t769 - q4_a * t765 - q2_a * t773 + q1_a * t777));
+            block[372]
+                += C * (2.0 * (q3_a * t794 - q4_a * t792 - q2_a * t796 + q1_a * t798));
+            block[373]
+                += C * (2.0 * (q3_a * t811 - q4_a * t810 - q2_a * t812 + q1_a * t813));
+            block[374]
+                += C * (2.0 * (q3_a * t824 - q4_a * t823 - q2_a * t825 + q1_a * t826));
+            block[375]
+                += C * (2.0 * (q3_a * t837 - q4_a * t836 - q2_a * t838 + q1_a * t839));
+            block[376]
+                += C * (2.0 * (q3_a * t850 - q4_a * t849 - q2_a * t851 + q1_a * t852));
+            block[377]
+                += C * (2.0 * (q3_a * t863 - q4_a * t862 - q2_a * t864 + q1_a * t865));
+            block[381]
+                += C * (2.0 * (q3_a * t882 - q4_a * t881 - q2_a * t883 + q1_a * t884));
+            block[382]
+                += C * (2.0 * (q3_a * t899 - q4_a * t898 - q2_a * t900 + q1_a * t901));
+            block[383]
+                += C * (2.0 * (q3_a * t912 - q4_a * t911 - q2_a * t913 + q1_a * t914));
+            block[384]
+                += C * (2.0 * (q3_a * t925 - q4_a * t924 - q2_a * t926 + q1_a * t927));
+            block[385]
+                += C * (2.0 * (q3_a * t950 - q4_a * t946 - q2_a * t954 + q1_a * t958));
+            block[386]
+                += C * (2.0 * (q3_a * t975 - q4_a * t973 - q2_a * t977 + q1_a * t979));
+            block[387]
+                += C * (2.0 * (q3_a * t992 - q4_a * t991 - q2_a * t993 + q1_a * t994));
+            block[388]
+                += C
+                    * (2.0
+                        * (q3_a * t1005 - q4_a * t1004 - q2_a * t1006 + q1_a * t1007));
+            block[389]
+                += C
+                    * (2.0
+                        * (q3_a * t1018 - q4_a * t1017 - q2_a * t1019 + q1_a * t1020));
+            block[390]
+                += C
+                    * (2.0
+                        * (q3_a * t1031 - q4_a * t1030 - q2_a * t1032 + q1_a * t1033));
+            block[391]
+                += C
+                    * (2.0
+                        * (q3_a * t1044 - q4_a * t1043 - q2_a * t1045 + q1_a * t1046));
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -16183,10 +17244,56 @@ pub mod element {
             (13, 26),
             (13, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..4];
-            let jac = &mut jac[..254];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -22665,590 +23772,821 @@ pub mod element {
                     * (2.0 * (-(q3_a * t430) - q4_a * t431 + q1_a * t432 + q2_a * t433));
             res[13]
                 += C * (2.0 * (q3_a * t431 - q4_a * t430 - q2_a * t432 + q1_a * t433));
-            jac[0] = -1.0;
-            jac[1] = -(0.5 * (h * t439))
-                - 0.1 * (t428 * (t442 - t441 - (t448 + t13 * t447)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t477 + t482)) - t118 * t436 - t484
-                            - (t484 + (t498 + t13 * t497))));
-            jac[2] = -(0.5 * (h * t503))
-                - 0.1 * (t428 * (t451 - t504 - (t510 + t13 * t509)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t536 + t541)) - t118 * t501 - t543
-                            - (t543 + (t557 + t13 * t556))));
-            jac[3] = -(0.5 * (h * t562))
-                - 0.1 * (t428 * (t517 - t563 - (t569 + t13 * t568)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t590 + t595)) - t118 * t560 - t597
-                            - (t597 + (t611 + t13 * t610))));
-            jac[4] = -(0.5 * (h * t616))
-                - 0.1 * (t428 * (t457 - t617 - (t623 + t13 * t622)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t644 + t649)) - t118 * t614 - t651
-                            - (t651 + (t665 + t13 * t664))));
-            jac[5] = -(0.1 * (t428 * t439))
-                - 0.008333333333333333
-                    * (t429 * (t6 * (2.0 * (t689 + t700)) - t701 - (t701 + t13 * t712)));
-            jac[6] = -(0.1 * (t428 * t503))
-                - 0.008333333333333333
-                    * (t429 * (t6 * (2.0 * (t729 + t736)) - t737 - (t737 + t13 * t748)));
-            jac[7] = -(0.1 * (t428 * t562))
-                - 0.008333333333333333
-                    * (t429 * (t6 * (2.0 * (t761 + t766)) - t767 - (t767 + t13 * t778)));
-            jac[8] = -(0.1 * (t428 * t616))
-                - 0.008333333333333333
-                    * (t429 * (t6 * (2.0 * (t789 + t794)) - t795 - (t795 + t13 * t806)));
-            jac[9] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t813 + t818)) - t13 * t828)));
-            jac[10] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t835 + t840)) - t13 * t850)));
-            jac[11] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t857 + t862)) - t13 * t872)));
-            jac[12] = 1.0;
-            jac[13] = -(0.5 * (h * (t878 - t877)))
-                - 0.1 * (t428 * (t887 + t227 * t886 - (t881 - t880)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t916 + t923)) - t332 * t875 - t925
-                            - (t925 + (t939 + t227 * t938))));
-            jac[14] = -(0.5 * (h * (t944 - t943)))
-                - 0.1 * (t428 * (t951 + t227 * t950 - (t890 - t945)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t977 + t984)) - t332 * t942 - t986
-                            - (t986 + (t1000 + t227 * t999))));
-            jac[15] = -(0.5 * (h * (t1005 - t1004)))
-                - 0.1 * (t428 * (t1012 + t227 * t1011 - (t958 - t1006)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1033 + t1040)) - t332 * t1003 - t1042
-                            - (t1042 + (t1056 + t227 * t1055))));
-            jac[16] = -(0.5 * (h * (t1061 - t1060)))
-                - 0.1 * (t428 * (t1068 + t227 * t1067 - (t896 - t1062)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1089 + t1096)) - t332 * t1059 - t1098
-                            - (t1098 + (t1112 + t227 * t1111))));
-            jac[17] = -(0.1 * (t428 * (t877 - t878)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1136 + t1149)) - t1150
-                            - (t1150 + t227 * t1161)));
-            jac[18] = -(0.1 * (t428 * (t943 - t944)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1178 + t1187)) - t1188
-                            - (t1188 + t227 * t1199)));
-            jac[19] = -(0.1 * (t428 * (t1004 - t1005)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1212 + t1219)) - t1220
-                            - (t1220 + t227 * t1231)));
-            jac[20] = -(0.1 * (t428 * (t1060 - t1061)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1242 + t1249)) - t1250
-                            - (t1250 + t227 * t1261)));
-            jac[21] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1268 + t1273)) - t227 * t1283)));
-            jac[22] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1290 + t1295)) - t227 * t1305)));
-            jac[23] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1312 + t1317)) - t227 * t1327)));
-            jac[24] = -1.0;
-            jac[25] = -(0.5 * (h * (-t1328 - t615)))
-                - 0.1 * (t428 * (-t1329 - t457 - (t19 * t447 - t623)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1332 - t1335)) - t134 * t436 - t1336
-                            - (t1336 + (t19 * t497 - t665))));
-            jac[26] = -(0.5 * (h * (-t1337 - t561)))
-                - 0.1 * (t428 * (-t1338 - t517 - (t19 * t509 - t569)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1341 - t1344)) - t134 * t501 - t1345
-                            - (t1345 + (t19 * t556 - t611))));
-            jac[27] = -(0.5 * (h * t1346))
-                - 0.1 * (t428 * (t451 - t1347 - (t510 + t19 * t568)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1350 - t1353)) - t134 * t560 - t1354
-                            - (t1354 + (t557 + t19 * t610))));
-            jac[28] = -(0.5 * (h * t1355))
-                - 0.1 * (t428 * (t442 - t1356 - (t448 + t19 * t622)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1359 - t1362)) - t134 * t614 - t1363
-                            - (t1363 + (t498 + t19 * t664))));
-            jac[29] = -(0.1 * (t428 * (-t615 - t1328)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1366 - t1369)) - t1370 - (t1370 + t19 * t712)));
-            jac[30] = -(0.1 * (t428 * (-t561 - t1337)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1373 - t1376)) - t1377 - (t1377 + t19 * t748)));
-            jac[31] = -(0.1 * (t428 * t1346))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1380 - t1383)) - t1384 - (t1384 + t19 * t778)));
-            jac[32] = -(0.1 * (t428 * t1355))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1387 - t1390)) - t1391 - (t1391 + t19 * t806)));
-            jac[33] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t1394 - t1397)) - t19 * t828)));
-            jac[34] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t1400 - t1403)) - t19 * t850)));
-            jac[35] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t1406 - t1409)) - t19 * t872)));
-            jac[36] = 1.0;
-            jac[37] = -(0.5 * (h * (-t1410 - t1061)))
-                - 0.1 * (t428 * (t233 * t886 - t1068 - (-t1411 - t896)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1414 - t1417)) - t348 * t875 - t1418
-                            - (t1418 + (t233 * t938 - t1112))));
-            jac[38] = -(0.5 * (h * (-t1419 - t1005)))
-                - 0.1 * (t428 * (t233 * t950 - t1012 - (-t1420 - t958)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1423 - t1426)) - t348 * t942 - t1427
-                            - (t1427 + (t233 * t999 - t1056))));
-            jac[39] = -(0.5 * (h * (t944 - t1428)))
-                - 0.1 * (t428 * (t951 + t233 * t1011 - (t890 - t1429)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1432 - t1435)) - t348 * t1003 - t1436
-                            - (t1436 + (t1000 + t233 * t1055))));
-            jac[40] = -(0.5 * (h * (t878 - t1437)))
-                - 0.1 * (t428 * (t887 + t233 * t1067 - (t881 - t1438)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1441 - t1444)) - t348 * t1059 - t1445
-                            - (t1445 + (t939 + t233 * t1111))));
-            jac[41] = -(0.1 * (t428 * (t1061 + t1410)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1448 - t1451)) - t1452
-                            - (t1452 + t233 * t1161)));
-            jac[42] = -(0.1 * (t428 * (t1005 + t1419)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1455 - t1458)) - t1459
-                            - (t1459 + t233 * t1199)));
-            jac[43] = -(0.1 * (t428 * (t1428 - t944)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1462 - t1465)) - t1466
-                            - (t1466 + t233 * t1231)));
-            jac[44] = -(0.1 * (t428 * (t1437 - t878)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1469 - t1472)) - t1473
-                            - (t1473 + t233 * t1261)));
-            jac[45] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1476 - t1479)) - t233 * t1283)));
-            jac[46] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1482 - t1485)) - t233 * t1305)));
-            jac[47] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1488 - t1491)) - t233 * t1327)));
-            jac[48] = -1.0;
-            jac[49] = -(0.5 * (h * t1492))
-                - 0.1 * (t428 * (t445 - t1493 - (t446 + t22 * t447)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t493 + (t1494 - t491)) - t137 * t436 - t1495
-                            - (t1495 + (t496 + t22 * t497))));
-            jac[50] = -(0.5 * (h * (-t1496 - t500)))
-                - 0.1 * (t428 * (-t1497 - t507 - (t22 * t509 - t508)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t552 + (t1498 - t550)) - t137 * t501 - t1499
-                            - (t1499 + (t22 * t556 - t555))));
-            jac[51] = -(0.5 * (h * (-t1500 - t559)))
-                - 0.1 * (t428 * (-t1501 - t566 - (t22 * t568 - t567)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t606 + (t1502 - t604)) - t137 * t560 - t1503
-                            - (t1503 + (t22 * t610 - t609))));
-            jac[52] = -(0.5 * (h * t1504))
-                - 0.1 * (t428 * (t620 - t1505 - (t621 + t22 * t622)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t660 + (t1506 - t658)) - t137 * t614 - t1507
-                            - (t1507 + (t663 + t22 * t664))));
-            jac[53] = -(0.1 * (t428 * t1492))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t710 + (t1508 - t708)) - t1509 - (t1509 + t22 * t712)));
-            jac[54] = -(0.1 * (t428 * (-t500 - t1496)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t746 + (t1510 - t744)) - t1511 - (t1511 + t22 * t748)));
-            jac[55] = -(0.1 * (t428 * (-t559 - t1500)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t776 + (t1512 - t774)) - t1513 - (t1513 + t22 * t778)));
-            jac[56] = -(0.1 * (t428 * t1504))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t804 + (t1514 - t802)) - t1515 - (t1515 + t22 * t806)));
-            jac[57] = -(0.008333333333333333
-                * (t429 * (t6 * (t827 + (t1516 - t825)) - t22 * t828)));
-            jac[58] = -(0.008333333333333333
-                * (t429 * (t6 * (t849 + (t1517 - t847)) - t22 * t850)));
-            jac[59] = -(0.008333333333333333
-                * (t429 * (t6 * (t871 + (t1518 - t869)) - t22 * t872)));
-            jac[60] = 1.0;
-            jac[61] = -(0.5 * (h * (t874 - t1519)))
-                - 0.1 * (t428 * (t885 + t236 * t886 - (t884 - t1520)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t934 + (t1521 - t932)) - t351 * t875 - t1522
-                            - (t1522 + (t937 + t236 * t938))));
-            jac[62] = -(0.5 * (h * (-t1523 - t941)))
-                - 0.1 * (t428 * (t236 * t950 - t949 - (-t1524 - t948)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t995 + (t1525 - t993)) - t351 * t942 - t1526
-                            - (t1526 + (t236 * t999 - t998))));
-            jac[63] = -(0.5 * (h * (-t1527 - t1002)))
-                - 0.1 * (t428 * (t236 * t1011 - t1010 - (-t1528 - t1009)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1051 + (t1529 - t1049)) - t351 * t1003 - t1530
-                            - (t1530 + (t236 * t1055 - t1054))));
-            jac[64] = -(0.5 * (h * (t1058 - t1531)))
-                - 0.1 * (t428 * (t1066 + t236 * t1067 - (t1065 - t1532)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1107 + (t1533 - t1105)) - t351 * t1059 - t1534
-                            - (t1534 + (t1110 + t236 * t1111))));
-            jac[65] = -(0.1 * (t428 * (t1519 - t874)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1159 + (t1535 - t1157)) - t1536
-                            - (t1536 + t236 * t1161)));
-            jac[66] = -(0.1 * (t428 * (t941 + t1523)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1197 + (t1537 - t1195)) - t1538
-                            - (t1538 + t236 * t1199)));
-            jac[67] = -(0.1 * (t428 * (t1002 + t1527)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1229 + (t1539 - t1227)) - t1540
-                            - (t1540 + t236 * t1231)));
-            jac[68] = -(0.1 * (t428 * (t1531 - t1058)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1259 + (t1541 - t1257)) - t1542
-                            - (t1542 + t236 * t1261)));
-            jac[69] = -(0.008333333333333333
-                * (t429 * (t220 * (t1282 + (t1543 - t1280)) - t236 * t1283)));
-            jac[70] = -(0.008333333333333333
-                * (t429 * (t220 * (t1304 + (t1544 - t1302)) - t236 * t1305)));
-            jac[71] = -(0.008333333333333333
-                * (t429 * (t220 * (t1326 + (t1545 - t1324)) - t236 * t1327)));
-            jac[72] = -1.0 - 0.1 * (t428 * t478) - 0.008333333333333333 * (t429 * t1573);
-            jac[73] = -(0.1 * (t428 * t537)) - 0.008333333333333333 * (t429 * t1601);
-            jac[74] = -(0.1 * (t428 * t591)) - 0.008333333333333333 * (t429 * t1627);
-            jac[75] = -(0.1 * (t428 * t645)) - 0.008333333333333333 * (t429 * t1653);
-            jac[76] = t1655 - 0.1 * (t428 * t693)
-                - 0.008333333333333333 * (t429 * t1681);
-            jac[77] = -(0.1 * (t428 * t731)) - 0.008333333333333333 * (t429 * t1705);
-            jac[78] = -(0.1 * (t428 * t762)) - 0.008333333333333333 * (t429 * t1727);
-            jac[79] = -(0.1 * (t428 * t790)) - 0.008333333333333333 * (t429 * t1747);
-            jac[80] = 0.1 * (t428 * t814) - 0.008333333333333333 * (t429 * t1764);
-            jac[81] = 0.1 * (t428 * t836) - 0.008333333333333333 * (t429 * t1781);
-            jac[82] = 0.1 * (t428 * t858) - 0.008333333333333333 * (t429 * t1798);
-            jac[83] = 1.0 - 0.1 * (t428 * (t917 + t918))
-                - 0.008333333333333333 * (t429 * t1828);
-            jac[84] = -(0.1 * (t428 * (t978 + t979)))
-                - 0.008333333333333333 * (t429 * t1858);
-            jac[85] = -(0.1 * (t428 * (t1034 + t1035)))
-                - 0.008333333333333333 * (t429 * t1886);
-            jac[86] = -(0.1 * (t428 * (t1090 + t1091)))
-                - 0.008333333333333333 * (t429 * t1914);
-            jac[87] = t1655 - 0.1 * (t428 * (t1140 + t1141))
-                - 0.008333333333333333 * (t429 * t1942);
-            jac[88] = -(0.1 * (t428 * (t1180 + t1181)))
-                - 0.008333333333333333 * (t429 * t1968);
-            jac[89] = -(0.1 * (t428 * (t1213 + t1214)))
-                - 0.008333333333333333 * (t429 * t1992);
-            jac[90] = -(0.1 * (t428 * (t1243 + t1244)))
-                - 0.008333333333333333 * (t429 * t2014);
-            jac[91] = -(0.1 * (t428 * t1269)) - 0.008333333333333333 * (t429 * t2033);
-            jac[92] = -(0.1 * (t428 * t1291)) - 0.008333333333333333 * (t429 * t2052);
-            jac[93] = -(0.1 * (t428 * t1313)) - 0.008333333333333333 * (t429 * t2071);
-            jac[94] = -(0.1 * (t428 * t473)) - 0.008333333333333333 * (t429 * t2072);
-            jac[95] = -1.0 - 0.1 * (t428 * t532) - 0.008333333333333333 * (t429 * t2073);
-            jac[96] = -(0.1 * (t428 * t586)) - 0.008333333333333333 * (t429 * t2074);
-            jac[97] = -(0.1 * (t428 * t640)) - 0.008333333333333333 * (t429 * t2075);
-            jac[98] = -(0.1 * (t428 * t681)) - 0.008333333333333333 * (t429 * t2077);
-            jac[99] = t1655 - 0.1 * (t428 * t724)
-                - 0.008333333333333333 * (t429 * t2079);
-            jac[100] = -(0.1 * (t428 * t757)) - 0.008333333333333333 * (t429 * t2081);
-            jac[101] = -(0.1 * (t428 * t785)) - 0.008333333333333333 * (t429 * t2083);
-            jac[102] = -(0.1 * (t428 * t809)) - 0.008333333333333333 * (t429 * t2084);
-            jac[103] = -(0.1 * (t428 * t831)) - 0.008333333333333333 * (t429 * t2085);
-            jac[104] = -(0.1 * (t428 * t853)) - 0.008333333333333333 * (t429 * t2086);
-            jac[105] = 0.1 * (t428 * t912) - 0.008333333333333333 * (t429 * t2087);
-            jac[106] = 1.0 + 0.1 * (t428 * t973) - 0.008333333333333333 * (t429 * t2088);
-            jac[107] = 0.1 * (t428 * t1029) - 0.008333333333333333 * (t429 * t2089);
-            jac[108] = 0.1 * (t428 * t1085) - 0.008333333333333333 * (t429 * t2090);
-            jac[109] = 0.1 * (t428 * t1128) - 0.008333333333333333 * (t429 * t2092);
-            jac[110] = 0.1 * (t428 * t1173) - t1654
-                - 0.008333333333333333 * (t429 * t2094);
-            jac[111] = 0.1 * (t428 * t1208) - 0.008333333333333333 * (t429 * t2096);
-            jac[112] = 0.1 * (t428 * t1238) - 0.008333333333333333 * (t429 * t2098);
-            jac[113] = 0.1 * (t428 * t1264) - 0.008333333333333333 * (t429 * t2099);
-            jac[114] = 0.1 * (t428 * t1286) - 0.008333333333333333 * (t429 * t2100);
-            jac[115] = 0.1 * (t428 * t1308) - 0.008333333333333333 * (t429 * t2101);
-            jac[116] = -(0.1 * (t428 * t480)) - 0.008333333333333333 * (t429 * t2102);
-            jac[117] = -(0.1 * (t428 * t539)) - 0.008333333333333333 * (t429 * t2103);
-            jac[118] = -1.0 - 0.1 * (t428 * t593)
-                - 0.008333333333333333 * (t429 * t2104);
-            jac[119] = -(0.1 * (t428 * t647)) - 0.008333333333333333 * (t429 * t2105);
-            jac[120] = -(0.1 * (t428 * t698)) - 0.008333333333333333 * (t429 * t2106);
-            jac[121] = -(0.1 * (t428 * t734)) - 0.008333333333333333 * (t429 * t2107);
-            jac[122] = t1655 - 0.1 * (t428 * t764)
-                - 0.008333333333333333 * (t429 * t2108);
-            jac[123] = -(0.1 * (t428 * t792)) - 0.008333333333333333 * (t429 * t2109);
-            jac[124] = -(0.1 * (t428 * t816)) - 0.008333333333333333 * (t429 * t2110);
-            jac[125] = -(0.1 * (t428 * t838)) - 0.008333333333333333 * (t429 * t2111);
-            jac[126] = -(0.1 * (t428 * t860)) - 0.008333333333333333 * (t429 * t2112);
-            jac[127] = 0.1 * (t428 * t921) - 0.008333333333333333 * (t429 * t2113);
-            jac[128] = 0.1 * (t428 * t982) - 0.008333333333333333 * (t429 * t2114);
-            jac[129] = 1.0 + 0.1 * (t428 * t1038)
-                - 0.008333333333333333 * (t429 * t2115);
-            jac[130] = 0.1 * (t428 * t1094) - 0.008333333333333333 * (t429 * t2116);
-            jac[131] = 0.1 * (t428 * t1147) - 0.008333333333333333 * (t429 * t2117);
-            jac[132] = 0.1 * (t428 * t1185) - 0.008333333333333333 * (t429 * t2118);
-            jac[133] = 0.1 * (t428 * t1217) - t1654
-                - 0.008333333333333333 * (t429 * t2119);
-            jac[134] = 0.1 * (t428 * t1247) - 0.008333333333333333 * (t429 * t2120);
-            jac[135] = 0.1 * (t428 * t1271) - 0.008333333333333333 * (t429 * t2121);
-            jac[136] = 0.1 * (t428 * t1293) - 0.008333333333333333 * (t429 * t2122);
-            jac[137] = 0.1 * (t428 * t1315) - 0.008333333333333333 * (t429 * t2123);
-            jac[138] = -(0.1 * (t428 * t475)) - 0.008333333333333333 * (t429 * t2124);
-            jac[139] = -(0.1 * (t428 * t534)) - 0.008333333333333333 * (t429 * t2125);
-            jac[140] = -(0.1 * (t428 * t588)) - 0.008333333333333333 * (t429 * t2126);
-            jac[141] = -1.0 - 0.1 * (t428 * t642)
-                - 0.008333333333333333 * (t429 * t2127);
-            jac[142] = -(0.1 * (t428 * t687)) - 0.008333333333333333 * (t429 * t2128);
-            jac[143] = -(0.1 * (t428 * t727)) - 0.008333333333333333 * (t429 * t2129);
-            jac[144] = -(0.1 * (t428 * t759)) - 0.008333333333333333 * (t429 * t2130);
-            jac[145] = t1655 - 0.1 * (t428 * t787)
-                - 0.008333333333333333 * (t429 * t2131);
-            jac[146] = -(0.1 * (t428 * t811)) - 0.008333333333333333 * (t429 * t2132);
-            jac[147] = -(0.1 * (t428 * t833)) - 0.008333333333333333 * (t429 * t2133);
-            jac[148] = -(0.1 * (t428 * t855)) - 0.008333333333333333 * (t429 * t2134);
-            jac[149] = 0.1 * (t428 * t914) - 0.008333333333333333 * (t429 * t2135);
-            jac[150] = 0.1 * (t428 * t975) - 0.008333333333333333 * (t429 * t2136);
-            jac[151] = 0.1 * (t428 * t1031) - 0.008333333333333333 * (t429 * t2137);
-            jac[152] = 1.0 + 0.1 * (t428 * t1087)
-                - 0.008333333333333333 * (t429 * t2138);
-            jac[153] = 0.1 * (t428 * t1134) - 0.008333333333333333 * (t429 * t2139);
-            jac[154] = 0.1 * (t428 * t1176) - 0.008333333333333333 * (t429 * t2140);
-            jac[155] = 0.1 * (t428 * t1210) - 0.008333333333333333 * (t429 * t2141);
-            jac[156] = 0.1 * (t428 * t1240) - t1654
-                - 0.008333333333333333 * (t429 * t2142);
-            jac[157] = 0.1 * (t428 * t1266) - 0.008333333333333333 * (t429 * t2143);
-            jac[158] = 0.1 * (t428 * t1288) - 0.008333333333333333 * (t429 * t2144);
-            jac[159] = 0.1 * (t428 * t1310) - 0.008333333333333333 * (t429 * t2145);
-            jac[160] = t430 + q1_a * t2195 + q2_a * t2202 + q3_a * t2209 + q4_a * t2216;
-            jac[161] = q1_a * t2264 + (t431 + q2_a * t2271) + q3_a * t2278
-                + q4_a * t2285;
-            jac[162] = q1_a * t2332 + q2_a * t2339 + (t432 + q3_a * t2346)
-                + q4_a * t2353;
-            jac[163] = q1_a * t2400 + q2_a * t2407 + q3_a * t2414
-                + (t433 + q4_a * t2421);
-            jac[164] = q1_a * t2477 + q2_a * t2487 + q3_a * t2497 + q4_a * t2507;
-            jac[165] = q1_a * t2559 + q2_a * t2567 + q3_a * t2575 + q4_a * t2583;
-            jac[166] = q1_a * t2632 + q2_a * t2639 + q3_a * t2646 + q4_a * t2653;
-            jac[167] = q1_a * t2700 + q2_a * t2707 + q3_a * t2714 + q4_a * t2721;
-            jac[168] = q1_a * t2768 + q2_a * t2775 + q3_a * t2782 + q4_a * t2789;
-            jac[169] = q1_a * t2836 + q2_a * t2843 + q3_a * t2850 + q4_a * t2857;
-            jac[170] = q1_a * t2904 + q2_a * t2911 + q3_a * t2918 + q4_a * t2925;
-            jac[171] = q1_a * t2975 + q2_a * t2982 + q3_a * t2989 + q4_a * t2996;
-            jac[172] = q1_a * t3044 + q2_a * t3051 + q3_a * t3058 + q4_a * t3065;
-            jac[173] = q1_a * t3112 + q2_a * t3119 + q3_a * t3126 + q4_a * t3133;
-            jac[174] = q1_a * t3180 + q2_a * t3187 + q3_a * t3194 + q4_a * t3201;
-            jac[175] = q1_a * t3257 + q2_a * t3267 + q3_a * t3277 + q4_a * t3287;
-            jac[176] = q1_a * t3339 + q2_a * t3347 + q3_a * t3355 + q4_a * t3363;
-            jac[177] = q1_a * t3412 + q2_a * t3419 + q3_a * t3426 + q4_a * t3433;
-            jac[178] = q1_a * t3480 + q2_a * t3487 + q3_a * t3494 + q4_a * t3501;
-            jac[179] = q1_a * t3548 + q2_a * t3555 + q3_a * t3562 + q4_a * t3569;
-            jac[180] = q1_a * t3616 + q2_a * t3623 + q3_a * t3630 + q4_a * t3637;
-            jac[181] = q1_a * t3684 + q2_a * t3691 + q3_a * t3698 + q4_a * t3705;
-            jac[182] = -1.0;
-            jac[183] = 1.0;
-            jac[184] = -1.0;
-            jac[185] = 1.0;
-            jac[186] = -1.0;
-            jac[187] = 1.0;
-            jac[188] = A
-                * (2.0
-                    * (t431 + q1_a * t2202 - q2_a * t2195 + q4_a * t2209
-                        - q3_a * t2216));
-            jac[189] = A
-                * (2.0
-                    * (q1_a * t2271 - (t430 + q2_a * t2264) + q4_a * t2278
-                        - q3_a * t2285));
-            jac[190] = A
-                * (2.0
-                    * (q1_a * t2339 - q2_a * t2332 + q4_a * t2346
-                        - (t433 + q3_a * t2353)));
-            jac[191] = A
-                * (2.0
-                    * (q1_a * t2407 - q2_a * t2400 + (t432 + q4_a * t2414)
-                        - q3_a * t2421));
-            jac[192] = A
-                * (2.0 * (q1_a * t2487 - q2_a * t2477 + q4_a * t2497 - q3_a * t2507));
-            jac[193] = A
-                * (2.0 * (q1_a * t2567 - q2_a * t2559 + q4_a * t2575 - q3_a * t2583));
-            jac[194] = A
-                * (2.0 * (q1_a * t2639 - q2_a * t2632 + q4_a * t2646 - q3_a * t2653));
-            jac[195] = A
-                * (2.0 * (q1_a * t2707 - q2_a * t2700 + q4_a * t2714 - q3_a * t2721));
-            jac[196] = A
-                * (2.0 * (q1_a * t2775 - q2_a * t2768 + q4_a * t2782 - q3_a * t2789));
-            jac[197] = A
-                * (2.0 * (q1_a * t2843 - q2_a * t2836 + q4_a * t2850 - q3_a * t2857));
-            jac[198] = A
-                * (2.0 * (q1_a * t2911 - q2_a * t2904 + q4_a * t2918 - q3_a * t2925));
-            jac[199] = A
-                * (2.0 * (q1_a * t2982 - q2_a * t2975 + q4_a * t2989 - q3_a * t2996));
-            jac[200] = A
-                * (2.0 * (q1_a * t3051 - q2_a * t3044 + q4_a * t3058 - q3_a * t3065));
-            jac[201] = A
-                * (2.0 * (q1_a * t3119 - q2_a * t3112 + q4_a * t3126 - q3_a * t3133));
-            jac[202] = A
-                * (2.0 * (q1_a * t3187 - q2_a * t3180 + q4_a * t3194 - q3_a * t3201));
-            jac[203] = A
-                * (2.0 * (q1_a * t3267 - q2_a * t3257 + q4_a * t3277 - q3_a * t3287));
-            jac[204] = A
-                * (2.0 * (q1_a * t3347 - q2_a * t3339 + q4_a * t3355 - q3_a * t3363));
-            jac[205] = A
-                * (2.0 * (q1_a * t3419 - q2_a * t3412 + q4_a * t3426 - q3_a * t3433));
-            jac[206] = A
-                * (2.0 * (q1_a * t3487 - q2_a * t3480 + q4_a * t3494 - q3_a * t3501));
-            jac[207] = A
-                * (2.0 * (q1_a * t3555 - q2_a * t3548 + q4_a * t3562 - q3_a * t3569));
-            jac[208] = A
-                * (2.0 * (q1_a * t3623 - q2_a * t3616 + q4_a * t3630 - q3_a * t3637));
-            jac[209] = A
-                * (2.0 * (q1_a * t3691 - q2_a * t3684 + q4_a * t3698 - q3_a * t3705));
-            jac[210] = B
-                * (2.0
-                    * (-(q3_a * t2195) - q4_a * t2202 + (t432 + q1_a * t2209)
-                        + q2_a * t2216));
-            jac[211] = B
-                * (2.0
-                    * (-(q3_a * t2264) - q4_a * t2271 + q1_a * t2278
-                        + (t433 + q2_a * t2285)));
-            jac[212] = B
-                * (2.0
-                    * (-(t430 + q3_a * t2332) - q4_a * t2339 + q1_a * t2346
-                        + q2_a * t2353));
-            jac[213] = B
-                * (2.0
-                    * (-(q3_a * t2400) - (t431 + q4_a * t2407) + q1_a * t2414
-                        + q2_a * t2421));
-            jac[214] = B
-                * (2.0 * (-(q3_a * t2477) - q4_a * t2487 + q1_a * t2497 + q2_a * t2507));
-            jac[215] = B
-                * (2.0 * (-(q3_a * t2559) - q4_a * t2567 + q1_a * t2575 + q2_a * t2583));
-            jac[216] = B
-                * (2.0 * (-(q3_a * t2632) - q4_a * t2639 + q1_a * t2646 + q2_a * t2653));
-            jac[217] = B
-                * (2.0 * (-(q3_a * t2700) - q4_a * t2707 + q1_a * t2714 + q2_a * t2721));
-            jac[218] = B
-                * (2.0 * (-(q3_a * t2768) - q4_a * t2775 + q1_a * t2782 + q2_a * t2789));
-            jac[219] = B
-                * (2.0 * (-(q3_a * t2836) - q4_a * t2843 + q1_a * t2850 + q2_a * t2857));
-            jac[220] = B
-                * (2.0 * (-(q3_a * t2904) - q4_a * t2911 + q1_a * t2918 + q2_a * t2925));
-            jac[221] = B
-                * (2.0 * (-(q3_a * t2975) - q4_a * t2982 + q1_a * t2989 + q2_a * t2996));
-            jac[222] = B
-                * (2.0 * (-(q3_a * t3044) - q4_a * t3051 + q1_a * t3058 + q2_a * t3065));
-            jac[223] = B
-                * (2.0 * (-(q3_a * t3112) - q4_a * t3119 + q1_a * t3126 + q2_a * t3133));
-            jac[224] = B
-                * (2.0 * (-(q3_a * t3180) - q4_a * t3187 + q1_a * t3194 + q2_a * t3201));
-            jac[225] = B
-                * (2.0 * (-(q3_a * t3257) - q4_a * t3267 + q1_a * t3277 + q2_a * t3287));
-            jac[226] = B
-                * (2.0 * (-(q3_a * t3339) - q4_a * t3347 + q1_a * t3355 + q2_a * t3363));
-            jac[227] = B
-                * (2.0 * (-(q3_a * t3412) - q4_a * t3419 + q1_a * t3426 + q2_a * t3433));
-            jac[228] = B
-                * (2.0 * (-(q3_a * t3480) - q4_a * t3487 + q1_a * t3494 + q2_a * t3501));
-            jac[229] = B
-                * (2.0 * (-(q3_a * t3548) - q4_a * t3555 + q1_a * t3562 + q2_a * t3569));
-            jac[230] = B
-                * (2.0 * (-(q3_a * t3616) - q4_a * t3623 + q1_a * t3630 + q2_a * t3637));
-            jac[231] = B
-                * (2.0 * (-(q3_a * t3684) - q4_a * t3691 + q1_a * t3698 + q2_a * t3705));
-            jac[232] = C
-                * (2.0
-                    * (q3_a * t2202 - q4_a * t2195 - q2_a * t2209
-                        + (t433 + q1_a * t2216)));
-            jac[233] = C
-                * (2.0
-                    * (q3_a * t2271 - q4_a * t2264 - (t432 + q2_a * t2278)
-                        + q1_a * t2285));
-            jac[234] = C
-                * (2.0
-                    * (t431 + q3_a * t2339 - q4_a * t2332 - q2_a * t2346
-                        + q1_a * t2353));
-            jac[235] = C
-                * (2.0
-                    * (q3_a * t2407 - (t430 + q4_a * t2400) - q2_a * t2414
-                        + q1_a * t2421));
-            jac[236] = C
-                * (2.0 * (q3_a * t2487 - q4_a * t2477 - q2_a * t2497 + q1_a * t2507));
-            jac[237] = C
-                * (2.0 * (q3_a * t2567 - q4_a * t2559 - q2_a * t2575 + q1_a * t2583));
-            jac[238] = C
-                * (2.0 * (q3_a * t2639 - q4_a * t2632 - q2_a * t2646 + q1_a * t2653));
-            jac[239] = C
-                * (2.0 * (q3_a * t2707 - q4_a * t2700 - q2_a * t2714 + q1_a * t2721));
-            jac[240] = C
-                * (2.0 * (q3_a * t2775 - q4_a * t2768 - q2_a * t2782 + q1_a * t2789));
-            jac[241] = C
-                * (2.0 * (q3_a * t2843 - q4_a * t2836 - q2_a * t2850 + q1_a * t2857));
-            jac[242] = C
-                * (2.0 * (q3_a * t2911 - q4_a * t2904 - q2_a * t2918 + q1_a * t2925));
-            jac[243] = C
-                * (2.0 * (q3_a * t2982 - q4_a * t2975 - q2_a * t2989 + q1_a * t2996));
-            jac[244] = C
-                * (2.0 * (q3_a * t3051 - q4_a * t3044 - q2_a * t3058 + q1_a * t3065));
-            jac[245] = C
-                * (2.0 * (q3_a * t3119 - q4_a * t3112 - q2_a * t3126 + q1_a * t3133));
-            jac[246] = C
-                * (2.0 * (q3_a * t3187 - q4_a * t3180 - q2_a * t3194 + q1_a * t3201));
-            jac[247] = C
-                * (2.0 * (q3_a * t3267 - q4_a * t3257 - q2_a * t3277 + q1_a * t3287));
-            jac[248] = C
-                * (2.0 * (q3_a * t3347 - q4_a * t3339 - q2_a * t3355 + q1_a * t3363));
-            jac[249] = C
-                * (2.0 * (q3_a * t3419 - q4_a * t3412 - q2_a * t3426 + q1_a * t3433));
-            jac[250] = C
-                * (2.0 * (q3_a * t3487 - q4_a * t3480 - q2_a * t3494 + q1_a * t3501));
-            jac[251] = C
-                * (2.0 * (q3_a * t3555 - q4_a * t3548 - q2_a * t3562 + q1_a * t3569));
-            jac[252] = C
-                * (2.0 * (q3_a * t3623 - q4_a * t3616 - q2_a * t3630 + q1_a * t3637));
-            jac[253] = C
-                * (2.0 * (q3_a * t3691 - q4_a * t3684 - q2_a * t3698 + q1_a * t3705));
+            block[0] += -1.0;
+            block[3]
+                += -(0.5 * (h * t439))
+                    - 0.1 * (t428 * (t442 - t441 - (t448 + t13 * t447)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t477 + t482)) - t118 * t436 - t484
+                                - (t484 + (t498 + t13 * t497))));
+            block[4]
+                += -(0.5 * (h * t503))
+                    - 0.1 * (t428 * (t451 - t504 - (t510 + t13 * t509)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t536 + t541)) - t118 * t501 - t543
+                                - (t543 + (t557 + t13 * t556))));
+            block[5]
+                += -(0.5 * (h * t562))
+                    - 0.1 * (t428 * (t517 - t563 - (t569 + t13 * t568)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t590 + t595)) - t118 * t560 - t597
+                                - (t597 + (t611 + t13 * t610))));
+            block[6]
+                += -(0.5 * (h * t616))
+                    - 0.1 * (t428 * (t457 - t617 - (t623 + t13 * t622)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t644 + t649)) - t118 * t614 - t651
+                                - (t651 + (t665 + t13 * t664))));
+            block[7]
+                += -(0.1 * (t428 * t439))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t689 + t700)) - t701 - (t701 + t13 * t712)));
+            block[8]
+                += -(0.1 * (t428 * t503))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t729 + t736)) - t737 - (t737 + t13 * t748)));
+            block[9]
+                += -(0.1 * (t428 * t562))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t761 + t766)) - t767 - (t767 + t13 * t778)));
+            block[10]
+                += -(0.1 * (t428 * t616))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t789 + t794)) - t795 - (t795 + t13 * t806)));
+            block[11]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t813 + t818)) - t13 * t828)));
+            block[12]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t835 + t840)) - t13 * t850)));
+            block[13]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t857 + t862)) - t13 * t872)));
+            block[14] += 1.0;
+            block[17]
+                += -(0.5 * (h * (t878 - t877)))
+                    - 0.1 * (t428 * (t887 + t227 * t886 - (t881 - t880)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t916 + t923)) - t332 * t875 - t925
+                                - (t925 + (t939 + t227 * t938))));
+            block[18]
+                += -(0.5 * (h * (t944 - t943)))
+                    - 0.1 * (t428 * (t951 + t227 * t950 - (t890 - t945)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t977 + t984)) - t332 * t942 - t986
+                                - (t986 + (t1000 + t227 * t999))));
+            block[19]
+                += -(0.5 * (h * (t1005 - t1004)))
+                    - 0.1 * (t428 * (t1012 + t227 * t1011 - (t958 - t1006)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1033 + t1040)) - t332 * t1003 - t1042
+                                - (t1042 + (t1056 + t227 * t1055))));
+            block[20]
+                += -(0.5 * (h * (t1061 - t1060)))
+                    - 0.1 * (t428 * (t1068 + t227 * t1067 - (t896 - t1062)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1089 + t1096)) - t332 * t1059 - t1098
+                                - (t1098 + (t1112 + t227 * t1111))));
+            block[21]
+                += -(0.1 * (t428 * (t877 - t878)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1136 + t1149)) - t1150
+                                - (t1150 + t227 * t1161)));
+            block[22]
+                += -(0.1 * (t428 * (t943 - t944)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1178 + t1187)) - t1188
+                                - (t1188 + t227 * t1199)));
+            block[23]
+                += -(0.1 * (t428 * (t1004 - t1005)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1212 + t1219)) - t1220
+                                - (t1220 + t227 * t1231)));
+            block[24]
+                += -(0.1 * (t428 * (t1060 - t1061)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1242 + t1249)) - t1250
+                                - (t1250 + t227 * t1261)));
+            block[25]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1268 + t1273)) - t227 * t1283)));
+            block[26]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1290 + t1295)) - t227 * t1305)));
+            block[27]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1312 + t1317)) - t227 * t1327)));
+            block[29] += -1.0;
+            block[31]
+                += -(0.5 * (h * (-t1328 - t615)))
+                    - 0.1 * (t428 * (-t1329 - t457 - (t19 * t447 - t623)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1332 - t1335)) - t134 * t436 - t1336
+                                - (t1336 + (t19 * t497 - t665))));
+            block[32]
+                += -(0.5 * (h * (-t1337 - t561)))
+                    - 0.1 * (t428 * (-t1338 - t517 - (t19 * t509 - t569)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1341 - t1344)) - t134 * t501 - t1345
+                                - (t1345 + (t19 * t556 - t611))));
+            block[33]
+                += -(0.5 * (h * t1346))
+                    - 0.1 * (t428 * (t451 - t1347 - (t510 + t19 * t568)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1350 - t1353)) - t134 * t560 - t1354
+                                - (t1354 + (t557 + t19 * t610))));
+            block[34]
+                += -(0.5 * (h * t1355))
+                    - 0.1 * (t428 * (t442 - t1356 - (t448 + t19 * t622)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1359 - t1362)) - t134 * t614 - t1363
+                                - (t1363 + (t498 + t19 * t664))));
+            block[35]
+                += -(0.1 * (t428 * (-t615 - t1328)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1366 - t1369)) - t1370
+                                - (t1370 + t19 * t712)));
+            block[36]
+                += -(0.1 * (t428 * (-t561 - t1337)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1373 - t1376)) - t1377
+                                - (t1377 + t19 * t748)));
+            block[37]
+                += -(0.1 * (t428 * t1346))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1380 - t1383)) - t1384
+                                - (t1384 + t19 * t778)));
+            block[38]
+                += -(0.1 * (t428 * t1355))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1387 - t1390)) - t1391
+                                - (t1391 + t19 * t806)));
+            block[39]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t1394 - t1397)) - t19 * t828)));
+            block[40]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t1400 - t1403)) - t19 * t850)));
+            block[41]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t1406 - t1409)) - t19 * t872)));
+            block[43] += 1.0;
+            block[45]
+                += -(0.5 * (h * (-t1410 - t1061)))
+                    - 0.1 * (t428 * (t233 * t886 - t1068 - (-t1411 - t896)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1414 - t1417)) - t348 * t875 - t1418
+                                - (t1418 + (t233 * t938 - t1112))));
+            block[46]
+                += -(0.5 * (h * (-t1419 - t1005)))
+                    - 0.1 * (t428 * (t233 * t950 - t1012 - (-t1420 - t958)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1423 - t1426)) - t348 * t942 - t1427
+                                - (t1427 + (t233 * t999 - t1056))));
+            block[47]
+                += -(0.5 * (h * (t944 - t1428)))
+                    - 0.1 * (t428 * (t951 + t233 * t1011 - (t890 - t1429)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1432 - t1435)) - t348 * t1003 - t1436
+                                - (t1436 + (t1000 + t233 * t1055))));
+            block[48]
+                += -(0.5 * (h * (t878 - t1437)))
+                    - 0.1 * (t428 * (t887 + t233 * t1067 - (t881 - t1438)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1441 - t1444)) - t348 * t1059 - t1445
+                                - (t1445 + (t939 + t233 * t1111))));
+            block[49]
+                += -(0.1 * (t428 * (t1061 + t1410)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1448 - t1451)) - t1452
+                                - (t1452 + t233 * t1161)));
+            block[50]
+                += -(0.1 * (t428 * (t1005 + t1419)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1455 - t1458)) - t1459
+                                - (t1459 + t233 * t1199)));
+            block[51]
+                += -(0.1 * (t428 * (t1428 - t944)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1462 - t1465)) - t1466
+                                - (t1466 + t233 * t1231)));
+            block[52]
+                += -(0.1 * (t428 * (t1437 - t878)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1469 - t1472)) - t1473
+                                - (t1473 + t233 * t1261)));
+            block[53]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1476 - t1479)) - t233 * t1283)));
+            block[54]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1482 - t1485)) - t233 * t1305)));
+            block[55]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1488 - t1491)) - t233 * t1327)));
+            block[58] += -1.0;
+            block[59]
+                += -(0.5 * (h * t1492))
+                    - 0.1 * (t428 * (t445 - t1493 - (t446 + t22 * t447)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t493 + (t1494 - t491)) - t137 * t436 - t1495
+                                - (t1495 + (t496 + t22 * t497))));
+            block[60]
+                += -(0.5 * (h * (-t1496 - t500)))
+                    - 0.1 * (t428 * (-t1497 - t507 - (t22 * t509 - t508)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t552 + (t1498 - t550)) - t137 * t501 - t1499
+                                - (t1499 + (t22 * t556 - t555))));
+            block[61]
+                += -(0.5 * (h * (-t1500 - t559)))
+                    - 0.1 * (t428 * (-t1501 - t566 - (t22 * t568 - t567)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t606 + (t1502 - t604)) - t137 * t560 - t1503
+                                - (t1503 + (t22 * t610 - t609))));
+            block[62]
+                += -(0.5 * (h * t1504))
+                    - 0.1 * (t428 * (t620 - t1505 - (t621 + t22 * t622)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t660 + (t1506 - t658)) - t137 * t614 - t1507
+                                - (t1507 + (t663 + t22 * t664))));
+            block[63]
+                += -(0.1 * (t428 * t1492))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t710 + (t1508 - t708)) - t1509
+                                - (t1509 + t22 * t712)));
+            block[64]
+                += -(0.1 * (t428 * (-t500 - t1496)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t746 + (t1510 - t744)) - t1511
+                                - (t1511 + t22 * t748)));
+            block[65]
+                += -(0.1 * (t428 * (-t559 - t1500)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t776 + (t1512 - t774)) - t1513
+                                - (t1513 + t22 * t778)));
+            block[66]
+                += -(0.1 * (t428 * t1504))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t804 + (t1514 - t802)) - t1515
+                                - (t1515 + t22 * t806)));
+            block[67]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (t827 + (t1516 - t825)) - t22 * t828)));
+            block[68]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (t849 + (t1517 - t847)) - t22 * t850)));
+            block[69]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (t871 + (t1518 - t869)) - t22 * t872)));
+            block[72] += 1.0;
+            block[73]
+                += -(0.5 * (h * (t874 - t1519)))
+                    - 0.1 * (t428 * (t885 + t236 * t886 - (t884 - t1520)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t934 + (t1521 - t932)) - t351 * t875 - t1522
+                                - (t1522 + (t937 + t236 * t938))));
+            block[74]
+                += -(0.5 * (h * (-t1523 - t941)))
+                    - 0.1 * (t428 * (t236 * t950 - t949 - (-t1524 - t948)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t995 + (t1525 - t993)) - t351 * t942 - t1526
+                                - (t1526 + (t236 * t999 - t998))));
+            block[75]
+                += -(0.5 * (h * (-t1527 - t1002)))
+                    - 0.1 * (t428 * (t236 * t1011 - t1010 - (-t1528 - t1009)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1051 + (t1529 - t1049)) - t351 * t1003 - t1530
+                                - (t1530 + (t236 * t1055 - t1054))));
+            block[76]
+                += -(0.5 * (h * (t1058 - t1531)))
+                    - 0.1 * (t428 * (t1066 + t236 * t1067 - (t1065 - t1532)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1107 + (t1533 - t1105)) - t351 * t1059 - t1534
+                                - (t1534 + (t1110 + t236 * t1111))));
+            block[77]
+                += -(0.1 * (t428 * (t1519 - t874)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1159 + (t1535 - t1157)) - t1536
+                                - (t1536 + t236 * t1161)));
+            block[78]
+                += -(0.1 * (t428 * (t941 + t1523)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1197 + (t1537 - t1195)) - t1538
+                                - (t1538 + t236 * t1199)));
+            block[79]
+                += -(0.1 * (t428 * (t1002 + t1527)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1229 + (t1539 - t1227)) - t1540
+                                - (t1540 + t236 * t1231)));
+            block[80]
+                += -(0.1 * (t428 * (t1531 - t1058)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1259 + (t1541 - t1257)) - t1542
+                                - (t1542 + t236 * t1261)));
+            block[81]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (t1282 + (t1543 - t1280)) - t236 * t1283)));
+            block[82]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (t1304 + (t1544 - t1302)) - t236 * t1305)));
+            block[83]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (t1326 + (t1545 - t1324)) - t236 * t1327)));
+            block[87]
+                += -1.0 - 0.1 * (t428 * t478) - 0.008333333333333333 * (t429 * t1573);
+            block[88] += -(0.1 * (t428 * t537)) - 0.008333333333333333 * (t429 * t1601);
+            block[89] += -(0.1 * (t428 * t591)) - 0.008333333333333333 * (t429 * t1627);
+            block[90] += -(0.1 * (t428 * t645)) - 0.008333333333333333 * (t429 * t1653);
+            block[91]
+                += t1655 - 0.1 * (t428 * t693) - 0.008333333333333333 * (t429 * t1681);
+            block[92] += -(0.1 * (t428 * t731)) - 0.008333333333333333 * (t429 * t1705);
+            block[93] += -(0.1 * (t428 * t762)) - 0.008333333333333333 * (t429 * t1727);
+            block[94] += -(0.1 * (t428 * t790)) - 0.008333333333333333 * (t429 * t1747);
+            block[95] += 0.1 * (t428 * t814) - 0.008333333333333333 * (t429 * t1764);
+            block[96] += 0.1 * (t428 * t836) - 0.008333333333333333 * (t429 * t1781);
+            block[97] += 0.1 * (t428 * t858) - 0.008333333333333333 * (t429 * t1798);
+            block[101]
+                += 1.0 - 0.1 * (t428 * (t917 + t918))
+                    - 0.008333333333333333 * (t429 * t1828);
+            block[102]
+                += -(0.1 * (t428 * (t978 + t979)))
+                    - 0.008333333333333333 * (t429 * t1858);
+            block[103]
+                += -(0.1 * (t428 * (t1034 + t1035)))
+                    - 0.008333333333333333 * (t429 * t1886);
+            block[104]
+                += -(0.1 * (t428 * (t1090 + t1091)))
+                    - 0.008333333333333333 * (t429 * t1914);
+            block[105]
+                += t1655 - 0.1 * (t428 * (t1140 + t1141))
+                    - 0.008333333333333333 * (t429 * t1942);
+            block[106]
+                += -(0.1 * (t428 * (t1180 + t1181)))
+                    - 0.008333333333333333 * (t429 * t1968);
+            block[107]
+                += -(0.1 * (t428 * (t1213 + t1214)))
+                    - 0.008333333333333333 * (t429 * t1992);
+            block[108]
+                += -(0.1 * (t428 * (t1243 + t1244)))
+                    - 0.008333333333333333 * (t429 * t2014);
+            block[109]
+                += -(0.1 * (t428 * t1269)) - 0.008333333333333333 * (t429 * t2033);
+            block[110]
+                += -(0.1 * (t428 * t1291)) - 0.008333333333333333 * (t429 * t2052);
+            block[111]
+                += -(0.1 * (t428 * t1313)) - 0.008333333333333333 * (t429 * t2071);
+            block[115] += -(0.1 * (t428 * t473)) - 0.008333333333333333 * (t429 * t2072);
+            block[116]
+                += -1.0 - 0.1 * (t428 * t532) - 0.008333333333333333 * (t429 * t2073);
+            block[117] += -(0.1 * (t428 * t586)) - 0.008333333333333333 * (t429 * t2074);
+            block[118] += -(0.1 * (t428 * t640)) - 0.008333333333333333 * (t429 * t2075);
+            block[119] += -(0.1 * (t428 * t681)) - 0.008333333333333333 * (t429 * t2077);
+            block[120]
+                += t1655 - 0.1 * (t428 * t724) - 0.008333333333333333 * (t429 * t2079);
+            block[121] += -(0.1 * (t428 * t757)) - 0.008333333333333333 * (t429 * t2081);
+            block[122] += -(0.1 * (t428 * t785)) - 0.008333333333333333 * (t429 * t2083);
+            block[123] += -(0.1 * (t428 * t809)) - 0.008333333333333333 * (t429 * t2084);
+            block[124] += -(0.1 * (t428 * t831)) - 0.008333333333333333 * (t429 * t2085);
+            block[125] += -(0.1 * (t428 * t853)) - 0.008333333333333333 * (t429 * t2086);
+            block[129] += 0.1 * (t428 * t912) - 0.008333333333333333 * (t429 * t2087);
+            block[130]
+                += 1.0 + 0.1 * (t428 * t973) - 0.008333333333333333 * (t429 * t2088);
+            block[131] += 0.1 * (t428 * t1029) - 0.008333333333333333 * (t429 * t2089);
+            block[132] += 0.1 * (t428 * t1085) - 0.008333333333333333 * (t429 * t2090);
+            block[133] += 0.1 * (t428 * t1128) - 0.008333333333333333 * (t429 * t2092);
+            block[134]
+                += 0.1 * (t428 * t1173) - t1654 - 0.008333333333333333 * (t429 * t2094);
+            block[135] += 0.1 * (t428 * t1208) - 0.008333333333333333 * (t429 * t2096);
+            block[136] += 0.1 * (t428 * t1238) - 0.008333333333333333 * (t429 * t2098);
+            block[137] += 0.1 * (t428 * t1264) - 0.008333333333333333 * (t429 * t2099);
+            block[138] += 0.1 * (t428 * t1286) - 0.008333333333333333 * (t429 * t2100);
+            block[139] += 0.1 * (t428 * t1308) - 0.008333333333333333 * (t429 * t2101);
+            block[143] += -(0.1 * (t428 * t480)) - 0.008333333333333333 * (t429 * t2102);
+            block[144] += -(0.1 * (t428 * t539)) - 0.008333333333333333 * (t429 * t2103);
+            block[145]
+                += -1.0 - 0.1 * (t428 * t593) - 0.008333333333333333 * (t429 * t2104);
+            block[146] += -(0.1 * (t428 * t647)) - 0.008333333333333333 * (t429 * t2105);
+            block[147] += -(0.1 * (t428 * t698)) - 0.008333333333333333 * (t429 * t2106);
+            block[148] += -(0.1 * (t428 * t734)) - 0.008333333333333333 * (t429 * t2107);
+            block[149]
+                += t1655 - 0.1 * (t428 * t764) - 0.008333333333333333 * (t429 * t2108);
+            block[150] += -(0.1 * (t428 * t792)) - 0.008333333333333333 * (t429 * t2109);
+            block[151] += -(0.1 * (t428 * t816)) - 0.008333333333333333 * (t429 * t2110);
+            block[152] += -(0.1 * (t428 * t838)) - 0.008333333333333333 * (t429 * t2111);
+            block[153] += -(0.1 * (t428 * t860)) - 0.008333333333333333 * (t429 * t2112);
+            block[157] += 0.1 * (t428 * t921) - 0.008333333333333333 * (t429 * t2113);
+            block[158] += 0.1 * (t428 * t982) - 0.008333333333333333 * (t429 * t2114);
+            block[159]
+                += 1.0 + 0.1 * (t428 * t1038) - 0.008333333333333333 * (t429 * t2115);
+            block[160] += 0.1 * (t428 * t1094) - 0.008333333333333333 * (t429 * t2116);
+            block[161] += 0.1 * (t428 * t1147) - 0.008333333333333333 * (t429 * t2117);
+            block[162] += 0.1 * (t428 * t1185) - 0.008333333333333333 * (t429 * t2118);
+            block[163]
+                += 0.1 * (t428 * t1217) - t1654 - 0.008333333333333333 * (t429 * t2119);
+            block[164] += 0.1 * (t428 * t1247) - 0.008333333333333333 * (t429 * t2120);
+            block[165] += 0.1 * (t428 * t1271) - 0.008333333333333333 * (t429 * t2121);
+            block[166] += 0.1 * (t428 * t1293) - 0.008333333333333333 * (t429 * t2122);
+            block[167] += 0.1 * (t428 * t1315) - 0.008333333333333333 * (t429 * t2123);
+            block[171] += -(0.1 * (t428 * t475)) - 0.008333333333333333 * (t429 * t2124);
+            block[172] += -(0.1 * (t428 * t534)) - 0.008333333333333333 * (t429 * t2125);
+            block[173] += -(0.1 * (t428 * t588)) - 0.008333333333333333 * (t429 * t2126);
+            block[174]
+                += -1.0 - 0.1 * (t428 * t642) - 0.008333333333333333 * (t429 * t2127);
+            block[175] += -(0.1 * (t428 * t687)) - 0.008333333333333333 * (t429 * t2128);
+            block[176] += -(0.1 * (t428 * t727)) - 0.008333333333333333 * (t429 * t2129);
+            block[177] += -(0.1 * (t428 * t759)) - 0.008333333333333333 * (t429 * t2130);
+            block[178]
+                += t1655 - 0.1 * (t428 * t787) - 0.008333333333333333 * (t429 * t2131);
+            block[179] += -(0.1 * (t428 * t811)) - 0.008333333333333333 * (t429 * t2132);
+            block[180] += -(0.1 * (t428 * t833)) - 0.008333333333333333 * (t429 * t2133);
+            block[181] += -(0.1 * (t428 * t855)) - 0.008333333333333333 * (t429 * t2134);
+            block[185] += 0.1 * (t428 * t914) - 0.008333333333333333 * (t429 * t2135);
+            block[186] += 0.1 * (t428 * t975) - 0.008333333333333333 * (t429 * t2136);
+            block[187] += 0.1 * (t428 * t1031) - 0.008333333333333333 * (t429 * t2137);
+            block[188]
+                += 1.0 + 0.1 * (t428 * t1087) - 0.008333333333333333 * (t429 * t2138);
+            block[189] += 0.1 * (t428 * t1134) - 0.008333333333333333 * (t429 * t2139);
+            block[190] += 0.1 * (t428 * t1176) - 0.008333333333333333 * (t429 * t2140);
+            block[191] += 0.1 * (t428 * t1210) - 0.008333333333333333 * (t429 * t2141);
+            block[192]
+                += 0.1 * (t428 * t1240) - t1654 - 0.008333333333333333 * (t429 * t2142);
+            block[193] += 0.1 * (t428 * t1266) - 0.008333333333333333 * (t429 * t2143);
+            block[194] += 0.1 * (t428 * t1288) - 0.008333333333333333 * (t429 * t2144);
+            block[195] += 0.1 * (t428 * t1310) - 0.008333333333333333 * (t429 * t2145);
+            block[199]
+                += t430 + q1_a * t2195 + q2_a * t2202 + q3_a * t2209 + q4_a * t2216;
+            block[200]
+                += q1_a * t2264 + (t431 + q2_a * t2271) + q3_a * t2278 + q4_a * t2285;
+            block[201]
+                += q1_a * t2332 + q2_a * t2339 + (t432 + q3_a * t2346) + q4_a * t2353;
+            block[202]
+                += q1_a * t2400 + q2_a * t2407 + q3_a * t2414 + (t433 + q4_a * t2421);
+            block[203] += q1_a * t2477 + q2_a * t2487 + q3_a * t2497 + q4_a * t2507;
+            block[204] += q1_a * t2559 + q2_a * t2567 + q3_a * t2575 + q4_a * t2583;
+            block[205] += q1_a * t2632 + q2_a * t2639 + q3_a * t2646 + q4_a * t2653;
+            block[206] += q1_a * t2700 + q2_a * t2707 + q3_a * t2714 + q4_a * t2721;
+            block[207] += q1_a * t2768 + q2_a * t2775 + q3_a * t2782 + q4_a * t2789;
+            block[208] += q1_a * t2836 + q2_a * t2843 + q3_a * t2850 + q4_a * t2857;
+            block[209] += q1_a * t2904 + q2_a * t2911 + q3_a * t2918 + q4_a * t2925;
+            block[213] += q1_a * t2975 + q2_a * t2982 + q3_a * t2989 + q4_a * t2996;
+            block[214] += q1_a * t3044 + q2_a * t3051 + q3_a * t3058 + q4_a * t3065;
+            block[215] += q1_a * t3112 + q2_a * t3119 + q3_a * t3126 + q4_a * t3133;
+            block[216] += q1_a * t3180 + q2_a * t3187 + q3_a * t3194 + q4_a * t3201;
+            block[217] += q1_a * t3257 + q2_a * t3267 + q3_a * t3277 + q4_a * t3287;
+            block[218] += q1_a * t3339 + q2_a * t3347 + q3_a * t3355 + q4_a * t3363;
+            block[219] += q1_a * t3412 + q2_a * t3419 + q3_a * t3426 + q4_a * t3433;
+            block[220] += q1_a * t3480 + q2_a * t3487 + q3_a * t3494 + q4_a * t3501;
+            block[221] += q1_a * t3548 + q2_a * t3555 + q3_a * t3562 + q4_a * t3569;
+            block[222] += q1_a * t3616 + q2_a * t3623 + q3_a * t3630 + q4_a * t3637;
+            block[223] += q1_a * t3684 + q2_a * t3691 + q3_a * t3698 + q4_a * t3705;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += A
+                    * (2.0
+                        * (t431 + q1_a * t2202 - q2_a * t2195 + q4_a * t2209
+                            - q3_a * t2216));
+            block[312]
+                += A
+                    * (2.0
+                        * (q1_a * t2271 - (t430 + q2_a * t2264) + q4_a * t2278
+                            - q3_a * t2285));
+            block[313]
+                += A
+                    * (2.0
+                        * (q1_a * t2339 - q2_a * t2332 + q4_a * t2346
+                            - (t433 + q3_a * t2353)));
+            block[314]
+                += A
+                    * (2.0
+                        * (q1_a * t2407 - q2_a * t2400 + (t432 + q4_a * t2414)
+                            - q3_a * t2421));
+            block[315]
+                += A
+                    * (2.0
+                        * (q1_a * t2487 - q2_a * t2477 + q4_a * t2497 - q3_a * t2507));
+            block[316]
+                += A
+                    * (2.0
+                        * (q1_a * t2567 - q2_a * t2559 + q4_a * t2575 - q3_a * t2583));
+            block[317]
+                += A
+                    * (2.0
+                        * (q1_a * t2639 - q2_a * t2632 + q4_a * t2646 - q3_a * t2653));
+            block[318]
+                += A
+                    * (2.0
+                        * (q1_a * t2707 - q2_a * t2700 + q4_a * t2714 - q3_a * t2721));
+            block[319]
+                += A
+                    * (2.0
+                        * (q1_a * t2775 - q2_a * t2768 + q4_a * t2782 - q3_a * t2789));
+            block[320]
+                += A
+                    * (2.0
+                        * (q1_a * t2843 - q2_a * t2836 + q4_a * t2850 - q3_a * t2857));
+            block[321]
+                += A
+                    * (2.0
+                        * (q1_a * t2911 - q2_a * t2904 + q4_a * t2918 - q3_a * t2925));
+            block[325]
+                += A
+                    * (2.0
+                        * (q1_a * t2982 - q2_a * t2975 + q4_a * t2989 - q3_a * t2996));
+            block[326]
+                += A
+                    * (2.0
+                        * (q1_a * t3051 - q2_a * t3044 + q4_a * t3058 - q3_a * t3065));
+            block[327]
+                += A
+                    * (2.0
+                        * (q1_a * t3119 - q2_a * t3112 + q4_a * t3126 - q3_a * t3133));
+            block[328]
+                += A
+                    * (2.0
+                        * (q1_a * t3187 - q2_a * t3180 + q4_a * t3194 - q3_a * t3201));
+            block[329]
+                += A
+                    * (2.0
+                        * (q1_a * t3267 - q2_a * t3257 + q4_a * t3277 - q3_a * t3287));
+            block[330]
+                += A
+                    * (2.0
+                        * (q1_a * t3347 - q2_a * t3339 + q4_a * t3355 - q3_a * t3363));
+            block[331]
+                += A
+                    * (2.0
+                        * (q1_a * t3419 - q2_a * t3412 + q4_a * t3426 - q3_a * t3433));
+            block[332]
+                += A
+                    * (2.0
+                        * (q1_a * t3487 - q2_a * t3480 + q4_a * t3494 - q3_a * t3501));
+            block[333]
+                += A
+                    * (2.0
+                        * (q1_a * t3555 - q2_a * t3548 + q4_a * t3562 - q3_a * t3569));
+            block[334]
+                += A
+                    * (2.0
+                        * (q1_a * t3623 - q2_a * t3616 + q4_a * t3630 - q3_a * t3637));
+            block[335]
+                += A
+                    * (2.0
+                        * (q1_a * t3691 - q2_a * t3684 + q4_a * t3698 - q3_a * t3705));
+            block[339]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2195) - q4_a * t2202 + (t432 + q1_a * t2209)
+                            + q2_a * t2216));
+            block[340]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2264) - q4_a * t2271 + q1_a * t2278
+                            + (t433 + q2_a * t2285)));
+            block[341]
+                += B
+                    * (2.0
+                        * (-(t430 + q3_a * t2332) - q4_a * t2339 + q1_a * t2346
+                            + q2_a * t2353));
+            block[342]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2400) - (t431 + q4_a * t2407) + q1_a * t2414
+                            + q2_a * t2421));
+            block[343]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2477) - q4_a * t2487 + q1_a * t2497
+                            + q2_a * t2507));
+            block[344]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2559) - q4_a * t2567 + q1_a * t2575
+                            + q2_a * t2583));
+            block[345]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2632) - q4_a * t2639 + q1_a * t2646
+                            + q2_a * t2653));
+            block[346]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2700) - q4_a * t2707 + q1_a * t2714
+                            + q2_a * t2721));
+            block[347]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2768) - q4_a * t2775 + q1_a * t2782
+                            + q2_a * t2789));
+            block[348]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2836) - q4_a * t2843 + q1_a * t2850
+                            + q2_a * t2857));
+            block[349]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2904) - q4_a * t2911 + q1_a * t2918
+                            + q2_a * t2925));
+            block[353]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2975) - q4_a * t2982 + q1_a * t2989
+                            + q2_a * t2996));
+            block[354]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3044) - q4_a * t3051 + q1_a * t3058
+                            + q2_a * t3065));
+            block[355]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3112) - q4_a * t3119 + q1_a * t3126
+                            + q2_a * t3133));
+            block[356]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3180) - q4_a * t3187 + q1_a * t3194
+                            + q2_a * t3201));
+            block[357]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3257) - q4_a * t3267 + q1_a * t3277
+                            + q2_a * t3287));
+            block[358]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3339) - q4_a * t3347 + q1_a * t3355
+                            + q2_a * t3363));
+            block[359]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3412) - q4_a * t3419 + q1_a * t3426
+                            + q2_a * t3433));
+            block[360]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3480) - q4_a * t3487 + q1_a * t3494
+                            + q2_a * t3501));
+            block[361]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3548) - q4_a * t3555 + q1_a * t3562
+                            + q2_a * t3569));
+            block[362]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3616) - q4_a * t3623 + q1_a * t3630
+                            + q2_a * t3637));
+            block[363]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3684) - q4_a * t3691 + q1_a * t3698
+                            + q2_a * t3705));
+            block[367]
+                += C
+                    * (2.0
+                        * (q3_a * t2202 - q4_a * t2195 - q2_a * t2209
+                            + (t433 + q1_a * t2216)));
+            block[368]
+                += C
+                    * (2.0
+                        * (q3_a * t2271 - q4_a * t2264 - (t432 + q2_a * t2278)
+                            + q1_a * t2285));
+            block[369]
+                += C
+                    * (2.0
+                        * (t431 + q3_a * t2339 - q4_a * t2332 - q2_a * t2346
+                            + q1_a * t2353));
+            block[370]
+                += C
+                    * (2.0
+                        * (q3_a * t2407 - (t430 + q4_a * t2400) - q2_a * t2414
+                            + q1_a * t2421));
+            block[371]
+                += C
+                    * (2.0
+                        * (q3_a * t2487 - q4_a * t2477 - q2_a * t2497 + q1_a * t2507));
+            block[372]
+                += C
+                    * (2.0
+                        * (q3_a * t2567 - q4_a * t2559 - q2_a * t2575 + q1_a * t2583));
+            block[373]
+                += C
+                    * (2.0
+                        * (q3_a * t2639 - q4_a * t2632 - q2_a * t2646 + q1_a * t2653));
+            block[374]
+                += C
+                    * (2.0
+                        * (q3_a * t2707 - q4_a * t2700 - q2_a * t2714 + q1_a * t2721));
+            block[375]
+                += C
+                    * (2.0
+                        * (q3_a * t2775 - q4_a * t2768 - q2_a * t2782 + q1_a * t2789));
+            block[376]
+                += C
+                    * (2.0
+                        * (q3_a * t2843 - q4_a * t2836 - q2_a * t2850 + q1_a * t2857));
+            block[377]
+                += C
+                    * (2.0
+                        * (q3_a * t2911 - q4_a * t2904 - q2_a * t2918 + q1_a * t2925));
+            block[381]
+                += C
+                    * (2.0
+                        * (q3_a * t2982 - q4_a * t2975 - q2_a * t2989 + q1_a * t2996));
+            block[382]
+                += C
+                    * (2.0
+                        * (q3_a * t3051 - q4_a * t3044 - q2_a * t3058 + q1_a * t3065));
+            block[383]
+                += C
+                    * (2.0
+                        * (q3_a * t3119 - q4_a * t3112 - q2_a * t3126 + q1_a * t3133));
+            block[384]
+                += C
+                    * (2.0
+                        * (q3_a * t3187 - q4_a * t3180 - q2_a * t3194 + q1_a * t3201));
+            block[385]
+                += C
+                    * (2.0
+                        * (q3_a * t3267 - q4_a * t3257 - q2_a * t3277 + q1_a * t3287));
+            block[386]
+                += C
+                    * (2.0
+                        * (q3_a * t3347 - q4_a * t3339 - q2_a * t3355 + q1_a * t3363));
+            block[387]
+                += C
+                    * (2.0
+                        * (q3_a * t3419 - q4_a * t3412 - q2_a * t3426 + q1_a * t3433));
+            block[388]
+                += C
+                    * (2.0
+                        * (q3_a * t3487 - q4_a * t3480 - q2_a * t3494 + q1_a * t3501));
+            block[389]
+                += C
+                    * (2.0
+                        * (q3_a * t3555 - q4_a * t3548 - q2_a * t3562 + q1_a * t3569));
+            block[390]
+                += C
+                    * (2.0
+                        * (q3_a * t3623 - q4_a * t3616 - q2_a * t3630 + q1_a * t3637));
+            block[391]
+                += C
+                    * (2.0
+                        * (q3_a * t3691 - q4_a * t3684 - q2_a * t3698 + q1_a * t3705));
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -24161,10 +25499,56 @@ pub mod element {
             (13, 26),
             (13, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..7];
-            let jac = &mut jac[..254];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -30788,590 +32172,821 @@ pub mod element {
                     * (2.0 * (-(q3_a * t442) - q4_a * t443 + q1_a * t444 + q2_a * t445));
             res[13]
                 += C * (2.0 * (q3_a * t443 - q4_a * t442 - q2_a * t444 + q1_a * t445));
-            jac[0] = -1.0;
-            jac[1] = -(0.5 * (h * t451))
-                - 0.1 * (t440 * (t454 - t453 - (t460 + t13 * t459)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t489 + t494)) - t118 * t448 - t496
-                            - (t496 + (t510 + t13 * t509))));
-            jac[2] = -(0.5 * (h * t515))
-                - 0.1 * (t440 * (t463 - t516 - (t522 + t13 * t521)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t548 + t553)) - t118 * t513 - t555
-                            - (t555 + (t569 + t13 * t568))));
-            jac[3] = -(0.5 * (h * t574))
-                - 0.1 * (t440 * (t529 - t575 - (t581 + t13 * t580)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t602 + t607)) - t118 * t572 - t609
-                            - (t609 + (t623 + t13 * t622))));
-            jac[4] = -(0.5 * (h * t628))
-                - 0.1 * (t440 * (t469 - t629 - (t635 + t13 * t634)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t656 + t661)) - t118 * t626 - t663
-                            - (t663 + (t677 + t13 * t676))));
-            jac[5] = -(0.1 * (t440 * t451))
-                - 0.008333333333333333
-                    * (t441 * (t6 * (2.0 * (t701 + t712)) - t713 - (t713 + t13 * t724)));
-            jac[6] = -(0.1 * (t440 * t515))
-                - 0.008333333333333333
-                    * (t441 * (t6 * (2.0 * (t741 + t748)) - t749 - (t749 + t13 * t760)));
-            jac[7] = -(0.1 * (t440 * t574))
-                - 0.008333333333333333
-                    * (t441 * (t6 * (2.0 * (t773 + t778)) - t779 - (t779 + t13 * t790)));
-            jac[8] = -(0.1 * (t440 * t628))
-                - 0.008333333333333333
-                    * (t441 * (t6 * (2.0 * (t801 + t806)) - t807 - (t807 + t13 * t818)));
-            jac[9] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t825 + t830)) - t13 * t840)));
-            jac[10] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t847 + t852)) - t13 * t862)));
-            jac[11] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t869 + t874)) - t13 * t884)));
-            jac[12] = 1.0;
-            jac[13] = -(0.5 * (h * (t890 - t889)))
-                - 0.1 * (t440 * (t899 + t233 * t898 - (t893 - t892)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t928 + t935)) - t338 * t887 - t937
-                            - (t937 + (t951 + t233 * t950))));
-            jac[14] = -(0.5 * (h * (t956 - t955)))
-                - 0.1 * (t440 * (t963 + t233 * t962 - (t902 - t957)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t989 + t996)) - t338 * t954 - t998
-                            - (t998 + (t1012 + t233 * t1011))));
-            jac[15] = -(0.5 * (h * (t1017 - t1016)))
-                - 0.1 * (t440 * (t1024 + t233 * t1023 - (t970 - t1018)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1045 + t1052)) - t338 * t1015 - t1054
-                            - (t1054 + (t1068 + t233 * t1067))));
-            jac[16] = -(0.5 * (h * (t1073 - t1072)))
-                - 0.1 * (t440 * (t1080 + t233 * t1079 - (t908 - t1074)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1101 + t1108)) - t338 * t1071 - t1110
-                            - (t1110 + (t1124 + t233 * t1123))));
-            jac[17] = -(0.1 * (t440 * (t889 - t890)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1148 + t1161)) - t1162
-                            - (t1162 + t233 * t1173)));
-            jac[18] = -(0.1 * (t440 * (t955 - t956)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1190 + t1199)) - t1200
-                            - (t1200 + t233 * t1211)));
-            jac[19] = -(0.1 * (t440 * (t1016 - t1017)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1224 + t1231)) - t1232
-                            - (t1232 + t233 * t1243)));
-            jac[20] = -(0.1 * (t440 * (t1072 - t1073)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1254 + t1261)) - t1262
-                            - (t1262 + t233 * t1273)));
-            jac[21] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1280 + t1285)) - t233 * t1295)));
-            jac[22] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1302 + t1307)) - t233 * t1317)));
-            jac[23] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1324 + t1329)) - t233 * t1339)));
-            jac[24] = -1.0;
-            jac[25] = -(0.5 * (h * (-t1340 - t627)))
-                - 0.1 * (t440 * (-t1341 - t469 - (t19 * t459 - t635)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1344 - t1347)) - t134 * t448 - t1348
-                            - (t1348 + (t19 * t509 - t677))));
-            jac[26] = -(0.5 * (h * (-t1349 - t573)))
-                - 0.1 * (t440 * (-t1350 - t529 - (t19 * t521 - t581)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1353 - t1356)) - t134 * t513 - t1357
-                            - (t1357 + (t19 * t568 - t623))));
-            jac[27] = -(0.5 * (h * t1358))
-                - 0.1 * (t440 * (t463 - t1359 - (t522 + t19 * t580)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1362 - t1365)) - t134 * t572 - t1366
-                            - (t1366 + (t569 + t19 * t622))));
-            jac[28] = -(0.5 * (h * t1367))
-                - 0.1 * (t440 * (t454 - t1368 - (t460 + t19 * t634)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1371 - t1374)) - t134 * t626 - t1375
-                            - (t1375 + (t510 + t19 * t676))));
-            jac[29] = -(0.1 * (t440 * (-t627 - t1340)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1378 - t1381)) - t1382 - (t1382 + t19 * t724)));
-            jac[30] = -(0.1 * (t440 * (-t573 - t1349)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1385 - t1388)) - t1389 - (t1389 + t19 * t760)));
-            jac[31] = -(0.1 * (t440 * t1358))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1392 - t1395)) - t1396 - (t1396 + t19 * t790)));
-            jac[32] = -(0.1 * (t440 * t1367))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1399 - t1402)) - t1403 - (t1403 + t19 * t818)));
-            jac[33] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t1406 - t1409)) - t19 * t840)));
-            jac[34] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t1412 - t1415)) - t19 * t862)));
-            jac[35] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t1418 - t1421)) - t19 * t884)));
-            jac[36] = 1.0;
-            jac[37] = -(0.5 * (h * (-t1422 - t1073)))
-                - 0.1 * (t440 * (t239 * t898 - t1080 - (-t1423 - t908)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1426 - t1429)) - t354 * t887 - t1430
-                            - (t1430 + (t239 * t950 - t1124))));
-            jac[38] = -(0.5 * (h * (-t1431 - t1017)))
-                - 0.1 * (t440 * (t239 * t962 - t1024 - (-t1432 - t970)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1435 - t1438)) - t354 * t954 - t1439
-                            - (t1439 + (t239 * t1011 - t1068))));
-            jac[39] = -(0.5 * (h * (t956 - t1440)))
-                - 0.1 * (t440 * (t963 + t239 * t1023 - (t902 - t1441)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1444 - t1447)) - t354 * t1015 - t1448
-                            - (t1448 + (t1012 + t239 * t1067))));
-            jac[40] = -(0.5 * (h * (t890 - t1449)))
-                - 0.1 * (t440 * (t899 + t239 * t1079 - (t893 - t1450)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1453 - t1456)) - t354 * t1071 - t1457
-                            - (t1457 + (t951 + t239 * t1123))));
-            jac[41] = -(0.1 * (t440 * (t1073 + t1422)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1460 - t1463)) - t1464
-                            - (t1464 + t239 * t1173)));
-            jac[42] = -(0.1 * (t440 * (t1017 + t1431)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1467 - t1470)) - t1471
-                            - (t1471 + t239 * t1211)));
-            jac[43] = -(0.1 * (t440 * (t1440 - t956)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1474 - t1477)) - t1478
-                            - (t1478 + t239 * t1243)));
-            jac[44] = -(0.1 * (t440 * (t1449 - t890)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1481 - t1484)) - t1485
-                            - (t1485 + t239 * t1273)));
-            jac[45] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1488 - t1491)) - t239 * t1295)));
-            jac[46] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1494 - t1497)) - t239 * t1317)));
-            jac[47] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1500 - t1503)) - t239 * t1339)));
-            jac[48] = -1.0;
-            jac[49] = -(0.5 * (h * t1504))
-                - 0.1 * (t440 * (t457 - t1505 - (t458 + t22 * t459)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t505 + (t1506 - t503)) - t137 * t448 - t1507
-                            - (t1507 + (t508 + t22 * t509))));
-            jac[50] = -(0.5 * (h * (-t1508 - t512)))
-                - 0.1 * (t440 * (-t1509 - t519 - (t22 * t521 - t520)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t564 + (t1510 - t562)) - t137 * t513 - t1511
-                            - (t1511 + (t22 * t568 - t567))));
-            jac[51] = -(0.5 * (h * (-t1512 - t571)))
-                - 0.1 * (t440 * (-t1513 - t578 - (t22 * t580 - t579)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t618 + (t1514 - t616)) - t137 * t572 - t1515
-                            - (t1515 + (t22 * t622 - t621))));
-            jac[52] = -(0.5 * (h * t1516))
-                - 0.1 * (t440 * (t632 - t1517 - (t633 + t22 * t634)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t672 + (t1518 - t670)) - t137 * t626 - t1519
-                            - (t1519 + (t675 + t22 * t676))));
-            jac[53] = -(0.1 * (t440 * t1504))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t722 + (t1520 - t720)) - t1521 - (t1521 + t22 * t724)));
-            jac[54] = -(0.1 * (t440 * (-t512 - t1508)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t758 + (t1522 - t756)) - t1523 - (t1523 + t22 * t760)));
-            jac[55] = -(0.1 * (t440 * (-t571 - t1512)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t788 + (t1524 - t786)) - t1525 - (t1525 + t22 * t790)));
-            jac[56] = -(0.1 * (t440 * t1516))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t816 + (t1526 - t814)) - t1527 - (t1527 + t22 * t818)));
-            jac[57] = -(0.008333333333333333
-                * (t441 * (t6 * (t839 + (t1528 - t837)) - t22 * t840)));
-            jac[58] = -(0.008333333333333333
-                * (t441 * (t6 * (t861 + (t1529 - t859)) - t22 * t862)));
-            jac[59] = -(0.008333333333333333
-                * (t441 * (t6 * (t883 + (t1530 - t881)) - t22 * t884)));
-            jac[60] = 1.0;
-            jac[61] = -(0.5 * (h * (t886 - t1531)))
-                - 0.1 * (t440 * (t897 + t242 * t898 - (t896 - t1532)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t946 + (t1533 - t944)) - t357 * t887 - t1534
-                            - (t1534 + (t949 + t242 * t950))));
-            jac[62] = -(0.5 * (h * (-t1535 - t953)))
-                - 0.1 * (t440 * (t242 * t962 - t961 - (-t1536 - t960)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1007 + (t1537 - t1005)) - t357 * t954 - t1538
-                            - (t1538 + (t242 * t1011 - t1010))));
-            jac[63] = -(0.5 * (h * (-t1539 - t1014)))
-                - 0.1 * (t440 * (t242 * t1023 - t1022 - (-t1540 - t1021)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1063 + (t1541 - t1061)) - t357 * t1015 - t1542
-                            - (t1542 + (t242 * t1067 - t1066))));
-            jac[64] = -(0.5 * (h * (t1070 - t1543)))
-                - 0.1 * (t440 * (t1078 + t242 * t1079 - (t1077 - t1544)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1119 + (t1545 - t1117)) - t357 * t1071 - t1546
-                            - (t1546 + (t1122 + t242 * t1123))));
-            jac[65] = -(0.1 * (t440 * (t1531 - t886)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1171 + (t1547 - t1169)) - t1548
-                            - (t1548 + t242 * t1173)));
-            jac[66] = -(0.1 * (t440 * (t953 + t1535)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1209 + (t1549 - t1207)) - t1550
-                            - (t1550 + t242 * t1211)));
-            jac[67] = -(0.1 * (t440 * (t1014 + t1539)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1241 + (t1551 - t1239)) - t1552
-                            - (t1552 + t242 * t1243)));
-            jac[68] = -(0.1 * (t440 * (t1543 - t1070)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1271 + (t1553 - t1269)) - t1554
-                            - (t1554 + t242 * t1273)));
-            jac[69] = -(0.008333333333333333
-                * (t441 * (t226 * (t1294 + (t1555 - t1292)) - t242 * t1295)));
-            jac[70] = -(0.008333333333333333
-                * (t441 * (t226 * (t1316 + (t1556 - t1314)) - t242 * t1317)));
-            jac[71] = -(0.008333333333333333
-                * (t441 * (t226 * (t1338 + (t1557 - t1336)) - t242 * t1339)));
-            jac[72] = -1.0 - 0.1 * (t440 * t490) - 0.008333333333333333 * (t441 * t1591);
-            jac[73] = -(0.1 * (t440 * t549)) - 0.008333333333333333 * (t441 * t1625);
-            jac[74] = -(0.1 * (t440 * t603)) - 0.008333333333333333 * (t441 * t1655);
-            jac[75] = -(0.1 * (t440 * t657)) - 0.008333333333333333 * (t441 * t1685);
-            jac[76] = t1687 - 0.1 * (t440 * t705)
-                - 0.008333333333333333 * (t441 * t1713);
-            jac[77] = -(0.1 * (t440 * t743)) - 0.008333333333333333 * (t441 * t1737);
-            jac[78] = -(0.1 * (t440 * t774)) - 0.008333333333333333 * (t441 * t1759);
-            jac[79] = -(0.1 * (t440 * t802)) - 0.008333333333333333 * (t441 * t1779);
-            jac[80] = 0.1 * (t440 * t826) - 0.008333333333333333 * (t441 * t1796);
-            jac[81] = 0.1 * (t440 * t848) - 0.008333333333333333 * (t441 * t1813);
-            jac[82] = 0.1 * (t440 * t870) - 0.008333333333333333 * (t441 * t1830);
-            jac[83] = 1.0 - 0.1 * (t440 * (t929 + t930))
-                - 0.008333333333333333 * (t441 * t1866);
-            jac[84] = -(0.1 * (t440 * (t990 + t991)))
-                - 0.008333333333333333 * (t441 * t1902);
-            jac[85] = -(0.1 * (t440 * (t1046 + t1047)))
-                - 0.008333333333333333 * (t441 * t1934);
-            jac[86] = -(0.1 * (t440 * (t1102 + t1103)))
-                - 0.008333333333333333 * (t441 * t1966);
-            jac[87] = t1687 - 0.1 * (t440 * (t1152 + t1153))
-                - 0.008333333333333333 * (t441 * t1994);
-            jac[88] = -(0.1 * (t440 * (t1192 + t1193)))
-                - 0.008333333333333333 * (t441 * t2020);
-            jac[89] = -(0.1 * (t440 * (t1225 + t1226)))
-                - 0.008333333333333333 * (t441 * t2044);
-            jac[90] = -(0.1 * (t440 * (t1255 + t1256)))
-                - 0.008333333333333333 * (t441 * t2066);
-            jac[91] = -(0.1 * (t440 * t1281)) - 0.008333333333333333 * (t441 * t2085);
-            jac[92] = -(0.1 * (t440 * t1303)) - 0.008333333333333333 * (t441 * t2104);
-            jac[93] = -(0.1 * (t440 * t1325)) - 0.008333333333333333 * (t441 * t2123);
-            jac[94] = -(0.1 * (t440 * t485)) - 0.008333333333333333 * (t441 * t2124);
-            jac[95] = -1.0 - 0.1 * (t440 * t544) - 0.008333333333333333 * (t441 * t2125);
-            jac[96] = -(0.1 * (t440 * t598)) - 0.008333333333333333 * (t441 * t2126);
-            jac[97] = -(0.1 * (t440 * t652)) - 0.008333333333333333 * (t441 * t2127);
-            jac[98] = -(0.1 * (t440 * t693)) - 0.008333333333333333 * (t441 * t2129);
-            jac[99] = t1687 - 0.1 * (t440 * t736)
-                - 0.008333333333333333 * (t441 * t2131);
-            jac[100] = -(0.1 * (t440 * t769)) - 0.008333333333333333 * (t441 * t2133);
-            jac[101] = -(0.1 * (t440 * t797)) - 0.008333333333333333 * (t441 * t2135);
-            jac[102] = -(0.1 * (t440 * t821)) - 0.008333333333333333 * (t441 * t2136);
-            jac[103] = -(0.1 * (t440 * t843)) - 0.008333333333333333 * (t441 * t2137);
-            jac[104] = -(0.1 * (t440 * t865)) - 0.008333333333333333 * (t441 * t2138);
-            jac[105] = 0.1 * (t440 * t924) - 0.008333333333333333 * (t441 * t2139);
-            jac[106] = 1.0 + 0.1 * (t440 * t985) - 0.008333333333333333 * (t441 * t2140);
-            jac[107] = 0.1 * (t440 * t1041) - 0.008333333333333333 * (t441 * t2141);
-            jac[108] = 0.1 * (t440 * t1097) - 0.008333333333333333 * (t441 * t2142);
-            jac[109] = 0.1 * (t440 * t1140) - 0.008333333333333333 * (t441 * t2144);
-            jac[110] = 0.1 * (t440 * t1185) - t1686
-                - 0.008333333333333333 * (t441 * t2146);
-            jac[111] = 0.1 * (t440 * t1220) - 0.008333333333333333 * (t441 * t2148);
-            jac[112] = 0.1 * (t440 * t1250) - 0.008333333333333333 * (t441 * t2150);
-            jac[113] = 0.1 * (t440 * t1276) - 0.008333333333333333 * (t441 * t2151);
-            jac[114] = 0.1 * (t440 * t1298) - 0.008333333333333333 * (t441 * t2152);
-            jac[115] = 0.1 * (t440 * t1320) - 0.008333333333333333 * (t441 * t2153);
-            jac[116] = -(0.1 * (t440 * t492)) - 0.008333333333333333 * (t441 * t2154);
-            jac[117] = -(0.1 * (t440 * t551)) - 0.008333333333333333 * (t441 * t2155);
-            jac[118] = -1.0 - 0.1 * (t440 * t605)
-                - 0.008333333333333333 * (t441 * t2156);
-            jac[119] = -(0.1 * (t440 * t659)) - 0.008333333333333333 * (t441 * t2157);
-            jac[120] = -(0.1 * (t440 * t710)) - 0.008333333333333333 * (t441 * t2158);
-            jac[121] = -(0.1 * (t440 * t746)) - 0.008333333333333333 * (t441 * t2159);
-            jac[122] = t1687 - 0.1 * (t440 * t776)
-                - 0.008333333333333333 * (t441 * t2160);
-            jac[123] = -(0.1 * (t440 * t804)) - 0.008333333333333333 * (t441 * t2161);
-            jac[124] = -(0.1 * (t440 * t828)) - 0.008333333333333333 * (t441 * t2162);
-            jac[125] = -(0.1 * (t440 * t850)) - 0.008333333333333333 * (t441 * t2163);
-            jac[126] = -(0.1 * (t440 * t872)) - 0.008333333333333333 * (t441 * t2164);
-            jac[127] = 0.1 * (t440 * t933) - 0.008333333333333333 * (t441 * t2165);
-            jac[128] = 0.1 * (t440 * t994) - 0.008333333333333333 * (t441 * t2166);
-            jac[129] = 1.0 + 0.1 * (t440 * t1050)
-                - 0.008333333333333333 * (t441 * t2167);
-            jac[130] = 0.1 * (t440 * t1106) - 0.008333333333333333 * (t441 * t2168);
-            jac[131] = 0.1 * (t440 * t1159) - 0.008333333333333333 * (t441 * t2169);
-            jac[132] = 0.1 * (t440 * t1197) - 0.008333333333333333 * (t441 * t2170);
-            jac[133] = 0.1 * (t440 * t1229) - t1686
-                - 0.008333333333333333 * (t441 * t2171);
-            jac[134] = 0.1 * (t440 * t1259) - 0.008333333333333333 * (t441 * t2172);
-            jac[135] = 0.1 * (t440 * t1283) - 0.008333333333333333 * (t441 * t2173);
-            jac[136] = 0.1 * (t440 * t1305) - 0.008333333333333333 * (t441 * t2174);
-            jac[137] = 0.1 * (t440 * t1327) - 0.008333333333333333 * (t441 * t2175);
-            jac[138] = -(0.1 * (t440 * t487)) - 0.008333333333333333 * (t441 * t2176);
-            jac[139] = -(0.1 * (t440 * t546)) - 0.008333333333333333 * (t441 * t2177);
-            jac[140] = -(0.1 * (t440 * t600)) - 0.008333333333333333 * (t441 * t2178);
-            jac[141] = -1.0 - 0.1 * (t440 * t654)
-                - 0.008333333333333333 * (t441 * t2179);
-            jac[142] = -(0.1 * (t440 * t699)) - 0.008333333333333333 * (t441 * t2180);
-            jac[143] = -(0.1 * (t440 * t739)) - 0.008333333333333333 * (t441 * t2181);
-            jac[144] = -(0.1 * (t440 * t771)) - 0.008333333333333333 * (t441 * t2182);
-            jac[145] = t1687 - 0.1 * (t440 * t799)
-                - 0.008333333333333333 * (t441 * t2183);
-            jac[146] = -(0.1 * (t440 * t823)) - 0.008333333333333333 * (t441 * t2184);
-            jac[147] = -(0.1 * (t440 * t845)) - 0.008333333333333333 * (t441 * t2185);
-            jac[148] = -(0.1 * (t440 * t867)) - 0.008333333333333333 * (t441 * t2186);
-            jac[149] = 0.1 * (t440 * t926) - 0.008333333333333333 * (t441 * t2187);
-            jac[150] = 0.1 * (t440 * t987) - 0.008333333333333333 * (t441 * t2188);
-            jac[151] = 0.1 * (t440 * t1043) - 0.008333333333333333 * (t441 * t2189);
-            jac[152] = 1.0 + 0.1 * (t440 * t1099)
-                - 0.008333333333333333 * (t441 * t2190);
-            jac[153] = 0.1 * (t440 * t1146) - 0.008333333333333333 * (t441 * t2191);
-            jac[154] = 0.1 * (t440 * t1188) - 0.008333333333333333 * (t441 * t2192);
-            jac[155] = 0.1 * (t440 * t1222) - 0.008333333333333333 * (t441 * t2193);
-            jac[156] = 0.1 * (t440 * t1252) - t1686
-                - 0.008333333333333333 * (t441 * t2194);
-            jac[157] = 0.1 * (t440 * t1278) - 0.008333333333333333 * (t441 * t2195);
-            jac[158] = 0.1 * (t440 * t1300) - 0.008333333333333333 * (t441 * t2196);
-            jac[159] = 0.1 * (t440 * t1322) - 0.008333333333333333 * (t441 * t2197);
-            jac[160] = t442 + q1_a * t2253 + q2_a * t2260 + q3_a * t2267 + q4_a * t2274;
-            jac[161] = q1_a * t2328 + (t443 + q2_a * t2335) + q3_a * t2342
-                + q4_a * t2349;
-            jac[162] = q1_a * t2400 + q2_a * t2407 + (t444 + q3_a * t2414)
-                + q4_a * t2421;
-            jac[163] = q1_a * t2472 + q2_a * t2479 + q3_a * t2486
-                + (t445 + q4_a * t2493);
-            jac[164] = q1_a * t2549 + q2_a * t2559 + q3_a * t2569 + q4_a * t2579;
-            jac[165] = q1_a * t2631 + q2_a * t2639 + q3_a * t2647 + q4_a * t2655;
-            jac[166] = q1_a * t2704 + q2_a * t2711 + q3_a * t2718 + q4_a * t2725;
-            jac[167] = q1_a * t2772 + q2_a * t2779 + q3_a * t2786 + q4_a * t2793;
-            jac[168] = q1_a * t2840 + q2_a * t2847 + q3_a * t2854 + q4_a * t2861;
-            jac[169] = q1_a * t2908 + q2_a * t2915 + q3_a * t2922 + q4_a * t2929;
-            jac[170] = q1_a * t2976 + q2_a * t2983 + q3_a * t2990 + q4_a * t2997;
-            jac[171] = q1_a * t3053 + q2_a * t3060 + q3_a * t3067 + q4_a * t3074;
-            jac[172] = q1_a * t3128 + q2_a * t3135 + q3_a * t3142 + q4_a * t3149;
-            jac[173] = q1_a * t3200 + q2_a * t3207 + q3_a * t3214 + q4_a * t3221;
-            jac[174] = q1_a * t3272 + q2_a * t3279 + q3_a * t3286 + q4_a * t3293;
-            jac[175] = q1_a * t3349 + q2_a * t3359 + q3_a * t3369 + q4_a * t3379;
-            jac[176] = q1_a * t3431 + q2_a * t3439 + q3_a * t3447 + q4_a * t3455;
-            jac[177] = q1_a * t3504 + q2_a * t3511 + q3_a * t3518 + q4_a * t3525;
-            jac[178] = q1_a * t3572 + q2_a * t3579 + q3_a * t3586 + q4_a * t3593;
-            jac[179] = q1_a * t3640 + q2_a * t3647 + q3_a * t3654 + q4_a * t3661;
-            jac[180] = q1_a * t3708 + q2_a * t3715 + q3_a * t3722 + q4_a * t3729;
-            jac[181] = q1_a * t3776 + q2_a * t3783 + q3_a * t3790 + q4_a * t3797;
-            jac[182] = -1.0;
-            jac[183] = 1.0;
-            jac[184] = -1.0;
-            jac[185] = 1.0;
-            jac[186] = -1.0;
-            jac[187] = 1.0;
-            jac[188] = A
-                * (2.0
-                    * (t443 + q1_a * t2260 - q2_a * t2253 + q4_a * t2267
-                        - q3_a * t2274));
-            jac[189] = A
-                * (2.0
-                    * (q1_a * t2335 - (t442 + q2_a * t2328) + q4_a * t2342
-                        - q3_a * t2349));
-            jac[190] = A
-                * (2.0
-                    * (q1_a * t2407 - q2_a * t2400 + q4_a * t2414
-                        - (t445 + q3_a * t2421)));
-            jac[191] = A
-                * (2.0
-                    * (q1_a * t2479 - q2_a * t2472 + (t444 + q4_a * t2486)
-                        - q3_a * t2493));
-            jac[192] = A
-                * (2.0 * (q1_a * t2559 - q2_a * t2549 + q4_a * t2569 - q3_a * t2579));
-            jac[193] = A
-                * (2.0 * (q1_a * t2639 - q2_a * t2631 + q4_a * t2647 - q3_a * t2655));
-            jac[194] = A
-                * (2.0 * (q1_a * t2711 - q2_a * t2704 + q4_a * t2718 - q3_a * t2725));
-            jac[195] = A
-                * (2.0 * (q1_a * t2779 - q2_a * t2772 + q4_a * t2786 - q3_a * t2793));
-            jac[196] = A
-                * (2.0 * (q1_a * t2847 - q2_a * t2840 + q4_a * t2854 - q3_a * t2861));
-            jac[197] = A
-                * (2.0 * (q1_a * t2915 - q2_a * t2908 + q4_a * t2922 - q3_a * t2929));
-            jac[198] = A
-                * (2.0 * (q1_a * t2983 - q2_a * t2976 + q4_a * t2990 - q3_a * t2997));
-            jac[199] = A
-                * (2.0 * (q1_a * t3060 - q2_a * t3053 + q4_a * t3067 - q3_a * t3074));
-            jac[200] = A
-                * (2.0 * (q1_a * t3135 - q2_a * t3128 + q4_a * t3142 - q3_a * t3149));
-            jac[201] = A
-                * (2.0 * (q1_a * t3207 - q2_a * t3200 + q4_a * t3214 - q3_a * t3221));
-            jac[202] = A
-                * (2.0 * (q1_a * t3279 - q2_a * t3272 + q4_a * t3286 - q3_a * t3293));
-            jac[203] = A
-                * (2.0 * (q1_a * t3359 - q2_a * t3349 + q4_a * t3369 - q3_a * t3379));
-            jac[204] = A
-                * (2.0 * (q1_a * t3439 - q2_a * t3431 + q4_a * t3447 - q3_a * t3455));
-            jac[205] = A
-                * (2.0 * (q1_a * t3511 - q2_a * t3504 + q4_a * t3518 - q3_a * t3525));
-            jac[206] = A
-                * (2.0 * (q1_a * t3579 - q2_a * t3572 + q4_a * t3586 - q3_a * t3593));
-            jac[207] = A
-                * (2.0 * (q1_a * t3647 - q2_a * t3640 + q4_a * t3654 - q3_a * t3661));
-            jac[208] = A
-                * (2.0 * (q1_a * t3715 - q2_a * t3708 + q4_a * t3722 - q3_a * t3729));
-            jac[209] = A
-                * (2.0 * (q1_a * t3783 - q2_a * t3776 + q4_a * t3790 - q3_a * t3797));
-            jac[210] = B
-                * (2.0
-                    * (-(q3_a * t2253) - q4_a * t2260 + (t444 + q1_a * t2267)
-                        + q2_a * t2274));
-            jac[211] = B
-                * (2.0
-                    * (-(q3_a * t2328) - q4_a * t2335 + q1_a * t2342
-                        + (t445 + q2_a * t2349)));
-            jac[212] = B
-                * (2.0
-                    * (-(t442 + q3_a * t2400) - q4_a * t2407 + q1_a * t2414
-                        + q2_a * t2421));
-            jac[213] = B
-                * (2.0
-                    * (-(q3_a * t2472) - (t443 + q4_a * t2479) + q1_a * t2486
-                        + q2_a * t2493));
-            jac[214] = B
-                * (2.0 * (-(q3_a * t2549) - q4_a * t2559 + q1_a * t2569 + q2_a * t2579));
-            jac[215] = B
-                * (2.0 * (-(q3_a * t2631) - q4_a * t2639 + q1_a * t2647 + q2_a * t2655));
-            jac[216] = B
-                * (2.0 * (-(q3_a * t2704) - q4_a * t2711 + q1_a * t2718 + q2_a * t2725));
-            jac[217] = B
-                * (2.0 * (-(q3_a * t2772) - q4_a * t2779 + q1_a * t2786 + q2_a * t2793));
-            jac[218] = B
-                * (2.0 * (-(q3_a * t2840) - q4_a * t2847 + q1_a * t2854 + q2_a * t2861));
-            jac[219] = B
-                * (2.0 * (-(q3_a * t2908) - q4_a * t2915 + q1_a * t2922 + q2_a * t2929));
-            jac[220] = B
-                * (2.0 * (-(q3_a * t2976) - q4_a * t2983 + q1_a * t2990 + q2_a * t2997));
-            jac[221] = B
-                * (2.0 * (-(q3_a * t3053) - q4_a * t3060 + q1_a * t3067 + q2_a * t3074));
-            jac[222] = B
-                * (2.0 * (-(q3_a * t3128) - q4_a * t3135 + q1_a * t3142 + q2_a * t3149));
-            jac[223] = B
-                * (2.0 * (-(q3_a * t3200) - q4_a * t3207 + q1_a * t3214 + q2_a * t3221));
-            jac[224] = B
-                * (2.0 * (-(q3_a * t3272) - q4_a * t3279 + q1_a * t3286 + q2_a * t3293));
-            jac[225] = B
-                * (2.0 * (-(q3_a * t3349) - q4_a * t3359 + q1_a * t3369 + q2_a * t3379));
-            jac[226] = B
-                * (2.0 * (-(q3_a * t3431) - q4_a * t3439 + q1_a * t3447 + q2_a * t3455));
-            jac[227] = B
-                * (2.0 * (-(q3_a * t3504) - q4_a * t3511 + q1_a * t3518 + q2_a * t3525));
-            jac[228] = B
-                * (2.0 * (-(q3_a * t3572) - q4_a * t3579 + q1_a * t3586 + q2_a * t3593));
-            jac[229] = B
-                * (2.0 * (-(q3_a * t3640) - q4_a * t3647 + q1_a * t3654 + q2_a * t3661));
-            jac[230] = B
-                * (2.0 * (-(q3_a * t3708) - q4_a * t3715 + q1_a * t3722 + q2_a * t3729));
-            jac[231] = B
-                * (2.0 * (-(q3_a * t3776) - q4_a * t3783 + q1_a * t3790 + q2_a * t3797));
-            jac[232] = C
-                * (2.0
-                    * (q3_a * t2260 - q4_a * t2253 - q2_a * t2267
-                        + (t445 + q1_a * t2274)));
-            jac[233] = C
-                * (2.0
-                    * (q3_a * t2335 - q4_a * t2328 - (t444 + q2_a * t2342)
-                        + q1_a * t2349));
-            jac[234] = C
-                * (2.0
-                    * (t443 + q3_a * t2407 - q4_a * t2400 - q2_a * t2414
-                        + q1_a * t2421));
-            jac[235] = C
-                * (2.0
-                    * (q3_a * t2479 - (t442 + q4_a * t2472) - q2_a * t2486
-                        + q1_a * t2493));
-            jac[236] = C
-                * (2.0 * (q3_a * t2559 - q4_a * t2549 - q2_a * t2569 + q1_a * t2579));
-            jac[237] = C
-                * (2.0 * (q3_a * t2639 - q4_a * t2631 - q2_a * t2647 + q1_a * t2655));
-            jac[238] = C
-                * (2.0 * (q3_a * t2711 - q4_a * t2704 - q2_a * t2718 + q1_a * t2725));
-            jac[239] = C
-                * (2.0 * (q3_a * t2779 - q4_a * t2772 - q2_a * t2786 + q1_a * t2793));
-            jac[240] = C
-                * (2.0 * (q3_a * t2847 - q4_a * t2840 - q2_a * t2854 + q1_a * t2861));
-            jac[241] = C
-                * (2.0 * (q3_a * t2915 - q4_a * t2908 - q2_a * t2922 + q1_a * t2929));
-            jac[242] = C
-                * (2.0 * (q3_a * t2983 - q4_a * t2976 - q2_a * t2990 + q1_a * t2997));
-            jac[243] = C
-                * (2.0 * (q3_a * t3060 - q4_a * t3053 - q2_a * t3067 + q1_a * t3074));
-            jac[244] = C
-                * (2.0 * (q3_a * t3135 - q4_a * t3128 - q2_a * t3142 + q1_a * t3149));
-            jac[245] = C
-                * (2.0 * (q3_a * t3207 - q4_a * t3200 - q2_a * t3214 + q1_a * t3221));
-            jac[246] = C
-                * (2.0 * (q3_a * t3279 - q4_a * t3272 - q2_a * t3286 + q1_a * t3293));
-            jac[247] = C
-                * (2.0 * (q3_a * t3359 - q4_a * t3349 - q2_a * t3369 + q1_a * t3379));
-            jac[248] = C
-                * (2.0 * (q3_a * t3439 - q4_a * t3431 - q2_a * t3447 + q1_a * t3455));
-            jac[249] = C
-                * (2.0 * (q3_a * t3511 - q4_a * t3504 - q2_a * t3518 + q1_a * t3525));
-            jac[250] = C
-                * (2.0 * (q3_a * t3579 - q4_a * t3572 - q2_a * t3586 + q1_a * t3593));
-            jac[251] = C
-                * (2.0 * (q3_a * t3647 - q4_a * t3640 - q2_a * t3654 + q1_a * t3661));
-            jac[252] = C
-                * (2.0 * (q3_a * t3715 - q4_a * t3708 - q2_a * t3722 + q1_a * t3729));
-            jac[253] = C
-                * (2.0 * (q3_a * t3783 - q4_a * t3776 - q2_a * t3790 + q1_a * t3797));
+            block[0] += -1.0;
+            block[3]
+                += -(0.5 * (h * t451))
+                    - 0.1 * (t440 * (t454 - t453 - (t460 + t13 * t459)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t489 + t494)) - t118 * t448 - t496
+                                - (t496 + (t510 + t13 * t509))));
+            block[4]
+                += -(0.5 * (h * t515))
+                    - 0.1 * (t440 * (t463 - t516 - (t522 + t13 * t521)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t548 + t553)) - t118 * t513 - t555
+                                - (t555 + (t569 + t13 * t568))));
+            block[5]
+                += -(0.5 * (h * t574))
+                    - 0.1 * (t440 * (t529 - t575 - (t581 + t13 * t580)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t602 + t607)) - t118 * t572 - t609
+                                - (t609 + (t623 + t13 * t622))));
+            block[6]
+                += -(0.5 * (h * t628))
+                    - 0.1 * (t440 * (t469 - t629 - (t635 + t13 * t634)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t656 + t661)) - t118 * t626 - t663
+                                - (t663 + (t677 + t13 * t676))));
+            block[7]
+                += -(0.1 * (t440 * t451))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t701 + t712)) - t713 - (t713 + t13 * t724)));
+            block[8]
+                += -(0.1 * (t440 * t515))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t741 + t748)) - t749 - (t749 + t13 * t760)));
+            block[9]
+                += -(0.1 * (t440 * t574))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t773 + t778)) - t779 - (t779 + t13 * t790)));
+            block[10]
+                += -(0.1 * (t440 * t628))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t801 + t806)) - t807 - (t807 + t13 * t818)));
+            block[11]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t825 + t830)) - t13 * t840)));
+            block[12]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t847 + t852)) - t13 * t862)));
+            block[13]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t869 + t874)) - t13 * t884)));
+            block[14] += 1.0;
+            block[17]
+                += -(0.5 * (h * (t890 - t889)))
+                    - 0.1 * (t440 * (t899 + t233 * t898 - (t893 - t892)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t928 + t935)) - t338 * t887 - t937
+                                - (t937 + (t951 + t233 * t950))));
+            block[18]
+                += -(0.5 * (h * (t956 - t955)))
+                    - 0.1 * (t440 * (t963 + t233 * t962 - (t902 - t957)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t989 + t996)) - t338 * t954 - t998
+                                - (t998 + (t1012 + t233 * t1011))));
+            block[19]
+                += -(0.5 * (h * (t1017 - t1016)))
+                    - 0.1 * (t440 * (t1024 + t233 * t1023 - (t970 - t1018)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1045 + t1052)) - t338 * t1015 - t1054
+                                - (t1054 + (t1068 + t233 * t1067))));
+            block[20]
+                += -(0.5 * (h * (t1073 - t1072)))
+                    - 0.1 * (t440 * (t1080 + t233 * t1079 - (t908 - t1074)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1101 + t1108)) - t338 * t1071 - t1110
+                                - (t1110 + (t1124 + t233 * t1123))));
+            block[21]
+                += -(0.1 * (t440 * (t889 - t890)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1148 + t1161)) - t1162
+                                - (t1162 + t233 * t1173)));
+            block[22]
+                += -(0.1 * (t440 * (t955 - t956)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1190 + t1199)) - t1200
+                                - (t1200 + t233 * t1211)));
+            block[23]
+                += -(0.1 * (t440 * (t1016 - t1017)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1224 + t1231)) - t1232
+                                - (t1232 + t233 * t1243)));
+            block[24]
+                += -(0.1 * (t440 * (t1072 - t1073)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1254 + t1261)) - t1262
+                                - (t1262 + t233 * t1273)));
+            block[25]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1280 + t1285)) - t233 * t1295)));
+            block[26]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1302 + t1307)) - t233 * t1317)));
+            block[27]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1324 + t1329)) - t233 * t1339)));
+            block[29] += -1.0;
+            block[31]
+                += -(0.5 * (h * (-t1340 - t627)))
+                    - 0.1 * (t440 * (-t1341 - t469 - (t19 * t459 - t635)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1344 - t1347)) - t134 * t448 - t1348
+                                - (t1348 + (t19 * t509 - t677))));
+            block[32]
+                += -(0.5 * (h * (-t1349 - t573)))
+                    - 0.1 * (t440 * (-t1350 - t529 - (t19 * t521 - t581)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1353 - t1356)) - t134 * t513 - t1357
+                                - (t1357 + (t19 * t568 - t623))));
+            block[33]
+                += -(0.5 * (h * t1358))
+                    - 0.1 * (t440 * (t463 - t1359 - (t522 + t19 * t580)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1362 - t1365)) - t134 * t572 - t1366
+                                - (t1366 + (t569 + t19 * t622))));
+            block[34]
+                += -(0.5 * (h * t1367))
+                    - 0.1 * (t440 * (t454 - t1368 - (t460 + t19 * t634)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1371 - t1374)) - t134 * t626 - t1375
+                                - (t1375 + (t510 + t19 * t676))));
+            block[35]
+                += -(0.1 * (t440 * (-t627 - t1340)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1378 - t1381)) - t1382
+                                - (t1382 + t19 * t724)));
+            block[36]
+                += -(0.1 * (t440 * (-t573 - t1349)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1385 - t1388)) - t1389
+                                - (t1389 + t19 * t760)));
+            block[37]
+                += -(0.1 * (t440 * t1358))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1392 - t1395)) - t1396
+                                - (t1396 + t19 * t790)));
+            block[38]
+                += -(0.1 * (t440 * t1367))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1399 - t1402)) - t1403
+                                - (t1403 + t19 * t818)));
+            block[39]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t1406 - t1409)) - t19 * t840)));
+            block[40]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t1412 - t1415)) - t19 * t862)));
+            block[41]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t1418 - t1421)) - t19 * t884)));
+            block[43] += 1.0;
+            block[45]
+                += -(0.5 * (h * (-t1422 - t1073)))
+                    - 0.1 * (t440 * (t239 * t898 - t1080 - (-t1423 - t908)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1426 - t1429)) - t354 * t887 - t1430
+                                - (t1430 + (t239 * t950 - t1124))));
+            block[46]
+                += -(0.5 * (h * (-t1431 - t1017)))
+                    - 0.1 * (t440 * (t239 * t962 - t1024 - (-t1432 - t970)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1435 - t1438)) - t354 * t954 - t1439
+                                - (t1439 + (t239 * t1011 - t1068))));
+            block[47]
+                += -(0.5 * (h * (t956 - t1440)))
+                    - 0.1 * (t440 * (t963 + t239 * t1023 - (t902 - t1441)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1444 - t1447)) - t354 * t1015 - t1448
+                                - (t1448 + (t1012 + t239 * t1067))));
+            block[48]
+                += -(0.5 * (h * (t890 - t1449)))
+                    - 0.1 * (t440 * (t899 + t239 * t1079 - (t893 - t1450)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1453 - t1456)) - t354 * t1071 - t1457
+                                - (t1457 + (t951 + t239 * t1123))));
+            block[49]
+                += -(0.1 * (t440 * (t1073 + t1422)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1460 - t1463)) - t1464
+                                - (t1464 + t239 * t1173)));
+            block[50]
+                += -(0.1 * (t440 * (t1017 + t1431)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1467 - t1470)) - t1471
+                                - (t1471 + t239 * t1211)));
+            block[51]
+                += -(0.1 * (t440 * (t1440 - t956)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1474 - t1477)) - t1478
+                                - (t1478 + t239 * t1243)));
+            block[52]
+                += -(0.1 * (t440 * (t1449 - t890)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1481 - t1484)) - t1485
+                                - (t1485 + t239 * t1273)));
+            block[53]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1488 - t1491)) - t239 * t1295)));
+            block[54]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1494 - t1497)) - t239 * t1317)));
+            block[55]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1500 - t1503)) - t239 * t1339)));
+            block[58] += -1.0;
+            block[59]
+                += -(0.5 * (h * t1504))
+                    - 0.1 * (t440 * (t457 - t1505 - (t458 + t22 * t459)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t505 + (t1506 - t503)) - t137 * t448 - t1507
+                                - (t1507 + (t508 + t22 * t509))));
+            block[60]
+                += -(0.5 * (h * (-t1508 - t512)))
+                    - 0.1 * (t440 * (-t1509 - t519 - (t22 * t521 - t520)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t564 + (t1510 - t562)) - t137 * t513 - t1511
+                                - (t1511 + (t22 * t568 - t567))));
+            block[61]
+                += -(0.5 * (h * (-t1512 - t571)))
+                    - 0.1 * (t440 * (-t1513 - t578 - (t22 * t580 - t579)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t618 + (t1514 - t616)) - t137 * t572 - t1515
+                                - (t1515 + (t22 * t622 - t621))));
+            block[62]
+                += -(0.5 * (h * t1516))
+                    - 0.1 * (t440 * (t632 - t1517 - (t633 + t22 * t634)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t672 + (t1518 - t670)) - t137 * t626 - t1519
+                                - (t1519 + (t675 + t22 * t676))));
+            block[63]
+                += -(0.1 * (t440 * t1504))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t722 + (t1520 - t720)) - t1521
+                                - (t1521 + t22 * t724)));
+            block[64]
+                += -(0.1 * (t440 * (-t512 - t1508)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t758 + (t1522 - t756)) - t1523
+                                - (t1523 + t22 * t760)));
+            block[65]
+                += -(0.1 * (t440 * (-t571 - t1512)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t788 + (t1524 - t786)) - t1525
+                                - (t1525 + t22 * t790)));
+            block[66]
+                += -(0.1 * (t440 * t1516))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t816 + (t1526 - t814)) - t1527
+                                - (t1527 + t22 * t818)));
+            block[67]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (t839 + (t1528 - t837)) - t22 * t840)));
+            block[68]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (t861 + (t1529 - t859)) - t22 * t862)));
+            block[69]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (t883 + (t1530 - t881)) - t22 * t884)));
+            block[72] += 1.0;
+            block[73]
+                += -(0.5 * (h * (t886 - t1531)))
+                    - 0.1 * (t440 * (t897 + t242 * t898 - (t896 - t1532)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t946 + (t1533 - t944)) - t357 * t887 - t1534
+                                - (t1534 + (t949 + t242 * t950))));
+            block[74]
+                += -(0.5 * (h * (-t1535 - t953)))
+                    - 0.1 * (t440 * (t242 * t962 - t961 - (-t1536 - t960)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1007 + (t1537 - t1005)) - t357 * t954 - t1538
+                                - (t1538 + (t242 * t1011 - t1010))));
+            block[75]
+                += -(0.5 * (h * (-t1539 - t1014)))
+                    - 0.1 * (t440 * (t242 * t1023 - t1022 - (-t1540 - t1021)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1063 + (t1541 - t1061)) - t357 * t1015 - t1542
+                                - (t1542 + (t242 * t1067 - t1066))));
+            block[76]
+                += -(0.5 * (h * (t1070 - t1543)))
+                    - 0.1 * (t440 * (t1078 + t242 * t1079 - (t1077 - t1544)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1119 + (t1545 - t1117)) - t357 * t1071 - t1546
+                                - (t1546 + (t1122 + t242 * t1123))));
+            block[77]
+                += -(0.1 * (t440 * (t1531 - t886)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1171 + (t1547 - t1169)) - t1548
+                                - (t1548 + t242 * t1173)));
+            block[78]
+                += -(0.1 * (t440 * (t953 + t1535)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1209 + (t1549 - t1207)) - t1550
+                                - (t1550 + t242 * t1211)));
+            block[79]
+                += -(0.1 * (t440 * (t1014 + t1539)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1241 + (t1551 - t1239)) - t1552
+                                - (t1552 + t242 * t1243)));
+            block[80]
+                += -(0.1 * (t440 * (t1543 - t1070)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1271 + (t1553 - t1269)) - t1554
+                                - (t1554 + t242 * t1273)));
+            block[81]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (t1294 + (t1555 - t1292)) - t242 * t1295)));
+            block[82]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (t1316 + (t1556 - t1314)) - t242 * t1317)));
+            block[83]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (t1338 + (t1557 - t1336)) - t242 * t1339)));
+            block[87]
+                += -1.0 - 0.1 * (t440 * t490) - 0.008333333333333333 * (t441 * t1591);
+            block[88] += -(0.1 * (t440 * t549)) - 0.008333333333333333 * (t441 * t1625);
+            block[89] += -(0.1 * (t440 * t603)) - 0.008333333333333333 * (t441 * t1655);
+            block[90] += -(0.1 * (t440 * t657)) - 0.008333333333333333 * (t441 * t1685);
+            block[91]
+                += t1687 - 0.1 * (t440 * t705) - 0.008333333333333333 * (t441 * t1713);
+            block[92] += -(0.1 * (t440 * t743)) - 0.008333333333333333 * (t441 * t1737);
+            block[93] += -(0.1 * (t440 * t774)) - 0.008333333333333333 * (t441 * t1759);
+            block[94] += -(0.1 * (t440 * t802)) - 0.008333333333333333 * (t441 * t1779);
+            block[95] += 0.1 * (t440 * t826) - 0.008333333333333333 * (t441 * t1796);
+            block[96] += 0.1 * (t440 * t848) - 0.008333333333333333 * (t441 * t1813);
+            block[97] += 0.1 * (t440 * t870) - 0.008333333333333333 * (t441 * t1830);
+            block[101]
+                += 1.0 - 0.1 * (t440 * (t929 + t930))
+                    - 0.008333333333333333 * (t441 * t1866);
+            block[102]
+                += -(0.1 * (t440 * (t990 + t991)))
+                    - 0.008333333333333333 * (t441 * t1902);
+            block[103]
+                += -(0.1 * (t440 * (t1046 + t1047)))
+                    - 0.008333333333333333 * (t441 * t1934);
+            block[104]
+                += -(0.1 * (t440 * (t1102 + t1103)))
+                    - 0.008333333333333333 * (t441 * t1966);
+            block[105]
+                += t1687 - 0.1 * (t440 * (t1152 + t1153))
+                    - 0.008333333333333333 * (t441 * t1994);
+            block[106]
+                += -(0.1 * (t440 * (t1192 + t1193)))
+                    - 0.008333333333333333 * (t441 * t2020);
+            block[107]
+                += -(0.1 * (t440 * (t1225 + t1226)))
+                    - 0.008333333333333333 * (t441 * t2044);
+            block[108]
+                += -(0.1 * (t440 * (t1255 + t1256)))
+                    - 0.008333333333333333 * (t441 * t2066);
+            block[109]
+                += -(0.1 * (t440 * t1281)) - 0.008333333333333333 * (t441 * t2085);
+            block[110]
+                += -(0.1 * (t440 * t1303)) - 0.008333333333333333 * (t441 * t2104);
+            block[111]
+                += -(0.1 * (t440 * t1325)) - 0.008333333333333333 * (t441 * t2123);
+            block[115] += -(0.1 * (t440 * t485)) - 0.008333333333333333 * (t441 * t2124);
+            block[116]
+                += -1.0 - 0.1 * (t440 * t544) - 0.008333333333333333 * (t441 * t2125);
+            block[117] += -(0.1 * (t440 * t598)) - 0.008333333333333333 * (t441 * t2126);
+            block[118] += -(0.1 * (t440 * t652)) - 0.008333333333333333 * (t441 * t2127);
+            block[119] += -(0.1 * (t440 * t693)) - 0.008333333333333333 * (t441 * t2129);
+            block[120]
+                += t1687 - 0.1 * (t440 * t736) - 0.008333333333333333 * (t441 * t2131);
+            block[121] += -(0.1 * (t440 * t769)) - 0.008333333333333333 * (t441 * t2133);
+            block[122] += -(0.1 * (t440 * t797)) - 0.008333333333333333 * (t441 * t2135);
+            block[123] += -(0.1 * (t440 * t821)) - 0.008333333333333333 * (t441 * t2136);
+            block[124] += -(0.1 * (t440 * t843)) - 0.008333333333333333 * (t441 * t2137);
+            block[125] += -(0.1 * (t440 * t865)) - 0.008333333333333333 * (t441 * t2138);
+            block[129] += 0.1 * (t440 * t924) - 0.008333333333333333 * (t441 * t2139);
+            block[130]
+                += 1.0 + 0.1 * (t440 * t985) - 0.008333333333333333 * (t441 * t2140);
+            block[131] += 0.1 * (t440 * t1041) - 0.008333333333333333 * (t441 * t2141);
+            block[132] += 0.1 * (t440 * t1097) - 0.008333333333333333 * (t441 * t2142);
+            block[133] += 0.1 * (t440 * t1140) - 0.008333333333333333 * (t441 * t2144);
+            block[134]
+                += 0.1 * (t440 * t1185) - t1686 - 0.008333333333333333 * (t441 * t2146);
+            block[135] += 0.1 * (t440 * t1220) - 0.008333333333333333 * (t441 * t2148);
+            block[136] += 0.1 * (t440 * t1250) - 0.008333333333333333 * (t441 * t2150);
+            block[137] += 0.1 * (t440 * t1276) - 0.008333333333333333 * (t441 * t2151);
+            block[138] += 0.1 * (t440 * t1298) - 0.008333333333333333 * (t441 * t2152);
+            block[139] += 0.1 * (t440 * t1320) - 0.008333333333333333 * (t441 * t2153);
+            block[143] += -(0.1 * (t440 * t492)) - 0.008333333333333333 * (t441 * t2154);
+            block[144] += -(0.1 * (t440 * t551)) - 0.008333333333333333 * (t441 * t2155);
+            block[145]
+                += -1.0 - 0.1 * (t440 * t605) - 0.008333333333333333 * (t441 * t2156);
+            block[146] += -(0.1 * (t440 * t659)) - 0.008333333333333333 * (t441 * t2157);
+            block[147] += -(0.1 * (t440 * t710)) - 0.008333333333333333 * (t441 * t2158);
+            block[148] += -(0.1 * (t440 * t746)) - 0.008333333333333333 * (t441 * t2159);
+            block[149]
+                += t1687 - 0.1 * (t440 * t776) - 0.008333333333333333 * (t441 * t2160);
+            block[150] += -(0.1 * (t440 * t804)) - 0.008333333333333333 * (t441 * t2161);
+            block[151] += -(0.1 * (t440 * t828)) - 0.008333333333333333 * (t441 * t2162);
+            block[152] += -(0.1 * (t440 * t850)) - 0.008333333333333333 * (t441 * t2163);
+            block[153] += -(0.1 * (t440 * t872)) - 0.008333333333333333 * (t441 * t2164);
+            block[157] += 0.1 * (t440 * t933) - 0.008333333333333333 * (t441 * t2165);
+            block[158] += 0.1 * (t440 * t994) - 0.008333333333333333 * (t441 * t2166);
+            block[159]
+                += 1.0 + 0.1 * (t440 * t1050) - 0.008333333333333333 * (t441 * t2167);
+            block[160] += 0.1 * (t440 * t1106) - 0.008333333333333333 * (t441 * t2168);
+            block[161] += 0.1 * (t440 * t1159) - 0.008333333333333333 * (t441 * t2169);
+            block[162] += 0.1 * (t440 * t1197) - 0.008333333333333333 * (t441 * t2170);
+            block[163]
+                += 0.1 * (t440 * t1229) - t1686 - 0.008333333333333333 * (t441 * t2171);
+            block[164] += 0.1 * (t440 * t1259) - 0.008333333333333333 * (t441 * t2172);
+            block[165] += 0.1 * (t440 * t1283) - 0.008333333333333333 * (t441 * t2173);
+            block[166] += 0.1 * (t440 * t1305) - 0.008333333333333333 * (t441 * t2174);
+            block[167] += 0.1 * (t440 * t1327) - 0.008333333333333333 * (t441 * t2175);
+            block[171] += -(0.1 * (t440 * t487)) - 0.008333333333333333 * (t441 * t2176);
+            block[172] += -(0.1 * (t440 * t546)) - 0.008333333333333333 * (t441 * t2177);
+            block[173] += -(0.1 * (t440 * t600)) - 0.008333333333333333 * (t441 * t2178);
+            block[174]
+                += -1.0 - 0.1 * (t440 * t654) - 0.008333333333333333 * (t441 * t2179);
+            block[175] += -(0.1 * (t440 * t699)) - 0.008333333333333333 * (t441 * t2180);
+            block[176] += -(0.1 * (t440 * t739)) - 0.008333333333333333 * (t441 * t2181);
+            block[177] += -(0.1 * (t440 * t771)) - 0.008333333333333333 * (t441 * t2182);
+            block[178]
+                += t1687 - 0.1 * (t440 * t799) - 0.008333333333333333 * (t441 * t2183);
+            block[179] += -(0.1 * (t440 * t823)) - 0.008333333333333333 * (t441 * t2184);
+            block[180] += -(0.1 * (t440 * t845)) - 0.008333333333333333 * (t441 * t2185);
+            block[181] += -(0.1 * (t440 * t867)) - 0.008333333333333333 * (t441 * t2186);
+            block[185] += 0.1 * (t440 * t926) - 0.008333333333333333 * (t441 * t2187);
+            block[186] += 0.1 * (t440 * t987) - 0.008333333333333333 * (t441 * t2188);
+            block[187] += 0.1 * (t440 * t1043) - 0.008333333333333333 * (t441 * t2189);
+            block[188]
+                += 1.0 + 0.1 * (t440 * t1099) - 0.008333333333333333 * (t441 * t2190);
+            block[189] += 0.1 * (t440 * t1146) - 0.008333333333333333 * (t441 * t2191);
+            block[190] += 0.1 * (t440 * t1188) - 0.008333333333333333 * (t441 * t2192);
+            block[191] += 0.1 * (t440 * t1222) - 0.008333333333333333 * (t441 * t2193);
+            block[192]
+                += 0.1 * (t440 * t1252) - t1686 - 0.008333333333333333 * (t441 * t2194);
+            block[193] += 0.1 * (t440 * t1278) - 0.008333333333333333 * (t441 * t2195);
+            block[194] += 0.1 * (t440 * t1300) - 0.008333333333333333 * (t441 * t2196);
+            block[195] += 0.1 * (t440 * t1322) - 0.008333333333333333 * (t441 * t2197);
+            block[199]
+                += t442 + q1_a * t2253 + q2_a * t2260 + q3_a * t2267 + q4_a * t2274;
+            block[200]
+                += q1_a * t2328 + (t443 + q2_a * t2335) + q3_a * t2342 + q4_a * t2349;
+            block[201]
+                += q1_a * t2400 + q2_a * t2407 + (t444 + q3_a * t2414) + q4_a * t2421;
+            block[202]
+                += q1_a * t2472 + q2_a * t2479 + q3_a * t2486 + (t445 + q4_a * t2493);
+            block[203] += q1_a * t2549 + q2_a * t2559 + q3_a * t2569 + q4_a * t2579;
+            block[204] += q1_a * t2631 + q2_a * t2639 + q3_a * t2647 + q4_a * t2655;
+            block[205] += q1_a * t2704 + q2_a * t2711 + q3_a * t2718 + q4_a * t2725;
+            block[206] += q1_a * t2772 + q2_a * t2779 + q3_a * t2786 + q4_a * t2793;
+            block[207] += q1_a * t2840 + q2_a * t2847 + q3_a * t2854 + q4_a * t2861;
+            block[208] += q1_a * t2908 + q2_a * t2915 + q3_a * t2922 + q4_a * t2929;
+            block[209] += q1_a * t2976 + q2_a * t2983 + q3_a * t2990 + q4_a * t2997;
+            block[213] += q1_a * t3053 + q2_a * t3060 + q3_a * t3067 + q4_a * t3074;
+            block[214] += q1_a * t3128 + q2_a * t3135 + q3_a * t3142 + q4_a * t3149;
+            block[215] += q1_a * t3200 + q2_a * t3207 + q3_a * t3214 + q4_a * t3221;
+            block[216] += q1_a * t3272 + q2_a * t3279 + q3_a * t3286 + q4_a * t3293;
+            block[217] += q1_a * t3349 + q2_a * t3359 + q3_a * t3369 + q4_a * t3379;
+            block[218] += q1_a * t3431 + q2_a * t3439 + q3_a * t3447 + q4_a * t3455;
+            block[219] += q1_a * t3504 + q2_a * t3511 + q3_a * t3518 + q4_a * t3525;
+            block[220] += q1_a * t3572 + q2_a * t3579 + q3_a * t3586 + q4_a * t3593;
+            block[221] += q1_a * t3640 + q2_a * t3647 + q3_a * t3654 + q4_a * t3661;
+            block[222] += q1_a * t3708 + q2_a * t3715 + q3_a * t3722 + q4_a * t3729;
+            block[223] += q1_a * t3776 + q2_a * t3783 + q3_a * t3790 + q4_a * t3797;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += A
+                    * (2.0
+                        * (t443 + q1_a * t2260 - q2_a * t2253 + q4_a * t2267
+                            - q3_a * t2274));
+            block[312]
+                += A
+                    * (2.0
+                        * (q1_a * t2335 - (t442 + q2_a * t2328) + q4_a * t2342
+                            - q3_a * t2349));
+            block[313]
+                += A
+                    * (2.0
+                        * (q1_a * t2407 - q2_a * t2400 + q4_a * t2414
+                            - (t445 + q3_a * t2421)));
+            block[314]
+                += A
+                    * (2.0
+                        * (q1_a * t2479 - q2_a * t2472 + (t444 + q4_a * t2486)
+                            - q3_a * t2493));
+            block[315]
+                += A
+                    * (2.0
+                        * (q1_a * t2559 - q2_a * t2549 + q4_a * t2569 - q3_a * t2579));
+            block[316]
+                += A
+                    * (2.0
+                        * (q1_a * t2639 - q2_a * t2631 + q4_a * t2647 - q3_a * t2655));
+            block[317]
+                += A
+                    * (2.0
+                        * (q1_a * t2711 - q2_a * t2704 + q4_a * t2718 - q3_a * t2725));
+            block[318]
+                += A
+                    * (2.0
+                        * (q1_a * t2779 - q2_a * t2772 + q4_a * t2786 - q3_a * t2793));
+            block[319]
+                += A
+                    * (2.0
+                        * (q1_a * t2847 - q2_a * t2840 + q4_a * t2854 - q3_a * t2861));
+            block[320]
+                += A
+                    * (2.0
+                        * (q1_a * t2915 - q2_a * t2908 + q4_a * t2922 - q3_a * t2929));
+            block[321]
+                += A
+                    * (2.0
+                        * (q1_a * t2983 - q2_a * t2976 + q4_a * t2990 - q3_a * t2997));
+            block[325]
+                += A
+                    * (2.0
+                        * (q1_a * t3060 - q2_a * t3053 + q4_a * t3067 - q3_a * t3074));
+            block[326]
+                += A
+                    * (2.0
+                        * (q1_a * t3135 - q2_a * t3128 + q4_a * t3142 - q3_a * t3149));
+            block[327]
+                += A
+                    * (2.0
+                        * (q1_a * t3207 - q2_a * t3200 + q4_a * t3214 - q3_a * t3221));
+            block[328]
+                += A
+                    * (2.0
+                        * (q1_a * t3279 - q2_a * t3272 + q4_a * t3286 - q3_a * t3293));
+            block[329]
+                += A
+                    * (2.0
+                        * (q1_a * t3359 - q2_a * t3349 + q4_a * t3369 - q3_a * t3379));
+            block[330]
+                += A
+                    * (2.0
+                        * (q1_a * t3439 - q2_a * t3431 + q4_a * t3447 - q3_a * t3455));
+            block[331]
+                += A
+                    * (2.0
+                        * (q1_a * t3511 - q2_a * t3504 + q4_a * t3518 - q3_a * t3525));
+            block[332]
+                += A
+                    * (2.0
+                        * (q1_a * t3579 - q2_a * t3572 + q4_a * t3586 - q3_a * t3593));
+            block[333]
+                += A
+                    * (2.0
+                        * (q1_a * t3647 - q2_a * t3640 + q4_a * t3654 - q3_a * t3661));
+            block[334]
+                += A
+                    * (2.0
+                        * (q1_a * t3715 - q2_a * t3708 + q4_a * t3722 - q3_a * t3729));
+            block[335]
+                += A
+                    * (2.0
+                        * (q1_a * t3783 - q2_a * t3776 + q4_a * t3790 - q3_a * t3797));
+            block[339]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2253) - q4_a * t2260 + (t444 + q1_a * t2267)
+                            + q2_a * t2274));
+            block[340]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2328) - q4_a * t2335 + q1_a * t2342
+                            + (t445 + q2_a * t2349)));
+            block[341]
+                += B
+                    * (2.0
+                        * (-(t442 + q3_a * t2400) - q4_a * t2407 + q1_a * t2414
+                            + q2_a * t2421));
+            block[342]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2472) - (t443 + q4_a * t2479) + q1_a * t2486
+                            + q2_a * t2493));
+            block[343]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2549) - q4_a * t2559 + q1_a * t2569
+                            + q2_a * t2579));
+            block[344]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2631) - q4_a * t2639 + q1_a * t2647
+                            + q2_a * t2655));
+            block[345]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2704) - q4_a * t2711 + q1_a * t2718
+                            + q2_a * t2725));
+            block[346]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2772) - q4_a * t2779 + q1_a * t2786
+                            + q2_a * t2793));
+            block[347]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2840) - q4_a * t2847 + q1_a * t2854
+                            + q2_a * t2861));
+            block[348]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2908) - q4_a * t2915 + q1_a * t2922
+                            + q2_a * t2929));
+            block[349]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2976) - q4_a * t2983 + q1_a * t2990
+                            + q2_a * t2997));
+            block[353]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3053) - q4_a * t3060 + q1_a * t3067
+                            + q2_a * t3074));
+            block[354]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3128) - q4_a * t3135 + q1_a * t3142
+                            + q2_a * t3149));
+            block[355]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3200) - q4_a * t3207 + q1_a * t3214
+                            + q2_a * t3221));
+            block[356]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3272) - q4_a * t3279 + q1_a * t3286
+                            + q2_a * t3293));
+            block[357]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3349) - q4_a * t3359 + q1_a * t3369
+                            + q2_a * t3379));
+            block[358]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3431) - q4_a * t3439 + q1_a * t3447
+                            + q2_a * t3455));
+            block[359]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3504) - q4_a * t3511 + q1_a * t3518
+                            + q2_a * t3525));
+            block[360]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3572) - q4_a * t3579 + q1_a * t3586
+                            + q2_a * t3593));
+            block[361]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3640) - q4_a * t3647 + q1_a * t3654
+                            + q2_a * t3661));
+            block[362]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3708) - q4_a * t3715 + q1_a * t3722
+                            + q2_a * t3729));
+            block[363]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3776) - q4_a * t3783 + q1_a * t3790
+                            + q2_a * t3797));
+            block[367]
+                += C
+                    * (2.0
+                        * (q3_a * t2260 - q4_a * t2253 - q2_a * t2267
+                            + (t445 + q1_a * t2274)));
+            block[368]
+                += C
+                    * (2.0
+                        * (q3_a * t2335 - q4_a * t2328 - (t444 + q2_a * t2342)
+                            + q1_a * t2349));
+            block[369]
+                += C
+                    * (2.0
+                        * (t443 + q3_a * t2407 - q4_a * t2400 - q2_a * t2414
+                            + q1_a * t2421));
+            block[370]
+                += C
+                    * (2.0
+                        * (q3_a * t2479 - (t442 + q4_a * t2472) - q2_a * t2486
+                            + q1_a * t2493));
+            block[371]
+                += C
+                    * (2.0
+                        * (q3_a * t2559 - q4_a * t2549 - q2_a * t2569 + q1_a * t2579));
+            block[372]
+                += C
+                    * (2.0
+                        * (q3_a * t2639 - q4_a * t2631 - q2_a * t2647 + q1_a * t2655));
+            block[373]
+                += C
+                    * (2.0
+                        * (q3_a * t2711 - q4_a * t2704 - q2_a * t2718 + q1_a * t2725));
+            block[374]
+                += C
+                    * (2.0
+                        * (q3_a * t2779 - q4_a * t2772 - q2_a * t2786 + q1_a * t2793));
+            block[375]
+                += C
+                    * (2.0
+                        * (q3_a * t2847 - q4_a * t2840 - q2_a * t2854 + q1_a * t2861));
+            block[376]
+                += C
+                    * (2.0
+                        * (q3_a * t2915 - q4_a * t2908 - q2_a * t2922 + q1_a * t2929));
+            block[377]
+                += C
+                    * (2.0
+                        * (q3_a * t2983 - q4_a * t2976 - q2_a * t2990 + q1_a * t2997));
+            block[381]
+                += C
+                    * (2.0
+                        * (q3_a * t3060 - q4_a * t3053 - q2_a * t3067 + q1_a * t3074));
+            block[382]
+                += C
+                    * (2.0
+                        * (q3_a * t3135 - q4_a * t3128 - q2_a * t3142 + q1_a * t3149));
+            block[383]
+                += C
+                    * (2.0
+                        * (q3_a * t3207 - q4_a * t3200 - q2_a * t3214 + q1_a * t3221));
+            block[384]
+                += C
+                    * (2.0
+                        * (q3_a * t3279 - q4_a * t3272 - q2_a * t3286 + q1_a * t3293));
+            block[385]
+                += C
+                    * (2.0
+                        * (q3_a * t3359 - q4_a * t3349 - q2_a * t3369 + q1_a * t3379));
+            block[386]
+                += C
+                    * (2.0
+                        * (q3_a * t3439 - q4_a * t3431 - q2_a * t3447 + q1_a * t3455));
+            block[387]
+                += C
+                    * (2.0
+                        * (q3_a * t3511 - q4_a * t3504 - q2_a * t3518 + q1_a * t3525));
+            block[388]
+                += C
+                    * (2.0
+                        * (q3_a * t3579 - q4_a * t3572 - q2_a * t3586 + q1_a * t3593));
+            block[389]
+                += C
+                    * (2.0
+                        * (q3_a * t3647 - q4_a * t3640 - q2_a * t3654 + q1_a * t3661));
+            block[390]
+                += C
+                    * (2.0
+                        * (q3_a * t3715 - q4_a * t3708 - q2_a * t3722 + q1_a * t3729));
+            block[391]
+                += C
+                    * (2.0
+                        * (q3_a * t3783 - q4_a * t3776 - q2_a * t3790 + q1_a * t3797));
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -32325,10 +33940,56 @@ pub mod element {
             (13, 26),
             (13, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..7];
-            let jac = &mut jac[..254];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -38810,590 +40471,821 @@ pub mod element {
                     * (2.0 * (-(q3_a * t430) - q4_a * t431 + q1_a * t432 + q2_a * t433));
             res[13]
                 += C * (2.0 * (q3_a * t431 - q4_a * t430 - q2_a * t432 + q1_a * t433));
-            jac[0] = -1.0;
-            jac[1] = -(0.5 * (h * t439))
-                - 0.1 * (t428 * (t442 - t441 - (t448 + t13 * t447)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t477 + t482)) - t118 * t436 - t484
-                            - (t484 + (t498 + t13 * t497))));
-            jac[2] = -(0.5 * (h * t503))
-                - 0.1 * (t428 * (t451 - t504 - (t510 + t13 * t509)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t536 + t541)) - t118 * t501 - t543
-                            - (t543 + (t557 + t13 * t556))));
-            jac[3] = -(0.5 * (h * t562))
-                - 0.1 * (t428 * (t517 - t563 - (t569 + t13 * t568)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t590 + t595)) - t118 * t560 - t597
-                            - (t597 + (t611 + t13 * t610))));
-            jac[4] = -(0.5 * (h * t616))
-                - 0.1 * (t428 * (t457 - t617 - (t623 + t13 * t622)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t644 + t649)) - t118 * t614 - t651
-                            - (t651 + (t665 + t13 * t664))));
-            jac[5] = -(0.1 * (t428 * t439))
-                - 0.008333333333333333
-                    * (t429 * (t6 * (2.0 * (t689 + t700)) - t701 - (t701 + t13 * t712)));
-            jac[6] = -(0.1 * (t428 * t503))
-                - 0.008333333333333333
-                    * (t429 * (t6 * (2.0 * (t729 + t736)) - t737 - (t737 + t13 * t748)));
-            jac[7] = -(0.1 * (t428 * t562))
-                - 0.008333333333333333
-                    * (t429 * (t6 * (2.0 * (t761 + t766)) - t767 - (t767 + t13 * t778)));
-            jac[8] = -(0.1 * (t428 * t616))
-                - 0.008333333333333333
-                    * (t429 * (t6 * (2.0 * (t789 + t794)) - t795 - (t795 + t13 * t806)));
-            jac[9] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t813 + t818)) - t13 * t828)));
-            jac[10] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t835 + t840)) - t13 * t850)));
-            jac[11] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t857 + t862)) - t13 * t872)));
-            jac[12] = 1.0;
-            jac[13] = -(0.5 * (h * (t878 - t877)))
-                - 0.1 * (t428 * (t887 + t227 * t886 - (t881 - t880)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t916 + t923)) - t332 * t875 - t925
-                            - (t925 + (t939 + t227 * t938))));
-            jac[14] = -(0.5 * (h * (t944 - t943)))
-                - 0.1 * (t428 * (t951 + t227 * t950 - (t890 - t945)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t977 + t984)) - t332 * t942 - t986
-                            - (t986 + (t1000 + t227 * t999))));
-            jac[15] = -(0.5 * (h * (t1005 - t1004)))
-                - 0.1 * (t428 * (t1012 + t227 * t1011 - (t958 - t1006)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1033 + t1040)) - t332 * t1003 - t1042
-                            - (t1042 + (t1056 + t227 * t1055))));
-            jac[16] = -(0.5 * (h * (t1061 - t1060)))
-                - 0.1 * (t428 * (t1068 + t227 * t1067 - (t896 - t1062)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1089 + t1096)) - t332 * t1059 - t1098
-                            - (t1098 + (t1112 + t227 * t1111))));
-            jac[17] = -(0.1 * (t428 * (t877 - t878)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1136 + t1149)) - t1150
-                            - (t1150 + t227 * t1161)));
-            jac[18] = -(0.1 * (t428 * (t943 - t944)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1178 + t1187)) - t1188
-                            - (t1188 + t227 * t1199)));
-            jac[19] = -(0.1 * (t428 * (t1004 - t1005)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1212 + t1219)) - t1220
-                            - (t1220 + t227 * t1231)));
-            jac[20] = -(0.1 * (t428 * (t1060 - t1061)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1242 + t1249)) - t1250
-                            - (t1250 + t227 * t1261)));
-            jac[21] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1268 + t1273)) - t227 * t1283)));
-            jac[22] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1290 + t1295)) - t227 * t1305)));
-            jac[23] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1312 + t1317)) - t227 * t1327)));
-            jac[24] = -1.0;
-            jac[25] = -(0.5 * (h * (-t1328 - t615)))
-                - 0.1 * (t428 * (-t1329 - t457 - (t19 * t447 - t623)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1332 - t1335)) - t134 * t436 - t1336
-                            - (t1336 + (t19 * t497 - t665))));
-            jac[26] = -(0.5 * (h * (-t1337 - t561)))
-                - 0.1 * (t428 * (-t1338 - t517 - (t19 * t509 - t569)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1341 - t1344)) - t134 * t501 - t1345
-                            - (t1345 + (t19 * t556 - t611))));
-            jac[27] = -(0.5 * (h * t1346))
-                - 0.1 * (t428 * (t451 - t1347 - (t510 + t19 * t568)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1350 - t1353)) - t134 * t560 - t1354
-                            - (t1354 + (t557 + t19 * t610))));
-            jac[28] = -(0.5 * (h * t1355))
-                - 0.1 * (t428 * (t442 - t1356 - (t448 + t19 * t622)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1359 - t1362)) - t134 * t614 - t1363
-                            - (t1363 + (t498 + t19 * t664))));
-            jac[29] = -(0.1 * (t428 * (-t615 - t1328)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1366 - t1369)) - t1370 - (t1370 + t19 * t712)));
-            jac[30] = -(0.1 * (t428 * (-t561 - t1337)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1373 - t1376)) - t1377 - (t1377 + t19 * t748)));
-            jac[31] = -(0.1 * (t428 * t1346))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1380 - t1383)) - t1384 - (t1384 + t19 * t778)));
-            jac[32] = -(0.1 * (t428 * t1355))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (2.0 * (t1387 - t1390)) - t1391 - (t1391 + t19 * t806)));
-            jac[33] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t1394 - t1397)) - t19 * t828)));
-            jac[34] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t1400 - t1403)) - t19 * t850)));
-            jac[35] = -(0.008333333333333333
-                * (t429 * (t6 * (2.0 * (t1406 - t1409)) - t19 * t872)));
-            jac[36] = 1.0;
-            jac[37] = -(0.5 * (h * (-t1410 - t1061)))
-                - 0.1 * (t428 * (t233 * t886 - t1068 - (-t1411 - t896)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1414 - t1417)) - t348 * t875 - t1418
-                            - (t1418 + (t233 * t938 - t1112))));
-            jac[38] = -(0.5 * (h * (-t1419 - t1005)))
-                - 0.1 * (t428 * (t233 * t950 - t1012 - (-t1420 - t958)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1423 - t1426)) - t348 * t942 - t1427
-                            - (t1427 + (t233 * t999 - t1056))));
-            jac[39] = -(0.5 * (h * (t944 - t1428)))
-                - 0.1 * (t428 * (t951 + t233 * t1011 - (t890 - t1429)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1432 - t1435)) - t348 * t1003 - t1436
-                            - (t1436 + (t1000 + t233 * t1055))));
-            jac[40] = -(0.5 * (h * (t878 - t1437)))
-                - 0.1 * (t428 * (t887 + t233 * t1067 - (t881 - t1438)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1441 - t1444)) - t348 * t1059 - t1445
-                            - (t1445 + (t939 + t233 * t1111))));
-            jac[41] = -(0.1 * (t428 * (t1061 + t1410)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1448 - t1451)) - t1452
-                            - (t1452 + t233 * t1161)));
-            jac[42] = -(0.1 * (t428 * (t1005 + t1419)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1455 - t1458)) - t1459
-                            - (t1459 + t233 * t1199)));
-            jac[43] = -(0.1 * (t428 * (t1428 - t944)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1462 - t1465)) - t1466
-                            - (t1466 + t233 * t1231)));
-            jac[44] = -(0.1 * (t428 * (t1437 - t878)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (2.0 * (t1469 - t1472)) - t1473
-                            - (t1473 + t233 * t1261)));
-            jac[45] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1476 - t1479)) - t233 * t1283)));
-            jac[46] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1482 - t1485)) - t233 * t1305)));
-            jac[47] = -(0.008333333333333333
-                * (t429 * (t220 * (2.0 * (t1488 - t1491)) - t233 * t1327)));
-            jac[48] = -1.0;
-            jac[49] = -(0.5 * (h * t1492))
-                - 0.1 * (t428 * (t445 - t1493 - (t446 + t22 * t447)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t493 + (t1494 - t491)) - t137 * t436 - t1495
-                            - (t1495 + (t496 + t22 * t497))));
-            jac[50] = -(0.5 * (h * (-t1496 - t500)))
-                - 0.1 * (t428 * (-t1497 - t507 - (t22 * t509 - t508)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t552 + (t1498 - t550)) - t137 * t501 - t1499
-                            - (t1499 + (t22 * t556 - t555))));
-            jac[51] = -(0.5 * (h * (-t1500 - t559)))
-                - 0.1 * (t428 * (-t1501 - t566 - (t22 * t568 - t567)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t606 + (t1502 - t604)) - t137 * t560 - t1503
-                            - (t1503 + (t22 * t610 - t609))));
-            jac[52] = -(0.5 * (h * t1504))
-                - 0.1 * (t428 * (t620 - t1505 - (t621 + t22 * t622)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t660 + (t1506 - t658)) - t137 * t614 - t1507
-                            - (t1507 + (t663 + t22 * t664))));
-            jac[53] = -(0.1 * (t428 * t1492))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t710 + (t1508 - t708)) - t1509 - (t1509 + t22 * t712)));
-            jac[54] = -(0.1 * (t428 * (-t500 - t1496)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t746 + (t1510 - t744)) - t1511 - (t1511 + t22 * t748)));
-            jac[55] = -(0.1 * (t428 * (-t559 - t1500)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t776 + (t1512 - t774)) - t1513 - (t1513 + t22 * t778)));
-            jac[56] = -(0.1 * (t428 * t1504))
-                - 0.008333333333333333
-                    * (t429
-                        * (t6 * (t804 + (t1514 - t802)) - t1515 - (t1515 + t22 * t806)));
-            jac[57] = -(0.008333333333333333
-                * (t429 * (t6 * (t827 + (t1516 - t825)) - t22 * t828)));
-            jac[58] = -(0.008333333333333333
-                * (t429 * (t6 * (t849 + (t1517 - t847)) - t22 * t850)));
-            jac[59] = -(0.008333333333333333
-                * (t429 * (t6 * (t871 + (t1518 - t869)) - t22 * t872)));
-            jac[60] = 1.0;
-            jac[61] = -(0.5 * (h * (t874 - t1519)))
-                - 0.1 * (t428 * (t885 + t236 * t886 - (t884 - t1520)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t934 + (t1521 - t932)) - t351 * t875 - t1522
-                            - (t1522 + (t937 + t236 * t938))));
-            jac[62] = -(0.5 * (h * (-t1523 - t941)))
-                - 0.1 * (t428 * (t236 * t950 - t949 - (-t1524 - t948)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t995 + (t1525 - t993)) - t351 * t942 - t1526
-                            - (t1526 + (t236 * t999 - t998))));
-            jac[63] = -(0.5 * (h * (-t1527 - t1002)))
-                - 0.1 * (t428 * (t236 * t1011 - t1010 - (-t1528 - t1009)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1051 + (t1529 - t1049)) - t351 * t1003 - t1530
-                            - (t1530 + (t236 * t1055 - t1054))));
-            jac[64] = -(0.5 * (h * (t1058 - t1531)))
-                - 0.1 * (t428 * (t1066 + t236 * t1067 - (t1065 - t1532)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1107 + (t1533 - t1105)) - t351 * t1059 - t1534
-                            - (t1534 + (t1110 + t236 * t1111))));
-            jac[65] = -(0.1 * (t428 * (t1519 - t874)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1159 + (t1535 - t1157)) - t1536
-                            - (t1536 + t236 * t1161)));
-            jac[66] = -(0.1 * (t428 * (t941 + t1523)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1197 + (t1537 - t1195)) - t1538
-                            - (t1538 + t236 * t1199)));
-            jac[67] = -(0.1 * (t428 * (t1002 + t1527)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1229 + (t1539 - t1227)) - t1540
-                            - (t1540 + t236 * t1231)));
-            jac[68] = -(0.1 * (t428 * (t1531 - t1058)))
-                - 0.008333333333333333
-                    * (t429
-                        * (t220 * (t1259 + (t1541 - t1257)) - t1542
-                            - (t1542 + t236 * t1261)));
-            jac[69] = -(0.008333333333333333
-                * (t429 * (t220 * (t1282 + (t1543 - t1280)) - t236 * t1283)));
-            jac[70] = -(0.008333333333333333
-                * (t429 * (t220 * (t1304 + (t1544 - t1302)) - t236 * t1305)));
-            jac[71] = -(0.008333333333333333
-                * (t429 * (t220 * (t1326 + (t1545 - t1324)) - t236 * t1327)));
-            jac[72] = -1.0 - 0.1 * (t428 * t478) - 0.008333333333333333 * (t429 * t1573);
-            jac[73] = -(0.1 * (t428 * t537)) - 0.008333333333333333 * (t429 * t1601);
-            jac[74] = -(0.1 * (t428 * t591)) - 0.008333333333333333 * (t429 * t1627);
-            jac[75] = -(0.1 * (t428 * t645)) - 0.008333333333333333 * (t429 * t1653);
-            jac[76] = t1655 - 0.1 * (t428 * t693)
-                - 0.008333333333333333 * (t429 * t1681);
-            jac[77] = -(0.1 * (t428 * t731)) - 0.008333333333333333 * (t429 * t1705);
-            jac[78] = -(0.1 * (t428 * t762)) - 0.008333333333333333 * (t429 * t1727);
-            jac[79] = -(0.1 * (t428 * t790)) - 0.008333333333333333 * (t429 * t1747);
-            jac[80] = 0.1 * (t428 * t814) - 0.008333333333333333 * (t429 * t1764);
-            jac[81] = 0.1 * (t428 * t836) - 0.008333333333333333 * (t429 * t1781);
-            jac[82] = 0.1 * (t428 * t858) - 0.008333333333333333 * (t429 * t1798);
-            jac[83] = 1.0 - 0.1 * (t428 * (t917 + t918))
-                - 0.008333333333333333 * (t429 * t1828);
-            jac[84] = -(0.1 * (t428 * (t978 + t979)))
-                - 0.008333333333333333 * (t429 * t1858);
-            jac[85] = -(0.1 * (t428 * (t1034 + t1035)))
-                - 0.008333333333333333 * (t429 * t1886);
-            jac[86] = -(0.1 * (t428 * (t1090 + t1091)))
-                - 0.008333333333333333 * (t429 * t1914);
-            jac[87] = t1655 - 0.1 * (t428 * (t1140 + t1141))
-                - 0.008333333333333333 * (t429 * t1942);
-            jac[88] = -(0.1 * (t428 * (t1180 + t1181)))
-                - 0.008333333333333333 * (t429 * t1968);
-            jac[89] = -(0.1 * (t428 * (t1213 + t1214)))
-                - 0.008333333333333333 * (t429 * t1992);
-            jac[90] = -(0.1 * (t428 * (t1243 + t1244)))
-                - 0.008333333333333333 * (t429 * t2014);
-            jac[91] = -(0.1 * (t428 * t1269)) - 0.008333333333333333 * (t429 * t2033);
-            jac[92] = -(0.1 * (t428 * t1291)) - 0.008333333333333333 * (t429 * t2052);
-            jac[93] = -(0.1 * (t428 * t1313)) - 0.008333333333333333 * (t429 * t2071);
-            jac[94] = -(0.1 * (t428 * t473)) - 0.008333333333333333 * (t429 * t2072);
-            jac[95] = -1.0 - 0.1 * (t428 * t532) - 0.008333333333333333 * (t429 * t2073);
-            jac[96] = -(0.1 * (t428 * t586)) - 0.008333333333333333 * (t429 * t2074);
-            jac[97] = -(0.1 * (t428 * t640)) - 0.008333333333333333 * (t429 * t2075);
-            jac[98] = -(0.1 * (t428 * t681)) - 0.008333333333333333 * (t429 * t2077);
-            jac[99] = t1655 - 0.1 * (t428 * t724)
-                - 0.008333333333333333 * (t429 * t2079);
-            jac[100] = -(0.1 * (t428 * t757)) - 0.008333333333333333 * (t429 * t2081);
-            jac[101] = -(0.1 * (t428 * t785)) - 0.008333333333333333 * (t429 * t2083);
-            jac[102] = -(0.1 * (t428 * t809)) - 0.008333333333333333 * (t429 * t2084);
-            jac[103] = -(0.1 * (t428 * t831)) - 0.008333333333333333 * (t429 * t2085);
-            jac[104] = -(0.1 * (t428 * t853)) - 0.008333333333333333 * (t429 * t2086);
-            jac[105] = 0.1 * (t428 * t912) - 0.008333333333333333 * (t429 * t2087);
-            jac[106] = 1.0 + 0.1 * (t428 * t973) - 0.008333333333333333 * (t429 * t2088);
-            jac[107] = 0.1 * (t428 * t1029) - 0.008333333333333333 * (t429 * t2089);
-            jac[108] = 0.1 * (t428 * t1085) - 0.008333333333333333 * (t429 * t2090);
-            jac[109] = 0.1 * (t428 * t1128) - 0.008333333333333333 * (t429 * t2092);
-            jac[110] = 0.1 * (t428 * t1173) - t1654
-                - 0.008333333333333333 * (t429 * t2094);
-            jac[111] = 0.1 * (t428 * t1208) - 0.008333333333333333 * (t429 * t2096);
-            jac[112] = 0.1 * (t428 * t1238) - 0.008333333333333333 * (t429 * t2098);
-            jac[113] = 0.1 * (t428 * t1264) - 0.008333333333333333 * (t429 * t2099);
-            jac[114] = 0.1 * (t428 * t1286) - 0.008333333333333333 * (t429 * t2100);
-            jac[115] = 0.1 * (t428 * t1308) - 0.008333333333333333 * (t429 * t2101);
-            jac[116] = -(0.1 * (t428 * t480)) - 0.008333333333333333 * (t429 * t2102);
-            jac[117] = -(0.1 * (t428 * t539)) - 0.008333333333333333 * (t429 * t2103);
-            jac[118] = -1.0 - 0.1 * (t428 * t593)
-                - 0.008333333333333333 * (t429 * t2104);
-            jac[119] = -(0.1 * (t428 * t647)) - 0.008333333333333333 * (t429 * t2105);
-            jac[120] = -(0.1 * (t428 * t698)) - 0.008333333333333333 * (t429 * t2106);
-            jac[121] = -(0.1 * (t428 * t734)) - 0.008333333333333333 * (t429 * t2107);
-            jac[122] = t1655 - 0.1 * (t428 * t764)
-                - 0.008333333333333333 * (t429 * t2108);
-            jac[123] = -(0.1 * (t428 * t792)) - 0.008333333333333333 * (t429 * t2109);
-            jac[124] = -(0.1 * (t428 * t816)) - 0.008333333333333333 * (t429 * t2110);
-            jac[125] = -(0.1 * (t428 * t838)) - 0.008333333333333333 * (t429 * t2111);
-            jac[126] = -(0.1 * (t428 * t860)) - 0.008333333333333333 * (t429 * t2112);
-            jac[127] = 0.1 * (t428 * t921) - 0.008333333333333333 * (t429 * t2113);
-            jac[128] = 0.1 * (t428 * t982) - 0.008333333333333333 * (t429 * t2114);
-            jac[129] = 1.0 + 0.1 * (t428 * t1038)
-                - 0.008333333333333333 * (t429 * t2115);
-            jac[130] = 0.1 * (t428 * t1094) - 0.008333333333333333 * (t429 * t2116);
-            jac[131] = 0.1 * (t428 * t1147) - 0.008333333333333333 * (t429 * t2117);
-            jac[132] = 0.1 * (t428 * t1185) - 0.008333333333333333 * (t429 * t2118);
-            jac[133] = 0.1 * (t428 * t1217) - t1654
-                - 0.008333333333333333 * (t429 * t2119);
-            jac[134] = 0.1 * (t428 * t1247) - 0.008333333333333333 * (t429 * t2120);
-            jac[135] = 0.1 * (t428 * t1271) - 0.008333333333333333 * (t429 * t2121);
-            jac[136] = 0.1 * (t428 * t1293) - 0.008333333333333333 * (t429 * t2122);
-            jac[137] = 0.1 * (t428 * t1315) - 0.008333333333333333 * (t429 * t2123);
-            jac[138] = -(0.1 * (t428 * t475)) - 0.008333333333333333 * (t429 * t2124);
-            jac[139] = -(0.1 * (t428 * t534)) - 0.008333333333333333 * (t429 * t2125);
-            jac[140] = -(0.1 * (t428 * t588)) - 0.008333333333333333 * (t429 * t2126);
-            jac[141] = -1.0 - 0.1 * (t428 * t642)
-                - 0.008333333333333333 * (t429 * t2127);
-            jac[142] = -(0.1 * (t428 * t687)) - 0.008333333333333333 * (t429 * t2128);
-            jac[143] = -(0.1 * (t428 * t727)) - 0.008333333333333333 * (t429 * t2129);
-            jac[144] = -(0.1 * (t428 * t759)) - 0.008333333333333333 * (t429 * t2130);
-            jac[145] = t1655 - 0.1 * (t428 * t787)
-                - 0.008333333333333333 * (t429 * t2131);
-            jac[146] = -(0.1 * (t428 * t811)) - 0.008333333333333333 * (t429 * t2132);
-            jac[147] = -(0.1 * (t428 * t833)) - 0.008333333333333333 * (t429 * t2133);
-            jac[148] = -(0.1 * (t428 * t855)) - 0.008333333333333333 * (t429 * t2134);
-            jac[149] = 0.1 * (t428 * t914) - 0.008333333333333333 * (t429 * t2135);
-            jac[150] = 0.1 * (t428 * t975) - 0.008333333333333333 * (t429 * t2136);
-            jac[151] = 0.1 * (t428 * t1031) - 0.008333333333333333 * (t429 * t2137);
-            jac[152] = 1.0 + 0.1 * (t428 * t1087)
-                - 0.008333333333333333 * (t429 * t2138);
-            jac[153] = 0.1 * (t428 * t1134) - 0.008333333333333333 * (t429 * t2139);
-            jac[154] = 0.1 * (t428 * t1176) - 0.008333333333333333 * (t429 * t2140);
-            jac[155] = 0.1 * (t428 * t1210) - 0.008333333333333333 * (t429 * t2141);
-            jac[156] = 0.1 * (t428 * t1240) - t1654
-                - 0.008333333333333333 * (t429 * t2142);
-            jac[157] = 0.1 * (t428 * t1266) - 0.008333333333333333 * (t429 * t2143);
-            jac[158] = 0.1 * (t428 * t1288) - 0.008333333333333333 * (t429 * t2144);
-            jac[159] = 0.1 * (t428 * t1310) - 0.008333333333333333 * (t429 * t2145);
-            jac[160] = t430 + q1_a * t2195 + q2_a * t2202 + q3_a * t2209 + q4_a * t2216;
-            jac[161] = q1_a * t2264 + (t431 + q2_a * t2271) + q3_a * t2278
-                + q4_a * t2285;
-            jac[162] = q1_a * t2332 + q2_a * t2339 + (t432 + q3_a * t2346)
-                + q4_a * t2353;
-            jac[163] = q1_a * t2400 + q2_a * t2407 + q3_a * t2414
-                + (t433 + q4_a * t2421);
-            jac[164] = q1_a * t2477 + q2_a * t2487 + q3_a * t2497 + q4_a * t2507;
-            jac[165] = q1_a * t2559 + q2_a * t2567 + q3_a * t2575 + q4_a * t2583;
-            jac[166] = q1_a * t2632 + q2_a * t2639 + q3_a * t2646 + q4_a * t2653;
-            jac[167] = q1_a * t2700 + q2_a * t2707 + q3_a * t2714 + q4_a * t2721;
-            jac[168] = q1_a * t2768 + q2_a * t2775 + q3_a * t2782 + q4_a * t2789;
-            jac[169] = q1_a * t2836 + q2_a * t2843 + q3_a * t2850 + q4_a * t2857;
-            jac[170] = q1_a * t2904 + q2_a * t2911 + q3_a * t2918 + q4_a * t2925;
-            jac[171] = q1_a * t2975 + q2_a * t2982 + q3_a * t2989 + q4_a * t2996;
-            jac[172] = q1_a * t3044 + q2_a * t3051 + q3_a * t3058 + q4_a * t3065;
-            jac[173] = q1_a * t3112 + q2_a * t3119 + q3_a * t3126 + q4_a * t3133;
-            jac[174] = q1_a * t3180 + q2_a * t3187 + q3_a * t3194 + q4_a * t3201;
-            jac[175] = q1_a * t3257 + q2_a * t3267 + q3_a * t3277 + q4_a * t3287;
-            jac[176] = q1_a * t3339 + q2_a * t3347 + q3_a * t3355 + q4_a * t3363;
-            jac[177] = q1_a * t3412 + q2_a * t3419 + q3_a * t3426 + q4_a * t3433;
-            jac[178] = q1_a * t3480 + q2_a * t3487 + q3_a * t3494 + q4_a * t3501;
-            jac[179] = q1_a * t3548 + q2_a * t3555 + q3_a * t3562 + q4_a * t3569;
-            jac[180] = q1_a * t3616 + q2_a * t3623 + q3_a * t3630 + q4_a * t3637;
-            jac[181] = q1_a * t3684 + q2_a * t3691 + q3_a * t3698 + q4_a * t3705;
-            jac[182] = -1.0;
-            jac[183] = 1.0;
-            jac[184] = -1.0;
-            jac[185] = 1.0;
-            jac[186] = -1.0;
-            jac[187] = 1.0;
-            jac[188] = A
-                * (2.0
-                    * (t431 + q1_a * t2202 - q2_a * t2195 + q4_a * t2209
-                        - q3_a * t2216));
-            jac[189] = A
-                * (2.0
-                    * (q1_a * t2271 - (t430 + q2_a * t2264) + q4_a * t2278
-                        - q3_a * t2285));
-            jac[190] = A
-                * (2.0
-                    * (q1_a * t2339 - q2_a * t2332 + q4_a * t2346
-                        - (t433 + q3_a * t2353)));
-            jac[191] = A
-                * (2.0
-                    * (q1_a * t2407 - q2_a * t2400 + (t432 + q4_a * t2414)
-                        - q3_a * t2421));
-            jac[192] = A
-                * (2.0 * (q1_a * t2487 - q2_a * t2477 + q4_a * t2497 - q3_a * t2507));
-            jac[193] = A
-                * (2.0 * (q1_a * t2567 - q2_a * t2559 + q4_a * t2575 - q3_a * t2583));
-            jac[194] = A
-                * (2.0 * (q1_a * t2639 - q2_a * t2632 + q4_a * t2646 - q3_a * t2653));
-            jac[195] = A
-                * (2.0 * (q1_a * t2707 - q2_a * t2700 + q4_a * t2714 - q3_a * t2721));
-            jac[196] = A
-                * (2.0 * (q1_a * t2775 - q2_a * t2768 + q4_a * t2782 - q3_a * t2789));
-            jac[197] = A
-                * (2.0 * (q1_a * t2843 - q2_a * t2836 + q4_a * t2850 - q3_a * t2857));
-            jac[198] = A
-                * (2.0 * (q1_a * t2911 - q2_a * t2904 + q4_a * t2918 - q3_a * t2925));
-            jac[199] = A
-                * (2.0 * (q1_a * t2982 - q2_a * t2975 + q4_a * t2989 - q3_a * t2996));
-            jac[200] = A
-                * (2.0 * (q1_a * t3051 - q2_a * t3044 + q4_a * t3058 - q3_a * t3065));
-            jac[201] = A
-                * (2.0 * (q1_a * t3119 - q2_a * t3112 + q4_a * t3126 - q3_a * t3133));
-            jac[202] = A
-                * (2.0 * (q1_a * t3187 - q2_a * t3180 + q4_a * t3194 - q3_a * t3201));
-            jac[203] = A
-                * (2.0 * (q1_a * t3267 - q2_a * t3257 + q4_a * t3277 - q3_a * t3287));
-            jac[204] = A
-                * (2.0 * (q1_a * t3347 - q2_a * t3339 + q4_a * t3355 - q3_a * t3363));
-            jac[205] = A
-                * (2.0 * (q1_a * t3419 - q2_a * t3412 + q4_a * t3426 - q3_a * t3433));
-            jac[206] = A
-                * (2.0 * (q1_a * t3487 - q2_a * t3480 + q4_a * t3494 - q3_a * t3501));
-            jac[207] = A
-                * (2.0 * (q1_a * t3555 - q2_a * t3548 + q4_a * t3562 - q3_a * t3569));
-            jac[208] = A
-                * (2.0 * (q1_a * t3623 - q2_a * t3616 + q4_a * t3630 - q3_a * t3637));
-            jac[209] = A
-                * (2.0 * (q1_a * t3691 - q2_a * t3684 + q4_a * t3698 - q3_a * t3705));
-            jac[210] = B
-                * (2.0
-                    * (-(q3_a * t2195) - q4_a * t2202 + (t432 + q1_a * t2209)
-                        + q2_a * t2216));
-            jac[211] = B
-                * (2.0
-                    * (-(q3_a * t2264) - q4_a * t2271 + q1_a * t2278
-                        + (t433 + q2_a * t2285)));
-            jac[212] = B
-                * (2.0
-                    * (-(t430 + q3_a * t2332) - q4_a * t2339 + q1_a * t2346
-                        + q2_a * t2353));
-            jac[213] = B
-                * (2.0
-                    * (-(q3_a * t2400) - (t431 + q4_a * t2407) + q1_a * t2414
-                        + q2_a * t2421));
-            jac[214] = B
-                * (2.0 * (-(q3_a * t2477) - q4_a * t2487 + q1_a * t2497 + q2_a * t2507));
-            jac[215] = B
-                * (2.0 * (-(q3_a * t2559) - q4_a * t2567 + q1_a * t2575 + q2_a * t2583));
-            jac[216] = B
-                * (2.0 * (-(q3_a * t2632) - q4_a * t2639 + q1_a * t2646 + q2_a * t2653));
-            jac[217] = B
-                * (2.0 * (-(q3_a * t2700) - q4_a * t2707 + q1_a * t2714 + q2_a * t2721));
-            jac[218] = B
-                * (2.0 * (-(q3_a * t2768) - q4_a * t2775 + q1_a * t2782 + q2_a * t2789));
-            jac[219] = B
-                * (2.0 * (-(q3_a * t2836) - q4_a * t2843 + q1_a * t2850 + q2_a * t2857));
-            jac[220] = B
-                * (2.0 * (-(q3_a * t2904) - q4_a * t2911 + q1_a * t2918 + q2_a * t2925));
-            jac[221] = B
-                * (2.0 * (-(q3_a * t2975) - q4_a * t2982 + q1_a * t2989 + q2_a * t2996));
-            jac[222] = B
-                * (2.0 * (-(q3_a * t3044) - q4_a * t3051 + q1_a * t3058 + q2_a * t3065));
-            jac[223] = B
-                * (2.0 * (-(q3_a * t3112) - q4_a * t3119 + q1_a * t3126 + q2_a * t3133));
-            jac[224] = B
-                * (2.0 * (-(q3_a * t3180) - q4_a * t3187 + q1_a * t3194 + q2_a * t3201));
-            jac[225] = B
-                * (2.0 * (-(q3_a * t3257) - q4_a * t3267 + q1_a * t3277 + q2_a * t3287));
-            jac[226] = B
-                * (2.0 * (-(q3_a * t3339) - q4_a * t3347 + q1_a * t3355 + q2_a * t3363));
-            jac[227] = B
-                * (2.0 * (-(q3_a * t3412) - q4_a * t3419 + q1_a * t3426 + q2_a * t3433));
-            jac[228] = B
-                * (2.0 * (-(q3_a * t3480) - q4_a * t3487 + q1_a * t3494 + q2_a * t3501));
-            jac[229] = B
-                * (2.0 * (-(q3_a * t3548) - q4_a * t3555 + q1_a * t3562 + q2_a * t3569));
-            jac[230] = B
-                * (2.0 * (-(q3_a * t3616) - q4_a * t3623 + q1_a * t3630 + q2_a * t3637));
-            jac[231] = B
-                * (2.0 * (-(q3_a * t3684) - q4_a * t3691 + q1_a * t3698 + q2_a * t3705));
-            jac[232] = C
-                * (2.0
-                    * (q3_a * t2202 - q4_a * t2195 - q2_a * t2209
-                        + (t433 + q1_a * t2216)));
-            jac[233] = C
-                * (2.0
-                    * (q3_a * t2271 - q4_a * t2264 - (t432 + q2_a * t2278)
-                        + q1_a * t2285));
-            jac[234] = C
-                * (2.0
-                    * (t431 + q3_a * t2339 - q4_a * t2332 - q2_a * t2346
-                        + q1_a * t2353));
-            jac[235] = C
-                * (2.0
-                    * (q3_a * t2407 - (t430 + q4_a * t2400) - q2_a * t2414
-                        + q1_a * t2421));
-            jac[236] = C
-                * (2.0 * (q3_a * t2487 - q4_a * t2477 - q2_a * t2497 + q1_a * t2507));
-            jac[237] = C
-                * (2.0 * (q3_a * t2567 - q4_a * t2559 - q2_a * t2575 + q1_a * t2583));
-            jac[238] = C
-                * (2.0 * (q3_a * t2639 - q4_a * t2632 - q2_a * t2646 + q1_a * t2653));
-            jac[239] = C
-                * (2.0 * (q3_a * t2707 - q4_a * t2700 - q2_a * t2714 + q1_a * t2721));
-            jac[240] = C
-                * (2.0 * (q3_a * t2775 - q4_a * t2768 - q2_a * t2782 + q1_a * t2789));
-            jac[241] = C
-                * (2.0 * (q3_a * t2843 - q4_a * t2836 - q2_a * t2850 + q1_a * t2857));
-            jac[242] = C
-                * (2.0 * (q3_a * t2911 - q4_a * t2904 - q2_a * t2918 + q1_a * t2925));
-            jac[243] = C
-                * (2.0 * (q3_a * t2982 - q4_a * t2975 - q2_a * t2989 + q1_a * t2996));
-            jac[244] = C
-                * (2.0 * (q3_a * t3051 - q4_a * t3044 - q2_a * t3058 + q1_a * t3065));
-            jac[245] = C
-                * (2.0 * (q3_a * t3119 - q4_a * t3112 - q2_a * t3126 + q1_a * t3133));
-            jac[246] = C
-                * (2.0 * (q3_a * t3187 - q4_a * t3180 - q2_a * t3194 + q1_a * t3201));
-            jac[247] = C
-                * (2.0 * (q3_a * t3267 - q4_a * t3257 - q2_a * t3277 + q1_a * t3287));
-            jac[248] = C
-                * (2.0 * (q3_a * t3347 - q4_a * t3339 - q2_a * t3355 + q1_a * t3363));
-            jac[249] = C
-                * (2.0 * (q3_a * t3419 - q4_a * t3412 - q2_a * t3426 + q1_a * t3433));
-            jac[250] = C
-                * (2.0 * (q3_a * t3487 - q4_a * t3480 - q2_a * t3494 + q1_a * t3501));
-            jac[251] = C
-                * (2.0 * (q3_a * t3555 - q4_a * t3548 - q2_a * t3562 + q1_a * t3569));
-            jac[252] = C
-                * (2.0 * (q3_a * t3623 - q4_a * t3616 - q2_a * t3630 + q1_a * t3637));
-            jac[253] = C
-                * (2.0 * (q3_a * t3691 - q4_a * t3684 - q2_a * t3698 + q1_a * t3705));
+            block[0] += -1.0;
+            block[3]
+                += -(0.5 * (h * t439))
+                    - 0.1 * (t428 * (t442 - t441 - (t448 + t13 * t447)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t477 + t482)) - t118 * t436 - t484
+                                - (t484 + (t498 + t13 * t497))));
+            block[4]
+                += -(0.5 * (h * t503))
+                    - 0.1 * (t428 * (t451 - t504 - (t510 + t13 * t509)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t536 + t541)) - t118 * t501 - t543
+                                - (t543 + (t557 + t13 * t556))));
+            block[5]
+                += -(0.5 * (h * t562))
+                    - 0.1 * (t428 * (t517 - t563 - (t569 + t13 * t568)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t590 + t595)) - t118 * t560 - t597
+                                - (t597 + (t611 + t13 * t610))));
+            block[6]
+                += -(0.5 * (h * t616))
+                    - 0.1 * (t428 * (t457 - t617 - (t623 + t13 * t622)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t644 + t649)) - t118 * t614 - t651
+                                - (t651 + (t665 + t13 * t664))));
+            block[7]
+                += -(0.1 * (t428 * t439))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t689 + t700)) - t701 - (t701 + t13 * t712)));
+            block[8]
+                += -(0.1 * (t428 * t503))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t729 + t736)) - t737 - (t737 + t13 * t748)));
+            block[9]
+                += -(0.1 * (t428 * t562))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t761 + t766)) - t767 - (t767 + t13 * t778)));
+            block[10]
+                += -(0.1 * (t428 * t616))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t789 + t794)) - t795 - (t795 + t13 * t806)));
+            block[11]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t813 + t818)) - t13 * t828)));
+            block[12]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t835 + t840)) - t13 * t850)));
+            block[13]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t857 + t862)) - t13 * t872)));
+            block[14] += 1.0;
+            block[17]
+                += -(0.5 * (h * (t878 - t877)))
+                    - 0.1 * (t428 * (t887 + t227 * t886 - (t881 - t880)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t916 + t923)) - t332 * t875 - t925
+                                - (t925 + (t939 + t227 * t938))));
+            block[18]
+                += -(0.5 * (h * (t944 - t943)))
+                    - 0.1 * (t428 * (t951 + t227 * t950 - (t890 - t945)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t977 + t984)) - t332 * t942 - t986
+                                - (t986 + (t1000 + t227 * t999))));
+            block[19]
+                += -(0.5 * (h * (t1005 - t1004)))
+                    - 0.1 * (t428 * (t1012 + t227 * t1011 - (t958 - t1006)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1033 + t1040)) - t332 * t1003 - t1042
+                                - (t1042 + (t1056 + t227 * t1055))));
+            block[20]
+                += -(0.5 * (h * (t1061 - t1060)))
+                    - 0.1 * (t428 * (t1068 + t227 * t1067 - (t896 - t1062)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1089 + t1096)) - t332 * t1059 - t1098
+                                - (t1098 + (t1112 + t227 * t1111))));
+            block[21]
+                += -(0.1 * (t428 * (t877 - t878)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1136 + t1149)) - t1150
+                                - (t1150 + t227 * t1161)));
+            block[22]
+                += -(0.1 * (t428 * (t943 - t944)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1178 + t1187)) - t1188
+                                - (t1188 + t227 * t1199)));
+            block[23]
+                += -(0.1 * (t428 * (t1004 - t1005)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1212 + t1219)) - t1220
+                                - (t1220 + t227 * t1231)));
+            block[24]
+                += -(0.1 * (t428 * (t1060 - t1061)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1242 + t1249)) - t1250
+                                - (t1250 + t227 * t1261)));
+            block[25]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1268 + t1273)) - t227 * t1283)));
+            block[26]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1290 + t1295)) - t227 * t1305)));
+            block[27]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1312 + t1317)) - t227 * t1327)));
+            block[29] += -1.0;
+            block[31]
+                += -(0.5 * (h * (-t1328 - t615)))
+                    - 0.1 * (t428 * (-t1329 - t457 - (t19 * t447 - t623)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1332 - t1335)) - t134 * t436 - t1336
+                                - (t1336 + (t19 * t497 - t665))));
+            block[32]
+                += -(0.5 * (h * (-t1337 - t561)))
+                    - 0.1 * (t428 * (-t1338 - t517 - (t19 * t509 - t569)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1341 - t1344)) - t134 * t501 - t1345
+                                - (t1345 + (t19 * t556 - t611))));
+            block[33]
+                += -(0.5 * (h * t1346))
+                    - 0.1 * (t428 * (t451 - t1347 - (t510 + t19 * t568)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1350 - t1353)) - t134 * t560 - t1354
+                                - (t1354 + (t557 + t19 * t610))));
+            block[34]
+                += -(0.5 * (h * t1355))
+                    - 0.1 * (t428 * (t442 - t1356 - (t448 + t19 * t622)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1359 - t1362)) - t134 * t614 - t1363
+                                - (t1363 + (t498 + t19 * t664))));
+            block[35]
+                += -(0.1 * (t428 * (-t615 - t1328)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1366 - t1369)) - t1370
+                                - (t1370 + t19 * t712)));
+            block[36]
+                += -(0.1 * (t428 * (-t561 - t1337)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1373 - t1376)) - t1377
+                                - (t1377 + t19 * t748)));
+            block[37]
+                += -(0.1 * (t428 * t1346))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1380 - t1383)) - t1384
+                                - (t1384 + t19 * t778)));
+            block[38]
+                += -(0.1 * (t428 * t1355))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (2.0 * (t1387 - t1390)) - t1391
+                                - (t1391 + t19 * t806)));
+            block[39]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t1394 - t1397)) - t19 * t828)));
+            block[40]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t1400 - t1403)) - t19 * t850)));
+            block[41]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (2.0 * (t1406 - t1409)) - t19 * t872)));
+            block[43] += 1.0;
+            block[45]
+                += -(0.5 * (h * (-t1410 - t1061)))
+                    - 0.1 * (t428 * (t233 * t886 - t1068 - (-t1411 - t896)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1414 - t1417)) - t348 * t875 - t1418
+                                - (t1418 + (t233 * t938 - t1112))));
+            block[46]
+                += -(0.5 * (h * (-t1419 - t1005)))
+                    - 0.1 * (t428 * (t233 * t950 - t1012 - (-t1420 - t958)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1423 - t1426)) - t348 * t942 - t1427
+                                - (t1427 + (t233 * t999 - t1056))));
+            block[47]
+                += -(0.5 * (h * (t944 - t1428)))
+                    - 0.1 * (t428 * (t951 + t233 * t1011 - (t890 - t1429)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1432 - t1435)) - t348 * t1003 - t1436
+                                - (t1436 + (t1000 + t233 * t1055))));
+            block[48]
+                += -(0.5 * (h * (t878 - t1437)))
+                    - 0.1 * (t428 * (t887 + t233 * t1067 - (t881 - t1438)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1441 - t1444)) - t348 * t1059 - t1445
+                                - (t1445 + (t939 + t233 * t1111))));
+            block[49]
+                += -(0.1 * (t428 * (t1061 + t1410)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1448 - t1451)) - t1452
+                                - (t1452 + t233 * t1161)));
+            block[50]
+                += -(0.1 * (t428 * (t1005 + t1419)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1455 - t1458)) - t1459
+                                - (t1459 + t233 * t1199)));
+            block[51]
+                += -(0.1 * (t428 * (t1428 - t944)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1462 - t1465)) - t1466
+                                - (t1466 + t233 * t1231)));
+            block[52]
+                += -(0.1 * (t428 * (t1437 - t878)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (2.0 * (t1469 - t1472)) - t1473
+                                - (t1473 + t233 * t1261)));
+            block[53]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1476 - t1479)) - t233 * t1283)));
+            block[54]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1482 - t1485)) - t233 * t1305)));
+            block[55]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (2.0 * (t1488 - t1491)) - t233 * t1327)));
+            block[58] += -1.0;
+            block[59]
+                += -(0.5 * (h * t1492))
+                    - 0.1 * (t428 * (t445 - t1493 - (t446 + t22 * t447)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t493 + (t1494 - t491)) - t137 * t436 - t1495
+                                - (t1495 + (t496 + t22 * t497))));
+            block[60]
+                += -(0.5 * (h * (-t1496 - t500)))
+                    - 0.1 * (t428 * (-t1497 - t507 - (t22 * t509 - t508)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t552 + (t1498 - t550)) - t137 * t501 - t1499
+                                - (t1499 + (t22 * t556 - t555))));
+            block[61]
+                += -(0.5 * (h * (-t1500 - t559)))
+                    - 0.1 * (t428 * (-t1501 - t566 - (t22 * t568 - t567)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t606 + (t1502 - t604)) - t137 * t560 - t1503
+                                - (t1503 + (t22 * t610 - t609))));
+            block[62]
+                += -(0.5 * (h * t1504))
+                    - 0.1 * (t428 * (t620 - t1505 - (t621 + t22 * t622)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t660 + (t1506 - t658)) - t137 * t614 - t1507
+                                - (t1507 + (t663 + t22 * t664))));
+            block[63]
+                += -(0.1 * (t428 * t1492))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t710 + (t1508 - t708)) - t1509
+                                - (t1509 + t22 * t712)));
+            block[64]
+                += -(0.1 * (t428 * (-t500 - t1496)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t746 + (t1510 - t744)) - t1511
+                                - (t1511 + t22 * t748)));
+            block[65]
+                += -(0.1 * (t428 * (-t559 - t1500)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t776 + (t1512 - t774)) - t1513
+                                - (t1513 + t22 * t778)));
+            block[66]
+                += -(0.1 * (t428 * t1504))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t6 * (t804 + (t1514 - t802)) - t1515
+                                - (t1515 + t22 * t806)));
+            block[67]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (t827 + (t1516 - t825)) - t22 * t828)));
+            block[68]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (t849 + (t1517 - t847)) - t22 * t850)));
+            block[69]
+                += -(0.008333333333333333
+                    * (t429 * (t6 * (t871 + (t1518 - t869)) - t22 * t872)));
+            block[72] += 1.0;
+            block[73]
+                += -(0.5 * (h * (t874 - t1519)))
+                    - 0.1 * (t428 * (t885 + t236 * t886 - (t884 - t1520)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t934 + (t1521 - t932)) - t351 * t875 - t1522
+                                - (t1522 + (t937 + t236 * t938))));
+            block[74]
+                += -(0.5 * (h * (-t1523 - t941)))
+                    - 0.1 * (t428 * (t236 * t950 - t949 - (-t1524 - t948)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t995 + (t1525 - t993)) - t351 * t942 - t1526
+                                - (t1526 + (t236 * t999 - t998))));
+            block[75]
+                += -(0.5 * (h * (-t1527 - t1002)))
+                    - 0.1 * (t428 * (t236 * t1011 - t1010 - (-t1528 - t1009)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1051 + (t1529 - t1049)) - t351 * t1003 - t1530
+                                - (t1530 + (t236 * t1055 - t1054))));
+            block[76]
+                += -(0.5 * (h * (t1058 - t1531)))
+                    - 0.1 * (t428 * (t1066 + t236 * t1067 - (t1065 - t1532)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1107 + (t1533 - t1105)) - t351 * t1059 - t1534
+                                - (t1534 + (t1110 + t236 * t1111))));
+            block[77]
+                += -(0.1 * (t428 * (t1519 - t874)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1159 + (t1535 - t1157)) - t1536
+                                - (t1536 + t236 * t1161)));
+            block[78]
+                += -(0.1 * (t428 * (t941 + t1523)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1197 + (t1537 - t1195)) - t1538
+                                - (t1538 + t236 * t1199)));
+            block[79]
+                += -(0.1 * (t428 * (t1002 + t1527)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1229 + (t1539 - t1227)) - t1540
+                                - (t1540 + t236 * t1231)));
+            block[80]
+                += -(0.1 * (t428 * (t1531 - t1058)))
+                    - 0.008333333333333333
+                        * (t429
+                            * (t220 * (t1259 + (t1541 - t1257)) - t1542
+                                - (t1542 + t236 * t1261)));
+            block[81]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (t1282 + (t1543 - t1280)) - t236 * t1283)));
+            block[82]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (t1304 + (t1544 - t1302)) - t236 * t1305)));
+            block[83]
+                += -(0.008333333333333333
+                    * (t429 * (t220 * (t1326 + (t1545 - t1324)) - t236 * t1327)));
+            block[87]
+                += -1.0 - 0.1 * (t428 * t478) - 0.008333333333333333 * (t429 * t1573);
+            block[88] += -(0.1 * (t428 * t537)) - 0.008333333333333333 * (t429 * t1601);
+            block[89] += -(0.1 * (t428 * t591)) - 0.008333333333333333 * (t429 * t1627);
+            block[90] += -(0.1 * (t428 * t645)) - 0.008333333333333333 * (t429 * t1653);
+            block[91]
+                += t1655 - 0.1 * (t428 * t693) - 0.008333333333333333 * (t429 * t1681);
+            block[92] += -(0.1 * (t428 * t731)) - 0.008333333333333333 * (t429 * t1705);
+            block[93] += -(0.1 * (t428 * t762)) - 0.008333333333333333 * (t429 * t1727);
+            block[94] += -(0.1 * (t428 * t790)) - 0.008333333333333333 * (t429 * t1747);
+            block[95] += 0.1 * (t428 * t814) - 0.008333333333333333 * (t429 * t1764);
+            block[96] += 0.1 * (t428 * t836) - 0.008333333333333333 * (t429 * t1781);
+            block[97] += 0.1 * (t428 * t858) - 0.008333333333333333 * (t429 * t1798);
+            block[101]
+                += 1.0 - 0.1 * (t428 * (t917 + t918))
+                    - 0.008333333333333333 * (t429 * t1828);
+            block[102]
+                += -(0.1 * (t428 * (t978 + t979)))
+                    - 0.008333333333333333 * (t429 * t1858);
+            block[103]
+                += -(0.1 * (t428 * (t1034 + t1035)))
+                    - 0.008333333333333333 * (t429 * t1886);
+            block[104]
+                += -(0.1 * (t428 * (t1090 + t1091)))
+                    - 0.008333333333333333 * (t429 * t1914);
+            block[105]
+                += t1655 - 0.1 * (t428 * (t1140 + t1141))
+                    - 0.008333333333333333 * (t429 * t1942);
+            block[106]
+                += -(0.1 * (t428 * (t1180 + t1181)))
+                    - 0.008333333333333333 * (t429 * t1968);
+            block[107]
+                += -(0.1 * (t428 * (t1213 + t1214)))
+                    - 0.008333333333333333 * (t429 * t1992);
+            block[108]
+                += -(0.1 * (t428 * (t1243 + t1244)))
+                    - 0.008333333333333333 * (t429 * t2014);
+            block[109]
+                += -(0.1 * (t428 * t1269)) - 0.008333333333333333 * (t429 * t2033);
+            block[110]
+                += -(0.1 * (t428 * t1291)) - 0.008333333333333333 * (t429 * t2052);
+            block[111]
+                += -(0.1 * (t428 * t1313)) - 0.008333333333333333 * (t429 * t2071);
+            block[115] += -(0.1 * (t428 * t473)) - 0.008333333333333333 * (t429 * t2072);
+            block[116]
+                += -1.0 - 0.1 * (t428 * t532) - 0.008333333333333333 * (t429 * t2073);
+            block[117] += -(0.1 * (t428 * t586)) - 0.008333333333333333 * (t429 * t2074);
+            block[118] += -(0.1 * (t428 * t640)) - 0.008333333333333333 * (t429 * t2075);
+            block[119] += -(0.1 * (t428 * t681)) - 0.008333333333333333 * (t429 * t2077);
+            block[120]
+                += t1655 - 0.1 * (t428 * t724) - 0.008333333333333333 * (t429 * t2079);
+            block[121] += -(0.1 * (t428 * t757)) - 0.008333333333333333 * (t429 * t2081);
+            block[122] += -(0.1 * (t428 * t785)) - 0.008333333333333333 * (t429 * t2083);
+            block[123] += -(0.1 * (t428 * t809)) - 0.008333333333333333 * (t429 * t2084);
+            block[124] += -(0.1 * (t428 * t831)) - 0.008333333333333333 * (t429 * t2085);
+            block[125] += -(0.1 * (t428 * t853)) - 0.008333333333333333 * (t429 * t2086);
+            block[129] += 0.1 * (t428 * t912) - 0.008333333333333333 * (t429 * t2087);
+            block[130]
+                += 1.0 + 0.1 * (t428 * t973) - 0.008333333333333333 * (t429 * t2088);
+            block[131] += 0.1 * (t428 * t1029) - 0.008333333333333333 * (t429 * t2089);
+            block[132] += 0.1 * (t428 * t1085) - 0.008333333333333333 * (t429 * t2090);
+            block[133] += 0.1 * (t428 * t1128) - 0.008333333333333333 * (t429 * t2092);
+            block[134]
+                += 0.1 * (t428 * t1173) - t1654 - 0.008333333333333333 * (t429 * t2094);
+            block[135] += 0.1 * (t428 * t1208) - 0.008333333333333333 * (t429 * t2096);
+            block[136] += 0.1 * (t428 * t1238) - 0.008333333333333333 * (t429 * t2098);
+            block[137] += 0.1 * (t428 * t1264) - 0.008333333333333333 * (t429 * t2099);
+            block[138] += 0.1 * (t428 * t1286) - 0.008333333333333333 * (t429 * t2100);
+            block[139] += 0.1 * (t428 * t1308) - 0.008333333333333333 * (t429 * t2101);
+            block[143] += -(0.1 * (t428 * t480)) - 0.008333333333333333 * (t429 * t2102);
+            block[144] += -(0.1 * (t428 * t539)) - 0.008333333333333333 * (t429 * t2103);
+            block[145]
+                += -1.0 - 0.1 * (t428 * t593) - 0.008333333333333333 * (t429 * t2104);
+            block[146] += -(0.1 * (t428 * t647)) - 0.008333333333333333 * (t429 * t2105);
+            block[147] += -(0.1 * (t428 * t698)) - 0.008333333333333333 * (t429 * t2106);
+            block[148] += -(0.1 * (t428 * t734)) - 0.008333333333333333 * (t429 * t2107);
+            block[149]
+                += t1655 - 0.1 * (t428 * t764) - 0.008333333333333333 * (t429 * t2108);
+            block[150] += -(0.1 * (t428 * t792)) - 0.008333333333333333 * (t429 * t2109);
+            block[151] += -(0.1 * (t428 * t816)) - 0.008333333333333333 * (t429 * t2110);
+            block[152] += -(0.1 * (t428 * t838)) - 0.008333333333333333 * (t429 * t2111);
+            block[153] += -(0.1 * (t428 * t860)) - 0.008333333333333333 * (t429 * t2112);
+            block[157] += 0.1 * (t428 * t921) - 0.008333333333333333 * (t429 * t2113);
+            block[158] += 0.1 * (t428 * t982) - 0.008333333333333333 * (t429 * t2114);
+            block[159]
+                += 1.0 + 0.1 * (t428 * t1038) - 0.008333333333333333 * (t429 * t2115);
+            block[160] += 0.1 * (t428 * t1094) - 0.008333333333333333 * (t429 * t2116);
+            block[161] += 0.1 * (t428 * t1147) - 0.008333333333333333 * (t429 * t2117);
+            block[162] += 0.1 * (t428 * t1185) - 0.008333333333333333 * (t429 * t2118);
+            block[163]
+                += 0.1 * (t428 * t1217) - t1654 - 0.008333333333333333 * (t429 * t2119);
+            block[164] += 0.1 * (t428 * t1247) - 0.008333333333333333 * (t429 * t2120);
+            block[165] += 0.1 * (t428 * t1271) - 0.008333333333333333 * (t429 * t2121);
+            block[166] += 0.1 * (t428 * t1293) - 0.008333333333333333 * (t429 * t2122);
+            block[167] += 0.1 * (t428 * t1315) - 0.008333333333333333 * (t429 * t2123);
+            block[171] += -(0.1 * (t428 * t475)) - 0.008333333333333333 * (t429 * t2124);
+            block[172] += -(0.1 * (t428 * t534)) - 0.008333333333333333 * (t429 * t2125);
+            block[173] += -(0.1 * (t428 * t588)) - 0.008333333333333333 * (t429 * t2126);
+            block[174]
+                += -1.0 - 0.1 * (t428 * t642) - 0.008333333333333333 * (t429 * t2127);
+            block[175] += -(0.1 * (t428 * t687)) - 0.008333333333333333 * (t429 * t2128);
+            block[176] += -(0.1 * (t428 * t727)) - 0.008333333333333333 * (t429 * t2129);
+            block[177] += -(0.1 * (t428 * t759)) - 0.008333333333333333 * (t429 * t2130);
+            block[178]
+                += t1655 - 0.1 * (t428 * t787) - 0.008333333333333333 * (t429 * t2131);
+            block[179] += -(0.1 * (t428 * t811)) - 0.008333333333333333 * (t429 * t2132);
+            block[180] += -(0.1 * (t428 * t833)) - 0.008333333333333333 * (t429 * t2133);
+            block[181] += -(0.1 * (t428 * t855)) - 0.008333333333333333 * (t429 * t2134);
+            block[185] += 0.1 * (t428 * t914) - 0.008333333333333333 * (t429 * t2135);
+            block[186] += 0.1 * (t428 * t975) - 0.008333333333333333 * (t429 * t2136);
+            block[187] += 0.1 * (t428 * t1031) - 0.008333333333333333 * (t429 * t2137);
+            block[188]
+                += 1.0 + 0.1 * (t428 * t1087) - 0.008333333333333333 * (t429 * t2138);
+            block[189] += 0.1 * (t428 * t1134) - 0.008333333333333333 * (t429 * t2139);
+            block[190] += 0.1 * (t428 * t1176) - 0.008333333333333333 * (t429 * t2140);
+            block[191] += 0.1 * (t428 * t1210) - 0.008333333333333333 * (t429 * t2141);
+            block[192]
+                += 0.1 * (t428 * t1240) - t1654 - 0.008333333333333333 * (t429 * t2142);
+            block[193] += 0.1 * (t428 * t1266) - 0.008333333333333333 * (t429 * t2143);
+            block[194] += 0.1 * (t428 * t1288) - 0.008333333333333333 * (t429 * t2144);
+            block[195] += 0.1 * (t428 * t1310) - 0.008333333333333333 * (t429 * t2145);
+            block[199]
+                += t430 + q1_a * t2195 + q2_a * t2202 + q3_a * t2209 + q4_a * t2216;
+            block[200]
+                += q1_a * t2264 + (t431 + q2_a * t2271) + q3_a * t2278 + q4_a * t2285;
+            block[201]
+                += q1_a * t2332 + q2_a * t2339 + (t432 + q3_a * t2346) + q4_a * t2353;
+            block[202]
+                += q1_a * t2400 + q2_a * t2407 + q3_a * t2414 + (t433 + q4_a * t2421);
+            block[203] += q1_a * t2477 + q2_a * t2487 + q3_a * t2497 + q4_a * t2507;
+            block[204] += q1_a * t2559 + q2_a * t2567 + q3_a * t2575 + q4_a * t2583;
+            block[205] += q1_a * t2632 + q2_a * t2639 + q3_a * t2646 + q4_a * t2653;
+            block[206] += q1_a * t2700 + q2_a * t2707 + q3_a * t2714 + q4_a * t2721;
+            block[207] += q1_a * t2768 + q2_a * t2775 + q3_a * t2782 + q4_a * t2789;
+            block[208] += q1_a * t2836 + q2_a * t2843 + q3_a * t2850 + q4_a * t2857;
+            block[209] += q1_a * t2904 + q2_a * t2911 + q3_a * t2918 + q4_a * t2925;
+            block[213] += q1_a * t2975 + q2_a * t2982 + q3_a * t2989 + q4_a * t2996;
+            block[214] += q1_a * t3044 + q2_a * t3051 + q3_a * t3058 + q4_a * t3065;
+            block[215] += q1_a * t3112 + q2_a * t3119 + q3_a * t3126 + q4_a * t3133;
+            block[216] += q1_a * t3180 + q2_a * t3187 + q3_a * t3194 + q4_a * t3201;
+            block[217] += q1_a * t3257 + q2_a * t3267 + q3_a * t3277 + q4_a * t3287;
+            block[218] += q1_a * t3339 + q2_a * t3347 + q3_a * t3355 + q4_a * t3363;
+            block[219] += q1_a * t3412 + q2_a * t3419 + q3_a * t3426 + q4_a * t3433;
+            block[220] += q1_a * t3480 + q2_a * t3487 + q3_a * t3494 + q4_a * t3501;
+            block[221] += q1_a * t3548 + q2_a * t3555 + q3_a * t3562 + q4_a * t3569;
+            block[222] += q1_a * t3616 + q2_a * t3623 + q3_a * t3630 + q4_a * t3637;
+            block[223] += q1_a * t3684 + q2_a * t3691 + q3_a * t3698 + q4_a * t3705;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += A
+                    * (2.0
+                        * (t431 + q1_a * t2202 - q2_a * t2195 + q4_a * t2209
+                            - q3_a * t2216));
+            block[312]
+                += A
+                    * (2.0
+                        * (q1_a * t2271 - (t430 + q2_a * t2264) + q4_a * t2278
+                            - q3_a * t2285));
+            block[313]
+                += A
+                    * (2.0
+                        * (q1_a * t2339 - q2_a * t2332 + q4_a * t2346
+                            - (t433 + q3_a * t2353)));
+            block[314]
+                += A
+                    * (2.0
+                        * (q1_a * t2407 - q2_a * t2400 + (t432 + q4_a * t2414)
+                            - q3_a * t2421));
+            block[315]
+                += A
+                    * (2.0
+                        * (q1_a * t2487 - q2_a * t2477 + q4_a * t2497 - q3_a * t2507));
+            block[316]
+                += A
+                    * (2.0
+                        * (q1_a * t2567 - q2_a * t2559 + q4_a * t2575 - q3_a * t2583));
+            block[317]
+                += A
+                    * (2.0
+                        * (q1_a * t2639 - q2_a * t2632 + q4_a * t2646 - q3_a * t2653));
+            block[318]
+                += A
+                    * (2.0
+                        * (q1_a * t2707 - q2_a * t2700 + q4_a * t2714 - q3_a * t2721));
+            block[319]
+                += A
+                    * (2.0
+                        * (q1_a * t2775 - q2_a * t2768 + q4_a * t2782 - q3_a * t2789));
+            block[320]
+                += A
+                    * (2.0
+                        * (q1_a * t2843 - q2_a * t2836 + q4_a * t2850 - q3_a * t2857));
+            block[321]
+                += A
+                    * (2.0
+                        * (q1_a * t2911 - q2_a * t2904 + q4_a * t2918 - q3_a * t2925));
+            block[325]
+                += A
+                    * (2.0
+                        * (q1_a * t2982 - q2_a * t2975 + q4_a * t2989 - q3_a * t2996));
+            block[326]
+                += A
+                    * (2.0
+                        * (q1_a * t3051 - q2_a * t3044 + q4_a * t3058 - q3_a * t3065));
+            block[327]
+                += A
+                    * (2.0
+                        * (q1_a * t3119 - q2_a * t3112 + q4_a * t3126 - q3_a * t3133));
+            block[328]
+                += A
+                    * (2.0
+                        * (q1_a * t3187 - q2_a * t3180 + q4_a * t3194 - q3_a * t3201));
+            block[329]
+                += A
+                    * (2.0
+                        * (q1_a * t3267 - q2_a * t3257 + q4_a * t3277 - q3_a * t3287));
+            block[330]
+                += A
+                    * (2.0
+                        * (q1_a * t3347 - q2_a * t3339 + q4_a * t3355 - q3_a * t3363));
+            block[331]
+                += A
+                    * (2.0
+                        * (q1_a * t3419 - q2_a * t3412 + q4_a * t3426 - q3_a * t3433));
+            block[332]
+                += A
+                    * (2.0
+                        * (q1_a * t3487 - q2_a * t3480 + q4_a * t3494 - q3_a * t3501));
+            block[333]
+                += A
+                    * (2.0
+                        * (q1_a * t3555 - q2_a * t3548 + q4_a * t3562 - q3_a * t3569));
+            block[334]
+                += A
+                    * (2.0
+                        * (q1_a * t3623 - q2_a * t3616 + q4_a * t3630 - q3_a * t3637));
+            block[335]
+                += A
+                    * (2.0
+                        * (q1_a * t3691 - q2_a * t3684 + q4_a * t3698 - q3_a * t3705));
+            block[339]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2195) - q4_a * t2202 + (t432 + q1_a * t2209)
+                            + q2_a * t2216));
+            block[340]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2264) - q4_a * t2271 + q1_a * t2278
+                            + (t433 + q2_a * t2285)));
+            block[341]
+                += B
+                    * (2.0
+                        * (-(t430 + q3_a * t2332) - q4_a * t2339 + q1_a * t2346
+                            + q2_a * t2353));
+            block[342]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2400) - (t431 + q4_a * t2407) + q1_a * t2414
+                            + q2_a * t2421));
+            block[343]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2477) - q4_a * t2487 + q1_a * t2497
+                            + q2_a * t2507));
+            block[344]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2559) - q4_a * t2567 + q1_a * t2575
+                            + q2_a * t2583));
+            block[345]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2632) - q4_a * t2639 + q1_a * t2646
+                            + q2_a * t2653));
+            block[346]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2700) - q4_a * t2707 + q1_a * t2714
+                            + q2_a * t2721));
+            block[347]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2768) - q4_a * t2775 + q1_a * t2782
+                            + q2_a * t2789));
+            block[348]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2836) - q4_a * t2843 + q1_a * t2850
+                            + q2_a * t2857));
+            block[349]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2904) - q4_a * t2911 + q1_a * t2918
+                            + q2_a * t2925));
+            block[353]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2975) - q4_a * t2982 + q1_a * t2989
+                            + q2_a * t2996));
+            block[354]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3044) - q4_a * t3051 + q1_a * t3058
+                            + q2_a * t3065));
+            block[355]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3112) - q4_a * t3119 + q1_a * t3126
+                            + q2_a * t3133));
+            block[356]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3180) - q4_a * t3187 + q1_a * t3194
+                            + q2_a * t3201));
+            block[357]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3257) - q4_a * t3267 + q1_a * t3277
+                            + q2_a * t3287));
+            block[358]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3339) - q4_a * t3347 + q1_a * t3355
+                            + q2_a * t3363));
+            block[359]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3412) - q4_a * t3419 + q1_a * t3426
+                            + q2_a * t3433));
+            block[360]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3480) - q4_a * t3487 + q1_a * t3494
+                            + q2_a * t3501));
+            block[361]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3548) - q4_a * t3555 + q1_a * t3562
+                            + q2_a * t3569));
+            block[362]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3616) - q4_a * t3623 + q1_a * t3630
+                            + q2_a * t3637));
+            block[363]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3684) - q4_a * t3691 + q1_a * t3698
+                            + q2_a * t3705));
+            block[367]
+                += C
+                    * (2.0
+                        * (q3_a * t2202 - q4_a * t2195 - q2_a * t2209
+                            + (t433 + q1_a * t2216)));
+            block[368]
+                += C
+                    * (2.0
+                        * (q3_a * t2271 - q4_a * t2264 - (t432 + q2_a * t2278)
+                            + q1_a * t2285));
+            block[369]
+                += C
+                    * (2.0
+                        * (t431 + q3_a * t2339 - q4_a * t2332 - q2_a * t2346
+                            + q1_a * t2353));
+            block[370]
+                += C
+                    * (2.0
+                        * (q3_a * t2407 - (t430 + q4_a * t2400) - q2_a * t2414
+                            + q1_a * t2421));
+            block[371]
+                += C
+                    * (2.0
+                        * (q3_a * t2487 - q4_a * t2477 - q2_a * t2497 + q1_a * t2507));
+            block[372]
+                += C
+                    * (2.0
+                        * (q3_a * t2567 - q4_a * t2559 - q2_a * t2575 + q1_a * t2583));
+            block[373]
+                += C
+                    * (2.0
+                        * (q3_a * t2639 - q4_a * t2632 - q2_a * t2646 + q1_a * t2653));
+            block[374]
+                += C
+                    * (2.0
+                        * (q3_a * t2707 - q4_a * t2700 - q2_a * t2714 + q1_a * t2721));
+            block[375]
+                += C
+                    * (2.0
+                        * (q3_a * t2775 - q4_a * t2768 - q2_a * t2782 + q1_a * t2789));
+            block[376]
+                += C
+                    * (2.0
+                        * (q3_a * t2843 - q4_a * t2836 - q2_a * t2850 + q1_a * t2857));
+            block[377]
+                += C
+                    * (2.0
+                        * (q3_a * t2911 - q4_a * t2904 - q2_a * t2918 + q1_a * t2925));
+            block[381]
+                += C
+                    * (2.0
+                        * (q3_a * t2982 - q4_a * t2975 - q2_a * t2989 + q1_a * t2996));
+            block[382]
+                += C
+                    * (2.0
+                        * (q3_a * t3051 - q4_a * t3044 - q2_a * t3058 + q1_a * t3065));
+            block[383]
+                += C
+                    * (2.0
+                        * (q3_a * t3119 - q4_a * t3112 - q2_a * t3126 + q1_a * t3133));
+            block[384]
+                += C
+                    * (2.0
+                        * (q3_a * t3187 - q4_a * t3180 - q2_a * t3194 + q1_a * t3201));
+            block[385]
+                += C
+                    * (2.0
+                        * (q3_a * t3267 - q4_a * t3257 - q2_a * t3277 + q1_a * t3287));
+            block[386]
+                += C
+                    * (2.0
+                        * (q3_a * t3347 - q4_a * t3339 - q2_a * t3355 + q1_a * t3363));
+            block[387]
+                += C
+                    * (2.0
+                        * (q3_a * t3419 - q4_a * t3412 - q2_a * t3426 + q1_a * t3433));
+            block[388]
+                += C
+                    * (2.0
+                        * (q3_a * t3487 - q4_a * t3480 - q2_a * t3494 + q1_a * t3501));
+            block[389]
+                += C
+                    * (2.0
+                        * (q3_a * t3555 - q4_a * t3548 - q2_a * t3562 + q1_a * t3569));
+            block[390]
+                += C
+                    * (2.0
+                        * (q3_a * t3623 - q4_a * t3616 - q2_a * t3630 + q1_a * t3637));
+            block[391]
+                += C
+                    * (2.0
+                        * (q3_a * t3691 - q4_a * t3684 - q2_a * t3698 + q1_a * t3705));
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -40320,10 +42212,56 @@ pub mod element {
             (13, 26),
             (13, 27),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..10];
-            let jac = &mut jac[..254];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -46950,590 +48888,821 @@ pub mod element {
                     * (2.0 * (-(q3_a * t442) - q4_a * t443 + q1_a * t444 + q2_a * t445));
             res[13]
                 += C * (2.0 * (q3_a * t443 - q4_a * t442 - q2_a * t444 + q1_a * t445));
-            jac[0] = -1.0;
-            jac[1] = -(0.5 * (h * t451))
-                - 0.1 * (t440 * (t454 - t453 - (t460 + t13 * t459)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t489 + t494)) - t118 * t448 - t496
-                            - (t496 + (t510 + t13 * t509))));
-            jac[2] = -(0.5 * (h * t515))
-                - 0.1 * (t440 * (t463 - t516 - (t522 + t13 * t521)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t548 + t553)) - t118 * t513 - t555
-                            - (t555 + (t569 + t13 * t568))));
-            jac[3] = -(0.5 * (h * t574))
-                - 0.1 * (t440 * (t529 - t575 - (t581 + t13 * t580)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t602 + t607)) - t118 * t572 - t609
-                            - (t609 + (t623 + t13 * t622))));
-            jac[4] = -(0.5 * (h * t628))
-                - 0.1 * (t440 * (t469 - t629 - (t635 + t13 * t634)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t656 + t661)) - t118 * t626 - t663
-                            - (t663 + (t677 + t13 * t676))));
-            jac[5] = -(0.1 * (t440 * t451))
-                - 0.008333333333333333
-                    * (t441 * (t6 * (2.0 * (t701 + t712)) - t713 - (t713 + t13 * t724)));
-            jac[6] = -(0.1 * (t440 * t515))
-                - 0.008333333333333333
-                    * (t441 * (t6 * (2.0 * (t741 + t748)) - t749 - (t749 + t13 * t760)));
-            jac[7] = -(0.1 * (t440 * t574))
-                - 0.008333333333333333
-                    * (t441 * (t6 * (2.0 * (t773 + t778)) - t779 - (t779 + t13 * t790)));
-            jac[8] = -(0.1 * (t440 * t628))
-                - 0.008333333333333333
-                    * (t441 * (t6 * (2.0 * (t801 + t806)) - t807 - (t807 + t13 * t818)));
-            jac[9] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t825 + t830)) - t13 * t840)));
-            jac[10] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t847 + t852)) - t13 * t862)));
-            jac[11] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t869 + t874)) - t13 * t884)));
-            jac[12] = 1.0;
-            jac[13] = -(0.5 * (h * (t890 - t889)))
-                - 0.1 * (t440 * (t899 + t233 * t898 - (t893 - t892)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t928 + t935)) - t338 * t887 - t937
-                            - (t937 + (t951 + t233 * t950))));
-            jac[14] = -(0.5 * (h * (t956 - t955)))
-                - 0.1 * (t440 * (t963 + t233 * t962 - (t902 - t957)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t989 + t996)) - t338 * t954 - t998
-                            - (t998 + (t1012 + t233 * t1011))));
-            jac[15] = -(0.5 * (h * (t1017 - t1016)))
-                - 0.1 * (t440 * (t1024 + t233 * t1023 - (t970 - t1018)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1045 + t1052)) - t338 * t1015 - t1054
-                            - (t1054 + (t1068 + t233 * t1067))));
-            jac[16] = -(0.5 * (h * (t1073 - t1072)))
-                - 0.1 * (t440 * (t1080 + t233 * t1079 - (t908 - t1074)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1101 + t1108)) - t338 * t1071 - t1110
-                            - (t1110 + (t1124 + t233 * t1123))));
-            jac[17] = -(0.1 * (t440 * (t889 - t890)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1148 + t1161)) - t1162
-                            - (t1162 + t233 * t1173)));
-            jac[18] = -(0.1 * (t440 * (t955 - t956)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1190 + t1199)) - t1200
-                            - (t1200 + t233 * t1211)));
-            jac[19] = -(0.1 * (t440 * (t1016 - t1017)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1224 + t1231)) - t1232
-                            - (t1232 + t233 * t1243)));
-            jac[20] = -(0.1 * (t440 * (t1072 - t1073)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1254 + t1261)) - t1262
-                            - (t1262 + t233 * t1273)));
-            jac[21] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1280 + t1285)) - t233 * t1295)));
-            jac[22] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1302 + t1307)) - t233 * t1317)));
-            jac[23] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1324 + t1329)) - t233 * t1339)));
-            jac[24] = -1.0;
-            jac[25] = -(0.5 * (h * (-t1340 - t627)))
-                - 0.1 * (t440 * (-t1341 - t469 - (t19 * t459 - t635)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1344 - t1347)) - t134 * t448 - t1348
-                            - (t1348 + (t19 * t509 - t677))));
-            jac[26] = -(0.5 * (h * (-t1349 - t573)))
-                - 0.1 * (t440 * (-t1350 - t529 - (t19 * t521 - t581)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1353 - t1356)) - t134 * t513 - t1357
-                            - (t1357 + (t19 * t568 - t623))));
-            jac[27] = -(0.5 * (h * t1358))
-                - 0.1 * (t440 * (t463 - t1359 - (t522 + t19 * t580)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1362 - t1365)) - t134 * t572 - t1366
-                            - (t1366 + (t569 + t19 * t622))));
-            jac[28] = -(0.5 * (h * t1367))
-                - 0.1 * (t440 * (t454 - t1368 - (t460 + t19 * t634)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1371 - t1374)) - t134 * t626 - t1375
-                            - (t1375 + (t510 + t19 * t676))));
-            jac[29] = -(0.1 * (t440 * (-t627 - t1340)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1378 - t1381)) - t1382 - (t1382 + t19 * t724)));
-            jac[30] = -(0.1 * (t440 * (-t573 - t1349)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1385 - t1388)) - t1389 - (t1389 + t19 * t760)));
-            jac[31] = -(0.1 * (t440 * t1358))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1392 - t1395)) - t1396 - (t1396 + t19 * t790)));
-            jac[32] = -(0.1 * (t440 * t1367))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (2.0 * (t1399 - t1402)) - t1403 - (t1403 + t19 * t818)));
-            jac[33] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t1406 - t1409)) - t19 * t840)));
-            jac[34] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t1412 - t1415)) - t19 * t862)));
-            jac[35] = -(0.008333333333333333
-                * (t441 * (t6 * (2.0 * (t1418 - t1421)) - t19 * t884)));
-            jac[36] = 1.0;
-            jac[37] = -(0.5 * (h * (-t1422 - t1073)))
-                - 0.1 * (t440 * (t239 * t898 - t1080 - (-t1423 - t908)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1426 - t1429)) - t354 * t887 - t1430
-                            - (t1430 + (t239 * t950 - t1124))));
-            jac[38] = -(0.5 * (h * (-t1431 - t1017)))
-                - 0.1 * (t440 * (t239 * t962 - t1024 - (-t1432 - t970)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1435 - t1438)) - t354 * t954 - t1439
-                            - (t1439 + (t239 * t1011 - t1068))));
-            jac[39] = -(0.5 * (h * (t956 - t1440)))
-                - 0.1 * (t440 * (t963 + t239 * t1023 - (t902 - t1441)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1444 - t1447)) - t354 * t1015 - t1448
-                            - (t1448 + (t1012 + t239 * t1067))));
-            jac[40] = -(0.5 * (h * (t890 - t1449)))
-                - 0.1 * (t440 * (t899 + t239 * t1079 - (t893 - t1450)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1453 - t1456)) - t354 * t1071 - t1457
-                            - (t1457 + (t951 + t239 * t1123))));
-            jac[41] = -(0.1 * (t440 * (t1073 + t1422)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1460 - t1463)) - t1464
-                            - (t1464 + t239 * t1173)));
-            jac[42] = -(0.1 * (t440 * (t1017 + t1431)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1467 - t1470)) - t1471
-                            - (t1471 + t239 * t1211)));
-            jac[43] = -(0.1 * (t440 * (t1440 - t956)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1474 - t1477)) - t1478
-                            - (t1478 + t239 * t1243)));
-            jac[44] = -(0.1 * (t440 * (t1449 - t890)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (2.0 * (t1481 - t1484)) - t1485
-                            - (t1485 + t239 * t1273)));
-            jac[45] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1488 - t1491)) - t239 * t1295)));
-            jac[46] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1494 - t1497)) - t239 * t1317)));
-            jac[47] = -(0.008333333333333333
-                * (t441 * (t226 * (2.0 * (t1500 - t1503)) - t239 * t1339)));
-            jac[48] = -1.0;
-            jac[49] = -(0.5 * (h * t1504))
-                - 0.1 * (t440 * (t457 - t1505 - (t458 + t22 * t459)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t505 + (t1506 - t503)) - t137 * t448 - t1507
-                            - (t1507 + (t508 + t22 * t509))));
-            jac[50] = -(0.5 * (h * (-t1508 - t512)))
-                - 0.1 * (t440 * (-t1509 - t519 - (t22 * t521 - t520)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t564 + (t1510 - t562)) - t137 * t513 - t1511
-                            - (t1511 + (t22 * t568 - t567))));
-            jac[51] = -(0.5 * (h * (-t1512 - t571)))
-                - 0.1 * (t440 * (-t1513 - t578 - (t22 * t580 - t579)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t618 + (t1514 - t616)) - t137 * t572 - t1515
-                            - (t1515 + (t22 * t622 - t621))));
-            jac[52] = -(0.5 * (h * t1516))
-                - 0.1 * (t440 * (t632 - t1517 - (t633 + t22 * t634)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t672 + (t1518 - t670)) - t137 * t626 - t1519
-                            - (t1519 + (t675 + t22 * t676))));
-            jac[53] = -(0.1 * (t440 * t1504))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t722 + (t1520 - t720)) - t1521 - (t1521 + t22 * t724)));
-            jac[54] = -(0.1 * (t440 * (-t512 - t1508)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t758 + (t1522 - t756)) - t1523 - (t1523 + t22 * t760)));
-            jac[55] = -(0.1 * (t440 * (-t571 - t1512)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t788 + (t1524 - t786)) - t1525 - (t1525 + t22 * t790)));
-            jac[56] = -(0.1 * (t440 * t1516))
-                - 0.008333333333333333
-                    * (t441
-                        * (t6 * (t816 + (t1526 - t814)) - t1527 - (t1527 + t22 * t818)));
-            jac[57] = -(0.008333333333333333
-                * (t441 * (t6 * (t839 + (t1528 - t837)) - t22 * t840)));
-            jac[58] = -(0.008333333333333333
-                * (t441 * (t6 * (t861 + (t1529 - t859)) - t22 * t862)));
-            jac[59] = -(0.008333333333333333
-                * (t441 * (t6 * (t883 + (t1530 - t881)) - t22 * t884)));
-            jac[60] = 1.0;
-            jac[61] = -(0.5 * (h * (t886 - t1531)))
-                - 0.1 * (t440 * (t897 + t242 * t898 - (t896 - t1532)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t946 + (t1533 - t944)) - t357 * t887 - t1534
-                            - (t1534 + (t949 + t242 * t950))));
-            jac[62] = -(0.5 * (h * (-t1535 - t953)))
-                - 0.1 * (t440 * (t242 * t962 - t961 - (-t1536 - t960)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1007 + (t1537 - t1005)) - t357 * t954 - t1538
-                            - (t1538 + (t242 * t1011 - t1010))));
-            jac[63] = -(0.5 * (h * (-t1539 - t1014)))
-                - 0.1 * (t440 * (t242 * t1023 - t1022 - (-t1540 - t1021)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1063 + (t1541 - t1061)) - t357 * t1015 - t1542
-                            - (t1542 + (t242 * t1067 - t1066))));
-            jac[64] = -(0.5 * (h * (t1070 - t1543)))
-                - 0.1 * (t440 * (t1078 + t242 * t1079 - (t1077 - t1544)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1119 + (t1545 - t1117)) - t357 * t1071 - t1546
-                            - (t1546 + (t1122 + t242 * t1123))));
-            jac[65] = -(0.1 * (t440 * (t1531 - t886)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1171 + (t1547 - t1169)) - t1548
-                            - (t1548 + t242 * t1173)));
-            jac[66] = -(0.1 * (t440 * (t953 + t1535)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1209 + (t1549 - t1207)) - t1550
-                            - (t1550 + t242 * t1211)));
-            jac[67] = -(0.1 * (t440 * (t1014 + t1539)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1241 + (t1551 - t1239)) - t1552
-                            - (t1552 + t242 * t1243)));
-            jac[68] = -(0.1 * (t440 * (t1543 - t1070)))
-                - 0.008333333333333333
-                    * (t441
-                        * (t226 * (t1271 + (t1553 - t1269)) - t1554
-                            - (t1554 + t242 * t1273)));
-            jac[69] = -(0.008333333333333333
-                * (t441 * (t226 * (t1294 + (t1555 - t1292)) - t242 * t1295)));
-            jac[70] = -(0.008333333333333333
-                * (t441 * (t226 * (t1316 + (t1556 - t1314)) - t242 * t1317)));
-            jac[71] = -(0.008333333333333333
-                * (t441 * (t226 * (t1338 + (t1557 - t1336)) - t242 * t1339)));
-            jac[72] = -1.0 - 0.1 * (t440 * t490) - 0.008333333333333333 * (t441 * t1591);
-            jac[73] = -(0.1 * (t440 * t549)) - 0.008333333333333333 * (t441 * t1625);
-            jac[74] = -(0.1 * (t440 * t603)) - 0.008333333333333333 * (t441 * t1655);
-            jac[75] = -(0.1 * (t440 * t657)) - 0.008333333333333333 * (t441 * t1685);
-            jac[76] = t1687 - 0.1 * (t440 * t705)
-                - 0.008333333333333333 * (t441 * t1713);
-            jac[77] = -(0.1 * (t440 * t743)) - 0.008333333333333333 * (t441 * t1737);
-            jac[78] = -(0.1 * (t440 * t774)) - 0.008333333333333333 * (t441 * t1759);
-            jac[79] = -(0.1 * (t440 * t802)) - 0.008333333333333333 * (t441 * t1779);
-            jac[80] = 0.1 * (t440 * t826) - 0.008333333333333333 * (t441 * t1796);
-            jac[81] = 0.1 * (t440 * t848) - 0.008333333333333333 * (t441 * t1813);
-            jac[82] = 0.1 * (t440 * t870) - 0.008333333333333333 * (t441 * t1830);
-            jac[83] = 1.0 - 0.1 * (t440 * (t929 + t930))
-                - 0.008333333333333333 * (t441 * t1866);
-            jac[84] = -(0.1 * (t440 * (t990 + t991)))
-                - 0.008333333333333333 * (t441 * t1902);
-            jac[85] = -(0.1 * (t440 * (t1046 + t1047)))
-                - 0.008333333333333333 * (t441 * t1934);
-            jac[86] = -(0.1 * (t440 * (t1102 + t1103)))
-                - 0.008333333333333333 * (t441 * t1966);
-            jac[87] = t1687 - 0.1 * (t440 * (t1152 + t1153))
-                - 0.008333333333333333 * (t441 * t1994);
-            jac[88] = -(0.1 * (t440 * (t1192 + t1193)))
-                - 0.008333333333333333 * (t441 * t2020);
-            jac[89] = -(0.1 * (t440 * (t1225 + t1226)))
-                - 0.008333333333333333 * (t441 * t2044);
-            jac[90] = -(0.1 * (t440 * (t1255 + t1256)))
-                - 0.008333333333333333 * (t441 * t2066);
-            jac[91] = -(0.1 * (t440 * t1281)) - 0.008333333333333333 * (t441 * t2085);
-            jac[92] = -(0.1 * (t440 * t1303)) - 0.008333333333333333 * (t441 * t2104);
-            jac[93] = -(0.1 * (t440 * t1325)) - 0.008333333333333333 * (t441 * t2123);
-            jac[94] = -(0.1 * (t440 * t485)) - 0.008333333333333333 * (t441 * t2124);
-            jac[95] = -1.0 - 0.1 * (t440 * t544) - 0.008333333333333333 * (t441 * t2125);
-            jac[96] = -(0.1 * (t440 * t598)) - 0.008333333333333333 * (t441 * t2126);
-            jac[97] = -(0.1 * (t440 * t652)) - 0.008333333333333333 * (t441 * t2127);
-            jac[98] = -(0.1 * (t440 * t693)) - 0.008333333333333333 * (t441 * t2129);
-            jac[99] = t1687 - 0.1 * (t440 * t736)
-                - 0.008333333333333333 * (t441 * t2131);
-            jac[100] = -(0.1 * (t440 * t769)) - 0.008333333333333333 * (t441 * t2133);
-            jac[101] = -(0.1 * (t440 * t797)) - 0.008333333333333333 * (t441 * t2135);
-            jac[102] = -(0.1 * (t440 * t821)) - 0.008333333333333333 * (t441 * t2136);
-            jac[103] = -(0.1 * (t440 * t843)) - 0.008333333333333333 * (t441 * t2137);
-            jac[104] = -(0.1 * (t440 * t865)) - 0.008333333333333333 * (t441 * t2138);
-            jac[105] = 0.1 * (t440 * t924) - 0.008333333333333333 * (t441 * t2139);
-            jac[106] = 1.0 + 0.1 * (t440 * t985) - 0.008333333333333333 * (t441 * t2140);
-            jac[107] = 0.1 * (t440 * t1041) - 0.008333333333333333 * (t441 * t2141);
-            jac[108] = 0.1 * (t440 * t1097) - 0.008333333333333333 * (t441 * t2142);
-            jac[109] = 0.1 * (t440 * t1140) - 0.008333333333333333 * (t441 * t2144);
-            jac[110] = 0.1 * (t440 * t1185) - t1686
-                - 0.008333333333333333 * (t441 * t2146);
-            jac[111] = 0.1 * (t440 * t1220) - 0.008333333333333333 * (t441 * t2148);
-            jac[112] = 0.1 * (t440 * t1250) - 0.008333333333333333 * (t441 * t2150);
-            jac[113] = 0.1 * (t440 * t1276) - 0.008333333333333333 * (t441 * t2151);
-            jac[114] = 0.1 * (t440 * t1298) - 0.008333333333333333 * (t441 * t2152);
-            jac[115] = 0.1 * (t440 * t1320) - 0.008333333333333333 * (t441 * t2153);
-            jac[116] = -(0.1 * (t440 * t492)) - 0.008333333333333333 * (t441 * t2154);
-            jac[117] = -(0.1 * (t440 * t551)) - 0.008333333333333333 * (t441 * t2155);
-            jac[118] = -1.0 - 0.1 * (t440 * t605)
-                - 0.008333333333333333 * (t441 * t2156);
-            jac[119] = -(0.1 * (t440 * t659)) - 0.008333333333333333 * (t441 * t2157);
-            jac[120] = -(0.1 * (t440 * t710)) - 0.008333333333333333 * (t441 * t2158);
-            jac[121] = -(0.1 * (t440 * t746)) - 0.008333333333333333 * (t441 * t2159);
-            jac[122] = t1687 - 0.1 * (t440 * t776)
-                - 0.008333333333333333 * (t441 * t2160);
-            jac[123] = -(0.1 * (t440 * t804)) - 0.008333333333333333 * (t441 * t2161);
-            jac[124] = -(0.1 * (t440 * t828)) - 0.008333333333333333 * (t441 * t2162);
-            jac[125] = -(0.1 * (t440 * t850)) - 0.008333333333333333 * (t441 * t2163);
-            jac[126] = -(0.1 * (t440 * t872)) - 0.008333333333333333 * (t441 * t2164);
-            jac[127] = 0.1 * (t440 * t933) - 0.008333333333333333 * (t441 * t2165);
-            jac[128] = 0.1 * (t440 * t994) - 0.008333333333333333 * (t441 * t2166);
-            jac[129] = 1.0 + 0.1 * (t440 * t1050)
-                - 0.008333333333333333 * (t441 * t2167);
-            jac[130] = 0.1 * (t440 * t1106) - 0.008333333333333333 * (t441 * t2168);
-            jac[131] = 0.1 * (t440 * t1159) - 0.008333333333333333 * (t441 * t2169);
-            jac[132] = 0.1 * (t440 * t1197) - 0.008333333333333333 * (t441 * t2170);
-            jac[133] = 0.1 * (t440 * t1229) - t1686
-                - 0.008333333333333333 * (t441 * t2171);
-            jac[134] = 0.1 * (t440 * t1259) - 0.008333333333333333 * (t441 * t2172);
-            jac[135] = 0.1 * (t440 * t1283) - 0.008333333333333333 * (t441 * t2173);
-            jac[136] = 0.1 * (t440 * t1305) - 0.008333333333333333 * (t441 * t2174);
-            jac[137] = 0.1 * (t440 * t1327) - 0.008333333333333333 * (t441 * t2175);
-            jac[138] = -(0.1 * (t440 * t487)) - 0.008333333333333333 * (t441 * t2176);
-            jac[139] = -(0.1 * (t440 * t546)) - 0.008333333333333333 * (t441 * t2177);
-            jac[140] = -(0.1 * (t440 * t600)) - 0.008333333333333333 * (t441 * t2178);
-            jac[141] = -1.0 - 0.1 * (t440 * t654)
-                - 0.008333333333333333 * (t441 * t2179);
-            jac[142] = -(0.1 * (t440 * t699)) - 0.008333333333333333 * (t441 * t2180);
-            jac[143] = -(0.1 * (t440 * t739)) - 0.008333333333333333 * (t441 * t2181);
-            jac[144] = -(0.1 * (t440 * t771)) - 0.008333333333333333 * (t441 * t2182);
-            jac[145] = t1687 - 0.1 * (t440 * t799)
-                - 0.008333333333333333 * (t441 * t2183);
-            jac[146] = -(0.1 * (t440 * t823)) - 0.008333333333333333 * (t441 * t2184);
-            jac[147] = -(0.1 * (t440 * t845)) - 0.008333333333333333 * (t441 * t2185);
-            jac[148] = -(0.1 * (t440 * t867)) - 0.008333333333333333 * (t441 * t2186);
-            jac[149] = 0.1 * (t440 * t926) - 0.008333333333333333 * (t441 * t2187);
-            jac[150] = 0.1 * (t440 * t987) - 0.008333333333333333 * (t441 * t2188);
-            jac[151] = 0.1 * (t440 * t1043) - 0.008333333333333333 * (t441 * t2189);
-            jac[152] = 1.0 + 0.1 * (t440 * t1099)
-                - 0.008333333333333333 * (t441 * t2190);
-            jac[153] = 0.1 * (t440 * t1146) - 0.008333333333333333 * (t441 * t2191);
-            jac[154] = 0.1 * (t440 * t1188) - 0.008333333333333333 * (t441 * t2192);
-            jac[155] = 0.1 * (t440 * t1222) - 0.008333333333333333 * (t441 * t2193);
-            jac[156] = 0.1 * (t440 * t1252) - t1686
-                - 0.008333333333333333 * (t441 * t2194);
-            jac[157] = 0.1 * (t440 * t1278) - 0.008333333333333333 * (t441 * t2195);
-            jac[158] = 0.1 * (t440 * t1300) - 0.008333333333333333 * (t441 * t2196);
-            jac[159] = 0.1 * (t440 * t1322) - 0.008333333333333333 * (t441 * t2197);
-            jac[160] = t442 + q1_a * t2253 + q2_a * t2260 + q3_a * t2267 + q4_a * t2274;
-            jac[161] = q1_a * t2328 + (t443 + q2_a * t2335) + q3_a * t2342
-                + q4_a * t2349;
-            jac[162] = q1_a * t2400 + q2_a * t2407 + (t444 + q3_a * t2414)
-                + q4_a * t2421;
-            jac[163] = q1_a * t2472 + q2_a * t2479 + q3_a * t2486
-                + (t445 + q4_a * t2493);
-            jac[164] = q1_a * t2549 + q2_a * t2559 + q3_a * t2569 + q4_a * t2579;
-            jac[165] = q1_a * t2631 + q2_a * t2639 + q3_a * t2647 + q4_a * t2655;
-            jac[166] = q1_a * t2704 + q2_a * t2711 + q3_a * t2718 + q4_a * t2725;
-            jac[167] = q1_a * t2772 + q2_a * t2779 + q3_a * t2786 + q4_a * t2793;
-            jac[168] = q1_a * t2840 + q2_a * t2847 + q3_a * t2854 + q4_a * t2861;
-            jac[169] = q1_a * t2908 + q2_a * t2915 + q3_a * t2922 + q4_a * t2929;
-            jac[170] = q1_a * t2976 + q2_a * t2983 + q3_a * t2990 + q4_a * t2997;
-            jac[171] = q1_a * t3053 + q2_a * t3060 + q3_a * t3067 + q4_a * t3074;
-            jac[172] = q1_a * t3128 + q2_a * t3135 + q3_a * t3142 + q4_a * t3149;
-            jac[173] = q1_a * t3200 + q2_a * t3207 + q3_a * t3214 + q4_a * t3221;
-            jac[174] = q1_a * t3272 + q2_a * t3279 + q3_a * t3286 + q4_a * t3293;
-            jac[175] = q1_a * t3349 + q2_a * t3359 + q3_a * t3369 + q4_a * t3379;
-            jac[176] = q1_a * t3431 + q2_a * t3439 + q3_a * t3447 + q4_a * t3455;
-            jac[177] = q1_a * t3504 + q2_a * t3511 + q3_a * t3518 + q4_a * t3525;
-            jac[178] = q1_a * t3572 + q2_a * t3579 + q3_a * t3586 + q4_a * t3593;
-            jac[179] = q1_a * t3640 + q2_a * t3647 + q3_a * t3654 + q4_a * t3661;
-            jac[180] = q1_a * t3708 + q2_a * t3715 + q3_a * t3722 + q4_a * t3729;
-            jac[181] = q1_a * t3776 + q2_a * t3783 + q3_a * t3790 + q4_a * t3797;
-            jac[182] = -1.0;
-            jac[183] = 1.0;
-            jac[184] = -1.0;
-            jac[185] = 1.0;
-            jac[186] = -1.0;
-            jac[187] = 1.0;
-            jac[188] = A
-                * (2.0
-                    * (t443 + q1_a * t2260 - q2_a * t2253 + q4_a * t2267
-                        - q3_a * t2274));
-            jac[189] = A
-                * (2.0
-                    * (q1_a * t2335 - (t442 + q2_a * t2328) + q4_a * t2342
-                        - q3_a * t2349));
-            jac[190] = A
-                * (2.0
-                    * (q1_a * t2407 - q2_a * t2400 + q4_a * t2414
-                        - (t445 + q3_a * t2421)));
-            jac[191] = A
-                * (2.0
-                    * (q1_a * t2479 - q2_a * t2472 + (t444 + q4_a * t2486)
-                        - q3_a * t2493));
-            jac[192] = A
-                * (2.0 * (q1_a * t2559 - q2_a * t2549 + q4_a * t2569 - q3_a * t2579));
-            jac[193] = A
-                * (2.0 * (q1_a * t2639 - q2_a * t2631 + q4_a * t2647 - q3_a * t2655));
-            jac[194] = A
-                * (2.0 * (q1_a * t2711 - q2_a * t2704 + q4_a * t2718 - q3_a * t2725));
-            jac[195] = A
-                * (2.0 * (q1_a * t2779 - q2_a * t2772 + q4_a * t2786 - q3_a * t2793));
-            jac[196] = A
-                * (2.0 * (q1_a * t2847 - q2_a * t2840 + q4_a * t2854 - q3_a * t2861));
-            jac[197] = A
-                * (2.0 * (q1_a * t2915 - q2_a * t2908 + q4_a * t2922 - q3_a * t2929));
-            jac[198] = A
-                * (2.0 * (q1_a * t2983 - q2_a * t2976 + q4_a * t2990 - q3_a * t2997));
-            jac[199] = A
-                * (2.0 * (q1_a * t3060 - q2_a * t3053 + q4_a * t3067 - q3_a * t3074));
-            jac[200] = A
-                * (2.0 * (q1_a * t3135 - q2_a * t3128 + q4_a * t3142 - q3_a * t3149));
-            jac[201] = A
-                * (2.0 * (q1_a * t3207 - q2_a * t3200 + q4_a * t3214 - q3_a * t3221));
-            jac[202] = A
-                * (2.0 * (q1_a * t3279 - q2_a * t3272 + q4_a * t3286 - q3_a * t3293));
-            jac[203] = A
-                * (2.0 * (q1_a * t3359 - q2_a * t3349 + q4_a * t3369 - q3_a * t3379));
-            jac[204] = A
-                * (2.0 * (q1_a * t3439 - q2_a * t3431 + q4_a * t3447 - q3_a * t3455));
-            jac[205] = A
-                * (2.0 * (q1_a * t3511 - q2_a * t3504 + q4_a * t3518 - q3_a * t3525));
-            jac[206] = A
-                * (2.0 * (q1_a * t3579 - q2_a * t3572 + q4_a * t3586 - q3_a * t3593));
-            jac[207] = A
-                * (2.0 * (q1_a * t3647 - q2_a * t3640 + q4_a * t3654 - q3_a * t3661));
-            jac[208] = A
-                * (2.0 * (q1_a * t3715 - q2_a * t3708 + q4_a * t3722 - q3_a * t3729));
-            jac[209] = A
-                * (2.0 * (q1_a * t3783 - q2_a * t3776 + q4_a * t3790 - q3_a * t3797));
-            jac[210] = B
-                * (2.0
-                    * (-(q3_a * t2253) - q4_a * t2260 + (t444 + q1_a * t2267)
-                        + q2_a * t2274));
-            jac[211] = B
-                * (2.0
-                    * (-(q3_a * t2328) - q4_a * t2335 + q1_a * t2342
-                        + (t445 + q2_a * t2349)));
-            jac[212] = B
-                * (2.0
-                    * (-(t442 + q3_a * t2400) - q4_a * t2407 + q1_a * t2414
-                        + q2_a * t2421));
-            jac[213] = B
-                * (2.0
-                    * (-(q3_a * t2472) - (t443 + q4_a * t2479) + q1_a * t2486
-                        + q2_a * t2493));
-            jac[214] = B
-                * (2.0 * (-(q3_a * t2549) - q4_a * t2559 + q1_a * t2569 + q2_a * t2579));
-            jac[215] = B
-                * (2.0 * (-(q3_a * t2631) - q4_a * t2639 + q1_a * t2647 + q2_a * t2655));
-            jac[216] = B
-                * (2.0 * (-(q3_a * t2704) - q4_a * t2711 + q1_a * t2718 + q2_a * t2725));
-            jac[217] = B
-                * (2.0 * (-(q3_a * t2772) - q4_a * t2779 + q1_a * t2786 + q2_a * t2793));
-            jac[218] = B
-                * (2.0 * (-(q3_a * t2840) - q4_a * t2847 + q1_a * t2854 + q2_a * t2861));
-            jac[219] = B
-                * (2.0 * (-(q3_a * t2908) - q4_a * t2915 + q1_a * t2922 + q2_a * t2929));
-            jac[220] = B
-                * (2.0 * (-(q3_a * t2976) - q4_a * t2983 + q1_a * t2990 + q2_a * t2997));
-            jac[221] = B
-                * (2.0 * (-(q3_a * t3053) - q4_a * t3060 + q1_a * t3067 + q2_a * t3074));
-            jac[222] = B
-                * (2.0 * (-(q3_a * t3128) - q4_a * t3135 + q1_a * t3142 + q2_a * t3149));
-            jac[223] = B
-                * (2.0 * (-(q3_a * t3200) - q4_a * t3207 + q1_a * t3214 + q2_a * t3221));
-            jac[224] = B
-                * (2.0 * (-(q3_a * t3272) - q4_a * t3279 + q1_a * t3286 + q2_a * t3293));
-            jac[225] = B
-                * (2.0 * (-(q3_a * t3349) - q4_a * t3359 + q1_a * t3369 + q2_a * t3379));
-            jac[226] = B
-                * (2.0 * (-(q3_a * t3431) - q4_a * t3439 + q1_a * t3447 + q2_a * t3455));
-            jac[227] = B
-                * (2.0 * (-(q3_a * t3504) - q4_a * t3511 + q1_a * t3518 + q2_a * t3525));
-            jac[228] = B
-                * (2.0 * (-(q3_a * t3572) - q4_a * t3579 + q1_a * t3586 + q2_a * t3593));
-            jac[229] = B
-                * (2.0 * (-(q3_a * t3640) - q4_a * t3647 + q1_a * t3654 + q2_a * t3661));
-            jac[230] = B
-                * (2.0 * (-(q3_a * t3708) - q4_a * t3715 + q1_a * t3722 + q2_a * t3729));
-            jac[231] = B
-                * (2.0 * (-(q3_a * t3776) - q4_a * t3783 + q1_a * t3790 + q2_a * t3797));
-            jac[232] = C
-                * (2.0
-                    * (q3_a * t2260 - q4_a * t2253 - q2_a * t2267
-                        + (t445 + q1_a * t2274)));
-            jac[233] = C
-                * (2.0
-                    * (q3_a * t2335 - q4_a * t2328 - (t444 + q2_a * t2342)
-                        + q1_a * t2349));
-            jac[234] = C
-                * (2.0
-                    * (t443 + q3_a * t2407 - q4_a * t2400 - q2_a * t2414
-                        + q1_a * t2421));
-            jac[235] = C
-                * (2.0
-                    * (q3_a * t2479 - (t442 + q4_a * t2472) - q2_a * t2486
-                        + q1_a * t2493));
-            jac[236] = C
-                * (2.0 * (q3_a * t2559 - q4_a * t2549 - q2_a * t2569 + q1_a * t2579));
-            jac[237] = C
-                * (2.0 * (q3_a * t2639 - q4_a * t2631 - q2_a * t2647 + q1_a * t2655));
-            jac[238] = C
-                * (2.0 * (q3_a * t2711 - q4_a * t2704 - q2_a * t2718 + q1_a * t2725));
-            jac[239] = C
-                * (2.0 * (q3_a * t2779 - q4_a * t2772 - q2_a * t2786 + q1_a * t2793));
-            jac[240] = C
-                * (2.0 * (q3_a * t2847 - q4_a * t2840 - q2_a * t2854 + q1_a * t2861));
-            jac[241] = C
-                * (2.0 * (q3_a * t2915 - q4_a * t2908 - q2_a * t2922 + q1_a * t2929));
-            jac[242] = C
-                * (2.0 * (q3_a * t2983 - q4_a * t2976 - q2_a * t2990 + q1_a * t2997));
-            jac[243] = C
-                * (2.0 * (q3_a * t3060 - q4_a * t3053 - q2_a * t3067 + q1_a * t3074));
-            jac[244] = C
-                * (2.0 * (q3_a * t3135 - q4_a * t3128 - q2_a * t3142 + q1_a * t3149));
-            jac[245] = C
-                * (2.0 * (q3_a * t3207 - q4_a * t3200 - q2_a * t3214 + q1_a * t3221));
-            jac[246] = C
-                * (2.0 * (q3_a * t3279 - q4_a * t3272 - q2_a * t3286 + q1_a * t3293));
-            jac[247] = C
-                * (2.0 * (q3_a * t3359 - q4_a * t3349 - q2_a * t3369 + q1_a * t3379));
-            jac[248] = C
-                * (2.0 * (q3_a * t3439 - q4_a * t3431 - q2_a * t3447 + q1_a * t3455));
-            jac[249] = C
-                * (2.0 * (q3_a * t3511 - q4_a * t3504 - q2_a * t3518 + q1_a * t3525));
-            jac[250] = C
-                * (2.0 * (q3_a * t3579 - q4_a * t3572 - q2_a * t3586 + q1_a * t3593));
-            jac[251] = C
-                * (2.0 * (q3_a * t3647 - q4_a * t3640 - q2_a * t3654 + q1_a * t3661));
-            jac[252] = C
-                * (2.0 * (q3_a * t3715 - q4_a * t3708 - q2_a * t3722 + q1_a * t3729));
-            jac[253] = C
-                * (2.0 * (q3_a * t3783 - q4_a * t3776 - q2_a * t3790 + q1_a * t3797));
+            block[0] += -1.0;
+            block[3]
+                += -(0.5 * (h * t451))
+                    - 0.1 * (t440 * (t454 - t453 - (t460 + t13 * t459)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t489 + t494)) - t118 * t448 - t496
+                                - (t496 + (t510 + t13 * t509))));
+            block[4]
+                += -(0.5 * (h * t515))
+                    - 0.1 * (t440 * (t463 - t516 - (t522 + t13 * t521)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t548 + t553)) - t118 * t513 - t555
+                                - (t555 + (t569 + t13 * t568))));
+            block[5]
+                += -(0.5 * (h * t574))
+                    - 0.1 * (t440 * (t529 - t575 - (t581 + t13 * t580)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t602 + t607)) - t118 * t572 - t609
+                                - (t609 + (t623 + t13 * t622))));
+            block[6]
+                += -(0.5 * (h * t628))
+                    - 0.1 * (t440 * (t469 - t629 - (t635 + t13 * t634)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t656 + t661)) - t118 * t626 - t663
+                                - (t663 + (t677 + t13 * t676))));
+            block[7]
+                += -(0.1 * (t440 * t451))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t701 + t712)) - t713 - (t713 + t13 * t724)));
+            block[8]
+                += -(0.1 * (t440 * t515))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t741 + t748)) - t749 - (t749 + t13 * t760)));
+            block[9]
+                += -(0.1 * (t440 * t574))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t773 + t778)) - t779 - (t779 + t13 * t790)));
+            block[10]
+                += -(0.1 * (t440 * t628))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t801 + t806)) - t807 - (t807 + t13 * t818)));
+            block[11]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t825 + t830)) - t13 * t840)));
+            block[12]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t847 + t852)) - t13 * t862)));
+            block[13]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t869 + t874)) - t13 * t884)));
+            block[14] += 1.0;
+            block[17]
+                += -(0.5 * (h * (t890 - t889)))
+                    - 0.1 * (t440 * (t899 + t233 * t898 - (t893 - t892)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t928 + t935)) - t338 * t887 - t937
+                                - (t937 + (t951 + t233 * t950))));
+            block[18]
+                += -(0.5 * (h * (t956 - t955)))
+                    - 0.1 * (t440 * (t963 + t233 * t962 - (t902 - t957)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t989 + t996)) - t338 * t954 - t998
+                                - (t998 + (t1012 + t233 * t1011))));
+            block[19]
+                += -(0.5 * (h * (t1017 - t1016)))
+                    - 0.1 * (t440 * (t1024 + t233 * t1023 - (t970 - t1018)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1045 + t1052)) - t338 * t1015 - t1054
+                                - (t1054 + (t1068 + t233 * t1067))));
+            block[20]
+                += -(0.5 * (h * (t1073 - t1072)))
+                    - 0.1 * (t440 * (t1080 + t233 * t1079 - (t908 - t1074)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1101 + t1108)) - t338 * t1071 - t1110
+                                - (t1110 + (t1124 + t233 * t1123))));
+            block[21]
+                += -(0.1 * (t440 * (t889 - t890)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1148 + t1161)) - t1162
+                                - (t1162 + t233 * t1173)));
+            block[22]
+                += -(0.1 * (t440 * (t955 - t956)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1190 + t1199)) - t1200
+                                - (t1200 + t233 * t1211)));
+            block[23]
+                += -(0.1 * (t440 * (t1016 - t1017)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1224 + t1231)) - t1232
+                                - (t1232 + t233 * t1243)));
+            block[24]
+                += -(0.1 * (t440 * (t1072 - t1073)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1254 + t1261)) - t1262
+                                - (t1262 + t233 * t1273)));
+            block[25]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1280 + t1285)) - t233 * t1295)));
+            block[26]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1302 + t1307)) - t233 * t1317)));
+            block[27]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1324 + t1329)) - t233 * t1339)));
+            block[29] += -1.0;
+            block[31]
+                += -(0.5 * (h * (-t1340 - t627)))
+                    - 0.1 * (t440 * (-t1341 - t469 - (t19 * t459 - t635)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1344 - t1347)) - t134 * t448 - t1348
+                                - (t1348 + (t19 * t509 - t677))));
+            block[32]
+                += -(0.5 * (h * (-t1349 - t573)))
+                    - 0.1 * (t440 * (-t1350 - t529 - (t19 * t521 - t581)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1353 - t1356)) - t134 * t513 - t1357
+                                - (t1357 + (t19 * t568 - t623))));
+            block[33]
+                += -(0.5 * (h * t1358))
+                    - 0.1 * (t440 * (t463 - t1359 - (t522 + t19 * t580)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1362 - t1365)) - t134 * t572 - t1366
+                                - (t1366 + (t569 + t19 * t622))));
+            block[34]
+                += -(0.5 * (h * t1367))
+                    - 0.1 * (t440 * (t454 - t1368 - (t460 + t19 * t634)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1371 - t1374)) - t134 * t626 - t1375
+                                - (t1375 + (t510 + t19 * t676))));
+            block[35]
+                += -(0.1 * (t440 * (-t627 - t1340)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1378 - t1381)) - t1382
+                                - (t1382 + t19 * t724)));
+            block[36]
+                += -(0.1 * (t440 * (-t573 - t1349)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1385 - t1388)) - t1389
+                                - (t1389 + t19 * t760)));
+            block[37]
+                += -(0.1 * (t440 * t1358))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1392 - t1395)) - t1396
+                                - (t1396 + t19 * t790)));
+            block[38]
+                += -(0.1 * (t440 * t1367))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (2.0 * (t1399 - t1402)) - t1403
+                                - (t1403 + t19 * t818)));
+            block[39]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t1406 - t1409)) - t19 * t840)));
+            block[40]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t1412 - t1415)) - t19 * t862)));
+            block[41]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (2.0 * (t1418 - t1421)) - t19 * t884)));
+            block[43] += 1.0;
+            block[45]
+                += -(0.5 * (h * (-t1422 - t1073)))
+                    - 0.1 * (t440 * (t239 * t898 - t1080 - (-t1423 - t908)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1426 - t1429)) - t354 * t887 - t1430
+                                - (t1430 + (t239 * t950 - t1124))));
+            block[46]
+                += -(0.5 * (h * (-t1431 - t1017)))
+                    - 0.1 * (t440 * (t239 * t962 - t1024 - (-t1432 - t970)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1435 - t1438)) - t354 * t954 - t1439
+                                - (t1439 + (t239 * t1011 - t1068))));
+            block[47]
+                += -(0.5 * (h * (t956 - t1440)))
+                    - 0.1 * (t440 * (t963 + t239 * t1023 - (t902 - t1441)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1444 - t1447)) - t354 * t1015 - t1448
+                                - (t1448 + (t1012 + t239 * t1067))));
+            block[48]
+                += -(0.5 * (h * (t890 - t1449)))
+                    - 0.1 * (t440 * (t899 + t239 * t1079 - (t893 - t1450)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1453 - t1456)) - t354 * t1071 - t1457
+                                - (t1457 + (t951 + t239 * t1123))));
+            block[49]
+                += -(0.1 * (t440 * (t1073 + t1422)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1460 - t1463)) - t1464
+                                - (t1464 + t239 * t1173)));
+            block[50]
+                += -(0.1 * (t440 * (t1017 + t1431)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1467 - t1470)) - t1471
+                                - (t1471 + t239 * t1211)));
+            block[51]
+                += -(0.1 * (t440 * (t1440 - t956)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1474 - t1477)) - t1478
+                                - (t1478 + t239 * t1243)));
+            block[52]
+                += -(0.1 * (t440 * (t1449 - t890)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (2.0 * (t1481 - t1484)) - t1485
+                                - (t1485 + t239 * t1273)));
+            block[53]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1488 - t1491)) - t239 * t1295)));
+            block[54]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1494 - t1497)) - t239 * t1317)));
+            block[55]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (2.0 * (t1500 - t1503)) - t239 * t1339)));
+            block[58] += -1.0;
+            block[59]
+                += -(0.5 * (h * t1504))
+                    - 0.1 * (t440 * (t457 - t1505 - (t458 + t22 * t459)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t505 + (t1506 - t503)) - t137 * t448 - t1507
+                                - (t1507 + (t508 + t22 * t509))));
+            block[60]
+                += -(0.5 * (h * (-t1508 - t512)))
+                    - 0.1 * (t440 * (-t1509 - t519 - (t22 * t521 - t520)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t564 + (t1510 - t562)) - t137 * t513 - t1511
+                                - (t1511 + (t22 * t568 - t567))));
+            block[61]
+                += -(0.5 * (h * (-t1512 - t571)))
+                    - 0.1 * (t440 * (-t1513 - t578 - (t22 * t580 - t579)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t618 + (t1514 - t616)) - t137 * t572 - t1515
+                                - (t1515 + (t22 * t622 - t621))));
+            block[62]
+                += -(0.5 * (h * t1516))
+                    - 0.1 * (t440 * (t632 - t1517 - (t633 + t22 * t634)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t672 + (t1518 - t670)) - t137 * t626 - t1519
+                                - (t1519 + (t675 + t22 * t676))));
+            block[63]
+                += -(0.1 * (t440 * t1504))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t722 + (t1520 - t720)) - t1521
+                                - (t1521 + t22 * t724)));
+            block[64]
+                += -(0.1 * (t440 * (-t512 - t1508)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t758 + (t1522 - t756)) - t1523
+                                - (t1523 + t22 * t760)));
+            block[65]
+                += -(0.1 * (t440 * (-t571 - t1512)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t788 + (t1524 - t786)) - t1525
+                                - (t1525 + t22 * t790)));
+            block[66]
+                += -(0.1 * (t440 * t1516))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t6 * (t816 + (t1526 - t814)) - t1527
+                                - (t1527 + t22 * t818)));
+            block[67]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (t839 + (t1528 - t837)) - t22 * t840)));
+            block[68]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (t861 + (t1529 - t859)) - t22 * t862)));
+            block[69]
+                += -(0.008333333333333333
+                    * (t441 * (t6 * (t883 + (t1530 - t881)) - t22 * t884)));
+            block[72] += 1.0;
+            block[73]
+                += -(0.5 * (h * (t886 - t1531)))
+                    - 0.1 * (t440 * (t897 + t242 * t898 - (t896 - t1532)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t946 + (t1533 - t944)) - t357 * t887 - t1534
+                                - (t1534 + (t949 + t242 * t950))));
+            block[74]
+                += -(0.5 * (h * (-t1535 - t953)))
+                    - 0.1 * (t440 * (t242 * t962 - t961 - (-t1536 - t960)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1007 + (t1537 - t1005)) - t357 * t954 - t1538
+                                - (t1538 + (t242 * t1011 - t1010))));
+            block[75]
+                += -(0.5 * (h * (-t1539 - t1014)))
+                    - 0.1 * (t440 * (t242 * t1023 - t1022 - (-t1540 - t1021)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1063 + (t1541 - t1061)) - t357 * t1015 - t1542
+                                - (t1542 + (t242 * t1067 - t1066))));
+            block[76]
+                += -(0.5 * (h * (t1070 - t1543)))
+                    - 0.1 * (t440 * (t1078 + t242 * t1079 - (t1077 - t1544)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1119 + (t1545 - t1117)) - t357 * t1071 - t1546
+                                - (t1546 + (t1122 + t242 * t1123))));
+            block[77]
+                += -(0.1 * (t440 * (t1531 - t886)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1171 + (t1547 - t1169)) - t1548
+                                - (t1548 + t242 * t1173)));
+            block[78]
+                += -(0.1 * (t440 * (t953 + t1535)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1209 + (t1549 - t1207)) - t1550
+                                - (t1550 + t242 * t1211)));
+            block[79]
+                += -(0.1 * (t440 * (t1014 + t1539)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1241 + (t1551 - t1239)) - t1552
+                                - (t1552 + t242 * t1243)));
+            block[80]
+                += -(0.1 * (t440 * (t1543 - t1070)))
+                    - 0.008333333333333333
+                        * (t441
+                            * (t226 * (t1271 + (t1553 - t1269)) - t1554
+                                - (t1554 + t242 * t1273)));
+            block[81]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (t1294 + (t1555 - t1292)) - t242 * t1295)));
+            block[82]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (t1316 + (t1556 - t1314)) - t242 * t1317)));
+            block[83]
+                += -(0.008333333333333333
+                    * (t441 * (t226 * (t1338 + (t1557 - t1336)) - t242 * t1339)));
+            block[87]
+                += -1.0 - 0.1 * (t440 * t490) - 0.008333333333333333 * (t441 * t1591);
+            block[88] += -(0.1 * (t440 * t549)) - 0.008333333333333333 * (t441 * t1625);
+            block[89] += -(0.1 * (t440 * t603)) - 0.008333333333333333 * (t441 * t1655);
+            block[90] += -(0.1 * (t440 * t657)) - 0.008333333333333333 * (t441 * t1685);
+            block[91]
+                += t1687 - 0.1 * (t440 * t705) - 0.008333333333333333 * (t441 * t1713);
+            block[92] += -(0.1 * (t440 * t743)) - 0.008333333333333333 * (t441 * t1737);
+            block[93] += -(0.1 * (t440 * t774)) - 0.008333333333333333 * (t441 * t1759);
+            block[94] += -(0.1 * (t440 * t802)) - 0.008333333333333333 * (t441 * t1779);
+            block[95] += 0.1 * (t440 * t826) - 0.008333333333333333 * (t441 * t1796);
+            block[96] += 0.1 * (t440 * t848) - 0.008333333333333333 * (t441 * t1813);
+            block[97] += 0.1 * (t440 * t870) - 0.008333333333333333 * (t441 * t1830);
+            block[101]
+                += 1.0 - 0.1 * (t440 * (t929 + t930))
+                    - 0.008333333333333333 * (t441 * t1866);
+            block[102]
+                += -(0.1 * (t440 * (t990 + t991)))
+                    - 0.008333333333333333 * (t441 * t1902);
+            block[103]
+                += -(0.1 * (t440 * (t1046 + t1047)))
+                    - 0.008333333333333333 * (t441 * t1934);
+            block[104]
+                += -(0.1 * (t440 * (t1102 + t1103)))
+                    - 0.008333333333333333 * (t441 * t1966);
+            block[105]
+                += t1687 - 0.1 * (t440 * (t1152 + t1153))
+                    - 0.008333333333333333 * (t441 * t1994);
+            block[106]
+                += -(0.1 * (t440 * (t1192 + t1193)))
+                    - 0.008333333333333333 * (t441 * t2020);
+            block[107]
+                += -(0.1 * (t440 * (t1225 + t1226)))
+                    - 0.008333333333333333 * (t441 * t2044);
+            block[108]
+                += -(0.1 * (t440 * (t1255 + t1256)))
+                    - 0.008333333333333333 * (t441 * t2066);
+            block[109]
+                += -(0.1 * (t440 * t1281)) - 0.008333333333333333 * (t441 * t2085);
+            block[110]
+                += -(0.1 * (t440 * t1303)) - 0.008333333333333333 * (t441 * t2104);
+            block[111]
+                += -(0.1 * (t440 * t1325)) - 0.008333333333333333 * (t441 * t2123);
+            block[115] += -(0.1 * (t440 * t485)) - 0.008333333333333333 * (t441 * t2124);
+            block[116]
+                += -1.0 - 0.1 * (t440 * t544) - 0.008333333333333333 * (t441 * t2125);
+            block[117] += -(0.1 * (t440 * t598)) - 0.008333333333333333 * (t441 * t2126);
+            block[118] += -(0.1 * (t440 * t652)) - 0.008333333333333333 * (t441 * t2127);
+            block[119] += -(0.1 * (t440 * t693)) - 0.008333333333333333 * (t441 * t2129);
+            block[120]
+                += t1687 - 0.1 * (t440 * t736) - 0.008333333333333333 * (t441 * t2131);
+            block[121] += -(0.1 * (t440 * t769)) - 0.008333333333333333 * (t441 * t2133);
+            block[122] += -(0.1 * (t440 * t797)) - 0.008333333333333333 * (t441 * t2135);
+            block[123] += -(0.1 * (t440 * t821)) - 0.008333333333333333 * (t441 * t2136);
+            block[124] += -(0.1 * (t440 * t843)) - 0.008333333333333333 * (t441 * t2137);
+            block[125] += -(0.1 * (t440 * t865)) - 0.008333333333333333 * (t441 * t2138);
+            block[129] += 0.1 * (t440 * t924) - 0.008333333333333333 * (t441 * t2139);
+            block[130]
+                += 1.0 + 0.1 * (t440 * t985) - 0.008333333333333333 * (t441 * t2140);
+            block[131] += 0.1 * (t440 * t1041) - 0.008333333333333333 * (t441 * t2141);
+            block[132] += 0.1 * (t440 * t1097) - 0.008333333333333333 * (t441 * t2142);
+            block[133] += 0.1 * (t440 * t1140) - 0.008333333333333333 * (t441 * t2144);
+            block[134]
+                += 0.1 * (t440 * t1185) - t1686 - 0.008333333333333333 * (t441 * t2146);
+            block[135] += 0.1 * (t440 * t1220) - 0.008333333333333333 * (t441 * t2148);
+            block[136] += 0.1 * (t440 * t1250) - 0.008333333333333333 * (t441 * t2150);
+            block[137] += 0.1 * (t440 * t1276) - 0.008333333333333333 * (t441 * t2151);
+            block[138] += 0.1 * (t440 * t1298) - 0.008333333333333333 * (t441 * t2152);
+            block[139] += 0.1 * (t440 * t1320) - 0.008333333333333333 * (t441 * t2153);
+            block[143] += -(0.1 * (t440 * t492)) - 0.008333333333333333 * (t441 * t2154);
+            block[144] += -(0.1 * (t440 * t551)) - 0.008333333333333333 * (t441 * t2155);
+            block[145]
+                += -1.0 - 0.1 * (t440 * t605) - 0.008333333333333333 * (t441 * t2156);
+            block[146] += -(0.1 * (t440 * t659)) - 0.008333333333333333 * (t441 * t2157);
+            block[147] += -(0.1 * (t440 * t710)) - 0.008333333333333333 * (t441 * t2158);
+            block[148] += -(0.1 * (t440 * t746)) - 0.008333333333333333 * (t441 * t2159);
+            block[149]
+                += t1687 - 0.1 * (t440 * t776) - 0.008333333333333333 * (t441 * t2160);
+            block[150] += -(0.1 * (t440 * t804)) - 0.008333333333333333 * (t441 * t2161);
+            block[151] += -(0.1 * (t440 * t828)) - 0.008333333333333333 * (t441 * t2162);
+            block[152] += -(0.1 * (t440 * t850)) - 0.008333333333333333 * (t441 * t2163);
+            block[153] += -(0.1 * (t440 * t872)) - 0.008333333333333333 * (t441 * t2164);
+            block[157] += 0.1 * (t440 * t933) - 0.008333333333333333 * (t441 * t2165);
+            block[158] += 0.1 * (t440 * t994) - 0.008333333333333333 * (t441 * t2166);
+            block[159]
+                += 1.0 + 0.1 * (t440 * t1050) - 0.008333333333333333 * (t441 * t2167);
+            block[160] += 0.1 * (t440 * t1106) - 0.008333333333333333 * (t441 * t2168);
+            block[161] += 0.1 * (t440 * t1159) - 0.008333333333333333 * (t441 * t2169);
+            block[162] += 0.1 * (t440 * t1197) - 0.008333333333333333 * (t441 * t2170);
+            block[163]
+                += 0.1 * (t440 * t1229) - t1686 - 0.008333333333333333 * (t441 * t2171);
+            block[164] += 0.1 * (t440 * t1259) - 0.008333333333333333 * (t441 * t2172);
+            block[165] += 0.1 * (t440 * t1283) - 0.008333333333333333 * (t441 * t2173);
+            block[166] += 0.1 * (t440 * t1305) - 0.008333333333333333 * (t441 * t2174);
+            block[167] += 0.1 * (t440 * t1327) - 0.008333333333333333 * (t441 * t2175);
+            block[171] += -(0.1 * (t440 * t487)) - 0.008333333333333333 * (t441 * t2176);
+            block[172] += -(0.1 * (t440 * t546)) - 0.008333333333333333 * (t441 * t2177);
+            block[173] += -(0.1 * (t440 * t600)) - 0.008333333333333333 * (t441 * t2178);
+            block[174]
+                += -1.0 - 0.1 * (t440 * t654) - 0.008333333333333333 * (t441 * t2179);
+            block[175] += -(0.1 * (t440 * t699)) - 0.008333333333333333 * (t441 * t2180);
+            block[176] += -(0.1 * (t440 * t739)) - 0.008333333333333333 * (t441 * t2181);
+            block[177] += -(0.1 * (t440 * t771)) - 0.008333333333333333 * (t441 * t2182);
+            block[178]
+                += t1687 - 0.1 * (t440 * t799) - 0.008333333333333333 * (t441 * t2183);
+            block[179] += -(0.1 * (t440 * t823)) - 0.008333333333333333 * (t441 * t2184);
+            block[180] += -(0.1 * (t440 * t845)) - 0.008333333333333333 * (t441 * t2185);
+            block[181] += -(0.1 * (t440 * t867)) - 0.008333333333333333 * (t441 * t2186);
+            block[185] += 0.1 * (t440 * t926) - 0.008333333333333333 * (t441 * t2187);
+            block[186] += 0.1 * (t440 * t987) - 0.008333333333333333 * (t441 * t2188);
+            block[187] += 0.1 * (t440 * t1043) - 0.008333333333333333 * (t441 * t2189);
+            block[188]
+                += 1.0 + 0.1 * (t440 * t1099) - 0.008333333333333333 * (t441 * t2190);
+            block[189] += 0.1 * (t440 * t1146) - 0.008333333333333333 * (t441 * t2191);
+            block[190] += 0.1 * (t440 * t1188) - 0.008333333333333333 * (t441 * t2192);
+            block[191] += 0.1 * (t440 * t1222) - 0.008333333333333333 * (t441 * t2193);
+            block[192]
+                += 0.1 * (t440 * t1252) - t1686 - 0.008333333333333333 * (t441 * t2194);
+            block[193] += 0.1 * (t440 * t1278) - 0.008333333333333333 * (t441 * t2195);
+            block[194] += 0.1 * (t440 * t1300) - 0.008333333333333333 * (t441 * t2196);
+            block[195] += 0.1 * (t440 * t1322) - 0.008333333333333333 * (t441 * t2197);
+            block[199]
+                += t442 + q1_a * t2253 + q2_a * t2260 + q3_a * t2267 + q4_a * t2274;
+            block[200]
+                += q1_a * t2328 + (t443 + q2_a * t2335) + q3_a * t2342 + q4_a * t2349;
+            block[201]
+                += q1_a * t2400 + q2_a * t2407 + (t444 + q3_a * t2414) + q4_a * t2421;
+            block[202]
+                += q1_a * t2472 + q2_a * t2479 + q3_a * t2486 + (t445 + q4_a * t2493);
+            block[203] += q1_a * t2549 + q2_a * t2559 + q3_a * t2569 + q4_a * t2579;
+            block[204] += q1_a * t2631 + q2_a * t2639 + q3_a * t2647 + q4_a * t2655;
+            block[205] += q1_a * t2704 + q2_a * t2711 + q3_a * t2718 + q4_a * t2725;
+            block[206] += q1_a * t2772 + q2_a * t2779 + q3_a * t2786 + q4_a * t2793;
+            block[207] += q1_a * t2840 + q2_a * t2847 + q3_a * t2854 + q4_a * t2861;
+            block[208] += q1_a * t2908 + q2_a * t2915 + q3_a * t2922 + q4_a * t2929;
+            block[209] += q1_a * t2976 + q2_a * t2983 + q3_a * t2990 + q4_a * t2997;
+            block[213] += q1_a * t3053 + q2_a * t3060 + q3_a * t3067 + q4_a * t3074;
+            block[214] += q1_a * t3128 + q2_a * t3135 + q3_a * t3142 + q4_a * t3149;
+            block[215] += q1_a * t3200 + q2_a * t3207 + q3_a * t3214 + q4_a * t3221;
+            block[216] += q1_a * t3272 + q2_a * t3279 + q3_a * t3286 + q4_a * t3293;
+            block[217] += q1_a * t3349 + q2_a * t3359 + q3_a * t3369 + q4_a * t3379;
+            block[218] += q1_a * t3431 + q2_a * t3439 + q3_a * t3447 + q4_a * t3455;
+            block[219] += q1_a * t3504 + q2_a * t3511 + q3_a * t3518 + q4_a * t3525;
+            block[220] += q1_a * t3572 + q2_a * t3579 + q3_a * t3586 + q4_a * t3593;
+            block[221] += q1_a * t3640 + q2_a * t3647 + q3_a * t3654 + q4_a * t3661;
+            block[222] += q1_a * t3708 + q2_a * t3715 + q3_a * t3722 + q4_a * t3729;
+            block[223] += q1_a * t3776 + q2_a * t3783 + q3_a * t3790 + q4_a * t3797;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += A
+                    * (2.0
+                        * (t443 + q1_a * t2260 - q2_a * t2253 + q4_a * t2267
+                            - q3_a * t2274));
+            block[312]
+                += A
+                    * (2.0
+                        * (q1_a * t2335 - (t442 + q2_a * t2328) + q4_a * t2342
+                            - q3_a * t2349));
+            block[313]
+                += A
+                    * (2.0
+                        * (q1_a * t2407 - q2_a * t2400 + q4_a * t2414
+                            - (t445 + q3_a * t2421)));
+            block[314]
+                += A
+                    * (2.0
+                        * (q1_a * t2479 - q2_a * t2472 + (t444 + q4_a * t2486)
+                            - q3_a * t2493));
+            block[315]
+                += A
+                    * (2.0
+                        * (q1_a * t2559 - q2_a * t2549 + q4_a * t2569 - q3_a * t2579));
+            block[316]
+                += A
+                    * (2.0
+                        * (q1_a * t2639 - q2_a * t2631 + q4_a * t2647 - q3_a * t2655));
+            block[317]
+                += A
+                    * (2.0
+                        * (q1_a * t2711 - q2_a * t2704 + q4_a * t2718 - q3_a * t2725));
+            block[318]
+                += A
+                    * (2.0
+                        * (q1_a * t2779 - q2_a * t2772 + q4_a * t2786 - q3_a * t2793));
+            block[319]
+                += A
+                    * (2.0
+                        * (q1_a * t2847 - q2_a * t2840 + q4_a * t2854 - q3_a * t2861));
+            block[320]
+                += A
+                    * (2.0
+                        * (q1_a * t2915 - q2_a * t2908 + q4_a * t2922 - q3_a * t2929));
+            block[321]
+                += A
+                    * (2.0
+                        * (q1_a * t2983 - q2_a * t2976 + q4_a * t2990 - q3_a * t2997));
+            block[325]
+                += A
+                    * (2.0
+                        * (q1_a * t3060 - q2_a * t3053 + q4_a * t3067 - q3_a * t3074));
+            block[326]
+                += A
+                    * (2.0
+                        * (q1_a * t3135 - q2_a * t3128 + q4_a * t3142 - q3_a * t3149));
+            block[327]
+                += A
+                    * (2.0
+                        * (q1_a * t3207 - q2_a * t3200 + q4_a * t3214 - q3_a * t3221));
+            block[328]
+                += A
+                    * (2.0
+                        * (q1_a * t3279 - q2_a * t3272 + q4_a * t3286 - q3_a * t3293));
+            block[329]
+                += A
+                    * (2.0
+                        * (q1_a * t3359 - q2_a * t3349 + q4_a * t3369 - q3_a * t3379));
+            block[330]
+                += A
+                    * (2.0
+                        * (q1_a * t3439 - q2_a * t3431 + q4_a * t3447 - q3_a * t3455));
+            block[331]
+                += A
+                    * (2.0
+                        * (q1_a * t3511 - q2_a * t3504 + q4_a * t3518 - q3_a * t3525));
+            block[332]
+                += A
+                    * (2.0
+                        * (q1_a * t3579 - q2_a * t3572 + q4_a * t3586 - q3_a * t3593));
+            block[333]
+                += A
+                    * (2.0
+                        * (q1_a * t3647 - q2_a * t3640 + q4_a * t3654 - q3_a * t3661));
+            block[334]
+                += A
+                    * (2.0
+                        * (q1_a * t3715 - q2_a * t3708 + q4_a * t3722 - q3_a * t3729));
+            block[335]
+                += A
+                    * (2.0
+                        * (q1_a * t3783 - q2_a * t3776 + q4_a * t3790 - q3_a * t3797));
+            block[339]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2253) - q4_a * t2260 + (t444 + q1_a * t2267)
+                            + q2_a * t2274));
+            block[340]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2328) - q4_a * t2335 + q1_a * t2342
+                            + (t445 + q2_a * t2349)));
+            block[341]
+                += B
+                    * (2.0
+                        * (-(t442 + q3_a * t2400) - q4_a * t2407 + q1_a * t2414
+                            + q2_a * t2421));
+            block[342]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2472) - (t443 + q4_a * t2479) + q1_a * t2486
+                            + q2_a * t2493));
+            block[343]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2549) - q4_a * t2559 + q1_a * t2569
+                            + q2_a * t2579));
+            block[344]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2631) - q4_a * t2639 + q1_a * t2647
+                            + q2_a * t2655));
+            block[345]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2704) - q4_a * t2711 + q1_a * t2718
+                            + q2_a * t2725));
+            block[346]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2772) - q4_a * t2779 + q1_a * t2786
+                            + q2_a * t2793));
+            block[347]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2840) - q4_a * t2847 + q1_a * t2854
+                            + q2_a * t2861));
+            block[348]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2908) - q4_a * t2915 + q1_a * t2922
+                            + q2_a * t2929));
+            block[349]
+                += B
+                    * (2.0
+                        * (-(q3_a * t2976) - q4_a * t2983 + q1_a * t2990
+                            + q2_a * t2997));
+            block[353]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3053) - q4_a * t3060 + q1_a * t3067
+                            + q2_a * t3074));
+            block[354]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3128) - q4_a * t3135 + q1_a * t3142
+                            + q2_a * t3149));
+            block[355]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3200) - q4_a * t3207 + q1_a * t3214
+                            + q2_a * t3221));
+            block[356]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3272) - q4_a * t3279 + q1_a * t3286
+                            + q2_a * t3293));
+            block[357]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3349) - q4_a * t3359 + q1_a * t3369
+                            + q2_a * t3379));
+            block[358]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3431) - q4_a * t3439 + q1_a * t3447
+                            + q2_a * t3455));
+            block[359]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3504) - q4_a * t3511 + q1_a * t3518
+                            + q2_a * t3525));
+            block[360]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3572) - q4_a * t3579 + q1_a * t3586
+                            + q2_a * t3593));
+            block[361]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3640) - q4_a * t3647 + q1_a * t3654
+                            + q2_a * t3661));
+            block[362]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3708) - q4_a * t3715 + q1_a * t3722
+                            + q2_a * t3729));
+            block[363]
+                += B
+                    * (2.0
+                        * (-(q3_a * t3776) - q4_a * t3783 + q1_a * t3790
+                            + q2_a * t3797));
+            block[367]
+                += C
+                    * (2.0
+                        * (q3_a * t2260 - q4_a * t2253 - q2_a * t2267
+                            + (t445 + q1_a * t2274)));
+            block[368]
+                += C
+                    * (2.0
+                        * (q3_a * t2335 - q4_a * t2328 - (t444 + q2_a * t2342)
+                            + q1_a * t2349));
+            block[369]
+                += C
+                    * (2.0
+                        * (t443 + q3_a * t2407 - q4_a * t2400 - q2_a * t2414
+                            + q1_a * t2421));
+            block[370]
+                += C
+                    * (2.0
+                        * (q3_a * t2479 - (t442 + q4_a * t2472) - q2_a * t2486
+                            + q1_a * t2493));
+            block[371]
+                += C
+                    * (2.0
+                        * (q3_a * t2559 - q4_a * t2549 - q2_a * t2569 + q1_a * t2579));
+            block[372]
+                += C
+                    * (2.0
+                        * (q3_a * t2639 - q4_a * t2631 - q2_a * t2647 + q1_a * t2655));
+            block[373]
+                += C
+                    * (2.0
+                        * (q3_a * t2711 - q4_a * t2704 - q2_a * t2718 + q1_a * t2725));
+            block[374]
+                += C
+                    * (2.0
+                        * (q3_a * t2779 - q4_a * t2772 - q2_a * t2786 + q1_a * t2793));
+            block[375]
+                += C
+                    * (2.0
+                        * (q3_a * t2847 - q4_a * t2840 - q2_a * t2854 + q1_a * t2861));
+            block[376]
+                += C
+                    * (2.0
+                        * (q3_a * t2915 - q4_a * t2908 - q2_a * t2922 + q1_a * t2929));
+            block[377]
+                += C
+                    * (2.0
+                        * (q3_a * t2983 - q4_a * t2976 - q2_a * t2990 + q1_a * t2997));
+            block[381]
+                += C
+                    * (2.0
+                        * (q3_a * t3060 - q4_a * t3053 - q2_a * t3067 + q1_a * t3074));
+            block[382]
+                += C
+                    * (2.0
+                        * (q3_a * t3135 - q4_a * t3128 - q2_a * t3142 + q1_a * t3149));
+            block[383]
+                += C
+                    * (2.0
+                        * (q3_a * t3207 - q4_a * t3200 - q2_a * t3214 + q1_a * t3221));
+            block[384]
+                += C
+                    * (2.0
+                        * (q3_a * t3279 - q4_a * t3272 - q2_a * t3286 + q1_a * t3293));
+            block[385]
+                += C
+                    * (2.0
+                        * (q3_a * t3359 - q4_a * t3349 - q2_a * t3369 + q1_a * t3379));
+            block[386]
+                += C
+                    * (2.0
+                        * (q3_a * t3439 - q4_a * t3431 - q2_a * t3447 + q1_a * t3455));
+            block[387]
+                += C
+                    * (2.0
+                        * (q3_a * t3511 - q4_a * t3504 - q2_a * t3518 + q1_a * t3525));
+            block[388]
+                += C
+                    * (2.0
+                        * (q3_a * t3579 - q4_a * t3572 - q2_a * t3586 + q1_a * t3593));
+            block[389]
+                += C
+                    * (2.0
+                        * (q3_a * t3647 - q4_a * t3640 - q2_a * t3654 + q1_a * t3661));
+            block[390]
+                += C
+                    * (2.0
+                        * (q3_a * t3715 - q4_a * t3708 - q2_a * t3722 + q1_a * t3729));
+            block[391]
+                += C
+                    * (2.0
+                        * (q3_a * t3783 - q4_a * t3776 - q2_a * t3790 + q1_a * t3797));
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -48330,10 +50499,56 @@ pub mod element {
             (13, 23),
             (13, 24),
         ];
-        /// Adds the residual contribution to `res`, writes the Jacobian entries.
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+        /// (one body, so what is checked is what the assembly runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
             let p = &p[..9];
-            let jac = &mut jac[..84];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -48574,114 +50789,140 @@ pub mod element {
                 += t20 * t23 + t21 * t24 + t22 * t25 - (t0 * t20 + t1 * t21 + t2 * t22)
                     - (t46 * t49 + t47 * t50 + t48 * t51
                         - (t26 * t46 + t27 * t47 + t28 * t48));
-            jac[0] = -1.0;
-            jac[1] = 1.0;
-            jac[2] = -1.0;
-            jac[3] = 1.0;
-            jac[4] = -1.0;
-            jac[5] = 1.0;
-            jac[6] = -1.0;
-            jac[7] = 1.0;
-            jac[8] = -1.0;
-            jac[9] = 1.0;
-            jac[10] = -1.0;
-            jac[11] = 1.0;
-            jac[12] = -1.0;
-            jac[13] = 1.0;
-            jac[14] = -dq1_a;
-            jac[15] = -dq2_a;
-            jac[16] = -dq3_a;
-            jac[17] = -dq4_a;
-            jac[18] = -q1_a;
-            jac[19] = -q2_a;
-            jac[20] = -q3_a;
-            jac[21] = -q4_a;
-            jac[22] = dq1_b;
-            jac[23] = dq2_b;
-            jac[24] = dq3_b;
-            jac[25] = dq4_b;
-            jac[26] = q1_b;
-            jac[27] = q2_b;
-            jac[28] = q3_b;
-            jac[29] = q4_b;
-            jac[30] = -1.0;
-            jac[31] = 1.0;
-            jac[32] = -1.0;
-            jac[33] = 1.0;
-            jac[34] = -1.0;
-            jac[35] = 1.0;
-            jac[36] = t26 * t52 - t63 + t64
-                - (t49 * t52 + t33 * t54 + (t36 * t57 - t58) + (t62 + t39 * t61));
-            jac[37] = t26 * t65 + t72 + t73
-                - (t49 * t65 - t33 * t67 + (t69 + t36 * t68) + (t71 - t39 * t70));
-            jac[38] = t82 - t26 * t74 + t83
-                - (-(t49 * t74) - t33 * t75 + (t78 - t36 * t77) + (t81 + t39 * t80));
-            jac[39] = -(t26 * t84) - t90 + t91
-                - (t33 * t85 - t49 * t84 + (-t87 - t36 * t86) + (t89 - t39 * t88));
-            jac[40] = t39 * t94 - (-(t33 * t92) - t36 * t93);
-            jac[41] = -(t33 * t95 - t36 * t96 + t39 * t97);
-            jac[42] = t39 * t100 - (t33 * t98 + t36 * t99);
-            jac[43] = -(t36 * t102 - t33 * t101 + t39 * t103);
-            jac[44] = t23 * t104 + t7 * t106 + (t10 * t109 - t110) + (t114 + t13 * t113)
-                - (t0 * t104 - t115 + t116);
-            jac[45] = t23 * t117 - t7 * t119 + (t121 + t10 * t120) + (t123 - t13 * t122)
-                - (t0 * t117 + t124 + t125);
-            jac[46] = -(t23 * t126) - t7 * t127 + (t130 - t10 * t129)
-                + (t133 + t13 * t132) - (t134 - t0 * t126 + t135);
-            jac[47] = t7 * t137 - t23 * t136 + (-t139 - t10 * t138) + (t141 - t13 * t140)
-                - (-(t0 * t136) - t142 + t143);
-            jac[48] = -(t7 * t144) - t10 * t145 - t13 * t146;
-            jac[49] = t7 * t147 - t10 * t148 + t13 * t149;
-            jac[50] = t7 * t150 + t10 * t151 - t13 * t152;
-            jac[51] = t10 * t154 - t7 * t153 + t13 * t155;
-            jac[52] = t157 + t27 * t52 - t91
-                - (t156 + t40 * t54 + (t50 * t52 + t42 * t57) + (t45 * t61 - t89));
-            jac[53] = t159 - t27 * t65 - t83
-                - (t158 - t40 * t67 + (t42 * t68 - t50 * t65) + (-t81 - t45 * t70));
-            jac[54] = t73 + (t161 + t27 * t74)
-                - (t160 - t40 * t75 + (t50 * t74 - t42 * t77) + (t71 + t45 * t80));
-            jac[55] = t64 + (t163 - t27 * t84)
-                - (t162 + t40 * t85 + (-(t50 * t84) - t42 * t86) + (t62 - t45 * t88));
-            jac[56] = t45 * t94 - (-(t40 * t92) - t42 * t93);
-            jac[57] = -(t40 * t95 - t42 * t96 + t45 * t97);
-            jac[58] = t45 * t100 - (t40 * t98 + t42 * t99);
-            jac[59] = -(t42 * t102 - t40 * t101 + t45 * t103);
-            jac[60] = t164 + t14 * t106 + (t24 * t104 + t16 * t109) + (t19 * t113 - t141)
-                - (t165 + t1 * t104 - t143);
-            jac[61] = t166 - t14 * t119 + (t16 * t120 - t24 * t117)
-                + (-t133 - t19 * t122) - (t167 - t1 * t117 - t135);
-            jac[62] = t168 - t14 * t127 + (t24 * t126 - t16 * t129) + (t123 + t19 * t132)
-                - (t125 + (t169 + t1 * t126));
-            jac[63] = t170 + t14 * t137 + (-(t24 * t136) - t16 * t138)
-                + (t114 - t19 * t140) - (t116 + (t171 - t1 * t136));
-            jac[64] = -(t14 * t144) - t16 * t145 - t19 * t146;
-            jac[65] = t14 * t147 - t16 * t148 + t19 * t149;
-            jac[66] = t14 * t150 + t16 * t151 - t19 * t152;
-            jac[67] = t16 * t154 - t14 * t153 + t19 * t155;
-            jac[68] = t82 - t159 + t28 * t52
-                - (t46 * t54 - t158 + (t78 + t47 * t57) + (t51 * t52 + t48 * t61));
-            jac[69] = t90 + t157 - t28 * t65
-                - (t156 - t46 * t67 + (t87 + t47 * t68) + (-(t51 * t65) - t48 * t70));
-            jac[70] = t63 - t163 - t28 * t74
-                - (-t162 - t46 * t75 + (t58 - t47 * t77) + (t48 * t80 - t51 * t74));
-            jac[71] = t72 + t161 + t28 * t84
-                - (t160 + t46 * t85 + (t69 - t47 * t86) + (t51 * t84 - t48 * t88));
-            jac[72] = t48 * t94 - (-(t46 * t92) - t47 * t93);
-            jac[73] = -(t46 * t95 - t47 * t96 + t48 * t97);
-            jac[74] = t48 * t100 - (t46 * t98 + t47 * t99);
-            jac[75] = -(t47 * t102 - t46 * t101 + t48 * t103);
-            jac[76] = t20 * t106 - t166 + (t130 + t21 * t109) + (t25 * t104 + t22 * t113)
-                - (t134 - t167 + t2 * t104);
-            jac[77] = t164 - t20 * t119 + (t139 + t21 * t120)
-                + (-(t25 * t117) - t22 * t122) - (t142 + t165 - t2 * t117);
-            jac[78] = -t170 - t20 * t127 + (t110 - t21 * t129)
-                + (t22 * t132 - t25 * t126) - (t115 - t171 - t2 * t126);
-            jac[79] = t168 + t20 * t137 + (t121 - t21 * t138) + (t25 * t136 - t22 * t140)
-                - (t124 + t169 + t2 * t136);
-            jac[80] = -(t20 * t144) - t21 * t145 - t22 * t146;
-            jac[81] = t20 * t147 - t21 * t148 + t22 * t149;
-            jac[82] = t20 * t150 + t21 * t151 - t22 * t152;
-            jac[83] = t21 * t154 - t20 * t153 + t22 * t155;
+            block[0] += -1.0;
+            block[14] += 1.0;
+            block[29] += -1.0;
+            block[43] += 1.0;
+            block[58] += -1.0;
+            block[72] += 1.0;
+            block[87] += -1.0;
+            block[101] += 1.0;
+            block[116] += -1.0;
+            block[130] += 1.0;
+            block[145] += -1.0;
+            block[159] += 1.0;
+            block[174] += -1.0;
+            block[188] += 1.0;
+            block[199] += -dq1_a;
+            block[200] += -dq2_a;
+            block[201] += -dq3_a;
+            block[202] += -dq4_a;
+            block[203] += -q1_a;
+            block[204] += -q2_a;
+            block[205] += -q3_a;
+            block[206] += -q4_a;
+            block[213] += dq1_b;
+            block[214] += dq2_b;
+            block[215] += dq3_b;
+            block[216] += dq4_b;
+            block[217] += q1_b;
+            block[218] += q2_b;
+            block[219] += q3_b;
+            block[220] += q4_b;
+            block[235] += -1.0;
+            block[249] += 1.0;
+            block[264] += -1.0;
+            block[278] += 1.0;
+            block[293] += -1.0;
+            block[307] += 1.0;
+            block[311]
+                += t26 * t52 - t63 + t64
+                    - (t49 * t52 + t33 * t54 + (t36 * t57 - t58) + (t62 + t39 * t61));
+            block[312]
+                += t26 * t65 + t72 + t73
+                    - (t49 * t65 - t33 * t67 + (t69 + t36 * t68) + (t71 - t39 * t70));
+            block[313]
+                += t82 - t26 * t74 + t83
+                    - (-(t49 * t74) - t33 * t75 + (t78 - t36 * t77) + (t81 + t39 * t80));
+            block[314]
+                += -(t26 * t84) - t90 + t91
+                    - (t33 * t85 - t49 * t84 + (-t87 - t36 * t86) + (t89 - t39 * t88));
+            block[315] += t39 * t94 - (-(t33 * t92) - t36 * t93);
+            block[316] += -(t33 * t95 - t36 * t96 + t39 * t97);
+            block[317] += t39 * t100 - (t33 * t98 + t36 * t99);
+            block[318] += -(t36 * t102 - t33 * t101 + t39 * t103);
+            block[325]
+                += t23 * t104 + t7 * t106 + (t10 * t109 - t110) + (t114 + t13 * t113)
+                    - (t0 * t104 - t115 + t116);
+            block[326]
+                += t23 * t117 - t7 * t119 + (t121 + t10 * t120) + (t123 - t13 * t122)
+                    - (t0 * t117 + t124 + t125);
+            block[327]
+                += -(t23 * t126) - t7 * t127 + (t130 - t10 * t129) + (t133 + t13 * t132)
+                    - (t134 - t0 * t126 + t135);
+            block[328]
+                += t7 * t137 - t23 * t136 + (-t139 - t10 * t138) + (t141 - t13 * t140)
+                    - (-(t0 * t136) - t142 + t143);
+            block[329] += -(t7 * t144) - t10 * t145 - t13 * t146;
+            block[330] += t7 * t147 - t10 * t148 + t13 * t149;
+            block[331] += t7 * t150 + t10 * t151 - t13 * t152;
+            block[332] += t10 * t154 - t7 * t153 + t13 * t155;
+            block[339]
+                += t157 + t27 * t52 - t91
+                    - (t156 + t40 * t54 + (t50 * t52 + t42 * t57) + (t45 * t61 - t89));
+            block[340]
+                += t159 - t27 * t65 - t83
+                    - (t158 - t40 * t67 + (t42 * t68 - t50 * t65) + (-t81 - t45 * t70));
+            block[341]
+                += t73 + (t161 + t27 * t74)
+                    - (t160 - t40 * t75 + (t50 * t74 - t42 * t77) + (t71 + t45 * t80));
+            block[342]
+                += t64 + (t163 - t27 * t84)
+                    - (t162 + t40 * t85 + (-(t50 * t84) - t42 * t86)
+                        + (t62 - t45 * t88));
+            block[343] += t45 * t94 - (-(t40 * t92) - t42 * t93);
+            block[344] += -(t40 * t95 - t42 * t96 + t45 * t97);
+            block[345] += t45 * t100 - (t40 * t98 + t42 * t99);
+            block[346] += -(t42 * t102 - t40 * t101 + t45 * t103);
+            block[353]
+                += t164 + t14 * t106 + (t24 * t104 + t16 * t109) + (t19 * t113 - t141)
+                    - (t165 + t1 * t104 - t143);
+            block[354]
+                += t166 - t14 * t119 + (t16 * t120 - t24 * t117) + (-t133 - t19 * t122)
+                    - (t167 - t1 * t117 - t135);
+            block[355]
+                += t168 - t14 * t127 + (t24 * t126 - t16 * t129) + (t123 + t19 * t132)
+                    - (t125 + (t169 + t1 * t126));
+            block[356]
+                += t170 + t14 * t137 + (-(t24 * t136) - t16 * t138) + (t114 - t19 * t140)
+                    - (t116 + (t171 - t1 * t136));
+            block[357] += -(t14 * t144) - t16 * t145 - t19 * t146;
+            block[358] += t14 * t147 - t16 * t148 + t19 * t149;
+            block[359] += t14 * t150 + t16 * t151 - t19 * t152;
+            block[360] += t16 * t154 - t14 * t153 + t19 * t155;
+            block[367]
+                += t82 - t159 + t28 * t52
+                    - (t46 * t54 - t158 + (t78 + t47 * t57) + (t51 * t52 + t48 * t61));
+            block[368]
+                += t90 + t157 - t28 * t65
+                    - (t156 - t46 * t67 + (t87 + t47 * t68)
+                        + (-(t51 * t65) - t48 * t70));
+            block[369]
+                += t63 - t163 - t28 * t74
+                    - (-t162 - t46 * t75 + (t58 - t47 * t77) + (t48 * t80 - t51 * t74));
+            block[370]
+                += t72 + t161 + t28 * t84
+                    - (t160 + t46 * t85 + (t69 - t47 * t86) + (t51 * t84 - t48 * t88));
+            block[371] += t48 * t94 - (-(t46 * t92) - t47 * t93);
+            block[372] += -(t46 * t95 - t47 * t96 + t48 * t97);
+            block[373] += t48 * t100 - (t46 * t98 + t47 * t99);
+            block[374] += -(t47 * t102 - t46 * t101 + t48 * t103);
+            block[381]
+                += t20 * t106 - t166 + (t130 + t21 * t109) + (t25 * t104 + t22 * t113)
+                    - (t134 - t167 + t2 * t104);
+            block[382]
+                += t164 - t20 * t119 + (t139 + t21 * t120) + (-(t25 * t117) - t22 * t122)
+                    - (t142 + t165 - t2 * t117);
+            block[383]
+                += -t170 - t20 * t127 + (t110 - t21 * t129) + (t22 * t132 - t25 * t126)
+                    - (t115 - t171 - t2 * t126);
+            block[384]
+                += t168 + t20 * t137 + (t121 - t21 * t138) + (t25 * t136 - t22 * t140)
+                    - (t124 + t169 + t2 * t136);
+            block[385] += -(t20 * t144) - t21 * t145 - t22 * t146;
+            block[386] += t20 * t147 - t21 * t148 + t22 * t149;
+            block[387] += t20 * t150 + t21 * t151 - t22 * t152;
+            block[388] += t21 * t154 - t20 * t153 + t22 * t155;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -50143,6 +52384,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::base::PARAMS,
         pattern: &element::base::PATTERN,
         eval: element::base::eval,
+        add_block: element::base::add_block,
         residual: element::base::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50150,6 +52392,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::weight::PARAMS,
         pattern: &element::weight::PATTERN,
         eval: element::weight::eval,
+        add_block: element::weight::add_block,
         residual: element::weight::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50157,6 +52400,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::intrinsic_curvature::PARAMS,
         pattern: &element::intrinsic_curvature::PATTERN,
         eval: element::intrinsic_curvature::eval,
+        add_block: element::intrinsic_curvature::add_block,
         residual: element::intrinsic_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50164,6 +52408,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::extensible::PARAMS,
         pattern: &element::extensible::PATTERN,
         eval: element::extensible::eval,
+        add_block: element::extensible::add_block,
         residual: element::extensible::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50171,6 +52416,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::distributed_moment::PARAMS,
         pattern: &element::distributed_moment::PATTERN,
         eval: element::distributed_moment::eval,
+        add_block: element::distributed_moment::add_block,
         residual: element::distributed_moment::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50178,6 +52424,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::distributed_moment_body::PARAMS,
         pattern: &element::distributed_moment_body::PATTERN,
         eval: element::distributed_moment_body::eval,
+        add_block: element::distributed_moment_body::add_block,
         residual: element::distributed_moment_body::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50185,6 +52432,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::point_force::PARAMS,
         pattern: &element::point_force::PATTERN,
         eval: element::point_force::eval,
+        add_block: element::point_force::add_block,
         residual: element::point_force::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50192,6 +52440,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::point_moment::PARAMS,
         pattern: &element::point_moment::PATTERN,
         eval: element::point_moment::eval,
+        add_block: element::point_moment::add_block,
         residual: element::point_moment::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50199,6 +52448,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hydro_current::PARAMS,
         pattern: &element::hydro_current::PATTERN,
         eval: element::hydro_current::eval,
+        add_block: element::hydro_current::add_block,
         residual: element::hydro_current::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50206,6 +52456,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hydro_wave::PARAMS,
         pattern: &element::hydro_wave::PATTERN,
         eval: element::hydro_wave::eval,
+        add_block: element::hydro_wave::add_block,
         residual: element::hydro_wave::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50213,6 +52464,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hydro::PARAMS,
         pattern: &element::hydro::PATTERN,
         eval: element::hydro::eval,
+        add_block: element::hydro::add_block,
         residual: element::hydro::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50220,6 +52472,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hermite4::PARAMS,
         pattern: &element::hermite4::PATTERN,
         eval: element::hermite4::eval,
+        add_block: element::hermite4::add_block,
         residual: element::hermite4::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50227,6 +52480,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hermite4_weight::PARAMS,
         pattern: &element::hermite4_weight::PATTERN,
         eval: element::hermite4_weight::eval,
+        add_block: element::hermite4_weight::add_block,
         residual: element::hermite4_weight::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50234,6 +52488,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hermite4_curvature::PARAMS,
         pattern: &element::hermite4_curvature::PATTERN,
         eval: element::hermite4_curvature::eval,
+        add_block: element::hermite4_curvature::add_block,
         residual: element::hermite4_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50241,6 +52496,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hermite4_weight_curvature::PARAMS,
         pattern: &element::hermite4_weight_curvature::PATTERN,
         eval: element::hermite4_weight_curvature::eval,
+        add_block: element::hermite4_weight_curvature::add_block,
         residual: element::hermite4_weight_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50248,6 +52504,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hermite6::PARAMS,
         pattern: &element::hermite6::PATTERN,
         eval: element::hermite6::eval,
+        add_block: element::hermite6::add_block,
         residual: element::hermite6::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50255,6 +52512,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hermite6_weight::PARAMS,
         pattern: &element::hermite6_weight::PATTERN,
         eval: element::hermite6_weight::eval,
+        add_block: element::hermite6_weight::add_block,
         residual: element::hermite6_weight::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50262,6 +52520,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hermite6_curvature::PARAMS,
         pattern: &element::hermite6_curvature::PATTERN,
         eval: element::hermite6_curvature::eval,
+        add_block: element::hermite6_curvature::add_block,
         residual: element::hermite6_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50269,6 +52528,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::hermite6_weight_curvature::PARAMS,
         pattern: &element::hermite6_weight_curvature::PATTERN,
         eval: element::hermite6_weight_curvature::eval,
+        add_block: element::hermite6_weight_curvature::add_block,
         residual: element::hermite6_weight_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -50276,6 +52536,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         params: &element::joint::PARAMS,
         pattern: &element::joint::PATTERN,
         eval: element::joint::eval,
+        add_block: element::joint::add_block,
         residual: element::joint::residual,
     },
 ];

@@ -48,6 +48,8 @@ pub fn time_call(mut f: impl FnMut(), batch: usize, reps: usize) -> f64 {
 }
 
 /// Seconds per element evaluation: (residual + Jacobian, residual alone).
+/// The Jacobian is timed as the assembly asks for it: `add_block`, added into
+/// a dense 14 × 28 block (for the reference, its dense `eval` added there).
 pub fn element_seconds(
     set: &dyn KernelSet,
     term: ElementTerm,
@@ -58,9 +60,9 @@ pub fn element_seconds(
     let (x, p) = check::element_state(&mut rng, term, Special::None);
     let k = set.element(term);
     let mut res = [0.0; 14];
-    let mut jac = vec![0.0; k.pattern.len()];
+    let mut block = [0.0; ELEMENT_INPUTS * NODE_UNKNOWNS];
     let both = time_call(
-        || (k.eval)(black_box(&x), black_box(&p), &mut res, &mut jac),
+        || (k.add_block)(black_box(&x), black_box(&p), &mut res, &mut block),
         batch,
         reps,
     );
@@ -223,14 +225,14 @@ impl Split {
 }
 
 /// Seconds of the element kernels alone at `x`: for every element term of
-/// every element, residual + Jacobian and then the residual alone, into
-/// scratch buffers.
+/// every element, residual + Jacobian (`add_block`, as the assembly calls it)
+/// and then the residual alone, into scratch buffers.
 pub fn kernel_evaluation(system: &System, set: &dyn KernelSet, x: &[f64], reps: usize) -> f64 {
     let model = &system.model;
     let layout = model.layout;
     let mut params = Vec::with_capacity(32);
     let mut res = [0.0; NODE_UNKNOWNS];
-    let mut jac = vec![0.0; ELEMENT_INPUTS * NODE_UNKNOWNS];
+    let mut dense = [0.0; ELEMENT_INPUTS * NODE_UNKNOWNS];
     let mut t = Vec::new();
     for _ in 0..reps.max(1) {
         let start = Instant::now();
@@ -242,12 +244,12 @@ pub fn kernel_evaluation(system: &System, set: &dyn KernelSet, x: &[f64], reps: 
                 let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                     continue;
                 };
-                (k.eval)(xl, &params, &mut res, &mut jac[..k.pattern.len()]);
+                (k.add_block)(xl, &params, &mut res, &mut dense);
                 (k.residual)(xl, &params, &mut res);
             }
         }
         t.push(start.elapsed().as_secs_f64());
-        black_box((&res, &jac));
+        black_box((&res, &dense));
     }
     median(&mut t)
 }

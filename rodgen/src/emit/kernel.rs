@@ -107,6 +107,18 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
             quote!(jac[#j] = #v;)
         })
         .collect();
+    // The same entries added into the dense 14 x 28 row-major block at
+    // constant positions, so the assembly needs no scatter map
+    // (`rodcore::kernel::ElementBlockFn`).
+    let block_stmts: Vec<TokenStream> = k
+        .jacobian
+        .iter()
+        .map(|e| {
+            let v = tokens(g, e.value, &names_eval).0;
+            let pos = Literal::usize_unsuffixed(usize::from(e.row) * 28 + usize::from(e.col));
+            quote!(block[#pos] += #v;)
+        })
+        .collect();
     let jac_slice = if nnz_n > 0 {
         quote!(let jac = &mut jac[..#nnz];)
     } else {
@@ -145,14 +157,44 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                     pub const NNZ: usize = #nnz;
                     /// Structural nonzeros `(row, column)`, row-major.
                     pub const PATTERN: [(u8, u8); #nnz] = [#(#pattern),*];
-                    /// Adds the residual contribution to `res`, writes the Jacobian entries.
+                    /// Adds the residual contribution to `res`, writes the Jacobian entries
+                    /// in the order of `PATTERN`: `add_block` on a zero block, gathered
+                    /// (one body, so what is checked is what the assembly runs).
                     pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+                        let mut block = [0.0; 392];
+                        add_block(x, p, res, &mut block);
+                        for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                            *j = block[usize::from(r) * 28 + usize::from(c)];
+                        }
+                    }
+                    /// Adds the residual contribution to `res`, and each Jacobian entry
+                    /// at its position to the dense 14 x 28 row-major block. Runs the
+                    /// AVX-512 copy where the CPU has it (see `add_block_body`).
+                    pub fn add_block(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+                        #[cfg(target_arch = "x86_64")]
+                        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
+                            // SAFETY: the CPU reports the features the copy is compiled for.
+                            return unsafe { add_block_avx512(x, p, res, block) };
+                        }
+                        add_block_body(x, p, res, block)
+                    }
+                    /// `add_block_body` compiled with AVX-512: 32 registers instead of
+                    /// 16, so fewer spills (about 20 % faster for the bare rod). The
+                    /// same IEEE operations in the same order (no fused multiply-add is
+                    /// formed), so the same bits. The residual alone spills little and
+                    /// gains nothing, so it has no such copy.
+                    #[cfg(target_arch = "x86_64")]
+                    #[target_feature(enable = "avx512f,avx512vl")]
+                    unsafe fn add_block_avx512(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+                        add_block_body(x, p, res, block)
+                    }
+                    #[inline(always)]
+                    fn add_block_body(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
                         #ps_eval
-                        #jac_slice
                         #res_unused
                         #pre_eval
                         #(#re)*
-                        #(#jac_stmts)*
+                        #(#block_stmts)*
                     }
                     /// Adds the residual contribution to `res`.
                     pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {

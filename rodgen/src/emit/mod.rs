@@ -30,7 +30,11 @@ fn table(kernels: &[&Kernel], family: Family) -> TokenStream {
     let n = proc_macro2::Literal::usize_unsuffixed(kernels.len());
     let entries = kernels.iter().map(|k| {
         let m = Ident::new(k.name, Span::call_site());
-        quote!(#ty { name: #modpath::#m::NAME, params: &#modpath::#m::PARAMS, pattern: &#modpath::#m::PATTERN, eval: #modpath::#m::eval, residual: #modpath::#m::residual })
+        let add_block = match family {
+            Family::Element => quote!(add_block: #modpath::#m::add_block,),
+            Family::End => quote!(),
+        };
+        quote!(#ty { name: #modpath::#m::NAME, params: &#modpath::#m::PARAMS, pattern: &#modpath::#m::PATTERN, eval: #modpath::#m::eval, #add_block residual: #modpath::#m::residual })
     });
     quote! {
         /// Every kernel of this family, in the model's order.
