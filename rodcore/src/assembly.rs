@@ -205,18 +205,29 @@ impl<'k> System<'k> {
         let n = layout.unknowns();
         let kernels: Vec<&ElementKernel> =
             model.blocks.iter().map(|b| set.element(b.term)).collect();
-        // Union of the element terms' local patterns.
-        let mut union = BTreeSet::new();
+        // Union of the element terms' local patterns, as a mask over the dense
+        // block: row-major `(row, column)` order is dense-position order.
+        let dense_pos = |&(r, c): &(u8, u8)| usize::from(r) * ELEMENT_INPUTS + usize::from(c);
+        let mut in_union = [false; ELEMENT_BLOCK];
         for k in &kernels {
-            union.extend(k.pattern.iter().copied());
+            for e in k.pattern {
+                if let Some(m) = in_union.get_mut(dense_pos(e)) {
+                    *m = true;
+                }
+            }
         }
-        let elem_pattern: Vec<(u8, u8)> = union.into_iter().collect();
+        let mut union_index = [0usize; ELEMENT_BLOCK];
+        let mut elem_pattern: Vec<(u8, u8)> = Vec::with_capacity(ELEMENT_BLOCK);
+        for (pos, _) in in_union.iter().enumerate().filter(|(_, m)| **m) {
+            union_index[pos] = elem_pattern.len();
+            elem_pattern.push(((pos / ELEMENT_INPUTS) as u8, (pos % ELEMENT_INPUTS) as u8));
+        }
         let block_maps: Vec<Vec<usize>> = kernels
             .iter()
             .map(|k| {
                 k.pattern
                     .iter()
-                    .map(|e| elem_pattern.binary_search(e).unwrap_or(0))
+                    .map(|e| union_index.get(dense_pos(e)).copied().unwrap_or(0))
                     .collect()
             })
             .collect();
@@ -269,15 +280,18 @@ impl<'k> System<'k> {
             push_end_row(row, &end_kernels[i], &mut row_ptr, &mut col_idx);
         }
         let elem_base = col_idx.len();
+        // The pattern is sorted row-major: each row's entries are one run.
+        // (Filtering the whole pattern for every row of every element was
+        // half the cost of `System::new` on a small rod.)
+        let row_runs: [Range<usize>; NODE_UNKNOWNS] = std::array::from_fn(|r| {
+            let start = elem_pattern.partition_point(|p| usize::from(p.0) < r);
+            start..elem_pattern.partition_point(|p| usize::from(p.0) <= r)
+        });
+        col_idx.reserve(layout.elements * elem_pattern.len());
         for e in 0..layout.elements {
             let off = layout.node_offset(e);
-            for r in 0..NODE_UNKNOWNS as u8 {
-                col_idx.extend(
-                    elem_pattern
-                        .iter()
-                        .filter(|p| p.0 == r)
-                        .map(|p| off + p.1 as usize),
-                );
+            for run in &row_runs {
+                col_idx.extend(elem_pattern[run.clone()].iter().map(|p| off + p.1 as usize));
                 row_ptr.push(col_idx.len());
             }
         }
