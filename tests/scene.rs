@@ -582,3 +582,58 @@ per_length = [0.0, 0.0, -1.0]
     ]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `spanrod solve --threads 2` on the paper's helix with 320 elements (above
+/// the two-sided threshold of 256): the same shape as one thread to rounding
+/// (the two-sided elimination pivots in other windows), and an out-of-range
+/// thread count is refused before anything is solved or written.
+#[test]
+fn solve_with_two_threads_matches_one_thread() {
+    let dir = std::env::temp_dir().join(format!("spanrod-threads-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(format!(
+        "{}/examples/helix.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+    .replace("elements = 40", "elements = 320");
+    assert!(text.contains("elements = 320"));
+    let scene = dir.join("helix320.toml");
+    std::fs::write(&scene, text).unwrap();
+    let positions = |threads: &str| -> Vec<f64> {
+        let json = dir.join(format!("t{threads}.json"));
+        support::spanrod_ok(&[&"solve", &scene, &"--threads", &threads, &"--json", &json]);
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        doc["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|n| {
+                n["r"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+            })
+            .collect()
+    };
+    let (one, two) = (positions("1"), positions("2"));
+    assert_eq!(one.len(), 321 * 3);
+    let worst = one
+        .iter()
+        .zip(&two)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    // L = 40 m; the solves converge to a scaled residual of 1e-10 or less.
+    assert!(worst < 1e-8, "two threads differ from one by {worst} m");
+    for bad in ["0", "3"] {
+        let json = dir.join(format!("bad{bad}.json"));
+        let out = support::spanrod(&[&"solve", &scene, &"--threads", &bad, &"--json", &json]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--threads") && err.contains(bad), "{err}");
+        assert!(!json.exists(), "--threads {bad} wrote {}", json.display());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -29,6 +29,12 @@ pub struct Args {
     /// moments, stress); created if missing.
     #[arg(long)]
     plots: Option<PathBuf>,
+    /// Threads of one solve, 1 or 2: with 2, meshes of at least 256 elements
+    /// are eliminated from both ends at once, one half on each thread
+    /// (`benches/README.md`). The default, 1, suits a machine whose CPUs are
+    /// busy with other work.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
+    threads: u8,
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -64,7 +70,11 @@ pub fn run(args: &Args) -> ExitCode {
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
     let t0 = Instant::now();
-    let solution = match rodcore::solution::solve(model, &Generated, Options::default()) {
+    let options = Options {
+        threads: usize::from(args.threads),
+        ..Options::default()
+    };
+    let solution = match rodcore::solution::solve(model, &Generated, options) {
         Ok(s) => s,
         Err(e) => {
             let history = e.report().map(|r| r.history()).unwrap_or_default();
