@@ -673,17 +673,22 @@ impl BandedSolver {
     }
 
     /// Back substitution with `U` from `z`, last window first; a window's
-    /// columns are its block and the next, contiguous in the unknowns.
+    /// columns are its block and the next, contiguous in the unknowns. Each
+    /// row's sum is split as in [`back_window`]: the next block's part does
+    /// not wait for the pivots solved just before, so only the sum over the
+    /// window's own pivots is on the chain from one pivot to the next.
     #[inline(always)]
     fn back(&self, x: &mut [f64]) {
-        for p in self.panels.iter().rev() {
+        for (k, p) in self.panels.iter().enumerate().rev() {
+            // Large meshes: the factors come from memory, walked downwards.
+            if let Some(q) = k.checked_sub(PREFETCH_WINDOWS).map(|i| self.panels[i]) {
+                prefetch(&self.store[q.offset..q.offset + q.pivots * q.cols]);
+            }
             let a = &self.store[p.offset..p.offset + p.pivots * p.cols];
             let x = &mut x[p.first_col..p.first_col + p.cols];
             let z = &self.z[p.first_col..p.first_col + p.pivots];
-            for (j, row) in a.chunks_exact(p.cols).enumerate().rev() {
-                let (head, tail) = x.split_at_mut(j + 1);
-                head[j] = (z[j] - dot(&row[j + 1..], tail)) / row[j];
-            }
+            let (own, next) = x.split_at_mut(p.pivots);
+            back_window(a, p.cols, z, own, next);
         }
     }
 }
@@ -1392,6 +1397,29 @@ impl Default for Pivots {
             at: 0,
         }
     }
+}
+
+/// How many windows ahead the back substitution asks for its factors: a
+/// window's `U` is 49 cache lines, substituted in well under a microsecond,
+/// so two windows cover the latency of memory.
+const PREFETCH_WINDOWS: usize = 2;
+
+/// Asks for the cache lines of `v` ahead of their use (no effect on the
+/// results; nothing on CPUs other than x86_64).
+#[inline(always)]
+fn prefetch(v: &[f64]) {
+    #[cfg(target_arch = "x86_64")]
+    for line in v.chunks(8) {
+        // SAFETY: a prefetch is a hint; it does not fault or change memory,
+        // and the address is inside `v`.
+        unsafe {
+            std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(
+                line.as_ptr().cast(),
+            )
+        };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = v;
 }
 
 /// `a · b` with four partial sums: the substitutions' dot products are short
