@@ -51,8 +51,8 @@ pub struct Solution {
 }
 
 /// How a Hermite model was solved by [`solve`]: the load path followed with the
-/// midpoint elements on the same nodes, then plain Newton at full load with the
-/// model's own elements from that path's end.
+/// midpoint elements on the same nodes, then Newton at full load with the
+/// model's own elements from that path's end ([`Newton::correct`]).
 #[derive(Clone, Debug)]
 pub struct Predictor {
     /// The scheme of the elements the load path was followed with.
@@ -60,7 +60,9 @@ pub struct Predictor {
     /// That path's own record. Its critical points (`sign_changes`) are those
     /// of the predictor scheme's discrete problem, not of the model's.
     pub path: SolveReport,
-    /// The correction: the model's scheme, plain Newton at `lambda = 1`.
+    /// The correction: the model's scheme, Newton at `lambda = 1` keeping the
+    /// Jacobian's factors while they contract (`factorizations` counts the
+    /// Jacobians it factored).
     pub correction: SolveReport,
 }
 
@@ -127,10 +129,13 @@ fn intrinsic_curvature(model: &Model) -> [f64; 3] {
         .unwrap_or([0.0; 3])
 }
 
-/// Newton iterations the correction of a predicted solve may take; more, or a
-/// damped step, means the predictor's end is not in the model's own basin of
-/// quadratic convergence, and the model's own load path is followed instead.
-/// On the bench cantilever (n = 5 .. 8, hermite6) the correction takes 3.
+/// Steps the correction of a predicted solve may take; more, or a step that
+/// would need damping, means the predictor's end is not in the model's own
+/// basin of quadratic convergence, and the model's own load path is followed
+/// instead. On the bench cantilever (n = 6 .. 12, hermite6) the correction
+/// takes 3 steps (4 at n = 5), with one Jacobian factored
+/// ([`Newton::correct`]: the factors are kept while each step reduces the
+/// residual at least 20 times).
 pub const CORRECTION_ITERATIONS: usize = 6;
 
 /// Solves `model` with `set` from the type's starting strategy: the first choice,
@@ -144,11 +149,12 @@ pub const CORRECTION_ITERATIONS: usize = 6;
 /// cantilever):
 /// the path is followed with the midpoint elements on the same nodes (same
 /// rod, ends and effects, [`solve_on_own_path`]), then the model's own equations
-/// are solved by plain Newton at full load from that equilibrium (the
-/// correction). The correction is accepted only if every step is a full Newton
-/// step and it converges within [`CORRECTION_ITERATIONS`]: from a point that
-/// close, Newton reaches the model's equilibrium next to the predictor's, on the
-/// same branch. Otherwise (or if the predictor fails) the model's own load path
+/// are solved at full load from that equilibrium by Newton steps that keep the
+/// Jacobian's factors while the residual falls at least 20 times a step
+/// ([`Newton::correct`]; the correction). The correction is accepted only if
+/// every step is a full step and it converges within [`CORRECTION_ITERATIONS`]:
+/// from a point that close, it reaches the model's equilibrium next to the
+/// predictor's, on the same branch. Otherwise (or if the predictor fails) the model's own load path
 /// is followed, as [`solve_on_own_path`] does. The critical points reported
 /// along a predicted path are the midpoint discretisation's; the returned
 /// [`Solution::predictor`] says that this was done.
@@ -178,15 +184,8 @@ fn solve_predicted(model: &Model, set: &dyn KernelSet, options: Options) -> Opti
     };
     let mut system = System::new(model.clone(), set);
     let mut newton = Newton::new(&mut system, correct).ok()?;
-    let (x, correction) = newton.solve(&path.x).ok()?;
-    // The last record is the converged point's (no step taken from it).
-    let steps = correction.iterations.len().saturating_sub(1);
-    if correction.iterations[..steps]
-        .iter()
-        .any(|it| it.damping != 1.0)
-    {
-        return None;
-    }
+    // Full steps only, the Jacobian kept while it contracts (`Newton::correct`).
+    let (x, correction) = newton.correct(&path.x).ok()?;
     newton.options = options;
     let (x, correction) = check_free_mode(&mut newton, x, correction).ok()?;
     let mut report = path.report.clone();

@@ -951,36 +951,8 @@ impl<'s, 'k> Newton<'s, 'k> {
         let t0 = Instant::now();
         let mut report = SolveReport::new();
         let mut x = start.to_vec();
-        let finish = |mut report: SolveReport, linear: &Linear, stop: StopReason| {
-            report.factorizations = linear.factorizations();
-            report.stop = stop;
-            report.seconds = t0.elapsed().as_secs_f64();
-            report
-        };
-        let fail = |f: Fail, lambda: f64, report: SolveReport, linear: &Linear| -> SolveError {
-            match f {
-                Fail::Singular => SolveError::Singular {
-                    lambda,
-                    report: Box::new(finish(report, linear, StopReason::Singular)),
-                },
-                Fail::NonFinite => SolveError::NonFinite {
-                    lambda,
-                    report: Box::new(finish(report, linear, StopReason::NonFinite)),
-                },
-                Fail::TurnedBack => SolveError::PathTurnedBack {
-                    lambda,
-                    report: Box::new(finish(report, linear, StopReason::TurnedBack)),
-                },
-                Fail::NotConverged => SolveError::NotConverged {
-                    lambda,
-                    report: Box::new(finish(report, linear, StopReason::MaxIterations)),
-                },
-                Fail::StepLimit => SolveError::StepLimit {
-                    lambda,
-                    steps: MAX_CONTINUATION_STEPS,
-                    report: Box::new(finish(report, linear, StopReason::StepLimit)),
-                },
-            }
+        let fail = |f: Fail, lambda: f64, report: SolveReport, linear: &Linear| {
+            failure(f, lambda, report, linear, t0)
         };
         match self.options.strategy {
             Strategy::Direct => {
@@ -1018,16 +990,180 @@ impl<'s, 'k> Newton<'s, 'k> {
                 }
             }
         }
+        self.converged(x, report, t0)
+    }
+
+    /// The converged state and its report, or `Coordination` when the
+    /// both-pinned gauge torque did not vanish.
+    fn converged(
+        &self,
+        x: Vec<f64>,
+        report: SolveReport,
+        t0: Instant,
+    ) -> Result<(Vec<f64>, SolveReport), SolveError> {
+        let report = finish(report, &self.linear, StopReason::Converged, t0);
         if let Some(t) = self.system.model.layout.tau_index() {
             let torque = x[t];
             if torque.abs() > 1e-8 * self.system.model.scales.moment {
-                let report = finish(report, &self.linear, StopReason::Converged);
                 return Err(SolveError::Coordination {
                     torque,
                     report: Box::new(report),
                 });
             }
         }
-        Ok((x, finish(report, &self.linear, StopReason::Converged)))
+        Ok((x, report))
+    }
+
+    /// Newton at full load from `start`, a point close to the solution (the
+    /// correction of a predicted solve, `solution::solve`), keeping the
+    /// Jacobian's factors while the residual contracts fast: a step with kept
+    /// factors is taken when the residual after it is at most
+    /// [`REUSE_CONTRACTION`] times the one before (2-norms); otherwise the
+    /// Jacobian is evaluated and factored again at the same point and a Newton
+    /// step is taken from there. Every step is a full step: a Newton step that
+    /// does not decrease the residual is `NotConverged`, as is not converging
+    /// within `options.max_iterations` steps. From a point that close each
+    /// step is a small fraction of the one before, so the state converges next
+    /// to where the first Newton step led (the same equilibrium as Newton's).
+    /// `report.factorizations` counts the Jacobians factored.
+    pub fn correct(&mut self, start: &[f64]) -> Result<(Vec<f64>, SolveReport), SolveError> {
+        let t0 = Instant::now();
+        let mut report = SolveReport::new();
+        let mut x = start.to_vec();
+        if let Err(f) = self.newton_keeping_factors(&mut x, &mut report) {
+            return Err(failure(f, 1.0, report, &self.linear, t0));
+        }
+        report.path.push(1.0);
+        self.converged(x, report, t0)
+    }
+
+    /// The iteration of [`Newton::correct`]; `x` holds the result.
+    fn newton_keeping_factors(
+        &mut self,
+        x: &mut [f64],
+        report: &mut SolveReport,
+    ) -> Result<(), Fail> {
+        let (tol, lambda) = (self.options.tolerance, 1.0);
+        report.iterations.reserve(self.options.max_iterations + 1);
+        // Whether the factors are those of the Jacobian at `x` (then the
+        // elimination already reduced `-res` and `step` applies).
+        let mut fresh = false;
+        let mut factored = false;
+        let mut steps = 0;
+        loop {
+            if !factored {
+                let result = self.linear.evaluate_factor(
+                    self.system,
+                    x,
+                    lambda,
+                    &mut self.res,
+                    &mut self.vals,
+                    &mut self.halves,
+                );
+                if !inf_norm(&self.res).is_finite() {
+                    return Err(Fail::NonFinite);
+                }
+                if result.is_err() {
+                    return Err(Fail::Singular);
+                }
+                (fresh, factored) = (true, true);
+            }
+            let norm = inf_norm(&self.res);
+            report.residual = norm;
+            if !norm.is_finite() {
+                return Err(Fail::NonFinite);
+            }
+            if norm <= tol {
+                report.iterations.push(Iteration {
+                    lambda,
+                    residual: norm,
+                    step: 0.0,
+                    damping: 0.0,
+                });
+                return Ok(());
+            }
+            if steps == self.options.max_iterations {
+                return Err(Fail::NotConverged);
+            }
+            if fresh {
+                self.linear.step(&self.res, &mut self.dx, &self.halves);
+            } else {
+                for (d, r) in self.dx.iter_mut().zip(&self.res) {
+                    *d = -r;
+                }
+                self.linear.solve(&mut self.dx);
+            }
+            let step = inf_norm(&self.dx);
+            if !step.is_finite() {
+                return Err(Fail::Singular);
+            }
+            for i in 0..x.len() {
+                self.x_try[i] = x[i] + self.dx[i] * self.system.col_scale[i];
+            }
+            self.trial_residual(lambda);
+            let (r0, r1) = (two_norm(&self.res), two_norm(&self.trial));
+            let enough = if fresh {
+                1.0 - 1e-4
+            } else {
+                REUSE_CONTRACTION
+            };
+            if !(r1.is_finite() && r1 <= enough * r0) {
+                if fresh {
+                    // A damped step would be needed: not close enough.
+                    return Err(Fail::NotConverged);
+                }
+                // The kept factors stopped contracting fast: Newton from here.
+                factored = false;
+                continue;
+            }
+            report.iterations.push(Iteration {
+                lambda,
+                residual: norm,
+                step,
+                damping: 1.0,
+            });
+            x.copy_from_slice(&self.x_try);
+            std::mem::swap(&mut self.res, &mut self.trial);
+            steps += 1;
+            fresh = false;
+        }
+    }
+}
+
+/// A step of [`Newton::correct`] with kept factors is taken when it reduces
+/// the residual's 2-norm at least this much. Measured on the bench cantilever
+/// (hermite6 and hermite4, n = 5 .. 12, from the midpoint path's end) each such
+/// step reduced the residual 150 to 2000 times, so 3 steps (4 at n = 5)
+/// converge, and the correction factors one Jacobian instead of 3.
+pub const REUSE_CONTRACTION: f64 = 0.05;
+
+/// The report of a finished solve.
+fn finish(mut report: SolveReport, linear: &Linear, stop: StopReason, t0: Instant) -> SolveReport {
+    report.factorizations = linear.factorizations();
+    report.stop = stop;
+    report.seconds = t0.elapsed().as_secs_f64();
+    report
+}
+
+/// The error of a failed solve, carrying its report.
+fn failure(f: Fail, lambda: f64, report: SolveReport, linear: &Linear, t0: Instant) -> SolveError {
+    let stop = match f {
+        Fail::Singular => StopReason::Singular,
+        Fail::NonFinite => StopReason::NonFinite,
+        Fail::TurnedBack => StopReason::TurnedBack,
+        Fail::NotConverged => StopReason::MaxIterations,
+        Fail::StepLimit => StopReason::StepLimit,
+    };
+    let report = Box::new(finish(report, linear, stop, t0));
+    match f {
+        Fail::Singular => SolveError::Singular { lambda, report },
+        Fail::NonFinite => SolveError::NonFinite { lambda, report },
+        Fail::TurnedBack => SolveError::PathTurnedBack { lambda, report },
+        Fail::NotConverged => SolveError::NotConverged { lambda, report },
+        Fail::StepLimit => SolveError::StepLimit {
+            lambda,
+            steps: MAX_CONTINUATION_STEPS,
+            report,
+        },
     }
 }

@@ -19,10 +19,26 @@ use nalgebra::SMatrix;
 
 /// How many eigenvalues nearest zero are followed.
 pub const MODES: usize = 6;
-/// Subspace sweeps per point; the basis is carried from the previous point, so
-/// a few sweeps suffice for the eigenvalues that matter (those nearest zero,
-/// which converge fastest).
-const SWEEPS: usize = 3;
+/// Applications of `J⁻¹` to the basis per point (each is `MODES` triangular
+/// solves) once a point has been accepted; the first point of a path, from
+/// the seed, takes [`FIRST_APPLICATIONS`]. The last application's image is
+/// also the Rayleigh-Ritz compression's, and that image orthonormalised is
+/// the basis the next point starts from, so the subspace iteration carries on
+/// along the path. Until this change every point took 3 sweeps and a fourth
+/// application for the compression (24 solves, not 12). Measured in a replay
+/// of the 6-element bench cantilever's path (`lambda` 0, 0.25, 0.75, 1) and of
+/// the perfect column's (`tests/column.rs`, 40 elements, 10 points through the
+/// bifurcation): the sweeps did not converge the subspace (relative residual
+/// `|J⁻¹ V - V H| / |J⁻¹ V|` 0.4-0.9 on the cantilever, the six eigenvalues
+/// nearest zero are not separated from the seventh); the cosine between
+/// neighbouring compressions was 0.62-0.95 on the cantilever with the former
+/// scheme and 0.64-0.85 with this one, at the column's bifurcation -0.83 and
+/// -0.87, and 0.76-0.96 against 0.71-0.96 at the column's other points.
+pub const APPLICATIONS: usize = 2;
+/// Applications at the first point, whose basis is the seed: as many as every
+/// point took before, so that the frame later points are compared in is as
+/// good. With 2 there the cantilever's first cosine fell to 0.34.
+pub const FIRST_APPLICATIONS: usize = 4;
 
 /// The eigenvalues of `J` nearest zero at one point of the path.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,12 +63,24 @@ impl NearZero {
 pub struct Spectrum {
     n: usize,
     k: usize,
+    /// The basis the compression is taken on.
     basis: Vec<f64>,
     image: Vec<f64>,
+    /// The orthonormalised last image: where the next point's iteration
+    /// starts when this point is accepted.
+    next: Vec<f64>,
     seeded: bool,
-    /// The last accepted point's basis and compression, to compare against.
-    committed: Option<(Vec<f64>, SMatrix<f64, MODES, MODES>)>,
+    /// The last accepted point's basis and compression, to compare against,
+    /// and the basis the next point starts from.
+    committed: Option<Committed>,
     trial: SMatrix<f64, MODES, MODES>,
+}
+
+/// An accepted point of the path.
+struct Committed {
+    basis: Vec<f64>,
+    compression: SMatrix<f64, MODES, MODES>,
+    next: Vec<f64>,
 }
 
 impl Spectrum {
@@ -63,6 +91,7 @@ impl Spectrum {
             k,
             basis: vec![0.0; k * n],
             image: vec![0.0; k * n],
+            next: vec![0.0; k * n],
             seeded: false,
             committed: None,
             trial: SMatrix::zeros(),
@@ -116,24 +145,29 @@ impl Spectrum {
             }
             self.seeded = true;
         }
-        // Start from the accepted point's basis, so that a rejected trial point
-        // does not move the frame the next comparison is made in.
-        if let Some((basis, _)) = &self.committed {
-            self.basis.copy_from_slice(basis);
-        }
-        self.orthonormalise();
-        for _ in 0..SWEEPS {
-            for j in 0..k {
-                solve(&mut self.basis[j * n..(j + 1) * n]);
+        // Start from the accepted point's carried basis, so that a rejected
+        // trial point does not move the frame the next comparison is made in.
+        let applications = match &self.committed {
+            Some(c) => {
+                self.basis.copy_from_slice(&c.next);
+                APPLICATIONS
             }
-            self.orthonormalise();
+            None => FIRST_APPLICATIONS,
+        };
+        self.orthonormalise();
+        for application in 0..applications {
+            if application > 0 {
+                // One sweep: the last image, orthonormalised, is the basis.
+                self.basis.copy_from_slice(&self.image);
+                self.orthonormalise();
+            }
+            self.image.copy_from_slice(&self.basis);
+            for j in 0..k {
+                solve(&mut self.image[j * n..(j + 1) * n]);
+            }
         }
         // Rayleigh-Ritz on J⁻¹: H = Vᵀ J⁻¹ V; the eigenvalues of J nearest zero
         // are the reciprocals of H's largest.
-        self.image.copy_from_slice(&self.basis);
-        for j in 0..k {
-            solve(&mut self.image[j * n..(j + 1) * n]);
-        }
         let mut h = SMatrix::<f64, MODES, MODES>::identity();
         for i in 0..k {
             for j in 0..k {
@@ -147,7 +181,14 @@ impl Spectrum {
             return None;
         }
         self.trial = h;
-        let alignment = self.committed.as_ref().map(|(old, h_old)| {
+        // The next point's start: this point's image, orthonormalised (the
+        // basis itself is kept, it is the frame of `h`).
+        std::mem::swap(&mut self.basis, &mut self.next);
+        self.basis.copy_from_slice(&self.image);
+        self.orthonormalise();
+        std::mem::swap(&mut self.basis, &mut self.next);
+        let alignment = self.committed.as_ref().map(|c| {
+            let (old, h_old) = (&c.basis, &c.compression);
             // T = V_oldᵀ V_new; the new compression in the old basis is T H Tᵀ.
             let mut t = SMatrix::<f64, MODES, MODES>::zeros();
             for i in 0..k {
@@ -188,11 +229,18 @@ impl Spectrum {
     /// (call when the continuation accepts it).
     pub fn commit(&mut self) {
         match &mut self.committed {
-            Some((basis, h)) => {
-                basis.copy_from_slice(&self.basis);
-                *h = self.trial;
+            Some(c) => {
+                c.basis.copy_from_slice(&self.basis);
+                c.compression = self.trial;
+                c.next.copy_from_slice(&self.next);
             }
-            None => self.committed = Some((self.basis.clone(), self.trial)),
+            None => {
+                self.committed = Some(Committed {
+                    basis: self.basis.clone(),
+                    compression: self.trial,
+                    next: self.next.clone(),
+                })
+            }
         }
     }
 }
