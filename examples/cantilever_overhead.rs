@@ -3,8 +3,9 @@
 //! default solve (midpoint load path, then the hermite6 correction) beside the
 //! hermite6 load path, the setup of each stage, and the midpoint path with the
 //! section's `A = B` (the eigenvalues nearest zero are followed along the path)
-//! and with `B = A (1 + 1e-6)` (they are not), medians of 201 repetitions in
-//! one process.
+//! and with `B = A (1 + 1e-6)` (they are not), the hermite6 correction from
+//! the midpoint path's end by itself, medians of 201 repetitions in one
+//! process.
 //!
 //! `cargo run --release --example cantilever_overhead`
 
@@ -39,6 +40,7 @@ fn main() -> Result<(), String> {
         "Newton::new, hermite6",
         "midpoint load path, A = B (spectrum followed)",
         "midpoint load path, B = A (1 + 1e-6) (not followed)",
+        "correction alone: System::new + Newton::new + Newton::correct, hermite6",
     ];
     let mut t = vec![Vec::new(); names.len()];
     let mut time = |k: usize, t0: Instant| t[k].push(t0.elapsed().as_secs_f64());
@@ -65,8 +67,19 @@ fn main() -> Result<(), String> {
             drop(newton);
         }
         let t0 = Instant::now();
-        solution::solve(mid.clone(), &Generated, Options::default()).map_err(|e| e.to_string())?;
+        let path = solution::solve(mid.clone(), &Generated, Options::default())
+            .map_err(|e| e.to_string())?;
         time(7, t0);
+        let t0 = Instant::now();
+        let mut system = System::new(m.clone(), &Generated);
+        let options = Options {
+            max_iterations: solution::CORRECTION_ITERATIONS,
+            ..solution::direct()
+        };
+        let mut newton = Newton::new(&mut system, options).map_err(|e| e.to_string())?;
+        newton.correct(&path.x).map_err(|e| e.to_string())?;
+        time(9, t0);
+        drop(newton);
         let section = Section {
             a: 1.0,
             b: 1.0 + 1e-6,

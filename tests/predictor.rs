@@ -63,12 +63,20 @@ fn a_predicted_hermite_solve_reaches_the_equilibrium_of_its_own_load_path() {
             assert!(own.predictor.is_none(), "{label}");
             let p = predicted.predictor.as_ref().expect("a predicted solve");
             assert_eq!(p.scheme, Scheme::Midpoint, "{label}");
-            // The correction is plain Newton at full load with full steps.
+            // The correction is Newton at full load with full steps, keeping
+            // the Jacobian's factors while they contract (`Newton::correct`):
+            // at most CORRECTION_ITERATIONS Jacobians and as many steps with
+            // kept factors.
             let steps = &p.correction.iterations;
             assert!(
-                steps.len() <= CORRECTION_ITERATIONS + 1,
-                "{label}: {steps:?}"
+                p.correction.factorizations <= CORRECTION_ITERATIONS
+                    && steps.len() <= 2 * CORRECTION_ITERATIONS + 1,
+                "{label}: {} factorisations, {steps:?}",
+                p.correction.factorizations
             );
+            let (last, taken) = steps.split_last().expect("a converged record");
+            assert!(taken.iter().all(|it| it.damping == 1.0), "{label}");
+            assert!(last.residual <= Options::default().tolerance, "{label}");
             assert!(steps.iter().all(|it| it.lambda == 1.0), "{label}");
             assert_eq!(p.correction.path, vec![1.0], "{label}");
             // The merged record: the path's iterations, then the correction's.

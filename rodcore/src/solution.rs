@@ -129,13 +129,13 @@ fn intrinsic_curvature(model: &Model) -> [f64; 3] {
         .unwrap_or([0.0; 3])
 }
 
-/// Steps the correction of a predicted solve may take; more, or a step that
-/// would need damping, means the predictor's end is not in the model's own
-/// basin of quadratic convergence, and the model's own load path is followed
-/// instead. On the bench cantilever (n = 6 .. 12, hermite6) the correction
-/// takes 3 steps (4 at n = 5), with one Jacobian factored
-/// ([`Newton::correct`]: the factors are kept while each step reduces the
-/// residual at least 20 times).
+/// Newton steps (Jacobians factored) the correction of a predicted solve may
+/// take, and as many steps with kept factors ([`Newton::correct`]: the
+/// factors are kept while each step reduces the residual at least 20 times);
+/// more, or a step that would need damping, means the predictor's end is not
+/// in the model's own basin of quadratic convergence, and the model's own
+/// load path is followed instead. On the bench cantilever (n = 6 .. 12,
+/// hermite6) the correction takes 3 steps (4 at n = 5) with one Jacobian.
 pub const CORRECTION_ITERATIONS: usize = 6;
 
 /// Solves `model` with `set` from the type's starting strategy: the first choice,

@@ -1022,7 +1022,8 @@ impl<'s, 'k> Newton<'s, 'k> {
     /// Jacobian is evaluated and factored again at the same point and a Newton
     /// step is taken from there. Every step is a full step: a Newton step that
     /// does not decrease the residual is `NotConverged`, as is not converging
-    /// within `options.max_iterations` steps. From a point that close each
+    /// within `options.max_iterations` Newton steps (Jacobians) and as many
+    /// steps with kept factors. From a point that close each
     /// step is a small fraction of the one before, so the state converges next
     /// to where the first Newton step led (the same equilibrium as Newton's).
     /// `report.factorizations` counts the Jacobians factored.
@@ -1049,9 +1050,19 @@ impl<'s, 'k> Newton<'s, 'k> {
         // elimination already reduced `-res` and `step` applies).
         let mut fresh = false;
         let mut factored = false;
-        let mut steps = 0;
+        // Newton steps (Jacobians factored) and steps with kept factors, each
+        // at most `max_iterations`.
+        let (mut jacobians, mut kept) = (0, 0);
+        let most = self.options.max_iterations;
         loop {
+            if factored && !fresh && kept == most {
+                factored = false;
+            }
             if !factored {
+                if jacobians == most {
+                    return Err(Fail::NotConverged);
+                }
+                jacobians += 1;
                 let result = self.linear.evaluate_factor(
                     self.system,
                     x,
@@ -1082,9 +1093,6 @@ impl<'s, 'k> Newton<'s, 'k> {
                 });
                 return Ok(());
             }
-            if steps == self.options.max_iterations {
-                return Err(Fail::NotConverged);
-            }
             if fresh {
                 self.linear.step(&self.res, &mut self.dx, &self.halves);
             } else {
@@ -1102,11 +1110,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             }
             self.trial_residual(lambda);
             let (r0, r1) = (two_norm(&self.res), two_norm(&self.trial));
-            let enough = if fresh {
-                1.0 - 1e-4
-            } else {
-                REUSE_CONTRACTION
-            };
+            let enough = if fresh { 1.0 - 1e-4 } else { REUSE_CONTRACTION };
             if !(r1.is_finite() && r1 <= enough * r0) {
                 if fresh {
                     // A damped step would be needed: not close enough.
@@ -1124,7 +1128,9 @@ impl<'s, 'k> Newton<'s, 'k> {
             });
             x.copy_from_slice(&self.x_try);
             std::mem::swap(&mut self.res, &mut self.trial);
-            steps += 1;
+            if !fresh {
+                kept += 1;
+            }
             fresh = false;
         }
     }
@@ -1134,7 +1140,10 @@ impl<'s, 'k> Newton<'s, 'k> {
 /// the residual's 2-norm at least this much. Measured on the bench cantilever
 /// (hermite6 and hermite4, n = 5 .. 12, from the midpoint path's end) each such
 /// step reduced the residual 150 to 2000 times, so 3 steps (4 at n = 5)
-/// converge, and the correction factors one Jacobian instead of 3.
+/// converge, and the correction factors one Jacobian instead of 3; on the
+/// 3D cantilever of `tests/predictor.rs` with weight and intrinsic curvature
+/// (first residual 0.35 to 0.64) it factors 3 instead of 5 and takes 5 to 7
+/// steps instead of 5.
 pub const REUSE_CONTRACTION: f64 = 0.05;
 
 /// The report of a finished solve.

@@ -33,7 +33,7 @@ pub const MODES: usize = 6;
 /// nearest zero are not separated from the seventh); the cosine between
 /// neighbouring compressions was 0.62-0.95 on the cantilever with the former
 /// scheme and 0.64-0.85 with this one, at the column's bifurcation -0.83 and
-/// -0.87, and 0.76-0.96 against 0.71-0.96 at the column's other points.
+/// -0.87, and 0.70-0.96 against 0.71-0.96 at the column's other points.
 pub const APPLICATIONS: usize = 2;
 /// Applications at the first point, whose basis is the seed: as many as every
 /// point took before, so that the frame later points are compared in is as
