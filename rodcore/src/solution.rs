@@ -135,7 +135,8 @@ fn intrinsic_curvature(model: &Model) -> [f64; 3] {
 /// more, or a step that would need damping, means the predictor's end is not
 /// in the model's own basin of quadratic convergence, and the model's own
 /// load path is followed instead. On the bench cantilever (n = 6 .. 12,
-/// hermite6) the correction takes 3 steps (4 at n = 5) with one Jacobian.
+/// hermite6) the correction takes 3 steps (4 at n = 5) with one Jacobian
+/// (plain Newton took 2 steps with 2).
 pub const CORRECTION_ITERATIONS: usize = 6;
 
 /// Solves `model` with `set` from the type's starting strategy: the first choice,

@@ -1139,11 +1139,11 @@ impl<'s, 'k> Newton<'s, 'k> {
 /// A step of [`Newton::correct`] with kept factors is taken when it reduces
 /// the residual's 2-norm at least this much. Measured on the bench cantilever
 /// (hermite6 and hermite4, n = 5 .. 12, from the midpoint path's end) each such
-/// step reduced the residual 150 to 2000 times, so 3 steps (4 at n = 5)
-/// converge, and the correction factors one Jacobian instead of 3; on the
-/// 3D cantilever of `tests/predictor.rs` with weight and intrinsic curvature
-/// (first residual 0.35 to 0.64) it factors 3 instead of 5 and takes 5 to 7
-/// steps instead of 5.
+/// step reduced the residual's infinity norm 150 to 3200 times, so 3 steps
+/// (4 at n = 5) converge, and the correction factors one Jacobian instead of
+/// Newton's 2; on the 3D cantilever of `tests/predictor.rs` with weight and
+/// intrinsic curvature (first residual 0.35 to 0.64) it factors 3 instead of
+/// 4 to 5 and takes 5 to 7 steps instead of 4 to 5.
 pub const REUSE_CONTRACTION: f64 = 0.05;
 
 /// The report of a finished solve.
