@@ -20,8 +20,9 @@ use nalgebra::SMatrix;
 /// How many eigenvalues nearest zero are followed.
 pub const MODES: usize = 6;
 /// Applications of `J⁻¹` to the basis per point (each is `MODES` triangular
-/// solves) once a point has been accepted; the first point of a path, from
-/// the seed, takes [`FIRST_APPLICATIONS`]. The last application's image is
+/// solves) once a point has been accepted; until then (the first point a
+/// solver follows, from the seed) [`FIRST_APPLICATIONS`]. The basis carries
+/// over to the solver's later paths (other starts, a retry). The last application's image is
 /// also the Rayleigh-Ritz compression's, and that image orthonormalised is
 /// the basis the next point starts from, so the subspace iteration carries on
 /// along the path. Until this change every point took 3 sweeps and a fourth
