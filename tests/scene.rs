@@ -602,9 +602,22 @@ fn solve_with_two_threads_matches_one_thread() {
     std::fs::write(&scene, text).unwrap();
     let positions = |threads: &str| -> Vec<f64> {
         let json = dir.join(format!("t{threads}.json"));
-        support::spanrod_ok(&[&"solve", &scene, &"--threads", &threads, &"--json", &json]);
+        let out =
+            support::spanrod_ok(&[&"solve", &scene, &"--threads", &threads, &"--json", &json]);
         let doc: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        // The report says which elimination ran.
+        let two_sided = out.contains("eliminated from both ends at once, on 2 thread(s)");
+        match threads {
+            "2" => {
+                assert!(two_sided, "{out}");
+                assert_eq!(doc["elimination_threads"], serde_json::json!(2));
+            }
+            _ => {
+                assert!(!two_sided, "{out}");
+                assert!(doc["elimination_threads"].is_null());
+            }
+        }
         doc["nodes"]
             .as_array()
             .unwrap()

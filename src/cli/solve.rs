@@ -172,6 +172,11 @@ pub fn run(args: &Args) -> ExitCode {
             p.scheme
         );
     }
+    if let Some(k) = r.elimination_threads {
+        println!(
+            "linear     block-banded LU eliminated from both ends at once, on {k} thread(s) (--threads)"
+        );
+    }
     if let Some(t) = solution.model.layout.tau_index() {
         println!(
             "gauge      both ends pinned: the roll about the tangent is a gauge, closed by a torque along d3(0) (tau = {:.3e} N m, must vanish) and a roll condition at P0",

@@ -62,6 +62,7 @@ pub fn render(r: &Results) -> String {
         "crossings_relaxed": r.report.crossings_relaxed,
         "load_path_scheme": r.load_path_scheme,
         "correction_iterations": r.correction_iterations,
+        "elimination_threads": r.report.elimination_threads,
         "reactions": {
             "p0": { "force": e.force[0], "moment": e.moment[0] },
             "pl": { "force": e.force[1], "moment": e.moment[1] },

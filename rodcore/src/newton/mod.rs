@@ -1001,7 +1001,8 @@ impl<'s, 'k> Newton<'s, 'k> {
         report: SolveReport,
         t0: Instant,
     ) -> Result<(Vec<f64>, SolveReport), SolveError> {
-        let report = finish(report, &self.linear, StopReason::Converged, t0);
+        let mut report = finish(report, &self.linear, StopReason::Converged, t0);
+        report.elimination_threads = self.elimination_threads();
         if let Some(t) = self.system.model.layout.tau_index() {
             let torque = x[t];
             if torque.abs() > 1e-8 * self.system.model.scales.moment {

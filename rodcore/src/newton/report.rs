@@ -80,6 +80,10 @@ pub struct SolveReport {
     pub residual: f64,
     /// Wall time of the solve (s).
     pub seconds: f64,
+    /// The block-banded LU eliminated from both ends at once, on this many
+    /// threads (`Options::threads`, from `TWO_SIDED_MIN_ELEMENTS` elements);
+    /// `None`: top-down, or faer's LU.
+    pub elimination_threads: Option<usize>,
 }
 
 impl SolveReport {
@@ -97,6 +101,7 @@ impl SolveReport {
             stop: StopReason::MaxIterations,
             residual: f64::INFINITY,
             seconds: 0.0,
+            elimination_threads: None,
         }
     }
 
