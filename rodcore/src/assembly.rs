@@ -18,6 +18,7 @@
 //! (and may eliminate that window at once, while it is still in cache). Every
 //! stored value is written exactly once per evaluation; nothing is zeroed first.
 
+use crate::isa::{Isa, detect_isa};
 use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
 use crate::model::{EndRowInstance, Model, MovingReference, Quantity};
@@ -83,22 +84,6 @@ impl JacobianSink for CsrSink<'_> {
     }
 }
 
-/// Instruction set of [`scale_out`], detected once per [`System`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Isa {
-    Portable,
-    /// x86_64 with AVX-512F: the pass is 49 iterations of full-width vectors.
-    Avx512,
-}
-
-fn detect_isa() -> Isa {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx512f") {
-        return Isa::Avx512;
-    }
-    Isa::Portable
-}
-
 /// `out = raw * scale` entry by entry, and `raw = 0`: the scaled block for the
 /// sink and a clean accumulator for the next element, in one pass over the
 /// block (a separate zeroing and scaling pass cost about as much as the bare
@@ -134,7 +119,7 @@ fn scale_out(
     #[cfg(target_arch = "x86_64")]
     if isa == Isa::Avx512 {
         // SAFETY: `Isa::Avx512` is only ever detected on a CPU that reports
-        // AVX-512F (`detect_isa`).
+        // AVX-512F (`crate::isa::detect_isa`).
         return unsafe { scale_out_avx512(raw, scale, out) };
     }
     let _ = isa;
@@ -563,7 +548,7 @@ impl<'k> System<'k> {
     ) {
         self.count_evaluations();
         let mut scratch = std::mem::take(&mut self.scratch);
-        self.assemble_part(&mut scratch, x, lambda, Part::All, res, sink);
+        self.evaluate_part(&mut scratch, x, lambda, Part::All, res, sink);
         self.scratch = scratch;
     }
 
@@ -588,6 +573,12 @@ impl<'k> System<'k> {
         self.model.layout.element_row(from)
     }
 
+    /// Counts one evaluation of every element term, for a whole evaluation
+    /// done by parts with [`System::evaluate_part`].
+    pub fn count_part_evaluations(&mut self) {
+        self.count_evaluations();
+    }
+
     /// [`System::evaluate`] / [`System::evaluate_into`] for one part of the
     /// rows, with the caller's scratch buffers, so that two parts can be
     /// assembled at once on two threads. `res` holds the part's rows only
@@ -595,24 +586,6 @@ impl<'k> System<'k> {
     /// The same numbers, row by row, as the whole evaluation. Evaluation
     /// counts are left to [`System::count_part_evaluations`].
     pub fn evaluate_part<S: JacobianSink>(
-        &self,
-        scratch: &mut Scratch,
-        x: &[f64],
-        lambda: f64,
-        part: Part,
-        res: &mut [f64],
-        sink: Option<&mut S>,
-    ) {
-        self.assemble_part(scratch, x, lambda, part, res, sink);
-    }
-
-    /// Counts one evaluation of every element term, for a whole evaluation
-    /// done by parts with [`System::evaluate_part`].
-    pub fn count_part_evaluations(&mut self) {
-        self.count_evaluations();
-    }
-
-    fn assemble_part<S: JacobianSink>(
         &self,
         scratch: &mut Scratch,
         x: &[f64],

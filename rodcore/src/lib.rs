@@ -13,6 +13,7 @@ pub mod effects;
 pub mod ends;
 pub mod error;
 pub mod exact;
+mod isa;
 pub mod kernel;
 pub mod layout;
 pub mod model;

@@ -48,6 +48,7 @@
 
 use super::linear::{LinearError, PIVOT_RTOL};
 use crate::assembly::{ELEMENT_BLOCK, JacobianSink};
+use crate::isa::{Isa, detect_isa};
 use crate::layout::{ELEMENT_INPUTS, Layout, NODE_UNKNOWNS};
 use std::fmt;
 use std::ops::Range;
@@ -161,28 +162,6 @@ pub struct BandedSolver {
     layout: Layout,
     /// The first CSR entry of the PL rows.
     pl_entry: usize,
-}
-
-/// Which copy of the panel kernels runs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Isa {
-    /// Portable code, separate multiply and subtract.
-    Portable,
-    /// AVX2 with fused multiply-adds (x86_64 CPUs that report both).
-    Avx2Fma,
-    /// The same with AVX-512F: a 28-wide row is four vector registers, not seven.
-    Avx512,
-}
-
-fn detect_isa() -> Isa {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            return Isa::Avx512;
-        }
-        return Isa::Avx2Fma;
-    }
-    Isa::Portable
 }
 
 /// Where a factorisation stands: panels done, sign and pivot range so far, the

@@ -115,6 +115,33 @@ struct SecondOpinion {
 }
 
 impl SecondOpinion {
+    /// After the banded factorisation `result`: a singular pivot hands the
+    /// factorisation to faer, if there is a second opinion (faer needs the
+    /// CSR values the panels bypassed, so the Jacobian is assembled again);
+    /// anything else makes the banded factors the ones in use.
+    fn after_banded(
+        second: &mut Option<SecondOpinion>,
+        result: Result<f64, LinearError>,
+        system: &mut System,
+        x: &[f64],
+        lambda: f64,
+        res: &mut [f64],
+        vals: &mut [f64],
+    ) -> Result<f64, LinearError> {
+        match (result, second) {
+            (Err(LinearError::Singular { .. }), Some(o)) => {
+                system.evaluate(x, lambda, res, Some(vals));
+                o.factor(system, vals)
+            }
+            (r, o) => {
+                if let Some(o) = o {
+                    o.active = false;
+                }
+                r
+            }
+        }
+    }
+
     fn factor(&mut self, system: &System, vals: &[f64]) -> Result<f64, LinearError> {
         if self.faer.is_none() {
             let l = LinearSolver::new(system.unknowns(), &system.row_ptr, &system.col_idx)
@@ -197,35 +224,13 @@ impl Linear {
                         },
                     )
                 });
-                match (result, second) {
-                    (Err(LinearError::Singular { .. }), Some(o)) => {
-                        system.evaluate(x, lambda, res, Some(vals));
-                        o.factor(system, vals)
-                    }
-                    (r, o) => {
-                        if let Some(o) = o {
-                            o.active = false;
-                        }
-                        r
-                    }
-                }
+                SecondOpinion::after_banded(second, result, system, x, lambda, res, vals)
             }
             Linear::Banded(b, second) => {
                 let mut sink = b.assembly_forward();
                 system.evaluate_into(x, lambda, res, &mut sink);
-                match (sink.finish(), second) {
-                    (Err(LinearError::Singular { .. }), Some(o)) => {
-                        // faer needs the CSR values the panels bypassed.
-                        system.evaluate(x, lambda, res, Some(vals));
-                        o.factor(system, vals)
-                    }
-                    (r, o) => {
-                        if let Some(o) = o {
-                            o.active = false;
-                        }
-                        r
-                    }
-                }
+                let result = sink.finish();
+                SecondOpinion::after_banded(second, result, system, x, lambda, res, vals)
             }
         }
     }
