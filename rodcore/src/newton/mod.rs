@@ -546,12 +546,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 if let Some(s) = sign
                     && norm <= tol
                 {
-                    report.iterations.push(Iteration {
-                        lambda,
-                        residual: norm,
-                        step: 0.0,
-                        damping: 0.0,
-                    });
+                    report.iterations.push(Iteration::converged(lambda, norm));
                     return Ok(s);
                 }
             }
@@ -582,12 +577,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             };
             sign = Some(s);
             if norm <= tol {
-                report.iterations.push(Iteration {
-                    lambda,
-                    residual: norm,
-                    step: 0.0,
-                    damping: 0.0,
-                });
+                report.iterations.push(Iteration::converged(lambda, norm));
                 return Ok(s);
             }
             self.linear.step(&self.res, &mut self.dx, &self.halves);
@@ -696,12 +686,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                     / n as f64;
             }
             if norm <= tol && constraint.abs() <= tol {
-                report.iterations.push(Iteration {
-                    lambda: *lambda,
-                    residual: norm,
-                    step: 0.0,
-                    damping: 0.0,
-                });
+                report.iterations.push(Iteration::converged(*lambda, norm));
                 return Ok(sign);
             }
             // dR/dlambda: the parameters are affine in lambda, so a difference is exact
@@ -1091,12 +1076,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 return Err(Fail::NonFinite);
             }
             if norm <= tol {
-                report.iterations.push(Iteration {
-                    lambda,
-                    residual: norm,
-                    step: 0.0,
-                    damping: 0.0,
-                });
+                report.iterations.push(Iteration::converged(lambda, norm));
                 return Ok(());
             }
             if fresh {

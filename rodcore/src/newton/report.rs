@@ -13,6 +13,18 @@ pub struct Iteration {
     pub damping: f64,
 }
 
+impl Iteration {
+    /// The record of a point that met the tolerance: no step was taken from it.
+    pub fn converged(lambda: f64, residual: f64) -> Self {
+        Iteration {
+            lambda,
+            residual,
+            step: 0.0,
+            damping: 0.0,
+        }
+    }
+}
+
 /// A critical point crossed between two converged points of the path: a fold or
 /// a bifurcation, and the equilibrium beyond may be unstable.
 #[derive(Clone, Copy, Debug, PartialEq)]
