@@ -8,7 +8,7 @@
 
 use rodcore::assembly::System;
 use rodcore::effects::Effect;
-use rodcore::ends::{Condition, EndConditions, EndInput, EndSpec, LoadFrame, Preset, resolve};
+use rodcore::ends::{Condition, EndConditions, EndSpec, LoadFrame};
 use rodcore::model::Model;
 use rodcore::newton::Options;
 use rodcore::newton::banded::BandedSolver;
@@ -18,6 +18,9 @@ use rodcore::start::{self, quat_from_axes};
 use spanrod::bench::scenes;
 use spanrod::check::Rng;
 use spanrod::kernels::Generated;
+
+mod support;
+use support::models::pinned_pinned;
 
 const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
@@ -66,24 +69,6 @@ fn cantilever(n: usize) -> Model {
         pl: loaded([10.0, 0.0, 0.0], q0, [0.0; 6], LoadFrame::Dead),
         gauge: false,
     };
-    let rod = Rod::uniform(10.0, n, Section::isotropic(100.0, 80.0)).unwrap();
-    Model::new(
-        rod,
-        ends,
-        vec![Effect::Weight {
-            per_length: [0.0, 0.0, -5.0],
-        }],
-    )
-    .unwrap()
-}
-
-/// Pinned at both ends (the roll gauge `tau` is unknown 0), with a weight.
-fn pinned_pinned(n: usize) -> Model {
-    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
-    let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Pinned));
-    let pl = EndInput::new([9.0, 0.0, 0.0], q0, Some(Preset::Pinned));
-    let ends = resolve(&p0, &pl, true, 10.0).expect("both pinned resolves");
-    assert!(ends.gauge, "the case must exercise the gauge unknown");
     let rod = Rod::uniform(10.0, n, Section::isotropic(100.0, 80.0)).unwrap();
     Model::new(
         rod,

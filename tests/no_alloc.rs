@@ -11,18 +11,17 @@
 //! linear solver's factorisation and solve), from outside `Newton`.
 
 use rodcore::assembly::System;
-use rodcore::effects::Effect;
-use rodcore::ends::{EndInput, Preset, resolve};
 use rodcore::model::Model;
 use rodcore::newton::banded::BandedSolver;
 use rodcore::newton::linear::LinearSolver;
 use rodcore::newton::{LinearChoice, Newton, Options, SolveError, Strategy};
-use rodcore::rod::{Rod, Section};
-use rodcore::start::quat_from_axes;
 use spanrod::bench::scenes;
 use spanrod::kernels::Generated;
 use std::alloc::{GlobalAlloc, Layout, System as Heap};
 use std::cell::Cell;
+
+mod support;
+use support::models::{nudge, pinned_pinned};
 
 struct Counting;
 
@@ -56,25 +55,6 @@ fn allocations() -> usize {
     ALLOCATIONS.with(|c| c.get())
 }
 
-/// Pinned at both ends with a weight: the roll-gauge unknown, so the first
-/// elimination window is 29 columns wide.
-fn pinned_pinned(n: usize) -> Model {
-    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
-    let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Pinned));
-    let pl = EndInput::new([9.0, 0.0, 0.0], q0, Some(Preset::Pinned));
-    let ends = resolve(&p0, &pl, true, 10.0).expect("both pinned resolves");
-    assert!(ends.gauge, "the case must exercise the gauge unknown");
-    let rod = Rod::uniform(10.0, n, Section::isotropic(100.0, 80.0)).expect("rod");
-    Model::new(
-        rod,
-        ends,
-        vec![Effect::Weight {
-            per_length: [0.0, 0.0, -5.0],
-        }],
-    )
-    .unwrap()
-}
-
 /// Models, each with a regular start near its solution (solved, then nudged
 /// by up to 1.2e-3 in every unknown), so that full-load Newton steps are sane.
 fn cases() -> Vec<(&'static str, Model, Vec<f64>)> {
@@ -94,9 +74,7 @@ fn cases() -> Vec<(&'static str, Model, Vec<f64>)> {
             let solution = rodcore::solution::solve(model.clone(), &Generated, Options::default())
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             let mut x = solution.x;
-            for (i, v) in x.iter_mut().enumerate() {
-                *v += 1e-4 * ((i * 7919) % 13) as f64;
-            }
+            nudge(&mut x, 1e-4);
             (name, model, x)
         })
         .collect()

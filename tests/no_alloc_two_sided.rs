@@ -12,6 +12,9 @@ use spanrod::kernels::Generated;
 use std::alloc::{GlobalAlloc, Layout, System as Heap};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+mod support;
+use support::models::nudge;
+
 struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
@@ -74,9 +77,7 @@ fn two_sided_newton_iterations_after_the_first_do_not_allocate_on_either_thread(
         let solution = rodcore::solution::solve(model.clone(), &Generated, Options::default())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut x = solution.x;
-        for (i, v) in x.iter_mut().enumerate() {
-            *v += 1e-4 * ((i * 7919) % 13) as f64;
-        }
+        nudge(&mut x, 1e-4);
         let one = solve_allocations(&model, &x, 0);
         let many = solve_allocations(&model, &x, 5);
         assert!(one > 0, "{name}: the counting allocator saw nothing");

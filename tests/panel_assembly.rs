@@ -8,32 +8,14 @@
 //! reaches faer's solution.
 
 use rodcore::assembly::System;
-use rodcore::effects::Effect;
-use rodcore::ends::{EndInput, Preset, resolve};
 use rodcore::model::Model;
 use rodcore::newton::banded::BandedSolver;
 use rodcore::newton::{LinearChoice, Options};
-use rodcore::rod::{Rod, Section};
-use rodcore::start::quat_from_axes;
 use spanrod::bench::scenes;
 use spanrod::kernels::Generated;
 
-fn pinned_pinned(n: usize) -> Model {
-    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
-    let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Pinned));
-    let pl = EndInput::new([9.0, 0.0, 0.0], q0, Some(Preset::Pinned));
-    let ends = resolve(&p0, &pl, true, 10.0).expect("both pinned resolves");
-    assert!(ends.gauge, "the case must exercise the gauge unknown");
-    let rod = Rod::uniform(10.0, n, Section::isotropic(100.0, 80.0)).expect("rod");
-    Model::new(
-        rod,
-        ends,
-        vec![Effect::Weight {
-            per_length: [0.0, 0.0, -5.0],
-        }],
-    )
-    .unwrap()
-}
+mod support;
+use support::models::{nudge, pinned_pinned};
 
 fn models() -> Vec<(&'static str, Model)> {
     vec![
@@ -61,9 +43,7 @@ fn state(name: &str, model: &Model) -> Vec<f64> {
     let solution = rodcore::solution::solve(model.clone(), &Generated, options)
         .unwrap_or_else(|e| panic!("{name}: {e}"));
     let mut x = solution.x;
-    for (i, v) in x.iter_mut().enumerate() {
-        *v += 1e-6 * ((i * 7919) % 13) as f64;
-    }
+    nudge(&mut x, 1e-6);
     x
 }
 

@@ -6,33 +6,15 @@
 //! for bit). With and without the roll-gauge unknown, with effects.
 
 use rodcore::assembly::System;
-use rodcore::effects::Effect;
-use rodcore::ends::{EndInput, Preset, resolve};
 use rodcore::model::Model;
 use rodcore::newton::{Elimination, LinearChoice, Newton, Options, TWO_SIDED_MIN_ELEMENTS};
-use rodcore::rod::{Rod, Section};
-use rodcore::start::quat_from_axes;
 use spanrod::bench::scenes;
 use spanrod::kernels::Generated;
 
-const ELEMENTS: usize = 300;
+mod support;
+use support::models::{nudge, pinned_pinned};
 
-fn pinned_pinned(n: usize) -> Model {
-    let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
-    let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Pinned));
-    let pl = EndInput::new([9.0, 0.0, 0.0], q0, Some(Preset::Pinned));
-    let ends = resolve(&p0, &pl, true, 10.0).expect("both pinned resolves");
-    assert!(ends.gauge, "the case must exercise the gauge unknown");
-    let rod = Rod::uniform(10.0, n, Section::isotropic(100.0, 80.0)).expect("rod");
-    Model::new(
-        rod,
-        ends,
-        vec![Effect::Weight {
-            per_length: [0.0, 0.0, -5.0],
-        }],
-    )
-    .unwrap()
-}
+const ELEMENTS: usize = 300;
 
 fn models() -> Vec<(&'static str, Model)> {
     vec![
@@ -73,9 +55,7 @@ fn state(name: &str, model: &Model) -> Vec<f64> {
         rodcore::solution::solve(model.clone(), &Generated, options(Elimination::TopDown, 1))
             .unwrap_or_else(|e| panic!("{name}: {e}"));
     let mut x = solution.x;
-    for (i, v) in x.iter_mut().enumerate() {
-        *v += 1e-3 * ((i * 7919) % 13) as f64;
-    }
+    nudge(&mut x, 1e-3);
     x
 }
 

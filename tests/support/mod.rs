@@ -1,6 +1,9 @@
-//! Helpers shared by the integration tests that run the `spanrod` binary.
+//! Helpers shared by the integration tests: running the `spanrod` binary, and
+//! (`models`) models the solver tests share.
 //! Each test crate uses some of them, hence the `dead_code` allowance.
 #![allow(dead_code)]
+
+pub mod models;
 
 use std::ffi::OsStr;
 use std::process::{Command, Output};
