@@ -9,7 +9,8 @@
 //! beside it).
 
 use super::scenes;
-use super::timing::median;
+use super::timing::{median, newton_iteration_seconds};
+use rodcore::assembly::System;
 use rodcore::newton::{Options, Strategy};
 use rodcore::scheme::Scheme;
 use serde::Serialize;
@@ -88,6 +89,11 @@ pub struct Comparison {
     /// The coarsest mesh meeting the goal, if any.
     pub elements_needed: Option<usize>,
     pub seconds_needed: Option<f64>,
+    /// One Newton iteration of that mesh at its solution, as `Newton` runs
+    /// it (residual and Jacobian, factorisation, step, the residual at the
+    /// full step; median wall seconds): what any Newton solve of this scheme at
+    /// this accuracy costs at the least, per iteration.
+    pub iteration_seconds_needed: Option<f64>,
 }
 
 /// Solves with `scheme` on `meshes` (coarse first), stopping at the first that
@@ -165,7 +171,11 @@ pub fn compare_with(
             own_path_tip_error,
         });
         if err < GOAL {
-            needed = runs.last().map(|r| (r.elements, r.seconds));
+            let scene = scenes::cantilever_scheme(n, load, scheme)?;
+            let mut system = System::new(scene.model, &crate::kernels::Generated);
+            let (iteration, _, _) =
+                newton_iteration_seconds(&mut system, &solution.x, options, reps.max(5))?;
+            needed = runs.last().map(|r| (r.elements, r.seconds, iteration));
             break;
         }
     }
@@ -176,5 +186,6 @@ pub fn compare_with(
         runs,
         elements_needed: needed.map(|n| n.0),
         seconds_needed: needed.map(|n| n.1),
+        iteration_seconds_needed: needed.map(|n| n.2),
     })
 }

@@ -160,7 +160,12 @@ fn print(r: &Report) {
             );
         }
         match (c.elements_needed, c.seconds_needed) {
-            (Some(n), Some(t)) => println!("  tip error < 1e-6 m first at n = {n}: {t:.3e} s"),
+            (Some(n), Some(t)) => {
+                println!("  tip error < 1e-6 m first at n = {n}: {t:.3e} s");
+                if let Some(i) = c.iteration_seconds_needed {
+                    println!("  one Newton iteration of that mesh at its solution: {i:.3e} s");
+                }
+            }
             _ => println!("  tip error < 1e-6 m not reached on these meshes"),
         }
     }
