@@ -174,7 +174,7 @@ fn print(r: &Report) {
 
 pub fn run(args: &Args) -> ExitCode {
     // Open the JSON file first: a bad path is reported before a minute of timing.
-    let mut json = match &args.json {
+    let json = match &args.json {
         Some(path) => match std::fs::File::create(path) {
             Ok(f) => Some((path, f)),
             Err(e) => {
@@ -187,19 +187,29 @@ pub fn run(args: &Args) -> ExitCode {
         },
         None => None,
     };
+    // The file was created empty to check the path; a run that fails leaves
+    // no file behind, not an empty or partial one.
+    let discard = |json: Option<(&std::path::PathBuf, std::fs::File)>| {
+        if let Some((path, file)) = json {
+            drop(file);
+            let _ = std::fs::remove_file(path);
+        }
+    };
     let report = match bench::run(args.quick) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("spanrod bench: {e}");
+            discard(json);
             return ExitCode::FAILURE;
         }
     };
     print(&report);
-    if let Some((path, file)) = json.as_mut() {
+    if let Some((path, mut file)) = json {
         let text = match serde_json::to_string_pretty(&report) {
             Ok(t) => t,
             Err(e) => {
                 eprintln!("spanrod bench: cannot encode the report: {e}");
+                discard(Some((path, file)));
                 return ExitCode::FAILURE;
             }
         };
@@ -208,6 +218,7 @@ pub fn run(args: &Args) -> ExitCode {
                 "spanrod bench: --json {}: cannot write the file: {e}",
                 path.display()
             );
+            discard(Some((path, file)));
             return ExitCode::FAILURE;
         }
     }
