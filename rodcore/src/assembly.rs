@@ -19,7 +19,7 @@
 //! stored value is written exactly once per evaluation; nothing is zeroed first.
 
 use crate::isa::{Isa, detect_isa};
-use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet};
+use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet, MAX_ELEMENT_PARAMS};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
 use crate::model::{EndRowInstance, Model, MovingReference, Quantity};
 use crate::quat;
@@ -41,6 +41,21 @@ pub trait JacobianSink {
     /// Element `e`'s block, scaled (structural zeros are zero), and its 14
     /// rows' scaled residual.
     fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK], res: &[f64; NODE_UNKNOWNS]);
+    /// Where the sink keeps element `e`'s block in exactly the form
+    /// [`JacobianSink::element`] hands it over (14 × 28 row-major, every
+    /// entry), if it does: the assembly then scales the block straight into
+    /// it, one pass instead of a scaling pass and a copy, and calls
+    /// [`JacobianSink::element_written`] instead of `element`. `None` (the
+    /// default): `element` is called.
+    fn element_destination(&mut self, e: usize) -> Option<&mut [f64; ELEMENT_BLOCK]> {
+        let _ = e;
+        None
+    }
+    /// Element `e`'s scaled block is in its [`JacobianSink::element_destination`];
+    /// its 14 rows' scaled residual.
+    fn element_written(&mut self, e: usize, res: &[f64; NODE_UNKNOWNS]) {
+        let _ = (e, res);
+    }
 }
 
 /// Which rows one call of [`System::evaluate_part`] assembles.
@@ -55,7 +70,8 @@ pub enum Part {
     Bottom { from: usize },
 }
 
-/// Per-thread buffers of the kernel calls: parameters and one term's Jacobian.
+/// Per-thread buffers of the kernel calls: end-row parameters and one term's
+/// Jacobian. (Element parameters are filled into a buffer on the stack.)
 #[derive(Default)]
 pub struct Scratch {
     params: Vec<f64>,
@@ -124,6 +140,26 @@ fn scale_out(
     }
     let _ = isa;
     scale_out_body(raw, scale, out);
+}
+
+/// An element block on whole cache lines: the scaling pass reads and writes
+/// it 64 bytes at a time.
+#[repr(align(64))]
+struct CacheLines([f64; ELEMENT_BLOCK]);
+
+/// Asks for the cache lines of `rows` ahead of writing them (a hint: no
+/// effect on any value).
+#[inline(always)]
+fn prefetch_block(rows: &[f64; ELEMENT_BLOCK]) {
+    #[cfg(target_arch = "x86_64")]
+    for line in rows.chunks(8) {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: a prefetch reads nothing and cannot fault; the address is
+        // inside `rows`. (SSE, which it needs, is part of x86_64.)
+        unsafe { _mm_prefetch::<_MM_HINT_T0>(line.as_ptr().cast()) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = rows;
 }
 
 /// The end node's unknowns followed by the gauge torque (0 without gauge).
@@ -454,8 +490,8 @@ impl<'k> System<'k> {
                 let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                     continue;
                 };
-                self.model
-                    .element_params_at(b, i, le, xl, &mut self.scratch.params);
+                let mut params = [0.0; MAX_ELEMENT_PARAMS];
+                let params = self.model.element_params_at(b, i, le, xl, &mut params);
                 let r0 = layout.element_row(e);
                 let Ok(rl) =
                     <&mut [f64; NODE_UNKNOWNS]>::try_from(&mut res[r0..r0 + NODE_UNKNOWNS])
@@ -465,13 +501,13 @@ impl<'k> System<'k> {
                 match vals.as_deref_mut() {
                     Some(v) => {
                         let jac = &mut self.scratch.jac[..k.pattern.len()];
-                        (k.eval)(xl, &self.scratch.params, rl, jac);
+                        (k.eval)(xl, params, rl, jac);
                         let base = self.elem_base + e * enz;
                         for (j, &m) in jac.iter().zip(&self.block_maps[b]) {
                             v[base + m] += j;
                         }
                     }
-                    None => (k.residual)(xl, &self.scratch.params, rl),
+                    None => (k.residual)(xl, params, rl),
                 }
             }
         }
@@ -671,9 +707,11 @@ impl<'k> System<'k> {
         // `raw` sums the element's terms; `scale_out` writes it scaled into
         // `block` for the sink and leaves `raw` zero for the next element, so
         // no pass zeroes or scales the block on its own.
-        let mut raw = [0.0; ELEMENT_BLOCK];
-        let mut block = [0.0; ELEMENT_BLOCK];
+        let mut raw = CacheLines([0.0; ELEMENT_BLOCK]);
+        let mut block = CacheLines([0.0; ELEMENT_BLOCK]);
+        let (raw, block) = (&mut raw.0, &mut block.0);
         let mut element_scale = [0.0; ELEMENT_BLOCK];
+        let mut element_params = [0.0; MAX_ELEMENT_PARAMS];
         for j in 0..elements.len() {
             // The bottom part hands its elements over last first.
             let e = if descending {
@@ -685,14 +723,20 @@ impl<'k> System<'k> {
             let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                 continue;
             };
+            // A sink's own rows are likely out of cache (the solver's store
+            // is larger than L2): their lines are asked for now and arrive
+            // while the kernels run, instead of stalling the scaling pass.
+            if let Some(rows) = sink.as_deref_mut().and_then(|s| s.element_destination(e)) {
+                prefetch_block(rows);
+            }
             let mut rl = [0.0; NODE_UNKNOWNS];
             for &(b, i) in &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]] {
                 let k = kernels[b];
-                model.element_params_at(b, i, le, xl, params);
+                let p = model.element_params_at(b, i, le, xl, &mut element_params);
                 if sink.is_some() {
-                    (k.add_block)(xl, params, &mut rl, &mut raw);
+                    (k.add_block)(xl, p, &mut rl, raw);
                 } else {
-                    (k.residual)(xl, params, &mut rl);
+                    (k.residual)(xl, p, &mut rl);
                 }
             }
             let r0 = layout.element_row(e);
@@ -715,8 +759,16 @@ impl<'k> System<'k> {
                     }
                     &element_scale
                 };
-                scale_out(*isa, &mut raw, scale, &mut block);
-                sink.element(e, &block, &rl);
+                match sink.element_destination(e) {
+                    Some(rows) => {
+                        scale_out(*isa, raw, scale, rows);
+                        sink.element_written(e, &rl);
+                    }
+                    None => {
+                        scale_out(*isa, raw, scale, block);
+                        sink.element(e, block, &rl);
+                    }
+                }
             }
         }
     }

@@ -201,6 +201,10 @@ impl ElementTerm {
     }
 }
 
+/// The most parameters an element term reads ([`ElementTerm::param_count`]):
+/// the assembly fills them into a buffer of this size on its stack.
+pub const MAX_ELEMENT_PARAMS: usize = 18;
+
 /// End-row kinds of `MODEL.md` section 5, and the additive contributions to them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum EndRow {

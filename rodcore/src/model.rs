@@ -10,7 +10,7 @@
 use crate::effects::{CurrentTable, Effect, Hydro, Superposition};
 use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
 use crate::error::ModelError;
-use crate::kernel::{ElementTerm, EndRow};
+use crate::kernel::{ElementTerm, EndRow, MAX_ELEMENT_PARAMS};
 use crate::layout::Layout;
 use crate::rod::Rod;
 use crate::scheme::{Scheme, SchemeError};
@@ -20,11 +20,105 @@ use crate::scheme::{Scheme, SchemeError};
 pub struct TermBlock {
     pub term: ElementTerm,
     pub elements: Vec<usize>,
-    pub fixed: Vec<Vec<f64>>,
-    pub load: Vec<Vec<f64>>,
+    /// Per element slot of `elements`, the parameters at `λ = 0` and their
+    /// rate with `λ`.
+    pub fixed: SlotParams,
+    pub load: SlotParams,
     /// A tabulated current (Morison blocks only): its linear piece at each
     /// element's midpoint depth replaces `vm`, `vd` at every evaluation.
     pub current: Option<CurrentTable>,
+}
+
+/// One parameter vector per element slot of a [`TermBlock`], all of one
+/// width, stored flat: slot `i` is `values[i * width..(i + 1) * width]`.
+///
+/// Why flat: the assembly reads every slot's parameters at every evaluation,
+/// element after element; a vector per slot was a separate allocation and a
+/// pointer chase per term per element (about a tenth of the landing string's
+/// assembly). Indexing by slot gives the slot's slice, as before.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SlotParams {
+    width: usize,
+    slots: usize,
+    values: Vec<f64>,
+}
+
+impl SlotParams {
+    /// Parameters per slot.
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Number of slots.
+    pub fn len(&self) -> usize {
+        self.slots
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.slots == 0
+    }
+
+    /// Slot `i`'s parameters.
+    pub fn get(&self, i: usize) -> Option<&[f64]> {
+        (i < self.slots).then(|| &self.values[i * self.width..(i + 1) * self.width])
+    }
+
+    /// Slot `i`'s parameters, to change them.
+    pub fn get_mut(&mut self, i: usize) -> Option<&mut [f64]> {
+        (i < self.slots).then(|| &mut self.values[i * self.width..(i + 1) * self.width])
+    }
+
+    /// The slots' parameters in slot order.
+    pub fn iter(&self) -> impl Iterator<Item = &[f64]> {
+        (0..self.slots).map(|i| &self.values[i * self.width..(i + 1) * self.width])
+    }
+
+    /// Appends a slot. Every slot has the width of the widest: a longer row
+    /// widens the earlier ones with zeros, a shorter one is padded (the model
+    /// only ever builds rows of the term's parameter count).
+    pub fn push(&mut self, row: &[f64]) {
+        if row.len() > self.width {
+            let width = row.len();
+            let mut values = Vec::with_capacity((self.slots + 1) * width);
+            for old in self.values.chunks_exact(self.width.max(1)).take(self.slots) {
+                values.extend_from_slice(old);
+                values.resize(values.len() + width - self.width, 0.0);
+            }
+            if self.width == 0 {
+                values.resize(self.slots * width, 0.0);
+            }
+            self.values = values;
+            self.width = width;
+        }
+        self.values.extend_from_slice(row);
+        self.values
+            .resize(self.values.len() + self.width - row.len(), 0.0);
+        self.slots += 1;
+    }
+}
+
+impl std::ops::Index<usize> for SlotParams {
+    type Output = [f64];
+    fn index(&self, i: usize) -> &[f64] {
+        assert!(i < self.slots, "slot {i} of {}", self.slots);
+        &self.values[i * self.width..(i + 1) * self.width]
+    }
+}
+
+impl<R: AsRef<[f64]>> Extend<R> for SlotParams {
+    fn extend<I: IntoIterator<Item = R>>(&mut self, rows: I) {
+        for row in rows {
+            self.push(row.as_ref());
+        }
+    }
+}
+
+impl<R: AsRef<[f64]>> FromIterator<R> for SlotParams {
+    fn from_iter<I: IntoIterator<Item = R>>(rows: I) -> SlotParams {
+        let mut params = SlotParams::default();
+        params.extend(rows);
+        params
+    }
 }
 
 /// What an end row prescribes, for scaling and reports.
@@ -357,7 +451,7 @@ fn hydro_blocks(
     let diameter = diameters.map_or(h.diameter, |d| d.iter().copied().fold(0.0, f64::max));
     let v = h.max_current() + std::f64::consts::PI * h.wave_height / h.wave_period;
     let force = 0.5 * h.rho * h.drag_coefficient * diameter * v * v;
-    let (fixed, load): (Vec<_>, Vec<_>) = all
+    let (fixed, load): (SlotParams, SlotParams) = all
         .iter()
         .map(|&e| {
             let mut fixed = h.params(rod.element_length(e));
@@ -405,7 +499,7 @@ fn joint_block(rod: &Rod, w0: [f64; 3]) -> Option<TermBlock> {
         .collect();
     Some(TermBlock {
         term: ElementTerm::Joint,
-        load: vec![vec![0.0; 9]; joints.len()],
+        load: std::iter::repeat_n([0.0; 9], joints.len()).collect(),
         elements: joints,
         fixed,
         current: None,
@@ -661,7 +755,7 @@ impl Model {
                     vec![rod.element_length(e), s.a, s.b, s.c]
                 })
                 .collect(),
-            load: vec![vec![0.0; 4]; n],
+            load: std::iter::repeat_n([0.0; 4], n).collect(),
             current: None,
         }];
         let mut w0 = None;
@@ -671,7 +765,8 @@ impl Model {
         let mut point_force = 0.0f64;
         for effect in &effects {
             let per_element = |f: &dyn Fn(usize) -> (Vec<f64>, Vec<f64>)| {
-                let (fixed, load): (Vec<_>, Vec<_>) = all.iter().map(|&e| f(e)).unzip();
+                let (fixed, load): (SlotParams, SlotParams) =
+                    all.iter().map(|&e| f(e)).unzip();
                 (fixed, load)
             };
             match effect {
@@ -749,8 +844,8 @@ impl Model {
                     blocks.push(TermBlock {
                         term: ElementTerm::PointForce,
                         elements: vec![node.saturating_sub(1)],
-                        fixed: vec![vec![0.0; 3]],
-                        load: vec![force.to_vec()],
+                        fixed: [[0.0; 3]].into_iter().collect(),
+                        load: [*force].into_iter().collect(),
                         current: None,
                     });
                 }
@@ -758,8 +853,8 @@ impl Model {
                     blocks.push(TermBlock {
                         term: ElementTerm::PointMoment,
                         elements: vec![node.saturating_sub(1)],
-                        fixed: vec![vec![0.0; 3]],
-                        load: vec![moment.to_vec()],
+                        fixed: [[0.0; 3]].into_iter().collect(),
+                        load: [*moment].into_iter().collect(),
                         current: None,
                     });
                 }
@@ -930,20 +1025,35 @@ impl Model {
     }
 
     /// Parameters of block `b`, element slot `i`, at load factor `lambda` and
-    /// element state `x` (node a, node b): [`Model::element_params`], with a
-    /// tabulated current's piece at the element's midpoint depth.
-    pub fn element_params_at(
+    /// element state `x` (node a, node b): the numbers of
+    /// [`Model::element_params`], with a tabulated current's piece at the
+    /// element's midpoint depth, written into `out` (the assembly's buffer on
+    /// its stack) and returned as the slice the kernel takes.
+    #[inline]
+    pub fn element_params_at<'a>(
         &self,
         b: usize,
         i: usize,
         lambda: f64,
         x: &[f64],
-        out: &mut Vec<f64>,
-    ) {
-        self.element_params(b, i, lambda, out);
-        if let Some(table) = &self.blocks[b].current {
-            table.linearise(x, out);
+        out: &'a mut [f64; MAX_ELEMENT_PARAMS],
+    ) -> &'a [f64] {
+        let block = &self.blocks[b];
+        let (Some(fixed), Some(load)) = (block.fixed.get(i), block.load.get(i)) else {
+            return &[];
+        };
+        // Every term reads at most `MAX_ELEMENT_PARAMS` (a test checks the
+        // blocks the model builds); a kernel handed fewer than it reads stops
+        // at its own length check.
+        let width = fixed.len().min(load.len()).min(MAX_ELEMENT_PARAMS);
+        let p = &mut out[..width];
+        for ((p, f), l) in p.iter_mut().zip(fixed).zip(load) {
+            *p = f + lambda * l;
         }
+        if let Some(table) = &block.current {
+            table.linearise(x, p);
+        }
+        p
     }
 
     /// Parameters of an end row's term `t` at load factor `lambda`.
@@ -956,6 +1066,98 @@ impl Model {
             out[r.index] = r.start + lambda * (r.target - r.start);
             if let Some(m) = r.reference {
                 out[..4].copy_from_slice(&crate::quat::slerp(m.from, m.to, lambda));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::effects::Hydro;
+    use crate::ends::{EndInput, Preset, resolve};
+    use crate::rod::Section;
+
+    #[test]
+    fn slot_params_keep_each_slot_and_widen_short_rows_with_zeros() {
+        let mut p: SlotParams = [vec![1.0, 2.0], vec![3.0, 4.0]].into_iter().collect();
+        assert_eq!((p.len(), p.width()), (2, 2));
+        assert_eq!(&p[1], &[3.0, 4.0]);
+        p.push(&[5.0, 6.0, 7.0]);
+        assert_eq!(p.width(), 3);
+        let rows: Vec<&[f64]> = p.iter().collect();
+        assert_eq!(rows, [&[1.0, 2.0, 0.0][..], &[3.0, 4.0, 0.0], &[5.0, 6.0, 7.0]]);
+        p.push(&[8.0]);
+        assert_eq!(p.get(3), Some(&[8.0, 0.0, 0.0][..]));
+        assert_eq!(p.get(4), None);
+    }
+
+    /// Every block the model builds has one row per element slot, of its
+    /// term's parameter count, which fits the assembly's stack buffer; the
+    /// parameters the assembly hands the kernels are `fixed + λ load`.
+    #[test]
+    fn blocks_fit_the_assembly_parameter_buffer() {
+        for term in ElementTerm::ALL {
+            assert!(term.param_count() <= MAX_ELEMENT_PARAMS, "{term:?}");
+        }
+        let q0 = crate::start::quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Clamped));
+        let pl = EndInput::new([9.0, 0.0, 0.0], q0, Some(Preset::Free));
+        let ends = resolve(&p0, &pl, true, 10.0).expect("ends resolve");
+        let hydro = Hydro {
+            rho: 1025.0,
+            drag_coefficient: 1.2,
+            inertia_coefficient: 2.0,
+            diameter: 0.2,
+            current_surface: 1.0,
+            current_mudline: 0.2,
+            current_table: None,
+            superposition: Default::default(),
+            current_direction: [0.0, 1.0, 0.0],
+            depth: 100.0,
+            still_water_z: 0.0,
+            wave_height: 2.0,
+            wave_period: 8.0,
+            wavenumber: 0.06,
+            wave_direction: [1.0, 0.0],
+            phase: 0.0,
+        };
+        let effects = vec![
+            Effect::Weight {
+                per_length: [0.0, 0.3, -5.0],
+            },
+            Effect::IntrinsicCurvature {
+                curvature: [0.01, -0.02, 0.03],
+            },
+            Effect::Extensible {
+                axial_stiffness: 1e6,
+            },
+            Effect::PointForce {
+                node: 3,
+                force: [1.0, 2.0, 3.0],
+            },
+            Effect::Hydro(hydro),
+        ];
+        let rod = Rod::uniform(10.0, 9, Section::isotropic(100.0, 80.0)).expect("rod");
+        let model = Model::new(rod, ends, effects).expect("model");
+        let x = [0.5; crate::layout::ELEMENT_INPUTS];
+        for (b, block) in model.blocks.iter().enumerate() {
+            let width = block.term.param_count();
+            assert_eq!(block.fixed.len(), block.elements.len(), "{:?}", block.term);
+            assert_eq!(block.load.len(), block.elements.len(), "{:?}", block.term);
+            assert_eq!((block.fixed.width(), block.load.width()), (width, width));
+            for i in 0..block.elements.len() {
+                let mut via_vec = Vec::new();
+                model.element_params(b, i, 0.7, &mut via_vec);
+                let mut buffer = [f64::NAN; MAX_ELEMENT_PARAMS];
+                let p = model.element_params_at(b, i, 0.7, &x, &mut buffer);
+                assert_eq!(p, &via_vec[..], "{:?} slot {i}", block.term);
+                let expected: Vec<f64> = block.fixed[i]
+                    .iter()
+                    .zip(&block.load[i])
+                    .map(|(f, l)| f + 0.7 * l)
+                    .collect();
+                assert_eq!(via_vec, expected);
             }
         }
     }
