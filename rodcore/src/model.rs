@@ -765,8 +765,7 @@ impl Model {
         let mut point_force = 0.0f64;
         for effect in &effects {
             let per_element = |f: &dyn Fn(usize) -> (Vec<f64>, Vec<f64>)| {
-                let (fixed, load): (SlotParams, SlotParams) =
-                    all.iter().map(|&e| f(e)).unzip();
+                let (fixed, load): (SlotParams, SlotParams) = all.iter().map(|&e| f(e)).unzip();
                 (fixed, load)
             };
             match effect {
@@ -1086,7 +1085,10 @@ mod tests {
         p.push(&[5.0, 6.0, 7.0]);
         assert_eq!(p.width(), 3);
         let rows: Vec<&[f64]> = p.iter().collect();
-        assert_eq!(rows, [&[1.0, 2.0, 0.0][..], &[3.0, 4.0, 0.0], &[5.0, 6.0, 7.0]]);
+        assert_eq!(
+            rows,
+            [&[1.0, 2.0, 0.0][..], &[3.0, 4.0, 0.0], &[5.0, 6.0, 7.0]]
+        );
         p.push(&[8.0]);
         assert_eq!(p.get(3), Some(&[8.0, 0.0, 0.0][..]));
         assert_eq!(p.get(4), None);

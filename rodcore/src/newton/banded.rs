@@ -788,11 +788,13 @@ impl JacobianSink for Assembly<'_> {
     /// column first): the assembly scales them straight in.
     fn element_destination(&mut self, e: usize) -> Option<&mut [f64; ELEMENT_BLOCK]> {
         let s = &mut *self.solver;
-        let p = s.panels.get(e).filter(|p| !self.eliminate && p.cols == ELEMENT_INPUTS)?;
+        let p = s
+            .panels
+            .get(e)
+            .filter(|p| !self.eliminate && p.cols == ELEMENT_INPUTS)?;
         let rows = s.store.get_mut(p.offset..p.offset + ELEMENT_BLOCK)?;
         <&mut [f64; ELEMENT_BLOCK]>::try_from(rows).ok()
     }
-
 }
 
 /// The bottom-up half of the two-sided elimination: windows that eliminate
