@@ -19,7 +19,9 @@
 //! Each window is assembled and eliminated in one small dense buffer that stays
 //! in L1 (`work`); only what the triangular solves need is written out: the
 //! pivot rows (`L` below the diagonal of the eliminated block, `U` on and
-//! above) and the multipliers of the carried rows. The carried rows' Schur
+//! above) and the multipliers of the carried rows, `U` packed first so that
+//! the back substitution reads one contiguous run per window and no `L`.
+//! The carried rows' Schur
 //! complement moves to the top of `work` for the next window and is never
 //! stored. The assembly can hand its element blocks straight to the
 //! elimination ([`BandedSolver::assembly`], a [`JacobianSink`]), so a window is
@@ -108,23 +110,36 @@ impl Panel {
     fn carry_out(&self) -> usize {
         self.rows - self.pivots
     }
+
+    /// Doubles of the window's slot in the store ([`store_window`]).
+    fn slot_len(&self) -> usize {
+        self.pivots * self.cols + self.carry_out() * self.pivots
+    }
+
+    /// Doubles of the window's packed `U`: pivot row `j` from its diagonal
+    /// on (`cols - j` entries), the rows one after another.
+    fn upper_len(&self) -> usize {
+        self.pivots * self.cols - self.pivots * (self.pivots - 1) / 2
+    }
 }
 
 /// Factor-and-solve state of the block-banded LU for one layout and pattern.
 ///
 /// A window is assembled and eliminated in `work`, a dense row-major buffer
 /// that stays in L1; only what the triangular solves need leaves it: the
-/// pivot rows (`pivots × cols`: `L` below the diagonal of the eliminated
-/// block, `U` on and above it) and the multipliers of the carried rows
-/// (`carry_out × pivots`). The carried rows' Schur complement is moved to the
-/// top of `work` for the next window, never stored. Until a window is
+/// pivot rows (`pivots × cols`: `U` on and above the diagonal of the
+/// eliminated block, packed, then `L` below it) and the multipliers of the
+/// carried rows (`carry_out × pivots`). The carried rows' Schur complement
+/// is moved to the top of `work` for the next window, never stored. Until a window is
 /// factored, its slot in the store holds the element's raw rows (assembled
 /// for a later [`BandedSolver::factor_assembled`], or scattered by
 /// [`BandedSolver::factor`]); the end rows wait in their own rows of the store.
 pub struct BandedSolver {
     n: usize,
     panels: Vec<Panel>,
-    /// Per window: pivot rows, then the carried rows' multipliers.
+    /// Per window: the pivot rows' `U` packed (what the back substitution
+    /// reads, contiguous), their `L`, then the carried rows' multipliers
+    /// ([`store_window`]).
     store: Vec<f64>,
     /// Raw P0 rows (`p0_end_rows × panels[0].cols`) then raw PL rows (`× 14`).
     ends_offset: usize,
@@ -133,6 +148,8 @@ pub struct BandedSolver {
     pl_row: usize,
     /// The window being eliminated.
     work: Vec<f64>,
+    /// A window's factors packed, before they go to the store in one copy.
+    pack: Vec<f64>,
     /// Per panel, LAPACK-style: row `j` was swapped with row `pivot[j]` (local).
     pivot: Vec<u32>,
     /// Per CSR entry, its index in the store (raw rows).
@@ -288,6 +305,7 @@ impl BandedSolver {
         }
         let max_rows = panels.iter().map(|p| p.rows).max().unwrap_or(0);
         let max_cols = panels.iter().map(|p| p.cols).max().unwrap_or(0);
+        let max_slot = panels.iter().map(Panel::slot_len).max().unwrap_or(0);
         Ok(BandedSolver {
             n,
             panels,
@@ -296,6 +314,7 @@ impl BandedSolver {
             p0_end_rows,
             pl_row: layout.pl_row(),
             work: vec![0.0; max_rows * max_cols],
+            pack: vec![0.0; max_slot],
             pivot: vec![0; pivot_offset],
             dest,
             z: vec![0.0; n],
@@ -545,16 +564,7 @@ impl BandedSolver {
         }
         // What the solves need leaves the window: the pivot rows, the
         // multipliers of the carried rows.
-        let out = p.carry_out();
-        let (u, lc) = self.store[p.offset..p.offset + p.pivots * c + out * p.pivots]
-            .split_at_mut(p.pivots * c);
-        u.copy_from_slice(&work[..p.pivots * c]);
-        for (dst, src) in lc
-            .chunks_exact_mut(p.pivots)
-            .zip(work[p.pivots * c..].chunks_exact(c))
-        {
-            dst.copy_from_slice(&src[..p.pivots]);
-        }
+        store_window(&p, work, &mut self.store, &mut self.pack);
         if forward {
             forward_window(
                 &p,
@@ -567,13 +577,7 @@ impl BandedSolver {
         // The carried rows' Schur complement becomes the top of the next
         // window: its first column block, zero beyond.
         if k < ne {
-            let q = self.panels[k + 1];
-            let w = c - p.pivots;
-            for i in 0..out {
-                let src = (p.pivots + i) * c + p.pivots;
-                self.work.copy_within(src..src + w, i * q.cols);
-                self.work[i * q.cols + w..(i + 1) * q.cols].fill(0.0);
-            }
+            carry_up(&p, self.panels[k + 1].cols, &mut self.work);
         }
     }
 
@@ -634,18 +638,8 @@ impl BandedSolver {
             for (j, &r) in piv.iter().enumerate() {
                 y.swap(j, r as usize);
             }
-            let (u, lc) = self.store
-                [p.offset..p.offset + p.pivots * p.cols + p.carry_out() * p.pivots]
-                .split_at(p.pivots * p.cols);
             let y = &mut y[..m];
-            for (i, row) in u.chunks_exact(p.cols).enumerate().skip(1) {
-                let (done, rest) = y.split_at_mut(i);
-                rest[0] -= dot(&row[..i], done);
-            }
-            let (done, rest) = y.split_at_mut(p.pivots);
-            for (row, yi) in lc.chunks_exact(p.pivots).zip(rest.iter_mut()) {
-                *yi -= dot(row, done);
-            }
+            forward_lower(p, &self.store, y);
             self.z[p.first_col..p.first_col + p.pivots].copy_from_slice(&y[..p.pivots]);
         }
         self.back(rhs);
@@ -661,13 +655,13 @@ impl BandedSolver {
         for (k, p) in self.panels.iter().enumerate().rev() {
             // Large meshes: the factors come from memory, walked downwards.
             if let Some(q) = k.checked_sub(PREFETCH_WINDOWS).map(|i| self.panels[i]) {
-                prefetch(&self.store[q.offset..q.offset + q.pivots * q.cols]);
+                prefetch(&self.store[q.offset..q.offset + q.upper_len()]);
             }
-            let a = &self.store[p.offset..p.offset + p.pivots * p.cols];
+            let a = &self.store[p.offset..p.offset + p.upper_len()];
             let x = &mut x[p.first_col..p.first_col + p.cols];
             let z = &self.z[p.first_col..p.first_col + p.pivots];
             let (own, next) = x.split_at_mut(p.pivots);
-            back_window(a, p.cols, z, own, next);
+            back_packed(a, p.cols, z, own, next);
         }
     }
 }
@@ -805,6 +799,7 @@ pub struct Bottom {
     pl_dest: Vec<u32>,
     pl_entry: usize,
     work: Vec<f64>,
+    pack: Vec<f64>,
     pivot: Vec<u32>,
     y: Vec<f64>,
     /// Forward-substitution results, indexed by unknown.
@@ -898,7 +893,7 @@ impl Bottom {
                 return;
             }
         }
-        store_window(&p, work, &mut self.store);
+        store_window(&p, work, &mut self.store, &mut self.pack);
         forward_window(
             &p,
             &self.pivot[p.pivot_offset..p.pivot_offset + p.pivots],
@@ -921,20 +916,95 @@ impl Progress {
     }
 }
 
-/// Writes what the solves need of a factored window: the pivot rows, the
-/// carried rows' multipliers.
+/// Writes what the solves need of a factored window into its slot: first
+/// `U`, pivot row `j` from its diagonal on, packed ([`Panel::upper_len`]),
+/// the only part the back substitution reads (a quarter less than the
+/// whole rows, and contiguous: on a large mesh it comes from memory); then
+/// `L` of the pivot rows, row `i`'s first `i` entries packed; then the
+/// carried rows' multipliers (`carry_out × pivots`). The slot is as large
+/// as before packing (`pivots × cols + carry_out × pivots`), so the raw rows
+/// still fit in it until the window is factored. The slot is packed in
+/// `pack` (in L1) and copied out whole: one long copy writes whole cache
+/// lines, where many short ones into a slot not in cache would read each
+/// line first.
 #[inline(always)]
-fn store_window(p: &Panel, work: &[f64], store: &mut [f64]) {
-    let c = p.cols;
-    let out = p.carry_out();
-    let (u, lc) =
-        store[p.offset..p.offset + p.pivots * c + out * p.pivots].split_at_mut(p.pivots * c);
-    u.copy_from_slice(&work[..p.pivots * c]);
-    for (dst, src) in lc
-        .chunks_exact_mut(p.pivots)
-        .zip(work[p.pivots * c..].chunks_exact(c))
+fn store_window(p: &Panel, work: &[f64], store: &mut [f64], pack: &mut [f64]) {
+    const W: usize = ELEMENT_INPUTS;
+    let (c, m) = (p.cols, p.pivots);
+    let upper_len = p.upper_len();
+    let slot = &mut pack[..p.slot_len()];
+    // U, last row first: in the layout's width a whole row is copied so
+    // that its diagonal lands in place; its first `j` entries fall on the
+    // tail of row `j - 1`, written next (fixed-size copies, no calls).
+    let mut end = upper_len;
+    for j in (0..m).rev() {
+        let start = end - (c - j);
+        let row = &work[j * c..(j + 1) * c];
+        if let (Ok(src), Some(dst)) = (
+            <&[f64; W]>::try_from(row),
+            slot.get_mut(start - j..start - j + W),
+        ) {
+            dst.copy_from_slice(src);
+        } else {
+            slot[start..end].copy_from_slice(&row[j..]);
+        }
+        end = start;
+    }
+    // L, first row first: a whole 14-entry copy puts the entries after the
+    // first `i` on the rows after, or on the multipliers, written later.
+    let mut at = upper_len;
+    for i in 0..m {
+        let row = &work[i * c..i * c + m];
+        match (
+            <&[f64; NODE_UNKNOWNS]>::try_from(row),
+            slot.get_mut(at..at + NODE_UNKNOWNS),
+        ) {
+            (Ok(src), Some(dst)) => dst.copy_from_slice(src),
+            _ => slot[at..at + i].copy_from_slice(&row[..i]),
+        }
+        at += i;
+    }
+    for (dst, src) in slot[at..]
+        .chunks_exact_mut(m)
+        .zip(work[m * c..].chunks_exact(c))
     {
-        dst.copy_from_slice(&src[..p.pivots]);
+        copy_row(dst, &src[..m]);
+    }
+    store[p.offset..p.offset + slot.len()].copy_from_slice(slot);
+}
+
+/// `L` of a stored window on `y` (rows swapped already): the pivot rows,
+/// then the carried rows' multipliers. The same operations, in the same
+/// order, as [`forward_window`] on the window buffer.
+#[inline(always)]
+fn forward_lower(p: &Panel, store: &[f64], y: &mut [f64]) {
+    let (c, m) = (p.cols, p.pivots);
+    let upper_len = p.upper_len();
+    let (lower, lc) =
+        store[p.offset + upper_len..p.offset + p.slot_len()].split_at(m * c - upper_len);
+    let y = &mut y[..p.rows];
+    for i in 1..m {
+        let start = i * (i - 1) / 2;
+        let (done, rest) = y.split_at_mut(i);
+        rest[0] -= dot(&lower[start..start + i], done);
+    }
+    let (done, rest) = y.split_at_mut(m);
+    for (row, yi) in lc.chunks_exact(m).zip(rest.iter_mut()) {
+        *yi -= dot(row, done);
+    }
+}
+
+/// A copy of one row; the 14-wide rows of the layout as fixed-size copies
+/// (a call to `memmove` costs more than the copy).
+#[inline(always)]
+fn copy_row(dst: &mut [f64], src: &[f64]) {
+    if let (Ok(d), Ok(s)) = (
+        <&mut [f64; NODE_UNKNOWNS]>::try_from(&mut *dst),
+        <&[f64; NODE_UNKNOWNS]>::try_from(src),
+    ) {
+        *d = *s;
+    } else {
+        dst.copy_from_slice(src);
     }
 }
 
@@ -947,8 +1017,16 @@ fn carry_up(p: &Panel, next_cols: usize, work: &mut [f64]) {
     let w = c - p.pivots;
     for i in 0..p.carry_out() {
         let src = (p.pivots + i) * c + p.pivots;
-        work.copy_within(src..src + w, i * next_cols);
-        work[i * next_cols + w..(i + 1) * next_cols].fill(0.0);
+        let dst = i * next_cols;
+        if w == NODE_UNKNOWNS && next_cols >= w {
+            // The layout's case, a fixed-size copy (the source lies after
+            // the destination, past its end or overlapping it).
+            let row: [f64; NODE_UNKNOWNS] = std::array::from_fn(|t| work[src + t]);
+            work[dst..dst + w].copy_from_slice(&row);
+        } else {
+            work.copy_within(src..src + w, dst);
+        }
+        work[dst + w..dst + next_cols].fill(0.0);
     }
 }
 
@@ -961,19 +1039,7 @@ fn forward_stored(p: &Panel, piv: &[u32], store: &[f64], y: &mut [f64], z: &mut 
     for (j, &r) in piv.iter().enumerate() {
         y.swap(j, r as usize);
     }
-    let (u, lc) = store[p.offset..p.offset + p.pivots * p.cols + p.carry_out() * p.pivots]
-        .split_at(p.pivots * p.cols);
-    {
-        let y = &mut y[..p.rows];
-        for (i, row) in u.chunks_exact(p.cols).enumerate().skip(1) {
-            let (done, rest) = y.split_at_mut(i);
-            rest[0] -= dot(&row[..i], done);
-        }
-        let (done, rest) = y.split_at_mut(p.pivots);
-        for (row, yi) in lc.chunks_exact(p.pivots).zip(rest.iter_mut()) {
-            *yi -= dot(row, done);
-        }
-    }
+    forward_lower(p, store, y);
     z[p.first_col..p.first_col + p.pivots].copy_from_slice(&y[..p.pivots]);
     y.copy_within(p.pivots..p.rows, 0);
 }
@@ -988,6 +1054,22 @@ fn back_window(u: &[f64], cols: usize, z: &[f64], own: &mut [f64], next: &[f64])
         let (head, tail) = own.split_at_mut(j + 1);
         let s = dot(&row[j + 1..pivots], tail) + dot(&row[pivots..], next);
         head[j] = (z[j] - s) / row[j];
+    }
+}
+
+/// [`back_window`] on a window's packed `U` ([`store_window`]), the rows
+/// walked from the last: the same operations in the same order.
+#[inline(always)]
+fn back_packed(u: &[f64], cols: usize, z: &[f64], own: &mut [f64], next: &[f64]) {
+    let pivots = own.len();
+    let mut end = u.len();
+    for j in (0..pivots).rev() {
+        // Row j from its diagonal on: `row[t]` is entry `j + t`.
+        let row = &u[end - (cols - j)..end];
+        let (head, tail) = own.split_at_mut(j + 1);
+        let s = dot(&row[1..pivots - j], tail) + dot(&row[pivots - j..], next);
+        head[j] = (z[j] - s) / row[0];
+        end -= cols - j;
     }
 }
 
@@ -1046,7 +1128,7 @@ impl BackHalf<'_> {
         // Top: windows nearest the middle last in the list; bottom: the
         // same, its windows run from the last node up.
         for (i, p) in panels.iter().enumerate().rev() {
-            let u = &store[p.offset..p.offset + p.pivots * p.cols];
+            let u = &store[p.offset..p.offset + p.upper_len()];
             let zp = &z[p.first_col..p.first_col + p.pivots];
             let own_at = p.first_col - base;
             let next_len = p.cols - p.pivots;
@@ -1060,12 +1142,12 @@ impl BackHalf<'_> {
                 } else {
                     &head[own_at - next_len..]
                 };
-                back_window(u, p.cols, zp, own, next);
+                back_packed(u, p.cols, zp, own, next);
             } else {
                 let (head, tail) = x.split_at_mut(own_at + p.pivots);
                 let own = &mut head[own_at..];
                 let next = if nearest { mid } else { &tail[..next_len] };
-                back_window(u, p.cols, zp, own, next);
+                back_packed(u, p.cols, zp, own, next);
             }
         }
     }
@@ -1113,6 +1195,7 @@ impl BandedSolver {
             .map(|&d| d - pl_base as u32)
             .collect();
         let rows = pl_rows + NODE_UNKNOWNS;
+        let max_slot = panels.iter().map(Panel::slot_len).max().unwrap_or(0);
         self.bottom = Some(Box::new(Bottom {
             from,
             panels,
@@ -1124,6 +1207,7 @@ impl BandedSolver {
             pl_dest,
             pl_entry: pl_first,
             work: vec![0.0; rows * ELEMENT_INPUTS],
+            pack: vec![0.0; max_slot],
             pivot: vec![0; pivot_offset],
             y: vec![0.0; rows],
             z: vec![0.0; self.n],
@@ -1498,15 +1582,7 @@ fn factor_rows<const C: usize, const FUSED: bool>(
 ) -> Result<Pivots, usize> {
     let mut range = Pivots::default();
     for (j, pj) in piv.iter_mut().enumerate().take(pivots) {
-        let mut p = j;
-        let mut best = a[j][j].abs();
-        for (i, row) in a.iter().enumerate().skip(j + 1) {
-            let v = row[j].abs();
-            if v > best {
-                best = v;
-                p = i;
-            }
-        }
+        let (p, best) = column_pivot(a, j);
         if best == 0.0 || !best.is_finite() {
             return Err(j);
         }
@@ -1547,6 +1623,51 @@ fn factor_rows<const C: usize, const FUSED: bool>(
         }
     }
     Ok(range)
+}
+
+/// The pivot of column `j` (rows `j..`) and its magnitude: the first row
+/// with the largest `|a[i][j]|`, NaNs never larger (a NaN on the diagonal
+/// is returned as the magnitude), exactly as one scan down the column that
+/// keeps the first strictly larger value. The scan runs as four interleaved
+/// scans merged at the end, so the comparisons are four short chains, not
+/// one long one: on the pivot's critical path, between a column's update
+/// and its elimination.
+#[inline(always)]
+fn column_pivot<const C: usize>(a: &[[f64; C]], j: usize) -> (usize, f64) {
+    // Each lane keeps its first strictly larger value; -1 is below any
+    // magnitude, and a lane without rows stays there.
+    let mut lane_best = [-1.0f64; 4];
+    let mut lane_row = [usize::MAX; 4];
+    let below = &a[j + 1..];
+    let mut quads = below.chunks_exact(4);
+    let mut i = j + 1;
+    for quad in &mut quads {
+        for l in 0..4 {
+            let v = quad[l][j].abs();
+            if v > lane_best[l] {
+                lane_best[l] = v;
+                lane_row[l] = i + l;
+            }
+        }
+        i += 4;
+    }
+    for (l, row) in quads.remainder().iter().enumerate() {
+        let v = row[j].abs();
+        if v > lane_best[l] {
+            lane_best[l] = v;
+            lane_row[l] = i + l;
+        }
+    }
+    // Merged as the single scan would have met them: a larger value wins,
+    // an equal one only from an earlier row; the diagonal comes first.
+    let (mut p, mut best) = (j, a[j][j].abs());
+    for l in 0..4 {
+        if lane_best[l] > best || (lane_best[l] == best && lane_row[l] < p) {
+            best = lane_best[l];
+            p = lane_row[l];
+        }
+    }
+    (p, best)
 }
 
 /// [`factor_rows`] for a width the layout does not produce.
@@ -1808,6 +1929,49 @@ mod tests {
                         assert!(sign == 1.0 || sign == -1.0);
                     }
                 }
+            }
+        }
+    }
+
+    /// The interleaved pivot search picks the row a single scan down the
+    /// column picks: the first of equal largest magnitudes, NaNs passed over.
+    #[test]
+    fn pivot_search_is_the_first_largest() {
+        let nan = f64::NAN;
+        let columns: [&[f64]; 7] = [
+            &[1.0, -3.0, 2.0, 3.0, -3.0, 0.5, 3.0, 1.0, 3.0],
+            &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            &[2.0, nan, 1.0, -2.0, nan, 5.0, -5.0],
+            &[nan, 9.0, 1.0],
+            &[4.0],
+            &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 9.0, -9.0, 8.0],
+            &[1.0, 2.0, f64::INFINITY, 4.0, -f64::INFINITY],
+        ];
+        for column in columns {
+            for j in 0..column.len() {
+                let mut p = j;
+                let mut best = column[j].abs();
+                for (i, v) in column.iter().enumerate().skip(j + 1) {
+                    if v.abs() > best {
+                        best = v.abs();
+                        p = i;
+                    }
+                }
+                // The column as column j of a panel's rows.
+                let rows: Vec<[f64; 16]> = column
+                    .iter()
+                    .map(|&v| {
+                        let mut r = [0.0; 16];
+                        r[j] = v;
+                        r
+                    })
+                    .collect();
+                let (q, b) = column_pivot(&rows, j);
+                assert_eq!(q, p, "{column:?} at {j}");
+                assert!(
+                    b == best || (b.is_nan() && best.is_nan()),
+                    "{column:?} at {j}"
+                );
             }
         }
     }
