@@ -48,6 +48,9 @@ pub struct SplitRecord {
 #[derive(Clone, Debug, Serialize)]
 pub struct LinearFigures {
     pub kernel_share: f64,
+    /// The same fraction of the iteration as `Newton` runs it, split from
+    /// inside ([`Split::kernel_share_in_newton`]).
+    pub kernel_share_in_newton: f64,
     pub scaling_exponent: f64,
     pub per_element_iteration_seconds: BTreeMap<usize, f64>,
     /// VmHWM (bytes) of the process after the largest mesh, reset before it.
@@ -131,6 +134,13 @@ pub struct Report {
     /// kernels and assembling, the landing string of `examples/landing_string.toml`
     /// on a uniform mesh of 640 (+ 1) elements; the phases timed apart.
     pub kernel_share: f64,
+    /// The same fraction of the same iteration as `Newton` runs it (banded:
+    /// each element's block handed to the elimination as it is assembled),
+    /// split from inside: the time outside the elimination's hand-overs and
+    /// the residual at the full step, over the whole iteration. Timed apart,
+    /// `kernel_share` also counts a copy of every block into the factor
+    /// store, which `Newton` does not make.
+    pub kernel_share_in_newton: f64,
     /// Fitted exponent of the iteration time (as `Newton` runs it) in n, helix,
     /// n = 640 .. largest.
     pub scaling_exponent: f64,
@@ -315,10 +325,14 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let landing = scenes::landing_string_scene(SHARE_ELEMENTS)?;
     let x = converged(&landing)?;
     let share_reps = if quick { 9 } else { 31 };
-    let share_faer = per(&landing, &x, Linear::Faer, share_reps)?.kernel_share();
-    let share_banded = per(&landing, &x, Linear::Banded, share_reps)?.kernel_share();
+    let split_faer = per(&landing, &x, Linear::Faer, share_reps)?;
+    let split_banded = per(&landing, &x, Linear::Banded, share_reps)?;
     note(&format!(
-        "kernel share at n = 640: faer {share_faer:.3}, banded {share_banded:.3}"
+        "kernel share at n = 640: faer {:.3}, banded {:.3}; inside the iteration as Newton runs it: faer {:.3}, banded {:.3}",
+        split_faer.kernel_share(),
+        split_banded.kernel_share(),
+        split_faer.kernel_share_in_newton(),
+        split_banded.kernel_share_in_newton()
     ));
 
     let linears = [Linear::Faer, Linear::Banded];
@@ -387,8 +401,9 @@ pub fn run(quick: bool) -> Result<Report, String> {
         }
         note(&format!("helix n = {n} done"));
     }
-    let figures = |i: usize, share: f64| LinearFigures {
-        kernel_share: share,
+    let figures = |i: usize, split: &Split| LinearFigures {
+        kernel_share: split.kernel_share(),
+        kernel_share_in_newton: split.kernel_share_in_newton(),
         scaling_exponent: fit_exponent(&fit[i]),
         per_element_iteration_seconds: per_element[i].clone(),
         peak_memory_bytes: peak[i],
@@ -398,8 +413,8 @@ pub fn run(quick: bool) -> Result<Report, String> {
             .newton_iteration_cpu,
     };
     two_threads.scaling_exponent = fit_exponent(&default_fit);
-    let faer = figures(0, share_faer);
-    let banded = figures(1, share_banded);
+    let faer = figures(0, &split_faer);
+    let banded = figures(1, &split_banded);
 
     // Sweep.
     let sweep_elements = if quick { 160 } else { SHARE_ELEMENTS };
@@ -496,6 +511,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         direct_solve_speedup_banded: df / db,
         linear_solver: "banded",
         kernel_share: banded.kernel_share,
+        kernel_share_in_newton: banded.kernel_share_in_newton,
         scaling_exponent: banded.scaling_exponent,
         per_element_iteration_seconds: banded.per_element_iteration_seconds.clone(),
         two_threads,

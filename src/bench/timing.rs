@@ -4,7 +4,7 @@
 
 use super::scenes::Scene;
 use crate::check::{self, Rng, Special};
-use rodcore::assembly::System;
+use rodcore::assembly::{ELEMENT_BLOCK, JacobianSink, System};
 use rodcore::kernel::{ElementTerm, KernelSet};
 use rodcore::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 use rodcore::newton::banded::BandedSolver;
@@ -12,6 +12,7 @@ use rodcore::newton::linear::LinearSolver;
 use rodcore::newton::{Newton, SolveError};
 use rodcore::solution::solve_from;
 use std::hint::black_box;
+use std::ops::Range;
 use std::time::Instant;
 
 /// Median of `v` (sorted in place); NaN for an empty slice.
@@ -171,6 +172,47 @@ impl Solver {
         .map_err(|e| format!("factorisation failed: {e:?}"))
     }
 
+    /// [`Solver::evaluate_factor`] then [`Solver::step`], as `Newton` runs
+    /// them, with the seconds of each part: the kernels and their assembly,
+    /// the factorisation (for the banded LU the time spent inside the
+    /// elimination that the assembly feeds window by window, measured
+    /// around each hand-over, plus its last window), and the step.
+    pub fn timed_evaluate_factor_step(
+        &mut self,
+        system: &mut System,
+        x: &[f64],
+        res: &mut [f64],
+        vals: &mut [f64],
+        dx: &mut [f64],
+    ) -> Result<(f64, f64, f64), String> {
+        let t0 = Instant::now();
+        let (kernels, factor) = match self {
+            Solver::Faer(s) => {
+                system.evaluate(x, 1.0, res, Some(vals));
+                let t1 = Instant::now();
+                s.factor(vals)
+                    .map_err(|e| format!("factorisation failed: {e:?}"))?;
+                ((t1 - t0).as_secs_f64(), t1.elapsed().as_secs_f64())
+            }
+            Solver::Banded(s) => {
+                let mut sink = Stopwatch {
+                    sink: s.assembly_forward(),
+                    inside: 0.0,
+                };
+                system.evaluate_into(x, 1.0, res, &mut sink);
+                let assembled = t0.elapsed().as_secs_f64();
+                let Stopwatch { sink, inside } = sink;
+                let t1 = Instant::now();
+                sink.finish()
+                    .map_err(|e| format!("factorisation failed: {e:?}"))?;
+                (assembled - inside, inside + t1.elapsed().as_secs_f64())
+            }
+        };
+        let t2 = Instant::now();
+        self.step(res, dx);
+        Ok((kernels, factor, t2.elapsed().as_secs_f64()))
+    }
+
     /// The Newton step `dx = -J⁻¹ res` after [`Solver::evaluate_factor`] at
     /// `res`, as `Newton` takes it: the banded LU reduced `-res` during the
     /// elimination and only substitutes back.
@@ -184,6 +226,39 @@ impl Solver {
             *d = -r;
         }
         self.solve(dx);
+    }
+}
+
+/// Passes the assembly on to a sink (the banded elimination) and adds up the
+/// seconds spent inside it, so that the interleaved iteration can be split
+/// into the kernels' part and the elimination's. The clock is read twice per
+/// hand-over (about 20 ns each, against about 2.5 µs of work per element).
+struct Stopwatch<S> {
+    sink: S,
+    inside: f64,
+}
+
+impl<S: JacobianSink> JacobianSink for Stopwatch<S> {
+    fn end_row(&mut self, row: usize, entries: Range<usize>, vals: &[f64], res: f64) {
+        let t = Instant::now();
+        self.sink.end_row(row, entries, vals, res);
+        self.inside += t.elapsed().as_secs_f64();
+    }
+
+    fn element(&mut self, e: usize, block: &[f64; ELEMENT_BLOCK], res: &[f64; NODE_UNKNOWNS]) {
+        let t = Instant::now();
+        self.sink.element(e, block, res);
+        self.inside += t.elapsed().as_secs_f64();
+    }
+
+    fn element_destination(&mut self, e: usize) -> Option<&mut [f64; ELEMENT_BLOCK]> {
+        self.sink.element_destination(e)
+    }
+
+    fn element_written(&mut self, e: usize, res: &[f64; NODE_UNKNOWNS]) {
+        let t = Instant::now();
+        self.sink.element_written(e, res);
+        self.inside += t.elapsed().as_secs_f64();
     }
 }
 
@@ -209,6 +284,16 @@ pub struct Split {
     pub newton_iteration: f64,
     /// `newton_iteration` as time on the CPU (see [`thread_cpu_seconds`]).
     pub newton_iteration_cpu: Option<f64>,
+    /// The iteration as `Newton` runs it, split from inside: kernel
+    /// evaluation and assembly (for the banded LU, the assembly's time
+    /// outside the elimination it feeds), plus the residual at the full
+    /// step. No copy into a factor store is made, as in `Newton`.
+    pub newton_kernels: f64,
+    /// The factorisation inside that iteration (banded: the window-by-window
+    /// elimination with the step's forward substitution).
+    pub newton_factor: f64,
+    /// The step inside that iteration (banded: the back substitution).
+    pub newton_solve: f64,
 }
 
 impl Split {
@@ -221,6 +306,12 @@ impl Split {
     /// Fraction of an iteration spent on kernel evaluation and assembly.
     pub fn kernel_share(&self) -> f64 {
         self.kernels / self.iteration()
+    }
+
+    /// [`Split::kernel_share`] of the iteration as `Newton` runs it, split
+    /// from inside ([`Split::newton_kernels`]).
+    pub fn kernel_share_in_newton(&self) -> f64 {
+        self.newton_kernels / (self.newton_kernels + self.newton_factor + self.newton_solve)
     }
 }
 
@@ -316,7 +407,24 @@ pub fn iteration_split(
         }
         black_box(&trial);
     }
+    let (mut ik, mut ifa, mut is) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..reps.max(1) {
+        let (k, f, st) =
+            solver.timed_evaluate_factor_step(system, x, &mut res, &mut vals, &mut dx)?;
+        let t0 = Instant::now();
+        for i in 0..n {
+            x_try[i] = x[i] + dx[i] * system.col_scale[i];
+        }
+        system.evaluate(&x_try, 1.0, &mut trial, None);
+        ik.push(k + t0.elapsed().as_secs_f64());
+        ifa.push(f);
+        is.push(st);
+        black_box(&trial);
+    }
     Ok(Split {
+        newton_kernels: median(&mut ik),
+        newton_factor: median(&mut ifa),
+        newton_solve: median(&mut is),
         kernels: median(&mut tk),
         kernel_evaluation: kernel_evaluation(system, set, x, reps),
         factor: median(&mut tf),

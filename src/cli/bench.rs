@@ -50,10 +50,10 @@ fn print(r: &Report) {
     );
     println!();
     println!(
-        "one Newton iteration (generated kernels), s; kernels = kernel evaluation + assembly, of which eval = the kernels alone:"
+        "one Newton iteration (generated kernels), s; kernels = kernel evaluation + assembly, of which eval = the kernels alone; share = kernels / iteration, the phases timed apart; in Newton = the same share of the iteration as Newton runs it, split from inside:"
     );
     println!(
-        "  {:<20} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7}",
+        "  {:<20} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7} {:>9}",
         "scene",
         "n",
         "linear",
@@ -63,11 +63,12 @@ fn print(r: &Report) {
         "solve",
         "iteration",
         "symbolic",
-        "share"
+        "share",
+        "in Newton"
     );
     for s in &r.splits {
         println!(
-            "  {:<20} {:>6} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>7.3}",
+            "  {:<20} {:>6} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>7.3} {:>9.3}",
             s.scene,
             s.elements,
             s.linear,
@@ -77,7 +78,8 @@ fn print(r: &Report) {
             s.split.solve,
             s.iteration,
             s.split.symbolic,
-            s.split.kernels / s.iteration
+            s.split.kernels / s.iteration,
+            s.split.kernel_share_in_newton()
         );
     }
     for s in r.splits.iter().filter(|s| s.scene == "helix") {
@@ -95,8 +97,9 @@ fn print(r: &Report) {
     }
     for (name, f) in [("faer", &r.faer), ("banded", &r.banded)] {
         println!(
-            "  {name}: kernel_share {:.3} (landing string, n = 641), scaling_exponent {:.3} (helix, n = 640..40960), iteration at n = 40960 {:.3e} s as Newton runs it ({:.3e} s the phases apart), peak memory {}",
+            "  {name}: kernel_share {:.3} (landing string, n = 641; {:.3} inside the iteration as Newton runs it), scaling_exponent {:.3} (helix, n = 640..40960), iteration at n = 40960 {:.3e} s as Newton runs it ({:.3e} s the phases apart), peak memory {}",
             f.kernel_share,
+            f.kernel_share_in_newton,
             f.scaling_exponent,
             f.newton_iteration_seconds_at_largest,
             f.iteration_seconds_at_largest,
