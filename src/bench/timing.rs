@@ -24,11 +24,36 @@ pub fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
-/// Seconds this thread has run on a CPU (Linux `schedstat`, nanoseconds), or
-/// `None` where the OS does not say. Unlike wall time it leaves out the time
-/// the thread waited for a CPU on a loaded machine (not the slowdown from
-/// sharing caches and memory bandwidth).
+/// Seconds this thread has run on a CPU, or `None` where the OS does not
+/// say. Unlike wall time it leaves out the time the thread waited for a CPU
+/// on a loaded machine (not the slowdown from sharing caches and memory
+/// bandwidth). On 64-bit Linux it is `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`,
+/// to the nanosecond; `schedstat`, read before, advanced in 4 ms ticks on the
+/// bench machine, a few per cent of an iteration at n = 40960 and useless
+/// for small meshes. Elsewhere on Linux: `schedstat`.
 pub fn thread_cpu_seconds() -> Option<f64> {
+    #[cfg(all(target_os = "linux", target_pointer_width = "64"))]
+    {
+        #[repr(C)]
+        struct Timespec {
+            tv_sec: i64,
+            tv_nsec: i64,
+        }
+        unsafe extern "C" {
+            fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+        }
+        const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+        let mut ts = Timespec {
+            tv_sec: 0,
+            tv_nsec: 0,
+        };
+        // SAFETY: `ts` is a valid, writable `struct timespec` (two 64-bit
+        // fields on 64-bit Linux) for the duration of the call, and the clock
+        // id is Linux's CLOCK_THREAD_CPUTIME_ID; the call writes only `ts`.
+        if unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) } == 0 {
+            return Some(ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9);
+        }
+    }
     let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
     let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
     Some(ns * 1e-9)
