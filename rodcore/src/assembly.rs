@@ -712,6 +712,7 @@ impl<'k> System<'k> {
         let (raw, block) = (&mut raw.0, &mut block.0);
         let mut element_scale = [0.0; ELEMENT_BLOCK];
         let mut element_params = [0.0; MAX_ELEMENT_PARAMS];
+        let assembling = sink.is_some();
         for j in 0..elements.len() {
             // The bottom part hands its elements over last first.
             let e = if descending {
@@ -726,14 +727,16 @@ impl<'k> System<'k> {
             // A sink's own rows are likely out of cache (the solver's store
             // is larger than L2): their lines are asked for now and arrive
             // while the kernels run, instead of stalling the scaling pass.
-            if let Some(rows) = sink.as_deref_mut().and_then(|s| s.element_destination(e)) {
+            // Asked for once: the rows are written after the kernels.
+            let destination = sink.as_deref_mut().and_then(|s| s.element_destination(e));
+            if let Some(rows) = destination.as_deref() {
                 prefetch_block(rows);
             }
             let mut rl = [0.0; NODE_UNKNOWNS];
             for &(b, i) in &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]] {
                 let k = kernels[b];
                 let p = model.element_params_at(b, i, le, xl, &mut element_params);
-                if sink.is_some() {
+                if assembling {
                     (k.add_block)(xl, p, &mut rl, raw);
                 } else {
                     (k.residual)(xl, p, &mut rl);
@@ -749,7 +752,7 @@ impl<'k> System<'k> {
                 *r /= s;
             }
             res[r0 - row0..r0 - row0 + NODE_UNKNOWNS].copy_from_slice(&rl);
-            if let Some(sink) = sink.as_deref_mut() {
+            if assembling {
                 let scale = if *uniform_scales {
                     dense_scale
                 } else {
@@ -759,12 +762,17 @@ impl<'k> System<'k> {
                     }
                     &element_scale
                 };
-                match sink.element_destination(e) {
+                let written = match destination {
                     Some(rows) => {
                         scale_out(*isa, raw, scale, rows);
-                        sink.element_written(e, &rl);
+                        true
                     }
-                    None => {
+                    None => false,
+                };
+                if let Some(sink) = sink.as_deref_mut() {
+                    if written {
+                        sink.element_written(e, &rl);
+                    } else {
                         scale_out(*isa, raw, scale, block);
                         sink.element(e, block, &rl);
                     }
