@@ -5,8 +5,10 @@
 
 use rodcore::scheme::Scheme;
 use spanrod::verify::cases::Case;
-use spanrod::verify::study::{Kernels, Run, Start, Study, run_one};
-use spanrod::verify::{Settings, verify};
+use spanrod::verify::study::{Kernels, Run, SAME_EQUILIBRIUM_M, Start, Study, run_one};
+use spanrod::verify::{
+    STATUS_FAILED, STATUS_OK, STATUS_OTHER, STATUS_UNCONFIRMED, Settings, verify,
+};
 
 /// Documented bounds (docs/verification.md): the midpoint scheme's measured
 /// maximum position error (m) at each mesh, rounded up by 1%.
@@ -222,6 +224,7 @@ fn json_document_has_the_contract_keys() {
             "iterations",
             "kernels",
             "start",
+            "status",
         ] {
             assert!(r.get(key).is_some(), "run without {key}: {r}");
         }
@@ -242,23 +245,44 @@ fn json_document_has_the_contract_keys() {
 }
 
 #[test]
-fn helix_strategy_runs_say_which_equilibrium_they_found() {
-    let doc = verify(&[Study::Helix], Settings { quick: true }, &mut |_, _| {});
-    let strategy: Vec<&Run> = doc.runs.iter().filter(|r| r.start == "strategy").collect();
-    assert_eq!(strategy.len(), 4 * Scheme::ALL.len());
-    for r in strategy {
-        let said = r.equilibrium.as_deref().unwrap_or_default();
-        if r.converged {
-            assert!(
-                r.distance_to_warm_m.is_some() && r.max_error_m.is_some(),
-                "{r:?}"
-            );
-            assert!(
-                said.starts_with("the discrete helix") || said.starts_with("another"),
-                "{said}"
-            );
-        } else {
-            assert!(r.error.is_some() && said.starts_with("none"), "{r:?}");
+fn strategy_runs_say_which_equilibrium_they_found() {
+    let studies = [Study::Helix, Study::Cantilever, Study::Catenary];
+    let doc = verify(&studies, Settings { quick: true }, &mut |_, _| {});
+    for study in studies {
+        let strategy: Vec<&Run> = doc
+            .runs
+            .iter()
+            .filter(|r| r.study == study.name() && r.start == "strategy")
+            .collect();
+        assert!(!strategy.is_empty(), "{study}: no strategy runs");
+        for r in strategy {
+            let said = r.equilibrium.as_deref().unwrap_or_default();
+            if r.converged {
+                let d = r.distance_to_warm_m;
+                assert!(
+                    r.max_error_m.is_some() && (d.is_some() || said.starts_with("unknown")),
+                    "{r:?}"
+                );
+                // "ok" only for the warm-started run's equilibrium: a run that
+                // converged elsewhere must not read as a success.
+                match d {
+                    Some(d) if d > SAME_EQUILIBRIUM_M => {
+                        assert_eq!(r.status, STATUS_OTHER, "{r:?}");
+                        assert!(said.starts_with("another"), "{said}");
+                    }
+                    Some(_) => {
+                        assert_eq!(r.status, STATUS_OK, "{r:?}");
+                        assert!(said.starts_with("the discrete"), "{said}");
+                    }
+                    None => {
+                        assert_eq!(r.status, STATUS_UNCONFIRMED, "{r:?}");
+                        assert!(said.starts_with("unknown"), "{said}");
+                    }
+                }
+            } else {
+                assert_eq!(r.status, STATUS_FAILED, "{r:?}");
+                assert!(r.error.is_some() && said.starts_with("none"), "{r:?}");
+            }
         }
     }
 }

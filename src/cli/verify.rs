@@ -79,10 +79,24 @@ pub fn run(args: &Args) -> ExitCode {
     });
     println!("{}", orders_table(&doc.orders, &doc.runs));
     let failed = doc.runs.iter().filter(|r| !r.converged).count();
+    let other = doc
+        .runs
+        .iter()
+        .filter(|r| r.status == verify::STATUS_OTHER)
+        .count();
+    let unconfirmed = doc
+        .runs
+        .iter()
+        .filter(|r| r.status == verify::STATUS_UNCONFIRMED)
+        .count();
     println!(
-        "{} runs, {} did not converge (reported above, not hidden); verify took {:.2} s",
+        "{} runs, {} did not converge, {} converged to another equilibrium than the warm-started \
+         run on the same mesh (OTHER), {} converged where that warm-started run did not \
+         (UNCONFIRMED); reported above, not hidden; verify took {:.2} s",
         doc.runs.len(),
         failed,
+        other,
+        unconfirmed,
         doc.seconds
     );
     if let (Some(json), Some(path)) = (json, &args.json) {

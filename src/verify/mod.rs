@@ -14,7 +14,9 @@ pub mod study;
 
 use serde::Serialize;
 use std::time::Instant;
-pub use study::{Orders, Run, Settings, Study};
+pub use study::{
+    Orders, Run, STATUS_FAILED, STATUS_OK, STATUS_OTHER, STATUS_UNCONFIRMED, Settings, Study,
+};
 
 /// The whole record of one `spanrod verify` invocation (the `--json` document).
 #[derive(Clone, Debug, Serialize)]

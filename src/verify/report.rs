@@ -2,7 +2,7 @@
 //! verification run.
 
 use super::Verification;
-use super::study::{Orders, Run, Study};
+use super::study::{Orders, Run, STATUS_FAILED, STATUS_OTHER, STATUS_UNCONFIRMED, Study};
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -22,7 +22,7 @@ pub fn runs_table(study: Study, runs: &[Run]) -> String {
     let _ = writeln!(out, "== {study} ==");
     let _ = writeln!(
         out,
-        "{:<26} {:<10} {:<9} {:<8} {:>5} {:<6} {:>5} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10}",
+        "{:<26} {:<10} {:<9} {:<8} {:>5} {:<11} {:>5} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10}",
         "case",
         "scheme",
         "kernels",
@@ -40,13 +40,18 @@ pub fn runs_table(study: Study, runs: &[Run]) -> String {
     for r in runs {
         let _ = writeln!(
             out,
-            "{:<26} {:<10} {:<9} {:<8} {:>5} {:<6} {:>5} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10.3e}",
+            "{:<26} {:<10} {:<9} {:<8} {:>5} {:<11} {:>5} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10.3e}",
             label(r),
             r.scheme,
             r.kernels,
             r.start,
             r.n,
-            if r.converged { "ok" } else { "FAILED" },
+            match r.status {
+                STATUS_OTHER => "OTHER",
+                STATUS_UNCONFIRMED => "UNCONFIRMED",
+                STATUS_FAILED => "FAILED",
+                _ => "ok",
+            },
             r.iterations,
             sci(r.max_error_m),
             sci(r.station_errors[0].error_m),

@@ -148,6 +148,12 @@ pub struct Run {
     /// Elements.
     pub n: usize,
     pub converged: bool,
+    /// `ok` (converged, and where the study also runs a warm start on the same
+    /// mesh, to its equilibrium), `other` (converged to another equilibrium
+    /// than the warm-started one: see `equilibrium`), `unconfirmed` (converged,
+    /// but the warm-started run it is compared with did not), or `failed` (did
+    /// not converge).
+    pub status: &'static str,
     /// Largest nodal distance to the exact solution (m); `None` if not converged.
     pub max_error_m: Option<f64>,
     pub station_errors: Vec<StationError>,
@@ -162,7 +168,8 @@ pub struct Run {
     pub residual: Option<f64>,
     /// Why the solve failed (the solver's error), if it did.
     pub error: Option<String>,
-    /// For strategy runs of the helix: which equilibrium was reached.
+    /// For strategy runs (helix, cantilever, catenary): which equilibrium was
+    /// reached, against the warm-started run on the same mesh.
     pub equilibrium: Option<String>,
     /// Largest nodal distance to the warm-started discrete solution on the same
     /// mesh (m): zero when the strategy found the same discrete equilibrium.
@@ -290,6 +297,7 @@ pub fn run_one(
         scheme: scheme.name().to_string(),
         n,
         converged: false,
+        status: STATUS_FAILED,
         max_error_m: None,
         station_errors: STATIONS
             .iter()
@@ -339,6 +347,7 @@ pub fn run_one(
     match result {
         Ok(sol) => {
             run.converged = true;
+            run.status = STATUS_OK;
             run.iterations = sol.report.iterations.len();
             run.residual = Some(sol.report.residual);
             run.positions = sol.nodes().iter().map(|p| (p.s, p.r)).collect();
@@ -372,6 +381,41 @@ fn distance(a: &Run, b: &Run) -> Option<f64> {
             })
             .fold(0.0, f64::max),
     )
+}
+
+/// [`Run::status`] of a run that converged (to the warm-started equilibrium,
+/// where there is one).
+pub const STATUS_OK: &str = "ok";
+/// [`Run::status`] of a run that converged to another equilibrium than the
+/// warm-started run on the same mesh.
+pub const STATUS_OTHER: &str = "other";
+/// [`Run::status`] of a strategy run that converged where the warm-started run
+/// on the same mesh did not: which equilibrium it found is not known.
+pub const STATUS_UNCONFIRMED: &str = "unconfirmed";
+/// [`Run::status`] of a run that did not converge.
+pub const STATUS_FAILED: &str = "failed";
+
+/// Says which equilibrium the strategy run `strategy` reached: the one the
+/// warm-started run `warm` on the same mesh reached (`discrete` names it), or
+/// another one, and how far from it. A strategy run may converge to another
+/// equilibrium (the load paths fold); its status then says `other`, so that
+/// "converged" is never read as "found the answer".
+fn label_equilibrium(strategy: &mut Run, warm: &Run, discrete: &str) {
+    strategy.distance_to_warm_m = distance(strategy, warm);
+    strategy.equilibrium = Some(match (strategy.converged, strategy.distance_to_warm_m) {
+        (false, _) => "none: the solve did not converge".to_string(),
+        (true, Some(d)) if d <= SAME_EQUILIBRIUM_M => {
+            format!("{discrete} (the warm-started equilibrium)")
+        }
+        (true, Some(d)) => {
+            strategy.status = STATUS_OTHER;
+            format!("another equilibrium, {d:.4} m from {discrete}")
+        }
+        (true, None) => {
+            strategy.status = STATUS_UNCONFIRMED;
+            "unknown: the warm-started run did not converge".to_string()
+        }
+    });
 }
 
 /// The distance below which a strategy run is taken to have found the same
@@ -425,20 +469,7 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                         }
                         let (mut strategy, _) =
                             run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
-                        strategy.distance_to_warm_m = distance(&strategy, &warm);
-                        strategy.equilibrium =
-                            Some(match (strategy.converged, strategy.distance_to_warm_m) {
-                                (false, _) => "none: the solve did not converge".to_string(),
-                                (true, Some(d)) if d <= SAME_EQUILIBRIUM_M => {
-                                    "the discrete helix (the warm-started equilibrium)".to_string()
-                                }
-                                (true, Some(d)) => {
-                                    format!("another equilibrium, {d:.4} m from the discrete helix")
-                                }
-                                (true, None) => {
-                                    "unknown: the warm-started helix did not converge".to_string()
-                                }
-                            });
+                        label_equilibrium(&mut strategy, &warm, "the discrete helix");
                         push(warm, &mut runs);
                         push(strategy, &mut runs);
                     }
@@ -487,9 +518,13 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                 for scheme in Scheme::ALL {
                     for &n in settings.cantilever_meshes() {
                         let case = Case::Cantilever { load };
-                        let (run, _) =
+                        let (warm, _) =
+                            run_one(study, case, scheme, n, Kernels::Generated, Start::Warm);
+                        let (mut strategy, _) =
                             run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
-                        push(run, &mut runs);
+                        label_equilibrium(&mut strategy, &warm, "the discrete elastica");
+                        push(warm, &mut runs);
+                        push(strategy, &mut runs);
                     }
                 }
             }
@@ -502,9 +537,13 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                 let case = Case::Catenary { weight };
                 for scheme in Scheme::ALL {
                     for &n in settings.catenary_meshes() {
-                        let (run, _) =
+                        let (warm, _) =
+                            run_one(study, case, scheme, n, Kernels::Generated, Start::Warm);
+                        let (mut strategy, _) =
                             run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
-                        push(run, &mut runs);
+                        label_equilibrium(&mut strategy, &warm, "the discrete catenary");
+                        push(warm, &mut runs);
+                        push(strategy, &mut runs);
                     }
                 }
             }
