@@ -132,7 +132,15 @@ fn a_creeping_load_path_is_a_step_limit_error() {
         .find(|(_, kind)| *kind == StartKind::FromP0)
         .expect("a start from P0");
     let mut system = System::new(model, &Generated);
-    let mut newton = Newton::new(&mut system, Options::default()).expect("analysis");
+    // The path's points held to the full-load tolerance, as all of them were
+    // before `Options::path_tolerance`: then this path creeps. With the
+    // default, looser path points it reaches full load (across folds, the
+    // crossings relaxed), so that is no longer a creeping path.
+    let options = Options {
+        path_tolerance: Options::default().tolerance,
+        ..Options::default()
+    };
+    let mut newton = Newton::new(&mut system, options).expect("analysis");
     let err = newton
         .solve(&x0)
         .expect_err("this path does not reach full load");

@@ -272,6 +272,13 @@ impl Linear {
 pub struct Options {
     /// Convergence: scaled residual (infinity norm) below this.
     pub tolerance: f64,
+    /// Convergence of the points of the load path short of full load: the
+    /// scaled residual below the larger of this and `tolerance`. Those points
+    /// only carry the continuation (the next predictor, the signs of `det J`),
+    /// and a path point held to a tolerance near the rounding floor (verify's
+    /// 1e-13) can stall there and fail a solve that would have reached full
+    /// load; the full-load point always meets `tolerance`.
+    pub path_tolerance: f64,
     /// Newton iterations per load step.
     pub max_iterations: usize,
     /// Newton iterations of the first solve of a load path, at `lambda = 0`
@@ -310,6 +317,7 @@ impl Default for Options {
     fn default() -> Self {
         Options {
             tolerance: 1e-10,
+            path_tolerance: 1e-8,
             max_iterations: 25,
             start_iterations: 100,
             strategy: Strategy::LoadPath,
@@ -531,7 +539,11 @@ impl<'s, 'k> Newton<'s, 'k> {
         lambda: f64,
         report: &mut SolveReport,
     ) -> Result<f64, Fail> {
-        let tol = self.options.tolerance;
+        let tol = if lambda < 1.0 {
+            self.path_tolerance()
+        } else {
+            self.options.tolerance
+        };
         // One record per iteration: reserved here, so the loop does not allocate.
         report.iterations.reserve(self.options.max_iterations + 1);
         let mut sign = None;
@@ -616,6 +628,12 @@ impl<'s, 'k> Newton<'s, 'k> {
         Err(Fail::NotConverged)
     }
 
+    /// The tolerance of the load path's points short of full load
+    /// ([`Options::path_tolerance`]).
+    fn path_tolerance(&self) -> f64 {
+        self.options.path_tolerance.max(self.options.tolerance)
+    }
+
     /// Whether eigenvalues of `J` passed through zero between the last accepted
     /// point and the one whose factors `linear` holds (`spectrum`); `false`
     /// when they are not followed (no section with `A = B`) or the iteration
@@ -657,7 +675,9 @@ impl<'s, 'k> Newton<'s, 'k> {
         tangent_lambda: f64,
         report: &mut SolveReport,
     ) -> Result<f64, Fail> {
-        let tol = self.options.tolerance;
+        // A point short of full load (one that crosses it is followed by a
+        // natural solve at full load, to `tolerance`).
+        let tol = self.path_tolerance();
         let n = self.guess.len();
         let mut previous = f64::INFINITY;
         // A corrector that does not contract is rejected at once: a shorter
