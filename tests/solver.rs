@@ -243,3 +243,47 @@ fn print_circle_errors() {
         }
     }
 }
+
+/// The load path's points short of full load are held to `path_tolerance`,
+/// the full-load point to `tolerance`: with a tolerance at verify's 1e-13 the
+/// answer still meets it, while some path point stopped above it (so the
+/// looser test was used there); and the answer is the one found with every
+/// point held to 1e-13.
+#[test]
+fn path_points_meet_path_tolerance_and_the_answer_meets_tolerance() {
+    let case = Case::Circle { moment: 2.5 };
+    let run = |path_tolerance: f64| {
+        let model = case.model(Scheme::Midpoint, 40).unwrap();
+        let (x0, _) = start::strategy(&model);
+        let mut sys = System::new(model, &Generated);
+        let options = Options {
+            tolerance: 1e-13,
+            path_tolerance,
+            ..Options::default()
+        };
+        let mut newton = Newton::new(&mut sys, options).expect("analysis");
+        newton.solve(&x0).expect("the circle solves")
+    };
+    let (loose, report) = run(1e-8);
+    let (tight, tight_report) = run(1e-13);
+    let last = report.iterations.last().expect("records");
+    assert_eq!(last.lambda, 1.0);
+    assert!(report.residual <= 1e-13, "{}", report.history());
+    // A converged record is the one whose step is 0 (`Iteration::converged`).
+    let path_points: Vec<f64> = report
+        .iterations
+        .iter()
+        .filter(|it| it.step == 0.0 && it.lambda < 1.0)
+        .map(|it| it.residual)
+        .collect();
+    assert!(!path_points.is_empty(), "{}", report.history());
+    assert!(path_points.iter().all(|&r| r <= 1e-8), "{path_points:?}");
+    assert!(path_points.iter().any(|&r| r > 1e-13), "{path_points:?}");
+    assert!(tight_report.residual <= 1e-13);
+    let gap = loose
+        .iter()
+        .zip(&tight)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(gap <= 1e-9, "the two answers differ by {gap}");
+}
