@@ -395,13 +395,20 @@ pub const STATUS_UNCONFIRMED: &str = "unconfirmed";
 /// [`Run::status`] of a run that did not converge.
 pub const STATUS_FAILED: &str = "failed";
 
-/// Says which equilibrium the strategy run `strategy` reached: the one the
-/// warm-started run `warm` on the same mesh reached (`discrete` names it), or
+/// The strategy run of `case` on `n` elements, and which equilibrium it
+/// reached: the one the warm-started run `warm` on the same mesh reached, or
 /// another one, and how far from it. A strategy run may converge to another
 /// equilibrium (the load paths fold); its status then says `other`, so that
 /// "converged" is never read as "found the answer".
-fn label_equilibrium(strategy: &mut Run, warm: &Run, discrete: &str) {
-    strategy.distance_to_warm_m = distance(strategy, warm);
+fn strategy_against(study: Study, case: Case, scheme: Scheme, n: usize, warm: &Run) -> Run {
+    let (mut strategy, _) = run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
+    let discrete = match case {
+        Case::Circle { .. } => "the discrete circle",
+        Case::Helix { .. } => "the discrete helix",
+        Case::Cantilever { .. } => "the discrete elastica",
+        Case::Catenary { .. } => "the discrete catenary",
+    };
+    strategy.distance_to_warm_m = distance(&strategy, warm);
     strategy.equilibrium = Some(match (strategy.converged, strategy.distance_to_warm_m) {
         (false, _) => "none: the solve did not converge".to_string(),
         (true, Some(d)) if d <= SAME_EQUILIBRIUM_M => {
@@ -416,6 +423,7 @@ fn label_equilibrium(strategy: &mut Run, warm: &Run, discrete: &str) {
             "unknown: the warm-started run did not converge".to_string()
         }
     });
+    strategy
 }
 
 /// The distance below which a strategy run is taken to have found the same
@@ -467,9 +475,7 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                             push(warm, &mut runs);
                             continue;
                         }
-                        let (mut strategy, _) =
-                            run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
-                        label_equilibrium(&mut strategy, &warm, "the discrete helix");
+                        let strategy = strategy_against(study, case, scheme, n, &warm);
                         push(warm, &mut runs);
                         push(strategy, &mut runs);
                     }
@@ -520,9 +526,7 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                         let case = Case::Cantilever { load };
                         let (warm, _) =
                             run_one(study, case, scheme, n, Kernels::Generated, Start::Warm);
-                        let (mut strategy, _) =
-                            run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
-                        label_equilibrium(&mut strategy, &warm, "the discrete elastica");
+                        let strategy = strategy_against(study, case, scheme, n, &warm);
                         push(warm, &mut runs);
                         push(strategy, &mut runs);
                     }
@@ -539,9 +543,7 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                     for &n in settings.catenary_meshes() {
                         let (warm, _) =
                             run_one(study, case, scheme, n, Kernels::Generated, Start::Warm);
-                        let (mut strategy, _) =
-                            run_one(study, case, scheme, n, Kernels::Generated, Start::Strategy);
-                        label_equilibrium(&mut strategy, &warm, "the discrete catenary");
+                        let strategy = strategy_against(study, case, scheme, n, &warm);
                         push(warm, &mut runs);
                         push(strategy, &mut runs);
                     }
