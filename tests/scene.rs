@@ -650,3 +650,38 @@ fn solve_with_two_threads_matches_one_thread() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `[solver]` reaches the solve: a tighter tolerance is met and reported (the
+/// summary line and the JSON key), and a budget of one Newton iteration per
+/// load step makes the same scene fail with its residual history and write
+/// nothing.
+#[test]
+fn solver_table_sets_the_tolerance_and_the_budget() {
+    let dir = std::env::temp_dir().join(format!("spanrod-solver-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string(format!(
+        "{}/examples/cantilever.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let tight = dir.join("tight.toml");
+    std::fs::write(&tight, format!("{base}\n[solver]\ntolerance = 1e-13\n")).unwrap();
+    let json = dir.join("tight.json");
+    let out = support::spanrod_ok(&[&"solve", &tight, &"--json", &json]);
+    assert!(out.contains("(tolerance 1e-13)"), "{out}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(doc["tolerance"], serde_json::json!(1e-13));
+    let residual = doc["residual"].as_f64().unwrap();
+    assert!(residual <= 1e-13, "{residual}");
+
+    let starved = dir.join("starved.toml");
+    std::fs::write(&starved, format!("{base}\n[solver]\nmax_iterations = 1\n")).unwrap();
+    let json = dir.join("starved.json");
+    let out = support::spanrod(&[&"solve", &starved, &"--json", &json]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("residual history"), "{err}");
+    assert!(!json.exists(), "a failed solve wrote {}", json.display());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -285,11 +285,39 @@ fn cases() -> Vec<(String, &'static str)> {
         ),
         (
             format!("{BASE}[extras]\n"),
-            "extras: unknown key (expected one of rod, section, segments, ends, effects, fluids)",
+            "extras: unknown key (expected one of rod, section, segments, ends, effects, fluids, solver)",
         ),
         (
             "[rod\nlength = 1".to_string(),
             "not valid TOML: unclosed table, expected `]`",
+        ),
+        (
+            format!("{BASE}[solver]\ntolerance = 1e-17\n"),
+            "solver.tolerance: 1e-17 must be from 1e-15 to 1e-2 (a scaled residual, dimensionless)",
+        ),
+        (
+            format!("{BASE}[solver]\npath_tolerance = 0.5\n"),
+            "solver.path_tolerance: 5e-1 must be from 1e-15 to 1e-2 (a scaled residual, dimensionless)",
+        ),
+        (
+            format!("{BASE}[solver]\ntolerance = -1e-10\n"),
+            "solver.tolerance: -1e-10 must be from 1e-15 to 1e-2 (a scaled residual, dimensionless)",
+        ),
+        (
+            format!("{BASE}[solver]\nmax_iterations = 0\n"),
+            "solver.max_iterations: 0 must be an integer from 1 to 1000",
+        ),
+        (
+            format!("{BASE}[solver]\nmax_iterations = 2.5\n"),
+            "solver.max_iterations: expected an integer, found a float",
+        ),
+        (
+            format!("{BASE}[solver]\ntolerence = 1e-10\n"),
+            "solver.tolerence: unknown key (expected one of tolerance, path_tolerance, max_iterations)",
+        ),
+        (
+            format!("{BASE}[solver]\ntolerance = nan\n"),
+            "solver.tolerance: NaN is not finite; every number must be finite",
         ),
     ]
 }

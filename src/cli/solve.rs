@@ -70,10 +70,10 @@ pub fn run(args: &Args) -> ExitCode {
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
     let t0 = Instant::now();
-    let options = Options {
+    let options = scene.solver.apply(Options {
         threads: usize::from(args.threads),
         ..Options::default()
-    };
+    });
     let solution = match rodcore::solution::solve(model, &Generated, options) {
         Ok(s) => s,
         Err(e) => {
@@ -94,6 +94,7 @@ pub fn run(args: &Args) -> ExitCode {
         seconds,
         ends: solution.end_values(),
         pressures: scene.fluids.is_some(),
+        tolerance: scene.solver.tolerance,
         load_path_scheme: solution
             .predictor
             .as_ref()
@@ -155,11 +156,12 @@ pub fn run(args: &Args) -> ExitCode {
         }
     );
     println!(
-        "converged  yes: {} Newton iterations over {} load steps ({} rejected), scaled residual {:.3e}, {:.4} s",
+        "converged  yes: {} Newton iterations over {} load steps ({} rejected), scaled residual {:.3e} (tolerance {:.0e}), {:.4} s",
         r.iterations.len(),
         r.path.len(),
         r.rejected_steps,
         r.residual,
+        scene.solver.tolerance,
         seconds
     );
     if let Some(p) = &solution.predictor {

@@ -56,6 +56,7 @@ pub fn render(r: &Results) -> String {
         "converged": true,
         "iterations": r.iterations(),
         "residual": r.report.residual,
+        "tolerance": r.tolerance,
         "seconds": r.seconds,
         "load_steps": r.report.path.len(),
         "critical_points": crossings,

@@ -22,6 +22,8 @@ pub struct Results<'a> {
     /// Newton iterations of the model's own scheme at full load after a
     /// predictor path; `None` when the path was the model's own.
     pub correction_iterations: Option<usize>,
+    /// The scaled-residual tolerance the full-load point met (`[solver]`).
+    pub tolerance: f64,
 }
 
 impl Results<'_> {

@@ -29,6 +29,7 @@ pub mod mesh;
 pub mod path;
 pub mod read;
 pub mod section;
+pub mod solver;
 pub mod sweep;
 
 pub use error::SceneError;
@@ -46,6 +47,7 @@ use rodcore::rod::Rod;
 use rodcore::scheme::Scheme;
 use rodcore::solution::NodeResult;
 use section::{Fluids, Pipe, SectionInput, Stress};
+use solver::SolverSettings;
 
 /// A checked scene, ready to build a model.
 #[derive(Clone, Debug)]
@@ -64,9 +66,13 @@ pub struct Scene {
     pub fluids: Option<Fluids>,
     /// The sea state of the hydro effect, when there is one.
     pub sea: Option<SeaState>,
+    /// Newton's tolerances and iteration budget (`[solver]`, optional).
+    pub solver: SolverSettings,
 }
 
-const ROOT_KEYS: [&str; 6] = ["rod", "section", "segments", "ends", "effects", "fluids"];
+const ROOT_KEYS: [&str; 7] = [
+    "rod", "section", "segments", "ends", "effects", "fluids", "solver",
+];
 const ROD_KEYS: [&str; 7] = [
     "length",
     "elements",
@@ -374,8 +380,13 @@ impl Scene {
             inputs.push(read_end(&t)?);
         }
         let ends = resolve(&inputs[0], &inputs[1], !extensible, length).map_err(end_error)?;
+        let solver = match root.table("solver")? {
+            Some(t) => SolverSettings::read(&t)?,
+            None => SolverSettings::default(),
+        };
         Ok(Scene {
             source,
+            solver,
             rod,
             scheme,
             ends,

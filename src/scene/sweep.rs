@@ -247,7 +247,7 @@ fn solve_chain(
         return out;
     };
     let mut system = System::new(model0, &Generated);
-    let Ok(mut newton) = Newton::new(&mut system, direct()) else {
+    let Ok(mut newton) = Newton::new(&mut system, scenes[first].0.solver.apply(direct())) else {
         for &p in chain {
             out.push((p, failed(p, names, "analysis".to_string())));
             tick();
@@ -274,6 +274,8 @@ fn solve_chain(
             && same_structure(&newton.system.model, &model)
         {
             newton.system.model = model.clone();
+            // A sweep may vary the solver's own keys too.
+            newton.options = scene.solver.apply(direct());
             guess.clone_from(x0);
             if let [(a, xa), (b, xb)] = &history[..] {
                 let here = scenes[p].1;
@@ -301,7 +303,8 @@ fn solve_chain(
         let result = match solved {
             Some(s) => Ok(s),
             None => {
-                rodcore::solution::solve(model, &Generated, Options::default()).map(|s| (s, false))
+                let options = scene.solver.apply(Options::default());
+                rodcore::solution::solve(model, &Generated, options).map(|s| (s, false))
             }
         };
         match result {
