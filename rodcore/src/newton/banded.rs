@@ -544,6 +544,13 @@ impl BandedSolver {
                 self.y[at..at + m].copy_from_slice(&self.end_rhs[self.p0_end_rows..]);
             }
         }
+        // The slot of a window a few ahead, so that its cache lines are
+        // here, owned, when its factors are written: on a large mesh the
+        // store is not in cache, and each line written would first be read
+        // from memory while the elimination waits.
+        if let Some(q) = self.panels.get(k + SLOT_PREFETCH_WINDOWS) {
+            prefetch(&self.store[q.offset..q.offset + q.slot_len()]);
+        }
         let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
         match factor_panel(self.isa, work, c, p.pivots, piv) {
             Ok(range) => {
@@ -1031,11 +1038,11 @@ fn carry_up(p: &Panel, next_cols: usize, work: &mut [f64]) {
     for i in 0..p.carry_out() {
         let src = (p.pivots + i) * c + p.pivots;
         let dst = i * next_cols;
-        if w == NODE_UNKNOWNS && next_cols >= w {
-            // The layout's case, a fixed-size copy (the source lies after
-            // the destination, past its end or overlapping it).
-            let row: [f64; NODE_UNKNOWNS] = std::array::from_fn(|t| work[src + t]);
-            work[dst..dst + w].copy_from_slice(&row);
+        if next_cols >= w && src >= dst + next_cols {
+            // The layout's case: the source lies past the destination row,
+            // a plain (fixed-size) copy between the two parts.
+            let (to, from) = work.split_at_mut(src);
+            copy_row(&mut to[dst..dst + w], &from[..w]);
         } else {
             work.copy_within(src..src + w, dst);
         }
@@ -1479,6 +1486,10 @@ impl Default for Pivots {
 /// window's `U` is 49 cache lines, substituted in well under a microsecond,
 /// so two windows cover the latency of memory.
 const PREFETCH_WINDOWS: usize = 2;
+
+/// How many windows ahead [`BandedSolver::factor_next`] asks for the slot
+/// its factors will be written to.
+const SLOT_PREFETCH_WINDOWS: usize = 2;
 
 /// Asks for the cache lines of `v` ahead of their use (no effect on the
 /// results; nothing on CPUs other than x86_64).
