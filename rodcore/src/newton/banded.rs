@@ -496,6 +496,33 @@ impl BandedSolver {
     /// the end rows. With `forward`, the right-hand side in `y` is reduced
     /// alongside.
     fn factor_next(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
+        #[cfg(target_arch = "x86_64")]
+        match self.isa {
+            // SAFETY: each copy is chosen only when the CPU reports its features.
+            Isa::Avx2Fma => return unsafe { self.factor_next_avx2(block, forward) },
+            Isa::Avx512 => return unsafe { self.factor_next_avx512(block, forward) },
+            Isa::Portable => {}
+        }
+        self.factor_next_in(block, forward)
+    }
+
+    /// [`BandedSolver::factor_next`] with the window's copies in and out
+    /// and its forward substitution in wide vectors (the same arithmetic:
+    /// nothing is fused that the portable copy does not fuse).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn factor_next_avx2(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
+        self.factor_next_in(block, forward)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn factor_next_avx512(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
+        self.factor_next_in(block, forward)
+    }
+
+    #[inline(always)]
+    fn factor_next_in(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
         let k = self.progress.next;
         self.progress.next += 1;
         let p = self.panels[k];
