@@ -905,7 +905,32 @@ impl JacobianSink for BottomAssembly<'_> {
 }
 
 impl Bottom {
+    /// As [`BandedSolver::factor_next`], in the copy for the CPU.
     fn factor_next(&mut self, block: &[f64; ELEMENT_BLOCK]) {
+        #[cfg(target_arch = "x86_64")]
+        match self.isa {
+            // SAFETY: each copy is chosen only when the CPU reports its features.
+            Isa::Avx2Fma => return unsafe { self.factor_next_avx2(block) },
+            Isa::Avx512 => return unsafe { self.factor_next_avx512(block) },
+            Isa::Portable => {}
+        }
+        self.factor_next_in(block)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn factor_next_avx2(&mut self, block: &[f64; ELEMENT_BLOCK]) {
+        self.factor_next_in(block)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn factor_next_avx512(&mut self, block: &[f64; ELEMENT_BLOCK]) {
+        self.factor_next_in(block)
+    }
+
+    #[inline(always)]
+    fn factor_next_in(&mut self, block: &[f64; ELEMENT_BLOCK]) {
         const W: usize = ELEMENT_INPUTS;
         let k = self.progress.next;
         self.progress.next += 1;
@@ -929,6 +954,10 @@ impl Bottom {
         {
             dst[..NODE_UNKNOWNS].copy_from_slice(&src[NODE_UNKNOWNS..]);
             dst[NODE_UNKNOWNS..].copy_from_slice(&src[..NODE_UNKNOWNS]);
+        }
+        // The slot a few windows ahead, as in the top-down windows.
+        if let Some(q) = self.panels.get(k + SLOT_PREFETCH_WINDOWS) {
+            prefetch(&self.store[q.offset..q.offset + q.slot_len()]);
         }
         let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
         match factor_panel(self.isa, work, W, p.pivots, piv) {
