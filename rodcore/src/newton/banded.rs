@@ -496,6 +496,33 @@ impl BandedSolver {
     /// the end rows. With `forward`, the right-hand side in `y` is reduced
     /// alongside.
     fn factor_next(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
+        #[cfg(target_arch = "x86_64")]
+        match self.isa {
+            // SAFETY: each copy is chosen only when the CPU reports its features.
+            Isa::Avx2Fma => return unsafe { self.factor_next_avx2(block, forward) },
+            Isa::Avx512 => return unsafe { self.factor_next_avx512(block, forward) },
+            Isa::Portable => {}
+        }
+        self.factor_next_in(block, forward)
+    }
+
+    /// [`BandedSolver::factor_next`] with the window's copies in and out
+    /// and its forward substitution in wide vectors (the same arithmetic:
+    /// nothing is fused that the portable copy does not fuse).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn factor_next_avx2(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
+        self.factor_next_in(block, forward)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn factor_next_avx512(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
+        self.factor_next_in(block, forward)
+    }
+
+    #[inline(always)]
+    fn factor_next_in(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
         let k = self.progress.next;
         self.progress.next += 1;
         let p = self.panels[k];
@@ -543,6 +570,13 @@ impl BandedSolver {
             if forward {
                 self.y[at..at + m].copy_from_slice(&self.end_rhs[self.p0_end_rows..]);
             }
+        }
+        // The slot of a window a few ahead, so that its cache lines are
+        // here, owned, when its factors are written: on a large mesh the
+        // store is not in cache, and each line written would first be read
+        // from memory while the elimination waits.
+        if let Some(q) = self.panels.get(k + SLOT_PREFETCH_WINDOWS) {
+            prefetch(&self.store[q.offset..q.offset + q.slot_len()]);
         }
         let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
         match factor_panel(self.isa, work, c, p.pivots, piv) {
@@ -871,7 +905,32 @@ impl JacobianSink for BottomAssembly<'_> {
 }
 
 impl Bottom {
+    /// As [`BandedSolver::factor_next`], in the copy for the CPU.
     fn factor_next(&mut self, block: &[f64; ELEMENT_BLOCK]) {
+        #[cfg(target_arch = "x86_64")]
+        match self.isa {
+            // SAFETY: each copy is chosen only when the CPU reports its features.
+            Isa::Avx2Fma => return unsafe { self.factor_next_avx2(block) },
+            Isa::Avx512 => return unsafe { self.factor_next_avx512(block) },
+            Isa::Portable => {}
+        }
+        self.factor_next_in(block)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn factor_next_avx2(&mut self, block: &[f64; ELEMENT_BLOCK]) {
+        self.factor_next_in(block)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,avx2,fma")]
+    fn factor_next_avx512(&mut self, block: &[f64; ELEMENT_BLOCK]) {
+        self.factor_next_in(block)
+    }
+
+    #[inline(always)]
+    fn factor_next_in(&mut self, block: &[f64; ELEMENT_BLOCK]) {
         const W: usize = ELEMENT_INPUTS;
         let k = self.progress.next;
         self.progress.next += 1;
@@ -895,6 +954,10 @@ impl Bottom {
         {
             dst[..NODE_UNKNOWNS].copy_from_slice(&src[NODE_UNKNOWNS..]);
             dst[NODE_UNKNOWNS..].copy_from_slice(&src[..NODE_UNKNOWNS]);
+        }
+        // The slot a few windows ahead, as in the top-down windows.
+        if let Some(q) = self.panels.get(k + SLOT_PREFETCH_WINDOWS) {
+            prefetch(&self.store[q.offset..q.offset + q.slot_len()]);
         }
         let piv = &mut self.pivot[p.pivot_offset..p.pivot_offset + p.pivots];
         match factor_panel(self.isa, work, W, p.pivots, piv) {
@@ -1031,11 +1094,11 @@ fn carry_up(p: &Panel, next_cols: usize, work: &mut [f64]) {
     for i in 0..p.carry_out() {
         let src = (p.pivots + i) * c + p.pivots;
         let dst = i * next_cols;
-        if w == NODE_UNKNOWNS && next_cols >= w {
-            // The layout's case, a fixed-size copy (the source lies after
-            // the destination, past its end or overlapping it).
-            let row: [f64; NODE_UNKNOWNS] = std::array::from_fn(|t| work[src + t]);
-            work[dst..dst + w].copy_from_slice(&row);
+        if next_cols >= w && src >= dst + next_cols {
+            // The layout's case: the source lies past the destination row,
+            // a plain (fixed-size) copy between the two parts.
+            let (to, from) = work.split_at_mut(src);
+            copy_row(&mut to[dst..dst + w], &from[..w]);
         } else {
             work.copy_within(src..src + w, dst);
         }
@@ -1479,6 +1542,10 @@ impl Default for Pivots {
 /// window's `U` is 49 cache lines, substituted in well under a microsecond,
 /// so two windows cover the latency of memory.
 const PREFETCH_WINDOWS: usize = 2;
+
+/// How many windows ahead [`BandedSolver::factor_next`] asks for the slot
+/// its factors will be written to.
+const SLOT_PREFETCH_WINDOWS: usize = 2;
 
 /// Asks for the cache lines of `v` ahead of their use (no effect on the
 /// results; nothing on CPUs other than x86_64).
