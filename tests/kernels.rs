@@ -156,3 +156,83 @@ fn still_water_gives_zero_load_and_finite_jacobian() {
         }
     }
 }
+
+/// `set_block`, where a generated kernel has one, is `add_block` on a zero
+/// block: the same residual added and the same entries, bit for bit, stored
+/// at their positions, nothing else touched.
+#[test]
+fn set_block_equals_add_block_on_a_zero_block() {
+    let mut rng = Rng::new(23);
+    let mut checked = 0;
+    for term in ElementTerm::ALL {
+        let k = Generated.element(term);
+        let Some(set_block) = k.set_block else {
+            continue;
+        };
+        checked += 1;
+        for _ in 0..50 {
+            let (x, p) = check::element_state(&mut rng, term, Special::None);
+            let (mut r1, mut r2) = ([0.5; 14], [0.5; 14]);
+            let mut added = [0.0; 392];
+            (k.add_block)(&x, &p, &mut r1, &mut added);
+            // Off the pattern `set_block` leaves the block as it was.
+            let mut set = [0.25; 392];
+            set_block(&x, &p, &mut r2, &mut set);
+            let mut on_pattern = [false; 392];
+            for &(r, c) in k.pattern {
+                on_pattern[usize::from(r) * 28 + usize::from(c)] = true;
+            }
+            assert_eq!(r1.map(f64::to_bits), r2.map(f64::to_bits), "{}", k.name);
+            for pos in 0..392 {
+                let expected = if on_pattern[pos] { added[pos] } else { 0.25 };
+                assert_eq!(set[pos].to_bits(), expected.to_bits(), "{}: {pos}", k.name);
+            }
+        }
+    }
+    assert!(checked >= 2, "the bare rod and the joint have a set_block");
+}
+
+/// The assembly stores the bare rod's entries (`set_block`) and reads the
+/// parameters of a block without load rate in place; on the landing string
+/// (bare rod, weight and Morison terms, two joints) at a load factor that
+/// moves the weight and the water density, its scaled residual and Jacobian
+/// are `evaluate_raw`'s (every term added onto zeros, parameters filled),
+/// scaled, equal as numbers.
+#[test]
+fn assembly_storing_the_first_term_matches_the_raw_evaluation() {
+    use rodcore::assembly::System;
+    let scene = spanrod::bench::scenes::landing_string_scene(24).expect("landing string");
+    let model = scene.model.clone();
+    let terms: Vec<ElementTerm> = model.blocks.iter().map(|b| b.term).collect();
+    assert!(
+        terms.starts_with(&[ElementTerm::Base, ElementTerm::Weight, ElementTerm::Hydro]),
+        "{terms:?}"
+    );
+    let (mut x, _) = rodcore::start::strategy(&model);
+    for (i, v) in x.iter_mut().enumerate() {
+        *v += 1e-3 * ((i * 7919) % 13) as f64;
+    }
+    let mut sys = System::new(model, &Generated);
+    let (n, nnz) = (sys.unknowns(), sys.nnz());
+    let (mut raw_res, mut raw_vals) = (vec![0.0; n], vec![0.0; nnz]);
+    sys.evaluate_raw(&x, 0.7, &mut raw_res, Some(&mut raw_vals));
+    for (r, s) in raw_res.iter_mut().zip(&sys.row_scale) {
+        *r /= s;
+    }
+    let (mut res, mut vals) = (vec![f64::NAN; n], vec![f64::NAN; nnz]);
+    sys.evaluate(&x, 0.7, &mut res, Some(&mut vals));
+    assert_eq!(res, raw_res, "residual");
+    // Entry scales are col_scale / row_scale per CSR entry.
+    let mut k = 0;
+    for r in 0..n {
+        for idx in sys.row_ptr[r]..sys.row_ptr[r + 1] {
+            let expected = raw_vals[idx] * (sys.col_scale[sys.col_idx[idx]] / sys.row_scale[r]);
+            assert_eq!(vals[idx], expected, "entry {idx} (row {r})");
+            k += 1;
+        }
+    }
+    assert_eq!(k, nnz);
+    let mut alone = vec![f64::NAN; n];
+    sys.evaluate(&x, 0.7, &mut alone, None);
+    assert_eq!(alone, res, "residual alone");
+}

@@ -212,6 +212,10 @@ pub struct System<'k> {
     elem_row_scale: [f64; NODE_UNKNOWNS],
     uniform_scales: bool,
     isa: Isa,
+    /// Per term block: no parameter moves with the load factor and no current
+    /// table rewrites any, so every evaluation reads the slot's parameters in
+    /// place instead of filling them.
+    static_params: Vec<bool>,
     /// Kernel evaluations per term, counted for tests that check an absent effect
     /// is never evaluated.
     pub evaluations: Vec<usize>,
@@ -414,7 +418,18 @@ impl<'k> System<'k> {
             }
             elem_row_scale.copy_from_slice(&row_scale[r0..r0 + NODE_UNKNOWNS]);
         }
+        let static_params = model
+            .blocks
+            .iter()
+            .map(|b| {
+                b.current.is_none()
+                    && b.fixed.width() == b.load.width()
+                    && b.fixed.width() <= MAX_ELEMENT_PARAMS
+                    && b.load.iter().all(|l| l.iter().all(|&v| v == 0.0))
+            })
+            .collect();
         System {
+            static_params,
             model,
             kernels,
             end_kernels,
@@ -652,6 +667,7 @@ impl<'k> System<'k> {
             elem_row_scale,
             uniform_scales,
             isa,
+            static_params,
             ..
         } = self;
         let Scratch { params, jac } = scratch;
@@ -733,11 +749,23 @@ impl<'k> System<'k> {
                 prefetch_block(rows);
             }
             let mut rl = [0.0; NODE_UNKNOWNS];
-            for &(b, i) in &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]] {
+            let terms = &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]];
+            for (t, &(b, i)) in terms.iter().enumerate() {
                 let k = kernels[b];
-                let p = model.element_params_at(b, i, le, xl, &mut element_params);
+                let p = if static_params[b] {
+                    // No load rate and no current table: `fixed + λ · 0` is
+                    // `fixed` (up to the sign of a zero), read in place.
+                    model.blocks[b].fixed.get(i).unwrap_or(&[])
+                } else {
+                    model.element_params_at(b, i, le, xl, &mut element_params)
+                };
                 if assembling {
-                    (k.add_block)(xl, p, &mut rl, raw);
+                    // `raw` is zero on entry (`scale_out` leaves it so): the
+                    // first term may store its entries instead of adding them.
+                    match (t, k.set_block) {
+                        (0, Some(set_block)) => set_block(xl, p, &mut rl, raw),
+                        _ => (k.add_block)(xl, p, &mut rl, raw),
+                    }
                 } else {
                     (k.residual)(xl, p, &mut rl);
                 }

@@ -46,6 +46,13 @@ pub struct ElementKernel {
     /// The same as `eval`, the Jacobian added into the dense element block:
     /// what the assembly calls (no scatter map between kernel and block).
     pub add_block: ElementBlockFn,
+    /// The same as `add_block`, but storing each Jacobian entry at its
+    /// position instead of adding it (the residual is still added), where the
+    /// kernel set has such a copy: what the assembly calls for the first term
+    /// of an element, whose block is zero, saving a load and an add per entry.
+    /// The same values as `add_block` on a zero block (up to the sign of a
+    /// zero entry).
+    pub set_block: Option<ElementBlockFn>,
     pub residual: ElementResidualFn,
 }
 

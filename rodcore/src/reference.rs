@@ -171,6 +171,8 @@ macro_rules! element_kernels {
                 pattern: &ELEMENT_PATTERN,
                 eval: element_eval::<$i>,
                 add_block: element_add_block::<$i>,
+                // The reference is for checking, not speed: `add_block` serves.
+                set_block: None,
                 residual: element_residual_f64::<$i>,
             }
         ),*];

@@ -840,6 +840,550 @@ pub mod element {
             block[389] += t243;
             block[390] += t237;
         }
+        /// As `add_block`, but each Jacobian entry is stored at its
+        /// position instead of added (the residual is still added):
+        /// for the first term of an element, whose block is zero. The
+        /// same values as `add_block` on a zero block (an entry of
+        /// -0.0 stays -0.0, where adding it to 0.0 gives 0.0).
+        pub fn set_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { set_block_avx512(x, p, res, block) };
+            }
+            set_block_body(x, p, res, block)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn set_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            set_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn set_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            let p = &p[..4];
+            let r1_a = x[0];
+            let r2_a = x[1];
+            let r3_a = x[2];
+            let q1_a = x[3];
+            let q2_a = x[4];
+            let q3_a = x[5];
+            let q4_a = x[6];
+            let dq1_a = x[7];
+            let dq2_a = x[8];
+            let dq3_a = x[9];
+            let dq4_a = x[10];
+            let n1_a = x[11];
+            let n2_a = x[12];
+            let n3_a = x[13];
+            let r1_b = x[14];
+            let r2_b = x[15];
+            let r3_b = x[16];
+            let q1_b = x[17];
+            let q2_b = x[18];
+            let q3_b = x[19];
+            let q4_b = x[20];
+            let dq1_b = x[21];
+            let dq2_b = x[22];
+            let dq3_b = x[23];
+            let dq4_b = x[24];
+            let n1_b = x[25];
+            let n2_b = x[26];
+            let n3_b = x[27];
+            let h = p[0];
+            let A = p[1];
+            let B = p[2];
+            let C = p[3];
+            let t0 = 0.5 * (q1_a + q1_b);
+            let t1 = 0.5 * (q2_a + q2_b);
+            let t2 = 0.5 * (q3_a + q3_b);
+            let t3 = 0.5 * (q4_a + q4_b);
+            let t4 = t0 * t0;
+            let t5 = t1 * t1;
+            let t6 = t2 * t2;
+            let t7 = t3 * t3;
+            let t8 = t7 + (t6 + (t4 + t5));
+            let t9 = 2.0 * (t1 * t3 + t0 * t2) / t8;
+            let t10 = 2.0 * (t2 * t3 - t0 * t1) / t8;
+            let t11 = (t7 + (t4 - t5 - t6)) / t8;
+            let t12 = 0.5 * (dq1_a + dq1_b);
+            let t13 = 0.5 * (dq2_a + dq2_b);
+            let t14 = 0.5 * (dq3_a + dq3_b);
+            let t15 = 0.5 * (dq4_a + dq4_b);
+            let t16 = 0.5 * (n1_a + n1_b);
+            let t17 = 0.5 * (n2_a + n2_b);
+            let t18 = 0.5 * (n3_a + n3_b);
+            let t19 = r1_b - r1_a;
+            let t20 = r2_b - r2_a;
+            let t21 = r3_b - r3_a;
+            let t22 = q1_b - q1_a;
+            let t23 = q2_b - q2_a;
+            let t24 = q3_b - q3_a;
+            let t25 = q4_b - q4_a;
+            let t26 = t0 * t12 + t1 * t13 + t2 * t14 + t3 * t15;
+            let t27 = q1_b * q1_b;
+            let t28 = q2_b * q2_b;
+            let t29 = q3_b * q3_b;
+            let t30 = q4_b * q4_b;
+            let t31 = t27 + t28 - t29 - t30;
+            let t32 = q2_b * q3_b;
+            let t33 = q1_b * q4_b;
+            let t34 = 2.0 * (t32 - t33);
+            let t35 = q2_b * q4_b;
+            let t36 = q1_b * q3_b;
+            let t37 = 2.0 * (t35 + t36);
+            let t38 = 2.0 * (t32 + t33);
+            let t39 = t27 - t28;
+            let t40 = t29 + t39 - t30;
+            let t41 = q3_b * q4_b;
+            let t42 = q1_b * q2_b;
+            let t43 = 2.0 * (t41 - t42);
+            let t44 = 2.0 * (t35 - t36);
+            let t45 = 2.0 * (t41 + t42);
+            let t46 = t30 + (t39 - t29);
+            let t47 = A
+                * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
+            let t48 = B
+                * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
+            let t49 = C
+                * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
+            let t50 = q1_a * q1_a;
+            let t51 = q2_a * q2_a;
+            let t52 = q3_a * q3_a;
+            let t53 = q4_a * q4_a;
+            let t54 = t50 + t51 - t52 - t53;
+            let t55 = q2_a * q3_a;
+            let t56 = q1_a * q4_a;
+            let t57 = 2.0 * (t55 - t56);
+            let t58 = q2_a * q4_a;
+            let t59 = q1_a * q3_a;
+            let t60 = 2.0 * (t58 + t59);
+            let t61 = 2.0 * (t55 + t56);
+            let t62 = t50 - t51;
+            let t63 = t52 + t62 - t53;
+            let t64 = q3_a * q4_a;
+            let t65 = q1_a * q2_a;
+            let t66 = 2.0 * (t64 - t65);
+            let t67 = 2.0 * (t58 - t59);
+            let t68 = 2.0 * (t64 + t65);
+            let t69 = t53 + (t62 - t52);
+            let t70 = A
+                * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
+            let t71 = B
+                * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
+            let t72 = C
+                * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
+            let t73 = 0.5 * t2;
+            let t74 = 2.0 * t73;
+            let t75 = 0.5 * t0;
+            let t76 = t75 + t75;
+            let t77 = -(h * ((t74 - t9 * t76) / t8));
+            let t78 = 0.5 * t3;
+            let t79 = 2.0 * t78;
+            let t80 = 0.5 * t1;
+            let t81 = t80 + t80;
+            let t82 = -(h * ((t79 - t9 * t81) / t8));
+            let t83 = 2.0 * t75;
+            let t84 = t73 + t73;
+            let t85 = -(h * ((t83 - t9 * t84) / t8));
+            let t86 = 2.0 * t80;
+            let t87 = t78 + t78;
+            let t88 = -(h * ((t86 - t9 * t87) / t8));
+            let t89 = -(h * ((-t86 - t10 * t76) / t8));
+            let t90 = -(h * ((-t83 - t10 * t81) / t8));
+            let t91 = -(h * ((t79 - t10 * t84) / t8));
+            let t92 = -(h * ((t74 - t10 * t87) / t8));
+            let t93 = -(h * ((t76 - t11 * t76) / t8));
+            let t94 = -(h * ((-t81 - t11 * t81) / t8));
+            let t95 = -(h * ((-t84 - t11 * t84) / t8));
+            let t96 = -(h * ((t87 - t11 * t87) / t8));
+            let t97 = t22 * t76;
+            let t98 = 0.5 * t12;
+            let t99 = 0.5 * t26;
+            let t100 = h * (t12 * t76 - (t99 + t0 * t98));
+            let t101 = 0.5 * t13;
+            let t102 = t22 * t81 - h * (t12 * t81 - t0 * t101);
+            let t103 = 0.5 * t14;
+            let t104 = t22 * t84 - h * (t12 * t84 - t0 * t103);
+            let t105 = 0.5 * t15;
+            let t106 = t22 * t87 - h * (t12 * t87 - t0 * t105);
+            let t107 = 0.5 * t8;
+            let t108 = -(h * (t107 - t0 * t75));
+            let t109 = h * (t0 * t80);
+            let t110 = h * (t0 * t73);
+            let t111 = h * (t0 * t78);
+            let t112 = t23 * t76 - h * (t13 * t76 - t1 * t98);
+            let t113 = t23 * t81;
+            let t114 = h * (t13 * t81 - (t99 + t1 * t101));
+            let t115 = t23 * t84 - h * (t13 * t84 - t1 * t103);
+            let t116 = t23 * t87 - h * (t13 * t87 - t1 * t105);
+            let t117 = h * (t1 * t75);
+            let t118 = -(h * (t107 - t1 * t80));
+            let t119 = h * (t1 * t73);
+            let t120 = h * (t1 * t78);
+            let t121 = t24 * t76 - h * (t14 * t76 - t2 * t98);
+            let t122 = t24 * t81 - h * (t14 * t81 - t2 * t101);
+            let t123 = t24 * t84;
+            let t124 = h * (t14 * t84 - (t99 + t2 * t103));
+            let t125 = t24 * t87 - h * (t14 * t87 - t2 * t105);
+            let t126 = h * (t2 * t75);
+            let t127 = h * (t2 * t80);
+            let t128 = -(h * (t107 - t2 * t73));
+            let t129 = h * (t2 * t78);
+            let t130 = t25 * t76 - h * (t15 * t76 - t3 * t98);
+            let t131 = t25 * t81 - h * (t15 * t81 - t3 * t101);
+            let t132 = t25 * t84 - h * (t15 * t84 - t3 * t103);
+            let t133 = t25 * t87;
+            let t134 = h * (t15 * t87 - (t99 + t3 * t105));
+            let t135 = h * (t3 * t75);
+            let t136 = h * (t3 * t80);
+            let t137 = h * (t3 * t73);
+            let t138 = -(h * (t107 - t3 * t78));
+            let t139 = -t18;
+            let t140 = -t17;
+            let t141 = q1_a + q1_a;
+            let t142 = 2.0 * dq2_a;
+            let t143 = A * t142;
+            let t144 = 2.0 * q4_a;
+            let t145 = 2.0 * dq3_a;
+            let t146 = B * t145;
+            let t147 = t71 * t144;
+            let t148 = 2.0 * q3_a;
+            let t149 = 2.0 * dq4_a;
+            let t150 = C * t149;
+            let t151 = t72 * t148;
+            let t152 = q2_a + q2_a;
+            let t153 = 2.0 * dq1_a;
+            let t154 = A * t153;
+            let t155 = B * t149;
+            let t156 = t71 * t148;
+            let t157 = C * t145;
+            let t158 = t72 * t144;
+            let t159 = q3_a + q3_a;
+            let t160 = A * t149;
+            let t161 = 2.0 * q2_a;
+            let t162 = B * t153;
+            let t163 = t71 * t161;
+            let t164 = 2.0 * q1_a;
+            let t165 = C * t142;
+            let t166 = t72 * t164;
+            let t167 = q4_a + q4_a;
+            let t168 = A * t145;
+            let t169 = B * t142;
+            let t170 = t71 * t164;
+            let t171 = C * t153;
+            let t172 = t72 * t161;
+            let t173 = A * t161;
+            let t174 = B * t148;
+            let t175 = C * t144;
+            let t176 = A * t164;
+            let t177 = B * t144;
+            let t178 = C * t148;
+            let t179 = A * t144;
+            let t180 = B * t164;
+            let t181 = C * t161;
+            let t182 = A * t148;
+            let t183 = B * t161;
+            let t184 = C * t164;
+            let t185 = 0.5 * t21;
+            let t186 = -t185;
+            let t187 = 0.5 * t20;
+            let t188 = q1_b + q1_b;
+            let t189 = 2.0 * dq2_b;
+            let t190 = A * t189;
+            let t191 = 2.0 * q4_b;
+            let t192 = 2.0 * dq3_b;
+            let t193 = B * t192;
+            let t194 = t48 * t191;
+            let t195 = 2.0 * q3_b;
+            let t196 = 2.0 * dq4_b;
+            let t197 = C * t196;
+            let t198 = t49 * t195;
+            let t199 = q2_b + q2_b;
+            let t200 = 2.0 * dq1_b;
+            let t201 = A * t200;
+            let t202 = B * t196;
+            let t203 = t48 * t195;
+            let t204 = C * t192;
+            let t205 = t49 * t191;
+            let t206 = q3_b + q3_b;
+            let t207 = A * t196;
+            let t208 = 2.0 * q2_b;
+            let t209 = B * t200;
+            let t210 = t48 * t208;
+            let t211 = 2.0 * q1_b;
+            let t212 = C * t189;
+            let t213 = t49 * t211;
+            let t214 = q4_b + q4_b;
+            let t215 = A * t192;
+            let t216 = B * t189;
+            let t217 = t48 * t211;
+            let t218 = C * t200;
+            let t219 = t49 * t208;
+            let t220 = A * t208;
+            let t221 = B * t195;
+            let t222 = C * t191;
+            let t223 = A * t211;
+            let t224 = B * t191;
+            let t225 = C * t195;
+            let t226 = A * t191;
+            let t227 = B * t211;
+            let t228 = C * t208;
+            let t229 = A * t195;
+            let t230 = B * t208;
+            let t231 = C * t211;
+            let t232 = -t16;
+            let t233 = t70 * t144;
+            let t234 = t70 * t148;
+            let t235 = t70 * t161;
+            let t236 = t70 * t164;
+            let t237 = 0.5 * t19;
+            let t238 = -t237;
+            let t239 = t47 * t191;
+            let t240 = t47 * t195;
+            let t241 = t47 * t208;
+            let t242 = t47 * t211;
+            let t243 = -t187;
+            res[0] += t19 - h * t9;
+            res[1] += t20 - h * t10;
+            res[2] += t21 - h * t11;
+            res[3] += t8 * t22 - h * (t8 * t12 - t0 * t26);
+            res[4] += t8 * t23 - h * (t8 * t13 - t1 * t26);
+            res[5] += t8 * t24 - h * (t8 * t14 - t2 * t26);
+            res[6] += t8 * t25 - h * (t8 * t15 - t3 * t26);
+            res[7] += q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b;
+            res[8] += n1_b - n1_a;
+            res[9] += n2_b - n2_a;
+            res[10] += n3_b - n3_a;
+            res[11]
+                += t31 * t47 + t34 * t48 + t37 * t49
+                    - (t54 * t70 + t57 * t71 + t60 * t72) + (t18 * t20 - t17 * t21);
+            res[12]
+                += t38 * t47 + t40 * t48 + t43 * t49
+                    - (t61 * t70 + t63 * t71 + t66 * t72) + (t16 * t21 - t18 * t19);
+            res[13]
+                += t44 * t47 + t45 * t48 + t46 * t49
+                    - (t67 * t70 + t68 * t71 + t69 * t72) + (t17 * t19 - t16 * t20);
+            block[0] = -1.0;
+            block[3] = t77;
+            block[4] = t82;
+            block[5] = t85;
+            block[6] = t88;
+            block[14] = 1.0;
+            block[17] = t77;
+            block[18] = t82;
+            block[19] = t85;
+            block[20] = t88;
+            block[29] = -1.0;
+            block[31] = t89;
+            block[32] = t90;
+            block[33] = t91;
+            block[34] = t92;
+            block[43] = 1.0;
+            block[45] = t89;
+            block[46] = t90;
+            block[47] = t91;
+            block[48] = t92;
+            block[58] = -1.0;
+            block[59] = t93;
+            block[60] = t94;
+            block[61] = t95;
+            block[62] = t96;
+            block[72] = 1.0;
+            block[73] = t93;
+            block[74] = t94;
+            block[75] = t95;
+            block[76] = t96;
+            block[87] = t97 - t8 - t100;
+            block[88] = t102;
+            block[89] = t104;
+            block[90] = t106;
+            block[91] = t108;
+            block[92] = t109;
+            block[93] = t110;
+            block[94] = t111;
+            block[101] = t8 + t97 - t100;
+            block[102] = t102;
+            block[103] = t104;
+            block[104] = t106;
+            block[105] = t108;
+            block[106] = t109;
+            block[107] = t110;
+            block[108] = t111;
+            block[115] = t112;
+            block[116] = t113 - t8 - t114;
+            block[117] = t115;
+            block[118] = t116;
+            block[119] = t117;
+            block[120] = t118;
+            block[121] = t119;
+            block[122] = t120;
+            block[129] = t112;
+            block[130] = t8 + t113 - t114;
+            block[131] = t115;
+            block[132] = t116;
+            block[133] = t117;
+            block[134] = t118;
+            block[135] = t119;
+            block[136] = t120;
+            block[143] = t121;
+            block[144] = t122;
+            block[145] = t123 - t8 - t124;
+            block[146] = t125;
+            block[147] = t126;
+            block[148] = t127;
+            block[149] = t128;
+            block[150] = t129;
+            block[157] = t121;
+            block[158] = t122;
+            block[159] = t8 + t123 - t124;
+            block[160] = t125;
+            block[161] = t126;
+            block[162] = t127;
+            block[163] = t128;
+            block[164] = t129;
+            block[171] = t130;
+            block[172] = t131;
+            block[173] = t132;
+            block[174] = t133 - t8 - t134;
+            block[175] = t135;
+            block[176] = t136;
+            block[177] = t137;
+            block[178] = t138;
+            block[185] = t130;
+            block[186] = t131;
+            block[187] = t132;
+            block[188] = t8 + t133 - t134;
+            block[189] = t135;
+            block[190] = t136;
+            block[191] = t137;
+            block[192] = t138;
+            block[213] = dq1_b;
+            block[214] = dq2_b;
+            block[215] = dq3_b;
+            block[216] = dq4_b;
+            block[217] = q1_b;
+            block[218] = q2_b;
+            block[219] = q3_b;
+            block[220] = q4_b;
+            block[235] = -1.0;
+            block[249] = 1.0;
+            block[264] = -1.0;
+            block[278] = 1.0;
+            block[293] = -1.0;
+            block[307] = 1.0;
+            block[309] = t139;
+            block[310] = t17;
+            block[311] = -(t70 * t141 + t54 * t143 + (t57 * t146 - t147)
+                + (t151 + t60 * t150));
+            block[312] = -(t70 * t152 - t54 * t154 + (t156 + t57 * t155)
+                + (t158 - t60 * t157));
+            block[313] = -(-(t70 * t159) - t54 * t160 + (t163 - t57 * t162)
+                + (t166 + t60 * t165));
+            block[314] = -(t54 * t168 - t70 * t167 + (-t170 - t57 * t169)
+                + (t172 - t60 * t171));
+            block[315] = t60 * t175 - (-(t54 * t173) - t57 * t174);
+            block[316] = -(t54 * t176 - t57 * t177 + t60 * t178);
+            block[317] = t60 * t181 - (t54 * t179 + t57 * t180);
+            block[318] = -(t57 * t183 - t54 * t182 + t60 * t184);
+            block[320] = t186;
+            block[321] = t187;
+            block[323] = t18;
+            block[324] = t140;
+            block[325] = t47 * t188 + t31 * t190 + (t34 * t193 - t194)
+                + (t198 + t37 * t197);
+            block[326] = t47 * t199 - t31 * t201 + (t203 + t34 * t202)
+                + (t205 - t37 * t204);
+            block[327] = -(t47 * t206) - t31 * t207 + (t210 - t34 * t209)
+                + (t213 + t37 * t212);
+            block[328] = t31 * t215 - t47 * t214 + (-t217 - t34 * t216)
+                + (t219 - t37 * t218);
+            block[329] = -(t31 * t220) - t34 * t221 - t37 * t222;
+            block[330] = t31 * t223 - t34 * t224 + t37 * t225;
+            block[331] = t31 * t226 + t34 * t227 - t37 * t228;
+            block[332] = t34 * t230 - t31 * t229 + t37 * t231;
+            block[334] = t186;
+            block[335] = t187;
+            block[336] = t18;
+            block[338] = t232;
+            block[339] = -(t233 + t61 * t143 + (t71 * t141 + t63 * t146)
+                + (t66 * t150 - t172));
+            block[340] = -(t234 - t61 * t154 + (t63 * t155 - t71 * t152)
+                + (-t166 - t66 * t157));
+            block[341] = -(t235 - t61 * t160 + (t71 * t159 - t63 * t162)
+                + (t158 + t66 * t165));
+            block[342] = -(t236 + t61 * t168 + (-(t71 * t167) - t63 * t169)
+                + (t151 - t66 * t171));
+            block[343] = t66 * t175 - (-(t61 * t173) - t63 * t174);
+            block[344] = -(t61 * t176 - t63 * t177 + t66 * t178);
+            block[345] = t66 * t181 - (t61 * t179 + t63 * t180);
+            block[346] = -(t63 * t183 - t61 * t182 + t66 * t184);
+            block[347] = t185;
+            block[349] = t238;
+            block[350] = t139;
+            block[352] = t16;
+            block[353] = t239 + t38 * t190 + (t48 * t188 + t40 * t193)
+                + (t43 * t197 - t219);
+            block[354] = t240 - t38 * t201 + (t40 * t202 - t48 * t199)
+                + (-t213 - t43 * t204);
+            block[355] = t241 - t38 * t207 + (t48 * t206 - t40 * t209)
+                + (t205 + t43 * t212);
+            block[356] = t242 + t38 * t215 + (-(t48 * t214) - t40 * t216)
+                + (t198 - t43 * t218);
+            block[357] = -(t38 * t220) - t40 * t221 - t43 * t222;
+            block[358] = t38 * t223 - t40 * t224 + t43 * t225;
+            block[359] = t38 * t226 + t40 * t227 - t43 * t228;
+            block[360] = t40 * t230 - t38 * t229 + t43 * t231;
+            block[361] = t185;
+            block[363] = t238;
+            block[364] = t140;
+            block[365] = t16;
+            block[367] = -(t67 * t143 - t234 + (t163 + t68 * t146)
+                + (t72 * t141 + t69 * t150));
+            block[368] = -(t233 - t67 * t154 + (t170 + t68 * t155)
+                + (-(t72 * t152) - t69 * t157));
+            block[369] = -(-t236 - t67 * t160 + (t147 - t68 * t162)
+                + (t69 * t165 - t72 * t159));
+            block[370] = -(t235 + t67 * t168 + (t156 - t68 * t169)
+                + (t72 * t167 - t69 * t171));
+            block[371] = t69 * t175 - (-(t67 * t173) - t68 * t174);
+            block[372] = -(t67 * t176 - t68 * t177 + t69 * t178);
+            block[373] = t69 * t181 - (t67 * t179 + t68 * t180);
+            block[374] = -(t68 * t183 - t67 * t182 + t69 * t184);
+            block[375] = t243;
+            block[376] = t237;
+            block[378] = t17;
+            block[379] = t232;
+            block[381] = t44 * t190 - t240 + (t210 + t45 * t193)
+                + (t49 * t188 + t46 * t197);
+            block[382] = t239 - t44 * t201 + (t217 + t45 * t202)
+                + (-(t49 * t199) - t46 * t204);
+            block[383] = -t242 - t44 * t207 + (t194 - t45 * t209)
+                + (t46 * t212 - t49 * t206);
+            block[384] = t241 + t44 * t215 + (t203 - t45 * t216)
+                + (t49 * t214 - t46 * t218);
+            block[385] = -(t44 * t220) - t45 * t221 - t46 * t222;
+            block[386] = t44 * t223 - t45 * t224 + t46 * t225;
+            block[387] = t44 * t226 + t45 * t227 - t46 * t228;
+            block[388] = t45 * t230 - t44 * t229 + t46 * t231;
+            block[389] = t243;
+            block[390] = t237;
+        }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
             let p = &p[..4];
@@ -50924,6 +51468,392 @@ pub mod element {
             block[387] += t20 * t150 + t21 * t151 - t22 * t152;
             block[388] += t21 * t154 - t20 * t153 + t22 * t155;
         }
+        /// As `add_block`, but each Jacobian entry is stored at its
+        /// position instead of added (the residual is still added):
+        /// for the first term of an element, whose block is zero. The
+        /// same values as `add_block` on a zero block (an entry of
+        /// -0.0 stays -0.0, where adding it to 0.0 gives 0.0).
+        pub fn set_block(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return unsafe { set_block_avx512(x, p, res, block) };
+            }
+            set_block_body(x, p, res, block)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn set_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            set_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn set_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            let p = &p[..9];
+            let r1_a = x[0];
+            let r2_a = x[1];
+            let r3_a = x[2];
+            let q1_a = x[3];
+            let q2_a = x[4];
+            let q3_a = x[5];
+            let q4_a = x[6];
+            let dq1_a = x[7];
+            let dq2_a = x[8];
+            let dq3_a = x[9];
+            let dq4_a = x[10];
+            let n1_a = x[11];
+            let n2_a = x[12];
+            let n3_a = x[13];
+            let r1_b = x[14];
+            let r2_b = x[15];
+            let r3_b = x[16];
+            let q1_b = x[17];
+            let q2_b = x[18];
+            let q3_b = x[19];
+            let q4_b = x[20];
+            let dq1_b = x[21];
+            let dq2_b = x[22];
+            let dq3_b = x[23];
+            let dq4_b = x[24];
+            let n1_b = x[25];
+            let n2_b = x[26];
+            let n3_b = x[27];
+            let A_a = p[0];
+            let B_a = p[1];
+            let C_a = p[2];
+            let A_b = p[3];
+            let B_b = p[4];
+            let C_b = p[5];
+            let w01 = p[6];
+            let w02 = p[7];
+            let w03 = p[8];
+            let t0 = A_b * w01;
+            let t1 = B_b * w02;
+            let t2 = C_b * w03;
+            let t3 = q1_b * q1_b;
+            let t4 = q2_b * q2_b;
+            let t5 = q3_b * q3_b;
+            let t6 = q4_b * q4_b;
+            let t7 = t3 + t4 - t5 - t6;
+            let t8 = q2_b * q3_b;
+            let t9 = q1_b * q4_b;
+            let t10 = 2.0 * (t8 - t9);
+            let t11 = q2_b * q4_b;
+            let t12 = q1_b * q3_b;
+            let t13 = 2.0 * (t11 + t12);
+            let t14 = 2.0 * (t8 + t9);
+            let t15 = t3 - t4;
+            let t16 = t5 + t15 - t6;
+            let t17 = q3_b * q4_b;
+            let t18 = q1_b * q2_b;
+            let t19 = 2.0 * (t17 - t18);
+            let t20 = 2.0 * (t11 - t12);
+            let t21 = 2.0 * (t17 + t18);
+            let t22 = t6 + (t15 - t5);
+            let t23 = A_b
+                * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
+            let t24 = B_b
+                * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
+            let t25 = C_b
+                * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
+            let t26 = A_a * w01;
+            let t27 = B_a * w02;
+            let t28 = C_a * w03;
+            let t29 = q1_a * q1_a;
+            let t30 = q2_a * q2_a;
+            let t31 = q3_a * q3_a;
+            let t32 = q4_a * q4_a;
+            let t33 = t29 + t30 - t31 - t32;
+            let t34 = q2_a * q3_a;
+            let t35 = q1_a * q4_a;
+            let t36 = 2.0 * (t34 - t35);
+            let t37 = q2_a * q4_a;
+            let t38 = q1_a * q3_a;
+            let t39 = 2.0 * (t37 + t38);
+            let t40 = 2.0 * (t34 + t35);
+            let t41 = t29 - t30;
+            let t42 = t31 + t41 - t32;
+            let t43 = q3_a * q4_a;
+            let t44 = q1_a * q2_a;
+            let t45 = 2.0 * (t43 - t44);
+            let t46 = 2.0 * (t37 - t38);
+            let t47 = 2.0 * (t43 + t44);
+            let t48 = t32 + (t41 - t31);
+            let t49 = A_a
+                * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
+            let t50 = B_a
+                * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
+            let t51 = C_a
+                * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
+            let t52 = q1_a + q1_a;
+            let t53 = 2.0 * dq2_a;
+            let t54 = A_a * t53;
+            let t55 = 2.0 * q4_a;
+            let t56 = 2.0 * dq3_a;
+            let t57 = B_a * t56;
+            let t58 = t50 * t55;
+            let t59 = 2.0 * q3_a;
+            let t60 = 2.0 * dq4_a;
+            let t61 = C_a * t60;
+            let t62 = t51 * t59;
+            let t63 = t27 * t55;
+            let t64 = t28 * t59;
+            let t65 = q2_a + q2_a;
+            let t66 = 2.0 * dq1_a;
+            let t67 = A_a * t66;
+            let t68 = B_a * t60;
+            let t69 = t50 * t59;
+            let t70 = C_a * t56;
+            let t71 = t51 * t55;
+            let t72 = t27 * t59;
+            let t73 = t28 * t55;
+            let t74 = q3_a + q3_a;
+            let t75 = A_a * t60;
+            let t76 = 2.0 * q2_a;
+            let t77 = B_a * t66;
+            let t78 = t50 * t76;
+            let t79 = 2.0 * q1_a;
+            let t80 = C_a * t53;
+            let t81 = t51 * t79;
+            let t82 = t27 * t76;
+            let t83 = t28 * t79;
+            let t84 = q4_a + q4_a;
+            let t85 = A_a * t56;
+            let t86 = B_a * t53;
+            let t87 = t50 * t79;
+            let t88 = C_a * t66;
+            let t89 = t51 * t76;
+            let t90 = t27 * t79;
+            let t91 = t28 * t76;
+            let t92 = A_a * t76;
+            let t93 = B_a * t59;
+            let t94 = C_a * t55;
+            let t95 = A_a * t79;
+            let t96 = B_a * t55;
+            let t97 = C_a * t59;
+            let t98 = A_a * t55;
+            let t99 = B_a * t79;
+            let t100 = C_a * t76;
+            let t101 = A_a * t59;
+            let t102 = B_a * t76;
+            let t103 = C_a * t79;
+            let t104 = q1_b + q1_b;
+            let t105 = 2.0 * dq2_b;
+            let t106 = A_b * t105;
+            let t107 = 2.0 * q4_b;
+            let t108 = 2.0 * dq3_b;
+            let t109 = B_b * t108;
+            let t110 = t24 * t107;
+            let t111 = 2.0 * q3_b;
+            let t112 = 2.0 * dq4_b;
+            let t113 = C_b * t112;
+            let t114 = t25 * t111;
+            let t115 = t1 * t107;
+            let t116 = t2 * t111;
+            let t117 = q2_b + q2_b;
+            let t118 = 2.0 * dq1_b;
+            let t119 = A_b * t118;
+            let t120 = B_b * t112;
+            let t121 = t24 * t111;
+            let t122 = C_b * t108;
+            let t123 = t25 * t107;
+            let t124 = t1 * t111;
+            let t125 = t2 * t107;
+            let t126 = q3_b + q3_b;
+            let t127 = A_b * t112;
+            let t128 = 2.0 * q2_b;
+            let t129 = B_b * t118;
+            let t130 = t24 * t128;
+            let t131 = 2.0 * q1_b;
+            let t132 = C_b * t105;
+            let t133 = t25 * t131;
+            let t134 = t1 * t128;
+            let t135 = t2 * t131;
+            let t136 = q4_b + q4_b;
+            let t137 = A_b * t108;
+            let t138 = B_b * t105;
+            let t139 = t24 * t131;
+            let t140 = C_b * t118;
+            let t141 = t25 * t128;
+            let t142 = t1 * t131;
+            let t143 = t2 * t128;
+            let t144 = A_b * t128;
+            let t145 = B_b * t111;
+            let t146 = C_b * t107;
+            let t147 = A_b * t131;
+            let t148 = B_b * t107;
+            let t149 = C_b * t111;
+            let t150 = A_b * t107;
+            let t151 = B_b * t131;
+            let t152 = C_b * t128;
+            let t153 = A_b * t111;
+            let t154 = B_b * t128;
+            let t155 = C_b * t131;
+            let t156 = t49 * t55;
+            let t157 = t26 * t55;
+            let t158 = t49 * t59;
+            let t159 = t26 * t59;
+            let t160 = t49 * t76;
+            let t161 = t26 * t76;
+            let t162 = t49 * t79;
+            let t163 = t26 * t79;
+            let t164 = t23 * t107;
+            let t165 = t0 * t107;
+            let t166 = t23 * t111;
+            let t167 = t0 * t111;
+            let t168 = t23 * t128;
+            let t169 = t0 * t128;
+            let t170 = t23 * t131;
+            let t171 = t0 * t131;
+            res[0] += r1_b - r1_a;
+            res[1] += r2_b - r2_a;
+            res[2] += r3_b - r3_a;
+            res[3] += q1_b - q1_a;
+            res[4] += q2_b - q2_a;
+            res[5] += q3_b - q3_a;
+            res[6] += q4_b - q4_a;
+            res[7]
+                += q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b
+                    - (q1_a * dq1_a + q2_a * dq2_a + q3_a * dq3_a + q4_a * dq4_a);
+            res[8] += n1_b - n1_a;
+            res[9] += n2_b - n2_a;
+            res[10] += n3_b - n3_a;
+            res[11]
+                += t7 * t23 + t10 * t24 + t13 * t25 - (t0 * t7 + t1 * t10 + t2 * t13)
+                    - (t33 * t49 + t36 * t50 + t39 * t51
+                        - (t26 * t33 + t27 * t36 + t28 * t39));
+            res[12]
+                += t14 * t23 + t16 * t24 + t19 * t25 - (t0 * t14 + t1 * t16 + t2 * t19)
+                    - (t40 * t49 + t42 * t50 + t45 * t51
+                        - (t26 * t40 + t27 * t42 + t28 * t45));
+            res[13]
+                += t20 * t23 + t21 * t24 + t22 * t25 - (t0 * t20 + t1 * t21 + t2 * t22)
+                    - (t46 * t49 + t47 * t50 + t48 * t51
+                        - (t26 * t46 + t27 * t47 + t28 * t48));
+            block[0] = -1.0;
+            block[14] = 1.0;
+            block[29] = -1.0;
+            block[43] = 1.0;
+            block[58] = -1.0;
+            block[72] = 1.0;
+            block[87] = -1.0;
+            block[101] = 1.0;
+            block[116] = -1.0;
+            block[130] = 1.0;
+            block[145] = -1.0;
+            block[159] = 1.0;
+            block[174] = -1.0;
+            block[188] = 1.0;
+            block[199] = -dq1_a;
+            block[200] = -dq2_a;
+            block[201] = -dq3_a;
+            block[202] = -dq4_a;
+            block[203] = -q1_a;
+            block[204] = -q2_a;
+            block[205] = -q3_a;
+            block[206] = -q4_a;
+            block[213] = dq1_b;
+            block[214] = dq2_b;
+            block[215] = dq3_b;
+            block[216] = dq4_b;
+            block[217] = q1_b;
+            block[218] = q2_b;
+            block[219] = q3_b;
+            block[220] = q4_b;
+            block[235] = -1.0;
+            block[249] = 1.0;
+            block[264] = -1.0;
+            block[278] = 1.0;
+            block[293] = -1.0;
+            block[307] = 1.0;
+            block[311] = t26 * t52 - t63 + t64
+                - (t49 * t52 + t33 * t54 + (t36 * t57 - t58) + (t62 + t39 * t61));
+            block[312] = t26 * t65 + t72 + t73
+                - (t49 * t65 - t33 * t67 + (t69 + t36 * t68) + (t71 - t39 * t70));
+            block[313] = t82 - t26 * t74 + t83
+                - (-(t49 * t74) - t33 * t75 + (t78 - t36 * t77) + (t81 + t39 * t80));
+            block[314] = -(t26 * t84) - t90 + t91
+                - (t33 * t85 - t49 * t84 + (-t87 - t36 * t86) + (t89 - t39 * t88));
+            block[315] = t39 * t94 - (-(t33 * t92) - t36 * t93);
+            block[316] = -(t33 * t95 - t36 * t96 + t39 * t97);
+            block[317] = t39 * t100 - (t33 * t98 + t36 * t99);
+            block[318] = -(t36 * t102 - t33 * t101 + t39 * t103);
+            block[325] = t23 * t104 + t7 * t106 + (t10 * t109 - t110)
+                + (t114 + t13 * t113) - (t0 * t104 - t115 + t116);
+            block[326] = t23 * t117 - t7 * t119 + (t121 + t10 * t120)
+                + (t123 - t13 * t122) - (t0 * t117 + t124 + t125);
+            block[327] = -(t23 * t126) - t7 * t127 + (t130 - t10 * t129)
+                + (t133 + t13 * t132) - (t134 - t0 * t126 + t135);
+            block[328] = t7 * t137 - t23 * t136 + (-t139 - t10 * t138)
+                + (t141 - t13 * t140) - (-(t0 * t136) - t142 + t143);
+            block[329] = -(t7 * t144) - t10 * t145 - t13 * t146;
+            block[330] = t7 * t147 - t10 * t148 + t13 * t149;
+            block[331] = t7 * t150 + t10 * t151 - t13 * t152;
+            block[332] = t10 * t154 - t7 * t153 + t13 * t155;
+            block[339] = t157 + t27 * t52 - t91
+                - (t156 + t40 * t54 + (t50 * t52 + t42 * t57) + (t45 * t61 - t89));
+            block[340] = t159 - t27 * t65 - t83
+                - (t158 - t40 * t67 + (t42 * t68 - t50 * t65) + (-t81 - t45 * t70));
+            block[341] = t73 + (t161 + t27 * t74)
+                - (t160 - t40 * t75 + (t50 * t74 - t42 * t77) + (t71 + t45 * t80));
+            block[342] = t64 + (t163 - t27 * t84)
+                - (t162 + t40 * t85 + (-(t50 * t84) - t42 * t86) + (t62 - t45 * t88));
+            block[343] = t45 * t94 - (-(t40 * t92) - t42 * t93);
+            block[344] = -(t40 * t95 - t42 * t96 + t45 * t97);
+            block[345] = t45 * t100 - (t40 * t98 + t42 * t99);
+            block[346] = -(t42 * t102 - t40 * t101 + t45 * t103);
+            block[353] = t164 + t14 * t106 + (t24 * t104 + t16 * t109)
+                + (t19 * t113 - t141) - (t165 + t1 * t104 - t143);
+            block[354] = t166 - t14 * t119 + (t16 * t120 - t24 * t117)
+                + (-t133 - t19 * t122) - (t167 - t1 * t117 - t135);
+            block[355] = t168 - t14 * t127 + (t24 * t126 - t16 * t129)
+                + (t123 + t19 * t132) - (t125 + (t169 + t1 * t126));
+            block[356] = t170 + t14 * t137 + (-(t24 * t136) - t16 * t138)
+                + (t114 - t19 * t140) - (t116 + (t171 - t1 * t136));
+            block[357] = -(t14 * t144) - t16 * t145 - t19 * t146;
+            block[358] = t14 * t147 - t16 * t148 + t19 * t149;
+            block[359] = t14 * t150 + t16 * t151 - t19 * t152;
+            block[360] = t16 * t154 - t14 * t153 + t19 * t155;
+            block[367] = t82 - t159 + t28 * t52
+                - (t46 * t54 - t158 + (t78 + t47 * t57) + (t51 * t52 + t48 * t61));
+            block[368] = t90 + t157 - t28 * t65
+                - (t156 - t46 * t67 + (t87 + t47 * t68) + (-(t51 * t65) - t48 * t70));
+            block[369] = t63 - t163 - t28 * t74
+                - (-t162 - t46 * t75 + (t58 - t47 * t77) + (t48 * t80 - t51 * t74));
+            block[370] = t72 + t161 + t28 * t84
+                - (t160 + t46 * t85 + (t69 - t47 * t86) + (t51 * t84 - t48 * t88));
+            block[371] = t48 * t94 - (-(t46 * t92) - t47 * t93);
+            block[372] = -(t46 * t95 - t47 * t96 + t48 * t97);
+            block[373] = t48 * t100 - (t46 * t98 + t47 * t99);
+            block[374] = -(t47 * t102 - t46 * t101 + t48 * t103);
+            block[381] = t20 * t106 - t166 + (t130 + t21 * t109)
+                + (t25 * t104 + t22 * t113) - (t134 - t167 + t2 * t104);
+            block[382] = t164 - t20 * t119 + (t139 + t21 * t120)
+                + (-(t25 * t117) - t22 * t122) - (t142 + t165 - t2 * t117);
+            block[383] = -t170 - t20 * t127 + (t110 - t21 * t129)
+                + (t22 * t132 - t25 * t126) - (t115 - t171 - t2 * t126);
+            block[384] = t168 + t20 * t137 + (t121 - t21 * t138)
+                + (t25 * t136 - t22 * t140) - (t124 + t169 + t2 * t136);
+            block[385] = -(t20 * t144) - t21 * t145 - t22 * t146;
+            block[386] = t20 * t147 - t21 * t148 + t22 * t149;
+            block[387] = t20 * t150 + t21 * t151 - t22 * t152;
+            block[388] = t21 * t154 - t20 * t153 + t22 * t155;
+        }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
             let p = &p[..9];
@@ -52385,6 +53315,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::base::PATTERN,
         eval: element::base::eval,
         add_block: element::base::add_block,
+        set_block: Some(element::base::set_block),
         residual: element::base::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52393,6 +53324,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::weight::PATTERN,
         eval: element::weight::eval,
         add_block: element::weight::add_block,
+        set_block: None,
         residual: element::weight::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52401,6 +53333,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::intrinsic_curvature::PATTERN,
         eval: element::intrinsic_curvature::eval,
         add_block: element::intrinsic_curvature::add_block,
+        set_block: None,
         residual: element::intrinsic_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52409,6 +53342,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::extensible::PATTERN,
         eval: element::extensible::eval,
         add_block: element::extensible::add_block,
+        set_block: None,
         residual: element::extensible::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52417,6 +53351,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::distributed_moment::PATTERN,
         eval: element::distributed_moment::eval,
         add_block: element::distributed_moment::add_block,
+        set_block: None,
         residual: element::distributed_moment::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52425,6 +53360,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::distributed_moment_body::PATTERN,
         eval: element::distributed_moment_body::eval,
         add_block: element::distributed_moment_body::add_block,
+        set_block: None,
         residual: element::distributed_moment_body::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52433,6 +53369,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::point_force::PATTERN,
         eval: element::point_force::eval,
         add_block: element::point_force::add_block,
+        set_block: None,
         residual: element::point_force::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52441,6 +53378,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::point_moment::PATTERN,
         eval: element::point_moment::eval,
         add_block: element::point_moment::add_block,
+        set_block: None,
         residual: element::point_moment::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52449,6 +53387,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hydro_current::PATTERN,
         eval: element::hydro_current::eval,
         add_block: element::hydro_current::add_block,
+        set_block: None,
         residual: element::hydro_current::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52457,6 +53396,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hydro_wave::PATTERN,
         eval: element::hydro_wave::eval,
         add_block: element::hydro_wave::add_block,
+        set_block: None,
         residual: element::hydro_wave::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52465,6 +53405,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hydro::PATTERN,
         eval: element::hydro::eval,
         add_block: element::hydro::add_block,
+        set_block: None,
         residual: element::hydro::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52473,6 +53414,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hermite4::PATTERN,
         eval: element::hermite4::eval,
         add_block: element::hermite4::add_block,
+        set_block: None,
         residual: element::hermite4::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52481,6 +53423,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hermite4_weight::PATTERN,
         eval: element::hermite4_weight::eval,
         add_block: element::hermite4_weight::add_block,
+        set_block: None,
         residual: element::hermite4_weight::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52489,6 +53432,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hermite4_curvature::PATTERN,
         eval: element::hermite4_curvature::eval,
         add_block: element::hermite4_curvature::add_block,
+        set_block: None,
         residual: element::hermite4_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52497,6 +53441,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hermite4_weight_curvature::PATTERN,
         eval: element::hermite4_weight_curvature::eval,
         add_block: element::hermite4_weight_curvature::add_block,
+        set_block: None,
         residual: element::hermite4_weight_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52505,6 +53450,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hermite6::PATTERN,
         eval: element::hermite6::eval,
         add_block: element::hermite6::add_block,
+        set_block: None,
         residual: element::hermite6::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52513,6 +53459,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hermite6_weight::PATTERN,
         eval: element::hermite6_weight::eval,
         add_block: element::hermite6_weight::add_block,
+        set_block: None,
         residual: element::hermite6_weight::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52521,6 +53468,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hermite6_curvature::PATTERN,
         eval: element::hermite6_curvature::eval,
         add_block: element::hermite6_curvature::add_block,
+        set_block: None,
         residual: element::hermite6_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52529,6 +53477,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::hermite6_weight_curvature::PATTERN,
         eval: element::hermite6_weight_curvature::eval,
         add_block: element::hermite6_weight_curvature::add_block,
+        set_block: None,
         residual: element::hermite6_weight_curvature::residual,
     },
     rodcore::kernel::ElementKernel {
@@ -52537,6 +53486,7 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 20] = [
         pattern: &element::joint::PATTERN,
         eval: element::joint::eval,
         add_block: element::joint::add_block,
+        set_block: Some(element::joint::set_block),
         residual: element::joint::residual,
     },
 ];

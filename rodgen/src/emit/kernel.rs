@@ -54,6 +54,17 @@ fn prelude(k: &Kernel, roots: &[Id]) -> (TokenStream, Names, bool) {
     (quote!(#(#binds)* #(#lets)*), names, uses_params)
 }
 
+/// Element kernels that also get a `set_block`: the bare rod and the joint,
+/// the terms that begin an element of the default scheme (an effect is
+/// added onto them). The Hermite elements are left out: a second copy of
+/// each would add minutes to the root crate's build.
+pub const SET_BLOCK_KERNELS: [&str; 2] = ["base", "joint"];
+
+/// Whether kernel `name` gets a `set_block`.
+pub fn sets_block(name: &str) -> bool {
+    SET_BLOCK_KERNELS.contains(&name)
+}
+
 /// The module for one kernel.
 pub fn kernel_module(k: &Kernel) -> TokenStream {
     let g = &k.graph;
@@ -119,6 +130,17 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
             quote!(block[#pos] += #v;)
         })
         .collect();
+    // The first term of an element lands on a zero block: it may set its
+    // entries instead of adding them (no load and add of a zero per entry).
+    let set_stmts: Vec<TokenStream> = k
+        .jacobian
+        .iter()
+        .map(|e| {
+            let v = tokens(g, e.value, &names_eval).0;
+            let pos = Literal::usize_unsuffixed(usize::from(e.row) * 28 + usize::from(e.col));
+            quote!(block[#pos] = #v;)
+        })
+        .collect();
     let jac_slice = if nnz_n > 0 {
         quote!(let jac = &mut jac[..#nnz];)
     } else {
@@ -138,15 +160,47 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                     .collect()
             };
             let (re, rr) = (res_stmts(&names_eval), res_stmts(&names_res));
-            let pattern = k.jacobian.iter().map(|e| {
-                let (r, c) = (Literal::u8_unsuffixed(e.row), Literal::u8_unsuffixed(e.col));
-                quote!((#r, #c))
-            });
             let res_unused = if active.is_empty() {
                 quote!(let _ = (x, res);)
             } else {
                 quote!()
             };
+            let set_block = if sets_block(k.name) {
+                quote! {
+                    /// As `add_block`, but each Jacobian entry is stored at its
+                    /// position instead of added (the residual is still added):
+                    /// for the first term of an element, whose block is zero. The
+                    /// same values as `add_block` on a zero block (an entry of
+                    /// -0.0 stays -0.0, where adding it to 0.0 gives 0.0).
+                    pub fn set_block(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+                        #[cfg(target_arch = "x86_64")]
+                        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
+                            // SAFETY: the CPU reports the features the copy is compiled for.
+                            return unsafe { set_block_avx512(x, p, res, block) };
+                        }
+                        set_block_body(x, p, res, block)
+                    }
+                    #[cfg(target_arch = "x86_64")]
+                    #[target_feature(enable = "avx512f,avx512vl")]
+                    unsafe fn set_block_avx512(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+                        set_block_body(x, p, res, block)
+                    }
+                    #[inline(always)]
+                    fn set_block_body(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+                        #ps_eval
+                        #res_unused
+                        #pre_eval
+                        #(#re)*
+                        #(#set_stmts)*
+                    }
+                }
+            } else {
+                quote!()
+            };
+            let pattern = k.jacobian.iter().map(|e| {
+                let (r, c) = (Literal::u8_unsuffixed(e.row), Literal::u8_unsuffixed(e.col));
+                quote!((#r, #c))
+            });
             quote! {
                 #[doc = #doc]
                 #[allow(non_snake_case, unused_variables, clippy::all)]
@@ -196,6 +250,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                         #(#re)*
                         #(#block_stmts)*
                     }
+                    #set_block
                     /// Adds the residual contribution to `res`.
                     pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
                         #ps_res

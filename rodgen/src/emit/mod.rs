@@ -31,7 +31,11 @@ fn table(kernels: &[&Kernel], family: Family) -> TokenStream {
     let entries = kernels.iter().map(|k| {
         let m = Ident::new(k.name, Span::call_site());
         let add_block = match family {
-            Family::Element => quote!(add_block: #modpath::#m::add_block,),
+            Family::Element if kernel::sets_block(k.name) => quote!(
+                add_block: #modpath::#m::add_block,
+                set_block: Some(#modpath::#m::set_block),
+            ),
+            Family::Element => quote!(add_block: #modpath::#m::add_block, set_block: None,),
             Family::End => quote!(),
         };
         quote!(#ty { name: #modpath::#m::NAME, params: &#modpath::#m::PARAMS, pattern: &#modpath::#m::PATTERN, eval: #modpath::#m::eval, #add_block residual: #modpath::#m::residual })
