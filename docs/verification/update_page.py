@@ -25,7 +25,7 @@ BLOCKS = {
     "### circle": ("circle", False),
     "### helix": ("helix", False),
     "### convergence (warm)": ("convergence", False),
-    "### cantilever (strategy)": ("cantilever", False),
+    "### cantilever (warm and strategy)": ("cantilever", False),
     "### catenary": ("catenary", False),
     "### observed orders": ("observed order of the maximum position error, between successive meshes", True),
 }
