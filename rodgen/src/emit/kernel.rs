@@ -60,6 +60,49 @@ fn prelude(k: &Kernel, roots: &[Id]) -> (TokenStream, Names, bool) {
 /// each would add minutes to the root crate's build.
 pub const SET_BLOCK_KERNELS: [&str; 2] = ["base", "joint"];
 
+/// `#[doc]` attributes, one per line (each line as a `///` comment's text).
+fn doc_lines(lines: &[&str]) -> TokenStream {
+    quote!(#(#[doc = #lines])*)
+}
+
+/// An element block function `name` (`add_block`, `set_block`): the entry
+/// point that runs its AVX-512 copy where the CPU has it, that copy, and the
+/// one body both compile (`body`, the residual, then `stmts`, the block's
+/// entries).
+fn block_fn(
+    name: &str,
+    doc: TokenStream,
+    avx_doc: TokenStream,
+    body: &TokenStream,
+    stmts: &[TokenStream],
+) -> TokenStream {
+    let entry = format_ident!("{}", name);
+    let avx = format_ident!("{}_avx512", name);
+    let inner = format_ident!("{}_body", name);
+    quote! {
+        #doc
+        pub fn #entry(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
+                // SAFETY: the CPU reports the features the copy is compiled for.
+                return unsafe { #avx(x, p, res, block) };
+            }
+            #inner(x, p, res, block)
+        }
+        #avx_doc
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn #avx(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+            #inner(x, p, res, block)
+        }
+        #[inline(always)]
+        fn #inner(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+            #body
+            #(#stmts)*
+        }
+    }
+}
+
 /// Whether kernel `name` gets a `set_block`.
 pub fn sets_block(name: &str) -> bool {
     SET_BLOCK_KERNELS.contains(&name)
@@ -165,35 +208,43 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
             } else {
                 quote!()
             };
+            let body = quote! {
+                #ps_eval
+                #res_unused
+                #pre_eval
+                #(#re)*
+            };
+            let add_block = block_fn(
+                "add_block",
+                doc_lines(&[
+                    " Adds the residual contribution to `res`, and each Jacobian entry",
+                    " at its position to the dense 14 x 28 row-major block. Runs the",
+                    " AVX-512 copy where the CPU has it (see `add_block_body`).",
+                ]),
+                doc_lines(&[
+                    " `add_block_body` compiled with AVX-512: 32 registers instead of",
+                    " 16, so fewer spills (about 20 % faster for the bare rod). The",
+                    " same IEEE operations in the same order (no fused multiply-add is",
+                    " formed), so the same bits. The residual alone spills little and",
+                    " gains nothing, so it has no such copy.",
+                ]),
+                &body,
+                &block_stmts,
+            );
             let set_block = if sets_block(k.name) {
-                quote! {
-                    /// As `add_block`, but each Jacobian entry is stored at its
-                    /// position instead of added (the residual is still added):
-                    /// for the first term of an element, whose block is zero. The
-                    /// same values as `add_block` on a zero block (an entry of
-                    /// -0.0 stays -0.0, where adding it to 0.0 gives 0.0).
-                    pub fn set_block(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
-                        #[cfg(target_arch = "x86_64")]
-                        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
-                            // SAFETY: the CPU reports the features the copy is compiled for.
-                            return unsafe { set_block_avx512(x, p, res, block) };
-                        }
-                        set_block_body(x, p, res, block)
-                    }
-                    #[cfg(target_arch = "x86_64")]
-                    #[target_feature(enable = "avx512f,avx512vl")]
-                    unsafe fn set_block_avx512(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
-                        set_block_body(x, p, res, block)
-                    }
-                    #[inline(always)]
-                    fn set_block_body(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
-                        #ps_eval
-                        #res_unused
-                        #pre_eval
-                        #(#re)*
-                        #(#set_stmts)*
-                    }
-                }
+                block_fn(
+                    "set_block",
+                    doc_lines(&[
+                        " As `add_block`, but each Jacobian entry is stored at its",
+                        " position instead of added (the residual is still added):",
+                        " for the first term of an element, whose block is zero. The",
+                        " same values as `add_block` on a zero block (an entry of",
+                        " -0.0 stays -0.0, where adding it to 0.0 gives 0.0).",
+                    ]),
+                    doc_lines(&[]),
+                    &body,
+                    &set_stmts,
+                )
             } else {
                 quote!()
             };
@@ -221,35 +272,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                             *j = block[usize::from(r) * 28 + usize::from(c)];
                         }
                     }
-                    /// Adds the residual contribution to `res`, and each Jacobian entry
-                    /// at its position to the dense 14 x 28 row-major block. Runs the
-                    /// AVX-512 copy where the CPU has it (see `add_block_body`).
-                    pub fn add_block(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
-                        #[cfg(target_arch = "x86_64")]
-                        if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
-                            // SAFETY: the CPU reports the features the copy is compiled for.
-                            return unsafe { add_block_avx512(x, p, res, block) };
-                        }
-                        add_block_body(x, p, res, block)
-                    }
-                    /// `add_block_body` compiled with AVX-512: 32 registers instead of
-                    /// 16, so fewer spills (about 20 % faster for the bare rod). The
-                    /// same IEEE operations in the same order (no fused multiply-add is
-                    /// formed), so the same bits. The residual alone spills little and
-                    /// gains nothing, so it has no such copy.
-                    #[cfg(target_arch = "x86_64")]
-                    #[target_feature(enable = "avx512f,avx512vl")]
-                    unsafe fn add_block_avx512(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
-                        add_block_body(x, p, res, block)
-                    }
-                    #[inline(always)]
-                    fn add_block_body(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
-                        #ps_eval
-                        #res_unused
-                        #pre_eval
-                        #(#re)*
-                        #(#block_stmts)*
-                    }
+                    #add_block
                     #set_block
                     /// Adds the residual contribution to `res`.
                     pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
