@@ -163,27 +163,32 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
         .collect();
     // The same entries added into the dense 14 x 28 row-major block at
     // constant positions, so the assembly needs no scatter map
-    // (`rodcore::kernel::ElementBlockFn`).
-    let block_stmts: Vec<TokenStream> = k
+    // (`rodcore::kernel::ElementBlockFn`). Each entry's tokens are built once:
+    // the hermite6 kernels have thousands.
+    let block_entries: Vec<(Literal, TokenStream)> = k
         .jacobian
         .iter()
         .map(|e| {
             let v = tokens(g, e.value, &names_eval).0;
             let pos = Literal::usize_unsuffixed(usize::from(e.row) * 28 + usize::from(e.col));
-            quote!(block[#pos] += #v;)
+            (pos, v)
         })
+        .collect();
+    let block_stmts: Vec<TokenStream> = block_entries
+        .iter()
+        .map(|(pos, v)| quote!(block[#pos] += #v;))
         .collect();
     // The first term of an element lands on a zero block: it may set its
     // entries instead of adding them (no load and add of a zero per entry).
-    let set_stmts: Vec<TokenStream> = k
-        .jacobian
-        .iter()
-        .map(|e| {
-            let v = tokens(g, e.value, &names_eval).0;
-            let pos = Literal::usize_unsuffixed(usize::from(e.row) * 28 + usize::from(e.col));
-            quote!(block[#pos] = #v;)
-        })
-        .collect();
+    // Only the kernels that get a `set_block` need these.
+    let set_stmts: Vec<TokenStream> = if sets_block(k.name) {
+        block_entries
+            .iter()
+            .map(|(pos, v)| quote!(block[#pos] = #v;))
+            .collect()
+    } else {
+        Vec::new()
+    };
     let jac_slice = if nnz_n > 0 {
         quote!(let jac = &mut jac[..#nnz];)
     } else {
