@@ -685,3 +685,81 @@ fn solver_table_sets_the_tolerance_and_the_budget() {
     assert!(!json.exists(), "a failed solve wrote {}", json.display());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Integer keys in a sweep: `rod.elements` (present in the scene) is a mesh
+/// study, `solver.max_iterations` (a key the scene omits in a `[solver]`
+/// table it has) takes integral values, and a fractional value for it is
+/// refused before anything is solved or written.
+#[test]
+fn a_sweep_varies_integer_keys() {
+    let dir = std::env::temp_dir().join(format!("spanrod-sweep-int-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = std::fs::read_to_string(format!(
+        "{}/examples/cantilever.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap();
+    let scene = dir.join("cantilever.toml");
+    std::fs::write(&scene, format!("{base}\n[solver]\ntolerance = 1e-10\n")).unwrap();
+
+    let mesh = dir.join("mesh.csv");
+    support::spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"rod.elements=10:20:10",
+        &"--csv",
+        &mesh,
+    ]);
+    let text = std::fs::read_to_string(&mesh).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert!(rows[0].starts_with("rod.elements,converged,"), "{text}");
+    assert!(
+        rows[1].starts_with("10,true,") && rows[2].starts_with("20,true,"),
+        "{text}"
+    );
+    // The two meshes give different (discretisation-dependent) tip heights.
+    let z_pl = |row: &str| -> f64 {
+        let i = rows[0].split(',').position(|c| c == "z_pl").unwrap();
+        row.split(',').nth(i).unwrap().parse().unwrap()
+    };
+    assert!(z_pl(rows[1]) != z_pl(rows[2]), "{text}");
+
+    let budget = dir.join("budget.csv");
+    let out = support::spanrod(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"solver.max_iterations=1:25:24",
+        &"--csv",
+        &budget,
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{stderr}");
+    assert!(
+        stderr.contains("failed at solver.max_iterations = 1: "),
+        "{stderr}"
+    );
+    let text = std::fs::read_to_string(&budget).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert!(rows[1].starts_with("1,false,NaN"), "{text}");
+    assert!(rows[2].starts_with("25,true,"), "{text}");
+
+    let refused = dir.join("refused.csv");
+    let out = support::spanrod(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"solver.max_iterations=1.5:2.5:1",
+        &"--csv",
+        &refused,
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("solver.max_iterations: expected an integer"),
+        "{stderr}"
+    );
+    assert!(!refused.exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -7,7 +7,10 @@ use toml::Value;
 
 /// Sets the number at `path` in `scene` to `v`. Tables and arrays on the way
 /// must exist; the last key may be new in an existing table (a default being
-/// overridden). An integer entry stays an integer when `v` is integral.
+/// overridden). An integer entry stays an integer when `v` is integral, and a
+/// new key gets an integer when `v` is integral: the scene's readers accept
+/// integers wherever they want reals, so only integer keys
+/// (`solver.max_iterations`, `rod.elements`) can tell the difference.
 pub fn set(scene: &mut Value, path: &str, v: f64) -> Result<(), SceneError> {
     let parts: Vec<&str> = path.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
@@ -27,7 +30,7 @@ pub fn set(scene: &mut Value, path: &str, v: f64) -> Result<(), SceneError> {
         here = match here {
             Value::Table(t) => {
                 if last && !t.contains_key(*part) {
-                    t.insert((*part).to_string(), Value::Float(v));
+                    t.insert((*part).to_string(), number(v));
                     return Ok(());
                 }
                 t.get_mut(*part)
@@ -57,8 +60,8 @@ pub fn set(scene: &mut Value, path: &str, v: f64) -> Result<(), SceneError> {
         };
     }
     match here {
-        Value::Integer(_) if v == v.trunc() && v.abs() < 9e15 => *here = Value::Integer(v as i64),
-        Value::Integer(_) | Value::Float(_) => *here = Value::Float(v),
+        Value::Integer(_) => *here = number(v),
+        Value::Float(_) => *here = Value::Float(v),
         other => {
             return Err(SceneError::new(
                 path,
@@ -71,6 +74,16 @@ pub fn set(scene: &mut Value, path: &str, v: f64) -> Result<(), SceneError> {
         }
     }
     Ok(())
+}
+
+/// `v` as an integer when it is one (and exactly representable as `i64`),
+/// else as a float.
+fn number(v: f64) -> Value {
+    if v == v.trunc() && v.abs() < 9e15 {
+        Value::Integer(v as i64)
+    } else {
+        Value::Float(v)
+    }
 }
 
 #[cfg(test)]
@@ -86,12 +99,20 @@ mod tests {
         set(&mut v, "ends.p0.position.0", 2.5).unwrap();
         set(&mut v, "effects.1.direction", 30.0).unwrap();
         assert_eq!(v["ends"]["p0"]["position"][0].as_float(), Some(2.5));
-        assert_eq!(v["effects"][1]["direction"].as_float(), Some(30.0));
+        // A new key with an integral value is an integer (read as a number).
+        assert_eq!(v["effects"][1]["direction"].as_integer(), Some(30));
         let e = set(&mut v, "effects.5.direction", 1.0).unwrap_err();
         assert_eq!(
             e.to_string(),
             "effects.5: index 5 is out of range (the array has 2 entries)"
         );
+        // A key the scene omits: an integral value becomes an integer (so
+        // an integer key such as `solver.max_iterations` can be swept), any
+        // other a float.
+        set(&mut v, "ends.p0.iterations", 7.0).unwrap();
+        set(&mut v, "ends.p0.ratio", 0.5).unwrap();
+        assert_eq!(v["ends"]["p0"]["iterations"].as_integer(), Some(7));
+        assert_eq!(v["ends"]["p0"]["ratio"].as_float(), Some(0.5));
         let e = set(&mut v, "effects.0.kind", 1.0).unwrap_err();
         assert_eq!(
             e.to_string(),
