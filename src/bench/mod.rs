@@ -167,6 +167,10 @@ pub struct Report {
     /// solved by plain Newton at full load from the straight rod
     /// (`Strategy::Direct`, no load path), keyed by scheme name.
     pub cantilever_by_scheme_direct: BTreeMap<&'static str, cantilever::Comparison>,
+    /// The machine's speed probed before each part of the run and at its
+    /// end: figures from a part whose `relative` is well below 1 were taken
+    /// in a slow phase of the machine.
+    pub machine_probe: Vec<MachineProbe>,
     pub seconds: f64,
 }
 
@@ -196,33 +200,51 @@ pub fn fit_exponent(points: &[(usize, f64)]) -> f64 {
 /// Multiply-adds per second of a 28-wide row update `x -= l u`, the inner loop
 /// of the block elimination, in L1, with AVX2 and fused multiply-adds where
 /// the CPU has them (the banded LU also has an AVX-512 copy; the floor uses the
-/// AVX2 rate).
+/// AVX2 rate). Many short repetitions and the fastest: the peak rate, so that
+/// on a loaded machine the floor is not raised by time spent waiting for a CPU.
 fn fma_rate() -> f64 {
+    let t = row_update_seconds(41, 1_000);
+    ROW_UPDATE_FMA / t.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+/// The machine's speed now: the same row update as [`fma_rate`], the median
+/// of 15 short batches (about a millisecond in all). The shared machine runs
+/// in fast and slow phases (the same binary's figures move by up to 1.6x
+/// minutes apart), so the report probes it beside each measurement
+/// ([`MachineProbe`]) and a reader can tell a slower phase from slower code.
+fn machine_probe() -> f64 {
+    let mut t = row_update_seconds(15, 200);
+    ROW_UPDATE_FMA / timing::median(&mut t)
+}
+
+/// Multiply-adds of one pass of the row update: 20 rows of 28.
+const ROW_UPDATE_FMA: f64 = (20 * 28) as f64;
+
+/// Seconds of one pass of the row update, each the mean of `batch` passes,
+/// `reps` of them.
+fn row_update_seconds(reps: usize, batch: usize) -> Vec<f64> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: AVX2 and FMA were just detected.
-        return unsafe { fma_rate_avx2() };
+        return unsafe { row_update_seconds_avx2(reps, batch) };
     }
-    fma_rate_in::<false>()
+    row_update_seconds_in::<false>(reps, batch)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn fma_rate_avx2() -> f64 {
-    fma_rate_in::<true>()
+fn row_update_seconds_avx2(reps: usize, batch: usize) -> Vec<f64> {
+    row_update_seconds_in::<true>(reps, batch)
 }
 
 #[inline(always)]
-fn fma_rate_in<const FUSED: bool>() -> f64 {
+fn row_update_seconds_in<const FUSED: bool>(reps: usize, batch: usize) -> Vec<f64> {
     // Plain loops, no closures: a closure would not inherit the caller's
     // target features and would call a library `fma`.
     let mut rows = vec![1.0f64; 20 * 28];
     let u = vec![1e-9f64; 28];
-    // Many short repetitions and the fastest: the peak rate, so that on a
-    // loaded machine the floor is not raised by time spent waiting for a CPU.
-    let batch = 1_000;
-    let mut t = Vec::with_capacity(41);
-    for _ in 0..41 {
+    let mut t = Vec::with_capacity(reps);
+    for _ in 0..reps {
         let start = Instant::now();
         for _ in 0..batch {
             let l: f64 = black_box(0.5);
@@ -239,7 +261,43 @@ fn fma_rate_in<const FUSED: bool>() -> f64 {
         }
         t.push(start.elapsed().as_secs_f64() / batch as f64);
     }
-    (20 * 28) as f64 / t.iter().copied().fold(f64::INFINITY, f64::min)
+    t
+}
+
+/// The machine's speed probed before a measurement ([`machine_probe`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct MachineProbe {
+    /// What was measured next (`"element kernels"`, `"kernel share"`,
+    /// `"helix n = 40960"`, ...; `"end"` after the last measurement).
+    pub before: String,
+    /// Multiply-adds per second of the row update, median.
+    pub fma_per_second: f64,
+    /// `fma_per_second` over the fastest probe of the run (1 = the run's
+    /// fastest phase).
+    pub relative: f64,
+}
+
+/// Probes of one run, in order; `relative` is filled in by [`Probes::finish`].
+#[derive(Default)]
+struct Probes(Vec<MachineProbe>);
+
+impl Probes {
+    fn probe(&mut self, before: impl Into<String>) {
+        self.0.push(MachineProbe {
+            before: before.into(),
+            fma_per_second: machine_probe(),
+            relative: f64::NAN,
+        });
+    }
+
+    fn finish(mut self) -> Vec<MachineProbe> {
+        self.probe("end");
+        let fastest = self.0.iter().map(|p| p.fma_per_second).fold(0.0, f64::max);
+        for p in &mut self.0 {
+            p.relative = p.fma_per_second / fastest;
+        }
+        self.0
+    }
 }
 
 /// Progress lines go to stderr so that `--json -` style use keeps stdout clean.
@@ -252,6 +310,8 @@ fn note(msg: &str) {
 pub fn run(quick: bool) -> Result<Report, String> {
     let t_all = Instant::now();
     let (batch, reps) = if quick { (2_000, 5) } else { (20_000, 15) };
+    let mut probes = Probes::default();
+    probes.probe("element kernels");
     // Element kernels.
     let mut element_seconds = BTreeMap::new();
     for term in ElementTerm::ALL {
@@ -289,6 +349,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     ));
 
     // Full solves, generated against reference kernels.
+    probes.probe("full solves");
     let solve_elements = if quick { 160 } else { SHARE_ELEMENTS };
     let helix = scenes::helix(solve_elements);
     let solve_reps = if quick { 3 } else { 7 };
@@ -324,6 +385,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     };
     let landing = scenes::landing_string_scene(SHARE_ELEMENTS)?;
     let x = converged(&landing)?;
+    probes.probe("kernel share");
     let share_reps = if quick { 9 } else { 31 };
     let split_faer = per(&landing, &x, Linear::Faer, share_reps)?;
     let split_banded = per(&landing, &x, Linear::Banded, share_reps)?;
@@ -354,6 +416,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     for &n in &SIZES {
         let scene = scenes::helix(n);
         let x = converged(&scene)?;
+        probes.probe(format!("helix n = {n}"));
         let reps = match (quick, n) {
             (_, n) if n >= 40960 => 3,
             (true, n) if n >= 10240 => 3,
@@ -417,6 +480,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let banded = figures(1, &split_banded);
 
     // Sweep.
+    probes.probe("sweep");
     let sweep_elements = if quick { 160 } else { SHARE_ELEMENTS };
     let (sweep_rate, sweep_iterations) =
         timing::sweep(sweep_elements, &Generated, if quick { 10 } else { 40 })
@@ -447,6 +511,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     };
     let factor_speedup_banded = largest_split["faer"].factor / largest_split["banded"].factor;
 
+    probes.probe("cantilever");
     let mut cantilever_by_scheme = BTreeMap::new();
     for scheme in Scheme::ALL {
         let meshes: &[usize] = match (scheme, quick) {
@@ -526,6 +591,33 @@ pub fn run(quick: bool) -> Result<Report, String> {
         cantilever,
         cantilever_by_scheme,
         cantilever_by_scheme_direct,
+        machine_probe: probes.finish(),
         seconds: t_all.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn machine_probes_are_relative_to_the_fastest() {
+        let mut probes = Probes::default();
+        probes.probe("element kernels");
+        probes.probe("helix n = 10");
+        let p = probes.finish();
+        assert_eq!(
+            p.iter().map(|p| p.before.as_str()).collect::<Vec<_>>(),
+            ["element kernels", "helix n = 10", "end"]
+        );
+        assert!(
+            p.iter()
+                .all(|p| p.fma_per_second > 0.0 && p.fma_per_second.is_finite())
+        );
+        assert!(
+            p.iter().all(|p| p.relative > 0.0 && p.relative <= 1.0),
+            "{p:?}"
+        );
+        assert!(p.iter().any(|p| p.relative == 1.0), "{p:?}");
+    }
 }

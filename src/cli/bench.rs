@@ -172,6 +172,15 @@ fn print(r: &Report) {
             _ => println!("  tip error < 1e-6 m not reached on these meshes"),
         }
     }
+    println!(
+        "machine probe (28-wide row update, median FMA/s, and relative to this run's fastest probe; below 1: a slower phase of the machine, not of the code):"
+    );
+    for p in &r.machine_probe {
+        println!(
+            "  before {:<20} {:.3e} FMA/s  {:.2}",
+            p.before, p.fma_per_second, p.relative
+        );
+    }
     println!("total {:.1} s", r.seconds);
 }
 
