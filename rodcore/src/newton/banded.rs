@@ -1654,6 +1654,14 @@ fn factor_panel_widths<const FUSED: bool>(
 /// a zero multiplier (most, the element rows are sparse) are skipped. Returns
 /// the sign of the product of the pivots and row swaps and the pivots' range,
 /// or the local index of a zero pivot.
+///
+/// Measured slower, so not used (helix, n = 640 to 40960, one thread, CPU
+/// time, interleaved with this kernel; all three gave this kernel's factors
+/// bit for bit): four columns eliminated as a narrow panel in registers and
+/// then their four rank-1 updates applied in one pass over each whole row,
+/// +40 % per Newton iteration (4.8 against 3.45 µs per element), also with
+/// the block's columns fixed at compile time; the next column's pivot
+/// search run inside the update pass instead of after it, +7 %.
 #[inline(always)]
 fn factor_rows<const C: usize, const FUSED: bool>(
     a: &mut [[f64; C]],
