@@ -110,6 +110,18 @@ impl Kernel {
                 });
             }
         }
+        // Shared denominators become one reciprocal each (after the
+        // derivatives are taken, so they are those of the model as written).
+        let roots: Vec<Id> = residual
+            .iter()
+            .copied()
+            .chain(jacobian.iter().map(|e| e.value))
+            .collect();
+        let (graph, map) = graph.with_shared_reciprocals(&roots);
+        let residual = residual.iter().map(|r| map[r.index()]).collect();
+        for e in &mut jacobian {
+            e.value = map[e.value.index()];
+        }
         Kernel {
             name,
             family,

@@ -3,7 +3,9 @@
 //! The rod's element equations, end-condition rows and load effects are written
 //! once, symbolically ([`model`]), over a hash-consed expression DAG ([`expr`]).
 //! rodgen differentiates them on the DAG ([`diff`]), keeps only the structural
-//! nonzeros of each Jacobian ([`kernel`]), schedules shared temporaries ([`cse`])
+//! nonzeros of each Jacobian ([`kernel`]), turns quotients over a shared
+//! denominator into products with one reciprocal
+//! ([`expr::Graph::with_shared_reciprocals`]), schedules shared temporaries ([`cse`])
 //! and emits one Rust module per kernel ([`emit`]): a residual function and a
 //! residual-plus-Jacobian function that share their temporaries. Kernels are per
 //! element and per end row, so the generated code does not grow with the mesh.

@@ -94,6 +94,35 @@ impl Node {
         }
     }
 
+    /// The same operation on operands `f(a)`, `f(b)`.
+    pub fn map_children(self, f: impl Fn(Id) -> Id) -> Node {
+        use Node::*;
+        match self {
+            Const(_) | Var(_) | Param(_) => self,
+            Neg(a) => Neg(f(a)),
+            Powi(a, n) => Powi(f(a), n),
+            Sqrt(a) => Sqrt(f(a)),
+            Sin(a) => Sin(f(a)),
+            Cos(a) => Cos(f(a)),
+            Exp(a) => Exp(f(a)),
+            Cosh(a) => Cosh(f(a)),
+            Sinh(a) => Sinh(f(a)),
+            Tanh(a) => Tanh(f(a)),
+            Abs(a) => Abs(f(a)),
+            Sign(a) => Sign(f(a)),
+            Step(a) => Step(f(a)),
+            Add(a, b) => Add(f(a), f(b)),
+            Sub(a, b) => Sub(f(a), f(b)),
+            Mul(a, b) => Mul(f(a), f(b)),
+            Div(a, b) => Div(f(a), f(b)),
+            Atan2(a, b) => Atan2(f(a), f(b)),
+            AtanRatio(a, b) => AtanRatio(f(a), f(b)),
+            AtanRatioDs(a, b) => AtanRatioDs(f(a), f(b)),
+            MagMul(a, b) => MagMul(f(a), f(b)),
+            GuardDiv(a, b) => GuardDiv(f(a), f(b)),
+        }
+    }
+
     pub fn is_leaf(&self) -> bool {
         matches!(self, Node::Const(_) | Node::Var(_) | Node::Param(_))
     }
@@ -184,6 +213,54 @@ impl Graph {
 
     pub fn param(&mut self, i: u16) -> Id {
         self.intern(Node::Param(i))
+    }
+
+    /// A copy of the graph in which every quotient `a / b` whose denominator
+    /// `b` (not a constant) is shared by two or more quotients reachable from
+    /// `roots` becomes `a * (1 / b)`, and the old-to-new id of every node.
+    ///
+    /// Why: a division costs several multiplications (the divider is one
+    /// unit, its throughput a few cycles per quotient), and the rotation's
+    /// `1 / |q|²` divides every Jacobian entry of the tangent, so one
+    /// reciprocal per denominator replaces a dozen divisions per kernel call.
+    /// `a * (1 / b)` differs from `a / b` by at most one rounding of the
+    /// reciprocal (a relative 2⁻⁵², rounding level, not a model change). Every
+    /// other node is copied as it is, without simplification, so the rest of
+    /// the computation is unchanged to the bit.
+    pub fn with_shared_reciprocals(&self, roots: &[Id]) -> (Graph, Vec<Id>) {
+        let n = self.nodes.len();
+        let mut reachable = vec![false; n];
+        let mut stack: Vec<Id> = roots.to_vec();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut reachable[id.index()], true) {
+                continue;
+            }
+            stack.extend(self.node(id).children());
+        }
+        let mut quotients = vec![0u32; n];
+        for (i, node) in self.nodes.iter().enumerate() {
+            if let Node::Div(_, b) = *node
+                && reachable[i]
+                && self.as_const(b).is_none()
+            {
+                quotients[b.index()] += 1;
+            }
+        }
+        let mut out = Graph::new();
+        let mut map: Vec<Id> = Vec::with_capacity(n);
+        for node in &self.nodes {
+            let m = |id: Id| map[id.index()];
+            let new = match *node {
+                Node::Div(a, b) if quotients[b.index()] >= 2 && !self.is_const(a, 1.0) => {
+                    let one = out.constant(1.0);
+                    let r = out.intern(Node::Div(one, m(b)));
+                    out.intern(Node::Mul(m(a), r))
+                }
+                other => out.intern(other.map_children(m)),
+            };
+            map.push(new);
+        }
+        (out, map)
     }
 
     /// Builds `node`, applying constant folding and the trivial identities.
