@@ -264,7 +264,8 @@ fn row_update_seconds_in<const FUSED: bool>(reps: usize, batch: usize) -> Vec<f6
     t
 }
 
-/// The machine's speed probed before a measurement ([`machine_probe`]).
+/// The machine's speed probed before a measurement: the median rate of
+/// 15 short batches of the floor's row update (about 1 ms).
 #[derive(Clone, Debug, Serialize)]
 pub struct MachineProbe {
     /// What was measured next (`"element kernels"`, `"kernel share"`,
