@@ -216,6 +216,9 @@ pub struct System<'k> {
     /// table rewrites any, so every evaluation reads the slot's parameters in
     /// place instead of filling them.
     static_params: Vec<bool>,
+    /// Per term block: the parameters that do move with the load factor
+    /// ([`Model::ramped_params`]), the only ones a fill computes.
+    ramped_params: Vec<Vec<crate::model::Ramped>>,
     /// Kernel evaluations per term, counted for tests that check an absent effect
     /// is never evaluated.
     pub evaluations: Vec<usize>,
@@ -428,8 +431,12 @@ impl<'k> System<'k> {
                     && b.load.iter().all(|l| l.iter().all(|&v| v == 0.0))
             })
             .collect();
+        let ramped_params = (0..model.blocks.len())
+            .map(|b| model.ramped_params(b))
+            .collect();
         System {
             static_params,
+            ramped_params,
             model,
             kernels,
             end_kernels,
@@ -668,6 +675,7 @@ impl<'k> System<'k> {
             uniform_scales,
             isa,
             static_params,
+            ramped_params,
             ..
         } = self;
         let Scratch { params, jac } = scratch;
@@ -757,7 +765,14 @@ impl<'k> System<'k> {
                     // `fixed` (up to the sign of a zero), read in place.
                     model.blocks[b].fixed.get(i).unwrap_or(&[])
                 } else {
-                    model.element_params_at(b, i, le, xl, &mut element_params)
+                    model.element_params_ramped(
+                        b,
+                        i,
+                        le,
+                        xl,
+                        &ramped_params[b],
+                        &mut element_params,
+                    )
                 };
                 if assembling {
                     // `raw` is zero on entry (`scale_out` leaves it so): the

@@ -29,6 +29,11 @@ pub enum Superposition {
 pub struct CurrentTable {
     depths: Vec<f64>,
     speeds: Vec<f64>,
+    /// `(c0, c1)` of each interval's piece, `pieces[j - 1]` between points
+    /// `j - 1` and `j`: computed once here, not at every element of every
+    /// evaluation (a division each time). The same operations, so the same
+    /// bits as computing them on the spot.
+    pieces: Vec<(f64, f64)>,
 }
 
 /// Why a current table was refused.
@@ -105,7 +110,19 @@ impl CurrentTable {
                 });
             }
         }
-        Ok(CurrentTable { depths, speeds })
+        let pieces = depths
+            .windows(2)
+            .zip(speeds.windows(2))
+            .map(|(d, v)| {
+                let c1 = (v[1] - v[0]) / (d[1] - d[0]);
+                (v[0] - c1 * d[0], c1)
+            })
+            .collect();
+        Ok(CurrentTable {
+            depths,
+            speeds,
+            pieces,
+        })
     }
 
     pub fn depths(&self) -> &[f64] {
@@ -127,10 +144,7 @@ impl CurrentTable {
             return (self.speeds[last], 0.0);
         }
         let j = self.depths.partition_point(|&x| x <= d).clamp(1, last);
-        let (d0, d1) = (self.depths[j - 1], self.depths[j]);
-        let (v0, v1) = (self.speeds[j - 1], self.speeds[j]);
-        let c1 = (v1 - v0) / (d1 - d0);
-        (v0 - c1 * d0, c1)
+        self.pieces[j - 1]
     }
 
     /// The interpolated speed at depth `d` (m/s).

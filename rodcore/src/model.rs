@@ -29,6 +29,16 @@ pub struct TermBlock {
     pub current: Option<CurrentTable>,
 }
 
+/// A parameter of a [`TermBlock`] that moves with the load factor
+/// ([`Model::ramped_params`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ramped {
+    /// Its position in the kernel's parameters.
+    pub index: usize,
+    /// Its rate with the load factor, if every slot has this one (bitwise).
+    pub rate: Option<f64>,
+}
+
 /// One parameter vector per element slot of a [`TermBlock`], all of one
 /// width, stored flat: slot `i` is `values[i * width..(i + 1) * width]`.
 ///
@@ -1055,6 +1065,69 @@ impl Model {
         p
     }
 
+    /// Positions of block `b`'s parameters whose load rate is not `+0.0` in
+    /// some slot, the only ones [`Model::element_params_ramped`] has to
+    /// compute (weight: its three components; Morison: the density alone),
+    /// each with its rate where every slot has the same one.
+    pub fn ramped_params(&self, b: usize) -> Vec<Ramped> {
+        let load = &self.blocks[b].load;
+        (0..load.width().min(MAX_ELEMENT_PARAMS))
+            .filter(|&k| load.iter().any(|l| l[k].to_bits() != 0))
+            .map(|k| {
+                let first = load.get(0).map(|l| l[k]);
+                let uniform = first.filter(|r| load.iter().all(|l| l[k].to_bits() == r.to_bits()));
+                Ramped {
+                    index: k,
+                    rate: uniform,
+                }
+            })
+            .collect()
+    }
+
+    /// [`Model::element_params_at`] with the positions that move with the
+    /// load factor given (`ramped`, from [`Model::ramped_params`]): the
+    /// same bits. Every other position has a rate of exactly `+0.0`, so its
+    /// value `f + λ · 0.0` is `f + z` with the one product `z = λ · 0.0`
+    /// (which keeps the sign of a zero and a NaN `λ` as before), a pass that
+    /// vectorises instead of a product per parameter. A rate shared by every
+    /// slot is read from `ramped`, not from the slot's row of rates: inside
+    /// the interleaved elimination that row is out of cache, and waiting for
+    /// it was most of the fill's time.
+    #[inline]
+    pub fn element_params_ramped<'a>(
+        &self,
+        b: usize,
+        i: usize,
+        lambda: f64,
+        x: &[f64],
+        ramped: &[Ramped],
+        out: &'a mut [f64; MAX_ELEMENT_PARAMS],
+    ) -> &'a [f64] {
+        let block = &self.blocks[b];
+        let (Some(fixed), Some(load)) = (block.fixed.get(i), block.load.get(i)) else {
+            return &[];
+        };
+        let width = fixed.len().min(load.len()).min(MAX_ELEMENT_PARAMS);
+        let p = &mut out[..width];
+        let z = lambda * 0.0;
+        for (p, f) in p.iter_mut().zip(fixed) {
+            *p = f + z;
+        }
+        for r in ramped {
+            let rate = match r.rate {
+                Some(rate) => Some(rate),
+                None => load.get(r.index).copied(),
+            };
+            if let (Some(p), Some(f), Some(l)) = (p.get_mut(r.index), fixed.get(r.index), rate) {
+                *p = f + lambda * l;
+            }
+        }
+        if let Some(table) = &block.current {
+            table.linearise(x, p);
+        }
+        p
+    }
+
     /// Parameters of an end row's term `t` at load factor `lambda`.
     pub fn end_params(row: &EndRowInstance, t: usize, lambda: f64, out: &mut Vec<f64>) {
         out.clear();
@@ -1113,7 +1186,11 @@ mod tests {
             diameter: 0.2,
             current_surface: 1.0,
             current_mudline: 0.2,
-            current_table: None,
+            // A table, so the fill's current piece is checked too.
+            current_table: Some(
+                crate::effects::CurrentTable::new(vec![0.0, 40.0, 100.0], vec![1.0, 0.6, 0.1])
+                    .expect("table"),
+            ),
             superposition: Default::default(),
             current_direction: [0.0, 1.0, 0.0],
             depth: 100.0,
@@ -1139,10 +1216,33 @@ mod tests {
                 force: [1.0, 2.0, 3.0],
             },
             Effect::Hydro(hydro),
+            // Rates that differ by slot (read from the slot's row), one of
+            // them -0.0 (not ramped only when exactly +0.0).
+            Effect::WeightProfile {
+                per_length: (0..9).map(|e| [0.0, -0.0, -1.0 - e as f64]).collect(),
+            },
         ];
         let rod = Rod::uniform(10.0, 9, Section::isotropic(100.0, 80.0)).expect("rod");
         let model = Model::new(rod, ends, effects).expect("model");
         let x = [0.5; crate::layout::ELEMENT_INPUTS];
+        let profile = model
+            .blocks
+            .iter()
+            .rposition(|b| b.term == ElementTerm::Weight)
+            .expect("the profile's block");
+        assert_eq!(
+            model.ramped_params(profile),
+            vec![
+                Ramped {
+                    index: 2,
+                    rate: Some(-0.0)
+                },
+                Ramped {
+                    index: 3,
+                    rate: None
+                }
+            ]
+        );
         for (b, block) in model.blocks.iter().enumerate() {
             let width = block.term.param_count();
             assert_eq!(block.fixed.len(), block.elements.len(), "{:?}", block.term);
@@ -1153,7 +1253,29 @@ mod tests {
                 model.element_params(b, i, 0.7, &mut via_vec);
                 let mut buffer = [f64::NAN; MAX_ELEMENT_PARAMS];
                 let p = model.element_params_at(b, i, 0.7, &x, &mut buffer);
-                assert_eq!(p, &via_vec[..], "{:?} slot {i}", block.term);
+                if block.current.is_none() {
+                    assert_eq!(p, &via_vec[..], "{:?} slot {i}", block.term);
+                } else {
+                    // The table's piece replaces vm, vd and nothing else.
+                    assert_ne!(p[5..7], via_vec[5..7], "{:?} slot {i}", block.term);
+                    assert_eq!((&p[..5], &p[7..]), (&via_vec[..5], &via_vec[7..]));
+                }
+                // The assembly's fill gives the same bits, also at the
+                // signs of zero and outside [0, 1].
+                let ramped = model.ramped_params(b);
+                for lambda in [0.7, 0.0, 1.0, -0.3, -0.0] {
+                    let mut a = [f64::NAN; MAX_ELEMENT_PARAMS];
+                    let mut r = [f64::NAN; MAX_ELEMENT_PARAMS];
+                    let full = model.element_params_at(b, i, lambda, &x, &mut a);
+                    let fill = model.element_params_ramped(b, i, lambda, &x, &ramped, &mut r);
+                    let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(
+                        bits(fill),
+                        bits(full),
+                        "{:?} slot {i} at {lambda}",
+                        block.term
+                    );
+                }
                 let expected: Vec<f64> = block.fixed[i]
                     .iter()
                     .zip(&block.load[i])

@@ -9,7 +9,7 @@ use rodcore::kernel::{ElementTerm, KernelSet};
 use rodcore::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 use rodcore::newton::banded::BandedSolver;
 use rodcore::newton::linear::LinearSolver;
-use rodcore::newton::{Newton, SolveError};
+use rodcore::newton::{Newton, SolveError, trial_point};
 use rodcore::solution::solve_from;
 use std::hint::black_box;
 use std::ops::Range;
@@ -406,9 +406,7 @@ pub fn iteration_split(
         }
         solver.solve(&mut dx);
         let t3 = Instant::now();
-        for i in 0..n {
-            x_try[i] = x[i] + dx[i] * system.col_scale[i];
-        }
+        trial_point(x, 1.0, &dx, &system.col_scale, &mut x_try);
         system.evaluate(&x_try, 1.0, &mut trial, None);
         let t4 = Instant::now();
         tk.push((t1 - t0).as_secs_f64() + (t4 - t3).as_secs_f64());
@@ -422,9 +420,7 @@ pub fn iteration_split(
         let t0 = Instant::now();
         solver.evaluate_factor(system, x, &mut res, &mut vals)?;
         solver.step(&res, &mut dx);
-        for i in 0..n {
-            x_try[i] = x[i] + dx[i] * system.col_scale[i];
-        }
+        trial_point(x, 1.0, &dx, &system.col_scale, &mut x_try);
         system.evaluate(&x_try, 1.0, &mut trial, None);
         tn.push(t0.elapsed().as_secs_f64());
         if let (Some(c0), Some(c1)) = (c0, thread_cpu_seconds()) {
@@ -437,9 +433,7 @@ pub fn iteration_split(
         let (k, f, st) =
             solver.timed_evaluate_factor_step(system, x, &mut res, &mut vals, &mut dx)?;
         let t0 = Instant::now();
-        for i in 0..n {
-            x_try[i] = x[i] + dx[i] * system.col_scale[i];
-        }
+        trial_point(x, 1.0, &dx, &system.col_scale, &mut x_try);
         system.evaluate(&x_try, 1.0, &mut trial, None);
         ik.push(k + t0.elapsed().as_secs_f64());
         ifa.push(f);

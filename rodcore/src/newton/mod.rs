@@ -340,6 +340,17 @@ fn inf_norm(v: &[f64]) -> f64 {
     )
 }
 
+/// `out = x + (factor · dx) · col_scale`, entry by entry: the trial point of
+/// a scaled step. One pass over zipped slices, so the loop has no bounds
+/// checks and vectorises (indexing through `self` reloaded every length in
+/// every pass: about 1 % of the landing string's iteration). `factor = 1`
+/// gives the same bits as `x + dx · col_scale`.
+pub fn trial_point(x: &[f64], factor: f64, dx: &[f64], col_scale: &[f64], out: &mut [f64]) {
+    for (((o, x), d), s) in out.iter_mut().zip(x).zip(dx).zip(col_scale) {
+        *o = x + factor * d * s;
+    }
+}
+
 fn two_norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
@@ -488,9 +499,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             &mut self.halves,
         )?;
         self.linear.step(&self.res, &mut self.dx, &self.halves);
-        for i in 0..x.len() {
-            self.x_try[i] = x[i] + self.dx[i] * self.system.col_scale[i];
-        }
+        trial_point(x, 1.0, &self.dx, &self.system.col_scale, &mut self.x_try);
         self.trial_residual(lambda);
         Ok(two_norm(&self.trial))
     }
@@ -601,9 +610,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             let r0 = two_norm(&self.res);
             let mut alpha = 1.0;
             loop {
-                for i in 0..x.len() {
-                    self.x_try[i] = x[i] + alpha * self.dx[i] * self.system.col_scale[i];
-                }
+                trial_point(x, alpha, &self.dx, &self.system.col_scale, &mut self.x_try);
                 self.trial_residual(lambda);
                 let r1 = two_norm(&self.trial);
                 if r1.is_finite() && r1 <= (1.0 - 1e-4 * alpha) * r0 {
@@ -1111,9 +1118,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             if !step.is_finite() {
                 return Err(Fail::Singular);
             }
-            for i in 0..x.len() {
-                self.x_try[i] = x[i] + self.dx[i] * self.system.col_scale[i];
-            }
+            trial_point(x, 1.0, &self.dx, &self.system.col_scale, &mut self.x_try);
             self.trial_residual(lambda);
             let (r0, r1) = (two_norm(&self.res), two_norm(&self.trial));
             let enough = if fresh { 1.0 - 1e-4 } else { REUSE_CONTRACTION };
