@@ -56,6 +56,12 @@ pub trait JacobianSink {
     fn element_written(&mut self, e: usize, res: &[f64; NODE_UNKNOWNS]) {
         let _ = (e, res);
     }
+    /// Whether [`JacobianSink::element_destination`] is likely in cache (an
+    /// elimination window) rather than in a store larger than the caches,
+    /// whose lines the assembly then asks for before the kernels run.
+    fn destination_in_cache(&self) -> bool {
+        false
+    }
 }
 
 /// Which rows one call of [`System::evaluate_part`] assembles.
@@ -752,8 +758,11 @@ impl<'k> System<'k> {
             // is larger than L2): their lines are asked for now and arrive
             // while the kernels run, instead of stalling the scaling pass.
             // Asked for once: the rows are written after the kernels.
+            let in_cache = sink.as_deref().is_some_and(|s| s.destination_in_cache());
             let destination = sink.as_deref_mut().and_then(|s| s.element_destination(e));
-            if let Some(rows) = destination.as_deref() {
+            if let Some(rows) = destination.as_deref()
+                && !in_cache
+            {
                 prefetch_block(rows);
             }
             let mut rl = [0.0; NODE_UNKNOWNS];

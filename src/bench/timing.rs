@@ -280,6 +280,10 @@ impl<S: JacobianSink> JacobianSink for Stopwatch<S> {
         self.sink.element_destination(e)
     }
 
+    fn destination_in_cache(&self) -> bool {
+        self.sink.destination_in_cache()
+    }
+
     fn element_written(&mut self, e: usize, res: &[f64; NODE_UNKNOWNS]) {
         let t = Instant::now();
         self.sink.element_written(e, res);

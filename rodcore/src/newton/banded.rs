@@ -470,7 +470,7 @@ impl BandedSolver {
     /// Factors the remaining panels and checks the pivots.
     fn finish(&mut self, forward: bool) -> Result<f64, LinearError> {
         while self.progress.next < self.panels.len() && self.progress.error.is_none() {
-            self.factor_next(None, forward);
+            self.factor_next(NewRows::Store, forward);
         }
         self.factorizations += 1;
         let Progress {
@@ -491,19 +491,20 @@ impl BandedSolver {
 
     /// Factors panel `progress.next` in `work`: its carried rows are already
     /// at the top (the previous window's Schur complement); its new rows come
-    /// from `block` (the element block handed over by the assembly) or else
-    /// from the raw rows in the store, and, for the first and last windows,
+    /// from `rows` (the element block handed over by the assembly, already
+    /// in the window, or the raw rows in the store), and, for the first and
+    /// last windows,
     /// the end rows. With `forward`, the right-hand side in `y` is reduced
     /// alongside.
-    fn factor_next(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
+    fn factor_next(&mut self, rows: NewRows, forward: bool) {
         #[cfg(target_arch = "x86_64")]
         match self.isa {
             // SAFETY: each copy is chosen only when the CPU reports its features.
-            Isa::Avx2Fma => return unsafe { self.factor_next_avx2(block, forward) },
-            Isa::Avx512 => return unsafe { self.factor_next_avx512(block, forward) },
+            Isa::Avx2Fma => return unsafe { self.factor_next_avx2(rows, forward) },
+            Isa::Avx512 => return unsafe { self.factor_next_avx512(rows, forward) },
             Isa::Portable => {}
         }
-        self.factor_next_in(block, forward)
+        self.factor_next_in(rows, forward)
     }
 
     /// [`BandedSolver::factor_next`] with the window's copies in and out
@@ -511,18 +512,18 @@ impl BandedSolver {
     /// nothing is fused that the portable copy does not fuse).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    fn factor_next_avx2(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
-        self.factor_next_in(block, forward)
+    fn factor_next_avx2(&mut self, rows: NewRows, forward: bool) {
+        self.factor_next_in(rows, forward)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,avx2,fma")]
-    fn factor_next_avx512(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
-        self.factor_next_in(block, forward)
+    fn factor_next_avx512(&mut self, rows: NewRows, forward: bool) {
+        self.factor_next_in(rows, forward)
     }
 
     #[inline(always)]
-    fn factor_next_in(&mut self, block: Option<&[f64; ELEMENT_BLOCK]>, forward: bool) {
+    fn factor_next_in(&mut self, new_rows: NewRows, forward: bool) {
         let k = self.progress.next;
         self.progress.next += 1;
         let p = self.panels[k];
@@ -542,11 +543,12 @@ impl BandedSolver {
         }
         if k < ne {
             let rows = &mut work[at * c..(at + NODE_UNKNOWNS) * c];
-            match block {
-                None => {
+            match new_rows {
+                NewRows::InPlace => {}
+                NewRows::Store => {
                     rows.copy_from_slice(&self.store[p.offset..p.offset + NODE_UNKNOWNS * c]);
                 }
-                Some(block) => {
+                NewRows::Block(block) => {
                     if c == ELEMENT_INPUTS {
                         rows.copy_from_slice(block);
                     } else {
@@ -739,6 +741,18 @@ pub struct Assembly<'a> {
     forward: bool,
 }
 
+/// Where [`BandedSolver::factor_next`] finds a window's element rows.
+#[derive(Clone, Copy)]
+enum NewRows<'a> {
+    /// The raw rows in the store (the factorisation of stored rows).
+    Store,
+    /// The block the assembly handed over, to be copied in.
+    Block(&'a [f64; ELEMENT_BLOCK]),
+    /// Already in the window: the assembly scaled them straight into it
+    /// ([`JacobianSink::element_destination`] during the elimination).
+    InPlace,
+}
+
 impl Assembly<'_> {
     /// With elimination: factors what is left (the PL window) and returns the
     /// sign of `det J`, as [`BandedSolver::factor`]. Without: factors all.
@@ -792,36 +806,66 @@ impl JacobianSink for Assembly<'_> {
             }
             return;
         }
-        if s.progress.error.is_some() {
-            return;
+        if s.accept(e, res, self.forward) {
+            s.factor_next(NewRows::Block(block), self.forward);
         }
-        if s.progress.next != e {
+    }
+
+    fn element_written(&mut self, e: usize, res: &[f64; NODE_UNKNOWNS]) {
+        let s = &mut *self.solver;
+        if self.eliminate && s.accept(e, res, self.forward) {
+            s.factor_next(NewRows::InPlace, self.forward);
+        }
+    }
+
+    /// Where the assembly scales element `e`'s block straight in, skipping
+    /// a copy. With elimination: the element's rows of its window, which
+    /// hold nothing until the window is eliminated (the carried rows are
+    /// above them), when the window is 28 columns wide and `e` is the next
+    /// element. Without: its slot in the store.
+    fn element_destination(&mut self, e: usize) -> Option<&mut [f64; ELEMENT_BLOCK]> {
+        let s = &mut *self.solver;
+        let p = *s.panels.get(e).filter(|p| p.cols == ELEMENT_INPUTS)?;
+        let rows = if self.eliminate {
+            if s.progress.error.is_some() || s.progress.next != e || e + 1 >= s.panels.len() {
+                return None;
+            }
+            let at = if e == 0 { s.p0_end_rows } else { p.carry };
+            s.work.get_mut(at * p.cols..at * p.cols + ELEMENT_BLOCK)?
+        } else {
+            s.store.get_mut(p.offset..p.offset + ELEMENT_BLOCK)?
+        };
+        <&mut [f64; ELEMENT_BLOCK]>::try_from(rows).ok()
+    }
+
+    /// The store is larger than the caches; the window is in L1.
+    fn destination_in_cache(&self) -> bool {
+        self.eliminate
+    }
+}
+
+impl BandedSolver {
+    /// Checks that element `e` is the one the elimination expects and puts
+    /// its negated scaled residual into the forward substitution's
+    /// right-hand side; false if it is not (the error is kept).
+    fn accept(&mut self, e: usize, res: &[f64; NODE_UNKNOWNS], forward: bool) -> bool {
+        if self.progress.error.is_some() {
+            return false;
+        }
+        if self.progress.next != e {
             // Elements arrive in order, each once; anything else is a bug
             // in the caller, reported rather than factored wrongly.
-            s.progress.error = Some(LinearError::Failed);
-            return;
+            self.progress.error = Some(LinearError::Failed);
+            return false;
         }
-        if self.forward {
-            let p = s.panels[e];
-            let at = if e == 0 { s.p0_end_rows } else { p.carry };
-            for (y, r) in s.y[at..at + NODE_UNKNOWNS].iter_mut().zip(res) {
+        if forward {
+            let p = self.panels[e];
+            let at = if e == 0 { self.p0_end_rows } else { p.carry };
+            for (y, r) in self.y[at..at + NODE_UNKNOWNS].iter_mut().zip(res) {
                 *y = -r;
             }
         }
-        s.factor_next(Some(block), self.forward);
-    }
-
-    /// Without elimination, an element's raw rows are its slot in the store,
-    /// in the block's own form except in the gauge's first window (`tau`
-    /// column first): the assembly scales them straight in.
-    fn element_destination(&mut self, e: usize) -> Option<&mut [f64; ELEMENT_BLOCK]> {
-        let s = &mut *self.solver;
-        let p = s
-            .panels
-            .get(e)
-            .filter(|p| !self.eliminate && p.cols == ELEMENT_INPUTS)?;
-        let rows = s.store.get_mut(p.offset..p.offset + ELEMENT_BLOCK)?;
-        <&mut [f64; ELEMENT_BLOCK]>::try_from(rows).ok()
+        true
     }
 }
 
