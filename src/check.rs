@@ -234,7 +234,7 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
                     rng.range(0.0, 2.0),
                 )
             };
-            vec![
+            let mut p = vec![
                 h,
                 rng.range(1000.0, 1050.0),
                 rng.range(0.5, 1.5),
@@ -253,7 +253,11 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
                 beta.cos(),
                 beta.sin(),
                 rng.range(-3.2, 3.2),
-            ]
+            ];
+            // The two factors that follow from depth and k, as the model
+            // computes them.
+            p.extend(rodcore::effects::hydro_depth_factors(p[10], p[14]));
+            p
         }
     }
 }

@@ -171,6 +171,17 @@ impl CurrentTable {
     }
 }
 
+/// The Morison kernels' last two parameters, which follow from the water
+/// depth and the wavenumber: the wave's depth factor
+/// `wf = 1 / (1 - exp(-2 k depth))` and `idepth = 1 / depth`. Computed here
+/// once per element, not at every evaluation (the factor cost an `exp` and a
+/// division per element per evaluation, twice per Newton iteration), with
+/// the operations the generated kernels used when they computed them, so
+/// the kernels' values are bit for bit those of before.
+pub fn hydro_depth_factors(depth: f64, k: f64) -> [f64; 2] {
+    [1.0 / (1.0 - (-(depth * (2.0 * k))).exp()), 1.0 / depth]
+}
+
 /// Parameters of the hydrodynamic (Morison) effect, SI units. See
 /// `docs/discretisation.md` for the meaning and order of the kernel parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -251,6 +262,9 @@ impl Hydro {
             self.wave_direction[1],
             self.phase,
         ]
+        .into_iter()
+        .chain(hydro_depth_factors(self.depth, self.wavenumber))
+        .collect()
     }
 }
 

@@ -196,7 +196,7 @@ impl ElementTerm {
             ElementTerm::Extensible => 2,
             ElementTerm::DistributedMoment | ElementTerm::DistributedMomentBody => 4,
             ElementTerm::PointForce | ElementTerm::PointMoment => 3,
-            ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro => 18,
+            ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro => 20,
             ElementTerm::Hermite4 | ElementTerm::Hermite6 => 4,
             ElementTerm::Hermite4Weight
             | ElementTerm::Hermite6Weight
@@ -210,7 +210,7 @@ impl ElementTerm {
 
 /// The most parameters an element term reads ([`ElementTerm::param_count`]):
 /// the assembly fills them into a buffer of this size on its stack.
-pub const MAX_ELEMENT_PARAMS: usize = 18;
+pub const MAX_ELEMENT_PARAMS: usize = 20;
 
 /// End-row kinds of `MODEL.md` section 5, and the additive contributions to them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

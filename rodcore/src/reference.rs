@@ -205,15 +205,15 @@ element_kernels! {
     7 => "point_moment" ["Mx", "My", "Mz"],
     8 => "hydro_current" [
         "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
-        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0"
+        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0", "wf", "idepth"
     ],
     9 => "hydro_wave" [
         "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
-        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0"
+        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0", "wf", "idepth"
     ],
     10 => "hydro" [
         "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
-        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0"
+        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0", "wf", "idepth"
     ],
     11 => "hermite4" ["h", "A", "B", "C"],
     12 => "hermite4_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],

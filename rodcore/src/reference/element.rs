@@ -244,7 +244,8 @@ fn abs_times<D: DualNum<Primitive = f64> + Copy>(v: V3<D>) -> V3<D> {
     }
 }
 
-/// `[h, rho, cd, cm, D, vm, vd, cx, cy, cz, depth, zs, uw, aw, k, bx, by, phi0]`:
+/// `[h, rho, cd, cm, D, vm, vd, cx, cy, cz, depth, zs, uw, aw, k, bx, by, phi0,
+/// wf, idepth]` (`wf = 1 / (1 - exp(-2 k depth))`, `idepth = 1 / depth`):
 /// rows 8..11 += `h f`, Morison on the normal components at the midpoint.
 fn hydro<D: DualNum<Primitive = f64> + Copy>(
     x: &[D; ELEMENT_INPUTS],
@@ -270,7 +271,9 @@ fn hydro<D: DualNum<Primitive = f64> + Copy>(
         bx,
         by,
         phi0,
-    ] = std::array::from_fn::<f64, 18, _>(|i| p[i]);
+        wf,
+        idepth,
+    ] = std::array::from_fn::<f64, 20, _>(|i| p[i]);
     let (a, b) = (node(x, false), node(x, true));
     let rm = scale3f(add3(a.r, b.r), 0.5);
     let t = dbar3(qbar(&a, &b));
@@ -284,7 +287,7 @@ fn hydro<D: DualNum<Primitive = f64> + Copy>(
 
     let mut u = zero3();
     if kind != Hydro::Wave {
-        let speed = (-d + depth) * ((vm - vd) / depth) + vd;
+        let speed = (-d + depth) * ((vm - vd) * idepth) + vd;
         u = [speed * cx, speed * cy, speed * cz];
     }
     let mut an = zero3();
@@ -292,9 +295,8 @@ fn hydro<D: DualNum<Primitive = f64> + Copy>(
         let chi = (rm[0] * bx + rm[1] * by) * k + phi0;
         let e1 = (d * -k).exp();
         let e2 = ((-d + 2.0 * depth) * -k).exp();
-        let den = 1.0 - (-2.0 * k * depth).exp();
-        let ch = (e1 + e2) / den;
-        let sh = (e1 - e2) / den;
+        let ch = (e1 + e2) * wf;
+        let sh = (e1 - e2) * wf;
         let (sin, cos) = chi.sin_cos();
         let chc = ch * cos * uw;
         let uwv = [chc * bx, chc * by, sh * sin * uw];

@@ -126,7 +126,7 @@ fn element_state(rng: &mut Rng, h: f64, z_range: (f64, f64)) -> [f64; 28] {
 fn hydro_params(rng: &mut Rng, h: f64) -> Vec<f64> {
     let c = rng.unit3();
     let beta = rng.uniform(0.0, std::f64::consts::TAU);
-    vec![
+    let mut p = vec![
         h,
         1025.0,
         rng.uniform(0.7, 1.2),
@@ -145,7 +145,9 @@ fn hydro_params(rng: &mut Rng, h: f64) -> Vec<f64> {
         beta.cos(),
         beta.sin(),
         rng.uniform(0.0, std::f64::consts::TAU),
-    ]
+    ];
+    p.extend(crate::effects::hydro_depth_factors(p[10], p[14]));
+    p
 }
 
 /// Plausible parameters by name (the names are the kernels' own `params`).
@@ -283,7 +285,7 @@ fn tables_match_the_kernel_enums() {
     }
     let hydro = [
         "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz", "depth", "zs", "uw", "aw", "k",
-        "bx", "by", "phi0",
+        "bx", "by", "phi0", "wf", "idepth",
     ];
     assert_eq!(set.element(ElementTerm::Hydro).params, hydro.as_slice());
     assert_eq!(

@@ -85,9 +85,12 @@ enum Water {
     Both,
 }
 
-const HYDRO_PARAMS: [&str; 18] = [
+/// The last two follow from `depth` and `k` and are computed once per element
+/// by `rodcore` (`hydro_depth_factors`), not at every evaluation: the wave's
+/// depth factor `wf = 1 / (1 - exp(-2 k depth))` and `idepth = 1 / depth`.
+const HYDRO_PARAMS: [&str; 20] = [
     "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz", "depth", "zs", "uw", "aw", "k",
-    "bx", "by", "phi0",
+    "bx", "by", "phi0", "wf", "idepth",
 ];
 
 /// Morison's equation on the element midpoint, normal components, with one drag
@@ -113,22 +116,24 @@ fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
         bx,
         by,
         phi0,
+        wf,
+        idepth,
     ] = std::array::from_fn(|i| p[i]);
     let t = mean_tangent(&a, &b);
     let rbar = mean(a.r, b.r);
     let d = zs - rbar[2];
     let wet = d.step();
     let current = || {
-        let speed = vd + (vm - vd) * ((depth - d) / depth);
+        let speed = vd + (vm - vd) * ((depth - d) * idepth);
         scale(speed, [cx, cy, cz])
     };
     let wave = || {
         let chi = k * (bx * rbar[0] + by * rbar[1]) + phi0;
         let e1 = (-(k * d)).exp();
         let e2 = (-(k * (2.0 * depth - d))).exp();
-        let den = 1.0 - (-(2.0 * k * depth)).exp();
-        let ch = (e1 + e2) / den;
-        let sh = (e1 - e2) / den;
+        // `wf` is `1 / (1 - exp(-2 k depth))`.
+        let ch = (e1 + e2) * wf;
+        let sh = (e1 - e2) * wf;
         let (cc, sc) = (chi.cos(), chi.sin());
         let u = [uw * (ch * cc * bx), uw * (ch * cc * by), uw * (sh * sc)];
         let acc = [aw * (ch * sc * bx), aw * (ch * sc * by), -(aw * (sh * cc))];
