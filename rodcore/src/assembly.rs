@@ -12,11 +12,12 @@
 //!
 //! [`System::evaluate`] and [`System::evaluate_into`] run element by element:
 //! every term of one element is accumulated into a dense 14 × 28 block that
-//! stays in L1 (its structural zeros written there, never in the large stores),
-//! scaled there, and handed to a [`JacobianSink`]: the CSR values gather it,
-//! the block-banded solver copies it into the rows of its elimination window
-//! (and may eliminate that window at once, while it is still in cache). Every
-//! stored value is written exactly once per evaluation; nothing is zeroed first.
+//! stays in L1, scaled in one pass into the sink's destination or a second
+//! block, and handed to a [`JacobianSink`]: the CSR values gather it; the
+//! block-banded solver has it scaled straight into the element's rows of its
+//! elimination window ([`JacobianSink::element_destination`]) and eliminates
+//! that window at once, while it is still in cache. Every stored value is
+//! written exactly once per evaluation; nothing is zeroed first.
 
 use crate::isa::{Isa, detect_isa};
 use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet, MAX_ELEMENT_PARAMS};
