@@ -491,11 +491,10 @@ impl BandedSolver {
 
     /// Factors panel `progress.next` in `work`: its carried rows are already
     /// at the top (the previous window's Schur complement); its new rows come
-    /// from `rows` (the element block handed over by the assembly, already
-    /// in the window, or the raw rows in the store), and, for the first and
-    /// last windows,
-    /// the end rows. With `forward`, the right-hand side in `y` is reduced
-    /// alongside.
+    /// as `rows` says (the element block handed over by the assembly, the
+    /// block already scaled into the window, or the raw rows in the store),
+    /// and, for the first and last windows, the end rows. With `forward`,
+    /// the right-hand side in `y` is reduced alongside.
     fn factor_next(&mut self, rows: NewRows, forward: bool) {
         #[cfg(target_arch = "x86_64")]
         match self.isa {
