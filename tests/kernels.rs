@@ -192,6 +192,100 @@ fn set_block_equals_add_block_on_a_zero_block() {
     assert!(checked >= 2, "the bare rod and the joint have a set_block");
 }
 
+/// The lane copies, where a generated kernel has them, compute in every lane
+/// the bits of the scalar function on that lane's inputs: four different
+/// random elements (and states the default scheme meets: a quaternion at the
+/// reference, zero curvature, still water). `set_block_lanes` stores onto a
+/// block that is zero off the pattern (as the assembly's is); `add_block_lanes`
+/// adds onto a block holding values, `-0.0` among them, that must stay as they
+/// are wherever the kernel has no entry. The whole block is compared.
+#[test]
+fn lane_copies_equal_the_scalar_kernels_lane_by_lane() {
+    use rodcore::kernel::LANES;
+    let mut rng = Rng::new(29);
+    let mut with_lanes = Vec::new();
+    for term in ElementTerm::ALL {
+        let k = Generated.element(term);
+        let Some(res_lanes) = k.residual_lanes else {
+            assert!(
+                k.set_block_lanes.is_none() && k.add_block_lanes.is_none(),
+                "{}",
+                k.name
+            );
+            continue;
+        };
+        // Exactly one block copy, the one that matches the scalar kernels.
+        let (lanes, scalar, start): (rodcore::kernel::ElementBlockLanesFn, _, f64) =
+            match (k.set_block_lanes, k.add_block_lanes, k.set_block) {
+                (Some(f), None, Some(s)) => (f, s, 0.0),
+                (None, Some(f), None) => (f, k.add_block, 0.125),
+                _ => panic!("{}: lane copies do not match the scalar ones", k.name),
+            };
+        with_lanes.push(k.name);
+        let specials = [
+            Special::None,
+            Special::AtReference,
+            Special::ZeroCurvature,
+            Special::StillWater,
+        ];
+        for round in 0..50 {
+            let states: Vec<_> = (0..LANES)
+                .map(|l| check::element_state(&mut rng, term, specials[(round + l) % 4]))
+                .collect();
+            let initial: [f64; 392] = std::array::from_fn(|pos| {
+                if start == 0.0 {
+                    0.0
+                } else if pos % 3 == 0 {
+                    -0.0
+                } else {
+                    start * pos as f64
+                }
+            });
+            let mut res = [[0.5; 14]; LANES];
+            let mut res_alone = [[-0.0; 14]; LANES];
+            let mut blocks = [initial; LANES];
+            {
+                let x = std::array::from_fn(|l| &states[l].0);
+                let p = std::array::from_fn(|l| &states[l].1[..]);
+                let [b0, b1, b2, b3] = &mut blocks;
+                lanes(x, p, &mut res, [b0, b1, b2, b3]);
+                res_lanes(x, p, &mut res_alone);
+            }
+            for (l, (x, p)) in states.iter().enumerate() {
+                let mut r = [0.5; 14];
+                let mut b = initial;
+                scalar(x, p, &mut r, &mut b);
+                assert_eq!(
+                    r.map(f64::to_bits),
+                    res[l].map(f64::to_bits),
+                    "{} lane {l}",
+                    k.name
+                );
+                for pos in 0..392 {
+                    assert_eq!(
+                        b[pos].to_bits(),
+                        blocks[l][pos].to_bits(),
+                        "{}: lane {l}, {pos}",
+                        k.name
+                    );
+                }
+                let mut r = [-0.0; 14];
+                (k.residual)(x, p, &mut r);
+                assert_eq!(
+                    r.map(f64::to_bits),
+                    res_alone[l].map(f64::to_bits),
+                    "{} residual lane {l}",
+                    k.name
+                );
+            }
+        }
+    }
+    assert_eq!(
+        with_lanes,
+        ["base", "weight", "hydro_current", "hydro_wave", "hydro"]
+    );
+}
+
 /// The assembly stores the bare rod's entries (`set_block`) and reads the
 /// parameters of a block without load rate in place; on the landing string
 /// (bare rod, weight and Morison terms, two joints) at a load factor that

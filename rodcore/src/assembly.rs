@@ -20,7 +20,7 @@
 //! written exactly once per evaluation; nothing is zeroed first.
 
 use crate::isa::{Isa, detect_isa};
-use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet, MAX_ELEMENT_PARAMS};
+use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet, LANES, MAX_ELEMENT_PARAMS};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
 use crate::model::{EndRowInstance, Model, MovingReference, Quantity};
 use crate::quat;
@@ -167,6 +167,64 @@ fn prefetch_block(rows: &[f64; ELEMENT_BLOCK]) {
     }
     #[cfg(not(target_arch = "x86_64"))]
     let _ = rows;
+}
+
+/// `LANES` elements whose terms are evaluated together ([`lane_batch`]).
+struct LaneBatch {
+    elements: [usize; LANES],
+    /// Where each element's terms start in `System::element_terms`.
+    starts: [usize; LANES],
+    /// Terms per element.
+    terms: usize,
+}
+
+/// Elements `es` as a lane batch, if they have the same terms (the same
+/// kernels in the same order) and at least one of them has the lane copy
+/// that is evaluated (the block copy with a sink, else `residual_lanes`).
+fn lane_batch(
+    es: [usize; LANES],
+    element_terms: &[(usize, usize)],
+    element_terms_ptr: &[usize],
+    kernels: &[&ElementKernel],
+    assembling: bool,
+) -> Option<LaneBatch> {
+    let range = |e: usize| Some(*element_terms_ptr.get(e)?..*element_terms_ptr.get(e + 1)?);
+    let first = range(es[0])?;
+    let mut starts = [first.start; LANES];
+    for (start, &e) in starts.iter_mut().zip(&es).skip(1) {
+        let r = range(e)?;
+        let same = r.len() == first.len()
+            && element_terms[r.clone()]
+                .iter()
+                .zip(&element_terms[first.clone()])
+                .all(|(&(b, _), &(b0, _))| std::ptr::eq(kernels[b], kernels[b0]));
+        if !same {
+            return None;
+        }
+        *start = r.start;
+    }
+    let any_lanes = element_terms[first.clone()].iter().any(|&(b, _)| {
+        let k = kernels[b];
+        if assembling {
+            k.set_block_lanes.is_some() || k.add_block_lanes.is_some()
+        } else {
+            k.residual_lanes.is_some()
+        }
+    });
+    any_lanes.then_some(LaneBatch {
+        elements: es,
+        starts,
+        terms: first.len(),
+    })
+}
+
+/// The unknowns of elements `es`, if every one has them.
+fn lane_inputs<'x>(
+    es: [usize; LANES],
+    element_x: &impl Fn(usize) -> Option<&'x [f64; ELEMENT_INPUTS]>,
+) -> Option<[&'x [f64; ELEMENT_INPUTS]; LANES]> {
+    let [a, b, c, d] = es.map(element_x);
+    Some([a?, b?, c?, d?])
 }
 
 /// The end node's unknowns followed by the gauge torque (0 without gauge).
@@ -737,24 +795,28 @@ impl<'k> System<'k> {
         }
         // `raw` sums the element's terms; `scale_out` writes it scaled into
         // `block` for the sink and leaves `raw` zero for the next element, so
-        // no pass zeroes or scales the block on its own.
-        let mut raw = CacheLines([0.0; ELEMENT_BLOCK]);
+        // no pass zeroes or scales the block on its own. One `raw` per lane:
+        // a lane batch evaluates the first term of `LANES` elements at once.
+        let mut raws: [CacheLines; LANES] =
+            std::array::from_fn(|_| CacheLines([0.0; ELEMENT_BLOCK]));
         let mut block = CacheLines([0.0; ELEMENT_BLOCK]);
-        let (raw, block) = (&mut raw.0, &mut block.0);
+        let block = &mut block.0;
         let mut element_scale = [0.0; ELEMENT_BLOCK];
         let mut element_params = [0.0; MAX_ELEMENT_PARAMS];
         let assembling = sink.is_some();
-        for j in 0..elements.len() {
-            // The bottom part hands its elements over last first.
-            let e = if descending {
-                elements.end - 1 - j
-            } else {
-                elements.start + j
-            };
+        let element_x = |e: usize| {
             let o = layout.node_offset(e);
-            let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
-                continue;
-            };
+            <&[f64; ELEMENT_INPUTS]>::try_from(x.get(o..o + ELEMENT_INPUTS)?).ok()
+        };
+        // Terms `first..` of element `e` added onto `rl` and `raw` (which
+        // hold its terms before `first`), then its rows scaled into `res`
+        // and its block handed to the sink.
+        let mut finish = |e: usize,
+                          xl: &[f64; ELEMENT_INPUTS],
+                          first: usize,
+                          rl: &mut [f64; NODE_UNKNOWNS],
+                          raw: &mut [f64; ELEMENT_BLOCK]| {
+            let o = layout.node_offset(e);
             // A sink's own rows are likely out of cache (the solver's store
             // is larger than L2): their lines are asked for now and arrive
             // while the kernels run, instead of stalling the scaling pass.
@@ -766,9 +828,8 @@ impl<'k> System<'k> {
             {
                 prefetch_block(rows);
             }
-            let mut rl = [0.0; NODE_UNKNOWNS];
             let terms = &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]];
-            for (t, &(b, i)) in terms.iter().enumerate() {
+            for (t, &(b, i)) in terms.iter().enumerate().skip(first) {
                 let k = kernels[b];
                 let p = if static_params[b] {
                     // No load rate and no current table: `fixed + λ · 0` is
@@ -788,11 +849,11 @@ impl<'k> System<'k> {
                     // `raw` is zero on entry (`scale_out` leaves it so): the
                     // first term may store its entries instead of adding them.
                     match (t, k.set_block) {
-                        (0, Some(set_block)) => set_block(xl, p, &mut rl, raw),
-                        _ => (k.add_block)(xl, p, &mut rl, raw),
+                        (0, Some(set_block)) => set_block(xl, p, rl, raw),
+                        _ => (k.add_block)(xl, p, rl, raw),
                     }
                 } else {
-                    (k.residual)(xl, p, &mut rl);
+                    (k.residual)(xl, p, rl);
                 }
             }
             let r0 = layout.element_row(e);
@@ -804,7 +865,7 @@ impl<'k> System<'k> {
             for (r, s) in rl.iter_mut().zip(scales) {
                 *r /= s;
             }
-            res[r0 - row0..r0 - row0 + NODE_UNKNOWNS].copy_from_slice(&rl);
+            res[r0 - row0..r0 - row0 + NODE_UNKNOWNS].copy_from_slice(rl);
             if assembling {
                 let scale = if *uniform_scales {
                     dense_scale
@@ -824,13 +885,105 @@ impl<'k> System<'k> {
                 };
                 if let Some(sink) = sink.as_deref_mut() {
                     if written {
-                        sink.element_written(e, &rl);
+                        sink.element_written(e, rl);
                     } else {
                         scale_out(*isa, raw, scale, block);
-                        sink.element(e, block, &rl);
+                        sink.element(e, block, rl);
                     }
                 }
             }
+        };
+        // The bottom part hands its elements over last first.
+        let element_at = |j: usize| {
+            if descending {
+                elements.end - 1 - j
+            } else {
+                elements.start + j
+            }
+        };
+        let mut lane_params = [[0.0; MAX_ELEMENT_PARAMS]; LANES];
+        let mut j = 0;
+        while j < elements.len() {
+            if j + LANES <= elements.len()
+                && let Some(batch) = lane_batch(
+                    std::array::from_fn(|l| element_at(j + l)),
+                    element_terms,
+                    element_terms_ptr,
+                    kernels,
+                    assembling,
+                )
+                && let Some(xs) = lane_inputs(batch.elements, &element_x)
+            {
+                // `LANES` elements with the same terms: each term evaluated
+                // for all of them at once where it has a lane copy, else
+                // element by element; the bits of the element-by-element
+                // loop either way.
+                let mut rls = [[0.0; NODE_UNKNOWNS]; LANES];
+                for t in 0..batch.terms {
+                    let slots: [(usize, usize); LANES] =
+                        std::array::from_fn(|l| element_terms[batch.starts[l] + t]);
+                    let k = kernels[slots[0].0];
+                    let [p0, p1, p2, p3] = &mut lane_params;
+                    let bufs = [p0, p1, p2, p3];
+                    let mut l = 0;
+                    let p: [&[f64]; LANES] = bufs.map(|buf| {
+                        let (b, i) = slots[l];
+                        let x = xs[l];
+                        l += 1;
+                        if static_params[b] {
+                            model.blocks[b].fixed.get(i).unwrap_or(&[])
+                        } else {
+                            model.element_params_ramped(b, i, le, x, &ramped_params[b], buf)
+                        }
+                    });
+                    let [r0, r1, r2, r3] = &mut raws;
+                    let blocks = [&mut r0.0, &mut r1.0, &mut r2.0, &mut r3.0];
+                    match (assembling, t == 0 && k.set_block.is_some()) {
+                        (true, true) => match k.set_block_lanes {
+                            Some(f) => f(xs, p, &mut rls, blocks),
+                            None => {
+                                if let Some(set_block) = k.set_block {
+                                    for ((x, p), (rl, raw)) in
+                                        xs.iter().zip(p).zip(rls.iter_mut().zip(blocks))
+                                    {
+                                        set_block(x, p, rl, raw);
+                                    }
+                                }
+                            }
+                        },
+                        (true, false) => match k.add_block_lanes {
+                            Some(f) => f(xs, p, &mut rls, blocks),
+                            None => {
+                                for ((x, p), (rl, raw)) in
+                                    xs.iter().zip(p).zip(rls.iter_mut().zip(blocks))
+                                {
+                                    (k.add_block)(x, p, rl, raw);
+                                }
+                            }
+                        },
+                        (false, _) => match k.residual_lanes {
+                            Some(f) => f(xs, p, &mut rls),
+                            None => {
+                                for ((x, p), rl) in xs.iter().zip(p).zip(rls.iter_mut()) {
+                                    (k.residual)(x, p, rl);
+                                }
+                            }
+                        },
+                    }
+                }
+                for (l, (rl, raw)) in rls.iter_mut().zip(raws.iter_mut()).enumerate() {
+                    finish(batch.elements[l], xs[l], batch.terms, rl, &mut raw.0);
+                }
+                j += LANES;
+                continue;
+            }
+            let e = element_at(j);
+            j += 1;
+            let Some(xl) = element_x(e) else {
+                continue;
+            };
+            let mut rl = [0.0; NODE_UNKNOWNS];
+            finish(e, xl, 0, &mut rl, &mut raws[0].0);
         }
     }
 

@@ -28,6 +28,26 @@ pub type ElementBlockFn = fn(
 /// Adds an element kernel's residual contribution to `res`.
 pub type ElementResidualFn =
     fn(x: &[f64; ELEMENT_INPUTS], p: &[f64], res: &mut [f64; NODE_UNKNOWNS]);
+/// Elements a lane copy of a kernel evaluates at once
+/// ([`ElementKernel::set_block_lanes`]).
+pub const LANES: usize = 4;
+/// [`ElementBlockFn`] (storing, as [`ElementKernel::set_block`]) for
+/// [`LANES`] elements at once: element `l` reads `x[l]` and `p[l]` and writes
+/// `res[l]` and `block[l]`. For [`ElementKernel::set_block_lanes`] each
+/// `block[l]` must be zero off the kernel's pattern: the copy may store
+/// `+0.0` there (in pairs of positions).
+pub type ElementBlockLanesFn = fn(
+    x: [&[f64; ELEMENT_INPUTS]; LANES],
+    p: [&[f64]; LANES],
+    res: &mut [[f64; NODE_UNKNOWNS]; LANES],
+    block: [&mut [f64; NODE_UNKNOWNS * ELEMENT_INPUTS]; LANES],
+);
+/// [`ElementResidualFn`] for [`LANES`] elements at once.
+pub type ElementResidualLanesFn = fn(
+    x: [&[f64; ELEMENT_INPUTS]; LANES],
+    p: [&[f64]; LANES],
+    res: &mut [[f64; NODE_UNKNOWNS]; LANES],
+);
 /// Returns an end row's value and writes its Jacobian entries into `jac`.
 pub type EndEvalFn = fn(x: &[f64; END_INPUTS], p: &[f64], jac: &mut [f64]) -> f64;
 /// Returns an end row's value.
@@ -53,7 +73,19 @@ pub struct ElementKernel {
     /// The same values as `add_block` on a zero block (up to the sign of a
     /// zero entry).
     pub set_block: Option<ElementBlockFn>,
+    /// `set_block` for [`LANES`] elements at once, where the kernel set has
+    /// such a copy (the generated bare rod: its arithmetic in vector lanes,
+    /// one element per lane). In each lane, the bits of `set_block` on that
+    /// lane's inputs, on a block that is zero off the pattern.
+    pub set_block_lanes: Option<ElementBlockLanesFn>,
+    /// `add_block` for [`LANES`] elements at once, where the kernel set has
+    /// such a copy (the generated effects that follow the bare rod); in each
+    /// lane, the bits of `add_block`.
+    pub add_block_lanes: Option<ElementBlockLanesFn>,
     pub residual: ElementResidualFn,
+    /// `residual` for [`LANES`] elements at once, where the kernel set has
+    /// such a copy; in each lane, the bits of `residual`.
+    pub residual_lanes: Option<ElementResidualLanesFn>,
 }
 
 /// One end-row kind (or an additive contribution to one), as data.

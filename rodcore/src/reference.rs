@@ -173,6 +173,9 @@ macro_rules! element_kernels {
                 add_block: element_add_block::<$i>,
                 // The reference is for checking, not speed: `add_block` serves.
                 set_block: None,
+                set_block_lanes: None,
+                add_block_lanes: None,
+                residual_lanes: None,
                 residual: element_residual_f64::<$i>,
             }
         ),*];

@@ -15,7 +15,11 @@ fn ident(s: &str) -> Ident {
 
 /// The body shared by both functions: input and parameter bindings, then the
 /// temporaries needed by `roots`, in schedule order.
-fn prelude(k: &Kernel, roots: &[Id]) -> (TokenStream, Names, bool) {
+///
+/// With `lanes`, every input and parameter is an `F64x4` gathered from the
+/// four lanes' arrays (`x: [&[f64; 28]; 4]`, `p: [&[f64; N]; 4]`), and so is
+/// every temporary: the same expressions, over lanes.
+fn prelude(k: &Kernel, roots: &[Id], lanes: bool) -> (TokenStream, Names, bool) {
     let g = &k.graph;
     let s = schedule(g, roots);
     let mut names = Names::new(g.len());
@@ -32,13 +36,21 @@ fn prelude(k: &Kernel, roots: &[Id]) -> (TokenStream, Names, bool) {
                 let n = &inputs[v as usize];
                 names.set(id, n);
                 let (name, idx) = (ident(n), Literal::usize_unsuffixed(v as usize));
-                binds.push(quote!(let #name = x[#idx];));
+                binds.push(if lanes {
+                    quote!(let #name = F64x4::gather(&x, #idx);)
+                } else {
+                    quote!(let #name = x[#idx];)
+                });
             }
             Node::Param(p) => {
                 let n = k.params[p as usize];
                 names.set(id, n);
                 let (name, idx) = (ident(n), Literal::usize_unsuffixed(p as usize));
-                binds.push(quote!(let #name = p[#idx];));
+                binds.push(if lanes {
+                    quote!(let #name = F64x4::gather(&p, #idx);)
+                } else {
+                    quote!(let #name = p[#idx];)
+                });
                 uses_params = true;
             }
             _ => {}
@@ -103,6 +115,97 @@ fn block_fn(
     }
 }
 
+/// Element kernels that also get lane copies: four elements at once, one
+/// per lane (see `lanes_support.rs`). `set_block_lanes` where the kernel has
+/// a `set_block` (it begins an element), else `add_block_lanes`; and
+/// `residual_lanes`. The terms of the landing string and of most scenes of
+/// the default scheme: the bare rod, weight and the Morison loads.
+pub const LANE_KERNELS: [&str; 5] = ["base", "weight", "hydro_current", "hydro_wave", "hydro"];
+
+/// Whether kernel `name` gets lane copies.
+pub fn has_lanes(name: &str) -> bool {
+    LANE_KERNELS.contains(&name)
+}
+
+/// What a lane function writes.
+#[derive(Clone, Copy, PartialEq)]
+enum LaneMode {
+    /// Residual added, block entries stored (`set_block_lanes`).
+    Set,
+    /// Residual added, block entries added (`add_block_lanes`).
+    Add,
+    /// Residual added (`residual_lanes`).
+    Residual,
+}
+
+/// A lane function `name`: the entry point, which runs its AVX-512 copy
+/// where the CPU has it and otherwise `scalar` (`set_block`, `add_block`,
+/// `residual`) lane by lane, that copy (32 vector registers: fewer spills
+/// than with 16), and its body.
+fn lanes_fn(
+    name: &str,
+    scalar: &str,
+    doc: TokenStream,
+    body: &TokenStream,
+    mode: LaneMode,
+) -> TokenStream {
+    let entry = format_ident!("{}", name);
+    let scalar = format_ident!("{}", scalar);
+    let avx = format_ident!("{}_avx512", name);
+    let inner = format_ident!("{}_body", name);
+    let (block_param, block_arg, block_bind, fallback) = if mode != LaneMode::Residual {
+        (
+            quote!(, block: [&mut [f64; 392]; LANES]),
+            quote!(, block),
+            quote!(#[allow(unused_mut)] let mut block = block;),
+            quote! {
+                for (l, b) in block.into_iter().enumerate() {
+                    #scalar(x[l], p[l], &mut res[l], b);
+                }
+            },
+        )
+    } else {
+        (
+            quote!(),
+            quote!(),
+            quote!(),
+            quote! {
+                for l in 0..LANES {
+                    #scalar(x[l], p[l], &mut res[l]);
+                }
+            },
+        )
+    };
+    quote! {
+        #doc
+        pub fn #entry(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
+                // SAFETY: the CPU reports the features the copy is compiled for.
+                return unsafe { #avx(x, p, res #block_arg) };
+            }
+            // The same bits, one lane at a time.
+            #fallback
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn #avx(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+            #inner(x, p, res #block_arg)
+        }
+        #[cfg(target_arch = "x86_64")]
+        #[inline(always)]
+        fn #inner(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+            // The lane versions of the operators, methods and guarded
+            // primitives the expressions below use (shadowing `support`).
+            #[allow(unused_imports)]
+            use super::super::lanes::{F64x4, add_pair, params, store_pair, sgn, step, guard_div, atan_ratio, atan_ratio_ds};
+            let mut res = res.each_mut();
+            #block_bind
+            #body
+        }
+    }
+}
+
 /// Whether kernel `name` gets a `set_block`.
 pub fn sets_block(name: &str) -> bool {
     SET_BLOCK_KERNELS.contains(&name)
@@ -141,8 +244,8 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     let mut all_roots = res_roots.clone();
     all_roots.extend(k.jacobian.iter().map(|e| e.value));
 
-    let (pre_eval, names_eval, p_eval) = prelude(k, &all_roots);
-    let (pre_res, names_res, p_res) = prelude(k, &res_roots);
+    let (pre_eval, names_eval, p_eval) = prelude(k, &all_roots, false);
+    let (pre_res, names_res, p_res) = prelude(k, &res_roots, false);
     let p_slice = |used: bool| {
         if used {
             quote!(let p = &p[..#np];)
@@ -253,6 +356,11 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
             } else {
                 quote!()
             };
+            let lanes = if has_lanes(k.name) {
+                lane_functions(k, &active, &all_roots, &res_roots)
+            } else {
+                quote!()
+            };
             let pattern = k.jacobian.iter().map(|e| {
                 let (r, c) = (Literal::u8_unsuffixed(e.row), Literal::u8_unsuffixed(e.col));
                 quote!((#r, #c))
@@ -279,6 +387,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                     }
                     #add_block
                     #set_block
+                    #lanes
                     /// Adds the residual contribution to `res`.
                     pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
                         #ps_res
@@ -324,4 +433,138 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
             }
         }
     }
+}
+
+/// The lane copies of a kernel (`set_block_lanes` or `add_block_lanes`, and
+/// `residual_lanes`): the scalar functions' expressions over `F64x4`, the
+/// residual added and the block entries stored or added in pairs of
+/// positions.
+fn lane_functions(
+    k: &Kernel,
+    active: &[(usize, Id)],
+    all_roots: &[Id],
+    res_roots: &[Id],
+) -> TokenStream {
+    let g = &k.graph;
+    let np = Literal::usize_unsuffixed(k.params.len());
+    let functions = |roots: &[Id], mode: LaneMode| {
+        let (pre, names, uses_params) = prelude(k, roots, true);
+        let p_bind = if uses_params {
+            quote!(let p = params::<#np>(p);)
+        } else {
+            quote!(let _ = p;)
+        };
+        let value = |id: Option<Id>, gap: TokenStream| match id {
+            Some(id) => tokens(g, id, &names).0,
+            None => gap,
+        };
+        // Rows and block positions in pairs (`add_pair`, `store_pair`): a
+        // pair never straddles two rows of the block (28 columns).
+        let res_stmts: Vec<TokenStream> = pairs(active.iter().copied())
+            .map(|(i, a, b)| {
+                let (a, b, i) = (
+                    value(a, quote!(-0.0)),
+                    value(b, quote!(-0.0)),
+                    Literal::usize_unsuffixed(i),
+                );
+                quote!(add_pair(&mut res, #i, #a, #b);)
+            })
+            .collect();
+        let entries = k
+            .jacobian
+            .iter()
+            .map(|e| (usize::from(e.row) * 28 + usize::from(e.col), e.value));
+        let block_stmts: Vec<TokenStream> = match mode {
+            LaneMode::Set => pairs(entries)
+                .map(|(i, a, b)| {
+                    let (a, b, i) = (
+                        value(a, quote!(0.0)),
+                        value(b, quote!(0.0)),
+                        Literal::usize_unsuffixed(i),
+                    );
+                    quote!(store_pair(&mut block, #i, #a, #b);)
+                })
+                .collect(),
+            LaneMode::Add => pairs(entries)
+                .map(|(i, a, b)| {
+                    let (a, b, i) = (
+                        value(a, quote!(-0.0)),
+                        value(b, quote!(-0.0)),
+                        Literal::usize_unsuffixed(i),
+                    );
+                    quote!(add_pair(&mut block, #i, #a, #b);)
+                })
+                .collect(),
+            LaneMode::Residual => Vec::new(),
+        };
+        quote! {
+            #p_bind
+            #pre
+            #(#res_stmts)*
+            #(#block_stmts)*
+        }
+    };
+    let block = if sets_block(k.name) {
+        lanes_fn(
+            "set_block_lanes",
+            "set_block",
+            doc_lines(&[
+                " `set_block` for four elements at once, element `l` in lane `l`",
+                " (`x[l]`, `p[l]`, `res[l]`, `block[l]`): in each lane the bits",
+                " `set_block` computes on that lane's inputs, on a block that is",
+                " zero off the pattern (where `+0.0` may be stored).",
+            ]),
+            &functions(all_roots, LaneMode::Set),
+            LaneMode::Set,
+        )
+    } else {
+        lanes_fn(
+            "add_block_lanes",
+            "add_block",
+            doc_lines(&[
+                " `add_block` for four elements at once, element `l` in lane `l`",
+                " (`x[l]`, `p[l]`, `res[l]`, `block[l]`): in each lane the bits",
+                " `add_block` computes on that lane's inputs.",
+            ]),
+            &functions(all_roots, LaneMode::Add),
+            LaneMode::Add,
+        )
+    };
+    let residual = lanes_fn(
+        "residual_lanes",
+        "residual",
+        doc_lines(&[
+            " `residual` for four elements at once, element `l` in lane `l`:",
+            " in each lane the bits `residual` computes on that lane's inputs.",
+        ]),
+        &functions(res_roots, LaneMode::Residual),
+        LaneMode::Residual,
+    );
+    quote! {
+        /// Elements a lane copy evaluates at once (`rodcore::kernel::LANES`).
+        pub const LANES: usize = 4;
+        #block
+        #residual
+    }
+}
+
+/// `(index, value)` pairs, ascending by index, grouped two by two as
+/// `(even index, value there, value at the next index)`.
+fn pairs(
+    entries: impl Iterator<Item = (usize, Id)>,
+) -> impl Iterator<Item = (usize, Option<Id>, Option<Id>)> {
+    let mut out: Vec<(usize, Option<Id>, Option<Id>)> = Vec::new();
+    for (i, id) in entries {
+        let even = i - i % 2;
+        if out.last().map(|p| p.0) != Some(even) {
+            out.push((even, None, None));
+        }
+        let Some(last) = out.last_mut() else { continue };
+        if i % 2 == 0 {
+            last.1 = Some(id);
+        } else {
+            last.2 = Some(id);
+        }
+    }
+    out.into_iter()
 }

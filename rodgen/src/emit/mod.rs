@@ -12,6 +12,7 @@ use quote::quote;
 pub const REGENERATE: &str = "cargo run -p rodgen -- emit rodgen/golden";
 
 const SUPPORT: &str = include_str!("../expr/support.rs");
+const LANES_SUPPORT: &str = include_str!("lanes_support.rs");
 
 fn table(kernels: &[&Kernel], family: Family) -> TokenStream {
     let (modpath, ty, name) = match family {
@@ -31,11 +32,28 @@ fn table(kernels: &[&Kernel], family: Family) -> TokenStream {
     let entries = kernels.iter().map(|k| {
         let m = Ident::new(k.name, Span::call_site());
         let add_block = match family {
-            Family::Element if kernel::sets_block(k.name) => quote!(
-                add_block: #modpath::#m::add_block,
-                set_block: Some(#modpath::#m::set_block),
-            ),
-            Family::Element => quote!(add_block: #modpath::#m::add_block, set_block: None,),
+            Family::Element => {
+                let set_block = if kernel::sets_block(k.name) {
+                    quote!(Some(#modpath::#m::set_block))
+                } else {
+                    quote!(None)
+                };
+                let lanes = kernel::has_lanes(k.name);
+                let some = |f: TokenStream| if lanes { quote!(Some(#f)) } else { quote!(None) };
+                let (set_lanes, add_lanes) = if kernel::sets_block(k.name) {
+                    (some(quote!(#modpath::#m::set_block_lanes)), quote!(None))
+                } else {
+                    (quote!(None), some(quote!(#modpath::#m::add_block_lanes)))
+                };
+                let res_lanes = some(quote!(#modpath::#m::residual_lanes));
+                quote!(
+                    add_block: #modpath::#m::add_block,
+                    set_block: #set_block,
+                    set_block_lanes: #set_lanes,
+                    add_block_lanes: #add_lanes,
+                    residual_lanes: #res_lanes,
+                )
+            }
             Family::End => quote!(),
         };
         quote!(#ty { name: #modpath::#m::NAME, params: &#modpath::#m::PARAMS, pattern: &#modpath::#m::PATTERN, eval: #modpath::#m::eval, #add_block residual: #modpath::#m::residual })
@@ -51,6 +69,8 @@ fn table(kernels: &[&Kernel], family: Family) -> TokenStream {
 pub fn file(kernels: &[Kernel]) -> String {
     let support: syn::File = syn::parse_str(SUPPORT).expect("support.rs must parse");
     let support_items = &support.items;
+    let lanes: syn::File = syn::parse_str(LANES_SUPPORT).expect("lanes_support.rs must parse");
+    let lanes_items = &lanes.items;
     let elements: Vec<&Kernel> = kernels
         .iter()
         .filter(|k| k.family == Family::Element)
@@ -65,6 +85,13 @@ pub fn file(kernels: &[Kernel]) -> String {
         #[allow(dead_code, clippy::all)]
         pub mod support {
             #(#support_items)*
+        }
+        /// Four f64 lanes for the lane copies of kernels (copied from
+        /// `rodgen/src/emit/lanes_support.rs`).
+        #[cfg(target_arch = "x86_64")]
+        #[allow(dead_code, clippy::all)]
+        pub mod lanes {
+            #(#lanes_items)*
         }
         /// Element kernels: 28 inputs (node a, node b), 14 rows.
         pub mod element {
