@@ -18,6 +18,15 @@
 //! elimination window ([`JacobianSink::element_destination`]) and eliminates
 //! that window at once, while it is still in cache. Every stored value is
 //! written exactly once per evaluation; nothing is zeroed first.
+//!
+//! Four consecutive elements of one kind (the same kernels in the same
+//! order) are a lane batch: each of their terms that has lane copies
+//! ([`ElementKernel::set_block_lanes`], [`ElementKernel::add_block_lanes`],
+//! [`ElementKernel::residual_lanes`]) is evaluated for the four in one call,
+//! an element per vector lane, into one accumulator block per element; the
+//! blocks are then scaled and handed over one by one, in element order. Each
+//! lane has its scalar kernel's bits, so the numbers are those of the
+//! element-by-element loop.
 
 use crate::isa::{Isa, detect_isa};
 use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet, LANES, MAX_ELEMENT_PARAMS};
@@ -179,43 +188,71 @@ struct LaneBatch {
 }
 
 /// Elements `es` as a lane batch, if they have the same terms (the same
-/// kernels in the same order) and at least one of them has the lane copy
-/// that is evaluated (the block copy with a sink, else `residual_lanes`).
+/// kernels in the same order: one [`System`] `element_kind`) and that kind
+/// has a lane copy of what is evaluated (`lanes[kind]`: the block copies
+/// with a sink, else `residual_lanes`).
 fn lane_batch(
     es: [usize; LANES],
+    element_kind: &[u32],
+    lanes: &[[bool; 2]],
+    element_terms_ptr: &[usize],
+    assembling: bool,
+) -> Option<LaneBatch> {
+    let kind = *element_kind.get(es[0])?;
+    for &e in &es[1..] {
+        if *element_kind.get(e)? != kind {
+            return None;
+        }
+    }
+    if !lanes.get(kind as usize)?[usize::from(!assembling)] {
+        return None;
+    }
+    let starts = es.map(|e| element_terms_ptr[e]);
+    Some(LaneBatch {
+        elements: es,
+        starts,
+        terms: element_terms_ptr[es[0] + 1] - starts[0],
+    })
+}
+
+/// Each element's kind (elements of one kind have the same kernels in the
+/// same order), and per kind whether one of its kernels has a block lane
+/// copy, and a residual one.
+fn element_kinds(
     element_terms: &[(usize, usize)],
     element_terms_ptr: &[usize],
     kernels: &[&ElementKernel],
-    assembling: bool,
-) -> Option<LaneBatch> {
-    let range = |e: usize| Some(*element_terms_ptr.get(e)?..*element_terms_ptr.get(e + 1)?);
-    let first = range(es[0])?;
-    let mut starts = [first.start; LANES];
-    for (start, &e) in starts.iter_mut().zip(&es).skip(1) {
-        let r = range(e)?;
-        let same = r.len() == first.len()
-            && element_terms[r.clone()]
-                .iter()
-                .zip(&element_terms[first.clone()])
-                .all(|(&(b, _), &(b0, _))| std::ptr::eq(kernels[b], kernels[b0]));
-        if !same {
-            return None;
-        }
-        *start = r.start;
-    }
-    let any_lanes = element_terms[first.clone()].iter().any(|&(b, _)| {
-        let k = kernels[b];
-        if assembling {
-            k.set_block_lanes.is_some() || k.add_block_lanes.is_some()
-        } else {
-            k.residual_lanes.is_some()
-        }
-    });
-    any_lanes.then_some(LaneBatch {
-        elements: es,
-        starts,
-        terms: first.len(),
-    })
+) -> (Vec<u32>, Vec<[bool; 2]>) {
+    // Each kind's first element's terms: what later elements are compared with.
+    let mut kinds: Vec<&[(usize, usize)]> = Vec::new();
+    let mut lanes = Vec::new();
+    let same = |a: &[(usize, usize)], b: &[(usize, usize)]| {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(&(x, _), &(y, _))| std::ptr::eq(kernels[x], kernels[y]))
+    };
+    let element_kind = element_terms_ptr
+        .windows(2)
+        .map(|w| {
+            let terms = &element_terms[w[0]..w[1]];
+            let kind = match kinds.iter().position(|k| same(k, terms)) {
+                Some(i) => i,
+                None => {
+                    let any =
+                        |f: fn(&ElementKernel) -> bool| terms.iter().any(|&(b, _)| f(kernels[b]));
+                    lanes.push([
+                        any(|k| k.set_block_lanes.is_some() || k.add_block_lanes.is_some()),
+                        any(|k| k.residual_lanes.is_some()),
+                    ]);
+                    kinds.push(terms);
+                    kinds.len() - 1
+                }
+            };
+            kind as u32
+        })
+        .collect();
+    (element_kind, lanes)
 }
 
 /// The unknowns of elements `es`, if every one has them.
@@ -269,6 +306,10 @@ pub struct System<'k> {
     /// pairs, blocks ascending, and where each element's pairs start.
     element_terms: Vec<(usize, usize)>,
     element_terms_ptr: Vec<usize>,
+    /// Each element's kind and, per kind, whether it has block and residual
+    /// lane copies ([`lane_batch`]).
+    element_kind: Vec<u32>,
+    kind_lanes: Vec<[bool; 2]>,
     /// Per element-pattern entry: position in the dense element block.
     elem_gather: Vec<u16>,
     /// Scale of each dense block position (`col_scale / row_scale`) and of each
@@ -496,6 +537,8 @@ impl<'k> System<'k> {
                     && b.load.iter().all(|l| l.iter().all(|&v| v == 0.0))
             })
             .collect();
+        let (element_kind, kind_lanes) =
+            element_kinds(&element_terms, &element_terms_ptr, &kernels);
         let ramped_params = (0..model.blocks.len())
             .map(|b| model.ramped_params(b))
             .collect();
@@ -522,6 +565,8 @@ impl<'k> System<'k> {
             },
             element_terms,
             element_terms_ptr,
+            element_kind,
+            kind_lanes,
             elem_gather,
             dense_scale,
             elem_row_scale,
@@ -735,6 +780,8 @@ impl<'k> System<'k> {
             entry_scale,
             element_terms,
             element_terms_ptr,
+            element_kind,
+            kind_lanes,
             dense_scale,
             elem_row_scale,
             uniform_scales,
@@ -907,9 +954,9 @@ impl<'k> System<'k> {
             if j + LANES <= elements.len()
                 && let Some(batch) = lane_batch(
                     std::array::from_fn(|l| element_at(j + l)),
-                    element_terms,
+                    element_kind,
+                    kind_lanes,
                     element_terms_ptr,
-                    kernels,
                     assembling,
                 )
                 && let Some(xs) = lane_inputs(batch.elements, &element_x)
