@@ -330,3 +330,105 @@ fn assembly_storing_the_first_term_matches_the_raw_evaluation() {
     sys.evaluate(&x, 0.7, &mut alone, None);
     assert_eq!(alone, res, "residual alone");
 }
+
+/// Records what the assembly hands over: end rows and element blocks with
+/// their residual rows, by element.
+#[derive(Default)]
+struct Recorder {
+    ends: Vec<(usize, Vec<f64>, f64)>,
+    elements: std::collections::BTreeMap<usize, (Vec<f64>, Vec<f64>)>,
+}
+
+impl rodcore::assembly::JacobianSink for Recorder {
+    fn end_row(&mut self, row: usize, _entries: std::ops::Range<usize>, vals: &[f64], res: f64) {
+        self.ends.push((row, vals.to_vec(), res));
+    }
+    fn element(&mut self, e: usize, block: &[f64; 392], res: &[f64; 14]) {
+        self.elements.insert(e, (block.to_vec(), res.to_vec()));
+    }
+}
+
+/// The lane batches take four consecutive elements of one kind wherever a
+/// part starts: the landing string (two joints, elements in and out of the
+/// water) assembled in two parts, the bottom one last element first, hands
+/// over the same blocks and residual rows, bit for bit, as the whole
+/// evaluation, at every split point.
+#[test]
+fn assembly_by_parts_matches_the_whole_bit_for_bit() {
+    use rodcore::assembly::{Part, System};
+    let scene = spanrod::bench::scenes::landing_string_scene(24).expect("landing string");
+    let model = scene.model.clone();
+    let (mut x, _) = rodcore::start::strategy(&model);
+    for (i, v) in x.iter_mut().enumerate() {
+        *v += 1e-3 * ((i * 7919) % 13) as f64;
+    }
+    let mut sys = System::new(model, &Generated);
+    let n = sys.unknowns();
+    let ne = sys.model.layout.elements;
+    let mut whole = Recorder::default();
+    let mut res = vec![f64::NAN; n];
+    sys.evaluate_into(&x, 0.7, &mut res, &mut whole);
+    let mut res_alone = vec![f64::NAN; n];
+    sys.evaluate(&x, 0.7, &mut res_alone, None);
+    let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&res), bits(&res_alone), "residual alone");
+    for from in 1..ne {
+        let split = sys.part_row(from);
+        let (mut s0, mut s1) = (sys.scratch(), sys.scratch());
+        let (mut top, mut bottom) = (Recorder::default(), Recorder::default());
+        let (mut r0, mut r1) = (vec![f64::NAN; split], vec![f64::NAN; n - split]);
+        sys.evaluate_part(
+            &mut s0,
+            &x,
+            0.7,
+            Part::Top { elements: from },
+            &mut r0,
+            Some(&mut top),
+        );
+        sys.evaluate_part(
+            &mut s1,
+            &x,
+            0.7,
+            Part::Bottom { from },
+            &mut r1,
+            Some(&mut bottom),
+        );
+        assert_eq!(bits(&r0), bits(&res[..split]), "top residual, split {from}");
+        assert_eq!(
+            bits(&r1),
+            bits(&res[split..]),
+            "bottom residual, split {from}"
+        );
+        let (mut a0, mut a1) = (vec![f64::NAN; split], vec![f64::NAN; n - split]);
+        sys.evaluate_part::<Recorder>(
+            &mut s0,
+            &x,
+            0.7,
+            Part::Top { elements: from },
+            &mut a0,
+            None,
+        );
+        sys.evaluate_part::<Recorder>(&mut s1, &x, 0.7, Part::Bottom { from }, &mut a1, None);
+        assert_eq!(
+            bits(&a0),
+            bits(&res[..split]),
+            "top residual alone, split {from}"
+        );
+        assert_eq!(
+            bits(&a1),
+            bits(&res[split..]),
+            "bottom residual alone, split {from}"
+        );
+        let mut parts = top.elements;
+        parts.extend(bottom.elements);
+        assert_eq!(parts.len(), ne);
+        for (e, (block, rows)) in &whole.elements {
+            let (b, r) = &parts[e];
+            assert_eq!(bits(b), bits(block), "element {e} block, split {from}");
+            assert_eq!(bits(r), bits(rows), "element {e} rows, split {from}");
+        }
+        let mut ends = top.ends;
+        ends.extend(bottom.ends);
+        assert_eq!(ends.len(), whole.ends.len());
+    }
+}

@@ -31,6 +31,9 @@ pub struct ElementTimes {
     pub reference: f64,
     pub generated_residual: f64,
     pub reference_residual: f64,
+    /// Per element, the generated lane copy (four elements per call), where
+    /// the kernel has one: what the assembly runs for four elements of one kind.
+    pub generated_lanes: Option<f64>,
 }
 
 /// One measured iteration split.
@@ -114,6 +117,9 @@ pub struct Report {
     /// time over generated time.
     pub element_speedup: f64,
     pub element_speedup_by_effect: BTreeMap<&'static str, f64>,
+    /// Per kernel with a lane copy: generated time per element, one element a
+    /// call, over the lane copy's (four elements a call).
+    pub lane_speedup_by_effect: BTreeMap<&'static str, f64>,
     pub element_residual_speedup: f64,
     pub element_seconds: BTreeMap<&'static str, ElementTimes>,
     /// Full `Newton` solve of the helix at `solve_elements`: reference time over
@@ -325,6 +331,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
             batch / 4
         };
         let (r, rr) = timing::element_seconds(&Reference, term, reference_batch, reps);
+        let gl = timing::element_lane_seconds(&Generated, term, batch, reps);
         element_seconds.insert(
             term.name(),
             ElementTimes {
@@ -332,6 +339,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
                 reference: r,
                 generated_residual: gr,
                 reference_residual: rr,
+                generated_lanes: gl,
             },
         );
     }
@@ -344,6 +352,10 @@ pub fn run(quick: bool) -> Result<Report, String> {
             let e = &element_seconds[t.name()];
             (t.name(), e.reference / e.generated)
         })
+        .collect();
+    let lane_speedup_by_effect = element_seconds
+        .iter()
+        .filter_map(|(&name, e)| Some((name, e.generated / e.generated_lanes?)))
         .collect();
     note(&format!(
         "element kernels done, bare rod speedup {element_speedup:.1}"
@@ -566,6 +578,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         quick,
         element_speedup,
         element_speedup_by_effect,
+        lane_speedup_by_effect,
         element_residual_speedup,
         element_seconds,
         solve_speedup: sr / sg,

@@ -100,6 +100,38 @@ pub fn element_seconds(
     (both, residual)
 }
 
+/// Seconds per element of the kernel's block lane copy (`set_block_lanes`
+/// or `add_block_lanes`: four different elements per call, the time over
+/// four), timed as `element_seconds` times the scalar copy; `None` for a
+/// kernel without one.
+pub fn element_lane_seconds(
+    set: &dyn KernelSet,
+    term: ElementTerm,
+    batch: usize,
+    reps: usize,
+) -> Option<f64> {
+    use rodcore::kernel::LANES;
+    let k = set.element(term);
+    let lanes = k.set_block_lanes.or(k.add_block_lanes)?;
+    let mut rng = Rng::new(7);
+    let states: Vec<_> = (0..LANES)
+        .map(|_| check::element_state(&mut rng, term, Special::None))
+        .collect();
+    let xs: [&[f64; ELEMENT_INPUTS]; LANES] = std::array::from_fn(|l| &states[l].0);
+    let ps: [&[f64]; LANES] = std::array::from_fn(|l| &states[l].1[..]);
+    let mut res = [[0.0; NODE_UNKNOWNS]; LANES];
+    let mut blocks = [[0.0; ELEMENT_INPUTS * NODE_UNKNOWNS]; LANES];
+    let call = time_call(
+        || {
+            let [b0, b1, b2, b3] = &mut blocks;
+            lanes(black_box(xs), black_box(ps), &mut res, [b0, b1, b2, b3]);
+        },
+        batch.div_ceil(LANES),
+        reps,
+    );
+    Some(call / LANES as f64)
+}
+
 /// The linear solver of an iteration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Linear {

@@ -23,18 +23,27 @@ fn print(r: &Report) {
     println!();
     println!("element kernels, residual + Jacobian, reference (fixed-size num-dual) / generated:");
     println!(
-        "  {:<24} {:>12} {:>12} {:>8}",
-        "term", "generated s", "reference s", "ratio"
+        "  {:<24} {:>12} {:>12} {:>8} {:>12} {:>8}",
+        "term", "generated s", "reference s", "ratio", "4 lanes s", "gain"
     );
     for (name, e) in &r.element_seconds {
+        let (lanes, gain) = match e.generated_lanes {
+            Some(l) => (format!("{l:.3e}"), format!("{:.2}", e.generated / l)),
+            None => ("-".to_string(), "-".to_string()),
+        };
         println!(
-            "  {:<24} {:>12.3e} {:>12.3e} {:>8.1}",
+            "  {:<24} {:>12.3e} {:>12.3e} {:>8.1} {:>12} {:>8}",
             name,
             e.generated,
             e.reference,
-            e.reference / e.generated
+            e.reference / e.generated,
+            lanes,
+            gain
         );
     }
+    println!(
+        "  (4 lanes s: the lane copy, per element, four elements a call; gain: generated s over it)"
+    );
     println!(
         "  element_speedup (bare rod): {:.1}; residual alone: {:.1}",
         r.element_speedup, r.element_residual_speedup
