@@ -432,3 +432,136 @@ fn assembly_by_parts_matches_the_whole_bit_for_bit() {
         assert_eq!(ends.len(), whole.ends.len());
     }
 }
+
+/// Both instruction-set copies of every lane function (AVX-512 and AVX),
+/// where this CPU has the features, against the scalar kernel lane by lane,
+/// bit for bit (the entry points run only one of them here).
+#[cfg(target_arch = "x86_64")]
+#[test]
+fn each_instruction_set_copy_of_the_lane_functions_equals_the_scalar_kernels() {
+    use rodcore::kernel::LANES;
+    use spanrod::kernels::element;
+    type Block = unsafe fn(
+        [&[f64; 28]; LANES],
+        [&[f64]; LANES],
+        &mut [[f64; 14]; LANES],
+        [&mut [f64; 392]; LANES],
+    );
+    type Residual = unsafe fn([&[f64; 28]; LANES], [&[f64]; LANES], &mut [[f64; 14]; LANES]);
+    let avx512 = std::arch::is_x86_feature_detected!("avx512f")
+        && std::arch::is_x86_feature_detected!("avx512vl");
+    let avx = std::arch::is_x86_feature_detected!("avx");
+    let copies: [(ElementTerm, bool, Block, Residual); 10] = [
+        (
+            ElementTerm::Base,
+            avx512,
+            element::base::set_block_lanes_avx512,
+            element::base::residual_lanes_avx512,
+        ),
+        (
+            ElementTerm::Base,
+            avx,
+            element::base::set_block_lanes_avx,
+            element::base::residual_lanes_avx,
+        ),
+        (
+            ElementTerm::Weight,
+            avx512,
+            element::weight::add_block_lanes_avx512,
+            element::weight::residual_lanes_avx512,
+        ),
+        (
+            ElementTerm::Weight,
+            avx,
+            element::weight::add_block_lanes_avx,
+            element::weight::residual_lanes_avx,
+        ),
+        (
+            ElementTerm::HydroCurrent,
+            avx512,
+            element::hydro_current::add_block_lanes_avx512,
+            element::hydro_current::residual_lanes_avx512,
+        ),
+        (
+            ElementTerm::HydroCurrent,
+            avx,
+            element::hydro_current::add_block_lanes_avx,
+            element::hydro_current::residual_lanes_avx,
+        ),
+        (
+            ElementTerm::HydroWave,
+            avx512,
+            element::hydro_wave::add_block_lanes_avx512,
+            element::hydro_wave::residual_lanes_avx512,
+        ),
+        (
+            ElementTerm::HydroWave,
+            avx,
+            element::hydro_wave::add_block_lanes_avx,
+            element::hydro_wave::residual_lanes_avx,
+        ),
+        (
+            ElementTerm::Hydro,
+            avx512,
+            element::hydro::add_block_lanes_avx512,
+            element::hydro::residual_lanes_avx512,
+        ),
+        (
+            ElementTerm::Hydro,
+            avx,
+            element::hydro::add_block_lanes_avx,
+            element::hydro::residual_lanes_avx,
+        ),
+    ];
+    let mut rng = Rng::new(31);
+    let mut ran = 0;
+    for (term, supported, block_copy, residual_copy) in copies {
+        if !supported {
+            eprintln!("{term:?}: a lane copy not run, this CPU lacks its instruction set");
+            continue;
+        }
+        ran += 1;
+        let k = Generated.element(term);
+        let sets = k.set_block.is_some();
+        for round in 0..30 {
+            let special = if round % 3 == 0 {
+                Special::StillWater
+            } else {
+                Special::None
+            };
+            let states: Vec<_> = (0..LANES)
+                .map(|_| check::element_state(&mut rng, term, special))
+                .collect();
+            let initial = [if sets { 0.0 } else { 0.375 }; 392];
+            let (mut res, mut alone, mut blocks) =
+                ([[0.5; 14]; LANES], [[0.5; 14]; LANES], [initial; LANES]);
+            {
+                let x = std::array::from_fn(|l| &states[l].0);
+                let p = std::array::from_fn(|l| &states[l].1[..]);
+                let [b0, b1, b2, b3] = &mut blocks;
+                // SAFETY: the CPU has the copy's features (`supported`).
+                unsafe {
+                    block_copy(x, p, &mut res, [b0, b1, b2, b3]);
+                    residual_copy(x, p, &mut alone);
+                }
+            }
+            for (l, (x, p)) in states.iter().enumerate() {
+                let (mut r, mut b, mut ra) = ([0.5; 14], initial, [0.5; 14]);
+                match k.set_block {
+                    Some(set_block) => set_block(x, p, &mut r, &mut b),
+                    None => (k.add_block)(x, p, &mut r, &mut b),
+                }
+                (k.residual)(x, p, &mut ra);
+                let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&r), bits(&res[l]), "{term:?} lane {l}: residual");
+                assert_eq!(bits(&b), bits(&blocks[l]), "{term:?} lane {l}: block");
+                assert_eq!(
+                    bits(&ra),
+                    bits(&alone[l]),
+                    "{term:?} lane {l}: residual alone"
+                );
+            }
+        }
+    }
+    assert!(ran > 0, "no lane copy could run on this CPU");
+}

@@ -86,9 +86,10 @@ pub mod lanes {
     /// Number of lanes: elements evaluated at once.
     pub const LANES: usize = 4;
     /// One value per lane, a 256-bit vector. The lane copies are compiled with
-    /// AVX-512 and run only on CPUs that have it, so every operation below
-    /// inlines to one vector instruction. (Elsewhere the lane entry points run
-    /// the scalar kernel lane by lane, and this module is not compiled.)
+    /// AVX-512 or with AVX and run only on CPUs that have it, so every
+    /// operation below inlines to one vector instruction. (Without AVX the lane
+    /// entry points run the scalar kernel lane by lane; off x86_64 this module
+    /// is not compiled.)
     #[derive(Clone, Copy)]
     pub struct F64x4(Repr);
     type Repr = std::arch::x86_64::__m256d;
@@ -1630,18 +1631,42 @@ pub mod element {
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { set_block_lanes_avx512(x, p, res, block) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { set_block_lanes_avx512(x, p, res, block) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { set_block_lanes_avx(x, p, res, block) };
+                }
             }
             for (l, b) in block.into_iter().enumerate() {
                 set_block(x[l], p[l], &mut res[l], b);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn set_block_lanes_avx512(
+        pub unsafe fn set_block_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+            block: [&mut [f64; 392]; LANES],
+        ) {
+            set_block_lanes_body(x, p, res, block)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn set_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -2225,18 +2250,41 @@ pub mod element {
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { residual_lanes_avx512(x, p, res) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { residual_lanes_avx512(x, p, res) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { residual_lanes_avx(x, p, res) };
+                }
             }
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn residual_lanes_avx512(
+        pub unsafe fn residual_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+        ) {
+            residual_lanes_body(x, p, res)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -2587,18 +2635,42 @@ pub mod element {
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { add_block_lanes_avx512(x, p, res, block) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { add_block_lanes_avx512(x, p, res, block) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { add_block_lanes_avx(x, p, res, block) };
+                }
             }
             for (l, b) in block.into_iter().enumerate() {
                 add_block(x[l], p[l], &mut res[l], b);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn add_block_lanes_avx512(
+        pub unsafe fn add_block_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+            block: [&mut [f64; 392]; LANES],
+        ) {
+            add_block_lanes_body(x, p, res, block)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn add_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -2638,18 +2710,41 @@ pub mod element {
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { residual_lanes_avx512(x, p, res) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { residual_lanes_avx512(x, p, res) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { residual_lanes_avx(x, p, res) };
+                }
             }
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn residual_lanes_avx512(
+        pub unsafe fn residual_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+        ) {
+            residual_lanes_body(x, p, res)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -4027,18 +4122,42 @@ pub mod element {
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { add_block_lanes_avx512(x, p, res, block) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { add_block_lanes_avx512(x, p, res, block) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { add_block_lanes_avx(x, p, res, block) };
+                }
             }
             for (l, b) in block.into_iter().enumerate() {
                 add_block(x[l], p[l], &mut res[l], b);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn add_block_lanes_avx512(
+        pub unsafe fn add_block_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+            block: [&mut [f64; 392]; LANES],
+        ) {
+            add_block_lanes_body(x, p, res, block)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn add_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -4226,18 +4345,41 @@ pub mod element {
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { residual_lanes_avx512(x, p, res) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { residual_lanes_avx512(x, p, res) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { residual_lanes_avx(x, p, res) };
+                }
             }
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn residual_lanes_avx512(
+        pub unsafe fn residual_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+        ) {
+            residual_lanes_body(x, p, res)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -4767,18 +4909,42 @@ pub mod element {
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { add_block_lanes_avx512(x, p, res, block) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { add_block_lanes_avx512(x, p, res, block) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { add_block_lanes_avx(x, p, res, block) };
+                }
             }
             for (l, b) in block.into_iter().enumerate() {
                 add_block(x[l], p[l], &mut res[l], b);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn add_block_lanes_avx512(
+        pub unsafe fn add_block_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+            block: [&mut [f64; 392]; LANES],
+        ) {
+            add_block_lanes_body(x, p, res, block)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn add_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -5073,18 +5239,41 @@ pub mod element {
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { residual_lanes_avx512(x, p, res) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { residual_lanes_avx512(x, p, res) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { residual_lanes_avx(x, p, res) };
+                }
             }
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn residual_lanes_avx512(
+        pub unsafe fn residual_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+        ) {
+            residual_lanes_body(x, p, res)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -5674,18 +5863,42 @@ pub mod element {
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { add_block_lanes_avx512(x, p, res, block) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { add_block_lanes_avx512(x, p, res, block) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { add_block_lanes_avx(x, p, res, block) };
+                }
             }
             for (l, b) in block.into_iter().enumerate() {
                 add_block(x[l], p[l], &mut res[l], b);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn add_block_lanes_avx512(
+        pub unsafe fn add_block_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+            block: [&mut [f64; 392]; LANES],
+        ) {
+            add_block_lanes_body(x, p, res, block)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn add_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -5990,18 +6203,41 @@ pub mod element {
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
             {
-                return unsafe { residual_lanes_avx512(x, p, res) };
+                if std::arch::is_x86_feature_detected!("avx512f")
+                    && std::arch::is_x86_feature_detected!("avx512vl")
+                {
+                    return unsafe { residual_lanes_avx512(x, p, res) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    return unsafe { residual_lanes_avx(x, p, res) };
+                }
             }
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn residual_lanes_avx512(
+        pub unsafe fn residual_lanes_avx512(
+            x: [&[f64; 28]; LANES],
+            p: [&[f64]; LANES],
+            res: &mut [[f64; 14]; LANES],
+        ) {
+            residual_lanes_body(x, p, res)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],

@@ -139,9 +139,9 @@ enum LaneMode {
 }
 
 /// A lane function `name`: the entry point, which runs its AVX-512 copy
-/// where the CPU has it and otherwise `scalar` (`set_block`, `add_block`,
-/// `residual`) lane by lane, that copy (32 vector registers: fewer spills
-/// than with 16), and its body.
+/// where the CPU has it, else its AVX copy, else `scalar` (`set_block`,
+/// `add_block`, `residual`) lane by lane; the two copies (public, for the
+/// test that checks each against the scalar kernel); and their body.
 fn lanes_fn(
     name: &str,
     scalar: &str,
@@ -176,20 +176,41 @@ fn lanes_fn(
             },
         )
     };
+    let avx2 = format_ident!("{}_avx", name);
     quote! {
         #doc
         pub fn #entry(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
-                // SAFETY: the CPU reports the features the copy is compiled for.
-                return unsafe { #avx(x, p, res #block_arg) };
+            {
+                if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
+                    // SAFETY: the CPU reports the features the copy is compiled for.
+                    return unsafe { #avx(x, p, res #block_arg) };
+                }
+                if std::arch::is_x86_feature_detected!("avx") {
+                    // SAFETY: as above.
+                    return unsafe { #avx2(x, p, res #block_arg) };
+                }
             }
             // The same bits, one lane at a time.
             #fallback
         }
+        /// The body compiled with AVX-512 (32 vector registers: fewer spills).
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn #avx(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        pub unsafe fn #avx(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+            #inner(x, p, res #block_arg)
+        }
+        /// The body compiled with AVX (16 vector registers), for CPUs
+        /// without AVX-512.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx")]
+        pub unsafe fn #avx2(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
             #inner(x, p, res #block_arg)
         }
         #[cfg(target_arch = "x86_64")]

@@ -16,9 +16,10 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 pub const LANES: usize = 4;
 
 /// One value per lane, a 256-bit vector. The lane copies are compiled with
-/// AVX-512 and run only on CPUs that have it, so every operation below
-/// inlines to one vector instruction. (Elsewhere the lane entry points run
-/// the scalar kernel lane by lane, and this module is not compiled.)
+/// AVX-512 or with AVX and run only on CPUs that have it, so every
+/// operation below inlines to one vector instruction. (Without AVX the lane
+/// entry points run the scalar kernel lane by lane; off x86_64 this module
+/// is not compiled.)
 #[derive(Clone, Copy)]
 pub struct F64x4(Repr);
 
@@ -134,9 +135,9 @@ macro_rules! lanewise {
             type Output = F64x4;
             #[inline(always)]
             fn $f(self, o: F64x4) -> F64x4 {
-                // SAFETY: the lane copies are only called on CPUs with
-                // AVX-512 (which includes AVX); each is compiled with it, so
-                // the intrinsic inlines to one instruction.
+                // SAFETY: the lane copies are only called on CPUs with AVX
+                // (AVX-512 includes it); each is compiled with it, so the
+                // intrinsic inlines to one instruction.
                 F64x4(unsafe { std::arch::x86_64::$intr(self.0, o.0) })
             }
         }
