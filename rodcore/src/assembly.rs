@@ -970,21 +970,17 @@ impl<'k> System<'k> {
                     let slots: [(usize, usize); LANES] =
                         std::array::from_fn(|l| element_terms[batch.starts[l] + t]);
                     let k = kernels[slots[0].0];
-                    let [p0, p1, p2, p3] = &mut lane_params;
-                    let bufs = [p0, p1, p2, p3];
-                    let mut l = 0;
-                    let p: [&[f64]; LANES] = bufs.map(|buf| {
-                        let (b, i) = slots[l];
-                        let x = xs[l];
-                        l += 1;
-                        if static_params[b] {
+                    let mut p: [&[f64]; LANES] = [&[]; LANES];
+                    for (((p, buf), &(b, i)), x) in
+                        p.iter_mut().zip(&mut lane_params).zip(&slots).zip(xs)
+                    {
+                        *p = if static_params[b] {
                             model.blocks[b].fixed.get(i).unwrap_or(&[])
                         } else {
                             model.element_params_ramped(b, i, le, x, &ramped_params[b], buf)
-                        }
-                    });
-                    let [r0, r1, r2, r3] = &mut raws;
-                    let blocks = [&mut r0.0, &mut r1.0, &mut r2.0, &mut r3.0];
+                        };
+                    }
+                    let blocks = raws.each_mut().map(|r| &mut r.0);
                     match (assembling, t == 0 && k.set_block.is_some()) {
                         (true, true) => match k.set_block_lanes {
                             Some(f) => f(xs, p, &mut rls, blocks),
