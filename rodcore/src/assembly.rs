@@ -843,7 +843,7 @@ impl<'k> System<'k> {
         // `raw` sums the element's terms; `scale_out` writes it scaled into
         // `block` for the sink and leaves `raw` zero for the next element, so
         // no pass zeroes or scales the block on its own. One `raw` per lane:
-        // a lane batch evaluates the first term of `LANES` elements at once.
+        // a lane batch evaluates the terms of `LANES` elements together.
         let mut raws: [CacheLines; LANES] =
             std::array::from_fn(|_| CacheLines([0.0; ELEMENT_BLOCK]));
         let mut block = CacheLines([0.0; ELEMENT_BLOCK]);

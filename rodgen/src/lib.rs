@@ -7,8 +7,11 @@
 //! denominator into products with one reciprocal
 //! ([`expr::Graph::with_shared_reciprocals`]), schedules shared temporaries ([`cse`])
 //! and emits one Rust module per kernel ([`emit`]): a residual function and a
-//! residual-plus-Jacobian function that share their temporaries. Kernels are per
-//! element and per end row, so the generated code does not grow with the mesh.
+//! residual-plus-Jacobian function that share their temporaries; the bare
+//! rod, weight and Morison kernels also get lane copies that evaluate four
+//! elements at once in 256-bit vector lanes, with the scalar copies' bits in
+//! every lane. Kernels are per element and per end row, so the generated code
+//! does not grow with the mesh.
 //!
 //! The root crate's `build.rs` calls [`generate`] and writes the result into
 //! `OUT_DIR`; a formatted copy is committed at `rodgen/golden/kernels.rs` so that

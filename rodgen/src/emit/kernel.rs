@@ -176,7 +176,7 @@ fn lanes_fn(
             },
         )
     };
-    let avx2 = format_ident!("{}_avx", name);
+    let avx_copy = format_ident!("{}_avx", name);
     quote! {
         #doc
         pub fn #entry(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
@@ -188,7 +188,7 @@ fn lanes_fn(
                 }
                 if std::arch::is_x86_feature_detected!("avx") {
                     // SAFETY: as above.
-                    return unsafe { #avx2(x, p, res #block_arg) };
+                    return unsafe { #avx_copy(x, p, res #block_arg) };
                 }
             }
             // The same bits, one lane at a time.
@@ -210,7 +210,7 @@ fn lanes_fn(
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn #avx2(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        pub unsafe fn #avx_copy(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
             #inner(x, p, res #block_arg)
         }
         #[cfg(target_arch = "x86_64")]
