@@ -479,43 +479,28 @@ fn lane_functions(
             Some(id) => tokens(g, id, &names).0,
             None => gap,
         };
-        // Rows and block positions in pairs (`add_pair`, `store_pair`): a
-        // pair never straddles two rows of the block (28 columns).
-        let res_stmts: Vec<TokenStream> = pairs(active.iter().copied())
-            .map(|(i, a, b)| {
-                let (a, b, i) = (
-                    value(a, quote!(-0.0)),
-                    value(b, quote!(-0.0)),
-                    Literal::usize_unsuffixed(i),
-                );
-                quote!(add_pair(&mut res, #i, #a, #b);)
-            })
-            .collect();
-        let entries = k
+        // Rows and block positions in pairs (`add_pair`, `store_pair` into
+        // `dst`, `gap` where a pair has one value only): a pair never
+        // straddles two rows of the block (28 columns).
+        let pair_stmts = |entries: Vec<(usize, Id)>, func: &str, dst: &str, gap: TokenStream| {
+            let (func, dst) = (ident(func), ident(dst));
+            pairs(entries.into_iter())
+                .map(|(i, a, b)| {
+                    let (a, b) = (value(a, gap.clone()), value(b, gap.clone()));
+                    let i = Literal::usize_unsuffixed(i);
+                    quote!(#func(&mut #dst, #i, #a, #b);)
+                })
+                .collect::<Vec<TokenStream>>()
+        };
+        let res_stmts = pair_stmts(active.to_vec(), "add_pair", "res", quote!(-0.0));
+        let entries: Vec<(usize, Id)> = k
             .jacobian
             .iter()
-            .map(|e| (usize::from(e.row) * 28 + usize::from(e.col), e.value));
-        let block_stmts: Vec<TokenStream> = match mode {
-            LaneMode::Set => pairs(entries)
-                .map(|(i, a, b)| {
-                    let (a, b, i) = (
-                        value(a, quote!(0.0)),
-                        value(b, quote!(0.0)),
-                        Literal::usize_unsuffixed(i),
-                    );
-                    quote!(store_pair(&mut block, #i, #a, #b);)
-                })
-                .collect(),
-            LaneMode::Add => pairs(entries)
-                .map(|(i, a, b)| {
-                    let (a, b, i) = (
-                        value(a, quote!(-0.0)),
-                        value(b, quote!(-0.0)),
-                        Literal::usize_unsuffixed(i),
-                    );
-                    quote!(add_pair(&mut block, #i, #a, #b);)
-                })
-                .collect(),
+            .map(|e| (usize::from(e.row) * 28 + usize::from(e.col), e.value))
+            .collect();
+        let block_stmts = match mode {
+            LaneMode::Set => pair_stmts(entries, "store_pair", "block", quote!(0.0)),
+            LaneMode::Add => pair_stmts(entries, "add_pair", "block", quote!(-0.0)),
             LaneMode::Residual => Vec::new(),
         };
         quote! {
