@@ -34,6 +34,8 @@ pub struct ElementTimes {
     /// Per element, the generated lane copy (four elements per call), where
     /// the kernel has one: what the assembly runs for four elements of one kind.
     pub generated_lanes: Option<f64>,
+    /// The same for the residual alone (`residual_lanes`).
+    pub generated_residual_lanes: Option<f64>,
 }
 
 /// One measured iteration split.
@@ -94,7 +96,8 @@ pub struct TwoThreads {
 #[derive(Clone, Debug, Serialize)]
 pub struct Floor {
     /// Generated kernels of the scene's terms, residual + Jacobian, plus the
-    /// residual alone for the line search (s per element).
+    /// residual alone for the line search (s per element); their lane copies
+    /// where they have them, as the assembly runs them.
     pub kernel_seconds: f64,
     /// Multiply-adds per element of a dense elimination of the band (factor)
     /// and of its forward and back substitution.
@@ -331,7 +334,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
             batch / 4
         };
         let (r, rr) = timing::element_seconds(&Reference, term, reference_batch, reps);
-        let gl = timing::element_lane_seconds(&Generated, term, batch, reps);
+        let lanes = timing::element_lane_seconds(&Generated, term, batch, reps);
         element_seconds.insert(
             term.name(),
             ElementTimes {
@@ -339,7 +342,8 @@ pub fn run(quick: bool) -> Result<Report, String> {
                 reference: r,
                 generated_residual: gr,
                 reference_residual: rr,
-                generated_lanes: gl,
+                generated_lanes: lanes.map(|l| l.0),
+                generated_residual_lanes: lanes.map(|l| l.1),
             },
         );
     }
@@ -510,7 +514,10 @@ pub fn run(quick: bool) -> Result<Report, String> {
     let dense_solve_fma = banded_probe.dense_solve_multiply_adds() as f64 / n_floor as f64;
     let fma_per_second = fma_rate();
     let b = &element_seconds["base"];
-    let kernel_seconds = b.generated + b.generated_residual;
+    // The kernels as the assembly runs them: the lane copies where the bare
+    // rod has them (four elements of one kind at a time).
+    let kernel_seconds = b.generated_lanes.unwrap_or(b.generated)
+        + b.generated_residual_lanes.unwrap_or(b.generated_residual);
     let floor_seconds = kernel_seconds + (dense_factor_fma + dense_solve_fma) / fma_per_second;
     let ratio = |name: &str| largest_split[name].newton_iteration / largest as f64 / floor_seconds;
     let floor = Floor {

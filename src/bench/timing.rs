@@ -100,19 +100,20 @@ pub fn element_seconds(
     (both, residual)
 }
 
-/// Seconds per element of the kernel's block lane copy (`set_block_lanes`
-/// or `add_block_lanes`: four different elements per call, the time over
-/// four), timed as `element_seconds` times the scalar copy; `None` for a
-/// kernel without one.
+/// Seconds per element of the kernel's lane copies (four different
+/// elements per call, the time over four), timed as `element_seconds` times
+/// the scalar copies: the block copy (`set_block_lanes` or
+/// `add_block_lanes`) and `residual_lanes`; `None` for a kernel without them.
 pub fn element_lane_seconds(
     set: &dyn KernelSet,
     term: ElementTerm,
     batch: usize,
     reps: usize,
-) -> Option<f64> {
+) -> Option<(f64, f64)> {
     use rodcore::kernel::LANES;
     let k = set.element(term);
     let lanes = k.set_block_lanes.or(k.add_block_lanes)?;
+    let residual_lanes = k.residual_lanes?;
     let mut rng = Rng::new(7);
     let states: Vec<_> = (0..LANES)
         .map(|_| check::element_state(&mut rng, term, Special::None))
@@ -121,7 +122,7 @@ pub fn element_lane_seconds(
     let ps: [&[f64]; LANES] = std::array::from_fn(|l| &states[l].1[..]);
     let mut res = [[0.0; NODE_UNKNOWNS]; LANES];
     let mut blocks = [[0.0; ELEMENT_INPUTS * NODE_UNKNOWNS]; LANES];
-    let call = time_call(
+    let both = time_call(
         || {
             let [b0, b1, b2, b3] = &mut blocks;
             lanes(black_box(xs), black_box(ps), &mut res, [b0, b1, b2, b3]);
@@ -129,7 +130,12 @@ pub fn element_lane_seconds(
         batch.div_ceil(LANES),
         reps,
     );
-    Some(call / LANES as f64)
+    let residual = time_call(
+        || residual_lanes(black_box(xs), black_box(ps), &mut res),
+        batch.div_ceil(LANES),
+        reps,
+    );
+    Some((both / LANES as f64, residual / LANES as f64))
 }
 
 /// The linear solver of an iteration.
