@@ -46,24 +46,6 @@ impl F64x4 {
     pub fn gather<const N: usize>(v: &[&[f64; N]; LANES], i: usize) -> F64x4 {
         F64x4::new([v[0][i], v[1][i], v[2][i], v[3][i]])
     }
-
-    /// Adds lane `l` of `v` to `res[l][i]`.
-    #[inline(always)]
-    pub fn add_to<const N: usize>(res: &mut [[f64; N]; LANES], i: usize, v: impl Into<F64x4>) {
-        let v = v.into().lanes();
-        for l in 0..LANES {
-            res[l][i] += v[l];
-        }
-    }
-
-    /// Stores lane `l` of `v` at `block[l][i]`.
-    #[inline(always)]
-    pub fn store<const N: usize>(block: &mut [&mut [f64; N]; LANES], i: usize, v: impl Into<F64x4>) {
-        let v = v.into().lanes();
-        for l in 0..LANES {
-            block[l][i] = v[l];
-        }
-    }
 }
 
 /// `block[l][i]` and `block[l][i + 1]` set to lane `l` of `a` and `b`, `i`
