@@ -54,7 +54,7 @@ fn main() -> Result<(), String> {
             .map_err(|e| e.to_string())?;
         time(1, t0);
         let t0 = Instant::now();
-        let mid = Model::new(m.rod.clone(), m.ends.clone(), m.effects.clone())
+        let mid = Model::new(m.rod().clone(), m.ends().clone(), m.effects().to_vec())
             .map_err(|e| e.to_string())?;
         time(2, t0);
         for (model, k) in [(&mid, 3), (&m, 5)] {
@@ -72,10 +72,9 @@ fn main() -> Result<(), String> {
         time(7, t0);
         let t0 = Instant::now();
         let mut system = System::new(m.clone(), &Generated);
-        let options = Options {
-            max_iterations: solution::CORRECTION_ITERATIONS,
-            ..solution::direct()
-        };
+        let options = solution::direct()
+            .with_max_iterations(solution::CORRECTION_ITERATIONS)
+            .map_err(|e| e.to_string())?;
         let mut newton = Newton::new(&mut system, options).map_err(|e| e.to_string())?;
         newton.correct(&path.x).map_err(|e| e.to_string())?;
         time(9, t0);
@@ -87,7 +86,7 @@ fn main() -> Result<(), String> {
         };
         let rod = Rod::uniform(1.0, 6, section).map_err(|e| e.to_string())?;
         let other =
-            Model::new(rod, m.ends.clone(), m.effects.clone()).map_err(|e| e.to_string())?;
+            Model::new(rod, m.ends().clone(), m.effects().to_vec()).map_err(|e| e.to_string())?;
         let t0 = Instant::now();
         solution::solve(other, &Generated, Options::default()).map_err(|e| e.to_string())?;
         time(8, t0);

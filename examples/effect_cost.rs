@@ -56,8 +56,8 @@ fn time(effects: Vec<Effect>) -> (f64, usize) {
     let model = Model::new(scene.rod.clone(), scene.ends.clone(), effects).unwrap();
     let (mut x, _) = start::strategy(&model);
     // A gently bent state, so that no term sits at a special point.
-    for i in 0..model.layout.nodes() {
-        let o = model.layout.node_offset(i);
+    for i in 0..model.layout().nodes() {
+        let o = model.layout().node_offset(i);
         x[o] += 1e-3 * (i as f64).sin();
         x[o + 1] += 1e-3 * (i as f64).cos();
     }
@@ -74,7 +74,7 @@ fn time(effects: Vec<Effect>) -> (f64, usize) {
         }
         best = best.min(t0.elapsed().as_secs_f64() / reps as f64);
     }
-    (best, system.model.rod.elements())
+    (best, system.model().rod().elements())
 }
 
 fn main() {

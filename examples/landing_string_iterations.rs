@@ -28,10 +28,7 @@ fn main() -> ExitCode {
         let scene = scenes::landing_string_scene(640)?;
         let x = timing::converge(&scene, &Generated).map_err(|e| e.to_string())?;
         let mut system = System::new(scene.model.clone(), &Generated);
-        let options = Options {
-            threads: 1,
-            ..Options::default()
-        };
+        let options = Options::default();
         let mut newton = Newton::new(&mut system, options).map_err(|e| e.to_string())?;
         let start = Instant::now();
         for _ in 0..iterations {

@@ -88,7 +88,7 @@ pub fn reference(set: &dyn KernelSet, elements: usize) -> Result<Reference, Stri
     let mut sys = System::new(model, set);
     let mut newton = Newton::new(&mut sys, Options::default()).map_err(|e| e.to_string())?;
     let (x, _) = newton.solve(&x0).map_err(|e| e.to_string())?;
-    let model = newton.system.model.clone();
+    let model = newton.system().model().clone();
     let values = EndValues::of(&model, &x);
     Ok(Reference { model, x, values })
 }
@@ -116,16 +116,16 @@ pub fn conditions(r: &Reference, comb: &Combination) -> EndConditions {
         spec(v.position[j], attitude, c)
     };
     EndConditions {
-        p0: end(0, &comb.p0, r.model.ends.p0.attitude),
-        pl: end(1, &comb.pl, r.model.ends.pl.attitude),
+        p0: end(0, &comb.p0, r.model.ends().p0.attitude),
+        pl: end(1, &comb.pl, r.model.ends().pl.attitude),
         gauge: false,
     }
 }
 
 fn distance(model: &Model, a: &[f64], b: &[f64]) -> f64 {
-    (0..model.layout.nodes())
+    (0..model.layout().nodes())
         .map(|i| {
-            let o = model.layout.node_offset(i);
+            let o = model.layout().node_offset(i);
             ((a[o] - b[o]).powi(2) + (a[o + 1] - b[o + 1]).powi(2) + (a[o + 2] - b[o + 2]).powi(2))
                 .sqrt()
         })
@@ -140,7 +140,7 @@ pub fn solve_one(
     perturbed: bool,
     seed: u64,
 ) -> Record {
-    let (rod, effects, _, _) = setup(r.model.layout.elements);
+    let (rod, effects, _, _) = setup(r.model.layout().elements);
     let model = Model::new(rod, conditions(r, comb), effects)
         .expect("the same effects built the reference model");
     let start = if perturbed { "perturbed" } else { "strategy" };
@@ -149,13 +149,10 @@ pub fn solve_one(
         let mut rng = crate::check::Rng::new(seed);
         let x0: Vec<f64> =
             r.x.iter()
-                .zip(&sys.col_scale)
+                .zip(sys.col_scale())
                 .map(|(x, c)| x + 0.01 * rng.normal() * c)
                 .collect();
-        let options = Options {
-            strategy: Strategy::Direct,
-            ..Options::default()
-        };
+        let options = Options::default().with_strategy(Strategy::Direct);
         rodcore::solution::solve_from(model, set, options, &x0)
     } else {
         rodcore::solution::solve(model, set, Options::default())
@@ -163,7 +160,7 @@ pub fn solve_one(
     match result {
         Ok(sol) => {
             let d = distance(&sol.model, &sol.x, &r.x);
-            let length = sol.model.rod.length();
+            let length = sol.model.rod().length();
             Record {
                 combination: *comb,
                 start,
@@ -222,14 +219,14 @@ pub fn degrees_of_freedom(set: &dyn KernelSet, r: &Reference) -> Dof {
     let mut res = vec![0.0; n];
     let mut vals = vec![0.0; sys.nnz()];
     sys.evaluate_raw(&r.x, 1.0, &mut res, Some(&mut vals));
-    let elements = sys.model.layout.elements;
+    let elements = sys.model().layout().elements;
     let first = sys.element_rows(0).start;
     let m = NODE_UNKNOWNS * elements;
     let mut dense = nalgebra::DMatrix::<f64>::zeros(m, n);
     for row in first..first + m {
-        let span = sys.row_ptr[row]..sys.row_ptr[row + 1];
-        for (&c, &v) in sys.col_idx[span.clone()].iter().zip(&vals[span]) {
-            dense[(row - first, c)] = v * sys.col_scale[c];
+        let span = sys.row_ptr()[row]..sys.row_ptr()[row + 1];
+        for (&c, &v) in sys.col_idx()[span.clone()].iter().zip(&vals[span]) {
+            dense[(row - first, c)] = v * sys.col_scale()[c];
         }
     }
     let sv = dense.singular_values();

@@ -106,8 +106,8 @@ fn inf(v: &[f64]) -> f64 {
 /// Factors and solves with both solvers; asserts equal signs and solutions.
 fn compare(name: &str, sys: &System, vals: &[f64], rhs: &[f64]) {
     let n = sys.unknowns();
-    let mut faer = LinearSolver::new(n, &sys.row_ptr, &sys.col_idx).expect("faer analysis");
-    let mut banded = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx)
+    let mut faer = LinearSolver::new(n, sys.row_ptr(), sys.col_idx()).expect("faer analysis");
+    let mut banded = BandedSolver::new(sys.model().layout(), sys.row_ptr(), sys.col_idx())
         .unwrap_or_else(|e| panic!("{name}: {e}"));
     let sf = faer
         .factor(vals)
@@ -118,8 +118,8 @@ fn compare(name: &str, sys: &System, vals: &[f64], rhs: &[f64]) {
     if n <= 400 {
         let mut dense = nalgebra::DMatrix::<f64>::zeros(n, n);
         for row in 0..n {
-            for k in sys.row_ptr[row]..sys.row_ptr[row + 1] {
-                dense[(row, sys.col_idx[k])] += vals[k];
+            for k in sys.row_ptr()[row]..sys.row_ptr()[row + 1] {
+                dense[(row, sys.col_idx()[k])] += vals[k];
             }
         }
         let sv = dense.clone().svd(false, false).singular_values;
@@ -149,8 +149,8 @@ fn compare(name: &str, sys: &System, vals: &[f64], rhs: &[f64]) {
     // And the banded solution solves the system (scaled residual).
     let mut r = rhs.to_vec();
     for (row, ri) in r.iter_mut().enumerate() {
-        for k in sys.row_ptr[row]..sys.row_ptr[row + 1] {
-            *ri -= vals[k] * xb[sys.col_idx[k]];
+        for k in sys.row_ptr()[row]..sys.row_ptr()[row + 1] {
+            *ri -= vals[k] * xb[sys.col_idx()[k]];
         }
     }
     let scale = inf(vals) * inf(&xb) + inf(rhs);
@@ -160,7 +160,7 @@ fn compare(name: &str, sys: &System, vals: &[f64], rhs: &[f64]) {
 /// The converged state of a model (the helix from its exact field).
 fn solved(name: &str, model: &Model) -> Vec<f64> {
     let solution = if name == "helix" {
-        let scene = scenes::helix(model.layout.elements);
+        let scene = scenes::helix(model.layout().elements);
         rodcore::solution::solve_from(model.clone(), &Generated, scene.options, &scene.start)
     } else {
         rodcore::solution::solve(model.clone(), &Generated, Options::default())
@@ -178,7 +178,7 @@ fn assembled_jacobians_match_faer() {
         let n = sys.unknowns();
         let near: Vec<f64> = x_star
             .iter()
-            .zip(&sys.col_scale)
+            .zip(sys.col_scale())
             .map(|(v, s)| v + 0.05 * s * rng.normal())
             .collect();
         let mut states = vec![
@@ -226,19 +226,19 @@ fn random_values_on_the_patterns_match_faer() {
 #[test]
 fn a_singular_jacobian_is_reported() {
     let sys = System::new(cantilever(8), &Generated);
-    let (x0, _) = start::strategy(&sys.model);
+    let (x0, _) = start::strategy(&sys.model());
     let mut sys = sys;
     let n = sys.unknowns();
     let (mut res, mut vals) = (vec![0.0; n], vec![0.0; sys.nnz()]);
     sys.evaluate(&x0, 1.0, &mut res, Some(&mut vals));
     // Zero one unknown's column: the matrix is exactly singular.
-    let col = sys.model.layout.node_offset(4) + 12;
-    for (k, &c) in sys.col_idx.iter().enumerate() {
+    let col = sys.model().layout().node_offset(4) + 12;
+    for (k, &c) in sys.col_idx().iter().enumerate() {
         if c == col {
             vals[k] = 0.0;
         }
     }
-    let mut banded = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx).unwrap();
+    let mut banded = BandedSolver::new(sys.model().layout(), sys.row_ptr(), sys.col_idx()).unwrap();
     assert!(matches!(
         banded.factor(&vals),
         Err(LinearError::Singular { .. })

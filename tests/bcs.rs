@@ -122,9 +122,9 @@ fn a_creeping_load_path_is_a_step_limit_error() {
     };
     assert_eq!(comb.label(), "p0[x z rx] pl[x y z ry rz]");
     let model = rodcore::model::Model::new(
-        r.model.rod.clone(),
+        r.model.rod().clone(),
         spanrod::bcs::conditions(&r, &comb),
-        r.model.effects.clone(),
+        r.model.effects().to_vec(),
     )
     .expect("model");
     let (x0, _) = rodcore::start::candidates(&model)
@@ -136,10 +136,9 @@ fn a_creeping_load_path_is_a_step_limit_error() {
     // before `Options::path_tolerance`: then this path creeps. With the
     // default, looser path points it reaches full load (across folds, the
     // crossings relaxed), so that is no longer a creeping path.
-    let options = Options {
-        path_tolerance: Options::default().tolerance,
-        ..Options::default()
-    };
+    let options = Options::default()
+        .with_path_tolerance(Options::default().tolerance())
+        .expect("the default tolerance");
     let mut newton = Newton::new(&mut system, options).expect("analysis");
     let err = newton
         .solve(&x0)
@@ -154,7 +153,7 @@ fn a_creeping_load_path_is_a_step_limit_error() {
     };
     assert_eq!(steps, MAX_CONTINUATION_STEPS);
     assert!((0.0..1.0).contains(&lambda), "{lambda}");
-    assert!(report.residual <= Options::default().tolerance, "{err}");
+    assert!(report.residual <= Options::default().tolerance(), "{err}");
     assert!(
         err.to_string()
             .contains("did not reach full load within 400 continuation steps"),

@@ -170,7 +170,7 @@ fn measure_with(bending: f64, graded: bool, set: &dyn KernelSet) -> Measured {
             .filter(|p| (p[0] < 0.0) != (p[1] < 0.0))
             .count(),
     };
-    let layout = sol.model.layout;
+    let layout = sol.model.layout();
     for (i, (nd, mi)) in nodes.iter().zip(&moments).enumerate() {
         let e = exact.at(nd.r[0]);
         m.shape = m.shape.max((nd.r[2] - e.y).abs());

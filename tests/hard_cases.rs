@@ -95,8 +95,8 @@ fn imbalance(sol: &Solution, f: [f64; 3], points: &[(usize, [f64; 3])]) -> f64 {
     for j in 0..2 {
         add(ev.position[j], ev.force[j], ev.moment[j]);
     }
-    for e in 0..sol.model.rod.elements() {
-        let h = sol.model.rod.element_length(e);
+    for e in 0..sol.model.rod().elements() {
+        let h = sol.model.rod().element_length(e);
         let mid: [f64; 3] = std::array::from_fn(|k| 0.5 * (nodes[e].r[k] + nodes[e + 1].r[k]));
         add(mid, f.map(|v| v * h), [0.0; 3]);
     }

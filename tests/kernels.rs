@@ -297,7 +297,7 @@ fn assembly_storing_the_first_term_matches_the_raw_evaluation() {
     use rodcore::assembly::System;
     let scene = spanrod::bench::scenes::landing_string_scene(24).expect("landing string");
     let model = scene.model.clone();
-    let terms: Vec<ElementTerm> = model.blocks.iter().map(|b| b.term).collect();
+    let terms: Vec<ElementTerm> = model.blocks().iter().map(|b| b.term()).collect();
     assert!(
         terms.starts_with(&[ElementTerm::Base, ElementTerm::Weight, ElementTerm::Hydro]),
         "{terms:?}"
@@ -310,7 +310,7 @@ fn assembly_storing_the_first_term_matches_the_raw_evaluation() {
     let (n, nnz) = (sys.unknowns(), sys.nnz());
     let (mut raw_res, mut raw_vals) = (vec![0.0; n], vec![0.0; nnz]);
     sys.evaluate_raw(&x, 0.7, &mut raw_res, Some(&mut raw_vals));
-    for (r, s) in raw_res.iter_mut().zip(&sys.row_scale) {
+    for (r, s) in raw_res.iter_mut().zip(sys.row_scale()) {
         *r /= s;
     }
     let (mut res, mut vals) = (vec![f64::NAN; n], vec![f64::NAN; nnz]);
@@ -319,8 +319,9 @@ fn assembly_storing_the_first_term_matches_the_raw_evaluation() {
     // Entry scales are col_scale / row_scale per CSR entry.
     let mut k = 0;
     for r in 0..n {
-        for idx in sys.row_ptr[r]..sys.row_ptr[r + 1] {
-            let expected = raw_vals[idx] * (sys.col_scale[sys.col_idx[idx]] / sys.row_scale[r]);
+        for idx in sys.row_ptr()[r]..sys.row_ptr()[r + 1] {
+            let expected =
+                raw_vals[idx] * (sys.col_scale()[sys.col_idx()[idx]] / sys.row_scale()[r]);
             assert_eq!(vals[idx], expected, "entry {idx} (row {r})");
             k += 1;
         }
@@ -364,7 +365,7 @@ fn assembly_by_parts_matches_the_whole_bit_for_bit() {
     }
     let mut sys = System::new(model, &Generated);
     let n = sys.unknowns();
-    let ne = sys.model.layout.elements;
+    let ne = sys.model().layout().elements;
     let mut whole = Recorder::default();
     let mut res = vec![f64::NAN; n];
     sys.evaluate_into(&x, 0.7, &mut res, &mut whole);

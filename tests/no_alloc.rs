@@ -89,13 +89,14 @@ fn solve_allocations(
     max_iterations: usize,
 ) -> usize {
     let mut system = System::new(model.clone(), &Generated);
-    let options = Options {
-        strategy: Strategy::Direct,
-        tolerance: 0.0,
-        max_iterations,
-        linear,
-        ..Options::default()
-    };
+    // The smallest positive tolerance: no residual reaches it, so every
+    // iteration runs.
+    let options = Options::default()
+        .with_strategy(Strategy::Direct)
+        .with_tolerance(f64::MIN_POSITIVE)
+        .and_then(|o| o.with_max_iterations(max_iterations))
+        .expect("valid options")
+        .with_linear(linear);
     let mut newton = Newton::new(&mut system, options).expect("analysis");
     let before = allocations();
     let result = newton.solve(start);
@@ -189,8 +190,8 @@ fn evaluation_and_the_banded_solver_do_not_allocate() {
         it.system.evaluate(&it.x, 0.5, &mut it.trial, None);
     });
     let s = &it.system;
-    let mut banded =
-        BandedSolver::new(s.model.layout, &s.row_ptr, &s.col_idx).expect("the layout's pattern");
+    let mut banded = BandedSolver::new(s.model().layout(), s.row_ptr(), s.col_idx())
+        .expect("the layout's pattern");
     let banded_count = steady_allocations(|| {
         banded.factor(&it.vals).expect("nonsingular");
         it.dx.copy_from_slice(&it.res);
@@ -217,7 +218,7 @@ fn the_faer_solver_does_not_allocate() {
     it.system
         .evaluate(&it.x, 0.5, &mut it.res, Some(&mut it.vals));
     let s = &it.system;
-    let mut faer = LinearSolver::new(s.unknowns(), &s.row_ptr, &s.col_idx).expect("analysis");
+    let mut faer = LinearSolver::new(s.unknowns(), s.row_ptr(), s.col_idx()).expect("analysis");
     let faer_count = steady_allocations(|| {
         faer.factor(&it.vals).expect("nonsingular");
         it.dx.copy_from_slice(&it.res);

@@ -38,15 +38,16 @@ static COUNTING: Counting = Counting;
 
 fn solve_allocations(model: &Model, start: &[f64], max_iterations: usize) -> usize {
     let mut system = System::new(model.clone(), &Generated);
-    let options = Options {
-        strategy: Strategy::Direct,
-        tolerance: 0.0,
-        max_iterations,
-        linear: LinearChoice::Banded,
-        elimination: Elimination::TwoSided,
-        threads: 2,
-        ..Options::default()
-    };
+    // The smallest positive tolerance: no residual reaches it, so every
+    // iteration runs.
+    let options = Options::default()
+        .with_strategy(Strategy::Direct)
+        .with_tolerance(f64::MIN_POSITIVE)
+        .and_then(|o| o.with_max_iterations(max_iterations))
+        .and_then(|o| o.with_threads(2))
+        .expect("valid options")
+        .with_linear(LinearChoice::Banded)
+        .with_elimination(Elimination::TwoSided);
     let mut newton = Newton::new(&mut system, options).expect("analysis");
     assert_eq!(newton.elimination_threads(), Some(2));
     let before = ALLOCATIONS.load(Ordering::SeqCst);

@@ -36,10 +36,7 @@ fn models() -> Vec<(&'static str, Model)> {
 
 /// A regular state near the solution: the model solved with faer, nudged.
 fn state(name: &str, model: &Model) -> Vec<f64> {
-    let options = Options {
-        linear: LinearChoice::Faer,
-        ..Options::default()
-    };
+    let options = Options::default().with_linear(LinearChoice::Faer);
     let solution = rodcore::solution::solve(model.clone(), &Generated, options)
         .unwrap_or_else(|e| panic!("{name}: {e}"));
     let mut x = solution.x;
@@ -55,7 +52,7 @@ fn panels_assembled_in_place_factor_as_the_csr_values() {
         let (n, nnz) = (sys.unknowns(), sys.nnz());
         let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
         sys.evaluate(&x, 1.0, &mut res, Some(&mut vals));
-        let mut csr = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx)
+        let mut csr = BandedSolver::new(sys.model().layout(), sys.row_ptr(), sys.col_idx())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let sign = csr
             .factor(&vals)
@@ -63,7 +60,7 @@ fn panels_assembled_in_place_factor_as_the_csr_values() {
         let mut expected = res.clone();
         csr.solve(&mut expected);
         for eliminate in [true, false] {
-            let mut direct = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx)
+            let mut direct = BandedSolver::new(sys.model().layout(), sys.row_ptr(), sys.col_idx())
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             // Values of an earlier, different factorisation must all be overwritten.
             let other: Vec<f64> = vals.iter().map(|v| 3.0 * v + 1.0).collect();
@@ -79,7 +76,7 @@ fn panels_assembled_in_place_factor_as_the_csr_values() {
         }
         // As `Newton` runs it: the step's forward substitution done during
         // the elimination, then only the back substitution.
-        let mut forward = BandedSolver::new(sys.model.layout, &sys.row_ptr, &sys.col_idx)
+        let mut forward = BandedSolver::new(sys.model().layout(), sys.row_ptr(), sys.col_idx())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut dx = vec![f64::NAN; n];
         assert!(
@@ -105,10 +102,7 @@ fn panels_assembled_in_place_factor_as_the_csr_values() {
 fn newton_with_the_banded_lu_reaches_the_faer_solution() {
     for (name, model) in models() {
         let solve = |linear| {
-            let options = Options {
-                linear,
-                ..Options::default()
-            };
+            let options = Options::default().with_linear(linear);
             rodcore::solution::solve(model.clone(), &Generated, options)
                 .unwrap_or_else(|e| panic!("{name}, {linear:?}: {e}"))
         };

@@ -47,9 +47,9 @@ fn heavy_span_between_pins_takes_the_gauge_and_balances() {
             )
         });
     assert!(sol.gauge(), "the solve reports the gauge path");
-    let tau = sol.x[sol.model.layout.tau_index().unwrap()];
+    let tau = sol.x[sol.model.layout().tau_index().unwrap()];
     assert!(
-        tau.abs() < 1e-8 * sol.model.scales.moment,
+        tau.abs() < 1e-8 * sol.model.scales().moment,
         "gauge torque {tau}"
     );
     // Global balance: the support forces carry the whole weight.
@@ -116,7 +116,7 @@ fn unequal_bending_stiffnesses_determine_the_roll() {
         c: 80.0,
     };
     let model = pinned_span(section, None, Some([0.0, 0.0, -10.0]));
-    assert!(!model.layout.gauge);
+    assert!(!model.layout().gauge);
     let sol = spanrod::solve(model).unwrap_or_else(|e| {
         panic!(
             "{e}\n{}",

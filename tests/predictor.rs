@@ -76,7 +76,7 @@ fn a_predicted_hermite_solve_reaches_the_equilibrium_of_its_own_load_path() {
             );
             let (last, taken) = steps.split_last().expect("a converged record");
             assert!(taken.iter().all(|it| it.damping == 1.0), "{label}");
-            assert!(last.residual <= Options::default().tolerance, "{label}");
+            assert!(last.residual <= Options::default().tolerance(), "{label}");
             assert!(steps.iter().all(|it| it.lambda == 1.0), "{label}");
             assert_eq!(p.correction.path, vec![1.0], "{label}");
             // The merged record: the path's iterations, then the correction's.
@@ -91,7 +91,7 @@ fn a_predicted_hermite_solve_reaches_the_equilibrium_of_its_own_load_path() {
                 "{label}"
             );
             assert!(
-                predicted.report.residual <= Options::default().tolerance,
+                predicted.report.residual <= Options::default().tolerance(),
                 "{label}"
             );
             // The same equilibrium: the two differ by Newton's tolerance, far
@@ -101,8 +101,8 @@ fn a_predicted_hermite_solve_reaches_the_equilibrium_of_its_own_load_path() {
             // And not the midpoint one: the correction moved the state.
             let mid = solution::solve(
                 Model::new(
-                    predicted.model.rod.clone(),
-                    predicted.model.ends.clone(),
+                    predicted.model.rod().clone(),
+                    predicted.model.ends().clone(),
                     effects.clone(),
                 )
                 .unwrap(),

@@ -236,7 +236,7 @@ fn a_scene_without_waves_never_evaluates_a_wave_kernel() {
         .replace("HYDRO", "current_surface = 1.0");
     let scene = Scene::from_toml_str(&text).unwrap();
     let model = scene.model().unwrap();
-    let terms: Vec<ElementTerm> = model.blocks.iter().map(|b| b.term).collect();
+    let terms: Vec<ElementTerm> = model.blocks().iter().map(|b| b.term()).collect();
     assert_eq!(
         terms,
         vec![
@@ -250,17 +250,17 @@ fn a_scene_without_waves_never_evaluates_a_wave_kernel() {
     let mut newton = Newton::new(&mut system, Options::default()).unwrap();
     let (x, _) = newton.solve(&x0).unwrap();
     assert!(x.iter().all(|v| v.is_finite()));
-    let evaluations = &newton.system.evaluations;
-    for (b, block) in newton.system.model.blocks.iter().enumerate() {
-        assert!(evaluations[b] > 0, "{:?} never evaluated", block.term);
+    let evaluations = &newton.system().evaluations();
+    for (b, block) in newton.model().blocks().iter().enumerate() {
+        assert!(evaluations[b] > 0, "{:?} never evaluated", block.term());
         assert!(
-            !matches!(block.term, ElementTerm::HydroWave | ElementTerm::Hydro),
+            !matches!(block.term(), ElementTerm::HydroWave | ElementTerm::Hydro),
             "a wave kernel in a scene without waves"
         );
     }
     // The bare rod has no effect blocks at all.
     let bare = Scene::from_toml_str(STRAIGHT).unwrap().model().unwrap();
-    assert_eq!(bare.blocks.len(), 1);
+    assert_eq!(bare.blocks().len(), 1);
 }
 
 #[test]
@@ -353,7 +353,7 @@ fn hydro_force_rows(text: &str) -> Vec<(f64, f64, [f64; 3])> {
     let scene = Scene::from_toml_str(text).unwrap_or_else(|e| panic!("{e}"));
     let model = scene.model().unwrap();
     let x = start::stress_free(&model, rodcore::ends::End::P0);
-    let layout = model.layout;
+    let layout = model.layout();
     let mut system = System::new(model, &Generated);
     let mut res = vec![0.0; system.unknowns()];
     system.evaluate_raw(&x, 1.0, &mut res, None);
@@ -428,7 +428,7 @@ fn a_tabulated_current_has_the_exact_jacobian_inside_its_intervals() {
     let scene = Scene::from_toml_str(&text).unwrap();
     let model = scene.model().unwrap();
     let mut x = start::stress_free(&model, rodcore::ends::End::P0);
-    let layout = model.layout;
+    let layout = model.layout();
     // Tilt the pipe so that every velocity component and depth matters.
     for i in 0..layout.nodes() {
         let o = layout.node_offset(i);
@@ -452,8 +452,8 @@ fn a_tabulated_current_has_the_exact_jacobian_inside_its_intervals() {
         system.evaluate_raw(&xp, 1.0, &mut rm, None);
         for r in 0..n {
             let fd = (rp[r] - rm[r]) / (2.0 * eps);
-            let exact = (system.row_ptr[r]..system.row_ptr[r + 1])
-                .find(|&k| system.col_idx[k] == c)
+            let exact = (system.row_ptr()[r]..system.row_ptr()[r + 1])
+                .find(|&k| system.col_idx()[k] == c)
                 .map_or(0.0, |k| vals[k]);
             assert!(
                 (fd - exact).abs() <= 1e-6 * (1.0 + exact.abs()),
@@ -479,7 +479,7 @@ fn the_papers_eq37_superposition_drops_the_cross_term() {
     );
     let terms = |text: &str| -> Vec<ElementTerm> {
         let model = Scene::from_toml_str(text).unwrap().model().unwrap();
-        model.blocks.iter().map(|b| b.term).collect()
+        model.blocks().iter().map(|b| b.term()).collect()
     };
     assert_eq!(terms(&summed), [ElementTerm::Base, ElementTerm::Hydro]);
     assert_eq!(

@@ -17,7 +17,7 @@ const EXAMPLES: [&str; 5] = [
 /// Parses, validates and builds the model; the outcome as text.
 fn outcome(text: &str) -> String {
     match Scene::from_toml_str(text).and_then(|s| s.model().map(|m| (s, m))) {
-        Ok((_, m)) => format!("ok {} elements", m.rod.elements()),
+        Ok((_, m)) => format!("ok {} elements", m.rod().elements()),
         Err(e) => {
             let msg = e.to_string();
             assert!(!msg.is_empty(), "an error without a message");

@@ -36,17 +36,16 @@ fn solve(model: Model, set: &dyn KernelSet, start: Option<Vec<f64>>) -> (Vec<f64
         Some(x) => (x, Strategy::Direct),
         None => (start::strategy(&model).0, Strategy::LoadPath),
     };
-    let scheme = model.scheme;
+    let scheme = model.scheme();
     let mut sys = System::new(model, set);
-    let options = Options {
-        tolerance: 1e-12,
-        strategy,
-        ..Options::default()
-    };
+    let options = Options::default()
+        .with_tolerance(1e-12)
+        .expect("a valid tolerance")
+        .with_strategy(strategy);
     let mut newton = Newton::new(&mut sys, options).expect("analysis");
     let result: Result<(Vec<f64>, SolveReport), _> = newton.solve(&x0);
     match result {
-        Ok((x, _)) => (x, newton.system.model.clone()),
+        Ok((x, _)) => (x, newton.model().clone()),
         Err(e) => panic!(
             "{scheme}: {e}\n{}",
             e.report().map(|r| r.history()).unwrap_or_default()
@@ -55,9 +54,9 @@ fn solve(model: Model, set: &dyn KernelSet, start: Option<Vec<f64>>) -> (Vec<f64
 }
 
 fn positions(model: &Model, x: &[f64]) -> Vec<[f64; 3]> {
-    (0..model.layout.nodes())
+    (0..model.layout().nodes())
         .map(|i| {
-            let o = model.layout.node_offset(i);
+            let o = model.layout().node_offset(i);
             [x[o], x[o + 1], x[o + 2]]
         })
         .collect()
@@ -73,7 +72,7 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
 fn circle(scheme: Scheme, n: usize, set: &dyn KernelSet) -> f64 {
     let case = Case::Circle { moment: 2.5 };
     let model = case.model(scheme, n).unwrap();
-    let s = model.rod.node_s();
+    let s = model.rod().node_s();
     let (x, model) = solve(model, set, None);
     let exact = case.exact();
     positions(&model, &x)
@@ -101,7 +100,7 @@ fn helix_solution(scheme: Scheme, n: usize) -> (f64, f64) {
         nutation_deg: 60.0,
     };
     let model = case.model(scheme, n).unwrap();
-    let s = model.rod.node_s();
+    let s = model.rod().node_s();
     let x0 = case.warm_start(&model);
     let (x, model) = solve(model, &Generated, Some(x0));
     let exact = case.exact();
@@ -110,9 +109,9 @@ fn helix_solution(scheme: Scheme, n: usize) -> (f64, f64) {
         .zip(&s)
         .map(|(p, &si)| distance(*p, exact.position(si)))
         .fold(0.0, f64::max);
-    let drift = (0..model.layout.nodes())
+    let drift = (0..model.layout().nodes())
         .map(|i| {
-            let q = &x[model.layout.node_offset(i) + 3..][..4];
+            let q = &x[model.layout().node_offset(i) + 3..][..4];
             (q.iter().map(|v| v * v).sum::<f64>() - 1.0).abs()
         })
         .fold(0.0, f64::max);
@@ -432,33 +431,39 @@ fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
         ),
     ] {
         let m = Model::with_scheme(rod(), ends(), vec![], scheme).unwrap();
-        assert_eq!(m.scheme, scheme);
-        let terms: Vec<ElementTerm> = m.blocks.iter().map(|b| b.term).collect();
+        assert_eq!(m.scheme(), scheme);
+        let terms: Vec<ElementTerm> = m.blocks().iter().map(|b| b.term()).collect();
         assert_eq!(terms, vec![bare]);
         // The bare kernel has no load parameters at all.
         assert_eq!(Generated.element(bare).params, ["h", "A", "B", "C"]);
         let m = Model::with_scheme(rod(), ends(), vec![weight.clone()], scheme).unwrap();
-        let terms: Vec<ElementTerm> = m.blocks.iter().map(|b| b.term).collect();
+        let terms: Vec<ElementTerm> = m.blocks().iter().map(|b| b.term()).collect();
         assert_eq!(terms, vec![weighted]);
         // The load ramps with the load factor; the fixed part carries none.
-        assert_eq!(m.blocks[0].fixed[0][4..], [0.0; 3]);
-        assert_eq!(m.blocks[0].load[0][4..], [0.0, 0.0, -1.0]);
+        assert_eq!(m.blocks()[0].fixed()[0][4..], [0.0; 3]);
+        assert_eq!(m.blocks()[0].load()[0][4..], [0.0, 0.0, -1.0]);
         let curvature = Effect::IntrinsicCurvature {
             curvature: [0.1, 0.0, 0.0],
         };
         let m = Model::with_scheme(rod(), ends(), vec![curvature.clone()], scheme).unwrap();
-        assert_eq!(m.blocks.len(), 1);
-        assert_eq!(m.blocks[0].term.name(), format!("{scheme}_curvature"));
-        assert_eq!(m.blocks[0].fixed[0][4..], [0.1, 0.0, 0.0]);
+        assert_eq!(m.blocks().len(), 1);
+        assert_eq!(m.blocks()[0].term().name(), format!("{scheme}_curvature"));
+        assert_eq!(m.blocks()[0].fixed()[0][4..], [0.1, 0.0, 0.0]);
         let both = vec![curvature, weight.clone()];
         let m = Model::with_scheme(rod(), ends(), both, scheme).unwrap();
-        assert_eq!(m.blocks.len(), 1);
+        assert_eq!(m.blocks().len(), 1);
         assert_eq!(
-            m.blocks[0].term.name(),
+            m.blocks()[0].term().name(),
             format!("{scheme}_weight_curvature")
         );
-        assert_eq!(m.blocks[0].fixed[0][4..], [0.0, 0.0, 0.0, 0.1, 0.0, 0.0]);
-        assert_eq!(m.blocks[0].load[0][4..], [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(
+            m.blocks()[0].fixed()[0][4..],
+            [0.0, 0.0, 0.0, 0.1, 0.0, 0.0]
+        );
+        assert_eq!(
+            m.blocks()[0].load()[0][4..],
+            [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]
+        );
         for (effect, name) in [
             (
                 Effect::DistributedMoment {
@@ -498,6 +503,6 @@ fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
         }
     }
     let m = Model::with_scheme(rod(), ends(), vec![weight], Scheme::Midpoint).unwrap();
-    let terms: Vec<ElementTerm> = m.blocks.iter().map(|b| b.term).collect();
+    let terms: Vec<ElementTerm> = m.blocks().iter().map(|b| b.term()).collect();
     assert_eq!(terms, vec![ElementTerm::Base, ElementTerm::Weight]);
 }

@@ -20,7 +20,7 @@ fn solve(model: Model, set: &dyn KernelSet) -> (Vec<f64>, SolveReport, Model) {
     let mut newton = Newton::new(&mut sys, Options::default()).expect("analysis");
     match newton.solve(&x0) {
         Ok((x, report)) => {
-            let m = newton.system.model.clone();
+            let m = newton.system().model().clone();
             (x, report, m)
         }
         Err(e) => panic!(
@@ -31,9 +31,9 @@ fn solve(model: Model, set: &dyn KernelSet) -> (Vec<f64>, SolveReport, Model) {
 }
 
 fn positions(model: &Model, x: &[f64]) -> Vec<[f64; 3]> {
-    (0..model.layout.nodes())
+    (0..model.layout().nodes())
         .map(|i| {
-            let o = model.layout.node_offset(i);
+            let o = model.layout().node_offset(i);
             [x[o], x[o + 1], x[o + 2]]
         })
         .collect()
@@ -44,7 +44,7 @@ fn positions(model: &Model, x: &[f64]) -> Vec<[f64; 3]> {
 fn circle(m: f64, n: usize, set: &dyn KernelSet) -> f64 {
     let case = Case::Circle { moment: m };
     let model = case.model(Scheme::Midpoint, n).unwrap();
-    let s = model.rod.node_s();
+    let s = model.rod().node_s();
     let (x, report, model) = solve(model, set);
     let exact = case.exact();
     let err = positions(&model, &x)
@@ -113,7 +113,7 @@ fn cantilever_under_weight_balances_globally() {
         "n(0) = {n0:?}, {}",
         report.history()
     );
-    let tip = positions(&model, &x)[model.layout.elements];
+    let tip = positions(&model, &x)[model.layout().elements];
     assert!(tip[2] < -1.0, "a heavy cantilever hangs: tip {tip:?}");
 }
 
@@ -138,21 +138,18 @@ fn helix_from(
         nutation_deg: th_deg,
     };
     let model = case.model(Scheme::Midpoint, n).unwrap();
-    let s = model.rod.node_s();
+    let s = model.rod().node_s();
     let x0 = if warm {
         case.warm_start(&model)
     } else {
         start::strategy(&model).0
     };
     let mut sys = System::new(model, set);
-    let options = Options {
-        strategy: if warm {
-            rodcore::newton::Strategy::Direct
-        } else {
-            rodcore::newton::Strategy::LoadPath
-        },
-        ..Options::default()
-    };
+    let options = Options::default().with_strategy(if warm {
+        rodcore::newton::Strategy::Direct
+    } else {
+        rodcore::newton::Strategy::LoadPath
+    });
     let mut newton = Newton::new(&mut sys, options).expect("analysis");
     let (x, report) = match newton.solve(&x0) {
         Ok(v) => v,
@@ -161,7 +158,7 @@ fn helix_from(
             e.report().map(|r| r.history()).unwrap_or_default()
         ),
     };
-    let model = &newton.system.model;
+    let model = &newton.system().model();
     let exact = case.exact();
     let err = positions(model, &x)
         .iter()
@@ -256,11 +253,10 @@ fn path_points_meet_path_tolerance_and_the_answer_meets_tolerance() {
         let model = case.model(Scheme::Midpoint, 40).unwrap();
         let (x0, _) = start::strategy(&model);
         let mut sys = System::new(model, &Generated);
-        let options = Options {
-            tolerance: 1e-13,
-            path_tolerance,
-            ..Options::default()
-        };
+        let options = Options::default()
+            .with_tolerance(1e-13)
+            .and_then(|o| o.with_path_tolerance(path_tolerance))
+            .expect("valid tolerances");
         let mut newton = Newton::new(&mut sys, options).expect("analysis");
         newton.solve(&x0).expect("the circle solves")
     };

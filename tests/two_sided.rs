@@ -30,12 +30,11 @@ fn models() -> Vec<(&'static str, Model)> {
 }
 
 fn options(elimination: Elimination, threads: usize) -> Options {
-    Options {
-        linear: LinearChoice::Banded,
-        elimination,
-        threads,
-        ..Options::default()
-    }
+    Options::default()
+        .with_threads(threads)
+        .expect("at least one thread")
+        .with_linear(LinearChoice::Banded)
+        .with_elimination(elimination)
 }
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -100,10 +99,7 @@ fn one_iteration_on_two_threads_is_the_one_thread_iteration_bit_for_bit() {
 fn solves_on_two_threads_agree_with_one_thread_and_with_top_down() {
     for (name, model) in models() {
         let mut system = System::new(model.clone(), &Generated);
-        let auto = Options {
-            threads: 2,
-            ..Options::default()
-        };
+        let auto = Options::default().with_threads(2).expect("two threads");
         let picked = Newton::new(&mut system, auto)
             .unwrap()
             .elimination_threads();
@@ -124,10 +120,7 @@ fn solves_on_two_threads_agree_with_one_thread_and_with_top_down() {
                 .unwrap_or_else(|e| panic!("{name}: {e}"))
         };
         // `Auto` with two threads: two-sided at this size.
-        let two = solve(Options {
-            threads: 2,
-            ..Options::default()
-        });
+        let two = solve(Options::default().with_threads(2).expect("two threads"));
         let one = solve(options(Elimination::TwoSided, 1));
         // The default: top-down on one thread.
         let top_down = solve(Options::default());

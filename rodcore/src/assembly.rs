@@ -28,6 +28,7 @@
 //! lane has its scalar kernel's bits, so the numbers are those of the
 //! element-by-element loop.
 
+use crate::error::StructureChange;
 use crate::isa::{Isa, detect_isa};
 use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet, LANES, MAX_ELEMENT_PARAMS};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
@@ -280,13 +281,19 @@ fn end_input(layout: &crate::layout::Layout, row: &EndRowInstance, x: &[f64]) ->
 }
 
 /// The assembled system of one problem with one kernel set.
+///
+/// Built once per model ([`System::new`]); every cached value (pattern, scales,
+/// kernel instances, parameter fills) is derived there from the model. A new
+/// model of the same structure replaces the old one only through
+/// [`System::set_model`], which derives them again.
 pub struct System<'k> {
-    pub model: Model,
+    pub(crate) model: Model,
+    set: &'k dyn KernelSet,
     kernels: Vec<&'k ElementKernel>,
     end_kernels: Vec<Vec<&'k EndRowKernel>>,
     n: usize,
-    pub row_ptr: Vec<usize>,
-    pub col_idx: Vec<usize>,
+    pub(crate) row_ptr: Vec<usize>,
+    pub(crate) col_idx: Vec<usize>,
     /// Local pattern shared by every element, row-major.
     elem_pattern: Vec<(u8, u8)>,
     /// Index of element 0's first entry.
@@ -297,8 +304,8 @@ pub struct System<'k> {
     end_maps: Vec<Vec<Vec<usize>>>,
     /// Global row of each end row, in `model.end_rows()` order.
     end_row_index: Vec<usize>,
-    pub row_scale: Vec<f64>,
-    pub col_scale: Vec<f64>,
+    pub(crate) row_scale: Vec<f64>,
+    pub(crate) col_scale: Vec<f64>,
     entry_scale: Vec<f64>,
     /// The calling thread's kernel scratch.
     scratch: Scratch,
@@ -327,10 +334,10 @@ pub struct System<'k> {
     ramped_params: Vec<Vec<crate::model::Ramped>>,
     /// Kernel evaluations per term, counted for tests that check an absent effect
     /// is never evaluated.
-    pub evaluations: Vec<usize>,
+    evaluations: Vec<usize>,
     /// Hold the distributed loads at full value and let `lambda` ramp only the
     /// end rows (the boundary-condition homotopy of `solution::solve`).
-    pub hold_distributed_loads: bool,
+    pub(crate) hold_distributed_loads: bool,
 }
 
 impl<'k> System<'k> {
@@ -546,6 +553,7 @@ impl<'k> System<'k> {
             static_params,
             ramped_params,
             model,
+            set,
             kernels,
             end_kernels,
             n,
@@ -575,6 +583,59 @@ impl<'k> System<'k> {
             evaluations,
             hold_distributed_loads: false,
         }
+    }
+
+    /// Replaces the model by `model`, a model of the same structure with other
+    /// values (loads, stiffnesses, end values, effect parameters), and derives
+    /// every cached value again, exactly as [`System::new`] does: the system
+    /// then assembles what a new one built from `model` assembles. A model of
+    /// another structure ([`Model::same_structure`]) is refused and the system
+    /// is left as it was.
+    pub fn set_model(&mut self, model: Model) -> Result<(), StructureChange> {
+        self.model.same_structure(&model)?;
+        let fresh = System::new(model, self.set);
+        if fresh.row_ptr != self.row_ptr || fresh.col_idx != self.col_idx {
+            return Err(StructureChange {
+                part: "the Jacobian's pattern",
+            });
+        }
+        let evaluations = std::mem::take(&mut self.evaluations);
+        let hold = self.hold_distributed_loads;
+        *self = fresh;
+        self.evaluations = evaluations;
+        self.hold_distributed_loads = hold;
+        Ok(())
+    }
+
+    /// The model the system assembles.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Row pointers of the Jacobian's pattern (compressed rows).
+    pub fn row_ptr(&self) -> &[usize] {
+        &self.row_ptr
+    }
+
+    /// Column indices of the Jacobian's pattern (compressed rows).
+    pub fn col_idx(&self) -> &[usize] {
+        &self.col_idx
+    }
+
+    /// The scale of each equation: the assembly divides row `i` by `row_scale[i]`.
+    pub fn row_scale(&self) -> &[f64] {
+        &self.row_scale
+    }
+
+    /// The scale of each unknown: the scaled unknown `i` is `x[i] / col_scale[i]`.
+    pub fn col_scale(&self) -> &[f64] {
+        &self.col_scale
+    }
+
+    /// Kernel evaluations per term block, for tests that check an absent
+    /// effect is never evaluated.
+    pub fn evaluations(&self) -> &[usize] {
+        &self.evaluations
     }
 
     /// Number of unknowns (and equations).

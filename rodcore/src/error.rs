@@ -152,6 +152,50 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
+/// A new model given to a live solver ([`crate::newton::Newton::set_model`])
+/// whose structure differs from the one the solver was built for: `part` names
+/// the first part that differs. Values may change on a live solver; structure
+/// may not, because the assembled pattern, its analysis and the kernel
+/// instances follow from it. Build a new solver instead.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StructureChange {
+    pub part: &'static str,
+}
+
+impl fmt::Display for StructureChange {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "the new model differs from the solver's in {}; a live solver takes changes of \
+             values only (build a new solver for a new structure)",
+            self.part
+        )
+    }
+}
+
+impl std::error::Error for StructureChange {}
+
+/// A solver setting refused by its validating setter
+/// ([`crate::newton::Options`]): the `field`, the `value` given and the `rule`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OptionsError {
+    pub field: &'static str,
+    pub value: f64,
+    pub rule: &'static str,
+}
+
+impl fmt::Display for OptionsError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "solver option {} = {}: {}",
+            self.field, self.value, self.rule
+        )
+    }
+}
+
+impl std::error::Error for OptionsError {}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -327,7 +327,7 @@ impl EndRow {
 ///
 /// The solver is generic over this trait; `spanrod::kernels::Generated` and
 /// [`crate::reference::Reference`] implement it.
-pub trait KernelSet {
+pub trait KernelSet: Sync {
     /// A short name for reports ("generated", "reference").
     fn name(&self) -> &'static str;
     fn element(&self, term: ElementTerm) -> &ElementKernel;

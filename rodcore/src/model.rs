@@ -9,7 +9,7 @@
 
 use crate::effects::{CurrentTable, Effect, Hydro, Superposition};
 use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
-use crate::error::ModelError;
+use crate::error::{ModelError, StructureChange};
 use crate::kernel::{ElementTerm, EndRow, MAX_ELEMENT_PARAMS};
 use crate::layout::Layout;
 use crate::rod::Rod;
@@ -18,15 +18,37 @@ use crate::scheme::{Scheme, SchemeError};
 /// One element term applied on some elements, with `p(λ) = fixed + λ load`.
 #[derive(Clone, Debug)]
 pub struct TermBlock {
-    pub term: ElementTerm,
-    pub elements: Vec<usize>,
+    pub(crate) term: ElementTerm,
+    pub(crate) elements: Vec<usize>,
     /// Per element slot of `elements`, the parameters at `λ = 0` and their
     /// rate with `λ`.
-    pub fixed: SlotParams,
-    pub load: SlotParams,
+    pub(crate) fixed: SlotParams,
+    pub(crate) load: SlotParams,
     /// A tabulated current (Morison blocks only): its linear piece at each
     /// element's midpoint depth replaces `vm`, `vd` at every evaluation.
-    pub current: Option<CurrentTable>,
+    pub(crate) current: Option<CurrentTable>,
+}
+
+impl TermBlock {
+    /// The element term of this block.
+    pub fn term(&self) -> ElementTerm {
+        self.term
+    }
+
+    /// The element slots the term acts on.
+    pub fn elements(&self) -> &[usize] {
+        &self.elements
+    }
+
+    /// Per element slot, the parameters at `λ = 0`.
+    pub fn fixed(&self) -> &SlotParams {
+        &self.fixed
+    }
+
+    /// Per element slot, the parameters' rate with `λ`.
+    pub fn load(&self) -> &SlotParams {
+        &self.load
+    }
 }
 
 /// A parameter of a [`TermBlock`] that moves with the load factor
@@ -202,17 +224,24 @@ pub struct Scales {
 
 /// The assembled description of a problem, independent of the kernel set.
 #[derive(Clone, Debug)]
+///
+/// A model is built whole ([`Model::new`], [`Model::with_scheme`]) and read
+/// through its accessors; nothing outside `rodcore` writes its parts, so the
+/// kernel instances always follow from its rod, end conditions and effects.
+/// A live solver takes a new model of the same structure through
+/// [`crate::newton::Newton::set_model`], which re-derives everything cached
+/// from it.
 pub struct Model {
-    pub rod: Rod,
-    pub ends: EndConditions,
-    pub effects: Vec<Effect>,
-    pub layout: Layout,
-    pub blocks: Vec<TermBlock>,
-    pub p0_rows: Vec<EndRowInstance>,
-    pub pl_rows: Vec<EndRowInstance>,
-    pub scales: Scales,
+    pub(crate) rod: Rod,
+    pub(crate) ends: EndConditions,
+    pub(crate) effects: Vec<Effect>,
+    pub(crate) layout: Layout,
+    pub(crate) blocks: Vec<TermBlock>,
+    pub(crate) p0_rows: Vec<EndRowInstance>,
+    pub(crate) pl_rows: Vec<EndRowInstance>,
+    pub(crate) scales: Scales,
     /// The discretisation scheme of every element.
-    pub scheme: Scheme,
+    pub(crate) scheme: Scheme,
 }
 
 /// A row's quantity, its kernel terms, and its ramp (value index, coefficient, target).
@@ -1014,6 +1043,88 @@ impl Model {
             Effect::HydroProfile { .. } => true,
         });
         (!restrained && !moments).then_some("rigid rotation about the chord through P0 and PL")
+    }
+
+    /// The rod: geometry, mesh and sections.
+    pub fn rod(&self) -> &Rod {
+        &self.rod
+    }
+
+    /// The validated end conditions.
+    pub fn ends(&self) -> &EndConditions {
+        &self.ends
+    }
+
+    /// The effects, as given.
+    pub fn effects(&self) -> &[Effect] {
+        &self.effects
+    }
+
+    /// The ordering of the unknowns.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// The element terms with their parameters, one block per term.
+    pub fn blocks(&self) -> &[TermBlock] {
+        &self.blocks
+    }
+
+    /// The end rows at P0 (closures and gauge last).
+    pub fn p0_rows(&self) -> &[EndRowInstance] {
+        &self.p0_rows
+    }
+
+    /// The end rows at PL.
+    pub fn pl_rows(&self) -> &[EndRowInstance] {
+        &self.pl_rows
+    }
+
+    /// The load-aware characteristic scales.
+    pub fn scales(&self) -> Scales {
+        self.scales
+    }
+
+    /// The discretisation scheme of every element.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+
+    /// Whether `other` has the same kernels on the same elements and the same
+    /// end rows, so that one assembled pattern (and its analysis) serves both;
+    /// `Err` names the first part that differs.
+    pub fn same_structure(&self, other: &Model) -> Result<(), StructureChange> {
+        let differs = |part| Err(StructureChange { part });
+        if self.layout != other.layout {
+            return differs("the unknowns (mesh, gauge or extensibility)");
+        }
+        if self.scheme != other.scheme {
+            return differs("the scheme");
+        }
+        if self.blocks.len() != other.blocks.len()
+            || self
+                .blocks
+                .iter()
+                .zip(&other.blocks)
+                .any(|(x, y)| x.term != y.term || x.elements != y.elements)
+        {
+            return differs("the element terms (the set of effects or where they act)");
+        }
+        let rows = |a: &[EndRowInstance], b: &[EndRowInstance]| {
+            a.len() == b.len()
+                && a.iter().zip(b).all(|(x, y)| {
+                    x.end == y.end
+                        && x.direction == y.direction
+                        && x.quantity == y.quantity
+                        && x.ramp.is_some() == y.ramp.is_some()
+                        && x.terms.len() == y.terms.len()
+                        && x.terms.iter().zip(&y.terms).all(|(s, t)| s.0 == t.0)
+                })
+        };
+        if !rows(&self.p0_rows, &other.p0_rows) || !rows(&self.pl_rows, &other.pl_rows) {
+            return differs("the end rows (the kinds of end condition)");
+        }
+        Ok(())
     }
 
     /// All end rows in equation order: P0 rows (closures and gauge last), then PL.

@@ -118,7 +118,7 @@ pub fn compare_with(
     let mut runs = Vec::new();
     let mut needed = None;
     // The previous default, beside the default, where they differ.
-    let own_path = scheme != Scheme::Midpoint && options.strategy == Strategy::LoadPath;
+    let own_path = scheme != Scheme::Midpoint && options.strategy() == Strategy::LoadPath;
     let tip_error = |solution: &rodcore::solution::Solution| -> Result<f64, String> {
         let tip = solution.nodes().last().map(|r| r.r).ok_or("no nodes")?;
         Ok(

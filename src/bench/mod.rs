@@ -390,7 +390,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
             let split = timing::iteration_split(&mut system, &Generated, x, linear, reps)?;
             splits.push(SplitRecord {
                 scene: scene.name,
-                elements: scene.model.layout.elements,
+                elements: scene.model.layout().elements,
                 linear: linear.name(),
                 split,
                 iteration: split.iteration(),
@@ -455,20 +455,15 @@ pub fn run(quick: bool) -> Result<Report, String> {
         }
         let mut system = System::new(scene.model.clone(), &Generated);
         let hwm_reset = n == largest && reset_hwm();
-        let two = Options {
-            threads: 2,
-            ..Options::default()
-        };
+        let two = Options::default()
+            .with_threads(2)
+            .map_err(|e| e.to_string())?;
         let (t, cpu, threads) = timing::newton_iteration_seconds(&mut system, &x, two, reps)?;
         if n == largest {
             two_threads.peak_memory_bytes = if hwm_reset { vm_hwm() } else { None };
             two_threads.newton_iteration_seconds_at_largest = t;
             two_threads.calling_thread_cpu_seconds_at_largest = cpu;
-            let one = Options {
-                elimination: Elimination::TwoSided,
-                threads: 1,
-                ..Options::default()
-            };
+            let one = Options::default().with_elimination(Elimination::TwoSided);
             two_threads.two_sided_one_thread_seconds_at_largest =
                 timing::newton_iteration_seconds(&mut system, &x, one, reps)?.0;
         }
@@ -508,7 +503,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
     // Operation counts per element do not depend on n (but for the ends).
     let n_floor = SHARE_ELEMENTS;
     let probe = System::new(scenes::helix(n_floor).model, &Generated);
-    let banded_probe = BandedSolver::new(probe.model.layout, &probe.row_ptr, &probe.col_idx)
+    let banded_probe = BandedSolver::new(probe.model().layout(), probe.row_ptr(), probe.col_idx())
         .map_err(|e| e.to_string())?;
     let dense_factor_fma = banded_probe.dense_factor_multiply_adds() as f64 / n_floor as f64;
     let dense_solve_fma = banded_probe.dense_solve_multiply_adds() as f64 / n_floor as f64;

@@ -57,10 +57,7 @@ pub fn helix(elements: usize) -> Scene {
         name: "helix",
         model,
         start,
-        options: Options {
-            strategy: Strategy::Direct,
-            ..Options::default()
-        },
+        options: Options::default().with_strategy(Strategy::Direct),
     }
 }
 
@@ -150,7 +147,13 @@ pub fn cantilever(elements: usize, load: f64) -> Scene {
 pub fn cantilever_scheme(elements: usize, load: f64, scheme: Scheme) -> Result<Scene, String> {
     let c = cantilever(elements, load);
     let m = c.model;
-    let model = Model::with_scheme(m.rod, m.ends, m.effects, scheme).map_err(|e| e.to_string())?;
+    let model = Model::with_scheme(
+        m.rod().clone(),
+        m.ends().clone(),
+        m.effects().to_vec(),
+        scheme,
+    )
+    .map_err(|e| e.to_string())?;
     let (start, _) = start::strategy(&model);
     Ok(Scene { model, start, ..c })
 }

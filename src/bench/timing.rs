@@ -166,11 +166,13 @@ impl Solver {
     /// Analyses the system's pattern.
     pub fn new(linear: Linear, system: &System) -> Result<Solver, String> {
         match linear {
-            Linear::Faer => LinearSolver::new(system.unknowns(), &system.row_ptr, &system.col_idx)
-                .map(|s| Solver::Faer(Box::new(s)))
-                .map_err(|e| format!("faer analysis failed: {e:?}")),
+            Linear::Faer => {
+                LinearSolver::new(system.unknowns(), system.row_ptr(), system.col_idx())
+                    .map(|s| Solver::Faer(Box::new(s)))
+                    .map_err(|e| format!("faer analysis failed: {e:?}"))
+            }
             Linear::Banded => {
-                BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx)
+                BandedSolver::new(system.model().layout(), system.row_ptr(), system.col_idx())
                     .map(|s| Solver::Banded(Box::new(s)))
                     .map_err(|e| e.to_string())
             }
@@ -386,17 +388,17 @@ impl Split {
 /// every element, residual + Jacobian (`add_block`, as the assembly calls it)
 /// and then the residual alone, into scratch buffers.
 pub fn kernel_evaluation(system: &System, set: &dyn KernelSet, x: &[f64], reps: usize) -> f64 {
-    let model = &system.model;
-    let layout = model.layout;
+    let model = &system.model();
+    let layout = model.layout();
     let mut params = Vec::with_capacity(32);
     let mut res = [0.0; NODE_UNKNOWNS];
     let mut dense = [0.0; ELEMENT_INPUTS * NODE_UNKNOWNS];
     let mut t = Vec::new();
     for _ in 0..reps.max(1) {
         let start = Instant::now();
-        for (b, block) in model.blocks.iter().enumerate() {
-            let k = set.element(block.term);
-            for (i, &e) in block.elements.iter().enumerate() {
+        for (b, block) in model.blocks().iter().enumerate() {
+            let k = set.element(block.term());
+            for (i, &e) in block.elements().iter().enumerate() {
                 model.element_params(b, i, 1.0, &mut params);
                 let o = layout.node_offset(e);
                 let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
@@ -448,7 +450,7 @@ pub fn iteration_split(
         }
         solver.solve(&mut dx);
         let t3 = Instant::now();
-        trial_point(x, 1.0, &dx, &system.col_scale, &mut x_try);
+        trial_point(x, 1.0, &dx, system.col_scale(), &mut x_try);
         system.evaluate(&x_try, 1.0, &mut trial, None);
         let t4 = Instant::now();
         tk.push((t1 - t0).as_secs_f64() + (t4 - t3).as_secs_f64());
@@ -462,7 +464,7 @@ pub fn iteration_split(
         let t0 = Instant::now();
         solver.evaluate_factor(system, x, &mut res, &mut vals)?;
         solver.step(&res, &mut dx);
-        trial_point(x, 1.0, &dx, &system.col_scale, &mut x_try);
+        trial_point(x, 1.0, &dx, system.col_scale(), &mut x_try);
         system.evaluate(&x_try, 1.0, &mut trial, None);
         tn.push(t0.elapsed().as_secs_f64());
         if let (Some(c0), Some(c1)) = (c0, thread_cpu_seconds()) {
@@ -475,7 +477,7 @@ pub fn iteration_split(
         let (k, f, st) =
             solver.timed_evaluate_factor_step(system, x, &mut res, &mut vals, &mut dx)?;
         let t0 = Instant::now();
-        trial_point(x, 1.0, &dx, &system.col_scale, &mut x_try);
+        trial_point(x, 1.0, &dx, system.col_scale(), &mut x_try);
         system.evaluate(&x_try, 1.0, &mut trial, None);
         ik.push(k + t0.elapsed().as_secs_f64());
         ifa.push(f);
@@ -567,22 +569,24 @@ pub fn sweep(
 ) -> Result<(f64, usize), SolveError> {
     let scene = super::scenes::landing_string(elements, super::scenes::LANDING_OFFSET);
     let x0 = converge(&scene, set)?;
+    // The points' models are built before the clock starts, as `spanrod sweep`
+    // builds its scenes before solving; each point then gives the live solver
+    // its model (`Newton::set_model` derives the system's values again).
+    let models = (0..count)
+        .map(|i| {
+            let offset = super::scenes::LANDING_OFFSET + 0.1 * (i + 1) as f64;
+            super::scenes::landing_string(elements, offset).model
+        })
+        .collect::<Vec<_>>();
     let mut system = System::new(scene.model.clone(), set);
-    let offset_row = system
-        .model
-        .pl_rows
-        .iter()
-        .position(|r| r.direction == Some(0))
-        .expect("the proxy prescribes x at PL");
     let mut newton = Newton::new(&mut system, rodcore::solution::direct())?;
     let mut x = x0;
     let mut iterations = 0;
     let start = Instant::now();
-    for i in 0..count {
-        let offset = super::scenes::LANDING_OFFSET + 0.1 * (i + 1) as f64;
-        if let Some(ramp) = newton.system.model.pl_rows[offset_row].ramp.as_mut() {
-            ramp.target = offset;
-        }
+    for model in models {
+        newton
+            .set_model(model)
+            .expect("the proxy's offsets change values only");
         let (next, report) = newton.solve(&x)?;
         iterations += report.iterations.len();
         x = next;
@@ -611,13 +615,13 @@ pub fn direct_solve_seconds(
         let mut x = scene.start.clone();
         let (mut res, mut dx, mut vals) = (vec![0.0; n], vec![0.0; n], vec![0.0; system.nnz()]);
         let mut converged = false;
-        for it in 0..=scene.options.max_iterations {
+        for it in 0..=scene.options.max_iterations() {
             let factored = solver.evaluate_factor(&mut system, &x, &mut res, &mut vals);
             let norm = res.iter().fold(0.0f64, |m, r| m.max(r.abs()));
             if !norm.is_finite() {
                 return Err(format!("{}: non-finite residual", scene.name));
             }
-            if norm <= scene.options.tolerance {
+            if norm <= scene.options.tolerance() {
                 iterations = it;
                 converged = true;
                 break;
@@ -625,7 +629,7 @@ pub fn direct_solve_seconds(
             factored?;
             solver.step(&res, &mut dx);
             for i in 0..n {
-                x[i] += dx[i] * system.col_scale[i];
+                x[i] += dx[i] * system.col_scale()[i];
             }
         }
         if !converged {

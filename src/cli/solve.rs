@@ -70,10 +70,10 @@ pub fn run(args: &Args) -> ExitCode {
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
     let t0 = Instant::now();
-    let options = scene.solver.apply(Options {
-        threads: usize::from(args.threads),
-        ..Options::default()
-    });
+    let options = match Options::default().with_threads(usize::from(args.threads)) {
+        Ok(o) => scene.solver.apply(o),
+        Err(e) => return fail(format!("--threads: {e}")),
+    };
     let solution = match rodcore::solution::solve(model, &Generated, options) {
         Ok(s) => s,
         Err(e) => {
@@ -179,7 +179,7 @@ pub fn run(args: &Args) -> ExitCode {
             "linear     block-banded LU eliminated from both ends at once, on {k} thread(s) (--threads)"
         );
     }
-    if let Some(t) = solution.model.layout.tau_index() {
+    if let Some(t) = solution.model.layout().tau_index() {
         println!(
             "gauge      both ends pinned: the roll about the tangent is a gauge, closed by a torque along d3(0) (tau = {:.3e} N m, must vanish) and a roll condition at P0",
             solution.x[t]

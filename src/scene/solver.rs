@@ -33,9 +33,9 @@ impl Default for SolverSettings {
     fn default() -> Self {
         let o = Options::default();
         SolverSettings {
-            tolerance: o.tolerance,
-            path_tolerance: o.path_tolerance,
-            max_iterations: o.max_iterations,
+            tolerance: o.tolerance(),
+            path_tolerance: o.path_tolerance(),
+            max_iterations: o.max_iterations(),
         }
     }
 }
@@ -79,11 +79,13 @@ impl SolverSettings {
 
     /// `options` with these settings.
     pub fn apply(&self, options: Options) -> Options {
-        Options {
-            tolerance: self.tolerance,
-            path_tolerance: self.path_tolerance,
-            max_iterations: self.max_iterations,
-            ..options
-        }
+        // `read` keeps each setting inside its setter's rule (the tolerances
+        // in 1e-15..=1e-2, iterations from 1), so no setter can refuse it.
+        let refused = "SolverSettings::read keeps its values inside the setters' rules";
+        options
+            .with_tolerance(self.tolerance)
+            .and_then(|o| o.with_path_tolerance(self.path_tolerance))
+            .and_then(|o| o.with_max_iterations(self.max_iterations))
+            .expect(refused)
     }
 }

@@ -133,23 +133,6 @@ fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
     v
 }
 
-/// Whether two models have the same kernels on the same elements and end rows,
-/// so that one assembled system (and its analysed pattern) serves both.
-pub fn same_structure(a: &Model, b: &Model) -> bool {
-    a.layout.unknowns() == b.layout.unknowns()
-        && a.layout.gauge == b.layout.gauge
-        && a.blocks.len() == b.blocks.len()
-        && a.blocks
-            .iter()
-            .zip(&b.blocks)
-            .all(|(x, y)| x.term == y.term && x.elements == y.elements)
-        && a.p0_rows.len() == b.p0_rows.len()
-        && a.pl_rows.len() == b.pl_rows.len()
-        && a.end_rows().zip(b.end_rows()).all(|(x, y)| {
-            x.terms.len() == y.terms.len() && x.terms.iter().zip(&y.terms).all(|(s, t)| s.0 == t.0)
-        })
-}
-
 /// The scenes of every grid point, in grid order (first key fastest), checked
 /// before anything is solved.
 pub fn scenes(base: &toml::Value, vary: &[Vary]) -> Result<Vec<(Scene, [usize; 2])>, SceneError> {
@@ -270,12 +253,13 @@ fn solve_chain(
             }
         };
         let mut solved: Option<(Solution, bool)> = None;
+        // The live solver takes the point's model and settings only through
+        // `set_model` / `set_options`, which derive every cached value again;
+        // a model of another structure is refused, and the point is solved cold.
         if let Some(x0) = &previous
-            && same_structure(&newton.system.model, &model)
+            && newton.set_model(model.clone()).is_ok()
+            && newton.set_options(scene.solver.apply(direct())).is_ok()
         {
-            newton.system.model = model.clone();
-            // A sweep may vary the solver's own keys too.
-            newton.options = scene.solver.apply(direct());
             guess.clone_from(x0);
             if let [(a, xa), (b, xb)] = &history[..] {
                 let here = scenes[p].1;

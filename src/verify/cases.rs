@@ -227,10 +227,10 @@ impl Case {
     /// attitude is zero and the gauge torque starts at zero).
     pub fn warm_start(&self, model: &Model) -> Vec<f64> {
         let exact = self.exact();
-        let layout = model.layout;
+        let layout = model.layout();
         let mut x = vec![0.0; layout.unknowns()];
         let mut prev: Option<[f64; 4]> = None;
-        for (i, s) in model.rod.node_s().into_iter().enumerate() {
+        for (i, s) in model.rod().node_s().into_iter().enumerate() {
             let p = match &exact {
                 Exact::Rod(rod) => rod.pose(s),
                 Exact::Cable(cable) => cable_pose(cable, s),

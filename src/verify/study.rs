@@ -275,10 +275,9 @@ pub const CONVERGENCE_CASES: [Case; 2] = [
 pub const WARM_TOLERANCE: f64 = 1e-13;
 
 fn warm_options() -> Options {
-    Options {
-        tolerance: WARM_TOLERANCE,
-        ..direct()
-    }
+    direct()
+        .with_tolerance(WARM_TOLERANCE)
+        .expect("WARM_TOLERANCE is a valid tolerance")
 }
 
 /// One solve of `case` with `scheme` on `n` elements.
@@ -333,10 +332,9 @@ pub fn run_one(
         Start::Strategy => solve(
             model,
             kernels.set(),
-            Options {
-                tolerance: WARM_TOLERANCE,
-                ..Options::default()
-            },
+            Options::default()
+                .with_tolerance(WARM_TOLERANCE)
+                .expect("WARM_TOLERANCE is a valid tolerance"),
         ),
         Start::Warm => {
             let x0 = case.warm_start(&model);

@@ -10,61 +10,21 @@
 
 pub mod banded;
 pub mod linear;
+mod options;
 pub mod report;
 pub mod spectrum;
 pub mod worker;
 
 use crate::assembly::{Part, Scratch, System};
+use crate::error::StructureChange;
+use crate::model::Model;
 use banded::BandedSolver;
 use linear::{LinearError, LinearSolver};
+pub use options::{Elimination, LinearChoice, Options, Strategy};
 pub use report::{Crossing, Iteration, SignChange, SolveError, SolveReport, StopReason};
 use spectrum::Spectrum;
 use std::time::Instant;
 use worker::Worker;
-
-/// How to reach full load.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Strategy {
-    /// Follow the load path from the start state (the default).
-    LoadPath,
-    /// Plain Newton at full load from the given start.
-    Direct,
-}
-
-/// Which factorisation solves the Newton steps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum LinearChoice {
-    /// The block-banded solver when the pattern fits the layout's band (it
-    /// always does for assembled models), else faer's general sparse LU. A
-    /// pivot the banded solver finds too small is checked by faer's LU on the
-    /// same values before the matrix is called singular (`SecondOpinion`).
-    #[default]
-    Auto,
-    /// faer's simplicial sparse LU (the general path).
-    Faer,
-    /// The specialised almost-block-diagonal elimination (`banded`).
-    Banded,
-}
-
-/// How the block-banded LU eliminates.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Elimination {
-    /// Two-sided when `Options::threads` is at least 2 (not the default)
-    /// and the rod has at least [`TWO_SIDED_MIN_ELEMENTS`] elements, else
-    /// top-down.
-    #[default]
-    Auto,
-    /// One pass from P0 to PL (one thread).
-    TopDown,
-    /// From both ends at once, meeting at the middle node: the halves'
-    /// assembly, elimination, back substitution and the line search's
-    /// residual run on two threads when `Options::threads` is at least 2,
-    /// one after the other on the calling thread otherwise (the same
-    /// numbers, bit for bit). It pivots in other windows than
-    /// [`Elimination::TopDown`], so its factors, steps and solutions differ
-    /// from those at rounding level.
-    TwoSided,
-}
 
 /// Below this many elements [`Elimination::Auto`] stays top-down: handing
 /// work to the second thread costs a few microseconds, a whole iteration of
@@ -267,70 +227,63 @@ impl Linear {
     }
 }
 
-/// Solver settings.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Options {
-    /// Convergence: scaled residual (infinity norm) below this.
-    pub tolerance: f64,
-    /// Convergence of the points of the load path short of full load: the
-    /// scaled residual below the larger of this and `tolerance`. Those points
-    /// only carry the continuation (the next predictor, the signs of `det J`),
-    /// and a path point held to a tolerance near the rounding floor (verify's
-    /// 1e-13) can stall there and fail a solve that would have reached full
-    /// load; the full-load point always meets `tolerance`.
-    pub path_tolerance: f64,
-    /// Newton iterations per load step.
-    pub max_iterations: usize,
-    /// Newton iterations of the first solve of a load path, at `lambda = 0`
-    /// (at least `max_iterations`). A start strategy's shape (an arc or a
-    /// Hermite curve between the end poses) is rarely an equilibrium of the
-    /// unloaded rod: that solve is fully nonlinear, from far away, and its
-    /// first steps are heavily damped (`docs/solver.md`, "The start solve").
-    pub start_iterations: usize,
-    pub strategy: Strategy,
-    /// First load step, and the smallest one tried before giving up.
-    pub initial_step: f64,
-    pub min_step: f64,
-    pub max_step: f64,
-    /// A natural load step shorter than this switches to pseudo-arclength
-    /// continuation (a fold of the load path).
-    pub arclength_switch: f64,
-    /// A natural step across which a critical point was seen (a sign change of
-    /// `det J`, or of a pair of eigenvalues nearest zero) is retried shorter
-    /// until it is no longer than this: a long step can jump over a critical
-    /// point onto another branch. A crossing that persists on a step this short
-    /// lies on the path, and is reported.
-    pub crossing_step: f64,
-    /// The factorisation of the Newton steps.
-    pub linear: LinearChoice,
-    /// How the block-banded LU eliminates (see [`Elimination`]).
-    pub elimination: Elimination,
-    /// Threads one solve may use (1 or 2; more count as 2): the two-sided
-    /// elimination's halves run on two. The default is 1: on the shared
-    /// 2-CPU machine of `benches/README.md` two threads were not faster
-    /// (the second thread seldom had a CPU of its own), and callers that
-    /// already run solves in parallel (`spanrod sweep`) would oversubscribe.
-    pub threads: usize,
+/// The factorisation for `system` under `options`: the pattern's analysis and,
+/// when the two-sided elimination runs, its second thread and scratch.
+fn analyse(system: &System, options: &Options) -> Result<(Linear, Option<Halves>), SolveError> {
+    let n = system.unknowns();
+    let faer = |system: &System| {
+        LinearSolver::new(n, &system.row_ptr, &system.col_idx)
+            .map(|l| Linear::Faer(Box::new(l)))
+            .map_err(|_| SolveError::Analysis)
+    };
+    let banded = |system: &System, second: bool| {
+        BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx).map(|b| {
+            let second = second.then_some(SecondOpinion {
+                faer: None,
+                active: false,
+                taken: 0,
+            });
+            Linear::Banded(Box::new(b), second)
+        })
+    };
+    let mut linear = match options.linear {
+        LinearChoice::Faer => faer(system)?,
+        LinearChoice::Banded => banded(system, false).map_err(|_| SolveError::Analysis)?,
+        LinearChoice::Auto => match banded(system, true) {
+            Ok(l) => l,
+            Err(_) => faer(system)?,
+        },
+    };
+    let two_sided = match options.elimination {
+        Elimination::TopDown => false,
+        Elimination::TwoSided => true,
+        Elimination::Auto => {
+            options.threads >= 2 && system.model.layout.elements >= TWO_SIDED_MIN_ELEMENTS
+        }
+    };
+    let enabled = match &mut linear {
+        Linear::Banded(b, _) => two_sided && b.enable_two_sided(),
+        Linear::Faer(_) => false,
+    };
+    let halves = enabled.then(|| Halves {
+        // No second thread to be had: both halves on this one.
+        worker: if options.threads >= 2 {
+            Worker::new()
+        } else {
+            None
+        },
+        scratch: [system.scratch(), system.scratch()],
+    });
+    Ok((linear, halves))
 }
 
-impl Default for Options {
-    fn default() -> Self {
-        Options {
-            tolerance: 1e-10,
-            path_tolerance: 1e-8,
-            max_iterations: 25,
-            start_iterations: 100,
-            strategy: Strategy::LoadPath,
-            initial_step: 0.25,
-            min_step: 1.0 / 4096.0,
-            max_step: 0.5,
-            arclength_switch: 1.0 / 64.0,
-            crossing_step: 1.0 / 64.0,
-            linear: LinearChoice::Auto,
-            elimination: Elimination::Auto,
-            threads: 1,
-        }
-    }
+/// The eigenvalues nearest zero are followed along the path only where a
+/// section has `A = B`, where the bending modes cross zero in pairs: a choice
+/// that follows from the model's values.
+fn spectrum_for(system: &System) -> Option<Spectrum> {
+    let rod = &system.model.rod;
+    let degenerate = (0..rod.elements()).any(|e| rod.section(e).is_isotropic());
+    degenerate.then(|| Spectrum::new(system.unknowns()))
 }
 
 fn inf_norm(v: &[f64]) -> f64 {
@@ -385,7 +338,7 @@ pub const MAX_CONTINUATION_STEPS: usize = 400;
 /// A Newton solver bound to one assembled system: the pattern is analysed once
 /// and the buffers are reused by every iteration and every later solve.
 pub struct Newton<'s, 'k> {
-    pub system: &'s mut System<'k>,
+    pub(crate) system: &'s mut System<'k>,
     linear: Linear,
     res: Vec<f64>,
     trial: Vec<f64>,
@@ -403,63 +356,16 @@ pub struct Newton<'s, 'k> {
     spectrum: Option<Spectrum>,
     /// The two-sided elimination's second thread and scratch, when it runs.
     halves: Option<Halves>,
-    pub options: Options,
+    pub(crate) options: Options,
 }
 
 impl<'s, 'k> Newton<'s, 'k> {
     pub fn new(system: &'s mut System<'k>, options: Options) -> Result<Self, SolveError> {
         let n = system.unknowns();
-        let faer = |system: &System<'k>| {
-            LinearSolver::new(n, &system.row_ptr, &system.col_idx)
-                .map(|l| Linear::Faer(Box::new(l)))
-                .map_err(|_| SolveError::Analysis)
-        };
-        let banded = |system: &System<'k>, second: bool| {
-            BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx).map(|b| {
-                let second = second.then_some(SecondOpinion {
-                    faer: None,
-                    active: false,
-                    taken: 0,
-                });
-                Linear::Banded(Box::new(b), second)
-            })
-        };
-        let mut linear = match options.linear {
-            LinearChoice::Faer => faer(system)?,
-            LinearChoice::Banded => banded(system, false).map_err(|_| SolveError::Analysis)?,
-            LinearChoice::Auto => match banded(system, true) {
-                Ok(l) => l,
-                Err(_) => faer(system)?,
-            },
-        };
-        let two_sided = match options.elimination {
-            Elimination::TopDown => false,
-            Elimination::TwoSided => true,
-            Elimination::Auto => {
-                options.threads >= 2 && system.model.layout.elements >= TWO_SIDED_MIN_ELEMENTS
-            }
-        };
-        let enabled = match &mut linear {
-            Linear::Banded(b, _) => two_sided && b.enable_two_sided(),
-            Linear::Faer(_) => false,
-        };
-        let halves = if enabled {
-            Some(Halves {
-                // No second thread to be had: both halves on this one.
-                worker: if options.threads >= 2 {
-                    Worker::new()
-                } else {
-                    None
-                },
-                scratch: [system.scratch(), system.scratch()],
-            })
-        } else {
-            None
-        };
+        let (linear, halves) = analyse(system, &options)?;
         let nnz = system.nnz();
-        let rod = &system.model.rod;
-        let degenerate = (0..rod.elements()).any(|e| rod.section(e).is_isotropic());
         Ok(Newton {
+            spectrum: spectrum_for(system),
             system,
             linear,
             res: vec![0.0; n],
@@ -471,10 +377,54 @@ impl<'s, 'k> Newton<'s, 'k> {
             guess: vec![0.0; n],
             tangent: vec![0.0; n],
             d_lambda: vec![0.0; n],
-            spectrum: degenerate.then(|| Spectrum::new(n)),
             halves,
             options,
         })
+    }
+
+    /// The assembled system the solver works on.
+    pub fn system(&self) -> &System<'k> {
+        self.system
+    }
+
+    /// The model the solver works on.
+    pub fn model(&self) -> &Model {
+        self.system.model()
+    }
+
+    /// The solver's settings.
+    pub fn options(&self) -> &Options {
+        &self.options
+    }
+
+    /// Gives the live solver a new model of the same structure (other loads,
+    /// stiffnesses, end values or effect parameters). Everything cached from
+    /// the model is derived again ([`System::set_model`], and the solver's own
+    /// per-model choices), and the pattern's analysis is kept; afterwards the
+    /// solver computes what a new solver built from `model` computes. A model
+    /// of another structure is refused ([`StructureChange`]) and the solver
+    /// keeps its model.
+    pub fn set_model(&mut self, model: Model) -> Result<(), StructureChange> {
+        self.system.set_model(model)?;
+        self.spectrum = spectrum_for(self.system);
+        if let Some(h) = self.halves.as_mut() {
+            h.scratch = [self.system.scratch(), self.system.scratch()];
+        }
+        Ok(())
+    }
+
+    /// Replaces the solver's settings. Settings that choose the factorisation
+    /// (`linear`, `elimination`, `threads`) analyse the pattern again when they
+    /// change, as [`Newton::new`] does.
+    pub fn set_options(&mut self, options: Options) -> Result<(), SolveError> {
+        let same_analysis = options.linear == self.options.linear
+            && options.elimination == self.options.elimination
+            && options.threads.min(2) == self.options.threads.min(2);
+        if !same_analysis {
+            (self.linear, self.halves) = analyse(self.system, &options)?;
+        }
+        self.options = options;
+        Ok(())
     }
 
     /// Whether the two-sided elimination runs, and on how many threads.
