@@ -76,6 +76,33 @@ pub fn set(scene: &mut Value, path: &str, v: f64) -> Result<(), SceneError> {
     Ok(())
 }
 
+/// The key path of every number in `scene`, in document order: the keys
+/// [`set`] can change without adding one, so every key a sweep can vary in
+/// this scene short of a default it omits.
+pub fn numbers(scene: &Value) -> Vec<String> {
+    fn walk(v: &Value, path: &str, out: &mut Vec<String>) {
+        let join = |k: &str| {
+            if path.is_empty() {
+                k.to_string()
+            } else {
+                format!("{path}.{k}")
+            }
+        };
+        match v {
+            Value::Integer(_) | Value::Float(_) => out.push(path.to_string()),
+            Value::Table(t) => t.iter().for_each(|(k, v)| walk(v, &join(k), out)),
+            Value::Array(items) => items
+                .iter()
+                .enumerate()
+                .for_each(|(i, v)| walk(v, &join(&i.to_string()), out)),
+            Value::String(_) | Value::Boolean(_) | Value::Datetime(_) => {}
+        }
+    }
+    let mut out = vec![];
+    walk(scene, "", &mut out);
+    out
+}
+
 /// `v` as an integer when it is one (and exactly representable as `i64`),
 /// else as a float.
 fn number(v: f64) -> Value {
@@ -113,6 +140,17 @@ mod tests {
         set(&mut v, "ends.p0.ratio", 0.5).unwrap();
         assert_eq!(v["ends"]["p0"]["iterations"].as_integer(), Some(7));
         assert_eq!(v["ends"]["p0"]["ratio"].as_float(), Some(0.5));
+        assert_eq!(
+            numbers(&v),
+            [
+                "effects.1.direction",
+                "ends.p0.iterations",
+                "ends.p0.position.0",
+                "ends.p0.position.1",
+                "ends.p0.position.2",
+                "ends.p0.ratio",
+            ]
+        );
         let e = set(&mut v, "effects.0.kind", 1.0).unwrap_err();
         assert_eq!(
             e.to_string(),

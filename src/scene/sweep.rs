@@ -101,8 +101,26 @@ pub fn output_names(scene: &Scene) -> Vec<&'static str> {
             v.extend(["mises_triaxial_p0", "mises_triaxial_max"]);
         }
     }
+    v.extend(END_LOAD_COLUMNS);
     v
 }
+
+/// The loads the supports apply, by component in inertial axes (N, N m), at
+/// P0 then PL: the signed counterparts of `force_p0` and `moment_p0`.
+pub const END_LOAD_COLUMNS: [&str; 12] = [
+    "force_p0_x",
+    "force_p0_y",
+    "force_p0_z",
+    "moment_p0_x",
+    "moment_p0_y",
+    "moment_p0_z",
+    "force_pl_x",
+    "force_pl_y",
+    "force_pl_z",
+    "moment_pl_x",
+    "moment_pl_y",
+    "moment_pl_z",
+];
 
 fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
     let nodes = solution.nodes();
@@ -129,6 +147,10 @@ fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
                     .fold(0.0, f64::max),
             );
         }
+    }
+    for end in 0..2 {
+        v.extend(ends.force[end]);
+        v.extend(ends.moment[end]);
     }
     v
 }

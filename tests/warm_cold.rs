@@ -1,0 +1,198 @@
+//! A sweep's warm-started points equal cold solves of the same scenes.
+//!
+//! For every number of the cantilever, the helix and the landing string (the
+//! keys come from the scene itself, [`path::numbers`]), the value is moved a
+//! little, and a sweep's warm-started point (a live solver given the point's
+//! model through `Newton::set_model`) is compared with a cold solve of the
+//! same scene, output by output: both sweep directions, and two threads. A
+//! solver that kept values derived from the first point's model (the load
+//! rates, the scales, the spectrum choice) would return the first point's
+//! answer here; the comparison is relative to each group of outputs
+//! (forces, moments, positions, stresses), at 1e-9.
+
+use spanrod::scene::sweep::{self, Point, Vary};
+use spanrod::scene::{Scene, path};
+use std::fmt::Write;
+
+const RELATIVE: f64 = 1e-9;
+/// The solver tolerance of every solve here (scaled residual).
+const TOLERANCE: f64 = 1e-13;
+
+/// The first sweep point, solved cold (a chain's first point takes the full
+/// strategy, as `spanrod solve` does).
+fn cold(base: &toml::Value, key: &str, value: f64) -> Option<Point> {
+    let vary = [Vary {
+        key: key.to_string(),
+        values: vec![value],
+    }];
+    let scenes = sweep::scenes(base, &vary).ok()?;
+    Some(sweep::run(&scenes, &vary, 1, &|| {}).remove(0))
+}
+
+/// The four values of a key: its own and three neighbours.
+fn values(v: &toml::Value) -> Option<[f64; 4]> {
+    match v {
+        toml::Value::Integer(i) => {
+            let i = *i as f64;
+            Some([i, i + 1.0, i + 2.0, i + 3.0])
+        }
+        toml::Value::Float(x) => {
+            let step = if *x == 0.0 { 1e-3 } else { 0.01 * x.abs() };
+            Some([*x, x + step, x + 2.0 * step, x + 3.0 * step])
+        }
+        _ => None,
+    }
+}
+
+fn lookup<'a>(v: &'a toml::Value, key: &str) -> &'a toml::Value {
+    key.split('.').fold(v, |v, k| match v {
+        toml::Value::Array(a) => &a[k.parse::<usize>().expect("an index")],
+        other => &other[k],
+    })
+}
+
+/// The group of each output column, for the scale its difference is relative to.
+fn group(name: &str) -> &'static str {
+    if name.starts_with("force") || name.starts_with("tension") {
+        "force"
+    } else if name.starts_with("moment") {
+        "moment"
+    } else if name.starts_with("mises") {
+        "stress"
+    } else {
+        "position"
+    }
+}
+
+/// Compares a warm point with a cold one; an error message if they differ.
+fn compare(names: &[&str], warm: &Point, cold: &Point) -> Result<(), String> {
+    if warm.converged != cold.converged {
+        return Err(format!(
+            "warm converged {} ({:?}), cold converged {} ({:?})",
+            warm.converged, warm.error, cold.converged, cold.error
+        ));
+    }
+    if !cold.converged {
+        return Ok(());
+    }
+    for (i, name) in names.iter().enumerate() {
+        let scale = names
+            .iter()
+            .zip(&cold.outputs)
+            .filter(|(n, _)| group(n) == group(name))
+            .map(|(_, v)| v.abs())
+            .fold(f64::MIN_POSITIVE, f64::max);
+        let (a, b) = (warm.outputs[i], cold.outputs[i]);
+        if !((a - b).abs() <= RELATIVE * scale) {
+            return Err(format!(
+                "{name}: warm {a:e}, cold {b:e} (relative {:.1e})",
+                (a - b).abs() / scale
+            ));
+        }
+    }
+    Ok(())
+}
+
+struct Tally {
+    keys: usize,
+    warm_points: usize,
+    refused: Vec<String>,
+    failures: String,
+}
+
+fn check_scene(file: &str) -> Tally {
+    let text = std::fs::read_to_string(format!("{}/examples/{file}", env!("CARGO_MANIFEST_DIR")))
+        .expect("the example scene");
+    let mut base: toml::Value = toml::from_str(&text).expect("valid TOML");
+    // Both paths converge far below the comparison: at the default tolerance
+    // (1e-10, scaled residual) two converged answers of the landing string
+    // may differ by 1.5e-8 in a reaction moment, whichever path reached them.
+    let solver = toml::Table::from_iter([("tolerance".to_string(), TOLERANCE.into())]);
+    base.as_table_mut()
+        .expect("a scene is a table")
+        .insert("solver".into(), solver.into());
+    let scene = Scene::from_value(base.clone()).expect("a valid scene");
+    let names = sweep::output_names(&scene);
+    let mut tally = Tally {
+        keys: 0,
+        warm_points: 0,
+        refused: vec![],
+        failures: String::new(),
+    };
+    for key in path::numbers(&base) {
+        let Some(v) = values(lookup(&base, &key)) else {
+            continue;
+        };
+        let vary = |values: Vec<f64>| {
+            [Vary {
+                key: key.clone(),
+                values,
+            }]
+        };
+        // A moved value the scene reader refuses (an attitude off unit
+        // length, a count out of range) is a refused scene for every path.
+        let grid = vary(v.to_vec());
+        let Ok(scenes) = sweep::scenes(&base, &grid) else {
+            tally.refused.push(key.clone());
+            continue;
+        };
+        tally.keys += 1;
+        let colds: Vec<Point> = v
+            .iter()
+            .map(|&x| cold(&base, &key, x).expect("read once already"))
+            .collect();
+        let mut check = |label: &str, warm: &Point, cold: &Point| {
+            tally.warm_points += usize::from(warm.warm);
+            if let Err(e) = compare(&names, warm, cold) {
+                let _ = writeln!(tally.failures, "{file} {key} ({label}): {e}");
+            }
+        };
+        // Forward: v then v + step; backward: v + step then v.
+        for (label, order) in [("forward", [0, 1]), ("backward", [1, 0])] {
+            let g = vary(order.iter().map(|&i| v[i]).collect());
+            let s = sweep::scenes(&base, &g).expect("read once already");
+            let points = sweep::run(&s, &g, 1, &|| {});
+            check(label, &points[1], &colds[order[1]]);
+        }
+        // Two threads: chains [v, v1] and [v2, v3], each with a warm point.
+        let points = sweep::run(&scenes, &grid, 2, &|| {});
+        check("two threads", &points[1], &colds[1]);
+        check("two threads", &points[3], &colds[3]);
+    }
+    tally
+}
+
+fn run(file: &str) {
+    let t = check_scene(file);
+    eprintln!(
+        "{file}: {} keys compared, {} warm points, refused by the reader when moved: {:?}",
+        t.keys, t.warm_points, t.refused
+    );
+    assert!(
+        t.failures.is_empty(),
+        "warm and cold differ:\n{}",
+        t.failures
+    );
+    // The comparison is not vacuous: most points took the warm path.
+    assert!(
+        t.warm_points >= 3 * t.keys,
+        "{file}: only {} of {} points were warm",
+        t.warm_points,
+        4 * t.keys
+    );
+}
+
+#[test]
+fn cantilever_warm_equals_cold() {
+    run("cantilever.toml");
+}
+
+#[test]
+fn helix_warm_equals_cold() {
+    run("helix.toml");
+}
+
+#[test]
+fn landing_string_warm_equals_cold() {
+    run("landing_string.toml");
+}
