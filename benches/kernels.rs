@@ -7,8 +7,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use rodcore::kernel::{ElementTerm, EndRow, KernelSet};
 use rodcore::reference::Reference;
-use spanrod::check::{self, Rng, Special};
 use spanrod::kernels::Generated;
+use spanrod_cli::check::{self, Rng, Special};
 use std::hint::black_box;
 
 fn elements(c: &mut Criterion) {

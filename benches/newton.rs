@@ -13,10 +13,10 @@ use rodcore::assembly::System;
 use rodcore::kernel::KernelSet;
 use rodcore::newton::Newton;
 use rodcore::reference::Reference;
-use spanrod::bench::SIZES;
-use spanrod::bench::scenes::{self, Scene};
-use spanrod::bench::timing::{self, Linear, Solver};
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::SIZES;
+use spanrod_cli::bench::scenes::{self, Scene};
+use spanrod_cli::bench::timing::{self, Linear, Solver};
 use std::hint::black_box;
 use std::time::Duration;
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The kernel share of the landing string's Newton iteration by the profiler:
-# for each binary of `examples/landing_string_iterations.rs` given (built from
+# for each binary of `benches/drivers/landing_string_iterations.rs` given (built from
 # different commits, say), in turn for ROUNDS rounds, `perf record` of 800
 # iterations, then the share of samples outside the banded elimination
 # (symbols of `newton::banded` and the copies it makes, memmove/memcpy).

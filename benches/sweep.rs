@@ -6,8 +6,8 @@
 use criterion::{
     BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
 };
-use spanrod::bench::timing;
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::timing;
 use std::time::Duration;
 
 const STEPS: usize = 20;

@@ -40,11 +40,7 @@
 //! assert!(res.iter().all(|r| r.abs() < 1e-15));
 //! ```
 
-pub mod bcs;
-pub mod bench;
-pub mod check;
 pub mod kernels;
-pub mod verify;
 
 pub use rodcore;
 pub use rodcore::newton::{Options, SolveError};

@@ -15,9 +15,9 @@ use rodcore::newton::banded::BandedSolver;
 use rodcore::newton::linear::{LinearError, LinearSolver};
 use rodcore::rod::{Rod, Section};
 use rodcore::start::{self, quat_from_axes};
-use spanrod::bench::scenes;
-use spanrod::check::Rng;
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::scenes;
+use spanrod_cli::check::Rng;
 
 mod support;
 use support::models::pinned_pinned;

@@ -6,7 +6,7 @@ use spanrod::kernels::Generated;
 #[test]
 fn all_729_combinations() {
     let (reference, records) =
-        spanrod::bcs::check(&Generated, 12).expect("reference configuration solves");
+        spanrod_cli::bcs::check(&Generated, 12).expect("reference configuration solves");
     let tip = reference.values.position[1];
     // Large deflection: the tip is far from the straight rod's 10 m.
     assert!(
@@ -92,8 +92,8 @@ fn all_729_combinations() {
 
 #[test]
 fn element_equations_leave_twelve_end_parameters() {
-    let r = spanrod::bcs::reference(&Generated, 12).expect("reference solves");
-    let dof = spanrod::bcs::degrees_of_freedom(&Generated, &r);
+    let r = spanrod_cli::bcs::reference(&Generated, 12).expect("reference solves");
+    let dof = spanrod_cli::bcs::degrees_of_freedom(&Generated, &r);
     assert_eq!(dof.unknowns, 14 * 13);
     assert_eq!(dof.element_equations, 14 * 12);
     // Full row rank, measured: the element equations are independent.
@@ -111,7 +111,7 @@ fn a_creeping_load_path_is_a_step_limit_error() {
     use rodcore::ends::Combination;
     use rodcore::newton::{MAX_CONTINUATION_STEPS, Newton, Options, SolveError};
     use rodcore::start::StartKind;
-    let r = spanrod::bcs::reference(&Generated, 12).expect("reference solves");
+    let r = spanrod_cli::bcs::reference(&Generated, 12).expect("reference solves");
     let pick = |names: &[&str]| {
         let all = ["x", "y", "z", "rx", "ry", "rz"];
         std::array::from_fn(|i| names.contains(&all[i]))
@@ -123,7 +123,7 @@ fn a_creeping_load_path_is_a_step_limit_error() {
     assert_eq!(comb.label(), "p0[x z rx] pl[x y z ry rz]");
     let model = rodcore::model::Model::new(
         r.model.rod().clone(),
-        spanrod::bcs::conditions(&r, &comb),
+        spanrod_cli::bcs::conditions(&r, &comb),
         r.model.effects().to_vec(),
     )
     .expect("model");

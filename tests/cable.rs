@@ -55,7 +55,7 @@ use rodcore::solution::Solution;
 use rodcore::start::StartKind;
 use spanrod::kernels::Generated;
 use spanrod::scene::mesh::{Mesh, Toward};
-use spanrod::verify::cases::Case;
+use spanrod_cli::verify::cases::Case;
 
 const LENGTH: f64 = 100.0;
 const TENSION: f64 = 1e4;

@@ -6,8 +6,8 @@
 
 use rodcore::kernel::{ElementTerm, EndRow, KernelSet};
 use rodcore::reference::Reference;
-use spanrod::check::{self, FD_RTOL, RTOL, Rng, Special};
 use spanrod::kernels::Generated;
+use spanrod_cli::check::{self, FD_RTOL, RTOL, Rng, Special};
 
 #[test]
 fn tables_follow_the_model_order_and_the_contract() {
@@ -295,7 +295,7 @@ fn lane_copies_equal_the_scalar_kernels_lane_by_lane() {
 #[test]
 fn assembly_storing_the_first_term_matches_the_raw_evaluation() {
     use rodcore::assembly::System;
-    let scene = spanrod::bench::scenes::landing_string_scene(24).expect("landing string");
+    let scene = spanrod_cli::bench::scenes::landing_string_scene(24).expect("landing string");
     let model = scene.model.clone();
     let terms: Vec<ElementTerm> = model.blocks().iter().map(|b| b.term()).collect();
     assert!(
@@ -357,7 +357,7 @@ impl rodcore::assembly::JacobianSink for Recorder {
 #[test]
 fn assembly_by_parts_matches_the_whole_bit_for_bit() {
     use rodcore::assembly::{Part, System};
-    let scene = spanrod::bench::scenes::landing_string_scene(24).expect("landing string");
+    let scene = spanrod_cli::bench::scenes::landing_string_scene(24).expect("landing string");
     let model = scene.model.clone();
     let (mut x, _) = rodcore::start::strategy(&model);
     for (i, v) in x.iter_mut().enumerate() {

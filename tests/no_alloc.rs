@@ -15,8 +15,8 @@ use rodcore::model::Model;
 use rodcore::newton::banded::BandedSolver;
 use rodcore::newton::linear::LinearSolver;
 use rodcore::newton::{LinearChoice, Newton, Options, SolveError, Strategy};
-use spanrod::bench::scenes;
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::scenes;
 use std::alloc::{GlobalAlloc, Layout, System as Heap};
 use std::cell::Cell;
 

@@ -7,8 +7,8 @@
 use rodcore::assembly::System;
 use rodcore::model::Model;
 use rodcore::newton::{Elimination, LinearChoice, Newton, Options, SolveError, Strategy};
-use spanrod::bench::scenes;
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::scenes;
 use std::alloc::{GlobalAlloc, Layout, System as Heap};
 use std::sync::atomic::{AtomicUsize, Ordering};
 

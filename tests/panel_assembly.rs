@@ -11,8 +11,8 @@ use rodcore::assembly::System;
 use rodcore::model::Model;
 use rodcore::newton::banded::BandedSolver;
 use rodcore::newton::{LinearChoice, Options};
-use spanrod::bench::scenes;
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::scenes;
 
 mod support;
 use support::models::{nudge, pinned_pinned};

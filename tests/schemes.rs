@@ -20,7 +20,7 @@ use rodcore::rod::{Rod, Section};
 use rodcore::scheme::{Scheme, SchemeError};
 use rodcore::start::{self, quat_from_axes};
 use spanrod::kernels::Generated;
-use spanrod::verify::cases::Case;
+use spanrod_cli::verify::cases::Case;
 
 const MESHES: [usize; 4] = [10, 20, 40, 80];
 /// Refinement stops once the error is below this (m).

@@ -12,7 +12,7 @@ use rodcore::rod::{Rod, Section};
 use rodcore::scheme::Scheme;
 use rodcore::start::{self, quat_from_axes};
 use spanrod::kernels::Generated;
-use spanrod::verify::cases::Case;
+use spanrod_cli::verify::cases::Case;
 
 fn solve(model: Model, set: &dyn KernelSet) -> (Vec<f64>, SolveReport, Model) {
     let (x0, _) = start::strategy(&model);

@@ -8,8 +8,8 @@
 use rodcore::assembly::System;
 use rodcore::model::Model;
 use rodcore::newton::{Elimination, LinearChoice, Newton, Options, TWO_SIDED_MIN_ELEMENTS};
-use spanrod::bench::scenes;
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::scenes;
 
 mod support;
 use support::models::{nudge, pinned_pinned};

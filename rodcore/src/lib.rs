@@ -12,6 +12,7 @@ pub mod assembly;
 pub mod effects;
 pub mod ends;
 pub mod error;
+#[cfg(any(test, feature = "verification"))]
 pub mod exact;
 mod isa;
 pub mod kernel;
@@ -19,6 +20,7 @@ pub mod layout;
 pub mod model;
 pub mod newton;
 pub mod quat;
+#[cfg(any(test, feature = "verification"))]
 pub mod reference;
 pub mod rod;
 pub mod scheme;

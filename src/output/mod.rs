@@ -1,13 +1,10 @@
-//! Writers of solve results: JSON, CSV, VTK and plots (SVG and PNG). Every
-//! writer renders into memory; [`write_atomic`] (and [`picture::Picture::write`])
-//! puts the bytes in place through a temporary file and a rename, so that a
-//! failed run never leaves a partial file.
+//! Writers of solve results: JSON, CSV and VTK (the plots are the `spanrod`
+//! command's, in `spanrod-cli`). Every writer renders into memory;
+//! [`write_atomic`] puts the bytes in place through a temporary file and a
+//! rename, so that a failed run never leaves a partial file.
 
 pub mod csv;
-pub mod font;
 pub mod json;
-pub mod picture;
-pub mod plot;
 pub mod table;
 pub mod vtk;
 

@@ -1,30 +1,7 @@
-//! Helpers shared by the integration tests: running the `spanrod` binary, and
-//! (`models`) models the solver tests share.
-//! Each test crate uses some of them, hence the `dead_code` allowance.
+//! Helpers shared by the library's integration tests: (`models`) models the
+//! solver tests share. Each test crate uses some of them, hence the
+//! `dead_code` allowance. (The command's tests, which run the `spanrod`
+//! binary, are `cli/tests/`.)
 #![allow(dead_code)]
 
 pub mod models;
-
-use std::ffi::OsStr;
-use std::process::{Command, Output};
-
-/// Runs the `spanrod` binary with `args`.
-pub fn spanrod(args: &[&dyn AsRef<OsStr>]) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_spanrod"));
-    for a in args {
-        cmd.arg(a.as_ref());
-    }
-    cmd.output().expect("the spanrod binary runs")
-}
-
-/// Runs the `spanrod` binary with `args`, asserts that it exits 0 (showing its
-/// stderr if not), and returns its stdout.
-pub fn spanrod_ok(args: &[&dyn AsRef<OsStr>]) -> String {
-    let out = spanrod(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}

@@ -2,8 +2,8 @@
 //! solutions against the closed forms, every scheme, with observed orders and
 //! the price of accuracy. SI units.
 
-use spanrod::verify::report::{JsonTarget, orders_table, runs_table};
-use spanrod::verify::{self, Settings, Study, plots};
+use spanrod_cli::verify::report::{JsonTarget, orders_table, runs_table};
+use spanrod_cli::verify::{self, Settings, Study, plots};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

@@ -90,7 +90,9 @@ impl Picture {
     pub fn write(&self, path: &Path) -> Result<(), String> {
         let failed = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
         match self {
-            Picture::Svg(svg) => super::write_atomic(path, svg.as_bytes()).map_err(|e| failed(&e)),
+            Picture::Svg(svg) => {
+                spanrod::output::write_atomic(path, svg.as_bytes()).map_err(|e| failed(&e))
+            }
             Picture::Png { size, rgb } => {
                 // The encoder picks the format by the extension: keep `.png` last.
                 let name = path

@@ -4,9 +4,9 @@
 //! contract and the CLI's handling of bad paths. No timings are asserted.
 
 use rodcore::scheme::Scheme;
-use spanrod::verify::cases::Case;
-use spanrod::verify::study::{Kernels, Run, SAME_EQUILIBRIUM_M, Start, Study, run_one};
-use spanrod::verify::{
+use spanrod_cli::verify::cases::Case;
+use spanrod_cli::verify::study::{Kernels, Run, SAME_EQUILIBRIUM_M, Start, Study, run_one};
+use spanrod_cli::verify::{
     STATUS_FAILED, STATUS_OK, STATUS_OTHER, STATUS_UNCONFIRMED, Settings, verify,
 };
 

@@ -7,7 +7,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn example(name: &str) -> String {
-    format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+    format!(
+        "{}/examples/{name}.toml",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
+    )
 }
 
 fn scratch(name: &str) -> PathBuf {

@@ -163,7 +163,7 @@ pub fn cantilever_scheme(elements: usize, load: f64, scheme: Scheme) -> Result<S
 /// still water line), in place of its graded mesh; solved by `rodcore::solution::solve`'s
 /// start strategy along the load path.
 pub fn landing_string_scene(elements: usize) -> Result<Scene, String> {
-    let text = include_str!("../../examples/landing_string.toml");
+    let text = include_str!("../../../examples/landing_string.toml");
     let mut source: toml::Value = text
         .parse::<toml::Table>()
         .map(toml::Value::Table)
@@ -181,7 +181,7 @@ pub fn landing_string_scene(elements: usize) -> Result<Scene, String> {
         rod.remove(key);
     }
     rod.insert("elements".into(), toml::Value::Integer(elements as i64));
-    let scene = crate::scene::Scene::from_value(source).map_err(|e| e.to_string())?;
+    let scene = spanrod::scene::Scene::from_value(source).map_err(|e| e.to_string())?;
     let model = scene.model().map_err(|e| e.to_string())?;
     let (start, _) = start::strategy(&model);
     Ok(Scene {

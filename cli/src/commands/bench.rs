@@ -1,6 +1,6 @@
 //! `spanrod bench`: kernels, Newton iterations and sweeps timed in one process.
 
-use spanrod::bench::{self, Report};
+use spanrod_cli::bench::{self, Report};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -2,8 +2,8 @@
 
 use rodcore::kernel::{ElementTerm, EndRow, KernelSet};
 use rodcore::reference::Reference;
-use spanrod::check::{self, FD_RTOL, RTOL, Rng, Special};
 use spanrod::kernels::Generated;
+use spanrod_cli::check::{self, FD_RTOL, RTOL, Rng, Special};
 use std::hint::black_box;
 use std::process::ExitCode;
 use std::time::Instant;

@@ -10,7 +10,7 @@ use spanrod::scene::sweep::{self, Vary};
 fn scene() -> Scene {
     let path = format!(
         "{}/examples/landing_string.toml",
-        env!("CARGO_MANIFEST_DIR")
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
     );
     Scene::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
@@ -183,7 +183,7 @@ fn sweep_csv_has_the_contract_columns() {
     let plot = dir.join("beta.svg");
     let scene = format!(
         "{}/examples/landing_string.toml",
-        env!("CARGO_MANIFEST_DIR")
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
     );
     support::spanrod_ok(&[
         &"sweep",

@@ -10,8 +10,8 @@
 
 use rodcore::assembly::System;
 use rodcore::newton::{Newton, Options};
-use spanrod::bench::{scenes, timing};
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::{scenes, timing};
 use std::process::ExitCode;
 use std::time::Instant;
 

@@ -6,7 +6,6 @@ pub mod cantilever;
 pub mod scenes;
 pub mod timing;
 
-use crate::kernels::Generated;
 use rodcore::assembly::System;
 use rodcore::kernel::ElementTerm;
 use rodcore::newton::banded::BandedSolver;
@@ -14,6 +13,7 @@ use rodcore::newton::{Elimination, Options};
 use rodcore::reference::Reference;
 use rodcore::scheme::Scheme;
 use serde::Serialize;
+use spanrod::kernels::Generated;
 use std::collections::BTreeMap;
 use std::hint::black_box;
 use std::time::Instant;

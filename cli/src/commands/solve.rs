@@ -5,9 +5,9 @@
 
 use rodcore::newton::Options;
 use spanrod::kernels::Generated;
-use spanrod::output::picture::Picture;
 use spanrod::output::{self, table::Results};
 use spanrod::scene::Scene;
+use spanrod_cli::plot::picture::Picture;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -123,7 +123,7 @@ pub fn run(args: &Args) -> ExitCode {
         files.push((p.clone(), output::vtk::render(&results)));
     }
     if let Some(dir) = &args.plots {
-        match output::plot::solve_plots(&results, &title) {
+        match spanrod_cli::plot::solve_plots(&results, &title) {
             Ok(plots) => {
                 if let Err(e) = std::fs::create_dir_all(dir) {
                     return fail(format!("--plots {}: {e}", dir.display()));

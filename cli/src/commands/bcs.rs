@@ -43,14 +43,14 @@ pub fn run(args: &Args) -> ExitCode {
     }
     println!("{:<6} {:>6}", "total", total);
     println!();
-    let reference = match spanrod::bcs::reference(&Generated, args.elements) {
+    let reference = match spanrod_cli::bcs::reference(&Generated, args.elements) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("spanrod bcs: the reference configuration did not solve: {e}");
             return ExitCode::FAILURE;
         }
     };
-    let dof = spanrod::bcs::degrees_of_freedom(&Generated, &reference);
+    let dof = spanrod_cli::bcs::degrees_of_freedom(&Generated, &reference);
     println!(
         "degrees of freedom, generic configuration ({} elements, L = 10 m, A = B = 100, C = 80 N m^2, weight, tip load):",
         args.elements
@@ -80,7 +80,7 @@ pub fn run(args: &Args) -> ExitCode {
         "729 check: generic configuration with {} elements (L = 10 m, A = B = 100, C = 80 N m^2, weight, tip load)",
         args.elements
     );
-    let (_, records) = match spanrod::bcs::check(&Generated, args.elements) {
+    let (_, records) = match spanrod_cli::bcs::check(&Generated, args.elements) {
         Ok(v) => v,
         Err(e) => {
             eprintln!("spanrod bcs: the reference configuration did not solve: {e}");

@@ -15,8 +15,8 @@ use rodcore::newton::{Newton, Options};
 use rodcore::rod::{Rod, Section};
 use rodcore::scheme::Scheme;
 use rodcore::solution;
-use spanrod::bench::scenes;
 use spanrod::kernels::Generated;
+use spanrod_cli::bench::scenes;
 use std::time::Instant;
 
 fn median(v: &mut [f64]) -> f64 {

@@ -135,7 +135,7 @@ pub fn compare_with(
             let scene = scenes::cantilever_scheme(n, load, scheme)?;
             let t = Instant::now();
             let solution =
-                rodcore::solution::solve(scene.model, &crate::kernels::Generated, options)
+                rodcore::solution::solve(scene.model, &spanrod::kernels::Generated, options)
                     .map_err(|e| format!("cantilever n = {n}: {e}"))?;
             times.push(t.elapsed().as_secs_f64());
             last = Some(solution);
@@ -144,7 +144,7 @@ pub fn compare_with(
                 let t = Instant::now();
                 let solution = rodcore::solution::solve_on_own_path(
                     scene.model,
-                    &crate::kernels::Generated,
+                    &spanrod::kernels::Generated,
                     options,
                 )
                 .map_err(|e| format!("cantilever n = {n}, own path: {e}"))?;
@@ -172,7 +172,7 @@ pub fn compare_with(
         });
         if err < GOAL {
             let scene = scenes::cantilever_scheme(n, load, scheme)?;
-            let mut system = System::new(scene.model, &crate::kernels::Generated);
+            let mut system = System::new(scene.model, &spanrod::kernels::Generated);
             let (iteration, _, _) =
                 newton_iteration_seconds(&mut system, &solution.x, options, reps.max(5))?;
             needed = runs.last().map(|r| (r.elements, r.seconds, iteration));

@@ -1,6 +1,6 @@
 //! The `spanrod` command line.
 
-mod cli;
+mod commands;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -18,32 +18,32 @@ struct Cli {
 enum Command {
     /// Check every generated kernel against the num-dual reference and finite
     /// differences, and time both.
-    Kernels(cli::kernels::Args),
+    Kernels(commands::kernels::Args),
     /// The 7 end-condition types and their 729 combinations; `--check` solves them all.
-    Bcs(cli::bcs::Args),
+    Bcs(commands::bcs::Args),
     /// Solve a scene file: summary, and JSON / CSV / VTK / SVG plots.
-    Solve(cli::solve::Args),
+    Solve(commands::solve::Args),
     /// Solve a scene over a grid of one or two parameters.
-    Sweep(cli::sweep::Args),
+    Sweep(commands::sweep::Args),
     /// The discrete solutions against the closed forms (circle, helix, cantilever
     /// elastica, catenary), every scheme, observed orders and the price of accuracy.
-    Verify(cli::verify::Args),
+    Verify(commands::verify::Args),
     /// The discretisation schemes, one per line, the default first.
-    Schemes(cli::schemes::Args),
+    Schemes(commands::schemes::Args),
     /// Time the generated kernels against the reference and the Newton solver's
     /// phases, and report the ratios measured side by side in this run.
-    Bench(cli::bench::Args),
+    Bench(commands::bench::Args),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
-        Command::Kernels(args) => cli::kernels::run(&args),
-        Command::Bcs(args) => cli::bcs::run(&args),
-        Command::Solve(args) => cli::solve::run(&args),
-        Command::Sweep(args) => cli::sweep::run(&args),
-        Command::Verify(args) => cli::verify::run(&args),
-        Command::Schemes(args) => cli::schemes::run(&args),
-        Command::Bench(args) => cli::bench::run(&args),
+        Command::Kernels(args) => commands::kernels::run(&args),
+        Command::Bcs(args) => commands::bcs::run(&args),
+        Command::Solve(args) => commands::solve::run(&args),
+        Command::Sweep(args) => commands::sweep::run(&args),
+        Command::Verify(args) => commands::verify::run(&args),
+        Command::Schemes(args) => commands::schemes::run(&args),
+        Command::Bench(args) => commands::bench::run(&args),
     }
 }

@@ -4,11 +4,14 @@
 //! minimum marked). Each is a [`Figure`], rendered as SVG or PNG by
 //! [`picture::render`].
 
-use super::picture::{self, Figure, Format, Picture, err};
-use super::table::Results;
+pub mod font;
+pub mod picture;
+
+use picture::{Figure, Format, Picture, err};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use spanrod::output::table::Results;
 
 /// Axis range of `v` with a margin (a flat series gets a unit-sized range).
 fn range(v: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
@@ -96,7 +99,7 @@ fn lines<DB: DrawingBackend>(
 /// The file stems of [`solve_plots`], in order (`stress` for pipes only).
 pub const SOLVE_PLOTS: [&str; 5] = ["shape", "lateral", "forces", "moments", "stress"];
 
-const FONT: &str = super::font::FAMILY;
+const FONT: &str = font::FAMILY;
 
 /// The shape in three projections, each to scale.
 struct Shape<'a> {
@@ -217,7 +220,7 @@ impl Figure for Loads<'_> {
 /// The von Mises stresses along `s`, for pipes.
 struct Stress<'a> {
     r: &'a Results<'a>,
-    stresses: &'a [crate::scene::section::Stress],
+    stresses: &'a [spanrod::scene::section::Stress],
     title: &'a str,
 }
 

@@ -10,10 +10,13 @@ use rodcore::newton::{Newton, Options};
 use rodcore::start;
 use spanrod::kernels::Generated;
 use spanrod::scene::Scene;
-use spanrod::verify::cases::Case;
+use spanrod_cli::verify::cases::Case;
 
 fn example(name: &str) -> Scene {
-    let path = format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/examples/{name}.toml",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
+    );
     let text = std::fs::read_to_string(&path).unwrap();
     Scene::from_toml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
@@ -273,7 +276,7 @@ fn solve_writes_the_json_and_csv_contracts() {
     let plots = dir.join("plots");
     let scene = format!(
         "{}/examples/landing_string.toml",
-        env!("CARGO_MANIFEST_DIR")
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
     );
     support::spanrod_ok(&[
         &"solve", &scene, &"--json", &json, &"--csv", &csv, &"--vtk", &vtk, &"--plots", &plots,
@@ -593,7 +596,7 @@ fn solve_with_two_threads_matches_one_thread() {
     std::fs::create_dir_all(&dir).unwrap();
     let text = std::fs::read_to_string(format!(
         "{}/examples/helix.toml",
-        env!("CARGO_MANIFEST_DIR")
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
     ))
     .unwrap()
     .replace("elements = 40", "elements = 320");
@@ -661,7 +664,7 @@ fn solver_table_sets_the_tolerance_and_the_budget() {
     std::fs::create_dir_all(&dir).unwrap();
     let base = std::fs::read_to_string(format!(
         "{}/examples/cantilever.toml",
-        env!("CARGO_MANIFEST_DIR")
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
     ))
     .unwrap();
     let tight = dir.join("tight.toml");
@@ -696,7 +699,7 @@ fn a_sweep_varies_integer_keys() {
     std::fs::create_dir_all(&dir).unwrap();
     let base = std::fs::read_to_string(format!(
         "{}/examples/cantilever.toml",
-        env!("CARGO_MANIFEST_DIR")
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
     ))
     .unwrap();
     let scene = dir.join("cantilever.toml");

@@ -5,8 +5,8 @@
 use super::Verification;
 use super::cases::{Case, Exact, LENGTH};
 use super::study::Run;
-use crate::output::font::FAMILY as FONT;
-use crate::output::picture::{self, Figure, Format};
+use crate::plot::font::FAMILY as FONT;
+use crate::plot::picture::{self, Figure, Format};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};

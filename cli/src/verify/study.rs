@@ -2,13 +2,13 @@
 //! kernel sets each one runs, and the solve of one run.
 
 use super::cases::{Case, STATIONS, errors};
-use crate::kernels::Generated;
 use rodcore::kernel::KernelSet;
 use rodcore::newton::Options;
 use rodcore::reference::Reference;
 use rodcore::scheme::Scheme;
 use rodcore::solution::{Solution, direct, solve, solve_from};
 use serde::Serialize;
+use spanrod::kernels::Generated;
 use std::fmt;
 use std::str::FromStr;
 use std::time::Instant;

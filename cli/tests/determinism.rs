@@ -16,7 +16,10 @@ fn dir(tag: &str) -> PathBuf {
 }
 
 fn example(name: &str) -> String {
-    format!("{}/examples/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+    format!(
+        "{}/examples/{name}.toml",
+        concat!(env!("CARGO_MANIFEST_DIR"), "/..")
+    )
 }
 
 fn run(args: &[&str], files: &[&Path]) {

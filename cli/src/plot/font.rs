@@ -10,7 +10,7 @@ use std::sync::OnceLock;
 /// The family name every plot asks for.
 pub const FAMILY: &str = "sans-serif";
 
-static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static DEJAVU_SANS: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the embedded font under [`FAMILY`], once per process; later
 /// calls return the first call's result.

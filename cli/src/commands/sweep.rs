@@ -5,9 +5,9 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use spanrod::output;
-use spanrod::output::picture::Format;
 use spanrod::scene::Scene;
 use spanrod::scene::sweep::{self, Vary};
+use spanrod_cli::plot::picture::Format;
 use std::fmt::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -221,13 +221,13 @@ pub fn run(args: &Args) -> ExitCode {
         };
         let rendered = if vary.len() == 1 {
             let pts: Vec<(f64, f64)> = points.iter().map(|p| (p.values[0], value(p))).collect();
-            output::plot::sweep_line(&title, &axis_label(&vary[0].key), &z_desc, &pts, format)
+            spanrod_cli::plot::sweep_line(&title, &axis_label(&vary[0].key), &z_desc, &pts, format)
         } else {
             let (n0, n1) = (vary[0].values.len(), vary[1].values.len());
             let z: Vec<Vec<f64>> = (0..n1)
                 .map(|j| (0..n0).map(|i| value(&points[j * n0 + i])).collect())
                 .collect();
-            output::plot::sweep_heat(
+            spanrod_cli::plot::sweep_heat(
                 &title,
                 &axis_label(&vary[0].key),
                 &axis_label(&vary[1].key),
