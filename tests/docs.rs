@@ -395,6 +395,17 @@ fn documented_keys(text: &str) -> Vec<(String, BTreeSet<String>)> {
                 let first = lines[i].trim().trim_start_matches('|');
                 let cell = first.split('|').next().unwrap_or("");
                 if row > 2 {
+                    // `\|` is a pipe inside a cell.
+                    let cells = first
+                        .replace("\\|", "")
+                        .trim_end_matches('|')
+                        .split('|')
+                        .count();
+                    assert_eq!(
+                        cells, 5,
+                        "docs/scene.md, table `{id}`: a key row needs key, type, unit, default and rule: {}",
+                        lines[i]
+                    );
                     for part in cell.split('`').skip(1).step_by(2) {
                         keys.insert(part.to_string());
                     }
@@ -535,10 +546,55 @@ fn scene_md_documents_exactly_the_keys_the_reader_accepts() {
 
 #[test]
 fn the_key_table_parser_reads_a_table() {
-    let text = "<!-- keys: rod -->\n\n| key | type |\n|---|---|\n| `length` | real |\n| `elements`, `element_length` | int |\n";
+    let text = "<!-- keys: rod -->\n\n| key | type | unit | default | rule |\n|---|---|---|---|---|\n\
+                | `length` | real | m | - | > 0 |\n| `elements`, `element_length` | int | - | - | - |\n";
     let doc = documented_keys(text);
     assert_eq!(doc.len(), 1);
     assert_eq!(doc[0].0, "rod");
     let keys: Vec<&str> = doc[0].1.iter().map(String::as_str).collect();
     assert_eq!(keys, ["element_length", "elements", "length"]);
+}
+
+/// The rows of every markdown table whose cell count differs from the header's
+/// (a `|` inside a code span splits a cell unless it is written `\|`).
+fn broken_table_rows(text: &str) -> Vec<(usize, String)> {
+    let mut out = vec![];
+    let mut header = None;
+    let mut fence = false;
+    for (n, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with("```") {
+            fence = !fence;
+        }
+        if fence || !t.starts_with('|') {
+            header = None;
+            continue;
+        }
+        let cells = t.replace("\\|", "").trim_matches('|').split('|').count();
+        match header {
+            None => header = Some(cells),
+            Some(h) if h != cells => out.push((n + 1, t.to_string())),
+            Some(_) => {}
+        }
+    }
+    out
+}
+
+#[test]
+fn tables_have_as_many_cells_as_their_header() {
+    assert_eq!(
+        broken_table_rows("| a | b |\n|---|---|\n| `x|y` | z |\n| `x\\|y` | z |\n").len(),
+        1
+    );
+    let mut bad = vec![];
+    for file in documented_files().iter().filter(|f| f.ends_with(".md")) {
+        for (n, row) in broken_table_rows(&read(file)) {
+            bad.push(format!("{file}:{n}: {row}"));
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "table rows with a wrong cell count:\n{}",
+        bad.join("\n")
+    );
 }
