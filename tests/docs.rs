@@ -203,9 +203,9 @@ fn named_paths(text: &str, dir: &Path, markdown: bool) -> Vec<String> {
             continue;
         }
         let first = c.split('/').next().unwrap_or("");
-        if TOP.contains(&first) && (c.contains('/') || first.contains('.')) {
-            out.push(c);
-        } else if c.ends_with(".md") && !c.contains('/') {
+        let in_repository = TOP.contains(&first) && (c.contains('/') || first.contains('.'));
+        let a_page = c.ends_with(".md") && !c.contains('/');
+        if in_repository || a_page {
             out.push(c);
         }
     }
