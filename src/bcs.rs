@@ -1,4 +1,4 @@
-//! The 729 test of `MODEL.md` section 8: one generic loaded configuration, its 24
+//! The 729 test of `docs/theory.md` section 8: one generic loaded configuration, its 24
 //! end values read off, and every admissible combination of 12 of them solved
 //! again, (a) from the reference with 1% noise on the scaled unknowns and (b)
 //! from the type's own starting strategy, knowing nothing of the answer.

@@ -1,4 +1,4 @@
-//! The cable limit (`MODEL.md` section 4) and the slack heavy rod between two
+//! The cable limit (`docs/theory.md` section 4) and the slack heavy rod between two
 //! pins, against `rodcore::exact::taut_cable` and `rodcore::exact::catenary`.
 //!
 //! Taut cable (issue 7): L = 100 m, weight w = 10 N/m along -Z, clamped at P0
@@ -252,7 +252,7 @@ fn taut_cable_with_the_reference_kernels_down_to_a_1e_minus_4() {
 
 #[test]
 fn the_box_scheme_on_a_uniform_mesh_alternates_and_gets_the_moments_wrong() {
-    // The MODEL.md regression case: A = 1e2, n = 40 (kh = 25). Measured: the
+    // The regression case of docs/theory.md section 4: A = 1e2, n = 40 (kh = 25). Measured: the
     // nodal moment changes sign at all 39 interior nodes, the moment error is
     // 0.85 of the clamp moment, while the shape is as good as on the graded mesh.
     let m = measure(1e2, false);

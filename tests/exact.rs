@@ -77,7 +77,7 @@ fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
-/// The continuum equations of `MODEL.md` section 3 by central differences:
+/// The continuum equations of `docs/theory.md` section 3 by central differences:
 /// `r' = d3`, `w = 2 vec(conj(q) q')`, `m = A(q) K w`, `n' + f = 0`,
 /// `m' + d3 × n = 0` (no distributed load).
 fn check_continuum(sol: &dyn RodSolution, stiffness: [f64; 3], tol: f64) {
@@ -136,7 +136,7 @@ fn circle_and_helix_satisfy_the_continuum_equations() {
             moment: m,
         };
         check_continuum(&c, [100.0, 100.0, 80.0], 1e-6);
-        // MODEL.md section 8: R = A / |M|, Z = sign(M) (R - R cos(s / R)).
+        // docs/theory.md section 8: R = A / |M|, Z = sign(M) (R - R cos(s / R)).
         let r = c.radius();
         let p = c.pose(17.0);
         assert!((p.r[1] - r * (17.0 / r).sin()).abs() < 1e-12);
@@ -152,7 +152,7 @@ fn circle_and_helix_satisfy_the_continuum_equations() {
             twist: 0.05,
         };
         check_continuum(&h, [100.0, 100.0, 80.0], 1e-6);
-        // The clamp pose of MODEL.md section 8.
+        // The clamp pose of docs/theory.md section 8.
         let p = h.pose(0.0);
         let t = th.to_radians();
         let want = [
@@ -433,7 +433,7 @@ fn taut_cable_boundary_conditions_ode_and_rk4() {
         );
         assert!((d.moment - bending * states[i][2]).abs() < 1e-8 * weight * length * length);
     }
-    // The cable limit of MODEL.md section 4: A = 1e-4, T = 1e4, L = 100 (kL = 1e6).
+    // The cable limit of docs/theory.md section 4: A = 1e-4, T = 1e4, L = 100 (kL = 1e6).
     for bending in [1e2, 1.0, 1e-4] {
         let t = TautCable::new(length, tension, weight, bending).unwrap();
         let k = t.decay();

@@ -1,4 +1,4 @@
-//! Both ends pinned (MODEL.md section 5, "Beyond the 729"): the roll gauge, the
+//! Both ends pinned (docs/theory.md section 5, "Both ends pinned"): the roll gauge, the
 //! coordination criterion, the free spin about the chord, and the determined
 //! rod when the gauge conditions do not hold.
 

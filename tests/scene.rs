@@ -522,7 +522,7 @@ fn a_sweep_with_failed_points_writes_every_row_and_exits_3() {
     let dir = std::env::temp_dir().join(format!("spanrod-sweep-fail-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // Clamped at both ends: at x = 10 the ends are exactly L apart and the
-    // straight span is singular (MODEL.md section 4); 9.5 and 9.75 solve.
+    // straight span is singular (docs/theory.md section 4); 9.5 and 9.75 solve.
     let scene = dir.join("span.toml");
     std::fs::write(
         &scene,

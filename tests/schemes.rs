@@ -1,4 +1,4 @@
-//! The discretisation schemes on closed-form cases (MODEL.md section 8) and on a
+//! The discretisation schemes on closed-form cases (docs/theory.md section 8) and on a
 //! cantilever by mesh self-convergence: maximum nodal position errors (m) and the
 //! observed orders, printed as a table (`cargo test --release --test schemes --
 //! --nocapture`) and asserted against each scheme's design order.

@@ -1,4 +1,4 @@
-//! The solver on closed-form cases of MODEL.md section 8, through the public API,
+//! The solver on closed-form cases of docs/theory.md section 8, through the public API,
 //! with the generated and with the reference kernels.
 
 use rodcore::assembly::System;
@@ -117,7 +117,7 @@ fn cantilever_under_weight_balances_globally() {
     assert!(tip[2] < -1.0, "a heavy cantilever hangs: tip {tip:?}");
 }
 
-/// The paper's helix (MODEL.md section 8): force-controlled PL, started warm
+/// The paper's helix (docs/theory.md section 8): force-controlled PL, started warm
 /// from the exact continuum field, plain Newton at full load; returns the largest
 /// nodal distance to the exact helix.
 fn helix(radius: f64, th_deg: f64, n: usize, set: &dyn KernelSet) -> (f64, SolveReport) {

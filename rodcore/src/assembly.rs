@@ -1,5 +1,5 @@
 //! The global residual and Jacobian, assembled node by node in the almost block
-//! diagonal order of `MODEL.md` section 4, with values written straight into the
+//! diagonal order of `docs/theory.md` section 4, with values written straight into the
 //! compressed storage the linear solver factors.
 //!
 //! Rows of the Jacobian are stored contiguously (CSR of `J`, which is the CSC of
@@ -7,7 +7,7 @@
 //! element has the same local pattern (the union of the patterns of the terms the
 //! problem names), so element `e`'s entries are one contiguous slice and a kernel
 //! entry lands at `offset(e) + map[k]`: no search, no sort, no per-element
-//! branching in the loop. Scaling (`MODEL.md` section 4, load-aware) is applied
+//! branching in the loop. Scaling (`docs/theory.md` section 4, load-aware) is applied
 //! as the values are written.
 //!
 //! [`System::evaluate`] and [`System::evaluate_into`] run element by element:

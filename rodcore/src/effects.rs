@@ -1,10 +1,10 @@
-//! Distributed and point effects (`MODEL.md` section 6). Each effect maps to its
+//! Distributed and point effects (`docs/theory.md` section 6). Each effect maps to its
 //! own element kernel; a problem carries only the effects it names, so an absent
 //! effect is never evaluated.
 
 use crate::ends::LoadFrame;
 
-/// How the current and the waves make one load (`MODEL.md` section 6).
+/// How the current and the waves make one load (`docs/theory.md` section 6).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Superposition {
     /// One Morison drag term on the summed velocity, `|u_n| u_n` with

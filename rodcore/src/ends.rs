@@ -1,4 +1,4 @@
-//! End conditions (`MODEL.md` section 5): six directions per end, presets, the
+//! End conditions (`docs/theory.md` section 5): six directions per end, presets, the
 //! paper's admissibility criteria, and the 7 types of the 729 combinations.
 //!
 //! Conventions: directions x, y, z are position components and rx, ry, rz
@@ -170,7 +170,7 @@ pub struct EndConditions {
     pub p0: EndSpec,
     pub pl: EndSpec,
     /// Both ends pinned: the roll about the tangent is closed by the gauge
-    /// unknown (`MODEL.md` section 5, "Beyond the 729").
+    /// unknown (`docs/theory.md` section 5, "Both ends pinned").
     pub gauge: bool,
 }
 

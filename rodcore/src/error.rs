@@ -5,7 +5,7 @@ use std::fmt;
 use crate::ends::{Direction, End};
 
 /// An end-condition set that breaks one of the paper's admissibility criteria
-/// (`MODEL.md` section 5), or is not a valid input at all. Each variant names
+/// (`docs/theory.md` section 5), or is not a valid input at all. Each variant names
 /// the end and direction concerned so that a message can point at the one
 /// entry to change. Coordination is not checked here: it needs the loads and
 /// the solution, so the solver reports it.

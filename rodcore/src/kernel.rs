@@ -119,7 +119,7 @@ impl std::fmt::Debug for EndRowKernel {
     }
 }
 
-/// Element terms: the bare rod and each distributed effect of `MODEL.md` section 6.
+/// Element terms: the bare rod and each distributed effect of `docs/theory.md` section 6.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ElementTerm {
     /// The bare Kirchhoff rod (always present).
@@ -244,7 +244,7 @@ impl ElementTerm {
 /// the assembly fills them into a buffer of this size on its stack.
 pub const MAX_ELEMENT_PARAMS: usize = 20;
 
-/// End-row kinds of `MODEL.md` section 5, and the additive contributions to them.
+/// End-row kinds of `docs/theory.md` section 5, and the additive contributions to them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum EndRow {
     Position,

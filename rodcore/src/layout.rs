@@ -1,4 +1,4 @@
-//! The unknown layout of `MODEL.md` section 4 and `docs/discretisation.md`.
+//! The unknown layout of `docs/theory.md` section 4 and `docs/discretisation.md`.
 //!
 //! Unknowns are ordered node by node, 14 per node (`r`, `q`, `Q`, `n`); equations
 //! are ordered `[P0 conditions, element 1 .. n, PL conditions]`, so the Jacobian
@@ -38,7 +38,7 @@ pub struct Layout {
     /// Number of end rows at P0 (the remaining `14 - p0_rows` are at PL, plus one
     /// extra row at P0 when `gauge` is set).
     pub p0_rows: usize,
-    /// The roll-gauge unknown `tau` is present (both-pinned path, `MODEL.md` section 5).
+    /// The roll-gauge unknown `tau` is present (both-pinned path, `docs/theory.md` section 5).
     pub gauge: bool,
 }
 

@@ -2,7 +2,7 @@
 //! and (later) the sparse Newton solver of spanrod.
 //!
 //! The equations are fixed in `docs/discretisation.md`; the mechanics in
-//! `MODEL.md`. Units are SI (m, N, N m, rad).
+//! `docs/theory.md`. Units are SI (m, N, N m, rad).
 
 // Numeric code here indexes several arrays in lockstep; iterator chains would
 // hide the formulas.

@@ -1,6 +1,6 @@
 //! A rod, its end conditions and its effects, turned into kernel instances: the
 //! element terms with their parameters per element, the end rows with theirs, the
-//! unknown layout and the load-aware scales (`MODEL.md` section 4).
+//! unknown layout and the load-aware scales (`docs/theory.md` section 4).
 //!
 //! Parameters depend on the load factor `λ`: distributed and point loads scale
 //! with `λ`; every end row's prescribed value moves from its value in the start
@@ -248,7 +248,7 @@ fn end_rows(
                 vec![(EndRow::Position, vec![axis[0], axis[1], axis[2], v])],
                 Some((3, 1.0, v)),
             ),
-            // A zero component is `vec(q ⊗ conj(q_ref)) · a = 0` (`MODEL.md`
+            // A zero component is `vec(q ⊗ conj(q_ref)) · a = 0` (`docs/theory.md`
             // section 5): the same attitudes, with no half-turn limit, where the
             // rotation vector's sign normalisation would flip the row (and the
             // sign of det J, a false critical point) as the end turns past it.
@@ -914,14 +914,14 @@ impl Model {
         // see the same w0 to keep the moment, not K w, continuous.
         blocks.extend(joint_block(&rod, w0_sum));
         // Both ends pinned: the roll about the tangent is a gauge only when m . d3
-        // is a first integral (MODEL.md section 5); otherwise the rod is determined
+        // is a first integral (docs/theory.md section 5); otherwise the rod is determined
         // and the system is square without the extra unknown.
         let gauge = ends.gauge && roll_is_gauge(&rod, &ends, &effects);
         let mut ends = ends;
         ends.gauge = gauge;
         let p0_rows = end_rows(&ends.p0, End::P0, &rod, w0, gauge);
         let pl_rows = end_rows(&ends.pl, End::PL, &rod, w0, gauge);
-        // Load-aware scales (MODEL.md section 4).
+        // Load-aware scales (docs/theory.md section 4).
         let length = rod.length();
         let a = rod.max_bending();
         let mut end_force = 0.0f64;

@@ -1,5 +1,5 @@
 //! Unit quaternions `q = (w, x, y, z)`, scalar first, mapping body to inertial
-//! axes (`MODEL.md` section 2). Small helpers shared by the start states, the
+//! axes (`docs/theory.md` section 2). Small helpers shared by the start states, the
 //! results and the checks; the num-dual reference keeps its own generic copy on
 //! purpose, so that it stays independent.
 

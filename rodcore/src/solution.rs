@@ -16,7 +16,7 @@ use crate::start::{self, StartKind};
 use crate::values::EndValues;
 
 /// The equilibrium at one node, SI units. Internal force and moment are the
-/// action of the part beyond `s` on the part before `s` (`MODEL.md` section 2).
+/// action of the part beyond `s` on the part before `s` (`docs/theory.md` section 2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NodeResult {
     /// Arc length (m).

@@ -4,7 +4,7 @@
 //!   displacements, along that end's reference attitude (straight, or integrated
 //!   from a constant intrinsic curvature).
 //! - When x, y and z are prescribed at both ends a straight rod is exactly
-//!   singular (its span is stationary, `MODEL.md` section 4): a circular arc of
+//!   singular (its span is stationary, `docs/theory.md` section 4): a circular arc of
 //!   the rod's length between the prescribed end positions, sagged along the net
 //!   distributed load (or a fixed perpendicular when there is none).
 

@@ -39,7 +39,7 @@ fn dead(value: f64) -> Condition {
     }
 }
 
-/// The paper's helix (`MODEL.md` section 8, R = 5 m, 60°, A = B = 100, C = 80
+/// The paper's helix (`docs/theory.md` section 8, R = 5 m, 60°, A = B = 100, C = 80
 /// N m², L = 40 m): the helix case of `spanrod verify`, clamped at P0, the
 /// exact end force and moment at PL, started from its exact continuum field
 /// (moved 1 µm off it) and solved by plain Newton at full load, as in

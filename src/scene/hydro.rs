@@ -1,5 +1,5 @@
 //! The sea state of a `hydro` effect turned into the Morison kernel's
-//! parameters (`MODEL.md` section 6): the dispersion relation, the linear or
+//! parameters (`docs/theory.md` section 6): the dispersion relation, the linear or
 //! tabulated current profile, the wave direction at angle `direction` to the
 //! current, the phase of largest load, and how current and waves combine.
 

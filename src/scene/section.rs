@@ -1,5 +1,5 @@
 //! Sections: given stiffnesses, or a pipe whose geometry and material give the
-//! stiffnesses, the areas, the weights and the stresses (`MODEL.md` sections 6
+//! stiffnesses, the areas, the weights and the stresses (`docs/theory.md` sections 6
 //! and 7). SI units: m, Pa, kg/m³, N.
 
 use super::error::{SceneError, show};
@@ -263,7 +263,7 @@ pub struct Stress {
     pub effective_tension: f64,
     /// True wall tension: effective + p_i A_i - p_o A_o.
     pub true_tension: f64,
-    /// `MODEL.md` section 7's corrected Eq. 39 with the true wall tension.
+    /// `docs/theory.md` section 7's corrected Eq. 39 with the true wall tension.
     pub mises: f64,
     /// Triaxial von Mises with Lamé hoop and radial stresses (where pressures
     /// are given).

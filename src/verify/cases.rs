@@ -1,6 +1,6 @@
 //! The physical cases of `spanrod verify`: each builds its model for a scheme and
 //! a mesh, knows its exact solution, and can write the exact field as a warm
-//! start. Parameters are those of `MODEL.md` section 8 (A = B = 100 N m²,
+//! start. Parameters are those of `docs/theory.md` section 8 (A = B = 100 N m²,
 //! C = 80 N m², L = 40 m, helix twist 0.05 1/m).
 
 use rodcore::effects::Effect;
@@ -173,7 +173,7 @@ impl Case {
                     EndConditions {
                         p0: EndSpec::clamped(start.r, start.q),
                         // Force-controlled PL: the axial force along Z and the dead
-                        // moment B κ b(L) + C w3 d3(L) (MODEL.md section 8).
+                        // moment B κ b(L) + C w3 d3(L) (docs/theory.md section 8).
                         pl: EndSpec::loaded(end.r, end.q, end.force, end.moment, LoadFrame::Dead),
                         gauge: false,
                     },

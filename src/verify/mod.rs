@@ -1,7 +1,7 @@
 //! `spanrod verify`: the discrete solutions against the closed forms of
 //! `rodcore::exact`, for every scheme of `Scheme::ALL`, with observed orders and
 //! the price of accuracy (error against wall time, generated and reference
-//! kernels). Parameters are those of `MODEL.md` section 8; results and bounds are
+//! kernels). Parameters are those of `docs/theory.md` section 8; results and bounds are
 //! in `docs/verification.md`.
 //!
 //! Errors are the largest nodal distance to the exact position at the same arc

@@ -44,7 +44,7 @@ pub struct CablePoint {
     pub tangent: [f64; 3],
     /// Tension (N).
     pub tension: f64,
-    /// Internal force `T t` (N), inertial axes (`MODEL.md` section 2).
+    /// Internal force `T t` (N), inertial axes (`docs/theory.md` section 2).
     pub force: [f64; 3],
     /// Curvature `1 / (c cosh² u)` (1/m); the tangent turns from the horizontal
     /// toward `up` (about `horizontal × up`).

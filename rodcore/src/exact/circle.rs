@@ -1,4 +1,4 @@
-//! The paper's circle (`MODEL.md` section 8): P0 clamped at the origin with body
+//! The paper's circle (`docs/theory.md` section 8): P0 clamped at the origin with body
 //! z along Y and body x along X (body y along -Z); PL loaded only by a bending
 //! moment `M` about body x. The rod bends into a circle of radius `A / |M|` in the
 //! Y-Z plane; a positive `M` curls it toward +Z.

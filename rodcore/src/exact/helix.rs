@@ -1,4 +1,4 @@
-//! The paper's helix (`MODEL.md` section 8). P0 at `(R, 0, 0)` with direction
+//! The paper's helix (`docs/theory.md` section 8). P0 at `(R, 0, 0)` with direction
 //! cosines `[[-1, 0, 0], [0, -cos th, sin th], [0, sin th, cos th]]`; curve
 //! `X = R cos(Ω s)`, `Y = R sin(Ω s)`, `Z = s cos th` with `Ω = sin th / R`;
 //! curvature `κ = sin² th / R`, torsion `τ = Ω cos th`, twist `w3` (a material

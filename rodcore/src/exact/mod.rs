@@ -2,10 +2,10 @@
 //! discrete solutions are verified (`spanrod verify`, `docs/verification.md`).
 //!
 //! SI units throughout (m, N, N m, rad). Internal force `n` and moment `m` follow
-//! `MODEL.md` section 2: the action of the part beyond `s` on the part before `s`,
+//! `docs/theory.md` section 2: the action of the part beyond `s` on the part before `s`,
 //! in inertial axes.
 //!
-//! - [`circle`], [`helix`]: the paper's two cases (`MODEL.md` section 8).
+//! - [`circle`], [`helix`]: the paper's two cases (`docs/theory.md` section 8).
 //! - [`elastica`]: the cantilever under a dead tip force perpendicular to the
 //!   clamp, from elliptic integrals; [`column`](mod@column): the clamped-free column, linear
 //!   amplification and buckled elastica.

@@ -2,7 +2,7 @@
 //! [`crate::layout`]: the specialised alternative to faer's general sparse LU
 //! in [`super::linear`].
 //!
-//! The Jacobian is a staircase (`MODEL.md` section 4): the P0 rows (and the
+//! The Jacobian is a staircase (`docs/theory.md` section 4): the P0 rows (and the
 //! gauge row) touch column block 0 (`tau`, node 0), element `e`'s 14 rows touch
 //! nodes `e` and `e + 1`, the PL rows touch the last node. Gaussian elimination
 //! with partial pivoting then never leaves a window of `carry + 14` rows and two

@@ -718,7 +718,7 @@ fn math_helpers_agree_with_quaternion_algebra() {
             assert!((col[i] - math::d3(q)[i]).abs() <= 1e-15);
             assert!((back[i] - v[i]).abs() <= 1e-14);
         }
-        // G(q) Q = vec(conj(q) ⊗ Q) (MODEL.md section 2), and G(q) q = 0.
+        // G(q) Q = vec(conj(q) ⊗ Q) (docs/theory.md section 2), and G(q) q = 0.
         let dq = rng.tangent_quat(&q, 1.0);
         let g = math::g_mul(q, dq);
         let cq = math::qmul(math::conj(q), dq);
