@@ -1,6 +1,6 @@
 //! Bad input through the public API (issue 7, "Bad input"): each call returns a
 //! typed error whose message names the field, the value and the rule; none
-//! panics. Together with the scene cases of `tests/scene_errors.rs`.
+//! panics. Together with the scene cases of `cli/tests/scene_errors.rs`.
 
 use rodcore::effects::Effect;
 use rodcore::ends::{EndConditions, EndInput, Preset, resolve};

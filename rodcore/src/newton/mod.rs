@@ -1102,7 +1102,7 @@ impl<'s, 'k> Newton<'s, 'k> {
 /// (hermite6 and hermite4, n = 5 .. 12, from the midpoint path's end) each such
 /// step reduced the residual's infinity norm 150 to 3200 times, so 3 steps
 /// (4 at n = 5) converge, and the correction factors one Jacobian instead of
-/// Newton's 2; on the 3D cantilever of `tests/predictor.rs` with weight and
+/// Newton's 2; on the 3D cantilever of `cli/tests/predictor.rs` with weight and
 /// intrinsic curvature (first residual 0.35 to 0.64) it factors 3 instead of
 /// 4 to 5 and takes 5 to 7 steps instead of 4 to 5.
 pub const REUSE_CONTRACTION: f64 = 0.05;

@@ -28,7 +28,7 @@ pub const MODES: usize = 6;
 /// along the path. Until this change every point took 3 sweeps and a fourth
 /// application for the compression (24 solves, not 12). Measured in a replay
 /// of the 6-element bench cantilever's path (`lambda` 0, 0.25, 0.75, 1) and of
-/// the perfect column's (`tests/column.rs`, 40 elements, 10 points through the
+/// the perfect column's (`cli/tests/column.rs`, 40 elements, 10 points through the
 /// bifurcation): the sweeps did not converge the subspace (relative residual
 /// `|J⁻¹ V - V H| / |J⁻¹ V|` 0.4-0.9 on the cantilever, the six eigenvalues
 /// nearest zero are not separated from the seventh); the cosine between

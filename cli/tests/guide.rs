@@ -173,7 +173,7 @@ fn temp_dir(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     copy_dir(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("examples"),
+        &Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("examples"),
         &dir.join("examples"),
     );
     dir
@@ -181,9 +181,10 @@ fn temp_dir(name: &str) -> PathBuf {
 
 #[test]
 fn every_command_of_the_guide_runs_as_shown() {
-    let guide =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/guide.md"))
-            .expect("docs/guide.md");
+    let guide = std::fs::read_to_string(
+        Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).join("docs/guide.md"),
+    )
+    .expect("docs/guide.md");
     let n = steps(&guide)
         .iter()
         .filter(|s| matches!(s, Step::Run { .. }))
