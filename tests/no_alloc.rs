@@ -94,8 +94,8 @@ fn solve_allocations(
     let options = Options::default()
         .with_strategy(Strategy::Direct)
         .with_tolerance(f64::MIN_POSITIVE)
-        .and_then(|o| o.with_max_iterations(max_iterations))
         .expect("valid options")
+        .with_max_iterations(max_iterations)
         .with_linear(linear);
     let mut newton = Newton::new(&mut system, options).expect("analysis");
     let before = allocations();

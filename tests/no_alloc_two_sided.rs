@@ -43,9 +43,9 @@ fn solve_allocations(model: &Model, start: &[f64], max_iterations: usize) -> usi
     let options = Options::default()
         .with_strategy(Strategy::Direct)
         .with_tolerance(f64::MIN_POSITIVE)
-        .and_then(|o| o.with_max_iterations(max_iterations))
         .and_then(|o| o.with_threads(2))
         .expect("valid options")
+        .with_max_iterations(max_iterations)
         .with_linear(LinearChoice::Banded)
         .with_elimination(Elimination::TwoSided);
     let mut newton = Newton::new(&mut system, options).expect("analysis");

@@ -72,9 +72,7 @@ fn main() -> Result<(), String> {
         time(7, t0);
         let t0 = Instant::now();
         let mut system = System::new(m.clone(), &Generated);
-        let options = solution::direct()
-            .with_max_iterations(solution::CORRECTION_ITERATIONS)
-            .map_err(|e| e.to_string())?;
+        let options = solution::direct().with_max_iterations(solution::CORRECTION_ITERATIONS);
         let mut newton = Newton::new(&mut system, options).map_err(|e| e.to_string())?;
         newton.correct(&path.x).map_err(|e| e.to_string())?;
         time(9, t0);

@@ -2,122 +2,7 @@
 
 use std::fmt;
 
-use crate::ends::{Direction, End};
-
-/// An end-condition set that breaks one of the paper's admissibility criteria
-/// (`docs/theory.md` section 5), or is not a valid input at all. Each variant names
-/// the end and direction concerned so that a message can point at the one
-/// entry to change. Coordination is not checked here: it needs the loads and
-/// the solution, so the solver reports it.
-#[derive(Clone, Debug, PartialEq)]
-pub enum EndConditionError {
-    /// Correspondence and exclusion: `count` (two or more) quantities were given
-    /// in one direction at one end, e.g. a displacement and its force.
-    Exclusion {
-        end: End,
-        direction: Direction,
-        count: usize,
-    },
-    /// No quantity in a direction and no preset to supply one.
-    Incomplete { end: End, direction: Direction },
-    /// Necessity: a direction restrained (displacement or spring) at neither
-    /// end, i.e. a force at both ends, which leaves a rigid motion free.
-    Necessity { direction: Direction },
-    /// Both end positions are prescribed `distance` apart, more than the
-    /// inextensible rod's `length`.
-    Unreachable { distance: f64, length: f64 },
-    /// The reference attitude's norm is more than 1e-6 away from 1 (or zero).
-    NotUnit { end: End, norm: f64 },
-    /// A preset axis is zero or not finite, a frame was given together with a
-    /// preset that sets its own, or a frame is not orthonormal.
-    BadAxis { end: End, what: &'static str },
-    /// A NaN or infinity in `what` (in `direction`'s entry when given).
-    NonFinite {
-        end: End,
-        direction: Option<Direction>,
-        what: &'static str,
-    },
-    /// A spring whose stiffness is not positive and finite: zero is no spring
-    /// at all and a negative one is unstable.
-    NegativeStiffness {
-        end: End,
-        direction: Direction,
-        value: f64,
-    },
-    /// The rod length given for the reachability check is not positive and
-    /// finite.
-    BadLength { length: f64 },
-}
-
-impl fmt::Display for EndConditionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        use EndConditionError as E;
-        match self {
-            E::Exclusion {
-                end,
-                direction,
-                count,
-            } => write!(
-                f,
-                "{end}, direction {direction}: correspondence and exclusion: {count} quantities \
-                 given, exactly one of a displacement, a load or a spring is allowed"
-            ),
-            E::Incomplete { end, direction } => write!(
-                f,
-                "{end}, direction {direction}: incomplete end: no quantity given and no preset \
-                 to supply one"
-            ),
-            E::Necessity { direction } => write!(
-                f,
-                "direction {direction}: necessity: no displacement or spring at either end \
-                 (force at both ends is forbidden)"
-            ),
-            E::Unreachable { distance, length } => write!(
-                f,
-                "unreachable: the prescribed end positions are {distance} m apart, farther than \
-                 the inextensible rod's length {length} m"
-            ),
-            E::NotUnit { end, norm } => write!(
-                f,
-                "{end}: reference attitude has norm {norm}, not 1 (a unit quaternion within 1e-6 \
-                 is required)"
-            ),
-            E::BadAxis { end, what } => write!(f, "{end}: bad axis: {what}"),
-            E::NonFinite {
-                end,
-                direction: None,
-                what,
-            } => {
-                write!(f, "{end}: non-finite {what} (NaN or infinity)")
-            }
-            E::NonFinite {
-                end,
-                direction: Some(direction),
-                what,
-            } => {
-                write!(
-                    f,
-                    "{end}, direction {direction}: non-finite {what} (NaN or infinity)"
-                )
-            }
-            E::NegativeStiffness {
-                end,
-                direction,
-                value,
-            } => write!(
-                f,
-                "{end}, direction {direction}: spring stiffness {value} must be positive and finite"
-            ),
-            E::BadLength { length } => write!(
-                f,
-                "rod length {length} m must be positive and finite (needed for the reachability \
-                 check)"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for EndConditionError {}
+pub use crate::ends::EndConditionError;
 
 /// An effect that cannot act on the rod it was given with (`Model::new`):
 /// effect number `index` (0-based, in the order given), its kernel `name`, the
@@ -199,7 +84,7 @@ impl std::error::Error for OptionsError {}
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ends::{Condition, EndInput, Preset, resolve};
+    use crate::ends::{Condition, Direction, End, EndInput, Preset, resolve};
 
     const Q1: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
 

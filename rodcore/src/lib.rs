@@ -27,3 +27,4 @@ pub mod scheme;
 pub mod solution;
 pub mod start;
 pub mod values;
+pub mod vec3;

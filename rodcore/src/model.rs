@@ -14,6 +14,7 @@ use crate::kernel::{ElementTerm, EndRow, MAX_ELEMENT_PARAMS};
 use crate::layout::Layout;
 use crate::rod::Rod;
 use crate::scheme::{Scheme, SchemeError};
+use crate::vec3::norm as norm3;
 
 /// One element term applied on some elements, with `p(λ) = fixed + λ load`.
 #[derive(Clone, Debug)]
@@ -438,10 +439,6 @@ pub fn roll_is_gauge(rod: &Rod, ends: &EndConditions, effects: &[Effect]) -> boo
         })
     };
     isotropic && effects_ok && dead(&ends.p0) && dead(&ends.pl)
-}
-
-fn norm3(v: [f64; 3]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
 /// The element kernel name of an effect (`docs/discretisation.md`), for errors.

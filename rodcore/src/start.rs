@@ -13,6 +13,7 @@ use crate::ends::{Condition, End, LoadFrame};
 use crate::layout::NODE_UNKNOWNS;
 use crate::model::Model;
 use crate::quat;
+use crate::vec3::{dot, norm, sub};
 
 /// Which starting state was used.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,10 +44,6 @@ pub fn tangent(q: [f64; 4]) -> [f64; 3] {
 /// `Q = (1/2) q ⊗ (0, w)` for body curvature `w`.
 fn dq_of(q: [f64; 4], w: [f64; 3]) -> [f64; 4] {
     quat::mul(q, [0.0, w[0], w[1], w[2]]).map(|v| 0.5 * v)
-}
-
-fn norm(v: [f64; 3]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
 fn write_node(x: &mut [f64], o: usize, r: [f64; 3], q: [f64; 4], w: [f64; 3]) {
@@ -387,14 +384,6 @@ pub fn anchor_end(model: &Model) -> End {
     } else {
         End::PL
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// The shortest rotation taking unit `a` to unit `b`.

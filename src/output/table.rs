@@ -50,6 +50,4 @@ impl Results<'_> {
     }
 }
 
-pub fn norm(v: [f64; 3]) -> f64 {
-    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-}
+pub use rodcore::vec3::norm;

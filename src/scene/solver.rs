@@ -85,7 +85,7 @@ impl SolverSettings {
         options
             .with_tolerance(self.tolerance)
             .and_then(|o| o.with_path_tolerance(self.path_tolerance))
-            .and_then(|o| o.with_max_iterations(self.max_iterations))
             .expect(refused)
+            .with_max_iterations(self.max_iterations)
     }
 }

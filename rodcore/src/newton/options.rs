@@ -53,7 +53,7 @@ pub enum Elimination {
 /// use rodcore::newton::{Options, Strategy};
 /// let options = Options::default()
 ///     .with_tolerance(1e-12)?
-///     .with_max_iterations(40)?
+///     .with_max_iterations(40)
 ///     .with_strategy(Strategy::Direct);
 /// assert_eq!(options.tolerance(), 1e-12);
 /// assert!(Options::default().with_tolerance(-1.0).is_err());
@@ -221,16 +221,18 @@ impl Options {
         Ok(self)
     }
 
-    /// Sets [`Options::max_iterations`]: at least 1.
-    pub fn with_max_iterations(mut self, n: usize) -> Result<Self, OptionsError> {
-        self.max_iterations = count("max_iterations", n, "must be at least 1")?;
-        Ok(self)
+    /// Sets [`Options::max_iterations`]; with 0 a load step only evaluates
+    /// its start (converged or not, no Newton step is taken).
+    pub fn with_max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = n;
+        self
     }
 
-    /// Sets [`Options::start_iterations`]: at least 1.
-    pub fn with_start_iterations(mut self, n: usize) -> Result<Self, OptionsError> {
-        self.start_iterations = count("start_iterations", n, "must be at least 1")?;
-        Ok(self)
+    /// Sets [`Options::start_iterations`] (the first solve takes at least
+    /// [`Options::max_iterations`]).
+    pub fn with_start_iterations(mut self, n: usize) -> Self {
+        self.start_iterations = n;
+        self
     }
 
     /// Sets [`Options::strategy`].
