@@ -18,6 +18,13 @@ pub enum ModelError {
     },
     /// The scheme has no element for one of the effects.
     Scheme(crate::scheme::SchemeError),
+    /// Effect `index` is a second effect of a kind a model takes once
+    /// (`name`), the first being effect `first`.
+    Duplicate {
+        index: usize,
+        first: usize,
+        name: &'static str,
+    },
 }
 
 impl fmt::Display for ModelError {
@@ -31,6 +38,11 @@ impl fmt::Display for ModelError {
                 rule,
             } => write!(f, "effect {index} ({name}): {field} = {value}: {rule}"),
             ModelError::Scheme(e) => e.fmt(f),
+            ModelError::Duplicate { index, first, name } => write!(
+                f,
+                "effect {index} ({name}): a second {name} effect (the first is effect \
+                 {first}); give it once"
+            ),
         }
     }
 }

@@ -546,6 +546,24 @@ fn joint_block(rod: &Rod, w0: [f64; 3]) -> Option<TermBlock> {
 /// interior nodes, one value per element in the profiles, a positive axial
 /// stiffness, and sea parameters a Morison load can be evaluated with.
 pub fn check_effects(rod: &Rod, effects: &[Effect]) -> Result<(), ModelError> {
+    // A second effect of these kinds would be summed by the element blocks
+    // but taken once by the end rows and the starts: refused, naming both.
+    let single = |e: &Effect| match e {
+        Effect::IntrinsicCurvature { .. } => Some("intrinsic_curvature"),
+        Effect::Extensible { .. } => Some("extensible"),
+        Effect::Hydro(_) | Effect::HydroProfile { .. } => Some("hydro"),
+        Effect::WeightProfile { .. } => Some("weight (varying along the rod)"),
+        _ => None,
+    };
+    for (index, effect) in effects.iter().enumerate() {
+        if let Some(name) = single(effect)
+            && let Some(first) = effects[..index]
+                .iter()
+                .position(|e| single(e) == Some(name))
+        {
+            return Err(ModelError::Duplicate { index, first, name });
+        }
+    }
     // Nodes are counted over every slot (joints have two coincident nodes);
     // profiles have one value per element as given, joints excluded.
     let n = rod.elements();
@@ -1257,6 +1275,48 @@ mod tests {
     use crate::effects::Hydro;
     use crate::ends::{EndInput, Preset, resolve};
     use crate::rod::Section;
+
+    /// An effect the element blocks would sum but the end rows and the starts
+    /// take once (a second intrinsic curvature, a second hydrodynamic load, a
+    /// second extensibility) is refused by the model itself, for every
+    /// caller, naming both; effects that add (weights, point loads) may repeat.
+    #[test]
+    fn a_second_effect_of_a_single_kind_is_refused() {
+        let rod = Rod::uniform(10.0, 4, Section::isotropic(100.0, 80.0)).unwrap();
+        let q = [1.0, 0.0, 0.0, 0.0];
+        let p0 = EndInput::new([0.0; 3], q, Some(Preset::Clamped));
+        let pl = EndInput::new([0.0; 3], q, Some(Preset::Free));
+        let ends = resolve(&p0, &pl, true, 10.0).unwrap();
+        let curvature = |k| Effect::IntrinsicCurvature {
+            curvature: [k, 0.0, 0.0],
+        };
+        let weight = Effect::Weight {
+            per_length: [0.0, 0.0, -1.0],
+        };
+        let twice = vec![curvature(0.1), weight.clone(), curvature(0.2)];
+        let e = Model::new(rod.clone(), ends.clone(), twice.clone()).unwrap_err();
+        assert_eq!(
+            e,
+            ModelError::Duplicate {
+                index: 2,
+                first: 0,
+                name: "intrinsic_curvature"
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "effect 2 (intrinsic_curvature): a second intrinsic_curvature effect (the first is \
+             effect 0); give it once"
+        );
+        for scheme in Scheme::ALL {
+            assert!(Model::with_scheme(rod.clone(), ends.clone(), twice.clone(), scheme).is_err());
+        }
+        let stiff = |ea| Effect::Extensible {
+            axial_stiffness: ea,
+        };
+        assert!(Model::new(rod.clone(), ends.clone(), vec![stiff(1e6), stiff(2e6)]).is_err());
+        assert!(Model::new(rod, ends, vec![weight.clone(), weight]).is_ok());
+    }
 
     #[test]
     fn slot_params_keep_each_slot_and_widen_short_rows_with_zeros() {

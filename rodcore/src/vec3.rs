@@ -62,8 +62,10 @@ mod tests {
         assert_eq!(sub([1.0, 2.0, 3.0], [1.0, 1.0, 1.0]), [0.0, 1.0, 2.0]);
         assert_eq!(norm([3.0, 4.0, 0.0]), 5.0);
         // The scaled norm survives where sqrt(v · v) overflows or underflows.
-        assert_eq!(scaled_norm(&[3e200, 4e200]), 5e200);
-        assert!((scaled_norm(&[3e-200, 4e-200]) - 5e-200).abs() < 1e-214);
+        assert!(norm([3e200, 4e200, 0.0]).is_infinite());
+        assert!((scaled_norm(&[3e200, 4e200]) / 5e200 - 1.0).abs() < 1e-15);
+        assert_eq!(norm([3e-200, 4e-200, 0.0]), 0.0);
+        assert!((scaled_norm(&[3e-200, 4e-200]) / 5e-200 - 1.0).abs() < 1e-15);
         assert_eq!(unit([0.0, 0.0, 0.0]), None);
         assert_eq!(unit([f64::NAN, 0.0, 1.0]), None);
         assert_eq!(unit([0.0, 2e-300, 0.0]), Some([0.0, 1.0, 0.0]));
