@@ -289,7 +289,7 @@ fn cases() -> Vec<(String, &'static str)> {
         ),
         (
             "[rod\nlength = 1".to_string(),
-            "not valid TOML: unclosed table, expected `]`",
+            "not valid TOML at line 1, column 5: unclosed table, expected `]`\n  1 | [rod\n    |     ^",
         ),
         (
             format!("{BASE}[solver]\ntolerance = 1e-17\n"),
@@ -319,7 +319,50 @@ fn cases() -> Vec<(String, &'static str)> {
             format!("{BASE}[solver]\ntolerance = nan\n"),
             "solver.tolerance: NaN is not finite; every number must be finite",
         ),
+        (
+            "[rod]\nlength = 10\nelements = 10 elements\n".to_string(),
+            "not valid TOML at line 3, column 12: string values must be quoted, expected literal string\n  3 | elements = 10 elements\n    |            ^",
+        ),
+        (
+            format!(
+                "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\nwave_height = 30\nwave_period = 10\n"
+            ),
+            "effects.0.wave_height: 30 m is steeper than a wave can be: wave_height / wavelength = 0.192 for the wavelength 156.03 m of wave_period 10 s in water_depth 100 m (full dispersion); waves break above 1/7, here above wave_height 22.29 m",
+        ),
+        (
+            format!(
+                "{}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\n",
+                with(
+                    "preset = \"clamped\"",
+                    "preset = \"clamped\"\nposition = [0, 0, -120]"
+                )
+            ),
+            "ends.p0.position: the end is at z = -120 m, below the mudline at z = -100 m (still_water_z 0 m - water_depth 100 m of the hydro effect); a rod end must lie at or above the mudline",
+        ),
+        (
+            format!(
+                "{BASE}[fluids]\nstill_water_z = 150\n[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\n"
+            ),
+            "ends.p0.position: the end is at z = 0 m, below the mudline at z = 50 m (still_water_z 150 m - water_depth 100 m of the hydro effect); a rod end must lie at or above the mudline",
+        ),
     ]
+}
+
+/// Waves just below the breaking limit, and an end on the mudline, are accepted.
+#[test]
+fn the_limits_themselves_are_accepted() {
+    let steep = format!(
+        "{BASE}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\nwave_height = 22.2\nwave_period = 10\n"
+    );
+    Scene::from_toml_str(&steep).expect("a wave below the breaking limit");
+    let on_mudline = format!(
+        "{}[[effects]]\nkind = \"hydro\"\nwater_depth = 100\ndiameter = 0.1\n",
+        with(
+            "preset = \"clamped\"",
+            "preset = \"clamped\"\nposition = [0, 0, -100]"
+        )
+    );
+    Scene::from_toml_str(&on_mudline).expect("an end on the mudline");
 }
 
 #[test]

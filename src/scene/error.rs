@@ -40,3 +40,32 @@ pub fn show(v: f64) -> String {
         format!("{v}")
     }
 }
+
+/// A TOML syntax error as a scene error: the line and column (both from 1,
+/// the column in characters) and the message, then the offending line with a
+/// caret under the column.
+pub fn toml_syntax(text: &str, e: &toml::de::Error) -> SceneError {
+    let message = e.message().trim_end();
+    let Some(span) = e.span() else {
+        return SceneError::new("", format!("not valid TOML: {message}"));
+    };
+    let at = span.start.min(text.len());
+    let at = (0..=at)
+        .rev()
+        .find(|&i| text.is_char_boundary(i))
+        .unwrap_or(0);
+    let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[at..].find('\n').map_or(text.len(), |i| at + i);
+    let line = text[..line_start].matches('\n').count() + 1;
+    let column = text[line_start..at].chars().count() + 1;
+    let shown = text[line_start..line_end].trim_end_matches('\r');
+    let number = line.to_string();
+    SceneError::new(
+        "",
+        format!(
+            "not valid TOML at line {line}, column {column}: {message}\n  {number} | {shown}\n  {} | {}^",
+            " ".repeat(number.len()),
+            " ".repeat(column - 1)
+        ),
+    )
+}

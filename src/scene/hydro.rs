@@ -28,6 +28,10 @@ pub enum Phase {
     Degrees(f64),
 }
 
+/// The breaking limit of a wave's steepness, `wave_height / wavelength`
+/// (Michell's limit for deep water, 0.142).
+pub const BREAKING_STEEPNESS: f64 = 1.0 / 7.0;
+
 /// A sea state as the scene gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SeaState {
@@ -76,9 +80,12 @@ pub const KEYS: [&str; 16] = [
 ];
 
 impl SeaState {
-    /// Reads a `hydro` effect table; `still_water_z` (m) turns a table by `z`
-    /// into depths.
-    pub fn read(t: &Table, still_water_z: f64) -> Result<SeaState, SceneError> {
+    /// Reads a `hydro` effect table in `fluids` (their `still_water_z` turns a
+    /// current table by `z` into depths, their `g` gives the wavelength). Waves
+    /// steeper than the breaking limit, `wave_height / wavelength` above 1/7,
+    /// are refused.
+    pub fn read(t: &Table, fluids: &Fluids) -> Result<SeaState, SceneError> {
+        let still_water_z = fluids.still_water_z;
         t.allow(&KEYS)?;
         let water_depth = t.required_positive("water_depth", "m")?;
         let current_surface = t.real("current_surface")?.unwrap_or(0.0);
@@ -175,7 +182,7 @@ impl SeaState {
                 ));
             }
         };
-        Ok(SeaState {
+        let state = SeaState {
             water_depth,
             current_surface,
             current_mudline,
@@ -191,7 +198,29 @@ impl SeaState {
             inertia_coefficient,
             diameter,
             dispersion,
-        })
+        };
+        if wave_height > 0.0 {
+            let wavelength = TAU / state.wavenumber(fluids.g);
+            if wave_height > BREAKING_STEEPNESS * wavelength {
+                return Err(SceneError::new(
+                    t.path("wave_height"),
+                    format!(
+                        "{} m is steeper than a wave can be: wave_height / wavelength = {:.3} for the wavelength {:.2} m of wave_period {} s in water_depth {} m ({} dispersion); waves break above 1/7, here above wave_height {:.2} m",
+                        show(wave_height),
+                        wave_height / wavelength,
+                        wavelength,
+                        show(wave_period),
+                        show(water_depth),
+                        match dispersion {
+                            Dispersion::Full => "full",
+                            Dispersion::Deep => "deep-water",
+                        },
+                        BREAKING_STEEPNESS * wavelength
+                    ),
+                ));
+            }
+        }
+        Ok(state)
     }
 
     /// Wavenumber (1/m).

@@ -86,10 +86,7 @@ const ROD_KEYS: [&str; 7] = [
 impl Scene {
     /// Parses and checks a scene.
     pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
-        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            SceneError::new("", format!("not valid TOML: {}", e.message()))
-        })?;
-        Scene::from_value(toml::Value::Table(table))
+        Scene::from_value(toml::Value::Table(parse_toml(text)?))
     }
 
     /// Checks a scene given as a TOML value (a table).
@@ -259,7 +256,7 @@ impl Scene {
                 }
                 "hydro" => {
                     let fl = fluids.unwrap_or_default();
-                    let state = SeaState::read(t, fl.still_water_z)?;
+                    let state = SeaState::read(t, &fl)?;
                     let diameters: Vec<f64> = match state.diameter {
                         Some(d) => vec![d; sections.len()],
                         None => sections
@@ -380,6 +377,14 @@ impl Scene {
             inputs.push(read_end(&t)?);
         }
         let ends = resolve(&inputs[0], &inputs[1], !extensible, length).map_err(end_error)?;
+        if let Some(state) = &sea {
+            below_mudline(
+                &ends_t,
+                &ends,
+                state,
+                fluids.unwrap_or_default().still_water_z,
+            )?;
+        }
         let solver = match root.table("solver")? {
             Some(t) => SolverSettings::read(&t)?,
             None => SolverSettings::default(),
@@ -449,6 +454,13 @@ impl Scene {
     }
 }
 
+/// Parses TOML text; a syntax error gives its line and column and shows the
+/// line ([`error::toml_syntax`]).
+pub fn parse_toml(text: &str) -> Result<toml::Table, SceneError> {
+    text.parse()
+        .map_err(|e: toml::de::Error| error::toml_syntax(text, &e))
+}
+
 /// Where the straight reference line from P0 along its reference tangent
 /// crosses the still water line, for scenes with a hydro effect; `None` when it
 /// does not cross inside the rod (errors are left to the full checks).
@@ -476,6 +488,45 @@ fn still_water_crossing(root: &Table, fluids: Option<&Table>, length: f64) -> Op
     };
     let s = (zs - z0) / tz;
     (s.is_finite() && s > 1e-9 * length && s < length * (1.0 - 1e-9)).then_some(s)
+}
+
+/// Refuses an end whose position is prescribed below the mudline, at
+/// `still_water_z - water_depth`: the sea has no water there.
+fn below_mudline(
+    ends_t: &Table,
+    ends: &EndConditions,
+    sea: &SeaState,
+    still_water_z: f64,
+) -> Result<(), SceneError> {
+    let mudline = still_water_z - sea.water_depth;
+    for (end, spec) in [(End::P0, &ends.p0), (End::PL, &ends.pl)] {
+        // The end's height when the conditions fix it: all three positions, or
+        // a z position along the inertial Z axis.
+        let z = match (spec.prescribed_position(), spec.conditions[2]) {
+            (Some(p), _) => p[2],
+            (None, Condition::Displacement(z)) if spec.axes[2] == [0.0, 0.0, 1.0] => z,
+            _ => continue,
+        };
+        if z >= mudline - 1e-9 * sea.water_depth {
+            continue;
+        }
+        let key = match ends_t.table(end.name())? {
+            Some(t) if t.has("z") => t.path("z"),
+            Some(t) => t.path("position"),
+            None => ends_t.path(end.name()),
+        };
+        return Err(SceneError::new(
+            key,
+            format!(
+                "the end is at z = {} m, below the mudline at z = {} m (still_water_z {} m - water_depth {} m of the hydro effect); a rod end must lie at or above the mudline",
+                show(z),
+                show(mudline),
+                show(still_water_z),
+                show(sea.water_depth)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The horizontal position of P0 as written (for a wave phase given at the top).
