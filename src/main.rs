@@ -37,7 +37,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    let code = match cli.command {
         Command::Kernels(args) => cli::kernels::run(&args),
         Command::Bcs(args) => cli::bcs::run(&args),
         Command::Solve(args) => cli::solve::run(&args),
@@ -45,5 +45,6 @@ fn main() -> ExitCode {
         Command::Verify(args) => cli::verify::run(&args),
         Command::Schemes(args) => cli::schemes::run(&args),
         Command::Bench(args) => cli::bench::run(&args),
-    }
+    };
+    cli::stdout::status(code)
 }

@@ -33,16 +33,16 @@ fn median(v: &mut [usize]) -> usize {
 }
 
 pub fn run(args: &Args) -> ExitCode {
-    println!("end-condition types (type i: i displacement directions at P0)");
-    println!("{:<6} {:>6}  familiar member", "type", "count");
+    outln!("end-condition types (type i: i displacement directions at P0)");
+    outln!("{:<6} {:>6}  familiar member", "type", "count");
     let mut total = 0;
     for t in BcType::ALL {
         let counted = Combination::all().filter(|c| c.bc_type() == t).count();
         total += counted;
-        println!("{:<6} {:>6}  {}", t.0, counted, t.familiar());
+        outln!("{:<6} {:>6}  {}", t.0, counted, t.familiar());
     }
-    println!("{:<6} {:>6}", "total", total);
-    println!();
+    outln!("{:<6} {:>6}", "total", total);
+    outln!();
     let reference = match spanrod::bcs::reference(&Generated, args.elements) {
         Ok(r) => r,
         Err(e) => {
@@ -51,32 +51,34 @@ pub fn run(args: &Args) -> ExitCode {
         }
     };
     let dof = spanrod::bcs::degrees_of_freedom(&Generated, &reference);
-    println!(
+    outln!(
         "degrees of freedom, generic configuration ({} elements, L = 10 m, A = B = 100, C = 80 N m^2, weight, tip load):",
         args.elements
     );
-    println!("  unknowns                          {:>6}", dof.unknowns);
-    println!(
+    outln!("  unknowns                          {:>6}", dof.unknowns);
+    outln!(
         "  element equations                 {:>6}",
         dof.element_equations
     );
-    println!(
+    outln!(
         "  rank of their Jacobian            {:>6}  (singular values {:.3e} .. {:.3e}, cut at 1e-10 of the largest)",
-        dof.rank, dof.sigma_min, dof.sigma_max
+        dof.rank,
+        dof.sigma_min,
+        dof.sigma_max
     );
-    println!(
+    outln!(
         "  quaternion closures at P0         {:>6}  (|q| = 1, q . Q = 0)",
         dof.closures
     );
-    println!(
+    outln!(
         "  free end parameters               {:>6}  (fixed by the 12 end conditions)",
         dof.free_end_parameters
     );
     if !args.check {
         return ExitCode::SUCCESS;
     }
-    println!();
-    println!(
+    outln!();
+    outln!(
         "729 check: generic configuration with {} elements (L = 10 m, A = B = 100, C = 80 N m^2, weight, tip load)",
         args.elements
     );
@@ -87,9 +89,15 @@ pub fn run(args: &Args) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    println!(
+    outln!(
         "{:<6} {:<10} {:>6} {:>10} {:>9} {:>9} {:>9}",
-        "type", "start", "count", "converged", "returned", "med it", "max it"
+        "type",
+        "start",
+        "count",
+        "converged",
+        "returned",
+        "med it",
+        "max it"
     );
     for t in BcType::ALL {
         for start in ["perturbed", "strategy"] {
@@ -103,7 +111,7 @@ pub fn run(args: &Args) -> ExitCode {
                 .map(|r| r.iterations)
                 .collect();
             let max = its.iter().copied().max().unwrap_or(0);
-            println!(
+            outln!(
                 "{:<6} {:<10} {:>6} {:>10} {:>9} {:>9} {:>9}",
                 t.0,
                 start,
@@ -120,12 +128,12 @@ pub fn run(args: &Args) -> ExitCode {
             .iter()
             .filter(|r| r.start == start && !r.returned)
             .collect();
-        println!(
+        outln!(
             "\n{start}: {} of 729 did not return to the reference",
             failed.len()
         );
         for r in failed.iter().take(40) {
-            println!(
+            outln!(
                 "  {}  {}",
                 r.combination.label(),
                 r.error
@@ -134,7 +142,7 @@ pub fn run(args: &Args) -> ExitCode {
             );
         }
         if failed.len() > 40 {
-            println!("  ... and {} more (see --json)", failed.len() - 40);
+            outln!("  ... and {} more (see --json)", failed.len() - 40);
         }
     }
     if let Some(path) = &args.json {

@@ -16,22 +16,27 @@ pub struct Args {
 }
 
 fn print(r: &Report) {
-    println!(
+    outln!(
         "spanrod bench{}: times in seconds (s), ratios dimensionless",
         if r.quick { " --quick" } else { "" }
     );
-    println!();
-    println!("element kernels, residual + Jacobian, reference (fixed-size num-dual) / generated:");
-    println!(
+    outln!();
+    outln!("element kernels, residual + Jacobian, reference (fixed-size num-dual) / generated:");
+    outln!(
         "  {:<24} {:>12} {:>12} {:>8} {:>12} {:>8}",
-        "term", "generated s", "reference s", "ratio", "4 lanes s", "gain"
+        "term",
+        "generated s",
+        "reference s",
+        "ratio",
+        "4 lanes s",
+        "gain"
     );
     for (name, e) in &r.element_seconds {
         let (lanes, gain) = match e.generated_lanes {
             Some(l) => (format!("{l:.3e}"), format!("{:.2}", e.generated / l)),
             None => ("-".to_string(), "-".to_string()),
         };
-        println!(
+        outln!(
             "  {:<24} {:>12.3e} {:>12.3e} {:>8.1} {:>12} {:>8}",
             name,
             e.generated,
@@ -41,27 +46,33 @@ fn print(r: &Report) {
             gain
         );
     }
-    println!(
+    outln!(
         "  (4 lanes s: the lane copy, per element, four elements a call; gain: generated s over it)"
     );
-    println!(
+    outln!(
         "  element_speedup (bare rod): {:.1}; residual alone: {:.1}",
-        r.element_speedup, r.element_residual_speedup
+        r.element_speedup,
+        r.element_residual_speedup
     );
-    println!();
-    println!(
+    outln!();
+    outln!(
         "full solve, helix n = {}: generated {:.3e} s, reference {:.3e} s, solve_speedup {:.1}",
-        r.solve_elements, r.solve_seconds_generated, r.solve_seconds_reference, r.solve_speedup
+        r.solve_elements,
+        r.solve_seconds_generated,
+        r.solve_seconds_reference,
+        r.solve_speedup
     );
-    println!(
+    outln!(
         "plain Newton, same helix, one driver: faer {:.3e} s, banded {:.3e} s, faer / banded {:.1}",
-        r.direct_solve_seconds_faer, r.direct_solve_seconds_banded, r.direct_solve_speedup_banded
+        r.direct_solve_seconds_faer,
+        r.direct_solve_seconds_banded,
+        r.direct_solve_speedup_banded
     );
-    println!();
-    println!(
+    outln!();
+    outln!(
         "one Newton iteration (generated kernels), s; kernels = kernel evaluation + assembly, of which eval = the kernels alone; share = kernels / iteration, the phases timed apart; in Newton = the same share of the iteration as Newton runs it, split from inside:"
     );
-    println!(
+    outln!(
         "  {:<20} {:>6} {:>7} {:>11} {:>11} {:>11} {:>11} {:>11} {:>11} {:>7} {:>9}",
         "scene",
         "n",
@@ -76,7 +87,7 @@ fn print(r: &Report) {
         "in Newton"
     );
     for s in &r.splits {
-        println!(
+        outln!(
             "  {:<20} {:>6} {:>7} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>7.3} {:>9.3}",
             s.scene,
             s.elements,
@@ -92,7 +103,7 @@ fn print(r: &Report) {
         );
     }
     for s in r.splits.iter().filter(|s| s.scene == "helix") {
-        println!(
+        outln!(
             "  helix n = {:>6} {:>7}: one iteration as Newton runs it {:.3e} s ({:.3e} s per element){}",
             s.elements,
             s.linear,
@@ -105,7 +116,7 @@ fn print(r: &Report) {
         );
     }
     for (name, f) in [("faer", &r.faer), ("banded", &r.banded)] {
-        println!(
+        outln!(
             "  {name}: kernel_share {:.3} (landing string, n = 641; {:.3} inside the iteration as Newton runs it), scaling_exponent {:.3} (helix, n = 640..40960), iteration at n = 40960 {:.3e} s as Newton runs it ({:.3e} s the phases apart), peak memory {}",
             f.kernel_share,
             f.kernel_share_in_newton,
@@ -119,7 +130,7 @@ fn print(r: &Report) {
     }
     let d = &r.two_threads;
     for (n, t) in &d.per_element_iteration_seconds {
-        println!(
+        outln!(
             "  helix n = {n:>6} threads 2: one iteration as Newton runs it with threads = 2 {:.3e} s ({t:.3e} s per element), {}",
             t * *n as f64,
             match d.threads.get(n) {
@@ -128,7 +139,7 @@ fn print(r: &Report) {
             }
         );
     }
-    println!(
+    outln!(
         "  threads 2: scaling_exponent {:.3} (helix, n = 640..40960, wall), iteration at n = 40960 {:.3e} s ({} on the calling thread's CPU; both halves on one thread {:.3e} s), peak memory {}",
         d.scaling_exponent,
         d.newton_iteration_seconds_at_largest,
@@ -140,13 +151,13 @@ fn print(r: &Report) {
             .map(|b| format!("{:.1} MiB", b as f64 / 1048576.0))
             .unwrap_or_else(|| "unavailable".into())
     );
-    println!(
+    outln!(
         "  numeric factorisation at n = 40960, faer / banded: {:.2}",
         r.factor_speedup_banded
     );
-    println!();
+    outln!();
     let f = &r.floor;
-    println!(
+    outln!(
         "floor per element per iteration: kernels {:.3e} s + dense band elimination ({:.0} + {:.0} FMA at {:.2e} FMA/s) = {:.3e} s; measured / floor: faer {:.2}, banded {:.2}",
         f.kernel_seconds,
         f.dense_factor_fma,
@@ -156,41 +167,49 @@ fn print(r: &Report) {
         f.ratio_faer,
         f.ratio_banded
     );
-    println!(
+    outln!(
         "sweep (landing-string proxy, n = {}, warm started, symbolic LU reused): {:.1} solves/s, {} Newton iterations",
-        r.sweep_elements, r.sweep_solves_per_second, r.sweep_newton_iterations
+        r.sweep_elements,
+        r.sweep_solves_per_second,
+        r.sweep_newton_iterations
     );
     for c in r.cantilever_by_scheme.values() {
-        println!(
+        outln!(
             "cantilever P L^2/EI = {} ({} scheme) against scipy's solve_bvp (benches/baseline/), tip error (m) and median solve time (s):",
-            c.load, c.scheme
+            c.load,
+            c.scheme
         );
         for m in &c.runs {
-            println!(
+            outln!(
                 "  n = {:>5}: tip error {:.3e} m, {:.3e} s, {} Newton iterations",
-                m.elements, m.tip_error, m.seconds, m.iterations
+                m.elements,
+                m.tip_error,
+                m.seconds,
+                m.iterations
             );
         }
         match (c.elements_needed, c.seconds_needed) {
             (Some(n), Some(t)) => {
-                println!("  tip error < 1e-6 m first at n = {n}: {t:.3e} s");
+                outln!("  tip error < 1e-6 m first at n = {n}: {t:.3e} s");
                 if let Some(i) = c.iteration_seconds_needed {
-                    println!("  one Newton iteration of that mesh at its solution: {i:.3e} s");
+                    outln!("  one Newton iteration of that mesh at its solution: {i:.3e} s");
                 }
             }
-            _ => println!("  tip error < 1e-6 m not reached on these meshes"),
+            _ => outln!("  tip error < 1e-6 m not reached on these meshes"),
         }
     }
-    println!(
+    outln!(
         "machine probe (28-wide row update, median FMA/s, and relative to this run's fastest probe; below 1: a slower phase of the machine, not of the code):"
     );
     for p in &r.machine_probe {
-        println!(
+        outln!(
             "  before {:<20} {:.3e} FMA/s  {:.2}",
-            p.before, p.fma_per_second, p.relative
+            p.before,
+            p.fma_per_second,
+            p.relative
         );
     }
-    println!("total {:.1} s", r.seconds);
+    outln!("total {:.1} s", r.seconds);
 }
 
 pub fn run(args: &Args) -> ExitCode {

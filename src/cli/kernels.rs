@@ -41,10 +41,8 @@ pub fn run(args: &Args) -> ExitCode {
     let start = Instant::now();
     let reports = check::check_all(&gen_set, &ref_set, args.seed, args.states, args.special, 20);
     let elapsed = start.elapsed().as_secs_f64();
-    println!(
-        "spanrod kernels: generated kernels against the num-dual reference (fixed-size duals)"
-    );
-    println!(
+    outln!("spanrod kernels: generated kernels against the num-dual reference (fixed-size duals)");
+    outln!(
         "{} random states per kernel (seed {}), {} per special kind ({}), finite differences at 20 states",
         args.states,
         args.seed,
@@ -55,11 +53,11 @@ pub fn run(args: &Args) -> ExitCode {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    println!(
+    outln!(
         "discrepancies are |a - b| / (|b| + row scale); pass: <= {RTOL:e} (reference), <= {FD_RTOL:e} (finite differences)"
     );
-    println!();
-    println!(
+    outln!();
+    outln!(
         "{:<26} {:>6} {:>5} {:>11} {:>11} {:>8} {:>10} {:>10} {:>10} {:>10} {:>7}  result",
         "kernel",
         "states",
@@ -118,7 +116,7 @@ pub fn run(args: &Args) -> ExitCode {
         if !ok {
             failures += 1;
         }
-        println!(
+        outln!(
             "{:<26} {:>6} {:>5} {:>11.2e} {:>11.2e} {:>8} {:>10.1e} {:>10.1e} {:>10.1} {:>10.1} {:>7.1}  {}",
             r.name,
             r.states,
@@ -134,8 +132,8 @@ pub fn run(args: &Args) -> ExitCode {
             if ok { "ok" } else { "FAIL" }
         );
     }
-    println!();
-    println!(
+    outln!();
+    outln!(
         "checked {} kernels in {elapsed:.2} s; {failures} failed",
         reports.len()
     );

@@ -30,7 +30,7 @@ pub fn lines() -> Vec<String> {
 
 pub fn run(_args: &Args) -> ExitCode {
     for l in lines() {
-        println!("{l}");
+        outln!("{l}");
     }
     ExitCode::SUCCESS
 }

@@ -1,12 +1,17 @@
 //! `spanrod solve SCENE`: a summary table, and per-node results as JSON, CSV,
-//! VTK and plots (each as SVG and PNG). Everything is rendered before anything is written, and
-//! every file goes through a temporary file and a rename: an error leaves no
-//! output behind.
+//! VTK and plots (each as SVG and PNG). The output paths are checked before the
+//! solve ([`super::targets`]); everything is rendered before anything is
+//! written, and the files go through temporary files renamed together at the
+//! end ([`output::Batch`]): an error leaves no output behind. A solve that
+//! fails writes no file either (no JSON of a failure): it prints the reason, a
+//! summary of the solver's record and a hint, and the residual history with
+//! `--verbose`.
 
+use super::targets::{self, Target};
 use rodcore::newton::Options;
 use spanrod::kernels::Generated;
-use spanrod::output::picture::Picture;
-use spanrod::output::{self, table::Results};
+use spanrod::output::picture::{Format, Picture};
+use spanrod::output::{self, Batch, table::Results};
 use spanrod::scene::Scene;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -35,6 +40,10 @@ pub struct Args {
     /// busy with other work.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
     threads: u8,
+    /// When the solve fails, also print the solver's residual history (one
+    /// line per Newton iteration) on stderr.
+    #[arg(long)]
+    verbose: bool,
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -47,15 +56,26 @@ fn v3(v: [f64; 3]) -> String {
 }
 
 pub fn run(args: &Args) -> ExitCode {
-    // A plot directory that cannot be one fails before the solve.
-    if let Some(dir) = &args.plots
-        && dir.exists()
-        && !dir.is_dir()
-    {
-        return fail(format!(
-            "--plots {}: exists and is not a directory",
-            dir.display()
-        ));
+    // Every output path is checked before the solve.
+    let mut targets = vec![];
+    for (flag, path) in [
+        ("--json", &args.json),
+        ("--csv", &args.csv),
+        ("--vtk", &args.vtk),
+    ] {
+        if let Some(p) = path {
+            targets.push(Target::file(flag, p));
+        }
+    }
+    if let Some(dir) = &args.plots {
+        let names = output::plot::SOLVE_PLOTS
+            .iter()
+            .flat_map(|stem| Format::ALL.map(|f| format!("{stem}.{}", f.extension())))
+            .collect();
+        targets.push(Target::dir("--plots", dir, names));
+    }
+    if let Err(e) = targets::check(&args.scene, &targets) {
+        return fail(e);
     }
     let text = match std::fs::read_to_string(&args.scene) {
         Ok(t) => t,
@@ -77,11 +97,20 @@ pub fn run(args: &Args) -> ExitCode {
     let solution = match rodcore::solution::solve(model, &Generated, options) {
         Ok(s) => s,
         Err(e) => {
-            let history = e.report().map(|r| r.history()).unwrap_or_default();
-            return fail(format!(
-                "{}: {e}\nresidual history (scaled):\n{history}",
-                args.scene.display()
-            ));
+            let mut msg = format!("{}: {e}", args.scene.display());
+            if let Some(r) = e.report() {
+                msg.push_str(&failure_summary(r, &scene));
+                if args.verbose {
+                    msg.push_str("\nresidual history (scaled):\n");
+                    msg.push_str(&r.history());
+                } else {
+                    msg.push_str(&format!(
+                        "\n  history    the residual of each of the {} iterations: --verbose prints them",
+                        r.iterations.len()
+                    ));
+                }
+            }
+            return fail(msg);
         }
     };
     let seconds = t0.elapsed().as_secs_f64();
@@ -113,6 +142,7 @@ pub fn run(args: &Args) -> ExitCode {
         .unwrap_or_default();
     let mut files: Vec<(PathBuf, String)> = vec![];
     let mut pictures: Vec<(PathBuf, Picture)> = vec![];
+    let mut batch = Batch::new();
     if let Some(p) = &args.json {
         files.push((p.clone(), output::json::render(&results)));
     }
@@ -125,9 +155,6 @@ pub fn run(args: &Args) -> ExitCode {
     if let Some(dir) = &args.plots {
         match output::plot::solve_plots(&results, &title) {
             Ok(plots) => {
-                if let Err(e) = std::fs::create_dir_all(dir) {
-                    return fail(format!("--plots {}: {e}", dir.display()));
-                }
                 for (name, picture) in plots {
                     pictures.push((dir.join(name), picture));
                 }
@@ -135,11 +162,32 @@ pub fn run(args: &Args) -> ExitCode {
             Err(e) => return fail(e),
         }
     }
+    // Then write all of it, before the summary: an interrupted summary
+    // (`| head`) cannot leave some files unwritten.
+    for (path, body) in &files {
+        if let Err(e) = batch.bytes(path, body.as_bytes()) {
+            return fail(e);
+        }
+    }
+    if let Some(dir) = &args.plots
+        && let Err(e) = batch.create_dir_all(dir)
+    {
+        return fail(format!("--plots {}: {e}", dir.display()));
+    }
+    for (path, picture) in &pictures {
+        if let Err(e) = batch.picture(path, picture) {
+            return fail(e);
+        }
+    }
+    let written = match batch.commit() {
+        Ok(w) => w,
+        Err(e) => return fail(e),
+    };
 
     let r = &solution.report;
-    println!("scene      {}", args.scene.display());
+    outln!("scene      {}", args.scene.display());
     let joints = scene.rod.joint_slots().len();
-    println!(
+    outln!(
         "rod        {} elements{}, L = {} m, scheme {}, effects: {}",
         scene.rod.elements() - joints,
         match joints {
@@ -155,7 +203,7 @@ pub fn run(args: &Args) -> ExitCode {
             model_effects(&scene)
         }
     );
-    println!(
+    outln!(
         "converged  yes: {} Newton iterations over {} load steps ({} rejected), scaled residual {:.3e} (tolerance {:.0e}), {:.4} s",
         r.iterations.len(),
         r.path.len(),
@@ -165,7 +213,7 @@ pub fn run(args: &Args) -> ExitCode {
         seconds
     );
     if let Some(p) = &solution.predictor {
-        println!(
+        outln!(
             "load path  followed with {} elements on the same nodes ({} iterations), then {} Newton iterations of {} at full load; critical points below are the {} path's",
             p.scheme,
             p.path.iterations.len(),
@@ -175,12 +223,12 @@ pub fn run(args: &Args) -> ExitCode {
         );
     }
     if let Some(k) = r.elimination_threads {
-        println!(
+        outln!(
             "linear     block-banded LU eliminated from both ends at once, on {k} thread(s) (--threads)"
         );
     }
     if let Some(t) = solution.model.layout.tau_index() {
-        println!(
+        outln!(
             "gauge      both ends pinned: the roll about the tangent is a gauge, closed by a torque along d3(0) (tau = {:.3e} N m, must vanish) and a roll condition at P0",
             solution.x[t]
         );
@@ -192,13 +240,14 @@ pub fn run(args: &Args) -> ExitCode {
                 "a pair of eigenvalues of J passed through zero"
             }
         };
-        println!(
+        outln!(
             "warning    {how} between load fractions {:.4} and {:.4}: a fold or bifurcation was crossed, the equilibrium may be unstable",
-            c.from_lambda, c.to_lambda
+            c.from_lambda,
+            c.to_lambda
         );
     }
     if r.crossings_relaxed {
-        println!(
+        outln!(
             "warning    the load path that stops at critical points did not reach full load; this one steps across them and may have left the branch a slowly loaded rod follows"
         );
     }
@@ -208,7 +257,7 @@ pub fn run(args: &Args) -> ExitCode {
         let d = sea.diameter.unwrap_or(d);
         let p0 = scene.ends.p0.position;
         let hydro = sea.hydro(&fluids, d, [p0[0], p0[1]]);
-        println!(
+        outln!(
             "sea        depth {} m, current {} -> {} m/s{}, waves H = {} m, T = {} s, k = {:.5} 1/m (wavelength {:.2} m), beta = {} deg, phase offset {:.1} deg, surface load {:.2} N/m above the phase reference{}",
             sea.water_depth,
             sea.surface_current(),
@@ -240,15 +289,15 @@ pub fn run(args: &Args) -> ExitCode {
         );
     }
     let e = results.ends;
-    println!("reactions  (loads the supports apply to the rod, inertial axes)");
-    println!("           P0 force (N)    {}", v3(e.force[0]));
-    println!("           P0 moment (N m) {}", v3(e.moment[0]));
-    println!("           PL force (N)    {}", v3(e.force[1]));
-    println!("           PL moment (N m) {}", v3(e.moment[1]));
-    println!("ends       P0 at {} m", v3(e.position[0]));
-    println!("           PL at {} m", v3(e.position[1]));
+    outln!("reactions  (loads the supports apply to the rod, inertial axes)");
+    outln!("           P0 force (N)    {}", v3(e.force[0]));
+    outln!("           P0 moment (N m) {}", v3(e.moment[0]));
+    outln!("           PL force (N)    {}", v3(e.force[1]));
+    outln!("           PL moment (N m) {}", v3(e.moment[1]));
+    outln!("ends       P0 at {} m", v3(e.position[0]));
+    outln!("           PL at {} m", v3(e.position[1]));
     if let Some((i, v)) = results.max_mises() {
-        println!(
+        outln!(
             "stress     max mises {:.3} MPa at s = {:.3} m (Eq. 39 corrected, true wall tension); at P0 {:.3} MPa",
             v / 1e6,
             nodes[i].s,
@@ -257,7 +306,7 @@ pub fn run(args: &Args) -> ExitCode {
         if results.pressures
             && let Some((j, t)) = results.max_mises_triaxial()
         {
-            println!(
+            outln!(
                 "           max mises_triaxial {:.3} MPa at s = {:.3} m (Lame hoop and radial stresses)",
                 t / 1e6,
                 nodes[j].s
@@ -270,24 +319,99 @@ pub fn run(args: &Args) -> ExitCode {
             .map(|(i, n)| (i, output::table::norm(n.moment)))
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap_or((0, 0.0));
-        println!(
+        outln!(
             "moment     max |m| {:.5e} N m at s = {:.3} m (no pipe section: no stresses)",
-            m, nodes[i].s
+            m,
+            nodes[i].s
         );
     }
-    for (path, body) in &files {
-        if let Err(e) = output::write_atomic(path, body.as_bytes()) {
-            return fail(format!("{}: {e}", path.display()));
-        }
-        println!("wrote      {}", path.display());
-    }
-    for (path, picture) in &pictures {
-        if let Err(e) = picture.write(path) {
-            return fail(e);
-        }
-        println!("wrote      {}", path.display());
+    for path in &written {
+        outln!("wrote      {}", path.display());
     }
     ExitCode::SUCCESS
+}
+
+/// The lines after a failed solve's reason: what the solver got through, and
+/// where to look.
+fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene) -> String {
+    let reached = r.path.last().copied().unwrap_or(0.0);
+    let mut s = format!(
+        "\n  solver     {} Newton iterations, {} converged load steps and {} rejected; the last converged load fraction {:.4}; final scaled residual {:.3e} (tolerance {:.0e})",
+        r.iterations.len(),
+        r.path.len(),
+        r.rejected_steps,
+        reached,
+        r.residual,
+        scene.solver.tolerance
+    );
+    // A modulus typed in GPa or MPa is the likeliest slip of units.
+    let soft = scene
+        .sections
+        .iter()
+        .filter_map(|sec| sec.pipe())
+        .map(|p| p.youngs_modulus)
+        .fold(f64::INFINITY, f64::min);
+    if soft < 1e6 {
+        s.push_str(&format!(
+            "\n  hint       a youngs_modulus of {} Pa is softer than rubber: units are SI, Pa (steel is 2.07e11, not 207 or 207000)",
+            spanrod::scene::error::show(soft)
+        ));
+    }
+    s.push_str(&format!(
+        "\n  hint       check the units (SI: m, N, N m, Pa, kg/m^3) and the loads against the stiffness: {}",
+        load_ratios(scene)
+    ));
+    s
+}
+
+/// The dimensionless loads of a scene against its softest bending stiffness
+/// `EI`: `w L^3 / EI` for the largest weight or distributed load `w` (N/m) and
+/// `F L^2 / EI` for the largest end or point force `F` (N). Well above 1e3 a
+/// rod bends far beyond small deflection and the load path needs many steps;
+/// far above that, a unit is likely wrong.
+fn load_ratios(scene: &Scene) -> String {
+    use rodcore::effects::Effect as E;
+    use rodcore::ends::Condition;
+    let rod = &scene.rod;
+    let l = rod.length();
+    let ei = (0..rod.elements())
+        .filter(|&e| !rod.is_joint(e))
+        .map(|e| {
+            let s = rod.section(e);
+            s.a.min(s.b)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let norm = |v: [f64; 3]| output::table::norm(v);
+    let mut w: f64 = 0.0;
+    let mut f: f64 = 0.0;
+    for e in &scene.effects {
+        match e {
+            E::Weight { per_length } => w = w.max(norm(*per_length)),
+            E::WeightProfile { per_length } => {
+                w = per_length.iter().map(|p| norm(*p)).fold(w, f64::max)
+            }
+            E::PointForce { force, .. } => f = f.max(norm(*force)),
+            _ => {}
+        }
+    }
+    for end in [&scene.ends.p0, &scene.ends.pl] {
+        for c in &end.conditions[..3] {
+            if let Condition::Load { value, .. } = c {
+                f = f.max(value.abs());
+            }
+        }
+    }
+    let mut parts = vec![format!("EI = {ei:.3e} N m^2")];
+    if w > 0.0 {
+        parts.push(format!("w L^3 / EI = {:.3e}", w * l.powi(3) / ei));
+    }
+    if f > 0.0 {
+        parts.push(format!("F L^2 / EI = {:.3e}", f * l * l / ei));
+    }
+    format!(
+        "{} (dimensionless loads well above 1e3 bend a rod far and need many load steps; far above, a unit may be wrong)",
+        parts.join(", ")
+    )
 }
 
 fn model_effects(scene: &Scene) -> String {

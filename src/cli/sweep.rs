@@ -1,8 +1,11 @@
 //! `spanrod sweep SCENE --vary KEY=START:STOP:STEP [--vary ...]`: one or two
 //! parameters over a grid (STOP included), warm-started chains in parallel, a
 //! progress bar, a CSV with one row per point and a line plot or heat map
-//! (SVG or PNG, by the plot file's extension).
+//! (SVG or PNG, by the plot file's extension). The output paths are checked
+//! before anything is solved, and the files are written together at the end
+//! ([`output::Batch`]): an input or I/O error writes nothing.
 
+use super::targets::Target;
 use indicatif::{ProgressBar, ProgressStyle};
 use spanrod::output;
 use spanrod::output::picture::Format;
@@ -50,6 +53,16 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(f) => f,
         Err(e) => return fail(e),
     };
+    let mut targets = vec![];
+    if let Some(p) = &args.csv {
+        targets.push(Target::file("--csv", p));
+    }
+    if let Some(p) = &args.plot {
+        targets.push(Target::file("--plot", p));
+    }
+    if let Err(e) = super::targets::check(&args.scene, &targets) {
+        return fail(e);
+    }
     if args.vary.len() > 2 {
         return fail(format!(
             "{} --vary given; a sweep varies one or two keys",
@@ -67,15 +80,9 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(t) => t,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let mut source: toml::Value = match text.parse::<toml::Table>() {
+    let mut source: toml::Value = match spanrod::scene::parse_toml(&text) {
         Ok(t) => toml::Value::Table(t),
-        Err(e) => {
-            return fail(format!(
-                "{}: not valid TOML: {}",
-                args.scene.display(),
-                e.message()
-            ));
-        }
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
     for s in &args.set {
         let parsed = s
@@ -132,7 +139,7 @@ pub fn run(args: &Args) -> ExitCode {
     let converged = points.iter().filter(|p| p.converged).count();
     let warm = points.iter().filter(|p| p.converged && p.warm).count();
     let iterations: usize = points.iter().map(|p| p.iterations).sum();
-    println!(
+    outln!(
         "sweep      {} points ({}), {} chains on {} threads, {:.3} s",
         points.len(),
         vary.iter()
@@ -148,7 +155,7 @@ pub fn run(args: &Args) -> ExitCode {
         threads,
         seconds
     );
-    println!(
+    outln!(
         "converged  {converged} of {} ({warm} by warm start, {} by the full strategy); {iterations} Newton iterations in all",
         points.len(),
         converged - warm
@@ -172,7 +179,7 @@ pub fn run(args: &Args) -> ExitCode {
     };
     for (what, p) in [("min", min), ("max", max)] {
         if let Some(p) = p {
-            println!(
+            outln!(
                 "{what:<10} {plotted} = {:.4} {unit} at {}",
                 p.outputs[column] * scale,
                 vary.iter()
@@ -243,17 +250,24 @@ pub fn run(args: &Args) -> ExitCode {
             Err(e) => return fail(e),
         }
     }
+    let mut batch = output::Batch::new();
     for (path, body) in &files {
-        if let Err(e) = output::write_atomic(path, body.as_bytes()) {
-            return fail(format!("{}: {e}", path.display()));
-        }
-        println!("wrote      {}", path.display());
-    }
-    if let Some((path, picture)) = &picture {
-        if let Err(e) = picture.write(path) {
+        if let Err(e) = batch.bytes(path, body.as_bytes()) {
             return fail(e);
         }
-        println!("wrote      {}", path.display());
+    }
+    if let Some((path, picture)) = &picture
+        && let Err(e) = batch.picture(path, picture)
+    {
+        return fail(e);
+    }
+    match batch.commit() {
+        Ok(written) => {
+            for path in &written {
+                outln!("wrote      {}", path.display());
+            }
+        }
+        Err(e) => return fail(e),
     }
     if converged < points.len() {
         // The files above are complete (failed points are rows with converged =

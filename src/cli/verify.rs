@@ -67,17 +67,17 @@ pub fn run(args: &Args) -> ExitCode {
         ));
     }
     let settings = Settings { quick: args.quick };
-    println!(
+    outln!(
         "spanrod verify{}: A = B = 100 N m^2, C = 80 N m^2, L = 40 m, helix twist 0.05 1/m; \
          errors are distances to the exact position at the same arc length (m), times are wall \
          times (s)",
         if args.quick { " --quick" } else { "" }
     );
-    println!();
+    outln!();
     let doc = verify::verify(&studies, settings, &mut |study, runs| {
-        println!("{}", runs_table(study, runs));
+        outln!("{}", runs_table(study, runs));
     });
-    println!("{}", orders_table(&doc.orders, &doc.runs));
+    outln!("{}", orders_table(&doc.orders, &doc.runs));
     let failed = doc.runs.iter().filter(|r| !r.converged).count();
     let other = doc
         .runs
@@ -89,7 +89,7 @@ pub fn run(args: &Args) -> ExitCode {
         .iter()
         .filter(|r| r.status == verify::STATUS_UNCONFIRMED)
         .count();
-    println!(
+    outln!(
         "{} runs, {} did not converge, {} converged to another equilibrium than the warm-started \
          run on the same mesh (OTHER), {} converged where that warm-started run did not \
          (UNCONFIRMED); reported above, not hidden; verify took {:.2} s",
@@ -103,13 +103,13 @@ pub fn run(args: &Args) -> ExitCode {
         if let Err(e) = json.write(&doc) {
             return fail(e);
         }
-        println!("wrote {}", path.display());
+        outln!("wrote {}", path.display());
     }
     if let Some(dir) = &args.plots {
         match plots::write_all(dir, &doc) {
             Ok(files) => {
                 for f in files {
-                    println!("wrote {}", f.display());
+                    outln!("wrote {}", f.display());
                 }
             }
             Err(e) => return fail(e),

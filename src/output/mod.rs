@@ -1,7 +1,7 @@
 //! Writers of solve results: JSON, CSV, VTK and plots (SVG and PNG). Every
-//! writer renders into memory; [`write_atomic`] (and [`picture::Picture::write`])
-//! puts the bytes in place through a temporary file and a rename, so that a
-//! failed run never leaves a partial file.
+//! writer renders into memory; a [`Batch`] puts the bytes of all of a run's
+//! files in place together, through temporary files and renames, so that a
+//! failed run leaves no file behind, partial or whole.
 
 pub mod csv;
 pub mod font;
@@ -11,15 +11,114 @@ pub mod plot;
 pub mod table;
 pub mod vtk;
 
-use std::path::Path;
+use picture::Picture;
+use std::path::{Path, PathBuf};
 
-/// Writes `bytes` to `path` through a temporary file next to it and a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+/// The files of one run, put in place together. Each is first written to a
+/// temporary file in its target's directory ([`Batch::bytes`],
+/// [`Batch::picture`]); [`Batch::commit`] then renames them all into place.
+/// A batch dropped without a commit (an error on the way) removes its
+/// temporary files and the directories it created.
+///
+/// The renames are the only step that can leave some files written and not
+/// others: a rename within one directory fails only if the directory changed
+/// since the run checked it.
+#[derive(Debug, Default)]
+pub struct Batch {
+    /// (temporary file, target), in the order given.
+    staged: Vec<(PathBuf, PathBuf)>,
+    /// Directories this batch created, outermost first.
+    created: Vec<PathBuf>,
+}
+
+/// The temporary file beside `path`: `.NAME.tmpPID` and `suffix`.
+fn temp_path(path: &Path, suffix: &str) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "out".to_string());
-    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    path.with_file_name(format!(".{name}.tmp{}{suffix}", std::process::id()))
+}
+
+impl Batch {
+    pub fn new() -> Batch {
+        Batch::default()
+    }
+
+    /// Creates `dir` and its missing ancestors; they are removed again if the
+    /// batch is dropped without a commit.
+    pub fn create_dir_all(&mut self, dir: &Path) -> std::io::Result<()> {
+        let mut missing = vec![];
+        let mut d = dir;
+        while !d.as_os_str().is_empty() && !d.exists() {
+            missing.push(d.to_path_buf());
+            match d.parent() {
+                Some(p) => d = p,
+                None => break,
+            }
+        }
+        for m in missing.into_iter().rev() {
+            std::fs::create_dir(&m)?;
+            self.created.push(m);
+        }
+        Ok(())
+    }
+
+    /// Stages `bytes` for `path`. The error names the path.
+    pub fn bytes(&mut self, path: &Path, bytes: &[u8]) -> Result<(), String> {
+        let tmp = temp_path(path, "");
+        self.staged.push((tmp.clone(), path.to_path_buf()));
+        std::fs::write(&tmp, bytes).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Stages `picture` for `path`. The error names the path.
+    pub fn picture(&mut self, path: &Path, picture: &Picture) -> Result<(), String> {
+        // The PNG encoder picks the format by the extension: keep `.png` last.
+        let suffix = match picture {
+            Picture::Svg(_) => "",
+            Picture::Png { .. } => ".png",
+        };
+        let tmp = temp_path(path, suffix);
+        self.staged.push((tmp.clone(), path.to_path_buf()));
+        picture
+            .write_unstaged(&tmp)
+            .map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Renames every staged file into place; returns the targets in order.
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, String> {
+        let staged = std::mem::take(&mut self.staged);
+        for (i, (tmp, path)) in staged.iter().enumerate() {
+            if let Err(e) = std::fs::rename(tmp, path) {
+                for (t, _) in &staged[i..] {
+                    let _ = std::fs::remove_file(t);
+                }
+                if i > 0 {
+                    // Files are in place in the directories created.
+                    self.created.clear();
+                }
+                return Err(format!("{}: {e}", path.display()));
+            }
+        }
+        self.created.clear();
+        Ok(staged.into_iter().map(|(_, p)| p).collect())
+    }
+}
+
+impl Drop for Batch {
+    fn drop(&mut self) {
+        for (tmp, _) in &self.staged {
+            let _ = std::fs::remove_file(tmp);
+        }
+        for d in self.created.iter().rev() {
+            let _ = std::fs::remove_dir(d);
+        }
+    }
+}
+
+/// Writes `bytes` to `path` through a temporary file next to it and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let tmp = temp_path(path, "");
     std::fs::write(&tmp, bytes)?;
     std::fs::rename(&tmp, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&tmp);

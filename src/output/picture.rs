@@ -88,29 +88,22 @@ impl Picture {
     /// Writes the picture through a temporary file beside `path` and a rename,
     /// so that a failed write leaves no partial file.
     pub fn write(&self, path: &Path) -> Result<(), String> {
-        let failed = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+        let mut batch = super::Batch::new();
+        batch.picture(path, self)?;
+        batch.commit().map(|_| ())
+    }
+
+    /// Writes the picture to `path` directly (a PNG's path must end in `.png`);
+    /// [`super::Batch::picture`] gives it a temporary path.
+    pub(super) fn write_unstaged(&self, path: &Path) -> Result<(), String> {
         match self {
-            Picture::Svg(svg) => super::write_atomic(path, svg.as_bytes()).map_err(|e| failed(&e)),
+            Picture::Svg(svg) => std::fs::write(path, svg.as_bytes()).map_err(|e| e.to_string()),
             Picture::Png { size, rgb } => {
-                // The encoder picks the format by the extension: keep `.png` last.
-                let name = path
-                    .file_name()
-                    .map(|n| n.to_string_lossy().into_owned())
-                    .unwrap_or_else(|| "plot".to_string());
-                let tmp = path.with_file_name(format!(".{name}.tmp{}.png", std::process::id()));
-                let encoded = (|| {
-                    let mut backend = BitMapBackend::new(&tmp, *size);
-                    backend.blit_bitmap((0, 0), *size, rgb).map_err(err)?;
-                    backend.present().map_err(err)
-                    // The backend is dropped here, before the rename or the
-                    // clean-up below (its drop retries a failed save).
-                })();
-                let result =
-                    encoded.and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
-                result.map_err(|e| {
-                    let _ = std::fs::remove_file(&tmp);
-                    failed(&e)
-                })
+                let mut backend = BitMapBackend::new(path, *size);
+                backend.blit_bitmap((0, 0), *size, rgb).map_err(err)?;
+                backend.present().map_err(err)
+                // The backend is dropped here, before the caller renames or
+                // removes the file (its drop retries a failed save).
             }
         }
     }

@@ -1,0 +1,276 @@
+//! The binary's outputs: a closed stdout pipe, output paths checked before the
+//! solve (an error writes nothing), and a solver failure's short report.
+
+mod support;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use support::spanrod;
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name)
+}
+
+/// A fresh, empty directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("spanrod-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The entries of `dir`, sorted.
+fn entries(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Runs spanrod in `dir` with stdout a pipe whose reader is closed before the
+/// first line is written (`spanrod solve X | head -0`).
+fn with_closed_stdout(dir: &Path, args: &[&str]) -> std::process::Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .current_dir(dir)
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn a_closed_stdout_pipe_ends_the_output_quietly() {
+    let dir = scratch("pipe");
+    let scene = example("landing_string.toml");
+    let scene = scene.to_str().unwrap();
+    for args in [
+        vec!["solve", scene, "--json", "out.json"],
+        vec![
+            "sweep",
+            scene,
+            "--vary",
+            "ends.p0.position.0=0:20:5",
+            "--csv",
+            "out.csv",
+        ],
+    ] {
+        let out = with_closed_stdout(&dir, &args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        assert!(err.is_empty(), "{args:?}: stderr {err:?}");
+    }
+    // The files asked for are written all the same.
+    assert_eq!(entries(&dir), ["out.csv", "out.json"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_bad_output_path_fails_before_the_solve_and_writes_nothing() {
+    let dir = scratch("paths");
+    let scene = example("cantilever.toml");
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+            .current_dir(&dir)
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{args:?} exited 0");
+        // Nothing solved: no summary on stdout.
+        assert!(
+            out.stdout.is_empty(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert!(
+            entries(&dir).is_empty(),
+            "{args:?} wrote {:?}",
+            entries(&dir)
+        );
+        stderr(&out)
+    };
+    let scene = scene.to_str().unwrap();
+    let err = run(&[
+        "solve",
+        scene,
+        "--json",
+        "ok.json",
+        "--csv",
+        "missing/x.csv",
+        "--plots",
+        "plots",
+    ]);
+    assert!(
+        err.contains("--csv missing/x.csv: the directory missing does not exist"),
+        "{err}"
+    );
+    let err = run(&[
+        "sweep",
+        scene,
+        "--vary",
+        "rod.length=5:10:1",
+        "--csv",
+        "nodir/x.csv",
+    ]);
+    assert!(
+        err.contains("--csv nodir/x.csv: the directory nodir does not exist"),
+        "{err}"
+    );
+    let err = run(&["solve", scene, "--json", "same.out", "--csv", "./same.out"]);
+    assert!(
+        err.contains("--json same.out and --csv ./same.out: the same file"),
+        "{err}"
+    );
+    let err = run(&[
+        "sweep",
+        scene,
+        "--vary",
+        "rod.length=5:10:1",
+        "--csv",
+        "p.svg",
+        "--plot",
+        "p.svg",
+    ]);
+    assert!(
+        err.contains("--csv p.svg and --plot p.svg: the same file"),
+        "{err}"
+    );
+    let err = run(&["solve", scene, "--vtk", "."]);
+    assert!(err.contains("--vtk .: is a directory"), "{err}");
+
+    // An output over a plot of --plots, and over the scene itself.
+    std::fs::create_dir(dir.join("plots")).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .current_dir(&dir)
+        .args([
+            "solve",
+            scene,
+            "--json",
+            "plots/shape.svg",
+            "--plots",
+            "plots",
+        ])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out)
+            .contains("--json plots/shape.svg and --plots plots (its shape.svg): the same file"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(entries(&dir.join("plots")).is_empty());
+    std::fs::remove_dir(dir.join("plots")).unwrap();
+    let copy = dir.join("scene.toml");
+    std::fs::copy(scene, &copy).unwrap();
+    let before = std::fs::read(&copy).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .current_dir(&dir)
+        .args(["solve", "scene.toml", "--csv", "./scene.toml"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("--csv ./scene.toml: is the scene file"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(std::fs::read(&copy).unwrap(), before);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn good_output_paths_are_all_written_and_no_temporary_file_is_left() {
+    let dir = scratch("written");
+    let scene = example("cantilever.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .current_dir(&dir)
+        .arg("solve")
+        .arg(&scene)
+        .args([
+            "--json",
+            "r.json",
+            "--csv",
+            "r.csv",
+            "--vtk",
+            "r.vtk",
+            "--plots",
+            "new/plots",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(entries(&dir), ["new", "r.csv", "r.json", "r.vtk"]);
+    assert_eq!(entries(&dir.join("new/plots")).len(), 8);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(stdout.matches("\nwrote      ").count(), 11, "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Young's modulus typed in GPa: the solve fails; the report is a few lines
+/// with a hint, the history comes with --verbose, and no file is written.
+#[test]
+fn a_solver_failure_prints_a_summary_and_a_hint() {
+    let dir = scratch("failure");
+    let text = std::fs::read_to_string(example("landing_string.toml"))
+        .unwrap()
+        .replace("youngs_modulus = 2.07e11", "youngs_modulus = 207");
+    let scene = dir.join("gpa.toml");
+    std::fs::write(&scene, text).unwrap();
+    let json = dir.join("out.json");
+    let out = spanrod(&[&"solve", &scene, &"--json", &json]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(err.lines().count() <= 6, "{err}");
+    assert!(
+        err.contains("a youngs_modulus of 207 Pa is softer than rubber"),
+        "{err}"
+    );
+    assert!(err.contains("check the units"), "{err}");
+    assert!(err.contains("--verbose"), "{err}");
+    assert!(!err.contains("residual history"), "{err}");
+    assert!(!json.exists());
+    let out = spanrod(&[&"solve", &scene, &"--verbose"]);
+    assert_eq!(out.status.code(), Some(1));
+    let verbose = stderr(&out);
+    assert!(verbose.contains("residual history (scaled):"), "{verbose}");
+    assert!(
+        verbose.lines().count() > err.lines().count() + 10,
+        "{verbose}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A TOML syntax error names its line and column and shows the line, in solve
+/// and in sweep (which reads the file itself, to apply --set).
+#[test]
+fn a_toml_syntax_error_gives_the_line_and_column() {
+    let dir = scratch("syntax");
+    let scene = dir.join("bad.toml");
+    std::fs::write(&scene, "[rod]\nlength = 10 m\nelements = 4\n").unwrap();
+    for verb in ["solve", "sweep"] {
+        let out = if verb == "solve" {
+            spanrod(&[&verb, &scene])
+        } else {
+            spanrod(&[&verb, &scene, &"--vary", &"rod.length=1:2:1"])
+        };
+        assert_eq!(out.status.code(), Some(1));
+        let err = stderr(&out);
+        assert!(
+            err.contains("not valid TOML at line 2, column 10: ")
+                && err.contains("\n  2 | length = 10 m\n    |          ^"),
+            "{verb}: {err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
