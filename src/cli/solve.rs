@@ -40,6 +40,10 @@ pub struct Args {
     /// busy with other work.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
     threads: u8,
+    /// KEY=VALUE: set a scene number before solving (e.g.
+    /// effects.1.direction=30), as `spanrod sweep --set` does; repeatable.
+    #[arg(long)]
+    set: Vec<String>,
     /// When the solve fails, also print the solver's residual history (one
     /// line per Newton iteration) on stderr.
     #[arg(long)]
@@ -81,7 +85,14 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(t) => t,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let scene = match Scene::from_toml_str(&text) {
+    let mut source = match spanrod::scene::parse_toml(&text) {
+        Ok(t) => toml::Value::Table(t),
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
+    };
+    if let Err(e) = super::sweep::apply_sets(&mut source, &args.set) {
+        return fail(e);
+    }
+    let scene = match Scene::from_value(source) {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };

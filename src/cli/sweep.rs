@@ -1,5 +1,6 @@
 //! `spanrod sweep SCENE --vary KEY=START:STOP:STEP [--vary ...]`: one or two
-//! parameters over a grid (STOP included), warm-started chains in parallel, a
+//! parameters over a grid (STOP included; or `KEY=A,B,C`, a list of values),
+//! warm-started chains in parallel, a
 //! progress bar, a CSV with one row per point and a line plot or heat map
 //! (SVG or PNG, by the plot file's extension). The output paths are checked
 //! before anything is solved, and the files are written together at the end
@@ -20,8 +21,9 @@ use std::time::Instant;
 pub struct Args {
     /// The scene file (TOML, docs/scene.md).
     scene: PathBuf,
-    /// KEY=START:STOP:STEP, KEY a dotted scene path (ends.p0.position.0,
-    /// effects.1.direction); once or twice.
+    /// KEY=START:STOP:STEP (STOP included) or KEY=A,B,C (the listed values,
+    /// strictly increasing or decreasing), KEY a dotted scene path
+    /// (ends.p0.position.0, effects.1.direction); once or twice.
     #[arg(long, required = true)]
     vary: Vec<String>,
     /// One row per point: the varied keys, `converged`, then the outputs.
@@ -71,7 +73,7 @@ pub fn run(args: &Args) -> ExitCode {
     }
     let mut vary = vec![];
     for v in &args.vary {
-        match Vary::parse(v) {
+        match parse_vary(v) {
             Ok(v) => vary.push(v),
             Err(e) => return fail(e),
         }
@@ -84,18 +86,8 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(t) => toml::Value::Table(t),
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    for s in &args.set {
-        let parsed = s
-            .split_once('=')
-            .and_then(|(k, v)| v.trim().parse::<f64>().ok().map(|v| (k, v)));
-        let Some((key, value)) = parsed else {
-            return fail(format!(
-                "--set {s}: expected KEY=NUMBER, e.g. effects.1.direction=30"
-            ));
-        };
-        if let Err(e) = spanrod::scene::path::set(&mut source, key, value) {
-            return fail(format!("--set {s}: {e}"));
-        }
+    if let Err(e) = apply_sets(&mut source, &args.set) {
+        return fail(e);
     }
     let base = match Scene::from_value(source) {
         Ok(s) => s,
@@ -319,6 +311,63 @@ fn axis_label(key: &str) -> String {
         _ => return key.to_string(),
     };
     format!("{key} ({unit})")
+}
+
+/// Applies `--set KEY=NUMBER` options to a parsed scene, in order (`spanrod
+/// sweep` and `spanrod solve`); the error names the option.
+pub fn apply_sets(source: &mut toml::Value, sets: &[String]) -> Result<(), String> {
+    for s in sets {
+        let parsed = s
+            .split_once('=')
+            .and_then(|(k, v)| v.trim().parse::<f64>().ok().map(|v| (k, v)));
+        let Some((key, value)) = parsed else {
+            return Err(format!(
+                "--set {s}: expected KEY=NUMBER, e.g. effects.1.direction=30"
+            ));
+        };
+        spanrod::scene::path::set(source, key, value).map_err(|e| format!("--set {s}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// Parses one `--vary`: a range `KEY=START:STOP:STEP` ([`Vary::parse`]) or,
+/// when the values have no `:`, a list `KEY=A,B,C` (one value or more, finite,
+/// strictly increasing or strictly decreasing, as a grid axis is).
+fn parse_vary(text: &str) -> Result<Vary, String> {
+    let Some((key, list)) = text.split_once('=').filter(|(_, v)| !v.contains(':')) else {
+        return Vary::parse(text);
+    };
+    let rule = "expected KEY=START:STOP:STEP or KEY=A,B,C, e.g. effects.1.direction=0,15,45";
+    if key.is_empty() {
+        return Err(format!("--vary {text}: {rule}"));
+    }
+    let mut values = vec![];
+    for p in list.split(',') {
+        let v = p
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("--vary {text}: \"{p}\" is not a finite number ({rule})"))?;
+        values.push(v);
+    }
+    if values.len() > 100_000 {
+        return Err(format!(
+            "--vary {text}: {} values; at most 100000",
+            values.len()
+        ));
+    }
+    let rising = values.windows(2).all(|w| w[0] < w[1]);
+    let falling = values.windows(2).all(|w| w[0] > w[1]);
+    if !rising && !falling {
+        return Err(format!(
+            "--vary {text}: the values must be strictly increasing or strictly decreasing (a grid axis)"
+        ));
+    }
+    Ok(Vary {
+        key: key.to_string(),
+        values,
+    })
 }
 
 /// The picture format of `--plot PATH`, by its extension.
