@@ -75,6 +75,23 @@ fn a_closed_stdout_pipe_ends_the_output_quietly() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A message to a closed stderr is dropped: the exit status stays the run's.
+#[test]
+fn a_closed_stderr_pipe_keeps_the_exit_status() {
+    let dir = scratch("stderr");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .current_dir(&dir)
+        .args(["solve", "no-such-scene.toml"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_bad_output_path_fails_before_the_solve_and_writes_nothing() {
     let dir = scratch("paths");
@@ -238,12 +255,15 @@ fn a_solver_failure_prints_a_summary_and_a_hint() {
     );
     assert!(err.contains("check the units"), "{err}");
     assert!(err.contains("--verbose"), "{err}");
-    assert!(!err.contains("residual history"), "{err}");
+    assert!(!err.contains("\nlambda "), "{err}");
     assert!(!json.exists());
     let out = spanrod(&[&"solve", &scene, &"--verbose"]);
     assert_eq!(out.status.code(), Some(1));
     let verbose = stderr(&out);
-    assert!(verbose.contains("residual history (scaled):"), "{verbose}");
+    assert!(
+        verbose.contains("residual history (scaled):\nlambda 0.0000  residual "),
+        "{verbose}"
+    );
     assert!(
         verbose.lines().count() > err.lines().count() + 10,
         "{verbose}"

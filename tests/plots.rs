@@ -206,7 +206,7 @@ fn a_picture_that_cannot_be_written_is_an_error_not_a_panic() {
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "{file}: {stderr}");
         assert!(
-            stderr.starts_with(&format!("spanrod sweep: {}: ", plot.display())),
+            stderr.starts_with(&format!("spanrod sweep: --plot {}: ", plot.display())),
             "{stderr}"
         );
         assert!(!stderr.contains("panicked"), "{stderr}");

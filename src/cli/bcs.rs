@@ -46,7 +46,7 @@ pub fn run(args: &Args) -> ExitCode {
     let reference = match spanrod::bcs::reference(&Generated, args.elements) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("spanrod bcs: the reference configuration did not solve: {e}");
+            errln!("spanrod bcs: the reference configuration did not solve: {e}");
             return ExitCode::FAILURE;
         }
     };
@@ -85,7 +85,7 @@ pub fn run(args: &Args) -> ExitCode {
     let (_, records) = match spanrod::bcs::check(&Generated, args.elements) {
         Ok(v) => v,
         Err(e) => {
-            eprintln!("spanrod bcs: the reference configuration did not solve: {e}");
+            errln!("spanrod bcs: the reference configuration did not solve: {e}");
             return ExitCode::FAILURE;
         }
     };
@@ -174,7 +174,7 @@ pub fn run(args: &Args) -> ExitCode {
         }
         out.push_str("]\n");
         if let Err(e) = std::fs::write(path, out) {
-            eprintln!("spanrod bcs: cannot write {}: {e}", path.display());
+            errln!("spanrod bcs: cannot write {}: {e}", path.display());
             return ExitCode::FAILURE;
         }
     }

@@ -218,7 +218,7 @@ pub fn run(args: &Args) -> ExitCode {
         Some(path) => match std::fs::File::create(path) {
             Ok(f) => Some((path, f)),
             Err(e) => {
-                eprintln!(
+                errln!(
                     "spanrod bench: --json {}: cannot create the file: {e}",
                     path.display()
                 );
@@ -238,7 +238,7 @@ pub fn run(args: &Args) -> ExitCode {
     let report = match bench::run(args.quick) {
         Ok(r) => r,
         Err(e) => {
-            eprintln!("spanrod bench: {e}");
+            errln!("spanrod bench: {e}");
             discard(json);
             return ExitCode::FAILURE;
         }
@@ -248,13 +248,13 @@ pub fn run(args: &Args) -> ExitCode {
         let text = match serde_json::to_string_pretty(&report) {
             Ok(t) => t,
             Err(e) => {
-                eprintln!("spanrod bench: cannot encode the report: {e}");
+                errln!("spanrod bench: cannot encode the report: {e}");
                 discard(Some((path, file)));
                 return ExitCode::FAILURE;
             }
         };
         if let Err(e) = writeln!(file, "{text}") {
-            eprintln!(
+            errln!(
                 "spanrod bench: --json {}: cannot write the file: {e}",
                 path.display()
             );

@@ -12,6 +12,14 @@ macro_rules! outln {
     };
 }
 
+/// `eprintln!` for the subcommands' messages, that never panics: a closed
+/// stderr (`spanrod solve X 2>&1 | head -1`) drops them ([`stdout::err_line`]).
+macro_rules! errln {
+    ($($arg:tt)*) => {
+        $crate::cli::stdout::err_line(format_args!($($arg)*))
+    };
+}
+
 pub mod bcs;
 pub mod bench;
 pub mod kernels;

@@ -51,7 +51,7 @@ pub struct Args {
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("spanrod solve: {msg}");
+    errln!("spanrod solve: {msg}");
     ExitCode::FAILURE
 }
 
@@ -116,7 +116,7 @@ pub fn run(args: &Args) -> ExitCode {
                     msg.push_str(&r.history());
                 } else {
                     msg.push_str(&format!(
-                        "\n  history    the residual of each of the {} iterations: --verbose prints them",
+                        "\n  history    --verbose prints the residual history ({} iterations)",
                         r.iterations.len()
                     ));
                 }
@@ -173,8 +173,7 @@ pub fn run(args: &Args) -> ExitCode {
             Err(e) => return fail(e),
         }
     }
-    // Then write all of it, before the summary: an interrupted summary
-    // (`| head`) cannot leave some files unwritten.
+    // Then write all of it; the summary follows, its `wrote` lines last.
     for (path, body) in &files {
         if let Err(e) = batch.bytes(path, body.as_bytes()) {
             return fail(e);

@@ -2,7 +2,8 @@
 //! is not an error: the lines nobody reads are dropped and the run goes on, so
 //! the files it was asked for are still written and its exit status is its own.
 //! Any other failure to write stdout (a full disk) is reported once on stderr
-//! and turns the exit status into a failure ([`status`]).
+//! and turns the exit status into a failure ([`status`]). Messages to stderr
+//! ([`err_line`]) are dropped when stderr cannot be written.
 
 use std::io::{ErrorKind, Write};
 use std::process::ExitCode;
@@ -26,7 +27,7 @@ pub fn line(args: std::fmt::Arguments) {
             STATE.store(1, Ordering::Relaxed);
         } else {
             STATE.store(2, Ordering::Relaxed);
-            eprintln!("spanrod: cannot write to stdout: {e}");
+            err_line(format_args!("spanrod: cannot write to stdout: {e}"));
         }
     }
 }
@@ -39,4 +40,11 @@ pub fn status(code: ExitCode) -> ExitCode {
     } else {
         code
     }
+}
+
+/// Writes one line to stderr; a failure to write it is ignored (there is
+/// nowhere left to report it).
+pub fn err_line(args: std::fmt::Arguments) {
+    let mut err = std::io::stderr().lock();
+    let _ = err.write_fmt(args).and_then(|()| err.write_all(b"\n"));
 }

@@ -45,7 +45,7 @@ pub struct Args {
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("spanrod sweep: {msg}");
+    errln!("spanrod sweep: {msg}");
     ExitCode::FAILURE
 }
 
@@ -266,13 +266,13 @@ pub fn run(args: &Args) -> ExitCode {
         // false and NaN outputs), but a sweep with failed points is not a
         // success: a script must not mistake a partial grid for a whole one.
         for p in points.iter().filter(|p| !p.converged) {
-            eprintln!(
+            errln!(
                 "spanrod sweep: failed at {}: {}",
                 point_name(&vary, p),
                 p.error.as_deref().unwrap_or("no result")
             );
         }
-        eprintln!(
+        errln!(
             "spanrod sweep: {} of {} points did not converge (rows with converged = false); exit status {}",
             points.len() - converged,
             points.len(),

@@ -105,9 +105,7 @@ pub fn check(scene: &Path, targets: &[Target]) -> Result<(), String> {
             }
             Some(names) => {
                 if t.path.exists() && !t.path.is_dir() {
-                    return Err(format!(
-                        "{shown}: exists and is not a directory (--plots names a directory, created if missing)"
-                    ));
+                    return Err(format!("{shown}: exists and is not a directory"));
                 }
                 // The nearest ancestor that exists: the directories below it
                 // are created.

@@ -46,7 +46,7 @@ fn studies(names: &[String]) -> Result<Vec<Study>, String> {
 
 pub fn run(args: &Args) -> ExitCode {
     let fail = |msg: String| {
-        eprintln!("spanrod verify: {msg}");
+        errln!("spanrod verify: {msg}");
         ExitCode::FAILURE
     };
     let studies = match studies(&args.cases) {
