@@ -206,6 +206,30 @@ fn a_bad_output_path_fails_before_the_solve_and_writes_nothing() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `bcs --check --json` checks its path before the 729 solves.
+#[test]
+fn bcs_checks_its_json_path_first() {
+    let dir = scratch("bcs");
+    let out = Command::new(env!("CARGO_BIN_EXE_spanrod"))
+        .current_dir(&dir)
+        .args(["bcs", "--check", "--json", "nodir/bcs.json"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        out.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(
+        stderr(&out).contains("--json nodir/bcs.json: the directory nodir does not exist"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(entries(&dir).is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn good_output_paths_are_all_written_and_no_temporary_file_is_left() {
     let dir = scratch("written");

@@ -33,6 +33,13 @@ fn median(v: &mut [usize]) -> usize {
 }
 
 pub fn run(args: &Args) -> ExitCode {
+    // The JSON path is checked before the 729 solves.
+    if let Some(path) = &args.json
+        && let Err(e) = super::targets::check(None, &[super::targets::Target::file("--json", path)])
+    {
+        errln!("spanrod bcs: {e}");
+        return ExitCode::FAILURE;
+    }
     outln!("end-condition types (type i: i displacement directions at P0)");
     outln!("{:<6} {:>6}  familiar member", "type", "count");
     let mut total = 0;
@@ -173,8 +180,8 @@ pub fn run(args: &Args) -> ExitCode {
             ));
         }
         out.push_str("]\n");
-        if let Err(e) = std::fs::write(path, out) {
-            errln!("spanrod bcs: cannot write {}: {e}", path.display());
+        if let Err(e) = spanrod::output::write_atomic(path, out.as_bytes()) {
+            errln!("spanrod bcs: --json {}: {e}", path.display());
             return ExitCode::FAILURE;
         }
     }

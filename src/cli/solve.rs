@@ -78,7 +78,7 @@ pub fn run(args: &Args) -> ExitCode {
             .collect();
         targets.push(Target::dir("--plots", dir, names));
     }
-    if let Err(e) = targets::check(&args.scene, &targets) {
+    if let Err(e) = targets::check(Some(&args.scene), &targets) {
         return fail(e);
     }
     let text = match std::fs::read_to_string(&args.scene) {

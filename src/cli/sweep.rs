@@ -62,7 +62,7 @@ pub fn run(args: &Args) -> ExitCode {
     if let Some(p) = &args.plot {
         targets.push(Target::file("--plot", p));
     }
-    if let Err(e) = super::targets::check(&args.scene, &targets) {
+    if let Err(e) = super::targets::check(Some(&args.scene), &targets) {
         return fail(e);
     }
     if args.vary.len() > 2 {

@@ -75,9 +75,9 @@ fn identity(path: &Path) -> PathBuf {
     }
 }
 
-/// Checks the outputs of a run on `scene`; the error names the flag, the path
-/// and the rule.
-pub fn check(scene: &Path, targets: &[Target]) -> Result<(), String> {
+/// Checks the outputs of a run (on `scene`, the input file, if it has one);
+/// the error names the flag, the path and the rule.
+pub fn check(scene: Option<&Path>, targets: &[Target]) -> Result<(), String> {
     let mut files: Vec<(PathBuf, String)> = vec![];
     for t in targets {
         let shown = format!("{} {}", t.flag, t.path.display());
@@ -134,9 +134,9 @@ pub fn check(scene: &Path, targets: &[Target]) -> Result<(), String> {
             }
         }
     }
-    let input = identity(scene);
+    let input = scene.map(identity);
     for (i, (path, shown)) in files.iter().enumerate() {
-        if *path == input {
+        if input.as_ref() == Some(path) {
             return Err(format!(
                 "{shown}: is the scene file; an output must not overwrite its input"
             ));
