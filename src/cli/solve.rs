@@ -346,7 +346,7 @@ pub fn run(args: &Args) -> ExitCode {
 fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene) -> String {
     let reached = r.path.last().copied().unwrap_or(0.0);
     let mut s = format!(
-        "\n  solver     {} Newton iterations, {} converged load steps and {} rejected; the last converged load fraction {:.4}; final scaled residual {:.3e} (tolerance {:.0e})",
+        "\n  solver     {} Newton iterations; load steps: {} converged, {} rejected; the last converged load fraction {:.4}; final scaled residual {:.3e} (tolerance {:.0e})",
         r.iterations.len(),
         r.path.len(),
         r.rejected_steps,
