@@ -226,7 +226,7 @@ fn random_values_on_the_patterns_match_faer() {
 #[test]
 fn a_singular_jacobian_is_reported() {
     let sys = System::new(cantilever(8), &Generated);
-    let (x0, _) = start::strategy(&sys.model());
+    let (x0, _) = start::strategy(sys.model());
     let mut sys = sys;
     let n = sys.unknowns();
     let (mut res, mut vals) = (vec![0.0; n], vec![0.0; sys.nnz()]);

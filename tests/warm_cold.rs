@@ -83,7 +83,9 @@ fn compare(names: &[&str], warm: &Point, cold: &Point) -> Result<(), String> {
             .map(|(_, v)| v.abs())
             .fold(f64::MIN_POSITIVE, f64::max);
         let (a, b) = (warm.outputs[i], cold.outputs[i]);
-        if !((a - b).abs() <= RELATIVE * scale) {
+        // Written so that a NaN on either side is a difference.
+        let close = (a - b).abs() <= RELATIVE * scale;
+        if !close {
             return Err(format!(
                 "{name}: warm {a:e}, cold {b:e} (relative {:.1e})",
                 (a - b).abs() / scale

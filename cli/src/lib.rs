@@ -3,6 +3,7 @@
 //! end-condition check) and the plots. The solver, scenes and data outputs are
 //! the `spanrod` library's; nothing here is needed to solve a rod.
 
+pub mod batch;
 pub mod bcs;
 pub mod bench;
 pub mod check;

@@ -37,7 +37,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    let code = match cli.command {
         Command::Kernels(args) => commands::kernels::run(&args),
         Command::Bcs(args) => commands::bcs::run(&args),
         Command::Solve(args) => commands::solve::run(&args),
@@ -45,5 +45,6 @@ fn main() -> ExitCode {
         Command::Verify(args) => commands::verify::run(&args),
         Command::Schemes(args) => commands::schemes::run(&args),
         Command::Bench(args) => commands::bench::run(&args),
-    }
+    };
+    commands::stdout::status(code)
 }

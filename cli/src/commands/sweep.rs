@@ -1,10 +1,13 @@
 //! `spanrod sweep SCENE --vary KEY=START:STOP:STEP [--vary ...]`: one or two
-//! parameters over a grid (STOP included), warm-started chains in parallel, a
+//! parameters over a grid (STOP included; or `KEY=A,B,C`, a list of values),
+//! warm-started chains in parallel, a
 //! progress bar, a CSV with one row per point and a line plot or heat map
-//! (SVG or PNG, by the plot file's extension).
+//! (SVG or PNG, by the plot file's extension). The output paths are checked
+//! before anything is solved, and the files are written together at the end
+//! ([`spanrod_cli::batch::Batch`]): an input or I/O error writes nothing.
 
+use super::targets::Target;
 use indicatif::{ProgressBar, ProgressStyle};
-use spanrod::output;
 use spanrod::scene::Scene;
 use spanrod::scene::sweep::{self, Vary};
 use spanrod_cli::plot::picture::Format;
@@ -17,8 +20,9 @@ use std::time::Instant;
 pub struct Args {
     /// The scene file (TOML, docs/scene.md).
     scene: PathBuf,
-    /// KEY=START:STOP:STEP, KEY a dotted scene path (ends.p0.position.0,
-    /// effects.1.direction); once or twice.
+    /// KEY=START:STOP:STEP (STOP included) or KEY=A,B,C (the listed values,
+    /// strictly increasing or decreasing), KEY a dotted scene path
+    /// (ends.p0.position.0, effects.1.direction); once or twice.
     #[arg(long, required = true)]
     vary: Vec<String>,
     /// One row per point: the varied keys, `converged`, then the outputs.
@@ -40,7 +44,7 @@ pub struct Args {
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("spanrod sweep: {msg}");
+    errln!("spanrod sweep: {msg}");
     ExitCode::FAILURE
 }
 
@@ -50,6 +54,16 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(f) => f,
         Err(e) => return fail(e),
     };
+    let mut targets = vec![];
+    if let Some(p) = &args.csv {
+        targets.push(Target::file("--csv", p));
+    }
+    if let Some(p) = &args.plot {
+        targets.push(Target::file("--plot", p));
+    }
+    if let Err(e) = super::targets::check(Some(&args.scene), &targets) {
+        return fail(e);
+    }
     if args.vary.len() > 2 {
         return fail(format!(
             "{} --vary given; a sweep varies one or two keys",
@@ -58,7 +72,7 @@ pub fn run(args: &Args) -> ExitCode {
     }
     let mut vary = vec![];
     for v in &args.vary {
-        match Vary::parse(v) {
+        match parse_vary(v) {
             Ok(v) => vary.push(v),
             Err(e) => return fail(e),
         }
@@ -67,28 +81,12 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(t) => t,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let mut source: toml::Value = match text.parse::<toml::Table>() {
+    let mut source: toml::Value = match spanrod::scene::parse_toml(&text) {
         Ok(t) => toml::Value::Table(t),
-        Err(e) => {
-            return fail(format!(
-                "{}: not valid TOML: {}",
-                args.scene.display(),
-                e.message()
-            ));
-        }
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    for s in &args.set {
-        let parsed = s
-            .split_once('=')
-            .and_then(|(k, v)| v.trim().parse::<f64>().ok().map(|v| (k, v)));
-        let Some((key, value)) = parsed else {
-            return fail(format!(
-                "--set {s}: expected KEY=NUMBER, e.g. effects.1.direction=30"
-            ));
-        };
-        if let Err(e) = spanrod::scene::path::set(&mut source, key, value) {
-            return fail(format!("--set {s}: {e}"));
-        }
+    if let Err(e) = apply_sets(&mut source, &args.set) {
+        return fail(e);
     }
     let base = match Scene::from_value(source) {
         Ok(s) => s,
@@ -132,7 +130,7 @@ pub fn run(args: &Args) -> ExitCode {
     let converged = points.iter().filter(|p| p.converged).count();
     let warm = points.iter().filter(|p| p.converged && p.warm).count();
     let iterations: usize = points.iter().map(|p| p.iterations).sum();
-    println!(
+    outln!(
         "sweep      {} points ({}), {} chains on {} threads, {:.3} s",
         points.len(),
         vary.iter()
@@ -148,7 +146,7 @@ pub fn run(args: &Args) -> ExitCode {
         threads,
         seconds
     );
-    println!(
+    outln!(
         "converged  {converged} of {} ({warm} by warm start, {} by the full strategy); {iterations} Newton iterations in all",
         points.len(),
         converged - warm
@@ -172,7 +170,7 @@ pub fn run(args: &Args) -> ExitCode {
     };
     for (what, p) in [("min", min), ("max", max)] {
         if let Some(p) = p {
-            println!(
+            outln!(
                 "{what:<10} {plotted} = {:.4} {unit} at {}",
                 p.outputs[column] * scale,
                 vary.iter()
@@ -243,30 +241,37 @@ pub fn run(args: &Args) -> ExitCode {
             Err(e) => return fail(e),
         }
     }
+    let mut batch = spanrod_cli::batch::Batch::new();
     for (path, body) in &files {
-        if let Err(e) = output::write_atomic(path, body.as_bytes()) {
-            return fail(format!("{}: {e}", path.display()));
-        }
-        println!("wrote      {}", path.display());
-    }
-    if let Some((path, picture)) = &picture {
-        if let Err(e) = picture.write(path) {
+        if let Err(e) = batch.bytes(path, body.as_bytes()) {
             return fail(e);
         }
-        println!("wrote      {}", path.display());
+    }
+    if let Some((path, picture)) = &picture
+        && let Err(e) = batch.picture(path, picture)
+    {
+        return fail(e);
+    }
+    match batch.commit() {
+        Ok(written) => {
+            for path in &written {
+                outln!("wrote      {}", path.display());
+            }
+        }
+        Err(e) => return fail(e),
     }
     if converged < points.len() {
         // The files above are complete (failed points are rows with converged =
         // false and NaN outputs), but a sweep with failed points is not a
         // success: a script must not mistake a partial grid for a whole one.
         for p in points.iter().filter(|p| !p.converged) {
-            eprintln!(
+            errln!(
                 "spanrod sweep: failed at {}: {}",
                 point_name(&vary, p),
                 p.error.as_deref().unwrap_or("no result")
             );
         }
-        eprintln!(
+        errln!(
             "spanrod sweep: {} of {} points did not converge (rows with converged = false); exit status {}",
             points.len() - converged,
             points.len(),
@@ -305,6 +310,63 @@ fn axis_label(key: &str) -> String {
         _ => return key.to_string(),
     };
     format!("{key} ({unit})")
+}
+
+/// Applies `--set KEY=NUMBER` options to a parsed scene, in order (`spanrod
+/// sweep` and `spanrod solve`); the error names the option.
+pub fn apply_sets(source: &mut toml::Value, sets: &[String]) -> Result<(), String> {
+    for s in sets {
+        let parsed = s
+            .split_once('=')
+            .and_then(|(k, v)| v.trim().parse::<f64>().ok().map(|v| (k, v)));
+        let Some((key, value)) = parsed else {
+            return Err(format!(
+                "--set {s}: expected KEY=NUMBER, e.g. effects.1.direction=30"
+            ));
+        };
+        spanrod::scene::path::set(source, key, value).map_err(|e| format!("--set {s}: {e}"))?;
+    }
+    Ok(())
+}
+
+/// Parses one `--vary`: a range `KEY=START:STOP:STEP` ([`Vary::parse`]) or,
+/// when the values have no `:`, a list `KEY=A,B,C` (one value or more, finite,
+/// strictly increasing or strictly decreasing, as a grid axis is).
+fn parse_vary(text: &str) -> Result<Vary, String> {
+    let Some((key, list)) = text.split_once('=').filter(|(_, v)| !v.contains(':')) else {
+        return Vary::parse(text);
+    };
+    let rule = "expected KEY=START:STOP:STEP or KEY=A,B,C, e.g. effects.1.direction=0,15,45";
+    if key.is_empty() {
+        return Err(format!("--vary {text}: {rule}"));
+    }
+    let mut values = vec![];
+    for p in list.split(',') {
+        let v = p
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("--vary {text}: \"{p}\" is not a finite number ({rule})"))?;
+        values.push(v);
+    }
+    if values.len() > 100_000 {
+        return Err(format!(
+            "--vary {text}: {} values; at most 100000",
+            values.len()
+        ));
+    }
+    let rising = values.windows(2).all(|w| w[0] < w[1]);
+    let falling = values.windows(2).all(|w| w[0] > w[1]);
+    if !rising && !falling {
+        return Err(format!(
+            "--vary {text}: the values must be strictly increasing or strictly decreasing (a grid axis)"
+        ));
+    }
+    Ok(Vary {
+        key: key.to_string(),
+        values,
+    })
 }
 
 /// The picture format of `--plot PATH`, by its extension.
