@@ -5,22 +5,28 @@
 //! This crate links the kernels that `rodgen` generates at build time into
 //! `rodcore`'s model and solver. Units are SI everywhere (m, N, N m, rad).
 //!
+//! The API at the crate root: a [`Problem`] (a [`Rod`] of [`Section`]s, its
+//! two ends as [`EndInput`]s, its [`Effect`]s and a [`Scheme`]), solved to a
+//! [`Solution`]; a [`Scene`](scene::Scene) read from TOML; the live solver
+//! ([`Newton`]) that a sweep gives new values of the same problem through
+//! [`Newton::set_model`]; one [`Error`] for everything that can be refused
+//! or fail. `rodcore` holds the layers underneath (model, assembly, solver).
+//!
 //! A cantilever, clamped at the origin along `e_z`, with a dead tip force of
 //! 0.01 N along `x`: the tip deflection is close to `P L³ / 3 EI`.
 //!
 //! ```
-//! use spanrod::rodcore::ends::{resolve, Condition, Direction, EndInput, LoadFrame, Preset};
-//! use spanrod::rodcore::{model::Model, rod::{Rod, Section}};
+//! use spanrod::{Condition, Direction, EndInput, LoadFrame, Preset, Problem, Rod, Section};
 //! let rod = Rod::uniform(10.0, 40, Section::isotropic(100.0, 80.0))?; // m, N m²
 //! let identity = [1.0, 0.0, 0.0, 0.0];
-//! let p0 = EndInput::new([0.0; 3], identity, Some(Preset::Clamped));
 //! let tip = Condition::Load { value: 0.01, frame: LoadFrame::Dead }; // N
-//! let pl = EndInput::new([0.0; 3], identity, Some(Preset::Free)).with(Direction::X, tip);
-//! let ends = resolve(&p0, &pl, true, rod.length())?;
-//! let solution = spanrod::solve(Model::new(rod, ends, vec![])?)?;
+//! let solution = Problem::new(rod)
+//!     .p0(EndInput::new([0.0; 3], identity, Some(Preset::Clamped)))
+//!     .pl(EndInput::new([0.0; 3], identity, Some(Preset::Free)).with(Direction::X, tip))
+//!     .solve()?;
 //! let deflection = solution.nodes().last().unwrap().r[0];
 //! assert!((deflection - 0.01 * 1000.0 / 300.0).abs() < 1e-3 * deflection);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! # Ok::<(), spanrod::Error>(())
 //! ```
 //!
 //! The kernels can be called on their own:
@@ -40,16 +46,29 @@
 //! assert!(res.iter().all(|r| r.abs() < 1e-15));
 //! ```
 
+mod error;
 pub mod kernels;
+pub mod output;
+mod problem;
+pub mod scene;
 
-pub use rodcore;
-pub use rodcore::newton::{Options, SolveError};
+pub use error::Error;
+pub use problem::Problem;
+pub use rodcore::assembly::System;
+pub use rodcore::effects::{Effect, Hydro};
+pub use rodcore::ends::{Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset};
+pub use rodcore::model::Model;
+pub use rodcore::newton::{Newton, Options, SolveError, SolveReport, Strategy};
+pub use rodcore::rod::{Rod, Section};
+pub use rodcore::scheme::Scheme;
 pub use rodcore::solution::{NodeResult, Solution};
 
 /// Solves `model` with the generated kernels from the type's starting strategy
-/// along the load path (`rodcore::solution::solve`).
-pub fn solve(model: rodcore::model::Model) -> Result<Solution, SolveError> {
-    rodcore::solution::solve(model, &kernels::Generated, Options::default())
+/// along the load path ([`rodcore::solution::solve`]) with the default options.
+pub fn solve(model: Model) -> Result<Solution, Error> {
+    Ok(rodcore::solution::solve(
+        model,
+        &kernels::Generated,
+        Options::default(),
+    )?)
 }
-pub mod output;
-pub mod scene;

@@ -52,10 +52,11 @@ fn cantilever(
 fn solve(model: Model) -> Solution {
     match spanrod::solve(model) {
         Ok(s) => s,
-        Err(e) => panic!(
+        Err(spanrod::Error::Solve(e)) => panic!(
             "{e}\n{}",
             e.report().map(|r| r.history()).unwrap_or_default()
         ),
+        Err(e) => panic!("{e}"),
     }
 }
 

@@ -83,7 +83,9 @@ fn inconsistent_torque_about_the_chord_is_the_coordination_error() {
     ))
     .expect_err("a torque about the chord that nothing balances");
     match &err {
-        SolveError::Coordination { torque, .. } => assert!(torque.abs() > 1e-3),
+        spanrod::Error::Solve(SolveError::Coordination { torque, .. }) => {
+            assert!(torque.abs() > 1e-3)
+        }
         other => panic!("expected the coordination error, got: {other}"),
     }
     assert!(
@@ -97,7 +99,7 @@ fn unloaded_span_between_pins_names_the_free_spin() {
     let err = spanrod::solve(pinned_span(Section::isotropic(100.0, 80.0), None, None))
         .expect_err("nothing restrains the spin about the chord");
     assert!(
-        matches!(err, SolveError::FreeMode { .. }),
+        matches!(err, spanrod::Error::Solve(SolveError::FreeMode { .. })),
         "expected a free mode, got: {err}"
     );
     assert!(

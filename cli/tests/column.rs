@@ -18,7 +18,7 @@ mod support;
 use rodcore::ends::{Condition, Direction, EndInput, LoadFrame, Preset, resolve};
 use rodcore::exact::column::{BuckledColumn, amplified_tip_deflection, critical_load};
 use rodcore::model::Model;
-use rodcore::newton::{Crossing, SolveError};
+use rodcore::newton::Crossing;
 use rodcore::quat;
 use rodcore::rod::{Rod, Section};
 use rodcore::solution::Solution;
@@ -35,7 +35,7 @@ fn dead(value: f64) -> Condition {
 
 /// The column under `p` (compression) and `h` (along +X), solved by the
 /// default strategy of the public API: the load path from the straight rod.
-fn column(p: f64, h: f64, n: usize) -> Result<Solution, SolveError> {
+fn column(p: f64, h: f64, n: usize) -> Result<Solution, spanrod::Error> {
     let rod = Rod::uniform(L, n, Section::isotropic(EI, 80.0)).unwrap();
     let q0 = quat::from_tangent_roll([0.0, 0.0, 1.0], 0.0).unwrap();
     let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Clamped));

@@ -6,8 +6,8 @@
 
 mod support;
 
-use spanrod::rodcore::quat::director;
-use spanrod::rodcore::solution::{NodeResult, Solution};
+use rodcore::quat::director;
+use rodcore::solution::{NodeResult, Solution};
 use spanrod::scene::Scene;
 
 const SCHEMES: [&str; 3] = ["midpoint", "hermite4", "hermite6"];

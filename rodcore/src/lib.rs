@@ -1,5 +1,10 @@
-//! `rodcore`: the rod model, the kernel interface, the num-dual reference kernels
-//! and (later) the sparse Newton solver of spanrod.
+//! `rodcore`: spanrod's layers under the library: the rod and its end
+//! conditions and effects (`rod`, `ends`, `effects`), the model built from
+//! them (`model`), the kernel interface (`kernel`), the assembled system
+//! (`assembly`), the Newton solver along the load path (`newton`, `solution`)
+//! and, behind the `verification` feature, the closed forms (`exact`) and the
+//! independent num-dual residuals (`reference`). Its main types are
+//! re-exported at the root.
 //!
 //! The equations are fixed in `docs/discretisation.md`; the mechanics in
 //! `docs/theory.md`. Units are SI (m, N, N m, rad).
@@ -28,3 +33,14 @@ pub mod solution;
 pub mod start;
 pub mod values;
 pub mod vec3;
+
+// The layer's main types at its root; the modules hold the rest.
+pub use assembly::System;
+pub use effects::{Effect, Hydro};
+pub use ends::{Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset, resolve};
+pub use error::{ModelError, OptionsError, StructureChange};
+pub use model::Model;
+pub use newton::{Newton, Options, SolveError, SolveReport, Strategy};
+pub use rod::{Rod, Section};
+pub use scheme::Scheme;
+pub use solution::{NodeResult, Solution, solve, solve_from};

@@ -35,6 +35,13 @@ pub struct NodeResult {
     pub curvature: [f64; 3],
 }
 
+impl NodeResult {
+    /// The unit tangent `d3` (inertial axes): the body axis the rod runs along.
+    pub fn tangent(&self) -> [f64; 3] {
+        crate::quat::director(self.q, 2)
+    }
+}
+
 /// A converged equilibrium.
 #[derive(Clone, Debug)]
 pub struct Solution {

@@ -20,7 +20,7 @@
 //! let solution = spanrod::solve(scene.model()?)?;
 //! let tip = solution.nodes().last().unwrap().r;
 //! assert!((tip[0] - 0.01 * 1000.0 / 300.0).abs() < 1e-3 * tip[0]);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! # Ok::<(), spanrod::Error>(())
 //! ```
 
 pub mod error;

@@ -1,0 +1,99 @@
+//! The library's one error type: every way a problem can be refused or a solve
+//! can fail, each variant holding the layer's own typed error (the field, the
+//! value and the rule; the solver's report), reachable through
+//! [`std::error::Error::source`].
+
+use crate::scene::SceneError;
+use rodcore::ends::{End, EndConditionError};
+use rodcore::error::{ModelError, OptionsError, StructureChange};
+use rodcore::newton::SolveError;
+use rodcore::rod::RodError;
+use std::fmt;
+
+/// An error of the spanrod library.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum Error {
+    /// A scene file or value that breaks a rule of the scene reader (the
+    /// dotted key and the rule).
+    Scene(SceneError),
+    /// A rod that cannot be built (length, mesh, sections).
+    Rod(RodError),
+    /// End conditions that break an admissibility criterion of the paper.
+    EndConditions(EndConditionError),
+    /// Effects that cannot act on the rod, or a scheme without an element for one.
+    Model(ModelError),
+    /// A solver option outside its rule.
+    Options(OptionsError),
+    /// A model of another structure given to a live solver.
+    Structure(StructureChange),
+    /// The solve failed (not converged, singular, a free mode, ...), with the
+    /// solver's report: a solve that fails never returns a shape.
+    Solve(SolveError),
+    /// A [`crate::Problem`] solved without the conditions of one end.
+    MissingEnd(End),
+}
+
+impl Error {
+    /// The solver's report (iterations, residual history, load steps) of a
+    /// failed solve, `None` for every other error.
+    pub fn report(&self) -> Option<&rodcore::newton::SolveReport> {
+        match self {
+            Error::Solve(e) => e.report(),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Scene(e) => e.fmt(f),
+            Error::Rod(e) => e.fmt(f),
+            Error::EndConditions(e) => e.fmt(f),
+            Error::Model(e) => e.fmt(f),
+            Error::Options(e) => e.fmt(f),
+            Error::Structure(e) => e.fmt(f),
+            Error::Solve(e) => e.fmt(f),
+            Error::MissingEnd(end) => write!(
+                f,
+                "the problem has no conditions at {end}: give both ends (Problem::p0, Problem::pl)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::Scene(e) => Some(e),
+            Error::Rod(e) => Some(e),
+            Error::EndConditions(e) => Some(e),
+            Error::Model(e) => Some(e),
+            Error::Options(e) => Some(e),
+            Error::Structure(e) => Some(e),
+            Error::Solve(e) => Some(e),
+            Error::MissingEnd(_) => None,
+        }
+    }
+}
+
+macro_rules! from {
+    ($($variant:ident($t:ty)),* $(,)?) => {
+        $(impl From<$t> for Error {
+            fn from(e: $t) -> Error {
+                Error::$variant(e)
+            }
+        })*
+    };
+}
+
+from!(
+    Scene(SceneError),
+    Rod(RodError),
+    EndConditions(EndConditionError),
+    Model(ModelError),
+    Options(OptionsError),
+    Structure(StructureChange),
+    Solve(SolveError),
+);
