@@ -40,6 +40,8 @@
 //! assert!(res.iter().all(|r| r.abs() < 1e-15));
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod kernels;
 
 pub use rodcore;

@@ -40,17 +40,28 @@ pub struct CurrentTable {
 #[derive(Clone, Debug, PartialEq)]
 pub enum CurrentTableError {
     /// Fewer than two points, or depths and speeds of different lengths.
-    Points { depths: usize, speeds: usize },
+    Points {
+        /// Number of depths given.
+        depths: usize,
+        /// Number of speeds given.
+        speeds: usize,
+    },
     /// A depth or speed that is not finite.
     NonFinite {
+        /// Index of the offending point.
         index: usize,
+        /// Its depth below the still water line (m).
         depth: f64,
+        /// Its speed (m/s).
         speed: f64,
     },
     /// Depths not strictly increasing at `index`.
     NotIncreasing {
+        /// Index of the point whose depth does not exceed the one before it.
         index: usize,
+        /// Depth of the point before it (m).
         previous: f64,
+        /// Depth of the point at `index` (m).
         depth: f64,
     },
 }
@@ -125,10 +136,12 @@ impl CurrentTable {
         })
     }
 
+    /// The tabulated depths below the still water line (m), strictly increasing.
     pub fn depths(&self) -> &[f64] {
         &self.depths
     }
 
+    /// The tabulated speeds (m/s), one per depth.
     pub fn speeds(&self) -> &[f64] {
         &self.speeds
     }
@@ -188,13 +201,16 @@ pub fn hydro_depth_factors(depth: f64, k: f64) -> [f64; 2] {
 pub struct Hydro {
     /// Water density (kg/m³).
     pub rho: f64,
+    /// Morison drag coefficient `C_D` (dimensionless).
     pub drag_coefficient: f64,
+    /// Morison inertia coefficient `C_M` (dimensionless).
     pub inertia_coefficient: f64,
     /// Hydrodynamic diameter (m).
     pub diameter: f64,
     /// Current speed at the still water line and at the mudline (m/s), linear
     /// in between; unused when `current_table` is given.
     pub current_surface: f64,
+    /// Current speed at the mudline (m/s); see `current_surface`.
     pub current_mudline: f64,
     /// A tabulated current profile instead of the linear one.
     pub current_table: Option<CurrentTable>,
@@ -205,17 +221,23 @@ pub struct Hydro {
     pub current_direction: [f64; 3],
     /// Water depth (m) and z of the still water line (m).
     pub depth: f64,
+    /// z coordinate of the still water line (m); no load acts above it.
     pub still_water_z: f64,
     /// Wave height (m), period (s), wavenumber (1/m), unit horizontal direction,
     /// phase offset (rad, includes `-omega t`). Height 0: no waves.
     pub wave_height: f64,
+    /// Wave period (s).
     pub wave_period: f64,
+    /// Wavenumber `k` (1/m), from the dispersion relation.
     pub wavenumber: f64,
+    /// Unit horizontal wave direction `(bx, by)` in the inertial frame.
     pub wave_direction: [f64; 2],
+    /// Phase offset `phi0` of `chi = k (b · x) + phi0` (rad, includes `-omega t`).
     pub phase: f64,
 }
 
 impl Hydro {
+    /// Whether any current speed in the profile is nonzero.
     pub fn has_current(&self) -> bool {
         match &self.current_table {
             Some(t) => t.max_speed() != 0.0,
@@ -231,6 +253,7 @@ impl Hydro {
         }
     }
 
+    /// Whether there are waves (`wave_height` nonzero).
     pub fn has_waves(&self) -> bool {
         self.wave_height != 0.0
     }
@@ -272,30 +295,60 @@ impl Hydro {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Effect {
     /// Uniform dead load per length (N/m, inertial): weight or buoyed weight.
-    Weight { per_length: [f64; 3] },
+    Weight {
+        /// Load per length (N/m, inertial components).
+        per_length: [f64; 3],
+    },
     /// Intrinsic (stress-free) curvature, body components (1/m).
-    IntrinsicCurvature { curvature: [f64; 3] },
+    IntrinsicCurvature {
+        /// Intrinsic curvature-twist `w0` (1/m, body components).
+        curvature: [f64; 3],
+    },
     /// Axial extensibility with axial stiffness `EA` (N).
-    Extensible { axial_stiffness: f64 },
+    Extensible {
+        /// Axial stiffness `EA` (N).
+        axial_stiffness: f64,
+    },
     /// Distributed moment per length (N m/m), inertial or body axes.
     DistributedMoment {
+        /// Moment per length (N m/m).
         per_length: [f64; 3],
+        /// Axes of `per_length`: inertial (dead) or the body axes of the element
+        /// (follower).
         frame: LoadFrame,
     },
     /// A dead point force (N) at interior node `node`.
-    PointForce { node: usize, force: [f64; 3] },
+    PointForce {
+        /// Index of the interior node the force acts at.
+        node: usize,
+        /// The force (N, inertial components).
+        force: [f64; 3],
+    },
     /// A dead point moment (N m) at interior node `node`.
-    PointMoment { node: usize, moment: [f64; 3] },
+    PointMoment {
+        /// Index of the interior node the moment acts at.
+        node: usize,
+        /// The moment (N m, inertial components).
+        moment: [f64; 3],
+    },
     /// Current and waves (Morison).
     Hydro(Hydro),
     /// A dead load per length that varies by element (N/m, inertial, one vector
     /// per element as given to `Rod::new`, joints not counted): the buoyed
     /// weight of a string built from segments.
-    WeightProfile { per_length: Vec<[f64; 3]> },
+    WeightProfile {
+        /// Load per length of each element (N/m, inertial components).
+        per_length: Vec<[f64; 3]>,
+    },
     /// Current and waves with a hydrodynamic diameter per element (m, indexed
     /// like `WeightProfile`): a string whose segments differ in outer diameter.
     /// `hydro.diameter` is unused.
-    HydroProfile { hydro: Hydro, diameters: Vec<f64> },
+    HydroProfile {
+        /// The Morison parameters; `hydro.diameter` is unused.
+        hydro: Hydro,
+        /// Hydrodynamic diameter of each element (m).
+        diameters: Vec<f64>,
+    },
 }
 
 #[cfg(test)]

@@ -9,11 +9,17 @@ pub use crate::ends::EndConditionError;
 /// offending `field` and `value`, and the `rule` it breaks.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ModelError {
+    /// An effect whose parameter breaks a rule (see the enum's description).
     Effect {
+        /// Number of the effect, 0-based, in the order given.
         index: usize,
+        /// The effect's kernel name.
         name: &'static str,
+        /// The offending parameter.
         field: &'static str,
+        /// Its value (in the parameter's SI unit).
         value: f64,
+        /// The rule the value breaks.
         rule: String,
     },
     /// The scheme has no element for one of the effects.
@@ -44,6 +50,7 @@ impl std::error::Error for ModelError {}
 /// instances follow from it. Build a new solver instead.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct StructureChange {
+    /// The first part of the model whose structure differs.
     pub part: &'static str,
 }
 
@@ -64,8 +71,11 @@ impl std::error::Error for StructureChange {}
 /// ([`crate::newton::Options`]): the `field`, the `value` given and the `rule`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OptionsError {
+    /// The option's name.
     pub field: &'static str,
+    /// The value given.
     pub value: f64,
+    /// The rule the value breaks.
     pub rule: &'static str,
 }
 

@@ -7,6 +7,7 @@
 // Numeric code here indexes several arrays in lockstep; iterator chains would
 // hide the formulas.
 #![allow(clippy::needless_range_loop)]
+#![warn(missing_docs)]
 
 pub mod assembly;
 pub mod effects;
@@ -15,6 +16,8 @@ pub mod error;
 #[cfg(any(test, feature = "verification"))]
 pub mod exact;
 mod isa;
+// documented with the kernel-declaration rework
+#[allow(missing_docs)]
 pub mod kernel;
 pub mod layout;
 pub mod model;
@@ -23,6 +26,8 @@ pub mod quat;
 #[cfg(any(test, feature = "verification"))]
 pub mod reference;
 pub mod rod;
+// documented with the kernel-declaration rework
+#[allow(missing_docs)]
 pub mod scheme;
 pub mod solution;
 pub mod start;

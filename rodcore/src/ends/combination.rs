@@ -86,6 +86,7 @@ impl fmt::Display for Combination {
 }
 
 impl BcType {
+    /// The seven types 0 to 6, in order.
     pub const ALL: [BcType; 7] = [
         BcType(0),
         BcType(1),

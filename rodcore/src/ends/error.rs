@@ -14,39 +14,75 @@ pub enum EndConditionError {
     /// Correspondence and exclusion: `count` (two or more) quantities were given
     /// in one direction at one end, e.g. a displacement and its force.
     Exclusion {
+        /// The end concerned.
         end: End,
+        /// The direction concerned.
         direction: Direction,
+        /// How many quantities were given there.
         count: usize,
     },
     /// No quantity in a direction and no preset to supply one.
-    Incomplete { end: End, direction: Direction },
+    Incomplete {
+        /// The end concerned.
+        end: End,
+        /// The direction with no quantity.
+        direction: Direction,
+    },
     /// Necessity: a direction restrained (displacement or spring) at neither
     /// end, i.e. a force at both ends, which leaves a rigid motion free.
-    Necessity { direction: Direction },
+    Necessity {
+        /// The direction restrained at neither end.
+        direction: Direction,
+    },
     /// Both end positions are prescribed `distance` apart, more than the
     /// inextensible rod's `length`.
-    Unreachable { distance: f64, length: f64 },
+    Unreachable {
+        /// Distance between the two prescribed end positions (m).
+        distance: f64,
+        /// The rod length (m).
+        length: f64,
+    },
     /// The reference attitude's norm is more than 1e-6 away from 1 (or zero).
-    NotUnit { end: End, norm: f64 },
+    NotUnit {
+        /// The end concerned.
+        end: End,
+        /// Norm of the given reference attitude.
+        norm: f64,
+    },
     /// A preset axis is zero or not finite, a frame was given together with a
     /// preset that sets its own, or a frame is not orthonormal.
-    BadAxis { end: End, what: &'static str },
+    BadAxis {
+        /// The end concerned.
+        end: End,
+        /// What is wrong with the axis or frame.
+        what: &'static str,
+    },
     /// A NaN or infinity in `what` (in `direction`'s entry when given).
     NonFinite {
+        /// The end concerned.
         end: End,
+        /// The direction whose entry holds the value; `None`: the end's position,
+        /// attitude, frame or swivel torque.
         direction: Option<Direction>,
+        /// The quantity that is not finite.
         what: &'static str,
     },
     /// A spring whose stiffness is not positive and finite: zero is no spring
     /// at all and a negative one is unstable.
     NegativeStiffness {
+        /// The end concerned.
         end: End,
+        /// The direction of the spring.
         direction: Direction,
+        /// The given stiffness (N/m or N m/rad).
         value: f64,
     },
     /// The rod length given for the reachability check is not positive and
     /// finite.
-    BadLength { length: f64 },
+    BadLength {
+        /// The given rod length (m).
+        length: f64,
+    },
 }
 
 impl fmt::Display for EndConditionError {

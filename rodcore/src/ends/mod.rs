@@ -22,11 +22,14 @@ use crate::vec3::{cross, dot, scaled_norm, unit};
 /// One of the two ends.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum End {
+    /// The end at `s = 0`.
     P0,
+    /// The end at `s = L`.
     PL,
 }
 
 impl End {
+    /// The lower-case name used in scene keys and messages: `p0` or `pl`.
     pub fn name(self) -> &'static str {
         match self {
             End::P0 => "p0",
@@ -52,15 +55,22 @@ impl End {
 /// One of the six directions of an end.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Direction {
+    /// Translation along the first axis (inertial `x` or the end frame's `a1`).
     X,
+    /// Translation along the second axis (`y` or `a2`).
     Y,
+    /// Translation along the third axis (`z` or `a3`).
     Z,
+    /// Rotation about the first axis (`x` or `a1`), right-handed.
     Rx,
+    /// Rotation about the second axis (`y` or `a2`), right-handed.
     Ry,
+    /// Rotation about the third axis (`z` or `a3`), right-handed.
     Rz,
 }
 
 impl Direction {
+    /// The six directions in index order: x, y, z, rx, ry, rz.
     pub const ALL: [Direction; 6] = [
         Direction::X,
         Direction::Y,
@@ -70,6 +80,7 @@ impl Direction {
         Direction::Rz,
     ];
 
+    /// The lower-case name used in scene keys and messages: `x` ... `rz`.
     pub fn name(self) -> &'static str {
         match self {
             Direction::X => "x",
@@ -81,6 +92,7 @@ impl Direction {
         }
     }
 
+    /// Position 0..6 in [`Direction::ALL`] (x = 0, ..., rz = 5).
     pub fn index(self) -> usize {
         self as usize
     }
@@ -113,10 +125,22 @@ pub enum Condition {
     /// component (rad).
     Displacement(f64),
     /// The generalised force the support applies: force (N) or moment (N m).
-    Load { value: f64, frame: LoadFrame },
+    Load {
+        /// The force (N) or moment (N m) the support applies to the rod.
+        value: f64,
+        /// The axes the load is given in: dead (inertial or end-frame axes) or follower
+        /// (body axes).
+        frame: LoadFrame,
+    },
     /// An elastic support: load = `-stiffness (displacement - rest)`
     /// (N/m or N m/rad; `rest` in m or rad).
-    Spring { stiffness: f64, rest: f64 },
+    Spring {
+        /// Spring stiffness `k` (N/m for a translation, N m/rad for a rotation),
+        /// positive.
+        stiffness: f64,
+        /// The displacement at which the spring is unloaded (m or rad).
+        rest: f64,
+    },
 }
 
 impl Condition {
@@ -137,11 +161,23 @@ pub enum Preset {
     Pinned,
     /// Positions fixed, rotation free about `axis` (moment zero), fixed about the
     /// two axes perpendicular to it.
-    Hinge { axis: [f64; 3] },
+    Hinge {
+        /// The hinge axis (inertial components, nonzero; normalised on resolution).
+        axis: [f64; 3],
+    },
     /// Free to translate along `axis` (force zero), everything else fixed.
-    SlidingSleeve { axis: [f64; 3] },
+    SlidingSleeve {
+        /// The axis of free translation (inertial components, nonzero; normalised on
+        /// resolution).
+        axis: [f64; 3],
+    },
     /// Position and tangent fixed, torque `torque` (N m) about `axis` given.
-    Swivel { axis: [f64; 3], torque: f64 },
+    Swivel {
+        /// The swivel axis (inertial components, nonzero; normalised on resolution).
+        axis: [f64; 3],
+        /// The torque about `axis` the support applies to the rod (N m).
+        torque: f64,
+    },
 }
 
 /// The user's description of one end: reference pose, optional end frame, an
@@ -155,6 +191,8 @@ pub struct EndInput {
     /// Axes of the end frame (rows: three orthonormal inertial vectors); `None`:
     /// the inertial axes. Presets with an axis set their own frame.
     pub frame: Option<[[f64; 3]; 3]>,
+    /// A preset expanded into six conditions, which `entries` override; `None`: every
+    /// direction needs an entry.
     pub preset: Option<Preset>,
     /// Per-direction entries. More than one entry for a direction breaks
     /// exclusion; none, with no preset, is an incomplete end.
@@ -164,10 +202,13 @@ pub struct EndInput {
 /// A resolved end: reference pose, frame axes and one condition per direction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EndSpec {
+    /// Reference position (m, inertial).
     pub position: [f64; 3],
+    /// Reference attitude `q_ref` (unit quaternion, scalar first, body to inertial).
     pub attitude: [f64; 4],
     /// Rows are the axes `a_k` of directions x/rx, y/ry, z/rz.
     pub axes: [[f64; 3]; 3],
+    /// The condition of each direction, indexed by [`Direction::index`].
     pub conditions: [Condition; 6],
     /// The preset it came from, if any.
     pub preset: Option<Preset>,
@@ -176,7 +217,9 @@ pub struct EndSpec {
 /// Both ends, validated.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EndConditions {
+    /// The end at `s = 0`.
     pub p0: EndSpec,
+    /// The end at `s = L`.
     pub pl: EndSpec,
     /// Both ends pinned: the roll about the tangent is closed by the gauge
     /// unknown (`docs/theory.md` section 5, "Both ends pinned").
@@ -186,7 +229,10 @@ pub struct EndConditions {
 /// Which directions carry a displacement at each end: one of the 729.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Combination {
+    /// Per direction (indexed by [`Direction::index`]): restrained at P0 (a
+    /// displacement or a spring).
     pub p0: [bool; 6],
+    /// Per direction: restrained at PL (a displacement or a spring).
     pub pl: [bool; 6],
 }
 

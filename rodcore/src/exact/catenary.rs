@@ -21,11 +21,13 @@ use super::{ExactError, dot, norm, positive, root, unit};
 pub struct Catenary {
     /// First and second support (m).
     pub a: [f64; 3],
+    /// Second support (m).
     pub b: [f64; 3],
     /// Cable length (m).
     pub length: f64,
     /// Weight per length (N/m), acting along `down`.
     pub weight: f64,
+    /// Unit direction of the weight (normalised by [`Catenary::new`]).
     pub down: [f64; 3],
     /// Unit horizontal direction from `a` toward `b`.
     horizontal: [f64; 3],
@@ -37,6 +39,7 @@ pub struct Catenary {
 /// A point of the catenary.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CablePoint {
+    /// Arc length from the first support `a` (m).
     pub s: f64,
     /// Position (m).
     pub r: [f64; 3],

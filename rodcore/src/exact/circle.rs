@@ -10,8 +10,12 @@ use crate::quat;
 /// under the end moment `moment` (N m) about body x.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Circle {
+    /// Rod length (m).
     pub length: f64,
+    /// Bending stiffness `A` about body x (N m²).
     pub bending: f64,
+    /// The follower moment about body x the support at PL applies to the rod (N m);
+    /// positive curls the rod toward +Z.
     pub moment: f64,
 }
 

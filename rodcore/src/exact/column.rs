@@ -52,19 +52,25 @@ pub fn amplified_tip_deflection(
 /// The buckled clamped-free column (first mode).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BuckledColumn {
+    /// Column length (m).
     pub length: f64,
+    /// Bending stiffness `EI` (N m²).
     pub bending: f64,
     /// Axial compressive tip load `P > P_cr` (N).
     pub axial: f64,
     /// Clamp attitude (its d3 is the column axis `e_t`) and the unit direction
     /// `e_l` the column buckles toward (perpendicular to `e_t`).
     pub clamp: [f64; 4],
+    /// Unit direction `e_l` the column buckles toward.
     pub lateral: [f64; 3],
     root_lambda: f64,
     modulus: Modulus,
 }
 
 impl BuckledColumn {
+    /// Solves the first buckled mode; an error unless `length` and `bending` are
+    /// positive, `axial` exceeds [`critical_load`] and `lateral` is perpendicular to
+    /// the clamp's d3.
     pub fn new(
         length: f64,
         bending: f64,

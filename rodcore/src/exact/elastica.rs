@@ -25,7 +25,9 @@ use crate::quat;
 /// The solved elastica.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Elastica {
+    /// Rod length (m).
     pub length: f64,
+    /// Bending stiffness `EI` (N m²).
     pub bending: f64,
     /// Tip force magnitude `P` (N).
     pub force: f64,

@@ -14,7 +14,9 @@
 /// given: `k'` near zero is the case that matters and must not come out of `1 - k²`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Modulus {
+    /// The modulus `k`.
     pub k: f64,
+    /// The complementary modulus `k' = sqrt(1 - k²)`.
     pub kc: f64,
 }
 
@@ -142,8 +144,11 @@ pub fn second_kind(phi: f64, m: Modulus) -> f64 {
 pub struct Jacobi {
     /// Amplitude `am u = φ` with `F(φ, k) = u`.
     pub am: f64,
+    /// `sn u = sin φ`.
     pub sn: f64,
+    /// `cn u = cos φ`.
     pub cn: f64,
+    /// `dn u = sqrt(1 - k² sin² φ)`.
     pub dn: f64,
 }
 

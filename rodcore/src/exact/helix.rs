@@ -14,11 +14,18 @@ use crate::quat;
 /// and body twist `twist` (1/m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Helix {
+    /// Rod length (m).
     pub length: f64,
+    /// Bending stiffness `A = B` (N m²).
     pub bending: f64,
+    /// Torsional stiffness `C` (N m²).
     pub torsion: f64,
+    /// Helix radius `R` (m).
     pub radius: f64,
+    /// Nutation angle `θ` between the tangent and the helix axis Z (rad), complementary
+    /// to the helix angle.
     pub nutation: f64,
+    /// Body twist `w3` (1/m).
     pub twist: f64,
 }
 

@@ -49,6 +49,7 @@ pub struct Pose {
     pub curvature: [f64; 3],
     /// Internal force (N) and moment (N m), inertial axes.
     pub force: [f64; 3],
+    /// Internal moment (N m), inertial axes.
     pub moment: [f64; 3],
 }
 
@@ -67,8 +68,11 @@ pub(crate) use crate::vec3::{cross, dot, norm};
 pub enum ExactError {
     /// `field` has the value `value`, which breaks `rule`.
     Invalid {
+        /// The offending parameter.
         field: &'static str,
+        /// Its value.
         value: f64,
+        /// The rule the value breaks.
         rule: &'static str,
     },
 }

@@ -18,10 +18,13 @@ use super::{ExactError, positive};
 /// The solved beam-cable.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TautCable {
+    /// Length `L` (m).
     pub length: f64,
+    /// Tension `T` along the chord (N).
     pub tension: f64,
     /// Lateral load per length (N/m), acting toward negative `y`.
     pub weight: f64,
+    /// Bending stiffness `A` (N m²).
     pub bending: f64,
     k: f64,
     c: [f64; 4],
@@ -30,13 +33,19 @@ pub struct TautCable {
 /// Deflection (m), slope (rad) and bending moment `A y''` (N m) at one `x`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Deflection {
+    /// Position along the chord from the clamp (m).
     pub x: f64,
+    /// Lateral deflection (m).
     pub y: f64,
+    /// Slope `y'` (rad, small).
     pub slope: f64,
+    /// Bending moment `A y''` (N m).
     pub moment: f64,
 }
 
 impl TautCable {
+    /// Solves the linear problem; an error unless `length`, `tension` and `bending` are
+    /// positive, `weight` is finite and `L sqrt(T / A) >= 0.1`.
     pub fn new(
         length: f64,
         tension: f64,
@@ -84,6 +93,7 @@ impl TautCable {
         self.k
     }
 
+    /// The deflection, slope and moment at `x` (m from the clamp).
     pub fn at(&self, x: f64) -> Deflection {
         let [c0, c1, c2, c3] = self.c;
         let (k, w, t) = (self.k, self.weight, self.tension);
