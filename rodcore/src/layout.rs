@@ -15,25 +15,36 @@ pub const END_INPUTS: usize = NODE_UNKNOWNS + 1;
 /// Offsets of the fields inside a node's 14 unknowns.
 pub mod node {
     use std::ops::Range;
+    /// Position `r` (m, inertial).
     pub const R: Range<usize> = 0..3;
+    /// Attitude quaternion `q` (scalar first, body to inertial).
     pub const Q: Range<usize> = 3..7;
+    /// Its arc-length derivative `Q = dq/ds` (1/m).
     pub const DQ: Range<usize> = 7..11;
+    /// Internal force `n` (N, inertial): the action of the part beyond the node on the
+    /// part before it.
     pub const N: Range<usize> = 11..14;
 }
 
 /// Offsets of the element equations inside an element's 14 rows.
 pub mod rows {
     use std::ops::Range;
+    /// Position rows, `rb - ra - h dbar3` (m).
     pub const POSITION: Range<usize> = 0..3;
+    /// Attitude rows (dimensionless).
     pub const ATTITUDE: Range<usize> = 3..7;
+    /// The normalisation row, `q · Q = 0` at node b (1/m).
     pub const NORMALISATION: usize = 7;
+    /// Force balance rows (N).
     pub const FORCE: Range<usize> = 8..11;
+    /// Moment balance rows (N m).
     pub const MOMENT: Range<usize> = 11..14;
 }
 
 /// Global ordering of unknowns and equations for a mesh of `elements` elements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Layout {
+    /// Number of element slots (joints included); there are `elements + 1` nodes.
     pub elements: usize,
     /// Number of end rows at P0 (the remaining `14 - p0_rows` are at PL, plus one
     /// extra row at P0 when `gauge` is set).

@@ -87,6 +87,7 @@ impl SlotParams {
         self.slots
     }
 
+    /// Whether there are no slots.
     pub fn is_empty(&self) -> bool {
         self.slots == 0
     }
@@ -157,9 +158,13 @@ impl<R: AsRef<[f64]>> FromIterator<R> for SlotParams {
 /// What an end row prescribes, for scaling and reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantity {
+    /// A position component (m).
     Position,
+    /// A rotation-vector component (rad).
     Rotation,
+    /// A force (N): a force condition or a translational spring.
     Force,
+    /// A moment (N m): a moment condition or a rotational spring.
     Moment,
     /// `q · q - 1`
     UnitNorm,
@@ -174,9 +179,12 @@ pub enum Quantity {
 pub struct Ramp {
     /// Term of the row and parameter index holding the value.
     pub term: usize,
+    /// Index of the value in that term's parameters.
     pub index: usize,
     /// The row is `g(x) - coef * value` (`coef` is `k` for a spring's rest value).
     pub coef: f64,
+    /// The value at full load (`lambda = 1`), in the row's unit (m, rad, N, N m; a
+    /// spring's rest value in m or rad).
     pub target: f64,
     /// Value in the start state (set by `System::anchor_start` (in `assembly`)).
     pub start: f64,
@@ -200,26 +208,40 @@ pub struct Ramp {
 /// user's condition exactly.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MovingReference {
+    /// Reference attitude at `lambda = 0` (unit quaternion, scalar first): the start's
+    /// own end attitude.
     pub from: [f64; 4],
+    /// Reference attitude at `lambda = 1`: the user's `q_ref`.
     pub to: [f64; 4],
 }
 
 /// One end row: a sum of end-row kernels.
 #[derive(Clone, Debug)]
 pub struct EndRowInstance {
+    /// The end the row belongs to.
     pub end: End,
     /// Direction index 0..6, or `None` for the closures and the gauge row.
     pub direction: Option<usize>,
+    /// What the row prescribes.
     pub quantity: Quantity,
+    /// The end-row kernels whose values are summed, each with its parameters (order of
+    /// `docs/discretisation.md`, "End rows").
     pub terms: Vec<(EndRow, Vec<f64>)>,
+    /// Where the prescribed value lives and how it moves with the load factor; `None`
+    /// for the closures and the gauge row.
     pub ramp: Option<Ramp>,
 }
 
 /// Characteristic scales: length (m), force (N), moment (N m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Scales {
+    /// Length scale (m): the rod length.
     pub length: f64,
+    /// Force scale (N): the largest of `A/L²`, the end forces, the distributed and
+    /// Morison loads times `L` and the point forces (`docs/theory.md` section 4).
     pub force: f64,
+    /// Moment scale (N m): the largest of `A/L`, `sqrt(A F)` with `F` the force scale,
+    /// and the end moments.
     pub moment: f64,
 }
 

@@ -60,9 +60,20 @@ use std::ops::Range;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PatternError {
     /// A stored entry lies outside its row's window.
-    OutsideBand { row: usize, col: usize },
+    OutsideBand {
+        /// Row of the entry.
+        row: usize,
+        /// Column of the entry.
+        col: usize,
+    },
     /// The CSR arrays do not describe a square matrix of the layout's size.
-    Size { expected: usize, got: usize },
+    Size {
+        /// The layout's number of unknowns (or, when the store would overflow 32-bit
+        /// offsets, `u32::MAX`).
+        expected: usize,
+        /// The pattern's number of rows (or the store size needed).
+        got: usize,
+    },
     /// A layout without elements has no block structure to exploit.
     NoElements,
 }

@@ -21,7 +21,10 @@ use faer::{Conj, MatMut, Par};
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LinearError {
     /// No nonzero pivot was found: the Jacobian is singular.
-    Singular { index: usize },
+    Singular {
+        /// Index of the elimination step (pivot) at which it was detected.
+        index: usize,
+    },
     /// Anything else faer reports (out of memory).
     Failed,
 }

@@ -360,6 +360,9 @@ pub struct Newton<'s, 'k> {
 }
 
 impl<'s, 'k> Newton<'s, 'k> {
+    /// A solver for `system` with `options`: analyses the Jacobian pattern once
+    /// (block-banded LU, or faer's sparse LU); an error when the pattern cannot be
+    /// analysed.
     pub fn new(system: &'s mut System<'k>, options: Options) -> Result<Self, SolveError> {
         let n = system.unknowns();
         let (linear, halves) = analyse(system, &options)?;

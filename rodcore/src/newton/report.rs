@@ -10,6 +10,7 @@ pub struct Iteration {
     pub residual: f64,
     /// Scaled step (infinity norm) taken, and its line-search factor.
     pub step: f64,
+    /// Line-search factor applied to the Newton step (1: the full step).
     pub damping: f64,
 }
 
@@ -29,7 +30,9 @@ impl Iteration {
 /// a bifurcation, and the equilibrium beyond may be unstable.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SignChange {
+    /// Load factor of the converged point before the crossing.
     pub from_lambda: f64,
+    /// Load factor of the converged point after it.
     pub to_lambda: f64,
     /// How the crossing was seen.
     pub crossing: Crossing,
@@ -69,9 +72,12 @@ pub enum StopReason {
 /// The record of one solve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolveReport {
+    /// Every Newton iteration, in order, over all load steps.
     pub iterations: Vec<Iteration>,
     /// Converged load factors along the path, in order.
     pub path: Vec<f64>,
+    /// Continuation steps rejected and retried shorter (failed to converge, or crossed
+    /// a critical point inside `Options::crossing_step`).
     pub rejected_steps: usize,
     /// Steps rejected because a critical point lay inside them
     /// (`Options::crossing_step`).
@@ -85,8 +91,11 @@ pub struct SolveReport {
     pub continuation_steps: usize,
     /// Load factor at which the path switched to pseudo-arclength, if it did.
     pub arclength_from: Option<f64>,
+    /// Number of numerical LU factorisations of the Jacobian.
     pub factorizations: usize,
+    /// Critical points the load path crossed.
     pub sign_changes: Vec<SignChange>,
+    /// Why the solver stopped.
     pub stop: StopReason,
     /// Final scaled residual.
     pub residual: f64,
@@ -99,6 +108,8 @@ pub struct SolveReport {
 }
 
 impl SolveReport {
+    /// An empty report: no iterations, residual infinite, stop reason `MaxIterations`
+    /// until the solve sets it.
     pub fn new() -> SolveReport {
         SolveReport {
             iterations: Vec::new(),
@@ -143,36 +154,50 @@ impl Default for SolveReport {
 pub enum SolveError {
     /// Newton did not converge even at the smallest load step.
     NotConverged {
+        /// Load factor at which Newton failed.
         lambda: f64,
+        /// The record of the solve.
         report: Box<SolveReport>,
     },
     /// The Jacobian is singular (a limit point or a free mode) at load factor `lambda`.
     Singular {
+        /// Load factor at which the Jacobian was singular.
         lambda: f64,
+        /// The record of the solve.
         report: Box<SolveReport>,
     },
     /// A non-finite value appeared at load factor `lambda`.
     NonFinite {
+        /// Load factor at which it appeared.
         lambda: f64,
+        /// The record of the solve.
         report: Box<SolveReport>,
     },
     /// Both ends pinned and the gauge torque does not vanish: the prescribed end
     /// moments about the tangent are inconsistent (the coordination criterion).
     Coordination {
+        /// The gauge torque `tau` at the converged point (N m), about `d3(0)`, added to
+        /// the P0 end moment.
         torque: f64,
+        /// The record of the solve.
         report: Box<SolveReport>,
     },
     /// The Jacobian is singular because a rigid motion is not restrained: the
     /// error names the free mode.
     FreeMode {
+        /// The rigid motion left free, in words.
         mode: &'static str,
+        /// Load factor at which the Jacobian was singular.
         lambda: f64,
+        /// The record of the solve.
         report: Box<SolveReport>,
     },
     /// Pseudo-arclength continuation followed the path around a fold and back
     /// below zero load: from this start the path does not reach full load.
     PathTurnedBack {
+        /// Load factor of the converged point below zero load (negative).
         lambda: f64,
+        /// The record of the solve.
         report: Box<SolveReport>,
     },
     /// The load path took `steps` continuation steps, each converged, and
@@ -180,17 +205,26 @@ pub enum SolveError {
     /// curvature growing without bound as the load approaches a limit, or a
     /// path wandering between folds; `docs/solver.md`).
     StepLimit {
+        /// Load factor reached.
         lambda: f64,
+        /// Continuation steps taken.
         steps: usize,
+        /// The record of the solve.
         report: Box<SolveReport>,
     },
     /// The pattern could not be analysed.
     Analysis,
     /// A start state of the wrong length was given.
-    StartLength { expected: usize, got: usize },
+    StartLength {
+        /// The model's number of unknowns.
+        expected: usize,
+        /// Length of the start state given.
+        got: usize,
+    },
 }
 
 impl SolveError {
+    /// The solve's record, for the variants that carry one.
     pub fn report(&self) -> Option<&SolveReport> {
         match self {
             SolveError::NotConverged { report, .. }

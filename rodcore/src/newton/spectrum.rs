@@ -46,6 +46,7 @@ pub const FIRST_APPLICATIONS: usize = 4;
 pub struct NearZero {
     /// Real and imaginary parts, ordered by magnitude.
     pub values: [(f64, f64); MODES],
+    /// How many entries of `values` are valid (at most [`MODES`]).
     pub count: usize,
     /// Cosine between this point's compression of `J⁻¹` and the last accepted
     /// point's, in the old basis; negative when eigenvalues passed through zero
@@ -85,6 +86,8 @@ struct Committed {
 }
 
 impl Spectrum {
+    /// Scratch for following the eigenvalues nearest zero of an `n` by `n` Jacobian (at
+    /// most [`MODES`] of them).
     pub fn new(n: usize) -> Spectrum {
         let k = MODES.min(n);
         Spectrum {
