@@ -81,10 +81,16 @@ pub enum Part {
     /// Every row, as [`System::evaluate`].
     All,
     /// The P0 rows and elements `0..elements`, in order.
-    Top { elements: usize },
+    Top {
+        /// Number of elements assembled, from element 0.
+        elements: usize,
+    },
     /// The PL rows and elements `from..`, the last element first (the
     /// bottom-up half of the two-sided elimination takes them in that order).
-    Bottom { from: usize },
+    Bottom {
+        /// First element assembled; the rest follow up to the last.
+        from: usize,
+    },
 }
 
 /// Per-thread buffers of the kernel calls: end-row parameters and one term's
@@ -341,6 +347,8 @@ pub struct System<'k> {
 }
 
 impl<'k> System<'k> {
+    /// Builds the system of `model` with the kernels of `set`: the Jacobian pattern,
+    /// the row and unknown scales and every parameter fill, derived once here.
     pub fn new(model: Model, set: &'k dyn KernelSet) -> System<'k> {
         let layout = model.layout;
         let n = layout.unknowns();

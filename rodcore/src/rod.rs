@@ -15,8 +15,11 @@
 /// torsion `C` (N m²).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Section {
+    /// Bending stiffness `A` about body x (N m²).
     pub a: f64,
+    /// Bending stiffness `B` about body y (N m²).
     pub b: f64,
+    /// Torsional stiffness `C` (N m²).
     pub c: f64,
 }
 
@@ -30,6 +33,7 @@ impl Section {
         }
     }
 
+    /// `[A, B, C]` (N m²), the diagonal of `K`.
     pub fn as_array(&self) -> [f64; 3] {
         [self.a, self.b, self.c]
     }
@@ -45,13 +49,26 @@ impl Section {
 #[derive(Clone, Debug, PartialEq)]
 pub enum RodError {
     /// Zero elements, or sections not matching the elements.
-    Elements { elements: usize, sections: usize },
+    Elements {
+        /// Number of element lengths given.
+        elements: usize,
+        /// Number of sections given.
+        sections: usize,
+    },
     /// An element length that is not positive and finite.
-    ElementLength { element: usize, value: f64 },
+    ElementLength {
+        /// Index of the element (0-based, as given).
+        element: usize,
+        /// Its length (m).
+        value: f64,
+    },
     /// A stiffness that is not positive and finite.
     Stiffness {
+        /// Index of the element (0-based, as given).
         element: usize,
+        /// Which stiffness: `"A"`, `"B"` or `"C"`.
         which: &'static str,
+        /// Its value (N m²).
         value: f64,
     },
 }
@@ -202,6 +219,7 @@ impl Rod {
         self.given[e]
     }
 
+    /// Total length `L` (m): the sum of the element lengths (joints have none).
     pub fn length(&self) -> f64 {
         self.element_lengths.iter().sum()
     }

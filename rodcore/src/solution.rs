@@ -27,9 +27,11 @@ pub struct NodeResult {
     pub q: [f64; 4],
     /// Internal force (N) and moment (N m), inertial axes.
     pub force: [f64; 3],
+    /// Internal moment (N m), inertial axes.
     pub moment: [f64; 3],
     /// The same in body axes (d1, d2, d3).
     pub force_body: [f64; 3],
+    /// Internal moment in body axes (N m).
     pub moment_body: [f64; 3],
     /// Curvature-twist `w`, body axes (1/m).
     pub curvature: [f64; 3],
@@ -38,9 +40,12 @@ pub struct NodeResult {
 /// A converged equilibrium.
 #[derive(Clone, Debug)]
 pub struct Solution {
+    /// The model that was solved.
     pub model: Model,
     /// The raw unknowns in the layout of `docs/discretisation.md`.
     pub x: Vec<f64>,
+    /// The record of the solve (with a predictor, the path's iterations first, then the
+    /// correction's).
     pub report: SolveReport,
     /// The start the solve began from (`None`: a state the caller gave).
     pub start: Option<StartKind>,

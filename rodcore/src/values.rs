@@ -48,13 +48,19 @@ pub fn moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> [f64; 3] {
 /// (N m) the support applies, all in inertial axes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EndValues {
+    /// Position of P0 and of PL (m).
     pub position: [[f64; 3]; 2],
+    /// Rotation vector `Log(q ⊗ conj(q_ref))` of P0 and of PL relative to their
+    /// reference attitudes (rad).
     pub rotation: [[f64; 3]; 2],
+    /// Force the support applies to the rod at P0 (`-n(0)`) and at PL (`n(L)`) (N).
     pub force: [[f64; 3]; 2],
+    /// Moment the support applies to the rod at P0 (`-m(0)`) and at PL (`m(L)`) (N m).
     pub moment: [[f64; 3]; 2],
 }
 
 impl EndValues {
+    /// The end values of state `x` (the unknowns of `model`'s layout).
     pub fn of(model: &Model, x: &[f64]) -> EndValues {
         let layout = model.layout;
         let w0 = model
