@@ -42,6 +42,8 @@
 
 #![warn(missing_docs)]
 
+// documented with the kernel-declaration rework
+#[allow(missing_docs)]
 pub mod kernels;
 
 pub use rodcore;

@@ -3,6 +3,8 @@
 use super::table::Results;
 use std::fmt::Write;
 
+/// The CSV text of `r`: a header, then one row per node (columns in `docs/scene.md`,
+/// "Results").
 pub fn render(r: &Results) -> String {
     let mut out = String::new();
     let mut head = vec![

@@ -4,6 +4,7 @@
 use super::table::Results;
 use serde_json::{Value, json};
 
+/// The JSON document of `r` (keys and units in `docs/scene.md`, "Results").
 pub fn render(r: &Results) -> String {
     let nodes: Vec<Value> = r
         .nodes

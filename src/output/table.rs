@@ -8,11 +8,15 @@ use rodcore::values::EndValues;
 
 /// Everything a writer needs from one converged solve.
 pub struct Results<'a> {
+    /// The equilibrium at every node, from P0 (both nodes of a joint listed).
     pub nodes: &'a [NodeResult],
+    /// The stresses at every node, for pipes; `None` otherwise.
     pub stresses: Option<&'a [Stress]>,
+    /// The solve's record.
     pub report: &'a SolveReport,
     /// Wall time of the solve itself (s): parsing and output excluded.
     pub seconds: f64,
+    /// The end positions, rotations and support loads (inertial axes).
     pub ends: EndValues,
     /// Whether pressures were given (then `mises_triaxial` is written).
     pub pressures: bool,
@@ -41,6 +45,8 @@ impl Results<'_> {
             .max_by(|a, b| a.1.total_cmp(&b.1))
     }
 
+    /// The node of largest `mises_triaxial` and its value (Pa), where pressures are
+    /// known.
     pub fn max_mises_triaxial(&self) -> Option<(usize, f64)> {
         let st = self.stresses?;
         st.iter()

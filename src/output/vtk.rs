@@ -3,6 +3,7 @@
 use super::table::Results;
 use std::fmt::Write;
 
+/// The legacy ASCII VTK text of `r`: the nodes as one polyline, with point data.
 pub fn render(r: &Results) -> String {
     let n = r.nodes.len();
     let mut o = String::new();

@@ -8,10 +8,12 @@ use std::fmt;
 pub struct SceneError {
     /// Dotted key path of the offending entry (`""` for the file as a whole).
     pub key: String,
+    /// What is wrong and the rule it breaks.
     pub message: String,
 }
 
 impl SceneError {
+    /// An error at key path `key` with `message`.
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> SceneError {
         SceneError {
             key: key.into(),

@@ -25,14 +25,18 @@ pub enum Phase {
     /// the still water line above the phase reference point (the origin, or the top
     /// with `phase_at = "top"`).
     Max,
+    /// A given phase `chi` at the phase reference point (deg).
     Degrees(f64),
 }
 
 /// A sea state as the scene gives it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SeaState {
+    /// Water depth `h` (m): the mudline lies this far below the still water line.
     pub water_depth: f64,
+    /// Current speed at the still water line (m/s).
     pub current_surface: f64,
+    /// Current speed at the mudline (m/s), linear in between.
     pub current_mudline: f64,
     /// A tabulated current profile (depths below the still water line), when
     /// the scene gives `current_table` instead of the linear profile.
@@ -41,21 +45,28 @@ pub struct SeaState {
     pub superposition: Superposition,
     /// Unit horizontal direction of the current.
     pub current_direction: [f64; 2],
+    /// Wave height `H` (m); 0: no waves.
     pub wave_height: f64,
+    /// Wave period `T` (s); 1 when there are no waves and none is given.
     pub wave_period: f64,
     /// Angle of the wave direction to the current, about +Z (deg).
     pub direction: f64,
+    /// The wave phase: given, or the phase of largest load.
     pub phase: Phase,
     /// Where the phase is given: above the origin, or above the top P0 (so that
     /// it moves with the platform).
     pub phase_at_top: bool,
+    /// Morison drag coefficient `C_D` (dimensionless).
     pub drag_coefficient: f64,
+    /// Morison inertia coefficient `C_M` (dimensionless).
     pub inertia_coefficient: f64,
     /// Hydrodynamic diameter (m); `None`: the pipe's outer diameter.
     pub diameter: Option<f64>,
+    /// How the wavenumber follows from the period.
     pub dispersion: Dispersion,
 }
 
+/// The keys a `hydro` effect table accepts (`kind` included).
 pub const KEYS: [&str; 16] = [
     "phase_at",
     "kind",

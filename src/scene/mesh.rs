@@ -8,8 +8,11 @@ use super::read::Table;
 /// Which ends a graded mesh refines.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Toward {
+    /// Graded toward both ends (`graded_toward = "both"`).
     Both,
+    /// Graded toward P0 only (`"p0"`).
     P0,
+    /// Graded toward PL only (`"pl"`).
     PL,
 }
 

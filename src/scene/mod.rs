@@ -54,9 +54,13 @@ use solver::SolverSettings;
 pub struct Scene {
     /// The parsed file, kept so that `spanrod sweep` can override numbers in it.
     pub source: toml::Value,
+    /// The meshed rod: element lengths, sections and joints.
     pub rod: Rod,
+    /// The discretisation scheme of every element (`rod.scheme`).
     pub scheme: Scheme,
+    /// Both ends, resolved and checked.
     pub ends: EndConditions,
+    /// The effects acting on the rod, in the order the scene gives them.
     pub effects: Vec<Effect>,
     /// The section input of every element, indexed like the element lengths
     /// given to `Rod::new` (joints not counted; `Rod::given_element` maps a

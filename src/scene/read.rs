@@ -6,7 +6,9 @@ use toml::Value;
 
 /// A table of the scene and its key path.
 pub struct Table<'a> {
+    /// Dotted key path of the table (`""` for the file itself).
     pub key: String,
+    /// The table's entries.
     pub table: &'a toml::Table,
 }
 
@@ -45,6 +47,7 @@ pub fn number(key: &str, v: &Value) -> Result<f64, SceneError> {
 }
 
 impl<'a> Table<'a> {
+    /// The file's top-level table, with the empty key path.
     pub fn root(table: &'a toml::Table) -> Table<'a> {
         Table {
             key: String::new(),
@@ -74,14 +77,17 @@ impl<'a> Table<'a> {
         Ok(())
     }
 
+    /// Whether the table has key `k`.
     pub fn has(&self, k: &str) -> bool {
         self.table.contains_key(k)
     }
 
+    /// The raw value of `k`, unchecked.
     pub fn value(&self, k: &str) -> Option<&'a Value> {
         self.table.get(k)
     }
 
+    /// The number at `k` (an integer is accepted), finite; `None` when absent.
     pub fn real(&self, k: &str) -> Result<Option<f64>, SceneError> {
         self.table
             .get(k)
@@ -89,6 +95,7 @@ impl<'a> Table<'a> {
             .transpose()
     }
 
+    /// The number at `k`, an error naming `unit` when absent.
     pub fn required(&self, k: &str, unit: &str) -> Result<f64, SceneError> {
         self.real(k)?.ok_or_else(|| {
             SceneError::new(
@@ -109,6 +116,7 @@ impl<'a> Table<'a> {
         }
     }
 
+    /// A positive number at `k`, an error naming `unit` when absent.
     pub fn required_positive(&self, k: &str, unit: &str) -> Result<f64, SceneError> {
         self.positive(k, unit)?.ok_or_else(|| {
             SceneError::new(
@@ -129,6 +137,7 @@ impl<'a> Table<'a> {
         }
     }
 
+    /// The integer at `k` (a float is refused); `None` when absent.
     pub fn integer(&self, k: &str) -> Result<Option<i64>, SceneError> {
         match self.table.get(k) {
             None => Ok(None),
@@ -140,6 +149,7 @@ impl<'a> Table<'a> {
         }
     }
 
+    /// The string at `k`; `None` when absent.
     pub fn string(&self, k: &str) -> Result<Option<&'a str>, SceneError> {
         match self.table.get(k) {
             None => Ok(None),
@@ -176,6 +186,7 @@ impl<'a> Table<'a> {
         Ok(Some(out))
     }
 
+    /// The sub-table at `k`, with its key path; `None` when absent.
     pub fn table(&self, k: &str) -> Result<Option<Table<'a>>, SceneError> {
         match self.table.get(k) {
             None => Ok(None),

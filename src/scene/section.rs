@@ -12,9 +12,11 @@ use std::f64::consts::PI;
 pub struct Pipe {
     /// Outer and inner diameters (m).
     pub outer_diameter: f64,
+    /// Inner diameter (m), 0 for a solid bar.
     pub inner_diameter: f64,
     /// Young's and shear moduli (Pa).
     pub youngs_modulus: f64,
+    /// Shear modulus `G` (Pa).
     pub shear_modulus: f64,
     /// Density of the wall material (kg/m³).
     pub density: f64,
@@ -29,6 +31,7 @@ impl Pipe {
     pub fn outer_area(&self) -> f64 {
         0.25 * PI * self.outer_diameter.powi(2)
     }
+    /// Area enclosed by the inner surface, `A_i` (m²).
     pub fn inner_area(&self) -> f64 {
         0.25 * PI * self.inner_diameter.powi(2)
     }
@@ -40,6 +43,7 @@ impl Pipe {
     pub fn polar_moment(&self) -> f64 {
         2.0 * self.area_moment()
     }
+    /// The stiffnesses `A = B = E IA` and `C = G IZ` (N m²).
     pub fn section(&self) -> Section {
         Section::isotropic(
             self.youngs_modulus * self.area_moment(),
@@ -62,17 +66,21 @@ impl Pipe {
 /// The section of one segment (or of the whole rod).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SectionInput {
+    /// Stiffnesses given directly (N m²).
     Stiffness(Section),
+    /// A pipe, whose geometry and material give the stiffnesses.
     Pipe(Pipe),
 }
 
 impl SectionInput {
+    /// The stiffnesses of the section (N m²).
     pub fn section(&self) -> Section {
         match self {
             SectionInput::Stiffness(s) => *s,
             SectionInput::Pipe(p) => p.section(),
         }
     }
+    /// The pipe, when the section is one.
     pub fn pipe(&self) -> Option<Pipe> {
         match self {
             SectionInput::Pipe(p) => Some(*p),
@@ -194,12 +202,14 @@ pub struct Fluids {
     pub g: f64,
     /// Sea water and internal fluid densities (kg/m³).
     pub sea_density: f64,
+    /// Density of the internal fluid (kg/m³).
     pub internal_density: f64,
     /// z of the still water line (m).
     pub still_water_z: f64,
     /// z of the internal fluid's free surface (m) and the pressure applied there
     /// (Pa).
     pub internal_level_z: f64,
+    /// Pressure at the internal fluid's free surface (Pa).
     pub internal_surface_pressure: f64,
 }
 
@@ -217,6 +227,7 @@ impl Default for Fluids {
 }
 
 impl Fluids {
+    /// Reads a `[fluids]` table; absent keys take the defaults of `docs/scene.md`.
     pub fn read(t: &Table) -> Result<Fluids, SceneError> {
         t.allow(&[
             "g",

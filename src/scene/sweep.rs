@@ -15,7 +15,9 @@ use rodcore::solution::{Solution, direct};
 /// One varied key and its values (STOP included).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Vary {
+    /// The dotted scene key path varied (`ends.p0.position.0`).
     pub key: String,
+    /// Its values, from START to STOP in steps of STEP, STOP included.
     pub values: Vec<f64>,
 }
 
@@ -75,13 +77,17 @@ impl Vary {
 pub struct Point {
     /// Indices into the first and second varied key's values.
     pub index: [usize; 2],
+    /// The value of each varied key at this point, in the order of the keys.
     pub values: Vec<f64>,
+    /// Whether the solve met the tolerance.
     pub converged: bool,
     /// Solved by a warm start (true) or by the full strategy (false).
     pub warm: bool,
+    /// Newton iterations of the solve that produced the point (0 when it failed).
     pub iterations: usize,
     /// Outputs in the order of [`output_names`]; NaN where not converged.
     pub outputs: Vec<f64>,
+    /// Why the point failed; `None` when it converged.
     pub error: Option<String>,
 }
 
