@@ -70,7 +70,7 @@ pub struct BuckledColumn {
 impl BuckledColumn {
     /// Solves the first buckled mode; an error unless `length` and `bending` are
     /// positive, `axial` exceeds [`critical_load`] and `lateral` is perpendicular to
-    /// the clamp's d3.
+    /// the clamp's d3, and when the load is too large for double precision.
     pub fn new(
         length: f64,
         bending: f64,

@@ -76,8 +76,8 @@ pub struct SolveReport {
     pub iterations: Vec<Iteration>,
     /// Converged load factors along the path, in order.
     pub path: Vec<f64>,
-    /// Continuation steps rejected and retried shorter (failed to converge, or crossed
-    /// a critical point inside `Options::crossing_step`).
+    /// Continuation steps rejected and retried shorter (Newton failed, or a
+    /// critical point lay inside a step longer than `Options::crossing_step`).
     pub rejected_steps: usize,
     /// Steps rejected because a critical point lay inside them
     /// (`Options::crossing_step`).
