@@ -29,11 +29,11 @@ pub mod node {
 /// Offsets of the element equations inside an element's 14 rows.
 pub mod rows {
     use std::ops::Range;
-    /// Position rows, `rb - ra - h dbar3` (m).
+    /// Position rows (m).
     pub const POSITION: Range<usize> = 0..3;
     /// Attitude rows (dimensionless).
     pub const ATTITUDE: Range<usize> = 3..7;
-    /// The normalisation row, `q · Q = 0` at node b (1/m).
+    /// The normalisation row (1/m): the component of `Q` along `q`.
     pub const NORMALISATION: usize = 7;
     /// Force balance rows (N).
     pub const FORCE: Range<usize> = 8..11;

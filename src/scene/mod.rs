@@ -56,7 +56,7 @@ pub struct Scene {
     pub source: toml::Value,
     /// The meshed rod: element lengths, sections and joints.
     pub rod: Rod,
-    /// The discretisation scheme of every element (`rod.scheme`).
+    /// The discretisation scheme of every element (the scene key `rod.scheme`).
     pub scheme: Scheme,
     /// Both ends, resolved and checked.
     pub ends: EndConditions,
