@@ -46,7 +46,11 @@
 //! assert!(res.iter().all(|r| r.abs() < 1e-15));
 //! ```
 
+#![warn(missing_docs)]
+
 mod error;
+// documented with the kernel-declaration rework
+#[allow(missing_docs)]
 pub mod kernels;
 pub mod output;
 mod problem;
