@@ -161,7 +161,7 @@ mod tests {
         assert!(std::error::Error::source(&e).is_none());
         assert_eq!(
             e.to_string(),
-            "the problem has no conditions at PL: give both ends (Problem::p0, Problem::pl)"
+            "the problem has no conditions at pl: give both ends (Problem::p0, Problem::pl)"
         );
     }
 
