@@ -150,42 +150,21 @@ fn random_node(rng: &mut Rng, q: [f64; 4], curvature: f64) -> [f64; NODE_UNKNOWN
 fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64> {
     let h = rng.range(0.05, 2.0);
     match term {
-        ElementTerm::Base | ElementTerm::Hermite4 | ElementTerm::Hermite6 => vec![
+        ElementTerm::Base => vec![
             h,
             rng.range(10.0, 1e3),
             rng.range(10.0, 1e3),
             rng.range(10.0, 1e3),
         ],
-        ElementTerm::Hermite4Weight
-        | ElementTerm::Hermite6Weight
-        | ElementTerm::Hermite4Curvature
-        | ElementTerm::Hermite6Curvature
-        | ElementTerm::Hermite4WeightCurvature
-        | ElementTerm::Hermite6WeightCurvature => {
+        ElementTerm::Hermite4 | ElementTerm::Hermite6 => {
             let mut p = vec![
                 h,
                 rng.range(10.0, 1e3),
                 rng.range(10.0, 1e3),
                 rng.range(10.0, 1e3),
             ];
-            if matches!(
-                term,
-                ElementTerm::Hermite4Weight
-                    | ElementTerm::Hermite6Weight
-                    | ElementTerm::Hermite4WeightCurvature
-                    | ElementTerm::Hermite6WeightCurvature
-            ) {
-                p.extend(rng.vec3(100.0));
-            }
-            if matches!(
-                term,
-                ElementTerm::Hermite4Curvature
-                    | ElementTerm::Hermite6Curvature
-                    | ElementTerm::Hermite4WeightCurvature
-                    | ElementTerm::Hermite6WeightCurvature
-            ) {
-                p.extend(rng.vec3(0.5));
-            }
+            p.extend(rng.vec3(100.0));
+            p.extend(rng.vec3(0.5));
             p
         }
         ElementTerm::Weight

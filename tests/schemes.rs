@@ -407,7 +407,7 @@ fn generated_and_reference_kernels_give_the_same_answer() {
 }
 
 #[test]
-fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
+fn each_scene_gets_the_scheme_kernel_with_its_loads_as_parameters() {
     let section = Section::isotropic(100.0, 80.0);
     let q0 = quat_from_axes([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
     let ends = || EndConditions {
@@ -419,44 +419,39 @@ fn each_scene_gets_the_fused_kernel_of_exactly_its_effects() {
     let weight = Effect::Weight {
         per_length: [0.0, 0.0, -1.0],
     };
-    for (scheme, bare, weighted) in [
-        (
-            Scheme::Hermite4,
-            ElementTerm::Hermite4,
-            ElementTerm::Hermite4Weight,
-        ),
-        (
-            Scheme::Hermite6,
-            ElementTerm::Hermite6,
-            ElementTerm::Hermite6Weight,
-        ),
+    for (scheme, term) in [
+        (Scheme::Hermite4, ElementTerm::Hermite4),
+        (Scheme::Hermite6, ElementTerm::Hermite6),
     ] {
         let m = Model::with_scheme(rod(), ends(), vec![], scheme).unwrap();
         assert_eq!(m.scheme, scheme);
         let terms: Vec<ElementTerm> = m.blocks.iter().map(|b| b.term).collect();
-        assert_eq!(terms, vec![bare]);
-        // The bare kernel has no load parameters at all.
-        assert_eq!(Generated.element(bare).params, ["h", "A", "B", "C"]);
+        assert_eq!(terms, vec![term]);
+        // One kernel per scheme: the loads are parameters, zero when absent.
+        assert_eq!(
+            Generated.element(term).params,
+            ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"]
+        );
+        assert_eq!(m.blocks[0].fixed[0][4..], [0.0; 6]);
+        assert_eq!(m.blocks[0].load[0][4..], [0.0; 6]);
         let m = Model::with_scheme(rod(), ends(), vec![weight.clone()], scheme).unwrap();
         let terms: Vec<ElementTerm> = m.blocks.iter().map(|b| b.term).collect();
-        assert_eq!(terms, vec![weighted]);
+        assert_eq!(terms, vec![term]);
         // The load ramps with the load factor; the fixed part carries none.
-        assert_eq!(m.blocks[0].fixed[0][4..], [0.0; 3]);
-        assert_eq!(m.blocks[0].load[0][4..], [0.0, 0.0, -1.0]);
+        assert_eq!(m.blocks[0].fixed[0][4..], [0.0; 6]);
+        assert_eq!(m.blocks[0].load[0][4..], [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]);
         let curvature = Effect::IntrinsicCurvature {
             curvature: [0.1, 0.0, 0.0],
         };
         let m = Model::with_scheme(rod(), ends(), vec![curvature.clone()], scheme).unwrap();
         assert_eq!(m.blocks.len(), 1);
-        assert_eq!(m.blocks[0].term.name(), format!("{scheme}_curvature"));
-        assert_eq!(m.blocks[0].fixed[0][4..], [0.1, 0.0, 0.0]);
+        assert_eq!(m.blocks[0].term, term);
+        assert_eq!(m.blocks[0].fixed[0][4..], [0.0, 0.0, 0.0, 0.1, 0.0, 0.0]);
+        assert_eq!(m.blocks[0].load[0][4..], [0.0; 6]);
         let both = vec![curvature, weight.clone()];
         let m = Model::with_scheme(rod(), ends(), both, scheme).unwrap();
         assert_eq!(m.blocks.len(), 1);
-        assert_eq!(
-            m.blocks[0].term.name(),
-            format!("{scheme}_weight_curvature")
-        );
+        assert_eq!(m.blocks[0].term, term);
         assert_eq!(m.blocks[0].fixed[0][4..], [0.0, 0.0, 0.0, 0.1, 0.0, 0.0]);
         assert_eq!(m.blocks[0].load[0][4..], [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]);
         for (effect, name) in [

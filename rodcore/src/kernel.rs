@@ -144,25 +144,12 @@ pub enum ElementTerm {
     HydroWave,
     /// Morison drag on current plus wave velocity, and wave inertia.
     Hydro,
-    /// Hermite–Obreschkoff element, order 4: the bare rod (a whole element, not
-    /// an additive effect; see `Scheme`).
+    /// Hermite–Obreschkoff element, order 4: the whole element (the rod, a dead
+    /// load per length and intrinsic curvature, each load zero where absent; not
+    /// an additive effect, see `Scheme`).
     Hermite4,
-    /// Hermite–Obreschkoff element, order 4, with a dead load per length.
-    Hermite4Weight,
-    /// Hermite–Obreschkoff element, order 4, with intrinsic curvature.
-    Hermite4Curvature,
-    /// Hermite–Obreschkoff element, order 4, with intrinsic curvature and a dead
-    /// load per length.
-    Hermite4WeightCurvature,
-    /// Hermite–Obreschkoff element, order 6: the bare rod.
+    /// Hermite–Obreschkoff element, order 6, likewise.
     Hermite6,
-    /// Hermite–Obreschkoff element, order 6, with a dead load per length.
-    Hermite6Weight,
-    /// Hermite–Obreschkoff element, order 6, with intrinsic curvature.
-    Hermite6Curvature,
-    /// Hermite–Obreschkoff element, order 6, with intrinsic curvature and a dead
-    /// load per length.
-    Hermite6WeightCurvature,
     /// A zero-length joint between two coincident nodes where the section
     /// changes: position, attitude, force and internal moment continuous (every
     /// scheme; see `Rod`).
@@ -170,7 +157,7 @@ pub enum ElementTerm {
 }
 
 impl ElementTerm {
-    pub const ALL: [ElementTerm; 20] = [
+    pub const ALL: [ElementTerm; 14] = [
         ElementTerm::Base,
         ElementTerm::Weight,
         ElementTerm::IntrinsicCurvature,
@@ -183,13 +170,7 @@ impl ElementTerm {
         ElementTerm::HydroWave,
         ElementTerm::Hydro,
         ElementTerm::Hermite4,
-        ElementTerm::Hermite4Weight,
-        ElementTerm::Hermite4Curvature,
-        ElementTerm::Hermite4WeightCurvature,
         ElementTerm::Hermite6,
-        ElementTerm::Hermite6Weight,
-        ElementTerm::Hermite6Curvature,
-        ElementTerm::Hermite6WeightCurvature,
         ElementTerm::Joint,
     ];
 
@@ -208,13 +189,7 @@ impl ElementTerm {
             ElementTerm::HydroWave => "hydro_wave",
             ElementTerm::Hydro => "hydro",
             ElementTerm::Hermite4 => "hermite4",
-            ElementTerm::Hermite4Weight => "hermite4_weight",
-            ElementTerm::Hermite4Curvature => "hermite4_curvature",
-            ElementTerm::Hermite4WeightCurvature => "hermite4_weight_curvature",
             ElementTerm::Hermite6 => "hermite6",
-            ElementTerm::Hermite6Weight => "hermite6_weight",
-            ElementTerm::Hermite6Curvature => "hermite6_curvature",
-            ElementTerm::Hermite6WeightCurvature => "hermite6_weight_curvature",
             ElementTerm::Joint => "joint",
         }
     }
@@ -229,12 +204,7 @@ impl ElementTerm {
             ElementTerm::DistributedMoment | ElementTerm::DistributedMomentBody => 4,
             ElementTerm::PointForce | ElementTerm::PointMoment => 3,
             ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro => 20,
-            ElementTerm::Hermite4 | ElementTerm::Hermite6 => 4,
-            ElementTerm::Hermite4Weight
-            | ElementTerm::Hermite6Weight
-            | ElementTerm::Hermite4Curvature
-            | ElementTerm::Hermite6Curvature => 7,
-            ElementTerm::Hermite4WeightCurvature | ElementTerm::Hermite6WeightCurvature => 10,
+            ElementTerm::Hermite4 | ElementTerm::Hermite6 => 10,
             ElementTerm::Joint => 9,
         }
     }

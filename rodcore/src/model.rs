@@ -636,9 +636,9 @@ impl Model {
     /// effects is an error that names both.
     ///
     /// The Hermite schemes are not additive over effects (loads enter the node
-    /// derivatives `y''`, `y'''`), so each element is one fused kernel for the
-    /// scene's whole effect set: the bare rod's kernel has no load parameters at
-    /// all, and a scene with weight gets the kernel with weight built in.
+    /// derivatives `y''`, `y'''`), so each element is the scheme's one kernel,
+    /// which carries the weight and the intrinsic curvature as parameters,
+    /// zero where the scene has none.
     ///
     /// The effects are checked first ([`check_effects`]), so a bad effect is an
     /// error, never a panic.
@@ -649,21 +649,10 @@ impl Model {
         scheme: Scheme,
     ) -> Result<Model, ModelError> {
         check_effects(&rod, &effects)?;
-        // Fused terms by effect set: [bare, weight, curvature, weight + curvature].
-        let terms = match scheme {
+        let term = match scheme {
             Scheme::Midpoint => return Ok(Model::build(rod, ends, effects)),
-            Scheme::Hermite4 => [
-                ElementTerm::Hermite4,
-                ElementTerm::Hermite4Weight,
-                ElementTerm::Hermite4Curvature,
-                ElementTerm::Hermite4WeightCurvature,
-            ],
-            Scheme::Hermite6 => [
-                ElementTerm::Hermite6,
-                ElementTerm::Hermite6Weight,
-                ElementTerm::Hermite6Curvature,
-                ElementTerm::Hermite6WeightCurvature,
-            ],
+            Scheme::Hermite4 => ElementTerm::Hermite4,
+            Scheme::Hermite6 => ElementTerm::Hermite6,
         };
         let mut weight: Option<[f64; 3]> = None;
         // A weight that varies by element (segments of different pipe), per
@@ -698,16 +687,12 @@ impl Model {
         let rod = &model.rod;
         let slots = rod.element_slots();
         // Parameters `[h, A, B, C]`, `[wx, wy, wz]` (ramped by the load factor),
-        // `[w01, w02, w03]` (fixed), in the kernels' order.
+        // `[w01, w02, w03]` (fixed), in the kernel's order; zero where absent.
         let fixed = |e: usize| {
             let s = rod.section(e);
             let mut p = vec![rod.element_length(e), s.a, s.b, s.c];
-            if weight.is_some() {
-                p.extend([0.0; 3]);
-            }
-            if let Some(w) = w0 {
-                p.extend(w);
-            }
+            p.extend([0.0; 3]);
+            p.extend(w0.unwrap_or([0.0; 3]));
             p
         };
         let load = |e: usize| {
@@ -719,14 +704,14 @@ impl Model {
                     }
                 }
                 p.extend(w);
-            }
-            if w0.is_some() {
+            } else {
                 p.extend([0.0; 3]);
             }
+            p.extend([0.0; 3]);
             p
         };
         let block = TermBlock {
-            term: terms[usize::from(weight.is_some()) + 2 * usize::from(w0.is_some())],
+            term,
             elements: slots.clone(),
             fixed: slots.iter().map(|&e| fixed(e)).collect(),
             load: slots.iter().map(|&e| load(e)).collect(),

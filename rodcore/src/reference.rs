@@ -218,19 +218,9 @@ element_kernels! {
         "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
         "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0", "wf", "idepth"
     ],
-    11 => "hermite4" ["h", "A", "B", "C"],
-    12 => "hermite4_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
-    13 => "hermite4_curvature" ["h", "A", "B", "C", "w01", "w02", "w03"],
-    14 => "hermite4_weight_curvature" [
-        "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
-    ],
-    15 => "hermite6" ["h", "A", "B", "C"],
-    16 => "hermite6_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
-    17 => "hermite6_curvature" ["h", "A", "B", "C", "w01", "w02", "w03"],
-    18 => "hermite6_weight_curvature" [
-        "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
-    ],
-    19 => "joint" ["A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03"],
+    11 => "hermite4" ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
+    12 => "hermite6" ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
+    13 => "joint" ["A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03"],
 }
 
 end_row_kernels! {

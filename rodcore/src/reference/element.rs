@@ -72,14 +72,8 @@ pub fn element_residual<D: DualNum<Primitive = f64> + Copy>(
         ElementTerm::HydroCurrent => hydro(x, p, Hydro::Current),
         ElementTerm::HydroWave => hydro(x, p, Hydro::Wave),
         ElementTerm::Hydro => hydro(x, p, Hydro::Both),
-        ElementTerm::Hermite4
-        | ElementTerm::Hermite4Weight
-        | ElementTerm::Hermite4Curvature
-        | ElementTerm::Hermite4WeightCurvature
-        | ElementTerm::Hermite6
-        | ElementTerm::Hermite6Weight
-        | ElementTerm::Hermite6Curvature
-        | ElementTerm::Hermite6WeightCurvature => hermite::residual(hermite::Fused::of(term), x, p),
+        ElementTerm::Hermite4 => hermite::residual(2, x, p),
+        ElementTerm::Hermite6 => hermite::residual(3, x, p),
         ElementTerm::Joint => joint(x, p),
     }
 }

@@ -12,51 +12,14 @@
 use num_dual::{Dual3, DualNum};
 
 use super::math::*;
-use crate::kernel::ElementTerm;
 use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 
-/// The effects a fused Hermite element carries (parameter layout in the doc).
-#[derive(Clone, Copy)]
-pub struct Fused {
-    /// Derivatives per node: 2 (order 4) or 3 (order 6).
-    pub derivatives: usize,
-    pub weight: bool,
-    pub curvature: bool,
-}
-
-impl Fused {
-    /// The fused element of a Hermite term (`derivatives` 0 for other terms).
-    pub fn of(term: ElementTerm) -> Fused {
-        use ElementTerm::*;
-        let derivatives = match term {
-            Hermite4 | Hermite4Weight | Hermite4Curvature | Hermite4WeightCurvature => 2,
-            Hermite6 | Hermite6Weight | Hermite6Curvature | Hermite6WeightCurvature => 3,
-            _ => 0,
-        };
-        let weight = matches!(
-            term,
-            Hermite4Weight | Hermite4WeightCurvature | Hermite6Weight | Hermite6WeightCurvature
-        );
-        let curvature = matches!(
-            term,
-            Hermite4Curvature
-                | Hermite4WeightCurvature
-                | Hermite6Curvature
-                | Hermite6WeightCurvature
-        );
-        Fused {
-            derivatives,
-            weight,
-            curvature,
-        }
-    }
-}
-
-/// Loads of a fused element: dead load per length, intrinsic curvature.
+/// The loads of a Hermite element: dead load per length, intrinsic
+/// curvature (each zero where the scene has none).
 #[derive(Clone, Copy)]
 struct Loads {
-    weight: Option<[f64; 3]>,
-    w0: Option<[f64; 3]>,
+    weight: [f64; 3],
+    w0: [f64; 3],
 }
 
 /// `y' = f(y)` at one node: `r' = A(q) e3 / |q|²`, `q' = Q`,
@@ -77,10 +40,8 @@ fn flow<D: DualNum<Primitive = f64> + Copy>(
     let rt = rot(q);
     let tangent = scale3(d3(q), inv);
     let f = scale3(mat_t_vec(rt, n), inv);
-    let m = match loads.w0 {
-        Some(w0) => diag_mul(k, sub3(w, [c(w0[0]), c(w0[1]), c(w0[2])])),
-        None => diag_mul(k, w),
-    };
+    let w0 = loads.w0;
+    let m = diag_mul(k, sub3(w, [c(w0[0]), c(w0[1]), c(w0[2])]));
     let wm = cross3(w, m);
     let e3f = cross3([zero(), zero(), c(1.0)], f);
     let dw = [
@@ -95,9 +56,8 @@ fn flow<D: DualNum<Primitive = f64> + Copy>(
     out[0..3].copy_from_slice(&tangent);
     out[3..7].copy_from_slice(&dq);
     out[7..11].copy_from_slice(&ddq);
-    if let Some(l) = loads.weight {
-        out[11..14].copy_from_slice(&[c(-l[0]), c(-l[1]), c(-l[2])]);
-    }
+    let l = loads.weight;
+    out[11..14].copy_from_slice(&[c(-l[0]), c(-l[1]), c(-l[2])]);
     out
 }
 
@@ -132,19 +92,19 @@ fn coefficients(j: usize) -> [f64; 3] {
     }
 }
 
-/// The element residual `[h, A, B, C]` (+ `[wx, wy, wz]` with weight).
+/// The element residual with `j` derivatives per node (2: `hermite4`, 3:
+/// `hermite6`), parameters `[h, A, B, C, wx, wy, wz, w01, w02, w03]`.
 pub fn residual<D: DualNum<Primitive = f64> + Copy>(
-    fused: Fused,
+    j: usize,
     x: &[D; ELEMENT_INPUTS],
     p: &[f64],
 ) -> [D; NODE_UNKNOWNS] {
     let h = p[0];
     let k = [p[1], p[2], p[3]];
-    let weight = fused.weight.then(|| [p[4], p[5], p[6]]);
-    let at = if fused.weight { 7 } else { 4 };
-    let w0 = fused.curvature.then(|| [p[at], p[at + 1], p[at + 2]]);
-    let loads = Loads { weight, w0 };
-    let j = fused.derivatives;
+    let loads = Loads {
+        weight: [p[4], p[5], p[6]],
+        w0: [p[7], p[8], p[9]],
+    };
     let ya: [D; NODE_UNKNOWNS] = std::array::from_fn(|i| x[i]);
     let yb: [D; NODE_UNKNOWNS] = std::array::from_fn(|i| x[NODE_UNKNOWNS + i]);
     let da = node_derivatives(&ya, k, loads, j);

@@ -15,7 +15,9 @@
 //! the ordinary symbolic derivative of the residual.
 //!
 //! Loads enter `y''` and `y'''` through derivatives of `f`, so the residual is not
-//! additive over effects: every supported effect set is its own fused kernel.
+//! additive over effects: each scheme is one kernel that carries every load
+//! it supports (weight, intrinsic curvature) as parameters, zero where absent
+//! (the formula with a zero load is the formula without it).
 
 use super::algebra::*;
 use super::{NodeVars, stiff};
@@ -23,13 +25,13 @@ use crate::diff::Tangent;
 use crate::expr::{Ex, c, with_graph};
 use crate::kernel::{Family, Kernel};
 
-/// The effects a fused Hermite kernel carries.
+/// The loads a Hermite kernel carries (zero where the scene has none).
 #[derive(Clone, Copy)]
 struct Loads {
     /// Dead load per length (N/m, inertial): `n' = -w`.
-    weight: Option<V3>,
+    weight: V3,
     /// Intrinsic curvature (1/m, body, constant): `M = K (w - w0)`.
-    curvature: Option<V3>,
+    curvature: V3,
 }
 
 /// The rod's ODE at one node: `(r', q', Q', n')` as 14 expressions.
@@ -44,10 +46,7 @@ fn flow(y: &NodeVars, k: V3, loads: Loads) -> [Ex; 14] {
     let tangent = scale(inv, col(a, 2));
     let w = scale(inv, curvature(q, dq));
     let force = scale(inv, mat_t_vec(a, y.n));
-    let elastic = match loads.curvature {
-        Some(w0) => sub(w, w0),
-        None => w,
-    };
+    let elastic = sub(w, loads.curvature);
     let m = stiff(k, elastic);
     // Body moment balance M' + w × M + e3 × F = 0, with e3 × F = (-F2, F1, 0).
     let wm = cross(w, m);
@@ -58,10 +57,7 @@ fn flow(y: &NodeVars, k: V3, loads: Loads) -> [Ex; 14] {
         scale(c(0.5), qmul(dq, pure(w))),
         scale(c(0.5), qmul(q, pure(dw))),
     );
-    let dn = match loads.weight {
-        Some(f) => f.map(|x| -x),
-        None => zero(),
-    };
+    let dn = loads.weight.map(|x| -x);
     let mut out = [c(0.0); 14];
     out[0..3].copy_from_slice(&tangent);
     out[3..7].copy_from_slice(&dq);
@@ -134,106 +130,39 @@ fn residual(x: &[Ex], p: &[Ex], j: usize, loads: Loads) -> Vec<Ex> {
     rows
 }
 
-/// Parameters: `[h, A, B, C]`, then `[wx, wy, wz]` with weight, then
-/// `[w01, w02, w03]` with intrinsic curvature.
-fn loads(p: &[Ex], weight: bool, curvature: bool) -> Loads {
-    let mut at = 4;
-    let mut take = |on: bool| {
-        on.then(|| {
-            let v = v3(&p[at..at + 3]);
-            at += 3;
-            v
-        })
-    };
-    let weight = take(weight);
-    let curvature = take(curvature);
-    Loads { weight, curvature }
+/// Parameters `[h, A, B, C, wx, wy, wz, w01, w02, w03]`: the weight and the
+/// intrinsic curvature are always read, zero where the scene has none.
+fn loads(p: &[Ex]) -> Loads {
+    Loads {
+        weight: v3(&p[4..7]),
+        curvature: v3(&p[7..10]),
+    }
 }
 
-/// One fused kernel: name, derivatives per node, doc, parameters, effects.
-type Fused = (
-    &'static str,
-    usize,
-    &'static str,
-    &'static [&'static str],
-    bool,
-    bool,
-);
+/// The parameter names of both Hermite kernels.
+const PARAMS: [&str; 10] = ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"];
 
-/// Every Hermite kernel, in the order of `rodcore`'s `ElementTerm`.
-const FUSED: [Fused; 8] = [
+/// One kernel per scheme, in the order of `rodcore`'s `ElementTerm`: name,
+/// derivatives per node, doc.
+const SCHEMES: [(&str, usize, &str); 2] = [
     (
         "hermite4",
         2,
-        "Hermite-Obreschkoff element, 2 derivatives per node (order 4): the bare rod.",
-        &["h", "A", "B", "C"],
-        false,
-        false,
-    ),
-    (
-        "hermite4_weight",
-        2,
-        "Hermite-Obreschkoff element, 2 derivatives per node (order 4): the rod under a dead load per length.",
-        &["h", "A", "B", "C", "wx", "wy", "wz"],
-        true,
-        false,
-    ),
-    (
-        "hermite4_curvature",
-        2,
-        "Hermite-Obreschkoff element, 2 derivatives per node (order 4): the rod with intrinsic curvature.",
-        &["h", "A", "B", "C", "w01", "w02", "w03"],
-        false,
-        true,
-    ),
-    (
-        "hermite4_weight_curvature",
-        2,
-        "Hermite-Obreschkoff element, 2 derivatives per node (order 4): the rod with intrinsic curvature under a dead load per length.",
-        &["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
-        true,
-        true,
+        "Hermite-Obreschkoff element, 2 derivatives per node (order 4), under a dead load per length and with intrinsic curvature (each zero where absent).",
     ),
     (
         "hermite6",
         3,
-        "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the bare rod.",
-        &["h", "A", "B", "C"],
-        false,
-        false,
-    ),
-    (
-        "hermite6_weight",
-        3,
-        "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the rod under a dead load per length.",
-        &["h", "A", "B", "C", "wx", "wy", "wz"],
-        true,
-        false,
-    ),
-    (
-        "hermite6_curvature",
-        3,
-        "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the rod with intrinsic curvature.",
-        &["h", "A", "B", "C", "w01", "w02", "w03"],
-        false,
-        true,
-    ),
-    (
-        "hermite6_weight_curvature",
-        3,
-        "Hermite-Obreschkoff element, 3 derivatives per node (order 6): the rod with intrinsic curvature under a dead load per length.",
-        &["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
-        true,
-        true,
+        "Hermite-Obreschkoff element, 3 derivatives per node (order 6), under a dead load per length and with intrinsic curvature (each zero where absent).",
     ),
 ];
 
 pub fn kernels() -> Vec<Kernel> {
-    FUSED
+    SCHEMES
         .iter()
-        .map(|&(name, j, doc, params, weight, curvature)| {
-            Kernel::new(name, Family::Element, doc, params, move |x, p| {
-                residual(x, p, j, loads(p, weight, curvature))
+        .map(|&(name, j, doc)| {
+            Kernel::new(name, Family::Element, doc, &PARAMS, move |x, p| {
+                residual(x, p, j, loads(p))
             })
         })
         .collect()
