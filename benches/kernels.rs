@@ -13,6 +13,7 @@ use std::hint::black_box;
 
 fn elements(c: &mut Criterion) {
     let mut rng = Rng::new(1);
+    let simd = rodcore::kernel::Simd::detect();
     for term in ElementTerm::ALL {
         let (x, p) = check::element_state(&mut rng, term, Special::None);
         let mut g = c.benchmark_group(format!("element/{}", term.name()));
@@ -22,7 +23,7 @@ fn elements(c: &mut Criterion) {
             let mut block = [0.0; 392];
             // The Jacobian as the assembly asks for it: added into the dense block.
             g.bench_function(format!("{}/residual+jacobian", set.name()), |b| {
-                b.iter(|| (k.add_block)(black_box(&x), black_box(&p), &mut res, &mut block))
+                b.iter(|| (k.add_block)(simd, black_box(&x), black_box(&p), &mut res, &mut block))
             });
             g.bench_function(format!("{}/residual", set.name()), |b| {
                 b.iter(|| (k.residual)(black_box(&x), black_box(&p), &mut res))
@@ -42,7 +43,13 @@ fn elements(c: &mut Criterion) {
             g.bench_function("generated/residual+jacobian, four lanes", |b| {
                 b.iter(|| {
                     let [b0, b1, b2, b3] = &mut blocks;
-                    lanes(black_box(xs), black_box(ps), &mut res, [b0, b1, b2, b3])
+                    lanes(
+                        simd,
+                        black_box(xs),
+                        black_box(ps),
+                        &mut res,
+                        [b0, b1, b2, b3],
+                    )
                 })
             });
         }

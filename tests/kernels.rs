@@ -82,33 +82,47 @@ fn residual_function_equals_eval_residual() {
     }
 }
 
-/// `add_block` is what the assembly calls (on this machine its AVX-512 copy):
-/// the same residual and the same Jacobian entries as `eval`, bit for bit,
-/// added at their dense positions, and nothing outside the pattern. Also for
-/// the reference set, whose `add_block` wraps its dense `eval`.
+/// `add_block` is what the assembly calls, at every vector level this CPU
+/// has (the AVX-512 copy and the portable code): the same residual and the
+/// same Jacobian entries as `eval`, bit for bit, added at their dense
+/// positions, and nothing outside the pattern. Also for the reference set,
+/// whose `add_block` wraps its dense `eval`.
 #[test]
 fn add_block_equals_eval_scattered_bit_for_bit() {
+    use rodcore::kernel::{Simd, SimdLevel};
     let mut rng = Rng::new(11);
+    let levels = [SimdLevel::Avx512, SimdLevel::Avx, SimdLevel::Portable];
     for set in [&Generated as &dyn KernelSet, &Reference] {
         for term in ElementTerm::ALL {
             let k = set.element(term);
-            for _ in 0..50 {
+            for round in 0..60 {
+                let simd = Simd::detect().at_most(levels[round % 3]);
                 let (x, p) = check::element_state(&mut rng, term, Special::None);
                 let (mut r1, mut r2) = ([0.0; 14], [0.5; 14]);
                 let mut jac = vec![0.0; k.pattern.len()];
                 (k.eval)(&x, &p, &mut r1, &mut jac);
                 // Accumulation onto a block that already holds values: `add_block` adds.
                 let mut block = [0.25; 392];
-                (k.add_block)(&x, &p, &mut r2, &mut block);
+                (k.add_block)(simd, &x, &p, &mut r2, &mut block);
                 let mut expected = [0.25; 392];
                 for (&(r, c), j) in k.pattern.iter().zip(&jac) {
                     expected[usize::from(r) * 28 + usize::from(c)] += j;
                 }
                 for (a, b) in r2.iter().zip(&r1) {
-                    assert_eq!(a.to_bits(), (b + 0.5).to_bits(), "{}: residual", k.name);
+                    assert_eq!(
+                        a.to_bits(),
+                        (b + 0.5).to_bits(),
+                        "{} at {simd:?}: residual",
+                        k.name
+                    );
                 }
                 for (pos, (a, b)) in block.iter().zip(&expected).enumerate() {
-                    assert_eq!(a.to_bits(), b.to_bits(), "{}: entry {pos}", k.name);
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "{} at {simd:?}: entry {pos}",
+                        k.name
+                    );
                 }
             }
         }
@@ -162,6 +176,7 @@ fn still_water_gives_zero_load_and_finite_jacobian() {
 /// at their positions, nothing else touched.
 #[test]
 fn set_block_equals_add_block_on_a_zero_block() {
+    let simd = rodcore::kernel::Simd::detect();
     let mut rng = Rng::new(23);
     let mut checked = 0;
     for term in ElementTerm::ALL {
@@ -174,10 +189,10 @@ fn set_block_equals_add_block_on_a_zero_block() {
             let (x, p) = check::element_state(&mut rng, term, Special::None);
             let (mut r1, mut r2) = ([0.5; 14], [0.5; 14]);
             let mut added = [0.0; 392];
-            (k.add_block)(&x, &p, &mut r1, &mut added);
+            (k.add_block)(simd, &x, &p, &mut r1, &mut added);
             // Off the pattern `set_block` leaves the block as it was.
             let mut set = [0.25; 392];
-            set_block(&x, &p, &mut r2, &mut set);
+            set_block(simd, &x, &p, &mut r2, &mut set);
             let mut on_pattern = [false; 392];
             for &(r, c) in k.pattern {
                 on_pattern[usize::from(r) * 28 + usize::from(c)] = true;
@@ -201,7 +216,8 @@ fn set_block_equals_add_block_on_a_zero_block() {
 /// are wherever the kernel has no entry. The whole block is compared.
 #[test]
 fn lane_copies_equal_the_scalar_kernels_lane_by_lane() {
-    use rodcore::kernel::LANES;
+    use rodcore::kernel::{LANES, Simd};
+    let simd = Simd::detect();
     let mut rng = Rng::new(29);
     let mut with_lanes = Vec::new();
     for term in ElementTerm::ALL {
@@ -248,13 +264,13 @@ fn lane_copies_equal_the_scalar_kernels_lane_by_lane() {
                 let x = std::array::from_fn(|l| &states[l].0);
                 let p = std::array::from_fn(|l| &states[l].1[..]);
                 let [b0, b1, b2, b3] = &mut blocks;
-                lanes(x, p, &mut res, [b0, b1, b2, b3]);
-                res_lanes(x, p, &mut res_alone);
+                lanes(simd, x, p, &mut res, [b0, b1, b2, b3]);
+                res_lanes(simd, x, p, &mut res_alone);
             }
             for (l, (x, p)) in states.iter().enumerate() {
                 let mut r = [0.5; 14];
                 let mut b = initial;
-                scalar(x, p, &mut r, &mut b);
+                scalar(simd, x, p, &mut r, &mut b);
                 assert_eq!(
                     r.map(f64::to_bits),
                     res[l].map(f64::to_bits),
@@ -433,96 +449,41 @@ fn assembly_by_parts_matches_the_whole_bit_for_bit() {
     }
 }
 
-/// Both instruction-set copies of every lane function (AVX-512 and AVX),
-/// where this CPU has the features, against the scalar kernel lane by lane,
-/// bit for bit (the entry points run only one of them here).
-#[cfg(target_arch = "x86_64")]
+/// Every vector level's copy of every lane function (AVX-512, AVX, and the
+/// portable lane-by-lane loop), where this CPU has the level, against the
+/// portable scalar kernel lane by lane, bit for bit: the entry point runs the
+/// copy of the level its `Simd` proves, lowered here with `Simd::at_most`.
 #[test]
 fn each_instruction_set_copy_of_the_lane_functions_equals_the_scalar_kernels() {
-    use rodcore::kernel::LANES;
-    use spanrod::kernels::element;
-    type Block = unsafe fn(
-        [&[f64; 28]; LANES],
-        [&[f64]; LANES],
-        &mut [[f64; 14]; LANES],
-        [&mut [f64; 392]; LANES],
-    );
-    type Residual = unsafe fn([&[f64; 28]; LANES], [&[f64]; LANES], &mut [[f64; 14]; LANES]);
-    let avx512 = std::arch::is_x86_feature_detected!("avx512f")
-        && std::arch::is_x86_feature_detected!("avx512vl");
-    let avx = std::arch::is_x86_feature_detected!("avx");
-    let copies: [(ElementTerm, bool, Block, Residual); 10] = [
-        (
+    use rodcore::kernel::{LANES, Simd, SimdLevel};
+    let mut copies = Vec::new();
+    for level in [SimdLevel::Avx512, SimdLevel::Avx, SimdLevel::Portable] {
+        let simd = Simd::detect().at_most(level);
+        for term in [
             ElementTerm::Base,
-            avx512,
-            element::base::set_block_lanes_avx512,
-            element::base::residual_lanes_avx512,
-        ),
-        (
-            ElementTerm::Base,
-            avx,
-            element::base::set_block_lanes_avx,
-            element::base::residual_lanes_avx,
-        ),
-        (
             ElementTerm::Weight,
-            avx512,
-            element::weight::add_block_lanes_avx512,
-            element::weight::residual_lanes_avx512,
-        ),
-        (
-            ElementTerm::Weight,
-            avx,
-            element::weight::add_block_lanes_avx,
-            element::weight::residual_lanes_avx,
-        ),
-        (
             ElementTerm::HydroCurrent,
-            avx512,
-            element::hydro_current::add_block_lanes_avx512,
-            element::hydro_current::residual_lanes_avx512,
-        ),
-        (
-            ElementTerm::HydroCurrent,
-            avx,
-            element::hydro_current::add_block_lanes_avx,
-            element::hydro_current::residual_lanes_avx,
-        ),
-        (
             ElementTerm::HydroWave,
-            avx512,
-            element::hydro_wave::add_block_lanes_avx512,
-            element::hydro_wave::residual_lanes_avx512,
-        ),
-        (
-            ElementTerm::HydroWave,
-            avx,
-            element::hydro_wave::add_block_lanes_avx,
-            element::hydro_wave::residual_lanes_avx,
-        ),
-        (
             ElementTerm::Hydro,
-            avx512,
-            element::hydro::add_block_lanes_avx512,
-            element::hydro::residual_lanes_avx512,
-        ),
-        (
-            ElementTerm::Hydro,
-            avx,
-            element::hydro::add_block_lanes_avx,
-            element::hydro::residual_lanes_avx,
-        ),
-    ];
+        ] {
+            copies.push((term, simd, level));
+        }
+    }
     let mut rng = Rng::new(31);
     let mut ran = 0;
-    for (term, supported, block_copy, residual_copy) in copies {
-        if !supported {
-            eprintln!("{term:?}: a lane copy not run, this CPU lacks its instruction set");
+    for (term, simd, level) in copies {
+        if simd.level() != level {
+            eprintln!("{term:?}: the {level:?} lane copy not run, this CPU lacks it");
             continue;
         }
         ran += 1;
         let k = Generated.element(term);
         let sets = k.set_block.is_some();
+        let block_copy = k
+            .set_block_lanes
+            .or(k.add_block_lanes)
+            .expect("a lane copy");
+        let residual_copy = k.residual_lanes.expect("a residual lane copy");
         for round in 0..30 {
             let special = if round % 3 == 0 {
                 Special::StillWater
@@ -539,17 +500,14 @@ fn each_instruction_set_copy_of_the_lane_functions_equals_the_scalar_kernels() {
                 let x = std::array::from_fn(|l| &states[l].0);
                 let p = std::array::from_fn(|l| &states[l].1[..]);
                 let [b0, b1, b2, b3] = &mut blocks;
-                // SAFETY: the CPU has the copy's features (`supported`).
-                unsafe {
-                    block_copy(x, p, &mut res, [b0, b1, b2, b3]);
-                    residual_copy(x, p, &mut alone);
-                }
+                block_copy(simd, x, p, &mut res, [b0, b1, b2, b3]);
+                residual_copy(simd, x, p, &mut alone);
             }
             for (l, (x, p)) in states.iter().enumerate() {
                 let (mut r, mut b, mut ra) = ([0.5; 14], initial, [0.5; 14]);
                 match k.set_block {
-                    Some(set_block) => set_block(x, p, &mut r, &mut b),
-                    None => (k.add_block)(x, p, &mut r, &mut b),
+                    Some(set_block) => set_block(Simd::PORTABLE, x, p, &mut r, &mut b),
+                    None => (k.add_block)(Simd::PORTABLE, x, p, &mut r, &mut b),
                 }
                 (k.residual)(x, p, &mut ra);
                 let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();

@@ -29,7 +29,9 @@
 //! element-by-element loop.
 
 use crate::isa::{Isa, detect_isa};
-use crate::kernel::{ElementKernel, EndRow, EndRowKernel, KernelSet, LANES, MAX_ELEMENT_PARAMS};
+use crate::kernel::{
+    ElementKernel, EndRow, EndRowKernel, KernelSet, LANES, MAX_ELEMENT_PARAMS, Simd,
+};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
 use crate::model::{EndRowInstance, Model, MovingReference, Quantity};
 use crate::quat;
@@ -318,6 +320,8 @@ pub struct System<'k> {
     elem_row_scale: [f64; NODE_UNKNOWNS],
     uniform_scales: bool,
     isa: Isa,
+    /// The CPU's vector level, for the kernels' vector copies.
+    simd: Simd,
     /// Per term block: no parameter moves with the load factor and no current
     /// table rewrites any, so every evaluation reads the slot's parameters in
     /// place instead of filling them.
@@ -572,6 +576,7 @@ impl<'k> System<'k> {
             elem_row_scale,
             uniform_scales,
             isa: detect_isa(),
+            simd: Simd::detect(),
             evaluations,
             hold_distributed_loads: false,
         }
@@ -786,6 +791,7 @@ impl<'k> System<'k> {
             elem_row_scale,
             uniform_scales,
             isa,
+            simd,
             static_params,
             ramped_params,
             ..
@@ -896,8 +902,8 @@ impl<'k> System<'k> {
                     // `raw` is zero on entry (`scale_out` leaves it so): the
                     // first term may store its entries instead of adding them.
                     match (t, k.set_block) {
-                        (0, Some(set_block)) => set_block(xl, p, rl, raw),
-                        _ => (k.add_block)(xl, p, rl, raw),
+                        (0, Some(set_block)) => set_block(*simd, xl, p, rl, raw),
+                        _ => (k.add_block)(*simd, xl, p, rl, raw),
                     }
                 } else {
                     (k.residual)(xl, p, rl);
@@ -983,29 +989,29 @@ impl<'k> System<'k> {
                     let blocks = raws.each_mut().map(|r| &mut r.0);
                     match (assembling, t == 0 && k.set_block.is_some()) {
                         (true, true) => match k.set_block_lanes {
-                            Some(f) => f(xs, p, &mut rls, blocks),
+                            Some(f) => f(*simd, xs, p, &mut rls, blocks),
                             None => {
                                 if let Some(set_block) = k.set_block {
                                     for ((x, p), (rl, raw)) in
                                         xs.iter().zip(p).zip(rls.iter_mut().zip(blocks))
                                     {
-                                        set_block(x, p, rl, raw);
+                                        set_block(*simd, x, p, rl, raw);
                                     }
                                 }
                             }
                         },
                         (true, false) => match k.add_block_lanes {
-                            Some(f) => f(xs, p, &mut rls, blocks),
+                            Some(f) => f(*simd, xs, p, &mut rls, blocks),
                             None => {
                                 for ((x, p), (rl, raw)) in
                                     xs.iter().zip(p).zip(rls.iter_mut().zip(blocks))
                                 {
-                                    (k.add_block)(x, p, rl, raw);
+                                    (k.add_block)(*simd, x, p, rl, raw);
                                 }
                             }
                         },
                         (false, _) => match k.residual_lanes {
-                            Some(f) => f(xs, p, &mut rls),
+                            Some(f) => f(*simd, xs, p, &mut rls),
                             None => {
                                 for ((x, p), rl) in xs.iter().zip(p).zip(rls.iter_mut()) {
                                     (k.residual)(x, p, rl);

@@ -10,6 +10,7 @@
 //! The exact equations, unknown layout and parameter order of every kernel are
 //! fixed in `docs/discretisation.md`.
 
+pub use crate::isa::{Simd, SimdLevel};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS};
 
 /// Adds an element kernel's residual contribution to `res` and writes its Jacobian
@@ -18,8 +19,11 @@ pub type ElementEvalFn =
     fn(x: &[f64; ELEMENT_INPUTS], p: &[f64], res: &mut [f64; NODE_UNKNOWNS], jac: &mut [f64]);
 /// Adds an element kernel's residual contribution to `res` and each of its
 /// Jacobian entries to its position in the dense 14 × 28 row-major element
-/// block (row `r`, column `c` at `r * 28 + c`).
+/// block (row `r`, column `c` at `r * 28 + c`). A kernel set may run a copy
+/// compiled for the vector level `simd` proves (the same values); the
+/// portable code for [`Simd::PORTABLE`].
 pub type ElementBlockFn = fn(
+    simd: Simd,
     x: &[f64; ELEMENT_INPUTS],
     p: &[f64],
     res: &mut [f64; NODE_UNKNOWNS],
@@ -35,15 +39,19 @@ pub const LANES: usize = 4;
 /// [`LANES`] elements at once: element `l` reads `x[l]` and `p[l]` and writes
 /// `res[l]` and `block[l]`. For [`ElementKernel::set_block_lanes`] each
 /// `block[l]` must be zero off the kernel's pattern: the copy may store
-/// `+0.0` there (in pairs of positions).
+/// `+0.0` there (in pairs of positions). `simd` as for [`ElementBlockFn`]:
+/// the vector copy its level has, else the scalar function lane by lane.
 pub type ElementBlockLanesFn = fn(
+    simd: Simd,
     x: [&[f64; ELEMENT_INPUTS]; LANES],
     p: [&[f64]; LANES],
     res: &mut [[f64; NODE_UNKNOWNS]; LANES],
     block: [&mut [f64; NODE_UNKNOWNS * ELEMENT_INPUTS]; LANES],
 );
-/// [`ElementResidualFn`] for [`LANES`] elements at once.
+/// [`ElementResidualFn`] for [`LANES`] elements at once (`simd` as for
+/// [`ElementBlockLanesFn`]).
 pub type ElementResidualLanesFn = fn(
+    simd: Simd,
     x: [&[f64; ELEMENT_INPUTS]; LANES],
     p: [&[f64]; LANES],
     res: &mut [[f64; NODE_UNKNOWNS]; LANES],

@@ -22,7 +22,7 @@ pub use end::end_residual;
 use nalgebra::SVector;
 use num_dual::{DualSVec64, gradient, jacobian};
 
-use crate::kernel::{ElementKernel, ElementTerm, EndRow, EndRowKernel, KernelSet};
+use crate::kernel::{ElementKernel, ElementTerm, EndRow, EndRowKernel, KernelSet, Simd};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS};
 
 /// The reference kernel set (`KernelSet::name() == "reference"`).
@@ -141,8 +141,10 @@ fn end_eval<const R: usize>(x: &[f64; END_INPUTS], p: &[f64], jac: &mut [f64]) -
 
 /// The kernel-interface `add_block` of term `ElementTerm::ALL[T]`: the dense
 /// Jacobian of [`element_eval`] added into the block (the reference's pattern
-/// is the whole block, in the block's order).
+/// is the whole block, in the block's order). One copy for every CPU: `simd`
+/// is not read.
 fn element_add_block<const T: usize>(
+    _simd: Simd,
     x: &[f64; ELEMENT_INPUTS],
     p: &[f64],
     res: &mut [f64; NODE_UNKNOWNS],

@@ -86,17 +86,21 @@ pub mod lanes {
     /// Number of lanes: elements evaluated at once.
     pub const LANES: usize = 4;
     /// One value per lane, a 256-bit vector. The lane copies are compiled with
-    /// AVX-512 or with AVX and run only on CPUs that have it, so every
-    /// operation below inlines to one vector instruction. (Without AVX the lane
-    /// entry points run the scalar kernel lane by lane; off x86_64 this module
-    /// is not compiled.)
+    /// AVX-512 or with AVX and run only on CPUs that have it (their entry points
+    /// take a `rodcore::kernel::Simd`), so every operation below inlines to one
+    /// vector instruction. (Without AVX the lane entry points run the scalar
+    /// kernel lane by lane; off x86_64 this module is not compiled.)
+    ///
+    /// No safe function makes an `F64x4` from plain numbers: holding one means
+    /// the CPU has AVX (see the module's soundness note).
     #[derive(Clone, Copy)]
     pub struct F64x4(Repr);
     type Repr = std::arch::x86_64::__m256d;
     impl F64x4 {
-        /// Lane `l` is `v[l]`.
+        /// Lane `l` is `v[l]` (private: only called where an `F64x4` already
+        /// exists, or from an `unsafe` constructor).
         #[inline(always)]
-        pub fn new(v: [f64; LANES]) -> F64x4 {
+        fn new(v: [f64; LANES]) -> F64x4 {
             F64x4(unsafe { std::mem::transmute::<[f64; LANES], Repr>(v) })
         }
         /// The lanes as an array.
@@ -105,9 +109,33 @@ pub mod lanes {
             unsafe { std::mem::transmute::<Repr, [f64; LANES]>(self.0) }
         }
         /// Input `i` of each lane's input array.
+        ///
+        /// # Safety
+        /// The CPU must have AVX (the value's operations are AVX instructions).
         #[inline(always)]
-        pub fn gather<const N: usize>(v: &[&[f64; N]; LANES], i: usize) -> F64x4 {
+        pub unsafe fn gather<const N: usize>(v: &[&[f64; N]; LANES], i: usize) -> F64x4 {
             F64x4::new([v[0][i], v[1][i], v[2][i], v[3][i]])
+        }
+    }
+    /// A lane value or a constant for every lane: what the pair stores and the
+    /// guarded primitives take.
+    pub trait Lane: Copy {
+        /// The value in every lane.
+        ///
+        /// # Safety
+        /// The CPU must have AVX.
+        unsafe fn lane(self) -> F64x4;
+    }
+    impl Lane for F64x4 {
+        #[inline(always)]
+        unsafe fn lane(self) -> F64x4 {
+            self
+        }
+    }
+    impl Lane for f64 {
+        #[inline(always)]
+        unsafe fn lane(self) -> F64x4 {
+            F64x4::new([self; LANES])
         }
     }
     /// `block[l][i]` and `block[l][i + 1]` set to lane `l` of `a` and `b`, `i`
@@ -115,15 +143,18 @@ pub mod lanes {
     /// stores took eight (the lane copies' time went to their stores). A
     /// position a kernel does not write is given `+0.0`: the lane copies store
     /// onto a block that is zero off their pattern.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
     #[inline(always)]
-    pub fn store_pair<const N: usize>(
+    pub unsafe fn store_pair<const N: usize>(
         block: &mut [&mut [f64; N]; LANES],
         i: usize,
-        a: impl Into<F64x4>,
-        b: impl Into<F64x4>,
+        a: impl Lane,
+        b: impl Lane,
     ) {
         use std::arch::x86_64::*;
-        let (a, b) = (a.into().0, b.into().0);
+        let (a, b) = unsafe { (a.lane().0, b.lane().0) };
         unsafe {
             let lo = _mm256_unpacklo_pd(a, b);
             let hi = _mm256_unpackhi_pd(a, b);
@@ -143,15 +174,18 @@ pub mod lanes {
     /// even (residual rows, block entries). A position a kernel does not write
     /// is given `-0.0`, which adds nothing to any value (`+0.0` would turn a
     /// `-0.0` into `+0.0`).
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
     #[inline(always)]
-    pub fn add_pair<const N: usize>(
+    pub unsafe fn add_pair<const N: usize>(
         dst: &mut [&mut [f64; N]; LANES],
         i: usize,
-        a: impl Into<F64x4>,
-        b: impl Into<F64x4>,
+        a: impl Lane,
+        b: impl Lane,
     ) {
         use std::arch::x86_64::*;
-        let (a, b) = (a.into().0, b.into().0);
+        let (a, b) = unsafe { (a.lane().0, b.lane().0) };
         unsafe {
             let lo = _mm256_unpacklo_pd(a, b);
             let hi = _mm256_unpackhi_pd(a, b);
@@ -176,20 +210,14 @@ pub mod lanes {
             None => panic!("kernel parameters: {} given, {} read", p.len(), N),
         })
     }
-    impl From<f64> for F64x4 {
-        #[inline(always)]
-        fn from(v: f64) -> F64x4 {
-            F64x4::new([v; LANES])
-        }
-    }
     macro_rules! lanewise {
         ($tr:ident, $f:ident, $op:tt, $intr:ident) => {
             impl $tr for F64x4 { type Output = F64x4; #[inline(always)] fn $f (self, o :
             F64x4) -> F64x4 { F64x4(unsafe { std::arch::x86_64::$intr (self.0, o.0) }) }
             } impl $tr < F64x4 > for f64 { type Output = F64x4; #[inline(always)] fn $f
-            (self, o : F64x4) -> F64x4 { F64x4::from(self) $op o } } impl $tr < f64 > for
-            F64x4 { type Output = F64x4; #[inline(always)] fn $f (self, o : f64) -> F64x4
-            { self $op F64x4::from(o) } }
+            (self, o : F64x4) -> F64x4 { F64x4::new([self; LANES]) $op o } } impl $tr <
+            f64 > for F64x4 { type Output = F64x4; #[inline(always)] fn $f (self, o :
+            f64) -> F64x4 { self $op F64x4::new([o; LANES]) } }
         };
     }
     lanewise!(Add, add, +, _mm256_add_pd);
@@ -216,8 +244,8 @@ pub mod lanes {
         }
         /// `f` lane by lane, over two arguments.
         #[inline(always)]
-        pub fn zip_map(self, o: impl Into<F64x4>, f: impl Fn(f64, f64) -> f64) -> F64x4 {
-            let (a, b) = (self.lanes(), o.into().lanes());
+        pub fn zip_map(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
+            let (a, b) = (self.lanes(), o.lanes());
             F64x4::new(std::array::from_fn(|l| f(a[l], b[l])))
         }
         /// The correctly rounded square root, as `f64::sqrt`.
@@ -260,29 +288,29 @@ pub mod lanes {
             self.map(|v| v.powi(n))
         }
         #[inline(always)]
-        pub fn atan2(self, x: impl Into<F64x4>) -> F64x4 {
-            self.zip_map(x, f64::atan2)
+        pub fn atan2(self, x: impl Lane) -> F64x4 {
+            self.zip_map(unsafe { x.lane() }, f64::atan2)
         }
     }
     #[inline(always)]
-    pub fn sgn(x: impl Into<F64x4>) -> F64x4 {
-        x.into().map(super::support::sgn)
+    pub unsafe fn sgn(x: impl Lane) -> F64x4 {
+        unsafe { x.lane() }.map(super::support::sgn)
     }
     #[inline(always)]
-    pub fn step(x: impl Into<F64x4>) -> F64x4 {
-        x.into().map(super::support::step)
+    pub unsafe fn step(x: impl Lane) -> F64x4 {
+        unsafe { x.lane() }.map(super::support::step)
     }
     #[inline(always)]
-    pub fn guard_div(a: impl Into<F64x4>, b: impl Into<F64x4>) -> F64x4 {
-        a.into().zip_map(b, super::support::guard_div)
+    pub unsafe fn guard_div(a: impl Lane, b: impl Lane) -> F64x4 {
+        unsafe { a.lane().zip_map(b.lane(), super::support::guard_div) }
     }
     #[inline(always)]
-    pub fn atan_ratio(s: impl Into<F64x4>, w: impl Into<F64x4>) -> F64x4 {
-        s.into().zip_map(w, super::support::atan_ratio)
+    pub unsafe fn atan_ratio(s: impl Lane, w: impl Lane) -> F64x4 {
+        unsafe { s.lane().zip_map(w.lane(), super::support::atan_ratio) }
     }
     #[inline(always)]
-    pub fn atan_ratio_ds(s: impl Into<F64x4>, w: impl Into<F64x4>) -> F64x4 {
-        s.into().zip_map(w, super::support::atan_ratio_ds)
+    pub unsafe fn atan_ratio_ds(s: impl Lane, w: impl Lane) -> F64x4 {
+        unsafe { s.lane().zip_map(w.lane(), super::support::atan_ratio_ds) }
     }
 }
 /// Element kernels: 28 inputs (node a, node b), 14 rows.
@@ -477,30 +505,31 @@ pub mod element {
             (13, 26),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -508,6 +537,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -1055,19 +1087,22 @@ pub mod element {
         /// same values as `add_block` on a zero block (an entry of
         /// -0.0 stays -0.0, where adding it to 0.0 gives 0.0).
         pub fn set_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { set_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             set_block_body(x, p, res, block)
         }
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn set_block_avx512(
@@ -1601,24 +1636,24 @@ pub mod element {
         /// `set_block` computes on that lane's inputs, on a block that is
         /// zero off the pattern (where `+0.0` may be stored).
         pub fn set_block_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { set_block_lanes_avx512(x, p, res, block) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { set_block_lanes_avx(x, p, res, block) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
             for (l, b) in block.into_iter().enumerate() {
-                set_block(x[l], p[l], &mut res[l], b);
+                set_block(simd, x[l], p[l], &mut res[l], b);
             }
         }
         /// The body compiled with AVX-512 (32 vector registers: fewer spills).
@@ -1627,13 +1662,13 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn set_block_lanes_avx512(
+        unsafe fn set_block_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            set_block_lanes_body(x, p, res, block)
+            unsafe { set_block_lanes_body(x, p, res, block) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -1642,17 +1677,19 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn set_block_lanes_avx(
+        unsafe fn set_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            set_block_lanes_body(x, p, res, block)
+            unsafe { set_block_lanes_body(x, p, res, block) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn set_block_lanes_body(
+        unsafe fn set_block_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -1666,576 +1703,620 @@ pub mod element {
             let mut res = res.each_mut();
             #[allow(unused_mut)]
             let mut block = block;
-            let p = params::<4>(p);
-            let r1_a = F64x4::gather(&x, 0);
-            let r2_a = F64x4::gather(&x, 1);
-            let r3_a = F64x4::gather(&x, 2);
-            let q1_a = F64x4::gather(&x, 3);
-            let q2_a = F64x4::gather(&x, 4);
-            let q3_a = F64x4::gather(&x, 5);
-            let q4_a = F64x4::gather(&x, 6);
-            let dq1_a = F64x4::gather(&x, 7);
-            let dq2_a = F64x4::gather(&x, 8);
-            let dq3_a = F64x4::gather(&x, 9);
-            let dq4_a = F64x4::gather(&x, 10);
-            let n1_a = F64x4::gather(&x, 11);
-            let n2_a = F64x4::gather(&x, 12);
-            let n3_a = F64x4::gather(&x, 13);
-            let r1_b = F64x4::gather(&x, 14);
-            let r2_b = F64x4::gather(&x, 15);
-            let r3_b = F64x4::gather(&x, 16);
-            let q1_b = F64x4::gather(&x, 17);
-            let q2_b = F64x4::gather(&x, 18);
-            let q3_b = F64x4::gather(&x, 19);
-            let q4_b = F64x4::gather(&x, 20);
-            let dq1_b = F64x4::gather(&x, 21);
-            let dq2_b = F64x4::gather(&x, 22);
-            let dq3_b = F64x4::gather(&x, 23);
-            let dq4_b = F64x4::gather(&x, 24);
-            let n1_b = F64x4::gather(&x, 25);
-            let n2_b = F64x4::gather(&x, 26);
-            let n3_b = F64x4::gather(&x, 27);
-            let h = F64x4::gather(&p, 0);
-            let A = F64x4::gather(&p, 1);
-            let B = F64x4::gather(&p, 2);
-            let C = F64x4::gather(&p, 3);
-            let t0 = 0.5 * (q1_a + q1_b);
-            let t1 = 0.5 * (q2_a + q2_b);
-            let t2 = 0.5 * (q3_a + q3_b);
-            let t3 = 0.5 * (q4_a + q4_b);
-            let t4 = t0 * t0;
-            let t5 = t1 * t1;
-            let t6 = t2 * t2;
-            let t7 = t3 * t3;
-            let t8 = t7 + (t6 + (t4 + t5));
-            let t9 = 1.0 / t8;
-            let t10 = 2.0 * (t1 * t3 + t0 * t2) * t9;
-            let t11 = 2.0 * (t2 * t3 - t0 * t1) * t9;
-            let t12 = (t7 + (t4 - t5 - t6)) * t9;
-            let t13 = 0.5 * (dq1_a + dq1_b);
-            let t14 = 0.5 * (dq2_a + dq2_b);
-            let t15 = 0.5 * (dq3_a + dq3_b);
-            let t16 = 0.5 * (dq4_a + dq4_b);
-            let t17 = 0.5 * (n1_a + n1_b);
-            let t18 = 0.5 * (n2_a + n2_b);
-            let t19 = 0.5 * (n3_a + n3_b);
-            let t20 = r1_b - r1_a;
-            let t21 = r2_b - r2_a;
-            let t22 = r3_b - r3_a;
-            let t23 = q1_b - q1_a;
-            let t24 = q2_b - q2_a;
-            let t25 = q3_b - q3_a;
-            let t26 = q4_b - q4_a;
-            let t27 = t0 * t13 + t1 * t14 + t2 * t15 + t3 * t16;
-            let t28 = q1_b * q1_b;
-            let t29 = q2_b * q2_b;
-            let t30 = q3_b * q3_b;
-            let t31 = q4_b * q4_b;
-            let t32 = t28 + t29 - t30 - t31;
-            let t33 = q2_b * q3_b;
-            let t34 = q1_b * q4_b;
-            let t35 = 2.0 * (t33 - t34);
-            let t36 = q2_b * q4_b;
-            let t37 = q1_b * q3_b;
-            let t38 = 2.0 * (t36 + t37);
-            let t39 = 2.0 * (t33 + t34);
-            let t40 = t28 - t29;
-            let t41 = t30 + t40 - t31;
-            let t42 = q3_b * q4_b;
-            let t43 = q1_b * q2_b;
-            let t44 = 2.0 * (t42 - t43);
-            let t45 = 2.0 * (t36 - t37);
-            let t46 = 2.0 * (t42 + t43);
-            let t47 = t31 + (t40 - t30);
-            let t48 = A
-                * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
-            let t49 = B
-                * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
-            let t50 = C
-                * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let t51 = q1_a * q1_a;
-            let t52 = q2_a * q2_a;
-            let t53 = q3_a * q3_a;
-            let t54 = q4_a * q4_a;
-            let t55 = t51 + t52 - t53 - t54;
-            let t56 = q2_a * q3_a;
-            let t57 = q1_a * q4_a;
-            let t58 = 2.0 * (t56 - t57);
-            let t59 = q2_a * q4_a;
-            let t60 = q1_a * q3_a;
-            let t61 = 2.0 * (t59 + t60);
-            let t62 = 2.0 * (t56 + t57);
-            let t63 = t51 - t52;
-            let t64 = t53 + t63 - t54;
-            let t65 = q3_a * q4_a;
-            let t66 = q1_a * q2_a;
-            let t67 = 2.0 * (t65 - t66);
-            let t68 = 2.0 * (t59 - t60);
-            let t69 = 2.0 * (t65 + t66);
-            let t70 = t54 + (t63 - t53);
-            let t71 = A
-                * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
-            let t72 = B
-                * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
-            let t73 = C
-                * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
-            let t74 = 0.5 * t2;
-            let t75 = 2.0 * t74;
-            let t76 = 0.5 * t0;
-            let t77 = t76 + t76;
-            let t78 = -(h * ((t75 - t10 * t77) * t9));
-            let t79 = 0.5 * t3;
-            let t80 = 2.0 * t79;
-            let t81 = 0.5 * t1;
-            let t82 = t81 + t81;
-            let t83 = -(h * ((t80 - t10 * t82) * t9));
-            let t84 = 2.0 * t76;
-            let t85 = t74 + t74;
-            let t86 = -(h * ((t84 - t10 * t85) * t9));
-            let t87 = 2.0 * t81;
-            let t88 = t79 + t79;
-            let t89 = -(h * ((t87 - t10 * t88) * t9));
-            let t90 = -(h * ((-t87 - t11 * t77) * t9));
-            let t91 = -(h * ((-t84 - t11 * t82) * t9));
-            let t92 = -(h * ((t80 - t11 * t85) * t9));
-            let t93 = -(h * ((t75 - t11 * t88) * t9));
-            let t94 = -(h * ((t77 - t12 * t77) * t9));
-            let t95 = -(h * ((-t82 - t12 * t82) * t9));
-            let t96 = -(h * ((-t85 - t12 * t85) * t9));
-            let t97 = -(h * ((t88 - t12 * t88) * t9));
-            let t98 = t23 * t77;
-            let t99 = 0.5 * t13;
-            let t100 = 0.5 * t27;
-            let t101 = h * (t13 * t77 - (t100 + t0 * t99));
-            let t102 = 0.5 * t14;
-            let t103 = t23 * t82 - h * (t13 * t82 - t0 * t102);
-            let t104 = 0.5 * t15;
-            let t105 = t23 * t85 - h * (t13 * t85 - t0 * t104);
-            let t106 = 0.5 * t16;
-            let t107 = t23 * t88 - h * (t13 * t88 - t0 * t106);
-            let t108 = 0.5 * t8;
-            let t109 = -(h * (t108 - t0 * t76));
-            let t110 = h * (t0 * t81);
-            let t111 = h * (t0 * t74);
-            let t112 = h * (t0 * t79);
-            let t113 = t24 * t77 - h * (t14 * t77 - t1 * t99);
-            let t114 = t24 * t82;
-            let t115 = h * (t14 * t82 - (t100 + t1 * t102));
-            let t116 = t24 * t85 - h * (t14 * t85 - t1 * t104);
-            let t117 = t24 * t88 - h * (t14 * t88 - t1 * t106);
-            let t118 = h * (t1 * t76);
-            let t119 = -(h * (t108 - t1 * t81));
-            let t120 = h * (t1 * t74);
-            let t121 = h * (t1 * t79);
-            let t122 = t25 * t77 - h * (t15 * t77 - t2 * t99);
-            let t123 = t25 * t82 - h * (t15 * t82 - t2 * t102);
-            let t124 = t25 * t85;
-            let t125 = h * (t15 * t85 - (t100 + t2 * t104));
-            let t126 = t25 * t88 - h * (t15 * t88 - t2 * t106);
-            let t127 = h * (t2 * t76);
-            let t128 = h * (t2 * t81);
-            let t129 = -(h * (t108 - t2 * t74));
-            let t130 = h * (t2 * t79);
-            let t131 = t26 * t77 - h * (t16 * t77 - t3 * t99);
-            let t132 = t26 * t82 - h * (t16 * t82 - t3 * t102);
-            let t133 = t26 * t85 - h * (t16 * t85 - t3 * t104);
-            let t134 = t26 * t88;
-            let t135 = h * (t16 * t88 - (t100 + t3 * t106));
-            let t136 = h * (t3 * t76);
-            let t137 = h * (t3 * t81);
-            let t138 = h * (t3 * t74);
-            let t139 = -(h * (t108 - t3 * t79));
-            let t140 = -t19;
-            let t141 = -t18;
-            let t142 = q1_a + q1_a;
-            let t143 = 2.0 * dq2_a;
-            let t144 = A * t143;
-            let t145 = 2.0 * q4_a;
-            let t146 = 2.0 * dq3_a;
-            let t147 = B * t146;
-            let t148 = t72 * t145;
-            let t149 = 2.0 * q3_a;
-            let t150 = 2.0 * dq4_a;
-            let t151 = C * t150;
-            let t152 = t73 * t149;
-            let t153 = q2_a + q2_a;
-            let t154 = 2.0 * dq1_a;
-            let t155 = A * t154;
-            let t156 = B * t150;
-            let t157 = t72 * t149;
-            let t158 = C * t146;
-            let t159 = t73 * t145;
-            let t160 = q3_a + q3_a;
-            let t161 = A * t150;
-            let t162 = 2.0 * q2_a;
-            let t163 = B * t154;
-            let t164 = t72 * t162;
-            let t165 = 2.0 * q1_a;
-            let t166 = C * t143;
-            let t167 = t73 * t165;
-            let t168 = q4_a + q4_a;
-            let t169 = A * t146;
-            let t170 = B * t143;
-            let t171 = t72 * t165;
-            let t172 = C * t154;
-            let t173 = t73 * t162;
-            let t174 = A * t162;
-            let t175 = B * t149;
-            let t176 = C * t145;
-            let t177 = A * t165;
-            let t178 = B * t145;
-            let t179 = C * t149;
-            let t180 = A * t145;
-            let t181 = B * t165;
-            let t182 = C * t162;
-            let t183 = A * t149;
-            let t184 = B * t162;
-            let t185 = C * t165;
-            let t186 = 0.5 * t22;
-            let t187 = -t186;
-            let t188 = 0.5 * t21;
-            let t189 = q1_b + q1_b;
-            let t190 = 2.0 * dq2_b;
-            let t191 = A * t190;
-            let t192 = 2.0 * q4_b;
-            let t193 = 2.0 * dq3_b;
-            let t194 = B * t193;
-            let t195 = t49 * t192;
-            let t196 = 2.0 * q3_b;
-            let t197 = 2.0 * dq4_b;
-            let t198 = C * t197;
-            let t199 = t50 * t196;
-            let t200 = q2_b + q2_b;
-            let t201 = 2.0 * dq1_b;
-            let t202 = A * t201;
-            let t203 = B * t197;
-            let t204 = t49 * t196;
-            let t205 = C * t193;
-            let t206 = t50 * t192;
-            let t207 = q3_b + q3_b;
-            let t208 = A * t197;
-            let t209 = 2.0 * q2_b;
-            let t210 = B * t201;
-            let t211 = t49 * t209;
-            let t212 = 2.0 * q1_b;
-            let t213 = C * t190;
-            let t214 = t50 * t212;
-            let t215 = q4_b + q4_b;
-            let t216 = A * t193;
-            let t217 = B * t190;
-            let t218 = t49 * t212;
-            let t219 = C * t201;
-            let t220 = t50 * t209;
-            let t221 = A * t209;
-            let t222 = B * t196;
-            let t223 = C * t192;
-            let t224 = A * t212;
-            let t225 = B * t192;
-            let t226 = C * t196;
-            let t227 = A * t192;
-            let t228 = B * t212;
-            let t229 = C * t209;
-            let t230 = A * t196;
-            let t231 = B * t209;
-            let t232 = C * t212;
-            let t233 = -t17;
-            let t234 = t71 * t145;
-            let t235 = t71 * t149;
-            let t236 = t71 * t162;
-            let t237 = t71 * t165;
-            let t238 = 0.5 * t20;
-            let t239 = -t238;
-            let t240 = t48 * t192;
-            let t241 = t48 * t196;
-            let t242 = t48 * t209;
-            let t243 = t48 * t212;
-            let t244 = -t188;
-            add_pair(&mut res, 0, t20 - h * t10, t21 - h * t11);
-            add_pair(&mut res, 2, t22 - h * t12, t8 * t23 - h * (t8 * t13 - t0 * t27));
-            add_pair(
-                &mut res,
-                4,
-                t8 * t24 - h * (t8 * t14 - t1 * t27),
-                t8 * t25 - h * (t8 * t15 - t2 * t27),
-            );
-            add_pair(
-                &mut res,
-                6,
-                t8 * t26 - h * (t8 * t16 - t3 * t27),
-                q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b,
-            );
-            add_pair(&mut res, 8, n1_b - n1_a, n2_b - n2_a);
-            add_pair(
-                &mut res,
-                10,
-                n3_b - n3_a,
-                t32 * t48 + t35 * t49 + t38 * t50 - (t55 * t71 + t58 * t72 + t61 * t73)
-                    + (t19 * t21 - t18 * t22),
-            );
-            add_pair(
-                &mut res,
-                12,
-                t39 * t48 + t41 * t49 + t44 * t50 - (t62 * t71 + t64 * t72 + t67 * t73)
-                    + (t17 * t22 - t19 * t20),
-                t45 * t48 + t46 * t49 + t47 * t50 - (t68 * t71 + t69 * t72 + t70 * t73)
-                    + (t18 * t20 - t17 * t21),
-            );
-            store_pair(&mut block, 0, -1.0, 0.0);
-            store_pair(&mut block, 2, 0.0, t78);
-            store_pair(&mut block, 4, t83, t86);
-            store_pair(&mut block, 6, t89, 0.0);
-            store_pair(&mut block, 14, 1.0, 0.0);
-            store_pair(&mut block, 16, 0.0, t78);
-            store_pair(&mut block, 18, t83, t86);
-            store_pair(&mut block, 20, t89, 0.0);
-            store_pair(&mut block, 28, 0.0, -1.0);
-            store_pair(&mut block, 30, 0.0, t90);
-            store_pair(&mut block, 32, t91, t92);
-            store_pair(&mut block, 34, t93, 0.0);
-            store_pair(&mut block, 42, 0.0, 1.0);
-            store_pair(&mut block, 44, 0.0, t90);
-            store_pair(&mut block, 46, t91, t92);
-            store_pair(&mut block, 48, t93, 0.0);
-            store_pair(&mut block, 58, -1.0, t94);
-            store_pair(&mut block, 60, t95, t96);
-            store_pair(&mut block, 62, t97, 0.0);
-            store_pair(&mut block, 72, 1.0, t94);
-            store_pair(&mut block, 74, t95, t96);
-            store_pair(&mut block, 76, t97, 0.0);
-            store_pair(&mut block, 86, 0.0, t98 - t8 - t101);
-            store_pair(&mut block, 88, t103, t105);
-            store_pair(&mut block, 90, t107, t109);
-            store_pair(&mut block, 92, t110, t111);
-            store_pair(&mut block, 94, t112, 0.0);
-            store_pair(&mut block, 100, 0.0, t8 + t98 - t101);
-            store_pair(&mut block, 102, t103, t105);
-            store_pair(&mut block, 104, t107, t109);
-            store_pair(&mut block, 106, t110, t111);
-            store_pair(&mut block, 108, t112, 0.0);
-            store_pair(&mut block, 114, 0.0, t113);
-            store_pair(&mut block, 116, t114 - t8 - t115, t116);
-            store_pair(&mut block, 118, t117, t118);
-            store_pair(&mut block, 120, t119, t120);
-            store_pair(&mut block, 122, t121, 0.0);
-            store_pair(&mut block, 128, 0.0, t113);
-            store_pair(&mut block, 130, t8 + t114 - t115, t116);
-            store_pair(&mut block, 132, t117, t118);
-            store_pair(&mut block, 134, t119, t120);
-            store_pair(&mut block, 136, t121, 0.0);
-            store_pair(&mut block, 142, 0.0, t122);
-            store_pair(&mut block, 144, t123, t124 - t8 - t125);
-            store_pair(&mut block, 146, t126, t127);
-            store_pair(&mut block, 148, t128, t129);
-            store_pair(&mut block, 150, t130, 0.0);
-            store_pair(&mut block, 156, 0.0, t122);
-            store_pair(&mut block, 158, t123, t8 + t124 - t125);
-            store_pair(&mut block, 160, t126, t127);
-            store_pair(&mut block, 162, t128, t129);
-            store_pair(&mut block, 164, t130, 0.0);
-            store_pair(&mut block, 170, 0.0, t131);
-            store_pair(&mut block, 172, t132, t133);
-            store_pair(&mut block, 174, t134 - t8 - t135, t136);
-            store_pair(&mut block, 176, t137, t138);
-            store_pair(&mut block, 178, t139, 0.0);
-            store_pair(&mut block, 184, 0.0, t131);
-            store_pair(&mut block, 186, t132, t133);
-            store_pair(&mut block, 188, t8 + t134 - t135, t136);
-            store_pair(&mut block, 190, t137, t138);
-            store_pair(&mut block, 192, t139, 0.0);
-            store_pair(&mut block, 212, 0.0, dq1_b);
-            store_pair(&mut block, 214, dq2_b, dq3_b);
-            store_pair(&mut block, 216, dq4_b, q1_b);
-            store_pair(&mut block, 218, q2_b, q3_b);
-            store_pair(&mut block, 220, q4_b, 0.0);
-            store_pair(&mut block, 234, 0.0, -1.0);
-            store_pair(&mut block, 248, 0.0, 1.0);
-            store_pair(&mut block, 264, -1.0, 0.0);
-            store_pair(&mut block, 278, 1.0, 0.0);
-            store_pair(&mut block, 292, 0.0, -1.0);
-            store_pair(&mut block, 306, 0.0, 1.0);
-            store_pair(&mut block, 308, 0.0, t140);
-            store_pair(
-                &mut block,
-                310,
-                t18,
-                -(t71 * t142 + t55 * t144 + (t58 * t147 - t148) + (t152 + t61 * t151)),
-            );
-            store_pair(
-                &mut block,
-                312,
-                -(t71 * t153 - t55 * t155 + (t157 + t58 * t156) + (t159 - t61 * t158)),
-                -(-(t71 * t160) - t55 * t161 + (t164 - t58 * t163) + (t167 + t61 * t166)),
-            );
-            store_pair(
-                &mut block,
-                314,
-                -(t55 * t169 - t71 * t168 + (-t171 - t58 * t170) + (t173 - t61 * t172)),
-                t61 * t176 - (-(t55 * t174) - t58 * t175),
-            );
-            store_pair(
-                &mut block,
-                316,
-                -(t55 * t177 - t58 * t178 + t61 * t179),
-                t61 * t182 - (t55 * t180 + t58 * t181),
-            );
-            store_pair(&mut block, 318, -(t58 * t184 - t55 * t183 + t61 * t185), 0.0);
-            store_pair(&mut block, 320, t187, t188);
-            store_pair(&mut block, 322, 0.0, t19);
-            store_pair(
-                &mut block,
-                324,
-                t141,
-                t48 * t189 + t32 * t191 + (t35 * t194 - t195) + (t199 + t38 * t198),
-            );
-            store_pair(
-                &mut block,
-                326,
-                t48 * t200 - t32 * t202 + (t204 + t35 * t203) + (t206 - t38 * t205),
-                -(t48 * t207) - t32 * t208 + (t211 - t35 * t210) + (t214 + t38 * t213),
-            );
-            store_pair(
-                &mut block,
-                328,
-                t32 * t216 - t48 * t215 + (-t218 - t35 * t217) + (t220 - t38 * t219),
-                -(t32 * t221) - t35 * t222 - t38 * t223,
-            );
-            store_pair(
-                &mut block,
-                330,
-                t32 * t224 - t35 * t225 + t38 * t226,
-                t32 * t227 + t35 * t228 - t38 * t229,
-            );
-            store_pair(&mut block, 332, t35 * t231 - t32 * t230 + t38 * t232, 0.0);
-            store_pair(&mut block, 334, t187, t188);
-            store_pair(&mut block, 336, t19, 0.0);
-            store_pair(
-                &mut block,
-                338,
-                t233,
-                -(t234 + t62 * t144 + (t72 * t142 + t64 * t147) + (t67 * t151 - t173)),
-            );
-            store_pair(
-                &mut block,
-                340,
-                -(t235 - t62 * t155 + (t64 * t156 - t72 * t153) + (-t167 - t67 * t158)),
-                -(t236 - t62 * t161 + (t72 * t160 - t64 * t163) + (t159 + t67 * t166)),
-            );
-            store_pair(
-                &mut block,
-                342,
-                -(t237 + t62 * t169 + (-(t72 * t168) - t64 * t170)
-                    + (t152 - t67 * t172)),
-                t67 * t176 - (-(t62 * t174) - t64 * t175),
-            );
-            store_pair(
-                &mut block,
-                344,
-                -(t62 * t177 - t64 * t178 + t67 * t179),
-                t67 * t182 - (t62 * t180 + t64 * t181),
-            );
-            store_pair(&mut block, 346, -(t64 * t184 - t62 * t183 + t67 * t185), t186);
-            store_pair(&mut block, 348, 0.0, t239);
-            store_pair(&mut block, 350, t140, 0.0);
-            store_pair(
-                &mut block,
-                352,
-                t17,
-                t240 + t39 * t191 + (t49 * t189 + t41 * t194) + (t44 * t198 - t220),
-            );
-            store_pair(
-                &mut block,
-                354,
-                t241 - t39 * t202 + (t41 * t203 - t49 * t200) + (-t214 - t44 * t205),
-                t242 - t39 * t208 + (t49 * t207 - t41 * t210) + (t206 + t44 * t213),
-            );
-            store_pair(
-                &mut block,
-                356,
-                t243 + t39 * t216 + (-(t49 * t215) - t41 * t217) + (t199 - t44 * t219),
-                -(t39 * t221) - t41 * t222 - t44 * t223,
-            );
-            store_pair(
-                &mut block,
-                358,
-                t39 * t224 - t41 * t225 + t44 * t226,
-                t39 * t227 + t41 * t228 - t44 * t229,
-            );
-            store_pair(&mut block, 360, t41 * t231 - t39 * t230 + t44 * t232, t186);
-            store_pair(&mut block, 362, 0.0, t239);
-            store_pair(&mut block, 364, t141, t17);
-            store_pair(
-                &mut block,
-                366,
-                0.0,
-                -(t68 * t144 - t235 + (t164 + t69 * t147) + (t73 * t142 + t70 * t151)),
-            );
-            store_pair(
-                &mut block,
-                368,
-                -(t234 - t68 * t155 + (t171 + t69 * t156)
-                    + (-(t73 * t153) - t70 * t158)),
-                -(-t237 - t68 * t161 + (t148 - t69 * t163) + (t70 * t166 - t73 * t160)),
-            );
-            store_pair(
-                &mut block,
-                370,
-                -(t236 + t68 * t169 + (t157 - t69 * t170) + (t73 * t168 - t70 * t172)),
-                t70 * t176 - (-(t68 * t174) - t69 * t175),
-            );
-            store_pair(
-                &mut block,
-                372,
-                -(t68 * t177 - t69 * t178 + t70 * t179),
-                t70 * t182 - (t68 * t180 + t69 * t181),
-            );
-            store_pair(&mut block, 374, -(t69 * t184 - t68 * t183 + t70 * t185), t244);
-            store_pair(&mut block, 376, t238, 0.0);
-            store_pair(&mut block, 378, t18, t233);
-            store_pair(
-                &mut block,
-                380,
-                0.0,
-                t45 * t191 - t241 + (t211 + t46 * t194) + (t50 * t189 + t47 * t198),
-            );
-            store_pair(
-                &mut block,
-                382,
-                t240 - t45 * t202 + (t218 + t46 * t203) + (-(t50 * t200) - t47 * t205),
-                -t243 - t45 * t208 + (t195 - t46 * t210) + (t47 * t213 - t50 * t207),
-            );
-            store_pair(
-                &mut block,
-                384,
-                t242 + t45 * t216 + (t204 - t46 * t217) + (t50 * t215 - t47 * t219),
-                -(t45 * t221) - t46 * t222 - t47 * t223,
-            );
-            store_pair(
-                &mut block,
-                386,
-                t45 * t224 - t46 * t225 + t47 * t226,
-                t45 * t227 + t46 * t228 - t47 * t229,
-            );
-            store_pair(&mut block, 388, t46 * t231 - t45 * t230 + t47 * t232, t244);
-            store_pair(&mut block, 390, t238, 0.0);
+            unsafe {
+                let p = params::<4>(p);
+                let r1_a = F64x4::gather(&x, 0);
+                let r2_a = F64x4::gather(&x, 1);
+                let r3_a = F64x4::gather(&x, 2);
+                let q1_a = F64x4::gather(&x, 3);
+                let q2_a = F64x4::gather(&x, 4);
+                let q3_a = F64x4::gather(&x, 5);
+                let q4_a = F64x4::gather(&x, 6);
+                let dq1_a = F64x4::gather(&x, 7);
+                let dq2_a = F64x4::gather(&x, 8);
+                let dq3_a = F64x4::gather(&x, 9);
+                let dq4_a = F64x4::gather(&x, 10);
+                let n1_a = F64x4::gather(&x, 11);
+                let n2_a = F64x4::gather(&x, 12);
+                let n3_a = F64x4::gather(&x, 13);
+                let r1_b = F64x4::gather(&x, 14);
+                let r2_b = F64x4::gather(&x, 15);
+                let r3_b = F64x4::gather(&x, 16);
+                let q1_b = F64x4::gather(&x, 17);
+                let q2_b = F64x4::gather(&x, 18);
+                let q3_b = F64x4::gather(&x, 19);
+                let q4_b = F64x4::gather(&x, 20);
+                let dq1_b = F64x4::gather(&x, 21);
+                let dq2_b = F64x4::gather(&x, 22);
+                let dq3_b = F64x4::gather(&x, 23);
+                let dq4_b = F64x4::gather(&x, 24);
+                let n1_b = F64x4::gather(&x, 25);
+                let n2_b = F64x4::gather(&x, 26);
+                let n3_b = F64x4::gather(&x, 27);
+                let h = F64x4::gather(&p, 0);
+                let A = F64x4::gather(&p, 1);
+                let B = F64x4::gather(&p, 2);
+                let C = F64x4::gather(&p, 3);
+                let t0 = 0.5 * (q1_a + q1_b);
+                let t1 = 0.5 * (q2_a + q2_b);
+                let t2 = 0.5 * (q3_a + q3_b);
+                let t3 = 0.5 * (q4_a + q4_b);
+                let t4 = t0 * t0;
+                let t5 = t1 * t1;
+                let t6 = t2 * t2;
+                let t7 = t3 * t3;
+                let t8 = t7 + (t6 + (t4 + t5));
+                let t9 = 1.0 / t8;
+                let t10 = 2.0 * (t1 * t3 + t0 * t2) * t9;
+                let t11 = 2.0 * (t2 * t3 - t0 * t1) * t9;
+                let t12 = (t7 + (t4 - t5 - t6)) * t9;
+                let t13 = 0.5 * (dq1_a + dq1_b);
+                let t14 = 0.5 * (dq2_a + dq2_b);
+                let t15 = 0.5 * (dq3_a + dq3_b);
+                let t16 = 0.5 * (dq4_a + dq4_b);
+                let t17 = 0.5 * (n1_a + n1_b);
+                let t18 = 0.5 * (n2_a + n2_b);
+                let t19 = 0.5 * (n3_a + n3_b);
+                let t20 = r1_b - r1_a;
+                let t21 = r2_b - r2_a;
+                let t22 = r3_b - r3_a;
+                let t23 = q1_b - q1_a;
+                let t24 = q2_b - q2_a;
+                let t25 = q3_b - q3_a;
+                let t26 = q4_b - q4_a;
+                let t27 = t0 * t13 + t1 * t14 + t2 * t15 + t3 * t16;
+                let t28 = q1_b * q1_b;
+                let t29 = q2_b * q2_b;
+                let t30 = q3_b * q3_b;
+                let t31 = q4_b * q4_b;
+                let t32 = t28 + t29 - t30 - t31;
+                let t33 = q2_b * q3_b;
+                let t34 = q1_b * q4_b;
+                let t35 = 2.0 * (t33 - t34);
+                let t36 = q2_b * q4_b;
+                let t37 = q1_b * q3_b;
+                let t38 = 2.0 * (t36 + t37);
+                let t39 = 2.0 * (t33 + t34);
+                let t40 = t28 - t29;
+                let t41 = t30 + t40 - t31;
+                let t42 = q3_b * q4_b;
+                let t43 = q1_b * q2_b;
+                let t44 = 2.0 * (t42 - t43);
+                let t45 = 2.0 * (t36 - t37);
+                let t46 = 2.0 * (t42 + t43);
+                let t47 = t31 + (t40 - t30);
+                let t48 = A
+                    * (2.0
+                        * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
+                let t49 = B
+                    * (2.0
+                        * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b
+                            + q2_b * dq4_b));
+                let t50 = C
+                    * (2.0
+                        * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
+                let t51 = q1_a * q1_a;
+                let t52 = q2_a * q2_a;
+                let t53 = q3_a * q3_a;
+                let t54 = q4_a * q4_a;
+                let t55 = t51 + t52 - t53 - t54;
+                let t56 = q2_a * q3_a;
+                let t57 = q1_a * q4_a;
+                let t58 = 2.0 * (t56 - t57);
+                let t59 = q2_a * q4_a;
+                let t60 = q1_a * q3_a;
+                let t61 = 2.0 * (t59 + t60);
+                let t62 = 2.0 * (t56 + t57);
+                let t63 = t51 - t52;
+                let t64 = t53 + t63 - t54;
+                let t65 = q3_a * q4_a;
+                let t66 = q1_a * q2_a;
+                let t67 = 2.0 * (t65 - t66);
+                let t68 = 2.0 * (t59 - t60);
+                let t69 = 2.0 * (t65 + t66);
+                let t70 = t54 + (t63 - t53);
+                let t71 = A
+                    * (2.0
+                        * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
+                let t72 = B
+                    * (2.0
+                        * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a
+                            + q2_a * dq4_a));
+                let t73 = C
+                    * (2.0
+                        * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
+                let t74 = 0.5 * t2;
+                let t75 = 2.0 * t74;
+                let t76 = 0.5 * t0;
+                let t77 = t76 + t76;
+                let t78 = -(h * ((t75 - t10 * t77) * t9));
+                let t79 = 0.5 * t3;
+                let t80 = 2.0 * t79;
+                let t81 = 0.5 * t1;
+                let t82 = t81 + t81;
+                let t83 = -(h * ((t80 - t10 * t82) * t9));
+                let t84 = 2.0 * t76;
+                let t85 = t74 + t74;
+                let t86 = -(h * ((t84 - t10 * t85) * t9));
+                let t87 = 2.0 * t81;
+                let t88 = t79 + t79;
+                let t89 = -(h * ((t87 - t10 * t88) * t9));
+                let t90 = -(h * ((-t87 - t11 * t77) * t9));
+                let t91 = -(h * ((-t84 - t11 * t82) * t9));
+                let t92 = -(h * ((t80 - t11 * t85) * t9));
+                let t93 = -(h * ((t75 - t11 * t88) * t9));
+                let t94 = -(h * ((t77 - t12 * t77) * t9));
+                let t95 = -(h * ((-t82 - t12 * t82) * t9));
+                let t96 = -(h * ((-t85 - t12 * t85) * t9));
+                let t97 = -(h * ((t88 - t12 * t88) * t9));
+                let t98 = t23 * t77;
+                let t99 = 0.5 * t13;
+                let t100 = 0.5 * t27;
+                let t101 = h * (t13 * t77 - (t100 + t0 * t99));
+                let t102 = 0.5 * t14;
+                let t103 = t23 * t82 - h * (t13 * t82 - t0 * t102);
+                let t104 = 0.5 * t15;
+                let t105 = t23 * t85 - h * (t13 * t85 - t0 * t104);
+                let t106 = 0.5 * t16;
+                let t107 = t23 * t88 - h * (t13 * t88 - t0 * t106);
+                let t108 = 0.5 * t8;
+                let t109 = -(h * (t108 - t0 * t76));
+                let t110 = h * (t0 * t81);
+                let t111 = h * (t0 * t74);
+                let t112 = h * (t0 * t79);
+                let t113 = t24 * t77 - h * (t14 * t77 - t1 * t99);
+                let t114 = t24 * t82;
+                let t115 = h * (t14 * t82 - (t100 + t1 * t102));
+                let t116 = t24 * t85 - h * (t14 * t85 - t1 * t104);
+                let t117 = t24 * t88 - h * (t14 * t88 - t1 * t106);
+                let t118 = h * (t1 * t76);
+                let t119 = -(h * (t108 - t1 * t81));
+                let t120 = h * (t1 * t74);
+                let t121 = h * (t1 * t79);
+                let t122 = t25 * t77 - h * (t15 * t77 - t2 * t99);
+                let t123 = t25 * t82 - h * (t15 * t82 - t2 * t102);
+                let t124 = t25 * t85;
+                let t125 = h * (t15 * t85 - (t100 + t2 * t104));
+                let t126 = t25 * t88 - h * (t15 * t88 - t2 * t106);
+                let t127 = h * (t2 * t76);
+                let t128 = h * (t2 * t81);
+                let t129 = -(h * (t108 - t2 * t74));
+                let t130 = h * (t2 * t79);
+                let t131 = t26 * t77 - h * (t16 * t77 - t3 * t99);
+                let t132 = t26 * t82 - h * (t16 * t82 - t3 * t102);
+                let t133 = t26 * t85 - h * (t16 * t85 - t3 * t104);
+                let t134 = t26 * t88;
+                let t135 = h * (t16 * t88 - (t100 + t3 * t106));
+                let t136 = h * (t3 * t76);
+                let t137 = h * (t3 * t81);
+                let t138 = h * (t3 * t74);
+                let t139 = -(h * (t108 - t3 * t79));
+                let t140 = -t19;
+                let t141 = -t18;
+                let t142 = q1_a + q1_a;
+                let t143 = 2.0 * dq2_a;
+                let t144 = A * t143;
+                let t145 = 2.0 * q4_a;
+                let t146 = 2.0 * dq3_a;
+                let t147 = B * t146;
+                let t148 = t72 * t145;
+                let t149 = 2.0 * q3_a;
+                let t150 = 2.0 * dq4_a;
+                let t151 = C * t150;
+                let t152 = t73 * t149;
+                let t153 = q2_a + q2_a;
+                let t154 = 2.0 * dq1_a;
+                let t155 = A * t154;
+                let t156 = B * t150;
+                let t157 = t72 * t149;
+                let t158 = C * t146;
+                let t159 = t73 * t145;
+                let t160 = q3_a + q3_a;
+                let t161 = A * t150;
+                let t162 = 2.0 * q2_a;
+                let t163 = B * t154;
+                let t164 = t72 * t162;
+                let t165 = 2.0 * q1_a;
+                let t166 = C * t143;
+                let t167 = t73 * t165;
+                let t168 = q4_a + q4_a;
+                let t169 = A * t146;
+                let t170 = B * t143;
+                let t171 = t72 * t165;
+                let t172 = C * t154;
+                let t173 = t73 * t162;
+                let t174 = A * t162;
+                let t175 = B * t149;
+                let t176 = C * t145;
+                let t177 = A * t165;
+                let t178 = B * t145;
+                let t179 = C * t149;
+                let t180 = A * t145;
+                let t181 = B * t165;
+                let t182 = C * t162;
+                let t183 = A * t149;
+                let t184 = B * t162;
+                let t185 = C * t165;
+                let t186 = 0.5 * t22;
+                let t187 = -t186;
+                let t188 = 0.5 * t21;
+                let t189 = q1_b + q1_b;
+                let t190 = 2.0 * dq2_b;
+                let t191 = A * t190;
+                let t192 = 2.0 * q4_b;
+                let t193 = 2.0 * dq3_b;
+                let t194 = B * t193;
+                let t195 = t49 * t192;
+                let t196 = 2.0 * q3_b;
+                let t197 = 2.0 * dq4_b;
+                let t198 = C * t197;
+                let t199 = t50 * t196;
+                let t200 = q2_b + q2_b;
+                let t201 = 2.0 * dq1_b;
+                let t202 = A * t201;
+                let t203 = B * t197;
+                let t204 = t49 * t196;
+                let t205 = C * t193;
+                let t206 = t50 * t192;
+                let t207 = q3_b + q3_b;
+                let t208 = A * t197;
+                let t209 = 2.0 * q2_b;
+                let t210 = B * t201;
+                let t211 = t49 * t209;
+                let t212 = 2.0 * q1_b;
+                let t213 = C * t190;
+                let t214 = t50 * t212;
+                let t215 = q4_b + q4_b;
+                let t216 = A * t193;
+                let t217 = B * t190;
+                let t218 = t49 * t212;
+                let t219 = C * t201;
+                let t220 = t50 * t209;
+                let t221 = A * t209;
+                let t222 = B * t196;
+                let t223 = C * t192;
+                let t224 = A * t212;
+                let t225 = B * t192;
+                let t226 = C * t196;
+                let t227 = A * t192;
+                let t228 = B * t212;
+                let t229 = C * t209;
+                let t230 = A * t196;
+                let t231 = B * t209;
+                let t232 = C * t212;
+                let t233 = -t17;
+                let t234 = t71 * t145;
+                let t235 = t71 * t149;
+                let t236 = t71 * t162;
+                let t237 = t71 * t165;
+                let t238 = 0.5 * t20;
+                let t239 = -t238;
+                let t240 = t48 * t192;
+                let t241 = t48 * t196;
+                let t242 = t48 * t209;
+                let t243 = t48 * t212;
+                let t244 = -t188;
+                add_pair(&mut res, 0, t20 - h * t10, t21 - h * t11);
+                add_pair(
+                    &mut res,
+                    2,
+                    t22 - h * t12,
+                    t8 * t23 - h * (t8 * t13 - t0 * t27),
+                );
+                add_pair(
+                    &mut res,
+                    4,
+                    t8 * t24 - h * (t8 * t14 - t1 * t27),
+                    t8 * t25 - h * (t8 * t15 - t2 * t27),
+                );
+                add_pair(
+                    &mut res,
+                    6,
+                    t8 * t26 - h * (t8 * t16 - t3 * t27),
+                    q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b,
+                );
+                add_pair(&mut res, 8, n1_b - n1_a, n2_b - n2_a);
+                add_pair(
+                    &mut res,
+                    10,
+                    n3_b - n3_a,
+                    t32 * t48 + t35 * t49 + t38 * t50
+                        - (t55 * t71 + t58 * t72 + t61 * t73) + (t19 * t21 - t18 * t22),
+                );
+                add_pair(
+                    &mut res,
+                    12,
+                    t39 * t48 + t41 * t49 + t44 * t50
+                        - (t62 * t71 + t64 * t72 + t67 * t73) + (t17 * t22 - t19 * t20),
+                    t45 * t48 + t46 * t49 + t47 * t50
+                        - (t68 * t71 + t69 * t72 + t70 * t73) + (t18 * t20 - t17 * t21),
+                );
+                store_pair(&mut block, 0, -1.0, 0.0);
+                store_pair(&mut block, 2, 0.0, t78);
+                store_pair(&mut block, 4, t83, t86);
+                store_pair(&mut block, 6, t89, 0.0);
+                store_pair(&mut block, 14, 1.0, 0.0);
+                store_pair(&mut block, 16, 0.0, t78);
+                store_pair(&mut block, 18, t83, t86);
+                store_pair(&mut block, 20, t89, 0.0);
+                store_pair(&mut block, 28, 0.0, -1.0);
+                store_pair(&mut block, 30, 0.0, t90);
+                store_pair(&mut block, 32, t91, t92);
+                store_pair(&mut block, 34, t93, 0.0);
+                store_pair(&mut block, 42, 0.0, 1.0);
+                store_pair(&mut block, 44, 0.0, t90);
+                store_pair(&mut block, 46, t91, t92);
+                store_pair(&mut block, 48, t93, 0.0);
+                store_pair(&mut block, 58, -1.0, t94);
+                store_pair(&mut block, 60, t95, t96);
+                store_pair(&mut block, 62, t97, 0.0);
+                store_pair(&mut block, 72, 1.0, t94);
+                store_pair(&mut block, 74, t95, t96);
+                store_pair(&mut block, 76, t97, 0.0);
+                store_pair(&mut block, 86, 0.0, t98 - t8 - t101);
+                store_pair(&mut block, 88, t103, t105);
+                store_pair(&mut block, 90, t107, t109);
+                store_pair(&mut block, 92, t110, t111);
+                store_pair(&mut block, 94, t112, 0.0);
+                store_pair(&mut block, 100, 0.0, t8 + t98 - t101);
+                store_pair(&mut block, 102, t103, t105);
+                store_pair(&mut block, 104, t107, t109);
+                store_pair(&mut block, 106, t110, t111);
+                store_pair(&mut block, 108, t112, 0.0);
+                store_pair(&mut block, 114, 0.0, t113);
+                store_pair(&mut block, 116, t114 - t8 - t115, t116);
+                store_pair(&mut block, 118, t117, t118);
+                store_pair(&mut block, 120, t119, t120);
+                store_pair(&mut block, 122, t121, 0.0);
+                store_pair(&mut block, 128, 0.0, t113);
+                store_pair(&mut block, 130, t8 + t114 - t115, t116);
+                store_pair(&mut block, 132, t117, t118);
+                store_pair(&mut block, 134, t119, t120);
+                store_pair(&mut block, 136, t121, 0.0);
+                store_pair(&mut block, 142, 0.0, t122);
+                store_pair(&mut block, 144, t123, t124 - t8 - t125);
+                store_pair(&mut block, 146, t126, t127);
+                store_pair(&mut block, 148, t128, t129);
+                store_pair(&mut block, 150, t130, 0.0);
+                store_pair(&mut block, 156, 0.0, t122);
+                store_pair(&mut block, 158, t123, t8 + t124 - t125);
+                store_pair(&mut block, 160, t126, t127);
+                store_pair(&mut block, 162, t128, t129);
+                store_pair(&mut block, 164, t130, 0.0);
+                store_pair(&mut block, 170, 0.0, t131);
+                store_pair(&mut block, 172, t132, t133);
+                store_pair(&mut block, 174, t134 - t8 - t135, t136);
+                store_pair(&mut block, 176, t137, t138);
+                store_pair(&mut block, 178, t139, 0.0);
+                store_pair(&mut block, 184, 0.0, t131);
+                store_pair(&mut block, 186, t132, t133);
+                store_pair(&mut block, 188, t8 + t134 - t135, t136);
+                store_pair(&mut block, 190, t137, t138);
+                store_pair(&mut block, 192, t139, 0.0);
+                store_pair(&mut block, 212, 0.0, dq1_b);
+                store_pair(&mut block, 214, dq2_b, dq3_b);
+                store_pair(&mut block, 216, dq4_b, q1_b);
+                store_pair(&mut block, 218, q2_b, q3_b);
+                store_pair(&mut block, 220, q4_b, 0.0);
+                store_pair(&mut block, 234, 0.0, -1.0);
+                store_pair(&mut block, 248, 0.0, 1.0);
+                store_pair(&mut block, 264, -1.0, 0.0);
+                store_pair(&mut block, 278, 1.0, 0.0);
+                store_pair(&mut block, 292, 0.0, -1.0);
+                store_pair(&mut block, 306, 0.0, 1.0);
+                store_pair(&mut block, 308, 0.0, t140);
+                store_pair(
+                    &mut block,
+                    310,
+                    t18,
+                    -(t71 * t142 + t55 * t144 + (t58 * t147 - t148)
+                        + (t152 + t61 * t151)),
+                );
+                store_pair(
+                    &mut block,
+                    312,
+                    -(t71 * t153 - t55 * t155 + (t157 + t58 * t156)
+                        + (t159 - t61 * t158)),
+                    -(-(t71 * t160) - t55 * t161 + (t164 - t58 * t163)
+                        + (t167 + t61 * t166)),
+                );
+                store_pair(
+                    &mut block,
+                    314,
+                    -(t55 * t169 - t71 * t168 + (-t171 - t58 * t170)
+                        + (t173 - t61 * t172)),
+                    t61 * t176 - (-(t55 * t174) - t58 * t175),
+                );
+                store_pair(
+                    &mut block,
+                    316,
+                    -(t55 * t177 - t58 * t178 + t61 * t179),
+                    t61 * t182 - (t55 * t180 + t58 * t181),
+                );
+                store_pair(
+                    &mut block,
+                    318,
+                    -(t58 * t184 - t55 * t183 + t61 * t185),
+                    0.0,
+                );
+                store_pair(&mut block, 320, t187, t188);
+                store_pair(&mut block, 322, 0.0, t19);
+                store_pair(
+                    &mut block,
+                    324,
+                    t141,
+                    t48 * t189 + t32 * t191 + (t35 * t194 - t195) + (t199 + t38 * t198),
+                );
+                store_pair(
+                    &mut block,
+                    326,
+                    t48 * t200 - t32 * t202 + (t204 + t35 * t203) + (t206 - t38 * t205),
+                    -(t48 * t207) - t32 * t208 + (t211 - t35 * t210)
+                        + (t214 + t38 * t213),
+                );
+                store_pair(
+                    &mut block,
+                    328,
+                    t32 * t216 - t48 * t215 + (-t218 - t35 * t217) + (t220 - t38 * t219),
+                    -(t32 * t221) - t35 * t222 - t38 * t223,
+                );
+                store_pair(
+                    &mut block,
+                    330,
+                    t32 * t224 - t35 * t225 + t38 * t226,
+                    t32 * t227 + t35 * t228 - t38 * t229,
+                );
+                store_pair(&mut block, 332, t35 * t231 - t32 * t230 + t38 * t232, 0.0);
+                store_pair(&mut block, 334, t187, t188);
+                store_pair(&mut block, 336, t19, 0.0);
+                store_pair(
+                    &mut block,
+                    338,
+                    t233,
+                    -(t234 + t62 * t144 + (t72 * t142 + t64 * t147)
+                        + (t67 * t151 - t173)),
+                );
+                store_pair(
+                    &mut block,
+                    340,
+                    -(t235 - t62 * t155 + (t64 * t156 - t72 * t153)
+                        + (-t167 - t67 * t158)),
+                    -(t236 - t62 * t161 + (t72 * t160 - t64 * t163)
+                        + (t159 + t67 * t166)),
+                );
+                store_pair(
+                    &mut block,
+                    342,
+                    -(t237 + t62 * t169 + (-(t72 * t168) - t64 * t170)
+                        + (t152 - t67 * t172)),
+                    t67 * t176 - (-(t62 * t174) - t64 * t175),
+                );
+                store_pair(
+                    &mut block,
+                    344,
+                    -(t62 * t177 - t64 * t178 + t67 * t179),
+                    t67 * t182 - (t62 * t180 + t64 * t181),
+                );
+                store_pair(
+                    &mut block,
+                    346,
+                    -(t64 * t184 - t62 * t183 + t67 * t185),
+                    t186,
+                );
+                store_pair(&mut block, 348, 0.0, t239);
+                store_pair(&mut block, 350, t140, 0.0);
+                store_pair(
+                    &mut block,
+                    352,
+                    t17,
+                    t240 + t39 * t191 + (t49 * t189 + t41 * t194) + (t44 * t198 - t220),
+                );
+                store_pair(
+                    &mut block,
+                    354,
+                    t241 - t39 * t202 + (t41 * t203 - t49 * t200) + (-t214 - t44 * t205),
+                    t242 - t39 * t208 + (t49 * t207 - t41 * t210) + (t206 + t44 * t213),
+                );
+                store_pair(
+                    &mut block,
+                    356,
+                    t243 + t39 * t216 + (-(t49 * t215) - t41 * t217)
+                        + (t199 - t44 * t219),
+                    -(t39 * t221) - t41 * t222 - t44 * t223,
+                );
+                store_pair(
+                    &mut block,
+                    358,
+                    t39 * t224 - t41 * t225 + t44 * t226,
+                    t39 * t227 + t41 * t228 - t44 * t229,
+                );
+                store_pair(&mut block, 360, t41 * t231 - t39 * t230 + t44 * t232, t186);
+                store_pair(&mut block, 362, 0.0, t239);
+                store_pair(&mut block, 364, t141, t17);
+                store_pair(
+                    &mut block,
+                    366,
+                    0.0,
+                    -(t68 * t144 - t235 + (t164 + t69 * t147)
+                        + (t73 * t142 + t70 * t151)),
+                );
+                store_pair(
+                    &mut block,
+                    368,
+                    -(t234 - t68 * t155 + (t171 + t69 * t156)
+                        + (-(t73 * t153) - t70 * t158)),
+                    -(-t237 - t68 * t161 + (t148 - t69 * t163)
+                        + (t70 * t166 - t73 * t160)),
+                );
+                store_pair(
+                    &mut block,
+                    370,
+                    -(t236 + t68 * t169 + (t157 - t69 * t170)
+                        + (t73 * t168 - t70 * t172)),
+                    t70 * t176 - (-(t68 * t174) - t69 * t175),
+                );
+                store_pair(
+                    &mut block,
+                    372,
+                    -(t68 * t177 - t69 * t178 + t70 * t179),
+                    t70 * t182 - (t68 * t180 + t69 * t181),
+                );
+                store_pair(
+                    &mut block,
+                    374,
+                    -(t69 * t184 - t68 * t183 + t70 * t185),
+                    t244,
+                );
+                store_pair(&mut block, 376, t238, 0.0);
+                store_pair(&mut block, 378, t18, t233);
+                store_pair(
+                    &mut block,
+                    380,
+                    0.0,
+                    t45 * t191 - t241 + (t211 + t46 * t194) + (t50 * t189 + t47 * t198),
+                );
+                store_pair(
+                    &mut block,
+                    382,
+                    t240 - t45 * t202 + (t218 + t46 * t203)
+                        + (-(t50 * t200) - t47 * t205),
+                    -t243 - t45 * t208 + (t195 - t46 * t210) + (t47 * t213 - t50 * t207),
+                );
+                store_pair(
+                    &mut block,
+                    384,
+                    t242 + t45 * t216 + (t204 - t46 * t217) + (t50 * t215 - t47 * t219),
+                    -(t45 * t221) - t46 * t222 - t47 * t223,
+                );
+                store_pair(
+                    &mut block,
+                    386,
+                    t45 * t224 - t46 * t225 + t47 * t226,
+                    t45 * t227 + t46 * t228 - t47 * t229,
+                );
+                store_pair(&mut block, 388, t46 * t231 - t45 * t230 + t47 * t232, t244);
+                store_pair(&mut block, 390, t238, 0.0);
+            }
         }
         /// `residual` for four elements at once, element `l` in lane `l`:
         /// in each lane the bits `residual` computes on that lane's inputs.
         pub fn residual_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { residual_lanes_avx512(x, p, res) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { residual_lanes_avx(x, p, res) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
+            let _ = simd;
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
@@ -2246,12 +2327,12 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn residual_lanes_avx512(
+        unsafe fn residual_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -2260,16 +2341,18 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn residual_lanes_avx(
+        unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn residual_lanes_body(
+        unsafe fn residual_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -2280,140 +2363,150 @@ pub mod element {
                 atan_ratio_ds,
             };
             let mut res = res.each_mut();
-            let p = params::<4>(p);
-            let r1_a = F64x4::gather(&x, 0);
-            let r2_a = F64x4::gather(&x, 1);
-            let r3_a = F64x4::gather(&x, 2);
-            let q1_a = F64x4::gather(&x, 3);
-            let q2_a = F64x4::gather(&x, 4);
-            let q3_a = F64x4::gather(&x, 5);
-            let q4_a = F64x4::gather(&x, 6);
-            let dq1_a = F64x4::gather(&x, 7);
-            let dq2_a = F64x4::gather(&x, 8);
-            let dq3_a = F64x4::gather(&x, 9);
-            let dq4_a = F64x4::gather(&x, 10);
-            let n1_a = F64x4::gather(&x, 11);
-            let n2_a = F64x4::gather(&x, 12);
-            let n3_a = F64x4::gather(&x, 13);
-            let r1_b = F64x4::gather(&x, 14);
-            let r2_b = F64x4::gather(&x, 15);
-            let r3_b = F64x4::gather(&x, 16);
-            let q1_b = F64x4::gather(&x, 17);
-            let q2_b = F64x4::gather(&x, 18);
-            let q3_b = F64x4::gather(&x, 19);
-            let q4_b = F64x4::gather(&x, 20);
-            let dq1_b = F64x4::gather(&x, 21);
-            let dq2_b = F64x4::gather(&x, 22);
-            let dq3_b = F64x4::gather(&x, 23);
-            let dq4_b = F64x4::gather(&x, 24);
-            let n1_b = F64x4::gather(&x, 25);
-            let n2_b = F64x4::gather(&x, 26);
-            let n3_b = F64x4::gather(&x, 27);
-            let h = F64x4::gather(&p, 0);
-            let A = F64x4::gather(&p, 1);
-            let B = F64x4::gather(&p, 2);
-            let C = F64x4::gather(&p, 3);
-            let t0 = 0.5 * (q1_a + q1_b);
-            let t1 = 0.5 * (q2_a + q2_b);
-            let t2 = 0.5 * (q3_a + q3_b);
-            let t3 = 0.5 * (q4_a + q4_b);
-            let t4 = t0 * t0;
-            let t5 = t1 * t1;
-            let t6 = t2 * t2;
-            let t7 = t3 * t3;
-            let t8 = t7 + (t6 + (t4 + t5));
-            let t9 = 1.0 / t8;
-            let t10 = 0.5 * (dq1_a + dq1_b);
-            let t11 = 0.5 * (dq2_a + dq2_b);
-            let t12 = 0.5 * (dq3_a + dq3_b);
-            let t13 = 0.5 * (dq4_a + dq4_b);
-            let t14 = 0.5 * (n1_a + n1_b);
-            let t15 = 0.5 * (n2_a + n2_b);
-            let t16 = 0.5 * (n3_a + n3_b);
-            let t17 = r1_b - r1_a;
-            let t18 = r2_b - r2_a;
-            let t19 = r3_b - r3_a;
-            let t20 = t0 * t10 + t1 * t11 + t2 * t12 + t3 * t13;
-            let t21 = q1_b * q1_b;
-            let t22 = q2_b * q2_b;
-            let t23 = q3_b * q3_b;
-            let t24 = q4_b * q4_b;
-            let t25 = q2_b * q3_b;
-            let t26 = q1_b * q4_b;
-            let t27 = q2_b * q4_b;
-            let t28 = q1_b * q3_b;
-            let t29 = t21 - t22;
-            let t30 = q3_b * q4_b;
-            let t31 = q1_b * q2_b;
-            let t32 = A
-                * (2.0 * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
-            let t33 = B
-                * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
-            let t34 = C
-                * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let t35 = q1_a * q1_a;
-            let t36 = q2_a * q2_a;
-            let t37 = q3_a * q3_a;
-            let t38 = q4_a * q4_a;
-            let t39 = q2_a * q3_a;
-            let t40 = q1_a * q4_a;
-            let t41 = q2_a * q4_a;
-            let t42 = q1_a * q3_a;
-            let t43 = t35 - t36;
-            let t44 = q3_a * q4_a;
-            let t45 = q1_a * q2_a;
-            let t46 = A
-                * (2.0 * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
-            let t47 = B
-                * (2.0 * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a + q2_a * dq4_a));
-            let t48 = C
-                * (2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
-            add_pair(
-                &mut res,
-                0,
-                t17 - h * (2.0 * (t1 * t3 + t0 * t2) * t9),
-                t18 - h * (2.0 * (t2 * t3 - t0 * t1) * t9),
-            );
-            add_pair(
-                &mut res,
-                2,
-                t19 - h * ((t7 + (t4 - t5 - t6)) * t9),
-                t8 * (q1_b - q1_a) - h * (t8 * t10 - t0 * t20),
-            );
-            add_pair(
-                &mut res,
-                4,
-                t8 * (q2_b - q2_a) - h * (t8 * t11 - t1 * t20),
-                t8 * (q3_b - q3_a) - h * (t8 * t12 - t2 * t20),
-            );
-            add_pair(
-                &mut res,
-                6,
-                t8 * (q4_b - q4_a) - h * (t8 * t13 - t3 * t20),
-                q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b,
-            );
-            add_pair(&mut res, 8, n1_b - n1_a, n2_b - n2_a);
-            add_pair(
-                &mut res,
-                10,
-                n3_b - n3_a,
-                (t21 + t22 - t23 - t24) * t32 + 2.0 * (t25 - t26) * t33
-                    + 2.0 * (t27 + t28) * t34
-                    - ((t35 + t36 - t37 - t38) * t46 + 2.0 * (t39 - t40) * t47
-                        + 2.0 * (t41 + t42) * t48) + (t16 * t18 - t15 * t19),
-            );
-            add_pair(
-                &mut res,
-                12,
-                2.0 * (t25 + t26) * t32 + (t23 + t29 - t24) * t33
-                    + 2.0 * (t30 - t31) * t34
-                    - (2.0 * (t39 + t40) * t46 + (t37 + t43 - t38) * t47
-                        + 2.0 * (t44 - t45) * t48) + (t14 * t19 - t16 * t17),
-                2.0 * (t27 - t28) * t32 + 2.0 * (t30 + t31) * t33
-                    + (t24 + (t29 - t23)) * t34
-                    - (2.0 * (t41 - t42) * t46 + 2.0 * (t44 + t45) * t47
-                        + (t38 + (t43 - t37)) * t48) + (t15 * t17 - t14 * t18),
-            );
+            unsafe {
+                let p = params::<4>(p);
+                let r1_a = F64x4::gather(&x, 0);
+                let r2_a = F64x4::gather(&x, 1);
+                let r3_a = F64x4::gather(&x, 2);
+                let q1_a = F64x4::gather(&x, 3);
+                let q2_a = F64x4::gather(&x, 4);
+                let q3_a = F64x4::gather(&x, 5);
+                let q4_a = F64x4::gather(&x, 6);
+                let dq1_a = F64x4::gather(&x, 7);
+                let dq2_a = F64x4::gather(&x, 8);
+                let dq3_a = F64x4::gather(&x, 9);
+                let dq4_a = F64x4::gather(&x, 10);
+                let n1_a = F64x4::gather(&x, 11);
+                let n2_a = F64x4::gather(&x, 12);
+                let n3_a = F64x4::gather(&x, 13);
+                let r1_b = F64x4::gather(&x, 14);
+                let r2_b = F64x4::gather(&x, 15);
+                let r3_b = F64x4::gather(&x, 16);
+                let q1_b = F64x4::gather(&x, 17);
+                let q2_b = F64x4::gather(&x, 18);
+                let q3_b = F64x4::gather(&x, 19);
+                let q4_b = F64x4::gather(&x, 20);
+                let dq1_b = F64x4::gather(&x, 21);
+                let dq2_b = F64x4::gather(&x, 22);
+                let dq3_b = F64x4::gather(&x, 23);
+                let dq4_b = F64x4::gather(&x, 24);
+                let n1_b = F64x4::gather(&x, 25);
+                let n2_b = F64x4::gather(&x, 26);
+                let n3_b = F64x4::gather(&x, 27);
+                let h = F64x4::gather(&p, 0);
+                let A = F64x4::gather(&p, 1);
+                let B = F64x4::gather(&p, 2);
+                let C = F64x4::gather(&p, 3);
+                let t0 = 0.5 * (q1_a + q1_b);
+                let t1 = 0.5 * (q2_a + q2_b);
+                let t2 = 0.5 * (q3_a + q3_b);
+                let t3 = 0.5 * (q4_a + q4_b);
+                let t4 = t0 * t0;
+                let t5 = t1 * t1;
+                let t6 = t2 * t2;
+                let t7 = t3 * t3;
+                let t8 = t7 + (t6 + (t4 + t5));
+                let t9 = 1.0 / t8;
+                let t10 = 0.5 * (dq1_a + dq1_b);
+                let t11 = 0.5 * (dq2_a + dq2_b);
+                let t12 = 0.5 * (dq3_a + dq3_b);
+                let t13 = 0.5 * (dq4_a + dq4_b);
+                let t14 = 0.5 * (n1_a + n1_b);
+                let t15 = 0.5 * (n2_a + n2_b);
+                let t16 = 0.5 * (n3_a + n3_b);
+                let t17 = r1_b - r1_a;
+                let t18 = r2_b - r2_a;
+                let t19 = r3_b - r3_a;
+                let t20 = t0 * t10 + t1 * t11 + t2 * t12 + t3 * t13;
+                let t21 = q1_b * q1_b;
+                let t22 = q2_b * q2_b;
+                let t23 = q3_b * q3_b;
+                let t24 = q4_b * q4_b;
+                let t25 = q2_b * q3_b;
+                let t26 = q1_b * q4_b;
+                let t27 = q2_b * q4_b;
+                let t28 = q1_b * q3_b;
+                let t29 = t21 - t22;
+                let t30 = q3_b * q4_b;
+                let t31 = q1_b * q2_b;
+                let t32 = A
+                    * (2.0
+                        * (q1_b * dq2_b - q2_b * dq1_b + q4_b * dq3_b - q3_b * dq4_b));
+                let t33 = B
+                    * (2.0
+                        * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b
+                            + q2_b * dq4_b));
+                let t34 = C
+                    * (2.0
+                        * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
+                let t35 = q1_a * q1_a;
+                let t36 = q2_a * q2_a;
+                let t37 = q3_a * q3_a;
+                let t38 = q4_a * q4_a;
+                let t39 = q2_a * q3_a;
+                let t40 = q1_a * q4_a;
+                let t41 = q2_a * q4_a;
+                let t42 = q1_a * q3_a;
+                let t43 = t35 - t36;
+                let t44 = q3_a * q4_a;
+                let t45 = q1_a * q2_a;
+                let t46 = A
+                    * (2.0
+                        * (q1_a * dq2_a - q2_a * dq1_a + q4_a * dq3_a - q3_a * dq4_a));
+                let t47 = B
+                    * (2.0
+                        * (-(q3_a * dq1_a) - q4_a * dq2_a + q1_a * dq3_a
+                            + q2_a * dq4_a));
+                let t48 = C
+                    * (2.0
+                        * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a));
+                add_pair(
+                    &mut res,
+                    0,
+                    t17 - h * (2.0 * (t1 * t3 + t0 * t2) * t9),
+                    t18 - h * (2.0 * (t2 * t3 - t0 * t1) * t9),
+                );
+                add_pair(
+                    &mut res,
+                    2,
+                    t19 - h * ((t7 + (t4 - t5 - t6)) * t9),
+                    t8 * (q1_b - q1_a) - h * (t8 * t10 - t0 * t20),
+                );
+                add_pair(
+                    &mut res,
+                    4,
+                    t8 * (q2_b - q2_a) - h * (t8 * t11 - t1 * t20),
+                    t8 * (q3_b - q3_a) - h * (t8 * t12 - t2 * t20),
+                );
+                add_pair(
+                    &mut res,
+                    6,
+                    t8 * (q4_b - q4_a) - h * (t8 * t13 - t3 * t20),
+                    q1_b * dq1_b + q2_b * dq2_b + q3_b * dq3_b + q4_b * dq4_b,
+                );
+                add_pair(&mut res, 8, n1_b - n1_a, n2_b - n2_a);
+                add_pair(
+                    &mut res,
+                    10,
+                    n3_b - n3_a,
+                    (t21 + t22 - t23 - t24) * t32 + 2.0 * (t25 - t26) * t33
+                        + 2.0 * (t27 + t28) * t34
+                        - ((t35 + t36 - t37 - t38) * t46 + 2.0 * (t39 - t40) * t47
+                            + 2.0 * (t41 + t42) * t48) + (t16 * t18 - t15 * t19),
+                );
+                add_pair(
+                    &mut res,
+                    12,
+                    2.0 * (t25 + t26) * t32 + (t23 + t29 - t24) * t33
+                        + 2.0 * (t30 - t31) * t34
+                        - (2.0 * (t39 + t40) * t46 + (t37 + t43 - t38) * t47
+                            + 2.0 * (t44 - t45) * t48) + (t14 * t19 - t16 * t17),
+                    2.0 * (t27 - t28) * t32 + 2.0 * (t30 + t31) * t33
+                        + (t24 + (t29 - t23)) * t34
+                        - (2.0 * (t41 - t42) * t46 + 2.0 * (t44 + t45) * t47
+                            + (t38 + (t43 - t37)) * t48) + (t15 * t17 - t14 * t18),
+                );
+            }
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -2542,30 +2635,31 @@ pub mod element {
         /// Structural nonzeros `(row, column)`, row-major.
         pub const PATTERN: [(u8, u8); 0] = [];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -2573,6 +2667,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -2605,24 +2702,24 @@ pub mod element {
         /// (`x[l]`, `p[l]`, `res[l]`, `block[l]`): in each lane the bits
         /// `add_block` computes on that lane's inputs.
         pub fn add_block_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { add_block_lanes_avx512(x, p, res, block) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { add_block_lanes_avx(x, p, res, block) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
             for (l, b) in block.into_iter().enumerate() {
-                add_block(x[l], p[l], &mut res[l], b);
+                add_block(simd, x[l], p[l], &mut res[l], b);
             }
         }
         /// The body compiled with AVX-512 (32 vector registers: fewer spills).
@@ -2631,13 +2728,13 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn add_block_lanes_avx512(
+        unsafe fn add_block_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            add_block_lanes_body(x, p, res, block)
+            unsafe { add_block_lanes_body(x, p, res, block) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -2646,17 +2743,19 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn add_block_lanes_avx(
+        unsafe fn add_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            add_block_lanes_body(x, p, res, block)
+            unsafe { add_block_lanes_body(x, p, res, block) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn add_block_lanes_body(
+        unsafe fn add_block_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -2670,32 +2769,35 @@ pub mod element {
             let mut res = res.each_mut();
             #[allow(unused_mut)]
             let mut block = block;
-            let p = params::<4>(p);
-            let h = F64x4::gather(&p, 0);
-            let wx = F64x4::gather(&p, 1);
-            let wy = F64x4::gather(&p, 2);
-            let wz = F64x4::gather(&p, 3);
-            add_pair(&mut res, 8, h * wx, h * wy);
-            add_pair(&mut res, 10, h * wz, -0.0);
+            unsafe {
+                let p = params::<4>(p);
+                let h = F64x4::gather(&p, 0);
+                let wx = F64x4::gather(&p, 1);
+                let wy = F64x4::gather(&p, 2);
+                let wz = F64x4::gather(&p, 3);
+                add_pair(&mut res, 8, h * wx, h * wy);
+                add_pair(&mut res, 10, h * wz, -0.0);
+            }
         }
         /// `residual` for four elements at once, element `l` in lane `l`:
         /// in each lane the bits `residual` computes on that lane's inputs.
         pub fn residual_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { residual_lanes_avx512(x, p, res) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { residual_lanes_avx(x, p, res) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
+            let _ = simd;
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
@@ -2706,12 +2808,12 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn residual_lanes_avx512(
+        unsafe fn residual_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -2720,16 +2822,18 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn residual_lanes_avx(
+        unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn residual_lanes_body(
+        unsafe fn residual_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -2740,13 +2844,15 @@ pub mod element {
                 atan_ratio_ds,
             };
             let mut res = res.each_mut();
-            let p = params::<4>(p);
-            let h = F64x4::gather(&p, 0);
-            let wx = F64x4::gather(&p, 1);
-            let wy = F64x4::gather(&p, 2);
-            let wz = F64x4::gather(&p, 3);
-            add_pair(&mut res, 8, h * wx, h * wy);
-            add_pair(&mut res, 10, h * wz, -0.0);
+            unsafe {
+                let p = params::<4>(p);
+                let h = F64x4::gather(&p, 0);
+                let wx = F64x4::gather(&p, 1);
+                let wy = F64x4::gather(&p, 2);
+                let wz = F64x4::gather(&p, 3);
+                add_pair(&mut res, 8, h * wx, h * wy);
+                add_pair(&mut res, 10, h * wz, -0.0);
+            }
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -2794,30 +2900,31 @@ pub mod element {
             (13, 20),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -2825,6 +2932,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -3073,30 +3183,31 @@ pub mod element {
             (2, 27),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -3104,6 +3215,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -3301,30 +3415,31 @@ pub mod element {
         /// Structural nonzeros `(row, column)`, row-major.
         pub const PATTERN: [(u8, u8); 0] = [];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -3332,6 +3447,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -3404,30 +3522,31 @@ pub mod element {
             (13, 20),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -3435,6 +3554,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -3622,30 +3744,31 @@ pub mod element {
             (13, 15),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -3653,6 +3776,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -3740,30 +3866,31 @@ pub mod element {
         /// Structural nonzeros `(row, column)`, row-major.
         pub const PATTERN: [(u8, u8); 0] = [];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -3771,6 +3898,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -3869,30 +3999,31 @@ pub mod element {
             (10, 20),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -3900,6 +4031,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -4092,24 +4226,24 @@ pub mod element {
         /// (`x[l]`, `p[l]`, `res[l]`, `block[l]`): in each lane the bits
         /// `add_block` computes on that lane's inputs.
         pub fn add_block_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { add_block_lanes_avx512(x, p, res, block) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { add_block_lanes_avx(x, p, res, block) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
             for (l, b) in block.into_iter().enumerate() {
-                add_block(x[l], p[l], &mut res[l], b);
+                add_block(simd, x[l], p[l], &mut res[l], b);
             }
         }
         /// The body compiled with AVX-512 (32 vector registers: fewer spills).
@@ -4118,13 +4252,13 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn add_block_lanes_avx512(
+        unsafe fn add_block_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            add_block_lanes_body(x, p, res, block)
+            unsafe { add_block_lanes_body(x, p, res, block) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -4133,17 +4267,19 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn add_block_lanes_avx(
+        unsafe fn add_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            add_block_lanes_body(x, p, res, block)
+            unsafe { add_block_lanes_body(x, p, res, block) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn add_block_lanes_body(
+        unsafe fn add_block_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -4157,180 +4293,183 @@ pub mod element {
             let mut res = res.each_mut();
             #[allow(unused_mut)]
             let mut block = block;
-            let p = params::<20>(p);
-            let r3_a = F64x4::gather(&x, 2);
-            let q1_a = F64x4::gather(&x, 3);
-            let q2_a = F64x4::gather(&x, 4);
-            let q3_a = F64x4::gather(&x, 5);
-            let q4_a = F64x4::gather(&x, 6);
-            let r3_b = F64x4::gather(&x, 16);
-            let q1_b = F64x4::gather(&x, 17);
-            let q2_b = F64x4::gather(&x, 18);
-            let q3_b = F64x4::gather(&x, 19);
-            let q4_b = F64x4::gather(&x, 20);
-            let h = F64x4::gather(&p, 0);
-            let rho = F64x4::gather(&p, 1);
-            let cd = F64x4::gather(&p, 2);
-            let D = F64x4::gather(&p, 4);
-            let vm = F64x4::gather(&p, 5);
-            let vd = F64x4::gather(&p, 6);
-            let cx = F64x4::gather(&p, 7);
-            let cy = F64x4::gather(&p, 8);
-            let cz = F64x4::gather(&p, 9);
-            let depth = F64x4::gather(&p, 10);
-            let zs = F64x4::gather(&p, 11);
-            let idepth = F64x4::gather(&p, 19);
-            let t0 = 0.5 * (q1_a + q1_b);
-            let t1 = 0.5 * (q2_a + q2_b);
-            let t2 = 0.5 * (q3_a + q3_b);
-            let t3 = 0.5 * (q4_a + q4_b);
-            let t4 = t0 * t0;
-            let t5 = t1 * t1;
-            let t6 = t2 * t2;
-            let t7 = t3 * t3;
-            let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
-            let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
-            let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
-            let t11 = (t7 + (t4 - t5 - t6)) * t8;
-            let t12 = zs - 0.5 * (r3_a + r3_b);
-            let t13 = vm - vd;
-            let t14 = vd + t13 * (idepth * (depth - t12));
-            let t15 = cx * t14;
-            let t16 = cy * t14;
-            let t17 = cz * t14;
-            let t18 = D * (cd * (0.5 * rho));
-            let t19 = t9 * t15 + t10 * t16 + t11 * t17;
-            let t20 = t15 - t9 * t19;
-            let t21 = t16 - t10 * t19;
-            let t22 = t17 - t11 * t19;
-            let t23 = (t20 * t20 + t21 * t21 + t22 * t22).sqrt();
-            let t24 = h * step(t12);
-            let t25 = t13 * (0.5 * idepth);
-            let t26 = cx * t25;
-            let t27 = cy * t25;
-            let t28 = cz * t25;
-            let t29 = t9 * t26 + t10 * t27 + t11 * t28;
-            let t30 = t26 - t9 * t29;
-            let t31 = t20 * t30;
-            let t32 = t27 - t10 * t29;
-            let t33 = t21 * t32;
-            let t34 = t28 - t11 * t29;
-            let t35 = t22 * t34;
-            let t36 = t31 + t31 + (t33 + t33) + (t35 + t35);
-            let t37 = 2.0 * t23;
-            let t38 = guard_div(t20, t37);
-            let t39 = t24 * (t18 * (t23 * t30 + t36 * t38));
-            let t40 = 0.5 * t2;
-            let t41 = 2.0 * t40;
-            let t42 = 0.5 * t0;
-            let t43 = t42 + t42;
-            let t44 = (t41 - t9 * t43) * t8;
-            let t45 = 0.5 * t1;
-            let t46 = 2.0 * t45;
-            let t47 = (-t46 - t10 * t43) * t8;
-            let t48 = (t43 - t11 * t43) * t8;
-            let t49 = t15 * t44 + t16 * t47 + t17 * t48;
-            let t50 = t19 * t44 + t9 * t49;
-            let t51 = t20 * t50;
-            let t52 = t19 * t47 + t10 * t49;
-            let t53 = t21 * t52;
-            let t54 = t19 * t48 + t11 * t49;
-            let t55 = t22 * t54;
-            let t56 = -t51 - t51 + (-t53 - t53) + (-t55 - t55);
-            let t57 = t24 * (t18 * (t38 * t56 - t23 * t50));
-            let t58 = 0.5 * t3;
-            let t59 = 2.0 * t58;
-            let t60 = t45 + t45;
-            let t61 = (t59 - t9 * t60) * t8;
-            let t62 = 2.0 * t42;
-            let t63 = (-t62 - t10 * t60) * t8;
-            let t64 = (-t60 - t11 * t60) * t8;
-            let t65 = t15 * t61 + t16 * t63 + t17 * t64;
-            let t66 = t19 * t61 + t9 * t65;
-            let t67 = t20 * t66;
-            let t68 = t19 * t63 + t10 * t65;
-            let t69 = t21 * t68;
-            let t70 = t19 * t64 + t11 * t65;
-            let t71 = t22 * t70;
-            let t72 = -t67 - t67 + (-t69 - t69) + (-t71 - t71);
-            let t73 = t24 * (t18 * (t38 * t72 - t23 * t66));
-            let t74 = t40 + t40;
-            let t75 = (t62 - t9 * t74) * t8;
-            let t76 = (t59 - t10 * t74) * t8;
-            let t77 = (-t74 - t11 * t74) * t8;
-            let t78 = t15 * t75 + t16 * t76 + t17 * t77;
-            let t79 = t19 * t75 + t9 * t78;
-            let t80 = t20 * t79;
-            let t81 = t19 * t76 + t10 * t78;
-            let t82 = t21 * t81;
-            let t83 = t19 * t77 + t11 * t78;
-            let t84 = t22 * t83;
-            let t85 = -t80 - t80 + (-t82 - t82) + (-t84 - t84);
-            let t86 = t24 * (t18 * (t38 * t85 - t23 * t79));
-            let t87 = t58 + t58;
-            let t88 = (t46 - t9 * t87) * t8;
-            let t89 = (t41 - t10 * t87) * t8;
-            let t90 = (t87 - t11 * t87) * t8;
-            let t91 = t15 * t88 + t16 * t89 + t17 * t90;
-            let t92 = t19 * t88 + t9 * t91;
-            let t93 = t20 * t92;
-            let t94 = t19 * t89 + t10 * t91;
-            let t95 = t21 * t94;
-            let t96 = t19 * t90 + t11 * t91;
-            let t97 = t22 * t96;
-            let t98 = -t93 - t93 + (-t95 - t95) + (-t97 - t97);
-            let t99 = t24 * (t18 * (t38 * t98 - t23 * t92));
-            let t100 = guard_div(t21, t37);
-            let t101 = t24 * (t18 * (t23 * t32 + t36 * t100));
-            let t102 = t24 * (t18 * (t56 * t100 - t23 * t52));
-            let t103 = t24 * (t18 * (t72 * t100 - t23 * t68));
-            let t104 = t24 * (t18 * (t85 * t100 - t23 * t81));
-            let t105 = t24 * (t18 * (t98 * t100 - t23 * t94));
-            let t106 = guard_div(t22, t37);
-            let t107 = t24 * (t18 * (t23 * t34 + t36 * t106));
-            let t108 = t24 * (t18 * (t56 * t106 - t23 * t54));
-            let t109 = t24 * (t18 * (t72 * t106 - t23 * t70));
-            let t110 = t24 * (t18 * (t85 * t106 - t23 * t83));
-            let t111 = t24 * (t18 * (t98 * t106 - t23 * t96));
-            add_pair(&mut res, 8, t18 * (t23 * t20) * t24, t18 * (t23 * t21) * t24);
-            add_pair(&mut res, 10, t18 * (t23 * t22) * t24, -0.0);
-            add_pair(&mut block, 226, t39, t57);
-            add_pair(&mut block, 228, t73, t86);
-            add_pair(&mut block, 230, t99, -0.0);
-            add_pair(&mut block, 240, t39, t57);
-            add_pair(&mut block, 242, t73, t86);
-            add_pair(&mut block, 244, t99, -0.0);
-            add_pair(&mut block, 254, t101, t102);
-            add_pair(&mut block, 256, t103, t104);
-            add_pair(&mut block, 258, t105, -0.0);
-            add_pair(&mut block, 268, t101, t102);
-            add_pair(&mut block, 270, t103, t104);
-            add_pair(&mut block, 272, t105, -0.0);
-            add_pair(&mut block, 282, t107, t108);
-            add_pair(&mut block, 284, t109, t110);
-            add_pair(&mut block, 286, t111, -0.0);
-            add_pair(&mut block, 296, t107, t108);
-            add_pair(&mut block, 298, t109, t110);
-            add_pair(&mut block, 300, t111, -0.0);
+            unsafe {
+                let p = params::<20>(p);
+                let r3_a = F64x4::gather(&x, 2);
+                let q1_a = F64x4::gather(&x, 3);
+                let q2_a = F64x4::gather(&x, 4);
+                let q3_a = F64x4::gather(&x, 5);
+                let q4_a = F64x4::gather(&x, 6);
+                let r3_b = F64x4::gather(&x, 16);
+                let q1_b = F64x4::gather(&x, 17);
+                let q2_b = F64x4::gather(&x, 18);
+                let q3_b = F64x4::gather(&x, 19);
+                let q4_b = F64x4::gather(&x, 20);
+                let h = F64x4::gather(&p, 0);
+                let rho = F64x4::gather(&p, 1);
+                let cd = F64x4::gather(&p, 2);
+                let D = F64x4::gather(&p, 4);
+                let vm = F64x4::gather(&p, 5);
+                let vd = F64x4::gather(&p, 6);
+                let cx = F64x4::gather(&p, 7);
+                let cy = F64x4::gather(&p, 8);
+                let cz = F64x4::gather(&p, 9);
+                let depth = F64x4::gather(&p, 10);
+                let zs = F64x4::gather(&p, 11);
+                let idepth = F64x4::gather(&p, 19);
+                let t0 = 0.5 * (q1_a + q1_b);
+                let t1 = 0.5 * (q2_a + q2_b);
+                let t2 = 0.5 * (q3_a + q3_b);
+                let t3 = 0.5 * (q4_a + q4_b);
+                let t4 = t0 * t0;
+                let t5 = t1 * t1;
+                let t6 = t2 * t2;
+                let t7 = t3 * t3;
+                let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
+                let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
+                let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
+                let t11 = (t7 + (t4 - t5 - t6)) * t8;
+                let t12 = zs - 0.5 * (r3_a + r3_b);
+                let t13 = vm - vd;
+                let t14 = vd + t13 * (idepth * (depth - t12));
+                let t15 = cx * t14;
+                let t16 = cy * t14;
+                let t17 = cz * t14;
+                let t18 = D * (cd * (0.5 * rho));
+                let t19 = t9 * t15 + t10 * t16 + t11 * t17;
+                let t20 = t15 - t9 * t19;
+                let t21 = t16 - t10 * t19;
+                let t22 = t17 - t11 * t19;
+                let t23 = (t20 * t20 + t21 * t21 + t22 * t22).sqrt();
+                let t24 = h * step(t12);
+                let t25 = t13 * (0.5 * idepth);
+                let t26 = cx * t25;
+                let t27 = cy * t25;
+                let t28 = cz * t25;
+                let t29 = t9 * t26 + t10 * t27 + t11 * t28;
+                let t30 = t26 - t9 * t29;
+                let t31 = t20 * t30;
+                let t32 = t27 - t10 * t29;
+                let t33 = t21 * t32;
+                let t34 = t28 - t11 * t29;
+                let t35 = t22 * t34;
+                let t36 = t31 + t31 + (t33 + t33) + (t35 + t35);
+                let t37 = 2.0 * t23;
+                let t38 = guard_div(t20, t37);
+                let t39 = t24 * (t18 * (t23 * t30 + t36 * t38));
+                let t40 = 0.5 * t2;
+                let t41 = 2.0 * t40;
+                let t42 = 0.5 * t0;
+                let t43 = t42 + t42;
+                let t44 = (t41 - t9 * t43) * t8;
+                let t45 = 0.5 * t1;
+                let t46 = 2.0 * t45;
+                let t47 = (-t46 - t10 * t43) * t8;
+                let t48 = (t43 - t11 * t43) * t8;
+                let t49 = t15 * t44 + t16 * t47 + t17 * t48;
+                let t50 = t19 * t44 + t9 * t49;
+                let t51 = t20 * t50;
+                let t52 = t19 * t47 + t10 * t49;
+                let t53 = t21 * t52;
+                let t54 = t19 * t48 + t11 * t49;
+                let t55 = t22 * t54;
+                let t56 = -t51 - t51 + (-t53 - t53) + (-t55 - t55);
+                let t57 = t24 * (t18 * (t38 * t56 - t23 * t50));
+                let t58 = 0.5 * t3;
+                let t59 = 2.0 * t58;
+                let t60 = t45 + t45;
+                let t61 = (t59 - t9 * t60) * t8;
+                let t62 = 2.0 * t42;
+                let t63 = (-t62 - t10 * t60) * t8;
+                let t64 = (-t60 - t11 * t60) * t8;
+                let t65 = t15 * t61 + t16 * t63 + t17 * t64;
+                let t66 = t19 * t61 + t9 * t65;
+                let t67 = t20 * t66;
+                let t68 = t19 * t63 + t10 * t65;
+                let t69 = t21 * t68;
+                let t70 = t19 * t64 + t11 * t65;
+                let t71 = t22 * t70;
+                let t72 = -t67 - t67 + (-t69 - t69) + (-t71 - t71);
+                let t73 = t24 * (t18 * (t38 * t72 - t23 * t66));
+                let t74 = t40 + t40;
+                let t75 = (t62 - t9 * t74) * t8;
+                let t76 = (t59 - t10 * t74) * t8;
+                let t77 = (-t74 - t11 * t74) * t8;
+                let t78 = t15 * t75 + t16 * t76 + t17 * t77;
+                let t79 = t19 * t75 + t9 * t78;
+                let t80 = t20 * t79;
+                let t81 = t19 * t76 + t10 * t78;
+                let t82 = t21 * t81;
+                let t83 = t19 * t77 + t11 * t78;
+                let t84 = t22 * t83;
+                let t85 = -t80 - t80 + (-t82 - t82) + (-t84 - t84);
+                let t86 = t24 * (t18 * (t38 * t85 - t23 * t79));
+                let t87 = t58 + t58;
+                let t88 = (t46 - t9 * t87) * t8;
+                let t89 = (t41 - t10 * t87) * t8;
+                let t90 = (t87 - t11 * t87) * t8;
+                let t91 = t15 * t88 + t16 * t89 + t17 * t90;
+                let t92 = t19 * t88 + t9 * t91;
+                let t93 = t20 * t92;
+                let t94 = t19 * t89 + t10 * t91;
+                let t95 = t21 * t94;
+                let t96 = t19 * t90 + t11 * t91;
+                let t97 = t22 * t96;
+                let t98 = -t93 - t93 + (-t95 - t95) + (-t97 - t97);
+                let t99 = t24 * (t18 * (t38 * t98 - t23 * t92));
+                let t100 = guard_div(t21, t37);
+                let t101 = t24 * (t18 * (t23 * t32 + t36 * t100));
+                let t102 = t24 * (t18 * (t56 * t100 - t23 * t52));
+                let t103 = t24 * (t18 * (t72 * t100 - t23 * t68));
+                let t104 = t24 * (t18 * (t85 * t100 - t23 * t81));
+                let t105 = t24 * (t18 * (t98 * t100 - t23 * t94));
+                let t106 = guard_div(t22, t37);
+                let t107 = t24 * (t18 * (t23 * t34 + t36 * t106));
+                let t108 = t24 * (t18 * (t56 * t106 - t23 * t54));
+                let t109 = t24 * (t18 * (t72 * t106 - t23 * t70));
+                let t110 = t24 * (t18 * (t85 * t106 - t23 * t83));
+                let t111 = t24 * (t18 * (t98 * t106 - t23 * t96));
+                add_pair(&mut res, 8, t18 * (t23 * t20) * t24, t18 * (t23 * t21) * t24);
+                add_pair(&mut res, 10, t18 * (t23 * t22) * t24, -0.0);
+                add_pair(&mut block, 226, t39, t57);
+                add_pair(&mut block, 228, t73, t86);
+                add_pair(&mut block, 230, t99, -0.0);
+                add_pair(&mut block, 240, t39, t57);
+                add_pair(&mut block, 242, t73, t86);
+                add_pair(&mut block, 244, t99, -0.0);
+                add_pair(&mut block, 254, t101, t102);
+                add_pair(&mut block, 256, t103, t104);
+                add_pair(&mut block, 258, t105, -0.0);
+                add_pair(&mut block, 268, t101, t102);
+                add_pair(&mut block, 270, t103, t104);
+                add_pair(&mut block, 272, t105, -0.0);
+                add_pair(&mut block, 282, t107, t108);
+                add_pair(&mut block, 284, t109, t110);
+                add_pair(&mut block, 286, t111, -0.0);
+                add_pair(&mut block, 296, t107, t108);
+                add_pair(&mut block, 298, t109, t110);
+                add_pair(&mut block, 300, t111, -0.0);
+            }
         }
         /// `residual` for four elements at once, element `l` in lane `l`:
         /// in each lane the bits `residual` computes on that lane's inputs.
         pub fn residual_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { residual_lanes_avx512(x, p, res) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { residual_lanes_avx(x, p, res) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
+            let _ = simd;
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
@@ -4341,12 +4480,12 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn residual_lanes_avx512(
+        unsafe fn residual_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -4355,16 +4494,18 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn residual_lanes_avx(
+        unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn residual_lanes_body(
+        unsafe fn residual_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -4375,55 +4516,57 @@ pub mod element {
                 atan_ratio_ds,
             };
             let mut res = res.each_mut();
-            let p = params::<20>(p);
-            let r3_a = F64x4::gather(&x, 2);
-            let q1_a = F64x4::gather(&x, 3);
-            let q2_a = F64x4::gather(&x, 4);
-            let q3_a = F64x4::gather(&x, 5);
-            let q4_a = F64x4::gather(&x, 6);
-            let r3_b = F64x4::gather(&x, 16);
-            let q1_b = F64x4::gather(&x, 17);
-            let q2_b = F64x4::gather(&x, 18);
-            let q3_b = F64x4::gather(&x, 19);
-            let q4_b = F64x4::gather(&x, 20);
-            let h = F64x4::gather(&p, 0);
-            let rho = F64x4::gather(&p, 1);
-            let cd = F64x4::gather(&p, 2);
-            let D = F64x4::gather(&p, 4);
-            let vm = F64x4::gather(&p, 5);
-            let vd = F64x4::gather(&p, 6);
-            let cx = F64x4::gather(&p, 7);
-            let cy = F64x4::gather(&p, 8);
-            let cz = F64x4::gather(&p, 9);
-            let depth = F64x4::gather(&p, 10);
-            let zs = F64x4::gather(&p, 11);
-            let idepth = F64x4::gather(&p, 19);
-            let t0 = 0.5 * (q1_a + q1_b);
-            let t1 = 0.5 * (q2_a + q2_b);
-            let t2 = 0.5 * (q3_a + q3_b);
-            let t3 = 0.5 * (q4_a + q4_b);
-            let t4 = t0 * t0;
-            let t5 = t1 * t1;
-            let t6 = t2 * t2;
-            let t7 = t3 * t3;
-            let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
-            let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
-            let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
-            let t11 = (t7 + (t4 - t5 - t6)) * t8;
-            let t12 = zs - 0.5 * (r3_a + r3_b);
-            let t13 = vd + (vm - vd) * (idepth * (depth - t12));
-            let t14 = cx * t13;
-            let t15 = cy * t13;
-            let t16 = cz * t13;
-            let t17 = D * (cd * (0.5 * rho));
-            let t18 = t9 * t14 + t10 * t15 + t11 * t16;
-            let t19 = t14 - t9 * t18;
-            let t20 = t15 - t10 * t18;
-            let t21 = t16 - t11 * t18;
-            let t22 = (t19 * t19 + t20 * t20 + t21 * t21).sqrt();
-            let t23 = h * step(t12);
-            add_pair(&mut res, 8, t17 * (t22 * t19) * t23, t17 * (t22 * t20) * t23);
-            add_pair(&mut res, 10, t17 * (t22 * t21) * t23, -0.0);
+            unsafe {
+                let p = params::<20>(p);
+                let r3_a = F64x4::gather(&x, 2);
+                let q1_a = F64x4::gather(&x, 3);
+                let q2_a = F64x4::gather(&x, 4);
+                let q3_a = F64x4::gather(&x, 5);
+                let q4_a = F64x4::gather(&x, 6);
+                let r3_b = F64x4::gather(&x, 16);
+                let q1_b = F64x4::gather(&x, 17);
+                let q2_b = F64x4::gather(&x, 18);
+                let q3_b = F64x4::gather(&x, 19);
+                let q4_b = F64x4::gather(&x, 20);
+                let h = F64x4::gather(&p, 0);
+                let rho = F64x4::gather(&p, 1);
+                let cd = F64x4::gather(&p, 2);
+                let D = F64x4::gather(&p, 4);
+                let vm = F64x4::gather(&p, 5);
+                let vd = F64x4::gather(&p, 6);
+                let cx = F64x4::gather(&p, 7);
+                let cy = F64x4::gather(&p, 8);
+                let cz = F64x4::gather(&p, 9);
+                let depth = F64x4::gather(&p, 10);
+                let zs = F64x4::gather(&p, 11);
+                let idepth = F64x4::gather(&p, 19);
+                let t0 = 0.5 * (q1_a + q1_b);
+                let t1 = 0.5 * (q2_a + q2_b);
+                let t2 = 0.5 * (q3_a + q3_b);
+                let t3 = 0.5 * (q4_a + q4_b);
+                let t4 = t0 * t0;
+                let t5 = t1 * t1;
+                let t6 = t2 * t2;
+                let t7 = t3 * t3;
+                let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
+                let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
+                let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
+                let t11 = (t7 + (t4 - t5 - t6)) * t8;
+                let t12 = zs - 0.5 * (r3_a + r3_b);
+                let t13 = vd + (vm - vd) * (idepth * (depth - t12));
+                let t14 = cx * t13;
+                let t15 = cy * t13;
+                let t16 = cz * t13;
+                let t17 = D * (cd * (0.5 * rho));
+                let t18 = t9 * t14 + t10 * t15 + t11 * t16;
+                let t19 = t14 - t9 * t18;
+                let t20 = t15 - t10 * t18;
+                let t21 = t16 - t11 * t18;
+                let t22 = (t19 * t19 + t20 * t20 + t21 * t21).sqrt();
+                let t23 = h * step(t12);
+                add_pair(&mut res, 8, t17 * (t22 * t19) * t23, t17 * (t22 * t20) * t23);
+                add_pair(&mut res, 10, t17 * (t22 * t21) * t23, -0.0);
+            }
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -4553,30 +4696,31 @@ pub mod element {
             (10, 20),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -4584,6 +4728,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -4879,24 +5026,24 @@ pub mod element {
         /// (`x[l]`, `p[l]`, `res[l]`, `block[l]`): in each lane the bits
         /// `add_block` computes on that lane's inputs.
         pub fn add_block_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { add_block_lanes_avx512(x, p, res, block) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { add_block_lanes_avx(x, p, res, block) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
             for (l, b) in block.into_iter().enumerate() {
-                add_block(x[l], p[l], &mut res[l], b);
+                add_block(simd, x[l], p[l], &mut res[l], b);
             }
         }
         /// The body compiled with AVX-512 (32 vector registers: fewer spills).
@@ -4905,13 +5052,13 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn add_block_lanes_avx512(
+        unsafe fn add_block_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            add_block_lanes_body(x, p, res, block)
+            unsafe { add_block_lanes_body(x, p, res, block) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -4920,17 +5067,19 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn add_block_lanes_avx(
+        unsafe fn add_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            add_block_lanes_body(x, p, res, block)
+            unsafe { add_block_lanes_body(x, p, res, block) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn add_block_lanes_body(
+        unsafe fn add_block_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -4944,287 +5093,304 @@ pub mod element {
             let mut res = res.each_mut();
             #[allow(unused_mut)]
             let mut block = block;
-            let p = params::<20>(p);
-            let r1_a = F64x4::gather(&x, 0);
-            let r2_a = F64x4::gather(&x, 1);
-            let r3_a = F64x4::gather(&x, 2);
-            let q1_a = F64x4::gather(&x, 3);
-            let q2_a = F64x4::gather(&x, 4);
-            let q3_a = F64x4::gather(&x, 5);
-            let q4_a = F64x4::gather(&x, 6);
-            let r1_b = F64x4::gather(&x, 14);
-            let r2_b = F64x4::gather(&x, 15);
-            let r3_b = F64x4::gather(&x, 16);
-            let q1_b = F64x4::gather(&x, 17);
-            let q2_b = F64x4::gather(&x, 18);
-            let q3_b = F64x4::gather(&x, 19);
-            let q4_b = F64x4::gather(&x, 20);
-            let h = F64x4::gather(&p, 0);
-            let rho = F64x4::gather(&p, 1);
-            let cd = F64x4::gather(&p, 2);
-            let cm = F64x4::gather(&p, 3);
-            let D = F64x4::gather(&p, 4);
-            let depth = F64x4::gather(&p, 10);
-            let zs = F64x4::gather(&p, 11);
-            let uw = F64x4::gather(&p, 12);
-            let aw = F64x4::gather(&p, 13);
-            let k = F64x4::gather(&p, 14);
-            let bx = F64x4::gather(&p, 15);
-            let by = F64x4::gather(&p, 16);
-            let phi0 = F64x4::gather(&p, 17);
-            let wf = F64x4::gather(&p, 18);
-            let t0 = 0.5 * (q1_a + q1_b);
-            let t1 = 0.5 * (q2_a + q2_b);
-            let t2 = 0.5 * (q3_a + q3_b);
-            let t3 = 0.5 * (q4_a + q4_b);
-            let t4 = t0 * t0;
-            let t5 = t1 * t1;
-            let t6 = t2 * t2;
-            let t7 = t3 * t3;
-            let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
-            let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
-            let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
-            let t11 = (t7 + (t4 - t5 - t6)) * t8;
-            let t12 = zs - 0.5 * (r3_a + r3_b);
-            let t13 = phi0
-                + k * (bx * (0.5 * (r1_a + r1_b)) + by * (0.5 * (r2_a + r2_b)));
-            let t14 = (-(k * t12)).exp();
-            let t15 = (-(k * (2.0 * depth - t12))).exp();
-            let t16 = wf * (t14 + t15);
-            let t17 = wf * (t14 - t15);
-            let t18 = t13.cos();
-            let t19 = t13.sin();
-            let t20 = t16 * t18;
-            let t21 = uw * (bx * t20);
-            let t22 = uw * (by * t20);
-            let t23 = uw * (t17 * t19);
-            let t24 = t16 * t19;
-            let t25 = aw * (bx * t24);
-            let t26 = aw * (by * t24);
-            let t27 = aw * (t17 * t18);
-            let t28 = D * (cd * (0.5 * rho));
-            let t29 = t9 * t21 + t10 * t22 + t11 * t23;
-            let t30 = t21 - t9 * t29;
-            let t31 = t22 - t10 * t29;
-            let t32 = t23 - t11 * t29;
-            let t33 = (t30 * t30 + t31 * t31 + t32 * t32).sqrt();
-            let t34 = rho * cm * (0.7853981633974483 * (D * D));
-            let t35 = t9 * t25 + t10 * t26 - t11 * t27;
-            let t36 = h * step(t12);
-            let t37 = k * (0.5 * bx);
-            let t38 = t19 * t37;
-            let t39 = t16 * t38;
-            let t40 = uw * (bx * t39);
-            let t41 = uw * (by * t39);
-            let t42 = t18 * t37;
-            let t43 = uw * (t17 * t42);
-            let t44 = -(t9 * t40) - t10 * t41 + t11 * t43;
-            let t45 = -t40 - t9 * t44;
-            let t46 = t30 * t45;
-            let t47 = -t41 - t10 * t44;
-            let t48 = t31 * t47;
-            let t49 = t43 - t11 * t44;
-            let t50 = t32 * t49;
-            let t51 = t46 + t46 + (t48 + t48) + (t50 + t50);
-            let t52 = 2.0 * t33;
-            let t53 = guard_div(t30, t52);
-            let t54 = t16 * t42;
-            let t55 = aw * (bx * t54);
-            let t56 = aw * (by * t54);
-            let t57 = aw * (t17 * t38);
-            let t58 = t9 * t55 + t10 * t56 + t11 * t57;
-            let t59 = t36 * (t28 * (t33 * t45 + t51 * t53) + t34 * (t55 - t9 * t58));
-            let t60 = k * (0.5 * by);
-            let t61 = t19 * t60;
-            let t62 = t16 * t61;
-            let t63 = uw * (bx * t62);
-            let t64 = uw * (by * t62);
-            let t65 = t18 * t60;
-            let t66 = uw * (t17 * t65);
-            let t67 = -(t9 * t63) - t10 * t64 + t11 * t66;
-            let t68 = -t63 - t9 * t67;
-            let t69 = t30 * t68;
-            let t70 = -t64 - t10 * t67;
-            let t71 = t31 * t70;
-            let t72 = t66 - t11 * t67;
-            let t73 = t32 * t72;
-            let t74 = t69 + t69 + (t71 + t71) + (t73 + t73);
-            let t75 = t16 * t65;
-            let t76 = aw * (bx * t75);
-            let t77 = aw * (by * t75);
-            let t78 = aw * (t17 * t61);
-            let t79 = t9 * t76 + t10 * t77 + t11 * t78;
-            let t80 = t36 * (t28 * (t33 * t68 + t53 * t74) + t34 * (t76 - t9 * t79));
-            let t81 = t14 * (-0.5 * k);
-            let t82 = t15 * (0.5 * k);
-            let t83 = wf * (-t81 - t82);
-            let t84 = t18 * t83;
-            let t85 = uw * (bx * t84);
-            let t86 = uw * (by * t84);
-            let t87 = wf * (t82 - t81);
-            let t88 = uw * (t19 * t87);
-            let t89 = t9 * t85 + t10 * t86 + t11 * t88;
-            let t90 = t85 - t9 * t89;
-            let t91 = t30 * t90;
-            let t92 = t86 - t10 * t89;
-            let t93 = t31 * t92;
-            let t94 = t88 - t11 * t89;
-            let t95 = t32 * t94;
-            let t96 = t91 + t91 + (t93 + t93) + (t95 + t95);
-            let t97 = t19 * t83;
-            let t98 = aw * (bx * t97);
-            let t99 = aw * (by * t97);
-            let t100 = aw * (t18 * t87);
-            let t101 = t9 * t98 + t10 * t99 - t11 * t100;
-            let t102 = t36 * (t28 * (t33 * t90 + t53 * t96) + t34 * (t98 - t9 * t101));
-            let t103 = 0.5 * t2;
-            let t104 = 2.0 * t103;
-            let t105 = 0.5 * t0;
-            let t106 = t105 + t105;
-            let t107 = (t104 - t9 * t106) * t8;
-            let t108 = 0.5 * t1;
-            let t109 = 2.0 * t108;
-            let t110 = (-t109 - t10 * t106) * t8;
-            let t111 = (t106 - t11 * t106) * t8;
-            let t112 = t21 * t107 + t22 * t110 + t23 * t111;
-            let t113 = t29 * t107 + t9 * t112;
-            let t114 = t30 * t113;
-            let t115 = t29 * t110 + t10 * t112;
-            let t116 = t31 * t115;
-            let t117 = t29 * t111 + t11 * t112;
-            let t118 = t32 * t117;
-            let t119 = -t114 - t114 + (-t116 - t116) + (-t118 - t118);
-            let t120 = t25 * t107 + t26 * t110 - t27 * t111;
-            let t121 = t36
-                * (t28 * (t53 * t119 - t33 * t113) - t34 * (t35 * t107 + t9 * t120));
-            let t122 = 0.5 * t3;
-            let t123 = 2.0 * t122;
-            let t124 = t108 + t108;
-            let t125 = (t123 - t9 * t124) * t8;
-            let t126 = 2.0 * t105;
-            let t127 = (-t126 - t10 * t124) * t8;
-            let t128 = (-t124 - t11 * t124) * t8;
-            let t129 = t21 * t125 + t22 * t127 + t23 * t128;
-            let t130 = t29 * t125 + t9 * t129;
-            let t131 = t30 * t130;
-            let t132 = t29 * t127 + t10 * t129;
-            let t133 = t31 * t132;
-            let t134 = t29 * t128 + t11 * t129;
-            let t135 = t32 * t134;
-            let t136 = -t131 - t131 + (-t133 - t133) + (-t135 - t135);
-            let t137 = t25 * t125 + t26 * t127 - t27 * t128;
-            let t138 = t36
-                * (t28 * (t53 * t136 - t33 * t130) - t34 * (t35 * t125 + t9 * t137));
-            let t139 = t103 + t103;
-            let t140 = (t126 - t9 * t139) * t8;
-            let t141 = (t123 - t10 * t139) * t8;
-            let t142 = (-t139 - t11 * t139) * t8;
-            let t143 = t21 * t140 + t22 * t141 + t23 * t142;
-            let t144 = t29 * t140 + t9 * t143;
-            let t145 = t30 * t144;
-            let t146 = t29 * t141 + t10 * t143;
-            let t147 = t31 * t146;
-            let t148 = t29 * t142 + t11 * t143;
-            let t149 = t32 * t148;
-            let t150 = -t145 - t145 + (-t147 - t147) + (-t149 - t149);
-            let t151 = t25 * t140 + t26 * t141 - t27 * t142;
-            let t152 = t36
-                * (t28 * (t53 * t150 - t33 * t144) - t34 * (t35 * t140 + t9 * t151));
-            let t153 = t122 + t122;
-            let t154 = (t109 - t9 * t153) * t8;
-            let t155 = (t104 - t10 * t153) * t8;
-            let t156 = (t153 - t11 * t153) * t8;
-            let t157 = t21 * t154 + t22 * t155 + t23 * t156;
-            let t158 = t29 * t154 + t9 * t157;
-            let t159 = t30 * t158;
-            let t160 = t29 * t155 + t10 * t157;
-            let t161 = t31 * t160;
-            let t162 = t29 * t156 + t11 * t157;
-            let t163 = t32 * t162;
-            let t164 = -t159 - t159 + (-t161 - t161) + (-t163 - t163);
-            let t165 = t25 * t154 + t26 * t155 - t27 * t156;
-            let t166 = t36
-                * (t28 * (t53 * t164 - t33 * t158) - t34 * (t35 * t154 + t9 * t165));
-            let t167 = guard_div(t31, t52);
-            let t168 = t36 * (t28 * (t33 * t47 + t51 * t167) + t34 * (t56 - t10 * t58));
-            let t169 = t36 * (t28 * (t33 * t70 + t74 * t167) + t34 * (t77 - t10 * t79));
-            let t170 = t36 * (t28 * (t33 * t92 + t96 * t167) + t34 * (t99 - t10 * t101));
-            let t171 = t36
-                * (t28 * (t119 * t167 - t33 * t115) - t34 * (t35 * t110 + t10 * t120));
-            let t172 = t36
-                * (t28 * (t136 * t167 - t33 * t132) - t34 * (t35 * t127 + t10 * t137));
-            let t173 = t36
-                * (t28 * (t150 * t167 - t33 * t146) - t34 * (t35 * t141 + t10 * t151));
-            let t174 = t36
-                * (t28 * (t164 * t167 - t33 * t160) - t34 * (t35 * t155 + t10 * t165));
-            let t175 = guard_div(t32, t52);
-            let t176 = t36 * (t28 * (t33 * t49 + t51 * t175) + t34 * (t57 - t11 * t58));
-            let t177 = t36 * (t28 * (t33 * t72 + t74 * t175) + t34 * (t78 - t11 * t79));
-            let t178 = t36
-                * (t28 * (t33 * t94 + t96 * t175) + t34 * (-t100 - t11 * t101));
-            let t179 = t36
-                * (t28 * (t119 * t175 - t33 * t117) - t34 * (t35 * t111 + t11 * t120));
-            let t180 = t36
-                * (t28 * (t136 * t175 - t33 * t134) - t34 * (t35 * t128 + t11 * t137));
-            let t181 = t36
-                * (t28 * (t150 * t175 - t33 * t148) - t34 * (t35 * t142 + t11 * t151));
-            let t182 = t36
-                * (t28 * (t164 * t175 - t33 * t162) - t34 * (t35 * t156 + t11 * t165));
-            add_pair(
-                &mut res,
-                8,
-                (t28 * (t33 * t30) + t34 * (t25 - t9 * t35)) * t36,
-                (t28 * (t33 * t31) + t34 * (t26 - t10 * t35)) * t36,
-            );
-            add_pair(
-                &mut res,
-                10,
-                (t28 * (t33 * t32) + t34 * (-t27 - t11 * t35)) * t36,
-                -0.0,
-            );
-            add_pair(&mut block, 224, t59, t80);
-            add_pair(&mut block, 226, t102, t121);
-            add_pair(&mut block, 228, t138, t152);
-            add_pair(&mut block, 230, t166, -0.0);
-            add_pair(&mut block, 238, t59, t80);
-            add_pair(&mut block, 240, t102, t121);
-            add_pair(&mut block, 242, t138, t152);
-            add_pair(&mut block, 244, t166, -0.0);
-            add_pair(&mut block, 252, t168, t169);
-            add_pair(&mut block, 254, t170, t171);
-            add_pair(&mut block, 256, t172, t173);
-            add_pair(&mut block, 258, t174, -0.0);
-            add_pair(&mut block, 266, t168, t169);
-            add_pair(&mut block, 268, t170, t171);
-            add_pair(&mut block, 270, t172, t173);
-            add_pair(&mut block, 272, t174, -0.0);
-            add_pair(&mut block, 280, t176, t177);
-            add_pair(&mut block, 282, t178, t179);
-            add_pair(&mut block, 284, t180, t181);
-            add_pair(&mut block, 286, t182, -0.0);
-            add_pair(&mut block, 294, t176, t177);
-            add_pair(&mut block, 296, t178, t179);
-            add_pair(&mut block, 298, t180, t181);
-            add_pair(&mut block, 300, t182, -0.0);
+            unsafe {
+                let p = params::<20>(p);
+                let r1_a = F64x4::gather(&x, 0);
+                let r2_a = F64x4::gather(&x, 1);
+                let r3_a = F64x4::gather(&x, 2);
+                let q1_a = F64x4::gather(&x, 3);
+                let q2_a = F64x4::gather(&x, 4);
+                let q3_a = F64x4::gather(&x, 5);
+                let q4_a = F64x4::gather(&x, 6);
+                let r1_b = F64x4::gather(&x, 14);
+                let r2_b = F64x4::gather(&x, 15);
+                let r3_b = F64x4::gather(&x, 16);
+                let q1_b = F64x4::gather(&x, 17);
+                let q2_b = F64x4::gather(&x, 18);
+                let q3_b = F64x4::gather(&x, 19);
+                let q4_b = F64x4::gather(&x, 20);
+                let h = F64x4::gather(&p, 0);
+                let rho = F64x4::gather(&p, 1);
+                let cd = F64x4::gather(&p, 2);
+                let cm = F64x4::gather(&p, 3);
+                let D = F64x4::gather(&p, 4);
+                let depth = F64x4::gather(&p, 10);
+                let zs = F64x4::gather(&p, 11);
+                let uw = F64x4::gather(&p, 12);
+                let aw = F64x4::gather(&p, 13);
+                let k = F64x4::gather(&p, 14);
+                let bx = F64x4::gather(&p, 15);
+                let by = F64x4::gather(&p, 16);
+                let phi0 = F64x4::gather(&p, 17);
+                let wf = F64x4::gather(&p, 18);
+                let t0 = 0.5 * (q1_a + q1_b);
+                let t1 = 0.5 * (q2_a + q2_b);
+                let t2 = 0.5 * (q3_a + q3_b);
+                let t3 = 0.5 * (q4_a + q4_b);
+                let t4 = t0 * t0;
+                let t5 = t1 * t1;
+                let t6 = t2 * t2;
+                let t7 = t3 * t3;
+                let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
+                let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
+                let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
+                let t11 = (t7 + (t4 - t5 - t6)) * t8;
+                let t12 = zs - 0.5 * (r3_a + r3_b);
+                let t13 = phi0
+                    + k * (bx * (0.5 * (r1_a + r1_b)) + by * (0.5 * (r2_a + r2_b)));
+                let t14 = (-(k * t12)).exp();
+                let t15 = (-(k * (2.0 * depth - t12))).exp();
+                let t16 = wf * (t14 + t15);
+                let t17 = wf * (t14 - t15);
+                let t18 = t13.cos();
+                let t19 = t13.sin();
+                let t20 = t16 * t18;
+                let t21 = uw * (bx * t20);
+                let t22 = uw * (by * t20);
+                let t23 = uw * (t17 * t19);
+                let t24 = t16 * t19;
+                let t25 = aw * (bx * t24);
+                let t26 = aw * (by * t24);
+                let t27 = aw * (t17 * t18);
+                let t28 = D * (cd * (0.5 * rho));
+                let t29 = t9 * t21 + t10 * t22 + t11 * t23;
+                let t30 = t21 - t9 * t29;
+                let t31 = t22 - t10 * t29;
+                let t32 = t23 - t11 * t29;
+                let t33 = (t30 * t30 + t31 * t31 + t32 * t32).sqrt();
+                let t34 = rho * cm * (0.7853981633974483 * (D * D));
+                let t35 = t9 * t25 + t10 * t26 - t11 * t27;
+                let t36 = h * step(t12);
+                let t37 = k * (0.5 * bx);
+                let t38 = t19 * t37;
+                let t39 = t16 * t38;
+                let t40 = uw * (bx * t39);
+                let t41 = uw * (by * t39);
+                let t42 = t18 * t37;
+                let t43 = uw * (t17 * t42);
+                let t44 = -(t9 * t40) - t10 * t41 + t11 * t43;
+                let t45 = -t40 - t9 * t44;
+                let t46 = t30 * t45;
+                let t47 = -t41 - t10 * t44;
+                let t48 = t31 * t47;
+                let t49 = t43 - t11 * t44;
+                let t50 = t32 * t49;
+                let t51 = t46 + t46 + (t48 + t48) + (t50 + t50);
+                let t52 = 2.0 * t33;
+                let t53 = guard_div(t30, t52);
+                let t54 = t16 * t42;
+                let t55 = aw * (bx * t54);
+                let t56 = aw * (by * t54);
+                let t57 = aw * (t17 * t38);
+                let t58 = t9 * t55 + t10 * t56 + t11 * t57;
+                let t59 = t36 * (t28 * (t33 * t45 + t51 * t53) + t34 * (t55 - t9 * t58));
+                let t60 = k * (0.5 * by);
+                let t61 = t19 * t60;
+                let t62 = t16 * t61;
+                let t63 = uw * (bx * t62);
+                let t64 = uw * (by * t62);
+                let t65 = t18 * t60;
+                let t66 = uw * (t17 * t65);
+                let t67 = -(t9 * t63) - t10 * t64 + t11 * t66;
+                let t68 = -t63 - t9 * t67;
+                let t69 = t30 * t68;
+                let t70 = -t64 - t10 * t67;
+                let t71 = t31 * t70;
+                let t72 = t66 - t11 * t67;
+                let t73 = t32 * t72;
+                let t74 = t69 + t69 + (t71 + t71) + (t73 + t73);
+                let t75 = t16 * t65;
+                let t76 = aw * (bx * t75);
+                let t77 = aw * (by * t75);
+                let t78 = aw * (t17 * t61);
+                let t79 = t9 * t76 + t10 * t77 + t11 * t78;
+                let t80 = t36 * (t28 * (t33 * t68 + t53 * t74) + t34 * (t76 - t9 * t79));
+                let t81 = t14 * (-0.5 * k);
+                let t82 = t15 * (0.5 * k);
+                let t83 = wf * (-t81 - t82);
+                let t84 = t18 * t83;
+                let t85 = uw * (bx * t84);
+                let t86 = uw * (by * t84);
+                let t87 = wf * (t82 - t81);
+                let t88 = uw * (t19 * t87);
+                let t89 = t9 * t85 + t10 * t86 + t11 * t88;
+                let t90 = t85 - t9 * t89;
+                let t91 = t30 * t90;
+                let t92 = t86 - t10 * t89;
+                let t93 = t31 * t92;
+                let t94 = t88 - t11 * t89;
+                let t95 = t32 * t94;
+                let t96 = t91 + t91 + (t93 + t93) + (t95 + t95);
+                let t97 = t19 * t83;
+                let t98 = aw * (bx * t97);
+                let t99 = aw * (by * t97);
+                let t100 = aw * (t18 * t87);
+                let t101 = t9 * t98 + t10 * t99 - t11 * t100;
+                let t102 = t36
+                    * (t28 * (t33 * t90 + t53 * t96) + t34 * (t98 - t9 * t101));
+                let t103 = 0.5 * t2;
+                let t104 = 2.0 * t103;
+                let t105 = 0.5 * t0;
+                let t106 = t105 + t105;
+                let t107 = (t104 - t9 * t106) * t8;
+                let t108 = 0.5 * t1;
+                let t109 = 2.0 * t108;
+                let t110 = (-t109 - t10 * t106) * t8;
+                let t111 = (t106 - t11 * t106) * t8;
+                let t112 = t21 * t107 + t22 * t110 + t23 * t111;
+                let t113 = t29 * t107 + t9 * t112;
+                let t114 = t30 * t113;
+                let t115 = t29 * t110 + t10 * t112;
+                let t116 = t31 * t115;
+                let t117 = t29 * t111 + t11 * t112;
+                let t118 = t32 * t117;
+                let t119 = -t114 - t114 + (-t116 - t116) + (-t118 - t118);
+                let t120 = t25 * t107 + t26 * t110 - t27 * t111;
+                let t121 = t36
+                    * (t28 * (t53 * t119 - t33 * t113) - t34 * (t35 * t107 + t9 * t120));
+                let t122 = 0.5 * t3;
+                let t123 = 2.0 * t122;
+                let t124 = t108 + t108;
+                let t125 = (t123 - t9 * t124) * t8;
+                let t126 = 2.0 * t105;
+                let t127 = (-t126 - t10 * t124) * t8;
+                let t128 = (-t124 - t11 * t124) * t8;
+                let t129 = t21 * t125 + t22 * t127 + t23 * t128;
+                let t130 = t29 * t125 + t9 * t129;
+                let t131 = t30 * t130;
+                let t132 = t29 * t127 + t10 * t129;
+                let t133 = t31 * t132;
+                let t134 = t29 * t128 + t11 * t129;
+                let t135 = t32 * t134;
+                let t136 = -t131 - t131 + (-t133 - t133) + (-t135 - t135);
+                let t137 = t25 * t125 + t26 * t127 - t27 * t128;
+                let t138 = t36
+                    * (t28 * (t53 * t136 - t33 * t130) - t34 * (t35 * t125 + t9 * t137));
+                let t139 = t103 + t103;
+                let t140 = (t126 - t9 * t139) * t8;
+                let t141 = (t123 - t10 * t139) * t8;
+                let t142 = (-t139 - t11 * t139) * t8;
+                let t143 = t21 * t140 + t22 * t141 + t23 * t142;
+                let t144 = t29 * t140 + t9 * t143;
+                let t145 = t30 * t144;
+                let t146 = t29 * t141 + t10 * t143;
+                let t147 = t31 * t146;
+                let t148 = t29 * t142 + t11 * t143;
+                let t149 = t32 * t148;
+                let t150 = -t145 - t145 + (-t147 - t147) + (-t149 - t149);
+                let t151 = t25 * t140 + t26 * t141 - t27 * t142;
+                let t152 = t36
+                    * (t28 * (t53 * t150 - t33 * t144) - t34 * (t35 * t140 + t9 * t151));
+                let t153 = t122 + t122;
+                let t154 = (t109 - t9 * t153) * t8;
+                let t155 = (t104 - t10 * t153) * t8;
+                let t156 = (t153 - t11 * t153) * t8;
+                let t157 = t21 * t154 + t22 * t155 + t23 * t156;
+                let t158 = t29 * t154 + t9 * t157;
+                let t159 = t30 * t158;
+                let t160 = t29 * t155 + t10 * t157;
+                let t161 = t31 * t160;
+                let t162 = t29 * t156 + t11 * t157;
+                let t163 = t32 * t162;
+                let t164 = -t159 - t159 + (-t161 - t161) + (-t163 - t163);
+                let t165 = t25 * t154 + t26 * t155 - t27 * t156;
+                let t166 = t36
+                    * (t28 * (t53 * t164 - t33 * t158) - t34 * (t35 * t154 + t9 * t165));
+                let t167 = guard_div(t31, t52);
+                let t168 = t36
+                    * (t28 * (t33 * t47 + t51 * t167) + t34 * (t56 - t10 * t58));
+                let t169 = t36
+                    * (t28 * (t33 * t70 + t74 * t167) + t34 * (t77 - t10 * t79));
+                let t170 = t36
+                    * (t28 * (t33 * t92 + t96 * t167) + t34 * (t99 - t10 * t101));
+                let t171 = t36
+                    * (t28 * (t119 * t167 - t33 * t115)
+                        - t34 * (t35 * t110 + t10 * t120));
+                let t172 = t36
+                    * (t28 * (t136 * t167 - t33 * t132)
+                        - t34 * (t35 * t127 + t10 * t137));
+                let t173 = t36
+                    * (t28 * (t150 * t167 - t33 * t146)
+                        - t34 * (t35 * t141 + t10 * t151));
+                let t174 = t36
+                    * (t28 * (t164 * t167 - t33 * t160)
+                        - t34 * (t35 * t155 + t10 * t165));
+                let t175 = guard_div(t32, t52);
+                let t176 = t36
+                    * (t28 * (t33 * t49 + t51 * t175) + t34 * (t57 - t11 * t58));
+                let t177 = t36
+                    * (t28 * (t33 * t72 + t74 * t175) + t34 * (t78 - t11 * t79));
+                let t178 = t36
+                    * (t28 * (t33 * t94 + t96 * t175) + t34 * (-t100 - t11 * t101));
+                let t179 = t36
+                    * (t28 * (t119 * t175 - t33 * t117)
+                        - t34 * (t35 * t111 + t11 * t120));
+                let t180 = t36
+                    * (t28 * (t136 * t175 - t33 * t134)
+                        - t34 * (t35 * t128 + t11 * t137));
+                let t181 = t36
+                    * (t28 * (t150 * t175 - t33 * t148)
+                        - t34 * (t35 * t142 + t11 * t151));
+                let t182 = t36
+                    * (t28 * (t164 * t175 - t33 * t162)
+                        - t34 * (t35 * t156 + t11 * t165));
+                add_pair(
+                    &mut res,
+                    8,
+                    (t28 * (t33 * t30) + t34 * (t25 - t9 * t35)) * t36,
+                    (t28 * (t33 * t31) + t34 * (t26 - t10 * t35)) * t36,
+                );
+                add_pair(
+                    &mut res,
+                    10,
+                    (t28 * (t33 * t32) + t34 * (-t27 - t11 * t35)) * t36,
+                    -0.0,
+                );
+                add_pair(&mut block, 224, t59, t80);
+                add_pair(&mut block, 226, t102, t121);
+                add_pair(&mut block, 228, t138, t152);
+                add_pair(&mut block, 230, t166, -0.0);
+                add_pair(&mut block, 238, t59, t80);
+                add_pair(&mut block, 240, t102, t121);
+                add_pair(&mut block, 242, t138, t152);
+                add_pair(&mut block, 244, t166, -0.0);
+                add_pair(&mut block, 252, t168, t169);
+                add_pair(&mut block, 254, t170, t171);
+                add_pair(&mut block, 256, t172, t173);
+                add_pair(&mut block, 258, t174, -0.0);
+                add_pair(&mut block, 266, t168, t169);
+                add_pair(&mut block, 268, t170, t171);
+                add_pair(&mut block, 270, t172, t173);
+                add_pair(&mut block, 272, t174, -0.0);
+                add_pair(&mut block, 280, t176, t177);
+                add_pair(&mut block, 282, t178, t179);
+                add_pair(&mut block, 284, t180, t181);
+                add_pair(&mut block, 286, t182, -0.0);
+                add_pair(&mut block, 294, t176, t177);
+                add_pair(&mut block, 296, t178, t179);
+                add_pair(&mut block, 298, t180, t181);
+                add_pair(&mut block, 300, t182, -0.0);
+            }
         }
         /// `residual` for four elements at once, element `l` in lane `l`:
         /// in each lane the bits `residual` computes on that lane's inputs.
         pub fn residual_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { residual_lanes_avx512(x, p, res) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { residual_lanes_avx(x, p, res) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
+            let _ = simd;
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
@@ -5235,12 +5401,12 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn residual_lanes_avx512(
+        unsafe fn residual_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -5249,16 +5415,18 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn residual_lanes_avx(
+        unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn residual_lanes_body(
+        unsafe fn residual_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -5269,85 +5437,87 @@ pub mod element {
                 atan_ratio_ds,
             };
             let mut res = res.each_mut();
-            let p = params::<20>(p);
-            let r1_a = F64x4::gather(&x, 0);
-            let r2_a = F64x4::gather(&x, 1);
-            let r3_a = F64x4::gather(&x, 2);
-            let q1_a = F64x4::gather(&x, 3);
-            let q2_a = F64x4::gather(&x, 4);
-            let q3_a = F64x4::gather(&x, 5);
-            let q4_a = F64x4::gather(&x, 6);
-            let r1_b = F64x4::gather(&x, 14);
-            let r2_b = F64x4::gather(&x, 15);
-            let r3_b = F64x4::gather(&x, 16);
-            let q1_b = F64x4::gather(&x, 17);
-            let q2_b = F64x4::gather(&x, 18);
-            let q3_b = F64x4::gather(&x, 19);
-            let q4_b = F64x4::gather(&x, 20);
-            let h = F64x4::gather(&p, 0);
-            let rho = F64x4::gather(&p, 1);
-            let cd = F64x4::gather(&p, 2);
-            let cm = F64x4::gather(&p, 3);
-            let D = F64x4::gather(&p, 4);
-            let depth = F64x4::gather(&p, 10);
-            let zs = F64x4::gather(&p, 11);
-            let uw = F64x4::gather(&p, 12);
-            let aw = F64x4::gather(&p, 13);
-            let k = F64x4::gather(&p, 14);
-            let bx = F64x4::gather(&p, 15);
-            let by = F64x4::gather(&p, 16);
-            let phi0 = F64x4::gather(&p, 17);
-            let wf = F64x4::gather(&p, 18);
-            let t0 = 0.5 * (q1_a + q1_b);
-            let t1 = 0.5 * (q2_a + q2_b);
-            let t2 = 0.5 * (q3_a + q3_b);
-            let t3 = 0.5 * (q4_a + q4_b);
-            let t4 = t0 * t0;
-            let t5 = t1 * t1;
-            let t6 = t2 * t2;
-            let t7 = t3 * t3;
-            let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
-            let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
-            let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
-            let t11 = (t7 + (t4 - t5 - t6)) * t8;
-            let t12 = zs - 0.5 * (r3_a + r3_b);
-            let t13 = phi0
-                + k * (bx * (0.5 * (r1_a + r1_b)) + by * (0.5 * (r2_a + r2_b)));
-            let t14 = (-(k * t12)).exp();
-            let t15 = (-(k * (2.0 * depth - t12))).exp();
-            let t16 = wf * (t14 + t15);
-            let t17 = wf * (t14 - t15);
-            let t18 = t13.cos();
-            let t19 = t13.sin();
-            let t20 = t16 * t18;
-            let t21 = uw * (bx * t20);
-            let t22 = uw * (by * t20);
-            let t23 = uw * (t17 * t19);
-            let t24 = t16 * t19;
-            let t25 = aw * (bx * t24);
-            let t26 = aw * (by * t24);
-            let t27 = aw * (t17 * t18);
-            let t28 = D * (cd * (0.5 * rho));
-            let t29 = t9 * t21 + t10 * t22 + t11 * t23;
-            let t30 = t21 - t9 * t29;
-            let t31 = t22 - t10 * t29;
-            let t32 = t23 - t11 * t29;
-            let t33 = (t30 * t30 + t31 * t31 + t32 * t32).sqrt();
-            let t34 = rho * cm * (0.7853981633974483 * (D * D));
-            let t35 = t9 * t25 + t10 * t26 - t11 * t27;
-            let t36 = h * step(t12);
-            add_pair(
-                &mut res,
-                8,
-                (t28 * (t33 * t30) + t34 * (t25 - t9 * t35)) * t36,
-                (t28 * (t33 * t31) + t34 * (t26 - t10 * t35)) * t36,
-            );
-            add_pair(
-                &mut res,
-                10,
-                (t28 * (t33 * t32) + t34 * (-t27 - t11 * t35)) * t36,
-                -0.0,
-            );
+            unsafe {
+                let p = params::<20>(p);
+                let r1_a = F64x4::gather(&x, 0);
+                let r2_a = F64x4::gather(&x, 1);
+                let r3_a = F64x4::gather(&x, 2);
+                let q1_a = F64x4::gather(&x, 3);
+                let q2_a = F64x4::gather(&x, 4);
+                let q3_a = F64x4::gather(&x, 5);
+                let q4_a = F64x4::gather(&x, 6);
+                let r1_b = F64x4::gather(&x, 14);
+                let r2_b = F64x4::gather(&x, 15);
+                let r3_b = F64x4::gather(&x, 16);
+                let q1_b = F64x4::gather(&x, 17);
+                let q2_b = F64x4::gather(&x, 18);
+                let q3_b = F64x4::gather(&x, 19);
+                let q4_b = F64x4::gather(&x, 20);
+                let h = F64x4::gather(&p, 0);
+                let rho = F64x4::gather(&p, 1);
+                let cd = F64x4::gather(&p, 2);
+                let cm = F64x4::gather(&p, 3);
+                let D = F64x4::gather(&p, 4);
+                let depth = F64x4::gather(&p, 10);
+                let zs = F64x4::gather(&p, 11);
+                let uw = F64x4::gather(&p, 12);
+                let aw = F64x4::gather(&p, 13);
+                let k = F64x4::gather(&p, 14);
+                let bx = F64x4::gather(&p, 15);
+                let by = F64x4::gather(&p, 16);
+                let phi0 = F64x4::gather(&p, 17);
+                let wf = F64x4::gather(&p, 18);
+                let t0 = 0.5 * (q1_a + q1_b);
+                let t1 = 0.5 * (q2_a + q2_b);
+                let t2 = 0.5 * (q3_a + q3_b);
+                let t3 = 0.5 * (q4_a + q4_b);
+                let t4 = t0 * t0;
+                let t5 = t1 * t1;
+                let t6 = t2 * t2;
+                let t7 = t3 * t3;
+                let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
+                let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
+                let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
+                let t11 = (t7 + (t4 - t5 - t6)) * t8;
+                let t12 = zs - 0.5 * (r3_a + r3_b);
+                let t13 = phi0
+                    + k * (bx * (0.5 * (r1_a + r1_b)) + by * (0.5 * (r2_a + r2_b)));
+                let t14 = (-(k * t12)).exp();
+                let t15 = (-(k * (2.0 * depth - t12))).exp();
+                let t16 = wf * (t14 + t15);
+                let t17 = wf * (t14 - t15);
+                let t18 = t13.cos();
+                let t19 = t13.sin();
+                let t20 = t16 * t18;
+                let t21 = uw * (bx * t20);
+                let t22 = uw * (by * t20);
+                let t23 = uw * (t17 * t19);
+                let t24 = t16 * t19;
+                let t25 = aw * (bx * t24);
+                let t26 = aw * (by * t24);
+                let t27 = aw * (t17 * t18);
+                let t28 = D * (cd * (0.5 * rho));
+                let t29 = t9 * t21 + t10 * t22 + t11 * t23;
+                let t30 = t21 - t9 * t29;
+                let t31 = t22 - t10 * t29;
+                let t32 = t23 - t11 * t29;
+                let t33 = (t30 * t30 + t31 * t31 + t32 * t32).sqrt();
+                let t34 = rho * cm * (0.7853981633974483 * (D * D));
+                let t35 = t9 * t25 + t10 * t26 - t11 * t27;
+                let t36 = h * step(t12);
+                add_pair(
+                    &mut res,
+                    8,
+                    (t28 * (t33 * t30) + t34 * (t25 - t9 * t35)) * t36,
+                    (t28 * (t33 * t31) + t34 * (t26 - t10 * t35)) * t36,
+                );
+                add_pair(
+                    &mut res,
+                    10,
+                    (t28 * (t33 * t32) + t34 * (-t27 - t11 * t35)) * t36,
+                    -0.0,
+                );
+            }
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -5497,30 +5667,31 @@ pub mod element {
             (10, 20),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -5528,6 +5699,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -5833,24 +6007,24 @@ pub mod element {
         /// (`x[l]`, `p[l]`, `res[l]`, `block[l]`): in each lane the bits
         /// `add_block` computes on that lane's inputs.
         pub fn add_block_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { add_block_lanes_avx512(x, p, res, block) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { add_block_lanes_avx(x, p, res, block) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
             for (l, b) in block.into_iter().enumerate() {
-                add_block(x[l], p[l], &mut res[l], b);
+                add_block(simd, x[l], p[l], &mut res[l], b);
             }
         }
         /// The body compiled with AVX-512 (32 vector registers: fewer spills).
@@ -5859,13 +6033,13 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn add_block_lanes_avx512(
+        unsafe fn add_block_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            add_block_lanes_body(x, p, res, block)
+            unsafe { add_block_lanes_body(x, p, res, block) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -5874,17 +6048,19 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn add_block_lanes_avx(
+        unsafe fn add_block_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
             block: [&mut [f64; 392]; LANES],
         ) {
-            add_block_lanes_body(x, p, res, block)
+            unsafe { add_block_lanes_body(x, p, res, block) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn add_block_lanes_body(
+        unsafe fn add_block_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -5898,297 +6074,313 @@ pub mod element {
             let mut res = res.each_mut();
             #[allow(unused_mut)]
             let mut block = block;
-            let p = params::<20>(p);
-            let r1_a = F64x4::gather(&x, 0);
-            let r2_a = F64x4::gather(&x, 1);
-            let r3_a = F64x4::gather(&x, 2);
-            let q1_a = F64x4::gather(&x, 3);
-            let q2_a = F64x4::gather(&x, 4);
-            let q3_a = F64x4::gather(&x, 5);
-            let q4_a = F64x4::gather(&x, 6);
-            let r1_b = F64x4::gather(&x, 14);
-            let r2_b = F64x4::gather(&x, 15);
-            let r3_b = F64x4::gather(&x, 16);
-            let q1_b = F64x4::gather(&x, 17);
-            let q2_b = F64x4::gather(&x, 18);
-            let q3_b = F64x4::gather(&x, 19);
-            let q4_b = F64x4::gather(&x, 20);
-            let h = F64x4::gather(&p, 0);
-            let rho = F64x4::gather(&p, 1);
-            let cd = F64x4::gather(&p, 2);
-            let cm = F64x4::gather(&p, 3);
-            let D = F64x4::gather(&p, 4);
-            let vm = F64x4::gather(&p, 5);
-            let vd = F64x4::gather(&p, 6);
-            let cx = F64x4::gather(&p, 7);
-            let cy = F64x4::gather(&p, 8);
-            let cz = F64x4::gather(&p, 9);
-            let depth = F64x4::gather(&p, 10);
-            let zs = F64x4::gather(&p, 11);
-            let uw = F64x4::gather(&p, 12);
-            let aw = F64x4::gather(&p, 13);
-            let k = F64x4::gather(&p, 14);
-            let bx = F64x4::gather(&p, 15);
-            let by = F64x4::gather(&p, 16);
-            let phi0 = F64x4::gather(&p, 17);
-            let wf = F64x4::gather(&p, 18);
-            let idepth = F64x4::gather(&p, 19);
-            let t0 = 0.5 * (q1_a + q1_b);
-            let t1 = 0.5 * (q2_a + q2_b);
-            let t2 = 0.5 * (q3_a + q3_b);
-            let t3 = 0.5 * (q4_a + q4_b);
-            let t4 = t0 * t0;
-            let t5 = t1 * t1;
-            let t6 = t2 * t2;
-            let t7 = t3 * t3;
-            let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
-            let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
-            let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
-            let t11 = (t7 + (t4 - t5 - t6)) * t8;
-            let t12 = zs - 0.5 * (r3_a + r3_b);
-            let t13 = phi0
-                + k * (bx * (0.5 * (r1_a + r1_b)) + by * (0.5 * (r2_a + r2_b)));
-            let t14 = (-(k * t12)).exp();
-            let t15 = (-(k * (2.0 * depth - t12))).exp();
-            let t16 = wf * (t14 + t15);
-            let t17 = wf * (t14 - t15);
-            let t18 = t13.cos();
-            let t19 = t13.sin();
-            let t20 = t16 * t18;
-            let t21 = t16 * t19;
-            let t22 = aw * (bx * t21);
-            let t23 = aw * (by * t21);
-            let t24 = aw * (t17 * t18);
-            let t25 = vm - vd;
-            let t26 = vd + t25 * (idepth * (depth - t12));
-            let t27 = uw * (bx * t20) + cx * t26;
-            let t28 = uw * (by * t20) + cy * t26;
-            let t29 = uw * (t17 * t19) + cz * t26;
-            let t30 = D * (cd * (0.5 * rho));
-            let t31 = t9 * t27 + t10 * t28 + t11 * t29;
-            let t32 = t27 - t9 * t31;
-            let t33 = t28 - t10 * t31;
-            let t34 = t29 - t11 * t31;
-            let t35 = (t32 * t32 + t33 * t33 + t34 * t34).sqrt();
-            let t36 = rho * cm * (0.7853981633974483 * (D * D));
-            let t37 = t9 * t22 + t10 * t23 - t11 * t24;
-            let t38 = h * step(t12);
-            let t39 = k * (0.5 * bx);
-            let t40 = t19 * t39;
-            let t41 = t16 * t40;
-            let t42 = uw * (bx * t41);
-            let t43 = uw * (by * t41);
-            let t44 = t18 * t39;
-            let t45 = uw * (t17 * t44);
-            let t46 = -(t9 * t42) - t10 * t43 + t11 * t45;
-            let t47 = -t42 - t9 * t46;
-            let t48 = t32 * t47;
-            let t49 = -t43 - t10 * t46;
-            let t50 = t33 * t49;
-            let t51 = t45 - t11 * t46;
-            let t52 = t34 * t51;
-            let t53 = t48 + t48 + (t50 + t50) + (t52 + t52);
-            let t54 = 2.0 * t35;
-            let t55 = guard_div(t32, t54);
-            let t56 = t16 * t44;
-            let t57 = aw * (bx * t56);
-            let t58 = aw * (by * t56);
-            let t59 = aw * (t17 * t40);
-            let t60 = t9 * t57 + t10 * t58 + t11 * t59;
-            let t61 = t38 * (t30 * (t35 * t47 + t53 * t55) + t36 * (t57 - t9 * t60));
-            let t62 = k * (0.5 * by);
-            let t63 = t19 * t62;
-            let t64 = t16 * t63;
-            let t65 = uw * (bx * t64);
-            let t66 = uw * (by * t64);
-            let t67 = t18 * t62;
-            let t68 = uw * (t17 * t67);
-            let t69 = -(t9 * t65) - t10 * t66 + t11 * t68;
-            let t70 = -t65 - t9 * t69;
-            let t71 = t32 * t70;
-            let t72 = -t66 - t10 * t69;
-            let t73 = t33 * t72;
-            let t74 = t68 - t11 * t69;
-            let t75 = t34 * t74;
-            let t76 = t71 + t71 + (t73 + t73) + (t75 + t75);
-            let t77 = t16 * t67;
-            let t78 = aw * (bx * t77);
-            let t79 = aw * (by * t77);
-            let t80 = aw * (t17 * t63);
-            let t81 = t9 * t78 + t10 * t79 + t11 * t80;
-            let t82 = t38 * (t30 * (t35 * t70 + t55 * t76) + t36 * (t78 - t9 * t81));
-            let t83 = t14 * (-0.5 * k);
-            let t84 = t15 * (0.5 * k);
-            let t85 = wf * (-t83 - t84);
-            let t86 = t18 * t85;
-            let t87 = t25 * (0.5 * idepth);
-            let t88 = uw * (bx * t86) + cx * t87;
-            let t89 = uw * (by * t86) + cy * t87;
-            let t90 = wf * (t84 - t83);
-            let t91 = uw * (t19 * t90) + cz * t87;
-            let t92 = t9 * t88 + t10 * t89 + t11 * t91;
-            let t93 = t88 - t9 * t92;
-            let t94 = t32 * t93;
-            let t95 = t89 - t10 * t92;
-            let t96 = t33 * t95;
-            let t97 = t91 - t11 * t92;
-            let t98 = t34 * t97;
-            let t99 = t94 + t94 + (t96 + t96) + (t98 + t98);
-            let t100 = t19 * t85;
-            let t101 = aw * (bx * t100);
-            let t102 = aw * (by * t100);
-            let t103 = aw * (t18 * t90);
-            let t104 = t9 * t101 + t10 * t102 - t11 * t103;
-            let t105 = t38 * (t30 * (t35 * t93 + t55 * t99) + t36 * (t101 - t9 * t104));
-            let t106 = 0.5 * t2;
-            let t107 = 2.0 * t106;
-            let t108 = 0.5 * t0;
-            let t109 = t108 + t108;
-            let t110 = (t107 - t9 * t109) * t8;
-            let t111 = 0.5 * t1;
-            let t112 = 2.0 * t111;
-            let t113 = (-t112 - t10 * t109) * t8;
-            let t114 = (t109 - t11 * t109) * t8;
-            let t115 = t27 * t110 + t28 * t113 + t29 * t114;
-            let t116 = t31 * t110 + t9 * t115;
-            let t117 = t32 * t116;
-            let t118 = t31 * t113 + t10 * t115;
-            let t119 = t33 * t118;
-            let t120 = t31 * t114 + t11 * t115;
-            let t121 = t34 * t120;
-            let t122 = -t117 - t117 + (-t119 - t119) + (-t121 - t121);
-            let t123 = t22 * t110 + t23 * t113 - t24 * t114;
-            let t124 = t38
-                * (t30 * (t55 * t122 - t35 * t116) - t36 * (t37 * t110 + t9 * t123));
-            let t125 = 0.5 * t3;
-            let t126 = 2.0 * t125;
-            let t127 = t111 + t111;
-            let t128 = (t126 - t9 * t127) * t8;
-            let t129 = 2.0 * t108;
-            let t130 = (-t129 - t10 * t127) * t8;
-            let t131 = (-t127 - t11 * t127) * t8;
-            let t132 = t27 * t128 + t28 * t130 + t29 * t131;
-            let t133 = t31 * t128 + t9 * t132;
-            let t134 = t32 * t133;
-            let t135 = t31 * t130 + t10 * t132;
-            let t136 = t33 * t135;
-            let t137 = t31 * t131 + t11 * t132;
-            let t138 = t34 * t137;
-            let t139 = -t134 - t134 + (-t136 - t136) + (-t138 - t138);
-            let t140 = t22 * t128 + t23 * t130 - t24 * t131;
-            let t141 = t38
-                * (t30 * (t55 * t139 - t35 * t133) - t36 * (t37 * t128 + t9 * t140));
-            let t142 = t106 + t106;
-            let t143 = (t129 - t9 * t142) * t8;
-            let t144 = (t126 - t10 * t142) * t8;
-            let t145 = (-t142 - t11 * t142) * t8;
-            let t146 = t27 * t143 + t28 * t144 + t29 * t145;
-            let t147 = t31 * t143 + t9 * t146;
-            let t148 = t32 * t147;
-            let t149 = t31 * t144 + t10 * t146;
-            let t150 = t33 * t149;
-            let t151 = t31 * t145 + t11 * t146;
-            let t152 = t34 * t151;
-            let t153 = -t148 - t148 + (-t150 - t150) + (-t152 - t152);
-            let t154 = t22 * t143 + t23 * t144 - t24 * t145;
-            let t155 = t38
-                * (t30 * (t55 * t153 - t35 * t147) - t36 * (t37 * t143 + t9 * t154));
-            let t156 = t125 + t125;
-            let t157 = (t112 - t9 * t156) * t8;
-            let t158 = (t107 - t10 * t156) * t8;
-            let t159 = (t156 - t11 * t156) * t8;
-            let t160 = t27 * t157 + t28 * t158 + t29 * t159;
-            let t161 = t31 * t157 + t9 * t160;
-            let t162 = t32 * t161;
-            let t163 = t31 * t158 + t10 * t160;
-            let t164 = t33 * t163;
-            let t165 = t31 * t159 + t11 * t160;
-            let t166 = t34 * t165;
-            let t167 = -t162 - t162 + (-t164 - t164) + (-t166 - t166);
-            let t168 = t22 * t157 + t23 * t158 - t24 * t159;
-            let t169 = t38
-                * (t30 * (t55 * t167 - t35 * t161) - t36 * (t37 * t157 + t9 * t168));
-            let t170 = guard_div(t33, t54);
-            let t171 = t38 * (t30 * (t35 * t49 + t53 * t170) + t36 * (t58 - t10 * t60));
-            let t172 = t38 * (t30 * (t35 * t72 + t76 * t170) + t36 * (t79 - t10 * t81));
-            let t173 = t38
-                * (t30 * (t35 * t95 + t99 * t170) + t36 * (t102 - t10 * t104));
-            let t174 = t38
-                * (t30 * (t122 * t170 - t35 * t118) - t36 * (t37 * t113 + t10 * t123));
-            let t175 = t38
-                * (t30 * (t139 * t170 - t35 * t135) - t36 * (t37 * t130 + t10 * t140));
-            let t176 = t38
-                * (t30 * (t153 * t170 - t35 * t149) - t36 * (t37 * t144 + t10 * t154));
-            let t177 = t38
-                * (t30 * (t167 * t170 - t35 * t163) - t36 * (t37 * t158 + t10 * t168));
-            let t178 = guard_div(t34, t54);
-            let t179 = t38 * (t30 * (t35 * t51 + t53 * t178) + t36 * (t59 - t11 * t60));
-            let t180 = t38 * (t30 * (t35 * t74 + t76 * t178) + t36 * (t80 - t11 * t81));
-            let t181 = t38
-                * (t30 * (t35 * t97 + t99 * t178) + t36 * (-t103 - t11 * t104));
-            let t182 = t38
-                * (t30 * (t122 * t178 - t35 * t120) - t36 * (t37 * t114 + t11 * t123));
-            let t183 = t38
-                * (t30 * (t139 * t178 - t35 * t137) - t36 * (t37 * t131 + t11 * t140));
-            let t184 = t38
-                * (t30 * (t153 * t178 - t35 * t151) - t36 * (t37 * t145 + t11 * t154));
-            let t185 = t38
-                * (t30 * (t167 * t178 - t35 * t165) - t36 * (t37 * t159 + t11 * t168));
-            add_pair(
-                &mut res,
-                8,
-                (t30 * (t35 * t32) + t36 * (t22 - t9 * t37)) * t38,
-                (t30 * (t35 * t33) + t36 * (t23 - t10 * t37)) * t38,
-            );
-            add_pair(
-                &mut res,
-                10,
-                (t30 * (t35 * t34) + t36 * (-t24 - t11 * t37)) * t38,
-                -0.0,
-            );
-            add_pair(&mut block, 224, t61, t82);
-            add_pair(&mut block, 226, t105, t124);
-            add_pair(&mut block, 228, t141, t155);
-            add_pair(&mut block, 230, t169, -0.0);
-            add_pair(&mut block, 238, t61, t82);
-            add_pair(&mut block, 240, t105, t124);
-            add_pair(&mut block, 242, t141, t155);
-            add_pair(&mut block, 244, t169, -0.0);
-            add_pair(&mut block, 252, t171, t172);
-            add_pair(&mut block, 254, t173, t174);
-            add_pair(&mut block, 256, t175, t176);
-            add_pair(&mut block, 258, t177, -0.0);
-            add_pair(&mut block, 266, t171, t172);
-            add_pair(&mut block, 268, t173, t174);
-            add_pair(&mut block, 270, t175, t176);
-            add_pair(&mut block, 272, t177, -0.0);
-            add_pair(&mut block, 280, t179, t180);
-            add_pair(&mut block, 282, t181, t182);
-            add_pair(&mut block, 284, t183, t184);
-            add_pair(&mut block, 286, t185, -0.0);
-            add_pair(&mut block, 294, t179, t180);
-            add_pair(&mut block, 296, t181, t182);
-            add_pair(&mut block, 298, t183, t184);
-            add_pair(&mut block, 300, t185, -0.0);
+            unsafe {
+                let p = params::<20>(p);
+                let r1_a = F64x4::gather(&x, 0);
+                let r2_a = F64x4::gather(&x, 1);
+                let r3_a = F64x4::gather(&x, 2);
+                let q1_a = F64x4::gather(&x, 3);
+                let q2_a = F64x4::gather(&x, 4);
+                let q3_a = F64x4::gather(&x, 5);
+                let q4_a = F64x4::gather(&x, 6);
+                let r1_b = F64x4::gather(&x, 14);
+                let r2_b = F64x4::gather(&x, 15);
+                let r3_b = F64x4::gather(&x, 16);
+                let q1_b = F64x4::gather(&x, 17);
+                let q2_b = F64x4::gather(&x, 18);
+                let q3_b = F64x4::gather(&x, 19);
+                let q4_b = F64x4::gather(&x, 20);
+                let h = F64x4::gather(&p, 0);
+                let rho = F64x4::gather(&p, 1);
+                let cd = F64x4::gather(&p, 2);
+                let cm = F64x4::gather(&p, 3);
+                let D = F64x4::gather(&p, 4);
+                let vm = F64x4::gather(&p, 5);
+                let vd = F64x4::gather(&p, 6);
+                let cx = F64x4::gather(&p, 7);
+                let cy = F64x4::gather(&p, 8);
+                let cz = F64x4::gather(&p, 9);
+                let depth = F64x4::gather(&p, 10);
+                let zs = F64x4::gather(&p, 11);
+                let uw = F64x4::gather(&p, 12);
+                let aw = F64x4::gather(&p, 13);
+                let k = F64x4::gather(&p, 14);
+                let bx = F64x4::gather(&p, 15);
+                let by = F64x4::gather(&p, 16);
+                let phi0 = F64x4::gather(&p, 17);
+                let wf = F64x4::gather(&p, 18);
+                let idepth = F64x4::gather(&p, 19);
+                let t0 = 0.5 * (q1_a + q1_b);
+                let t1 = 0.5 * (q2_a + q2_b);
+                let t2 = 0.5 * (q3_a + q3_b);
+                let t3 = 0.5 * (q4_a + q4_b);
+                let t4 = t0 * t0;
+                let t5 = t1 * t1;
+                let t6 = t2 * t2;
+                let t7 = t3 * t3;
+                let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
+                let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
+                let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
+                let t11 = (t7 + (t4 - t5 - t6)) * t8;
+                let t12 = zs - 0.5 * (r3_a + r3_b);
+                let t13 = phi0
+                    + k * (bx * (0.5 * (r1_a + r1_b)) + by * (0.5 * (r2_a + r2_b)));
+                let t14 = (-(k * t12)).exp();
+                let t15 = (-(k * (2.0 * depth - t12))).exp();
+                let t16 = wf * (t14 + t15);
+                let t17 = wf * (t14 - t15);
+                let t18 = t13.cos();
+                let t19 = t13.sin();
+                let t20 = t16 * t18;
+                let t21 = t16 * t19;
+                let t22 = aw * (bx * t21);
+                let t23 = aw * (by * t21);
+                let t24 = aw * (t17 * t18);
+                let t25 = vm - vd;
+                let t26 = vd + t25 * (idepth * (depth - t12));
+                let t27 = uw * (bx * t20) + cx * t26;
+                let t28 = uw * (by * t20) + cy * t26;
+                let t29 = uw * (t17 * t19) + cz * t26;
+                let t30 = D * (cd * (0.5 * rho));
+                let t31 = t9 * t27 + t10 * t28 + t11 * t29;
+                let t32 = t27 - t9 * t31;
+                let t33 = t28 - t10 * t31;
+                let t34 = t29 - t11 * t31;
+                let t35 = (t32 * t32 + t33 * t33 + t34 * t34).sqrt();
+                let t36 = rho * cm * (0.7853981633974483 * (D * D));
+                let t37 = t9 * t22 + t10 * t23 - t11 * t24;
+                let t38 = h * step(t12);
+                let t39 = k * (0.5 * bx);
+                let t40 = t19 * t39;
+                let t41 = t16 * t40;
+                let t42 = uw * (bx * t41);
+                let t43 = uw * (by * t41);
+                let t44 = t18 * t39;
+                let t45 = uw * (t17 * t44);
+                let t46 = -(t9 * t42) - t10 * t43 + t11 * t45;
+                let t47 = -t42 - t9 * t46;
+                let t48 = t32 * t47;
+                let t49 = -t43 - t10 * t46;
+                let t50 = t33 * t49;
+                let t51 = t45 - t11 * t46;
+                let t52 = t34 * t51;
+                let t53 = t48 + t48 + (t50 + t50) + (t52 + t52);
+                let t54 = 2.0 * t35;
+                let t55 = guard_div(t32, t54);
+                let t56 = t16 * t44;
+                let t57 = aw * (bx * t56);
+                let t58 = aw * (by * t56);
+                let t59 = aw * (t17 * t40);
+                let t60 = t9 * t57 + t10 * t58 + t11 * t59;
+                let t61 = t38 * (t30 * (t35 * t47 + t53 * t55) + t36 * (t57 - t9 * t60));
+                let t62 = k * (0.5 * by);
+                let t63 = t19 * t62;
+                let t64 = t16 * t63;
+                let t65 = uw * (bx * t64);
+                let t66 = uw * (by * t64);
+                let t67 = t18 * t62;
+                let t68 = uw * (t17 * t67);
+                let t69 = -(t9 * t65) - t10 * t66 + t11 * t68;
+                let t70 = -t65 - t9 * t69;
+                let t71 = t32 * t70;
+                let t72 = -t66 - t10 * t69;
+                let t73 = t33 * t72;
+                let t74 = t68 - t11 * t69;
+                let t75 = t34 * t74;
+                let t76 = t71 + t71 + (t73 + t73) + (t75 + t75);
+                let t77 = t16 * t67;
+                let t78 = aw * (bx * t77);
+                let t79 = aw * (by * t77);
+                let t80 = aw * (t17 * t63);
+                let t81 = t9 * t78 + t10 * t79 + t11 * t80;
+                let t82 = t38 * (t30 * (t35 * t70 + t55 * t76) + t36 * (t78 - t9 * t81));
+                let t83 = t14 * (-0.5 * k);
+                let t84 = t15 * (0.5 * k);
+                let t85 = wf * (-t83 - t84);
+                let t86 = t18 * t85;
+                let t87 = t25 * (0.5 * idepth);
+                let t88 = uw * (bx * t86) + cx * t87;
+                let t89 = uw * (by * t86) + cy * t87;
+                let t90 = wf * (t84 - t83);
+                let t91 = uw * (t19 * t90) + cz * t87;
+                let t92 = t9 * t88 + t10 * t89 + t11 * t91;
+                let t93 = t88 - t9 * t92;
+                let t94 = t32 * t93;
+                let t95 = t89 - t10 * t92;
+                let t96 = t33 * t95;
+                let t97 = t91 - t11 * t92;
+                let t98 = t34 * t97;
+                let t99 = t94 + t94 + (t96 + t96) + (t98 + t98);
+                let t100 = t19 * t85;
+                let t101 = aw * (bx * t100);
+                let t102 = aw * (by * t100);
+                let t103 = aw * (t18 * t90);
+                let t104 = t9 * t101 + t10 * t102 - t11 * t103;
+                let t105 = t38
+                    * (t30 * (t35 * t93 + t55 * t99) + t36 * (t101 - t9 * t104));
+                let t106 = 0.5 * t2;
+                let t107 = 2.0 * t106;
+                let t108 = 0.5 * t0;
+                let t109 = t108 + t108;
+                let t110 = (t107 - t9 * t109) * t8;
+                let t111 = 0.5 * t1;
+                let t112 = 2.0 * t111;
+                let t113 = (-t112 - t10 * t109) * t8;
+                let t114 = (t109 - t11 * t109) * t8;
+                let t115 = t27 * t110 + t28 * t113 + t29 * t114;
+                let t116 = t31 * t110 + t9 * t115;
+                let t117 = t32 * t116;
+                let t118 = t31 * t113 + t10 * t115;
+                let t119 = t33 * t118;
+                let t120 = t31 * t114 + t11 * t115;
+                let t121 = t34 * t120;
+                let t122 = -t117 - t117 + (-t119 - t119) + (-t121 - t121);
+                let t123 = t22 * t110 + t23 * t113 - t24 * t114;
+                let t124 = t38
+                    * (t30 * (t55 * t122 - t35 * t116) - t36 * (t37 * t110 + t9 * t123));
+                let t125 = 0.5 * t3;
+                let t126 = 2.0 * t125;
+                let t127 = t111 + t111;
+                let t128 = (t126 - t9 * t127) * t8;
+                let t129 = 2.0 * t108;
+                let t130 = (-t129 - t10 * t127) * t8;
+                let t131 = (-t127 - t11 * t127) * t8;
+                let t132 = t27 * t128 + t28 * t130 + t29 * t131;
+                let t133 = t31 * t128 + t9 * t132;
+                let t134 = t32 * t133;
+                let t135 = t31 * t130 + t10 * t132;
+                let t136 = t33 * t135;
+                let t137 = t31 * t131 + t11 * t132;
+                let t138 = t34 * t137;
+                let t139 = -t134 - t134 + (-t136 - t136) + (-t138 - t138);
+                let t140 = t22 * t128 + t23 * t130 - t24 * t131;
+                let t141 = t38
+                    * (t30 * (t55 * t139 - t35 * t133) - t36 * (t37 * t128 + t9 * t140));
+                let t142 = t106 + t106;
+                let t143 = (t129 - t9 * t142) * t8;
+                let t144 = (t126 - t10 * t142) * t8;
+                let t145 = (-t142 - t11 * t142) * t8;
+                let t146 = t27 * t143 + t28 * t144 + t29 * t145;
+                let t147 = t31 * t143 + t9 * t146;
+                let t148 = t32 * t147;
+                let t149 = t31 * t144 + t10 * t146;
+                let t150 = t33 * t149;
+                let t151 = t31 * t145 + t11 * t146;
+                let t152 = t34 * t151;
+                let t153 = -t148 - t148 + (-t150 - t150) + (-t152 - t152);
+                let t154 = t22 * t143 + t23 * t144 - t24 * t145;
+                let t155 = t38
+                    * (t30 * (t55 * t153 - t35 * t147) - t36 * (t37 * t143 + t9 * t154));
+                let t156 = t125 + t125;
+                let t157 = (t112 - t9 * t156) * t8;
+                let t158 = (t107 - t10 * t156) * t8;
+                let t159 = (t156 - t11 * t156) * t8;
+                let t160 = t27 * t157 + t28 * t158 + t29 * t159;
+                let t161 = t31 * t157 + t9 * t160;
+                let t162 = t32 * t161;
+                let t163 = t31 * t158 + t10 * t160;
+                let t164 = t33 * t163;
+                let t165 = t31 * t159 + t11 * t160;
+                let t166 = t34 * t165;
+                let t167 = -t162 - t162 + (-t164 - t164) + (-t166 - t166);
+                let t168 = t22 * t157 + t23 * t158 - t24 * t159;
+                let t169 = t38
+                    * (t30 * (t55 * t167 - t35 * t161) - t36 * (t37 * t157 + t9 * t168));
+                let t170 = guard_div(t33, t54);
+                let t171 = t38
+                    * (t30 * (t35 * t49 + t53 * t170) + t36 * (t58 - t10 * t60));
+                let t172 = t38
+                    * (t30 * (t35 * t72 + t76 * t170) + t36 * (t79 - t10 * t81));
+                let t173 = t38
+                    * (t30 * (t35 * t95 + t99 * t170) + t36 * (t102 - t10 * t104));
+                let t174 = t38
+                    * (t30 * (t122 * t170 - t35 * t118)
+                        - t36 * (t37 * t113 + t10 * t123));
+                let t175 = t38
+                    * (t30 * (t139 * t170 - t35 * t135)
+                        - t36 * (t37 * t130 + t10 * t140));
+                let t176 = t38
+                    * (t30 * (t153 * t170 - t35 * t149)
+                        - t36 * (t37 * t144 + t10 * t154));
+                let t177 = t38
+                    * (t30 * (t167 * t170 - t35 * t163)
+                        - t36 * (t37 * t158 + t10 * t168));
+                let t178 = guard_div(t34, t54);
+                let t179 = t38
+                    * (t30 * (t35 * t51 + t53 * t178) + t36 * (t59 - t11 * t60));
+                let t180 = t38
+                    * (t30 * (t35 * t74 + t76 * t178) + t36 * (t80 - t11 * t81));
+                let t181 = t38
+                    * (t30 * (t35 * t97 + t99 * t178) + t36 * (-t103 - t11 * t104));
+                let t182 = t38
+                    * (t30 * (t122 * t178 - t35 * t120)
+                        - t36 * (t37 * t114 + t11 * t123));
+                let t183 = t38
+                    * (t30 * (t139 * t178 - t35 * t137)
+                        - t36 * (t37 * t131 + t11 * t140));
+                let t184 = t38
+                    * (t30 * (t153 * t178 - t35 * t151)
+                        - t36 * (t37 * t145 + t11 * t154));
+                let t185 = t38
+                    * (t30 * (t167 * t178 - t35 * t165)
+                        - t36 * (t37 * t159 + t11 * t168));
+                add_pair(
+                    &mut res,
+                    8,
+                    (t30 * (t35 * t32) + t36 * (t22 - t9 * t37)) * t38,
+                    (t30 * (t35 * t33) + t36 * (t23 - t10 * t37)) * t38,
+                );
+                add_pair(
+                    &mut res,
+                    10,
+                    (t30 * (t35 * t34) + t36 * (-t24 - t11 * t37)) * t38,
+                    -0.0,
+                );
+                add_pair(&mut block, 224, t61, t82);
+                add_pair(&mut block, 226, t105, t124);
+                add_pair(&mut block, 228, t141, t155);
+                add_pair(&mut block, 230, t169, -0.0);
+                add_pair(&mut block, 238, t61, t82);
+                add_pair(&mut block, 240, t105, t124);
+                add_pair(&mut block, 242, t141, t155);
+                add_pair(&mut block, 244, t169, -0.0);
+                add_pair(&mut block, 252, t171, t172);
+                add_pair(&mut block, 254, t173, t174);
+                add_pair(&mut block, 256, t175, t176);
+                add_pair(&mut block, 258, t177, -0.0);
+                add_pair(&mut block, 266, t171, t172);
+                add_pair(&mut block, 268, t173, t174);
+                add_pair(&mut block, 270, t175, t176);
+                add_pair(&mut block, 272, t177, -0.0);
+                add_pair(&mut block, 280, t179, t180);
+                add_pair(&mut block, 282, t181, t182);
+                add_pair(&mut block, 284, t183, t184);
+                add_pair(&mut block, 286, t185, -0.0);
+                add_pair(&mut block, 294, t179, t180);
+                add_pair(&mut block, 296, t181, t182);
+                add_pair(&mut block, 298, t183, t184);
+                add_pair(&mut block, 300, t185, -0.0);
+            }
         }
         /// `residual` for four elements at once, element `l` in lane `l`:
         /// in each lane the bits `residual` computes on that lane's inputs.
         pub fn residual_lanes(
+            simd: rodcore::kernel::Simd,
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f")
-                    && std::arch::is_x86_feature_detected!("avx512vl")
-                {
+            match simd.level() {
+                rodcore::kernel::SimdLevel::Avx512 => {
                     return unsafe { residual_lanes_avx512(x, p, res) };
                 }
-                if std::arch::is_x86_feature_detected!("avx") {
+                rodcore::kernel::SimdLevel::Avx => {
                     return unsafe { residual_lanes_avx(x, p, res) };
                 }
+                rodcore::kernel::SimdLevel::Portable => {}
             }
+            let _ = simd;
             for l in 0..LANES {
                 residual(x[l], p[l], &mut res[l]);
             }
@@ -6199,12 +6391,12 @@ pub mod element {
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn residual_lanes_avx512(
+        unsafe fn residual_lanes_avx512(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -6213,16 +6405,18 @@ pub mod element {
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn residual_lanes_avx(
+        unsafe fn residual_lanes_avx(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
         ) {
-            residual_lanes_body(x, p, res)
+            unsafe { residual_lanes_body(x, p, res) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn residual_lanes_body(
+        unsafe fn residual_lanes_body(
             x: [&[f64; 28]; LANES],
             p: [&[f64]; LANES],
             res: &mut [[f64; 14]; LANES],
@@ -6233,92 +6427,94 @@ pub mod element {
                 atan_ratio_ds,
             };
             let mut res = res.each_mut();
-            let p = params::<20>(p);
-            let r1_a = F64x4::gather(&x, 0);
-            let r2_a = F64x4::gather(&x, 1);
-            let r3_a = F64x4::gather(&x, 2);
-            let q1_a = F64x4::gather(&x, 3);
-            let q2_a = F64x4::gather(&x, 4);
-            let q3_a = F64x4::gather(&x, 5);
-            let q4_a = F64x4::gather(&x, 6);
-            let r1_b = F64x4::gather(&x, 14);
-            let r2_b = F64x4::gather(&x, 15);
-            let r3_b = F64x4::gather(&x, 16);
-            let q1_b = F64x4::gather(&x, 17);
-            let q2_b = F64x4::gather(&x, 18);
-            let q3_b = F64x4::gather(&x, 19);
-            let q4_b = F64x4::gather(&x, 20);
-            let h = F64x4::gather(&p, 0);
-            let rho = F64x4::gather(&p, 1);
-            let cd = F64x4::gather(&p, 2);
-            let cm = F64x4::gather(&p, 3);
-            let D = F64x4::gather(&p, 4);
-            let vm = F64x4::gather(&p, 5);
-            let vd = F64x4::gather(&p, 6);
-            let cx = F64x4::gather(&p, 7);
-            let cy = F64x4::gather(&p, 8);
-            let cz = F64x4::gather(&p, 9);
-            let depth = F64x4::gather(&p, 10);
-            let zs = F64x4::gather(&p, 11);
-            let uw = F64x4::gather(&p, 12);
-            let aw = F64x4::gather(&p, 13);
-            let k = F64x4::gather(&p, 14);
-            let bx = F64x4::gather(&p, 15);
-            let by = F64x4::gather(&p, 16);
-            let phi0 = F64x4::gather(&p, 17);
-            let wf = F64x4::gather(&p, 18);
-            let idepth = F64x4::gather(&p, 19);
-            let t0 = 0.5 * (q1_a + q1_b);
-            let t1 = 0.5 * (q2_a + q2_b);
-            let t2 = 0.5 * (q3_a + q3_b);
-            let t3 = 0.5 * (q4_a + q4_b);
-            let t4 = t0 * t0;
-            let t5 = t1 * t1;
-            let t6 = t2 * t2;
-            let t7 = t3 * t3;
-            let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
-            let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
-            let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
-            let t11 = (t7 + (t4 - t5 - t6)) * t8;
-            let t12 = zs - 0.5 * (r3_a + r3_b);
-            let t13 = phi0
-                + k * (bx * (0.5 * (r1_a + r1_b)) + by * (0.5 * (r2_a + r2_b)));
-            let t14 = (-(k * t12)).exp();
-            let t15 = (-(k * (2.0 * depth - t12))).exp();
-            let t16 = wf * (t14 + t15);
-            let t17 = wf * (t14 - t15);
-            let t18 = t13.cos();
-            let t19 = t13.sin();
-            let t20 = t16 * t18;
-            let t21 = t16 * t19;
-            let t22 = aw * (bx * t21);
-            let t23 = aw * (by * t21);
-            let t24 = aw * (t17 * t18);
-            let t25 = vd + (vm - vd) * (idepth * (depth - t12));
-            let t26 = uw * (bx * t20) + cx * t25;
-            let t27 = uw * (by * t20) + cy * t25;
-            let t28 = uw * (t17 * t19) + cz * t25;
-            let t29 = D * (cd * (0.5 * rho));
-            let t30 = t9 * t26 + t10 * t27 + t11 * t28;
-            let t31 = t26 - t9 * t30;
-            let t32 = t27 - t10 * t30;
-            let t33 = t28 - t11 * t30;
-            let t34 = (t31 * t31 + t32 * t32 + t33 * t33).sqrt();
-            let t35 = rho * cm * (0.7853981633974483 * (D * D));
-            let t36 = t9 * t22 + t10 * t23 - t11 * t24;
-            let t37 = h * step(t12);
-            add_pair(
-                &mut res,
-                8,
-                (t29 * (t34 * t31) + t35 * (t22 - t9 * t36)) * t37,
-                (t29 * (t34 * t32) + t35 * (t23 - t10 * t36)) * t37,
-            );
-            add_pair(
-                &mut res,
-                10,
-                (t29 * (t34 * t33) + t35 * (-t24 - t11 * t36)) * t37,
-                -0.0,
-            );
+            unsafe {
+                let p = params::<20>(p);
+                let r1_a = F64x4::gather(&x, 0);
+                let r2_a = F64x4::gather(&x, 1);
+                let r3_a = F64x4::gather(&x, 2);
+                let q1_a = F64x4::gather(&x, 3);
+                let q2_a = F64x4::gather(&x, 4);
+                let q3_a = F64x4::gather(&x, 5);
+                let q4_a = F64x4::gather(&x, 6);
+                let r1_b = F64x4::gather(&x, 14);
+                let r2_b = F64x4::gather(&x, 15);
+                let r3_b = F64x4::gather(&x, 16);
+                let q1_b = F64x4::gather(&x, 17);
+                let q2_b = F64x4::gather(&x, 18);
+                let q3_b = F64x4::gather(&x, 19);
+                let q4_b = F64x4::gather(&x, 20);
+                let h = F64x4::gather(&p, 0);
+                let rho = F64x4::gather(&p, 1);
+                let cd = F64x4::gather(&p, 2);
+                let cm = F64x4::gather(&p, 3);
+                let D = F64x4::gather(&p, 4);
+                let vm = F64x4::gather(&p, 5);
+                let vd = F64x4::gather(&p, 6);
+                let cx = F64x4::gather(&p, 7);
+                let cy = F64x4::gather(&p, 8);
+                let cz = F64x4::gather(&p, 9);
+                let depth = F64x4::gather(&p, 10);
+                let zs = F64x4::gather(&p, 11);
+                let uw = F64x4::gather(&p, 12);
+                let aw = F64x4::gather(&p, 13);
+                let k = F64x4::gather(&p, 14);
+                let bx = F64x4::gather(&p, 15);
+                let by = F64x4::gather(&p, 16);
+                let phi0 = F64x4::gather(&p, 17);
+                let wf = F64x4::gather(&p, 18);
+                let idepth = F64x4::gather(&p, 19);
+                let t0 = 0.5 * (q1_a + q1_b);
+                let t1 = 0.5 * (q2_a + q2_b);
+                let t2 = 0.5 * (q3_a + q3_b);
+                let t3 = 0.5 * (q4_a + q4_b);
+                let t4 = t0 * t0;
+                let t5 = t1 * t1;
+                let t6 = t2 * t2;
+                let t7 = t3 * t3;
+                let t8 = 1.0 / (t7 + (t6 + (t4 + t5)));
+                let t9 = 2.0 * (t1 * t3 + t0 * t2) * t8;
+                let t10 = 2.0 * (t2 * t3 - t0 * t1) * t8;
+                let t11 = (t7 + (t4 - t5 - t6)) * t8;
+                let t12 = zs - 0.5 * (r3_a + r3_b);
+                let t13 = phi0
+                    + k * (bx * (0.5 * (r1_a + r1_b)) + by * (0.5 * (r2_a + r2_b)));
+                let t14 = (-(k * t12)).exp();
+                let t15 = (-(k * (2.0 * depth - t12))).exp();
+                let t16 = wf * (t14 + t15);
+                let t17 = wf * (t14 - t15);
+                let t18 = t13.cos();
+                let t19 = t13.sin();
+                let t20 = t16 * t18;
+                let t21 = t16 * t19;
+                let t22 = aw * (bx * t21);
+                let t23 = aw * (by * t21);
+                let t24 = aw * (t17 * t18);
+                let t25 = vd + (vm - vd) * (idepth * (depth - t12));
+                let t26 = uw * (bx * t20) + cx * t25;
+                let t27 = uw * (by * t20) + cy * t25;
+                let t28 = uw * (t17 * t19) + cz * t25;
+                let t29 = D * (cd * (0.5 * rho));
+                let t30 = t9 * t26 + t10 * t27 + t11 * t28;
+                let t31 = t26 - t9 * t30;
+                let t32 = t27 - t10 * t30;
+                let t33 = t28 - t11 * t30;
+                let t34 = (t31 * t31 + t32 * t32 + t33 * t33).sqrt();
+                let t35 = rho * cm * (0.7853981633974483 * (D * D));
+                let t36 = t9 * t22 + t10 * t23 - t11 * t24;
+                let t37 = h * step(t12);
+                add_pair(
+                    &mut res,
+                    8,
+                    (t29 * (t34 * t31) + t35 * (t22 - t9 * t36)) * t37,
+                    (t29 * (t34 * t32) + t35 * (t23 - t10 * t36)) * t37,
+                );
+                add_pair(
+                    &mut res,
+                    10,
+                    (t29 * (t34 * t33) + t35 * (-t24 - t11 * t36)) * t37,
+                    -0.0,
+                );
+            }
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -6658,30 +6854,31 @@ pub mod element {
             (13, 27),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -6689,6 +6886,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -10122,30 +10322,31 @@ pub mod element {
             (13, 27),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -10153,6 +10354,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -18417,30 +18621,31 @@ pub mod element {
             (13, 24),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
-        /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-        /// (one body, so what is checked is what the assembly runs).
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
         pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
             let mut block = [0.0; 392];
-            add_block(x, p, res, &mut block);
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
             for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                 *j = block[usize::from(r) * 28 + usize::from(c)];
             }
         }
         /// Adds the residual contribution to `res`, and each Jacobian entry
         /// at its position to the dense 14 x 28 row-major block. Runs the
-        /// AVX-512 copy where the CPU has it (see `add_block_body`).
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
         pub fn add_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { add_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             add_block_body(x, p, res, block)
         }
         /// `add_block_body` compiled with AVX-512: 32 registers instead of
@@ -18448,6 +18653,9 @@ pub mod element {
         /// same IEEE operations in the same order (no fused multiply-add is
         /// formed), so the same bits. The residual alone spills little and
         /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn add_block_avx512(
@@ -18847,19 +19055,22 @@ pub mod element {
         /// same values as `add_block` on a zero block (an entry of
         /// -0.0 stays -0.0, where adding it to 0.0 gives 0.0).
         pub fn set_block(
+            simd: rodcore::kernel::Simd,
             x: &[f64; 28],
             p: &[f64],
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-            {
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 return unsafe { set_block_avx512(x, p, res, block) };
             }
+            let _ = simd;
             set_block_body(x, p, res, block)
         }
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn set_block_avx512(

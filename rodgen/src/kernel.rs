@@ -55,6 +55,19 @@ pub struct Entry {
     pub value: Id,
 }
 
+/// The extra copies of an element kernel the emitter writes besides `eval`,
+/// `add_block` and `residual` (the model chooses them per kernel).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Copies {
+    /// `set_block`: the block entries stored, not added, for a kernel that
+    /// is the first term of an element (its block is zero on entry).
+    pub set_block: bool,
+    /// Lane copies: four elements at once in 256-bit vector lanes
+    /// (`set_block_lanes` with `set_block`, else `add_block_lanes`; and
+    /// `residual_lanes`).
+    pub lanes: bool,
+}
+
 /// A kernel after differentiation.
 #[derive(Clone, Debug)]
 pub struct Kernel {
@@ -67,6 +80,8 @@ pub struct Kernel {
     pub residual: Vec<Id>,
     /// Structural nonzeros, sorted row-major.
     pub jacobian: Vec<Entry>,
+    /// The extra copies emitted (none unless the model asks).
+    pub copies: Copies,
 }
 
 impl Kernel {
@@ -130,7 +145,20 @@ impl Kernel {
             graph,
             residual,
             jacobian,
+            copies: Copies::default(),
         }
+    }
+
+    /// The kernel with a `set_block` copy.
+    pub fn with_set_block(mut self) -> Kernel {
+        self.copies.set_block = true;
+        self
+    }
+
+    /// The kernel with lane copies.
+    pub fn with_lanes(mut self) -> Kernel {
+        self.copies.lanes = true;
+        self
     }
 
     /// Residual rows that are not identically zero.

@@ -87,8 +87,9 @@ pub fn element_seconds(
     let k = set.element(term);
     let mut res = [0.0; 14];
     let mut block = [0.0; ELEMENT_INPUTS * NODE_UNKNOWNS];
+    let simd = rodcore::kernel::Simd::detect();
     let both = time_call(
-        || (k.add_block)(black_box(&x), black_box(&p), &mut res, &mut block),
+        || (k.add_block)(simd, black_box(&x), black_box(&p), &mut res, &mut block),
         batch,
         reps,
     );
@@ -114,6 +115,7 @@ pub fn element_lane_seconds(
     let k = set.element(term);
     let lanes = k.set_block_lanes.or(k.add_block_lanes)?;
     let residual_lanes = k.residual_lanes?;
+    let simd = rodcore::kernel::Simd::detect();
     let mut rng = Rng::new(7);
     let states: Vec<_> = (0..LANES)
         .map(|_| check::element_state(&mut rng, term, Special::None))
@@ -125,13 +127,19 @@ pub fn element_lane_seconds(
     let both = time_call(
         || {
             let [b0, b1, b2, b3] = &mut blocks;
-            lanes(black_box(xs), black_box(ps), &mut res, [b0, b1, b2, b3]);
+            lanes(
+                simd,
+                black_box(xs),
+                black_box(ps),
+                &mut res,
+                [b0, b1, b2, b3],
+            );
         },
         batch.div_ceil(LANES),
         reps,
     );
     let residual = time_call(
-        || residual_lanes(black_box(xs), black_box(ps), &mut res),
+        || residual_lanes(simd, black_box(xs), black_box(ps), &mut res),
         batch.div_ceil(LANES),
         reps,
     );
@@ -391,6 +399,7 @@ pub fn kernel_evaluation(system: &System, set: &dyn KernelSet, x: &[f64], reps: 
     let mut params = Vec::with_capacity(32);
     let mut res = [0.0; NODE_UNKNOWNS];
     let mut dense = [0.0; ELEMENT_INPUTS * NODE_UNKNOWNS];
+    let simd = rodcore::kernel::Simd::detect();
     let mut t = Vec::new();
     for _ in 0..reps.max(1) {
         let start = Instant::now();
@@ -402,7 +411,7 @@ pub fn kernel_evaluation(system: &System, set: &dyn KernelSet, x: &[f64], reps: 
                 let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
                     continue;
                 };
-                (k.add_block)(xl, &params, &mut res, &mut dense);
+                (k.add_block)(simd, xl, &params, &mut res, &mut dense);
                 (k.residual)(xl, &params, &mut res);
             }
         }

@@ -66,21 +66,15 @@ fn prelude(k: &Kernel, roots: &[Id], lanes: bool) -> (TokenStream, Names, bool) 
     (quote!(#(#binds)* #(#lets)*), names, uses_params)
 }
 
-/// Element kernels that also get a `set_block`: the bare rod and the joint,
-/// the terms that begin an element of the default scheme (an effect is
-/// added onto them). The Hermite elements are left out: a second copy of
-/// each would add minutes to the root crate's build.
-pub const SET_BLOCK_KERNELS: [&str; 2] = ["base", "joint"];
-
 /// `#[doc]` attributes, one per line (each line as a `///` comment's text).
 fn doc_lines(lines: &[&str]) -> TokenStream {
     quote!(#(#[doc = #lines])*)
 }
 
 /// An element block function `name` (`add_block`, `set_block`): the entry
-/// point that runs its AVX-512 copy where the CPU has it, that copy, and the
-/// one body both compile (`body`, the residual, then `stmts`, the block's
-/// entries).
+/// point, which runs its AVX-512 copy where its `Simd` proves the CPU has
+/// it, that copy, and the one body both compile (`body`, the residual, then
+/// `stmts`, the block's entries).
 fn block_fn(
     name: &str,
     doc: TokenStream,
@@ -93,15 +87,20 @@ fn block_fn(
     let inner = format_ident!("{}_body", name);
     quote! {
         #doc
-        pub fn #entry(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+        pub fn #entry(simd: rodcore::kernel::Simd, x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
-                // SAFETY: the CPU reports the features the copy is compiled for.
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
+                // SAFETY: a `Simd` at this level proves the CPU has the
+                // features the copy is compiled for.
                 return unsafe { #avx(x, p, res, block) };
             }
+            let _ = simd;
             #inner(x, p, res, block)
         }
         #avx_doc
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
         unsafe fn #avx(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
@@ -115,18 +114,6 @@ fn block_fn(
     }
 }
 
-/// Element kernels that also get lane copies: four elements at once, one
-/// per lane (see `lanes_support.rs`). `set_block_lanes` where the kernel has
-/// a `set_block` (it begins an element), else `add_block_lanes`; and
-/// `residual_lanes`. The terms of the landing string and of most scenes of
-/// the default scheme: the bare rod, weight and the Morison loads.
-pub const LANE_KERNELS: [&str; 5] = ["base", "weight", "hydro_current", "hydro_wave", "hydro"];
-
-/// Whether kernel `name` gets lane copies.
-pub fn has_lanes(name: &str) -> bool {
-    LANE_KERNELS.contains(&name)
-}
-
 /// What a lane function writes.
 #[derive(Clone, Copy, PartialEq)]
 enum LaneMode {
@@ -138,10 +125,11 @@ enum LaneMode {
     Residual,
 }
 
-/// A lane function `name`: the entry point, which runs its AVX-512 copy
-/// where the CPU has it, else its AVX copy, else `scalar` (`set_block`,
-/// `add_block`, `residual`) lane by lane; the two copies (public, for the
-/// test that checks each against the scalar kernel); and their body.
+/// A lane function `name`: the entry point, which runs the copy for the
+/// level its `Simd` proves (AVX-512, else AVX), else `scalar` (`set_block`,
+/// `add_block`, `residual`) lane by lane; the two copies; and their body, an
+/// `unsafe fn` (it builds `F64x4` values, whose operations are AVX
+/// instructions).
 fn lanes_fn(
     name: &str,
     scalar: &str,
@@ -160,7 +148,7 @@ fn lanes_fn(
             quote!(#[allow(unused_mut)] let mut block = block;),
             quote! {
                 for (l, b) in block.into_iter().enumerate() {
-                    #scalar(x[l], p[l], &mut res[l], b);
+                    #scalar(simd, x[l], p[l], &mut res[l], b);
                 }
             },
         )
@@ -170,6 +158,7 @@ fn lanes_fn(
             quote!(),
             quote!(),
             quote! {
+                let _ = simd;
                 for l in 0..LANES {
                     #scalar(x[l], p[l], &mut res[l]);
                 }
@@ -179,17 +168,14 @@ fn lanes_fn(
     let avx_copy = format_ident!("{}_avx", name);
     quote! {
         #doc
-        pub fn #entry(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        pub fn #entry(simd: rodcore::kernel::Simd, x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
-                    // SAFETY: the CPU reports the features the copy is compiled for.
-                    return unsafe { #avx(x, p, res #block_arg) };
-                }
-                if std::arch::is_x86_feature_detected!("avx") {
-                    // SAFETY: as above.
-                    return unsafe { #avx_copy(x, p, res #block_arg) };
-                }
+            match simd.level() {
+                // SAFETY: a `Simd` at a level proves the CPU has the
+                // features of that level's copy.
+                rodcore::kernel::SimdLevel::Avx512 => return unsafe { #avx(x, p, res #block_arg) },
+                rodcore::kernel::SimdLevel::Avx => return unsafe { #avx_copy(x, p, res #block_arg) },
+                rodcore::kernel::SimdLevel::Portable => {}
             }
             // The same bits, one lane at a time.
             #fallback
@@ -200,8 +186,9 @@ fn lanes_fn(
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn #avx(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
-            #inner(x, p, res #block_arg)
+        unsafe fn #avx(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+            // SAFETY: AVX-512F includes AVX.
+            unsafe { #inner(x, p, res #block_arg) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -210,26 +197,26 @@ fn lanes_fn(
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn #avx_copy(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
-            #inner(x, p, res #block_arg)
+        unsafe fn #avx_copy(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+            // SAFETY: as the caller guarantees.
+            unsafe { #inner(x, p, res #block_arg) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn #inner(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        unsafe fn #inner(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
             // The lane versions of the operators, methods and guarded
             // primitives the expressions below use (shadowing `support`).
             #[allow(unused_imports)]
             use super::super::lanes::{F64x4, add_pair, params, store_pair, sgn, step, guard_div, atan_ratio, atan_ratio_ds};
             let mut res = res.each_mut();
             #block_bind
-            #body
+            // SAFETY: the CPU has AVX (the caller's guarantee), which every
+            // `F64x4` value and lane function below needs.
+            unsafe { #body }
         }
     }
-}
-
-/// Whether kernel `name` gets a `set_block`.
-pub fn sets_block(name: &str) -> bool {
-    SET_BLOCK_KERNELS.contains(&name)
 }
 
 /// The module for one kernel.
@@ -305,7 +292,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     // The first term of an element lands on a zero block: it may set its
     // entries instead of adding them (no load and add of a zero per entry).
     // Only the kernels that get a `set_block` need these.
-    let set_stmts: Vec<TokenStream> = if sets_block(k.name) {
+    let set_stmts: Vec<TokenStream> = if k.copies.set_block {
         block_entries
             .iter()
             .map(|(pos, v)| quote!(block[#pos] = #v;))
@@ -348,7 +335,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                 doc_lines(&[
                     " Adds the residual contribution to `res`, and each Jacobian entry",
                     " at its position to the dense 14 x 28 row-major block. Runs the",
-                    " AVX-512 copy where the CPU has it (see `add_block_body`).",
+                    " AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).",
                 ]),
                 doc_lines(&[
                     " `add_block_body` compiled with AVX-512: 32 registers instead of",
@@ -360,7 +347,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                 &body,
                 &block_stmts,
             );
-            let set_block = if sets_block(k.name) {
+            let set_block = if k.copies.set_block {
                 block_fn(
                     "set_block",
                     doc_lines(&[
@@ -377,7 +364,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
             } else {
                 quote!()
             };
-            let lanes = if has_lanes(k.name) {
+            let lanes = if k.copies.lanes {
                 lane_functions(k, &active, &all_roots, &res_roots)
             } else {
                 quote!()
@@ -397,11 +384,12 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                     /// Structural nonzeros `(row, column)`, row-major.
                     pub const PATTERN: [(u8, u8); #nnz] = [#(#pattern),*];
                     /// Adds the residual contribution to `res`, writes the Jacobian entries
-                    /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-                    /// (one body, so what is checked is what the assembly runs).
+                    /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+                    /// block, gathered (one body, so what is checked is what the assembly
+                    /// runs).
                     pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
                         let mut block = [0.0; 392];
-                        add_block(x, p, res, &mut block);
+                        add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
                         for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
                             *j = block[usize::from(r) * 28 + usize::from(c)];
                         }
@@ -510,7 +498,7 @@ fn lane_functions(
             #(#block_stmts)*
         }
     };
-    let block = if sets_block(k.name) {
+    let block = if k.copies.set_block {
         lanes_fn(
             "set_block_lanes",
             "set_block",

@@ -9,6 +9,11 @@
 // operations are the AVX intrinsics, not per-lane arrays: LLVM's vectoriser
 // finds no seed in stores that go to four different blocks and leaves an
 // array version scalar.
+//
+// Soundness: an `F64x4` value is a proof that the CPU has AVX. Its only
+// constructors from plain numbers are `unsafe` (`gather`, and the `Lane`
+// conversion that the pair stores and guarded primitives take), so safe
+// code cannot make one, and every safe operation on it starts from one.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -16,19 +21,23 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 pub const LANES: usize = 4;
 
 /// One value per lane, a 256-bit vector. The lane copies are compiled with
-/// AVX-512 or with AVX and run only on CPUs that have it, so every
-/// operation below inlines to one vector instruction. (Without AVX the lane
-/// entry points run the scalar kernel lane by lane; off x86_64 this module
-/// is not compiled.)
+/// AVX-512 or with AVX and run only on CPUs that have it (their entry points
+/// take a `rodcore::kernel::Simd`), so every operation below inlines to one
+/// vector instruction. (Without AVX the lane entry points run the scalar
+/// kernel lane by lane; off x86_64 this module is not compiled.)
+///
+/// No safe function makes an `F64x4` from plain numbers: holding one means
+/// the CPU has AVX (see the module's soundness note).
 #[derive(Clone, Copy)]
 pub struct F64x4(Repr);
 
 type Repr = std::arch::x86_64::__m256d;
 
 impl F64x4 {
-    /// Lane `l` is `v[l]`.
+    /// Lane `l` is `v[l]` (private: only called where an `F64x4` already
+    /// exists, or from an `unsafe` constructor).
     #[inline(always)]
-    pub fn new(v: [f64; LANES]) -> F64x4 {
+    fn new(v: [f64; LANES]) -> F64x4 {
         // SAFETY: `[f64; 4]` and `__m256d` have the same size and every bit
         // pattern is valid for both.
         F64x4(unsafe { std::mem::transmute::<[f64; LANES], Repr>(v) })
@@ -42,9 +51,36 @@ impl F64x4 {
     }
 
     /// Input `i` of each lane's input array.
+    ///
+    /// # Safety
+    /// The CPU must have AVX (the value's operations are AVX instructions).
     #[inline(always)]
-    pub fn gather<const N: usize>(v: &[&[f64; N]; LANES], i: usize) -> F64x4 {
+    pub unsafe fn gather<const N: usize>(v: &[&[f64; N]; LANES], i: usize) -> F64x4 {
         F64x4::new([v[0][i], v[1][i], v[2][i], v[3][i]])
+    }
+}
+
+/// A lane value or a constant for every lane: what the pair stores and the
+/// guarded primitives take.
+pub trait Lane: Copy {
+    /// The value in every lane.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
+    unsafe fn lane(self) -> F64x4;
+}
+
+impl Lane for F64x4 {
+    #[inline(always)]
+    unsafe fn lane(self) -> F64x4 {
+        self
+    }
+}
+
+impl Lane for f64 {
+    #[inline(always)]
+    unsafe fn lane(self) -> F64x4 {
+        F64x4::new([self; LANES])
     }
 }
 
@@ -53,11 +89,15 @@ impl F64x4 {
 /// stores took eight (the lane copies' time went to their stores). A
 /// position a kernel does not write is given `+0.0`: the lane copies store
 /// onto a block that is zero off their pattern.
+///
+/// # Safety
+/// The CPU must have AVX.
 #[inline(always)]
-pub fn store_pair<const N: usize>(block: &mut [&mut [f64; N]; LANES], i: usize, a: impl Into<F64x4>, b: impl Into<F64x4>) {
+pub unsafe fn store_pair<const N: usize>(block: &mut [&mut [f64; N]; LANES], i: usize, a: impl Lane, b: impl Lane) {
     use std::arch::x86_64::*;
-    let (a, b) = (a.into().0, b.into().0);
-    // SAFETY: AVX, as for the arithmetic; every pointer is to two in-bounds
+    // SAFETY: the caller's guarantee.
+    let (a, b) = unsafe { (a.lane().0, b.lane().0) };
+    // SAFETY: AVX, the caller's guarantee; every pointer is to two in-bounds
     // values (`[i..i + 2]` is checked).
     unsafe {
         let lo = _mm256_unpacklo_pd(a, b);
@@ -73,10 +113,14 @@ pub fn store_pair<const N: usize>(block: &mut [&mut [f64; N]; LANES], i: usize, 
 /// even (residual rows, block entries). A position a kernel does not write
 /// is given `-0.0`, which adds nothing to any value (`+0.0` would turn a
 /// `-0.0` into `+0.0`).
+///
+/// # Safety
+/// The CPU must have AVX.
 #[inline(always)]
-pub fn add_pair<const N: usize>(dst: &mut [&mut [f64; N]; LANES], i: usize, a: impl Into<F64x4>, b: impl Into<F64x4>) {
+pub unsafe fn add_pair<const N: usize>(dst: &mut [&mut [f64; N]; LANES], i: usize, a: impl Lane, b: impl Lane) {
     use std::arch::x86_64::*;
-    let (a, b) = (a.into().0, b.into().0);
+    // SAFETY: the caller's guarantee.
+    let (a, b) = unsafe { (a.lane().0, b.lane().0) };
     // SAFETY: as in `store_pair`.
     unsafe {
         let lo = _mm256_unpacklo_pd(a, b);
@@ -104,22 +148,15 @@ pub fn params<const N: usize>(p: [&[f64]; LANES]) -> [&[f64; N]; LANES] {
     })
 }
 
-impl From<f64> for F64x4 {
-    #[inline(always)]
-    fn from(v: f64) -> F64x4 {
-        F64x4::new([v; LANES])
-    }
-}
-
 macro_rules! lanewise {
     ($tr:ident, $f:ident, $op:tt, $intr:ident) => {
         impl $tr for F64x4 {
             type Output = F64x4;
             #[inline(always)]
             fn $f(self, o: F64x4) -> F64x4 {
-                // SAFETY: the lane copies are only called on CPUs with AVX
-                // (AVX-512 includes it); each is compiled with it, so the
-                // intrinsic inlines to one instruction.
+                // SAFETY: an `F64x4` exists, so the CPU has AVX (the
+                // module's soundness note); the lane copies are compiled
+                // with it, so the intrinsic inlines to one instruction.
                 F64x4(unsafe { std::arch::x86_64::$intr(self.0, o.0) })
             }
         }
@@ -127,14 +164,14 @@ macro_rules! lanewise {
             type Output = F64x4;
             #[inline(always)]
             fn $f(self, o: F64x4) -> F64x4 {
-                F64x4::from(self) $op o
+                F64x4::new([self; LANES]) $op o
             }
         }
         impl $tr<f64> for F64x4 {
             type Output = F64x4;
             #[inline(always)]
             fn $f(self, o: f64) -> F64x4 {
-                self $op F64x4::from(o)
+                self $op F64x4::new([o; LANES])
             }
         }
     };
@@ -166,8 +203,8 @@ impl F64x4 {
 
     /// `f` lane by lane, over two arguments.
     #[inline(always)]
-    pub fn zip_map(self, o: impl Into<F64x4>, f: impl Fn(f64, f64) -> f64) -> F64x4 {
-        let (a, b) = (self.lanes(), o.into().lanes());
+    pub fn zip_map(self, o: F64x4, f: impl Fn(f64, f64) -> f64) -> F64x4 {
+        let (a, b) = (self.lanes(), o.lanes());
         F64x4::new(std::array::from_fn(|l| f(a[l], b[l])))
     }
 
@@ -217,29 +254,37 @@ impl F64x4 {
         self.map(|v| v.powi(n))
     }
     #[inline(always)]
-    pub fn atan2(self, x: impl Into<F64x4>) -> F64x4 {
-        self.zip_map(x, f64::atan2)
+    pub fn atan2(self, x: impl Lane) -> F64x4 {
+        // SAFETY: `self` exists, so the CPU has AVX.
+        self.zip_map(unsafe { x.lane() }, f64::atan2)
     }
 }
 
 // The guarded primitives of `support`, lane by lane (the same branches).
+// Each may be given constants only, so each is `unsafe`: the CPU must have
+// AVX.
 #[inline(always)]
-pub fn sgn(x: impl Into<F64x4>) -> F64x4 {
-    x.into().map(super::support::sgn)
+pub unsafe fn sgn(x: impl Lane) -> F64x4 {
+    // SAFETY: the caller's guarantee.
+    unsafe { x.lane() }.map(super::support::sgn)
 }
 #[inline(always)]
-pub fn step(x: impl Into<F64x4>) -> F64x4 {
-    x.into().map(super::support::step)
+pub unsafe fn step(x: impl Lane) -> F64x4 {
+    // SAFETY: the caller's guarantee.
+    unsafe { x.lane() }.map(super::support::step)
 }
 #[inline(always)]
-pub fn guard_div(a: impl Into<F64x4>, b: impl Into<F64x4>) -> F64x4 {
-    a.into().zip_map(b, super::support::guard_div)
+pub unsafe fn guard_div(a: impl Lane, b: impl Lane) -> F64x4 {
+    // SAFETY: the caller's guarantee.
+    unsafe { a.lane().zip_map(b.lane(), super::support::guard_div) }
 }
 #[inline(always)]
-pub fn atan_ratio(s: impl Into<F64x4>, w: impl Into<F64x4>) -> F64x4 {
-    s.into().zip_map(w, super::support::atan_ratio)
+pub unsafe fn atan_ratio(s: impl Lane, w: impl Lane) -> F64x4 {
+    // SAFETY: the caller's guarantee.
+    unsafe { s.lane().zip_map(w.lane(), super::support::atan_ratio) }
 }
 #[inline(always)]
-pub fn atan_ratio_ds(s: impl Into<F64x4>, w: impl Into<F64x4>) -> F64x4 {
-    s.into().zip_map(w, super::support::atan_ratio_ds)
+pub unsafe fn atan_ratio_ds(s: impl Lane, w: impl Lane) -> F64x4 {
+    // SAFETY: the caller's guarantee.
+    unsafe { s.lane().zip_map(w.lane(), super::support::atan_ratio_ds) }
 }

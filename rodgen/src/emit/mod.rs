@@ -33,14 +33,14 @@ fn table(kernels: &[&Kernel], family: Family) -> TokenStream {
         let m = Ident::new(k.name, Span::call_site());
         let add_block = match family {
             Family::Element => {
-                let set_block = if kernel::sets_block(k.name) {
+                let set_block = if k.copies.set_block {
                     quote!(Some(#modpath::#m::set_block))
                 } else {
                     quote!(None)
                 };
-                let lanes = kernel::has_lanes(k.name);
+                let lanes = k.copies.lanes;
                 let some = |f: TokenStream| if lanes { quote!(Some(#f)) } else { quote!(None) };
-                let (set_lanes, add_lanes) = if kernel::sets_block(k.name) {
+                let (set_lanes, add_lanes) = if k.copies.set_block {
                     (some(quote!(#modpath::#m::set_block_lanes)), quote!(None))
                 } else {
                     (quote!(None), some(quote!(#modpath::#m::add_block_lanes)))

@@ -161,6 +161,8 @@ fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
     Rows::new().set(FORCE, &scale(hw, f)).done()
 }
 
+/// The weight and the Morison loads, the effects of the landing string and
+/// of most scenes, get lane copies.
 pub fn kernels() -> Vec<Kernel> {
     use Family::Element as E;
     vec![
@@ -170,7 +172,8 @@ pub fn kernels() -> Vec<Kernel> {
             "Uniform dead load per length (weight, buoyed weight).",
             &["h", "wx", "wy", "wz"],
             weight,
-        ),
+        )
+        .with_lanes(),
         Kernel::new(
             "intrinsic_curvature",
             E,
@@ -219,20 +222,23 @@ pub fn kernels() -> Vec<Kernel> {
             "Morison drag on a current (normal velocity components).",
             &HYDRO_PARAMS,
             |x, p| hydro(x, p, Water::Current),
-        ),
+        )
+        .with_lanes(),
         Kernel::new(
             "hydro_wave",
             E,
             "Morison drag and inertia in Airy waves (normal components).",
             &HYDRO_PARAMS,
             |x, p| hydro(x, p, Water::Wave),
-        ),
+        )
+        .with_lanes(),
         Kernel::new(
             "hydro",
             E,
             "Morison drag on the summed current and wave velocity, plus wave inertia (normal components).",
             &HYDRO_PARAMS,
             |x, p| hydro(x, p, Water::Both),
-        ),
+        )
+        .with_lanes(),
     ]
 }

@@ -54,12 +54,18 @@ fn base(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
     rows
 }
 
+/// The bare rod begins every element of the default scheme (a `set_block`
+/// copy) and runs in lane copies (the landing string and most scenes).
 pub fn kernels() -> Vec<Kernel> {
-    vec![Kernel::new(
-        "base",
-        Family::Element,
-        "The bare Kirchhoff rod: position, attitude, normalisation, force and moment balance.",
-        &["h", "A", "B", "C"],
-        base,
-    )]
+    vec![
+        Kernel::new(
+            "base",
+            Family::Element,
+            "The bare Kirchhoff rod: position, attitude, normalisation, force and moment balance.",
+            &["h", "A", "B", "C"],
+            base,
+        )
+        .with_set_block()
+        .with_lanes(),
+    ]
 }

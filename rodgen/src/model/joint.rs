@@ -44,13 +44,18 @@ fn joint(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
 }
 
 pub fn kernels() -> Vec<Kernel> {
-    vec![Kernel::new(
-        "joint",
-        Family::Element,
-        "Zero-length joint at a change of section: r, q, n and the internal moment continuous.",
-        &[
-            "A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03",
-        ],
-        joint,
-    )]
+    vec![
+        Kernel::new(
+            "joint",
+            Family::Element,
+            "Zero-length joint at a change of section: r, q, n and the internal moment continuous.",
+            &[
+                "A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03",
+            ],
+            joint,
+        )
+        // A joint is the whole element at a change of section: its block is
+        // zero on entry.
+        .with_set_block(),
+    ]
 }
