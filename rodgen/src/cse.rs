@@ -80,10 +80,10 @@ pub fn evaluate_scheduled(
                 let ch = node.children();
                 let a = inline(g, ch[0], temps, vars, params);
                 if ch.len() == 1 {
-                    crate::expr::eval::apply_unary(node, a)
+                    node.apply_unary(a)
                 } else {
                     let b = inline(g, ch[1], temps, vars, params);
-                    crate::expr::eval::apply_binary(node, a, b)
+                    node.apply_binary(a, b)
                 }
             }
         }
@@ -94,10 +94,10 @@ pub fn evaluate_scheduled(
         let ch = node.children();
         let a = inline(g, ch[0], &temp_val, vars, params);
         let v = if ch.len() == 1 {
-            crate::expr::eval::apply_unary(node, a)
+            node.apply_unary(a)
         } else {
             let b = inline(g, ch[1], &temp_val, vars, params);
-            crate::expr::eval::apply_binary(node, a, b)
+            node.apply_binary(a, b)
         };
         temp_val[t.index()] = Some(v);
     }

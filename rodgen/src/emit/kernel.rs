@@ -17,7 +17,7 @@ fn ident(s: &str) -> Ident {
 /// temporaries needed by `roots`, in schedule order.
 ///
 /// With `lanes`, every input and parameter is an `F64x4` gathered from the
-/// four lanes' arrays (`x: [&[f64; 28]; 4]`, `p: [&[f64; N]; 4]`), and so is
+/// four lanes' arrays (`x: [&[f64; #ni]; 4]`, `p: [&[f64; N]; 4]`), and so is
 /// every temporary: the same expressions, over lanes.
 fn prelude(k: &Kernel, roots: &[Id], lanes: bool) -> (TokenStream, Names, bool) {
     let g = &k.graph;
@@ -66,6 +66,13 @@ fn prelude(k: &Kernel, roots: &[Id], lanes: bool) -> (TokenStream, Names, bool) 
     (quote!(#(#binds)* #(#lets)*), names, uses_params)
 }
 
+/// A family's input count, row count and dense block size, as literals.
+fn shape(family: Family) -> (Literal, Literal, Literal) {
+    let (ni, nr) = (family.inputs(), family.rows());
+    let lit = Literal::usize_unsuffixed;
+    (lit(ni), lit(nr), lit(ni * nr))
+}
+
 /// `#[doc]` attributes, one per line (each line as a `///` comment's text).
 fn doc_lines(lines: &[&str]) -> TokenStream {
     quote!(#(#[doc = #lines])*)
@@ -85,9 +92,10 @@ fn block_fn(
     let entry = format_ident!("{}", name);
     let avx = format_ident!("{}_avx512", name);
     let inner = format_ident!("{}_body", name);
+    let (ni, nr, nb) = shape(Family::Element);
     quote! {
         #doc
-        pub fn #entry(simd: rodcore::kernel::Simd, x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+        pub fn #entry(simd: rodcore::kernel::Simd, x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr], block: &mut [f64; #nb]) {
             #[cfg(target_arch = "x86_64")]
             if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
                 // SAFETY: a `Simd` at this level proves the CPU has the
@@ -103,11 +111,11 @@ fn block_fn(
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn #avx(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+        unsafe fn #avx(x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr], block: &mut [f64; #nb]) {
             #inner(x, p, res, block)
         }
         #[inline(always)]
-        fn #inner(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+        fn #inner(x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr], block: &mut [f64; #nb]) {
             #body
             #(#stmts)*
         }
@@ -141,9 +149,10 @@ fn lanes_fn(
     let scalar = format_ident!("{}", scalar);
     let avx = format_ident!("{}_avx512", name);
     let inner = format_ident!("{}_body", name);
+    let (ni, nr, nb) = shape(Family::Element);
     let (block_param, block_arg, block_bind, fallback) = if mode != LaneMode::Residual {
         (
-            quote!(, block: [&mut [f64; 392]; LANES]),
+            quote!(, block: [&mut [f64; #nb]; LANES]),
             quote!(, block),
             quote!(#[allow(unused_mut)] let mut block = block;),
             quote! {
@@ -168,7 +177,7 @@ fn lanes_fn(
     let avx_copy = format_ident!("{}_avx", name);
     quote! {
         #doc
-        pub fn #entry(simd: rodcore::kernel::Simd, x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        pub fn #entry(simd: rodcore::kernel::Simd, x: [&[f64; #ni]; LANES], p: [&[f64]; LANES], res: &mut [[f64; #nr]; LANES] #block_param) {
             #[cfg(target_arch = "x86_64")]
             match simd.level() {
                 // SAFETY: a `Simd` at a level proves the CPU has the
@@ -186,7 +195,7 @@ fn lanes_fn(
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn #avx(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        unsafe fn #avx(x: [&[f64; #ni]; LANES], p: [&[f64]; LANES], res: &mut [[f64; #nr]; LANES] #block_param) {
             // SAFETY: AVX-512F includes AVX.
             unsafe { #inner(x, p, res #block_arg) }
         }
@@ -197,7 +206,7 @@ fn lanes_fn(
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        unsafe fn #avx_copy(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        unsafe fn #avx_copy(x: [&[f64; #ni]; LANES], p: [&[f64]; LANES], res: &mut [[f64; #nr]; LANES] #block_param) {
             // SAFETY: as the caller guarantees.
             unsafe { #inner(x, p, res #block_arg) }
         }
@@ -205,7 +214,7 @@ fn lanes_fn(
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        unsafe fn #inner(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        unsafe fn #inner(x: [&[f64; #ni]; LANES], p: [&[f64]; LANES], res: &mut [[f64; #nr]; LANES] #block_param) {
             // The lane versions of the operators, methods and guarded
             // primitives the expressions below use (shadowing `support`).
             #[allow(unused_imports)]
@@ -224,6 +233,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     let g = &k.graph;
     let name_str = k.name;
     let modname = ident(k.name);
+    let (ni, nr, nb) = shape(k.family);
     let np = Literal::usize_unsuffixed(k.params.len());
     let nnz_n = k.jacobian.len();
     let nnz = Literal::usize_unsuffixed(nnz_n);
@@ -275,13 +285,15 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     // The same entries added into the dense 14 x 28 row-major block at
     // constant positions, so the assembly needs no scatter map
     // (`rodcore::kernel::ElementBlockFn`). Each entry's tokens are built once:
-    // the hermite6 kernels have thousands.
+    // the largest kernels have thousands.
     let block_entries: Vec<(Literal, TokenStream)> = k
         .jacobian
         .iter()
         .map(|e| {
             let v = tokens(g, e.value, &names_eval).0;
-            let pos = Literal::usize_unsuffixed(usize::from(e.row) * 28 + usize::from(e.col));
+            let pos = Literal::usize_unsuffixed(
+                usize::from(e.row) * k.family.inputs() + usize::from(e.col),
+            );
             (pos, v)
         })
         .collect();
@@ -387,18 +399,18 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                     /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
                     /// block, gathered (one body, so what is checked is what the assembly
                     /// runs).
-                    pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
-                        let mut block = [0.0; 392];
+                    pub fn eval(x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr], jac: &mut [f64]) {
+                        let mut block = [0.0; #nb];
                         add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
                         for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
-                            *j = block[usize::from(r) * 28 + usize::from(c)];
+                            *j = block[usize::from(r) * #ni + usize::from(c)];
                         }
                     }
                     #add_block
                     #set_block
                     #lanes
                     /// Adds the residual contribution to `res`.
-                    pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
+                    pub fn residual(x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr]) {
                         #ps_res
                         #res_unused
                         #pre_res
@@ -425,7 +437,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                     /// Structural nonzeros: columns (14 node unknowns, then `tau`).
                     pub const PATTERN: [u8; #nnz] = [#(#pattern),*];
                     /// Returns the row's value and writes its Jacobian entries.
-                    pub fn eval(x: &[f64; 15], p: &[f64], jac: &mut [f64]) -> f64 {
+                    pub fn eval(x: &[f64; #ni], p: &[f64], jac: &mut [f64]) -> f64 {
                         #ps_eval
                         #jac_slice
                         #pre_eval
@@ -433,7 +445,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                         #ve
                     }
                     /// Returns the row's value.
-                    pub fn residual(x: &[f64; 15], p: &[f64]) -> f64 {
+                    pub fn residual(x: &[f64; #ni], p: &[f64]) -> f64 {
                         #ps_res
                         #pre_res
                         #vr
@@ -484,7 +496,12 @@ fn lane_functions(
         let entries: Vec<(usize, Id)> = k
             .jacobian
             .iter()
-            .map(|e| (usize::from(e.row) * 28 + usize::from(e.col), e.value))
+            .map(|e| {
+                (
+                    usize::from(e.row) * k.family.inputs() + usize::from(e.col),
+                    e.value,
+                )
+            })
             .collect();
         let block_stmts = match mode {
             LaneMode::Set => pair_stmts(entries, "store_pair", "block", quote!(0.0)),

@@ -65,6 +65,40 @@ pub enum Node {
 }
 
 impl Node {
+    /// This one-operand node applied to a value.
+    pub fn apply_unary(self, x: f64) -> f64 {
+        match self {
+            Node::Neg(_) => -x,
+            Node::Powi(_, n) => x.powi(n),
+            Node::Sqrt(_) => x.sqrt(),
+            Node::Sin(_) => x.sin(),
+            Node::Cos(_) => x.cos(),
+            Node::Exp(_) => x.exp(),
+            Node::Cosh(_) => x.cosh(),
+            Node::Sinh(_) => x.sinh(),
+            Node::Tanh(_) => x.tanh(),
+            Node::Abs(_) => x.abs(),
+            Node::Sign(_) => super::support::sgn(x),
+            Node::Step(_) => super::support::step(x),
+            other => unreachable!("not a unary node: {other:?}"),
+        }
+    }
+
+    /// This two-operand node applied to two values.
+    pub fn apply_binary(self, a: f64, b: f64) -> f64 {
+        match self {
+            Node::Add(..) => a + b,
+            Node::Sub(..) => a - b,
+            Node::Mul(..) | Node::MagMul(..) => a * b,
+            Node::Div(..) => a / b,
+            Node::Atan2(..) => a.atan2(b),
+            Node::AtanRatio(..) => super::support::atan_ratio(a, b),
+            Node::AtanRatioDs(..) => super::support::atan_ratio_ds(a, b),
+            Node::GuardDiv(..) => super::support::guard_div(a, b),
+            other => unreachable!("not a binary node: {other:?}"),
+        }
+    }
+
     /// Operands, in order.
     pub fn children(&self) -> Vec<Id> {
         use Node::*;
@@ -409,14 +443,14 @@ impl Graph {
             Sqrt(a) | Sin(a) | Cos(a) | Exp(a) | Cosh(a) | Sinh(a) | Tanh(a) | Abs(a) | Sign(a)
             | Step(a) => match c(self, a) {
                 Some(x) => {
-                    let v = crate::expr::eval::apply_unary(node, x);
+                    let v = node.apply_unary(x);
                     self.constant(v)
                 }
                 None => self.intern(node),
             },
             Atan2(a, b) | AtanRatio(a, b) | AtanRatioDs(a, b) => match (c(self, a), c(self, b)) {
                 (Some(x), Some(y)) => {
-                    let v = crate::expr::eval::apply_binary(node, x, y);
+                    let v = node.apply_binary(x, y);
                     self.constant(v)
                 }
                 _ => self.intern(node),

@@ -1,5 +1,5 @@
 // Guarded primitives shared by rodgen's interpreter and the generated kernels.
-// This file is compiled into rodgen (expr::eval) and copied verbatim into every
+// This file is compiled into rodgen (expr::support) and copied verbatim into every
 // generated kernel file, so both evaluate exactly the same branches.
 
 /// Sign with `sgn(0) = +1`: `q` and `-q` are one attitude, and the choice at 0 is
