@@ -56,14 +56,117 @@ fn prelude(k: &Kernel, roots: &[Id], lanes: bool) -> (TokenStream, Names, bool) 
             _ => {}
         }
     }
+    let temp_names = temp_names(k);
     let mut lets = Vec::new();
-    for (j, &t) in s.temps.iter().enumerate() {
+    for &t in &s.temps {
         let (def, _) = definition(g, t, &names);
-        let name = format_ident!("t{}", j);
+        let name = &temp_names[t.index()];
+        let name = ident(
+            name.as_deref()
+                .unwrap_or_else(|| panic!("{}: unnamed temporary", k.name)),
+        );
         lets.push(quote!(let #name = #def;));
         names.set(t, &name.to_string());
     }
     (quote!(#(#binds)* #(#lets)*), names, uses_params)
+}
+
+/// The name of every temporary of the kernel's full schedule (residual and
+/// Jacobian; every other schedule's temporaries are among them): `t` and
+/// three base-62 digits of a hash of the node's expression (its operation,
+/// constants, input and parameter indices, and its operands' hashes), so a
+/// temporary keeps its name when the model changes elsewhere and a change
+/// to the model shows up in the emitted code as the lines it changes. Two
+/// temporaries with the same digits are told apart by taking the next free
+/// digits, in schedule order.
+fn temp_names(k: &Kernel) -> Vec<Option<String>> {
+    let g = &k.graph;
+    let roots: Vec<Id> = k
+        .residual
+        .iter()
+        .copied()
+        .chain(k.jacobian.iter().map(|e| e.value))
+        .collect();
+    let s = schedule(g, &roots);
+    let hashes = expression_hashes(g);
+    const DIGITS: &[u8] = b"0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
+    const SPACE: u64 = 62 * 62 * 62;
+    let spell = |mut v: u64| {
+        let mut name = String::from("t");
+        for _ in 0..3 {
+            name.push(char::from(DIGITS[(v % 62) as usize]));
+            v /= 62;
+        }
+        name
+    };
+    let mut taken: std::collections::HashSet<String> = k
+        .family
+        .input_names()
+        .into_iter()
+        .chain(k.params.iter().map(|p| p.to_string()))
+        .collect();
+    let mut out = vec![None; g.len()];
+    for &t in &s.temps {
+        let mut v = hashes[t.index()] % SPACE;
+        let name = loop {
+            let name = spell(v);
+            if taken.insert(name.clone()) {
+                break name;
+            }
+            v = (v + 1) % SPACE;
+        };
+        out[t.index()] = Some(name);
+    }
+    out
+}
+
+/// A 64-bit FNV-1a hash of each node's expression tree (not of its id).
+fn expression_hashes(g: &crate::expr::Graph) -> Vec<u64> {
+    let mut hashes: Vec<u64> = Vec::with_capacity(g.len());
+    for i in 0..g.len() {
+        let node = g.node(Id(i as u32));
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut mix = |v: u64| {
+            for b in v.to_le_bytes() {
+                h ^= u64::from(b);
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        };
+        use Node::*;
+        let (tag, extra): (u64, u64) = match node {
+            Const(bits) => (0, bits),
+            Var(v) => (1, u64::from(v)),
+            Param(p) => (2, u64::from(p)),
+            Add(..) => (3, 0),
+            Sub(..) => (4, 0),
+            Mul(..) => (5, 0),
+            Div(..) => (6, 0),
+            Neg(_) => (7, 0),
+            Powi(_, n) => (8, n as u32 as u64),
+            Sqrt(_) => (9, 0),
+            Sin(_) => (10, 0),
+            Cos(_) => (11, 0),
+            Exp(_) => (12, 0),
+            Cosh(_) => (13, 0),
+            Sinh(_) => (14, 0),
+            Tanh(_) => (15, 0),
+            Abs(_) => (16, 0),
+            Atan2(..) => (17, 0),
+            Sign(_) => (18, 0),
+            Step(_) => (19, 0),
+            AtanRatio(..) => (20, 0),
+            AtanRatioDs(..) => (21, 0),
+            MagMul(..) => (22, 0),
+            GuardDiv(..) => (23, 0),
+        };
+        mix(tag);
+        mix(extra);
+        for ch in node.children() {
+            mix(hashes[ch.index()]);
+        }
+        hashes.push(h);
+    }
+    hashes
 }
 
 /// A family's input count, row count and dense block size, as literals.
