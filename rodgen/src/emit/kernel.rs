@@ -682,3 +682,35 @@ fn pairs(
     }
     out.into_iter()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::kernel_module;
+    use crate::kernel::{Family, Kernel};
+
+    /// The name the emitted module gives the temporary `r1 * r2`.
+    fn name_of_product(k: &Kernel) -> String {
+        let code = kernel_module(k).to_string();
+        let at = code
+            .find("= r1 * r2 ;")
+            .unwrap_or_else(|| panic!("no temporary r1 * r2 in {code}"));
+        let before = code[..at].trim_end();
+        before[before.rfind(' ').map_or(0, |i| i + 1)..].to_string()
+    }
+
+    #[test]
+    fn a_temporary_keeps_its_name_when_the_model_adds_one_before_it() {
+        // `s = r1 r2` is a temporary (used twice) in both kernels; the second
+        // builds another temporary, `u = r3 r4`, before it.
+        let alone = Kernel::new("alone", Family::End, "", &[], |x, _| {
+            let s = x[0] * x[1];
+            vec![s * s]
+        });
+        let after = Kernel::new("after", Family::End, "", &[], |x, _| {
+            let u = x[2] * x[3];
+            let s = x[0] * x[1];
+            vec![u * u + s * s]
+        });
+        assert_eq!(name_of_product(&alone), name_of_product(&after));
+    }
+}
