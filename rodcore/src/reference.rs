@@ -22,7 +22,7 @@ pub use end::end_residual;
 use nalgebra::SVector;
 use num_dual::{DualSVec64, gradient, jacobian};
 
-use crate::kernel::{ElementKernel, ElementTerm, EndRow, EndRowKernel, KernelSet};
+use crate::kernel::{ElementKernel, ElementTerm, EndRow, EndRowKernel, KernelSet, Simd};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS};
 
 /// The reference kernel set (`KernelSet::name() == "reference"`).
@@ -141,8 +141,10 @@ fn end_eval<const R: usize>(x: &[f64; END_INPUTS], p: &[f64], jac: &mut [f64]) -
 
 /// The kernel-interface `add_block` of term `ElementTerm::ALL[T]`: the dense
 /// Jacobian of [`element_eval`] added into the block (the reference's pattern
-/// is the whole block, in the block's order).
+/// is the whole block, in the block's order). One copy for every CPU: `simd`
+/// is not read.
 fn element_add_block<const T: usize>(
+    _simd: Simd,
     x: &[f64; ELEMENT_INPUTS],
     p: &[f64],
     res: &mut [f64; NODE_UNKNOWNS],
@@ -218,19 +220,9 @@ element_kernels! {
         "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
         "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0", "wf", "idepth"
     ],
-    11 => "hermite4" ["h", "A", "B", "C"],
-    12 => "hermite4_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
-    13 => "hermite4_curvature" ["h", "A", "B", "C", "w01", "w02", "w03"],
-    14 => "hermite4_weight_curvature" [
-        "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
-    ],
-    15 => "hermite6" ["h", "A", "B", "C"],
-    16 => "hermite6_weight" ["h", "A", "B", "C", "wx", "wy", "wz"],
-    17 => "hermite6_curvature" ["h", "A", "B", "C", "w01", "w02", "w03"],
-    18 => "hermite6_weight_curvature" [
-        "h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"
-    ],
-    19 => "joint" ["A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03"],
+    11 => "hermite4" ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
+    12 => "hermite6" ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
+    13 => "joint" ["A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03"],
 }
 
 end_row_kernels! {

@@ -17,7 +17,7 @@ fn ident(s: &str) -> Ident {
 /// temporaries needed by `roots`, in schedule order.
 ///
 /// With `lanes`, every input and parameter is an `F64x4` gathered from the
-/// four lanes' arrays (`x: [&[f64; 28]; 4]`, `p: [&[f64; N]; 4]`), and so is
+/// four lanes' arrays (`x: [&[f64; #ni]; 4]`, `p: [&[f64; N]; 4]`), and so is
 /// every temporary: the same expressions, over lanes.
 fn prelude(k: &Kernel, roots: &[Id], lanes: bool) -> (TokenStream, Names, bool) {
     let g = &k.graph;
@@ -56,21 +56,125 @@ fn prelude(k: &Kernel, roots: &[Id], lanes: bool) -> (TokenStream, Names, bool) 
             _ => {}
         }
     }
+    let temp_names = temp_names(k);
     let mut lets = Vec::new();
-    for (j, &t) in s.temps.iter().enumerate() {
+    for &t in &s.temps {
         let (def, _) = definition(g, t, &names);
-        let name = format_ident!("t{}", j);
+        let name = &temp_names[t.index()];
+        let name = ident(
+            name.as_deref()
+                .unwrap_or_else(|| panic!("{}: unnamed temporary", k.name)),
+        );
         lets.push(quote!(let #name = #def;));
         names.set(t, &name.to_string());
     }
     (quote!(#(#binds)* #(#lets)*), names, uses_params)
 }
 
-/// Element kernels that also get a `set_block`: the bare rod and the joint,
-/// the terms that begin an element of the default scheme (an effect is
-/// added onto them). The Hermite elements are left out: a second copy of
-/// each would add minutes to the root crate's build.
-pub const SET_BLOCK_KERNELS: [&str; 2] = ["base", "joint"];
+/// The name of every temporary of the kernel's full schedule (residual and
+/// Jacobian; every other schedule's temporaries are among them): `t` and
+/// three base-62 digits of a hash of the node's expression (its operation,
+/// constants, input and parameter indices, and its operands' hashes), so a
+/// temporary keeps its name when the model changes elsewhere and a change
+/// to the model shows up in the emitted code as the lines it changes. Two
+/// temporaries with the same digits are told apart by taking the next free
+/// digits, in schedule order.
+fn temp_names(k: &Kernel) -> Vec<Option<String>> {
+    let g = &k.graph;
+    let roots: Vec<Id> = k
+        .residual
+        .iter()
+        .copied()
+        .chain(k.jacobian.iter().map(|e| e.value))
+        .collect();
+    let s = schedule(g, &roots);
+    let hashes = expression_hashes(g);
+    const DIGITS: &[u8] = b"0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ";
+    const SPACE: u64 = 62 * 62 * 62;
+    let spell = |mut v: u64| {
+        let mut name = String::from("t");
+        for _ in 0..3 {
+            name.push(char::from(DIGITS[(v % 62) as usize]));
+            v /= 62;
+        }
+        name
+    };
+    let mut taken: std::collections::HashSet<String> = k
+        .family
+        .input_names()
+        .into_iter()
+        .chain(k.params.iter().map(|p| p.to_string()))
+        .collect();
+    let mut out = vec![None; g.len()];
+    for &t in &s.temps {
+        let mut v = hashes[t.index()] % SPACE;
+        let name = loop {
+            let name = spell(v);
+            if taken.insert(name.clone()) {
+                break name;
+            }
+            v = (v + 1) % SPACE;
+        };
+        out[t.index()] = Some(name);
+    }
+    out
+}
+
+/// A 64-bit FNV-1a hash of each node's expression tree (not of its id).
+fn expression_hashes(g: &crate::expr::Graph) -> Vec<u64> {
+    let mut hashes: Vec<u64> = Vec::with_capacity(g.len());
+    for i in 0..g.len() {
+        let node = g.node(Id(i as u32));
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut mix = |v: u64| {
+            for b in v.to_le_bytes() {
+                h ^= u64::from(b);
+                h = h.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        };
+        use Node::*;
+        let (tag, extra): (u64, u64) = match node {
+            Const(bits) => (0, bits),
+            Var(v) => (1, u64::from(v)),
+            Param(p) => (2, u64::from(p)),
+            Add(..) => (3, 0),
+            Sub(..) => (4, 0),
+            Mul(..) => (5, 0),
+            Div(..) => (6, 0),
+            Neg(_) => (7, 0),
+            Powi(_, n) => (8, n as u32 as u64),
+            Sqrt(_) => (9, 0),
+            Sin(_) => (10, 0),
+            Cos(_) => (11, 0),
+            Exp(_) => (12, 0),
+            Cosh(_) => (13, 0),
+            Sinh(_) => (14, 0),
+            Tanh(_) => (15, 0),
+            Abs(_) => (16, 0),
+            Atan2(..) => (17, 0),
+            Sign(_) => (18, 0),
+            Step(_) => (19, 0),
+            AtanRatio(..) => (20, 0),
+            AtanRatioDs(..) => (21, 0),
+            MagMul(..) => (22, 0),
+            GuardDiv(..) => (23, 0),
+        };
+        mix(tag);
+        mix(extra);
+        for ch in node.children() {
+            mix(hashes[ch.index()]);
+        }
+        hashes.push(h);
+    }
+    hashes
+}
+
+/// A family's input count, row count and dense block size, as literals.
+fn shape(family: Family) -> (Literal, Literal, Literal) {
+    let (ni, nr) = (family.inputs(), family.rows());
+    let lit = Literal::usize_unsuffixed;
+    (lit(ni), lit(nr), lit(ni * nr))
+}
 
 /// `#[doc]` attributes, one per line (each line as a `///` comment's text).
 fn doc_lines(lines: &[&str]) -> TokenStream {
@@ -78,9 +182,9 @@ fn doc_lines(lines: &[&str]) -> TokenStream {
 }
 
 /// An element block function `name` (`add_block`, `set_block`): the entry
-/// point that runs its AVX-512 copy where the CPU has it, that copy, and the
-/// one body both compile (`body`, the residual, then `stmts`, the block's
-/// entries).
+/// point, which runs its AVX-512 copy where its `Simd` proves the CPU has
+/// it, that copy, and the one body both compile (`body`, the residual, then
+/// `stmts`, the block's entries).
 fn block_fn(
     name: &str,
     doc: TokenStream,
@@ -91,40 +195,34 @@ fn block_fn(
     let entry = format_ident!("{}", name);
     let avx = format_ident!("{}_avx512", name);
     let inner = format_ident!("{}_body", name);
+    let (ni, nr, nb) = shape(Family::Element);
     quote! {
         #doc
-        pub fn #entry(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+        pub fn #entry(simd: rodcore::kernel::Simd, x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr], block: &mut [f64; #nb]) {
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
-                // SAFETY: the CPU reports the features the copy is compiled for.
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
+                // SAFETY: a `Simd` at this level proves the CPU has the
+                // features the copy is compiled for.
                 return unsafe { #avx(x, p, res, block) };
             }
+            let _ = simd;
             #inner(x, p, res, block)
         }
         #avx_doc
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        unsafe fn #avx(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+        unsafe fn #avx(x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr], block: &mut [f64; #nb]) {
             #inner(x, p, res, block)
         }
         #[inline(always)]
-        fn #inner(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], block: &mut [f64; 392]) {
+        fn #inner(x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr], block: &mut [f64; #nb]) {
             #body
             #(#stmts)*
         }
     }
-}
-
-/// Element kernels that also get lane copies: four elements at once, one
-/// per lane (see `lanes_support.rs`). `set_block_lanes` where the kernel has
-/// a `set_block` (it begins an element), else `add_block_lanes`; and
-/// `residual_lanes`. The terms of the landing string and of most scenes of
-/// the default scheme: the bare rod, weight and the Morison loads.
-pub const LANE_KERNELS: [&str; 5] = ["base", "weight", "hydro_current", "hydro_wave", "hydro"];
-
-/// Whether kernel `name` gets lane copies.
-pub fn has_lanes(name: &str) -> bool {
-    LANE_KERNELS.contains(&name)
 }
 
 /// What a lane function writes.
@@ -138,10 +236,11 @@ enum LaneMode {
     Residual,
 }
 
-/// A lane function `name`: the entry point, which runs its AVX-512 copy
-/// where the CPU has it, else its AVX copy, else `scalar` (`set_block`,
-/// `add_block`, `residual`) lane by lane; the two copies (public, for the
-/// test that checks each against the scalar kernel); and their body.
+/// A lane function `name`: the entry point, which runs the copy for the
+/// level its `Simd` proves (AVX-512, else AVX), else `scalar` (`set_block`,
+/// `add_block`, `residual`) lane by lane; the two copies; and their body, an
+/// `unsafe fn` (it builds `F64x4` values, whose operations are AVX
+/// instructions).
 fn lanes_fn(
     name: &str,
     scalar: &str,
@@ -153,14 +252,15 @@ fn lanes_fn(
     let scalar = format_ident!("{}", scalar);
     let avx = format_ident!("{}_avx512", name);
     let inner = format_ident!("{}_body", name);
+    let (ni, nr, nb) = shape(Family::Element);
     let (block_param, block_arg, block_bind, fallback) = if mode != LaneMode::Residual {
         (
-            quote!(, block: [&mut [f64; 392]; LANES]),
+            quote!(, block: [&mut [f64; #nb]; LANES]),
             quote!(, block),
             quote!(#[allow(unused_mut)] let mut block = block;),
             quote! {
                 for (l, b) in block.into_iter().enumerate() {
-                    #scalar(x[l], p[l], &mut res[l], b);
+                    #scalar(simd, x[l], p[l], &mut res[l], b);
                 }
             },
         )
@@ -170,6 +270,7 @@ fn lanes_fn(
             quote!(),
             quote!(),
             quote! {
+                let _ = simd;
                 for l in 0..LANES {
                     #scalar(x[l], p[l], &mut res[l]);
                 }
@@ -179,17 +280,14 @@ fn lanes_fn(
     let avx_copy = format_ident!("{}_avx", name);
     quote! {
         #doc
-        pub fn #entry(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        pub fn #entry(simd: rodcore::kernel::Simd, x: [&[f64; #ni]; LANES], p: [&[f64]; LANES], res: &mut [[f64; #nr]; LANES] #block_param) {
             #[cfg(target_arch = "x86_64")]
-            {
-                if std::arch::is_x86_feature_detected!("avx512f") && std::arch::is_x86_feature_detected!("avx512vl") {
-                    // SAFETY: the CPU reports the features the copy is compiled for.
-                    return unsafe { #avx(x, p, res #block_arg) };
-                }
-                if std::arch::is_x86_feature_detected!("avx") {
-                    // SAFETY: as above.
-                    return unsafe { #avx_copy(x, p, res #block_arg) };
-                }
+            match simd.level() {
+                // SAFETY: a `Simd` at a level proves the CPU has the
+                // features of that level's copy.
+                rodcore::kernel::SimdLevel::Avx512 => return unsafe { #avx(x, p, res #block_arg) },
+                rodcore::kernel::SimdLevel::Avx => return unsafe { #avx_copy(x, p, res #block_arg) },
+                rodcore::kernel::SimdLevel::Portable => {}
             }
             // The same bits, one lane at a time.
             #fallback
@@ -200,8 +298,9 @@ fn lanes_fn(
         /// The CPU must have AVX-512F and AVX-512VL.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl")]
-        pub unsafe fn #avx(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
-            #inner(x, p, res #block_arg)
+        unsafe fn #avx(x: [&[f64; #ni]; LANES], p: [&[f64]; LANES], res: &mut [[f64; #nr]; LANES] #block_param) {
+            // SAFETY: AVX-512F includes AVX.
+            unsafe { #inner(x, p, res #block_arg) }
         }
         /// The body compiled with AVX (16 vector registers), for CPUs
         /// without AVX-512.
@@ -210,26 +309,26 @@ fn lanes_fn(
         /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx")]
-        pub unsafe fn #avx_copy(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
-            #inner(x, p, res #block_arg)
+        unsafe fn #avx_copy(x: [&[f64; #ni]; LANES], p: [&[f64]; LANES], res: &mut [[f64; #nr]; LANES] #block_param) {
+            // SAFETY: as the caller guarantees.
+            unsafe { #inner(x, p, res #block_arg) }
         }
+        /// # Safety
+        /// The CPU must have AVX.
         #[cfg(target_arch = "x86_64")]
         #[inline(always)]
-        fn #inner(x: [&[f64; 28]; LANES], p: [&[f64]; LANES], res: &mut [[f64; 14]; LANES] #block_param) {
+        unsafe fn #inner(x: [&[f64; #ni]; LANES], p: [&[f64]; LANES], res: &mut [[f64; #nr]; LANES] #block_param) {
             // The lane versions of the operators, methods and guarded
             // primitives the expressions below use (shadowing `support`).
             #[allow(unused_imports)]
             use super::super::lanes::{F64x4, add_pair, params, store_pair, sgn, step, guard_div, atan_ratio, atan_ratio_ds};
             let mut res = res.each_mut();
             #block_bind
-            #body
+            // SAFETY: the CPU has AVX (the caller's guarantee), which every
+            // `F64x4` value and lane function below needs.
+            unsafe { #body }
         }
     }
-}
-
-/// Whether kernel `name` gets a `set_block`.
-pub fn sets_block(name: &str) -> bool {
-    SET_BLOCK_KERNELS.contains(&name)
 }
 
 /// The module for one kernel.
@@ -237,6 +336,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     let g = &k.graph;
     let name_str = k.name;
     let modname = ident(k.name);
+    let (ni, nr, nb) = shape(k.family);
     let np = Literal::usize_unsuffixed(k.params.len());
     let nnz_n = k.jacobian.len();
     let nnz = Literal::usize_unsuffixed(nnz_n);
@@ -288,13 +388,15 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     // The same entries added into the dense 14 x 28 row-major block at
     // constant positions, so the assembly needs no scatter map
     // (`rodcore::kernel::ElementBlockFn`). Each entry's tokens are built once:
-    // the hermite6 kernels have thousands.
+    // the largest kernels have thousands.
     let block_entries: Vec<(Literal, TokenStream)> = k
         .jacobian
         .iter()
         .map(|e| {
             let v = tokens(g, e.value, &names_eval).0;
-            let pos = Literal::usize_unsuffixed(usize::from(e.row) * 28 + usize::from(e.col));
+            let pos = Literal::usize_unsuffixed(
+                usize::from(e.row) * k.family.inputs() + usize::from(e.col),
+            );
             (pos, v)
         })
         .collect();
@@ -305,7 +407,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     // The first term of an element lands on a zero block: it may set its
     // entries instead of adding them (no load and add of a zero per entry).
     // Only the kernels that get a `set_block` need these.
-    let set_stmts: Vec<TokenStream> = if sets_block(k.name) {
+    let set_stmts: Vec<TokenStream> = if k.copies.set_block {
         block_entries
             .iter()
             .map(|(pos, v)| quote!(block[#pos] = #v;))
@@ -348,7 +450,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                 doc_lines(&[
                     " Adds the residual contribution to `res`, and each Jacobian entry",
                     " at its position to the dense 14 x 28 row-major block. Runs the",
-                    " AVX-512 copy where the CPU has it (see `add_block_body`).",
+                    " AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).",
                 ]),
                 doc_lines(&[
                     " `add_block_body` compiled with AVX-512: 32 registers instead of",
@@ -360,7 +462,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                 &body,
                 &block_stmts,
             );
-            let set_block = if sets_block(k.name) {
+            let set_block = if k.copies.set_block {
                 block_fn(
                     "set_block",
                     doc_lines(&[
@@ -377,7 +479,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
             } else {
                 quote!()
             };
-            let lanes = if has_lanes(k.name) {
+            let lanes = if k.copies.lanes {
                 lane_functions(k, &active, &all_roots, &res_roots)
             } else {
                 quote!()
@@ -397,20 +499,21 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                     /// Structural nonzeros `(row, column)`, row-major.
                     pub const PATTERN: [(u8, u8); #nnz] = [#(#pattern),*];
                     /// Adds the residual contribution to `res`, writes the Jacobian entries
-                    /// in the order of `PATTERN`: `add_block` on a zero block, gathered
-                    /// (one body, so what is checked is what the assembly runs).
-                    pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
-                        let mut block = [0.0; 392];
-                        add_block(x, p, res, &mut block);
+                    /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+                    /// block, gathered (one body, so what is checked is what the assembly
+                    /// runs).
+                    pub fn eval(x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr], jac: &mut [f64]) {
+                        let mut block = [0.0; #nb];
+                        add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
                         for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
-                            *j = block[usize::from(r) * 28 + usize::from(c)];
+                            *j = block[usize::from(r) * #ni + usize::from(c)];
                         }
                     }
                     #add_block
                     #set_block
                     #lanes
                     /// Adds the residual contribution to `res`.
-                    pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
+                    pub fn residual(x: &[f64; #ni], p: &[f64], res: &mut [f64; #nr]) {
                         #ps_res
                         #res_unused
                         #pre_res
@@ -437,7 +540,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                     /// Structural nonzeros: columns (14 node unknowns, then `tau`).
                     pub const PATTERN: [u8; #nnz] = [#(#pattern),*];
                     /// Returns the row's value and writes its Jacobian entries.
-                    pub fn eval(x: &[f64; 15], p: &[f64], jac: &mut [f64]) -> f64 {
+                    pub fn eval(x: &[f64; #ni], p: &[f64], jac: &mut [f64]) -> f64 {
                         #ps_eval
                         #jac_slice
                         #pre_eval
@@ -445,7 +548,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
                         #ve
                     }
                     /// Returns the row's value.
-                    pub fn residual(x: &[f64; 15], p: &[f64]) -> f64 {
+                    pub fn residual(x: &[f64; #ni], p: &[f64]) -> f64 {
                         #ps_res
                         #pre_res
                         #vr
@@ -496,7 +599,12 @@ fn lane_functions(
         let entries: Vec<(usize, Id)> = k
             .jacobian
             .iter()
-            .map(|e| (usize::from(e.row) * 28 + usize::from(e.col), e.value))
+            .map(|e| {
+                (
+                    usize::from(e.row) * k.family.inputs() + usize::from(e.col),
+                    e.value,
+                )
+            })
             .collect();
         let block_stmts = match mode {
             LaneMode::Set => pair_stmts(entries, "store_pair", "block", quote!(0.0)),
@@ -510,7 +618,7 @@ fn lane_functions(
             #(#block_stmts)*
         }
     };
-    let block = if sets_block(k.name) {
+    let block = if k.copies.set_block {
         lanes_fn(
             "set_block_lanes",
             "set_block",
@@ -573,4 +681,36 @@ fn pairs(
         }
     }
     out.into_iter()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::kernel_module;
+    use crate::kernel::{Family, Kernel};
+
+    /// The name the emitted module gives the temporary `r1 * r2`.
+    fn name_of_product(k: &Kernel) -> String {
+        let code = kernel_module(k).to_string();
+        let at = code
+            .find("= r1 * r2 ;")
+            .unwrap_or_else(|| panic!("no temporary r1 * r2 in {code}"));
+        let before = code[..at].trim_end();
+        before[before.rfind(' ').map_or(0, |i| i + 1)..].to_string()
+    }
+
+    #[test]
+    fn a_temporary_keeps_its_name_when_the_model_adds_one_before_it() {
+        // `s = r1 r2` is a temporary (used twice) in both kernels; the second
+        // builds another temporary, `u = r3 r4`, before it.
+        let alone = Kernel::new("alone", Family::End, "", &[], |x, _| {
+            let s = x[0] * x[1];
+            vec![s * s]
+        });
+        let after = Kernel::new("after", Family::End, "", &[], |x, _| {
+            let u = x[2] * x[3];
+            let s = x[0] * x[1];
+            vec![u * u + s * s]
+        });
+        assert_eq!(name_of_product(&alone), name_of_product(&after));
+    }
 }
