@@ -1,0 +1,295 @@
+//! The derivation of everything a [`System`] caches from its model: the
+//! kernel instances, the pattern and its maps, the scales, the element loop's
+//! order and kinds, the parameter fills. [`System::new`] is the one place
+//! they are derived; [`System::set_model`] calls it again.
+
+use super::*;
+
+impl<'k> System<'k> {
+    /// Builds the system of `model` with the kernels of `set`: the Jacobian pattern,
+    /// the row and unknown scales and every parameter fill, derived once here.
+    pub fn new(model: Model, set: &'k dyn KernelSet) -> System<'k> {
+        let layout = model.layout;
+        let n = layout.unknowns();
+        let kernels: Vec<&ElementKernel> =
+            model.blocks.iter().map(|b| set.element(b.term)).collect();
+        // Union of the element terms' local patterns, as a mask over the dense
+        // block: row-major `(row, column)` order is dense-position order.
+        let dense_pos = |&(r, c): &(u8, u8)| usize::from(r) * ELEMENT_INPUTS + usize::from(c);
+        let mut in_union = [false; ELEMENT_BLOCK];
+        for k in &kernels {
+            for e in k.pattern {
+                if let Some(m) = in_union.get_mut(dense_pos(e)) {
+                    *m = true;
+                }
+            }
+        }
+        let mut union_index = [0usize; ELEMENT_BLOCK];
+        let mut elem_pattern: Vec<(u8, u8)> = Vec::with_capacity(ELEMENT_BLOCK);
+        for (pos, _) in in_union.iter().enumerate().filter(|(_, m)| **m) {
+            union_index[pos] = elem_pattern.len();
+            elem_pattern.push(((pos / ELEMENT_INPUTS) as u8, (pos % ELEMENT_INPUTS) as u8));
+        }
+        let block_maps: Vec<Vec<usize>> = kernels
+            .iter()
+            .map(|k| {
+                k.pattern
+                    .iter()
+                    .map(|e| union_index.get(dense_pos(e)).copied().unwrap_or(0))
+                    .collect()
+            })
+            .collect();
+        let end_kernels: Vec<Vec<&EndRowKernel>> = model
+            .end_rows()
+            .map(|r| r.terms.iter().map(|(kind, _)| set.end_row(*kind)).collect())
+            .collect();
+
+        let mut row_ptr = vec![0usize];
+        let mut col_idx = Vec::new();
+        let mut end_maps = Vec::new();
+        let mut end_row_index = Vec::new();
+        let global_col = |row: &EndRowInstance, c: u8| -> usize {
+            let node_index = match row.end {
+                crate::ends::End::P0 => 0,
+                crate::ends::End::PL => layout.elements,
+            };
+            if (c as usize) < NODE_UNKNOWNS {
+                layout.node_offset(node_index) + c as usize
+            } else {
+                layout.tau_index().unwrap_or(0)
+            }
+        };
+        let mut push_end_row = |row: &EndRowInstance,
+                                ks: &Vec<&EndRowKernel>,
+                                row_ptr: &mut Vec<usize>,
+                                col_idx: &mut Vec<usize>| {
+            let cols: BTreeSet<usize> = ks
+                .iter()
+                .flat_map(|k| k.pattern.iter().map(|&c| global_col(row, c)))
+                .collect();
+            let cols: Vec<usize> = cols.into_iter().collect();
+            let start = col_idx.len();
+            let maps = ks
+                .iter()
+                .map(|k| {
+                    k.pattern
+                        .iter()
+                        .map(|&c| start + cols.binary_search(&global_col(row, c)).unwrap_or(0))
+                        .collect()
+                })
+                .collect();
+            end_row_index.push(row_ptr.len() - 1);
+            col_idx.extend(cols);
+            row_ptr.push(col_idx.len());
+            end_maps.push(maps);
+        };
+        let n_p0 = model.p0_rows.len();
+        for (i, row) in model.p0_rows.iter().enumerate() {
+            push_end_row(row, &end_kernels[i], &mut row_ptr, &mut col_idx);
+        }
+        let elem_base = col_idx.len();
+        // The pattern is sorted row-major: each row's entries are one run.
+        // (Filtering the whole pattern for every row of every element was
+        // half the cost of `System::new` on a small rod.)
+        let row_runs: [Range<usize>; NODE_UNKNOWNS] = std::array::from_fn(|r| {
+            let start = elem_pattern.partition_point(|p| usize::from(p.0) < r);
+            start..elem_pattern.partition_point(|p| usize::from(p.0) <= r)
+        });
+        col_idx.reserve(layout.elements * elem_pattern.len());
+        for e in 0..layout.elements {
+            let off = layout.node_offset(e);
+            for run in &row_runs {
+                col_idx.extend(elem_pattern[run.clone()].iter().map(|p| off + p.1 as usize));
+                row_ptr.push(col_idx.len());
+            }
+        }
+        for (i, row) in model.pl_rows.iter().enumerate() {
+            push_end_row(row, &end_kernels[n_p0 + i], &mut row_ptr, &mut col_idx);
+        }
+        debug_assert_eq!(row_ptr.len(), n + 1);
+
+        // Scales: unknowns by their natural size, rows by the size of their terms.
+        let sc = model.scales;
+        let mut col_scale = vec![1.0; n];
+        for i in 0..layout.nodes() {
+            let o = layout.node_offset(i);
+            for j in node::R {
+                col_scale[o + j] = sc.length;
+            }
+            for j in node::DQ {
+                col_scale[o + j] = 1.0 / sc.length;
+            }
+            for j in node::N {
+                col_scale[o + j] = sc.force;
+            }
+        }
+        if let Some(t) = layout.tau_index() {
+            col_scale[t] = sc.moment;
+        }
+        let mut row_scale = vec![1.0; n];
+        for e in 0..layout.elements {
+            let o = layout.element_row(e);
+            for r in rows::POSITION {
+                row_scale[o + r] = sc.length;
+            }
+            row_scale[o + rows::NORMALISATION] = 1.0 / sc.length;
+            for r in rows::FORCE {
+                row_scale[o + r] = sc.force;
+            }
+            for r in rows::MOMENT {
+                row_scale[o + r] = sc.moment;
+            }
+        }
+        for (i, row) in model.end_rows().enumerate() {
+            row_scale[end_row_index[i]] = match row.quantity {
+                Quantity::Position => sc.length,
+                Quantity::Force => sc.force,
+                Quantity::Moment => sc.moment,
+                Quantity::QDotDq => 1.0 / sc.length,
+                Quantity::Rotation | Quantity::UnitNorm | Quantity::Roll => 1.0,
+            };
+        }
+        let mut entry_scale = vec![0.0; col_idx.len()];
+        for r in 0..n {
+            for k in row_ptr[r]..row_ptr[r + 1] {
+                entry_scale[k] = col_scale[col_idx[k]] / row_scale[r];
+            }
+        }
+        let max_nnz = kernels
+            .iter()
+            .map(|k| k.pattern.len())
+            .chain(end_kernels.iter().flatten().map(|k| k.pattern.len()))
+            .max()
+            .unwrap_or(0);
+        let evaluations = vec![0; model.blocks.len()];
+
+        // Element-by-element order of the term blocks.
+        let ne = layout.elements;
+        let mut element_terms_ptr = vec![0usize; ne + 1];
+        for block in &model.blocks {
+            for &e in block.elements.iter().filter(|&&e| e < ne) {
+                element_terms_ptr[e + 1] += 1;
+            }
+        }
+        for e in 0..ne {
+            element_terms_ptr[e + 1] += element_terms_ptr[e];
+        }
+        let mut element_terms = vec![(0, 0); element_terms_ptr[ne]];
+        let mut fill = element_terms_ptr.clone();
+        for (b, block) in model.blocks.iter().enumerate() {
+            for (i, &e) in block.elements.iter().enumerate().filter(|(_, e)| **e < ne) {
+                element_terms[fill[e]] = (b, i);
+                fill[e] += 1;
+            }
+        }
+        let dense = |&(r, c): &(u8, u8)| u16::from(r) * ELEMENT_INPUTS as u16 + u16::from(c);
+        let elem_gather = elem_pattern.iter().map(dense).collect();
+        // Scales are per field and per equation, so every element shares one
+        // set; checked rather than assumed.
+        let (o0, r0) = (layout.node_offset(0), layout.element_row(0));
+        let uniform_scales = (0..ne).all(|e| {
+            let (o, r) = (layout.node_offset(e), layout.element_row(e));
+            col_scale[o..o + ELEMENT_INPUTS] == col_scale[o0..o0 + ELEMENT_INPUTS]
+                && row_scale[r..r + NODE_UNKNOWNS] == row_scale[r0..r0 + NODE_UNKNOWNS]
+        });
+        let mut dense_scale = Box::new([0.0; ELEMENT_BLOCK]);
+        let mut elem_row_scale = [1.0; NODE_UNKNOWNS];
+        if ne > 0 {
+            for (pos, s) in dense_scale.iter_mut().enumerate() {
+                let (r, c) = (pos / ELEMENT_INPUTS, pos % ELEMENT_INPUTS);
+                *s = col_scale[o0 + c] / row_scale[r0 + r];
+            }
+            elem_row_scale.copy_from_slice(&row_scale[r0..r0 + NODE_UNKNOWNS]);
+        }
+        let static_params = model
+            .blocks
+            .iter()
+            .map(|b| {
+                b.current.is_none()
+                    && b.fixed.width() == b.load.width()
+                    && b.fixed.width() <= MAX_ELEMENT_PARAMS
+                    && b.load.iter().all(|l| l.iter().all(|&v| v == 0.0))
+            })
+            .collect();
+        let (element_kind, kind_lanes) =
+            element_kinds(&element_terms, &element_terms_ptr, &kernels);
+        let ramped_params = (0..model.blocks.len())
+            .map(|b| model.ramped_params(b))
+            .collect();
+        System {
+            static_params,
+            ramped_params,
+            model,
+            set,
+            kernels,
+            end_kernels,
+            n,
+            row_ptr,
+            col_idx,
+            elem_pattern,
+            elem_base,
+            block_maps,
+            end_maps,
+            end_row_index,
+            row_scale,
+            col_scale,
+            entry_scale,
+            scratch: Scratch {
+                params: Vec::with_capacity(32),
+                jac: vec![0.0; max_nnz],
+            },
+            element_terms,
+            element_terms_ptr,
+            element_kind,
+            kind_lanes,
+            elem_gather,
+            dense_scale,
+            elem_row_scale,
+            uniform_scales,
+            isa: detect_isa(),
+            simd: Simd::detect(),
+            evaluations,
+            hold_distributed_loads: false,
+        }
+    }
+}
+
+/// Each element's kind (elements of one kind have the same kernels in the
+/// same order), and per kind whether one of its kernels has a block lane
+/// copy, and a residual one.
+pub(super) fn element_kinds(
+    element_terms: &[(usize, usize)],
+    element_terms_ptr: &[usize],
+    kernels: &[&ElementKernel],
+) -> (Vec<u32>, Vec<[bool; 2]>) {
+    // Each kind's first element's terms: what later elements are compared with.
+    let mut kinds: Vec<&[(usize, usize)]> = Vec::new();
+    let mut lanes = Vec::new();
+    let same = |a: &[(usize, usize)], b: &[(usize, usize)]| {
+        a.len() == b.len()
+            && a.iter()
+                .zip(b)
+                .all(|(&(x, _), &(y, _))| std::ptr::eq(kernels[x], kernels[y]))
+    };
+    let element_kind = element_terms_ptr
+        .windows(2)
+        .map(|w| {
+            let terms = &element_terms[w[0]..w[1]];
+            let kind = match kinds.iter().position(|k| same(k, terms)) {
+                Some(i) => i,
+                None => {
+                    let any =
+                        |f: fn(&ElementKernel) -> bool| terms.iter().any(|&(b, _)| f(kernels[b]));
+                    lanes.push([
+                        any(|k| k.set_block_lanes.is_some() || k.add_block_lanes.is_some()),
+                        any(|k| k.residual_lanes.is_some()),
+                    ]);
+                    kinds.push(terms);
+                    kinds.len() - 1
+                }
+            };
+            kind as u32
+        })
+        .collect();
+    (element_kind, lanes)
+}

@@ -1,0 +1,505 @@
+//! A rod, its end conditions and its effects, turned into kernel instances: the
+//! element terms with their parameters per element, the end rows with theirs, the
+//! unknown layout and the load-aware scales (`docs/theory.md` section 4).
+//!
+//! Parameters depend on the load factor `λ`: distributed and point loads scale
+//! with `λ`; every end row's prescribed value moves from its value in the start
+//! state (`λ = 0`) to its target (`λ = 1`), so the start state solves the `λ = 0`
+//! problem and the load path follows from it.
+
+mod blocks;
+mod effect;
+mod end_rows;
+#[cfg(test)]
+mod tests;
+
+pub use blocks::{Ramped, SlotParams, TermBlock};
+pub use end_rows::{EndRowInstance, MovingReference, Quantity, Ramp, roll_is_gauge};
+
+use crate::effects::Effect;
+use crate::ends::{Condition, End, EndConditions, EndSpec};
+use crate::error::{ModelError, StructureChange};
+use crate::kernel::{ElementTerm, MAX_ELEMENT_PARAMS};
+use crate::layout::Layout;
+use crate::rod::Rod;
+use crate::scheme::{Scheme, SchemeError};
+use crate::vec3::norm as norm3;
+use blocks::{base_block, joint_block};
+use effect::LoadScale;
+use end_rows::end_rows;
+
+/// Characteristic scales: length (m), force (N), moment (N m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scales {
+    /// Length scale (m): the rod length.
+    pub length: f64,
+    /// Force scale (N): the largest of `A/L²`, the end forces, the distributed and
+    /// Morison loads times `L` and the point forces (`docs/theory.md` section 4).
+    pub force: f64,
+    /// Moment scale (N m): the largest of `A/L`, `sqrt(A F)` with `F` the force scale,
+    /// and the end moments.
+    pub moment: f64,
+}
+
+/// The assembled description of a problem, independent of the kernel set.
+#[derive(Clone, Debug)]
+///
+/// A model is built whole ([`Model::new`], [`Model::with_scheme`]) and read
+/// through its accessors; nothing outside `rodcore` writes its parts, so the
+/// kernel instances always follow from its rod, end conditions and effects.
+/// A live solver takes a new model of the same structure through
+/// [`crate::newton::Newton::set_model`], which re-derives everything cached
+/// from it.
+pub struct Model {
+    pub(crate) rod: Rod,
+    pub(crate) ends: EndConditions,
+    pub(crate) effects: Vec<Effect>,
+    pub(crate) layout: Layout,
+    pub(crate) blocks: Vec<TermBlock>,
+    pub(crate) p0_rows: Vec<EndRowInstance>,
+    pub(crate) pl_rows: Vec<EndRowInstance>,
+    pub(crate) scales: Scales,
+    /// The discretisation scheme of every element.
+    pub(crate) scheme: Scheme,
+}
+/// Checks that every effect can act on `rod` ([`Effect::validate`]) and that
+/// no kind a model takes once is given twice ([`ModelError::Duplicate`]: the
+/// element blocks would sum a second one, the end rows and the starts take one).
+pub fn check_effects(rod: &Rod, effects: &[Effect]) -> Result<(), ModelError> {
+    for (index, effect) in effects.iter().enumerate() {
+        if let Some(name) = effect.single_kind()
+            && let Some(first) = effects[..index]
+                .iter()
+                .position(|e| e.single_kind() == Some(name))
+        {
+            return Err(ModelError::Duplicate { index, first, name });
+        }
+    }
+    for (index, effect) in effects.iter().enumerate() {
+        effect.validate(rod, index)?;
+    }
+    Ok(())
+}
+
+impl Model {
+    /// Builds the model with the elements of `scheme`. Every scheme takes the
+    /// same end conditions; a scheme that does not implement one of the named
+    /// effects is an error that names both.
+    ///
+    /// The Hermite schemes are not additive over effects (loads enter the node
+    /// derivatives `y''`, `y'''`), so each element is the scheme's one kernel,
+    /// which carries the weight and the intrinsic curvature as parameters,
+    /// zero where the scene has none.
+    ///
+    /// The effects are checked first ([`check_effects`]), so a bad effect is an
+    /// error, never a panic.
+    pub fn with_scheme(
+        rod: Rod,
+        ends: EndConditions,
+        effects: Vec<Effect>,
+        scheme: Scheme,
+    ) -> Result<Model, ModelError> {
+        check_effects(&rod, &effects)?;
+        let term = match scheme {
+            Scheme::Midpoint => return Ok(Model::build(rod, ends, effects)),
+            Scheme::Hermite4 => ElementTerm::Hermite4,
+            Scheme::Hermite6 => ElementTerm::Hermite6,
+        };
+        let mut weight: Option<[f64; 3]> = None;
+        // A weight that varies by element (segments of different pipe), per
+        // element as given to `Rod::new`; the kernel takes its weight per element.
+        let mut profile: Option<Vec<[f64; 3]>> = None;
+        let mut w0: Option<[f64; 3]> = None;
+        for effect in &effects {
+            match effect {
+                Effect::Weight { per_length } => {
+                    let w = weight.get_or_insert([0.0; 3]);
+                    for i in 0..3 {
+                        w[i] += per_length[i];
+                    }
+                }
+                Effect::WeightProfile { per_length } if profile.is_none() => {
+                    weight.get_or_insert([0.0; 3]);
+                    profile = Some(per_length.clone());
+                }
+                // The last one, as for the end rows `Model::new` builds.
+                Effect::IntrinsicCurvature { curvature } => w0 = Some(*curvature),
+                other => {
+                    return Err(ModelError::Scheme(SchemeError::UnsupportedEffect {
+                        scheme,
+                        effect: other.name(),
+                    }));
+                }
+            }
+        }
+        // End rows, layout and load-aware scales are the scheme's too: only the
+        // element blocks differ.
+        let mut model = Model::build(rod, ends, effects);
+        let rod = &model.rod;
+        let slots = rod.element_slots();
+        // Parameters `[h, A, B, C]`, `[wx, wy, wz]` (ramped by the load factor),
+        // `[w01, w02, w03]` (fixed), in the kernel's order; zero where absent.
+        let fixed = |e: usize| {
+            let s = rod.section(e);
+            let mut p = vec![rod.element_length(e), s.a, s.b, s.c];
+            p.extend([0.0; 3]);
+            p.extend(w0.unwrap_or([0.0; 3]));
+            p
+        };
+        let load = |e: usize| {
+            let mut p = vec![0.0; 4];
+            if let Some(mut w) = weight {
+                if let Some(v) = profile.as_ref().and_then(|v| v.get(rod.given_element(e))) {
+                    for i in 0..3 {
+                        w[i] += v[i];
+                    }
+                }
+                p.extend(w);
+            } else {
+                p.extend([0.0; 3]);
+            }
+            p.extend([0.0; 3]);
+            p
+        };
+        let block = TermBlock {
+            term,
+            elements: slots.clone(),
+            fixed: slots.iter().map(|&e| fixed(e)).collect(),
+            load: slots.iter().map(|&e| load(e)).collect(),
+            current: None,
+        };
+        // Joints take no load, so they are the same kernel in every scheme.
+        let joints = joint_block(rod, w0.unwrap_or([0.0; 3]));
+        model.blocks = std::iter::once(block).chain(joints).collect();
+        model.scheme = scheme;
+        Ok(model)
+    }
+
+    /// Builds the midpoint-scheme kernel instances for a rod, validated end
+    /// conditions and effects. The effects are checked first
+    /// ([`check_effects`]): a point load outside the rod, a negative diameter
+    /// or a non-finite value is a [`ModelError`] that names the effect, the
+    /// field, the value and the rule, never a panic later in the solver.
+    pub fn new(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Result<Model, ModelError> {
+        check_effects(&rod, &effects)?;
+        Ok(Model::build(rod, ends, effects))
+    }
+
+    /// [`Model::new`] after the effects have been checked.
+    fn build(rod: Rod, ends: EndConditions, effects: Vec<Effect>) -> Model {
+        // Distributed terms act on the elements; joints have no length and
+        // carry none (a point load at a joint's node goes to the element before).
+        let all: Vec<usize> = rod.element_slots();
+        let mut blocks = vec![base_block(&rod)];
+        let mut load = LoadScale::default();
+        for effect in &effects {
+            blocks.extend(effect.midpoint_blocks(&rod, &all));
+            load = load.and(effect.load_scale());
+        }
+        // A model has at most one intrinsic curvature (`check_effects`): the
+        // elements, the joints and the end rows all see it.
+        let w0 = effects.iter().find_map(Effect::intrinsic_curvature);
+        // The joints see the elements' w0 to keep the moment, not K w, continuous.
+        blocks.extend(joint_block(&rod, w0.unwrap_or([0.0; 3])));
+        // Both ends pinned: the roll about the tangent is a gauge only when m . d3
+        // is a first integral (docs/theory.md section 5); otherwise the rod is determined
+        // and the system is square without the extra unknown.
+        let gauge = ends.gauge && roll_is_gauge(&rod, &ends, &effects);
+        let mut ends = ends;
+        ends.gauge = gauge;
+        let p0_rows = end_rows(&ends.p0, End::P0, &rod, w0, gauge);
+        let pl_rows = end_rows(&ends.pl, End::PL, &rod, w0, gauge);
+        // Load-aware scales (docs/theory.md section 4).
+        let length = rod.length();
+        let a = rod.max_bending();
+        let mut end_force = 0.0f64;
+        let mut end_moment = 0.0f64;
+        for spec in [&ends.p0, &ends.pl] {
+            let (mut f, mut m) = ([0.0; 3], [0.0; 3]);
+            for (d, c) in spec.conditions.iter().enumerate() {
+                if let Condition::Load { value, .. } = c {
+                    if d < 3 {
+                        f[d] = *value
+                    } else {
+                        m[d - 3] = *value
+                    }
+                }
+            }
+            end_force = end_force.max(norm3(f));
+            end_moment = end_moment.max(norm3(m));
+        }
+        let force = (a / (length * length))
+            .max(end_force)
+            .max(norm3(load.distributed) * length)
+            .max(load.hydro * length)
+            .max(load.point);
+        let moment = (a / length).max((a * force).sqrt()).max(end_moment);
+        let layout = Layout {
+            elements: rod.elements(),
+            p0_rows: 8,
+            gauge,
+        };
+        Model {
+            rod,
+            ends,
+            effects,
+            layout,
+            blocks,
+            p0_rows,
+            pl_rows,
+            scales: Scales {
+                length,
+                force,
+                moment,
+            },
+            scheme: Scheme::Midpoint,
+        }
+    }
+
+    /// A rigid motion no condition or load restrains, if the end conditions and
+    /// effects leave one: with x, y, z displacements and only loads in the
+    /// rotation directions at both ends (pinned-pinned), the spin about the chord
+    /// is free unless a distributed or point load acts across the chord (a heavy
+    /// cable hangs) or an end moment acts (coordination then decides).
+    pub fn free_mode(&self) -> Option<&'static str> {
+        let (Some(a), Some(b)) = (
+            self.ends.p0.prescribed_position(),
+            self.ends.pl.prescribed_position(),
+        ) else {
+            return None;
+        };
+        let loads_only = |spec: &EndSpec| {
+            spec.conditions[3..]
+                .iter()
+                .all(|c| matches!(c, Condition::Load { .. }))
+        };
+        if !(loads_only(&self.ends.p0) && loads_only(&self.ends.pl)) {
+            return None;
+        }
+        let moments = [&self.ends.p0, &self.ends.pl].iter().any(|spec| {
+            spec.conditions[3..]
+                .iter()
+                .any(|c| matches!(c, Condition::Load { value, .. } if *value != 0.0))
+        });
+        let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let c = norm3(chord);
+        let across = |v: &[f64; 3]| {
+            if c == 0.0 {
+                return norm3(*v) > 0.0;
+            }
+            let d = (v[0] * chord[0] + v[1] * chord[1] + v[2] * chord[2]) / c;
+            let perp = (norm3(*v).powi(2) - d * d).max(0.0).sqrt();
+            perp > 1e-12 * norm3(*v)
+        };
+        let restrained = self.effects.iter().any(|e| e.restrains_spin(&across));
+        (!restrained && !moments).then_some("rigid rotation about the chord through P0 and PL")
+    }
+
+    /// The rod: geometry, mesh and sections.
+    pub fn rod(&self) -> &Rod {
+        &self.rod
+    }
+
+    /// The validated end conditions.
+    pub fn ends(&self) -> &EndConditions {
+        &self.ends
+    }
+
+    /// The effects, as given.
+    pub fn effects(&self) -> &[Effect] {
+        &self.effects
+    }
+
+    /// The ordering of the unknowns.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// The element terms with their parameters, one block per term.
+    pub fn blocks(&self) -> &[TermBlock] {
+        &self.blocks
+    }
+
+    /// The end rows at P0 (closures and gauge last).
+    pub fn p0_rows(&self) -> &[EndRowInstance] {
+        &self.p0_rows
+    }
+
+    /// The end rows at PL.
+    pub fn pl_rows(&self) -> &[EndRowInstance] {
+        &self.pl_rows
+    }
+
+    /// The load-aware characteristic scales.
+    pub fn scales(&self) -> Scales {
+        self.scales
+    }
+
+    /// The discretisation scheme of every element.
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
+
+    /// Whether `other` has the same kernels on the same elements and the same
+    /// end rows, so that one assembled pattern (and its analysis) serves both;
+    /// `Err` names the first part that differs.
+    pub fn same_structure(&self, other: &Model) -> Result<(), StructureChange> {
+        let differs = |part| Err(StructureChange { part });
+        if self.layout != other.layout {
+            return differs("the unknowns (mesh, gauge or extensibility)");
+        }
+        if self.scheme != other.scheme {
+            return differs("the scheme");
+        }
+        if self.blocks.len() != other.blocks.len()
+            || self
+                .blocks
+                .iter()
+                .zip(&other.blocks)
+                .any(|(x, y)| x.term != y.term || x.elements != y.elements)
+        {
+            return differs("the element terms (the set of effects or where they act)");
+        }
+        let rows = |a: &[EndRowInstance], b: &[EndRowInstance]| {
+            a.len() == b.len()
+                && a.iter().zip(b).all(|(x, y)| {
+                    x.end == y.end
+                        && x.direction == y.direction
+                        && x.quantity == y.quantity
+                        && x.ramp.is_some() == y.ramp.is_some()
+                        && x.terms.len() == y.terms.len()
+                        && x.terms.iter().zip(&y.terms).all(|(s, t)| s.0 == t.0)
+                })
+        };
+        if !rows(&self.p0_rows, &other.p0_rows) || !rows(&self.pl_rows, &other.pl_rows) {
+            return differs("the end rows (the kinds of end condition)");
+        }
+        Ok(())
+    }
+
+    /// All end rows in equation order: P0 rows (closures and gauge last), then PL.
+    pub fn end_rows(&self) -> impl Iterator<Item = &EndRowInstance> {
+        self.p0_rows.iter().chain(self.pl_rows.iter())
+    }
+
+    /// Parameters of block `b`, element slot `i`, at load factor `lambda`.
+    pub fn element_params(&self, b: usize, i: usize, lambda: f64, out: &mut Vec<f64>) {
+        let block = &self.blocks[b];
+        out.clear();
+        out.extend(
+            block.fixed[i]
+                .iter()
+                .zip(&block.load[i])
+                .map(|(f, l)| f + lambda * l),
+        );
+    }
+
+    /// Parameters of block `b`, element slot `i`, at load factor `lambda` and
+    /// element state `x` (node a, node b): the numbers of
+    /// [`Model::element_params`], with a tabulated current's piece at the
+    /// element's midpoint depth, written into `out` (the assembly's buffer on
+    /// its stack) and returned as the slice the kernel takes.
+    #[inline]
+    pub fn element_params_at<'a>(
+        &self,
+        b: usize,
+        i: usize,
+        lambda: f64,
+        x: &[f64],
+        out: &'a mut [f64; MAX_ELEMENT_PARAMS],
+    ) -> &'a [f64] {
+        let block = &self.blocks[b];
+        let (Some(fixed), Some(load)) = (block.fixed.get(i), block.load.get(i)) else {
+            return &[];
+        };
+        // Every term reads at most `MAX_ELEMENT_PARAMS` (a test checks the
+        // blocks the model builds); a kernel handed fewer than it reads stops
+        // at its own length check.
+        let width = fixed.len().min(load.len()).min(MAX_ELEMENT_PARAMS);
+        let p = &mut out[..width];
+        for ((p, f), l) in p.iter_mut().zip(fixed).zip(load) {
+            *p = f + lambda * l;
+        }
+        if let Some(table) = &block.current {
+            table.linearise(x, p);
+        }
+        p
+    }
+
+    /// Positions of block `b`'s parameters whose load rate is not `+0.0` in
+    /// some slot, the only ones [`Model::element_params_ramped`] has to
+    /// compute (weight: its three components; Morison: the density alone),
+    /// each with its rate where every slot has the same one.
+    pub fn ramped_params(&self, b: usize) -> Vec<Ramped> {
+        let load = &self.blocks[b].load;
+        (0..load.width().min(MAX_ELEMENT_PARAMS))
+            .filter(|&k| load.iter().any(|l| l[k].to_bits() != 0))
+            .map(|k| {
+                let first = load.get(0).map(|l| l[k]);
+                let uniform = first.filter(|r| load.iter().all(|l| l[k].to_bits() == r.to_bits()));
+                Ramped {
+                    index: k,
+                    rate: uniform,
+                }
+            })
+            .collect()
+    }
+
+    /// [`Model::element_params_at`] with the positions that move with the
+    /// load factor given (`ramped`, from [`Model::ramped_params`]): the
+    /// same bits. Every other position has a rate of exactly `+0.0`, so its
+    /// value `f + λ · 0.0` is `f + z` with the one product `z = λ · 0.0`
+    /// (which keeps the sign of a zero and a NaN `λ` as before), a pass that
+    /// vectorises instead of a product per parameter. A rate shared by every
+    /// slot is read from `ramped`, not from the slot's row of rates: inside
+    /// the interleaved elimination that row is out of cache, and waiting for
+    /// it was most of the fill's time.
+    #[inline]
+    pub fn element_params_ramped<'a>(
+        &self,
+        b: usize,
+        i: usize,
+        lambda: f64,
+        x: &[f64],
+        ramped: &[Ramped],
+        out: &'a mut [f64; MAX_ELEMENT_PARAMS],
+    ) -> &'a [f64] {
+        let block = &self.blocks[b];
+        let (Some(fixed), Some(load)) = (block.fixed.get(i), block.load.get(i)) else {
+            return &[];
+        };
+        let width = fixed.len().min(load.len()).min(MAX_ELEMENT_PARAMS);
+        let p = &mut out[..width];
+        let z = lambda * 0.0;
+        for (p, f) in p.iter_mut().zip(fixed) {
+            *p = f + z;
+        }
+        for r in ramped {
+            let rate = match r.rate {
+                Some(rate) => Some(rate),
+                None => load.get(r.index).copied(),
+            };
+            if let (Some(p), Some(f), Some(l)) = (p.get_mut(r.index), fixed.get(r.index), rate) {
+                *p = f + lambda * l;
+            }
+        }
+        if let Some(table) = &block.current {
+            table.linearise(x, p);
+        }
+        p
+    }
+
+    /// Parameters of an end row's term `t` at load factor `lambda`.
+    pub fn end_params(row: &EndRowInstance, t: usize, lambda: f64, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend_from_slice(&row.terms[t].1);
+        if let Some(r) = row.ramp
+            && r.term == t
+        {
+            out[r.index] = r.start + lambda * (r.target - r.start);
+            if let Some(m) = r.reference {
+                out[..4].copy_from_slice(&crate::quat::slerp(m.from, m.to, lambda));
+            }
+        }
+    }
+}
