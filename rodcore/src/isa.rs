@@ -1,12 +1,13 @@
-//! Which instruction set the hand-vectorised loops run with, detected once
-//! per solver object: the block-banded LU's panel kernels
-//! (`newton::banded`) and the assembly's scaling pass (`assembly`) read
-//! [`Isa`]; the generated kernels' vector copies take a [`Simd`], a proof
-//! of the CPU's level that only [`Simd::detect`] gives.
+//! Which instruction set the vector code runs with, detected once per
+//! process and carried as a proof: the block-banded LU's panel kernels
+//! (`newton::banded`) and the assembly's scaling pass (`assembly`) take an
+//! [`Isa`], which only [`detect_isa`] gives; the generated kernels' vector
+//! copies take a [`Simd`], which only [`Simd::detect`] gives. Neither can be
+//! made for a level the CPU lacks.
 
 /// A copy of a hot loop compiled for an instruction set.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Isa {
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum IsaLevel {
     /// Portable code, separate multiply and subtract.
     Portable,
     /// AVX2 with fused multiply-adds (x86_64 CPUs that report both).
@@ -15,16 +16,40 @@ pub(crate) enum Isa {
     Avx512,
 }
 
-/// The best copy this CPU can run.
-pub(crate) fn detect_isa() -> Isa {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            return Isa::Avx512;
-        }
-        return Isa::Avx2Fma;
+/// Proof that this CPU runs the instructions of an [`IsaLevel`], for the
+/// hand-vectorised loops: the only constructor is [`detect_isa`], which asks
+/// the CPU (once per process), so a loop given an `Isa` may run the copy of
+/// its level, and no code can hand it a level the CPU lacks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Isa(IsaLevel);
+
+impl Isa {
+    /// The level this proof is for.
+    pub(crate) fn level(self) -> IsaLevel {
+        self.0
     }
-    Isa::Portable
+
+    /// This proof lowered to at most `level` (a CPU that runs a level runs
+    /// every lower one).
+    pub(crate) fn at_most(self, level: IsaLevel) -> Isa {
+        Isa(self.0.min(level))
+    }
+}
+
+/// The best copy this CPU can run, detected on the first call and remembered.
+pub(crate) fn detect_isa() -> Isa {
+    static LEVEL: std::sync::OnceLock<IsaLevel> = std::sync::OnceLock::new();
+    Isa(*LEVEL.get_or_init(|| {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return IsaLevel::Avx512;
+            }
+            return IsaLevel::Avx2Fma;
+        }
+        IsaLevel::Portable
+    }))
 }
 
 /// A vector level the generated kernels have a copy for.

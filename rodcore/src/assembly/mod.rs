@@ -29,7 +29,7 @@
 //! element-by-element loop.
 
 use crate::error::StructureChange;
-use crate::isa::{Isa, detect_isa};
+use crate::isa::{Isa, IsaLevel, detect_isa};
 use crate::kernel::{
     ElementKernel, EndRow, EndRowKernel, KernelSet, LANES, MAX_ELEMENT_PARAMS, Simd,
 };

@@ -92,8 +92,8 @@ pub(super) fn scale_out(
     out: &mut [f64; ELEMENT_BLOCK],
 ) {
     #[cfg(target_arch = "x86_64")]
-    if isa == Isa::Avx512 {
-        // SAFETY: `Isa::Avx512` is only ever detected on a CPU that reports
+    if isa.level() == IsaLevel::Avx512 {
+        // SAFETY: `IsaLevel::Avx512` is only ever detected on a CPU that reports
         // AVX-512F (`crate::isa::detect_isa`).
         return unsafe { scale_out_avx512(raw, scale, out) };
     }

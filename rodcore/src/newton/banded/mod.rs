@@ -50,7 +50,7 @@
 
 use super::linear::{LinearError, PIVOT_RTOL};
 use crate::assembly::{ELEMENT_BLOCK, JacobianSink};
-use crate::isa::{Isa, detect_isa};
+use crate::isa::{Isa, IsaLevel, detect_isa};
 use crate::layout::{ELEMENT_INPUTS, Layout, NODE_UNKNOWNS};
 use std::fmt;
 use std::ops::Range;
@@ -357,18 +357,16 @@ impl BandedSolver {
     /// Name of the copy of the panel kernels in use ("portable", "avx2+fma",
     /// "avx512"), for benchmark reports.
     pub fn instruction_set(&self) -> &'static str {
-        match self.isa {
-            Isa::Portable => "portable",
-            Isa::Avx2Fma => "avx2+fma",
-            Isa::Avx512 => "avx512",
+        match self.isa.level() {
+            IsaLevel::Portable => "portable",
+            IsaLevel::Avx2Fma => "avx2+fma",
+            IsaLevel::Avx512 => "avx512",
         }
     }
 
     /// Uses the AVX2 copy even where AVX-512 is there (benchmarks compare them).
     pub fn prefer_avx2(&mut self) {
-        if self.isa == Isa::Avx512 {
-            self.isa = Isa::Avx2Fma;
-        }
+        self.isa = self.isa.at_most(IsaLevel::Avx2Fma);
     }
 
     /// Number of unknowns.
@@ -473,17 +471,17 @@ impl BandedSolver {
             return false;
         }
         #[cfg(target_arch = "x86_64")]
-        match self.isa {
+        match self.isa.level() {
             // SAFETY: each copy is chosen only when the CPU reports its features.
-            Isa::Avx2Fma => {
+            IsaLevel::Avx2Fma => {
                 unsafe { self.back_avx2(dx) };
                 return true;
             }
-            Isa::Avx512 => {
+            IsaLevel::Avx512 => {
                 unsafe { self.back_avx512(dx) };
                 return true;
             }
-            Isa::Portable => {}
+            IsaLevel::Portable => {}
         }
         self.back(dx);
         true
@@ -519,11 +517,11 @@ impl BandedSolver {
     /// the right-hand side in `y` is reduced alongside.
     fn factor_next(&mut self, rows: NewRows, forward: bool) {
         #[cfg(target_arch = "x86_64")]
-        match self.isa {
+        match self.isa.level() {
             // SAFETY: each copy is chosen only when the CPU reports its features.
-            Isa::Avx2Fma => return unsafe { self.factor_next_avx2(rows, forward) },
-            Isa::Avx512 => return unsafe { self.factor_next_avx512(rows, forward) },
-            Isa::Portable => {}
+            IsaLevel::Avx2Fma => return unsafe { self.factor_next_avx2(rows, forward) },
+            IsaLevel::Avx512 => return unsafe { self.factor_next_avx512(rows, forward) },
+            IsaLevel::Portable => {}
         }
         self.factor_next_in(rows, forward)
     }
@@ -647,11 +645,11 @@ impl BandedSolver {
             return;
         }
         #[cfg(target_arch = "x86_64")]
-        match self.isa {
+        match self.isa.level() {
             // SAFETY: each copy is chosen only when the CPU reports its features.
-            Isa::Avx2Fma => return unsafe { self.solve_avx2(rhs) },
-            Isa::Avx512 => return unsafe { self.solve_avx512(rhs) },
-            Isa::Portable => {}
+            IsaLevel::Avx2Fma => return unsafe { self.solve_avx2(rhs) },
+            IsaLevel::Avx512 => return unsafe { self.solve_avx512(rhs) },
+            IsaLevel::Portable => {}
         }
         self.solve_in(rhs)
     }

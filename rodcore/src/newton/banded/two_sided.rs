@@ -87,11 +87,11 @@ impl Bottom {
     /// As [`BandedSolver::factor_next`], in the copy for the CPU.
     fn factor_next(&mut self, block: &[f64; ELEMENT_BLOCK]) {
         #[cfg(target_arch = "x86_64")]
-        match self.isa {
+        match self.isa.level() {
             // SAFETY: each copy is chosen only when the CPU reports its features.
-            Isa::Avx2Fma => return unsafe { self.factor_next_avx2(block) },
-            Isa::Avx512 => return unsafe { self.factor_next_avx512(block) },
-            Isa::Portable => {}
+            IsaLevel::Avx2Fma => return unsafe { self.factor_next_avx2(block) },
+            IsaLevel::Avx512 => return unsafe { self.factor_next_avx512(block) },
+            IsaLevel::Portable => {}
         }
         self.factor_next_in(block)
     }
@@ -179,11 +179,11 @@ impl BackHalf<'_> {
     /// Substitutes back through the half's windows, from the middle outwards.
     pub fn run(self) {
         #[cfg(target_arch = "x86_64")]
-        match self.isa {
+        match self.isa.level() {
             // SAFETY: each copy is chosen only when the CPU reports its features.
-            Isa::Avx2Fma => return unsafe { self.run_avx2() },
-            Isa::Avx512 => return unsafe { self.run_avx512() },
-            Isa::Portable => {}
+            IsaLevel::Avx2Fma => return unsafe { self.run_avx2() },
+            IsaLevel::Avx512 => return unsafe { self.run_avx512() },
+            IsaLevel::Portable => {}
         }
         self.run_in()
     }

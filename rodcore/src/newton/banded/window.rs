@@ -171,11 +171,11 @@ pub(super) fn factor_panel(
     piv: &mut [u32],
 ) -> Result<Pivots, usize> {
     #[cfg(target_arch = "x86_64")]
-    match isa {
+    match isa.level() {
         // SAFETY: each copy is chosen only when the CPU reports its features.
-        Isa::Avx2Fma => return unsafe { factor_panel_avx2(a, cols, pivots, piv) },
-        Isa::Avx512 => return unsafe { factor_panel_avx512(a, cols, pivots, piv) },
-        Isa::Portable => {}
+        IsaLevel::Avx2Fma => return unsafe { factor_panel_avx2(a, cols, pivots, piv) },
+        IsaLevel::Avx512 => return unsafe { factor_panel_avx512(a, cols, pivots, piv) },
+        IsaLevel::Portable => {}
     }
     let _ = isa;
     factor_panel_widths::<false>(a, cols, pivots, piv)
