@@ -108,6 +108,116 @@ impl<'k> System<'k> {
         }
         debug_assert_eq!(row_ptr.len(), n + 1);
 
+        let max_nnz = kernels
+            .iter()
+            .map(|k| k.pattern.len())
+            .chain(end_kernels.iter().flatten().map(|k| k.pattern.len()))
+            .max()
+            .unwrap_or(0);
+        let evaluations = vec![0; model.blocks.len()];
+
+        // Element-by-element order of the term blocks.
+        let ne = layout.elements;
+        let mut element_terms_ptr = vec![0usize; ne + 1];
+        for block in &model.blocks {
+            for &e in block.elements.iter().filter(|&&e| e < ne) {
+                element_terms_ptr[e + 1] += 1;
+            }
+        }
+        for e in 0..ne {
+            element_terms_ptr[e + 1] += element_terms_ptr[e];
+        }
+        let mut element_terms = vec![(0, 0); element_terms_ptr[ne]];
+        let mut fill = element_terms_ptr.clone();
+        for (b, block) in model.blocks.iter().enumerate() {
+            for (i, &e) in block.elements.iter().enumerate().filter(|(_, e)| **e < ne) {
+                element_terms[fill[e]] = (b, i);
+                fill[e] += 1;
+            }
+        }
+        let dense = |&(r, c): &(u8, u8)| u16::from(r) * ELEMENT_INPUTS as u16 + u16::from(c);
+        let elem_gather = elem_pattern.iter().map(dense).collect();
+        let (element_kind, kind_lanes) =
+            element_kinds(&element_terms, &element_terms_ptr, &kernels);
+        let mut system = System {
+            static_params: vec![],
+            ramped_params: vec![],
+            model,
+            kernels,
+            end_kernels,
+            n,
+            row_ptr,
+            col_idx,
+            elem_pattern,
+            elem_base,
+            block_maps,
+            end_maps,
+            end_row_index,
+            row_scale: vec![],
+            col_scale: vec![],
+            entry_scale: vec![],
+            scratch: Scratch {
+                params: Vec::with_capacity(32),
+                jac: vec![0.0; max_nnz],
+            },
+            element_terms,
+            element_terms_ptr,
+            element_kind,
+            kind_lanes,
+            elem_gather,
+            dense_scale: Box::new([0.0; ELEMENT_BLOCK]),
+            elem_row_scale: [1.0; NODE_UNKNOWNS],
+            uniform_scales: false,
+            scaled_for: None,
+            isa: detect_isa(),
+            simd: Simd::detect(),
+            evaluations,
+            hold_distributed_loads: false,
+        };
+        system.derive_values();
+        system
+    }
+
+    /// Derives everything the system caches from the model's values, where
+    /// [`System::new`] derived the rest from its structure: the scales of the
+    /// unknowns, the rows and every entry (from the model's load-aware
+    /// scales), and per term block which parameters move with the load factor
+    /// and at what rate. [`System::new`] and [`System::set_model`] both end
+    /// here, so a system given a new model caches exactly what a new system
+    /// built from it would.
+    pub(super) fn derive_values(&mut self) {
+        // The scales follow from the structure (which unknowns, which rows)
+        // and the model's load-aware scales alone: derived again only when
+        // those change (a sweep of a position keeps them).
+        if self.scaled_for != Some(self.model.scales) {
+            self.derive_scales();
+        }
+        let model = &self.model;
+        let static_params = model
+            .blocks
+            .iter()
+            .map(|b| {
+                b.current.is_none()
+                    && b.fixed.width() == b.load.width()
+                    && b.fixed.width() <= MAX_ELEMENT_PARAMS
+                    && b.load.iter().all(|l| l.iter().all(|&v| v == 0.0))
+            })
+            .collect();
+        let ramped_params = (0..model.blocks.len())
+            .map(|b| model.ramped_params(b))
+            .collect();
+        self.static_params = static_params;
+        self.ramped_params = ramped_params;
+    }
+
+    /// The scales of the unknowns, the rows and every entry, from the model's
+    /// load-aware scales (part of [`System::derive_values`]).
+    fn derive_scales(&mut self) {
+        let model = &self.model;
+        let layout = model.layout;
+        let n = self.n;
+        let (row_ptr, col_idx, end_row_index) = (&self.row_ptr, &self.col_idx, &self.end_row_index);
+        let ne = layout.elements;
         // Scales: unknowns by their natural size, rows by the size of their terms.
         let sc = model.scales;
         let mut col_scale = vec![1.0; n];
@@ -155,35 +265,6 @@ impl<'k> System<'k> {
                 entry_scale[k] = col_scale[col_idx[k]] / row_scale[r];
             }
         }
-        let max_nnz = kernels
-            .iter()
-            .map(|k| k.pattern.len())
-            .chain(end_kernels.iter().flatten().map(|k| k.pattern.len()))
-            .max()
-            .unwrap_or(0);
-        let evaluations = vec![0; model.blocks.len()];
-
-        // Element-by-element order of the term blocks.
-        let ne = layout.elements;
-        let mut element_terms_ptr = vec![0usize; ne + 1];
-        for block in &model.blocks {
-            for &e in block.elements.iter().filter(|&&e| e < ne) {
-                element_terms_ptr[e + 1] += 1;
-            }
-        }
-        for e in 0..ne {
-            element_terms_ptr[e + 1] += element_terms_ptr[e];
-        }
-        let mut element_terms = vec![(0, 0); element_terms_ptr[ne]];
-        let mut fill = element_terms_ptr.clone();
-        for (b, block) in model.blocks.iter().enumerate() {
-            for (i, &e) in block.elements.iter().enumerate().filter(|(_, e)| **e < ne) {
-                element_terms[fill[e]] = (b, i);
-                fill[e] += 1;
-            }
-        }
-        let dense = |&(r, c): &(u8, u8)| u16::from(r) * ELEMENT_INPUTS as u16 + u16::from(c);
-        let elem_gather = elem_pattern.iter().map(dense).collect();
         // Scales are per field and per equation, so every element shares one
         // set; checked rather than assumed.
         let (o0, r0) = (layout.node_offset(0), layout.element_row(0));
@@ -201,56 +282,13 @@ impl<'k> System<'k> {
             }
             elem_row_scale.copy_from_slice(&row_scale[r0..r0 + NODE_UNKNOWNS]);
         }
-        let static_params = model
-            .blocks
-            .iter()
-            .map(|b| {
-                b.current.is_none()
-                    && b.fixed.width() == b.load.width()
-                    && b.fixed.width() <= MAX_ELEMENT_PARAMS
-                    && b.load.iter().all(|l| l.iter().all(|&v| v == 0.0))
-            })
-            .collect();
-        let (element_kind, kind_lanes) =
-            element_kinds(&element_terms, &element_terms_ptr, &kernels);
-        let ramped_params = (0..model.blocks.len())
-            .map(|b| model.ramped_params(b))
-            .collect();
-        System {
-            static_params,
-            ramped_params,
-            model,
-            set,
-            kernels,
-            end_kernels,
-            n,
-            row_ptr,
-            col_idx,
-            elem_pattern,
-            elem_base,
-            block_maps,
-            end_maps,
-            end_row_index,
-            row_scale,
-            col_scale,
-            entry_scale,
-            scratch: Scratch {
-                params: Vec::with_capacity(32),
-                jac: vec![0.0; max_nnz],
-            },
-            element_terms,
-            element_terms_ptr,
-            element_kind,
-            kind_lanes,
-            elem_gather,
-            dense_scale,
-            elem_row_scale,
-            uniform_scales,
-            isa: detect_isa(),
-            simd: Simd::detect(),
-            evaluations,
-            hold_distributed_loads: false,
-        }
+        self.row_scale = row_scale;
+        self.col_scale = col_scale;
+        self.entry_scale = entry_scale;
+        self.uniform_scales = uniform_scales;
+        self.dense_scale = dense_scale;
+        self.elem_row_scale = elem_row_scale;
+        self.scaled_for = Some(model.scales);
     }
 }
 

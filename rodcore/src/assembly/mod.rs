@@ -102,7 +102,6 @@ fn end_input(layout: &crate::layout::Layout, row: &EndRowInstance, x: &[f64]) ->
 /// [`System::set_model`], which derives them again.
 pub struct System<'k> {
     pub(crate) model: Model,
-    set: &'k dyn KernelSet,
     kernels: Vec<&'k ElementKernel>,
     end_kernels: Vec<Vec<&'k EndRowKernel>>,
     n: usize,
@@ -138,6 +137,8 @@ pub struct System<'k> {
     dense_scale: Box<[f64; ELEMENT_BLOCK]>,
     elem_row_scale: [f64; NODE_UNKNOWNS],
     uniform_scales: bool,
+    /// The model scales the scales above were derived from.
+    scaled_for: Option<crate::model::Scales>,
     isa: Isa,
     /// The CPU's vector level, for the kernels' vector copies.
     simd: Simd,
@@ -165,17 +166,11 @@ impl<'k> System<'k> {
     /// is left as it was.
     pub fn set_model(&mut self, model: Model) -> Result<(), StructureChange> {
         self.model.same_structure(&model)?;
-        let fresh = System::new(model, self.set);
-        if fresh.row_ptr != self.row_ptr || fresh.col_idx != self.col_idx {
-            return Err(StructureChange {
-                part: "the Jacobian's pattern",
-            });
-        }
-        let evaluations = std::mem::take(&mut self.evaluations);
-        let hold = self.hold_distributed_loads;
-        *self = fresh;
-        self.evaluations = evaluations;
-        self.hold_distributed_loads = hold;
+        // The same structure: the same kernels on the same elements and end
+        // rows, so the pattern and its maps stand; the values are derived
+        // again, by the function `System::new` derives them with.
+        self.model = model;
+        self.derive_values();
         Ok(())
     }
 
