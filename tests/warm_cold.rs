@@ -198,3 +198,44 @@ fn helix_warm_equals_cold() {
 fn landing_string_warm_equals_cold() {
     run("landing_string.toml");
 }
+
+/// A live solver that followed one model's load path (its eigenvalue
+/// follower holding that path's basis), given another model of the same
+/// structure, follows the new path exactly as a new solver does: the same
+/// state, bit for bit, and the same iterations.
+#[test]
+fn a_live_solver_given_a_new_model_solves_as_a_new_one() {
+    use spanrod::kernels::Generated;
+    use spanrod::{Condition, Direction, EndInput, LoadFrame, Newton, Options, Preset, Problem};
+    use spanrod::{Rod, Section, System};
+    // Isotropic sections, so the solver follows the eigenvalues nearest zero
+    // along the path; a tip load across the rod and one along it.
+    let model = |across: f64, along: f64| {
+        let rod = Rod::uniform(10.0, 24, Section::isotropic(100.0, 80.0)).unwrap();
+        let q = [1.0, 0.0, 0.0, 0.0];
+        let load = |value| Condition::Load {
+            value,
+            frame: LoadFrame::Dead,
+        };
+        Problem::new(rod)
+            .p0(EndInput::new([0.0; 3], q, Some(Preset::Clamped)))
+            .pl(EndInput::new([0.0; 3], q, Some(Preset::Free))
+                .with(Direction::X, load(across))
+                .with(Direction::Z, load(along)))
+            .model()
+            .unwrap()
+    };
+    let (first, second) = (model(3.0, -1.0), model(5.0, -2.0));
+    let start = |m: &spanrod::Model| rodcore::start::strategy(m).0;
+    let mut system = System::new(first.clone(), &Generated);
+    let mut live = Newton::new(&mut system, Options::default()).unwrap();
+    live.solve(&start(&first)).expect("the first path");
+    live.set_model(second.clone()).expect("the same structure");
+    let (x_live, report_live) = live.solve(&start(&second)).expect("the second path");
+    let mut fresh_system = System::new(second.clone(), &Generated);
+    let mut fresh = Newton::new(&mut fresh_system, Options::default()).unwrap();
+    let (x_fresh, report_fresh) = fresh.solve(&start(&second)).expect("the second path");
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&x_live), bits(&x_fresh));
+    assert_eq!(report_live.iterations.len(), report_fresh.iterations.len());
+}

@@ -36,10 +36,18 @@ pub const TWO_SIDED_MIN_ELEMENTS: usize = 256;
 /// The eigenvalues nearest zero are followed along the path only where a
 /// section has `A = B`, where the bending modes cross zero in pairs: a choice
 /// that follows from the model's values.
-fn spectrum_for(system: &System) -> Option<Spectrum> {
+fn spectrum_for(system: &System, old: Option<Spectrum>) -> Option<Spectrum> {
     let rod = &system.model.rod;
     let degenerate = (0..rod.elements()).any(|e| rod.section(e).is_isotropic());
-    degenerate.then(|| Spectrum::new(system.unknowns()))
+    let n = system.unknowns();
+    degenerate.then(|| match old {
+        // The storage of the last model's, in the state `Spectrum::new` gives.
+        Some(mut s) if s.unknowns() == n => {
+            s.reset();
+            s
+        }
+        _ => Spectrum::new(n),
+    })
 }
 
 fn inf_norm(v: &[f64]) -> f64 {
@@ -124,7 +132,7 @@ impl<'s, 'k> Newton<'s, 'k> {
         let (linear, halves) = analyse(system, &options)?;
         let nnz = system.nnz();
         Ok(Newton {
-            spectrum: spectrum_for(system),
+            spectrum: spectrum_for(system, None),
             system,
             linear,
             res: vec![0.0; n],
@@ -165,7 +173,7 @@ impl<'s, 'k> Newton<'s, 'k> {
     /// keeps its model.
     pub fn set_model(&mut self, model: Model) -> Result<(), StructureChange> {
         self.system.set_model(model)?;
-        self.spectrum = spectrum_for(self.system);
+        self.spectrum = spectrum_for(self.system, self.spectrum.take());
         if let Some(h) = self.halves.as_mut() {
             h.scratch = [self.system.scratch(), self.system.scratch()];
         }

@@ -102,6 +102,20 @@ impl Spectrum {
         }
     }
 
+    /// The order of the Jacobian it follows.
+    pub fn unknowns(&self) -> usize {
+        self.n
+    }
+
+    /// Forgets the followed basis and the accepted point, as [`Spectrum::new`]
+    /// starts, keeping the storage: the next [`Spectrum::near_zero`] seeds
+    /// its basis afresh.
+    pub fn reset(&mut self) {
+        self.seeded = false;
+        self.committed = None;
+        self.trial = SMatrix::zeros();
+    }
+
     /// A deterministic, well-spread start (the same run gives the same bytes).
     fn seed(&mut self, column: usize, salt: u64) {
         let mut state =
@@ -269,6 +283,22 @@ mod tests {
                 }
             })
             .unwrap()
+    }
+
+    /// A reset follower is a new one: the same estimates, bit for bit, after
+    /// a followed and committed point (which a live solver given a new model
+    /// must not carry into the new model's path).
+    #[test]
+    fn a_reset_follower_starts_as_a_new_one() {
+        let mut fresh = Spectrum::new(10);
+        let first = point(&mut fresh, 2e-3, 0.04);
+        let mut used = Spectrum::new(10);
+        point(&mut used, -1e-3, 0.05);
+        used.commit();
+        let carried = point(&mut used, 2e-3, 0.04);
+        assert_ne!(carried, first, "the carried basis changes the estimate");
+        used.reset();
+        assert_eq!(point(&mut used, 2e-3, 0.04), first);
     }
 
     #[test]
