@@ -4,9 +4,9 @@
 //! finds nonzero inside the generated pattern, and finite differences as a third
 //! opinion on both.
 
-use rodcore::kernel::{ElementTerm, EndRow, KernelSet};
+use rodcore::kernel::{ElementTerm, EndRow, KernelSet, MAX_ELEMENT_PARAMS};
 use rodcore::reference::Reference;
-use spanrod::kernels::Generated;
+use spanrod::kernels::{ELEMENT_KERNELS, END_KERNELS, Generated};
 use spanrod_cli::check::{self, FD_RTOL, RTOL, Rng, Special};
 
 #[test]
@@ -15,20 +15,25 @@ fn tables_follow_the_model_order_and_the_contract() {
         let (g, r) = (Generated.element(term), Reference.element(term));
         assert_eq!(g.name, term.name());
         assert_eq!(r.name, term.name());
-        // Parameter lists were written independently from docs/discretisation.md.
-        assert_eq!(
-            g.params,
-            r.params,
-            "{}: parameter lists differ",
-            term.name()
-        );
+        // The generated kernels and the term table come from the same
+        // declaration; the reference takes its names from the table.
+        assert_eq!(g.params, term.param_names(), "{}", term.name());
+        assert_eq!(r.params, term.param_names(), "{}", term.name());
         assert_eq!(g.params.len(), term.param_count());
     }
+    // Every generated kernel has its term, in the same order.
+    assert_eq!(ELEMENT_KERNELS.len(), ElementTerm::ALL.len());
+    assert_eq!(END_KERNELS.len(), EndRow::ALL.len());
+    assert_eq!(
+        Some(MAX_ELEMENT_PARAMS),
+        ElementTerm::ALL.iter().map(|t| t.param_count()).max()
+    );
     for row in EndRow::ALL {
         let (g, r) = (Generated.end_row(row), Reference.end_row(row));
         assert_eq!(g.name, row.name());
         assert_eq!(r.name, row.name());
-        assert_eq!(g.params, r.params, "{}: parameter lists differ", row.name());
+        assert_eq!(g.params, row.param_names(), "{}", row.name());
+        assert_eq!(r.params, row.param_names(), "{}", row.name());
         assert_eq!(g.params.len(), row.param_count());
     }
 }

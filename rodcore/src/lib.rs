@@ -21,8 +21,6 @@ pub mod error;
 #[cfg(any(test, feature = "verification"))]
 pub mod exact;
 mod isa;
-// documented with the kernel-declaration rework
-#[allow(missing_docs)]
 pub mod kernel;
 pub mod layout;
 pub mod model;

@@ -162,14 +162,15 @@ fn end_residual_f64<const R: usize>(x: &[f64; END_INPUTS], p: &[f64]) -> f64 {
     end_residual(EndRow::ALL[R], x, p)
 }
 
-/// Stamps the static table of element kernels: index `i` must be
-/// `ElementTerm::ALL[i]` (checked by a test, as are the names and counts).
+/// Stamps the static table of element kernels: index `i` is
+/// `ElementTerm::ALL[i]`, its name and parameter names those of the term
+/// table (the equations behind them are this module's own).
 macro_rules! element_kernels {
-    ($($i:literal => $name:literal [$($p:literal),*]),* $(,)?) => {
+    ($($i:literal)*) => {
         static ELEMENT_KERNELS: [ElementKernel; ElementTerm::ALL.len()] = [$(
             ElementKernel {
-                name: $name,
-                params: &[$($p),*],
+                name: ElementTerm::ALL[$i].name(),
+                params: ElementTerm::ALL[$i].param_names(),
                 pattern: &ELEMENT_PATTERN,
                 eval: element_eval::<$i>,
                 add_block: element_add_block::<$i>,
@@ -186,11 +187,11 @@ macro_rules! element_kernels {
 
 /// Likewise for end rows: index `i` is `EndRow::ALL[i]`.
 macro_rules! end_row_kernels {
-    ($($i:literal => $name:literal [$($p:literal),*]),* $(,)?) => {
+    ($($i:literal)*) => {
         static END_ROW_KERNELS: [EndRowKernel; EndRow::ALL.len()] = [$(
             EndRowKernel {
-                name: $name,
-                params: &[$($p),*],
+                name: EndRow::ALL[$i].name(),
+                params: EndRow::ALL[$i].param_names(),
                 pattern: &END_PATTERN,
                 eval: end_eval::<$i>,
                 residual: end_residual_f64::<$i>,
@@ -199,49 +200,6 @@ macro_rules! end_row_kernels {
     };
 }
 
-element_kernels! {
-    0 => "base" ["h", "A", "B", "C"],
-    1 => "weight" ["h", "wx", "wy", "wz"],
-    2 => "intrinsic_curvature" ["A", "B", "C", "w01", "w02", "w03"],
-    3 => "extensible" ["h", "EA"],
-    4 => "distributed_moment" ["h", "mux", "muy", "muz"],
-    5 => "distributed_moment_body" ["h", "mu1", "mu2", "mu3"],
-    6 => "point_force" ["Px", "Py", "Pz"],
-    7 => "point_moment" ["Mx", "My", "Mz"],
-    8 => "hydro_current" [
-        "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
-        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0", "wf", "idepth"
-    ],
-    9 => "hydro_wave" [
-        "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
-        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0", "wf", "idepth"
-    ],
-    10 => "hydro" [
-        "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz",
-        "depth", "zs", "uw", "aw", "k", "bx", "by", "phi0", "wf", "idepth"
-    ],
-    11 => "hermite4" ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
-    12 => "hermite6" ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"],
-    13 => "joint" ["A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03"],
-}
+element_kernels! { 0 1 2 3 4 5 6 7 8 9 10 11 12 13 }
 
-end_row_kernels! {
-    0 => "position" ["a1", "a2", "a3", "v"],
-    1 => "rotation" ["qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3", "v"],
-    2 => "rotation_zero" ["qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3"],
-    3 => "force" ["s", "a1", "a2", "a3", "v"],
-    4 => "force_body" ["s", "a1", "a2", "a3", "v"],
-    5 => "moment" ["s", "a1", "a2", "a3", "v", "A", "B", "C"],
-    6 => "moment_body" ["s", "a1", "a2", "a3", "v", "A", "B", "C"],
-    7 => "spring_translation" ["s", "a1", "a2", "a3", "k", "d0"],
-    8 => "spring_rotation" [
-        "s", "qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3", "k", "d0", "A", "B", "C"
-    ],
-    9 => "unit_norm" [],
-    10 => "q_dot_dq" [],
-    11 => "roll_gauge" ["qr1", "qr2", "qr3", "qr4", "v"],
-    12 => "moment_w0" ["s", "a1", "a2", "a3", "A", "B", "C", "w01", "w02", "w03"],
-    13 => "moment_body_w0" ["s", "a1", "a2", "a3", "A", "B", "C", "w01", "w02", "w03"],
-    14 => "gauge_torque" ["a1", "a2", "a3"],
-    15 => "gauge_torque_body" ["a1", "a2", "a3"],
-}
+end_row_kernels! { 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 }

@@ -68,13 +68,26 @@ pub struct Copies {
     pub lanes: bool,
 }
 
+/// One parameter of a kernel: its name (the emitted code's binding) and its
+/// SI unit (`"1"` for a dimensionless one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Param {
+    pub name: &'static str,
+    pub unit: &'static str,
+}
+
 /// A kernel after differentiation.
 #[derive(Clone, Debug)]
 pub struct Kernel {
     pub name: &'static str,
     pub family: Family,
     pub doc: &'static str,
-    pub params: Vec<&'static str>,
+    /// In the order the model reads them (`p[i]`).
+    pub params: Vec<Param>,
+    /// The discretisation schemes whose elements run this kernel, by name
+    /// (`"midpoint"` unless the model says otherwise; none for an end row,
+    /// which every scheme shares).
+    pub schemes: Vec<&'static str>,
     pub graph: Graph,
     /// One node per residual row (a constant 0 where the kernel does not contribute).
     pub residual: Vec<Id>,
@@ -86,12 +99,12 @@ pub struct Kernel {
 
 impl Kernel {
     /// Builds a kernel from model code: `model` receives the input and parameter
-    /// handles and returns the residual rows.
+    /// handles and returns the residual rows. `params` are `(name, unit)`.
     pub fn new(
         name: &'static str,
         family: Family,
         doc: &'static str,
-        params: &[&'static str],
+        params: &[(&'static str, &'static str)],
         model: impl FnOnce(&[Ex], &[Ex]) -> Vec<Ex>,
     ) -> Kernel {
         let (mut graph, rows) = expr::build(|| {
@@ -141,7 +154,14 @@ impl Kernel {
             name,
             family,
             doc,
-            params: params.to_vec(),
+            params: params
+                .iter()
+                .map(|&(name, unit)| Param { name, unit })
+                .collect(),
+            schemes: match family {
+                Family::Element => vec!["midpoint"],
+                Family::End => Vec::new(),
+            },
             graph,
             residual,
             jacobian,
@@ -152,6 +172,18 @@ impl Kernel {
     /// The kernel with a `set_block` copy.
     pub fn with_set_block(mut self) -> Kernel {
         self.copies.set_block = true;
+        self
+    }
+
+    /// The kernel as the element of these schemes (instead of `midpoint`).
+    pub fn in_schemes(mut self, schemes: &[&'static str]) -> Kernel {
+        assert_eq!(
+            self.family,
+            Family::Element,
+            "{}: only elements have schemes",
+            self.name
+        );
+        self.schemes = schemes.to_vec();
         self
     }
 

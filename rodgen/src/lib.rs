@@ -15,8 +15,14 @@
 //!
 //! The root crate's `build.rs` calls [`generate`] and writes the result into
 //! `OUT_DIR`; a formatted copy is committed at `rodgen/golden/kernels.rs` so that
-//! every change to the emitted code shows up in review (`cargo run -p rodgen --
-//! check` fails when it is stale).
+//! every change to the emitted code shows up in review.
+//!
+//! From the same declarations rodgen writes `rodcore`'s term tables
+//! ([`generate_terms`], committed at `rodcore/src/kernel/terms.rs`): the
+//! `ElementTerm` and `EndRow` enums, every kernel's name, parameters with
+//! their units and schemes, and `MAX_ELEMENT_PARAMS`, in the order of the
+//! kernel tables. `cargo run -p rodgen -- check` fails when either committed
+//! file is stale; [`REGENERATE`] rewrites both.
 
 pub mod cse;
 pub mod diff;
@@ -30,9 +36,17 @@ pub use emit::REGENERATE;
 /// Path of the committed copy of the generated kernels, relative to the workspace.
 pub const GOLDEN: &str = "rodgen/golden/kernels.rs";
 
+/// Path of the generated term tables, relative to the workspace.
+pub const TERMS: &str = "rodcore/src/kernel/terms.rs";
+
 /// The generated kernel file, formatted.
 pub fn generate() -> String {
     emit::file(&model::all_kernels())
+}
+
+/// The generated term-table file, in rustfmt's layout.
+pub fn generate_terms() -> String {
+    emit::terms::file(&model::all_kernels(), REGENERATE)
 }
 
 /// The committed copy's path, absolute.
@@ -40,4 +54,13 @@ pub fn golden_path() -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("golden")
         .join("kernels.rs")
+}
+
+/// The term tables' path, absolute.
+pub fn terms_path() -> std::path::PathBuf {
+    let rodgen = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    rodgen
+        .parent()
+        .expect("rodgen sits in the workspace")
+        .join(TERMS)
 }

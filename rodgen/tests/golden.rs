@@ -1,5 +1,7 @@
 //! The emitted code is pinned: any change to the model or the emitter changes
-//! `rodgen/golden/kernels.rs`, and the change must be reviewed and committed.
+//! `rodgen/golden/kernels.rs` (and, for a change to a kernel's name,
+//! parameters or schemes, `rodcore/src/kernel/terms.rs`), and the change must
+//! be reviewed and committed.
 //! On a mismatch outside CI the file is rewritten (so `git diff` shows what
 //! changed) and the test fails.
 
@@ -35,4 +37,29 @@ fn generated_size_is_per_kernel_not_per_element() {
     let kernels = rodgen::model::all_kernels();
     assert_eq!(code.matches("pub fn eval(").count(), kernels.len());
     assert_eq!(code.matches("pub fn residual(").count(), kernels.len());
+}
+
+#[test]
+fn term_tables_are_current() {
+    let fresh = rodgen::generate_terms();
+    let path = rodgen::terms_path();
+    let committed = std::fs::read_to_string(&path).unwrap_or_default();
+    if committed != fresh {
+        if std::env::var_os("CI").is_none() {
+            std::fs::write(&path, &fresh).expect("rewrite term tables");
+        }
+        panic!(
+            "{} is stale (rewritten outside CI; review `git diff` and commit it). Regenerate with `{}`.",
+            rodgen::TERMS,
+            rodgen::REGENERATE
+        );
+    }
+}
+
+#[test]
+fn term_tables_are_headed_generated_and_parse() {
+    let code = rodgen::generate_terms();
+    assert!(code.starts_with("// @generated"));
+    assert!(code.contains(rodgen::REGENERATE));
+    syn::parse_file(&code).expect("term tables parse");
 }

@@ -43,7 +43,7 @@ fn prelude(k: &Kernel, roots: &[Id], lanes: bool) -> (TokenStream, Names, bool) 
                 });
             }
             Node::Param(p) => {
-                let n = k.params[p as usize];
+                let n = k.params[p as usize].name;
                 names.set(id, n);
                 let (name, idx) = (ident(n), Literal::usize_unsuffixed(p as usize));
                 binds.push(if lanes {
@@ -103,7 +103,7 @@ fn temp_names(k: &Kernel) -> Vec<Option<String>> {
         .family
         .input_names()
         .into_iter()
-        .chain(k.params.iter().map(|p| p.to_string()))
+        .chain(k.params.iter().map(|p| p.name.to_string()))
         .collect();
     let mut out = vec![None; g.len()];
     for &t in &s.temps {
@@ -340,7 +340,7 @@ pub fn kernel_module(k: &Kernel) -> TokenStream {
     let np = Literal::usize_unsuffixed(k.params.len());
     let nnz_n = k.jacobian.len();
     let nnz = Literal::usize_unsuffixed(nnz_n);
-    let params = &k.params;
+    let params: Vec<&str> = k.params.iter().map(|p| p.name).collect();
     let doc = k.doc;
     // Import the guarded primitives only where the kernel calls one.
     let uses_support = (0..g.len()).any(|i| {

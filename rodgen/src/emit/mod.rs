@@ -3,12 +3,14 @@
 
 mod expr;
 mod kernel;
+pub mod terms;
 
 use crate::kernel::{Family, Kernel};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-/// The command that regenerates the committed copy of the kernels.
+/// The command that regenerates the committed copy of the kernels and the
+/// term tables.
 pub const REGENERATE: &str = "cargo run -p rodgen -- emit rodgen/golden";
 
 const SUPPORT: &str = include_str!("../expr/support.rs");

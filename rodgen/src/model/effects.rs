@@ -85,12 +85,31 @@ enum Water {
     Both,
 }
 
-/// The last two follow from `depth` and `k` and are computed once per element
+/// The parameters of the three Morison kernels. The last two are derived
+/// factors that follow from `depth` and `k` and are computed once per element
 /// by `rodcore` (`hydro_depth_factors`), not at every evaluation: the wave's
 /// depth factor `wf = 1 / (1 - exp(-2 k depth))` and `idepth = 1 / depth`.
-const HYDRO_PARAMS: [&str; 20] = [
-    "h", "rho", "cd", "cm", "D", "vm", "vd", "cx", "cy", "cz", "depth", "zs", "uw", "aw", "k",
-    "bx", "by", "phi0", "wf", "idepth",
+const HYDRO_PARAMS: [(&str, &str); 20] = [
+    ("h", "m"),
+    ("rho", "kg/m^3"),
+    ("cd", "1"),
+    ("cm", "1"),
+    ("D", "m"),
+    ("vm", "m/s"),
+    ("vd", "m/s"),
+    ("cx", "1"),
+    ("cy", "1"),
+    ("cz", "1"),
+    ("depth", "m"),
+    ("zs", "m"),
+    ("uw", "m/s"),
+    ("aw", "m/s^2"),
+    ("k", "1/m"),
+    ("bx", "1"),
+    ("by", "1"),
+    ("phi0", "rad"),
+    ("wf", "1"),
+    ("idepth", "1/m"),
 ];
 
 /// Morison's equation on the element midpoint, normal components, with one drag
@@ -170,7 +189,7 @@ pub fn kernels() -> Vec<Kernel> {
             "weight",
             E,
             "Uniform dead load per length (weight, buoyed weight).",
-            &["h", "wx", "wy", "wz"],
+            &[("h", "m"), ("wx", "N/m"), ("wy", "N/m"), ("wz", "N/m")],
             weight,
         )
         .with_lanes(),
@@ -178,42 +197,49 @@ pub fn kernels() -> Vec<Kernel> {
             "intrinsic_curvature",
             E,
             "Intrinsic (stress-free) curvature w0: m = A(q) K (w - w0).",
-            &["A", "B", "C", "w01", "w02", "w03"],
+            &[
+                ("A", "N m^2"),
+                ("B", "N m^2"),
+                ("C", "N m^2"),
+                ("w01", "1/m"),
+                ("w02", "1/m"),
+                ("w03", "1/m"),
+            ],
             intrinsic_curvature,
         ),
         Kernel::new(
             "extensible",
             E,
             "Axial extensibility: r' = (1 + N / EA) d3.",
-            &["h", "EA"],
+            &[("h", "m"), ("EA", "N")],
             extensible,
         ),
         Kernel::new(
             "distributed_moment",
             E,
             "Distributed moment per length, inertial axes.",
-            &["h", "mux", "muy", "muz"],
+            &[("h", "m"), ("mux", "N m/m"), ("muy", "N m/m"), ("muz", "N m/m")],
             distributed_moment,
         ),
         Kernel::new(
             "distributed_moment_body",
             E,
             "Distributed moment per length, body axes (follower).",
-            &["h", "mu1", "mu2", "mu3"],
+            &[("h", "m"), ("mu1", "N m/m"), ("mu2", "N m/m"), ("mu3", "N m/m")],
             distributed_moment_body,
         ),
         Kernel::new(
             "point_force",
             E,
             "Dead point force applied at the element's node b.",
-            &["Px", "Py", "Pz"],
+            &[("Px", "N"), ("Py", "N"), ("Pz", "N")],
             point_force,
         ),
         Kernel::new(
             "point_moment",
             E,
             "Dead point moment applied at the element's node b.",
-            &["Mx", "My", "Mz"],
+            &[("Mx", "N m"), ("My", "N m"), ("Mz", "N m")],
             point_moment,
         ),
         Kernel::new(

@@ -62,7 +62,7 @@ pub fn kernels() -> Vec<Kernel> {
             "base",
             Family::Element,
             "The bare Kirchhoff rod: position, attitude, normalisation, force and moment balance.",
-            &["h", "A", "B", "C"],
+            &[("h", "m"), ("A", "N m^2"), ("B", "N m^2"), ("C", "N m^2")],
             base,
         )
         .with_set_block()

@@ -110,33 +110,51 @@ fn gauge_torque_body(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
     vec![x[14] * p[2]]
 }
 
-const AXIS_V: [&str; 4] = ["a1", "a2", "a3", "v"];
+/// The side `s`: -1 at P0, +1 at PL.
+const S: (&str, &str) = ("s", "1");
+/// A unit axis.
+const AXIS: [(&str, &str); 3] = [("a1", "1"), ("a2", "1"), ("a3", "1")];
+/// A reference attitude (a unit quaternion).
+const QR: [(&str, &str); 4] = [("qr1", "1"), ("qr2", "1"), ("qr3", "1"), ("qr4", "1")];
+/// The stiffness `K = diag(A, B, C)`.
+const K: [(&str, &str); 3] = [("A", "N m^2"), ("B", "N m^2"), ("C", "N m^2")];
+/// The intrinsic curvature.
+const W0: [(&str, &str); 3] = [("w01", "1/m"), ("w02", "1/m"), ("w03", "1/m")];
+
+/// Parameter lists joined from the pieces above.
+fn list<const N: usize>(
+    parts: &[&[(&'static str, &'static str)]],
+) -> [(&'static str, &'static str); N] {
+    let all: Vec<_> = parts.iter().flat_map(|p| p.iter().copied()).collect();
+    all.try_into()
+        .unwrap_or_else(|v: Vec<_>| panic!("{} parameters, not {N}", v.len()))
+}
 
 pub fn kernels() -> Vec<Kernel> {
     use Family::End as F;
-    let sav = ["s", "a1", "a2", "a3", "v"];
-    let mom = ["s", "a1", "a2", "a3", "v", "A", "B", "C"];
-    let w0 = ["s", "a1", "a2", "a3", "A", "B", "C", "w01", "w02", "w03"];
+    let sav: [_; 5] = list(&[&[S], &AXIS, &[("v", "N")]]);
+    let mom: [_; 8] = list(&[&[S], &AXIS, &[("v", "N m")], &K]);
+    let w0: [_; 10] = list(&[&[S], &AXIS, &K, &W0]);
     vec![
         Kernel::new(
             "position",
             F,
             "Position component: a · r - v.",
-            &AXIS_V,
+            &list::<4>(&[&AXIS, &[("v", "m")]]),
             position,
         ),
         Kernel::new(
             "rotation",
             F,
             "Rotation-vector component relative to a reference attitude: phi · a - v.",
-            &["qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3", "v"],
+            &list::<8>(&[&QR, &AXIS, &[("v", "rad")]]),
             rotation,
         ),
         Kernel::new(
             "rotation_zero",
             F,
             "A zero rotation-vector component without the Log: vec(q ⊗ conj(qr)) · a.",
-            &["qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3"],
+            &list::<7>(&[&QR, &AXIS]),
             rotation_zero,
         ),
         Kernel::new(
@@ -171,16 +189,14 @@ pub fn kernels() -> Vec<Kernel> {
             "spring_translation",
             F,
             "Elastic support in translation: s n · a + k (a · r - d0).",
-            &["s", "a1", "a2", "a3", "k", "d0"],
+            &list::<6>(&[&[S], &AXIS, &[("k", "N/m"), ("d0", "m")]]),
             spring_translation,
         ),
         Kernel::new(
             "spring_rotation",
             F,
             "Elastic support in rotation: s m · a + k (phi · a - d0).",
-            &[
-                "s", "qr1", "qr2", "qr3", "qr4", "a1", "a2", "a3", "k", "d0", "A", "B", "C",
-            ],
+            &list::<13>(&[&[S], &QR, &AXIS, &[("k", "N m/rad"), ("d0", "rad")], &K]),
             spring_rotation,
         ),
         Kernel::new(
@@ -195,7 +211,8 @@ pub fn kernels() -> Vec<Kernel> {
             "roll_gauge",
             F,
             "Roll gauge: body-z component of conj(qr) ⊗ q, minus v.",
-            &["qr1", "qr2", "qr3", "qr4", "v"],
+            // `v`: the sine of a half angle.
+            &list::<5>(&[&QR, &[("v", "1")]]),
             roll_gauge,
         ),
         Kernel::new(
@@ -216,14 +233,14 @@ pub fn kernels() -> Vec<Kernel> {
             "gauge_torque",
             F,
             "Roll-gauge torque in an inertial P0 moment row: tau d3(q) · a.",
-            &["a1", "a2", "a3"],
+            &AXIS,
             gauge_torque,
         ),
         Kernel::new(
             "gauge_torque_body",
             F,
             "Roll-gauge torque in a body P0 moment row: tau a3.",
-            &["a1", "a2", "a3"],
+            &AXIS,
             gauge_torque_body,
         ),
     ]

@@ -139,11 +139,22 @@ fn loads(p: &[Ex]) -> Loads {
     }
 }
 
-/// The parameter names of both Hermite kernels.
-const PARAMS: [&str; 10] = ["h", "A", "B", "C", "wx", "wy", "wz", "w01", "w02", "w03"];
+/// The parameters of both Hermite kernels.
+const PARAMS: [(&str, &str); 10] = [
+    ("h", "m"),
+    ("A", "N m^2"),
+    ("B", "N m^2"),
+    ("C", "N m^2"),
+    ("wx", "N/m"),
+    ("wy", "N/m"),
+    ("wz", "N/m"),
+    ("w01", "1/m"),
+    ("w02", "1/m"),
+    ("w03", "1/m"),
+];
 
-/// One kernel per scheme, in the order of `rodcore`'s `ElementTerm`: name,
-/// derivatives per node, doc.
+/// One kernel per scheme, in the order of `rodcore`'s `ElementTerm`: name
+/// (the kernel's and its scheme's), derivatives per node, doc.
 const SCHEMES: [(&str, usize, &str); 2] = [
     (
         "hermite4",
@@ -164,6 +175,7 @@ pub fn kernels() -> Vec<Kernel> {
             Kernel::new(name, Family::Element, doc, &PARAMS, move |x, p| {
                 residual(x, p, j, loads(p))
             })
+            .in_schemes(&[name])
         })
         .collect()
 }

@@ -50,12 +50,22 @@ pub fn kernels() -> Vec<Kernel> {
             Family::Element,
             "Zero-length joint at a change of section: r, q, n and the internal moment continuous.",
             &[
-                "A_a", "B_a", "C_a", "A_b", "B_b", "C_b", "w01", "w02", "w03",
+                ("A_a", "N m^2"),
+                ("B_a", "N m^2"),
+                ("C_a", "N m^2"),
+                ("A_b", "N m^2"),
+                ("B_b", "N m^2"),
+                ("C_b", "N m^2"),
+                ("w01", "1/m"),
+                ("w02", "1/m"),
+                ("w03", "1/m"),
             ],
             joint,
         )
         // A joint is the whole element at a change of section: its block is
         // zero on entry.
-        .with_set_block(),
+        .with_set_block()
+        // The schemes share the nodal unknowns, so one joint serves them all.
+        .in_schemes(&["midpoint", "hermite4", "hermite6"]),
     ]
 }
