@@ -262,11 +262,14 @@ pub fn file(kernels: &[Kernel], regenerate: &str) -> String {
     .unwrap();
     writeln!(out, "// Regenerate with `{regenerate}`.").unwrap();
     writeln!(out).unwrap();
-    out.push_str(
-        "//! The element terms and end rows, as declared once in `rodgen/src/model`:\n\
-         //! each kernel's name, parameters (names and SI units) and, for element\n\
-         //! terms, the schemes that run it, in the order of the kernel tables.\n\n",
-    );
+    for line in [
+        "//! The element terms and end rows, as declared once in `rodgen/src/model`:",
+        "//! each kernel's name, parameters (names and SI units) and, for element",
+        "//! terms, the schemes that run it, in the order of the kernel tables.",
+        "",
+    ] {
+        writeln!(out, "{line}").unwrap();
+    }
     writeln!(out, "use super::{{Param, param_names}};").unwrap();
     writeln!(out, "use crate::scheme::Scheme;").unwrap();
     writeln!(out).unwrap();
