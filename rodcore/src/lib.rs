@@ -29,8 +29,6 @@ pub mod quat;
 #[cfg(any(test, feature = "verification"))]
 pub mod reference;
 pub mod rod;
-// documented with the kernel-declaration rework
-#[allow(missing_docs)]
 pub mod scheme;
 pub mod solution;
 pub mod start;

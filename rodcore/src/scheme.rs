@@ -107,7 +107,9 @@ impl std::error::Error for UnknownScheme {}
 pub enum SchemeError {
     /// The scheme has no element for this effect.
     UnsupportedEffect {
+        /// The scheme the model was asked for.
         scheme: Scheme,
+        /// The effect's name (as in [`Scheme::effects`]).
         effect: &'static str,
     },
 }

@@ -41,8 +41,9 @@ pub fn stiff(k: V3, w: V3) -> V3 {
     [k[0] * w[0], k[1] * w[1], k[2] * w[2]]
 }
 
-/// Every kernel, element terms first, in the order of `rodcore`'s `ElementTerm`
-/// and `EndRow`.
+/// Every kernel, element terms first. The order is that of the generated
+/// kernel tables and of `rodcore`'s `ElementTerm` and `EndRow`, which rodgen
+/// writes from this list (`rodcore/src/kernel/terms.rs`).
 pub fn all_kernels() -> Vec<Kernel> {
     let mut v = element::kernels();
     v.extend(effects::kernels());
