@@ -63,3 +63,31 @@ fn term_tables_are_headed_generated_and_parse() {
     assert!(code.contains(rodgen::REGENERATE));
     syn::parse_file(&code).expect("term tables parse");
 }
+
+/// The term tables are a module of `rodcore`, read by `cargo fmt --check`:
+/// the writer gives them rustfmt's layout (checked where rustfmt is installed).
+#[test]
+fn term_tables_are_in_rustfmt_layout() {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let code = rodgen::generate_terms();
+    let Ok(mut child) = Command::new("rustfmt")
+        .args(["--edition", "2024", "--emit", "stdout"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+    else {
+        eprintln!("rustfmt not found: layout not checked");
+        return;
+    };
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(code.as_bytes())
+        .expect("write to rustfmt");
+    let out = child.wait_with_output().expect("rustfmt runs");
+    assert!(out.status.success(), "rustfmt failed on the term tables");
+    let formatted = String::from_utf8(out.stdout).expect("utf-8");
+    assert!(formatted == code, "rustfmt changes the emitted term tables");
+}

@@ -297,3 +297,41 @@ pub fn file(kernels: &[Kernel], regenerate: &str) -> String {
     out.push_str(&consts);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::camel;
+
+    #[test]
+    fn variant_names_are_the_kernel_names_in_camel_case() {
+        assert_eq!(camel("base"), "Base");
+        assert_eq!(camel("hydro_current"), "HydroCurrent");
+        assert_eq!(camel("q_dot_dq"), "QDotDq");
+        assert_eq!(camel("moment_body_w0"), "MomentBodyW0");
+        assert_eq!(camel("hermite4"), "Hermite4");
+    }
+
+    /// Every unit is a product of SI symbols with integer powers, optionally
+    /// over another (`"N m^2"`, `"kg/m^3"`, `"N m/rad"`), or `"1"`.
+    #[test]
+    fn every_parameter_has_an_si_unit() {
+        const SYMBOLS: [&str; 5] = ["m", "N", "kg", "s", "rad"];
+        let factor = |f: &str| {
+            let (sym, pow) = f.split_once('^').unwrap_or((f, "1"));
+            SYMBOLS.contains(&sym) && pow.parse::<u8>().is_ok_and(|p| p >= 1)
+        };
+        let product = |p: &str| p == "1" || p.split(' ').all(factor);
+        for k in crate::model::all_kernels() {
+            for p in &k.params {
+                let (num, den) = p.unit.split_once('/').unwrap_or((p.unit, "1"));
+                assert!(
+                    product(num) && (den == "1" || den.split(' ').all(factor)),
+                    "{}: parameter {} has unit {:?}",
+                    k.name,
+                    p.name,
+                    p.unit
+                );
+            }
+        }
+    }
+}
