@@ -6,6 +6,8 @@
 //!   file names the design notes that are not part of the repository;
 //! - `docs/scene.md` documents exactly the keys the scene reader accepts, table
 //!   by table (the reader is asked, with an unknown key in each table).
+//! - `docs/discretisation.md` names every kernel with its parameter list, in
+//!   the order of the term tables.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -596,5 +598,30 @@ fn tables_have_as_many_cells_as_their_header() {
         bad.is_empty(),
         "table rows with a wrong cell count:\n{}",
         bad.join("\n")
+    );
+}
+
+/// The contract page names every kernel and its parameters as the term tables
+/// (generated from the model's declarations) have them: `[h, A, B, C]` beside
+/// `base`, and so on.
+#[test]
+fn the_contract_page_lists_every_kernels_parameters() {
+    use rodcore::kernel::{ElementTerm, EndRow};
+    let page = read("docs/discretisation.md");
+    let kernels = ElementTerm::ALL
+        .iter()
+        .map(|t| (t.name(), t.param_names()))
+        .chain(EndRow::ALL.iter().map(|r| (r.name(), r.param_names())));
+    let mut missing = Vec::new();
+    for (name, params) in kernels {
+        let list = format!("[{}]", params.join(", "));
+        if !page.contains(&format!("`{name}`")) || !page.contains(&list) {
+            missing.push(format!("{name}: {list}"));
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "docs/discretisation.md does not list these kernels with these parameters:\n{}",
+        missing.join("\n")
     );
 }
