@@ -426,19 +426,6 @@ fn load_ratios(scene: &Scene) -> String {
 }
 
 fn model_effects(scene: &Scene) -> String {
-    use rodcore::effects::Effect as E;
-    scene
-        .effects
-        .iter()
-        .map(|e| match e {
-            E::Weight { .. } | E::WeightProfile { .. } => "weight",
-            E::IntrinsicCurvature { .. } => "intrinsic_curvature",
-            E::Extensible { .. } => "extensible",
-            E::DistributedMoment { .. } => "distributed_moment",
-            E::PointForce { .. } => "point_force",
-            E::PointMoment { .. } => "point_moment",
-            E::Hydro(_) | E::HydroProfile { .. } => "hydro",
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
+    let kinds: Vec<&str> = scene.effects.iter().map(|e| e.kind()).collect();
+    kinds.join(", ")
 }

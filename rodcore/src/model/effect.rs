@@ -63,6 +63,20 @@ impl Effect {
         }
     }
 
+    /// The effect's `kind` in a scene (`docs/scene.md`): a profile is the
+    /// kind it varies, both frames of a distributed moment are one kind.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Effect::Weight { .. } | Effect::WeightProfile { .. } => "weight",
+            Effect::IntrinsicCurvature { .. } => "intrinsic_curvature",
+            Effect::Extensible { .. } => "extensible",
+            Effect::DistributedMoment { .. } => "distributed_moment",
+            Effect::PointForce { .. } => "point_force",
+            Effect::PointMoment { .. } => "point_moment",
+            Effect::Hydro(_) | Effect::HydroProfile { .. } => "hydro",
+        }
+    }
+
     /// The kind a model takes at most once, for the effects the element blocks
     /// would sum but the end rows and the starts take once; `None` for the
     /// effects that add (weights, point loads, distributed moments).

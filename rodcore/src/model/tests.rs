@@ -180,3 +180,77 @@ fn blocks_fit_the_assembly_parameter_buffer() {
         }
     }
 }
+
+/// Every element term the generator declares for the midpoint scheme is made
+/// by an effect a scene can name, and the scheme lists that effect: a new
+/// kernel without its `Effect` (or an effect missing from
+/// `Scheme::effects`) fails here, and a new term without an arm below fails
+/// to compile (`ElementTerm` is generated from rodgen's declarations).
+#[test]
+fn every_midpoint_term_comes_from_an_effect_the_scheme_lists() {
+    let hydro = |current: f64, wave: f64, superposition| Hydro {
+        rho: 1025.0,
+        drag_coefficient: 1.2,
+        inertia_coefficient: 2.0,
+        diameter: 0.2,
+        current_surface: current,
+        current_mudline: current,
+        current_table: None,
+        superposition,
+        current_direction: [0.0, 1.0, 0.0],
+        depth: 100.0,
+        still_water_z: 0.0,
+        wave_height: wave,
+        wave_period: 8.0,
+        wavenumber: 0.06,
+        wave_direction: [1.0, 0.0],
+        phase: 0.0,
+    };
+    use crate::effects::Superposition;
+    let v = [0.1, 0.2, 0.3];
+    let rod = Rod::uniform(10.0, 4, Section::isotropic(100.0, 80.0)).expect("rod");
+    for term in ElementTerm::ALL {
+        if !term.schemes().contains(&Scheme::Midpoint) {
+            continue;
+        }
+        let effect = match term {
+            // Every model has these; no effect makes them.
+            ElementTerm::Base | ElementTerm::Joint => continue,
+            ElementTerm::Weight => Effect::Weight { per_length: v },
+            ElementTerm::IntrinsicCurvature => Effect::IntrinsicCurvature { curvature: v },
+            ElementTerm::Extensible => Effect::Extensible {
+                axial_stiffness: 1e6,
+            },
+            ElementTerm::DistributedMoment => Effect::DistributedMoment {
+                per_length: v,
+                frame: crate::ends::LoadFrame::Dead,
+            },
+            ElementTerm::DistributedMomentBody => Effect::DistributedMoment {
+                per_length: v,
+                frame: crate::ends::LoadFrame::Follower,
+            },
+            ElementTerm::PointForce => Effect::PointForce { node: 2, force: v },
+            ElementTerm::PointMoment => Effect::PointMoment { node: 2, moment: v },
+            ElementTerm::HydroCurrent => Effect::Hydro(hydro(1.0, 0.0, Superposition::default())),
+            ElementTerm::HydroWave => Effect::Hydro(hydro(0.0, 2.0, Superposition::default())),
+            ElementTerm::Hydro => Effect::Hydro(hydro(1.0, 2.0, Superposition::SummedVelocity)),
+            ElementTerm::Hermite4 | ElementTerm::Hermite6 => {
+                unreachable!("{term:?} is not a midpoint term")
+            }
+        };
+        let all = rod.element_slots();
+        assert!(
+            effect
+                .midpoint_blocks(&rod, &all)
+                .iter()
+                .any(|b| b.term == term),
+            "{term:?}: the effect {} does not make it",
+            effect.name()
+        );
+        assert!(
+            Scheme::Midpoint.effects().contains(&effect.name()),
+            "{term:?}: Scheme::Midpoint.effects() lacks {}",
+            effect.name()
+        );
+    }
+}
