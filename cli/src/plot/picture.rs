@@ -85,14 +85,6 @@ pub fn render<F: Figure + ?Sized>(figure: &F, format: Format) -> Result<Picture,
 }
 
 impl Picture {
-    /// Writes the picture through a temporary file beside `path` and a rename,
-    /// so that a failed write leaves no partial file.
-    pub fn write(&self, path: &Path) -> Result<(), String> {
-        let mut batch = crate::batch::Batch::new();
-        batch.picture(path, self)?;
-        batch.commit().map(|_| ())
-    }
-
     /// Writes the picture to `path` directly (a PNG's path must end in `.png`);
     /// [`crate::batch::Batch::picture`] gives it a temporary path.
     pub(crate) fn write_unstaged(&self, path: &Path) -> Result<(), String> {

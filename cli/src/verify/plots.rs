@@ -22,13 +22,12 @@ fn err(e: impl std::fmt::Display) -> String {
 
 /// Writes `figure` as `dir/STEM.svg` and `dir/STEM.png`; returns the paths.
 fn write_both<F: Figure>(dir: &Path, stem: &str, figure: &F) -> Result<Vec<PathBuf>, String> {
-    let mut files = vec![];
+    let mut batch = crate::batch::Batch::new();
     for format in Format::ALL {
         let path = dir.join(format!("{stem}.{}", format.extension()));
-        picture::render(figure, format)?.write(&path)?;
-        files.push(path);
+        batch.picture(&path, &picture::render(figure, format)?)?;
     }
-    Ok(files)
+    batch.commit()
 }
 
 fn bounds(series: &[Series]) -> Option<((f64, f64), (f64, f64))> {
