@@ -1,4 +1,4 @@
-//! Bad input through the public API (issue 7, "Bad input"): each call returns a
+//! Bad input through the public API: each call returns a
 //! typed error whose message names the field, the value and the rule; none
 //! panics. Together with the scene cases of `cli/tests/scene_errors.rs`.
 

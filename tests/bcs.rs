@@ -132,10 +132,9 @@ fn a_creeping_load_path_is_a_step_limit_error() {
         .find(|(_, kind)| *kind == StartKind::FromP0)
         .expect("a start from P0");
     let mut system = System::new(model, &Generated);
-    // The path's points held to the full-load tolerance, as all of them were
-    // before `Options::path_tolerance`: then this path creeps. With the
-    // default, looser path points it reaches full load (across folds, the
-    // crossings relaxed), so that is no longer a creeping path.
+    // The path's points held to the full-load tolerance: then this path
+    // creeps. With the default, looser path points (`Options::path_tolerance`)
+    // it reaches full load (across folds, the crossings relaxed).
     let options = Options::default()
         .with_path_tolerance(Options::default().tolerance())
         .expect("the default tolerance");

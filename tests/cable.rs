@@ -1,31 +1,21 @@
 //! The cable limit (`docs/theory.md` section 4) and the slack heavy rod between two
 //! pins, against `rodcore::exact::taut_cable` and `rodcore::exact::catenary`.
 //!
-//! Taut cable (issue 7): L = 100 m, weight w = 10 N/m along -Z, clamped at P0
-//! with its tangent along X; at PL the y and z positions are fixed, a dead
-//! tension T = 1e4 N acts along X and the moments are zero; A = 1e4 down to
-//! 1e-4 N m^2, so L sqrt(T / A) runs from 100 to 1e6.
+//! Taut cable: L = 100 m, weight w = 10 N/m along -Z, clamped at P0 with its
+//! tangent along X; at PL the y and z positions are fixed, a dead tension
+//! T = 1e4 N acts along X and the moments are zero; A = 1e4 down to 1e-4 N m^2,
+//! so L sqrt(T / A) runs from 100 to 1e6.
 //!
-//! What the box (midpoint) scheme does: its element damps the bending boundary
-//! layer `e^{-kx}` (`k = sqrt(T / A)`) by `(1 - kh/2) / (1 + kh/2)` per
-//! element, which is negative for `kh > 2` and tends to -1: on a uniform mesh
-//! (kh = 2.5 ... 2.5e4 at n = 40) the layer at the clamp and at PL leaves an
-//! alternating nodal curvature along the whole rod, and the clamp moment is
-//! wrong by up to 99 % (measured at A = 1e-4) while the shape is right. The
-//! remedy chosen and measured here: the scene's graded mesh toward both ends
-//! (`end_element_length` = sqrt(A / T) / 4, growth 1.2, interior 2.5 m).
-//!
-//! On the graded mesh a second odd-even mode remained while the midpoint
-//! element fixed `q . Q` only on average (`qbar . Qbar = 0`): the component of
-//! `Q` along `q`, no curvature, was a neutral mode `c_b = -c_a` that the
-//! clamp's boundary layer set to `c = ±8.23e-3 1/m` at A = 1e-2 and `±8.23e-2`
-//! at A = 1e-4, and through the attitude rows it drove the nodal curvature's
-//! own odd-even mode: the interior nodal moment alternated with 0.37, 1.24 and
-//! 3.98 times `A w / T` at A = 1e-2, 1e-3, 1e-4 (not the Newton tolerance,
-//! rounding or the grading: `docs/discretisation.md`, "The odd-even mode of
-//! q . Q"). The element now sets `q . Q = 0` at every node and steps along the
-//! part of `Qbar` normal to `qbar`; the tests below measure that no A
-//! alternates.
+//! The box (midpoint) scheme's element damps the bending boundary layer
+//! `e^{-kx}` (`k = sqrt(T / A)`) by `(1 - kh/2) / (1 + kh/2)` per element,
+//! which is negative for `kh > 2` and tends to -1: on a uniform mesh the layer
+//! leaves an alternating nodal curvature along the whole rod and a wrong clamp
+//! moment while the shape is right. The scenes here use a graded mesh toward
+//! both ends (`end_element_length` = sqrt(A / T) / 4, growth 1.2, interior
+//! 2.5 m). The element sets `q . Q = 0` at every node, so the component of `Q`
+//! along `q` is no neutral mode that the clamp's layer could drive
+//! (`docs/discretisation.md`, "The odd-even mode of q . Q"); the tests below
+//! check that no A alternates.
 //!
 //! The criterion for "nodal curvature does not alternate": the signed bending
 //! moment `M_i = -m_y` (N m, inertial; positive sagging) at the nodes 0 .. n - 1

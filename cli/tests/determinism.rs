@@ -1,4 +1,4 @@
-//! Same input, same bytes out (issue 7): `spanrod solve` twice on every example
+//! Same input, same bytes out: `spanrod solve` twice on every example
 //! scene, and `spanrod sweep` twice on two threads.
 //!
 //! The JSON file carries `seconds`, the wall time of the solve (a contract key,

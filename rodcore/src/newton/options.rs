@@ -97,10 +97,9 @@ pub struct Options {
     /// How the block-banded LU eliminates (see [`Elimination`]).
     pub(crate) elimination: Elimination,
     /// Threads one solve may use (1 or 2; more count as 2): the two-sided
-    /// elimination's halves run on two. The default is 1: on the shared
-    /// 2-CPU machine of `benches/README.md` two threads were not faster
-    /// (the second thread seldom had a CPU of its own), and callers that
-    /// already run solves in parallel (`spanrod sweep`) would oversubscribe.
+    /// elimination's halves run on two. The default is 1: a second thread
+    /// pays only where it has a CPU of its own, and callers that already run
+    /// solves in parallel (`spanrod sweep`) would oversubscribe.
     pub(crate) threads: usize,
 }
 

@@ -22,23 +22,20 @@ pub const MODES: usize = 6;
 /// Applications of `J⁻¹` to the basis per point (each is `MODES` triangular
 /// solves) once a point has been accepted; until then (the first point a
 /// solver follows, from the seed) [`FIRST_APPLICATIONS`]. The basis carries
-/// over to the solver's later paths (other starts, a retry). The last application's image is
-/// also the Rayleigh-Ritz compression's, and that image orthonormalised is
-/// the basis the next point starts from, so the subspace iteration carries on
-/// along the path. Until this change every point took 3 sweeps and a fourth
-/// application for the compression (24 solves, not 12). Measured in a replay
-/// of the 6-element bench cantilever's path (`lambda` 0, 0.25, 0.75, 1) and of
-/// the perfect column's (`cli/tests/column.rs`, 40 elements, 10 points through the
-/// bifurcation): the sweeps did not converge the subspace (relative residual
-/// `|J⁻¹ V - V H| / |J⁻¹ V|` 0.4-0.9 on the cantilever, the six eigenvalues
-/// nearest zero are not separated from the seventh); the cosine between
-/// neighbouring compressions was 0.62-0.95 on the cantilever with the former
-/// scheme and 0.64-0.85 with this one, at the column's bifurcation -0.83 and
-/// -0.87, and 0.70-0.96 against 0.71-0.96 at the column's other points.
+/// over to the solver's later paths of the same model (other starts, a
+/// retry); a new model resets it ([`Spectrum::reset`]). The last
+/// application's image is also the Rayleigh-Ritz compression's, and that
+/// image orthonormalised is the basis the next point starts from, so the
+/// subspace iteration carries on along the path. Two applications do not
+/// converge the subspace (the six eigenvalues nearest zero need not be
+/// separated from the seventh); what the crossing test needs is the sign of
+/// the compression's determinant between neighbouring points, compared in a
+/// frame carried along the path, and `cli/tests/column.rs` checks that it
+/// sees the perfect column's bifurcation.
 pub const APPLICATIONS: usize = 2;
-/// Applications at the first point, whose basis is the seed: as many as every
-/// point took before, so that the frame later points are compared in is as
-/// good. With 2 there the cantilever's first cosine fell to 0.34.
+/// Applications at the first point, whose basis is the seed: more than
+/// [`APPLICATIONS`], so that the frame later points are compared in starts
+/// close to the subspace.
 pub const FIRST_APPLICATIONS: usize = 4;
 
 /// The eigenvalues of `J` nearest zero at one point of the path.
