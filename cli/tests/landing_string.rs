@@ -51,21 +51,26 @@ fn the_string_hangs_with_the_paper_boundary_conditions() {
     let x_max = nodes.iter().map(|n| n.r[0]).fold(f64::MIN, f64::max);
     let y_max = nodes.iter().map(|n| n.r[1].abs()).fold(0.0, f64::max);
     assert!(x_max > 1.0 && y_max < 1e-3 * x_max, "x {x_max}, y {y_max}");
-    // The top carries the buoyed weight of every section and the 200 kN
-    // wellhead pull (the Morison load on a nearly vertical string adds almost
-    // nothing vertically).
+    // The top carries the dry weight of the 20 m air gap (the sea water
+    // inside stands at the still water line), the buoyed weight of the rest
+    // and the 200 kN wellhead pull (the Morison load on a nearly vertical
+    // string adds almost nothing vertically).
     let fluids = scene.fluids.unwrap();
     let rod = &scene.rod;
-    let weight: f64 = (0..rod.elements())
-        .map(|e| {
-            let pipe = scene.sections[rod.given_element(e)].pipe().unwrap();
-            rod.element_length(e) * pipe.buoyed_weight(&fluids)
-        })
-        .sum();
+    let joints = rod.joint_slots();
+    let pipes: Vec<_> = [0, joints[0] + 1, joints[1] + 1]
+        .iter()
+        .map(|&slot| scene.sections[rod.given_element(slot)].pipe().unwrap())
+        .collect();
+    let dry = fluids.g * pipes[0].density * pipes[0].wall_area();
+    let weight = 20.0 * dry
+        + 20.0 * pipes[0].buoyed_weight(&fluids)
+        + 1455.0 * pipes[1].buoyed_weight(&fluids)
+        + 25.0 * pipes[2].buoyed_weight(&fluids);
     let ends = solution.end_values();
     let expect = weight + 2e5;
     assert!(
-        (ends.force[0][2] - expect).abs() < 1e-3 * expect,
+        (ends.force[0][2] - expect).abs() < 1e-4 * expect,
         "{} vs {expect}",
         ends.force[0][2]
     );

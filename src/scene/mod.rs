@@ -179,6 +179,7 @@ impl Scene {
             let i = segment_ends.iter().filter(|&&b| b < mid).count();
             sections.push(pieces[i].1);
         }
+        let rod_lengths = lengths.clone();
         let rod = Rod::new(lengths, sections.iter().map(|s| s.section()).collect())
             .map_err(|e| SceneError::new("rod", e.to_string()))?;
         let scheme = match rod_t.string("scheme")? {
@@ -230,8 +231,13 @@ impl Scene {
                                 internal_density: 0.0,
                                 ..Fluids::default()
                             });
+                            // Each element's weight over its stretch of the
+                            // reference line: dry above the still water line,
+                            // the internal fluid below its own level.
+                            let (z0, tz) = reference_line(&root).unwrap_or((0.0, 1.0));
                             let mut per_length = vec![];
-                            for sec in &sections {
+                            let mut s = 0.0;
+                            for (sec, h) in sections.iter().zip(rod_lengths.iter()) {
                                 let Some(p) = sec.pipe() else {
                                     return Err(SceneError::new(
                                         t.path("per_length"),
@@ -239,7 +245,9 @@ impl Scene {
                                          (then the buoyed weight is used)",
                                     ));
                                 };
-                                per_length.push([0.0, 0.0, -p.buoyed_weight(&fl)]);
+                                let (za, zb) = (z0 + tz * s, z0 + tz * (s + h));
+                                s += h;
+                                per_length.push([0.0, 0.0, -p.weight_between(&fl, za, zb)]);
                             }
                             if per_length.iter().all(|w| *w == per_length[0]) {
                                 Effect::Weight {
@@ -480,7 +488,23 @@ fn still_water_crossing(root: &Table, fluids: Option<&Table>, length: f64) -> Op
     let zs = fluids
         .and_then(|f| f.real("still_water_z").ok().flatten())
         .unwrap_or(0.0);
-    let p0 = root.table("ends").ok()??.table("p0").ok()??;
+    let (z0, tz) = reference_line(root)?;
+    let s = (zs - z0) / tz;
+    (s.is_finite() && s > 1e-9 * length && s < length * (1.0 - 1e-9)).then_some(s)
+}
+
+/// The height of the rod's straight reference line, `z(s) = z0 + tz s`: from
+/// P0's position along its reference tangent (`docs/scene.md`, "kind =
+/// \"weight\""); `None` when P0's keys are malformed (the full checks report
+/// them).
+fn reference_line(root: &Table) -> Option<(f64, f64)> {
+    let p0 = match root.table("ends").ok()? {
+        Some(ends) => ends.table("p0").ok()?,
+        None => None,
+    };
+    let Some(p0) = p0 else {
+        return Some((0.0, 1.0));
+    };
     let z0 = p0.array::<3>("position").ok()?.unwrap_or([0.0; 3])[2];
     let tz = match (
         p0.array::<3>("tangent").ok()?,
@@ -490,8 +514,7 @@ fn still_water_crossing(root: &Table, fluids: Option<&Table>, length: f64) -> Op
         (None, Some(q)) => rodcore::quat::director(rodcore::quat::normalised(q), 2)[2],
         (None, None) => 1.0,
     };
-    let s = (zs - z0) / tz;
-    (s.is_finite() && s > 1e-9 * length && s < length * (1.0 - 1e-9)).then_some(s)
+    (z0.is_finite() && tz.is_finite()).then_some((z0, tz))
 }
 
 /// Refuses an end whose position is prescribed below the mudline, at

@@ -54,12 +54,42 @@ impl Pipe {
     pub fn axial_stiffness(&self) -> f64 {
         self.youngs_modulus * self.wall_area()
     }
-    /// Buoyed weight per length (N/m, positive downward): `g (ρ_s S + ρ_i A_i -
+    /// Buoyed weight per length (N/m, positive downward) of pipe below both
+    /// the still water line and the internal fluid's level: `g (ρ_s S + ρ_i A_i -
     /// ρ_o A_o)`.
     pub fn buoyed_weight(&self, fluids: &Fluids) -> f64 {
         fluids.g
             * (self.density * self.wall_area() + fluids.internal_density * self.inner_area()
                 - fluids.sea_density * self.outer_area())
+    }
+    /// Weight per length (N/m, positive downward) of a straight piece of pipe
+    /// from height `za` to height `zb` (m), averaged over its length exactly:
+    /// `g (ρ_s S + ρ_i A_i f_i - ρ_o A_o f_o)`, with `f_i` and `f_o` the
+    /// fractions of the piece below the internal fluid's level and below the
+    /// still water line. A horizontal piece at a level counts as below it (as
+    /// the Morison load counts depth 0 as wet).
+    pub fn weight_between(&self, fluids: &Fluids, za: f64, zb: f64) -> f64 {
+        fluids.g
+            * (self.density * self.wall_area()
+                + fluids.internal_density
+                    * self.inner_area()
+                    * fraction_below(fluids.internal_level_z, za, zb)
+                - fluids.sea_density
+                    * self.outer_area()
+                    * fraction_below(fluids.still_water_z, za, zb))
+    }
+}
+
+/// The fraction of the straight piece from height `za` to `zb` that lies at or
+/// below `level`.
+fn fraction_below(level: f64, za: f64, zb: f64) -> f64 {
+    let (lo, hi) = (za.min(zb), za.max(zb));
+    if hi > lo {
+        ((level - lo) / (hi - lo)).clamp(0.0, 1.0)
+    } else if lo <= level {
+        1.0
+    } else {
+        0.0
     }
 }
 
