@@ -17,6 +17,7 @@
 pub mod assembly;
 pub mod effects;
 pub mod ends;
+pub mod equilibrium;
 pub mod error;
 #[cfg(any(test, feature = "verification"))]
 pub mod exact;

@@ -175,10 +175,23 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
     if model.scheme != Scheme::Midpoint
         && options.strategy == Strategy::LoadPath
         && let Some(solution) = solve_predicted(&model, set, options)
+        && crate::equilibrium::check(&solution.model, &solution.x).is_ok()
     {
         return Ok(solution);
     }
     solve_on_own_path(model, set, options)
+}
+
+/// `solution` if it balances its loads ([`crate::equilibrium::check`]),
+/// otherwise [`SolveError::Unbalanced`] with its report.
+fn balanced(solution: Solution) -> Result<Solution, SolveError> {
+    match crate::equilibrium::check(&solution.model, &solution.x) {
+        Ok(()) => Ok(solution),
+        Err(imbalance) => Err(SolveError::Unbalanced {
+            imbalance,
+            report: Box::new(solution.report),
+        }),
+    }
 }
 
 /// The two-stage solve of [`solve`]; `None` when either stage fails or the
@@ -238,7 +251,7 @@ pub fn solve_on_own_path(
             .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
         {
             Ok((x, report)) => {
-                return Ok(Solution {
+                return balanced(Solution {
                     model: newton.system.model.clone(),
                     x,
                     report,
@@ -277,7 +290,7 @@ pub fn solve_on_own_path(
         newton.system.hold_distributed_loads = false;
         let result = result.and_then(|(x, r)| check_free_mode(&mut newton, x, r));
         if let Ok((x, report)) = result {
-            return Ok(Solution {
+            return balanced(Solution {
                 model: newton.system.model.clone(),
                 x,
                 report,
@@ -316,7 +329,7 @@ pub fn solve_from(
         Ok(v) => v,
         Err(e) => return Err(name_free_mode(&newton.system.model, e)),
     };
-    Ok(Solution {
+    balanced(Solution {
         model: newton.system.model.clone(),
         x,
         report,

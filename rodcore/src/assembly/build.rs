@@ -155,6 +155,7 @@ impl<'k> System<'k> {
             end_row_index,
             row_scale: vec![],
             col_scale: vec![],
+            load_rows: vec![],
             entry_scale: vec![],
             scratch: Scratch {
                 params: Vec::with_capacity(32),
@@ -237,8 +238,11 @@ impl<'k> System<'k> {
             col_scale[t] = sc.moment;
         }
         let mut row_scale = vec![1.0; n];
+        let mut load_rows = Vec::new();
         for e in 0..layout.elements {
             let o = layout.element_row(e);
+            load_rows.extend(rows::FORCE.map(|r| (o + r, false)));
+            load_rows.extend(rows::MOMENT.map(|r| (o + r, true)));
             for r in rows::POSITION {
                 row_scale[o + r] = sc.length;
             }
@@ -251,6 +255,11 @@ impl<'k> System<'k> {
             }
         }
         for (i, row) in model.end_rows().enumerate() {
+            match row.quantity {
+                Quantity::Force => load_rows.push((end_row_index[i], false)),
+                Quantity::Moment => load_rows.push((end_row_index[i], true)),
+                _ => {}
+            }
             row_scale[end_row_index[i]] = match row.quantity {
                 Quantity::Position => sc.length,
                 Quantity::Force => sc.force,
@@ -283,6 +292,7 @@ impl<'k> System<'k> {
             elem_row_scale.copy_from_slice(&row_scale[r0..r0 + NODE_UNKNOWNS]);
         }
         self.row_scale = row_scale;
+        self.load_rows = load_rows;
         self.col_scale = col_scale;
         self.entry_scale = entry_scale;
         self.uniform_scales = uniform_scales;

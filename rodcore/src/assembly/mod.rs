@@ -119,6 +119,9 @@ pub struct System<'k> {
     end_row_index: Vec<usize>,
     pub(crate) row_scale: Vec<f64>,
     pub(crate) col_scale: Vec<f64>,
+    /// The force rows (`false`) and moment rows (`true`), elements' and ends':
+    /// the rows the convergence test also measures against the applied loads.
+    pub(crate) load_rows: Vec<(usize, bool)>,
     entry_scale: Vec<f64>,
     /// The calling thread's kernel scratch.
     scratch: Scratch,

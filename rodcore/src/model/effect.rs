@@ -21,6 +21,10 @@ pub(crate) struct LoadScale {
     pub hydro: f64,
     /// The largest point force (N).
     pub point: f64,
+    /// The largest distributed moment per length (N m/m).
+    pub distributed_moment: f64,
+    /// The largest point moment (N m).
+    pub point_moment: f64,
 }
 
 impl LoadScale {
@@ -35,6 +39,8 @@ impl LoadScale {
             distributed,
             hydro: self.hydro.max(other.hydro),
             point: self.point.max(other.point),
+            distributed_moment: self.distributed_moment.max(other.distributed_moment),
+            point_moment: self.point_moment.max(other.point_moment),
         }
     }
 }
@@ -318,10 +324,15 @@ impl Effect {
                 hydro: hydro_force(hydro, Some(diameters)),
                 ..none
             },
-            Effect::IntrinsicCurvature { .. }
-            | Effect::Extensible { .. }
-            | Effect::DistributedMoment { .. }
-            | Effect::PointMoment { .. } => none,
+            Effect::DistributedMoment { per_length, .. } => LoadScale {
+                distributed_moment: norm3(*per_length),
+                ..none
+            },
+            Effect::PointMoment { moment, .. } => LoadScale {
+                point_moment: norm3(*moment),
+                ..none
+            },
+            Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => none,
         }
     }
 

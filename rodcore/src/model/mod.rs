@@ -41,6 +41,20 @@ pub struct Scales {
     pub moment: f64,
 }
 
+/// The size of the loads a model applies, stiffness left out: what a converged
+/// state's force and moment balance is measured against
+/// ([`crate::newton::Newton`], `docs/solver.md`). Both are zero when nothing
+/// is loaded (the equilibrium is then driven by prescribed displacements alone).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct AppliedLoads {
+    /// Force (N): the largest of the end forces, the distributed and Morison
+    /// loads times `L` and the point forces.
+    pub force: f64,
+    /// Moment (N m): the largest of the end moments, the distributed moments
+    /// times `L`, the point moments and the force above times `L`.
+    pub moment: f64,
+}
+
 /// The assembled description of a problem, independent of the kernel set.
 #[derive(Clone, Debug)]
 ///
@@ -59,6 +73,7 @@ pub struct Model {
     pub(crate) p0_rows: Vec<EndRowInstance>,
     pub(crate) pl_rows: Vec<EndRowInstance>,
     pub(crate) scales: Scales,
+    pub(crate) applied: AppliedLoads,
     /// The discretisation scheme of every element.
     pub(crate) scheme: Scheme,
 }
@@ -228,11 +243,18 @@ impl Model {
             end_force = end_force.max(norm3(f));
             end_moment = end_moment.max(norm3(m));
         }
-        let force = (a / (length * length))
-            .max(end_force)
+        let applied_force = end_force
             .max(norm3(load.distributed) * length)
             .max(load.hydro * length)
             .max(load.point);
+        let applied = AppliedLoads {
+            force: applied_force,
+            moment: end_moment
+                .max(load.distributed_moment * length)
+                .max(load.point_moment)
+                .max(applied_force * length),
+        };
+        let force = (a / (length * length)).max(applied_force);
         let moment = (a / length).max((a * force).sqrt()).max(end_moment);
         let layout = Layout {
             elements: rod.elements(),
@@ -252,6 +274,7 @@ impl Model {
                 force,
                 moment,
             },
+            applied,
             scheme: Scheme::Midpoint,
         }
     }
@@ -333,6 +356,11 @@ impl Model {
     /// The load-aware characteristic scales.
     pub fn scales(&self) -> Scales {
         self.scales
+    }
+
+    /// The size of the applied loads, stiffness left out.
+    pub fn applied_loads(&self) -> AppliedLoads {
+        self.applied
     }
 
     /// The discretisation scheme of every element.

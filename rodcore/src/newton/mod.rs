@@ -283,6 +283,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 }
                 if let Some(s) = sign
                     && norm <= tol
+                    && self.balanced(x, &self.res, lambda)
                 {
                     report.iterations.push(Iteration::converged(lambda, norm));
                     return Ok(s);
@@ -314,7 +315,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 }
             };
             sign = Some(s);
-            if norm <= tol {
+            if norm <= tol && self.balanced(x, &self.res, lambda) {
                 report.iterations.push(Iteration::converged(lambda, norm));
                 return Ok(s);
             }
@@ -350,6 +351,35 @@ impl<'s, 'k> Newton<'s, 'k> {
             std::mem::swap(&mut self.res, &mut self.trial);
         }
         Err(Fail::NotConverged)
+    }
+
+    /// The second half of the convergence test at full load: the force and
+    /// moment rows of the residual `res` (scaled) at state `x`, unscaled, are
+    /// within `tolerance` of the applied loads' size as well as of the
+    /// stiffness's (the scaled test). With a rod far stiffer than its loads
+    /// (`A / L²` above the force scale of the loads) the scaled residual of
+    /// the unloaded state is below `tolerance`; this test refuses it. The
+    /// reference is the larger of the applied loads ([`Model::applied_loads`])
+    /// and the state's own internal force and moment (its largest `|n|`, and
+    /// the largest bending stiffness times the largest `|w|` and `|w0|`), so
+    /// that it is never below the rounding of the rows' own terms. `true`
+    /// below full load and for a model without loads.
+    fn balanced(&self, x: &[f64], res: &[f64], lambda: f64) -> bool {
+        let model = &self.system.model;
+        let applied = model.applied;
+        if lambda < 1.0 || (applied.force == 0.0 && applied.moment == 0.0) {
+            return true;
+        }
+        let (force, moment) = internal_size(model, x);
+        let length = model.scales.length;
+        let force = applied.force.max(applied.moment / length).max(force);
+        let moment = applied.moment.max(force * length).max(moment);
+        let tol = self.options.tolerance;
+        let scale = &self.system.row_scale;
+        self.system.load_rows.iter().all(|&(i, is_moment)| {
+            let limit = tol * if is_moment { moment } else { force };
+            (res[i] * scale[i]).abs() <= limit
+        })
     }
 
     /// The tolerance of the load path's points short of full load
@@ -461,7 +491,10 @@ impl<'s, 'k> Newton<'s, 'k> {
     /// steps with kept factors. From a point that close each
     /// step is a small fraction of the one before, so the state converges next
     /// to where the first Newton step led (the same equilibrium as Newton's).
-    /// `report.factorizations` counts the Jacobians factored.
+    /// `report.factorizations` counts the Jacobians factored. A start that
+    /// already meets the test is not accepted before one step has been taken
+    /// from it: the step is kept when it reduces the residual or when its end
+    /// meets the test too (the norm then sits at rounding in other rows).
     pub fn correct(&mut self, start: &[f64]) -> Result<(Vec<f64>, SolveReport), SolveError> {
         let t0 = Instant::now();
         let mut report = SolveReport::new();
@@ -488,6 +521,8 @@ impl<'s, 'k> Newton<'s, 'k> {
         // Newton steps (Jacobians factored) and steps with kept factors, each
         // at most `max_iterations`.
         let (mut jacobians, mut kept) = (0, 0);
+        // Whether a step has been taken from the start.
+        let mut stepped = false;
         let most = self.options.max_iterations;
         loop {
             if factored && !fresh && kept == most {
@@ -519,7 +554,12 @@ impl<'s, 'k> Newton<'s, 'k> {
             if !norm.is_finite() {
                 return Err(Fail::NonFinite);
             }
-            if norm <= tol {
+            let met = norm <= tol && self.balanced(x, &self.res, lambda);
+            // The start (the predictor's end) is not accepted as it is: a
+            // deformation far below `tolerance` times `L` (a very stiff rod)
+            // leaves the other scheme's residual below the tolerance there,
+            // and one Newton step gives the model's own solution.
+            if met && stepped {
                 report.iterations.push(Iteration::converged(lambda, norm));
                 return Ok(());
             }
@@ -540,6 +580,20 @@ impl<'s, 'k> Newton<'s, 'k> {
             let (r0, r1) = (two_norm(&self.res), two_norm(&self.trial));
             let enough = if fresh { 1.0 - 1e-4 } else { REUSE_CONTRACTION };
             if !(r1.is_finite() && r1 <= enough * r0) {
+                if met {
+                    // The start met the test and the step does not reduce the
+                    // residual's norm, which rounding in other rows dominates:
+                    // the step is kept if its end meets the test too.
+                    let end = inf_norm(&self.trial);
+                    if end <= tol && self.balanced(&self.x_try, &self.trial, lambda) {
+                        x.copy_from_slice(&self.x_try);
+                        std::mem::swap(&mut self.res, &mut self.trial);
+                        report.iterations.push(Iteration::converged(lambda, end));
+                    } else {
+                        report.iterations.push(Iteration::converged(lambda, norm));
+                    }
+                    return Ok(());
+                }
                 if fresh {
                     // A damped step would be needed: not close enough.
                     return Err(Fail::NotConverged);
@@ -556,12 +610,36 @@ impl<'s, 'k> Newton<'s, 'k> {
             });
             x.copy_from_slice(&self.x_try);
             std::mem::swap(&mut self.res, &mut self.trial);
+            stepped = true;
             if !fresh {
                 kept += 1;
             }
             fresh = false;
         }
     }
+}
+
+/// The size of a state's internal loads: the largest `|n|` over the nodes
+/// (N), and the largest bending stiffness times the largest curvature-twist
+/// `|w| = 2 |Q| / |q|` plus `|w0|` (N m).
+pub(crate) fn internal_size(model: &Model, x: &[f64]) -> (f64, f64) {
+    let layout = model.layout;
+    let (mut force, mut w) = (0.0f64, 0.0f64);
+    for i in 0..layout.nodes() {
+        let o = layout.node_offset(i);
+        let n = [x[o + 11], x[o + 12], x[o + 13]];
+        force = force.max(crate::vec3::norm(n));
+        let q = two_norm(&x[o + 3..o + 7]);
+        if q > 0.0 {
+            w = w.max(2.0 * two_norm(&x[o + 7..o + 11]) / q);
+        }
+    }
+    let w0 = model
+        .effects
+        .iter()
+        .find_map(|e| e.intrinsic_curvature())
+        .map_or(0.0, crate::vec3::norm);
+    (force, model.rod.max_bending() * (w + w0))
 }
 
 /// A step of [`Newton::correct`] with kept factors is taken when it reduces

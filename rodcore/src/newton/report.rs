@@ -212,6 +212,16 @@ pub enum SolveError {
         /// The record of the solve.
         report: Box<SolveReport>,
     },
+    /// The solve converged to a state that does not balance its loads
+    /// ([`crate::equilibrium::check`]): a prescribed end load the support does
+    /// not apply, or forces or moments that do not sum to zero. The state is
+    /// not returned.
+    Unbalanced {
+        /// The balance that failed, how far it is off and the size of the loads.
+        imbalance: crate::equilibrium::Imbalance,
+        /// The record of the solve.
+        report: Box<SolveReport>,
+    },
     /// The pattern could not be analysed.
     Analysis,
     /// A start state of the wrong length was given.
@@ -233,7 +243,8 @@ impl SolveError {
             | SolveError::Coordination { report, .. }
             | SolveError::FreeMode { report, .. }
             | SolveError::PathTurnedBack { report, .. }
-            | SolveError::StepLimit { report, .. } => Some(report),
+            | SolveError::StepLimit { report, .. }
+            | SolveError::Unbalanced { report, .. } => Some(report),
             SolveError::Analysis | SolveError::StartLength { .. } => None,
         }
     }
@@ -275,6 +286,10 @@ impl std::fmt::Display for SolveError {
                 f,
                 "the load path did not reach full load within {steps} continuation steps: it reached load fraction {lambda:.4}, every point converged (scaled residual {:.3e}); the path creeps toward a limit or wanders between folds",
                 report.residual
+            ),
+            SolveError::Unbalanced { imbalance, .. } => write!(
+                f,
+                "the converged state does not balance its loads: {imbalance}; check that stiffnesses and loads are in SI units (N m², N, m: a diameter in mm makes EI 1e12 times too large) and that the loads are not vanishingly small against the stiffness"
             ),
             SolveError::Analysis => write!(f, "the Jacobian pattern could not be analysed"),
             SolveError::StartLength { expected, got } => write!(

@@ -1,0 +1,404 @@
+//! The global equilibrium of a solved state: the loads the supports apply
+//! (read off the state, [`EndValues`]) against the prescribed end loads and
+//! the distributed and point loads the model's kernels apply.
+//!
+//! Every solve checks it ([`crate::solution::solve`], `docs/solver.md`), so a
+//! state that meets the convergence test but does not carry its loads is an
+//! error ([`crate::newton::SolveError::Unbalanced`]), never an answer. Three
+//! checks, each relative to the size of the loads it sums
+//! ([`BALANCE_TOLERANCE`]):
+//!
+//! - every end direction with a prescribed load (dead or follower): the force
+//!   or moment the support applies along it equals the prescribed value;
+//! - the sum of forces: both supports' forces, the dead loads per length
+//!   (`weight`, also inside the Hermite kernels) times the element lengths
+//!   and the point forces;
+//! - the sum of moments about P0's solved position: both supports' moments
+//!   and the moments of their forces, of the dead loads per length (acting at
+//!   each element's midpoint `(ra + rb)/2`), of the point forces (at their
+//!   node), the dead distributed moments times the element lengths and the
+//!   point moments. The midpoint element balances exactly these
+//!   (`docs/discretisation.md`: `rb × nb - ra × na = (rb - ra) × nbar + rbar ×
+//!   (nb - na)`), so the check is made for the midpoint scheme only; a Hermite
+//!   element balances moments only to its order of accuracy.
+//!
+//! The Morison loads depend on the solved shape and are not summed here:
+//! with a `hydro` effect the two sums are not checked (the end loads are).
+//! A follower distributed moment leaves the sum of moments unchecked. Spring
+//! ends are summed through the loads the state gives them but their
+//! spring law is not checked.
+
+use crate::ends::{Condition, Direction, End, LoadFrame};
+use crate::kernel::ElementTerm;
+use crate::model::Model;
+use crate::quat;
+use crate::scheme::Scheme;
+use crate::values::EndValues;
+use crate::vec3::norm;
+
+/// A balance may be off by this much relative to the size of the loads it
+/// sums (the sum of their magnitudes, with the state's largest internal force
+/// and moment).
+pub const BALANCE_TOLERANCE: f64 = 1e-9;
+
+/// Which balance a state failed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Balance {
+    /// The load a support applies in a direction with a prescribed load.
+    EndLoad {
+        /// The end.
+        end: End,
+        /// The direction (x .. z a force, rx .. rz a moment).
+        direction: Direction,
+        /// The prescribed value (N or N m).
+        prescribed: f64,
+        /// The value the state gives (N or N m).
+        reported: f64,
+    },
+    /// The sum of the forces on the rod (N, inertial components).
+    Force {
+        /// The sum (N).
+        sum: [f64; 3],
+    },
+    /// The sum of the moments on the rod about P0's solved position (N m).
+    Moment {
+        /// The sum (N m).
+        sum: [f64; 3],
+    },
+}
+
+/// A solved state that does not balance its loads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Imbalance {
+    /// The balance that failed.
+    pub balance: Balance,
+    /// How far it is off (N or N m).
+    pub imbalance: f64,
+    /// The size of the loads it sums (N or N m): the sum of their magnitudes.
+    pub loads: f64,
+}
+
+impl std::fmt::Display for Imbalance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.balance {
+            Balance::EndLoad {
+                end,
+                direction,
+                prescribed,
+                reported,
+            } => write!(
+                f,
+                "the support at {} applies {reported:.6e} along {} where {prescribed:.6e} is prescribed",
+                end.name(),
+                direction.name()
+            )?,
+            Balance::Force { sum } => write!(
+                f,
+                "the forces on the rod sum to ({:.3e}, {:.3e}, {:.3e}) N",
+                sum[0], sum[1], sum[2]
+            )?,
+            Balance::Moment { sum } => write!(
+                f,
+                "the moments on the rod about P0 sum to ({:.3e}, {:.3e}, {:.3e}) N m",
+                sum[0], sum[1], sum[2]
+            )?,
+        }
+        write!(
+            f,
+            " (off by {:.3e} against loads of {:.3e})",
+            self.imbalance, self.loads
+        )
+    }
+}
+
+/// What a global balance can sum for a model: which of the sums its loads
+/// allow (`docs/solver.md`, "Global equilibrium").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Coverage {
+    /// The prescribed end loads (always).
+    pub end_loads: bool,
+    /// The sum of forces (no Morison load).
+    pub force: bool,
+    /// The sum of moments (midpoint scheme, no Morison load, no follower
+    /// distributed moment).
+    pub moment: bool,
+}
+
+/// The balances [`check`] makes for `model`.
+pub fn coverage(model: &Model) -> Coverage {
+    let hydro = model.blocks.iter().any(|b| {
+        matches!(
+            b.term,
+            ElementTerm::Hydro | ElementTerm::HydroCurrent | ElementTerm::HydroWave
+        )
+    });
+    let follower = model
+        .blocks
+        .iter()
+        .any(|b| b.term == ElementTerm::DistributedMomentBody);
+    Coverage {
+        end_loads: true,
+        force: !hydro,
+        moment: !hydro && !follower && model.scheme == Scheme::Midpoint,
+    }
+}
+
+/// Whether `imbalance` is within [`BALANCE_TOLERANCE`] of `loads` (`false`
+/// for a NaN).
+fn within(imbalance: f64, loads: f64) -> bool {
+    imbalance <= BALANCE_TOLERANCE * loads
+}
+
+fn add(a: &mut [f64; 3], b: [f64; 3]) {
+    for k in 0..3 {
+        a[k] += b[k];
+    }
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    crate::vec3::cross(a, b)
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Checks the global equilibrium of state `x` of `model` (the unknowns of its
+/// layout): the end loads, then the sum of forces, then the sum of moments,
+/// as far as [`coverage`] allows; the first that is off by more than
+/// [`BALANCE_TOLERANCE`] times the size of its loads is the error.
+pub fn check(model: &Model, x: &[f64]) -> Result<(), Imbalance> {
+    let cover = coverage(model);
+    let layout = model.layout;
+    let ends = EndValues::of(model, x);
+    let node = |i: usize| {
+        let o = layout.node_offset(i);
+        [x[o], x[o + 1], x[o + 2]]
+    };
+    let attitude = |i: usize| {
+        let o = layout.node_offset(i);
+        quat::normalised([x[o + 3], x[o + 4], x[o + 5], x[o + 6]])
+    };
+    // The forces and moments, with the sums of their magnitudes.
+    let r0 = node(0);
+    let mut force = [0.0; 3];
+    let mut moment = [0.0; 3];
+    let (mut force_size, mut moment_size) = (0.0, 0.0);
+    let mut prescribed_size = [0.0f64; 2];
+    for (j, (spec, i)) in [(&model.ends.p0, 0), (&model.ends.pl, layout.elements)]
+        .into_iter()
+        .enumerate()
+    {
+        let (f, m) = (ends.force[j], ends.moment[j]);
+        add(&mut force, f);
+        force_size += norm(f);
+        add(&mut moment, m);
+        let arm = cross(sub(node(i), r0), f);
+        add(&mut moment, arm);
+        moment_size += norm(m) + norm(arm);
+        for (d, c) in spec.conditions.iter().enumerate() {
+            if let Condition::Load { value, .. } = c {
+                prescribed_size[usize::from(d >= 3)] += value.abs();
+            }
+        }
+    }
+    let mut span = model.rod.length();
+    for i in 0..layout.nodes() {
+        span = span.max(norm(sub(node(i), r0)));
+    }
+    let mut p = Vec::new();
+    for (b, block) in model.blocks.iter().enumerate() {
+        for (i, &e) in block.elements.iter().enumerate() {
+            model.element_params(b, i, 1.0, &mut p);
+            let (f, at, m) = match block.term {
+                ElementTerm::Weight => {
+                    let mid = node(e).map(|v| 0.5 * v);
+                    let mid = [
+                        mid[0] + 0.5 * node(e + 1)[0],
+                        mid[1] + 0.5 * node(e + 1)[1],
+                        mid[2] + 0.5 * node(e + 1)[2],
+                    ];
+                    ([p[0] * p[1], p[0] * p[2], p[0] * p[3]], mid, [0.0; 3])
+                }
+                ElementTerm::Hermite4 | ElementTerm::Hermite6 => {
+                    // The weight the Hermite kernel carries (`[h, A, B, C, w, w0]`);
+                    // the sum of moments is not checked for these schemes.
+                    ([p[0] * p[4], p[0] * p[5], p[0] * p[6]], node(e), [0.0; 3])
+                }
+                ElementTerm::PointForce => ([p[0], p[1], p[2]], node(e + 1), [0.0; 3]),
+                ElementTerm::PointMoment => ([0.0; 3], r0, [p[0], p[1], p[2]]),
+                ElementTerm::DistributedMoment => {
+                    ([0.0; 3], r0, [p[0] * p[1], p[0] * p[2], p[0] * p[3]])
+                }
+                ElementTerm::Base
+                | ElementTerm::IntrinsicCurvature
+                | ElementTerm::Extensible
+                | ElementTerm::DistributedMomentBody
+                | ElementTerm::HydroCurrent
+                | ElementTerm::HydroWave
+                | ElementTerm::Hydro
+                | ElementTerm::Joint => continue,
+            };
+            add(&mut force, f);
+            force_size += norm(f);
+            let arm = cross(sub(at, r0), f);
+            add(&mut moment, arm);
+            add(&mut moment, m);
+            moment_size += norm(arm) + norm(m);
+        }
+    }
+    // Each end load against its prescribed value: measured against all the
+    // forces (moments) on the rod, prescribed ones included, so that a state
+    // that lost its loads is off by their whole size.
+    // The state's own internal force and moment are added, so that the
+    // reference is never below the rounding of the values it compares (a
+    // stress-free rod with an intrinsic curvature carries `K w0` unloaded).
+    let (internal_force, internal_moment) = crate::newton::internal_size(model, x);
+    let force_loads = force_size + prescribed_size[0] + internal_force;
+    let moment_loads = moment_size + prescribed_size[1] + internal_moment + span * force_loads;
+    for (j, (end, spec, i)) in [
+        (End::P0, &model.ends.p0, 0),
+        (End::PL, &model.ends.pl, layout.elements),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for direction in Direction::ALL {
+            let Condition::Load { value, frame } = spec.conditions[direction.index()] else {
+                continue;
+            };
+            let axis = match frame {
+                LoadFrame::Dead => spec.axes[direction.axis()],
+                LoadFrame::Follower => quat::director(attitude(i), direction.axis()),
+            };
+            let (v, loads) = if direction.is_rotation() {
+                (ends.moment[j], moment_loads)
+            } else {
+                (ends.force[j], force_loads)
+            };
+            let reported = dot(v, axis);
+            let imbalance = (reported - value).abs();
+            if !within(imbalance, loads) {
+                return Err(Imbalance {
+                    balance: Balance::EndLoad {
+                        end,
+                        direction,
+                        prescribed: value,
+                        reported,
+                    },
+                    imbalance,
+                    loads,
+                });
+            }
+        }
+    }
+    if cover.force && !within(norm(force), force_loads) {
+        return Err(Imbalance {
+            balance: Balance::Force { sum: force },
+            imbalance: norm(force),
+            loads: force_loads,
+        });
+    }
+    if cover.moment && !within(norm(moment), moment_loads) {
+        return Err(Imbalance {
+            balance: Balance::Moment { sum: moment },
+            imbalance: norm(moment),
+            loads: moment_loads,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::effects::Effect;
+    use crate::ends::{EndConditions, EndSpec};
+    use crate::newton::Options;
+    use crate::reference::Reference;
+    use crate::rod::{Rod, Section};
+
+    /// A cantilever along z under its weight, a point force and a tip force.
+    fn cantilever(effects: Vec<Effect>) -> Model {
+        let q = [1.0, 0.0, 0.0, 0.0];
+        let rod = Rod::uniform(1.0, 8, Section::isotropic(2.0, 1.5)).unwrap();
+        let ends = EndConditions {
+            p0: EndSpec::clamped([0.0; 3], q),
+            pl: EndSpec::loaded(
+                [0.0, 0.0, 1.0],
+                q,
+                [0.3, 0.0, 0.1],
+                [0.0, 0.05, 0.0],
+                LoadFrame::Dead,
+            ),
+            gauge: false,
+        };
+        Model::new(rod, ends, effects).unwrap()
+    }
+
+    fn loads() -> Vec<Effect> {
+        vec![
+            Effect::Weight {
+                per_length: [0.0, -0.4, -1.0],
+            },
+            Effect::PointForce {
+                node: 3,
+                force: [0.0, 0.2, 0.0],
+            },
+            Effect::PointMoment {
+                node: 5,
+                moment: [0.01, 0.0, 0.02],
+            },
+        ]
+    }
+
+    #[test]
+    fn a_solved_state_balances_and_the_unloaded_one_does_not() {
+        let model = cantilever(loads());
+        let solved = crate::solution::solve(model.clone(), &Reference, Options::default()).unwrap();
+        assert_eq!(check(&model, &solved.x), Ok(()));
+        assert_eq!(
+            coverage(&model),
+            Coverage {
+                end_loads: true,
+                force: true,
+                moment: true
+            }
+        );
+        // The straight, unloaded start: the tip load is missing.
+        let (x0, _) = crate::start::strategy(&model);
+        let e = check(&model, &x0).unwrap_err();
+        assert!(
+            matches!(
+                e.balance,
+                Balance::EndLoad {
+                    end: End::PL,
+                    direction: Direction::X,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(
+            e.imbalance > 0.29 && e.to_string().contains("along x"),
+            "{e}"
+        );
+        // The equilibrium without the weight and the point loads, checked
+        // against the model with them: the end loads are right, the sums not.
+        let bare =
+            crate::solution::solve(cantilever(vec![]), &Reference, Options::default()).unwrap();
+        let e = check(&model, &bare.x).unwrap_err();
+        assert!(matches!(e.balance, Balance::Force { .. }), "{e}");
+        // Only the point moment missing: the force balance holds, the moments not.
+        let mut some = loads();
+        some.pop();
+        let partial =
+            crate::solution::solve(cantilever(some), &Reference, Options::default()).unwrap();
+        let e = check(&model, &partial.x).unwrap_err();
+        assert!(matches!(e.balance, Balance::Moment { .. }), "{e}");
+    }
+}
