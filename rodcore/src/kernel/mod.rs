@@ -173,7 +173,7 @@ impl std::fmt::Debug for EndRowKernel {
 ///
 /// The solver is generic over this trait; `spanrod::kernels::Generated` and
 /// [`crate::reference::Reference`] implement it.
-pub trait KernelSet: Sync {
+pub trait KernelSet {
     /// A short name for reports ("generated", "reference").
     fn name(&self) -> &'static str;
     /// The kernel of one element term.
