@@ -361,6 +361,31 @@ s = 50.0
 moment = [0.0, 0.0, 0.0]
 "#;
 
+/// [`FULL`] with one `[[effects]]` table for each declared effect
+/// (`rodcore::kernel::EffectSpec`), after FULL's seven, with valid values.
+fn full() -> String {
+    let mut text = FULL.to_string();
+    for (_, spec) in rodcore::kernel::EffectSpec::all() {
+        text.push_str(&format!("[[effects]]\nkind = \"{}\"\n", spec.kind));
+        for key in spec.keys {
+            let value = match key.rule {
+                rodcore::kernel::KeyRule::UnitVector => "[0.0, 0.0, 1.0]".to_string(),
+                _ if key.len == 1 => format!("{:?}", key.sample[1]),
+                _ => format!("[{0:?}, {0:?}, {0:?}]", key.sample[1]),
+            };
+            text.push_str(&format!("{} = {value}\n", key.name));
+        }
+    }
+    text
+}
+
+/// The table ids of the declared effects, `effects.<kind>`, in FULL's order.
+fn declared_ids() -> Vec<String> {
+    rodcore::kernel::EffectSpec::all()
+        .map(|(_, spec)| format!("effects.{}", spec.kind))
+        .collect()
+}
+
 /// A valid scene built from segments.
 const SEGMENTS: &str = r#"
 [rod]
@@ -447,7 +472,10 @@ fn probe_path(id: &str) -> (&'static str, Vec<String>) {
         "effects.distributed_moment" => effect(4),
         "effects.point_force" => effect(5),
         "effects.point_moment" => effect(6),
-        other => panic!("docs/scene.md documents a table `{other}` the test does not know"),
+        other => match declared_ids().iter().position(|id| id == other) {
+            Some(k) => effect(7 + k),
+            None => panic!("docs/scene.md documents a table `{other}` the test does not know"),
+        },
     }
 }
 
@@ -483,8 +511,8 @@ fn allowed_keys(scene: &str, path: &[String]) -> BTreeSet<String> {
 
 #[test]
 fn the_probe_scenes_are_valid() {
-    for s in [FULL, SEGMENTS] {
-        let scene = spanrod::scene::Scene::from_toml_str(s).unwrap();
+    for s in [full(), SEGMENTS.to_string()] {
+        let scene = spanrod::scene::Scene::from_toml_str(&s).unwrap();
         scene.model().unwrap();
     }
 }
@@ -512,9 +540,11 @@ fn scene_md_documents_exactly_the_keys_the_reader_accepts() {
         "effects.point_force",
         "effects.point_moment",
     ];
+    let declared = declared_ids();
     let missing: Vec<&str> = every
         .iter()
         .copied()
+        .chain(declared.iter().map(String::as_str))
         .filter(|id| !ids.contains(id))
         .collect();
     assert!(
@@ -524,8 +554,12 @@ fn scene_md_documents_exactly_the_keys_the_reader_accepts() {
     let mut bad = vec![];
     for (id, documented) in &doc {
         let (base, path) = probe_path(id);
-        let scene = if base == "full" { FULL } else { SEGMENTS };
-        let allowed = allowed_keys(scene, &path);
+        let scene = if base == "full" {
+            full()
+        } else {
+            SEGMENTS.to_string()
+        };
+        let allowed = allowed_keys(&scene, &path);
         // An effect's `kind` is the table's name, documented in its heading.
         let mut documented = documented.clone();
         if id.starts_with("effects.") && !id.ends_with("current_table") {

@@ -146,6 +146,35 @@ fn random_node(rng: &mut Rng, q: [f64; 4], curvature: f64) -> [f64; NODE_UNKNOWN
     x
 }
 
+/// Parameters for a term declared as an effect, filled as its declaration
+/// says (`rodcore::kernel::EffectSpec`).
+fn declared_params(rng: &mut Rng, term: ElementTerm, h: f64) -> Vec<f64> {
+    use rodcore::kernel::{Fill, KeyRule};
+    let spec = term.effect().unwrap_or_else(|| {
+        panic!(
+            "{}: no parameters for the kernel check (neither an arm of element_params nor a declared effect)",
+            term.name()
+        )
+    });
+    let values: Vec<Vec<f64>> = spec
+        .keys
+        .iter()
+        .map(|k| match k.rule {
+            KeyRule::UnitVector => rng.unit_vec3().to_vec(),
+            _ => (0..k.len)
+                .map(|_| rng.range(k.sample[0], k.sample[1]))
+                .collect(),
+        })
+        .collect();
+    spec.fills
+        .iter()
+        .map(|f| match *f {
+            Fill::Length => h,
+            Fill::Key { key, component } => values[key][component],
+        })
+        .collect()
+}
+
 /// Parameters for an element term.
 fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64> {
     let h = rng.range(0.05, 2.0);
@@ -238,6 +267,10 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
             p.extend(rodcore::effects::hydro_depth_factors(p[10], p[14]));
             p
         }
+        // A declared effect draws each key from its declared range (a unit
+        // vector: a random direction); a term with neither an arm here nor a
+        // declaration fails the kernel check of every term.
+        other => declared_params(rng, other, h),
     }
 }
 

@@ -175,7 +175,14 @@ fn cases() -> Vec<(String, &'static str)> {
         ),
         (
             format!("{BASE}[[effects]]\nkind = \"magnetism\"\n"),
-            "effects.0.kind: unknown effect \"magnetism\" (expected weight, intrinsic_curvature, hydro, extensible, distributed_moment, point_force or point_moment)",
+            // The built-in kinds, then every effect declared with its kernel.
+            Box::leak(
+                format!(
+                    "effects.0.kind: unknown effect \"magnetism\" (expected weight, intrinsic_curvature, hydro, extensible, distributed_moment, point_force{})",
+                    declared_kinds()
+                )
+                .into_boxed_str(),
+            ),
         ),
         (
             format!("{BASE}[[effects]]\nkind = \"weight\"\n"),
@@ -363,6 +370,16 @@ fn the_limits_themselves_are_accepted() {
         )
     );
     Scene::from_toml_str(&on_mudline).expect("an end on the mudline");
+}
+
+/// `", point_moment or elastic_foundation"`: the last built-in kind and the
+/// declared ones, as the reader lists them.
+fn declared_kinds() -> String {
+    let mut kinds = vec!["point_moment"];
+    kinds.extend(rodcore::kernel::EffectSpec::all().map(|(_, spec)| spec.kind));
+    let (last, init) = kinds.split_last().unwrap();
+    let init: String = init.iter().map(|k| format!(", {k}")).collect();
+    format!("{init} or {last}")
 }
 
 #[test]

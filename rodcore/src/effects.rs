@@ -3,6 +3,7 @@
 //! effect is never evaluated.
 
 use crate::ends::LoadFrame;
+use crate::kernel::{EffectSpec, ElementTerm};
 
 /// How the current and the waves make one load (`docs/theory.md` section 6).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -349,6 +350,133 @@ pub enum Effect {
         /// Hydrodynamic diameter of each element (m).
         diameters: Vec<f64>,
     },
+    /// An effect declared with its kernel in `rodgen/src/model`
+    /// ([`crate::kernel::ElementTerm::effect`]), such as `elastic_foundation`:
+    /// built, checked and scaled from the declaration alone.
+    Declared(Declared),
+}
+
+/// The values of a declared effect ([`Effect::Declared`]): its term and one
+/// value per component of each of its keys, in the declaration's order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Declared {
+    term: ElementTerm,
+    spec: &'static EffectSpec,
+    values: Vec<f64>,
+}
+
+/// Why a declared effect could not be made.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum DeclaredError {
+    /// No term declares an effect of this kind.
+    UnknownKind(String),
+    /// A key given more or fewer components than it has, or a key the
+    /// effect does not have.
+    Key {
+        /// The effect's kind.
+        kind: &'static str,
+        /// The key as given.
+        key: String,
+        /// The components it has (0 for a key the effect does not have).
+        expected: usize,
+        /// The components given.
+        found: usize,
+    },
+    /// A key of the effect not given.
+    Missing {
+        /// The effect's kind.
+        kind: &'static str,
+        /// The key.
+        key: &'static str,
+    },
+}
+
+impl std::fmt::Display for DeclaredError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DeclaredError::UnknownKind(k) => write!(f, "no effect of kind \"{k}\" is declared"),
+            DeclaredError::Key {
+                kind,
+                key,
+                expected: 0,
+                ..
+            } => write!(f, "{kind} has no key \"{key}\""),
+            DeclaredError::Key {
+                kind,
+                key,
+                expected,
+                found,
+            } => write!(f, "{kind}.{key} takes {expected} number(s), {found} given"),
+            DeclaredError::Missing { kind, key } => write!(f, "{kind}.{key} is missing"),
+        }
+    }
+}
+
+impl std::error::Error for DeclaredError {}
+
+impl Declared {
+    /// The declared effect of kind `kind` with each key's components:
+    /// `values` holds `(key, components)` pairs, every key of the
+    /// declaration once. The values' rules are checked with the model
+    /// ([`Effect::validate`]).
+    pub fn new(kind: &str, values: &[(&str, &[f64])]) -> Result<Declared, DeclaredError> {
+        let (term, spec) =
+            EffectSpec::find(kind).ok_or_else(|| DeclaredError::UnknownKind(kind.to_string()))?;
+        for (key, v) in values {
+            let expected = spec
+                .keys
+                .iter()
+                .find(|k| k.name == *key)
+                .map_or(0, |k| k.len);
+            if v.len() != expected || values.iter().filter(|(k, _)| k == key).count() > 1 {
+                return Err(DeclaredError::Key {
+                    kind: spec.kind,
+                    key: key.to_string(),
+                    expected,
+                    found: v.len(),
+                });
+            }
+        }
+        let mut out = Vec::with_capacity(spec.values());
+        for k in spec.keys {
+            let (_, v) =
+                values
+                    .iter()
+                    .find(|(name, _)| *name == k.name)
+                    .ok_or(DeclaredError::Missing {
+                        kind: spec.kind,
+                        key: k.name,
+                    })?;
+            out.extend_from_slice(v);
+        }
+        Ok(Declared {
+            term,
+            spec,
+            values: out,
+        })
+    }
+
+    /// The element term the effect runs.
+    pub fn term(&self) -> ElementTerm {
+        self.term
+    }
+
+    /// Its declaration.
+    pub fn spec(&self) -> &'static EffectSpec {
+        self.spec
+    }
+
+    /// The components of key `key`, if the effect has it.
+    pub fn value(&self, key: &str) -> Option<&[f64]> {
+        let i = self.spec.keys.iter().position(|k| k.name == key)?;
+        let o = self.spec.offset(i);
+        Some(&self.values[o..o + self.spec.keys[i].len])
+    }
+
+    /// Every value, the keys' components in the declaration's order.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
 }
 
 #[cfg(test)]

@@ -10,26 +10,26 @@
 //!
 //! - every end direction with a prescribed load (dead or follower): the force
 //!   or moment the support applies along it equals the prescribed value;
-//! - the sum of forces: both supports' forces, the dead loads per length
-//!   (`weight`, also inside the Hermite kernels) times the element lengths
-//!   and the point forces;
+//! - the sum of forces: both supports' forces, the weight inside the Hermite
+//!   kernels, and the force rows of every term declared as an applied load
+//!   ([`ElementTerm::applies_loads`]), evaluated by its kernel at the state;
 //! - the sum of moments about P0's solved position: both supports' moments
-//!   and the moments of their forces, of the dead loads per length (acting at
-//!   each element's midpoint `(ra + rb)/2`), of the point forces (at their
-//!   node), the dead distributed moments times the element lengths and the
-//!   point moments. The midpoint element balances exactly these
+//!   and the moments of their forces, and for each applied-load term
+//!   `rbar × f + m` (its force and moment rows `f`, `m`, the element's
+//!   midpoint `rbar`). The midpoint element balances exactly these
 //!   (`docs/discretisation.md`: `rb × nb - ra × na = (rb - ra) × nbar + rbar ×
 //!   (nb - na)`), so the check is made for the midpoint scheme only; a Hermite
 //!   element balances moments only to its order of accuracy.
 //!
-//! The Morison loads depend on the solved shape and are not summed here:
-//! with a `hydro` effect the two sums are not checked (the end loads are).
-//! A follower distributed moment leaves the sum of moments unchecked. Spring
+//! Loads that depend on the state (Morison, follower moments, foundations)
+//! are summed as the state gives them: the check confirms that the supports
+//! carry them, not their laws. Spring
 //! ends are summed through the loads the state gives them but their
 //! spring law is not checked.
 
 use crate::ends::{Condition, Direction, End, LoadFrame};
-use crate::kernel::ElementTerm;
+use crate::kernel::{ElementTerm, KernelSet, MAX_ELEMENT_PARAMS};
+use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 use crate::model::Model;
 use crate::quat;
 use crate::scheme::Scheme;
@@ -117,29 +117,19 @@ impl std::fmt::Display for Imbalance {
 pub struct Coverage {
     /// The prescribed end loads (always).
     pub end_loads: bool,
-    /// The sum of forces (no Morison load).
+    /// The sum of forces (always).
     pub force: bool,
-    /// The sum of moments (midpoint scheme, no Morison load, no follower
-    /// distributed moment).
+    /// The sum of moments (midpoint scheme).
     pub moment: bool,
 }
 
-/// The balances [`check`] makes for `model`.
+/// The balances [`check`] makes for `model`: the prescribed end loads and the
+/// sum of forces always; the sum of moments on the midpoint scheme.
 pub fn coverage(model: &Model) -> Coverage {
-    let hydro = model.blocks.iter().any(|b| {
-        matches!(
-            b.term,
-            ElementTerm::Hydro | ElementTerm::HydroCurrent | ElementTerm::HydroWave
-        )
-    });
-    let follower = model
-        .blocks
-        .iter()
-        .any(|b| b.term == ElementTerm::DistributedMomentBody);
     Coverage {
         end_loads: true,
-        force: !hydro,
-        moment: !hydro && !follower && model.scheme == Scheme::Midpoint,
+        force: true,
+        moment: model.scheme == Scheme::Midpoint,
     }
 }
 
@@ -171,7 +161,7 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 /// layout): the end loads, then the sum of forces, then the sum of moments,
 /// as far as [`coverage`] allows; the first that is off by more than
 /// [`BALANCE_TOLERANCE`] times the size of its loads is the error.
-pub fn check(model: &Model, x: &[f64]) -> Result<(), Imbalance> {
+pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbalance> {
     let cover = coverage(model);
     let layout = model.layout;
     let ends = EndValues::of(model, x);
@@ -215,33 +205,34 @@ pub fn check(model: &Model, x: &[f64]) -> Result<(), Imbalance> {
         for (i, &e) in block.elements.iter().enumerate() {
             model.element_params(b, i, 1.0, &mut p);
             let (f, at, m) = match block.term {
-                ElementTerm::Weight => {
-                    let mid = node(e).map(|v| 0.5 * v);
-                    let mid = [
-                        mid[0] + 0.5 * node(e + 1)[0],
-                        mid[1] + 0.5 * node(e + 1)[1],
-                        mid[2] + 0.5 * node(e + 1)[2],
-                    ];
-                    ([p[0] * p[1], p[0] * p[2], p[0] * p[3]], mid, [0.0; 3])
-                }
                 ElementTerm::Hermite4 | ElementTerm::Hermite6 => {
                     // The weight the Hermite kernel carries (`[h, A, B, C, w, w0]`);
                     // the sum of moments is not checked for these schemes.
+                    model.element_params(b, i, 1.0, &mut p);
                     ([p[0] * p[4], p[0] * p[5], p[0] * p[6]], node(e), [0.0; 3])
                 }
-                ElementTerm::PointForce => ([p[0], p[1], p[2]], node(e + 1), [0.0; 3]),
-                ElementTerm::PointMoment => ([0.0; 3], r0, [p[0], p[1], p[2]]),
-                ElementTerm::DistributedMoment => {
-                    ([0.0; 3], r0, [p[0] * p[1], p[0] * p[2], p[0] * p[3]])
+                // An applied load (as its declaration says): the kernel's
+                // force rows are the force on the element, its moment rows
+                // the moment about the element's midpoint.
+                term if term.applies_loads() => {
+                    let o = layout.node_offset(e);
+                    let Ok(xe) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS])
+                    else {
+                        continue;
+                    };
+                    let mut buffer = [0.0; MAX_ELEMENT_PARAMS];
+                    let params = model.element_params_at(b, i, 1.0, xe, &mut buffer);
+                    let mut rows = [0.0; NODE_UNKNOWNS];
+                    (set.element(term).residual)(xe, params, &mut rows);
+                    let mid = std::array::from_fn(|k| 0.5 * (xe[k] + xe[NODE_UNKNOWNS + k]));
+                    (
+                        [rows[8], rows[9], rows[10]],
+                        mid,
+                        [rows[11], rows[12], rows[13]],
+                    )
                 }
-                ElementTerm::Base
-                | ElementTerm::IntrinsicCurvature
-                | ElementTerm::Extensible
-                | ElementTerm::DistributedMomentBody
-                | ElementTerm::HydroCurrent
-                | ElementTerm::HydroWave
-                | ElementTerm::Hydro
-                | ElementTerm::Joint => continue,
+                // The rod itself, joints and constitutive terms apply no load.
+                _ => continue,
             };
             add(&mut force, f);
             force_size += norm(f);
@@ -360,7 +351,7 @@ mod tests {
     fn a_solved_state_balances_and_the_unloaded_one_does_not() {
         let model = cantilever(loads());
         let solved = crate::solution::solve(model.clone(), &Reference, Options::default()).unwrap();
-        assert_eq!(check(&model, &solved.x), Ok(()));
+        assert_eq!(check(&model, &solved.x, &Reference), Ok(()));
         assert_eq!(
             coverage(&model),
             Coverage {
@@ -371,7 +362,7 @@ mod tests {
         );
         // The straight, unloaded start: the tip load is missing.
         let (x0, _) = crate::start::strategy(&model);
-        let e = check(&model, &x0).unwrap_err();
+        let e = check(&model, &x0, &Reference).unwrap_err();
         assert!(
             matches!(
                 e.balance,
@@ -391,14 +382,14 @@ mod tests {
         // against the model with them: the end loads are right, the sums not.
         let bare =
             crate::solution::solve(cantilever(vec![]), &Reference, Options::default()).unwrap();
-        let e = check(&model, &bare.x).unwrap_err();
+        let e = check(&model, &bare.x, &Reference).unwrap_err();
         assert!(matches!(e.balance, Balance::Force { .. }), "{e}");
         // Only the point moment missing: the force balance holds, the moments not.
         let mut some = loads();
         some.pop();
         let partial =
             crate::solution::solve(cantilever(some), &Reference, Options::default()).unwrap();
-        let e = check(&model, &partial.x).unwrap_err();
+        let e = check(&model, &partial.x, &Reference).unwrap_err();
         assert!(matches!(e.balance, Balance::Moment { .. }), "{e}");
     }
 }

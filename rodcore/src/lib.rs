@@ -38,7 +38,7 @@ pub mod vec3;
 
 // The layer's main types at its root; the modules hold the rest.
 pub use assembly::System;
-pub use effects::{Effect, Hydro};
+pub use effects::{Declared, Effect, Hydro};
 pub use ends::{Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset, resolve};
 pub use error::{ModelError, OptionsError, StructureChange};
 pub use model::Model;

@@ -200,6 +200,6 @@ macro_rules! end_row_kernels {
     };
 }
 
-element_kernels! { 0 1 2 3 4 5 6 7 8 9 10 11 12 13 }
+crate::kernel::element_term_indices!(element_kernels);
 
-end_row_kernels! { 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 }
+crate::kernel::end_row_indices!(end_row_kernels);

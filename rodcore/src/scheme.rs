@@ -61,8 +61,10 @@ impl Scheme {
 
     /// The effects the scheme's elements implement (element kernel names of
     /// `docs/discretisation.md`); a scene naming any other is a [`SchemeError`].
-    pub fn effects(self) -> &'static [&'static str] {
-        match self {
+    /// The built-in effects, then every declared effect whose term this
+    /// scheme runs ([`crate::kernel::EffectSpec`]).
+    pub fn effects(self) -> Vec<&'static str> {
+        let built_in: &[&str] = match self {
             Scheme::Midpoint => &[
                 "weight",
                 "intrinsic_curvature",
@@ -74,7 +76,11 @@ impl Scheme {
                 "hydro",
             ],
             Scheme::Hermite4 | Scheme::Hermite6 => &["weight", "intrinsic_curvature"],
-        }
+        };
+        let declared = crate::kernel::EffectSpec::all()
+            .filter(|(term, _)| term.schemes().contains(&self))
+            .map(|(_, spec)| spec.kind);
+        built_in.iter().copied().chain(declared).collect()
     }
 }
 

@@ -175,7 +175,7 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
     if model.scheme != Scheme::Midpoint
         && options.strategy == Strategy::LoadPath
         && let Some(solution) = solve_predicted(&model, set, options)
-        && crate::equilibrium::check(&solution.model, &solution.x).is_ok()
+        && crate::equilibrium::check(&solution.model, &solution.x, set).is_ok()
     {
         return Ok(solution);
     }
@@ -184,8 +184,8 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
 
 /// `solution` if it balances its loads ([`crate::equilibrium::check`]),
 /// otherwise [`SolveError::Unbalanced`] with its report.
-fn balanced(solution: Solution) -> Result<Solution, SolveError> {
-    match crate::equilibrium::check(&solution.model, &solution.x) {
+fn balanced(solution: Solution, set: &dyn KernelSet) -> Result<Solution, SolveError> {
+    match crate::equilibrium::check(&solution.model, &solution.x, set) {
         Ok(()) => Ok(solution),
         Err(imbalance) => Err(SolveError::Unbalanced {
             imbalance,
@@ -251,13 +251,16 @@ pub fn solve_on_own_path(
             .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
         {
             Ok((x, report)) => {
-                return balanced(Solution {
-                    model: newton.system.model.clone(),
-                    x,
-                    report,
-                    start: Some(kind),
-                    predictor: None,
-                });
+                return balanced(
+                    Solution {
+                        model: newton.system.model.clone(),
+                        x,
+                        report,
+                        start: Some(kind),
+                        predictor: None,
+                    },
+                    set,
+                );
             }
             Err(e) => {
                 if first_error.is_none() {
@@ -290,13 +293,16 @@ pub fn solve_on_own_path(
         newton.system.hold_distributed_loads = false;
         let result = result.and_then(|(x, r)| check_free_mode(&mut newton, x, r));
         if let Ok((x, report)) = result {
-            return balanced(Solution {
-                model: newton.system.model.clone(),
-                x,
-                report,
-                start: Some(StartKind::Homotopy),
-                predictor: None,
-            });
+            return balanced(
+                Solution {
+                    model: newton.system.model.clone(),
+                    x,
+                    report,
+                    start: Some(StartKind::Homotopy),
+                    predictor: None,
+                },
+                set,
+            );
         }
     }
     Err(name_free_mode(
@@ -329,13 +335,16 @@ pub fn solve_from(
         Ok(v) => v,
         Err(e) => return Err(name_free_mode(&newton.system.model, e)),
     };
-    balanced(Solution {
-        model: newton.system.model.clone(),
-        x,
-        report,
-        start: None,
-        predictor: None,
-    })
+    balanced(
+        Solution {
+            model: newton.system.model.clone(),
+            x,
+            report,
+            start: None,
+            predictor: None,
+        },
+        set,
+    )
 }
 
 /// A singular Jacobian where the model leaves a rigid motion free becomes the

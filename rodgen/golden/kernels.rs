@@ -6704,6 +6704,161 @@ pub mod element {
             res[10] += (t9mH * (tCsl * trXO) + t3Jq * (-t64I - tVpn * tal5)) * tKi8;
         }
     }
+    ///Linear elastic (Winkler) foundation, bilateral, toward the plane n · r = d: force per length -k (n · r - d) n.
+    #[allow(non_snake_case, unused_variables, clippy::all)]
+    pub mod elastic_foundation {
+        pub const NAME: &str = "elastic_foundation";
+        pub const PARAMS: [&str; 6] = ["h", "k", "nx", "ny", "nz", "d"];
+        pub const NNZ: usize = 18;
+        /// Structural nonzeros `(row, column)`, row-major.
+        pub const PATTERN: [(u8, u8); 18] = [
+            (8, 0),
+            (8, 1),
+            (8, 2),
+            (8, 14),
+            (8, 15),
+            (8, 16),
+            (9, 0),
+            (9, 1),
+            (9, 2),
+            (9, 14),
+            (9, 15),
+            (9, 16),
+            (10, 0),
+            (10, 1),
+            (10, 2),
+            (10, 14),
+            (10, 15),
+            (10, 16),
+        ];
+        /// Adds the residual contribution to `res`, writes the Jacobian entries
+        /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
+        /// block, gathered (one body, so what is checked is what the assembly
+        /// runs).
+        pub fn eval(x: &[f64; 28], p: &[f64], res: &mut [f64; 14], jac: &mut [f64]) {
+            let mut block = [0.0; 392];
+            add_block(rodcore::kernel::Simd::detect(), x, p, res, &mut block);
+            for (j, &(r, c)) in jac[..NNZ].iter_mut().zip(PATTERN.iter()) {
+                *j = block[usize::from(r) * 28 + usize::from(c)];
+            }
+        }
+        /// Adds the residual contribution to `res`, and each Jacobian entry
+        /// at its position to the dense 14 x 28 row-major block. Runs the
+        /// AVX-512 copy where `simd` proves the CPU has it (see `add_block_body`).
+        pub fn add_block(
+            simd: rodcore::kernel::Simd,
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            #[cfg(target_arch = "x86_64")]
+            if simd.level() == rodcore::kernel::SimdLevel::Avx512 {
+                return unsafe { add_block_avx512(x, p, res, block) };
+            }
+            let _ = simd;
+            add_block_body(x, p, res, block)
+        }
+        /// `add_block_body` compiled with AVX-512: 32 registers instead of
+        /// 16, so fewer spills (about 20 % faster for the bare rod). The
+        /// same IEEE operations in the same order (no fused multiply-add is
+        /// formed), so the same bits. The residual alone spills little and
+        /// gains nothing, so it has no such copy.
+        ///
+        /// # Safety
+        /// The CPU must have AVX-512F and AVX-512VL.
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl")]
+        unsafe fn add_block_avx512(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            add_block_body(x, p, res, block)
+        }
+        #[inline(always)]
+        fn add_block_body(
+            x: &[f64; 28],
+            p: &[f64],
+            res: &mut [f64; 14],
+            block: &mut [f64; 392],
+        ) {
+            let p = &p[..6];
+            let r1_a = x[0];
+            let r2_a = x[1];
+            let r3_a = x[2];
+            let r1_b = x[14];
+            let r2_b = x[15];
+            let r3_b = x[16];
+            let h = p[0];
+            let k = p[1];
+            let nx = p[2];
+            let ny = p[3];
+            let nz = p[4];
+            let d = p[5];
+            let tmCU = h
+                * (k
+                    * (nx * (0.5 * (r1_a + r1_b)) + ny * (0.5 * (r2_a + r2_b))
+                        + nz * (0.5 * (r3_a + r3_b)) - d));
+            let t1sX = h * (k * (0.5 * nx));
+            let tPDP = -(nx * t1sX);
+            let tJib = h * (k * (0.5 * ny));
+            let t1vf = -(nx * tJib);
+            let tDwo = h * (k * (0.5 * nz));
+            let tcZg = -(nx * tDwo);
+            let tkJJ = -(ny * t1sX);
+            let tv8i = -(ny * tJib);
+            let tAm4 = -(ny * tDwo);
+            let tQIz = -(nz * t1sX);
+            let txoj = -(nz * tJib);
+            let tfLG = -(nz * tDwo);
+            res[8] += -(nx * tmCU);
+            res[9] += -(ny * tmCU);
+            res[10] += -(nz * tmCU);
+            block[224] += tPDP;
+            block[225] += t1vf;
+            block[226] += tcZg;
+            block[238] += tPDP;
+            block[239] += t1vf;
+            block[240] += tcZg;
+            block[252] += tkJJ;
+            block[253] += tv8i;
+            block[254] += tAm4;
+            block[266] += tkJJ;
+            block[267] += tv8i;
+            block[268] += tAm4;
+            block[280] += tQIz;
+            block[281] += txoj;
+            block[282] += tfLG;
+            block[294] += tQIz;
+            block[295] += txoj;
+            block[296] += tfLG;
+        }
+        /// Adds the residual contribution to `res`.
+        pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
+            let p = &p[..6];
+            let r1_a = x[0];
+            let r2_a = x[1];
+            let r3_a = x[2];
+            let r1_b = x[14];
+            let r2_b = x[15];
+            let r3_b = x[16];
+            let h = p[0];
+            let k = p[1];
+            let nx = p[2];
+            let ny = p[3];
+            let nz = p[4];
+            let d = p[5];
+            let tmCU = h
+                * (k
+                    * (nx * (0.5 * (r1_a + r1_b)) + ny * (0.5 * (r2_a + r2_b))
+                        + nz * (0.5 * (r3_a + r3_b)) - d));
+            res[8] += -(nx * tmCU);
+            res[9] += -(ny * tmCU);
+            res[10] += -(nz * tmCU);
+        }
+    }
     ///Hermite-Obreschkoff element, 2 derivatives per node (order 4), under a dead load per length and with intrinsic curvature (each zero where absent).
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod hermite4 {
@@ -20711,7 +20866,7 @@ pub mod end {
     }
 }
 /// Every kernel of this family, in the model's order.
-pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 14] = [
+pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 15] = [
     rodcore::kernel::ElementKernel {
         name: element::base::NAME,
         params: &element::base::PARAMS,
@@ -20843,6 +20998,18 @@ pub static ELEMENT_KERNELS: [rodcore::kernel::ElementKernel; 14] = [
         add_block_lanes: Some(element::hydro::add_block_lanes),
         residual_lanes: Some(element::hydro::residual_lanes),
         residual: element::hydro::residual,
+    },
+    rodcore::kernel::ElementKernel {
+        name: element::elastic_foundation::NAME,
+        params: &element::elastic_foundation::PARAMS,
+        pattern: &element::elastic_foundation::PATTERN,
+        eval: element::elastic_foundation::eval,
+        add_block: element::elastic_foundation::add_block,
+        set_block: None,
+        set_block_lanes: None,
+        add_block_lanes: None,
+        residual_lanes: None,
+        residual: element::elastic_foundation::residual,
     },
     rodcore::kernel::ElementKernel {
         name: element::hermite4::NAME,

@@ -76,6 +76,104 @@ pub struct Param {
     pub unit: &'static str,
 }
 
+/// How a declared effect's key is checked before a model is built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// Every component finite.
+    Finite,
+    /// Positive and finite.
+    Positive,
+    /// Zero or positive, and finite.
+    NonNegative,
+    /// Three finite components of length 1 (within 1e-9).
+    UnitVector,
+}
+
+/// Whether a key's value ramps with the load factor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ramp {
+    /// Present from the start of the load path (a stiffness, a shape).
+    Fixed,
+    /// Ramped with the load factor from zero (a load).
+    Load,
+}
+
+/// One key of a declared effect: what a scene writes under `[[effects]]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Key {
+    /// The scene key.
+    pub name: &'static str,
+    /// Its SI unit.
+    pub unit: &'static str,
+    /// The kernel parameters it fills, in order: one for a number, three for
+    /// a vector.
+    pub params: Vec<&'static str>,
+    /// The rule its value must keep.
+    pub rule: Rule,
+    /// Whether it ramps with the load factor.
+    pub ramp: Ramp,
+    /// The range the kernel check draws each component from.
+    pub sample: (f64, f64),
+}
+
+impl Key {
+    /// A number filling the parameter `param`.
+    pub fn number(name: &'static str, unit: &'static str, param: &'static str, rule: Rule) -> Key {
+        Key {
+            name,
+            unit,
+            params: vec![param],
+            rule,
+            ramp: Ramp::Fixed,
+            sample: (-1.0, 1.0),
+        }
+    }
+
+    /// Three numbers filling the parameters `params`.
+    pub fn vector(
+        name: &'static str,
+        unit: &'static str,
+        params: [&'static str; 3],
+        rule: Rule,
+    ) -> Key {
+        Key {
+            params: params.to_vec(),
+            ..Key::number(name, unit, params[0], rule)
+        }
+    }
+
+    /// The key as a load, ramped with the load factor.
+    pub fn load(mut self) -> Key {
+        self.ramp = Ramp::Load;
+        self
+    }
+
+    /// The kernel check's range for each component.
+    pub fn sample(mut self, lo: f64, hi: f64) -> Key {
+        self.sample = (lo, hi);
+        self
+    }
+}
+
+/// A user-facing effect declared with its kernel: the scene kind, its keys
+/// and how each kernel parameter is filled. rodcore builds, checks and scales
+/// such an effect from this declaration alone (`docs/extending.md`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct EffectDecl {
+    /// The scene's `kind`.
+    pub kind: &'static str,
+    /// The kernel parameter that receives the element length, if any.
+    pub length: Option<&'static str>,
+    /// The keys, in the order of the effect's values.
+    pub keys: Vec<Key>,
+    /// Whether the effect keeps `m · d3` a first integral, so that the roll
+    /// of two pinned ends stays a gauge (no distributed moment about the axis).
+    pub keeps_roll_gauge: bool,
+    /// Whether the effect restrains the rigid spin about the chord of two
+    /// pinned ends.
+    pub restrains_spin: bool,
+}
+
 /// A kernel after differentiation.
 #[derive(Clone, Debug)]
 pub struct Kernel {
@@ -95,6 +193,11 @@ pub struct Kernel {
     pub jacobian: Vec<Entry>,
     /// The extra copies emitted (none unless the model asks).
     pub copies: Copies,
+    /// Whether its force and moment rows are loads applied to the rod (summed
+    /// by the global balance), rather than internal or constitutive terms.
+    pub applies_loads: bool,
+    /// The effect a scene names to get this term, where it is declared here.
+    pub effect: Option<EffectDecl>,
 }
 
 impl Kernel {
@@ -166,7 +269,76 @@ impl Kernel {
             residual,
             jacobian,
             copies: Copies::default(),
+            applies_loads: false,
+            effect: None,
         }
+    }
+
+    /// The kernel as an applied load: its force rows (8..11) are a force on
+    /// the element and its moment rows (11..14) the moment about the element's
+    /// midpoint, summed by the global balance.
+    pub fn applies_loads(mut self) -> Kernel {
+        self.applies_loads = true;
+        self
+    }
+
+    /// The kernel as a user-facing effect (`docs/extending.md`). Every
+    /// parameter must be the element length or a component of exactly one
+    /// key; a load key's unit is one the load-aware scales know (`N/m`,
+    /// `N`, `N m/m`, `N m`).
+    pub fn as_effect(mut self, effect: EffectDecl) -> Kernel {
+        assert_eq!(
+            self.family,
+            Family::Element,
+            "{}: only element terms are effects",
+            self.name
+        );
+        for p in &self.params {
+            let uses = effect
+                .keys
+                .iter()
+                .filter(|k| k.params.contains(&p.name))
+                .count()
+                + usize::from(effect.length == Some(p.name));
+            assert_eq!(
+                uses, 1,
+                "{}: parameter {} must be filled exactly once",
+                self.name, p.name
+            );
+        }
+        for k in &effect.keys {
+            assert!(
+                k.params.len() == 1 || k.params.len() == 3,
+                "{}: key {} fills {} parameters (1 or 3)",
+                self.name,
+                k.name,
+                k.params.len()
+            );
+            for q in &k.params {
+                assert!(
+                    self.params.iter().any(|p| p.name == *q),
+                    "{}: key {} fills an unknown parameter {q}",
+                    self.name,
+                    k.name
+                );
+            }
+            assert!(
+                k.rule != Rule::UnitVector || k.params.len() == 3,
+                "{}: key {} is a unit vector of {} components",
+                self.name,
+                k.name,
+                k.params.len()
+            );
+            assert!(
+                k.ramp == Ramp::Fixed || ["N/m", "N", "N m/m", "N m"].contains(&k.unit),
+                "{}: load key {} in {} (the scales know N/m, N, N m/m, N m)",
+                self.name,
+                k.name,
+                k.unit
+            );
+        }
+        self.effect = Some(effect);
+        self
     }
 
     /// The kernel with a `set_block` copy.

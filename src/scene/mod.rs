@@ -37,11 +37,12 @@ pub use error::SceneError;
 use error::show;
 use hydro::SeaState;
 use read::Table;
-use rodcore::effects::Effect;
+use rodcore::effects::{Declared, Effect};
 use rodcore::ends::{
     Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset, UNIT_TOLERANCE, resolve,
 };
 use rodcore::error::EndConditionError;
+use rodcore::kernel::EffectSpec;
 use rodcore::model::Model;
 use rodcore::rod::Rod;
 use rodcore::scheme::Scheme;
@@ -207,8 +208,7 @@ impl Scene {
             let kind = t.string("kind")?.ok_or_else(|| {
                 SceneError::new(
                     t.path("kind"),
-                    "missing: every effect needs a kind (weight, intrinsic_curvature, hydro, \
-                     extensible, distributed_moment, point_force, point_moment)",
+                    format!("missing: every effect needs a kind ({})", effect_kinds()),
                 )
             })?;
             if matches!(kind, "intrinsic_curvature" | "hydro" | "extensible")
@@ -363,15 +363,15 @@ impl Scene {
                         Effect::PointMoment { node, moment: v }
                     }
                 }
-                other => {
-                    return Err(SceneError::new(
-                        t.path("kind"),
-                        format!(
-                            "unknown effect \"{other}\" (expected weight, intrinsic_curvature, \
-                             hydro, extensible, distributed_moment, point_force or point_moment)"
-                        ),
-                    ));
-                }
+                other => match EffectSpec::find(other) {
+                    Some((_, spec)) => declared_effect(t, spec)?,
+                    None => {
+                        return Err(SceneError::new(
+                            t.path("kind"),
+                            format!("unknown effect \"{other}\" (expected {})", effect_kinds()),
+                        ));
+                    }
+                },
             };
             effects.push(effect);
         }
@@ -818,4 +818,64 @@ fn read_entry(t: &Table, d: Direction) -> Result<Condition, SceneError> {
             rest: t.real("rest")?.unwrap_or(0.0),
         }
     })
+}
+
+/// The effect kinds a scene may name: the built-in ones, then those declared
+/// with their kernels (`docs/extending.md`).
+fn effect_kinds() -> String {
+    let mut kinds = vec![
+        "weight",
+        "intrinsic_curvature",
+        "hydro",
+        "extensible",
+        "distributed_moment",
+        "point_force",
+        "point_moment",
+    ];
+    kinds.extend(EffectSpec::all().map(|(_, spec)| spec.kind));
+    let (last, init) = kinds.split_last().expect("built-in kinds");
+    format!("{} or {last}", init.join(", "))
+}
+
+/// A declared effect's `[[effects]]` table, read as its declaration says:
+/// every key required, a number or three numbers, each under its rule.
+fn declared_effect(t: &Table, spec: &'static EffectSpec) -> Result<Effect, SceneError> {
+    let mut allowed = vec!["kind"];
+    allowed.extend(spec.keys.iter().map(|k| k.name));
+    t.allow(&allowed)?;
+    let mut values = Vec::with_capacity(spec.keys.len());
+    for key in spec.keys {
+        let missing = || {
+            let what = if key.len == 1 {
+                "a number".to_string()
+            } else {
+                format!("{} numbers", key.len)
+            };
+            SceneError::new(
+                t.path(key.name),
+                format!("missing ({what}, {}, {})", key.unit, key.rule.text()),
+            )
+        };
+        let v: Vec<f64> = if key.len == 1 {
+            vec![t.real(key.name)?.ok_or_else(missing)?]
+        } else {
+            t.array::<3>(key.name)?.ok_or_else(missing)?.to_vec()
+        };
+        if let Some(x) = key.rule.broken_by(&v) {
+            return Err(SceneError::new(
+                t.path(key.name),
+                format!("{} {} ({})", show(x), key.rule.text(), key.unit),
+            ));
+        }
+        values.push(v);
+    }
+    let pairs: Vec<(&str, &[f64])> = spec
+        .keys
+        .iter()
+        .zip(&values)
+        .map(|(k, v)| (k.name, v.as_slice()))
+        .collect();
+    Declared::new(spec.kind, &pairs)
+        .map(Effect::Declared)
+        .map_err(|e| SceneError::new(t.key.clone(), e.to_string()))
 }

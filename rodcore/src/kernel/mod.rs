@@ -20,6 +20,8 @@ mod terms;
 pub use crate::isa::{Simd, SimdLevel};
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS};
 pub use terms::{ElementTerm, EndRow, MAX_ELEMENT_PARAMS};
+#[allow(unused_imports)] // used by the kernel sets behind the `verification` feature
+pub(crate) use terms::{element_term_indices, end_row_indices};
 
 /// One parameter of a kernel: its name and its SI unit (`"1"` where it is
 /// dimensionless; a derived factor has the unit of its value).
@@ -35,6 +37,140 @@ impl Param {
     /// A parameter named `name` in `unit`.
     pub const fn new(name: &'static str, unit: &'static str) -> Param {
         Param { name, unit }
+    }
+}
+
+/// How a declared effect's key is checked ([`EffectKey::rule`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum KeyRule {
+    /// Every component finite.
+    Finite,
+    /// Positive and finite.
+    Positive,
+    /// Zero or positive, and finite.
+    NonNegative,
+    /// Three finite components of length 1 (within [`UNIT_TOLERANCE`]).
+    UnitVector,
+}
+
+/// How far from 1 the length of a [`KeyRule::UnitVector`] may be.
+pub const UNIT_TOLERANCE: f64 = 1e-9;
+
+impl KeyRule {
+    /// The rule as the error messages state it.
+    pub const fn text(self) -> &'static str {
+        match self {
+            KeyRule::Finite => "must be finite",
+            KeyRule::Positive => "must be positive and finite",
+            KeyRule::NonNegative => "must be zero or positive, and finite",
+            KeyRule::UnitVector => "must be a unit vector (length 1 within 1e-9)",
+        }
+    }
+
+    /// The first component of `v` that breaks the rule, with its value (for
+    /// a unit vector that is not one, its length).
+    pub fn broken_by(self, v: &[f64]) -> Option<f64> {
+        if let Some(&x) = v.iter().find(|x| !x.is_finite()) {
+            return Some(x);
+        }
+        match self {
+            KeyRule::Finite => None,
+            KeyRule::Positive => v.iter().copied().find(|&x| x <= 0.0),
+            KeyRule::NonNegative => v.iter().copied().find(|&x| x < 0.0),
+            KeyRule::UnitVector => {
+                let length = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                ((length - 1.0).abs() > UNIT_TOLERANCE).then_some(length)
+            }
+        }
+    }
+}
+
+/// Whether a declared effect's key ramps with the load factor `λ`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Ramp {
+    /// Present from the start of the load path (a stiffness, a shape).
+    Fixed,
+    /// Ramped from zero with the load factor (a load).
+    Load,
+}
+
+/// One key of a declared effect: a number or a vector a scene writes under
+/// `[[effects]]` (`docs/scene.md`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EffectKey {
+    /// The scene key.
+    pub name: &'static str,
+    /// Its SI unit.
+    pub unit: &'static str,
+    /// `name (unit)`, as errors name the field.
+    pub label: &'static str,
+    /// Number of components: 1, or 3 for a vector.
+    pub len: usize,
+    /// The rule its value keeps.
+    pub rule: KeyRule,
+    /// Whether it ramps with the load factor.
+    pub ramp: Ramp,
+    /// The range the kernel check draws each component from.
+    pub sample: [f64; 2],
+}
+
+/// Where a declared effect's kernel parameter comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Fill {
+    /// The element's length (m).
+    Length,
+    /// Component `component` of the effect's key number `key`.
+    Key {
+        /// Index into [`EffectSpec::keys`].
+        key: usize,
+        /// Component of that key.
+        component: usize,
+    },
+}
+
+/// A user-facing effect declared with its kernel in `rodgen/src/model`
+/// ([`ElementTerm::effect`]): rodcore builds its element blocks, checks its
+/// values and takes its part of the load-aware scales from this alone
+/// (`docs/extending.md`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EffectSpec {
+    /// The scene's `kind`, and the effect's name in errors.
+    pub kind: &'static str,
+    /// Its keys, in the order of the effect's values.
+    pub keys: &'static [EffectKey],
+    /// For each kernel parameter in order, where its value comes from.
+    pub fills: &'static [Fill],
+    /// Whether the effect keeps `m · d3` a first integral, so that the roll
+    /// of two pinned ends stays a gauge.
+    pub keeps_roll_gauge: bool,
+    /// Whether the effect restrains the rigid spin about the chord of two
+    /// pinned ends.
+    pub restrains_spin: bool,
+}
+
+impl EffectSpec {
+    /// The declared effect of kind `kind`, with its term.
+    pub fn find(kind: &str) -> Option<(ElementTerm, &'static EffectSpec)> {
+        ElementTerm::ALL
+            .into_iter()
+            .find_map(|t| t.effect().filter(|e| e.kind == kind).map(|e| (t, e)))
+    }
+
+    /// Every declared effect, in the order of the term tables.
+    pub fn all() -> impl Iterator<Item = (ElementTerm, &'static EffectSpec)> {
+        ElementTerm::ALL
+            .into_iter()
+            .filter_map(|t| t.effect().map(|e| (t, e)))
+    }
+
+    /// Number of values the effect takes (the keys' components in order).
+    pub fn values(&self) -> usize {
+        self.keys.iter().map(|k| k.len).sum()
+    }
+
+    /// Offset of key `key`'s first component among the values.
+    pub fn offset(&self, key: usize) -> usize {
+        self.keys[..key].iter().map(|k| k.len).sum()
     }
 }
 

@@ -5,7 +5,7 @@
 //! each kernel's name, parameters (names and SI units) and, for element
 //! terms, the schemes that run it, in the order of the kernel tables.
 
-use super::{Param, param_names};
+use super::{EffectKey, EffectSpec, Fill, KeyRule, Param, Ramp, param_names};
 use crate::scheme::Scheme;
 
 /// Element terms: the bare rod, each distributed effect, the Hermite elements and the
@@ -36,6 +36,9 @@ pub enum ElementTerm {
     /// Morison drag on the summed current and wave velocity, plus wave inertia (normal
     /// components).
     Hydro,
+    /// Linear elastic (Winkler) foundation, bilateral, toward the plane n · r = d: force
+    /// per length -k (n · r - d) n.
+    ElasticFoundation,
     /// Hermite-Obreschkoff element, 2 derivatives per node (order 4), under a dead load
     /// per length and with intrinsic curvature (each zero where absent).
     Hermite4,
@@ -49,7 +52,7 @@ pub enum ElementTerm {
 
 impl ElementTerm {
     /// Every variant, in the order of the kernel tables (`self as usize` is the index).
-    pub const ALL: [ElementTerm; 14] = [
+    pub const ALL: [ElementTerm; 15] = [
         ElementTerm::Base,
         ElementTerm::Weight,
         ElementTerm::IntrinsicCurvature,
@@ -61,6 +64,7 @@ impl ElementTerm {
         ElementTerm::HydroCurrent,
         ElementTerm::HydroWave,
         ElementTerm::Hydro,
+        ElementTerm::ElasticFoundation,
         ElementTerm::Hermite4,
         ElementTerm::Hermite6,
         ElementTerm::Joint,
@@ -80,6 +84,7 @@ impl ElementTerm {
             ElementTerm::HydroCurrent => "hydro_current",
             ElementTerm::HydroWave => "hydro_wave",
             ElementTerm::Hydro => "hydro",
+            ElementTerm::ElasticFoundation => "elastic_foundation",
             ElementTerm::Hermite4 => "hermite4",
             ElementTerm::Hermite6 => "hermite6",
             ElementTerm::Joint => "joint",
@@ -100,6 +105,7 @@ impl ElementTerm {
             ElementTerm::HydroCurrent => &HYDRO_CURRENT_PARAMS,
             ElementTerm::HydroWave => &HYDRO_CURRENT_PARAMS,
             ElementTerm::Hydro => &HYDRO_CURRENT_PARAMS,
+            ElementTerm::ElasticFoundation => &ELASTIC_FOUNDATION_PARAMS,
             ElementTerm::Hermite4 => &HERMITE4_PARAMS,
             ElementTerm::Hermite6 => &HERMITE4_PARAMS,
             ElementTerm::Joint => &JOINT_PARAMS,
@@ -120,6 +126,7 @@ impl ElementTerm {
             ElementTerm::HydroCurrent => &HYDRO_CURRENT_NAMES,
             ElementTerm::HydroWave => &HYDRO_CURRENT_NAMES,
             ElementTerm::Hydro => &HYDRO_CURRENT_NAMES,
+            ElementTerm::ElasticFoundation => &ELASTIC_FOUNDATION_NAMES,
             ElementTerm::Hermite4 => &HERMITE4_NAMES,
             ElementTerm::Hermite6 => &HERMITE4_NAMES,
             ElementTerm::Joint => &JOINT_NAMES,
@@ -145,9 +152,54 @@ impl ElementTerm {
             ElementTerm::HydroCurrent => &[Scheme::Midpoint],
             ElementTerm::HydroWave => &[Scheme::Midpoint],
             ElementTerm::Hydro => &[Scheme::Midpoint],
+            ElementTerm::ElasticFoundation => &[Scheme::Midpoint],
             ElementTerm::Hermite4 => &[Scheme::Hermite4],
             ElementTerm::Hermite6 => &[Scheme::Hermite6],
             ElementTerm::Joint => &[Scheme::Midpoint, Scheme::Hermite4, Scheme::Hermite6],
+        }
+    }
+
+    /// Whether the term's force and moment rows are loads applied to the rod (the global
+    /// balance sums them), not internal or constitutive terms.
+    pub const fn applies_loads(self) -> bool {
+        match self {
+            ElementTerm::Base => false,
+            ElementTerm::Weight => true,
+            ElementTerm::IntrinsicCurvature => false,
+            ElementTerm::Extensible => false,
+            ElementTerm::DistributedMoment => true,
+            ElementTerm::DistributedMomentBody => true,
+            ElementTerm::PointForce => true,
+            ElementTerm::PointMoment => true,
+            ElementTerm::HydroCurrent => true,
+            ElementTerm::HydroWave => true,
+            ElementTerm::Hydro => true,
+            ElementTerm::ElasticFoundation => true,
+            ElementTerm::Hermite4 => false,
+            ElementTerm::Hermite6 => false,
+            ElementTerm::Joint => false,
+        }
+    }
+
+    /// The effect a scene names to get this term, for a term declared as one
+    /// (`docs/extending.md`); rodcore builds, checks and scales it from this declaration.
+    pub const fn effect(self) -> Option<&'static EffectSpec> {
+        match self {
+            ElementTerm::Base => None,
+            ElementTerm::Weight => None,
+            ElementTerm::IntrinsicCurvature => None,
+            ElementTerm::Extensible => None,
+            ElementTerm::DistributedMoment => None,
+            ElementTerm::DistributedMomentBody => None,
+            ElementTerm::PointForce => None,
+            ElementTerm::PointMoment => None,
+            ElementTerm::HydroCurrent => None,
+            ElementTerm::HydroWave => None,
+            ElementTerm::Hydro => None,
+            ElementTerm::ElasticFoundation => Some(&ELASTIC_FOUNDATION_EFFECT),
+            ElementTerm::Hermite4 => None,
+            ElementTerm::Hermite6 => None,
+            ElementTerm::Joint => None,
         }
     }
 }
@@ -379,6 +431,17 @@ const HYDRO_CURRENT_PARAMS: [Param; 20] = [
 ];
 const HYDRO_CURRENT_NAMES: [&str; 20] = param_names(&HYDRO_CURRENT_PARAMS);
 
+/// The parameters of `elastic_foundation`.
+const ELASTIC_FOUNDATION_PARAMS: [Param; 6] = [
+    Param::new("h", "m"),
+    Param::new("k", "N/m^2"),
+    Param::new("nx", "1"),
+    Param::new("ny", "1"),
+    Param::new("nz", "1"),
+    Param::new("d", "m"),
+];
+const ELASTIC_FOUNDATION_NAMES: [&str; 6] = param_names(&ELASTIC_FOUNDATION_PARAMS);
+
 /// The parameters of `hermite4` and `hermite6`.
 const HERMITE4_PARAMS: [Param; 10] = [
     Param::new("h", "m"),
@@ -407,6 +470,67 @@ const JOINT_PARAMS: [Param; 9] = [
     Param::new("w03", "1/m"),
 ];
 const JOINT_NAMES: [&str; 9] = param_names(&JOINT_PARAMS);
+
+/// The keys of the `elastic_foundation` effect.
+const ELASTIC_FOUNDATION_KEYS: [EffectKey; 3] = [
+    EffectKey {
+        name: "stiffness",
+        unit: "N/m^2",
+        label: "stiffness (N/m^2)",
+        len: 1,
+        rule: KeyRule::NonNegative,
+        ramp: Ramp::Fixed,
+        sample: [10.0, 1000.0],
+    },
+    EffectKey {
+        name: "normal",
+        unit: "1",
+        label: "normal (1)",
+        len: 3,
+        rule: KeyRule::UnitVector,
+        ramp: Ramp::Fixed,
+        sample: [-1.0, 1.0],
+    },
+    EffectKey {
+        name: "offset",
+        unit: "m",
+        label: "offset (m)",
+        len: 1,
+        rule: KeyRule::Finite,
+        ramp: Ramp::Fixed,
+        sample: [-1.0, 1.0],
+    },
+];
+/// The `elastic_foundation` effect, as declared with its kernel.
+const ELASTIC_FOUNDATION_EFFECT: EffectSpec = EffectSpec {
+    kind: "elastic_foundation",
+    keys: &ELASTIC_FOUNDATION_KEYS,
+    fills: &[
+        Fill::Length,
+        Fill::Key {
+            key: 0,
+            component: 0,
+        },
+        Fill::Key {
+            key: 1,
+            component: 0,
+        },
+        Fill::Key {
+            key: 1,
+            component: 1,
+        },
+        Fill::Key {
+            key: 1,
+            component: 2,
+        },
+        Fill::Key {
+            key: 2,
+            component: 0,
+        },
+    ],
+    keeps_roll_gauge: true,
+    restrains_spin: true,
+};
 
 /// The parameters of `position`.
 const POSITION_PARAMS: [Param; 4] = [
@@ -530,3 +654,26 @@ const GAUGE_TORQUE_PARAMS: [Param; 3] = [
     Param::new("a3", "1"),
 ];
 const GAUGE_TORQUE_NAMES: [&str; 3] = param_names(&GAUGE_TORQUE_PARAMS);
+
+/// Calls the macro `$m` with the index of every [`ElementTerm`] in [`ElementTerm::ALL`]
+/// (`0 1 2 ...`): tables stamped per term follow the declarations without a hand-kept
+/// list.
+#[allow(unused_macros)]
+macro_rules! element_term_indices {
+    ($m:ident) => {
+        $m! { 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 }
+    };
+}
+#[allow(unused_imports)]
+pub(crate) use element_term_indices;
+
+/// Calls the macro `$m` with the index of every [`EndRow`] in [`EndRow::ALL`] (`0 1 2
+/// ...`): tables stamped per term follow the declarations without a hand-kept list.
+#[allow(unused_macros)]
+macro_rules! end_row_indices {
+    ($m:ident) => {
+        $m! { 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 }
+    };
+}
+#[allow(unused_imports)]
+pub(crate) use end_row_indices;

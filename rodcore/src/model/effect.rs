@@ -8,7 +8,7 @@ use super::blocks::{SlotParams, TermBlock, hydro_blocks, hydro_force};
 use crate::effects::Effect;
 use crate::ends::LoadFrame;
 use crate::error::ModelError;
-use crate::kernel::ElementTerm;
+use crate::kernel::{ElementTerm, Fill, Ramp};
 use crate::rod::Rod;
 use crate::vec3::norm as norm3;
 
@@ -66,6 +66,7 @@ impl Effect {
             Effect::Hydro(_) => "hydro",
             Effect::WeightProfile { .. } => "weight (varying along the rod)",
             Effect::HydroProfile { .. } => "hydro (varying along the rod)",
+            Effect::Declared(d) => d.spec().kind,
         }
     }
 
@@ -80,6 +81,7 @@ impl Effect {
             Effect::PointForce { .. } => "point_force",
             Effect::PointMoment { .. } => "point_moment",
             Effect::Hydro(_) | Effect::HydroProfile { .. } => "hydro",
+            Effect::Declared(d) => d.spec().kind,
         }
     }
 
@@ -95,7 +97,8 @@ impl Effect {
             Effect::Weight { .. }
             | Effect::DistributedMoment { .. }
             | Effect::PointForce { .. }
-            | Effect::PointMoment { .. } => None,
+            | Effect::PointMoment { .. }
+            | Effect::Declared(_) => None,
         }
     }
 
@@ -208,6 +211,15 @@ impl Effect {
                     }
                 }
             }
+            Effect::Declared(d) => {
+                let spec = d.spec();
+                for (k, key) in spec.keys.iter().enumerate() {
+                    let o = spec.offset(k);
+                    if let Some(x) = key.rule.broken_by(&d.values()[o..o + key.len]) {
+                        return Err(bad(key.label, x, key.rule.text().into()));
+                    }
+                }
+            }
         }
         Ok(())
     }
@@ -288,6 +300,27 @@ impl Effect {
             Effect::HydroProfile { hydro, diameters } => {
                 hydro_blocks(rod, all, hydro, Some(diameters))
             }
+            Effect::Declared(d) => {
+                // Each parameter as the declaration fills it: the element
+                // length, or a key's component, fixed or ramped.
+                let spec = d.spec();
+                let params = per_element(&|e| {
+                    spec.fills
+                        .iter()
+                        .map(|fill| match *fill {
+                            Fill::Length => (rod.element_length(e), 0.0),
+                            Fill::Key { key, component } => {
+                                let v = d.values()[spec.offset(key) + component];
+                                match spec.keys[key].ramp {
+                                    Ramp::Fixed => (v, 0.0),
+                                    Ramp::Load => (0.0, v),
+                                }
+                            }
+                        })
+                        .unzip()
+                });
+                vec![on_all(d.term(), params)]
+            }
         }
     }
 
@@ -333,6 +366,31 @@ impl Effect {
                 ..none
             },
             Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => none,
+            // A declared load key counts by its unit, as the built-in loads do.
+            Effect::Declared(d) => {
+                let spec = d.spec();
+                let mut scale = none;
+                for (k, key) in spec.keys.iter().enumerate() {
+                    if key.ramp != Ramp::Load {
+                        continue;
+                    }
+                    let o = spec.offset(k);
+                    let v = &d.values()[o..o + key.len];
+                    let size = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    match key.unit {
+                        "N/m" if key.len == 3 => {
+                            for i in 0..3 {
+                                scale.distributed[i] += v[i];
+                            }
+                        }
+                        "N/m" => scale.hydro = scale.hydro.max(size),
+                        "N" => scale.point = scale.point.max(size),
+                        "N m/m" => scale.distributed_moment = scale.distributed_moment.max(size),
+                        _ => scale.point_moment = scale.point_moment.max(size),
+                    }
+                }
+                scale
+            }
         }
     }
 
@@ -358,6 +416,7 @@ impl Effect {
             | Effect::Hydro(_)
             | Effect::WeightProfile { .. }
             | Effect::HydroProfile { .. } => true,
+            Effect::Declared(d) => d.spec().keeps_roll_gauge,
         }
     }
 
@@ -374,6 +433,7 @@ impl Effect {
             Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => false,
             Effect::WeightProfile { per_length } => per_length.iter().any(across),
             Effect::HydroProfile { .. } => true,
+            Effect::Declared(d) => d.spec().restrains_spin,
         }
     }
 }

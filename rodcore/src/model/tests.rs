@@ -237,6 +237,30 @@ fn every_midpoint_term_comes_from_an_effect_the_scheme_lists() {
             ElementTerm::Hermite4 | ElementTerm::Hermite6 => {
                 unreachable!("{term:?} is not a midpoint term")
             }
+            // A declared effect, from its declaration; a term that is neither
+            // listed here nor declared fails.
+            other => {
+                let spec = other
+                    .effect()
+                    .unwrap_or_else(|| panic!("{other:?}: no effect makes it"));
+                let values: Vec<Vec<f64>> = spec
+                    .keys
+                    .iter()
+                    .map(|k| match k.rule {
+                        crate::kernel::KeyRule::UnitVector => vec![0.0, 0.0, 1.0],
+                        _ => vec![k.sample[1]; k.len],
+                    })
+                    .collect();
+                let pairs: Vec<(&str, &[f64])> = spec
+                    .keys
+                    .iter()
+                    .zip(&values)
+                    .map(|(k, v)| (k.name, v.as_slice()))
+                    .collect();
+                Effect::Declared(
+                    crate::effects::Declared::new(spec.kind, &pairs).expect("declared"),
+                )
+            }
         };
         let all = rod.element_slots();
         assert!(

@@ -75,7 +75,25 @@ pub fn element_residual<D: DualNum<Primitive = f64> + Copy>(
         ElementTerm::Hermite4 => hermite::residual(2, x, p),
         ElementTerm::Hermite6 => hermite::residual(3, x, p),
         ElementTerm::Joint => joint(x, p),
+        ElementTerm::ElasticFoundation => elastic_foundation(x, p),
     }
+}
+
+/// `[h, k, nx, ny, nz, d]`: rows 8..11 += `-h k (n · rbar - d) n` with the
+/// midpoint `rbar = (ra + rb) / 2`.
+fn elastic_foundation<D: DualNum<Primitive = f64> + Copy>(
+    x: &[D; ELEMENT_INPUTS],
+    p: &[f64],
+) -> [D; NODE_UNKNOWNS] {
+    let (a, b) = (node(x, false), node(x, true));
+    let n = [p[2], p[3], p[4]];
+    let rbar = scale3f(add3(a.r, b.r), 0.5);
+    let gap = rbar[0] * n[0] + rbar[1] * n[1] + rbar[2] * n[2] - p[5];
+    let mut res = [zero(); NODE_UNKNOWNS];
+    for i in 0..3 {
+        res[8 + i] = gap * (-(p[0] * p[1]) * n[i]);
+    }
+    res
 }
 
 /// `[A_a, B_a, C_a, A_b, B_b, C_b, w01, w02, w03]`: the zero-length joint at a

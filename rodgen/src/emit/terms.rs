@@ -6,8 +6,10 @@
 //! module of `rodcore`, so `cargo fmt --check` reads it): arrays go on one
 //! line where they fit, else one item per line.
 
-use crate::kernel::{Family, Kernel, Param};
+use crate::kernel::{Family, Kernel, Param, Ramp, Rule};
 use std::fmt::Write;
+use std::io::Write as _;
+use std::process::{Command, Stdio};
 
 /// `rustfmt`'s line width and the width up to which it keeps an array of
 /// long items on one line.
@@ -209,6 +211,27 @@ fn family(out: &mut String, ty: &str, enum_doc: &str, kernels: &[&Kernel]) -> St
                 }
             },
         );
+        writeln!(out).unwrap();
+        match_fn(
+            out,
+            "Whether the term's force and moment rows are loads applied to the rod (the global balance sums them), not internal or constitutive terms.",
+            "applies_loads(self) -> bool",
+            ty,
+            kernels,
+            |_, k| vec![k.applies_loads.to_string()],
+        );
+        writeln!(out).unwrap();
+        match_fn(
+            out,
+            "The effect a scene names to get this term, for a term declared as one (`docs/extending.md`); rodcore builds, checks and scales it from this declaration.",
+            "effect(self) -> Option<&'static EffectSpec>",
+            ty,
+            kernels,
+            |_, k| match &k.effect {
+                Some(_) => vec![format!("Some(&{}_EFFECT)", k.name.to_uppercase())],
+                None => vec!["None".to_string()],
+            },
+        );
     }
     writeln!(out, "}}").unwrap();
     let mut consts = String::new();
@@ -244,7 +267,121 @@ fn family(out: &mut String, ty: &str, enum_doc: &str, kernels: &[&Kernel]) -> St
         )
         .unwrap();
     }
+    for k in kernels {
+        let Some(e) = &k.effect else { continue };
+        let stem = k.name.to_uppercase();
+        writeln!(consts).unwrap();
+        doc(
+            &mut consts,
+            0,
+            &format!("The keys of the `{}` effect.", e.kind),
+        );
+        writeln!(
+            consts,
+            "const {stem}_KEYS: [EffectKey; {}] = [",
+            e.keys.len()
+        )
+        .unwrap();
+        for key in &e.keys {
+            let rule = match key.rule {
+                Rule::Finite => "Finite",
+                Rule::Positive => "Positive",
+                Rule::NonNegative => "NonNegative",
+                Rule::UnitVector => "UnitVector",
+            };
+            let ramp = match key.ramp {
+                Ramp::Fixed => "Fixed",
+                Ramp::Load => "Load",
+            };
+            writeln!(
+                consts,
+                "EffectKey {{ name: {:?}, unit: {:?}, label: {:?}, len: {}, rule: KeyRule::{rule}, ramp: Ramp::{ramp}, sample: [{:?}, {:?}] }},",
+                key.name,
+                key.unit,
+                format!("{} ({})", key.name, key.unit),
+                key.params.len(),
+                key.sample.0,
+                key.sample.1,
+            )
+            .unwrap();
+        }
+        writeln!(consts, "];").unwrap();
+        let fills: Vec<String> = k
+            .params
+            .iter()
+            .map(|p| {
+                if e.length == Some(p.name) {
+                    return "Fill::Length".to_string();
+                }
+                let (key, component) = e
+                    .keys
+                    .iter()
+                    .enumerate()
+                    .find_map(|(i, key)| {
+                        key.params.iter().position(|q| *q == p.name).map(|c| (i, c))
+                    })
+                    .expect("as_effect checked that every parameter is filled");
+                format!("Fill::Key {{ key: {key}, component: {component} }}")
+            })
+            .collect();
+        doc(
+            &mut consts,
+            0,
+            &format!("The `{}` effect, as declared with its kernel.", e.kind),
+        );
+        writeln!(
+            consts,
+            "const {stem}_EFFECT: EffectSpec = EffectSpec {{ kind: {:?}, keys: &{stem}_KEYS, fills: &[{}], keeps_roll_gauge: {}, restrains_spin: {} }};",
+            e.kind,
+            fills.join(", "),
+            e.keeps_roll_gauge,
+            e.restrains_spin
+        )
+        .unwrap();
+    }
     consts
+}
+
+/// `text` in rustfmt's layout (edition 2024, the workspace's settings). The
+/// term tables are a module of rodcore, so `cargo fmt --check` reads them.
+fn rustfmt(text: &str) -> String {
+    let mut child = Command::new("rustfmt")
+        .args(["--edition", "2024", "--emit", "stdout"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("rustfmt (the toolchain's rustfmt component) formats the term tables");
+    child
+        .stdin
+        .take()
+        .expect("piped")
+        .write_all(text.as_bytes())
+        .expect("rustfmt reads the tables");
+    let out = child.wait_with_output().expect("rustfmt runs");
+    assert!(
+        out.status.success(),
+        "rustfmt refused the generated term tables"
+    );
+    String::from_utf8(out.stdout).expect("rustfmt writes UTF-8")
+}
+
+/// `macro_rules! NAME` calling its argument macro with the indices `0 .. n`.
+fn indices(out: &mut String, name: &str, ty: &str, n: usize) {
+    let list: Vec<String> = (0..n).map(|i| i.to_string()).collect();
+    doc(
+        out,
+        0,
+        &format!(
+            "Calls the macro `$m` with the index of every [`{ty}`] in [`{ty}::ALL`] (`0 1 2 ...`): tables stamped per term follow the declarations without a hand-kept list."
+        ),
+    );
+    // The kernel sets that stamp tables per term may sit behind features.
+    writeln!(out, "#[allow(unused_macros)]").unwrap();
+    writeln!(out, "macro_rules! {name} {{").unwrap();
+    writeln!(out, "($m:ident) => {{ $m! {{ {} }} }};", list.join(" ")).unwrap();
+    writeln!(out, "}}").unwrap();
+    writeln!(out, "#[allow(unused_imports)]").unwrap();
+    writeln!(out, "pub(crate) use {name};").unwrap();
 }
 
 /// The whole term-table file.
@@ -270,7 +407,11 @@ pub fn file(kernels: &[Kernel], regenerate: &str) -> String {
     ] {
         writeln!(out, "{line}").unwrap();
     }
-    writeln!(out, "use super::{{Param, param_names}};").unwrap();
+    writeln!(
+        out,
+        "use super::{{EffectKey, EffectSpec, Fill, KeyRule, Param, Ramp, param_names}};"
+    )
+    .unwrap();
     writeln!(out, "use crate::scheme::Scheme;").unwrap();
     writeln!(out).unwrap();
     let mut consts = family(
@@ -295,7 +436,16 @@ pub fn file(kernels: &[Kernel], regenerate: &str) -> String {
         &ends,
     ));
     out.push_str(&consts);
-    out
+    writeln!(out).unwrap();
+    indices(
+        &mut out,
+        "element_term_indices",
+        "ElementTerm",
+        elements.len(),
+    );
+    writeln!(out).unwrap();
+    indices(&mut out, "end_row_indices", "EndRow", ends.len());
+    rustfmt(&out)
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@ use super::algebra::*;
 use super::element::mean_tangent;
 use super::{NodeVars, stiff};
 use crate::expr::{Ex, c, norm_times};
-use crate::kernel::{Family, Kernel};
+use crate::kernel::{EffectDecl, Family, Kernel, Key, Rule};
 use std::f64::consts::PI;
 
 /// Rows of an element contribution: zero except where set.
@@ -75,6 +75,15 @@ fn point_force(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
 
 fn point_moment(_x: &[Ex], p: &[Ex]) -> Vec<Ex> {
     Rows::new().set(MOMENT, &v3(&p[0..3])).done()
+}
+
+/// A bilateral linear (Winkler) foundation toward the plane `n · r = d`: the
+/// force per length `-k (n · rbar - d) n` at the element's midpoint `rbar`.
+fn elastic_foundation(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
+    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+    let (h, k, n) = (p[0], p[1], v3(&p[2..5]));
+    let gap = dot(n, mean(a.r, b.r)) - p[5];
+    Rows::new().set(FORCE, &scale(-(h * (k * gap)), n)).done()
 }
 
 /// Which parts of the water velocity field a hydrodynamic kernel carries.
@@ -192,6 +201,7 @@ pub fn kernels() -> Vec<Kernel> {
             &[("h", "m"), ("wx", "N/m"), ("wy", "N/m"), ("wz", "N/m")],
             weight,
         )
+        .applies_loads()
         .with_lanes(),
         Kernel::new(
             "intrinsic_curvature",
@@ -220,28 +230,32 @@ pub fn kernels() -> Vec<Kernel> {
             "Distributed moment per length, inertial axes.",
             &[("h", "m"), ("mux", "N m/m"), ("muy", "N m/m"), ("muz", "N m/m")],
             distributed_moment,
-        ),
+        )
+        .applies_loads(),
         Kernel::new(
             "distributed_moment_body",
             E,
             "Distributed moment per length, body axes (follower).",
             &[("h", "m"), ("mu1", "N m/m"), ("mu2", "N m/m"), ("mu3", "N m/m")],
             distributed_moment_body,
-        ),
+        )
+        .applies_loads(),
         Kernel::new(
             "point_force",
             E,
             "Dead point force applied at the element's node b.",
             &[("Px", "N"), ("Py", "N"), ("Pz", "N")],
             point_force,
-        ),
+        )
+        .applies_loads(),
         Kernel::new(
             "point_moment",
             E,
             "Dead point moment applied at the element's node b.",
             &[("Mx", "N m"), ("My", "N m"), ("Mz", "N m")],
             point_moment,
-        ),
+        )
+        .applies_loads(),
         Kernel::new(
             "hydro_current",
             E,
@@ -249,6 +263,7 @@ pub fn kernels() -> Vec<Kernel> {
             &HYDRO_PARAMS,
             |x, p| hydro(x, p, Water::Current),
         )
+        .applies_loads()
         .with_lanes(),
         Kernel::new(
             "hydro_wave",
@@ -257,6 +272,7 @@ pub fn kernels() -> Vec<Kernel> {
             &HYDRO_PARAMS,
             |x, p| hydro(x, p, Water::Wave),
         )
+        .applies_loads()
         .with_lanes(),
         Kernel::new(
             "hydro",
@@ -265,6 +281,26 @@ pub fn kernels() -> Vec<Kernel> {
             &HYDRO_PARAMS,
             |x, p| hydro(x, p, Water::Both),
         )
+        .applies_loads()
         .with_lanes(),
+        Kernel::new(
+            "elastic_foundation",
+            E,
+            "Linear elastic (Winkler) foundation, bilateral, toward the plane n · r = d: force per length -k (n · r - d) n.",
+            &[("h", "m"), ("k", "N/m^2"), ("nx", "1"), ("ny", "1"), ("nz", "1"), ("d", "m")],
+            elastic_foundation,
+        )
+        .applies_loads()
+        .as_effect(EffectDecl {
+            kind: "elastic_foundation",
+            length: Some("h"),
+            keys: vec![
+                Key::number("stiffness", "N/m^2", "k", Rule::NonNegative).sample(10.0, 1e3),
+                Key::vector("normal", "1", ["nx", "ny", "nz"], Rule::UnitVector),
+                Key::number("offset", "m", "d", Rule::Finite),
+            ],
+            keeps_roll_gauge: true,
+            restrains_spin: true,
+        }),
     ]
 }
