@@ -8,11 +8,9 @@
 use rodcore::effects::Effect;
 use rodcore::ends::{Condition, Direction, EndInput, LoadFrame, Preset, resolve};
 use rodcore::model::Model;
-use rodcore::newton::SolveError;
 use rodcore::quat;
 use rodcore::rod::{Rod, Section};
 use rodcore::solution::Solution;
-use spanrod::kernels::Generated;
 
 fn dead(value: f64) -> Condition {
     Condition::Load {
@@ -359,30 +357,19 @@ fn ten_thousand_elements_and_two_elements() {
 }
 
 #[test]
-fn a_straight_taut_span_is_a_singular_jacobian_named_with_its_load_fraction() {
-    // x, y and z prescribed at both ends exactly L apart: the straight rod's span
-    // is stationary, so plain Newton from the straight rod cannot continue.
+fn a_straight_taut_span_is_refused_before_solving() {
+    // x, y and z prescribed at both ends exactly L apart: the straight rod is
+    // the only shape and its tension is undetermined (unbounded under the
+    // weight), so the ends are refused with the reason, not left to a
+    // singular Jacobian.
     let l = 10.0;
-    let rod = Rod::uniform(l, 20, Section::isotropic(100.0, 80.0)).unwrap();
     let q0 = quat::from_tangent_roll([1.0, 0.0, 0.0], 0.0).unwrap();
     let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Clamped));
     let pl = EndInput::new([l, 0.0, 0.0], q0, Some(Preset::Clamped));
-    let ends = resolve(&p0, &pl, true, l).unwrap();
-    let model = Model::new(
-        rod,
-        ends,
-        vec![Effect::Weight {
-            per_length: [0.0, 0.0, -1.0],
-        }],
-    )
-    .unwrap();
-    let x0 = rodcore::start::stress_free(&model, rodcore::ends::End::P0);
-    let err = rodcore::solution::solve_from(model, &Generated, rodcore::solution::direct(), &x0)
-        .expect_err("no equilibrium can be reached from a singular start");
-    assert!(matches!(err, SolveError::Singular { .. }), "{err}");
+    let err = resolve(&p0, &pl, true, l).unwrap_err();
     assert!(
         err.to_string()
-            .starts_with("singular Jacobian at load fraction 1.0000"),
+            .starts_with("taut: the prescribed end positions are 10 m apart"),
         "{err}"
     );
 }

@@ -524,8 +524,9 @@ fn the_papers_eq37_superposition_drops_the_cross_term() {
 fn a_sweep_with_failed_points_writes_every_row_and_exits_3() {
     let dir = std::env::temp_dir().join(format!("spanrod-sweep-fail-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    // Clamped at both ends: at x = 10 the ends are exactly L apart and the
-    // straight span is singular (docs/theory.md section 4); 9.5 and 9.75 solve.
+    // Clamped at both ends under weight: with one Newton iteration per load
+    // step the load path cannot follow (the first point fails); with 4 and
+    // 25 it solves.
     let scene = dir.join("span.toml");
     std::fs::write(
         &scene,
@@ -536,6 +537,8 @@ elements = 10
 [section]
 bending_stiffness = 100.0
 torsional_stiffness = 80.0
+[solver]
+max_iterations = 25
 [ends.p0]
 preset = "clamped"
 tangent = [1.0, 0.0, 0.0]
@@ -554,7 +557,7 @@ per_length = [0.0, 0.0, -1.0]
         &"sweep",
         &scene,
         &"--vary",
-        &"ends.pl.position.0=9.5:10:0.25",
+        &"solver.max_iterations=1,4,25",
         &"--csv",
         &csv,
         &"--plot",
@@ -563,7 +566,7 @@ per_length = [0.0, 0.0, -1.0]
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(3), "{stderr}");
     assert!(
-        stderr.contains("spanrod sweep: failed at ends.pl.position.0 = 10: "),
+        stderr.contains("spanrod sweep: failed at solver.max_iterations = 1: "),
         "{stderr}"
     );
     assert!(
@@ -573,16 +576,11 @@ per_length = [0.0, 0.0, -1.0]
     let text = std::fs::read_to_string(&csv).unwrap();
     let rows: Vec<&str> = text.lines().collect();
     assert_eq!(rows.len(), 4, "{text}");
-    assert!(rows[1].starts_with("9.5,true,") && rows[2].starts_with("9.75,true,"));
-    assert!(rows[3].starts_with("10,false,NaN"), "{text}");
+    assert!(rows[1].starts_with("1,false,NaN"), "{text}");
+    assert!(rows[2].starts_with("4,true,") && rows[3].starts_with("25,true,"));
     assert!(plot.exists());
     // The same scene over solvable points only: exit 0.
-    support::spanrod_ok(&[
-        &"sweep",
-        &scene,
-        &"--vary",
-        &"ends.pl.position.0=9.5:9.75:0.25",
-    ]);
+    support::spanrod_ok(&[&"sweep", &scene, &"--vary", &"solver.max_iterations=4,25"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

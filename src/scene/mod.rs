@@ -170,6 +170,13 @@ impl Scene {
         {
             boundaries.push(s_w);
         }
+        // A node at each point load, so that it acts where it is given (a
+        // load between nodes would otherwise move to the nearest one).
+        for s_p in point_load_positions(&root, length) {
+            if boundaries.iter().all(|b| (b - s_p).abs() > 1e-9 * length) {
+                boundaries.push(s_p);
+            }
+        }
         let lengths = mesh.lengths(length, &boundaries);
         // The segment of each element, by its midpoint.
         let mut sections = Vec::with_capacity(lengths.len());
@@ -493,6 +500,23 @@ fn still_water_crossing(root: &Table, fluids: Option<&Table>, length: f64) -> Op
     (s.is_finite() && s > 1e-9 * length && s < length * (1.0 - 1e-9)).then_some(s)
 }
 
+/// The arc lengths of the scene's point loads strictly inside the rod (the
+/// effects' own checks report the others).
+fn point_load_positions(root: &Table, length: f64) -> Vec<f64> {
+    let Ok(tables) = root.tables("effects") else {
+        return vec![];
+    };
+    tables
+        .iter()
+        .filter(|t| {
+            matches!(t.value("kind"), Some(toml::Value::String(k))
+                if k == "point_force" || k == "point_moment")
+        })
+        .filter_map(|t| t.real("s").ok().flatten())
+        .filter(|&s| s > 1e-9 * length && s < length * (1.0 - 1e-9))
+        .collect()
+}
+
 /// The height of the rod's straight reference line, `z(s) = z0 + tz s`: from
 /// P0's position along its reference tangent (`docs/scene.md`, "kind =
 /// \"weight\""); `None` when P0's keys are malformed (the full checks report
@@ -595,10 +619,11 @@ fn end_error(e: EndConditionError) -> SceneError {
         E::NegativeStiffness { end, direction, .. } => {
             format!("ends.{end}.{direction}.stiffness")
         }
+        E::MixedFrames { end, follower, .. } => format!("ends.{end}.{follower}.frame"),
         E::NotUnit { end, .. } => format!("ends.{end}.attitude"),
         E::BadAxis { end, .. } => format!("ends.{end}.axis"),
         E::NonFinite { end, .. } => format!("ends.{end}"),
-        E::Necessity { .. } | E::Unreachable { .. } => "ends".to_string(),
+        E::Necessity { .. } | E::Unreachable { .. } | E::Taut { .. } => "ends".to_string(),
         E::BadLength { .. } => "rod.length".to_string(),
     };
     SceneError::new(key, e.to_string())

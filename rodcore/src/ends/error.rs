@@ -21,6 +21,16 @@ pub enum EndConditionError {
         /// How many quantities were given there.
         count: usize,
     },
+    /// Loads of one kind (forces, or moments) written at one end in both
+    /// frames: `dead` in inertial axes, `follower` in body axes.
+    MixedFrames {
+        /// The end concerned.
+        end: End,
+        /// A direction written as a dead (inertial) load.
+        dead: Direction,
+        /// A direction of the same kind written as a follower (body) load.
+        follower: Direction,
+    },
     /// No quantity in a direction and no preset to supply one.
     Incomplete {
         /// The end concerned.
@@ -37,6 +47,15 @@ pub enum EndConditionError {
     /// Both end positions are prescribed `distance` apart, more than the
     /// inextensible rod's `length`.
     Unreachable {
+        /// Distance between the two prescribed end positions (m).
+        distance: f64,
+        /// The rod length (m).
+        length: f64,
+    },
+    /// Both end positions prescribed exactly one rod length apart on an
+    /// inextensible rod: the straight, taut rod is the only shape, and its
+    /// tension is undetermined (unbounded under any load across it).
+    Taut {
         /// Distance between the two prescribed end positions (m).
         distance: f64,
         /// The rod length (m).
@@ -98,6 +117,21 @@ impl fmt::Display for EndConditionError {
                 "{end}, direction {direction}: correspondence and exclusion: {count} quantities \
                  given, exactly one of a displacement, a load or a spring is allowed"
             ),
+            E::MixedFrames {
+                end,
+                dead,
+                follower,
+            } => write!(
+                f,
+                "{end}: {dead} is an inertial (dead) load and {follower} a body (follower) load: \
+                 write the loads of one kind at one end in one frame, e.g. {dead} = {{ {what} = \
+                 ..., frame = \"body\" }}",
+                what = if dead.is_rotation() {
+                    "moment"
+                } else {
+                    "force"
+                }
+            ),
             E::Incomplete { end, direction } => write!(
                 f,
                 "{end}, direction {direction}: incomplete end: no quantity given and no preset \
@@ -112,6 +146,13 @@ impl fmt::Display for EndConditionError {
                 f,
                 "unreachable: the prescribed end positions are {distance} m apart, farther than \
                  the inextensible rod's length {length} m"
+            ),
+            E::Taut { distance, length } => write!(
+                f,
+                "taut: the prescribed end positions are {distance} m apart, the inextensible rod's \
+                 whole length {length} m: the rod can only be straight, and its tension is \
+                 undetermined (unbounded under any load across it); shorten the chord, leave one \
+                 end free along it (a force or a spring), or make the rod extensible"
             ),
             E::NotUnit { end, norm } => write!(
                 f,

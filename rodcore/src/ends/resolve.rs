@@ -10,9 +10,9 @@ pub const UNIT_TOLERANCE: f64 = 1e-6;
 /// Tolerance on `|a_i · a_j - δ_ij|` for a user-given end frame.
 pub const ORTHONORMAL_TOLERANCE: f64 = 1e-6;
 
-/// Relative slack of the reachability check, so that ends placed exactly one
-/// rod length apart (a taut straight rod) are not rejected for rounding in
-/// `Σ v_k a_k`.
+/// Relative slack of the reachability check: ends farther apart than the
+/// length by more than this are unreachable, and ends within it of the length
+/// (a taut straight rod, rounding in `Σ v_k a_k` aside) are refused as taut.
 pub const REACH_TOLERANCE: f64 = 1e-12;
 
 /// Validates both ends and expands them into one condition per direction.
@@ -92,6 +92,12 @@ pub fn resolve(
         let distance = norm([rl[0] - r0[0], rl[1] - r0[1], rl[2] - r0[2]]);
         if distance > length * (1.0 + REACH_TOLERANCE) {
             return Err(EndConditionError::Unreachable { distance, length });
+        }
+        // Exactly one length apart: the only shape is the straight rod, whose
+        // tension the statics leave undetermined (and unbounded under any
+        // load across it), so Newton meets a singular Jacobian.
+        if distance >= length * (1.0 - REACH_TOLERANCE) {
+            return Err(EndConditionError::Taut { distance, length });
         }
     }
 
@@ -230,6 +236,41 @@ fn end_conditions(
                 });
             }
         };
+    }
+    // Load frames, per kind (forces x..z, moments rx..rz): the directions
+    // written at this end must share one frame, and a preset's loads of that
+    // kind take it. A body torque written alone then means a follower torque
+    // with no moment about d1, d2 — not zero inertial moments about e_x, e_y
+    // beside a body moment about d3, which mixes frames nobody means.
+    for kind in [0..3, 3..6] {
+        let written: Vec<(Direction, LoadFrame)> = kind
+            .clone()
+            .filter_map(|d| match input.entries[d].as_slice() {
+                [Condition::Load { frame, .. }] => Some((Direction::ALL[d], *frame)),
+                _ => None,
+            })
+            .collect();
+        let Some(&(first, frame)) = written.first() else {
+            continue;
+        };
+        if let Some(&(other, _)) = written.iter().find(|(_, f)| *f != frame) {
+            let (dead, follower) = match frame {
+                LoadFrame::Dead => (first, other),
+                LoadFrame::Follower => (other, first),
+            };
+            return Err(EndConditionError::MixedFrames {
+                end,
+                dead,
+                follower,
+            });
+        }
+        for d in kind {
+            if input.entries[d].is_empty()
+                && let Condition::Load { value, .. } = out[d]
+            {
+                out[d] = Condition::Load { value, frame };
+            }
+        }
     }
     Ok(out)
 }

@@ -3,7 +3,7 @@ use std::collections::HashSet;
 
 const Q1: [f64; 4] = [1.0, 0.0, 0.0, 0.0];
 const ORIGIN: [f64; 3] = [0.0, 0.0, 0.0];
-const TIP: [f64; 3] = [0.0, 0.0, 10.0];
+const TIP: [f64; 3] = [0.0, 0.0, 9.0];
 
 fn at(position: [f64; 3], preset: Preset) -> EndInput {
     EndInput::new(position, Q1, Some(preset))
@@ -395,8 +395,16 @@ fn reachability_only_when_inextensible_and_both_positions_fixed() {
         })
     );
     assert!(resolve(&p0, &far, false, f64::NAN).is_ok());
-    // Exactly one length apart: a taut straight rod, reachable.
-    assert!(resolve(&p0, &at(TIP, Preset::Clamped), true, 10.0).is_ok());
+    // Exactly one length apart: a taut straight rod, refused with its reason.
+    assert_eq!(
+        resolve(&p0, &at([0.0, 0.0, 10.0], Preset::Clamped), true, 10.0),
+        Err(EndConditionError::Taut {
+            distance: 10.0,
+            length: 10.0
+        })
+    );
+    // Just inside the length: a shape exists.
+    assert!(resolve(&p0, &at([0.0, 0.0, 9.999], Preset::Clamped), true, 10.0).is_ok());
     // A sleeve leaves z free: no position to compare.
     let sleeve = at(
         [0.0, 0.0, 12.0],

@@ -45,6 +45,35 @@ impl LoadScale {
     }
 }
 
+/// A point moment `m` at `node`, split between the two slots that meet
+/// there. The nodal moment, and with it the nodal curvature each side's
+/// midpoint rule averages, is then the mean of the moments just before and
+/// just after the load, so the rotation the element before the node misses
+/// (`h Δκ / 4`) the element after it makes up: the jump lands at the node
+/// and the solution converges at second order. Given all to the element
+/// that ends at the node, the curvature after the jump would be averaged
+/// into it, a rotation error `h |m| / 2 EI` that only halves with `h`. Where
+/// a joint (zero length) meets the node it takes the whole jump, exactly.
+fn point_moment_blocks(rod: &Rod, node: usize, m: [f64; 3]) -> Vec<TermBlock> {
+    let before = node.saturating_sub(1);
+    let block = |e: usize, v: [f64; 3]| TermBlock {
+        term: ElementTerm::PointMoment,
+        elements: vec![e],
+        fixed: [[0.0; 3]].into_iter().collect(),
+        load: [v].into_iter().collect(),
+        current: None,
+    };
+    let joint = |e: usize| e < rod.elements() && rod.is_joint(e);
+    if node >= rod.elements() || joint(before) {
+        return vec![block(before, m)];
+    }
+    if joint(node) {
+        return vec![block(node, m)];
+    }
+    let half = m.map(|v| 0.5 * v);
+    vec![block(before, half), block(node, half)]
+}
+
 impl Effect {
     /// The effect's name in errors (the element kernel's name of
     /// `docs/discretisation.md`).
@@ -283,9 +312,7 @@ impl Effect {
             Effect::PointForce { node, force } => {
                 vec![at_node(ElementTerm::PointForce, *node, *force)]
             }
-            Effect::PointMoment { node, moment } => {
-                vec![at_node(ElementTerm::PointMoment, *node, *moment)]
-            }
+            Effect::PointMoment { node, moment } => point_moment_blocks(rod, *node, *moment),
             Effect::Hydro(h) => hydro_blocks(rod, all, h, None),
             Effect::WeightProfile { per_length: w } => {
                 let params = per_element(&|e| {
