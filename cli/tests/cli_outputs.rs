@@ -295,6 +295,48 @@ fn a_solver_failure_prints_a_summary_and_a_hint() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A rotational spring acts on a rotation-vector component (at most pi in
+/// size), so a 1 N m/rad spring cannot hold 3.5 N m: the failure says so,
+/// with the bound (issue #26, item 11).
+#[test]
+fn a_saturated_rotational_spring_is_named_in_the_failure() {
+    let dir = scratch("spring");
+    let scene = dir.join("spring.toml");
+    std::fs::write(
+        &scene,
+        r#"
+[rod]
+length = 1.0
+elements = 10
+[section]
+bending_stiffness = 10.0
+torsional_stiffness = 8.0
+[ends.p0]
+preset = "clamped"
+rz = { stiffness = 1.0 }
+[ends.pl]
+preset = "free"
+rz = { moment = 3.5 }
+"#,
+    )
+    .unwrap();
+    let out = spanrod(&[&"solve", &scene]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(
+        err.contains("the rotational spring at ends.p0.rz (k = 1 N m/rad)")
+            && err.contains("it holds at most k (pi + |rest|) = 3.1416 N m"),
+        "{err}"
+    );
+    // Within the bound it solves: the spring turns by 3 / 1 rad.
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace("3.5", "3.0");
+    std::fs::write(&scene, text).unwrap();
+    assert_eq!(spanrod(&[&"solve", &scene]).status.code(), Some(0));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A TOML syntax error names its line and column and shows the line, in solve
 /// and in sweep (which reads the file itself, to apply --set).
 #[test]

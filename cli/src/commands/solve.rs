@@ -368,6 +368,21 @@ fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene) -> String {
             spanrod::scene::error::show(soft)
         ));
     }
+    // A rotational spring acts on a rotation-vector component, which never
+    // exceeds π in size: the moment it can hold is bounded, and a load path
+    // that needs more stops short of full load.
+    for (end, spec) in [("p0", &scene.ends.p0), ("pl", &scene.ends.pl)] {
+        for (d, c) in spec.conditions.iter().enumerate().skip(3) {
+            if let rodcore::ends::Condition::Spring { stiffness, rest } = c {
+                let direction = rodcore::ends::Direction::ALL[d];
+                s.push_str(&format!(
+                    "\n  hint       the rotational spring at ends.{end}.{direction} (k = {} N m/rad) acts on a rotation-vector component, which lies within [-pi, pi] rad: it holds at most k (pi + |rest|) = {:.4} N m; a load that needs more of it has no equilibrium",
+                    spanrod::scene::error::show(*stiffness),
+                    stiffness * (std::f64::consts::PI + rest.abs())
+                ));
+            }
+        }
+    }
     s.push_str(&format!(
         "\n  hint       check the units (SI: m, N, N m, Pa, kg/m^3) and the loads against the stiffness: {}",
         load_ratios(scene)
