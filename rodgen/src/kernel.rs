@@ -27,24 +27,6 @@ impl Family {
             Family::End => 1,
         }
     }
-
-    /// Names of the inputs, after the model's symbols.
-    pub fn input_names(self) -> Vec<String> {
-        const NODE: [&str; 14] = [
-            "r1", "r2", "r3", "q1", "q2", "q3", "q4", "dq1", "dq2", "dq3", "dq4", "n1", "n2", "n3",
-        ];
-        match self {
-            Family::Element => ["a", "b"]
-                .iter()
-                .flat_map(|side| NODE.iter().map(move |s| format!("{s}_{side}")))
-                .collect(),
-            Family::End => NODE
-                .iter()
-                .map(|s| s.to_string())
-                .chain(["tau".to_string()])
-                .collect(),
-        }
-    }
 }
 
 /// One Jacobian entry: row, column and the node holding its value.

@@ -11,7 +11,7 @@ pub mod hermite;
 pub mod joint;
 
 use crate::expr::Ex;
-use crate::kernel::Kernel;
+use crate::kernel::{Family, Kernel};
 use algebra::{Quat, V3, quat, v3};
 
 /// The unknowns of one node, as expression handles.
@@ -32,6 +32,28 @@ impl NodeVars {
             q: quat(&s[3..7]),
             dq: quat(&s[7..11]),
             n: v3(&s[11..14]),
+        }
+    }
+}
+
+/// The rod's symbols for a family's inputs: the emitted code binds each input
+/// under its name (the engine itself names nothing).
+impl Family {
+    /// Names of the inputs, after the model's symbols.
+    pub fn input_names(self) -> Vec<String> {
+        const NODE: [&str; 14] = [
+            "r1", "r2", "r3", "q1", "q2", "q3", "q4", "dq1", "dq2", "dq3", "dq4", "n1", "n2", "n3",
+        ];
+        match self {
+            Family::Element => ["a", "b"]
+                .iter()
+                .flat_map(|side| NODE.iter().map(move |s| format!("{s}_{side}")))
+                .collect(),
+            Family::End => NODE
+                .iter()
+                .map(|s| s.to_string())
+                .chain(["tau".to_string()])
+                .collect(),
         }
     }
 }
