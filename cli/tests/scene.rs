@@ -764,3 +764,83 @@ fn a_sweep_varies_integer_keys() {
     assert!(!refused.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The sweep's end angles and minimum effective tension (issue #26, item
+/// 16): a cantilever bent by a tip moment M turns its tip by M L / EI and
+/// carries no axial force; pulled along its axis by F it carries F.
+#[test]
+fn a_sweep_reports_end_angles_and_the_least_tension() {
+    let dir = std::env::temp_dir().join(format!("spanrod-angles-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("bent.toml");
+    std::fs::write(
+        &scene,
+        r#"
+[rod]
+length = 2.0
+elements = 40
+[section]
+bending_stiffness = 10.0
+torsional_stiffness = 8.0
+[ends.p0]
+preset = "clamped"
+[ends.pl]
+preset = "free"
+z = { force = 0.0 }
+ry = { moment = 0.0 }
+"#,
+    )
+    .unwrap();
+    let column = |csv: &std::path::Path, name: &str| -> Vec<f64> {
+        let text = std::fs::read_to_string(csv).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let i = header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no {name}: {header:?}"));
+        lines
+            .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
+            .collect()
+    };
+    let csv = dir.join("moment.csv");
+    support::spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"ends.pl.ry.moment=1,2",
+        &"--csv",
+        &csv,
+    ]);
+    let (angle0, angle) = (column(&csv, "angle_p0"), column(&csv, "angle_pl"));
+    let tension = column(&csv, "effective_tension_min");
+    for (k, m) in [1.0, 2.0].into_iter().enumerate() {
+        let exact = m * 2.0 / 10.0;
+        // The attitude's midpoint rule is second order: the tip angle's
+        // relative error is about (κ h)² / 48 on this mesh; twice that is
+        // allowed.
+        let kh = m / 10.0 * 0.05;
+        assert!(angle0[k].abs() < 1e-12, "{angle0:?}");
+        assert!(
+            (angle[k] - exact).abs() < exact * kh * kh / 24.0,
+            "angle_pl {} against {exact}",
+            angle[k]
+        );
+        assert!(tension[k].abs() < 1e-9, "{tension:?}");
+    }
+    let csv = dir.join("force.csv");
+    support::spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"ends.pl.z.force=3,5",
+        &"--csv",
+        &csv,
+    ]);
+    let tension = column(&csv, "effective_tension_min");
+    assert!(
+        (tension[0] - 3.0).abs() < 1e-9 && (tension[1] - 5.0).abs() < 1e-9,
+        "{tension:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

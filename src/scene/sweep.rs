@@ -108,8 +108,14 @@ pub fn output_names(scene: &Scene) -> Vec<&'static str> {
         }
     }
     v.extend(END_LOAD_COLUMNS);
+    v.extend(END_ANGLE_COLUMNS);
+    v.push("effective_tension_min");
     v
 }
+
+/// The angle (rad) between each end's tangent and its reference tangent, at
+/// P0 then PL: a flex joint's or a tensioner's rotation.
+pub const END_ANGLE_COLUMNS: [&str; 2] = ["angle_p0", "angle_pl"];
 
 /// The loads the supports apply, by component in inertial axes (N, N m), at
 /// P0 then PL: the signed counterparts of `force_p0` and `moment_p0`.
@@ -158,6 +164,25 @@ fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
         v.extend(ends.force[end]);
         v.extend(ends.moment[end]);
     }
+    for (node, spec) in [
+        (&nodes[0], &scene.ends.p0),
+        (&nodes[nodes.len() - 1], &scene.ends.pl),
+    ] {
+        let reference = rodcore::quat::director(spec.attitude, 2);
+        let cos: f64 = (0..3).map(|k| node.tangent()[k] * reference[k]).sum();
+        v.push(cos.clamp(-1.0, 1.0).acos());
+    }
+    // The axial internal force: for a pipe in fluids the effective tension,
+    // since the model's weight is the buoyed weight.
+    v.push(
+        nodes
+            .iter()
+            .map(|n| {
+                let t = n.tangent();
+                (0..3).map(|k| n.force[k] * t[k]).sum::<f64>()
+            })
+            .fold(f64::INFINITY, f64::min),
+    );
     v
 }
 

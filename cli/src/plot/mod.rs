@@ -11,6 +11,7 @@ use picture::{Figure, Format, Picture, err};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use rodcore::solution::NodeResult;
 use spanrod::output::table::Results;
 
 /// Axis range of `v` with a margin (a flat series gets a unit-sized range).
@@ -50,17 +51,10 @@ fn lines<DB: DrawingBackend>(
     let mut xr = range(curves.iter().flat_map(|c| c.1.iter().map(|p| p.0)));
     let mut yr = range(curves.iter().flat_map(|c| c.1.iter().map(|p| p.1)));
     if equal {
-        // Same scale on both axes would squash a long string; keep the data
-        // ranges but never exaggerate a tiny one beyond 1/50 of the other.
-        let (wx, wy) = (xr.end - xr.start, yr.end - yr.start);
-        if wx < wy / 50.0 {
-            let c = 0.5 * (xr.start + xr.end);
-            xr = (c - wy / 100.0)..(c + wy / 100.0);
-        }
-        if wy < wx / 50.0 {
-            let c = 0.5 * (yr.start + yr.end);
-            yr = (c - wx / 100.0)..(c + wx / 100.0);
-        }
+        // To scale: the same metres per pixel on both axes, the narrower
+        // extent widened about its centre to the plotting area's proportion.
+        let (w, h) = area.dim_in_pixel();
+        (xr, yr) = to_scale(xr, yr, plot_pixels(w, h));
     }
     let mut chart = ChartBuilder::on(area)
         .caption(title, (FONT, 18))
@@ -94,6 +88,93 @@ fn lines<DB: DrawingBackend>(
             .map_err(err)?;
     }
     Ok(())
+}
+
+/// The pixels of the plotting area inside an area of `w` × `h` pixels: the
+/// chart's margins (12 on each side), label areas (70 for y, 40 for x) and
+/// caption (18 px type and its padding) taken off.
+fn plot_pixels(w: u32, h: u32) -> (f64, f64) {
+    let w = f64::from(w) - 2.0 * 12.0 - 70.0;
+    let h = f64::from(h) - 2.0 * 12.0 - 40.0 - 28.0;
+    (w.max(1.0), h.max(1.0))
+}
+
+/// `x` and `y` widened so that one metre spans as many pixels on both axes
+/// of a plotting area of `pixels` (width, height): each range keeps its
+/// centre, the one with fewer metres per pixel grows.
+fn to_scale(
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    pixels: (f64, f64),
+) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let per_pixel = ((x.end - x.start) / pixels.0).max((y.end - y.start) / pixels.1);
+    let about = |r: std::ops::Range<f64>, px: f64| {
+        let c = 0.5 * (r.start + r.end);
+        let half = 0.5 * per_pixel * px;
+        (c - half)..(c + half)
+    };
+    (about(x, pixels.0), about(y, pixels.1))
+}
+
+/// The deflection of each node from the chord P0 → PL, in two directions
+/// across it (m): `u`, the inertial axis least aligned with the chord made
+/// perpendicular to it, and `v = c × u`; their names (e.g. "X", "Y" for a
+/// vertical chord). A chord shorter than 1e-9 of the rod's length (a closed
+/// ring) is replaced by P0's tangent.
+fn chord_deflection(nodes: &[NodeResult]) -> ([String; 2], Vec<(f64, f64, f64)>) {
+    let r0 = nodes[0].r;
+    let rl = nodes[nodes.len() - 1].r;
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let length = nodes[nodes.len() - 1].s - nodes[0].s;
+    let mut c = sub(rl, r0);
+    let norm = dot(c, c).sqrt();
+    if norm <= 1e-9 * length {
+        c = rodcore::quat::director(nodes[0].q, 2);
+    } else {
+        c = c.map(|v| v / norm);
+    }
+    let least = (0..3)
+        .min_by(|&i, &j| c[i].abs().total_cmp(&c[j].abs()))
+        .unwrap_or(0);
+    let mut u = [0.0; 3];
+    u[least] = 1.0;
+    let along = dot(u, c);
+    u = [
+        u[0] - along * c[0],
+        u[1] - along * c[1],
+        u[2] - along * c[2],
+    ];
+    let nu = dot(u, u).sqrt();
+    u = u.map(|v| v / nu);
+    // `c × u`, turned to point along the positive side of its nearest axis
+    // so that the label reads as that axis.
+    let mut v = rodcore::vec3::cross(c, u);
+    let k = (0..3)
+        .max_by(|&i, &j| v[i].abs().total_cmp(&v[j].abs()))
+        .unwrap_or(0);
+    if v[k] < 0.0 {
+        v = v.map(|x| -x);
+    }
+    let name = |w: [f64; 3]| {
+        let k = (0..3)
+            .max_by(|&i, &j| w[i].abs().total_cmp(&w[j].abs()))
+            .unwrap_or(0);
+        let axis = ["X", "Y", "Z"][k];
+        if (w[k].abs() - 1.0).abs() < 1e-12 {
+            axis.to_string()
+        } else {
+            format!("across the chord, nearest {axis}")
+        }
+    };
+    let points = nodes
+        .iter()
+        .map(|n| {
+            let d = sub(n.r, r0);
+            (n.s, dot(d, u), dot(d, v))
+        })
+        .collect();
+    ([name(u), name(v)], points)
 }
 
 /// The file stems of [`solve_plots`], in order (`stress` for pipes only).
@@ -132,8 +213,9 @@ impl Figure for Shape<'_> {
     }
 }
 
-/// The lateral displacement profiles, not to scale (a long string's drift is
-/// invisible in the projections).
+/// The deflection from the chord P0 → PL in two directions across it, along
+/// `s`, not to scale (a long string's drift is invisible in the projections);
+/// [`chord_deflection`] says which directions.
 struct Lateral<'a> {
     r: &'a Results<'a>,
     title: &'a str,
@@ -144,16 +226,17 @@ impl Figure for Lateral<'_> {
         (800, 480)
     }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
-        let n = self.r.nodes;
+        let (names, points) = chord_deflection(self.r.nodes);
+        let [a, b] = names;
         let curves = vec![
-            ("X".to_string(), n.iter().map(|p| (p.s, p.r[0])).collect()),
-            ("Y".to_string(), n.iter().map(|p| (p.s, p.r[1])).collect()),
+            (a, points.iter().map(|p| (p.0, p.1)).collect()),
+            (b, points.iter().map(|p| (p.0, p.2)).collect()),
         ];
         lines(
             root,
-            &format!("{}: lateral displacement", self.title),
+            &format!("{}: deflection from the chord", self.title),
             "s (m)",
-            "position (m)",
+            "deflection (m)",
             &curves,
             false,
         )
@@ -552,5 +635,59 @@ impl Figure for SweepHeat<'_> {
         }))
         .map_err(err)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn to_scale_gives_both_axes_the_same_metres_per_pixel() {
+        let (x, y) = to_scale(0.0..10.0, 0.0..1.0, (200.0, 100.0));
+        let (mx, my) = ((x.end - x.start) / 200.0, (y.end - y.start) / 100.0);
+        assert!(
+            (mx - my).abs() < 1e-15 && (mx - 0.05).abs() < 1e-15,
+            "{x:?} {y:?}"
+        );
+        assert!((0.5 * (y.start + y.end) - 0.5).abs() < 1e-15, "{y:?}");
+    }
+
+    fn node(s: f64, r: [f64; 3]) -> NodeResult {
+        NodeResult {
+            s,
+            r,
+            q: [1.0, 0.0, 0.0, 0.0],
+            force: [0.0; 3],
+            moment: [0.0; 3],
+            force_body: [0.0; 3],
+            moment_body: [0.0; 3],
+            curvature: [0.0; 3],
+        }
+    }
+
+    /// A string hanging from z = 0 to a wellhead at (3, 0, -100), bowed by
+    /// 2 sin(pi s / L) in Y: from the chord it is the bow alone, the offset
+    /// taken out.
+    #[test]
+    fn the_lateral_plot_is_the_deflection_from_the_chord() {
+        let l = 100.0;
+        let nodes: Vec<NodeResult> = (0..=10)
+            .map(|i| {
+                let s = l * i as f64 / 10.0;
+                let bow = 2.0 * (std::f64::consts::PI * s / l).sin();
+                node(s, [3.0 * s / l, bow, -s])
+            })
+            .collect();
+        let (names, points) = chord_deflection(&nodes);
+        // Y is across the chord already; the second direction is X tilted
+        // by the offset.
+        assert_eq!(names[0], "Y", "{names:?}");
+        assert_eq!(names[1], "across the chord, nearest X", "{names:?}");
+        for (i, p) in points.iter().enumerate() {
+            let bow = 2.0 * (std::f64::consts::PI * p.0 / l).sin();
+            assert!((p.1 - bow).abs() < 1e-12, "node {i}: {p:?}");
+            assert!(p.2.abs() < 1e-12, "node {i}: {p:?}");
+        }
     }
 }
