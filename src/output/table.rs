@@ -57,3 +57,44 @@ impl Results<'_> {
 }
 
 pub use rodcore::vec3::norm;
+
+/// The owned outcome of one converged solve of a scene
+/// ([`crate::scene::Scene::solve`]): the solution, its per-node results and
+/// stresses, and what the writers state beside them. [`Solved::results`] is
+/// the view every writer (and the Python package) reads, so that they all
+/// show the same numbers.
+pub struct Solved {
+    /// The solution (the model, the unknowns, the solver's report).
+    pub solution: rodcore::solution::Solution,
+    /// The equilibrium at every node, from P0 (both nodes of a joint listed).
+    pub nodes: Vec<NodeResult>,
+    /// The stresses at every node, for pipes; `None` otherwise.
+    pub stresses: Option<Vec<Stress>>,
+    /// Wall time of the solve itself (s): reading the scene and output excluded.
+    pub seconds: f64,
+    /// Whether pressures were given (then `mises_triaxial` is known).
+    pub pressures: bool,
+    /// The scaled-residual tolerance the full-load point met (`[solver]`).
+    pub tolerance: f64,
+    /// The scheme of the scene's elements (the load path's unless a predictor
+    /// followed it: [`Solved::results`] states that one).
+    pub scheme: rodcore::scheme::Scheme,
+}
+
+impl Solved {
+    /// The writers' view of this solve.
+    pub fn results(&self) -> Results<'_> {
+        let predictor = self.solution.predictor.as_ref();
+        Results {
+            nodes: &self.nodes,
+            stresses: self.stresses.as_deref(),
+            report: &self.solution.report,
+            seconds: self.seconds,
+            ends: self.solution.end_values(),
+            pressures: self.pressures,
+            tolerance: self.tolerance,
+            load_path_scheme: predictor.map_or(self.scheme, |p| p.scheme).name(),
+            correction_iterations: predictor.map(|p| p.correction.iterations.len()),
+        }
+    }
+}

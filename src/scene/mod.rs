@@ -49,6 +49,8 @@ use rodcore::solution::NodeResult;
 use section::{Fluids, Pipe, SectionInput, Stress};
 use solver::SolverSettings;
 
+use crate::output::table::Solved;
+
 /// A checked scene, ready to build a model.
 #[derive(Clone, Debug)]
 pub struct Scene {
@@ -427,6 +429,32 @@ impl Scene {
         .map_err(|e| match e {
             rodcore::error::ModelError::Scheme(e) => SceneError::new("rod.scheme", e.to_string()),
             other => SceneError::new("effects", other.to_string()),
+        })
+    }
+
+    /// Solves the scene with the generated kernels from its type's starting
+    /// strategy along the load path, with `options` (threads, ...) and the
+    /// scene's `[solver]` settings over them: what `spanrod solve` runs and
+    /// writes, timed from the model to the solution.
+    pub fn solve(&self, options: rodcore::newton::Options) -> Result<Solved, crate::Error> {
+        let model = self.model()?;
+        let t0 = std::time::Instant::now();
+        let solution = rodcore::solution::solve(
+            model,
+            &crate::kernels::Generated,
+            self.solver.apply(options),
+        )?;
+        let seconds = t0.elapsed().as_secs_f64();
+        let nodes = solution.nodes();
+        let stresses = self.stresses(&nodes);
+        Ok(Solved {
+            solution,
+            nodes,
+            stresses,
+            seconds,
+            pressures: self.fluids.is_some(),
+            tolerance: self.solver.tolerance,
+            scheme: self.scheme,
         })
     }
 

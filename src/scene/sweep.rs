@@ -221,22 +221,29 @@ pub fn chains(n0: usize, n1: usize, threads: usize) -> Vec<Vec<usize>> {
         .collect()
 }
 
+/// The value of each varied key at grid point `p`.
+fn grid_values(scenes: &[(Scene, [usize; 2])], vary: &[Vary], p: usize) -> Vec<f64> {
+    let [i, j] = scenes[p].1;
+    vary.iter()
+        .enumerate()
+        .map(|(k, v)| v.values[if k == 0 { i } else { j }])
+        .collect()
+}
+
+/// Solves the points `chain` in order, each warm-started from the one before.
+/// `values(p)` are the swept values of point `p`; `secant(a, b, p)` says
+/// whether `a`, `b`, `p` lie evenly on a line, so that the state at `p` is
+/// predicted by extrapolating from `a` and `b`.
 fn solve_chain(
     scenes: &[(Scene, [usize; 2])],
     chain: &[usize],
-    vary: &[Vary],
+    values: &(dyn Fn(usize) -> Vec<f64> + Sync),
+    secant: &(dyn Fn(usize, usize, usize) -> bool + Sync),
     tick: &(dyn Fn() + Sync),
 ) -> Vec<(usize, Point)> {
     let mut out = Vec::with_capacity(chain.len());
     let Some(&first) = chain.first() else {
         return out;
-    };
-    let values = |p: usize| -> Vec<f64> {
-        let [i, j] = scenes[p].1;
-        vary.iter()
-            .enumerate()
-            .map(|(k, v)| v.values[if k == 0 { i } else { j }])
-            .collect()
     };
     let failed = |p: usize, names: usize, e: String| Point {
         index: scenes[p].1,
@@ -265,10 +272,10 @@ fn solve_chain(
         }
         return out;
     };
-    // The last two solved points (grid index, state), for a secant predictor
+    // The last two solved points (point, state), for a secant predictor
     // along straight runs of the chain.
     let mut previous: Option<Vec<f64>> = None;
-    let mut history: Vec<([usize; 2], Vec<f64>)> = vec![];
+    let mut history: Vec<(usize, Vec<f64>)> = vec![];
     let mut guess = vec![];
     for (k, &p) in chain.iter().enumerate() {
         let scene = &scenes[p].0;
@@ -290,10 +297,7 @@ fn solve_chain(
         {
             guess.clone_from(x0);
             if let [(a, xa), (b, xb)] = &history[..] {
-                let here = scenes[p].1;
-                let collinear =
-                    (0..2).all(|d| here[d] as i64 - b[d] as i64 == b[d] as i64 - a[d] as i64);
-                if collinear && xa.len() == guess.len() {
+                if secant(*a, *b, p) && xa.len() == guess.len() {
                     for i in 0..guess.len() {
                         guess[i] += xb[i] - xa[i];
                     }
@@ -322,7 +326,7 @@ fn solve_chain(
         match result {
             Ok((solution, warm)) => {
                 previous = Some(solution.x.clone());
-                history.push((scenes[p].1, solution.x.clone()));
+                history.push((p, solution.x.clone()));
                 if history.len() > 2 {
                     history.remove(0);
                 }
@@ -356,11 +360,44 @@ pub fn run(
     let n0 = vary.first().map_or(1, |v| v.values.len());
     let n1 = vary.get(1).map_or(1, |v| v.values.len());
     let chains = chains(n0, n1, threads);
+    let values = |p: usize| grid_values(scenes, vary, p);
+    // Evenly on a line in the grid: one index step the same as the last.
+    let secant = |a: usize, b: usize, p: usize| {
+        let (a, b, here) = (scenes[a].1, scenes[b].1, scenes[p].1);
+        (0..2).all(|d| here[d] as i64 - b[d] as i64 == b[d] as i64 - a[d] as i64)
+    };
+    let threads = chains.len();
+    collect(scenes, &chains, threads, &values, &secant, tick)
+}
+
+/// Solves `chains` on at most `threads` threads, each taking the next chain
+/// not yet begun; every point's result lands at its own index whichever
+/// thread solved it, and a chain's points follow its order, so the results do
+/// not depend on `threads`.
+fn collect(
+    scenes: &[(Scene, [usize; 2])],
+    chains: &[Vec<usize>],
+    threads: usize,
+    values: &(dyn Fn(usize) -> Vec<f64> + Sync),
+    secant: &(dyn Fn(usize, usize, usize) -> bool + Sync),
+    tick: &(dyn Fn() + Sync),
+) -> Vec<Point> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
     let mut results: Vec<Option<Point>> = vec![None; scenes.len()];
     std::thread::scope(|s| {
-        let handles: Vec<_> = chains
-            .iter()
-            .map(|c| s.spawn(move || solve_chain(scenes, c, vary, tick)))
+        let handles: Vec<_> = (0..threads.clamp(1, chains.len().max(1)))
+            .map(|_| {
+                s.spawn(|| {
+                    let mut solved = vec![];
+                    loop {
+                        let c = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(chain) = chains.get(c) else {
+                            return solved;
+                        };
+                        solved.extend(solve_chain(scenes, chain, values, secant, tick));
+                    }
+                })
+            })
             .collect();
         for h in handles {
             if let Ok(points) = h.join() {
@@ -385,6 +422,168 @@ pub fn run(
             })
         })
         .collect()
+}
+
+/// The default length of a case table's warm-start chains (cases).
+pub const CHAIN: usize = 50;
+
+/// A table of cases: each row a case, each column a sweep key (the dotted
+/// scene paths of `--vary`), the values in the key's SI unit
+/// (`docs/scene.md`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cases {
+    /// The dotted scene key of each column.
+    pub keys: Vec<String>,
+    /// The cases, each with one value per key.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Cases {
+    /// A table of `rows` over `keys`: at least one key, no key empty or
+    /// given twice, every row as long as `keys`, every value finite. The
+    /// error names the key, the row (from 1) and the value.
+    pub fn new(keys: Vec<String>, rows: Vec<Vec<f64>>) -> Result<Cases, String> {
+        if keys.is_empty() {
+            return Err("a case table needs at least one key (column)".to_string());
+        }
+        for (i, k) in keys.iter().enumerate() {
+            if k.trim().is_empty() {
+                return Err(format!("column {}: the key is empty", i + 1));
+            }
+            if keys[..i].contains(k) {
+                return Err(format!("column {}: the key {k} is given twice", i + 1));
+            }
+        }
+        for (r, row) in rows.iter().enumerate() {
+            if row.len() != keys.len() {
+                return Err(format!(
+                    "case {}: {} values for {} keys",
+                    r + 1,
+                    row.len(),
+                    keys.len()
+                ));
+            }
+            for (k, v) in keys.iter().zip(row) {
+                if !v.is_finite() {
+                    return Err(format!("case {}, {k}: {v} is not a finite number", r + 1));
+                }
+            }
+        }
+        Ok(Cases { keys, rows })
+    }
+
+    /// Reads a CSV case table: a header of keys, then one row of numbers per
+    /// case; blank lines are skipped. The error names the line (from 1), the
+    /// column's key and the value.
+    pub fn parse_csv(text: &str) -> Result<Cases, String> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty());
+        let Some((_, head)) = lines.next() else {
+            return Err("empty: expected a header of scene keys, then one row per case".into());
+        };
+        let keys: Vec<String> = head.split(',').map(|k| k.trim().to_string()).collect();
+        let mut rows = vec![];
+        for (n, line) in lines {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.len() != keys.len() {
+                return Err(format!(
+                    "line {}: {} values for the header's {} keys",
+                    n + 1,
+                    cells.len(),
+                    keys.len()
+                ));
+            }
+            let mut row = Vec::with_capacity(keys.len());
+            for (k, c) in keys.iter().zip(cells) {
+                let v = c.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+                row.push(v.ok_or_else(|| {
+                    format!(
+                        "line {}, {k}: \"{}\" is not a finite number",
+                        n + 1,
+                        c.trim()
+                    )
+                })?);
+            }
+            rows.push(row);
+        }
+        if rows.is_empty() {
+            return Err("no cases: the header is not followed by any row".into());
+        }
+        Cases::new(keys, rows).map_err(|e| format!("header: {e}"))
+    }
+
+    /// The scenes of every case, in order (point index `[row, 0]`), checked
+    /// before anything is solved; the error names the case.
+    pub fn scenes(&self, base: &toml::Value) -> Result<Vec<(Scene, [usize; 2])>, SceneError> {
+        let mut out = Vec::with_capacity(self.rows.len());
+        for (r, row) in self.rows.iter().enumerate() {
+            let mut value = base.clone();
+            let at = || {
+                let parts: Vec<String> = self
+                    .keys
+                    .iter()
+                    .zip(row)
+                    .map(|(k, v)| format!("{k} = {}", show(*v)))
+                    .collect();
+                format!("case {}: {}", r + 1, parts.join(", "))
+            };
+            for (k, v) in self.keys.iter().zip(row) {
+                path::set(&mut value, k, *v)
+                    .map_err(|e| SceneError::new(e.key, format!("{} (at {})", e.message, at())))?;
+            }
+            let scene = Scene::from_value(value)
+                .map_err(|e| SceneError::new(e.key, format!("{} (at {})", e.message, at())))?;
+            out.push((scene, [r, 0]));
+        }
+        Ok(out)
+    }
+
+    /// The rows of shard `k` of `n` (from 1): a contiguous block of whole
+    /// chains of `chain` cases, so that each shard's chains are the unsharded
+    /// run's and the shards' results, concatenated in order, are its results.
+    pub fn shard(&self, k: usize, n: usize, chain: usize) -> std::ops::Range<usize> {
+        let rows = self.rows.len();
+        let chain = chain.max(1);
+        let chains = rows.div_ceil(chain);
+        let n = n.max(1);
+        let k = k.clamp(1, n);
+        let first = (k - 1) * chains / n;
+        let last = k * chains / n;
+        (first * chain).min(rows)..(last * chain).min(rows)
+    }
+
+    /// The table of the rows `range`.
+    pub fn rows_of(&self, range: std::ops::Range<usize>) -> Cases {
+        Cases {
+            keys: self.keys.clone(),
+            rows: self.rows[range].to_vec(),
+        }
+    }
+}
+
+/// Solves the cases of `scenes` (from [`Cases::scenes`]) in chains of `chain`
+/// consecutive cases from the first, each case warm-started from the one
+/// before in its chain, as a grid's points are ([`run`]); the chains run on
+/// at most `threads` threads and the results do not depend on how many.
+/// `tick` is called once per case.
+pub fn run_cases(
+    scenes: &[(Scene, [usize; 2])],
+    cases: &Cases,
+    chain: usize,
+    threads: usize,
+    tick: &(dyn Fn() + Sync),
+) -> Vec<Point> {
+    let ids: Vec<usize> = (0..scenes.len()).collect();
+    let chains: Vec<Vec<usize>> = ids.chunks(chain.max(1)).map(|c| c.to_vec()).collect();
+    let values = |p: usize| cases.rows[p].clone();
+    // Evenly on a line: every key changed by exactly the last change.
+    let secant = |a: usize, b: usize, p: usize| {
+        let (a, b, here) = (&cases.rows[a], &cases.rows[b], &cases.rows[p]);
+        (0..here.len()).all(|k| here[k] - b[k] == b[k] - a[k])
+    };
+    collect(scenes, &chains, threads, &values, &secant, tick)
 }
 
 #[cfg(test)]

@@ -9,14 +9,12 @@
 
 use super::targets::{self, Target};
 use rodcore::newton::Options;
-use spanrod::kernels::Generated;
-use spanrod::output::{self, table::Results};
+use spanrod::output;
 use spanrod::scene::Scene;
 use spanrod_cli::batch::Batch;
 use spanrod_cli::plot::picture::{Format, Picture};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -97,18 +95,13 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let model = match scene.model() {
-        Ok(m) => m,
-        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
-    };
-    let t0 = Instant::now();
     let options = match Options::default().with_threads(usize::from(args.threads)) {
-        Ok(o) => scene.solver.apply(o),
+        Ok(o) => o,
         Err(e) => return fail(format!("--threads: {e}")),
     };
-    let solution = match rodcore::solution::solve(model, &Generated, options) {
+    let solved = match scene.solve(options) {
         Ok(s) => s,
-        Err(e) => {
+        Err(spanrod::Error::Solve(e)) => {
             let mut msg = format!("{}: {e}", args.scene.display());
             if let Some(r) = e.report() {
                 msg.push_str(&failure_summary(r, &scene));
@@ -124,28 +117,11 @@ pub fn run(args: &Args) -> ExitCode {
             }
             return fail(msg);
         }
+        Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let seconds = t0.elapsed().as_secs_f64();
-    let nodes = solution.nodes();
-    let stresses = scene.stresses(&nodes);
-    let results = Results {
-        nodes: &nodes,
-        stresses: stresses.as_deref(),
-        report: &solution.report,
-        seconds,
-        ends: solution.end_values(),
-        pressures: scene.fluids.is_some(),
-        tolerance: scene.solver.tolerance,
-        load_path_scheme: solution
-            .predictor
-            .as_ref()
-            .map_or(scene.scheme, |p| p.scheme)
-            .name(),
-        correction_iterations: solution
-            .predictor
-            .as_ref()
-            .map(|p| p.correction.iterations.len()),
-    };
+    let results = solved.results();
+    let (solution, nodes, stresses) = (&solved.solution, &solved.nodes, &solved.stresses);
+    let seconds = solved.seconds;
     // Render everything first.
     let title = args
         .scene

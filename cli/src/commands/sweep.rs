@@ -2,7 +2,11 @@
 //! parameters over a grid (STOP included; or `KEY=A,B,C`, a list of values),
 //! warm-started chains in parallel, a
 //! progress bar, a CSV with one row per point and a line plot or heat map
-//! (SVG or PNG, by the plot file's extension). The output paths are checked
+//! (SVG or PNG, by the plot file's extension). `--cases FILE` solves a case
+//! table instead (a CSV: one column per key, one row per case) in chains of
+//! `--chain` consecutive cases, and `--shard K/N` solves the K-th of N
+//! contiguous blocks of whole chains: only shard 1 writes the CSV header, so
+//! the shards' CSVs concatenated in order are the bytes of the unsharded run's. The output paths are checked
 //! before anything is solved, and the files are written together at the end
 //! ([`spanrod_cli::batch::Batch`]): an input or I/O error writes nothing.
 
@@ -23,8 +27,21 @@ pub struct Args {
     /// KEY=START:STOP:STEP (STOP included) or KEY=A,B,C (the listed values,
     /// strictly increasing or decreasing), KEY a dotted scene path
     /// (ends.p0.position.0, effects.1.direction); once or twice.
-    #[arg(long, required = true)]
+    #[arg(long, required_unless_present = "cases", conflicts_with = "cases")]
     vary: Vec<String>,
+    /// A case table (CSV): a header of scene keys (as --vary takes, values in
+    /// the keys' SI units, docs/scene.md), then one row of numbers per case.
+    #[arg(long)]
+    cases: Option<PathBuf>,
+    /// With --cases: consecutive cases warm-started one from the other; the
+    /// results depend on it, not on --threads or --shard.
+    #[arg(long, requires = "cases", default_value_t = sweep::CHAIN, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1_000_000))]
+    chain: usize,
+    /// K/N, with --cases: solve only the K-th of N contiguous blocks of whole
+    /// chains (K from 1); only shard 1 writes the CSV header, so the shards'
+    /// CSVs concatenated in order are the unsharded run's bytes.
+    #[arg(long, requires = "cases")]
+    shard: Option<String>,
     /// One row per point: the varied keys, `converged`, then the outputs.
     #[arg(long)]
     csv: Option<PathBuf>,
@@ -54,6 +71,23 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(f) => f,
         Err(e) => return fail(e),
     };
+    if args.cases.is_some() && args.plot.is_some() {
+        return fail("--plot needs a grid (--vary); a case table (--cases) writes --csv only");
+    }
+    let shard = match args.shard.as_deref().map(parse_shard).transpose() {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    // The case table is an input: an output over it would destroy it.
+    if let (Some(cases), Some(csv)) = (&args.cases, &args.csv)
+        && let (Ok(a), Ok(b)) = (cases.canonicalize(), csv.canonicalize())
+        && a == b
+    {
+        return fail(format!(
+            "--csv {}: the same file as --cases; give another path",
+            csv.display()
+        ));
+    }
     let mut targets = vec![];
     if let Some(p) = &args.csv {
         targets.push(Target::file("--csv", p));
@@ -77,6 +111,22 @@ pub fn run(args: &Args) -> ExitCode {
             Err(e) => return fail(e),
         }
     }
+    let cases = match &args.cases {
+        None => None,
+        Some(path) => match std::fs::read_to_string(path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| sweep::Cases::parse_csv(&t))
+        {
+            Ok(c) => Some(c),
+            Err(e) => return fail(format!("--cases {}: {e}", path.display())),
+        },
+    };
+    // A shard keeps the chains of the whole table: its rows are whole chains.
+    let rows = cases.as_ref().map(|c| match shard {
+        Some((k, n)) => c.shard(k, n, args.chain),
+        None => 0..c.rows.len(),
+    });
+    let cases = cases.zip(rows.clone()).map(|(c, r)| c.rows_of(r));
     let text = match std::fs::read_to_string(&args.scene) {
         Ok(t) => t,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
@@ -106,7 +156,11 @@ pub fn run(args: &Args) -> ExitCode {
             names.join(", ")
         ));
     };
-    let scenes = match sweep::scenes(&base.source, &vary) {
+    let scenes = match &cases {
+        Some(c) => c.scenes(&base.source),
+        None => sweep::scenes(&base.source, &vary),
+    };
+    let scenes = match scenes {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
@@ -123,29 +177,50 @@ pub fn run(args: &Args) -> ExitCode {
     }
     let t0 = Instant::now();
     let tick = || bar.inc(1);
-    let points = sweep::run(&scenes, &vary, threads, &tick);
+    let points = match &cases {
+        Some(c) => sweep::run_cases(&scenes, c, args.chain, threads, &tick),
+        None => sweep::run(&scenes, &vary, threads, &tick),
+    };
     let seconds = t0.elapsed().as_secs_f64();
     bar.finish_and_clear();
 
     let converged = points.iter().filter(|p| p.converged).count();
     let warm = points.iter().filter(|p| p.converged && p.warm).count();
     let iterations: usize = points.iter().map(|p| p.iterations).sum();
-    outln!(
-        "sweep      {} points ({}), {} chains on {} threads, {:.3} s",
-        points.len(),
-        vary.iter()
-            .map(|v| format!("{} x {}", v.key, v.values.len()))
-            .collect::<Vec<_>>()
-            .join(", "),
-        sweep::chains(
-            vary[0].values.len(),
-            vary.get(1).map_or(1, |v| v.values.len()),
-            threads
-        )
-        .len(),
-        threads,
-        seconds
-    );
+    let keys: Vec<String> = match &cases {
+        Some(c) => c.keys.clone(),
+        None => vary.iter().map(|v| v.key.clone()).collect(),
+    };
+    match (&cases, &rows) {
+        (Some(c), Some(r)) => outln!(
+            "sweep      {} cases (rows {} to {} of --cases{}; keys {}), {} chains of up to {} on {} threads, {:.3} s",
+            points.len(),
+            r.start + 1,
+            r.end,
+            shard.map_or(String::new(), |(k, n)| format!(", shard {k}/{n}")),
+            c.keys.join(", "),
+            points.len().div_ceil(args.chain),
+            args.chain,
+            threads,
+            seconds
+        ),
+        _ => outln!(
+            "sweep      {} points ({}), {} chains on {} threads, {:.3} s",
+            points.len(),
+            vary.iter()
+                .map(|v| format!("{} x {}", v.key, v.values.len()))
+                .collect::<Vec<_>>()
+                .join(", "),
+            sweep::chains(
+                vary[0].values.len(),
+                vary.get(1).map_or(1, |v| v.values.len()),
+                threads
+            )
+            .len(),
+            threads,
+            seconds
+        ),
+    }
     outln!(
         "converged  {converged} of {} ({warm} by warm start, {} by the full strategy); {iterations} Newton iterations in all",
         points.len(),
@@ -173,11 +248,7 @@ pub fn run(args: &Args) -> ExitCode {
             outln!(
                 "{what:<10} {plotted} = {:.4} {unit} at {}",
                 p.outputs[column] * scale,
-                vary.iter()
-                    .zip(&p.values)
-                    .map(|(v, x)| format!("{} = {x}", v.key))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                point_name(&keys, p)
             );
         }
     }
@@ -185,11 +256,14 @@ pub fn run(args: &Args) -> ExitCode {
     let mut files: Vec<(PathBuf, String)> = vec![];
     if let Some(path) = &args.csv {
         let mut s = String::new();
-        let mut head: Vec<String> = vary.iter().map(|v| v.key.clone()).collect();
+        let mut head: Vec<String> = keys.clone();
         head.push("converged".into());
         head.extend(names.iter().map(|n| n.to_string()));
         head.extend(["iterations".into(), "warm".into()]);
-        let _ = writeln!(s, "{}", head.join(","));
+        // Shards after the first continue the first's table.
+        if shard.is_none_or(|(k, _)| k == 1) {
+            let _ = writeln!(s, "{}", head.join(","));
+        }
         for p in &points {
             let mut row: Vec<String> = p.values.iter().map(|v| v.to_string()).collect();
             row.push(p.converged.to_string());
@@ -267,7 +341,7 @@ pub fn run(args: &Args) -> ExitCode {
         for p in points.iter().filter(|p| !p.converged) {
             errln!(
                 "spanrod sweep: failed at {}: {}",
-                point_name(&vary, p),
+                point_name(&keys, p),
                 p.error.as_deref().unwrap_or("no result")
             );
         }
@@ -383,11 +457,27 @@ fn plot_format(path: &std::path::Path) -> Result<Format, String> {
 /// (1 is an input or I/O error, with nothing written).
 pub const NOT_CONVERGED: u8 = 3;
 
+/// Parses `--shard K/N`: whole numbers, 1 <= K <= N.
+fn parse_shard(text: &str) -> Result<(usize, usize), String> {
+    let parsed = text.split_once('/').and_then(|(k, n)| {
+        Some((
+            k.trim().parse::<usize>().ok()?,
+            n.trim().parse::<usize>().ok()?,
+        ))
+    });
+    match parsed {
+        Some((k, n)) if k >= 1 && k <= n => Ok((k, n)),
+        _ => Err(format!(
+            "--shard {text}: expected K/N with whole numbers 1 <= K <= N, e.g. 2/8"
+        )),
+    }
+}
+
 /// `KEY = VALUE, KEY = VALUE` of a point.
-fn point_name(vary: &[Vary], p: &sweep::Point) -> String {
-    vary.iter()
+fn point_name(keys: &[String], p: &sweep::Point) -> String {
+    keys.iter()
         .zip(&p.values)
-        .map(|(v, x)| format!("{} = {x}", v.key))
+        .map(|(k, x)| format!("{k} = {x}"))
         .collect::<Vec<_>>()
         .join(", ")
 }
