@@ -62,7 +62,7 @@ pub use rodcore::assembly::System;
 pub use rodcore::effects::{Effect, Hydro};
 pub use rodcore::ends::{Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset};
 pub use rodcore::model::Model;
-pub use rodcore::newton::{Newton, Options, SolveError, SolveReport, Strategy};
+pub use rodcore::newton::{Crossing, Newton, Options, SolveError, SolveReport, Strategy};
 pub use rodcore::rod::{Rod, Section};
 pub use rodcore::scheme::Scheme;
 pub use rodcore::solution::{NodeResult, Solution};

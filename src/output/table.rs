@@ -36,6 +36,33 @@ impl Results<'_> {
         self.report.iterations.len()
     }
 
+    /// The warnings of the solve, one sentence each: every critical point the
+    /// load path crossed (the equilibrium may be unstable), and a load path
+    /// that had to step across them.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out: Vec<String> = self
+            .report
+            .sign_changes
+            .iter()
+            .map(|c| {
+                let how = match c.crossing {
+                    rodcore::newton::Crossing::Determinant => "det J changed sign",
+                    rodcore::newton::Crossing::PairedEigenvalues => {
+                        "a pair of eigenvalues of J passed through zero"
+                    }
+                };
+                format!(
+                    "{how} between load fractions {:.4} and {:.4}: a fold or bifurcation was crossed, the equilibrium may be unstable",
+                    c.from_lambda, c.to_lambda
+                )
+            })
+            .collect();
+        if self.report.crossings_relaxed {
+            out.push("the load path that stops at critical points did not reach full load; this one steps across them and may have left the branch a slowly loaded rod follows".to_string());
+        }
+        out
+    }
+
     /// The node of largest `mises` and its value (Pa).
     pub fn max_mises(&self) -> Option<(usize, f64)> {
         let st = self.stresses?;

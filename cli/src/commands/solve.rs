@@ -220,23 +220,8 @@ pub fn run(args: &Args) -> ExitCode {
             solution.x[t]
         );
     }
-    for c in &r.sign_changes {
-        let how = match c.crossing {
-            rodcore::newton::Crossing::Determinant => "det J changed sign",
-            rodcore::newton::Crossing::PairedEigenvalues => {
-                "a pair of eigenvalues of J passed through zero"
-            }
-        };
-        outln!(
-            "warning    {how} between load fractions {:.4} and {:.4}: a fold or bifurcation was crossed, the equilibrium may be unstable",
-            c.from_lambda,
-            c.to_lambda
-        );
-    }
-    if r.crossings_relaxed {
-        outln!(
-            "warning    the load path that stops at critical points did not reach full load; this one steps across them and may have left the branch a slowly loaded rod follows"
-        );
+    for w in results.warnings() {
+        outln!("warning    {w}");
     }
     if let Some(sea) = &scene.sea {
         let fluids = scene.fluids.unwrap_or_default();

@@ -1,0 +1,360 @@
+"""spanrod: the 3D large-deformation static equilibrium of single-span elastic
+rods (Kirchhoff rods restrained only at their two ends, under end loads and
+distributed loads), from Python.
+
+Units are SI everywhere: m, N, N m, rad, Pa, s.
+
+    >>> import spanrod
+    >>> scene = spanrod.Scene.from_toml("examples/cantilever.toml")
+    >>> sol = spanrod.solve(scene)
+    >>> sol.r.shape                      # (nodes, 3), m
+    (41, 3)
+    >>> table = spanrod.sweep(scene, [{"ends.pl.z.force": -1.0}, {"ends.pl.z.force": -2.0}])
+
+A scene is read from TOML (``docs/scene.md`` lists every key) or from a dict
+of the same tables; ``scene.with_values({...})`` sets numbers by the dotted
+keys ``spanrod sweep`` takes. ``solve`` returns a :class:`Solution` whose
+arrays are the nodes of ``spanrod solve --json``, bit for bit. ``sweep``
+solves a case table in warm-started chains, as ``spanrod sweep --cases``
+does; :mod:`spanrod.dask` spreads one over a ``dask.distributed`` cluster.
+Every solve runs with the GIL released; scenes, solutions and errors pickle.
+Bad input raises :class:`SceneError`, a failed solve :class:`SolveError`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _spanrod
+from ._errors import SceneError, SolveError
+
+__all__ = [
+    "CHAIN",
+    "NODE_FIELDS",
+    "Scene",
+    "SceneError",
+    "Solution",
+    "SolveError",
+    "solve",
+    "sweep",
+]
+
+#: The default length (cases) of a case table's warm-start chains, as
+#: ``spanrod sweep --cases`` has it.
+CHAIN: int = _spanrod.CHAIN
+
+#: The per-node arrays of a :class:`Solution`, in the order of the JSON nodes.
+NODE_FIELDS = (
+    "s",
+    "r",
+    "q",
+    "force",
+    "moment",
+    "force_body",
+    "moment_body",
+    "curvature",
+    "effective_tension",
+    "true_tension",
+    "mises",
+    "mises_triaxial",
+)
+
+
+def _plain(obj: Any) -> Any:
+    """numpy scalars and arrays in a scene dict as plain Python values."""
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    raise TypeError(f"{type(obj).__name__} is not a scene value (numbers, strings, lists, tables)")
+
+
+def _scene_from_json(text: str) -> "Scene":
+    return Scene(_spanrod.scene_from_json(text))
+
+
+class Scene:
+    """A checked scene: a rod, its two ends and the effects acting on it.
+
+    Build one with :meth:`from_toml` or :meth:`from_dict`; it is immutable
+    (:meth:`with_values` returns a new one) and pickles.
+    """
+
+    __slots__ = ("_inner",)
+
+    def __init__(self, inner: Any):
+        if not isinstance(inner, _spanrod._Scene):
+            raise TypeError("use Scene.from_toml(text_or_path) or Scene.from_dict(d)")
+        self._inner = inner
+
+    @classmethod
+    def from_toml(cls, source: Union[str, "os.PathLike[str]"]) -> "Scene":
+        """Reads a scene from TOML: a path (a ``pathlib.Path``, or a string
+        naming an existing file) or the TOML text itself.
+
+        Raises :class:`SceneError` naming the key, the value and the rule (a
+        syntax error names the line and column); ``OSError`` when a file
+        cannot be read.
+        """
+        if isinstance(source, os.PathLike) or (
+            isinstance(source, str) and "\n" not in source and os.path.isfile(source)
+        ):
+            with open(source, encoding="utf-8") as f:
+                text = f.read()
+        elif isinstance(source, str):
+            text = source
+        else:
+            raise TypeError("from_toml takes TOML text or a path")
+        return cls(_spanrod.scene_from_toml(text))
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "Scene":
+        """Reads a scene from a dict of the TOML file's tables
+        (``{"rod": {"length": 10.0, "elements": 40}, ...}``); integers stay
+        integers, so ``rod.elements`` must be an ``int``.
+
+        Raises :class:`SceneError` as :meth:`from_toml` does.
+        """
+        if not isinstance(d, Mapping):
+            raise TypeError("from_dict takes a dict of the scene's tables")
+        try:
+            text = json.dumps(d, default=_plain, allow_nan=False)
+        except ValueError as e:
+            raise SceneError(f"not a scene table: {e}", "", None, f"not a scene table: {e}") from None
+        return cls(_spanrod.scene_from_json(text))
+
+    def with_values(self, values: Mapping[str, float]) -> "Scene":
+        """A new scene: this one with each dotted key set to its number
+        (``{"ends.p0.position.0": 3.0, "effects.1.direction": 30.0}``), the
+        keys ``spanrod sweep --vary`` and ``--set`` take, then checked.
+
+        Raises :class:`SceneError` naming the key, the value and the rule.
+        """
+        items = []
+        for k, v in dict(values).items():
+            try:
+                items.append((str(k), float(v)))
+            except (TypeError, ValueError):
+                raise SceneError(f"{k}: {v!r} is not a number", str(k), v, f"{v!r} is not a number") from None
+        return Scene(self._inner.with_values(items))
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The scene's tables as a dict (what :meth:`from_dict` reads)."""
+        return json.loads(self._inner.to_json())
+
+    def to_toml(self) -> str:
+        """The scene as TOML text (what :meth:`from_toml` reads)."""
+        return self._inner.to_toml()
+
+    def numbers(self) -> List[str]:
+        """The dotted key of every number in the scene: what
+        :meth:`with_values` and a case table can set."""
+        return self._inner.numbers()
+
+    def output_names(self) -> List[str]:
+        """The output columns :func:`sweep` gives for this scene (units in
+        ``docs/scene.md``, "Sweeps")."""
+        return self._inner.output_names()
+
+    def __reduce__(self):
+        return (_scene_from_json, (self._inner.to_json(),))
+
+    def __repr__(self) -> str:
+        rod = self.to_dict().get("rod", {})
+        return f"<spanrod.Scene rod={rod!r}>"
+
+
+class Solution:
+    """One converged solve: the per-node arrays of the JSON nodes, the solve
+    report and the support reactions. A failed solve raises
+    :class:`SolveError` instead: a Solution is always converged.
+
+    Node arrays (numpy ``float64``; ``nodes`` rows, from P0; both nodes of a
+    joint listed), in inertial axes unless named ``_body``:
+        ``s`` (m, shape (nodes,)), ``r`` (m, (nodes, 3)), ``q`` (unit
+        quaternion, scalar first, body to inertial, (nodes, 4)), ``force``
+        (N), ``moment`` (N m), ``force_body``, ``moment_body``, ``curvature``
+        (1/m, body axes), and for pipes ``effective_tension``,
+        ``true_tension`` (N), ``mises`` (Pa) and, where pressures are known,
+        ``mises_triaxial`` (Pa); ``None`` where the scene has none.
+
+    Report: ``converged``, ``iterations`` (Newton iterations, all load
+    steps), ``residual`` (final scaled residual), ``tolerance``, ``seconds``
+    (wall time of the solve itself), ``load_steps``, ``warnings`` (one
+    sentence each: critical points crossed), ``critical_points``,
+    ``crossings_relaxed``, ``load_path_scheme``, ``correction_iterations``,
+    ``elimination_threads``; ``reactions``: ``{"p0": {"force", "moment"},
+    "pl": {...}}``, the loads the supports apply (N, N m).
+    """
+
+    def __init__(self, fields: Dict[str, Any]):
+        self.__dict__.update(fields)
+
+    @classmethod
+    def _from_native(cls, d: Dict[str, Any]) -> "Solution":
+        fields: Dict[str, Any] = {name: None for name in NODE_FIELDS}
+        for name, (raw, width) in d.pop("columns").items():
+            a = np.frombuffer(raw, dtype="<f8").astype(np.float64)
+            fields[name] = a if width == 1 else a.reshape(-1, width)
+        (f0, m0), (fl, ml) = d.pop("reactions")
+        fields["reactions"] = {
+            "p0": {"force": np.array(f0), "moment": np.array(m0)},
+            "pl": {"force": np.array(fl), "moment": np.array(ml)},
+        }
+        fields.update(d)
+        return cls(fields)
+
+    @property
+    def nodes(self) -> int:
+        """The number of nodes."""
+        return len(self.s)
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The solve as the JSON document ``spanrod solve --json`` writes
+        (same keys, plain Python values), with ``warnings`` beside them."""
+        nodes = []
+        for i in range(self.nodes):
+            node: Dict[str, Any] = {}
+            for name in NODE_FIELDS:
+                a = getattr(self, name)
+                if a is None:
+                    continue
+                v = a[i]
+                if name == "mises_triaxial" and np.isnan(v):
+                    continue
+                node[name] = v.tolist() if a.ndim == 2 else float(v)
+            nodes.append(node)
+        return {
+            "units": "SI: m, N, N m, rad, Pa, s",
+            "converged": self.converged,
+            "iterations": self.iterations,
+            "residual": self.residual,
+            "tolerance": self.tolerance,
+            "seconds": self.seconds,
+            "load_steps": self.load_steps,
+            "critical_points": [dict(c) for c in self.critical_points],
+            "crossings_relaxed": self.crossings_relaxed,
+            "load_path_scheme": self.load_path_scheme,
+            "correction_iterations": self.correction_iterations,
+            "elimination_threads": self.elimination_threads,
+            "reactions": {
+                end: {k: v.tolist() for k, v in loads.items()} for end, loads in self.reactions.items()
+            },
+            "nodes": nodes,
+            "warnings": list(self.warnings),
+        }
+
+    def __repr__(self) -> str:
+        return (
+            f"<spanrod.Solution {self.nodes} nodes, {self.iterations} iterations, "
+            f"residual {self.residual:.3e}, {self.seconds:.4f} s>"
+        )
+
+
+def _inner(scene: Any) -> Any:
+    if not isinstance(scene, Scene):
+        raise TypeError(f"expected a spanrod.Scene, got {type(scene).__name__}")
+    return scene._inner
+
+
+def solve(scene: Scene, *, threads: int = 1) -> Solution:
+    """Solves ``scene`` from its type's starting strategy along the load path,
+    with the scene's ``[solver]`` settings: what ``spanrod solve`` runs.
+
+    The GIL is released while the solve runs, so threads solving other
+    scenes run at once.
+
+    Args:
+        scene: a :class:`Scene`.
+        threads: 1 or 2; with 2, meshes of at least 256 elements are
+            eliminated from both ends at once (``spanrod solve --threads``).
+
+    Returns:
+        a :class:`Solution` (arrays bit for bit those of ``spanrod solve --json``).
+
+    Raises:
+        SolveError: the solve failed (with the solver's residual history).
+        SceneError: the scene's model was refused.
+        ValueError: ``threads`` out of range.
+    """
+    return Solution._from_native(_spanrod.solve(_inner(scene), int(threads)))
+
+
+def _case_rows(cases: Any) -> "tuple[List[str], List[List[float]], Any]":
+    """The keys, the rows and the index of a case table (a pandas DataFrame
+    or a list of dicts with the same keys)."""
+    if hasattr(cases, "columns") and hasattr(cases, "to_numpy"):
+        keys = [str(c) for c in cases.columns]
+        rows = []
+        for i, row in enumerate(cases.itertuples(index=False, name=None)):
+            rows.append([_number(keys[k], v, i) for k, v in enumerate(row)])
+        return keys, rows, cases.index
+    cases = list(cases)
+    if not cases:
+        raise SceneError("no cases: the table is empty", "", None, "no cases: the table is empty")
+    keys = [str(k) for k in cases[0]]
+    rows = []
+    for i, case in enumerate(cases):
+        if not isinstance(case, Mapping):
+            raise TypeError(f"case {i + 1}: expected a dict of key: value, got {type(case).__name__}")
+        if sorted(map(str, case)) != sorted(keys):
+            rule = f"the keys {sorted(map(str, case))} differ from the first case's {sorted(keys)}"
+            raise SceneError(f"case {i + 1}: {rule}", "", None, rule)
+        by_key = {str(k): v for k, v in case.items()}
+        rows.append([_number(k, by_key[k], i) for k in keys])
+    return keys, rows, None
+
+
+def _number(key: str, v: Any, i: int) -> float:
+    try:
+        return float(v)
+    except (TypeError, ValueError):
+        rule = f"{v!r} is not a number"
+        raise SceneError(f"case {i + 1}, {key}: {rule}", key, v, rule) from None
+
+
+def sweep(
+    scene: Scene,
+    cases: Any,
+    *,
+    chain: int = CHAIN,
+    threads: Optional[int] = None,
+):
+    """Solves a case table: each case is ``scene`` with the case's keys set
+    (the dotted keys of ``spanrod sweep``), in chains of ``chain``
+    consecutive cases, each case warm-started from the one before it in its
+    chain: the code ``spanrod sweep --cases`` runs, so the numbers are the
+    CLI's for the same ``chain``. They depend on ``chain``, never on
+    ``threads``.
+
+    Args:
+        scene: the base :class:`Scene`.
+        cases: a pandas DataFrame (one column per key) or a list of dicts
+            with the same keys, values in the keys' SI units.
+        chain: cases per warm-start chain (``spanrod sweep --chain``).
+        threads: chains solved at once (default: the available cores). The
+            GIL is released meanwhile.
+
+    Returns:
+        a pandas DataFrame, one row per case: the keys, ``converged``, the
+        outputs (:meth:`Scene.output_names`; NaN where a case failed),
+        ``iterations``, ``warm`` and ``error`` (why a case failed, else
+        ``None``); the DataFrame's index when ``cases`` is one.
+
+    Raises:
+        SceneError: a bad key or value, naming the case.
+        ImportError: pandas is not installed (``pip install spanrod[pandas]``).
+    """
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover - pandas is in the test extras
+        raise ImportError("spanrod.sweep returns a pandas.DataFrame: pip install spanrod[pandas]") from e
+    keys, rows, index = _case_rows(cases)
+    if threads is None:
+        threads = os.cpu_count() or 1
+    columns = _spanrod.sweep_cases(_inner(scene), keys, rows, int(chain), int(threads))
+    return pd.DataFrame(columns, index=index)
