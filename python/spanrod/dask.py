@@ -48,6 +48,8 @@ def run_cases(client: Any, scene: "spanrod.Scene", cases: Any, chunk: int = span
     pieces = [cases.iloc[i : i + chunk] for i in range(0, len(cases), chunk)]
     if not pieces:
         return spanrod.sweep(scene, cases, chain=chunk, threads=1)
-    [remote_scene] = client.scatter([scene], broadcast=True)
+    # A key of its own (hash=False): two calls on the same scene must not
+    # share, and release, one scattered copy.
+    [remote_scene] = client.scatter([scene], broadcast=True, hash=False)
     futures = client.map(_solve_chunk, [remote_scene] * len(pieces), pieces, [chunk] * len(pieces), pure=False)
     return pd.concat(client.gather(futures))

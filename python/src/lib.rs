@@ -249,6 +249,12 @@ fn columns<'py>(py: Python<'py>, r: &Results) -> PyResult<Bound<'py, PyDict>> {
 #[pyfunction]
 #[pyo3(signature = (scene, threads = 1))]
 fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Bound<'py, PyDict>> {
+    // As `spanrod solve --threads`: one thread, or two eliminating from both ends.
+    if !(1..=2).contains(&threads) {
+        return Err(PyValueError::new_err(format!(
+            "threads = {threads}: must be 1 or 2 (as spanrod solve --threads)"
+        )));
+    }
     let options = Options::default()
         .with_threads(threads)
         .map_err(|e| PyValueError::new_err(format!("threads: {e}")))?;

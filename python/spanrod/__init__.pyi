@@ -1,0 +1,65 @@
+# Type stubs of the package spanrod (the documentation is in __init__.py).
+import os
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+import pandas as pd
+
+from ._errors import SceneError as SceneError
+from ._errors import SolveError as SolveError
+
+CHAIN: int
+NODE_FIELDS: Tuple[str, ...]
+
+_Array = npt.NDArray[np.float64]
+
+class Scene:
+    @classmethod
+    def from_toml(cls, source: Union[str, os.PathLike[str]]) -> Scene: ...
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Scene: ...
+    def with_values(self, values: Mapping[str, float]) -> Scene: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def to_toml(self) -> str: ...
+    def numbers(self) -> List[str]: ...
+    def output_names(self) -> List[str]: ...
+
+class Solution:
+    s: _Array
+    r: _Array
+    q: _Array
+    force: _Array
+    moment: _Array
+    force_body: _Array
+    moment_body: _Array
+    curvature: _Array
+    effective_tension: Optional[_Array]
+    true_tension: Optional[_Array]
+    mises: Optional[_Array]
+    mises_triaxial: Optional[_Array]
+    converged: bool
+    iterations: int
+    residual: float
+    tolerance: float
+    seconds: float
+    load_steps: int
+    warnings: List[str]
+    critical_points: List[Dict[str, Any]]
+    crossings_relaxed: bool
+    load_path_scheme: str
+    correction_iterations: Optional[int]
+    elimination_threads: Optional[int]
+    reactions: Dict[str, Dict[str, _Array]]
+    @property
+    def nodes(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
+def solve(scene: Scene, *, threads: int = 1) -> Solution: ...
+def sweep(
+    scene: Scene,
+    cases: Union[pd.DataFrame, Sequence[Mapping[str, float]]],
+    *,
+    chain: int = ...,
+    threads: Optional[int] = None,
+) -> pd.DataFrame: ...

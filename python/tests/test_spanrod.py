@@ -1,0 +1,380 @@
+"""The Python package against the `spanrod` command: the same numbers to the
+last bit, the same messages, and what a Python user relies on (pickling,
+the GIL released, errors as exceptions)."""
+
+import json
+import pathlib
+import pickle
+import struct
+import threading
+import time
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import spanrod
+from conftest import EXAMPLES, ROOT
+
+CANTILEVER = ROOT / "examples" / "cantilever.toml"
+LANDING = ROOT / "examples" / "landing_string.toml"
+
+
+def bits(a):
+    """Every float of `a` as its 64-bit pattern (-0.0 and 0.0 differ)."""
+    return [struct.unpack("<Q", struct.pack("<d", float(x)))[0] for x in np.ravel(np.asarray(a, dtype=float))]
+
+
+def same_bits(a, b):
+    return np.shape(a) == np.shape(b) and bits(a) == bits(b)
+
+
+def cli_json(cli, tmp_path, scene_path, *extra):
+    out = tmp_path / "out.json"
+    cli("solve", scene_path, "--json", out, *extra)
+    return json.loads(out.read_text())
+
+
+# --- agreement with the CLI ----------------------------------------------------
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_every_example_matches_the_cli_json_to_the_last_bit(cli, tmp_path, path):
+    doc = cli_json(cli, tmp_path, path)
+    sol = spanrod.solve(spanrod.Scene.from_toml(path))
+    nodes = doc["nodes"]
+    assert sol.nodes == len(nodes)
+    for name in spanrod.NODE_FIELDS:
+        a = getattr(sol, name)
+        present = [n for n in nodes if name in n]
+        if a is None:
+            assert not present, f"{name} in the JSON but not in the Solution"
+            continue
+        if name == "mises_triaxial":
+            # The JSON omits it where it is unknown; the array holds NaN there.
+            known = [i for i, n in enumerate(nodes) if name in n]
+            assert np.isnan(np.delete(a, known)).all()
+            assert same_bits(a[known], [nodes[i][name] for i in known])
+            continue
+        assert len(present) == len(nodes), name
+        assert same_bits(a, [n[name] for n in nodes]), f"{path.stem}: {name} differs"
+    for key in [
+        "converged",
+        "iterations",
+        "load_steps",
+        "tolerance",
+        "critical_points",
+        "crossings_relaxed",
+        "load_path_scheme",
+        "correction_iterations",
+        "elimination_threads",
+    ]:
+        assert getattr(sol, key) == doc[key], key
+    assert same_bits(sol.residual, doc["residual"])
+    for end in ["p0", "pl"]:
+        for load in ["force", "moment"]:
+            assert same_bits(sol.reactions[end][load], doc["reactions"][end][load])
+    # to_dict is the JSON document (but for the wall time), plus the warnings.
+    d = sol.to_dict()
+    assert d.pop("warnings") == sol.warnings
+    d.pop("seconds"), doc.pop("seconds")
+    assert json.loads(json.dumps(d)) == doc
+
+
+def test_with_values_is_the_cli_set(cli, tmp_path):
+    doc = cli_json(cli, tmp_path, CANTILEVER, "--set", "ends.pl.z.force=-3.5", "--set", "effects.0.per_length.2=-0.25")
+    scene = spanrod.Scene.from_toml(CANTILEVER).with_values(
+        {"ends.pl.z.force": -3.5, "effects.0.per_length.2": -0.25}
+    )
+    sol = spanrod.solve(scene)
+    assert same_bits(sol.r, [n["r"] for n in doc["nodes"]])
+    assert same_bits(sol.moment, [n["moment"] for n in doc["nodes"]])
+    base = spanrod.solve(spanrod.Scene.from_toml(CANTILEVER))
+    assert not same_bits(sol.r, base.r)
+
+
+def test_warnings_are_the_cli_warning_lines(cli):
+    # The helix crosses critical points on its load path (docs/verification.md).
+    for path in EXAMPLES:
+        sol = spanrod.solve(spanrod.Scene.from_toml(path))
+        out = cli("solve", path).stdout
+        lines = [l[len("warning    ") :] for l in out.splitlines() if l.startswith("warning    ")]
+        assert sol.warnings == lines, path.stem
+
+
+# --- scenes ---------------------------------------------------------------------
+
+
+def test_a_scene_reads_from_text_path_and_dict_alike():
+    text = CANTILEVER.read_text()
+    scenes = [
+        spanrod.Scene.from_toml(text),
+        spanrod.Scene.from_toml(str(CANTILEVER)),
+        spanrod.Scene.from_toml(CANTILEVER),
+    ]
+    scenes.append(spanrod.Scene.from_dict(scenes[0].to_dict()))
+    scenes.append(spanrod.Scene.from_toml(scenes[0].to_toml()))
+    ref = spanrod.solve(scenes[0])
+    for s in scenes[1:]:
+        assert same_bits(spanrod.solve(s).r, ref.r)
+    d = scenes[0].to_dict()
+    assert d["rod"] == {"length": 10.0, "elements": 40}
+    # numpy scalars are numbers in a dict
+    d["rod"]["length"] = np.float64(10.0)
+    d["rod"]["elements"] = np.int64(40)
+    assert same_bits(spanrod.solve(spanrod.Scene.from_dict(d)).r, ref.r)
+
+
+def test_numbers_and_output_names():
+    scene = spanrod.Scene.from_toml(LANDING)
+    assert "ends.p0.position.0" in scene.numbers()
+    names = scene.output_names()
+    assert names[:6] == ["force_p0", "moment_p0", "moment_max", "x_pl", "y_pl", "z_pl"]
+    assert "mises_max" in names
+    assert "mises_max" not in spanrod.Scene.from_toml(CANTILEVER).output_names()
+
+
+def test_scene_errors_name_key_value_and_rule(cli, tmp_path):
+    text = CANTILEVER.read_text().replace("length = 10.0", "length = -10.0")
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    with pytest.raises(spanrod.SceneError) as e:
+        spanrod.Scene.from_toml(bad)
+    assert e.value.key == "rod.length"
+    assert e.value.value == -10.0
+    assert "positive" in e.value.rule
+    assert str(e.value) == f"rod.length: {e.value.rule}"
+    # The CLI's message, word for word.
+    out = cli("solve", bad, check=False)
+    assert out.returncode == 1
+    assert out.stderr.strip() == f"spanrod solve: {bad}: {e.value}"
+
+    with pytest.raises(spanrod.SceneError) as e:
+        spanrod.Scene.from_toml(CANTILEVER.read_text() + "\n[typo]\nx = 1\n")
+    assert e.value.key == "typo"
+    assert e.value.value == {"x": 1}
+
+    with pytest.raises(spanrod.SceneError) as e:
+        spanrod.Scene.from_toml("[rod]\nlength = = 1\n")
+    assert "line 2, column" in str(e.value) and e.value.key == ""
+
+    scene = spanrod.Scene.from_toml(CANTILEVER)
+    with pytest.raises(spanrod.SceneError) as e:
+        scene.with_values({"ends.pl.zz.force": 1.0})
+    assert (e.value.key, e.value.value, e.value.rule) == ("ends.pl.zz", 1.0, "no such key in the scene")
+    with pytest.raises(spanrod.SceneError) as e:
+        scene.with_values({"rod.elements": 0})
+    assert e.value.key == "rod.elements" and e.value.value == 0
+    with pytest.raises(spanrod.SceneError) as e:
+        scene.with_values({"rod.length": "long"})
+    assert e.value.key == "rod.length" and e.value.value == "long"
+
+    with pytest.raises(spanrod.SceneError):
+        spanrod.Scene.from_dict({"rod": {"length": float("nan")}})
+    with pytest.raises(spanrod.SceneError) as e:
+        spanrod.Scene.from_dict({"rod": {"length": 1.0}})
+    assert e.value.key == "section"
+    with pytest.raises(TypeError):
+        spanrod.Scene.from_dict([1, 2])
+    with pytest.raises(TypeError):
+        spanrod.solve("not a scene")
+    with pytest.raises(TypeError):
+        spanrod.Scene(None)
+    for threads in [0, 3]:
+        with pytest.raises(ValueError, match="must be 1 or 2"):
+            spanrod.solve(scene, threads=threads)
+    assert same_bits(spanrod.solve(scene, threads=2).r, spanrod.solve(scene).r)
+
+
+FAILING = """
+[rod]
+length = 10.0
+elements = 40
+[section]
+bending_stiffness = 100.0
+torsional_stiffness = 80.0
+[ends.p0]
+preset = "clamped"
+tangent = [1.0, 0.0, 0.0]
+[ends.pl]
+preset = "free"
+z = { force = -2000 }
+[solver]
+max_iterations = 1
+"""
+
+
+def test_non_convergence_raises_solve_error_with_the_history(cli, tmp_path):
+    with pytest.raises(spanrod.SolveError) as e:
+        spanrod.solve(spanrod.Scene.from_toml(FAILING))
+    err = e.value
+    assert str(err).startswith("Newton did not converge at load fraction")
+    assert err.stop == "max_iterations"
+    assert err.residual > 1e-10
+    assert len(err.history) > 1 and all(len(h) == 4 for h in err.history)
+    assert str(err).endswith(f"after {len(err.history)} iterations)")
+    assert err.load_path and err.load_path[0] == 0.0
+    path = tmp_path / "fail.toml"
+    path.write_text(FAILING)
+    out = cli("solve", path, "--verbose", check=False)
+    assert out.returncode == 1
+    assert out.stderr.splitlines()[0] == f"spanrod solve: {path}: {err}"
+    # --verbose prints the same history, one line per iteration.
+    lines = out.stderr.split("residual history (scaled):\n", 1)[1].strip().splitlines()
+    assert len(lines) == len(err.history)
+
+
+# --- pickling -------------------------------------------------------------------
+
+
+def test_arguments_results_and_errors_pickle():
+    scene = spanrod.Scene.from_toml(LANDING)
+    again = pickle.loads(pickle.dumps(scene))
+    assert again.to_dict() == scene.to_dict()
+    a, b = spanrod.solve(scene), spanrod.solve(again)
+    assert same_bits(a.mises, b.mises)
+    sol = pickle.loads(pickle.dumps(a))
+    for name in spanrod.NODE_FIELDS:
+        assert same_bits(getattr(sol, name), getattr(a, name)), name
+    assert sol.to_dict() == a.to_dict()
+    try:
+        spanrod.Scene.from_toml(CANTILEVER).with_values({"rod.length": -1.0})
+    except spanrod.SceneError as e:
+        e2 = pickle.loads(pickle.dumps(e))
+        assert (str(e2), e2.key, e2.value, e2.rule) == (str(e), e.key, e.value, e.rule)
+    else:
+        pytest.fail("no SceneError")
+    try:
+        spanrod.solve(spanrod.Scene.from_toml(FAILING))
+    except spanrod.SolveError as e:
+        e2 = pickle.loads(pickle.dumps(e))
+        assert (str(e2), e2.stop, e2.residual, e2.history, e2.load_path) == (
+            str(e),
+            e.stop,
+            e.residual,
+            e.history,
+            e.load_path,
+        )
+    else:
+        pytest.fail("no SolveError")
+    table = spanrod.sweep(scene, [{"ends.p0.position.0": 5.0}])
+    assert pickle.loads(pickle.dumps(table)).equals(table)
+
+
+# --- the GIL --------------------------------------------------------------------
+
+
+def test_the_gil_is_released_while_solving():
+    # A landing string meshed finely enough that one solve takes a while.
+    scene = spanrod.Scene.from_toml(LANDING).with_values({"rod.element_length": 2.0})
+    spanrod.solve(scene)
+
+    def timed(n_threads):
+        threads = [threading.Thread(target=spanrod.solve, args=(scene,)) for _ in range(n_threads)]
+        t0 = time.perf_counter()
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        return time.perf_counter() - t0
+
+    # Best of five, against the other load of a shared machine. Holding the
+    # GIL, two solves take at least twice one; released, about one on two
+    # free cores.
+    ratios = []
+    for _ in range(5):
+        one = timed(1)
+        two = timed(2)
+        ratios.append(two / one)
+    assert min(ratios) < 1.7, ratios
+
+    # And Python runs meanwhile: a loop on this thread counts while another
+    # thread solves (holding the GIL it would not count at all).
+    done = threading.Event()
+    count = 0
+
+    def solve_then_stop():
+        spanrod.solve(scene)
+        done.set()
+
+    t = threading.Thread(target=solve_then_stop)
+    t.start()
+    while not done.is_set():
+        count += 1
+    t.join()
+    assert count > 1000
+
+
+# --- sweeps ---------------------------------------------------------------------
+
+
+def landing_cases(n):
+    """`n` offsets of the landing string's top (m), not on a grid line."""
+    rows = []
+    for i in range(n):
+        rows.append({"ends.p0.position.0": -20.0 + 40.0 * i / max(n - 1, 1), "ends.p0.position.1": 3.0 * ((i * 7) % 5) - 6.0})
+    return pd.DataFrame(rows)
+
+
+def read_cli_table(path):
+    return pd.read_csv(path, header=0)
+
+
+def test_sweep_is_the_cli_case_table_to_the_last_bit(cli, tmp_path):
+    cases = landing_cases(30)
+    csv = tmp_path / "cases.csv"
+    cases.to_csv(csv, index=False, float_format="%.17g")
+    out = tmp_path / "out.csv"
+    cli("sweep", LANDING, "--cases", csv, "--chain", "8", "--csv", out)
+    expected = read_cli_table(out)
+    scene = spanrod.Scene.from_toml(LANDING)
+    got = spanrod.sweep(scene, cases, chain=8, threads=2)
+    assert list(got.columns[:-1]) == list(expected.columns)
+    for column in expected.columns:
+        if expected[column].dtype == float:
+            assert same_bits(got[column], expected[column]), column
+        else:
+            assert list(got[column]) == list(expected[column]), column
+    assert got["converged"].all() and got["error"].isna().all()
+    # A list of dicts is the same table; threads do not change a bit.
+    again = spanrod.sweep(scene, cases.to_dict("records"), chain=8, threads=1)
+    for column in expected.columns:
+        assert same_bits(again[column], got[column]) if got[column].dtype == float else list(again[column]) == list(got[column])
+    # Chains of one solve every case cold: other numbers, none warm.
+    cold = spanrod.sweep(scene, cases, chain=1)
+    assert not cold["warm"].any() and got["warm"].sum() == 30 - 30 // 8 - 1
+
+
+def test_sweep_errors_name_the_case():
+    scene = spanrod.Scene.from_toml(CANTILEVER)
+    with pytest.raises(spanrod.SceneError) as e:
+        spanrod.sweep(scene, [{"rod.length": 5.0}, {"rod.length": -5.0}])
+    assert e.value.key == "rod.length" and "case 2" in str(e.value)
+    with pytest.raises(spanrod.SceneError) as e:
+        spanrod.sweep(scene, [{"rod.length": 5.0}, {"rod.lenght": 5.0}])
+    assert "case 2" in str(e.value)
+    with pytest.raises(spanrod.SceneError) as e:
+        spanrod.sweep(scene, [{"rod.length": "x"}])
+    assert e.value.key == "rod.length" and e.value.value == "x"
+    with pytest.raises(spanrod.SceneError):
+        spanrod.sweep(scene, [])
+    with pytest.raises(ValueError):
+        spanrod.sweep(scene, [{"rod.length": 5.0}], chain=0)
+
+
+def test_a_failed_case_is_a_row_not_an_exception():
+    scene = spanrod.Scene.from_toml(FAILING)
+    table = spanrod.sweep(scene, [{"ends.pl.z.force": -2000.0}, {"ends.pl.z.force": -0.001}], chain=1)
+    assert list(table["converged"]) == [False, True]
+    assert np.isnan(table["force_p0"][0]) and table["error"][0].startswith("Newton did not converge")
+    assert table["force_p0"][1] > 0
+
+
+def test_help_is_useful():
+    for f in [spanrod.solve, spanrod.sweep, spanrod.Scene.from_toml, spanrod.Scene.with_values]:
+        assert f.__doc__ and "Raises" in f.__doc__, f
+    assert "GIL" in spanrod.solve.__doc__
+    assert "bit for bit" in spanrod.solve.__doc__
+    assert "key" in spanrod.SceneError.__doc__ and "history" in spanrod.SolveError.__doc__
+    stub = pathlib.Path(spanrod.__file__).with_name("__init__.pyi")
+    assert stub.is_file()
