@@ -2,6 +2,7 @@
 last bit, the same messages, and what a Python user relies on (pickling,
 the GIL released, errors as exceptions)."""
 
+import hashlib
 import json
 import pathlib
 import pickle
@@ -264,13 +265,11 @@ def test_arguments_results_and_errors_pickle():
 # --- the GIL --------------------------------------------------------------------
 
 
-def test_the_gil_is_released_while_solving():
-    # A landing string meshed finely enough that one solve takes a while.
-    scene = spanrod.Scene.from_toml(LANDING).with_values({"rod.element_length": 2.0})
-    spanrod.solve(scene)
+def _two_threads_ratio(work):
+    """Wall time of `work` on two threads at once over its time on one."""
 
-    def timed(n_threads):
-        threads = [threading.Thread(target=spanrod.solve, args=(scene,)) for _ in range(n_threads)]
+    def timed(n):
+        threads = [threading.Thread(target=work) for _ in range(n)]
         t0 = time.perf_counter()
         for t in threads:
             t.start()
@@ -278,18 +277,17 @@ def test_the_gil_is_released_while_solving():
             t.join()
         return time.perf_counter() - t0
 
-    # Best of five, against the other load of a shared machine. Holding the
-    # GIL, two solves take at least twice one; released, about one on two
-    # free cores.
-    ratios = []
-    for _ in range(5):
-        one = timed(1)
-        two = timed(2)
-        ratios.append(two / one)
-    assert min(ratios) < 1.7, ratios
+    one = timed(1)
+    return timed(2) / one
 
-    # And Python runs meanwhile: a loop on this thread counts while another
-    # thread solves (holding the GIL it would not count at all).
+
+def test_the_gil_is_released_while_solving():
+    # A landing string meshed finely enough that one solve takes ~0.1 s.
+    scene = spanrod.Scene.from_toml(LANDING).with_values({"rod.element_length": 2.0})
+    spanrod.solve(scene)
+
+    # Python runs meanwhile: a loop on this thread counts while another
+    # thread solves (were the GIL held, it could not count at all).
     done = threading.Event()
     count = 0
 
@@ -303,6 +301,24 @@ def test_the_gil_is_released_while_solving():
         count += 1
     t.join()
     assert count > 1000
+
+    # Two solves at once take clearly less than twice one. Holding the GIL
+    # they would take twice one whatever the machine; released, about one
+    # when two cores are free. A control that releases the GIL for certain
+    # (hashlib on a large buffer) says whether two cores are free: on a
+    # machine busy with other work the ratio cannot tell, and is not judged.
+    data = bytes(range(256)) * 200_000
+
+    def control():
+        hashlib.sha256(data).digest()
+
+    solves, controls = [], []
+    for _ in range(5):
+        controls.append(_two_threads_ratio(control))
+        solves.append(_two_threads_ratio(lambda: spanrod.solve(scene)))
+    if min(controls) > 1.6:
+        pytest.skip(f"two cores are not free now (control ratios {controls}); solve ratios {solves}")
+    assert min(solves) < 1.7, (solves, controls)
 
 
 # --- sweeps ---------------------------------------------------------------------
