@@ -21,7 +21,7 @@ fn read(rel: &str) -> String {
 }
 
 /// The reference pages: what is true now, and how to reproduce it.
-const REFERENCE_PAGES: [&str; 9] = [
+const REFERENCE_PAGES: [&str; 10] = [
     "docs/theory.md",
     "docs/discretisation.md",
     "docs/scene.md",
@@ -29,6 +29,7 @@ const REFERENCE_PAGES: [&str; 9] = [
     "docs/verification.md",
     "docs/landing-string.md",
     "docs/guide.md",
+    "docs/python.md",
     "benches/README.md",
     "README.md",
 ];

@@ -296,11 +296,12 @@ fn solve_chain(
             && newton.set_options(scene.solver.apply(direct())).is_ok()
         {
             guess.clone_from(x0);
-            if let [(a, xa), (b, xb)] = &history[..] {
-                if secant(*a, *b, p) && xa.len() == guess.len() {
-                    for i in 0..guess.len() {
-                        guess[i] += xb[i] - xa[i];
-                    }
+            if let [(a, xa), (b, xb)] = &history[..]
+                && secant(*a, *b, p)
+                && xa.len() == guess.len()
+            {
+                for i in 0..guess.len() {
+                    guess[i] += xb[i] - xa[i];
                 }
             }
             if let Ok((x, report)) = newton.solve(&guess) {
