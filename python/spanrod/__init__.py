@@ -356,5 +356,10 @@ def sweep(
     keys, rows, index = _case_rows(cases)
     if threads is None:
         threads = os.cpu_count() or 1
-    columns = _spanrod.sweep_cases(_inner(scene), keys, rows, int(chain), int(threads))
-    return pd.DataFrame(columns, index=index)
+    return pd.DataFrame(_sweep_columns(scene, keys, rows, chain, threads), index=index)
+
+
+def _sweep_columns(scene: Scene, keys: List[str], rows: List[List[float]], chain: int, threads: int) -> Dict[str, list]:
+    """The columns of :func:`sweep`'s table as lists (what a Dask task
+    returns: plain lists pickle cheaply)."""
+    return _spanrod.sweep_cases(_inner(scene), keys, rows, int(chain), int(threads))

@@ -18,9 +18,10 @@ import spanrod
 __all__ = ["run_cases"]
 
 
-def _solve_chunk(scene: "spanrod.Scene", chunk: Any, chain: int):
-    # One chunk is one chain: the same chains as the unchunked table.
-    return spanrod.sweep(scene, chunk, chain=chain, threads=1)
+def _solve_chunk(scene: "spanrod.Scene", keys, rows, chain: int):
+    # One chunk is one chain: the same chains as the unchunked table. Plain
+    # lists in and out: they pickle faster than DataFrames.
+    return spanrod._sweep_columns(scene, keys, rows, chain, 1)
 
 
 def run_cases(client: Any, scene: "spanrod.Scene", cases: Any, chunk: int = spanrod.CHAIN):
@@ -37,19 +38,25 @@ def run_cases(client: Any, scene: "spanrod.Scene", cases: Any, chunk: int = span
 
     Returns:
         the table :func:`spanrod.sweep` returns, rows in the order of ``cases``.
+
+    Raises:
+        spanrod.SceneError: a bad key or value (from the first chunk that has one).
+        ValueError: ``chunk`` below 1.
     """
     import pandas as pd
 
     if int(chunk) < 1:
         raise ValueError(f"chunk = {chunk}: must be at least 1")
     chunk = int(chunk)
-    if not isinstance(cases, pd.DataFrame):
-        cases = pd.DataFrame(list(cases))
-    pieces = [cases.iloc[i : i + chunk] for i in range(0, len(cases), chunk)]
-    if not pieces:
-        return spanrod.sweep(scene, cases, chain=chunk, threads=1)
+    keys, rows, index = spanrod._case_rows(cases)
+    pieces = [rows[i : i + chunk] for i in range(0, len(rows), chunk)]
     # A key of its own (hash=False): two calls on the same scene must not
     # share, and release, one scattered copy.
     [remote_scene] = client.scatter([scene], broadcast=True, hash=False)
-    futures = client.map(_solve_chunk, [remote_scene] * len(pieces), pieces, [chunk] * len(pieces), pure=False)
-    return pd.concat(client.gather(futures))
+    n = len(pieces)
+    futures = client.map(_solve_chunk, [remote_scene] * n, [keys] * n, pieces, [chunk] * n, pure=False)
+    parts = client.gather(futures)
+    if not parts:  # an empty table: its columns, from the scene alone
+        parts = [spanrod._sweep_columns(scene, keys, rows, chunk, 1)]
+    columns = {name: [v for part in parts for v in part[name]] for name in parts[0]}
+    return pd.DataFrame(columns, index=index)
