@@ -94,14 +94,15 @@ class Scene:
     @classmethod
     def from_toml(cls, source: Union[str, "os.PathLike[str]"]) -> "Scene":
         """Reads a scene from TOML: a path (a ``pathlib.Path``, or a string
-        naming an existing file) or the TOML text itself.
+        of one line without ``=``: no TOML scene is that short) or the TOML
+        text itself.
 
         Raises :class:`SceneError` naming the key, the value and the rule (a
         syntax error names the line and column); ``OSError`` when a file
-        cannot be read.
+        cannot be read (``FileNotFoundError`` for a path that names none).
         """
         if isinstance(source, os.PathLike) or (
-            isinstance(source, str) and "\n" not in source and os.path.isfile(source)
+            isinstance(source, str) and "\n" not in source and "=" not in source
         ):
             with open(source, encoding="utf-8") as f:
                 text = f.read()

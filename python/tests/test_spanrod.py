@@ -113,6 +113,8 @@ def test_a_scene_reads_from_text_path_and_dict_alike():
         spanrod.Scene.from_toml(str(CANTILEVER)),
         spanrod.Scene.from_toml(CANTILEVER),
     ]
+    with pytest.raises(FileNotFoundError):
+        spanrod.Scene.from_toml(str(CANTILEVER) + ".missing")
     scenes.append(spanrod.Scene.from_dict(scenes[0].to_dict()))
     scenes.append(spanrod.Scene.from_toml(scenes[0].to_toml()))
     ref = spanrod.solve(scenes[0])
@@ -265,25 +267,23 @@ def test_arguments_results_and_errors_pickle():
 # --- the GIL --------------------------------------------------------------------
 
 
-def _two_threads_ratio(work):
-    """Wall time of `work` on two threads at once over its time on one."""
+def _fine_landing_string():
+    # Meshed finely enough that one solve takes ~0.1 s.
+    return spanrod.Scene.from_toml(LANDING).with_values({"rod.element_length": 2.0})
 
-    def timed(n):
-        threads = [threading.Thread(target=work) for _ in range(n)]
-        t0 = time.perf_counter()
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        return time.perf_counter() - t0
 
-    one = timed(1)
-    return timed(2) / one
+def _ratio(run):
+    """Wall time of `run(2)` (two solves at once) over that of `run(1)`."""
+    t0 = time.perf_counter()
+    run(1)
+    one = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    run(2)
+    return (time.perf_counter() - t0) / one
 
 
 def test_the_gil_is_released_while_solving():
-    # A landing string meshed finely enough that one solve takes ~0.1 s.
-    scene = spanrod.Scene.from_toml(LANDING).with_values({"rod.element_length": 2.0})
+    scene = _fine_landing_string()
     spanrod.solve(scene)
 
     # Python runs meanwhile: a loop on this thread counts while another
@@ -302,23 +302,35 @@ def test_the_gil_is_released_while_solving():
     t.join()
     assert count > 1000
 
-    # Two solves at once take clearly less than twice one. Holding the GIL
-    # they would take twice one whatever the machine; released, about one
-    # when two cores are free. A control that releases the GIL for certain
-    # (hashlib on a large buffer) says whether two cores are free: on a
-    # machine busy with other work the ratio cannot tell, and is not judged.
+    # Two threads solving at once finish in clearly less than twice one
+    # solve's time. Holding the GIL they would take twice one whatever the
+    # machine; released, about one when two cores are free. On cores busy
+    # with other work the ratio moves from round to round, so up to ten
+    # rounds are timed and the first below 1.7 passes. None below: a control
+    # that releases the GIL for certain (hashlib on a large buffer), timed in
+    # each round, says whether two cores were ever free; if they were, the
+    # solve should have shown it.
+    def threads(work):
+        def run(n):
+            workers = [threading.Thread(target=work) for _ in range(n)]
+            for w in workers:
+                w.start()
+            for w in workers:
+                w.join()
+
+        return run
+
     data = bytes(range(256)) * 200_000
-
-    def control():
-        hashlib.sha256(data).digest()
-
-    solves, controls = [], []
-    for _ in range(5):
-        controls.append(_two_threads_ratio(control))
-        solves.append(_two_threads_ratio(lambda: spanrod.solve(scene)))
-    if min(controls) > 1.6:
-        pytest.skip(f"two cores are not free now (control ratios {controls}); solve ratios {solves}")
-    assert min(solves) < 1.7, (solves, controls)
+    rounds = []
+    for _ in range(10):
+        c = _ratio(threads(lambda: hashlib.sha256(data).digest()))
+        t = _ratio(threads(lambda: spanrod.solve(scene)))
+        rounds.append((round(c, 2), round(t, 2)))
+        if t < 1.7:
+            return
+    if min(c for c, _ in rounds) > 1.3:
+        pytest.skip(f"two cores were never free (control, solve ratios: {rounds})")
+    pytest.fail(f"two threads took about twice one solve though two cores were free: {rounds}")
 
 
 # --- sweeps ---------------------------------------------------------------------
@@ -374,6 +386,9 @@ def test_sweep_errors_name_the_case():
     assert e.value.key == "rod.length" and e.value.value == "x"
     with pytest.raises(spanrod.SceneError):
         spanrod.sweep(scene, [])
+    # An empty DataFrame is an empty table with the columns of a full one.
+    empty = spanrod.sweep(scene, pd.DataFrame({"rod.length": []}))
+    assert len(empty) == 0 and list(empty.columns[:2]) == ["rod.length", "converged"]
     with pytest.raises(ValueError):
         spanrod.sweep(scene, [{"rod.length": 5.0}], chain=0)
 
