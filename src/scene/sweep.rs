@@ -592,6 +592,43 @@ mod tests {
     use super::*;
 
     #[test]
+    fn shards_are_contiguous_blocks_of_whole_chains_covering_the_table() {
+        for rows in [0usize, 1, 7, 23, 50, 200, 201] {
+            let cases = Cases {
+                keys: vec!["a".into()],
+                rows: (0..rows).map(|i| vec![i as f64]).collect(),
+            };
+            for chain in [1usize, 4, 25, 1000] {
+                for n in [1usize, 2, 3, 7, 64] {
+                    let mut next = 0;
+                    for k in 1..=n {
+                        let r = cases.shard(k, n, chain);
+                        assert_eq!(r.start, next, "rows {rows} chain {chain} shard {k}/{n}");
+                        assert!(r.start % chain == 0 || r.start == rows);
+                        next = r.end;
+                    }
+                    assert_eq!(next, rows, "rows {rows} chain {chain} of {n}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_case_table_names_the_line_the_key_and_the_value() {
+        let c = Cases::parse_csv("a,b\n1,2\n\n3, 4.5\n").unwrap();
+        assert_eq!(c.keys, ["a", "b"]);
+        assert_eq!(c.rows, [vec![1.0, 2.0], vec![3.0, 4.5]]);
+        let e = Cases::parse_csv("a,b\n1,2\n3,inf\n").unwrap_err();
+        assert_eq!(e, "line 3, b: \"inf\" is not a finite number");
+        assert!(Cases::parse_csv("").is_err());
+        assert!(
+            Cases::parse_csv("a,,b\n1,2,3\n")
+                .unwrap_err()
+                .contains("column 2")
+        );
+    }
+
+    #[test]
     fn vary_includes_stop_and_chains_cover_the_grid() {
         let v = Vary::parse("effects.1.direction=-180:180:30").unwrap();
         assert_eq!(v.values.len(), 13);
