@@ -604,7 +604,7 @@ mod tests {
                     for k in 1..=n {
                         let r = cases.shard(k, n, chain);
                         assert_eq!(r.start, next, "rows {rows} chain {chain} shard {k}/{n}");
-                        assert!(r.start % chain == 0 || r.start == rows);
+                        assert!(r.start.is_multiple_of(chain) || r.start == rows);
                         next = r.end;
                     }
                     assert_eq!(next, rows, "rows {rows} chain {chain} of {n}");
