@@ -220,6 +220,10 @@ fn solve_predicted(model: &Model, set: &dyn KernelSet, options: Options) -> Opti
     report.stop = correction.stop;
     report.residual = correction.residual;
     report.seconds += correction.seconds;
+    // The path's count holds for the correction's answer, next to the path's
+    // end; the sign of `det J` of another scheme's Jacobian is not the
+    // path's, and the correction keeps none.
+    report.det_sign = correction.det_sign;
     Some(Solution {
         model: model.clone(),
         x,
@@ -289,7 +293,8 @@ pub fn solve_on_own_path(
         let result = newton.solve(&x1);
         newton.system.hold_distributed_loads = false;
         let result = result.and_then(|(x, r)| check_free_mode(&mut newton, x, r));
-        if let Ok((x, report)) = result {
+        if let Ok((x, mut report)) = result {
+            start_not_unloaded(&mut report);
             return balanced(Solution {
                 model: newton.system.model.clone(),
                 x,
@@ -322,13 +327,14 @@ pub fn solve_from(
     }
     let mut system = System::new(model, set);
     let mut newton = Newton::new(&mut system, options)?;
-    let (x, report) = match newton
+    let (x, mut report) = match newton
         .solve(start)
         .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
     {
         Ok(v) => v,
         Err(e) => return Err(name_free_mode(&newton.system.model, e)),
     };
+    start_not_unloaded(&mut report);
     balanced(Solution {
         model: newton.system.model.clone(),
         x,
@@ -336,6 +342,17 @@ pub fn solve_from(
         start: None,
         predictor: None,
     })
+}
+
+/// A load path that began at a state other than the model's unloaded start
+/// (a caller's state, the homotopy's cantilever) counts from a state whose
+/// stability is not known: the count's verdict is replaced, unless it is
+/// already undetermined for another reason.
+fn start_not_unloaded(report: &mut SolveReport) {
+    use crate::newton::{Stability, Undetermined};
+    if !matches!(report.stability, Stability::Undetermined(_)) {
+        report.stability = Stability::Undetermined(Undetermined::StartNotUnloaded);
+    }
 }
 
 /// A singular Jacobian where the model leaves a rigid motion free becomes the

@@ -36,7 +36,8 @@ pub fn render(r: &Results) -> String {
         })
         .collect();
     let e = r.ends;
-    // Critical points the load path crossed: the equilibrium may be unstable.
+    // Critical points the load path crossed, located and classified; the
+    // stability of the answer is `stability`.
     let crossings: Vec<Value> = r
         .report
         .sign_changes
@@ -49,6 +50,8 @@ pub fn render(r: &Results) -> String {
                     rodcore::newton::Crossing::Determinant => "determinant",
                     rodcore::newton::Crossing::PairedEigenvalues => "paired_eigenvalues",
                 },
+                "kind": c.kind.name(),
+                "located": c.located,
             })
         })
         .collect();
@@ -61,6 +64,12 @@ pub fn render(r: &Results) -> String {
         "seconds": r.seconds,
         "load_steps": r.report.path.len(),
         "critical_points": crossings,
+        "stability": r.report.stability.name(),
+        "unstable_directions": r.report.stability.unstable_directions(),
+        "stability_reason": match r.report.stability {
+            rodcore::newton::Stability::Undetermined(why) => Some(why.to_string()),
+            _ => None,
+        },
         "crossings_relaxed": r.report.crossings_relaxed,
         "load_path_scheme": r.load_path_scheme,
         "correction_iterations": r.correction_iterations,

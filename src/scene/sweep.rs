@@ -9,7 +9,7 @@ use super::{Scene, path};
 use crate::kernels::Generated;
 use rodcore::assembly::System;
 use rodcore::model::Model;
-use rodcore::newton::{Newton, Options};
+use rodcore::newton::{Newton, Options, Stability, Undetermined};
 use rodcore::solution::{Solution, direct};
 
 /// One varied key and its values (STOP included).
@@ -87,6 +87,10 @@ pub struct Point {
     pub iterations: usize,
     /// Outputs in the order of [`output_names`]; NaN where not converged.
     pub outputs: Vec<f64>,
+    /// The stability of the point's equilibrium (`None` when it failed). A
+    /// warm start carries the chain's previous point's verdict when the sign
+    /// of `det J` is the same at both; otherwise it is undetermined.
+    pub stability: Option<Stability>,
     /// Why the point failed; `None` when it converged.
     pub error: Option<String>,
 }
@@ -243,6 +247,7 @@ fn solve_chain(
         values: values(p),
         converged: false,
         warm: false,
+        stability: None,
         iterations: 0,
         outputs: vec![f64::NAN; names],
         error: Some(e),
@@ -268,6 +273,9 @@ fn solve_chain(
     // The last two solved points (grid index, state), for a secant predictor
     // along straight runs of the chain.
     let mut previous: Option<Vec<f64>> = None;
+    // The last solved point's stability and sign of `det J`: a warm start
+    // is a step of a continuation in the swept values from it.
+    let mut last_stability: Option<(Stability, f64)> = None;
     let mut history: Vec<([usize; 2], Vec<f64>)> = vec![];
     let mut guess = vec![];
     for (k, &p) in chain.iter().enumerate() {
@@ -299,7 +307,8 @@ fn solve_chain(
                     }
                 }
             }
-            if let Ok((x, report)) = newton.solve(&guess) {
+            if let Ok((x, mut report)) = newton.solve(&guess) {
+                report.stability = chained_stability(last_stability, &model, report.det_sign);
                 solved = Some((
                     Solution {
                         model: model.clone(),
@@ -322,6 +331,7 @@ fn solve_chain(
         match result {
             Ok((solution, warm)) => {
                 previous = Some(solution.x.clone());
+                last_stability = Some((solution.report.stability, solution.report.det_sign));
                 history.push((scenes[p].1, solution.x.clone()));
                 if history.len() > 2 {
                     history.remove(0);
@@ -333,6 +343,7 @@ fn solve_chain(
                         values: values(p),
                         converged: true,
                         warm,
+                        stability: Some(solution.report.stability),
                         iterations: solution.report.iterations.len(),
                         outputs: outputs(scene, &solution),
                         error: None,
@@ -344,6 +355,24 @@ fn solve_chain(
         tick();
     }
     out
+}
+
+/// The stability of a warm-started point of a chain: the previous point's
+/// when `det J` has the same sign at both (no crossing of an odd number of
+/// real eigenvalues between them; a pair crossing, as of the two bending
+/// modes of an isotropic section, is not seen), undetermined otherwise, and
+/// undetermined for a load that is not conservative.
+fn chained_stability(last: Option<(Stability, f64)>, model: &Model, det_sign: f64) -> Stability {
+    if let Some(load) = model.non_conservative() {
+        return Stability::Undetermined(Undetermined::NonConservative(load));
+    }
+    match last {
+        Some((s, sign)) if sign != 0.0 && sign == det_sign => s,
+        Some((_, sign)) if sign != 0.0 && det_sign != 0.0 => {
+            Stability::Undetermined(Undetermined::SignChangedInChain)
+        }
+        _ => Stability::Undetermined(Undetermined::NoLoadPath),
+    }
 }
 
 /// Solves every point; `tick` is called once per point (from any thread).
@@ -379,6 +408,7 @@ pub fn run(
                 values: vec![],
                 converged: false,
                 warm: false,
+                stability: None,
                 iterations: 0,
                 outputs: vec![],
                 error: Some("the chain's thread panicked".to_string()),

@@ -251,11 +251,33 @@ pub fn run(args: &Args) -> ExitCode {
                 "a pair of eigenvalues of J passed through zero"
             }
         };
+        let kind = match c.kind {
+            rodcore::newton::CriticalKind::Fold { maximum: true } => "a fold (limit point)",
+            rodcore::newton::CriticalKind::Fold { maximum: false } => {
+                "a fold (limit point, the load falling before it)"
+            }
+            rodcore::newton::CriticalKind::SimpleBifurcation => "a simple bifurcation",
+            rodcore::newton::CriticalKind::RepeatedEigenvalue => {
+                "a bifurcation of a repeated eigenvalue (symmetry)"
+            }
+        };
         outln!(
-            "warning    {how} between load fractions {:.4} and {:.4}: a fold or bifurcation was crossed, the equilibrium may be unstable",
+            "critical   {how} between load fractions {:.9} and {:.9}{}: {kind} on the load path",
             c.from_lambda,
-            c.to_lambda
+            c.to_lambda,
+            if c.located { " (located)" } else { "" }
         );
+    }
+    match r.stability {
+        rodcore::newton::Stability::Stable => outln!(
+            "stability  stable: no unstable direction (counted along the load path from the unloaded start)"
+        ),
+        rodcore::newton::Stability::Unstable { directions } => outln!(
+            "warning    the equilibrium is unstable: {directions} unstable direction(s); a slowly loaded rod would not stay in this shape"
+        ),
+        rodcore::newton::Stability::Undetermined(why) => {
+            outln!("stability  undetermined: {why}")
+        }
     }
     if r.crossings_relaxed {
         outln!(

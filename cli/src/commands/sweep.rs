@@ -188,7 +188,12 @@ pub fn run(args: &Args) -> ExitCode {
         let mut head: Vec<String> = vary.iter().map(|v| v.key.clone()).collect();
         head.push("converged".into());
         head.extend(names.iter().map(|n| n.to_string()));
-        head.extend(["iterations".into(), "warm".into()]);
+        head.extend([
+            "iterations".into(),
+            "warm".into(),
+            "stability".into(),
+            "unstable_directions".into(),
+        ]);
         let _ = writeln!(s, "{}", head.join(","));
         for p in &points {
             let mut row: Vec<String> = p.values.iter().map(|v| v.to_string()).collect();
@@ -196,6 +201,12 @@ pub fn run(args: &Args) -> ExitCode {
             row.extend(p.outputs.iter().map(|v| format!("{v:e}")));
             row.push(p.iterations.to_string());
             row.push(p.warm.to_string());
+            row.push(p.stability.map_or("", |s| s.name()).to_string());
+            row.push(
+                p.stability
+                    .and_then(|s| s.unstable_directions())
+                    .map_or(String::new(), |d| d.to_string()),
+            );
             let _ = writeln!(s, "{}", row.join(","));
         }
         files.push((path.clone(), s));

@@ -17,7 +17,7 @@ pub use blocks::{Ramped, SlotParams, TermBlock};
 pub use end_rows::{EndRowInstance, MovingReference, Quantity, Ramp, roll_is_gauge};
 
 use crate::effects::Effect;
-use crate::ends::{Condition, End, EndConditions, EndSpec};
+use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
 use crate::error::{ModelError, StructureChange};
 use crate::kernel::{ElementTerm, MAX_ELEMENT_PARAMS};
 use crate::layout::Layout;
@@ -316,6 +316,53 @@ impl Model {
         };
         let restrained = self.effects.iter().any(|e| e.restrains_spin(&across));
         (!restrained && !moments).then_some("rigid rotation about the chord through P0 and PL")
+    }
+
+    /// The first load of the model that is not conservative, in words, or
+    /// `None` when every load derives from a potential (dead forces,
+    /// translational springs, prescribed displacements). Follower end loads
+    /// and Morison loads depend on the state in a way no potential gives; a
+    /// moment of fixed axes (at an end, per length or at a node) is not
+    /// conservative for finite rotations in 3D, and neither is a rotational
+    /// spring acting on a rotation-vector component. Where one acts, the
+    /// count of crossings along the load path does not tell stability
+    /// (`docs/solver.md`, "Stability").
+    pub fn non_conservative(&self) -> Option<&'static str> {
+        for e in &self.effects {
+            match e {
+                Effect::Hydro(_) | Effect::HydroProfile { .. } => {
+                    return Some("the Morison load of current and waves");
+                }
+                Effect::DistributedMoment { per_length, frame } if norm3(*per_length) > 0.0 => {
+                    return Some(match frame {
+                        LoadFrame::Follower => "a follower distributed moment",
+                        LoadFrame::Dead => "a distributed moment of fixed axes",
+                    });
+                }
+                Effect::PointMoment { moment, .. } if norm3(*moment) > 0.0 => {
+                    return Some("a point moment of fixed axes");
+                }
+                _ => {}
+            }
+        }
+        for spec in [&self.ends.p0, &self.ends.pl] {
+            for (d, c) in spec.conditions.iter().enumerate() {
+                match c {
+                    Condition::Load {
+                        value,
+                        frame: LoadFrame::Follower,
+                    } if *value != 0.0 => return Some("a follower end load"),
+                    Condition::Load { value, .. } if *value != 0.0 && d >= 3 => {
+                        return Some("an end moment of fixed axes");
+                    }
+                    Condition::Spring { .. } if d >= 3 => {
+                        return Some("a rotational spring on a rotation-vector component");
+                    }
+                    _ => {}
+                }
+            }
+        }
+        None
     }
 
     /// The rod: geometry, mesh and sections.

@@ -106,7 +106,7 @@ impl Newton<'_, '_> {
         &mut self,
         x: &mut [f64],
         report: &mut SolveReport,
-    ) -> Result<(), (Fail, f64)> {
+    ) -> Result<f64, (Fail, f64)> {
         let n = x.len();
         self.system.anchor_start(x);
         let per_step = self.options.max_iterations;
@@ -153,12 +153,27 @@ impl Newton<'_, '_> {
                                 dl = 0.5 * (target - lambda);
                                 continue;
                             }
-                            if let Some(crossing) = crossing {
-                                report.sign_changes.push(SignChange {
-                                    from_lambda: lambda,
-                                    to_lambda: target,
-                                    crossing,
-                                });
+                            if let Some(seen) = crossing {
+                                // The secant predictor after the crossing spans
+                                // the bracket's upper end and the point before
+                                // the step, not the short bracket.
+                                if !have_prev {
+                                    self.x_prev.copy_from_slice(x);
+                                    lambda_prev = lambda;
+                                }
+                                let (change, s_b, b) =
+                                    self.locate(x, lambda, target, sign, s, seen, report);
+                                match change {
+                                    Some(c) => report.sign_changes.push(c),
+                                    None => report.unconfirmed_crossings += 1,
+                                }
+                                sign = s_b;
+                                lambda = b;
+                                // A secant over a bracket far shorter than the
+                                // next step would amplify the points' own
+                                // convergence error: start from the point.
+                                have_prev = b - lambda_prev >= 0.5 * dl;
+                                continue;
                             }
                             sign = s;
                             self.commit_spectrum();
@@ -235,8 +250,11 @@ impl Newton<'_, '_> {
                                             from_lambda: lambda,
                                             to_lambda: 1.0,
                                             crossing,
+                                            kind: kind(crossing, lambda > lambda_prev, true),
+                                            located: false,
                                         });
                                     }
+                                    sign = s1;
                                     x.copy_from_slice(&landing);
                                     self.tangent = landing;
                                     lambda = 1.0;
@@ -273,6 +291,8 @@ impl Newton<'_, '_> {
                                     from_lambda: lambda,
                                     to_lambda: l_new,
                                     crossing,
+                                    kind: kind(crossing, lambda > lambda_prev, l_new > lambda),
+                                    located: false,
                                 });
                             }
                             sign = s;
@@ -306,6 +326,120 @@ impl Newton<'_, '_> {
                 }
             }
         }
-        Ok(())
+        Ok(sign)
+    }
+
+    /// Refines a natural step from `lo` (the accepted state `x`, its `det J`
+    /// sign `sign_lo`) to `hi` (the converged state in `guess`, sign
+    /// `sign_hi`) across which `seen` was flagged: bisection in the load
+    /// factor, each midpoint solved from the interpolated states, the half
+    /// that still holds the crossing kept, until the bracket is
+    /// [`LOCATE_TOLERANCE`] long. Every midpoint below the crossing is
+    /// accepted on the path. A flag of the eigenvalue follower is confirmed
+    /// only when the smallest eigenvalue magnitude at the final bracket is
+    /// below [`CONFIRM_RATIO`] times the larger of those at the step's ends:
+    /// an eigenvalue that crosses zero inside a step of length `h` is about
+    /// `LOCATE_TOLERANCE / h` (1e-6 at h = 1/64) of its size at the ends near
+    /// the bracket, while a follower whose subspace merely turned finds
+    /// nothing near zero there. Returns the crossing (`None` when not
+    /// confirmed), the sign of `det J` at the bracket's upper end and that
+    /// end's load factor; on return `x` holds the state there, which is on
+    /// the path.
+    #[allow(clippy::too_many_arguments)]
+    fn locate(
+        &mut self,
+        x: &mut [f64],
+        lo: f64,
+        hi: f64,
+        sign_lo: f64,
+        sign_hi: f64,
+        seen: Crossing,
+        report: &mut SolveReport,
+    ) -> (Option<SignChange>, f64, f64) {
+        let n = x.len();
+        let ends_near = self.committed_near.max(self.last_near);
+        self.bracket.copy_from_slice(&self.guess);
+        let (mut a, mut b) = (lo, hi);
+        let mut located = true;
+        while b - a > LOCATE_TOLERANCE {
+            let mid = 0.5 * (a + b);
+            if !(mid > a && mid < b) {
+                break;
+            }
+            let t = (mid - a) / (b - a);
+            for i in 0..n {
+                self.guess[i] = x[i] + t * (self.bracket[i] - x[i]);
+            }
+            let mut guess = std::mem::take(&mut self.guess);
+            let result = self.newton(&mut guess, mid, report);
+            self.guess = guess;
+            let Ok(s) = result else {
+                located = false;
+                break;
+            };
+            let eigen = self.eigen_crossed();
+            let crossed = match seen {
+                Crossing::Determinant => s != sign_lo,
+                Crossing::PairedEigenvalues => eigen,
+            };
+            if crossed {
+                b = mid;
+                self.bracket.copy_from_slice(&self.guess);
+            } else {
+                self.commit_spectrum();
+                x.copy_from_slice(&self.guess);
+                report.path.push(mid);
+                a = mid;
+            }
+        }
+        // The bracket's upper end is accepted on the path: solved again (it
+        // converged, so one evaluation and factorisation) for its factors,
+        // its sign and its follower point.
+        self.guess.copy_from_slice(&self.bracket);
+        let mut guess = std::mem::take(&mut self.guess);
+        let again = self.newton(&mut guess, b, report);
+        self.guess = guess;
+        let fallback = match seen {
+            _ if b == hi => sign_hi,
+            Crossing::Determinant => -sign_lo,
+            Crossing::PairedEigenvalues => sign_lo,
+        };
+        let s_b = again.unwrap_or(fallback);
+        self.eigen_crossed();
+        let bracket_near = self.committed_near.min(self.last_near);
+        let confirmed = match seen {
+            Crossing::Determinant => true,
+            Crossing::PairedEigenvalues => bracket_near <= CONFIRM_RATIO * ends_near,
+        };
+        self.commit_spectrum();
+        x.copy_from_slice(&self.guess);
+        report.path.push(b);
+        let change = confirmed.then_some(SignChange {
+            from_lambda: a,
+            to_lambda: b,
+            crossing: seen,
+            kind: kind(seen, true, true),
+            located: located && b - a <= LOCATE_TOLERANCE,
+        });
+        (change, s_b, b)
+    }
+}
+
+/// Eigenvalue magnitudes at a located bracket against those at the step's
+/// ends below which a flag of the follower is a crossing ([`Newton::locate`]).
+pub const CONFIRM_RATIO: f64 = 1e-4;
+
+/// The kind of a crossing seen between two points of the path, from whether
+/// the load factor rose before and after it.
+fn kind(seen: Crossing, rising_before: bool, rising_after: bool) -> CriticalKind {
+    if rising_before != rising_after {
+        CriticalKind::Fold {
+            maximum: rising_before,
+        }
+    } else {
+        match seen {
+            Crossing::Determinant => CriticalKind::SimpleBifurcation,
+            Crossing::PairedEigenvalues => CriticalKind::RepeatedEigenvalue,
+        }
     }
 }

@@ -23,7 +23,10 @@ use crate::model::Model;
 use factor::{Halves, Linear, analyse};
 use linear::LinearError;
 pub use options::{Elimination, LinearChoice, Options, Strategy};
-pub use report::{Crossing, Iteration, SignChange, SolveError, SolveReport, StopReason};
+pub use report::{
+    CriticalKind, Crossing, Iteration, LOCATE_TOLERANCE, SignChange, SolveError, SolveReport,
+    Stability, StopReason, Undetermined,
+};
 use spectrum::Spectrum;
 use std::time::Instant;
 use worker::Worker;
@@ -118,6 +121,14 @@ pub struct Newton<'s, 'k> {
     /// The eigenvalues nearest zero, followed along the path when a section has
     /// `A = B` (where the bending modes cross zero in pairs).
     spectrum: Option<Spectrum>,
+    /// The state at the upper end of a bracket being refined
+    /// (`Newton::locate`).
+    bracket: Vec<f64>,
+    /// The smallest eigenvalue magnitude of `J` the follower estimated at
+    /// the last accepted point and at the last point computed (infinite when
+    /// not followed).
+    committed_near: f64,
+    last_near: f64,
     /// The two-sided elimination's second thread and scratch, when it runs.
     halves: Option<Halves>,
     pub(crate) options: Options,
@@ -144,6 +155,9 @@ impl<'s, 'k> Newton<'s, 'k> {
             guess: vec![0.0; n],
             tangent: vec![0.0; n],
             d_lambda: vec![0.0; n],
+            bracket: vec![0.0; n],
+            committed_near: f64::INFINITY,
+            last_near: f64::INFINITY,
             halves,
             options,
         })
@@ -382,6 +396,28 @@ impl<'s, 'k> Newton<'s, 'k> {
         })
     }
 
+    /// The stability of the end of a load path that began at a stable
+    /// unloaded state (`docs/solver.md`, "Stability"): the number of
+    /// unstable directions is the sum of the changes its critical points
+    /// make ([`CriticalKind::change`]), unless a load is not conservative or
+    /// the path stepped across critical points.
+    fn path_stability(&self, report: &SolveReport) -> Stability {
+        if let Some(load) = self.system.model.non_conservative() {
+            return Stability::Undetermined(Undetermined::NonConservative(load));
+        }
+        if report.crossings_relaxed {
+            return Stability::Undetermined(Undetermined::CrossingsRelaxed);
+        }
+        let mut count = 0i64;
+        for c in &report.sign_changes {
+            count += c.kind.change();
+            if count < 0 {
+                return Stability::Undetermined(Undetermined::Inconsistent);
+            }
+        }
+        Stability::from_count(count)
+    }
+
     /// The tolerance of the load path's points short of full load
     /// ([`Options::path_tolerance`]).
     fn path_tolerance(&self) -> f64 {
@@ -397,16 +433,18 @@ impl<'s, 'k> Newton<'s, 'k> {
         let Some(spectrum) = self.spectrum.as_mut() else {
             return false;
         };
-        spectrum
-            .near_zero(|v| linear.solve(v))
-            .map(|z| z.crossed())
-            .unwrap_or(false)
+        let near = spectrum.near_zero(|v| linear.solve(v));
+        self.last_near = near
+            .filter(|z| z.count > 0)
+            .map_or(f64::INFINITY, |z| z.values[0].0.hypot(z.values[0].1));
+        near.map(|z| z.crossed()).unwrap_or(false)
     }
 
     /// The point just computed is accepted on the path.
     fn commit_spectrum(&mut self) {
         if let Some(s) = self.spectrum.as_mut() {
             s.commit();
+            self.committed_near = self.last_near;
         }
     }
 
@@ -420,10 +458,12 @@ impl<'s, 'k> Newton<'s, 'k> {
         };
         match self.options.strategy {
             Strategy::Direct => {
-                if let Err(f) = self.newton(&mut x, 1.0, &mut report) {
-                    return Err(fail(f, 1.0, report, &self.linear));
+                match self.newton(&mut x, 1.0, &mut report) {
+                    Ok(s) => report.det_sign = s,
+                    Err(f) => return Err(fail(f, 1.0, report, &self.linear)),
                 }
                 report.path.push(1.0);
+                report.stability = Stability::Undetermined(Undetermined::NoLoadPath);
             }
             Strategy::LoadPath => {
                 let mut result = self.load_path(&mut x, &mut report);
@@ -448,10 +488,11 @@ impl<'s, 'k> Newton<'s, 'k> {
                         result = second;
                     }
                 }
-                if let Err(f) = result {
-                    let (f, lambda) = f;
-                    return Err(fail(f, lambda, report, &self.linear));
+                match result {
+                    Ok(s) => report.det_sign = s,
+                    Err((f, lambda)) => return Err(fail(f, lambda, report, &self.linear)),
                 }
+                report.stability = self.path_stability(&report);
             }
         }
         self.converged(x, report, t0)

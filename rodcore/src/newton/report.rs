@@ -36,6 +36,162 @@ pub struct SignChange {
     pub to_lambda: f64,
     /// How the crossing was seen.
     pub crossing: Crossing,
+    /// What kind of critical point it is, from how the path passed it.
+    pub kind: CriticalKind,
+    /// Whether the bracket `[from_lambda, to_lambda]` was refined to
+    /// [`LOCATE_TOLERANCE`] in load factor (natural steps); `false`: the step
+    /// that crossed it (an arclength step, or a refinement whose Newton solve
+    /// failed).
+    pub located: bool,
+}
+
+/// A crossing on a natural continuation step is bisected until its bracket is
+/// this short in load factor.
+pub const LOCATE_TOLERANCE: f64 = 1e-8;
+
+/// The kind of a critical point crossed by the load path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CriticalKind {
+    /// A limit point: the load factor turned back across it (arclength
+    /// continuation). `maximum`: the load rose before and falls after it.
+    Fold {
+        /// The load factor was rising before the fold and falls after it.
+        maximum: bool,
+    },
+    /// One real eigenvalue crossed zero while the load kept its direction.
+    SimpleBifurcation,
+    /// Two eigenvalues crossed zero together (the two bending modes of an
+    /// isotropic section, `A = B`), the load keeping its direction.
+    RepeatedEigenvalue,
+}
+
+impl CriticalKind {
+    /// The change of the number of unstable directions across the point, as
+    /// the count of `docs/solver.md` ("Stability") reads it: a bifurcation
+    /// passed with the load rising or falling along the followed branch, and
+    /// a fold where the load rose before it, add their multiplicity; a fold
+    /// where the load fell before it removes one.
+    pub fn change(self) -> i64 {
+        match self {
+            CriticalKind::Fold { maximum: true } | CriticalKind::SimpleBifurcation => 1,
+            CriticalKind::Fold { maximum: false } => -1,
+            CriticalKind::RepeatedEigenvalue => 2,
+        }
+    }
+
+    /// Lower-case name used in the JSON (`fold`, `simple_bifurcation`,
+    /// `repeated_eigenvalue`).
+    pub fn name(self) -> &'static str {
+        match self {
+            CriticalKind::Fold { .. } => "fold",
+            CriticalKind::SimpleBifurcation => "simple_bifurcation",
+            CriticalKind::RepeatedEigenvalue => "repeated_eigenvalue",
+        }
+    }
+}
+
+/// The stability of the returned equilibrium, as the load path counts it
+/// (`docs/solver.md`, "Stability").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stability {
+    /// No unstable direction: the count along the path from the unloaded
+    /// start is zero.
+    Stable,
+    /// `directions` unstable directions (real eigenvalues of the reduced
+    /// stiffness below zero, counted with multiplicity).
+    Unstable {
+        /// How many.
+        directions: usize,
+    },
+    /// The count cannot vouch for the answer; the reason says why.
+    Undetermined(Undetermined),
+}
+
+/// Why the stability of an answer is not known.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Undetermined {
+    /// A load that is not conservative (follower end loads, Morison loads,
+    /// moments of fixed axis, rotational springs on rotation-vector
+    /// components): there is no energy whose minimum the count tells; the
+    /// string names the load.
+    NonConservative(&'static str),
+    /// Solved by Newton at full load from a given state, without a load path.
+    NoLoadPath,
+    /// The load path began at a state the caller gave (or at the
+    /// boundary-condition homotopy's cantilever), whose own stability is not
+    /// known.
+    StartNotUnloaded,
+    /// The path that stops at critical points failed and the answer came
+    /// from the path that steps across them (`crossings_relaxed`).
+    CrossingsRelaxed,
+    /// A fold where the load fell before it would leave fewer than zero
+    /// unstable directions: the count has lost track.
+    Inconsistent,
+    /// A warm start in a chain (a sweep) whose `det J` sign differs from the
+    /// previous point's: an odd number of crossings lies between them.
+    SignChangedInChain,
+}
+
+impl Stability {
+    /// `"stable"`, `"unstable"` or `"undetermined"` (the JSON's `stability`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Stability::Stable => "stable",
+            Stability::Unstable { .. } => "unstable",
+            Stability::Undetermined(_) => "undetermined",
+        }
+    }
+
+    /// The number of unstable directions: 0 when stable, `None` when
+    /// undetermined (the JSON's `unstable_directions`).
+    pub fn unstable_directions(&self) -> Option<usize> {
+        match self {
+            Stability::Stable => Some(0),
+            Stability::Unstable { directions } => Some(*directions),
+            Stability::Undetermined(_) => None,
+        }
+    }
+
+    /// From a count of unstable directions (negative: lost track).
+    pub fn from_count(count: i64) -> Stability {
+        match count {
+            0 => Stability::Stable,
+            c if c > 0 => Stability::Unstable {
+                directions: c as usize,
+            },
+            _ => Stability::Undetermined(Undetermined::Inconsistent),
+        }
+    }
+}
+
+impl std::fmt::Display for Undetermined {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Undetermined::NonConservative(load) => write!(
+                f,
+                "{load} is not conservative: no energy argument holds, so the count of crossings does not tell stability"
+            ),
+            Undetermined::NoLoadPath => {
+                write!(f, "solved at full load without a load path to count along")
+            }
+            Undetermined::StartNotUnloaded => write!(
+                f,
+                "the load path began at a state whose stability is not known (a given state or the boundary-condition homotopy)"
+            ),
+            Undetermined::CrossingsRelaxed => write!(
+                f,
+                "the load path stepped across critical points and may have changed branch"
+            ),
+            Undetermined::Inconsistent => write!(
+                f,
+                "the count of crossings along the load path fell below zero"
+            ),
+            Undetermined::SignChangedInChain => write!(
+                f,
+                "the sign of det J changed since the chain's previous point"
+            ),
+        }
+    }
 }
 
 /// The test that saw a crossing.
@@ -93,8 +249,21 @@ pub struct SolveReport {
     pub arclength_from: Option<f64>,
     /// Number of numerical LU factorisations of the Jacobian.
     pub factorizations: usize,
-    /// Critical points the load path crossed.
+    /// Critical points the load path crossed (each confirmed: a flag of the
+    /// eigenvalue follower that refinement does not confirm is counted in
+    /// `unconfirmed_crossings` instead).
     pub sign_changes: Vec<SignChange>,
+    /// Flags of the eigenvalue follower (`Crossing::PairedEigenvalues`) that
+    /// refinement of the step did not confirm: no eigenvalue of `J` came
+    /// near zero inside the step (the followed subspace turned). Not
+    /// crossings; not counted.
+    pub unconfirmed_crossings: usize,
+    /// The stability of the returned equilibrium (`docs/solver.md`,
+    /// "Stability"); `Undetermined(NoLoadPath)` until a solve sets it.
+    pub stability: Stability,
+    /// The sign of `det J` at the returned point (from its factorisation's
+    /// pivots), 0 when not known.
+    pub det_sign: f64,
     /// Why the solver stopped.
     pub stop: StopReason,
     /// Final scaled residual.
@@ -121,6 +290,9 @@ impl SolveReport {
             arclength_from: None,
             factorizations: 0,
             sign_changes: Vec::new(),
+            unconfirmed_crossings: 0,
+            stability: Stability::Undetermined(Undetermined::NoLoadPath),
+            det_sign: 0.0,
             stop: StopReason::MaxIterations,
             residual: f64::INFINITY,
             seconds: 0.0,

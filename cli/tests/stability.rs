@@ -1,0 +1,206 @@
+//! The stability of the returned equilibrium as data (`docs/solver.md`,
+//! "Stability"): the JSON's `stability` and `unstable_directions`, the
+//! summary's lines, the sweep CSV's `stability` column.
+//!
+//! The column is the clamped-free one of `column.rs`: along +Z, L = 10 m,
+//! EI = 100 N m², a dead axial tip load `P` (compression) and a lateral dead
+//! tip force `H` along +X; `P_cr = pi² EI / (4 L²)`.
+
+mod support;
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+const L: f64 = 10.0;
+const EI: f64 = 100.0;
+
+fn critical() -> f64 {
+    std::f64::consts::PI.powi(2) * EI / (4.0 * L * L)
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("spanrod-stability-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The column scene: `section` is the `[section]` table's stiffness lines.
+fn column_scene(p: f64, h: f64, n: usize, section: &str) -> String {
+    format!(
+        "[rod]\nlength = {L}\nelements = {n}\n[section]\n{section}\ntorsional_stiffness = 80.0\n\
+         [ends.p0]\npreset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\ntangent = [0.0, 0.0, 1.0]\n\
+         roll = 0.0\n[ends.pl]\npreset = \"free\"\nposition = [0.0, 0.0, {L}]\n\
+         tangent = [0.0, 0.0, 1.0]\nroll = 0.0\nz = {{ force = {} }}\nx = {{ force = {h} }}\n",
+        -p
+    )
+}
+
+const ISOTROPIC: &str = "bending_stiffness = 100.0";
+/// `A` = 100, `B` = 200 N m²: the stiffer plane buckles at 2 `P_cr`.
+const ANISOTROPIC: &str = "bending_stiffness_1 = 100.0\nbending_stiffness_2 = 200.0";
+
+/// Solves `scene` (text) with `spanrod solve --json`; stdout and the JSON.
+fn solve(d: &Path, scene: &str) -> (String, Value) {
+    let file = d.join("scene.toml");
+    std::fs::write(&file, scene).unwrap();
+    solve_file(d, &file)
+}
+
+fn solve_file(d: &Path, file: &Path) -> (String, Value) {
+    let json = d.join("out.json");
+    let stdout = support::spanrod_ok(&[&"solve", &file, &"--json", &json]);
+    let doc = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    (stdout, doc)
+}
+
+fn tip_x(doc: &Value) -> f64 {
+    let nodes = doc["nodes"].as_array().unwrap();
+    nodes.last().unwrap()["r"][0].as_f64().unwrap()
+}
+
+/// Above the critical load with a small imperfection (H = 1e-5 P, 40
+/// elements) the load path of the isotropic column ended nearly straight
+/// (measured: tip at x = -2.4e-4 m, on the side opposite to H) and exited 0
+/// with "the equilibrium may be unstable". A nearly straight column above
+/// `P_cr` has an unstable direction in each bending plane whose critical
+/// load it exceeds (both with A = B, the weaker one with A != B), and the
+/// answer must say so; had the path reached the buckled branch (the tip
+/// moved a large fraction of L) it must say stable.
+#[test]
+fn imperfect_column_above_its_critical_load_reports_its_stability() {
+    let d = dir("imperfect");
+    for (section, straight_directions) in [(ISOTROPIC, 2), (ANISOTROPIC, 1)] {
+        let p = 1.5 * critical();
+        let (stdout, doc) = solve(&d, &column_scene(p, 1e-5 * p, 40, section));
+        let x = tip_x(&doc);
+        eprintln!("{section}: tip x {x} m, stability {} {}", doc["stability"], doc["unstable_directions"]);
+        if x.abs() < 0.1 * L {
+            assert_eq!(doc["stability"], "unstable", "{section}: tip x {x} m\n{stdout}");
+            assert_eq!(
+                doc["unstable_directions"], straight_directions,
+                "{section}: {doc:#}"
+            );
+            assert!(stdout.contains("the equilibrium is unstable"), "{stdout}");
+        } else {
+            assert_eq!(doc["stability"], "stable", "{section}: tip x {x} m\n{stdout}");
+        }
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// At half its critical load the column is stable, whatever its section,
+/// and nothing warns.
+#[test]
+fn column_at_half_its_critical_load_is_stable() {
+    let d = dir("half");
+    for section in [ISOTROPIC, ANISOTROPIC] {
+        let p = 0.5 * critical();
+        let (stdout, doc) = solve(&d, &column_scene(p, 1e-3 * p, 40, section));
+        assert_eq!(doc["stability"], "stable", "{section}\n{stdout}");
+        assert_eq!(doc["unstable_directions"], 0, "{section}");
+        assert!(!stdout.contains("warning"), "{section}\n{stdout}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The perfect column past its critical load stays straight: with A != B one
+/// real eigenvalue crosses zero (det J changes sign), located to 1e-8 in load
+/// factor at the discrete critical load and classified a simple
+/// bifurcation; with A = B the two bending modes cross together, a repeated
+/// eigenvalue. The straight column at 1.5 P_cr (below the second mode,
+/// 9 P_cr) has one unstable direction per buckling mode crossed.
+#[test]
+fn perfect_column_past_buckling_is_unstable_with_its_crossings_located() {
+    let d = dir("perfect");
+    let p = 1.5 * critical();
+    for (section, kind, directions) in [
+        (ANISOTROPIC, "simple_bifurcation", 1),
+        (ISOTROPIC, "repeated_eigenvalue", 2),
+    ] {
+        let (stdout, doc) = solve(&d, &column_scene(p, 0.0, 40, section));
+        assert_eq!(doc["stability"], "unstable", "{section}\n{stdout}");
+        assert_eq!(doc["unstable_directions"], directions, "{section}\n{stdout}");
+        let points = doc["critical_points"].as_array().unwrap();
+        assert_eq!(points.len(), 1, "{section}: {doc:#}");
+        let c = &points[0];
+        assert_eq!(c["kind"], kind, "{c}");
+        assert_eq!(c["located"], true, "{c}");
+        let (from, to) = (c["from_lambda"].as_f64().unwrap(), c["to_lambda"].as_f64().unwrap());
+        assert!(to - from <= 1e-8 && to > from, "{section}: bracket [{from}, {to}]");
+        // The weaker plane (EI = 100) buckles first; the midpoint column of
+        // 40 elements lies within 1e-3 of the continuous P_cr.
+        let at = 1.0 / 1.5;
+        assert!((from - at).abs() < 1e-3 * at, "{section}: located at {from}, P_cr at {at}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The shipped catenary and the same cable without `tangent` on its pins are
+/// stable, and nothing warns (they warned "may be unstable" from a flag of
+/// the eigenvalue follower between load fractions 0 and 0.0156, or 0.25 and
+/// 0.2656 without the tangents).
+#[test]
+fn hanging_cables_are_stable_with_or_without_tangents() {
+    let d = dir("cable");
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(manifest.join("../examples/catenary.toml")).unwrap();
+    let untangented: String = text
+        .lines()
+        .filter(|l| !l.starts_with("tangent"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_ne!(text, untangented);
+    for scene in [text.as_str(), untangented.as_str()] {
+        let (stdout, doc) = solve(&d, scene);
+        assert_eq!(doc["stability"], "stable", "{stdout}");
+        assert_eq!(doc["unstable_directions"], 0);
+        assert!(!stdout.contains("warning"), "{stdout}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// A follower end load is not conservative: the answer's stability is
+/// undetermined, with the reason, and `unstable_directions` is null.
+#[test]
+fn a_follower_end_load_leaves_stability_undetermined() {
+    let d = dir("follower");
+    let scene = column_scene(0.5 * critical(), 0.0, 20, ISOTROPIC)
+        .replace("x = { force = 0 }", "x = { force = 0.1, frame = \"body\" }");
+    assert!(scene.contains("frame = \"body\""), "{scene}");
+    let (stdout, doc) = solve(&d, &scene);
+    assert_eq!(doc["stability"], "undetermined", "{stdout}");
+    assert!(doc["unstable_directions"].is_null());
+    let why = doc["stability_reason"].as_str().unwrap();
+    assert!(why.contains("follower end load"), "{why}");
+    assert!(stdout.contains("stability  undetermined"), "{stdout}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// A sweep of the tip load across the critical load writes `stability` and
+/// `unstable_directions` beside the existing columns: stable below, unstable
+/// above for the perfect column with A != B.
+#[test]
+fn a_sweep_writes_the_stability_of_each_point() {
+    let d = dir("sweep");
+    let file = d.join("scene.toml");
+    std::fs::write(&file, column_scene(0.0, 0.0, 20, ANISOTROPIC)).unwrap();
+    let csv = d.join("sweep.csv");
+    let pcr = critical();
+    let values = format!("ends.pl.z.force=-{},-{},-{}", 0.5 * pcr, 0.9 * pcr, 1.5 * pcr);
+    support::spanrod_ok(&[&"sweep", &file, &"--vary", &values, &"--csv", &csv]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no {name} in {head:?}"));
+    let (s, u, w) = (col("stability"), col("unstable_directions"), col("warm"));
+    assert!(w < s, "added beside the existing columns: {head:?}");
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 3);
+    assert_eq!((rows[0][s], rows[0][u]), ("stable", "0"), "{text}");
+    assert_eq!((rows[1][s], rows[1][u]), ("stable", "0"), "{text}");
+    // The last point is past a crossing: warm-started, its det J sign differs
+    // from its neighbour's, so the chain cannot carry the verdict; solved
+    // cold it is counted. Either way it is not called stable.
+    assert_ne!(rows[2][s], "stable", "{text}");
+    std::fs::remove_dir_all(&d).ok();
+}
