@@ -142,6 +142,16 @@ impl Newton<'_, '_> {
                     let mut guess = std::mem::take(&mut self.guess);
                     let result = self.newton(&mut guess, target, report);
                     self.guess = guess;
+                    let result = match result {
+                        Ok(_) if have_prev && self.turned_in_state(x) => {
+                            // Rejected as a failed step: shorter, or into
+                            // arclength continuation, which follows a knee
+                            // that natural steps cut across.
+                            report.jump_rejections += 1;
+                            Err(Fail::NotConverged)
+                        }
+                        r => r,
+                    };
                     match result {
                         Ok(s) => {
                             let crossed = self.eigen_crossed();
@@ -327,6 +337,30 @@ impl Newton<'_, '_> {
             }
         }
         Ok(sign)
+    }
+
+    /// Whether the natural step from `x` to the converged `guess` turned by
+    /// more than a right angle in the scaled shape from the step before
+    /// it (`x_prev` to `x`): along one branch the state moves on smoothly
+    /// while the load factor rises, so a corrector that lands behind where
+    /// the path was heading has left the branch (an imperfect column's
+    /// path, cut across its knee, lands on the complementary branch on the
+    /// other side of the straight column, with no crossing between).
+    ///
+    /// Only the shape is compared (each node's position and attitude, scaled
+    /// unknowns): the internal forces grow with the load along any branch and
+    /// would outweigh a lateral shape that reverses.
+    fn turned_in_state(&self, x: &[f64]) -> bool {
+        let s = &self.system.col_scale;
+        let layout = self.system.model.layout;
+        let mut dot = 0.0;
+        for node in 0..layout.nodes() {
+            let o = layout.node_offset(node);
+            for i in o..o + 7 {
+                dot += (self.guess[i] - x[i]) * (x[i] - self.x_prev[i]) / (s[i] * s[i]);
+            }
+        }
+        dot < 0.0
     }
 
     /// Refines a natural step from `lo` (the accepted state `x`, its `det J`

@@ -238,6 +238,11 @@ pub struct SolveReport {
     /// Steps rejected because a critical point lay inside them
     /// (`Options::crossing_step`).
     pub crossing_rejections: usize,
+    /// Natural steps rejected because the state turned back against the
+    /// path's direction (`docs/solver.md`, "Critical points on the path"):
+    /// a step that left its branch without a crossing. Counted in
+    /// `rejected_steps` too.
+    pub jump_rejections: usize,
     /// The load path that shortens steps across critical points failed, and
     /// this solve is the second attempt, which steps across them: the
     /// equilibrium may lie on another branch than the one a slowly loaded rod
@@ -285,6 +290,7 @@ impl SolveReport {
             path: Vec::new(),
             rejected_steps: 0,
             crossing_rejections: 0,
+            jump_rejections: 0,
             crossings_relaxed: false,
             continuation_steps: 0,
             arclength_from: None,
