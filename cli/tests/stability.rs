@@ -73,16 +73,25 @@ fn imperfect_column_above_its_critical_load_reports_its_stability() {
         let p = 1.5 * critical();
         let (stdout, doc) = solve(&d, &column_scene(p, 1e-5 * p, 40, section));
         let x = tip_x(&doc);
-        eprintln!("{section}: tip x {x} m, stability {} {}", doc["stability"], doc["unstable_directions"]);
+        eprintln!(
+            "{section}: tip x {x} m, stability {} {}",
+            doc["stability"], doc["unstable_directions"]
+        );
         if x.abs() < 0.1 * L {
-            assert_eq!(doc["stability"], "unstable", "{section}: tip x {x} m\n{stdout}");
+            assert_eq!(
+                doc["stability"], "unstable",
+                "{section}: tip x {x} m\n{stdout}"
+            );
             assert_eq!(
                 doc["unstable_directions"], straight_directions,
                 "{section}: {doc:#}"
             );
             assert!(stdout.contains("the equilibrium is unstable"), "{stdout}");
         } else {
-            assert_eq!(doc["stability"], "stable", "{section}: tip x {x} m\n{stdout}");
+            assert_eq!(
+                doc["stability"], "stable",
+                "{section}: tip x {x} m\n{stdout}"
+            );
         }
     }
     std::fs::remove_dir_all(&d).ok();
@@ -119,18 +128,30 @@ fn perfect_column_past_buckling_is_unstable_with_its_crossings_located() {
     ] {
         let (stdout, doc) = solve(&d, &column_scene(p, 0.0, 40, section));
         assert_eq!(doc["stability"], "unstable", "{section}\n{stdout}");
-        assert_eq!(doc["unstable_directions"], directions, "{section}\n{stdout}");
+        assert_eq!(
+            doc["unstable_directions"], directions,
+            "{section}\n{stdout}"
+        );
         let points = doc["critical_points"].as_array().unwrap();
         assert_eq!(points.len(), 1, "{section}: {doc:#}");
         let c = &points[0];
         assert_eq!(c["kind"], kind, "{c}");
         assert_eq!(c["located"], true, "{c}");
-        let (from, to) = (c["from_lambda"].as_f64().unwrap(), c["to_lambda"].as_f64().unwrap());
-        assert!(to - from <= 1e-8 && to > from, "{section}: bracket [{from}, {to}]");
+        let (from, to) = (
+            c["from_lambda"].as_f64().unwrap(),
+            c["to_lambda"].as_f64().unwrap(),
+        );
+        assert!(
+            to - from <= 1e-8 && to > from,
+            "{section}: bracket [{from}, {to}]"
+        );
         // The weaker plane (EI = 100) buckles first; the midpoint column of
         // 40 elements lies within 1e-3 of the continuous P_cr.
         let at = 1.0 / 1.5;
-        assert!((from - at).abs() < 1e-3 * at, "{section}: located at {from}, P_cr at {at}");
+        assert!(
+            (from - at).abs() < 1e-3 * at,
+            "{section}: located at {from}, P_cr at {at}"
+        );
     }
     std::fs::remove_dir_all(&d).ok();
 }
@@ -186,12 +207,21 @@ fn a_sweep_writes_the_stability_of_each_point() {
     std::fs::write(&file, column_scene(0.0, 0.0, 20, ANISOTROPIC)).unwrap();
     let csv = d.join("sweep.csv");
     let pcr = critical();
-    let values = format!("ends.pl.z.force=-{},-{},-{}", 0.5 * pcr, 0.9 * pcr, 1.5 * pcr);
+    let values = format!(
+        "ends.pl.z.force=-{},-{},-{}",
+        0.5 * pcr,
+        0.9 * pcr,
+        1.5 * pcr
+    );
     support::spanrod_ok(&[&"sweep", &file, &"--vary", &values, &"--csv", &csv]);
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| head.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no {name} in {head:?}"));
+    let col = |name: &str| {
+        head.iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no {name} in {head:?}"))
+    };
     let (s, u, w) = (col("stability"), col("unstable_directions"), col("warm"));
     assert!(w < s, "added beside the existing columns: {head:?}");
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
