@@ -70,6 +70,7 @@ pub fn render(r: &Results) -> String {
             rodcore::newton::Stability::Undetermined(why) => Some(why.to_string()),
             _ => None,
         },
+        "unconfirmed_crossings": r.report.unconfirmed_crossings,
         "crossings_relaxed": r.report.crossings_relaxed,
         "load_path_scheme": r.load_path_scheme,
         "correction_iterations": r.correction_iterations,

@@ -459,10 +459,6 @@ impl Newton<'_, '_> {
     }
 }
 
-/// Eigenvalue magnitudes at a located bracket against those at the step's
-/// ends below which a flag of the follower is a crossing ([`Newton::locate`]).
-pub const CONFIRM_RATIO: f64 = 1e-4;
-
 /// The kind of a crossing seen between two points of the path, from whether
 /// the load factor rose before and after it.
 fn kind(seen: Crossing, rising_before: bool, rising_after: bool) -> CriticalKind {

@@ -24,8 +24,8 @@ use factor::{Halves, Linear, analyse};
 use linear::LinearError;
 pub use options::{Elimination, LinearChoice, Options, Strategy};
 pub use report::{
-    CriticalKind, Crossing, Iteration, LOCATE_TOLERANCE, SignChange, SolveError, SolveReport,
-    Stability, StopReason, Undetermined,
+    CONFIRM_RATIO, CriticalKind, Crossing, Iteration, LOCATE_TOLERANCE, SignChange, SolveError,
+    SolveReport, Stability, StopReason, Undetermined,
 };
 use spectrum::Spectrum;
 use std::time::Instant;

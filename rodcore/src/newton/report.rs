@@ -49,6 +49,12 @@ pub struct SignChange {
 /// this short in load factor.
 pub const LOCATE_TOLERANCE: f64 = 1e-8;
 
+/// A flag of the eigenvalue follower is a crossing when the smallest
+/// eigenvalue magnitude at its located bracket is below this fraction of the
+/// larger of those at the refined step's ends (`docs/solver.md`, "Critical
+/// points on the path").
+pub const CONFIRM_RATIO: f64 = 1e-4;
+
 /// The kind of a critical point crossed by the load path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CriticalKind {
