@@ -234,3 +234,35 @@ fn a_sweep_writes_the_stability_of_each_point() {
     assert_ne!(rows[2][s], "stable", "{text}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// The shipped helix's load path passes two folds (arclength continuation):
+/// the load rises to the first and falls to the second, and each is
+/// classified so. Its end moment has fixed axes, which is not conservative:
+/// the answer's stability is undetermined.
+#[test]
+fn the_helix_path_classifies_its_folds_and_leaves_stability_undetermined() {
+    let d = dir("helix");
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (stdout, doc) = solve_file(&d, &manifest.join("../examples/helix.toml"));
+    let points = doc["critical_points"].as_array().unwrap();
+    assert_eq!(points.len(), 2, "{stdout}");
+    for p in points {
+        assert_eq!(p["kind"], "fold", "{p}");
+        assert_eq!(p["located"], false, "an arclength step's bracket: {p}");
+    }
+    let lambda = |p: &Value, k: &str| p[k].as_f64().unwrap();
+    // Across the first fold the load fraction falls, across the second it
+    // rises again.
+    assert!(lambda(&points[0], "to_lambda") < lambda(&points[0], "from_lambda"));
+    assert!(lambda(&points[1], "to_lambda") > lambda(&points[1], "from_lambda"));
+    assert!(
+        stdout.contains("a fold (limit point) on the load path"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("the load falling before it"), "{stdout}");
+    assert_eq!(doc["stability"], "undetermined");
+    assert!(doc["unstable_directions"].is_null());
+    let why = doc["stability_reason"].as_str().unwrap();
+    assert!(why.contains("end moment of fixed axes"), "{why}");
+    std::fs::remove_dir_all(&d).ok();
+}
