@@ -5,8 +5,9 @@
 //! real rod reaches, whereas a direct solve at full load can land on an unstable
 //! branch. Each load step is a damped Newton solve with a backtracking line search
 //! on the scaled residual; steps adapt (halved on failure, grown when Newton is
-//! quick); the sign of `det J` is tracked along the path. The same solver runs
-//! with any [`KernelSet`](crate::kernel::KernelSet).
+//! quick); the critical points the path crosses are located and classified
+//! and counted into the answer's [`Stability`] (`docs/solver.md`). The same
+//! solver runs with any [`KernelSet`](crate::kernel::KernelSet).
 
 pub mod banded;
 mod continuation;

@@ -27,7 +27,7 @@ impl Iteration {
 }
 
 /// A critical point crossed between two converged points of the path: a fold or
-/// a bifurcation, and the equilibrium beyond may be unstable.
+/// a bifurcation. What it means for the answer is [`SolveReport::stability`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SignChange {
     /// Load factor of the converged point before the crossing.
@@ -73,10 +73,11 @@ pub enum CriticalKind {
 
 impl CriticalKind {
     /// The change of the number of unstable directions across the point, as
-    /// the count of `docs/solver.md` ("Stability") reads it: a bifurcation
-    /// passed with the load rising or falling along the followed branch, and
-    /// a fold where the load rose before it, add their multiplicity; a fold
-    /// where the load fell before it removes one.
+    /// the count of `docs/solver.md` ("Stability") reads it: a simple
+    /// bifurcation and a fold where the load rose before it add one, a
+    /// repeated eigenvalue adds two, a fold where the load fell before it
+    /// removes one. The direction is read from the kind, not measured: a
+    /// bifurcation passed is taken to lose stability.
     pub fn change(self) -> i64 {
         match self {
             CriticalKind::Fold { maximum: true } | CriticalKind::SimpleBifurcation => 1,
