@@ -237,7 +237,7 @@ fn a_sweep_writes_the_stability_of_each_point() {
 
 /// The shipped helix's load path passes two folds (arclength continuation):
 /// the load rises to the first and falls to the second, and each is
-/// classified so. Its end moment has fixed axes, which is not conservative:
+/// classified so and located to 1e-8 in load fraction. Its end moment has fixed axes, which is not conservative:
 /// the answer's stability is undetermined.
 #[test]
 fn the_helix_path_classifies_its_folds_and_leaves_stability_undetermined() {
@@ -248,13 +248,17 @@ fn the_helix_path_classifies_its_folds_and_leaves_stability_undetermined() {
     assert_eq!(points.len(), 2, "{stdout}");
     for p in points {
         assert_eq!(p["kind"], "fold", "{p}");
-        assert_eq!(p["located"], false, "an arclength step's bracket: {p}");
+        assert_eq!(p["located"], true, "{p}");
+        let (from, to) = (
+            p["from_lambda"].as_f64().unwrap(),
+            p["to_lambda"].as_f64().unwrap(),
+        );
+        assert!((to - from).abs() <= 1e-8, "bracket [{from}, {to}]");
     }
     let lambda = |p: &Value, k: &str| p[k].as_f64().unwrap();
-    // Across the first fold the load fraction falls, across the second it
-    // rises again.
-    assert!(lambda(&points[0], "to_lambda") < lambda(&points[0], "from_lambda"));
-    assert!(lambda(&points[1], "to_lambda") > lambda(&points[1], "from_lambda"));
+    // The first fold is the higher (the load rose to it, then fell to the
+    // second).
+    assert!(lambda(&points[0], "from_lambda") > lambda(&points[1], "from_lambda"));
     assert!(
         stdout.contains("a fold (limit point) on the load path"),
         "{stdout}"

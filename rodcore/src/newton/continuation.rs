@@ -282,6 +282,8 @@ impl Newton<'_, '_> {
                             }
                         }
                         Ok(s) => {
+                            // The step's own iterations, before any refinement.
+                            let iterations = report.iterations.len() - before;
                             let crossed = self.eigen_crossed();
                             let seen = crossing(sign, s, crossed);
                             if seen.is_some()
@@ -297,12 +299,34 @@ impl Newton<'_, '_> {
                                 continue;
                             }
                             if let Some(crossing) = seen {
+                                // The kind from the whole step: the load
+                                // factor's direction before and after it.
+                                let mut kind = kind(crossing, lambda > lambda_prev, l_new > lambda);
+                                let bracket = match crossing {
+                                    Crossing::Determinant => {
+                                        self.locate_on_arc(x, lambda, step, tl, sign, l_new, report)
+                                    }
+                                    Crossing::PairedEigenvalues => None,
+                                };
+                                let (from, to) = bracket.unwrap_or((lambda, l_new));
+                                // A located crossing beyond both ends of the
+                                // step in load factor is where the load turned
+                                // inside it: a fold, however far the step went
+                                // back.
+                                if bracket.is_some() {
+                                    let at = 0.5 * (from + to);
+                                    if at > lambda.max(l_new) + LOCATE_TOLERANCE {
+                                        kind = CriticalKind::Fold { maximum: true };
+                                    } else if at < lambda.min(l_new) - LOCATE_TOLERANCE {
+                                        kind = CriticalKind::Fold { maximum: false };
+                                    }
+                                }
                                 report.sign_changes.push(SignChange {
-                                    from_lambda: lambda,
-                                    to_lambda: l_new,
+                                    from_lambda: from,
+                                    to_lambda: to,
                                     crossing,
-                                    kind: kind(crossing, lambda > lambda_prev, l_new > lambda),
-                                    located: false,
+                                    kind,
+                                    located: bracket.is_some(),
                                 });
                             }
                             sign = s;
@@ -317,7 +341,7 @@ impl Newton<'_, '_> {
                             lambda_prev = lambda;
                             lambda = l_new;
                             report.path.push(lambda);
-                            let quick = report.iterations.len() - before <= 5;
+                            let quick = iterations <= 5;
                             ds = Some(if quick {
                                 (step * 1.5).min(0.5 * self.options.max_step)
                             } else {
@@ -361,6 +385,58 @@ impl Newton<'_, '_> {
             }
         }
         dot < 0.0
+    }
+
+    /// Refines an arclength step of length `step` from `x` (load factor
+    /// `lambda`, sign of `det J` `sign`) along the unit secant held in
+    /// `tangent` (load component `tl`), whose end (load factor `l_end`, the
+    /// state in `guess`) lies across a sign change of `det J`: bisection in
+    /// the arclength, each point corrected from the same base and secant,
+    /// until the load factors at the bracket's ends differ by at most
+    /// [`LOCATE_TOLERANCE`]. Near a fold the load factor is stationary in the
+    /// arclength, so the bracket in load factor shrinks faster than the one in
+    /// arclength. Returns the load factors below and beyond the crossing, or
+    /// `None` when a corrector failed; `guess` holds the step's end again on
+    /// return, and the factors are those of the last point corrected.
+    #[allow(clippy::too_many_arguments)]
+    fn locate_on_arc(
+        &mut self,
+        x: &[f64],
+        lambda: f64,
+        step: f64,
+        tl: f64,
+        sign: f64,
+        l_end: f64,
+        report: &mut SolveReport,
+    ) -> Option<(f64, f64)> {
+        let n = x.len();
+        self.bracket.copy_from_slice(&self.guess);
+        let (mut a, mut b) = (0.0f64, step);
+        let (mut la, mut lb) = (lambda, l_end);
+        let mut located = true;
+        while (lb - la).abs() > LOCATE_TOLERANCE {
+            let mid = 0.5 * (a + b);
+            if !(mid > a && mid < b) {
+                located = false;
+                break;
+            }
+            for i in 0..n {
+                self.x_try[i] = x[i] + mid * self.tangent[i] * self.system.col_scale[i];
+            }
+            let pred = lambda + mid * tl;
+            self.guess.copy_from_slice(&self.x_try);
+            let mut l = pred;
+            match self.arclength_newton(&mut l, pred, tl, report) {
+                Ok(s) if s != sign => (b, lb) = (mid, l),
+                Ok(_) => (a, la) = (mid, l),
+                Err(_) => {
+                    located = false;
+                    break;
+                }
+            }
+        }
+        self.guess.copy_from_slice(&self.bracket);
+        located.then_some((la, lb))
     }
 
     /// Refines a natural step from `lo` (the accepted state `x`, its `det J`
