@@ -39,9 +39,10 @@ pub struct SignChange {
     /// What kind of critical point it is, from how the path passed it.
     pub kind: CriticalKind,
     /// Whether the bracket `[from_lambda, to_lambda]` was refined to
-    /// [`LOCATE_TOLERANCE`] in load factor (natural steps); `false`: the step
-    /// that crossed it (an arclength step, or a refinement whose Newton solve
-    /// failed).
+    /// [`LOCATE_TOLERANCE`] in load factor (natural steps, and sign changes of
+    /// `det J` on arclength steps); `false`: the step that crossed it (a
+    /// follower's flag on an arclength step, the step landing on full load,
+    /// or a refinement whose corrector failed).
     pub located: bool,
 }
 
