@@ -97,6 +97,25 @@ fn imperfect_column_above_its_critical_load_reports_its_stability() {
     std::fs::remove_dir_all(&d).ok();
 }
 
+/// At 3 `P_cr` with the imperfection H = 1e-3 P on 40 elements, long
+/// natural steps cut across the imperfect path's knee and landed on the
+/// nearly straight complementary branch (measured before branch jumps were
+/// rejected: tip at x = -0.0116 m, opposite to H, with a paired-eigenvalue
+/// warning). Rejected, the path follows the knee by arclength to the stable
+/// buckled shape, bent toward +X (the exact imperfect elastica's tip lies at
+/// x = 7.07 m: `column.rs`), with no critical point on the way.
+#[test]
+fn imperfect_column_at_three_times_its_critical_load_reaches_the_buckled_branch() {
+    let d = dir("knee");
+    let p = 3.0 * critical();
+    let (stdout, doc) = solve(&d, &column_scene(p, 1e-3 * p, 40, ISOTROPIC));
+    let x = tip_x(&doc);
+    assert!(x > 0.5 * L, "tip x {x} m\n{stdout}");
+    assert_eq!(doc["stability"], "stable", "{stdout}");
+    assert!(doc["critical_points"].as_array().unwrap().is_empty(), "{doc:#}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
 /// At half its critical load the column is stable, whatever its section,
 /// and nothing warns.
 #[test]
