@@ -96,7 +96,11 @@ fn loads_that_are_not_conservative_are_named() {
     let weight = Effect::Weight {
         per_length: [0.1, 0.0, -0.2],
     };
-    let conservative = column(p, &[(Direction::X, load(0.3, LoadFrame::Dead))], vec![weight]);
+    let conservative = column(
+        p,
+        &[(Direction::X, load(0.3, LoadFrame::Dead))],
+        vec![weight],
+    );
     assert_eq!(conservative.non_conservative(), None);
     let cases: Vec<(Model, &str)> = vec![
         (
@@ -164,7 +168,10 @@ fn the_count_of_each_kind() {
         Stability::from_count(-1),
         Stability::Undetermined(Undetermined::Inconsistent)
     );
-    assert_eq!(Stability::Unstable { directions: 2 }.unstable_directions(), Some(2));
+    assert_eq!(
+        Stability::Unstable { directions: 2 }.unstable_directions(),
+        Some(2)
+    );
     assert_eq!(
         Stability::Undetermined(Undetermined::NoLoadPath).unstable_directions(),
         None

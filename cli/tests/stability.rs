@@ -112,7 +112,10 @@ fn imperfect_column_at_three_times_its_critical_load_reaches_the_buckled_branch(
     let x = tip_x(&doc);
     assert!(x > 0.5 * L, "tip x {x} m\n{stdout}");
     assert_eq!(doc["stability"], "stable", "{stdout}");
-    assert!(doc["critical_points"].as_array().unwrap().is_empty(), "{doc:#}");
+    assert!(
+        doc["critical_points"].as_array().unwrap().is_empty(),
+        "{doc:#}"
+    );
     std::fs::remove_dir_all(&d).ok();
 }
 
