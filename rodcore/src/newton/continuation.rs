@@ -514,6 +514,11 @@ impl Newton<'_, '_> {
             Crossing::Determinant => -sign_lo,
             Crossing::PairedEigenvalues => sign_lo,
         };
+        if again.is_err() {
+            // The state at `b` converged before; keep it, not the failed
+            // iterate.
+            self.guess.copy_from_slice(&self.bracket);
+        }
         let s_b = again.unwrap_or(fallback);
         self.eigen_crossed();
         let bracket_near = self.committed_near.min(self.last_near);
