@@ -292,3 +292,44 @@ fn the_helix_path_classifies_its_folds_and_leaves_stability_undetermined() {
     assert!(why.contains("end moment of fixed axes"), "{why}");
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// A 200 m drill collar (OD 0.2032 m, ID 0.0714 m, steel, in air) hung from
+/// a clamp, the bit pinned at the bottom and pushed up by a weight on bit of
+/// 168 kN, stays straight on its load path (nothing bends it sideways), far
+/// above its critical weight on bit. Its steps were 0.25, 0.5 and 1, across
+/// which the eigenvalue follower flagged nothing, and it was reported
+/// stable; steps onto its compressed states are now at most 1/16, and the
+/// pair crossing is located (load fraction 0.16837: the compressed length,
+/// 168 kN over the 2.19 kN/m weight, does not change with the load factor).
+#[test]
+fn a_straight_drill_collar_far_above_its_critical_weight_on_bit_is_unstable() {
+    let d = dir("collar");
+    let scene = "[rod]\nlength = 200.0\nelements = 200\n[section]\nouter_diameter = 0.2032\n\
+                 inner_diameter = 0.0714\nyoungs_modulus = 2.07e11\npoisson_ratio = 0.3\n\
+                 density = 7850\n[ends.p0]\npreset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\n\
+                 tangent = [0.0, 0.0, -1.0]\nroll = 0.0\n[ends.pl]\npreset = \"pinned\"\n\
+                 position = [0.0, 0.0, -200.0]\ntangent = [0.0, 0.0, -1.0]\n\
+                 z = { force = 168e3 }\n[[effects]]\nkind = \"weight\"\n";
+    let (stdout, doc) = solve(&d, scene);
+    let lateral = doc["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| {
+            n["r"][0]
+                .as_f64()
+                .unwrap()
+                .hypot(n["r"][1].as_f64().unwrap())
+        })
+        .fold(0.0f64, f64::max);
+    assert!(lateral < 1e-9, "straight: {lateral} m");
+    assert_eq!(doc["stability"], "unstable", "{stdout}");
+    assert!(
+        doc["unstable_directions"].as_u64().unwrap() >= 2,
+        "{stdout}"
+    );
+    let first = &doc["critical_points"][0];
+    assert_eq!(first["kind"], "repeated_eigenvalue", "{doc:#}");
+    assert_eq!(first["located"], true);
+    std::fs::remove_dir_all(&d).ok();
+}

@@ -118,6 +118,13 @@ impl Newton<'_, '_> {
         self.commit_spectrum();
         report.path.push(0.0);
         let (mut lambda, mut lambda_prev, mut have_prev) = (0.0f64, 0.0f64, false);
+        // Where the follower's flag is all that sees a pair crossing and the
+        // answer's stability can be told, natural steps onto a compressed
+        // state are kept short enough for it to see one
+        // (`FOLLOWED_MAX_STEP`), from the first such state on.
+        let follow = self.spectrum.is_some() && self.system.model.non_conservative().is_none();
+        let cap = self.options.max_step.min(FOLLOWED_MAX_STEP);
+        let mut capped = false;
         let mut dl = self.options.initial_step;
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
@@ -152,6 +159,18 @@ impl Newton<'_, '_> {
                         }
                         r => r,
                     };
+                    if result.is_ok()
+                        && follow
+                        && target - lambda > cap
+                        && compressed(self.system.model.layout, &self.guess)
+                    {
+                        // Too long a step onto a compressed state: again,
+                        // at most `cap`, as every later step.
+                        report.rejected_steps += 1;
+                        capped = true;
+                        dl = cap;
+                        continue;
+                    }
                     match result {
                         Ok(s) => {
                             let crossed = self.eigen_crossed();
@@ -193,8 +212,10 @@ impl Newton<'_, '_> {
                             lambda = target;
                             have_prev = true;
                             report.path.push(lambda);
+                            capped = capped || (follow && compressed(self.system.model.layout, x));
                             if report.iterations.len() - before <= 5 {
-                                dl = (dl * 2.0).min(self.options.max_step);
+                                let most = if capped { cap } else { self.options.max_step };
+                                dl = (dl * 2.0).min(most);
                             }
                         }
                         Err(f) => {
@@ -538,6 +559,40 @@ impl Newton<'_, '_> {
         });
         (change, s_b, b)
     }
+}
+
+/// The longest natural step onto a compressed state (`compressed`) of a
+/// path whose model has an isotropic section and conservative loads. The
+/// eigenvalue follower compares the near-zero part of `J` between
+/// neighbouring points with two subspace iterations per point; over a long
+/// step its subspace turns too far for the comparison to mean anything, and
+/// a pair crossing goes unflagged (measured: a 200 m drill collar above its
+/// critical weight on bit, steps 0.25, 0.5, 1, no flag). Under conservative
+/// loads an isotropic rod loses stability through compression, so rods in
+/// tension everywhere keep their long steps.
+pub const FOLLOWED_MAX_STEP: f64 = 1.0 / 16.0;
+
+/// Whether some node of state `x` carries an axial compression, `n · d3`
+/// below `-1e-6` of the largest `|n|` (rounding at a node where the force
+/// is across the tangent stays above it).
+fn compressed(layout: crate::layout::Layout, x: &[f64]) -> bool {
+    let mut most = 0.0f64;
+    let mut least = 0.0f64;
+    for i in 0..layout.nodes() {
+        let o = layout.node_offset(i);
+        let q = [x[o + 3], x[o + 4], x[o + 5], x[o + 6]];
+        let q2 = q.iter().map(|v| v * v).sum::<f64>();
+        // A zero or non-finite attitude has no tangent to compare with.
+        if q2.is_nan() || q2 <= 0.0 {
+            continue;
+        }
+        let d3 = crate::start::tangent(q);
+        let n = [x[o + 11], x[o + 12], x[o + 13]];
+        let axial = (n[0] * d3[0] + n[1] * d3[1] + n[2] * d3[2]) / q2;
+        most = most.max(crate::vec3::norm(n));
+        least = least.min(axial);
+    }
+    least < -1e-6 * most
 }
 
 /// The kind of a crossing seen between two points of the path, from whether

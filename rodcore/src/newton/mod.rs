@@ -11,6 +11,7 @@
 
 pub mod banded;
 mod continuation;
+pub use continuation::FOLLOWED_MAX_STEP;
 mod factor;
 pub mod linear;
 mod options;
