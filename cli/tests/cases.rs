@@ -94,7 +94,14 @@ fn the_chain_length_is_what_the_numbers_depend_on() {
         std::fs::read_to_string(&a).unwrap(),
         std::fs::read_to_string(&b).unwrap(),
     );
-    let warm = |t: &str| t.lines().skip(1).filter(|l| l.ends_with(",true")).count();
+    let warm = |t: &str| {
+        let mut lines = t.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let column = header.iter().position(|h| *h == "warm").unwrap();
+        lines
+            .filter(|l| l.split(',').nth(column) == Some("true"))
+            .count()
+    };
     // One chain: every case after the first is warm-started; chains of one:
     // none is.
     assert_eq!(warm(&a), 22, "{a}");

@@ -186,7 +186,11 @@ class Solution:
     Report: ``converged``, ``iterations`` (Newton iterations, all load
     steps), ``residual`` (final scaled residual), ``tolerance``, ``seconds``
     (wall time of the solve itself), ``load_steps``, ``warnings`` (one
-    sentence each: critical points crossed), ``critical_points``,
+    sentence each: an unstable answer, a path that stepped across critical
+    points), ``critical_points``, ``stability`` (``"stable"``,
+    ``"unstable"`` or ``"undetermined"``), ``unstable_directions`` (an int,
+    or ``None`` when undetermined), ``stability_reason``,
+    ``unconfirmed_crossings``,
     ``crossings_relaxed``, ``load_path_scheme``, ``correction_iterations``,
     ``elimination_threads``; ``reactions``: ``{"p0": {"force", "moment"},
     "pl": {...}}``, the loads the supports apply (N, N m).
@@ -238,6 +242,10 @@ class Solution:
             "seconds": self.seconds,
             "load_steps": self.load_steps,
             "critical_points": [dict(c) for c in self.critical_points],
+            "stability": self.stability,
+            "unstable_directions": self.unstable_directions,
+            "stability_reason": self.stability_reason,
+            "unconfirmed_crossings": self.unconfirmed_crossings,
             "crossings_relaxed": self.crossings_relaxed,
             "load_path_scheme": self.load_path_scheme,
             "correction_iterations": self.correction_iterations,
@@ -343,7 +351,8 @@ def sweep(
     Returns:
         a pandas DataFrame, one row per case: the keys, ``converged``, the
         outputs (:meth:`Scene.output_names`; NaN where a case failed),
-        ``iterations``, ``warm`` and ``error`` (why a case failed, else
+        ``iterations``, ``warm``, ``stability``, ``unstable_directions`` (as
+        the CSV's, ``None`` where empty) and ``error`` (why a case failed, else
         ``None``); the DataFrame's index when ``cases`` is one.
 
     Raises:

@@ -46,6 +46,10 @@ class Solution:
     load_steps: int
     warnings: List[str]
     critical_points: List[Dict[str, Any]]
+    stability: str
+    unstable_directions: Optional[int]
+    stability_reason: Optional[str]
+    unconfirmed_crossings: int
     crossings_relaxed: bool
     load_path_scheme: str
     correction_iterations: Optional[int]

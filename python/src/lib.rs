@@ -283,9 +283,25 @@ fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Boun
                 spanrod::Crossing::PairedEigenvalues => "paired_eigenvalues",
             },
         )?;
+        item.set_item("kind", c.kind.name())?;
+        item.set_item("located", c.located)?;
         crossings.append(item)?;
     }
     d.set_item("critical_points", crossings)?;
+    // The answer's stability, as the JSON states it.
+    d.set_item("stability", r.report.stability.name())?;
+    d.set_item(
+        "unstable_directions",
+        r.report.stability.unstable_directions(),
+    )?;
+    d.set_item(
+        "stability_reason",
+        match r.report.stability {
+            spanrod::Stability::Undetermined(why) => Some(why.to_string()),
+            _ => None,
+        },
+    )?;
+    d.set_item("unconfirmed_crossings", r.report.unconfirmed_crossings)?;
     d.set_item("crossings_relaxed", r.report.crossings_relaxed)?;
     d.set_item("load_path_scheme", r.load_path_scheme)?;
     d.set_item("correction_iterations", r.correction_iterations)?;
@@ -354,6 +370,21 @@ fn sweep_cases<'py>(
         points.iter().map(|p| p.iterations).collect::<Vec<_>>(),
     )?;
     d.set_item("warm", points.iter().map(|p| p.warm).collect::<Vec<_>>())?;
+    // As the CSV's: empty (None) where the point failed or is undetermined.
+    d.set_item(
+        "stability",
+        points
+            .iter()
+            .map(|p| p.stability.map(|s| s.name()))
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item(
+        "unstable_directions",
+        points
+            .iter()
+            .map(|p| p.stability.and_then(|s| s.unstable_directions()))
+            .collect::<Vec<_>>(),
+    )?;
     d.set_item(
         "error",
         points.iter().map(|p| p.error.clone()).collect::<Vec<_>>(),

@@ -36,27 +36,16 @@ impl Results<'_> {
         self.report.iterations.len()
     }
 
-    /// The warnings of the solve, one sentence each: every critical point the
-    /// load path crossed (the equilibrium may be unstable), and a load path
-    /// that had to step across them.
+    /// The warnings of the solve, one sentence each: an equilibrium that is
+    /// unstable (`SolveReport::stability`), and a load path that had to step
+    /// across critical points.
     pub fn warnings(&self) -> Vec<String> {
-        let mut out: Vec<String> = self
-            .report
-            .sign_changes
-            .iter()
-            .map(|c| {
-                let how = match c.crossing {
-                    rodcore::newton::Crossing::Determinant => "det J changed sign",
-                    rodcore::newton::Crossing::PairedEigenvalues => {
-                        "a pair of eigenvalues of J passed through zero"
-                    }
-                };
-                format!(
-                    "{how} between load fractions {:.4} and {:.4}: a fold or bifurcation was crossed, the equilibrium may be unstable",
-                    c.from_lambda, c.to_lambda
-                )
-            })
-            .collect();
+        let mut out = vec![];
+        if let rodcore::newton::Stability::Unstable { directions } = self.report.stability {
+            out.push(format!(
+                "the equilibrium is unstable: {directions} unstable direction(s); a slowly loaded rod would not stay in this shape"
+            ));
+        }
         if self.report.crossings_relaxed {
             out.push("the load path that stops at critical points did not reach full load; this one steps across them and may have left the branch a slowly loaded rod follows".to_string());
         }

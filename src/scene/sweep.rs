@@ -9,7 +9,7 @@ use super::{Scene, path};
 use crate::kernels::Generated;
 use rodcore::assembly::System;
 use rodcore::model::Model;
-use rodcore::newton::{Newton, Options};
+use rodcore::newton::{Newton, Options, Stability, Undetermined};
 use rodcore::solution::{Solution, direct};
 
 /// One varied key and its values (STOP included).
@@ -87,6 +87,10 @@ pub struct Point {
     pub iterations: usize,
     /// Outputs in the order of [`output_names`]; NaN where not converged.
     pub outputs: Vec<f64>,
+    /// The stability of the point's equilibrium (`None` when it failed). A
+    /// warm start carries the chain's previous point's verdict when the sign
+    /// of `det J` is the same at both; otherwise it is undetermined.
+    pub stability: Option<Stability>,
     /// Why the point failed; `None` when it converged.
     pub error: Option<String>,
 }
@@ -275,6 +279,7 @@ fn solve_chain(
         values: values(p),
         converged: false,
         warm: false,
+        stability: None,
         iterations: 0,
         outputs: vec![f64::NAN; names],
         error: Some(e),
@@ -300,6 +305,9 @@ fn solve_chain(
     // The last two solved points (point, state), for a secant predictor
     // along straight runs of the chain.
     let mut previous: Option<Vec<f64>> = None;
+    // The last solved point's stability and sign of `det J`: a warm start
+    // is a step of a continuation in the swept values from it.
+    let mut last_stability: Option<(Stability, f64)> = None;
     let mut history: Vec<(usize, Vec<f64>)> = vec![];
     let mut guess = vec![];
     for (k, &p) in chain.iter().enumerate() {
@@ -329,7 +337,8 @@ fn solve_chain(
                     guess[i] += xb[i] - xa[i];
                 }
             }
-            if let Ok((x, report)) = newton.solve(&guess) {
+            if let Ok((x, mut report)) = newton.solve(&guess) {
+                report.stability = chained_stability(last_stability, &model, report.det_sign);
                 solved = Some((
                     Solution {
                         model: model.clone(),
@@ -352,6 +361,7 @@ fn solve_chain(
         match result {
             Ok((solution, warm)) => {
                 previous = Some(solution.x.clone());
+                last_stability = Some((solution.report.stability, solution.report.det_sign));
                 history.push((p, solution.x.clone()));
                 if history.len() > 2 {
                     history.remove(0);
@@ -363,6 +373,7 @@ fn solve_chain(
                         values: values(p),
                         converged: true,
                         warm,
+                        stability: Some(solution.report.stability),
                         iterations: solution.report.iterations.len(),
                         outputs: outputs(scene, &solution),
                         error: None,
@@ -374,6 +385,24 @@ fn solve_chain(
         tick();
     }
     out
+}
+
+/// The stability of a warm-started point of a chain: the previous point's
+/// when `det J` has the same sign at both (no crossing of an odd number of
+/// real eigenvalues between them; a pair crossing, as of the two bending
+/// modes of an isotropic section, is not seen), undetermined otherwise, and
+/// undetermined for a load that is not conservative.
+fn chained_stability(last: Option<(Stability, f64)>, model: &Model, det_sign: f64) -> Stability {
+    if let Some(load) = model.non_conservative() {
+        return Stability::Undetermined(Undetermined::NonConservative(load));
+    }
+    match last {
+        Some((s, sign)) if sign != 0.0 && sign == det_sign => s,
+        Some((_, sign)) if sign != 0.0 && det_sign != 0.0 => {
+            Stability::Undetermined(Undetermined::SignChangedInChain)
+        }
+        _ => Stability::Undetermined(Undetermined::NoLoadPath),
+    }
 }
 
 /// Solves every point; `tick` is called once per point (from any thread).
@@ -442,6 +471,7 @@ fn collect(
                 values: vec![],
                 converged: false,
                 warm: false,
+                stability: None,
                 iterations: 0,
                 outputs: vec![],
                 error: Some("the chain's thread panicked".to_string()),

@@ -220,6 +220,41 @@ pub fn run(args: &Args) -> ExitCode {
             solution.x[t]
         );
     }
+    for c in &results.report.sign_changes {
+        let how = match c.crossing {
+            rodcore::newton::Crossing::Determinant => "det J changed sign",
+            rodcore::newton::Crossing::PairedEigenvalues => {
+                "a pair of eigenvalues of J passed through zero"
+            }
+        };
+        let kind = match c.kind {
+            rodcore::newton::CriticalKind::Fold { maximum: true } => "a fold (limit point)",
+            rodcore::newton::CriticalKind::Fold { maximum: false } => {
+                "a fold (limit point, the load falling before it)"
+            }
+            rodcore::newton::CriticalKind::SimpleBifurcation => "a simple bifurcation",
+            rodcore::newton::CriticalKind::RepeatedEigenvalue => {
+                "a bifurcation of a repeated eigenvalue (symmetry)"
+            }
+        };
+        outln!(
+            "critical   {how} between load fractions {:.9} and {:.9}{}: {kind} on the load path",
+            c.from_lambda,
+            c.to_lambda,
+            if c.located { " (located)" } else { "" }
+        );
+    }
+    // An unstable answer is a warning (`Results::warnings`); the others are
+    // stated as they are.
+    match results.report.stability {
+        rodcore::newton::Stability::Stable => outln!(
+            "stability  stable: no unstable direction (counted along the load path from the unloaded start)"
+        ),
+        rodcore::newton::Stability::Unstable { .. } => {}
+        rodcore::newton::Stability::Undetermined(why) => {
+            outln!("stability  undetermined: {why}")
+        }
+    }
     for w in results.warnings() {
         outln!("warning    {w}");
     }

@@ -106,7 +106,7 @@ impl Newton<'_, '_> {
         &mut self,
         x: &mut [f64],
         report: &mut SolveReport,
-    ) -> Result<(), (Fail, f64)> {
+    ) -> Result<f64, (Fail, f64)> {
         let n = x.len();
         self.system.anchor_start(x);
         let per_step = self.options.max_iterations;
@@ -118,6 +118,13 @@ impl Newton<'_, '_> {
         self.commit_spectrum();
         report.path.push(0.0);
         let (mut lambda, mut lambda_prev, mut have_prev) = (0.0f64, 0.0f64, false);
+        // Where the follower's flag is all that sees a pair crossing and the
+        // answer's stability can be told, natural steps onto a compressed
+        // state are kept short enough for it to see one
+        // (`FOLLOWED_MAX_STEP`), from the first such state on.
+        let follow = self.spectrum.is_some() && self.system.model.non_conservative().is_none();
+        let cap = self.options.max_step.min(FOLLOWED_MAX_STEP);
+        let mut capped = false;
         let mut dl = self.options.initial_step;
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
@@ -142,6 +149,28 @@ impl Newton<'_, '_> {
                     let mut guess = std::mem::take(&mut self.guess);
                     let result = self.newton(&mut guess, target, report);
                     self.guess = guess;
+                    let result = match result {
+                        Ok(_) if have_prev && self.turned_in_state(x) => {
+                            // Rejected as a failed step: shorter, or into
+                            // arclength continuation, which follows a knee
+                            // that natural steps cut across.
+                            report.jump_rejections += 1;
+                            Err(Fail::NotConverged)
+                        }
+                        r => r,
+                    };
+                    if result.is_ok()
+                        && follow
+                        && target - lambda > cap
+                        && compressed(self.system.model.layout, &self.guess)
+                    {
+                        // Too long a step onto a compressed state: again,
+                        // at most `cap`, as every later step.
+                        report.rejected_steps += 1;
+                        capped = true;
+                        dl = cap;
+                        continue;
+                    }
                     match result {
                         Ok(s) => {
                             let crossed = self.eigen_crossed();
@@ -153,12 +182,27 @@ impl Newton<'_, '_> {
                                 dl = 0.5 * (target - lambda);
                                 continue;
                             }
-                            if let Some(crossing) = crossing {
-                                report.sign_changes.push(SignChange {
-                                    from_lambda: lambda,
-                                    to_lambda: target,
-                                    crossing,
-                                });
+                            if let Some(seen) = crossing {
+                                // The secant predictor after the crossing spans
+                                // the bracket's upper end and the point before
+                                // the step, not the short bracket.
+                                if !have_prev {
+                                    self.x_prev.copy_from_slice(x);
+                                    lambda_prev = lambda;
+                                }
+                                let (change, s_b, b) =
+                                    self.locate(x, lambda, target, sign, s, seen, report);
+                                match change {
+                                    Some(c) => report.sign_changes.push(c),
+                                    None => report.unconfirmed_crossings += 1,
+                                }
+                                sign = s_b;
+                                lambda = b;
+                                // A secant over a bracket far shorter than the
+                                // next step would amplify the points' own
+                                // convergence error: start from the point.
+                                have_prev = b - lambda_prev >= 0.5 * dl;
+                                continue;
                             }
                             sign = s;
                             self.commit_spectrum();
@@ -168,8 +212,10 @@ impl Newton<'_, '_> {
                             lambda = target;
                             have_prev = true;
                             report.path.push(lambda);
+                            capped = capped || (follow && compressed(self.system.model.layout, x));
                             if report.iterations.len() - before <= 5 {
-                                dl = (dl * 2.0).min(self.options.max_step);
+                                let most = if capped { cap } else { self.options.max_step };
+                                dl = (dl * 2.0).min(most);
                             }
                         }
                         Err(f) => {
@@ -235,8 +281,11 @@ impl Newton<'_, '_> {
                                             from_lambda: lambda,
                                             to_lambda: 1.0,
                                             crossing,
+                                            kind: kind(crossing, lambda > lambda_prev, true),
+                                            located: false,
                                         });
                                     }
+                                    sign = s1;
                                     x.copy_from_slice(&landing);
                                     self.tangent = landing;
                                     lambda = 1.0;
@@ -254,6 +303,8 @@ impl Newton<'_, '_> {
                             }
                         }
                         Ok(s) => {
+                            // The step's own iterations, before any refinement.
+                            let iterations = report.iterations.len() - before;
                             let crossed = self.eigen_crossed();
                             let seen = crossing(sign, s, crossed);
                             if seen.is_some()
@@ -269,10 +320,34 @@ impl Newton<'_, '_> {
                                 continue;
                             }
                             if let Some(crossing) = seen {
+                                // The kind from the whole step: the load
+                                // factor's direction before and after it.
+                                let mut kind = kind(crossing, lambda > lambda_prev, l_new > lambda);
+                                let bracket = match crossing {
+                                    Crossing::Determinant => {
+                                        self.locate_on_arc(x, lambda, step, tl, sign, l_new, report)
+                                    }
+                                    Crossing::PairedEigenvalues => None,
+                                };
+                                let (from, to) = bracket.unwrap_or((lambda, l_new));
+                                // A located crossing beyond both ends of the
+                                // step in load factor is where the load turned
+                                // inside it: a fold, however far the step went
+                                // back.
+                                if bracket.is_some() {
+                                    let at = 0.5 * (from + to);
+                                    if at > lambda.max(l_new) + LOCATE_TOLERANCE {
+                                        kind = CriticalKind::Fold { maximum: true };
+                                    } else if at < lambda.min(l_new) - LOCATE_TOLERANCE {
+                                        kind = CriticalKind::Fold { maximum: false };
+                                    }
+                                }
                                 report.sign_changes.push(SignChange {
-                                    from_lambda: lambda,
-                                    to_lambda: l_new,
+                                    from_lambda: from,
+                                    to_lambda: to,
                                     crossing,
+                                    kind,
+                                    located: bracket.is_some(),
                                 });
                             }
                             sign = s;
@@ -287,7 +362,7 @@ impl Newton<'_, '_> {
                             lambda_prev = lambda;
                             lambda = l_new;
                             report.path.push(lambda);
-                            let quick = report.iterations.len() - before <= 5;
+                            let quick = iterations <= 5;
                             ds = Some(if quick {
                                 (step * 1.5).min(0.5 * self.options.max_step)
                             } else {
@@ -306,6 +381,231 @@ impl Newton<'_, '_> {
                 }
             }
         }
-        Ok(())
+        Ok(sign)
+    }
+
+    /// Whether the natural step from `x` to the converged `guess` turned by
+    /// more than a right angle in the scaled shape from the step before
+    /// it (`x_prev` to `x`): along one branch the state moves on smoothly
+    /// while the load factor rises, so a corrector that lands behind where
+    /// the path was heading has left the branch (an imperfect column's
+    /// path, cut across its knee, lands on the complementary branch on the
+    /// other side of the straight column, with no crossing between).
+    ///
+    /// Only the shape is compared (each node's position and attitude, scaled
+    /// unknowns): the internal forces grow with the load along any branch and
+    /// would outweigh a lateral shape that reverses.
+    fn turned_in_state(&self, x: &[f64]) -> bool {
+        let s = &self.system.col_scale;
+        let layout = self.system.model.layout;
+        let mut dot = 0.0;
+        for node in 0..layout.nodes() {
+            let o = layout.node_offset(node);
+            for i in o..o + 7 {
+                dot += (self.guess[i] - x[i]) * (x[i] - self.x_prev[i]) / (s[i] * s[i]);
+            }
+        }
+        dot < 0.0
+    }
+
+    /// Refines an arclength step of length `step` from `x` (load factor
+    /// `lambda`, sign of `det J` `sign`) along the unit secant held in
+    /// `tangent` (load component `tl`), whose end (load factor `l_end`, the
+    /// state in `guess`) lies across a sign change of `det J`: bisection in
+    /// the arclength, each point corrected from the same base and secant,
+    /// until the load factors at the bracket's ends differ by at most
+    /// [`LOCATE_TOLERANCE`]. Near a fold the load factor is stationary in the
+    /// arclength, so the bracket in load factor shrinks faster than the one in
+    /// arclength. Returns the load factors below and beyond the crossing, or
+    /// `None` when a corrector failed; `guess` holds the step's end again on
+    /// return, and the factors are those of the last point corrected.
+    #[allow(clippy::too_many_arguments)]
+    fn locate_on_arc(
+        &mut self,
+        x: &[f64],
+        lambda: f64,
+        step: f64,
+        tl: f64,
+        sign: f64,
+        l_end: f64,
+        report: &mut SolveReport,
+    ) -> Option<(f64, f64)> {
+        let n = x.len();
+        self.bracket.copy_from_slice(&self.guess);
+        let (mut a, mut b) = (0.0f64, step);
+        let (mut la, mut lb) = (lambda, l_end);
+        let mut located = true;
+        while (lb - la).abs() > LOCATE_TOLERANCE {
+            let mid = 0.5 * (a + b);
+            if !(mid > a && mid < b) {
+                located = false;
+                break;
+            }
+            for i in 0..n {
+                self.x_try[i] = x[i] + mid * self.tangent[i] * self.system.col_scale[i];
+            }
+            let pred = lambda + mid * tl;
+            self.guess.copy_from_slice(&self.x_try);
+            let mut l = pred;
+            match self.arclength_newton(&mut l, pred, tl, report) {
+                Ok(s) if s != sign => (b, lb) = (mid, l),
+                Ok(_) => (a, la) = (mid, l),
+                Err(_) => {
+                    located = false;
+                    break;
+                }
+            }
+        }
+        self.guess.copy_from_slice(&self.bracket);
+        located.then_some((la, lb))
+    }
+
+    /// Refines a natural step from `lo` (the accepted state `x`, its `det J`
+    /// sign `sign_lo`) to `hi` (the converged state in `guess`, sign
+    /// `sign_hi`) across which `seen` was flagged: bisection in the load
+    /// factor, each midpoint solved from the interpolated states, the half
+    /// that still holds the crossing kept, until the bracket is
+    /// [`LOCATE_TOLERANCE`] long. Every midpoint below the crossing is
+    /// accepted on the path. A flag of the eigenvalue follower is confirmed
+    /// only when the smallest eigenvalue magnitude at the final bracket is
+    /// below [`CONFIRM_RATIO`] times the larger of those at the step's ends:
+    /// an eigenvalue that crosses zero inside a step of length `h` is about
+    /// `LOCATE_TOLERANCE / h` (1e-6 at h = 1/64) of its size at the ends near
+    /// the bracket, while a follower whose subspace merely turned finds
+    /// nothing near zero there. Returns the crossing (`None` when not
+    /// confirmed), the sign of `det J` at the bracket's upper end and that
+    /// end's load factor; on return `x` holds the state there, which is on
+    /// the path.
+    #[allow(clippy::too_many_arguments)]
+    fn locate(
+        &mut self,
+        x: &mut [f64],
+        lo: f64,
+        hi: f64,
+        sign_lo: f64,
+        sign_hi: f64,
+        seen: Crossing,
+        report: &mut SolveReport,
+    ) -> (Option<SignChange>, f64, f64) {
+        let n = x.len();
+        let ends_near = self.committed_near.max(self.last_near);
+        self.bracket.copy_from_slice(&self.guess);
+        let (mut a, mut b) = (lo, hi);
+        let mut located = true;
+        while b - a > LOCATE_TOLERANCE {
+            let mid = 0.5 * (a + b);
+            if !(mid > a && mid < b) {
+                break;
+            }
+            let t = (mid - a) / (b - a);
+            for i in 0..n {
+                self.guess[i] = x[i] + t * (self.bracket[i] - x[i]);
+            }
+            let mut guess = std::mem::take(&mut self.guess);
+            let result = self.newton(&mut guess, mid, report);
+            self.guess = guess;
+            let Ok(s) = result else {
+                located = false;
+                break;
+            };
+            let eigen = self.eigen_crossed();
+            let crossed = match seen {
+                Crossing::Determinant => s != sign_lo,
+                Crossing::PairedEigenvalues => eigen,
+            };
+            if crossed {
+                b = mid;
+                self.bracket.copy_from_slice(&self.guess);
+            } else {
+                self.commit_spectrum();
+                x.copy_from_slice(&self.guess);
+                report.path.push(mid);
+                a = mid;
+            }
+        }
+        // The bracket's upper end is accepted on the path: solved again (it
+        // converged, so one evaluation and factorisation) for its factors,
+        // its sign and its follower point.
+        self.guess.copy_from_slice(&self.bracket);
+        let mut guess = std::mem::take(&mut self.guess);
+        let again = self.newton(&mut guess, b, report);
+        self.guess = guess;
+        let fallback = match seen {
+            _ if b == hi => sign_hi,
+            Crossing::Determinant => -sign_lo,
+            Crossing::PairedEigenvalues => sign_lo,
+        };
+        if again.is_err() {
+            // The state at `b` converged before; keep it, not the failed
+            // iterate.
+            self.guess.copy_from_slice(&self.bracket);
+        }
+        let s_b = again.unwrap_or(fallback);
+        self.eigen_crossed();
+        let bracket_near = self.committed_near.min(self.last_near);
+        let confirmed = match seen {
+            Crossing::Determinant => true,
+            Crossing::PairedEigenvalues => bracket_near <= CONFIRM_RATIO * ends_near,
+        };
+        self.commit_spectrum();
+        x.copy_from_slice(&self.guess);
+        report.path.push(b);
+        let change = confirmed.then_some(SignChange {
+            from_lambda: a,
+            to_lambda: b,
+            crossing: seen,
+            kind: kind(seen, true, true),
+            located: located && b - a <= LOCATE_TOLERANCE,
+        });
+        (change, s_b, b)
+    }
+}
+
+/// The longest natural step onto a compressed state (`compressed`) of a
+/// path whose model has an isotropic section and conservative loads. The
+/// eigenvalue follower compares the near-zero part of `J` between
+/// neighbouring points with two subspace iterations per point; over a long
+/// step its subspace turns too far for the comparison to mean anything, and
+/// a pair crossing goes unflagged (measured: a 200 m drill collar above its
+/// critical weight on bit, steps 0.25, 0.5, 1, no flag). Under conservative
+/// loads an isotropic rod loses stability through compression, so rods in
+/// tension everywhere keep their long steps.
+pub const FOLLOWED_MAX_STEP: f64 = 1.0 / 16.0;
+
+/// Whether some node of state `x` carries an axial compression, `n · d3`
+/// below `-1e-6` of the largest `|n|` (rounding at a node where the force
+/// is across the tangent stays above it).
+fn compressed(layout: crate::layout::Layout, x: &[f64]) -> bool {
+    let mut most = 0.0f64;
+    let mut least = 0.0f64;
+    for i in 0..layout.nodes() {
+        let o = layout.node_offset(i);
+        let q = [x[o + 3], x[o + 4], x[o + 5], x[o + 6]];
+        let q2 = q.iter().map(|v| v * v).sum::<f64>();
+        // A zero or non-finite attitude has no tangent to compare with.
+        if q2.is_nan() || q2 <= 0.0 {
+            continue;
+        }
+        let d3 = crate::start::tangent(q);
+        let n = [x[o + 11], x[o + 12], x[o + 13]];
+        let axial = (n[0] * d3[0] + n[1] * d3[1] + n[2] * d3[2]) / q2;
+        most = most.max(crate::vec3::norm(n));
+        least = least.min(axial);
+    }
+    least < -1e-6 * most
+}
+
+/// The kind of a crossing seen between two points of the path, from whether
+/// the load factor rose before and after it.
+fn kind(seen: Crossing, rising_before: bool, rising_after: bool) -> CriticalKind {
+    if rising_before != rising_after {
+        CriticalKind::Fold {
+            maximum: rising_before,
+        }
+    } else {
+        match seen {
+            Crossing::Determinant => CriticalKind::SimpleBifurcation,
+            Crossing::PairedEigenvalues => CriticalKind::RepeatedEigenvalue,
+        }
     }
 }
