@@ -431,11 +431,12 @@ impl Effect {
 
     /// Whether the effect keeps `m · d3` a first integral, so that the roll
     /// of two pinned ends stays a gauge: a `w0` along `e3` (or none) and no
-    /// distributed moment.
+    /// distributed moment (a zero one is none).
     pub(crate) fn keeps_roll_gauge(&self) -> bool {
         match self {
             Effect::IntrinsicCurvature { curvature } => curvature[0] == 0.0 && curvature[1] == 0.0,
-            Effect::DistributedMoment { .. } => false,
+            // A zero distributed moment is no moment: it keeps the gauge.
+            Effect::DistributedMoment { per_length, .. } => *per_length == [0.0; 3],
             Effect::Weight { .. }
             | Effect::Extensible { .. }
             | Effect::PointForce { .. }
@@ -454,9 +455,8 @@ impl Effect {
         match self {
             Effect::Weight { per_length } => across(per_length),
             Effect::PointForce { force, .. } => across(force),
-            Effect::Hydro(_) | Effect::DistributedMoment { .. } | Effect::PointMoment { .. } => {
-                true
-            }
+            Effect::DistributedMoment { per_length, .. } => *per_length != [0.0; 3],
+            Effect::Hydro(_) | Effect::PointMoment { .. } => true,
             Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => false,
             Effect::WeightProfile { per_length } => per_length.iter().any(across),
             Effect::HydroProfile { .. } => true,
