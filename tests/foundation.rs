@@ -6,7 +6,7 @@
 //! `EI w'''(L) = P` (a downward tip force P), whose solution is a sum of
 //! `exp(±βx) cos βx`, `exp(±βx) sin βx` with `β = (k / 4EI)^(1/4)`; the four
 //! coefficients are solved for here. The tip force is small enough
-//! (tip deflection 1e-5 of L) that the rod's geometric nonlinearity is below
+//! (tip deflection 2e-6 of L) that the rod's geometric nonlinearity is below
 //! 1e-9 of the answer, so the comparison measures the discretisation alone.
 
 use spanrod::scene::Scene;
@@ -110,13 +110,13 @@ fn spanrod_tip(elements: usize) -> f64 {
 }
 
 /// The solution converges to Hetényi's at second order, and is within 1e-6
-/// of it on 160 elements (βL = 7.07, so the bed, not the clamp, carries most
+/// of it on 160 elements (βL = 5, so the bed, not the clamp, carries most
 /// of the load: the foundation is what is being measured).
 #[test]
 fn a_cantilever_on_a_winkler_bed_matches_hetenyi_at_second_order() {
     let exact = hetenyi_tip();
     // Without the bed the tip would deflect P L^3 / 3 EI = 1.67e-3 m; the bed
-    // holds it to 2 P β / k = 1.2e-5 m (the semi-infinite beam's value).
+    // holds it to 2 P β / k = 2.0e-5 m (the semi-infinite beam's value).
     let beta = (K / (4.0 * EI)).powf(0.25);
     assert!(
         exact < 0.0 && (exact.abs() - 2.0 * P * beta / K).abs() < 1e-3 * exact.abs(),
