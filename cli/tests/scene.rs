@@ -844,3 +844,80 @@ ry = { moment = 0.0 }
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--output NAME@S`: a node quantity at an arc length becomes a column (and
+/// the plotted output). A tip moment M bends a cantilever with the same
+/// moment everywhere; the position at s = L is the tip's; s off the rod is
+/// refused before anything is solved.
+#[test]
+fn a_sweep_outputs_a_node_quantity_at_an_arc_length() {
+    let dir = std::env::temp_dir().join(format!("spanrod-probe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("bent.toml");
+    std::fs::write(
+        &scene,
+        r#"
+[rod]
+length = 2.0
+elements = 40
+[section]
+bending_stiffness = 10.0
+torsional_stiffness = 8.0
+[ends.p0]
+preset = "clamped"
+[ends.pl]
+preset = "free"
+ry = { moment = 0.0 }
+"#,
+    )
+    .unwrap();
+    let column = |csv: &std::path::Path, name: &str| -> Vec<f64> {
+        let text = std::fs::read_to_string(csv).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let i = header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no {name}: {header:?}"));
+        lines
+            .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
+            .collect()
+    };
+    let vary = "ends.pl.ry.moment=1,2";
+    let csv = dir.join("moment.csv");
+    support::spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &vary,
+        &"--output",
+        &"moment@0.73",
+        &"--csv",
+        &csv,
+    ]);
+    let m = column(&csv, "moment@0.73");
+    assert!(
+        (m[0] - 1.0).abs() < 1e-9 && (m[1] - 2.0).abs() < 1e-9,
+        "{m:?}"
+    );
+    let csv = dir.join("tip.csv");
+    support::spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &vary,
+        &"--output",
+        &"x@2",
+        &"--csv",
+        &csv,
+    ]);
+    assert_eq!(column(&csv, "x@2"), column(&csv, "x_pl"));
+    let out = support::spanrod(&[&"sweep", &scene, &"--vary", &vary, &"--output", &"moment@5"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--output moment@5: s = 5 m must lie on the rod, from 0 to 2 m"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -75,6 +75,9 @@ pub struct Scene {
     pub sea: Option<SeaState>,
     /// Newton's tolerances and iteration budget (`[solver]`, optional).
     pub solver: SolverSettings,
+    /// Node quantities at given arc lengths that a sweep reports beside its
+    /// outputs (`spanrod sweep --output NAME@S`); none from a scene file.
+    pub probes: Vec<sweep::Probe>,
 }
 
 const ROOT_KEYS: [&str; 7] = [
@@ -420,6 +423,7 @@ impl Scene {
             sections,
             fluids,
             sea,
+            probes: vec![],
         })
     }
 

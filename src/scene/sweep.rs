@@ -10,7 +10,7 @@ use crate::kernels::Generated;
 use rodcore::assembly::System;
 use rodcore::model::Model;
 use rodcore::newton::{Newton, Options, Stability, Undetermined};
-use rodcore::solution::{Solution, direct};
+use rodcore::solution::{NodeResult, Solution, direct};
 
 /// One varied key and its values (STOP included).
 #[derive(Clone, Debug, PartialEq)]
@@ -117,6 +117,148 @@ pub fn output_names(scene: &Scene) -> Vec<&'static str> {
     v
 }
 
+/// A node quantity at an arc length, as a sweep output: `NAME@S`, e.g.
+/// `moment@500` (the bending moment's magnitude 500 m along the rod),
+/// linearly interpolated between the nodes either side of `s`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    /// The quantity.
+    pub quantity: Quantity,
+    /// The arc length (m), in `[0, L]`.
+    pub s: f64,
+    /// The column's name as given, `NAME@S`.
+    pub name: String,
+}
+
+/// The node quantities a [`Probe`] reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// Position components (m).
+    X,
+    /// See [`Quantity::X`].
+    Y,
+    /// See [`Quantity::X`].
+    Z,
+    /// The internal force's magnitude (N).
+    Force,
+    /// The internal moment's magnitude (N m).
+    Moment,
+    /// The axial internal force `n · d3` (N): for a pipe in fluids the
+    /// effective tension.
+    Tension,
+    /// The curvature's magnitude, bending only `|(w1, w2)|` (1/m).
+    Curvature,
+}
+
+impl Quantity {
+    /// Every quantity with its name and SI unit.
+    pub const ALL: [(Quantity, &'static str, &'static str); 7] = [
+        (Quantity::X, "x", "m"),
+        (Quantity::Y, "y", "m"),
+        (Quantity::Z, "z", "m"),
+        (Quantity::Force, "force", "N"),
+        (Quantity::Moment, "moment", "N m"),
+        (Quantity::Tension, "tension", "N"),
+        (Quantity::Curvature, "curvature", "1/m"),
+    ];
+
+    /// The quantity's SI unit.
+    pub fn unit(self) -> &'static str {
+        Quantity::ALL
+            .iter()
+            .find(|(q, _, _)| *q == self)
+            .map_or("", |(_, _, u)| u)
+    }
+
+    fn at(self, n: &NodeResult) -> f64 {
+        let norm = crate::output::table::norm;
+        match self {
+            Quantity::X => n.r[0],
+            Quantity::Y => n.r[1],
+            Quantity::Z => n.r[2],
+            Quantity::Force => norm(n.force),
+            Quantity::Moment => norm(n.moment),
+            Quantity::Tension => {
+                let t = n.tangent();
+                (0..3).map(|k| n.force[k] * t[k]).sum()
+            }
+            Quantity::Curvature => n.curvature[0].hypot(n.curvature[1]),
+        }
+    }
+}
+
+impl Probe {
+    /// `NAME@S` for a rod of `length` m; the error says what is wrong.
+    pub fn parse(text: &str, length: f64) -> Result<Probe, String> {
+        let names: Vec<&str> = Quantity::ALL.iter().map(|(_, n, _)| *n).collect();
+        let Some((name, s)) = text.split_once('@') else {
+            return Err(format!(
+                "{text}: expected NAME@S, e.g. moment@{}",
+                length / 2.0
+            ));
+        };
+        let quantity = Quantity::ALL
+            .iter()
+            .find(|(_, n, _)| *n == name)
+            .map(|(q, _, _)| *q)
+            .ok_or_else(|| {
+                format!(
+                    "{text}: {name} is not a node quantity (expected one of {})",
+                    names.join(", ")
+                )
+            })?;
+        let s: f64 = s
+            .parse()
+            .map_err(|_| format!("{text}: {s} is not a number (the arc length, m)"))?;
+        if !(s.is_finite() && (0.0..=length).contains(&s)) {
+            return Err(format!(
+                "{text}: s = {s} m must lie on the rod, from 0 to {length} m"
+            ));
+        }
+        Ok(Probe {
+            quantity,
+            s,
+            name: text.to_string(),
+        })
+    }
+
+    /// The value on `nodes` (from P0, increasing s): linear between the two
+    /// nodes either side of `s` (at a joint's two nodes, the P0 side's).
+    pub fn value(&self, nodes: &[NodeResult]) -> f64 {
+        let i = nodes
+            .partition_point(|n| n.s < self.s)
+            .clamp(1, nodes.len() - 1);
+        let (a, b) = (&nodes[i - 1], &nodes[i]);
+        let (va, vb) = (self.quantity.at(a), self.quantity.at(b));
+        if b.s > a.s {
+            va + (vb - va) * (self.s - a.s) / (b.s - a.s)
+        } else {
+            va
+        }
+    }
+}
+
+/// The names of the scene's probes, after [`output_names`] in a point's
+/// outputs.
+pub fn probe_names(scene: &Scene) -> Vec<String> {
+    scene.probes.iter().map(|p| p.name.clone()).collect()
+}
+
+/// The SI unit of output `name` ([`output_names`]).
+pub fn output_unit(name: &str) -> &'static str {
+    if name.starts_with("mises") {
+        "Pa"
+    } else if name.starts_with("moment") {
+        "N m"
+    } else if name.starts_with("angle") {
+        "rad"
+    } else if name.ends_with("_pl") && name.len() == 4 {
+        "m"
+    } else {
+        "N"
+    }
+}
+
 /// The angle (rad) between each end's tangent and its reference tangent, at
 /// P0 then PL: a flex joint's or a tensioner's rotation.
 pub const END_ANGLE_COLUMNS: [&str; 2] = ["angle_p0", "angle_pl"];
@@ -187,6 +329,7 @@ fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
             })
             .fold(f64::INFINITY, f64::min),
     );
+    v.extend(scene.probes.iter().map(|p| p.value(&nodes)));
     v
 }
 
@@ -284,7 +427,7 @@ fn solve_chain(
         outputs: vec![f64::NAN; names],
         error: Some(e),
     };
-    let names = output_names(&scenes[first].0).len();
+    let names = output_names(&scenes[first].0).len() + scenes[first].0.probes.len();
     let models: Vec<Result<Model, SceneError>> =
         chain.iter().map(|&p| scenes[p].0.model()).collect();
     let Ok(model0) = models[0].clone() else {

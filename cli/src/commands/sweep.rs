@@ -49,7 +49,9 @@ pub struct Args {
     /// follows the extension, .png or .svg.
     #[arg(long)]
     plot: Option<PathBuf>,
-    /// The output to plot (default: mises_p0 for pipes, else moment_p0).
+    /// The output to plot (default: mises_p0 for pipes, else moment_p0), or
+    /// NAME@S: a node quantity (x, y, z, force, moment, tension, curvature)
+    /// at arc length S (m), added as a column.
     #[arg(long)]
     output: Option<String>,
     /// KEY=VALUE: set a scene number before sweeping (e.g. effects.1.direction=30).
@@ -142,7 +144,10 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let names = sweep::output_names(&base);
+    let mut names: Vec<String> = sweep::output_names(&base)
+        .iter()
+        .map(|n| n.to_string())
+        .collect();
     let plotted = args.output.clone().unwrap_or_else(|| {
         if base.is_pipe() {
             "mises_p0".to_string()
@@ -150,20 +155,38 @@ pub fn run(args: &Args) -> ExitCode {
             "moment_p0".to_string()
         }
     });
+    // `NAME@S`: a node quantity at an arc length, a column of its own.
+    let probe = if plotted.contains('@') {
+        match sweep::Probe::parse(&plotted, base.rod.length()) {
+            Ok(p) => Some(p),
+            Err(e) => return fail(format!("--output {e}")),
+        }
+    } else {
+        None
+    };
+    if let Some(p) = &probe {
+        names.push(p.name.clone());
+    }
     let Some(column) = names.iter().position(|n| *n == plotted) else {
         return fail(format!(
-            "--output {plotted}: not an output of this scene (expected one of {})",
-            names.join(", ")
+            "--output {plotted}: not an output of this scene (expected one of {}, or NAME@S: a node quantity ({}) at s m)",
+            names.join(", "),
+            sweep::Quantity::ALL.map(|(_, n, _)| n).join(", ")
         ));
     };
     let scenes = match &cases {
         Some(c) => c.scenes(&base.source),
         None => sweep::scenes(&base.source, &vary),
     };
-    let scenes = match scenes {
+    let mut scenes = match scenes {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
+    if let Some(p) = &probe {
+        for (scene, _) in &mut scenes {
+            scene.probes = vec![p.clone()];
+        }
+    }
     let threads = args.threads.unwrap_or_else(|| {
         std::thread::available_parallelism()
             .map(|n| n.get())
@@ -233,15 +256,10 @@ pub fn run(args: &Args) -> ExitCode {
         .clone()
         .min_by(|a, b| a.outputs[column].total_cmp(&b.outputs[column]));
     let max = finite.max_by(|a, b| a.outputs[column].total_cmp(&b.outputs[column]));
-    let mpa = plotted.starts_with("mises");
-    let (scale, unit) = if mpa {
-        (1e-6, "MPa")
-    } else if plotted.starts_with("moment") {
-        (1.0, "N m")
-    } else if plotted.ends_with("_pl") {
-        (1.0, "m")
-    } else {
-        (1.0, "N")
+    let (scale, unit) = match (&probe, sweep::output_unit(&plotted)) {
+        (Some(p), _) => (1.0, p.quantity.unit()),
+        (None, "Pa") => (1e-6, "MPa"),
+        (None, unit) => (1.0, unit),
     };
     for (what, p) in [("min", min), ("max", max)] {
         if let Some(p) = p {
