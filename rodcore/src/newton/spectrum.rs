@@ -115,8 +115,12 @@ impl Spectrum {
 
     /// A deterministic, well-spread start (the same run gives the same bytes).
     fn seed(&mut self, column: usize, salt: u64) {
-        let mut state =
-            0x9E37_79B9_7F4A_7C15u64 ^ ((column as u64 + 1) * 0xD1B5_4A32_D192_ED03 + salt);
+        // A hash: the products wrap by design (as a release build computes
+        // them; a debug build would trap on the overflow).
+        let mut state = 0x9E37_79B9_7F4A_7C15u64
+            ^ (column as u64 + 1)
+                .wrapping_mul(0xD1B5_4A32_D192_ED03)
+                .wrapping_add(salt);
         for v in &mut self.basis[column * self.n..(column + 1) * self.n] {
             state ^= state << 13;
             state ^= state >> 7;
