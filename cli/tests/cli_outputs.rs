@@ -360,3 +360,14 @@ fn a_toml_syntax_error_gives_the_line_and_column() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A current without waves is reported as such: the wave period and
+/// wavenumber are defaults that load nothing, not a sea state.
+#[test]
+fn a_sea_without_waves_says_no_waves() {
+    let out = spanrod(&[&"solve", &example("riser_current.toml")]);
+    assert_eq!(out.status.code(), Some(0));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let sea = stdout.lines().find(|l| l.starts_with("sea ")).unwrap();
+    assert!(sea.contains("no waves") && !sea.contains("T = "), "{sea}");
+}

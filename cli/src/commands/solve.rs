@@ -265,7 +265,7 @@ pub fn run(args: &Args) -> ExitCode {
         let p0 = scene.ends.p0.position;
         let hydro = sea.hydro(&fluids, d, [p0[0], p0[1]]);
         outln!(
-            "sea        depth {} m, current {} -> {} m/s{}, waves H = {} m, T = {} s, k = {:.5} 1/m (wavelength {:.2} m), beta = {} deg, phase offset {:.1} deg, surface load {:.2} N/m above the phase reference{}",
+            "sea        depth {} m, current {} -> {} m/s{}, {}, surface load {:.2} N/m above the phase reference{}",
             sea.water_depth,
             sea.surface_current(),
             sea.mudline_current(),
@@ -273,12 +273,21 @@ pub fn run(args: &Args) -> ExitCode {
                 Some(t) => format!(" (table of {} points)", t.depths().len()),
                 None => String::new(),
             },
-            sea.wave_height,
-            sea.wave_period,
-            hydro.wavenumber,
-            std::f64::consts::TAU / hydro.wavenumber,
-            sea.direction,
-            hydro.phase.to_degrees(),
+            // Without waves the period and wavenumber are defaults that load
+            // nothing: not stated as if they were a sea state.
+            if sea.wave_height == 0.0 {
+                "no waves".to_string()
+            } else {
+                format!(
+                    "waves H = {} m, T = {} s, k = {:.5} 1/m (wavelength {:.2} m), beta = {} deg, phase offset {:.1} deg",
+                    sea.wave_height,
+                    sea.wave_period,
+                    hydro.wavenumber,
+                    std::f64::consts::TAU / hydro.wavenumber,
+                    sea.direction,
+                    hydro.phase.to_degrees()
+                )
+            },
             sea.surface_load(&fluids, d, {
                 let b = hydro.wave_direction;
                 let r = if sea.phase_at_top {
