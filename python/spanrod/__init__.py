@@ -185,7 +185,10 @@ class Solution:
 
     Report: ``converged``, ``iterations`` (Newton iterations, all load
     steps), ``residual`` (final scaled residual), ``tolerance``, ``seconds``
-    (wall time of the solve itself), ``load_steps``, ``warnings`` (one
+    (wall time of the solve itself), ``load_steps``,
+    ``iterations_all_starts`` and ``load_steps_all_starts`` (the work of every
+    start tried), ``starts`` (each start tried: ``start``, ``converged``,
+    ``error``, ``iterations``, ``load_steps``, ``reached``), ``warnings`` (one
     sentence each: an unstable answer, a path that stepped across critical
     points), ``critical_points``, ``stability`` (``"stable"``,
     ``"unstable"`` or ``"undetermined"``), ``unstable_directions`` (an int,
@@ -241,6 +244,9 @@ class Solution:
             "tolerance": self.tolerance,
             "seconds": self.seconds,
             "load_steps": self.load_steps,
+            "iterations_all_starts": self.iterations_all_starts,
+            "load_steps_all_starts": self.load_steps_all_starts,
+            "starts": [dict(a) for a in self.starts],
             "critical_points": [dict(c) for c in self.critical_points],
             "stability": self.stability,
             "unstable_directions": self.unstable_directions,

@@ -270,6 +270,20 @@ fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Boun
     d.set_item("tolerance", r.tolerance)?;
     d.set_item("seconds", r.seconds)?;
     d.set_item("load_steps", r.report.path.len())?;
+    d.set_item("iterations_all_starts", r.report.iterations_all_starts())?;
+    d.set_item("load_steps_all_starts", r.report.load_steps_all_starts())?;
+    let starts = PyList::empty(py);
+    for a in r.report.starts() {
+        let item = PyDict::new(py);
+        item.set_item("start", a.start())?;
+        item.set_item("converged", a.converged())?;
+        item.set_item("error", a.error())?;
+        item.set_item("iterations", a.iterations())?;
+        item.set_item("load_steps", a.load_steps())?;
+        item.set_item("reached", a.reached())?;
+        starts.append(item)?;
+    }
+    d.set_item("starts", starts)?;
     d.set_item("warnings", r.warnings())?;
     let crossings = PyList::empty(py);
     for c in &r.report.sign_changes {

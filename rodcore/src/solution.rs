@@ -9,7 +9,7 @@ use crate::assembly::System;
 use crate::effects::Effect;
 use crate::kernel::KernelSet;
 use crate::model::Model;
-use crate::newton::{Newton, Options, SolveError, SolveReport, Strategy};
+use crate::newton::{Attempt, Newton, Options, Progress, SolveError, SolveReport, Strategy};
 use crate::quat;
 use crate::scheme::Scheme;
 use crate::start::{self, StartKind};
@@ -153,7 +153,13 @@ pub const CORRECTION_ITERATIONS: usize = 6;
 
 /// Solves `model` with `set` from the type's starting strategy: the first choice,
 /// then its fallbacks, each along the load path (or directly, if
-/// `options.strategy` says so). The error returned is the first start's.
+/// `options.strategy` says so), then the boundary-condition homotopy from each
+/// end. Every start tried is in the report ([`SolveReport::starts`], with its
+/// outcome and work). When every start fails, the error returned is that of
+/// the start whose load path converged at the largest load fraction (the first
+/// of equals): it got furthest, so its error names what stops the path; the
+/// homotopy's errors are not chosen, since its load fraction ramps the end
+/// conditions, not the loads. The error's report lists every start too.
 ///
 /// A Hermite model along the load path is solved in two stages, because one
 /// Hermite element's residual and Jacobian cost 13 (hermite4) to 33 (hermite6)
@@ -172,14 +178,105 @@ pub const CORRECTION_ITERATIONS: usize = 6;
 /// along a predicted path are the midpoint discretisation's; the returned
 /// [`Solution::predictor`] says that this was done.
 pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solution, SolveError> {
+    solve_run(model, set, options, &mut Run::new(None))
+}
+
+/// [`solve`], calling `observer` after every Newton iteration of every start
+/// with the load fraction, the iterations so far over all starts and the scaled
+/// residual ([`Progress`]). The observer sees copies: the solve computes what
+/// [`solve`] computes. Its last call's count is the report's
+/// [`SolveReport::iterations_all_starts`].
+pub fn solve_observed(
+    model: Model,
+    set: &dyn KernelSet,
+    options: Options,
+    observer: &dyn Fn(&Progress),
+) -> Result<Solution, SolveError> {
+    solve_run(model, set, options, &mut Run::new(Some(observer)))
+}
+
+fn solve_run(
+    model: Model,
+    set: &dyn KernelSet,
+    options: Options,
+    run: &mut Run<'_>,
+) -> Result<Solution, SolveError> {
     if model.scheme != Scheme::Midpoint
         && options.strategy == Strategy::LoadPath
-        && let Some(solution) = solve_predicted(&model, set, options)
-        && crate::equilibrium::check(&solution.model, &solution.x, set).is_ok()
+        && let Some(solution) = solve_predicted(&model, set, options, run)
     {
         return Ok(solution);
     }
-    solve_on_own_path(model, set, options)
+    own_path(model, set, options, run)
+}
+
+/// What one solve has done so far: its observer, the iterations run by every
+/// solver it built, and the starts it tried.
+struct Run<'a> {
+    observer: Option<&'a dyn Fn(&Progress)>,
+    done: usize,
+    starts: Vec<Attempt>,
+}
+
+impl<'a> Run<'a> {
+    fn new(observer: Option<&'a dyn Fn(&Progress)>) -> Self {
+        Run {
+            observer,
+            done: 0,
+            starts: Vec::new(),
+        }
+    }
+
+    /// `newton` counts on from this run's total and tells its observer.
+    fn watch<'s>(&self, newton: &mut Newton<'s, '_>)
+    where
+        'a: 's,
+    {
+        newton.set_iterations_done(self.done);
+        if let Some(o) = self.observer {
+            newton.observe(o);
+        }
+    }
+
+    /// Records a start that ended with `done` iterations run in all.
+    fn note(&mut self, start: String, done: usize, result: Result<&SolveReport, &SolveError>) {
+        let report = match result {
+            Ok(r) => Some(r),
+            Err(e) => e.report(),
+        };
+        let error = result.err().map(|e| e.to_string().replace('\n', " "));
+        self.push(start, done, error, report);
+    }
+
+    fn push(
+        &mut self,
+        start: String,
+        done: usize,
+        error: Option<String>,
+        report: Option<&SolveReport>,
+    ) {
+        self.starts.push(Attempt {
+            start,
+            error,
+            iterations: done.saturating_sub(self.done),
+            load_steps: report.map_or(0, |r| r.path.len()),
+            reached: report.map_or(0.0, reached),
+        });
+        self.done = done;
+    }
+}
+
+/// The largest load fraction a report's path converged at (0 when none).
+fn reached(report: &SolveReport) -> f64 {
+    report.path.iter().copied().fold(0.0, f64::max)
+}
+
+/// Whether the start that failed with `e` got further along its load path
+/// than the one that failed with `than`: it converged at a larger load
+/// fraction. An error without a report got nowhere.
+fn further(e: &SolveError, than: &SolveError) -> bool {
+    let reach = |e: &SolveError| e.report().map_or(-1.0, reached);
+    reach(e) > reach(than)
 }
 
 /// `solution` if it balances its loads ([`crate::equilibrium::check`]),
@@ -194,15 +291,27 @@ fn balanced(solution: Solution, set: &dyn KernelSet) -> Result<Solution, SolveEr
     }
 }
 
-/// The two-stage solve of [`solve`]; `None` when either stage fails or the
-/// correction is not accepted.
-fn solve_predicted(model: &Model, set: &dyn KernelSet, options: Options) -> Option<Solution> {
+/// The two-stage solve of [`solve`]; `None` when either stage fails, the
+/// correction is not accepted or its answer does not balance its loads. The
+/// predictor's starts are recorded in `run` as `midpoint_` and their names,
+/// the correction as `correction`.
+fn solve_predicted(
+    model: &Model,
+    set: &dyn KernelSet,
+    options: Options,
+    run: &mut Run<'_>,
+) -> Option<Solution> {
     let predictor =
         Model::new(model.rod.clone(), model.ends.clone(), model.effects.clone()).ok()?;
     if predictor.layout != model.layout {
         return None;
     }
-    let path = solve_on_own_path(predictor, set, options).ok()?;
+    let first = run.starts.len();
+    let path = own_path(predictor, set, options, run);
+    for a in &mut run.starts[first..] {
+        a.start = format!("midpoint_{}", a.start);
+    }
+    let path = path.ok()?;
     let correct = Options {
         strategy: Strategy::Direct,
         max_iterations: options.max_iterations.min(CORRECTION_ITERATIONS),
@@ -210,10 +319,20 @@ fn solve_predicted(model: &Model, set: &dyn KernelSet, options: Options) -> Opti
     };
     let mut system = System::new(model.clone(), set);
     let mut newton = Newton::new(&mut system, correct).ok()?;
+    run.watch(&mut newton);
     // Full steps only, the Jacobian kept while it contracts (`Newton::correct`).
-    let (x, correction) = newton.correct(&path.x).ok()?;
-    newton.options = options;
-    let (x, correction) = check_free_mode(&mut newton, x, correction).ok()?;
+    let corrected = newton.correct(&path.x).and_then(|(x, c)| {
+        newton.options = options;
+        check_free_mode(&mut newton, x, c)
+    });
+    let done = newton.iterations_done();
+    let (x, correction) = match corrected {
+        Ok(v) => v,
+        Err(e) => {
+            run.note("correction".into(), done, Err(&e));
+            return None;
+        }
+    };
     let mut report = path.report.clone();
     report.iterations.extend_from_slice(&correction.iterations);
     report.factorizations += correction.factorizations;
@@ -224,6 +343,18 @@ fn solve_predicted(model: &Model, set: &dyn KernelSet, options: Options) -> Opti
     // end; the sign of `det J` of another scheme's Jacobian is not the
     // path's, and the correction keeps none.
     report.det_sign = correction.det_sign;
+    if let Err(imbalance) = crate::equilibrium::check(model, &x, set) {
+        let message = format!("the corrected state does not balance its loads: {imbalance}");
+        run.push(
+            "correction".into(),
+            done,
+            Some(message.replace('\n', " ")),
+            Some(&correction),
+        );
+        return None;
+    }
+    run.note("correction".into(), done, Ok(&correction));
+    report.starts = run.starts.clone();
     Some(Solution {
         model: model.clone(),
         x,
@@ -245,17 +376,28 @@ pub fn solve_on_own_path(
     set: &dyn KernelSet,
     options: Options,
 ) -> Result<Solution, SolveError> {
+    own_path(model, set, options, &mut Run::new(None))
+}
+
+/// [`solve_on_own_path`], recording its starts and work in `run`.
+fn own_path(
+    model: Model,
+    set: &dyn KernelSet,
+    options: Options,
+    run: &mut Run<'_>,
+) -> Result<Solution, SolveError> {
     let candidates = start::candidates(&model);
     let mut system = System::new(model, set);
     let mut newton = Newton::new(&mut system, options)?;
-    let mut first_error = None;
+    // The error to return if every start fails: the one that got furthest.
+    let mut telling: Option<SolveError> = None;
     for (x0, kind) in candidates {
-        match newton
+        run.watch(&mut newton);
+        let result = newton
             .solve(&x0)
             .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
-        {
-            Ok((x, report)) => {
-                return balanced(
+            .and_then(|(x, report)| {
+                balanced(
                     Solution {
                         model: newton.system.model.clone(),
                         x,
@@ -264,11 +406,29 @@ pub fn solve_on_own_path(
                         predictor: None,
                     },
                     set,
-                );
+                )
+            });
+        run.note(
+            kind.name().into(),
+            newton.iterations_done(),
+            result.as_ref().map(|s| &s.report),
+        );
+        match result {
+            Ok(mut solution) => {
+                solution.report.starts = run.starts.clone();
+                return Ok(solution);
+            }
+            Err(mut e @ SolveError::Unbalanced { .. }) => {
+                // A converged state that does not balance is not retried from
+                // another start: the loads are wrong, not the start.
+                if let Some(r) = e.report_mut() {
+                    r.starts = run.starts.clone();
+                }
+                return Err(e);
             }
             Err(e) => {
-                if first_error.is_none() {
-                    first_error = Some(e);
+                if telling.as_ref().is_none_or(|t| further(&e, t)) {
+                    telling = Some(e);
                 }
             }
         }
@@ -279,41 +439,88 @@ pub fn solve_on_own_path(
     let first = start::anchor_end(&newton.system.model);
     let layout = newton.system.model.layout;
     for end in [first, first.other()] {
-        let Some(x1) = start::cantilever(&newton.system.model, end).and_then(|c| {
-            let x0 = start::stress_free(&c, end);
-            let mut sys = System::new(c, set);
-            let mut n1 = Newton::new(&mut sys, options).ok()?;
-            let (xc, _) = n1.solve(&x0).ok()?;
-            // The cantilever has no gauge unknown; the real model may (tau = 0).
-            let mut x1 = vec![0.0; layout.unknowns()];
-            let o = layout.node_offset(0);
-            x1[o..].copy_from_slice(&xc);
-            Some(x1)
-        }) else {
+        let name = match end {
+            crate::ends::End::P0 => "homotopy_p0",
+            crate::ends::End::PL => "homotopy_pl",
+        };
+        let Some(c) = start::cantilever(&newton.system.model, end) else {
             continue;
         };
+        let x0 = start::stress_free(&c, end);
+        let mut sys = System::new(c, set);
+        let Ok(mut n1) = Newton::new(&mut sys, options) else {
+            continue;
+        };
+        run.watch(&mut n1);
+        let grown = n1.solve(&x0);
+        let done = n1.iterations_done();
+        let xc = match grown {
+            Ok((xc, _)) => xc,
+            Err(e) => {
+                let message = format!("the cantilever it starts from: {e}");
+                run.push(
+                    name.into(),
+                    done,
+                    Some(message.replace('\n', " ")),
+                    e.report(),
+                );
+                continue;
+            }
+        };
+        // The cantilever has no gauge unknown; the real model may (tau = 0).
+        let mut x1 = vec![0.0; layout.unknowns()];
+        let o = layout.node_offset(0);
+        x1[o..].copy_from_slice(&xc);
+        // The cantilever's iterations belong to this start.
+        newton.set_iterations_done(done);
+        if let Some(o) = run.observer {
+            newton.observe(o);
+        }
         newton.system.hold_distributed_loads = true;
         let result = newton.solve(&x1);
         newton.system.hold_distributed_loads = false;
-        let result = result.and_then(|(x, r)| check_free_mode(&mut newton, x, r));
-        if let Ok((x, mut report)) = result {
-            start_not_unloaded(&mut report);
-            return balanced(
-                Solution {
-                    model: newton.system.model.clone(),
-                    x,
-                    report,
-                    start: Some(StartKind::Homotopy),
-                    predictor: None,
-                },
-                set,
-            );
+        let result = result
+            .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
+            .and_then(|(x, mut report)| {
+                start_not_unloaded(&mut report);
+                balanced(
+                    Solution {
+                        model: newton.system.model.clone(),
+                        x,
+                        report,
+                        start: Some(StartKind::Homotopy),
+                        predictor: None,
+                    },
+                    set,
+                )
+            });
+        run.note(
+            name.into(),
+            newton.iterations_done(),
+            result.as_ref().map(|s| &s.report),
+        );
+        match result {
+            Ok(mut solution) => {
+                solution.report.starts = run.starts.clone();
+                return Ok(solution);
+            }
+            Err(mut e @ SolveError::Unbalanced { .. }) => {
+                if let Some(r) = e.report_mut() {
+                    r.starts = run.starts.clone();
+                }
+                return Err(e);
+            }
+            Err(_) => {}
         }
     }
-    Err(name_free_mode(
+    let mut error = name_free_mode(
         &newton.system.model,
-        first_error.unwrap_or(SolveError::Analysis),
-    ))
+        telling.unwrap_or(SolveError::Analysis),
+    );
+    if let Some(r) = error.report_mut() {
+        r.starts = run.starts.clone();
+    }
+    Err(error)
 }
 
 /// Solves `model` from a state the caller gives (a warm start), with plain
@@ -469,5 +676,31 @@ pub fn direct() -> Options {
     Options {
         strategy: Strategy::Direct,
         ..Options::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn failed(path: &[f64]) -> SolveError {
+        let mut report = SolveReport::new();
+        report.path = path.to_vec();
+        SolveError::Singular {
+            lambda: path.last().copied().unwrap_or(0.0),
+            report: Box::new(report),
+        }
+    }
+
+    #[test]
+    fn the_error_kept_is_the_start_that_got_furthest() {
+        let first = failed(&[]);
+        let second = failed(&[0.0, 0.25, 0.5]);
+        let third = failed(&[0.0, 0.25]);
+        assert!(further(&second, &first));
+        assert!(!further(&third, &second));
+        // Among equals the first is kept.
+        assert!(!further(&failed(&[]), &first));
+        assert!(!further(&SolveError::Analysis, &first));
     }
 }

@@ -31,6 +31,20 @@ pub enum StartKind {
     Homotopy,
 }
 
+impl StartKind {
+    /// Lower-case name used in the report's list of starts and the JSON
+    /// (`from_p0`, `from_pl`, `arc`, `hermite`, `homotopy`).
+    pub fn name(self) -> &'static str {
+        match self {
+            StartKind::FromP0 => "from_p0",
+            StartKind::FromPL => "from_pl",
+            StartKind::Arc => "arc",
+            StartKind::Hermite => "hermite",
+            StartKind::Homotopy => "homotopy",
+        }
+    }
+}
+
 /// The tangent `d3(q)`.
 pub fn tangent(q: [f64; 4]) -> [f64; 3] {
     let [q1, q2, q3, q4] = q;

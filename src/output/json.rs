@@ -55,6 +55,22 @@ pub fn render(r: &Results) -> String {
             })
         })
         .collect();
+    // Every start the solve tried, the successful one last.
+    let starts: Vec<Value> = r
+        .report
+        .starts()
+        .iter()
+        .map(|a| {
+            json!({
+                "start": a.start(),
+                "converged": a.converged(),
+                "error": a.error(),
+                "iterations": a.iterations(),
+                "load_steps": a.load_steps(),
+                "reached": a.reached(),
+            })
+        })
+        .collect();
     let doc = json!({
         "units": "SI: m, N, N m, rad, Pa, s",
         "converged": true,
@@ -63,6 +79,9 @@ pub fn render(r: &Results) -> String {
         "tolerance": r.tolerance,
         "seconds": r.seconds,
         "load_steps": r.report.path.len(),
+        "iterations_all_starts": r.report.iterations_all_starts(),
+        "load_steps_all_starts": r.report.load_steps_all_starts(),
+        "starts": starts,
         "critical_points": crossings,
         "stability": r.report.stability.name(),
         "unstable_directions": r.report.stability.unstable_directions(),

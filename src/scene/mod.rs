@@ -444,13 +444,33 @@ impl Scene {
     /// scene's `[solver]` settings over them: what `spanrod solve` runs and
     /// writes, timed from the model to the solution.
     pub fn solve(&self, options: rodcore::newton::Options) -> Result<Solved, crate::Error> {
+        self.solve_with(options, None)
+    }
+
+    /// [`Scene::solve`], calling `observer` after every Newton iteration
+    /// ([`rodcore::solution::solve_observed`]): what `spanrod solve` shows its
+    /// progress line from.
+    pub fn solve_observed(
+        &self,
+        options: rodcore::newton::Options,
+        observer: &dyn Fn(&rodcore::newton::Progress),
+    ) -> Result<Solved, crate::Error> {
+        self.solve_with(options, Some(observer))
+    }
+
+    fn solve_with(
+        &self,
+        options: rodcore::newton::Options,
+        observer: Option<&dyn Fn(&rodcore::newton::Progress)>,
+    ) -> Result<Solved, crate::Error> {
         let model = self.model()?;
         let t0 = std::time::Instant::now();
-        let solution = rodcore::solution::solve(
-            model,
-            &crate::kernels::Generated,
-            self.solver.apply(options),
-        )?;
+        let options = self.solver.apply(options);
+        let set = &crate::kernels::Generated;
+        let solution = match observer {
+            Some(o) => rodcore::solution::solve_observed(model, set, options, o)?,
+            None => rodcore::solution::solve(model, set, options)?,
+        };
         let seconds = t0.elapsed().as_secs_f64();
         let nodes = solution.nodes();
         let stresses = self.stresses(&nodes);

@@ -8,11 +8,13 @@
 //! `--verbose`.
 
 use super::targets::{self, Target};
+use indicatif::{ProgressBar, ProgressStyle};
 use rodcore::newton::Options;
 use spanrod::output;
 use spanrod::scene::Scene;
 use spanrod_cli::batch::Batch;
 use spanrod_cli::plot::picture::{Format, Picture};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -99,7 +101,20 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(o) => o,
         Err(e) => return fail(format!("--threads: {e}")),
     };
-    let solved = match scene.solve(options) {
+    // One updating line on a terminal, nothing on a pipe; cleared before the
+    // summary (or the failure) is printed.
+    let bar = progress_line();
+    let show = |p: &rodcore::newton::Progress| {
+        bar.set_message(format!(
+            "load fraction {:.4}, {} iterations, scaled residual {:.3e}",
+            p.lambda(),
+            p.iterations(),
+            p.residual()
+        ));
+    };
+    let solved = scene.solve_observed(options, &show);
+    bar.finish_and_clear();
+    let solved = match solved {
         Ok(s) => s,
         Err(spanrod::Error::Solve(e)) => {
             let mut msg = format!("{}: {e}", args.scene.display());
@@ -199,6 +214,16 @@ pub fn run(args: &Args) -> ExitCode {
         scene.solver.tolerance,
         seconds
     );
+    // The work of every start tried, when more than the answer's did it.
+    if r.starts().len() > 1 {
+        outln!(
+            "starts     {} tried, {} Newton iterations over {} load steps in all: {}",
+            r.starts().len(),
+            r.iterations_all_starts(),
+            r.load_steps_all_starts(),
+            starts_list(r)
+        );
+    }
     if let Some(p) = &solution.predictor {
         outln!(
             "load path  followed with {} elements on the same nodes ({} iterations), then {} Newton iterations of {} at full load; critical points below are the {} path's",
@@ -338,6 +363,37 @@ pub fn run(args: &Args) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// A spinner line on stderr when it is a terminal; hidden otherwise, so that
+/// nothing of it reaches a pipe or a file.
+fn progress_line() -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new_spinner();
+    if let Ok(style) = ProgressStyle::with_template("{spinner} {msg}, {elapsed} elapsed") {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar
+}
+
+/// Each start tried, with its outcome and iterations, on one line.
+fn starts_list(r: &rodcore::newton::SolveReport) -> String {
+    r.starts()
+        .iter()
+        .map(|a| match a.error() {
+            None => format!("{} converged ({} iterations)", a.start(), a.iterations()),
+            Some(_) => format!(
+                "{} failed after reaching load fraction {:.4} ({} iterations)",
+                a.start(),
+                a.reached(),
+                a.iterations()
+            ),
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// The lines after a failed solve's reason: what the solver got through, and
 /// where to look.
 fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene) -> String {
@@ -351,6 +407,23 @@ fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene) -> String {
         r.residual,
         scene.solver.tolerance
     );
+    if !r.starts().is_empty() {
+        s.push_str(&format!(
+            "\n  starts     {} tried, {} Newton iterations over {} load steps in all (the reason above is the start that reached the largest load fraction):",
+            r.starts().len(),
+            r.iterations_all_starts(),
+            r.load_steps_all_starts(),
+        ));
+        for a in r.starts() {
+            s.push_str(&format!(
+                "\n    {:<16} {} iterations, reached {:.4}: {}",
+                a.start(),
+                a.iterations(),
+                a.reached(),
+                a.error().unwrap_or("converged")
+            ));
+        }
+    }
     // A modulus typed in GPa or MPa is the likeliest slip of units.
     let soft = scene
         .sections

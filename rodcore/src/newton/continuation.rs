@@ -55,7 +55,7 @@ impl Newton<'_, '_> {
                     / n as f64;
             }
             if norm <= tol && constraint.abs() <= tol {
-                report.iterations.push(Iteration::converged(*lambda, norm));
+                self.record(report, Iteration::converged(*lambda, norm));
                 return Ok(sign);
             }
             // dR/dlambda: the parameters are affine in lambda, so a difference is exact
@@ -83,12 +83,15 @@ impl Newton<'_, '_> {
             if !step.is_finite() {
                 return Err(Fail::Singular);
             }
-            report.iterations.push(Iteration {
-                lambda: *lambda,
-                residual: norm,
-                step,
-                damping: 1.0,
-            });
+            self.record(
+                report,
+                Iteration {
+                    lambda: *lambda,
+                    residual: norm,
+                    step,
+                    damping: 1.0,
+                },
+            );
             for i in 0..n {
                 self.guess[i] += self.dx[i] * self.system.col_scale[i];
             }

@@ -26,8 +26,8 @@ use factor::{Halves, Linear, analyse};
 use linear::LinearError;
 pub use options::{Elimination, LinearChoice, Options, Strategy};
 pub use report::{
-    CONFIRM_RATIO, CriticalKind, Crossing, Iteration, LOCATE_TOLERANCE, SignChange, SolveError,
-    SolveReport, Stability, StopReason, Undetermined,
+    Attempt, CONFIRM_RATIO, CriticalKind, Crossing, Iteration, LOCATE_TOLERANCE, Progress,
+    SignChange, SolveError, SolveReport, Stability, StopReason, Undetermined,
 };
 use spectrum::Spectrum;
 use std::time::Instant;
@@ -134,6 +134,12 @@ pub struct Newton<'s, 'k> {
     /// The two-sided elimination's second thread and scratch, when it runs.
     halves: Option<Halves>,
     pub(crate) options: Options,
+    /// Called after each iteration ([`Newton::observe`]); it sees copies, never
+    /// the solver's state.
+    observer: Option<&'s dyn Fn(&Progress)>,
+    /// Iterations this solver has run since it was built (or since
+    /// [`Newton::set_iterations_done`]): what the observer is told.
+    done: usize,
 }
 
 impl<'s, 'k> Newton<'s, 'k> {
@@ -162,7 +168,42 @@ impl<'s, 'k> Newton<'s, 'k> {
             last_near: f64::INFINITY,
             halves,
             options,
+            observer: None,
+            done: 0,
         })
+    }
+
+    /// Calls `observer` after every Newton iteration of every later solve with
+    /// the iteration's load fraction, the iterations run so far
+    /// ([`Newton::iterations_done`]) and its scaled residual. The observer
+    /// cannot reach the solver: the solve computes what it computes without one.
+    pub fn observe(&mut self, observer: &'s dyn Fn(&Progress)) {
+        self.observer = Some(observer);
+    }
+
+    /// Newton iterations this solver has run, over all its solves (the
+    /// discarded ones included).
+    pub fn iterations_done(&self) -> usize {
+        self.done
+    }
+
+    /// Sets the count [`Newton::iterations_done`] continues from (a caller
+    /// tallying several solvers' work).
+    pub fn set_iterations_done(&mut self, done: usize) {
+        self.done = done;
+    }
+
+    /// Records one iteration in `report` and tells the observer.
+    fn record(&mut self, report: &mut SolveReport, it: Iteration) {
+        report.iterations.push(it);
+        self.done += 1;
+        if let Some(observer) = self.observer {
+            observer(&Progress {
+                lambda: it.lambda,
+                iterations: self.done,
+                residual: it.residual,
+            });
+        }
     }
 
     /// The assembled system the solver works on.
@@ -301,7 +342,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                     && norm <= tol
                     && self.balanced(x, &self.res, lambda)
                 {
-                    report.iterations.push(Iteration::converged(lambda, norm));
+                    self.record(report, Iteration::converged(lambda, norm));
                     return Ok(s);
                 }
             }
@@ -321,18 +362,21 @@ impl<'s, 'k> Newton<'s, 'k> {
             let s = match factored {
                 Ok(s) => s,
                 Err(LinearError::Singular { .. }) | Err(LinearError::Failed) => {
-                    report.iterations.push(Iteration {
-                        lambda,
-                        residual: norm,
-                        step: f64::NAN,
-                        damping: 0.0,
-                    });
+                    self.record(
+                        report,
+                        Iteration {
+                            lambda,
+                            residual: norm,
+                            step: f64::NAN,
+                            damping: 0.0,
+                        },
+                    );
                     return Err(Fail::Singular);
                 }
             };
             sign = Some(s);
             if norm <= tol && self.balanced(x, &self.res, lambda) {
-                report.iterations.push(Iteration::converged(lambda, norm));
+                self.record(report, Iteration::converged(lambda, norm));
                 return Ok(s);
             }
             self.linear.step(&self.res, &mut self.dx, &self.halves);
@@ -357,12 +401,15 @@ impl<'s, 'k> Newton<'s, 'k> {
                     break;
                 }
             }
-            report.iterations.push(Iteration {
-                lambda,
-                residual: norm,
-                step,
-                damping: alpha,
-            });
+            self.record(
+                report,
+                Iteration {
+                    lambda,
+                    residual: norm,
+                    step,
+                    damping: alpha,
+                },
+            );
             x.copy_from_slice(&self.x_try);
             std::mem::swap(&mut self.res, &mut self.trial);
         }
@@ -603,7 +650,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             // leaves the other scheme's residual below the tolerance there,
             // and one Newton step gives the model's own solution.
             if met && stepped {
-                report.iterations.push(Iteration::converged(lambda, norm));
+                self.record(report, Iteration::converged(lambda, norm));
                 return Ok(());
             }
             if fresh {
@@ -631,9 +678,9 @@ impl<'s, 'k> Newton<'s, 'k> {
                     if end <= tol && self.balanced(&self.x_try, &self.trial, lambda) {
                         x.copy_from_slice(&self.x_try);
                         std::mem::swap(&mut self.res, &mut self.trial);
-                        report.iterations.push(Iteration::converged(lambda, end));
+                        self.record(report, Iteration::converged(lambda, end));
                     } else {
-                        report.iterations.push(Iteration::converged(lambda, norm));
+                        self.record(report, Iteration::converged(lambda, norm));
                     }
                     return Ok(());
                 }
@@ -645,12 +692,15 @@ impl<'s, 'k> Newton<'s, 'k> {
                 factored = false;
                 continue;
             }
-            report.iterations.push(Iteration {
-                lambda,
-                residual: norm,
-                step,
-                damping: 1.0,
-            });
+            self.record(
+                report,
+                Iteration {
+                    lambda,
+                    residual: norm,
+                    step,
+                    damping: 1.0,
+                },
+            );
             x.copy_from_slice(&self.x_try);
             std::mem::swap(&mut self.res, &mut self.trial);
             stepped = true;

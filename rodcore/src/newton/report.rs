@@ -26,6 +26,81 @@ impl Iteration {
     }
 }
 
+/// What an observer of a solve sees after each Newton iteration
+/// ([`crate::newton::Newton::observe`], [`crate::solution::solve_observed`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Progress {
+    pub(crate) lambda: f64,
+    pub(crate) iterations: usize,
+    pub(crate) residual: f64,
+}
+
+impl Progress {
+    /// Load fraction of the iteration just taken.
+    pub fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// Newton iterations so far, over every start tried.
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// Scaled residual (infinity norm) of the iteration's record.
+    pub fn residual(&self) -> f64 {
+        self.residual
+    }
+}
+
+/// One start a solve tried ([`SolveReport::starts`]): its name, its outcome and
+/// the work it cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Attempt {
+    pub(crate) start: String,
+    pub(crate) error: Option<String>,
+    pub(crate) iterations: usize,
+    pub(crate) load_steps: usize,
+    pub(crate) reached: f64,
+}
+
+impl Attempt {
+    /// The start's name: a [`crate::start::StartKind::name`], prefixed by
+    /// `midpoint ` for the load path of a Hermite model's predictor, or
+    /// `correction` for its correction at full load.
+    pub fn start(&self) -> &str {
+        &self.start
+    }
+
+    /// `None` when it converged; otherwise its error on one line.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// Whether it converged (its state was the answer, or the predictor's
+    /// path the correction started from).
+    pub fn converged(&self) -> bool {
+        self.error.is_none()
+    }
+
+    /// Newton iterations it took, all counted: with those of a second load
+    /// path across crossings (`crossings_relaxed`) and of the free-mode check,
+    /// which the successful start's `iterations` do not hold.
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// Converged load steps of its load path (the successful start's: the
+    /// report's `path`).
+    pub fn load_steps(&self) -> usize {
+        self.load_steps
+    }
+
+    /// The largest load fraction it converged at (0 when none).
+    pub fn reached(&self) -> f64 {
+        self.reached
+    }
+}
+
 /// A critical point crossed between two converged points of the path: a fold or
 /// a bifurcation. What it means for the answer is [`SolveReport::stability`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -287,6 +362,10 @@ pub struct SolveReport {
     /// threads (`Options::threads`, from `TWO_SIDED_MIN_ELEMENTS` elements);
     /// `None`: top-down, or faer's LU.
     pub elimination_threads: Option<usize>,
+    /// Every start tried, in order, the successful one last
+    /// ([`SolveReport::starts`]); empty from [`crate::newton::Newton::solve`]
+    /// alone.
+    pub(crate) starts: Vec<Attempt>,
 }
 
 impl SolveReport {
@@ -311,6 +390,35 @@ impl SolveReport {
             residual: f64::INFINITY,
             seconds: 0.0,
             elimination_threads: None,
+            starts: Vec::new(),
+        }
+    }
+
+    /// Every start [`crate::solution::solve`] tried, in order (the strategy's
+    /// first choice, its fallbacks, the boundary-condition homotopy), each
+    /// with its outcome and work; when the solve succeeded, the last one is
+    /// the start whose answer this report records.
+    pub fn starts(&self) -> &[Attempt] {
+        &self.starts
+    }
+
+    /// Newton iterations over every start tried ([`Attempt::iterations`]);
+    /// `iterations.len()` when no start list was kept.
+    pub fn iterations_all_starts(&self) -> usize {
+        if self.starts.is_empty() {
+            self.iterations.len()
+        } else {
+            self.starts.iter().map(|a| a.iterations).sum()
+        }
+    }
+
+    /// Converged load steps over every start tried; `path.len()` when no
+    /// start list was kept.
+    pub fn load_steps_all_starts(&self) -> usize {
+        if self.starts.is_empty() {
+            self.path.len()
+        } else {
+            self.starts.iter().map(|a| a.load_steps).sum()
         }
     }
 
@@ -422,6 +530,21 @@ pub enum SolveError {
 impl SolveError {
     /// The solve's record, for the variants that carry one.
     pub fn report(&self) -> Option<&SolveReport> {
+        match self {
+            SolveError::NotConverged { report, .. }
+            | SolveError::Singular { report, .. }
+            | SolveError::NonFinite { report, .. }
+            | SolveError::Coordination { report, .. }
+            | SolveError::FreeMode { report, .. }
+            | SolveError::PathTurnedBack { report, .. }
+            | SolveError::StepLimit { report, .. }
+            | SolveError::Unbalanced { report, .. } => Some(report),
+            SolveError::Analysis | SolveError::StartLength { .. } => None,
+        }
+    }
+
+    /// The solve's record, mutable.
+    pub(crate) fn report_mut(&mut self) -> Option<&mut SolveReport> {
         match self {
             SolveError::NotConverged { report, .. }
             | SolveError::Singular { report, .. }
