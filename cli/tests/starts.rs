@@ -22,11 +22,10 @@ fn three_starts() -> String {
     catenary().replace("elements = 50", "elements = 5\nscheme = \"hermite4\"")
 }
 
-/// The catenary with a zero distributed moment: every start fails
-/// (issue 26, item 7), the homotopy from PL getting furthest.
+/// The catenary allowed one Newton iteration a load step: every start fails.
 fn every_start_fails() -> String {
     let mut text = catenary();
-    text.push_str("\n[[effects]]\nkind = \"distributed_moment\"\nper_length = [0.0, 0.0, 0.0]\n");
+    text.push_str("\n[solver]\nmax_iterations = 1\n");
     text
 }
 
@@ -137,10 +136,21 @@ fn a_failure_lists_every_start_and_the_furthest_error() {
     assert!(!out.status.success());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("  starts     5 tried,"), "{stderr}");
+    let mut total = 0;
     for name in ["arc", "from_p0", "from_pl", "homotopy_p0", "homotopy_pl"] {
-        assert!(
-            stderr.lines().any(|l| l.trim_start().starts_with(name)),
-            "{name} missing: {stderr}"
-        );
+        let line = stderr
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{name} ")))
+            .unwrap_or_else(|| panic!("{name} missing: {stderr}"));
+        let count: usize = line
+            .split_whitespace()
+            .nth(1)
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("no count in {line}"));
+        total += count;
     }
+    assert!(
+        stderr.contains(&format!("5 tried, {total} Newton iterations")),
+        "{stderr}"
+    );
 }
