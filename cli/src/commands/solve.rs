@@ -409,7 +409,7 @@ fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene) -> String {
     );
     if !r.starts().is_empty() {
         s.push_str(&format!(
-            "\n  starts     {} tried, {} Newton iterations over {} load steps in all (the reason above is the start that reached the largest load fraction):",
+            "\n  starts     {} tried, {} Newton iterations over {} load steps in all (the reason above is the error of the start that got furthest, the homotopy aside):",
             r.starts().len(),
             r.iterations_all_starts(),
             r.load_steps_all_starts(),
