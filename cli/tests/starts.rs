@@ -134,8 +134,16 @@ fn a_failure_lists_every_start_and_the_furthest_error() {
     let path = scene_file(&dir, "fails.toml", &every_start_fails());
     let out = spanrod(&[&"solve", &path]);
     assert!(!out.status.success());
+    let short = String::from_utf8_lossy(&out.stderr);
+    // One line for all starts without --verbose.
+    let line = short
+        .lines()
+        .find(|l| l.starts_with("  starts     5 tried,"))
+        .unwrap_or_else(|| panic!("{short}"));
+    assert!(line.contains("from_p0 failed") && line.contains("homotopy_pl failed"));
+    // Each start's error on its own line with it.
+    let out = spanrod(&[&"solve", &path, &"--verbose"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains("  starts     5 tried,"), "{stderr}");
     let mut total = 0;
     for name in ["arc", "from_p0", "from_pl", "homotopy_p0", "homotopy_pl"] {
         let line = stderr

@@ -119,7 +119,7 @@ pub fn run(args: &Args) -> ExitCode {
         Err(spanrod::Error::Solve(e)) => {
             let mut msg = format!("{}: {e}", args.scene.display());
             if let Some(r) = e.report() {
-                msg.push_str(&failure_summary(r, &scene));
+                msg.push_str(&failure_summary(r, &scene, args.verbose));
                 if args.verbose {
                     msg.push_str("\nresidual history (scaled):\n");
                     msg.push_str(&r.history());
@@ -394,9 +394,9 @@ fn starts_list(r: &rodcore::newton::SolveReport) -> String {
         .join("; ")
 }
 
-/// The lines after a failed solve's reason: what the solver got through, and
-/// where to look.
-fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene) -> String {
+/// The lines after a failed solve's reason: what the solver got through
+/// (every start's error too when `verbose`), and where to look.
+fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene, verbose: bool) -> String {
     let reached = r.path.last().copied().unwrap_or(0.0);
     let mut s = format!(
         "\n  solver     {} Newton iterations; load steps: {} converged, {} rejected; the last converged load fraction {:.4}; final scaled residual {:.3e} (tolerance {:.0e})",
@@ -407,21 +407,26 @@ fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene) -> String {
         r.residual,
         scene.solver.tolerance
     );
+    // Every start on one line (the summary stays short); each one's error
+    // with --verbose.
     if !r.starts().is_empty() {
         s.push_str(&format!(
-            "\n  starts     {} tried, {} Newton iterations over {} load steps in all (the reason above is the error of the start that got furthest, the homotopy aside):",
+            "\n  starts     {} tried, {} Newton iterations over {} load steps in all; the reason above is the start that got furthest, the homotopy aside: {}",
             r.starts().len(),
             r.iterations_all_starts(),
             r.load_steps_all_starts(),
+            starts_list(r)
         ));
-        for a in r.starts() {
-            s.push_str(&format!(
-                "\n    {:<16} {} iterations, reached {:.4}: {}",
-                a.start(),
-                a.iterations(),
-                a.reached(),
-                a.error().unwrap_or("converged")
-            ));
+        if verbose {
+            for a in r.starts() {
+                s.push_str(&format!(
+                    "\n    {:<16} {} iterations, reached {:.4}: {}",
+                    a.start(),
+                    a.iterations(),
+                    a.reached(),
+                    a.error().unwrap_or("converged")
+                ));
+            }
         }
     }
     // A modulus typed in GPa or MPa is the likeliest slip of units.
