@@ -157,7 +157,7 @@ fn cases() -> Vec<(String, &'static str)> {
         ),
         (
             with("preset = \"clamped\"", "preset = \"free\""),
-            "ends: direction x: necessity: no displacement or spring at either end (force at both ends is forbidden)",
+            "ends: direction x: necessity: no displacement or spring at either end, and the restraints in the other directions leave a rigid motion free",
         ),
         (
             with(

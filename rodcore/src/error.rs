@@ -195,8 +195,8 @@ mod tests {
         );
         assert_eq!(
             m,
-            "direction ry: necessity: no displacement or spring at either end (force at both \
-             ends is forbidden)"
+            "direction ry: necessity: no displacement or spring at either end, and the \
+             restraints in the other directions leave a rigid motion free"
         );
     }
 

@@ -39,7 +39,9 @@ pub enum EndConditionError {
         direction: Direction,
     },
     /// Necessity: a direction restrained (displacement or spring) at neither
-    /// end, i.e. a force at both ends, which leaves a rigid motion free.
+    /// end, i.e. a force at both ends, and the restraints of the other
+    /// directions (with their arms between the ends) leave a rigid motion free
+    /// other than the pinned-pinned roll about the chord.
     Necessity {
         /// The direction restrained at neither end.
         direction: Direction,
@@ -139,8 +141,8 @@ impl fmt::Display for EndConditionError {
             ),
             E::Necessity { direction } => write!(
                 f,
-                "direction {direction}: necessity: no displacement or spring at either end \
-                 (force at both ends is forbidden)"
+                "direction {direction}: necessity: no displacement or spring at either end, \
+                 and the restraints in the other directions leave a rigid motion free"
             ),
             E::Unreachable { distance, length } => write!(
                 f,

@@ -221,8 +221,10 @@ pub struct EndConditions {
     pub p0: EndSpec,
     /// The end at `s = L`.
     pub pl: EndSpec,
-    /// Both ends pinned: the roll about the tangent is closed by the gauge
-    /// unknown (`docs/theory.md` section 5, "Both ends pinned").
+    /// The only rigid motion the restraints leave free is the roll about the
+    /// chord and no rotation is restrained at either end (pinned-pinned, by
+    /// preset or per direction): the roll about the tangent is closed by the
+    /// gauge unknown (`docs/theory.md` section 5, "Both ends pinned").
     pub gauge: bool,
 }
 

@@ -29,13 +29,17 @@ pub const REACH_TOLERANCE: f64 = 1e-12;
 /// 5. per direction, exactly one quantity: an entry replaces the preset's
 ///    condition, two or more entries break exclusion, none and no preset is
 ///    incomplete;
-/// 6. necessity, per direction index; pinned at both ends with only rotation
-///    directions unrestrained is accepted with `gauge: true`;
+/// 6. necessity, per direction index; when it fails, the resolved restraints
+///    decide: accepted when they hold every rigid motion of the rod (the
+///    rigid motions they leave free, at the reference positions), accepted with `gauge: true` when the only one
+///    they leave free is the roll about the chord and no rotation is restrained
+///    at either end (pinned-pinned, however it is written), refused otherwise;
 /// 7. reachability, when `inextensible` and both ends' three translations are
 ///    displacements.
 ///
 /// Necessity compares direction indices, as the paper's counting rule does,
-/// even when the two ends use different frames. Coordination (and so the gauge
+/// even when the two ends use different frames; the 729 combinations are the
+/// conditions that pass it. Coordination (and so the gauge
 /// case's `m · d3` consistency) is left to the solver, which sees the loads.
 pub fn resolve(
     p0: &EndInput,
@@ -61,15 +65,30 @@ pub fn resolve(
         .filter(|(_, (a, b))| !a.restrains() && !b.restrains())
         .map(|(d, _)| *d)
         .collect();
-    let both_pinned =
-        matches!(p0.preset, Some(Preset::Pinned)) && matches!(pl.preset, Some(Preset::Pinned));
-    let gauge =
-        both_pinned && !unrestrained.is_empty() && unrestrained.iter().all(|d| d.is_rotation());
-    if !gauge && let Some(direction) = unrestrained.first() {
-        return Err(EndConditionError::Necessity {
-            direction: *direction,
-        });
-    }
+    // Beyond the per-index rule, the resolved restraints decide (never a
+    // preset's name): they are accepted when they hold every rigid motion (a
+    // restrained translation at one end holds the rotations whose arm to it
+    // moves it), and take the gauge when the only rigid motion they leave is the
+    // roll about the chord and no rotation is restrained at either end, so the
+    // material roll about the tangent is a symmetry the gauge row must close.
+    let gauge = if let Some(direction) = unrestrained.first() {
+        let free = free_rigid_motions(
+            [(p0.position, &axes0, &c0), (pl.position, &axesl, &cl)],
+            p0.position,
+        );
+        let rotation_restrained = c0[3..].iter().chain(cl[3..].iter()).any(|c| c.restrains());
+        match free {
+            0 => false,
+            1 if !rotation_restrained => true,
+            _ => {
+                return Err(EndConditionError::Necessity {
+                    direction: *direction,
+                });
+            }
+        }
+    } else {
+        false
+    };
 
     let spec0 = EndSpec {
         position: p0.position,
@@ -106,6 +125,74 @@ pub fn resolve(
         pl: specl,
         gauge,
     })
+}
+
+/// Relative tolerance of the rank of the rigid-motion rows (unit-length rows, so
+/// a pivot below it is rounding of a dependent row).
+const RIGID_TOLERANCE: f64 = 1e-9;
+
+/// The dimension of the rigid motions the restraints leave free: the small
+/// motions `u(p) = t + w × (p - origin)` with `a · u(p_end) = 0` for every
+/// restrained translation `a` and `a · w = 0` for every restrained rotation `a`
+/// (displacement or spring), at the reference positions. Zero when the ends
+/// hold the rod's placement. Rotations are scaled by the distance between the
+/// ends (or 1 m) so that both kinds of row are of unit size.
+pub(super) fn free_rigid_motions(
+    ends: [([f64; 3], &[[f64; 3]; 3], &[Condition; 6]); 2],
+    origin: [f64; 3],
+) -> usize {
+    let arm = |p: [f64; 3]| [p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]];
+    let scale = ends
+        .iter()
+        .map(|(p, _, _)| norm(arm(*p)))
+        .fold(0.0, f64::max);
+    let scale = if scale > 0.0 { scale } else { 1.0 };
+    let mut rows: Vec<[f64; 6]> = Vec::new();
+    for (position, axes, conditions) in ends {
+        let r = arm(position).map(|c| c / scale);
+        for (d, c) in conditions.iter().enumerate() {
+            if !c.restrains() {
+                continue;
+            }
+            let a = axes[d % 3];
+            rows.push(if d < 3 {
+                let m = cross(r, a);
+                [a[0], a[1], a[2], m[0], m[1], m[2]]
+            } else {
+                [0.0, 0.0, 0.0, a[0], a[1], a[2]]
+            });
+        }
+    }
+    6 - rank(rows)
+}
+
+/// Rank by Gaussian elimination with full row pivoting (at most 12 rows of 6).
+fn rank(mut rows: Vec<[f64; 6]>) -> usize {
+    let mut rank = 0;
+    for col in 0..6 {
+        let Some((pivot, value)) = rows
+            .iter()
+            .enumerate()
+            .skip(rank)
+            .map(|(i, r)| (i, r[col].abs()))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+        else {
+            break;
+        };
+        if value <= RIGID_TOLERANCE {
+            continue;
+        }
+        rows.swap(rank, pivot);
+        let top = rows[rank];
+        for row in rows.iter_mut().skip(rank + 1) {
+            let f = row[col] / top[col];
+            for (x, t) in row.iter_mut().zip(top.iter()) {
+                *x -= f * t;
+            }
+        }
+        rank += 1;
+    }
+    rank
 }
 
 /// Stage 2: every number the user typed is finite, springs are stiff.

@@ -298,8 +298,13 @@ fn pinned_pinned_resolves_with_gauge() {
     assert!(c.gauge);
     assert_eq!(c.combination().index(), None);
     assert_eq!(c.bc_type(), BcType(3));
-    // With overrides that leave only some rotations unrestrained: still gauge.
+    // A rotation restrained about the chord holds the roll: no gauge, even
+    // with both presets named pinned (the gauge row would fight the lock).
     let p0 = at(ORIGIN, Preset::Pinned).with(Direction::Rz, d(0.0));
+    assert!(!ok(&p0, &at(TIP, Preset::Pinned)).gauge);
+    // A translation overridden at one end and held at the other leaves the
+    // roll about the chord the only rigid motion: still gauge.
+    let p0 = at(ORIGIN, Preset::Pinned).with(Direction::Z, Condition::FREE);
     assert!(ok(&p0, &at(TIP, Preset::Pinned)).gauge);
     // Overrides restraining every rotation: an ordinary member, no gauge.
     let p0 = at(ORIGIN, Preset::Pinned)
@@ -344,13 +349,126 @@ fn pinned_with_other_end_not_pinned_fails_necessity() {
             direction: Direction::Rz
         }
     );
-    // The same ends, swapped: the gauge needs both ends pinned.
+    // The same ends, swapped: every rotation about the pin is free.
     assert_eq!(
         err(&at(ORIGIN, Preset::Free), &at(TIP, Preset::Pinned)),
         EndConditionError::Necessity {
             direction: Direction::Rx
         }
     );
+}
+
+fn spelled(position: [f64; 3], conditions: [Condition; 6]) -> EndInput {
+    Direction::ALL
+        .iter()
+        .zip(conditions)
+        .fold(EndInput::new(position, Q1, None), |end, (dir, c)| {
+            end.with(*dir, c)
+        })
+}
+
+fn force(value: f64) -> Condition {
+    Condition::Load {
+        value,
+        frame: LoadFrame::Dead,
+    }
+}
+
+#[test]
+fn tensioner_with_a_rotation_lock_is_accepted_without_gauge() {
+    // Pinned bottom; the top held laterally, pulled along the axis and locked
+    // about it. rx, ry are free at both ends by index, but the top's lateral
+    // restraints, one rod length from the bottom pin, hold both tilts.
+    let top = at(TIP, Preset::Pinned)
+        .with(Direction::Z, force(50.0))
+        .with(Direction::Rz, d(0.0));
+    let c = ok(&at(ORIGIN, Preset::Pinned), &top);
+    assert!(!c.gauge, "the lock holds the roll");
+    assert_eq!(c.combination().index(), None, "outside the 729");
+    // The same conditions per direction resolve to the same conditions.
+    let free = Condition::FREE;
+    let p0 = spelled(ORIGIN, [d(0.0), d(0.0), d(0.0), free, free, free]);
+    let pl = spelled(TIP, [d(0.0), d(0.0), force(50.0), free, free, d(0.0)]);
+    let s = ok(&p0, &pl);
+    assert!(!s.gauge);
+    assert_eq!(s.p0.conditions, c.p0.conditions);
+    assert_eq!(s.pl.conditions, c.pl.conditions);
+}
+
+#[test]
+fn pinned_pinned_written_per_direction_takes_the_gauge() {
+    let free = Condition::FREE;
+    let p0 = spelled(ORIGIN, [d(0.0), d(0.0), d(0.0), free, free, free]);
+    let pl = spelled(TIP, [d(0.0), d(0.0), d(9.0), free, free, free]);
+    assert!(ok(&p0, &pl).gauge);
+}
+
+#[test]
+fn hinge_about_y_with_a_roller_is_accepted_without_gauge() {
+    // A span along X: the hinge turns about Y only, the roller (a pin free
+    // along X) holds Y and Z. rz is free at both ends by index (about Y at the
+    // hinge, Z at the roller), but a turn about Z moves the roller along Y.
+    let span = [9.0, 0.0, 0.0];
+    let hinge = at(
+        ORIGIN,
+        Preset::Hinge {
+            axis: [0.0, 1.0, 0.0],
+        },
+    );
+    let roller = at(span, Preset::Pinned).with(Direction::X, Condition::FREE);
+    let c = ok(&hinge, &roller);
+    assert!(!c.gauge);
+    // Without the hinge's arm to the roller (both at one point) the same ends
+    // leave the turn about Y free: refused.
+    assert_eq!(
+        err(
+            &hinge,
+            &at(ORIGIN, Preset::Pinned).with(Direction::X, Condition::FREE)
+        ),
+        EndConditionError::Necessity {
+            direction: Direction::Rz
+        }
+    );
+}
+
+#[test]
+fn free_rigid_motions_count_the_motions_the_arms_leave() {
+    let pinned = at(ORIGIN, Preset::Pinned);
+    let rows = |p0: &EndInput, pl: &EndInput| {
+        let c = ok_or_conditions(p0, pl);
+        resolve::free_rigid_motions(
+            [
+                (c.0.position, &c.0.axes, &c.0.conditions),
+                (c.1.position, &c.1.axes, &c.1.conditions),
+            ],
+            c.0.position,
+        )
+    };
+    // Two pins: the roll about the chord. A pin and a free end: every turn
+    // about the pin. Two free ends: all six.
+    assert_eq!(rows(&pinned, &at(TIP, Preset::Pinned)), 1);
+    assert_eq!(rows(&pinned, &at(TIP, Preset::Free)), 3);
+    assert_eq!(rows(&at(ORIGIN, Preset::Free), &at(TIP, Preset::Free)), 6);
+    assert_eq!(rows(&pinned, &at(TIP, Preset::Clamped)), 0);
+}
+
+/// The resolved conditions of each end, bypassing the admissibility check.
+fn ok_or_conditions(p0: &EndInput, pl: &EndInput) -> (EndSpec, EndSpec) {
+    let spec = |e: &EndInput| {
+        let axes = IDENTITY;
+        let conditions = e
+            .preset
+            .map(|p| p.conditions(&axes, e.position))
+            .unwrap_or([Condition::FREE; 6]);
+        EndSpec {
+            position: e.position,
+            attitude: e.attitude,
+            axes,
+            conditions,
+            preset: e.preset,
+        }
+    };
+    (spec(p0), spec(pl))
 }
 
 #[test]
