@@ -432,6 +432,33 @@ fn hinge_about_y_with_a_roller_is_accepted_without_gauge() {
 }
 
 #[test]
+fn pins_that_let_the_rod_swing_are_refused_whatever_the_presets() {
+    // The top pin slides across the chord: besides the roll about the chord,
+    // the rod swings about the bottom pin. Named pinned or written per
+    // direction, the same conditions get the same answer.
+    let top = at(TIP, Preset::Pinned).with(Direction::X, Condition::FREE);
+    let expected = EndConditionError::Necessity {
+        direction: Direction::Rx,
+    };
+    assert_eq!(err(&at(ORIGIN, Preset::Pinned), &top), expected);
+    let free = Condition::FREE;
+    let p0 = spelled(ORIGIN, [d(0.0), d(0.0), d(0.0), free, free, free]);
+    let pl = spelled(TIP, [free, d(0.0), d(9.0), free, free, free]);
+    assert_eq!(err(&p0, &pl), expected);
+    // Sliding along the chord leaves only the roll: the gauge.
+    let top = at(TIP, Preset::Pinned).with(Direction::Z, Condition::FREE);
+    assert!(ok(&at(ORIGIN, Preset::Pinned), &top).gauge);
+    // A lock about an axis across the chord does not hold the roll about it.
+    let p0 = at(ORIGIN, Preset::Pinned).with(Direction::Rx, d(0.0));
+    assert_eq!(
+        err(&p0, &at(TIP, Preset::Pinned)),
+        EndConditionError::Necessity {
+            direction: Direction::Ry
+        }
+    );
+}
+
+#[test]
 fn free_rigid_motions_count_the_motions_the_arms_leave() {
     let pinned = at(ORIGIN, Preset::Pinned);
     let rows = |p0: &EndInput, pl: &EndInput| {
