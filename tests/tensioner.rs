@@ -4,6 +4,8 @@
 //! per direction, and a hinge about Y with a roller. Each is checked against an
 //! answer known independently of the new path.
 
+#![allow(clippy::needless_range_loop)]
+
 use rodcore::effects::Effect;
 use rodcore::ends::{Condition, Direction, EndInput, LoadFrame, Preset, resolve};
 use rodcore::model::Model;

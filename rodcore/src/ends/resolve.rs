@@ -131,16 +131,17 @@ pub fn resolve(
 /// a pivot below it is rounding of a dependent row).
 const RIGID_TOLERANCE: f64 = 1e-9;
 
+/// One end as the rigid-motion count sees it: reference position, frame axes
+/// (rows) and the resolved conditions.
+pub(super) type RigidEnd<'a> = ([f64; 3], &'a [[f64; 3]; 3], &'a [Condition; 6]);
+
 /// The dimension of the rigid motions the restraints leave free: the small
 /// motions `u(p) = t + w × (p - origin)` with `a · u(p_end) = 0` for every
 /// restrained translation `a` and `a · w = 0` for every restrained rotation `a`
 /// (displacement or spring), at the reference positions. Zero when the ends
 /// hold the rod's placement. Rotations are scaled by the distance between the
 /// ends (or 1 m) so that both kinds of row are of unit size.
-pub(super) fn free_rigid_motions(
-    ends: [([f64; 3], &[[f64; 3]; 3], &[Condition; 6]); 2],
-    origin: [f64; 3],
-) -> usize {
+pub(super) fn free_rigid_motions(ends: [RigidEnd<'_>; 2], origin: [f64; 3]) -> usize {
     let arm = |p: [f64; 3]| [p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]];
     let scale = ends
         .iter()
