@@ -186,3 +186,38 @@ fn hinge_about_y_with_a_roller_is_a_simply_supported_beam() {
         "midspan sag {sag} against {expected}"
     );
 }
+
+#[test]
+fn tensioner_scene_as_a_user_writes_it_gives_the_same_answer() {
+    // The scene spelling: `preset = "pinned"`, `z = { force }`,
+    // `rz = { rotation = 0 }` on the top, a pinned bottom.
+    let text = format!(
+        r#"
+[rod]
+length = {L}
+elements = {N}
+[section]
+bending_stiffness = 100.0
+torsional_stiffness = 80.0
+[ends.p0]
+preset = "pinned"
+position = [0.0, 0.0, {L}]
+tangent = [0.0, 0.0, -1.0]
+z = {{ force = {TENSION} }}
+rz = {{ rotation = 0.0 }}
+[ends.pl]
+preset = "pinned"
+position = [0.0, 0.0, 0.0]
+tangent = [0.0, 0.0, -1.0]
+[[effects]]
+kind = "weight"
+per_length = [{}, {}, {}]
+"#,
+        LOAD[0], LOAD[1], LOAD[2]
+    );
+    let scene = spanrod::scene::Scene::from_toml_str(&text).unwrap_or_else(|e| panic!("{e}"));
+    let from_scene = spanrod::solve(scene.model().unwrap()).unwrap_or_else(|e| panic!("{e}"));
+    let direct = solve(&tensioner_top(true), &bottom(), LOAD);
+    assert!(!from_scene.gauge());
+    same_answer(&from_scene, &direct, 1e-12);
+}
