@@ -382,6 +382,13 @@ pub enum DeclaredError {
         /// The components given.
         found: usize,
     },
+    /// A key given twice.
+    Repeated {
+        /// The effect's kind.
+        kind: &'static str,
+        /// The key as given.
+        key: String,
+    },
     /// A key of the effect not given.
     Missing {
         /// The effect's kind.
@@ -407,6 +414,7 @@ impl std::fmt::Display for DeclaredError {
                 expected,
                 found,
             } => write!(f, "{kind}.{key} takes {expected} number(s), {found} given"),
+            DeclaredError::Repeated { kind, key } => write!(f, "{kind}.{key} is given twice"),
             DeclaredError::Missing { kind, key } => write!(f, "{kind}.{key} is missing"),
         }
     }
@@ -423,12 +431,18 @@ impl Declared {
         let (term, spec) =
             EffectSpec::find(kind).ok_or_else(|| DeclaredError::UnknownKind(kind.to_string()))?;
         for (key, v) in values {
+            if values.iter().filter(|(k, _)| k == key).count() > 1 {
+                return Err(DeclaredError::Repeated {
+                    kind: spec.kind,
+                    key: key.to_string(),
+                });
+            }
             let expected = spec
                 .keys
                 .iter()
                 .find(|k| k.name == *key)
                 .map_or(0, |k| k.len);
-            if v.len() != expected || values.iter().filter(|(k, _)| k == key).count() > 1 {
+            if v.len() != expected {
                 return Err(DeclaredError::Key {
                     kind: spec.kind,
                     key: key.to_string(),
@@ -482,6 +496,49 @@ impl Declared {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_declared_effect_takes_each_key_once_with_its_components() {
+        let normal: &[f64] = &[0.0, 0.0, 1.0];
+        let one: &[f64] = &[1.0];
+        let ok = Declared::new(
+            "elastic_foundation",
+            &[("stiffness", one), ("normal", normal), ("offset", one)],
+        )
+        .unwrap();
+        assert_eq!(ok.value("normal"), Some(normal));
+        assert_eq!(ok.values(), &[1.0, 0.0, 0.0, 1.0, 1.0]);
+        let e = Declared::new(
+            "elastic_foundation",
+            &[
+                ("stiffness", one),
+                ("stiffness", one),
+                ("normal", normal),
+                ("offset", one),
+            ],
+        )
+        .unwrap_err();
+        assert_eq!(e.to_string(), "elastic_foundation.stiffness is given twice");
+        let e = Declared::new(
+            "elastic_foundation",
+            &[("stiffness", one), ("normal", one), ("offset", one)],
+        )
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "elastic_foundation.normal takes 3 number(s), 1 given"
+        );
+        let e = Declared::new(
+            "elastic_foundation",
+            &[("stiffness", one), ("normal", normal)],
+        )
+        .unwrap_err();
+        assert_eq!(e.to_string(), "elastic_foundation.offset is missing");
+        assert!(matches!(
+            Declared::new("magnetism", &[]),
+            Err(DeclaredError::UnknownKind(_))
+        ));
+    }
 
     #[test]
     fn a_current_table_interpolates_and_holds_its_end_values() {
