@@ -791,18 +791,6 @@ ry = { moment = 0.0 }
 "#,
     )
     .unwrap();
-    let column = |csv: &std::path::Path, name: &str| -> Vec<f64> {
-        let text = std::fs::read_to_string(csv).unwrap();
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-        let i = header
-            .iter()
-            .position(|h| *h == name)
-            .unwrap_or_else(|| panic!("no {name}: {header:?}"));
-        lines
-            .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
-            .collect()
-    };
     let csv = dir.join("moment.csv");
     support::spanrod_ok(&[
         &"sweep",
@@ -812,8 +800,8 @@ ry = { moment = 0.0 }
         &"--csv",
         &csv,
     ]);
-    let (angle0, angle) = (column(&csv, "angle_p0"), column(&csv, "angle_pl"));
-    let tension = column(&csv, "effective_tension_min");
+    let (angle0, angle) = (csv_column(&csv, "angle_p0"), csv_column(&csv, "angle_pl"));
+    let tension = csv_column(&csv, "effective_tension_min");
     for (k, m) in [1.0, 2.0].into_iter().enumerate() {
         let exact = m * 2.0 / 10.0;
         // The attitude's midpoint rule is second order: the tip angle's
@@ -837,7 +825,7 @@ ry = { moment = 0.0 }
         &"--csv",
         &csv,
     ]);
-    let tension = column(&csv, "effective_tension_min");
+    let tension = csv_column(&csv, "effective_tension_min");
     assert!(
         (tension[0] - 3.0).abs() < 1e-9 && (tension[1] - 5.0).abs() < 1e-9,
         "{tension:?}"
@@ -871,18 +859,6 @@ ry = { moment = 0.0 }
 "#,
     )
     .unwrap();
-    let column = |csv: &std::path::Path, name: &str| -> Vec<f64> {
-        let text = std::fs::read_to_string(csv).unwrap();
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-        let i = header
-            .iter()
-            .position(|h| *h == name)
-            .unwrap_or_else(|| panic!("no {name}: {header:?}"));
-        lines
-            .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
-            .collect()
-    };
     let vary = "ends.pl.ry.moment=1,2";
     let csv = dir.join("moment.csv");
     support::spanrod_ok(&[
@@ -895,7 +871,7 @@ ry = { moment = 0.0 }
         &"--csv",
         &csv,
     ]);
-    let m = column(&csv, "moment@0.73");
+    let m = csv_column(&csv, "moment@0.73");
     assert!(
         (m[0] - 1.0).abs() < 1e-9 && (m[1] - 2.0).abs() < 1e-9,
         "{m:?}"
@@ -911,7 +887,7 @@ ry = { moment = 0.0 }
         &"--csv",
         &csv,
     ]);
-    assert_eq!(column(&csv, "x@2"), column(&csv, "x_pl"));
+    assert_eq!(csv_column(&csv, "x@2"), csv_column(&csv, "x_pl"));
     let out = support::spanrod(&[&"sweep", &scene, &"--vary", &vary, &"--output", &"moment@5"]);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
@@ -920,4 +896,18 @@ ry = { moment = 0.0 }
         "{err}"
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The numbers of column `name` of a sweep CSV.
+fn csv_column(csv: &std::path::Path, name: &str) -> Vec<f64> {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("no {name}: {header:?}"));
+    lines
+        .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
+        .collect()
 }
