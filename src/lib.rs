@@ -63,7 +63,8 @@ pub use rodcore::effects::{Effect, Hydro};
 pub use rodcore::ends::{Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset};
 pub use rodcore::model::Model;
 pub use rodcore::newton::{
-    Crossing, Newton, Options, SolveError, SolveReport, Stability, Strategy, Undetermined,
+    Branch, BranchSwitch, Crossing, Newton, Options, SolveError, SolveReport, Stability, Strategy,
+    Undetermined,
 };
 pub use rodcore::rod::{Rod, Section};
 pub use rodcore::scheme::Scheme;

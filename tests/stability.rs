@@ -7,7 +7,7 @@
 //! `P_cr = pi² A / (4 L²)`), 40 midpoint elements, a dead compressive tip load.
 
 use rodcore::ends::{Condition, Direction, EndInput, LoadFrame, Preset, resolve};
-use rodcore::newton::{CriticalKind, Crossing, Stability, Undetermined};
+use rodcore::newton::{Branch, CriticalKind, Crossing, Stability, Undetermined};
 use rodcore::quat;
 use spanrod::kernels::Generated;
 use spanrod::{Effect, Model, Options, Rod, Section, Strategy};
@@ -43,16 +43,19 @@ fn column(p: f64, extra: &[(Direction, Condition)], effects: Vec<Effect>) -> Mod
     Model::new(rod, ends, effects).unwrap()
 }
 
-/// Past the critical load the straight column has one unstable direction:
-/// the count along the load path reads one simple bifurcation, located to
-/// 1e-8 at the discrete critical load (within 1e-3 of the continuous one on
-/// 40 elements). The same answer from a caller's state, or by Newton at full
+/// Past the critical load the straight column, kept to the branch followed
+/// from the start (`Branch::Followed`), has one unstable direction: the
+/// count along the load path reads one simple bifurcation, located to 1e-8
+/// at the discrete critical load (within 1e-3 of the continuous one on 40
+/// elements). The same answer from a caller's state, or by Newton at full
 /// load, cannot be vouched for.
 #[test]
 fn the_count_and_the_solves_that_cannot_count() {
     let model = column(1.5 * critical(), &[], vec![]);
-    let sol = spanrod::solve(model.clone()).unwrap();
+    let followed = Options::default().with_branch(Branch::Followed);
+    let sol = rodcore::solution::solve(model.clone(), &Generated, followed).unwrap();
     let r = &sol.report;
+    assert!(r.branch_switches.is_empty(), "{:?}", r.branch_switches);
     assert_eq!(r.stability, Stability::Unstable { directions: 1 }, "{r:?}");
     assert_eq!(r.sign_changes.len(), 1, "{:?}", r.sign_changes);
     let c = r.sign_changes[0];
@@ -71,12 +74,32 @@ fn the_count_and_the_solves_that_cannot_count() {
     );
     // Same state, same Jacobian: the same sign.
     assert_eq!(again.report.det_sign, r.det_sign);
-    let path = Options::default().with_strategy(Strategy::LoadPath);
+    let path = followed.with_strategy(Strategy::LoadPath);
     let given = rodcore::solution::solve_from(model, &Generated, path, &sol.x).unwrap();
     assert_eq!(
         given.report.stability,
         Stability::Undetermined(Undetermined::StartNotUnloaded)
     );
+}
+
+/// By default (`Branch::Stable`) the path switches at the same located
+/// bifurcation onto the buckled branch: one switch, whose change of the
+/// count cancels the bifurcation's, and a stable, buckled answer (the tip
+/// moved toward the weaker plane's side, far off the axis).
+#[test]
+fn past_the_critical_load_the_default_path_takes_the_buckled_branch() {
+    let sol = spanrod::solve(column(1.5 * critical(), &[], vec![])).unwrap();
+    let r = &sol.report;
+    assert_eq!(r.stability, Stability::Stable, "{r:?}");
+    assert_eq!(r.sign_changes.len(), 1, "{:?}", r.sign_changes);
+    assert_eq!(r.branch_switches.len(), 1, "{:?}", r.branch_switches);
+    let s = r.branch_switches[0];
+    assert_eq!(s.kind, CriticalKind::SimpleBifurcation);
+    assert_eq!(s.change, -1);
+    assert_eq!(s.critical_lambda, r.sign_changes[0].to_lambda);
+    assert!(s.to_lambda > s.critical_lambda, "supercritical: {s:?}");
+    let tip = sol.nodes().last().unwrap().r;
+    assert!(tip[1].abs() > 0.5 * L, "buckled: tip {tip:?}");
 }
 
 /// Below the critical load: stable, no crossing.

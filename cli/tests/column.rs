@@ -214,12 +214,21 @@ fn column_past_buckling_reaches_the_buckled_branch_by_the_load_path() {
 
 #[test]
 fn perfect_column_past_buckling_flags_the_bifurcation() {
-    // No imperfection: the straight column stays an equilibrium past P_cr. With
-    // A = B two buckling modes cross zero together and det J keeps its sign; the
-    // crossing is seen by the eigenvalues of J nearest zero, and the report
-    // names the load fractions it lies between.
+    // No imperfection: the straight column stays an equilibrium past P_cr,
+    // and the path kept to the branch it follows from the start
+    // (`Branch::Followed`) ends on it. With A = B two buckling modes cross
+    // zero together and det J keeps its sign; the crossing is seen by the
+    // eigenvalues of J nearest zero, and the report names the load
+    // fractions it lies between.
     let pcr = critical_load(L, EI);
-    let sol = solved(1.5 * pcr, 0.0, 40);
+    let rod = Rod::uniform(L, 40, Section::isotropic(EI, 80.0)).unwrap();
+    let q0 = quat::from_tangent_roll([0.0, 0.0, 1.0], 0.0).unwrap();
+    let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Clamped));
+    let pl = EndInput::new([0.0; 3], q0, Some(Preset::Free)).with(Direction::Z, dead(-1.5 * pcr));
+    let ends = resolve(&p0, &pl, true, rod.length()).unwrap();
+    let followed = spanrod::Options::default().with_branch(spanrod::Branch::Followed);
+    let model = Model::new(rod, ends, vec![]).unwrap();
+    let sol = rodcore::solution::solve(model, &spanrod::kernels::Generated, followed).unwrap();
     assert!(sol.x.iter().all(|v| v.is_finite()));
     let tip = sol.nodes().last().unwrap().r;
     assert!(tip[0].abs() < 1e-9 && tip[1].abs() < 1e-9, "stays straight");
@@ -244,7 +253,9 @@ fn perfect_column_past_buckling_flags_the_bifurcation() {
 
 #[test]
 fn spanrod_solve_reports_the_crossing_in_its_json() {
-    // The same perfect column as a scene: 1.5 P_cr = 3.7011 N.
+    // The same perfect column as a scene: 1.5 P_cr = 3.7011 N. By default
+    // the path switches at the crossing onto the buckled branch, and the
+    // JSON lists the switch beside the crossing.
     let dir = std::env::temp_dir().join(format!("spanrod-column-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let scene = dir.join("column.toml");
@@ -277,5 +288,85 @@ fn spanrod_solve_reports_the_crossing_in_its_json() {
     );
     assert!(from <= 1.0 / 1.5 + 1e-3 && to >= 1.0 / 1.5, "{from} {to}");
     assert_eq!(doc["crossings_relaxed"], false);
+    let switches = doc["branch_switches"].as_array().unwrap();
+    assert_eq!(switches.len(), 1, "{doc:#}");
+    assert_eq!(switches[0]["kind"], "repeated_eigenvalue");
+    assert_eq!(switches[0]["critical_lambda"], points[0]["to_lambda"]);
+    assert_eq!(switches[0]["change"], -2);
+    assert_eq!(doc["stability"], "stable", "{stdout}");
+    assert!(
+        stdout.contains("branch     switched at load fraction"),
+        "{stdout}"
+    );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The post-buckled perfect column (issue #21, item 4's elastica): found by
+/// `solve` with the default options from the straight, stress-free rod and
+/// no imperfection: the path locates the bifurcation and switches onto the
+/// buckled branch. Against the elliptic-integral elastica
+/// (`rodcore::exact::column::BuckledColumn`), in the plane the column
+/// buckled in, the lateral tip deflection and the tip height agree within
+/// 1e-4 L at P / P_cr = 1.05, 1.5, 2 and 4, with A = B (a repeated
+/// eigenvalue: any plane) and with A < B (a simple bifurcation: the weaker
+/// plane), on 160 midpoint elements.
+#[test]
+fn the_perfect_column_buckles_onto_the_elastica_from_the_stress_free_state() {
+    let pcr = critical_load(L, EI);
+    let q0 = quat::from_tangent_roll([0.0, 0.0, 1.0], 0.0).unwrap();
+    for (section, name) in [
+        (Section::isotropic(EI, 80.0), "A = B"),
+        (
+            Section {
+                a: EI,
+                b: 2.0 * EI,
+                c: 80.0,
+            },
+            "A < B",
+        ),
+    ] {
+        for factor in [1.05, 1.5, 2.0, 4.0] {
+            let p = factor * pcr;
+            let rod = Rod::uniform(L, 160, section).unwrap();
+            let p0 = EndInput::new([0.0; 3], q0, Some(Preset::Clamped));
+            let pl = EndInput::new([0.0; 3], q0, Some(Preset::Free)).with(Direction::Z, dead(-p));
+            let ends = resolve(&p0, &pl, true, rod.length()).unwrap();
+            let sol = spanrod::solve(Model::new(rod, ends, vec![]).unwrap())
+                .unwrap_or_else(|e| panic!("{name}, P = {factor} P_cr: {e}"));
+            let r = &sol.report;
+            assert_eq!(
+                r.stability,
+                spanrod::Stability::Stable,
+                "{name}, P = {factor} P_cr: {:?} {:?}",
+                r.sign_changes,
+                r.branch_switches
+            );
+            assert_eq!(
+                r.branch_switches.len(),
+                1,
+                "{name}, P = {factor} P_cr: {:?} {:?}",
+                r.sign_changes,
+                r.branch_switches
+            );
+            let tip = sol.nodes().last().unwrap().r;
+            let lateral = tip[0].hypot(tip[1]);
+            let dir = [tip[0] / lateral, tip[1] / lateral, 0.0];
+            let exact = BuckledColumn::new(L, EI, p, q0, dir).unwrap();
+            let (e_lat, e_height) = (
+                (lateral - exact.tip_deflection()).abs() / L,
+                (tip[2] - (L - exact.tip_drop())).abs() / L,
+            );
+            eprintln!(
+                "{name}, P = {factor} P_cr: lateral {lateral:.6} m (exact {:.6}), height {:.6} m (exact {:.6}); errors {e_lat:.2e} {e_height:.2e} of L; {} iterations",
+                exact.tip_deflection(),
+                tip[2],
+                L - exact.tip_drop(),
+                r.iterations.len()
+            );
+            assert!(
+                e_lat < 1e-4 && e_height < 1e-4,
+                "{name}, P = {factor} P_cr: errors {e_lat:e}, {e_height:e} of L"
+            );
+        }
+    }
 }

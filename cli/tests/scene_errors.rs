@@ -315,12 +315,16 @@ fn cases() -> Vec<(String, &'static str)> {
             "solver.max_iterations: 0 must be an integer from 1 to 1000",
         ),
         (
+            format!("{BASE}[solver]\nbranch = \"unstable\"\n"),
+            "solver.branch: \"unstable\" must be \"stable\" or \"followed\"",
+        ),
+        (
             format!("{BASE}[solver]\nmax_iterations = 2.5\n"),
             "solver.max_iterations: expected an integer, found a float",
         ),
         (
             format!("{BASE}[solver]\ntolerence = 1e-10\n"),
-            "solver.tolerence: unknown key (expected one of tolerance, path_tolerance, max_iterations)",
+            "solver.tolerence: unknown key (expected one of tolerance, path_tolerance, max_iterations, branch)",
         ),
         (
             format!("{BASE}[solver]\ntolerance = nan\n"),

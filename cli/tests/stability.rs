@@ -58,42 +58,58 @@ fn tip_x(doc: &Value) -> f64 {
     nodes.last().unwrap()["r"][0].as_f64().unwrap()
 }
 
-/// Above the critical load with a small imperfection (H = 1e-5 P, 40
-/// elements) the load path of the isotropic column ended nearly straight
-/// (measured: tip at x = -2.4e-4 m, on the side opposite to H) and exited 0
-/// with "the equilibrium may be unstable". A nearly straight column above
-/// `P_cr` has an unstable direction in each bending plane whose critical
-/// load it exceeds (both with A = B, the weaker one with A != B), and the
-/// answer must say so; had the path reached the buckled branch (the tip
-/// moved a large fraction of L) it must say stable.
+/// Above the critical load with a small imperfection (H = 1e-5 P along +X,
+/// 40 elements) the load path of the isotropic column ended nearly straight
+/// (measured: tip at x = -2.4e-4 m, on the side opposite to H, an arclength
+/// step having jumped across the imperfect path's knee) and reported two
+/// unstable directions. Arclength steps that jump are now rejected, and the
+/// path turns the knee: buckled toward +X, stable, no critical point. The
+/// anisotropic column (H in its stiffer plane) passes the weaker plane's
+/// bifurcation, which the imperfection does not break, and switches onto
+/// its buckled branch: stable. Kept to the branch followed from the start
+/// (`[solver] branch = "followed"`), the anisotropic column stays nearly
+/// straight, with one unstable direction, and the summary warns.
 #[test]
-fn imperfect_column_above_its_critical_load_reports_its_stability() {
+fn imperfect_column_above_its_critical_load_reaches_a_stable_buckled_shape() {
     let d = dir("imperfect");
-    for (section, straight_directions) in [(ISOTROPIC, 2), (ANISOTROPIC, 1)] {
-        let p = 1.5 * critical();
+    let p = 1.5 * critical();
+    for section in [ISOTROPIC, ANISOTROPIC] {
         let (stdout, doc) = solve(&d, &column_scene(p, 1e-5 * p, 40, section));
-        let x = tip_x(&doc);
-        eprintln!(
-            "{section}: tip x {x} m, stability {} {}",
-            doc["stability"], doc["unstable_directions"]
+        let tip = doc["nodes"].as_array().unwrap().last().unwrap()["r"].clone();
+        let (x, y) = (tip[0].as_f64().unwrap(), tip[1].as_f64().unwrap());
+        assert_eq!(
+            doc["stability"], "stable",
+            "{section}: tip ({x}, {y}) m\n{stdout}"
         );
-        if x.abs() < 0.1 * L {
-            assert_eq!(
-                doc["stability"], "unstable",
-                "{section}: tip x {x} m\n{stdout}"
+        assert!(
+            x.hypot(y) > 0.5 * L,
+            "{section}: tip ({x}, {y}) m\n{stdout}"
+        );
+        if section == ISOTROPIC {
+            assert!(x > 0.5 * L, "toward H: tip ({x}, {y}) m\n{stdout}");
+            assert!(
+                doc["critical_points"].as_array().unwrap().is_empty(),
+                "{doc:#}"
             );
-            assert_eq!(
-                doc["unstable_directions"], straight_directions,
-                "{section}: {doc:#}"
-            );
-            assert!(stdout.contains("the equilibrium is unstable"), "{stdout}");
         } else {
             assert_eq!(
-                doc["stability"], "stable",
-                "{section}: tip x {x} m\n{stdout}"
+                doc["branch_switches"].as_array().unwrap().len(),
+                1,
+                "{doc:#}"
+            );
+            assert!(
+                stdout.contains("branch     switched at load fraction"),
+                "{stdout}"
             );
         }
     }
+    let followed = column_scene(p, 1e-5 * p, 40, ANISOTROPIC) + "[solver]\nbranch = \"followed\"\n";
+    let (stdout, doc) = solve(&d, &followed);
+    assert!(tip_x(&doc).abs() < 0.1 * L, "{stdout}");
+    assert_eq!(doc["stability"], "unstable", "{stdout}");
+    assert_eq!(doc["unstable_directions"], 1, "{stdout}");
+    assert!(doc["branch_switches"].as_array().unwrap().is_empty());
+    assert!(stdout.contains("the equilibrium is unstable"), "{stdout}");
     std::fs::remove_dir_all(&d).ok();
 }
 
@@ -134,7 +150,8 @@ fn column_at_half_its_critical_load_is_stable() {
     std::fs::remove_dir_all(&d).ok();
 }
 
-/// The perfect column past its critical load stays straight: with A != B one
+/// The perfect column past its critical load, kept to the branch followed
+/// from the start (`[solver] branch = "followed"`), stays straight: with A != B one
 /// real eigenvalue crosses zero (det J changes sign), located to 1e-8 in load
 /// factor at the discrete critical load and classified a simple
 /// bifurcation; with A = B the two bending modes cross together, a repeated
@@ -148,7 +165,8 @@ fn perfect_column_past_buckling_is_unstable_with_its_crossings_located() {
         (ANISOTROPIC, "simple_bifurcation", 1),
         (ISOTROPIC, "repeated_eigenvalue", 2),
     ] {
-        let (stdout, doc) = solve(&d, &column_scene(p, 0.0, 40, section));
+        let scene = column_scene(p, 0.0, 40, section) + "[solver]\nbranch = \"followed\"\n";
+        let (stdout, doc) = solve(&d, &scene);
         assert_eq!(doc["stability"], "unstable", "{section}\n{stdout}");
         assert_eq!(
             doc["unstable_directions"], directions,
@@ -258,10 +276,15 @@ fn a_sweep_writes_the_stability_of_each_point() {
     assert_eq!(rows.len(), 3);
     assert_eq!((rows[0][s], rows[0][u]), ("stable", "0"), "{text}");
     assert_eq!((rows[1][s], rows[1][u]), ("stable", "0"), "{text}");
-    // The last point is past a crossing: warm-started, its det J sign differs
-    // from its neighbour's, so the chain cannot carry the verdict; solved
-    // cold it is counted. Either way it is not called stable.
-    assert_ne!(rows[2][s], "stable", "{text}");
+    // The last point is past a crossing: warm-started, its det J sign
+    // differs from its neighbour's, so the chain cannot carry the verdict;
+    // solved cold, the path switches onto the buckled branch at the
+    // bifurcation, and the answer is the buckled column, stable.
+    let y = col("y_pl");
+    assert_eq!(rows[2][w], "false", "{text}");
+    assert_eq!((rows[2][s], rows[2][u]), ("stable", "0"), "{text}");
+    let lateral: f64 = rows[2][y].parse().unwrap();
+    assert!(lateral.abs() > 0.5 * L, "buckled: y_pl {lateral} m\n{text}");
     std::fs::remove_dir_all(&d).ok();
 }
 
@@ -311,13 +334,16 @@ fn the_helix_path_classifies_its_folds_and_leaves_stability_undetermined() {
 /// 168 kN over the 2.19 kN/m weight, does not change with the load factor).
 #[test]
 fn a_straight_drill_collar_far_above_its_critical_weight_on_bit_is_unstable() {
+    // Kept to the branch followed from the start: by default the path
+    // switches at the bifurcation (`docs/solver.md`, "Branch switching").
     let d = dir("collar");
     let scene = "[rod]\nlength = 200.0\nelements = 200\n[section]\nouter_diameter = 0.2032\n\
                  inner_diameter = 0.0714\nyoungs_modulus = 2.07e11\npoisson_ratio = 0.3\n\
                  density = 7850\n[ends.p0]\npreset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\n\
                  tangent = [0.0, 0.0, -1.0]\nroll = 0.0\n[ends.pl]\npreset = \"pinned\"\n\
                  position = [0.0, 0.0, -200.0]\ntangent = [0.0, 0.0, -1.0]\n\
-                 z = { force = 168e3 }\n[[effects]]\nkind = \"weight\"\n";
+                 z = { force = 168e3 }\n[[effects]]\nkind = \"weight\"\n\
+                 [solver]\nbranch = \"followed\"\n";
     let (stdout, doc) = solve(&d, scene);
     let lateral = doc["nodes"]
         .as_array()

@@ -55,6 +55,20 @@ pub fn render(r: &Results) -> String {
             })
         })
         .collect();
+    // The bifurcated branches the path switched onto.
+    let switches: Vec<Value> = r
+        .report
+        .branch_switches
+        .iter()
+        .map(|b| {
+            json!({
+                "critical_lambda": b.critical_lambda,
+                "to_lambda": b.to_lambda,
+                "kind": b.kind.name(),
+                "change": b.change,
+            })
+        })
+        .collect();
     // Every start the solve tried, the successful one last.
     let starts: Vec<Value> = r
         .report
@@ -83,6 +97,7 @@ pub fn render(r: &Results) -> String {
         "load_steps_all_starts": r.report.load_steps_all_starts(),
         "starts": starts,
         "critical_points": crossings,
+        "branch_switches": switches,
         "stability": r.report.stability.name(),
         "unstable_directions": r.report.stability.unstable_directions(),
         "stability_reason": match r.report.stability {

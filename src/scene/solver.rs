@@ -3,10 +3,10 @@
 
 use super::error::SceneError;
 use super::read::Table;
-use rodcore::newton::Options;
+use rodcore::newton::{Branch, Options};
 
 /// The keys of `[solver]`.
-pub const SOLVER_KEYS: [&str; 3] = ["tolerance", "path_tolerance", "max_iterations"];
+pub const SOLVER_KEYS: [&str; 4] = ["tolerance", "path_tolerance", "max_iterations", "branch"];
 
 /// The tolerances accepted: tighter than 1e-15 is below the rounding floor of
 /// the scaled residual (the solve could only fail), looser than 1e-2 is not a
@@ -27,6 +27,9 @@ pub struct SolverSettings {
     pub path_tolerance: f64,
     /// Newton iterations per load step.
     pub max_iterations: usize,
+    /// Which branch a bifurcation on the load path leads to
+    /// ([`Options::branch`]): `"stable"` (the default) or `"followed"`.
+    pub branch: Branch,
 }
 
 impl Default for SolverSettings {
@@ -36,6 +39,7 @@ impl Default for SolverSettings {
             tolerance: o.tolerance(),
             path_tolerance: o.path_tolerance(),
             max_iterations: o.max_iterations(),
+            branch: o.branch(),
         }
     }
 }
@@ -74,6 +78,17 @@ impl SolverSettings {
             }
             s.max_iterations = n as usize;
         }
+        match t.string("branch")? {
+            None => {}
+            Some("stable") => s.branch = Branch::Stable,
+            Some("followed") => s.branch = Branch::Followed,
+            Some(other) => {
+                return Err(SceneError::new(
+                    t.path("branch"),
+                    format!("\"{other}\" must be \"stable\" or \"followed\""),
+                ));
+            }
+        }
         Ok(s)
     }
 
@@ -87,5 +102,6 @@ impl SolverSettings {
             .and_then(|o| o.with_path_tolerance(self.path_tolerance))
             .expect(refused)
             .with_max_iterations(self.max_iterations)
+            .with_branch(self.branch)
     }
 }

@@ -269,6 +269,14 @@ pub fn run(args: &Args) -> ExitCode {
             if c.located { " (located)" } else { "" }
         );
     }
+    for b in &results.report.branch_switches {
+        outln!(
+            "branch     switched at load fraction {:.9} onto the bifurcated branch ({}), first point at {:.9}; `[solver] branch = \"followed\"` keeps the branch followed from the start",
+            b.critical_lambda,
+            b.kind.name().replace('_', " "),
+            b.to_lambda
+        );
+    }
     // An unstable answer is a warning (`Results::warnings`); the others are
     // stated as they are.
     match results.report.stability {

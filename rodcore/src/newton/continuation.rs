@@ -56,7 +56,7 @@ impl Newton<'_, '_> {
             }
             if norm <= tol && constraint.abs() <= tol {
                 self.record(report, Iteration::converged(*lambda, norm));
-                return Ok(sign);
+                return Ok(self.without_neutral(sign));
             }
             // dR/dlambda: the parameters are affine in lambda, so a difference is exact
             // up to rounding.
@@ -111,6 +111,7 @@ impl Newton<'_, '_> {
         report: &mut SolveReport,
     ) -> Result<f64, (Fail, f64)> {
         let n = x.len();
+        self.forget_neutral();
         self.system.anchor_start(x);
         let per_step = self.options.max_iterations;
         self.options.max_iterations = self.options.start_iterations.max(per_step);
@@ -121,21 +122,70 @@ impl Newton<'_, '_> {
         self.commit_spectrum();
         report.path.push(0.0);
         let (mut lambda, mut lambda_prev, mut have_prev) = (0.0f64, 0.0f64, false);
-        // Where the follower's flag is all that sees a pair crossing and the
-        // answer's stability can be told, natural steps onto a compressed
-        // state are kept short enough for it to see one
-        // (`FOLLOWED_MAX_STEP`), from the first such state on.
-        let follow = self.spectrum.is_some() && self.system.model.non_conservative().is_none();
+        // Where the answer's stability can be told, natural steps onto a
+        // compressed state are kept short (`FOLLOWED_MAX_STEP`), from the
+        // first such state on: short enough for the follower to see a pair
+        // crossing, and for two crossings of `det J` not to fall in one step,
+        // where its sign would not change (a column with B = 2 A at 4 P_cr
+        // passes both planes' critical loads, at load fractions 1/4 and 1/2).
+        let follow = self.system.model.non_conservative().is_none();
         let cap = self.options.max_step.min(FOLLOWED_MAX_STEP);
         let mut capped = false;
         let mut dl = self.options.initial_step;
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
         let mut steps = 0;
+        // Where the path switched onto a bifurcated branch: the critical
+        // state on the followed one (`Newton::switch_branch`).
+        let mut fallback: Option<Fallback> = None;
+        let mut switching = self.options.branch == Branch::Stable;
+        // A failure on a bifurcated branch returns to the followed branch
+        // at the critical point and carries on along it (the switch is
+        // dropped from the record and counted in `abandoned_switches`); a
+        // failure anywhere else ends the path.
+        macro_rules! fail {
+            ($f:expr, $at:expr) => {{
+                let f = $f;
+                let at = $at;
+                match fallback.take() {
+                    Some(back) => {
+                        x.copy_from_slice(&back.x);
+                        lambda = back.lambda;
+                        sign = back.sign;
+                        dl = back.dl;
+                        steps = back.steps;
+                        report.sign_changes.truncate(back.changes);
+                        ds = None;
+                        have_prev = false;
+                        report.branch_switches.pop();
+                        report.abandoned_switches += 1;
+                        self.forget_neutral();
+                        switching = false;
+                        // The follower's basis belongs to the branch left.
+                        let mut again = x.to_vec();
+                        if self.newton(&mut again, lambda, report).is_err() {
+                            return Err((f, at));
+                        }
+                        x.copy_from_slice(&again);
+                        self.eigen_crossed();
+                        self.commit_spectrum();
+                        continue;
+                    }
+                    None => return Err((f, at)),
+                }
+            }};
+        }
         while lambda < 1.0 {
             steps += 1;
-            if steps > MAX_CONTINUATION_STEPS {
-                return Err((Fail::StepLimit, lambda));
+            let budget = match &fallback {
+                // A bifurcated branch gets half of what is left: one that
+                // wanders (a loop between two folds) leaves the rest to the
+                // followed branch.
+                Some(back) => back.steps + (MAX_CONTINUATION_STEPS - back.steps) / 2,
+                None => MAX_CONTINUATION_STEPS,
+            };
+            if steps > budget {
+                fail!(Fail::StepLimit, lambda);
             }
             report.continuation_steps += 1;
             let before = report.iterations.len();
@@ -199,8 +249,66 @@ impl Newton<'_, '_> {
                                     Some(c) => report.sign_changes.push(c),
                                     None => report.unconfirmed_crossings += 1,
                                 }
+                                let sign_before = sign;
                                 sign = s_b;
                                 lambda = b;
+                                let bifurcation = change.filter(|c| {
+                                    c.located
+                                        && switching
+                                        && !matches!(c.kind, CriticalKind::Fold { .. })
+                                });
+                                if let Some(c) = bifurcation
+                                    && fallback.is_none()
+                                    && let Some(to) = self.switch_branch(x, b, report)
+                                {
+                                    // The critical state, to come back to if
+                                    // the bifurcated branch does not lead to
+                                    // full load.
+                                    fallback = Some(Fallback {
+                                        x: self.x_prev.clone(),
+                                        lambda: b,
+                                        sign,
+                                        dl,
+                                        steps,
+                                        changes: report.sign_changes.len(),
+                                    });
+                                    // The change of the count from the
+                                    // followed branch past the point: measured
+                                    // by det J for a simple bifurcation; for a
+                                    // pair, from the load along the branch
+                                    // (rising: both directions restabilise,
+                                    // the mode and its rotation about the
+                                    // symmetry axis, which is neutral;
+                                    // falling: the mode is unstable, its
+                                    // rotation neutral).
+                                    let change = match c.crossing {
+                                        Crossing::Determinant if to.sign != sign_before => 0,
+                                        Crossing::Determinant => -1,
+                                        Crossing::PairedEigenvalues if to.lambda >= b => -2,
+                                        Crossing::PairedEigenvalues => -1,
+                                    };
+                                    report.branch_switches.push(BranchSwitch {
+                                        critical_lambda: b,
+                                        to_lambda: to.lambda,
+                                        kind: c.kind,
+                                        change,
+                                        after: report.sign_changes.len(),
+                                    });
+                                    self.eigen_crossed();
+                                    self.commit_spectrum();
+                                    sign = to.sign;
+                                    if c.crossing == Crossing::PairedEigenvalues {
+                                        self.follow_neutral();
+                                        sign = self.without_neutral(sign);
+                                    }
+                                    lambda_prev = b;
+                                    lambda = to.lambda;
+                                    have_prev = true;
+                                    report.path.push(lambda);
+                                    report.arclength_from.get_or_insert(b);
+                                    ds = Some(to.step);
+                                    continue;
+                                }
                                 // A secant over a bracket far shorter than the
                                 // next step would amplify the points' own
                                 // convergence error: start from the point.
@@ -235,7 +343,7 @@ impl Newton<'_, '_> {
                                 ds = Some(d2.sqrt());
                                 report.arclength_from.get_or_insert(lambda);
                             } else if dl < self.options.min_step {
-                                return Err((f, target));
+                                fail!(f, target);
                             }
                         }
                     }
@@ -248,7 +356,7 @@ impl Newton<'_, '_> {
                     }
                     let norm = self.path_dot(&self.tangent, tl, &self.tangent, tl).sqrt();
                     if norm.is_nan() || norm <= 0.0 {
-                        return Err((Fail::Singular, lambda));
+                        fail!(Fail::Singular, lambda);
                     }
                     for t in self.tangent.iter_mut() {
                         *t /= norm;
@@ -299,11 +407,21 @@ impl Newton<'_, '_> {
                                     report.rejected_steps += 1;
                                     let half = step * 0.5;
                                     if half < self.options.min_step {
-                                        return Err((f, lambda));
+                                        fail!(f, lambda);
                                     }
                                     ds = Some(half);
                                 }
                             }
+                        }
+                        Ok(_) if self.turned_in_state(x) && 0.5 * step >= self.options.min_step => {
+                            // As for natural steps: a corrector that lands
+                            // behind where the path was heading has crossed
+                            // to a neighbouring branch (across an imperfect
+                            // column's knee, onto the side opposite to its
+                            // imperfection).
+                            report.rejected_steps += 1;
+                            report.jump_rejections += 1;
+                            ds = Some(0.5 * step);
                         }
                         Ok(s) => {
                             // The step's own iterations, before any refinement.
@@ -332,6 +450,19 @@ impl Newton<'_, '_> {
                                     }
                                     Crossing::PairedEigenvalues => None,
                                 };
+                                if bracket.is_none() && 0.5 * step >= self.options.min_step {
+                                    // A crossing that bisection on the arc
+                                    // cannot pin down (or, for a pair, that no
+                                    // arc bisection looks for) may be a jump
+                                    // across a sharp knee onto a neighbouring
+                                    // branch (an imperfect column): shorter,
+                                    // until the step follows the knee or is
+                                    // at its floor.
+                                    report.rejected_steps += 1;
+                                    report.crossing_rejections += 1;
+                                    ds = Some(0.5 * step);
+                                    continue;
+                                }
                                 let (from, to) = bracket.unwrap_or((lambda, l_new));
                                 // A located crossing beyond both ends of the
                                 // step in load factor is where the load turned
@@ -358,7 +489,7 @@ impl Newton<'_, '_> {
                             if l_new < 0.0 {
                                 // The path came back below zero load: it does not
                                 // reach full load from this start.
-                                return Err((Fail::TurnedBack, l_new));
+                                fail!(Fail::TurnedBack, l_new);
                             }
                             self.x_prev.copy_from_slice(x);
                             x.copy_from_slice(&self.guess);
@@ -376,7 +507,7 @@ impl Newton<'_, '_> {
                             report.rejected_steps += 1;
                             let half = step * 0.5;
                             if half < self.options.min_step {
-                                return Err((f, lambda));
+                                fail!(f, lambda);
                             }
                             ds = Some(half);
                         }
@@ -564,15 +695,33 @@ impl Newton<'_, '_> {
     }
 }
 
+/// The critical state a branch switch left, to return to.
+struct Fallback {
+    x: Vec<f64>,
+    lambda: f64,
+    sign: f64,
+    dl: f64,
+    /// Continuation steps taken before the switch.
+    steps: usize,
+    /// Critical points recorded before the switch (those on the branch
+    /// left are dropped).
+    changes: usize,
+}
+
 /// The longest natural step onto a compressed state (`compressed`) of a
-/// path whose model has an isotropic section and conservative loads. The
-/// eigenvalue follower compares the near-zero part of `J` between
+/// path whose model has conservative loads. Two crossings of `det J` inside
+/// one step leave its sign unchanged, and a column whose planes buckle at
+/// loads a factor 2 apart passes both inside a step of 1/2 (B = 2 A at
+/// 4 P_cr: load fractions 1/4 and 1/2). The eigenvalue follower (isotropic
+/// sections) compares the near-zero part of `J` between
 /// neighbouring points with two subspace iterations per point; over a long
 /// step its subspace turns too far for the comparison to mean anything, and
 /// a pair crossing goes unflagged (measured: a 200 m drill collar above its
 /// critical weight on bit, steps 0.25, 0.5, 1, no flag). Under conservative
-/// loads an isotropic rod loses stability through compression, so rods in
-/// tension everywhere keep their long steps.
+/// loads a rod loses stability through compression, so rods in tension
+/// everywhere keep their long steps. Crossings closer than this in load
+/// fraction can still fall in one step (`docs/solver.md`, "What the count
+/// misses").
 pub const FOLLOWED_MAX_STEP: f64 = 1.0 / 16.0;
 
 /// Whether some node of state `x` carries an axial compression, `n · d3`

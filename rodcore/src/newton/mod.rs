@@ -10,6 +10,7 @@
 //! solver runs with any [`KernelSet`](crate::kernel::KernelSet).
 
 pub mod banded;
+mod branch;
 mod continuation;
 pub use continuation::FOLLOWED_MAX_STEP;
 mod factor;
@@ -24,10 +25,10 @@ use crate::error::StructureChange;
 use crate::model::Model;
 use factor::{Halves, Linear, analyse};
 use linear::LinearError;
-pub use options::{Elimination, LinearChoice, Options, Strategy};
+pub use options::{Branch, Elimination, LinearChoice, Options, Strategy};
 pub use report::{
-    Attempt, CONFIRM_RATIO, CriticalKind, Crossing, Iteration, LOCATE_TOLERANCE, Progress,
-    SignChange, SolveError, SolveReport, Stability, StopReason, Undetermined,
+    Attempt, BranchSwitch, CONFIRM_RATIO, CriticalKind, Crossing, Iteration, LOCATE_TOLERANCE,
+    Progress, SignChange, SolveError, SolveReport, Stability, StopReason, Undetermined,
 };
 use spectrum::Spectrum;
 use std::time::Instant;
@@ -133,6 +134,11 @@ pub struct Newton<'s, 'k> {
     last_near: f64,
     /// The two-sided elimination's second thread and scratch, when it runs.
     halves: Option<Halves>,
+    /// On a branch switched onto at a repeated eigenvalue: the eigenvector
+    /// of `J`'s neutral eigenvalue (the rotation of the buckled shape about
+    /// the symmetry axis), followed by inverse iteration
+    /// (`Newton::without_neutral`).
+    neutral: Option<Vec<f64>>,
     pub(crate) options: Options,
     /// Called after each iteration ([`Newton::observe`]); it sees copies, never
     /// the solver's state.
@@ -167,6 +173,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             committed_near: f64::INFINITY,
             last_near: f64::INFINITY,
             halves,
+            neutral: None,
             options,
             observer: None,
             done: 0,
@@ -343,7 +350,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                     && self.balanced(x, &self.res, lambda)
                 {
                     self.record(report, Iteration::converged(lambda, norm));
-                    return Ok(s);
+                    return Ok(self.without_neutral(s));
                 }
             }
             let factored = self.linear.evaluate_factor(
@@ -377,7 +384,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             sign = Some(s);
             if norm <= tol && self.balanced(x, &self.res, lambda) {
                 self.record(report, Iteration::converged(lambda, norm));
-                return Ok(s);
+                return Ok(self.without_neutral(s));
             }
             self.linear.step(&self.res, &mut self.dx, &self.halves);
             let step = inf_norm(&self.dx);
@@ -458,8 +465,12 @@ impl<'s, 'k> Newton<'s, 'k> {
             return Stability::Undetermined(Undetermined::CrossingsRelaxed);
         }
         let mut count = 0i64;
-        for c in &report.sign_changes {
+        let mut switches = report.branch_switches.iter().peekable();
+        for (i, c) in report.sign_changes.iter().enumerate() {
             count += c.kind.change();
+            while let Some(s) = switches.next_if(|s| s.after == i + 1) {
+                count += s.change;
+            }
             if count < 0 {
                 return Stability::Undetermined(Undetermined::Inconsistent);
             }
@@ -482,6 +493,12 @@ impl<'s, 'k> Newton<'s, 'k> {
         let Some(spectrum) = self.spectrum.as_mut() else {
             return false;
         };
+        if self.neutral.is_some() {
+            // The branch's neutral eigenvalue would dominate the followed
+            // compression; the symmetry is broken on it, so crossings there
+            // are simple and `det J` (without the neutral one) sees them.
+            return false;
+        }
         let near = spectrum.near_zero(|v| linear.solve(v));
         self.last_near = near
             .filter(|z| z.count > 0)

@@ -11,6 +11,22 @@ pub enum Strategy {
     Direct,
 }
 
+/// Which branch the load path ends on when it passes a bifurcation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Branch {
+    /// At each located bifurcation (simple, or a repeated eigenvalue) the
+    /// path switches onto the bifurcated branch along the critical mode and
+    /// follows it (`docs/solver.md`, "Branch switching"): past a critical
+    /// load the answer is the buckled shape, not the unstable one the
+    /// fundamental branch carries on to.
+    #[default]
+    Stable,
+    /// The path keeps to the branch it follows from the start through every
+    /// critical point: past a bifurcation the answer is unstable, and its
+    /// `stability` says so.
+    Followed,
+}
+
 /// Which factorisation solves the Newton steps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum LinearChoice {
@@ -101,6 +117,8 @@ pub struct Options {
     /// pays only where it has a CPU of its own, and callers that already run
     /// solves in parallel (`spanrod sweep`) would oversubscribe.
     pub(crate) threads: usize,
+    /// Which branch a bifurcation leads the path onto ([`Branch`]).
+    pub(crate) branch: Branch,
 }
 
 impl Default for Options {
@@ -119,6 +137,7 @@ impl Default for Options {
             linear: LinearChoice::Auto,
             elimination: Elimination::Auto,
             threads: 1,
+            branch: Branch::Stable,
         }
     }
 }
@@ -151,6 +170,17 @@ fn count(field: &'static str, value: usize, rule: &'static str) -> Result<usize,
 }
 
 impl Options {
+    /// Which branch a bifurcation leads the path onto.
+    pub fn branch(&self) -> Branch {
+        self.branch
+    }
+
+    /// Sets [`Options::branch`].
+    pub fn with_branch(mut self, branch: Branch) -> Self {
+        self.branch = branch;
+        self
+    }
+
     /// Convergence at full load: the scaled residual (infinity norm,
     /// dimensionless) below this.
     pub fn tolerance(&self) -> f64 {

@@ -121,6 +121,28 @@ pub struct SignChange {
     pub located: bool,
 }
 
+/// The load path left the branch it followed at a located bifurcation and
+/// took the one that bifurcates there ([`crate::newton::Branch::Stable`],
+/// `docs/solver.md`, "Branch switching").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BranchSwitch {
+    /// The load factor of the critical point left (the located bracket's
+    /// upper end).
+    pub critical_lambda: f64,
+    /// The load factor of the first point on the bifurcated branch.
+    pub to_lambda: f64,
+    /// The bifurcation's kind (never a fold).
+    pub kind: CriticalKind,
+    /// The change of the number of unstable directions from the followed
+    /// branch past the critical point to the bifurcated one: minus the
+    /// directions the bifurcation added when the bifurcated branch rises in
+    /// load (supercritical: it takes the stability the followed branch lost),
+    /// 0 when it falls (subcritical).
+    pub change: i64,
+    /// How many entries of [`SolveReport::sign_changes`] precede it.
+    pub after: usize,
+}
+
 /// A crossing on a natural continuation step is bisected until its bracket is
 /// this short in load factor.
 pub const LOCATE_TOLERANCE: f64 = 1e-8;
@@ -341,6 +363,13 @@ pub struct SolveReport {
     /// eigenvalue follower that refinement does not confirm is counted in
     /// `unconfirmed_crossings` instead).
     pub sign_changes: Vec<SignChange>,
+    /// Bifurcated branches the path switched onto, in order
+    /// ([`crate::newton::Branch::Stable`]).
+    pub branch_switches: Vec<BranchSwitch>,
+    /// Switches onto a bifurcated branch that did not lead to full load: the
+    /// path went back to the critical point and on along the branch it had
+    /// followed (`docs/solver.md`, "Branch switching").
+    pub abandoned_switches: usize,
     /// Flags of the eigenvalue follower (`Crossing::PairedEigenvalues`) that
     /// refinement of the step did not confirm: no eigenvalue of `J` came
     /// near zero inside the step (the followed subspace turned). Not
@@ -383,6 +412,8 @@ impl SolveReport {
             arclength_from: None,
             factorizations: 0,
             sign_changes: Vec::new(),
+            branch_switches: Vec::new(),
+            abandoned_switches: 0,
             unconfirmed_crossings: 0,
             stability: Stability::Undetermined(Undetermined::NoLoadPath),
             det_sign: 0.0,

@@ -38,6 +38,24 @@ pub const APPLICATIONS: usize = 2;
 /// close to the subspace.
 pub const FIRST_APPLICATIONS: usize = 4;
 
+/// Fills `v` with a deterministic, well-spread vector (entries in
+/// `[-0.5, 0.5)`) numbered by `column` and `salt`: the same numbers give the
+/// same bytes on every run.
+pub(super) fn scatter(v: &mut [f64], column: u64, salt: u64) {
+    // A hash: the products wrap by design (as a release build computes
+    // them; a debug build would trap on the overflow).
+    let mut state = 0x9E37_79B9_7F4A_7C15u64
+        ^ column
+            .wrapping_mul(0xD1B5_4A32_D192_ED03)
+            .wrapping_add(salt);
+    for x in v {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        *x = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+    }
+}
+
 /// The eigenvalues of `J` nearest zero at one point of the path.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NearZero {
@@ -115,18 +133,12 @@ impl Spectrum {
 
     /// A deterministic, well-spread start (the same run gives the same bytes).
     fn seed(&mut self, column: usize, salt: u64) {
-        // A hash: the products wrap by design (as a release build computes
-        // them; a debug build would trap on the overflow).
-        let mut state = 0x9E37_79B9_7F4A_7C15u64
-            ^ (column as u64 + 1)
-                .wrapping_mul(0xD1B5_4A32_D192_ED03)
-                .wrapping_add(salt);
-        for v in &mut self.basis[column * self.n..(column + 1) * self.n] {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            *v = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
-        }
+        let n = self.n;
+        scatter(
+            &mut self.basis[column * n..(column + 1) * n],
+            column as u64 + 1,
+            salt,
+        );
     }
 
     /// Modified Gram-Schmidt, twice; a column that collapses is re-seeded.
