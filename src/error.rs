@@ -32,6 +32,9 @@ pub enum Error {
     Solve(SolveError),
     /// A [`crate::Problem`] solved without the conditions of one end.
     MissingEnd(End),
+    /// A critical-load analysis ([`crate::buckle`]) of a scene with a load
+    /// that is not conservative (the string names it).
+    NotConservative(&'static str),
 }
 
 impl Error {
@@ -55,6 +58,10 @@ impl fmt::Display for Error {
             Error::Options(e) => e.fmt(f),
             Error::Structure(e) => e.fmt(f),
             Error::Solve(e) => e.fmt(f),
+            Error::NotConservative(load) => write!(
+                f,
+                "{load} is not conservative: a critical load is where an energy minimum loses stability, and with this load no energy exists; remove it to find the critical loads of the others"
+            ),
             Error::MissingEnd(end) => write!(
                 f,
                 "the problem has no conditions at {end}: give both ends (Problem::p0, Problem::pl)"
@@ -73,7 +80,7 @@ impl std::error::Error for Error {
             Error::Options(e) => Some(e),
             Error::Structure(e) => Some(e),
             Error::Solve(e) => Some(e),
-            Error::MissingEnd(_) => None,
+            Error::MissingEnd(_) | Error::NotConservative(_) => None,
         }
     }
 }

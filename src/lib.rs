@@ -48,6 +48,7 @@
 
 #![warn(missing_docs)]
 
+pub mod buckle;
 mod error;
 // documented with the kernel-declaration rework
 #[allow(missing_docs)]

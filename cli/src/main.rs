@@ -25,6 +25,9 @@ enum Command {
     Solve(commands::solve::Args),
     /// Solve a scene over a grid of one or two parameters.
     Sweep(commands::sweep::Args),
+    /// The critical multipliers of a scene's loads (folds and bifurcations
+    /// located on the load path) and their modes.
+    Buckle(commands::buckle::Args),
     /// The discrete solutions against the closed forms (circle, helix, cantilever
     /// elastica, catenary), every scheme, observed orders and the price of accuracy.
     Verify(commands::verify::Args),
@@ -42,6 +45,7 @@ fn main() -> ExitCode {
         Command::Bcs(args) => commands::bcs::run(&args),
         Command::Solve(args) => commands::solve::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
+        Command::Buckle(args) => commands::buckle::run(&args),
         Command::Verify(args) => commands::verify::run(&args),
         Command::Schemes(args) => commands::schemes::run(&args),
         Command::Bench(args) => commands::bench::run(&args),

@@ -491,6 +491,11 @@ impl Declared {
     pub fn values(&self) -> &[f64] {
         &self.values
     }
+
+    /// The values, to scale (`Model::with_load_multiplier`).
+    pub(crate) fn values_mut(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
 }
 
 #[cfg(test)]

@@ -24,6 +24,14 @@ pub enum ModelError {
     },
     /// The scheme has no element for one of the effects.
     Scheme(crate::scheme::SchemeError),
+    /// A load multiplier ([`crate::model::Model::with_load_multiplier`])
+    /// that breaks its rule.
+    Multiplier {
+        /// The multiplier given.
+        value: f64,
+        /// The rule it breaks.
+        rule: &'static str,
+    },
     /// Effect `index` is a second effect of a kind a model takes once
     /// (`name`), the first being effect `first`.
     Duplicate {
@@ -47,6 +55,9 @@ impl fmt::Display for ModelError {
                 rule,
             } => write!(f, "effect {index} ({name}): {field} = {value}: {rule}"),
             ModelError::Scheme(e) => e.fmt(f),
+            ModelError::Multiplier { value, rule } => {
+                write!(f, "load multiplier = {value}: {rule}")
+            }
             ModelError::Duplicate { index, first, name } => write!(
                 f,
                 "effect {index} ({name}): a second {name} effect (the first is effect \

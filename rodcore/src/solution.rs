@@ -181,6 +181,21 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
     solve_run(model, set, options, &mut Run::new(None))
 }
 
+/// The critical mode of `model` at its state `x` at full load (a critical
+/// point of the load path, or a point within `LOCATE_TOLERANCE` of one):
+/// the null vector of the Jacobian there
+/// ([`crate::newton::Newton::critical_mode`]), in the unknowns' units.
+/// `Ok(None)` when the Jacobian cannot be factored at `x`.
+pub fn critical_mode(
+    model: Model,
+    set: &dyn KernelSet,
+    x: &[f64],
+) -> Result<Option<Vec<f64>>, SolveError> {
+    let mut system = System::new(model, set);
+    let mut newton = Newton::new(&mut system, Options::default())?;
+    Ok(newton.critical_mode(x, 1.0))
+}
+
 /// [`solve`], calling `observer` after every Newton iteration of every start
 /// with the load fraction, the iterations so far over all starts and the scaled
 /// residual ([`Progress`]). The observer sees copies: the solve computes what

@@ -22,6 +22,7 @@ macro_rules! errln {
 
 pub mod bcs;
 pub mod bench;
+pub mod buckle;
 pub mod kernels;
 pub mod schemes;
 pub mod solve;

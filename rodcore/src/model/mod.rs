@@ -10,6 +10,7 @@
 mod blocks;
 mod effect;
 mod end_rows;
+mod multiplier;
 #[cfg(test)]
 mod tests;
 

@@ -57,31 +57,8 @@ impl Newton<'_, '_> {
         report: &mut SolveReport,
     ) -> Option<Switched> {
         let n = x.len();
-        self.system
-            .evaluate(x, lambda_c, &mut self.res, Some(&mut self.vals));
-        self.linear.factor(self.system, &self.vals).ok()?;
-        scatter(&mut self.tangent, 1, 0x5EED);
-        for _ in 0..MODE_ITERATIONS {
-            self.linear.solve(&mut self.tangent);
-            let norm = self.path_dot(&self.tangent, 0.0, &self.tangent, 0.0).sqrt();
-            if !(norm.is_finite() && norm > 0.0) {
-                return None;
-            }
-            for t in self.tangent.iter_mut() {
-                *t /= norm;
-            }
-        }
-        // The sign of a mode is arbitrary: its largest entry is made positive,
-        // so that the same problem buckles the same way on every run.
-        let largest = self
-            .tangent
-            .iter()
-            .copied()
-            .fold(0.0f64, |m, t| if t.abs() > m.abs() { t } else { m });
-        if largest < 0.0 {
-            for t in self.tangent.iter_mut() {
-                *t = -*t;
-            }
+        if !self.critical_direction(x, lambda_c) {
+            return None;
         }
         for step in SWITCH_STEPS {
             for i in 0..n {
@@ -104,6 +81,61 @@ impl Newton<'_, '_> {
             report.rejected_steps += 1;
         }
         None
+    }
+
+    /// The critical mode at state `x` and load factor `lambda` (a critical
+    /// point, or a point just past one) into `tangent`: the null vector of
+    /// `J` in scaled unknowns, unit in the path norm, by inverse iteration
+    /// from a fixed vector, its largest entry positive. `false` when `J`
+    /// could not be factored or the iteration broke down.
+    fn critical_direction(&mut self, x: &[f64], lambda: f64) -> bool {
+        self.system
+            .evaluate(x, lambda, &mut self.res, Some(&mut self.vals));
+        if self.linear.factor(self.system, &self.vals).is_err() {
+            return false;
+        }
+        scatter(&mut self.tangent, 1, 0x5EED);
+        for _ in 0..MODE_ITERATIONS {
+            self.linear.solve(&mut self.tangent);
+            let norm = self.path_dot(&self.tangent, 0.0, &self.tangent, 0.0).sqrt();
+            if !(norm.is_finite() && norm > 0.0) {
+                return false;
+            }
+            for t in self.tangent.iter_mut() {
+                *t /= norm;
+            }
+        }
+        // The sign of a mode is arbitrary: its largest entry is made positive,
+        // so that the same problem buckles the same way on every run.
+        let largest = self
+            .tangent
+            .iter()
+            .copied()
+            .fold(0.0f64, |m, t| if t.abs() > m.abs() { t } else { m });
+        if largest < 0.0 {
+            for t in self.tangent.iter_mut() {
+                *t = -*t;
+            }
+        }
+        true
+    }
+
+    /// The critical mode at state `x` and load factor `lambda`, in the
+    /// unknowns' own units (positions in m, quaternion components, forces in
+    /// N, moments in N m), scaled so that its largest scaled entry is about
+    /// one: `None` when `J` cannot be factored there. At a repeated
+    /// eigenvalue it is one mode of the plane of them (the same on every run).
+    pub fn critical_mode(&mut self, x: &[f64], lambda: f64) -> Option<Vec<f64>> {
+        if !self.critical_direction(x, lambda) {
+            return None;
+        }
+        Some(
+            self.tangent
+                .iter()
+                .zip(&self.system.col_scale)
+                .map(|(t, c)| t * c)
+                .collect(),
+        )
     }
 
     /// Starts following the neutral direction of a branch switched onto at a

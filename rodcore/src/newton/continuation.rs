@@ -200,7 +200,17 @@ impl Newton<'_, '_> {
                         }
                     }
                     let mut guess = std::mem::take(&mut self.guess);
-                    let result = self.newton(&mut guess, target, report);
+                    let mut result = self.newton(&mut guess, target, report);
+                    if !have_prev && result.is_ok() {
+                        // Without a secant the start of the step is the last
+                        // point, whose internal forces are those of the last
+                        // load: Newton can converge in one step from it, and
+                        // the sign it returns is then the last point's own
+                        // (a column loaded past its critical load within the
+                        // path's first step kept the unloaded sign). The
+                        // sign is taken at the converged state.
+                        result = self.sign_at(&guess, target);
+                    }
                     self.guess = guess;
                     let result = match result {
                         Ok(_) if have_prev && self.turned_in_state(x) => {

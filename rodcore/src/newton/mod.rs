@@ -423,6 +423,18 @@ impl<'s, 'k> Newton<'s, 'k> {
         Err(Fail::NotConverged)
     }
 
+    /// The sign of `det J` at the state `x` and load factor `lambda`, from
+    /// a factorisation there (without the neutral eigenvalue of a branch
+    /// that has one).
+    fn sign_at(&mut self, x: &[f64], lambda: f64) -> Result<f64, Fail> {
+        self.system
+            .evaluate(x, lambda, &mut self.res, Some(&mut self.vals));
+        match self.linear.factor(self.system, &self.vals) {
+            Ok(s) => Ok(self.without_neutral(s)),
+            Err(_) => Err(Fail::Singular),
+        }
+    }
+
     /// The second half of the convergence test at full load: the force and
     /// moment rows of the residual `res` (scaled) at state `x`, unscaled, are
     /// within `tolerance` of the applied loads' size as well as of the

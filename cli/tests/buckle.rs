@@ -1,0 +1,146 @@
+//! `spanrod buckle`: the critical multipliers of a scene's loads against the
+//! Euler columns' closed forms, the mode's shape, and the refusals.
+//!
+//! The column: L = 10 m, A = 100 N m² (the weaker plane), B = 200 N m²,
+//! C = 80 N m², along +Z from P0 at the origin, a dead compressive tip load of
+//! 1 N, 1024 midpoint elements, the loads searched up to 40 times.
+
+mod support;
+
+use serde_json::Value;
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+const L: f64 = 10.0;
+const A: f64 = 100.0;
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("spanrod-buckle-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn column(p0: &str, pl: &str) -> String {
+    format!(
+        "[rod]\nlength = {L}\nelements = 1024\n[section]\nbending_stiffness_1 = {A}\n\
+         bending_stiffness_2 = 200.0\ntorsional_stiffness = 80.0\n[ends.p0]\npreset = \"{p0}\"\n\
+         position = [0.0, 0.0, 0.0]\ntangent = [0.0, 0.0, 1.0]\nroll = 0.0\n[ends.pl]\n\
+         preset = \"{pl}\"\nposition = [0.0, 0.0, {L}]\ntangent = [0.0, 0.0, 1.0]\nroll = 0.0\n\
+         z = {{ force = -1.0 }}\n"
+    )
+}
+
+fn buckle(d: &std::path::Path, scene: &str) -> (String, Value) {
+    let file = d.join("scene.toml");
+    std::fs::write(&file, scene).unwrap();
+    let json = d.join("buckle.json");
+    let stdout = support::spanrod_ok(&[
+        &"buckle", &file, &"--json", &json, &"--up-to", &"40", &"--modes", &"1",
+    ]);
+    let doc = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    (stdout, doc)
+}
+
+/// The lowest multiplier of each column against its closed form (N, the
+/// tip load being 1 N): clamped-free `pi² A / (4 L²)`, clamped-clamped
+/// `4 pi² A / L²`, clamped-pinned `x² A / L²` with `x = 4.4934094579` the
+/// root of `tan x = x`. The midpoint scheme's error falls as the square of
+/// the element length; on 1024 elements it is 3.9e-7 (clamped-free),
+/// 6.3e-6 (clamped-clamped) and 3.4e-6 (clamped-pinned) relative. The
+/// clamped-free column's first critical load lies inside the path's first
+/// step (load fraction 0.0617 of 40 N): its sign of `det J` was taken from
+/// the unloaded state, and the first crossing reported was the third (9
+/// P_cr).
+#[test]
+fn euler_columns_against_their_closed_forms() {
+    let d = dir("euler");
+    let root = 4.493_409_457_909_064f64;
+    for (p0, pl, exact, tolerance) in [
+        ("clamped", "free", PI * PI * A / (4.0 * L * L), 1e-6),
+        ("clamped", "clamped", 4.0 * PI * PI * A / (L * L), 1e-5),
+        ("clamped", "pinned", root * root * A / (L * L), 1e-5),
+    ] {
+        let (stdout, doc) = buckle(&d, &column(p0, pl));
+        let loads = doc["critical_loads"].as_array().unwrap();
+        let first = &loads[0];
+        let m = first["multiplier"].as_f64().unwrap();
+        eprintln!(
+            "{p0}-{pl}: {m} against {exact}: {:e}",
+            (m - exact).abs() / exact
+        );
+        assert_eq!(first["located"], true, "{stdout}");
+        assert_eq!(first["kind"], "simple_bifurcation", "{stdout}");
+        assert!(
+            (m - exact).abs() < tolerance * exact,
+            "{p0}-{pl}: {m} against {exact}\n{stdout}"
+        );
+        // Ascending, and the stiffer plane (B = 2 A) buckles at twice the
+        // load where that is within the 40 searched.
+        if 2.0 * m < 40.0 {
+            let second = loads[1]["multiplier"].as_f64().unwrap();
+            assert!((second / m - 2.0).abs() < 1e-6, "{p0}-{pl}: {second} / {m}");
+        } else {
+            assert_eq!(loads.len(), 1, "{p0}-{pl}: {stdout}");
+        }
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The clamped-free column's mode is its first Euler mode: a lateral
+/// displacement along the weaker plane's direction, proportional to
+/// `1 - cos(pi s / 2 L)`, largest (1) at the tip.
+#[test]
+fn the_clamped_free_mode_is_the_first_euler_mode() {
+    let d = dir("mode");
+    let (stdout, doc) = buckle(&d, &column("clamped", "free"));
+    let nodes = doc["critical_loads"][0]["mode"]["nodes"]
+        .as_array()
+        .unwrap();
+    let lateral: Vec<(f64, f64)> = nodes
+        .iter()
+        .map(|n| {
+            let dr = &n["dr"];
+            (n["s"].as_f64().unwrap(), dr[1].as_f64().unwrap())
+        })
+        .collect();
+    let (mut dot, mut aa, mut bb) = (0.0, 0.0, 0.0);
+    for &(s, y) in &lateral {
+        let shape = 1.0 - (PI * s / (2.0 * L)).cos();
+        dot += y * shape;
+        aa += y * y;
+        bb += shape * shape;
+    }
+    let correlation = dot.abs() / (aa * bb).sqrt();
+    assert!(
+        correlation > 1.0 - 1e-6,
+        "correlation {correlation}\n{stdout}"
+    );
+    let tip = lateral.last().unwrap().1.abs();
+    assert!((tip - 1.0).abs() < 1e-9, "tip {tip}");
+    let x_largest = nodes
+        .iter()
+        .map(|n| n["dr"][0].as_f64().unwrap().abs())
+        .fold(0.0f64, f64::max);
+    assert!(x_largest < 1e-6, "in the weaker plane: x {x_largest}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// A follower tip load is not conservative: refused with the load named,
+/// exit non-zero, no JSON written.
+#[test]
+fn a_load_that_is_not_conservative_is_refused() {
+    let d = dir("follower");
+    let scene = column("clamped", "free").replace(
+        "z = { force = -1.0 }",
+        "z = { force = -1.0, frame = \"body\" }",
+    );
+    let file = d.join("scene.toml");
+    std::fs::write(&file, scene).unwrap();
+    let json = d.join("buckle.json");
+    let out = support::spanrod(&[&"buckle", &file, &"--json", &json]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("is not conservative"), "{stderr}");
+    assert!(!json.exists());
+    std::fs::remove_dir_all(&d).ok();
+}
