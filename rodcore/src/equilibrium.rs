@@ -16,10 +16,12 @@
 //! - the sum of moments about P0's solved position: both supports' moments
 //!   and the moments of their forces, and for each applied-load term
 //!   `rbar × f + m` (its force and moment rows `f`, `m`, the element's
-//!   midpoint `rbar`). The midpoint element balances exactly these
-//!   (`docs/discretisation.md`: `rb × nb - ra × na = (rb - ra) × nbar + rbar ×
-//!   (nb - na)`), so the check is made for the midpoint scheme only; a Hermite
-//!   element balances moments only to its order of accuracy.
+//!   midpoint `rbar`), and for a Hermite element its weight `h w` at the
+//!   point its own quadrature of `r × w` gives
+//!   ([`crate::reference::hermite::load_centre`]). Each scheme balances
+//!   exactly these: the midpoint element by `rb × nb - ra × na = (rb - ra) ×
+//!   nbar + rbar × (nb - na)`, the Hermite element because its moment rows
+//!   are the Hermite formula on `m + r × n` (`docs/discretisation.md`).
 //!
 //! Loads that depend on the state (Morison, follower moments, foundations)
 //! are summed as the state gives them: the check confirms that the supports
@@ -32,7 +34,6 @@ use crate::kernel::{ElementTerm, KernelSet, MAX_ELEMENT_PARAMS};
 use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 use crate::model::Model;
 use crate::quat;
-use crate::scheme::Scheme;
 use crate::values::EndValues;
 use crate::vec3::norm;
 
@@ -111,28 +112,6 @@ impl std::fmt::Display for Imbalance {
     }
 }
 
-/// What a global balance can sum for a model: which of the sums its loads
-/// allow (`docs/solver.md`, "Global equilibrium").
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Coverage {
-    /// The prescribed end loads (always).
-    pub end_loads: bool,
-    /// The sum of forces (always).
-    pub force: bool,
-    /// The sum of moments (midpoint scheme).
-    pub moment: bool,
-}
-
-/// The balances [`check`] makes for `model`: the prescribed end loads and the
-/// sum of forces always; the sum of moments on the midpoint scheme.
-pub fn coverage(model: &Model) -> Coverage {
-    Coverage {
-        end_loads: true,
-        force: true,
-        moment: model.scheme == Scheme::Midpoint,
-    }
-}
-
 /// Whether `imbalance` is within [`BALANCE_TOLERANCE`] of `loads` (`false`
 /// for a NaN).
 fn within(imbalance: f64, loads: f64) -> bool {
@@ -158,11 +137,10 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// Checks the global equilibrium of state `x` of `model` (the unknowns of its
-/// layout): the end loads, then the sum of forces, then the sum of moments,
-/// as far as [`coverage`] allows; the first that is off by more than
+/// layout): the end loads, then the sum of forces, then the sum of moments;
+/// the first that is off by more than
 /// [`BALANCE_TOLERANCE`] times the size of its loads is the error.
 pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbalance> {
-    let cover = coverage(model);
     let layout = model.layout;
     let ends = EndValues::of(model, x);
     let node = |i: usize| {
@@ -206,10 +184,17 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             model.element_params(b, i, 1.0, &mut p);
             let (f, at, m) = match block.term {
                 ElementTerm::Hermite4 | ElementTerm::Hermite6 => {
-                    // The weight the Hermite kernel carries (`[h, A, B, C, w, w0]`);
-                    // the sum of moments is not checked for these schemes.
-                    model.element_params(b, i, 1.0, &mut p);
-                    ([p[0] * p[4], p[0] * p[5], p[0] * p[6]], node(e), [0.0; 3])
+                    // The weight the Hermite kernel carries (`[h, A, B, C, w,
+                    // w0]`), acting where the element's own quadrature of
+                    // `r × w` puts it: its moment rows telescope to exactly that.
+                    let o = layout.node_offset(e);
+                    let Ok(xe) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS])
+                    else {
+                        continue;
+                    };
+                    let j = if block.term == ElementTerm::Hermite4 { 2 } else { 3 };
+                    let centre = crate::reference::hermite::load_centre(j, xe, &p);
+                    ([p[0] * p[4], p[0] * p[5], p[0] * p[6]], centre, [0.0; 3])
                 }
                 // An applied load (as its declaration says): the kernel's
                 // force rows are the force on the element, its moment rows
@@ -287,14 +272,14 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             }
         }
     }
-    if cover.force && !within(norm(force), force_loads) {
+    if !within(norm(force), force_loads) {
         return Err(Imbalance {
             balance: Balance::Force { sum: force },
             imbalance: norm(force),
             loads: force_loads,
         });
     }
-    if cover.moment && !within(norm(moment), moment_loads) {
+    if !within(norm(moment), moment_loads) {
         return Err(Imbalance {
             balance: Balance::Moment { sum: moment },
             imbalance: norm(moment),
@@ -352,14 +337,6 @@ mod tests {
         let model = cantilever(loads());
         let solved = crate::solution::solve(model.clone(), &Reference, Options::default()).unwrap();
         assert_eq!(check(&model, &solved.x, &Reference), Ok(()));
-        assert_eq!(
-            coverage(&model),
-            Coverage {
-                end_loads: true,
-                force: true,
-                moment: true
-            }
-        );
         // The straight, unloaded start: the tip load is missing.
         let (x0, _) = crate::start::strategy(&model);
         let e = check(&model, &x0, &Reference).unwrap_err();

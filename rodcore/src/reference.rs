@@ -11,7 +11,7 @@
 
 mod element;
 mod end;
-mod hermite;
+pub(crate) mod hermite;
 mod math;
 #[cfg(test)]
 mod tests;

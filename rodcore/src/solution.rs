@@ -89,28 +89,15 @@ impl Solution {
             .map(|i| {
                 let o = layout.node_offset(i);
                 let x = &self.x[o..o + 14];
-                let qraw = [x[3], x[4], x[5], x[6]];
-                let q2: f64 = qraw.iter().map(|v| v * v).sum();
-                let q = quat::normalised(qraw);
-                let dq = [x[7], x[8], x[9], x[10]];
-                // w = 2 vec(conj(q) ⊗ Q) / |q|², exact for the unnormalised unknown.
-                let p = quat::mul(quat::conj(qraw), dq);
-                let w = [2.0 * p[1] / q2, 2.0 * p[2] / q2, 2.0 * p[3] / q2];
-                // The section of the element the node belongs to (P0 side first).
-                let e = i.min(layout.elements - 1);
-                let k = model.rod.section(e).as_array();
-                let moment_body = [
-                    k[0] * (w[0] - w0[0]),
-                    k[1] * (w[1] - w0[1]),
-                    k[2] * (w[2] - w0[2]),
-                ];
+                let at = crate::values::node_moment(model, &self.x, i, w0);
+                let (q, w, moment_body) = (at.q, at.curvature, at.body);
                 let force = [x[11], x[12], x[13]];
                 NodeResult {
                     s: s[i],
                     r: [x[0], x[1], x[2]],
                     q,
                     force,
-                    moment: quat::rotate(q, moment_body),
+                    moment: at.inertial,
                     force_body: quat::rotate_inverse(q, force),
                     moment_body,
                     curvature: w,

@@ -23,24 +23,51 @@ pub fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
     quat::rotate(q, v)
 }
 
-/// Inertial internal moment at node `i`: `m = A(q) K (2 G(q) Q - w0)`.
-pub fn moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> [f64; 3] {
+/// The attitude, curvature-twist and body moment at node `i`: the unit
+/// `q / |q|`, `w = 2 vec(conj(q) ⊗ Q) / |q|²` (exact for the unnormalised
+/// unknown) and `M = K (w - w0)`, with the section of the element the node
+/// begins (the last element's for the last node). The one derivation behind
+/// [`moment`], the reported end moments and [`crate::solution::Solution::nodes`],
+/// so that the end moment reported for PL is its node's.
+pub fn node_moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> NodeMoment {
     let o = model.layout.node_offset(i);
-    let q = [x[o + 3], x[o + 4], x[o + 5], x[o + 6]];
+    let qraw = [x[o + 3], x[o + 4], x[o + 5], x[o + 6]];
     let dq = [x[o + 7], x[o + 8], x[o + 9], x[o + 10]];
-    // w = 2 vec(conj(q) ⊗ Q)
-    let p = quat::mul([q[0], -q[1], -q[2], -q[3]], dq);
-    let e = if i == 0 { 0 } else { i - 1 };
-    let k = model
-        .rod
-        .section(e.min(model.rod.elements() - 1))
-        .as_array();
-    let mb = [
-        k[0] * (2.0 * p[1] - w0[0]),
-        k[1] * (2.0 * p[2] - w0[1]),
-        k[2] * (2.0 * p[3] - w0[2]),
+    let q2: f64 = qraw.iter().map(|v| v * v).sum();
+    let p = quat::mul(quat::conj(qraw), dq);
+    let w = [2.0 * p[1] / q2, 2.0 * p[2] / q2, 2.0 * p[3] / q2];
+    let e = i.min(model.layout.elements - 1);
+    let k = model.rod.section(e).as_array();
+    let body = [
+        k[0] * (w[0] - w0[0]),
+        k[1] * (w[1] - w0[1]),
+        k[2] * (w[2] - w0[2]),
     ];
-    rotate(q, mb)
+    let q = quat::normalised(qraw);
+    NodeMoment {
+        q,
+        curvature: w,
+        body,
+        inertial: quat::rotate(q, body),
+    }
+}
+
+/// What [`node_moment`] reads off one node.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NodeMoment {
+    /// The unit attitude `q / |q|`.
+    pub q: [f64; 4],
+    /// Curvature-twist `w`, body axes (1/m).
+    pub curvature: [f64; 3],
+    /// Internal moment `K (w - w0)`, body axes (N m).
+    pub body: [f64; 3],
+    /// The same in inertial axes (N m).
+    pub inertial: [f64; 3],
+}
+
+/// Inertial internal moment at node `i` (N m): [`node_moment`]'s.
+pub fn moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> [f64; 3] {
+    node_moment(model, x, i, w0).inertial
 }
 
 /// The 24 end values of a state: for P0 and PL, position (m), rotation vector

@@ -6875,9 +6875,9 @@ pub mod element {
             "w02",
             "w03",
         ];
-        pub const NNZ: usize = 236;
+        pub const NNZ: usize = 228;
         /// Structural nonzeros `(row, column)`, row-major.
-        pub const PATTERN: [(u8, u8); 236] = [
+        pub const PATTERN: [(u8, u8); 228] = [
             (0, 0),
             (0, 3),
             (0, 4),
@@ -7020,17 +7020,6 @@ pub mod element {
             (6, 25),
             (6, 26),
             (6, 27),
-            (7, 3),
-            (7, 4),
-            (7, 5),
-            (7, 6),
-            (7, 7),
-            (7, 8),
-            (7, 9),
-            (7, 10),
-            (7, 11),
-            (7, 12),
-            (7, 13),
             (7, 17),
             (7, 18),
             (7, 19),
@@ -7039,15 +7028,14 @@ pub mod element {
             (7, 22),
             (7, 23),
             (7, 24),
-            (7, 25),
-            (7, 26),
-            (7, 27),
             (8, 11),
             (8, 25),
             (9, 12),
             (9, 26),
             (10, 13),
             (10, 27),
+            (11, 1),
+            (11, 2),
             (11, 3),
             (11, 4),
             (11, 5),
@@ -7056,9 +7044,10 @@ pub mod element {
             (11, 8),
             (11, 9),
             (11, 10),
-            (11, 11),
             (11, 12),
             (11, 13),
+            (11, 15),
+            (11, 16),
             (11, 17),
             (11, 18),
             (11, 19),
@@ -7067,9 +7056,10 @@ pub mod element {
             (11, 22),
             (11, 23),
             (11, 24),
-            (11, 25),
             (11, 26),
             (11, 27),
+            (12, 0),
+            (12, 2),
             (12, 3),
             (12, 4),
             (12, 5),
@@ -7079,8 +7069,9 @@ pub mod element {
             (12, 9),
             (12, 10),
             (12, 11),
-            (12, 12),
             (12, 13),
+            (12, 14),
+            (12, 16),
             (12, 17),
             (12, 18),
             (12, 19),
@@ -7090,8 +7081,9 @@ pub mod element {
             (12, 23),
             (12, 24),
             (12, 25),
-            (12, 26),
             (12, 27),
+            (13, 0),
+            (13, 1),
             (13, 3),
             (13, 4),
             (13, 5),
@@ -7102,7 +7094,8 @@ pub mod element {
             (13, 10),
             (13, 11),
             (13, 12),
-            (13, 13),
+            (13, 14),
+            (13, 15),
             (13, 17),
             (13, 18),
             (13, 19),
@@ -7113,7 +7106,6 @@ pub mod element {
             (13, 24),
             (13, 25),
             (13, 26),
-            (13, 27),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
         /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
@@ -7212,7 +7204,8 @@ pub mod element {
             let t2Tz = tqrs + tEMx;
             let tqtG = q3_a * q3_a;
             let t2lP = q4_a * q4_a;
-            let tQGT = 1.0 / (t2Tz + tqtG + t2lP);
+            let tmVX = t2Tz + tqtG + t2lP;
+            let tQGT = 1.0 / tmVX;
             let tw9S = t2Tz - tqtG - t2lP;
             let tB3w = q2_a * q3_a;
             let t92L = q1_a * q4_a;
@@ -7229,6 +7222,9 @@ pub mod element {
             let tnDl = 2.0 * (tMrt - tuZw);
             let tU7U = 2.0 * (tZ6l + t9lc);
             let teRA = t2lP + (tX0Z - tqtG);
+            let tOse = tQGT * tvMI;
+            let t3vj = tQGT * tplO;
+            let tJOd = tQGT * teRA;
             let tEzE = q2_a * dq1_a;
             let t7FI = q1_a * dq2_a;
             let tbiL = q4_a * dq3_a;
@@ -7239,11 +7235,7 @@ pub mod element {
             let tOwi = q1_a * dq3_a;
             let teUN = q2_a * dq4_a;
             let tEPJ = 2.0 * (-tRS1 - t0OI + tOwi + teUN);
-            let tMY7 = q4_a * dq1_a;
-            let tNca = q3_a * dq2_a;
-            let t1qx = q2_a * dq3_a;
-            let tTtR = q1_a * dq4_a;
-            let tdXl = 2.0 * (tNca - tMY7 - t1qx + tTtR);
+            let tdXl = 2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a);
             let tj1C = tQGT * tCGe;
             let ty2F = tQGT * tEPJ;
             let tnBS = tQGT * tdXl;
@@ -7258,77 +7250,26 @@ pub mod element {
             let tdIb = (tj1C * tTFY - tnBS * tbVH - tQGT * tenb) * tMYA;
             let twu4 = 1.0 / C;
             let t3RI = (ty2F * tbVH - tj1C * tCJ9) * twu4;
-            let tUiX = -(0.5 * (dq2_a * tj1C + dq3_a * ty2F + dq4_a * tnBS))
-                - 0.5 * (q2_a * tHFo + q3_a * tdIb + q4_a * t3RI);
-            let tJze = 0.5 * (dq3_a * tnBS - dq4_a * ty2F + dq1_a * tj1C)
-                + 0.5 * (q3_a * t3RI - q4_a * tdIb + q1_a * tHFo);
-            let tGiw = 0.5 * (dq4_a * tj1C - dq2_a * tnBS + dq1_a * ty2F)
-                + 0.5 * (q4_a * tHFo - q2_a * t3RI + q1_a * tdIb);
-            let tq9U = 0.5 * (dq2_a * ty2F - dq3_a * tj1C + dq1_a * tnBS)
-                + 0.5 * (q2_a * tdIb - q3_a * tHFo + q1_a * t3RI);
             let tjRm = q1_a * dq1_a;
             let te4b = tjRm + tjRm;
             let tAJO = q2_a * dq2_a;
             let tA1V = tAJO + tAJO;
-            let tTMz = te4b + tA1V;
             let tiya = q3_a * dq3_a;
             let tY7f = tiya + tiya;
             let tEQD = q4_a * dq4_a;
             let tYhd = tEQD + tEQD;
-            let tqHJ = tTMz + tY7f + tYhd;
+            let tqHJ = te4b + tA1V + tY7f + tYhd;
             let t3lP = tQGT * tqHJ * tQGT;
-            let tiKY = t0OI + teUN;
-            let t7N4 = tRS1 + tOwi;
-            let tEvA = 2.0 * (tiKY + t7N4);
-            let taOv = tbiL + tXzY;
-            let tiXe = tEzE + t7FI;
-            let tEr6 = 2.0 * (taOv - tiXe);
-            let tIsv = te4b - tA1V;
-            let tTgW = tYhd + (tIsv - tY7f);
-            let tAWa = dq1_a * dq2_a;
-            let tbqQ = dq3_a * dq4_a;
-            let tubX = 2.0
-                * (tAWa + q1_a * tJze - (tAWa + q2_a * tUiX) + (tbqQ + q4_a * tGiw)
-                    - (tbqQ + q3_a * tq9U));
-            let tXYN = tQGT * tubX - tCGe * t3lP;
-            let ttBd = dq1_a * dq3_a;
-            let tkgQ = dq2_a * dq4_a;
-            let tSAx = 2.0
-                * (-(ttBd + q3_a * tUiX) - (tkgQ + q4_a * tJze) + (ttBd + q1_a * tGiw)
-                    + (tkgQ + q2_a * tq9U));
-            let tKPk = tQGT * tSAx - tEPJ * t3lP;
-            let t9zS = dq2_a * dq3_a;
-            let tIWY = dq1_a * dq4_a;
-            let t0uc = 2.0
-                * (t9zS + q3_a * tJze - (tIWY + q4_a * tUiX) - (t9zS + q2_a * tGiw)
-                    + (tIWY + q1_a * tq9U));
-            let tllq = tQGT * t0uc - tdXl * t3lP;
-            let tOiC = tNca + t1qx;
-            let tmPh = tMY7 + tTtR;
-            let tz50 = 2.0 * (tOiC - tmPh);
-            let tSo2 = tY7f + tIsv - tYhd;
-            let tsa0 = 2.0 * (taOv + tiXe);
-            let tbmh = n1_a * tz50 - wx * tU33 + (n2_a * tSo2 - wy * tO1L)
-                + (n3_a * tsa0 - wz * tU7U);
-            let thgR = B * tKPk;
-            let tNm5 = C * tllq;
-            let tA7S = (tQGT * tbmh - tZbf * t3lP
-                + (tCJ9 * tllq + tnBS * thgR - (tTFY * tKPk + ty2F * tNm5))) * t3lw;
-            let tQyC = A * tXYN;
-            let tmAT = tTMz - tY7f - tYhd;
-            let tHbM = 2.0 * (tOiC + tmPh);
-            let tJKu = 2.0 * (tiKY - t7N4);
-            let tt2V = n1_a * tmAT - wx * tw9S + (n2_a * tHbM - wy * tolC)
-                + (n3_a * tJKu - wz * tnDl);
-            let tnUL = (tTFY * tXYN + tj1C * tNm5 - (tbVH * tllq + tnBS * tQyC)
-                - (tQGT * tt2V - tenb * t3lP)) * tMYA;
-            let tAnZ = (tbVH * tKPk + ty2F * tQyC - (tCJ9 * tXYN + tj1C * thgR)) * twu4;
+            let tEvA = 2.0 * (t0OI + teUN + (tRS1 + tOwi));
+            let tEr6 = 2.0 * (tbiL + tXzY - (tEzE + t7FI));
+            let tTgW = tYhd + (te4b - tA1V - tY7f);
             let t27s = q1_b * q1_b;
             let tUMH = q2_b * q2_b;
             let thQd = t27s + tUMH;
             let tqTF = q3_b * q3_b;
             let tQEe = q4_b * q4_b;
-            let tcLP = 1.0 / (thQd + tqTF + tQEe);
+            let tWBb = thQd + tqTF + tQEe;
+            let tcLP = 1.0 / tWBb;
             let tEGu = thQd - tqTF - tQEe;
             let tEEJ = q2_b * q3_b;
             let t3Ej = q1_b * q4_b;
@@ -7345,6 +7286,9 @@ pub mod element {
             let t1ZL = 2.0 * (tO9D - tZzI);
             let tnlL = 2.0 * (t0gK + tLES);
             let tOAp = tQEe + (tsBk - tqTF);
+            let t3gY = tcLP * tRDw;
+            let tmq1 = tcLP * tzrF;
+            let tI2k = tcLP * tOAp;
             let tQve = q2_b * dq1_b;
             let tpLD = q1_b * dq2_b;
             let t70d = q4_b * dq3_b;
@@ -7355,11 +7299,7 @@ pub mod element {
             let tGla = q1_b * dq3_b;
             let thEy = q2_b * dq4_b;
             let tt11 = 2.0 * (-tK87 - toGn + tGla + thEy);
-            let taYj = q4_b * dq1_b;
-            let tgaS = q3_b * dq2_b;
-            let tHkE = q2_b * dq3_b;
-            let tO6Y = q1_b * dq4_b;
-            let tIix = 2.0 * (tgaS - taYj - tHkE + tO6Y);
+            let tIix = 2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b);
             let tk9E = tcLP * tTeX;
             let t4Y2 = tcLP * tt11;
             let tuLb = tcLP * tIix;
@@ -7371,132 +7311,61 @@ pub mod element {
             let t1zH = (tcLP * tHi0 + (tuLb * tVj9 - t4Y2 * teqK)) * t3lw;
             let tDuZ = (tk9E * teqK - tuLb * txLV - tcLP * tEdq) * tMYA;
             let toBl = (t4Y2 * txLV - tk9E * tVj9) * twu4;
-            let tbTP = -(0.5 * (dq2_b * tk9E + dq3_b * t4Y2 + dq4_b * tuLb))
-                - 0.5 * (q2_b * t1zH + q3_b * tDuZ + q4_b * toBl);
-            let t5fn = 0.5 * (dq3_b * tuLb - dq4_b * t4Y2 + dq1_b * tk9E)
-                + 0.5 * (q3_b * toBl - q4_b * tDuZ + q1_b * t1zH);
-            let t6Rh = 0.5 * (dq4_b * tk9E - dq2_b * tuLb + dq1_b * t4Y2)
-                + 0.5 * (q4_b * t1zH - q2_b * toBl + q1_b * tDuZ);
-            let tCaH = 0.5 * (dq2_b * t4Y2 - dq3_b * tk9E + dq1_b * tuLb)
-                + 0.5 * (q2_b * tDuZ - q3_b * t1zH + q1_b * toBl);
             let t7D0 = q1_b * dq1_b;
             let t4dr = t7D0 + t7D0;
             let tsgX = q2_b * dq2_b;
             let tiEp = tsgX + tsgX;
-            let tuPu = t4dr + tiEp;
             let tTi5 = q3_b * dq3_b;
             let t4jG = tTi5 + tTi5;
             let tpCT = q4_b * dq4_b;
             let ts9z = tpCT + tpCT;
-            let tigk = tuPu + t4jG + ts9z;
+            let tigk = t4dr + tiEp + t4jG + ts9z;
             let tWUz = tcLP * tigk * tcLP;
-            let tiS8 = toGn + thEy;
-            let tXu6 = tK87 + tGla;
-            let tmut = 2.0 * (tiS8 + tXu6);
-            let tji8 = t70d + tzni;
-            let tp9D = tQve + tpLD;
-            let tLZp = 2.0 * (tji8 - tp9D);
-            let thP5 = t4dr - tiEp;
-            let t8gq = ts9z + (thP5 - t4jG);
-            let ti2l = dq1_b * dq2_b;
-            let tozW = dq3_b * dq4_b;
-            let tM5K = 2.0
-                * (ti2l + q1_b * t5fn - (ti2l + q2_b * tbTP) + (tozW + q4_b * t6Rh)
-                    - (tozW + q3_b * tCaH));
-            let tlcu = tcLP * tM5K - tTeX * tWUz;
-            let tRaP = dq1_b * dq3_b;
-            let t7j8 = dq2_b * dq4_b;
-            let tYL3 = 2.0
-                * (-(tRaP + q3_b * tbTP) - (t7j8 + q4_b * t5fn) + (tRaP + q1_b * t6Rh)
-                    + (t7j8 + q2_b * tCaH));
-            let tpb7 = tcLP * tYL3 - tt11 * tWUz;
-            let tN3o = dq2_b * dq3_b;
-            let tJVD = dq1_b * dq4_b;
-            let tgRP = 2.0
-                * (tN3o + q3_b * t5fn - (tJVD + q4_b * tbTP) - (tN3o + q2_b * t6Rh)
-                    + (tJVD + q1_b * tCaH));
-            let t6EC = tcLP * tgRP - tIix * tWUz;
-            let thuK = tgaS + tHkE;
-            let tbgC = taYj + tO6Y;
-            let tG3g = 2.0 * (thuK - tbgC);
-            let t1oj = t4jG + thP5 - ts9z;
-            let tCpl = 2.0 * (tji8 + tp9D);
-            let tlft = n1_b * tG3g - wx * tgnh + (n2_b * t1oj - wy * tstG)
-                + (n3_b * tCpl - wz * tnlL);
-            let tugf = B * tpb7;
-            let tQc9 = C * t6EC;
-            let tVUQ = (tcLP * tlft - tHi0 * tWUz
-                + (tVj9 * t6EC + tuLb * tugf - (teqK * tpb7 + t4Y2 * tQc9))) * t3lw;
-            let tWMe = A * tlcu;
-            let tKlf = tuPu - t4jG - ts9z;
-            let tj85 = 2.0 * (thuK + tbgC);
-            let tuR5 = 2.0 * (tiS8 - tXu6);
-            let tol7 = n1_b * tKlf - wx * tEGu + (n2_b * tj85 - wy * tpb5)
-                + (n3_b * tuR5 - wz * t1ZL);
-            let t8Vq = (teqK * tlcu + tk9E * tQc9 - (txLV * t6EC + tuLb * tWMe)
-                - (tcLP * tol7 - tEdq * tWUz)) * tMYA;
-            let ttwA = (txLV * tpb7 + t4Y2 * tWMe - (tVj9 * tlcu + tk9E * tugf)) * twu4;
+            let tmut = 2.0 * (toGn + thEy + (tK87 + tGla));
+            let tLZp = 2.0 * (t70d + tzni - (tQve + tpLD));
+            let t8gq = ts9z + (t4dr - tiEp - t4jG);
             let taze = h * h;
-            let tf44 = dq1_b - dq1_a - 0.5 * (h * (tUiX + tbTP))
+            let tVJM = q1_b - q1_a - 0.5 * (h * (dq1_a + dq1_b))
                 - 0.08333333333333333
                     * (taze
-                        * (-(0.5
-                            * (tj1C * tJze + dq2_a * tXYN + (ty2F * tGiw + dq3_a * tKPk)
-                                + (tnBS * tq9U + dq4_a * tllq)))
-                            - 0.5
-                                * (dq2_a * tHFo + q2_a * tA7S + (dq3_a * tdIb + q3_a * tnUL)
-                                    + (dq4_a * t3RI + q4_a * tAnZ))
-                            - (-(0.5
-                                * (tk9E * t5fn + dq2_b * tlcu + (t4Y2 * t6Rh + dq3_b * tpb7)
-                                    + (tuLb * tCaH + dq4_b * t6EC)))
-                                - 0.5
-                                    * (dq2_b * t1zH + q2_b * tVUQ + (dq3_b * tDuZ + q3_b * t8Vq)
-                                        + (dq4_b * toBl + q4_b * ttwA)))));
-            let ttuE = dq2_b - dq2_a - 0.5 * (h * (tJze + t5fn))
+                        * (-(0.5 * (dq2_a * tj1C + dq3_a * ty2F + dq4_a * tnBS))
+                            - 0.5 * (q2_a * tHFo + q3_a * tdIb + q4_a * t3RI)
+                            - (-(0.5 * (dq2_b * tk9E + dq3_b * t4Y2 + dq4_b * tuLb))
+                                - 0.5 * (q2_b * t1zH + q3_b * tDuZ + q4_b * toBl))));
+            let tbhd = q2_b - q2_a - 0.5 * (h * (dq2_a + dq2_b))
                 - 0.08333333333333333
                     * (taze
-                        * (0.5
-                            * (tnBS * tGiw + dq3_a * tllq - (ty2F * tq9U + dq4_a * tKPk)
-                                + (tj1C * tUiX + dq1_a * tXYN))
-                            + 0.5
-                                * (dq3_a * t3RI + q3_a * tAnZ - (dq4_a * tdIb + q4_a * tnUL)
-                                    + (dq1_a * tHFo + q1_a * tA7S))
-                            - (0.5
-                                * (tuLb * t6Rh + dq3_b * t6EC - (t4Y2 * tCaH + dq4_b * tpb7)
-                                    + (tk9E * tbTP + dq1_b * tlcu))
-                                + 0.5
-                                    * (dq3_b * toBl + q3_b * ttwA - (dq4_b * tDuZ + q4_b * t8Vq)
-                                        + (dq1_b * t1zH + q1_b * tVUQ)))));
-            let tdjb = dq3_b - dq3_a - 0.5 * (h * (tGiw + t6Rh))
+                        * (0.5 * (dq3_a * tnBS - dq4_a * ty2F + dq1_a * tj1C)
+                            + 0.5 * (q3_a * t3RI - q4_a * tdIb + q1_a * tHFo)
+                            - (0.5 * (dq3_b * tuLb - dq4_b * t4Y2 + dq1_b * tk9E)
+                                + 0.5 * (q3_b * toBl - q4_b * tDuZ + q1_b * t1zH))));
+            let tUIw = q3_b - q3_a - 0.5 * (h * (dq3_a + dq3_b))
                 - 0.08333333333333333
                     * (taze
-                        * (0.5
-                            * (tj1C * tq9U + dq4_a * tXYN - (tnBS * tJze + dq2_a * tllq)
-                                + (ty2F * tUiX + dq1_a * tKPk))
-                            + 0.5
-                                * (dq4_a * tHFo + q4_a * tA7S - (dq2_a * t3RI + q2_a * tAnZ)
-                                    + (dq1_a * tdIb + q1_a * tnUL))
-                            - (0.5
-                                * (tk9E * tCaH + dq4_b * tlcu - (tuLb * t5fn + dq2_b * t6EC)
-                                    + (t4Y2 * tbTP + dq1_b * tpb7))
-                                + 0.5
-                                    * (dq4_b * t1zH + q4_b * tVUQ - (dq2_b * toBl + q2_b * ttwA)
-                                        + (dq1_b * tDuZ + q1_b * t8Vq)))));
-            let tewT = dq4_b - dq4_a - 0.5 * (h * (tq9U + tCaH))
+                        * (0.5 * (dq4_a * tj1C - dq2_a * tnBS + dq1_a * ty2F)
+                            + 0.5 * (q4_a * tHFo - q2_a * t3RI + q1_a * tdIb)
+                            - (0.5 * (dq4_b * tk9E - dq2_b * tuLb + dq1_b * t4Y2)
+                                + 0.5 * (q4_b * t1zH - q2_b * toBl + q1_b * tDuZ))));
+            let tBwy = q4_b - q4_a - 0.5 * (h * (dq4_a + dq4_b))
                 - 0.08333333333333333
                     * (taze
-                        * (0.5
-                            * (ty2F * tJze + dq2_a * tKPk - (tj1C * tGiw + dq3_a * tXYN)
-                                + (tnBS * tUiX + dq1_a * tllq))
-                            + 0.5
-                                * (dq2_a * tdIb + q2_a * tnUL - (dq3_a * tHFo + q3_a * tA7S)
-                                    + (dq1_a * t3RI + q1_a * tAnZ))
-                            - (0.5
-                                * (t4Y2 * t5fn + dq2_b * tpb7 - (tk9E * t6Rh + dq3_b * tlcu)
-                                    + (tuLb * tbTP + dq1_b * t6EC))
-                                + 0.5
-                                    * (dq2_b * tDuZ + q2_b * t8Vq - (dq3_b * t1zH + q3_b * tVUQ)
-                                        + (dq1_b * toBl + q1_b * ttwA)))));
+                        * (0.5 * (dq2_a * ty2F - dq3_a * tj1C + dq1_a * tnBS)
+                            + 0.5 * (q2_a * tdIb - q3_a * tHFo + q1_a * t3RI)
+                            - (0.5 * (dq2_b * t4Y2 - dq3_b * tk9E + dq1_b * tuLb)
+                                + 0.5 * (q2_b * tDuZ - q3_b * t1zH + q1_b * toBl))));
+            let tVgx = (0.5 * (tWBb - tmVX)
+                - (q1_a * tVJM + q2_a * tbhd + q3_a * tUIw + q4_a * tBwy)) * tQGT;
+            let tj3h = A * tTeX;
+            let tMbs = B * tt11;
+            let tecI = C * tIix;
+            let tNxN = A * w01;
+            let tfua = B * w02;
+            let tmNd = C * w03;
+            let t6XV = A * tCGe;
+            let tKYL = B * tEPJ;
+            let tf3J = C * tdXl;
+            let tl2T = 0.5 * h;
+            let txua = 0.08333333333333333 * taze;
             let tM5h = q1_a + q1_a;
             let tkaN = tQGT * tM5h;
             let tSJQ = tkaN * tQGT;
@@ -7505,8 +7374,7 @@ pub mod element {
             let tHzo = tImV - tvMI * tSJQ;
             let tFsb = 2.0 * dq3_a;
             let tQYj = tQGT * tFsb;
-            let tOED = dq1_a + dq1_a;
-            let tXIH = tQGT * tOED;
+            let tXIH = tQGT * (dq1_a + dq1_a);
             let tjTl = t3lP * tM5h;
             let twXX = (tXIH - tqHJ * tSJQ - tjTl) * tQGT;
             let tnZF = t3lP * t9DK;
@@ -7518,8 +7386,7 @@ pub mod element {
             let teGl = t559 - tvMI * tJxH;
             let tm2v = 2.0 * dq4_a;
             let ttNU = tQGT * tm2v;
-            let tUHc = dq2_a + dq2_a;
-            let tVtq = tQGT * tUHc;
+            let tVtq = tQGT * (dq2_a + dq2_a);
             let tg0b = t3lP * tcLJ;
             let tg7p = (tVtq - tqHJ * tJxH - tg0b) * tQGT;
             let twh4 = t3lP * tIxe;
@@ -7531,8 +7398,7 @@ pub mod element {
             let tyJC = tUwe - tvMI * tyDk;
             let tikf = 2.0 * dq1_a;
             let tAjF = tQGT * tikf;
-            let tee9 = dq3_a + dq3_a;
-            let tezL = tQGT * tee9;
+            let tezL = tQGT * (dq3_a + dq3_a);
             let tIHn = t3lP * tWSA;
             let t1DA = (tezL - tqHJ * tyDk - tIHn) * tQGT;
             let tdia = t3lP * tDUX;
@@ -7544,8 +7410,7 @@ pub mod element {
             let tkg0 = t4j2 - tvMI * twZy;
             let t4Vr = 2.0 * dq2_a;
             let tbKi = tQGT * t4Vr;
-            let tQXg = dq4_a + dq4_a;
-            let tlTa = tQGT * tQXg;
+            let tlTa = tQGT * (dq4_a + dq4_a);
             let te0G = t3lP * t2Yw;
             let tGAZ = (tlTa - tqHJ * twZy - te0G) * tQGT;
             let t5re = t3lP * tWPx;
@@ -7555,10 +7420,10 @@ pub mod element {
             let t8s1 = 2.0 * q3_b;
             let t0BN = tRDw * tjpk;
             let tRgH = tcLP * t8s1;
+            let te3j = tRgH - t0BN;
             let tJnz = 2.0 * dq3_b;
             let tSde = tcLP * tJnz;
-            let t07P = dq1_b + dq1_b;
-            let tGlF = tcLP * t07P;
+            let tGlF = tcLP * (dq1_b + dq1_b);
             let tl9b = tWUz * tuSM;
             let tlrO = (tGlF - tigk * tjpk - tl9b) * tcLP;
             let tR1i = tWUz * t8s1;
@@ -7568,10 +7433,10 @@ pub mod element {
             let t2RL = 2.0 * q4_b;
             let toNX = tRDw * tvzM;
             let t93W = tcLP * t2RL;
+            let t4Ss = t93W - toNX;
             let tFaj = 2.0 * dq4_b;
             let t912 = tcLP * tFaj;
-            let tquu = dq2_b + dq2_b;
-            let tK8a = tcLP * tquu;
+            let tK8a = tcLP * (dq2_b + dq2_b);
             let tERf = tWUz * tOYq;
             let teUb = (tK8a - tigk * tvzM - tERf) * tcLP;
             let tzjV = tWUz * t2RL;
@@ -7581,10 +7446,10 @@ pub mod element {
             let tDqM = 2.0 * q1_b;
             let tJxm = tRDw * twwY;
             let tFri = tcLP * tDqM;
+            let tv7y = tFri - tJxm;
             let tg1u = 2.0 * dq1_b;
             let tS6L = tcLP * tg1u;
-            let tgnW = dq3_b + dq3_b;
-            let ttaq = tcLP * tgnW;
+            let ttaq = tcLP * (dq3_b + dq3_b);
             let tLcU = tWUz * tUXX;
             let tgxK = (ttaq - tigk * twwY - tLcU) * tcLP;
             let tbNk = tWUz * tDqM;
@@ -7594,114 +7459,169 @@ pub mod element {
             let tGjy = 2.0 * q2_b;
             let tbIE = tRDw * t9dq;
             let tfk3 = tcLP * tGjy;
+            let thfU = tfk3 - tbIE;
             let tSzw = 2.0 * dq2_b;
             let txQN = tcLP * tSzw;
-            let tMVy = dq4_b + dq4_b;
-            let tPhc = tcLP * tMVy;
+            let tPhc = tcLP * (dq4_b + dq4_b);
             let tw72 = tWUz * tkTb;
             let tEFT = (tPhc - tigk * t9dq - tw72) * tcLP;
             let tP72 = tWUz * tGjy;
             let tfcj = tplO * tSJQ;
+            let tuc6 = -tfcj - t4j2;
             let tf0N = tplO * tJxH;
+            let t1Xd = -tf0N - tUwe;
             let tLqH = t559 - tplO * tyDk;
             let tifM = tImV - tplO * twZy;
             let t5Jk = tzrF * tjpk;
+            let tNCK = -t5Jk - tfk3;
             let tFHl = tzrF * tvzM;
+            let tSKZ = -tFHl - tFri;
             let tSql = tzrF * twwY;
+            let tqeH = t93W - tSql;
             let t4VX = tzrF * t9dq;
+            let tsOF = tRgH - t4VX;
             let t0gG = tkaN - teRA * tSJQ;
             let tBJO = teRA * tJxH;
+            let tIoK = -tBJO - td20;
             let tK7k = teRA * tyDk;
+            let tW40 = -tK7k - t7yA;
             let t3Lw = tz0m - teRA * twZy;
             let ttQ3 = tOAp * tjpk;
+            let t7mg = tNgU - ttQ3;
             let tzLE = tOAp * tvzM;
+            let tU5r = -tzLE - tK9J;
             let t4oq = tOAp * twwY;
+            let td2i = -t4oq - tVw6;
             let tOVX = tOAp * t9dq;
-            let tLgT = tCGe * tSJQ;
-            let tTIE = tbKi - tLgT;
-            let tAwj = tEPJ * tSJQ;
-            let t3Zx = tQYj - tAwj;
-            let tfW4 = tdXl * tSJQ;
-            let tgtE = ttNU - tfW4;
+            let t3MZ = tYsR - tOVX;
+            let tTIE = tbKi - tCGe * tSJQ;
+            let t3Zx = tQYj - tEPJ * tSJQ;
+            let tgtE = ttNU - tdXl * tSJQ;
             let tKCe = n3_a * tWPx;
-            let tfeG = n2_a * tM5h - n1_a * tIxe + tKCe;
-            let tC8b = tQGT * tfeG - tZbf * tSJQ;
             let tIcI = B * t3Zx;
             let tbSN = C * tgtE;
-            let tFwz = (tC8b + (tCJ9 * tgtE + tnBS * tIcI - (tTFY * t3Zx + ty2F * tbSN)))
-                * t3lw;
+            let tFwz = (tQGT * (n2_a * tM5h - n1_a * tIxe + tKCe) - tZbf * tSJQ
+                + (tCJ9 * tgtE + tnBS * tIcI - (tTFY * t3Zx + ty2F * tbSN))) * t3lw;
             let tTcn = A * tTIE;
             let ts85 = n3_a * t9DK;
-            let tsjB = n1_a * tM5h + n2_a * tIxe - ts85;
-            let tt0G = tQGT * tsjB - tenb * tSJQ;
-            let tame = (tTFY * tTIE + tj1C * tbSN - (tbVH * tgtE + tnBS * tTcn) - tt0G)
-                * tMYA;
+            let tame = (tTFY * tTIE + tj1C * tbSN - (tbVH * tgtE + tnBS * tTcn)
+                - (tQGT * (n1_a * tM5h + n2_a * tIxe - ts85) - tenb * tSJQ)) * tMYA;
             let tUiz = (tbVH * t3Zx + ty2F * tTcn - (tCJ9 * tTIE + tj1C * tIcI)) * twu4;
-            let tCgI = -(0.5 * (dq2_a * tTIE + dq3_a * t3Zx + dq4_a * tgtE))
-                - 0.5 * (q2_a * tFwz + q3_a * tame + q4_a * tUiz);
-            let tFtV = tCGe * tJxH;
-            let tAPV = -tFtV - tAjF;
-            let tuFB = tEPJ * tJxH;
-            let tFHj = ttNU - tuFB;
-            let tNLu = tdXl * tJxH;
-            let t9JV = -tNLu - tQYj;
+            let t49P = -1.0
+                - 0.08333333333333333
+                    * (taze
+                        * (-(0.5 * (dq2_a * tTIE + dq3_a * t3Zx + dq4_a * tgtE))
+                            - 0.5 * (q2_a * tFwz + q3_a * tame + q4_a * tUiz)));
+            let tAQP = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq3_a * tgtE - dq4_a * t3Zx + dq1_a * tTIE)
+                        + 0.5 * (q3_a * tUiz - q4_a * tame + (tHFo + q1_a * tFwz))));
+            let tMdx = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq4_a * tTIE - dq2_a * tgtE + dq1_a * t3Zx)
+                        + 0.5 * (q4_a * tFwz - q2_a * tUiz + (tdIb + q1_a * tame))));
+            let tCc0 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_a * t3Zx - dq3_a * tTIE + dq1_a * tgtE)
+                        + 0.5 * (q2_a * tame - q3_a * tFwz + (t3RI + q1_a * tUiz))));
+            let tfZy = (-(0.5 * tM5h)
+                - (tVJM + q1_a * t49P - q2_a * tAQP - q3_a * tMdx - q4_a * tCc0)
+                - tVgx * tM5h) * tQGT;
+            let tAPV = -(tCGe * tJxH) - tAjF;
+            let tFHj = ttNU - tEPJ * tJxH;
+            let t9JV = -(tdXl * tJxH) - tQYj;
             let tq72 = n3_a * tDUX;
-            let teSA = n1_a * t9DK - n2_a * tcLJ + tq72;
-            let tKoV = tQGT * teSA - tZbf * tJxH;
             let ttQv = B * tFHj;
             let tGQv = C * t9JV;
-            let tU9Q = (tKoV + (tCJ9 * t9JV + tnBS * ttQv - (tTFY * tFHj + ty2F * tGQv)))
-                * t3lw;
+            let tU9Q = (tQGT * (n1_a * t9DK - n2_a * tcLJ + tq72) - tZbf * tJxH
+                + (tCJ9 * t9JV + tnBS * ttQv - (tTFY * tFHj + ty2F * tGQv))) * t3lw;
             let tZ4j = A * tAPV;
             let tXiH = n3_a * tIxe;
-            let tJYg = n1_a * tcLJ + n2_a * t9DK + tXiH;
-            let thht = tQGT * tJYg - tenb * tJxH;
-            let tKoq = (tTFY * tAPV + tj1C * tGQv - (tbVH * t9JV + tnBS * tZ4j) - thht)
-                * tMYA;
+            let tKoq = (tTFY * tAPV + tj1C * tGQv - (tbVH * t9JV + tnBS * tZ4j)
+                - (tQGT * (n1_a * tcLJ + n2_a * t9DK + tXiH) - tenb * tJxH)) * tMYA;
             let tzpN = (tbVH * tFHj + ty2F * tZ4j - (tCJ9 * tAPV + tj1C * ttQv)) * twu4;
-            let tqWA = -(0.5 * (dq2_a * tAPV + dq3_a * tFHj + dq4_a * t9JV))
-                - 0.5 * (tHFo + q2_a * tU9Q + q3_a * tKoq + q4_a * tzpN);
-            let t4qI = tCGe * tyDk;
-            let tzIp = -t4qI - ttNU;
-            let tDYU = tEPJ * tyDk;
-            let tMrH = -tDYU - tAjF;
-            let to8M = tdXl * tyDk;
-            let tKii = tbKi - to8M;
-            let tfLR = tXiH + (n1_a * tWPx + n2_a * tWSA);
-            let tMai = tQGT * tfLR - tZbf * tyDk;
+            let tuz8 = 0.08333333333333333
+                * (taze
+                    * (-(0.5 * (dq2_a * tAPV + dq3_a * tFHj + dq4_a * t9JV))
+                        - 0.5 * (tHFo + q2_a * tU9Q + q3_a * tKoq + q4_a * tzpN)));
+            let tptx = -1.0
+                - 0.08333333333333333
+                    * (taze
+                        * (0.5 * (dq3_a * t9JV - dq4_a * tFHj + dq1_a * tAPV)
+                            + 0.5 * (q3_a * tzpN - q4_a * tKoq + q1_a * tU9Q)));
+            let thFR = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq4_a * tAPV - dq2_a * t9JV + dq1_a * tFHj)
+                        + 0.5 * (q4_a * tU9Q - (t3RI + q2_a * tzpN) + q1_a * tKoq)));
+            let tPFM = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_a * tFHj - dq3_a * tAPV + dq1_a * t9JV)
+                        + 0.5 * (tdIb + q2_a * tKoq - q3_a * tU9Q + q1_a * tzpN)));
+            let tQsA = (-(0.5 * tcLJ)
+                - (tbhd + q2_a * tptx - q1_a * tuz8 - q3_a * thFR - q4_a * tPFM)
+                - tVgx * tcLJ) * tQGT;
+            let tzIp = -(tCGe * tyDk) - ttNU;
+            let tMrH = -(tEPJ * tyDk) - tAjF;
+            let tKii = tbKi - tdXl * tyDk;
             let tVbb = B * tMrH;
             let tOQK = C * tKii;
-            let tsW8 = (tMai + (tCJ9 * tKii + tnBS * tVbb - (tTFY * tMrH + ty2F * tOQK)))
-                * t3lw;
+            let tsW8 = (tQGT * (tXiH + (n1_a * tWPx + n2_a * tWSA)) - tZbf * tyDk
+                + (tCJ9 * tKii + tnBS * tVbb - (tTFY * tMrH + ty2F * tOQK))) * t3lw;
             let tflu = A * tzIp;
-            let tBv2 = n2_a * tWPx - n1_a * tWSA - tq72;
-            let t61K = tQGT * tBv2 - tenb * tyDk;
-            let tTVz = (tTFY * tzIp + tj1C * tOQK - (tbVH * tKii + tnBS * tflu) - t61K)
-                * tMYA;
+            let tTVz = (tTFY * tzIp + tj1C * tOQK - (tbVH * tKii + tnBS * tflu)
+                - (tQGT * (n2_a * tWPx - n1_a * tWSA - tq72) - tenb * tyDk)) * tMYA;
             let tcC6 = (tbVH * tMrH + ty2F * tflu - (tCJ9 * tzIp + tj1C * tVbb)) * twu4;
-            let trkx = -(0.5 * (dq2_a * tzIp + dq3_a * tMrH + dq4_a * tKii))
-                - 0.5 * (q2_a * tsW8 + (tdIb + q3_a * tTVz) + q4_a * tcC6);
-            let tBWd = tCGe * twZy;
-            let tyEQ = tQYj - tBWd;
-            let tykq = tEPJ * twZy;
-            let tuYl = -tykq - tbKi;
-            let tvT3 = tdXl * twZy;
-            let tMif = -tvT3 - tAjF;
-            let tJyl = ts85 + (-(n1_a * tDUX) - n2_a * t2Yw);
-            let tIHI = tQGT * tJyl - tZbf * twZy;
+            let tdix = 0.08333333333333333
+                * (taze
+                    * (-(0.5 * (dq2_a * tzIp + dq3_a * tMrH + dq4_a * tKii))
+                        - 0.5 * (q2_a * tsW8 + (tdIb + q3_a * tTVz) + q4_a * tcC6)));
+            let tSgQ = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq3_a * tKii - dq4_a * tMrH + dq1_a * tzIp)
+                        + 0.5 * (t3RI + q3_a * tcC6 - q4_a * tTVz + q1_a * tsW8)));
+            let toQF = -1.0
+                - 0.08333333333333333
+                    * (taze
+                        * (0.5 * (dq4_a * tzIp - dq2_a * tKii + dq1_a * tMrH)
+                            + 0.5 * (q4_a * tsW8 - q2_a * tcC6 + q1_a * tTVz)));
+            let tN50 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_a * tMrH - dq3_a * tzIp + dq1_a * tKii)
+                        + 0.5 * (q2_a * tTVz - (tHFo + q3_a * tsW8) + q1_a * tcC6)));
+            let t27r = (-(0.5 * tWSA)
+                - (-(q1_a * tdix) - q2_a * tSgQ + (tUIw + q3_a * toQF) - q4_a * tN50)
+                - tVgx * tWSA) * tQGT;
+            let tyEQ = tQYj - tCGe * twZy;
+            let tuYl = -(tEPJ * twZy) - tbKi;
+            let tMif = -(tdXl * twZy) - tAjF;
             let th7e = B * tuYl;
             let tzTC = C * tMif;
-            let tsN7 = (tIHI + (tCJ9 * tMif + tnBS * th7e - (tTFY * tuYl + ty2F * tzTC)))
-                * t3lw;
+            let tsN7 = (tQGT * (ts85 + (-(n1_a * tDUX) - n2_a * t2Yw)) - tZbf * twZy
+                + (tCJ9 * tMif + tnBS * th7e - (tTFY * tuYl + ty2F * tzTC))) * t3lw;
             let tRx0 = A * tyEQ;
-            let tr4k = tKCe + (n2_a * tDUX - n1_a * t2Yw);
-            let tczx = tQGT * tr4k - tenb * twZy;
-            let tUSC = (tTFY * tyEQ + tj1C * tzTC - (tbVH * tMif + tnBS * tRx0) - tczx)
-                * tMYA;
+            let tUSC = (tTFY * tyEQ + tj1C * tzTC - (tbVH * tMif + tnBS * tRx0)
+                - (tQGT * (tKCe + (n2_a * tDUX - n1_a * t2Yw)) - tenb * twZy)) * tMYA;
             let tHNX = (tbVH * tuYl + ty2F * tRx0 - (tCJ9 * tyEQ + tj1C * th7e)) * twu4;
-            let tQyg = -(0.5 * (dq2_a * tyEQ + dq3_a * tuYl + dq4_a * tMif))
-                - 0.5 * (q2_a * tsN7 + q3_a * tUSC + (t3RI + q4_a * tHNX));
-            let tl2T = 0.5 * h;
+            let toY0 = 0.08333333333333333
+                * (taze
+                    * (-(0.5 * (dq2_a * tyEQ + dq3_a * tuYl + dq4_a * tMif))
+                        - 0.5 * (q2_a * tsN7 + q3_a * tUSC + (t3RI + q4_a * tHNX))));
+            let tn74 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq3_a * tMif - dq4_a * tuYl + dq1_a * tyEQ)
+                        + 0.5 * (q3_a * tHNX - (tdIb + q4_a * tUSC) + q1_a * tsN7)));
+            let tfmZ = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq4_a * tyEQ - dq2_a * tMif + dq1_a * tuYl)
+                        + 0.5 * (tHFo + q4_a * tsN7 - q2_a * tHNX + q1_a * tUSC)));
+            let taf4 = -1.0
+                - 0.08333333333333333
+                    * (taze
+                        * (0.5 * (dq2_a * tuYl - dq3_a * tyEQ + dq1_a * tMif)
+                            + 0.5 * (q2_a * tUSC - q3_a * tsN7 + q1_a * tHNX)));
+            let t2JK = (-(0.5 * t2Yw)
+                - (-(q1_a * toY0) - q2_a * tn74 - q3_a * tfmZ + (tBwy + q4_a * taf4))
+                - tVgx * t2Yw) * tQGT;
             let tRZL = -tl2T;
             let tZIq = dq2_a * t4j2;
             let t5Qe = dq3_a * tImV;
@@ -7718,11 +7638,35 @@ pub mod element {
             let tvsp = tbVH * tImV;
             let tq7v = tCJ9 * t4j2;
             let tirs = (-tvsp - ty2F * tMID - (-tq7v - tj1C * tATS)) * twu4;
-            let tTNG = -(0.5 * (-tZIq - t5Qe - tsU3))
-                - 0.5 * (q2_a * tqaJ + q3_a * tomu + q4_a * tirs);
-            let tCv0 = dq2_a * tUwe;
+            let tQXg = tRZL
+                - 0.08333333333333333
+                    * (taze
+                        * (-(0.5 * (-tZIq - t5Qe - tsU3))
+                            - 0.5 * (q2_a * tqaJ + q3_a * tomu + q4_a * tirs)));
             let tdVF = dq3_a * t559;
             let tId0 = dq4_a * tImV;
+            let tZWU = dq1_a * t4j2;
+            let tfuE = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tId0 - tdVF + (tj1C - tZWU))
+                        + 0.5 * (q3_a * tirs - q4_a * tomu + q1_a * tqaJ)));
+            let t3Tb = dq4_a * t4j2;
+            let tWjK = dq2_a * t559;
+            let tY1q = dq1_a * tImV;
+            let tJDd = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tWjK - t3Tb + (ty2F - tY1q))
+                        + 0.5 * (q4_a * tqaJ - q2_a * tirs + q1_a * tomu)));
+            let t20D = dq2_a * tImV;
+            let tYnk = dq3_a * t4j2;
+            let tHNF = tYnk - t20D;
+            let tcO0 = dq1_a * t559;
+            let t8fw = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tHNF + (tnBS - tcO0))
+                        + 0.5 * (q2_a * tomu - q3_a * tqaJ + q1_a * tirs)));
+            let t4wr = (q4_a * t8fw - (q1_a * tQXg - q2_a * tfuE - q3_a * tJDd)) * tQGT;
+            let tCv0 = dq2_a * tUwe;
             let t2JX = B * t559;
             let tbqj = tCJ9 * tImV;
             let tysH = C * tImV;
@@ -7733,11 +7677,27 @@ pub mod element {
             let tE1X = (tkTT + tj1C * tysH - (tvsp + tnBS * tfR0)) * tMYA;
             let tXD1 = tCJ9 * tUwe;
             let tHLD = (ty2F * tfR0 - tB0E - (tXD1 - tj1C * t2JX)) * twu4;
-            let thhL = -(0.5 * (tj1C + tCv0 - tdVF + tId0))
-                - 0.5 * (q2_a * tQEI + q3_a * tE1X + q4_a * tHLD);
-            let tWjK = dq2_a * t559;
+            let tyXI = 0.08333333333333333
+                * (taze
+                    * (-(0.5 * (tId0 + (tj1C + tCv0 - tdVF)))
+                        - 0.5 * (q2_a * tQEI + q3_a * tE1X + q4_a * tHLD)));
+            let tgCq = dq1_a * tUwe;
+            let t8K7 = tRZL
+                - 0.08333333333333333
+                    * (taze
+                        * (0.5 * (t5Qe + tsU3 + tgCq)
+                            + 0.5 * (q3_a * tHLD - q4_a * tE1X + q1_a * tQEI)));
+            let tkqN = dq4_a * tUwe;
+            let tAR5 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tkqN - (tnBS + t20D) - tcO0)
+                        + 0.5 * (q4_a * tQEI - q2_a * tHLD + q1_a * tE1X)));
             let tFT8 = dq3_a * tUwe;
-            let t3Tb = dq4_a * t4j2;
+            let tFP9 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tY1q + (ty2F - tWjK - tFT8))
+                        + 0.5 * (q2_a * tE1X - q3_a * tQEI + q1_a * tHLD)));
+            let tBIH = (q4_a * tFP9 - (q2_a * t8K7 - q1_a * tyXI - q3_a * tAR5)) * tQGT;
             let tc64 = B * tUwe;
             let tnD5 = C * t4j2;
             let tw1x = (tnBS * tc64 - tq7v - (tkTT - ty2F * tnD5)) * t3lw;
@@ -7746,121 +7706,209 @@ pub mod element {
             let tvY3 = (t2yi - tj1C * tnD5 - (tnBS * t18o - tMKD)) * tMYA;
             let tZ0x = tbVH * tUwe;
             let topD = (tZ0x + ty2F * t18o - (tbhF + tj1C * tc64)) * twu4;
-            let tnpk = -(0.5 * (tWjK + (ty2F + tFT8) - t3Tb))
-                - 0.5 * (q2_a * tw1x + q3_a * tvY3 + q4_a * topD);
-            let t20D = dq2_a * tImV;
-            let tYnk = dq3_a * t4j2;
-            let tHNF = tYnk - t20D;
-            let tkqN = dq4_a * tUwe;
+            let tWIu = 0.08333333333333333
+                * (taze
+                    * (-(0.5 * (tWjK + (ty2F + tFT8) - t3Tb))
+                        - 0.5 * (q2_a * tw1x + q3_a * tvY3 + q4_a * topD)));
+            let t7z1 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tcO0 + (tnBS - tYnk - tkqN))
+                        + 0.5 * (q3_a * topD - q4_a * tvY3 + q1_a * tw1x)));
+            let tXiC = tRZL
+                - 0.08333333333333333
+                    * (taze
+                        * (0.5 * (tgCq + (tZIq + tsU3))
+                            + 0.5 * (q4_a * tw1x - q2_a * topD + q1_a * tvY3)));
+            let tJ9x = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tCv0 - (tj1C + tdVF) - tZWU)
+                        + 0.5 * (q2_a * tvY3 - q3_a * tw1x + q1_a * topD)));
+            let tfnw = (q4_a * tJ9x - (-(q1_a * tWIu) - q2_a * t7z1 + q3_a * tXiC))
+                * tQGT;
             let tlAA = B * t4j2;
             let tg8S = C * tUwe;
             let t6SZ = (tXD1 + tnBS * tlAA - (t7kh + ty2F * tg8S)) * t3lw;
             let tNPp = A * tImV;
             let tC3G = (tj1C * tg8S - tkAF - (tZ0x - tnBS * tNPp)) * tMYA;
             let tkqW = (tMKD - ty2F * tNPp - (tj1C * tlAA - tbqj)) * twu4;
-            let ttsb = -(0.5 * (tHNF + (tnBS + tkqN)))
-                - 0.5 * (q2_a * t6SZ + q3_a * tC3G + q4_a * tkqW);
+            let tKDT = 0.08333333333333333
+                * (taze
+                    * (-(0.5 * (tHNF + (tnBS + tkqN)))
+                        - 0.5 * (q2_a * t6SZ + q3_a * tC3G + q4_a * tkqW)));
+            let t8UI = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tFT8 - (ty2F + t3Tb) - tY1q)
+                        + 0.5 * (q3_a * tkqW - q4_a * tC3G + q1_a * t6SZ)));
+            let tAjO = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tZWU + (tj1C - tId0 - tCv0))
+                        + 0.5 * (q4_a * t6SZ - q2_a * tkqW + q1_a * tC3G)));
+            let tBdl = tRZL
+                - 0.08333333333333333
+                    * (taze
+                        * (0.5 * (tgCq + (tZIq + t5Qe))
+                            + 0.5 * (q2_a * tC3G - q3_a * t6SZ + q1_a * tkqW)));
+            let tBvF = (-(q1_a * tKDT) - q2_a * t8UI - q3_a * tAjO + q4_a * tBdl) * tQGT;
             let tEz7 = tQGT * tU33 * t3lw;
             let tU1x = tQGT * tw9S * tMYA;
-            let tWw9 = 0.5 * (q2_a * tEz7 - q3_a * tU1x);
+            let tXBR = 0.08333333333333333
+                * (taze * (0.5 * (q2_a * tEz7 - q3_a * tU1x)));
+            let tBYS = 0.08333333333333333
+                * (taze * (0.5 * (q4_a * tU1x + q1_a * tEz7)));
+            let tqR2 = 0.08333333333333333
+                * (taze * (0.5 * (q4_a * tEz7 - q1_a * tU1x)));
+            let tjst = 0.08333333333333333
+                * (taze * (0.5 * (-(q2_a * tU1x) - q3_a * tEz7)));
+            let tucm = (q4_a * tjst - (q1_a * tXBR - q2_a * tBYS - q3_a * tqR2)) * tQGT;
             let tyAa = tQGT * tO1L * t3lw;
             let trWz = tQGT * tolC * tMYA;
-            let tIwq = 0.5 * (q2_a * tyAa - q3_a * trWz);
+            let t5Ju = 0.08333333333333333
+                * (taze * (0.5 * (q2_a * tyAa - q3_a * trWz)));
+            let tPQZ = 0.08333333333333333
+                * (taze * (0.5 * (q4_a * trWz + q1_a * tyAa)));
+            let tMRq = 0.08333333333333333
+                * (taze * (0.5 * (q4_a * tyAa - q1_a * trWz)));
+            let tGwp = 0.08333333333333333
+                * (taze * (0.5 * (-(q2_a * trWz) - q3_a * tyAa)));
+            let tLvk = (q4_a * tGwp - (q1_a * t5Ju - q2_a * tPQZ - q3_a * tMRq)) * tQGT;
             let toTl = tQGT * tU7U * t3lw;
             let tMOx = tQGT * tnDl * tMYA;
-            let tVY5 = 0.5 * (q2_a * toTl - q3_a * tMOx);
-            let tZjS = tTeX * tjpk;
-            let tKC4 = txQN - tZjS;
-            let tB24 = tt11 * tjpk;
-            let tne8 = tSde - tB24;
-            let tbfV = tIix * tjpk;
-            let tflD = t912 - tbfV;
-            let tPdO = 0.5 * (dq2_b * tKC4 + dq3_b * tne8 + dq4_b * tflD);
+            let tEkz = 0.08333333333333333
+                * (taze * (0.5 * (q2_a * toTl - q3_a * tMOx)));
+            let tLLl = 0.08333333333333333
+                * (taze * (0.5 * (q4_a * tMOx + q1_a * toTl)));
+            let tEcK = 0.08333333333333333
+                * (taze * (0.5 * (q4_a * toTl - q1_a * tMOx)));
+            let toGc = 0.08333333333333333
+                * (taze * (0.5 * (-(q2_a * tMOx) - q3_a * toTl)));
+            let tKZ3 = (q4_a * toGc - (q1_a * tEkz - q2_a * tLLl - q3_a * tEcK)) * tQGT;
+            let tKC4 = txQN - tTeX * tjpk;
+            let tne8 = tSde - tt11 * tjpk;
+            let tflD = t912 - tIix * tjpk;
             let taXJ = n3_b * tGjy;
-            let tZVg = n2_b * tuSM - n1_b * t2RL + taXJ;
-            let tF2U = tcLP * tZVg - tHi0 * tjpk;
             let txei = B * tne8;
             let t4je = C * tflD;
-            let tRKM = (tF2U + (tVj9 * tflD + tuLb * txei - (teqK * tne8 + t4Y2 * t4je)))
-                * t3lw;
+            let tRKM = (tcLP * (n2_b * tuSM - n1_b * t2RL + taXJ) - tHi0 * tjpk
+                + (tVj9 * tflD + tuLb * txei - (teqK * tne8 + t4Y2 * t4je))) * t3lw;
             let tnyM = A * tKC4;
             let tW8U = n3_b * t8s1;
-            let tD67 = n1_b * tuSM + n2_b * t2RL - tW8U;
-            let t7it = tcLP * tD67 - tEdq * tjpk;
-            let tpoc = (teqK * tKC4 + tk9E * t4je - (txLV * tflD + tuLb * tnyM) - t7it)
-                * tMYA;
+            let tpoc = (teqK * tKC4 + tk9E * t4je - (txLV * tflD + tuLb * tnyM)
+                - (tcLP * (n1_b * tuSM + n2_b * t2RL - tW8U) - tEdq * tjpk)) * tMYA;
             let tXh2 = (txLV * tne8 + t4Y2 * tnyM - (tVj9 * tKC4 + tk9E * txei)) * twu4;
-            let tC2R = 0.5 * (q2_b * tRKM + q3_b * tpoc + q4_b * tXh2);
-            let t8Gq = -tPdO - tC2R;
-            let ttHj = tTeX * tvzM;
-            let tE25 = -ttHj - tS6L;
-            let tj9N = tt11 * tvzM;
-            let tOUv = t912 - tj9N;
-            let tRcU = tIix * tvzM;
-            let tk13 = -tRcU - tSde;
-            let tg9K = 0.5 * (dq2_b * tE25 + dq3_b * tOUv + dq4_b * tk13);
+            let tJRc = 1.0
+                - 0.08333333333333333
+                    * (taze
+                        * (0.5 * (dq2_b * tKC4 + dq3_b * tne8 + dq4_b * tflD)
+                            + 0.5 * (q2_b * tRKM + q3_b * tpoc + q4_b * tXh2)));
+            let ttU8 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq3_b * tflD - dq4_b * tne8 + dq1_b * tKC4)
+                        + 0.5 * (q3_b * tXh2 - q4_b * tpoc + (t1zH + q1_b * tRKM))));
+            let t68b = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq4_b * tKC4 - dq2_b * tflD + dq1_b * tne8)
+                        + 0.5 * (q4_b * tRKM - q2_b * tXh2 + (tDuZ + q1_b * tpoc))));
+            let tNsR = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_b * tne8 - dq3_b * tKC4 + dq1_b * tflD)
+                        + 0.5 * (q2_b * tpoc - q3_b * tRKM + (toBl + q1_b * tXh2))));
+            let t34D = (0.5 * tuSM
+                - (q1_a * tJRc + q2_a * ttU8 + q3_a * t68b + q4_a * tNsR)) * tQGT;
+            let tE25 = -(tTeX * tvzM) - tS6L;
+            let tOUv = t912 - tt11 * tvzM;
+            let tk13 = -(tIix * tvzM) - tSde;
             let tA6i = n3_b * tDqM;
-            let ti1t = n1_b * t8s1 - n2_b * tOYq + tA6i;
-            let tcXp = tcLP * ti1t - tHi0 * tvzM;
             let tvZY = B * tOUv;
             let tD0G = C * tk13;
-            let t8ua = (tcXp + (tVj9 * tk13 + tuLb * tvZY - (teqK * tOUv + t4Y2 * tD0G)))
-                * t3lw;
+            let t8ua = (tcLP * (n1_b * t8s1 - n2_b * tOYq + tA6i) - tHi0 * tvzM
+                + (tVj9 * tk13 + tuLb * tvZY - (teqK * tOUv + t4Y2 * tD0G))) * t3lw;
             let tuii = A * tE25;
             let tcAA = n3_b * t2RL;
-            let ttwI = n1_b * tOYq + n2_b * t8s1 + tcAA;
-            let tIv9 = tcLP * ttwI - tEdq * tvzM;
-            let tO3M = (teqK * tE25 + tk9E * tD0G - (txLV * tk13 + tuLb * tuii) - tIv9)
-                * tMYA;
+            let tO3M = (teqK * tE25 + tk9E * tD0G - (txLV * tk13 + tuLb * tuii)
+                - (tcLP * (n1_b * tOYq + n2_b * t8s1 + tcAA) - tEdq * tvzM)) * tMYA;
             let tt3B = (txLV * tOUv + t4Y2 * tuii - (tVj9 * tE25 + tk9E * tvZY)) * twu4;
-            let t8VJ = 0.5 * (t1zH + q2_b * t8ua + q3_b * tO3M + q4_b * tt3B);
-            let tkQK = -tg9K - t8VJ;
-            let t4nn = tTeX * twwY;
-            let t3PJ = -t4nn - t912;
-            let taNP = tt11 * twwY;
-            let t3c7 = -taNP - tS6L;
-            let t2Jz = tIix * twwY;
-            let tKGk = txQN - t2Jz;
-            let ty3N = 0.5 * (dq2_b * t3PJ + dq3_b * t3c7 + dq4_b * tKGk);
-            let t6is = tcAA + (n1_b * tGjy + n2_b * tUXX);
-            let tazV = tcLP * t6is - tHi0 * twwY;
+            let tapY = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_b * tE25 + dq3_b * tOUv + dq4_b * tk13)
+                        + 0.5 * (t1zH + q2_b * t8ua + q3_b * tO3M + q4_b * tt3B)));
+            let t8Xi = 1.0
+                + 0.08333333333333333
+                    * (taze
+                        * (0.5 * (dq3_b * tk13 - dq4_b * tOUv + dq1_b * tE25)
+                            + 0.5 * (q3_b * tt3B - q4_b * tO3M + q1_b * t8ua)));
+            let tKgN = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq4_b * tE25 - dq2_b * tk13 + dq1_b * tOUv)
+                        + 0.5 * (q4_b * t8ua - (toBl + q2_b * tt3B) + q1_b * tO3M)));
+            let thDv = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_b * tOUv - dq3_b * tE25 + dq1_b * tk13)
+                        + 0.5 * (tDuZ + q2_b * tO3M - q3_b * t8ua + q1_b * tt3B)));
+            let tDgx = (0.5 * tOYq
+                - (q2_a * t8Xi - q1_a * tapY + q3_a * tKgN + q4_a * thDv)) * tQGT;
+            let t3PJ = -(tTeX * twwY) - t912;
+            let t3c7 = -(tt11 * twwY) - tS6L;
+            let tKGk = txQN - tIix * twwY;
             let tSGi = B * t3c7;
             let ttou = C * tKGk;
-            let tNMt = (tazV + (tVj9 * tKGk + tuLb * tSGi - (teqK * t3c7 + t4Y2 * ttou)))
-                * t3lw;
+            let tNMt = (tcLP * (tcAA + (n1_b * tGjy + n2_b * tUXX)) - tHi0 * twwY
+                + (tVj9 * tKGk + tuLb * tSGi - (teqK * t3c7 + t4Y2 * ttou))) * t3lw;
             let tDq1 = A * t3PJ;
-            let th8M = n2_b * tGjy - n1_b * tUXX - tA6i;
-            let tIpM = tcLP * th8M - tEdq * twwY;
-            let t8bR = (teqK * t3PJ + tk9E * ttou - (txLV * tKGk + tuLb * tDq1) - tIpM)
-                * tMYA;
+            let t8bR = (teqK * t3PJ + tk9E * ttou - (txLV * tKGk + tuLb * tDq1)
+                - (tcLP * (n2_b * tGjy - n1_b * tUXX - tA6i) - tEdq * twwY)) * tMYA;
             let tPiv = (txLV * t3c7 + t4Y2 * tDq1 - (tVj9 * t3PJ + tk9E * tSGi)) * twu4;
-            let t6rP = 0.5 * (q2_b * tNMt + (tDuZ + q3_b * t8bR) + q4_b * tPiv);
-            let trez = -ty3N - t6rP;
-            let tig0 = tTeX * t9dq;
-            let tgHw = tSde - tig0;
-            let tgsd = tt11 * t9dq;
-            let tuqx = -tgsd - txQN;
-            let tUai = tIix * t9dq;
-            let t2U3 = -tUai - tS6L;
-            let trRm = 0.5 * (dq2_b * tgHw + dq3_b * tuqx + dq4_b * t2U3);
-            let tEbc = tW8U + (-(n1_b * tDqM) - n2_b * tkTb);
-            let tbpj = tcLP * tEbc - tHi0 * t9dq;
+            let tMyG = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_b * t3PJ + dq3_b * t3c7 + dq4_b * tKGk)
+                        + 0.5 * (q2_b * tNMt + (tDuZ + q3_b * t8bR) + q4_b * tPiv)));
+            let tYR5 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq3_b * tKGk - dq4_b * t3c7 + dq1_b * t3PJ)
+                        + 0.5 * (toBl + q3_b * tPiv - q4_b * t8bR + q1_b * tNMt)));
+            let tplJ = 1.0
+                + 0.08333333333333333
+                    * (taze
+                        * (0.5 * (dq4_b * t3PJ - dq2_b * tKGk + dq1_b * t3c7)
+                            + 0.5 * (q4_b * tNMt - q2_b * tPiv + q1_b * t8bR)));
+            let td35 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_b * t3c7 - dq3_b * t3PJ + dq1_b * tKGk)
+                        + 0.5 * (q2_b * t8bR - (t1zH + q3_b * tNMt) + q1_b * tPiv)));
+            let t4kI = (0.5 * tUXX
+                - (q2_a * tYR5 - q1_a * tMyG + q3_a * tplJ + q4_a * td35)) * tQGT;
+            let tgHw = tSde - tTeX * t9dq;
+            let tuqx = -(tt11 * t9dq) - txQN;
+            let t2U3 = -(tIix * t9dq) - tS6L;
             let tT6H = B * tuqx;
             let tBtn = C * t2U3;
-            let tI3W = (tbpj + (tVj9 * t2U3 + tuLb * tT6H - (teqK * tuqx + t4Y2 * tBtn)))
-                * t3lw;
+            let tI3W = (tcLP * (tW8U + (-(n1_b * tDqM) - n2_b * tkTb)) - tHi0 * t9dq
+                + (tVj9 * t2U3 + tuLb * tT6H - (teqK * tuqx + t4Y2 * tBtn))) * t3lw;
             let txVi = A * tgHw;
-            let tAit = taXJ + (n2_b * tDqM - n1_b * tkTb);
-            let tvJH = tcLP * tAit - tEdq * t9dq;
-            let thkD = (teqK * tgHw + tk9E * tBtn - (txLV * t2U3 + tuLb * txVi) - tvJH)
-                * tMYA;
+            let thkD = (teqK * tgHw + tk9E * tBtn - (txLV * t2U3 + tuLb * txVi)
+                - (tcLP * (taXJ + (n2_b * tDqM - n1_b * tkTb)) - tEdq * t9dq)) * tMYA;
             let tJbn = (txLV * tuqx + t4Y2 * txVi - (tVj9 * tgHw + tk9E * tT6H)) * twu4;
-            let tk4c = 0.5 * (q2_b * tI3W + q3_b * thkD + (toBl + q4_b * tJbn));
-            let tz09 = -trRm - tk4c;
+            let t5Gk = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq2_b * tgHw + dq3_b * tuqx + dq4_b * t2U3)
+                        + 0.5 * (q2_b * tI3W + q3_b * thkD + (toBl + q4_b * tJbn))));
+            let tK2a = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq3_b * t2U3 - dq4_b * tuqx + dq1_b * tgHw)
+                        + 0.5 * (q3_b * tJbn - (tDuZ + q4_b * thkD) + q1_b * tI3W)));
+            let tYJK = 0.08333333333333333
+                * (taze
+                    * (0.5 * (dq4_b * tgHw - dq2_b * t2U3 + dq1_b * tuqx)
+                        + 0.5 * (t1zH + q4_b * tI3W - q2_b * tJbn + q1_b * thkD)));
+            let twfT = 1.0
+                + 0.08333333333333333
+                    * (taze
+                        * (0.5 * (dq2_b * tuqx - dq3_b * tgHw + dq1_b * t2U3)
+                            + 0.5 * (q2_b * thkD - q3_b * tI3W + q1_b * tJbn)));
+            let tgbI = (0.5 * tkTb
+                - (q2_a * tK2a - q1_a * t5Gk + q3_a * tYJK + q4_a * twfT)) * tQGT;
             let tJ4G = dq2_b * tfk3;
             let txNd = dq3_b * tRgH;
             let t7QF = dq4_b * t93W;
-            let tUFg = 0.5 * (-tJ4G - txNd - t7QF);
             let t4H7 = B * tRgH;
             let t0Uk = tVj9 * t93W;
             let tYsS = C * t93W;
@@ -7873,12 +7921,35 @@ pub mod element {
             let t2Fp = txLV * tRgH;
             let tF1G = tVj9 * tfk3;
             let tb5K = (-t2Fp - t4Y2 * t6Wq - (-tF1G - tk9E * t4H7)) * twu4;
-            let t8qV = 0.5 * (q2_b * tpKq + q3_b * tHOM + q4_b * tb5K);
-            let tDHk = -tUFg - t8qV;
-            let tzQv = dq2_b * tFri;
+            let tTut = tRZL
+                - 0.08333333333333333
+                    * (taze
+                        * (0.5 * (-tJ4G - txNd - t7QF)
+                            + 0.5 * (q2_b * tpKq + q3_b * tHOM + q4_b * tb5K)));
             let tzR0 = dq3_b * t93W;
             let txCK = dq4_b * tRgH;
-            let twCZ = 0.5 * (tk9E + tzQv - tzR0 + txCK);
+            let tj4m = dq1_b * tfk3;
+            let twqV = 0.08333333333333333
+                * (taze
+                    * (0.5 * (txCK - tzR0 + (tk9E - tj4m))
+                        + 0.5 * (q3_b * tb5K - q4_b * tHOM + q1_b * tpKq)));
+            let tws0 = dq4_b * tfk3;
+            let tSAt = dq2_b * t93W;
+            let tGIU = dq1_b * tRgH;
+            let tF5O = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tSAt - tws0 + (t4Y2 - tGIU))
+                        + 0.5 * (q4_b * tpKq - q2_b * tb5K + q1_b * tHOM)));
+            let t0kg = dq2_b * tRgH;
+            let tS2W = dq3_b * tfk3;
+            let tSyV = tS2W - t0kg;
+            let tej9 = dq1_b * t93W;
+            let tSeV = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tSyV + (tuLb - tej9))
+                        + 0.5 * (q2_b * tHOM - q3_b * tpKq + q1_b * tb5K)));
+            let tXTm = (q1_a * tTut + q2_a * twqV + q3_a * tF5O + q4_a * tSeV) * tQGT;
+            let tzQv = dq2_b * tFri;
             let t6fR = B * t93W;
             let t8Bw = tVj9 * tRgH;
             let tmwL = C * tRgH;
@@ -7889,12 +7960,26 @@ pub mod element {
             let tDSv = (tGG6 + tk9E * tmwL - (t2Fp + tuLb * twid)) * tMYA;
             let thOo = tVj9 * tFri;
             let t9ov = (t4Y2 * twid - tAFZ - (thOo - tk9E * t6fR)) * twu4;
-            let tDCW = 0.5 * (q2_b * tBdF + q3_b * tDSv + q4_b * t9ov);
-            let t5cF = -twCZ - tDCW;
-            let tSAt = dq2_b * t93W;
+            let tizO = 0.08333333333333333
+                * (taze
+                    * (0.5 * (txCK + (tk9E + tzQv - tzR0))
+                        + 0.5 * (q2_b * tBdF + q3_b * tDSv + q4_b * t9ov)));
+            let tVa5 = dq1_b * tFri;
+            let tKBP = 0.08333333333333333
+                * (taze
+                    * (0.5 * (txNd + t7QF + tVa5)
+                        + 0.5 * (q3_b * t9ov - q4_b * tDSv + q1_b * tBdF))) - tl2T;
+            let taG7 = dq4_b * tFri;
+            let tgDI = 0.08333333333333333
+                * (taze
+                    * (0.5 * (taG7 - (tuLb + t0kg) - tej9)
+                        + 0.5 * (q4_b * tBdF - q2_b * t9ov + q1_b * tDSv)));
             let talE = dq3_b * tFri;
-            let tws0 = dq4_b * tfk3;
-            let t3Vi = 0.5 * (tSAt + (t4Y2 + talE) - tws0);
+            let tkI9 = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tGIU + (t4Y2 - tSAt - talE))
+                        + 0.5 * (q2_b * tDSv - q3_b * tBdF + q1_b * t9ov)));
+            let te7r = (q2_a * tKBP - q1_a * tizO + q3_a * tgDI + q4_a * tkI9) * tQGT;
             let tb3D = B * tFri;
             let thD2 = C * tfk3;
             let tjwm = (tuLb * tb3D - tF1G - (tGG6 - t4Y2 * thD2)) * t3lw;
@@ -7903,1599 +7988,228 @@ pub mod element {
             let tGlB = (tnWP - tk9E * thD2 - (tuLb * tHHx - tbTX)) * tMYA;
             let tDIb = txLV * tFri;
             let tcUd = (tDIb + t4Y2 * tHHx - (t0Uk + tk9E * tb3D)) * twu4;
-            let t4Ma = 0.5 * (q2_b * tjwm + q3_b * tGlB + q4_b * tcUd);
-            let txSJ = -t3Vi - t4Ma;
-            let t0kg = dq2_b * tRgH;
-            let tS2W = dq3_b * tfk3;
-            let tSyV = tS2W - t0kg;
-            let taG7 = dq4_b * tFri;
-            let tb1P = 0.5 * (tSyV + (tuLb + taG7));
+            let tfbj = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tSAt + (t4Y2 + talE) - tws0)
+                        + 0.5 * (q2_b * tjwm + q3_b * tGlB + q4_b * tcUd)));
+            let to7b = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tej9 + (tuLb - tS2W - taG7))
+                        + 0.5 * (q3_b * tcUd - q4_b * tGlB + q1_b * tjwm)));
+            let tTcI = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tVa5 + (tJ4G + t7QF))
+                        + 0.5 * (q4_b * tjwm - q2_b * tcUd + q1_b * tGlB))) - tl2T;
+            let thvs = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tzQv - (tk9E + tzR0) - tj4m)
+                        + 0.5 * (q2_b * tGlB - q3_b * tjwm + q1_b * tcUd)));
+            let t1AT = (q2_a * to7b - q1_a * tfbj + q3_a * tTcI + q4_a * thvs) * tQGT;
             let td1A = B * tfk3;
             let thGh = C * tFri;
             let ty79 = (thOo + tuLb * td1A - (tAgS + t4Y2 * thGh)) * t3lw;
             let txpz = A * tRgH;
             let tuxW = (tk9E * thGh - tnx7 - (tDIb - tuLb * txpz)) * tMYA;
             let t2DK = (tbTX - t4Y2 * txpz - (tk9E * td1A - t8Bw)) * twu4;
-            let tvSO = 0.5 * (q2_b * ty79 + q3_b * tuxW + q4_b * t2DK);
-            let tKMZ = -tb1P - tvSO;
+            let twXh = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tSyV + (tuLb + taG7))
+                        + 0.5 * (q2_b * ty79 + q3_b * tuxW + q4_b * t2DK)));
+            let tiiD = 0.08333333333333333
+                * (taze
+                    * (0.5 * (talE - (t4Y2 + tws0) - tGIU)
+                        + 0.5 * (q3_b * t2DK - q4_b * tuxW + q1_b * ty79)));
+            let tNZU = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tj4m + (tk9E - txCK - tzQv))
+                        + 0.5 * (q4_b * ty79 - q2_b * t2DK + q1_b * tuxW)));
+            let tlJl = 0.08333333333333333
+                * (taze
+                    * (0.5 * (tVa5 + (tJ4G + txNd))
+                        + 0.5 * (q2_b * tuxW - q3_b * ty79 + q1_b * t2DK))) - tl2T;
+            let tpsx = (q2_a * tiiD - q1_a * twXh + q3_a * tNZU + q4_a * tlJl) * tQGT;
             let tWHS = tcLP * tgnh * t3lw;
             let t3kw = tcLP * tEGu * tMYA;
-            let t8YG = 0.5 * (q2_b * tWHS - q3_b * t3kw);
+            let ttEc = 0.08333333333333333
+                * (taze * (0.5 * (q2_b * tWHS - q3_b * t3kw)));
+            let twVj = 0.08333333333333333
+                * (taze * (0.5 * (q4_b * t3kw + q1_b * tWHS)));
+            let tLNZ = 0.08333333333333333
+                * (taze * (0.5 * (q4_b * tWHS - q1_b * t3kw)));
+            let tLFL = 0.08333333333333333
+                * (taze * (0.5 * (-(q2_b * t3kw) - q3_b * tWHS)));
+            let tjws = (q2_a * twVj - q1_a * ttEc + q3_a * tLNZ + q4_a * tLFL) * tQGT;
             let tbU2 = tcLP * tstG * t3lw;
             let tacl = tcLP * tpb5 * tMYA;
-            let tuG2 = 0.5 * (q2_b * tbU2 - q3_b * tacl);
+            let tDhj = 0.08333333333333333
+                * (taze * (0.5 * (q2_b * tbU2 - q3_b * tacl)));
+            let tXoq = 0.08333333333333333
+                * (taze * (0.5 * (q4_b * tacl + q1_b * tbU2)));
+            let tixH = 0.08333333333333333
+                * (taze * (0.5 * (q4_b * tbU2 - q1_b * tacl)));
+            let tzYW = 0.08333333333333333
+                * (taze * (0.5 * (-(q2_b * tacl) - q3_b * tbU2)));
+            let ti9M = (q2_a * tXoq - q1_a * tDhj + q3_a * tixH + q4_a * tzYW) * tQGT;
             let tPhU = tcLP * tnlL * t3lw;
             let tjiD = tcLP * t1ZL * tMYA;
-            let tIdU = 0.5 * (q2_b * tPhU - q3_b * tjiD);
-            let t4b5 = 0.5 * (dq3_a * tgtE - dq4_a * t3Zx + dq1_a * tTIE)
-                + 0.5 * (q3_a * tUiz - q4_a * tame + (tHFo + q1_a * tFwz));
-            let tdye = 0.5 * (dq3_a * t9JV - dq4_a * tFHj + dq1_a * tAPV)
-                + 0.5 * (q3_a * tzpN - q4_a * tKoq + q1_a * tU9Q);
-            let tDBc = 0.5 * (dq3_a * tKii - dq4_a * tMrH + dq1_a * tzIp)
-                + 0.5 * (t3RI + q3_a * tcC6 - q4_a * tTVz + q1_a * tsW8);
-            let td9d = 0.5 * (dq3_a * tMif - dq4_a * tuYl + dq1_a * tyEQ)
-                + 0.5 * (q3_a * tHNX - (tdIb + q4_a * tUSC) + q1_a * tsN7);
-            let tZWU = dq1_a * t4j2;
-            let twM7 = 0.5 * (tId0 - tdVF + (tj1C - tZWU))
-                + 0.5 * (q3_a * tirs - q4_a * tomu + q1_a * tqaJ);
-            let tgCq = dq1_a * tUwe;
-            let t9TR = 0.5 * (t5Qe + tsU3 + tgCq)
-                + 0.5 * (q3_a * tHLD - q4_a * tE1X + q1_a * tQEI);
-            let tcO0 = dq1_a * t559;
-            let tlYM = 0.5 * (tnBS - tYnk - tkqN + tcO0)
-                + 0.5 * (q3_a * topD - q4_a * tvY3 + q1_a * tw1x);
-            let tY1q = dq1_a * tImV;
-            let tv6Y = 0.5 * (tFT8 - (ty2F + t3Tb) - tY1q)
-                + 0.5 * (q3_a * tkqW - q4_a * tC3G + q1_a * t6SZ);
-            let tYXn = 0.5 * (q4_a * tU1x + q1_a * tEz7);
-            let tu2V = 0.5 * (q4_a * trWz + q1_a * tyAa);
-            let tkDc = 0.5 * (q4_a * tMOx + q1_a * toTl);
-            let tStN = 0.5 * (dq3_b * tflD - dq4_b * tne8 + dq1_b * tKC4)
-                + 0.5 * (q3_b * tXh2 - q4_b * tpoc + (t1zH + q1_b * tRKM));
-            let tjYV = 0.5 * (dq3_b * tk13 - dq4_b * tOUv + dq1_b * tE25)
-                + 0.5 * (q3_b * tt3B - q4_b * tO3M + q1_b * t8ua);
-            let tRVd = 0.5 * (dq3_b * tKGk - dq4_b * t3c7 + dq1_b * t3PJ)
-                + 0.5 * (toBl + q3_b * tPiv - q4_b * t8bR + q1_b * tNMt);
-            let tf1B = 0.5 * (dq3_b * t2U3 - dq4_b * tuqx + dq1_b * tgHw)
-                + 0.5 * (q3_b * tJbn - (tDuZ + q4_b * thkD) + q1_b * tI3W);
-            let tj4m = dq1_b * tfk3;
-            let tPAg = 0.5 * (txCK - tzR0 + (tk9E - tj4m))
-                + 0.5 * (q3_b * tb5K - q4_b * tHOM + q1_b * tpKq);
-            let tVa5 = dq1_b * tFri;
-            let tZzv = 0.5 * (txNd + t7QF + tVa5)
-                + 0.5 * (q3_b * t9ov - q4_b * tDSv + q1_b * tBdF);
-            let tej9 = dq1_b * t93W;
-            let tnVN = 0.5 * (tuLb - tS2W - taG7 + tej9)
-                + 0.5 * (q3_b * tcUd - q4_b * tGlB + q1_b * tjwm);
-            let tGIU = dq1_b * tRgH;
-            let tBTr = 0.5 * (talE - (t4Y2 + tws0) - tGIU)
-                + 0.5 * (q3_b * t2DK - q4_b * tuxW + q1_b * ty79);
-            let tefU = 0.5 * (q4_b * t3kw + q1_b * tWHS);
-            let tMwl = 0.5 * (q4_b * tacl + q1_b * tbU2);
-            let tveL = 0.5 * (q4_b * tjiD + q1_b * tPhU);
-            let tB4O = 0.5 * (dq4_a * tTIE - dq2_a * tgtE + dq1_a * t3Zx)
-                + 0.5 * (q4_a * tFwz - q2_a * tUiz + (tdIb + q1_a * tame));
-            let ttpe = 0.5 * (dq4_a * tAPV - dq2_a * t9JV + dq1_a * tFHj)
-                + 0.5 * (q4_a * tU9Q - (t3RI + q2_a * tzpN) + q1_a * tKoq);
-            let tTze = 0.5 * (dq4_a * tzIp - dq2_a * tKii + dq1_a * tMrH)
-                + 0.5 * (q4_a * tsW8 - q2_a * tcC6 + q1_a * tTVz);
-            let tb22 = 0.5 * (dq4_a * tyEQ - dq2_a * tMif + dq1_a * tuYl)
-                + 0.5 * (tHFo + q4_a * tsN7 - q2_a * tHNX + q1_a * tUSC);
-            let tisI = 0.5 * (tWjK - t3Tb + (ty2F - tY1q))
-                + 0.5 * (q4_a * tqaJ - q2_a * tirs + q1_a * tomu);
-            let t0Ma = 0.5 * (tkqN - (tnBS + t20D) - tcO0)
-                + 0.5 * (q4_a * tQEI - q2_a * tHLD + q1_a * tE1X);
-            let tV2y = 0.5 * (tgCq + (tZIq + tsU3))
-                + 0.5 * (q4_a * tw1x - q2_a * topD + q1_a * tvY3);
-            let tsAG = 0.5 * (tZWU + (tj1C - tId0 - tCv0))
-                + 0.5 * (q4_a * t6SZ - q2_a * tkqW + q1_a * tC3G);
-            let tSSI = 0.5 * (q4_a * tEz7 - q1_a * tU1x);
-            let t0Fm = 0.5 * (q4_a * tyAa - q1_a * trWz);
-            let tOI6 = 0.5 * (q4_a * toTl - q1_a * tMOx);
-            let t16a = 0.5 * (dq4_b * tKC4 - dq2_b * tflD + dq1_b * tne8)
-                + 0.5 * (q4_b * tRKM - q2_b * tXh2 + (tDuZ + q1_b * tpoc));
-            let t4cZ = 0.5 * (dq4_b * tE25 - dq2_b * tk13 + dq1_b * tOUv)
-                + 0.5 * (q4_b * t8ua - (toBl + q2_b * tt3B) + q1_b * tO3M);
-            let tXXE = 0.5 * (dq4_b * t3PJ - dq2_b * tKGk + dq1_b * t3c7)
-                + 0.5 * (q4_b * tNMt - q2_b * tPiv + q1_b * t8bR);
-            let tkOf = 0.5 * (dq4_b * tgHw - dq2_b * t2U3 + dq1_b * tuqx)
-                + 0.5 * (t1zH + q4_b * tI3W - q2_b * tJbn + q1_b * thkD);
-            let tTB7 = 0.5 * (tSAt - tws0 + (t4Y2 - tGIU))
-                + 0.5 * (q4_b * tpKq - q2_b * tb5K + q1_b * tHOM);
-            let tpMh = 0.5 * (taG7 - (tuLb + t0kg) - tej9)
-                + 0.5 * (q4_b * tBdF - q2_b * t9ov + q1_b * tDSv);
-            let tc7O = 0.5 * (tVa5 + (tJ4G + t7QF))
-                + 0.5 * (q4_b * tjwm - q2_b * tcUd + q1_b * tGlB);
-            let tTdy = 0.5 * (tj4m + (tk9E - txCK - tzQv))
-                + 0.5 * (q4_b * ty79 - q2_b * t2DK + q1_b * tuxW);
-            let tqJH = 0.5 * (q4_b * tWHS - q1_b * t3kw);
-            let tHRh = 0.5 * (q4_b * tbU2 - q1_b * tacl);
-            let tnXN = 0.5 * (q4_b * tPhU - q1_b * tjiD);
-            let typg = 0.5 * (dq2_a * t3Zx - dq3_a * tTIE + dq1_a * tgtE)
-                + 0.5 * (q2_a * tame - q3_a * tFwz + (t3RI + q1_a * tUiz));
-            let tqvf = 0.5 * (dq2_a * tFHj - dq3_a * tAPV + dq1_a * t9JV)
-                + 0.5 * (tdIb + q2_a * tKoq - q3_a * tU9Q + q1_a * tzpN);
-            let t3pT = 0.5 * (dq2_a * tMrH - dq3_a * tzIp + dq1_a * tKii)
-                + 0.5 * (q2_a * tTVz - (tHFo + q3_a * tsW8) + q1_a * tcC6);
-            let tbFE = 0.5 * (dq2_a * tuYl - dq3_a * tyEQ + dq1_a * tMif)
-                + 0.5 * (q2_a * tUSC - q3_a * tsN7 + q1_a * tHNX);
-            let tvey = 0.5 * (tHNF + (tnBS - tcO0))
-                + 0.5 * (q2_a * tomu - q3_a * tqaJ + q1_a * tirs);
-            let tsvd = 0.5 * (tY1q + (ty2F - tWjK - tFT8))
-                + 0.5 * (q2_a * tE1X - q3_a * tQEI + q1_a * tHLD);
-            let tCMO = 0.5 * (tCv0 - (tj1C + tdVF) - tZWU)
-                + 0.5 * (q2_a * tvY3 - q3_a * tw1x + q1_a * topD);
-            let tFbu = 0.5 * (tgCq + (tZIq + t5Qe))
-                + 0.5 * (q2_a * tC3G - q3_a * t6SZ + q1_a * tkqW);
-            let tcIu = 0.5 * (-(q2_a * tU1x) - q3_a * tEz7);
-            let tog4 = 0.5 * (-(q2_a * trWz) - q3_a * tyAa);
-            let tpTY = 0.5 * (-(q2_a * tMOx) - q3_a * toTl);
-            let t9nG = 0.5 * (dq2_b * tne8 - dq3_b * tKC4 + dq1_b * tflD)
-                + 0.5 * (q2_b * tpoc - q3_b * tRKM + (toBl + q1_b * tXh2));
-            let tbNa = 0.5 * (dq2_b * tOUv - dq3_b * tE25 + dq1_b * tk13)
-                + 0.5 * (tDuZ + q2_b * tO3M - q3_b * t8ua + q1_b * tt3B);
-            let tiQe = 0.5 * (dq2_b * t3c7 - dq3_b * t3PJ + dq1_b * tKGk)
-                + 0.5 * (q2_b * t8bR - (t1zH + q3_b * tNMt) + q1_b * tPiv);
-            let t5BP = 0.5 * (dq2_b * tuqx - dq3_b * tgHw + dq1_b * t2U3)
-                + 0.5 * (q2_b * thkD - q3_b * tI3W + q1_b * tJbn);
-            let trYJ = 0.5 * (tSyV + (tuLb - tej9))
-                + 0.5 * (q2_b * tHOM - q3_b * tpKq + q1_b * tb5K);
-            let t73W = 0.5 * (tGIU + (t4Y2 - tSAt - talE))
-                + 0.5 * (q2_b * tDSv - q3_b * tBdF + q1_b * t9ov);
-            let tzRt = 0.5 * (tzQv - (tk9E + tzR0) - tj4m)
-                + 0.5 * (q2_b * tGlB - q3_b * tjwm + q1_b * tcUd);
-            let t0gZ = 0.5 * (tVa5 + (tJ4G + txNd))
-                + 0.5 * (q2_b * tuxW - q3_b * ty79 + q1_b * t2DK);
-            let tVrs = 0.5 * (-(q2_b * t3kw) - q3_b * tWHS);
-            let tlFq = 0.5 * (-(q2_b * tacl) - q3_b * tbU2);
-            let twce = 0.5 * (-(q2_b * tjiD) - q3_b * tPhU);
-            let tsRR = t3lP * t4Vr;
-            let tiFx = tQGT
-                * (2.0 * (tJze + q1_a * t4b5 - q2_a * tCgI + q4_a * tB4O - q3_a * typg))
-                - tubX * tSJQ - (tsRR + tCGe * twXX);
-            let tNCY = t3lP * tFsb;
-            let tCrK = tQGT
-                * (2.0
-                    * (-(q3_a * tCgI) - q4_a * t4b5 + (tGiw + q1_a * tB4O)
-                        + q2_a * typg)) - tSAx * tSJQ - (tNCY + tEPJ * twXX);
-            let tu8k = t3lP * tm2v;
-            let t63G = tQGT
-                * (2.0
-                    * (q3_a * t4b5 - q4_a * tCgI - q2_a * tB4O + (tq9U + q1_a * typg)))
-                - t0uc * tSJQ - (tu8k + tdXl * twXX);
-            let tyS6 = n3_a * t4Vr - wz * tWPx;
-            let tTBZ = B * tCrK;
-            let ty5Y = C * t63G;
-            let tCqU = (tQGT
-                * (wx * tIxe - n1_a * tm2v + (n2_a * tOED - wy * tM5h) + tyS6)
-                - tbmh * tSJQ - (t3lP * tfeG + tZbf * twXX)
-                + (tllq * tIcI + tCJ9 * t63G + (thgR * tgtE + tnBS * tTBZ)
-                    - (tKPk * tbSN + tTFY * tCrK + (tNm5 * t3Zx + ty2F * ty5Y)))) * t3lw;
-            let ths9 = A * tiFx;
-            let tMoL = n3_a * tFsb;
-            let tFnc = wz * t9DK;
-            let tHb6 = (tXYN * tbSN + tTFY * tiFx + (tNm5 * tTIE + tj1C * ty5Y)
-                - (tllq * tTcn + tbVH * t63G + (tQyC * tgtE + tnBS * ths9))
-                - (tQGT
-                    * (n1_a * tOED - wx * tM5h + (n2_a * tm2v - wy * tIxe)
-                        + (tFnc - tMoL)) - tt2V * tSJQ - (t3lP * tsjB + tenb * twXX)))
-                * tMYA;
-            let t6zM = (tKPk * tTcn + tbVH * tCrK + (tQyC * t3Zx + ty2F * ths9)
-                - (tXYN * tIcI + tCJ9 * tiFx + (thgR * tTIE + tj1C * tTBZ))) * twu4;
-            let tiIL = -(0.5 * (h * tCgI))
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tJze * tTIE + tj1C * t4b5 + dq2_a * tiFx
-                                + (tGiw * t3Zx + ty2F * tB4O + dq3_a * tCrK)
-                                + (tq9U * tgtE + tnBS * typg + dq4_a * t63G)))
-                            - 0.5
-                                * (dq2_a * tFwz + q2_a * tCqU + (dq3_a * tame + q3_a * tHb6)
-                                    + (dq4_a * tUiz + q4_a * t6zM))));
-            let tJ4k = -(0.5 * (h * t4b5))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tGiw * tgtE + tnBS * tB4O + dq3_a * t63G
-                                - (tq9U * t3Zx + ty2F * typg + dq4_a * tCrK)
-                                + (tUiX * tTIE + tj1C * tCgI + dq1_a * tiFx))
-                            + 0.5
-                                * (dq3_a * tUiz + q3_a * t6zM - (dq4_a * tame + q4_a * tHb6)
-                                    + (dq1_a * tFwz + (tA7S + q1_a * tCqU)))));
-            let tvHy = -(0.5 * (h * tB4O))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tq9U * tTIE + tj1C * typg + dq4_a * tiFx
-                                - (tJze * tgtE + tnBS * t4b5 + dq2_a * t63G)
-                                + (tUiX * t3Zx + ty2F * tCgI + dq1_a * tCrK))
-                            + 0.5
-                                * (dq4_a * tFwz + q4_a * tCqU - (dq2_a * tUiz + q2_a * t6zM)
-                                    + (dq1_a * tame + (tnUL + q1_a * tHb6)))));
-            let tnf0 = -(0.5 * (h * typg))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tJze * t3Zx + ty2F * t4b5 + dq2_a * tCrK
-                                - (tGiw * tTIE + tj1C * tB4O + dq3_a * tiFx)
-                                + (tUiX * tgtE + tnBS * tCgI + dq1_a * t63G))
-                            + 0.5
-                                * (dq2_a * tame + q2_a * tHb6 - (dq3_a * tFwz + q3_a * tCqU)
-                                    + (dq1_a * tUiz + (tAnZ + q1_a * t6zM)))));
-            let tPID = t3lP * tikf;
-            let tNOl = tQGT
-                * (2.0
-                    * (q1_a * tdye - (tUiX + q2_a * tqWA) + q4_a * ttpe - q3_a * tqvf))
-                - tubX * tJxH - (tCGe * tg7p - tPID);
-            let toqw = tQGT
-                * (2.0
-                    * (-(q3_a * tqWA) - q4_a * tdye + q1_a * ttpe
-                        + (tq9U + q2_a * tqvf))) - tSAx * tJxH - (tu8k + tEPJ * tg7p);
-            let tPb6 = tQGT
-                * (2.0
-                    * (q3_a * tdye - q4_a * tqWA - (tGiw + q2_a * ttpe) + q1_a * tqvf))
-                - t0uc * tJxH - (tdXl * tg7p - tNCY);
-            let tcVv = n3_a * tikf;
-            let tn4J = wz * tDUX;
-            let tILD = B * toqw;
-            let tGK4 = C * tPb6;
-            let tPtP = (tQGT
-                * (n1_a * tFsb - wx * t9DK + (wy * tcLJ - n2_a * tUHc) + (tcVv - tn4J))
-                - tbmh * tJxH - (t3lP * teSA + tZbf * tg7p)
-                + (tllq * ttQv + tCJ9 * tPb6 + (thgR * t9JV + tnBS * tILD)
-                    - (tKPk * tGQv + tTFY * toqw + (tNm5 * tFHj + ty2F * tGK4)))) * t3lw;
-            let twNr = A * tNOl;
-            let taK4 = n3_a * tm2v - wz * tIxe;
-            let tHMg = (tXYN * tGQv + tTFY * tNOl + (tNm5 * tAPV + tj1C * tGK4)
-                - (tllq * tZ4j + tbVH * tPb6 + (tQyC * t9JV + tnBS * twNr))
-                - (tQGT * (n1_a * tUHc - wx * tcLJ + (n2_a * tFsb - wy * t9DK) + taK4)
-                    - tt2V * tJxH - (t3lP * tJYg + tenb * tg7p))) * tMYA;
-            let t7aO = (tKPk * tZ4j + tbVH * toqw + (tQyC * tFHj + ty2F * twNr)
-                - (tXYN * ttQv + tCJ9 * tNOl + (thgR * tAPV + tj1C * tILD))) * twu4;
-            let t2tW = -(0.5 * (h * tqWA))
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tJze * tAPV + tj1C * tdye + dq2_a * tNOl
-                                + (tGiw * tFHj + ty2F * ttpe + dq3_a * toqw)
-                                + (tq9U * t9JV + tnBS * tqvf + dq4_a * tPb6)))
-                            - 0.5
-                                * (dq2_a * tU9Q + (tA7S + q2_a * tPtP)
-                                    + (dq3_a * tKoq + q3_a * tHMg)
-                                    + (dq4_a * tzpN + q4_a * t7aO))));
-            let tPOV = -(0.5 * (h * tdye))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tGiw * t9JV + tnBS * ttpe + dq3_a * tPb6
-                                - (tq9U * tFHj + ty2F * tqvf + dq4_a * toqw)
-                                + (tUiX * tAPV + tj1C * tqWA + dq1_a * tNOl))
-                            + 0.5
-                                * (dq3_a * tzpN + q3_a * t7aO - (dq4_a * tKoq + q4_a * tHMg)
-                                    + (dq1_a * tU9Q + q1_a * tPtP))));
-            let t9CJ = -(0.5 * (h * ttpe))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tq9U * tAPV + tj1C * tqvf + dq4_a * tNOl
-                                - (tJze * t9JV + tnBS * tdye + dq2_a * tPb6)
-                                + (tUiX * tFHj + ty2F * tqWA + dq1_a * toqw))
-                            + 0.5
-                                * (dq4_a * tU9Q + q4_a * tPtP
-                                    - (dq2_a * tzpN + (tAnZ + q2_a * t7aO))
-                                    + (dq1_a * tKoq + q1_a * tHMg))));
-            let tudK = -(0.5 * (h * tqvf))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tJze * tFHj + ty2F * tdye + dq2_a * toqw
-                                - (tGiw * tAPV + tj1C * ttpe + dq3_a * tNOl)
-                                + (tUiX * t9JV + tnBS * tqWA + dq1_a * tPb6))
-                            + 0.5
-                                * (dq2_a * tKoq + (tnUL + q2_a * tHMg)
-                                    - (dq3_a * tU9Q + q3_a * tPtP)
-                                    + (dq1_a * tzpN + q1_a * t7aO))));
-            let tcfp = tQGT
-                * (2.0
-                    * (q1_a * tDBc - q2_a * trkx + q4_a * tTze - (tq9U + q3_a * t3pT)))
-                - tubX * tyDk - (tCGe * t1DA - tu8k);
-            let tTM6 = tQGT
-                * (2.0
-                    * (-(tUiX + q3_a * trkx) - q4_a * tDBc + q1_a * tTze + q2_a * t3pT))
-                - tSAx * tyDk - (tEPJ * t1DA - tPID);
-            let t2HX = tQGT
-                * (2.0 * (tJze + q3_a * tDBc - q4_a * trkx - q2_a * tTze + q1_a * t3pT))
-                - t0uc * tyDk - (tsRR + tdXl * t1DA);
-            let t8Mh = B * tTM6;
-            let tZM8 = C * t2HX;
-            let ti9f = (tQGT
-                * (taK4 + (n1_a * t4Vr - wx * tWPx + (n2_a * tee9 - wy * tWSA)))
-                - tbmh * tyDk - (t3lP * tfLR + tZbf * t1DA)
-                + (tllq * tVbb + tCJ9 * t2HX + (thgR * tKii + tnBS * t8Mh)
-                    - (tKPk * tOQK + tTFY * tTM6 + (tNm5 * tMrH + ty2F * tZM8)))) * t3lw;
-            let tscA = A * tcfp;
-            let t1kA = (tXYN * tOQK + tTFY * tcfp + (tNm5 * tzIp + tj1C * tZM8)
-                - (tllq * tflu + tbVH * t2HX + (tQyC * tKii + tnBS * tscA))
-                - (tQGT
-                    * (wx * tWSA - n1_a * tee9 + (n2_a * t4Vr - wy * tWPx)
-                        + (tn4J - tcVv)) - tt2V * tyDk - (t3lP * tBv2 + tenb * t1DA)))
-                * tMYA;
-            let t5vu = (tKPk * tflu + tbVH * tTM6 + (tQyC * tMrH + ty2F * tscA)
-                - (tXYN * tVbb + tCJ9 * tcfp + (thgR * tzIp + tj1C * t8Mh))) * twu4;
-            let tYrP = -(0.5 * (h * trkx))
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tJze * tzIp + tj1C * tDBc + dq2_a * tcfp
-                                + (tGiw * tMrH + ty2F * tTze + dq3_a * tTM6)
-                                + (tq9U * tKii + tnBS * t3pT + dq4_a * t2HX)))
-                            - 0.5
-                                * (dq2_a * tsW8 + q2_a * ti9f
-                                    + (dq3_a * tTVz + (tnUL + q3_a * t1kA))
-                                    + (dq4_a * tcC6 + q4_a * t5vu))));
-            let tbVf = -(0.5 * (h * tDBc))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tGiw * tKii + tnBS * tTze + dq3_a * t2HX
-                                - (tq9U * tMrH + ty2F * t3pT + dq4_a * tTM6)
-                                + (tUiX * tzIp + tj1C * trkx + dq1_a * tcfp))
-                            + 0.5
-                                * (dq3_a * tcC6 + (tAnZ + q3_a * t5vu)
-                                    - (dq4_a * tTVz + q4_a * t1kA)
-                                    + (dq1_a * tsW8 + q1_a * ti9f))));
-            let tnSV = -(0.5 * (h * tTze))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tq9U * tzIp + tj1C * t3pT + dq4_a * tcfp
-                                - (tJze * tKii + tnBS * tDBc + dq2_a * t2HX)
-                                + (tUiX * tMrH + ty2F * trkx + dq1_a * tTM6))
-                            + 0.5
-                                * (dq4_a * tsW8 + q4_a * ti9f - (dq2_a * tcC6 + q2_a * t5vu)
-                                    + (dq1_a * tTVz + q1_a * t1kA))));
-            let tdhx = -(0.5 * (h * t3pT))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tJze * tMrH + ty2F * tDBc + dq2_a * tTM6
-                                - (tGiw * tzIp + tj1C * tTze + dq3_a * tcfp)
-                                + (tUiX * tKii + tnBS * trkx + dq1_a * t2HX))
-                            + 0.5
-                                * (dq2_a * tTVz + q2_a * t1kA
-                                    - (dq3_a * tsW8 + (tA7S + q3_a * ti9f))
-                                    + (dq1_a * tcC6 + q1_a * t5vu))));
-            let t7by = tQGT
-                * (2.0
-                    * (q1_a * td9d - q2_a * tQyg + (tGiw + q4_a * tb22) - q3_a * tbFE))
-                - tubX * twZy - (tNCY + tCGe * tGAZ);
-            let tMsa = tQGT
-                * (2.0
-                    * (-(q3_a * tQyg) - (tJze + q4_a * td9d) + q1_a * tb22
-                        + q2_a * tbFE)) - tSAx * twZy - (tEPJ * tGAZ - tsRR);
-            let t7Yb = tQGT
-                * (2.0
-                    * (q3_a * td9d - (tUiX + q4_a * tQyg) - q2_a * tb22 + q1_a * tbFE))
-                - t0uc * twZy - (tdXl * tGAZ - tPID);
-            let twkL = B * tMsa;
-            let tuP6 = C * t7Yb;
-            let tdc2 = (tQGT
-                * (wx * tDUX - n1_a * tikf + (wy * t2Yw - n2_a * tQXg) + (tMoL - tFnc))
-                - tbmh * twZy - (t3lP * tJyl + tZbf * tGAZ)
-                + (tllq * th7e + tCJ9 * t7Yb + (thgR * tMif + tnBS * twkL)
-                    - (tKPk * tzTC + tTFY * tMsa + (tNm5 * tuYl + ty2F * tuP6)))) * t3lw;
-            let tZ4S = A * t7by;
-            let t8CH = (tXYN * tzTC + tTFY * t7by + (tNm5 * tyEQ + tj1C * tuP6)
-                - (tllq * tRx0 + tbVH * t7Yb + (tQyC * tMif + tnBS * tZ4S))
-                - (tQGT * (tyS6 + (wx * t2Yw - n1_a * tQXg + (n2_a * tikf - wy * tDUX)))
-                    - tt2V * twZy - (t3lP * tr4k + tenb * tGAZ))) * tMYA;
-            let tUVe = (tKPk * tRx0 + tbVH * tMsa + (tQyC * tuYl + ty2F * tZ4S)
-                - (tXYN * th7e + tCJ9 * t7by + (thgR * tyEQ + tj1C * twkL))) * twu4;
-            let tvay = -(0.5 * (h * tQyg))
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tJze * tyEQ + tj1C * td9d + dq2_a * t7by
-                                + (tGiw * tuYl + ty2F * tb22 + dq3_a * tMsa)
-                                + (tq9U * tMif + tnBS * tbFE + dq4_a * t7Yb)))
-                            - 0.5
-                                * (dq2_a * tsN7 + q2_a * tdc2 + (dq3_a * tUSC + q3_a * t8CH)
-                                    + (dq4_a * tHNX + (tAnZ + q4_a * tUVe)))));
-            let tGDe = -(0.5 * (h * td9d))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tGiw * tMif + tnBS * tb22 + dq3_a * t7Yb
-                                - (tq9U * tuYl + ty2F * tbFE + dq4_a * tMsa)
-                                + (tUiX * tyEQ + tj1C * tQyg + dq1_a * t7by))
-                            + 0.5
-                                * (dq3_a * tHNX + q3_a * tUVe
-                                    - (dq4_a * tUSC + (tnUL + q4_a * t8CH))
-                                    + (dq1_a * tsN7 + q1_a * tdc2))));
-            let taTn = -(0.5 * (h * tb22))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tq9U * tyEQ + tj1C * tbFE + dq4_a * t7by
-                                - (tJze * tMif + tnBS * td9d + dq2_a * t7Yb)
-                                + (tUiX * tuYl + ty2F * tQyg + dq1_a * tMsa))
-                            + 0.5
-                                * (dq4_a * tsN7 + (tA7S + q4_a * tdc2)
-                                    - (dq2_a * tHNX + q2_a * tUVe)
-                                    + (dq1_a * tUSC + q1_a * t8CH))));
-            let tkji = -(0.5 * (h * tbFE))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tJze * tuYl + ty2F * td9d + dq2_a * tMsa
-                                - (tGiw * tyEQ + tj1C * tb22 + dq3_a * t7by)
-                                + (tUiX * tMif + tnBS * tQyg + dq1_a * t7Yb))
-                            + 0.5
-                                * (dq2_a * tUSC + q2_a * t8CH - (dq3_a * tsN7 + q3_a * tdc2)
-                                    + (dq1_a * tHNX + q1_a * tUVe))));
-            let tv6J = tJze * t4j2;
-            let tIlN = tQGT
-                * (2.0
-                    * (dq2_a + q1_a * twM7 - (dq2_a + q2_a * tTNG) + q4_a * tisI
-                        - q3_a * tvey)) - (tLgT - t5re);
-            let tu1e = tGiw * tImV;
-            let tfMO = tQGT
-                * (2.0
-                    * (-(dq3_a + q3_a * tTNG) - q4_a * twM7 + (dq3_a + q1_a * tisI)
-                        + q2_a * tvey)) - (tAwj - tnZF);
-            let tOXR = tq9U * t559;
-            let t7AF = tQGT
-                * (2.0
-                    * (q3_a * twM7 - (dq4_a + q4_a * tTNG) - q2_a * tisI
-                        + (dq4_a + q1_a * tvey))) - (tfW4 - twh4);
-            let tqVz = B * tfMO;
-            let tpKH = thgR * t559;
-            let tqPS = C * t7AF;
-            let tCbz = tNm5 * tImV;
-            let tm9Q = (tC8b
-                + (tCJ9 * t7AF - tllq * tATS + (tnBS * tqVz - tpKH)
-                    - (tTFY * tfMO - tKPk * tW55 + (ty2F * tqPS - tCbz)))) * t3lw;
-            let tR9T = tNm5 * t4j2;
-            let t0ip = A * tIlN;
-            let ttLB = tQyC * t559;
-            let totj = (tTFY * tIlN - tXYN * tW55 + (tj1C * tqPS - tR9T)
-                - (tbVH * t7AF - tllq * tMID + (tnBS * t0ip - ttLB)) - tt0G) * tMYA;
-            let t9ul = tQyC * tImV;
-            let tanu = thgR * t4j2;
-            let tjG0 = (tbVH * tfMO - tKPk * tMID + (ty2F * t0ip - t9ul)
-                - (tCJ9 * tIlN - tXYN * tATS + (tj1C * tqVz - tanu))) * twu4;
-            let tOlJ = -1.0 - 0.5 * (h * tTNG)
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tj1C * twM7 - tv6J + dq2_a * tIlN
-                                + (ty2F * tisI - tu1e + dq3_a * tfMO)
-                                + (tnBS * tvey - tOXR + dq4_a * t7AF)))
-                            - 0.5
-                                * (dq2_a * tqaJ + q2_a * tm9Q + (dq3_a * tomu + q3_a * totj)
-                                    + (dq4_a * tirs + q4_a * tjG0))));
-            let tIX9 = tGiw * t559;
-            let tIds = tq9U * tImV;
-            let tiDE = tUiX * t4j2;
-            let tjSu = -(0.5 * (h * twM7))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tnBS * tisI - tIX9 + dq3_a * t7AF
-                                - (ty2F * tvey - tIds + dq4_a * tfMO)
-                                + (tj1C * tTNG - tiDE + (tXYN + dq1_a * tIlN)))
-                            + 0.5
-                                * (dq3_a * tirs + q3_a * tjG0 - (dq4_a * tomu + q4_a * totj)
-                                    + (tHFo + dq1_a * tqaJ + q1_a * tm9Q))));
-            let tlGq = tq9U * t4j2;
-            let tScj = tJze * t559;
-            let t7qp = tUiX * tImV;
-            let tKmP = -(0.5 * (h * tisI))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tj1C * tvey - tlGq + dq4_a * tIlN
-                                - (tnBS * twM7 - tScj + dq2_a * t7AF)
-                                + (ty2F * tTNG - t7qp + (tKPk + dq1_a * tfMO)))
-                            + 0.5
-                                * (dq4_a * tqaJ + q4_a * tm9Q - (dq2_a * tirs + q2_a * tjG0)
-                                    + (tdIb + dq1_a * tomu + q1_a * totj))));
-            let tE2g = tJze * tImV;
-            let t99U = tGiw * t4j2;
-            let t58d = tUiX * t559;
-            let t07b = -(0.5 * (h * tvey))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (ty2F * twM7 - tE2g + dq2_a * tfMO
-                                - (tj1C * tisI - t99U + dq3_a * tIlN)
-                                + (tnBS * tTNG - t58d + (tllq + dq1_a * t7AF)))
-                            + 0.5
-                                * (dq2_a * tomu + q2_a * totj - (dq3_a * tqaJ + q3_a * tm9Q)
-                                    + (t3RI + dq1_a * tirs + q1_a * tjG0))));
-            let tGIv = tJze * tUwe;
-            let tR1I = tQGT
-                * (2.0
-                    * (dq1_a + q1_a * t9TR - (dq1_a + q2_a * thhL) + q4_a * t0Ma
-                        - q3_a * tsvd)) - (tdia + tFtV);
-            let thbE = tQGT
-                * (2.0
-                    * (-(q3_a * thhL) - (dq4_a + q4_a * t9TR) + q1_a * t0Ma
-                        + (dq4_a + q2_a * tsvd))) - (tuFB - twh4);
-            let tjKt = tQGT
-                * (2.0
-                    * (dq3_a + q3_a * t9TR - q4_a * thhL - (dq3_a + q2_a * t0Ma)
-                        + q1_a * tsvd)) - (tnZF + tNLu);
-            let t0W5 = B * thbE;
-            let tVla = thgR * tImV;
-            let t3vL = C * tjKt;
-            let tg1F = tNm5 * t559;
-            let t28v = (tKoV
-                + (tCJ9 * tjKt - tllq * t2JX + (tVla + tnBS * t0W5)
-                    - (tKPk * tysH + tTFY * thbE + (ty2F * t3vL - tg1F)))) * t3lw;
-            let tucS = tNm5 * tUwe;
-            let takG = A * tR1I;
-            let tNRA = (tXYN * tysH + tTFY * tR1I + (tucS + tj1C * t3vL)
-                - (tllq * tfR0 + tbVH * tjKt + (t9ul + tnBS * takG)) - thht) * tMYA;
-            let tpqA = thgR * tUwe;
-            let t9RY = (tKPk * tfR0 + tbVH * thbE + (ty2F * takG - ttLB)
-                - (tCJ9 * tR1I - tXYN * t2JX + (tpqA + tj1C * t0W5))) * twu4;
-            let tD8x = -(0.5 * (h * thhL))
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tGIv + tj1C * t9TR + (tXYN + dq2_a * tR1I)
-                                + (ty2F * t0Ma - tIX9 + dq3_a * thbE)
-                                + (tIds + tnBS * tsvd + dq4_a * tjKt)))
-                            - 0.5
-                                * (tHFo + dq2_a * tQEI + q2_a * t28v
-                                    + (dq3_a * tE1X + q3_a * tNRA)
-                                    + (dq4_a * tHLD + q4_a * t9RY))));
-            let tF0N = tUiX * tUwe;
-            let tgfS = -1.0 - 0.5 * (h * t9TR)
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tu1e + tnBS * t0Ma + dq3_a * tjKt
-                                - (ty2F * tsvd - tOXR + dq4_a * thbE)
-                                + (tF0N + tj1C * thhL + dq1_a * tR1I))
-                            + 0.5
-                                * (dq3_a * tHLD + q3_a * t9RY - (dq4_a * tE1X + q4_a * tNRA)
-                                    + (dq1_a * tQEI + q1_a * t28v))));
-            let tcUU = tq9U * tUwe;
-            let t5LB = -(0.5 * (h * t0Ma))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tcUU + tj1C * tsvd + dq4_a * tR1I
-                                - (tE2g + tnBS * t9TR + (tllq + dq2_a * tjKt))
-                                + (ty2F * thhL - t58d + dq1_a * thbE))
-                            + 0.5
-                                * (dq4_a * tQEI + q4_a * t28v
-                                    - (t3RI + dq2_a * tHLD + q2_a * t9RY)
-                                    + (dq1_a * tE1X + q1_a * tNRA))));
-            let tQxD = tGiw * tUwe;
-            let t3Pv = -(0.5 * (h * tsvd))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (ty2F * t9TR - tScj + (tKPk + dq2_a * thbE)
-                                - (tQxD + tj1C * t0Ma + dq3_a * tR1I)
-                                + (t7qp + tnBS * thhL + dq1_a * tjKt))
-                            + 0.5
-                                * (tdIb + dq2_a * tE1X + q2_a * tNRA
-                                    - (dq3_a * tQEI + q3_a * t28v)
-                                    + (dq1_a * tHLD + q1_a * t9RY))));
-            let tnIL = tQGT
-                * (2.0
-                    * (q1_a * tlYM - q2_a * tnpk + (dq4_a + q4_a * tV2y)
-                        - (dq4_a + q3_a * tCMO))) - (twh4 + t4qI);
-            let t0G5 = tQGT
-                * (2.0
-                    * (-(dq1_a + q3_a * tnpk) - q4_a * tlYM + (dq1_a + q1_a * tV2y)
-                        + q2_a * tCMO)) - (tdia + tDYU);
-            let tS1k = tQGT
-                * (2.0
-                    * (dq2_a + q3_a * tlYM - q4_a * tnpk - (dq2_a + q2_a * tV2y)
-                        + q1_a * tCMO)) - (to8M - t5re);
-            let tl0i = B * t0G5;
-            let tIVJ = C * tS1k;
-            let twVL = (tMai
-                + (tllq * tc64 + tCJ9 * tS1k + (tnBS * tl0i - tanu)
-                    - (tTFY * t0G5 - tKPk * tnD5 + (tucS + ty2F * tIVJ)))) * t3lw;
-            let trH3 = A * tnIL;
-            let tcxq = tQyC * t4j2;
-            let tqNu = (tTFY * tnIL - tXYN * tnD5 + (tg1F + tj1C * tIVJ)
-                - (tllq * t18o + tbVH * tS1k + (tnBS * trH3 - tcxq)) - t61K) * tMYA;
-            let tBze = tQyC * tUwe;
-            let toU2 = (tKPk * t18o + tbVH * t0G5 + (tBze + ty2F * trH3)
-                - (tXYN * tc64 + tCJ9 * tnIL + (tpKH + tj1C * tl0i))) * twu4;
-            let tjT7 = -(0.5 * (h * tnpk))
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tScj + tj1C * tlYM + dq2_a * tnIL
-                                + (tQxD + ty2F * tV2y + (tKPk + dq3_a * t0G5))
-                                + (tnBS * tCMO - tlGq + dq4_a * tS1k)))
-                            - 0.5
-                                * (dq2_a * tw1x + q2_a * twVL
-                                    + (tdIb + dq3_a * tvY3 + q3_a * tqNu)
-                                    + (dq4_a * topD + q4_a * toU2))));
-            let tXoZ = -(0.5 * (h * tlYM))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tnBS * tV2y - t99U + (tllq + dq3_a * tS1k)
-                                - (tcUU + ty2F * tCMO + dq4_a * t0G5)
-                                + (t58d + tj1C * tnpk + dq1_a * tnIL))
-                            + 0.5
-                                * (t3RI + dq3_a * topD + q3_a * toU2
-                                    - (dq4_a * tvY3 + q4_a * tqNu)
-                                    + (dq1_a * tw1x + q1_a * twVL))));
-            let t2rI = -1.0 - 0.5 * (h * tV2y)
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tOXR + tj1C * tCMO + dq4_a * tnIL
-                                - (tnBS * tlYM - tv6J + dq2_a * tS1k)
-                                + (tF0N + ty2F * tnpk + dq1_a * t0G5))
-                            + 0.5
-                                * (dq4_a * tw1x + q4_a * twVL - (dq2_a * topD + q2_a * toU2)
-                                    + (dq1_a * tvY3 + q1_a * tqNu))));
-            let tagU = -(0.5 * (h * tCMO))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tGIv + ty2F * tlYM + dq2_a * t0G5
-                                - (tIX9 + tj1C * tV2y + (tXYN + dq3_a * tnIL))
-                                + (tnBS * tnpk - tiDE + dq1_a * tS1k))
-                            + 0.5
-                                * (dq2_a * tvY3 + q2_a * tqNu
-                                    - (tHFo + dq3_a * tw1x + q3_a * twVL)
-                                    + (dq1_a * topD + q1_a * toU2))));
-            let tj9c = tQGT
-                * (2.0
-                    * (q1_a * tv6Y - q2_a * ttsb + (dq3_a + q4_a * tsAG)
-                        - (dq3_a + q3_a * tFbu))) - (tBWd - tnZF);
-            let tAyk = tQGT
-                * (2.0
-                    * (-(q3_a * ttsb) - (dq2_a + q4_a * tv6Y) + q1_a * tsAG
-                        + (dq2_a + q2_a * tFbu))) - (t5re + tykq);
-            let tBEZ = tQGT
-                * (2.0
-                    * (q3_a * tv6Y - (dq1_a + q4_a * ttsb) - q2_a * tsAG
-                        + (dq1_a + q1_a * tFbu))) - (tdia + tvT3);
-            let t4zn = B * tAyk;
-            let tSln = C * tBEZ;
-            let thDT = (tIHI
-                + (tllq * tlAA + tCJ9 * tBEZ + (tpqA + tnBS * t4zn)
-                    - (tKPk * tg8S + tTFY * tAyk + (tR9T + ty2F * tSln)))) * t3lw;
-            let tCLJ = A * tj9c;
-            let t0NW = (tXYN * tg8S + tTFY * tj9c + (tj1C * tSln - tCbz)
-                - (tbVH * tBEZ - tllq * tNPp + (tBze + tnBS * tCLJ)) - tczx) * tMYA;
-            let tpUW = (tbVH * tAyk - tKPk * tNPp + (tcxq + ty2F * tCLJ)
-                - (tXYN * tlAA + tCJ9 * tj9c + (tj1C * t4zn - tVla))) * twu4;
-            let tDIj = -(0.5 * (h * ttsb))
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tj1C * tv6Y - tE2g + dq2_a * tj9c
-                                + (t99U + ty2F * tsAG + dq3_a * tAyk)
-                                + (tcUU + tnBS * tFbu + (tllq + dq4_a * tBEZ))))
-                            - 0.5
-                                * (dq2_a * t6SZ + q2_a * thDT + (dq3_a * tC3G + q3_a * t0NW)
-                                    + (t3RI + dq4_a * tkqW + q4_a * tpUW))));
-            let t5MO = -(0.5 * (h * tv6Y))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tQxD + tnBS * tsAG + dq3_a * tBEZ
-                                - (tlGq + ty2F * tFbu + (tKPk + dq4_a * tAyk))
-                                + (tj1C * ttsb - t7qp + dq1_a * tj9c))
-                            + 0.5
-                                * (dq3_a * tkqW + q3_a * tpUW
-                                    - (tdIb + dq4_a * tC3G + q4_a * t0NW)
-                                    + (dq1_a * t6SZ + q1_a * thDT))));
-            let t0CX = -(0.5 * (h * tsAG))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tj1C * tFbu - tIds + (tXYN + dq4_a * tj9c)
-                                - (tGIv + tnBS * tv6Y + dq2_a * tBEZ)
-                                + (tiDE + ty2F * ttsb + dq1_a * tAyk))
-                            + 0.5
-                                * (tHFo + dq4_a * t6SZ + q4_a * thDT
-                                    - (dq2_a * tkqW + q2_a * tpUW)
-                                    + (dq1_a * tC3G + q1_a * t0NW))));
-            let tTN4 = -1.0 - 0.5 * (h * tFbu)
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tv6J + ty2F * tv6Y + dq2_a * tAyk
-                                - (tj1C * tsAG - tu1e + dq3_a * tj9c)
-                                + (tF0N + tnBS * ttsb + dq1_a * tBEZ))
-                            + 0.5
-                                * (dq2_a * tC3G + q2_a * t0NW - (dq3_a * t6SZ + q3_a * thDT)
-                                    + (dq1_a * tkqW + q1_a * tpUW))));
-            let tIu5 = tQGT
-                * (2.0 * (q1_a * tYXn + q2_a * tWw9 + q4_a * tSSI - q3_a * tcIu));
-            let tlWY = tQGT
-                * (2.0 * (q3_a * tWw9 - q4_a * tYXn + q1_a * tSSI + q2_a * tcIu));
-            let tFyA = tQGT
-                * (2.0 * (q3_a * tYXn + q4_a * tWw9 - q2_a * tSSI + q1_a * tcIu));
-            let tiGB = B * tlWY;
-            let t8qI = C * tFyA;
-            let tlbH = (tQGT * tz50 - tU33 * t3lP
-                + (tCJ9 * tFyA + tnBS * tiGB - (tTFY * tlWY + ty2F * t8qI))) * t3lw;
-            let tOoM = A * tIu5;
-            let tRv7 = (tTFY * tIu5 + tj1C * t8qI - (tbVH * tFyA + tnBS * tOoM)
-                - (tQGT * tmAT - tw9S * t3lP)) * tMYA;
-            let tzO7 = (tbVH * tlWY + ty2F * tOoM - (tCJ9 * tIu5 + tj1C * tiGB)) * twu4;
-            let tHtF = 0.5 * (h * tWw9)
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tj1C * tYXn + dq2_a * tIu5 + (ty2F * tSSI + dq3_a * tlWY)
-                                + (tnBS * tcIu + dq4_a * tFyA)))
-                            - 0.5
-                                * (dq2_a * tEz7 + q2_a * tlbH + (q3_a * tRv7 - dq3_a * tU1x)
-                                    + q4_a * tzO7)));
-            let t3R4 = -(0.5 * (h * tYXn))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tnBS * tSSI + dq3_a * tFyA - (ty2F * tcIu + dq4_a * tlWY)
-                                + (dq1_a * tIu5 - tj1C * tWw9))
-                            + 0.5
-                                * (q3_a * tzO7 - (q4_a * tRv7 - dq4_a * tU1x)
-                                    + (dq1_a * tEz7 + q1_a * tlbH))));
-            let tLty = -(0.5 * (h * tSSI))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tj1C * tcIu + dq4_a * tIu5 - (tnBS * tYXn + dq2_a * tFyA)
-                                + (dq1_a * tlWY - ty2F * tWw9))
-                            + 0.5
-                                * (dq4_a * tEz7 + q4_a * tlbH - q2_a * tzO7
-                                    + (q1_a * tRv7 - dq1_a * tU1x))));
-            let tcYK = -(0.5 * (h * tcIu))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (ty2F * tYXn + dq2_a * tlWY - (tj1C * tSSI + dq3_a * tIu5)
-                                + (dq1_a * tFyA - tnBS * tWw9))
-                            + 0.5
-                                * (q2_a * tRv7 - dq2_a * tU1x - (dq3_a * tEz7 + q3_a * tlbH)
-                                    + q1_a * tzO7)));
-            let tiR7 = tQGT
-                * (2.0 * (q1_a * tu2V + q2_a * tIwq + q4_a * t0Fm - q3_a * tog4));
-            let tzed = tQGT
-                * (2.0 * (q3_a * tIwq - q4_a * tu2V + q1_a * t0Fm + q2_a * tog4));
-            let tXvT = tQGT
-                * (2.0 * (q3_a * tu2V + q4_a * tIwq - q2_a * t0Fm + q1_a * tog4));
-            let t18O = B * tzed;
-            let tnME = C * tXvT;
-            let tmGi = (tQGT * tSo2 - tO1L * t3lP
-                + (tCJ9 * tXvT + tnBS * t18O - (tTFY * tzed + ty2F * tnME))) * t3lw;
-            let tpmj = A * tiR7;
-            let tp0a = (tTFY * tiR7 + tj1C * tnME - (tbVH * tXvT + tnBS * tpmj)
-                - (tQGT * tHbM - tolC * t3lP)) * tMYA;
-            let tKSR = (tbVH * tzed + ty2F * tpmj - (tCJ9 * tiR7 + tj1C * t18O)) * twu4;
-            let tT4A = 0.5 * (h * tIwq)
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tj1C * tu2V + dq2_a * tiR7 + (ty2F * t0Fm + dq3_a * tzed)
-                                + (tnBS * tog4 + dq4_a * tXvT)))
-                            - 0.5
-                                * (dq2_a * tyAa + q2_a * tmGi + (q3_a * tp0a - dq3_a * trWz)
-                                    + q4_a * tKSR)));
-            let tRjK = -(0.5 * (h * tu2V))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tnBS * t0Fm + dq3_a * tXvT - (ty2F * tog4 + dq4_a * tzed)
-                                + (dq1_a * tiR7 - tj1C * tIwq))
-                            + 0.5
-                                * (q3_a * tKSR - (q4_a * tp0a - dq4_a * trWz)
-                                    + (dq1_a * tyAa + q1_a * tmGi))));
-            let txVZ = -(0.5 * (h * t0Fm))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tj1C * tog4 + dq4_a * tiR7 - (tnBS * tu2V + dq2_a * tXvT)
-                                + (dq1_a * tzed - ty2F * tIwq))
-                            + 0.5
-                                * (dq4_a * tyAa + q4_a * tmGi - q2_a * tKSR
-                                    + (q1_a * tp0a - dq1_a * trWz))));
-            let tsXT = -(0.5 * (h * tog4))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (ty2F * tu2V + dq2_a * tzed - (tj1C * t0Fm + dq3_a * tiR7)
-                                + (dq1_a * tXvT - tnBS * tIwq))
-                            + 0.5
-                                * (q2_a * tp0a - dq2_a * trWz - (dq3_a * tyAa + q3_a * tmGi)
-                                    + q1_a * tKSR)));
-            let trcZ = tQGT
-                * (2.0 * (q1_a * tkDc + q2_a * tVY5 + q4_a * tOI6 - q3_a * tpTY));
-            let t80T = tQGT
-                * (2.0 * (q3_a * tVY5 - q4_a * tkDc + q1_a * tOI6 + q2_a * tpTY));
-            let t8n3 = tQGT
-                * (2.0 * (q3_a * tkDc + q4_a * tVY5 - q2_a * tOI6 + q1_a * tpTY));
-            let tXWI = B * t80T;
-            let tJMU = C * t8n3;
-            let t2yx = (tQGT * tsa0 - tU7U * t3lP
-                + (tCJ9 * t8n3 + tnBS * tXWI - (tTFY * t80T + ty2F * tJMU))) * t3lw;
-            let tX5t = A * trcZ;
-            let t4h6 = (tTFY * trcZ + tj1C * tJMU - (tbVH * t8n3 + tnBS * tX5t)
-                - (tQGT * tJKu - tnDl * t3lP)) * tMYA;
-            let tUze = (tbVH * t80T + ty2F * tX5t - (tCJ9 * trcZ + tj1C * tXWI)) * twu4;
-            let tOYB = 0.5 * (h * tVY5)
-                - 0.08333333333333333
-                    * (taze
-                        * (-(0.5
-                            * (tj1C * tkDc + dq2_a * trcZ + (ty2F * tOI6 + dq3_a * t80T)
-                                + (tnBS * tpTY + dq4_a * t8n3)))
-                            - 0.5
-                                * (dq2_a * toTl + q2_a * t2yx + (q3_a * t4h6 - dq3_a * tMOx)
-                                    + q4_a * tUze)));
-            let t8ns = -(0.5 * (h * tkDc))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tnBS * tOI6 + dq3_a * t8n3 - (ty2F * tpTY + dq4_a * t80T)
-                                + (dq1_a * trcZ - tj1C * tVY5))
-                            + 0.5
-                                * (q3_a * tUze - (q4_a * t4h6 - dq4_a * tMOx)
-                                    + (dq1_a * toTl + q1_a * t2yx))));
-            let tWER = -(0.5 * (h * tOI6))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tj1C * tpTY + dq4_a * trcZ - (tnBS * tkDc + dq2_a * t8n3)
-                                + (dq1_a * t80T - ty2F * tVY5))
-                            + 0.5
-                                * (dq4_a * toTl + q4_a * t2yx - q2_a * tUze
-                                    + (q1_a * t4h6 - dq1_a * tMOx))));
-            let tgXm = -(0.5 * (h * tpTY))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (ty2F * tkDc + dq2_a * t80T - (tj1C * tOI6 + dq3_a * trcZ)
-                                + (dq1_a * t8n3 - tnBS * tVY5))
-                            + 0.5
-                                * (q2_a * t4h6 - dq2_a * tMOx - (dq3_a * toTl + q3_a * t2yx)
-                                    + q1_a * tUze)));
-            let tPWi = tWUz * tSzw;
-            let tcMt = tcLP
-                * (2.0 * (t5fn + q1_b * tStN - q2_b * t8Gq + q4_b * t16a - q3_b * t9nG))
-                - tM5K * tjpk - (tPWi + tTeX * tlrO);
-            let tQV8 = tWUz * tJnz;
-            let t3qg = tcLP
-                * (2.0
-                    * (-(q3_b * t8Gq) - q4_b * tStN + (t6Rh + q1_b * t16a)
-                        + q2_b * t9nG)) - tYL3 * tjpk - (tQV8 + tt11 * tlrO);
-            let tPPp = tWUz * tFaj;
-            let tVDi = tcLP
-                * (2.0
-                    * (q3_b * tStN - q4_b * t8Gq - q2_b * t16a + (tCaH + q1_b * t9nG)))
-                - tgRP * tjpk - (tPPp + tIix * tlrO);
-            let teJF = n3_b * tSzw - wz * tGjy;
-            let t6Oy = B * t3qg;
-            let tiUS = C * tVDi;
-            let tknU = (tcLP
-                * (wx * t2RL - n1_b * tFaj + (n2_b * t07P - wy * tuSM) + teJF)
-                - tlft * tjpk - (tWUz * tZVg + tHi0 * tlrO)
-                + (t6EC * txei + tVj9 * tVDi + (tugf * tflD + tuLb * t6Oy)
-                    - (tpb7 * t4je + teqK * t3qg + (tQc9 * tne8 + t4Y2 * tiUS)))) * t3lw;
-            let tSdL = A * tcMt;
-            let tZFw = n3_b * tJnz;
-            let tedg = wz * t8s1;
-            let t3OX = (tlcu * t4je + teqK * tcMt + (tQc9 * tKC4 + tk9E * tiUS)
-                - (t6EC * tnyM + txLV * tVDi + (tWMe * tflD + tuLb * tSdL))
-                - (tcLP
-                    * (n1_b * t07P - wx * tuSM + (n2_b * tFaj - wy * t2RL)
-                        + (tedg - tZFw)) - tol7 * tjpk - (tWUz * tD67 + tEdq * tlrO)))
-                * tMYA;
-            let t24J = (tpb7 * tnyM + txLV * t3qg + (tWMe * tne8 + t4Y2 * tSdL)
-                - (tlcu * txei + tVj9 * tcMt + (tugf * tKC4 + tk9E * t6Oy))) * twu4;
-            let tqJu = -(0.5 * (h * t8Gq))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (t5fn * tKC4 + tk9E * tStN + dq2_b * tcMt
-                                + (t6Rh * tne8 + t4Y2 * t16a + dq3_b * t3qg)
-                                + (tCaH * tflD + tuLb * t9nG + dq4_b * tVDi))
-                            + 0.5
-                                * (dq2_b * tRKM + q2_b * tknU + (dq3_b * tpoc + q3_b * t3OX)
-                                    + (dq4_b * tXh2 + q4_b * t24J))));
-            let tFRW = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t6Rh * tflD + tuLb * t16a + dq3_b * tVDi
-                            - (tCaH * tne8 + t4Y2 * t9nG + dq4_b * t3qg)
-                            + (tbTP * tKC4 + tk9E * t8Gq + dq1_b * tcMt))
-                        + 0.5
-                            * (dq3_b * tXh2 + q3_b * t24J - (dq4_b * tpoc + q4_b * t3OX)
-                                + (dq1_b * tRKM + (tVUQ + q1_b * tknU)))))
-                - 0.5 * (h * tStN);
-            let ta7s = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tCaH * tKC4 + tk9E * t9nG + dq4_b * tcMt
-                            - (t5fn * tflD + tuLb * tStN + dq2_b * tVDi)
-                            + (tbTP * tne8 + t4Y2 * t8Gq + dq1_b * t3qg))
-                        + 0.5
-                            * (dq4_b * tRKM + q4_b * tknU - (dq2_b * tXh2 + q2_b * t24J)
-                                + (dq1_b * tpoc + (t8Vq + q1_b * t3OX)))))
-                - 0.5 * (h * t16a);
-            let t0sj = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t5fn * tne8 + t4Y2 * tStN + dq2_b * t3qg
-                            - (t6Rh * tKC4 + tk9E * t16a + dq3_b * tcMt)
-                            + (tbTP * tflD + tuLb * t8Gq + dq1_b * tVDi))
-                        + 0.5
-                            * (dq2_b * tpoc + q2_b * t3OX - (dq3_b * tRKM + q3_b * tknU)
-                                + (dq1_b * tXh2 + (ttwA + q1_b * t24J)))))
-                - 0.5 * (h * t9nG);
-            let tsAI = tWUz * tg1u;
-            let t0Zi = tcLP
-                * (2.0
-                    * (q1_b * tjYV - (tbTP + q2_b * tkQK) + q4_b * t4cZ - q3_b * tbNa))
-                - tM5K * tvzM - (tTeX * teUb - tsAI);
-            let tWMo = tcLP
-                * (2.0
-                    * (-(q3_b * tkQK) - q4_b * tjYV + q1_b * t4cZ
-                        + (tCaH + q2_b * tbNa))) - tYL3 * tvzM - (tPPp + tt11 * teUb);
-            let tUSp = tcLP
-                * (2.0
-                    * (q3_b * tjYV - q4_b * tkQK - (t6Rh + q2_b * t4cZ) + q1_b * tbNa))
-                - tgRP * tvzM - (tIix * teUb - tQV8);
-            let tfHC = n3_b * tg1u;
-            let tElW = wz * tDqM;
-            let t45Z = B * tWMo;
-            let tt8u = C * tUSp;
-            let t2aG = (tcLP
-                * (n1_b * tJnz - wx * t8s1 + (wy * tOYq - n2_b * tquu) + (tfHC - tElW))
-                - tlft * tvzM - (tWUz * ti1t + tHi0 * teUb)
-                + (t6EC * tvZY + tVj9 * tUSp + (tugf * tk13 + tuLb * t45Z)
-                    - (tpb7 * tD0G + teqK * tWMo + (tQc9 * tOUv + t4Y2 * tt8u)))) * t3lw;
-            let tMA8 = A * t0Zi;
-            let ttnU = n3_b * tFaj - wz * t2RL;
-            let tgp0 = (tlcu * tD0G + teqK * t0Zi + (tQc9 * tE25 + tk9E * tt8u)
-                - (t6EC * tuii + txLV * tUSp + (tWMe * tk13 + tuLb * tMA8))
-                - (tcLP * (n1_b * tquu - wx * tOYq + (n2_b * tJnz - wy * t8s1) + ttnU)
-                    - tol7 * tvzM - (tWUz * ttwI + tEdq * teUb))) * tMYA;
-            let tn72 = (tpb7 * tuii + txLV * tWMo + (tWMe * tOUv + t4Y2 * tMA8)
-                - (tlcu * tvZY + tVj9 * t0Zi + (tugf * tE25 + tk9E * t45Z))) * twu4;
-            let tbnU = -(0.5 * (h * tkQK))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (t5fn * tE25 + tk9E * tjYV + dq2_b * t0Zi
-                                + (t6Rh * tOUv + t4Y2 * t4cZ + dq3_b * tWMo)
-                                + (tCaH * tk13 + tuLb * tbNa + dq4_b * tUSp))
-                            + 0.5
-                                * (dq2_b * t8ua + (tVUQ + q2_b * t2aG)
-                                    + (dq3_b * tO3M + q3_b * tgp0)
-                                    + (dq4_b * tt3B + q4_b * tn72))));
-            let thqh = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t6Rh * tk13 + tuLb * t4cZ + dq3_b * tUSp
-                            - (tCaH * tOUv + t4Y2 * tbNa + dq4_b * tWMo)
-                            + (tbTP * tE25 + tk9E * tkQK + dq1_b * t0Zi))
-                        + 0.5
-                            * (dq3_b * tt3B + q3_b * tn72 - (dq4_b * tO3M + q4_b * tgp0)
-                                + (dq1_b * t8ua + q1_b * t2aG)))) - 0.5 * (h * tjYV);
-            let t4hV = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tCaH * tE25 + tk9E * tbNa + dq4_b * t0Zi
-                            - (t5fn * tk13 + tuLb * tjYV + dq2_b * tUSp)
-                            + (tbTP * tOUv + t4Y2 * tkQK + dq1_b * tWMo))
-                        + 0.5
-                            * (dq4_b * t8ua + q4_b * t2aG
-                                - (dq2_b * tt3B + (ttwA + q2_b * tn72))
-                                + (dq1_b * tO3M + q1_b * tgp0)))) - 0.5 * (h * t4cZ);
-            let tIUb = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t5fn * tOUv + t4Y2 * tjYV + dq2_b * tWMo
-                            - (t6Rh * tE25 + tk9E * t4cZ + dq3_b * t0Zi)
-                            + (tbTP * tk13 + tuLb * tkQK + dq1_b * tUSp))
-                        + 0.5
-                            * (dq2_b * tO3M + (t8Vq + q2_b * tgp0)
-                                - (dq3_b * t8ua + q3_b * t2aG)
-                                + (dq1_b * tt3B + q1_b * tn72)))) - 0.5 * (h * tbNa);
-            let tBTB = tcLP
-                * (2.0
-                    * (q1_b * tRVd - q2_b * trez + q4_b * tXXE - (tCaH + q3_b * tiQe)))
-                - tM5K * twwY - (tTeX * tgxK - tPPp);
-            let tjc9 = tcLP
-                * (2.0
-                    * (-(tbTP + q3_b * trez) - q4_b * tRVd + q1_b * tXXE + q2_b * tiQe))
-                - tYL3 * twwY - (tt11 * tgxK - tsAI);
-            let t2nK = tcLP
-                * (2.0 * (t5fn + q3_b * tRVd - q4_b * trez - q2_b * tXXE + q1_b * tiQe))
-                - tgRP * twwY - (tPWi + tIix * tgxK);
-            let tQQR = B * tjc9;
-            let tAst = C * t2nK;
-            let tFgf = (tcLP
-                * (ttnU + (n1_b * tSzw - wx * tGjy + (n2_b * tgnW - wy * tUXX)))
-                - tlft * twwY - (tWUz * t6is + tHi0 * tgxK)
-                + (t6EC * tSGi + tVj9 * t2nK + (tugf * tKGk + tuLb * tQQR)
-                    - (tpb7 * ttou + teqK * tjc9 + (tQc9 * t3c7 + t4Y2 * tAst)))) * t3lw;
-            let t1z6 = A * tBTB;
-            let tfrW = (tlcu * ttou + teqK * tBTB + (tQc9 * t3PJ + tk9E * tAst)
-                - (t6EC * tDq1 + txLV * t2nK + (tWMe * tKGk + tuLb * t1z6))
-                - (tcLP
-                    * (wx * tUXX - n1_b * tgnW + (n2_b * tSzw - wy * tGjy)
-                        + (tElW - tfHC)) - tol7 * twwY - (tWUz * th8M + tEdq * tgxK)))
-                * tMYA;
-            let t6rN = (tpb7 * tDq1 + txLV * tjc9 + (tWMe * t3c7 + t4Y2 * t1z6)
-                - (tlcu * tSGi + tVj9 * tBTB + (tugf * t3PJ + tk9E * tQQR))) * twu4;
-            let tlR4 = -(0.5 * (h * trez))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (t5fn * t3PJ + tk9E * tRVd + dq2_b * tBTB
-                                + (t6Rh * t3c7 + t4Y2 * tXXE + dq3_b * tjc9)
-                                + (tCaH * tKGk + tuLb * tiQe + dq4_b * t2nK))
-                            + 0.5
-                                * (dq2_b * tNMt + q2_b * tFgf
-                                    + (dq3_b * t8bR + (t8Vq + q3_b * tfrW))
-                                    + (dq4_b * tPiv + q4_b * t6rN))));
-            let t2LS = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t6Rh * tKGk + tuLb * tXXE + dq3_b * t2nK
-                            - (tCaH * t3c7 + t4Y2 * tiQe + dq4_b * tjc9)
-                            + (tbTP * t3PJ + tk9E * trez + dq1_b * tBTB))
-                        + 0.5
-                            * (dq3_b * tPiv + (ttwA + q3_b * t6rN)
-                                - (dq4_b * t8bR + q4_b * tfrW)
-                                + (dq1_b * tNMt + q1_b * tFgf)))) - 0.5 * (h * tRVd);
-            let twyq = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tCaH * t3PJ + tk9E * tiQe + dq4_b * tBTB
-                            - (t5fn * tKGk + tuLb * tRVd + dq2_b * t2nK)
-                            + (tbTP * t3c7 + t4Y2 * trez + dq1_b * tjc9))
-                        + 0.5
-                            * (dq4_b * tNMt + q4_b * tFgf - (dq2_b * tPiv + q2_b * t6rN)
-                                + (dq1_b * t8bR + q1_b * tfrW)))) - 0.5 * (h * tXXE);
-            let tCOA = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t5fn * t3c7 + t4Y2 * tRVd + dq2_b * tjc9
-                            - (t6Rh * t3PJ + tk9E * tXXE + dq3_b * tBTB)
-                            + (tbTP * tKGk + tuLb * trez + dq1_b * t2nK))
-                        + 0.5
-                            * (dq2_b * t8bR + q2_b * tfrW
-                                - (dq3_b * tNMt + (tVUQ + q3_b * tFgf))
-                                + (dq1_b * tPiv + q1_b * t6rN)))) - 0.5 * (h * tiQe);
-            let tg2R = tcLP
-                * (2.0
-                    * (q1_b * tf1B - q2_b * tz09 + (t6Rh + q4_b * tkOf) - q3_b * t5BP))
-                - tM5K * t9dq - (tQV8 + tTeX * tEFT);
-            let tS2p = tcLP
-                * (2.0
-                    * (-(q3_b * tz09) - (t5fn + q4_b * tf1B) + q1_b * tkOf
-                        + q2_b * t5BP)) - tYL3 * t9dq - (tt11 * tEFT - tPWi);
-            let tptG = tcLP
-                * (2.0
-                    * (q3_b * tf1B - (tbTP + q4_b * tz09) - q2_b * tkOf + q1_b * t5BP))
-                - tgRP * t9dq - (tIix * tEFT - tsAI);
-            let tuER = B * tS2p;
-            let tSdP = C * tptG;
-            let tSKB = (tcLP
-                * (wx * tDqM - n1_b * tg1u + (wy * tkTb - n2_b * tMVy) + (tZFw - tedg))
-                - tlft * t9dq - (tWUz * tEbc + tHi0 * tEFT)
-                + (t6EC * tT6H + tVj9 * tptG + (tugf * t2U3 + tuLb * tuER)
-                    - (tpb7 * tBtn + teqK * tS2p + (tQc9 * tuqx + t4Y2 * tSdP)))) * t3lw;
-            let tf2f = A * tg2R;
-            let t5fm = (tlcu * tBtn + teqK * tg2R + (tQc9 * tgHw + tk9E * tSdP)
-                - (t6EC * txVi + txLV * tptG + (tWMe * t2U3 + tuLb * tf2f))
-                - (tcLP * (teJF + (wx * tkTb - n1_b * tMVy + (n2_b * tg1u - wy * tDqM)))
-                    - tol7 * t9dq - (tWUz * tAit + tEdq * tEFT))) * tMYA;
-            let tsIY = (tpb7 * txVi + txLV * tS2p + (tWMe * tuqx + t4Y2 * tf2f)
-                - (tlcu * tT6H + tVj9 * tg2R + (tugf * tgHw + tk9E * tuER))) * twu4;
-            let tTFI = -(0.5 * (h * tz09))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (t5fn * tgHw + tk9E * tf1B + dq2_b * tg2R
-                                + (t6Rh * tuqx + t4Y2 * tkOf + dq3_b * tS2p)
-                                + (tCaH * t2U3 + tuLb * t5BP + dq4_b * tptG))
-                            + 0.5
-                                * (dq2_b * tI3W + q2_b * tSKB + (dq3_b * thkD + q3_b * t5fm)
-                                    + (dq4_b * tJbn + (ttwA + q4_b * tsIY)))));
-            let tJW8 = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t6Rh * t2U3 + tuLb * tkOf + dq3_b * tptG
-                            - (tCaH * tuqx + t4Y2 * t5BP + dq4_b * tS2p)
-                            + (tbTP * tgHw + tk9E * tz09 + dq1_b * tg2R))
-                        + 0.5
-                            * (dq3_b * tJbn + q3_b * tsIY
-                                - (dq4_b * thkD + (t8Vq + q4_b * t5fm))
-                                + (dq1_b * tI3W + q1_b * tSKB)))) - 0.5 * (h * tf1B);
-            let tlZQ = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tCaH * tgHw + tk9E * t5BP + dq4_b * tg2R
-                            - (t5fn * t2U3 + tuLb * tf1B + dq2_b * tptG)
-                            + (tbTP * tuqx + t4Y2 * tz09 + dq1_b * tS2p))
-                        + 0.5
-                            * (dq4_b * tI3W + (tVUQ + q4_b * tSKB)
-                                - (dq2_b * tJbn + q2_b * tsIY)
-                                + (dq1_b * thkD + q1_b * t5fm)))) - 0.5 * (h * tkOf);
-            let tWMU = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t5fn * tuqx + t4Y2 * tf1B + dq2_b * tS2p
-                            - (t6Rh * tgHw + tk9E * tkOf + dq3_b * tg2R)
-                            + (tbTP * t2U3 + tuLb * tz09 + dq1_b * tptG))
-                        + 0.5
-                            * (dq2_b * thkD + q2_b * t5fm - (dq3_b * tI3W + q3_b * tSKB)
-                                + (dq1_b * tJbn + q1_b * tsIY)))) - 0.5 * (h * t5BP);
-            let tCQs = t5fn * tfk3;
-            let tp4z = tcLP
-                * (2.0
-                    * (dq2_b + q1_b * tPAg - (dq2_b + q2_b * tDHk) + q4_b * tTB7
-                        - q3_b * trYJ)) - (tZjS - tP72);
-            let te2u = t6Rh * tRgH;
-            let txJo = tcLP
-                * (2.0
-                    * (-(dq3_b + q3_b * tDHk) - q4_b * tPAg + (dq3_b + q1_b * tTB7)
-                        + q2_b * trYJ)) - (tB24 - tR1i);
-            let t8p8 = tCaH * t93W;
-            let t3nP = tcLP
-                * (2.0
-                    * (q3_b * tPAg - (dq4_b + q4_b * tDHk) - q2_b * tTB7
-                        + (dq4_b + q1_b * trYJ))) - (tbfV - tzjV);
-            let tLom = B * txJo;
-            let tKcs = tugf * t93W;
-            let tsnj = C * t3nP;
-            let tUcU = tQc9 * tRgH;
-            let torC = (tF2U
-                + (tVj9 * t3nP - t6EC * t4H7 + (tuLb * tLom - tKcs)
-                    - (teqK * txJo - tpb7 * tYsS + (t4Y2 * tsnj - tUcU)))) * t3lw;
-            let tVC6 = tQc9 * tfk3;
-            let tEfi = A * tp4z;
-            let tYfm = tWMe * t93W;
-            let t1ag = (teqK * tp4z - tlcu * tYsS + (tk9E * tsnj - tVC6)
-                - (txLV * t3nP - t6EC * t6Wq + (tuLb * tEfi - tYfm)) - t7it) * tMYA;
-            let tMgh = tWMe * tRgH;
-            let tRwD = tugf * tfk3;
-            let tVCy = (txLV * txJo - tpb7 * t6Wq + (t4Y2 * tEfi - tMgh)
-                - (tVj9 * tp4z - tlcu * t4H7 + (tk9E * tLom - tRwD))) * twu4;
-            let t4oT = 1.0 - 0.5 * (h * tDHk)
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tk9E * tPAg - tCQs + dq2_b * tp4z
-                                + (t4Y2 * tTB7 - te2u + dq3_b * txJo)
-                                + (tuLb * trYJ - t8p8 + dq4_b * t3nP))
-                            + 0.5
-                                * (dq2_b * tpKq + q2_b * torC + (dq3_b * tHOM + q3_b * t1ag)
-                                    + (dq4_b * tb5K + q4_b * tVCy))));
-            let tuLN = t6Rh * t93W;
-            let tIuP = tCaH * tRgH;
-            let tYRp = tbTP * tfk3;
-            let toq5 = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tuLb * tTB7 - tuLN + dq3_b * t3nP
-                            - (t4Y2 * trYJ - tIuP + dq4_b * txJo)
-                            + (tk9E * tDHk - tYRp + (tlcu + dq1_b * tp4z)))
-                        + 0.5
-                            * (dq3_b * tb5K + q3_b * tVCy - (dq4_b * tHOM + q4_b * t1ag)
-                                + (t1zH + dq1_b * tpKq + q1_b * torC)))) - 0.5 * (h * tPAg);
-            let ttyI = tCaH * tfk3;
-            let txYD = t5fn * t93W;
-            let tT0w = tbTP * tRgH;
-            let t7qr = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tk9E * trYJ - ttyI + dq4_b * tp4z
-                            - (tuLb * tPAg - txYD + dq2_b * t3nP)
-                            + (t4Y2 * tDHk - tT0w + (tpb7 + dq1_b * txJo)))
-                        + 0.5
-                            * (dq4_b * tpKq + q4_b * torC - (dq2_b * tb5K + q2_b * tVCy)
-                                + (tDuZ + dq1_b * tHOM + q1_b * t1ag)))) - 0.5 * (h * tTB7);
-            let tv8q = t5fn * tRgH;
-            let tfwd = t6Rh * tfk3;
-            let tHnE = tbTP * t93W;
-            let t8EY = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t4Y2 * tPAg - tv8q + dq2_b * txJo
-                            - (tk9E * tTB7 - tfwd + dq3_b * tp4z)
-                            + (tuLb * tDHk - tHnE + (t6EC + dq1_b * t3nP)))
-                        + 0.5
-                            * (dq2_b * tHOM + q2_b * t1ag - (dq3_b * tpKq + q3_b * torC)
-                                + (toBl + dq1_b * tb5K + q1_b * tVCy)))) - 0.5 * (h * trYJ);
-            let tKX3 = t5fn * tFri;
-            let tzL2 = tcLP
-                * (2.0
-                    * (dq1_b + q1_b * tZzv - (dq1_b + q2_b * t5cF) + q4_b * tpMh
-                        - q3_b * t73W)) - (tbNk + ttHj);
-            let t3Yo = tcLP
-                * (2.0
-                    * (-(q3_b * t5cF) - (dq4_b + q4_b * tZzv) + q1_b * tpMh
-                        + (dq4_b + q2_b * t73W))) - (tj9N - tzjV);
-            let tbuk = tcLP
-                * (2.0
-                    * (dq3_b + q3_b * tZzv - q4_b * t5cF - (dq3_b + q2_b * tpMh)
-                        + q1_b * t73W)) - (tR1i + tRcU);
-            let tANu = B * t3Yo;
-            let tcQO = tugf * tRgH;
-            let tjBR = C * tbuk;
-            let tcJM = tQc9 * t93W;
-            let tejd = (tcXp
-                + (tVj9 * tbuk - t6EC * t6fR + (tcQO + tuLb * tANu)
-                    - (tpb7 * tmwL + teqK * t3Yo + (t4Y2 * tjBR - tcJM)))) * t3lw;
-            let t3wV = tQc9 * tFri;
-            let tbeY = A * tzL2;
-            let tRx9 = (tlcu * tmwL + teqK * tzL2 + (t3wV + tk9E * tjBR)
-                - (t6EC * twid + txLV * tbuk + (tMgh + tuLb * tbeY)) - tIv9) * tMYA;
-            let tlvr = tugf * tFri;
-            let tFG1 = (tpb7 * twid + txLV * t3Yo + (t4Y2 * tbeY - tYfm)
-                - (tVj9 * tzL2 - tlcu * t6fR + (tlvr + tk9E * tANu))) * twu4;
-            let tofu = -(0.5 * (h * t5cF))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tKX3 + tk9E * tZzv + (tlcu + dq2_b * tzL2)
-                                + (t4Y2 * tpMh - tuLN + dq3_b * t3Yo)
-                                + (tIuP + tuLb * t73W + dq4_b * tbuk))
-                            + 0.5
-                                * (t1zH + dq2_b * tBdF + q2_b * tejd
-                                    + (dq3_b * tDSv + q3_b * tRx9)
-                                    + (dq4_b * t9ov + q4_b * tFG1))));
-            let tutU = tbTP * tFri;
-            let tiRN = 1.0 - 0.5 * (h * tZzv)
-                + 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (te2u + tuLb * tpMh + dq3_b * tbuk
-                                - (t4Y2 * t73W - t8p8 + dq4_b * t3Yo)
-                                + (tutU + tk9E * t5cF + dq1_b * tzL2))
-                            + 0.5
-                                * (dq3_b * t9ov + q3_b * tFG1 - (dq4_b * tDSv + q4_b * tRx9)
-                                    + (dq1_b * tBdF + q1_b * tejd))));
-            let tPMg = tCaH * tFri;
-            let tD14 = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tPMg + tk9E * t73W + dq4_b * tzL2
-                            - (tv8q + tuLb * tZzv + (t6EC + dq2_b * tbuk))
-                            + (t4Y2 * t5cF - tHnE + dq1_b * t3Yo))
-                        + 0.5
-                            * (dq4_b * tBdF + q4_b * tejd
-                                - (toBl + dq2_b * t9ov + q2_b * tFG1)
-                                + (dq1_b * tDSv + q1_b * tRx9)))) - 0.5 * (h * tpMh);
-            let tl4P = t6Rh * tFri;
-            let tTCh = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t4Y2 * tZzv - txYD + (tpb7 + dq2_b * t3Yo)
-                            - (tl4P + tk9E * tpMh + dq3_b * tzL2)
-                            + (tT0w + tuLb * t5cF + dq1_b * tbuk))
-                        + 0.5
-                            * (tDuZ + dq2_b * tDSv + q2_b * tRx9
-                                - (dq3_b * tBdF + q3_b * tejd)
-                                + (dq1_b * t9ov + q1_b * tFG1)))) - 0.5 * (h * t73W);
-            let t2fR = tcLP
-                * (2.0
-                    * (q1_b * tnVN - q2_b * txSJ + (dq4_b + q4_b * tc7O)
-                        - (dq4_b + q3_b * tzRt))) - (tzjV + t4nn);
-            let tiBp = tcLP
-                * (2.0
-                    * (-(dq1_b + q3_b * txSJ) - q4_b * tnVN + (dq1_b + q1_b * tc7O)
-                        + q2_b * tzRt)) - (tbNk + taNP);
-            let t5fg = tcLP
-                * (2.0
-                    * (dq2_b + q3_b * tnVN - q4_b * txSJ - (dq2_b + q2_b * tc7O)
-                        + q1_b * tzRt)) - (t2Jz - tP72);
-            let tkzP = B * tiBp;
-            let tKX5 = C * t5fg;
-            let t68d = (tazV
-                + (t6EC * tb3D + tVj9 * t5fg + (tuLb * tkzP - tRwD)
-                    - (teqK * tiBp - tpb7 * thD2 + (t3wV + t4Y2 * tKX5)))) * t3lw;
-            let tcIZ = A * t2fR;
-            let t3F6 = tWMe * tfk3;
-            let t5qQ = (teqK * t2fR - tlcu * thD2 + (tcJM + tk9E * tKX5)
-                - (t6EC * tHHx + txLV * t5fg + (tuLb * tcIZ - t3F6)) - tIpM) * tMYA;
-            let tNrO = tWMe * tFri;
-            let tToO = (tpb7 * tHHx + txLV * tiBp + (tNrO + t4Y2 * tcIZ)
-                - (tlcu * tb3D + tVj9 * t2fR + (tKcs + tk9E * tkzP))) * twu4;
-            let tB8P = -(0.5 * (h * txSJ))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (txYD + tk9E * tnVN + dq2_b * t2fR
-                                + (tl4P + t4Y2 * tc7O + (tpb7 + dq3_b * tiBp))
-                                + (tuLb * tzRt - ttyI + dq4_b * t5fg))
-                            + 0.5
-                                * (dq2_b * tjwm + q2_b * t68d
-                                    + (tDuZ + dq3_b * tGlB + q3_b * t5qQ)
-                                    + (dq4_b * tcUd + q4_b * tToO))));
-            let ttnO = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tuLb * tc7O - tfwd + (t6EC + dq3_b * t5fg)
-                            - (tPMg + t4Y2 * tzRt + dq4_b * tiBp)
-                            + (tHnE + tk9E * txSJ + dq1_b * t2fR))
-                        + 0.5
-                            * (toBl + dq3_b * tcUd + q3_b * tToO
-                                - (dq4_b * tGlB + q4_b * t5qQ)
-                                + (dq1_b * tjwm + q1_b * t68d)))) - 0.5 * (h * tnVN);
-            let tO56 = 1.0 - 0.5 * (h * tc7O)
-                + 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (t8p8 + tk9E * tzRt + dq4_b * t2fR
-                                - (tuLb * tnVN - tCQs + dq2_b * t5fg)
-                                + (tutU + t4Y2 * txSJ + dq1_b * tiBp))
-                            + 0.5
-                                * (dq4_b * tjwm + q4_b * t68d - (dq2_b * tcUd + q2_b * tToO)
-                                    + (dq1_b * tGlB + q1_b * t5qQ))));
-            let ti75 = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tKX3 + t4Y2 * tnVN + dq2_b * tiBp
-                            - (tuLN + tk9E * tc7O + (tlcu + dq3_b * t2fR))
-                            + (tuLb * txSJ - tYRp + dq1_b * t5fg))
-                        + 0.5
-                            * (dq2_b * tGlB + q2_b * t5qQ
-                                - (t1zH + dq3_b * tjwm + q3_b * t68d)
-                                + (dq1_b * tcUd + q1_b * tToO)))) - 0.5 * (h * tzRt);
-            let t960 = tcLP
-                * (2.0
-                    * (q1_b * tBTr - q2_b * tKMZ + (dq3_b + q4_b * tTdy)
-                        - (dq3_b + q3_b * t0gZ))) - (tig0 - tR1i);
-            let t5NP = tcLP
-                * (2.0
-                    * (-(q3_b * tKMZ) - (dq2_b + q4_b * tBTr) + q1_b * tTdy
-                        + (dq2_b + q2_b * t0gZ))) - (tP72 + tgsd);
-            let tUz0 = tcLP
-                * (2.0
-                    * (q3_b * tBTr - (dq1_b + q4_b * tKMZ) - q2_b * tTdy
-                        + (dq1_b + q1_b * t0gZ))) - (tbNk + tUai);
-            let tlAS = B * t5NP;
-            let txaY = C * tUz0;
-            let tjPo = (tbpj
-                + (t6EC * td1A + tVj9 * tUz0 + (tlvr + tuLb * tlAS)
-                    - (tpb7 * thGh + teqK * t5NP + (tVC6 + t4Y2 * txaY)))) * t3lw;
-            let t8T3 = A * t960;
-            let tNuE = (tlcu * thGh + teqK * t960 + (tk9E * txaY - tUcU)
-                - (txLV * tUz0 - t6EC * txpz + (tNrO + tuLb * t8T3)) - tvJH) * tMYA;
-            let tBgH = (txLV * t5NP - tpb7 * txpz + (t3F6 + t4Y2 * t8T3)
-                - (tlcu * td1A + tVj9 * t960 + (tk9E * tlAS - tcQO))) * twu4;
-            let tIqL = -(0.5 * (h * tKMZ))
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tk9E * tBTr - tv8q + dq2_b * t960
-                                + (tfwd + t4Y2 * tTdy + dq3_b * t5NP)
-                                + (tPMg + tuLb * t0gZ + (t6EC + dq4_b * tUz0)))
-                            + 0.5
-                                * (dq2_b * ty79 + q2_b * tjPo + (dq3_b * tuxW + q3_b * tNuE)
-                                    + (toBl + dq4_b * t2DK + q4_b * tBgH))));
-            let tPdR = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tl4P + tuLb * tTdy + dq3_b * tUz0
-                            - (ttyI + t4Y2 * t0gZ + (tpb7 + dq4_b * t5NP))
-                            + (tk9E * tKMZ - tT0w + dq1_b * t960))
-                        + 0.5
-                            * (dq3_b * t2DK + q3_b * tBgH
-                                - (tDuZ + dq4_b * tuxW + q4_b * tNuE)
-                                + (dq1_b * ty79 + q1_b * tjPo)))) - 0.5 * (h * tBTr);
-            let tVtv = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tk9E * t0gZ - tIuP + (tlcu + dq4_b * t960)
-                            - (tKX3 + tuLb * tBTr + dq2_b * tUz0)
-                            + (tYRp + t4Y2 * tKMZ + dq1_b * t5NP))
-                        + 0.5
-                            * (t1zH + dq4_b * ty79 + q4_b * tjPo
-                                - (dq2_b * t2DK + q2_b * tBgH)
-                                + (dq1_b * tuxW + q1_b * tNuE)))) - 0.5 * (h * tTdy);
-            let twC3 = 1.0 - 0.5 * (h * t0gZ)
-                + 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tCQs + t4Y2 * tBTr + dq2_b * t5NP
-                                - (tk9E * tTdy - te2u + dq3_b * t960)
-                                + (tutU + tuLb * tKMZ + dq1_b * tUz0))
-                            + 0.5
-                                * (dq2_b * tuxW + q2_b * tNuE - (dq3_b * ty79 + q3_b * tjPo)
-                                    + (dq1_b * t2DK + q1_b * tBgH))));
-            let t0ME = tcLP
-                * (2.0 * (q1_b * tefU + q2_b * t8YG + q4_b * tqJH - q3_b * tVrs));
-            let tQvY = tcLP
-                * (2.0 * (q3_b * t8YG - q4_b * tefU + q1_b * tqJH + q2_b * tVrs));
-            let t4pk = tcLP
-                * (2.0 * (q3_b * tefU + q4_b * t8YG - q2_b * tqJH + q1_b * tVrs));
-            let thha = B * tQvY;
-            let tQvC = C * t4pk;
-            let tAaW = (tcLP * tG3g - tgnh * tWUz
-                + (tVj9 * t4pk + tuLb * thha - (teqK * tQvY + t4Y2 * tQvC))) * t3lw;
-            let tq1e = A * t0ME;
-            let tL5d = (teqK * t0ME + tk9E * tQvC - (txLV * t4pk + tuLb * tq1e)
-                - (tcLP * tKlf - tEGu * tWUz)) * tMYA;
-            let tZRz = (txLV * tQvY + t4Y2 * tq1e - (tVj9 * t0ME + tk9E * thha)) * twu4;
-            let tx4G = 0.5 * (h * t8YG)
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tk9E * tefU + dq2_b * t0ME + (t4Y2 * tqJH + dq3_b * tQvY)
-                                + (tuLb * tVrs + dq4_b * t4pk))
-                            + 0.5
-                                * (dq2_b * tWHS + q2_b * tAaW + (q3_b * tL5d - dq3_b * t3kw)
-                                    + q4_b * tZRz)));
-            let tLtZ = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tuLb * tqJH + dq3_b * t4pk - (t4Y2 * tVrs + dq4_b * tQvY)
-                            + (dq1_b * t0ME - tk9E * t8YG))
-                        + 0.5
-                            * (q3_b * tZRz - (q4_b * tL5d - dq4_b * t3kw)
-                                + (dq1_b * tWHS + q1_b * tAaW)))) - 0.5 * (h * tefU);
-            let tGoh = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tk9E * tVrs + dq4_b * t0ME - (tuLb * tefU + dq2_b * t4pk)
-                            + (dq1_b * tQvY - t4Y2 * t8YG))
-                        + 0.5
-                            * (dq4_b * tWHS + q4_b * tAaW - q2_b * tZRz
-                                + (q1_b * tL5d - dq1_b * t3kw)))) - 0.5 * (h * tqJH);
-            let tziv = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t4Y2 * tefU + dq2_b * tQvY - (tk9E * tqJH + dq3_b * t0ME)
-                            + (dq1_b * t4pk - tuLb * t8YG))
-                        + 0.5
-                            * (q2_b * tL5d - dq2_b * t3kw - (dq3_b * tWHS + q3_b * tAaW)
-                                + q1_b * tZRz))) - 0.5 * (h * tVrs);
-            let txq2 = tcLP
-                * (2.0 * (q1_b * tMwl + q2_b * tuG2 + q4_b * tHRh - q3_b * tlFq));
-            let tp5J = tcLP
-                * (2.0 * (q3_b * tuG2 - q4_b * tMwl + q1_b * tHRh + q2_b * tlFq));
-            let tqii = tcLP
-                * (2.0 * (q3_b * tMwl + q4_b * tuG2 - q2_b * tHRh + q1_b * tlFq));
-            let tJVL = B * tp5J;
-            let twJ9 = C * tqii;
-            let t98o = (tcLP * t1oj - tstG * tWUz
-                + (tVj9 * tqii + tuLb * tJVL - (teqK * tp5J + t4Y2 * twJ9))) * t3lw;
-            let tpit = A * txq2;
-            let tGvr = (teqK * txq2 + tk9E * twJ9 - (txLV * tqii + tuLb * tpit)
-                - (tcLP * tj85 - tpb5 * tWUz)) * tMYA;
-            let tlFn = (txLV * tp5J + t4Y2 * tpit - (tVj9 * txq2 + tk9E * tJVL)) * twu4;
-            let tIlK = 0.5 * (h * tuG2)
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tk9E * tMwl + dq2_b * txq2 + (t4Y2 * tHRh + dq3_b * tp5J)
-                                + (tuLb * tlFq + dq4_b * tqii))
-                            + 0.5
-                                * (dq2_b * tbU2 + q2_b * t98o + (q3_b * tGvr - dq3_b * tacl)
-                                    + q4_b * tlFn)));
-            let tSxI = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tuLb * tHRh + dq3_b * tqii - (t4Y2 * tlFq + dq4_b * tp5J)
-                            + (dq1_b * txq2 - tk9E * tuG2))
-                        + 0.5
-                            * (q3_b * tlFn - (q4_b * tGvr - dq4_b * tacl)
-                                + (dq1_b * tbU2 + q1_b * t98o)))) - 0.5 * (h * tMwl);
-            let tELP = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tk9E * tlFq + dq4_b * txq2 - (tuLb * tMwl + dq2_b * tqii)
-                            + (dq1_b * tp5J - t4Y2 * tuG2))
-                        + 0.5
-                            * (dq4_b * tbU2 + q4_b * t98o - q2_b * tlFn
-                                + (q1_b * tGvr - dq1_b * tacl)))) - 0.5 * (h * tHRh);
-            let tVZO = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t4Y2 * tMwl + dq2_b * tp5J - (tk9E * tHRh + dq3_b * txq2)
-                            + (dq1_b * tqii - tuLb * tuG2))
-                        + 0.5
-                            * (q2_b * tGvr - dq2_b * tacl - (dq3_b * tbU2 + q3_b * t98o)
-                                + q1_b * tlFn))) - 0.5 * (h * tlFq);
-            let tzch = tcLP
-                * (2.0 * (q1_b * tveL + q2_b * tIdU + q4_b * tnXN - q3_b * twce));
-            let tQhE = tcLP
-                * (2.0 * (q3_b * tIdU - q4_b * tveL + q1_b * tnXN + q2_b * twce));
-            let tTht = tcLP
-                * (2.0 * (q3_b * tveL + q4_b * tIdU - q2_b * tnXN + q1_b * twce));
-            let tHhN = B * tQhE;
-            let th1V = C * tTht;
-            let t1So = (tcLP * tCpl - tnlL * tWUz
-                + (tVj9 * tTht + tuLb * tHhN - (teqK * tQhE + t4Y2 * th1V))) * t3lw;
-            let tg8P = A * tzch;
-            let tWe2 = (teqK * tzch + tk9E * th1V - (txLV * tTht + tuLb * tg8P)
-                - (tcLP * tuR5 - t1ZL * tWUz)) * tMYA;
-            let tmx2 = (txLV * tQhE + t4Y2 * tg8P - (tVj9 * tzch + tk9E * tHhN)) * twu4;
-            let tfEB = 0.5 * (h * tIdU)
-                - 0.08333333333333333
-                    * (taze
-                        * (0.5
-                            * (tk9E * tveL + dq2_b * tzch + (t4Y2 * tnXN + dq3_b * tQhE)
-                                + (tuLb * twce + dq4_b * tTht))
-                            + 0.5
-                                * (dq2_b * tPhU + q2_b * t1So + (q3_b * tWe2 - dq3_b * tjiD)
-                                    + q4_b * tmx2)));
-            let tZaO = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tuLb * tnXN + dq3_b * tTht - (t4Y2 * twce + dq4_b * tQhE)
-                            + (dq1_b * tzch - tk9E * tIdU))
-                        + 0.5
-                            * (q3_b * tmx2 - (q4_b * tWe2 - dq4_b * tjiD)
-                                + (dq1_b * tPhU + q1_b * t1So)))) - 0.5 * (h * tveL);
-            let tVCo = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (tk9E * twce + dq4_b * tzch - (tuLb * tveL + dq2_b * tTht)
-                            + (dq1_b * tQhE - t4Y2 * tIdU))
-                        + 0.5
-                            * (dq4_b * tPhU + q4_b * t1So - q2_b * tmx2
-                                + (q1_b * tWe2 - dq1_b * tjiD)))) - 0.5 * (h * tnXN);
-            let tBVY = 0.08333333333333333
-                * (taze
-                    * (0.5
-                        * (t4Y2 * tveL + dq2_b * tQhE - (tk9E * tnXN + dq3_b * tzch)
-                            + (dq1_b * tTht - tuLb * tIdU))
-                        + 0.5
-                            * (q2_b * tWe2 - dq2_b * tjiD - (dq3_b * tPhU + q3_b * t1So)
-                                + q1_b * tmx2))) - 0.5 * (h * twce);
+            let tO5b = 0.08333333333333333
+                * (taze * (0.5 * (q2_b * tPhU - q3_b * tjiD)));
+            let tlGA = 0.08333333333333333
+                * (taze * (0.5 * (q4_b * tjiD + q1_b * tPhU)));
+            let tA8N = 0.08333333333333333
+                * (taze * (0.5 * (q4_b * tPhU - q1_b * tjiD)));
+            let t5Ai = 0.08333333333333333
+                * (taze * (0.5 * (-(q2_b * tjiD) - q3_b * tPhU)));
+            let tUjo = (q2_a * tlGA - q1_a * tO5b + q3_a * tA8N + q4_a * t5Ai) * tQGT;
+            let tpmt = wz * tl2T;
+            let tXgw = wy * tl2T;
+            let t49f = A * t4Vr;
+            let tOvV = B * tFsb;
+            let tpQK = tKYL * tIxe;
+            let tLsj = C * tm2v;
+            let tx2A = tf3J * t9DK;
+            let tu6S = tfua * tIxe;
+            let tZZ8 = tmNd * t9DK;
+            let tva1 = A * tikf;
+            let tV55 = B * tm2v;
+            let tsRQ = tKYL * t9DK;
+            let tQmw = C * tFsb;
+            let t8HY = tf3J * tIxe;
+            let t7tA = tfua * t9DK;
+            let toox = tmNd * tIxe;
+            let tKEm = A * tm2v;
+            let tGO1 = B * tikf;
+            let tuFv = tKYL * tWPx;
+            let tB70 = C * t4Vr;
+            let tV01 = tf3J * tDUX;
+            let tp1h = tfua * tWPx;
+            let t1ln = tmNd * tDUX;
+            let tfzl = A * tFsb;
+            let tp9S = B * t4Vr;
+            let tSKP = tKYL * tDUX;
+            let tiyL = C * tikf;
+            let t9Zp = tf3J * tWPx;
+            let tvdE = tfua * tDUX;
+            let tBqh = tmNd * tWPx;
+            let tBxJ = A * tWPx;
+            let tCdY = B * t9DK;
+            let t9NU = C * tIxe;
+            let tRQB = A * tDUX;
+            let tdBP = B * tIxe;
+            let t2JP = C * t9DK;
+            let tqY3 = A * tIxe;
+            let tEmL = B * tDUX;
+            let t28L = C * tWPx;
+            let t9GD = A * t9DK;
+            let tcJz = B * tWPx;
+            let t6Fn = C * tDUX;
+            let tkPd = A * tSzw;
+            let ty02 = B * tJnz;
+            let tlRG = tMbs * t2RL;
+            let tlGy = C * tFaj;
+            let tiDj = tecI * t8s1;
+            let t8CE = tfua * t2RL;
+            let t0qA = tmNd * t8s1;
+            let tXHG = A * tg1u;
+            let tzZY = B * tFaj;
+            let tzrl = tMbs * t8s1;
+            let tSsz = C * tJnz;
+            let tAB1 = tecI * t2RL;
+            let t6AD = tfua * t8s1;
+            let t8Z1 = tmNd * t2RL;
+            let teJy = A * tFaj;
+            let tSXb = B * tg1u;
+            let tVfo = tMbs * tGjy;
+            let td70 = C * tSzw;
+            let tfqK = tecI * tDqM;
+            let tyjD = tfua * tGjy;
+            let twVy = tmNd * tDqM;
+            let tjyQ = A * tJnz;
+            let tRHi = B * tSzw;
+            let tfsZ = tMbs * tDqM;
+            let tGfo = C * tg1u;
+            let tIzK = tecI * tGjy;
+            let tA05 = tfua * tDqM;
+            let tuc9 = tmNd * tGjy;
+            let teNe = A * tGjy;
+            let tfEd = B * t8s1;
+            let ttyQ = C * t2RL;
+            let tkUw = A * tDqM;
+            let tlkX = B * t2RL;
+            let tDGO = C * t8s1;
+            let tC51 = A * t2RL;
+            let tTTG = B * tDqM;
+            let tfHR = C * tGjy;
+            let tqAH = A * t8s1;
+            let ttsK = B * tGjy;
+            let tFcm = C * tDqM;
+            let tmXM = wx * tl2T;
+            let t6nk = t6XV * tIxe;
+            let tSPh = tNxN * tIxe;
+            let tx7N = t6XV * t9DK;
+            let tRJa = tNxN * t9DK;
+            let tVqT = t6XV * tWPx;
+            let t5Wr = tNxN * tWPx;
+            let tNPN = t6XV * tDUX;
+            let tVvC = tNxN * tDUX;
+            let tBnP = tj3h * t2RL;
+            let t4P1 = tNxN * t2RL;
+            let tp0s = tj3h * t8s1;
+            let tMGI = tNxN * t8s1;
+            let tRbv = tj3h * tGjy;
+            let tiyp = tNxN * tGjy;
+            let tvOo = tj3h * tDqM;
+            let tE3x = tNxN * tDqM;
             res[0]
-                += r1_b - r1_a - 0.5 * (h * (tQGT * tvMI + tcLP * tRDw))
+                += r1_b - r1_a - 0.5 * (h * (tOse + t3gY))
                     - 0.08333333333333333
                         * (taze
                             * (tQGT * tEvA - tvMI * t3lP - (tcLP * tmut - tRDw * tWUz)));
             res[1]
-                += r2_b - r2_a - 0.5 * (h * (tQGT * tplO + tcLP * tzrF))
+                += r2_b - r2_a - 0.5 * (h * (t3vj + tmq1))
                     - 0.08333333333333333
                         * (taze
                             * (tQGT * tEr6 - tplO * t3lP - (tcLP * tLZp - tzrF * tWUz)));
             res[2]
-                += r3_b - r3_a - 0.5 * (h * (tQGT * teRA + tcLP * tOAp))
+                += r3_b - r3_a - 0.5 * (h * (tJOd + tI2k))
                     - 0.08333333333333333
                         * (taze
                             * (tQGT * tTgW - teRA * t3lP - (tcLP * t8gq - tOAp * tWUz)));
-            res[3]
-                += q1_b - q1_a - 0.5 * (h * (dq1_a + dq1_b))
-                    - 0.08333333333333333 * (taze * (tUiX - tbTP));
-            res[4]
-                += q2_b - q2_a - 0.5 * (h * (dq2_a + dq2_b))
-                    - 0.08333333333333333 * (taze * (tJze - t5fn));
-            res[5]
-                += q3_b - q3_a - 0.5 * (h * (dq3_a + dq3_b))
-                    - 0.08333333333333333 * (taze * (tGiw - t6Rh));
-            res[6]
-                += q4_b - q4_a - 0.5 * (h * (dq4_a + dq4_b))
-                    - 0.08333333333333333 * (taze * (tq9U - tCaH));
-            res[7] += q1_a * tf44 + q2_a * ttuE + q3_a * tdjb + q4_a * tewT;
+            res[3] += tVJM + q1_a * tVgx;
+            res[4] += tbhd + q2_a * tVgx;
+            res[5] += tUIw + q3_a * tVgx;
+            res[6] += tBwy + q4_a * tVgx;
+            res[7] += tpCT + (tTi5 + (t7D0 + tsgX));
             res[8] += n1_b - n1_a - 0.5 * (h * (-wx - wx));
             res[9] += n2_b - n2_a - 0.5 * (h * (-wy - wy));
             res[10] += n3_b - n3_a - 0.5 * (h * (-wz - wz));
             res[11]
-                += A * (2.0 * (q1_a * ttuE - q2_a * tf44 + q4_a * tdjb - q3_a * tewT));
+                += tEGu * tj3h + tgnh * tMbs + tRDw * tecI
+                    - (tEGu * tNxN + tgnh * tfua + tRDw * tmNd)
+                    + (r2_b * n3_b - r3_b * n2_b)
+                    - (tw9S * t6XV + tU33 * tKYL + tvMI * tf3J
+                        - (tw9S * tNxN + tU33 * tfua + tvMI * tmNd)
+                        + (r2_a * n3_a - r3_a * n2_a))
+                    - (r3_a * wy - r2_a * wz + (r3_b * wy - r2_b * wz)) * tl2T
+                    - (wy * tJOd - wz * t3vj - (wy * tI2k - wz * tmq1)) * txua;
             res[12]
-                += B
-                    * (2.0 * (-(q3_a * tf44) - q4_a * ttuE + q1_a * tdjb + q2_a * tewT));
+                += tpb5 * tj3h + tstG * tMbs + tzrF * tecI
+                    - (tpb5 * tNxN + tstG * tfua + tzrF * tmNd)
+                    + (r3_b * n1_b - r1_b * n3_b)
+                    - (tolC * t6XV + tO1L * tKYL + tplO * tf3J
+                        - (tolC * tNxN + tO1L * tfua + tplO * tmNd)
+                        + (r3_a * n1_a - r1_a * n3_a))
+                    - (r1_a * wz - r3_a * wx + (r1_b * wz - r3_b * wx)) * tl2T
+                    - (wz * tOse - wx * tJOd - (wz * t3gY - wx * tI2k)) * txua;
             res[13]
-                += C * (2.0 * (q3_a * ttuE - q4_a * tf44 - q2_a * tdjb + q1_a * tewT));
+                += t1ZL * tj3h + tnlL * tMbs + tOAp * tecI
+                    - (t1ZL * tNxN + tnlL * tfua + tOAp * tmNd)
+                    + (r1_b * n2_b - r2_b * n1_b)
+                    - (tnDl * t6XV + tU7U * tKYL + teRA * tf3J
+                        - (tnDl * tNxN + tU7U * tfua + teRA * tmNd)
+                        + (r1_a * n2_a - r2_a * n1_a))
+                    - (r2_a * wx - r1_a * wy + (r2_b * wx - r1_b * wy)) * tl2T
+                    - (wx * t3vj - wy * tOse - (wx * tmq1 - wy * t3gY)) * txua;
             block[0] += -1.0;
             block[3]
                 += -(0.5 * (h * tHzo))
@@ -9519,19 +8233,19 @@ pub mod element {
             block[10] += -(0.08333333333333333 * (taze * tkg0));
             block[14] += 1.0;
             block[17]
-                += -(0.5 * (h * (tRgH - t0BN)))
+                += -(0.5 * (h * te3j))
                     - 0.08333333333333333
                         * (taze * (tR1i + tRDw * tlrO - (tSde - tmut * tjpk)));
             block[18]
-                += -(0.5 * (h * (t93W - toNX)))
+                += -(0.5 * (h * t4Ss))
                     - 0.08333333333333333
                         * (taze * (tzjV + tRDw * teUb - (t912 - tmut * tvzM)));
             block[19]
-                += -(0.5 * (h * (tFri - tJxm)))
+                += -(0.5 * (h * tv7y))
                     - 0.08333333333333333
                         * (taze * (tbNk + tRDw * tgxK - (tS6L - tmut * twwY)));
             block[20]
-                += -(0.5 * (h * (tfk3 - tbIE)))
+                += -(0.5 * (h * thfU))
                     - 0.08333333333333333
                         * (taze * (tP72 + tRDw * tEFT - (txQN - tmut * t9dq)));
             block[21] += -(0.08333333333333333 * (taze * (t0BN - tRgH)));
@@ -9540,11 +8254,11 @@ pub mod element {
             block[24] += -(0.08333333333333333 * (taze * (tbIE - tfk3)));
             block[29] += -1.0;
             block[31]
-                += -(0.5 * (h * (-tfcj - t4j2)))
+                += -(0.5 * (h * tuc6))
                     - 0.08333333333333333
                         * (taze * (-(tEr6 * tSJQ) - tbKi - (tplO * twXX - t5re)));
             block[32]
-                += -(0.5 * (h * (-tf0N - tUwe)))
+                += -(0.5 * (h * t1Xd))
                     - 0.08333333333333333
                         * (taze * (-(tEr6 * tJxH) - tAjF - (tplO * tg7p - tdia)));
             block[33]
@@ -9561,19 +8275,19 @@ pub mod element {
             block[38] += -(0.08333333333333333 * (taze * tifM));
             block[43] += 1.0;
             block[45]
-                += -(0.5 * (h * (-t5Jk - tfk3)))
+                += -(0.5 * (h * tNCK))
                     - 0.08333333333333333
                         * (taze * (tzrF * tlrO - tP72 - (-(tLZp * tjpk) - txQN)));
             block[46]
-                += -(0.5 * (h * (-tFHl - tFri)))
+                += -(0.5 * (h * tSKZ))
                     - 0.08333333333333333
                         * (taze * (tzrF * teUb - tbNk - (-(tLZp * tvzM) - tS6L)));
             block[47]
-                += -(0.5 * (h * (t93W - tSql)))
+                += -(0.5 * (h * tqeH))
                     - 0.08333333333333333
                         * (taze * (tzjV + tzrF * tgxK - (t912 - tLZp * twwY)));
             block[48]
-                += -(0.5 * (h * (tRgH - t4VX)))
+                += -(0.5 * (h * tsOF))
                     - 0.08333333333333333
                         * (taze * (tR1i + tzrF * tEFT - (tSde - tLZp * t9dq)));
             block[49] += -(0.08333333333333333 * (taze * (tfk3 + t5Jk)));
@@ -9586,11 +8300,11 @@ pub mod element {
                     - 0.08333333333333333
                         * (taze * (tXIH - tTgW * tSJQ - (tjTl + teRA * twXX)));
             block[60]
-                += -(0.5 * (h * (-tBJO - td20)))
+                += -(0.5 * (h * tIoK))
                     - 0.08333333333333333
                         * (taze * (-(tTgW * tJxH) - tVtq - (teRA * tg7p - tg0b)));
             block[61]
-                += -(0.5 * (h * (-tK7k - t7yA)))
+                += -(0.5 * (h * tW40))
                     - 0.08333333333333333
                         * (taze * (-(tTgW * tyDk) - tezL - (teRA * t1DA - tIHn)));
             block[62]
@@ -9603,327 +8317,272 @@ pub mod element {
             block[66] += -(0.08333333333333333 * (taze * t3Lw));
             block[72] += 1.0;
             block[73]
-                += -(0.5 * (h * (tNgU - ttQ3)))
+                += -(0.5 * (h * t7mg))
                     - 0.08333333333333333
                         * (taze * (tl9b + tOAp * tlrO - (tGlF - t8gq * tjpk)));
             block[74]
-                += -(0.5 * (h * (-tzLE - tK9J)))
+                += -(0.5 * (h * tU5r))
                     - 0.08333333333333333
                         * (taze * (tOAp * teUb - tERf - (-(t8gq * tvzM) - tK8a)));
             block[75]
-                += -(0.5 * (h * (-t4oq - tVw6)))
+                += -(0.5 * (h * td2i))
                     - 0.08333333333333333
                         * (taze * (tOAp * tgxK - tLcU - (-(t8gq * twwY) - ttaq)));
             block[76]
-                += -(0.5 * (h * (tYsR - tOVX)))
+                += -(0.5 * (h * t3MZ))
                     - 0.08333333333333333
                         * (taze * (tw72 + tOAp * tEFT - (tPhc - t8gq * t9dq)));
             block[77] += -(0.08333333333333333 * (taze * (ttQ3 - tNgU)));
             block[78] += -(0.08333333333333333 * (taze * (tK9J + tzLE)));
             block[79] += -(0.08333333333333333 * (taze * (tVw6 + t4oq)));
             block[80] += -(0.08333333333333333 * (taze * (tOVX - tYsR)));
-            block[87] += -1.0 - 0.08333333333333333 * (taze * tCgI);
-            block[88] += -(0.08333333333333333 * (taze * tqWA));
-            block[89] += -(0.08333333333333333 * (taze * trkx));
-            block[90] += -(0.08333333333333333 * (taze * tQyg));
-            block[91] += tRZL - 0.08333333333333333 * (taze * tTNG);
-            block[92] += -(0.08333333333333333 * (taze * thhL));
-            block[93] += -(0.08333333333333333 * (taze * tnpk));
-            block[94] += -(0.08333333333333333 * (taze * ttsb));
-            block[95] += 0.08333333333333333 * (taze * tWw9);
-            block[96] += 0.08333333333333333 * (taze * tIwq);
-            block[97] += 0.08333333333333333 * (taze * tVY5);
-            block[101] += 1.0 - 0.08333333333333333 * (taze * (tPdO + tC2R));
-            block[102] += -(0.08333333333333333 * (taze * (tg9K + t8VJ)));
-            block[103] += -(0.08333333333333333 * (taze * (ty3N + t6rP)));
-            block[104] += -(0.08333333333333333 * (taze * (trRm + tk4c)));
-            block[105] += tRZL - 0.08333333333333333 * (taze * (tUFg + t8qV));
-            block[106] += -(0.08333333333333333 * (taze * (twCZ + tDCW)));
-            block[107] += -(0.08333333333333333 * (taze * (t3Vi + t4Ma)));
-            block[108] += -(0.08333333333333333 * (taze * (tb1P + tvSO)));
-            block[109] += -(0.08333333333333333 * (taze * t8YG));
-            block[110] += -(0.08333333333333333 * (taze * tuG2));
-            block[111] += -(0.08333333333333333 * (taze * tIdU));
-            block[115] += -(0.08333333333333333 * (taze * t4b5));
-            block[116] += -1.0 - 0.08333333333333333 * (taze * tdye);
-            block[117] += -(0.08333333333333333 * (taze * tDBc));
-            block[118] += -(0.08333333333333333 * (taze * td9d));
-            block[119] += -(0.08333333333333333 * (taze * twM7));
-            block[120] += tRZL - 0.08333333333333333 * (taze * t9TR);
-            block[121] += -(0.08333333333333333 * (taze * tlYM));
-            block[122] += -(0.08333333333333333 * (taze * tv6Y));
-            block[123] += -(0.08333333333333333 * (taze * tYXn));
-            block[124] += -(0.08333333333333333 * (taze * tu2V));
-            block[125] += -(0.08333333333333333 * (taze * tkDc));
-            block[129] += 0.08333333333333333 * (taze * tStN);
-            block[130] += 1.0 + 0.08333333333333333 * (taze * tjYV);
-            block[131] += 0.08333333333333333 * (taze * tRVd);
-            block[132] += 0.08333333333333333 * (taze * tf1B);
-            block[133] += 0.08333333333333333 * (taze * tPAg);
-            block[134] += 0.08333333333333333 * (taze * tZzv) - tl2T;
-            block[135] += 0.08333333333333333 * (taze * tnVN);
-            block[136] += 0.08333333333333333 * (taze * tBTr);
-            block[137] += 0.08333333333333333 * (taze * tefU);
-            block[138] += 0.08333333333333333 * (taze * tMwl);
-            block[139] += 0.08333333333333333 * (taze * tveL);
-            block[143] += -(0.08333333333333333 * (taze * tB4O));
-            block[144] += -(0.08333333333333333 * (taze * ttpe));
-            block[145] += -1.0 - 0.08333333333333333 * (taze * tTze);
-            block[146] += -(0.08333333333333333 * (taze * tb22));
-            block[147] += -(0.08333333333333333 * (taze * tisI));
-            block[148] += -(0.08333333333333333 * (taze * t0Ma));
-            block[149] += tRZL - 0.08333333333333333 * (taze * tV2y);
-            block[150] += -(0.08333333333333333 * (taze * tsAG));
-            block[151] += -(0.08333333333333333 * (taze * tSSI));
-            block[152] += -(0.08333333333333333 * (taze * t0Fm));
-            block[153] += -(0.08333333333333333 * (taze * tOI6));
-            block[157] += 0.08333333333333333 * (taze * t16a);
-            block[158] += 0.08333333333333333 * (taze * t4cZ);
-            block[159] += 1.0 + 0.08333333333333333 * (taze * tXXE);
-            block[160] += 0.08333333333333333 * (taze * tkOf);
-            block[161] += 0.08333333333333333 * (taze * tTB7);
-            block[162] += 0.08333333333333333 * (taze * tpMh);
-            block[163] += 0.08333333333333333 * (taze * tc7O) - tl2T;
-            block[164] += 0.08333333333333333 * (taze * tTdy);
-            block[165] += 0.08333333333333333 * (taze * tqJH);
-            block[166] += 0.08333333333333333 * (taze * tHRh);
-            block[167] += 0.08333333333333333 * (taze * tnXN);
-            block[171] += -(0.08333333333333333 * (taze * typg));
-            block[172] += -(0.08333333333333333 * (taze * tqvf));
-            block[173] += -(0.08333333333333333 * (taze * t3pT));
-            block[174] += -1.0 - 0.08333333333333333 * (taze * tbFE);
-            block[175] += -(0.08333333333333333 * (taze * tvey));
-            block[176] += -(0.08333333333333333 * (taze * tsvd));
-            block[177] += -(0.08333333333333333 * (taze * tCMO));
-            block[178] += tRZL - 0.08333333333333333 * (taze * tFbu);
-            block[179] += -(0.08333333333333333 * (taze * tcIu));
-            block[180] += -(0.08333333333333333 * (taze * tog4));
-            block[181] += -(0.08333333333333333 * (taze * tpTY));
-            block[185] += 0.08333333333333333 * (taze * t9nG);
-            block[186] += 0.08333333333333333 * (taze * tbNa);
-            block[187] += 0.08333333333333333 * (taze * tiQe);
-            block[188] += 1.0 + 0.08333333333333333 * (taze * t5BP);
-            block[189] += 0.08333333333333333 * (taze * trYJ);
-            block[190] += 0.08333333333333333 * (taze * t73W);
-            block[191] += 0.08333333333333333 * (taze * tzRt);
-            block[192] += 0.08333333333333333 * (taze * t0gZ) - tl2T;
-            block[193] += 0.08333333333333333 * (taze * tVrs);
-            block[194] += 0.08333333333333333 * (taze * tlFq);
-            block[195] += 0.08333333333333333 * (taze * twce);
-            block[199] += tf44 + q1_a * tiIL + q2_a * tJ4k + q3_a * tvHy + q4_a * tnf0;
-            block[200] += q1_a * t2tW + (ttuE + q2_a * tPOV) + q3_a * t9CJ + q4_a * tudK;
-            block[201] += q1_a * tYrP + q2_a * tbVf + (tdjb + q3_a * tnSV) + q4_a * tdhx;
-            block[202] += q1_a * tvay + q2_a * tGDe + q3_a * taTn + (tewT + q4_a * tkji);
-            block[203] += q1_a * tOlJ + q2_a * tjSu + q3_a * tKmP + q4_a * t07b;
-            block[204] += q1_a * tD8x + q2_a * tgfS + q3_a * t5LB + q4_a * t3Pv;
-            block[205] += q1_a * tjT7 + q2_a * tXoZ + q3_a * t2rI + q4_a * tagU;
-            block[206] += q1_a * tDIj + q2_a * t5MO + q3_a * t0CX + q4_a * tTN4;
-            block[207] += q1_a * tHtF + q2_a * t3R4 + q3_a * tLty + q4_a * tcYK;
-            block[208] += q1_a * tT4A + q2_a * tRjK + q3_a * txVZ + q4_a * tsXT;
-            block[209] += q1_a * tOYB + q2_a * t8ns + q3_a * tWER + q4_a * tgXm;
-            block[213] += q1_a * tqJu + q2_a * tFRW + q3_a * ta7s + q4_a * t0sj;
-            block[214] += q1_a * tbnU + q2_a * thqh + q3_a * t4hV + q4_a * tIUb;
-            block[215] += q1_a * tlR4 + q2_a * t2LS + q3_a * twyq + q4_a * tCOA;
-            block[216] += q1_a * tTFI + q2_a * tJW8 + q3_a * tlZQ + q4_a * tWMU;
-            block[217] += q1_a * t4oT + q2_a * toq5 + q3_a * t7qr + q4_a * t8EY;
-            block[218] += q1_a * tofu + q2_a * tiRN + q3_a * tD14 + q4_a * tTCh;
-            block[219] += q1_a * tB8P + q2_a * ttnO + q3_a * tO56 + q4_a * ti75;
-            block[220] += q1_a * tIqL + q2_a * tPdR + q3_a * tVtv + q4_a * twC3;
-            block[221] += q1_a * tx4G + q2_a * tLtZ + q3_a * tGoh + q4_a * tziv;
-            block[222] += q1_a * tIlK + q2_a * tSxI + q3_a * tELP + q4_a * tVZO;
-            block[223] += q1_a * tfEB + q2_a * tZaO + q3_a * tVCo + q4_a * tBVY;
+            block[87] += t49P + (tVgx + q1_a * tfZy);
+            block[88] += q1_a * tQsA - tuz8;
+            block[89] += q1_a * t27r - tdix;
+            block[90] += q1_a * t2JK - toY0;
+            block[91] += tQXg + q1_a * t4wr;
+            block[92] += q1_a * tBIH - tyXI;
+            block[93] += q1_a * tfnw - tWIu;
+            block[94] += -tKDT - q1_a * tBvF;
+            block[95] += tXBR + q1_a * tucm;
+            block[96] += t5Ju + q1_a * tLvk;
+            block[97] += tEkz + q1_a * tKZ3;
+            block[101] += tJRc + q1_a * t34D;
+            block[102] += q1_a * tDgx - tapY;
+            block[103] += q1_a * t4kI - tMyG;
+            block[104] += q1_a * tgbI - t5Gk;
+            block[105] += tTut - q1_a * tXTm;
+            block[106] += -tizO - q1_a * te7r;
+            block[107] += -tfbj - q1_a * t1AT;
+            block[108] += -twXh - q1_a * tpsx;
+            block[109] += -ttEc - q1_a * tjws;
+            block[110] += -tDhj - q1_a * ti9M;
+            block[111] += -tO5b - q1_a * tUjo;
+            block[115] += q2_a * tfZy - tAQP;
+            block[116] += tptx + (tVgx + q2_a * tQsA);
+            block[117] += q2_a * t27r - tSgQ;
+            block[118] += q2_a * t2JK - tn74;
+            block[119] += q2_a * t4wr - tfuE;
+            block[120] += t8K7 + q2_a * tBIH;
+            block[121] += q2_a * tfnw - t7z1;
+            block[122] += -t8UI - q2_a * tBvF;
+            block[123] += q2_a * tucm - tBYS;
+            block[124] += q2_a * tLvk - tPQZ;
+            block[125] += q2_a * tKZ3 - tLLl;
+            block[129] += ttU8 + q2_a * t34D;
+            block[130] += t8Xi + q2_a * tDgx;
+            block[131] += tYR5 + q2_a * t4kI;
+            block[132] += tK2a + q2_a * tgbI;
+            block[133] += twqV - q2_a * tXTm;
+            block[134] += tKBP - q2_a * te7r;
+            block[135] += to7b - q2_a * t1AT;
+            block[136] += tiiD - q2_a * tpsx;
+            block[137] += twVj - q2_a * tjws;
+            block[138] += tXoq - q2_a * ti9M;
+            block[139] += tlGA - q2_a * tUjo;
+            block[143] += q3_a * tfZy - tMdx;
+            block[144] += q3_a * tQsA - thFR;
+            block[145] += toQF + (tVgx + q3_a * t27r);
+            block[146] += q3_a * t2JK - tfmZ;
+            block[147] += q3_a * t4wr - tJDd;
+            block[148] += q3_a * tBIH - tAR5;
+            block[149] += tXiC + q3_a * tfnw;
+            block[150] += -tAjO - q3_a * tBvF;
+            block[151] += q3_a * tucm - tqR2;
+            block[152] += q3_a * tLvk - tMRq;
+            block[153] += q3_a * tKZ3 - tEcK;
+            block[157] += t68b + q3_a * t34D;
+            block[158] += tKgN + q3_a * tDgx;
+            block[159] += tplJ + q3_a * t4kI;
+            block[160] += tYJK + q3_a * tgbI;
+            block[161] += tF5O - q3_a * tXTm;
+            block[162] += tgDI - q3_a * te7r;
+            block[163] += tTcI - q3_a * t1AT;
+            block[164] += tNZU - q3_a * tpsx;
+            block[165] += tLNZ - q3_a * tjws;
+            block[166] += tixH - q3_a * ti9M;
+            block[167] += tA8N - q3_a * tUjo;
+            block[171] += q4_a * tfZy - tCc0;
+            block[172] += q4_a * tQsA - tPFM;
+            block[173] += q4_a * t27r - tN50;
+            block[174] += taf4 + (tVgx + q4_a * t2JK);
+            block[175] += q4_a * t4wr - t8fw;
+            block[176] += q4_a * tBIH - tFP9;
+            block[177] += q4_a * tfnw - tJ9x;
+            block[178] += tBdl - q4_a * tBvF;
+            block[179] += q4_a * tucm - tjst;
+            block[180] += q4_a * tLvk - tGwp;
+            block[181] += q4_a * tKZ3 - toGc;
+            block[185] += tNsR + q4_a * t34D;
+            block[186] += thDv + q4_a * tDgx;
+            block[187] += td35 + q4_a * t4kI;
+            block[188] += twfT + q4_a * tgbI;
+            block[189] += tSeV - q4_a * tXTm;
+            block[190] += tkI9 - q4_a * te7r;
+            block[191] += thvs - q4_a * t1AT;
+            block[192] += tlJl - q4_a * tpsx;
+            block[193] += tLFL - q4_a * tjws;
+            block[194] += tzYW - q4_a * ti9M;
+            block[195] += t5Ai - q4_a * tUjo;
+            block[213] += dq1_b;
+            block[214] += dq2_b;
+            block[215] += dq3_b;
+            block[216] += dq4_b;
+            block[217] += q1_b;
+            block[218] += q2_b;
+            block[219] += q3_b;
+            block[220] += q4_b;
             block[235] += -1.0;
             block[249] += 1.0;
             block[264] += -1.0;
             block[278] += 1.0;
             block[293] += -1.0;
             block[307] += 1.0;
+            block[309] += tpmt - n3_a;
+            block[310] += n2_a - tXgw;
             block[311]
-                += A
-                    * (2.0
-                        * (ttuE + q1_a * tJ4k - q2_a * tiIL + q4_a * tvHy
-                            - q3_a * tnf0));
+                += tNxN * tM5h - tu6S + tZZ8
+                    - (t6XV * tM5h + tw9S * t49f + (tU33 * tOvV - tpQK)
+                        + (tx2A + tvMI * tLsj)) - txua * (wy * t0gG - wz * tuc6);
             block[312]
-                += A
-                    * (2.0
-                        * (q1_a * tPOV - (tf44 + q2_a * t2tW) + q4_a * t9CJ
-                            - q3_a * tudK));
+                += tNxN * tcLJ + t7tA + toox
+                    - (t6XV * tcLJ - tw9S * tva1 + (tsRQ + tU33 * tV55)
+                        + (t8HY - tvMI * tQmw)) - txua * (wy * tIoK - wz * t1Xd);
             block[313]
-                += A
-                    * (2.0
-                        * (q1_a * tbVf - q2_a * tYrP + q4_a * tnSV
-                            - (tewT + q3_a * tdhx)));
+                += tp1h - tNxN * tWSA + t1ln
+                    - (-(t6XV * tWSA) - tw9S * tKEm + (tuFv - tU33 * tGO1)
+                        + (tV01 + tvMI * tB70)) - txua * (wy * tW40 - wz * tLqH);
             block[314]
-                += A
-                    * (2.0
-                        * (q1_a * tGDe - q2_a * tvay + (tdjb + q4_a * taTn)
-                            - q3_a * tkji));
-            block[315]
-                += A * (2.0 * (q1_a * tjSu - q2_a * tOlJ + q4_a * tKmP - q3_a * t07b));
-            block[316]
-                += A * (2.0 * (q1_a * tgfS - q2_a * tD8x + q4_a * t5LB - q3_a * t3Pv));
-            block[317]
-                += A * (2.0 * (q1_a * tXoZ - q2_a * tjT7 + q4_a * t2rI - q3_a * tagU));
-            block[318]
-                += A * (2.0 * (q1_a * t5MO - q2_a * tDIj + q4_a * t0CX - q3_a * tTN4));
-            block[319]
-                += A * (2.0 * (q1_a * t3R4 - q2_a * tHtF + q4_a * tLty - q3_a * tcYK));
-            block[320]
-                += A * (2.0 * (q1_a * tRjK - q2_a * tT4A + q4_a * txVZ - q3_a * tsXT));
-            block[321]
-                += A * (2.0 * (q1_a * t8ns - q2_a * tOYB + q4_a * tWER - q3_a * tgXm));
+                += -(tNxN * t2Yw) - tvdE + tBqh
+                    - (tw9S * tfzl - t6XV * t2Yw + (-tSKP - tU33 * tp9S)
+                        + (t9Zp - tvMI * tiyL)) - txua * (wy * t3Lw - wz * tifM);
+            block[315] += tvMI * t9NU - (-(tw9S * tBxJ) - tU33 * tCdY);
+            block[316] += -(tw9S * tRQB - tU33 * tdBP + tvMI * t2JP);
+            block[317] += tvMI * t28L - (tw9S * tqY3 + tU33 * tEmL);
+            block[318] += -(tU33 * tcJz - tw9S * t9GD + tvMI * t6Fn);
+            block[320] += r3_a;
+            block[321] += -r2_a;
+            block[323] += n3_b + tpmt;
+            block[324] += -n2_b - tXgw;
             block[325]
-                += A * (2.0 * (q1_a * tFRW - q2_a * tqJu + q4_a * ta7s - q3_a * t0sj));
+                += tj3h * tuSM + tEGu * tkPd + (tgnh * ty02 - tlRG)
+                    + (tiDj + tRDw * tlGy) - (tNxN * tuSM - t8CE + t0qA)
+                    - txua * (wz * tNCK - wy * t7mg);
             block[326]
-                += A * (2.0 * (q1_a * thqh - q2_a * tbnU + q4_a * t4hV - q3_a * tIUb));
+                += tj3h * tOYq - tEGu * tXHG + (tzrl + tgnh * tzZY)
+                    + (tAB1 - tRDw * tSsz) - (tNxN * tOYq + t6AD + t8Z1)
+                    - txua * (wz * tSKZ - wy * tU5r);
             block[327]
-                += A * (2.0 * (q1_a * t2LS - q2_a * tlR4 + q4_a * twyq - q3_a * tCOA));
+                += -(tj3h * tUXX) - tEGu * teJy + (tVfo - tgnh * tSXb)
+                    + (tfqK + tRDw * td70) - (tyjD - tNxN * tUXX + twVy)
+                    - txua * (wz * tqeH - wy * td2i);
             block[328]
-                += A * (2.0 * (q1_a * tJW8 - q2_a * tTFI + q4_a * tlZQ - q3_a * tWMU));
-            block[329]
-                += A * (2.0 * (q1_a * toq5 - q2_a * t4oT + q4_a * t7qr - q3_a * t8EY));
-            block[330]
-                += A * (2.0 * (q1_a * tiRN - q2_a * tofu + q4_a * tD14 - q3_a * tTCh));
-            block[331]
-                += A * (2.0 * (q1_a * ttnO - q2_a * tB8P + q4_a * tO56 - q3_a * ti75));
-            block[332]
-                += A * (2.0 * (q1_a * tPdR - q2_a * tIqL + q4_a * tVtv - q3_a * twC3));
-            block[333]
-                += A * (2.0 * (q1_a * tLtZ - q2_a * tx4G + q4_a * tGoh - q3_a * tziv));
-            block[334]
-                += A * (2.0 * (q1_a * tSxI - q2_a * tIlK + q4_a * tELP - q3_a * tVZO));
-            block[335]
-                += A * (2.0 * (q1_a * tZaO - q2_a * tfEB + q4_a * tVCo - q3_a * tBVY));
+                += tEGu * tjyQ - tj3h * tkTb + (-tfsZ - tgnh * tRHi)
+                    + (tIzK - tRDw * tGfo) - (-(tNxN * tkTb) - tA05 + tuc9)
+                    - txua * (wz * tsOF - wy * t3MZ);
+            block[329] += -(tEGu * teNe) - tgnh * tfEd - tRDw * ttyQ;
+            block[330] += tEGu * tkUw - tgnh * tlkX + tRDw * tDGO;
+            block[331] += tEGu * tC51 + tgnh * tTTG - tRDw * tfHR;
+            block[332] += tgnh * ttsK - tEGu * tqAH + tRDw * tFcm;
+            block[334] += -r3_b;
+            block[335] += r2_b;
+            block[336] += n3_a - tpmt;
+            block[338] += tmXM - n1_a;
             block[339]
-                += B
-                    * (2.0
-                        * (-(q3_a * tiIL) - q4_a * tJ4k + (tdjb + q1_a * tvHy)
-                            + q2_a * tnf0));
+                += tSPh + tfua * tM5h - tBqh
+                    - (t6nk + tolC * t49f + (tKYL * tM5h + tO1L * tOvV)
+                        + (tplO * tLsj - t9Zp)) - txua * (wz * tHzo - wx * t0gG);
             block[340]
-                += B
-                    * (2.0
-                        * (-(q3_a * t2tW) - q4_a * tPOV + q1_a * t9CJ
-                            + (tewT + q2_a * tudK)));
+                += tRJa - tfua * tcLJ - t1ln
+                    - (tx7N - tolC * tva1 + (tO1L * tV55 - tKYL * tcLJ)
+                        + (-tV01 - tplO * tQmw)) - txua * (wz * teGl - wx * tIoK);
             block[341]
-                += B
-                    * (2.0
-                        * (-(tf44 + q3_a * tYrP) - q4_a * tbVf + q1_a * tnSV
-                            + q2_a * tdhx));
+                += toox + (t5Wr + tfua * tWSA)
+                    - (tVqT - tolC * tKEm + (tKYL * tWSA - tO1L * tGO1)
+                        + (t8HY + tplO * tB70)) - txua * (wz * tyJC - wx * tW40);
             block[342]
-                += B
-                    * (2.0
-                        * (-(q3_a * tvay) - (ttuE + q4_a * tGDe) + q1_a * taTn
-                            + q2_a * tkji));
-            block[343]
-                += B
-                    * (2.0 * (-(q3_a * tOlJ) - q4_a * tjSu + q1_a * tKmP + q2_a * t07b));
-            block[344]
-                += B
-                    * (2.0 * (-(q3_a * tD8x) - q4_a * tgfS + q1_a * t5LB + q2_a * t3Pv));
-            block[345]
-                += B
-                    * (2.0 * (-(q3_a * tjT7) - q4_a * tXoZ + q1_a * t2rI + q2_a * tagU));
-            block[346]
-                += B
-                    * (2.0 * (-(q3_a * tDIj) - q4_a * t5MO + q1_a * t0CX + q2_a * tTN4));
-            block[347]
-                += B
-                    * (2.0 * (-(q3_a * tHtF) - q4_a * t3R4 + q1_a * tLty + q2_a * tcYK));
-            block[348]
-                += B
-                    * (2.0 * (-(q3_a * tT4A) - q4_a * tRjK + q1_a * txVZ + q2_a * tsXT));
-            block[349]
-                += B
-                    * (2.0 * (-(q3_a * tOYB) - q4_a * t8ns + q1_a * tWER + q2_a * tgXm));
+                += tZZ8 + (tVvC - tfua * t2Yw)
+                    - (tNPN + tolC * tfzl + (-(tKYL * t2Yw) - tO1L * tp9S)
+                        + (tx2A - tplO * tiyL)) - txua * (wz * tkg0 - wx * t3Lw);
+            block[343] += tplO * t9NU - (-(tolC * tBxJ) - tO1L * tCdY);
+            block[344] += -(tolC * tRQB - tO1L * tdBP + tplO * t2JP);
+            block[345] += tplO * t28L - (tolC * tqY3 + tO1L * tEmL);
+            block[346] += -(tO1L * tcJz - tolC * t9GD + tplO * t6Fn);
+            block[347] += -r3_a;
+            block[349] += r1_a;
+            block[350] += -n3_b - tpmt;
+            block[352] += n1_b + tmXM;
             block[353]
-                += B
-                    * (2.0 * (-(q3_a * tqJu) - q4_a * tFRW + q1_a * ta7s + q2_a * t0sj));
+                += tBnP + tpb5 * tkPd + (tMbs * tuSM + tstG * ty02)
+                    + (tzrF * tlGy - tIzK) - (t4P1 + tfua * tuSM - tuc9)
+                    - txua * (wx * t7mg - wz * te3j);
             block[354]
-                += B
-                    * (2.0 * (-(q3_a * tbnU) - q4_a * thqh + q1_a * t4hV + q2_a * tIUb));
+                += tp0s - tpb5 * tXHG + (tstG * tzZY - tMbs * tOYq)
+                    + (-tfqK - tzrF * tSsz) - (tMGI - tfua * tOYq - twVy)
+                    - txua * (wx * tU5r - wz * t4Ss);
             block[355]
-                += B
-                    * (2.0 * (-(q3_a * tlR4) - q4_a * t2LS + q1_a * twyq + q2_a * tCOA));
+                += tRbv - tpb5 * teJy + (tMbs * tUXX - tstG * tSXb)
+                    + (tAB1 + tzrF * td70) - (t8Z1 + (tiyp + tfua * tUXX))
+                    - txua * (wx * td2i - wz * tv7y);
             block[356]
-                += B
-                    * (2.0 * (-(q3_a * tTFI) - q4_a * tJW8 + q1_a * tlZQ + q2_a * tWMU));
-            block[357]
-                += B
-                    * (2.0 * (-(q3_a * t4oT) - q4_a * toq5 + q1_a * t7qr + q2_a * t8EY));
-            block[358]
-                += B
-                    * (2.0 * (-(q3_a * tofu) - q4_a * tiRN + q1_a * tD14 + q2_a * tTCh));
-            block[359]
-                += B
-                    * (2.0 * (-(q3_a * tB8P) - q4_a * ttnO + q1_a * tO56 + q2_a * ti75));
-            block[360]
-                += B
-                    * (2.0 * (-(q3_a * tIqL) - q4_a * tPdR + q1_a * tVtv + q2_a * twC3));
-            block[361]
-                += B
-                    * (2.0 * (-(q3_a * tx4G) - q4_a * tLtZ + q1_a * tGoh + q2_a * tziv));
-            block[362]
-                += B
-                    * (2.0 * (-(q3_a * tIlK) - q4_a * tSxI + q1_a * tELP + q2_a * tVZO));
-            block[363]
-                += B
-                    * (2.0 * (-(q3_a * tfEB) - q4_a * tZaO + q1_a * tVCo + q2_a * tBVY));
+                += tvOo + tpb5 * tjyQ + (-(tMbs * tkTb) - tstG * tRHi)
+                    + (tiDj - tzrF * tGfo) - (t0qA + (tE3x - tfua * tkTb))
+                    - txua * (wx * t3MZ - wz * thfU);
+            block[357] += -(tpb5 * teNe) - tstG * tfEd - tzrF * ttyQ;
+            block[358] += tpb5 * tkUw - tstG * tlkX + tzrF * tDGO;
+            block[359] += tpb5 * tC51 + tstG * tTTG - tzrF * tfHR;
+            block[360] += tstG * ttsK - tpb5 * tqAH + tzrF * tFcm;
+            block[361] += r3_b;
+            block[363] += -r1_b;
+            block[364] += tXgw - n2_a;
+            block[365] += n1_a - tmXM;
             block[367]
-                += C
-                    * (2.0
-                        * (q3_a * tJ4k - q4_a * tiIL - q2_a * tvHy
-                            + (tewT + q1_a * tnf0)));
+                += tp1h - tRJa + tmNd * tM5h
+                    - (tnDl * t49f - tx7N + (tuFv + tU7U * tOvV)
+                        + (tf3J * tM5h + teRA * tLsj)) - txua * (wx * tuc6 - wy * tHzo);
             block[368]
-                += C
-                    * (2.0
-                        * (q3_a * tPOV - q4_a * t2tW - (tdjb + q2_a * t9CJ)
-                            + q1_a * tudK));
+                += tvdE + tSPh - tmNd * tcLJ
+                    - (t6nk - tnDl * tva1 + (tSKP + tU7U * tV55)
+                        + (-(tf3J * tcLJ) - teRA * tQmw))
+                    - txua * (wx * t1Xd - wy * teGl);
             block[369]
-                += C
-                    * (2.0
-                        * (ttuE + q3_a * tbVf - q4_a * tYrP - q2_a * tnSV
-                            + q1_a * tdhx));
+                += tu6S - tVvC - tmNd * tWSA
+                    - (-tNPN - tnDl * tKEm + (tpQK - tU7U * tGO1)
+                        + (teRA * tB70 - tf3J * tWSA)) - txua * (wx * tLqH - wy * tyJC);
             block[370]
-                += C
-                    * (2.0
-                        * (q3_a * tGDe - (tf44 + q4_a * tvay) - q2_a * taTn
-                            + q1_a * tkji));
-            block[371]
-                += C * (2.0 * (q3_a * tjSu - q4_a * tOlJ - q2_a * tKmP + q1_a * t07b));
-            block[372]
-                += C * (2.0 * (q3_a * tgfS - q4_a * tD8x - q2_a * t5LB + q1_a * t3Pv));
-            block[373]
-                += C * (2.0 * (q3_a * tXoZ - q4_a * tjT7 - q2_a * t2rI + q1_a * tagU));
-            block[374]
-                += C * (2.0 * (q3_a * t5MO - q4_a * tDIj - q2_a * t0CX + q1_a * tTN4));
-            block[375]
-                += C * (2.0 * (q3_a * t3R4 - q4_a * tHtF - q2_a * tLty + q1_a * tcYK));
-            block[376]
-                += C * (2.0 * (q3_a * tRjK - q4_a * tT4A - q2_a * txVZ + q1_a * tsXT));
-            block[377]
-                += C * (2.0 * (q3_a * t8ns - q4_a * tOYB - q2_a * tWER + q1_a * tgXm));
+                += t7tA + t5Wr + tmNd * t2Yw
+                    - (tVqT + tnDl * tfzl + (tsRQ - tU7U * tp9S)
+                        + (tf3J * t2Yw - teRA * tiyL)) - txua * (wx * tifM - wy * tkg0);
+            block[371] += teRA * t9NU - (-(tnDl * tBxJ) - tU7U * tCdY);
+            block[372] += -(tnDl * tRQB - tU7U * tdBP + teRA * t2JP);
+            block[373] += teRA * t28L - (tnDl * tqY3 + tU7U * tEmL);
+            block[374] += -(tU7U * tcJz - tnDl * t9GD + teRA * t6Fn);
+            block[375] += r2_a;
+            block[376] += -r1_a;
+            block[378] += n2_b + tXgw;
+            block[379] += -n1_b - tmXM;
             block[381]
-                += C * (2.0 * (q3_a * tFRW - q4_a * tqJu - q2_a * ta7s + q1_a * t0sj));
+                += t1ZL * tkPd - tp0s + (tVfo + tnlL * ty02)
+                    + (tecI * tuSM + tOAp * tlGy) - (tyjD - tMGI + tmNd * tuSM)
+                    - txua * (wy * te3j - wx * tNCK);
             block[382]
-                += C * (2.0 * (q3_a * thqh - q4_a * tbnU - q2_a * t4hV + q1_a * tIUb));
+                += tBnP - t1ZL * tXHG + (tfsZ + tnlL * tzZY)
+                    + (-(tecI * tOYq) - tOAp * tSsz) - (tA05 + t4P1 - tmNd * tOYq)
+                    - txua * (wy * t4Ss - wx * tSKZ);
             block[383]
-                += C * (2.0 * (q3_a * t2LS - q4_a * tlR4 - q2_a * twyq + q1_a * tCOA));
+                += -tvOo - t1ZL * teJy + (tlRG - tnlL * tSXb)
+                    + (tOAp * td70 - tecI * tUXX) - (t8CE - tE3x - tmNd * tUXX)
+                    - txua * (wy * tv7y - wx * tqeH);
             block[384]
-                += C * (2.0 * (q3_a * tJW8 - q4_a * tTFI - q2_a * tlZQ + q1_a * tWMU));
-            block[385]
-                += C * (2.0 * (q3_a * toq5 - q4_a * t4oT - q2_a * t7qr + q1_a * t8EY));
-            block[386]
-                += C * (2.0 * (q3_a * tiRN - q4_a * tofu - q2_a * tD14 + q1_a * tTCh));
-            block[387]
-                += C * (2.0 * (q3_a * ttnO - q4_a * tB8P - q2_a * tO56 + q1_a * ti75));
-            block[388]
-                += C * (2.0 * (q3_a * tPdR - q4_a * tIqL - q2_a * tVtv + q1_a * twC3));
-            block[389]
-                += C * (2.0 * (q3_a * tLtZ - q4_a * tx4G - q2_a * tGoh + q1_a * tziv));
-            block[390]
-                += C * (2.0 * (q3_a * tSxI - q4_a * tIlK - q2_a * tELP + q1_a * tVZO));
-            block[391]
-                += C * (2.0 * (q3_a * tZaO - q4_a * tfEB - q2_a * tVCo + q1_a * tBVY));
+                += tRbv + t1ZL * tjyQ + (tzrl - tnlL * tRHi)
+                    + (tecI * tkTb - tOAp * tGfo) - (t6AD + tiyp + tmNd * tkTb)
+                    - txua * (wy * thfU - wx * tsOF);
+            block[385] += -(t1ZL * teNe) - tnlL * tfEd - tOAp * ttyQ;
+            block[386] += t1ZL * tkUw - tnlL * tlkX + tOAp * tDGO;
+            block[387] += t1ZL * tC51 + tnlL * tTTG - tOAp * tfHR;
+            block[388] += tnlL * ttsK - t1ZL * tqAH + tOAp * tFcm;
+            block[389] += -r2_b;
+            block[390] += r1_b;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -9971,7 +8630,8 @@ pub mod element {
             let t2Tz = tqrs + tEMx;
             let tqtG = q3_a * q3_a;
             let t2lP = q4_a * q4_a;
-            let tQGT = 1.0 / (t2Tz + tqtG + t2lP);
+            let tmVX = t2Tz + tqtG + t2lP;
+            let tQGT = 1.0 / tmVX;
             let tw9S = t2Tz - tqtG - t2lP;
             let tB3w = q2_a * q3_a;
             let t92L = q1_a * q4_a;
@@ -9988,6 +8648,9 @@ pub mod element {
             let tnDl = 2.0 * (tMrt - tuZw);
             let tU7U = 2.0 * (tZ6l + t9lc);
             let teRA = t2lP + (tX0Z - tqtG);
+            let tOse = tQGT * tvMI;
+            let t3vj = tQGT * tplO;
+            let tJOd = tQGT * teRA;
             let tEzE = q2_a * dq1_a;
             let t7FI = q1_a * dq2_a;
             let tbiL = q4_a * dq3_a;
@@ -9998,89 +8661,37 @@ pub mod element {
             let tOwi = q1_a * dq3_a;
             let teUN = q2_a * dq4_a;
             let tEPJ = 2.0 * (-tRS1 - t0OI + tOwi + teUN);
-            let tMY7 = q4_a * dq1_a;
-            let tNca = q3_a * dq2_a;
-            let t1qx = q2_a * dq3_a;
-            let tTtR = q1_a * dq4_a;
-            let tdXl = 2.0 * (tNca - tMY7 - t1qx + tTtR);
+            let tdXl = 2.0 * (q3_a * dq2_a - q4_a * dq1_a - q2_a * dq3_a + q1_a * dq4_a);
             let tj1C = tQGT * tCGe;
             let ty2F = tQGT * tEPJ;
             let tnBS = tQGT * tdXl;
-            let tenb = n1_a * tw9S + n2_a * tolC + n3_a * tnDl;
-            let tZbf = n1_a * tU33 + n2_a * tO1L + n3_a * tU7U;
             let tbVH = A * (tj1C - w01);
             let tCJ9 = B * (ty2F - w02);
             let tTFY = C * (tnBS - w03);
             let t3lw = 1.0 / A;
-            let tHFo = (tQGT * tZbf + (tnBS * tCJ9 - ty2F * tTFY)) * t3lw;
+            let tHFo = (tQGT * (n1_a * tU33 + n2_a * tO1L + n3_a * tU7U)
+                + (tnBS * tCJ9 - ty2F * tTFY)) * t3lw;
             let tMYA = 1.0 / B;
-            let tdIb = (tj1C * tTFY - tnBS * tbVH - tQGT * tenb) * tMYA;
+            let tdIb = (tj1C * tTFY - tnBS * tbVH
+                - tQGT * (n1_a * tw9S + n2_a * tolC + n3_a * tnDl)) * tMYA;
             let twu4 = 1.0 / C;
             let t3RI = (ty2F * tbVH - tj1C * tCJ9) * twu4;
-            let tUiX = -(0.5 * (dq2_a * tj1C + dq3_a * ty2F + dq4_a * tnBS))
-                - 0.5 * (q2_a * tHFo + q3_a * tdIb + q4_a * t3RI);
-            let tJze = 0.5 * (dq3_a * tnBS - dq4_a * ty2F + dq1_a * tj1C)
-                + 0.5 * (q3_a * t3RI - q4_a * tdIb + q1_a * tHFo);
-            let tGiw = 0.5 * (dq4_a * tj1C - dq2_a * tnBS + dq1_a * ty2F)
-                + 0.5 * (q4_a * tHFo - q2_a * t3RI + q1_a * tdIb);
-            let tq9U = 0.5 * (dq2_a * ty2F - dq3_a * tj1C + dq1_a * tnBS)
-                + 0.5 * (q2_a * tdIb - q3_a * tHFo + q1_a * t3RI);
             let tjRm = q1_a * dq1_a;
             let te4b = tjRm + tjRm;
             let tAJO = q2_a * dq2_a;
             let tA1V = tAJO + tAJO;
-            let tTMz = te4b + tA1V;
             let tiya = q3_a * dq3_a;
             let tY7f = tiya + tiya;
             let tEQD = q4_a * dq4_a;
             let tYhd = tEQD + tEQD;
-            let t3lP = tQGT * (tTMz + tY7f + tYhd) * tQGT;
-            let tiKY = t0OI + teUN;
-            let t7N4 = tRS1 + tOwi;
-            let taOv = tbiL + tXzY;
-            let tiXe = tEzE + t7FI;
-            let tIsv = te4b - tA1V;
-            let tAWa = dq1_a * dq2_a;
-            let tbqQ = dq3_a * dq4_a;
-            let tXYN = tQGT
-                * (2.0
-                    * (tAWa + q1_a * tJze - (tAWa + q2_a * tUiX) + (tbqQ + q4_a * tGiw)
-                        - (tbqQ + q3_a * tq9U))) - tCGe * t3lP;
-            let ttBd = dq1_a * dq3_a;
-            let tkgQ = dq2_a * dq4_a;
-            let tKPk = tQGT
-                * (2.0
-                    * (-(ttBd + q3_a * tUiX) - (tkgQ + q4_a * tJze)
-                        + (ttBd + q1_a * tGiw) + (tkgQ + q2_a * tq9U))) - tEPJ * t3lP;
-            let t9zS = dq2_a * dq3_a;
-            let tIWY = dq1_a * dq4_a;
-            let tllq = tQGT
-                * (2.0
-                    * (t9zS + q3_a * tJze - (tIWY + q4_a * tUiX) - (t9zS + q2_a * tGiw)
-                        + (tIWY + q1_a * tq9U))) - tdXl * t3lP;
-            let tOiC = tNca + t1qx;
-            let tmPh = tMY7 + tTtR;
-            let thgR = B * tKPk;
-            let tNm5 = C * tllq;
-            let tA7S = (tQGT
-                * (n1_a * (2.0 * (tOiC - tmPh)) - wx * tU33
-                    + (n2_a * (tY7f + tIsv - tYhd) - wy * tO1L)
-                    + (n3_a * (2.0 * (taOv + tiXe)) - wz * tU7U)) - tZbf * t3lP
-                + (tCJ9 * tllq + tnBS * thgR - (tTFY * tKPk + ty2F * tNm5))) * t3lw;
-            let tQyC = A * tXYN;
-            let tnUL = (tTFY * tXYN + tj1C * tNm5 - (tbVH * tllq + tnBS * tQyC)
-                - (tQGT
-                    * (n1_a * (tTMz - tY7f - tYhd) - wx * tw9S
-                        + (n2_a * (2.0 * (tOiC + tmPh)) - wy * tolC)
-                        + (n3_a * (2.0 * (tiKY - t7N4)) - wz * tnDl)) - tenb * t3lP))
-                * tMYA;
-            let tAnZ = (tbVH * tKPk + ty2F * tQyC - (tCJ9 * tXYN + tj1C * thgR)) * twu4;
+            let t3lP = tQGT * (te4b + tA1V + tY7f + tYhd) * tQGT;
             let t27s = q1_b * q1_b;
             let tUMH = q2_b * q2_b;
             let thQd = t27s + tUMH;
             let tqTF = q3_b * q3_b;
             let tQEe = q4_b * q4_b;
-            let tcLP = 1.0 / (thQd + tqTF + tQEe);
+            let tWBb = thQd + tqTF + tQEe;
+            let tcLP = 1.0 / tWBb;
             let tEGu = thQd - tqTF - tQEe;
             let tEEJ = q2_b * q3_b;
             let t3Ej = q1_b * q4_b;
@@ -10097,6 +8708,9 @@ pub mod element {
             let t1ZL = 2.0 * (tO9D - tZzI);
             let tnlL = 2.0 * (t0gK + tLES);
             let tOAp = tQEe + (tsBk - tqTF);
+            let t3gY = tcLP * tRDw;
+            let tmq1 = tcLP * tzrF;
+            let tI2k = tcLP * tOAp;
             let tQve = q2_b * dq1_b;
             let tpLD = q1_b * dq2_b;
             let t70d = q4_b * dq3_b;
@@ -10107,182 +8721,124 @@ pub mod element {
             let tGla = q1_b * dq3_b;
             let thEy = q2_b * dq4_b;
             let tt11 = 2.0 * (-tK87 - toGn + tGla + thEy);
-            let taYj = q4_b * dq1_b;
-            let tgaS = q3_b * dq2_b;
-            let tHkE = q2_b * dq3_b;
-            let tO6Y = q1_b * dq4_b;
-            let tIix = 2.0 * (tgaS - taYj - tHkE + tO6Y);
+            let tIix = 2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b);
             let tk9E = tcLP * tTeX;
             let t4Y2 = tcLP * tt11;
             let tuLb = tcLP * tIix;
-            let tEdq = n1_b * tEGu + n2_b * tpb5 + n3_b * t1ZL;
-            let tHi0 = n1_b * tgnh + n2_b * tstG + n3_b * tnlL;
             let txLV = A * (tk9E - w01);
             let tVj9 = B * (t4Y2 - w02);
             let teqK = C * (tuLb - w03);
-            let t1zH = (tcLP * tHi0 + (tuLb * tVj9 - t4Y2 * teqK)) * t3lw;
-            let tDuZ = (tk9E * teqK - tuLb * txLV - tcLP * tEdq) * tMYA;
+            let t1zH = (tcLP * (n1_b * tgnh + n2_b * tstG + n3_b * tnlL)
+                + (tuLb * tVj9 - t4Y2 * teqK)) * t3lw;
+            let tDuZ = (tk9E * teqK - tuLb * txLV
+                - tcLP * (n1_b * tEGu + n2_b * tpb5 + n3_b * t1ZL)) * tMYA;
             let toBl = (t4Y2 * txLV - tk9E * tVj9) * twu4;
-            let tbTP = -(0.5 * (dq2_b * tk9E + dq3_b * t4Y2 + dq4_b * tuLb))
-                - 0.5 * (q2_b * t1zH + q3_b * tDuZ + q4_b * toBl);
-            let t5fn = 0.5 * (dq3_b * tuLb - dq4_b * t4Y2 + dq1_b * tk9E)
-                + 0.5 * (q3_b * toBl - q4_b * tDuZ + q1_b * t1zH);
-            let t6Rh = 0.5 * (dq4_b * tk9E - dq2_b * tuLb + dq1_b * t4Y2)
-                + 0.5 * (q4_b * t1zH - q2_b * toBl + q1_b * tDuZ);
-            let tCaH = 0.5 * (dq2_b * t4Y2 - dq3_b * tk9E + dq1_b * tuLb)
-                + 0.5 * (q2_b * tDuZ - q3_b * t1zH + q1_b * toBl);
             let t7D0 = q1_b * dq1_b;
             let t4dr = t7D0 + t7D0;
             let tsgX = q2_b * dq2_b;
             let tiEp = tsgX + tsgX;
-            let tuPu = t4dr + tiEp;
             let tTi5 = q3_b * dq3_b;
             let t4jG = tTi5 + tTi5;
             let tpCT = q4_b * dq4_b;
             let ts9z = tpCT + tpCT;
-            let tWUz = tcLP * (tuPu + t4jG + ts9z) * tcLP;
-            let tiS8 = toGn + thEy;
-            let tXu6 = tK87 + tGla;
-            let tji8 = t70d + tzni;
-            let tp9D = tQve + tpLD;
-            let thP5 = t4dr - tiEp;
-            let ti2l = dq1_b * dq2_b;
-            let tozW = dq3_b * dq4_b;
-            let tlcu = tcLP
-                * (2.0
-                    * (ti2l + q1_b * t5fn - (ti2l + q2_b * tbTP) + (tozW + q4_b * t6Rh)
-                        - (tozW + q3_b * tCaH))) - tTeX * tWUz;
-            let tRaP = dq1_b * dq3_b;
-            let t7j8 = dq2_b * dq4_b;
-            let tpb7 = tcLP
-                * (2.0
-                    * (-(tRaP + q3_b * tbTP) - (t7j8 + q4_b * t5fn)
-                        + (tRaP + q1_b * t6Rh) + (t7j8 + q2_b * tCaH))) - tt11 * tWUz;
-            let tN3o = dq2_b * dq3_b;
-            let tJVD = dq1_b * dq4_b;
-            let t6EC = tcLP
-                * (2.0
-                    * (tN3o + q3_b * t5fn - (tJVD + q4_b * tbTP) - (tN3o + q2_b * t6Rh)
-                        + (tJVD + q1_b * tCaH))) - tIix * tWUz;
-            let thuK = tgaS + tHkE;
-            let tbgC = taYj + tO6Y;
-            let tugf = B * tpb7;
-            let tQc9 = C * t6EC;
-            let tVUQ = (tcLP
-                * (n1_b * (2.0 * (thuK - tbgC)) - wx * tgnh
-                    + (n2_b * (t4jG + thP5 - ts9z) - wy * tstG)
-                    + (n3_b * (2.0 * (tji8 + tp9D)) - wz * tnlL)) - tHi0 * tWUz
-                + (tVj9 * t6EC + tuLb * tugf - (teqK * tpb7 + t4Y2 * tQc9))) * t3lw;
-            let tWMe = A * tlcu;
-            let t8Vq = (teqK * tlcu + tk9E * tQc9 - (txLV * t6EC + tuLb * tWMe)
-                - (tcLP
-                    * (n1_b * (tuPu - t4jG - ts9z) - wx * tEGu
-                        + (n2_b * (2.0 * (thuK + tbgC)) - wy * tpb5)
-                        + (n3_b * (2.0 * (tiS8 - tXu6)) - wz * t1ZL)) - tEdq * tWUz))
-                * tMYA;
-            let ttwA = (txLV * tpb7 + t4Y2 * tWMe - (tVj9 * tlcu + tk9E * tugf)) * twu4;
+            let tWUz = tcLP * (t4dr + tiEp + t4jG + ts9z) * tcLP;
             let taze = h * h;
-            let tf44 = dq1_b - dq1_a - 0.5 * (h * (tUiX + tbTP))
+            let tVJM = q1_b - q1_a - 0.5 * (h * (dq1_a + dq1_b))
                 - 0.08333333333333333
                     * (taze
-                        * (-(0.5
-                            * (tj1C * tJze + dq2_a * tXYN + (ty2F * tGiw + dq3_a * tKPk)
-                                + (tnBS * tq9U + dq4_a * tllq)))
-                            - 0.5
-                                * (dq2_a * tHFo + q2_a * tA7S + (dq3_a * tdIb + q3_a * tnUL)
-                                    + (dq4_a * t3RI + q4_a * tAnZ))
-                            - (-(0.5
-                                * (tk9E * t5fn + dq2_b * tlcu + (t4Y2 * t6Rh + dq3_b * tpb7)
-                                    + (tuLb * tCaH + dq4_b * t6EC)))
-                                - 0.5
-                                    * (dq2_b * t1zH + q2_b * tVUQ + (dq3_b * tDuZ + q3_b * t8Vq)
-                                        + (dq4_b * toBl + q4_b * ttwA)))));
-            let ttuE = dq2_b - dq2_a - 0.5 * (h * (tJze + t5fn))
+                        * (-(0.5 * (dq2_a * tj1C + dq3_a * ty2F + dq4_a * tnBS))
+                            - 0.5 * (q2_a * tHFo + q3_a * tdIb + q4_a * t3RI)
+                            - (-(0.5 * (dq2_b * tk9E + dq3_b * t4Y2 + dq4_b * tuLb))
+                                - 0.5 * (q2_b * t1zH + q3_b * tDuZ + q4_b * toBl))));
+            let tbhd = q2_b - q2_a - 0.5 * (h * (dq2_a + dq2_b))
                 - 0.08333333333333333
                     * (taze
-                        * (0.5
-                            * (tnBS * tGiw + dq3_a * tllq - (ty2F * tq9U + dq4_a * tKPk)
-                                + (tj1C * tUiX + dq1_a * tXYN))
-                            + 0.5
-                                * (dq3_a * t3RI + q3_a * tAnZ - (dq4_a * tdIb + q4_a * tnUL)
-                                    + (dq1_a * tHFo + q1_a * tA7S))
-                            - (0.5
-                                * (tuLb * t6Rh + dq3_b * t6EC - (t4Y2 * tCaH + dq4_b * tpb7)
-                                    + (tk9E * tbTP + dq1_b * tlcu))
-                                + 0.5
-                                    * (dq3_b * toBl + q3_b * ttwA - (dq4_b * tDuZ + q4_b * t8Vq)
-                                        + (dq1_b * t1zH + q1_b * tVUQ)))));
-            let tdjb = dq3_b - dq3_a - 0.5 * (h * (tGiw + t6Rh))
+                        * (0.5 * (dq3_a * tnBS - dq4_a * ty2F + dq1_a * tj1C)
+                            + 0.5 * (q3_a * t3RI - q4_a * tdIb + q1_a * tHFo)
+                            - (0.5 * (dq3_b * tuLb - dq4_b * t4Y2 + dq1_b * tk9E)
+                                + 0.5 * (q3_b * toBl - q4_b * tDuZ + q1_b * t1zH))));
+            let tUIw = q3_b - q3_a - 0.5 * (h * (dq3_a + dq3_b))
                 - 0.08333333333333333
                     * (taze
-                        * (0.5
-                            * (tj1C * tq9U + dq4_a * tXYN - (tnBS * tJze + dq2_a * tllq)
-                                + (ty2F * tUiX + dq1_a * tKPk))
-                            + 0.5
-                                * (dq4_a * tHFo + q4_a * tA7S - (dq2_a * t3RI + q2_a * tAnZ)
-                                    + (dq1_a * tdIb + q1_a * tnUL))
-                            - (0.5
-                                * (tk9E * tCaH + dq4_b * tlcu - (tuLb * t5fn + dq2_b * t6EC)
-                                    + (t4Y2 * tbTP + dq1_b * tpb7))
-                                + 0.5
-                                    * (dq4_b * t1zH + q4_b * tVUQ - (dq2_b * toBl + q2_b * ttwA)
-                                        + (dq1_b * tDuZ + q1_b * t8Vq)))));
-            let tewT = dq4_b - dq4_a - 0.5 * (h * (tq9U + tCaH))
+                        * (0.5 * (dq4_a * tj1C - dq2_a * tnBS + dq1_a * ty2F)
+                            + 0.5 * (q4_a * tHFo - q2_a * t3RI + q1_a * tdIb)
+                            - (0.5 * (dq4_b * tk9E - dq2_b * tuLb + dq1_b * t4Y2)
+                                + 0.5 * (q4_b * t1zH - q2_b * toBl + q1_b * tDuZ))));
+            let tBwy = q4_b - q4_a - 0.5 * (h * (dq4_a + dq4_b))
                 - 0.08333333333333333
                     * (taze
-                        * (0.5
-                            * (ty2F * tJze + dq2_a * tKPk - (tj1C * tGiw + dq3_a * tXYN)
-                                + (tnBS * tUiX + dq1_a * tllq))
-                            + 0.5
-                                * (dq2_a * tdIb + q2_a * tnUL - (dq3_a * tHFo + q3_a * tA7S)
-                                    + (dq1_a * t3RI + q1_a * tAnZ))
-                            - (0.5
-                                * (t4Y2 * t5fn + dq2_b * tpb7 - (tk9E * t6Rh + dq3_b * tlcu)
-                                    + (tuLb * tbTP + dq1_b * t6EC))
-                                + 0.5
-                                    * (dq2_b * tDuZ + q2_b * t8Vq - (dq3_b * t1zH + q3_b * tVUQ)
-                                        + (dq1_b * toBl + q1_b * ttwA)))));
+                        * (0.5 * (dq2_a * ty2F - dq3_a * tj1C + dq1_a * tnBS)
+                            + 0.5 * (q2_a * tdIb - q3_a * tHFo + q1_a * t3RI)
+                            - (0.5 * (dq2_b * t4Y2 - dq3_b * tk9E + dq1_b * tuLb)
+                                + 0.5 * (q2_b * tDuZ - q3_b * t1zH + q1_b * toBl))));
+            let tVgx = (0.5 * (tWBb - tmVX)
+                - (q1_a * tVJM + q2_a * tbhd + q3_a * tUIw + q4_a * tBwy)) * tQGT;
+            let tj3h = A * tTeX;
+            let tMbs = B * tt11;
+            let tecI = C * tIix;
+            let tNxN = A * w01;
+            let tfua = B * w02;
+            let tmNd = C * w03;
+            let t6XV = A * tCGe;
+            let tKYL = B * tEPJ;
+            let tf3J = C * tdXl;
+            let tl2T = 0.5 * h;
+            let txua = 0.08333333333333333 * taze;
             res[0]
-                += r1_b - r1_a - 0.5 * (h * (tQGT * tvMI + tcLP * tRDw))
+                += r1_b - r1_a - 0.5 * (h * (tOse + t3gY))
                     - 0.08333333333333333
                         * (taze
-                            * (tQGT * (2.0 * (tiKY + t7N4)) - tvMI * t3lP
-                                - (tcLP * (2.0 * (tiS8 + tXu6)) - tRDw * tWUz)));
+                            * (tQGT * (2.0 * (t0OI + teUN + (tRS1 + tOwi))) - tvMI * t3lP
+                                - (tcLP * (2.0 * (toGn + thEy + (tK87 + tGla)))
+                                    - tRDw * tWUz)));
             res[1]
-                += r2_b - r2_a - 0.5 * (h * (tQGT * tplO + tcLP * tzrF))
+                += r2_b - r2_a - 0.5 * (h * (t3vj + tmq1))
                     - 0.08333333333333333
                         * (taze
-                            * (tQGT * (2.0 * (taOv - tiXe)) - tplO * t3lP
-                                - (tcLP * (2.0 * (tji8 - tp9D)) - tzrF * tWUz)));
+                            * (tQGT * (2.0 * (tbiL + tXzY - (tEzE + t7FI))) - tplO * t3lP
+                                - (tcLP * (2.0 * (t70d + tzni - (tQve + tpLD)))
+                                    - tzrF * tWUz)));
             res[2]
-                += r3_b - r3_a - 0.5 * (h * (tQGT * teRA + tcLP * tOAp))
+                += r3_b - r3_a - 0.5 * (h * (tJOd + tI2k))
                     - 0.08333333333333333
                         * (taze
-                            * (tQGT * (tYhd + (tIsv - tY7f)) - teRA * t3lP
-                                - (tcLP * (ts9z + (thP5 - t4jG)) - tOAp * tWUz)));
-            res[3]
-                += q1_b - q1_a - 0.5 * (h * (dq1_a + dq1_b))
-                    - 0.08333333333333333 * (taze * (tUiX - tbTP));
-            res[4]
-                += q2_b - q2_a - 0.5 * (h * (dq2_a + dq2_b))
-                    - 0.08333333333333333 * (taze * (tJze - t5fn));
-            res[5]
-                += q3_b - q3_a - 0.5 * (h * (dq3_a + dq3_b))
-                    - 0.08333333333333333 * (taze * (tGiw - t6Rh));
-            res[6]
-                += q4_b - q4_a - 0.5 * (h * (dq4_a + dq4_b))
-                    - 0.08333333333333333 * (taze * (tq9U - tCaH));
-            res[7] += q1_a * tf44 + q2_a * ttuE + q3_a * tdjb + q4_a * tewT;
+                            * (tQGT * (tYhd + (te4b - tA1V - tY7f)) - teRA * t3lP
+                                - (tcLP * (ts9z + (t4dr - tiEp - t4jG)) - tOAp * tWUz)));
+            res[3] += tVJM + q1_a * tVgx;
+            res[4] += tbhd + q2_a * tVgx;
+            res[5] += tUIw + q3_a * tVgx;
+            res[6] += tBwy + q4_a * tVgx;
+            res[7] += tpCT + (tTi5 + (t7D0 + tsgX));
             res[8] += n1_b - n1_a - 0.5 * (h * (-wx - wx));
             res[9] += n2_b - n2_a - 0.5 * (h * (-wy - wy));
             res[10] += n3_b - n3_a - 0.5 * (h * (-wz - wz));
             res[11]
-                += A * (2.0 * (q1_a * ttuE - q2_a * tf44 + q4_a * tdjb - q3_a * tewT));
+                += tEGu * tj3h + tgnh * tMbs + tRDw * tecI
+                    - (tEGu * tNxN + tgnh * tfua + tRDw * tmNd)
+                    + (r2_b * n3_b - r3_b * n2_b)
+                    - (tw9S * t6XV + tU33 * tKYL + tvMI * tf3J
+                        - (tw9S * tNxN + tU33 * tfua + tvMI * tmNd)
+                        + (r2_a * n3_a - r3_a * n2_a))
+                    - (r3_a * wy - r2_a * wz + (r3_b * wy - r2_b * wz)) * tl2T
+                    - (wy * tJOd - wz * t3vj - (wy * tI2k - wz * tmq1)) * txua;
             res[12]
-                += B
-                    * (2.0 * (-(q3_a * tf44) - q4_a * ttuE + q1_a * tdjb + q2_a * tewT));
+                += tpb5 * tj3h + tstG * tMbs + tzrF * tecI
+                    - (tpb5 * tNxN + tstG * tfua + tzrF * tmNd)
+                    + (r3_b * n1_b - r1_b * n3_b)
+                    - (tolC * t6XV + tO1L * tKYL + tplO * tf3J
+                        - (tolC * tNxN + tO1L * tfua + tplO * tmNd)
+                        + (r3_a * n1_a - r1_a * n3_a))
+                    - (r1_a * wz - r3_a * wx + (r1_b * wz - r3_b * wx)) * tl2T
+                    - (wz * tOse - wx * tJOd - (wz * t3gY - wx * tI2k)) * txua;
             res[13]
-                += C * (2.0 * (q3_a * ttuE - q4_a * tf44 - q2_a * tdjb + q1_a * tewT));
+                += t1ZL * tj3h + tnlL * tMbs + tOAp * tecI
+                    - (t1ZL * tNxN + tnlL * tfua + tOAp * tmNd)
+                    + (r1_b * n2_b - r2_b * n1_b)
+                    - (tnDl * t6XV + tU7U * tKYL + teRA * tf3J
+                        - (tnDl * tNxN + tU7U * tfua + teRA * tmNd)
+                        + (r1_a * n2_a - r2_a * n1_a))
+                    - (r2_a * wx - r1_a * wy + (r2_b * wx - r1_b * wy)) * tl2T
+                    - (wx * t3vj - wy * tOse - (wx * tmq1 - wy * t3gY)) * txua;
         }
     }
     ///Hermite-Obreschkoff element, 3 derivatives per node (order 6), under a dead load per length and with intrinsic curvature (each zero where absent).
@@ -10301,9 +8857,9 @@ pub mod element {
             "w02",
             "w03",
         ];
-        pub const NNZ: usize = 254;
+        pub const NNZ: usize = 246;
         /// Structural nonzeros `(row, column)`, row-major.
-        pub const PATTERN: [(u8, u8); 254] = [
+        pub const PATTERN: [(u8, u8); 246] = [
             (0, 0),
             (0, 3),
             (0, 4),
@@ -10464,17 +9020,6 @@ pub mod element {
             (6, 25),
             (6, 26),
             (6, 27),
-            (7, 3),
-            (7, 4),
-            (7, 5),
-            (7, 6),
-            (7, 7),
-            (7, 8),
-            (7, 9),
-            (7, 10),
-            (7, 11),
-            (7, 12),
-            (7, 13),
             (7, 17),
             (7, 18),
             (7, 19),
@@ -10483,15 +9028,14 @@ pub mod element {
             (7, 22),
             (7, 23),
             (7, 24),
-            (7, 25),
-            (7, 26),
-            (7, 27),
             (8, 11),
             (8, 25),
             (9, 12),
             (9, 26),
             (10, 13),
             (10, 27),
+            (11, 1),
+            (11, 2),
             (11, 3),
             (11, 4),
             (11, 5),
@@ -10500,9 +9044,10 @@ pub mod element {
             (11, 8),
             (11, 9),
             (11, 10),
-            (11, 11),
             (11, 12),
             (11, 13),
+            (11, 15),
+            (11, 16),
             (11, 17),
             (11, 18),
             (11, 19),
@@ -10511,9 +9056,10 @@ pub mod element {
             (11, 22),
             (11, 23),
             (11, 24),
-            (11, 25),
             (11, 26),
             (11, 27),
+            (12, 0),
+            (12, 2),
             (12, 3),
             (12, 4),
             (12, 5),
@@ -10523,8 +9069,9 @@ pub mod element {
             (12, 9),
             (12, 10),
             (12, 11),
-            (12, 12),
             (12, 13),
+            (12, 14),
+            (12, 16),
             (12, 17),
             (12, 18),
             (12, 19),
@@ -10534,8 +9081,9 @@ pub mod element {
             (12, 23),
             (12, 24),
             (12, 25),
-            (12, 26),
             (12, 27),
+            (13, 0),
+            (13, 1),
             (13, 3),
             (13, 4),
             (13, 5),
@@ -10546,7 +9094,8 @@ pub mod element {
             (13, 10),
             (13, 11),
             (13, 12),
-            (13, 13),
+            (13, 14),
+            (13, 15),
             (13, 17),
             (13, 18),
             (13, 19),
@@ -10557,7 +9106,6 @@ pub mod element {
             (13, 24),
             (13, 25),
             (13, 26),
-            (13, 27),
         ];
         /// Adds the residual contribution to `res`, writes the Jacobian entries
         /// in the order of `PATTERN`: `add_block` at this CPU's level on a zero
@@ -10656,7 +9204,8 @@ pub mod element {
             let t2Tz = tqrs + tEMx;
             let tqtG = q3_a * q3_a;
             let t2lP = q4_a * q4_a;
-            let tQGT = 1.0 / (t2Tz + tqtG + t2lP);
+            let tmVX = t2Tz + tqtG + t2lP;
+            let tQGT = 1.0 / tmVX;
             let tw9S = t2Tz - tqtG - t2lP;
             let tB3w = q2_a * q3_a;
             let t92L = q1_a * q4_a;
@@ -10673,6 +9222,9 @@ pub mod element {
             let tnDl = 2.0 * (tMrt - tuZw);
             let tU7U = 2.0 * (tZ6l + t9lc);
             let teRA = t2lP + (tX0Z - tqtG);
+            let tOse = tQGT * tvMI;
+            let t3vj = tQGT * tplO;
+            let tJOd = tQGT * teRA;
             let tEzE = q2_a * dq1_a;
             let t7FI = q1_a * dq2_a;
             let tbiL = q4_a * dq3_a;
@@ -10724,11 +9276,14 @@ pub mod element {
             let tiKY = t0OI + teUN;
             let t7N4 = tRS1 + tOwi;
             let tEvA = 2.0 * (tiKY + t7N4);
+            let t6Pw = tQGT * tEvA - tvMI * t3lP;
             let taOv = tbiL + tXzY;
             let tiXe = tEzE + t7FI;
             let tEr6 = 2.0 * (taOv - tiXe);
+            let tza3 = tQGT * tEr6 - tplO * t3lP;
             let tIsv = te4b - tA1V;
             let tTgW = tYhd + (tIsv - tY7f);
+            let tzfV = tQGT * tTgW - teRA * t3lP;
             let tAWa = dq1_a * dq2_a;
             let t943 = tAWa + q1_a * tJze;
             let tD0G = tAWa + q2_a * tUiX;
@@ -10746,12 +9301,10 @@ pub mod element {
             let tSAx = 2.0 * (-tKy3 - tIbv + tFph + tjlm);
             let tKPk = tQGT * tSAx - tEPJ * t3lP;
             let t9zS = dq2_a * dq3_a;
-            let toQP = t9zS + q3_a * tJze;
             let tIWY = dq1_a * dq4_a;
-            let t5ct = tIWY + q4_a * tUiX;
-            let tTkv = t9zS + q2_a * tGiw;
-            let t6Of = tIWY + q1_a * tq9U;
-            let t0uc = 2.0 * (toQP - t5ct - tTkv + t6Of);
+            let t0uc = 2.0
+                * (t9zS + q3_a * tJze - (tIWY + q4_a * tUiX) - (t9zS + q2_a * tGiw)
+                    + (tIWY + q1_a * tq9U));
             let tllq = tQGT * t0uc - tdXl * t3lP;
             let tOiC = tNca + t1qx;
             let tmPh = tMY7 + tTtR;
@@ -10773,153 +9326,30 @@ pub mod element {
             let tnUL = (tTFY * tXYN + tj1C * tNm5 - (tbVH * tllq + tnBS * tQyC)
                 - (tQGT * tt2V - tenb * t3lP)) * tMYA;
             let tAnZ = (tbVH * tKPk + ty2F * tQyC - (tCJ9 * tXYN + tj1C * thgR)) * twu4;
-            let tWvV = -(0.5
-                * (tj1C * tJze + dq2_a * tXYN + (ty2F * tGiw + dq3_a * tKPk)
-                    + (tnBS * tq9U + dq4_a * tllq)))
-                - 0.5
-                    * (dq2_a * tHFo + q2_a * tA7S + (dq3_a * tdIb + q3_a * tnUL)
-                        + (dq4_a * t3RI + q4_a * tAnZ));
-            let txhZ = 0.5
-                * (tnBS * tGiw + dq3_a * tllq - (ty2F * tq9U + dq4_a * tKPk)
-                    + (tj1C * tUiX + dq1_a * tXYN))
-                + 0.5
-                    * (dq3_a * t3RI + q3_a * tAnZ - (dq4_a * tdIb + q4_a * tnUL)
-                        + (dq1_a * tHFo + q1_a * tA7S));
-            let tpXo = 0.5
-                * (tj1C * tq9U + dq4_a * tXYN - (tnBS * tJze + dq2_a * tllq)
-                    + (ty2F * tUiX + dq1_a * tKPk))
-                + 0.5
-                    * (dq4_a * tHFo + q4_a * tA7S - (dq2_a * t3RI + q2_a * tAnZ)
-                        + (dq1_a * tdIb + q1_a * tnUL));
-            let tw89 = 0.5
-                * (ty2F * tJze + dq2_a * tKPk - (tj1C * tGiw + dq3_a * tXYN)
-                    + (tnBS * tUiX + dq1_a * tllq))
-                + 0.5
-                    * (dq2_a * tdIb + q2_a * tnUL - (dq3_a * tHFo + q3_a * tA7S)
-                        + (dq1_a * t3RI + q1_a * tAnZ));
-            let tMhS = tIbv + tjlm;
-            let tQay = tKy3 + tFph;
-            let txhX = 2.0 * (tMhS + tQay);
+            let txhX = 2.0 * (tIbv + tjlm + (tKy3 + tFph));
             let t72r = t3lP * tEvA;
             let ttUd = dq1_a * dq1_a + q1_a * tUiX;
             let t0pQ = ttUd + ttUd;
             let tfjW = dq2_a * dq2_a + q2_a * tJze;
             let to7q = tfjW + tfjW;
-            let tmpb = t0pQ + to7q;
             let tDVm = dq3_a * dq3_a + q3_a * tGiw;
             let tkBB = tDVm + tDVm;
             let tURW = dq4_a * dq4_a + q4_a * tq9U;
             let tkH5 = tURW + tURW;
-            let tQ2x = tmpb + tkBB + tkH5;
+            let tQ2x = t0pQ + to7q + tkBB + tkH5;
             let taV4 = tqHJ * t3lP;
             let tc5h = (tQGT * tQ2x - taV4 - taV4) * tQGT;
-            let tRZ6 = t46C + tovz;
-            let tspy = t943 + tD0G;
-            let t6M3 = 2.0 * (tRZ6 - tspy);
+            let t6M3 = 2.0 * (t46C + tovz - (t943 + tD0G));
             let tlg1 = t3lP * tEr6;
-            let tfGP = t0pQ - to7q;
-            let tbjE = tkH5 + (tfGP - tkBB);
+            let tbjE = tkH5 + (t0pQ - to7q - tkBB);
             let tHkC = t3lP * tTgW;
-            let tjCS = tJze * tXYN;
-            let ttCq = dq2_a * tUiX;
-            let tI9e = dq1_a * tJze;
-            let tLcS = ttCq + tI9e;
-            let tmeV = dq4_a * tGiw;
-            let tf8y = dq3_a * tq9U;
-            let ttmN = tmeV + tf8y;
-            let tnHi = 2.0
-                * (tLcS + (tI9e + q1_a * txhZ) - (tLcS + (ttCq + q2_a * tWvV))
-                    + (ttmN + (tmeV + q4_a * tpXo)) - (ttmN + (tf8y + q3_a * tw89)));
-            let tQ5I = t3lP * tubX;
-            let tk3G = tQGT * tnHi - tQ5I - (tQ5I + tCGe * tc5h);
-            let tdTK = tGiw * tKPk;
-            let tSAd = dq3_a * tUiX;
-            let t0NY = dq1_a * tGiw;
-            let tred = tSAd + t0NY;
-            let tgBJ = dq4_a * tJze;
-            let tCDa = dq2_a * tq9U;
-            let tUDT = tgBJ + tCDa;
-            let tUap = 2.0
-                * (-(tred + (tSAd + q3_a * tWvV)) - (tUDT + (tgBJ + q4_a * txhZ))
-                    + (tred + (t0NY + q1_a * tpXo)) + (tUDT + (tCDa + q2_a * tw89)));
-            let tcPy = t3lP * tSAx;
-            let tkby = tQGT * tUap - tcPy - (tcPy + tEPJ * tc5h);
-            let tzRD = tq9U * tllq;
-            let tXrX = dq3_a * tJze;
-            let tyU4 = dq2_a * tGiw;
-            let tprw = tXrX + tyU4;
-            let tBqV = dq4_a * tUiX;
-            let t0qs = dq1_a * tq9U;
-            let tXS0 = tBqV + t0qs;
-            let tfCt = 2.0
-                * (tprw + (tXrX + q3_a * txhZ) - (tXS0 + (tBqV + q4_a * tWvV))
-                    - (tprw + (tyU4 + q2_a * tpXo)) + (tXS0 + (t0qs + q1_a * tw89)));
-            let twWH = t3lP * t0uc;
-            let tWYJ = tQGT * tfCt - twWH - (twWH + tdXl * tc5h);
-            let t9Ml = dq2_a * tA7S;
-            let tMbe = toQP + tTkv;
-            let tlrs = t5ct + t6Of;
-            let ttws = 2.0 * (tMbe - tlrs);
-            let tvns = wx * tz50;
-            let t2wD = tkBB + tfGP - tkH5;
-            let tsdh = wy * tSo2;
-            let tvGY = 2.0 * (tRZ6 + tspy);
-            let tGU2 = wz * tsa0;
-            let tsZw = n1_a * ttws - tvns - tvns + (n2_a * t2wD - tsdh - tsdh)
-                + (n3_a * tvGY - tGU2 - tGU2);
-            let tKN3 = t3lP * tbmh;
-            let tSlV = tllq * thgR;
-            let tJLc = B * tkby;
-            let tfst = tKPk * tNm5;
-            let tZ4H = C * tWYJ;
-            let tOGP = (tQGT * tsZw - tKN3 - (tKN3 + tZbf * tc5h)
-                + (tSlV + tCJ9 * tWYJ + (tSlV + tnBS * tJLc)
-                    - (tfst + tTFY * tkby + (tfst + ty2F * tZ4H)))) * t3lw;
-            let ttDM = dq3_a * tnUL;
-            let t97x = tXYN * tNm5;
-            let twBY = tllq * tQyC;
-            let tQl5 = A * tk3G;
-            let tgGo = tmpb - tkBB - tkH5;
-            let tUwS = wx * tmAT;
-            let tYcq = 2.0 * (tMbe + tlrs);
-            let tmNb = wy * tHbM;
-            let t1b2 = 2.0 * (tMhS - tQay);
-            let tfiu = wz * tJKu;
-            let tOgG = n1_a * tgGo - tUwS - tUwS + (n2_a * tYcq - tmNb - tmNb)
-                + (n3_a * t1b2 - tfiu - tfiu);
-            let t8CW = t3lP * tt2V;
-            let tvK6 = (t97x + tTFY * tk3G + (t97x + tj1C * tZ4H)
-                - (twBY + tbVH * tWYJ + (twBY + tnBS * tQl5))
-                - (tQGT * tOgG - t8CW - (t8CW + tenb * tc5h))) * tMYA;
-            let tcg3 = dq4_a * tAnZ;
-            let tCiQ = tKPk * tQyC;
-            let tehX = tXYN * thgR;
-            let tMGF = (tCiQ + tbVH * tkby + (tCiQ + ty2F * tQl5)
-                - (tehX + tCJ9 * tk3G + (tehX + tj1C * tJLc))) * twu4;
-            let t9RB = tGiw * tllq;
-            let tluW = tq9U * tKPk;
-            let tWn9 = tUiX * tXYN;
-            let tR9E = dq3_a * tAnZ;
-            let t6t5 = dq4_a * tnUL;
-            let tvJz = dq1_a * tA7S;
-            let tPTF = tq9U * tXYN;
-            let tJFk = tJze * tllq;
-            let ti3A = tUiX * tKPk;
-            let tHtS = dq4_a * tA7S;
-            let t6Lj = dq2_a * tAnZ;
-            let tuLA = dq1_a * tnUL;
-            let t5jY = tJze * tKPk;
-            let tplQ = tGiw * tXYN;
-            let tAyW = tUiX * tllq;
-            let tQky = dq2_a * tnUL;
-            let twf0 = dq3_a * tA7S;
-            let tIMX = dq1_a * tAnZ;
             let t27s = q1_b * q1_b;
             let tUMH = q2_b * q2_b;
             let thQd = t27s + tUMH;
             let tqTF = q3_b * q3_b;
             let tQEe = q4_b * q4_b;
-            let tcLP = 1.0 / (thQd + tqTF + tQEe);
+            let tWBb = thQd + tqTF + tQEe;
+            let tcLP = 1.0 / tWBb;
             let tEGu = thQd - tqTF - tQEe;
             let tEEJ = q2_b * q3_b;
             let t3Ej = q1_b * q4_b;
@@ -10936,6 +9366,9 @@ pub mod element {
             let t1ZL = 2.0 * (tO9D - tZzI);
             let tnlL = 2.0 * (t0gK + tLES);
             let tOAp = tQEe + (tsBk - tqTF);
+            let t3gY = tcLP * tRDw;
+            let tmq1 = tcLP * tzrF;
+            let tI2k = tcLP * tOAp;
             let tQve = q2_b * dq1_b;
             let tpLD = q1_b * dq2_b;
             let t70d = q4_b * dq3_b;
@@ -10984,11 +9417,14 @@ pub mod element {
             let tiS8 = toGn + thEy;
             let tXu6 = tK87 + tGla;
             let tmut = 2.0 * (tiS8 + tXu6);
+            let telQ = tcLP * tmut - tRDw * tWUz;
             let tji8 = t70d + tzni;
             let tp9D = tQve + tpLD;
             let tLZp = 2.0 * (tji8 - tp9D);
+            let t0Lk = tcLP * tLZp - tzrF * tWUz;
             let thP5 = t4dr - tiEp;
             let t8gq = ts9z + (thP5 - t4jG);
+            let t0Ye = tcLP * t8gq - tOAp * tWUz;
             let ti2l = dq1_b * dq2_b;
             let tUFY = ti2l + q1_b * t5fn;
             let tm5P = ti2l + q2_b * tbTP;
@@ -11006,12 +9442,10 @@ pub mod element {
             let tYL3 = 2.0 * (-tgyG - tHDO + t17x + tfhQ);
             let tpb7 = tcLP * tYL3 - tt11 * tWUz;
             let tN3o = dq2_b * dq3_b;
-            let tpP9 = tN3o + q3_b * t5fn;
             let tJVD = dq1_b * dq4_b;
-            let tVPK = tJVD + q4_b * tbTP;
-            let t9p1 = tN3o + q2_b * t6Rh;
-            let tW9y = tJVD + q1_b * tCaH;
-            let tgRP = 2.0 * (tpP9 - tVPK - t9p1 + tW9y);
+            let tgRP = 2.0
+                * (tN3o + q3_b * t5fn - (tJVD + q4_b * tbTP) - (tN3o + q2_b * t6Rh)
+                    + (tJVD + q1_b * tCaH));
             let t6EC = tcLP * tgRP - tIix * tWUz;
             let thuK = tgaS + tHkE;
             let tbgC = taYj + tO6Y;
@@ -11033,229 +9467,103 @@ pub mod element {
             let t8Vq = (teqK * tlcu + tk9E * tQc9 - (txLV * t6EC + tuLb * tWMe)
                 - (tcLP * tol7 - tEdq * tWUz)) * tMYA;
             let ttwA = (txLV * tpb7 + t4Y2 * tWMe - (tVj9 * tlcu + tk9E * tugf)) * twu4;
-            let tLNT = -(0.5
-                * (tk9E * t5fn + dq2_b * tlcu + (t4Y2 * t6Rh + dq3_b * tpb7)
-                    + (tuLb * tCaH + dq4_b * t6EC)))
-                - 0.5
-                    * (dq2_b * t1zH + q2_b * tVUQ + (dq3_b * tDuZ + q3_b * t8Vq)
-                        + (dq4_b * toBl + q4_b * ttwA));
-            let tU4S = 0.5
-                * (tuLb * t6Rh + dq3_b * t6EC - (t4Y2 * tCaH + dq4_b * tpb7)
-                    + (tk9E * tbTP + dq1_b * tlcu))
-                + 0.5
-                    * (dq3_b * toBl + q3_b * ttwA - (dq4_b * tDuZ + q4_b * t8Vq)
-                        + (dq1_b * t1zH + q1_b * tVUQ));
-            let topB = 0.5
-                * (tk9E * tCaH + dq4_b * tlcu - (tuLb * t5fn + dq2_b * t6EC)
-                    + (t4Y2 * tbTP + dq1_b * tpb7))
-                + 0.5
-                    * (dq4_b * t1zH + q4_b * tVUQ - (dq2_b * toBl + q2_b * ttwA)
-                        + (dq1_b * tDuZ + q1_b * t8Vq));
-            let tx13 = 0.5
-                * (t4Y2 * t5fn + dq2_b * tpb7 - (tk9E * t6Rh + dq3_b * tlcu)
-                    + (tuLb * tbTP + dq1_b * t6EC))
-                + 0.5
-                    * (dq2_b * tDuZ + q2_b * t8Vq - (dq3_b * t1zH + q3_b * tVUQ)
-                        + (dq1_b * toBl + q1_b * ttwA));
-            let tYtW = tHDO + tfhQ;
-            let tVUk = tgyG + t17x;
-            let tILe = 2.0 * (tYtW + tVUk);
+            let tILe = 2.0 * (tHDO + tfhQ + (tgyG + t17x));
             let tlfn = tWUz * tmut;
             let tXCx = dq1_b * dq1_b + q1_b * tbTP;
             let tieI = tXCx + tXCx;
             let tiQc = dq2_b * dq2_b + q2_b * t5fn;
             let tukW = tiQc + tiQc;
-            let twQ8 = tieI + tukW;
             let tNNT = dq3_b * dq3_b + q3_b * t6Rh;
             let tGMs = tNNT + tNNT;
             let tUmj = dq4_b * dq4_b + q4_b * tCaH;
             let tSKZ = tUmj + tUmj;
-            let tVcR = twQ8 + tGMs + tSKZ;
+            let tVcR = tieI + tukW + tGMs + tSKZ;
             let teab = tigk * tWUz;
             let t0N3 = (tcLP * tVcR - teab - teab) * tcLP;
-            let tp2t = trJA + tUXP;
-            let tPhv = tUFY + tm5P;
-            let talC = 2.0 * (tp2t - tPhv);
+            let talC = 2.0 * (trJA + tUXP - (tUFY + tm5P));
             let tVun = tWUz * tLZp;
-            let tngN = tieI - tukW;
-            let tVIv = tSKZ + (tngN - tGMs);
+            let tVIv = tSKZ + (tieI - tukW - tGMs);
             let thEq = tWUz * t8gq;
-            let tKYQ = t5fn * tlcu;
-            let t9th = dq2_b * tbTP;
-            let tPtX = dq1_b * t5fn;
-            let tfEw = t9th + tPtX;
-            let tB7i = dq4_b * t6Rh;
-            let tH4Q = dq3_b * tCaH;
-            let tLMC = tB7i + tH4Q;
-            let tb3c = 2.0
-                * (tfEw + (tPtX + q1_b * tU4S) - (tfEw + (t9th + q2_b * tLNT))
-                    + (tLMC + (tB7i + q4_b * topB)) - (tLMC + (tH4Q + q3_b * tx13)));
-            let tIaZ = tWUz * tM5K;
-            let tcdZ = tcLP * tb3c - tIaZ - (tIaZ + tTeX * t0N3);
-            let tQbn = t6Rh * tpb7;
-            let tyrp = dq3_b * tbTP;
-            let tUQL = dq1_b * t6Rh;
-            let tDLj = tyrp + tUQL;
-            let tsJu = dq4_b * t5fn;
-            let tQ8o = dq2_b * tCaH;
-            let tn1q = tsJu + tQ8o;
-            let tKq7 = 2.0
-                * (-(tDLj + (tyrp + q3_b * tLNT)) - (tn1q + (tsJu + q4_b * tU4S))
-                    + (tDLj + (tUQL + q1_b * topB)) + (tn1q + (tQ8o + q2_b * tx13)));
-            let tuSU = tWUz * tYL3;
-            let tbDm = tcLP * tKq7 - tuSU - (tuSU + tt11 * t0N3);
-            let tG45 = tCaH * t6EC;
-            let tsWy = dq3_b * t5fn;
-            let tUH5 = dq2_b * t6Rh;
-            let t3Yw = tsWy + tUH5;
-            let toLk = dq4_b * tbTP;
-            let tEHU = dq1_b * tCaH;
-            let tQBh = toLk + tEHU;
-            let tNFP = 2.0
-                * (t3Yw + (tsWy + q3_b * tU4S) - (tQBh + (toLk + q4_b * tLNT))
-                    - (t3Yw + (tUH5 + q2_b * topB)) + (tQBh + (tEHU + q1_b * tx13)));
-            let tdPX = tWUz * tgRP;
-            let t7n5 = tcLP * tNFP - tdPX - (tdPX + tIix * t0N3);
-            let tFdF = dq2_b * tVUQ;
-            let tB0t = tpP9 + t9p1;
-            let tgdh = tVPK + tW9y;
-            let tz4r = 2.0 * (tB0t - tgdh);
-            let tY9K = wx * tG3g;
-            let tyMf = tGMs + tngN - tSKZ;
-            let tRm3 = wy * t1oj;
-            let tA4t = 2.0 * (tp2t + tPhv);
-            let tpMQ = wz * tCpl;
-            let tDLP = n1_b * tz4r - tY9K - tY9K + (n2_b * tyMf - tRm3 - tRm3)
-                + (n3_b * tA4t - tpMQ - tpMQ);
-            let tbIf = tWUz * tlft;
-            let tWEE = t6EC * tugf;
-            let tFeH = B * tbDm;
-            let t4Kj = tpb7 * tQc9;
-            let twbz = C * t7n5;
-            let tzlg = (tcLP * tDLP - tbIf - (tbIf + tHi0 * t0N3)
-                + (tWEE + tVj9 * t7n5 + (tWEE + tuLb * tFeH)
-                    - (t4Kj + teqK * tbDm + (t4Kj + t4Y2 * twbz)))) * t3lw;
-            let t7eg = dq3_b * t8Vq;
-            let tZsZ = tlcu * tQc9;
-            let t8bc = t6EC * tWMe;
-            let tqQj = A * tcdZ;
-            let tyAY = twQ8 - tGMs - tSKZ;
-            let tXD5 = wx * tKlf;
-            let tcQd = 2.0 * (tB0t + tgdh);
-            let tXQi = wy * tj85;
-            let trZ0 = 2.0 * (tYtW - tVUk);
-            let tg7L = wz * tuR5;
-            let tKPl = n1_b * tyAY - tXD5 - tXD5 + (n2_b * tcQd - tXQi - tXQi)
-                + (n3_b * trZ0 - tg7L - tg7L);
-            let tDAz = tWUz * tol7;
-            let tEQE = (tZsZ + teqK * tcdZ + (tZsZ + tk9E * twbz)
-                - (t8bc + txLV * t7n5 + (t8bc + tuLb * tqQj))
-                - (tcLP * tKPl - tDAz - (tDAz + tEdq * t0N3))) * tMYA;
-            let tDWJ = dq4_b * ttwA;
-            let t8gg = tpb7 * tWMe;
-            let td8s = tlcu * tugf;
-            let tFl0 = (t8gg + txLV * tbDm + (t8gg + t4Y2 * tqQj)
-                - (td8s + tVj9 * tcdZ + (td8s + tk9E * tFeH))) * twu4;
-            let t2V4 = t6Rh * t6EC;
-            let t8KQ = tCaH * tpb7;
-            let tqUj = tbTP * tlcu;
-            let tHRj = dq3_b * ttwA;
-            let tvFY = dq4_b * t8Vq;
-            let tdMG = dq1_b * tVUQ;
-            let t7zk = tCaH * tlcu;
-            let tlms = t5fn * t6EC;
-            let tv0c = tbTP * tpb7;
-            let tYV8 = dq4_b * tVUQ;
-            let tSEP = dq2_b * ttwA;
-            let tEDf = dq1_b * t8Vq;
-            let tBjy = t5fn * tpb7;
-            let tRvI = t6Rh * tlcu;
-            let tjDd = tbTP * t6EC;
-            let to2y = dq2_b * t8Vq;
-            let tQkF = dq3_b * tVUQ;
-            let t6zB = dq1_b * ttwA;
             let taze = h * h;
             let tshj = h * taze;
-            let t0Bc = dq1_b - dq1_a - 0.5 * (h * (tUiX + tbTP))
-                - 0.1 * (taze * (tWvV - tLNT))
+            let tJIu = q1_b - q1_a - 0.5 * (h * (dq1_a + dq1_b))
+                - 0.1 * (taze * (tUiX - tbTP))
                 - 0.008333333333333333
                     * (tshj
                         * (-(0.5
-                            * (tjCS + tj1C * txhZ + (tjCS + dq2_a * tk3G)
-                                + (tdTK + ty2F * tpXo + (tdTK + dq3_a * tkby))
-                                + (tzRD + tnBS * tw89 + (tzRD + dq4_a * tWYJ))))
+                            * (tj1C * tJze + dq2_a * tXYN + (ty2F * tGiw + dq3_a * tKPk)
+                                + (tnBS * tq9U + dq4_a * tllq)))
                             - 0.5
-                                * (tHFo * tJze + t9Ml + (t9Ml + q2_a * tOGP)
-                                    + (tdIb * tGiw + ttDM + (ttDM + q3_a * tvK6))
-                                    + (t3RI * tq9U + tcg3 + (tcg3 + q4_a * tMGF)))
+                                * (dq2_a * tHFo + q2_a * tA7S + (dq3_a * tdIb + q3_a * tnUL)
+                                    + (dq4_a * t3RI + q4_a * tAnZ))
                             + (-(0.5
-                                * (tKYQ + tk9E * tU4S + (tKYQ + dq2_b * tcdZ)
-                                    + (tQbn + t4Y2 * topB + (tQbn + dq3_b * tbDm))
-                                    + (tG45 + tuLb * tx13 + (tG45 + dq4_b * t7n5))))
+                                * (tk9E * t5fn + dq2_b * tlcu + (t4Y2 * t6Rh + dq3_b * tpb7)
+                                    + (tuLb * tCaH + dq4_b * t6EC)))
                                 - 0.5
-                                    * (t1zH * t5fn + tFdF + (tFdF + q2_b * tzlg)
-                                        + (tDuZ * t6Rh + t7eg + (t7eg + q3_b * tEQE))
-                                        + (toBl * tCaH + tDWJ + (tDWJ + q4_b * tFl0))))));
-            let tU7a = dq2_b - dq2_a - 0.5 * (h * (tJze + t5fn))
-                - 0.1 * (taze * (txhZ - tU4S))
+                                    * (dq2_b * t1zH + q2_b * tVUQ + (dq3_b * tDuZ + q3_b * t8Vq)
+                                        + (dq4_b * toBl + q4_b * ttwA)))));
+            let tn4U = q2_b - q2_a - 0.5 * (h * (dq2_a + dq2_b))
+                - 0.1 * (taze * (tJze - t5fn))
                 - 0.008333333333333333
                     * (tshj
                         * (0.5
-                            * (t9RB + tnBS * tpXo + (t9RB + dq3_a * tWYJ)
-                                - (tluW + ty2F * tw89 + (tluW + dq4_a * tkby))
-                                + (tWn9 + tj1C * tWvV + (tWn9 + dq1_a * tk3G)))
+                            * (tnBS * tGiw + dq3_a * tllq - (ty2F * tq9U + dq4_a * tKPk)
+                                + (tj1C * tUiX + dq1_a * tXYN))
                             + 0.5
-                                * (t3RI * tGiw + tR9E + (tR9E + q3_a * tMGF)
-                                    - (tdIb * tq9U + t6t5 + (t6t5 + q4_a * tvK6))
-                                    + (tHFo * tUiX + tvJz + (tvJz + q1_a * tOGP)))
+                                * (dq3_a * t3RI + q3_a * tAnZ - (dq4_a * tdIb + q4_a * tnUL)
+                                    + (dq1_a * tHFo + q1_a * tA7S))
                             + (0.5
-                                * (t2V4 + tuLb * topB + (t2V4 + dq3_b * t7n5)
-                                    - (t8KQ + t4Y2 * tx13 + (t8KQ + dq4_b * tbDm))
-                                    + (tqUj + tk9E * tLNT + (tqUj + dq1_b * tcdZ)))
+                                * (tuLb * t6Rh + dq3_b * t6EC - (t4Y2 * tCaH + dq4_b * tpb7)
+                                    + (tk9E * tbTP + dq1_b * tlcu))
                                 + 0.5
-                                    * (toBl * t6Rh + tHRj + (tHRj + q3_b * tFl0)
-                                        - (tDuZ * tCaH + tvFY + (tvFY + q4_b * tEQE))
-                                        + (t1zH * tbTP + tdMG + (tdMG + q1_b * tzlg))))));
-            let t1gD = dq3_b - dq3_a - 0.5 * (h * (tGiw + t6Rh))
-                - 0.1 * (taze * (tpXo - topB))
+                                    * (dq3_b * toBl + q3_b * ttwA - (dq4_b * tDuZ + q4_b * t8Vq)
+                                        + (dq1_b * t1zH + q1_b * tVUQ)))));
+            let tqw4 = q3_b - q3_a - 0.5 * (h * (dq3_a + dq3_b))
+                - 0.1 * (taze * (tGiw - t6Rh))
                 - 0.008333333333333333
                     * (tshj
                         * (0.5
-                            * (tPTF + tj1C * tw89 + (tPTF + dq4_a * tk3G)
-                                - (tJFk + tnBS * txhZ + (tJFk + dq2_a * tWYJ))
-                                + (ti3A + ty2F * tWvV + (ti3A + dq1_a * tkby)))
+                            * (tj1C * tq9U + dq4_a * tXYN - (tnBS * tJze + dq2_a * tllq)
+                                + (ty2F * tUiX + dq1_a * tKPk))
                             + 0.5
-                                * (tHFo * tq9U + tHtS + (tHtS + q4_a * tOGP)
-                                    - (t3RI * tJze + t6Lj + (t6Lj + q2_a * tMGF))
-                                    + (tdIb * tUiX + tuLA + (tuLA + q1_a * tvK6)))
+                                * (dq4_a * tHFo + q4_a * tA7S - (dq2_a * t3RI + q2_a * tAnZ)
+                                    + (dq1_a * tdIb + q1_a * tnUL))
                             + (0.5
-                                * (t7zk + tk9E * tx13 + (t7zk + dq4_b * tcdZ)
-                                    - (tlms + tuLb * tU4S + (tlms + dq2_b * t7n5))
-                                    + (tv0c + t4Y2 * tLNT + (tv0c + dq1_b * tbDm)))
+                                * (tk9E * tCaH + dq4_b * tlcu - (tuLb * t5fn + dq2_b * t6EC)
+                                    + (t4Y2 * tbTP + dq1_b * tpb7))
                                 + 0.5
-                                    * (t1zH * tCaH + tYV8 + (tYV8 + q4_b * tzlg)
-                                        - (toBl * t5fn + tSEP + (tSEP + q2_b * tFl0))
-                                        + (tDuZ * tbTP + tEDf + (tEDf + q1_b * tEQE))))));
-            let troG = dq4_b - dq4_a - 0.5 * (h * (tq9U + tCaH))
-                - 0.1 * (taze * (tw89 - tx13))
+                                    * (dq4_b * t1zH + q4_b * tVUQ - (dq2_b * toBl + q2_b * ttwA)
+                                        + (dq1_b * tDuZ + q1_b * t8Vq)))));
+            let t9sy = q4_b - q4_a - 0.5 * (h * (dq4_a + dq4_b))
+                - 0.1 * (taze * (tq9U - tCaH))
                 - 0.008333333333333333
                     * (tshj
                         * (0.5
-                            * (t5jY + ty2F * txhZ + (t5jY + dq2_a * tkby)
-                                - (tplQ + tj1C * tpXo + (tplQ + dq3_a * tk3G))
-                                + (tAyW + tnBS * tWvV + (tAyW + dq1_a * tWYJ)))
+                            * (ty2F * tJze + dq2_a * tKPk - (tj1C * tGiw + dq3_a * tXYN)
+                                + (tnBS * tUiX + dq1_a * tllq))
                             + 0.5
-                                * (tdIb * tJze + tQky + (tQky + q2_a * tvK6)
-                                    - (tHFo * tGiw + twf0 + (twf0 + q3_a * tOGP))
-                                    + (t3RI * tUiX + tIMX + (tIMX + q1_a * tMGF)))
+                                * (dq2_a * tdIb + q2_a * tnUL - (dq3_a * tHFo + q3_a * tA7S)
+                                    + (dq1_a * t3RI + q1_a * tAnZ))
                             + (0.5
-                                * (tBjy + t4Y2 * tU4S + (tBjy + dq2_b * tbDm)
-                                    - (tRvI + tk9E * topB + (tRvI + dq3_b * tcdZ))
-                                    + (tjDd + tuLb * tLNT + (tjDd + dq1_b * t7n5)))
+                                * (t4Y2 * t5fn + dq2_b * tpb7 - (tk9E * t6Rh + dq3_b * tlcu)
+                                    + (tuLb * tbTP + dq1_b * t6EC))
                                 + 0.5
-                                    * (tDuZ * t5fn + to2y + (to2y + q2_b * tEQE)
-                                        - (t1zH * t6Rh + tQkF + (tQkF + q3_b * tzlg))
-                                        + (toBl * tbTP + t6zB + (t6zB + q1_b * tFl0))))));
+                                    * (dq2_b * tDuZ + q2_b * t8Vq - (dq3_b * t1zH + q3_b * tVUQ)
+                                        + (dq1_b * toBl + q1_b * ttwA)))));
+            let t5sK = (0.5 * (tWBb - tmVX)
+                - (q1_a * tJIu + q2_a * tn4U + q3_a * tqw4 + q4_a * t9sy)) * tQGT;
+            let tj3h = A * tTeX;
+            let tMbs = B * tt11;
+            let tecI = C * tIix;
+            let tNxN = A * w01;
+            let tfua = B * w02;
+            let tmNd = C * w03;
+            let t6XV = A * tCGe;
+            let tKYL = B * tEPJ;
+            let tf3J = C * tdXl;
+            let tl2T = 0.5 * h;
+            let tXeZ = 0.1 * taze;
+            let tXej = 0.008333333333333333 * tshj;
             let tM5h = q1_a + q1_a;
             let tkaN = tQGT * tM5h;
             let tSJQ = tkaN * tQGT;
@@ -11271,6 +9579,7 @@ pub mod element {
             let tjTl = t3lP * tM5h;
             let twXX = (tXIH - tpXr - tjTl) * tQGT;
             let tnZF = t3lP * t9DK;
+            let tvnp = tQYj - tgku - (tnZF + tvMI * twXX);
             let tm2v = 2.0 * dq4_a;
             let tfW4 = tdXl * tSJQ;
             let ttNU = tQGT * tm2v;
@@ -11303,21 +9612,18 @@ pub mod element {
             let typg = 0.5 * (dq2_a * t3Zx - dq3_a * tTIE + dq1_a * tgtE)
                 + 0.5 * (q2_a * tame - q3_a * tFwz + (t3RI + q1_a * tUiz));
             let th8o = q2_a * typg;
-            let tD8Z = tFg2 + th8o;
             let tCgI = -(0.5 * (dq2_a * tTIE + dq3_a * t3Zx + dq4_a * tgtE))
                 - 0.5 * (q2_a * tFwz + q3_a * tame + q4_a * tUiz);
             let tTHf = q3_a * tCgI;
             let tB4O = 0.5 * (dq4_a * tTIE - dq2_a * tgtE + dq1_a * t3Zx)
                 + 0.5 * (q4_a * tFwz - q2_a * tUiz + (tdIb + q1_a * tame));
             let tbc2 = tGiw + q1_a * tB4O;
-            let t2gW = tTHf + tbc2;
             let tNCY = t3lP * tFsb;
             let tQB9 = tEvA * twXX + tNCY;
             let tbfU = tUiX + q1_a * tCgI;
             let tgvG = tbfU + tbfU;
             let ttVX = q2_a * t4b5;
             let tWk0 = ttVX + ttVX;
-            let t6k0 = tgvG + tWk0;
             let tfcp = q3_a * tB4O;
             let tC4M = tfcp + tfcp;
             let thJl = q4_a * typg;
@@ -11325,8 +9631,8 @@ pub mod element {
             let tqcm = t3lP * tOED;
             let tlQX = tqcm + tqHJ * twXX;
             let tCaZ = tc5h * tM5h;
-            let tUAn = (tQGT * (t6k0 + tC4M + tWoF) - tQ2x * tSJQ - tlQX - tlQX - tCaZ)
-                * tQGT;
+            let tUAn = (tQGT * (tgvG + tWk0 + tC4M + tWoF) - tQ2x * tSJQ - tlQX - tlQX
+                - tCaZ) * tQGT;
             let t6CP = tc5h * t9DK;
             let tcLJ = q2_a + q2_a;
             let td20 = tQGT * tcLJ;
@@ -11340,6 +9646,7 @@ pub mod element {
             let tg0b = t3lP * tcLJ;
             let tg7p = (tVtq - tHkf - tg0b) * tQGT;
             let twh4 = t3lP * tIxe;
+            let t7iL = ttNU - tMyd - (twh4 + tvMI * tg7p);
             let tNLu = tdXl * tJxH;
             let t9JV = -tNLu - tQYj;
             let tuFB = tEPJ * tJxH;
@@ -11369,21 +9676,18 @@ pub mod element {
             let tqvf = 0.5 * (dq2_a * tFHj - dq3_a * tAPV + dq1_a * t9JV)
                 + 0.5 * (tdIb + q2_a * tKoq - q3_a * tU9Q + q1_a * tzpN);
             let tNCL = tq9U + q2_a * tqvf;
-            let tMC9 = tpUu + tNCL;
             let tqWA = -(0.5 * (dq2_a * tAPV + dq3_a * tFHj + dq4_a * t9JV))
                 - 0.5 * (tHFo + q2_a * tU9Q + q3_a * tKoq + q4_a * tzpN);
             let tUvy = q3_a * tqWA;
             let ttpe = 0.5 * (dq4_a * tAPV - dq2_a * t9JV + dq1_a * tFHj)
                 + 0.5 * (q4_a * tU9Q - (t3RI + q2_a * tzpN) + q1_a * tKoq);
             let tKf3 = q1_a * ttpe;
-            let t5bG = tUvy + tKf3;
             let tu8k = t3lP * tm2v;
             let tEQf = tEvA * tg7p + tu8k;
             let tUNM = q1_a * tqWA;
             let tolh = tUNM + tUNM;
             let teoe = tJze + q2_a * tdye;
             let tGMY = teoe + teoe;
-            let tZ4i = tolh + tGMY;
             let tg8Y = q3_a * ttpe;
             let tuQw = tg8Y + tg8Y;
             let tzV3 = q4_a * tqvf;
@@ -11391,8 +9695,8 @@ pub mod element {
             let tcjT = t3lP * tUHc;
             let tYBj = tcjT + tqHJ * tg7p;
             let txFd = tc5h * tcLJ;
-            let t9yx = (tQGT * (tZ4i + tuQw + teyJ) - tQ2x * tJxH - tYBj - tYBj - txFd)
-                * tQGT;
+            let t9yx = (tQGT * (tolh + tGMY + tuQw + teyJ) - tQ2x * tJxH - tYBj - tYBj
+                - txFd) * tQGT;
             let tT3T = tc5h * tIxe;
             let tWSA = q3_a + q3_a;
             let t7yA = tQGT * tWSA;
@@ -11406,6 +9710,7 @@ pub mod element {
             let tIHn = t3lP * tWSA;
             let t1DA = (tezL - tuVq - tIHn) * tQGT;
             let tdia = t3lP * tDUX;
+            let tEi3 = tAjF - t3qo - (tdia + tvMI * t1DA);
             let to8M = tdXl * tyDk;
             let tKii = tbKi - to8M;
             let tDYU = tEPJ * tyDk;
@@ -11430,21 +9735,18 @@ pub mod element {
             let t3pT = 0.5 * (dq2_a * tMrH - dq3_a * tzIp + dq1_a * tKii)
                 + 0.5 * (q2_a * tTVz - (tHFo + q3_a * tsW8) + q1_a * tcC6);
             let tjTf = q2_a * t3pT;
-            let trl8 = to6L + tjTf;
             let trkx = -(0.5 * (dq2_a * tzIp + dq3_a * tMrH + dq4_a * tKii))
                 - 0.5 * (q2_a * tsW8 + (tdIb + q3_a * tTVz) + q4_a * tcC6);
             let t2mZ = tUiX + q3_a * trkx;
             let tTze = 0.5 * (dq4_a * tzIp - dq2_a * tKii + dq1_a * tMrH)
                 + 0.5 * (q4_a * tsW8 - q2_a * tcC6 + q1_a * tTVz);
             let tzup = q1_a * tTze;
-            let tlr3 = t2mZ + tzup;
             let tPID = t3lP * tikf;
             let tRiZ = tEvA * t1DA + tPID;
             let tu41 = q1_a * trkx;
             let tKW4 = tu41 + tu41;
             let t2g4 = q2_a * tDBc;
             let toPL = t2g4 + t2g4;
-            let tJSf = tKW4 + toPL;
             let taIZ = tGiw + q3_a * tTze;
             let tqYh = taIZ + taIZ;
             let t7wQ = q4_a * t3pT;
@@ -11452,8 +9754,8 @@ pub mod element {
             let tBuu = t3lP * tee9;
             let tHUW = tBuu + tqHJ * t1DA;
             let tda9 = tc5h * tWSA;
-            let te4d = (tQGT * (tJSf + tqYh + tk9k) - tQ2x * tyDk - tHUW - tHUW - tda9)
-                * tQGT;
+            let te4d = (tQGT * (tKW4 + toPL + tqYh + tk9k) - tQ2x * tyDk - tHUW - tHUW
+                - tda9) * tQGT;
             let tGaL = tc5h * tDUX;
             let t2Yw = q4_a + q4_a;
             let tz0m = tQGT * t2Yw;
@@ -11467,6 +9769,7 @@ pub mod element {
             let te0G = t3lP * t2Yw;
             let tGAZ = (tlTa - tb58 - te0G) * tQGT;
             let t5re = t3lP * tWPx;
+            let t7SO = tbKi - t2sW - (t5re + tvMI * tGAZ);
             let tvT3 = tdXl * twZy;
             let tMif = -tvT3 - tAjF;
             let tykq = tEPJ * twZy;
@@ -11491,21 +9794,18 @@ pub mod element {
             let tbFE = 0.5 * (dq2_a * tuYl - dq3_a * tyEQ + dq1_a * tMif)
                 + 0.5 * (q2_a * tUSC - q3_a * tsN7 + q1_a * tHNX);
             let tfFM = q2_a * tbFE;
-            let tiLF = tqRe + tfFM;
             let tQyg = -(0.5 * (dq2_a * tyEQ + dq3_a * tuYl + dq4_a * tMif))
                 - 0.5 * (q2_a * tsN7 + q3_a * tUSC + (t3RI + q4_a * tHNX));
             let ttTw = q3_a * tQyg;
             let tb22 = 0.5 * (dq4_a * tyEQ - dq2_a * tMif + dq1_a * tuYl)
                 + 0.5 * (tHFo + q4_a * tsN7 - q2_a * tHNX + q1_a * tUSC);
             let tiUl = q1_a * tb22;
-            let tftS = ttTw + tiUl;
             let tsRR = t3lP * t4Vr;
             let tJc2 = tEvA * tGAZ + tsRR;
             let tZBY = q1_a * tQyg;
             let tsFz = tZBY + tZBY;
             let tg3C = q2_a * td9d;
             let tIJZ = tg3C + tg3C;
-            let tCLs = tsFz + tIJZ;
             let t2On = q3_a * tb22;
             let tWgD = t2On + t2On;
             let tgxd = tq9U + q4_a * tbFE;
@@ -11513,8 +9813,8 @@ pub mod element {
             let tu4F = t3lP * tQXg;
             let tCjZ = tu4F + tqHJ * tGAZ;
             let trvI = tc5h * t2Yw;
-            let t06M = (tQGT * (tCLs + tWgD + teuW) - tQ2x * twZy - tCjZ - tCjZ - trvI)
-                * tQGT;
+            let t06M = (tQGT * (tsFz + tIJZ + tWgD + teuW) - tQ2x * twZy - tCjZ - tCjZ
+                - trvI) * tQGT;
             let tiFP = tc5h * tWPx;
             let tdVF = dq3_a * t559;
             let tId0 = dq4_a * tImV;
@@ -11541,7 +9841,6 @@ pub mod element {
             let tvey = 0.5 * (tHNF + (tnBS - tcO0))
                 + 0.5 * (q2_a * tomu - q3_a * tqaJ + q1_a * tirs);
             let tETa = q2_a * tvey;
-            let tlEE = tAHY + tETa;
             let tZIq = dq2_a * t4j2;
             let t5Qe = dq3_a * tImV;
             let tsU3 = dq4_a * t559;
@@ -11554,19 +9853,17 @@ pub mod element {
             let tisI = 0.5 * (tWjK - t3Tb + (ty2F - tY1q))
                 + 0.5 * (q4_a * tqaJ - q2_a * tirs + q1_a * tomu);
             let tMfc = dq3_a + q1_a * tisI;
-            let tnJn = t22p + tMfc;
             let txI6 = tgku + tnZF;
             let tPMu = tOED + q1_a * tTNG;
             let tU3g = tPMu + tPMu;
             let t4sJ = q2_a * twM7;
             let tA3F = t4sJ + t4sJ;
-            let tlIz = tU3g + tA3F;
             let tL4C = q3_a * tisI;
             let tWSy = tL4C + tL4C;
             let tQag = q4_a * tvey;
             let tc5g = tQag + tQag;
             let tIg8 = tpXr + tjTl;
-            let tBKW = (tQGT * (tlIz + tWSy + tc5g) - tIg8 - tIg8) * tQGT;
+            let tBKW = (tQGT * (tU3g + tA3F + tWSy + tc5g) - tIg8 - tIg8) * tQGT;
             let tgCq = dq1_a * tUwe;
             let tfR0 = A * tUwe;
             let t2JX = B * t559;
@@ -11585,7 +9882,6 @@ pub mod element {
             let tsvd = 0.5 * (tY1q + (ty2F - tWjK - tFT8))
                 + 0.5 * (q2_a * tE1X - q3_a * tQEI + q1_a * tHLD);
             let tHWD = dq4_a + q2_a * tsvd;
-            let tX57 = tss3 + tHWD;
             let tCv0 = dq2_a * tUwe;
             let tXQK = -(0.5 * (tId0 + (tj1C + tCv0 - tdVF)))
                 - 0.5 * (q2_a * tQEI + q3_a * tE1X + q4_a * tHLD);
@@ -11594,19 +9890,17 @@ pub mod element {
             let t0Ma = 0.5 * (tkqN - (tnBS + t20D) - tcO0)
                 + 0.5 * (q4_a * tQEI - q2_a * tHLD + q1_a * tE1X);
             let t6Tc = q1_a * t0Ma;
-            let twFy = twnw + t6Tc;
             let tR4n = tMyd + twh4;
             let tWua = q1_a * tXQK;
             let tkRn = tWua + tWua;
             let t8hI = tUHc + q2_a * t9TR;
             let toJa = t8hI + t8hI;
-            let tP8j = tkRn + toJa;
             let t4uV = q3_a * t0Ma;
             let ty6x = t4uV + t4uV;
             let tHMz = q4_a * tsvd;
             let tQ1P = tHMz + tHMz;
             let tFNs = tHkf + tg0b;
-            let tgLS = (tQGT * (tP8j + ty6x + tQ1P) - tFNs - tFNs) * tQGT;
+            let tgLS = (tQGT * (tkRn + toJa + ty6x + tQ1P) - tFNs - tFNs) * tQGT;
             let t18o = A * t559;
             let tZ0x = tbVH * tUwe;
             let tc64 = B * tUwe;
@@ -11621,26 +9915,23 @@ pub mod element {
             let tCMO = 0.5 * (tCv0 - (tj1C + tdVF) - tZWU)
                 + 0.5 * (q2_a * tvY3 - q3_a * tw1x + q1_a * topD);
             let tTaD = q2_a * tCMO;
-            let tPF6 = t8i6 + tTaD;
             let tnpk = -(0.5 * (tWjK + (ty2F + tFT8) - t3Tb))
                 - 0.5 * (q2_a * tw1x + q3_a * tvY3 + q4_a * topD);
             let tcQn = dq1_a + q3_a * tnpk;
             let tV2y = 0.5 * (tgCq + (tZIq + tsU3))
                 + 0.5 * (q4_a * tw1x - q2_a * topD + q1_a * tvY3);
             let tqmN = dq1_a + q1_a * tV2y;
-            let t3v0 = tcQn + tqmN;
             let tVTl = t3qo + tdia;
             let tueZ = q1_a * tnpk;
             let taGI = tueZ + tueZ;
             let tq2d = q2_a * tMny;
             let tu6z = tq2d + tq2d;
-            let tj6q = taGI + tu6z;
             let tC8a = tee9 + q3_a * tV2y;
             let tiee = tC8a + tC8a;
             let tzbW = q4_a * tCMO;
             let t4rp = tzbW + tzbW;
             let tpNw = tuVq + tIHn;
-            let tUwW = (tQGT * (tj6q + tiee + t4rp) - tpNw - tpNw) * tQGT;
+            let tUwW = (tQGT * (taGI + tu6z + tiee + t4rp) - tpNw - tpNw) * tQGT;
             let tNPp = A * tImV;
             let tlAA = B * t4j2;
             let tkqW = (tMKD - ty2F * tNPp - (tj1C * tlAA - tbqj)) * twu4;
@@ -11653,107 +9944,99 @@ pub mod element {
             let tFbu = 0.5 * (tgCq + (tZIq + t5Qe))
                 + 0.5 * (q2_a * tC3G - q3_a * t6SZ + q1_a * tkqW);
             let tx9h = dq2_a + q2_a * tFbu;
-            let tycW = tjO6 + tx9h;
             let ttsb = -(0.5 * (tHNF + (tnBS + tkqN)))
                 - 0.5 * (q2_a * t6SZ + q3_a * tC3G + q4_a * tkqW);
             let tqO2 = q3_a * ttsb;
             let tsAG = 0.5 * (tZWU + (tj1C - tId0 - tCv0))
                 + 0.5 * (q4_a * t6SZ - q2_a * tkqW + q1_a * tC3G);
             let tgwo = q1_a * tsAG;
-            let t7ZS = tqO2 + tgwo;
             let tRO5 = t2sW + t5re;
             let tiYK = q1_a * ttsb;
             let tUd9 = tiYK + tiYK;
             let tAmH = q2_a * tv6Y;
             let tyoD = tAmH + tAmH;
-            let tbDq = tUd9 + tyoD;
             let tqLs = q3_a * tsAG;
             let tGg9 = tqLs + tqLs;
             let t3Cn = tQXg + q4_a * tFbu;
             let tasr = t3Cn + t3Cn;
             let tpSL = tb58 + te0G;
-            let tOph = (tQGT * (tbDq + tGg9 + tasr) - tpSL - tpSL) * tQGT;
+            let tOph = (tQGT * (tUd9 + tyoD + tGg9 + tasr) - tpSL - tpSL) * tQGT;
             let tU1x = tQGT * tw9S * tMYA;
             let tEz7 = tQGT * tU33 * t3lw;
             let tYXn = 0.5 * (q4_a * tU1x + q1_a * tEz7);
             let tFUm = q4_a * tYXn;
             let tcIu = 0.5 * (-(q2_a * tU1x) - q3_a * tEz7);
             let tMhI = q2_a * tcIu;
-            let tjRX = tFUm + tMhI;
             let tWw9 = 0.5 * (q2_a * tEz7 - q3_a * tU1x);
             let tRuE = q3_a * tWw9;
             let tSSI = 0.5 * (q4_a * tEz7 - q1_a * tU1x);
             let tDIk = q1_a * tSSI;
-            let tUfY = tDIk - tRuE;
             let tN2S = q1_a * tWw9;
             let t94N = -tN2S - tN2S;
             let tfSX = q2_a * tYXn;
             let tgTL = tfSX + tfSX;
-            let tm9f = t94N + tgTL;
             let tjW7 = q3_a * tSSI;
             let tqGz = tjW7 + tjW7;
             let ts6i = q4_a * tcIu;
             let t8bh = ts6i + ts6i;
-            let tYkt = tQGT * (tm9f + tqGz + t8bh) * tQGT;
+            let tYkt = tQGT * (t94N + tgTL + tqGz + t8bh) * tQGT;
             let trWz = tQGT * tolC * tMYA;
             let tyAa = tQGT * tO1L * t3lw;
             let tu2V = 0.5 * (q4_a * trWz + q1_a * tyAa);
             let t4PF = q4_a * tu2V;
             let tog4 = 0.5 * (-(q2_a * trWz) - q3_a * tyAa);
             let tmB4 = q2_a * tog4;
-            let tELT = t4PF + tmB4;
             let tIwq = 0.5 * (q2_a * tyAa - q3_a * trWz);
             let tTAE = q3_a * tIwq;
             let t0Fm = 0.5 * (q4_a * tyAa - q1_a * trWz);
             let tqqH = q1_a * t0Fm;
-            let t9j6 = tqqH - tTAE;
             let tJvr = q1_a * tIwq;
             let tn5L = -tJvr - tJvr;
             let ta1K = q2_a * tu2V;
             let tI9z = ta1K + ta1K;
-            let tXLi = tn5L + tI9z;
             let tGeu = q3_a * t0Fm;
             let tQHx = tGeu + tGeu;
             let tGwr = q4_a * tog4;
             let tENv = tGwr + tGwr;
-            let tmjC = tQGT * (tXLi + tQHx + tENv) * tQGT;
+            let tmjC = tQGT * (tn5L + tI9z + tQHx + tENv) * tQGT;
             let tMOx = tQGT * tnDl * tMYA;
             let toTl = tQGT * tU7U * t3lw;
             let tkDc = 0.5 * (q4_a * tMOx + q1_a * toTl);
             let tQvm = q4_a * tkDc;
             let tpTY = 0.5 * (-(q2_a * tMOx) - q3_a * toTl);
             let t9zu = q2_a * tpTY;
-            let tjhZ = tQvm + t9zu;
             let tVY5 = 0.5 * (q2_a * toTl - q3_a * tMOx);
             let tZHH = q3_a * tVY5;
             let tOI6 = 0.5 * (q4_a * toTl - q1_a * tMOx);
             let tTox = q1_a * tOI6;
-            let tizB = tTox - tZHH;
             let tXEj = q1_a * tVY5;
             let txXf = -tXEj - tXEj;
             let tWJj = q2_a * tkDc;
             let t2OK = tWJj + tWJj;
-            let tHUw = txXf + t2OK;
             let tdXQ = q3_a * tOI6;
             let tucf = tdXQ + tdXQ;
             let t1WJ = q4_a * tpTY;
             let t6oM = t1WJ + t1WJ;
-            let tPw1 = tQGT * (tHUw + tucf + t6oM) * tQGT;
+            let tPw1 = tQGT * (txXf + t2OK + tucf + t6oM) * tQGT;
             let tuSM = q1_b + q1_b;
             let tNgU = tcLP * tuSM;
             let tjpk = tNgU * tcLP;
             let t8s1 = 2.0 * q3_b;
             let t0BN = tRDw * tjpk;
             let tRgH = tcLP * t8s1;
+            let te3j = tRgH - t0BN;
             let tJnz = 2.0 * dq3_b;
             let tWxG = tmut * tjpk;
             let tSde = tcLP * tJnz;
+            let tD9m = tSde - tWxG;
             let t07P = dq1_b + dq1_b;
             let tBea = tigk * tjpk;
             let tGlF = tcLP * t07P;
             let tl9b = tWUz * tuSM;
             let tlrO = (tGlF - tBea - tl9b) * tcLP;
             let tR1i = tWUz * t8s1;
+            let t9eV = tR1i + tRDw * tlrO;
+            let tMZH = tD9m - t9eV;
             let tFaj = 2.0 * dq4_b;
             let tbfV = tIix * tjpk;
             let t912 = tcLP * tFaj;
@@ -11786,7 +10069,6 @@ pub mod element {
             let t9nG = 0.5 * (dq2_b * tne8 - dq3_b * tKC4 + dq1_b * tflD)
                 + 0.5 * (q2_b * tpoc - q3_b * tRKM + (toBl + q1_b * tXh2));
             let tijO = q2_b * t9nG;
-            let tczD = t7xb + tijO;
             let tPdO = 0.5 * (dq2_b * tKC4 + dq3_b * tne8 + dq4_b * tflD);
             let tC2R = 0.5 * (q2_b * tRKM + q3_b * tpoc + q4_b * tXh2);
             let t8Gq = -tPdO - tC2R;
@@ -11794,14 +10076,12 @@ pub mod element {
             let t16a = 0.5 * (dq4_b * tKC4 - dq2_b * tflD + dq1_b * tne8)
                 + 0.5 * (q4_b * tRKM - q2_b * tXh2 + (tDuZ + q1_b * tpoc));
             let tdgu = t6Rh + q1_b * t16a;
-            let tTop = t6xh + tdgu;
             let tQV8 = tWUz * tJnz;
             let txOH = tmut * tlrO + tQV8;
             let tsQR = tbTP + q1_b * t8Gq;
             let tQ9S = tsQR + tsQR;
             let tPh6 = q2_b * tStN;
             let tCcb = tPh6 + tPh6;
-            let toSW = tQ9S + tCcb;
             let tQj1 = q3_b * t16a;
             let tMXQ = tQj1 + tQj1;
             let ts2j = q4_b * t9nG;
@@ -11809,21 +10089,25 @@ pub mod element {
             let tycA = tWUz * t07P;
             let tYsc = tycA + tigk * tlrO;
             let txhx = t0N3 * tuSM;
-            let tLGy = (tcLP * (toSW + tMXQ + tG4V) - tVcR * tjpk - tYsc - tYsc - txhx)
-                * tcLP;
+            let tLGy = (tcLP * (tQ9S + tCcb + tMXQ + tG4V) - tVcR * tjpk - tYsc - tYsc
+                - txhx) * tcLP;
             let t7qL = t0N3 * t8s1;
             let tOYq = q2_b + q2_b;
             let tK9J = tcLP * tOYq;
             let tvzM = tK9J * tcLP;
             let toNX = tRDw * tvzM;
             let t93W = tcLP * t2RL;
+            let t4Ss = t93W - toNX;
             let tqZY = tmut * tvzM;
+            let t9DO = t912 - tqZY;
             let tquu = dq2_b + dq2_b;
             let tlE4 = tigk * tvzM;
             let tK8a = tcLP * tquu;
             let tERf = tWUz * tOYq;
             let teUb = (tK8a - tlE4 - tERf) * tcLP;
             let tzjV = tWUz * t2RL;
+            let tQm5 = tzjV + tRDw * teUb;
+            let t9nt = t9DO - tQm5;
             let tRcU = tIix * tvzM;
             let tk13 = -tRcU - tSde;
             let tj9N = tt11 * tvzM;
@@ -11853,7 +10137,6 @@ pub mod element {
             let tbNa = 0.5 * (dq2_b * tOUv - dq3_b * tE25 + dq1_b * tk13)
                 + 0.5 * (tDuZ + q2_b * tO3M - q3_b * t8ua + q1_b * tt3B);
             let t4J3 = tCaH + q2_b * tbNa;
-            let tfZu = tGXN + t4J3;
             let tg9K = 0.5 * (dq2_b * tE25 + dq3_b * tOUv + dq4_b * tk13);
             let t8VJ = 0.5 * (t1zH + q2_b * t8ua + q3_b * tO3M + q4_b * tt3B);
             let tkQK = -tg9K - t8VJ;
@@ -11861,14 +10144,12 @@ pub mod element {
             let t4cZ = 0.5 * (dq4_b * tE25 - dq2_b * tk13 + dq1_b * tOUv)
                 + 0.5 * (q4_b * t8ua - (toBl + q2_b * tt3B) + q1_b * tO3M);
             let txny = q1_b * t4cZ;
-            let tcgR = tFCZ + txny;
             let tPPp = tWUz * tFaj;
             let tXAZ = tmut * teUb + tPPp;
             let tKoT = q1_b * tkQK;
             let tk3e = tKoT + tKoT;
             let ttM6 = t5fn + q2_b * tjYV;
             let teMQ = ttM6 + ttM6;
-            let t8VU = tk3e + teMQ;
             let tcIH = q3_b * t4cZ;
             let tiWd = tcIH + tcIH;
             let tfyY = q4_b * tbNa;
@@ -11876,21 +10157,25 @@ pub mod element {
             let tE4A = tWUz * tquu;
             let t1hY = tE4A + tigk * teUb;
             let teYk = t0N3 * tOYq;
-            let tcPZ = (tcLP * (t8VU + tiWd + tYFQ) - tVcR * tvzM - t1hY - t1hY - teYk)
-                * tcLP;
+            let tcPZ = (tcLP * (tk3e + teMQ + tiWd + tYFQ) - tVcR * tvzM - t1hY - t1hY
+                - teYk) * tcLP;
             let tdWL = t0N3 * t2RL;
             let tUXX = q3_b + q3_b;
             let tVw6 = tcLP * tUXX;
             let twwY = tVw6 * tcLP;
             let tJxm = tRDw * twwY;
             let tFri = tcLP * tDqM;
+            let tv7y = tFri - tJxm;
             let tt6c = tmut * twwY;
+            let tNEw = tS6L - tt6c;
             let tgnW = dq3_b + dq3_b;
             let tSVY = tigk * twwY;
             let ttaq = tcLP * tgnW;
             let tLcU = tWUz * tUXX;
             let tgxK = (ttaq - tSVY - tLcU) * tcLP;
             let tbNk = tWUz * tDqM;
+            let tBKD = tbNk + tRDw * tgxK;
+            let tAnk = tNEw - tBKD;
             let t2Jz = tIix * twwY;
             let tKGk = txQN - t2Jz;
             let taNP = tt11 * twwY;
@@ -11915,7 +10200,6 @@ pub mod element {
             let tiQe = 0.5 * (dq2_b * t3c7 - dq3_b * t3PJ + dq1_b * tKGk)
                 + 0.5 * (q2_b * t8bR - (t1zH + q3_b * tNMt) + q1_b * tPiv);
             let tVeE = q2_b * tiQe;
-            let tXH1 = trii + tVeE;
             let ty3N = 0.5 * (dq2_b * t3PJ + dq3_b * t3c7 + dq4_b * tKGk);
             let t6rP = 0.5 * (q2_b * tNMt + (tDuZ + q3_b * t8bR) + q4_b * tPiv);
             let trez = -ty3N - t6rP;
@@ -11923,14 +10207,12 @@ pub mod element {
             let tXXE = 0.5 * (dq4_b * t3PJ - dq2_b * tKGk + dq1_b * t3c7)
                 + 0.5 * (q4_b * tNMt - q2_b * tPiv + q1_b * t8bR);
             let t65v = q1_b * tXXE;
-            let tz9A = t85k + t65v;
             let tsAI = tWUz * tg1u;
             let t0Dw = tmut * tgxK + tsAI;
             let tVms = q1_b * trez;
             let tYpt = tVms + tVms;
             let tH2Q = q2_b * tRVd;
             let tmMB = tH2Q + tH2Q;
-            let tNcw = tYpt + tmMB;
             let tuRF = t6Rh + q3_b * tXXE;
             let tGEn = tuRF + tuRF;
             let tfb3 = q4_b * tiQe;
@@ -11938,21 +10220,25 @@ pub mod element {
             let tbIb = tWUz * tgnW;
             let tEAc = tbIb + tigk * tgxK;
             let tpDa = t0N3 * tUXX;
-            let tZz4 = (tcLP * (tNcw + tGEn + taA7) - tVcR * twwY - tEAc - tEAc - tpDa)
-                * tcLP;
+            let tZz4 = (tcLP * (tYpt + tmMB + tGEn + taA7) - tVcR * twwY - tEAc - tEAc
+                - tpDa) * tcLP;
             let ttAS = t0N3 * tDqM;
             let tkTb = q4_b + q4_b;
             let tYsR = tcLP * tkTb;
             let t9dq = tYsR * tcLP;
             let tbIE = tRDw * t9dq;
             let tfk3 = tcLP * tGjy;
+            let thfU = tfk3 - tbIE;
             let tD5P = tmut * t9dq;
+            let twWd = txQN - tD5P;
             let tMVy = dq4_b + dq4_b;
             let tuJI = tigk * t9dq;
             let tPhc = tcLP * tMVy;
             let tw72 = tWUz * tkTb;
             let tEFT = (tPhc - tuJI - tw72) * tcLP;
             let tP72 = tWUz * tGjy;
+            let tXoX = tP72 + tRDw * tEFT;
+            let tnhJ = twWd - tXoX;
             let tUai = tIix * t9dq;
             let t2U3 = -tUai - tS6L;
             let tgsd = tt11 * t9dq;
@@ -11977,7 +10263,6 @@ pub mod element {
             let t5BP = 0.5 * (dq2_b * tuqx - dq3_b * tgHw + dq1_b * t2U3)
                 + 0.5 * (q2_b * thkD - q3_b * tI3W + q1_b * tJbn);
             let tQao = q2_b * t5BP;
-            let tSkC = tZaf + tQao;
             let trRm = 0.5 * (dq2_b * tgHw + dq3_b * tuqx + dq4_b * t2U3);
             let tk4c = 0.5 * (q2_b * tI3W + q3_b * thkD + (toBl + q4_b * tJbn));
             let tz09 = -trRm - tk4c;
@@ -11985,14 +10270,12 @@ pub mod element {
             let tkOf = 0.5 * (dq4_b * tgHw - dq2_b * t2U3 + dq1_b * tuqx)
                 + 0.5 * (t1zH + q4_b * tI3W - q2_b * tJbn + q1_b * thkD);
             let tSBh = q1_b * tkOf;
-            let tMNz = t4h9 + tSBh;
             let tPWi = tWUz * tSzw;
             let t6ri = tmut * tEFT + tPWi;
             let tLZQ = q1_b * tz09;
             let t2ow = tLZQ + tLZQ;
             let t7Od = q2_b * tf1B;
             let taiq = t7Od + t7Od;
-            let tfmm = t2ow + taiq;
             let t36X = q3_b * tkOf;
             let tA1z = t36X + t36X;
             let tH6f = tCaH + q4_b * t5BP;
@@ -12000,8 +10283,8 @@ pub mod element {
             let tV9g = tWUz * tMVy;
             let takq = tV9g + tigk * tEFT;
             let tWy8 = t0N3 * tkTb;
-            let t2iM = (tcLP * (tfmm + tA1z + tmoz) - tVcR * t9dq - takq - takq - tWy8)
-                * tcLP;
+            let t2iM = (tcLP * (t2ow + taiq + tA1z + tmoz) - tVcR * t9dq - takq - takq
+                - tWy8) * tcLP;
             let tVQ6 = t0N3 * tGjy;
             let tzR0 = dq3_b * t93W;
             let txCK = dq4_b * tRgH;
@@ -12028,7 +10311,6 @@ pub mod element {
             let trYJ = 0.5 * (tSyV + (tuLb - tej9))
                 + 0.5 * (q2_b * tHOM - q3_b * tpKq + q1_b * tb5K);
             let tH5h = q2_b * trYJ;
-            let t04E = teim + tH5h;
             let tJ4G = dq2_b * tfk3;
             let txNd = dq3_b * tRgH;
             let t7QF = dq4_b * t93W;
@@ -12042,19 +10324,17 @@ pub mod element {
             let tTB7 = 0.5 * (tSAt - tws0 + (t4Y2 - tGIU))
                 + 0.5 * (q4_b * tpKq - q2_b * tb5K + q1_b * tHOM);
             let tSxH = dq3_b + q1_b * tTB7;
-            let tGvO = tWc4 + tSxH;
             let t5sA = tWxG + tR1i;
             let ttPX = t07P + q1_b * tDHk;
             let tMZN = ttPX + ttPX;
             let tm8x = q2_b * tPAg;
             let t2ij = tm8x + tm8x;
-            let t3xa = tMZN + t2ij;
             let tjgc = q3_b * tTB7;
             let tItK = tjgc + tjgc;
             let tP19 = q4_b * trYJ;
             let tQBT = tP19 + tP19;
             let tgmC = tBea + tl9b;
-            let tl5O = (tcLP * (t3xa + tItK + tQBT) - tgmC - tgmC) * tcLP;
+            let tl5O = (tcLP * (tMZN + t2ij + tItK + tQBT) - tgmC - tgmC) * tcLP;
             let tVa5 = dq1_b * tFri;
             let twid = A * tFri;
             let t6fR = B * t93W;
@@ -12073,7 +10353,6 @@ pub mod element {
             let t73W = 0.5 * (tGIU + (t4Y2 - tSAt - talE))
                 + 0.5 * (q2_b * tDSv - q3_b * tBdF + q1_b * t9ov);
             let tsXd = dq4_b + q2_b * t73W;
-            let tqm6 = tRbs + tsXd;
             let tzQv = dq2_b * tFri;
             let t81R = 0.5 * (txCK + (tk9E + tzQv - tzR0));
             let tDCW = 0.5 * (q2_b * tBdF + q3_b * tDSv + q4_b * t9ov);
@@ -12083,19 +10362,17 @@ pub mod element {
             let tpMh = 0.5 * (taG7 - (tuLb + t0kg) - tej9)
                 + 0.5 * (q4_b * tBdF - q2_b * t9ov + q1_b * tDSv);
             let tEMb = q1_b * tpMh;
-            let tbyU = tYAi + tEMb;
             let ttfC = tqZY + tzjV;
             let tR1J = q1_b * tJdW;
             let tikq = tR1J + tR1J;
             let tojM = tquu + q2_b * tZzv;
             let tGir = tojM + tojM;
-            let tHso = tikq + tGir;
             let tZvK = q3_b * tpMh;
             let tO0z = tZvK + tZvK;
             let tSPd = q4_b * t73W;
             let tuON = tSPd + tSPd;
             let tMy0 = tlE4 + tERf;
-            let tgo6 = (tcLP * (tHso + tO0z + tuON) - tMy0 - tMy0) * tcLP;
+            let tgo6 = (tcLP * (tikq + tGir + tO0z + tuON) - tMy0 - tMy0) * tcLP;
             let tHHx = A * t93W;
             let tDIb = txLV * tFri;
             let tb3D = B * tFri;
@@ -12110,7 +10387,6 @@ pub mod element {
             let tzRt = 0.5 * (tzQv - (tk9E + tzR0) - tj4m)
                 + 0.5 * (q2_b * tGlB - q3_b * tjwm + q1_b * tcUd);
             let tEhx = q2_b * tzRt;
-            let tzbJ = tS7O + tEhx;
             let t3Vi = 0.5 * (tSAt + (t4Y2 + talE) - tws0);
             let t4Ma = 0.5 * (q2_b * tjwm + q3_b * tGlB + q4_b * tcUd);
             let txSJ = -t3Vi - t4Ma;
@@ -12118,19 +10394,17 @@ pub mod element {
             let tc7O = 0.5 * (tVa5 + (tJ4G + t7QF))
                 + 0.5 * (q4_b * tjwm - q2_b * tcUd + q1_b * tGlB);
             let tb6W = dq1_b + q1_b * tc7O;
-            let tPj2 = tm90 + tb6W;
             let ttQq = tt6c + tbNk;
             let t5NW = q1_b * txSJ;
             let tsPg = t5NW + t5NW;
             let tEgU = q2_b * tf07;
             let tQL3 = tEgU + tEgU;
-            let tUdN = tsPg + tQL3;
             let ty5i = tgnW + q3_b * tc7O;
             let tKGa = ty5i + ty5i;
             let t0BF = q4_b * tzRt;
             let tC8x = t0BF + t0BF;
             let tVTg = tSVY + tLcU;
-            let tpxU = (tcLP * (tUdN + tKGa + tC8x) - tVTg - tVTg) * tcLP;
+            let tpxU = (tcLP * (tsPg + tQL3 + tKGa + tC8x) - tVTg - tVTg) * tcLP;
             let txpz = A * tRgH;
             let td1A = B * tfk3;
             let t2DK = (tbTX - t4Y2 * txpz - (tk9E * td1A - t8Bw)) * twu4;
@@ -12143,7 +10417,6 @@ pub mod element {
             let t0gZ = 0.5 * (tVa5 + (tJ4G + txNd))
                 + 0.5 * (q2_b * tuxW - q3_b * ty79 + q1_b * t2DK);
             let teki = dq2_b + q2_b * t0gZ;
-            let tHQQ = toNa + teki;
             let tb1P = 0.5 * (tSyV + (tuLb + taG7));
             let tvSO = 0.5 * (q2_b * ty79 + q3_b * tuxW + q4_b * t2DK);
             let tKMZ = -tb1P - tvSO;
@@ -12151,490 +10424,565 @@ pub mod element {
             let tTdy = 0.5 * (tj4m + (tk9E - txCK - tzQv))
                 + 0.5 * (q4_b * ty79 - q2_b * t2DK + q1_b * tuxW);
             let t6A3 = q1_b * tTdy;
-            let tyLY = t6hW + t6A3;
             let tnG5 = tD5P + tP72;
             let th7G = q1_b * tKMZ;
             let ta8f = th7G + th7G;
             let tSi0 = q2_b * tBTr;
             let ty2I = tSi0 + tSi0;
-            let tS6q = ta8f + ty2I;
             let tlWV = q3_b * tTdy;
             let tozi = tlWV + tlWV;
             let tak8 = tMVy + q4_b * t0gZ;
             let tmWx = tak8 + tak8;
             let tXsR = tuJI + tw72;
-            let tXre = (tcLP * (tS6q + tozi + tmWx) - tXsR - tXsR) * tcLP;
+            let tXre = (tcLP * (ta8f + ty2I + tozi + tmWx) - tXsR - tXsR) * tcLP;
             let t3kw = tcLP * tEGu * tMYA;
             let tWHS = tcLP * tgnh * t3lw;
             let tefU = 0.5 * (q4_b * t3kw + q1_b * tWHS);
             let t4gK = q4_b * tefU;
             let tVrs = 0.5 * (-(q2_b * t3kw) - q3_b * tWHS);
             let tpR1 = q2_b * tVrs;
-            let tMLe = t4gK + tpR1;
             let t8YG = 0.5 * (q2_b * tWHS - q3_b * t3kw);
             let tSFL = q3_b * t8YG;
             let tqJH = 0.5 * (q4_b * tWHS - q1_b * t3kw);
             let tCT6 = q1_b * tqJH;
-            let tTBF = tCT6 - tSFL;
             let tFxs = q1_b * t8YG;
             let t7yw = -tFxs - tFxs;
             let tmBm = q2_b * tefU;
             let tuGj = tmBm + tmBm;
-            let tm0f = t7yw + tuGj;
             let tj4Y = q3_b * tqJH;
             let tCwg = tj4Y + tj4Y;
             let tDUT = q4_b * tVrs;
             let tCOv = tDUT + tDUT;
-            let tngV = tcLP * (tm0f + tCwg + tCOv) * tcLP;
+            let tngV = tcLP * (t7yw + tuGj + tCwg + tCOv) * tcLP;
             let tacl = tcLP * tpb5 * tMYA;
             let tbU2 = tcLP * tstG * t3lw;
             let tMwl = 0.5 * (q4_b * tacl + q1_b * tbU2);
             let tOFQ = q4_b * tMwl;
             let tlFq = 0.5 * (-(q2_b * tacl) - q3_b * tbU2);
             let taB0 = q2_b * tlFq;
-            let tNsk = tOFQ + taB0;
             let tuG2 = 0.5 * (q2_b * tbU2 - q3_b * tacl);
             let tPPl = q3_b * tuG2;
             let tHRh = 0.5 * (q4_b * tbU2 - q1_b * tacl);
             let tDv9 = q1_b * tHRh;
-            let tLUE = tDv9 - tPPl;
             let tE56 = q1_b * tuG2;
             let tDNH = -tE56 - tE56;
             let tG3r = q2_b * tMwl;
             let tcZj = tG3r + tG3r;
-            let t3xr = tDNH + tcZj;
             let twzi = q3_b * tHRh;
             let tGAx = twzi + twzi;
             let tU04 = q4_b * tlFq;
             let t0VG = tU04 + tU04;
-            let tIOg = tcLP * (t3xr + tGAx + t0VG) * tcLP;
+            let tIOg = tcLP * (tDNH + tcZj + tGAx + t0VG) * tcLP;
             let tjiD = tcLP * t1ZL * tMYA;
             let tPhU = tcLP * tnlL * t3lw;
             let tveL = 0.5 * (q4_b * tjiD + q1_b * tPhU);
             let tAhl = q4_b * tveL;
             let twce = 0.5 * (-(q2_b * tjiD) - q3_b * tPhU);
             let t4Ku = q2_b * twce;
-            let tTyZ = tAhl + t4Ku;
             let tIdU = 0.5 * (q2_b * tPhU - q3_b * tjiD);
             let tebX = q3_b * tIdU;
             let tnXN = 0.5 * (q4_b * tPhU - q1_b * tjiD);
             let tc91 = q1_b * tnXN;
-            let tIzw = tc91 - tebX;
             let tzGO = q1_b * tIdU;
             let t9Tk = -tzGO - tzGO;
             let tKUy = q2_b * tveL;
             let tSO7 = tKUy + tKUy;
-            let t3om = t9Tk + tSO7;
             let tH96 = q3_b * tnXN;
             let tEbp = tH96 + tH96;
             let tO5M = q4_b * twce;
             let tCgq = tO5M + tO5M;
-            let t099 = tcLP * (t3om + tEbp + tCgq) * tcLP;
+            let t099 = tcLP * (t9Tk + tSO7 + tEbp + tCgq) * tcLP;
             let tfcj = tplO * tSJQ;
+            let tuc6 = -tfcj - t4j2;
             let ti6a = tEr6 * tSJQ;
+            let tyr1 = -ti6a - tbKi - (tplO * twXX - t5re);
             let t0JR = q4_a * tB4O;
             let twvp = q3_a * typg;
-            let tkZx = t0JR + twvp;
             let tlDC = tJze + q1_a * t4b5;
             let tKOw = q2_a * tCgI;
-            let tXJx = tlDC + tKOw;
             let tXhw = tEr6 * twXX - tsRR;
             let tf0N = tplO * tJxH;
+            let t1Xd = -tf0N - tUwe;
             let tKmM = tEr6 * tJxH;
+            let thC8 = -tKmM - tAjF - (tplO * tg7p - tdia);
             let trTz = q4_a * ttpe;
             let t0mg = q3_a * tqvf;
-            let txKX = trTz + t0mg;
             let tIsh = q1_a * tdye;
             let t5JM = tUiX + q2_a * tqWA;
-            let tfEl = tIsh + t5JM;
             let tQT0 = tEr6 * tg7p - tPID;
             let tLqH = t559 - tplO * tyDk;
             let trB8 = tEr6 * tyDk;
+            let tpH9 = ttNU - trB8 - (twh4 + tplO * t1DA);
             let tOS1 = q4_a * tTze;
             let thHA = tq9U + q3_a * t3pT;
-            let tz8a = tOS1 + thHA;
             let trNw = q1_a * tDBc;
             let t7LF = q2_a * trkx;
-            let tUlm = trNw + t7LF;
             let trge = tu8k + tEr6 * t1DA;
             let tifM = tImV - tplO * twZy;
             let tyXc = tEr6 * twZy;
+            let tAaV = tQYj - tyXc - (tnZF + tplO * tGAZ);
             let tXCF = tGiw + q4_a * tb22;
             let tEdz = q3_a * tbFE;
-            let tNGN = tXCF + tEdz;
             let tX97 = q1_a * td9d;
             let tCh9 = q2_a * tQyg;
-            let tmqr = tX97 + tCh9;
             let t8Zu = tNCY + tEr6 * tGAZ;
+            let t4f5 = -t4j2 - tfcj;
             let tmYy = q4_a * tisI;
             let tXJM = q3_a * tvey;
-            let t3ev = tmYy + tXJM;
             let tjmh = dq2_a + q1_a * twM7;
             let tSVd = dq2_a + q2_a * tTNG;
-            let tLHT = tjmh + tSVd;
             let teZ6 = ti6a - t5re;
+            let tJ41 = -tUwe - tf0N;
             let tRUB = q4_a * t0Ma;
             let tKmx = q3_a * tsvd;
-            let tCkz = tRUB + tKmx;
             let tbCe = dq1_a + q1_a * t9TR;
             let tloV = dq1_a + q2_a * tXQK;
-            let td1u = tbCe + tloV;
             let t79T = tKmM - tdia;
             let tkbN = dq4_a + q4_a * tV2y;
             let t9as = dq4_a + q3_a * tCMO;
-            let tr94 = tkbN + t9as;
             let tpWj = q1_a * tMny;
             let ttuT = q2_a * tnpk;
-            let tJzB = tpWj + ttuT;
             let tnVD = twh4 + trB8;
             let tpHL = dq3_a + q4_a * tsAG;
             let tOgv = dq3_a + q3_a * tFbu;
-            let tUba = tpHL + tOgv;
             let tJvC = q1_a * tv6Y;
             let tj9b = q2_a * ttsb;
-            let tHxB = tJvC + tj9b;
             let tspo = tnZF + tyXc;
             let tEPE = q4_a * tSSI;
             let tBsi = q3_a * tcIu;
-            let tZ9U = tEPE + tBsi;
             let tOdF = q1_a * tYXn;
             let tucU = q2_a * tWw9;
-            let tM5B = tOdF - tucU;
             let tfsh = q4_a * t0Fm;
             let tFp2 = q3_a * tog4;
-            let tcOJ = tfsh + tFp2;
             let tHEJ = q1_a * tu2V;
             let t8Mu = q2_a * tIwq;
-            let twFU = tHEJ - t8Mu;
             let tSsK = q4_a * tOI6;
             let tM66 = q3_a * tpTY;
-            let tV55 = tSsK + tM66;
             let thP8 = q1_a * tkDc;
             let tilV = q2_a * tVY5;
-            let tUOs = thP8 - tilV;
             let t5Jk = tzrF * tjpk;
+            let tNCK = -t5Jk - tfk3;
             let tSSk = tLZp * tjpk;
+            let t4iE = -tSSk - txQN;
+            let tBHY = tzrF * tlrO - tP72;
+            let t3S2 = t4iE - tBHY;
             let tM7Z = q4_b * t16a;
             let ts6a = q3_b * t9nG;
-            let tOl5 = tM7Z + ts6a;
             let trRT = t5fn + q1_b * tStN;
             let tIkc = q2_b * t8Gq;
-            let tFC8 = trRT + tIkc;
             let tGzH = tLZp * tlrO - tPWi;
             let tFHl = tzrF * tvzM;
+            let tTKZ = -tFHl - tFri;
             let twDC = tLZp * tvzM;
+            let tNDN = -twDC - tS6L;
+            let tEYi = tzrF * teUb - tbNk;
+            let t1XT = tNDN - tEYi;
             let tm5m = q4_b * t4cZ;
             let t5f6 = q3_b * tbNa;
-            let tHqz = tm5m + t5f6;
             let tjUT = q1_b * tjYV;
             let tUN0 = tbTP + q2_b * tkQK;
-            let tgN9 = tjUT + tUN0;
             let t1ov = tLZp * teUb - tsAI;
             let tSql = tzrF * twwY;
+            let tqeH = t93W - tSql;
             let tJ52 = tLZp * twwY;
+            let tiTS = t912 - tJ52;
+            let tEP4 = tzjV + tzrF * tgxK;
+            let tW1y = tiTS - tEP4;
             let tT2a = q4_b * tXXE;
             let tHaj = tCaH + q3_b * tiQe;
-            let tnn4 = tT2a + tHaj;
             let tQO7 = q1_b * tRVd;
             let tyUc = q2_b * trez;
-            let tlxi = tQO7 + tyUc;
             let t1mx = tPPp + tLZp * tgxK;
             let t4VX = tzrF * t9dq;
+            let tsOF = tRgH - t4VX;
             let t7Sq = tLZp * t9dq;
+            let t4vy = tSde - t7Sq;
+            let tYZ9 = tR1i + tzrF * tEFT;
+            let tbv5 = t4vy - tYZ9;
             let tVBf = t6Rh + q4_b * tkOf;
             let tWfQ = q3_b * t5BP;
-            let t3UQ = tVBf + tWfQ;
             let t6Tv = q1_b * tf1B;
             let tiuD = q2_b * tz09;
-            let taUP = t6Tv + tiuD;
             let tVyP = tQV8 + tLZp * tEFT;
+            let tGQX = -tfk3 - t5Jk;
             let tz4P = q4_b * tTB7;
             let tJUL = q3_b * trYJ;
-            let tqEV = tz4P + tJUL;
             let toqW = dq2_b + q1_b * tPAg;
             let tHwz = dq2_b + q2_b * tDHk;
-            let tcHX = toqW + tHwz;
             let tnXS = tSSk - tP72;
+            let t2SW = -tFri - tFHl;
             let tjsK = q4_b * tpMh;
             let tUGX = q3_b * t73W;
-            let tXBs = tjsK + tUGX;
             let tWgA = dq1_b + q1_b * tZzv;
             let tDgY = dq1_b + q2_b * tJdW;
-            let tItI = tWgA + tDgY;
             let tAXp = twDC - tbNk;
             let tTdO = dq4_b + q4_b * tc7O;
             let t1am = dq4_b + q3_b * tzRt;
-            let tk38 = tTdO + t1am;
             let tr8P = q1_b * tf07;
             let tgcs = q2_b * txSJ;
-            let tE1s = tr8P + tgcs;
             let tupv = tzjV + tJ52;
             let tmZp = dq3_b + q4_b * tTdy;
             let tcju = dq3_b + q3_b * t0gZ;
-            let thWU = tmZp + tcju;
             let t7NS = q1_b * tBTr;
             let tOzn = q2_b * tKMZ;
-            let tanm = t7NS + tOzn;
             let tYNX = tR1i + t7Sq;
             let tvok = q4_b * tqJH;
             let tf0A = q3_b * tVrs;
-            let t6Dh = tvok + tf0A;
             let td9T = q1_b * tefU;
             let tiDI = q2_b * t8YG;
-            let tEBO = td9T - tiDI;
             let tuQk = q4_b * tHRh;
             let tu7N = q3_b * tlFq;
-            let tXBL = tuQk + tu7N;
             let tPGx = q1_b * tMwl;
             let tFCo = q2_b * tuG2;
-            let tKbG = tPGx - tFCo;
             let t1GY = q4_b * tnXN;
             let tkOr = q3_b * twce;
-            let tUud = t1GY + tkOr;
             let ttOP = q1_b * tveL;
             let t6jw = q2_b * tIdU;
-            let tmDs = ttOP - t6jw;
             let t0gG = tkaN - teRA * tSJQ;
             let ty9e = tTgW * tSJQ;
-            let tHN0 = tgvG - tWk0;
+            let t07o = tXIH - ty9e - (tjTl + teRA * twXX);
             let te0H = tqcm + tTgW * twXX;
             let tBJO = teRA * tJxH;
+            let tIoK = -tBJO - td20;
             let teny = tTgW * tJxH;
-            let tE3e = tolh - tGMY;
+            let tRt1 = -teny - tVtq - (teRA * tg7p - tg0b);
             let t9YG = tTgW * tg7p - tcjT;
             let tK7k = teRA * tyDk;
+            let tW40 = -tK7k - t7yA;
             let tvQ6 = tTgW * tyDk;
-            let t4rU = tKW4 - toPL;
+            let twOS = -tvQ6 - tezL - (teRA * t1DA - tIHn);
             let tsg8 = tTgW * t1DA - tBuu;
             let t3Lw = tz0m - teRA * twZy;
             let tE9f = tTgW * twZy;
-            let tTqX = tsFz - tIJZ;
+            let toDw = tlTa - tE9f - (te0G + teRA * tGAZ);
             let tyYi = tu4F + tTgW * tGAZ;
-            let tKgK = tU3g - tA3F;
             let td5E = tjTl + ty9e;
-            let tYil = tkRn - toJa;
+            let tw9q = -td20 - tBJO;
             let tnRr = teny - tg0b;
-            let tKvY = taGI - tu6z;
+            let t0TG = -t7yA - tK7k;
             let tEB8 = tvQ6 - tIHn;
-            let tAXZ = tUd9 - tyoD;
             let tzQk = te0G + tE9f;
-            let t9NQ = t94N - tgTL;
-            let t8pJ = tn5L - tI9z;
-            let tAKJ = txXf - t2OK;
             let ttQ3 = tOAp * tjpk;
+            let t7mg = tNgU - ttQ3;
             let tGuq = t8gq * tjpk;
-            let tTOC = tQ9S - tCcb;
+            let tS0Y = tGlF - tGuq;
+            let t6nT = tl9b + tOAp * tlrO;
+            let tS2B = tS0Y - t6nT;
             let tXIz = tycA + t8gq * tlrO;
             let tzLE = tOAp * tvzM;
+            let tU5r = -tzLE - tK9J;
             let tK6B = t8gq * tvzM;
-            let t5oY = tk3e - teMQ;
+            let t9Vn = -tK6B - tK8a;
+            let tggS = tOAp * teUb - tERf;
+            let tf98 = t9Vn - tggS;
             let t9og = t8gq * teUb - tE4A;
             let t4oq = tOAp * twwY;
+            let td2i = -t4oq - tVw6;
             let t99C = t8gq * twwY;
-            let taqg = tYpt - tmMB;
+            let tjLQ = -t99C - ttaq;
+            let tKHk = tOAp * tgxK - tLcU;
+            let tDT6 = tjLQ - tKHk;
             let tFji = t8gq * tgxK - tbIb;
             let tOVX = tOAp * t9dq;
+            let t3MZ = tYsR - tOVX;
             let t7CB = t8gq * t9dq;
-            let t63h = t2ow - taiq;
+            let tpn1 = tPhc - t7CB;
+            let twNT = tw72 + tOAp * tEFT;
+            let tl1I = tpn1 - twNT;
             let tkLI = tV9g + t8gq * tEFT;
-            let tWiA = tMZN - t2ij;
             let tpIL = tl9b + tGuq;
-            let twS1 = tikq - tGir;
+            let tpNT = -tK9J - tzLE;
             let tmma = tK6B - tERf;
-            let t5E3 = tsPg - tQL3;
+            let tl9g = -tVw6 - t4oq;
             let tHyk = t99C - tLcU;
-            let tByG = ta8f - ty2I;
             let toyu = tw72 + t7CB;
-            let tzT8 = t7yw - tuGj;
-            let tyyA = tDNH - tcZj;
-            let tq9d = t9Tk - tSO7;
-            let tS8r = 2.0 * (t0JR + (tlDC - tKOw) - twvp);
-            let tjV0 = tubX * tSJQ;
-            let tPkE = tQGT * tS8r - tjV0 - (tsRR + tCGe * twXX);
-            let tyRE = 2.0 * (th8o + (tbc2 + (-tTHf - tFg2)));
-            let t39Y = tSAx * tSJQ;
-            let tVfR = tQGT * tyRE - t39Y - (tNCY + tEPJ * twXX);
-            let tSPm = q3_a * t4b5;
-            let tOd7 = q4_a * tCgI;
-            let tK1R = q2_a * tB4O;
-            let tQhz = tq9U + q1_a * typg;
-            let tvj7 = 2.0 * (tSPm - tOd7 - tK1R + tQhz);
-            let tRtk = t0uc * tSJQ;
-            let t63G = tQGT * tvj7 - tRtk - (tu8k + tdXl * twXX);
-            let tRWo = wx * tIxe;
-            let tRGb = wy * tM5h;
-            let tX1t = wz * tWPx;
-            let tyS6 = n3_a * t4Vr - tX1t;
-            let tWFm = tRWo - n1_a * tm2v + (n2_a * tOED - tRGb) + tyS6;
-            let trO2 = tbmh * tSJQ;
-            let t98e = t3lP * tfeG;
+            let tPkE = tQGT * (2.0 * (t0JR + (tlDC - tKOw) - twvp)) - tubX * tSJQ
+                - (tsRR + tCGe * twXX);
+            let tVfR = tQGT * (2.0 * (th8o + (tbc2 + (-tTHf - tFg2)))) - tSAx * tSJQ
+                - (tNCY + tEPJ * twXX);
+            let t63G = tQGT
+                * (2.0
+                    * (q3_a * t4b5 - q4_a * tCgI - q2_a * tB4O + (tq9U + q1_a * typg)))
+                - t0uc * tSJQ - (tu8k + tdXl * twXX);
+            let tyS6 = n3_a * t4Vr - wz * tWPx;
             let tfmB = B * tVfR;
             let ty5Y = C * t63G;
-            let tFs7 = (tQGT * tWFm - trO2 - (t98e + tZbf * twXX)
+            let tFs7 = (tQGT
+                * (wx * tIxe - n1_a * tm2v + (n2_a * tOED - wy * tM5h) + tyS6)
+                - tbmh * tSJQ - (t3lP * tfeG + tZbf * twXX)
                 + (tllq * tIcI + tCJ9 * t63G + (thgR * tgtE + tnBS * tfmB)
                     - (tKPk * tbSN + tTFY * tVfR + (tNm5 * t3Zx + ty2F * ty5Y)))) * t3lw;
             let tShq = A * tPkE;
-            let toBt = wx * tM5h;
-            let tMLU = wy * tIxe;
             let tMoL = n3_a * tFsb;
             let tFnc = wz * t9DK;
-            let tQaX = n1_a * tOED - toBt + (n2_a * tm2v - tMLU) + (tFnc - tMoL);
-            let tT8E = tt2V * tSJQ;
-            let tUYe = t3lP * tsjB;
             let tLyU = (tXYN * tbSN + tTFY * tPkE + (tNm5 * tTIE + tj1C * ty5Y)
                 - (tllq * tTcn + tbVH * t63G + (tQyC * tgtE + tnBS * tShq))
-                - (tQGT * tQaX - tT8E - (tUYe + tenb * twXX))) * tMYA;
+                - (tQGT
+                    * (n1_a * tOED - wx * tM5h + (n2_a * tm2v - wy * tIxe)
+                        + (tFnc - tMoL)) - tt2V * tSJQ - (t3lP * tsjB + tenb * twXX)))
+                * tMYA;
             let tnmG = (tKPk * tTcn + tbVH * tVfR + (tQyC * t3Zx + ty2F * tShq)
                 - (tXYN * tIcI + tCJ9 * tPkE + (thgR * tTIE + tj1C * tfmB))) * twu4;
-            let t8jV = -(0.5
-                * (tJze * tTIE + tj1C * t4b5 + dq2_a * tPkE
-                    + (tGiw * t3Zx + ty2F * tB4O + dq3_a * tVfR)
-                    + (tq9U * tgtE + tnBS * typg + dq4_a * t63G)))
-                - 0.5
-                    * (dq2_a * tFwz + q2_a * tFs7 + (dq3_a * tame + q3_a * tLyU)
-                        + (dq4_a * tUiz + q4_a * tnmG));
-            let tWqT = 2.0 * (trTz + (tIsh - t5JM) - t0mg);
-            let tX5T = tubX * tJxH;
-            let tW3E = tQGT * tWqT - tX5T - (tCGe * tg7p - tPID);
-            let t7Js = 2.0 * (tNCL + (tKf3 + (-tUvy - tpUu)));
-            let tBy7 = tSAx * tJxH;
-            let tmOD = tQGT * t7Js - tBy7 - (tu8k + tEPJ * tg7p);
-            let tiZj = q3_a * tdye;
-            let t1Lz = q4_a * tqWA;
-            let tK6m = tGiw + q2_a * ttpe;
-            let tkqY = q1_a * tqvf;
-            let t3oW = 2.0 * (tiZj - t1Lz - tK6m + tkqY);
-            let tT2U = t0uc * tJxH;
-            let tPb6 = tQGT * t3oW - tT2U - (tdXl * tg7p - tNCY);
-            let tY3B = wx * t9DK;
-            let tcWY = wy * tcLJ;
+            let tnEu = -1.0 - 0.1 * (taze * tCgI)
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tJze * tTIE + tj1C * t4b5 + dq2_a * tPkE
+                                + (tGiw * t3Zx + ty2F * tB4O + dq3_a * tVfR)
+                                + (tq9U * tgtE + tnBS * typg + dq4_a * t63G)))
+                            - 0.5
+                                * (dq2_a * tFwz + q2_a * tFs7 + (dq3_a * tame + q3_a * tLyU)
+                                    + (dq4_a * tUiz + q4_a * tnmG))));
+            let tLP6 = -(0.1 * (taze * t4b5))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tGiw * tgtE + tnBS * tB4O + dq3_a * t63G
+                                - (tq9U * t3Zx + ty2F * typg + dq4_a * tVfR)
+                                + (tUiX * tTIE + tj1C * tCgI + dq1_a * tPkE))
+                            + 0.5
+                                * (dq3_a * tUiz + q3_a * tnmG - (dq4_a * tame + q4_a * tLyU)
+                                    + (dq1_a * tFwz + (tA7S + q1_a * tFs7)))));
+            let tvMu = -(0.1 * (taze * tB4O))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tq9U * tTIE + tj1C * typg + dq4_a * tPkE
+                                - (tJze * tgtE + tnBS * t4b5 + dq2_a * t63G)
+                                + (tUiX * t3Zx + ty2F * tCgI + dq1_a * tVfR))
+                            + 0.5
+                                * (dq4_a * tFwz + q4_a * tFs7 - (dq2_a * tUiz + q2_a * tnmG)
+                                    + (dq1_a * tame + (tnUL + q1_a * tLyU)))));
+            let tlAd = -(0.1 * (taze * typg))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tJze * t3Zx + ty2F * t4b5 + dq2_a * tVfR
+                                - (tGiw * tTIE + tj1C * tB4O + dq3_a * tPkE)
+                                + (tUiX * tgtE + tnBS * tCgI + dq1_a * t63G))
+                            + 0.5
+                                * (dq2_a * tame + q2_a * tLyU - (dq3_a * tFwz + q3_a * tFs7)
+                                    + (dq1_a * tUiz + (tAnZ + q1_a * tnmG)))));
+            let trc5 = (-(0.5 * tM5h)
+                - (tJIu + q1_a * tnEu + q2_a * tLP6 + q3_a * tvMu + q4_a * tlAd)
+                - t5sK * tM5h) * tQGT;
+            let tW3E = tQGT * (2.0 * (trTz + (tIsh - t5JM) - t0mg)) - tubX * tJxH
+                - (tCGe * tg7p - tPID);
+            let tmOD = tQGT * (2.0 * (tNCL + (tKf3 + (-tUvy - tpUu)))) - tSAx * tJxH
+                - (tu8k + tEPJ * tg7p);
+            let tPb6 = tQGT
+                * (2.0
+                    * (q3_a * tdye - q4_a * tqWA - (tGiw + q2_a * ttpe) + q1_a * tqvf))
+                - t0uc * tJxH - (tdXl * tg7p - tNCY);
             let tcVv = n3_a * tikf;
             let tn4J = wz * tDUX;
-            let tJho = n1_a * tFsb - tY3B + (tcWY - n2_a * tUHc) + (tcVv - tn4J);
-            let t998 = tbmh * tJxH;
-            let tRNb = t3lP * teSA;
             let tL03 = B * tmOD;
             let tGK4 = C * tPb6;
-            let tFxV = (tQGT * tJho - t998 - (tRNb + tZbf * tg7p)
+            let tFxV = (tQGT
+                * (n1_a * tFsb - wx * t9DK + (wy * tcLJ - n2_a * tUHc) + (tcVv - tn4J))
+                - tbmh * tJxH - (t3lP * teSA + tZbf * tg7p)
                 + (tllq * ttQv + tCJ9 * tPb6 + (thgR * t9JV + tnBS * tL03)
                     - (tKPk * tGQv + tTFY * tmOD + (tNm5 * tFHj + ty2F * tGK4)))) * t3lw;
             let tjVt = A * tW3E;
-            let tNxo = wx * tcLJ;
-            let tdOT = wy * t9DK;
-            let tObk = wz * tIxe;
-            let taK4 = n3_a * tm2v - tObk;
-            let tLxE = n1_a * tUHc - tNxo + (n2_a * tFsb - tdOT) + taK4;
-            let ttbu = tt2V * tJxH;
-            let tCEx = t3lP * tJYg;
+            let taK4 = n3_a * tm2v - wz * tIxe;
             let tsOg = (tXYN * tGQv + tTFY * tW3E + (tNm5 * tAPV + tj1C * tGK4)
                 - (tllq * tZ4j + tbVH * tPb6 + (tQyC * t9JV + tnBS * tjVt))
-                - (tQGT * tLxE - ttbu - (tCEx + tenb * tg7p))) * tMYA;
+                - (tQGT * (n1_a * tUHc - wx * tcLJ + (n2_a * tFsb - wy * t9DK) + taK4)
+                    - tt2V * tJxH - (t3lP * tJYg + tenb * tg7p))) * tMYA;
             let tEID = (tKPk * tZ4j + tbVH * tmOD + (tQyC * tFHj + ty2F * tjVt)
                 - (tXYN * ttQv + tCJ9 * tW3E + (thgR * tAPV + tj1C * tL03))) * twu4;
-            let tuPE = -(0.5
-                * (tJze * tAPV + tj1C * tdye + dq2_a * tW3E
-                    + (tGiw * tFHj + ty2F * ttpe + dq3_a * tmOD)
-                    + (tq9U * t9JV + tnBS * tqvf + dq4_a * tPb6)))
-                - 0.5
-                    * (dq2_a * tU9Q + (tA7S + q2_a * tFxV) + (dq3_a * tKoq + q3_a * tsOg)
-                        + (dq4_a * tzpN + q4_a * tEID));
-            let tejV = 2.0 * (tOS1 + (trNw - t7LF) - thHA);
-            let taSz = tubX * tyDk;
-            let tp5O = tQGT * tejV - taSz - (tCGe * t1DA - tu8k);
-            let tgO5 = 2.0 * (tjTf + (tzup + (-t2mZ - to6L)));
-            let tCgN = tSAx * tyDk;
-            let tKoF = tQGT * tgO5 - tCgN - (tEPJ * t1DA - tPID);
-            let tMql = tJze + q3_a * tDBc;
-            let t38j = q4_a * trkx;
-            let tYeI = q2_a * tTze;
-            let t4VW = q1_a * t3pT;
-            let tD7U = 2.0 * (tMql - t38j - tYeI + t4VW);
-            let tUan = t0uc * tyDk;
-            let t2HX = tQGT * tD7U - tUan - (tsRR + tdXl * t1DA);
-            let t2hw = wx * tWPx;
-            let tE7D = wy * tWSA;
-            let t8TB = taK4 + (n1_a * t4Vr - t2hw + (n2_a * tee9 - tE7D));
-            let t2PG = tbmh * tyDk;
-            let t3r3 = t3lP * tfLR;
+            let t2uF = -(0.1 * (taze * tqWA))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tJze * tAPV + tj1C * tdye + dq2_a * tW3E
+                                + (tGiw * tFHj + ty2F * ttpe + dq3_a * tmOD)
+                                + (tq9U * t9JV + tnBS * tqvf + dq4_a * tPb6)))
+                            - 0.5
+                                * (dq2_a * tU9Q + (tA7S + q2_a * tFxV)
+                                    + (dq3_a * tKoq + q3_a * tsOg)
+                                    + (dq4_a * tzpN + q4_a * tEID))));
+            let tyHQ = -1.0 - 0.1 * (taze * tdye)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tGiw * t9JV + tnBS * ttpe + dq3_a * tPb6
+                                - (tq9U * tFHj + ty2F * tqvf + dq4_a * tmOD)
+                                + (tUiX * tAPV + tj1C * tqWA + dq1_a * tW3E))
+                            + 0.5
+                                * (dq3_a * tzpN + q3_a * tEID - (dq4_a * tKoq + q4_a * tsOg)
+                                    + (dq1_a * tU9Q + q1_a * tFxV))));
+            let tYzx = -(0.1 * (taze * ttpe))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tq9U * tAPV + tj1C * tqvf + dq4_a * tW3E
+                                - (tJze * t9JV + tnBS * tdye + dq2_a * tPb6)
+                                + (tUiX * tFHj + ty2F * tqWA + dq1_a * tmOD))
+                            + 0.5
+                                * (dq4_a * tU9Q + q4_a * tFxV
+                                    - (dq2_a * tzpN + (tAnZ + q2_a * tEID))
+                                    + (dq1_a * tKoq + q1_a * tsOg))));
+            let tASL = -(0.1 * (taze * tqvf))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tJze * tFHj + ty2F * tdye + dq2_a * tmOD
+                                - (tGiw * tAPV + tj1C * ttpe + dq3_a * tW3E)
+                                + (tUiX * t9JV + tnBS * tqWA + dq1_a * tPb6))
+                            + 0.5
+                                * (dq2_a * tKoq + (tnUL + q2_a * tsOg)
+                                    - (dq3_a * tU9Q + q3_a * tFxV)
+                                    + (dq1_a * tzpN + q1_a * tEID))));
+            let tGx3 = (-(0.5 * tcLJ)
+                - (q1_a * t2uF + (tn4U + q2_a * tyHQ) + q3_a * tYzx + q4_a * tASL)
+                - t5sK * tcLJ) * tQGT;
+            let tp5O = tQGT * (2.0 * (tOS1 + (trNw - t7LF) - thHA)) - tubX * tyDk
+                - (tCGe * t1DA - tu8k);
+            let tKoF = tQGT * (2.0 * (tjTf + (tzup + (-t2mZ - to6L)))) - tSAx * tyDk
+                - (tEPJ * t1DA - tPID);
+            let t2HX = tQGT
+                * (2.0 * (tJze + q3_a * tDBc - q4_a * trkx - q2_a * tTze + q1_a * t3pT))
+                - t0uc * tyDk - (tsRR + tdXl * t1DA);
             let t6EP = B * tKoF;
             let tZM8 = C * t2HX;
-            let tafx = (tQGT * t8TB - t2PG - (t3r3 + tZbf * t1DA)
+            let tafx = (tQGT
+                * (taK4 + (n1_a * t4Vr - wx * tWPx + (n2_a * tee9 - wy * tWSA)))
+                - tbmh * tyDk - (t3lP * tfLR + tZbf * t1DA)
                 + (tllq * tVbb + tCJ9 * t2HX + (thgR * tKii + tnBS * t6EP)
                     - (tKPk * tOQK + tTFY * tKoF + (tNm5 * tMrH + ty2F * tZM8)))) * t3lw;
             let t45R = A * tp5O;
-            let tPbR = wx * tWSA;
-            let tnuy = wy * tWPx;
-            let t0ss = tPbR - n1_a * tee9 + (n2_a * t4Vr - tnuy) + (tn4J - tcVv);
-            let tUMj = tt2V * tyDk;
-            let twK2 = t3lP * tBv2;
             let tql6 = (tXYN * tOQK + tTFY * tp5O + (tNm5 * tzIp + tj1C * tZM8)
                 - (tllq * tflu + tbVH * t2HX + (tQyC * tKii + tnBS * t45R))
-                - (tQGT * t0ss - tUMj - (twK2 + tenb * t1DA))) * tMYA;
+                - (tQGT
+                    * (wx * tWSA - n1_a * tee9 + (n2_a * t4Vr - wy * tWPx)
+                        + (tn4J - tcVv)) - tt2V * tyDk - (t3lP * tBv2 + tenb * t1DA)))
+                * tMYA;
             let tlcI = (tKPk * tflu + tbVH * tKoF + (tQyC * tMrH + ty2F * t45R)
                 - (tXYN * tVbb + tCJ9 * tp5O + (thgR * tzIp + tj1C * t6EP))) * twu4;
-            let t12e = -(0.5
-                * (tJze * tzIp + tj1C * tDBc + dq2_a * tp5O
-                    + (tGiw * tMrH + ty2F * tTze + dq3_a * tKoF)
-                    + (tq9U * tKii + tnBS * t3pT + dq4_a * t2HX)))
-                - 0.5
-                    * (dq2_a * tsW8 + q2_a * tafx + (dq3_a * tTVz + (tnUL + q3_a * tql6))
-                        + (dq4_a * tcC6 + q4_a * tlcI));
-            let te9F = 2.0 * (tXCF + (tX97 - tCh9) - tEdz);
-            let tFXL = tubX * twZy;
-            let tpok = tQGT * te9F - tFXL - (tNCY + tCGe * tGAZ);
-            let trIQ = 2.0 * (tfFM + (tiUl + (-ttTw - tqRe)));
-            let tfM6 = tSAx * twZy;
-            let tWZR = tQGT * trIQ - tfM6 - (tEPJ * tGAZ - tsRR);
-            let ttqc = q3_a * td9d;
-            let t04b = tUiX + q4_a * tQyg;
-            let td8R = q2_a * tb22;
-            let tOEZ = q1_a * tbFE;
-            let twSj = 2.0 * (ttqc - t04b - td8R + tOEZ);
-            let ttOf = t0uc * twZy;
-            let t7Yb = tQGT * twSj - ttOf - (tdXl * tGAZ - tPID);
-            let tURy = wx * tDUX;
-            let tCk3 = wy * t2Yw;
-            let tr8n = tURy - n1_a * tikf + (tCk3 - n2_a * tQXg) + (tMoL - tFnc);
-            let tLTi = tbmh * twZy;
-            let triR = t3lP * tJyl;
+            let tTsj = -(0.1 * (taze * trkx))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tJze * tzIp + tj1C * tDBc + dq2_a * tp5O
+                                + (tGiw * tMrH + ty2F * tTze + dq3_a * tKoF)
+                                + (tq9U * tKii + tnBS * t3pT + dq4_a * t2HX)))
+                            - 0.5
+                                * (dq2_a * tsW8 + q2_a * tafx
+                                    + (dq3_a * tTVz + (tnUL + q3_a * tql6))
+                                    + (dq4_a * tcC6 + q4_a * tlcI))));
+            let tqzB = -(0.1 * (taze * tDBc))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tGiw * tKii + tnBS * tTze + dq3_a * t2HX
+                                - (tq9U * tMrH + ty2F * t3pT + dq4_a * tKoF)
+                                + (tUiX * tzIp + tj1C * trkx + dq1_a * tp5O))
+                            + 0.5
+                                * (dq3_a * tcC6 + (tAnZ + q3_a * tlcI)
+                                    - (dq4_a * tTVz + q4_a * tql6)
+                                    + (dq1_a * tsW8 + q1_a * tafx))));
+            let t8iN = -1.0 - 0.1 * (taze * tTze)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tq9U * tzIp + tj1C * t3pT + dq4_a * tp5O
+                                - (tJze * tKii + tnBS * tDBc + dq2_a * t2HX)
+                                + (tUiX * tMrH + ty2F * trkx + dq1_a * tKoF))
+                            + 0.5
+                                * (dq4_a * tsW8 + q4_a * tafx - (dq2_a * tcC6 + q2_a * tlcI)
+                                    + (dq1_a * tTVz + q1_a * tql6))));
+            let tFo5 = -(0.1 * (taze * t3pT))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tJze * tMrH + ty2F * tDBc + dq2_a * tKoF
+                                - (tGiw * tzIp + tj1C * tTze + dq3_a * tp5O)
+                                + (tUiX * tKii + tnBS * trkx + dq1_a * t2HX))
+                            + 0.5
+                                * (dq2_a * tTVz + q2_a * tql6
+                                    - (dq3_a * tsW8 + (tA7S + q3_a * tafx))
+                                    + (dq1_a * tcC6 + q1_a * tlcI))));
+            let tLOW = (-(0.5 * tWSA)
+                - (q1_a * tTsj + q2_a * tqzB + (tqw4 + q3_a * t8iN) + q4_a * tFo5)
+                - t5sK * tWSA) * tQGT;
+            let tpok = tQGT * (2.0 * (tXCF + (tX97 - tCh9) - tEdz)) - tubX * twZy
+                - (tNCY + tCGe * tGAZ);
+            let tWZR = tQGT * (2.0 * (tfFM + (tiUl + (-ttTw - tqRe)))) - tSAx * twZy
+                - (tEPJ * tGAZ - tsRR);
+            let t7Yb = tQGT
+                * (2.0
+                    * (q3_a * td9d - (tUiX + q4_a * tQyg) - q2_a * tb22 + q1_a * tbFE))
+                - t0uc * twZy - (tdXl * tGAZ - tPID);
             let tBgr = B * tWZR;
             let tuP6 = C * t7Yb;
-            let tSIC = (tQGT * tr8n - tLTi - (triR + tZbf * tGAZ)
+            let tSIC = (tQGT
+                * (wx * tDUX - n1_a * tikf + (wy * t2Yw - n2_a * tQXg) + (tMoL - tFnc))
+                - tbmh * twZy - (t3lP * tJyl + tZbf * tGAZ)
                 + (tllq * th7e + tCJ9 * t7Yb + (thgR * tMif + tnBS * tBgr)
                     - (tKPk * tzTC + tTFY * tWZR + (tNm5 * tuYl + ty2F * tuP6)))) * t3lw;
             let tiIK = A * tpok;
-            let tTlH = wx * t2Yw;
-            let tO2S = wy * tDUX;
-            let tO37 = tyS6 + (tTlH - n1_a * tQXg + (n2_a * tikf - tO2S));
-            let tFOF = tt2V * twZy;
-            let tMbb = t3lP * tr4k;
             let tKmv = (tXYN * tzTC + tTFY * tpok + (tNm5 * tyEQ + tj1C * tuP6)
                 - (tllq * tRx0 + tbVH * t7Yb + (tQyC * tMif + tnBS * tiIK))
-                - (tQGT * tO37 - tFOF - (tMbb + tenb * tGAZ))) * tMYA;
+                - (tQGT * (tyS6 + (wx * t2Yw - n1_a * tQXg + (n2_a * tikf - wy * tDUX)))
+                    - tt2V * twZy - (t3lP * tr4k + tenb * tGAZ))) * tMYA;
             let tvSB = (tKPk * tRx0 + tbVH * tWZR + (tQyC * tuYl + ty2F * tiIK)
                 - (tXYN * th7e + tCJ9 * tpok + (thgR * tyEQ + tj1C * tBgr))) * twu4;
-            let tQj0 = -(0.5
-                * (tJze * tyEQ + tj1C * td9d + dq2_a * tpok
-                    + (tGiw * tuYl + ty2F * tb22 + dq3_a * tWZR)
-                    + (tq9U * tMif + tnBS * tbFE + dq4_a * t7Yb)))
-                - 0.5
-                    * (dq2_a * tsN7 + q2_a * tSIC + (dq3_a * tUSC + q3_a * tKmv)
-                        + (dq4_a * tHNX + (tAnZ + q4_a * tvSB)));
-            let tl2T = 0.5 * h;
+            let tKvr = -(0.1 * (taze * tQyg))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tJze * tyEQ + tj1C * td9d + dq2_a * tpok
+                                + (tGiw * tuYl + ty2F * tb22 + dq3_a * tWZR)
+                                + (tq9U * tMif + tnBS * tbFE + dq4_a * t7Yb)))
+                            - 0.5
+                                * (dq2_a * tsN7 + q2_a * tSIC + (dq3_a * tUSC + q3_a * tKmv)
+                                    + (dq4_a * tHNX + (tAnZ + q4_a * tvSB)))));
+            let tCkX = -(0.1 * (taze * td9d))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tGiw * tMif + tnBS * tb22 + dq3_a * t7Yb
+                                - (tq9U * tuYl + ty2F * tbFE + dq4_a * tWZR)
+                                + (tUiX * tyEQ + tj1C * tQyg + dq1_a * tpok))
+                            + 0.5
+                                * (dq3_a * tHNX + q3_a * tvSB
+                                    - (dq4_a * tUSC + (tnUL + q4_a * tKmv))
+                                    + (dq1_a * tsN7 + q1_a * tSIC))));
+            let teft = -(0.1 * (taze * tb22))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tq9U * tyEQ + tj1C * tbFE + dq4_a * tpok
+                                - (tJze * tMif + tnBS * td9d + dq2_a * t7Yb)
+                                + (tUiX * tuYl + ty2F * tQyg + dq1_a * tWZR))
+                            + 0.5
+                                * (dq4_a * tsN7 + (tA7S + q4_a * tSIC)
+                                    - (dq2_a * tHNX + q2_a * tvSB)
+                                    + (dq1_a * tUSC + q1_a * tKmv))));
+            let tWlm = -1.0 - 0.1 * (taze * tbFE)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tJze * tuYl + ty2F * td9d + dq2_a * tWZR
+                                - (tGiw * tyEQ + tj1C * tb22 + dq3_a * tpok)
+                                + (tUiX * tMif + tnBS * tQyg + dq1_a * t7Yb))
+                            + 0.5
+                                * (dq2_a * tUSC + q2_a * tKmv - (dq3_a * tsN7 + q3_a * tSIC)
+                                    + (dq1_a * tHNX + q1_a * tvSB))));
+            let tmxj = (-(0.5 * t2Yw)
+                - (q1_a * tKvr + q2_a * tCkX + q3_a * teft + (t9sy + q4_a * tWlm))
+                - t5sK * t2Yw) * tQGT;
             let tRZL = -tl2T;
             let tv6J = tJze * t4j2;
-            let t6Tn = 2.0 * (tmYy + (tjmh - tSVd) - tXJM);
-            let tMmO = tQGT * t6Tn - (tLgT - t5re);
+            let tMmO = tQGT * (2.0 * (tmYy + (tjmh - tSVd) - tXJM)) - (tLgT - t5re);
             let tu1e = tGiw * tImV;
-            let tGhp = 2.0 * (tETa + (tMfc + (-t22p - tAHY)));
-            let t2H1 = tQGT * tGhp - (tAwj - tnZF);
+            let t2H1 = tQGT * (2.0 * (tETa + (tMfc + (-t22p - tAHY)))) - (tAwj - tnZF);
             let tOXR = tq9U * t559;
-            let tt3d = q3_a * twM7;
-            let tjrO = dq4_a + q4_a * tTNG;
-            let tG7e = q2_a * tisI;
-            let ti0t = dq4_a + q1_a * tvey;
-            let tZUU = 2.0 * (tt3d - tjrO - tG7e + ti0t);
-            let t7AF = tQGT * tZUU - (tfW4 - twh4);
+            let t7AF = tQGT
+                * (2.0
+                    * (q3_a * twM7 - (dq4_a + q4_a * tTNG) - q2_a * tisI
+                        + (dq4_a + q1_a * tvey))) - (tfW4 - twh4);
             let tgQc = B * t2H1;
             let tpKH = thgR * t559;
             let tqPS = C * t7AF;
@@ -12651,26 +10999,63 @@ pub mod element {
             let tanu = thgR * t4j2;
             let tZiG = (tbVH * t2H1 - tKPk * tMID + (ty2F * ti1I - t9ul)
                 - (tCJ9 * tMmO - tXYN * tATS + (tj1C * tgQc - tanu))) * twu4;
-            let tI2P = -(0.5
-                * (tj1C * twM7 - tv6J + dq2_a * tMmO
-                    + (ty2F * tisI - tu1e + dq3_a * t2H1)
-                    + (tnBS * tvey - tOXR + dq4_a * t7AF)))
-                - 0.5
-                    * (dq2_a * tqaJ + q2_a * tBGc + (dq3_a * tomu + q3_a * taHu)
-                        + (dq4_a * tirs + q4_a * tZiG));
-            let tGIv = tJze * tUwe;
-            let tger = 2.0 * (tRUB + (tbCe - tloV) - tKmx);
-            let tpLZ = tQGT * tger - (tFtV + tdia);
+            let tlPJ = tRZL - 0.1 * (taze * tTNG)
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tj1C * twM7 - tv6J + dq2_a * tMmO
+                                + (ty2F * tisI - tu1e + dq3_a * t2H1)
+                                + (tnBS * tvey - tOXR + dq4_a * t7AF)))
+                            - 0.5
+                                * (dq2_a * tqaJ + q2_a * tBGc + (dq3_a * tomu + q3_a * taHu)
+                                    + (dq4_a * tirs + q4_a * tZiG))));
             let tIX9 = tGiw * t559;
-            let tedo = 2.0 * (tHWD + (t6Tc + (-twnw - tss3)));
-            let twX5 = tQGT * tedo - (tuFB - twh4);
             let tIds = tq9U * tImV;
-            let tzyR = dq3_a + q3_a * t9TR;
-            let tNTL = q4_a * tXQK;
-            let tal0 = dq3_a + q2_a * t0Ma;
-            let tE11 = q1_a * tsvd;
-            let tbFw = 2.0 * (tzyR - tNTL - tal0 + tE11);
-            let tVaa = tQGT * tbFw - (tnZF + tNLu);
+            let tiDE = tUiX * t4j2;
+            let t4xh = -(0.1 * (taze * twM7))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tnBS * tisI - tIX9 + dq3_a * t7AF
+                                - (ty2F * tvey - tIds + dq4_a * t2H1)
+                                + (tj1C * tTNG - tiDE + (tXYN + dq1_a * tMmO)))
+                            + 0.5
+                                * (dq3_a * tirs + q3_a * tZiG - (dq4_a * tomu + q4_a * taHu)
+                                    + (tHFo + dq1_a * tqaJ + q1_a * tBGc))));
+            let tlGq = tq9U * t4j2;
+            let tScj = tJze * t559;
+            let t7qp = tUiX * tImV;
+            let tzoZ = -(0.1 * (taze * tisI))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tj1C * tvey - tlGq + dq4_a * tMmO
+                                - (tnBS * twM7 - tScj + dq2_a * t7AF)
+                                + (ty2F * tTNG - t7qp + (tKPk + dq1_a * t2H1)))
+                            + 0.5
+                                * (dq4_a * tqaJ + q4_a * tBGc - (dq2_a * tirs + q2_a * tZiG)
+                                    + (tdIb + dq1_a * tomu + q1_a * taHu))));
+            let tE2g = tJze * tImV;
+            let t99U = tGiw * t4j2;
+            let t58d = tUiX * t559;
+            let tQs5 = -(0.1 * (taze * tvey))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (ty2F * twM7 - tE2g + dq2_a * t2H1
+                                - (tj1C * tisI - t99U + dq3_a * tMmO)
+                                + (tnBS * tTNG - t58d + (tllq + dq1_a * t7AF)))
+                            + 0.5
+                                * (dq2_a * tomu + q2_a * taHu - (dq3_a * tqaJ + q3_a * tBGc)
+                                    + (t3RI + dq1_a * tirs + q1_a * tZiG))));
+            let tPW6 = (q1_a * tlPJ + q2_a * t4xh + q3_a * tzoZ + q4_a * tQs5) * tQGT;
+            let tGIv = tJze * tUwe;
+            let tpLZ = tQGT * (2.0 * (tRUB + (tbCe - tloV) - tKmx)) - (tFtV + tdia);
+            let twX5 = tQGT * (2.0 * (tHWD + (t6Tc + (-twnw - tss3)))) - (tuFB - twh4);
+            let tVaa = tQGT
+                * (2.0
+                    * (dq3_a + q3_a * t9TR - q4_a * tXQK - (dq3_a + q2_a * t0Ma)
+                        + q1_a * tsvd)) - (tnZF + tNLu);
             let tEIn = B * twX5;
             let tVla = thgR * tImV;
             let tZLa = C * tVaa;
@@ -12685,26 +11070,59 @@ pub mod element {
             let tpqA = thgR * tUwe;
             let tUtW = (tKPk * tfR0 + tbVH * twX5 + (ty2F * taHU - ttLB)
                 - (tCJ9 * tpLZ - tXYN * t2JX + (tpqA + tj1C * tEIn))) * twu4;
-            let tOn2 = -(0.5
-                * (tGIv + tj1C * t9TR + (tXYN + dq2_a * tpLZ)
-                    + (ty2F * t0Ma - tIX9 + dq3_a * twX5)
-                    + (tIds + tnBS * tsvd + dq4_a * tVaa)))
-                - 0.5
-                    * (tHFo + dq2_a * tQEI + q2_a * tqwj + (dq3_a * tE1X + q3_a * trUq)
-                        + (dq4_a * tHLD + q4_a * tUtW));
-            let tScj = tJze * t559;
-            let tTgG = 2.0 * (tkbN + (tpWj - ttuT) - t9as);
-            let t0pw = tQGT * tTgG - (twh4 + t4qI);
+            let ttaM = -(0.1 * (taze * tXQK))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tGIv + tj1C * t9TR + (tXYN + dq2_a * tpLZ)
+                                + (ty2F * t0Ma - tIX9 + dq3_a * twX5)
+                                + (tIds + tnBS * tsvd + dq4_a * tVaa)))
+                            - 0.5
+                                * (tHFo + dq2_a * tQEI + q2_a * tqwj
+                                    + (dq3_a * tE1X + q3_a * trUq)
+                                    + (dq4_a * tHLD + q4_a * tUtW))));
+            let tF0N = tUiX * tUwe;
+            let t6hE = tRZL - 0.1 * (taze * t9TR)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tu1e + tnBS * t0Ma + dq3_a * tVaa
+                                - (ty2F * tsvd - tOXR + dq4_a * twX5)
+                                + (tF0N + tj1C * tXQK + dq1_a * tpLZ))
+                            + 0.5
+                                * (dq3_a * tHLD + q3_a * tUtW - (dq4_a * tE1X + q4_a * trUq)
+                                    + (dq1_a * tQEI + q1_a * tqwj))));
+            let tcUU = tq9U * tUwe;
+            let treq = -(0.1 * (taze * t0Ma))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tcUU + tj1C * tsvd + dq4_a * tpLZ
+                                - (tE2g + tnBS * t9TR + (tllq + dq2_a * tVaa))
+                                + (ty2F * tXQK - t58d + dq1_a * twX5))
+                            + 0.5
+                                * (dq4_a * tQEI + q4_a * tqwj
+                                    - (t3RI + dq2_a * tHLD + q2_a * tUtW)
+                                    + (dq1_a * tE1X + q1_a * trUq))));
             let tQxD = tGiw * tUwe;
-            let tkGf = 2.0 * (tTaD + (tqmN + (-tcQn - t8i6)));
-            let tfxa = tQGT * tkGf - (tdia + tDYU);
-            let tlGq = tq9U * t4j2;
-            let tL1E = dq2_a + q3_a * tMny;
-            let tH6S = q4_a * tnpk;
-            let tfhh = dq2_a + q2_a * tV2y;
-            let tilh = q1_a * tCMO;
-            let tDB8 = 2.0 * (tL1E - tH6S - tfhh + tilh);
-            let tPSn = tQGT * tDB8 - (to8M - t5re);
+            let tYme = -(0.1 * (taze * tsvd))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (ty2F * t9TR - tScj + (tKPk + dq2_a * twX5)
+                                - (tQxD + tj1C * t0Ma + dq3_a * tpLZ)
+                                + (t7qp + tnBS * tXQK + dq1_a * tVaa))
+                            + 0.5
+                                * (tdIb + dq2_a * tE1X + q2_a * trUq
+                                    - (dq3_a * tQEI + q3_a * tqwj)
+                                    + (dq1_a * tHLD + q1_a * tUtW))));
+            let tDMV = (q1_a * ttaM + q2_a * t6hE + q3_a * treq + q4_a * tYme) * tQGT;
+            let t0pw = tQGT * (2.0 * (tkbN + (tpWj - ttuT) - t9as)) - (twh4 + t4qI);
+            let tfxa = tQGT * (2.0 * (tTaD + (tqmN + (-tcQn - t8i6)))) - (tdia + tDYU);
+            let tPSn = tQGT
+                * (2.0
+                    * (dq2_a + q3_a * tMny - q4_a * tnpk - (dq2_a + q2_a * tV2y)
+                        + q1_a * tCMO)) - (to8M - t5re);
             let tfPU = B * tfxa;
             let tVDq = C * tPSn;
             let tgr8 = (tMai
@@ -12717,26 +11135,56 @@ pub mod element {
             let tBze = tQyC * tUwe;
             let trFP = (tKPk * t18o + tbVH * tfxa + (tBze + ty2F * tYY0)
                 - (tXYN * tc64 + tCJ9 * t0pw + (tpKH + tj1C * tfPU))) * twu4;
-            let tORO = -(0.5
-                * (tScj + tj1C * tMny + dq2_a * t0pw
-                    + (tQxD + ty2F * tV2y + (tKPk + dq3_a * tfxa))
-                    + (tnBS * tCMO - tlGq + dq4_a * tPSn)))
-                - 0.5
-                    * (dq2_a * tw1x + q2_a * tgr8 + (tdIb + dq3_a * tvY3 + q3_a * tKJV)
-                        + (dq4_a * topD + q4_a * trFP));
-            let tE2g = tJze * tImV;
-            let tNEB = 2.0 * (tpHL + (tJvC - tj9b) - tOgv);
-            let t27h = tQGT * tNEB - (tBWd - tnZF);
-            let t99U = tGiw * t4j2;
-            let tIUW = 2.0 * (tx9h + (tgwo + (-tqO2 - tjO6)));
-            let t6yf = tQGT * tIUW - (t5re + tykq);
-            let tcUU = tq9U * tUwe;
-            let tPcC = q3_a * tv6Y;
-            let t60W = dq1_a + q4_a * ttsb;
-            let tFpL = q2_a * tsAG;
-            let tr8q = dq1_a + q1_a * tFbu;
-            let t3wC = 2.0 * (tPcC - t60W - tFpL + tr8q);
-            let tBEZ = tQGT * t3wC - (tdia + tvT3);
+            let tG3z = -(0.1 * (taze * tnpk))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tScj + tj1C * tMny + dq2_a * t0pw
+                                + (tQxD + ty2F * tV2y + (tKPk + dq3_a * tfxa))
+                                + (tnBS * tCMO - tlGq + dq4_a * tPSn)))
+                            - 0.5
+                                * (dq2_a * tw1x + q2_a * tgr8
+                                    + (tdIb + dq3_a * tvY3 + q3_a * tKJV)
+                                    + (dq4_a * topD + q4_a * trFP))));
+            let tK9M = -(0.1 * (taze * tMny))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tnBS * tV2y - t99U + (tllq + dq3_a * tPSn)
+                                - (tcUU + ty2F * tCMO + dq4_a * tfxa)
+                                + (t58d + tj1C * tnpk + dq1_a * t0pw))
+                            + 0.5
+                                * (t3RI + dq3_a * topD + q3_a * trFP
+                                    - (dq4_a * tvY3 + q4_a * tKJV)
+                                    + (dq1_a * tw1x + q1_a * tgr8))));
+            let tSUt = tRZL - 0.1 * (taze * tV2y)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tOXR + tj1C * tCMO + dq4_a * t0pw
+                                - (tnBS * tMny - tv6J + dq2_a * tPSn)
+                                + (tF0N + ty2F * tnpk + dq1_a * tfxa))
+                            + 0.5
+                                * (dq4_a * tw1x + q4_a * tgr8 - (dq2_a * topD + q2_a * trFP)
+                                    + (dq1_a * tvY3 + q1_a * tKJV))));
+            let ty8F = -(0.1 * (taze * tCMO))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tGIv + ty2F * tMny + dq2_a * tfxa
+                                - (tIX9 + tj1C * tV2y + (tXYN + dq3_a * t0pw))
+                                + (tnBS * tnpk - tiDE + dq1_a * tPSn))
+                            + 0.5
+                                * (dq2_a * tvY3 + q2_a * tKJV
+                                    - (tHFo + dq3_a * tw1x + q3_a * tgr8)
+                                    + (dq1_a * topD + q1_a * trFP))));
+            let tOFs = (q1_a * tG3z + q2_a * tK9M + q3_a * tSUt + q4_a * ty8F) * tQGT;
+            let t27h = tQGT * (2.0 * (tpHL + (tJvC - tj9b) - tOgv)) - (tBWd - tnZF);
+            let t6yf = tQGT * (2.0 * (tx9h + (tgwo + (-tqO2 - tjO6)))) - (t5re + tykq);
+            let tBEZ = tQGT
+                * (2.0
+                    * (q3_a * tv6Y - (dq1_a + q4_a * ttsb) - q2_a * tsAG
+                        + (dq1_a + q1_a * tFbu))) - (tdia + tvT3);
             let tFqu = B * t6yf;
             let tSln = C * tBEZ;
             let taD7 = (tIHI
@@ -12747,23 +11195,53 @@ pub mod element {
                 - (tbVH * tBEZ - tllq * tNPp + (tBze + tnBS * tdQ0)) - tczx) * tMYA;
             let tgX0 = (tbVH * t6yf - tKPk * tNPp + (tcxq + ty2F * tdQ0)
                 - (tXYN * tlAA + tCJ9 * t27h + (tj1C * tFqu - tVla))) * twu4;
-            let tfLD = -(0.5
-                * (tj1C * tv6Y - tE2g + dq2_a * t27h
-                    + (t99U + ty2F * tsAG + dq3_a * t6yf)
-                    + (tcUU + tnBS * tFbu + (tllq + dq4_a * tBEZ))))
-                - 0.5
-                    * (dq2_a * t6SZ + q2_a * taD7 + (dq3_a * tC3G + q3_a * tXJp)
-                        + (t3RI + dq4_a * tkqW + q4_a * tgX0));
-            let tn0v = 2.0 * (tEPE + (tOdF + tucU) - tBsi);
-            let tPv6 = tQGT * tn0v;
-            let tmUB = 2.0 * (tMhI + (tDIk + (tRuE - tFUm)));
-            let tzlb = tQGT * tmUB;
-            let tsiM = q3_a * tYXn;
-            let tKNg = q4_a * tWw9;
-            let tWV5 = q2_a * tSSI;
-            let t9Qy = q1_a * tcIu;
-            let tt9J = 2.0 * (tsiM + tKNg - tWV5 + t9Qy);
-            let tFyA = tQGT * tt9J;
+            let t4rJ = -(0.1 * (taze * ttsb))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tj1C * tv6Y - tE2g + dq2_a * t27h
+                                + (t99U + ty2F * tsAG + dq3_a * t6yf)
+                                + (tcUU + tnBS * tFbu + (tllq + dq4_a * tBEZ))))
+                            - 0.5
+                                * (dq2_a * t6SZ + q2_a * taD7 + (dq3_a * tC3G + q3_a * tXJp)
+                                    + (t3RI + dq4_a * tkqW + q4_a * tgX0))));
+            let tXuJ = -(0.1 * (taze * tv6Y))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tQxD + tnBS * tsAG + dq3_a * tBEZ
+                                - (tlGq + ty2F * tFbu + (tKPk + dq4_a * t6yf))
+                                + (tj1C * ttsb - t7qp + dq1_a * t27h))
+                            + 0.5
+                                * (dq3_a * tkqW + q3_a * tgX0
+                                    - (tdIb + dq4_a * tC3G + q4_a * tXJp)
+                                    + (dq1_a * t6SZ + q1_a * taD7))));
+            let tVLa = -(0.1 * (taze * tsAG))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tj1C * tFbu - tIds + (tXYN + dq4_a * t27h)
+                                - (tGIv + tnBS * tv6Y + dq2_a * tBEZ)
+                                + (tiDE + ty2F * ttsb + dq1_a * t6yf))
+                            + 0.5
+                                * (tHFo + dq4_a * t6SZ + q4_a * taD7
+                                    - (dq2_a * tkqW + q2_a * tgX0)
+                                    + (dq1_a * tC3G + q1_a * tXJp))));
+            let tgpO = tRZL - 0.1 * (taze * tFbu)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tv6J + ty2F * tv6Y + dq2_a * t6yf
+                                - (tj1C * tsAG - tu1e + dq3_a * t27h)
+                                + (tF0N + tnBS * ttsb + dq1_a * tBEZ))
+                            + 0.5
+                                * (dq2_a * tC3G + q2_a * tXJp - (dq3_a * t6SZ + q3_a * taD7)
+                                    + (dq1_a * tkqW + q1_a * tgX0))));
+            let tsVs = (q1_a * t4rJ + q2_a * tXuJ + q3_a * tVLa + q4_a * tgpO) * tQGT;
+            let tPv6 = tQGT * (2.0 * (tEPE + (tOdF + tucU) - tBsi));
+            let tzlb = tQGT * (2.0 * (tMhI + (tDIk + (tRuE - tFUm))));
+            let tFyA = tQGT
+                * (2.0 * (q3_a * tYXn + q4_a * tWw9 - q2_a * tSSI + q1_a * tcIu));
             let tazk = B * tzlb;
             let t8qI = C * tFyA;
             let tyij = (tQGT * tz50 - tU33 * t3lP
@@ -12772,22 +11250,47 @@ pub mod element {
             let t5iI = (tTFY * tPv6 + tj1C * t8qI - (tbVH * tFyA + tnBS * tp4Q)
                 - (tQGT * tmAT - tw9S * t3lP)) * tMYA;
             let tWGT = (tbVH * tzlb + ty2F * tp4Q - (tCJ9 * tPv6 + tj1C * tazk)) * twu4;
-            let t9la = -(0.5
-                * (tj1C * tYXn + dq2_a * tPv6 + (ty2F * tSSI + dq3_a * tzlb)
-                    + (tnBS * tcIu + dq4_a * tFyA)))
-                - 0.5
-                    * (dq2_a * tEz7 + q2_a * tyij + (q3_a * t5iI - dq3_a * tU1x)
-                        + q4_a * tWGT);
-            let t9HT = 2.0 * (tfsh + (tHEJ + t8Mu) - tFp2);
-            let tGYX = tQGT * t9HT;
-            let td0L = 2.0 * (tmB4 + (tqqH + (tTAE - t4PF)));
-            let tKcl = tQGT * td0L;
-            let tF3c = q3_a * tu2V;
-            let t8bi = q4_a * tIwq;
-            let tlY3 = q2_a * t0Fm;
-            let tlxq = q1_a * tog4;
-            let tR2B = 2.0 * (tF3c + t8bi - tlY3 + tlxq);
-            let tXvT = tQGT * tR2B;
+            let tC4z = 0.1 * (taze * tWw9)
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tj1C * tYXn + dq2_a * tPv6 + (ty2F * tSSI + dq3_a * tzlb)
+                                + (tnBS * tcIu + dq4_a * tFyA)))
+                            - 0.5
+                                * (dq2_a * tEz7 + q2_a * tyij + (q3_a * t5iI - dq3_a * tU1x)
+                                    + q4_a * tWGT)));
+            let tFbh = -(0.1 * (taze * tYXn))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tnBS * tSSI + dq3_a * tFyA - (ty2F * tcIu + dq4_a * tzlb)
+                                + (dq1_a * tPv6 - tj1C * tWw9))
+                            + 0.5
+                                * (q3_a * tWGT - (q4_a * t5iI - dq4_a * tU1x)
+                                    + (dq1_a * tEz7 + q1_a * tyij))));
+            let tKKV = -(0.1 * (taze * tSSI))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tj1C * tcIu + dq4_a * tPv6 - (tnBS * tYXn + dq2_a * tFyA)
+                                + (dq1_a * tzlb - ty2F * tWw9))
+                            + 0.5
+                                * (dq4_a * tEz7 + q4_a * tyij - q2_a * tWGT
+                                    + (q1_a * t5iI - dq1_a * tU1x))));
+            let tT2b = -(0.1 * (taze * tcIu))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (ty2F * tYXn + dq2_a * tzlb - (tj1C * tSSI + dq3_a * tPv6)
+                                + (dq1_a * tFyA - tnBS * tWw9))
+                            + 0.5
+                                * (q2_a * t5iI - dq2_a * tU1x - (dq3_a * tEz7 + q3_a * tyij)
+                                    + q1_a * tWGT)));
+            let tlLr = (q1_a * tC4z + q2_a * tFbh + q3_a * tKKV + q4_a * tT2b) * tQGT;
+            let tGYX = tQGT * (2.0 * (tfsh + (tHEJ + t8Mu) - tFp2));
+            let tKcl = tQGT * (2.0 * (tmB4 + (tqqH + (tTAE - t4PF))));
+            let tXvT = tQGT
+                * (2.0 * (q3_a * tu2V + q4_a * tIwq - q2_a * t0Fm + q1_a * tog4));
             let tBNi = B * tKcl;
             let tnME = C * tXvT;
             let tsmt = (tQGT * tSo2 - tO1L * t3lP
@@ -12796,22 +11299,47 @@ pub mod element {
             let tFw1 = (tTFY * tGYX + tj1C * tnME - (tbVH * tXvT + tnBS * t26t)
                 - (tQGT * tHbM - tolC * t3lP)) * tMYA;
             let tNmN = (tbVH * tKcl + ty2F * t26t - (tCJ9 * tGYX + tj1C * tBNi)) * twu4;
-            let t0qG = -(0.5
-                * (tj1C * tu2V + dq2_a * tGYX + (ty2F * t0Fm + dq3_a * tKcl)
-                    + (tnBS * tog4 + dq4_a * tXvT)))
-                - 0.5
-                    * (dq2_a * tyAa + q2_a * tsmt + (q3_a * tFw1 - dq3_a * trWz)
-                        + q4_a * tNmN);
-            let tgEF = 2.0 * (tSsK + (thP8 + tilV) - tM66);
-            let tqh6 = tQGT * tgEF;
-            let t5Dk = 2.0 * (t9zu + (tTox + (tZHH - tQvm)));
-            let thLI = tQGT * t5Dk;
-            let t1vl = q3_a * tkDc;
-            let tOi5 = q4_a * tVY5;
-            let tK1I = q2_a * tOI6;
-            let tWbh = q1_a * tpTY;
-            let tLS4 = 2.0 * (t1vl + tOi5 - tK1I + tWbh);
-            let t8n3 = tQGT * tLS4;
+            let t9cr = 0.1 * (taze * tIwq)
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tj1C * tu2V + dq2_a * tGYX + (ty2F * t0Fm + dq3_a * tKcl)
+                                + (tnBS * tog4 + dq4_a * tXvT)))
+                            - 0.5
+                                * (dq2_a * tyAa + q2_a * tsmt + (q3_a * tFw1 - dq3_a * trWz)
+                                    + q4_a * tNmN)));
+            let tP8F = -(0.1 * (taze * tu2V))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tnBS * t0Fm + dq3_a * tXvT - (ty2F * tog4 + dq4_a * tKcl)
+                                + (dq1_a * tGYX - tj1C * tIwq))
+                            + 0.5
+                                * (q3_a * tNmN - (q4_a * tFw1 - dq4_a * trWz)
+                                    + (dq1_a * tyAa + q1_a * tsmt))));
+            let twsI = -(0.1 * (taze * t0Fm))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tj1C * tog4 + dq4_a * tGYX - (tnBS * tu2V + dq2_a * tXvT)
+                                + (dq1_a * tKcl - ty2F * tIwq))
+                            + 0.5
+                                * (dq4_a * tyAa + q4_a * tsmt - q2_a * tNmN
+                                    + (q1_a * tFw1 - dq1_a * trWz))));
+            let tiCi = -(0.1 * (taze * tog4))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (ty2F * tu2V + dq2_a * tKcl - (tj1C * t0Fm + dq3_a * tGYX)
+                                + (dq1_a * tXvT - tnBS * tIwq))
+                            + 0.5
+                                * (q2_a * tFw1 - dq2_a * trWz - (dq3_a * tyAa + q3_a * tsmt)
+                                    + q1_a * tNmN)));
+            let tLh4 = (q1_a * t9cr + q2_a * tP8F + q3_a * twsI + q4_a * tiCi) * tQGT;
+            let tqh6 = tQGT * (2.0 * (tSsK + (thP8 + tilV) - tM66));
+            let thLI = tQGT * (2.0 * (t9zu + (tTox + (tZHH - tQvm))));
+            let t8n3 = tQGT
+                * (2.0 * (q3_a * tkDc + q4_a * tVY5 - q2_a * tOI6 + q1_a * tpTY));
             let tr5C = B * thLI;
             let tJMU = C * t8n3;
             let tSSF = (tQGT * tsa0 - tU7U * t3lP
@@ -12819,206 +11347,326 @@ pub mod element {
             let tnHw = A * tqh6;
             let tfrM = (tTFY * tqh6 + tj1C * tJMU - (tbVH * t8n3 + tnBS * tnHw)
                 - (tQGT * tJKu - tnDl * t3lP)) * tMYA;
-            let tHvO = (tbVH * thLI + ty2F * tnHw - (tCJ9 * tqh6 + tj1C * tr5C)) * twu4;
-            let t9j3 = -(0.5
-                * (tj1C * tkDc + dq2_a * tqh6 + (ty2F * tOI6 + dq3_a * thLI)
-                    + (tnBS * tpTY + dq4_a * t8n3)))
-                - 0.5
-                    * (dq2_a * toTl + q2_a * tSSF + (q3_a * tfrM - dq3_a * tMOx)
-                        + q4_a * tHvO);
-            let ts2d = 2.0 * (tM7Z + (trRT - tIkc) - ts6a);
-            let t15p = tM5K * tjpk;
-            let tQZq = tcLP * ts2d - t15p - (tPWi + tTeX * tlrO);
-            let tnNU = 2.0 * (tijO + (tdgu + (-t6xh - t7xb)));
-            let tFqY = tYL3 * tjpk;
-            let top8 = tcLP * tnNU - tFqY - (tQV8 + tt11 * tlrO);
-            let t18x = q3_b * tStN;
-            let tWL6 = q4_b * t8Gq;
-            let tkxJ = q2_b * t16a;
-            let tBTF = tCaH + q1_b * t9nG;
-            let tGak = 2.0 * (t18x - tWL6 - tkxJ + tBTF);
-            let ty7A = tgRP * tjpk;
-            let tVDi = tcLP * tGak - ty7A - (tPPp + tIix * tlrO);
-            let tDC5 = 0.5
-                * (t5fn * tKC4 + tk9E * tStN + dq2_b * tQZq
-                    + (t6Rh * tne8 + t4Y2 * t16a + dq3_b * top8)
-                    + (tCaH * tflD + tuLb * t9nG + dq4_b * tVDi));
-            let tHmo = wx * t2RL;
-            let taOq = wy * tuSM;
-            let tK2u = wz * tGjy;
-            let teJF = n3_b * tSzw - tK2u;
-            let tZNp = tHmo - n1_b * tFaj + (n2_b * t07P - taOq) + teJF;
-            let tk2k = tlft * tjpk;
-            let tsh7 = tWUz * tZVg;
+            let tGvO = (tbVH * thLI + ty2F * tnHw - (tCJ9 * tqh6 + tj1C * tr5C)) * twu4;
+            let tTnL = 0.1 * (taze * tVY5)
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tj1C * tkDc + dq2_a * tqh6 + (ty2F * tOI6 + dq3_a * thLI)
+                                + (tnBS * tpTY + dq4_a * t8n3)))
+                            - 0.5
+                                * (dq2_a * toTl + q2_a * tSSF + (q3_a * tfrM - dq3_a * tMOx)
+                                    + q4_a * tGvO)));
+            let twsB = -(0.1 * (taze * tkDc))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tnBS * tOI6 + dq3_a * t8n3 - (ty2F * tpTY + dq4_a * thLI)
+                                + (dq1_a * tqh6 - tj1C * tVY5))
+                            + 0.5
+                                * (q3_a * tGvO - (q4_a * tfrM - dq4_a * tMOx)
+                                    + (dq1_a * toTl + q1_a * tSSF))));
+            let tmWS = -(0.1 * (taze * tOI6))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tj1C * tpTY + dq4_a * tqh6 - (tnBS * tkDc + dq2_a * t8n3)
+                                + (dq1_a * thLI - ty2F * tVY5))
+                            + 0.5
+                                * (dq4_a * toTl + q4_a * tSSF - q2_a * tGvO
+                                    + (q1_a * tfrM - dq1_a * tMOx))));
+            let thCc = -(0.1 * (taze * tpTY))
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (ty2F * tkDc + dq2_a * thLI - (tj1C * tOI6 + dq3_a * tqh6)
+                                + (dq1_a * t8n3 - tnBS * tVY5))
+                            + 0.5
+                                * (q2_a * tfrM - dq2_a * tMOx - (dq3_a * toTl + q3_a * tSSF)
+                                    + q1_a * tGvO)));
+            let ti3t = (q1_a * tTnL + q2_a * twsB + q3_a * tmWS + q4_a * thCc) * tQGT;
+            let tQZq = tcLP * (2.0 * (tM7Z + (trRT - tIkc) - ts6a)) - tM5K * tjpk
+                - (tPWi + tTeX * tlrO);
+            let top8 = tcLP * (2.0 * (tijO + (tdgu + (-t6xh - t7xb)))) - tYL3 * tjpk
+                - (tQV8 + tt11 * tlrO);
+            let tVDi = tcLP
+                * (2.0
+                    * (q3_b * tStN - q4_b * t8Gq - q2_b * t16a + (tCaH + q1_b * t9nG)))
+                - tgRP * tjpk - (tPPp + tIix * tlrO);
+            let teJF = n3_b * tSzw - wz * tGjy;
             let tQXL = B * top8;
             let tiUS = C * tVDi;
-            let tCI0 = (tcLP * tZNp - tk2k - (tsh7 + tHi0 * tlrO)
+            let tCI0 = (tcLP
+                * (wx * t2RL - n1_b * tFaj + (n2_b * t07P - wy * tuSM) + teJF)
+                - tlft * tjpk - (tWUz * tZVg + tHi0 * tlrO)
                 + (t6EC * txei + tVj9 * tVDi + (tugf * tflD + tuLb * tQXL)
                     - (tpb7 * t4je + teqK * top8 + (tQc9 * tne8 + t4Y2 * tiUS)))) * t3lw;
             let t370 = A * tQZq;
-            let th0x = wx * tuSM;
-            let tmLz = wy * t2RL;
             let tZFw = n3_b * tJnz;
             let tedg = wz * t8s1;
-            let t57M = n1_b * t07P - th0x + (n2_b * tFaj - tmLz) + (tedg - tZFw);
-            let t0g8 = tol7 * tjpk;
-            let t8tL = tWUz * tD67;
             let teAg = (tlcu * t4je + teqK * tQZq + (tQc9 * tKC4 + tk9E * tiUS)
                 - (t6EC * tnyM + txLV * tVDi + (tWMe * tflD + tuLb * t370))
-                - (tcLP * t57M - t0g8 - (t8tL + tEdq * tlrO))) * tMYA;
+                - (tcLP
+                    * (n1_b * t07P - wx * tuSM + (n2_b * tFaj - wy * t2RL)
+                        + (tedg - tZFw)) - tol7 * tjpk - (tWUz * tD67 + tEdq * tlrO)))
+                * tMYA;
             let tzxc = (tpb7 * tnyM + txLV * top8 + (tWMe * tne8 + t4Y2 * t370)
                 - (tlcu * txei + tVj9 * tQZq + (tugf * tKC4 + tk9E * tQXL))) * twu4;
-            let tGZC = 0.5
-                * (dq2_b * tRKM + q2_b * tCI0 + (dq3_b * tpoc + q3_b * teAg)
-                    + (dq4_b * tXh2 + q4_b * tzxc));
-            let tPbD = -tDC5 - tGZC;
-            let tM1F = 2.0 * (tm5m + (tjUT - tUN0) - t5f6);
-            let tttd = tM5K * tvzM;
-            let tBnl = tcLP * tM1F - tttd - (tTeX * teUb - tsAI);
-            let tz2Y = 2.0 * (t4J3 + (txny + (-tFCZ - tGXN)));
-            let ttYH = tYL3 * tvzM;
-            let tFum = tcLP * tz2Y - ttYH - (tPPp + tt11 * teUb);
-            let tSdk = q3_b * tjYV;
-            let tTh8 = q4_b * tkQK;
-            let t6eG = t6Rh + q2_b * t4cZ;
-            let tEmC = q1_b * tbNa;
-            let tUj8 = 2.0 * (tSdk - tTh8 - t6eG + tEmC);
-            let tCxq = tgRP * tvzM;
-            let tUSp = tcLP * tUj8 - tCxq - (tIix * teUb - tQV8);
-            let t7DT = 0.5
-                * (t5fn * tE25 + tk9E * tjYV + dq2_b * tBnl
-                    + (t6Rh * tOUv + t4Y2 * t4cZ + dq3_b * tFum)
-                    + (tCaH * tk13 + tuLb * tbNa + dq4_b * tUSp));
-            let tRaF = wx * t8s1;
-            let tvyF = wy * tOYq;
+            let toNQ = 1.0 - 0.1 * (taze * (tPdO + tC2R))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (t5fn * tKC4 + tk9E * tStN + dq2_b * tQZq
+                                + (t6Rh * tne8 + t4Y2 * t16a + dq3_b * top8)
+                                + (tCaH * tflD + tuLb * t9nG + dq4_b * tVDi)))
+                            - 0.5
+                                * (dq2_b * tRKM + q2_b * tCI0 + (dq3_b * tpoc + q3_b * teAg)
+                                    + (dq4_b * tXh2 + q4_b * tzxc))));
+            let tpmV = 0.1 * (taze * tStN)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t6Rh * tflD + tuLb * t16a + dq3_b * tVDi
+                                - (tCaH * tne8 + t4Y2 * t9nG + dq4_b * top8)
+                                + (tbTP * tKC4 + tk9E * t8Gq + dq1_b * tQZq))
+                            + 0.5
+                                * (dq3_b * tXh2 + q3_b * tzxc - (dq4_b * tpoc + q4_b * teAg)
+                                    + (dq1_b * tRKM + (tVUQ + q1_b * tCI0)))));
+            let t1Dp = 0.1 * (taze * t16a)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tCaH * tKC4 + tk9E * t9nG + dq4_b * tQZq
+                                - (t5fn * tflD + tuLb * tStN + dq2_b * tVDi)
+                                + (tbTP * tne8 + t4Y2 * t8Gq + dq1_b * top8))
+                            + 0.5
+                                * (dq4_b * tRKM + q4_b * tCI0 - (dq2_b * tXh2 + q2_b * tzxc)
+                                    + (dq1_b * tpoc + (t8Vq + q1_b * teAg)))));
+            let twv9 = 0.1 * (taze * t9nG)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t5fn * tne8 + t4Y2 * tStN + dq2_b * top8
+                                - (t6Rh * tKC4 + tk9E * t16a + dq3_b * tQZq)
+                                + (tbTP * tflD + tuLb * t8Gq + dq1_b * tVDi))
+                            + 0.5
+                                * (dq2_b * tpoc + q2_b * teAg - (dq3_b * tRKM + q3_b * tCI0)
+                                    + (dq1_b * tXh2 + (ttwA + q1_b * tzxc)))));
+            let tc7e = (0.5 * tuSM
+                - (q1_a * toNQ + q2_a * tpmV + q3_a * t1Dp + q4_a * twv9)) * tQGT;
+            let tBnl = tcLP * (2.0 * (tm5m + (tjUT - tUN0) - t5f6)) - tM5K * tvzM
+                - (tTeX * teUb - tsAI);
+            let tFum = tcLP * (2.0 * (t4J3 + (txny + (-tFCZ - tGXN)))) - tYL3 * tvzM
+                - (tPPp + tt11 * teUb);
+            let tUSp = tcLP
+                * (2.0
+                    * (q3_b * tjYV - q4_b * tkQK - (t6Rh + q2_b * t4cZ) + q1_b * tbNa))
+                - tgRP * tvzM - (tIix * teUb - tQV8);
             let tfHC = n3_b * tg1u;
             let tElW = wz * tDqM;
-            let tzPC = n1_b * tJnz - tRaF + (tvyF - n2_b * tquu) + (tfHC - tElW);
-            let t8uN = tlft * tvzM;
-            let tAwk = tWUz * ti1t;
             let thC3 = B * tFum;
             let tt8u = C * tUSp;
-            let tH6M = (tcLP * tzPC - t8uN - (tAwk + tHi0 * teUb)
+            let tH6M = (tcLP
+                * (n1_b * tJnz - wx * t8s1 + (wy * tOYq - n2_b * tquu) + (tfHC - tElW))
+                - tlft * tvzM - (tWUz * ti1t + tHi0 * teUb)
                 + (t6EC * tvZY + tVj9 * tUSp + (tugf * tk13 + tuLb * thC3)
                     - (tpb7 * tE0G + teqK * tFum + (tQc9 * tOUv + t4Y2 * tt8u)))) * t3lw;
             let t1ky = A * tBnl;
-            let tir4 = wx * tOYq;
-            let tuoP = wy * t8s1;
-            let tENP = wz * t2RL;
-            let ttnU = n3_b * tFaj - tENP;
-            let tVY1 = n1_b * tquu - tir4 + (n2_b * tJnz - tuoP) + ttnU;
-            let tGt8 = tol7 * tvzM;
-            let tPJ3 = tWUz * ttwI;
+            let ttnU = n3_b * tFaj - wz * t2RL;
             let trYO = (tlcu * tE0G + teqK * tBnl + (tQc9 * tE25 + tk9E * tt8u)
                 - (t6EC * tuii + txLV * tUSp + (tWMe * tk13 + tuLb * t1ky))
-                - (tcLP * tVY1 - tGt8 - (tPJ3 + tEdq * teUb))) * tMYA;
+                - (tcLP * (n1_b * tquu - wx * tOYq + (n2_b * tJnz - wy * t8s1) + ttnU)
+                    - tol7 * tvzM - (tWUz * ttwI + tEdq * teUb))) * tMYA;
             let tGvs = (tpb7 * tuii + txLV * tFum + (tWMe * tOUv + t4Y2 * t1ky)
                 - (tlcu * tvZY + tVj9 * tBnl + (tugf * tE25 + tk9E * thC3))) * twu4;
-            let tnPY = 0.5
-                * (dq2_b * t8ua + (tVUQ + q2_b * tH6M) + (dq3_b * tO3M + q3_b * trYO)
-                    + (dq4_b * tt3B + q4_b * tGvs));
-            let t1RN = -t7DT - tnPY;
-            let tv1x = 2.0 * (tT2a + (tQO7 - tyUc) - tHaj);
-            let tMNK = tM5K * twwY;
-            let tv2R = tcLP * tv1x - tMNK - (tTeX * tgxK - tPPp);
-            let tnGY = 2.0 * (tVeE + (t65v + (-t85k - trii)));
-            let tIyE = tYL3 * twwY;
-            let tDNw = tcLP * tnGY - tIyE - (tt11 * tgxK - tsAI);
-            let tH2d = t5fn + q3_b * tRVd;
-            let tyUe = q4_b * trez;
-            let tlJS = q2_b * tXXE;
-            let tQhb = q1_b * tiQe;
-            let tECJ = 2.0 * (tH2d - tyUe - tlJS + tQhb);
-            let tDJC = tgRP * twwY;
-            let t2nK = tcLP * tECJ - tDJC - (tPWi + tIix * tgxK);
-            let tHc9 = 0.5
-                * (t5fn * t3PJ + tk9E * tRVd + dq2_b * tv2R
-                    + (t6Rh * t3c7 + t4Y2 * tXXE + dq3_b * tDNw)
-                    + (tCaH * tKGk + tuLb * tiQe + dq4_b * t2nK));
-            let tL2r = wx * tGjy;
-            let t2Se = wy * tUXX;
-            let tipk = ttnU + (n1_b * tSzw - tL2r + (n2_b * tgnW - t2Se));
-            let tBiM = tlft * twwY;
-            let tcO1 = tWUz * t6is;
+            let trd9 = -(0.1 * (taze * (tg9K + t8VJ)))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (t5fn * tE25 + tk9E * tjYV + dq2_b * tBnl
+                                + (t6Rh * tOUv + t4Y2 * t4cZ + dq3_b * tFum)
+                                + (tCaH * tk13 + tuLb * tbNa + dq4_b * tUSp)))
+                            - 0.5
+                                * (dq2_b * t8ua + (tVUQ + q2_b * tH6M)
+                                    + (dq3_b * tO3M + q3_b * trYO)
+                                    + (dq4_b * tt3B + q4_b * tGvs))));
+            let tbxr = 1.0 + 0.1 * (taze * tjYV)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t6Rh * tk13 + tuLb * t4cZ + dq3_b * tUSp
+                                - (tCaH * tOUv + t4Y2 * tbNa + dq4_b * tFum)
+                                + (tbTP * tE25 + tk9E * tkQK + dq1_b * tBnl))
+                            + 0.5
+                                * (dq3_b * tt3B + q3_b * tGvs - (dq4_b * tO3M + q4_b * trYO)
+                                    + (dq1_b * t8ua + q1_b * tH6M))));
+            let tkQW = 0.1 * (taze * t4cZ)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tCaH * tE25 + tk9E * tbNa + dq4_b * tBnl
+                                - (t5fn * tk13 + tuLb * tjYV + dq2_b * tUSp)
+                                + (tbTP * tOUv + t4Y2 * tkQK + dq1_b * tFum))
+                            + 0.5
+                                * (dq4_b * t8ua + q4_b * tH6M
+                                    - (dq2_b * tt3B + (ttwA + q2_b * tGvs))
+                                    + (dq1_b * tO3M + q1_b * trYO))));
+            let ti5u = 0.1 * (taze * tbNa)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t5fn * tOUv + t4Y2 * tjYV + dq2_b * tFum
+                                - (t6Rh * tE25 + tk9E * t4cZ + dq3_b * tBnl)
+                                + (tbTP * tk13 + tuLb * tkQK + dq1_b * tUSp))
+                            + 0.5
+                                * (dq2_b * tO3M + (t8Vq + q2_b * trYO)
+                                    - (dq3_b * t8ua + q3_b * tH6M)
+                                    + (dq1_b * tt3B + q1_b * tGvs))));
+            let t11O = (0.5 * tOYq
+                - (q1_a * trd9 + q2_a * tbxr + q3_a * tkQW + q4_a * ti5u)) * tQGT;
+            let tv2R = tcLP * (2.0 * (tT2a + (tQO7 - tyUc) - tHaj)) - tM5K * twwY
+                - (tTeX * tgxK - tPPp);
+            let tDNw = tcLP * (2.0 * (tVeE + (t65v + (-t85k - trii)))) - tYL3 * twwY
+                - (tt11 * tgxK - tsAI);
+            let t2nK = tcLP
+                * (2.0 * (t5fn + q3_b * tRVd - q4_b * trez - q2_b * tXXE + q1_b * tiQe))
+                - tgRP * twwY - (tPWi + tIix * tgxK);
             let tOaZ = B * tDNw;
             let tAst = C * t2nK;
-            let tlvB = (tcLP * tipk - tBiM - (tcO1 + tHi0 * tgxK)
+            let tlvB = (tcLP
+                * (ttnU + (n1_b * tSzw - wx * tGjy + (n2_b * tgnW - wy * tUXX)))
+                - tlft * twwY - (tWUz * t6is + tHi0 * tgxK)
                 + (t6EC * tSGi + tVj9 * t2nK + (tugf * tKGk + tuLb * tOaZ)
                     - (tpb7 * ttou + teqK * tDNw + (tQc9 * t3c7 + t4Y2 * tAst)))) * t3lw;
             let tiJr = A * tv2R;
-            let txiu = wx * tUXX;
-            let tkKk = wy * tGjy;
-            let tGLU = txiu - n1_b * tgnW + (n2_b * tSzw - tkKk) + (tElW - tfHC);
-            let tjlg = tol7 * twwY;
-            let txHp = tWUz * th8M;
             let toEQ = (tlcu * ttou + teqK * tv2R + (tQc9 * t3PJ + tk9E * tAst)
                 - (t6EC * tDq1 + txLV * t2nK + (tWMe * tKGk + tuLb * tiJr))
-                - (tcLP * tGLU - tjlg - (txHp + tEdq * tgxK))) * tMYA;
+                - (tcLP
+                    * (wx * tUXX - n1_b * tgnW + (n2_b * tSzw - wy * tGjy)
+                        + (tElW - tfHC)) - tol7 * twwY - (tWUz * th8M + tEdq * tgxK)))
+                * tMYA;
             let t2M6 = (tpb7 * tDq1 + txLV * tDNw + (tWMe * t3c7 + t4Y2 * tiJr)
                 - (tlcu * tSGi + tVj9 * tv2R + (tugf * t3PJ + tk9E * tOaZ))) * twu4;
-            let tAK5 = 0.5
-                * (dq2_b * tNMt + q2_b * tlvB + (dq3_b * t8bR + (t8Vq + q3_b * toEQ))
-                    + (dq4_b * tPiv + q4_b * t2M6));
-            let tRzi = -tHc9 - tAK5;
-            let tzN3 = 2.0 * (tVBf + (t6Tv - tiuD) - tWfQ);
-            let t8VC = tM5K * t9dq;
-            let tyZM = tcLP * tzN3 - t8VC - (tQV8 + tTeX * tEFT);
-            let tNkH = 2.0 * (tQao + (tSBh + (-t4h9 - tZaf)));
-            let tiVu = tYL3 * t9dq;
-            let tsyu = tcLP * tNkH - tiVu - (tt11 * tEFT - tPWi);
-            let tfKk = q3_b * tf1B;
-            let tVZD = tbTP + q4_b * tz09;
-            let tbMl = q2_b * tkOf;
-            let tT4m = q1_b * t5BP;
-            let tWU8 = 2.0 * (tfKk - tVZD - tbMl + tT4m);
-            let tbpr = tgRP * t9dq;
-            let tptG = tcLP * tWU8 - tbpr - (tIix * tEFT - tsAI);
-            let tbm3 = 0.5
-                * (t5fn * tgHw + tk9E * tf1B + dq2_b * tyZM
-                    + (t6Rh * tuqx + t4Y2 * tkOf + dq3_b * tsyu)
-                    + (tCaH * t2U3 + tuLb * t5BP + dq4_b * tptG));
-            let tVxK = wx * tDqM;
-            let t5hw = wy * tkTb;
-            let tk5B = tVxK - n1_b * tg1u + (t5hw - n2_b * tMVy) + (tZFw - tedg);
-            let tlEp = tlft * t9dq;
-            let t1Cm = tWUz * tEbc;
+            let tjtI = -(0.1 * (taze * (ty3N + t6rP)))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (t5fn * t3PJ + tk9E * tRVd + dq2_b * tv2R
+                                + (t6Rh * t3c7 + t4Y2 * tXXE + dq3_b * tDNw)
+                                + (tCaH * tKGk + tuLb * tiQe + dq4_b * t2nK)))
+                            - 0.5
+                                * (dq2_b * tNMt + q2_b * tlvB
+                                    + (dq3_b * t8bR + (t8Vq + q3_b * toEQ))
+                                    + (dq4_b * tPiv + q4_b * t2M6))));
+            let tkEX = 0.1 * (taze * tRVd)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t6Rh * tKGk + tuLb * tXXE + dq3_b * t2nK
+                                - (tCaH * t3c7 + t4Y2 * tiQe + dq4_b * tDNw)
+                                + (tbTP * t3PJ + tk9E * trez + dq1_b * tv2R))
+                            + 0.5
+                                * (dq3_b * tPiv + (ttwA + q3_b * t2M6)
+                                    - (dq4_b * t8bR + q4_b * toEQ)
+                                    + (dq1_b * tNMt + q1_b * tlvB))));
+            let t7kd = 1.0 + 0.1 * (taze * tXXE)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tCaH * t3PJ + tk9E * tiQe + dq4_b * tv2R
+                                - (t5fn * tKGk + tuLb * tRVd + dq2_b * t2nK)
+                                + (tbTP * t3c7 + t4Y2 * trez + dq1_b * tDNw))
+                            + 0.5
+                                * (dq4_b * tNMt + q4_b * tlvB - (dq2_b * tPiv + q2_b * t2M6)
+                                    + (dq1_b * t8bR + q1_b * toEQ))));
+            let tKh9 = 0.1 * (taze * tiQe)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t5fn * t3c7 + t4Y2 * tRVd + dq2_b * tDNw
+                                - (t6Rh * t3PJ + tk9E * tXXE + dq3_b * tv2R)
+                                + (tbTP * tKGk + tuLb * trez + dq1_b * t2nK))
+                            + 0.5
+                                * (dq2_b * t8bR + q2_b * toEQ
+                                    - (dq3_b * tNMt + (tVUQ + q3_b * tlvB))
+                                    + (dq1_b * tPiv + q1_b * t2M6))));
+            let tN35 = (0.5 * tUXX
+                - (q1_a * tjtI + q2_a * tkEX + q3_a * t7kd + q4_a * tKh9)) * tQGT;
+            let tyZM = tcLP * (2.0 * (tVBf + (t6Tv - tiuD) - tWfQ)) - tM5K * t9dq
+                - (tQV8 + tTeX * tEFT);
+            let tsyu = tcLP * (2.0 * (tQao + (tSBh + (-t4h9 - tZaf)))) - tYL3 * t9dq
+                - (tt11 * tEFT - tPWi);
+            let tptG = tcLP
+                * (2.0
+                    * (q3_b * tf1B - (tbTP + q4_b * tz09) - q2_b * tkOf + q1_b * t5BP))
+                - tgRP * t9dq - (tIix * tEFT - tsAI);
             let tPC6 = B * tsyu;
             let tSdP = C * tptG;
-            let tONu = (tcLP * tk5B - tlEp - (t1Cm + tHi0 * tEFT)
+            let tONu = (tcLP
+                * (wx * tDqM - n1_b * tg1u + (wy * tkTb - n2_b * tMVy) + (tZFw - tedg))
+                - tlft * t9dq - (tWUz * tEbc + tHi0 * tEFT)
                 + (t6EC * tT6H + tVj9 * tptG + (tugf * t2U3 + tuLb * tPC6)
                     - (tpb7 * tBtn + teqK * tsyu + (tQc9 * tuqx + t4Y2 * tSdP)))) * t3lw;
             let tBkR = A * tyZM;
-            let tgO0 = wx * tkTb;
-            let twWP = wy * tDqM;
-            let tn87 = teJF + (tgO0 - n1_b * tMVy + (n2_b * tg1u - twWP));
-            let tJa8 = tol7 * t9dq;
-            let trEq = tWUz * tAit;
             let tD8b = (tlcu * tBtn + teqK * tyZM + (tQc9 * tgHw + tk9E * tSdP)
                 - (t6EC * txVi + txLV * tptG + (tWMe * t2U3 + tuLb * tBkR))
-                - (tcLP * tn87 - tJa8 - (trEq + tEdq * tEFT))) * tMYA;
+                - (tcLP * (teJF + (wx * tkTb - n1_b * tMVy + (n2_b * tg1u - wy * tDqM)))
+                    - tol7 * t9dq - (tWUz * tAit + tEdq * tEFT))) * tMYA;
             let tvqg = (tpb7 * txVi + txLV * tsyu + (tWMe * tuqx + t4Y2 * tBkR)
                 - (tlcu * tT6H + tVj9 * tyZM + (tugf * tgHw + tk9E * tPC6))) * twu4;
-            let t8qL = 0.5
-                * (dq2_b * tI3W + q2_b * tONu + (dq3_b * thkD + q3_b * tD8b)
-                    + (dq4_b * tJbn + (ttwA + q4_b * tvqg)));
-            let tmtu = -tbm3 - t8qL;
+            let tTu7 = -(0.1 * (taze * (trRm + tk4c)))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (t5fn * tgHw + tk9E * tf1B + dq2_b * tyZM
+                                + (t6Rh * tuqx + t4Y2 * tkOf + dq3_b * tsyu)
+                                + (tCaH * t2U3 + tuLb * t5BP + dq4_b * tptG)))
+                            - 0.5
+                                * (dq2_b * tI3W + q2_b * tONu + (dq3_b * thkD + q3_b * tD8b)
+                                    + (dq4_b * tJbn + (ttwA + q4_b * tvqg)))));
+            let taT4 = 0.1 * (taze * tf1B)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t6Rh * t2U3 + tuLb * tkOf + dq3_b * tptG
+                                - (tCaH * tuqx + t4Y2 * t5BP + dq4_b * tsyu)
+                                + (tbTP * tgHw + tk9E * tz09 + dq1_b * tyZM))
+                            + 0.5
+                                * (dq3_b * tJbn + q3_b * tvqg
+                                    - (dq4_b * thkD + (t8Vq + q4_b * tD8b))
+                                    + (dq1_b * tI3W + q1_b * tONu))));
+            let trmC = 0.1 * (taze * tkOf)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tCaH * tgHw + tk9E * t5BP + dq4_b * tyZM
+                                - (t5fn * t2U3 + tuLb * tf1B + dq2_b * tptG)
+                                + (tbTP * tuqx + t4Y2 * tz09 + dq1_b * tsyu))
+                            + 0.5
+                                * (dq4_b * tI3W + (tVUQ + q4_b * tONu)
+                                    - (dq2_b * tJbn + q2_b * tvqg)
+                                    + (dq1_b * thkD + q1_b * tD8b))));
+            let tvSF = 1.0 + 0.1 * (taze * t5BP)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t5fn * tuqx + t4Y2 * tf1B + dq2_b * tsyu
+                                - (t6Rh * tgHw + tk9E * tkOf + dq3_b * tyZM)
+                                + (tbTP * t2U3 + tuLb * tz09 + dq1_b * tptG))
+                            + 0.5
+                                * (dq2_b * thkD + q2_b * tD8b - (dq3_b * tI3W + q3_b * tONu)
+                                    + (dq1_b * tJbn + q1_b * tvqg))));
+            let td82 = (0.5 * tkTb
+                - (q1_a * tTu7 + q2_a * taT4 + q3_a * trmC + q4_a * tvSF)) * tQGT;
             let tCQs = t5fn * tfk3;
-            let tYTB = 2.0 * (tz4P + (toqW - tHwz) - tJUL);
-            let tiFw = tcLP * tYTB - (tZjS - tP72);
+            let tiFw = tcLP * (2.0 * (tz4P + (toqW - tHwz) - tJUL)) - (tZjS - tP72);
             let te2u = t6Rh * tRgH;
-            let ttzM = 2.0 * (tH5h + (tSxH + (-tWc4 - teim)));
-            let tz99 = tcLP * ttzM - (tB24 - tR1i);
+            let tz99 = tcLP * (2.0 * (tH5h + (tSxH + (-tWc4 - teim)))) - (tB24 - tR1i);
             let t8p8 = tCaH * t93W;
-            let tM3J = q3_b * tPAg;
-            let tWXv = dq4_b + q4_b * tDHk;
-            let tFDB = q2_b * tTB7;
-            let tQOs = dq4_b + q1_b * trYJ;
-            let t7pu = 2.0 * (tM3J - tWXv - tFDB + tQOs);
-            let t3nP = tcLP * t7pu - (tbfV - tzjV);
-            let tHJd = 0.5
-                * (tk9E * tPAg - tCQs + dq2_b * tiFw
-                    + (t4Y2 * tTB7 - te2u + dq3_b * tz99)
-                    + (tuLb * trYJ - t8p8 + dq4_b * t3nP));
+            let t3nP = tcLP
+                * (2.0
+                    * (q3_b * tPAg - (dq4_b + q4_b * tDHk) - q2_b * tTB7
+                        + (dq4_b + q1_b * trYJ))) - (tbfV - tzjV);
             let tbjU = B * tz99;
             let tKcs = tugf * t93W;
             let tsnj = C * t3nP;
@@ -13035,27 +11683,63 @@ pub mod element {
             let tRwD = tugf * tfk3;
             let tiMJ = (txLV * tz99 - tpb7 * t6Wq + (t4Y2 * tRoF - tMgh)
                 - (tVj9 * tiFw - tlcu * t4H7 + (tk9E * tbjU - tRwD))) * twu4;
-            let trCF = 0.5
-                * (dq2_b * tpKq + q2_b * t777 + (dq3_b * tHOM + q3_b * tBCB)
-                    + (dq4_b * tb5K + q4_b * tiMJ));
-            let tpQo = -tHJd - trCF;
-            let tKX3 = t5fn * tFri;
-            let tO77 = 2.0 * (tjsK + (tWgA - tDgY) - tUGX);
-            let tE2r = tcLP * tO77 - (ttHj + tbNk);
+            let tWLL = tRZL - 0.1 * (taze * (tUFg + t8qV))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tk9E * tPAg - tCQs + dq2_b * tiFw
+                                + (t4Y2 * tTB7 - te2u + dq3_b * tz99)
+                                + (tuLb * trYJ - t8p8 + dq4_b * t3nP)))
+                            - 0.5
+                                * (dq2_b * tpKq + q2_b * t777 + (dq3_b * tHOM + q3_b * tBCB)
+                                    + (dq4_b * tb5K + q4_b * tiMJ))));
             let tuLN = t6Rh * t93W;
-            let tVeV = 2.0 * (tsXd + (tEMb + (-tYAi - tRbs)));
-            let tIc6 = tcLP * tVeV - (tj9N - tzjV);
             let tIuP = tCaH * tRgH;
-            let tpFp = dq3_b + q3_b * tZzv;
-            let tK3O = q4_b * tJdW;
-            let tv0a = dq3_b + q2_b * tpMh;
-            let tj89 = q1_b * t73W;
-            let tJOG = 2.0 * (tpFp - tK3O - tv0a + tj89);
-            let t1iu = tcLP * tJOG - (tR1i + tRcU);
-            let taVW = 0.5
-                * (tKX3 + tk9E * tZzv + (tlcu + dq2_b * tE2r)
-                    + (t4Y2 * tpMh - tuLN + dq3_b * tIc6)
-                    + (tIuP + tuLb * t73W + dq4_b * t1iu));
+            let tYRp = tbTP * tfk3;
+            let tU4C = 0.1 * (taze * tPAg)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tuLb * tTB7 - tuLN + dq3_b * t3nP
+                                - (t4Y2 * trYJ - tIuP + dq4_b * tz99)
+                                + (tk9E * tDHk - tYRp + (tlcu + dq1_b * tiFw)))
+                            + 0.5
+                                * (dq3_b * tb5K + q3_b * tiMJ - (dq4_b * tHOM + q4_b * tBCB)
+                                    + (t1zH + dq1_b * tpKq + q1_b * t777))));
+            let ttyI = tCaH * tfk3;
+            let txYD = t5fn * t93W;
+            let tT0w = tbTP * tRgH;
+            let tydx = 0.1 * (taze * tTB7)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tk9E * trYJ - ttyI + dq4_b * tiFw
+                                - (tuLb * tPAg - txYD + dq2_b * t3nP)
+                                + (t4Y2 * tDHk - tT0w + (tpb7 + dq1_b * tz99)))
+                            + 0.5
+                                * (dq4_b * tpKq + q4_b * t777 - (dq2_b * tb5K + q2_b * tiMJ)
+                                    + (tDuZ + dq1_b * tHOM + q1_b * tBCB))));
+            let tv8q = t5fn * tRgH;
+            let tfwd = t6Rh * tfk3;
+            let tHnE = tbTP * t93W;
+            let tRbB = 0.1 * (taze * trYJ)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t4Y2 * tPAg - tv8q + dq2_b * tz99
+                                - (tk9E * tTB7 - tfwd + dq3_b * tiFw)
+                                + (tuLb * tDHk - tHnE + (t6EC + dq1_b * t3nP)))
+                            + 0.5
+                                * (dq2_b * tHOM + q2_b * tBCB - (dq3_b * tpKq + q3_b * t777)
+                                    + (toBl + dq1_b * tb5K + q1_b * tiMJ))));
+            let tS3D = (q1_a * tWLL + q2_a * tU4C + q3_a * tydx + q4_a * tRbB) * tQGT;
+            let tKX3 = t5fn * tFri;
+            let tE2r = tcLP * (2.0 * (tjsK + (tWgA - tDgY) - tUGX)) - (ttHj + tbNk);
+            let tIc6 = tcLP * (2.0 * (tsXd + (tEMb + (-tYAi - tRbs)))) - (tj9N - tzjV);
+            let t1iu = tcLP
+                * (2.0
+                    * (dq3_b + q3_b * tZzv - q4_b * tJdW - (dq3_b + q2_b * tpMh)
+                        + q1_b * t73W)) - (tR1i + tRcU);
             let t0iu = B * tIc6;
             let tcQO = tugf * tRgH;
             let tRrL = C * t1iu;
@@ -13070,27 +11754,59 @@ pub mod element {
             let tlvr = tugf * tFri;
             let tU1C = (tpb7 * twid + txLV * tIc6 + (t4Y2 * tJph - tYfm)
                 - (tVj9 * tE2r - tlcu * t6fR + (tlvr + tk9E * t0iu))) * twu4;
-            let tdvP = 0.5
-                * (t1zH + dq2_b * tBdF + q2_b * twN6 + (dq3_b * tDSv + q3_b * t6Os)
-                    + (dq4_b * t9ov + q4_b * tU1C));
-            let tfLo = -taVW - tdvP;
-            let txYD = t5fn * t93W;
-            let t3o2 = 2.0 * (tTdO + (tr8P - tgcs) - t1am);
-            let tLkS = tcLP * t3o2 - (tzjV + t4nn);
+            let tqgL = -(0.1 * (taze * (t81R + tDCW)))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tKX3 + tk9E * tZzv + (tlcu + dq2_b * tE2r)
+                                + (t4Y2 * tpMh - tuLN + dq3_b * tIc6)
+                                + (tIuP + tuLb * t73W + dq4_b * t1iu)))
+                            - 0.5
+                                * (t1zH + dq2_b * tBdF + q2_b * twN6
+                                    + (dq3_b * tDSv + q3_b * t6Os)
+                                    + (dq4_b * t9ov + q4_b * tU1C))));
+            let tutU = tbTP * tFri;
+            let tM1S = 0.1 * (taze * tZzv) - tl2T
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (te2u + tuLb * tpMh + dq3_b * t1iu
+                                - (t4Y2 * t73W - t8p8 + dq4_b * tIc6)
+                                + (tutU + tk9E * tJdW + dq1_b * tE2r))
+                            + 0.5
+                                * (dq3_b * t9ov + q3_b * tU1C - (dq4_b * tDSv + q4_b * t6Os)
+                                    + (dq1_b * tBdF + q1_b * twN6))));
+            let tPMg = tCaH * tFri;
+            let tfOn = 0.1 * (taze * tpMh)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tPMg + tk9E * t73W + dq4_b * tE2r
+                                - (tv8q + tuLb * tZzv + (t6EC + dq2_b * t1iu))
+                                + (t4Y2 * tJdW - tHnE + dq1_b * tIc6))
+                            + 0.5
+                                * (dq4_b * tBdF + q4_b * twN6
+                                    - (toBl + dq2_b * t9ov + q2_b * tU1C)
+                                    + (dq1_b * tDSv + q1_b * t6Os))));
             let tl4P = t6Rh * tFri;
-            let tpkd = 2.0 * (tEhx + (tb6W + (-tm90 - tS7O)));
-            let tdow = tcLP * tpkd - (tbNk + taNP);
-            let ttyI = tCaH * tfk3;
-            let tDxp = dq2_b + q3_b * tf07;
-            let tet9 = q4_b * txSJ;
-            let tW3p = dq2_b + q2_b * tc7O;
-            let thSg = q1_b * tzRt;
-            let tRP0 = 2.0 * (tDxp - tet9 - tW3p + thSg);
-            let tPPQ = tcLP * tRP0 - (t2Jz - tP72);
-            let tYxk = 0.5
-                * (txYD + tk9E * tf07 + dq2_b * tLkS
-                    + (tl4P + t4Y2 * tc7O + (tpb7 + dq3_b * tdow))
-                    + (tuLb * tzRt - ttyI + dq4_b * tPPQ));
+            let tcCW = 0.1 * (taze * t73W)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t4Y2 * tZzv - txYD + (tpb7 + dq2_b * tIc6)
+                                - (tl4P + tk9E * tpMh + dq3_b * tE2r)
+                                + (tT0w + tuLb * tJdW + dq1_b * t1iu))
+                            + 0.5
+                                * (tDuZ + dq2_b * tDSv + q2_b * t6Os
+                                    - (dq3_b * tBdF + q3_b * twN6)
+                                    + (dq1_b * t9ov + q1_b * tU1C))));
+            let thTt = (q1_a * tqgL + q2_a * tM1S + q3_a * tfOn + q4_a * tcCW) * tQGT;
+            let tLkS = tcLP * (2.0 * (tTdO + (tr8P - tgcs) - t1am)) - (tzjV + t4nn);
+            let tdow = tcLP * (2.0 * (tEhx + (tb6W + (-tm90 - tS7O)))) - (tbNk + taNP);
+            let tPPQ = tcLP
+                * (2.0
+                    * (dq2_b + q3_b * tf07 - q4_b * txSJ - (dq2_b + q2_b * tc7O)
+                        + q1_b * tzRt)) - (t2Jz - tP72);
             let tYXX = B * tdow;
             let tgkw = C * tPPQ;
             let tli0 = (tazV
@@ -13103,27 +11819,56 @@ pub mod element {
             let tNrO = tWMe * tFri;
             let tuHS = (tpb7 * tHHx + txLV * tdow + (tNrO + t4Y2 * tto4)
                 - (tlcu * tb3D + tVj9 * tLkS + (tKcs + tk9E * tYXX))) * twu4;
-            let t3yD = 0.5
-                * (dq2_b * tjwm + q2_b * tli0 + (tDuZ + dq3_b * tGlB + q3_b * tO1A)
-                    + (dq4_b * tcUd + q4_b * tuHS));
-            let tsFn = -tYxk - t3yD;
-            let tv8q = t5fn * tRgH;
-            let tcqQ = 2.0 * (tmZp + (t7NS - tOzn) - tcju);
-            let t39e = tcLP * tcqQ - (tig0 - tR1i);
-            let tfwd = t6Rh * tfk3;
-            let t8QV = 2.0 * (teki + (t6A3 + (-t6hW - toNa)));
-            let tOnj = tcLP * t8QV - (tP72 + tgsd);
-            let tPMg = tCaH * tFri;
-            let tC2J = q3_b * tBTr;
-            let tpUB = dq1_b + q4_b * tKMZ;
-            let t1W9 = q2_b * tTdy;
-            let tOqK = dq1_b + q1_b * t0gZ;
-            let tfRZ = 2.0 * (tC2J - tpUB - t1W9 + tOqK);
-            let tUz0 = tcLP * tfRZ - (tbNk + tUai);
-            let tw2R = 0.5
-                * (tk9E * tBTr - tv8q + dq2_b * t39e
-                    + (tfwd + t4Y2 * tTdy + dq3_b * tOnj)
-                    + (tPMg + tuLb * t0gZ + (t6EC + dq4_b * tUz0)));
+            let t3Q7 = -(0.1 * (taze * (t3Vi + t4Ma)))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (txYD + tk9E * tf07 + dq2_b * tLkS
+                                + (tl4P + t4Y2 * tc7O + (tpb7 + dq3_b * tdow))
+                                + (tuLb * tzRt - ttyI + dq4_b * tPPQ)))
+                            - 0.5
+                                * (dq2_b * tjwm + q2_b * tli0
+                                    + (tDuZ + dq3_b * tGlB + q3_b * tO1A)
+                                    + (dq4_b * tcUd + q4_b * tuHS))));
+            let tsVU = 0.1 * (taze * tf07)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tuLb * tc7O - tfwd + (t6EC + dq3_b * tPPQ)
+                                - (tPMg + t4Y2 * tzRt + dq4_b * tdow)
+                                + (tHnE + tk9E * txSJ + dq1_b * tLkS))
+                            + 0.5
+                                * (toBl + dq3_b * tcUd + q3_b * tuHS
+                                    - (dq4_b * tGlB + q4_b * tO1A)
+                                    + (dq1_b * tjwm + q1_b * tli0))));
+            let tl6d = 0.1 * (taze * tc7O) - tl2T
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t8p8 + tk9E * tzRt + dq4_b * tLkS
+                                - (tuLb * tf07 - tCQs + dq2_b * tPPQ)
+                                + (tutU + t4Y2 * txSJ + dq1_b * tdow))
+                            + 0.5
+                                * (dq4_b * tjwm + q4_b * tli0 - (dq2_b * tcUd + q2_b * tuHS)
+                                    + (dq1_b * tGlB + q1_b * tO1A))));
+            let tT1E = 0.1 * (taze * tzRt)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tKX3 + t4Y2 * tf07 + dq2_b * tdow
+                                - (tuLN + tk9E * tc7O + (tlcu + dq3_b * tLkS))
+                                + (tuLb * txSJ - tYRp + dq1_b * tPPQ))
+                            + 0.5
+                                * (dq2_b * tGlB + q2_b * tO1A
+                                    - (t1zH + dq3_b * tjwm + q3_b * tli0)
+                                    + (dq1_b * tcUd + q1_b * tuHS))));
+            let tvib = (q1_a * t3Q7 + q2_a * tsVU + q3_a * tl6d + q4_a * tT1E) * tQGT;
+            let t39e = tcLP * (2.0 * (tmZp + (t7NS - tOzn) - tcju)) - (tig0 - tR1i);
+            let tOnj = tcLP * (2.0 * (teki + (t6A3 + (-t6hW - toNa)))) - (tP72 + tgsd);
+            let tUz0 = tcLP
+                * (2.0
+                    * (q3_b * tBTr - (dq1_b + q4_b * tKMZ) - q2_b * tTdy
+                        + (dq1_b + q1_b * t0gZ))) - (tbNk + tUai);
             let tZsn = B * tOnj;
             let txaY = C * tUz0;
             let tq2B = (tbpj
@@ -13134,23 +11879,53 @@ pub mod element {
                 - (txLV * tUz0 - t6EC * txpz + (tNrO + tuLb * tXSs)) - tvJH) * tMYA;
             let thEl = (txLV * tOnj - tpb7 * txpz + (t3F6 + t4Y2 * tXSs)
                 - (tlcu * td1A + tVj9 * t39e + (tk9E * tZsn - tcQO))) * twu4;
-            let tbQK = 0.5
-                * (dq2_b * ty79 + q2_b * tq2B + (dq3_b * tuxW + q3_b * tb91)
-                    + (toBl + dq4_b * t2DK + q4_b * thEl));
-            let tDvn = -tw2R - tbQK;
-            let tf6w = 2.0 * (tvok + (td9T + tiDI) - tf0A);
-            let tiNw = tcLP * tf6w;
-            let t7yf = 2.0 * (tpR1 + (tCT6 + (tSFL - t4gK)));
-            let tNvP = tcLP * t7yf;
-            let t4U9 = q3_b * tefU;
-            let t0Yz = q4_b * t8YG;
-            let t7sA = q2_b * tqJH;
-            let tuLc = q1_b * tVrs;
-            let t8bw = 2.0 * (t4U9 + t0Yz - t7sA + tuLc);
-            let t4pk = tcLP * t8bw;
-            let tg69 = 0.5
-                * (tk9E * tefU + dq2_b * tiNw + (t4Y2 * tqJH + dq3_b * tNvP)
-                    + (tuLb * tVrs + dq4_b * t4pk));
+            let tzdQ = -(0.1 * (taze * (tb1P + tvSO)))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tk9E * tBTr - tv8q + dq2_b * t39e
+                                + (tfwd + t4Y2 * tTdy + dq3_b * tOnj)
+                                + (tPMg + tuLb * t0gZ + (t6EC + dq4_b * tUz0))))
+                            - 0.5
+                                * (dq2_b * ty79 + q2_b * tq2B + (dq3_b * tuxW + q3_b * tb91)
+                                    + (toBl + dq4_b * t2DK + q4_b * thEl))));
+            let tVql = 0.1 * (taze * tBTr)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tl4P + tuLb * tTdy + dq3_b * tUz0
+                                - (ttyI + t4Y2 * t0gZ + (tpb7 + dq4_b * tOnj))
+                                + (tk9E * tKMZ - tT0w + dq1_b * t39e))
+                            + 0.5
+                                * (dq3_b * t2DK + q3_b * thEl
+                                    - (tDuZ + dq4_b * tuxW + q4_b * tb91)
+                                    + (dq1_b * ty79 + q1_b * tq2B))));
+            let tbW2 = 0.1 * (taze * tTdy)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tk9E * t0gZ - tIuP + (tlcu + dq4_b * t39e)
+                                - (tKX3 + tuLb * tBTr + dq2_b * tUz0)
+                                + (tYRp + t4Y2 * tKMZ + dq1_b * tOnj))
+                            + 0.5
+                                * (t1zH + dq4_b * ty79 + q4_b * tq2B
+                                    - (dq2_b * t2DK + q2_b * thEl)
+                                    + (dq1_b * tuxW + q1_b * tb91))));
+            let tu3R = 0.1 * (taze * t0gZ) - tl2T
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tCQs + t4Y2 * tBTr + dq2_b * tOnj
+                                - (tk9E * tTdy - te2u + dq3_b * t39e)
+                                + (tutU + tuLb * tKMZ + dq1_b * tUz0))
+                            + 0.5
+                                * (dq2_b * tuxW + q2_b * tb91 - (dq3_b * ty79 + q3_b * tq2B)
+                                    + (dq1_b * t2DK + q1_b * thEl))));
+            let tuNM = (q1_a * tzdQ + q2_a * tVql + q3_a * tbW2 + q4_a * tu3R) * tQGT;
+            let tiNw = tcLP * (2.0 * (tvok + (td9T + tiDI) - tf0A));
+            let tNvP = tcLP * (2.0 * (tpR1 + (tCT6 + (tSFL - t4gK))));
+            let t4pk = tcLP
+                * (2.0 * (q3_b * tefU + q4_b * t8YG - q2_b * tqJH + q1_b * tVrs));
             let tQC0 = B * tNvP;
             let tQvC = C * t4pk;
             let t6n2 = (tcLP * tG3g - tgnh * tWUz
@@ -13159,23 +11934,47 @@ pub mod element {
             let t724 = (teqK * tiNw + tk9E * tQvC - (txLV * t4pk + tuLb * taNS)
                 - (tcLP * tKlf - tEGu * tWUz)) * tMYA;
             let tIBQ = (txLV * tNvP + t4Y2 * taNS - (tVj9 * tiNw + tk9E * tQC0)) * twu4;
-            let tyT0 = 0.5
-                * (dq2_b * tWHS + q2_b * t6n2 + (q3_b * t724 - dq3_b * t3kw)
-                    + q4_b * tIBQ);
-            let tBPV = -tg69 - tyT0;
-            let tWo6 = 2.0 * (tuQk + (tPGx + tFCo) - tu7N);
-            let t2k4 = tcLP * tWo6;
-            let t25Z = 2.0 * (taB0 + (tDv9 + (tPPl - tOFQ)));
-            let ttr9 = tcLP * t25Z;
-            let t4S3 = q3_b * tMwl;
-            let tBoI = q4_b * tuG2;
-            let tUhq = q2_b * tHRh;
-            let t7s8 = q1_b * tlFq;
-            let ti57 = 2.0 * (t4S3 + tBoI - tUhq + t7s8);
-            let tqii = tcLP * ti57;
-            let tnCE = 0.5
-                * (tk9E * tMwl + dq2_b * t2k4 + (t4Y2 * tHRh + dq3_b * ttr9)
-                    + (tuLb * tlFq + dq4_b * tqii));
+            let tafX = -(0.1 * (taze * t8YG))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tk9E * tefU + dq2_b * tiNw + (t4Y2 * tqJH + dq3_b * tNvP)
+                                + (tuLb * tVrs + dq4_b * t4pk)))
+                            - 0.5
+                                * (dq2_b * tWHS + q2_b * t6n2 + (q3_b * t724 - dq3_b * t3kw)
+                                    + q4_b * tIBQ)));
+            let tROf = 0.1 * (taze * tefU)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tuLb * tqJH + dq3_b * t4pk - (t4Y2 * tVrs + dq4_b * tNvP)
+                                + (dq1_b * tiNw - tk9E * t8YG))
+                            + 0.5
+                                * (q3_b * tIBQ - (q4_b * t724 - dq4_b * t3kw)
+                                    + (dq1_b * tWHS + q1_b * t6n2))));
+            let tDLb = 0.1 * (taze * tqJH)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tk9E * tVrs + dq4_b * tiNw - (tuLb * tefU + dq2_b * t4pk)
+                                + (dq1_b * tNvP - t4Y2 * t8YG))
+                            + 0.5
+                                * (dq4_b * tWHS + q4_b * t6n2 - q2_b * tIBQ
+                                    + (q1_b * t724 - dq1_b * t3kw))));
+            let tlND = 0.1 * (taze * tVrs)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t4Y2 * tefU + dq2_b * tNvP - (tk9E * tqJH + dq3_b * tiNw)
+                                + (dq1_b * t4pk - tuLb * t8YG))
+                            + 0.5
+                                * (q2_b * t724 - dq2_b * t3kw - (dq3_b * tWHS + q3_b * t6n2)
+                                    + q1_b * tIBQ)));
+            let tocW = (q1_a * tafX + q2_a * tROf + q3_a * tDLb + q4_a * tlND) * tQGT;
+            let t2k4 = tcLP * (2.0 * (tuQk + (tPGx + tFCo) - tu7N));
+            let ttr9 = tcLP * (2.0 * (taB0 + (tDv9 + (tPPl - tOFQ))));
+            let tqii = tcLP
+                * (2.0 * (q3_b * tMwl + q4_b * tuG2 - q2_b * tHRh + q1_b * tlFq));
             let tVph = B * ttr9;
             let twJ9 = C * tqii;
             let t9KR = (tcLP * t1oj - tstG * tWUz
@@ -13184,23 +11983,47 @@ pub mod element {
             let tgHa = (teqK * t2k4 + tk9E * twJ9 - (txLV * tqii + tuLb * tklG)
                 - (tcLP * tj85 - tpb5 * tWUz)) * tMYA;
             let tMZU = (txLV * ttr9 + t4Y2 * tklG - (tVj9 * t2k4 + tk9E * tVph)) * twu4;
-            let tomg = 0.5
-                * (dq2_b * tbU2 + q2_b * t9KR + (q3_b * tgHa - dq3_b * tacl)
-                    + q4_b * tMZU);
-            let tCC6 = -tnCE - tomg;
-            let t34p = 2.0 * (t1GY + (ttOP + t6jw) - tkOr);
-            let tGd3 = tcLP * t34p;
-            let t23v = 2.0 * (t4Ku + (tc91 + (tebX - tAhl)));
-            let tdKY = tcLP * t23v;
-            let t0tj = q3_b * tveL;
-            let tWFQ = q4_b * tIdU;
-            let tpqk = q2_b * tnXN;
-            let tLqk = q1_b * twce;
-            let td4s = 2.0 * (t0tj + tWFQ - tpqk + tLqk);
-            let tTht = tcLP * td4s;
-            let tG6e = 0.5
-                * (tk9E * tveL + dq2_b * tGd3 + (t4Y2 * tnXN + dq3_b * tdKY)
-                    + (tuLb * twce + dq4_b * tTht));
+            let tv1c = -(0.1 * (taze * tuG2))
+                - 0.008333333333333333
+                    * (tshj
+                        * (-(0.5
+                            * (tk9E * tMwl + dq2_b * t2k4 + (t4Y2 * tHRh + dq3_b * ttr9)
+                                + (tuLb * tlFq + dq4_b * tqii)))
+                            - 0.5
+                                * (dq2_b * tbU2 + q2_b * t9KR + (q3_b * tgHa - dq3_b * tacl)
+                                    + q4_b * tMZU)));
+            let tfQ6 = 0.1 * (taze * tMwl)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tuLb * tHRh + dq3_b * tqii - (t4Y2 * tlFq + dq4_b * ttr9)
+                                + (dq1_b * t2k4 - tk9E * tuG2))
+                            + 0.5
+                                * (q3_b * tMZU - (q4_b * tgHa - dq4_b * tacl)
+                                    + (dq1_b * tbU2 + q1_b * t9KR))));
+            let twcE = 0.1 * (taze * tHRh)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tk9E * tlFq + dq4_b * t2k4 - (tuLb * tMwl + dq2_b * tqii)
+                                + (dq1_b * ttr9 - t4Y2 * tuG2))
+                            + 0.5
+                                * (dq4_b * tbU2 + q4_b * t9KR - q2_b * tMZU
+                                    + (q1_b * tgHa - dq1_b * tacl))));
+            let t8nQ = 0.1 * (taze * tlFq)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t4Y2 * tMwl + dq2_b * ttr9 - (tk9E * tHRh + dq3_b * t2k4)
+                                + (dq1_b * tqii - tuLb * tuG2))
+                            + 0.5
+                                * (q2_b * tgHa - dq2_b * tacl - (dq3_b * tbU2 + q3_b * t9KR)
+                                    + q1_b * tMZU)));
+            let tKyO = (q1_a * tv1c + q2_a * tfQ6 + q3_a * twcE + q4_a * t8nQ) * tQGT;
+            let tGd3 = tcLP * (2.0 * (t1GY + (ttOP + t6jw) - tkOr));
+            let tdKY = tcLP * (2.0 * (t4Ku + (tc91 + (tebX - tAhl))));
+            let tTht = tcLP
+                * (2.0 * (q3_b * tveL + q4_b * tIdU - q2_b * tnXN + q1_b * twce));
             let tsx2 = B * tdKY;
             let th1V = C * tTht;
             let tfG5 = (tcLP * tCpl - tnlL * tWUz
@@ -13209,4524 +12032,866 @@ pub mod element {
             let tfrV = (teqK * tGd3 + tk9E * th1V - (txLV * tTht + tuLb * tF1T)
                 - (tcLP * tuR5 - t1ZL * tWUz)) * tMYA;
             let t5Q1 = (txLV * tdKY + t4Y2 * tF1T - (tVj9 * tGd3 + tk9E * tsx2)) * twu4;
-            let tfQt = 0.5
-                * (dq2_b * tPhU + q2_b * tfG5 + (q3_b * tfrV - dq3_b * tjiD)
-                    + q4_b * t5Q1);
-            let tB9L = -tG6e - tfQt;
-            let tBT3 = 0.5
-                * (tGiw * tgtE + tnBS * tB4O + dq3_a * t63G
-                    - (tq9U * t3Zx + ty2F * typg + dq4_a * tVfR)
-                    + (tUiX * tTIE + tj1C * tCgI + dq1_a * tPkE))
-                + 0.5
-                    * (dq3_a * tUiz + q3_a * tnmG - (dq4_a * tame + q4_a * tLyU)
-                        + (dq1_a * tFwz + (tA7S + q1_a * tFs7)));
-            let twA8 = 0.5
-                * (tGiw * t9JV + tnBS * ttpe + dq3_a * tPb6
-                    - (tq9U * tFHj + ty2F * tqvf + dq4_a * tmOD)
-                    + (tUiX * tAPV + tj1C * tqWA + dq1_a * tW3E))
-                + 0.5
-                    * (dq3_a * tzpN + q3_a * tEID - (dq4_a * tKoq + q4_a * tsOg)
-                        + (dq1_a * tU9Q + q1_a * tFxV));
-            let trXO = 0.5
-                * (tGiw * tKii + tnBS * tTze + dq3_a * t2HX
-                    - (tq9U * tMrH + ty2F * t3pT + dq4_a * tKoF)
-                    + (tUiX * tzIp + tj1C * trkx + dq1_a * tp5O))
-                + 0.5
-                    * (dq3_a * tcC6 + (tAnZ + q3_a * tlcI) - (dq4_a * tTVz + q4_a * tql6)
-                        + (dq1_a * tsW8 + q1_a * tafx));
-            let tMg9 = 0.5
-                * (tGiw * tMif + tnBS * tb22 + dq3_a * t7Yb
-                    - (tq9U * tuYl + ty2F * tbFE + dq4_a * tWZR)
-                    + (tUiX * tyEQ + tj1C * tQyg + dq1_a * tpok))
-                + 0.5
-                    * (dq3_a * tHNX + q3_a * tvSB - (dq4_a * tUSC + (tnUL + q4_a * tKmv))
-                        + (dq1_a * tsN7 + q1_a * tSIC));
-            let tiDE = tUiX * t4j2;
-            let tRSF = 0.5
-                * (tnBS * tisI - tIX9 + dq3_a * t7AF
-                    - (ty2F * tvey - tIds + dq4_a * t2H1)
-                    + (tj1C * tTNG - tiDE + (tXYN + dq1_a * tMmO)))
-                + 0.5
-                    * (dq3_a * tirs + q3_a * tZiG - (dq4_a * tomu + q4_a * taHu)
-                        + (tHFo + dq1_a * tqaJ + q1_a * tBGc));
-            let tF0N = tUiX * tUwe;
-            let tCUs = 0.5
-                * (tu1e + tnBS * t0Ma + dq3_a * tVaa
-                    - (ty2F * tsvd - tOXR + dq4_a * twX5)
-                    + (tF0N + tj1C * tXQK + dq1_a * tpLZ))
-                + 0.5
-                    * (dq3_a * tHLD + q3_a * tUtW - (dq4_a * tE1X + q4_a * trUq)
-                        + (dq1_a * tQEI + q1_a * tqwj));
-            let t58d = tUiX * t559;
-            let ts4K = 0.5
-                * (tnBS * tV2y - t99U + (tllq + dq3_a * tPSn)
-                    - (tcUU + ty2F * tCMO + dq4_a * tfxa)
-                    + (t58d + tj1C * tnpk + dq1_a * t0pw))
-                + 0.5
-                    * (t3RI + dq3_a * topD + q3_a * trFP - (dq4_a * tvY3 + q4_a * tKJV)
-                        + (dq1_a * tw1x + q1_a * tgr8));
-            let t7qp = tUiX * tImV;
-            let t2gr = 0.5
-                * (tQxD + tnBS * tsAG + dq3_a * tBEZ
-                    - (tlGq + ty2F * tFbu + (tKPk + dq4_a * t6yf))
-                    + (tj1C * ttsb - t7qp + dq1_a * t27h))
-                + 0.5
-                    * (dq3_a * tkqW + q3_a * tgX0 - (tdIb + dq4_a * tC3G + q4_a * tXJp)
-                        + (dq1_a * t6SZ + q1_a * taD7));
-            let tvTi = 0.5
-                * (tnBS * tSSI + dq3_a * tFyA - (ty2F * tcIu + dq4_a * tzlb)
-                    + (dq1_a * tPv6 - tj1C * tWw9))
-                + 0.5
-                    * (q3_a * tWGT - (q4_a * t5iI - dq4_a * tU1x)
-                        + (dq1_a * tEz7 + q1_a * tyij));
-            let tmx2 = 0.5
-                * (tnBS * t0Fm + dq3_a * tXvT - (ty2F * tog4 + dq4_a * tKcl)
-                    + (dq1_a * tGYX - tj1C * tIwq))
-                + 0.5
-                    * (q3_a * tNmN - (q4_a * tFw1 - dq4_a * trWz)
-                        + (dq1_a * tyAa + q1_a * tsmt));
-            let t8G5 = 0.5
-                * (tnBS * tOI6 + dq3_a * t8n3 - (ty2F * tpTY + dq4_a * thLI)
-                    + (dq1_a * tqh6 - tj1C * tVY5))
-                + 0.5
-                    * (q3_a * tHvO - (q4_a * tfrM - dq4_a * tMOx)
-                        + (dq1_a * toTl + q1_a * tSSF));
-            let tGp2 = 0.5
-                * (t6Rh * tflD + tuLb * t16a + dq3_b * tVDi
-                    - (tCaH * tne8 + t4Y2 * t9nG + dq4_b * top8)
-                    + (tbTP * tKC4 + tk9E * t8Gq + dq1_b * tQZq))
-                + 0.5
-                    * (dq3_b * tXh2 + q3_b * tzxc - (dq4_b * tpoc + q4_b * teAg)
-                        + (dq1_b * tRKM + (tVUQ + q1_b * tCI0)));
-            let t2ja = 0.5
-                * (t6Rh * tk13 + tuLb * t4cZ + dq3_b * tUSp
-                    - (tCaH * tOUv + t4Y2 * tbNa + dq4_b * tFum)
-                    + (tbTP * tE25 + tk9E * tkQK + dq1_b * tBnl))
-                + 0.5
-                    * (dq3_b * tt3B + q3_b * tGvs - (dq4_b * tO3M + q4_b * trYO)
-                        + (dq1_b * t8ua + q1_b * tH6M));
-            let tmF7 = 0.5
-                * (t6Rh * tKGk + tuLb * tXXE + dq3_b * t2nK
-                    - (tCaH * t3c7 + t4Y2 * tiQe + dq4_b * tDNw)
-                    + (tbTP * t3PJ + tk9E * trez + dq1_b * tv2R))
-                + 0.5
-                    * (dq3_b * tPiv + (ttwA + q3_b * t2M6) - (dq4_b * t8bR + q4_b * toEQ)
-                        + (dq1_b * tNMt + q1_b * tlvB));
-            let tDSG = 0.5
-                * (t6Rh * t2U3 + tuLb * tkOf + dq3_b * tptG
-                    - (tCaH * tuqx + t4Y2 * t5BP + dq4_b * tsyu)
-                    + (tbTP * tgHw + tk9E * tz09 + dq1_b * tyZM))
-                + 0.5
-                    * (dq3_b * tJbn + q3_b * tvqg - (dq4_b * thkD + (t8Vq + q4_b * tD8b))
-                        + (dq1_b * tI3W + q1_b * tONu));
-            let tYRp = tbTP * tfk3;
-            let ttJb = 0.5
-                * (tuLb * tTB7 - tuLN + dq3_b * t3nP
-                    - (t4Y2 * trYJ - tIuP + dq4_b * tz99)
-                    + (tk9E * tDHk - tYRp + (tlcu + dq1_b * tiFw)))
-                + 0.5
-                    * (dq3_b * tb5K + q3_b * tiMJ - (dq4_b * tHOM + q4_b * tBCB)
-                        + (t1zH + dq1_b * tpKq + q1_b * t777));
-            let tutU = tbTP * tFri;
-            let tfDn = 0.5
-                * (te2u + tuLb * tpMh + dq3_b * t1iu
-                    - (t4Y2 * t73W - t8p8 + dq4_b * tIc6)
-                    + (tutU + tk9E * tJdW + dq1_b * tE2r))
-                + 0.5
-                    * (dq3_b * t9ov + q3_b * tU1C - (dq4_b * tDSv + q4_b * t6Os)
-                        + (dq1_b * tBdF + q1_b * twN6));
-            let tHnE = tbTP * t93W;
-            let t1NR = 0.5
-                * (tuLb * tc7O - tfwd + (t6EC + dq3_b * tPPQ)
-                    - (tPMg + t4Y2 * tzRt + dq4_b * tdow)
-                    + (tHnE + tk9E * txSJ + dq1_b * tLkS))
-                + 0.5
-                    * (toBl + dq3_b * tcUd + q3_b * tuHS - (dq4_b * tGlB + q4_b * tO1A)
-                        + (dq1_b * tjwm + q1_b * tli0));
-            let tT0w = tbTP * tRgH;
-            let tU0H = 0.5
-                * (tl4P + tuLb * tTdy + dq3_b * tUz0
-                    - (ttyI + t4Y2 * t0gZ + (tpb7 + dq4_b * tOnj))
-                    + (tk9E * tKMZ - tT0w + dq1_b * t39e))
-                + 0.5
-                    * (dq3_b * t2DK + q3_b * thEl - (tDuZ + dq4_b * tuxW + q4_b * tb91)
-                        + (dq1_b * ty79 + q1_b * tq2B));
-            let tmoB = 0.5
-                * (tuLb * tqJH + dq3_b * t4pk - (t4Y2 * tVrs + dq4_b * tNvP)
-                    + (dq1_b * tiNw - tk9E * t8YG))
-                + 0.5
-                    * (q3_b * tIBQ - (q4_b * t724 - dq4_b * t3kw)
-                        + (dq1_b * tWHS + q1_b * t6n2));
-            let teHv = 0.5
-                * (tuLb * tHRh + dq3_b * tqii - (t4Y2 * tlFq + dq4_b * ttr9)
-                    + (dq1_b * t2k4 - tk9E * tuG2))
-                + 0.5
-                    * (q3_b * tMZU - (q4_b * tgHa - dq4_b * tacl)
-                        + (dq1_b * tbU2 + q1_b * t9KR));
-            let ti3l = 0.5
-                * (tuLb * tnXN + dq3_b * tTht - (t4Y2 * twce + dq4_b * tdKY)
-                    + (dq1_b * tGd3 - tk9E * tIdU))
-                + 0.5
-                    * (q3_b * t5Q1 - (q4_b * tfrV - dq4_b * tjiD)
-                        + (dq1_b * tPhU + q1_b * tfG5));
-            let txwi = 0.5
-                * (tq9U * tTIE + tj1C * typg + dq4_a * tPkE
-                    - (tJze * tgtE + tnBS * t4b5 + dq2_a * t63G)
-                    + (tUiX * t3Zx + ty2F * tCgI + dq1_a * tVfR))
-                + 0.5
-                    * (dq4_a * tFwz + q4_a * tFs7 - (dq2_a * tUiz + q2_a * tnmG)
-                        + (dq1_a * tame + (tnUL + q1_a * tLyU)));
-            let tFS9 = 0.5
-                * (tq9U * tAPV + tj1C * tqvf + dq4_a * tW3E
-                    - (tJze * t9JV + tnBS * tdye + dq2_a * tPb6)
-                    + (tUiX * tFHj + ty2F * tqWA + dq1_a * tmOD))
-                + 0.5
-                    * (dq4_a * tU9Q + q4_a * tFxV - (dq2_a * tzpN + (tAnZ + q2_a * tEID))
-                        + (dq1_a * tKoq + q1_a * tsOg));
-            let tRaS = 0.5
-                * (tq9U * tzIp + tj1C * t3pT + dq4_a * tp5O
-                    - (tJze * tKii + tnBS * tDBc + dq2_a * t2HX)
-                    + (tUiX * tMrH + ty2F * trkx + dq1_a * tKoF))
-                + 0.5
-                    * (dq4_a * tsW8 + q4_a * tafx - (dq2_a * tcC6 + q2_a * tlcI)
-                        + (dq1_a * tTVz + q1_a * tql6));
-            let tYdw = 0.5
-                * (tq9U * tyEQ + tj1C * tbFE + dq4_a * tpok
-                    - (tJze * tMif + tnBS * td9d + dq2_a * t7Yb)
-                    + (tUiX * tuYl + ty2F * tQyg + dq1_a * tWZR))
-                + 0.5
-                    * (dq4_a * tsN7 + (tA7S + q4_a * tSIC) - (dq2_a * tHNX + q2_a * tvSB)
-                        + (dq1_a * tUSC + q1_a * tKmv));
-            let to8g = 0.5
-                * (tj1C * tvey - tlGq + dq4_a * tMmO
-                    - (tnBS * twM7 - tScj + dq2_a * t7AF)
-                    + (ty2F * tTNG - t7qp + (tKPk + dq1_a * t2H1)))
-                + 0.5
-                    * (dq4_a * tqaJ + q4_a * tBGc - (dq2_a * tirs + q2_a * tZiG)
-                        + (tdIb + dq1_a * tomu + q1_a * taHu));
-            let tpfe = 0.5
-                * (tcUU + tj1C * tsvd + dq4_a * tpLZ
-                    - (tE2g + tnBS * t9TR + (tllq + dq2_a * tVaa))
-                    + (ty2F * tXQK - t58d + dq1_a * twX5))
-                + 0.5
-                    * (dq4_a * tQEI + q4_a * tqwj - (t3RI + dq2_a * tHLD + q2_a * tUtW)
-                        + (dq1_a * tE1X + q1_a * trUq));
-            let tSyQ = 0.5
-                * (tOXR + tj1C * tCMO + dq4_a * t0pw
-                    - (tnBS * tMny - tv6J + dq2_a * tPSn)
-                    + (tF0N + ty2F * tnpk + dq1_a * tfxa))
-                + 0.5
-                    * (dq4_a * tw1x + q4_a * tgr8 - (dq2_a * topD + q2_a * trFP)
-                        + (dq1_a * tvY3 + q1_a * tKJV));
-            let tdU1 = 0.5
-                * (tj1C * tFbu - tIds + (tXYN + dq4_a * t27h)
-                    - (tGIv + tnBS * tv6Y + dq2_a * tBEZ)
-                    + (tiDE + ty2F * ttsb + dq1_a * t6yf))
-                + 0.5
-                    * (tHFo + dq4_a * t6SZ + q4_a * taD7 - (dq2_a * tkqW + q2_a * tgX0)
-                        + (dq1_a * tC3G + q1_a * tXJp));
-            let tQFe = 0.5
-                * (tj1C * tcIu + dq4_a * tPv6 - (tnBS * tYXn + dq2_a * tFyA)
-                    + (dq1_a * tzlb - ty2F * tWw9))
-                + 0.5
-                    * (dq4_a * tEz7 + q4_a * tyij - q2_a * tWGT
-                        + (q1_a * t5iI - dq1_a * tU1x));
-            let tAuJ = 0.5
-                * (tj1C * tog4 + dq4_a * tGYX - (tnBS * tu2V + dq2_a * tXvT)
-                    + (dq1_a * tKcl - ty2F * tIwq))
-                + 0.5
-                    * (dq4_a * tyAa + q4_a * tsmt - q2_a * tNmN
-                        + (q1_a * tFw1 - dq1_a * trWz));
-            let tZTw = 0.5
-                * (tj1C * tpTY + dq4_a * tqh6 - (tnBS * tkDc + dq2_a * t8n3)
-                    + (dq1_a * thLI - ty2F * tVY5))
-                + 0.5
-                    * (dq4_a * toTl + q4_a * tSSF - q2_a * tHvO
-                        + (q1_a * tfrM - dq1_a * tMOx));
-            let tuES = 0.5
-                * (tCaH * tKC4 + tk9E * t9nG + dq4_b * tQZq
-                    - (t5fn * tflD + tuLb * tStN + dq2_b * tVDi)
-                    + (tbTP * tne8 + t4Y2 * t8Gq + dq1_b * top8))
-                + 0.5
-                    * (dq4_b * tRKM + q4_b * tCI0 - (dq2_b * tXh2 + q2_b * tzxc)
-                        + (dq1_b * tpoc + (t8Vq + q1_b * teAg)));
-            let tXNZ = 0.5
-                * (tCaH * tE25 + tk9E * tbNa + dq4_b * tBnl
-                    - (t5fn * tk13 + tuLb * tjYV + dq2_b * tUSp)
-                    + (tbTP * tOUv + t4Y2 * tkQK + dq1_b * tFum))
-                + 0.5
-                    * (dq4_b * t8ua + q4_b * tH6M - (dq2_b * tt3B + (ttwA + q2_b * tGvs))
-                        + (dq1_b * tO3M + q1_b * trYO));
-            let tWbI = 0.5
-                * (tCaH * t3PJ + tk9E * tiQe + dq4_b * tv2R
-                    - (t5fn * tKGk + tuLb * tRVd + dq2_b * t2nK)
-                    + (tbTP * t3c7 + t4Y2 * trez + dq1_b * tDNw))
-                + 0.5
-                    * (dq4_b * tNMt + q4_b * tlvB - (dq2_b * tPiv + q2_b * t2M6)
-                        + (dq1_b * t8bR + q1_b * toEQ));
-            let t4XZ = 0.5
-                * (tCaH * tgHw + tk9E * t5BP + dq4_b * tyZM
-                    - (t5fn * t2U3 + tuLb * tf1B + dq2_b * tptG)
-                    + (tbTP * tuqx + t4Y2 * tz09 + dq1_b * tsyu))
-                + 0.5
-                    * (dq4_b * tI3W + (tVUQ + q4_b * tONu) - (dq2_b * tJbn + q2_b * tvqg)
-                        + (dq1_b * thkD + q1_b * tD8b));
-            let tf9a = 0.5
-                * (tk9E * trYJ - ttyI + dq4_b * tiFw
-                    - (tuLb * tPAg - txYD + dq2_b * t3nP)
-                    + (t4Y2 * tDHk - tT0w + (tpb7 + dq1_b * tz99)))
-                + 0.5
-                    * (dq4_b * tpKq + q4_b * t777 - (dq2_b * tb5K + q2_b * tiMJ)
-                        + (tDuZ + dq1_b * tHOM + q1_b * tBCB));
-            let tTyo = 0.5
-                * (tPMg + tk9E * t73W + dq4_b * tE2r
-                    - (tv8q + tuLb * tZzv + (t6EC + dq2_b * t1iu))
-                    + (t4Y2 * tJdW - tHnE + dq1_b * tIc6))
-                + 0.5
-                    * (dq4_b * tBdF + q4_b * twN6 - (toBl + dq2_b * t9ov + q2_b * tU1C)
-                        + (dq1_b * tDSv + q1_b * t6Os));
-            let t54x = 0.5
-                * (t8p8 + tk9E * tzRt + dq4_b * tLkS
-                    - (tuLb * tf07 - tCQs + dq2_b * tPPQ)
-                    + (tutU + t4Y2 * txSJ + dq1_b * tdow))
-                + 0.5
-                    * (dq4_b * tjwm + q4_b * tli0 - (dq2_b * tcUd + q2_b * tuHS)
-                        + (dq1_b * tGlB + q1_b * tO1A));
-            let tDFw = 0.5
-                * (tk9E * t0gZ - tIuP + (tlcu + dq4_b * t39e)
-                    - (tKX3 + tuLb * tBTr + dq2_b * tUz0)
-                    + (tYRp + t4Y2 * tKMZ + dq1_b * tOnj))
-                + 0.5
-                    * (t1zH + dq4_b * ty79 + q4_b * tq2B - (dq2_b * t2DK + q2_b * thEl)
-                        + (dq1_b * tuxW + q1_b * tb91));
-            let tDAZ = 0.5
-                * (tk9E * tVrs + dq4_b * tiNw - (tuLb * tefU + dq2_b * t4pk)
-                    + (dq1_b * tNvP - t4Y2 * t8YG))
-                + 0.5
-                    * (dq4_b * tWHS + q4_b * t6n2 - q2_b * tIBQ
-                        + (q1_b * t724 - dq1_b * t3kw));
-            let tv9L = 0.5
-                * (tk9E * tlFq + dq4_b * t2k4 - (tuLb * tMwl + dq2_b * tqii)
-                    + (dq1_b * ttr9 - t4Y2 * tuG2))
-                + 0.5
-                    * (dq4_b * tbU2 + q4_b * t9KR - q2_b * tMZU
-                        + (q1_b * tgHa - dq1_b * tacl));
-            let tscy = 0.5
-                * (tk9E * twce + dq4_b * tGd3 - (tuLb * tveL + dq2_b * tTht)
-                    + (dq1_b * tdKY - t4Y2 * tIdU))
-                + 0.5
-                    * (dq4_b * tPhU + q4_b * tfG5 - q2_b * t5Q1
-                        + (q1_b * tfrV - dq1_b * tjiD));
-            let tZwU = 0.5
-                * (tJze * t3Zx + ty2F * t4b5 + dq2_a * tVfR
-                    - (tGiw * tTIE + tj1C * tB4O + dq3_a * tPkE)
-                    + (tUiX * tgtE + tnBS * tCgI + dq1_a * t63G))
-                + 0.5
-                    * (dq2_a * tame + q2_a * tLyU - (dq3_a * tFwz + q3_a * tFs7)
-                        + (dq1_a * tUiz + (tAnZ + q1_a * tnmG)));
-            let t9cA = 0.5
-                * (tJze * tFHj + ty2F * tdye + dq2_a * tmOD
-                    - (tGiw * tAPV + tj1C * ttpe + dq3_a * tW3E)
-                    + (tUiX * t9JV + tnBS * tqWA + dq1_a * tPb6))
-                + 0.5
-                    * (dq2_a * tKoq + (tnUL + q2_a * tsOg) - (dq3_a * tU9Q + q3_a * tFxV)
-                        + (dq1_a * tzpN + q1_a * tEID));
-            let t7Tp = 0.5
-                * (tJze * tMrH + ty2F * tDBc + dq2_a * tKoF
-                    - (tGiw * tzIp + tj1C * tTze + dq3_a * tp5O)
-                    + (tUiX * tKii + tnBS * trkx + dq1_a * t2HX))
-                + 0.5
-                    * (dq2_a * tTVz + q2_a * tql6 - (dq3_a * tsW8 + (tA7S + q3_a * tafx))
-                        + (dq1_a * tcC6 + q1_a * tlcI));
-            let tGQT = 0.5
-                * (tJze * tuYl + ty2F * td9d + dq2_a * tWZR
-                    - (tGiw * tyEQ + tj1C * tb22 + dq3_a * tpok)
-                    + (tUiX * tMif + tnBS * tQyg + dq1_a * t7Yb))
-                + 0.5
-                    * (dq2_a * tUSC + q2_a * tKmv - (dq3_a * tsN7 + q3_a * tSIC)
-                        + (dq1_a * tHNX + q1_a * tvSB));
-            let tac5 = 0.5
-                * (ty2F * twM7 - tE2g + dq2_a * t2H1
-                    - (tj1C * tisI - t99U + dq3_a * tMmO)
-                    + (tnBS * tTNG - t58d + (tllq + dq1_a * t7AF)))
-                + 0.5
-                    * (dq2_a * tomu + q2_a * taHu - (dq3_a * tqaJ + q3_a * tBGc)
-                        + (t3RI + dq1_a * tirs + q1_a * tZiG));
-            let t0rk = 0.5
-                * (ty2F * t9TR - tScj + (tKPk + dq2_a * twX5)
-                    - (tQxD + tj1C * t0Ma + dq3_a * tpLZ)
-                    + (t7qp + tnBS * tXQK + dq1_a * tVaa))
-                + 0.5
-                    * (tdIb + dq2_a * tE1X + q2_a * trUq - (dq3_a * tQEI + q3_a * tqwj)
-                        + (dq1_a * tHLD + q1_a * tUtW));
-            let teR6 = 0.5
-                * (tGIv + ty2F * tMny + dq2_a * tfxa
-                    - (tIX9 + tj1C * tV2y + (tXYN + dq3_a * t0pw))
-                    + (tnBS * tnpk - tiDE + dq1_a * tPSn))
-                + 0.5
-                    * (dq2_a * tvY3 + q2_a * tKJV - (tHFo + dq3_a * tw1x + q3_a * tgr8)
-                        + (dq1_a * topD + q1_a * trFP));
-            let tSZ7 = 0.5
-                * (tv6J + ty2F * tv6Y + dq2_a * t6yf
-                    - (tj1C * tsAG - tu1e + dq3_a * t27h)
-                    + (tF0N + tnBS * ttsb + dq1_a * tBEZ))
-                + 0.5
-                    * (dq2_a * tC3G + q2_a * tXJp - (dq3_a * t6SZ + q3_a * taD7)
-                        + (dq1_a * tkqW + q1_a * tgX0));
-            let tMwq = 0.5
-                * (ty2F * tYXn + dq2_a * tzlb - (tj1C * tSSI + dq3_a * tPv6)
-                    + (dq1_a * tFyA - tnBS * tWw9))
-                + 0.5
-                    * (q2_a * t5iI - dq2_a * tU1x - (dq3_a * tEz7 + q3_a * tyij)
-                        + q1_a * tWGT);
-            let tbws = 0.5
-                * (ty2F * tu2V + dq2_a * tKcl - (tj1C * t0Fm + dq3_a * tGYX)
-                    + (dq1_a * tXvT - tnBS * tIwq))
-                + 0.5
-                    * (q2_a * tFw1 - dq2_a * trWz - (dq3_a * tyAa + q3_a * tsmt)
-                        + q1_a * tNmN);
-            let tdkL = 0.5
-                * (ty2F * tkDc + dq2_a * thLI - (tj1C * tOI6 + dq3_a * tqh6)
-                    + (dq1_a * t8n3 - tnBS * tVY5))
-                + 0.5
-                    * (q2_a * tfrM - dq2_a * tMOx - (dq3_a * toTl + q3_a * tSSF)
-                        + q1_a * tHvO);
-            let tp1u = 0.5
-                * (t5fn * tne8 + t4Y2 * tStN + dq2_b * top8
-                    - (t6Rh * tKC4 + tk9E * t16a + dq3_b * tQZq)
-                    + (tbTP * tflD + tuLb * t8Gq + dq1_b * tVDi))
-                + 0.5
-                    * (dq2_b * tpoc + q2_b * teAg - (dq3_b * tRKM + q3_b * tCI0)
-                        + (dq1_b * tXh2 + (ttwA + q1_b * tzxc)));
-            let tv9R = 0.5
-                * (t5fn * tOUv + t4Y2 * tjYV + dq2_b * tFum
-                    - (t6Rh * tE25 + tk9E * t4cZ + dq3_b * tBnl)
-                    + (tbTP * tk13 + tuLb * tkQK + dq1_b * tUSp))
-                + 0.5
-                    * (dq2_b * tO3M + (t8Vq + q2_b * trYO) - (dq3_b * t8ua + q3_b * tH6M)
-                        + (dq1_b * tt3B + q1_b * tGvs));
-            let t7ZJ = 0.5
-                * (t5fn * t3c7 + t4Y2 * tRVd + dq2_b * tDNw
-                    - (t6Rh * t3PJ + tk9E * tXXE + dq3_b * tv2R)
-                    + (tbTP * tKGk + tuLb * trez + dq1_b * t2nK))
-                + 0.5
-                    * (dq2_b * t8bR + q2_b * toEQ - (dq3_b * tNMt + (tVUQ + q3_b * tlvB))
-                        + (dq1_b * tPiv + q1_b * t2M6));
-            let t2qe = 0.5
-                * (t5fn * tuqx + t4Y2 * tf1B + dq2_b * tsyu
-                    - (t6Rh * tgHw + tk9E * tkOf + dq3_b * tyZM)
-                    + (tbTP * t2U3 + tuLb * tz09 + dq1_b * tptG))
-                + 0.5
-                    * (dq2_b * thkD + q2_b * tD8b - (dq3_b * tI3W + q3_b * tONu)
-                        + (dq1_b * tJbn + q1_b * tvqg));
-            let tHLh = 0.5
-                * (t4Y2 * tPAg - tv8q + dq2_b * tz99
-                    - (tk9E * tTB7 - tfwd + dq3_b * tiFw)
-                    + (tuLb * tDHk - tHnE + (t6EC + dq1_b * t3nP)))
-                + 0.5
-                    * (dq2_b * tHOM + q2_b * tBCB - (dq3_b * tpKq + q3_b * t777)
-                        + (toBl + dq1_b * tb5K + q1_b * tiMJ));
-            let t86F = 0.5
-                * (t4Y2 * tZzv - txYD + (tpb7 + dq2_b * tIc6)
-                    - (tl4P + tk9E * tpMh + dq3_b * tE2r)
-                    + (tT0w + tuLb * tJdW + dq1_b * t1iu))
-                + 0.5
-                    * (tDuZ + dq2_b * tDSv + q2_b * t6Os - (dq3_b * tBdF + q3_b * twN6)
-                        + (dq1_b * t9ov + q1_b * tU1C));
-            let tvuP = 0.5
-                * (tKX3 + t4Y2 * tf07 + dq2_b * tdow
-                    - (tuLN + tk9E * tc7O + (tlcu + dq3_b * tLkS))
-                    + (tuLb * txSJ - tYRp + dq1_b * tPPQ))
-                + 0.5
-                    * (dq2_b * tGlB + q2_b * tO1A - (t1zH + dq3_b * tjwm + q3_b * tli0)
-                        + (dq1_b * tcUd + q1_b * tuHS));
-            let tivU = 0.5
-                * (tCQs + t4Y2 * tBTr + dq2_b * tOnj
-                    - (tk9E * tTdy - te2u + dq3_b * t39e)
-                    + (tutU + tuLb * tKMZ + dq1_b * tUz0))
-                + 0.5
-                    * (dq2_b * tuxW + q2_b * tb91 - (dq3_b * ty79 + q3_b * tq2B)
-                        + (dq1_b * t2DK + q1_b * thEl));
-            let tkrg = 0.5
-                * (t4Y2 * tefU + dq2_b * tNvP - (tk9E * tqJH + dq3_b * tiNw)
-                    + (dq1_b * t4pk - tuLb * t8YG))
-                + 0.5
-                    * (q2_b * t724 - dq2_b * t3kw - (dq3_b * tWHS + q3_b * t6n2)
-                        + q1_b * tIBQ);
-            let tUrp = 0.5
-                * (t4Y2 * tMwl + dq2_b * ttr9 - (tk9E * tHRh + dq3_b * t2k4)
-                    + (dq1_b * tqii - tuLb * tuG2))
-                + 0.5
-                    * (q2_b * tgHa - dq2_b * tacl - (dq3_b * tbU2 + q3_b * t9KR)
-                        + q1_b * tMZU);
-            let tGhU = 0.5
-                * (t4Y2 * tveL + dq2_b * tdKY - (tk9E * tnXN + dq3_b * tGd3)
-                    + (dq1_b * tTht - tuLb * tIdU))
-                + 0.5
-                    * (q2_b * tfrV - dq2_b * tjiD - (dq3_b * tPhU + q3_b * tfG5)
-                        + q1_b * t5Q1);
-            let tQ1o = tXYN * t4b5 + tJze * tPkE;
-            let tSnV = dq2_a * tCgI;
-            let thm0 = dq1_a * t4b5;
-            let tXoa = tSnV + thm0;
-            let tiYd = dq4_a * tB4O;
-            let tEsg = dq3_a * typg;
-            let tNkt = tiYd + tEsg;
-            let tskI = tubX * twXX + t3lP * tS8r;
-            let tBoQ = tc5h * t4Vr;
-            let tpIN = tQGT
-                * (2.0
-                    * (tXoa + (thm0 + (txhZ + q1_a * tBT3))
-                        - (tXoa + (tSnV + q2_a * t8jV)) + (tNkt + (tiYd + q4_a * txwi))
-                        - (tNkt + (tEsg + q3_a * tZwU)))) - tnHi * tSJQ - tskI
-                - (tskI + (tBoQ + tCGe * tUAn));
-            let tadL = tKPk * tB4O + tGiw * tVfR;
-            let tX49 = dq3_a * tCgI;
-            let t0J8 = dq1_a * tB4O;
-            let tecV = tX49 + t0J8;
-            let tDZO = dq4_a * t4b5;
-            let thFT = dq2_a * typg;
-            let t5QN = tDZO + thFT;
-            let t4GW = tSAx * twXX + t3lP * tyRE;
-            let teM1 = tc5h * tFsb;
-            let t6uB = tQGT
-                * (2.0
-                    * (-(tecV + (tX49 + q3_a * t8jV)) - (t5QN + (tDZO + q4_a * tBT3))
-                        + (tecV + (t0J8 + (tpXo + q1_a * txwi)))
-                        + (t5QN + (thFT + q2_a * tZwU)))) - tUap * tSJQ - t4GW
-                - (t4GW + (teM1 + tEPJ * tUAn));
-            let tAGt = tllq * typg + tq9U * t63G;
-            let tkvz = dq3_a * t4b5;
-            let tK2I = dq2_a * tB4O;
-            let tvOw = tkvz + tK2I;
-            let tAeg = dq4_a * tCgI;
-            let tbkP = dq1_a * typg;
-            let tTjR = tAeg + tbkP;
-            let tJhU = t0uc * twXX + t3lP * tvj7;
-            let tVie = tc5h * tm2v;
-            let t0JM = tQGT
-                * (2.0
-                    * (tvOw + (tkvz + q3_a * tBT3) - (tTjR + (tAeg + q4_a * t8jV))
-                        - (tvOw + (tK2I + q2_a * txwi))
-                        + (tTjR + (tbkP + (tw89 + q1_a * tZwU))))) - tfCt * tSJQ - tJhU
-                - (tJhU + (tVie + tdXl * tUAn));
-            let tNrS = dq2_a * tFs7;
-            let t6Od = tSPm + tK1R;
-            let tcPw = tOd7 + tQhz;
-            let t9Qa = wx * tm2v;
-            let tGMb = wy * tOED;
-            let tsKh = wz * t4Vr;
-            let tk3c = tbmh * twXX + t3lP * tWFm;
-            let tqc7 = thgR * t63G + tllq * tfmB;
-            let tj5e = B * t6uB;
-            let ttJm = tNm5 * tVfR + tKPk * ty5Y;
-            let t4qH = C * t0JM;
-            let tfhf = (tQGT
-                * (t9Qa + (n1_a * (2.0 * (t6Od - tcPw)) + t9Qa)
-                    + (n2_a * (tC4M + tHN0 - tWoF) - tGMb - tGMb)
-                    + (n3_a * (2.0 * (tkZx + tXJx)) - tsKh - tsKh)) - tsZw * tSJQ - tk3c
-                - (tk3c + (tc5h * tfeG + tZbf * tUAn))
-                + (tqc7 + (tWYJ * tIcI + tCJ9 * t0JM)
-                    + (tqc7 + (tJLc * tgtE + tnBS * tj5e))
-                    - (ttJm + (tkby * tbSN + tTFY * t6uB)
-                        + (ttJm + (tZ4H * t3Zx + ty2F * t4qH))))) * t3lw;
-            let tTE2 = dq3_a * tLyU;
-            let tt4u = tNm5 * tPkE + tXYN * ty5Y;
-            let tP3h = tQyC * t63G + tllq * tShq;
-            let tV5w = A * tpIN;
-            let tHfs = wx * tOED;
-            let tSOI = wy * tm2v;
-            let tzwL = wz * tFsb;
-            let ttNG = tt2V * twXX + t3lP * tQaX;
-            let tPiI = (tt4u + (tk3G * tbSN + tTFY * tpIN)
-                + (tt4u + (tZ4H * tTIE + tj1C * t4qH))
-                - (tP3h + (tWYJ * tTcn + tbVH * t0JM)
-                    + (tP3h + (tQl5 * tgtE + tnBS * tV5w)))
-                - (tQGT
-                    * (n1_a * (t6k0 - tC4M - tWoF) - tHfs - tHfs
-                        + (n2_a * (2.0 * (t6Od + tcPw)) - tSOI - tSOI)
-                        + (tzwL + (n3_a * (2.0 * (tD8Z - t2gW)) + tzwL))) - tOgG * tSJQ
-                    - ttNG - (ttNG + (tc5h * tsjB + tenb * tUAn)))) * tMYA;
-            let t7ZN = dq4_a * tnmG;
-            let tP44 = tQyC * tVfR + tKPk * tShq;
-            let t1Km = thgR * tPkE + tXYN * tfmB;
-            let tPwe = (tP44 + (tkby * tTcn + tbVH * t6uB)
-                + (tP44 + (tQl5 * t3Zx + ty2F * tV5w))
-                - (t1Km + (tk3G * tIcI + tCJ9 * tpIN)
-                    + (t1Km + (tJLc * tTIE + tj1C * tj5e)))) * twu4;
-            let tGX6 = -(0.5 * (h * tCgI)) - 0.1 * (taze * t8jV)
+            let thBY = -(0.1 * (taze * tIdU))
                 - 0.008333333333333333
                     * (tshj
                         * (-(0.5
-                            * (tQ1o + (txhZ * tTIE + tj1C * tBT3) + (tQ1o + dq2_a * tpIN)
-                                + (tadL + (tpXo * t3Zx + ty2F * txwi)
-                                    + (tadL + dq3_a * t6uB))
-                                + (tAGt + (tw89 * tgtE + tnBS * tZwU)
-                                    + (tAGt + dq4_a * t0JM))))
+                            * (tk9E * tveL + dq2_b * tGd3 + (t4Y2 * tnXN + dq3_b * tdKY)
+                                + (tuLb * twce + dq4_b * tTht)))
                             - 0.5
-                                * (tJze * tFwz + tHFo * t4b5 + tNrS + (tNrS + q2_a * tfhf)
-                                    + (tGiw * tame + tdIb * tB4O + tTE2 + (tTE2 + q3_a * tPiI))
-                                    + (tq9U * tUiz + t3RI * typg + t7ZN
-                                        + (t7ZN + q4_a * tPwe)))));
-            let t2X1 = tllq * tB4O + tGiw * t63G;
-            let t9ks = tKPk * typg + tq9U * tVfR;
-            let t49S = tXYN * tCgI + tUiX * tPkE;
-            let tWss = dq3_a * tnmG;
-            let tqVp = dq4_a * tLyU;
-            let tTOl = dq1_a * tFs7;
-            let tQqd = -(0.5 * (h * t4b5)) - 0.1 * (taze * tBT3)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t2X1 + (tpXo * tgtE + tnBS * txwi) + (t2X1 + dq3_a * t0JM)
-                                - (t9ks + (tw89 * t3Zx + ty2F * tZwU)
-                                    + (t9ks + dq4_a * t6uB))
-                                + (t49S + (tWvV * tTIE + tj1C * t8jV)
-                                    + (t49S + dq1_a * tpIN)))
-                            + 0.5
-                                * (tGiw * tUiz + t3RI * tB4O + tWss + (tWss + q3_a * tPwe)
-                                    - (tq9U * tame + tdIb * typg + tqVp + (tqVp + q4_a * tPiI))
-                                    + (tUiX * tFwz + tHFo * tCgI + tTOl
-                                        + (tTOl + (tOGP + q1_a * tfhf))))));
-            let tjcm = tXYN * typg + tq9U * tPkE;
-            let tUiQ = tllq * t4b5 + tJze * t63G;
-            let tTJd = tKPk * tCgI + tUiX * tVfR;
-            let tHqS = dq4_a * tFs7;
-            let tZGL = dq2_a * tnmG;
-            let tEId = dq1_a * tLyU;
-            let tXWc = -(0.5 * (h * tB4O)) - 0.1 * (taze * txwi)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tjcm + (tw89 * tTIE + tj1C * tZwU) + (tjcm + dq4_a * tpIN)
-                                - (tUiQ + (txhZ * tgtE + tnBS * tBT3)
-                                    + (tUiQ + dq2_a * t0JM))
-                                + (tTJd + (tWvV * t3Zx + ty2F * t8jV)
-                                    + (tTJd + dq1_a * t6uB)))
-                            + 0.5
-                                * (tq9U * tFwz + tHFo * typg + tHqS + (tHqS + q4_a * tfhf)
-                                    - (tJze * tUiz + t3RI * t4b5 + tZGL + (tZGL + q2_a * tPwe))
-                                    + (tUiX * tame + tdIb * tCgI + tEId
-                                        + (tEId + (tvK6 + q1_a * tPiI))))));
-            let tgHi = tKPk * t4b5 + tJze * tVfR;
-            let t96L = tXYN * tB4O + tGiw * tPkE;
-            let ttV4 = tllq * tCgI + tUiX * t63G;
-            let tE2b = dq2_a * tLyU;
-            let t3RL = dq3_a * tFs7;
-            let ttq8 = dq1_a * tnmG;
-            let tYKM = -(0.5 * (h * typg)) - 0.1 * (taze * tZwU)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tgHi + (txhZ * t3Zx + ty2F * tBT3) + (tgHi + dq2_a * t6uB)
-                                - (t96L + (tpXo * tTIE + tj1C * txwi)
-                                    + (t96L + dq3_a * tpIN))
-                                + (ttV4 + (tWvV * tgtE + tnBS * t8jV)
-                                    + (ttV4 + dq1_a * t0JM)))
-                            + 0.5
-                                * (tJze * tame + tdIb * t4b5 + tE2b + (tE2b + q2_a * tPiI)
-                                    - (tGiw * tFwz + tHFo * tB4O + t3RL + (t3RL + q3_a * tfhf))
-                                    + (tUiX * tUiz + t3RI * tCgI + ttq8
-                                        + (ttq8 + (tMGF + q1_a * tPwe))))));
-            let twOb = tXYN * tdye + tJze * tW3E;
-            let tbE1 = dq2_a * tqWA;
-            let tN6E = dq1_a * tdye;
-            let tGS0 = tbE1 + tN6E;
-            let t7TJ = dq4_a * ttpe;
-            let tmMk = dq3_a * tqvf;
-            let tO31 = t7TJ + tmMk;
-            let tnZ1 = tubX * tg7p + t3lP * tWqT;
-            let tedG = tc5h * tikf;
-            let tgfI = tQGT
-                * (2.0
-                    * (tGS0 + (tN6E + q1_a * twA8)
-                        - (tGS0 + (tbE1 + (tWvV + q2_a * tuPE)))
-                        + (tO31 + (t7TJ + q4_a * tFS9)) - (tO31 + (tmMk + q3_a * t9cA))))
-                - tnHi * tJxH - tnZ1 - (tnZ1 + (tCGe * t9yx - tedG));
-            let txx8 = tKPk * ttpe + tGiw * tmOD;
-            let t4Os = dq3_a * tqWA;
-            let thg1 = dq1_a * ttpe;
-            let tUWy = t4Os + thg1;
-            let tn7T = dq4_a * tdye;
-            let tBEc = dq2_a * tqvf;
-            let tbwi = tn7T + tBEc;
-            let t2Uk = tSAx * tg7p + t3lP * t7Js;
-            let tiHm = tQGT
-                * (2.0
-                    * (-(tUWy + (t4Os + q3_a * tuPE)) - (tbwi + (tn7T + q4_a * twA8))
-                        + (tUWy + (thg1 + q1_a * tFS9))
-                        + (tbwi + (tBEc + (tw89 + q2_a * t9cA))))) - tUap * tJxH - t2Uk
-                - (t2Uk + (tVie + tEPJ * t9yx));
-            let tZ0n = tllq * tqvf + tq9U * tPb6;
-            let tuAN = dq3_a * tdye;
-            let tdqA = dq2_a * ttpe;
-            let tZly = tuAN + tdqA;
-            let t3km = dq4_a * tqWA;
-            let trrF = dq1_a * tqvf;
-            let tDEh = t3km + trrF;
-            let tEA3 = t0uc * tg7p + t3lP * t3oW;
-            let tciC = tQGT
-                * (2.0
-                    * (tZly + (tuAN + q3_a * twA8) - (tDEh + (t3km + q4_a * tuPE))
-                        - (tZly + (tdqA + (tpXo + q2_a * tFS9)))
-                        + (tDEh + (trrF + q1_a * t9cA)))) - tfCt * tJxH - tEA3
-                - (tEA3 + (tdXl * t9yx - teM1));
-            let tcDH = dq2_a * tFxV;
-            let tAAp = tiZj + tK6m;
-            let t9bf = t1Lz + tkqY;
-            let tes8 = wx * tFsb;
-            let tGCA = wy * tUHc;
-            let tv1V = wz * tikf;
-            let tkpQ = tbmh * tg7p + t3lP * tJho;
-            let tqes = thgR * tPb6 + tllq * tL03;
-            let tTij = B * tiHm;
-            let t8hP = tNm5 * tmOD + tKPk * tGK4;
-            let t01w = C * tciC;
-            let t9sG = (tQGT
-                * (n1_a * (2.0 * (tAAp - t9bf)) - tes8 - tes8
-                    + (tGCA + (n2_a * (tuQw + tE3e - teyJ) + tGCA))
-                    + (n3_a * (2.0 * (txKX + tfEl)) - tv1V - tv1V)) - tsZw * tJxH - tkpQ
-                - (tkpQ + (tc5h * teSA + tZbf * t9yx))
-                + (tqes + (tWYJ * ttQv + tCJ9 * tciC)
-                    + (tqes + (tJLc * t9JV + tnBS * tTij))
-                    - (t8hP + (tkby * tGQv + tTFY * tiHm)
-                        + (t8hP + (tZ4H * tFHj + ty2F * t01w))))) * t3lw;
-            let tGnJ = dq3_a * tsOg;
-            let tVhM = tNm5 * tW3E + tXYN * tGK4;
-            let tGxc = tQyC * tPb6 + tllq * tjVt;
-            let tQmK = A * tgfI;
-            let t1Gb = wx * tUHc;
-            let tpqj = wy * tFsb;
-            let tu5H = wz * tm2v;
-            let tXCX = tt2V * tg7p + t3lP * tLxE;
-            let tbso = (tVhM + (tk3G * tGQv + tTFY * tgfI)
-                + (tVhM + (tZ4H * tAPV + tj1C * t01w))
-                - (tGxc + (tWYJ * tZ4j + tbVH * tciC)
-                    + (tGxc + (tQl5 * t9JV + tnBS * tQmK)))
-                - (tQGT
-                    * (n1_a * (tZ4i - tuQw - teyJ) - t1Gb - t1Gb
-                        + (n2_a * (2.0 * (tAAp + t9bf)) - tpqj - tpqj)
-                        + (n3_a * (2.0 * (tMC9 - t5bG)) - tu5H - tu5H)) - tOgG * tJxH
-                    - tXCX - (tXCX + (tc5h * tJYg + tenb * t9yx)))) * tMYA;
-            let tKHD = dq4_a * tEID;
-            let tFT5 = tQyC * tmOD + tKPk * tjVt;
-            let tfRl = thgR * tW3E + tXYN * tL03;
-            let tZki = (tFT5 + (tkby * tZ4j + tbVH * tiHm)
-                + (tFT5 + (tQl5 * tFHj + ty2F * tQmK))
-                - (tfRl + (tk3G * ttQv + tCJ9 * tgfI)
-                    + (tfRl + (tJLc * tAPV + tj1C * tTij)))) * twu4;
-            let t1cE = -(0.5 * (h * tqWA)) - 0.1 * (taze * tuPE)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (twOb + (txhZ * tAPV + tj1C * twA8) + (twOb + dq2_a * tgfI)
-                                + (txx8 + (tpXo * tFHj + ty2F * tFS9)
-                                    + (txx8 + dq3_a * tiHm))
-                                + (tZ0n + (tw89 * t9JV + tnBS * t9cA)
-                                    + (tZ0n + dq4_a * tciC))))
-                            - 0.5
-                                * (tJze * tU9Q + tHFo * tdye + tcDH
-                                    + (tcDH + (tOGP + q2_a * t9sG))
-                                    + (tGiw * tKoq + tdIb * ttpe + tGnJ + (tGnJ + q3_a * tbso))
-                                    + (tq9U * tzpN + t3RI * tqvf + tKHD
-                                        + (tKHD + q4_a * tZki)))));
-            let tpaZ = tllq * ttpe + tGiw * tPb6;
-            let tOUl = tKPk * tqvf + tq9U * tmOD;
-            let tBGx = tXYN * tqWA + tUiX * tW3E;
-            let tTME = dq3_a * tEID;
-            let tR1M = dq4_a * tsOg;
-            let tCKh = dq1_a * tFxV;
-            let t1kg = -(0.5 * (h * tdye)) - 0.1 * (taze * twA8)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tpaZ + (tpXo * t9JV + tnBS * tFS9) + (tpaZ + dq3_a * tciC)
-                                - (tOUl + (tw89 * tFHj + ty2F * t9cA)
-                                    + (tOUl + dq4_a * tiHm))
-                                + (tBGx + (tWvV * tAPV + tj1C * tuPE)
-                                    + (tBGx + dq1_a * tgfI)))
-                            + 0.5
-                                * (tGiw * tzpN + t3RI * ttpe + tTME + (tTME + q3_a * tZki)
-                                    - (tq9U * tKoq + tdIb * tqvf + tR1M + (tR1M + q4_a * tbso))
-                                    + (tUiX * tU9Q + tHFo * tqWA + tCKh
-                                        + (tCKh + q1_a * t9sG)))));
-            let tRoZ = tXYN * tqvf + tq9U * tW3E;
-            let tQ4R = tllq * tdye + tJze * tPb6;
-            let ttjP = tKPk * tqWA + tUiX * tmOD;
-            let tWMx = dq4_a * tFxV;
-            let tuBF = dq2_a * tEID;
-            let txhT = dq1_a * tsOg;
-            let tZ1Y = -(0.5 * (h * ttpe)) - 0.1 * (taze * tFS9)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tRoZ + (tw89 * tAPV + tj1C * t9cA) + (tRoZ + dq4_a * tgfI)
-                                - (tQ4R + (txhZ * t9JV + tnBS * twA8)
-                                    + (tQ4R + dq2_a * tciC))
-                                + (ttjP + (tWvV * tFHj + ty2F * tuPE)
-                                    + (ttjP + dq1_a * tiHm)))
-                            + 0.5
-                                * (tq9U * tU9Q + tHFo * tqvf + tWMx + (tWMx + q4_a * t9sG)
-                                    - (tJze * tzpN + t3RI * tdye + tuBF
-                                        + (tuBF + (tMGF + q2_a * tZki)))
-                                    + (tUiX * tKoq + tdIb * tqWA + txhT
-                                        + (txhT + q1_a * tbso)))));
-            let tq95 = tKPk * tdye + tJze * tmOD;
-            let t0z8 = tXYN * ttpe + tGiw * tW3E;
-            let teVm = tllq * tqWA + tUiX * tPb6;
-            let tN75 = dq2_a * tsOg;
-            let t3xo = dq3_a * tFxV;
-            let tkKT = dq1_a * tEID;
-            let tWza = -(0.5 * (h * tqvf)) - 0.1 * (taze * t9cA)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tq95 + (txhZ * tFHj + ty2F * twA8) + (tq95 + dq2_a * tiHm)
-                                - (t0z8 + (tpXo * tAPV + tj1C * tFS9)
-                                    + (t0z8 + dq3_a * tgfI))
-                                + (teVm + (tWvV * t9JV + tnBS * tuPE)
-                                    + (teVm + dq1_a * tciC)))
-                            + 0.5
-                                * (tJze * tKoq + tdIb * tdye + tN75
-                                    + (tN75 + (tvK6 + q2_a * tbso))
-                                    - (tGiw * tU9Q + tHFo * ttpe + t3xo + (t3xo + q3_a * t9sG))
-                                    + (tUiX * tzpN + t3RI * tqWA + tkKT
-                                        + (tkKT + q1_a * tZki)))));
-            let txyh = tXYN * tDBc + tJze * tp5O;
-            let t5Rn = dq2_a * trkx;
-            let toEz = dq1_a * tDBc;
-            let t1q7 = t5Rn + toEz;
-            let t8Pl = dq4_a * tTze;
-            let tIgC = dq3_a * t3pT;
-            let tMQ6 = t8Pl + tIgC;
-            let ttVe = tubX * t1DA + t3lP * tejV;
-            let tUnV = tQGT
-                * (2.0
-                    * (t1q7 + (toEz + q1_a * trXO) - (t1q7 + (t5Rn + q2_a * t12e))
-                        + (tMQ6 + (t8Pl + q4_a * tRaS))
-                        - (tMQ6 + (tIgC + (tw89 + q3_a * t7Tp))))) - tnHi * tyDk - ttVe
-                - (ttVe + (tCGe * te4d - tVie));
-            let t49p = tKPk * tTze + tGiw * tKoF;
-            let tkCQ = dq3_a * trkx;
-            let tWuI = dq1_a * tTze;
-            let t5zL = tkCQ + tWuI;
-            let tU2o = dq4_a * tDBc;
-            let tL0K = dq2_a * t3pT;
-            let tGKq = tU2o + tL0K;
-            let tmYC = tSAx * t1DA + t3lP * tgO5;
-            let tWhe = tQGT
-                * (2.0
-                    * (-(t5zL + (tkCQ + (tWvV + q3_a * t12e)))
-                        - (tGKq + (tU2o + q4_a * trXO)) + (t5zL + (tWuI + q1_a * tRaS))
-                        + (tGKq + (tL0K + q2_a * t7Tp)))) - tUap * tyDk - tmYC
-                - (tmYC + (tEPJ * te4d - tedG));
-            let tArv = tllq * t3pT + tq9U * t2HX;
-            let tvSE = dq3_a * tDBc;
-            let tYXb = dq2_a * tTze;
-            let tZXM = tvSE + tYXb;
-            let tldq = dq4_a * trkx;
-            let tTYZ = dq1_a * t3pT;
-            let t6MQ = tldq + tTYZ;
-            let tvpg = t0uc * t1DA + t3lP * tD7U;
-            let tbXs = tQGT
-                * (2.0
-                    * (tZXM + (tvSE + (txhZ + q3_a * trXO))
-                        - (t6MQ + (tldq + q4_a * t12e)) - (tZXM + (tYXb + q2_a * tRaS))
-                        + (t6MQ + (tTYZ + q1_a * t7Tp)))) - tfCt * tyDk - tvpg
-                - (tvpg + (tBoQ + tdXl * te4d));
-            let tZQT = dq2_a * tafx;
-            let tTjM = tMql + tYeI;
-            let toMB = t38j + t4VW;
-            let tlgd = wx * t4Vr;
-            let tDHn = wy * tee9;
-            let tMjv = tbmh * t1DA + t3lP * t8TB;
-            let tpN3 = thgR * t2HX + tllq * t6EP;
-            let tNEW = B * tWhe;
-            let tNZd = tNm5 * tKoF + tKPk * tZM8;
-            let tnSc = C * tbXs;
-            let tTbt = (tQGT
-                * (n1_a * (2.0 * (tTjM - toMB)) - tlgd - tlgd
-                    + (n2_a * (tqYh + t4rU - tk9k) - tDHn - tDHn)
-                    + (n3_a * (2.0 * (tz8a + tUlm)) - tu5H - tu5H)) - tsZw * tyDk - tMjv
-                - (tMjv + (tc5h * tfLR + tZbf * te4d))
-                + (tpN3 + (tWYJ * tVbb + tCJ9 * tbXs)
-                    + (tpN3 + (tJLc * tKii + tnBS * tNEW))
-                    - (tNZd + (tkby * tOQK + tTFY * tWhe)
-                        + (tNZd + (tZ4H * tMrH + ty2F * tnSc))))) * t3lw;
-            let tl4m = dq3_a * tql6;
-            let t4dO = tNm5 * tp5O + tXYN * tZM8;
-            let tKXc = tQyC * t2HX + tllq * t45R;
-            let tGDu = A * tUnV;
-            let tIna = wx * tee9;
-            let tMJ7 = wy * t4Vr;
-            let t96o = tt2V * t1DA + t3lP * t0ss;
-            let tZbN = (t4dO + (tk3G * tOQK + tTFY * tUnV)
-                + (t4dO + (tZ4H * tzIp + tj1C * tnSc))
-                - (tKXc + (tWYJ * tflu + tbVH * tbXs)
-                    + (tKXc + (tQl5 * tKii + tnBS * tGDu)))
-                - (tQGT
-                    * (tIna + (n1_a * (tJSf - tqYh - tk9k) + tIna)
-                        + (n2_a * (2.0 * (tTjM + toMB)) - tMJ7 - tMJ7)
-                        + (tv1V + (tv1V + n3_a * (2.0 * (trl8 - tlr3))))) - tOgG * tyDk
-                    - t96o - (t96o + (tc5h * tBv2 + tenb * te4d)))) * tMYA;
-            let trSq = dq4_a * tlcI;
-            let ts4r = tQyC * tKoF + tKPk * t45R;
-            let tWKX = thgR * tp5O + tXYN * t6EP;
-            let tpq9 = (ts4r + (tkby * tflu + tbVH * tWhe)
-                + (ts4r + (tQl5 * tMrH + ty2F * tGDu))
-                - (tWKX + (tk3G * tVbb + tCJ9 * tUnV)
-                    + (tWKX + (tJLc * tzIp + tj1C * tNEW)))) * twu4;
-            let tBNG = -(0.5 * (h * trkx)) - 0.1 * (taze * t12e)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (txyh + (txhZ * tzIp + tj1C * trXO) + (txyh + dq2_a * tUnV)
-                                + (t49p + (tpXo * tMrH + ty2F * tRaS)
-                                    + (t49p + dq3_a * tWhe))
-                                + (tArv + (tw89 * tKii + tnBS * t7Tp)
-                                    + (tArv + dq4_a * tbXs))))
-                            - 0.5
-                                * (tJze * tsW8 + tHFo * tDBc + tZQT + (tZQT + q2_a * tTbt)
-                                    + (tGiw * tTVz + tdIb * tTze + tl4m
-                                        + (tl4m + (tvK6 + q3_a * tZbN)))
-                                    + (tq9U * tcC6 + t3RI * t3pT + trSq
-                                        + (trSq + q4_a * tpq9)))));
-            let th77 = tllq * tTze + tGiw * t2HX;
-            let tLov = tKPk * t3pT + tq9U * tKoF;
-            let t0CZ = tXYN * trkx + tUiX * tp5O;
-            let tiHZ = dq3_a * tlcI;
-            let t2gM = dq4_a * tql6;
-            let tlAO = dq1_a * tafx;
-            let tZhU = -(0.5 * (h * tDBc)) - 0.1 * (taze * trXO)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (th77 + (tpXo * tKii + tnBS * tRaS) + (th77 + dq3_a * tbXs)
-                                - (tLov + (tw89 * tMrH + ty2F * t7Tp)
-                                    + (tLov + dq4_a * tWhe))
-                                + (t0CZ + (tWvV * tzIp + tj1C * t12e)
-                                    + (t0CZ + dq1_a * tUnV)))
-                            + 0.5
-                                * (tGiw * tcC6 + t3RI * tTze + tiHZ
-                                    + (tiHZ + (tMGF + q3_a * tpq9))
-                                    - (tq9U * tTVz + tdIb * t3pT + t2gM + (t2gM + q4_a * tZbN))
-                                    + (tUiX * tsW8 + tHFo * trkx + tlAO
-                                        + (tlAO + q1_a * tTbt)))));
-            let tfRT = tXYN * t3pT + tq9U * tp5O;
-            let tx7s = tllq * tDBc + tJze * t2HX;
-            let tGbP = tKPk * trkx + tUiX * tKoF;
-            let tffR = dq4_a * tafx;
-            let tnwf = dq2_a * tlcI;
-            let tuQJ = dq1_a * tql6;
-            let tiBi = -(0.5 * (h * tTze)) - 0.1 * (taze * tRaS)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tfRT + (tw89 * tzIp + tj1C * t7Tp) + (tfRT + dq4_a * tUnV)
-                                - (tx7s + (txhZ * tKii + tnBS * trXO)
-                                    + (tx7s + dq2_a * tbXs))
-                                + (tGbP + (tWvV * tMrH + ty2F * t12e)
-                                    + (tGbP + dq1_a * tWhe)))
-                            + 0.5
-                                * (tq9U * tsW8 + tHFo * t3pT + tffR + (tffR + q4_a * tTbt)
-                                    - (tJze * tcC6 + t3RI * tDBc + tnwf + (tnwf + q2_a * tpq9))
-                                    + (tUiX * tTVz + tdIb * trkx + tuQJ
-                                        + (tuQJ + q1_a * tZbN)))));
-            let t9KY = tKPk * tDBc + tJze * tKoF;
-            let tE6y = tXYN * tTze + tGiw * tp5O;
-            let tC4T = tllq * trkx + tUiX * t2HX;
-            let t8PT = dq2_a * tql6;
-            let tEF6 = dq3_a * tafx;
-            let tx9q = dq1_a * tlcI;
-            let thcO = -(0.5 * (h * t3pT)) - 0.1 * (taze * t7Tp)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t9KY + (txhZ * tMrH + ty2F * trXO) + (t9KY + dq2_a * tWhe)
-                                - (tE6y + (tpXo * tzIp + tj1C * tRaS)
-                                    + (tE6y + dq3_a * tUnV))
-                                + (tC4T + (tWvV * tKii + tnBS * t12e)
-                                    + (tC4T + dq1_a * tbXs)))
-                            + 0.5
-                                * (tJze * tTVz + tdIb * tDBc + t8PT + (t8PT + q2_a * tZbN)
-                                    - (tGiw * tsW8 + tHFo * tTze + tEF6
-                                        + (tEF6 + (tOGP + q3_a * tTbt)))
-                                    + (tUiX * tcC6 + t3RI * trkx + tx9q
-                                        + (tx9q + q1_a * tpq9)))));
-            let tLEk = tXYN * td9d + tJze * tpok;
-            let tc77 = dq2_a * tQyg;
-            let tSpr = dq1_a * td9d;
-            let tQvn = tc77 + tSpr;
-            let tzgA = dq4_a * tb22;
-            let taT6 = dq3_a * tbFE;
-            let tltf = tzgA + taT6;
-            let tdBh = tubX * tGAZ + t3lP * te9F;
-            let tdLr = tQGT
-                * (2.0
-                    * (tQvn + (tSpr + q1_a * tMg9) - (tQvn + (tc77 + q2_a * tQj0))
-                        + (tltf + (tzgA + (tpXo + q4_a * tYdw)))
-                        - (tltf + (taT6 + q3_a * tGQT)))) - tnHi * twZy - tdBh
-                - (tdBh + (teM1 + tCGe * t06M));
-            let tHzJ = tKPk * tb22 + tGiw * tWZR;
-            let tZ6K = dq3_a * tQyg;
-            let tBXj = dq1_a * tb22;
-            let tPcQ = tZ6K + tBXj;
-            let t8eT = dq4_a * td9d;
-            let tRh3 = dq2_a * tbFE;
-            let to1U = t8eT + tRh3;
-            let toUk = tSAx * tGAZ + t3lP * trIQ;
-            let tIXb = tQGT
-                * (2.0
-                    * (-(tPcQ + (tZ6K + q3_a * tQj0))
-                        - (to1U + (t8eT + (txhZ + q4_a * tMg9)))
-                        + (tPcQ + (tBXj + q1_a * tYdw)) + (to1U + (tRh3 + q2_a * tGQT))))
-                - tUap * twZy - toUk - (toUk + (tEPJ * t06M - tBoQ));
-            let twoJ = tllq * tbFE + tq9U * t7Yb;
-            let tvMp = dq3_a * td9d;
-            let thF8 = dq2_a * tb22;
-            let teTw = tvMp + thF8;
-            let toz9 = dq4_a * tQyg;
-            let tLwZ = dq1_a * tbFE;
-            let tbK4 = toz9 + tLwZ;
-            let tMkS = t0uc * tGAZ + t3lP * twSj;
-            let tKZ4 = tQGT
-                * (2.0
-                    * (teTw + (tvMp + q3_a * tMg9)
-                        - (tbK4 + (toz9 + (tWvV + q4_a * tQj0)))
-                        - (teTw + (thF8 + q2_a * tYdw)) + (tbK4 + (tLwZ + q1_a * tGQT))))
-                - tfCt * twZy - tMkS - (tMkS + (tdXl * t06M - tedG));
-            let tK8G = dq2_a * tSIC;
-            let tysx = ttqc + td8R;
-            let tMep = t04b + tOEZ;
-            let tYgb = wx * tikf;
-            let tMvn = wy * tQXg;
-            let tgdr = tbmh * tGAZ + t3lP * tr8n;
-            let tBR4 = thgR * t7Yb + tllq * tBgr;
-            let tSIT = B * tIXb;
-            let tlr1 = tNm5 * tWZR + tKPk * tuP6;
-            let t4d7 = C * tKZ4;
-            let tUKG = (tQGT
-                * (tYgb + (n1_a * (2.0 * (tysx - tMep)) + tYgb)
-                    + (tMvn + (n2_a * (tWgD + tTqX - teuW) + tMvn))
-                    + (n3_a * (2.0 * (tNGN + tmqr)) - tzwL - tzwL)) - tsZw * twZy - tgdr
-                - (tgdr + (tc5h * tJyl + tZbf * t06M))
-                + (tBR4 + (tWYJ * th7e + tCJ9 * tKZ4)
-                    + (tBR4 + (tJLc * tMif + tnBS * tSIT))
-                    - (tlr1 + (tkby * tzTC + tTFY * tIXb)
-                        + (tlr1 + (tZ4H * tuYl + ty2F * t4d7))))) * t3lw;
-            let tHHb = dq3_a * tKmv;
-            let tqhh = tNm5 * tpok + tXYN * tuP6;
-            let tN5k = tQyC * t7Yb + tllq * tiIK;
-            let tVeU = A * tdLr;
-            let tB4S = wx * tQXg;
-            let tZPT = wy * tikf;
-            let t5TR = tt2V * tGAZ + t3lP * tO37;
-            let tWYR = (tqhh + (tk3G * tzTC + tTFY * tdLr)
-                + (tqhh + (tZ4H * tyEQ + tj1C * t4d7))
-                - (tN5k + (tWYJ * tRx0 + tbVH * tKZ4)
-                    + (tN5k + (tQl5 * tMif + tnBS * tVeU)))
-                - (tQGT
-                    * (tB4S + (n1_a * (tCLs - tWgD - teuW) + tB4S)
-                        + (n2_a * (2.0 * (tysx + tMep)) - tZPT - tZPT)
-                        + (n3_a * (2.0 * (tiLF - tftS)) - tsKh - tsKh)) - tOgG * twZy
-                    - t5TR - (t5TR + (tc5h * tr4k + tenb * t06M)))) * tMYA;
-            let tjQf = dq4_a * tvSB;
-            let t9KF = tQyC * tWZR + tKPk * tiIK;
-            let tz3V = thgR * tpok + tXYN * tBgr;
-            let tQFB = (t9KF + (tkby * tRx0 + tbVH * tIXb)
-                + (t9KF + (tQl5 * tuYl + ty2F * tVeU))
-                - (tz3V + (tk3G * th7e + tCJ9 * tdLr)
-                    + (tz3V + (tJLc * tyEQ + tj1C * tSIT)))) * twu4;
-            let t5KD = -(0.5 * (h * tQyg)) - 0.1 * (taze * tQj0)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tLEk + (txhZ * tyEQ + tj1C * tMg9) + (tLEk + dq2_a * tdLr)
-                                + (tHzJ + (tpXo * tuYl + ty2F * tYdw)
-                                    + (tHzJ + dq3_a * tIXb))
-                                + (twoJ + (tw89 * tMif + tnBS * tGQT)
-                                    + (twoJ + dq4_a * tKZ4))))
-                            - 0.5
-                                * (tJze * tsN7 + tHFo * td9d + tK8G + (tK8G + q2_a * tUKG)
-                                    + (tGiw * tUSC + tdIb * tb22 + tHHb + (tHHb + q3_a * tWYR))
-                                    + (tq9U * tHNX + t3RI * tbFE + tjQf
-                                        + (tjQf + (tMGF + q4_a * tQFB))))));
-            let tkZL = tllq * tb22 + tGiw * t7Yb;
-            let t2wU = tKPk * tbFE + tq9U * tWZR;
-            let tXyc = tXYN * tQyg + tUiX * tpok;
-            let tkM6 = dq3_a * tvSB;
-            let t6eF = dq4_a * tKmv;
-            let t2OT = dq1_a * tSIC;
-            let tuGY = -(0.5 * (h * td9d)) - 0.1 * (taze * tMg9)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tkZL + (tpXo * tMif + tnBS * tYdw) + (tkZL + dq3_a * tKZ4)
-                                - (t2wU + (tw89 * tuYl + ty2F * tGQT)
-                                    + (t2wU + dq4_a * tIXb))
-                                + (tXyc + (tWvV * tyEQ + tj1C * tQj0)
-                                    + (tXyc + dq1_a * tdLr)))
-                            + 0.5
-                                * (tGiw * tHNX + t3RI * tb22 + tkM6 + (tkM6 + q3_a * tQFB)
-                                    - (tq9U * tUSC + tdIb * tbFE + t6eF
-                                        + (t6eF + (tvK6 + q4_a * tWYR)))
-                                    + (tUiX * tsN7 + tHFo * tQyg + t2OT
-                                        + (t2OT + q1_a * tUKG)))));
-            let tP6V = tXYN * tbFE + tq9U * tpok;
-            let tznu = tllq * td9d + tJze * t7Yb;
-            let toQs = tKPk * tQyg + tUiX * tWZR;
-            let tSML = dq4_a * tSIC;
-            let tTUt = dq2_a * tvSB;
-            let toxC = dq1_a * tKmv;
-            let tX3Y = -(0.5 * (h * tb22)) - 0.1 * (taze * tYdw)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tP6V + (tw89 * tyEQ + tj1C * tGQT) + (tP6V + dq4_a * tdLr)
-                                - (tznu + (txhZ * tMif + tnBS * tMg9)
-                                    + (tznu + dq2_a * tKZ4))
-                                + (toQs + (tWvV * tuYl + ty2F * tQj0)
-                                    + (toQs + dq1_a * tIXb)))
-                            + 0.5
-                                * (tq9U * tsN7 + tHFo * tbFE + tSML
-                                    + (tSML + (tOGP + q4_a * tUKG))
-                                    - (tJze * tHNX + t3RI * td9d + tTUt + (tTUt + q2_a * tQFB))
-                                    + (tUiX * tUSC + tdIb * tQyg + toxC
-                                        + (toxC + q1_a * tWYR)))));
-            let trtR = tKPk * td9d + tJze * tWZR;
-            let tyHy = tXYN * tb22 + tGiw * tpok;
-            let tCZQ = tllq * tQyg + tUiX * t7Yb;
-            let tsL5 = dq2_a * tKmv;
-            let t7pm = dq3_a * tSIC;
-            let tPOw = dq1_a * tvSB;
-            let tSGh = -(0.5 * (h * tbFE)) - 0.1 * (taze * tGQT)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (trtR + (txhZ * tuYl + ty2F * tMg9) + (trtR + dq2_a * tIXb)
-                                - (tyHy + (tpXo * tyEQ + tj1C * tYdw)
-                                    + (tyHy + dq3_a * tdLr))
-                                + (tCZQ + (tWvV * tMif + tnBS * tQj0)
-                                    + (tCZQ + dq1_a * tKZ4)))
-                            + 0.5
-                                * (tJze * tUSC + tdIb * td9d + tsL5 + (tsL5 + q2_a * tWYR)
-                                    - (tGiw * tsN7 + tHFo * tb22 + t7pm + (t7pm + q3_a * tUKG))
-                                    + (tUiX * tHNX + t3RI * tQyg + tPOw
-                                        + (tPOw + q1_a * tQFB)))));
-            let trra = tXYN * twM7 + tJze * tMmO;
-            let tL8A = txhZ * t4j2;
-            let t7mA = dq2_a * tTNG;
-            let tVt7 = tJze + dq1_a * twM7;
-            let tZuw = t7mA + tVt7;
-            let tMtp = dq4_a * tisI;
-            let tXSu = dq3_a * tvey;
-            let tNd7 = tMtp + tXSu;
-            let tDG9 = tjV0 + t3lP * t6Tn;
-            let tgc9 = tQGT
-                * (2.0
-                    * (tZuw + (tVt7 + q1_a * tRSF) - (tZuw + (t7mA + q2_a * tI2P))
-                        + (tNd7 + (tMtp + q4_a * to8g)) - (tNd7 + (tXSu + q3_a * tac5))))
-                - tDG9 - (tDG9 + (tCGe * tBKW - tiFP));
-            let taAu = tKPk * tisI + tGiw * t2H1;
-            let t1Nz = tpXo * tImV;
-            let tul8 = dq3_a * tTNG;
-            let tCpp = tGiw + dq1_a * tisI;
-            let tMt4 = tul8 + tCpp;
-            let tsrX = dq4_a * twM7;
-            let tSrs = dq2_a * tvey;
-            let tNtW = tsrX + tSrs;
-            let tTGQ = t39Y + t3lP * tGhp;
-            let tG28 = tQGT
-                * (2.0
-                    * (-(tMt4 + (tul8 + q3_a * tI2P)) - (tNtW + (tsrX + q4_a * tRSF))
-                        + (tMt4 + (tCpp + q1_a * to8g)) + (tNtW + (tSrs + q2_a * tac5))))
-                - tTGQ - (tTGQ + (tEPJ * tBKW - t6CP));
-            let tu6G = tllq * tvey + tq9U * t7AF;
-            let t3MV = tw89 * t559;
-            let tbDR = dq3_a * twM7;
-            let tQZt = dq2_a * tisI;
-            let tW6w = tbDR + tQZt;
-            let t7OH = dq4_a * tTNG;
-            let txIi = tq9U + dq1_a * tvey;
-            let tYQf = t7OH + txIi;
-            let t9k2 = tRtk + t3lP * tZUU;
-            let tMBV = tQGT
-                * (2.0
-                    * (tW6w + (tbDR + q3_a * tRSF) - (tYQf + (t7OH + q4_a * tI2P))
-                        - (tW6w + (tQZt + q2_a * to8g)) + (tYQf + (txIi + q1_a * tac5))))
-                - t9k2 - (t9k2 + (tdXl * tBKW - tT3T));
-            let tl5c = dq2_a * tBGc;
-            let tc93 = tt3d + tG7e;
-            let txLi = tjrO + ti0t;
-            let tyeK = trO2 + t98e;
-            let tGpV = thgR * t7AF + tllq * tgQc;
-            let t4m3 = B * tG28;
-            let tJXM = tJLc * t559;
-            let tkl1 = tNm5 * t2H1 + tKPk * tqPS;
-            let tchz = C * tMBV;
-            let t0ao = tZ4H * tImV;
-            let tsrh = (tQGT
-                * (tRWo + (tRWo + n1_a * (2.0 * (tc93 - txLi)))
-                    + (n2_a * (tWSy + tKgK - tc5g) - tRGb - tRGb)
-                    + (n3_a * (2.0 * (t3ev + tLHT)) - tX1t - tX1t)) - tyeK
-                - (tyeK + tZbf * tBKW)
-                + (tGpV + (tCJ9 * tMBV - tWYJ * tATS) + (tGpV + (tnBS * t4m3 - tJXM))
-                    - (tkl1 + (tTFY * tG28 - tkby * tW55)
-                        + (tkl1 + (ty2F * tchz - t0ao))))) * t3lw;
-            let tAxW = dq3_a * taHu;
-            let tzvb = tNm5 * tMmO + tXYN * tqPS;
-            let td1L = tZ4H * t4j2;
-            let tJs8 = tQyC * t7AF + tllq * ti1I;
-            let tMjo = A * tgc9;
-            let tqHi = tQl5 * t559;
-            let tZEl = tT8E + tUYe;
-            let t2Ri = (tzvb + (tTFY * tgc9 - tk3G * tW55)
-                + (tzvb + (tj1C * tchz - td1L))
-                - (tJs8 + (tbVH * tMBV - tWYJ * tMID) + (tJs8 + (tnBS * tMjo - tqHi)))
-                - (tQGT
-                    * (n1_a * (tlIz - tWSy - tc5g) - toBt - toBt
-                        + (n2_a * (2.0 * (tc93 + txLi)) - tMLU - tMLU)
-                        + (tFnc + (tFnc + n3_a * (2.0 * (tlEE - tnJn))))) - tZEl
-                    - (tZEl + tenb * tBKW))) * tMYA;
-            let tiWW = dq4_a * tZiG;
-            let tPCA = tQyC * t2H1 + tKPk * ti1I;
-            let te2z = tQl5 * tImV;
-            let tkyE = thgR * tMmO + tXYN * tgQc;
-            let tQd1 = tJLc * t4j2;
-            let tgXH = (tPCA + (tbVH * tG28 - tkby * tMID)
-                + (tPCA + (ty2F * tMjo - te2z))
-                - (tkyE + (tCJ9 * tgc9 - tk3G * tATS) + (tkyE + (tj1C * t4m3 - tQd1))))
-                * twu4;
-            let t4Hu = -1.0 - 0.5 * (h * tTNG) - 0.1 * (taze * tI2P)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (trra + (tj1C * tRSF - tL8A) + (trra + dq2_a * tgc9)
-                                + (taAu + (ty2F * to8g - t1Nz) + (taAu + dq3_a * tG28))
-                                + (tu6G + (tnBS * tac5 - t3MV) + (tu6G + dq4_a * tMBV))))
-                            - 0.5
-                                * (tJze * tqaJ + tHFo * twM7 + tl5c + (tl5c + q2_a * tsrh)
-                                    + (tGiw * tomu + tdIb * tisI + tAxW + (tAxW + q3_a * t2Ri))
-                                    + (tq9U * tirs + t3RI * tvey + tiWW
-                                        + (tiWW + q4_a * tgXH)))));
-            let tiGN = tllq * tisI + tGiw * t7AF;
-            let t50A = tpXo * t559;
-            let twYW = tKPk * tvey + tq9U * t2H1;
-            let tr19 = tw89 * tImV;
-            let teTn = tXYN * tTNG + tUiX * tMmO;
-            let tMNl = tWvV * t4j2;
-            let t5ym = dq3_a * tZiG;
-            let tj9o = dq4_a * taHu;
-            let t6Jb = tA7S + dq1_a * tBGc;
-            let tfAW = -(0.5 * (h * twM7)) - 0.1 * (taze * tRSF)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tiGN + (tnBS * to8g - t50A) + (tiGN + dq3_a * tMBV)
-                                - (twYW + (ty2F * tac5 - tr19) + (twYW + dq4_a * tG28))
-                                + (teTn + (tj1C * tI2P - tMNl)
-                                    + (teTn + (tk3G + dq1_a * tgc9))))
-                            + 0.5
-                                * (tGiw * tirs + t3RI * tisI + t5ym + (t5ym + q3_a * tgXH)
-                                    - (tq9U * tomu + tdIb * tvey + tj9o + (tj9o + q4_a * t2Ri))
-                                    + (tUiX * tqaJ + tHFo * tTNG + t6Jb
-                                        + (t6Jb + q1_a * tsrh)))));
-            let ttF3 = tXYN * tvey + tq9U * tMmO;
-            let tMxi = tw89 * t4j2;
-            let tELj = tllq * twM7 + tJze * t7AF;
-            let tuU3 = txhZ * t559;
-            let tvBS = tKPk * tTNG + tUiX * t2H1;
-            let tVom = tWvV * tImV;
-            let tRRz = dq4_a * tBGc;
-            let t4vR = dq2_a * tZiG;
-            let tTZP = tnUL + dq1_a * taHu;
-            let t7Oz = -(0.5 * (h * tisI)) - 0.1 * (taze * to8g)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (ttF3 + (tj1C * tac5 - tMxi) + (ttF3 + dq4_a * tgc9)
-                                - (tELj + (tnBS * tRSF - tuU3) + (tELj + dq2_a * tMBV))
-                                + (tvBS + (ty2F * tI2P - tVom)
-                                    + (tvBS + (tkby + dq1_a * tG28))))
-                            + 0.5
-                                * (tq9U * tqaJ + tHFo * tvey + tRRz + (tRRz + q4_a * tsrh)
-                                    - (tJze * tirs + t3RI * twM7 + t4vR + (t4vR + q2_a * tgXH))
-                                    + (tUiX * tomu + tdIb * tTNG + tTZP
-                                        + (tTZP + q1_a * t2Ri)))));
-            let tZIA = tKPk * twM7 + tJze * t2H1;
-            let tOFh = txhZ * tImV;
-            let tOL4 = tXYN * tisI + tGiw * tMmO;
-            let tIkt = tpXo * t4j2;
-            let t6aE = tllq * tTNG + tUiX * t7AF;
-            let tZZc = tWvV * t559;
-            let tVEB = dq2_a * taHu;
-            let tIYY = dq3_a * tBGc;
-            let tEm0 = tAnZ + dq1_a * tZiG;
-            let te2f = -(0.5 * (h * tvey)) - 0.1 * (taze * tac5)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tZIA + (ty2F * tRSF - tOFh) + (tZIA + dq2_a * tG28)
-                                - (tOL4 + (tj1C * to8g - tIkt) + (tOL4 + dq3_a * tgc9))
-                                + (t6aE + (tnBS * tI2P - tZZc)
-                                    + (t6aE + (tWYJ + dq1_a * tMBV))))
-                            + 0.5
-                                * (tJze * tomu + tdIb * twM7 + tVEB + (tVEB + q2_a * t2Ri)
-                                    - (tGiw * tqaJ + tHFo * tisI + tIYY + (tIYY + q3_a * tsrh))
-                                    + (tUiX * tirs + t3RI * tTNG + tEm0
-                                        + (tEm0 + q1_a * tgXH)))));
-            let tkMC = tXYN * t9TR + tJze * tpLZ;
-            let tKqt = txhZ * tUwe;
-            let tckU = tUiX + dq2_a * tXQK;
-            let tFBh = dq1_a * t9TR;
-            let t7lW = tckU + tFBh;
-            let tDVw = dq4_a * t0Ma;
-            let tefv = dq3_a * tsvd;
-            let tsxb = tDVw + tefv;
-            let tXu5 = tX5T + t3lP * tger;
-            let t8SF = tQGT
-                * (2.0
-                    * (t7lW + (tFBh + q1_a * tCUs) - (t7lW + (tckU + q2_a * tOn2))
-                        + (tsxb + (tDVw + q4_a * tpfe)) - (tsxb + (tefv + q3_a * t0rk))))
-                - tXu5 - (tXu5 + (tGaL + tCGe * tgLS));
-            let tYtG = tKPk * t0Ma + tGiw * twX5;
-            let t0o2 = dq3_a * tXQK;
-            let tPZz = dq1_a * t0Ma;
-            let tnjs = t0o2 + tPZz;
-            let tjoO = dq4_a * t9TR;
-            let twh1 = tq9U + dq2_a * tsvd;
-            let tUAG = tjoO + twh1;
-            let tKdK = tBy7 + t3lP * tedo;
-            let tAG3 = tQGT
-                * (2.0
-                    * (-(tnjs + (t0o2 + q3_a * tOn2)) - (tUAG + (tjoO + q4_a * tCUs))
-                        + (tnjs + (tPZz + q1_a * tpfe)) + (tUAG + (twh1 + q2_a * t0rk))))
-                - tKdK - (tKdK + (tEPJ * tgLS - tT3T));
-            let t3SQ = tllq * tsvd + tq9U * tVaa;
-            let tS1f = dq3_a * t9TR;
-            let th9y = tGiw + dq2_a * t0Ma;
-            let tLGF = tS1f + th9y;
-            let tLgj = dq4_a * tXQK;
-            let txtb = dq1_a * tsvd;
-            let tdFg = tLgj + txtb;
-            let tyJ7 = tT2U + t3lP * tbFw;
-            let toxo = tQGT
-                * (2.0
-                    * (tLGF + (tS1f + q3_a * tCUs) - (tdFg + (tLgj + q4_a * tOn2))
-                        - (tLGF + (th9y + q2_a * tpfe)) + (tdFg + (txtb + q1_a * t0rk))))
-                - tyJ7 - (tyJ7 + (t6CP + tdXl * tgLS));
-            let tm8X = tA7S + dq2_a * tqwj;
-            let ttYR = tzyR + tal0;
-            let tubo = tNTL + tE11;
-            let tkX4 = t998 + tRNb;
-            let toY5 = thgR * tVaa + tllq * tEIn;
-            let t2CZ = B * tAG3;
-            let tTZ6 = tJLc * tImV;
-            let tU5t = tNm5 * twX5 + tKPk * tZLa;
-            let t45r = C * toxo;
-            let t0DK = tZ4H * t559;
-            let tDz3 = (tQGT
-                * (n1_a * (2.0 * (ttYR - tubo)) - tY3B - tY3B
-                    + (tcWY + (tcWY + n2_a * (ty6x + tYil - tQ1P)))
-                    + (n3_a * (2.0 * (tCkz + td1u)) - tn4J - tn4J)) - tkX4
-                - (tkX4 + tZbf * tgLS)
-                + (toY5 + (tCJ9 * toxo - tWYJ * t2JX) + (toY5 + (tTZ6 + tnBS * t2CZ))
-                    - (tU5t + (tkby * tysH + tTFY * tAG3)
-                        + (tU5t + (ty2F * t45r - t0DK))))) * t3lw;
-            let tjps = dq3_a * trUq;
-            let tIbY = tNm5 * tpLZ + tXYN * tZLa;
-            let tMBo = tZ4H * tUwe;
-            let tynQ = tQyC * tVaa + tllq * taHU;
-            let t0CM = A * t8SF;
-            let tmRa = ttbu + tCEx;
-            let tXwA = (tIbY + (tk3G * tysH + tTFY * t8SF)
-                + (tIbY + (tMBo + tj1C * t45r))
-                - (tynQ + (tWYJ * tfR0 + tbVH * toxo) + (tynQ + (te2z + tnBS * t0CM)))
-                - (tQGT
-                    * (n1_a * (tP8j - ty6x - tQ1P) - tNxo - tNxo
-                        + (n2_a * (2.0 * (ttYR + tubo)) - tdOT - tdOT)
-                        + (n3_a * (2.0 * (tX57 - twFy)) - tObk - tObk)) - tmRa
-                    - (tmRa + tenb * tgLS))) * tMYA;
-            let tcYu = dq4_a * tUtW;
-            let tTEG = tQyC * twX5 + tKPk * taHU;
-            let tw0a = thgR * tpLZ + tXYN * tEIn;
-            let tnW4 = tJLc * tUwe;
-            let tiK3 = (tTEG + (tkby * tfR0 + tbVH * tAG3)
-                + (tTEG + (ty2F * t0CM - tqHi))
-                - (tw0a + (tCJ9 * t8SF - tk3G * t2JX) + (tw0a + (tnW4 + tj1C * t2CZ))))
-                * twu4;
-            let tJFw = -(0.5 * (h * tXQK)) - 0.1 * (taze * tOn2)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tkMC + (tKqt + tj1C * tCUs)
-                                + (tkMC + (tk3G + dq2_a * t8SF))
-                                + (tYtG + (ty2F * tpfe - t50A) + (tYtG + dq3_a * tAG3))
-                                + (t3SQ + (tr19 + tnBS * t0rk) + (t3SQ + dq4_a * toxo))))
-                            - 0.5
-                                * (tJze * tQEI + tHFo * t9TR + tm8X + (tm8X + q2_a * tDz3)
-                                    + (tGiw * tE1X + tdIb * t0Ma + tjps + (tjps + q3_a * tXwA))
-                                    + (tq9U * tHLD + t3RI * tsvd + tcYu
-                                        + (tcYu + q4_a * tiK3)))));
-            let tzTf = tllq * t0Ma + tGiw * tVaa;
-            let t96a = tKPk * tsvd + tq9U * twX5;
-            let tZRd = tXYN * tXQK + tUiX * tpLZ;
-            let tJLI = tWvV * tUwe;
-            let tbWs = dq3_a * tUtW;
-            let tuIN = dq4_a * trUq;
-            let tL0d = dq1_a * tqwj;
-            let tMbo = -1.0 - 0.5 * (h * t9TR) - 0.1 * (taze * tCUs)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tzTf + (t1Nz + tnBS * tpfe) + (tzTf + dq3_a * toxo)
-                                - (t96a + (ty2F * t0rk - t3MV) + (t96a + dq4_a * tAG3))
-                                + (tZRd + (tJLI + tj1C * tOn2) + (tZRd + dq1_a * t8SF)))
-                            + 0.5
-                                * (tGiw * tHLD + t3RI * t0Ma + tbWs + (tbWs + q3_a * tiK3)
-                                    - (tq9U * tE1X + tdIb * tsvd + tuIN + (tuIN + q4_a * tXwA))
-                                    + (tUiX * tQEI + tHFo * tXQK + tL0d
-                                        + (tL0d + q1_a * tDz3)))));
-            let tMAV = tXYN * tsvd + tq9U * tpLZ;
-            let tMqk = tw89 * tUwe;
-            let t24q = tllq * t9TR + tJze * tVaa;
-            let tw0O = tKPk * tXQK + tUiX * twX5;
-            let tNZD = dq4_a * tqwj;
-            let tFlx = tAnZ + dq2_a * tUtW;
-            let tOsw = dq1_a * trUq;
-            let tSvT = -(0.5 * (h * t0Ma)) - 0.1 * (taze * tpfe)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tMAV + (tMqk + tj1C * t0rk) + (tMAV + dq4_a * t8SF)
-                                - (t24q + (tOFh + tnBS * tCUs)
-                                    + (t24q + (tWYJ + dq2_a * toxo)))
-                                + (tw0O + (ty2F * tOn2 - tZZc) + (tw0O + dq1_a * tAG3)))
-                            + 0.5
-                                * (tq9U * tQEI + tHFo * tsvd + tNZD + (tNZD + q4_a * tDz3)
-                                    - (tJze * tHLD + t3RI * t9TR + tFlx + (tFlx + q2_a * tiK3))
-                                    + (tUiX * tE1X + tdIb * tXQK + tOsw
-                                        + (tOsw + q1_a * tXwA)))));
-            let thlO = tKPk * t9TR + tJze * twX5;
-            let tzQx = tXYN * t0Ma + tGiw * tpLZ;
-            let t1IA = tpXo * tUwe;
-            let tIQh = tllq * tXQK + tUiX * tVaa;
-            let tV5p = tnUL + dq2_a * trUq;
-            let tsYL = dq3_a * tqwj;
-            let tEaW = dq1_a * tUtW;
-            let tOAv = -(0.5 * (h * tsvd)) - 0.1 * (taze * t0rk)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (thlO + (ty2F * tCUs - tuU3)
-                                + (thlO + (tkby + dq2_a * tAG3))
-                                - (tzQx + (t1IA + tj1C * tpfe) + (tzQx + dq3_a * t8SF))
-                                + (tIQh + (tVom + tnBS * tOn2) + (tIQh + dq1_a * toxo)))
-                            + 0.5
-                                * (tJze * tE1X + tdIb * t9TR + tV5p + (tV5p + q2_a * tXwA)
-                                    - (tGiw * tQEI + tHFo * t0Ma + tsYL + (tsYL + q3_a * tDz3))
-                                    + (tUiX * tHLD + t3RI * tXQK + tEaW
-                                        + (tEaW + q1_a * tiK3)))));
-            let tq4q = tXYN * tMny + tJze * t0pw;
-            let tLYk = dq2_a * tnpk;
-            let ts8j = dq1_a * tMny;
-            let tWWT = tLYk + ts8j;
-            let tB57 = dq4_a * tV2y;
-            let t5DO = tq9U + dq3_a * tCMO;
-            let tSte = tB57 + t5DO;
-            let tNN4 = taSz + t3lP * tTgG;
-            let thxq = tQGT
-                * (2.0
-                    * (tWWT + (ts8j + q1_a * ts4K) - (tWWT + (tLYk + q2_a * tORO))
-                        + (tSte + (tB57 + q4_a * tSyQ)) - (tSte + (t5DO + q3_a * teR6))))
-                - tNN4 - (tNN4 + (tT3T + tCGe * tUwW));
-            let teZV = tKPk * tV2y + tGiw * tfxa;
-            let tgfD = tUiX + dq3_a * tnpk;
-            let tjkP = dq1_a * tV2y;
-            let t0Tb = tgfD + tjkP;
-            let tU2v = dq4_a * tMny;
-            let tDLl = dq2_a * tCMO;
-            let tLJc = tU2v + tDLl;
-            let txnI = tCgN + t3lP * tkGf;
-            let tLIY = tQGT
-                * (2.0
-                    * (-(t0Tb + (tgfD + q3_a * tORO)) - (tLJc + (tU2v + q4_a * ts4K))
-                        + (t0Tb + (tjkP + q1_a * tSyQ)) + (tLJc + (tDLl + q2_a * teR6))))
-                - txnI - (txnI + (tGaL + tEPJ * tUwW));
-            let tlJ1 = tllq * tCMO + tq9U * tPSn;
-            let tH4i = tJze + dq3_a * tMny;
-            let tJLf = dq2_a * tV2y;
-            let tx7Z = tH4i + tJLf;
-            let txdB = dq4_a * tnpk;
-            let tHjJ = dq1_a * tCMO;
-            let tAvL = txdB + tHjJ;
-            let toQC = tUan + t3lP * tDB8;
-            let tWVJ = tQGT
-                * (2.0
-                    * (tx7Z + (tH4i + q3_a * ts4K) - (tAvL + (txdB + q4_a * tORO))
-                        - (tx7Z + (tJLf + q2_a * tSyQ)) + (tAvL + (tHjJ + q1_a * teR6))))
-                - toQC - (toQC + (tdXl * tUwW - tiFP));
-            let tGLe = dq2_a * tgr8;
-            let tvu6 = tL1E + tfhh;
-            let tUzt = tH6S + tilh;
-            let tYlM = t2PG + t3r3;
-            let t7Tt = thgR * tPSn + tllq * tfPU;
-            let t3fw = B * tLIY;
-            let t2Nv = tNm5 * tfxa + tKPk * tVDq;
-            let tAfx = C * tWVJ;
-            let tdOf = (tQGT
-                * (n1_a * (2.0 * (tvu6 - tUzt)) - t2hw - t2hw
-                    + (n2_a * (tiee + tKvY - t4rp) - tE7D - tE7D)
-                    + (n3_a * (2.0 * (tr94 + tJzB)) - tObk - tObk)) - tYlM
-                - (tYlM + tZbf * tUwW)
-                + (t7Tt + (tWYJ * tc64 + tCJ9 * tWVJ) + (t7Tt + (tnBS * t3fw - tQd1))
-                    - (t2Nv + (tTFY * tLIY - tkby * tnD5)
-                        + (t2Nv + (tMBo + ty2F * tAfx))))) * t3lw;
-            let tEvS = tnUL + dq3_a * tKJV;
-            let tzoJ = tNm5 * t0pw + tXYN * tVDq;
-            let tuzr = tQyC * tPSn + tllq * tYY0;
-            let tqBs = A * thxq;
-            let tdoo = tQl5 * t4j2;
-            let tTtk = tUMj + twK2;
-            let t9Qt = (tzoJ + (tTFY * thxq - tk3G * tnD5)
-                + (tzoJ + (t0DK + tj1C * tAfx))
-                - (tuzr + (tWYJ * t18o + tbVH * tWVJ) + (tuzr + (tnBS * tqBs - tdoo)))
-                - (tQGT
-                    * (tPbR + (tPbR + n1_a * (tj6q - tiee - t4rp))
-                        + (n2_a * (2.0 * (tvu6 + tUzt)) - tnuy - tnuy)
-                        + (tn4J + (tn4J + n3_a * (2.0 * (tPF6 - t3v0))))) - tTtk
-                    - (tTtk + tenb * tUwW))) * tMYA;
-            let t9LV = dq4_a * trFP;
-            let tDmg = tQyC * tfxa + tKPk * tYY0;
-            let t2v5 = tQl5 * tUwe;
-            let tihO = thgR * t0pw + tXYN * tfPU;
-            let tEBC = (tDmg + (tkby * t18o + tbVH * tLIY)
-                + (tDmg + (t2v5 + ty2F * tqBs))
-                - (tihO + (tk3G * tc64 + tCJ9 * thxq) + (tihO + (tJXM + tj1C * t3fw))))
-                * twu4;
-            let tBHZ = -(0.5 * (h * tnpk)) - 0.1 * (taze * tORO)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tq4q + (tuU3 + tj1C * ts4K) + (tq4q + dq2_a * thxq)
-                                + (teZV + (t1IA + ty2F * tSyQ)
-                                    + (teZV + (tkby + dq3_a * tLIY)))
-                                + (tlJ1 + (tnBS * teR6 - tMxi) + (tlJ1 + dq4_a * tWVJ))))
-                            - 0.5
-                                * (tJze * tw1x + tHFo * tMny + tGLe + (tGLe + q2_a * tdOf)
-                                    + (tGiw * tvY3 + tdIb * tV2y + tEvS + (tEvS + q3_a * t9Qt))
-                                    + (tq9U * topD + t3RI * tCMO + t9LV
-                                        + (t9LV + q4_a * tEBC)))));
-            let tpYs = tllq * tV2y + tGiw * tPSn;
-            let tOS6 = tKPk * tCMO + tq9U * tfxa;
-            let tt6W = tXYN * tnpk + tUiX * t0pw;
-            let tYtT = tAnZ + dq3_a * trFP;
-            let tvIE = dq4_a * tKJV;
-            let tgCJ = dq1_a * tgr8;
-            let tDPo = -(0.5 * (h * tMny)) - 0.1 * (taze * ts4K)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tpYs + (tnBS * tSyQ - tIkt)
-                                + (tpYs + (tWYJ + dq3_a * tWVJ))
-                                - (tOS6 + (tMqk + ty2F * teR6) + (tOS6 + dq4_a * tLIY))
-                                + (tt6W + (tZZc + tj1C * tORO) + (tt6W + dq1_a * thxq)))
-                            + 0.5
-                                * (tGiw * topD + t3RI * tV2y + tYtT + (tYtT + q3_a * tEBC)
-                                    - (tq9U * tvY3 + tdIb * tCMO + tvIE + (tvIE + q4_a * t9Qt))
-                                    + (tUiX * tw1x + tHFo * tnpk + tgCJ
-                                        + (tgCJ + q1_a * tdOf)))));
-            let tSOi = tXYN * tCMO + tq9U * t0pw;
-            let tXmc = tllq * tMny + tJze * tPSn;
-            let tN9H = tKPk * tnpk + tUiX * tfxa;
-            let tcGC = dq4_a * tgr8;
-            let ttrp = dq2_a * trFP;
-            let tbCK = dq1_a * tKJV;
-            let tyHJ = -1.0 - 0.5 * (h * tV2y) - 0.1 * (taze * tSyQ)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tSOi + (t3MV + tj1C * teR6) + (tSOi + dq4_a * thxq)
-                                - (tXmc + (tnBS * ts4K - tL8A) + (tXmc + dq2_a * tWVJ))
-                                + (tN9H + (tJLI + ty2F * tORO) + (tN9H + dq1_a * tLIY)))
-                            + 0.5
-                                * (tq9U * tw1x + tHFo * tCMO + tcGC + (tcGC + q4_a * tdOf)
-                                    - (tJze * topD + t3RI * tMny + ttrp + (ttrp + q2_a * tEBC))
-                                    + (tUiX * tvY3 + tdIb * tnpk + tbCK
-                                        + (tbCK + q1_a * t9Qt)))));
-            let tPDM = tKPk * tMny + tJze * tfxa;
-            let tzwl = tXYN * tV2y + tGiw * t0pw;
-            let txFe = tllq * tnpk + tUiX * tPSn;
-            let tFL8 = dq2_a * tKJV;
-            let tkSF = tA7S + dq3_a * tgr8;
-            let trKm = dq1_a * trFP;
-            let tdfJ = -(0.5 * (h * tCMO)) - 0.1 * (taze * teR6)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tPDM + (tKqt + ty2F * ts4K) + (tPDM + dq2_a * tLIY)
-                                - (tzwl + (t50A + tj1C * tSyQ)
-                                    + (tzwl + (tk3G + dq3_a * thxq)))
-                                + (txFe + (tnBS * tORO - tMNl) + (txFe + dq1_a * tWVJ)))
-                            + 0.5
-                                * (tJze * tvY3 + tdIb * tMny + tFL8 + (tFL8 + q2_a * t9Qt)
-                                    - (tGiw * tw1x + tHFo * tV2y + tkSF + (tkSF + q3_a * tdOf))
-                                    + (tUiX * topD + t3RI * tnpk + trKm
-                                        + (trKm + q1_a * tEBC)))));
-            let ttug = tXYN * tv6Y + tJze * t27h;
-            let t5Pd = dq2_a * ttsb;
-            let t2Wh = dq1_a * tv6Y;
-            let tqO8 = t5Pd + t2Wh;
-            let tGuX = tGiw + dq4_a * tsAG;
-            let tQnf = dq3_a * tFbu;
-            let tV3D = tGuX + tQnf;
-            let tH0L = tFXL + t3lP * tNEB;
-            let tLTz = tQGT
-                * (2.0
-                    * (tqO8 + (t2Wh + q1_a * t2gr) - (tqO8 + (t5Pd + q2_a * tfLD))
-                        + (tV3D + (tGuX + q4_a * tdU1)) - (tV3D + (tQnf + q3_a * tSZ7))))
-                - tH0L - (tH0L + (tCGe * tOph - t6CP));
-            let tQwM = tKPk * tsAG + tGiw * t6yf;
-            let twoH = dq3_a * ttsb;
-            let ttKv = dq1_a * tsAG;
-            let tcLh = twoH + ttKv;
-            let tiYW = tJze + dq4_a * tv6Y;
-            let txe3 = dq2_a * tFbu;
-            let tThZ = tiYW + txe3;
-            let tNy4 = tfM6 + t3lP * tIUW;
-            let tK9z = tQGT
-                * (2.0
-                    * (-(tcLh + (twoH + q3_a * tfLD)) - (tThZ + (tiYW + q4_a * t2gr))
-                        + (tcLh + (ttKv + q1_a * tdU1)) + (tThZ + (txe3 + q2_a * tSZ7))))
-                - tNy4 - (tNy4 + (tiFP + tEPJ * tOph));
-            let tGdp = tllq * tFbu + tq9U * tBEZ;
-            let tTxa = dq3_a * tv6Y;
-            let tzhe = dq2_a * tsAG;
-            let tQH1 = tTxa + tzhe;
-            let tb9J = tUiX + dq4_a * ttsb;
-            let t1of = dq1_a * tFbu;
-            let tUpP = tb9J + t1of;
-            let tWsY = ttOf + t3lP * t3wC;
-            let t98H = tQGT
-                * (2.0
-                    * (tQH1 + (tTxa + q3_a * t2gr) - (tUpP + (tb9J + q4_a * tfLD))
-                        - (tQH1 + (tzhe + q2_a * tdU1)) + (tUpP + (t1of + q1_a * tSZ7))))
-                - tWsY - (tWsY + (tGaL + tdXl * tOph));
-            let tJSw = dq2_a * taD7;
-            let tUaH = tPcC + tFpL;
-            let tuQZ = t60W + tr8q;
-            let tfae = tLTi + triR;
-            let t187 = thgR * tBEZ + tllq * tFqu;
-            let tmgD = B * tK9z;
-            let tEYM = tNm5 * t6yf + tKPk * tSln;
-            let ttdM = C * t98H;
-            let tJub = (tQGT
-                * (tURy + (tURy + n1_a * (2.0 * (tUaH - tuQZ)))
-                    + (tCk3 + (tCk3 + n2_a * (tGg9 + tAXZ - tasr)))
-                    + (n3_a * (2.0 * (tUba + tHxB)) - tFnc - tFnc)) - tfae
-                - (tfae + tZbf * tOph)
-                + (t187 + (tWYJ * tlAA + tCJ9 * t98H) + (t187 + (tnW4 + tnBS * tmgD))
-                    - (tEYM + (tkby * tg8S + tTFY * tK9z)
-                        + (tEYM + (td1L + ty2F * ttdM))))) * t3lw;
-            let togJ = dq3_a * tXJp;
-            let tej1 = tNm5 * t27h + tXYN * tSln;
-            let tKfb = tQyC * tBEZ + tllq * tdQ0;
-            let tfyG = A * tLTz;
-            let tQG0 = tFOF + tMbb;
-            let tWuS = (tej1 + (tk3G * tg8S + tTFY * tLTz)
-                + (tej1 + (tj1C * ttdM - t0ao))
-                - (tKfb + (tbVH * t98H - tWYJ * tNPp) + (tKfb + (t2v5 + tnBS * tfyG)))
-                - (tQGT
-                    * (tTlH + (tTlH + n1_a * (tbDq - tGg9 - tasr))
-                        + (n2_a * (2.0 * (tUaH + tuQZ)) - tO2S - tO2S)
-                        + (n3_a * (2.0 * (tycW - t7ZS)) - tX1t - tX1t)) - tQG0
-                    - (tQG0 + tenb * tOph))) * tMYA;
-            let teDx = tAnZ + dq4_a * tgX0;
-            let trtw = tQyC * t6yf + tKPk * tdQ0;
-            let tim0 = thgR * t27h + tXYN * tFqu;
-            let tfqI = (trtw + (tbVH * tK9z - tkby * tNPp)
-                + (trtw + (tdoo + ty2F * tfyG))
-                - (tim0 + (tk3G * tlAA + tCJ9 * tLTz) + (tim0 + (tj1C * tmgD - tTZ6))))
-                * twu4;
-            let tqTE = -(0.5 * (h * ttsb)) - 0.1 * (taze * tfLD)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (ttug + (tj1C * t2gr - tOFh) + (ttug + dq2_a * tLTz)
-                                + (tQwM + (tIkt + ty2F * tdU1) + (tQwM + dq3_a * tK9z))
-                                + (tGdp + (tMqk + tnBS * tSZ7)
-                                    + (tGdp + (tWYJ + dq4_a * t98H)))))
-                            - 0.5
-                                * (tJze * t6SZ + tHFo * tv6Y + tJSw + (tJSw + q2_a * tJub)
-                                    + (tGiw * tC3G + tdIb * tsAG + togJ + (togJ + q3_a * tWuS))
-                                    + (tq9U * tkqW + t3RI * tFbu + teDx
-                                        + (teDx + q4_a * tfqI)))));
-            let tsvw = tllq * tsAG + tGiw * tBEZ;
-            let tOX2 = tKPk * tFbu + tq9U * t6yf;
-            let tthN = tXYN * ttsb + tUiX * t27h;
-            let tQm1 = dq3_a * tgX0;
-            let t0gv = tnUL + dq4_a * tXJp;
-            let t3Fr = dq1_a * taD7;
-            let teOO = -(0.5 * (h * tv6Y)) - 0.1 * (taze * t2gr)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tsvw + (t1IA + tnBS * tdU1) + (tsvw + dq3_a * t98H)
-                                - (tOX2 + (tMxi + ty2F * tSZ7)
-                                    + (tOX2 + (tkby + dq4_a * tK9z)))
-                                + (tthN + (tj1C * tfLD - tVom) + (tthN + dq1_a * tLTz)))
-                            + 0.5
-                                * (tGiw * tkqW + t3RI * tsAG + tQm1 + (tQm1 + q3_a * tfqI)
-                                    - (tq9U * tC3G + tdIb * tFbu + t0gv + (t0gv + q4_a * tWuS))
-                                    + (tUiX * t6SZ + tHFo * ttsb + t3Fr
-                                        + (t3Fr + q1_a * tJub)))));
-            let tmNW = tXYN * tFbu + tq9U * t27h;
-            let tYuL = tllq * tv6Y + tJze * tBEZ;
-            let tWau = tKPk * ttsb + tUiX * t6yf;
-            let thlW = tA7S + dq4_a * taD7;
-            let tf61 = dq2_a * tgX0;
-            let tfKq = dq1_a * tXJp;
-            let tHhf = -(0.5 * (h * tsAG)) - 0.1 * (taze * tdU1)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tmNW + (tj1C * tSZ7 - tr19)
-                                + (tmNW + (tk3G + dq4_a * tLTz))
-                                - (tYuL + (tKqt + tnBS * t2gr) + (tYuL + dq2_a * t98H))
-                                + (tWau + (tMNl + ty2F * tfLD) + (tWau + dq1_a * tK9z)))
-                            + 0.5
-                                * (tq9U * t6SZ + tHFo * tFbu + thlW + (thlW + q4_a * tJub)
-                                    - (tJze * tkqW + t3RI * tv6Y + tf61 + (tf61 + q2_a * tfqI))
-                                    + (tUiX * tC3G + tdIb * ttsb + tfKq
-                                        + (tfKq + q1_a * tWuS)))));
-            let tIYH = tKPk * tv6Y + tJze * t6yf;
-            let tSZL = tXYN * tsAG + tGiw * t27h;
-            let tslX = tllq * ttsb + tUiX * tBEZ;
-            let tXkh = dq2_a * tXJp;
-            let tKYa = dq3_a * taD7;
-            let tFFd = dq1_a * tgX0;
-            let thjG = -1.0 - 0.5 * (h * tFbu) - 0.1 * (taze * tSZ7)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tIYH + (tL8A + ty2F * t2gr) + (tIYH + dq2_a * tK9z)
-                                - (tSZL + (tj1C * tdU1 - t1Nz) + (tSZL + dq3_a * tLTz))
-                                + (tslX + (tJLI + tnBS * tfLD) + (tslX + dq1_a * t98H)))
-                            + 0.5
-                                * (tJze * tC3G + tdIb * tv6Y + tXkh + (tXkh + q2_a * tWuS)
-                                    - (tGiw * t6SZ + tHFo * tsAG + tKYa + (tKYa + q3_a * tJub))
-                                    + (tUiX * tkqW + t3RI * ttsb + tFFd
-                                        + (tFFd + q1_a * tfqI)))));
-            let tb5M = tXYN * tYXn + tJze * tPv6;
-            let tKVu = dq2_a * tWw9;
-            let tlkI = dq1_a * tYXn;
-            let thbG = tlkI - tKVu;
-            let tsrc = dq4_a * tSSI;
-            let t5TG = dq3_a * tcIu;
-            let tqEL = tsrc + t5TG;
-            let to0E = t3lP * tn0v;
-            let tljv = tQGT
-                * (2.0
-                    * (thbG + (tlkI + q1_a * tvTi) - (thbG + (q2_a * t9la - tKVu))
-                        + (tqEL + (tsrc + q4_a * tQFe)) - (tqEL + (t5TG + q3_a * tMwq))))
-                - to0E - (to0E + tCGe * tYkt);
-            let t8yY = tKPk * tSSI + tGiw * tzlb;
-            let t9Tv = dq3_a * tWw9;
-            let t0dS = dq1_a * tSSI;
-            let trX3 = t0dS - t9Tv;
-            let tPxZ = dq4_a * tYXn;
-            let tSjo = dq2_a * tcIu;
-            let tsYu = tPxZ + tSjo;
-            let tORs = t3lP * tmUB;
-            let tL1n = tQGT
-                * (2.0
-                    * (-(trX3 + (q3_a * t9la - t9Tv)) - (tsYu + (tPxZ + q4_a * tvTi))
-                        + (trX3 + (t0dS + q1_a * tQFe)) + (tsYu + (tSjo + q2_a * tMwq))))
-                - tORs - (tORs + tEPJ * tYkt);
-            let tjOA = tllq * tcIu + tq9U * tFyA;
-            let tGEC = dq3_a * tYXn;
-            let tMd9 = dq2_a * tSSI;
-            let tMb9 = tGEC + tMd9;
-            let tSBl = dq4_a * tWw9;
-            let tOXy = dq1_a * tcIu;
-            let tfhn = tOXy - tSBl;
-            let tocx = t3lP * tt9J;
-            let tZy5 = tQGT
-                * (2.0
-                    * (tMb9 + (tGEC + q3_a * tvTi) - (tfhn + (q4_a * t9la - tSBl))
-                        - (tMb9 + (tMd9 + q2_a * tQFe)) + (tfhn + (tOXy + q1_a * tMwq))))
-                - tocx - (tocx + tdXl * tYkt);
-            let tSqF = dq2_a * tyij;
-            let tiqr = tsiM + tWV5;
-            let tRe9 = t9Qy - tKNg;
-            let tolP = t3lP * tz50;
-            let tAIB = thgR * tFyA + tllq * tazk;
-            let tab2 = B * tL1n;
-            let tXK1 = tNm5 * tzlb + tKPk * t8qI;
-            let t2BN = C * tZy5;
-            let taUA = (tQGT
-                * (ttws + n1_a * (2.0 * (tiqr - tRe9)) + n2_a * (tqGz + t9NQ - t8bh)
-                    + n3_a * (2.0 * (tZ9U + tM5B))) - tolP
-                - (tolP + (tU33 * tc5h + tZbf * tYkt))
-                + (tAIB + tCJ9 * tZy5 + (tAIB + tnBS * tab2)
-                    - (tXK1 + tTFY * tL1n + (tXK1 + ty2F * t2BN)))) * t3lw;
-            let tPOy = dq3_a * t5iI;
-            let tmrB = tNm5 * tPv6 + tXYN * t8qI;
-            let tMsZ = tQyC * tFyA + tllq * tp4Q;
-            let tD9G = A * tljv;
-            let t3MJ = t3lP * tmAT;
-            let t0Pm = (tmrB + tTFY * tljv + (tmrB + tj1C * t2BN)
-                - (tMsZ + tbVH * tZy5 + (tMsZ + tnBS * tD9G))
-                - (tQGT
-                    * (tgGo + n1_a * (tm9f - tqGz - t8bh) + n2_a * (2.0 * (tiqr + tRe9))
-                        + n3_a * (2.0 * (tjRX - tUfY))) - t3MJ
-                    - (t3MJ + (tw9S * tc5h + tenb * tYkt)))) * tMYA;
-            let tsxe = dq4_a * tWGT;
-            let tKFB = tQyC * tzlb + tKPk * tp4Q;
-            let tQOF = thgR * tPv6 + tXYN * tazk;
-            let t1hf = (tKFB + tbVH * tL1n + (tKFB + ty2F * tD9G)
-                - (tQOF + tCJ9 * tljv + (tQOF + tj1C * tab2))) * twu4;
-            let tZjf = 0.5 * (h * tWw9) - 0.1 * (taze * t9la)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tb5M + tj1C * tvTi + (tb5M + dq2_a * tljv)
-                                + (t8yY + ty2F * tQFe + (t8yY + dq3_a * tL1n))
-                                + (tjOA + tnBS * tMwq + (tjOA + dq4_a * tZy5))))
-                            - 0.5
-                                * (tJze * tEz7 + tHFo * tYXn + tSqF + (tSqF + q2_a * taUA)
-                                    + (tdIb * tSSI - tGiw * tU1x + tPOy + (tPOy + q3_a * t0Pm))
-                                    + (t3RI * tcIu + tsxe + (tsxe + q4_a * t1hf)))));
-            let tJp6 = tllq * tSSI + tGiw * tFyA;
-            let t6X9 = tKPk * tcIu + tq9U * tzlb;
-            let tJUh = tUiX * tPv6 - tXYN * tWw9;
-            let tpeZ = dq3_a * tWGT;
-            let taVm = dq4_a * t5iI;
-            let tkpi = dq1_a * tyij;
-            let tUL9 = -(0.5 * (h * tYXn)) - 0.1 * (taze * tvTi)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tJp6 + tnBS * tQFe + (tJp6 + dq3_a * tZy5)
-                                - (t6X9 + ty2F * tMwq + (t6X9 + dq4_a * tL1n))
-                                + (tJUh + tj1C * t9la + (tJUh + dq1_a * tljv)))
-                            + 0.5
-                                * (t3RI * tSSI + tpeZ + (tpeZ + q3_a * t1hf)
-                                    - (tdIb * tcIu - tq9U * tU1x + taVm + (taVm + q4_a * t0Pm))
-                                    + (tUiX * tEz7 - tHFo * tWw9 + tkpi
-                                        + (tkpi + q1_a * taUA)))));
-            let ttti = tXYN * tcIu + tq9U * tPv6;
-            let tJYD = tllq * tYXn + tJze * tFyA;
-            let tAe5 = tUiX * tzlb - tKPk * tWw9;
-            let twL4 = dq4_a * tyij;
-            let tmIe = dq2_a * tWGT;
-            let tMky = dq1_a * t5iI;
-            let t4cK = -(0.5 * (h * tSSI)) - 0.1 * (taze * tQFe)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (ttti + tj1C * tMwq + (ttti + dq4_a * tljv)
-                                - (tJYD + tnBS * tvTi + (tJYD + dq2_a * tZy5))
-                                + (tAe5 + ty2F * t9la + (tAe5 + dq1_a * tL1n)))
-                            + 0.5
-                                * (tq9U * tEz7 + tHFo * tcIu + twL4 + (twL4 + q4_a * taUA)
-                                    - (t3RI * tYXn + tmIe + (tmIe + q2_a * t1hf))
-                                    + (-(tUiX * tU1x) - tdIb * tWw9 + tMky
-                                        + (tMky + q1_a * t0Pm)))));
-            let tBoZ = tKPk * tYXn + tJze * tzlb;
-            let trcH = tXYN * tSSI + tGiw * tPv6;
-            let tZiu = tUiX * tFyA - tllq * tWw9;
-            let tIoy = dq2_a * t5iI;
-            let tbzJ = dq3_a * tyij;
-            let tWUA = dq1_a * tWGT;
-            let tLtY = -(0.5 * (h * tcIu)) - 0.1 * (taze * tMwq)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tBoZ + ty2F * tvTi + (tBoZ + dq2_a * tL1n)
-                                - (trcH + tj1C * tQFe + (trcH + dq3_a * tljv))
-                                + (tZiu + tnBS * t9la + (tZiu + dq1_a * tZy5)))
-                            + 0.5
-                                * (tdIb * tYXn - tJze * tU1x + tIoy + (tIoy + q2_a * t0Pm)
-                                    - (tGiw * tEz7 + tHFo * tSSI + tbzJ + (tbzJ + q3_a * taUA))
-                                    + (tWUA - t3RI * tWw9 + (tWUA + q1_a * t1hf)))));
-            let t2ru = tXYN * tu2V + tJze * tGYX;
-            let tANi = dq2_a * tIwq;
-            let teM6 = dq1_a * tu2V;
-            let tast = teM6 - tANi;
-            let tbMH = dq4_a * t0Fm;
-            let tjlE = dq3_a * tog4;
-            let tp6v = tbMH + tjlE;
-            let t3Ui = t3lP * t9HT;
-            let tMpQ = tQGT
-                * (2.0
-                    * (tast + (teM6 + q1_a * tmx2) - (tast + (q2_a * t0qG - tANi))
-                        + (tp6v + (tbMH + q4_a * tAuJ)) - (tp6v + (tjlE + q3_a * tbws))))
-                - t3Ui - (t3Ui + tCGe * tmjC);
-            let tDvf = tKPk * t0Fm + tGiw * tKcl;
-            let tvlz = dq3_a * tIwq;
-            let tBDc = dq1_a * t0Fm;
-            let tk5D = tBDc - tvlz;
-            let tUZG = dq4_a * tu2V;
-            let t0n1 = dq2_a * tog4;
-            let tg7r = tUZG + t0n1;
-            let tRjh = t3lP * td0L;
-            let tuPp = tQGT
-                * (2.0
-                    * (-(tk5D + (q3_a * t0qG - tvlz)) - (tg7r + (tUZG + q4_a * tmx2))
-                        + (tk5D + (tBDc + q1_a * tAuJ)) + (tg7r + (t0n1 + q2_a * tbws))))
-                - tRjh - (tRjh + tEPJ * tmjC);
-            let tjCr = tllq * tog4 + tq9U * tXvT;
-            let trd3 = dq3_a * tu2V;
-            let tBPB = dq2_a * t0Fm;
-            let tKR9 = trd3 + tBPB;
-            let tuSr = dq4_a * tIwq;
-            let teie = dq1_a * tog4;
-            let tI7G = teie - tuSr;
-            let tCpC = t3lP * tR2B;
-            let tGoe = tQGT
-                * (2.0
-                    * (tKR9 + (trd3 + q3_a * tmx2) - (tI7G + (q4_a * t0qG - tuSr))
-                        - (tKR9 + (tBPB + q2_a * tAuJ)) + (tI7G + (teie + q1_a * tbws))))
-                - tCpC - (tCpC + tdXl * tmjC);
-            let tgi5 = dq2_a * tsmt;
-            let tan5 = tF3c + tlY3;
-            let t6Y9 = tlxq - t8bi;
-            let tEbw = t3lP * tSo2;
-            let tZXY = thgR * tXvT + tllq * tBNi;
-            let twt9 = B * tuPp;
-            let tDT3 = tNm5 * tKcl + tKPk * tnME;
-            let tjaE = C * tGoe;
-            let tq5b = (tQGT
-                * (n1_a * (2.0 * (tan5 - t6Y9)) + (t2wD + n2_a * (tQHx + t8pJ - tENv))
-                    + n3_a * (2.0 * (tcOJ + twFU))) - tEbw
-                - (tEbw + (tO1L * tc5h + tZbf * tmjC))
-                + (tZXY + tCJ9 * tGoe + (tZXY + tnBS * twt9)
-                    - (tDT3 + tTFY * tuPp + (tDT3 + ty2F * tjaE)))) * t3lw;
-            let tYh7 = dq3_a * tFw1;
-            let ttzB = tNm5 * tGYX + tXYN * tnME;
-            let t5w6 = tQyC * tXvT + tllq * t26t;
-            let t3ZX = A * tMpQ;
-            let tJaZ = t3lP * tHbM;
-            let t6by = (ttzB + tTFY * tMpQ + (ttzB + tj1C * tjaE)
-                - (t5w6 + tbVH * tGoe + (t5w6 + tnBS * t3ZX))
-                - (tQGT
-                    * (n1_a * (tXLi - tQHx - tENv)
-                        + (tYcq + n2_a * (2.0 * (tan5 + t6Y9)))
-                        + n3_a * (2.0 * (tELT - t9j6))) - tJaZ
-                    - (tJaZ + (tolC * tc5h + tenb * tmjC)))) * tMYA;
-            let tkdt = dq4_a * tNmN;
-            let tutP = tQyC * tKcl + tKPk * t26t;
-            let t50n = thgR * tGYX + tXYN * tBNi;
-            let t33o = (tutP + tbVH * tuPp + (tutP + ty2F * t3ZX)
-                - (t50n + tCJ9 * tMpQ + (t50n + tj1C * twt9))) * twu4;
-            let tN5G = 0.5 * (h * tIwq) - 0.1 * (taze * t0qG)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (t2ru + tj1C * tmx2 + (t2ru + dq2_a * tMpQ)
-                                + (tDvf + ty2F * tAuJ + (tDvf + dq3_a * tuPp))
-                                + (tjCr + tnBS * tbws + (tjCr + dq4_a * tGoe))))
-                            - 0.5
-                                * (tJze * tyAa + tHFo * tu2V + tgi5 + (tgi5 + q2_a * tq5b)
-                                    + (tdIb * t0Fm - tGiw * trWz + tYh7 + (tYh7 + q3_a * t6by))
-                                    + (t3RI * tog4 + tkdt + (tkdt + q4_a * t33o)))));
-            let t1nh = tllq * t0Fm + tGiw * tXvT;
-            let tpqo = tKPk * tog4 + tq9U * tKcl;
-            let tzK9 = tUiX * tGYX - tXYN * tIwq;
-            let tL14 = dq3_a * tNmN;
-            let tsrF = dq4_a * tFw1;
-            let tin0 = dq1_a * tsmt;
-            let tAJx = -(0.5 * (h * tu2V)) - 0.1 * (taze * tmx2)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t1nh + tnBS * tAuJ + (t1nh + dq3_a * tGoe)
-                                - (tpqo + ty2F * tbws + (tpqo + dq4_a * tuPp))
-                                + (tzK9 + tj1C * t0qG + (tzK9 + dq1_a * tMpQ)))
-                            + 0.5
-                                * (t3RI * t0Fm + tL14 + (tL14 + q3_a * t33o)
-                                    - (tdIb * tog4 - tq9U * trWz + tsrF + (tsrF + q4_a * t6by))
-                                    + (tUiX * tyAa - tHFo * tIwq + tin0
-                                        + (tin0 + q1_a * tq5b)))));
-            let tAPh = tXYN * tog4 + tq9U * tGYX;
-            let tVYp = tllq * tu2V + tJze * tXvT;
-            let t3qs = tUiX * tKcl - tKPk * tIwq;
-            let tIud = dq4_a * tsmt;
-            let tOws = dq2_a * tNmN;
-            let tLnw = dq1_a * tFw1;
-            let tDjP = -(0.5 * (h * t0Fm)) - 0.1 * (taze * tAuJ)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tAPh + tj1C * tbws + (tAPh + dq4_a * tMpQ)
-                                - (tVYp + tnBS * tmx2 + (tVYp + dq2_a * tGoe))
-                                + (t3qs + ty2F * t0qG + (t3qs + dq1_a * tuPp)))
-                            + 0.5
-                                * (tq9U * tyAa + tHFo * tog4 + tIud + (tIud + q4_a * tq5b)
-                                    - (t3RI * tu2V + tOws + (tOws + q2_a * t33o))
-                                    + (-(tUiX * trWz) - tdIb * tIwq + tLnw
-                                        + (tLnw + q1_a * t6by)))));
-            let t20q = tKPk * tu2V + tJze * tKcl;
-            let tpKl = tXYN * t0Fm + tGiw * tGYX;
-            let t8K4 = tUiX * tXvT - tllq * tIwq;
-            let tBsU = dq2_a * tFw1;
-            let txNT = dq3_a * tsmt;
-            let tCqb = dq1_a * tNmN;
-            let tHsc = -(0.5 * (h * tog4)) - 0.1 * (taze * tbws)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t20q + ty2F * tmx2 + (t20q + dq2_a * tuPp)
-                                - (tpKl + tj1C * tAuJ + (tpKl + dq3_a * tMpQ))
-                                + (t8K4 + tnBS * t0qG + (t8K4 + dq1_a * tGoe)))
-                            + 0.5
-                                * (tdIb * tu2V - tJze * trWz + tBsU + (tBsU + q2_a * t6by)
-                                    - (tGiw * tyAa + tHFo * t0Fm + txNT + (txNT + q3_a * tq5b))
-                                    + (tCqb - t3RI * tIwq + (tCqb + q1_a * t33o)))));
-            let tmWl = tXYN * tkDc + tJze * tqh6;
-            let tWS7 = dq2_a * tVY5;
-            let tSiO = dq1_a * tkDc;
-            let tc1T = tSiO - tWS7;
-            let tc5w = dq4_a * tOI6;
-            let tkPF = dq3_a * tpTY;
-            let tz2t = tc5w + tkPF;
-            let tTfd = t3lP * tgEF;
-            let tFzZ = tQGT
-                * (2.0
-                    * (tc1T + (tSiO + q1_a * t8G5) - (tc1T + (q2_a * t9j3 - tWS7))
-                        + (tz2t + (tc5w + q4_a * tZTw)) - (tz2t + (tkPF + q3_a * tdkL))))
-                - tTfd - (tTfd + tCGe * tPw1);
-            let tDKt = tKPk * tOI6 + tGiw * thLI;
-            let trJU = dq3_a * tVY5;
-            let tcfX = dq1_a * tOI6;
-            let tV4m = tcfX - trJU;
-            let tGut = dq4_a * tkDc;
-            let t5Mt = dq2_a * tpTY;
-            let tUEI = tGut + t5Mt;
-            let twNj = t3lP * t5Dk;
-            let tATA = tQGT
-                * (2.0
-                    * (-(tV4m + (q3_a * t9j3 - trJU)) - (tUEI + (tGut + q4_a * t8G5))
-                        + (tV4m + (tcfX + q1_a * tZTw)) + (tUEI + (t5Mt + q2_a * tdkL))))
-                - twNj - (twNj + tEPJ * tPw1);
-            let tHQz = tllq * tpTY + tq9U * t8n3;
-            let tpqX = dq3_a * tkDc;
-            let tC4y = dq2_a * tOI6;
-            let tNTY = tpqX + tC4y;
-            let tGkr = dq4_a * tVY5;
-            let tP38 = dq1_a * tpTY;
-            let t0dL = tP38 - tGkr;
-            let tlDn = t3lP * tLS4;
-            let t199 = tQGT
-                * (2.0
-                    * (tNTY + (tpqX + q3_a * t8G5) - (t0dL + (q4_a * t9j3 - tGkr))
-                        - (tNTY + (tC4y + q2_a * tZTw)) + (t0dL + (tP38 + q1_a * tdkL))))
-                - tlDn - (tlDn + tdXl * tPw1);
-            let tJQ9 = dq2_a * tSSF;
-            let tpvo = t1vl + tK1I;
-            let tDya = tWbh - tOi5;
-            let tC1l = t3lP * tsa0;
-            let t5Yy = thgR * t8n3 + tllq * tr5C;
-            let tJ6e = B * tATA;
-            let t00i = tNm5 * thLI + tKPk * tJMU;
-            let t2f3 = C * t199;
-            let tvj6 = (tQGT
-                * (n1_a * (2.0 * (tpvo - tDya)) + n2_a * (tucf + tAKJ - t6oM)
-                    + (tvGY + n3_a * (2.0 * (tV55 + tUOs)))) - tC1l
-                - (tC1l + (tU7U * tc5h + tZbf * tPw1))
-                + (t5Yy + tCJ9 * t199 + (t5Yy + tnBS * tJ6e)
-                    - (t00i + tTFY * tATA + (t00i + ty2F * t2f3)))) * t3lw;
-            let tNb6 = dq3_a * tfrM;
-            let tiS6 = tNm5 * tqh6 + tXYN * tJMU;
-            let tuZu = tQyC * t8n3 + tllq * tnHw;
-            let t9wS = A * tFzZ;
-            let tP9L = t3lP * tJKu;
-            let tPed = (tiS6 + tTFY * tFzZ + (tiS6 + tj1C * t2f3)
-                - (tuZu + tbVH * t199 + (tuZu + tnBS * t9wS))
-                - (tQGT
-                    * (n1_a * (tHUw - tucf - t6oM) + n2_a * (2.0 * (tpvo + tDya))
-                        + (t1b2 + n3_a * (2.0 * (tjhZ - tizB)))) - tP9L
-                    - (tP9L + (tnDl * tc5h + tenb * tPw1)))) * tMYA;
-            let tBh9 = dq4_a * tHvO;
-            let tXwm = tQyC * thLI + tKPk * tnHw;
-            let tReG = thgR * tqh6 + tXYN * tr5C;
-            let takF = (tXwm + tbVH * tATA + (tXwm + ty2F * t9wS)
-                - (tReG + tCJ9 * tFzZ + (tReG + tj1C * tJ6e))) * twu4;
-            let tQ4g = 0.5 * (h * tVY5) - 0.1 * (taze * t9j3)
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tmWl + tj1C * t8G5 + (tmWl + dq2_a * tFzZ)
-                                + (tDKt + ty2F * tZTw + (tDKt + dq3_a * tATA))
-                                + (tHQz + tnBS * tdkL + (tHQz + dq4_a * t199))))
-                            - 0.5
-                                * (tJze * toTl + tHFo * tkDc + tJQ9 + (tJQ9 + q2_a * tvj6)
-                                    + (tdIb * tOI6 - tGiw * tMOx + tNb6 + (tNb6 + q3_a * tPed))
-                                    + (t3RI * tpTY + tBh9 + (tBh9 + q4_a * takF)))));
-            let t7P3 = tllq * tOI6 + tGiw * t8n3;
-            let tCse = tKPk * tpTY + tq9U * thLI;
-            let t9BD = tUiX * tqh6 - tXYN * tVY5;
-            let t8oj = dq3_a * tHvO;
-            let taRB = dq4_a * tfrM;
-            let tvds = dq1_a * tSSF;
-            let toZ1 = -(0.5 * (h * tkDc)) - 0.1 * (taze * t8G5)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t7P3 + tnBS * tZTw + (t7P3 + dq3_a * t199)
-                                - (tCse + ty2F * tdkL + (tCse + dq4_a * tATA))
-                                + (t9BD + tj1C * t9j3 + (t9BD + dq1_a * tFzZ)))
-                            + 0.5
-                                * (t3RI * tOI6 + t8oj + (t8oj + q3_a * takF)
-                                    - (tdIb * tpTY - tq9U * tMOx + taRB + (taRB + q4_a * tPed))
-                                    + (tUiX * toTl - tHFo * tVY5 + tvds
-                                        + (tvds + q1_a * tvj6)))));
-            let tASF = tXYN * tpTY + tq9U * tqh6;
-            let ta8s = tllq * tkDc + tJze * t8n3;
-            let tBJb = tUiX * thLI - tKPk * tVY5;
-            let t7vb = dq4_a * tSSF;
-            let t99D = dq2_a * tHvO;
-            let toCw = dq1_a * tfrM;
-            let t8WU = -(0.5 * (h * tOI6)) - 0.1 * (taze * tZTw)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tASF + tj1C * tdkL + (tASF + dq4_a * tFzZ)
-                                - (ta8s + tnBS * t8G5 + (ta8s + dq2_a * t199))
-                                + (tBJb + ty2F * t9j3 + (tBJb + dq1_a * tATA)))
-                            + 0.5
-                                * (tq9U * toTl + tHFo * tpTY + t7vb + (t7vb + q4_a * tvj6)
-                                    - (t3RI * tkDc + t99D + (t99D + q2_a * takF))
-                                    + (-(tUiX * tMOx) - tdIb * tVY5 + toCw
-                                        + (toCw + q1_a * tPed)))));
-            let t7F7 = tKPk * tkDc + tJze * thLI;
-            let tD9L = tXYN * tOI6 + tGiw * tqh6;
-            let tncZ = tUiX * t8n3 - tllq * tVY5;
-            let tgQk = dq2_a * tfrM;
-            let tMb3 = dq3_a * tSSF;
-            let tLAy = dq1_a * tHvO;
-            let tLR6 = -(0.5 * (h * tpTY)) - 0.1 * (taze * tdkL)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t7F7 + ty2F * t8G5 + (t7F7 + dq2_a * tATA)
-                                - (tD9L + tj1C * tZTw + (tD9L + dq3_a * tFzZ))
-                                + (tncZ + tnBS * t9j3 + (tncZ + dq1_a * t199)))
-                            + 0.5
-                                * (tdIb * tkDc - tJze * tMOx + tgQk + (tgQk + q2_a * tPed)
-                                    - (tGiw * toTl + tHFo * tOI6 + tMb3 + (tMb3 + q3_a * tvj6))
-                                    + (tLAy - t3RI * tVY5 + (tLAy + q1_a * takF)))));
-            let tNd3 = tlcu * tStN + t5fn * tQZq;
-            let tgcl = dq2_b * t8Gq;
-            let tBPh = dq1_b * tStN;
-            let t2DS = tgcl + tBPh;
-            let tbaU = dq4_b * t16a;
-            let t382 = dq3_b * t9nG;
-            let t6Aj = tbaU + t382;
-            let tiJv = tM5K * tlrO + tWUz * ts2d;
-            let tDEP = t0N3 * tSzw;
-            let tizY = tcLP
-                * (2.0
-                    * (t2DS + (tBPh + (tU4S + q1_b * tGp2))
-                        - (t2DS + (tgcl + q2_b * tPbD)) + (t6Aj + (tbaU + q4_b * tuES))
-                        - (t6Aj + (t382 + q3_b * tp1u)))) - tb3c * tjpk - tiJv
-                - (tiJv + (tDEP + tTeX * tLGy));
-            let tTQP = tpb7 * t16a + t6Rh * top8;
-            let tjUE = dq3_b * t8Gq;
-            let tChG = dq1_b * t16a;
-            let tTfJ = tjUE + tChG;
-            let tSNJ = dq4_b * tStN;
-            let tqzI = dq2_b * t9nG;
-            let tO2c = tSNJ + tqzI;
-            let to1o = tYL3 * tlrO + tWUz * tnNU;
-            let tKAG = t0N3 * tJnz;
-            let ticd = tcLP
-                * (2.0
-                    * (-(tTfJ + (tjUE + q3_b * tPbD)) - (tO2c + (tSNJ + q4_b * tGp2))
-                        + (tTfJ + (tChG + (topB + q1_b * tuES)))
-                        + (tO2c + (tqzI + q2_b * tp1u)))) - tKq7 * tjpk - to1o
-                - (to1o + (tKAG + tt11 * tLGy));
-            let tvfJ = t6EC * t9nG + tCaH * tVDi;
-            let tohK = dq3_b * tStN;
-            let tW2q = dq2_b * t16a;
-            let tKIp = tohK + tW2q;
-            let tvpd = dq4_b * t8Gq;
-            let tEFw = dq1_b * t9nG;
-            let tlzP = tvpd + tEFw;
-            let tBda = tgRP * tlrO + tWUz * tGak;
-            let txyc = t0N3 * tFaj;
-            let tyzb = tcLP
-                * (2.0
-                    * (tKIp + (tohK + q3_b * tGp2) - (tlzP + (tvpd + q4_b * tPbD))
-                        - (tKIp + (tW2q + q2_b * tuES))
-                        + (tlzP + (tEFw + (tx13 + q1_b * tp1u))))) - tNFP * tjpk - tBda
-                - (tBda + (txyc + tIix * tLGy));
-            let t9t2 = dq2_b * tCI0;
-            let t8I1 = t18x + tkxJ;
-            let tKNV = tWL6 + tBTF;
-            let t7ML = wx * tFaj;
-            let tjGq = wy * t07P;
-            let tE2L = wz * tSzw;
-            let tFZv = tlft * tlrO + tWUz * tZNp;
-            let tOSE = tugf * tVDi + t6EC * tQXL;
-            let totg = B * ticd;
-            let tpMM = tQc9 * top8 + tpb7 * tiUS;
-            let t7kI = C * tyzb;
-            let t055 = (tcLP
-                * (t7ML + (n1_b * (2.0 * (t8I1 - tKNV)) + t7ML)
-                    + (n2_b * (tMXQ + tTOC - tG4V) - tjGq - tjGq)
-                    + (n3_b * (2.0 * (tOl5 + tFC8)) - tE2L - tE2L)) - tDLP * tjpk - tFZv
-                - (tFZv + (t0N3 * tZVg + tHi0 * tLGy))
-                + (tOSE + (t7n5 * txei + tVj9 * tyzb)
-                    + (tOSE + (tFeH * tflD + tuLb * totg))
-                    - (tpMM + (tbDm * t4je + teqK * ticd)
-                        + (tpMM + (twbz * tne8 + t4Y2 * t7kI))))) * t3lw;
-            let t4kt = dq3_b * teAg;
-            let tPc2 = tQc9 * tQZq + tlcu * tiUS;
-            let ty0N = tWMe * tVDi + t6EC * t370;
-            let tujL = A * tizY;
-            let tOjb = wx * t07P;
-            let t4eI = wy * tFaj;
-            let tdWe = wz * tJnz;
-            let tuSB = tol7 * tlrO + tWUz * t57M;
-            let tkGl = (tPc2 + (tcdZ * t4je + teqK * tizY)
-                + (tPc2 + (twbz * tKC4 + tk9E * t7kI))
-                - (ty0N + (t7n5 * tnyM + txLV * tyzb)
-                    + (ty0N + (tqQj * tflD + tuLb * tujL)))
-                - (tcLP
-                    * (n1_b * (toSW - tMXQ - tG4V) - tOjb - tOjb
-                        + (n2_b * (2.0 * (t8I1 + tKNV)) - t4eI - t4eI)
-                        + (tdWe + (n3_b * (2.0 * (tczD - tTop)) + tdWe))) - tKPl * tjpk
-                    - tuSB - (tuSB + (t0N3 * tD67 + tEdq * tLGy)))) * tMYA;
-            let tsek = dq4_b * tzxc;
-            let tjWA = tWMe * top8 + tpb7 * t370;
-            let tkRJ = tugf * tQZq + tlcu * tQXL;
-            let tNUC = (tjWA + (tbDm * tnyM + txLV * ticd)
-                + (tjWA + (tqQj * tne8 + t4Y2 * tujL))
-                - (tkRJ + (tcdZ * txei + tVj9 * tizY)
-                    + (tkRJ + (tFeH * tKC4 + tk9E * totg)))) * twu4;
-            let tP9X = -(0.5 * (h * t8Gq)) - 0.1 * (taze * (tDC5 + tGZC))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tNd3 + (tU4S * tKC4 + tk9E * tGp2) + (tNd3 + dq2_b * tizY)
-                                + (tTQP + (topB * tne8 + t4Y2 * tuES)
-                                    + (tTQP + dq3_b * ticd))
-                                + (tvfJ + (tx13 * tflD + tuLb * tp1u)
-                                    + (tvfJ + dq4_b * tyzb))))
-                            - 0.5
-                                * (t5fn * tRKM + t1zH * tStN + t9t2 + (t9t2 + q2_b * t055)
-                                    + (t6Rh * tpoc + tDuZ * t16a + t4kt + (t4kt + q3_b * tkGl))
-                                    + (tCaH * tXh2 + toBl * t9nG + tsek
-                                        + (tsek + q4_b * tNUC)))));
-            let t8xh = t6EC * t16a + t6Rh * tVDi;
-            let tsSt = tpb7 * t9nG + tCaH * top8;
-            let tC5B = tlcu * t8Gq + tbTP * tQZq;
-            let tEvo = dq3_b * tzxc;
-            let tGUx = dq4_b * teAg;
-            let tPTc = dq1_b * tCI0;
-            let taHX = 0.1 * (taze * tGp2) - 0.5 * (h * tStN)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t8xh + (topB * tflD + tuLb * tuES) + (t8xh + dq3_b * tyzb)
-                                - (tsSt + (tx13 * tne8 + t4Y2 * tp1u)
-                                    + (tsSt + dq4_b * ticd))
-                                + (tC5B + (tLNT * tKC4 + tk9E * tPbD)
-                                    + (tC5B + dq1_b * tizY)))
-                            + 0.5
-                                * (t6Rh * tXh2 + toBl * t16a + tEvo + (tEvo + q3_b * tNUC)
-                                    - (tCaH * tpoc + tDuZ * t9nG + tGUx + (tGUx + q4_b * tkGl))
-                                    + (tbTP * tRKM + t1zH * t8Gq + tPTc
-                                        + (tPTc + (tzlg + q1_b * t055))))));
-            let tWja = tlcu * t9nG + tCaH * tQZq;
-            let tLRJ = t6EC * tStN + t5fn * tVDi;
-            let tuEf = tpb7 * t8Gq + tbTP * top8;
-            let tG2M = dq4_b * tCI0;
-            let tT5V = dq2_b * tzxc;
-            let tpWw = dq1_b * teAg;
-            let t1tq = 0.1 * (taze * tuES) - 0.5 * (h * t16a)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tWja + (tx13 * tKC4 + tk9E * tp1u) + (tWja + dq4_b * tizY)
-                                - (tLRJ + (tU4S * tflD + tuLb * tGp2)
-                                    + (tLRJ + dq2_b * tyzb))
-                                + (tuEf + (tLNT * tne8 + t4Y2 * tPbD)
-                                    + (tuEf + dq1_b * ticd)))
-                            + 0.5
-                                * (tCaH * tRKM + t1zH * t9nG + tG2M + (tG2M + q4_b * t055)
-                                    - (t5fn * tXh2 + toBl * tStN + tT5V + (tT5V + q2_b * tNUC))
-                                    + (tbTP * tpoc + tDuZ * t8Gq + tpWw
-                                        + (tpWw + (tEQE + q1_b * tkGl))))));
-            let t720 = tpb7 * tStN + t5fn * top8;
-            let tbY7 = tlcu * t16a + t6Rh * tQZq;
-            let t2h2 = t6EC * t8Gq + tbTP * tVDi;
-            let tzec = dq2_b * teAg;
-            let teDC = dq3_b * tCI0;
-            let tzUb = dq1_b * tzxc;
-            let tvQs = 0.1 * (taze * tp1u) - 0.5 * (h * t9nG)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t720 + (tU4S * tne8 + t4Y2 * tGp2) + (t720 + dq2_b * ticd)
-                                - (tbY7 + (topB * tKC4 + tk9E * tuES)
-                                    + (tbY7 + dq3_b * tizY))
-                                + (t2h2 + (tLNT * tflD + tuLb * tPbD)
-                                    + (t2h2 + dq1_b * tyzb)))
-                            + 0.5
-                                * (t5fn * tpoc + tDuZ * tStN + tzec + (tzec + q2_b * tkGl)
-                                    - (t6Rh * tRKM + t1zH * t16a + teDC + (teDC + q3_b * t055))
-                                    + (tbTP * tXh2 + toBl * t8Gq + tzUb
-                                        + (tzUb + (tFl0 + q1_b * tNUC))))));
-            let tyjd = tlcu * tjYV + t5fn * tBnl;
-            let tDn9 = dq2_b * tkQK;
-            let tAV9 = dq1_b * tjYV;
-            let tfjV = tDn9 + tAV9;
-            let tt4P = dq4_b * t4cZ;
-            let tuxF = dq3_b * tbNa;
-            let tuqV = tt4P + tuxF;
-            let tE5o = tM5K * teUb + tWUz * tM1F;
-            let tuRl = t0N3 * tg1u;
-            let tMJN = tcLP
-                * (2.0
-                    * (tfjV + (tAV9 + q1_b * t2ja)
-                        - (tfjV + (tDn9 + (tLNT + q2_b * t1RN)))
-                        + (tuqV + (tt4P + q4_b * tXNZ)) - (tuqV + (tuxF + q3_b * tv9R))))
-                - tb3c * tvzM - tE5o - (tE5o + (tTeX * tcPZ - tuRl));
-            let toLd = tpb7 * t4cZ + t6Rh * tFum;
-            let tUf5 = dq3_b * tkQK;
-            let tqAt = dq1_b * t4cZ;
-            let tHP7 = tUf5 + tqAt;
-            let tHhU = dq4_b * tjYV;
-            let t5bh = dq2_b * tbNa;
-            let tNAE = tHhU + t5bh;
-            let t0gX = tYL3 * teUb + tWUz * tz2Y;
-            let tY7u = tcLP
-                * (2.0
-                    * (-(tHP7 + (tUf5 + q3_b * t1RN)) - (tNAE + (tHhU + q4_b * t2ja))
-                        + (tHP7 + (tqAt + q1_b * tXNZ))
-                        + (tNAE + (t5bh + (tx13 + q2_b * tv9R))))) - tKq7 * tvzM - t0gX
-                - (t0gX + (txyc + tt11 * tcPZ));
-            let thCY = t6EC * tbNa + tCaH * tUSp;
-            let tRD9 = dq3_b * tjYV;
-            let tcq9 = dq2_b * t4cZ;
-            let tO55 = tRD9 + tcq9;
-            let tksI = dq4_b * tkQK;
-            let tT35 = dq1_b * tbNa;
-            let t2RN = tksI + tT35;
-            let tJha = tgRP * teUb + tWUz * tUj8;
-            let t0Zf = tcLP
-                * (2.0
-                    * (tO55 + (tRD9 + q3_b * t2ja) - (t2RN + (tksI + q4_b * t1RN))
-                        - (tO55 + (tcq9 + (topB + q2_b * tXNZ)))
-                        + (t2RN + (tT35 + q1_b * tv9R)))) - tNFP * tvzM - tJha
-                - (tJha + (tIix * tcPZ - tKAG));
-            let tut6 = dq2_b * tH6M;
-            let tmLq = tSdk + t6eG;
-            let tbtz = tTh8 + tEmC;
-            let tkOY = wx * tJnz;
-            let tz94 = wy * tquu;
-            let tXCK = wz * tg1u;
-            let tckT = tlft * teUb + tWUz * tzPC;
-            let tQ8O = tugf * tUSp + t6EC * thC3;
-            let ttiE = B * tY7u;
-            let tAZU = tQc9 * tFum + tpb7 * tt8u;
-            let tFVl = C * t0Zf;
-            let tyYh = (tcLP
-                * (n1_b * (2.0 * (tmLq - tbtz)) - tkOY - tkOY
-                    + (tz94 + (n2_b * (tiWd + t5oY - tYFQ) + tz94))
-                    + (n3_b * (2.0 * (tHqz + tgN9)) - tXCK - tXCK)) - tDLP * tvzM - tckT
-                - (tckT + (t0N3 * ti1t + tHi0 * tcPZ))
-                + (tQ8O + (t7n5 * tvZY + tVj9 * t0Zf)
-                    + (tQ8O + (tFeH * tk13 + tuLb * ttiE))
-                    - (tAZU + (tbDm * tE0G + teqK * tY7u)
-                        + (tAZU + (twbz * tOUv + t4Y2 * tFVl))))) * t3lw;
-            let th6N = dq3_b * trYO;
-            let teZW = tQc9 * tBnl + tlcu * tt8u;
-            let tqtU = tWMe * tUSp + t6EC * t1ky;
-            let tNYS = A * tMJN;
-            let tUhT = wx * tquu;
-            let tjWB = wy * tJnz;
-            let tEXE = wz * tFaj;
-            let t8QW = tol7 * teUb + tWUz * tVY1;
-            let tyJK = (teZW + (tcdZ * tE0G + teqK * tMJN)
-                + (teZW + (twbz * tE25 + tk9E * tFVl))
-                - (tqtU + (t7n5 * tuii + txLV * t0Zf)
-                    + (tqtU + (tqQj * tk13 + tuLb * tNYS)))
-                - (tcLP
-                    * (n1_b * (t8VU - tiWd - tYFQ) - tUhT - tUhT
-                        + (n2_b * (2.0 * (tmLq + tbtz)) - tjWB - tjWB)
-                        + (n3_b * (2.0 * (tfZu - tcgR)) - tEXE - tEXE)) - tKPl * tvzM
-                    - t8QW - (t8QW + (t0N3 * ttwI + tEdq * tcPZ)))) * tMYA;
-            let thUH = dq4_b * tGvs;
-            let t8Wb = tWMe * tFum + tpb7 * t1ky;
-            let tp9e = tugf * tBnl + tlcu * thC3;
-            let tDmR = (t8Wb + (tbDm * tuii + txLV * tY7u)
-                + (t8Wb + (tqQj * tOUv + t4Y2 * tNYS))
-                - (tp9e + (tcdZ * tvZY + tVj9 * tMJN)
-                    + (tp9e + (tFeH * tE25 + tk9E * ttiE)))) * twu4;
-            let ton6 = -(0.5 * (h * tkQK)) - 0.1 * (taze * (t7DT + tnPY))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tyjd + (tU4S * tE25 + tk9E * t2ja) + (tyjd + dq2_b * tMJN)
-                                + (toLd + (topB * tOUv + t4Y2 * tXNZ)
-                                    + (toLd + dq3_b * tY7u))
-                                + (thCY + (tx13 * tk13 + tuLb * tv9R)
-                                    + (thCY + dq4_b * t0Zf))))
-                            - 0.5
-                                * (t5fn * t8ua + t1zH * tjYV + tut6
-                                    + (tut6 + (tzlg + q2_b * tyYh))
-                                    + (t6Rh * tO3M + tDuZ * t4cZ + th6N + (th6N + q3_b * tyJK))
-                                    + (tCaH * tt3B + toBl * tbNa + thUH
-                                        + (thUH + q4_b * tDmR)))));
-            let tsdn = t6EC * t4cZ + t6Rh * tUSp;
-            let tPAw = tpb7 * tbNa + tCaH * tFum;
-            let tzmf = tlcu * tkQK + tbTP * tBnl;
-            let tSjh = dq3_b * tGvs;
-            let tJlX = dq4_b * trYO;
-            let tyEb = dq1_b * tH6M;
-            let tMSZ = 0.1 * (taze * t2ja) - 0.5 * (h * tjYV)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tsdn + (topB * tk13 + tuLb * tXNZ) + (tsdn + dq3_b * t0Zf)
-                                - (tPAw + (tx13 * tOUv + t4Y2 * tv9R)
-                                    + (tPAw + dq4_b * tY7u))
-                                + (tzmf + (tLNT * tE25 + tk9E * t1RN)
-                                    + (tzmf + dq1_b * tMJN)))
-                            + 0.5
-                                * (t6Rh * tt3B + toBl * t4cZ + tSjh + (tSjh + q3_b * tDmR)
-                                    - (tCaH * tO3M + tDuZ * tbNa + tJlX + (tJlX + q4_b * tyJK))
-                                    + (tbTP * t8ua + t1zH * tkQK + tyEb
-                                        + (tyEb + q1_b * tyYh)))));
-            let tceR = tlcu * tbNa + tCaH * tBnl;
-            let tR8U = t6EC * tjYV + t5fn * tUSp;
-            let tX4z = tpb7 * tkQK + tbTP * tFum;
-            let t1Q1 = dq4_b * tH6M;
-            let tuNS = dq2_b * tGvs;
-            let tYMp = dq1_b * trYO;
-            let thtj = 0.1 * (taze * tXNZ) - 0.5 * (h * t4cZ)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tceR + (tx13 * tE25 + tk9E * tv9R) + (tceR + dq4_b * tMJN)
-                                - (tR8U + (tU4S * tk13 + tuLb * t2ja)
-                                    + (tR8U + dq2_b * t0Zf))
-                                + (tX4z + (tLNT * tOUv + t4Y2 * t1RN)
-                                    + (tX4z + dq1_b * tY7u)))
-                            + 0.5
-                                * (tCaH * t8ua + t1zH * tbNa + t1Q1 + (t1Q1 + q4_b * tyYh)
-                                    - (t5fn * tt3B + toBl * tjYV + tuNS
-                                        + (tuNS + (tFl0 + q2_b * tDmR)))
-                                    + (tbTP * tO3M + tDuZ * tkQK + tYMp
-                                        + (tYMp + q1_b * tyJK)))));
-            let taW9 = tpb7 * tjYV + t5fn * tFum;
-            let t0lv = tlcu * t4cZ + t6Rh * tBnl;
-            let tzO3 = t6EC * tkQK + tbTP * tUSp;
-            let tOsM = dq2_b * trYO;
-            let tXyL = dq3_b * tH6M;
-            let tqmE = dq1_b * tGvs;
-            let tbXe = 0.1 * (taze * tv9R) - 0.5 * (h * tbNa)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (taW9 + (tU4S * tOUv + t4Y2 * t2ja) + (taW9 + dq2_b * tY7u)
-                                - (t0lv + (topB * tE25 + tk9E * tXNZ)
-                                    + (t0lv + dq3_b * tMJN))
-                                + (tzO3 + (tLNT * tk13 + tuLb * t1RN)
-                                    + (tzO3 + dq1_b * t0Zf)))
-                            + 0.5
-                                * (t5fn * tO3M + tDuZ * tjYV + tOsM
-                                    + (tOsM + (tEQE + q2_b * tyJK))
-                                    - (t6Rh * t8ua + t1zH * t4cZ + tXyL + (tXyL + q3_b * tyYh))
-                                    + (tbTP * tt3B + toBl * tkQK + tqmE
-                                        + (tqmE + q1_b * tDmR)))));
-            let tbdj = tlcu * tRVd + t5fn * tv2R;
-            let tUvI = dq2_b * trez;
-            let tR4I = dq1_b * tRVd;
-            let tiBM = tUvI + tR4I;
-            let t0j0 = dq4_b * tXXE;
-            let tM1X = dq3_b * tiQe;
-            let txXa = t0j0 + tM1X;
-            let tOJa = tM5K * tgxK + tWUz * tv1x;
-            let ta6H = tcLP
-                * (2.0
-                    * (tiBM + (tR4I + q1_b * tmF7) - (tiBM + (tUvI + q2_b * tRzi))
-                        + (txXa + (t0j0 + q4_b * tWbI))
-                        - (txXa + (tM1X + (tx13 + q3_b * t7ZJ))))) - tb3c * twwY - tOJa
-                - (tOJa + (tTeX * tZz4 - txyc));
-            let tCvS = tpb7 * tXXE + t6Rh * tDNw;
-            let ttSk = dq3_b * trez;
-            let tRkN = dq1_b * tXXE;
-            let tkxG = ttSk + tRkN;
-            let ti2g = dq4_b * tRVd;
-            let tvVc = dq2_b * tiQe;
-            let tQTw = ti2g + tvVc;
-            let tQtC = tYL3 * tgxK + tWUz * tnGY;
-            let t2He = tcLP
-                * (2.0
-                    * (-(tkxG + (ttSk + (tLNT + q3_b * tRzi)))
-                        - (tQTw + (ti2g + q4_b * tmF7)) + (tkxG + (tRkN + q1_b * tWbI))
-                        + (tQTw + (tvVc + q2_b * t7ZJ)))) - tKq7 * twwY - tQtC
-                - (tQtC + (tt11 * tZz4 - tuRl));
-            let tHB3 = t6EC * tiQe + tCaH * t2nK;
-            let tut7 = dq3_b * tRVd;
-            let txTm = dq2_b * tXXE;
-            let tUy7 = tut7 + txTm;
-            let tFlM = dq4_b * trez;
-            let tbAF = dq1_b * tiQe;
-            let t9JM = tFlM + tbAF;
-            let tk9T = tgRP * tgxK + tWUz * tECJ;
-            let t3G4 = tcLP
-                * (2.0
-                    * (tUy7 + (tut7 + (tU4S + q3_b * tmF7))
-                        - (t9JM + (tFlM + q4_b * tRzi)) - (tUy7 + (txTm + q2_b * tWbI))
-                        + (t9JM + (tbAF + q1_b * t7ZJ)))) - tNFP * twwY - tk9T
-                - (tk9T + (tDEP + tIix * tZz4));
-            let tLJy = dq2_b * tlvB;
-            let tuvo = tH2d + tlJS;
-            let tm4f = tyUe + tQhb;
-            let tTLg = wx * tSzw;
-            let tIFs = wy * tgnW;
-            let tKnD = tlft * tgxK + tWUz * tipk;
-            let tQtD = tugf * t2nK + t6EC * tOaZ;
-            let tTWv = B * t2He;
-            let t2oD = tQc9 * tDNw + tpb7 * tAst;
-            let tN4L = C * t3G4;
-            let tR8X = (tcLP
-                * (n1_b * (2.0 * (tuvo - tm4f)) - tTLg - tTLg
-                    + (n2_b * (tGEn + taqg - taA7) - tIFs - tIFs)
-                    + (n3_b * (2.0 * (tnn4 + tlxi)) - tEXE - tEXE)) - tDLP * twwY - tKnD
-                - (tKnD + (t0N3 * t6is + tHi0 * tZz4))
-                + (tQtD + (t7n5 * tSGi + tVj9 * t3G4)
-                    + (tQtD + (tFeH * tKGk + tuLb * tTWv))
-                    - (t2oD + (tbDm * ttou + teqK * t2He)
-                        + (t2oD + (twbz * t3c7 + t4Y2 * tN4L))))) * t3lw;
-            let tKsF = dq3_b * toEQ;
-            let t3tY = tQc9 * tv2R + tlcu * tAst;
-            let twiL = tWMe * t2nK + t6EC * tiJr;
-            let tKyT = A * ta6H;
-            let tfnJ = wx * tgnW;
-            let ts17 = wy * tSzw;
-            let tCVB = tol7 * tgxK + tWUz * tGLU;
-            let tTSj = (t3tY + (tcdZ * ttou + teqK * ta6H)
-                + (t3tY + (twbz * t3PJ + tk9E * tN4L))
-                - (twiL + (t7n5 * tDq1 + txLV * t3G4)
-                    + (twiL + (tqQj * tKGk + tuLb * tKyT)))
-                - (tcLP
-                    * (tfnJ + (n1_b * (tNcw - tGEn - taA7) + tfnJ)
-                        + (n2_b * (2.0 * (tuvo + tm4f)) - ts17 - ts17)
-                        + (tXCK + (tXCK + n3_b * (2.0 * (tXH1 - tz9A))))) - tKPl * twwY
-                    - tCVB - (tCVB + (t0N3 * th8M + tEdq * tZz4)))) * tMYA;
-            let tOUG = dq4_b * t2M6;
-            let tkgb = tWMe * tDNw + tpb7 * tiJr;
-            let tx3V = tugf * tv2R + tlcu * tOaZ;
-            let tS14 = (tkgb + (tbDm * tDq1 + txLV * t2He)
-                + (tkgb + (tqQj * t3c7 + t4Y2 * tKyT))
-                - (tx3V + (tcdZ * tSGi + tVj9 * ta6H)
-                    + (tx3V + (tFeH * t3PJ + tk9E * tTWv)))) * twu4;
-            let tvEa = -(0.5 * (h * trez)) - 0.1 * (taze * (tHc9 + tAK5))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tbdj + (tU4S * t3PJ + tk9E * tmF7) + (tbdj + dq2_b * ta6H)
-                                + (tCvS + (topB * t3c7 + t4Y2 * tWbI)
-                                    + (tCvS + dq3_b * t2He))
-                                + (tHB3 + (tx13 * tKGk + tuLb * t7ZJ)
-                                    + (tHB3 + dq4_b * t3G4))))
-                            - 0.5
-                                * (t5fn * tNMt + t1zH * tRVd + tLJy + (tLJy + q2_b * tR8X)
-                                    + (t6Rh * t8bR + tDuZ * tXXE + tKsF
-                                        + (tKsF + (tEQE + q3_b * tTSj)))
-                                    + (tCaH * tPiv + toBl * tiQe + tOUG
-                                        + (tOUG + q4_b * tS14)))));
-            let tMEB = t6EC * tXXE + t6Rh * t2nK;
-            let ttjd = tpb7 * tiQe + tCaH * tDNw;
-            let t56Z = tlcu * trez + tbTP * tv2R;
-            let tEUd = dq3_b * t2M6;
-            let tS3S = dq4_b * toEQ;
-            let t5zf = dq1_b * tlvB;
-            let t6yo = 0.1 * (taze * tmF7) - 0.5 * (h * tRVd)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tMEB + (topB * tKGk + tuLb * tWbI) + (tMEB + dq3_b * t3G4)
-                                - (ttjd + (tx13 * t3c7 + t4Y2 * t7ZJ)
-                                    + (ttjd + dq4_b * t2He))
-                                + (t56Z + (tLNT * t3PJ + tk9E * tRzi)
-                                    + (t56Z + dq1_b * ta6H)))
-                            + 0.5
-                                * (t6Rh * tPiv + toBl * tXXE + tEUd
-                                    + (tEUd + (tFl0 + q3_b * tS14))
-                                    - (tCaH * t8bR + tDuZ * tiQe + tS3S + (tS3S + q4_b * tTSj))
-                                    + (tbTP * tNMt + t1zH * trez + t5zf
-                                        + (t5zf + q1_b * tR8X)))));
-            let tLVh = tlcu * tiQe + tCaH * tv2R;
-            let tKsM = t6EC * tRVd + t5fn * t2nK;
-            let tGPh = tpb7 * trez + tbTP * tDNw;
-            let tWjx = dq4_b * tlvB;
-            let t5N1 = dq2_b * t2M6;
-            let tBH1 = dq1_b * toEQ;
-            let tLfC = 0.1 * (taze * tWbI) - 0.5 * (h * tXXE)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tLVh + (tx13 * t3PJ + tk9E * t7ZJ) + (tLVh + dq4_b * ta6H)
-                                - (tKsM + (tU4S * tKGk + tuLb * tmF7)
-                                    + (tKsM + dq2_b * t3G4))
-                                + (tGPh + (tLNT * t3c7 + t4Y2 * tRzi)
-                                    + (tGPh + dq1_b * t2He)))
-                            + 0.5
-                                * (tCaH * tNMt + t1zH * tiQe + tWjx + (tWjx + q4_b * tR8X)
-                                    - (t5fn * tPiv + toBl * tRVd + t5N1 + (t5N1 + q2_b * tS14))
-                                    + (tbTP * t8bR + tDuZ * trez + tBH1
-                                        + (tBH1 + q1_b * tTSj)))));
-            let tewF = tpb7 * tRVd + t5fn * tDNw;
-            let tAAA = tlcu * tXXE + t6Rh * tv2R;
-            let twfw = t6EC * trez + tbTP * t2nK;
-            let tlyB = dq2_b * toEQ;
-            let tSYz = dq3_b * tlvB;
-            let trz6 = dq1_b * t2M6;
-            let t5ta = 0.1 * (taze * t7ZJ) - 0.5 * (h * tiQe)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tewF + (tU4S * t3c7 + t4Y2 * tmF7) + (tewF + dq2_b * t2He)
-                                - (tAAA + (topB * t3PJ + tk9E * tWbI)
-                                    + (tAAA + dq3_b * ta6H))
-                                + (twfw + (tLNT * tKGk + tuLb * tRzi)
-                                    + (twfw + dq1_b * t3G4)))
-                            + 0.5
-                                * (t5fn * t8bR + tDuZ * tRVd + tlyB + (tlyB + q2_b * tTSj)
-                                    - (t6Rh * tNMt + t1zH * tXXE + tSYz
-                                        + (tSYz + (tzlg + q3_b * tR8X)))
-                                    + (tbTP * tPiv + toBl * trez + trz6
-                                        + (trz6 + q1_b * tS14)))));
-            let t0ts = tlcu * tf1B + t5fn * tyZM;
-            let tS83 = dq2_b * tz09;
-            let tbxb = dq1_b * tf1B;
-            let to6o = tS83 + tbxb;
-            let t2YA = dq4_b * tkOf;
-            let tVN9 = dq3_b * t5BP;
-            let tB3Y = t2YA + tVN9;
-            let t8gF = tM5K * tEFT + tWUz * tzN3;
-            let t6H1 = tcLP
-                * (2.0
-                    * (to6o + (tbxb + q1_b * tDSG) - (to6o + (tS83 + q2_b * tmtu))
-                        + (tB3Y + (t2YA + (topB + q4_b * t4XZ)))
-                        - (tB3Y + (tVN9 + q3_b * t2qe)))) - tb3c * t9dq - t8gF
-                - (t8gF + (tKAG + tTeX * t2iM));
-            let tRij = tpb7 * tkOf + t6Rh * tsyu;
-            let tTDQ = dq3_b * tz09;
-            let t9QJ = dq1_b * tkOf;
-            let tPtv = tTDQ + t9QJ;
-            let tmMW = dq4_b * tf1B;
-            let tOZ0 = dq2_b * t5BP;
-            let tBwS = tmMW + tOZ0;
-            let t3fG = tYL3 * tEFT + tWUz * tNkH;
-            let taX0 = tcLP
-                * (2.0
-                    * (-(tPtv + (tTDQ + q3_b * tmtu))
-                        - (tBwS + (tmMW + (tU4S + q4_b * tDSG)))
-                        + (tPtv + (t9QJ + q1_b * t4XZ)) + (tBwS + (tOZ0 + q2_b * t2qe))))
-                - tKq7 * t9dq - t3fG - (t3fG + (tt11 * t2iM - tDEP));
-            let tYYV = t6EC * t5BP + tCaH * tptG;
-            let tYO4 = dq3_b * tf1B;
-            let tvi9 = dq2_b * tkOf;
-            let tbSn = tYO4 + tvi9;
-            let tHQY = dq4_b * tz09;
-            let tiSt = dq1_b * t5BP;
-            let tCg0 = tHQY + tiSt;
-            let tmz5 = tgRP * tEFT + tWUz * tWU8;
-            let twe9 = tcLP
-                * (2.0
-                    * (tbSn + (tYO4 + q3_b * tDSG)
-                        - (tCg0 + (tHQY + (tLNT + q4_b * tmtu)))
-                        - (tbSn + (tvi9 + q2_b * t4XZ)) + (tCg0 + (tiSt + q1_b * t2qe))))
-                - tNFP * t9dq - tmz5 - (tmz5 + (tIix * t2iM - tuRl));
-            let tzHP = dq2_b * tONu;
-            let trTe = tfKk + tbMl;
-            let tdJq = tVZD + tT4m;
-            let ticW = wx * tg1u;
-            let tycv = wy * tMVy;
-            let tVhf = tlft * tEFT + tWUz * tk5B;
-            let teDy = tugf * tptG + t6EC * tPC6;
-            let tJIR = B * taX0;
-            let tcE5 = tQc9 * tsyu + tpb7 * tSdP;
-            let tO5y = C * twe9;
-            let tVml = (tcLP
-                * (ticW + (n1_b * (2.0 * (trTe - tdJq)) + ticW)
-                    + (tycv + (n2_b * (tA1z + t63h - tmoz) + tycv))
-                    + (n3_b * (2.0 * (t3UQ + taUP)) - tdWe - tdWe)) - tDLP * t9dq - tVhf
-                - (tVhf + (t0N3 * tEbc + tHi0 * t2iM))
-                + (teDy + (t7n5 * tT6H + tVj9 * twe9)
-                    + (teDy + (tFeH * t2U3 + tuLb * tJIR))
-                    - (tcE5 + (tbDm * tBtn + teqK * taX0)
-                        + (tcE5 + (twbz * tuqx + t4Y2 * tO5y))))) * t3lw;
-            let t4MB = dq3_b * tD8b;
-            let tVyl = tQc9 * tyZM + tlcu * tSdP;
-            let tlFM = tWMe * tptG + t6EC * tBkR;
-            let t5as = A * t6H1;
-            let t3F9 = wx * tMVy;
-            let txAc = wy * tg1u;
-            let t0mx = tol7 * tEFT + tWUz * tn87;
-            let tjBh = (tVyl + (tcdZ * tBtn + teqK * t6H1)
-                + (tVyl + (twbz * tgHw + tk9E * tO5y))
-                - (tlFM + (t7n5 * txVi + txLV * twe9)
-                    + (tlFM + (tqQj * t2U3 + tuLb * t5as)))
-                - (tcLP
-                    * (t3F9 + (n1_b * (tfmm - tA1z - tmoz) + t3F9)
-                        + (n2_b * (2.0 * (trTe + tdJq)) - txAc - txAc)
-                        + (n3_b * (2.0 * (tSkC - tMNz)) - tE2L - tE2L)) - tKPl * t9dq
-                    - t0mx - (t0mx + (t0N3 * tAit + tEdq * t2iM)))) * tMYA;
-            let txzr = dq4_b * tvqg;
-            let t2p5 = tWMe * tsyu + tpb7 * tBkR;
-            let tSaP = tugf * tyZM + tlcu * tPC6;
-            let tiv6 = (t2p5 + (tbDm * txVi + txLV * taX0)
-                + (t2p5 + (tqQj * tuqx + t4Y2 * t5as))
-                - (tSaP + (tcdZ * tT6H + tVj9 * t6H1)
-                    + (tSaP + (tFeH * tgHw + tk9E * tJIR)))) * twu4;
-            let tCc2 = -(0.5 * (h * tz09)) - 0.1 * (taze * (tbm3 + t8qL))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (t0ts + (tU4S * tgHw + tk9E * tDSG) + (t0ts + dq2_b * t6H1)
-                                + (tRij + (topB * tuqx + t4Y2 * t4XZ)
-                                    + (tRij + dq3_b * taX0))
-                                + (tYYV + (tx13 * t2U3 + tuLb * t2qe)
-                                    + (tYYV + dq4_b * twe9))))
-                            - 0.5
-                                * (t5fn * tI3W + t1zH * tf1B + tzHP + (tzHP + q2_b * tVml)
-                                    + (t6Rh * thkD + tDuZ * tkOf + t4MB + (t4MB + q3_b * tjBh))
-                                    + (tCaH * tJbn + toBl * t5BP + txzr
-                                        + (txzr + (tFl0 + q4_b * tiv6))))));
-            let tkuV = t6EC * tkOf + t6Rh * tptG;
-            let t76G = tpb7 * t5BP + tCaH * tsyu;
-            let tomm = tlcu * tz09 + tbTP * tyZM;
-            let tZO3 = dq3_b * tvqg;
-            let tr2B = dq4_b * tD8b;
-            let t9zr = dq1_b * tONu;
-            let tfes = 0.1 * (taze * tDSG) - 0.5 * (h * tf1B)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tkuV + (topB * t2U3 + tuLb * t4XZ) + (tkuV + dq3_b * twe9)
-                                - (t76G + (tx13 * tuqx + t4Y2 * t2qe)
-                                    + (t76G + dq4_b * taX0))
-                                + (tomm + (tLNT * tgHw + tk9E * tmtu)
-                                    + (tomm + dq1_b * t6H1)))
-                            + 0.5
-                                * (t6Rh * tJbn + toBl * tkOf + tZO3 + (tZO3 + q3_b * tiv6)
-                                    - (tCaH * thkD + tDuZ * t5BP + tr2B
-                                        + (tr2B + (tEQE + q4_b * tjBh)))
-                                    + (tbTP * tI3W + t1zH * tz09 + t9zr
-                                        + (t9zr + q1_b * tVml)))));
-            let t2P5 = tlcu * t5BP + tCaH * tyZM;
-            let tClg = t6EC * tf1B + t5fn * tptG;
-            let t5I5 = tpb7 * tz09 + tbTP * tsyu;
-            let twc8 = dq4_b * tONu;
-            let tQLH = dq2_b * tvqg;
-            let thUo = dq1_b * tD8b;
-            let t8Tg = 0.1 * (taze * t4XZ) - 0.5 * (h * tkOf)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t2P5 + (tx13 * tgHw + tk9E * t2qe) + (t2P5 + dq4_b * t6H1)
-                                - (tClg + (tU4S * t2U3 + tuLb * tDSG)
-                                    + (tClg + dq2_b * twe9))
-                                + (t5I5 + (tLNT * tuqx + t4Y2 * tmtu)
-                                    + (t5I5 + dq1_b * taX0)))
-                            + 0.5
-                                * (tCaH * tI3W + t1zH * t5BP + twc8
-                                    + (twc8 + (tzlg + q4_b * tVml))
-                                    - (t5fn * tJbn + toBl * tf1B + tQLH + (tQLH + q2_b * tiv6))
-                                    + (tbTP * thkD + tDuZ * tz09 + thUo
-                                        + (thUo + q1_b * tjBh)))));
-            let twEG = tpb7 * tf1B + t5fn * tsyu;
-            let tQPF = tlcu * tkOf + t6Rh * tyZM;
-            let tcex = t6EC * tz09 + tbTP * tptG;
-            let tPqG = dq2_b * tD8b;
-            let tqC3 = dq3_b * tONu;
-            let teHN = dq1_b * tvqg;
-            let txKz = 0.1 * (taze * t2qe) - 0.5 * (h * t5BP)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (twEG + (tU4S * tuqx + t4Y2 * tDSG) + (twEG + dq2_b * taX0)
-                                - (tQPF + (topB * tgHw + tk9E * t4XZ)
-                                    + (tQPF + dq3_b * t6H1))
-                                + (tcex + (tLNT * t2U3 + tuLb * tmtu)
-                                    + (tcex + dq1_b * twe9)))
-                            + 0.5
-                                * (t5fn * thkD + tDuZ * tf1B + tPqG + (tPqG + q2_b * tjBh)
-                                    - (t6Rh * tI3W + t1zH * tkOf + tqC3 + (tqC3 + q3_b * tVml))
-                                    + (tbTP * tJbn + toBl * tz09 + teHN
-                                        + (teHN + q1_b * tiv6)))));
-            let tb3p = tlcu * tPAg + t5fn * tiFw;
-            let tP37 = tU4S * tfk3;
-            let tgVj = dq2_b * tDHk;
-            let tyvt = t5fn + dq1_b * tPAg;
-            let tOm4 = tgVj + tyvt;
-            let tm6Z = dq4_b * tTB7;
-            let tktd = dq3_b * trYJ;
-            let t5fW = tm6Z + tktd;
-            let tF92 = t15p + tWUz * tYTB;
-            let tDwX = tcLP
-                * (2.0
-                    * (tOm4 + (tyvt + q1_b * ttJb) - (tOm4 + (tgVj + q2_b * tpQo))
-                        + (t5fW + (tm6Z + q4_b * tf9a)) - (t5fW + (tktd + q3_b * tHLh))))
-                - tF92 - (tF92 + (tTeX * tl5O - tVQ6));
-            let tw94 = tpb7 * tTB7 + t6Rh * tz99;
-            let tX4Z = topB * tRgH;
-            let tF4A = dq3_b * tDHk;
-            let tqdX = t6Rh + dq1_b * tTB7;
-            let tOlb = tF4A + tqdX;
-            let tVxo = dq4_b * tPAg;
-            let t3lV = dq2_b * trYJ;
-            let t9WF = tVxo + t3lV;
-            let taYa = tFqY + tWUz * ttzM;
-            let tcBc = tcLP
-                * (2.0
-                    * (-(tOlb + (tF4A + q3_b * tpQo)) - (t9WF + (tVxo + q4_b * ttJb))
-                        + (tOlb + (tqdX + q1_b * tf9a)) + (t9WF + (t3lV + q2_b * tHLh))))
-                - taYa - (taYa + (tt11 * tl5O - t7qL));
-            let tlUo = t6EC * trYJ + tCaH * t3nP;
-            let tVex = tx13 * t93W;
-            let tZ4A = dq3_b * tPAg;
-            let t3I7 = dq2_b * tTB7;
-            let tHP2 = tZ4A + t3I7;
-            let tvOQ = dq4_b * tDHk;
-            let tcBN = tCaH + dq1_b * trYJ;
-            let tyVv = tvOQ + tcBN;
-            let tD7B = ty7A + tWUz * t7pu;
-            let tpko = tcLP
-                * (2.0
-                    * (tHP2 + (tZ4A + q3_b * ttJb) - (tyVv + (tvOQ + q4_b * tpQo))
-                        - (tHP2 + (t3I7 + q2_b * tf9a)) + (tyVv + (tcBN + q1_b * tHLh))))
-                - tD7B - (tD7B + (tIix * tl5O - tdWL));
-            let tqxd = dq2_b * t777;
-            let t9M4 = tM3J + tFDB;
-            let tTgF = tWXv + tQOs;
-            let tXfH = tk2k + tsh7;
-            let tS0z = tugf * t3nP + t6EC * tbjU;
-            let tV0w = B * tcBc;
-            let t8TV = tFeH * t93W;
-            let t3gi = tQc9 * tz99 + tpb7 * tsnj;
-            let tSTZ = C * tpko;
-            let tvSW = twbz * tRgH;
-            let t9oT = (tcLP
-                * (tHmo + (tHmo + n1_b * (2.0 * (t9M4 - tTgF)))
-                    + (n2_b * (tItK + tWiA - tQBT) - taOq - taOq)
-                    + (n3_b * (2.0 * (tqEV + tcHX)) - tK2u - tK2u)) - tXfH
-                - (tXfH + tHi0 * tl5O)
-                + (tS0z + (tVj9 * tpko - t7n5 * t4H7) + (tS0z + (tuLb * tV0w - t8TV))
-                    - (t3gi + (teqK * tcBc - tbDm * tYsS)
-                        + (t3gi + (t4Y2 * tSTZ - tvSW))))) * t3lw;
-            let tVkx = dq3_b * tBCB;
-            let ttmh = tQc9 * tiFw + tlcu * tsnj;
-            let tsF2 = twbz * tfk3;
-            let tBJN = tWMe * t3nP + t6EC * tRoF;
-            let tYc8 = A * tDwX;
-            let tGX2 = tqQj * t93W;
-            let tgtJ = t0g8 + t8tL;
-            let tZ2s = (ttmh + (teqK * tDwX - tcdZ * tYsS)
-                + (ttmh + (tk9E * tSTZ - tsF2))
-                - (tBJN + (txLV * tpko - t7n5 * t6Wq) + (tBJN + (tuLb * tYc8 - tGX2)))
-                - (tcLP
-                    * (n1_b * (t3xa - tItK - tQBT) - th0x - th0x
-                        + (n2_b * (2.0 * (t9M4 + tTgF)) - tmLz - tmLz)
-                        + (tedg + (tedg + n3_b * (2.0 * (t04E - tGvO))))) - tgtJ
-                    - (tgtJ + tEdq * tl5O))) * tMYA;
-            let tsVO = dq4_b * tiMJ;
-            let tuaT = tWMe * tz99 + tpb7 * tRoF;
-            let tI1M = tqQj * tRgH;
-            let tnjp = tugf * tiFw + tlcu * tbjU;
-            let tTtJ = tFeH * tfk3;
-            let tyuO = (tuaT + (txLV * tcBc - tbDm * t6Wq)
-                + (tuaT + (t4Y2 * tYc8 - tI1M))
-                - (tnjp + (tVj9 * tDwX - tcdZ * t4H7) + (tnjp + (tk9E * tV0w - tTtJ))))
-                * twu4;
-            let t60A = 1.0 - 0.5 * (h * tDHk) - 0.1 * (taze * (tHJd + trCF))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tb3p + (tk9E * ttJb - tP37) + (tb3p + dq2_b * tDwX)
-                                + (tw94 + (t4Y2 * tf9a - tX4Z) + (tw94 + dq3_b * tcBc))
-                                + (tlUo + (tuLb * tHLh - tVex) + (tlUo + dq4_b * tpko))))
-                            - 0.5
-                                * (t5fn * tpKq + t1zH * tPAg + tqxd + (tqxd + q2_b * t9oT)
-                                    + (t6Rh * tHOM + tDuZ * tTB7 + tVkx + (tVkx + q3_b * tZ2s))
-                                    + (tCaH * tb5K + toBl * trYJ + tsVO
-                                        + (tsVO + q4_b * tyuO)))));
-            let tuS9 = t6EC * tTB7 + t6Rh * t3nP;
-            let ttG7 = topB * t93W;
-            let tHtb = tpb7 * trYJ + tCaH * tz99;
-            let tpfQ = tx13 * tRgH;
-            let tcJF = tlcu * tDHk + tbTP * tiFw;
-            let tc1Z = tLNT * tfk3;
-            let tuBC = dq3_b * tiMJ;
-            let txZe = dq4_b * tBCB;
-            let tReC = tVUQ + dq1_b * t777;
-            let t1nN = 0.1 * (taze * ttJb) - 0.5 * (h * tPAg)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tuS9 + (tuLb * tf9a - ttG7) + (tuS9 + dq3_b * tpko)
-                                - (tHtb + (t4Y2 * tHLh - tpfQ) + (tHtb + dq4_b * tcBc))
-                                + (tcJF + (tk9E * tpQo - tc1Z)
-                                    + (tcJF + (tcdZ + dq1_b * tDwX))))
-                            + 0.5
-                                * (t6Rh * tb5K + toBl * tTB7 + tuBC + (tuBC + q3_b * tyuO)
-                                    - (tCaH * tHOM + tDuZ * trYJ + txZe + (txZe + q4_b * tZ2s))
-                                    + (tbTP * tpKq + t1zH * tDHk + tReC
-                                        + (tReC + q1_b * t9oT)))));
-            let tAoV = tlcu * trYJ + tCaH * tiFw;
-            let tcb3 = tx13 * tfk3;
-            let t28P = t6EC * tPAg + t5fn * t3nP;
-            let tIJV = tU4S * t93W;
-            let thOq = tpb7 * tDHk + tbTP * tz99;
-            let tj8D = tLNT * tRgH;
-            let tvBg = dq4_b * t777;
-            let t5JI = dq2_b * tiMJ;
-            let tu7D = t8Vq + dq1_b * tBCB;
-            let taJU = 0.1 * (taze * tf9a) - 0.5 * (h * tTB7)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tAoV + (tk9E * tHLh - tcb3) + (tAoV + dq4_b * tDwX)
-                                - (t28P + (tuLb * ttJb - tIJV) + (t28P + dq2_b * tpko))
-                                + (thOq + (t4Y2 * tpQo - tj8D)
-                                    + (thOq + (tbDm + dq1_b * tcBc))))
-                            + 0.5
-                                * (tCaH * tpKq + t1zH * trYJ + tvBg + (tvBg + q4_b * t9oT)
-                                    - (t5fn * tb5K + toBl * tPAg + t5JI + (t5JI + q2_b * tyuO))
-                                    + (tbTP * tHOM + tDuZ * tDHk + tu7D
-                                        + (tu7D + q1_b * tZ2s)))));
-            let tpIj = tpb7 * tPAg + t5fn * tz99;
-            let tqVz = tU4S * tRgH;
-            let tqgH = tlcu * tTB7 + t6Rh * tiFw;
-            let tC6F = topB * tfk3;
-            let tPy0 = t6EC * tDHk + tbTP * t3nP;
-            let tX34 = tLNT * t93W;
-            let teAD = dq2_b * tBCB;
-            let tzqd = dq3_b * t777;
-            let tvMY = ttwA + dq1_b * tiMJ;
-            let tdvm = 0.1 * (taze * tHLh) - 0.5 * (h * trYJ)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tpIj + (t4Y2 * ttJb - tqVz) + (tpIj + dq2_b * tcBc)
-                                - (tqgH + (tk9E * tf9a - tC6F) + (tqgH + dq3_b * tDwX))
-                                + (tPy0 + (tuLb * tpQo - tX34)
-                                    + (tPy0 + (t7n5 + dq1_b * tpko))))
-                            + 0.5
-                                * (t5fn * tHOM + tDuZ * tPAg + teAD + (teAD + q2_b * tZ2s)
-                                    - (t6Rh * tpKq + t1zH * tTB7 + tzqd + (tzqd + q3_b * t9oT))
-                                    + (tbTP * tb5K + toBl * tDHk + tvMY
-                                        + (tvMY + q1_b * tyuO)))));
-            let ttkw = tlcu * tZzv + t5fn * tE2r;
-            let tj2V = tU4S * tFri;
-            let tqKG = tbTP + dq2_b * tJdW;
-            let t8KT = dq1_b * tZzv;
-            let tfVF = tqKG + t8KT;
-            let tuSY = dq4_b * tpMh;
-            let tvkD = dq3_b * t73W;
-            let tZnd = tuSY + tvkD;
-            let teiG = tttd + tWUz * tO77;
-            let tpQx = tcLP
-                * (2.0
-                    * (tfVF + (t8KT + q1_b * tfDn) - (tfVF + (tqKG + q2_b * tfLo))
-                        + (tZnd + (tuSY + q4_b * tTyo)) - (tZnd + (tvkD + q3_b * t86F))))
-                - teiG - (teiG + (ttAS + tTeX * tgo6));
-            let tcrH = tpb7 * tpMh + t6Rh * tIc6;
-            let t55S = dq3_b * tJdW;
-            let tXbc = dq1_b * tpMh;
-            let tAjN = t55S + tXbc;
-            let tBxN = dq4_b * tZzv;
-            let t36u = tCaH + dq2_b * t73W;
-            let tvXR = tBxN + t36u;
-            let tNF0 = ttYH + tWUz * tVeV;
-            let tJUy = tcLP
-                * (2.0
-                    * (-(tAjN + (t55S + q3_b * tfLo)) - (tvXR + (tBxN + q4_b * tfDn))
-                        + (tAjN + (tXbc + q1_b * tTyo)) + (tvXR + (t36u + q2_b * t86F))))
-                - tNF0 - (tNF0 + (tt11 * tgo6 - tdWL));
-            let tKt1 = t6EC * t73W + tCaH * t1iu;
-            let tbn3 = dq3_b * tZzv;
-            let t2tQ = t6Rh + dq2_b * tpMh;
-            let taYr = tbn3 + t2tQ;
-            let tliE = dq4_b * tJdW;
-            let tkF8 = dq1_b * t73W;
-            let t48q = tliE + tkF8;
-            let tUSI = tCxq + tWUz * tJOG;
-            let tAUK = tcLP
-                * (2.0
-                    * (taYr + (tbn3 + q3_b * tfDn) - (t48q + (tliE + q4_b * tfLo))
-                        - (taYr + (t2tQ + q2_b * tTyo)) + (t48q + (tkF8 + q1_b * t86F))))
-                - tUSI - (tUSI + (t7qL + tIix * tgo6));
-            let tbk3 = tVUQ + dq2_b * twN6;
-            let tDzT = tpFp + tv0a;
-            let tvH3 = tK3O + tj89;
-            let tDYn = t8uN + tAwk;
-            let tX7s = tugf * t1iu + t6EC * t0iu;
-            let tFf2 = B * tJUy;
-            let tMQn = tFeH * tRgH;
-            let tVfi = tQc9 * tIc6 + tpb7 * tRrL;
-            let tvvK = C * tAUK;
-            let tjNs = twbz * t93W;
-            let tqA5 = (tcLP
-                * (n1_b * (2.0 * (tDzT - tvH3)) - tRaF - tRaF
-                    + (tvyF + (tvyF + n2_b * (tO0z + twS1 - tuON)))
-                    + (n3_b * (2.0 * (tXBs + tItI)) - tElW - tElW)) - tDYn
-                - (tDYn + tHi0 * tgo6)
-                + (tX7s + (tVj9 * tAUK - t7n5 * t6fR) + (tX7s + (tMQn + tuLb * tFf2))
-                    - (tVfi + (tbDm * tmwL + teqK * tJUy)
-                        + (tVfi + (t4Y2 * tvvK - tjNs))))) * t3lw;
-            let tNQn = dq3_b * t6Os;
-            let t8EC = tQc9 * tE2r + tlcu * tRrL;
-            let tCH2 = twbz * tFri;
-            let tmKH = tWMe * t1iu + t6EC * tJph;
-            let takt = A * tpQx;
-            let tScW = tGt8 + tPJ3;
-            let tSuw = (t8EC + (tcdZ * tmwL + teqK * tpQx)
-                + (t8EC + (tCH2 + tk9E * tvvK))
-                - (tmKH + (t7n5 * twid + txLV * tAUK) + (tmKH + (tI1M + tuLb * takt)))
-                - (tcLP
-                    * (n1_b * (tHso - tO0z - tuON) - tir4 - tir4
-                        + (n2_b * (2.0 * (tDzT + tvH3)) - tuoP - tuoP)
-                        + (n3_b * (2.0 * (tqm6 - tbyU)) - tENP - tENP)) - tScW
-                    - (tScW + tEdq * tgo6))) * tMYA;
-            let tVfS = dq4_b * tU1C;
-            let tkhd = tWMe * tIc6 + tpb7 * tJph;
-            let t2SW = tugf * tE2r + tlcu * t0iu;
-            let tNJn = tFeH * tFri;
-            let tLcn = (tkhd + (tbDm * twid + txLV * tJUy)
-                + (tkhd + (t4Y2 * takt - tGX2))
-                - (t2SW + (tVj9 * tpQx - tcdZ * t6fR) + (t2SW + (tNJn + tk9E * tFf2))))
-                * twu4;
-            let tJIU = -(0.5 * (h * tJdW)) - 0.1 * (taze * (taVW + tdvP))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (ttkw + (tj2V + tk9E * tfDn)
-                                + (ttkw + (tcdZ + dq2_b * tpQx))
-                                + (tcrH + (t4Y2 * tTyo - ttG7) + (tcrH + dq3_b * tJUy))
-                                + (tKt1 + (tpfQ + tuLb * t86F) + (tKt1 + dq4_b * tAUK))))
-                            - 0.5
-                                * (t5fn * tBdF + t1zH * tZzv + tbk3 + (tbk3 + q2_b * tqA5)
-                                    + (t6Rh * tDSv + tDuZ * tpMh + tNQn + (tNQn + q3_b * tSuw))
-                                    + (tCaH * t9ov + toBl * t73W + tVfS
-                                        + (tVfS + q4_b * tLcn)))));
-            let tZdl = t6EC * tpMh + t6Rh * t1iu;
-            let t0mW = tpb7 * t73W + tCaH * tIc6;
-            let twH1 = tlcu * tJdW + tbTP * tE2r;
-            let togj = tLNT * tFri;
-            let tnno = dq3_b * tU1C;
-            let teVF = dq4_b * t6Os;
-            let thkz = dq1_b * twN6;
-            let tfuZ = 1.0 - 0.5 * (h * tZzv) + 0.1 * (taze * tfDn)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tZdl + (tX4Z + tuLb * tTyo) + (tZdl + dq3_b * tAUK)
-                                - (t0mW + (t4Y2 * t86F - tVex) + (t0mW + dq4_b * tJUy))
-                                + (twH1 + (togj + tk9E * tfLo) + (twH1 + dq1_b * tpQx)))
-                            + 0.5
-                                * (t6Rh * t9ov + toBl * tpMh + tnno + (tnno + q3_b * tLcn)
-                                    - (tCaH * tDSv + tDuZ * t73W + teVF + (teVF + q4_b * tSuw))
-                                    + (tbTP * tBdF + t1zH * tJdW + thkz
-                                        + (thkz + q1_b * tqA5)))));
-            let tf3D = tlcu * t73W + tCaH * tE2r;
-            let tEuR = tx13 * tFri;
-            let tlug = t6EC * tZzv + t5fn * t1iu;
-            let tXaH = tpb7 * tJdW + tbTP * tIc6;
-            let tOgh = dq4_b * twN6;
-            let toeF = ttwA + dq2_b * tU1C;
-            let t2tZ = dq1_b * t6Os;
-            let tXqf = 0.1 * (taze * tTyo) - 0.5 * (h * tpMh)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tf3D + (tEuR + tk9E * t86F) + (tf3D + dq4_b * tpQx)
-                                - (tlug + (tqVz + tuLb * tfDn)
-                                    + (tlug + (t7n5 + dq2_b * tAUK)))
-                                + (tXaH + (t4Y2 * tfLo - tX34) + (tXaH + dq1_b * tJUy)))
-                            + 0.5
-                                * (tCaH * tBdF + t1zH * t73W + tOgh + (tOgh + q4_b * tqA5)
-                                    - (t5fn * t9ov + toBl * tZzv + toeF + (toeF + q2_b * tLcn))
-                                    + (tbTP * tDSv + tDuZ * tJdW + t2tZ
-                                        + (t2tZ + q1_b * tSuw)))));
-            let tRbI = tpb7 * tZzv + t5fn * tIc6;
-            let t10M = tlcu * tpMh + t6Rh * tE2r;
-            let tgeG = topB * tFri;
-            let tgvC = t6EC * tJdW + tbTP * t1iu;
-            let tlPf = t8Vq + dq2_b * t6Os;
-            let teN9 = dq3_b * twN6;
-            let tO56 = dq1_b * tU1C;
-            let tc1l = 0.1 * (taze * t86F) - 0.5 * (h * t73W)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tRbI + (t4Y2 * tfDn - tIJV)
-                                + (tRbI + (tbDm + dq2_b * tJUy))
-                                - (t10M + (tgeG + tk9E * tTyo) + (t10M + dq3_b * tpQx))
-                                + (tgvC + (tj8D + tuLb * tfLo) + (tgvC + dq1_b * tAUK)))
-                            + 0.5
-                                * (t5fn * tDSv + tDuZ * tZzv + tlPf + (tlPf + q2_b * tSuw)
-                                    - (t6Rh * tBdF + t1zH * tpMh + teN9 + (teN9 + q3_b * tqA5))
-                                    + (tbTP * t9ov + toBl * tJdW + tO56
-                                        + (tO56 + q1_b * tLcn)))));
-            let tpQs = tlcu * tf07 + t5fn * tLkS;
-            let twEe = dq2_b * txSJ;
-            let t2sq = dq1_b * tf07;
-            let tyys = twEe + t2sq;
-            let tmWu = dq4_b * tc7O;
-            let ttgt = tCaH + dq3_b * tzRt;
-            let tSci = tmWu + ttgt;
-            let tDqS = tMNK + tWUz * t3o2;
-            let tsAU = tcLP
-                * (2.0
-                    * (tyys + (t2sq + q1_b * t1NR) - (tyys + (twEe + q2_b * tsFn))
-                        + (tSci + (tmWu + q4_b * t54x)) - (tSci + (ttgt + q3_b * tvuP))))
-                - tDqS - (tDqS + (tdWL + tTeX * tpxU));
-            let tcYJ = tpb7 * tc7O + t6Rh * tdow;
-            let tc6K = tbTP + dq3_b * txSJ;
-            let tRkJ = dq1_b * tc7O;
-            let twJE = tc6K + tRkJ;
-            let tleR = dq4_b * tf07;
-            let tkvd = dq2_b * tzRt;
-            let tnP9 = tleR + tkvd;
-            let tqQ5 = tIyE + tWUz * tpkd;
-            let twBp = tcLP
-                * (2.0
-                    * (-(twJE + (tc6K + q3_b * tsFn)) - (tnP9 + (tleR + q4_b * t1NR))
-                        + (twJE + (tRkJ + q1_b * t54x)) + (tnP9 + (tkvd + q2_b * tvuP))))
-                - tqQ5 - (tqQ5 + (ttAS + tt11 * tpxU));
-            let t78L = t6EC * tzRt + tCaH * tPPQ;
-            let tspd = t5fn + dq3_b * tf07;
-            let t3qi = dq2_b * tc7O;
-            let t2H3 = tspd + t3qi;
-            let tv7E = dq4_b * txSJ;
-            let tMIw = dq1_b * tzRt;
-            let tOMZ = tv7E + tMIw;
-            let tuux = tDJC + tWUz * tRP0;
-            let txt1 = tcLP
-                * (2.0
-                    * (t2H3 + (tspd + q3_b * t1NR) - (tOMZ + (tv7E + q4_b * tsFn))
-                        - (t2H3 + (t3qi + q2_b * t54x)) + (tOMZ + (tMIw + q1_b * tvuP))))
-                - tuux - (tuux + (tIix * tpxU - tVQ6));
-            let tecD = dq2_b * tli0;
-            let th0b = tDxp + tW3p;
-            let tAjR = tet9 + thSg;
-            let t2Ke = tBiM + tcO1;
-            let tM3x = tugf * tPPQ + t6EC * tYXX;
-            let taqz = B * twBp;
-            let tJ2y = tQc9 * tdow + tpb7 * tgkw;
-            let tRGd = C * txt1;
-            let t3gW = (tcLP
-                * (n1_b * (2.0 * (th0b - tAjR)) - tL2r - tL2r
-                    + (n2_b * (tKGa + t5E3 - tC8x) - t2Se - t2Se)
-                    + (n3_b * (2.0 * (tk38 + tE1s)) - tENP - tENP)) - t2Ke
-                - (t2Ke + tHi0 * tpxU)
-                + (tM3x + (t7n5 * tb3D + tVj9 * txt1) + (tM3x + (tuLb * taqz - tTtJ))
-                    - (tJ2y + (teqK * twBp - tbDm * thD2)
-                        + (tJ2y + (tCH2 + t4Y2 * tRGd))))) * t3lw;
-            let tTJB = t8Vq + dq3_b * tO1A;
-            let tmIN = tQc9 * tLkS + tlcu * tgkw;
-            let t4sj = tWMe * tPPQ + t6EC * tto4;
-            let trl4 = A * tsAU;
-            let tjqD = tqQj * tfk3;
-            let t6Ph = tjlg + txHp;
-            let tdQH = (tmIN + (teqK * tsAU - tcdZ * thD2)
-                + (tmIN + (tjNs + tk9E * tRGd))
-                - (t4sj + (t7n5 * tHHx + txLV * txt1) + (t4sj + (tuLb * trl4 - tjqD)))
-                - (tcLP
-                    * (txiu + (txiu + n1_b * (tUdN - tKGa - tC8x))
-                        + (n2_b * (2.0 * (th0b + tAjR)) - tkKk - tkKk)
-                        + (tElW + (tElW + n3_b * (2.0 * (tzbJ - tPj2))))) - t6Ph
-                    - (t6Ph + tEdq * tpxU))) * tMYA;
-            let tkWg = dq4_b * tuHS;
-            let tSWy = tWMe * tdow + tpb7 * tto4;
-            let tFM6 = tqQj * tFri;
-            let tBDa = tugf * tLkS + tlcu * tYXX;
-            let toWz = (tSWy + (tbDm * tHHx + txLV * twBp)
-                + (tSWy + (tFM6 + t4Y2 * trl4))
-                - (tBDa + (tcdZ * tb3D + tVj9 * tsAU) + (tBDa + (t8TV + tk9E * taqz))))
-                * twu4;
-            let tWOm = -(0.5 * (h * txSJ)) - 0.1 * (taze * (tYxk + t3yD))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tpQs + (tIJV + tk9E * t1NR) + (tpQs + dq2_b * tsAU)
-                                + (tcYJ + (tgeG + t4Y2 * t54x)
-                                    + (tcYJ + (tbDm + dq3_b * twBp)))
-                                + (t78L + (tuLb * tvuP - tcb3) + (t78L + dq4_b * txt1))))
-                            - 0.5
-                                * (t5fn * tjwm + t1zH * tf07 + tecD + (tecD + q2_b * t3gW)
-                                    + (t6Rh * tGlB + tDuZ * tc7O + tTJB + (tTJB + q3_b * tdQH))
-                                    + (tCaH * tcUd + toBl * tzRt + tkWg
-                                        + (tkWg + q4_b * toWz)))));
-            let tNOj = t6EC * tc7O + t6Rh * tPPQ;
-            let tCD7 = tpb7 * tzRt + tCaH * tdow;
-            let tSCr = tlcu * txSJ + tbTP * tLkS;
-            let tknH = ttwA + dq3_b * tuHS;
-            let tWhr = dq4_b * tO1A;
-            let tSbp = dq1_b * tli0;
-            let t3LS = 0.1 * (taze * t1NR) - 0.5 * (h * tf07)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tNOj + (tuLb * t54x - tC6F)
-                                + (tNOj + (t7n5 + dq3_b * txt1))
-                                - (tCD7 + (tEuR + t4Y2 * tvuP) + (tCD7 + dq4_b * twBp))
-                                + (tSCr + (tX34 + tk9E * tsFn) + (tSCr + dq1_b * tsAU)))
-                            + 0.5
-                                * (t6Rh * tcUd + toBl * tc7O + tknH + (tknH + q3_b * toWz)
-                                    - (tCaH * tGlB + tDuZ * tzRt + tWhr + (tWhr + q4_b * tdQH))
-                                    + (tbTP * tjwm + t1zH * txSJ + tSbp
-                                        + (tSbp + q1_b * t3gW)))));
-            let tlgP = tlcu * tzRt + tCaH * tLkS;
-            let tqnM = t6EC * tf07 + t5fn * tPPQ;
-            let tInk = tpb7 * txSJ + tbTP * tdow;
-            let tRtF = dq4_b * tli0;
-            let tzZA = dq2_b * tuHS;
-            let t7CG = dq1_b * tO1A;
-            let trZN = 1.0 - 0.5 * (h * tc7O) + 0.1 * (taze * t54x)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tlgP + (tVex + tk9E * tvuP) + (tlgP + dq4_b * tsAU)
-                                - (tqnM + (tuLb * t1NR - tP37) + (tqnM + dq2_b * txt1))
-                                + (tInk + (togj + t4Y2 * tsFn) + (tInk + dq1_b * twBp)))
-                            + 0.5
-                                * (tCaH * tjwm + t1zH * tzRt + tRtF + (tRtF + q4_b * t3gW)
-                                    - (t5fn * tcUd + toBl * tf07 + tzZA + (tzZA + q2_b * toWz))
-                                    + (tbTP * tGlB + tDuZ * txSJ + t7CG
-                                        + (t7CG + q1_b * tdQH)))));
-            let t3iL = tpb7 * tf07 + t5fn * tdow;
-            let tKdL = tlcu * tc7O + t6Rh * tLkS;
-            let tMjx = t6EC * txSJ + tbTP * tPPQ;
-            let tn78 = dq2_b * tO1A;
-            let tyQy = tVUQ + dq3_b * tli0;
-            let tbMV = dq1_b * tuHS;
-            let t2PN = 0.1 * (taze * tvuP) - 0.5 * (h * tzRt)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t3iL + (tj2V + t4Y2 * t1NR) + (t3iL + dq2_b * twBp)
-                                - (tKdL + (ttG7 + tk9E * t54x)
-                                    + (tKdL + (tcdZ + dq3_b * tsAU)))
-                                + (tMjx + (tuLb * tsFn - tc1Z) + (tMjx + dq1_b * txt1)))
-                            + 0.5
-                                * (t5fn * tGlB + tDuZ * tf07 + tn78 + (tn78 + q2_b * tdQH)
-                                    - (t6Rh * tjwm + t1zH * tc7O + tyQy + (tyQy + q3_b * t3gW))
-                                    + (tbTP * tcUd + toBl * txSJ + tbMV
-                                        + (tbMV + q1_b * toWz)))));
-            let tHNT = tlcu * tBTr + t5fn * t39e;
-            let tGD3 = dq2_b * tKMZ;
-            let tUSa = dq1_b * tBTr;
-            let tI2h = tGD3 + tUSa;
-            let tYG3 = t6Rh + dq4_b * tTdy;
-            let tzU6 = dq3_b * t0gZ;
-            let t7JC = tYG3 + tzU6;
-            let tO4j = t8VC + tWUz * tcqQ;
-            let tZlc = tcLP
-                * (2.0
-                    * (tI2h + (tUSa + q1_b * tU0H) - (tI2h + (tGD3 + q2_b * tDvn))
-                        + (t7JC + (tYG3 + q4_b * tDFw)) - (t7JC + (tzU6 + q3_b * tivU))))
-                - tO4j - (tO4j + (tTeX * tXre - t7qL));
-            let taPg = tpb7 * tTdy + t6Rh * tOnj;
-            let tHYr = dq3_b * tKMZ;
-            let tT87 = dq1_b * tTdy;
-            let tmG7 = tHYr + tT87;
-            let t3MS = t5fn + dq4_b * tBTr;
-            let tIkj = dq2_b * t0gZ;
-            let t2rI = t3MS + tIkj;
-            let tXS4 = tiVu + tWUz * t8QV;
-            let tnDg = tcLP
-                * (2.0
-                    * (-(tmG7 + (tHYr + q3_b * tDvn)) - (t2rI + (t3MS + q4_b * tU0H))
-                        + (tmG7 + (tT87 + q1_b * tDFw)) + (t2rI + (tIkj + q2_b * tivU))))
-                - tXS4 - (tXS4 + (tVQ6 + tt11 * tXre));
-            let tHpk = t6EC * t0gZ + tCaH * tUz0;
-            let tNGZ = dq3_b * tBTr;
-            let tZOC = dq2_b * tTdy;
-            let tVt5 = tNGZ + tZOC;
-            let tI9I = tbTP + dq4_b * tKMZ;
-            let t2KH = dq1_b * t0gZ;
-            let toHG = tI9I + t2KH;
-            let t2rJ = tbpr + tWUz * tfRZ;
-            let tZL2 = tcLP
-                * (2.0
-                    * (tVt5 + (tNGZ + q3_b * tU0H) - (toHG + (tI9I + q4_b * tDvn))
-                        - (tVt5 + (tZOC + q2_b * tDFw)) + (toHG + (t2KH + q1_b * tivU))))
-                - t2rJ - (t2rJ + (ttAS + tIix * tXre));
-            let tyrg = dq2_b * tq2B;
-            let t3KO = tC2J + t1W9;
-            let tmAF = tpUB + tOqK;
-            let tfie = tlEp + t1Cm;
-            let tFUS = tugf * tUz0 + t6EC * tZsn;
-            let tiUz = B * tnDg;
-            let tqwi = tQc9 * tOnj + tpb7 * txaY;
-            let tKgP = C * tZL2;
-            let tV33 = (tcLP
-                * (tVxK + (tVxK + n1_b * (2.0 * (t3KO - tmAF)))
-                    + (t5hw + (t5hw + n2_b * (tozi + tByG - tmWx)))
-                    + (n3_b * (2.0 * (thWU + tanm)) - tedg - tedg)) - tfie
-                - (tfie + tHi0 * tXre)
-                + (tFUS + (t7n5 * td1A + tVj9 * tZL2) + (tFUS + (tNJn + tuLb * tiUz))
-                    - (tqwi + (tbDm * thGh + teqK * tnDg)
-                        + (tqwi + (tsF2 + t4Y2 * tKgP))))) * t3lw;
-            let tzDK = dq3_b * tb91;
-            let tsOo = tQc9 * t39e + tlcu * txaY;
-            let tNZ4 = tWMe * tUz0 + t6EC * tXSs;
-            let tShU = A * tZlc;
-            let tFBz = tJa8 + trEq;
-            let tDIg = (tsOo + (tcdZ * thGh + teqK * tZlc)
-                + (tsOo + (tk9E * tKgP - tvSW))
-                - (tNZ4 + (txLV * tZL2 - t7n5 * txpz) + (tNZ4 + (tFM6 + tuLb * tShU)))
-                - (tcLP
-                    * (tgO0 + (tgO0 + n1_b * (tS6q - tozi - tmWx))
-                        + (n2_b * (2.0 * (t3KO + tmAF)) - twWP - twWP)
-                        + (n3_b * (2.0 * (tHQQ - tyLY)) - tK2u - tK2u)) - tFBz
-                    - (tFBz + tEdq * tXre))) * tMYA;
-            let tw45 = ttwA + dq4_b * thEl;
-            let tv0p = tWMe * tOnj + tpb7 * tXSs;
-            let tWHM = tugf * t39e + tlcu * tZsn;
-            let t9nO = (tv0p + (txLV * tnDg - tbDm * txpz)
-                + (tv0p + (tjqD + t4Y2 * tShU))
-                - (tWHM + (tcdZ * td1A + tVj9 * tZlc) + (tWHM + (tk9E * tiUz - tMQn))))
-                * twu4;
-            let tgt7 = -(0.5 * (h * tKMZ)) - 0.1 * (taze * (tw2R + tbQK))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tHNT + (tk9E * tU0H - tqVz) + (tHNT + dq2_b * tZlc)
-                                + (taPg + (tC6F + t4Y2 * tDFw) + (taPg + dq3_b * tnDg))
-                                + (tHpk + (tEuR + tuLb * tivU)
-                                    + (tHpk + (t7n5 + dq4_b * tZL2)))))
-                            - 0.5
-                                * (t5fn * ty79 + t1zH * tBTr + tyrg + (tyrg + q2_b * tV33)
-                                    + (t6Rh * tuxW + tDuZ * tTdy + tzDK + (tzDK + q3_b * tDIg))
-                                    + (tCaH * t2DK + toBl * t0gZ + tw45
-                                        + (tw45 + q4_b * t9nO)))));
-            let tkil = t6EC * tTdy + t6Rh * tUz0;
-            let tN7F = tpb7 * t0gZ + tCaH * tOnj;
-            let tZiz = tlcu * tKMZ + tbTP * t39e;
-            let teic = dq3_b * thEl;
-            let tDcg = t8Vq + dq4_b * tb91;
-            let tYdB = dq1_b * tq2B;
-            let tQSF = 0.1 * (taze * tU0H) - 0.5 * (h * tBTr)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tkil + (tgeG + tuLb * tDFw) + (tkil + dq3_b * tZL2)
-                                - (tN7F + (tcb3 + t4Y2 * tivU)
-                                    + (tN7F + (tbDm + dq4_b * tnDg)))
-                                + (tZiz + (tk9E * tDvn - tj8D) + (tZiz + dq1_b * tZlc)))
-                            + 0.5
-                                * (t6Rh * t2DK + toBl * tTdy + teic + (teic + q3_b * t9nO)
-                                    - (tCaH * tuxW + tDuZ * t0gZ + tDcg + (tDcg + q4_b * tDIg))
-                                    + (tbTP * ty79 + t1zH * tKMZ + tYdB
-                                        + (tYdB + q1_b * tV33)))));
-            let tnoK = tlcu * t0gZ + tCaH * t39e;
-            let tbIe = t6EC * tBTr + t5fn * tUz0;
-            let tJKm = tpb7 * tKMZ + tbTP * tOnj;
-            let tflX = tVUQ + dq4_b * tq2B;
-            let tvpZ = dq2_b * thEl;
-            let tYo6 = dq1_b * tb91;
-            let tMkg = 0.1 * (taze * tDFw) - 0.5 * (h * tTdy)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tnoK + (tk9E * tivU - tpfQ)
-                                + (tnoK + (tcdZ + dq4_b * tZlc))
-                                - (tbIe + (tj2V + tuLb * tU0H) + (tbIe + dq2_b * tZL2))
-                                + (tJKm + (tc1Z + t4Y2 * tDvn) + (tJKm + dq1_b * tnDg)))
-                            + 0.5
-                                * (tCaH * ty79 + t1zH * t0gZ + tflX + (tflX + q4_b * tV33)
-                                    - (t5fn * t2DK + toBl * tBTr + tvpZ + (tvpZ + q2_b * t9nO))
-                                    + (tbTP * tuxW + tDuZ * tKMZ + tYo6
-                                        + (tYo6 + q1_b * tDIg)))));
-            let tlBr = tpb7 * tBTr + t5fn * tOnj;
-            let tUFb = tlcu * tTdy + t6Rh * t39e;
-            let tRyn = t6EC * tKMZ + tbTP * tUz0;
-            let t0Xj = dq2_b * tb91;
-            let t4Ej = dq3_b * tq2B;
-            let tVTq = dq1_b * thEl;
-            let t5lO = 1.0 - 0.5 * (h * t0gZ) + 0.1 * (taze * tivU)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tlBr + (tP37 + t4Y2 * tU0H) + (tlBr + dq2_b * tnDg)
-                                - (tUFb + (tk9E * tDFw - tX4Z) + (tUFb + dq3_b * tZlc))
-                                + (tRyn + (togj + tuLb * tDvn) + (tRyn + dq1_b * tZL2)))
-                            + 0.5
-                                * (t5fn * tuxW + tDuZ * tBTr + t0Xj + (t0Xj + q2_b * tDIg)
-                                    - (t6Rh * ty79 + t1zH * tTdy + t4Ej + (t4Ej + q3_b * tV33))
-                                    + (tbTP * t2DK + toBl * tKMZ + tVTq
-                                        + (tVTq + q1_b * t9nO)))));
-            let t6TS = tlcu * tefU + t5fn * tiNw;
-            let toWc = dq2_b * t8YG;
-            let tIzs = dq1_b * tefU;
-            let tq6t = tIzs - toWc;
-            let t2Oq = dq4_b * tqJH;
-            let tUKm = dq3_b * tVrs;
-            let tkyP = t2Oq + tUKm;
-            let t8dt = tWUz * tf6w;
-            let tm0t = tcLP
-                * (2.0
-                    * (tq6t + (tIzs + q1_b * tmoB) - (tq6t + (q2_b * tBPV - toWc))
-                        + (tkyP + (t2Oq + q4_b * tDAZ)) - (tkyP + (tUKm + q3_b * tkrg))))
-                - t8dt - (t8dt + tTeX * tngV);
-            let tJ2u = tpb7 * tqJH + t6Rh * tNvP;
-            let tHmL = dq3_b * t8YG;
-            let tpmp = dq1_b * tqJH;
-            let t6AP = tpmp - tHmL;
-            let t3jg = dq4_b * tefU;
-            let tb2h = dq2_b * tVrs;
-            let t9DE = t3jg + tb2h;
-            let tHZX = tWUz * t7yf;
-            let tFF6 = tcLP
-                * (2.0
-                    * (-(t6AP + (q3_b * tBPV - tHmL)) - (t9DE + (t3jg + q4_b * tmoB))
-                        + (t6AP + (tpmp + q1_b * tDAZ)) + (t9DE + (tb2h + q2_b * tkrg))))
-                - tHZX - (tHZX + tt11 * tngV);
-            let tCkL = t6EC * tVrs + tCaH * t4pk;
-            let tJVC = dq3_b * tefU;
-            let tRRF = dq2_b * tqJH;
-            let tUdK = tJVC + tRRF;
-            let tnhX = dq4_b * t8YG;
-            let tRUZ = dq1_b * tVrs;
-            let trhE = tRUZ - tnhX;
-            let tOxi = tWUz * t8bw;
-            let tY7s = tcLP
-                * (2.0
-                    * (tUdK + (tJVC + q3_b * tmoB) - (trhE + (q4_b * tBPV - tnhX))
-                        - (tUdK + (tRRF + q2_b * tDAZ)) + (trhE + (tRUZ + q1_b * tkrg))))
-                - tOxi - (tOxi + tIix * tngV);
-            let tfXF = dq2_b * t6n2;
-            let tP65 = t4U9 + t7sA;
-            let tMdo = tuLc - t0Yz;
-            let tqVg = tWUz * tG3g;
-            let tnd3 = tugf * t4pk + t6EC * tQC0;
-            let tgTv = B * tFF6;
-            let tIjJ = tQc9 * tNvP + tpb7 * tQvC;
-            let tYEV = C * tY7s;
-            let ti70 = (tcLP
-                * (tz4r + n1_b * (2.0 * (tP65 - tMdo)) + n2_b * (tCwg + tzT8 - tCOv)
-                    + n3_b * (2.0 * (t6Dh + tEBO))) - tqVg
-                - (tqVg + (tgnh * t0N3 + tHi0 * tngV))
-                + (tnd3 + tVj9 * tY7s + (tnd3 + tuLb * tgTv)
-                    - (tIjJ + teqK * tFF6 + (tIjJ + t4Y2 * tYEV)))) * t3lw;
-            let tkEX = dq3_b * t724;
-            let tZV0 = tQc9 * tiNw + tlcu * tQvC;
-            let tFcB = tWMe * t4pk + t6EC * taNS;
-            let tt8c = A * tm0t;
-            let tDWx = tWUz * tKlf;
-            let tDyA = (tZV0 + teqK * tm0t + (tZV0 + tk9E * tYEV)
-                - (tFcB + txLV * tY7s + (tFcB + tuLb * tt8c))
-                - (tcLP
-                    * (tyAY + n1_b * (tm0f - tCwg - tCOv) + n2_b * (2.0 * (tP65 + tMdo))
-                        + n3_b * (2.0 * (tMLe - tTBF))) - tDWx
-                    - (tDWx + (tEGu * t0N3 + tEdq * tngV)))) * tMYA;
-            let tGld = dq4_b * tIBQ;
-            let tFJ6 = tWMe * tNvP + tpb7 * taNS;
-            let t8EZ = tugf * tiNw + tlcu * tQC0;
-            let tXDI = (tFJ6 + txLV * tFF6 + (tFJ6 + t4Y2 * tt8c)
-                - (t8EZ + tVj9 * tm0t + (t8EZ + tk9E * tgTv))) * twu4;
-            let td7b = 0.5 * (h * t8YG) - 0.1 * (taze * (tg69 + tyT0))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (t6TS + tk9E * tmoB + (t6TS + dq2_b * tm0t)
-                                + (tJ2u + t4Y2 * tDAZ + (tJ2u + dq3_b * tFF6))
-                                + (tCkL + tuLb * tkrg + (tCkL + dq4_b * tY7s))))
-                            - 0.5
-                                * (t5fn * tWHS + t1zH * tefU + tfXF + (tfXF + q2_b * ti70)
-                                    + (tDuZ * tqJH - t6Rh * t3kw + tkEX + (tkEX + q3_b * tDyA))
-                                    + (toBl * tVrs + tGld + (tGld + q4_b * tXDI)))));
-            let tUbL = t6EC * tqJH + t6Rh * t4pk;
-            let tjBR = tpb7 * tVrs + tCaH * tNvP;
-            let tnmL = tbTP * tiNw - tlcu * t8YG;
-            let t2ut = dq3_b * tIBQ;
-            let t0ze = dq4_b * t724;
-            let tlb1 = dq1_b * t6n2;
-            let tW1I = 0.1 * (taze * tmoB) - 0.5 * (h * tefU)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tUbL + tuLb * tDAZ + (tUbL + dq3_b * tY7s)
-                                - (tjBR + t4Y2 * tkrg + (tjBR + dq4_b * tFF6))
-                                + (tnmL + tk9E * tBPV + (tnmL + dq1_b * tm0t)))
-                            + 0.5
-                                * (toBl * tqJH + t2ut + (t2ut + q3_b * tXDI)
-                                    - (tDuZ * tVrs - tCaH * t3kw + t0ze + (t0ze + q4_b * tDyA))
-                                    + (tbTP * tWHS - t1zH * t8YG + tlb1
-                                        + (tlb1 + q1_b * ti70)))));
-            let tXAc = tlcu * tVrs + tCaH * tiNw;
-            let tYY9 = t6EC * tefU + t5fn * t4pk;
-            let tuiw = tbTP * tNvP - tpb7 * t8YG;
-            let taPn = dq4_b * t6n2;
-            let t3dK = dq2_b * tIBQ;
-            let tJ6p = dq1_b * t724;
-            let tjTz = 0.1 * (taze * tDAZ) - 0.5 * (h * tqJH)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tXAc + tk9E * tkrg + (tXAc + dq4_b * tm0t)
-                                - (tYY9 + tuLb * tmoB + (tYY9 + dq2_b * tY7s))
-                                + (tuiw + t4Y2 * tBPV + (tuiw + dq1_b * tFF6)))
-                            + 0.5
-                                * (tCaH * tWHS + t1zH * tVrs + taPn + (taPn + q4_b * ti70)
-                                    - (toBl * tefU + t3dK + (t3dK + q2_b * tXDI))
-                                    + (-(tbTP * t3kw) - tDuZ * t8YG + tJ6p
-                                        + (tJ6p + q1_b * tDyA)))));
-            let tebj = tpb7 * tefU + t5fn * tNvP;
-            let tlxP = tlcu * tqJH + t6Rh * tiNw;
-            let tbS9 = tbTP * t4pk - t6EC * t8YG;
-            let tVJ3 = dq2_b * t724;
-            let tAVW = dq3_b * t6n2;
-            let tnIR = dq1_b * tIBQ;
-            let tr5g = 0.1 * (taze * tkrg) - 0.5 * (h * tVrs)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tebj + t4Y2 * tmoB + (tebj + dq2_b * tFF6)
-                                - (tlxP + tk9E * tDAZ + (tlxP + dq3_b * tm0t))
-                                + (tbS9 + tuLb * tBPV + (tbS9 + dq1_b * tY7s)))
-                            + 0.5
-                                * (tDuZ * tefU - t5fn * t3kw + tVJ3 + (tVJ3 + q2_b * tDyA)
-                                    - (t6Rh * tWHS + t1zH * tqJH + tAVW + (tAVW + q3_b * ti70))
-                                    + (tnIR - toBl * t8YG + (tnIR + q1_b * tXDI)))));
-            let t9mL = tlcu * tMwl + t5fn * t2k4;
-            let tT50 = dq2_b * tuG2;
-            let t6YZ = dq1_b * tMwl;
-            let t0Eb = t6YZ - tT50;
-            let tnMS = dq4_b * tHRh;
-            let tf6O = dq3_b * tlFq;
-            let tmfD = tnMS + tf6O;
-            let t6DN = tWUz * tWo6;
-            let tkbj = tcLP
-                * (2.0
-                    * (t0Eb + (t6YZ + q1_b * teHv) - (t0Eb + (q2_b * tCC6 - tT50))
-                        + (tmfD + (tnMS + q4_b * tv9L)) - (tmfD + (tf6O + q3_b * tUrp))))
-                - t6DN - (t6DN + tTeX * tIOg);
-            let tU5S = tpb7 * tHRh + t6Rh * ttr9;
-            let t4nj = dq3_b * tuG2;
-            let tsww = dq1_b * tHRh;
-            let tvNP = tsww - t4nj;
-            let th4G = dq4_b * tMwl;
-            let teTU = dq2_b * tlFq;
-            let tn2P = th4G + teTU;
-            let tN06 = tWUz * t25Z;
-            let tEwZ = tcLP
-                * (2.0
-                    * (-(tvNP + (q3_b * tCC6 - t4nj)) - (tn2P + (th4G + q4_b * teHv))
-                        + (tvNP + (tsww + q1_b * tv9L)) + (tn2P + (teTU + q2_b * tUrp))))
-                - tN06 - (tN06 + tt11 * tIOg);
-            let tESi = t6EC * tlFq + tCaH * tqii;
-            let thjV = dq3_b * tMwl;
-            let twD1 = dq2_b * tHRh;
-            let tVrR = thjV + twD1;
-            let tEKx = dq4_b * tuG2;
-            let tgBC = dq1_b * tlFq;
-            let tA1f = tgBC - tEKx;
-            let t4Ym = tWUz * ti57;
-            let trLx = tcLP
-                * (2.0
-                    * (tVrR + (thjV + q3_b * teHv) - (tA1f + (q4_b * tCC6 - tEKx))
-                        - (tVrR + (twD1 + q2_b * tv9L)) + (tA1f + (tgBC + q1_b * tUrp))))
-                - t4Ym - (t4Ym + tIix * tIOg);
-            let tzOB = dq2_b * t9KR;
-            let tHGO = t4S3 + tUhq;
-            let taOF = t7s8 - tBoI;
-            let t6N5 = tWUz * t1oj;
-            let trzA = tugf * tqii + t6EC * tVph;
-            let tgF7 = B * tEwZ;
-            let ts9I = tQc9 * ttr9 + tpb7 * twJ9;
-            let tNAK = C * trLx;
-            let tIiE = (tcLP
-                * (n1_b * (2.0 * (tHGO - taOF)) + (tyMf + n2_b * (tGAx + tyyA - t0VG))
-                    + n3_b * (2.0 * (tXBL + tKbG))) - t6N5
-                - (t6N5 + (tstG * t0N3 + tHi0 * tIOg))
-                + (trzA + tVj9 * trLx + (trzA + tuLb * tgF7)
-                    - (ts9I + teqK * tEwZ + (ts9I + t4Y2 * tNAK)))) * t3lw;
-            let tZbM = dq3_b * tgHa;
-            let thnN = tQc9 * t2k4 + tlcu * twJ9;
-            let tZqx = tWMe * tqii + t6EC * tklG;
-            let tKyE = A * tkbj;
-            let tiYZ = tWUz * tj85;
-            let taGi = (thnN + teqK * tkbj + (thnN + tk9E * tNAK)
-                - (tZqx + txLV * trLx + (tZqx + tuLb * tKyE))
-                - (tcLP
-                    * (n1_b * (t3xr - tGAx - t0VG)
-                        + (tcQd + n2_b * (2.0 * (tHGO + taOF)))
-                        + n3_b * (2.0 * (tNsk - tLUE))) - tiYZ
-                    - (tiYZ + (tpb5 * t0N3 + tEdq * tIOg)))) * tMYA;
-            let tiVy = dq4_b * tMZU;
-            let tTZj = tWMe * ttr9 + tpb7 * tklG;
-            let tyus = tugf * t2k4 + tlcu * tVph;
-            let trWO = (tTZj + txLV * tEwZ + (tTZj + t4Y2 * tKyE)
-                - (tyus + tVj9 * tkbj + (tyus + tk9E * tgF7))) * twu4;
-            let tKoC = 0.5 * (h * tuG2) - 0.1 * (taze * (tnCE + tomg))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (t9mL + tk9E * teHv + (t9mL + dq2_b * tkbj)
-                                + (tU5S + t4Y2 * tv9L + (tU5S + dq3_b * tEwZ))
-                                + (tESi + tuLb * tUrp + (tESi + dq4_b * trLx))))
-                            - 0.5
-                                * (t5fn * tbU2 + t1zH * tMwl + tzOB + (tzOB + q2_b * tIiE)
-                                    + (tDuZ * tHRh - t6Rh * tacl + tZbM + (tZbM + q3_b * taGi))
-                                    + (toBl * tlFq + tiVy + (tiVy + q4_b * trWO)))));
-            let tq8G = t6EC * tHRh + t6Rh * tqii;
-            let tJoQ = tpb7 * tlFq + tCaH * ttr9;
-            let tqQS = tbTP * t2k4 - tlcu * tuG2;
-            let ty27 = dq3_b * tMZU;
-            let t3ZO = dq4_b * tgHa;
-            let tHlB = dq1_b * t9KR;
-            let tckn = 0.1 * (taze * teHv) - 0.5 * (h * tMwl)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tq8G + tuLb * tv9L + (tq8G + dq3_b * trLx)
-                                - (tJoQ + t4Y2 * tUrp + (tJoQ + dq4_b * tEwZ))
-                                + (tqQS + tk9E * tCC6 + (tqQS + dq1_b * tkbj)))
-                            + 0.5
-                                * (toBl * tHRh + ty27 + (ty27 + q3_b * trWO)
-                                    - (tDuZ * tlFq - tCaH * tacl + t3ZO + (t3ZO + q4_b * taGi))
-                                    + (tbTP * tbU2 - t1zH * tuG2 + tHlB
-                                        + (tHlB + q1_b * tIiE)))));
-            let tVd1 = tlcu * tlFq + tCaH * t2k4;
-            let tqbM = t6EC * tMwl + t5fn * tqii;
-            let t7zY = tbTP * ttr9 - tpb7 * tuG2;
-            let tERJ = dq4_b * t9KR;
-            let tDzb = dq2_b * tMZU;
-            let tm6q = dq1_b * tgHa;
-            let tUHQ = 0.1 * (taze * tv9L) - 0.5 * (h * tHRh)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tVd1 + tk9E * tUrp + (tVd1 + dq4_b * tkbj)
-                                - (tqbM + tuLb * teHv + (tqbM + dq2_b * trLx))
-                                + (t7zY + t4Y2 * tCC6 + (t7zY + dq1_b * tEwZ)))
-                            + 0.5
-                                * (tCaH * tbU2 + t1zH * tlFq + tERJ + (tERJ + q4_b * tIiE)
-                                    - (toBl * tMwl + tDzb + (tDzb + q2_b * trWO))
-                                    + (-(tbTP * tacl) - tDuZ * tuG2 + tm6q
-                                        + (tm6q + q1_b * taGi)))));
-            let tZXl = tpb7 * tMwl + t5fn * ttr9;
-            let tt73 = tlcu * tHRh + t6Rh * t2k4;
-            let tfDp = tbTP * tqii - t6EC * tuG2;
-            let tW5Y = dq2_b * tgHa;
-            let tWRM = dq3_b * t9KR;
-            let t9za = dq1_b * tMZU;
-            let tx1L = 0.1 * (taze * tUrp) - 0.5 * (h * tlFq)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tZXl + t4Y2 * teHv + (tZXl + dq2_b * tEwZ)
-                                - (tt73 + tk9E * tv9L + (tt73 + dq3_b * tkbj))
-                                + (tfDp + tuLb * tCC6 + (tfDp + dq1_b * trLx)))
-                            + 0.5
-                                * (tDuZ * tMwl - t5fn * tacl + tW5Y + (tW5Y + q2_b * taGi)
-                                    - (t6Rh * tbU2 + t1zH * tHRh + tWRM + (tWRM + q3_b * tIiE))
-                                    + (t9za - toBl * tuG2 + (t9za + q1_b * trWO)))));
-            let tL1m = tlcu * tveL + t5fn * tGd3;
-            let tge9 = dq2_b * tIdU;
-            let tONk = dq1_b * tveL;
-            let tQef = tONk - tge9;
-            let tQYT = dq4_b * tnXN;
-            let tRn4 = dq3_b * twce;
-            let tyg2 = tQYT + tRn4;
-            let toHB = tWUz * t34p;
-            let t8B6 = tcLP
-                * (2.0
-                    * (tQef + (tONk + q1_b * ti3l) - (tQef + (q2_b * tB9L - tge9))
-                        + (tyg2 + (tQYT + q4_b * tscy)) - (tyg2 + (tRn4 + q3_b * tGhU))))
-                - toHB - (toHB + tTeX * t099);
-            let tLod = tpb7 * tnXN + t6Rh * tdKY;
-            let tJzF = dq3_b * tIdU;
-            let tBZ4 = dq1_b * tnXN;
-            let tQ0g = tBZ4 - tJzF;
-            let tttg = dq4_b * tveL;
-            let t6ZZ = dq2_b * twce;
-            let tnJA = tttg + t6ZZ;
-            let tRxM = tWUz * t23v;
-            let tBao = tcLP
-                * (2.0
-                    * (-(tQ0g + (q3_b * tB9L - tJzF)) - (tnJA + (tttg + q4_b * ti3l))
-                        + (tQ0g + (tBZ4 + q1_b * tscy)) + (tnJA + (t6ZZ + q2_b * tGhU))))
-                - tRxM - (tRxM + tt11 * t099);
-            let t9xt = t6EC * twce + tCaH * tTht;
-            let tZ4n = dq3_b * tveL;
-            let tXLI = dq2_b * tnXN;
-            let txqQ = tZ4n + tXLI;
-            let ttoY = dq4_b * tIdU;
-            let tKQ1 = dq1_b * twce;
-            let tW8Z = tKQ1 - ttoY;
-            let t9l0 = tWUz * td4s;
-            let taDZ = tcLP
-                * (2.0
-                    * (txqQ + (tZ4n + q3_b * ti3l) - (tW8Z + (q4_b * tB9L - ttoY))
-                        - (txqQ + (tXLI + q2_b * tscy)) + (tW8Z + (tKQ1 + q1_b * tGhU))))
-                - t9l0 - (t9l0 + tIix * t099);
-            let thDW = dq2_b * tfG5;
-            let tSfb = t0tj + tpqk;
-            let t4f3 = tLqk - tWFQ;
-            let tKel = tWUz * tCpl;
-            let trL4 = tugf * tTht + t6EC * tsx2;
-            let tAyR = B * tBao;
-            let ttUo = tQc9 * tdKY + tpb7 * th1V;
-            let tfYk = C * taDZ;
-            let tiX7 = (tcLP
-                * (n1_b * (2.0 * (tSfb - t4f3)) + n2_b * (tEbp + tq9d - tCgq)
-                    + (tA4t + n3_b * (2.0 * (tUud + tmDs)))) - tKel
-                - (tKel + (tnlL * t0N3 + tHi0 * t099))
-                + (trL4 + tVj9 * taDZ + (trL4 + tuLb * tAyR)
-                    - (ttUo + teqK * tBao + (ttUo + t4Y2 * tfYk)))) * t3lw;
-            let tLyN = dq3_b * tfrV;
-            let tXAT = tQc9 * tGd3 + tlcu * th1V;
-            let twm6 = tWMe * tTht + t6EC * tF1T;
-            let tz36 = A * t8B6;
-            let tl4q = tWUz * tuR5;
-            let tbNy = (tXAT + teqK * t8B6 + (tXAT + tk9E * tfYk)
-                - (twm6 + txLV * taDZ + (twm6 + tuLb * tz36))
-                - (tcLP
-                    * (n1_b * (t3om - tEbp - tCgq) + n2_b * (2.0 * (tSfb + t4f3))
-                        + (trZ0 + n3_b * (2.0 * (tTyZ - tIzw)))) - tl4q
-                    - (tl4q + (t1ZL * t0N3 + tEdq * t099)))) * tMYA;
-            let tisi = dq4_b * t5Q1;
-            let tSsT = tWMe * tdKY + tpb7 * tF1T;
-            let tqW4 = tugf * tGd3 + tlcu * tsx2;
-            let tn2D = (tSsT + txLV * tBao + (tSsT + t4Y2 * tz36)
-                - (tqW4 + tVj9 * t8B6 + (tqW4 + tk9E * tAyR))) * twu4;
-            let tgiR = 0.5 * (h * tIdU) - 0.1 * (taze * (tG6e + tfQt))
-                - 0.008333333333333333
-                    * (tshj
-                        * (-(0.5
-                            * (tL1m + tk9E * ti3l + (tL1m + dq2_b * t8B6)
-                                + (tLod + t4Y2 * tscy + (tLod + dq3_b * tBao))
-                                + (t9xt + tuLb * tGhU + (t9xt + dq4_b * taDZ))))
-                            - 0.5
-                                * (t5fn * tPhU + t1zH * tveL + thDW + (thDW + q2_b * tiX7)
-                                    + (tDuZ * tnXN - t6Rh * tjiD + tLyN + (tLyN + q3_b * tbNy))
-                                    + (toBl * twce + tisi + (tisi + q4_b * tn2D)))));
-            let tf4i = t6EC * tnXN + t6Rh * tTht;
-            let tutV = tpb7 * twce + tCaH * tdKY;
-            let tC5p = tbTP * tGd3 - tlcu * tIdU;
-            let t0c2 = dq3_b * t5Q1;
-            let tPfK = dq4_b * tfrV;
-            let tNkp = dq1_b * tfG5;
-            let tKGT = 0.1 * (taze * ti3l) - 0.5 * (h * tveL)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tf4i + tuLb * tscy + (tf4i + dq3_b * taDZ)
-                                - (tutV + t4Y2 * tGhU + (tutV + dq4_b * tBao))
-                                + (tC5p + tk9E * tB9L + (tC5p + dq1_b * t8B6)))
-                            + 0.5
-                                * (toBl * tnXN + t0c2 + (t0c2 + q3_b * tn2D)
-                                    - (tDuZ * twce - tCaH * tjiD + tPfK + (tPfK + q4_b * tbNy))
-                                    + (tbTP * tPhU - t1zH * tIdU + tNkp
-                                        + (tNkp + q1_b * tiX7)))));
-            let tsla = tlcu * twce + tCaH * tGd3;
-            let tJlo = t6EC * tveL + t5fn * tTht;
-            let t63o = tbTP * tdKY - tpb7 * tIdU;
-            let t2aY = dq4_b * tfG5;
-            let tJHn = dq2_b * t5Q1;
-            let tGoS = dq1_b * tfrV;
-            let tFfc = 0.1 * (taze * tscy) - 0.5 * (h * tnXN)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (tsla + tk9E * tGhU + (tsla + dq4_b * t8B6)
-                                - (tJlo + tuLb * ti3l + (tJlo + dq2_b * taDZ))
-                                + (t63o + t4Y2 * tB9L + (t63o + dq1_b * tBao)))
-                            + 0.5
-                                * (tCaH * tPhU + t1zH * twce + t2aY + (t2aY + q4_b * tiX7)
-                                    - (toBl * tveL + tJHn + (tJHn + q2_b * tn2D))
-                                    + (-(tbTP * tjiD) - tDuZ * tIdU + tGoS
-                                        + (tGoS + q1_b * tbNy)))));
-            let t7Y9 = tpb7 * tveL + t5fn * tdKY;
-            let tSiX = tlcu * tnXN + t6Rh * tGd3;
-            let tBq4 = tbTP * tTht - t6EC * tIdU;
-            let tAQS = dq2_b * tfrV;
-            let tkAs = dq3_b * tfG5;
-            let tDJe = dq1_b * t5Q1;
-            let tJXF = 0.1 * (taze * tGhU) - 0.5 * (h * twce)
-                - 0.008333333333333333
-                    * (tshj
-                        * (0.5
-                            * (t7Y9 + t4Y2 * ti3l + (t7Y9 + dq2_b * tBao)
-                                - (tSiX + tk9E * tscy + (tSiX + dq3_b * t8B6))
-                                + (tBq4 + tuLb * tB9L + (tBq4 + dq1_b * taDZ)))
-                            + 0.5
-                                * (tDuZ * tveL - t5fn * tjiD + tAQS + (tAQS + q2_b * tbNy)
-                                    - (t6Rh * tPhU + t1zH * tnXN + tkAs + (tkAs + q3_b * tiX7))
-                                    + (tDJe - toBl * tIdU + (tDJe + q1_b * tn2D)))));
+                                * (dq2_b * tPhU + q2_b * tfG5 + (q3_b * tfrV - dq3_b * tjiD)
+                                    + q4_b * t5Q1)));
+            let tWOi = 0.1 * (taze * tveL)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tuLb * tnXN + dq3_b * tTht - (t4Y2 * twce + dq4_b * tdKY)
+                                + (dq1_b * tGd3 - tk9E * tIdU))
+                            + 0.5
+                                * (q3_b * t5Q1 - (q4_b * tfrV - dq4_b * tjiD)
+                                    + (dq1_b * tPhU + q1_b * tfG5))));
+            let tEcE = 0.1 * (taze * tnXN)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (tk9E * twce + dq4_b * tGd3 - (tuLb * tveL + dq2_b * tTht)
+                                + (dq1_b * tdKY - t4Y2 * tIdU))
+                            + 0.5
+                                * (dq4_b * tPhU + q4_b * tfG5 - q2_b * t5Q1
+                                    + (q1_b * tfrV - dq1_b * tjiD))));
+            let tdzd = 0.1 * (taze * twce)
+                - 0.008333333333333333
+                    * (tshj
+                        * (0.5
+                            * (t4Y2 * tveL + dq2_b * tdKY - (tk9E * tnXN + dq3_b * tGd3)
+                                + (dq1_b * tTht - tuLb * tIdU))
+                            + 0.5
+                                * (q2_b * tfrV - dq2_b * tjiD - (dq3_b * tPhU + q3_b * tfG5)
+                                    + q1_b * t5Q1)));
+            let tPk4 = (q1_a * thBY + q2_a * tWOi + q3_a * tEcE + q4_a * tdzd) * tQGT;
+            let tpmt = wz * tl2T;
+            let tXgw = wy * tl2T;
+            let t49f = A * t4Vr;
+            let tOvV = B * tFsb;
+            let tpQK = tKYL * tIxe;
+            let tLsj = C * tm2v;
+            let tx2A = tf3J * t9DK;
+            let tu6S = tfua * tIxe;
+            let tZZ8 = tmNd * t9DK;
+            let tTnT = wy * t0gG;
+            let tva1 = A * tikf;
+            let tV55 = B * tm2v;
+            let tsRQ = tKYL * t9DK;
+            let tQmw = C * tFsb;
+            let t8HY = tf3J * tIxe;
+            let t7tA = tfua * t9DK;
+            let toox = tmNd * tIxe;
+            let tKEm = A * tm2v;
+            let tGO1 = B * tikf;
+            let tuFv = tKYL * tWPx;
+            let tB70 = C * t4Vr;
+            let tV01 = tf3J * tDUX;
+            let tp1h = tfua * tWPx;
+            let t1ln = tmNd * tDUX;
+            let tmD3 = wz * tLqH;
+            let tfzl = A * tFsb;
+            let tp9S = B * t4Vr;
+            let tSKP = tKYL * tDUX;
+            let tiyL = C * tikf;
+            let t9Zp = tf3J * tWPx;
+            let tvdE = tfua * tDUX;
+            let tBqh = tmNd * tWPx;
+            let tV6r = wy * t3Lw - wz * tifM;
+            let tBxJ = A * tWPx;
+            let tCdY = B * t9DK;
+            let t9NU = C * tIxe;
+            let tRQB = A * tDUX;
+            let tdBP = B * tIxe;
+            let t2JP = C * t9DK;
+            let tqY3 = A * tIxe;
+            let tEmL = B * tDUX;
+            let t28L = C * tWPx;
+            let t9GD = A * t9DK;
+            let tcJz = B * tWPx;
+            let t6Fn = C * tDUX;
+            let tkPd = A * tSzw;
+            let ty02 = B * tJnz;
+            let tlRG = tMbs * t2RL;
+            let tlGy = C * tFaj;
+            let tiDj = tecI * t8s1;
+            let t8CE = tfua * t2RL;
+            let t0qA = tmNd * t8s1;
+            let tMQ7 = wy * t7mg;
+            let tXHG = A * tg1u;
+            let tzZY = B * tFaj;
+            let tzrl = tMbs * t8s1;
+            let tSsz = C * tJnz;
+            let tAB1 = tecI * t2RL;
+            let t6AD = tfua * t8s1;
+            let t8Z1 = tmNd * t2RL;
+            let teJy = A * tFaj;
+            let tSXb = B * tg1u;
+            let tVfo = tMbs * tGjy;
+            let td70 = C * tSzw;
+            let tfqK = tecI * tDqM;
+            let tyjD = tfua * tGjy;
+            let twVy = tmNd * tDqM;
+            let t4aF = wz * tqeH;
+            let tjyQ = A * tJnz;
+            let tRHi = B * tSzw;
+            let tfsZ = tMbs * tDqM;
+            let tGfo = C * tg1u;
+            let tIzK = tecI * tGjy;
+            let tA05 = tfua * tDqM;
+            let tuc9 = tmNd * tGjy;
+            let t6I5 = wy * t3MZ;
+            let tkyI = wz * tsOF;
+            let teNe = A * tGjy;
+            let tfEd = B * t8s1;
+            let ttyQ = C * t2RL;
+            let tkUw = A * tDqM;
+            let tlkX = B * t2RL;
+            let tDGO = C * t8s1;
+            let tC51 = A * t2RL;
+            let tTTG = B * tDqM;
+            let tfHR = C * tGjy;
+            let tqAH = A * t8s1;
+            let ttsK = B * tGjy;
+            let tFcm = C * tDqM;
+            let tmXM = wx * tl2T;
+            let t6nk = t6XV * tIxe;
+            let tSPh = tNxN * tIxe;
+            let tGSf = wz * tHzo - wx * t0gG;
+            let tx7N = t6XV * t9DK;
+            let tRJa = tNxN * t9DK;
+            let tECd = wz * teGl;
+            let tVqT = t6XV * tWPx;
+            let t5Wr = tNxN * tWPx;
+            let tx4A = wz * tyJC;
+            let tNPN = t6XV * tDUX;
+            let tVvC = tNxN * tDUX;
+            let tkWq = wz * tkg0 - wx * t3Lw;
+            let tBnP = tj3h * t2RL;
+            let t4P1 = tNxN * t2RL;
+            let tX9h = wz * te3j;
+            let tRnp = wx * t7mg;
+            let tp0s = tj3h * t8s1;
+            let tMGI = tNxN * t8s1;
+            let tmJP = wz * t4Ss;
+            let tRbv = tj3h * tGjy;
+            let tiyp = tNxN * tGjy;
+            let tLC0 = wz * tv7y;
+            let tvOo = tj3h * tDqM;
+            let tE3x = tNxN * tDqM;
+            let tjiH = wz * thfU;
+            let tpqq = wx * t3MZ;
+            let tcSW = wy * tHzo;
+            let tq46 = wy * teGl;
+            let tzjw = wx * tLqH - wy * tyJC;
+            let tHGh = wx * tifM - wy * tkg0;
+            let tVZO = wy * te3j;
+            let tq4U = wy * t4Ss;
+            let tTTL = wx * tqeH;
+            let tvta = wy * tv7y;
+            let tRWE = wx * tsOF;
+            let tBwh = wy * thfU;
             res[0]
-                += r1_b - r1_a - 0.5 * (h * (tQGT * tvMI + tcLP * tRDw))
-                    - 0.1
-                        * (taze
-                            * (tQGT * tEvA - tvMI * t3lP - (tcLP * tmut - tRDw * tWUz)))
+                += r1_b - r1_a - 0.5 * (h * (tOse + t3gY)) - 0.1 * (taze * (t6Pw - telQ))
                     - 0.008333333333333333
                         * (tshj
                             * (tQGT * txhX - t72r - (t72r + tvMI * tc5h)
                                 + (tcLP * tILe - tlfn - (tlfn + tRDw * t0N3))));
             res[1]
-                += r2_b - r2_a - 0.5 * (h * (tQGT * tplO + tcLP * tzrF))
-                    - 0.1
-                        * (taze
-                            * (tQGT * tEr6 - tplO * t3lP - (tcLP * tLZp - tzrF * tWUz)))
+                += r2_b - r2_a - 0.5 * (h * (t3vj + tmq1)) - 0.1 * (taze * (tza3 - t0Lk))
                     - 0.008333333333333333
                         * (tshj
                             * (tQGT * t6M3 - tlg1 - (tlg1 + tplO * tc5h)
                                 + (tcLP * talC - tVun - (tVun + tzrF * t0N3))));
             res[2]
-                += r3_b - r3_a - 0.5 * (h * (tQGT * teRA + tcLP * tOAp))
-                    - 0.1
-                        * (taze
-                            * (tQGT * tTgW - teRA * t3lP - (tcLP * t8gq - tOAp * tWUz)))
+                += r3_b - r3_a - 0.5 * (h * (tJOd + tI2k)) - 0.1 * (taze * (tzfV - t0Ye))
                     - 0.008333333333333333
                         * (tshj
                             * (tQGT * tbjE - tHkC - (tHkC + teRA * tc5h)
                                 + (tcLP * tVIv - thEq - (thEq + tOAp * t0N3))));
-            res[3]
-                += q1_b - q1_a - 0.5 * (h * (dq1_a + dq1_b))
-                    - 0.1 * (taze * (tUiX - tbTP))
-                    - 0.008333333333333333 * (tshj * (tWvV + tLNT));
-            res[4]
-                += q2_b - q2_a - 0.5 * (h * (dq2_a + dq2_b))
-                    - 0.1 * (taze * (tJze - t5fn))
-                    - 0.008333333333333333 * (tshj * (txhZ + tU4S));
-            res[5]
-                += q3_b - q3_a - 0.5 * (h * (dq3_a + dq3_b))
-                    - 0.1 * (taze * (tGiw - t6Rh))
-                    - 0.008333333333333333 * (tshj * (tpXo + topB));
-            res[6]
-                += q4_b - q4_a - 0.5 * (h * (dq4_a + dq4_b))
-                    - 0.1 * (taze * (tq9U - tCaH))
-                    - 0.008333333333333333 * (tshj * (tw89 + tx13));
-            res[7] += q1_a * t0Bc + q2_a * tU7a + q3_a * t1gD + q4_a * troG;
+            res[3] += tJIu + q1_a * t5sK;
+            res[4] += tn4U + q2_a * t5sK;
+            res[5] += tqw4 + q3_a * t5sK;
+            res[6] += t9sy + q4_a * t5sK;
+            res[7] += tpCT + (tTi5 + (t7D0 + tsgX));
             res[8] += n1_b - n1_a - 0.5 * (h * (-wx - wx));
             res[9] += n2_b - n2_a - 0.5 * (h * (-wy - wy));
             res[10] += n3_b - n3_a - 0.5 * (h * (-wz - wz));
             res[11]
-                += A * (2.0 * (q1_a * tU7a - q2_a * t0Bc + q4_a * t1gD - q3_a * troG));
+                += tEGu * tj3h + tgnh * tMbs + tRDw * tecI
+                    - (tEGu * tNxN + tgnh * tfua + tRDw * tmNd)
+                    + (r2_b * n3_b - r3_b * n2_b)
+                    - (tw9S * t6XV + tU33 * tKYL + tvMI * tf3J
+                        - (tw9S * tNxN + tU33 * tfua + tvMI * tmNd)
+                        + (r2_a * n3_a - r3_a * n2_a))
+                    - (r3_a * wy - r2_a * wz + (r3_b * wy - r2_b * wz)) * tl2T
+                    - (wy * tJOd - wz * t3vj - (wy * tI2k - wz * tmq1)) * tXeZ
+                    - (wy * tzfV - wz * tza3 + (wy * t0Ye - wz * t0Lk)) * tXej;
             res[12]
-                += B
-                    * (2.0 * (-(q3_a * t0Bc) - q4_a * tU7a + q1_a * t1gD + q2_a * troG));
+                += tpb5 * tj3h + tstG * tMbs + tzrF * tecI
+                    - (tpb5 * tNxN + tstG * tfua + tzrF * tmNd)
+                    + (r3_b * n1_b - r1_b * n3_b)
+                    - (tolC * t6XV + tO1L * tKYL + tplO * tf3J
+                        - (tolC * tNxN + tO1L * tfua + tplO * tmNd)
+                        + (r3_a * n1_a - r1_a * n3_a))
+                    - (r1_a * wz - r3_a * wx + (r1_b * wz - r3_b * wx)) * tl2T
+                    - (wz * tOse - wx * tJOd - (wz * t3gY - wx * tI2k)) * tXeZ
+                    - (wz * t6Pw - wx * tzfV + (wz * telQ - wx * t0Ye)) * tXej;
             res[13]
-                += C * (2.0 * (q3_a * tU7a - q4_a * t0Bc - q2_a * t1gD + q1_a * troG));
+                += t1ZL * tj3h + tnlL * tMbs + tOAp * tecI
+                    - (t1ZL * tNxN + tnlL * tfua + tOAp * tmNd)
+                    + (r1_b * n2_b - r2_b * n1_b)
+                    - (tnDl * t6XV + tU7U * tKYL + teRA * tf3J
+                        - (tnDl * tNxN + tU7U * tfua + teRA * tmNd)
+                        + (r1_a * n2_a - r2_a * n1_a))
+                    - (r2_a * wx - r1_a * wy + (r2_b * wx - r1_b * wy)) * tl2T
+                    - (wx * t3vj - wy * tOse - (wx * tmq1 - wy * t3gY)) * tXeZ
+                    - (wx * tza3 - wy * t6Pw + (wx * t0Lk - wy * telQ)) * tXej;
             block[0] += -1.0;
             block[3]
-                += -(0.5 * (h * tHzo))
-                    - 0.1 * (taze * (tQYj - tgku - (tnZF + tvMI * twXX)))
+                += -(0.5 * (h * tHzo)) - 0.1 * (taze * tvnp)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tD8Z + t2gW)) - txhX * tSJQ - tQB9
-                                - (tQB9 + (t6CP + tvMI * tUAn))));
+                            * (tQGT * (2.0 * (tFg2 + th8o + (tTHf + tbc2))) - txhX * tSJQ
+                                - tQB9 - (tQB9 + (t6CP + tvMI * tUAn))));
             block[4]
-                += -(0.5 * (h * teGl))
-                    - 0.1 * (taze * (ttNU - tMyd - (twh4 + tvMI * tg7p)))
+                += -(0.5 * (h * teGl)) - 0.1 * (taze * t7iL)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tMC9 + t5bG)) - txhX * tJxH - tEQf
-                                - (tEQf + (tT3T + tvMI * t9yx))));
+                            * (tQGT * (2.0 * (tpUu + tNCL + (tUvy + tKf3))) - txhX * tJxH
+                                - tEQf - (tEQf + (tT3T + tvMI * t9yx))));
             block[5]
-                += -(0.5 * (h * tyJC))
-                    - 0.1 * (taze * (tAjF - t3qo - (tdia + tvMI * t1DA)))
+                += -(0.5 * (h * tyJC)) - 0.1 * (taze * tEi3)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (trl8 + tlr3)) - txhX * tyDk - tRiZ
-                                - (tRiZ + (tGaL + tvMI * te4d))));
+                            * (tQGT * (2.0 * (to6L + tjTf + (t2mZ + tzup))) - txhX * tyDk
+                                - tRiZ - (tRiZ + (tGaL + tvMI * te4d))));
             block[6]
-                += -(0.5 * (h * tkg0))
-                    - 0.1 * (taze * (tbKi - t2sW - (t5re + tvMI * tGAZ)))
+                += -(0.5 * (h * tkg0)) - 0.1 * (taze * t7SO)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tiLF + tftS)) - txhX * twZy - tJc2
-                                - (tJc2 + (tiFP + tvMI * t06M))));
+                            * (tQGT * (2.0 * (tqRe + tfFM + (ttTw + tiUl))) - txhX * twZy
+                                - tJc2 - (tJc2 + (tiFP + tvMI * t06M))));
             block[7]
                 += -(0.1 * (taze * tHzo))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tlEE + tnJn)) - txI6
+                            * (tQGT * (2.0 * (tAHY + tETa + (t22p + tMfc))) - txI6
                                 - (txI6 + tvMI * tBKW)));
             block[8]
                 += -(0.1 * (taze * teGl))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tX57 + twFy)) - tR4n
+                            * (tQGT * (2.0 * (tss3 + tHWD + (twnw + t6Tc))) - tR4n
                                 - (tR4n + tvMI * tgLS)));
             block[9]
                 += -(0.1 * (taze * tyJC))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tPF6 + t3v0)) - tVTl
+                            * (tQGT * (2.0 * (t8i6 + tTaD + (tcQn + tqmN))) - tVTl
                                 - (tVTl + tvMI * tUwW)));
             block[10]
                 += -(0.1 * (taze * tkg0))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tycW + t7ZS)) - tRO5
+                            * (tQGT * (2.0 * (tjO6 + tx9h + (tqO2 + tgwo))) - tRO5
                                 - (tRO5 + tvMI * tOph)));
             block[11]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (2.0 * (tjRX + tUfY)) - tvMI * tYkt)));
+                    * (tshj
+                        * (tQGT * (2.0 * (tFUm + tMhI + (tDIk - tRuE))) - tvMI * tYkt)));
             block[12]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (2.0 * (tELT + t9j6)) - tvMI * tmjC)));
+                    * (tshj
+                        * (tQGT * (2.0 * (t4PF + tmB4 + (tqqH - tTAE))) - tvMI * tmjC)));
             block[13]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (2.0 * (tjhZ + tizB)) - tvMI * tPw1)));
+                    * (tshj
+                        * (tQGT * (2.0 * (tQvm + t9zu + (tTox - tZHH))) - tvMI * tPw1)));
             block[14] += 1.0;
             block[17]
-                += -(0.5 * (h * (tRgH - t0BN)))
-                    - 0.1 * (taze * (tR1i + tRDw * tlrO - (tSde - tWxG)))
+                += -(0.5 * (h * te3j)) - 0.1 * (taze * (t9eV - tD9m))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tczD + tTop)) - tILe * tjpk - txOH
-                                - (txOH + (t7qL + tRDw * tLGy))));
+                            * (tcLP * (2.0 * (t7xb + tijO + (t6xh + tdgu))) - tILe * tjpk
+                                - txOH - (txOH + (t7qL + tRDw * tLGy))));
             block[18]
-                += -(0.5 * (h * (t93W - toNX)))
-                    - 0.1 * (taze * (tzjV + tRDw * teUb - (t912 - tqZY)))
+                += -(0.5 * (h * t4Ss)) - 0.1 * (taze * (tQm5 - t9DO))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tfZu + tcgR)) - tILe * tvzM - tXAZ
-                                - (tXAZ + (tdWL + tRDw * tcPZ))));
+                            * (tcLP * (2.0 * (tGXN + t4J3 + (tFCZ + txny))) - tILe * tvzM
+                                - tXAZ - (tXAZ + (tdWL + tRDw * tcPZ))));
             block[19]
-                += -(0.5 * (h * (tFri - tJxm)))
-                    - 0.1 * (taze * (tbNk + tRDw * tgxK - (tS6L - tt6c)))
+                += -(0.5 * (h * tv7y)) - 0.1 * (taze * (tBKD - tNEw))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tXH1 + tz9A)) - tILe * twwY - t0Dw
-                                - (t0Dw + (ttAS + tRDw * tZz4))));
+                            * (tcLP * (2.0 * (trii + tVeE + (t85k + t65v))) - tILe * twwY
+                                - t0Dw - (t0Dw + (ttAS + tRDw * tZz4))));
             block[20]
-                += -(0.5 * (h * (tfk3 - tbIE)))
-                    - 0.1 * (taze * (tP72 + tRDw * tEFT - (txQN - tD5P)))
+                += -(0.5 * (h * thfU)) - 0.1 * (taze * (tXoX - twWd))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tSkC + tMNz)) - tILe * t9dq - t6ri
-                                - (t6ri + (tVQ6 + tRDw * t2iM))));
+                            * (tcLP * (2.0 * (tZaf + tQao + (t4h9 + tSBh))) - tILe * t9dq
+                                - t6ri - (t6ri + (tVQ6 + tRDw * t2iM))));
             block[21]
                 += -(0.1 * (taze * (t0BN - tRgH)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (t04E + tGvO)) - t5sA
+                            * (tcLP * (2.0 * (teim + tH5h + (tWc4 + tSxH))) - t5sA
                                 - (t5sA + tRDw * tl5O)));
             block[22]
                 += -(0.1 * (taze * (toNX - t93W)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tqm6 + tbyU)) - ttfC
+                            * (tcLP * (2.0 * (tRbs + tsXd + (tYAi + tEMb))) - ttfC
                                 - (ttfC + tRDw * tgo6)));
             block[23]
                 += -(0.1 * (taze * (tJxm - tFri)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tzbJ + tPj2)) - ttQq
+                            * (tcLP * (2.0 * (tS7O + tEhx + (tm90 + tb6W))) - ttQq
                                 - (ttQq + tRDw * tpxU)));
             block[24]
                 += -(0.1 * (taze * (tbIE - tfk3)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tHQQ + tyLY)) - tnG5
+                            * (tcLP * (2.0 * (toNa + teki + (t6hW + t6A3))) - tnG5
                                 - (tnG5 + tRDw * tXre)));
             block[25]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (2.0 * (tMLe + tTBF)) - tRDw * tngV)));
+                    * (tshj
+                        * (tcLP * (2.0 * (t4gK + tpR1 + (tCT6 - tSFL))) - tRDw * tngV)));
             block[26]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (2.0 * (tNsk + tLUE)) - tRDw * tIOg)));
+                    * (tshj
+                        * (tcLP * (2.0 * (tOFQ + taB0 + (tDv9 - tPPl))) - tRDw * tIOg)));
             block[27]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (2.0 * (tTyZ + tIzw)) - tRDw * t099)));
+                    * (tshj
+                        * (tcLP * (2.0 * (tAhl + t4Ku + (tc91 - tebX))) - tRDw * t099)));
             block[29] += -1.0;
             block[31]
-                += -(0.5 * (h * (-tfcj - t4j2)))
-                    - 0.1 * (taze * (-ti6a - tbKi - (tplO * twXX - t5re)))
+                += -(0.5 * (h * tuc6)) - 0.1 * (taze * tyr1)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tkZx - tXJx)) - t6M3 * tSJQ - tXhw
-                                - (tXhw + (tplO * tUAn - tiFP))));
+                            * (tQGT * (2.0 * (t0JR + twvp - (tlDC + tKOw))) - t6M3 * tSJQ
+                                - tXhw - (tXhw + (tplO * tUAn - tiFP))));
             block[32]
-                += -(0.5 * (h * (-tf0N - tUwe)))
-                    - 0.1 * (taze * (-tKmM - tAjF - (tplO * tg7p - tdia)))
+                += -(0.5 * (h * t1Xd)) - 0.1 * (taze * thC8)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (txKX - tfEl)) - t6M3 * tJxH - tQT0
-                                - (tQT0 + (tplO * t9yx - tGaL))));
+                            * (tQGT * (2.0 * (trTz + t0mg - (tIsh + t5JM))) - t6M3 * tJxH
+                                - tQT0 - (tQT0 + (tplO * t9yx - tGaL))));
             block[33]
-                += -(0.5 * (h * tLqH))
-                    - 0.1 * (taze * (ttNU - trB8 - (twh4 + tplO * t1DA)))
+                += -(0.5 * (h * tLqH)) - 0.1 * (taze * tpH9)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tz8a - tUlm)) - t6M3 * tyDk - trge
-                                - (trge + (tT3T + tplO * te4d))));
+                            * (tQGT * (2.0 * (tOS1 + thHA - (trNw + t7LF))) - t6M3 * tyDk
+                                - trge - (trge + (tT3T + tplO * te4d))));
             block[34]
-                += -(0.5 * (h * tifM))
-                    - 0.1 * (taze * (tQYj - tyXc - (tnZF + tplO * tGAZ)))
+                += -(0.5 * (h * tifM)) - 0.1 * (taze * tAaV)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tNGN - tmqr)) - t6M3 * twZy - t8Zu
-                                - (t8Zu + (t6CP + tplO * t06M))));
+                            * (tQGT * (2.0 * (tXCF + tEdz - (tX97 + tCh9))) - t6M3 * twZy
+                                - t8Zu - (t8Zu + (t6CP + tplO * t06M))));
             block[35]
-                += -(0.1 * (taze * (-t4j2 - tfcj)))
+                += -(0.1 * (taze * t4f5))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (t3ev - tLHT)) - teZ6
+                            * (tQGT * (2.0 * (tmYy + tXJM - (tjmh + tSVd))) - teZ6
                                 - (teZ6 + tplO * tBKW)));
             block[36]
-                += -(0.1 * (taze * (-tUwe - tf0N)))
+                += -(0.1 * (taze * tJ41))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tCkz - td1u)) - t79T
+                            * (tQGT * (2.0 * (tRUB + tKmx - (tbCe + tloV))) - t79T
                                 - (t79T + tplO * tgLS)));
             block[37]
                 += -(0.1 * (taze * tLqH))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tr94 - tJzB)) - tnVD
+                            * (tQGT * (2.0 * (tkbN + t9as - (tpWj + ttuT))) - tnVD
                                 - (tnVD + tplO * tUwW)));
             block[38]
                 += -(0.1 * (taze * tifM))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tUba - tHxB)) - tspo
+                            * (tQGT * (2.0 * (tpHL + tOgv - (tJvC + tj9b))) - tspo
                                 - (tspo + tplO * tOph)));
             block[39]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (2.0 * (tZ9U - tM5B)) - tplO * tYkt)));
+                    * (tshj
+                        * (tQGT * (2.0 * (tEPE + tBsi - (tOdF - tucU))) - tplO * tYkt)));
             block[40]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (2.0 * (tcOJ - twFU)) - tplO * tmjC)));
+                    * (tshj
+                        * (tQGT * (2.0 * (tfsh + tFp2 - (tHEJ - t8Mu))) - tplO * tmjC)));
             block[41]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (2.0 * (tV55 - tUOs)) - tplO * tPw1)));
+                    * (tshj
+                        * (tQGT * (2.0 * (tSsK + tM66 - (thP8 - tilV))) - tplO * tPw1)));
             block[43] += 1.0;
             block[45]
-                += -(0.5 * (h * (-t5Jk - tfk3)))
-                    - 0.1 * (taze * (tzrF * tlrO - tP72 - (-tSSk - txQN)))
+                += -(0.5 * (h * tNCK)) - 0.1 * (taze * (tBHY - t4iE))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tOl5 - tFC8)) - talC * tjpk - tGzH
-                                - (tGzH + (tzrF * tLGy - tVQ6))));
+                            * (tcLP * (2.0 * (tM7Z + ts6a - (trRT + tIkc))) - talC * tjpk
+                                - tGzH - (tGzH + (tzrF * tLGy - tVQ6))));
             block[46]
-                += -(0.5 * (h * (-tFHl - tFri)))
-                    - 0.1 * (taze * (tzrF * teUb - tbNk - (-twDC - tS6L)))
+                += -(0.5 * (h * tTKZ)) - 0.1 * (taze * (tEYi - tNDN))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tHqz - tgN9)) - talC * tvzM - t1ov
-                                - (t1ov + (tzrF * tcPZ - ttAS))));
+                            * (tcLP * (2.0 * (tm5m + t5f6 - (tjUT + tUN0))) - talC * tvzM
+                                - t1ov - (t1ov + (tzrF * tcPZ - ttAS))));
             block[47]
-                += -(0.5 * (h * (t93W - tSql)))
-                    - 0.1 * (taze * (tzjV + tzrF * tgxK - (t912 - tJ52)))
+                += -(0.5 * (h * tqeH)) - 0.1 * (taze * (tEP4 - tiTS))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tnn4 - tlxi)) - talC * twwY - t1mx
-                                - (t1mx + (tdWL + tzrF * tZz4))));
+                            * (tcLP * (2.0 * (tT2a + tHaj - (tQO7 + tyUc))) - talC * twwY
+                                - t1mx - (t1mx + (tdWL + tzrF * tZz4))));
             block[48]
-                += -(0.5 * (h * (tRgH - t4VX)))
-                    - 0.1 * (taze * (tR1i + tzrF * tEFT - (tSde - t7Sq)))
+                += -(0.5 * (h * tsOF)) - 0.1 * (taze * (tYZ9 - t4vy))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (t3UQ - taUP)) - talC * t9dq - tVyP
-                                - (tVyP + (t7qL + tzrF * t2iM))));
+                            * (tcLP * (2.0 * (tVBf + tWfQ - (t6Tv + tiuD))) - talC * t9dq
+                                - tVyP - (tVyP + (t7qL + tzrF * t2iM))));
             block[49]
                 += -(0.1 * (taze * (tfk3 + t5Jk)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tqEV - tcHX)) - tnXS
+                            * (tcLP * (2.0 * (tz4P + tJUL - (toqW + tHwz))) - tnXS
                                 - (tnXS + tzrF * tl5O)));
             block[50]
                 += -(0.1 * (taze * (tFri + tFHl)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tXBs - tItI)) - tAXp
+                            * (tcLP * (2.0 * (tjsK + tUGX - (tWgA + tDgY))) - tAXp
                                 - (tAXp + tzrF * tgo6)));
             block[51]
                 += -(0.1 * (taze * (tSql - t93W)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (tk38 - tE1s)) - tupv
+                            * (tcLP * (2.0 * (tTdO + t1am - (tr8P + tgcs))) - tupv
                                 - (tupv + tzrF * tpxU)));
             block[52]
                 += -(0.1 * (taze * (t4VX - tRgH)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (2.0 * (thWU - tanm)) - tYNX
+                            * (tcLP * (2.0 * (tmZp + tcju - (t7NS + tOzn))) - tYNX
                                 - (tYNX + tzrF * tXre)));
             block[53]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (2.0 * (t6Dh - tEBO)) - tzrF * tngV)));
+                    * (tshj
+                        * (tcLP * (2.0 * (tvok + tf0A - (td9T - tiDI))) - tzrF * tngV)));
             block[54]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (2.0 * (tXBL - tKbG)) - tzrF * tIOg)));
+                    * (tshj
+                        * (tcLP * (2.0 * (tuQk + tu7N - (tPGx - tFCo))) - tzrF * tIOg)));
             block[55]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (2.0 * (tUud - tmDs)) - tzrF * t099)));
+                    * (tshj
+                        * (tcLP * (2.0 * (t1GY + tkOr - (ttOP - t6jw))) - tzrF * t099)));
             block[58] += -1.0;
             block[59]
-                += -(0.5 * (h * t0gG))
-                    - 0.1 * (taze * (tXIH - ty9e - (tjTl + teRA * twXX)))
+                += -(0.5 * (h * t0gG)) - 0.1 * (taze * t07o)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (tWoF + (tHN0 - tC4M)) - tbjE * tSJQ - te0H
+                            * (tQGT * (tWoF + (tgvG - tWk0 - tC4M)) - tbjE * tSJQ - te0H
                                 - (te0H + (tCaZ + teRA * tUAn))));
             block[60]
-                += -(0.5 * (h * (-tBJO - td20)))
-                    - 0.1 * (taze * (-teny - tVtq - (teRA * tg7p - tg0b)))
+                += -(0.5 * (h * tIoK)) - 0.1 * (taze * tRt1)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (teyJ + (tE3e - tuQw)) - tbjE * tJxH - t9YG
+                            * (tQGT * (teyJ + (tolh - tGMY - tuQw)) - tbjE * tJxH - t9YG
                                 - (t9YG + (teRA * t9yx - txFd))));
             block[61]
-                += -(0.5 * (h * (-tK7k - t7yA)))
-                    - 0.1 * (taze * (-tvQ6 - tezL - (teRA * t1DA - tIHn)))
+                += -(0.5 * (h * tW40)) - 0.1 * (taze * twOS)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (tk9k + (t4rU - tqYh)) - tbjE * tyDk - tsg8
+                            * (tQGT * (tk9k + (tKW4 - toPL - tqYh)) - tbjE * tyDk - tsg8
                                 - (tsg8 + (teRA * te4d - tda9))));
             block[62]
-                += -(0.5 * (h * t3Lw))
-                    - 0.1 * (taze * (tlTa - tE9f - (te0G + teRA * tGAZ)))
+                += -(0.5 * (h * t3Lw)) - 0.1 * (taze * toDw)
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (teuW + (tTqX - tWgD)) - tbjE * twZy - tyYi
+                            * (tQGT * (teuW + (tsFz - tIJZ - tWgD)) - tbjE * twZy - tyYi
                                 - (tyYi + (trvI + teRA * t06M))));
             block[63]
                 += -(0.1 * (taze * t0gG))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (tc5g + (tKgK - tWSy)) - td5E
+                            * (tQGT * (tc5g + (tU3g - tA3F - tWSy)) - td5E
                                 - (td5E + teRA * tBKW)));
             block[64]
-                += -(0.1 * (taze * (-td20 - tBJO)))
+                += -(0.1 * (taze * tw9q))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (tQ1P + (tYil - ty6x)) - tnRr
+                            * (tQGT * (tQ1P + (tkRn - toJa - ty6x)) - tnRr
                                 - (tnRr + teRA * tgLS)));
             block[65]
-                += -(0.1 * (taze * (-t7yA - tK7k)))
+                += -(0.1 * (taze * t0TG))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (t4rp + (tKvY - tiee)) - tEB8
+                            * (tQGT * (t4rp + (taGI - tu6z - tiee)) - tEB8
                                 - (tEB8 + teRA * tUwW)));
             block[66]
                 += -(0.1 * (taze * t3Lw))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (tasr + (tAXZ - tGg9)) - tzQk
+                            * (tQGT * (tasr + (tUd9 - tyoD - tGg9)) - tzQk
                                 - (tzQk + teRA * tOph)));
             block[67]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (t8bh + (t9NQ - tqGz)) - teRA * tYkt)));
+                    * (tshj * (tQGT * (t8bh + (t94N - tgTL - tqGz)) - teRA * tYkt)));
             block[68]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (tENv + (t8pJ - tQHx)) - teRA * tmjC)));
+                    * (tshj * (tQGT * (tENv + (tn5L - tI9z - tQHx)) - teRA * tmjC)));
             block[69]
                 += -(0.008333333333333333
-                    * (tshj * (tQGT * (t6oM + (tAKJ - tucf)) - teRA * tPw1)));
+                    * (tshj * (tQGT * (t6oM + (txXf - t2OK - tucf)) - teRA * tPw1)));
             block[72] += 1.0;
             block[73]
-                += -(0.5 * (h * (tNgU - ttQ3)))
-                    - 0.1 * (taze * (tl9b + tOAp * tlrO - (tGlF - tGuq)))
+                += -(0.5 * (h * t7mg)) - 0.1 * (taze * (t6nT - tS0Y))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (tG4V + (tTOC - tMXQ)) - tVIv * tjpk - tXIz
+                            * (tcLP * (tG4V + (tQ9S - tCcb - tMXQ)) - tVIv * tjpk - tXIz
                                 - (tXIz + (txhx + tOAp * tLGy))));
             block[74]
-                += -(0.5 * (h * (-tzLE - tK9J)))
-                    - 0.1 * (taze * (tOAp * teUb - tERf - (-tK6B - tK8a)))
+                += -(0.5 * (h * tU5r)) - 0.1 * (taze * (tggS - t9Vn))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (tYFQ + (t5oY - tiWd)) - tVIv * tvzM - t9og
+                            * (tcLP * (tYFQ + (tk3e - teMQ - tiWd)) - tVIv * tvzM - t9og
                                 - (t9og + (tOAp * tcPZ - teYk))));
             block[75]
-                += -(0.5 * (h * (-t4oq - tVw6)))
-                    - 0.1 * (taze * (tOAp * tgxK - tLcU - (-t99C - ttaq)))
+                += -(0.5 * (h * td2i)) - 0.1 * (taze * (tKHk - tjLQ))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (taA7 + (taqg - tGEn)) - tVIv * twwY - tFji
+                            * (tcLP * (taA7 + (tYpt - tmMB - tGEn)) - tVIv * twwY - tFji
                                 - (tFji + (tOAp * tZz4 - tpDa))));
             block[76]
-                += -(0.5 * (h * (tYsR - tOVX)))
-                    - 0.1 * (taze * (tw72 + tOAp * tEFT - (tPhc - t7CB)))
+                += -(0.5 * (h * t3MZ)) - 0.1 * (taze * (twNT - tpn1))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (tmoz + (t63h - tA1z)) - tVIv * t9dq - tkLI
+                            * (tcLP * (tmoz + (t2ow - taiq - tA1z)) - tVIv * t9dq - tkLI
                                 - (tkLI + (tWy8 + tOAp * t2iM))));
             block[77]
                 += -(0.1 * (taze * (ttQ3 - tNgU)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (tQBT + (tWiA - tItK)) - tpIL
+                            * (tcLP * (tQBT + (tMZN - t2ij - tItK)) - tpIL
                                 - (tpIL + tOAp * tl5O)));
             block[78]
                 += -(0.1 * (taze * (tK9J + tzLE)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (tuON + (twS1 - tO0z)) - tmma
+                            * (tcLP * (tuON + (tikq - tGir - tO0z)) - tmma
                                 - (tmma + tOAp * tgo6)));
             block[79]
                 += -(0.1 * (taze * (tVw6 + t4oq)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (tC8x + (t5E3 - tKGa)) - tHyk
+                            * (tcLP * (tC8x + (tsPg - tQL3 - tKGa)) - tHyk
                                 - (tHyk + tOAp * tpxU)));
             block[80]
                 += -(0.1 * (taze * (tOVX - tYsR)))
                     - 0.008333333333333333
                         * (tshj
-                            * (tcLP * (tmWx + (tByG - tozi)) - toyu
+                            * (tcLP * (tmWx + (ta8f - ty2I - tozi)) - toyu
                                 - (toyu + tOAp * tXre)));
             block[81]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (tCOv + (tzT8 - tCwg)) - tOAp * tngV)));
+                    * (tshj * (tcLP * (tCOv + (t7yw - tuGj - tCwg)) - tOAp * tngV)));
             block[82]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (t0VG + (tyyA - tGAx)) - tOAp * tIOg)));
+                    * (tshj * (tcLP * (t0VG + (tDNH - tcZj - tGAx)) - tOAp * tIOg)));
             block[83]
                 += -(0.008333333333333333
-                    * (tshj * (tcLP * (tCgq + (tq9d - tEbp)) - tOAp * t099)));
-            block[87]
-                += -1.0 - 0.1 * (taze * tCgI) - 0.008333333333333333 * (tshj * t8jV);
-            block[88] += -(0.1 * (taze * tqWA)) - 0.008333333333333333 * (tshj * tuPE);
-            block[89] += -(0.1 * (taze * trkx)) - 0.008333333333333333 * (tshj * t12e);
-            block[90] += -(0.1 * (taze * tQyg)) - 0.008333333333333333 * (tshj * tQj0);
-            block[91]
-                += tRZL - 0.1 * (taze * tTNG) - 0.008333333333333333 * (tshj * tI2P);
-            block[92] += -(0.1 * (taze * tXQK)) - 0.008333333333333333 * (tshj * tOn2);
-            block[93] += -(0.1 * (taze * tnpk)) - 0.008333333333333333 * (tshj * tORO);
-            block[94] += -(0.1 * (taze * ttsb)) - 0.008333333333333333 * (tshj * tfLD);
-            block[95] += 0.1 * (taze * tWw9) - 0.008333333333333333 * (tshj * t9la);
-            block[96] += 0.1 * (taze * tIwq) - 0.008333333333333333 * (tshj * t0qG);
-            block[97] += 0.1 * (taze * tVY5) - 0.008333333333333333 * (tshj * t9j3);
-            block[101]
-                += 1.0 - 0.1 * (taze * (tPdO + tC2R))
-                    - 0.008333333333333333 * (tshj * tPbD);
-            block[102]
-                += -(0.1 * (taze * (tg9K + t8VJ)))
-                    - 0.008333333333333333 * (tshj * t1RN);
-            block[103]
-                += -(0.1 * (taze * (ty3N + t6rP)))
-                    - 0.008333333333333333 * (tshj * tRzi);
-            block[104]
-                += -(0.1 * (taze * (trRm + tk4c)))
-                    - 0.008333333333333333 * (tshj * tmtu);
-            block[105]
-                += tRZL - 0.1 * (taze * (tUFg + t8qV))
-                    - 0.008333333333333333 * (tshj * tpQo);
-            block[106]
-                += -(0.1 * (taze * (t81R + tDCW)))
-                    - 0.008333333333333333 * (tshj * tfLo);
-            block[107]
-                += -(0.1 * (taze * (t3Vi + t4Ma)))
-                    - 0.008333333333333333 * (tshj * tsFn);
-            block[108]
-                += -(0.1 * (taze * (tb1P + tvSO)))
-                    - 0.008333333333333333 * (tshj * tDvn);
-            block[109] += -(0.1 * (taze * t8YG)) - 0.008333333333333333 * (tshj * tBPV);
-            block[110] += -(0.1 * (taze * tuG2)) - 0.008333333333333333 * (tshj * tCC6);
-            block[111] += -(0.1 * (taze * tIdU)) - 0.008333333333333333 * (tshj * tB9L);
-            block[115] += -(0.1 * (taze * t4b5)) - 0.008333333333333333 * (tshj * tBT3);
-            block[116]
-                += -1.0 - 0.1 * (taze * tdye) - 0.008333333333333333 * (tshj * twA8);
-            block[117] += -(0.1 * (taze * tDBc)) - 0.008333333333333333 * (tshj * trXO);
-            block[118] += -(0.1 * (taze * td9d)) - 0.008333333333333333 * (tshj * tMg9);
-            block[119] += -(0.1 * (taze * twM7)) - 0.008333333333333333 * (tshj * tRSF);
-            block[120]
-                += tRZL - 0.1 * (taze * t9TR) - 0.008333333333333333 * (tshj * tCUs);
-            block[121] += -(0.1 * (taze * tMny)) - 0.008333333333333333 * (tshj * ts4K);
-            block[122] += -(0.1 * (taze * tv6Y)) - 0.008333333333333333 * (tshj * t2gr);
-            block[123] += -(0.1 * (taze * tYXn)) - 0.008333333333333333 * (tshj * tvTi);
-            block[124] += -(0.1 * (taze * tu2V)) - 0.008333333333333333 * (tshj * tmx2);
-            block[125] += -(0.1 * (taze * tkDc)) - 0.008333333333333333 * (tshj * t8G5);
-            block[129] += 0.1 * (taze * tStN) - 0.008333333333333333 * (tshj * tGp2);
-            block[130]
-                += 1.0 + 0.1 * (taze * tjYV) - 0.008333333333333333 * (tshj * t2ja);
-            block[131] += 0.1 * (taze * tRVd) - 0.008333333333333333 * (tshj * tmF7);
-            block[132] += 0.1 * (taze * tf1B) - 0.008333333333333333 * (tshj * tDSG);
-            block[133] += 0.1 * (taze * tPAg) - 0.008333333333333333 * (tshj * ttJb);
-            block[134]
-                += 0.1 * (taze * tZzv) - tl2T - 0.008333333333333333 * (tshj * tfDn);
-            block[135] += 0.1 * (taze * tf07) - 0.008333333333333333 * (tshj * t1NR);
-            block[136] += 0.1 * (taze * tBTr) - 0.008333333333333333 * (tshj * tU0H);
-            block[137] += 0.1 * (taze * tefU) - 0.008333333333333333 * (tshj * tmoB);
-            block[138] += 0.1 * (taze * tMwl) - 0.008333333333333333 * (tshj * teHv);
-            block[139] += 0.1 * (taze * tveL) - 0.008333333333333333 * (tshj * ti3l);
-            block[143] += -(0.1 * (taze * tB4O)) - 0.008333333333333333 * (tshj * txwi);
-            block[144] += -(0.1 * (taze * ttpe)) - 0.008333333333333333 * (tshj * tFS9);
-            block[145]
-                += -1.0 - 0.1 * (taze * tTze) - 0.008333333333333333 * (tshj * tRaS);
-            block[146] += -(0.1 * (taze * tb22)) - 0.008333333333333333 * (tshj * tYdw);
-            block[147] += -(0.1 * (taze * tisI)) - 0.008333333333333333 * (tshj * to8g);
-            block[148] += -(0.1 * (taze * t0Ma)) - 0.008333333333333333 * (tshj * tpfe);
-            block[149]
-                += tRZL - 0.1 * (taze * tV2y) - 0.008333333333333333 * (tshj * tSyQ);
-            block[150] += -(0.1 * (taze * tsAG)) - 0.008333333333333333 * (tshj * tdU1);
-            block[151] += -(0.1 * (taze * tSSI)) - 0.008333333333333333 * (tshj * tQFe);
-            block[152] += -(0.1 * (taze * t0Fm)) - 0.008333333333333333 * (tshj * tAuJ);
-            block[153] += -(0.1 * (taze * tOI6)) - 0.008333333333333333 * (tshj * tZTw);
-            block[157] += 0.1 * (taze * t16a) - 0.008333333333333333 * (tshj * tuES);
-            block[158] += 0.1 * (taze * t4cZ) - 0.008333333333333333 * (tshj * tXNZ);
-            block[159]
-                += 1.0 + 0.1 * (taze * tXXE) - 0.008333333333333333 * (tshj * tWbI);
-            block[160] += 0.1 * (taze * tkOf) - 0.008333333333333333 * (tshj * t4XZ);
-            block[161] += 0.1 * (taze * tTB7) - 0.008333333333333333 * (tshj * tf9a);
-            block[162] += 0.1 * (taze * tpMh) - 0.008333333333333333 * (tshj * tTyo);
-            block[163]
-                += 0.1 * (taze * tc7O) - tl2T - 0.008333333333333333 * (tshj * t54x);
-            block[164] += 0.1 * (taze * tTdy) - 0.008333333333333333 * (tshj * tDFw);
-            block[165] += 0.1 * (taze * tqJH) - 0.008333333333333333 * (tshj * tDAZ);
-            block[166] += 0.1 * (taze * tHRh) - 0.008333333333333333 * (tshj * tv9L);
-            block[167] += 0.1 * (taze * tnXN) - 0.008333333333333333 * (tshj * tscy);
-            block[171] += -(0.1 * (taze * typg)) - 0.008333333333333333 * (tshj * tZwU);
-            block[172] += -(0.1 * (taze * tqvf)) - 0.008333333333333333 * (tshj * t9cA);
-            block[173] += -(0.1 * (taze * t3pT)) - 0.008333333333333333 * (tshj * t7Tp);
-            block[174]
-                += -1.0 - 0.1 * (taze * tbFE) - 0.008333333333333333 * (tshj * tGQT);
-            block[175] += -(0.1 * (taze * tvey)) - 0.008333333333333333 * (tshj * tac5);
-            block[176] += -(0.1 * (taze * tsvd)) - 0.008333333333333333 * (tshj * t0rk);
-            block[177] += -(0.1 * (taze * tCMO)) - 0.008333333333333333 * (tshj * teR6);
-            block[178]
-                += tRZL - 0.1 * (taze * tFbu) - 0.008333333333333333 * (tshj * tSZ7);
-            block[179] += -(0.1 * (taze * tcIu)) - 0.008333333333333333 * (tshj * tMwq);
-            block[180] += -(0.1 * (taze * tog4)) - 0.008333333333333333 * (tshj * tbws);
-            block[181] += -(0.1 * (taze * tpTY)) - 0.008333333333333333 * (tshj * tdkL);
-            block[185] += 0.1 * (taze * t9nG) - 0.008333333333333333 * (tshj * tp1u);
-            block[186] += 0.1 * (taze * tbNa) - 0.008333333333333333 * (tshj * tv9R);
-            block[187] += 0.1 * (taze * tiQe) - 0.008333333333333333 * (tshj * t7ZJ);
-            block[188]
-                += 1.0 + 0.1 * (taze * t5BP) - 0.008333333333333333 * (tshj * t2qe);
-            block[189] += 0.1 * (taze * trYJ) - 0.008333333333333333 * (tshj * tHLh);
-            block[190] += 0.1 * (taze * t73W) - 0.008333333333333333 * (tshj * t86F);
-            block[191] += 0.1 * (taze * tzRt) - 0.008333333333333333 * (tshj * tvuP);
-            block[192]
-                += 0.1 * (taze * t0gZ) - tl2T - 0.008333333333333333 * (tshj * tivU);
-            block[193] += 0.1 * (taze * tVrs) - 0.008333333333333333 * (tshj * tkrg);
-            block[194] += 0.1 * (taze * tlFq) - 0.008333333333333333 * (tshj * tUrp);
-            block[195] += 0.1 * (taze * twce) - 0.008333333333333333 * (tshj * tGhU);
-            block[199] += t0Bc + q1_a * tGX6 + q2_a * tQqd + q3_a * tXWc + q4_a * tYKM;
-            block[200] += q1_a * t1cE + (tU7a + q2_a * t1kg) + q3_a * tZ1Y + q4_a * tWza;
-            block[201] += q1_a * tBNG + q2_a * tZhU + (t1gD + q3_a * tiBi) + q4_a * thcO;
-            block[202] += q1_a * t5KD + q2_a * tuGY + q3_a * tX3Y + (troG + q4_a * tSGh);
-            block[203] += q1_a * t4Hu + q2_a * tfAW + q3_a * t7Oz + q4_a * te2f;
-            block[204] += q1_a * tJFw + q2_a * tMbo + q3_a * tSvT + q4_a * tOAv;
-            block[205] += q1_a * tBHZ + q2_a * tDPo + q3_a * tyHJ + q4_a * tdfJ;
-            block[206] += q1_a * tqTE + q2_a * teOO + q3_a * tHhf + q4_a * thjG;
-            block[207] += q1_a * tZjf + q2_a * tUL9 + q3_a * t4cK + q4_a * tLtY;
-            block[208] += q1_a * tN5G + q2_a * tAJx + q3_a * tDjP + q4_a * tHsc;
-            block[209] += q1_a * tQ4g + q2_a * toZ1 + q3_a * t8WU + q4_a * tLR6;
-            block[213] += q1_a * tP9X + q2_a * taHX + q3_a * t1tq + q4_a * tvQs;
-            block[214] += q1_a * ton6 + q2_a * tMSZ + q3_a * thtj + q4_a * tbXe;
-            block[215] += q1_a * tvEa + q2_a * t6yo + q3_a * tLfC + q4_a * t5ta;
-            block[216] += q1_a * tCc2 + q2_a * tfes + q3_a * t8Tg + q4_a * txKz;
-            block[217] += q1_a * t60A + q2_a * t1nN + q3_a * taJU + q4_a * tdvm;
-            block[218] += q1_a * tJIU + q2_a * tfuZ + q3_a * tXqf + q4_a * tc1l;
-            block[219] += q1_a * tWOm + q2_a * t3LS + q3_a * trZN + q4_a * t2PN;
-            block[220] += q1_a * tgt7 + q2_a * tQSF + q3_a * tMkg + q4_a * t5lO;
-            block[221] += q1_a * td7b + q2_a * tW1I + q3_a * tjTz + q4_a * tr5g;
-            block[222] += q1_a * tKoC + q2_a * tckn + q3_a * tUHQ + q4_a * tx1L;
-            block[223] += q1_a * tgiR + q2_a * tKGT + q3_a * tFfc + q4_a * tJXF;
+                    * (tshj * (tcLP * (tCgq + (t9Tk - tSO7 - tEbp)) - tOAp * t099)));
+            block[87] += tnEu + (t5sK + q1_a * trc5);
+            block[88] += t2uF + q1_a * tGx3;
+            block[89] += tTsj + q1_a * tLOW;
+            block[90] += tKvr + q1_a * tmxj;
+            block[91] += tlPJ - q1_a * tPW6;
+            block[92] += ttaM - q1_a * tDMV;
+            block[93] += tG3z - q1_a * tOFs;
+            block[94] += t4rJ - q1_a * tsVs;
+            block[95] += tC4z - q1_a * tlLr;
+            block[96] += t9cr - q1_a * tLh4;
+            block[97] += tTnL - q1_a * ti3t;
+            block[101] += toNQ + q1_a * tc7e;
+            block[102] += trd9 + q1_a * t11O;
+            block[103] += tjtI + q1_a * tN35;
+            block[104] += tTu7 + q1_a * td82;
+            block[105] += tWLL - q1_a * tS3D;
+            block[106] += tqgL - q1_a * thTt;
+            block[107] += t3Q7 - q1_a * tvib;
+            block[108] += tzdQ - q1_a * tuNM;
+            block[109] += tafX - q1_a * tocW;
+            block[110] += tv1c - q1_a * tKyO;
+            block[111] += thBY - q1_a * tPk4;
+            block[115] += tLP6 + q2_a * trc5;
+            block[116] += tyHQ + (t5sK + q2_a * tGx3);
+            block[117] += tqzB + q2_a * tLOW;
+            block[118] += tCkX + q2_a * tmxj;
+            block[119] += t4xh - q2_a * tPW6;
+            block[120] += t6hE - q2_a * tDMV;
+            block[121] += tK9M - q2_a * tOFs;
+            block[122] += tXuJ - q2_a * tsVs;
+            block[123] += tFbh - q2_a * tlLr;
+            block[124] += tP8F - q2_a * tLh4;
+            block[125] += twsB - q2_a * ti3t;
+            block[129] += tpmV + q2_a * tc7e;
+            block[130] += tbxr + q2_a * t11O;
+            block[131] += tkEX + q2_a * tN35;
+            block[132] += taT4 + q2_a * td82;
+            block[133] += tU4C - q2_a * tS3D;
+            block[134] += tM1S - q2_a * thTt;
+            block[135] += tsVU - q2_a * tvib;
+            block[136] += tVql - q2_a * tuNM;
+            block[137] += tROf - q2_a * tocW;
+            block[138] += tfQ6 - q2_a * tKyO;
+            block[139] += tWOi - q2_a * tPk4;
+            block[143] += tvMu + q3_a * trc5;
+            block[144] += tYzx + q3_a * tGx3;
+            block[145] += t8iN + (t5sK + q3_a * tLOW);
+            block[146] += teft + q3_a * tmxj;
+            block[147] += tzoZ - q3_a * tPW6;
+            block[148] += treq - q3_a * tDMV;
+            block[149] += tSUt - q3_a * tOFs;
+            block[150] += tVLa - q3_a * tsVs;
+            block[151] += tKKV - q3_a * tlLr;
+            block[152] += twsI - q3_a * tLh4;
+            block[153] += tmWS - q3_a * ti3t;
+            block[157] += t1Dp + q3_a * tc7e;
+            block[158] += tkQW + q3_a * t11O;
+            block[159] += t7kd + q3_a * tN35;
+            block[160] += trmC + q3_a * td82;
+            block[161] += tydx - q3_a * tS3D;
+            block[162] += tfOn - q3_a * thTt;
+            block[163] += tl6d - q3_a * tvib;
+            block[164] += tbW2 - q3_a * tuNM;
+            block[165] += tDLb - q3_a * tocW;
+            block[166] += twcE - q3_a * tKyO;
+            block[167] += tEcE - q3_a * tPk4;
+            block[171] += tlAd + q4_a * trc5;
+            block[172] += tASL + q4_a * tGx3;
+            block[173] += tFo5 + q4_a * tLOW;
+            block[174] += tWlm + (t5sK + q4_a * tmxj);
+            block[175] += tQs5 - q4_a * tPW6;
+            block[176] += tYme - q4_a * tDMV;
+            block[177] += ty8F - q4_a * tOFs;
+            block[178] += tgpO - q4_a * tsVs;
+            block[179] += tT2b - q4_a * tlLr;
+            block[180] += tiCi - q4_a * tLh4;
+            block[181] += thCc - q4_a * ti3t;
+            block[185] += twv9 + q4_a * tc7e;
+            block[186] += ti5u + q4_a * t11O;
+            block[187] += tKh9 + q4_a * tN35;
+            block[188] += tvSF + q4_a * td82;
+            block[189] += tRbB - q4_a * tS3D;
+            block[190] += tcCW - q4_a * thTt;
+            block[191] += tT1E - q4_a * tvib;
+            block[192] += tu3R - q4_a * tuNM;
+            block[193] += tlND - q4_a * tocW;
+            block[194] += t8nQ - q4_a * tKyO;
+            block[195] += tdzd - q4_a * tPk4;
+            block[213] += dq1_b;
+            block[214] += dq2_b;
+            block[215] += dq3_b;
+            block[216] += dq4_b;
+            block[217] += q1_b;
+            block[218] += q2_b;
+            block[219] += q3_b;
+            block[220] += q4_b;
             block[235] += -1.0;
             block[249] += 1.0;
             block[264] += -1.0;
             block[278] += 1.0;
             block[293] += -1.0;
             block[307] += 1.0;
+            block[309] += tpmt - n3_a;
+            block[310] += n2_a - tXgw;
             block[311]
-                += A
-                    * (2.0
-                        * (tU7a + q1_a * tQqd - q2_a * tGX6 + q4_a * tXWc
-                            - q3_a * tYKM));
+                += tNxN * tM5h - tu6S + tZZ8
+                    - (t6XV * tM5h + tw9S * t49f + (tU33 * tOvV - tpQK)
+                        + (tx2A + tvMI * tLsj)) - tXeZ * (tTnT - wz * tuc6)
+                    - tXej * (wy * t07o - wz * tyr1);
             block[312]
-                += A
-                    * (2.0
-                        * (q1_a * t1kg - (t0Bc + q2_a * t1cE) + q4_a * tZ1Y
-                            - q3_a * tWza));
+                += tNxN * tcLJ + t7tA + toox
+                    - (t6XV * tcLJ - tw9S * tva1 + (tsRQ + tU33 * tV55)
+                        + (t8HY - tvMI * tQmw)) - tXeZ * (wy * tIoK - wz * t1Xd)
+                    - tXej * (wy * tRt1 - wz * thC8);
             block[313]
-                += A
-                    * (2.0
-                        * (q1_a * tZhU - q2_a * tBNG + q4_a * tiBi
-                            - (troG + q3_a * thcO)));
+                += tp1h - tNxN * tWSA + t1ln
+                    - (-(t6XV * tWSA) - tw9S * tKEm + (tuFv - tU33 * tGO1)
+                        + (tV01 + tvMI * tB70)) - tXeZ * (wy * tW40 - tmD3)
+                    - tXej * (wy * twOS - wz * tpH9);
             block[314]
-                += A
-                    * (2.0
-                        * (q1_a * tuGY - q2_a * t5KD + (t1gD + q4_a * tX3Y)
-                            - q3_a * tSGh));
+                += -(tNxN * t2Yw) - tvdE + tBqh
+                    - (tw9S * tfzl - t6XV * t2Yw + (-tSKP - tU33 * tp9S)
+                        + (t9Zp - tvMI * tiyL)) - tXeZ * tV6r
+                    - tXej * (wy * toDw - wz * tAaV);
             block[315]
-                += A * (2.0 * (q1_a * tfAW - q2_a * t4Hu + q4_a * t7Oz - q3_a * te2f));
+                += tvMI * t9NU - (-(tw9S * tBxJ) - tU33 * tCdY)
+                    - tXej * (tTnT - wz * t4f5);
             block[316]
-                += A * (2.0 * (q1_a * tMbo - q2_a * tJFw + q4_a * tSvT - q3_a * tOAv));
+                += -(tw9S * tRQB - tU33 * tdBP + tvMI * t2JP)
+                    - tXej * (wy * tw9q - wz * tJ41);
             block[317]
-                += A * (2.0 * (q1_a * tDPo - q2_a * tBHZ + q4_a * tyHJ - q3_a * tdfJ));
-            block[318]
-                += A * (2.0 * (q1_a * teOO - q2_a * tqTE + q4_a * tHhf - q3_a * thjG));
-            block[319]
-                += A * (2.0 * (q1_a * tUL9 - q2_a * tZjf + q4_a * t4cK - q3_a * tLtY));
-            block[320]
-                += A * (2.0 * (q1_a * tAJx - q2_a * tN5G + q4_a * tDjP - q3_a * tHsc));
-            block[321]
-                += A * (2.0 * (q1_a * toZ1 - q2_a * tQ4g + q4_a * t8WU - q3_a * tLR6));
+                += tvMI * t28L - (tw9S * tqY3 + tU33 * tEmL) - tXej * (wy * t0TG - tmD3);
+            block[318] += -(tU33 * tcJz - tw9S * t9GD + tvMI * t6Fn) - tXej * tV6r;
+            block[320] += r3_a;
+            block[321] += -r2_a;
+            block[323] += n3_b + tpmt;
+            block[324] += -n2_b - tXgw;
             block[325]
-                += A * (2.0 * (q1_a * taHX - q2_a * tP9X + q4_a * t1tq - q3_a * tvQs));
+                += tj3h * tuSM + tEGu * tkPd + (tgnh * ty02 - tlRG)
+                    + (tiDj + tRDw * tlGy) - (tNxN * tuSM - t8CE + t0qA)
+                    - tXeZ * (wz * tNCK - tMQ7) - tXej * (wy * tS2B - wz * t3S2);
             block[326]
-                += A * (2.0 * (q1_a * tMSZ - q2_a * ton6 + q4_a * thtj - q3_a * tbXe));
+                += tj3h * tOYq - tEGu * tXHG + (tzrl + tgnh * tzZY)
+                    + (tAB1 - tRDw * tSsz) - (tNxN * tOYq + t6AD + t8Z1)
+                    - tXeZ * (wz * tTKZ - wy * tU5r) - tXej * (wy * tf98 - wz * t1XT);
             block[327]
-                += A * (2.0 * (q1_a * t6yo - q2_a * tvEa + q4_a * tLfC - q3_a * t5ta));
+                += -(tj3h * tUXX) - tEGu * teJy + (tVfo - tgnh * tSXb)
+                    + (tfqK + tRDw * td70) - (tyjD - tNxN * tUXX + twVy)
+                    - tXeZ * (t4aF - wy * td2i) - tXej * (wy * tDT6 - wz * tW1y);
             block[328]
-                += A * (2.0 * (q1_a * tfes - q2_a * tCc2 + q4_a * t8Tg - q3_a * txKz));
+                += tEGu * tjyQ - tj3h * tkTb + (-tfsZ - tgnh * tRHi)
+                    + (tIzK - tRDw * tGfo) - (-(tNxN * tkTb) - tA05 + tuc9)
+                    - tXeZ * (tkyI - t6I5) - tXej * (wy * tl1I - wz * tbv5);
             block[329]
-                += A * (2.0 * (q1_a * t1nN - q2_a * t60A + q4_a * taJU - q3_a * tdvm));
+                += -(tEGu * teNe) - tgnh * tfEd - tRDw * ttyQ
+                    - tXej * (tMQ7 - wz * tGQX);
             block[330]
-                += A * (2.0 * (q1_a * tfuZ - q2_a * tJIU + q4_a * tXqf - q3_a * tc1l));
+                += tEGu * tkUw - tgnh * tlkX + tRDw * tDGO
+                    - tXej * (wy * tpNT - wz * t2SW);
             block[331]
-                += A * (2.0 * (q1_a * t3LS - q2_a * tWOm + q4_a * trZN - q3_a * t2PN));
-            block[332]
-                += A * (2.0 * (q1_a * tQSF - q2_a * tgt7 + q4_a * tMkg - q3_a * t5lO));
-            block[333]
-                += A * (2.0 * (q1_a * tW1I - q2_a * td7b + q4_a * tjTz - q3_a * tr5g));
-            block[334]
-                += A * (2.0 * (q1_a * tckn - q2_a * tKoC + q4_a * tUHQ - q3_a * tx1L));
-            block[335]
-                += A * (2.0 * (q1_a * tKGT - q2_a * tgiR + q4_a * tFfc - q3_a * tJXF));
+                += tEGu * tC51 + tgnh * tTTG - tRDw * tfHR - tXej * (wy * tl9g - t4aF);
+            block[332] += tgnh * ttsK - tEGu * tqAH + tRDw * tFcm - tXej * (t6I5 - tkyI);
+            block[334] += -r3_b;
+            block[335] += r2_b;
+            block[336] += n3_a - tpmt;
+            block[338] += tmXM - n1_a;
             block[339]
-                += B
-                    * (2.0
-                        * (-(q3_a * tGX6) - q4_a * tQqd + (t1gD + q1_a * tXWc)
-                            + q2_a * tYKM));
+                += tSPh + tfua * tM5h - tBqh
+                    - (t6nk + tolC * t49f + (tKYL * tM5h + tO1L * tOvV)
+                        + (tplO * tLsj - t9Zp)) - tXeZ * tGSf
+                    - tXej * (wz * tvnp - wx * t07o);
             block[340]
-                += B
-                    * (2.0
-                        * (-(q3_a * t1cE) - q4_a * t1kg + q1_a * tZ1Y
-                            + (troG + q2_a * tWza)));
+                += tRJa - tfua * tcLJ - t1ln
+                    - (tx7N - tolC * tva1 + (tO1L * tV55 - tKYL * tcLJ)
+                        + (-tV01 - tplO * tQmw)) - tXeZ * (tECd - wx * tIoK)
+                    - tXej * (wz * t7iL - wx * tRt1);
             block[341]
-                += B
-                    * (2.0
-                        * (-(t0Bc + q3_a * tBNG) - q4_a * tZhU + q1_a * tiBi
-                            + q2_a * thcO));
+                += toox + (t5Wr + tfua * tWSA)
+                    - (tVqT - tolC * tKEm + (tKYL * tWSA - tO1L * tGO1)
+                        + (t8HY + tplO * tB70)) - tXeZ * (tx4A - wx * tW40)
+                    - tXej * (wz * tEi3 - wx * twOS);
             block[342]
-                += B
-                    * (2.0
-                        * (-(q3_a * t5KD) - (tU7a + q4_a * tuGY) + q1_a * tX3Y
-                            + q2_a * tSGh));
-            block[343]
-                += B
-                    * (2.0 * (-(q3_a * t4Hu) - q4_a * tfAW + q1_a * t7Oz + q2_a * te2f));
+                += tZZ8 + (tVvC - tfua * t2Yw)
+                    - (tNPN + tolC * tfzl + (-(tKYL * t2Yw) - tO1L * tp9S)
+                        + (tx2A - tplO * tiyL)) - tXeZ * tkWq
+                    - tXej * (wz * t7SO - wx * toDw);
+            block[343] += tplO * t9NU - (-(tolC * tBxJ) - tO1L * tCdY) - tXej * tGSf;
             block[344]
-                += B
-                    * (2.0 * (-(q3_a * tJFw) - q4_a * tMbo + q1_a * tSvT + q2_a * tOAv));
+                += -(tolC * tRQB - tO1L * tdBP + tplO * t2JP)
+                    - tXej * (tECd - wx * tw9q);
             block[345]
-                += B
-                    * (2.0 * (-(q3_a * tBHZ) - q4_a * tDPo + q1_a * tyHJ + q2_a * tdfJ));
-            block[346]
-                += B
-                    * (2.0 * (-(q3_a * tqTE) - q4_a * teOO + q1_a * tHhf + q2_a * thjG));
-            block[347]
-                += B
-                    * (2.0 * (-(q3_a * tZjf) - q4_a * tUL9 + q1_a * t4cK + q2_a * tLtY));
-            block[348]
-                += B
-                    * (2.0 * (-(q3_a * tN5G) - q4_a * tAJx + q1_a * tDjP + q2_a * tHsc));
-            block[349]
-                += B
-                    * (2.0 * (-(q3_a * tQ4g) - q4_a * toZ1 + q1_a * t8WU + q2_a * tLR6));
+                += tplO * t28L - (tolC * tqY3 + tO1L * tEmL) - tXej * (tx4A - wx * t0TG);
+            block[346] += -(tO1L * tcJz - tolC * t9GD + tplO * t6Fn) - tXej * tkWq;
+            block[347] += -r3_a;
+            block[349] += r1_a;
+            block[350] += -n3_b - tpmt;
+            block[352] += n1_b + tmXM;
             block[353]
-                += B
-                    * (2.0 * (-(q3_a * tP9X) - q4_a * taHX + q1_a * t1tq + q2_a * tvQs));
+                += tBnP + tpb5 * tkPd + (tMbs * tuSM + tstG * ty02)
+                    + (tzrF * tlGy - tIzK) - (t4P1 + tfua * tuSM - tuc9)
+                    - tXeZ * (tRnp - tX9h) - tXej * (wz * tMZH - wx * tS2B);
             block[354]
-                += B
-                    * (2.0 * (-(q3_a * ton6) - q4_a * tMSZ + q1_a * thtj + q2_a * tbXe));
+                += tp0s - tpb5 * tXHG + (tstG * tzZY - tMbs * tOYq)
+                    + (-tfqK - tzrF * tSsz) - (tMGI - tfua * tOYq - twVy)
+                    - tXeZ * (wx * tU5r - tmJP) - tXej * (wz * t9nt - wx * tf98);
             block[355]
-                += B
-                    * (2.0 * (-(q3_a * tvEa) - q4_a * t6yo + q1_a * tLfC + q2_a * t5ta));
+                += tRbv - tpb5 * teJy + (tMbs * tUXX - tstG * tSXb)
+                    + (tAB1 + tzrF * td70) - (t8Z1 + (tiyp + tfua * tUXX))
+                    - tXeZ * (wx * td2i - tLC0) - tXej * (wz * tAnk - wx * tDT6);
             block[356]
-                += B
-                    * (2.0 * (-(q3_a * tCc2) - q4_a * tfes + q1_a * t8Tg + q2_a * txKz));
+                += tvOo + tpb5 * tjyQ + (-(tMbs * tkTb) - tstG * tRHi)
+                    + (tiDj - tzrF * tGfo) - (t0qA + (tE3x - tfua * tkTb))
+                    - tXeZ * (tpqq - tjiH) - tXej * (wz * tnhJ - wx * tl1I);
             block[357]
-                += B
-                    * (2.0 * (-(q3_a * t60A) - q4_a * t1nN + q1_a * taJU + q2_a * tdvm));
+                += -(tpb5 * teNe) - tstG * tfEd - tzrF * ttyQ - tXej * (tX9h - tRnp);
             block[358]
-                += B
-                    * (2.0 * (-(q3_a * tJIU) - q4_a * tfuZ + q1_a * tXqf + q2_a * tc1l));
+                += tpb5 * tkUw - tstG * tlkX + tzrF * tDGO - tXej * (tmJP - wx * tpNT);
             block[359]
-                += B
-                    * (2.0 * (-(q3_a * tWOm) - q4_a * t3LS + q1_a * trZN + q2_a * t2PN));
-            block[360]
-                += B
-                    * (2.0 * (-(q3_a * tgt7) - q4_a * tQSF + q1_a * tMkg + q2_a * t5lO));
-            block[361]
-                += B
-                    * (2.0 * (-(q3_a * td7b) - q4_a * tW1I + q1_a * tjTz + q2_a * tr5g));
-            block[362]
-                += B
-                    * (2.0 * (-(q3_a * tKoC) - q4_a * tckn + q1_a * tUHQ + q2_a * tx1L));
-            block[363]
-                += B
-                    * (2.0 * (-(q3_a * tgiR) - q4_a * tKGT + q1_a * tFfc + q2_a * tJXF));
+                += tpb5 * tC51 + tstG * tTTG - tzrF * tfHR - tXej * (tLC0 - wx * tl9g);
+            block[360] += tstG * ttsK - tpb5 * tqAH + tzrF * tFcm - tXej * (tjiH - tpqq);
+            block[361] += r3_b;
+            block[363] += -r1_b;
+            block[364] += tXgw - n2_a;
+            block[365] += n1_a - tmXM;
             block[367]
-                += C
-                    * (2.0
-                        * (q3_a * tQqd - q4_a * tGX6 - q2_a * tXWc
-                            + (troG + q1_a * tYKM)));
+                += tp1h - tRJa + tmNd * tM5h
+                    - (tnDl * t49f - tx7N + (tuFv + tU7U * tOvV)
+                        + (tf3J * tM5h + teRA * tLsj)) - tXeZ * (wx * tuc6 - tcSW)
+                    - tXej * (wx * tyr1 - wy * tvnp);
             block[368]
-                += C
-                    * (2.0
-                        * (q3_a * t1kg - q4_a * t1cE - (t1gD + q2_a * tZ1Y)
-                            + q1_a * tWza));
+                += tvdE + tSPh - tmNd * tcLJ
+                    - (t6nk - tnDl * tva1 + (tSKP + tU7U * tV55)
+                        + (-(tf3J * tcLJ) - teRA * tQmw)) - tXeZ * (wx * t1Xd - tq46)
+                    - tXej * (wx * thC8 - wy * t7iL);
             block[369]
-                += C
-                    * (2.0
-                        * (tU7a + q3_a * tZhU - q4_a * tBNG - q2_a * tiBi
-                            + q1_a * thcO));
+                += tu6S - tVvC - tmNd * tWSA
+                    - (-tNPN - tnDl * tKEm + (tpQK - tU7U * tGO1)
+                        + (teRA * tB70 - tf3J * tWSA)) - tXeZ * tzjw
+                    - tXej * (wx * tpH9 - wy * tEi3);
             block[370]
-                += C
-                    * (2.0
-                        * (q3_a * tuGY - (t0Bc + q4_a * t5KD) - q2_a * tX3Y
-                            + q1_a * tSGh));
+                += t7tA + t5Wr + tmNd * t2Yw
+                    - (tVqT + tnDl * tfzl + (tsRQ - tU7U * tp9S)
+                        + (tf3J * t2Yw - teRA * tiyL)) - tXeZ * tHGh
+                    - tXej * (wx * tAaV - wy * t7SO);
             block[371]
-                += C * (2.0 * (q3_a * tfAW - q4_a * t4Hu - q2_a * t7Oz + q1_a * te2f));
+                += teRA * t9NU - (-(tnDl * tBxJ) - tU7U * tCdY)
+                    - tXej * (wx * t4f5 - tcSW);
             block[372]
-                += C * (2.0 * (q3_a * tMbo - q4_a * tJFw - q2_a * tSvT + q1_a * tOAv));
-            block[373]
-                += C * (2.0 * (q3_a * tDPo - q4_a * tBHZ - q2_a * tyHJ + q1_a * tdfJ));
-            block[374]
-                += C * (2.0 * (q3_a * teOO - q4_a * tqTE - q2_a * tHhf + q1_a * thjG));
-            block[375]
-                += C * (2.0 * (q3_a * tUL9 - q4_a * tZjf - q2_a * t4cK + q1_a * tLtY));
-            block[376]
-                += C * (2.0 * (q3_a * tAJx - q4_a * tN5G - q2_a * tDjP + q1_a * tHsc));
-            block[377]
-                += C * (2.0 * (q3_a * toZ1 - q4_a * tQ4g - q2_a * t8WU + q1_a * tLR6));
+                += -(tnDl * tRQB - tU7U * tdBP + teRA * t2JP)
+                    - tXej * (wx * tJ41 - tq46);
+            block[373] += teRA * t28L - (tnDl * tqY3 + tU7U * tEmL) - tXej * tzjw;
+            block[374] += -(tU7U * tcJz - tnDl * t9GD + teRA * t6Fn) - tXej * tHGh;
+            block[375] += r2_a;
+            block[376] += -r1_a;
+            block[378] += n2_b + tXgw;
+            block[379] += -n1_b - tmXM;
             block[381]
-                += C * (2.0 * (q3_a * taHX - q4_a * tP9X - q2_a * t1tq + q1_a * tvQs));
+                += t1ZL * tkPd - tp0s + (tVfo + tnlL * ty02)
+                    + (tecI * tuSM + tOAp * tlGy) - (tyjD - tMGI + tmNd * tuSM)
+                    - tXeZ * (tVZO - wx * tNCK) - tXej * (wx * t3S2 - wy * tMZH);
             block[382]
-                += C * (2.0 * (q3_a * tMSZ - q4_a * ton6 - q2_a * thtj + q1_a * tbXe));
+                += tBnP - t1ZL * tXHG + (tfsZ + tnlL * tzZY)
+                    + (-(tecI * tOYq) - tOAp * tSsz) - (tA05 + t4P1 - tmNd * tOYq)
+                    - tXeZ * (tq4U - wx * tTKZ) - tXej * (wx * t1XT - wy * t9nt);
             block[383]
-                += C * (2.0 * (q3_a * t6yo - q4_a * tvEa - q2_a * tLfC + q1_a * t5ta));
+                += -tvOo - t1ZL * teJy + (tlRG - tnlL * tSXb)
+                    + (tOAp * td70 - tecI * tUXX) - (t8CE - tE3x - tmNd * tUXX)
+                    - tXeZ * (tvta - tTTL) - tXej * (wx * tW1y - wy * tAnk);
             block[384]
-                += C * (2.0 * (q3_a * tfes - q4_a * tCc2 - q2_a * t8Tg + q1_a * txKz));
+                += tRbv + t1ZL * tjyQ + (tzrl - tnlL * tRHi)
+                    + (tecI * tkTb - tOAp * tGfo) - (t6AD + tiyp + tmNd * tkTb)
+                    - tXeZ * (tBwh - tRWE) - tXej * (wx * tbv5 - wy * tnhJ);
             block[385]
-                += C * (2.0 * (q3_a * t1nN - q4_a * t60A - q2_a * taJU + q1_a * tdvm));
+                += -(t1ZL * teNe) - tnlL * tfEd - tOAp * ttyQ
+                    - tXej * (wx * tGQX - tVZO);
             block[386]
-                += C * (2.0 * (q3_a * tfuZ - q4_a * tJIU - q2_a * tXqf + q1_a * tc1l));
-            block[387]
-                += C * (2.0 * (q3_a * t3LS - q4_a * tWOm - q2_a * trZN + q1_a * t2PN));
-            block[388]
-                += C * (2.0 * (q3_a * tQSF - q4_a * tgt7 - q2_a * tMkg + q1_a * t5lO));
-            block[389]
-                += C * (2.0 * (q3_a * tW1I - q4_a * td7b - q2_a * tjTz + q1_a * tr5g));
-            block[390]
-                += C * (2.0 * (q3_a * tckn - q4_a * tKoC - q2_a * tUHQ + q1_a * tx1L));
-            block[391]
-                += C * (2.0 * (q3_a * tKGT - q4_a * tgiR - q2_a * tFfc + q1_a * tJXF));
+                += t1ZL * tkUw - tnlL * tlkX + tOAp * tDGO - tXej * (wx * t2SW - tq4U);
+            block[387] += t1ZL * tC51 + tnlL * tTTG - tOAp * tfHR - tXej * (tTTL - tvta);
+            block[388] += tnlL * ttsK - t1ZL * tqAH + tOAp * tFcm - tXej * (tRWE - tBwh);
+            block[389] += -r2_b;
+            block[390] += r1_b;
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
@@ -17774,7 +12939,8 @@ pub mod element {
             let t2Tz = tqrs + tEMx;
             let tqtG = q3_a * q3_a;
             let t2lP = q4_a * q4_a;
-            let tQGT = 1.0 / (t2Tz + tqtG + t2lP);
+            let tmVX = t2Tz + tqtG + t2lP;
+            let tQGT = 1.0 / tmVX;
             let tw9S = t2Tz - tqtG - t2lP;
             let tB3w = q2_a * q3_a;
             let t92L = q1_a * q4_a;
@@ -17791,6 +12957,9 @@ pub mod element {
             let tnDl = 2.0 * (tMrt - tuZw);
             let tU7U = 2.0 * (tZ6l + t9lc);
             let teRA = t2lP + (tX0Z - tqtG);
+            let tOse = tQGT * tvMI;
+            let t3vj = tQGT * tplO;
+            let tJOd = tQGT * teRA;
             let tEzE = q2_a * dq1_a;
             let t7FI = q1_a * dq2_a;
             let tbiL = q4_a * dq3_a;
@@ -17842,199 +13011,71 @@ pub mod element {
             let tiKY = t0OI + teUN;
             let t7N4 = tRS1 + tOwi;
             let tEvA = 2.0 * (tiKY + t7N4);
+            let t6Pw = tQGT * tEvA - tvMI * t3lP;
             let taOv = tbiL + tXzY;
             let tiXe = tEzE + t7FI;
             let tEr6 = 2.0 * (taOv - tiXe);
+            let tza3 = tQGT * tEr6 - tplO * t3lP;
             let tIsv = te4b - tA1V;
             let tTgW = tYhd + (tIsv - tY7f);
+            let tzfV = tQGT * tTgW - teRA * t3lP;
             let tAWa = dq1_a * dq2_a;
             let t943 = tAWa + q1_a * tJze;
             let tD0G = tAWa + q2_a * tUiX;
             let tbqQ = dq3_a * dq4_a;
             let t46C = tbqQ + q4_a * tGiw;
             let tovz = tbqQ + q3_a * tq9U;
-            let tubX = 2.0 * (t943 - tD0G + t46C - tovz);
-            let tXYN = tQGT * tubX - tCGe * t3lP;
+            let tXYN = tQGT * (2.0 * (t943 - tD0G + t46C - tovz)) - tCGe * t3lP;
             let ttBd = dq1_a * dq3_a;
             let tKy3 = ttBd + q3_a * tUiX;
             let tkgQ = dq2_a * dq4_a;
             let tIbv = tkgQ + q4_a * tJze;
             let tFph = ttBd + q1_a * tGiw;
             let tjlm = tkgQ + q2_a * tq9U;
-            let tSAx = 2.0 * (-tKy3 - tIbv + tFph + tjlm);
-            let tKPk = tQGT * tSAx - tEPJ * t3lP;
+            let tKPk = tQGT * (2.0 * (-tKy3 - tIbv + tFph + tjlm)) - tEPJ * t3lP;
             let t9zS = dq2_a * dq3_a;
-            let toQP = t9zS + q3_a * tJze;
             let tIWY = dq1_a * dq4_a;
-            let t5ct = tIWY + q4_a * tUiX;
-            let tTkv = t9zS + q2_a * tGiw;
-            let t6Of = tIWY + q1_a * tq9U;
-            let t0uc = 2.0 * (toQP - t5ct - tTkv + t6Of);
-            let tllq = tQGT * t0uc - tdXl * t3lP;
+            let tllq = tQGT
+                * (2.0
+                    * (t9zS + q3_a * tJze - (tIWY + q4_a * tUiX) - (t9zS + q2_a * tGiw)
+                        + (tIWY + q1_a * tq9U))) - tdXl * t3lP;
             let tOiC = tNca + t1qx;
             let tmPh = tMY7 + tTtR;
-            let tz50 = 2.0 * (tOiC - tmPh);
-            let tSo2 = tY7f + tIsv - tYhd;
-            let tsa0 = 2.0 * (taOv + tiXe);
-            let tbmh = n1_a * tz50 - wx * tU33 + (n2_a * tSo2 - wy * tO1L)
-                + (n3_a * tsa0 - wz * tU7U);
             let thgR = B * tKPk;
             let tNm5 = C * tllq;
-            let tA7S = (tQGT * tbmh - tZbf * t3lP
+            let tA7S = (tQGT
+                * (n1_a * (2.0 * (tOiC - tmPh)) - wx * tU33
+                    + (n2_a * (tY7f + tIsv - tYhd) - wy * tO1L)
+                    + (n3_a * (2.0 * (taOv + tiXe)) - wz * tU7U)) - tZbf * t3lP
                 + (tCJ9 * tllq + tnBS * thgR - (tTFY * tKPk + ty2F * tNm5))) * t3lw;
             let tQyC = A * tXYN;
-            let tmAT = tTMz - tY7f - tYhd;
-            let tHbM = 2.0 * (tOiC + tmPh);
-            let tJKu = 2.0 * (tiKY - t7N4);
-            let tt2V = n1_a * tmAT - wx * tw9S + (n2_a * tHbM - wy * tolC)
-                + (n3_a * tJKu - wz * tnDl);
             let tnUL = (tTFY * tXYN + tj1C * tNm5 - (tbVH * tllq + tnBS * tQyC)
-                - (tQGT * tt2V - tenb * t3lP)) * tMYA;
+                - (tQGT
+                    * (n1_a * (tTMz - tY7f - tYhd) - wx * tw9S
+                        + (n2_a * (2.0 * (tOiC + tmPh)) - wy * tolC)
+                        + (n3_a * (2.0 * (tiKY - t7N4)) - wz * tnDl)) - tenb * t3lP))
+                * tMYA;
             let tAnZ = (tbVH * tKPk + ty2F * tQyC - (tCJ9 * tXYN + tj1C * thgR)) * twu4;
-            let tWvV = -(0.5
-                * (tj1C * tJze + dq2_a * tXYN + (ty2F * tGiw + dq3_a * tKPk)
-                    + (tnBS * tq9U + dq4_a * tllq)))
-                - 0.5
-                    * (dq2_a * tHFo + q2_a * tA7S + (dq3_a * tdIb + q3_a * tnUL)
-                        + (dq4_a * t3RI + q4_a * tAnZ));
-            let txhZ = 0.5
-                * (tnBS * tGiw + dq3_a * tllq - (ty2F * tq9U + dq4_a * tKPk)
-                    + (tj1C * tUiX + dq1_a * tXYN))
-                + 0.5
-                    * (dq3_a * t3RI + q3_a * tAnZ - (dq4_a * tdIb + q4_a * tnUL)
-                        + (dq1_a * tHFo + q1_a * tA7S));
-            let tpXo = 0.5
-                * (tj1C * tq9U + dq4_a * tXYN - (tnBS * tJze + dq2_a * tllq)
-                    + (ty2F * tUiX + dq1_a * tKPk))
-                + 0.5
-                    * (dq4_a * tHFo + q4_a * tA7S - (dq2_a * t3RI + q2_a * tAnZ)
-                        + (dq1_a * tdIb + q1_a * tnUL));
-            let tw89 = 0.5
-                * (ty2F * tJze + dq2_a * tKPk - (tj1C * tGiw + dq3_a * tXYN)
-                    + (tnBS * tUiX + dq1_a * tllq))
-                + 0.5
-                    * (dq2_a * tdIb + q2_a * tnUL - (dq3_a * tHFo + q3_a * tA7S)
-                        + (dq1_a * t3RI + q1_a * tAnZ));
-            let tMhS = tIbv + tjlm;
-            let tQay = tKy3 + tFph;
             let t72r = t3lP * tEvA;
             let ttUd = dq1_a * dq1_a + q1_a * tUiX;
             let t0pQ = ttUd + ttUd;
             let tfjW = dq2_a * dq2_a + q2_a * tJze;
             let to7q = tfjW + tfjW;
-            let tmpb = t0pQ + to7q;
             let tDVm = dq3_a * dq3_a + q3_a * tGiw;
             let tkBB = tDVm + tDVm;
             let tURW = dq4_a * dq4_a + q4_a * tq9U;
             let tkH5 = tURW + tURW;
             let taV4 = tqHJ * t3lP;
-            let tc5h = (tQGT * (tmpb + tkBB + tkH5) - taV4 - taV4) * tQGT;
-            let tRZ6 = t46C + tovz;
-            let tspy = t943 + tD0G;
+            let tc5h = (tQGT * (t0pQ + to7q + tkBB + tkH5) - taV4 - taV4) * tQGT;
             let tlg1 = t3lP * tEr6;
-            let tfGP = t0pQ - to7q;
             let tHkC = t3lP * tTgW;
-            let tjCS = tJze * tXYN;
-            let ttCq = dq2_a * tUiX;
-            let tI9e = dq1_a * tJze;
-            let tLcS = ttCq + tI9e;
-            let tmeV = dq4_a * tGiw;
-            let tf8y = dq3_a * tq9U;
-            let ttmN = tmeV + tf8y;
-            let tQ5I = t3lP * tubX;
-            let tk3G = tQGT
-                * (2.0
-                    * (tLcS + (tI9e + q1_a * txhZ) - (tLcS + (ttCq + q2_a * tWvV))
-                        + (ttmN + (tmeV + q4_a * tpXo)) - (ttmN + (tf8y + q3_a * tw89))))
-                - tQ5I - (tQ5I + tCGe * tc5h);
-            let tdTK = tGiw * tKPk;
-            let tSAd = dq3_a * tUiX;
-            let t0NY = dq1_a * tGiw;
-            let tred = tSAd + t0NY;
-            let tgBJ = dq4_a * tJze;
-            let tCDa = dq2_a * tq9U;
-            let tUDT = tgBJ + tCDa;
-            let tcPy = t3lP * tSAx;
-            let tkby = tQGT
-                * (2.0
-                    * (-(tred + (tSAd + q3_a * tWvV)) - (tUDT + (tgBJ + q4_a * txhZ))
-                        + (tred + (t0NY + q1_a * tpXo)) + (tUDT + (tCDa + q2_a * tw89))))
-                - tcPy - (tcPy + tEPJ * tc5h);
-            let tzRD = tq9U * tllq;
-            let tXrX = dq3_a * tJze;
-            let tyU4 = dq2_a * tGiw;
-            let tprw = tXrX + tyU4;
-            let tBqV = dq4_a * tUiX;
-            let t0qs = dq1_a * tq9U;
-            let tXS0 = tBqV + t0qs;
-            let twWH = t3lP * t0uc;
-            let tWYJ = tQGT
-                * (2.0
-                    * (tprw + (tXrX + q3_a * txhZ) - (tXS0 + (tBqV + q4_a * tWvV))
-                        - (tprw + (tyU4 + q2_a * tpXo)) + (tXS0 + (t0qs + q1_a * tw89))))
-                - twWH - (twWH + tdXl * tc5h);
-            let t9Ml = dq2_a * tA7S;
-            let tMbe = toQP + tTkv;
-            let tlrs = t5ct + t6Of;
-            let tvns = wx * tz50;
-            let tsdh = wy * tSo2;
-            let tGU2 = wz * tsa0;
-            let tKN3 = t3lP * tbmh;
-            let tSlV = tllq * thgR;
-            let tJLc = B * tkby;
-            let tfst = tKPk * tNm5;
-            let tZ4H = C * tWYJ;
-            let tOGP = (tQGT
-                * (n1_a * (2.0 * (tMbe - tlrs)) - tvns - tvns
-                    + (n2_a * (tkBB + tfGP - tkH5) - tsdh - tsdh)
-                    + (n3_a * (2.0 * (tRZ6 + tspy)) - tGU2 - tGU2)) - tKN3
-                - (tKN3 + tZbf * tc5h)
-                + (tSlV + tCJ9 * tWYJ + (tSlV + tnBS * tJLc)
-                    - (tfst + tTFY * tkby + (tfst + ty2F * tZ4H)))) * t3lw;
-            let ttDM = dq3_a * tnUL;
-            let t97x = tXYN * tNm5;
-            let twBY = tllq * tQyC;
-            let tQl5 = A * tk3G;
-            let tUwS = wx * tmAT;
-            let tmNb = wy * tHbM;
-            let tfiu = wz * tJKu;
-            let t8CW = t3lP * tt2V;
-            let tvK6 = (t97x + tTFY * tk3G + (t97x + tj1C * tZ4H)
-                - (twBY + tbVH * tWYJ + (twBY + tnBS * tQl5))
-                - (tQGT
-                    * (n1_a * (tmpb - tkBB - tkH5) - tUwS - tUwS
-                        + (n2_a * (2.0 * (tMbe + tlrs)) - tmNb - tmNb)
-                        + (n3_a * (2.0 * (tMhS - tQay)) - tfiu - tfiu)) - t8CW
-                    - (t8CW + tenb * tc5h))) * tMYA;
-            let tcg3 = dq4_a * tAnZ;
-            let tCiQ = tKPk * tQyC;
-            let tehX = tXYN * thgR;
-            let tMGF = (tCiQ + tbVH * tkby + (tCiQ + ty2F * tQl5)
-                - (tehX + tCJ9 * tk3G + (tehX + tj1C * tJLc))) * twu4;
-            let t9RB = tGiw * tllq;
-            let tluW = tq9U * tKPk;
-            let tWn9 = tUiX * tXYN;
-            let tR9E = dq3_a * tAnZ;
-            let t6t5 = dq4_a * tnUL;
-            let tvJz = dq1_a * tA7S;
-            let tPTF = tq9U * tXYN;
-            let tJFk = tJze * tllq;
-            let ti3A = tUiX * tKPk;
-            let tHtS = dq4_a * tA7S;
-            let t6Lj = dq2_a * tAnZ;
-            let tuLA = dq1_a * tnUL;
-            let t5jY = tJze * tKPk;
-            let tplQ = tGiw * tXYN;
-            let tAyW = tUiX * tllq;
-            let tQky = dq2_a * tnUL;
-            let twf0 = dq3_a * tA7S;
-            let tIMX = dq1_a * tAnZ;
             let t27s = q1_b * q1_b;
             let tUMH = q2_b * q2_b;
             let thQd = t27s + tUMH;
             let tqTF = q3_b * q3_b;
             let tQEe = q4_b * q4_b;
-            let tcLP = 1.0 / (thQd + tqTF + tQEe);
+            let tWBb = thQd + tqTF + tQEe;
+            let tcLP = 1.0 / tWBb;
             let tEGu = thQd - tqTF - tQEe;
             let tEEJ = q2_b * q3_b;
             let t3Ej = q1_b * q4_b;
@@ -18051,6 +13092,9 @@ pub mod element {
             let t1ZL = 2.0 * (tO9D - tZzI);
             let tnlL = 2.0 * (t0gK + tLES);
             let tOAp = tQEe + (tsBk - tqTF);
+            let t3gY = tcLP * tRDw;
+            let tmq1 = tcLP * tzrF;
+            let tI2k = tcLP * tOAp;
             let tQve = q2_b * dq1_b;
             let tpLD = q1_b * dq2_b;
             let t70d = q4_b * dq3_b;
@@ -18099,333 +13143,206 @@ pub mod element {
             let tiS8 = toGn + thEy;
             let tXu6 = tK87 + tGla;
             let tmut = 2.0 * (tiS8 + tXu6);
+            let telQ = tcLP * tmut - tRDw * tWUz;
             let tji8 = t70d + tzni;
             let tp9D = tQve + tpLD;
             let tLZp = 2.0 * (tji8 - tp9D);
+            let t0Lk = tcLP * tLZp - tzrF * tWUz;
             let thP5 = t4dr - tiEp;
             let t8gq = ts9z + (thP5 - t4jG);
+            let t0Ye = tcLP * t8gq - tOAp * tWUz;
             let ti2l = dq1_b * dq2_b;
             let tUFY = ti2l + q1_b * t5fn;
             let tm5P = ti2l + q2_b * tbTP;
             let tozW = dq3_b * dq4_b;
             let trJA = tozW + q4_b * t6Rh;
             let tUXP = tozW + q3_b * tCaH;
-            let tM5K = 2.0 * (tUFY - tm5P + trJA - tUXP);
-            let tlcu = tcLP * tM5K - tTeX * tWUz;
+            let tlcu = tcLP * (2.0 * (tUFY - tm5P + trJA - tUXP)) - tTeX * tWUz;
             let tRaP = dq1_b * dq3_b;
             let tgyG = tRaP + q3_b * tbTP;
             let t7j8 = dq2_b * dq4_b;
             let tHDO = t7j8 + q4_b * t5fn;
             let t17x = tRaP + q1_b * t6Rh;
             let tfhQ = t7j8 + q2_b * tCaH;
-            let tYL3 = 2.0 * (-tgyG - tHDO + t17x + tfhQ);
-            let tpb7 = tcLP * tYL3 - tt11 * tWUz;
+            let tpb7 = tcLP * (2.0 * (-tgyG - tHDO + t17x + tfhQ)) - tt11 * tWUz;
             let tN3o = dq2_b * dq3_b;
-            let tpP9 = tN3o + q3_b * t5fn;
             let tJVD = dq1_b * dq4_b;
-            let tVPK = tJVD + q4_b * tbTP;
-            let t9p1 = tN3o + q2_b * t6Rh;
-            let tW9y = tJVD + q1_b * tCaH;
-            let tgRP = 2.0 * (tpP9 - tVPK - t9p1 + tW9y);
-            let t6EC = tcLP * tgRP - tIix * tWUz;
+            let t6EC = tcLP
+                * (2.0
+                    * (tN3o + q3_b * t5fn - (tJVD + q4_b * tbTP) - (tN3o + q2_b * t6Rh)
+                        + (tJVD + q1_b * tCaH))) - tIix * tWUz;
             let thuK = tgaS + tHkE;
             let tbgC = taYj + tO6Y;
-            let tG3g = 2.0 * (thuK - tbgC);
-            let t1oj = t4jG + thP5 - ts9z;
-            let tCpl = 2.0 * (tji8 + tp9D);
-            let tlft = n1_b * tG3g - wx * tgnh + (n2_b * t1oj - wy * tstG)
-                + (n3_b * tCpl - wz * tnlL);
             let tugf = B * tpb7;
             let tQc9 = C * t6EC;
-            let tVUQ = (tcLP * tlft - tHi0 * tWUz
+            let tVUQ = (tcLP
+                * (n1_b * (2.0 * (thuK - tbgC)) - wx * tgnh
+                    + (n2_b * (t4jG + thP5 - ts9z) - wy * tstG)
+                    + (n3_b * (2.0 * (tji8 + tp9D)) - wz * tnlL)) - tHi0 * tWUz
                 + (tVj9 * t6EC + tuLb * tugf - (teqK * tpb7 + t4Y2 * tQc9))) * t3lw;
             let tWMe = A * tlcu;
-            let tKlf = tuPu - t4jG - ts9z;
-            let tj85 = 2.0 * (thuK + tbgC);
-            let tuR5 = 2.0 * (tiS8 - tXu6);
-            let tol7 = n1_b * tKlf - wx * tEGu + (n2_b * tj85 - wy * tpb5)
-                + (n3_b * tuR5 - wz * t1ZL);
             let t8Vq = (teqK * tlcu + tk9E * tQc9 - (txLV * t6EC + tuLb * tWMe)
-                - (tcLP * tol7 - tEdq * tWUz)) * tMYA;
+                - (tcLP
+                    * (n1_b * (tuPu - t4jG - ts9z) - wx * tEGu
+                        + (n2_b * (2.0 * (thuK + tbgC)) - wy * tpb5)
+                        + (n3_b * (2.0 * (tiS8 - tXu6)) - wz * t1ZL)) - tEdq * tWUz))
+                * tMYA;
             let ttwA = (txLV * tpb7 + t4Y2 * tWMe - (tVj9 * tlcu + tk9E * tugf)) * twu4;
-            let tLNT = -(0.5
-                * (tk9E * t5fn + dq2_b * tlcu + (t4Y2 * t6Rh + dq3_b * tpb7)
-                    + (tuLb * tCaH + dq4_b * t6EC)))
-                - 0.5
-                    * (dq2_b * t1zH + q2_b * tVUQ + (dq3_b * tDuZ + q3_b * t8Vq)
-                        + (dq4_b * toBl + q4_b * ttwA));
-            let tU4S = 0.5
-                * (tuLb * t6Rh + dq3_b * t6EC - (t4Y2 * tCaH + dq4_b * tpb7)
-                    + (tk9E * tbTP + dq1_b * tlcu))
-                + 0.5
-                    * (dq3_b * toBl + q3_b * ttwA - (dq4_b * tDuZ + q4_b * t8Vq)
-                        + (dq1_b * t1zH + q1_b * tVUQ));
-            let topB = 0.5
-                * (tk9E * tCaH + dq4_b * tlcu - (tuLb * t5fn + dq2_b * t6EC)
-                    + (t4Y2 * tbTP + dq1_b * tpb7))
-                + 0.5
-                    * (dq4_b * t1zH + q4_b * tVUQ - (dq2_b * toBl + q2_b * ttwA)
-                        + (dq1_b * tDuZ + q1_b * t8Vq));
-            let tx13 = 0.5
-                * (t4Y2 * t5fn + dq2_b * tpb7 - (tk9E * t6Rh + dq3_b * tlcu)
-                    + (tuLb * tbTP + dq1_b * t6EC))
-                + 0.5
-                    * (dq2_b * tDuZ + q2_b * t8Vq - (dq3_b * t1zH + q3_b * tVUQ)
-                        + (dq1_b * toBl + q1_b * ttwA));
-            let tYtW = tHDO + tfhQ;
-            let tVUk = tgyG + t17x;
             let tlfn = tWUz * tmut;
             let tXCx = dq1_b * dq1_b + q1_b * tbTP;
             let tieI = tXCx + tXCx;
             let tiQc = dq2_b * dq2_b + q2_b * t5fn;
             let tukW = tiQc + tiQc;
-            let twQ8 = tieI + tukW;
             let tNNT = dq3_b * dq3_b + q3_b * t6Rh;
             let tGMs = tNNT + tNNT;
             let tUmj = dq4_b * dq4_b + q4_b * tCaH;
             let tSKZ = tUmj + tUmj;
             let teab = tigk * tWUz;
-            let t0N3 = (tcLP * (twQ8 + tGMs + tSKZ) - teab - teab) * tcLP;
-            let tp2t = trJA + tUXP;
-            let tPhv = tUFY + tm5P;
+            let t0N3 = (tcLP * (tieI + tukW + tGMs + tSKZ) - teab - teab) * tcLP;
             let tVun = tWUz * tLZp;
-            let tngN = tieI - tukW;
             let thEq = tWUz * t8gq;
-            let tKYQ = t5fn * tlcu;
-            let t9th = dq2_b * tbTP;
-            let tPtX = dq1_b * t5fn;
-            let tfEw = t9th + tPtX;
-            let tB7i = dq4_b * t6Rh;
-            let tH4Q = dq3_b * tCaH;
-            let tLMC = tB7i + tH4Q;
-            let tIaZ = tWUz * tM5K;
-            let tcdZ = tcLP
-                * (2.0
-                    * (tfEw + (tPtX + q1_b * tU4S) - (tfEw + (t9th + q2_b * tLNT))
-                        + (tLMC + (tB7i + q4_b * topB)) - (tLMC + (tH4Q + q3_b * tx13))))
-                - tIaZ - (tIaZ + tTeX * t0N3);
-            let tQbn = t6Rh * tpb7;
-            let tyrp = dq3_b * tbTP;
-            let tUQL = dq1_b * t6Rh;
-            let tDLj = tyrp + tUQL;
-            let tsJu = dq4_b * t5fn;
-            let tQ8o = dq2_b * tCaH;
-            let tn1q = tsJu + tQ8o;
-            let tuSU = tWUz * tYL3;
-            let tbDm = tcLP
-                * (2.0
-                    * (-(tDLj + (tyrp + q3_b * tLNT)) - (tn1q + (tsJu + q4_b * tU4S))
-                        + (tDLj + (tUQL + q1_b * topB)) + (tn1q + (tQ8o + q2_b * tx13))))
-                - tuSU - (tuSU + tt11 * t0N3);
-            let tG45 = tCaH * t6EC;
-            let tsWy = dq3_b * t5fn;
-            let tUH5 = dq2_b * t6Rh;
-            let t3Yw = tsWy + tUH5;
-            let toLk = dq4_b * tbTP;
-            let tEHU = dq1_b * tCaH;
-            let tQBh = toLk + tEHU;
-            let tdPX = tWUz * tgRP;
-            let t7n5 = tcLP
-                * (2.0
-                    * (t3Yw + (tsWy + q3_b * tU4S) - (tQBh + (toLk + q4_b * tLNT))
-                        - (t3Yw + (tUH5 + q2_b * topB)) + (tQBh + (tEHU + q1_b * tx13))))
-                - tdPX - (tdPX + tIix * t0N3);
-            let tFdF = dq2_b * tVUQ;
-            let tB0t = tpP9 + t9p1;
-            let tgdh = tVPK + tW9y;
-            let tY9K = wx * tG3g;
-            let tRm3 = wy * t1oj;
-            let tpMQ = wz * tCpl;
-            let tbIf = tWUz * tlft;
-            let tWEE = t6EC * tugf;
-            let tFeH = B * tbDm;
-            let t4Kj = tpb7 * tQc9;
-            let twbz = C * t7n5;
-            let tzlg = (tcLP
-                * (n1_b * (2.0 * (tB0t - tgdh)) - tY9K - tY9K
-                    + (n2_b * (tGMs + tngN - tSKZ) - tRm3 - tRm3)
-                    + (n3_b * (2.0 * (tp2t + tPhv)) - tpMQ - tpMQ)) - tbIf
-                - (tbIf + tHi0 * t0N3)
-                + (tWEE + tVj9 * t7n5 + (tWEE + tuLb * tFeH)
-                    - (t4Kj + teqK * tbDm + (t4Kj + t4Y2 * twbz)))) * t3lw;
-            let t7eg = dq3_b * t8Vq;
-            let tZsZ = tlcu * tQc9;
-            let t8bc = t6EC * tWMe;
-            let tqQj = A * tcdZ;
-            let tXD5 = wx * tKlf;
-            let tXQi = wy * tj85;
-            let tg7L = wz * tuR5;
-            let tDAz = tWUz * tol7;
-            let tEQE = (tZsZ + teqK * tcdZ + (tZsZ + tk9E * twbz)
-                - (t8bc + txLV * t7n5 + (t8bc + tuLb * tqQj))
-                - (tcLP
-                    * (n1_b * (twQ8 - tGMs - tSKZ) - tXD5 - tXD5
-                        + (n2_b * (2.0 * (tB0t + tgdh)) - tXQi - tXQi)
-                        + (n3_b * (2.0 * (tYtW - tVUk)) - tg7L - tg7L)) - tDAz
-                    - (tDAz + tEdq * t0N3))) * tMYA;
-            let tDWJ = dq4_b * ttwA;
-            let t8gg = tpb7 * tWMe;
-            let td8s = tlcu * tugf;
-            let tFl0 = (t8gg + txLV * tbDm + (t8gg + t4Y2 * tqQj)
-                - (td8s + tVj9 * tcdZ + (td8s + tk9E * tFeH))) * twu4;
-            let t2V4 = t6Rh * t6EC;
-            let t8KQ = tCaH * tpb7;
-            let tqUj = tbTP * tlcu;
-            let tHRj = dq3_b * ttwA;
-            let tvFY = dq4_b * t8Vq;
-            let tdMG = dq1_b * tVUQ;
-            let t7zk = tCaH * tlcu;
-            let tlms = t5fn * t6EC;
-            let tv0c = tbTP * tpb7;
-            let tYV8 = dq4_b * tVUQ;
-            let tSEP = dq2_b * ttwA;
-            let tEDf = dq1_b * t8Vq;
-            let tBjy = t5fn * tpb7;
-            let tRvI = t6Rh * tlcu;
-            let tjDd = tbTP * t6EC;
-            let to2y = dq2_b * t8Vq;
-            let tQkF = dq3_b * tVUQ;
-            let t6zB = dq1_b * ttwA;
             let taze = h * h;
             let tshj = h * taze;
-            let t0Bc = dq1_b - dq1_a - 0.5 * (h * (tUiX + tbTP))
-                - 0.1 * (taze * (tWvV - tLNT))
+            let tJIu = q1_b - q1_a - 0.5 * (h * (dq1_a + dq1_b))
+                - 0.1 * (taze * (tUiX - tbTP))
                 - 0.008333333333333333
                     * (tshj
                         * (-(0.5
-                            * (tjCS + tj1C * txhZ + (tjCS + dq2_a * tk3G)
-                                + (tdTK + ty2F * tpXo + (tdTK + dq3_a * tkby))
-                                + (tzRD + tnBS * tw89 + (tzRD + dq4_a * tWYJ))))
+                            * (tj1C * tJze + dq2_a * tXYN + (ty2F * tGiw + dq3_a * tKPk)
+                                + (tnBS * tq9U + dq4_a * tllq)))
                             - 0.5
-                                * (tHFo * tJze + t9Ml + (t9Ml + q2_a * tOGP)
-                                    + (tdIb * tGiw + ttDM + (ttDM + q3_a * tvK6))
-                                    + (t3RI * tq9U + tcg3 + (tcg3 + q4_a * tMGF)))
+                                * (dq2_a * tHFo + q2_a * tA7S + (dq3_a * tdIb + q3_a * tnUL)
+                                    + (dq4_a * t3RI + q4_a * tAnZ))
                             + (-(0.5
-                                * (tKYQ + tk9E * tU4S + (tKYQ + dq2_b * tcdZ)
-                                    + (tQbn + t4Y2 * topB + (tQbn + dq3_b * tbDm))
-                                    + (tG45 + tuLb * tx13 + (tG45 + dq4_b * t7n5))))
+                                * (tk9E * t5fn + dq2_b * tlcu + (t4Y2 * t6Rh + dq3_b * tpb7)
+                                    + (tuLb * tCaH + dq4_b * t6EC)))
                                 - 0.5
-                                    * (t1zH * t5fn + tFdF + (tFdF + q2_b * tzlg)
-                                        + (tDuZ * t6Rh + t7eg + (t7eg + q3_b * tEQE))
-                                        + (toBl * tCaH + tDWJ + (tDWJ + q4_b * tFl0))))));
-            let tU7a = dq2_b - dq2_a - 0.5 * (h * (tJze + t5fn))
-                - 0.1 * (taze * (txhZ - tU4S))
+                                    * (dq2_b * t1zH + q2_b * tVUQ + (dq3_b * tDuZ + q3_b * t8Vq)
+                                        + (dq4_b * toBl + q4_b * ttwA)))));
+            let tn4U = q2_b - q2_a - 0.5 * (h * (dq2_a + dq2_b))
+                - 0.1 * (taze * (tJze - t5fn))
                 - 0.008333333333333333
                     * (tshj
                         * (0.5
-                            * (t9RB + tnBS * tpXo + (t9RB + dq3_a * tWYJ)
-                                - (tluW + ty2F * tw89 + (tluW + dq4_a * tkby))
-                                + (tWn9 + tj1C * tWvV + (tWn9 + dq1_a * tk3G)))
+                            * (tnBS * tGiw + dq3_a * tllq - (ty2F * tq9U + dq4_a * tKPk)
+                                + (tj1C * tUiX + dq1_a * tXYN))
                             + 0.5
-                                * (t3RI * tGiw + tR9E + (tR9E + q3_a * tMGF)
-                                    - (tdIb * tq9U + t6t5 + (t6t5 + q4_a * tvK6))
-                                    + (tHFo * tUiX + tvJz + (tvJz + q1_a * tOGP)))
+                                * (dq3_a * t3RI + q3_a * tAnZ - (dq4_a * tdIb + q4_a * tnUL)
+                                    + (dq1_a * tHFo + q1_a * tA7S))
                             + (0.5
-                                * (t2V4 + tuLb * topB + (t2V4 + dq3_b * t7n5)
-                                    - (t8KQ + t4Y2 * tx13 + (t8KQ + dq4_b * tbDm))
-                                    + (tqUj + tk9E * tLNT + (tqUj + dq1_b * tcdZ)))
+                                * (tuLb * t6Rh + dq3_b * t6EC - (t4Y2 * tCaH + dq4_b * tpb7)
+                                    + (tk9E * tbTP + dq1_b * tlcu))
                                 + 0.5
-                                    * (toBl * t6Rh + tHRj + (tHRj + q3_b * tFl0)
-                                        - (tDuZ * tCaH + tvFY + (tvFY + q4_b * tEQE))
-                                        + (t1zH * tbTP + tdMG + (tdMG + q1_b * tzlg))))));
-            let t1gD = dq3_b - dq3_a - 0.5 * (h * (tGiw + t6Rh))
-                - 0.1 * (taze * (tpXo - topB))
+                                    * (dq3_b * toBl + q3_b * ttwA - (dq4_b * tDuZ + q4_b * t8Vq)
+                                        + (dq1_b * t1zH + q1_b * tVUQ)))));
+            let tqw4 = q3_b - q3_a - 0.5 * (h * (dq3_a + dq3_b))
+                - 0.1 * (taze * (tGiw - t6Rh))
                 - 0.008333333333333333
                     * (tshj
                         * (0.5
-                            * (tPTF + tj1C * tw89 + (tPTF + dq4_a * tk3G)
-                                - (tJFk + tnBS * txhZ + (tJFk + dq2_a * tWYJ))
-                                + (ti3A + ty2F * tWvV + (ti3A + dq1_a * tkby)))
+                            * (tj1C * tq9U + dq4_a * tXYN - (tnBS * tJze + dq2_a * tllq)
+                                + (ty2F * tUiX + dq1_a * tKPk))
                             + 0.5
-                                * (tHFo * tq9U + tHtS + (tHtS + q4_a * tOGP)
-                                    - (t3RI * tJze + t6Lj + (t6Lj + q2_a * tMGF))
-                                    + (tdIb * tUiX + tuLA + (tuLA + q1_a * tvK6)))
+                                * (dq4_a * tHFo + q4_a * tA7S - (dq2_a * t3RI + q2_a * tAnZ)
+                                    + (dq1_a * tdIb + q1_a * tnUL))
                             + (0.5
-                                * (t7zk + tk9E * tx13 + (t7zk + dq4_b * tcdZ)
-                                    - (tlms + tuLb * tU4S + (tlms + dq2_b * t7n5))
-                                    + (tv0c + t4Y2 * tLNT + (tv0c + dq1_b * tbDm)))
+                                * (tk9E * tCaH + dq4_b * tlcu - (tuLb * t5fn + dq2_b * t6EC)
+                                    + (t4Y2 * tbTP + dq1_b * tpb7))
                                 + 0.5
-                                    * (t1zH * tCaH + tYV8 + (tYV8 + q4_b * tzlg)
-                                        - (toBl * t5fn + tSEP + (tSEP + q2_b * tFl0))
-                                        + (tDuZ * tbTP + tEDf + (tEDf + q1_b * tEQE))))));
-            let troG = dq4_b - dq4_a - 0.5 * (h * (tq9U + tCaH))
-                - 0.1 * (taze * (tw89 - tx13))
+                                    * (dq4_b * t1zH + q4_b * tVUQ - (dq2_b * toBl + q2_b * ttwA)
+                                        + (dq1_b * tDuZ + q1_b * t8Vq)))));
+            let t9sy = q4_b - q4_a - 0.5 * (h * (dq4_a + dq4_b))
+                - 0.1 * (taze * (tq9U - tCaH))
                 - 0.008333333333333333
                     * (tshj
                         * (0.5
-                            * (t5jY + ty2F * txhZ + (t5jY + dq2_a * tkby)
-                                - (tplQ + tj1C * tpXo + (tplQ + dq3_a * tk3G))
-                                + (tAyW + tnBS * tWvV + (tAyW + dq1_a * tWYJ)))
+                            * (ty2F * tJze + dq2_a * tKPk - (tj1C * tGiw + dq3_a * tXYN)
+                                + (tnBS * tUiX + dq1_a * tllq))
                             + 0.5
-                                * (tdIb * tJze + tQky + (tQky + q2_a * tvK6)
-                                    - (tHFo * tGiw + twf0 + (twf0 + q3_a * tOGP))
-                                    + (t3RI * tUiX + tIMX + (tIMX + q1_a * tMGF)))
+                                * (dq2_a * tdIb + q2_a * tnUL - (dq3_a * tHFo + q3_a * tA7S)
+                                    + (dq1_a * t3RI + q1_a * tAnZ))
                             + (0.5
-                                * (tBjy + t4Y2 * tU4S + (tBjy + dq2_b * tbDm)
-                                    - (tRvI + tk9E * topB + (tRvI + dq3_b * tcdZ))
-                                    + (tjDd + tuLb * tLNT + (tjDd + dq1_b * t7n5)))
+                                * (t4Y2 * t5fn + dq2_b * tpb7 - (tk9E * t6Rh + dq3_b * tlcu)
+                                    + (tuLb * tbTP + dq1_b * t6EC))
                                 + 0.5
-                                    * (tDuZ * t5fn + to2y + (to2y + q2_b * tEQE)
-                                        - (t1zH * t6Rh + tQkF + (tQkF + q3_b * tzlg))
-                                        + (toBl * tbTP + t6zB + (t6zB + q1_b * tFl0))))));
+                                    * (dq2_b * tDuZ + q2_b * t8Vq - (dq3_b * t1zH + q3_b * tVUQ)
+                                        + (dq1_b * toBl + q1_b * ttwA)))));
+            let t5sK = (0.5 * (tWBb - tmVX)
+                - (q1_a * tJIu + q2_a * tn4U + q3_a * tqw4 + q4_a * t9sy)) * tQGT;
+            let tj3h = A * tTeX;
+            let tMbs = B * tt11;
+            let tecI = C * tIix;
+            let tNxN = A * w01;
+            let tfua = B * w02;
+            let tmNd = C * w03;
+            let t6XV = A * tCGe;
+            let tKYL = B * tEPJ;
+            let tf3J = C * tdXl;
+            let tl2T = 0.5 * h;
+            let tXeZ = 0.1 * taze;
+            let tXej = 0.008333333333333333 * tshj;
             res[0]
-                += r1_b - r1_a - 0.5 * (h * (tQGT * tvMI + tcLP * tRDw))
-                    - 0.1
-                        * (taze
-                            * (tQGT * tEvA - tvMI * t3lP - (tcLP * tmut - tRDw * tWUz)))
+                += r1_b - r1_a - 0.5 * (h * (tOse + t3gY)) - 0.1 * (taze * (t6Pw - telQ))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tMhS + tQay)) - t72r - (t72r + tvMI * tc5h)
-                                + (tcLP * (2.0 * (tYtW + tVUk)) - tlfn
+                            * (tQGT * (2.0 * (tIbv + tjlm + (tKy3 + tFph))) - t72r
+                                - (t72r + tvMI * tc5h)
+                                + (tcLP * (2.0 * (tHDO + tfhQ + (tgyG + t17x))) - tlfn
                                     - (tlfn + tRDw * t0N3))));
             res[1]
-                += r2_b - r2_a - 0.5 * (h * (tQGT * tplO + tcLP * tzrF))
-                    - 0.1
-                        * (taze
-                            * (tQGT * tEr6 - tplO * t3lP - (tcLP * tLZp - tzrF * tWUz)))
+                += r2_b - r2_a - 0.5 * (h * (t3vj + tmq1)) - 0.1 * (taze * (tza3 - t0Lk))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (2.0 * (tRZ6 - tspy)) - tlg1 - (tlg1 + tplO * tc5h)
-                                + (tcLP * (2.0 * (tp2t - tPhv)) - tVun
+                            * (tQGT * (2.0 * (t46C + tovz - (t943 + tD0G))) - tlg1
+                                - (tlg1 + tplO * tc5h)
+                                + (tcLP * (2.0 * (trJA + tUXP - (tUFY + tm5P))) - tVun
                                     - (tVun + tzrF * t0N3))));
             res[2]
-                += r3_b - r3_a - 0.5 * (h * (tQGT * teRA + tcLP * tOAp))
-                    - 0.1
-                        * (taze
-                            * (tQGT * tTgW - teRA * t3lP - (tcLP * t8gq - tOAp * tWUz)))
+                += r3_b - r3_a - 0.5 * (h * (tJOd + tI2k)) - 0.1 * (taze * (tzfV - t0Ye))
                     - 0.008333333333333333
                         * (tshj
-                            * (tQGT * (tkH5 + (tfGP - tkBB)) - tHkC
+                            * (tQGT * (tkH5 + (t0pQ - to7q - tkBB)) - tHkC
                                 - (tHkC + teRA * tc5h)
-                                + (tcLP * (tSKZ + (tngN - tGMs)) - thEq
+                                + (tcLP * (tSKZ + (tieI - tukW - tGMs)) - thEq
                                     - (thEq + tOAp * t0N3))));
-            res[3]
-                += q1_b - q1_a - 0.5 * (h * (dq1_a + dq1_b))
-                    - 0.1 * (taze * (tUiX - tbTP))
-                    - 0.008333333333333333 * (tshj * (tWvV + tLNT));
-            res[4]
-                += q2_b - q2_a - 0.5 * (h * (dq2_a + dq2_b))
-                    - 0.1 * (taze * (tJze - t5fn))
-                    - 0.008333333333333333 * (tshj * (txhZ + tU4S));
-            res[5]
-                += q3_b - q3_a - 0.5 * (h * (dq3_a + dq3_b))
-                    - 0.1 * (taze * (tGiw - t6Rh))
-                    - 0.008333333333333333 * (tshj * (tpXo + topB));
-            res[6]
-                += q4_b - q4_a - 0.5 * (h * (dq4_a + dq4_b))
-                    - 0.1 * (taze * (tq9U - tCaH))
-                    - 0.008333333333333333 * (tshj * (tw89 + tx13));
-            res[7] += q1_a * t0Bc + q2_a * tU7a + q3_a * t1gD + q4_a * troG;
+            res[3] += tJIu + q1_a * t5sK;
+            res[4] += tn4U + q2_a * t5sK;
+            res[5] += tqw4 + q3_a * t5sK;
+            res[6] += t9sy + q4_a * t5sK;
+            res[7] += tpCT + (tTi5 + (t7D0 + tsgX));
             res[8] += n1_b - n1_a - 0.5 * (h * (-wx - wx));
             res[9] += n2_b - n2_a - 0.5 * (h * (-wy - wy));
             res[10] += n3_b - n3_a - 0.5 * (h * (-wz - wz));
             res[11]
-                += A * (2.0 * (q1_a * tU7a - q2_a * t0Bc + q4_a * t1gD - q3_a * troG));
+                += tEGu * tj3h + tgnh * tMbs + tRDw * tecI
+                    - (tEGu * tNxN + tgnh * tfua + tRDw * tmNd)
+                    + (r2_b * n3_b - r3_b * n2_b)
+                    - (tw9S * t6XV + tU33 * tKYL + tvMI * tf3J
+                        - (tw9S * tNxN + tU33 * tfua + tvMI * tmNd)
+                        + (r2_a * n3_a - r3_a * n2_a))
+                    - (r3_a * wy - r2_a * wz + (r3_b * wy - r2_b * wz)) * tl2T
+                    - (wy * tJOd - wz * t3vj - (wy * tI2k - wz * tmq1)) * tXeZ
+                    - (wy * tzfV - wz * tza3 + (wy * t0Ye - wz * t0Lk)) * tXej;
             res[12]
-                += B
-                    * (2.0 * (-(q3_a * t0Bc) - q4_a * tU7a + q1_a * t1gD + q2_a * troG));
+                += tpb5 * tj3h + tstG * tMbs + tzrF * tecI
+                    - (tpb5 * tNxN + tstG * tfua + tzrF * tmNd)
+                    + (r3_b * n1_b - r1_b * n3_b)
+                    - (tolC * t6XV + tO1L * tKYL + tplO * tf3J
+                        - (tolC * tNxN + tO1L * tfua + tplO * tmNd)
+                        + (r3_a * n1_a - r1_a * n3_a))
+                    - (r1_a * wz - r3_a * wx + (r1_b * wz - r3_b * wx)) * tl2T
+                    - (wz * tOse - wx * tJOd - (wz * t3gY - wx * tI2k)) * tXeZ
+                    - (wz * t6Pw - wx * tzfV + (wz * telQ - wx * t0Ye)) * tXej;
             res[13]
-                += C * (2.0 * (q3_a * tU7a - q4_a * t0Bc - q2_a * t1gD + q1_a * troG));
+                += t1ZL * tj3h + tnlL * tMbs + tOAp * tecI
+                    - (t1ZL * tNxN + tnlL * tfua + tOAp * tmNd)
+                    + (r1_b * n2_b - r2_b * n1_b)
+                    - (tnDl * t6XV + tU7U * tKYL + teRA * tf3J
+                        - (tnDl * tNxN + tU7U * tfua + teRA * tmNd)
+                        + (r1_a * n2_a - r2_a * n1_a))
+                    - (r2_a * wx - r1_a * wy + (r2_b * wx - r1_b * wy)) * tl2T
+                    - (wx * t3vj - wy * tOse - (wx * tmq1 - wy * t3gY)) * tXeZ
+                    - (wx * tza3 - wy * t6Pw + (wx * t0Lk - wy * telQ)) * tXej;
         }
     }
     ///Zero-length joint at a change of section: r, q, n and the internal moment continuous.

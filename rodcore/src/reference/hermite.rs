@@ -118,13 +118,67 @@ pub fn residual<D: DualNum<Primitive = f64> + Copy>(
         }
         r
     });
-    // Rows: Δr, Δq, then qa·ΔQ (normalisation slot), Δn, 2 K G(qa) ΔQ (moment slots).
+    // Rows: Δr; Δq with its q_a component replaced by (|q_b|² - |q_a|²)/2;
+    // q_b·Q_b (normalisation slot); Δn; the formula on μ = m + r × n, whose
+    // derivatives along the flow are μ^(i) = -r^(i-1) × w (moment slots).
     let qa = q4(&ya, 3);
-    let dq = q4(&delta, 7);
+    let qb = q4(&yb, 3);
+    let dqa = q4(&delta, 3);
+    let qa2 = dot4(qa, qa);
+    let along = ((dot4(qb, qb) - qa2) * 0.5 - dot4(qa, dqa)) / qa2;
+    let mu = |y: &[D; NODE_UNKNOWNS]| {
+        let q = q4(y, 3);
+        let m = inertial_moment(k, q, q4(y, 7));
+        let m0 = mat_vec(rot(q), diag_mul(k, [c(loads.w0[0]), c(loads.w0[1]), c(loads.w0[2])]));
+        add3(sub3(m, m0), cross3(v3(y, 0), v3(y, 11)))
+    };
+    let w = [c(loads.weight[0]), c(loads.weight[1]), c(loads.weight[2])];
+    let load = |r: [D; 3]| scale3f(cross3(r, w), -1.0);
+    let mut dmu = sub3(mu(&yb), mu(&ya));
+    for i in 0..j {
+        let (la, lb) = if i == 0 {
+            (load(v3(&ya, 0)), load(v3(&yb, 0)))
+        } else {
+            (load(v3(&da[i - 1], 0)), load(v3(&db[i - 1], 0)))
+        };
+        let sum = if i % 2 == 0 { add3(la, lb) } else { sub3(la, lb) };
+        dmu = sub3(dmu, scale3f(sum, cs[i] * h.powi(i as i32 + 1)));
+    }
     let mut res = [zero(); NODE_UNKNOWNS];
-    res[0..7].copy_from_slice(&delta[0..7]);
-    res[7] = dot4(qa, dq);
+    res[0..3].copy_from_slice(&delta[0..3]);
+    for i in 0..4 {
+        res[3 + i] = dqa[i] + qa[i] * along;
+    }
+    res[7] = dot4(qb, q4(&yb, 7));
     res[8..11].copy_from_slice(&delta[11..14]);
-    res[11..14].copy_from_slice(&body_moment(k, qa, dq));
+    res[11..14].copy_from_slice(&dmu);
     res
+}
+
+/// Where the weight of a Hermite element acts, by the element's own
+/// quadrature of `r × w` (the sum its moment rows telescope to): with `j`
+/// derivatives per node and parameters as [`residual`]'s,
+/// `h r̄ = Σ_i c_i h^i (r_a^(i-1) + (-1)^(i+1) r_b^(i-1))`, so that the
+/// weight's moment about the origin is `r̄ × (h w)` exactly as the elements
+/// balance it (`docs/discretisation.md`, "Element residual").
+pub fn load_centre(j: usize, x: &[f64; ELEMENT_INPUTS], p: &[f64]) -> [f64; 3] {
+    let h = p[0];
+    let k = [p[1], p[2], p[3]];
+    let loads = Loads {
+        weight: [p[4], p[5], p[6]],
+        w0: [p[7], p[8], p[9]],
+    };
+    let ya: [f64; NODE_UNKNOWNS] = std::array::from_fn(|i| x[i]);
+    let yb: [f64; NODE_UNKNOWNS] = std::array::from_fn(|i| x[NODE_UNKNOWNS + i]);
+    let da = node_derivatives(&ya, k, loads, j);
+    let db = node_derivatives(&yb, k, loads, j);
+    let cs = coefficients(j);
+    std::array::from_fn(|comp| {
+        let mut r = cs[0] * (ya[comp] + yb[comp]);
+        for i in 1..j {
+            let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+            r += cs[i] * h.powi(i as i32) * (da[i - 1][comp] + sign * db[i - 1][comp]);
+        }
+        r
+    })
 }

@@ -20,6 +20,7 @@
 //! (the formula with a zero load is the formula without it).
 
 use super::algebra::*;
+use super::element::moment;
 use super::{NodeVars, stiff};
 use crate::diff::Tangent;
 use crate::expr::{Ex, c, with_graph};
@@ -119,14 +120,47 @@ fn residual(x: &[Ex], p: &[Ex], j: usize, loads: Loads) -> Vec<Ex> {
         }
         r
     });
-    let qa = NodeVars::at(x, 0).q;
-    let dq = quat(&delta[7..11]);
-    let moment = stiff(k, curvature(qa, dq));
+    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+    // The attitude rows: `Δq` with its component along `q_a` replaced by
+    // `(|q_b|² - |q_a|²) / 2`, so that `|q|` is kept exactly from node to node
+    // (an invariant of the exact flow; P0's end row sets it to 1).
+    let dqa = quat(&delta[3..7]);
+    let qa2 = dot(a.q, a.q);
+    let along = (c(0.5) * (dot(b.q, b.q) - qa2) - dot(a.q, dqa)) / qa2;
+    let attitude = add(dqa, scale(along, a.q));
+    // The moment rows: the formula on `μ = m + r × n` (`m = A(q) K (2 G(q) Q
+    // - w0)`), whose derivatives along the flow are `μ^(i) = -r^(i-1) × w`,
+    // so that the elements' moment balances telescope: the supports' moments
+    // balance the weight's moment by this quadrature exactly.
+    let mu = |v: &NodeVars| {
+        let m = sub(moment(v, k), mat_vec(rot(v.q), stiff(k, loads.curvature)));
+        add(m, cross(v.r, v.n))
+    };
+    let load = |r: V3| cross(r, loads.weight).map(|e| -e);
+    let (ra, rb) = (a.r, b.r);
+    let dmu: V3 = {
+        let mut r = sub(mu(&b), mu(&a));
+        let mut hi = h;
+        for i in 1..=j {
+            let (la, lb) = if i == 1 {
+                (load(ra), load(rb))
+            } else {
+                (load(v3(&ya[i - 2][0..3])), load(v3(&yb[i - 2][0..3])))
+            };
+            let sum = if i % 2 == 1 { add(la, lb) } else { sub(la, lb) };
+            r = sub(r, scale(coef[i - 1] * hi, sum));
+            hi = hi * h;
+        }
+        r
+    };
     let mut rows = Vec::with_capacity(14);
-    rows.extend_from_slice(&delta[0..7]);
-    rows.push(dot(qa, dq));
+    rows.extend_from_slice(&delta[0..3]);
+    rows.extend_from_slice(&attitude);
+    // The normalisation row: `q_b · Q_b = 0`, the flow's other invariant
+    // (P0's end row sets it at P0), so every node is on `|q| = 1, q · Q = 0`.
+    rows.push(dot(b.q, b.dq));
     rows.extend_from_slice(&delta[11..14]);
-    rows.extend(moment);
+    rows.extend(dmu);
     rows
 }
 
