@@ -39,7 +39,7 @@ fn solve(model: Model, set: &dyn KernelSet, start: Option<Vec<f64>>) -> (Vec<f64
     let scheme = model.scheme();
     let mut sys = System::new(model, set);
     let options = Options::default()
-        .with_tolerance(1e-12)
+        .with_tolerance(1e-13)
         .expect("a valid tolerance")
         .with_strategy(strategy);
     let mut newton = Newton::new(&mut sys, options).expect("analysis");
