@@ -420,6 +420,55 @@ fn own_path(
             }
         }
     }
+    // A both-pinned rod with A != B: from its isotropic companion's
+    // equilibrium (`start::isotropic_companion`), Newton at full load.
+    if let Some(companion) = start::isotropic_companion(&newton.system.model) {
+        let skip = companion.layout.node_offset(0);
+        let first = run.starts.len();
+        let grown = own_path(companion, set, options, run);
+        for a in &mut run.starts[first..] {
+            a.start = format!("isotropic_{}", a.start);
+        }
+        if let Ok(c) = grown {
+            run.watch(&mut newton);
+            newton.options.strategy = Strategy::Direct;
+            let result = newton.solve(&c.x[skip..]);
+            newton.options = options;
+            let result = result
+                .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
+                .and_then(|(x, mut report)| {
+                    start_not_unloaded(&mut report);
+                    balanced(
+                        Solution {
+                            model: newton.system.model.clone(),
+                            x,
+                            report,
+                            start: Some(StartKind::IsotropicCompanion),
+                            predictor: None,
+                        },
+                        set,
+                    )
+                });
+            run.note(
+                StartKind::IsotropicCompanion.name().into(),
+                newton.iterations_done(),
+                result.as_ref().map(|s| &s.report),
+            );
+            match result {
+                Ok(mut solution) => {
+                    solution.report.starts = run.starts.clone();
+                    return Ok(solution);
+                }
+                Err(mut e @ SolveError::Unbalanced { .. }) => {
+                    if let Some(r) = e.report_mut() {
+                        r.starts = run.starts.clone();
+                    }
+                    return Err(e);
+                }
+                Err(_) => {}
+            }
+        }
+    }
     // Last resort: a boundary-condition homotopy. Solve the cantilever grown from
     // the strategy's end under the full distributed loads, then ramp the real end
     // rows from their values on it to their targets with the loads held.

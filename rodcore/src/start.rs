@@ -29,11 +29,15 @@ pub enum StartKind {
     /// The equilibrium of a cantilever grown from the strategy's end, then the
     /// real end conditions ramped from its values (boundary-condition homotopy).
     Homotopy,
+    /// The equilibrium of the isotropic companion ([`isotropic_companion`]),
+    /// then the model's own Newton at full load.
+    IsotropicCompanion,
 }
 
 impl StartKind {
     /// Lower-case name used in the report's list of starts and the JSON
-    /// (`from_p0`, `from_pl`, `arc`, `hermite`, `homotopy`).
+    /// (`from_p0`, `from_pl`, `arc`, `hermite`, `homotopy`,
+    /// `isotropic_companion`).
     pub fn name(self) -> &'static str {
         match self {
             StartKind::FromP0 => "from_p0",
@@ -41,6 +45,7 @@ impl StartKind {
             StartKind::Arc => "arc",
             StartKind::Hermite => "hermite",
             StartKind::Homotopy => "homotopy",
+            StartKind::IsotropicCompanion => "isotropic_companion",
         }
     }
 }
@@ -388,6 +393,56 @@ pub fn cantilever(model: &Model, end: End) -> Option<Model> {
         gauge: false,
     };
     Model::with_scheme(model.rod.clone(), ends, model.effects.clone(), model.scheme).ok()
+}
+
+/// The isotropic companion of a both-pinned model whose roll about the chord
+/// is left free by its ends but is no gauge only because a section has
+/// `A != B`: the same mesh, ends and effects with each section's bending
+/// stiffnesses replaced by their geometric mean `sqrt(A B)` (torsion kept), so
+/// that the roll gauge closes that rotation. `None` for any other model (or
+/// when the companion's mesh would not be the model's: two sections that
+/// differ only by `A` and `B` swapped would lose their joint).
+///
+/// The unloaded problem at the start of a load path leaves such a model the
+/// rigid rotation about the chord, which nothing closes when `A != B`, so
+/// every start meets a singular Jacobian at load fraction 0; the companion's
+/// equilibrium under the full loads, which hold that rotation, is a start
+/// for the model's own Newton at full load (`solution::solve`).
+pub fn isotropic_companion(model: &Model) -> Option<Model> {
+    let rod = &model.rod;
+    // Both positions prescribed and every rotation direction loaded: the
+    // ends leave the rotation about the chord free (`ends::resolve`'s gauge).
+    let loads_only = |spec: &crate::ends::EndSpec| {
+        spec.conditions[3..]
+            .iter()
+            .all(|c| matches!(c, Condition::Load { .. }))
+    };
+    let pinned = [End::P0, End::PL]
+        .iter()
+        .all(|&end| prescribed_position(model, end).is_some())
+        && loads_only(&model.ends.p0)
+        && loads_only(&model.ends.pl);
+    let anisotropic = (0..rod.elements()).any(|e| !rod.section(e).is_isotropic());
+    if !pinned || !anisotropic || model.layout.gauge {
+        return None;
+    }
+    let slots = rod.element_slots();
+    let lengths = slots.iter().map(|&e| rod.element_length(e)).collect();
+    let sections = slots
+        .iter()
+        .map(|&e| {
+            let k = rod.section(e);
+            crate::rod::Section::isotropic((k.a * k.b).sqrt(), k.c)
+        })
+        .collect();
+    let iso = crate::rod::Rod::new(lengths, sections).ok()?;
+    let mut ends = model.ends.clone();
+    ends.gauge = true;
+    let companion = Model::with_scheme(iso, ends, model.effects.clone(), model.scheme).ok()?;
+    let same_mesh = companion.layout.gauge
+        && companion.layout.nodes() == model.layout.nodes()
+        && companion.layout.unknowns() == model.layout.unknowns() + 1;
+    same_mesh.then_some(companion)
 }
 
 /// The end the strategy grows the rod from (the one with more displacements).

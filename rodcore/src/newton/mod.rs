@@ -560,8 +560,17 @@ impl<'s, 'k> Newton<'s, 'k> {
         if let Some(t) = self.system.model.layout.tau_index() {
             let torque = x[t];
             if torque.abs() > 1e-8 * self.system.model.scales.moment {
+                let model = &self.system.model;
+                let unloaded = [&model.ends.p0, &model.ends.pl].iter().all(|spec| {
+                    spec.conditions[3..].iter().all(|c| {
+                        !matches!(c, crate::ends::Condition::Load { value, .. } if *value != 0.0)
+                    })
+                });
+                let coarse_mesh = (model.scheme != crate::scheme::Scheme::Midpoint && unloaded)
+                    .then_some(model.scheme);
                 return Err(SolveError::Coordination {
                     torque,
+                    coarse_mesh,
                     report: Box::new(report),
                 });
             }

@@ -473,6 +473,12 @@ pub enum SolveError {
         /// The gauge torque `tau` at the converged point (N m), about `d3(0)`, added to
         /// the P0 end moment.
         torque: f64,
+        /// Set to the model's Hermite scheme when no end moment is prescribed
+        /// (every end moment load is zero): the end moments are then
+        /// consistent, and the torque is the Hermite element's truncation
+        /// error in the twist moment `m · d3`, which it keeps only to its
+        /// order (the mesh is too coarse for the scheme).
+        coarse_mesh: Option<crate::scheme::Scheme>,
         /// The record of the solve.
         report: Box<SolveReport>,
     },
@@ -575,6 +581,14 @@ impl std::fmt::Display for SolveError {
             SolveError::NonFinite { lambda, .. } => {
                 write!(f, "non-finite residual at load fraction {lambda:.4}")
             }
+            SolveError::Coordination {
+                torque,
+                coarse_mesh: Some(scheme),
+                ..
+            } => write!(
+                f,
+                "the mesh is too coarse for scheme \"{scheme}\": both ends pinned, the gauge torque {torque:.3e} N m does not vanish; a {scheme} element keeps the twist moment m . d3 (which the gauge needs constant) only to its order, so refine the mesh (more elements) or use scheme \"midpoint\""
+            ),
             SolveError::Coordination { torque, .. } => write!(
                 f,
                 "coordination: both ends pinned, the end moments about the tangent are inconsistent (gauge torque {torque:.3e} N m does not vanish)"
