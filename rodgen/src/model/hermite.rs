@@ -95,11 +95,11 @@ pub fn coefficients(j: usize) -> Vec<f64> {
 /// The 14 element rows of the Hermite–Obreschkoff formula with `j` derivatives.
 ///
 /// Row mapping (the element row slots of `docs/discretisation.md`): position rows
-/// take `Δr`, attitude rows `Δq`, force rows `Δn`; the four `ΔQ` components are
-/// mapped by the nonsingular `[q_aᵀ; 2 K G(q_a)]` (4 x 4, `|q_a|` times an
-/// orthogonal matrix scaled by `K`): the normalisation row takes `q_a · ΔQ`
-/// (1/m) and the moment rows `2 K G(q_a) ΔQ` (N m), so each row has the units the
-/// solver's row scales expect.
+/// take `Δr`, force rows `Δn`; the attitude rows `Δq` with its component along
+/// `q_a` replaced by `(|q_b|² - |q_a|²) / 2` and the normalisation row `q_b · Q_b`
+/// (the flow's invariants, so every node keeps `|q| = 1`, `q · Q = 0`); the
+/// moment rows the formula on `μ = m + r × n` (N m), whose sum over the
+/// elements telescopes to the global moment balance.
 fn residual(x: &[Ex], p: &[Ex], j: usize, loads: Loads) -> Vec<Ex> {
     let h = p[0];
     let k = [p[1], p[2], p[3]];
