@@ -13,8 +13,8 @@
 //! node so that the reported end moment (read off the unnormalised attitude)
 //! and the last node's (normalised) differed.
 
-use spanrod::scene::Scene;
 use rodcore::vec3::{cross, norm};
+use spanrod::scene::Scene;
 
 const CANTILEVER: &str = include_str!("../examples/cantilever.toml");
 
@@ -90,7 +90,10 @@ fn imbalance(text: &str, weight: [f64; 3], c: [f64; 3]) -> (f64, f64) {
         force = add(force, load);
         force_size += norm(load);
         let centre = add(
-            add(scale(add(a.r, b.r), c[0]), scale(add(d1(a), scale(d1(b), -1.0)), c[1] * h)),
+            add(
+                scale(add(a.r, b.r), c[0]),
+                scale(add(d1(a), scale(d1(b), -1.0)), c[1] * h),
+            ),
             scale(add(d2(a), d2(b)), c[2] * h * h),
         );
         let arm = cross(centre, load);
@@ -129,7 +132,8 @@ fn coarse_hermite_meshes_balance_their_loads_to_rounding() {
 fn the_reported_end_moment_is_the_last_nodes() {
     for scheme in ["hermite4", "hermite6"] {
         for elements in [4, 8] {
-            let extra = "[[effects]]\nkind = \"intrinsic_curvature\"\ncurvature = [0.1, 0.0, 0.02]\n";
+            let extra =
+                "[[effects]]\nkind = \"intrinsic_curvature\"\ncurvature = [0.1, 0.0, 0.02]\n";
             let text = with_mesh(CANTILEVER, scheme, elements, extra);
             let scene = Scene::from_toml_str(&text).unwrap();
             let solution = spanrod::solve(scene.model().unwrap()).unwrap();

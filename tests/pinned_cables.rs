@@ -89,7 +89,9 @@ fn a_twisted_cable_on_hermite6_solves_or_asks_for_a_finer_mesh() {
         );
     }
     let scene = Scene::from_toml_str(&twisted(10)).unwrap();
-    let e = spanrod::solve(scene.model().unwrap()).unwrap_err().to_string();
+    let e = spanrod::solve(scene.model().unwrap())
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("the mesh is too coarse for scheme \"hermite6\"")
             && e.contains("refine the mesh")

@@ -192,7 +192,11 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
                     else {
                         continue;
                     };
-                    let j = if block.term == ElementTerm::Hermite4 { 2 } else { 3 };
+                    let j = if block.term == ElementTerm::Hermite4 {
+                        2
+                    } else {
+                        3
+                    };
                     let centre = crate::reference::hermite::load_centre(j, xe, &p);
                     ([p[0] * p[4], p[0] * p[5], p[0] * p[6]], centre, [0.0; 3])
                 }

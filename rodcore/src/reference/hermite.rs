@@ -129,7 +129,10 @@ pub fn residual<D: DualNum<Primitive = f64> + Copy>(
     let mu = |y: &[D; NODE_UNKNOWNS]| {
         let q = q4(y, 3);
         let m = inertial_moment(k, q, q4(y, 7));
-        let m0 = mat_vec(rot(q), diag_mul(k, [c(loads.w0[0]), c(loads.w0[1]), c(loads.w0[2])]));
+        let m0 = mat_vec(
+            rot(q),
+            diag_mul(k, [c(loads.w0[0]), c(loads.w0[1]), c(loads.w0[2])]),
+        );
         add3(sub3(m, m0), cross3(v3(y, 0), v3(y, 11)))
     };
     let w = [c(loads.weight[0]), c(loads.weight[1]), c(loads.weight[2])];
@@ -141,7 +144,11 @@ pub fn residual<D: DualNum<Primitive = f64> + Copy>(
         } else {
             (load(v3(&da[i - 1], 0)), load(v3(&db[i - 1], 0)))
         };
-        let sum = if i % 2 == 0 { add3(la, lb) } else { sub3(la, lb) };
+        let sum = if i % 2 == 0 {
+            add3(la, lb)
+        } else {
+            sub3(la, lb)
+        };
         dmu = sub3(dmu, scale3f(sum, cs[i] * h.powi(i as i32 + 1)));
     }
     let mut res = [zero(); NODE_UNKNOWNS];
