@@ -285,15 +285,17 @@ fn slack_heavy_rod_between_two_pins_from_the_strategy_is_the_catenary() {
     // Bounds: midpoint at n = 40 is dominated by its h^2 error (measured
     // 4.00e-3 m at w = 100, 4.06e-3 m at w = 1000, the same as from the exact
     // field); hermite6 reaches the rod's own distance from the cable, its
-    // bending layer of width sqrt(A / H) (measured 1.16e-3 m at w = 100,
-    // 1.28e-4 m at w = 1000).
-    for (weight, scheme, bound) in [
-        (100.0, Scheme::Midpoint, 4.1e-3),
-        (1000.0, Scheme::Midpoint, 4.1e-3),
-        (100.0, Scheme::Hermite6, 1.2e-3),
-        (1000.0, Scheme::Hermite6, 1.3e-4),
+    // bending layer of width sqrt(A / H) (1.228e-4 m at w = 1000, n = 160):
+    // measured 1.16e-3 m at w = 100, n = 40, and at w = 1000 1.265e-4 m at
+    // n = 80 (1.410e-4 m at n = 40, where the thinner layer is not yet
+    // resolved to that floor: `docs/verification/verify.txt`).
+    for (weight, scheme, n, bound) in [
+        (100.0, Scheme::Midpoint, 40, 4.1e-3),
+        (1000.0, Scheme::Midpoint, 40, 4.1e-3),
+        (100.0, Scheme::Hermite6, 40, 1.2e-3),
+        (1000.0, Scheme::Hermite6, 80, 1.3e-4),
     ] {
-        let (to_exact, to_warm) = catenary(weight, scheme, 40);
+        let (to_exact, to_warm) = catenary(weight, scheme, n);
         assert!(
             to_exact <= bound,
             "w = {weight}, {scheme}: {to_exact} m from the catenary"
