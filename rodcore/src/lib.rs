@@ -33,6 +33,7 @@ pub mod rod;
 pub mod scheme;
 pub mod solution;
 pub mod start;
+pub mod stiffness;
 pub mod values;
 pub mod vec3;
 

@@ -124,13 +124,24 @@ impl Solution {
         EndValues::of(&self.model, &self.x)
     }
 
+    /// The stiffness of the equilibrium at its ends with `set`'s kernels
+    /// ([`crate::stiffness`]: the loads the supports apply against the
+    /// prescribed end displacements and small rotations, from the exact
+    /// Jacobian factored once).
+    pub fn stiffness(
+        &self,
+        set: &dyn KernelSet,
+    ) -> Result<crate::stiffness::Stiffness, crate::stiffness::StiffnessError> {
+        crate::stiffness::stiffness(&self.model, &self.x, set)
+    }
+
     /// Whether the both-pinned roll gauge was closed with the extra torque unknown.
     pub fn gauge(&self) -> bool {
         self.model.layout.gauge
     }
 }
 
-fn intrinsic_curvature(model: &Model) -> [f64; 3] {
+pub(crate) fn intrinsic_curvature(model: &Model) -> [f64; 3] {
     model
         .effects
         .iter()

@@ -208,6 +208,11 @@ impl<'k> System<'k> {
         &self.evaluations
     }
 
+    /// The global row of end row `i`, counted in [`Model::end_rows`] order.
+    pub fn end_row(&self, i: usize) -> usize {
+        self.end_row_index[i]
+    }
+
     /// Number of unknowns (and equations).
     pub fn unknowns(&self) -> usize {
         self.n
