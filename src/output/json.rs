@@ -98,9 +98,64 @@ pub fn render(r: &Results) -> String {
             "p0": { "force": e.force[0], "moment": e.moment[0] },
             "pl": { "force": e.force[1], "moment": e.moment[1] },
         },
+        "stiffness": stiffness(r.stiffness),
         "nodes": nodes,
     });
     let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
     s.push('\n');
     s
+}
+
+/// What the `stiffness` key says of each matrix.
+pub const STIFFNESS_DESCRIPTION: &str = "The stiffness of the equilibrium at its ends: \
+entry (i, j) is the change of the load the support applies in component i (force, N, or \
+moment about the end point, N m, along the end's axes) per unit prescribed displacement \
+(m) or small rotation (rad) of component j, the other prescribed components held and the \
+prescribed loads kept. Units: N/m (force per displacement), N/rad (force per rotation), \
+N (moment per displacement), N m/rad (moment per rotation). Small rotations are spins \
+about the end's axes applied to the equilibrium attitude, Exp(theta) q. `matrix` is the \
+Hessian of the energy in (end position, theta): `tangent` (plain dF/du, dM/dtheta) plus \
+1/2 [M]x in each end's rotation block; for conservative loads it is symmetric to the \
+scheme's discretisation error (`asymmetry`). Rows and columns are defined (else null) \
+only for prescribed displacements and rotations. `pl` is the 6 x 6 PL block of `matrix` \
+(P0's prescribed components held).";
+
+/// The `stiffness` value: its layout in `docs/solver.md`, "The stiffness of
+/// the equilibrium".
+fn stiffness(
+    k: &Result<rodcore::stiffness::Stiffness, rodcore::stiffness::StiffnessError>,
+) -> Value {
+    use rodcore::stiffness::{COMPONENT_NAMES, COMPONENTS};
+    let k = match k {
+        Ok(k) => k,
+        Err(e) => {
+            return json!({
+                "description": STIFFNESS_DESCRIPTION,
+                "components": COMPONENT_NAMES,
+                "error": e.to_string(),
+            });
+        }
+    };
+    let matrix = |f: &dyn Fn(usize, usize) -> Option<f64>,
+                  rows: std::ops::Range<usize>|
+     -> Vec<Vec<Option<f64>>> {
+        rows.clone()
+            .map(|i| rows.clone().map(|j| f(i, j)).collect())
+            .collect()
+    };
+    json!({
+        "description": STIFFNESS_DESCRIPTION,
+        "components": COMPONENT_NAMES,
+        "prescribed": (0..COMPONENTS).map(|c| k.prescribed(c)).collect::<Vec<_>>(),
+        "units": (0..COMPONENTS)
+            .map(|i| (0..COMPONENTS).map(|j| rodcore::stiffness::unit(i, j)).collect::<Vec<_>>())
+            .collect::<Vec<_>>(),
+        "matrix": matrix(&|i, j| k.matrix(i, j), 0..COMPONENTS),
+        "tangent": matrix(&|i, j| k.tangent(i, j), 0..COMPONENTS),
+        "pl": matrix(&|i, j| k.matrix(i, j), 6..COMPONENTS),
+        "asymmetry": k.asymmetry(),
+        "conservative": k.non_conservative().is_none(),
+        "non_conservative": k.non_conservative(),
+        "error": null,
+    })
 }

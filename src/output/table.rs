@@ -4,6 +4,7 @@
 use crate::scene::section::Stress;
 use rodcore::newton::SolveReport;
 use rodcore::solution::NodeResult;
+use rodcore::stiffness::{Stiffness, StiffnessError};
 use rodcore::values::EndValues;
 
 /// Everything a writer needs from one converged solve.
@@ -28,6 +29,9 @@ pub struct Results<'a> {
     pub correction_iterations: Option<usize>,
     /// The scaled-residual tolerance the full-load point met (`[solver]`).
     pub tolerance: f64,
+    /// The stiffness of the equilibrium at its ends (`rodcore::stiffness`), or
+    /// why it could not be computed.
+    pub stiffness: &'a Result<Stiffness, StiffnessError>,
 }
 
 impl Results<'_> {
@@ -95,6 +99,9 @@ pub struct Solved {
     /// The scheme of the scene's elements (the load path's unless a predictor
     /// followed it: [`Solved::results`] states that one).
     pub scheme: rodcore::scheme::Scheme,
+    /// The stiffness of the equilibrium at its ends, from the solution's exact
+    /// Jacobian factored once after the solve (not part of `seconds`).
+    pub stiffness: Result<Stiffness, StiffnessError>,
 }
 
 impl Solved {
@@ -111,6 +118,7 @@ impl Solved {
             tolerance: self.tolerance,
             load_path_scheme: predictor.map_or(self.scheme, |p| p.scheme).name(),
             correction_iterations: predictor.map(|p| p.correction.iterations.len()),
+            stiffness: &self.stiffness,
         }
     }
 }

@@ -78,6 +78,9 @@ pub struct Scene {
     /// Node quantities at given arc lengths that a sweep reports beside its
     /// outputs (`spanrod sweep --output NAME@S`); none from a scene file.
     pub probes: Vec<sweep::Probe>,
+    /// Entries of the end stiffness a sweep reports after the probes
+    /// (`spanrod sweep --output stiffness:ROW:COLUMN`); none from a scene file.
+    pub stiffness_entries: Vec<sweep::StiffnessEntry>,
 }
 
 const ROOT_KEYS: [&str; 7] = [
@@ -424,6 +427,7 @@ impl Scene {
             fluids,
             sea,
             probes: vec![],
+            stiffness_entries: vec![],
         })
     }
 
@@ -478,6 +482,7 @@ impl Scene {
         let seconds = t0.elapsed().as_secs_f64();
         let nodes = solution.nodes();
         let stresses = self.stresses(&nodes);
+        let stiffness = solution.stiffness(set);
         Ok(Solved {
             solution,
             nodes,
@@ -486,6 +491,7 @@ impl Scene {
             pressures: self.fluids.is_some(),
             tolerance: self.solver.tolerance,
             scheme: self.scheme,
+            stiffness,
         })
     }
 

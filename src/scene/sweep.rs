@@ -238,10 +238,82 @@ impl Probe {
     }
 }
 
+/// An entry of the equilibrium's end stiffness as a sweep output:
+/// `stiffness:ROW:COLUMN`, each a component of `rodcore::stiffness::COMPONENT_NAMES`
+/// (`p0.x` .. `pl.rz`), e.g. `stiffness:pl.x:pl.x` (N/m). The entry of the
+/// symmetric measure (`Stiffness::matrix`), computed per point from the exact
+/// Jacobian factored once.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StiffnessEntry {
+    /// The row: the component whose load changes.
+    pub row: usize,
+    /// The column: the component moved.
+    pub column: usize,
+    /// The column's name as given.
+    pub name: String,
+}
+
+impl StiffnessEntry {
+    /// The prefix that names a stiffness entry in `--output`.
+    pub const PREFIX: &'static str = "stiffness:";
+
+    /// `stiffness:ROW:COLUMN` for `scene`: both components must be prescribed
+    /// displacements or rotations there (the entry is defined only then).
+    pub fn parse(text: &str, scene: &Scene) -> Result<StiffnessEntry, String> {
+        use rodcore::stiffness::COMPONENT_NAMES;
+        let rule = format!(
+            "expected stiffness:ROW:COLUMN with ROW and COLUMN among {}, e.g. stiffness:pl.x:pl.x",
+            COMPONENT_NAMES.join(", ")
+        );
+        let rest = text
+            .strip_prefix(Self::PREFIX)
+            .ok_or_else(|| format!("{text}: {rule}"))?;
+        let Some((a, b)) = rest.split_once(':') else {
+            return Err(format!("{text}: {rule}"));
+        };
+        let find = |c: &str| {
+            COMPONENT_NAMES
+                .iter()
+                .position(|n| *n == c)
+                .ok_or_else(|| format!("{text}: {c} is not an end component ({rule})"))
+        };
+        let (row, column) = (find(a)?, find(b)?);
+        for c in [row, column] {
+            let spec = [&scene.ends.p0, &scene.ends.pl][c / 6];
+            if !matches!(
+                spec.conditions[c % 6],
+                rodcore::ends::Condition::Displacement(_)
+            ) {
+                return Err(format!(
+                    "{text}: {} is not prescribed in this scene (its condition is a load or a \
+                     spring); the stiffness is defined only between prescribed displacements \
+                     and rotations",
+                    COMPONENT_NAMES[c]
+                ));
+            }
+        }
+        Ok(StiffnessEntry {
+            row,
+            column,
+            name: text.to_string(),
+        })
+    }
+
+    /// The entry's SI unit (N/m, N/rad, N or N m/rad).
+    pub fn unit(&self) -> &'static str {
+        rodcore::stiffness::unit(self.row, self.column)
+    }
+}
+
 /// The names of the scene's probes, after [`output_names`] in a point's
 /// outputs.
 pub fn probe_names(scene: &Scene) -> Vec<String> {
-    scene.probes.iter().map(|p| p.name.clone()).collect()
+    scene
+        .probes
+        .iter()
+        .map(|p| p.name.clone())
+        .chain(scene.stiffness_entries.iter().map(|e| e.name.clone()))
+        .collect()
 }
 
 /// The SI unit of output `name` ([`output_names`]).
@@ -330,6 +402,15 @@ fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
             .fold(f64::INFINITY, f64::min),
     );
     v.extend(scene.probes.iter().map(|p| p.value(&nodes)));
+    if !scene.stiffness_entries.is_empty() {
+        // One factorisation for every entry asked; NaN where it cannot be had.
+        let k = solution.stiffness(&Generated).ok();
+        v.extend(scene.stiffness_entries.iter().map(|e| {
+            k.as_ref()
+                .and_then(|k| k.matrix(e.row, e.column))
+                .unwrap_or(f64::NAN)
+        }));
+    }
     v
 }
 
@@ -427,7 +508,7 @@ fn solve_chain(
         outputs: vec![f64::NAN; names],
         error: Some(e),
     };
-    let names = output_names(&scenes[first].0).len() + scenes[first].0.probes.len();
+    let names = output_names(&scenes[first].0).len() + probe_names(&scenes[first].0).len();
     let models: Vec<Result<Model, SceneError>> =
         chain.iter().map(|&p| scenes[p].0.model()).collect();
     let Ok(model0) = models[0].clone() else {

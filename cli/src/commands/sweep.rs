@@ -167,9 +167,21 @@ pub fn run(args: &Args) -> ExitCode {
     if let Some(p) = &probe {
         names.push(p.name.clone());
     }
+    // `stiffness:ROW:COLUMN`: an entry of the end stiffness, a column of its own.
+    let entry = if plotted.starts_with(sweep::StiffnessEntry::PREFIX) {
+        match sweep::StiffnessEntry::parse(&plotted, &base) {
+            Ok(e) => Some(e),
+            Err(e) => return fail(format!("--output {e}")),
+        }
+    } else {
+        None
+    };
+    if let Some(e) = &entry {
+        names.push(e.name.clone());
+    }
     let Some(column) = names.iter().position(|n| *n == plotted) else {
         return fail(format!(
-            "--output {plotted}: not an output of this scene (expected one of {}, or NAME@S: a node quantity ({}) at s m)",
+            "--output {plotted}: not an output of this scene (expected one of {}, or NAME@S: a node quantity ({}) at s m, or stiffness:ROW:COLUMN: an entry of the end stiffness)",
             names.join(", "),
             sweep::Quantity::ALL.map(|(_, n, _)| n).join(", ")
         ));
@@ -185,6 +197,11 @@ pub fn run(args: &Args) -> ExitCode {
     if let Some(p) = &probe {
         for (scene, _) in &mut scenes {
             scene.probes = vec![p.clone()];
+        }
+    }
+    if let Some(e) = &entry {
+        for (scene, _) in &mut scenes {
+            scene.stiffness_entries = vec![e.clone()];
         }
     }
     let threads = args.threads.unwrap_or_else(|| {
@@ -258,6 +275,7 @@ pub fn run(args: &Args) -> ExitCode {
     let max = finite.max_by(|a, b| a.outputs[column].total_cmp(&b.outputs[column]));
     let (scale, unit) = match (&probe, sweep::output_unit(&plotted)) {
         (Some(p), _) => (1.0, p.quantity.unit()),
+        (None, _) if let Some(e) = &entry => (1.0, e.unit()),
         (None, "Pa") => (1e-6, "MPa"),
         (None, unit) => (1.0, unit),
     };
