@@ -229,7 +229,7 @@ fn solved(model: Model) -> Solution {
 }
 
 /// The FD and symmetry checks of one scene; the numbers go to stderr for
-/// `docs/solver.md`'s table (`cargo test --release --test stiffness -- --nocapture`).
+/// the table of `docs/solver.md` (`cargo test --release --test stiffness -- --nocapture`).
 fn check(name: &str, model: Model, symmetric_to: f64) -> Stiffness {
     let (scheme, n) = (model.scheme(), model.layout().elements);
     let base = solved(model);

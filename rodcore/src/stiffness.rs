@@ -39,7 +39,10 @@
 //!   `J_l(θ)ᵀ M = M + ½ M × θ + O(θ²)`, so the Hessian is the tangent plus
 //!   `½ [M]×` (entry `(i, j)`: `½ a_i · (M × a_j)`) in each end's rotation
 //!   block, and equal to it elsewhere. For conservative loads
-//!   ([`Model::non_conservative`] is `None`) it is symmetric; its measured
+//!   ([`Model::non_conservative`] is `None`) the rod's is symmetric; the
+//!   discrete equations are collocation, not an energy's stationarity, so
+//!   the exact Jacobian's is symmetric to the scheme's order (`h²` midpoint,
+//!   `h⁴` hermite4, `h⁶` hermite6; `tests/stiffness.rs`). Its measured
 //!   asymmetry is [`Stiffness::asymmetry`].
 //!
 //! The condensation of a partly restrained end's rotations (a hinge) holds the
