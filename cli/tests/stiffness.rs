@@ -6,6 +6,9 @@
 //! pinned-pinned rod under an axial dead force T, whose lateral end stiffness
 //! is T / L (the rod turns rigidly).
 
+// The matrices are indexed by component in lockstep with the expected ones.
+#![allow(clippy::needless_range_loop)]
+
 use serde_json::Value;
 
 mod support;
