@@ -25,6 +25,7 @@ mod isa;
 pub mod kernel;
 pub mod layout;
 pub mod model;
+pub mod modes;
 pub mod newton;
 pub mod quat;
 #[cfg(any(test, feature = "verification"))]

@@ -135,6 +135,18 @@ impl Solution {
         crate::stiffness::stiffness(&self.model, &self.x, set)
     }
 
+    /// The `count` lowest natural modes of small vibrations about the
+    /// equilibrium with `set`'s kernels and the rod's `inertia`
+    /// ([`crate::modes`]).
+    pub fn modes(
+        &self,
+        set: &dyn KernelSet,
+        inertia: crate::modes::Inertia,
+        count: usize,
+    ) -> Result<crate::modes::Modes, crate::modes::ModesError> {
+        crate::modes::modes(&self.model, &self.x, set, inertia, count)
+    }
+
     /// Whether the both-pinned roll gauge was closed with the extra torque unknown.
     pub fn gauge(&self) -> bool {
         self.model.layout.gauge

@@ -1,0 +1,482 @@
+//! Natural frequencies and mode shapes of small vibrations about an
+//! equilibrium.
+//!
+//! The rod's equations with inertia: the force balance `n' + f = ρA r̈` (plus
+//! the added mass of the water, normal to the tangent) and the moment balance
+//! `m' + r' × n + μ = d/dt(I ω)`. Linearised about the static state `x` with
+//! `δx = φ sin(ωt)`, the element rows gain `ω² M φ`, with `M` the mass of the
+//! midpoint rule on each element of length `h`: `h/2 (m I + m_a (I - t tᵀ))`
+//! on the force rows against the displacements of its two nodes, and
+//! `h/2 A(q̄) diag(I1, I2, I3) A(q̄)ᵀ` on the moment rows against the two
+//! nodes' spins `2 vec(δq ⊗ conj(q))`. So `J φ = -ω² M φ`, `J` the static
+//! Jacobian (the end rows keep their prescribed values: a prescribed
+//! displacement is held, a prescribed dead load stays as it is). The lowest
+//! frequencies are the largest eigenvalues `μ = -1/ω²` of `J⁻¹ M`, found by
+//! subspace iteration with the factors of `J` (one factorisation) and a
+//! Rayleigh-Ritz step on the subspace.
+//!
+//! Midpoint models only: the Hermite elements' force rows are not the
+//! midpoint rule's, so their mass is another matrix ([`ModesError::Scheme`]).
+//! For loads that are not conservative (follower loads, drag) the
+//! eigenvalues need not be real; the complex ones are skipped and counted
+//! ([`Modes::complex`]).
+
+use std::fmt;
+
+use nalgebra::DMatrix;
+
+use crate::assembly::System;
+use crate::kernel::KernelSet;
+use crate::model::Model;
+use crate::newton::linear::{LinearError, LinearSolver};
+use crate::quat;
+use crate::scheme::Scheme;
+
+/// The inertia of the rod per unit length, uniform along it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    /// Mass per length `ρA` (kg/m), the contents' included.
+    pub mass_per_length: f64,
+    /// Added mass per length of the surrounding water, acting normal to the
+    /// tangent (kg/m): `(C_M - 1) ρ_w π D² / 4` for a cylinder.
+    pub added_mass_per_length: f64,
+    /// Rotary inertia per length about the body axes d1, d2, d3 (kg m):
+    /// `ρ I1`, `ρ I2`, `ρ J` (zero: no rotary inertia).
+    pub rotary_per_length: [f64; 3],
+}
+
+impl Inertia {
+    /// `mass_per_length` (kg/m) alone: no added mass, no rotary inertia.
+    pub fn mass(mass_per_length: f64) -> Inertia {
+        Inertia {
+            mass_per_length,
+            added_mass_per_length: 0.0,
+            rotary_per_length: [0.0; 3],
+        }
+    }
+
+    fn check(&self) -> Result<(), ModesError> {
+        let bad = |field: &'static str, value: f64| ModesError::Inertia {
+            field,
+            value,
+            rule: "must be finite and at least 0",
+        };
+        let fields = [
+            ("mass_per_length", self.mass_per_length),
+            ("added_mass_per_length", self.added_mass_per_length),
+            ("rotary_per_length[0]", self.rotary_per_length[0]),
+            ("rotary_per_length[1]", self.rotary_per_length[1]),
+            ("rotary_per_length[2]", self.rotary_per_length[2]),
+        ];
+        for (field, value) in fields {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(bad(field, value));
+            }
+        }
+        if self.mass_per_length <= 0.0 {
+            return Err(ModesError::Inertia {
+                field: "mass_per_length",
+                value: self.mass_per_length,
+                rule: "must be positive",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Why the modes could not be computed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModesError {
+    /// An inertia field breaks its rule.
+    Inertia {
+        /// The field.
+        field: &'static str,
+        /// Its value (SI).
+        value: f64,
+        /// The rule.
+        rule: &'static str,
+    },
+    /// The model's scheme has no mass matrix here (midpoint only).
+    Scheme(Scheme),
+    /// No mode was asked for, or more than the subspace can hold.
+    Count {
+        /// The count asked.
+        count: usize,
+        /// The largest allowed.
+        max: usize,
+    },
+    /// The static Jacobian is singular: no stiffness to vibrate against.
+    Singular(LinearError),
+    /// The state is not one of the model's layout.
+    State {
+        /// The state's length.
+        got: usize,
+        /// The model's unknowns.
+        expected: usize,
+    },
+}
+
+impl fmt::Display for ModesError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModesError::Inertia { field, value, rule } => {
+                write!(f, "modes: {field} = {value}: {rule}")
+            }
+            ModesError::Scheme(s) => write!(
+                f,
+                "modes: the {} scheme has no mass matrix; natural frequencies need midpoint elements",
+                s.name()
+            ),
+            ModesError::Count { count, max } => {
+                write!(f, "modes: {count} modes asked; from 1 to {max}")
+            }
+            ModesError::Singular(e) => write!(
+                f,
+                "modes: the Jacobian at the equilibrium is singular ({e:?}): a critical point or a free mode"
+            ),
+            ModesError::State { got, expected } => {
+                write!(
+                    f,
+                    "modes: a state of {got} unknowns for a model of {expected}"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for ModesError {}
+
+/// One natural mode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mode {
+    /// Natural frequency (Hz).
+    pub frequency: f64,
+    /// Displacement of each node (m, inertial; the shape scaled to a largest
+    /// displacement magnitude of 1). A repeated frequency (the two lateral
+    /// planes of an isotropic section) has a plane of shapes; this is one of
+    /// them.
+    pub displacement: Vec<[f64; 3]>,
+    /// Spin of each node's attitude (rad, inertial), with the same scale.
+    pub rotation: Vec<[f64; 3]>,
+}
+
+/// The lowest natural modes, ascending in frequency.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Modes {
+    /// The modes found, ascending.
+    pub modes: Vec<Mode>,
+    /// Subspace iterations run.
+    pub iterations: usize,
+    /// Whether every frequency reported settled to [`TOLERANCE`] relative
+    /// between the last two iterations.
+    pub converged: bool,
+    /// Ritz values with an imaginary part (not a real mode: loads that are not
+    /// conservative) or of the wrong sign (an unstable direction), skipped.
+    pub complex: usize,
+}
+
+/// Relative change of the reported frequencies between two iterations at
+/// which the subspace iteration stops.
+pub const TOLERANCE: f64 = 1e-12;
+/// Subspace iterations at most.
+pub const MAX_ITERATIONS: usize = 200;
+/// Modes at most.
+pub const MAX_MODES: usize = 50;
+
+/// The `count` lowest natural modes of `model`'s equilibrium `x`.
+pub fn modes(
+    model: &Model,
+    x: &[f64],
+    set: &dyn KernelSet,
+    inertia: Inertia,
+    count: usize,
+) -> Result<Modes, ModesError> {
+    inertia.check()?;
+    if model.scheme != Scheme::Midpoint {
+        return Err(ModesError::Scheme(model.scheme));
+    }
+    if count == 0 || count > MAX_MODES {
+        return Err(ModesError::Count {
+            count,
+            max: MAX_MODES,
+        });
+    }
+    let mut system = System::new(model.clone(), set);
+    let n = system.unknowns();
+    if x.len() != n {
+        return Err(ModesError::State {
+            got: x.len(),
+            expected: n,
+        });
+    }
+    let mut res = vec![0.0; n];
+    let mut vals = vec![0.0; system.nnz()];
+    system.evaluate(x, 1.0, &mut res, Some(&mut vals));
+    let mut lu =
+        LinearSolver::new(n, system.row_ptr(), system.col_idx()).map_err(ModesError::Singular)?;
+    lu.factor(&vals).map_err(ModesError::Singular)?;
+    let mass = Mass::new(model, x, inertia);
+    let (rs, cs) = (system.row_scale().to_vec(), system.col_scale().to_vec());
+    // The scaled operator `J_s⁻¹ M_s`, `M_s = R⁻¹ M C`.
+    let mut scratch = vec![0.0; n];
+    let mut apply = |v: &[f64], out: &mut [f64]| {
+        for i in 0..n {
+            scratch[i] = v[i] * cs[i];
+        }
+        mass.apply(&scratch, out);
+        for i in 0..n {
+            out[i] /= rs[i];
+        }
+        lu.solve(out);
+    };
+
+    let p = (2 * count + 8).min(n);
+    // A fixed start: deterministic, with every node's displacement present.
+    let mut v: Vec<Vec<f64>> = (0..p)
+        .map(|k| {
+            (0..n)
+                .map(|i| (((i * 7919 + k * 104_729) % 1009) as f64 / 1009.0) - 0.5)
+                .collect()
+        })
+        .collect();
+    orthonormalise(&mut v);
+    let mut image = vec![vec![0.0; n]; p];
+    let mut last: Vec<f64> = vec![];
+    let mut iterations = 0;
+    let mut converged = false;
+    let mut ritz: Vec<(f64, Vec<f64>)>;
+    let mut complex;
+    // Each pass: the images of the orthonormal basis `v`, the Ritz pairs on
+    // `v`, then `v` replaced by its images orthonormalised; the loop leaves
+    // with the Ritz pairs of the `v` it holds.
+    loop {
+        iterations += 1;
+        for k in 0..p {
+            apply(&v[k], &mut image[k]);
+        }
+        // Rayleigh-Ritz on the orthonormal basis: B = Vᵀ A V.
+        let b = DMatrix::from_fn(p, p, |i, j| dot(&v[i], &image[j]));
+        (ritz, complex) = real_ritz(&b, count);
+        let omegas: Vec<f64> = ritz.iter().map(|(mu, _)| (-1.0 / mu).sqrt()).collect();
+        if omegas.len() == last.len()
+            && omegas
+                .iter()
+                .zip(&last)
+                .all(|(a, b)| (a - b).abs() <= TOLERANCE * a.abs())
+        {
+            converged = true;
+            break;
+        }
+        if iterations == MAX_ITERATIONS {
+            break;
+        }
+        last = omegas;
+        std::mem::swap(&mut v, &mut image);
+        orthonormalise(&mut v);
+    }
+    let basis = &v;
+    let layout = model.layout;
+    let modes = ritz
+        .iter()
+        .take(count)
+        .map(|(mu, y)| {
+            let mut phi = vec![0.0; n];
+            for (k, yk) in y.iter().enumerate() {
+                for i in 0..n {
+                    phi[i] += yk * basis[k][i] * cs[i];
+                }
+            }
+            let mut displacement = Vec::with_capacity(layout.nodes());
+            let mut rotation = Vec::with_capacity(layout.nodes());
+            for node in 0..layout.nodes() {
+                let o = layout.node_offset(node);
+                displacement.push([phi[o], phi[o + 1], phi[o + 2]]);
+                let q = [x[o + 3], x[o + 4], x[o + 5], x[o + 6]];
+                let dq = [phi[o + 3], phi[o + 4], phi[o + 5], phi[o + 6]];
+                rotation.push(spin(q, dq));
+            }
+            // Scale to a largest displacement (magnitude) of 1, the largest
+            // component there positive.
+            let (mut big, mut sign) = (0.0f64, 1.0);
+            for d in &displacement {
+                let size = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if size > big {
+                    big = size;
+                    let c = d
+                        .iter()
+                        .copied()
+                        .fold(0.0f64, |m, v| if v.abs() > m.abs() { v } else { m });
+                    sign = if c < 0.0 { -1.0 } else { 1.0 };
+                }
+            }
+            let f = if big > 0.0 { sign / big } else { 1.0 };
+            for d in displacement.iter_mut().chain(rotation.iter_mut()) {
+                *d = d.map(|v| v * f);
+            }
+            Mode {
+                frequency: (-1.0 / mu).sqrt() / (2.0 * std::f64::consts::PI),
+                displacement,
+                rotation,
+            }
+        })
+        .collect();
+    Ok(Modes {
+        modes,
+        iterations,
+        converged,
+        complex,
+    })
+}
+
+/// The real negative Ritz values of `b` (largest magnitude first, the lowest
+/// frequencies) with their vectors in the basis, up to `count`; and how many
+/// of the first `count` by magnitude were complex or positive.
+fn real_ritz(b: &DMatrix<f64>, count: usize) -> (Vec<(f64, Vec<f64>)>, usize) {
+    let p = b.nrows();
+    let mut values: Vec<(f64, f64)> = b
+        .complex_eigenvalues()
+        .iter()
+        .map(|c| (c.re, c.im))
+        .collect();
+    values.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
+    let scale = values.first().map_or(0.0, |v| v.0.hypot(v.1));
+    let mut out = vec![];
+    let mut skipped = 0;
+    for &(re, im) in &values {
+        if out.len() == count {
+            break;
+        }
+        if im.abs() > 1e-8 * scale || re >= 0.0 {
+            if re.hypot(im) > 1e-12 * scale {
+                skipped += 1;
+            }
+            continue;
+        }
+        // The vector: the null direction of B - μ I, from its SVD.
+        let shifted = b - DMatrix::identity(p, p) * re;
+        let svd = shifted.svd(false, true);
+        let Some(vt) = svd.v_t else { continue };
+        let (mut at, mut smallest) = (0, f64::INFINITY);
+        for (i, s) in svd.singular_values.iter().enumerate() {
+            if *s < smallest {
+                smallest = *s;
+                at = i;
+            }
+        }
+        out.push((re, vt.row(at).iter().copied().collect()));
+    }
+    (out, skipped)
+}
+
+/// The mass matrix of the midpoint rule, applied element by element.
+struct Mass {
+    /// Per element slot: its first row, the length `h` and the mass blocks
+    /// (translation 3 × 3, rotation 3 × 3, both already times `h/2`).
+    elements: Vec<(usize, usize, [[f64; 3]; 3], [[f64; 3]; 3])>,
+    /// Each node's attitude (for its spin).
+    attitude: Vec<[f64; 4]>,
+    layout: crate::layout::Layout,
+}
+
+impl Mass {
+    fn new(model: &Model, x: &[f64], inertia: Inertia) -> Mass {
+        let layout = model.layout;
+        let attitude: Vec<[f64; 4]> = (0..layout.nodes())
+            .map(|i| {
+                let o = layout.node_offset(i);
+                [x[o + 3], x[o + 4], x[o + 5], x[o + 6]]
+            })
+            .collect();
+        let mut elements = vec![];
+        for e in 0..layout.elements {
+            let h = model.rod.element_length(e);
+            if model.rod.is_joint(e) || h == 0.0 {
+                continue;
+            }
+            let qbar = quat::normalised([
+                0.5 * (attitude[e][0] + attitude[e + 1][0]),
+                0.5 * (attitude[e][1] + attitude[e + 1][1]),
+                0.5 * (attitude[e][2] + attitude[e + 1][2]),
+                0.5 * (attitude[e][3] + attitude[e + 1][3]),
+            ]);
+            let t = quat::director(qbar, 2);
+            let d = [quat::director(qbar, 0), quat::director(qbar, 1), t];
+            let mut mt = [[0.0; 3]; 3];
+            let mut mr = [[0.0; 3]; 3];
+            for i in 0..3 {
+                for j in 0..3 {
+                    let id = if i == j { 1.0 } else { 0.0 };
+                    mt[i][j] = 0.5
+                        * h
+                        * (inertia.mass_per_length * id
+                            + inertia.added_mass_per_length * (id - t[i] * t[j]));
+                    mr[i][j] = 0.5
+                        * h
+                        * (0..3)
+                            .map(|k| inertia.rotary_per_length[k] * d[k][i] * d[k][j])
+                            .sum::<f64>();
+                }
+            }
+            elements.push((layout.element_row(e), e, mt, mr));
+        }
+        Mass {
+            elements,
+            attitude,
+            layout,
+        }
+    }
+
+    /// `out = M v` (unscaled).
+    fn apply(&self, v: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        let layout = self.layout;
+        let node = |i: usize| -> ([f64; 3], [f64; 3]) {
+            let o = layout.node_offset(i);
+            let dq = [v[o + 3], v[o + 4], v[o + 5], v[o + 6]];
+            ([v[o], v[o + 1], v[o + 2]], spin(self.attitude[i], dq))
+        };
+        for &(row, e, mt, mr) in &self.elements {
+            let (ra, wa) = node(e);
+            let (rb, wb) = node(e + 1);
+            for i in 0..3 {
+                for j in 0..3 {
+                    out[row + 8 + i] += mt[i][j] * (ra[j] + rb[j]);
+                    out[row + 11 + i] += mr[i][j] * (wa[j] + wb[j]);
+                }
+            }
+        }
+    }
+}
+
+/// The spin `2 vec(dq ⊗ conj(q)) / |q|²` of the attitude `q / |q|`.
+fn spin(q: [f64; 4], dq: [f64; 4]) -> [f64; 3] {
+    let p = quat::mul(dq, quat::conj(q));
+    let q2: f64 = q.iter().map(|v| v * v).sum();
+    [2.0 * p[1] / q2, 2.0 * p[2] / q2, 2.0 * p[3] / q2]
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Modified Gram-Schmidt, twice (the basis is near-dependent late in the
+/// iteration).
+fn orthonormalise(v: &mut [Vec<f64>]) {
+    for _ in 0..2 {
+        for k in 0..v.len() {
+            for j in 0..k {
+                let (head, tail) = v.split_at_mut(k);
+                let c = dot(&head[j], &tail[0]);
+                for (a, b) in tail[0].iter_mut().zip(&head[j]) {
+                    *a -= c * b;
+                }
+            }
+            let norm = dot(&v[k], &v[k]).sqrt();
+            if norm > 0.0 {
+                for a in v[k].iter_mut() {
+                    *a /= norm;
+                }
+            }
+        }
+    }
+}
