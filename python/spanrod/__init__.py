@@ -196,7 +196,10 @@ class Solution:
     ``unconfirmed_crossings``,
     ``crossings_relaxed``, ``load_path_scheme``, ``correction_iterations``,
     ``elimination_threads``; ``reactions``: ``{"p0": {"force", "moment"},
-    "pl": {...}}``, the loads the supports apply (N, N m).
+    "pl": {...}}``, the loads the supports apply (N, N m); ``stiffness``: the
+    stiffness of the equilibrium at its ends, the JSON's ``stiffness`` value
+    (``matrix``, ``pl``, ``tangent``, ``components``, ``units``, ...;
+    ``docs/solver.md``).
     """
 
     def __init__(self, fields: Dict[str, Any]):
@@ -213,6 +216,7 @@ class Solution:
             "p0": {"force": np.array(f0), "moment": np.array(m0)},
             "pl": {"force": np.array(fl), "moment": np.array(ml)},
         }
+        fields["stiffness"] = json.loads(d.pop("stiffness_json"))
         fields.update(d)
         return cls(fields)
 
@@ -259,6 +263,7 @@ class Solution:
             "reactions": {
                 end: {k: v.tolist() for k, v in loads.items()} for end, loads in self.reactions.items()
             },
+            "stiffness": self.stiffness,
             "nodes": nodes,
             "warnings": list(self.warnings),
         }

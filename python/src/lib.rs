@@ -328,6 +328,12 @@ fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Boun
             (e.force[1].to_vec(), e.moment[1].to_vec()),
         ),
     )?;
+    // The JSON's `stiffness` value as JSON text, so that `to_dict` is the
+    // document `spanrod solve --json` writes, number for number.
+    d.set_item(
+        "stiffness_json",
+        spanrod::output::json::stiffness(r.stiffness).to_string(),
+    )?;
     d.set_item("columns", columns(py, &r)?)?;
     Ok(d)
 }

@@ -75,6 +75,7 @@ def test_every_example_matches_the_cli_json_to_the_last_bit(cli, tmp_path, path)
     for end in ["p0", "pl"]:
         for load in ["force", "moment"]:
             assert same_bits(sol.reactions[end][load], doc["reactions"][end][load])
+    assert sol.stiffness == doc["stiffness"]
     # to_dict is the JSON document (but for the wall time), plus the warnings.
     d = sol.to_dict()
     assert d.pop("warnings") == sol.warnings

@@ -121,8 +121,8 @@ only for prescribed displacements and rotations. `pl` is the 6 x 6 PL block of `
 (P0's prescribed components held).";
 
 /// The `stiffness` value: its layout in `docs/solver.md`, "The stiffness of
-/// the equilibrium".
-fn stiffness(
+/// the equilibrium" (the Python package hands the same value over).
+pub fn stiffness(
     k: &Result<rodcore::stiffness::Stiffness, rodcore::stiffness::StiffnessError>,
 ) -> Value {
     use rodcore::stiffness::{COMPONENT_NAMES, COMPONENTS};
