@@ -27,6 +27,7 @@ use nalgebra::DMatrix;
 
 use crate::assembly::System;
 use crate::kernel::KernelSet;
+use crate::layout::rows;
 use crate::model::Model;
 use crate::newton::linear::{LinearError, LinearSolver};
 use crate::quat;
@@ -368,11 +369,20 @@ fn real_ritz(b: &DMatrix<f64>, count: usize) -> (Vec<(f64, Vec<f64>)>, usize) {
     (out, skipped)
 }
 
+/// One element's mass: its first row, its slot (node `e` to `e + 1`) and the
+/// translational and rotational 3 × 3 blocks, both already times `h/2`.
+#[derive(Clone, Copy)]
+struct ElementMass {
+    row: usize,
+    slot: usize,
+    translation: [[f64; 3]; 3],
+    rotation: [[f64; 3]; 3],
+}
+
 /// The mass matrix of the midpoint rule, applied element by element.
 struct Mass {
-    /// Per element slot: its first row, the length `h` and the mass blocks
-    /// (translation 3 × 3, rotation 3 × 3, both already times `h/2`).
-    elements: Vec<(usize, usize, [[f64; 3]; 3], [[f64; 3]; 3])>,
+    /// Every element with length (joints carry none).
+    elements: Vec<ElementMass>,
     /// Each node's attitude (for its spin).
     attitude: Vec<[f64; 4]>,
     layout: crate::layout::Layout,
@@ -417,7 +427,12 @@ impl Mass {
                             .sum::<f64>();
                 }
             }
-            elements.push((layout.element_row(e), e, mt, mr));
+            elements.push(ElementMass {
+                row: layout.element_row(e),
+                slot: e,
+                translation: mt,
+                rotation: mr,
+            });
         }
         Mass {
             elements,
@@ -435,13 +450,14 @@ impl Mass {
             let dq = [v[o + 3], v[o + 4], v[o + 5], v[o + 6]];
             ([v[o], v[o + 1], v[o + 2]], spin(self.attitude[i], dq))
         };
-        for &(row, e, mt, mr) in &self.elements {
-            let (ra, wa) = node(e);
-            let (rb, wb) = node(e + 1);
+        for m in &self.elements {
+            let (ra, wa) = node(m.slot);
+            let (rb, wb) = node(m.slot + 1);
+            let (force, moment) = (m.row + rows::FORCE.start, m.row + rows::MOMENT.start);
             for i in 0..3 {
                 for j in 0..3 {
-                    out[row + 8 + i] += mt[i][j] * (ra[j] + rb[j]);
-                    out[row + 11 + i] += mr[i][j] * (wa[j] + wb[j]);
+                    out[force + i] += m.translation[i][j] * (ra[j] + rb[j]);
+                    out[moment + i] += m.rotation[i][j] * (wa[j] + wb[j]);
                 }
             }
         }
