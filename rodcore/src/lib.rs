@@ -25,6 +25,7 @@ mod isa;
 pub mod kernel;
 pub mod layout;
 pub mod model;
+pub mod modes;
 pub mod newton;
 pub mod quat;
 #[cfg(any(test, feature = "verification"))]
@@ -33,6 +34,7 @@ pub mod rod;
 pub mod scheme;
 pub mod solution;
 pub mod start;
+pub mod stiffness;
 pub mod values;
 pub mod vec3;
 

@@ -111,13 +111,36 @@ impl Solution {
         EndValues::of(&self.model, &self.x)
     }
 
+    /// The stiffness of the equilibrium at its ends with `set`'s kernels
+    /// ([`crate::stiffness`]: the loads the supports apply against the
+    /// prescribed end displacements and small rotations, from the exact
+    /// Jacobian factored once).
+    pub fn stiffness(
+        &self,
+        set: &dyn KernelSet,
+    ) -> Result<crate::stiffness::Stiffness, crate::stiffness::StiffnessError> {
+        crate::stiffness::stiffness(&self.model, &self.x, set)
+    }
+
+    /// The `count` lowest natural modes of small vibrations about the
+    /// equilibrium with `set`'s kernels and the rod's `inertia`
+    /// ([`crate::modes`]).
+    pub fn modes(
+        &self,
+        set: &dyn KernelSet,
+        inertia: crate::modes::Inertia,
+        count: usize,
+    ) -> Result<crate::modes::Modes, crate::modes::ModesError> {
+        crate::modes::modes(&self.model, &self.x, set, inertia, count)
+    }
+
     /// Whether the both-pinned roll gauge was closed with the extra torque unknown.
     pub fn gauge(&self) -> bool {
         self.model.layout.gauge
     }
 }
 
-fn intrinsic_curvature(model: &Model) -> [f64; 3] {
+pub(crate) fn intrinsic_curvature(model: &Model) -> [f64; 3] {
     model
         .effects
         .iter()
