@@ -144,3 +144,62 @@ fn a_load_that_is_not_conservative_is_refused() {
     assert!(!json.exists());
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// A standing column buckling under its own weight, clamped at the foot and
+/// free at the top: `w L³ / A = (9/4) j²`, `j = 1.866350858873895` the
+/// first zero of the Bessel function `J_(-1/3)` (7.837347439; computed to 30
+/// digits with mpmath's `findroot(besselj(-1/3, x))`). 1024 elements:
+/// within 1e-6.
+#[test]
+fn a_column_standing_under_its_own_weight() {
+    let d = dir("standing");
+    let scene = column("clamped", "free").replace(
+        "z = { force = -1.0 }\n",
+        "[[effects]]\nkind = \"weight\"\nper_length = [0.0, 0.0, -0.1]\n",
+    );
+    let (stdout, doc) = buckle(&d, &scene);
+    let j = 1.866_350_858_873_895f64;
+    let exact = 2.25 * j * j * A / (0.1 * L.powi(3));
+    let m = doc["critical_loads"][0]["multiplier"].as_f64().unwrap();
+    eprintln!(
+        "standing: {m} against {exact}: {:e}",
+        (m - exact).abs() / exact
+    );
+    assert!(
+        (m - exact).abs() < 1e-6 * exact,
+        "{m} against {exact}\n{stdout}"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// Lateral-torsional buckling of a narrow cantilever strip under a dead tip
+/// force in its stiff plane, at the centroid: `P L² / sqrt(B C) = 2 j`,
+/// `j = 2.006299671789450` the first zero of `J_(-1/4)` (4.012599344), in the
+/// limit `A -> infinity`. L = 1 m, A = 1e6, B = C = 1 N m², 1024 elements:
+/// within 2e-6, the mesh's share falling fourfold per halving of the
+/// element (256: 1.4e-5; 512: 4.4e-6).
+#[test]
+fn lateral_torsional_buckling_of_a_narrow_strip() {
+    let d = dir("strip");
+    let scene = "[rod]\nlength = 1.0\nelements = 1024\n[section]\nbending_stiffness_1 = 1.0e6\n\
+                 bending_stiffness_2 = 1.0\ntorsional_stiffness = 1.0\n[ends.p0]\n\
+                 preset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\ntangent = [0.0, 0.0, 1.0]\n\
+                 roll = 0.0\n[ends.pl]\npreset = \"free\"\nposition = [0.0, 0.0, 1.0]\n\
+                 tangent = [0.0, 0.0, 1.0]\nroll = 0.0\ny = { force = 1.0 }\n";
+    let file = d.join("scene.toml");
+    std::fs::write(&file, scene).unwrap();
+    let json = d.join("buckle.json");
+    let stdout = support::spanrod_ok(&[&"buckle", &file, &"--json", &json, &"--modes", &"0"]);
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let exact = 2.0 * 2.006_299_671_789_450f64;
+    let m = doc["critical_loads"][0]["multiplier"].as_f64().unwrap();
+    eprintln!(
+        "strip: {m} against {exact}: {:e}",
+        (m - exact).abs() / exact
+    );
+    assert!(
+        (m - exact).abs() < 2e-6 * exact,
+        "{m} against {exact}\n{stdout}"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
