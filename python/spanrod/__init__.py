@@ -190,7 +190,9 @@ class Solution:
     start tried), ``starts`` (each start tried: ``start``, ``converged``,
     ``error``, ``iterations``, ``load_steps``, ``reached``), ``warnings`` (one
     sentence each: an unstable answer, a path that stepped across critical
-    points), ``critical_points``, ``stability`` (``"stable"``,
+    points), ``critical_points``, ``branch_switches`` (the bifurcated
+    branches the load path switched onto: ``critical_lambda``,
+    ``to_lambda``, ``kind``, ``change``), ``stability`` (``"stable"``,
     ``"unstable"`` or ``"undetermined"``), ``unstable_directions`` (an int,
     or ``None`` when undetermined), ``stability_reason``,
     ``unconfirmed_crossings``,
@@ -252,6 +254,7 @@ class Solution:
             "load_steps_all_starts": self.load_steps_all_starts,
             "starts": [dict(a) for a in self.starts],
             "critical_points": [dict(c) for c in self.critical_points],
+            "branch_switches": [dict(b) for b in self.branch_switches],
             "stability": self.stability,
             "unstable_directions": self.unstable_directions,
             "stability_reason": self.stability_reason,

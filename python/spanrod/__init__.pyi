@@ -46,6 +46,7 @@ class Solution:
     load_steps: int
     warnings: List[str]
     critical_points: List[Dict[str, Any]]
+    branch_switches: List[Dict[str, Any]]
     stability: str
     unstable_directions: Optional[int]
     stability_reason: Optional[str]

@@ -302,6 +302,16 @@ fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Boun
         crossings.append(item)?;
     }
     d.set_item("critical_points", crossings)?;
+    let switches = PyList::empty(py);
+    for b in &r.report.branch_switches {
+        let item = PyDict::new(py);
+        item.set_item("critical_lambda", b.critical_lambda)?;
+        item.set_item("to_lambda", b.to_lambda)?;
+        item.set_item("kind", b.kind.name())?;
+        item.set_item("change", b.change)?;
+        switches.append(item)?;
+    }
+    d.set_item("branch_switches", switches)?;
     // The answer's stability, as the JSON states it.
     d.set_item("stability", r.report.stability.name())?;
     d.set_item(

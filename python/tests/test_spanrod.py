@@ -65,6 +65,7 @@ def test_every_example_matches_the_cli_json_to_the_last_bit(cli, tmp_path, path)
         "load_steps",
         "tolerance",
         "critical_points",
+        "branch_switches",
         "crossings_relaxed",
         "load_path_scheme",
         "correction_iterations",

@@ -28,7 +28,9 @@ pub mod model;
 pub mod modes;
 pub mod newton;
 pub mod quat;
-#[cfg(any(test, feature = "verification"))]
+// Always built: besides verifying the kernels, its Hermite node derivatives
+// place the weight in the global balance every solve checks
+// (`equilibrium::check`).
 pub mod reference;
 pub mod rod;
 pub mod scheme;
