@@ -23,6 +23,7 @@ fn read(rel: &str) -> String {
 /// The reference pages: what is true now, and how to reproduce it.
 const REFERENCE_PAGES: [&str; 10] = [
     "docs/theory.md",
+    "docs/contact.md",
     "docs/discretisation.md",
     "docs/scene.md",
     "docs/solver.md",

@@ -242,6 +242,25 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             moment_size += norm(arm) + norm(m);
         }
     }
+    // The seabed's reactions (`crate::contact`): a force `P n` at each
+    // grounded node, as the contact rows leave it.
+    if let Some(seabed) = model.seabed() {
+        let n = seabed.normal();
+        for (e, p) in crate::contact::element_forces(model, x, set)
+            .into_iter()
+            .enumerate()
+        {
+            if p == 0.0 {
+                continue;
+            }
+            let f = n.map(|v| p * v);
+            add(&mut force, f);
+            force_size += norm(f);
+            let arm = cross(sub(node(model.contact_node(e)), r0), f);
+            add(&mut moment, arm);
+            moment_size += norm(arm);
+        }
+    }
     // Each end load against its prescribed value: measured against all the
     // forces (moments) on the rod, prescribed ones included, so that a state
     // that lost its loads is off by their whole size.

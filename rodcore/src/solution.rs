@@ -387,10 +387,52 @@ fn own_path(
     run: &mut Run<'_>,
 ) -> Result<Solution, SolveError> {
     let candidates = start::candidates(&model);
+    let laid = start::laid(&model);
     let mut system = System::new(model, set);
     let mut newton = Newton::new(&mut system, options)?;
     // The error to return if every start fails: the one that got furthest.
     let mut telling: Option<SolveError> = None;
+    // On a seabed, first the rod laid on it under the full distributed loads
+    // (`docs/contact.md`, "Load path"), the end conditions ramped.
+    if let Some(x0) = laid {
+        run.watch(&mut newton);
+        newton.system.hold_distributed_loads = true;
+        let result = newton.solve(&x0);
+        newton.system.hold_distributed_loads = false;
+        let result = result
+            .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
+            .and_then(|(x, mut report)| {
+                start_not_unloaded(&mut report);
+                balanced(
+                    Solution {
+                        model: newton.system.model.clone(),
+                        x,
+                        report,
+                        start: Some(StartKind::Laid),
+                        predictor: None,
+                    },
+                    set,
+                )
+            });
+        run.note(
+            StartKind::Laid.name().into(),
+            newton.iterations_done(),
+            result.as_ref().map(|s| &s.report),
+        );
+        match result {
+            Ok(mut solution) => {
+                solution.report.starts = run.starts.clone();
+                return Ok(solution);
+            }
+            Err(mut e @ SolveError::Unbalanced { .. }) => {
+                if let Some(r) = e.report_mut() {
+                    r.starts = run.starts.clone();
+                }
+                return Err(e);
+            }
+            Err(e) => telling = Some(e),
+        }
+    }
     for (x0, kind) in candidates {
         run.watch(&mut newton);
         let result = newton

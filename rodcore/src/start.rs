@@ -29,6 +29,9 @@ pub enum StartKind {
     /// The equilibrium of a cantilever grown from the strategy's end, then the
     /// real end conditions ramped from its values (boundary-condition homotopy).
     Homotopy,
+    /// Straight on the seabed under the full distributed loads, then the end
+    /// conditions ramped from its values ([`laid`], `docs/contact.md`).
+    Laid,
 }
 
 impl StartKind {
@@ -41,6 +44,7 @@ impl StartKind {
             StartKind::Arc => "arc",
             StartKind::Hermite => "hermite",
             StartKind::Homotopy => "homotopy",
+            StartKind::Laid => "laid",
         }
     }
 }
@@ -225,6 +229,128 @@ pub fn arc(model: &Model, a: [f64; 3], b: [f64; 3], sag: [f64; 3]) -> Vec<f64> {
 /// The unit quaternion whose rotation matrix has columns `d1, d2, d3`.
 pub fn quat_from_axes(d1: [f64; 3], d2: [f64; 3], d3: [f64; 3]) -> [f64; 4] {
     quat::from_axes(d1, d2, d3)
+}
+
+/// The rod laid on the model's seabed (`None` without one), from the foot on
+/// the plane of the end nearer to it (its reference position moved along the
+/// normal onto the plane) toward the other end's reference position, under
+/// the full distributed loads (`solution::solve`, `docs/contact.md`, "Load
+/// path"). When the other end is above the plane, the weight presses the rod
+/// onto it (along `-n`) and the rod is long enough to reach that end with a
+/// length left on the plane, the part that reaches it is the inextensible
+/// seabed catenary's ([`seabed_catenary`]) with its tension; otherwise the rod
+/// lies straight on the plane, with no internal force. Body axis 1 is
+/// `n × d3`, no curvature: the first Newton iterations at load factor 0
+/// supply it, and the load path ramps the end conditions from this state's
+/// values to their targets.
+pub fn laid(model: &Model) -> Option<Vec<f64>> {
+    let seabed = model.seabed()?;
+    let n = seabed.normal();
+    let (a, b) = (model.ends.p0.position, model.ends.pl.position);
+    let (from, to, from_p0) = if seabed.gap(a) <= seabed.gap(b) {
+        (a, b, true)
+    } else {
+        (b, a, false)
+    };
+    let foot = |r: [f64; 3]| {
+        let g = seabed.gap(r);
+        [r[0] - g * n[0], r[1] - g * n[1], r[2] - g * n[2]]
+    };
+    let (p, q) = (foot(from), foot(to));
+    let chord = sub(q, p);
+    let length = model.rod.length();
+    let span = norm(chord);
+    let e = if span > 1e-9 * length {
+        chord.map(|v| v / span)
+    } else {
+        seabed.tangents().0
+    };
+    let mut weight = [0.0; 3];
+    for effect in &model.effects {
+        if let Effect::Weight { per_length } = effect {
+            for k in 0..3 {
+                weight[k] += per_length[k];
+            }
+        }
+    }
+    let w = -dot(weight, n);
+    let along = norm(sub(weight, n.map(|v| -w * v)));
+    let height = seabed.gap(to);
+    let catenary = (w > 0.0 && along <= 1e-9 * w && height > 1e-9 * length)
+        .then(|| seabed_catenary(length, span, height))
+        .flatten();
+    // Distance u from the foot: position, unit tangent (increasing u) and
+    // tension vector, from the catenary parameter a = H / w (m).
+    let shape = |u: f64| -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let Some(a) = catenary else {
+            let r = [p[0] + u * e[0], p[1] + u * e[1], p[2] + u * e[2]];
+            return (r, e, [0.0; 3]);
+        };
+        let grounded = length - (height * height + 2.0 * a * height).sqrt();
+        let sigma = (u - grounded).max(0.0);
+        let x = u.min(grounded) + a * (sigma / a).asinh();
+        let z = (a * a + sigma * sigma).sqrt() - a;
+        let l = (a * a + sigma * sigma).sqrt();
+        let mut r = [0.0; 3];
+        let mut t = [0.0; 3];
+        let mut f = [0.0; 3];
+        for k in 0..3 {
+            r[k] = p[k] + x * e[k] + z * n[k];
+            t[k] = (a * e[k] + sigma * n[k]) / l;
+            f[k] = w * (a * e[k] + sigma * n[k]);
+        }
+        (r, t, f)
+    };
+    let layout = model.layout;
+    let mut x = vec![0.0; layout.unknowns()];
+    for (i, &si) in model.rod.node_s().iter().enumerate() {
+        let u = if from_p0 { si } else { length - si };
+        let (r, t, f) = shape(u);
+        // The tangent runs from P0 to PL; the internal force is the tension
+        // along it.
+        let sign = if from_p0 { 1.0 } else { -1.0 };
+        let d3 = t.map(|v| sign * v);
+        let c = crate::vec3::cross(n, d3);
+        let d1 = c.map(|v| v / norm(c));
+        let d2 = crate::vec3::cross(d3, d1);
+        let o = layout.node_offset(i);
+        write_node(&mut x, o, r, quat::from_axes(d1, d2, d3), [0.0; 3]);
+        for k in 0..3 {
+            x[o + 11 + k] = sign * f[k];
+        }
+    }
+    Some(x)
+}
+
+/// The parameter `a = H / w` (m) of the inextensible seabed catenary of a
+/// line of length `length` from a foot on the plane to a point `height`
+/// above it and `span` away along it, with a length left on the plane
+/// (m): the root of `L - Ls + a asinh(Ls / a) = span`,
+/// `Ls = sqrt(height² + 2 a height)` the suspended length, by bisection
+/// (the left side increases with `a`). `None` when no such catenary exists:
+/// the line too short to keep a length on the plane, or slack enough to
+/// hang straight down with length to spare.
+pub fn seabed_catenary(length: f64, span: f64, height: f64) -> Option<f64> {
+    let f = |a: f64| {
+        let ls = (height * height + 2.0 * a * height).sqrt();
+        length - ls + a * (ls / a).asinh() - span
+    };
+    let (mut lo, mut hi) = (
+        1e-12 * length,
+        (length * length - height * height) / (2.0 * height),
+    );
+    if !(hi > lo && f(lo) < 0.0 && f(hi) > 0.0) {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
 }
 
 /// The starting state the strategy picks for this model's end conditions.

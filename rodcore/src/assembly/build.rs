@@ -24,6 +24,26 @@ impl<'k> System<'k> {
                 }
             }
         }
+        // The contact rows (`crate::contact`) mix the three force rows, put
+        // the gap's columns (a node's position) in the normal one and the
+        // force rows' and both positions' columns in the moment rows.
+        if model.seabed.is_some() {
+            let mut cols = [false; ELEMENT_INPUTS];
+            for r in rows::FORCE {
+                for c in 0..ELEMENT_INPUTS {
+                    cols[c] |= in_union[r * ELEMENT_INPUTS + c];
+                }
+            }
+            for c in node::R.chain(node::R.map(|c| c + NODE_UNKNOWNS)) {
+                cols[c] = true;
+            }
+            // The moment rows take the contact force's moment at its node.
+            for r in rows::FORCE.start..rows::MOMENT.end {
+                for c in 0..ELEMENT_INPUTS {
+                    in_union[r * ELEMENT_INPUTS + c] |= cols[c];
+                }
+            }
+        }
         let mut union_index = [0usize; ELEMENT_BLOCK];
         let mut elem_pattern: Vec<(u8, u8)> = Vec::with_capacity(ELEMENT_BLOCK);
         for (pos, _) in in_union.iter().enumerate().filter(|(_, m)| **m) {

@@ -53,6 +53,11 @@ use sink::*;
 /// unknowns of nodes `e` and `e + 1`, row-major.
 pub const ELEMENT_BLOCK: usize = NODE_UNKNOWNS * ELEMENT_INPUTS;
 
+/// How far below the start state the seabed begins a load path, relative
+/// to the rod's length (`docs/contact.md`, "Load path"). It shapes the path,
+/// not the answer: at full load the plane is where the model puts it.
+pub const START_MARGIN: f64 = 0.01;
+
 /// Which rows one call of [`System::evaluate_part`] assembles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Part {
@@ -271,6 +276,63 @@ impl<'k> System<'k> {
                         }
                     }
                     None => (k.residual)(xl, params, rl),
+                }
+            }
+        }
+        // The contact rows, on each element's summed terms as the assembly
+        // applies them: gathered into a dense block, transformed, put back.
+        if let Some(seabed) = self.model.seabed {
+            let c = self.model.contact_constant();
+            let mu = crate::contact::smoothing_at(self.model.contact_smoothing(), lambda);
+            let le = if self.hold_distributed_loads {
+                1.0
+            } else {
+                lambda
+            };
+            for e in (0..layout.elements).filter(|&e| self.model.has_contact(e)) {
+                let o = layout.node_offset(e);
+                let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
+                    continue;
+                };
+                let r0 = layout.element_row(e);
+                let Ok(rl) =
+                    <&mut [f64; NODE_UNKNOWNS]>::try_from(&mut res[r0..r0 + NODE_UNKNOWNS])
+                else {
+                    continue;
+                };
+                match vals.as_deref_mut() {
+                    Some(v) => {
+                        let base = self.elem_base + e * enz;
+                        let mut dense = [0.0; ELEMENT_BLOCK];
+                        for (k, &g) in self.elem_gather.iter().enumerate() {
+                            dense[usize::from(g)] = v[base + k];
+                        }
+                        crate::contact::transform_rows(
+                            &seabed,
+                            le,
+                            c,
+                            mu,
+                            self.model.contact_guards_b(),
+                            xl,
+                            rl,
+                            Some(&mut dense),
+                        );
+                        for (k, &g) in self.elem_gather.iter().enumerate() {
+                            v[base + k] = dense[usize::from(g)];
+                        }
+                    }
+                    None => {
+                        crate::contact::transform_rows(
+                            &seabed,
+                            le,
+                            c,
+                            mu,
+                            self.model.contact_guards_b(),
+                            xl,
+                            rl,
+                            None,
+                        );
+                    }
                 }
             }
         }
@@ -535,6 +597,23 @@ impl<'k> System<'k> {
                     (k.residual)(xl, p, rl);
                 }
             }
+            if let Some(seabed) = model.seabed.as_ref()
+                && model.has_contact(e)
+            {
+                let c = model.contact_constant();
+                let mu = crate::contact::smoothing_at(model.contact_smoothing(), lambda);
+                let raw = assembling.then_some(&mut raw[..]);
+                crate::contact::transform_rows(
+                    seabed,
+                    le,
+                    c,
+                    mu,
+                    model.contact_guards_b(),
+                    xl,
+                    rl,
+                    raw,
+                );
+            }
             let r0 = layout.element_row(e);
             let scales = if *uniform_scales {
                 &elem_row_scale[..]
@@ -709,6 +788,25 @@ impl<'k> System<'k> {
                 r.start = g / r.coef;
                 r.reference = reference;
             }
+        }
+        // The seabed starts where it does not cut the start state
+        // (`Seabed::offset_at`).
+        let layout = self.model.layout;
+        let mut lowest = f64::INFINITY;
+        if let Some(seabed) = self.model.seabed.as_ref() {
+            let n = seabed.normal();
+            for e in (0..layout.elements).filter(|&e| self.model.has_contact(e)) {
+                let o = layout.node_offset(self.model.contact_node(e));
+                lowest = lowest.min(crate::vec3::dot(n, [x[o], x[o + 1], x[o + 2]]));
+            }
+        }
+        // And a margin below it: a start resting on the plane at zero load has
+        // every node at `g = 0` with `P = 0`, the degenerate point where the
+        // min row's branches meet and semi-smooth Newton cycles between them;
+        // from below, nodes touch down one by one as the plane rises.
+        let margin = START_MARGIN * self.model.scales.length;
+        if let Some(seabed) = self.model.seabed.as_mut() {
+            seabed.start = Some(seabed.offset().min(lowest) - margin);
         }
     }
 

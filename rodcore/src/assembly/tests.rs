@@ -145,3 +145,172 @@ fn set_model_equals_a_new_system_bit_for_bit() {
     assert_eq!(e.part, "the unknowns (mesh, gauge or extensibility)");
     assert_eq!(warm.model().layout(), second.layout());
 }
+
+/// The pinned-pinned rod of [`system`] under weight with a seabed plane that
+/// cuts it, so that the state has elements on both branches of the
+/// complementarity row (`crate::contact`): a horizontal plane, or a sloped
+/// one (the rows rotated into the plane's frame).
+fn contact_system(normal: [f64; 3], z: f64, factor: f64) -> (System<'static>, Vec<f64>) {
+    let (sys, x) = system(true);
+    let seabed = crate::contact::Seabed::plane(z, normal)
+        .and_then(|s| s.with_complementarity_factor(factor))
+        .expect("a valid plane");
+    let model = sys.model().clone().with_seabed(seabed).expect("midpoint");
+    (System::new(model, &Reference), x)
+}
+
+/// How many contact elements are on the gap branch at `x` (full load).
+fn active_elements(sys: &System, x: &[f64]) -> usize {
+    crate::contact::element_forces(sys.model(), x, &Reference)
+        .iter()
+        .filter(|p| **p != 0.0)
+        .count()
+}
+
+#[test]
+fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branches() {
+    for (normal, z) in [([0.0, 0.0, 1.0], -1.6), ([0.05, -0.03, 1.0], -1.7)] {
+        let (mut sys, x) = contact_system(normal, z, 1.0);
+        let active = active_elements(&sys, &x);
+        let elements = sys.model().layout().elements;
+        assert!(
+            active > 0 && active < elements,
+            "normal {normal:?}: {active} of {elements} elements on the gap branch"
+        );
+        let (n, nnz) = (sys.unknowns(), sys.nnz());
+        let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
+        sys.evaluate_raw(&x, 1.0, &mut res, Some(&mut vals));
+        // The element-by-element path gives the same numbers.
+        let (mut scaled, mut scaled_vals) = (vec![0.0; n], vec![0.0; nnz]);
+        sys.evaluate(&x, 1.0, &mut scaled, Some(&mut scaled_vals));
+        for i in 0..n {
+            assert_eq!(scaled[i], res[i] / sys.row_scale[i], "row {i}");
+        }
+        for k in 0..nnz {
+            assert_eq!(scaled_vals[k], vals[k] * sys.entry_scale[k], "entry {k}");
+        }
+        // Central differences, column by column, against the stored entries
+        // (the branches are far from their kinks at this state: a step of
+        // 1e-7 m or 1e-7 in q does not switch any).
+        let h = 1e-7;
+        let mut worst = 0.0f64;
+        let biggest = vals.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for j in 0..n {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+            sys.evaluate_raw(&xp, 1.0, &mut rp, None);
+            sys.evaluate_raw(&xm, 1.0, &mut rm, None);
+            for i in 0..n {
+                let fd = (rp[i] - rm[i]) / (2.0 * h);
+                let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
+                    .find(|&k| sys.col_idx[k] == j)
+                    .map_or(0.0, |k| vals[k]);
+                worst = worst.max((fd - stored).abs());
+            }
+        }
+        assert!(
+            worst < 1e-6 * biggest,
+            "normal {normal:?}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
+        );
+        assert_eq!(active_elements(&sys, &x), active);
+    }
+}
+
+/// Each contact row is `-min(c g, P)` of the guarded node's gap `g` and the
+/// force `P = -R0_z` the element's terms leave unbalanced, `R0_z` read from
+/// the same model without a seabed: so a state with `g = 0` where `P > 0` and
+/// `P = 0` where `g > 0` zeroes it for every `c`. Rows without contact and
+/// the other rows keep their values.
+#[test]
+fn contact_rows_are_minus_the_min_of_the_gap_and_the_force_for_every_constant() {
+    let (mut plain, x) = system(true);
+    let n = plain.unknowns();
+    let mut free = vec![0.0; n];
+    plain.evaluate_raw(&x, 1.0, &mut free, None);
+    let mut branches = [0usize; 2];
+    for factor in [1e-3, 1.0, 1e3] {
+        let (mut sys, _) = contact_system([0.0, 0.0, 1.0], -1.6, factor);
+        let model = sys.model().clone();
+        let seabed = *model.seabed().expect("a seabed");
+        let c = model.contact_constant();
+        let mut res = vec![0.0; n];
+        sys.evaluate_raw(&x, 1.0, &mut res, None);
+        for e in 0..model.layout().elements {
+            let r = model.layout().element_row(e);
+            for k in (0..14).filter(|&k| k != 10 && !(11..14).contains(&k)) {
+                assert_eq!(
+                    res[r + k],
+                    free[r + k],
+                    "factor {factor}, element {e}, row {k}"
+                );
+            }
+            let r0z = free[r + 10];
+            if !model.has_contact(e) {
+                assert_eq!(res[r + 10], r0z, "element {e} has no contact row");
+                continue;
+            }
+            let o = model.layout().node_offset(model.contact_node(e));
+            let g = seabed.gap([x[o], x[o + 1], x[o + 2]]);
+            let active = c * g < -r0z;
+            branches[usize::from(active)] += 1;
+            let expected = if active { -c * g } else { r0z };
+            assert_eq!(res[r + 10], expected, "factor {factor}, element {e}");
+            // The moment of `P = -R0_z` at node b, on both branches.
+            let (a, b) = (model.layout().node_offset(e), o);
+            let dr = [x[b] - x[a], x[b + 1] - x[a + 1], x[b + 2] - x[a + 2]];
+            let arm = crate::vec3::cross(dr, [0.0, 0.0, 1.0]);
+            for k in 0..3 {
+                let expected = free[r + 11 + k] + 0.5 * arm[k] * -r0z;
+                assert_eq!(res[r + 11 + k], expected, "factor {factor}, element {e}");
+            }
+        }
+    }
+    assert!(branches[0] > 0 && branches[1] > 0, "{branches:?}");
+}
+
+#[test]
+fn seabeds_are_checked_and_refused_by_the_hermite_schemes() {
+    use crate::contact::Seabed;
+    let e = Seabed::horizontal(f64::NAN).unwrap_err();
+    assert_eq!((e.field, e.rule), ("z", "must be finite (m)"));
+    let e = Seabed::plane(0.0, [1.0, 0.0, 0.0]).unwrap_err();
+    assert_eq!(e.field, "normal");
+    assert!(e.to_string().contains("positive z component"), "{e}");
+    let e = Seabed::horizontal(0.0)
+        .and_then(|s| s.with_complementarity_factor(0.0))
+        .unwrap_err();
+    assert_eq!(e.value, vec![0.0]);
+    // A sloped plane: unit normal, and the height of the plane below a point.
+    let s = Seabed::plane(-2.0, [0.0, 0.3, 0.4]).unwrap();
+    assert_eq!(s.normal(), [0.0, 0.6, 0.8]);
+    assert!((s.height_at(0.0, 0.0) + 2.0).abs() < 1e-15);
+    assert!(s.gap([0.0, 1.0, s.height_at(0.0, 1.0)]).abs() < 1e-15);
+    let (t1, t2) = s.tangents();
+    for (a, b) in [(t1, t2), (t1, s.normal()), (t2, s.normal())] {
+        assert!(crate::vec3::dot(a, b).abs() < 1e-15);
+    }
+
+    let (sys, _) = system(true);
+    let m = sys.model();
+    let hermite = Model::with_scheme(
+        m.rod().clone(),
+        m.ends.clone(),
+        m.effects().to_vec(),
+        crate::scheme::Scheme::Hermite4,
+    )
+    .unwrap();
+    let err = hermite
+        .with_seabed(Seabed::horizontal(-1.0).unwrap())
+        .unwrap_err();
+    assert!(err.to_string().contains("\"seabed\""), "{err}");
+
+    // Both ends pinned: rows guard node b, and the last element, whose node
+    // b is PL's prescribed position, has none.
+    let (sys, _) = contact_system([0.0, 0.0, 1.0], -1.0, 1.0);
+    let m = sys.model();
+    let last = m.layout().elements - 1;
+    assert!(m.contact_guards_b() && m.has_contact(0) && !m.has_contact(last));
+    assert_eq!(m.contact_node(0), 1);
+}

@@ -16,6 +16,7 @@ mod tests;
 pub use blocks::{Ramped, SlotParams, TermBlock};
 pub use end_rows::{EndRowInstance, MovingReference, Quantity, Ramp, roll_is_gauge};
 
+use crate::contact::Seabed;
 use crate::effects::Effect;
 use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
 use crate::error::{ModelError, StructureChange};
@@ -76,6 +77,13 @@ pub struct Model {
     pub(crate) applied: AppliedLoads,
     /// The discretisation scheme of every element.
     pub(crate) scheme: Scheme,
+    /// The rigid seabed the rod rests on, if any (`crate::contact`).
+    pub(crate) seabed: Option<Seabed>,
+    /// Per element slot: the slot carries a contact row (every element with
+    /// a length when there is a seabed; joints never).
+    pub(crate) contact: Vec<bool>,
+    /// Each contact row guards its element's node b (`true`) or node a.
+    pub(crate) contact_guards_b: bool,
 }
 /// Checks that every effect can act on `rod` ([`Effect::validate`]) and that
 /// no kind a model takes once is given twice ([`ModelError::Duplicate`]: the
@@ -276,7 +284,97 @@ impl Model {
             },
             applied,
             scheme: Scheme::Midpoint,
+            seabed: None,
+            contact: Vec::new(),
+            contact_guards_b: true,
         }
+    }
+
+    /// The model with a rigid, frictionless seabed plane under the rod
+    /// (`crate::contact`, `docs/contact.md`): every element (not the joints)
+    /// gets a complementarity row against it. Midpoint scheme only: a
+    /// Hermite scheme is refused with [`SchemeError::UnsupportedEffect`]
+    /// naming `seabed`.
+    pub fn with_seabed(mut self, seabed: Seabed) -> Result<Model, ModelError> {
+        if self.scheme != Scheme::Midpoint {
+            return Err(ModelError::Scheme(SchemeError::UnsupportedEffect {
+                scheme: self.scheme,
+                effect: "seabed",
+            }));
+        }
+        // Each element's row guards one node (`crate::contact`): node b,
+        // unless only PL prescribes a displacement along the normal (then node
+        // a, so that the node no row guards is the end whose position is
+        // given). An element whose guarded node is an end with a prescribed
+        // displacement along the normal has no contact row: the end row
+        // already fixes that node, and the two would make the Jacobian
+        // singular.
+        let n = seabed.normal();
+        let pinned_along = |spec: &crate::ends::EndSpec| {
+            (0..3).any(|d| {
+                matches!(spec.conditions[d], Condition::Displacement(_))
+                    && crate::vec3::dot(spec.axes[d], n).abs() > 1e-12
+            })
+        };
+        let (p0_fixed, pl_fixed) = (pinned_along(&self.ends.p0), pinned_along(&self.ends.pl));
+        let guards_b = p0_fixed || !pl_fixed;
+        let ne = self.layout.elements;
+        let mut contact = vec![false; ne];
+        for e in self.rod.element_slots() {
+            contact[e] = true;
+        }
+        let end_element = if guards_b && pl_fixed {
+            ne.checked_sub(1)
+        } else if !guards_b && p0_fixed {
+            Some(0)
+        } else {
+            None
+        };
+        if let Some(c) = end_element.and_then(|e| contact.get_mut(e)) {
+            *c = false;
+        }
+        self.contact_guards_b = guards_b;
+        self.contact = contact;
+        self.seabed = Some(seabed);
+        Ok(self)
+    }
+
+    /// The seabed, if the model has one.
+    pub fn seabed(&self) -> Option<&Seabed> {
+        self.seabed.as_ref()
+    }
+
+    /// The constant `c` of the complementarity rows (N/m): the seabed's
+    /// factor times the force scale over the length scale, so that both
+    /// branches of a scaled row are of order one. Derived here, from the
+    /// model's own scales, every time it is asked for.
+    pub fn contact_constant(&self) -> f64 {
+        self.seabed.map_or(0.0, |s| {
+            s.complementarity_factor() * self.scales.force / self.scales.length
+        })
+    }
+
+    /// The largest smoothing of the complementarity rows along a load path
+    /// (N, `crate::contact::smoothing_at`): the seabed's smoothing factor
+    /// times the force scale. Zero at full load whatever it is.
+    pub fn contact_smoothing(&self) -> f64 {
+        self.seabed
+            .map_or(0.0, |s| s.smoothing_factor() * self.scales.force)
+    }
+
+    /// Whether each contact row guards its element's node b (else node a).
+    pub fn contact_guards_b(&self) -> bool {
+        self.contact_guards_b
+    }
+
+    /// The node element `e`'s contact row guards.
+    pub fn contact_node(&self, e: usize) -> usize {
+        e + usize::from(self.contact_guards_b)
+    }
+
+    /// Whether element slot `e` has a contact row.
+    pub fn has_contact(&self, e: usize) -> bool {
+        self.contact.get(e).copied().unwrap_or(false)
     }
 
     /// A rigid motion no condition or load restrains, if the end conditions and
@@ -448,6 +546,11 @@ impl Model {
         };
         if !rows(&self.p0_rows, &other.p0_rows) || !rows(&self.pl_rows, &other.pl_rows) {
             return differs("the end rows (the kinds of end condition)");
+        }
+        // The contact rows widen the element pattern; the plane's values
+        // (height, normal) are read from the model at every evaluation.
+        if self.contact != other.contact || self.contact_guards_b != other.contact_guards_b {
+            return differs("the seabed (present or not)");
         }
         Ok(())
     }

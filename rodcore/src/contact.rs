@@ -1,0 +1,429 @@
+//! Unilateral, frictionless contact with a rigid seabed plane
+//! (`docs/contact.md`).
+//!
+//! The plane is `n · r = d`, `n` its unit upward normal. Each element's row
+//! guards one of its nodes (node b, or node a when only PL's position is
+//! prescribed along `n`): its gap is that node's, `g = n · r - d` (m), and
+//! the seabed pushes the rod at that node along `n` with a force `P >= 0`
+//! (N), entering the element's rows as a point force at the node does. (A
+//! gap at the element midpoint, where the midpoint scheme applies distributed
+//! loads, leaves the box scheme's alternating node mode free along a grounded
+//! run: it sees only element means.)
+//! `P` is not an unknown of the layout: the element's force rows without
+//! contact, `R0` (N), must equal `-P n`, so `P = -n · R0` is a function of the
+//! state, and the complementarity conditions `g >= 0`, `P >= 0`, `g P = 0`
+//! are exactly `min(c g, -n · R0) = 0` for any `c > 0`. The assembly rotates
+//! the three force rows into the plane's frame `(t1, t2, n)` and replaces the
+//! normal one by `max(-c g, n · R0) = -min(c g, -n · R0)`: the two tangential
+//! rows are the frictionless balance along the plane, and the third row is
+//! the semi-smooth (min) complementarity row with its exact generalised
+//! Jacobian (the gap row on the active branch, the normal balance on the
+//! other). Unknowns, rows and the banded structure are those of the rod
+//! without contact. `c` only weighs the two branches against each other
+//! while Newton iterates; a converged state satisfies the conditions
+//! whatever it is, so the answer does not depend on it.
+
+use crate::vec3::{cross, dot, norm};
+
+/// The default factor of the complementarity constant `c` over the force
+/// scale per length scale. With `c` at the bare scale ratio a Newton iterate
+/// whose force rows are off by the force scale (early iterates are) puts a
+/// node a length scale above the plane on the gap branch, and the line of
+/// `tests/seabed.rs` does not converge (at load factor 0.03); with 1e3 and
+/// 1e6 it converges to the same state. The answer does not depend on it.
+pub const COMPLEMENTARITY_FACTOR: f64 = 1e3;
+
+/// A rigid, frictionless plane the rod cannot go through: `n · r >= d`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Seabed {
+    normal: [f64; 3],
+    offset: f64,
+    complementarity: f64,
+    smoothing: f64,
+    /// The plane's offset at load factor 0 on a load path: set from the
+    /// start state by `System::anchor_start` to `min(d, n · rbar)` over the
+    /// start's element midpoints, so that the start (which knows nothing of
+    /// the seabed) is not below it; the plane then rises with the load
+    /// factor to `d` (`docs/contact.md`, "Load path"). `None`: `d` at every
+    /// load factor.
+    pub(crate) start: Option<f64>,
+}
+
+/// Why a seabed could not be built: the field, its value and the rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeabedError {
+    /// The offending field.
+    pub field: &'static str,
+    /// Its value.
+    pub value: Vec<f64>,
+    /// The rule it breaks.
+    pub rule: &'static str,
+}
+
+impl std::fmt::Display for SeabedError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "seabed {} = {:?}: {}", self.field, self.value, self.rule)
+    }
+}
+
+impl std::error::Error for SeabedError {}
+
+impl Seabed {
+    /// The horizontal plane at height `z` (m, inertial Z up).
+    pub fn horizontal(z: f64) -> Result<Seabed, SeabedError> {
+        Seabed::plane(z, [0.0, 0.0, 1.0])
+    }
+
+    /// The plane through `(0, 0, z)` with upward normal `normal` (any length;
+    /// normalised here). Its Z component must be positive (the water is above
+    /// the plane).
+    pub fn plane(z: f64, normal: [f64; 3]) -> Result<Seabed, SeabedError> {
+        if !z.is_finite() {
+            return Err(SeabedError {
+                field: "z",
+                value: vec![z],
+                rule: "must be finite (m)",
+            });
+        }
+        let l = norm(normal);
+        if !normal.iter().all(|v| v.is_finite()) || l == 0.0 || normal[2] <= 0.0 {
+            return Err(SeabedError {
+                field: "normal",
+                value: normal.to_vec(),
+                rule: "must be finite with a positive z component (the upward normal of the plane)",
+            });
+        }
+        let n = normal.map(|v| v / l);
+        Ok(Seabed {
+            normal: n,
+            offset: n[2] * z,
+            complementarity: COMPLEMENTARITY_FACTOR,
+            smoothing: SMOOTHING_FACTOR,
+            start: None,
+        })
+    }
+
+    /// The same plane with the complementarity row's constant `c` scaled by
+    /// `factor` (default [`COMPLEMENTARITY_FACTOR`]; `c = factor × force
+    /// scale / length scale`, N/m).
+    /// It changes the Newton iterates, not the converged answer: exposed to
+    /// show that. `factor` must be positive and finite.
+    pub fn with_complementarity_factor(mut self, factor: f64) -> Result<Seabed, SeabedError> {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(SeabedError {
+                field: "complementarity factor",
+                value: vec![factor],
+                rule: "must be positive and finite",
+            });
+        }
+        self.complementarity = factor;
+        Ok(self)
+    }
+
+    /// The same plane with the load path's smoothing of the complementarity
+    /// rows scaled by `factor` (default [`SMOOTHING_FACTOR`]; the largest
+    /// smoothing is `factor × force scale`, N, [`smoothing_at`]); 0 follows
+    /// the path on the rigid rows throughout. It changes the load path, not
+    /// the answer at full load: exposed to show that. `factor` must be
+    /// finite and not negative.
+    pub fn with_smoothing_factor(mut self, factor: f64) -> Result<Seabed, SeabedError> {
+        if !(factor.is_finite() && factor >= 0.0) {
+            return Err(SeabedError {
+                field: "smoothing factor",
+                value: vec![factor],
+                rule: "must be finite and not negative",
+            });
+        }
+        self.smoothing = factor;
+        Ok(self)
+    }
+
+    /// The smoothing factor ([`Seabed::with_smoothing_factor`]).
+    pub fn smoothing_factor(&self) -> f64 {
+        self.smoothing
+    }
+
+    /// The unit upward normal `n`.
+    pub fn normal(&self) -> [f64; 3] {
+        self.normal
+    }
+
+    /// `d` in `n · r = d` (m).
+    pub fn offset(&self) -> f64 {
+        self.offset
+    }
+
+    /// The complementarity factor ([`Seabed::with_complementarity_factor`]).
+    pub fn complementarity_factor(&self) -> f64 {
+        self.complementarity
+    }
+
+    /// The signed distance of `r` above the plane (m).
+    pub fn gap(&self, r: [f64; 3]) -> f64 {
+        dot(self.normal, r) - self.offset
+    }
+
+    /// The offset along a load path at load factor `lambda`: from the start's
+    /// (`start`) at 0 to `d` at 1, linearly; `d` without a start offset and
+    /// at `lambda >= 1` exactly.
+    pub fn offset_at(&self, lambda: f64) -> f64 {
+        match self.start {
+            Some(d0) if lambda < 1.0 => d0 + lambda * (self.offset - d0),
+            _ => self.offset,
+        }
+    }
+
+    /// The height of the plane below the point `(x, y)` (m).
+    pub fn height_at(&self, x: f64, y: f64) -> f64 {
+        let n = self.normal;
+        (self.offset - n[0] * x - n[1] * y) / n[2]
+    }
+
+    /// Two unit vectors completing `n` to a right-handed orthonormal frame
+    /// `(t1, t2, n)`; for the horizontal plane exactly `e_x`, `e_y`.
+    pub fn tangents(&self) -> ([f64; 3], [f64; 3]) {
+        let n = self.normal;
+        // The horizontal plane keeps the inertial rows bit for bit.
+        if n[0] == 0.0 && n[1] == 0.0 {
+            return ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]);
+        }
+        let e = [0.0, 1.0, 0.0];
+        let t1 = cross(e, n);
+        let l = norm(t1);
+        let t1 = t1.map(|v| v / l);
+        (t1, cross(n, t1))
+    }
+}
+
+/// The branch of an element's complementarity row at a state: the element's
+/// contact force `P = -n · R0` (N) when the gap row is the active one
+/// (`c g < P`), else `None` (the normal balance row, no contact force).
+pub fn active_force(c: f64, gap: f64, normal_row: f64) -> Option<f64> {
+    let p = -normal_row;
+    (c * gap < p).then_some(p)
+}
+
+/// Replaces the force rows 8..11 of one element (residual `rl`, raw dense
+/// block `raw` of 14 × 28 when assembling) by the plane-frame rows of
+/// [`crate::contact`]: `t1 · R0`, `t2 · R0` and `max(-c g, n · R0)`, with `g`
+/// the gap of the guarded node (node b when `guards_b`, else node a) against
+/// the plane at load factor `lambda` ([`Seabed::offset_at`]). The contact
+/// force `P = -n · R0` acts at that node as a point force does, so the moment
+/// rows gain `± (rb - ra) × n P / 2` (`+` at node b), on both branches (on
+/// the other one the normal row makes `P` zero at a solution).
+/// Returns the branch ([`active_force`]).
+pub(crate) fn transform_rows(
+    seabed: &Seabed,
+    lambda: f64,
+    c: f64,
+    mu: f64,
+    guards_b: bool,
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+    raw: Option<&mut [f64]>,
+) -> Option<f64> {
+    use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    let n = seabed.normal;
+    let (t1, t2) = seabed.tangents();
+    let o = if guards_b { N } else { 0 };
+    let side = if guards_b { 0.5 } else { -0.5 };
+    let node = [xl[o], xl[o + 1], xl[o + 2]];
+    let gap = dot(n, node) - seabed.offset_at(lambda);
+    let f = [rl[8], rl[9], rl[10]];
+    let normal_row = dot(n, f);
+    let active = active_force(c, gap, normal_row);
+    let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+    let arm = cross(dr, n);
+    // The contact force `P = -n · R0` the normal balance leaves.
+    let p = -normal_row;
+    let (phi, da, db) = complementarity(c * gap, p, mu);
+    rl[8] = dot(t1, f);
+    rl[9] = dot(t2, f);
+    rl[10] = -phi;
+    // The contact force's moment at its node, on both branches: zero at a
+    // solution where the node is free, and the rows stay continuous where
+    // the branches meet (with the term on the gap branch alone they would
+    // jump by `arm P` wherever `c g = P != 0`).
+    for k in 0..3 {
+        rl[11 + k] += side * arm[k] * p;
+    }
+    if let Some(raw) = raw {
+        for col in 0..W {
+            let j = [raw[8 * W + col], raw[9 * W + col], raw[10 * W + col]];
+            let dn = dot(n, j);
+            raw[8 * W + col] = dot(t1, j);
+            raw[9 * W + col] = dot(t2, j);
+            // d(-phi) = -da c n · d r_node - db dP, dP = -n · dR0.
+            raw[10 * W + col] = db * dn;
+            // d(side arm P) = side (d arm P + arm dP).
+            for k in 0..3 {
+                raw[(11 + k) * W + col] -= side * arm[k] * dn;
+            }
+        }
+        for k in 0..3 {
+            raw[10 * W + o + k] -= da * c * n[k];
+        }
+        // d arm / d rb_j = e_j × n, d arm / d ra_j = -(e_j × n).
+        for jdir in 0..3 {
+            let mut e = [0.0; 3];
+            e[jdir] = 1.0;
+            let d = cross(e, n);
+            for k in 0..3 {
+                raw[(11 + k) * W + N + jdir] += side * d[k] * p;
+                raw[(11 + k) * W + jdir] -= side * d[k] * p;
+            }
+        }
+    }
+    active
+}
+
+/// The complementarity function of the contact row and its two partial
+/// derivatives, `(phi, dphi/da, dphi/db)`, for `a = c g` and `b = P` (N):
+/// with `mu = 0` exactly `min(a, b)` and its generalised derivative (the
+/// `a` branch where `a < b`, the `b` branch else, as [`active_force`]); with
+/// `mu > 0` the smoothed `(a + b - sqrt((a - b)² + 4 mu²)) / 2` of
+/// Chen-Harker-Kanzow-Smale, zero exactly where `a > 0`, `b > 0` and
+/// `a b = mu²`. The load path uses `mu > 0` strictly inside it and `mu = 0`
+/// at its ends ([`smoothing_at`]).
+pub fn complementarity(a: f64, b: f64, mu: f64) -> (f64, f64, f64) {
+    if mu > 0.0 {
+        let s = ((a - b) * (a - b) + 4.0 * mu * mu).sqrt();
+        let t = (a - b) / s;
+        (0.5 * (a + b - s), 0.5 * (1.0 - t), 0.5 * (1.0 + t))
+    } else if a < b {
+        (a, 1.0, 0.0)
+    } else {
+        (b, 0.0, 1.0)
+    }
+}
+
+/// The default smoothing of the complementarity rows along a load path, as a
+/// fraction of the model's force scale ([`smoothing_at`]).
+pub const SMOOTHING_FACTOR: f64 = 1e-2;
+
+/// The smoothing `mu` (N) of the complementarity rows at load factor
+/// `lambda` on a load path whose largest smoothing is `mu0` (N):
+/// `4 mu0 lambda (1 - lambda)`, zero at the start (whose state is exact)
+/// and at full load and beyond, where the rows are the rigid contact's
+/// exactly. Inside the path the smoothed rows are smooth, so that the
+/// continuation meets touchdown and lift-off as smooth changes, not as
+/// switches of branch.
+pub fn smoothing_at(mu0: f64, lambda: f64) -> f64 {
+    if (0.0..1.0).contains(&lambda) {
+        4.0 * mu0 * lambda * (1.0 - lambda)
+    } else {
+        0.0
+    }
+}
+
+/// The contact force on each element slot at state `x` (N, along the
+/// plane's normal; 0 where the element is off the seabed or has no contact
+/// row, every entry 0 without a seabed): `-n · R0` on the active branch of the
+/// element's complementarity row, with `R0` the sum of its terms' force rows
+/// evaluated by their kernels at full load, as the assembly sums them.
+pub fn element_forces(
+    model: &crate::model::Model,
+    x: &[f64],
+    set: &dyn crate::kernel::KernelSet,
+) -> Vec<f64> {
+    use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
+    let layout = model.layout;
+    let mut out = vec![0.0; layout.elements];
+    let Some(seabed) = model.seabed else {
+        return out;
+    };
+    let mut rows = vec![[0.0; NODE_UNKNOWNS]; layout.elements];
+    let xe = |e: usize| {
+        let o = layout.node_offset(e);
+        <&[f64; ELEMENT_INPUTS]>::try_from(x.get(o..o + ELEMENT_INPUTS)?).ok()
+    };
+    for (b, block) in model.blocks.iter().enumerate() {
+        let kernel = set.element(block.term);
+        for (i, &e) in block.elements.iter().enumerate() {
+            if !model.has_contact(e) {
+                continue;
+            }
+            let Some(xl) = xe(e) else { continue };
+            let mut buffer = [0.0; crate::kernel::MAX_ELEMENT_PARAMS];
+            let params = model.element_params_at(b, i, 1.0, xl, &mut buffer);
+            (kernel.residual)(xl, params, &mut rows[e]);
+        }
+    }
+    let c = model.contact_constant();
+    for (e, rl) in rows.iter_mut().enumerate() {
+        if !model.has_contact(e) {
+            continue;
+        }
+        let Some(xl) = xe(e) else { continue };
+        out[e] = transform_rows(&seabed, 1.0, c, 0.0, model.contact_guards_b(), xl, rl, None)
+            .unwrap_or(0.0);
+    }
+    out
+}
+
+/// Where and how hard a solved state rests on the seabed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// The contact force of each element slot's row (N, along the normal),
+    /// acting at the node the row guards ([`crate::model::Model::contact_node`]).
+    pub element_force: Vec<f64>,
+    /// The contact force per length at each node (N/m): the force at the
+    /// node over the length of the element whose row guards it (0 at the node
+    /// no row guards).
+    pub node_per_length: Vec<f64>,
+    /// The length of the grounded elements, those with a contact force (m).
+    pub laid_length: f64,
+    /// Each node where a grounded element meets a suspended one: its arc
+    /// length `s` (m) and position (m), P0 first.
+    pub touchdown: Vec<(f64, [f64; 3])>,
+}
+
+impl Summary {
+    /// The summary of state `x` of `model` (all zero without a seabed).
+    pub fn of(
+        model: &crate::model::Model,
+        x: &[f64],
+        set: &dyn crate::kernel::KernelSet,
+    ) -> Summary {
+        let layout = model.layout;
+        let rod = &model.rod;
+        let element_force = element_forces(model, x, set);
+        let ne = layout.elements;
+        let mut node_per_length = vec![0.0; ne + 1];
+        let mut laid_length = 0.0;
+        for e in (0..ne).filter(|&e| model.has_contact(e)) {
+            let h = rod.element_length(e);
+            node_per_length[model.contact_node(e)] = element_force[e] / h;
+            if element_force[e] > 0.0 {
+                laid_length += h;
+            }
+        }
+        // Grounded or not, element by element, joints skipped (a joint has no
+        // length and is neither).
+        let mut touchdown = Vec::new();
+        let mut s = 0.0;
+        let mut last: Option<bool> = None;
+        for e in 0..ne {
+            if model.has_contact(e) {
+                let grounded = element_force[e] > 0.0;
+                if last.is_some_and(|g| g != grounded) {
+                    let o = layout.node_offset(e);
+                    touchdown.push((s, [x[o], x[o + 1], x[o + 2]]));
+                }
+                last = Some(grounded);
+            }
+            s += rod.element_length(e);
+        }
+        Summary {
+            element_force,
+            node_per_length,
+            laid_length,
+            touchdown,
+        }
+    }
+
+    /// The total contact force (N).
+    pub fn total(&self) -> f64 {
+        self.element_force.iter().sum()
+    }
+}
