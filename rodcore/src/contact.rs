@@ -367,16 +367,28 @@ pub struct Summary {
     /// The contact force of each element slot's row (N, along the normal),
     /// acting at the node the row guards ([`crate::model::Model::contact_node`]).
     pub element_force: Vec<f64>,
+    /// The contact force at each node (N, along the normal; 0 at the node no
+    /// row guards).
+    pub node_force: Vec<f64>,
     /// The contact force per length at each node (N/m): the force at the
-    /// node over the length of the element whose row guards it (0 at the node
-    /// no row guards).
+    /// node over the length of the element whose row guards it.
     pub node_per_length: Vec<f64>,
-    /// The length of the grounded elements, those with a contact force (m).
+    /// Each node rests on the seabed: it carries a contact force, or it is
+    /// on the plane (gap at most [`ON_PLANE`] times the rod's length) between
+    /// two nodes that do (the box scheme may share a grounded run's weight
+    /// between every other node, `docs/contact.md`), or it is an end node no
+    /// row guards, on the plane.
+    pub grounded: Vec<bool>,
+    /// The length of the elements whose two nodes are grounded (m).
     pub laid_length: f64,
-    /// Each node where a grounded element meets a suspended one: its arc
+    /// Each node where a grounded run meets a suspended part: its arc
     /// length `s` (m) and position (m), P0 first.
     pub touchdown: Vec<(f64, [f64; 3])>,
 }
+
+/// The gap (relative to the rod's length) under which a node counts as on
+/// the plane in [`Summary::grounded`].
+pub const ON_PLANE: f64 = 1e-9;
 
 impl Summary {
     /// The summary of state `x` of `model` (all zero without a seabed).
@@ -389,34 +401,57 @@ impl Summary {
         let rod = &model.rod;
         let element_force = element_forces(model, x, set);
         let ne = layout.elements;
-        let mut node_per_length = vec![0.0; ne + 1];
-        let mut laid_length = 0.0;
+        let nodes = ne + 1;
+        let mut node_force = vec![0.0; nodes];
+        let mut node_per_length = vec![0.0; nodes];
+        let mut guarded = vec![false; nodes];
         for e in (0..ne).filter(|&e| model.has_contact(e)) {
-            let h = rod.element_length(e);
-            node_per_length[model.contact_node(e)] = element_force[e] / h;
-            if element_force[e] > 0.0 {
-                laid_length += h;
+            let i = model.contact_node(e);
+            node_force[i] = element_force[e];
+            node_per_length[i] = element_force[e] / rod.element_length(e);
+            guarded[i] = true;
+        }
+        let on_plane = |i: usize| match model.seabed {
+            Some(sb) => {
+                let o = layout.node_offset(i);
+                sb.gap([x[o], x[o + 1], x[o + 2]]) <= ON_PLANE * rod.length()
+            }
+            None => false,
+        };
+        let pressed: Vec<bool> = node_force.iter().map(|&p| p > 0.0).collect();
+        let grounded: Vec<bool> = (0..nodes)
+            .map(|i| {
+                model.seabed.is_some()
+                    && (pressed[i]
+                        || (on_plane(i)
+                            && if guarded[i] {
+                                i > 0 && i + 1 < nodes && pressed[i - 1] && pressed[i + 1]
+                            } else {
+                                i == 0 || i + 1 == nodes
+                            }))
+            })
+            .collect();
+        let mut laid_length = 0.0;
+        let mut touchdown = Vec::new();
+        let s = rod.node_s();
+        for e in 0..ne {
+            if grounded[e] && grounded[e + 1] {
+                laid_length += rod.element_length(e);
             }
         }
-        // Grounded or not, element by element, joints skipped (a joint has no
-        // length and is neither).
-        let mut touchdown = Vec::new();
-        let mut s = 0.0;
-        let mut last: Option<bool> = None;
-        for e in 0..ne {
-            if model.has_contact(e) {
-                let grounded = element_force[e] > 0.0;
-                if last.is_some_and(|g| g != grounded) {
-                    let o = layout.node_offset(e);
-                    touchdown.push((s, [x[o], x[o + 1], x[o + 2]]));
-                }
-                last = Some(grounded);
+        // The grounded node of each pair of neighbours that differ.
+        for i in 1..nodes {
+            if grounded[i] != grounded[i - 1] {
+                let k = if grounded[i] { i } else { i - 1 };
+                let o = layout.node_offset(k);
+                touchdown.push((s[k], [x[o], x[o + 1], x[o + 2]]));
             }
-            s += rod.element_length(e);
         }
         Summary {
             element_force,
+            node_force,
             node_per_length,
+            grounded,
             laid_length,
             touchdown,
         }

@@ -38,6 +38,9 @@ pub fn render(r: &Results) -> String {
             head.push("mises_triaxial");
         }
     }
+    if r.contact.is_some() {
+        head.extend(["contact_force", "contact_force_per_length"]);
+    }
     out.push_str(&head.join(","));
     out.push('\n');
     for (i, n) in r.nodes.iter().enumerate() {
@@ -54,6 +57,9 @@ pub fn render(r: &Results) -> String {
             if r.pressures {
                 row.push(st[i].mises_triaxial.unwrap_or(f64::NAN));
             }
+        }
+        if let Some(c) = r.contact {
+            row.extend([c.node_force[i], c.node_per_length[i]]);
         }
         let cells: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
         let _ = writeln!(out, "{}", cells.join(","));

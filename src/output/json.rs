@@ -32,6 +32,13 @@ pub fn render(r: &Results) -> String {
                     map.insert("mises_triaxial".into(), json!(t));
                 }
             }
+            if let (Some(c), Some(map)) = (r.contact, o.as_object_mut()) {
+                map.insert("contact_force".into(), json!(c.node_force[i]));
+                map.insert(
+                    "contact_force_per_length".into(),
+                    json!(c.node_per_length[i]),
+                );
+            }
             o
         })
         .collect();
@@ -71,7 +78,7 @@ pub fn render(r: &Results) -> String {
             })
         })
         .collect();
-    let doc = json!({
+    let mut doc = json!({
         "units": "SI: m, N, N m, rad, Pa, s",
         "converged": true,
         "iterations": r.iterations(),
@@ -100,6 +107,21 @@ pub fn render(r: &Results) -> String {
         },
         "nodes": nodes,
     });
+    if let (Some(c), Some(map)) = (r.contact, doc.as_object_mut()) {
+        let touchdown: Vec<Value> = c
+            .touchdown
+            .iter()
+            .map(|(s, p)| json!({ "s": s, "r": p }))
+            .collect();
+        map.insert(
+            "seabed".into(),
+            json!({
+                "laid_length": c.laid_length,
+                "touchdown": touchdown,
+                "total_contact_force": c.total(),
+            }),
+        );
+    }
     let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
     s.push('\n');
     s

@@ -28,6 +28,8 @@ pub struct Results<'a> {
     pub correction_iterations: Option<usize>,
     /// The scaled-residual tolerance the full-load point met (`[solver]`).
     pub tolerance: f64,
+    /// The seabed contact, when the scene has a seabed.
+    pub contact: Option<&'a rodcore::contact::Summary>,
 }
 
 impl Results<'_> {
@@ -95,6 +97,8 @@ pub struct Solved {
     /// The scheme of the scene's elements (the load path's unless a predictor
     /// followed it: [`Solved::results`] states that one).
     pub scheme: rodcore::scheme::Scheme,
+    /// Where and how hard the rod rests on the seabed, when the scene has one.
+    pub contact: Option<rodcore::contact::Summary>,
 }
 
 impl Solved {
@@ -111,6 +115,7 @@ impl Solved {
             tolerance: self.tolerance,
             load_path_scheme: predictor.map_or(self.scheme, |p| p.scheme).name(),
             correction_iterations: predictor.map(|p| p.correction.iterations.len()),
+            contact: self.contact.as_ref(),
         }
     }
 }

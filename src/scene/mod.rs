@@ -28,6 +28,7 @@ pub mod hydro;
 pub mod mesh;
 pub mod path;
 pub mod read;
+pub mod seabed;
 pub mod section;
 pub mod solver;
 pub mod sweep;
@@ -78,10 +79,12 @@ pub struct Scene {
     /// Node quantities at given arc lengths that a sweep reports beside its
     /// outputs (`spanrod sweep --output NAME@S`); none from a scene file.
     pub probes: Vec<sweep::Probe>,
+    /// The rigid, frictionless seabed plane under the rod (`[seabed]`), if any.
+    pub seabed: Option<rodcore::contact::Seabed>,
 }
 
-const ROOT_KEYS: [&str; 7] = [
-    "rod", "section", "segments", "ends", "effects", "fluids", "solver",
+const ROOT_KEYS: [&str; 8] = [
+    "rod", "section", "segments", "ends", "effects", "fluids", "solver", "seabed",
 ];
 const ROD_KEYS: [&str; 7] = [
     "length",
@@ -413,7 +416,12 @@ impl Scene {
             Some(t) => SolverSettings::read(&t)?,
             None => SolverSettings::default(),
         };
+        let seabed = root
+            .table("seabed")?
+            .map(|t| seabed::read(&t, scheme))
+            .transpose()?;
         Ok(Scene {
+            seabed,
             source,
             solver,
             rod,
@@ -431,7 +439,7 @@ impl Scene {
     pub fn model(&self) -> Result<Model, SceneError> {
         // The effects are checked again by the model (a scene builds only valid
         // ones): a slip there is an error naming the effect, never a panic.
-        Model::with_scheme(
+        let model = Model::with_scheme(
             self.rod.clone(),
             self.ends.clone(),
             self.effects.clone(),
@@ -440,7 +448,13 @@ impl Scene {
         .map_err(|e| match e {
             rodcore::error::ModelError::Scheme(e) => SceneError::new("rod.scheme", e.to_string()),
             other => SceneError::new("effects", other.to_string()),
-        })
+        })?;
+        match self.seabed {
+            None => Ok(model),
+            Some(seabed) => model
+                .with_seabed(seabed)
+                .map_err(|e| SceneError::new("seabed", e.to_string())),
+        }
     }
 
     /// Solves the scene with the generated kernels from its type's starting
@@ -478,7 +492,11 @@ impl Scene {
         let seconds = t0.elapsed().as_secs_f64();
         let nodes = solution.nodes();
         let stresses = self.stresses(&nodes);
+        let contact = solution.model.seabed().map(|_| {
+            rodcore::contact::Summary::of(&solution.model, &solution.x, set)
+        });
         Ok(Solved {
+            contact,
             solution,
             nodes,
             stresses,

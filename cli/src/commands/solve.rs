@@ -366,6 +366,19 @@ pub fn run(args: &Args) -> ExitCode {
             nodes[i].s
         );
     }
+    if let Some(c) = results.contact {
+        let touchdown: Vec<String> = c
+            .touchdown
+            .iter()
+            .map(|(s, _)| format!("{s:.3}"))
+            .collect();
+        outln!(
+            "seabed     laid length {:.3} m, touchdown at s = [{}] m, total contact force {:.5e} N",
+            c.laid_length,
+            touchdown.join(", "),
+            c.total()
+        );
+    }
     for path in &written {
         outln!("wrote      {}", path.display());
     }

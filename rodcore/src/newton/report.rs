@@ -259,7 +259,7 @@ impl std::fmt::Display for Undetermined {
             }
             Undetermined::StartNotUnloaded => write!(
                 f,
-                "the load path began at a state whose stability is not known (a given state or the boundary-condition homotopy)"
+                "the load path began at a state whose stability is not known (a given state, the boundary-condition homotopy or the laid start on a seabed)"
             ),
             Undetermined::CrossingsRelaxed => write!(
                 f,
