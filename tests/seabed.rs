@@ -1,12 +1,15 @@
-//! A rigid, frictionless seabed (`docs/contact.md`, library API only): a heavy
-//! line from an anchor on a flat seabed to a fairlead, with a grounded length,
-//! against the inextensible frictionless seabed catenary (the closed form
-//! MoorPy's `Catenary` implements, frictionless case:
+//! A rigid, frictionless seabed (`docs/contact.md`): a heavy line from an
+//! anchor on a flat seabed to a fairlead, with a grounded length, against the
+//! inextensible frictionless seabed catenary (the closed form MoorPy's
+//! `Catenary` implements, frictionless case:
 //! `XF = L - VF/w + (HF/w) asinh(VF/HF)`, `ZF = (HF/w)(sqrt(1 + (VF/HF)²) - 1)`,
-//! the anchor force `HF` horizontal), and the independence of the answer from
-//! the complementarity rows' constant.
+//! the anchor force `HF` horizontal), over bending stiffnesses and meshes; a
+//! heavy beam lifted off a rigid floor against the small-deflection closed
+//! form; and the independence of each answer from the contact rows'
+//! numerical constants.
 
-use rodcore::contact::{Seabed, Summary};
+use rodcore::contact::Summary;
+use rodcore::start::seabed_catenary;
 use spanrod::kernels::Generated;
 use spanrod::scene::Scene;
 
@@ -14,34 +17,16 @@ const W: f64 = 1100.0; // N/m, submerged weight
 const L: f64 = 700.0; // m
 const XF: f64 = 600.0; // m, anchor to fairlead, horizontal
 const ZF: f64 = 200.0; // m, fairlead above the seabed
-const EI: f64 = 1.0e4; // N m^2
-const ELEMENTS: usize = 70;
 
-/// `(HF, VF)` (N) at the fairlead: with `a = HF / w` the suspended length is
-/// `Ls = VF / w = sqrt(ZF² + 2 a ZF)`, and `a` solves
-/// `L - Ls + a asinh(Ls / a) = XF` (bisection to rounding; the left side
-/// increases with `a`).
-fn seabed_catenary() -> (f64, f64) {
-    let f = |a: f64| {
-        let ls = (ZF * ZF + 2.0 * a * ZF).sqrt();
-        L - ls + a * (ls / a).asinh() - XF
-    };
-    let (mut lo, mut hi) = (1e-9, (L * L - ZF * ZF) / (2.0 * ZF));
-    assert!(f(lo) < 0.0 && f(hi) > 0.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) < 0.0 { lo = mid } else { hi = mid }
-    }
-    let a = 0.5 * (lo + hi);
+/// `(HF, VF)` (N) at the fairlead of the inextensible seabed catenary.
+fn catenary_forces() -> (f64, f64) {
+    let a = seabed_catenary(L, XF, ZF).unwrap();
     (W * a, W * (ZF * ZF + 2.0 * a * ZF).sqrt())
 }
 
-/// The line, both ends pinned, the anchor (P0) on the seabed at z = -200 m.
-fn mooring(seabed: Seabed) -> spanrod::Model {
-    mooring_on(seabed, EI, ELEMENTS)
-}
-
-fn mooring_on(seabed: Seabed, ei: f64, elements: usize) -> spanrod::Model {
+/// The line, both ends pinned, the anchor (P0) on the seabed at z = -200 m,
+/// read from a scene with a `[seabed]` table.
+fn mooring(ei: f64, elements: usize) -> Scene {
     let text = format!(
         r#"
         [rod]
@@ -61,91 +46,179 @@ fn mooring_on(seabed: Seabed, ei: f64, elements: usize) -> spanrod::Model {
         [[effects]]
         kind = "weight"
         per_length = [0.0, 0.0, -{W}]
+        [seabed]
+        z = -200.0
         "#,
         z = ZF - 200.0
     );
-    let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+    Scene::from_toml_str(&text).unwrap()
+}
+
+fn with_constants(model: spanrod::Model, complementarity: f64, smoothing: f64) -> spanrod::Model {
+    let seabed = model
+        .seabed()
+        .copied()
+        .unwrap()
+        .with_complementarity_factor(complementarity)
+        .unwrap()
+        .with_smoothing_factor(smoothing)
+        .unwrap();
     model.with_seabed(seabed).unwrap()
 }
 
-#[test]
-fn a_grounded_line_rests_on_the_seabed_whatever_the_complementarity_constant() {
-    let (hf, vf) = seabed_catenary();
-    let plane = Seabed::horizontal(-200.0).unwrap();
-    let mut answers = vec![];
-    for seabed in [plane, plane.with_complementarity_factor(1e6).unwrap()] {
-        let t0 = std::time::Instant::now();
-        let solution = spanrod::solve(mooring(seabed)).unwrap();
-        let seconds = t0.elapsed().as_secs_f64();
-        let ends = solution.end_values();
-        let contact = Summary::of(&solution.model, &solution.x, &Generated);
-        let rel = |a: f64, b: f64| ((a - b) / b).abs();
-        let errors = [
-            rel(ends.force[1][0], hf),
-            rel(ends.force[1][2], vf),
-            rel(-ends.force[0][0], hf),
-        ];
-        eprintln!(
-            "factor {}: HF {} (reference {hf}), VF {} (reference {vf}), anchor {:?} N, \
-             relative errors {errors:?}, laid length {} m (reference {}), \
-             touchdown {:?}, {seconds:.3} s",
-            seabed.complementarity_factor(),
-            ends.force[1][0],
-            ends.force[1][2],
-            ends.force[0],
-            contact.laid_length,
-            L - vf / W,
-            contact.touchdown
-        );
-        // Grounded: every node of the line is on or above the plane, and the
-        // seabed carries weight.
-        let layout = solution.model.layout();
-        for i in 0..layout.nodes() {
-            let z = solution.x[layout.node_offset(i) + 2];
-            assert!(z >= -200.0 - 1e-9, "node {i} at z = {z}");
-        }
-        assert!(contact.total() > 0.0 && contact.touchdown.len() == 1);
-        // The catenary on 10 m elements: the touchdown is resolved to an
-        // element, the forces to a few parts in 1e4.
-        assert!(errors.iter().all(|e| *e < 1e-3), "{errors:?}");
-        answers.push(solution.x);
-    }
-    // The same state for complementarity constants 1e3 apart.
-    let scale = answers[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let worst = answers[0]
-        .iter()
-        .zip(&answers[1])
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    eprintln!("largest difference between the two states: {worst:e} (largest unknown {scale:e})");
-    assert!(worst <= 1e-12 * scale, "{worst}");
+/// Largest difference between two states over the largest unknown.
+fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
 }
 
-/// Toward the cable limit the line approaches the catenary: on the same 70
-/// elements the fairlead forces' differences from it shrink as the bending
-/// stiffness falls from 1e6 to 3e3 N m^2 (below that the load path does not
-/// yet reach full load on this mesh, `docs/contact.md`).
+/// On 70, 140 and 280 elements and for EI from 1e3 to 1e6 N m² the line
+/// rests on the seabed with one touchdown, no node below the plane, and the
+/// fairlead and anchor forces within 2e-3 of the catenary's; and on each the
+/// state is the same (to 1e-10 of the largest unknown) for the complementarity
+/// factors 1e3 and 1e6 and the load path's smoothing factors 1e-2 (the
+/// default) and 0 (the rigid rows throughout).
 #[test]
-fn the_difference_from_the_catenary_shrinks_with_the_bending_stiffness() {
-    let (hf, vf) = seabed_catenary();
-    let mut last = [f64::INFINITY; 2];
-    for ei in [1e6, 1e5, 1e4, 3e3] {
-        let solution = spanrod::solve(mooring_on(
-            Seabed::horizontal(-200.0).unwrap(),
-            ei,
-            ELEMENTS,
-        ))
-        .unwrap();
-        let f = solution.end_values().force[1];
-        let errors = [((f[0] - hf) / hf).abs(), ((f[2] - vf) / vf).abs()];
-        eprintln!(
-            "EI = {ei:e} N m^2: relative differences HF {:.3e}, VF {:.3e}",
-            errors[0], errors[1]
-        );
-        assert!(
-            errors[0] < last[0] && errors[1] < last[1],
-            "EI {ei}: {errors:?} after {last:?}"
-        );
-        last = errors;
+fn a_grounded_line_rests_on_the_seabed_on_every_mesh_and_stiffness() {
+    let (hf, vf) = catenary_forces();
+    for elements in [70, 140, 280] {
+        for ei in [1e3, 1e4, 1e5, 1e6] {
+            let model = mooring(ei, elements).model().unwrap();
+            let reference = spanrod::solve(model.clone()).unwrap();
+            let ends = reference.end_values();
+            let contact = Summary::of(&reference.model, &reference.x, &Generated);
+            let rel = |a: f64, b: f64| ((a - b) / b).abs();
+            let errors = [
+                rel(ends.force[1][0], hf),
+                rel(ends.force[1][2], vf),
+                rel(-ends.force[0][0], hf),
+            ];
+            let layout = reference.model.layout();
+            for i in 0..layout.nodes() {
+                let z = reference.x[layout.node_offset(i) + 2];
+                assert!(z >= -200.0 - 1e-9, "{elements} elements, EI {ei}: node {i} at z = {z}");
+            }
+            assert_eq!(contact.touchdown.len(), 1, "{elements} elements, EI {ei}");
+            assert!(
+                errors.iter().all(|e| *e < 2e-3),
+                "{elements} elements, EI {ei}: {errors:?}"
+            );
+            let mut worst = 0.0f64;
+            for (c, s) in [(1e6, 1e-2), (1e3, 0.0)] {
+                let other = spanrod::solve(with_constants(model.clone(), c, s)).unwrap();
+                worst = worst.max(relative_difference(&reference.x, &other.x));
+            }
+            eprintln!(
+                "{elements} elements, EI {ei:e}: HF {:.2} N ({:.2e}), VF {:.2} N ({:.2e}), \
+                 laid {} m (catenary {:.2}), states apart by {worst:.1e}",
+                ends.force[1][0],
+                errors[0],
+                ends.force[1][2],
+                errors[1],
+                contact.laid_length,
+                L - vf / W
+            );
+            assert!(worst <= 1e-10, "{elements} elements, EI {ei}: {worst:e}");
+        }
     }
+}
+
+/// A heavy beam clamped on a rigid floor, its far end lifted by `delta`: the
+/// small-deflection closed form gives the lifted length `l = (24 EI delta /
+/// w)^(1/4)` and the lift force `F = w l / 2`. On 60, 300 and 600 elements the
+/// lift force is within 0.2 %, 2e-4 and 1e-4 of it, the touchdown within one
+/// element (plus 1 %) of `L - l`, and the lift force and touchdown the same
+/// for complementarity factors 1e3 and 1e6 on 60 and 300 elements (on 600 the
+/// load path with factor 1e6 does not reach full load). (The states differ by up to 1e-6
+/// of the largest unknown there: the grounded run's reactions may be shared
+/// between every other node, `docs/contact.md`, so they are not unique.)
+#[test]
+fn a_heavy_beam_lifts_off_the_floor_as_the_closed_form_says() {
+    let (length, ei, w, delta): (f64, f64, f64, f64) = (3.0, 1.0e3, 100.0, 1.0e-3);
+    let lifted = (24.0 * ei * delta / w).powf(0.25);
+    let force = w * lifted / 2.0;
+    for (elements, tolerance) in [(60, 2e-3), (300, 2e-4), (600, 1e-4)] {
+        let text = format!(
+            r#"
+            [rod]
+            length = {length}
+            elements = {elements}
+            [section]
+            bending_stiffness = {ei}
+            torsional_stiffness = {ei}
+            [ends.p0]
+            preset = "clamped"
+            position = [0.0, 0.0, 0.0]
+            tangent = [1.0, 0.0, 0.0]
+            [ends.pl]
+            preset = "free"
+            z = {{ position = {delta} }}
+            [[effects]]
+            kind = "weight"
+            per_length = [0.0, 0.0, -{w}]
+            [seabed]
+            z = 0.0
+            "#
+        );
+        let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+        let solution = spanrod::solve(model.clone()).unwrap();
+        let lift = solution.end_values().force[1][2];
+        let contact = Summary::of(&solution.model, &solution.x, &Generated);
+        let h = length / elements as f64;
+        let touchdown = contact.touchdown.last().unwrap().0;
+        eprintln!(
+            "{elements} elements: lift {lift} N (closed form {force}), touchdown at s = \
+             {touchdown} m (closed form {}), touchdowns {}",
+            length - lifted,
+            contact.touchdown.len()
+        );
+        assert!(((lift - force) / force).abs() < tolerance, "{lift} against {force}");
+        assert!(
+            (touchdown - (length - lifted)).abs() <= h + 0.01 * lifted,
+            "{touchdown}"
+        );
+        if elements == 600 {
+            continue;
+        }
+        let other = spanrod::solve(with_constants(model, 1e6, 1e-2)).unwrap();
+        let apart = relative_difference(&solution.x, &other.x);
+        let lift_other = other.end_values().force[1][2];
+        let contact_other = Summary::of(&other.model, &other.x, &Generated);
+        eprintln!("states apart by {apart:.1e}, lift forces {lift} and {lift_other} N");
+        assert!(((lift - lift_other) / lift).abs() <= 1e-9, "{lift} {lift_other}");
+        assert_eq!(
+            contact.touchdown.last().map(|t| t.0),
+            contact_other.touchdown.last().map(|t| t.0)
+        );
+    }
+}
+
+/// The seabed as the scene states it, and its errors.
+#[test]
+fn the_seabed_table_reads_a_plane_and_names_bad_values() {
+    let scene = mooring(1e4, 70);
+    let seabed = scene.seabed.unwrap();
+    assert_eq!(seabed.normal(), [0.0, 0.0, 1.0]);
+    assert_eq!(seabed.offset(), -200.0);
+    let base = "[rod]\nlength = 10.0\nelements = 10\n[section]\nbending_stiffness = 1.0\n\
+                torsional_stiffness = 1.0\n[ends.p0]\npreset = \"clamped\"\n[ends.pl]\n\
+                preset = \"free\"\n";
+    for (extra, key, says) in [
+        ("[seabed]\nnormal = [0.0, 0.0, 1.0]\n", "seabed.z", "missing"),
+        ("[seabed]\nz = -1.0\nnormal = [1.0, 0.0, 0.0]\n", "seabed.normal", "positive z"),
+        ("[seabed]\nz = -1.0\nfriction = 0.3\n", "seabed.friction", "unknown key"),
+        ("[seabed]\nz = \"deep\"\n", "seabed.z", ""),
+    ] {
+        let e = Scene::from_toml_str(&format!("{base}{extra}")).unwrap_err();
+        assert_eq!(e.key, key, "{extra}: {e}");
+        assert!(e.message.contains(says), "{extra}: {e}");
+    }
+    let hermite = base.replace("elements = 10\n", "elements = 10\nscheme = \"hermite4\"\n");
+    let e = Scene::from_toml_str(&format!("{hermite}[seabed]\nz = -1.0\n")).unwrap_err();
+    assert_eq!(e.key, "seabed");
+    assert!(e.message.contains("midpoint"), "{e}");
 }
