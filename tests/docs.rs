@@ -21,7 +21,7 @@ fn read(rel: &str) -> String {
 }
 
 /// The reference pages: what is true now, and how to reproduce it.
-const REFERENCE_PAGES: [&str; 10] = [
+const REFERENCE_PAGES: [&str; 11] = [
     "docs/theory.md",
     "docs/contact.md",
     "docs/discretisation.md",
@@ -332,6 +332,8 @@ density = 7850.0
 sea_density = 1025.0
 [solver]
 tolerance = 1e-10
+[seabed]
+z = -1000.0
 [ends.p0]
 preset = "clamped"
 position = [0.0, 0.0, 0.0]
@@ -460,6 +462,7 @@ fn probe_path(id: &str) -> (&'static str, Vec<String>) {
         "segments" => ("segments", vec!["segments".into(), "0".into()]),
         "fluids" => full(&["fluids"]),
         "solver" => full(&["solver"]),
+        "seabed" => full(&["seabed"]),
         "ends" => full(&["ends"]),
         "end" => full(&["ends", "pl"]),
         "direction" => full(&["ends", "p0", "x"]),
@@ -530,6 +533,7 @@ fn scene_md_documents_exactly_the_keys_the_reader_accepts() {
         "segments",
         "fluids",
         "solver",
+        "seabed",
         "ends",
         "end",
         "direction",

@@ -100,7 +100,10 @@ fn a_grounded_line_rests_on_the_seabed_on_every_mesh_and_stiffness() {
             let layout = reference.model.layout();
             for i in 0..layout.nodes() {
                 let z = reference.x[layout.node_offset(i) + 2];
-                assert!(z >= -200.0 - 1e-9, "{elements} elements, EI {ei}: node {i} at z = {z}");
+                assert!(
+                    z >= -200.0 - 1e-9,
+                    "{elements} elements, EI {ei}: node {i} at z = {z}"
+                );
             }
             assert_eq!(contact.touchdown.len(), 1, "{elements} elements, EI {ei}");
             assert!(
@@ -176,7 +179,10 @@ fn a_heavy_beam_lifts_off_the_floor_as_the_closed_form_says() {
             length - lifted,
             contact.touchdown.len()
         );
-        assert!(((lift - force) / force).abs() < tolerance, "{lift} against {force}");
+        assert!(
+            ((lift - force) / force).abs() < tolerance,
+            "{lift} against {force}"
+        );
         assert!(
             (touchdown - (length - lifted)).abs() <= h + 0.01 * lifted,
             "{touchdown}"
@@ -189,7 +195,10 @@ fn a_heavy_beam_lifts_off_the_floor_as_the_closed_form_says() {
         let lift_other = other.end_values().force[1][2];
         let contact_other = Summary::of(&other.model, &other.x, &Generated);
         eprintln!("states apart by {apart:.1e}, lift forces {lift} and {lift_other} N");
-        assert!(((lift - lift_other) / lift).abs() <= 1e-9, "{lift} {lift_other}");
+        assert!(
+            ((lift - lift_other) / lift).abs() <= 1e-9,
+            "{lift} {lift_other}"
+        );
         assert_eq!(
             contact.touchdown.last().map(|t| t.0),
             contact_other.touchdown.last().map(|t| t.0)
@@ -208,9 +217,21 @@ fn the_seabed_table_reads_a_plane_and_names_bad_values() {
                 torsional_stiffness = 1.0\n[ends.p0]\npreset = \"clamped\"\n[ends.pl]\n\
                 preset = \"free\"\n";
     for (extra, key, says) in [
-        ("[seabed]\nnormal = [0.0, 0.0, 1.0]\n", "seabed.z", "missing"),
-        ("[seabed]\nz = -1.0\nnormal = [1.0, 0.0, 0.0]\n", "seabed.normal", "positive z"),
-        ("[seabed]\nz = -1.0\nfriction = 0.3\n", "seabed.friction", "unknown key"),
+        (
+            "[seabed]\nnormal = [0.0, 0.0, 1.0]\n",
+            "seabed.z",
+            "missing",
+        ),
+        (
+            "[seabed]\nz = -1.0\nnormal = [1.0, 0.0, 0.0]\n",
+            "seabed.normal",
+            "positive z",
+        ),
+        (
+            "[seabed]\nz = -1.0\nfriction = 0.3\n",
+            "seabed.friction",
+            "unknown key",
+        ),
         ("[seabed]\nz = \"deep\"\n", "seabed.z", ""),
     ] {
         let e = Scene::from_toml_str(&format!("{base}{extra}")).unwrap_err();

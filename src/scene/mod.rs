@@ -492,9 +492,10 @@ impl Scene {
         let seconds = t0.elapsed().as_secs_f64();
         let nodes = solution.nodes();
         let stresses = self.stresses(&nodes);
-        let contact = solution.model.seabed().map(|_| {
-            rodcore::contact::Summary::of(&solution.model, &solution.x, set)
-        });
+        let contact = solution
+            .model
+            .seabed()
+            .map(|_| rodcore::contact::Summary::of(&solution.model, &solution.x, set));
         Ok(Solved {
             contact,
             solution,

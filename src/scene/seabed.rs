@@ -1,8 +1,8 @@
 //! The `[seabed]` table: a rigid, frictionless plane under the rod
 //! (`docs/scene.md`, `docs/contact.md`).
 
-use super::read::Table;
 use super::SceneError;
+use super::read::Table;
 use rodcore::contact::Seabed;
 use rodcore::scheme::Scheme;
 

@@ -367,11 +367,7 @@ pub fn run(args: &Args) -> ExitCode {
         );
     }
     if let Some(c) = results.contact {
-        let touchdown: Vec<String> = c
-            .touchdown
-            .iter()
-            .map(|(s, _)| format!("{s:.3}"))
-            .collect();
+        let touchdown: Vec<String> = c.touchdown.iter().map(|(s, _)| format!("{s:.3}")).collect();
         outln!(
             "seabed     laid length {:.3} m, touchdown at s = [{}] m, total contact force {:.5e} N",
             c.laid_length,
