@@ -243,3 +243,78 @@ fn the_seabed_table_reads_a_plane_and_names_bad_values() {
     assert_eq!(e.key, "seabed");
     assert!(e.message.contains("midpoint"), "{e}");
 }
+
+/// The lifted beam of the test above on a floor sloped by 0.3 rad about Y
+/// (normal `(-sin a, 0, cos a)`), clamped on it along the slope, its far end
+/// lifted by `delta` along the normal (`axes` at PL) and the load `w` pressing
+/// along `-n`: the same problem turned, so the lift force is along the
+/// slope's normal, the far end has no force along the slope, the seabed and
+/// the clamp carry the rest of the load, and on 300
+/// elements the lift force is that of the horizontal floor to 1e-8 and the
+/// closed form's to 2e-4.
+#[test]
+fn a_beam_on_a_sloped_floor_is_pushed_along_the_slope_normal() {
+    let (length, ei, w, delta, elements): (f64, f64, f64, f64, usize) =
+        (3.0, 1.0e3, 100.0, 1.0e-3, 300);
+    let closed_form = w * (24.0 * ei * delta / w).powf(0.25) / 2.0;
+    let mut lifts = vec![];
+    for angle in [0.0f64, 0.3] {
+        let (s, c) = angle.sin_cos();
+        let (t, n) = ([c, 0.0, s], [-s, 0.0, c]);
+        let text = format!(
+            r#"
+            [rod]
+            length = {length}
+            elements = {elements}
+            [section]
+            bending_stiffness = {ei}
+            torsional_stiffness = {ei}
+            [ends.p0]
+            preset = "clamped"
+            position = [0.0, 0.0, 0.0]
+            tangent = {t:?}
+            [ends.pl]
+            preset = "free"
+            axes = [{t:?}, [0.0, 1.0, 0.0], {n:?}]
+            z = {{ position = {delta} }}
+            [[effects]]
+            kind = "weight"
+            per_length = {load:?}
+            [seabed]
+            z = 0.0
+            normal = {n:?}
+            "#,
+            load = n.map(|v| -w * v)
+        );
+        let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+        let solution = spanrod::solve(model).unwrap();
+        let f = solution.end_values().force[1];
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let (lift, along) = (dot(f, n), dot(f, t));
+        let layout = solution.model.layout();
+        let o = layout.node_offset(layout.nodes() - 1);
+        let tip = [solution.x[o], solution.x[o + 1], solution.x[o + 2]];
+        let contact = Summary::of(&solution.model, &solution.x, &Generated);
+        eprintln!(
+            "slope {angle} rad: lift {lift} N along the normal, {along:e} N along the slope, \
+             tip {:e} m above the floor, contact {} N",
+            dot(tip, n),
+            contact.total()
+        );
+        assert!((dot(tip, n) - delta).abs() <= 1e-12, "tip {tip:?}");
+        assert!(along.abs() <= 1e-9 * lift, "{along}");
+        assert!(((lift - closed_form) / closed_form).abs() < 2e-4, "{lift}");
+        // The seabed carries the rest of the load with the clamp.
+        let rest = w * length - lift - dot(solution.end_values().force[0], n);
+        assert!(
+            (contact.total() - rest).abs() <= 1e-8 * rest,
+            "{}",
+            contact.total()
+        );
+        lifts.push(lift);
+    }
+    assert!(
+        ((lifts[1] - lifts[0]) / lifts[0]).abs() <= 1e-8,
+        "{lifts:?}"
+    );
+}

@@ -370,8 +370,14 @@ pub struct Summary {
     /// The contact force at each node (N, along the normal; 0 at the node no
     /// row guards).
     pub node_force: Vec<f64>,
-    /// The contact force per length at each node (N/m): the force at the
-    /// node over the length of the element whose row guards it.
+    /// The contact force per length at each node (N/m): the force at each
+    /// guarded node over the length of the element whose row guards it,
+    /// averaged over the node and its guarded neighbours with weights 1/4,
+    /// 1/2, 1/4 (renormalised where a neighbour is missing); 0 at a node no
+    /// row guards. The average removes the box scheme's alternating mode in a
+    /// grounded run (nodal forces `w h (1 ± e)`, `docs/contact.md`) and is
+    /// exact for a force per length linear in `s`; [`Summary::node_force`]
+    /// is the nodal force itself.
     pub node_per_length: Vec<f64>,
     /// Each node rests on the seabed: it carries a contact force, or it is
     /// on the plane (gap at most [`ON_PLANE`] times the rod's length) between
@@ -405,11 +411,22 @@ impl Summary {
         let mut node_force = vec![0.0; nodes];
         let mut node_per_length = vec![0.0; nodes];
         let mut guarded = vec![false; nodes];
+        let mut raw = vec![0.0; nodes];
         for e in (0..ne).filter(|&e| model.has_contact(e)) {
             let i = model.contact_node(e);
             node_force[i] = element_force[e];
-            node_per_length[i] = element_force[e] / rod.element_length(e);
+            raw[i] = element_force[e] / rod.element_length(e);
             guarded[i] = true;
+        }
+        for i in (0..nodes).filter(|&i| guarded[i]) {
+            let (mut sum, mut weight) = (2.0 * raw[i], 2.0);
+            for j in [i.wrapping_sub(1), i + 1] {
+                if j < nodes && guarded[j] {
+                    sum += raw[j];
+                    weight += 1.0;
+                }
+            }
+            node_per_length[i] = sum / weight;
         }
         let on_plane = |i: usize| match model.seabed {
             Some(sb) => {

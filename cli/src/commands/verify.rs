@@ -75,8 +75,14 @@ pub fn run(args: &Args) -> ExitCode {
     );
     outln!();
     let doc = verify::verify(&studies, settings, &mut |study, runs| {
+        if study == verify::Study::Seabed {
+            return;
+        }
         outln!("{}", runs_table(study, runs));
     });
+    if !doc.seabed.is_empty() {
+        outln!("{}", verify::seabed::table(&doc.seabed));
+    }
     outln!("{}", orders_table(&doc.orders, &doc.runs));
     let failed = doc.runs.iter().filter(|r| !r.converged).count();
     let other = doc

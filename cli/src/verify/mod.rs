@@ -10,6 +10,7 @@
 pub mod cases;
 pub mod plots;
 pub mod report;
+pub mod seabed;
 pub mod study;
 
 use serde::Serialize;
@@ -29,6 +30,9 @@ pub struct Verification {
     pub seconds: f64,
     pub runs: Vec<Run>,
     pub orders: Vec<Orders>,
+    /// The `seabed` study's rows (empty unless it ran): computed against the
+    /// elastic seabed catenary, per solve and quantity.
+    pub seabed: Vec<seabed::SeabedRow>,
 }
 
 /// Runs `studies` in order; `each` sees every study's runs when it is done.
@@ -39,7 +43,11 @@ pub fn verify(
 ) -> Verification {
     let t0 = Instant::now();
     let mut runs = Vec::new();
+    let mut seabed_rows = Vec::new();
     for &study in studies {
+        if study == Study::Seabed {
+            seabed_rows = seabed::run(settings.quick);
+        }
         let done = study::run_study(study, settings, &mut |_| {});
         each(study, &done);
         runs.extend(done);
@@ -52,5 +60,6 @@ pub fn verify(
         seconds: t0.elapsed().as_secs_f64(),
         runs,
         orders,
+        seabed: seabed_rows,
     }
 }

@@ -22,17 +22,21 @@ pub enum Study {
     Price,
     Cantilever,
     Catenary,
+    /// A line on a rigid seabed against the elastic seabed catenary: its rows
+    /// are `Verification::seabed` ([`super::seabed`]), not runs.
+    Seabed,
 }
 
 impl Study {
     /// Every study, in the order `all` runs them.
-    pub const ALL: [Study; 6] = [
+    pub const ALL: [Study; 7] = [
         Study::Circle,
         Study::Helix,
         Study::Convergence,
         Study::Price,
         Study::Cantilever,
         Study::Catenary,
+        Study::Seabed,
     ];
 
     pub fn name(self) -> &'static str {
@@ -43,6 +47,7 @@ impl Study {
             Study::Price => "price",
             Study::Cantilever => "cantilever",
             Study::Catenary => "catenary",
+            Study::Seabed => "seabed",
         }
     }
 }
@@ -531,6 +536,8 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                 }
             }
         }
+        // Its rows are not position errors: `super::seabed::run`.
+        Study::Seabed => {}
         Study::Catenary => {
             // From the type's own starting strategy, knowing nothing of the
             // answer: the sagged arc between the pins, whose attitude keeps the

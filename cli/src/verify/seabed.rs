@@ -1,0 +1,210 @@
+//! The `seabed` study of `spanrod verify`: a line from an anchor on a flat,
+//! rigid, frictionless seabed to a fairlead, with a length laid on the
+//! seabed, against the elastic catenary with seabed contact (the frictionless
+//! case of the formulas MoorPy's `Catenary` implements, after Jonkman's
+//! FAST catenary): with `LB = L - VF / w` the laid length,
+//!
+//! ```text
+//! XF = LB + (HF / w) asinh(VF / HF) + HF L / EA,
+//! ZF = (HF / w) (sqrt(1 + (VF / HF)²) - 1) + VF² / (2 EA w),
+//! ```
+//!
+//! the anchor force `HF`, horizontal. The rod's answer approaches it as the
+//! bending stiffness falls (the cable limit), on meshes that resolve the
+//! touchdown to a node (`docs/contact.md`).
+
+use serde::Serialize;
+use spanrod::scene::Scene;
+use std::time::Instant;
+
+/// Unstretched length (m).
+pub const LENGTH: f64 = 700.0;
+/// Anchor to fairlead, horizontal (m).
+pub const SPAN: f64 = 600.0;
+/// Fairlead above the seabed (m).
+pub const HEIGHT: f64 = 200.0;
+/// Submerged weight per unstretched length (N/m).
+pub const WEIGHT: f64 = 1100.0;
+/// Axial stiffness (N): the stretch `HF L / EA` is about 0.9 m.
+pub const AXIAL_STIFFNESS: f64 = 1.0e8;
+
+/// One quantity of one solve against the catenary.
+#[derive(Clone, Debug, Serialize)]
+pub struct SeabedRow {
+    /// `seabed_catenary`.
+    pub case: &'static str,
+    /// Elements.
+    pub n: usize,
+    /// Bending stiffness (N m²).
+    pub ei_n_m2: f64,
+    /// `fairlead_hf`, `fairlead_vf`, `anchor_h` (N) or `laid_length` (m).
+    pub quantity: &'static str,
+    /// The rod's value (`None` when the solve failed).
+    pub computed: Option<f64>,
+    /// The catenary's.
+    pub reference: f64,
+    /// `|computed - reference| / reference`.
+    pub relative_error: Option<f64>,
+    /// Wall time of the solve (s).
+    pub seconds: f64,
+    /// The solver's error, if it failed.
+    pub error: Option<String>,
+}
+
+/// The bending stiffnesses of the study (N m²), toward the cable limit.
+pub fn stiffnesses(quick: bool) -> &'static [f64] {
+    if quick { &[1e4, 1e3] } else { &[1e5, 1e4, 1e3] }
+}
+
+/// The meshes of the study.
+pub fn meshes(quick: bool) -> &'static [usize] {
+    if quick { &[140] } else { &[70, 140, 280, 560] }
+}
+
+/// `(HF, VF)` (N) of the elastic seabed catenary: for a given `HF` the `ZF`
+/// equation is increasing in `VF` (bisection), and the `XF` equation with
+/// that `VF` is increasing in `HF` (bisection).
+pub fn catenary() -> (f64, f64) {
+    let (l, w, ea) = (LENGTH, WEIGHT, AXIAL_STIFFNESS);
+    let bisect = |f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64| {
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let vf_of = |hf: f64| {
+        let z = |vf: f64| {
+            (hf / w) * ((1.0 + (vf / hf).powi(2)).sqrt() - 1.0) + vf * vf / (2.0 * ea * w) - HEIGHT
+        };
+        bisect(&z, 0.0, w * l)
+    };
+    let x = |hf: f64| {
+        let vf = vf_of(hf);
+        l - vf / w + (hf / w) * (vf / hf).asinh() + hf * l / ea - SPAN
+    };
+    let hf = bisect(&x, 1e-6 * w * l, 10.0 * w * l);
+    (hf, vf_of(hf))
+}
+
+fn scene(ei: f64, n: usize) -> Result<Scene, String> {
+    let text = format!(
+        r#"
+        [rod]
+        length = {LENGTH}
+        elements = {n}
+        [section]
+        bending_stiffness = {ei}
+        torsional_stiffness = {ei}
+        [ends.p0]
+        preset = "pinned"
+        position = [0.0, 0.0, -200.0]
+        tangent = [1.0, 0.0, 0.0]
+        [ends.pl]
+        preset = "pinned"
+        position = [{SPAN}, 0.0, {z}]
+        tangent = [1.0, 0.0, 0.0]
+        [[effects]]
+        kind = "weight"
+        per_length = [0.0, 0.0, -{WEIGHT}]
+        [[effects]]
+        kind = "extensible"
+        axial_stiffness = {AXIAL_STIFFNESS}
+        [seabed]
+        z = -200.0
+        "#,
+        z = HEIGHT - 200.0
+    );
+    Scene::from_toml_str(&text).map_err(|e| e.to_string())
+}
+
+/// Every solve of the study, four rows each.
+pub fn run(quick: bool) -> Vec<SeabedRow> {
+    let (hf, vf) = catenary();
+    let laid = LENGTH - vf / WEIGHT;
+    let mut rows = vec![];
+    for &n in meshes(quick) {
+        for &ei in stiffnesses(quick) {
+            let t0 = Instant::now();
+            let solved = scene(ei, n).and_then(|s| {
+                s.solve(rodcore::newton::Options::default())
+                    .map_err(|e| e.to_string())
+            });
+            let seconds = t0.elapsed().as_secs_f64();
+            let (values, error) = match solved {
+                Ok(s) => {
+                    let ends = s.solution.end_values();
+                    let laid_rod = s.contact.as_ref().map_or(0.0, |c| c.laid_length);
+                    (
+                        Some([
+                            ends.force[1][0],
+                            ends.force[1][2],
+                            -ends.force[0][0],
+                            laid_rod,
+                        ]),
+                        None,
+                    )
+                }
+                Err(e) => (None, Some(e)),
+            };
+            for (k, (quantity, reference)) in [
+                ("fairlead_hf", hf),
+                ("fairlead_vf", vf),
+                ("anchor_h", hf),
+                ("laid_length", laid),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let computed = values.map(|v| v[k]);
+                rows.push(SeabedRow {
+                    case: "seabed_catenary",
+                    n,
+                    ei_n_m2: ei,
+                    quantity,
+                    computed,
+                    reference,
+                    relative_error: computed.map(|c| ((c - reference) / reference).abs()),
+                    seconds,
+                    error: error.clone(),
+                });
+            }
+        }
+    }
+    rows
+}
+
+/// The study's table: one line per solve.
+pub fn table(rows: &[SeabedRow]) -> String {
+    let mut out = String::from(
+        "seabed: line on a rigid frictionless seabed against the elastic seabed catenary \
+         (L = 700 m, XF = 600 m, ZF = 200 m, w = 1100 N/m, EA = 1e8 N)\n",
+    );
+    out.push_str(&format!(
+        "{:>5} {:>9} {:>14} {:>14} {:>10} {:>14} {:>10} {:>12} {:>10} {:>9}\n",
+        "n", "EI N m^2", "HF N", "HF ref N", "HF err", "VF N", "VF err", "laid m", "laid err", "s"
+    ));
+    for solve in rows.chunks(4) {
+        let [hf, vf, _, laid] = solve else { continue };
+        let show = |v: Option<f64>| v.map_or("failed".to_string(), |v| format!("{v:.6e}"));
+        let err = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2e}"));
+        out.push_str(&format!(
+            "{:>5} {:>9.0e} {:>14} {:>14.6e} {:>10} {:>14} {:>10} {:>12} {:>10} {:>9.3}\n",
+            hf.n,
+            hf.ei_n_m2,
+            show(hf.computed),
+            hf.reference,
+            err(hf.relative_error),
+            show(vf.computed),
+            err(vf.relative_error),
+            show(laid.computed),
+            err(laid.relative_error),
+            hf.seconds
+        ));
+    }
+    out
+}

@@ -1,0 +1,136 @@
+//! `spanrod solve` on a mooring line resting on a rigid seabed
+//! (`examples/mooring_seabed.toml`): the contact outputs of the JSON, the CSV
+//! and the printed report, their agreement with each other and with the
+//! global balance, and the laid length against the inextensible seabed
+//! catenary; a seabed on a Hermite scheme is refused naming `seabed`.
+
+mod support;
+
+use std::path::{Path, PathBuf};
+use support::{spanrod, spanrod_ok};
+
+fn example(name: &str) -> PathBuf {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .join("examples")
+        .join(name)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("spanrod-seabed-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn csv_column(csv: &Path, name: &str) -> Vec<f64> {
+    let text = std::fs::read_to_string(csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("no {name}: {header:?}"));
+    lines
+        .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
+        .collect()
+}
+
+/// The laid length of the inextensible seabed catenary of the example (700 m
+/// of 1100 N/m from an anchor on the seabed to a fairlead 600 m away and 200 m
+/// up): `L - sqrt(ZF² + 2 a ZF)` with `a = HF / w` the root of
+/// `L - Ls + a asinh(Ls / a) = XF` (bisection).
+fn catenary_laid_length() -> f64 {
+    let (l, xf, zf) = (700.0f64, 600.0f64, 200.0f64);
+    let ls = |a: f64| (zf * zf + 2.0 * a * zf).sqrt();
+    let f = |a: f64| l - ls(a) + a * (ls(a) / a).asinh() - xf;
+    let (mut lo, mut hi) = (1e-6, (l * l - zf * zf) / (2.0 * zf));
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    l - ls(0.5 * (lo + hi))
+}
+
+#[test]
+fn a_mooring_scene_reports_its_contact_force_touchdown_and_laid_length() {
+    let dir = scratch("mooring");
+    let (json, csv) = (dir.join("out.json"), dir.join("out.csv"));
+    let scene = example("mooring_seabed.toml");
+    let stdout = spanrod_ok(&[&"solve", &scene, &"--json", &json, &"--csv", &csv]);
+    assert!(stdout.contains("seabed     laid length"), "{stdout}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let seabed = &doc["seabed"];
+    let laid = seabed["laid_length"].as_f64().unwrap();
+    let reference = catenary_laid_length();
+    // Resolved to the 10 m elements.
+    assert!(
+        (laid - reference).abs() <= 10.0,
+        "{laid} against {reference}"
+    );
+    let touchdown = seabed["touchdown"].as_array().unwrap();
+    assert_eq!(touchdown.len(), 1, "{touchdown:?}");
+    let s_td = touchdown[0]["s"].as_f64().unwrap();
+    assert!((s_td - reference).abs() <= 10.0, "{s_td}");
+    // The seabed, the anchor and the fairlead carry the weight together.
+    let total = seabed["total_contact_force"].as_f64().unwrap();
+    let fz = |end: &str| doc["reactions"][end]["force"][2].as_f64().unwrap();
+    let weight = 1100.0 * 700.0;
+    let balance = total + fz("p0") + fz("pl") - weight;
+    assert!(balance.abs() <= 1e-8 * weight, "{balance}");
+    // Per node, JSON and CSV agree; the grounded run away from the anchor and
+    // the touchdown carries w per length (the averaged value: the nodal
+    // forces alternate about w h, `docs/contact.md`), the suspended part
+    // nothing, and no node is below the seabed.
+    let nodes = doc["nodes"].as_array().unwrap();
+    let per_length = csv_column(&csv, "contact_force_per_length");
+    let force = csv_column(&csv, "contact_force");
+    let z = csv_column(&csv, "z");
+    assert_eq!(per_length.len(), nodes.len());
+    for (i, n) in nodes.iter().enumerate() {
+        // The two writers' text forms of one number.
+        let same = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(1.0);
+        assert!(same(n["contact_force"].as_f64().unwrap(), force[i]));
+        assert!(same(
+            n["contact_force_per_length"].as_f64().unwrap(),
+            per_length[i]
+        ));
+        assert!(z[i] >= -200.0 - 1e-9, "node {i} at z = {}", z[i]);
+        let s = n["s"].as_f64().unwrap();
+        if s > 50.0 && s < s_td - 50.0 {
+            assert!(
+                (per_length[i] - 1100.0).abs() <= 1e-6 * 1100.0,
+                "{s}: {}",
+                per_length[i]
+            );
+        }
+        if s > s_td + 10.0 {
+            assert_eq!(per_length[i], 0.0, "{s}");
+        }
+    }
+    let sum: f64 = force.iter().sum();
+    assert!((sum - total).abs() <= 1e-9 * total);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_seabed_on_a_hermite_scheme_is_refused() {
+    let dir = scratch("hermite");
+    let text = std::fs::read_to_string(example("mooring_seabed.toml"))
+        .unwrap()
+        .replace(
+            "element_length = 10.0 ",
+            "element_length = 10.0\nscheme = \"hermite4\" ",
+        );
+    let path = dir.join("hermite.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = spanrod(&[&"solve", &path]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("seabed") && err.contains("midpoint"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
