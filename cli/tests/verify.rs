@@ -336,3 +336,29 @@ fn cli_rejects_bad_input_and_leaves_no_partial_file() {
     assert_eq!(left, vec![std::ffi::OsString::from("out.json")], "{left:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The `seabed` study (run only when named): on 140 elements at EI = 1e4 and
+/// 1e3 N m² every solve converges, the fairlead forces are within 2e-4 of the
+/// elastic seabed catenary's, the anchor's horizontal force is the
+/// fairlead's, and the laid length is within one element; `all` leaves it
+/// out, so the full run is the one without a seabed.
+#[test]
+fn the_seabed_study_meets_the_elastic_seabed_catenary() {
+    assert!(!Study::ALL.contains(&Study::Seabed));
+    assert_eq!("seabed".parse::<Study>(), Ok(Study::Seabed));
+    let doc = verify(&[Study::Seabed], Settings { quick: true }, &mut |_, _| {});
+    assert!(doc.runs.is_empty());
+    assert_eq!(doc.seabed.len(), 2 * 4);
+    for solve in doc.seabed.chunks(4) {
+        let value = |q: &str| solve.iter().find(|r| r.quantity == q).unwrap();
+        for q in ["fairlead_hf", "fairlead_vf"] {
+            let e = value(q).relative_error.unwrap();
+            assert!(e < 2e-4, "EI {}: {q} {e}", solve[0].ei_n_m2);
+        }
+        let (hf, anchor) = (value("fairlead_hf"), value("anchor_h"));
+        let (hf, anchor) = (hf.computed.unwrap(), anchor.computed.unwrap());
+        assert!((hf - anchor).abs() <= 1e-9 * hf, "{hf} {anchor}");
+        let laid = value("laid_length");
+        assert!((laid.computed.unwrap() - laid.reference).abs() <= 700.0 / 140.0);
+    }
+}

@@ -29,7 +29,19 @@ pub enum Study {
 
 impl Study {
     /// Every study, in the order `all` runs them.
-    pub const ALL: [Study; 7] = [
+    pub const ALL: [Study; 6] = [
+        Study::Circle,
+        Study::Helix,
+        Study::Convergence,
+        Study::Price,
+        Study::Cantilever,
+        Study::Catenary,
+    ];
+
+    /// Every study a case name may name: [`Study::ALL`] and `seabed`, which
+    /// runs only when named (its rows are forces and laid lengths, not the
+    /// position errors of the committed full run, `docs/verification.md`).
+    pub const NAMED: [Study; 7] = [
         Study::Circle,
         Study::Helix,
         Study::Convergence,
@@ -64,7 +76,7 @@ pub struct UnknownStudy(pub String);
 
 impl fmt::Display for UnknownStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let names: Vec<&str> = Study::ALL.iter().map(|s| s.name()).collect();
+        let names: Vec<&str> = Study::NAMED.iter().map(|s| s.name()).collect();
         write!(
             f,
             "unknown case \"{}\": expected one of {}, all",
@@ -80,7 +92,7 @@ impl FromStr for Study {
     type Err = UnknownStudy;
 
     fn from_str(s: &str) -> Result<Study, UnknownStudy> {
-        Study::ALL
+        Study::NAMED
             .into_iter()
             .find(|k| k.name() == s)
             .ok_or_else(|| UnknownStudy(s.to_string()))
