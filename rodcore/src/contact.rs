@@ -214,15 +214,18 @@ pub fn active_force(c: f64, gap: f64, normal_row: f64) -> Option<f64> {
 /// Returns the branch ([`active_force`]).
 pub(crate) fn transform_rows(
     seabed: &Seabed,
-    lambda: f64,
-    c: f64,
-    mu: f64,
-    guards_b: bool,
+    rows: &RowConstants,
     xl: &[f64; crate::layout::ELEMENT_INPUTS],
     rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
     raw: Option<&mut [f64]>,
 ) -> Option<f64> {
     use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    let RowConstants {
+        lambda,
+        c,
+        mu,
+        guards_b,
+    } = *rows;
     let n = seabed.normal;
     let (t1, t2) = seabed.tangents();
     let o = if guards_b { N } else { 0 };
@@ -275,6 +278,17 @@ pub(crate) fn transform_rows(
         }
     }
     active
+}
+
+/// What the contact rows of one evaluation share: the load factor that places
+/// the plane ([`Seabed::offset_at`]), the complementarity constant `c` (N/m),
+/// the smoothing `mu` (N, [`smoothing_at`]) and which node each row guards.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RowConstants {
+    pub lambda: f64,
+    pub c: f64,
+    pub mu: f64,
+    pub guards_b: bool,
 }
 
 /// The complementarity function of the contact row and its two partial
@@ -355,8 +369,13 @@ pub fn element_forces(
             continue;
         }
         let Some(xl) = xe(e) else { continue };
-        out[e] = transform_rows(&seabed, 1.0, c, 0.0, model.contact_guards_b(), xl, rl, None)
-            .unwrap_or(0.0);
+        let rows = RowConstants {
+            lambda: 1.0,
+            c,
+            mu: 0.0,
+            guards_b: model.contact_guards_b(),
+        };
+        out[e] = transform_rows(&seabed, &rows, xl, rl, None).unwrap_or(0.0);
     }
     out
 }

@@ -309,10 +309,12 @@ impl<'k> System<'k> {
                         }
                         crate::contact::transform_rows(
                             &seabed,
-                            le,
-                            c,
-                            mu,
-                            self.model.contact_guards_b(),
+                            &crate::contact::RowConstants {
+                                lambda: le,
+                                c,
+                                mu,
+                                guards_b: self.model.contact_guards_b(),
+                            },
                             xl,
                             rl,
                             Some(&mut dense),
@@ -324,10 +326,12 @@ impl<'k> System<'k> {
                     None => {
                         crate::contact::transform_rows(
                             &seabed,
-                            le,
-                            c,
-                            mu,
-                            self.model.contact_guards_b(),
+                            &crate::contact::RowConstants {
+                                lambda: le,
+                                c,
+                                mu,
+                                guards_b: self.model.contact_guards_b(),
+                            },
                             xl,
                             rl,
                             None,
@@ -605,10 +609,12 @@ impl<'k> System<'k> {
                 let raw = assembling.then_some(&mut raw[..]);
                 crate::contact::transform_rows(
                     seabed,
-                    le,
-                    c,
-                    mu,
-                    model.contact_guards_b(),
+                    &crate::contact::RowConstants {
+                        lambda: le,
+                        c,
+                        mu,
+                        guards_b: model.contact_guards_b(),
+                    },
                     xl,
                     rl,
                     raw,
