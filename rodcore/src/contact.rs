@@ -498,3 +498,37 @@ impl Summary {
         self.element_force.iter().sum()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Unsmoothed, the function is `min(a, b)` and its branch's derivative;
+    /// smoothed, it vanishes exactly where `a, b > 0` and `a b = mu²`, and
+    /// its partial derivatives are its central differences.
+    #[test]
+    fn the_complementarity_function_is_min_and_its_smoothing() {
+        for (a, b) in [(1.0, 2.0), (3.0, -1.0), (-2.0, -0.5), (0.5, 0.5)] {
+            let (phi, da, db) = complementarity(a, b, 0.0);
+            assert_eq!(phi, f64::min(a, b));
+            assert_eq!((da, db), if a < b { (1.0, 0.0) } else { (0.0, 1.0) });
+        }
+        let mu = 0.3;
+        for a in [0.05, 0.3, 2.0] {
+            let b = mu * mu / a;
+            assert!(complementarity(a, b, mu).0.abs() < 1e-15, "{a} {b}");
+        }
+        for (a, b) in [(1.0, 2.0), (3.0, -1.0), (-2.0, -0.5), (0.5, 0.5)] {
+            let (_, da, db) = complementarity(a, b, mu);
+            let h = 1e-6;
+            let fa =
+                (complementarity(a + h, b, mu).0 - complementarity(a - h, b, mu).0) / (2.0 * h);
+            let fb =
+                (complementarity(a, b + h, mu).0 - complementarity(a, b - h, mu).0) / (2.0 * h);
+            assert!((fa - da).abs() < 1e-8 && (fb - db).abs() < 1e-8, "{a} {b}");
+        }
+        assert_eq!(smoothing_at(2.0, 0.0), 0.0);
+        assert_eq!(smoothing_at(2.0, 1.0), 0.0);
+        assert_eq!(smoothing_at(2.0, 0.5), 2.0);
+    }
+}

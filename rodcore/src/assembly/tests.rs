@@ -169,7 +169,14 @@ fn active_elements(sys: &System, x: &[f64]) -> usize {
 
 #[test]
 fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branches() {
-    for (normal, z) in [([0.0, 0.0, 1.0], -1.6), ([0.05, -0.03, 1.0], -1.7)] {
+    // At full load the rows are the rigid (min) ones; at load factor 0.5 they
+    // are smoothed (`contact::smoothing_at`).
+    for (normal, z, lambda) in [
+        ([0.0, 0.0, 1.0], -1.6, 1.0),
+        ([0.05, -0.03, 1.0], -1.7, 1.0),
+        ([0.0, 0.0, 1.0], -1.6, 0.5),
+        ([0.05, -0.03, 1.0], -1.7, 0.5),
+    ] {
         let (mut sys, x) = contact_system(normal, z, 1.0);
         let active = active_elements(&sys, &x);
         let elements = sys.model().layout().elements;
@@ -179,10 +186,10 @@ fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branche
         );
         let (n, nnz) = (sys.unknowns(), sys.nnz());
         let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
-        sys.evaluate_raw(&x, 1.0, &mut res, Some(&mut vals));
+        sys.evaluate_raw(&x, lambda, &mut res, Some(&mut vals));
         // The element-by-element path gives the same numbers.
         let (mut scaled, mut scaled_vals) = (vec![0.0; n], vec![0.0; nnz]);
-        sys.evaluate(&x, 1.0, &mut scaled, Some(&mut scaled_vals));
+        sys.evaluate(&x, lambda, &mut scaled, Some(&mut scaled_vals));
         for i in 0..n {
             assert_eq!(scaled[i], res[i] / sys.row_scale[i], "row {i}");
         }
@@ -200,8 +207,8 @@ fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branche
             xp[j] += h;
             xm[j] -= h;
             let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
-            sys.evaluate_raw(&xp, 1.0, &mut rp, None);
-            sys.evaluate_raw(&xm, 1.0, &mut rm, None);
+            sys.evaluate_raw(&xp, lambda, &mut rp, None);
+            sys.evaluate_raw(&xm, lambda, &mut rm, None);
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
@@ -212,7 +219,7 @@ fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branche
         }
         assert!(
             worst < 1e-6 * biggest,
-            "normal {normal:?}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
+            "normal {normal:?}, lambda {lambda}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
         );
         assert_eq!(active_elements(&sys, &x), active);
     }
