@@ -194,6 +194,7 @@ impl<'k> System<'k> {
             simd: Simd::detect(),
             evaluations,
             hold_distributed_loads: false,
+            rigid_contact_path: false,
         };
         system.derive_values();
         system

@@ -163,9 +163,22 @@ pub struct System<'k> {
     /// Hold the distributed loads at full value and let `lambda` ramp only the
     /// end rows (the boundary-condition homotopy of `solution::solve`).
     pub(crate) hold_distributed_loads: bool,
+    /// Follow the load path on the rigid contact rows (no smoothing inside
+    /// it, `contact::smoothing_at`): the laid start's second try.
+    pub(crate) rigid_contact_path: bool,
 }
 
 impl<'k> System<'k> {
+    /// The largest smoothing of the contact rows along this system's load
+    /// path (N): the model's, or 0 on a rigid path.
+    fn path_smoothing(&self) -> f64 {
+        if self.rigid_contact_path {
+            0.0
+        } else {
+            self.model.contact_smoothing()
+        }
+    }
+
     /// Replaces the model by `model`, a model of the same structure with other
     /// values (loads, stiffnesses, end values, effect parameters), and derives
     /// every cached value again, exactly as [`System::new`] does: the system
@@ -283,7 +296,7 @@ impl<'k> System<'k> {
         // applies them: gathered into a dense block, transformed, put back.
         if let Some(seabed) = self.model.seabed {
             let c = self.model.contact_constant();
-            let mu = crate::contact::smoothing_at(self.model.contact_smoothing(), lambda);
+            let mu = crate::contact::smoothing_at(self.path_smoothing(), lambda);
             let le = if self.hold_distributed_loads {
                 1.0
             } else {
@@ -465,6 +478,7 @@ impl<'k> System<'k> {
         } else {
             lambda
         };
+        let mu0 = self.path_smoothing();
         let System {
             model,
             kernels,
@@ -605,7 +619,7 @@ impl<'k> System<'k> {
                 && model.has_contact(e)
             {
                 let c = model.contact_constant();
-                let mu = crate::contact::smoothing_at(model.contact_smoothing(), lambda);
+                let mu = crate::contact::smoothing_at(mu0, lambda);
                 let raw = assembling.then_some(&mut raw[..]);
                 crate::contact::transform_rows(
                     seabed,

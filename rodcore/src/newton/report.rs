@@ -121,6 +121,28 @@ pub struct SignChange {
     pub located: bool,
 }
 
+/// The load path left the branch it followed at a located bifurcation and
+/// took the one that bifurcates there ([`crate::newton::Branch::Stable`],
+/// `docs/solver.md`, "Branch switching").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BranchSwitch {
+    /// The load factor of the critical point left (the located bracket's
+    /// upper end).
+    pub critical_lambda: f64,
+    /// The load factor of the first point on the bifurcated branch.
+    pub to_lambda: f64,
+    /// The bifurcation's kind (never a fold).
+    pub kind: CriticalKind,
+    /// The change of the number of unstable directions from the followed
+    /// branch past the critical point to the bifurcated one: minus the
+    /// directions the bifurcation added when the bifurcated branch rises in
+    /// load (supercritical: it takes the stability the followed branch lost),
+    /// 0 when it falls (subcritical).
+    pub change: i64,
+    /// How many entries of [`SolveReport::sign_changes`] precede it.
+    pub after: usize,
+}
+
 /// A crossing on a natural continuation step is bisected until its bracket is
 /// this short in load factor.
 pub const LOCATE_TOLERANCE: f64 = 1e-8;
@@ -341,6 +363,13 @@ pub struct SolveReport {
     /// eigenvalue follower that refinement does not confirm is counted in
     /// `unconfirmed_crossings` instead).
     pub sign_changes: Vec<SignChange>,
+    /// Bifurcated branches the path switched onto, in order
+    /// ([`crate::newton::Branch::Stable`]).
+    pub branch_switches: Vec<BranchSwitch>,
+    /// Switches onto a bifurcated branch that did not lead to full load: the
+    /// path went back to the critical point and on along the branch it had
+    /// followed (`docs/solver.md`, "Branch switching").
+    pub abandoned_switches: usize,
     /// Flags of the eigenvalue follower (`Crossing::PairedEigenvalues`) that
     /// refinement of the step did not confirm: no eigenvalue of `J` came
     /// near zero inside the step (the followed subspace turned). Not
@@ -383,6 +412,8 @@ impl SolveReport {
             arclength_from: None,
             factorizations: 0,
             sign_changes: Vec::new(),
+            branch_switches: Vec::new(),
+            abandoned_switches: 0,
             unconfirmed_crossings: 0,
             stability: Stability::Undetermined(Undetermined::NoLoadPath),
             det_sign: 0.0,
@@ -473,6 +504,12 @@ pub enum SolveError {
         /// The gauge torque `tau` at the converged point (N m), about `d3(0)`, added to
         /// the P0 end moment.
         torque: f64,
+        /// Set to the model's Hermite scheme when no end moment is prescribed
+        /// (every end moment load is zero): the end moments are then
+        /// consistent, and the torque is the Hermite element's truncation
+        /// error in the twist moment `m · d3`, which it keeps only to its
+        /// order (the mesh is too coarse for the scheme).
+        coarse_mesh: Option<crate::scheme::Scheme>,
         /// The record of the solve.
         report: Box<SolveReport>,
     },
@@ -575,6 +612,14 @@ impl std::fmt::Display for SolveError {
             SolveError::NonFinite { lambda, .. } => {
                 write!(f, "non-finite residual at load fraction {lambda:.4}")
             }
+            SolveError::Coordination {
+                torque,
+                coarse_mesh: Some(scheme),
+                ..
+            } => write!(
+                f,
+                "the mesh is too coarse for scheme \"{scheme}\": both ends pinned, the gauge torque {torque:.3e} N m does not vanish; a {scheme} element keeps the twist moment m . d3 (which the gauge needs constant) only to its order, so refine the mesh (more elements) or use scheme \"midpoint\""
+            ),
             SolveError::Coordination { torque, .. } => write!(
                 f,
                 "coordination: both ends pinned, the end moments about the tangent are inconsistent (gauge torque {torque:.3e} N m does not vanish)"
