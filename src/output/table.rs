@@ -32,6 +32,8 @@ pub struct Results<'a> {
     /// The stiffness of the equilibrium at its ends (`rodcore::stiffness`), or
     /// why it could not be computed.
     pub stiffness: &'a Result<Stiffness, StiffnessError>,
+    /// The seabed contact, when the scene has a seabed.
+    pub contact: Option<&'a rodcore::contact::Summary>,
 }
 
 impl Results<'_> {
@@ -102,6 +104,8 @@ pub struct Solved {
     /// The stiffness of the equilibrium at its ends, from the solution's exact
     /// Jacobian factored once after the solve (not part of `seconds`).
     pub stiffness: Result<Stiffness, StiffnessError>,
+    /// Where and how hard the rod rests on the seabed, when the scene has one.
+    pub contact: Option<rodcore::contact::Summary>,
 }
 
 impl Solved {
@@ -119,6 +123,7 @@ impl Solved {
             load_path_scheme: predictor.map_or(self.scheme, |p| p.scheme).name(),
             correction_iterations: predictor.map(|p| p.correction.iterations.len()),
             stiffness: &self.stiffness,
+            contact: self.contact.as_ref(),
         }
     }
 }

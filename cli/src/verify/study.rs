@@ -22,6 +22,9 @@ pub enum Study {
     Price,
     Cantilever,
     Catenary,
+    /// A line on a rigid seabed against the elastic seabed catenary: its rows
+    /// are `Verification::seabed` ([`super::seabed`]), not runs.
+    Seabed,
 }
 
 impl Study {
@@ -35,6 +38,19 @@ impl Study {
         Study::Catenary,
     ];
 
+    /// Every study a case name may name: [`Study::ALL`] and `seabed`, which
+    /// runs only when named (its rows are forces and laid lengths, not the
+    /// position errors of the committed full run, `docs/verification.md`).
+    pub const NAMED: [Study; 7] = [
+        Study::Circle,
+        Study::Helix,
+        Study::Convergence,
+        Study::Price,
+        Study::Cantilever,
+        Study::Catenary,
+        Study::Seabed,
+    ];
+
     pub fn name(self) -> &'static str {
         match self {
             Study::Circle => "circle",
@@ -43,6 +59,7 @@ impl Study {
             Study::Price => "price",
             Study::Cantilever => "cantilever",
             Study::Catenary => "catenary",
+            Study::Seabed => "seabed",
         }
     }
 }
@@ -59,7 +76,7 @@ pub struct UnknownStudy(pub String);
 
 impl fmt::Display for UnknownStudy {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let names: Vec<&str> = Study::ALL.iter().map(|s| s.name()).collect();
+        let names: Vec<&str> = Study::NAMED.iter().map(|s| s.name()).collect();
         write!(
             f,
             "unknown case \"{}\": expected one of {}, all",
@@ -75,7 +92,7 @@ impl FromStr for Study {
     type Err = UnknownStudy;
 
     fn from_str(s: &str) -> Result<Study, UnknownStudy> {
-        Study::ALL
+        Study::NAMED
             .into_iter()
             .find(|k| k.name() == s)
             .ok_or_else(|| UnknownStudy(s.to_string()))
@@ -531,6 +548,8 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
                 }
             }
         }
+        // Its rows are not position errors: `super::seabed::run`.
+        Study::Seabed => {}
         Study::Catenary => {
             // From the type's own starting strategy, knowing nothing of the
             // answer: the sagged arc between the pins, whose attitude keeps the

@@ -53,6 +53,11 @@ use sink::*;
 /// unknowns of nodes `e` and `e + 1`, row-major.
 pub const ELEMENT_BLOCK: usize = NODE_UNKNOWNS * ELEMENT_INPUTS;
 
+/// How far below the start state the seabed begins a load path, relative
+/// to the rod's length (`docs/contact.md`, "Load path"). It shapes the path,
+/// not the answer: at full load the plane is where the model puts it.
+pub const START_MARGIN: f64 = 0.01;
+
 /// Which rows one call of [`System::evaluate_part`] assembles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Part {
@@ -158,9 +163,22 @@ pub struct System<'k> {
     /// Hold the distributed loads at full value and let `lambda` ramp only the
     /// end rows (the boundary-condition homotopy of `solution::solve`).
     pub(crate) hold_distributed_loads: bool,
+    /// Follow the load path on the rigid contact rows (no smoothing inside
+    /// it, `contact::smoothing_at`): the laid start's second try.
+    pub(crate) rigid_contact_path: bool,
 }
 
 impl<'k> System<'k> {
+    /// The largest smoothing of the contact rows along this system's load
+    /// path (N): the model's, or 0 on a rigid path.
+    fn path_smoothing(&self) -> f64 {
+        if self.rigid_contact_path {
+            0.0
+        } else {
+            self.model.contact_smoothing()
+        }
+    }
+
     /// Replaces the model by `model`, a model of the same structure with other
     /// values (loads, stiffnesses, end values, effect parameters), and derives
     /// every cached value again, exactly as [`System::new`] does: the system
@@ -276,6 +294,67 @@ impl<'k> System<'k> {
                         }
                     }
                     None => (k.residual)(xl, params, rl),
+                }
+            }
+        }
+        // The contact rows, on each element's summed terms as the assembly
+        // applies them: gathered into a dense block, transformed, put back.
+        if let Some(seabed) = self.model.seabed {
+            let c = self.model.contact_constant();
+            let mu = crate::contact::smoothing_at(self.path_smoothing(), lambda);
+            let le = if self.hold_distributed_loads {
+                1.0
+            } else {
+                lambda
+            };
+            for e in (0..layout.elements).filter(|&e| self.model.has_contact(e)) {
+                let o = layout.node_offset(e);
+                let Ok(xl) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS]) else {
+                    continue;
+                };
+                let r0 = layout.element_row(e);
+                let Ok(rl) =
+                    <&mut [f64; NODE_UNKNOWNS]>::try_from(&mut res[r0..r0 + NODE_UNKNOWNS])
+                else {
+                    continue;
+                };
+                match vals.as_deref_mut() {
+                    Some(v) => {
+                        let base = self.elem_base + e * enz;
+                        let mut dense = [0.0; ELEMENT_BLOCK];
+                        for (k, &g) in self.elem_gather.iter().enumerate() {
+                            dense[usize::from(g)] = v[base + k];
+                        }
+                        crate::contact::transform_rows(
+                            &seabed,
+                            &crate::contact::RowConstants {
+                                lambda: le,
+                                c,
+                                mu,
+                                guards_b: self.model.contact_guards_b(),
+                            },
+                            xl,
+                            rl,
+                            Some(&mut dense),
+                        );
+                        for (k, &g) in self.elem_gather.iter().enumerate() {
+                            v[base + k] = dense[usize::from(g)];
+                        }
+                    }
+                    None => {
+                        crate::contact::transform_rows(
+                            &seabed,
+                            &crate::contact::RowConstants {
+                                lambda: le,
+                                c,
+                                mu,
+                                guards_b: self.model.contact_guards_b(),
+                            },
+                            xl,
+                            rl,
+                            None,
+                        );
+                    }
                 }
             }
         }
@@ -404,6 +483,7 @@ impl<'k> System<'k> {
         } else {
             lambda
         };
+        let mu0 = self.path_smoothing();
         let System {
             model,
             kernels,
@@ -539,6 +619,25 @@ impl<'k> System<'k> {
                 } else {
                     (k.residual)(xl, p, rl);
                 }
+            }
+            if let Some(seabed) = model.seabed.as_ref()
+                && model.has_contact(e)
+            {
+                let c = model.contact_constant();
+                let mu = crate::contact::smoothing_at(mu0, lambda);
+                let raw = assembling.then_some(&mut raw[..]);
+                crate::contact::transform_rows(
+                    seabed,
+                    &crate::contact::RowConstants {
+                        lambda: le,
+                        c,
+                        mu,
+                        guards_b: model.contact_guards_b(),
+                    },
+                    xl,
+                    rl,
+                    raw,
+                );
             }
             let r0 = layout.element_row(e);
             let scales = if *uniform_scales {
@@ -714,6 +813,25 @@ impl<'k> System<'k> {
                 r.start = g / r.coef;
                 r.reference = reference;
             }
+        }
+        // The seabed starts where it does not cut the start state
+        // (`Seabed::offset_at`).
+        let layout = self.model.layout;
+        let mut lowest = f64::INFINITY;
+        if let Some(seabed) = self.model.seabed.as_ref() {
+            let n = seabed.normal();
+            for e in (0..layout.elements).filter(|&e| self.model.has_contact(e)) {
+                let o = layout.node_offset(self.model.contact_node(e));
+                lowest = lowest.min(crate::vec3::dot(n, [x[o], x[o + 1], x[o + 2]]));
+            }
+        }
+        // And a margin below it: a start resting on the plane at zero load has
+        // every node at `g = 0` with `P = 0`, the degenerate point where the
+        // min row's branches meet and semi-smooth Newton cycles between them;
+        // from below, nodes touch down one by one as the plane rises.
+        let margin = START_MARGIN * self.model.scales.length;
+        if let Some(seabed) = self.model.seabed.as_mut() {
+            seabed.start = Some(seabed.offset().min(lowest) - margin);
         }
     }
 
