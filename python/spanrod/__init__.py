@@ -61,6 +61,8 @@ NODE_FIELDS = (
     "true_tension",
     "mises",
     "mises_triaxial",
+    "contact_force",
+    "contact_force_per_length",
 )
 
 
@@ -201,7 +203,10 @@ class Solution:
     "pl": {...}}``, the loads the supports apply (N, N m); ``stiffness``: the
     stiffness of the equilibrium at its ends, the JSON's ``stiffness`` value
     (``matrix``, ``pl``, ``tangent``, ``components``, ``units``, ...;
-    ``docs/solver.md``).
+    ``docs/solver.md``); ``seabed``: the JSON's ``seabed`` value (laid
+    length, touchdown, total contact force), ``None`` without a seabed, when
+    the node arrays ``contact_force`` (N) and ``contact_force_per_length``
+    (N/m) are ``None`` too.
     """
 
     def __init__(self, fields: Dict[str, Any]):
@@ -219,6 +224,8 @@ class Solution:
             "pl": {"force": np.array(fl), "moment": np.array(ml)},
         }
         fields["stiffness"] = json.loads(d.pop("stiffness_json"))
+        seabed = d.pop("seabed_json")
+        fields["seabed"] = None if seabed is None else json.loads(seabed)
         fields.update(d)
         return cls(fields)
 
@@ -269,6 +276,7 @@ class Solution:
             "stiffness": self.stiffness,
             "nodes": nodes,
             "warnings": list(self.warnings),
+            **({} if self.seabed is None else {"seabed": self.seabed}),
         }
 
     def __repr__(self) -> str:

@@ -47,6 +47,9 @@ class Solution:
     warnings: List[str]
     critical_points: List[Dict[str, Any]]
     branch_switches: List[Dict[str, Any]]
+    seabed: Optional[Dict[str, Any]]
+    contact_force: Optional[_Array]
+    contact_force_per_length: Optional[_Array]
     stability: str
     unstable_directions: Optional[int]
     stability_reason: Optional[str]

@@ -241,6 +241,10 @@ fn columns<'py>(py: Python<'py>, r: &Results) -> PyResult<Bound<'py, PyDict>> {
             )?;
         }
     }
+    if let Some(c) = r.contact {
+        put("contact_force", 1, c.node_force.clone())?;
+        put("contact_force_per_length", 1, c.node_per_length.clone())?;
+    }
     Ok(d)
 }
 
@@ -343,6 +347,12 @@ fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Boun
     d.set_item(
         "stiffness_json",
         spanrod::output::json::stiffness(r.stiffness).to_string(),
+    )?;
+    // The JSON's `seabed` value as JSON text, `None` without a seabed.
+    d.set_item(
+        "seabed_json",
+        r.contact
+            .map(|c| spanrod::output::json::seabed(c).to_string()),
     )?;
     d.set_item("columns", columns(py, &r)?)?;
     Ok(d)

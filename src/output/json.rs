@@ -124,19 +124,7 @@ pub fn render(r: &Results) -> String {
         "nodes": nodes,
     });
     if let (Some(c), Some(map)) = (r.contact, doc.as_object_mut()) {
-        let touchdown: Vec<Value> = c
-            .touchdown
-            .iter()
-            .map(|(s, p)| json!({ "s": s, "r": p }))
-            .collect();
-        map.insert(
-            "seabed".into(),
-            json!({
-                "laid_length": c.laid_length,
-                "touchdown": touchdown,
-                "total_contact_force": c.total(),
-            }),
-        );
+        map.insert("seabed".into(), seabed(c));
     }
     let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
     s.push('\n');
@@ -194,5 +182,20 @@ pub fn stiffness(
         "conservative": k.non_conservative().is_none(),
         "non_conservative": k.non_conservative(),
         "error": null,
+    })
+}
+
+/// The JSON's `seabed` value: the laid length (m), the touchdown points
+/// (`s` in m, `r` in m) and the total contact force (N).
+pub fn seabed(c: &rodcore::contact::Summary) -> Value {
+    let touchdown: Vec<Value> = c
+        .touchdown
+        .iter()
+        .map(|(s, p)| json!({ "s": s, "r": p }))
+        .collect();
+    json!({
+        "laid_length": c.laid_length,
+        "touchdown": touchdown,
+        "total_contact_force": c.total(),
     })
 }
