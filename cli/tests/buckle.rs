@@ -174,7 +174,7 @@ fn a_column_standing_under_its_own_weight() {
 
 /// Lateral-torsional buckling of a narrow cantilever strip under a dead tip
 /// force in its stiff plane, at the centroid: `P L² / sqrt(B C) = 2 j`,
-/// `j = 2.006299671789450` the first zero of `J_(-1/4)` (4.012599344), in the
+/// `j = 2.00629967178945` the first zero of `J_(-1/4)` (4.012599344), in the
 /// limit `A -> infinity`. L = 1 m, A = 1e6, B = C = 1 N m², 1024 elements:
 /// within 2e-6, the mesh's share falling fourfold per halving of the
 /// element (256: 1.4e-5; 512: 4.4e-6).
@@ -191,7 +191,7 @@ fn lateral_torsional_buckling_of_a_narrow_strip() {
     let json = d.join("buckle.json");
     let stdout = support::spanrod_ok(&[&"buckle", &file, &"--json", &json, &"--modes", &"0"]);
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
-    let exact = 2.0 * 2.006_299_671_789_450f64;
+    let exact = 2.0 * 2.006_299_671_789_45_f64;
     let m = doc["critical_loads"][0]["multiplier"].as_f64().unwrap();
     eprintln!(
         "strip: {m} against {exact}: {:e}",
