@@ -18,7 +18,7 @@
 //!   `rbar × f + m` (its force and moment rows `f`, `m`, the element's
 //!   midpoint `rbar`), and for a Hermite element its weight `h w` at the
 //!   point its own quadrature of `r × w` gives
-//!   ([`crate::reference::hermite::load_centre`]). Each scheme balances
+//!   (`reference::hermite::load_centre`). Each scheme balances
 //!   exactly these: the midpoint element by `rb × nb - ra × na = (rb - ra) ×
 //!   nbar + rbar × (nb - na)`, the Hermite element because its moment rows
 //!   are the Hermite formula on `m + r × n` (`docs/discretisation.md`).
