@@ -203,3 +203,31 @@ fn lateral_torsional_buckling_of_a_narrow_strip() {
     );
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// The pinned-pinned column needs an isotropic section here (A = B = 100
+/// N m²): with A != B the unloaded problem leaves the rotation about the
+/// chord free and the path is refused at load fraction 0 (a singular
+/// Jacobian). Both bending modes buckle together, a repeated eigenvalue, at
+/// `pi² A / L²`: 1.6e-6 relative on 1024 elements.
+#[test]
+fn the_isotropic_pinned_pinned_column() {
+    let d = dir("pinned");
+    let scene = column("pinned", "pinned")
+        .replace("bending_stiffness_1 = 100\n", "bending_stiffness = 100\n")
+        .replace("bending_stiffness_2 = 200.0\n", "");
+    assert!(scene.contains("bending_stiffness = 100\n"), "{scene}");
+    let (stdout, doc) = buckle(&d, &scene);
+    let first = &doc["critical_loads"][0];
+    let exact = PI * PI * A / (L * L);
+    let m = first["multiplier"].as_f64().unwrap();
+    eprintln!(
+        "pinned-pinned: {m} against {exact}: {:e}",
+        (m - exact).abs() / exact
+    );
+    assert_eq!(first["kind"], "repeated_eigenvalue", "{stdout}");
+    assert!(
+        (m - exact).abs() < 2e-6 * exact,
+        "{m} against {exact}\n{stdout}"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
