@@ -367,3 +367,55 @@ fn a_straight_drill_collar_far_above_its_critical_weight_on_bit_is_unstable() {
     assert_eq!(first["located"], true);
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// The same drill collar by default: the bifurcation is subcritical (on the
+/// buckled branch the load falls, `-1.5e-4` in load fraction at an arclength
+/// of 0.05), and the path follows the branch down to its fold (a minimum near
+/// load fraction 0.0753) and up again to full load, where the collar is bent
+/// far over (no wellbore holds it). On the way up `det J` changes sign again
+/// and again: on this branch the neutral rotation of the buckled shape about
+/// the axis leaves its sign to rounding (the neutral eigenvalue measured up
+/// to 1.7e-10), and these crossings cannot be told from that noise. Counted,
+/// they made the answer "unstable, 6 directions"; it is undetermined, and
+/// says why.
+#[test]
+fn the_drill_collar_by_default_takes_its_subcritical_branch_and_cannot_vouch_for_it() {
+    let d = dir("collar-default");
+    let scene = "[rod]\nlength = 200.0\nelements = 200\n[section]\nouter_diameter = 0.2032\n\
+                 inner_diameter = 0.0714\nyoungs_modulus = 2.07e11\npoisson_ratio = 0.3\n\
+                 density = 7850\n[ends.p0]\npreset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\n\
+                 tangent = [0.0, 0.0, -1.0]\nroll = 0.0\n[ends.pl]\npreset = \"pinned\"\n\
+                 position = [0.0, 0.0, -200.0]\ntangent = [0.0, 0.0, -1.0]\n\
+                 z = { force = 168e3 }\n[[effects]]\nkind = \"weight\"\n";
+    let (stdout, doc) = solve(&d, scene);
+    assert_eq!(doc["stability"], "undetermined", "{stdout}");
+    assert!(
+        doc["stability_reason"]
+            .as_str()
+            .unwrap()
+            .contains("neutral rotation"),
+        "{doc:#}"
+    );
+    let switches = doc["branch_switches"].as_array().unwrap();
+    assert_eq!(switches.len(), 1, "{doc:#}");
+    assert_eq!(switches[0]["change"], -1, "subcritical: {doc:#}");
+    assert!(
+        switches[0]["to_lambda"].as_f64().unwrap()
+            < switches[0]["critical_lambda"].as_f64().unwrap()
+    );
+    let points = doc["critical_points"].as_array().unwrap();
+    assert_eq!(points[1]["kind"], "fold", "{doc:#}");
+    let lateral = doc["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| {
+            n["r"][0]
+                .as_f64()
+                .unwrap()
+                .hypot(n["r"][1].as_f64().unwrap())
+        })
+        .fold(0.0f64, f64::max);
+    assert!(lateral > 1.0, "buckled: {lateral} m\n{stdout}");
+    std::fs::remove_dir_all(&d).ok();
+}

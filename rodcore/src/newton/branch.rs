@@ -30,8 +30,18 @@ const MODE_ITERATIONS: usize = 3;
 /// An eigenvalue of the scaled Jacobian this small is a neutral direction
 /// (rounding of an exact zero), not one on its way through zero: a crossing
 /// located to `LOCATE_TOLERANCE` leaves its eigenvalue about that fraction of
-/// the Jacobian's scale, far above rounding.
+/// the Jacobian's scale. The rounding of the neutral one is not always below
+/// it (measured up to 1.7e-10 along the drill collar's branch of
+/// `cli/tests/stability.rs`, while the clamped-free column's branch carries a
+/// real eigenvalue of 1e-9 to 4e-8 whose sign `det J` does not show): a
+/// simple bifurcation seen on such a branch leaves the answer's stability
+/// undetermined (`Undetermined::NeutralBranch`).
 const NEUTRAL: f64 = 1e-11;
+
+/// The followed neutral vector is taken as an eigenvector of a real
+/// eigenvalue when its image under `J⁻¹` departs from a multiple of it by
+/// less than this (relative).
+const REAL_MODE: f64 = 1e-6;
 
 /// A switch made: the first point on the bifurcated branch.
 pub(super) struct Switched {
@@ -170,6 +180,12 @@ impl Newton<'_, '_> {
         let (v, image) = pair.split_at_mut(self.x_prev.len());
         let mut estimate = f64::INFINITY;
         let mut finite = true;
+        // How far the last image is from a multiple of the vector it came
+        // from (relative): small when the nearest eigenvalue is real and
+        // separated; near one when it is one of a complex pair, whose
+        // product with its conjugate is positive and leaves the sign of
+        // `det J` as it is.
+        let mut departure = f64::INFINITY;
         for _ in 0..MODE_ITERATIONS {
             let before = v.iter().map(|a| a * a).sum::<f64>();
             image.copy_from_slice(v);
@@ -182,6 +198,13 @@ impl Newton<'_, '_> {
                 finite = false;
                 break;
             }
+            departure = v
+                .iter()
+                .zip(image.iter())
+                .map(|(a, b)| (b - rq * a).powi(2))
+                .sum::<f64>()
+                .sqrt()
+                / norm;
             for (a, b) in v.iter_mut().zip(image.iter()) {
                 *a = b / norm;
             }
@@ -190,7 +213,7 @@ impl Newton<'_, '_> {
         if !finite {
             return sign;
         }
-        if estimate.abs() < NEUTRAL {
+        if estimate.abs() < NEUTRAL && departure < REAL_MODE {
             sign * estimate.signum()
         } else {
             sign

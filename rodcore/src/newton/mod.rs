@@ -476,6 +476,18 @@ impl<'s, 'k> Newton<'s, 'k> {
         if report.crossings_relaxed {
             return Stability::Undetermined(Undetermined::CrossingsRelaxed);
         }
+        // On the branch of a repeated eigenvalue the sign of det J carries
+        // the neutral rotation's rounding: a simple bifurcation seen there
+        // cannot be told from it.
+        let noisy = report.branch_switches.iter().any(|s| {
+            s.kind == CriticalKind::RepeatedEigenvalue
+                && report.sign_changes[s.after.min(report.sign_changes.len())..]
+                    .iter()
+                    .any(|c| c.kind == CriticalKind::SimpleBifurcation)
+        });
+        if noisy {
+            return Stability::Undetermined(Undetermined::NeutralBranch);
+        }
         let mut count = 0i64;
         let mut switches = report.branch_switches.iter().peekable();
         for (i, c) in report.sign_changes.iter().enumerate() {

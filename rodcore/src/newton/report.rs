@@ -235,6 +235,10 @@ pub enum Undetermined {
     /// A warm start in a chain (a sweep) whose `det J` sign differs from the
     /// previous point's: an odd number of crossings lies between them.
     SignChangedInChain,
+    /// A simple bifurcation seen on a branch switched onto at a repeated
+    /// eigenvalue, where the neutral rotation of the buckled shape leaves
+    /// the sign of `det J` to rounding: it may be that rounding.
+    NeutralBranch,
 }
 
 impl Stability {
@@ -294,6 +298,10 @@ impl std::fmt::Display for Undetermined {
             Undetermined::SignChangedInChain => write!(
                 f,
                 "the sign of det J changed since the chain's previous point"
+            ),
+            Undetermined::NeutralBranch => write!(
+                f,
+                "a simple bifurcation was seen on the buckled branch of a repeated eigenvalue, whose neutral rotation about the symmetry axis leaves the sign of det J to rounding there"
             ),
         }
     }
