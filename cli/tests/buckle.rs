@@ -203,3 +203,74 @@ fn lateral_torsional_buckling_of_a_narrow_strip() {
     );
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// The files in `d`, sorted by name.
+fn listing(d: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// `--plots DIR` on the clamped-free column of 40 elements, searched up to 10
+/// times its 1 N load (its two planes buckle at 2.47 and 4.94): one SVG and
+/// one PNG per mode, `mode_1` and `mode_2`, non-empty, each a `wrote` line of
+/// the summary and nothing else in the created directory. A `--plots` path
+/// that is a regular file fails before the analysis, naming the flag and the
+/// rule, and writes nothing (not the JSON either).
+#[test]
+fn plots_of_the_modes_and_a_plots_path_that_is_a_file() {
+    let d = dir("plots");
+    let file = d.join("scene.toml");
+    std::fs::write(
+        &file,
+        column("clamped", "free").replace("elements = 1024", "elements = 40"),
+    )
+    .unwrap();
+    let plots = d.join("plots");
+    let stdout = support::spanrod_ok(&[
+        &"buckle", &file, &"--up-to", &"10", &"--modes", &"2", &"--plots", &plots,
+    ]);
+    let expected = ["mode_1.png", "mode_1.svg", "mode_2.png", "mode_2.svg"];
+    assert_eq!(listing(&plots), expected, "{stdout}");
+    for name in expected {
+        let path = plots.join(name);
+        let bytes = std::fs::read(&path).unwrap();
+        assert!(!bytes.is_empty(), "{name} is empty");
+        if name.ends_with(".png") {
+            assert_eq!(bytes[..4], [0x89, b'P', b'N', b'G'], "{name}");
+        } else {
+            assert!(String::from_utf8_lossy(&bytes).contains("<svg"), "{name}");
+        }
+        assert!(
+            stdout.contains(&format!("wrote      {}", path.display())),
+            "{name} not in the summary:\n{stdout}"
+        );
+    }
+
+    let not_a_dir = d.join("not-a-dir");
+    std::fs::write(&not_a_dir, "a regular file").unwrap();
+    let json = d.join("bad.json");
+    let before = listing(&d);
+    let out = support::spanrod(&[
+        &"buckle", &file, &"--up-to", &"10", &"--modes", &"2", &"--json", &json, &"--plots",
+        &not_a_dir,
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains(&format!(
+            "--plots {}: exists and is not a directory",
+            not_a_dir.display()
+        )),
+        "{stderr}"
+    );
+    assert_eq!(listing(&d), before, "{stderr}");
+    assert_eq!(
+        std::fs::read_to_string(&not_a_dir).unwrap(),
+        "a regular file"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}

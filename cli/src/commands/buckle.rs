@@ -1,12 +1,14 @@
 //! `spanrod buckle SCENE`: the critical multipliers of a scene's loads and
-//! their modes ([`spanrod::buckle`]), a summary, and the JSON. The output
-//! path is checked before the analysis and written last, through a
-//! temporary file ([`Batch`]): an error leaves no output behind.
+//! their modes ([`spanrod::buckle`]), a summary, the JSON, and a plot of
+//! each mode (SVG and PNG). The output paths are checked before the analysis
+//! and written last, through temporary files renamed together ([`Batch`]):
+//! an error leaves no output behind.
 
 use super::targets::{self, Target};
 use rodcore::newton::Options;
 use spanrod::scene::Scene;
 use spanrod_cli::batch::Batch;
+use spanrod_cli::plot::mode;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -23,6 +25,11 @@ pub struct Args {
     /// How many of the lowest located critical points get their mode.
     #[arg(long, default_value_t = 3)]
     modes: usize,
+    /// A directory for a plot of each mode's displacement along s, mode_1,
+    /// mode_2, ... in ascending multiplier, each as SVG and PNG; created if
+    /// missing.
+    #[arg(long)]
+    plots: Option<PathBuf>,
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -34,6 +41,11 @@ pub fn run(args: &Args) -> ExitCode {
     let mut targets = vec![];
     if let Some(p) = &args.json {
         targets.push(Target::file("--json", p));
+    }
+    // The number of modes is known after the analysis: every name `--modes`
+    // allows is checked.
+    if let Some(dir) = &args.plots {
+        targets.push(Target::dir("--plots", dir, mode::names(args.modes)));
     }
     if let Err(e) = targets::check(Some(&args.scene), &targets) {
         return fail(e);
@@ -57,11 +69,39 @@ pub fn run(args: &Args) -> ExitCode {
             Ok(b) => b,
             Err(e) => return fail(format!("{}: {e}", args.scene.display())),
         };
+    // Render everything first, then write it.
+    let pictures = match &args.plots {
+        Some(dir) => {
+            let title = args
+                .scene
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            match mode::mode_plots(&b, &title) {
+                Ok(p) => p
+                    .into_iter()
+                    .map(|(name, picture)| (dir.join(name), picture))
+                    .collect(),
+                Err(e) => return fail(e),
+            }
+        }
+        None => vec![],
+    };
     let mut batch = Batch::new();
     if let Some(p) = &args.json
         && let Err(e) = batch.bytes(p, spanrod::buckle::render_json(&b).as_bytes())
     {
         return fail(e);
+    }
+    if let Some(dir) = &args.plots
+        && let Err(e) = batch.create_dir_all(dir)
+    {
+        return fail(format!("--plots {}: {e}", dir.display()));
+    }
+    for (path, picture) in &pictures {
+        if let Err(e) = batch.picture(path, picture) {
+            return fail(e);
+        }
     }
     let written = match batch.commit() {
         Ok(w) => w,
@@ -77,9 +117,17 @@ pub fn run(args: &Args) -> ExitCode {
     if b.critical_loads.is_empty() {
         outln!("critical   none up to {} times the scene's loads", b.up_to);
     }
+    let mut plotted = 0;
     for (i, c) in b.critical_loads.iter().enumerate() {
+        let plot = match (&c.mode, &args.plots) {
+            (Some(_), Some(_)) => {
+                plotted += 1;
+                format!(", plotted as {}", mode::stem(plotted))
+            }
+            _ => String::new(),
+        };
         outln!(
-            "critical   {:>2}  multiplier {:.9e}  {:<20} {}{}",
+            "critical   {:>2}  multiplier {:.9e}  {:<20} {}{}{}",
             i + 1,
             c.multiplier,
             c.kind.name(),
@@ -95,7 +143,8 @@ pub fn run(args: &Args) -> ExitCode {
                 ", mode in the JSON"
             } else {
                 ""
-            }
+            },
+            plot
         );
     }
     for p in written {

@@ -1,10 +1,11 @@
 //! Plots of a solve and of a sweep: the shape in three projections, the
 //! lateral displacement, internal forces, moments and stresses along `s`, and
 //! sweep plots (a line plot with the extremes marked, or a heat map with the
-//! minimum marked). Each is a [`Figure`], rendered as SVG or PNG by
-//! [`picture::render`].
+//! minimum marked); the modes of `spanrod buckle` in [`mode`]. Each is a
+//! [`Figure`], rendered as SVG or PNG by [`picture::render`].
 
 pub mod font;
+pub mod mode;
 pub mod picture;
 
 use picture::{Figure, Format, Picture, err};
