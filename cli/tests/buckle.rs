@@ -228,6 +228,10 @@ fn the_isotropic_pinned_pinned_column() {
     assert!(
         (m - exact).abs() < 2e-6 * exact,
         "{m} against {exact}\n{stdout}"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
 /// The files in `d`, sorted by name.
 fn listing(d: &std::path::Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(d)
