@@ -264,6 +264,39 @@ impl<'a> Run<'a> {
     }
 
     /// Records a start that ended with `done` iterations run in all.
+    /// Records start `name`'s outcome after `done` iterations. A solution,
+    /// and a converged state that does not balance its loads (the loads are
+    /// wrong, not the start: no other start is tried), end the solve
+    /// (`Some`), with every start tried in their report; any other error is
+    /// kept in `telling` when it got further than the one held there.
+    fn settle(
+        &mut self,
+        name: String,
+        done: usize,
+        result: Result<Solution, SolveError>,
+        telling: &mut Option<SolveError>,
+    ) -> Option<Result<Solution, SolveError>> {
+        self.note(name, done, result.as_ref().map(|s| &s.report));
+        match result {
+            Ok(mut solution) => {
+                solution.report.starts = self.starts.clone();
+                Some(Ok(solution))
+            }
+            Err(mut e @ SolveError::Unbalanced { .. }) => {
+                if let Some(r) = e.report_mut() {
+                    r.starts = self.starts.clone();
+                }
+                Some(Err(e))
+            }
+            Err(e) => {
+                if telling.as_ref().is_none_or(|t| further(&e, t)) {
+                    *telling = Some(e);
+                }
+                None
+            }
+        }
+    }
+
     fn note(&mut self, start: String, done: usize, result: Result<&SolveReport, &SolveError>) {
         let report = match result {
             Ok(r) => Some(r),
@@ -444,27 +477,9 @@ fn own_path(
                     )
                 });
             let name = if rigid { "laid_rigid" } else { "laid" };
-            run.note(
-                name.into(),
-                newton.iterations_done(),
-                result.as_ref().map(|s| &s.report),
-            );
-            match result {
-                Ok(mut solution) => {
-                    solution.report.starts = run.starts.clone();
-                    return Ok(solution);
-                }
-                Err(mut e @ SolveError::Unbalanced { .. }) => {
-                    if let Some(r) = e.report_mut() {
-                        r.starts = run.starts.clone();
-                    }
-                    return Err(e);
-                }
-                Err(e) => {
-                    if telling.as_ref().is_none_or(|t| further(&e, t)) {
-                        telling = Some(e);
-                    }
-                }
+            let done = newton.iterations_done();
+            if let Some(answer) = run.settle(name.into(), done, result, &mut telling) {
+                return answer;
             }
         }
     }
@@ -485,29 +500,9 @@ fn own_path(
                     set,
                 )
             });
-        run.note(
-            kind.name().into(),
-            newton.iterations_done(),
-            result.as_ref().map(|s| &s.report),
-        );
-        match result {
-            Ok(mut solution) => {
-                solution.report.starts = run.starts.clone();
-                return Ok(solution);
-            }
-            Err(mut e @ SolveError::Unbalanced { .. }) => {
-                // A converged state that does not balance is not retried from
-                // another start: the loads are wrong, not the start.
-                if let Some(r) = e.report_mut() {
-                    r.starts = run.starts.clone();
-                }
-                return Err(e);
-            }
-            Err(e) => {
-                if telling.as_ref().is_none_or(|t| further(&e, t)) {
-                    telling = Some(e);
-                }
-            }
+        let done = newton.iterations_done();
+        if let Some(answer) = run.settle(kind.name().into(), done, result, &mut telling) {
+            return answer;
         }
     }
     // A both-pinned rod with A != B: from its isotropic companion's
@@ -539,23 +534,12 @@ fn own_path(
                         set,
                     )
                 });
-            run.note(
-                StartKind::IsotropicCompanion.name().into(),
-                newton.iterations_done(),
-                result.as_ref().map(|s| &s.report),
-            );
-            match result {
-                Ok(mut solution) => {
-                    solution.report.starts = run.starts.clone();
-                    return Ok(solution);
-                }
-                Err(mut e @ SolveError::Unbalanced { .. }) => {
-                    if let Some(r) = e.report_mut() {
-                        r.starts = run.starts.clone();
-                    }
-                    return Err(e);
-                }
-                Err(_) => {}
+            // Its error is not the one to report: the path that failed is
+            // the scene's own (or its companion's, recorded above).
+            let name = StartKind::IsotropicCompanion.name().into();
+            let done = newton.iterations_done();
+            if let Some(answer) = run.settle(name, done, result, &mut None) {
+                return answer;
             }
         }
     }
