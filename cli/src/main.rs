@@ -28,6 +28,9 @@ enum Command {
     /// The critical multipliers of a scene's loads (folds and bifurcations
     /// located on the load path) and their modes.
     Buckle(commands::buckle::Args),
+    /// The lowest natural frequencies and mode shapes about a scene's
+    /// static equilibrium, for a given mass per length.
+    Modes(commands::modes::Args),
     /// The discrete solutions against the closed forms (circle, helix, cantilever
     /// elastica, catenary), every scheme, observed orders and the price of accuracy.
     Verify(commands::verify::Args),
@@ -46,6 +49,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => commands::solve::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Buckle(args) => commands::buckle::run(&args),
+        Command::Modes(args) => commands::modes::run(&args),
         Command::Verify(args) => commands::verify::run(&args),
         Command::Schemes(args) => commands::schemes::run(&args),
         Command::Bench(args) => commands::bench::run(&args),

@@ -24,6 +24,7 @@ pub mod bcs;
 pub mod bench;
 pub mod buckle;
 pub mod kernels;
+pub mod modes;
 pub mod schemes;
 pub mod solve;
 pub mod stdout;
