@@ -461,21 +461,7 @@ fn own_path(
             let result = newton.solve(&x0);
             newton.system.hold_distributed_loads = false;
             newton.system.rigid_contact_path = false;
-            let result = result
-                .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
-                .and_then(|(x, mut report)| {
-                    start_not_unloaded(&mut report);
-                    balanced(
-                        Solution {
-                            model: newton.system.model.clone(),
-                            x,
-                            report,
-                            start: Some(StartKind::Laid),
-                            predictor: None,
-                        },
-                        set,
-                    )
-                });
+            let result = checked(&mut newton, result, StartKind::Laid, false, set);
             let name = if rigid { "laid_rigid" } else { "laid" };
             let done = newton.iterations_done();
             if let Some(answer) = run.settle(name.into(), done, result, &mut telling) {
@@ -485,21 +471,8 @@ fn own_path(
     }
     for (x0, kind) in candidates {
         run.watch(&mut newton);
-        let result = newton
-            .solve(&x0)
-            .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
-            .and_then(|(x, report)| {
-                balanced(
-                    Solution {
-                        model: newton.system.model.clone(),
-                        x,
-                        report,
-                        start: Some(kind),
-                        predictor: None,
-                    },
-                    set,
-                )
-            });
+        let result = newton.solve(&x0);
+        let result = checked(&mut newton, result, kind, true, set);
         let done = newton.iterations_done();
         if let Some(answer) = run.settle(kind.name().into(), done, result, &mut telling) {
             return answer;
@@ -519,21 +492,13 @@ fn own_path(
             newton.options.strategy = Strategy::Direct;
             let result = newton.solve(&c.x[skip..]);
             newton.options = options;
-            let result = result
-                .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
-                .and_then(|(x, mut report)| {
-                    start_not_unloaded(&mut report);
-                    balanced(
-                        Solution {
-                            model: newton.system.model.clone(),
-                            x,
-                            report,
-                            start: Some(StartKind::IsotropicCompanion),
-                            predictor: None,
-                        },
-                        set,
-                    )
-                });
+            let result = checked(
+                &mut newton,
+                result,
+                StartKind::IsotropicCompanion,
+                false,
+                set,
+            );
             // Its error is not the one to report: the path that failed is
             // the scene's own (or its companion's, recorded above).
             let name = StartKind::IsotropicCompanion.name().into();
@@ -589,21 +554,7 @@ fn own_path(
         newton.system.hold_distributed_loads = true;
         let result = newton.solve(&x1);
         newton.system.hold_distributed_loads = false;
-        let result = result
-            .and_then(|(x, r)| check_free_mode(&mut newton, x, r))
-            .and_then(|(x, mut report)| {
-                start_not_unloaded(&mut report);
-                balanced(
-                    Solution {
-                        model: newton.system.model.clone(),
-                        x,
-                        report,
-                        start: Some(StartKind::Homotopy),
-                        predictor: None,
-                    },
-                    set,
-                )
-            });
+        let result = checked(&mut newton, result, StartKind::Homotopy, false, set);
         run.note(
             name.into(),
             newton.iterations_done(),
@@ -674,6 +625,33 @@ pub fn solve_from(
 /// (a caller's state, the homotopy's cantilever) counts from a state whose
 /// stability is not known: the count's verdict is replaced, unless it is
 /// already undetermined for another reason.
+/// A start's result checked as every start's is ([`check_free_mode`],
+/// [`balanced`]), named by `kind`; a path that did not begin at the unloaded
+/// rod (`unloaded` false) cannot vouch for its stability
+/// ([`start_not_unloaded`]).
+fn checked(
+    newton: &mut Newton<'_, '_>,
+    result: Result<(Vec<f64>, SolveReport), SolveError>,
+    kind: StartKind,
+    unloaded: bool,
+    set: &dyn KernelSet,
+) -> Result<Solution, SolveError> {
+    let (x, mut report) = result.and_then(|(x, r)| check_free_mode(newton, x, r))?;
+    if !unloaded {
+        start_not_unloaded(&mut report);
+    }
+    balanced(
+        Solution {
+            model: newton.system.model.clone(),
+            x,
+            report,
+            start: Some(kind),
+            predictor: None,
+        },
+        set,
+    )
+}
+
 fn start_not_unloaded(report: &mut SolveReport) {
     use crate::newton::{Stability, Undetermined};
     if !matches!(report.stability, Stability::Undetermined(_)) {
