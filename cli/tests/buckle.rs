@@ -204,10 +204,8 @@ fn lateral_torsional_buckling_of_a_narrow_strip() {
     std::fs::remove_dir_all(&d).ok();
 }
 
-/// The pinned-pinned column needs an isotropic section here (A = B = 100
-/// N m²): with A != B the unloaded problem leaves the rotation about the
-/// chord free and the path is refused at load fraction 0 (a singular
-/// Jacobian). Both bending modes buckle together, a repeated eigenvalue, at
+/// The pinned-pinned column with an isotropic section (A = B = 100 N m²),
+/// whose roll gauge leaves no free spin. Both bending modes buckle together, a repeated eigenvalue, at
 /// `pi² A / L²`: 1.6e-6 relative on 1024 elements.
 #[test]
 fn the_isotropic_pinned_pinned_column() {
@@ -299,6 +297,86 @@ fn plots_of_the_modes_and_a_plots_path_that_is_a_file() {
     assert_eq!(
         std::fs::read_to_string(&not_a_dir).unwrap(),
         "a regular file"
+    );
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The pinned-pinned column with A != B: the unloaded problem leaves the
+/// spin of the whole rod about the line through its pins free (PL is free
+/// only along that line), and the solve says so by name. With the rotation
+/// about the axis locked at P0 (`rz = { rotation = 0 }`, the column test's
+/// anti-rotation), the weaker plane buckles at `pi² A / L²` and the stiffer
+/// (B = 2 A) at twice that: 1.6e-6 relative on 1024 elements.
+#[test]
+fn the_pinned_pinned_column_with_a_locked_twist() {
+    let d = dir("pinned-anisotropic");
+    let free = column("pinned", "pinned");
+    let file = d.join("free.toml");
+    std::fs::write(&file, &free).unwrap();
+    let out = support::spanrod(&[&"buckle", &file]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("free mode, rigid rotation about the chord"),
+        "{stderr}"
+    );
+    let locked = free.replacen("roll = 0.0\n", "roll = 0.0\nrz = { rotation = 0.0 }\n", 1);
+    let (stdout, doc) = buckle(&d, &locked);
+    let loads = doc["critical_loads"].as_array().unwrap();
+    let exact = PI * PI * A / (L * L);
+    for (c, exact) in loads.iter().zip([exact, 2.0 * exact]) {
+        let m = c["multiplier"].as_f64().unwrap();
+        eprintln!(
+            "pinned-pinned, A != B: {m} against {exact}: {:e}",
+            (m - exact).abs() / exact
+        );
+        assert_eq!(c["kind"], "simple_bifurcation", "{stdout}");
+        assert!(
+            (m - exact).abs() < 2e-6 * exact,
+            "{m} against {exact}\n{stdout}"
+        );
+    }
+    assert!(loads.len() >= 2, "{stdout}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// Greenhill's shaft: clamped at P0; at PL held against lateral motion and
+/// tilt, free to slide along the axis and loaded by a torque T about it
+/// (its rotation held about two axes, so the torque does work through one
+/// angle and has a potential). With A = B the straight shaft buckles at
+/// `T L / A = 2 x`, `x = 4.4934094579` the root of `tan x = x`
+/// (8.98681892, "2.8606 pi"), whatever C; here C = 80 N m², so the twist at
+/// buckling is 11.2 rad, almost two turns. A repeated eigenvalue (the
+/// helical mode may turn about the axis): 2.9e-7 relative on 2048 midpoint
+/// elements.
+#[test]
+fn greenhills_twisted_shaft() {
+    let d = dir("greenhill");
+    let scene = column("clamped", "clamped")
+        .replace("elements = 1024", "elements = 2048")
+        .replace("bending_stiffness_2 = 200.0", "bending_stiffness_2 = 100.0")
+        .replace(
+            "z = { force = -1.0 }",
+            "z = { force = 0.0 }\nrz = { moment = 1.0 }",
+        );
+    let file = d.join("scene.toml");
+    std::fs::write(&file, scene).unwrap();
+    let json = d.join("buckle.json");
+    let stdout = support::spanrod_ok(&[
+        &"buckle", &file, &"--json", &json, &"--up-to", &"150", &"--modes", &"0",
+    ]);
+    let doc: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let first = &doc["critical_loads"][0];
+    let exact = 2.0 * 4.493_409_457_909_064 * A / L;
+    let m = first["multiplier"].as_f64().unwrap();
+    eprintln!(
+        "Greenhill: {m} against {exact}: {:e}",
+        (m - exact).abs() / exact
+    );
+    assert_eq!(first["kind"], "repeated_eigenvalue", "{stdout}");
+    assert!(
+        (m - exact).abs() < 1e-6 * exact,
+        "{m} against {exact}\n{stdout}"
     );
     std::fs::remove_dir_all(&d).ok();
 }

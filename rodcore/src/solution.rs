@@ -685,18 +685,10 @@ fn check_free_mode(
     let Some(mode) = model.free_mode() else {
         return Ok((x, report));
     };
-    let (Some(a), Some(b)) = (
-        model.ends.p0.prescribed_position(),
-        model.ends.pl.prescribed_position(),
-    ) else {
+    let Some((a, chord)) = model.spin_axis() else {
         return Ok((x, report));
     };
-    let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-    let c = (chord[0] * chord[0] + chord[1] * chord[1] + chord[2] * chord[2]).sqrt();
-    if c == 0.0 {
-        return Ok((x, report));
-    }
-    let g = quat::axis_angle(chord.map(|v| v / c), 1e-2);
+    let g = quat::axis_angle(chord, 1e-2);
     let layout = model.layout;
     let mut moved = x.clone();
     for i in 0..layout.nodes() {
@@ -727,6 +719,13 @@ fn check_free_mode(
             .fold(0.0f64, f64::max)
     };
     let moved_by = shift(&moved);
+    // A shape on the spin's axis (a straight rod between its pins) is not
+    // moved by the spin beyond rounding: what it turns is the material roll
+    // alone, which the gauge row or a restraint holds (else the solve would
+    // have met a singular Jacobian).
+    if moved_by <= 1e-12 * model.rod().length() {
+        return Ok((x, report));
+    }
     // The moved state may already be an equilibrium (the residual is invariant
     // when no gauge row pins the roll): then the mode is free.
     let mut res = vec![0.0; x.len()];

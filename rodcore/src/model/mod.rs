@@ -378,17 +378,61 @@ impl Model {
         self.contact.get(e).copied().unwrap_or(false)
     }
 
+    /// The line a rigid spin of the whole rod could turn about, as a point on
+    /// it and its unit direction: the line through both ends when each end is
+    /// held on it. An end is held on the line when every translation it is
+    /// free in (a load or a spring) is along the line; the held components
+    /// place it, the free ones are taken at its reference position. `None`
+    /// when an end can move off the line, or the ends coincide.
+    pub fn spin_axis(&self) -> Option<([f64; 3], [f64; 3])> {
+        let placed = |spec: &EndSpec| -> [f64; 3] {
+            let mut p = [0.0; 3];
+            for (k, a) in spec.axes.iter().enumerate() {
+                let v = match spec.conditions[k] {
+                    Condition::Displacement(v) => v,
+                    _ => (0..3).map(|i| spec.position[i] * a[i]).sum(),
+                };
+                (0..3).for_each(|i| p[i] += v * a[i]);
+            }
+            p
+        };
+        let (a, b) = (placed(&self.ends.p0), placed(&self.ends.pl));
+        let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let c = norm3(chord);
+        if !(c > 0.0) {
+            return None;
+        }
+        let along = chord.map(|v| v / c);
+        let held_on_line = |spec: &EndSpec| {
+            (0..3).all(|k| {
+                matches!(spec.conditions[k], Condition::Displacement(_)) || {
+                    let a = spec.axes[k];
+                    let d = a[0] * along[0] + a[1] * along[1] + a[2] * along[2];
+                    (norm3(a).powi(2) - d * d).max(0.0).sqrt() <= 1e-12 * norm3(a)
+                }
+            })
+        };
+        (held_on_line(&self.ends.p0) && held_on_line(&self.ends.pl)).then_some((a, along))
+    }
+
     /// A rigid motion no condition or load restrains, if the end conditions and
-    /// effects leave one: with x, y, z displacements and only loads in the
-    /// rotation directions at both ends (pinned-pinned), the spin about the chord
-    /// is free unless a distributed or point load acts across the chord (a heavy
+    /// effects leave one: with both ends held on the line through them
+    /// ([`Model::spin_axis`]: pinned-pinned, or a roller along that line) and
+    /// only loads in the rotation directions at both ends, the spin about the
+    /// line is free unless a distributed or point load acts across it (a heavy
     /// cable hangs) or an end moment acts (coordination then decides).
     pub fn free_mode(&self) -> Option<&'static str> {
-        let (Some(a), Some(b)) = (
-            self.ends.p0.prescribed_position(),
-            self.ends.pl.prescribed_position(),
-        ) else {
-            return None;
+        let chord = match self.spin_axis() {
+            Some((_, along)) => Some(along),
+            // Both ends held at one point (a closed ring): every axis
+            // through it is a spin axis.
+            None => match (
+                self.ends.p0.prescribed_position(),
+                self.ends.pl.prescribed_position(),
+            ) {
+                (Some(a), Some(b)) if a == b => None,
+                _ => return None,
+            },
         };
         let loads_only = |spec: &EndSpec| {
             spec.conditions[3..]
@@ -403,13 +447,11 @@ impl Model {
                 .iter()
                 .any(|c| matches!(c, Condition::Load { value, .. } if *value != 0.0))
         });
-        let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-        let c = norm3(chord);
         let across = |v: &[f64; 3]| {
-            if c == 0.0 {
+            let Some(chord) = chord else {
                 return norm3(*v) > 0.0;
-            }
-            let d = (v[0] * chord[0] + v[1] * chord[1] + v[2] * chord[2]) / c;
+            };
+            let d = v[0] * chord[0] + v[1] * chord[1] + v[2] * chord[2];
             let perp = (norm3(*v).powi(2) - d * d).max(0.0).sqrt();
             perp > 1e-12 * norm3(*v)
         };
@@ -423,7 +465,9 @@ impl Model {
     /// and Morison loads depend on the state in a way no potential gives; a
     /// moment of fixed axes (at an end, per length or at a node) is not
     /// conservative for finite rotations in 3D, and neither is a rotational
-    /// spring acting on a rotation-vector component. Where one acts, the
+    /// spring acting on a rotation-vector component, except at an end whose
+    /// rotation is held about two axes (it turns about one axis, and the
+    /// work of a moment there depends on that angle alone). Where one acts, the
     /// count of crossings along the load path does not tell stability
     /// (`docs/solver.md`, "Stability").
     pub fn non_conservative(&self) -> Option<&'static str> {
@@ -445,7 +489,20 @@ impl Model {
             }
         }
         for spec in [&self.ends.p0, &self.ends.pl] {
+            // An end whose rotation is held about two axes turns about one
+            // axis only: the end's attitude is a function of one angle θ, so
+            // the work of any moment or rotational spring there (dead or
+            // follower, since neither depends on the position) is a
+            // one-form in θ alone, exact. Greenhill's shaft is such an end.
+            let one_angle = spec.conditions[3..]
+                .iter()
+                .filter(|c| !matches!(c, Condition::Displacement(_)))
+                .count()
+                <= 1;
             for (d, c) in spec.conditions.iter().enumerate() {
+                if d >= 3 && one_angle {
+                    continue;
+                }
                 match c {
                     Condition::Load {
                         value,
