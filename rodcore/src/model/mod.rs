@@ -399,7 +399,7 @@ impl Model {
         let (a, b) = (placed(&self.ends.p0), placed(&self.ends.pl));
         let chord = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let c = norm3(chord);
-        if !(c > 0.0) {
+        if c.is_nan() || c <= 0.0 {
             return None;
         }
         let along = chord.map(|v| v / c);
