@@ -47,15 +47,9 @@ fn all_729_combinations() {
         "strategy starts that did not converge:\n{}",
         not_converged.join("\n")
     );
-    // The goal is 729 of 729 for both. Measured on this commit: every perturbed
-    // start converges, 728 return (`p0[x y ry rz] pl[x z rx ry]` converges to an
-    // equilibrium 0.14 m away; with the average closure it did so from 2 of 12
-    // seeds of the noise, not re-measured since); 728 strategy
-    // starts converge (520 before pseudo-arclength continuation, the
-    // boundary-condition homotopy and the Hermite start; 715 before steps were
-    // shortened across critical points; 719 before prescribed rotations were
-    // measured from a moving reference; 729 with the element's average closure
-    // `qbar . Qbar = 0`, before `q . Q = 0` at every node).
+    // The goal is 729 of 729 for both: every perturbed start converges, and
+    // 728 return (the one that converges elsewhere is explained below); 728
+    // strategy starts converge.
     //
     // The one that does not, `p0[x z rx] pl[x y z ry rz]`, is known and
     // measured (docs/solver.md, "Paths that do not reach full load"): from
@@ -70,11 +64,30 @@ fn all_729_combinations() {
         perturbed.iter().all(|r| r.converged),
         "a perturbed start failed to converge"
     );
+    // A perturbed start that converges elsewhere must be explained: the
+    // reference is unstable under that combination's conditions (past a
+    // located crossing on the strategy start's path) and the state found has
+    // the other sign of det J, another equilibrium across that crossing
+    // (`bcs::explain`). Measured: one, `p0[x y ry rz] pl[x z rx ry]`, 0.144 m
+    // away, its reference unstable (1) past a simple bifurcation at load
+    // fraction 0.154906; 11 other seeds of its noise return.
+    for r in perturbed.iter().filter(|r| r.explanation.is_some()) {
+        println!(
+            "{}: {}",
+            r.combination.label(),
+            r.explanation.as_deref().unwrap()
+        );
+    }
+    let unexplained: Vec<String> = perturbed
+        .iter()
+        .filter(|r| !r.returned && r.explanation.is_none())
+        .map(|r| format!("{} (distance {:e})", r.combination.label(), r.distance))
+        .collect();
     assert!(
-        not_returned.len() <= 1,
-        "{} perturbed starts did not return:\n{}",
-        not_returned.len(),
-        not_returned.join("\n")
+        unexplained.is_empty(),
+        "{} perturbed starts did not return, unexplained:\n{}",
+        unexplained.len(),
+        unexplained.join("\n")
     );
     let known = ["p0[x z rx] pl[x y z ry rz]"];
     let unexpected: Vec<&String> = not_converged

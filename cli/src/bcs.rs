@@ -9,7 +9,7 @@ use rodcore::ends::{Combination, Condition, EndConditions, EndSpec, LoadFrame};
 use rodcore::kernel::KernelSet;
 use rodcore::layout::NODE_UNKNOWNS;
 use rodcore::model::Model;
-use rodcore::newton::{Newton, Options, Strategy};
+use rodcore::newton::{Newton, Options, Stability, Strategy};
 use rodcore::rod::{Rod, Section};
 use rodcore::values::EndValues;
 
@@ -26,6 +26,18 @@ pub struct Record {
     /// Largest nodal distance to the reference (m).
     pub distance: f64,
     pub error: Option<String>,
+    /// The sign of `det J` at the converged state (a perturbed start's, from
+    /// the factorisation at its answer); `None` when it did not converge.
+    pub det_sign: Option<f64>,
+    /// The answer's stability (`stable`, `unstable` with directions, or
+    /// `undetermined`) and the located crossings of its load path, in load
+    /// fraction with their kind (a strategy start's; a perturbed start's has
+    /// no path).
+    pub stability: Option<String>,
+    pub crossings: Vec<(f64, &'static str)>,
+    /// Why a perturbed start that converged elsewhere did so, when the check
+    /// can tell ([`explain`]).
+    pub explanation: Option<String>,
 }
 
 /// The generic configuration: its model, solution and end values.
@@ -161,14 +173,28 @@ pub fn solve_one(
         Ok(sol) => {
             let d = distance(&sol.model, &sol.x, &r.x);
             let length = sol.model.rod().length();
+            let report = &sol.report;
+            let stability = match report.stability {
+                Stability::Unstable { directions } => format!("unstable ({directions})"),
+                ref s => s.name().to_string(),
+            };
             Record {
                 combination: *comb,
                 start,
                 converged: true,
                 returned: d < 1e-8 * length,
-                iterations: sol.report.iterations.len(),
+                iterations: report.iterations.len(),
                 distance: d,
                 error: None,
+                det_sign: Some(report.det_sign),
+                stability: Some(stability),
+                crossings: report
+                    .sign_changes
+                    .iter()
+                    .filter(|c| c.located)
+                    .map(|c| (0.5 * (c.from_lambda + c.to_lambda), c.kind.name()))
+                    .collect(),
+                explanation: None,
             }
         }
         Err(e) => Record {
@@ -179,6 +205,10 @@ pub fn solve_one(
             iterations: e.report().map(|r| r.iterations.len()).unwrap_or(0),
             distance: f64::NAN,
             error: Some(e.to_string()),
+            det_sign: None,
+            stability: None,
+            crossings: Vec::new(),
+            explanation: None,
         },
     }
 }
@@ -188,10 +218,52 @@ pub fn check(set: &dyn KernelSet, elements: usize) -> Result<(Reference, Vec<Rec
     let r = reference(set, elements)?;
     let mut out = Vec::with_capacity(2 * 729);
     for (i, comb) in Combination::all().enumerate() {
-        out.push(solve_one(set, &r, &comb, true, 1000 + i as u64));
-        out.push(solve_one(set, &r, &comb, false, 0));
+        let mut perturbed = solve_one(set, &r, &comb, true, 1000 + i as u64);
+        let strategy = solve_one(set, &r, &comb, false, 0);
+        if perturbed.converged && !perturbed.returned {
+            perturbed.explanation = explain(set, &r, &comb, &perturbed, &strategy);
+        }
+        out.push(perturbed);
+        out.push(strategy);
     }
     Ok((r, out))
+}
+
+/// Why a perturbed start converged to an equilibrium other than the
+/// reference, when the check can tell: the reference is unstable under the
+/// combination's conditions (its strategy start returns to it and counts an
+/// unstable direction past a located crossing), and the state the perturbed
+/// start found has the other sign of `det J`, so an odd number of real
+/// eigenvalues separates the two: another equilibrium across that crossing,
+/// not a failure to converge. `None` when these do not all hold.
+pub fn explain(
+    set: &dyn KernelSet,
+    r: &Reference,
+    comb: &Combination,
+    perturbed: &Record,
+    strategy: &Record,
+) -> Option<String> {
+    let unstable = strategy.stability.as_deref()?.starts_with("unstable");
+    let (lambda, kind) = *strategy.crossings.first()?;
+    if !(strategy.returned && unstable) {
+        return None;
+    }
+    // The reference's own sign, from a factorisation at it with the
+    // combination's conditions (as the perturbed start's was taken).
+    let (rod, effects, _, _) = setup(r.model.layout().elements);
+    let model = Model::new(rod, conditions(r, comb), effects).ok()?;
+    let direct = Options::default().with_strategy(Strategy::Direct);
+    let at = rodcore::solution::solve_from(model, set, direct, &r.x).ok()?;
+    let opposite = perturbed.det_sign? * at.report.det_sign < 0.0;
+    opposite.then(|| {
+        format!(
+            "converged to another equilibrium {:.3} m away, det J of the other sign: \
+             the reference is {} under these conditions, past a {kind} at load \
+             fraction {lambda:.6} on the strategy start's path",
+            perturbed.distance,
+            strategy.stability.as_deref().unwrap_or("unstable"),
+        )
+    })
 }
 
 /// The degree-of-freedom count of an assembled system, shown rather than

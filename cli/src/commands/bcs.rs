@@ -145,6 +145,7 @@ pub fn run(args: &Args) -> ExitCode {
                 r.combination.label(),
                 r.error
                     .as_deref()
+                    .or(r.explanation.as_deref())
                     .unwrap_or("converged to a different equilibrium")
             );
         }
