@@ -210,3 +210,37 @@ fn the_count_of_each_kind() {
         None
     );
 }
+
+/// Without the stability bookkeeping (`Options::with_stability_tracking(false)`,
+/// the benchmarks' switch) the answer says so as data: the column past its
+/// critical load, kept to the followed branch, is `Unstable` with the count
+/// and `Undetermined(NotTracked)` without it, never a silent `Stable`; with
+/// the switch on (the default) the answer is the default's, bit for bit.
+#[test]
+fn without_the_bookkeeping_the_stability_is_not_tracked() {
+    let model = column(1.5 * critical(), &[], vec![]);
+    let followed = Options::default().with_branch(Branch::Followed);
+    assert!(followed.stability_tracking());
+    let on = rodcore::solution::solve(model.clone(), &Generated, followed).unwrap();
+    let explicit = followed.with_stability_tracking(true);
+    let again = rodcore::solution::solve(model.clone(), &Generated, explicit).unwrap();
+    assert_eq!(again.x, on.x);
+    assert_eq!(again.report.stability, Stability::Unstable { directions: 1 });
+    let off = followed.with_stability_tracking(false);
+    let sol = rodcore::solution::solve(model.clone(), &Generated, off).unwrap();
+    let r = &sol.report;
+    assert_eq!(
+        r.stability,
+        Stability::Undetermined(Undetermined::NotTracked),
+        "{r:?}"
+    );
+    assert_eq!(r.stability.unstable_directions(), None);
+    assert!(r.sign_changes.is_empty(), "{:?}", r.sign_changes);
+    // The same answer without a load path says the same.
+    let direct = off.with_strategy(Strategy::Direct);
+    let d = rodcore::solution::solve_from(model, &Generated, direct, &sol.x).unwrap();
+    assert_eq!(
+        d.report.stability,
+        Stability::Undetermined(Undetermined::NotTracked)
+    );
+}

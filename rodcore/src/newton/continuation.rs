@@ -128,7 +128,8 @@ impl Newton<'_, '_> {
         // crossing, and for two crossings of `det J` not to fall in one step,
         // where its sign would not change (a column with B = 2 A at 4 P_cr
         // passes both planes' critical loads, at load fractions 1/4 and 1/2).
-        let follow = self.system.model.non_conservative().is_none();
+        let tracking = self.tracking();
+        let follow = tracking && self.system.model.non_conservative().is_none();
         let cap = self.options.max_step.min(FOLLOWED_MAX_STEP);
         let mut capped = false;
         let mut dl = self.options.initial_step;
@@ -201,7 +202,7 @@ impl Newton<'_, '_> {
                     }
                     let mut guess = std::mem::take(&mut self.guess);
                     let mut result = self.newton(&mut guess, target, report);
-                    if !have_prev && result.is_ok() {
+                    if !have_prev && tracking && result.is_ok() {
                         // Without a secant the start of the step is the last
                         // point, whose internal forces are those of the last
                         // load: Newton can converge in one step from it, and
@@ -213,7 +214,7 @@ impl Newton<'_, '_> {
                     }
                     self.guess = guess;
                     let result = match result {
-                        Ok(_) if have_prev && self.turned_in_state(x) => {
+                        Ok(_) if have_prev && tracking && self.turned_in_state(x) => {
                             // Rejected as a failed step: shorter, or into
                             // arclength continuation, which follows a knee
                             // that natural steps cut across.
@@ -237,7 +238,7 @@ impl Newton<'_, '_> {
                     match result {
                         Ok(s) => {
                             let crossed = self.eigen_crossed();
-                            let crossing = crossing(sign, s, crossed);
+                            let crossing = self.crossing_seen(sign, s, crossed);
                             if crossing.is_some() && target - lambda > self.options.crossing_step {
                                 // Retry shorter: see `Options::crossing_step`.
                                 report.rejected_steps += 1;
@@ -392,10 +393,10 @@ impl Newton<'_, '_> {
                             match result {
                                 Ok(s1) => {
                                     let crossed = self.eigen_crossed();
-                                    let seen = if s != sign {
+                                    let seen = if s != sign && self.tracking() {
                                         Some(Crossing::Determinant)
                                     } else {
-                                        crossing(sign, s1, crossed)
+                                        self.crossing_seen(sign, s1, crossed)
                                     };
                                     if let Some(crossing) = seen {
                                         report.sign_changes.push(SignChange {
@@ -423,7 +424,11 @@ impl Newton<'_, '_> {
                                 }
                             }
                         }
-                        Ok(_) if self.turned_in_state(x) && 0.5 * step >= self.options.min_step => {
+                        Ok(_)
+                            if tracking
+                                && self.turned_in_state(x)
+                                && 0.5 * step >= self.options.min_step =>
+                        {
                             // As for natural steps: a corrector that lands
                             // behind where the path was heading has crossed
                             // to a neighbouring branch (across an imperfect
@@ -437,7 +442,7 @@ impl Newton<'_, '_> {
                             // The step's own iterations, before any refinement.
                             let iterations = report.iterations.len() - before;
                             let crossed = self.eigen_crossed();
-                            let seen = crossing(sign, s, crossed);
+                            let seen = self.crossing_seen(sign, s, crossed);
                             if seen.is_some()
                                 && (l_new - lambda).abs() > self.options.crossing_step
                                 && 0.5 * step >= self.options.min_step

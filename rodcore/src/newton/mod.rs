@@ -508,11 +508,31 @@ impl<'s, 'k> Newton<'s, 'k> {
         self.options.path_tolerance.max(self.options.tolerance)
     }
 
+    /// Whether the load path counts the answer's stability
+    /// ([`Options::with_stability_tracking`]).
+    fn tracking(&self) -> bool {
+        self.options.stability_tracking
+    }
+
+    /// The crossing seen between the last accepted point (sign `sign`) and
+    /// the one just computed ([`crossing`]); none when the stability is not
+    /// tracked.
+    fn crossing_seen(&self, sign: f64, sign_now: f64, eigen_crossed: bool) -> Option<Crossing> {
+        if self.tracking() {
+            crossing(sign, sign_now, eigen_crossed)
+        } else {
+            None
+        }
+    }
+
     /// Whether eigenvalues of `J` passed through zero between the last accepted
     /// point and the one whose factors `linear` holds (`spectrum`); `false`
-    /// when they are not followed (no section with `A = B`) or the iteration
-    /// failed.
+    /// when they are not followed (no section with `A = B`, or the stability
+    /// not tracked) or the iteration failed.
     fn eigen_crossed(&mut self) -> bool {
+        if !self.tracking() {
+            return false;
+        }
         let linear = &mut self.linear;
         let Some(spectrum) = self.spectrum.as_mut() else {
             return false;
@@ -532,6 +552,9 @@ impl<'s, 'k> Newton<'s, 'k> {
 
     /// The point just computed is accepted on the path.
     fn commit_spectrum(&mut self) {
+        if !self.tracking() {
+            return;
+        }
         if let Some(s) = self.spectrum.as_mut() {
             s.commit();
             self.committed_near = self.last_near;
@@ -553,7 +576,11 @@ impl<'s, 'k> Newton<'s, 'k> {
                     Err(f) => return Err(fail(f, 1.0, report, &self.linear)),
                 }
                 report.path.push(1.0);
-                report.stability = Stability::Undetermined(Undetermined::NoLoadPath);
+                report.stability = if self.tracking() {
+                    Stability::Undetermined(Undetermined::NoLoadPath)
+                } else {
+                    Stability::Undetermined(Undetermined::NotTracked)
+                };
             }
             Strategy::LoadPath => {
                 let mut result = self.load_path(&mut x, &mut report);
@@ -582,7 +609,11 @@ impl<'s, 'k> Newton<'s, 'k> {
                     Ok(s) => report.det_sign = s,
                     Err((f, lambda)) => return Err(fail(f, lambda, report, &self.linear)),
                 }
-                report.stability = self.path_stability(&report);
+                report.stability = if self.tracking() {
+                    self.path_stability(&report)
+                } else {
+                    Stability::Undetermined(Undetermined::NotTracked)
+                };
             }
         }
         self.converged(x, report, t0)

@@ -119,6 +119,9 @@ pub struct Options {
     pub(crate) threads: usize,
     /// Which branch a bifurcation leads the path onto ([`Branch`]).
     pub(crate) branch: Branch,
+    /// Whether the load path counts the answer's stability
+    /// ([`Options::with_stability_tracking`]).
+    pub(crate) stability_tracking: bool,
 }
 
 impl Default for Options {
@@ -138,6 +141,7 @@ impl Default for Options {
             elimination: Elimination::Auto,
             threads: 1,
             branch: Branch::Stable,
+            stability_tracking: true,
         }
     }
 }
@@ -178,6 +182,28 @@ impl Options {
     /// Sets [`Options::branch`].
     pub fn with_branch(mut self, branch: Branch) -> Self {
         self.branch = branch;
+        self
+    }
+
+    /// Whether the load path counts the answer's stability (the default).
+    pub fn stability_tracking(&self) -> bool {
+        self.stability_tracking
+    }
+
+    /// Sets [`Options::stability_tracking`]. For benchmarks (`spanrod bench`
+    /// times a solve with and without it): off, the path does none of the
+    /// stability bookkeeping of `docs/solver.md` ("Critical points on the
+    /// path", "Stability") — no comparison of the signs of `det J`, no
+    /// eigenvalue follower, no refinement of crossings and no branch
+    /// switch, no branch-jump test, no cap on steps onto a compressed
+    /// state, no extra factorisation for the sign after the path's first
+    /// step — and the answer's stability is then
+    /// `Undetermined(NotTracked)` ("not tracked"), never `Stable`. The
+    /// factorisation still yields the sign of `det J` (it is part of the
+    /// elimination: a negation per row swap and per negative pivot), so
+    /// `SolveReport::det_sign` is still set.
+    pub fn with_stability_tracking(mut self, on: bool) -> Self {
+        self.stability_tracking = on;
         self
     }
 

@@ -239,6 +239,10 @@ pub enum Undetermined {
     /// eigenvalue, where the neutral rotation of the buckled shape leaves
     /// the sign of `det J` to rounding: it may be that rounding.
     NeutralBranch,
+    /// The solve ran without the stability bookkeeping
+    /// ([`Options::with_stability_tracking`](super::Options::with_stability_tracking)
+    /// off, for benchmarks): no crossing was looked for.
+    NotTracked,
 }
 
 impl Stability {
@@ -298,6 +302,10 @@ impl std::fmt::Display for Undetermined {
             Undetermined::SignChangedInChain => write!(
                 f,
                 "the sign of det J changed since the chain's previous point"
+            ),
+            Undetermined::NotTracked => write!(
+                f,
+                "not tracked: the solve ran without the stability bookkeeping (a benchmark setting)"
             ),
             Undetermined::NeutralBranch => write!(
                 f,
