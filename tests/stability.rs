@@ -225,7 +225,10 @@ fn without_the_bookkeeping_the_stability_is_not_tracked() {
     let explicit = followed.with_stability_tracking(true);
     let again = rodcore::solution::solve(model.clone(), &Generated, explicit).unwrap();
     assert_eq!(again.x, on.x);
-    assert_eq!(again.report.stability, Stability::Unstable { directions: 1 });
+    assert_eq!(
+        again.report.stability,
+        Stability::Unstable { directions: 1 }
+    );
     let off = followed.with_stability_tracking(false);
     let sol = rodcore::solution::solve(model.clone(), &Generated, off).unwrap();
     let r = &sol.report;

@@ -4,6 +4,7 @@
 
 pub mod cantilever;
 pub mod scenes;
+pub mod stability;
 pub mod timing;
 
 use rodcore::assembly::System;
@@ -180,6 +181,10 @@ pub struct Report {
     /// end: figures from a part whose `relative` is well below 1 were taken
     /// in a slow phase of the machine.
     pub machine_probe: Vec<MachineProbe>,
+    /// What the stability count costs: the bookkeeping per Newton
+    /// iteration, and a critical-load computation against one solve
+    /// (`stability::run`).
+    pub stability: stability::StabilityCost,
     pub seconds: f64,
 }
 
@@ -311,7 +316,7 @@ impl Probes {
 }
 
 /// Progress lines go to stderr so that `--json -` style use keeps stdout clean.
-fn note(msg: &str) {
+pub(crate) fn note(msg: &str) {
     eprintln!("bench: {msg}");
 }
 
@@ -570,6 +575,9 @@ pub fn run(quick: bool) -> Result<Report, String> {
             )),
         }
     }
+    probes.probe("stability");
+    let stability = stability::run(quick)?;
+
     let cantilever = cantilever_by_scheme
         .get(Scheme::Midpoint.name())
         .cloned()
@@ -608,6 +616,7 @@ pub fn run(quick: bool) -> Result<Report, String> {
         cantilever_by_scheme,
         cantilever_by_scheme_direct,
         machine_probe: probes.finish(),
+        stability,
         seconds: t_all.elapsed().as_secs_f64(),
     })
 }

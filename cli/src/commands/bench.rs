@@ -1,5 +1,6 @@
 //! `spanrod bench`: kernels, Newton iterations and sweeps timed in one process.
 
+use spanrod_cli::bench::stability::StabilityCost;
 use spanrod_cli::bench::{self, Report};
 use std::io::Write;
 use std::path::PathBuf;
@@ -13,6 +14,85 @@ pub struct Args {
     /// Also write the report as JSON to this file.
     #[arg(long, value_name = "FILE")]
     json: Option<PathBuf>,
+    /// Only one part of the run (its lines, and its object as the JSON).
+    #[arg(long, value_enum, value_name = "PART")]
+    only: Option<Part>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Part {
+    /// What the stability count costs: the bookkeeping per Newton
+    /// iteration, and `spanrod buckle` against one `solve`.
+    Stability,
+}
+
+fn print_stability(s: &StabilityCost) {
+    outln!(
+        "stability bookkeeping (docs/solver.md, \"Stability\"): the same Newton::solve with and without it (Options::with_stability_tracking(false)), alternating, median s; per iteration = solve s / Newton iterations; ratio = with / without:"
+    );
+    outln!(
+        "  {:<22} {:>6} {:>5} {:>11} {:>6} {:>11} {:>6} {:>9} {:>9} {:>9} {:>11} {:>11} {:>11} {:>9}",
+        "scene",
+        "n",
+        "pair",
+        "with s/it",
+        "its",
+        "without",
+        "its",
+        "ratio/it",
+        "cpu",
+        "ratio",
+        "follower s",
+        "of it solves",
+        "iteration s",
+        "dr m"
+    );
+    for b in &s.bookkeeping {
+        outln!(
+            "  {:<22} {:>6} {:>5} {:>11.3e} {:>6} {:>11.3e} {:>6} {:>9.3} {:>9} {:>9.3} {:>11} {:>11} {:>11.3e} {:>9.1e}",
+            b.scene,
+            b.elements,
+            if b.follower { "yes" } else { "no" },
+            b.tracked.seconds_per_iteration,
+            b.tracked.iterations,
+            b.untracked.seconds_per_iteration,
+            b.untracked.iterations,
+            b.ratio_per_iteration,
+            b.ratio_per_iteration_cpu
+                .map(|r| format!("{r:.3}"))
+                .unwrap_or_else(|| "-".into()),
+            b.ratio_per_solve,
+            b.follower_seconds_per_point
+                .map(|f| format!("{f:.3e}"))
+                .unwrap_or_else(|| "-".into()),
+            b.follower_solve_seconds_per_point
+                .map(|f| format!("{f:.3e}"))
+                .unwrap_or_else(|| "-".into()),
+            b.newton_iteration_seconds,
+            b.position_difference
+        );
+    }
+    outln!(
+        "  (with, without: wall s per iteration, its: Newton iterations; cpu: ratio/it on the CPU; ratio: of the whole solves; pair: a section with A = B, the eigenvalue follower runs; CPU s: follower s: one call at the solution, two applications of J^-1 to six vectors; of it solves: its 12 triangular solves alone; iteration s: one Newton iteration there; dr: the largest difference of a node's position between the two answers)"
+    );
+    outln!(
+        "  worst ratio per iteration {:.3} (goal below 1.05)",
+        s.worst_ratio_per_iteration
+    );
+    let c = &s.critical_load;
+    outln!(
+        "critical loads, {} n = {}, up to {} times its loads, {} mode: buckle {:.3e} s ({} critical loads, {} path iterations), one solve {:.3e} s ({} iterations), buckle / solve {:.1}",
+        c.scene,
+        c.elements,
+        c.up_to,
+        c.modes,
+        c.buckle_seconds,
+        c.critical_loads,
+        c.buckle_path_iterations,
+        c.solve_seconds,
+        c.solve_iterations,
+        c.ratio
+    );
 }
 
 fn print(r: &Report) {
@@ -198,6 +278,7 @@ fn print(r: &Report) {
             _ => outln!("  tip error < 1e-6 m not reached on these meshes"),
         }
     }
+    print_stability(&r.stability);
     outln!(
         "machine probe (28-wide row update, median FMA/s, and relative to this run's fastest probe; below 1: a slower phase of the machine, not of the code):"
     );
@@ -235,6 +316,21 @@ pub fn run(args: &Args) -> ExitCode {
             let _ = std::fs::remove_file(path);
         }
     };
+    if let Some(Part::Stability) = args.only {
+        let s = match bench::stability::run(args.quick) {
+            Ok(s) => s,
+            Err(e) => {
+                errln!("spanrod bench: {e}");
+                discard(json);
+                return ExitCode::FAILURE;
+            }
+        };
+        print_stability(&s);
+        return match json {
+            Some((path, file)) => write_json(&s, path, file, discard),
+            None => ExitCode::SUCCESS,
+        };
+    }
     let report = match bench::run(args.quick) {
         Ok(r) => r,
         Err(e) => {
@@ -244,23 +340,35 @@ pub fn run(args: &Args) -> ExitCode {
         }
     };
     print(&report);
-    if let Some((path, mut file)) = json {
-        let text = match serde_json::to_string_pretty(&report) {
-            Ok(t) => t,
-            Err(e) => {
-                errln!("spanrod bench: cannot encode the report: {e}");
-                discard(Some((path, file)));
-                return ExitCode::FAILURE;
-            }
-        };
-        if let Err(e) = writeln!(file, "{text}") {
-            errln!(
-                "spanrod bench: --json {}: cannot write the file: {e}",
-                path.display()
-            );
+    match json {
+        Some((path, file)) => write_json(&report, path, file, discard),
+        None => ExitCode::SUCCESS,
+    }
+}
+
+/// Writes `report` as JSON into the created `file`; on failure the file is
+/// removed (`discard`).
+fn write_json<T: serde::Serialize>(
+    report: &T,
+    path: &PathBuf,
+    mut file: std::fs::File,
+    discard: impl Fn(Option<(&PathBuf, std::fs::File)>),
+) -> ExitCode {
+    let text = match serde_json::to_string_pretty(report) {
+        Ok(t) => t,
+        Err(e) => {
+            errln!("spanrod bench: cannot encode the report: {e}");
             discard(Some((path, file)));
             return ExitCode::FAILURE;
         }
+    };
+    if let Err(e) = writeln!(file, "{text}") {
+        errln!(
+            "spanrod bench: --json {}: cannot write the file: {e}",
+            path.display()
+        );
+        discard(Some((path, file)));
+        return ExitCode::FAILURE;
     }
     ExitCode::SUCCESS
 }
