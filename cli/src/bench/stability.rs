@@ -102,7 +102,8 @@ pub struct CriticalLoadCost {
 #[derive(Clone, Debug, Serialize)]
 pub struct StabilityCost {
     pub bookkeeping: Vec<Bookkeeping>,
-    /// The largest `ratio_per_iteration` over the scenes.
+    /// The largest ratio per iteration over the scenes: on the CPU
+    /// (`ratio_per_iteration_cpu`) where the OS says, else on the wall clock.
     pub worst_ratio_per_iteration: f64,
     pub critical_load: CriticalLoadCost,
 }
@@ -359,7 +360,7 @@ pub fn run(quick: bool) -> Result<StabilityCost, String> {
     Ok(StabilityCost {
         worst_ratio_per_iteration: bookkeeping_runs
             .iter()
-            .map(|b| b.ratio_per_iteration)
+            .map(|b| b.ratio_per_iteration_cpu.unwrap_or(b.ratio_per_iteration))
             .fold(f64::NAN, f64::max),
         bookkeeping: bookkeeping_runs,
         critical_load,

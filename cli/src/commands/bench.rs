@@ -76,7 +76,7 @@ fn print_stability(s: &StabilityCost) {
         "  (with, without: wall s per iteration, its: Newton iterations; cpu: ratio/it on the CPU; ratio: of the whole solves; pair: a section with A = B, the eigenvalue follower runs; CPU s: follower s: one call at the solution, two applications of J^-1 to six vectors; of it solves: its 12 triangular solves alone; iteration s: one Newton iteration there; dr: the largest difference of a node's position between the two answers)"
     );
     outln!(
-        "  worst ratio per iteration {:.3} (goal below 1.05)",
+        "  worst ratio per iteration {:.3} (on the CPU where the OS says; goal below 1.05)",
         s.worst_ratio_per_iteration
     );
     let c = &s.critical_load;
