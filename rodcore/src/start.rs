@@ -474,8 +474,7 @@ pub fn candidates(model: &Model) -> Vec<(Vec<f64>, StartKind)> {
             .iter()
             .any(|c| matches!(c, Condition::Displacement(_)))
     };
-    if kind != StartKind::Arc
-        && prescribes(&model.ends.p0.conditions)
+    if prescribes(&model.ends.p0.conditions)
         && prescribes(&model.ends.pl.conditions)
         && let Some(x) = hermite(model)
     {
