@@ -33,7 +33,8 @@ use crate::newton::linear::{LinearError, LinearSolver};
 use crate::quat;
 use crate::scheme::Scheme;
 
-/// The inertia of the rod per unit length, uniform along it.
+/// The inertia of one element per unit length (or of the whole rod, with
+/// [`RodInertia::uniform`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertia {
     /// Mass per length `ρA` (kg/m), the contents' included.
@@ -56,12 +57,8 @@ impl Inertia {
         }
     }
 
-    fn check(&self) -> Result<(), ModesError> {
-        let bad = |field: &'static str, value: f64| ModesError::Inertia {
-            field,
-            value,
-            rule: "must be finite and at least 0",
-        };
+    /// The first field that breaks its rule: `(field, value, rule)`.
+    fn broken(&self) -> Option<(&'static str, f64, &'static str)> {
         let fields = [
             ("mass_per_length", self.mass_per_length),
             ("added_mass_per_length", self.added_mass_per_length),
@@ -71,17 +68,84 @@ impl Inertia {
         ];
         for (field, value) in fields {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(bad(field, value));
+                return Some((field, value, "must be finite and at least 0"));
             }
         }
         if self.mass_per_length <= 0.0 {
-            return Err(ModesError::Inertia {
-                field: "mass_per_length",
-                value: self.mass_per_length,
-                rule: "must be positive",
-            });
+            return Some(("mass_per_length", self.mass_per_length, "must be positive"));
         }
-        Ok(())
+        None
+    }
+}
+
+/// The inertia along the rod: the same everywhere, or one [`Inertia`] for
+/// each element given to [`crate::rod::Rod::new`] (in that order; the
+/// joints between sections have no length and so no mass). Per element, a
+/// rod through the still water line carries added mass only on its wet
+/// part, and a pipe's contents only below their level.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RodInertia(Along);
+
+#[derive(Clone, Debug, PartialEq)]
+enum Along {
+    Uniform(Inertia),
+    PerElement(Vec<Inertia>),
+}
+
+impl RodInertia {
+    /// `inertia` on every element.
+    pub fn uniform(inertia: Inertia) -> RodInertia {
+        RodInertia(Along::Uniform(inertia))
+    }
+
+    /// One inertia per given element; checked against the model's elements
+    /// by [`modes`].
+    pub fn per_element(inertia: Vec<Inertia>) -> RodInertia {
+        RodInertia(Along::PerElement(inertia))
+    }
+
+    /// The inertia of given element `e` (`None` past the end of a
+    /// per-element list).
+    pub fn element(&self, e: usize) -> Option<Inertia> {
+        match &self.0 {
+            Along::Uniform(i) => Some(*i),
+            Along::PerElement(v) => v.get(e).copied(),
+        }
+    }
+
+    /// Every field within its rule, and one entry per given element.
+    fn check(&self, elements: usize) -> Result<(), ModesError> {
+        match &self.0 {
+            Along::Uniform(i) => match i.broken() {
+                Some((field, value, rule)) => Err(ModesError::Inertia { field, value, rule }),
+                None => Ok(()),
+            },
+            Along::PerElement(v) => {
+                if v.len() != elements {
+                    return Err(ModesError::Elements {
+                        got: v.len(),
+                        expected: elements,
+                    });
+                }
+                for (element, i) in v.iter().enumerate() {
+                    if let Some((field, value, rule)) = i.broken() {
+                        return Err(ModesError::ElementInertia {
+                            element,
+                            field,
+                            value,
+                            rule,
+                        });
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+impl From<Inertia> for RodInertia {
+    fn from(inertia: Inertia) -> RodInertia {
+        RodInertia::uniform(inertia)
     }
 }
 
@@ -96,6 +160,24 @@ pub enum ModesError {
         value: f64,
         /// The rule.
         rule: &'static str,
+    },
+    /// A field of one element's inertia breaks its rule.
+    ElementInertia {
+        /// The element (in the order given to the rod, from P0).
+        element: usize,
+        /// The field.
+        field: &'static str,
+        /// Its value (SI).
+        value: f64,
+        /// The rule.
+        rule: &'static str,
+    },
+    /// A per-element inertia whose length is not the rod's element count.
+    Elements {
+        /// The inertias given.
+        got: usize,
+        /// The rod's elements.
+        expected: usize,
     },
     /// The model's scheme has no mass matrix here (midpoint only).
     Scheme(Scheme),
@@ -123,6 +205,16 @@ impl fmt::Display for ModesError {
             ModesError::Inertia { field, value, rule } => {
                 write!(f, "modes: {field} = {value}: {rule}")
             }
+            ModesError::ElementInertia {
+                element,
+                field,
+                value,
+                rule,
+            } => write!(f, "modes: element {element}: {field} = {value}: {rule}"),
+            ModesError::Elements { got, expected } => write!(
+                f,
+                "modes: {got} element inertias for a rod of {expected} elements"
+            ),
             ModesError::Scheme(s) => write!(
                 f,
                 "modes: the {} scheme has no mass matrix; natural frequencies need midpoint elements",
@@ -189,10 +281,11 @@ pub fn modes(
     model: &Model,
     x: &[f64],
     set: &dyn KernelSet,
-    inertia: Inertia,
+    inertia: impl Into<RodInertia>,
     count: usize,
 ) -> Result<Modes, ModesError> {
-    inertia.check()?;
+    let inertia = inertia.into();
+    inertia.check(model.rod.element_slots().len())?;
     if model.scheme != Scheme::Midpoint {
         return Err(ModesError::Scheme(model.scheme));
     }
@@ -216,7 +309,7 @@ pub fn modes(
     let mut lu =
         LinearSolver::new(n, system.row_ptr(), system.col_idx()).map_err(ModesError::Singular)?;
     lu.factor(&vals).map_err(ModesError::Singular)?;
-    let mass = Mass::new(model, x, inertia);
+    let mass = Mass::new(model, x, &inertia);
     let (rs, cs) = (system.row_scale().to_vec(), system.col_scale().to_vec());
     // The scaled operator `J_s⁻¹ M_s`, `M_s = R⁻¹ M C`.
     let mut scratch = vec![0.0; n];
@@ -389,7 +482,7 @@ struct Mass {
 }
 
 impl Mass {
-    fn new(model: &Model, x: &[f64], inertia: Inertia) -> Mass {
+    fn new(model: &Model, x: &[f64], inertia: &RodInertia) -> Mass {
         let layout = model.layout;
         let attitude: Vec<[f64; 4]> = (0..layout.nodes())
             .map(|i| {
@@ -403,6 +496,10 @@ impl Mass {
             if model.rod.is_joint(e) || h == 0.0 {
                 continue;
             }
+            // Checked against the element count before: present.
+            let Some(inertia) = inertia.element(model.rod.given_element(e)) else {
+                continue;
+            };
             let qbar = quat::normalised([
                 0.5 * (attitude[e][0] + attitude[e + 1][0]),
                 0.5 * (attitude[e][1] + attitude[e + 1][1]),

@@ -128,7 +128,7 @@ impl Solution {
     pub fn modes(
         &self,
         set: &dyn KernelSet,
-        inertia: crate::modes::Inertia,
+        inertia: impl Into<crate::modes::RodInertia>,
         count: usize,
     ) -> Result<crate::modes::Modes, crate::modes::ModesError> {
         crate::modes::modes(&self.model, &self.x, set, inertia, count)

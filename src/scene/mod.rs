@@ -25,6 +25,7 @@
 
 pub mod error;
 pub mod hydro;
+pub mod inertia;
 pub mod mesh;
 pub mod path;
 pub mod read;

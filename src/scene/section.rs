@@ -70,19 +70,32 @@ impl Pipe {
     /// the Morison load counts depth 0 as wet).
     pub fn weight_between(&self, fluids: &Fluids, za: f64, zb: f64) -> f64 {
         fluids.g
-            * (self.density * self.wall_area()
-                + fluids.internal_density
-                    * self.inner_area()
-                    * fraction_below(fluids.internal_level_z, za, zb)
+            * (self.mass_between(fluids, za, zb)
                 - fluids.sea_density
                     * self.outer_area()
                     * fraction_below(fluids.still_water_z, za, zb))
+    }
+    /// Mass per length (kg/m) of the same piece as [`Pipe::weight_between`]:
+    /// the wall and the contents below the internal fluid's level, `ρ_s S +
+    /// ρ_i A_i f_i` (the mass whose weight that is, less the buoyancy).
+    pub fn mass_between(&self, fluids: &Fluids, za: f64, zb: f64) -> f64 {
+        self.density * self.wall_area()
+            + fluids.internal_density
+                * self.inner_area()
+                * fraction_below(fluids.internal_level_z, za, zb)
+    }
+    /// Rotary inertia per length of the wall about d1, d2 and d3 (kg m):
+    /// `ρ_s IA`, `ρ_s IA`, `ρ_s IZ`. The contents are not counted: a fluid
+    /// need not turn with the section.
+    pub fn rotary_per_length(&self) -> [f64; 3] {
+        let ia = self.density * self.area_moment();
+        [ia, ia, self.density * self.polar_moment()]
     }
 }
 
 /// The fraction of the straight piece from height `za` to `zb` that lies at or
 /// below `level`.
-fn fraction_below(level: f64, za: f64, zb: f64) -> f64 {
+pub(crate) fn fraction_below(level: f64, za: f64, zb: f64) -> f64 {
     let (lo, hi) = (za.min(zb), za.max(zb));
     if hi > lo {
         ((level - lo) / (hi - lo)).clamp(0.0, 1.0)

@@ -1,14 +1,18 @@
-//! `spanrod modes SCENE --mass-per-length M`: the lowest natural frequencies
-//! and mode shapes about the scene's static equilibrium
-//! ([`rodcore::modes`], `docs/solver.md`, "Natural frequencies"), a summary,
-//! and the JSON. The inertia per length is given on the command line, the
-//! same along the rod. The output path is checked before the solve and
-//! written last, through a temporary file: an error leaves no output behind.
+//! `spanrod modes SCENE`: the lowest natural frequencies and mode shapes
+//! about the scene's static equilibrium ([`rodcore::modes`],
+//! `docs/solver.md`, "Natural frequencies"), a summary, and the JSON. The
+//! inertia per length is the scene's where it says it (a pipe section, its
+//! contents, a `hydro` effect's added mass: [`spanrod::scene::inertia`],
+//! `docs/scene.md`, "Inertia"), element by element; each value given on the
+//! command line replaces the scene's along the whole rod. The output path is
+//! checked before the solve and written last, through a temporary file: an
+//! error leaves no output behind.
 
 use super::targets::{self, Target};
-use rodcore::modes::Inertia;
+use rodcore::modes::RodInertia;
 use rodcore::newton::Options;
 use spanrod::scene::Scene;
+use spanrod::scene::inertia::{ElementInertias, Given};
 use spanrod_cli::batch::Batch;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -17,15 +21,21 @@ use std::process::ExitCode;
 pub struct Args {
     /// The scene file (TOML, docs/scene.md).
     scene: PathBuf,
-    /// Mass per length of the rod and its contents (kg/m).
+    /// Mass per length of the rod and its contents (kg/m), the same along
+    /// the rod. Default: a pipe section's wall and contents; required for a
+    /// section given by its stiffnesses (a weight is not read as a mass).
     #[arg(long, allow_hyphen_values = true)]
-    mass_per_length: f64,
+    mass_per_length: Option<f64>,
     /// Added mass per length of the surrounding water, normal to the
-    /// tangent (kg/m): (C_M - 1) rho_w pi D^2 / 4 for a submerged cylinder.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    added_mass_per_length: f64,
-    /// Rotary inertia per length about d1, d2, d3 (kg m), as I1,I2,J.
-    #[arg(long, value_delimiter = ',', num_args = 3)]
+    /// tangent (kg/m), the same along the rod. Default: with a hydro effect,
+    /// (C_M - 1) rho_w pi D^2 / 4 on the part below the still water line;
+    /// otherwise 0.
+    #[arg(long, allow_hyphen_values = true)]
+    added_mass_per_length: Option<f64>,
+    /// Rotary inertia per length about d1, d2, d3 (kg m), as I1,I2,J, the
+    /// same along the rod. Default: a pipe's wall (rho IA, rho IA, rho IZ);
+    /// otherwise none.
+    #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
     rotary_per_length: Option<Vec<f64>>,
     /// How many of the lowest modes.
     #[arg(long, default_value_t = 6)]
@@ -56,19 +66,43 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let rotary = args.rotary_per_length.as_deref().unwrap_or(&[0.0; 3]);
-    let inertia = Inertia {
+    let given = Given {
         mass_per_length: args.mass_per_length,
         added_mass_per_length: args.added_mass_per_length,
-        rotary_per_length: [rotary[0], rotary[1], rotary[2]],
+        rotary_per_length: args
+            .rotary_per_length
+            .as_deref()
+            .map(|r| [r[0], r[1], r[2]]),
     };
+    // A missing mass is known before the solve: say so without one.
+    if let Err(e) = scene.has_mass(&given) {
+        return fail(format!(
+            "{}: {e} (--mass-per-length M; docs/scene.md, \"Inertia\")",
+            args.scene.display()
+        ));
+    }
     let solved = match scene.solve(Options::default()) {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
+    let nodes = solved.solution.nodes();
+    let inertia = match scene.inertia(&nodes, &given) {
+        Ok(i) => i,
+        Err(e) => {
+            return fail(format!(
+                "{}: {e} (--added-mass-per-length, --mass-per-length)",
+                args.scene.display()
+            ));
+        }
+    };
+    // The same inertia everywhere is checked and reported once.
+    let rod_inertia = match inertia.elements.first() {
+        Some(first) if inertia.elements.iter().all(|i| i == first) => RodInertia::uniform(*first),
+        _ => inertia.rod_inertia(),
+    };
     let modes = match solved
         .solution
-        .modes(&spanrod::kernels::Generated, inertia, args.count)
+        .modes(&spanrod::kernels::Generated, rod_inertia, args.count)
     {
         Ok(m) => m,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
@@ -83,7 +117,6 @@ pub fn run(args: &Args) -> ExitCode {
     }
     let mut batch = Batch::new();
     if let Some(p) = &args.json {
-        let nodes = solved.solution.nodes();
         let doc = serde_json::json!({
             "units": "SI: Hz, m, rad, kg/m, kg m; shapes scaled to a largest displacement of 1",
             "stability": solved.solution.report.stability.name(),
@@ -95,6 +128,7 @@ pub fn run(args: &Args) -> ExitCode {
             })).collect::<Vec<_>>(),
             "skipped": modes.complex,
             "iterations": modes.iterations,
+            "inertia": inertia_json(&inertia),
         });
         let mut body = serde_json::to_string_pretty(&doc).unwrap_or_default();
         body.push('\n');
@@ -107,12 +141,35 @@ pub fn run(args: &Args) -> ExitCode {
         Err(e) => return fail(e),
     };
     outln!("scene      {}", args.scene.display());
+    let range = |f: &dyn Fn(&rodcore::modes::Inertia) -> f64| {
+        let (lo, hi) = inertia
+            .elements
+            .iter()
+            .map(f)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+        if lo == hi {
+            format!("{lo}")
+        } else {
+            format!("{lo} to {hi}")
+        }
+    };
+    let rotary = |k: usize| range(&|i| i.rotary_per_length[k]);
     outln!(
-        "about      the static equilibrium ({}), mass {} kg/m, added mass {} kg/m, rotary {:?} kg m",
+        "about      the static equilibrium ({}), mass {} kg/m, added mass {} kg/m, rotary [{}, {}, {}] kg m",
         solved.solution.report.stability.name(),
-        inertia.mass_per_length,
-        inertia.added_mass_per_length,
-        inertia.rotary_per_length
+        range(&|i| i.mass_per_length),
+        range(&|i| i.added_mass_per_length),
+        rotary(0),
+        rotary(1),
+        rotary(2)
+    );
+    outln!(
+        "inertia    mass: {}; added mass: {}; rotary: {}",
+        source_words(inertia.mass_source),
+        source_words(inertia.added_mass_source),
+        source_words(inertia.rotary_source)
     );
     for (i, m) in modes.modes.iter().enumerate() {
         outln!("mode       {:>2}  {:.9e} Hz", i + 1, m.frequency);
@@ -127,4 +184,29 @@ pub fn run(args: &Args) -> ExitCode {
         outln!("wrote      {}", p.display());
     }
     ExitCode::SUCCESS
+}
+
+fn source_words(source: spanrod::scene::inertia::Source) -> &'static str {
+    match source {
+        spanrod::scene::inertia::Source::Given => "the command line",
+        spanrod::scene::inertia::Source::Scene => "the scene",
+        spanrod::scene::inertia::Source::None => "none in the scene",
+    }
+}
+
+/// The inertia of every element, and where each part came from.
+fn inertia_json(inertia: &ElementInertias) -> serde_json::Value {
+    serde_json::json!({
+        "source": {
+            "mass_per_length": inertia.mass_source.name(),
+            "added_mass_per_length": inertia.added_mass_source.name(),
+            "rotary_per_length": inertia.rotary_source.name(),
+        },
+        "elements": inertia.elements.iter().zip(&inertia.s).map(|(i, s)| serde_json::json!({
+            "s": s,
+            "mass_per_length": i.mass_per_length,
+            "added_mass_per_length": i.added_mass_per_length,
+            "rotary_per_length": i.rotary_per_length,
+        })).collect::<Vec<_>>(),
+    })
 }
