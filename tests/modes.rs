@@ -5,9 +5,12 @@
 //!   `f_n = n / (2L) sqrt(T / m)`;
 //! - the tensioned pinned beam: the same with `EI` that matters,
 //!   `f_n = n / (2L) sqrt(T / m) sqrt(1 + EI (n π / L)² / T)`;
-//! - the hanging chain: clamped at the top, free below, under its own
-//!   weight `m g`, `EI` small: `ω_n = (j_{0,n} / 2) sqrt(g / L)`, `j_{0,n}`
-//!   the zeros of the Bessel function `J0`.
+//! - the hanging chain: clamped or pinned at the top, free below, under its
+//!   own weight `m g`, `EI` small: `ω_n = (j_{0,n} / 2) sqrt(g / L)`,
+//!   `j_{0,n}` the zeros of the Bessel function `J0`;
+//! - a string of two halves of different mass per length (one inertia per
+//!   element): the roots of `tan(k1 L/2) / k1 + tan(k2 L/2) / k2 = 0`,
+//!   `k_i = ω sqrt(m_i / T)`.
 //!
 //! Each lateral frequency comes twice (the two lateral planes of an isotropic
 //! section). The numbers are printed for `docs/solver.md`
@@ -17,7 +20,7 @@ use rodcore::Options;
 use rodcore::effects::Effect;
 use rodcore::ends::{Condition, Direction, EndInput, LoadFrame, Preset, resolve};
 use rodcore::model::Model;
-use rodcore::modes::Inertia;
+use rodcore::modes::{Inertia, RodInertia};
 use rodcore::rod::{Rod, Section};
 use rodcore::solution::solve;
 use rodcore::start::quat_from_axes;
@@ -46,11 +49,31 @@ fn string(bending: f64, tension: f64) -> Model {
 
 /// Clamped at the origin hanging along -z, free below, weight `m g`.
 fn chain(g: f64) -> Model {
+    hanging(g, Preset::Clamped, 1e-4, ELEMENTS)
+}
+
+/// Held by `top` at the origin hanging along -z, free below, weight `m g`,
+/// bending stiffness `bending`, on `elements` elements.
+fn hanging(g: f64, top: Preset, bending: f64, elements: usize) -> Model {
     let q = quat_from_axes([1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]);
-    let p0 = EndInput::new([0.0; 3], q, Some(Preset::Clamped));
+    let mut p0 = EndInput::new([0.0; 3], q, Some(top));
+    if top == Preset::Pinned {
+        // The end conditions' counting rule wants every rotation restrained
+        // at one end (it does not see that the weight holds the pendulum):
+        // the pin's tilts against a spring of 1e-6 N m/rad, its twist held.
+        let spring = Condition::Spring {
+            stiffness: 1e-6,
+            rest: 0.0,
+        };
+        p0 = p0
+            .with(Direction::Rx, spring)
+            .with(Direction::Ry, spring)
+            .with(Direction::Rz, Condition::Displacement(0.0));
+    }
     let pl = EndInput::new([0.0, 0.0, -LENGTH], q, Some(Preset::Free));
     let ends = resolve(&p0, &pl, true, LENGTH).expect("ends");
-    let rod = Rod::uniform(LENGTH, ELEMENTS, Section::isotropic(1e-4, 8e-5)).expect("rod");
+    let rod =
+        Rod::uniform(LENGTH, elements, Section::isotropic(bending, 0.8 * bending)).expect("rod");
     Model::new(
         rod,
         ends,
@@ -66,7 +89,7 @@ fn frequencies(model: Model, count: usize) -> Vec<f64> {
     frequencies_with(model, Inertia::mass(MASS), count)
 }
 
-fn frequencies_with(model: Model, inertia: Inertia, count: usize) -> Vec<f64> {
+fn frequencies_with(model: Model, inertia: impl Into<RodInertia>, count: usize) -> Vec<f64> {
     modes(model, inertia, count)
         .modes
         .iter()
@@ -74,7 +97,7 @@ fn frequencies_with(model: Model, inertia: Inertia, count: usize) -> Vec<f64> {
         .collect()
 }
 
-fn modes(model: Model, inertia: Inertia, count: usize) -> rodcore::modes::Modes {
+fn modes(model: Model, inertia: impl Into<RodInertia>, count: usize) -> rodcore::modes::Modes {
     let s = solve(model, &Generated, Options::default()).expect("the static state");
     let m = s.modes(&Generated, inertia, count).expect("modes");
     assert!(
@@ -203,6 +226,97 @@ fn hanging_chain_frequencies() {
         &got,
         &exact,
     );
+}
+
+const J0_ZEROS: [f64; 3] = [
+    2.404_825_557_695_773,
+    5.520_078_110_286_311,
+    8.653_727_912_911_013,
+];
+
+/// The chain hanging from a pin, free below, on 200 elements, as `EI` goes
+/// to 0: `EI = 1e-2, 1e-3, 1e-4, 1e-5 N m²` (`EI / (m g L³)` from 5.1e-7 to
+/// 5.1e-10). The pin's tilts carry a spring of 1e-6 N m/rad (the end
+/// conditions' counting rule wants one). Bending stiffens each mode through
+/// a boundary layer of length `sqrt(EI / (m g L))` at the pin; its share
+/// falls with `EI` and leaves the mesh's. Measured, modes 1 and 3:
+/// +5.29e-6, +4.89e-6, +4.85e-6, +4.85e-6 and +6.90e-4, +3.92e-4,
+/// +3.59e-4, +3.56e-4. Asserted: each mode within 0.1 % at `EI = 1e-5 N
+/// m²`, and no error growing as `EI` falls. At `EI = 1e-6 N m²` the
+/// subspace iteration does not settle to [`rodcore::modes::TOLERANCE`]
+/// within its iterations (the two planes' Ritz values keep moving near
+/// 1e-10 relative), which `spanrod modes` reports as an error.
+#[test]
+fn hanging_chain_from_a_pin_as_the_bending_stiffness_vanishes() {
+    let g = 9.81;
+    let exact: Vec<f64> = J0_ZEROS
+        .iter()
+        .map(|j| j / 2.0 * (g / LENGTH).sqrt() / (2.0 * std::f64::consts::PI))
+        .collect();
+    let mut last: Option<Vec<f64>> = None;
+    for bending in [1e-2, 1e-3, 1e-4, 1e-5] {
+        let got = frequencies(hanging(g, Preset::Pinned, bending, ELEMENTS), 6);
+        let name = format!("hanging chain from a pin (EI = {bending:e} N m^2, m g = 19.62 N/m)");
+        let errors: Vec<f64> = (0..3).map(|k| (got[2 * k] - exact[k]) / exact[k]).collect();
+        if bending == 1e-5 {
+            compare(&name, &got, &exact);
+        } else {
+            for (k, e) in errors.iter().enumerate() {
+                eprintln!("{name} mode {}: relative {e:+.2e}", k + 1);
+            }
+        }
+        if let Some(before) = &last {
+            for k in 0..3 {
+                assert!(
+                    errors[k] <= before[k] + 1e-9,
+                    "{name} mode {}: {:+e} after {:+e} at the stiffer rod",
+                    k + 1,
+                    errors[k],
+                    before[k]
+                );
+            }
+        }
+        last = Some(errors);
+    }
+}
+
+/// One inertia per element: the taut string (T = 100 N, EI = 1e-3 N m²,
+/// 200 elements) of 2 kg/m on its P0 half and 8 kg/m on the other. Its frequencies are the
+/// roots of `tan(k1 a) / k1 + tan(k2 a) / k2 = 0`, `a = L/2`, `k_i = ω
+/// sqrt(m_i / T)` (a sine on each half from its pin, the displacement and
+/// the slope continuous at the middle), found by bisection here.
+#[test]
+fn a_string_of_two_masses_takes_one_inertia_per_element() {
+    let (t, m1, m2) = (100.0, 2.0, 8.0);
+    let a = LENGTH / 2.0;
+    let per_element: Vec<Inertia> = (0..ELEMENTS)
+        .map(|e| Inertia::mass(if e < ELEMENTS / 2 { m1 } else { m2 }))
+        .collect();
+    let got = frequencies_with(string(1e-3, t), RodInertia::per_element(per_element), 6);
+    // The frequency equation, multiplied through by the cosines so that it
+    // has no poles: k2 sin(k1 a) cos(k2 a) + k1 cos(k1 a) sin(k2 a).
+    let f = |w: f64| {
+        let (k1, k2) = (w * (m1 / t).sqrt(), w * (m2 / t).sqrt());
+        k2 * (k1 * a).sin() * (k2 * a).cos() + k1 * (k1 * a).cos() * (k2 * a).sin()
+    };
+    let mut exact = vec![];
+    let (mut w, dw) = (1e-3, 1e-3);
+    while exact.len() < 3 {
+        if f(w) * f(w + dw) < 0.0 {
+            let (mut lo, mut hi) = (w, w + dw);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if f(lo) * f(mid) <= 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            exact.push(0.5 * (lo + hi) / (2.0 * std::f64::consts::PI));
+        }
+        w += dw;
+    }
+    compare("string of 2 and 8 kg/m halves (T = 100 N)", &got, &exact);
 }
 
 #[test]

@@ -352,7 +352,10 @@ pub fn modes(
         let b = DMatrix::from_fn(p, p, |i, j| dot(&v[i], &image[j]));
         (ritz, complex) = real_ritz(&b, count);
         let omegas: Vec<f64> = ritz.iter().map(|(mu, _)| (-1.0 / mu).sqrt()).collect();
-        if omegas.len() == last.len()
+        // No real Ritz value yet (a first basis can give only complex ones)
+        // is no answer, not a settled one.
+        if !omegas.is_empty()
+            && omegas.len() == last.len()
             && omegas
                 .iter()
                 .zip(&last)

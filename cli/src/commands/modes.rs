@@ -35,7 +35,9 @@ pub struct Args {
     /// Rotary inertia per length about d1, d2, d3 (kg m), as I1,I2,J, the
     /// same along the rod. Default: a pipe's wall (rho IA, rho IA, rho IZ);
     /// otherwise none.
-    #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
+    // One argument split at the commas (clap's `num_args = 3` would want
+    // three arguments and refuse `I1,I2,J`): the count is checked in `run`.
+    #[arg(long, value_delimiter = ',')]
     rotary_per_length: Option<Vec<f64>>,
     /// How many of the lowest modes.
     #[arg(long, default_value_t = 6)]
@@ -66,6 +68,14 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
+    if let Some(r) = &args.rotary_per_length
+        && r.len() != 3
+    {
+        return fail(format!(
+            "--rotary-per-length: {} values; give three, I1,I2,J (kg m)",
+            r.len()
+        ));
+    }
     let given = Given {
         mass_per_length: args.mass_per_length,
         added_mass_per_length: args.added_mass_per_length,
