@@ -29,7 +29,7 @@ enum Command {
     /// located on the load path) and their modes.
     Buckle(commands::buckle::Args),
     /// The lowest natural frequencies and mode shapes about a scene's
-    /// static equilibrium, for a given mass per length.
+    /// static equilibrium, with the inertia of the scene (docs/scene.md, "Inertia") or given.
     Modes(commands::modes::Args),
     /// The discrete solutions against the closed forms (circle, helix, cantilever
     /// elastica, catenary), every scheme, observed orders and the price of accuracy.
