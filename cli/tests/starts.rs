@@ -138,14 +138,21 @@ fn a_failure_lists_every_start_and_the_furthest_error() {
     // One line for all starts without --verbose.
     let line = short
         .lines()
-        .find(|l| l.starts_with("  starts     5 tried,"))
+        .find(|l| l.starts_with("  starts     6 tried,"))
         .unwrap_or_else(|| panic!("{short}"));
     assert!(line.contains("from_p0 failed") && line.contains("homotopy_pl failed"));
     // Each start's error on its own line with it.
     let out = spanrod(&[&"solve", &path, &"--verbose"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     let mut total = 0;
-    for name in ["arc", "from_p0", "from_pl", "homotopy_p0", "homotopy_pl"] {
+    for name in [
+        "arc",
+        "from_p0",
+        "from_pl",
+        "hermite",
+        "homotopy_p0",
+        "homotopy_pl",
+    ] {
         let line = stderr
             .lines()
             .find(|l| l.trim_start().starts_with(&format!("{name} ")))
@@ -158,7 +165,7 @@ fn a_failure_lists_every_start_and_the_furthest_error() {
         total += count;
     }
     assert!(
-        stderr.contains(&format!("5 tried, {total} Newton iterations")),
+        stderr.contains(&format!("6 tried, {total} Newton iterations")),
         "{stderr}"
     );
 }

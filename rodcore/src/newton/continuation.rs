@@ -201,15 +201,21 @@ impl Newton<'_, '_> {
                         }
                     }
                     let mut guess = std::mem::take(&mut self.guess);
+                    let factored = self.linear.factorizations();
                     let mut result = self.newton(&mut guess, target, report);
-                    if !have_prev && tracking && result.is_ok() {
+                    // With two or more factorisations the last was at an
+                    // iterate past the first correction, whose internal
+                    // forces are this load's: its sign is the converged
+                    // state's but for a crossing within the last correction.
+                    let at_start = self.linear.factorizations() < factored + 2;
+                    if !have_prev && tracking && at_start && result.is_ok() {
                         // Without a secant the start of the step is the last
                         // point, whose internal forces are those of the last
                         // load: Newton can converge in one step from it, and
                         // the sign it returns is then the last point's own
                         // (a column loaded past its critical load within the
                         // path's first step kept the unloaded sign). The
-                        // sign is taken at the converged state.
+                        // sign is then taken at the converged state.
                         result = self.sign_at(&guess, target);
                     }
                     self.guess = guess;
