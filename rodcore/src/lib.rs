@@ -17,6 +17,7 @@
 pub mod assembly;
 pub mod contact;
 pub mod effects;
+mod eigen;
 pub mod ends;
 pub mod equilibrium;
 pub mod error;

@@ -23,9 +23,8 @@
 
 use std::fmt;
 
-use nalgebra::DMatrix;
-
 use crate::assembly::System;
+use crate::eigen;
 use crate::kernel::KernelSet;
 use crate::layout::rows;
 use crate::model::Model;
@@ -231,62 +230,21 @@ pub fn modes(
         lu.solve(out);
     };
 
-    let p = (2 * count + 8).min(n);
-    // A fixed start: deterministic, with every node's displacement present.
-    let mut v: Vec<Vec<f64>> = (0..p)
-        .map(|k| {
-            (0..n)
-                .map(|i| (((i * 7919 + k * 104_729) % 1009) as f64 / 1009.0) - 0.5)
-                .collect()
-        })
-        .collect();
-    orthonormalise(&mut v);
-    let mut image = vec![vec![0.0; n]; p];
-    let mut last: Vec<f64> = vec![];
-    let mut iterations = 0;
-    let mut converged = false;
-    let mut ritz: Vec<(f64, Vec<f64>)>;
-    let mut complex;
-    // Each pass: the images of the orthonormal basis `v`, the Ritz pairs on
-    // `v`, then `v` replaced by its images orthonormalised; the loop leaves
-    // with the Ritz pairs of the `v` it holds.
-    loop {
-        iterations += 1;
-        for k in 0..p {
-            apply(&v[k], &mut image[k]);
-        }
-        // Rayleigh-Ritz on the orthonormal basis: B = Vᵀ A V.
-        let b = DMatrix::from_fn(p, p, |i, j| dot(&v[i], &image[j]));
-        (ritz, complex) = real_ritz(&b, count);
-        let omegas: Vec<f64> = ritz.iter().map(|(mu, _)| (-1.0 / mu).sqrt()).collect();
-        if omegas.len() == last.len()
-            && omegas
-                .iter()
-                .zip(&last)
-                .all(|(a, b)| (a - b).abs() <= TOLERANCE * a.abs())
-        {
-            converged = true;
-            break;
-        }
-        if iterations == MAX_ITERATIONS {
-            break;
-        }
-        last = omegas;
-        std::mem::swap(&mut v, &mut image);
-        orthonormalise(&mut v);
-    }
-    let basis = &v;
+    let ritz = eigen::subspace(
+        n,
+        count,
+        &mut apply,
+        |mu| (-1.0 / mu).sqrt(),
+        TOLERANCE,
+        MAX_ITERATIONS,
+    );
     let layout = model.layout;
     let modes = ritz
+        .pairs
         .iter()
         .take(count)
         .map(|(mu, y)| {
-            let mut phi = vec![0.0; n];
-            for (k, yk) in y.iter().enumerate() {
-                for i in 0..n {
-                    phi[i] += yk * basis[k][i] * cs[i];
-                }
-            }
+            let phi: Vec<f64> = y.iter().zip(&cs).map(|(v, c)| v * c).collect();
             let mut displacement = Vec::with_capacity(layout.nodes());
             let mut rotation = Vec::with_capacity(layout.nodes());
             for node in 0..layout.nodes() {
@@ -323,50 +281,10 @@ pub fn modes(
         .collect();
     Ok(Modes {
         modes,
-        iterations,
-        converged,
-        complex,
+        iterations: ritz.iterations,
+        converged: ritz.converged,
+        complex: ritz.complex + ritz.wrong_sign,
     })
-}
-
-/// The real negative Ritz values of `b` (largest magnitude first, the lowest
-/// frequencies) with their vectors in the basis, up to `count`; and how many
-/// of the first `count` by magnitude were complex or positive.
-fn real_ritz(b: &DMatrix<f64>, count: usize) -> (Vec<(f64, Vec<f64>)>, usize) {
-    let p = b.nrows();
-    let mut values: Vec<(f64, f64)> = b
-        .complex_eigenvalues()
-        .iter()
-        .map(|c| (c.re, c.im))
-        .collect();
-    values.sort_by(|a, b| b.0.hypot(b.1).total_cmp(&a.0.hypot(a.1)));
-    let scale = values.first().map_or(0.0, |v| v.0.hypot(v.1));
-    let mut out = vec![];
-    let mut skipped = 0;
-    for &(re, im) in &values {
-        if out.len() == count {
-            break;
-        }
-        if im.abs() > 1e-8 * scale || re >= 0.0 {
-            if re.hypot(im) > 1e-12 * scale {
-                skipped += 1;
-            }
-            continue;
-        }
-        // The vector: the null direction of B - μ I, from its SVD.
-        let shifted = b - DMatrix::identity(p, p) * re;
-        let svd = shifted.svd(false, true);
-        let Some(vt) = svd.v_t else { continue };
-        let (mut at, mut smallest) = (0, f64::INFINITY);
-        for (i, s) in svd.singular_values.iter().enumerate() {
-            if *s < smallest {
-                smallest = *s;
-                at = i;
-            }
-        }
-        out.push((re, vt.row(at).iter().copied().collect()));
-    }
-    (out, skipped)
 }
 
 /// One element's mass: its first row, its slot (node `e` to `e + 1`) and the
@@ -469,30 +387,4 @@ fn spin(q: [f64; 4], dq: [f64; 4]) -> [f64; 3] {
     let p = quat::mul(dq, quat::conj(q));
     let q2: f64 = q.iter().map(|v| v * v).sum();
     [2.0 * p[1] / q2, 2.0 * p[2] / q2, 2.0 * p[3] / q2]
-}
-
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// Modified Gram-Schmidt, twice (the basis is near-dependent late in the
-/// iteration).
-fn orthonormalise(v: &mut [Vec<f64>]) {
-    for _ in 0..2 {
-        for k in 0..v.len() {
-            for j in 0..k {
-                let (head, tail) = v.split_at_mut(k);
-                let c = dot(&head[j], &tail[0]);
-                for (a, b) in tail[0].iter_mut().zip(&head[j]) {
-                    *a -= c * b;
-                }
-            }
-            let norm = dot(&v[k], &v[k]).sqrt();
-            if norm > 0.0 {
-                for a in v[k].iter_mut() {
-                    *a /= norm;
-                }
-            }
-        }
-    }
 }
