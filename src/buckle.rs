@@ -132,70 +132,272 @@ fn mode_at(
     let Some(mode) = rodcore::solution::critical_mode(scaled, &Generated, &at.x)? else {
         return Ok(None);
     };
-    let layout = at.model.layout();
-    let nodes = at.nodes();
+    let points: Vec<(f64, [f64; 3], [f64; 4])> =
+        at.nodes().iter().map(|n| (n.s, n.r, n.q)).collect();
+    Ok(mode_nodes(at.model.layout(), &points, &mode))
+}
+
+/// The mode `mode` (the model's unknowns) at each node of the state given by
+/// its `points` (`s`, `r`, `q`), scaled so that its largest `|dr|` is 1;
+/// `None` when it has no displacement.
+fn mode_nodes(
+    layout: rodcore::layout::Layout,
+    points: &[(f64, [f64; 3], [f64; 4])],
+    mode: &[f64],
+) -> Option<Vec<ModeNode>> {
     let offset = |i: usize| layout.node_offset(i);
-    let largest = (0..nodes.len())
+    let largest = (0..points.len())
         .map(|i| {
             let o = offset(i);
             (mode[o].powi(2) + mode[o + 1].powi(2) + mode[o + 2].powi(2)).sqrt()
         })
         .fold(0.0f64, f64::max);
     if !(largest.is_finite() && largest > 0.0) {
-        return Ok(None);
+        return None;
     }
-    Ok(Some(
-        nodes
+    Some(
+        points
             .iter()
             .enumerate()
-            .map(|(i, n)| {
+            .map(|(i, &(s, r, q))| {
                 let o = offset(i);
                 ModeNode {
-                    s: n.s,
-                    r: n.r,
-                    q: n.q,
+                    s,
+                    r,
+                    q,
                     dr: std::array::from_fn(|k| mode[o + k] / largest),
                     dq: std::array::from_fn(|k| mode[o + 3 + k] / largest),
                 }
             })
             .collect(),
-    ))
+    )
 }
 
-/// The JSON of `spanrod buckle --json` (`docs/scene.md`, "Critical loads").
-pub fn render_json(b: &Buckling) -> String {
-    use serde_json::json;
-    let loads: Vec<serde_json::Value> = b
-        .critical_loads
-        .iter()
-        .map(|c| {
-            json!({
-                "multiplier": c.multiplier,
-                "bracket": c.bracket,
-                "kind": c.kind.name(),
-                "test": match c.crossing {
-                    Crossing::Determinant => "determinant",
-                    Crossing::PairedEigenvalues => "paired_eigenvalues",
-                },
-                "located": c.located,
-                "mode": c.mode.as_ref().map(|nodes| {
-                    json!({
-                        "nodes": nodes.iter().map(|n| json!({
-                            "s": n.s, "r": n.r, "q": n.q, "dr": n.dr, "dq": n.dq,
-                        })).collect::<Vec<_>>()
-                    })
-                }),
-            })
+/// Which estimate of the critical loads `spanrod buckle` computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// The nonlinear load path's located critical points ([`critical_loads`]).
+    Nonlinear,
+    /// The linearised eigenproblem about a reference state
+    /// ([`linearised_critical_loads`]).
+    Linear,
+    /// Both.
+    Both,
+}
+
+impl Method {
+    /// The name in the CLI and the JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Nonlinear => "nonlinear",
+            Method::Linear => "linear",
+            Method::Both => "both",
+        }
+    }
+
+    /// Whether the nonlinear path is followed.
+    pub fn nonlinear(self) -> bool {
+        matches!(self, Method::Nonlinear | Method::Both)
+    }
+
+    /// Whether the linearised eigenproblem is solved.
+    pub fn linear(self) -> bool {
+        matches!(self, Method::Linear | Method::Both)
+    }
+}
+
+/// One linearised critical load: the multiplier at which the Jacobian
+/// linearised about the reference state is singular, with its mode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinearisedLoad {
+    /// The multiplier of the scene's loads.
+    pub multiplier: f64,
+    /// The mode: the null vector of the linearised Jacobian, on the
+    /// reference state's nodes (`r`, `q` those of the reference state),
+    /// scaled so that its largest `|dr|` is 1.
+    pub mode: Option<Vec<ModeNode>>,
+}
+
+/// What `spanrod buckle --method linear` computes.
+#[derive(Clone, Debug)]
+pub struct LinearisedBuckling {
+    /// The multiplier of the reference state (0: the load path's start).
+    pub reference_multiplier: f64,
+    /// The lowest linearised critical loads above the reference, ascending.
+    pub critical_loads: Vec<LinearisedLoad>,
+    /// Subspace iterations run (every multiplier settled between the last
+    /// two to [`rodcore::buckling::EIGEN_TOLERANCE`] relative).
+    pub iterations: usize,
+    /// Complex Ritz values among the lowest, skipped.
+    pub complex: usize,
+    /// Real Ritz values at multipliers below the reference (critical under
+    /// the reversed loads), skipped.
+    pub negative: usize,
+    /// Wall time of the linearised analysis (s), the reference state's solve
+    /// included.
+    pub seconds: f64,
+}
+
+/// The `count` lowest linearised critical multipliers of `scene`'s loads
+/// about the equilibrium at `reference` times them (0: the start of the
+/// load path, unloaded).
+///
+/// The scene's model with its loads times `up_to` is the one the nonlinear
+/// path follows ([`critical_loads`]); its load fraction `λ` is the
+/// multiplier over `up_to`, so both methods see the same path, prescribed
+/// end values ramping alike. The reference state is that path's start
+/// (`start::strategy`) for `reference = 0`, else the scene solved with its
+/// loads times `reference` on the branch followed from the start; about it
+/// `J(λ) ≈ J0 + (λ - λ0) J1` ([`rodcore::buckling::linearised`]), and each
+/// critical multiplier is `up_to · λ`.
+///
+/// Errors: a load that is not conservative ([`Error::NotConservative`]), a
+/// `reference` that is not finite and at least 0 or not below `up_to`, a
+/// reference state that is not an equilibrium of the path (a moved end:
+/// [`rodcore::buckling::BucklingError::NotEquilibrium`]), a singular
+/// Jacobian there, and a subspace iteration that does not settle
+/// ([`Error::Buckling`]).
+pub fn linearised_critical_loads(
+    scene: &Scene,
+    up_to: f64,
+    reference: f64,
+    count: usize,
+    options: Options,
+) -> Result<LinearisedBuckling, Error> {
+    let t0 = std::time::Instant::now();
+    let model = scene.model()?;
+    if let Some(load) = model.non_conservative() {
+        return Err(Error::NotConservative(load));
+    }
+    if !(reference.is_finite() && reference >= 0.0 && reference < up_to) {
+        return Err(Error::Reference {
+            value: reference,
+            up_to,
+        });
+    }
+    let path = model.with_load_multiplier(up_to)?;
+    let start = rodcore::start::strategy(&path).0;
+    let x0 = if reference == 0.0 {
+        start.clone()
+    } else {
+        let options = scene.solver.apply(options).with_branch(Branch::Followed);
+        rodcore::solution::solve(model.with_load_multiplier(reference)?, &Generated, options)?.x
+    };
+    let lin =
+        rodcore::buckling::linearised(&path, &Generated, &start, &x0, reference / up_to, count)?;
+    let s = path.rod().node_s();
+    let layout = path.layout();
+    let points: Vec<(f64, [f64; 3], [f64; 4])> = (0..layout.nodes())
+        .map(|i| {
+            let o = layout.node_offset(i);
+            let x = &lin.reference;
+            (
+                s[i],
+                [x[o], x[o + 1], x[o + 2]],
+                rodcore::quat::normalised([x[o + 3], x[o + 4], x[o + 5], x[o + 6]]),
+            )
         })
         .collect();
-    let doc = json!({
-        "units": "SI: m, N, N m, rad, s; multipliers and mode shapes dimensionless",
-        "up_to": b.up_to,
-        "critical_loads": loads,
-        "iterations": b.report.iterations.len(),
-        "seconds": b.seconds,
-    });
-    let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
+    let critical_loads = lin
+        .critical
+        .iter()
+        .map(|c| LinearisedLoad {
+            multiplier: up_to * c.lambda,
+            mode: mode_nodes(layout, &points, &c.mode),
+        })
+        .collect();
+    Ok(LinearisedBuckling {
+        reference_multiplier: reference,
+        critical_loads,
+        iterations: lin.iterations,
+        complex: lin.complex,
+        negative: lin.negative,
+        seconds: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// The JSON of `spanrod buckle --json` (`docs/scene.md`, "Critical loads"),
+/// the nonlinear path's alone (`--method nonlinear`).
+pub fn render_json(b: &Buckling) -> String {
+    render_json_of(Some(b), None)
+}
+
+/// The JSON of `spanrod buckle --json` for any `--method`: the nonlinear
+/// path's keys (`up_to`, `critical_loads`, `iterations`, `seconds`) when it
+/// ran, `linearised` and `linearised_critical_loads` when the linearised
+/// eigenproblem was solved, and `method` when that was (`"linear"`,
+/// `"both"`).
+pub fn render_json_of(nonlinear: Option<&Buckling>, linear: Option<&LinearisedBuckling>) -> String {
+    use serde_json::json;
+    let nodes_json = |nodes: &Vec<ModeNode>| {
+        json!({
+            "nodes": nodes.iter().map(|n| json!({
+                "s": n.s, "r": n.r, "q": n.q, "dr": n.dr, "dq": n.dq,
+            })).collect::<Vec<_>>()
+        })
+    };
+    let mut doc = serde_json::Map::new();
+    doc.insert(
+        "units".into(),
+        json!("SI: m, N, N m, rad, s; multipliers and mode shapes dimensionless"),
+    );
+    if let Some(b) = nonlinear {
+        let loads: Vec<serde_json::Value> = b
+            .critical_loads
+            .iter()
+            .map(|c| {
+                json!({
+                    "multiplier": c.multiplier,
+                    "bracket": c.bracket,
+                    "kind": c.kind.name(),
+                    "test": match c.crossing {
+                        Crossing::Determinant => "determinant",
+                        Crossing::PairedEigenvalues => "paired_eigenvalues",
+                    },
+                    "located": c.located,
+                    "mode": c.mode.as_ref().map(nodes_json),
+                })
+            })
+            .collect();
+        doc.insert("up_to".into(), json!(b.up_to));
+        doc.insert("critical_loads".into(), json!(loads));
+        doc.insert("iterations".into(), json!(b.report.iterations.len()));
+        doc.insert("seconds".into(), json!(b.seconds));
+    }
+    if let Some(l) = linear {
+        let method = if nonlinear.is_some() {
+            Method::Both
+        } else {
+            Method::Linear
+        };
+        doc.insert("method".into(), json!(method.name()));
+        doc.insert(
+            "linearised".into(),
+            json!({
+                "reference_multiplier": l.reference_multiplier,
+                "iterations": l.iterations,
+                "complex": l.complex,
+                "negative": l.negative,
+                "seconds": l.seconds,
+            }),
+        );
+        let loads: Vec<serde_json::Value> = l
+            .critical_loads
+            .iter()
+            .map(|c| {
+                json!({
+                    "multiplier": c.multiplier,
+                    "kind": "linearised",
+                    "mode": c.mode.as_ref().map(nodes_json),
+                })
+            })
+            .collect();
+        doc.insert("linearised_critical_loads".into(), json!(loads));
+        if nonlinear.is_none() {
+            doc.insert("seconds".into(), json!(l.seconds));
+        }
+    }
+    let mut s = serde_json::to_string_pretty(&serde_json::Value::Object(doc)).unwrap_or_default();
     s.push('\n');
     s
 }

@@ -4,6 +4,7 @@
 //! [`std::error::Error::source`].
 
 use crate::scene::SceneError;
+use rodcore::buckling::BucklingError;
 use rodcore::ends::{End, EndConditionError};
 use rodcore::error::{ModelError, OptionsError, StructureChange};
 use rodcore::newton::SolveError;
@@ -35,6 +36,17 @@ pub enum Error {
     /// A critical-load analysis ([`crate::buckle`]) of a scene with a load
     /// that is not conservative (the string names it).
     NotConservative(&'static str),
+    /// A linearised critical-load analysis that could not be made (the
+    /// reference state, the count, the eigenproblem).
+    Buckling(BucklingError),
+    /// A reference multiplier of a linearised critical-load analysis that is
+    /// not finite, negative, or not below the largest multiplier searched.
+    Reference {
+        /// The reference multiplier given.
+        value: f64,
+        /// The largest multiplier searched.
+        up_to: f64,
+    },
 }
 
 impl Error {
@@ -62,6 +74,11 @@ impl fmt::Display for Error {
                 f,
                 "{load} is not conservative: a critical load is where an energy minimum loses stability, and with this load no energy exists; remove it to find the critical loads of the others"
             ),
+            Error::Buckling(e) => e.fmt(f),
+            Error::Reference { value, up_to } => write!(
+                f,
+                "reference multiplier {value}: must be finite, at least 0 and below the largest multiplier searched ({up_to})"
+            ),
             Error::MissingEnd(end) => write!(
                 f,
                 "the problem has no conditions at {end}: give both ends (Problem::p0, Problem::pl)"
@@ -80,7 +97,8 @@ impl std::error::Error for Error {
             Error::Options(e) => Some(e),
             Error::Structure(e) => Some(e),
             Error::Solve(e) => Some(e),
-            Error::MissingEnd(_) | Error::NotConservative(_) => None,
+            Error::Buckling(e) => Some(e),
+            Error::MissingEnd(_) | Error::NotConservative(_) | Error::Reference { .. } => None,
         }
     }
 }
@@ -103,4 +121,5 @@ from!(
     Options(OptionsError),
     Structure(StructureChange),
     Solve(SolveError),
+    Buckling(BucklingError),
 );

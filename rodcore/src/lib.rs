@@ -15,6 +15,7 @@
 #![warn(missing_docs)]
 
 pub mod assembly;
+pub mod buckling;
 pub mod contact;
 pub mod effects;
 mod eigen;

@@ -6,6 +6,7 @@
 
 use super::targets::{self, Target};
 use rodcore::newton::Options;
+use spanrod::buckle::Method;
 use spanrod::scene::Scene;
 use spanrod_cli::batch::Batch;
 use spanrod_cli::plot::mode;
@@ -30,6 +31,33 @@ pub struct Args {
     /// missing.
     #[arg(long)]
     plots: Option<PathBuf>,
+    /// nonlinear: the critical points located on the nonlinear load path;
+    /// linear: the linearised eigenproblem about a reference state (its
+    /// lowest --modes critical loads, each with its mode); both.
+    #[arg(long, value_enum, default_value_t = MethodArg::Nonlinear)]
+    method: MethodArg,
+    /// The multiplier of the scene's loads at the reference state of the
+    /// linearised eigenproblem (0: the load path's unloaded start); at least
+    /// 0 and below --up-to.
+    #[arg(long, default_value_t = 0.0)]
+    reference_multiplier: f64,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum MethodArg {
+    Nonlinear,
+    Linear,
+    Both,
+}
+
+impl MethodArg {
+    fn method(self) -> Method {
+        match self {
+            MethodArg::Nonlinear => Method::Nonlinear,
+            MethodArg::Linear => Method::Linear,
+            MethodArg::Both => Method::Both,
+        }
+    }
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -64,20 +92,57 @@ pub fn run(args: &Args) -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
-    let b =
+    let method = args.method.method();
+    if method.linear() && args.modes == 0 {
+        return fail(format!(
+            "--modes {}: the linearised method computes the lowest --modes critical loads; at least 1",
+            args.modes
+        ));
+    }
+    if !method.nonlinear() && args.plots.is_some() {
+        return fail("--plots: plots the nonlinear path's modes; give --method nonlinear or both");
+    }
+    if method.linear()
+        && !(args.reference_multiplier.is_finite()
+            && args.reference_multiplier >= 0.0
+            && args.reference_multiplier < args.up_to)
+    {
+        return fail(format!(
+            "--reference-multiplier {}: must be finite, at least 0 and below --up-to {}",
+            args.reference_multiplier, args.up_to
+        ));
+    }
+    let nonlinear = if method.nonlinear() {
         match spanrod::buckle::critical_loads(&scene, args.up_to, args.modes, Options::default()) {
-            Ok(b) => b,
+            Ok(b) => Some(b),
             Err(e) => return fail(format!("{}: {e}", args.scene.display())),
-        };
+        }
+    } else {
+        None
+    };
+    let linear = if method.linear() {
+        match spanrod::buckle::linearised_critical_loads(
+            &scene,
+            args.up_to,
+            args.reference_multiplier,
+            args.modes,
+            Options::default(),
+        ) {
+            Ok(l) => Some(l),
+            Err(e) => return fail(format!("{}: {e}", args.scene.display())),
+        }
+    } else {
+        None
+    };
     // Render everything first, then write it.
-    let pictures = match &args.plots {
-        Some(dir) => {
+    let pictures = match (&args.plots, &nonlinear) {
+        (Some(dir), Some(b)) => {
             let title = args
                 .scene
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            match mode::mode_plots(&b, &title) {
+            match mode::mode_plots(b, &title) {
                 Ok(p) => p
                     .into_iter()
                     .map(|(name, picture)| (dir.join(name), picture))
@@ -85,11 +150,14 @@ pub fn run(args: &Args) -> ExitCode {
                 Err(e) => return fail(e),
             }
         }
-        None => vec![],
+        _ => vec![],
     };
     let mut batch = Batch::new();
     if let Some(p) = &args.json
-        && let Err(e) = batch.bytes(p, spanrod::buckle::render_json(&b).as_bytes())
+        && let Err(e) = batch.bytes(
+            p,
+            spanrod::buckle::render_json_of(nonlinear.as_ref(), linear.as_ref()).as_bytes(),
+        )
     {
         return fail(e);
     }
@@ -108,44 +176,75 @@ pub fn run(args: &Args) -> ExitCode {
         Err(e) => return fail(e),
     };
     outln!("scene      {}", args.scene.display());
-    outln!(
-        "searched   the scene's loads times 0 to {} along the load path, kept to the branch followed from the start ({} Newton iterations, {:.4} s)",
-        b.up_to,
-        b.report.iterations.len(),
-        b.seconds
-    );
-    if b.critical_loads.is_empty() {
-        outln!("critical   none up to {} times the scene's loads", b.up_to);
-    }
-    let mut plotted = 0;
-    for (i, c) in b.critical_loads.iter().enumerate() {
-        let plot = match (&c.mode, &args.plots) {
-            (Some(_), Some(_)) => {
-                plotted += 1;
-                format!(", plotted as {}", mode::stem(plotted))
-            }
-            _ => String::new(),
-        };
+    if let Some(b) = &nonlinear {
         outln!(
-            "critical   {:>2}  multiplier {:.9e}  {:<20} {}{}{}",
-            i + 1,
-            c.multiplier,
-            c.kind.name(),
-            if c.located {
-                format!("located in [{:.9e}, {:.9e}]", c.bracket[0], c.bracket[1])
+            "searched   nonlinear: the scene's loads times 0 to {} along the load path, kept to the branch followed from the start ({} Newton iterations, {:.4} s)",
+            b.up_to,
+            b.report.iterations.len(),
+            b.seconds
+        );
+        if b.critical_loads.is_empty() {
+            outln!("critical   none up to {} times the scene's loads", b.up_to);
+        }
+        let mut plotted = 0;
+        for (i, c) in b.critical_loads.iter().enumerate() {
+            let plot = match (&c.mode, &args.plots) {
+                (Some(_), Some(_)) => {
+                    plotted += 1;
+                    format!(", plotted as {}", mode::stem(plotted))
+                }
+                _ => String::new(),
+            };
+            outln!(
+                "critical   {:>2}  multiplier {:.9e}  {:<20} {}{}{}",
+                i + 1,
+                c.multiplier,
+                c.kind.name(),
+                if c.located {
+                    format!("located in [{:.9e}, {:.9e}]", c.bracket[0], c.bracket[1])
+                } else {
+                    format!(
+                        "between {:.6e} and {:.6e} (not located)",
+                        c.bracket[0], c.bracket[1]
+                    )
+                },
+                if c.mode.is_some() {
+                    ", mode in the JSON"
+                } else {
+                    ""
+                },
+                plot
+            );
+        }
+    }
+    if let Some(l) = &linear {
+        outln!(
+            "searched   linear: the eigenproblem of the Jacobian linearised in the multiplier about {} ({} subspace iterations, {} complex and {} at lower multipliers skipped, {:.4} s)",
+            if l.reference_multiplier == 0.0 {
+                "the unloaded start of the load path".to_string()
             } else {
                 format!(
-                    "between {:.6e} and {:.6e} (not located)",
-                    c.bracket[0], c.bracket[1]
+                    "the equilibrium at {} times the scene's loads",
+                    l.reference_multiplier
                 )
             },
-            if c.mode.is_some() {
-                ", mode in the JSON"
-            } else {
-                ""
-            },
-            plot
+            l.iterations,
+            l.complex,
+            l.negative,
+            l.seconds
         );
+        for (i, c) in l.critical_loads.iter().enumerate() {
+            outln!(
+                "linearised {:>2}  multiplier {:.9e}{}",
+                i + 1,
+                c.multiplier,
+                if c.mode.is_some() {
+                    "  mode in the JSON"
+                } else {
+                    ""
+                }
+            );
+        }
     }
     for p in written {
         outln!("wrote      {}", p.display());
