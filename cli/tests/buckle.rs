@@ -302,3 +302,263 @@ fn plots_of_the_modes_and_a_plots_path_that_is_a_file() {
     );
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `spanrod buckle --method both` on `scene` searched up to `up_to`, with
+/// `extra` arguments: (stdout, JSON).
+fn buckle_both(d: &std::path::Path, scene: &str, up_to: &str, extra: &[&str]) -> (String, Value) {
+    let file = d.join("scene.toml");
+    std::fs::write(&file, scene).unwrap();
+    let json = d.join("buckle.json");
+    let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
+        &"buckle",
+        &file,
+        &"--json",
+        &json,
+        &"--up-to",
+        &up_to,
+        &"--method",
+        &"both",
+    ];
+    for a in extra {
+        args.push(a);
+    }
+    let stdout = support::spanrod_ok(&args);
+    let doc = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    (stdout, doc)
+}
+
+/// The linearised eigenproblem about the unloaded straight state (`--method
+/// linear`, reference multiplier 0) against the same closed forms as the
+/// nonlinear path, on the same meshes (1024 midpoint elements, the column of
+/// the module comment): clamped-free, clamped-clamped, clamped-pinned, the
+/// isotropic pinned-pinned column and the column standing under its own
+/// weight, each within the tolerance the nonlinear path meets (the midpoint
+/// scheme's error: 3.9e-7, 6.3e-6, 3.4e-6, 1.6e-6, 3.9e-7). The rod is
+/// inextensible and straight until it buckles, the internal force grows in
+/// proportion to the load and the Jacobian is linear in it, so the
+/// linearisation is exact: each linearised multiplier lies inside the
+/// nonlinear path's located bracket (1.2e-7 relative wide at 1 in 40;
+/// measured differences from its midpoint 8e-10 to 1.3e-8 relative). The standing
+/// column too: its internal force varies along s but stays proportional to
+/// the load. The pinned-pinned column's repeated eigenvalue comes out as two
+/// equal multipliers; the clamped-free mode is the first Euler mode.
+#[test]
+fn linearised_critical_loads_of_the_euler_columns() {
+    let d = dir("linear");
+    let root = 4.493_409_457_909_064f64;
+    let j = 1.866_350_858_873_895f64;
+    let isotropic = column("pinned", "pinned")
+        .replace("bending_stiffness_1 = 100\n", "bending_stiffness = 100\n")
+        .replace("bending_stiffness_2 = 200.0\n", "");
+    let standing = column("clamped", "free").replace(
+        "z = { force = -1.0 }\n",
+        "[[effects]]\nkind = \"weight\"\nper_length = [0.0, 0.0, -0.1]\n",
+    );
+    for (name, scene, exact, tolerance) in [
+        (
+            "clamped-free",
+            column("clamped", "free"),
+            PI * PI * A / (4.0 * L * L),
+            1e-6,
+        ),
+        (
+            "clamped-clamped",
+            column("clamped", "clamped"),
+            4.0 * PI * PI * A / (L * L),
+            1e-5,
+        ),
+        (
+            "clamped-pinned",
+            column("clamped", "pinned"),
+            root * root * A / (L * L),
+            1e-5,
+        ),
+        ("pinned-pinned", isotropic, PI * PI * A / (L * L), 2e-6),
+        (
+            "standing",
+            standing,
+            2.25 * j * j * A / (0.1 * L.powi(3)),
+            1e-6,
+        ),
+    ] {
+        let (stdout, doc) = buckle_both(&d, &scene, "40", &["--modes", "2"]);
+        assert_eq!(doc["method"], "both", "{stdout}");
+        assert_eq!(doc["linearised"]["reference_multiplier"], 0.0);
+        let linear = doc["linearised_critical_loads"].as_array().unwrap();
+        assert_eq!(linear.len(), 2, "{name}: {stdout}");
+        assert_eq!(linear[0]["kind"], "linearised");
+        let m = linear[0]["multiplier"].as_f64().unwrap();
+        let nonlinear = &doc["critical_loads"][0];
+        let bracket = [
+            nonlinear["bracket"][0].as_f64().unwrap(),
+            nonlinear["bracket"][1].as_f64().unwrap(),
+        ];
+        let located = nonlinear["multiplier"].as_f64().unwrap();
+        eprintln!(
+            "{name}: linearised {m} against {exact}: {:e}; against the nonlinear {located}: {:e}",
+            (m - exact).abs() / exact,
+            (m - located).abs() / located
+        );
+        assert!(
+            (m - exact).abs() < tolerance * exact,
+            "{name}: {m} against {exact}\n{stdout}"
+        );
+        assert!(
+            bracket[0] <= m && m <= bracket[1],
+            "{name}: {m} outside the nonlinear bracket {bracket:?}\n{stdout}"
+        );
+        assert!(stdout.contains("about the unloaded start"), "{stdout}");
+        let second = linear[1]["multiplier"].as_f64().unwrap();
+        if name == "pinned-pinned" {
+            assert!((second / m - 1.0).abs() < 1e-9, "{name}: {second} / {m}");
+        } else {
+            assert!(second > m, "{name}: ascending: {second} after {m}");
+        }
+        if name == "clamped-free" {
+            // The stiffer plane (B = 2 A) at twice the load.
+            assert!((second / m - 2.0).abs() < 1e-7, "{name}: {second} / {m}");
+            let nodes = linear[0]["mode"]["nodes"].as_array().unwrap();
+            let (mut dot, mut aa, mut bb) = (0.0, 0.0, 0.0);
+            for n in nodes {
+                let (s, y) = (n["s"].as_f64().unwrap(), n["dr"][1].as_f64().unwrap());
+                let shape = 1.0 - (PI * s / (2.0 * L)).cos();
+                dot += y * shape;
+                aa += y * y;
+                bb += shape * shape;
+            }
+            let correlation = dot.abs() / (aa * bb).sqrt();
+            assert!(correlation > 1.0 - 1e-6, "correlation {correlation}");
+            let tip = nodes.last().unwrap()["dr"][1].as_f64().unwrap().abs();
+            assert!((tip - 1.0).abs() < 1e-9, "tip {tip}");
+        }
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// Where the prebuckling state is not linear in the load, the linearised
+/// estimate departs from the nonlinear critical point, and approaches it as
+/// the reference nears it. The narrow strip of
+/// `lateral_torsional_buckling_of_a_narrow_strip` with a finite stiff-plane
+/// stiffness, A = 10 N m² (B = C = 1 N m², L = 1 m, 256 midpoint
+/// elements): the tip force bends it in the stiff plane before it buckles,
+/// which raises the critical load. Nonlinear: 4.6247030; linearised about
+/// the unloaded state: 4.3706621 (5.5 % low, near the limit A -> infinity,
+/// 4.0126, raised only by the coupling of the straight state); about the
+/// equilibrium at 2: 4.5292689 (2.1 % low); at 4: 4.6187096 (0.13 % low).
+/// At A = 1e6 (1024 elements) the same departure is 4.0e-7 relative and the
+/// linearised multiplier meets the closed form of the A -> infinity limit
+/// within 2e-6, as the nonlinear one does.
+#[test]
+fn the_linearised_estimate_departs_where_the_strip_bends_before_it_buckles() {
+    let d = dir("strip-linear");
+    let strip = |a: &str, elements: usize| {
+        format!(
+            "[rod]\nlength = 1.0\nelements = {elements}\n[section]\nbending_stiffness_1 = {a}\n\
+             bending_stiffness_2 = 1.0\ntorsional_stiffness = 1.0\n[ends.p0]\n\
+             preset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\ntangent = [0.0, 0.0, 1.0]\n\
+             roll = 0.0\n[ends.pl]\npreset = \"free\"\nposition = [0.0, 0.0, 1.0]\n\
+             tangent = [0.0, 0.0, 1.0]\nroll = 0.0\ny = {{ force = 1.0 }}\n"
+        )
+    };
+    let scene = strip("10.0", 256);
+    let (stdout, doc) = buckle_both(&d, &scene, "10", &["--modes", "1"]);
+    let nonlinear = doc["critical_loads"][0]["multiplier"].as_f64().unwrap();
+    let mut linear = vec![
+        doc["linearised_critical_loads"][0]["multiplier"]
+            .as_f64()
+            .unwrap(),
+    ];
+    for reference in ["2", "4"] {
+        let (stdout, doc) = buckle_both(
+            &d,
+            &scene,
+            "10",
+            &["--modes", "1", "--reference-multiplier", reference],
+        );
+        assert!(
+            stdout.contains(&format!("about the equilibrium at {reference} times")),
+            "{stdout}"
+        );
+        linear.push(
+            doc["linearised_critical_loads"][0]["multiplier"]
+                .as_f64()
+                .unwrap(),
+        );
+    }
+    let gaps: Vec<f64> = linear.iter().map(|m| (nonlinear - m) / nonlinear).collect();
+    eprintln!("strip A = 10: nonlinear {nonlinear}, linearised {linear:?}, gaps {gaps:?}");
+    assert!(gaps[0] > 0.03, "{gaps:?}\n{stdout}");
+    assert!(
+        gaps[0] > gaps[1] && gaps[1] > gaps[2] && gaps[2] > 0.0,
+        "{gaps:?}"
+    );
+    assert!(gaps[2] < 2e-3, "{gaps:?}");
+
+    let (stdout, doc) = buckle_both(&d, &strip("1.0e6", 1024), "10", &["--modes", "1"]);
+    let exact = 2.0 * 2.006_299_671_789_45_f64;
+    let m = doc["linearised_critical_loads"][0]["multiplier"]
+        .as_f64()
+        .unwrap();
+    let located = doc["critical_loads"][0]["multiplier"].as_f64().unwrap();
+    eprintln!(
+        "strip A = 1e6: linearised {m} against {exact}: {:e}; against the nonlinear {located}: {:e}",
+        (m - exact).abs() / exact,
+        (m - located).abs() / located
+    );
+    assert!((m - exact).abs() < 2e-6 * exact, "{m}\n{stdout}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The linearised method refuses what the nonlinear path refuses (a follower
+/// load), a reference multiplier outside [0, --up-to), no critical load asked
+/// for, and plots it does not draw; each exits non-zero naming the flag or
+/// the load, and writes no JSON.
+#[test]
+fn the_linearised_method_refuses_bad_input() {
+    let d = dir("linear-refusals");
+    let file = d.join("scene.toml");
+    let json = d.join("buckle.json");
+    let plain = column("clamped", "free").replace("elements = 1024", "elements = 40");
+    let follower = plain.replace(
+        "z = { force = -1.0 }",
+        "z = { force = -1.0, frame = \"body\" }",
+    );
+    let plots = d.join("plots");
+    for (scene, extra, message) in [
+        (&follower, vec![], "is not conservative"),
+        (
+            &plain,
+            vec!["--reference-multiplier=-1"],
+            "--reference-multiplier -1: must be finite, at least 0 and below --up-to 10",
+        ),
+        (
+            &plain,
+            vec!["--reference-multiplier", "10"],
+            "--reference-multiplier 10: must be finite",
+        ),
+        (
+            &plain,
+            vec!["--modes", "0"],
+            "--modes 0: the linearised method",
+        ),
+        (
+            &plain,
+            vec!["--plots", plots.to_str().unwrap()],
+            "--plots: plots the nonlinear path's modes",
+        ),
+    ] {
+        std::fs::write(&file, scene).unwrap();
+        let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> =
+            vec![&"buckle", &file, &"--json", &json, &"--method", &"linear"];
+        for a in &extra {
+            args.push(a);
+        }
+        let out = support::spanrod(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{extra:?}: {stderr}");
+        assert!(stderr.contains(message), "{extra:?}: {stderr}");
+        assert!(!json.exists(), "{extra:?}");
+        assert!(!plots.exists(), "{extra:?}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}

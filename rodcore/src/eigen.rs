@@ -32,8 +32,8 @@ pub(crate) struct Ritz {
 /// `2 count + 8` vectors (at most `n`) from a fixed start: deterministic,
 /// with every unknown present. It stops when `reported` of every kept Ritz
 /// value (the quantity the caller reports: a frequency, a multiplier)
-/// changes by at most `tolerance` relative between two iterations, or after
-/// `max_iterations` (then `converged` is false).
+/// changes by at most `tolerance` relative between two iterations, at least
+/// one value kept, or after `max_iterations` (then `converged` is false).
 pub(crate) fn subspace(
     n: usize,
     count: usize,
@@ -69,7 +69,10 @@ pub(crate) fn subspace(
         let b = DMatrix::from_fn(p, p, |i, j| dot(&v[i], &image[j]));
         (ritz, skipped) = real_ritz(&b, count);
         let values: Vec<f64> = ritz.iter().map(|(mu, _)| reported(*mu)).collect();
-        if values.len() == last.len()
+        // An empty set never settles: on the first passes the projection of
+        // a non-normal operator may have no real value of the sign sought.
+        if !values.is_empty()
+            && values.len() == last.len()
             && values
                 .iter()
                 .zip(&last)
