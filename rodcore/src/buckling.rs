@@ -28,6 +28,7 @@ use crate::assembly::System;
 use crate::eigen;
 use crate::kernel::KernelSet;
 use crate::model::Model;
+use crate::newton::banded::BandedSolver;
 use crate::newton::linear::{LinearError, LinearSolver};
 
 /// Why the linearised critical loads could not be computed.
@@ -207,8 +208,7 @@ pub fn linearised(
     }
     system.anchor_start(start);
     let cs = system.col_scale().to_vec();
-    let mut lu = LinearSolver::new(n, system.row_ptr(), system.col_idx())
-        .map_err(BucklingError::Singular)?;
+    let mut lu = Factors::new(&system)?;
     let mut res = vec![0.0; n];
     let mut j0 = vec![0.0; system.nnz()];
     let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -226,7 +226,7 @@ pub fn linearised(
                 residual: r,
             });
         }
-        lu.factor(&j0).map_err(BucklingError::Singular)?;
+        lu.factor(&system, &j0).map_err(BucklingError::Singular)?;
         if r <= TOLERANCE {
             break;
         }
@@ -326,4 +326,53 @@ pub fn linearised(
         complex: ritz.complex,
         negative: ritz.wrong_sign,
     })
+}
+
+/// The factors of `J0`: the block-banded LU the load path uses where the
+/// pattern allows it (a solve costs a fraction of faer's on a rod), faer's
+/// sparse LU otherwise, or when the banded one meets a pivot it counts as
+/// zero (it pivots only within windows of the band; faer decides then, its
+/// symbolic analysis made only then).
+enum Factors {
+    Banded(Box<BandedSolver>, Option<Box<LinearSolver>>),
+    Faer(Box<LinearSolver>),
+}
+
+impl Factors {
+    fn new(system: &System) -> Result<Factors, BucklingError> {
+        Ok(
+            match BandedSolver::new(system.model().layout(), system.row_ptr(), system.col_idx()) {
+                Ok(b) => Factors::Banded(Box::new(b), None),
+                Err(_) => Factors::Faer(Self::faer(system).map_err(BucklingError::Singular)?),
+            },
+        )
+    }
+
+    fn faer(system: &System) -> Result<Box<LinearSolver>, LinearError> {
+        LinearSolver::new(system.unknowns(), system.row_ptr(), system.col_idx()).map(Box::new)
+    }
+
+    fn factor(&mut self, system: &System, vals: &[f64]) -> Result<(), LinearError> {
+        match self {
+            Factors::Banded(b, faer) => {
+                if b.factor(vals).is_ok() {
+                    *faer = None;
+                    return Ok(());
+                }
+                let mut f = Self::faer(system)?;
+                f.factor(vals)?;
+                *faer = Some(f);
+                Ok(())
+            }
+            Factors::Faer(faer) => faer.factor(vals).map(|_| ()),
+        }
+    }
+
+    fn solve(&mut self, rhs: &mut [f64]) {
+        match self {
+            Factors::Banded(_, Some(faer)) => faer.solve(rhs),
+            Factors::Banded(b, None) => b.solve(rhs),
+            Factors::Faer(faer) => faer.solve(rhs),
+        }
+    }
 }
