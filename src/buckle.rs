@@ -221,6 +221,9 @@ pub struct LinearisedLoad {
 /// What `spanrod buckle --method linear` computes.
 #[derive(Clone, Debug)]
 pub struct LinearisedBuckling {
+    /// The multiplier of the path's model (`up_to`): its load fraction is
+    /// the multiplier over it.
+    pub up_to: f64,
     /// The multiplier of the reference state (0: the load path's start).
     pub reference_multiplier: f64,
     /// The lowest linearised critical loads above the reference, ascending.
@@ -307,6 +310,7 @@ pub fn linearised_critical_loads(
         })
         .collect();
     Ok(LinearisedBuckling {
+        up_to,
         reference_multiplier: reference,
         critical_loads,
         iterations: lin.iterations,
@@ -394,6 +398,7 @@ pub fn render_json_of(nonlinear: Option<&Buckling>, linear: Option<&LinearisedBu
             .collect();
         doc.insert("linearised_critical_loads".into(), json!(loads));
         if nonlinear.is_none() {
+            doc.insert("up_to".into(), json!(l.up_to));
             doc.insert("seconds".into(), json!(l.seconds));
         }
     }
