@@ -179,3 +179,59 @@ fn orthonormalise(v: &mut [Vec<f64>]) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A non-symmetric operator with a complex pair of the largest magnitude
+    /// (`-3 ± 4i`, 5), then `-2`, `+1.5`, `-1` and smaller ones: the two
+    /// largest real negative eigenvalues are found with their vectors (a
+    /// residual `|A φ - ν φ|` below 1e-6 for a unit `φ`), the
+    /// complex pair is skipped and counted (2), and so is the positive one
+    /// (1).
+    #[test]
+    fn complex_and_positive_ritz_values_are_skipped_and_counted() {
+        let n = 16;
+        let mut a = DMatrix::<f64>::zeros(n, n);
+        a[(0, 0)] = -3.0;
+        a[(0, 1)] = -4.0;
+        a[(1, 0)] = 4.0;
+        a[(1, 1)] = -3.0;
+        let diagonal = [-2.0, 1.5, -1.0, 0.5, -0.4, 0.3, -0.2, 0.1];
+        for (k, d) in diagonal.iter().enumerate() {
+            a[(k + 2, k + 2)] = *d;
+        }
+        // A coupling above the diagonal: not symmetric, not normal.
+        for i in 2..n - 1 {
+            a[(i, i + 1)] += 0.05;
+        }
+        let r = subspace(
+            n,
+            2,
+            |v, out| {
+                let y = &a * nalgebra::DVector::from_column_slice(v);
+                out.copy_from_slice(y.as_slice());
+            },
+            |nu| nu,
+            1e-12,
+            500,
+        );
+        assert!(r.converged, "{} iterations", r.iterations);
+        let values: Vec<f64> = r.pairs.iter().map(|(v, _)| *v).collect();
+        assert!((values[0] + 2.0).abs() < 1e-10, "{values:?}");
+        assert!((values[1] + 1.0).abs() < 1e-10, "{values:?}");
+        assert_eq!((r.complex, r.wrong_sign), (2, 1));
+        for (value, phi) in &r.pairs {
+            let aphi = &a * nalgebra::DVector::from_column_slice(phi);
+            let residual: f64 = aphi
+                .iter()
+                .zip(phi)
+                .map(|(x, p)| (x - value * p).abs())
+                .fold(0.0, f64::max);
+            // The values settle first: the vector of -2 has a residual of
+            // 1.0e-7 when the values' change falls below 1e-12.
+            assert!(residual < 1e-6, "{value}: residual {residual}");
+        }
+    }
+}
