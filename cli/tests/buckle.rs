@@ -510,9 +510,11 @@ fn the_linearised_estimate_departs_where_the_strip_bends_before_it_buckles() {
 }
 
 /// The linearised method refuses what the nonlinear path refuses (a follower
-/// load), a reference multiplier outside [0, --up-to), no critical load asked
-/// for, and plots it does not draw; each exits non-zero naming the flag or
-/// the load, and writes no JSON.
+/// load), a reference multiplier outside [0, --up-to) and no critical load
+/// asked for; each exits non-zero naming the flag or the load, and writes no
+/// JSON and no plots. With `--plots`, `--method both` draws the nonlinear
+/// path's modes as `mode_K` and the linearised ones as `linearised_mode_K`,
+/// each named in the summary.
 #[test]
 fn the_linearised_method_refuses_bad_input() {
     let d = dir("linear-refusals");
@@ -541,15 +543,18 @@ fn the_linearised_method_refuses_bad_input() {
             vec!["--modes", "0"],
             "--modes 0: the linearised method",
         ),
-        (
-            &plain,
-            vec!["--plots", plots.to_str().unwrap()],
-            "--plots: plots the nonlinear path's modes",
-        ),
     ] {
         std::fs::write(&file, scene).unwrap();
-        let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> =
-            vec![&"buckle", &file, &"--json", &json, &"--method", &"linear"];
+        let mut args: Vec<&dyn AsRef<std::ffi::OsStr>> = vec![
+            &"buckle",
+            &file,
+            &"--json",
+            &json,
+            &"--method",
+            &"linear",
+            &"--plots",
+            &plots,
+        ];
         for a in &extra {
             args.push(a);
         }
@@ -559,6 +564,36 @@ fn the_linearised_method_refuses_bad_input() {
         assert!(stderr.contains(message), "{extra:?}: {stderr}");
         assert!(!json.exists(), "{extra:?}");
         assert!(!plots.exists(), "{extra:?}");
+    }
+    std::fs::write(&file, &plain).unwrap();
+    let stdout = support::spanrod_ok(&[
+        &"buckle",
+        &file,
+        &"--up-to",
+        &"10",
+        &"--modes",
+        &"2",
+        &"--method",
+        &"both",
+        &"--plots",
+        &plots,
+    ]);
+    let expected = [
+        "linearised_mode_1.png",
+        "linearised_mode_1.svg",
+        "linearised_mode_2.png",
+        "linearised_mode_2.svg",
+        "mode_1.png",
+        "mode_1.svg",
+        "mode_2.png",
+        "mode_2.svg",
+    ];
+    assert_eq!(listing(&plots), expected, "{stdout}");
+    for stem in ["mode_1", "mode_2", "linearised_mode_1", "linearised_mode_2"] {
+        assert!(
+            stdout.contains(&format!("plotted as {stem}")),
+            "{stem}: {stdout}"
+        );
     }
     std::fs::remove_dir_all(&d).ok();
 }

@@ -73,7 +73,12 @@ pub fn run(args: &Args) -> ExitCode {
     // The number of modes is known after the analysis: every name `--modes`
     // allows is checked.
     if let Some(dir) = &args.plots {
-        targets.push(Target::dir("--plots", dir, mode::names(args.modes)));
+        let method = args.method.method();
+        targets.push(Target::dir(
+            "--plots",
+            dir,
+            mode::names(args.modes, method.nonlinear(), method.linear()),
+        ));
     }
     if let Err(e) = targets::check(Some(&args.scene), &targets) {
         return fail(e);
@@ -98,9 +103,6 @@ pub fn run(args: &Args) -> ExitCode {
             "--modes {}: the linearised method computes the lowest --modes critical loads; at least 1",
             args.modes
         ));
-    }
-    if !method.nonlinear() && args.plots.is_some() {
-        return fail("--plots: plots the nonlinear path's modes; give --method nonlinear or both");
     }
     if method.linear()
         && !(args.reference_multiplier.is_finite()
@@ -135,23 +137,32 @@ pub fn run(args: &Args) -> ExitCode {
         None
     };
     // Render everything first, then write it.
-    let pictures = match (&args.plots, &nonlinear) {
-        (Some(dir), Some(b)) => {
-            let title = args
-                .scene
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            match mode::mode_plots(b, &title) {
-                Ok(p) => p
-                    .into_iter()
-                    .map(|(name, picture)| (dir.join(name), picture))
-                    .collect(),
+    let mut pictures = vec![];
+    if let Some(dir) = &args.plots {
+        let title = args
+            .scene
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let drawn = nonlinear
+            .as_ref()
+            .map(|b| mode::mode_plots(b, &title))
+            .into_iter()
+            .chain(
+                linear
+                    .as_ref()
+                    .map(|l| mode::linearised_mode_plots(l, &title)),
+            );
+        for plots in drawn {
+            match plots {
+                Ok(p) => pictures.extend(
+                    p.into_iter()
+                        .map(|(name, picture)| (dir.join(name), picture)),
+                ),
                 Err(e) => return fail(e),
             }
         }
-        _ => vec![],
-    };
+    }
     let mut batch = Batch::new();
     if let Some(p) = &args.json
         && let Err(e) = batch.bytes(
@@ -233,16 +244,24 @@ pub fn run(args: &Args) -> ExitCode {
             l.negative,
             l.seconds
         );
+        let mut plotted = 0;
         for (i, c) in l.critical_loads.iter().enumerate() {
+            let plot = if c.mode.is_some() && args.plots.is_some() {
+                plotted += 1;
+                format!(", plotted as {}", mode::linearised_stem(plotted))
+            } else {
+                String::new()
+            };
             outln!(
-                "linearised {:>2}  multiplier {:.9e}{}",
+                "linearised {:>2}  multiplier {:.9e}{}{}",
                 i + 1,
                 c.multiplier,
                 if c.mode.is_some() {
                     "  mode in the JSON"
                 } else {
                     ""
-                }
+                },
+                plot
             );
         }
     }

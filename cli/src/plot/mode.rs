@@ -6,19 +6,33 @@ use super::lines;
 use super::picture::{self, Figure, Format, Picture};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use spanrod::buckle::{Buckling, CriticalLoad, ModeNode};
+use spanrod::buckle::{Buckling, LinearisedBuckling, ModeNode};
 
 /// The file stem of the `k`-th mode (from 1).
 pub fn stem(k: usize) -> String {
     format!("mode_{k}")
 }
 
+/// The file stem of the `k`-th linearised mode (from 1).
+pub fn linearised_stem(k: usize) -> String {
+    format!("linearised_mode_{k}")
+}
+
 /// The file names the plots of at most `modes` modes can have, in order
-/// (`mode_1.svg`, `mode_1.png`, ...): what an output check before the
-/// analysis must reserve, the number of modes being known only after it.
-pub fn names(modes: usize) -> Vec<String> {
-    (1..=modes)
-        .flat_map(|k| Format::ALL.map(|f| format!("{}.{}", stem(k), f.extension())))
+/// (`mode_1.svg`, `mode_1.png`, ...; with `linearised`, then
+/// `linearised_mode_1.svg`, ...): what an output check before the analysis
+/// must reserve, the number of modes being known only after it.
+pub fn names(modes: usize, nonlinear: bool, linearised: bool) -> Vec<String> {
+    let mut stems = vec![];
+    if nonlinear {
+        stems.extend((1..=modes).map(stem));
+    }
+    if linearised {
+        stems.extend((1..=modes).map(linearised_stem));
+    }
+    stems
+        .iter()
+        .flat_map(|s| Format::ALL.map(|f| format!("{s}.{}", f.extension())))
         .collect()
 }
 
@@ -26,7 +40,8 @@ pub fn names(modes: usize) -> Vec<String> {
 struct Mode<'a> {
     title: &'a str,
     k: usize,
-    critical: &'a CriticalLoad,
+    multiplier: f64,
+    kind: String,
     nodes: &'a [ModeNode],
 }
 
@@ -49,10 +64,7 @@ impl Figure for Mode<'_> {
             root,
             &format!(
                 "{}: mode {}, multiplier {:.6e}, {}",
-                self.title,
-                self.k,
-                self.critical.multiplier,
-                self.critical.kind.name().replace('_', " ")
+                self.title, self.k, self.multiplier, self.kind
             ),
             "s (m)",
             "displacement (largest |dr| = 1)",
@@ -75,12 +87,43 @@ pub fn mode_plots(b: &Buckling, title: &str) -> Result<Vec<(String, Picture)>, S
         let figure = Mode {
             title,
             k: i + 1,
-            critical,
+            multiplier: critical.multiplier,
+            kind: critical.kind.name().replace('_', " "),
             nodes,
         };
         for format in Format::ALL {
             out.push((
                 format!("{}.{}", stem(i + 1), format.extension()),
+                picture::render(&figure, format)?,
+            ));
+        }
+    }
+    Ok(out)
+}
+
+/// The plots of every linearised mode of `l`, as [`mode_plots`] draws the
+/// nonlinear ones, the stems [`linearised_stem`]`(1)`, `(2)`, ... in
+/// ascending multiplier.
+pub fn linearised_mode_plots(
+    l: &LinearisedBuckling,
+    title: &str,
+) -> Result<Vec<(String, Picture)>, String> {
+    let mut out = vec![];
+    let with_modes = l
+        .critical_loads
+        .iter()
+        .filter_map(|c| c.mode.as_deref().map(|nodes| (c, nodes)));
+    for (i, (critical, nodes)) in with_modes.enumerate() {
+        let figure = Mode {
+            title,
+            k: i + 1,
+            multiplier: critical.multiplier,
+            kind: "linearised".into(),
+            nodes,
+        };
+        for format in Format::ALL {
+            out.push((
+                format!("{}.{}", linearised_stem(i + 1), format.extension()),
                 picture::render(&figure, format)?,
             ));
         }
