@@ -15,8 +15,10 @@
 #![warn(missing_docs)]
 
 pub mod assembly;
+pub mod buckling;
 pub mod contact;
 pub mod effects;
+mod eigen;
 pub mod ends;
 pub mod equilibrium;
 pub mod error;
