@@ -350,6 +350,16 @@ pub enum Effect {
         /// Hydrodynamic diameter of each element (m).
         diameters: Vec<f64>,
     },
+    /// An intrinsic (stress-free) curvature that varies by element (1/m, body
+    /// components, indexed like `WeightProfile`): a rod of segments with
+    /// their own stress-free shapes, such as a spool's straight, bend and
+    /// straight. The rod needs a joint wherever two neighbouring elements
+    /// differ (`Rod::with_joints_before`), so that the internal moment, not
+    /// the curvature, is continuous there.
+    IntrinsicCurvatureProfile {
+        /// Intrinsic curvature-twist `w0` of each element (1/m, body components).
+        curvature: Vec<[f64; 3]>,
+    },
     /// An effect declared with its kernel in `rodgen/src/model`
     /// ([`crate::kernel::ElementTerm::effect`]), such as `elastic_foundation`:
     /// built, checked and scaled from the declaration alone.

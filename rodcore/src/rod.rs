@@ -1,5 +1,6 @@
 //! The rod: its mesh (element lengths), its sections (stiffnesses per element),
-//! and the joints where the section changes.
+//! and the joints where the section (or, asked for by the caller, another
+//! property of the rod such as its intrinsic curvature) changes.
 //!
 //! The discrete element takes the curvature (`Q`) as its nodal unknown and
 //! computes each end moment with its own stiffness, so two elements of different
@@ -10,6 +11,11 @@
 //! internal moment (`docs/discretisation.md`, "Joints"). To the layout a joint is
 //! one more element slot (it joins nodes `e` and `e + 1` and has 14 rows), so the
 //! unknown ordering and the block-banded structure are unchanged.
+//!
+//! An intrinsic curvature that jumps between two elements makes the same
+//! spurious moment, `K (w0_right - w0_left)`, so a rod whose curvature varies
+//! is built with [`Rod::with_joints_before`], naming the elements where it
+//! changes.
 
 /// Stiffnesses of a section: bending `A` about body x, `B` about body y (N m²),
 /// torsion `C` (N m²).
@@ -71,6 +77,13 @@ pub enum RodError {
         /// Its value (N m²).
         value: f64,
     },
+    /// A joint asked for before an element that has no element before it.
+    JointBefore {
+        /// The index given (0-based, of the element lengths).
+        element: usize,
+        /// Number of elements given.
+        elements: usize,
+    },
 }
 
 impl std::fmt::Display for RodError {
@@ -94,6 +107,11 @@ impl std::fmt::Display for RodError {
                 f,
                 "rod: element {element} has {which} = {value} N m^2; stiffnesses must be positive and finite"
             ),
+            RodError::JointBefore { element, elements } => write!(
+                f,
+                "rod: a joint before element {element} of {elements}; a joint goes between two elements, before element 1 to {}",
+                elements.saturating_sub(1)
+            ),
         }
     }
 }
@@ -115,6 +133,9 @@ pub struct Rod {
     given: Vec<usize>,
     /// Per slot: whether it is a joint.
     joints: Vec<bool>,
+    /// The given elements a joint was asked for before
+    /// ([`Rod::with_joints_before`]), sorted, without repeats.
+    joints_before: Vec<usize>,
 }
 
 impl Rod {
@@ -128,6 +149,19 @@ impl Rod {
     /// between every two neighbouring elements whose sections differ (so
     /// [`Rod::elements`] then counts more slots than `element_lengths` has).
     pub fn new(element_lengths: Vec<f64>, sections: Vec<Section>) -> Result<Rod, RodError> {
+        Rod::with_joints_before(element_lengths, sections, &[])
+    }
+
+    /// [`Rod::new`] with a joint also before every given element listed in
+    /// `joints_before` (indices into `element_lengths`, from 1): where a
+    /// property the sections do not hold, the intrinsic curvature, changes
+    /// between elements of one section. An index already at a change of
+    /// section adds nothing; index 0 or past the last element is refused.
+    pub fn with_joints_before(
+        element_lengths: Vec<f64>,
+        sections: Vec<Section>,
+        joints_before: &[usize],
+    ) -> Result<Rod, RodError> {
         if element_lengths.is_empty() || element_lengths.len() != sections.len() {
             return Err(RodError::Elements {
                 elements: element_lengths.len(),
@@ -153,16 +187,30 @@ impl Rod {
                 }
             }
         }
+        if let Some(&element) = joints_before
+            .iter()
+            .find(|&&e| e == 0 || e >= element_lengths.len())
+        {
+            return Err(RodError::JointBefore {
+                element,
+                elements: element_lengths.len(),
+            });
+        }
+        let mut asked = joints_before.to_vec();
+        asked.sort_unstable();
+        asked.dedup();
         let mut rod = Rod {
             element_lengths: Vec::with_capacity(element_lengths.len()),
             sections: Vec::with_capacity(sections.len()),
             given: Vec::with_capacity(sections.len()),
             joints: Vec::with_capacity(sections.len()),
+            joints_before: asked,
         };
         for (e, (&h, &section)) in element_lengths.iter().zip(&sections).enumerate() {
             // Any difference at all: a joint between equal sections would be
             // the identity, so there is no tolerance to choose.
-            if e > 0 && section != sections[e - 1] {
+            if e > 0 && (section != sections[e - 1] || rod.joints_before.binary_search(&e).is_ok())
+            {
                 rod.element_lengths.push(0.0);
                 rod.sections.push(sections[e - 1]);
                 rod.given.push(e - 1);
@@ -201,6 +249,21 @@ impl Rod {
     pub fn joint_sections(&self, e: usize) -> Option<(Section, Section)> {
         (self.joints[e] && e + 1 < self.sections.len())
             .then(|| (self.sections[e], self.sections[e + 1]))
+    }
+
+    /// The given elements a joint was asked for before
+    /// ([`Rod::with_joints_before`]), sorted: what a rod rebuilt from the same
+    /// elements passes again to keep its joints.
+    pub fn joints_before(&self) -> &[usize] {
+        &self.joints_before
+    }
+
+    /// Whether a joint separates given elements `i - 1` and `i`.
+    pub fn has_joint_before(&self, i: usize) -> bool {
+        self.given
+            .iter()
+            .zip(&self.joints)
+            .any(|(&g, &joint)| joint && g + 1 == i)
     }
 
     /// The slots that are elements (positive length), in order.
@@ -273,5 +336,27 @@ mod tests {
         // One section: no joints, the slots are the elements.
         let uniform = Rod::uniform(10.0, 4, s1).unwrap();
         assert!(uniform.joint_slots().is_empty() && uniform.elements() == 4);
+    }
+
+    #[test]
+    fn a_joint_goes_where_asked_between_equal_sections() {
+        let s1 = Section::isotropic(100.0, 80.0);
+        let s2 = Section::isotropic(200.0, 80.0);
+        let rod = Rod::with_joints_before(vec![1.0; 4], vec![s1, s1, s2, s2], &[1, 2, 1]).unwrap();
+        // Before element 1 (asked), before element 2 (asked and a change of
+        // section: one joint).
+        assert_eq!(rod.joint_slots(), [1, 3]);
+        assert_eq!(rod.joints_before(), [1, 2]);
+        assert!(rod.has_joint_before(1) && rod.has_joint_before(2) && !rod.has_joint_before(3));
+        assert_eq!(rod.joint_sections(1), Some((s1, s1)));
+        for bad in [0, 4] {
+            assert_eq!(
+                Rod::with_joints_before(vec![1.0; 4], vec![s1; 4], &[bad]),
+                Err(RodError::JointBefore {
+                    element: bad,
+                    elements: 4
+                })
+            );
+        }
     }
 }

@@ -6,7 +6,6 @@
 //! a [`SolveError`] carrying the full report, never a shape.
 
 use crate::assembly::System;
-use crate::effects::Effect;
 use crate::kernel::KernelSet;
 use crate::model::Model;
 use crate::newton::{Attempt, Newton, Options, Progress, SolveError, SolveReport, Strategy};
@@ -84,12 +83,11 @@ impl Solution {
         let model = &self.model;
         let layout = model.layout;
         let s = model.rod.node_s();
-        let w0 = intrinsic_curvature(model);
         (0..layout.nodes())
             .map(|i| {
                 let o = layout.node_offset(i);
                 let x = &self.x[o..o + 14];
-                let at = crate::values::node_moment(model, &self.x, i, w0);
+                let at = crate::values::node_moment(model, &self.x, i);
                 let (q, w, moment_body) = (at.q, at.curvature, at.body);
                 let force = [x[11], x[12], x[13]];
                 NodeResult {
@@ -138,17 +136,6 @@ impl Solution {
     pub fn gauge(&self) -> bool {
         self.model.layout.gauge
     }
-}
-
-pub(crate) fn intrinsic_curvature(model: &Model) -> [f64; 3] {
-    model
-        .effects
-        .iter()
-        .find_map(|e| match e {
-            Effect::IntrinsicCurvature { curvature } => Some(*curvature),
-            _ => None,
-        })
-        .unwrap_or([0.0; 3])
 }
 
 /// Newton steps (Jacobians factored) the correction of a predicted solve may

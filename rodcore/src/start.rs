@@ -1,8 +1,8 @@
 //! Starting states for the load path (issue: a strategy per type).
 //!
 //! - From the stress-free shape: a rod leaving the end that carries the most
-//!   displacements, along that end's reference attitude (straight, or integrated
-//!   from a constant intrinsic curvature).
+//!   displacements, along that end's reference attitude (straight, or the
+//!   exact shape of each element's intrinsic curvature, piecewise constant).
 //! - When x, y and z are prescribed at both ends a straight rod is exactly
 //!   singular (its span is stationary, `docs/theory.md` section 4): a circular arc of
 //!   the rod's length between the prescribed end positions, sagged along the net
@@ -76,57 +76,102 @@ fn write_node(x: &mut [f64], o: usize, r: [f64; 3], q: [f64; 4], w: [f64; 3]) {
     x[o + 11..o + 14].fill(0.0);
 }
 
-fn intrinsic(model: &Model) -> [f64; 3] {
-    model
-        .effects
-        .iter()
-        .find_map(|e| match e {
-            Effect::IntrinsicCurvature { curvature } => Some(*curvature),
-            _ => None,
-        })
-        .unwrap_or([0.0; 3])
+/// `∫_0^h exp(σ [w]×) e3 dσ`: the chord, in the body axes of its start, of a
+/// rod of constant curvature-twist `w` over arc length `h` (negative `h`
+/// runs backward). With `κ = |w|`, `θ = κ h`, `W = [w]×`:
+/// `h e3 + (1 - cos θ)/κ² W e3 + (h - sin θ / κ)/κ² W² e3`, the two
+/// coefficients by their series where `θ` is small (the closed forms cancel).
+fn chord(w: [f64; 3], h: f64) -> [f64; 3] {
+    let k2 = dot(w, w);
+    let t2 = k2 * h * h;
+    let (c1, c2) = if t2 < 1e-6 {
+        // Series to θ⁶: relative error below 1e-19 at θ² = 1e-6.
+        let h2 = h * h;
+        (
+            h2 * (0.5 - t2 / 24.0 + t2 * t2 / 720.0),
+            h2 * h * (1.0 / 6.0 - t2 / 120.0 + t2 * t2 / 5040.0),
+        )
+    } else {
+        let k = k2.sqrt();
+        let th = k * h;
+        ((1.0 - th.cos()) / k2, (h - th.sin() / k) / k2)
+    };
+    let we3 = [w[1], -w[0], 0.0];
+    let wwe3 = cross(w, we3);
+    [
+        c1 * we3[0] + c2 * wwe3[0],
+        c1 * we3[1] + c2 * wwe3[1],
+        h + c1 * we3[2] + c2 * wwe3[2],
+    ]
 }
 
-/// The stress-free shape leaving `end` at its reference position and attitude.
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// Whether any element slot of the model has a nonzero intrinsic curvature.
+fn curved(model: &Model) -> bool {
+    (0..model.layout.elements).any(|e| norm(model.intrinsic_curvature(e)) > 0.0)
+}
+
+/// The stress-free shape leaving `end` at its reference position and
+/// attitude: element by element, the exact shape of constant curvature-twist
+/// `w0` (each slot's own, [`Model::intrinsic_curvature`]), so a rod whose
+/// intrinsic curvature is piecewise constant (a spool: straight, bend,
+/// straight) starts on its stress-free shape with the attitude continuous at
+/// every joint. Over a slot of length `h` from node a (P0 side) to node b,
+/// `q_b = q_a ⊗ exp(h w0 / 2)` and `r_b = r_a + A(q_a) ∫_0^h exp(σ [w0]×) e3 dσ`
+/// ([`chord`]); from PL the same steps run backward. Each node's `Q` is
+/// `q ⊗ (0, w0) / 2` with the `w0` of the slot it begins.
 pub fn stress_free(model: &Model, end: End) -> Vec<f64> {
     let layout = model.layout;
     let mut x = vec![0.0; layout.unknowns()];
-    let w0 = intrinsic(model);
     let s = model.rod.node_s();
-    let length = model.rod.length();
     let spec = match end {
         End::P0 => &model.ends.p0,
         End::PL => &model.ends.pl,
     };
-    let wn = norm(w0);
-    let axis = if wn > 0.0 {
-        w0.map(|v| v / wn)
-    } else {
-        [1.0, 0.0, 0.0]
-    };
-    // q(s) = q_end ⊗ exp((s - s_end) w0 / 2); r by midpoint quadrature from the end.
-    let q_at = |si: f64| {
-        let s_end = if end == End::P0 { 0.0 } else { length };
-        quat::mul(spec.attitude, quat::axis_angle(axis, wn * (si - s_end)))
-    };
     let nodes = layout.nodes();
+    let last = layout.elements - 1;
     let order: Vec<usize> = if end == End::P0 {
         (0..nodes).collect()
     } else {
         (0..nodes).rev().collect()
     };
-    let mut r = spec.position;
+    let (mut r, mut q) = (spec.position, spec.attitude);
     let mut prev: Option<usize> = None;
     for &i in &order {
         if let Some(p) = prev {
-            let mid = 0.5 * (s[i] + s[p]);
-            let t = tangent(q_at(mid));
+            // The slot between nodes p and i, and its length signed along the
+            // walk (`s[i] - s[p]`: a straight rod's steps as before, bit for bit).
+            let w = model.intrinsic_curvature(p.min(i));
             let ds = s[i] - s[p];
+            let wn = norm(w);
+            let axis = if wn > 0.0 {
+                w.map(|v| v / wn)
+            } else {
+                [1.0, 0.0, 0.0]
+            };
+            // Walking backward, the slot's P0-side attitude comes first.
+            let turn = quat::axis_angle(axis, wn * ds);
+            let (qa, c) = if ds >= 0.0 {
+                (q, chord(w, ds))
+            } else {
+                let qa = quat::mul(q, turn);
+                (qa, chord(w, -ds).map(|v| -v))
+            };
+            let (d1, d2, d3) = (quat::director(qa, 0), quat::director(qa, 1), tangent(qa));
             for k in 0..3 {
-                r[k] += ds * t[k];
+                r[k] += c[2] * d3[k] + c[0] * d1[k] + c[1] * d2[k];
             }
+            q = if ds >= 0.0 { quat::mul(q, turn) } else { qa };
         }
-        write_node(&mut x, layout.node_offset(i), r, q_at(s[i]), w0);
+        let w0 = model.intrinsic_curvature(i.min(last));
+        write_node(&mut x, layout.node_offset(i), r, q, w0);
         prev = Some(i);
     }
     x
@@ -426,7 +471,7 @@ fn end_tension(model: &Model, tangent_dir: [f64; 3]) -> Option<f64> {
 /// numerically singular at zero load.
 pub fn tensioned(model: &Model, end: End) -> Vec<f64> {
     let mut x = stress_free(model, end);
-    if norm(intrinsic(model)) > 0.0 {
+    if curved(model) {
         return x;
     }
     let spec = match end {

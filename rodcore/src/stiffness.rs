@@ -228,8 +228,8 @@ impl EndMotion {
         let dbig_q = [d[7], d[8], d[9], d[10]];
         // The moment `m = q ⊗ m_b ⊗ conj(q)`, `m_b = K (2 vec(conj(q) ⊗ Q) - w0)`
         // (`values::moment`), differentiated as written: exact for any `q`.
-        let w0 = crate::solution::intrinsic_curvature(model);
         let e = if node == 0 { 0 } else { node - 1 };
+        let w0 = model.intrinsic_curvature(e.min(model.rod.elements() - 1));
         let k = model
             .rod
             .section(e.min(model.rod.elements() - 1))

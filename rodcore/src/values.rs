@@ -25,11 +25,12 @@ pub fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
 
 /// The attitude, curvature-twist and body moment at node `i`: the unit
 /// `q / |q|`, `w = 2 vec(conj(q) ⊗ Q) / |q|²` (exact for the unnormalised
-/// unknown) and `M = K (w - w0)`, with the section of the element the node
-/// begins (the last element's for the last node). The one derivation behind
+/// unknown) and `M = K (w - w0)`, with the section and the intrinsic
+/// curvature of the element slot the node begins (the last slot's for the
+/// last node). The one derivation behind
 /// [`moment`], the reported end moments and [`crate::solution::Solution::nodes`],
 /// so that the end moment reported for PL is its node's.
-pub fn node_moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> NodeMoment {
+pub fn node_moment(model: &Model, x: &[f64], i: usize) -> NodeMoment {
     let o = model.layout.node_offset(i);
     let qraw = [x[o + 3], x[o + 4], x[o + 5], x[o + 6]];
     let dq = [x[o + 7], x[o + 8], x[o + 9], x[o + 10]];
@@ -38,6 +39,7 @@ pub fn node_moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> NodeMome
     let w = [2.0 * p[1] / q2, 2.0 * p[2] / q2, 2.0 * p[3] / q2];
     let e = i.min(model.layout.elements - 1);
     let k = model.rod.section(e).as_array();
+    let w0 = model.intrinsic_curvature(e);
     let body = [
         k[0] * (w[0] - w0[0]),
         k[1] * (w[1] - w0[1]),
@@ -66,8 +68,8 @@ pub struct NodeMoment {
 }
 
 /// Inertial internal moment at node `i` (N m): [`node_moment`]'s.
-pub fn moment(model: &Model, x: &[f64], i: usize, w0: [f64; 3]) -> [f64; 3] {
-    node_moment(model, x, i, w0).inertial
+pub fn moment(model: &Model, x: &[f64], i: usize) -> [f64; 3] {
+    node_moment(model, x, i).inertial
 }
 
 /// The 24 end values of a state: for P0 and PL, position (m), rotation vector
@@ -90,14 +92,6 @@ impl EndValues {
     /// The end values of state `x` (the unknowns of `model`'s layout).
     pub fn of(model: &Model, x: &[f64]) -> EndValues {
         let layout = model.layout;
-        let w0 = model
-            .effects
-            .iter()
-            .find_map(|e| match e {
-                crate::effects::Effect::IntrinsicCurvature { curvature } => Some(*curvature),
-                _ => None,
-            })
-            .unwrap_or([0.0; 3]);
         let mut v = EndValues {
             position: [[0.0; 3]; 2],
             rotation: [[0.0; 3]; 2],
@@ -116,7 +110,7 @@ impl EndValues {
             v.position[j] = [s[0], s[1], s[2]];
             v.rotation[j] = rotation_vector([s[3], s[4], s[5], s[6]], qr);
             v.force[j] = [side * s[11], side * s[12], side * s[13]];
-            v.moment[j] = moment(model, x, node, w0).map(|m| side * m);
+            v.moment[j] = moment(model, x, node).map(|m| side * m);
         }
         v
     }

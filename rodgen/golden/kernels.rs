@@ -13345,20 +13345,23 @@ pub mod element {
                     - (wx * tza3 - wy * t6Pw + (wx * t0Lk - wy * telQ)) * tXej;
         }
     }
-    ///Zero-length joint at a change of section: r, q, n and the internal moment continuous.
+    ///Zero-length joint at a change of section or intrinsic curvature: r, q, n and the internal moment continuous.
     #[allow(non_snake_case, unused_variables, clippy::all)]
     pub mod joint {
         pub const NAME: &str = "joint";
-        pub const PARAMS: [&str; 9] = [
+        pub const PARAMS: [&str; 12] = [
             "A_a",
             "B_a",
             "C_a",
             "A_b",
             "B_b",
             "C_b",
-            "w01",
-            "w02",
-            "w03",
+            "w0a1",
+            "w0a2",
+            "w0a3",
+            "w0b1",
+            "w0b2",
+            "w0b3",
         ];
         pub const NNZ: usize = 84;
         /// Structural nonzeros `(row, column)`, row-major.
@@ -13501,7 +13504,7 @@ pub mod element {
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
-            let p = &p[..9];
+            let p = &p[..12];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -13536,12 +13539,15 @@ pub mod element {
             let A_b = p[3];
             let B_b = p[4];
             let C_b = p[5];
-            let w01 = p[6];
-            let w02 = p[7];
-            let w03 = p[8];
-            let tvAE = A_b * w01;
-            let t0Ih = B_b * w02;
-            let twTw = C_b * w03;
+            let w0a1 = p[6];
+            let w0a2 = p[7];
+            let w0a3 = p[8];
+            let w0b1 = p[9];
+            let w0b2 = p[10];
+            let w0b3 = p[11];
+            let tmNd = A_b * w0b1;
+            let txVr = B_b * w0b2;
+            let tTwH = C_b * w0b3;
             let t27s = q1_b * q1_b;
             let tUMH = q2_b * q2_b;
             let tqTF = q3_b * q3_b;
@@ -13568,9 +13574,9 @@ pub mod element {
                 * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
             let ttJ4 = C_b
                 * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let tVMm = A_a * w01;
-            let tNxN = B_a * w02;
-            let tfua = C_a * w03;
+            let tVMm = A_a * w0a1;
+            let tNxN = B_a * w0a2;
+            let tfua = C_a * w0a3;
             let tqrs = q1_a * q1_a;
             let tEMx = q2_a * q2_a;
             let tqtG = q3_a * q3_a;
@@ -13660,8 +13666,8 @@ pub mod element {
             let tFaj = 2.0 * dq4_b;
             let t4eI = C_b * tFaj;
             let tucz = ttJ4 * t8s1;
-            let tzle = t0Ih * t2RL;
-            let tU01 = twTw * t8s1;
+            let tCRt = txVr * t2RL;
+            let tyiR = tTwH * t8s1;
             let tOYq = q2_b + q2_b;
             let tg1u = 2.0 * dq1_b;
             let tGfo = A_b * tg1u;
@@ -13669,8 +13675,8 @@ pub mod element {
             let tV4G = to6N * t8s1;
             let tjWB = C_b * tJnz;
             let tw4R = ttJ4 * t2RL;
-            let tNF5 = t0Ih * t8s1;
-            let tSMV = twTw * t2RL;
+            let t8pA = txVr * t8s1;
+            let tWN5 = tTwH * t2RL;
             let tUXX = q3_b + q3_b;
             let tlGy = A_b * tFaj;
             let tGjy = 2.0 * q2_b;
@@ -13679,16 +13685,16 @@ pub mod element {
             let tDqM = 2.0 * q1_b;
             let ts17 = C_b * tSzw;
             let tyLd = ttJ4 * tDqM;
-            let tLt6 = t0Ih * tGjy;
-            let tiak = twTw * tDqM;
+            let tISf = txVr * tGjy;
+            let tGHx = tTwH * tDqM;
             let tkTb = q4_b + q4_b;
             let tSsz = A_b * tJnz;
             let tTLg = B_b * tSzw;
             let tP4A = to6N * tDqM;
             let txAc = C_b * tg1u;
             let tGLb = ttJ4 * tGjy;
-            let txWL = t0Ih * tDqM;
-            let tegF = twTw * tGjy;
+            let tEiA = txVr * tDqM;
+            let tKb0 = tTwH * tGjy;
             let tfHR = A_b * tGjy;
             let tRaF = B_b * t8s1;
             let tmLz = C_b * t2RL;
@@ -13710,13 +13716,13 @@ pub mod element {
             let tMFC = tj2H * tDUX;
             let trTi = tVMm * tDUX;
             let tT1B = tMIf * t2RL;
-            let torU = tvAE * t2RL;
+            let t8Z1 = tmNd * t2RL;
             let thrI = tMIf * t8s1;
-            let tsQ6 = tvAE * t8s1;
+            let t0qA = tmNd * t8s1;
             let ttC3 = tMIf * tGjy;
-            let t05z = tvAE * tGjy;
+            let tuc9 = tmNd * tGjy;
             let tbR8 = tMIf * tDqM;
-            let tSSj = tvAE * tDqM;
+            let twVy = tmNd * tDqM;
             res[0] += r1_b - r1_a;
             res[1] += r2_b - r2_a;
             res[2] += r3_b - r3_a;
@@ -13732,17 +13738,17 @@ pub mod element {
             res[10] += n3_b - n3_a;
             res[11]
                 += tEGu * tMIf + tgnh * to6N + tRDw * ttJ4
-                    - (tvAE * tEGu + t0Ih * tgnh + twTw * tRDw)
+                    - (tmNd * tEGu + txVr * tgnh + tTwH * tRDw)
                     - (tw9S * tj2H + tU33 * tlPa + tvMI * tFCi
                         - (tVMm * tw9S + tNxN * tU33 + tfua * tvMI));
             res[12]
                 += tpb5 * tMIf + tstG * to6N + tzrF * ttJ4
-                    - (tvAE * tpb5 + t0Ih * tstG + twTw * tzrF)
+                    - (tmNd * tpb5 + txVr * tstG + tTwH * tzrF)
                     - (tolC * tj2H + tO1L * tlPa + tplO * tFCi
                         - (tVMm * tolC + tNxN * tO1L + tfua * tplO));
             res[13]
                 += t1ZL * tMIf + tnlL * to6N + tOAp * ttJ4
-                    - (tvAE * t1ZL + t0Ih * tnlL + twTw * tOAp)
+                    - (tmNd * t1ZL + txVr * tnlL + tTwH * tOAp)
                     - (tnDl * tj2H + tU7U * tlPa + teRA * tFCi
                         - (tVMm * tnDl + tNxN * tU7U + tfua * teRA));
             block[0] += -1.0;
@@ -13803,16 +13809,16 @@ pub mod element {
             block[318] += -(tU33 * tBxJ - tw9S * tEpc + tvMI * tEmL);
             block[325]
                 += tMIf * tuSM + tEGu * td70 + (tgnh * tkOY - triV)
-                    + (tucz + tRDw * t4eI) - (tvAE * tuSM - tzle + tU01);
+                    + (tucz + tRDw * t4eI) - (tmNd * tuSM - tCRt + tyiR);
             block[326]
                 += tMIf * tOYq - tEGu * tGfo + (tV4G + tgnh * t7ML)
-                    + (tw4R - tRDw * tjWB) - (tvAE * tOYq + tNF5 + tSMV);
+                    + (tw4R - tRDw * tjWB) - (tmNd * tOYq + t8pA + tWN5);
             block[327]
                 += -(tMIf * tUXX) - tEGu * tlGy + (tFZZ - tgnh * ticW)
-                    + (tyLd + tRDw * ts17) - (tLt6 - tvAE * tUXX + tiak);
+                    + (tyLd + tRDw * ts17) - (tISf - tmNd * tUXX + tGHx);
             block[328]
                 += tEGu * tSsz - tMIf * tkTb + (-tP4A - tgnh * tTLg)
-                    + (tGLb - tRDw * txAc) - (-(tvAE * tkTb) - txWL + tegF);
+                    + (tGLb - tRDw * txAc) - (-(tmNd * tkTb) - tEiA + tKb0);
             block[329] += -(tEGu * tfHR) - tgnh * tRaF - tRDw * tmLz;
             block[330] += tEGu * tFcm - tgnh * tHmo + tRDw * tuoP;
             block[331] += tEGu * ttyQ + tgnh * tVxK - tRDw * tkKk;
@@ -13839,16 +13845,16 @@ pub mod element {
             block[346] += -(tO1L * tBxJ - tolC * tEpc + tplO * tEmL);
             block[353]
                 += tT1B + tpb5 * td70 + (to6N * tuSM + tstG * tkOY)
-                    + (tzrF * t4eI - tGLb) - (torU + t0Ih * tuSM - tegF);
+                    + (tzrF * t4eI - tGLb) - (t8Z1 + txVr * tuSM - tKb0);
             block[354]
                 += thrI - tpb5 * tGfo + (tstG * t7ML - to6N * tOYq)
-                    + (-tyLd - tzrF * tjWB) - (tsQ6 - t0Ih * tOYq - tiak);
+                    + (-tyLd - tzrF * tjWB) - (t0qA - txVr * tOYq - tGHx);
             block[355]
                 += ttC3 - tpb5 * tlGy + (to6N * tUXX - tstG * ticW)
-                    + (tw4R + tzrF * ts17) - (tSMV + (t05z + t0Ih * tUXX));
+                    + (tw4R + tzrF * ts17) - (tWN5 + (tuc9 + txVr * tUXX));
             block[356]
                 += tbR8 + tpb5 * tSsz + (-(to6N * tkTb) - tstG * tTLg)
-                    + (tucz - tzrF * txAc) - (tU01 + (tSSj - t0Ih * tkTb));
+                    + (tucz - tzrF * txAc) - (tyiR + (twVy - txVr * tkTb));
             block[357] += -(tpb5 * tfHR) - tstG * tRaF - tzrF * tmLz;
             block[358] += tpb5 * tFcm - tstG * tHmo + tzrF * tuoP;
             block[359] += tpb5 * ttyQ + tstG * tVxK - tzrF * tkKk;
@@ -13875,16 +13881,16 @@ pub mod element {
             block[374] += -(tU7U * tBxJ - tnDl * tEpc + teRA * tEmL);
             block[381]
                 += t1ZL * td70 - thrI + (tFZZ + tnlL * tkOY)
-                    + (ttJ4 * tuSM + tOAp * t4eI) - (tLt6 - tsQ6 + twTw * tuSM);
+                    + (ttJ4 * tuSM + tOAp * t4eI) - (tISf - t0qA + tTwH * tuSM);
             block[382]
                 += tT1B - t1ZL * tGfo + (tP4A + tnlL * t7ML)
-                    + (-(ttJ4 * tOYq) - tOAp * tjWB) - (txWL + torU - twTw * tOYq);
+                    + (-(ttJ4 * tOYq) - tOAp * tjWB) - (tEiA + t8Z1 - tTwH * tOYq);
             block[383]
                 += -tbR8 - t1ZL * tlGy + (triV - tnlL * ticW)
-                    + (tOAp * ts17 - ttJ4 * tUXX) - (tzle - tSSj - twTw * tUXX);
+                    + (tOAp * ts17 - ttJ4 * tUXX) - (tCRt - twVy - tTwH * tUXX);
             block[384]
                 += ttC3 + t1ZL * tSsz + (tV4G - tnlL * tTLg)
-                    + (ttJ4 * tkTb - tOAp * txAc) - (tNF5 + t05z + twTw * tkTb);
+                    + (ttJ4 * tkTb - tOAp * txAc) - (t8pA + tuc9 + tTwH * tkTb);
             block[385] += -(t1ZL * tfHR) - tnlL * tRaF - tOAp * tmLz;
             block[386] += t1ZL * tFcm - tnlL * tHmo + tOAp * tuoP;
             block[387] += t1ZL * ttyQ + tnlL * tVxK - tOAp * tkKk;
@@ -13929,7 +13935,7 @@ pub mod element {
             res: &mut [f64; 14],
             block: &mut [f64; 392],
         ) {
-            let p = &p[..9];
+            let p = &p[..12];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -13964,12 +13970,15 @@ pub mod element {
             let A_b = p[3];
             let B_b = p[4];
             let C_b = p[5];
-            let w01 = p[6];
-            let w02 = p[7];
-            let w03 = p[8];
-            let tvAE = A_b * w01;
-            let t0Ih = B_b * w02;
-            let twTw = C_b * w03;
+            let w0a1 = p[6];
+            let w0a2 = p[7];
+            let w0a3 = p[8];
+            let w0b1 = p[9];
+            let w0b2 = p[10];
+            let w0b3 = p[11];
+            let tmNd = A_b * w0b1;
+            let txVr = B_b * w0b2;
+            let tTwH = C_b * w0b3;
             let t27s = q1_b * q1_b;
             let tUMH = q2_b * q2_b;
             let tqTF = q3_b * q3_b;
@@ -13996,9 +14005,9 @@ pub mod element {
                 * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
             let ttJ4 = C_b
                 * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let tVMm = A_a * w01;
-            let tNxN = B_a * w02;
-            let tfua = C_a * w03;
+            let tVMm = A_a * w0a1;
+            let tNxN = B_a * w0a2;
+            let tfua = C_a * w0a3;
             let tqrs = q1_a * q1_a;
             let tEMx = q2_a * q2_a;
             let tqtG = q3_a * q3_a;
@@ -14088,8 +14097,8 @@ pub mod element {
             let tFaj = 2.0 * dq4_b;
             let t4eI = C_b * tFaj;
             let tucz = ttJ4 * t8s1;
-            let tzle = t0Ih * t2RL;
-            let tU01 = twTw * t8s1;
+            let tCRt = txVr * t2RL;
+            let tyiR = tTwH * t8s1;
             let tOYq = q2_b + q2_b;
             let tg1u = 2.0 * dq1_b;
             let tGfo = A_b * tg1u;
@@ -14097,8 +14106,8 @@ pub mod element {
             let tV4G = to6N * t8s1;
             let tjWB = C_b * tJnz;
             let tw4R = ttJ4 * t2RL;
-            let tNF5 = t0Ih * t8s1;
-            let tSMV = twTw * t2RL;
+            let t8pA = txVr * t8s1;
+            let tWN5 = tTwH * t2RL;
             let tUXX = q3_b + q3_b;
             let tlGy = A_b * tFaj;
             let tGjy = 2.0 * q2_b;
@@ -14107,16 +14116,16 @@ pub mod element {
             let tDqM = 2.0 * q1_b;
             let ts17 = C_b * tSzw;
             let tyLd = ttJ4 * tDqM;
-            let tLt6 = t0Ih * tGjy;
-            let tiak = twTw * tDqM;
+            let tISf = txVr * tGjy;
+            let tGHx = tTwH * tDqM;
             let tkTb = q4_b + q4_b;
             let tSsz = A_b * tJnz;
             let tTLg = B_b * tSzw;
             let tP4A = to6N * tDqM;
             let txAc = C_b * tg1u;
             let tGLb = ttJ4 * tGjy;
-            let txWL = t0Ih * tDqM;
-            let tegF = twTw * tGjy;
+            let tEiA = txVr * tDqM;
+            let tKb0 = tTwH * tGjy;
             let tfHR = A_b * tGjy;
             let tRaF = B_b * t8s1;
             let tmLz = C_b * t2RL;
@@ -14138,13 +14147,13 @@ pub mod element {
             let tMFC = tj2H * tDUX;
             let trTi = tVMm * tDUX;
             let tT1B = tMIf * t2RL;
-            let torU = tvAE * t2RL;
+            let t8Z1 = tmNd * t2RL;
             let thrI = tMIf * t8s1;
-            let tsQ6 = tvAE * t8s1;
+            let t0qA = tmNd * t8s1;
             let ttC3 = tMIf * tGjy;
-            let t05z = tvAE * tGjy;
+            let tuc9 = tmNd * tGjy;
             let tbR8 = tMIf * tDqM;
-            let tSSj = tvAE * tDqM;
+            let twVy = tmNd * tDqM;
             res[0] += r1_b - r1_a;
             res[1] += r2_b - r2_a;
             res[2] += r3_b - r3_a;
@@ -14160,17 +14169,17 @@ pub mod element {
             res[10] += n3_b - n3_a;
             res[11]
                 += tEGu * tMIf + tgnh * to6N + tRDw * ttJ4
-                    - (tvAE * tEGu + t0Ih * tgnh + twTw * tRDw)
+                    - (tmNd * tEGu + txVr * tgnh + tTwH * tRDw)
                     - (tw9S * tj2H + tU33 * tlPa + tvMI * tFCi
                         - (tVMm * tw9S + tNxN * tU33 + tfua * tvMI));
             res[12]
                 += tpb5 * tMIf + tstG * to6N + tzrF * ttJ4
-                    - (tvAE * tpb5 + t0Ih * tstG + twTw * tzrF)
+                    - (tmNd * tpb5 + txVr * tstG + tTwH * tzrF)
                     - (tolC * tj2H + tO1L * tlPa + tplO * tFCi
                         - (tVMm * tolC + tNxN * tO1L + tfua * tplO));
             res[13]
                 += t1ZL * tMIf + tnlL * to6N + tOAp * ttJ4
-                    - (tvAE * t1ZL + t0Ih * tnlL + twTw * tOAp)
+                    - (tmNd * t1ZL + txVr * tnlL + tTwH * tOAp)
                     - (tnDl * tj2H + tU7U * tlPa + teRA * tFCi
                         - (tVMm * tnDl + tNxN * tU7U + tfua * teRA));
             block[0] = -1.0;
@@ -14226,13 +14235,13 @@ pub mod element {
             block[317] = tvMI * tcJz - (tw9S * t16m + tU33 * tRQB);
             block[318] = -(tU33 * tBxJ - tw9S * tEpc + tvMI * tEmL);
             block[325] = tMIf * tuSM + tEGu * td70 + (tgnh * tkOY - triV)
-                + (tucz + tRDw * t4eI) - (tvAE * tuSM - tzle + tU01);
+                + (tucz + tRDw * t4eI) - (tmNd * tuSM - tCRt + tyiR);
             block[326] = tMIf * tOYq - tEGu * tGfo + (tV4G + tgnh * t7ML)
-                + (tw4R - tRDw * tjWB) - (tvAE * tOYq + tNF5 + tSMV);
+                + (tw4R - tRDw * tjWB) - (tmNd * tOYq + t8pA + tWN5);
             block[327] = -(tMIf * tUXX) - tEGu * tlGy + (tFZZ - tgnh * ticW)
-                + (tyLd + tRDw * ts17) - (tLt6 - tvAE * tUXX + tiak);
+                + (tyLd + tRDw * ts17) - (tISf - tmNd * tUXX + tGHx);
             block[328] = tEGu * tSsz - tMIf * tkTb + (-tP4A - tgnh * tTLg)
-                + (tGLb - tRDw * txAc) - (-(tvAE * tkTb) - txWL + tegF);
+                + (tGLb - tRDw * txAc) - (-(tmNd * tkTb) - tEiA + tKb0);
             block[329] = -(tEGu * tfHR) - tgnh * tRaF - tRDw * tmLz;
             block[330] = tEGu * tFcm - tgnh * tHmo + tRDw * tuoP;
             block[331] = tEGu * ttyQ + tgnh * tVxK - tRDw * tkKk;
@@ -14254,13 +14263,13 @@ pub mod element {
             block[345] = tplO * tcJz - (tolC * t16m + tO1L * tRQB);
             block[346] = -(tO1L * tBxJ - tolC * tEpc + tplO * tEmL);
             block[353] = tT1B + tpb5 * td70 + (to6N * tuSM + tstG * tkOY)
-                + (tzrF * t4eI - tGLb) - (torU + t0Ih * tuSM - tegF);
+                + (tzrF * t4eI - tGLb) - (t8Z1 + txVr * tuSM - tKb0);
             block[354] = thrI - tpb5 * tGfo + (tstG * t7ML - to6N * tOYq)
-                + (-tyLd - tzrF * tjWB) - (tsQ6 - t0Ih * tOYq - tiak);
+                + (-tyLd - tzrF * tjWB) - (t0qA - txVr * tOYq - tGHx);
             block[355] = ttC3 - tpb5 * tlGy + (to6N * tUXX - tstG * ticW)
-                + (tw4R + tzrF * ts17) - (tSMV + (t05z + t0Ih * tUXX));
+                + (tw4R + tzrF * ts17) - (tWN5 + (tuc9 + txVr * tUXX));
             block[356] = tbR8 + tpb5 * tSsz + (-(to6N * tkTb) - tstG * tTLg)
-                + (tucz - tzrF * txAc) - (tU01 + (tSSj - t0Ih * tkTb));
+                + (tucz - tzrF * txAc) - (tyiR + (twVy - txVr * tkTb));
             block[357] = -(tpb5 * tfHR) - tstG * tRaF - tzrF * tmLz;
             block[358] = tpb5 * tFcm - tstG * tHmo + tzrF * tuoP;
             block[359] = tpb5 * ttyQ + tstG * tVxK - tzrF * tkKk;
@@ -14282,13 +14291,13 @@ pub mod element {
             block[373] = teRA * tcJz - (tnDl * t16m + tU7U * tRQB);
             block[374] = -(tU7U * tBxJ - tnDl * tEpc + teRA * tEmL);
             block[381] = t1ZL * td70 - thrI + (tFZZ + tnlL * tkOY)
-                + (ttJ4 * tuSM + tOAp * t4eI) - (tLt6 - tsQ6 + twTw * tuSM);
+                + (ttJ4 * tuSM + tOAp * t4eI) - (tISf - t0qA + tTwH * tuSM);
             block[382] = tT1B - t1ZL * tGfo + (tP4A + tnlL * t7ML)
-                + (-(ttJ4 * tOYq) - tOAp * tjWB) - (txWL + torU - twTw * tOYq);
+                + (-(ttJ4 * tOYq) - tOAp * tjWB) - (tEiA + t8Z1 - tTwH * tOYq);
             block[383] = -tbR8 - t1ZL * tlGy + (triV - tnlL * ticW)
-                + (tOAp * ts17 - ttJ4 * tUXX) - (tzle - tSSj - twTw * tUXX);
+                + (tOAp * ts17 - ttJ4 * tUXX) - (tCRt - twVy - tTwH * tUXX);
             block[384] = ttC3 + t1ZL * tSsz + (tV4G - tnlL * tTLg)
-                + (ttJ4 * tkTb - tOAp * txAc) - (tNF5 + t05z + twTw * tkTb);
+                + (ttJ4 * tkTb - tOAp * txAc) - (t8pA + tuc9 + tTwH * tkTb);
             block[385] = -(t1ZL * tfHR) - tnlL * tRaF - tOAp * tmLz;
             block[386] = t1ZL * tFcm - tnlL * tHmo + tOAp * tuoP;
             block[387] = t1ZL * ttyQ + tnlL * tVxK - tOAp * tkKk;
@@ -14296,7 +14305,7 @@ pub mod element {
         }
         /// Adds the residual contribution to `res`.
         pub fn residual(x: &[f64; 28], p: &[f64], res: &mut [f64; 14]) {
-            let p = &p[..9];
+            let p = &p[..12];
             let r1_a = x[0];
             let r2_a = x[1];
             let r3_a = x[2];
@@ -14331,12 +14340,15 @@ pub mod element {
             let A_b = p[3];
             let B_b = p[4];
             let C_b = p[5];
-            let w01 = p[6];
-            let w02 = p[7];
-            let w03 = p[8];
-            let tvAE = A_b * w01;
-            let t0Ih = B_b * w02;
-            let twTw = C_b * w03;
+            let w0a1 = p[6];
+            let w0a2 = p[7];
+            let w0a3 = p[8];
+            let w0b1 = p[9];
+            let w0b2 = p[10];
+            let w0b3 = p[11];
+            let tmNd = A_b * w0b1;
+            let txVr = B_b * w0b2;
+            let tTwH = C_b * w0b3;
             let t27s = q1_b * q1_b;
             let tUMH = q2_b * q2_b;
             let tqTF = q3_b * q3_b;
@@ -14363,9 +14375,9 @@ pub mod element {
                 * (2.0 * (-(q3_b * dq1_b) - q4_b * dq2_b + q1_b * dq3_b + q2_b * dq4_b));
             let ttJ4 = C_b
                 * (2.0 * (q3_b * dq2_b - q4_b * dq1_b - q2_b * dq3_b + q1_b * dq4_b));
-            let tVMm = A_a * w01;
-            let tNxN = B_a * w02;
-            let tfua = C_a * w03;
+            let tVMm = A_a * w0a1;
+            let tNxN = B_a * w0a2;
+            let tfua = C_a * w0a3;
             let tqrs = q1_a * q1_a;
             let tEMx = q2_a * q2_a;
             let tqtG = q3_a * q3_a;
@@ -14407,17 +14419,17 @@ pub mod element {
             res[10] += n3_b - n3_a;
             res[11]
                 += tEGu * tMIf + tgnh * to6N + tRDw * ttJ4
-                    - (tvAE * tEGu + t0Ih * tgnh + twTw * tRDw)
+                    - (tmNd * tEGu + txVr * tgnh + tTwH * tRDw)
                     - (tw9S * tj2H + tU33 * tlPa + tvMI * tFCi
                         - (tVMm * tw9S + tNxN * tU33 + tfua * tvMI));
             res[12]
                 += tpb5 * tMIf + tstG * to6N + tzrF * ttJ4
-                    - (tvAE * tpb5 + t0Ih * tstG + twTw * tzrF)
+                    - (tmNd * tpb5 + txVr * tstG + tTwH * tzrF)
                     - (tolC * tj2H + tO1L * tlPa + tplO * tFCi
                         - (tVMm * tolC + tNxN * tO1L + tfua * tplO));
             res[13]
                 += t1ZL * tMIf + tnlL * to6N + tOAp * ttJ4
-                    - (tvAE * t1ZL + t0Ih * tnlL + twTw * tOAp)
+                    - (tmNd * t1ZL + txVr * tnlL + tTwH * tOAp)
                     - (tnDl * tj2H + tU7U * tlPa + teRA * tFCi
                         - (tVMm * tnDl + tNxN * tU7U + tfua * teRA));
         }

@@ -122,7 +122,10 @@ impl Scene {
         rod_t.allow(&ROD_KEYS)?;
         let segments = root.tables("segments")?;
         let section_t = root.table("section")?;
+        // Each segment: its length, its section, and its own intrinsic
+        // curvature when it gives one.
         let mut pieces: Vec<(f64, SectionInput)> = vec![];
+        let mut own_curvature: Vec<Option<[f64; 3]>> = vec![];
         let length = match (section_t, segments.is_empty()) {
             (Some(_), false) => {
                 return Err(SceneError::new(
@@ -139,16 +142,18 @@ impl Scene {
             (Some(s), true) => {
                 let length = rod_t.required_positive("length", "m")?;
                 pieces.push((length, section::read(&s)?));
+                own_curvature.push(None);
                 length
             }
             (None, false) => {
                 for seg in &segments {
-                    seg.allow(&["length", "section"])?;
+                    seg.allow(&["length", "section", "intrinsic_curvature"])?;
                     let l = seg.required_positive("length", "m")?;
                     let s = seg.table("section")?.ok_or_else(|| {
                         SceneError::new(seg.path("section"), "missing: a segment needs a section")
                     })?;
                     pieces.push((l, section::read(&s)?));
+                    own_curvature.push(seg.array::<3>("intrinsic_curvature")?);
                 }
                 let total: f64 = pieces.iter().map(|p| p.0).sum();
                 if let Some(l) = rod_t.positive("length", "m")?
@@ -191,16 +196,35 @@ impl Scene {
         let lengths = mesh.lengths(length, &boundaries);
         // The segment of each element, by its midpoint.
         let mut sections = Vec::with_capacity(lengths.len());
+        let mut segment_of = Vec::with_capacity(lengths.len());
         let mut s = 0.0;
         for h in &lengths {
             let mid = s + 0.5 * h;
             s += h;
             let i = segment_ends.iter().filter(|&&b| b < mid).count();
             sections.push(pieces[i].1);
+            segment_of.push(i);
         }
+        // The intrinsic curvature of each element when a segment gives its
+        // own (the others take the rod's, from its intrinsic_curvature
+        // effect, or none): a joint goes wherever it changes.
+        let curvature_profile = own_curvature.iter().any(Option::is_some).then(|| {
+            let rod_curvature = intrinsic_curvature_effect(&root).unwrap_or([0.0; 3]);
+            segment_of
+                .iter()
+                .map(|&i| own_curvature[i].unwrap_or(rod_curvature))
+                .collect::<Vec<[f64; 3]>>()
+        });
+        let curvature_changes: Vec<usize> = curvature_profile.as_ref().map_or(vec![], |w| {
+            (1..w.len()).filter(|&i| w[i] != w[i - 1]).collect()
+        });
         let rod_lengths = lengths.clone();
-        let rod = Rod::new(lengths, sections.iter().map(|s| s.section()).collect())
-            .map_err(|e| SceneError::new("rod", e.to_string()))?;
+        let rod = Rod::with_joints_before(
+            lengths,
+            sections.iter().map(|s| s.section()).collect(),
+            &curvature_changes,
+        )
+        .map_err(|e| SceneError::new("rod", e.to_string()))?;
         let scheme = match rod_t.string("scheme")? {
             None => Scheme::default(),
             Some(name) => name
@@ -282,7 +306,12 @@ impl Scene {
                     let curvature = t.array::<3>("curvature")?.ok_or_else(|| {
                         SceneError::new(t.path("curvature"), "missing (3 numbers, 1/m)")
                     })?;
-                    Effect::IntrinsicCurvature { curvature }
+                    // With segments of their own curvature, this is the
+                    // others' (read again here, checked).
+                    match &curvature_profile {
+                        Some(profile) => curvature_effect(profile),
+                        None => Effect::IntrinsicCurvature { curvature },
+                    }
                 }
                 "hydro" => {
                     let fl = fluids.unwrap_or_default();
@@ -392,6 +421,13 @@ impl Scene {
                 },
             };
             effects.push(effect);
+        }
+        // Segments of their own curvature on a rod without the effect: the
+        // others are straight.
+        if let Some(profile) = &curvature_profile
+            && !seen.iter().any(|(_, k)| k == "intrinsic_curvature")
+        {
+            effects.push(curvature_effect(profile));
         }
 
         // Ends.
@@ -547,6 +583,33 @@ impl Scene {
                 ))
             })
             .collect()
+    }
+}
+
+/// The curvature of the scene's `intrinsic_curvature` effect, read ahead of
+/// the effects (the default of the segments that give none); `None` without
+/// the effect or with a malformed one (the effects' own checks report it).
+fn intrinsic_curvature_effect(root: &Table) -> Option<[f64; 3]> {
+    root.tables("effects")
+        .ok()?
+        .iter()
+        .find(|t| {
+            matches!(t.value("kind"), Some(toml::Value::String(k)) if k == "intrinsic_curvature")
+        })
+        .and_then(|t| t.array::<3>("curvature").ok().flatten())
+}
+
+/// The intrinsic curvature of every element as one effect: uniform when the
+/// elements agree, else a profile (the rod has a joint at every change).
+fn curvature_effect(profile: &[[f64; 3]]) -> Effect {
+    if profile.iter().all(|w| *w == profile[0]) {
+        Effect::IntrinsicCurvature {
+            curvature: profile[0],
+        }
+    } else {
+        Effect::IntrinsicCurvatureProfile {
+            curvature: profile.to_vec(),
+        }
     }
 }
 

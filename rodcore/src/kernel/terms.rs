@@ -45,8 +45,8 @@ pub enum ElementTerm {
     /// Hermite-Obreschkoff element, 3 derivatives per node (order 6), under a dead load
     /// per length and with intrinsic curvature (each zero where absent).
     Hermite6,
-    /// Zero-length joint at a change of section: r, q, n and the internal moment
-    /// continuous.
+    /// Zero-length joint at a change of section or intrinsic curvature: r, q, n and the
+    /// internal moment continuous.
     Joint,
 }
 
@@ -458,18 +458,21 @@ const HERMITE4_PARAMS: [Param; 10] = [
 const HERMITE4_NAMES: [&str; 10] = param_names(&HERMITE4_PARAMS);
 
 /// The parameters of `joint`.
-const JOINT_PARAMS: [Param; 9] = [
+const JOINT_PARAMS: [Param; 12] = [
     Param::new("A_a", "N m^2"),
     Param::new("B_a", "N m^2"),
     Param::new("C_a", "N m^2"),
     Param::new("A_b", "N m^2"),
     Param::new("B_b", "N m^2"),
     Param::new("C_b", "N m^2"),
-    Param::new("w01", "1/m"),
-    Param::new("w02", "1/m"),
-    Param::new("w03", "1/m"),
+    Param::new("w0a1", "1/m"),
+    Param::new("w0a2", "1/m"),
+    Param::new("w0a3", "1/m"),
+    Param::new("w0b1", "1/m"),
+    Param::new("w0b2", "1/m"),
+    Param::new("w0b3", "1/m"),
 ];
-const JOINT_NAMES: [&str; 9] = param_names(&JOINT_PARAMS);
+const JOINT_NAMES: [&str; 12] = param_names(&JOINT_PARAMS);
 
 /// The keys of the `elastic_foundation` effect.
 const ELASTIC_FOUNDATION_KEYS: [EffectKey; 3] = [

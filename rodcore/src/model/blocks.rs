@@ -221,26 +221,29 @@ pub(super) fn hydro_force(h: &Hydro, diameters: Option<&[f64]>) -> f64 {
 }
 
 /// The joints of a rod as one block (`None` without joints): parameters
-/// `[A_a, B_a, C_a, A_b, B_b, C_b, w01, w02, w03]`, none of them ramped.
-pub(super) fn joint_block(rod: &Rod, w0: [f64; 3]) -> Option<TermBlock> {
+/// `[A_a, B_a, C_a, A_b, B_b, C_b, w0a, w0b]`, none of them ramped, with
+/// `w0(e)` the intrinsic curvature of slot `e` (a joint's slot holds its P0
+/// side's, the slot after it the PL side's).
+pub(super) fn joint_block(rod: &Rod, w0: &dyn Fn(usize) -> [f64; 3]) -> Option<TermBlock> {
     let joints = rod.joint_slots();
     if joints.is_empty() {
         return None;
     }
     let fixed = joints
         .iter()
-        .filter_map(|&e| rod.joint_sections(e))
-        .map(|(a, b)| {
-            let mut p = Vec::with_capacity(9);
+        .filter_map(|&e| rod.joint_sections(e).map(|sides| (e, sides)))
+        .map(|(e, (a, b))| {
+            let mut p = Vec::with_capacity(12);
             p.extend(a.as_array());
             p.extend(b.as_array());
-            p.extend(w0);
+            p.extend(w0(e));
+            p.extend(w0(e + 1));
             p
         })
         .collect();
     Some(TermBlock {
         term: ElementTerm::Joint,
-        load: std::iter::repeat_n([0.0; 9], joints.len()).collect(),
+        load: std::iter::repeat_n([0.0; 12], joints.len()).collect(),
         elements: joints,
         fixed,
         current: None,

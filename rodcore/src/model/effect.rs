@@ -95,6 +95,9 @@ impl Effect {
             Effect::Hydro(_) => "hydro",
             Effect::WeightProfile { .. } => "weight (varying along the rod)",
             Effect::HydroProfile { .. } => "hydro (varying along the rod)",
+            Effect::IntrinsicCurvatureProfile { .. } => {
+                "intrinsic_curvature (varying along the rod)"
+            }
             Effect::Declared(d) => d.spec().kind,
         }
     }
@@ -104,7 +107,9 @@ impl Effect {
     pub fn kind(&self) -> &'static str {
         match self {
             Effect::Weight { .. } | Effect::WeightProfile { .. } => "weight",
-            Effect::IntrinsicCurvature { .. } => "intrinsic_curvature",
+            Effect::IntrinsicCurvature { .. } | Effect::IntrinsicCurvatureProfile { .. } => {
+                "intrinsic_curvature"
+            }
             Effect::Extensible { .. } => "extensible",
             Effect::DistributedMoment { .. } => "distributed_moment",
             Effect::PointForce { .. } => "point_force",
@@ -119,7 +124,9 @@ impl Effect {
     /// effects that add (weights, point loads, distributed moments).
     pub(crate) fn single_kind(&self) -> Option<&'static str> {
         match self {
-            Effect::IntrinsicCurvature { .. } => Some("intrinsic_curvature"),
+            Effect::IntrinsicCurvature { .. } | Effect::IntrinsicCurvatureProfile { .. } => {
+                Some("intrinsic_curvature")
+            }
             Effect::Extensible { .. } => Some("extensible"),
             Effect::Hydro(_) | Effect::HydroProfile { .. } => Some("hydro"),
             Effect::WeightProfile { .. } => Some("weight (varying along the rod)"),
@@ -196,6 +203,39 @@ impl Effect {
                 }
                 for w in per_length {
                     finite("per_length (N/m)", w)?;
+                }
+            }
+            Effect::IntrinsicCurvatureProfile { curvature } => {
+                if curvature.len() != given {
+                    return Err(bad(
+                        "curvature entries",
+                        curvature.len() as f64,
+                        format!("must be one per element, {given}"),
+                    ));
+                }
+                for (i, w) in curvature.iter().enumerate() {
+                    if let Some(&x) = w.iter().find(|x| !x.is_finite()) {
+                        return Err(bad(
+                            "curvature (1/m)",
+                            x,
+                            format!("must be finite (element {i})"),
+                        ));
+                    }
+                }
+                // A jump without a joint would be a spurious point moment
+                // `K (w0_i - w0_{i-1})` at the shared node.
+                if let Some(i) = (1..given)
+                    .find(|&i| curvature[i] != curvature[i - 1] && !rod.has_joint_before(i))
+                {
+                    return Err(bad(
+                        "curvature (1/m)",
+                        i as f64,
+                        format!(
+                            "changes between elements {} and {i}, which share a node: the rod \
+                             needs a joint there (Rod::with_joints_before)",
+                            i - 1
+                        ),
+                    ));
                 }
             }
             Effect::Hydro(h) | Effect::HydroProfile { hydro: h, .. } => {
@@ -290,6 +330,14 @@ impl Effect {
             Effect::IntrinsicCurvature { curvature: k } => {
                 let params = per_element(&|e| {
                     let s = rod.section(e);
+                    (vec![s.a, s.b, s.c, k[0], k[1], k[2]], vec![0.0; 6])
+                });
+                vec![on_all(ElementTerm::IntrinsicCurvature, params)]
+            }
+            Effect::IntrinsicCurvatureProfile { curvature } => {
+                let params = per_element(&|e| {
+                    let s = rod.section(e);
+                    let k = curvature[rod.given_element(e)];
                     (vec![s.a, s.b, s.c, k[0], k[1], k[2]], vec![0.0; 6])
                 });
                 vec![on_all(ElementTerm::IntrinsicCurvature, params)]
@@ -392,7 +440,9 @@ impl Effect {
                 point_moment: norm3(*moment),
                 ..none
             },
-            Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => none,
+            Effect::IntrinsicCurvature { .. }
+            | Effect::IntrinsicCurvatureProfile { .. }
+            | Effect::Extensible { .. } => none,
             // A declared load key counts by its unit, as the built-in loads do.
             Effect::Declared(d) => {
                 let spec = d.spec();
@@ -421,10 +471,16 @@ impl Effect {
         }
     }
 
-    /// The intrinsic curvature `w0` (1/m, body axes) the effect gives the rod.
+    /// The intrinsic curvature `w0` (1/m, body axes) the effect gives the
+    /// rod; for a profile, its largest (for sizes: the model's
+    /// [`super::Model::intrinsic_curvature`] has each element's).
     pub(crate) fn intrinsic_curvature(&self) -> Option<[f64; 3]> {
         match self {
             Effect::IntrinsicCurvature { curvature } => Some(*curvature),
+            Effect::IntrinsicCurvatureProfile { curvature } => curvature
+                .iter()
+                .copied()
+                .max_by(|a, b| norm3(*a).total_cmp(&norm3(*b))),
             _ => None,
         }
     }
@@ -435,6 +491,9 @@ impl Effect {
     pub(crate) fn keeps_roll_gauge(&self) -> bool {
         match self {
             Effect::IntrinsicCurvature { curvature } => curvature[0] == 0.0 && curvature[1] == 0.0,
+            Effect::IntrinsicCurvatureProfile { curvature } => {
+                curvature.iter().all(|w| w[0] == 0.0 && w[1] == 0.0)
+            }
             // A zero distributed moment is no moment: it keeps the gauge.
             Effect::DistributedMoment { per_length, .. } => *per_length == [0.0; 3],
             Effect::Weight { .. }
@@ -457,7 +516,9 @@ impl Effect {
             Effect::PointForce { force, .. } => across(force),
             Effect::DistributedMoment { per_length, .. } => *per_length != [0.0; 3],
             Effect::Hydro(_) | Effect::PointMoment { .. } => true,
-            Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => false,
+            Effect::IntrinsicCurvature { .. }
+            | Effect::IntrinsicCurvatureProfile { .. }
+            | Effect::Extensible { .. } => false,
             Effect::WeightProfile { per_length } => per_length.iter().any(across),
             Effect::HydroProfile { .. } => true,
             Effect::Declared(d) => d.spec().restrains_spin,

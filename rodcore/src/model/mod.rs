@@ -85,6 +85,26 @@ pub struct Model {
     pub(crate) contact: Vec<bool>,
     /// Each contact row guards its element's node b (`true`) or node a.
     pub(crate) contact_guards_b: bool,
+    /// Per element slot, the intrinsic curvature of the effects (1/m, body
+    /// axes; a joint holds its P0 side's), `None` without one: derived once
+    /// from the rod and the effects ([`intrinsic_per_slot`]) for the element
+    /// blocks, the joints, the end rows, the starts and the reported moments.
+    pub(crate) intrinsic: Option<Vec<[f64; 3]>>,
+}
+
+/// The intrinsic curvature of every element slot from the model's one
+/// intrinsic-curvature effect (uniform or per element as given to
+/// `Rod::new`); a joint takes the element on its P0 side. `None` without one.
+fn intrinsic_per_slot(rod: &Rod, effects: &[Effect]) -> Option<Vec<[f64; 3]>> {
+    effects.iter().find_map(|effect| match effect {
+        Effect::IntrinsicCurvature { curvature } => Some(vec![*curvature; rod.elements()]),
+        Effect::IntrinsicCurvatureProfile { curvature } => Some(
+            (0..rod.elements())
+                .map(|e| curvature[rod.given_element(e)])
+                .collect(),
+        ),
+        _ => None,
+    })
 }
 /// Checks that every effect can act on `rod` ([`Effect::validate`]) and that
 /// no kind a model takes once is given twice ([`ModelError::Duplicate`]: the
@@ -133,7 +153,6 @@ impl Model {
         // A weight that varies by element (segments of different pipe), per
         // element as given to `Rod::new`; the kernel takes its weight per element.
         let mut profile: Option<Vec<[f64; 3]>> = None;
-        let mut w0: Option<[f64; 3]> = None;
         for effect in &effects {
             match effect {
                 Effect::Weight { per_length } => {
@@ -146,8 +165,8 @@ impl Model {
                     weight.get_or_insert([0.0; 3]);
                     profile = Some(per_length.clone());
                 }
-                // The last one, as for the end rows `Model::new` builds.
-                Effect::IntrinsicCurvature { curvature } => w0 = Some(*curvature),
+                // Per element slot from the model (`intrinsic_per_slot`).
+                Effect::IntrinsicCurvature { .. } | Effect::IntrinsicCurvatureProfile { .. } => {}
                 other => {
                     return Err(ModelError::Scheme(SchemeError::UnsupportedEffect {
                         scheme,
@@ -167,7 +186,7 @@ impl Model {
             let s = rod.section(e);
             let mut p = vec![rod.element_length(e), s.a, s.b, s.c];
             p.extend([0.0; 3]);
-            p.extend(w0.unwrap_or([0.0; 3]));
+            p.extend(model.intrinsic_curvature(e));
             p
         };
         let load = |e: usize| {
@@ -193,7 +212,7 @@ impl Model {
             current: None,
         };
         // Joints take no load, so they are the same kernel in every scheme.
-        let joints = joint_block(rod, w0.unwrap_or([0.0; 3]));
+        let joints = joint_block(rod, &|e| model.intrinsic_curvature(e));
         model.blocks = std::iter::once(block).chain(joints).collect();
         model.scheme = scheme;
         Ok(model)
@@ -221,18 +240,19 @@ impl Model {
             load = load.and(effect.load_scale());
         }
         // A model has at most one intrinsic curvature (`check_effects`): the
-        // elements, the joints and the end rows all see it.
-        let w0 = effects.iter().find_map(Effect::intrinsic_curvature);
-        // The joints see the elements' w0 to keep the moment, not K w, continuous.
-        blocks.extend(joint_block(&rod, w0.unwrap_or([0.0; 3])));
+        // elements, the joints and the end rows all see it, each slot its own.
+        let intrinsic = intrinsic_per_slot(&rod, &effects);
+        let w0 = |e: usize| intrinsic.as_ref().map(|w| w[e]);
+        // The joints see each side's w0 to keep the moment, not K w, continuous.
+        blocks.extend(joint_block(&rod, &|e| w0(e).unwrap_or([0.0; 3])));
         // Both ends pinned: the roll about the tangent is a gauge only when m . d3
         // is a first integral (docs/theory.md section 5); otherwise the rod is determined
         // and the system is square without the extra unknown.
         let gauge = ends.gauge && roll_is_gauge(&rod, &ends, &effects);
         let mut ends = ends;
         ends.gauge = gauge;
-        let p0_rows = end_rows(&ends.p0, End::P0, &rod, w0, gauge);
-        let pl_rows = end_rows(&ends.pl, End::PL, &rod, w0, gauge);
+        let p0_rows = end_rows(&ends.p0, End::P0, &rod, w0(0), gauge);
+        let pl_rows = end_rows(&ends.pl, End::PL, &rod, w0(rod.elements() - 1), gauge);
         // Load-aware scales (docs/theory.md section 4).
         let length = rod.length();
         let a = rod.max_bending();
@@ -288,7 +308,24 @@ impl Model {
             seabed: None,
             contact: Vec::new(),
             contact_guards_b: true,
+            intrinsic,
         }
+    }
+
+    /// The intrinsic curvature `w0` of element slot `e` (1/m, body axes; a
+    /// joint's is its P0 side's), zero without the effect. Node `i` begins
+    /// slot `i` (the last node ends the last slot).
+    pub fn intrinsic_curvature(&self, e: usize) -> [f64; 3] {
+        self.intrinsic
+            .as_ref()
+            .and_then(|w| w.get(e).copied())
+            .unwrap_or([0.0; 3])
+    }
+
+    /// Whether the model has an intrinsic curvature (an effect, even a zero
+    /// one).
+    pub fn has_intrinsic_curvature(&self) -> bool {
+        self.intrinsic.is_some()
     }
 
     /// The model with a rigid, frictionless seabed plane under the rod

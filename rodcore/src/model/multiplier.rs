@@ -56,7 +56,9 @@ impl Model {
                     node: *node,
                     moment: scale(moment),
                 },
-                Effect::IntrinsicCurvature { .. } | Effect::Extensible { .. } => effect.clone(),
+                Effect::IntrinsicCurvature { .. }
+                | Effect::IntrinsicCurvatureProfile { .. }
+                | Effect::Extensible { .. } => effect.clone(),
                 Effect::Declared(d) => Effect::Declared(d.with_loads_multiplied(multiplier)),
                 Effect::Hydro(_) | Effect::HydroProfile { .. } => {
                     return Err(ModelError::Effect {

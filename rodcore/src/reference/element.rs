@@ -96,19 +96,20 @@ fn elastic_foundation<D: DualNum<Primitive = f64> + Copy>(
     res
 }
 
-/// `[A_a, B_a, C_a, A_b, B_b, C_b, w01, w02, w03]`: the zero-length joint at a
-/// change of section. Rows 0..3 `rb - ra`, 3..7 `qb - qa`, 7 `qb·Qb - qa·Qa`,
-/// 8..11 `nb - na`, 11..14 `mb - ma` with each side's own stiffness,
+/// `[A_a, B_a, C_a, A_b, B_b, C_b, w0a1, w0a2, w0a3, w0b1, w0b2, w0b3]`: the
+/// zero-length joint at a change of section or intrinsic curvature. Rows 0..3
+/// `rb - ra`, 3..7 `qb - qa`, 7 `qb·Qb - qa·Qa`, 8..11 `nb - na`, 11..14
+/// `mb - ma` with each side's own stiffness and intrinsic curvature,
 /// `m = A(q) K (2 G(q) Q - w0)`.
 fn joint<D: DualNum<Primitive = f64> + Copy>(
     x: &[D; ELEMENT_INPUTS],
     p: &[f64],
 ) -> [D; NODE_UNKNOWNS] {
     let (a, b) = (node(x, false), node(x, true));
-    let side = |n: &Node<D>, k: [f64; 3]| {
+    let side = |n: &Node<D>, k: [f64; 3], w0: usize| {
         let w = g_mul(n.q, n.dq);
         let w = scale3f(w, 2.0);
-        let mb: V3<D> = std::array::from_fn(|i| (w[i] - p[6 + i]) * k[i]);
+        let mb: V3<D> = std::array::from_fn(|i| (w[i] - p[w0 + i]) * k[i]);
         mat_vec(rot(n.q), mb)
     };
     let mut res = [zero(); NODE_UNKNOWNS];
@@ -119,7 +120,10 @@ fn joint<D: DualNum<Primitive = f64> + Copy>(
     put3(
         &mut res,
         11,
-        sub3(side(&b, [p[3], p[4], p[5]]), side(&a, [p[0], p[1], p[2]])),
+        sub3(
+            side(&b, [p[3], p[4], p[5]], 9),
+            side(&a, [p[0], p[1], p[2]], 6),
+        ),
     );
     res
 }
