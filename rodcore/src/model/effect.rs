@@ -227,12 +227,15 @@ impl Effect {
                 if let Some(i) = (1..given)
                     .find(|&i| curvature[i] != curvature[i - 1] && !rod.has_joint_before(i))
                 {
+                    let (a, b) = (curvature[i - 1], curvature[i]);
+                    let c = (0..3).find(|&c| a[c] != b[c]).unwrap_or(0);
                     return Err(bad(
                         "curvature (1/m)",
-                        i as f64,
+                        b[c],
                         format!(
-                            "changes between elements {} and {i}, which share a node: the rod \
-                             needs a joint there (Rod::with_joints_before)",
+                            "element {i} differs from element {} ({a:?}) with no joint between \
+                             them: a rod whose intrinsic curvature changes needs a joint there \
+                             (Rod::with_joints_before)",
                             i - 1
                         ),
                     ));

@@ -45,6 +45,47 @@ fn a_second_effect_of_a_single_kind_is_refused() {
     assert!(Model::new(rod, ends, vec![weight.clone(), weight]).is_ok());
 }
 
+/// A curvature per element: one per element as given, finite, and a joint
+/// wherever it changes (else the shared node would carry a spurious moment).
+#[test]
+fn an_intrinsic_curvature_profile_is_checked_by_element() {
+    let s = Section::isotropic(100.0, 80.0);
+    let q = [1.0, 0.0, 0.0, 0.0];
+    let p0 = EndInput::new([0.0; 3], q, Some(Preset::Clamped));
+    let pl = EndInput::new([0.0; 3], q, Some(Preset::Free));
+    let ends = resolve(&p0, &pl, true, 3.0).unwrap();
+    let profile = |w: Vec<[f64; 3]>| Effect::IntrinsicCurvatureProfile { curvature: w };
+    let bend = [0.0, 1.5, 0.0];
+    let jointed = Rod::with_joints_before(vec![1.0; 3], vec![s; 3], &[1, 2]).unwrap();
+    let good = profile(vec![[0.0; 3], bend, [0.0; 3]]);
+    let model = Model::new(jointed.clone(), ends.clone(), vec![good.clone()]).unwrap();
+    // Slots: element 0, joint, element 1, joint, element 2; a joint holds
+    // its P0 side's curvature.
+    let per_slot: Vec<[f64; 3]> = (0..5).map(|e| model.intrinsic_curvature(e)).collect();
+    assert_eq!(per_slot, [[0.0; 3], [0.0; 3], bend, bend, [0.0; 3]]);
+    // Without the joints the jump is refused, naming the elements.
+    let plain = Rod::new(vec![1.0; 3], vec![s; 3]).unwrap();
+    let e = Model::new(plain, ends.clone(), vec![good]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "effect 0 (intrinsic_curvature (varying along the rod)): curvature (1/m) = 1.5: element 1 \
+         differs from element 0 ([0.0, 0.0, 0.0]) with no joint between them: a rod whose \
+         intrinsic curvature changes needs a joint there (Rod::with_joints_before)"
+    );
+    let e = Model::new(
+        jointed.clone(),
+        ends.clone(),
+        vec![profile(vec![[0.0; 3], [0.0, f64::NAN, 0.0], [0.0; 3]])],
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "effect 0 (intrinsic_curvature (varying along the rod)): curvature (1/m) = NaN: must be \
+         finite (element 1)"
+    );
+    assert!(Model::new(jointed, ends, vec![profile(vec![bend; 2])]).is_err());
+}
+
 #[test]
 fn slot_params_keep_each_slot_and_widen_short_rows_with_zeros() {
     let mut p: SlotParams = [vec![1.0, 2.0], vec![3.0, 4.0]].into_iter().collect();
