@@ -424,3 +424,61 @@ fn solve_outputs_show_both_nodes_of_a_joint() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Two 2 m segments along +X, clamped at P0, under a weight effect of
+/// 1 N/m; the second gives its own `weight_per_length`.
+fn weighted(scheme: &str, own: &str, weight: &str) -> String {
+    format!(
+        "[rod]\nelements = 8\nscheme = \"{scheme}\"\n\
+         [[segments]]\nlength = 2.0\nsection = {{ bending_stiffness = 1e6, torsional_stiffness = 1e6 }}\n\
+         [[segments]]\nlength = 2.0\nsection = {{ bending_stiffness = 1e6, torsional_stiffness = 1e6 }}\n{own}\
+         [ends.p0]\npreset = \"clamped\"\ntangent = [1.0, 0.0, 0.0]\n[ends.pl]\npreset = \"free\"\n{weight}"
+    )
+}
+
+#[test]
+fn a_segment_weight_replaces_the_effects_on_its_elements() {
+    let effect = "[[effects]]\nkind = \"weight\"\nper_length = [0.0, 0.0, -1.0]\n";
+    for scheme in SCHEMES {
+        let (scene, sol) = solve(&weighted(
+            scheme,
+            "weight_per_length = [0.0, 0.0, -3.0]\n",
+            effect,
+        ));
+        // One section and one weight per segment: no joint, the weights differ.
+        assert!(scene.rod.joint_slots().is_empty());
+        let ends = sol.end_values();
+        // The support carries 1 N/m over the first 2 m and 3 N/m over the
+        // last 2 m: 8 N up, and (small deflection, EI = 1e6 N m²) the moment
+        // 1 * 2²/2 + 3 * (4² - 2²)/2 = 20 N m about -Y.
+        let f = ends.force[0];
+        assert!(
+            (f[2] - 8.0).abs() <= 1e-10 && f[0].abs() + f[1].abs() <= 1e-12,
+            "{scheme}: {f:?}"
+        );
+        let m = ends.moment[0];
+        assert!((m[1] + 20.0).abs() <= 1e-4, "{scheme}: P0 moment {m:?}");
+    }
+    let e = Scene::from_toml_str(&weighted(
+        "midpoint",
+        "weight_per_length = [0.0, 0.0, -3.0]\n",
+        "",
+    ))
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "segments.1.weight_per_length: only meaningful with a weight effect ([[effects]] kind = \
+         \"weight\"), whose load it replaces on this segment"
+    );
+    let e = Scene::from_toml_str(&weighted(
+        "midpoint",
+        "weight_per_length = [0.0, 0.0, -3.0]\n",
+        &format!("{effect}{effect}"),
+    ))
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("effects.1: a second weight effect"),
+        "{e}"
+    );
+}

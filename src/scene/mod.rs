@@ -126,6 +126,7 @@ impl Scene {
         // curvature when it gives one.
         let mut pieces: Vec<(f64, SectionInput)> = vec![];
         let mut own_curvature: Vec<Option<[f64; 3]>> = vec![];
+        let mut own_weight: Vec<Option<[f64; 3]>> = vec![];
         let length = match (section_t, segments.is_empty()) {
             (Some(_), false) => {
                 return Err(SceneError::new(
@@ -143,17 +144,24 @@ impl Scene {
                 let length = rod_t.required_positive("length", "m")?;
                 pieces.push((length, section::read(&s)?));
                 own_curvature.push(None);
+                own_weight.push(None);
                 length
             }
             (None, false) => {
                 for seg in &segments {
-                    seg.allow(&["length", "section", "intrinsic_curvature"])?;
+                    seg.allow(&[
+                        "length",
+                        "section",
+                        "intrinsic_curvature",
+                        "weight_per_length",
+                    ])?;
                     let l = seg.required_positive("length", "m")?;
                     let s = seg.table("section")?.ok_or_else(|| {
                         SceneError::new(seg.path("section"), "missing: a segment needs a section")
                     })?;
                     pieces.push((l, section::read(&s)?));
                     own_curvature.push(seg.array::<3>("intrinsic_curvature")?);
+                    own_weight.push(seg.array::<3>("weight_per_length")?);
                 }
                 let total: f64 = pieces.iter().map(|p| p.0).sum();
                 if let Some(l) = rod_t.positive("length", "m")?
@@ -265,8 +273,23 @@ impl Scene {
             let effect = match kind {
                 "weight" => {
                     t.allow(&["kind", "per_length"])?;
-                    match t.array::<3>("per_length")? {
-                        Some(w) => Effect::Weight { per_length: w },
+                    // A segment's own weight replaces the effect's on its
+                    // elements (a second weight effect would take it twice).
+                    let own = |e: usize| own_weight[segment_of[e]];
+                    if own_weight.iter().any(Option::is_some)
+                        && let Some((first, _)) =
+                            seen[..seen.len() - 1].iter().find(|(_, k)| k == "weight")
+                    {
+                        return Err(SceneError::new(
+                            t.key.clone(),
+                            format!(
+                                "a second weight effect (the first is {first}) with segments of \
+                                 their own weight_per_length: give one weight effect"
+                            ),
+                        ));
+                    }
+                    let per_length: Vec<[f64; 3]> = match t.array::<3>("per_length")? {
+                        Some(w) => (0..sections.len()).map(|e| own(e).unwrap_or(w)).collect(),
                         None => {
                             let fl = fluids.unwrap_or(Fluids {
                                 sea_density: 0.0,
@@ -279,26 +302,33 @@ impl Scene {
                             let (z0, tz) = reference_line(&root).unwrap_or((0.0, 1.0));
                             let mut per_length = vec![];
                             let mut s = 0.0;
-                            for (sec, h) in sections.iter().zip(rod_lengths.iter()) {
+                            for (e, (sec, h)) in sections.iter().zip(rod_lengths.iter()).enumerate()
+                            {
+                                let (za, zb) = (z0 + tz * s, z0 + tz * (s + h));
+                                s += h;
+                                if let Some(w) = own(e) {
+                                    per_length.push(w);
+                                    continue;
+                                }
                                 let Some(p) = sec.pipe() else {
                                     return Err(SceneError::new(
                                         t.path("per_length"),
                                         "missing: required unless every section is a pipe \
-                                         (then the buoyed weight is used)",
+                                         (then the buoyed weight is used) or gives its own \
+                                         weight_per_length",
                                     ));
                                 };
-                                let (za, zb) = (z0 + tz * s, z0 + tz * (s + h));
-                                s += h;
                                 per_length.push([0.0, 0.0, -p.weight_between(&fl, za, zb)]);
                             }
-                            if per_length.iter().all(|w| *w == per_length[0]) {
-                                Effect::Weight {
-                                    per_length: per_length[0],
-                                }
-                            } else {
-                                Effect::WeightProfile { per_length }
-                            }
+                            per_length
                         }
+                    };
+                    if per_length.iter().all(|w| *w == per_length[0]) {
+                        Effect::Weight {
+                            per_length: per_length[0],
+                        }
+                    } else {
+                        Effect::WeightProfile { per_length }
                     }
                 }
                 "intrinsic_curvature" => {
@@ -421,6 +451,15 @@ impl Scene {
                 },
             };
             effects.push(effect);
+        }
+        if let Some(i) = own_weight.iter().position(Option::is_some)
+            && !seen.iter().any(|(_, k)| k == "weight")
+        {
+            return Err(SceneError::new(
+                segments[i].path("weight_per_length"),
+                "only meaningful with a weight effect ([[effects]] kind = \"weight\"), whose \
+                 load it replaces on this segment",
+            ));
         }
         // Segments of their own curvature on a rod without the effect: the
         // others are straight.
