@@ -240,7 +240,19 @@ fn curved(scheme: Scheme, n: usize) -> f64 {
         curvature: [1.0 / radius, 0.0, 0.0],
     }];
     let model = Model::with_scheme(rod, ends, effects, scheme).unwrap();
-    let (x, model) = solve(model, &Generated, None);
+    // The stress-free start is the exact circle, whose residual on the finer
+    // Hermite meshes is already below the tolerance: Newton would return it,
+    // and the error measured would be the start's, not the scheme's. Starting
+    // from the circle with its curvature 1e-6 off makes Newton converge to the
+    // scheme's own equilibrium.
+    let mut x0 = start::stress_free(&model, rodcore::ends::End::P0);
+    for i in 0..model.layout().nodes() {
+        let o = model.layout().node_offset(i);
+        for v in &mut x0[o + 7..o + 11] {
+            *v *= 1.0 + 1e-6;
+        }
+    }
+    let (x, model) = solve(model, &Generated, Some(x0));
     positions(&model, &x)
         .iter()
         .zip(&s)

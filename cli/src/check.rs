@@ -215,11 +215,13 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
         }
         ElementTerm::Extensible => vec![h, rng.range(1e3, 1e6)],
         ElementTerm::Joint => {
-            // Two unrelated sections, and w0 zero in the zero-curvature states.
+            // Two unrelated sections and two unrelated intrinsic curvatures
+            // (a spool's joint), w0 zero in the zero-curvature states.
             let mut p: Vec<f64> = (0..6).map(|_| rng.range(10.0, 1e3)).collect();
             if special == Special::ZeroCurvature {
-                p.extend([0.0; 3]);
+                p.extend([0.0; 6]);
             } else {
+                p.extend(rng.vec3(0.5));
                 p.extend(rng.vec3(0.5));
             }
             p

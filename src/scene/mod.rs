@@ -314,8 +314,7 @@ impl Scene {
                                     return Err(SceneError::new(
                                         t.path("per_length"),
                                         "missing: required unless every section is a pipe \
-                                         (then the buoyed weight is used) or gives its own \
-                                         weight_per_length",
+                                         (then the buoyed weight is used)",
                                     ));
                                 };
                                 per_length.push([0.0, 0.0, -p.weight_between(&fl, za, zb)]);
