@@ -325,7 +325,7 @@ fn a_non_finite_segment_curvature_is_refused_by_segment_and_field() {
         "segments.1.intrinsic_curvature.1: NaN is not finite; every number must be finite"
     );
     let text = scene("midpoint", 4, &[Some([f64::INFINITY, 0.0, 0.0]), None], "");
-    let e = Scene::from_toml_str(&text.replace("inf", "inf")).unwrap_err();
+    let e = Scene::from_toml_str(&text).unwrap_err();
     assert_eq!(
         e.to_string(),
         "segments.0.intrinsic_curvature.0: inf is not finite; every number must be finite"

@@ -606,7 +606,9 @@ pub fn isotropic_companion(model: &Model) -> Option<Model> {
             crate::rod::Section::isotropic((k.a * k.b).sqrt(), k.c)
         })
         .collect();
-    let iso = crate::rod::Rod::new(lengths, sections).ok()?;
+    // The same joints: where the sections change, and where the intrinsic
+    // curvature does (`Rod::joints_before`).
+    let iso = crate::rod::Rod::with_joints_before(lengths, sections, rod.joints_before()).ok()?;
     let mut ends = model.ends.clone();
     ends.gauge = true;
     let companion = Model::with_scheme(iso, ends, model.effects.clone(), model.scheme).ok()?;
