@@ -192,10 +192,23 @@ pub fn run(args: &Args) -> ExitCode {
     outln!(
         "rod        {} elements{}, L = {} m, scheme {}, effects: {}",
         scene.rod.elements() - joints,
-        match joints {
-            0 => String::new(),
-            1 => " and 1 joint (a change of section)".to_string(),
-            j => format!(" and {j} joints (changes of section)"),
+        {
+            // A joint between equal sections is at a change of intrinsic
+            // curvature (`segments.intrinsic_curvature`).
+            let sections_only = scene
+                .rod
+                .joint_slots()
+                .iter()
+                .all(|&e| scene.rod.joint_sections(e).is_some_and(|(a, b)| a != b));
+            match (joints, sections_only) {
+                (0, _) => String::new(),
+                (1, true) => " and 1 joint (a change of section)".to_string(),
+                (1, false) => " and 1 joint (a change of intrinsic curvature)".to_string(),
+                (j, true) => format!(" and {j} joints (changes of section)"),
+                (j, false) => {
+                    format!(" and {j} joints (changes of section or intrinsic curvature)")
+                }
+            }
         },
         scene.rod.length(),
         scene.scheme,
