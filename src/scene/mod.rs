@@ -123,7 +123,11 @@ impl Scene {
         rod_t.allow(&ROD_KEYS)?;
         let segments = root.tables("segments")?;
         let section_t = root.table("section")?;
+        // Each segment: its length, its section, and its own intrinsic
+        // curvature when it gives one.
         let mut pieces: Vec<(f64, SectionInput)> = vec![];
+        let mut own_curvature: Vec<Option<[f64; 3]>> = vec![];
+        let mut own_weight: Vec<Option<[f64; 3]>> = vec![];
         let length = match (section_t, segments.is_empty()) {
             (Some(_), false) => {
                 return Err(SceneError::new(
@@ -140,16 +144,25 @@ impl Scene {
             (Some(s), true) => {
                 let length = rod_t.required_positive("length", "m")?;
                 pieces.push((length, section::read(&s)?));
+                own_curvature.push(None);
+                own_weight.push(None);
                 length
             }
             (None, false) => {
                 for seg in &segments {
-                    seg.allow(&["length", "section"])?;
+                    seg.allow(&[
+                        "length",
+                        "section",
+                        "intrinsic_curvature",
+                        "weight_per_length",
+                    ])?;
                     let l = seg.required_positive("length", "m")?;
                     let s = seg.table("section")?.ok_or_else(|| {
                         SceneError::new(seg.path("section"), "missing: a segment needs a section")
                     })?;
                     pieces.push((l, section::read(&s)?));
+                    own_curvature.push(seg.array::<3>("intrinsic_curvature")?);
+                    own_weight.push(seg.array::<3>("weight_per_length")?);
                 }
                 let total: f64 = pieces.iter().map(|p| p.0).sum();
                 if let Some(l) = rod_t.positive("length", "m")?
@@ -192,16 +205,35 @@ impl Scene {
         let lengths = mesh.lengths(length, &boundaries);
         // The segment of each element, by its midpoint.
         let mut sections = Vec::with_capacity(lengths.len());
+        let mut segment_of = Vec::with_capacity(lengths.len());
         let mut s = 0.0;
         for h in &lengths {
             let mid = s + 0.5 * h;
             s += h;
             let i = segment_ends.iter().filter(|&&b| b < mid).count();
             sections.push(pieces[i].1);
+            segment_of.push(i);
         }
+        // The intrinsic curvature of each element when a segment gives its
+        // own (the others take the rod's, from its intrinsic_curvature
+        // effect, or none): a joint goes wherever it changes.
+        let curvature_profile = own_curvature.iter().any(Option::is_some).then(|| {
+            let rod_curvature = intrinsic_curvature_effect(&root).unwrap_or([0.0; 3]);
+            segment_of
+                .iter()
+                .map(|&i| own_curvature[i].unwrap_or(rod_curvature))
+                .collect::<Vec<[f64; 3]>>()
+        });
+        let curvature_changes: Vec<usize> = curvature_profile.as_ref().map_or(vec![], |w| {
+            (1..w.len()).filter(|&i| w[i] != w[i - 1]).collect()
+        });
         let rod_lengths = lengths.clone();
-        let rod = Rod::new(lengths, sections.iter().map(|s| s.section()).collect())
-            .map_err(|e| SceneError::new("rod", e.to_string()))?;
+        let rod = Rod::with_joints_before(
+            lengths,
+            sections.iter().map(|s| s.section()).collect(),
+            &curvature_changes,
+        )
+        .map_err(|e| SceneError::new("rod", e.to_string()))?;
         let scheme = match rod_t.string("scheme")? {
             None => Scheme::default(),
             Some(name) => name
@@ -242,8 +274,23 @@ impl Scene {
             let effect = match kind {
                 "weight" => {
                     t.allow(&["kind", "per_length"])?;
-                    match t.array::<3>("per_length")? {
-                        Some(w) => Effect::Weight { per_length: w },
+                    // A segment's own weight replaces the effect's on its
+                    // elements (a second weight effect would take it twice).
+                    let own = |e: usize| own_weight[segment_of[e]];
+                    if own_weight.iter().any(Option::is_some)
+                        && let Some((first, _)) =
+                            seen[..seen.len() - 1].iter().find(|(_, k)| k == "weight")
+                    {
+                        return Err(SceneError::new(
+                            t.key.clone(),
+                            format!(
+                                "a second weight effect (the first is {first}) with segments of \
+                                 their own weight_per_length: give one weight effect"
+                            ),
+                        ));
+                    }
+                    let per_length: Vec<[f64; 3]> = match t.array::<3>("per_length")? {
+                        Some(w) => (0..sections.len()).map(|e| own(e).unwrap_or(w)).collect(),
                         None => {
                             let fl = fluids.unwrap_or(Fluids {
                                 sea_density: 0.0,
@@ -256,7 +303,14 @@ impl Scene {
                             let (z0, tz) = reference_line(&root).unwrap_or((0.0, 1.0));
                             let mut per_length = vec![];
                             let mut s = 0.0;
-                            for (sec, h) in sections.iter().zip(rod_lengths.iter()) {
+                            for (e, (sec, h)) in sections.iter().zip(rod_lengths.iter()).enumerate()
+                            {
+                                let (za, zb) = (z0 + tz * s, z0 + tz * (s + h));
+                                s += h;
+                                if let Some(w) = own(e) {
+                                    per_length.push(w);
+                                    continue;
+                                }
                                 let Some(p) = sec.pipe() else {
                                     return Err(SceneError::new(
                                         t.path("per_length"),
@@ -264,18 +318,17 @@ impl Scene {
                                          (then the buoyed weight is used)",
                                     ));
                                 };
-                                let (za, zb) = (z0 + tz * s, z0 + tz * (s + h));
-                                s += h;
                                 per_length.push([0.0, 0.0, -p.weight_between(&fl, za, zb)]);
                             }
-                            if per_length.iter().all(|w| *w == per_length[0]) {
-                                Effect::Weight {
-                                    per_length: per_length[0],
-                                }
-                            } else {
-                                Effect::WeightProfile { per_length }
-                            }
+                            per_length
                         }
+                    };
+                    if per_length.iter().all(|w| *w == per_length[0]) {
+                        Effect::Weight {
+                            per_length: per_length[0],
+                        }
+                    } else {
+                        Effect::WeightProfile { per_length }
                     }
                 }
                 "intrinsic_curvature" => {
@@ -283,7 +336,12 @@ impl Scene {
                     let curvature = t.array::<3>("curvature")?.ok_or_else(|| {
                         SceneError::new(t.path("curvature"), "missing (3 numbers, 1/m)")
                     })?;
-                    Effect::IntrinsicCurvature { curvature }
+                    // With segments of their own curvature, this is the
+                    // others' (read again here, checked).
+                    match &curvature_profile {
+                        Some(profile) => curvature_effect(profile),
+                        None => Effect::IntrinsicCurvature { curvature },
+                    }
                 }
                 "hydro" => {
                     let fl = fluids.unwrap_or_default();
@@ -393,6 +451,22 @@ impl Scene {
                 },
             };
             effects.push(effect);
+        }
+        if let Some(i) = own_weight.iter().position(Option::is_some)
+            && !seen.iter().any(|(_, k)| k == "weight")
+        {
+            return Err(SceneError::new(
+                segments[i].path("weight_per_length"),
+                "only meaningful with a weight effect ([[effects]] kind = \"weight\"), whose \
+                 load it replaces on this segment",
+            ));
+        }
+        // Segments of their own curvature on a rod without the effect: the
+        // others are straight.
+        if let Some(profile) = &curvature_profile
+            && !seen.iter().any(|(_, k)| k == "intrinsic_curvature")
+        {
+            effects.push(curvature_effect(profile));
         }
 
         // Ends.
@@ -548,6 +622,33 @@ impl Scene {
                 ))
             })
             .collect()
+    }
+}
+
+/// The curvature of the scene's `intrinsic_curvature` effect, read ahead of
+/// the effects (the default of the segments that give none); `None` without
+/// the effect or with a malformed one (the effects' own checks report it).
+fn intrinsic_curvature_effect(root: &Table) -> Option<[f64; 3]> {
+    root.tables("effects")
+        .ok()?
+        .iter()
+        .find(|t| {
+            matches!(t.value("kind"), Some(toml::Value::String(k)) if k == "intrinsic_curvature")
+        })
+        .and_then(|t| t.array::<3>("curvature").ok().flatten())
+}
+
+/// The intrinsic curvature of every element as one effect: uniform when the
+/// elements agree, else a profile (the rod has a joint at every change).
+fn curvature_effect(profile: &[[f64; 3]]) -> Effect {
+    if profile.iter().all(|w| *w == profile[0]) {
+        Effect::IntrinsicCurvature {
+            curvature: profile[0],
+        }
+    } else {
+        Effect::IntrinsicCurvatureProfile {
+            curvature: profile.to_vec(),
+        }
     }
 }
 
