@@ -295,6 +295,35 @@ fn a_solver_failure_prints_a_summary_and_a_hint() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Two clamped ends 0.96 L apart with no load, on 10 elements: every start's
+/// load path creeps or fails (the mesh's own equilibria near large bending);
+/// the failure suggests twice the elements, and on 20 it solves (issue #26,
+/// item 7).
+#[test]
+fn a_path_that_creeps_on_a_coarse_mesh_suggests_a_finer_one() {
+    let dir = scratch("coarse");
+    let text = "[rod]\nlength = 10.0\nelements = 10\n[section]\nbending_stiffness = 1.0\n\
+                torsional_stiffness = 0.8\n[ends.p0]\npreset = \"clamped\"\n\
+                position = [0.0, 0.0, 0.0]\nattitude = [-0.9028354545400861, 0.37961218604969255, \
+                0.014969193710573142, 0.2013917909638449]\n[ends.pl]\npreset = \"clamped\"\n\
+                position = [-4.382165153031608, -8.237178736031186, -2.5369649994992387]\n\
+                attitude = [-0.5008810713230244, 0.6004279932134555, 0.17422907274306906, \
+                0.5985387268732509]\n";
+    let scene = dir.join("coarse.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = spanrod(&[&"solve", &scene]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(
+        err.contains("may reach full load on a finer one: the rod has 10 elements, try 20"),
+        "{err}"
+    );
+    std::fs::write(&scene, text.replace("elements = 10", "elements = 20")).unwrap();
+    let out = spanrod(&[&"solve", &scene]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A rotational spring acts on a rotation-vector component (at most pi in
 /// size), so a 1 N m/rad spring cannot hold 3.5 N m: the failure says so,
 /// with the bound (issue #26, item 11).

@@ -9,7 +9,7 @@
 
 use super::targets::{self, Target};
 use indicatif::{ProgressBar, ProgressStyle};
-use rodcore::newton::Options;
+use rodcore::newton::{Options, StopReason};
 use spanrod::output;
 use spanrod::scene::Scene;
 use spanrod_cli::batch::Batch;
@@ -495,6 +495,16 @@ fn failure_summary(r: &rodcore::newton::SolveReport, scene: &Scene, verbose: boo
                 ));
             }
         }
+    }
+    // A path that folds back or creeps can be the mesh's: a coarse mesh has
+    // equilibria of its own near large bending, which a finer one does not
+    // (two clamped ends 0.96 L apart on 10 elements creep; on 20 they solve).
+    let elements = scene.rod.elements();
+    if matches!(r.stop, StopReason::TurnedBack | StopReason::StepLimit) && elements < 50 {
+        s.push_str(&format!(
+            "\n  hint       a load path that turns back or creeps on a coarse mesh may reach full load on a finer one: the rod has {elements} elements, try {}",
+            2 * elements
+        ));
     }
     s.push_str(&format!(
         "\n  hint       check the units (SI: m, N, N m, Pa, kg/m^3) and the loads against the stiffness: {}",
