@@ -109,8 +109,29 @@ pub fn critical_loads(
         })
         .collect();
     critical_loads.sort_by(|a, b| a.multiplier.total_cmp(&b.multiplier));
+    if model.scheme() != rodcore::scheme::Scheme::Midpoint {
+        // A Hermite model's load path is its midpoint predictor's, so the
+        // crossings above are the predictor's critical points, off by the
+        // midpoint rule's error on this mesh: each located one is moved onto
+        // the scene's own scheme.
+        for c in critical_loads.iter_mut().filter(|c| c.located) {
+            let [lo, hi] = on_scheme(&model, up_to, c.multiplier, options)?;
+            c.bracket = [lo, hi];
+            c.multiplier = hi;
+        }
+        critical_loads.sort_by(|a, b| a.multiplier.total_cmp(&b.multiplier));
+    }
+    let hermite = model.scheme() != rodcore::scheme::Scheme::Midpoint;
     for c in critical_loads.iter_mut().filter(|c| c.located).take(modes) {
-        c.mode = mode_at(&model, c.bracket[1], options)?;
+        // On a Hermite scheme the multiplier is the critical point itself to
+        // rounding, where the Jacobian is singular: the mode is the near-null
+        // vector at `NEAREST` below it.
+        let at = if hermite {
+            c.multiplier * (1.0 - NEAREST)
+        } else {
+            c.bracket[1]
+        };
+        c.mode = mode_at(&model, at, options)?;
     }
     Ok(Buckling {
         up_to,
@@ -118,6 +139,63 @@ pub fn critical_loads(
         report: path.report,
         seconds: t0.elapsed().as_secs_f64(),
     })
+}
+
+/// How far below the predictor's critical multiplier the first reference
+/// state of [`on_scheme`] lies (relative): beyond the midpoint rule's error
+/// on any mesh a Hermite scheme is used with.
+const BELOW_PREDICTOR: f64 = 0.05;
+/// The share of the distance to the last linearised estimate each reference
+/// of [`on_scheme`] moves by: the estimate's error falls as the square of
+/// that distance, and the reference stays below the critical point, where
+/// the linearised eigenproblem looks (at multipliers above it).
+const APPROACH: f64 = 0.9;
+/// The closest a reference of [`on_scheme`] comes to the estimate
+/// (relative): nearer, the Jacobian there is singular to the solver's test.
+/// The estimate's error from this distance is of its square, 1e-8 times the
+/// curvature of the prebuckling path (zero for a straight column).
+const NEAREST: f64 = 1e-4;
+/// Relative change of the estimate at which [`on_scheme`] stops.
+const ON_SCHEME_TOLERANCE: f64 = 1e-9;
+/// Linearisations [`on_scheme`] makes at most.
+const ON_SCHEME_ITERATIONS: usize = 20;
+
+/// The critical multiplier of `model` (its own scheme) nearest above a
+/// reference below `predicted`, as the last two estimates `[previous, last]`:
+/// the equilibrium followed to a reference multiplier `m` (the model's own
+/// answer, through its predictor's path), the lowest critical multiplier of
+/// the eigenproblem linearised about it (`rodcore::buckling::linearised`),
+/// and `m` moved [`APPROACH`] of the way to it (but no nearer than
+/// [`NEAREST`]), until two estimates agree to
+/// [`ON_SCHEME_TOLERANCE`]. The estimate from a reference at distance `d`
+/// below the critical point is off by `O(d²)` (exact where the prebuckling
+/// state is linear in the load, as for straight columns).
+fn on_scheme(
+    model: &Model,
+    up_to: f64,
+    predicted: f64,
+    options: Options,
+) -> Result<[f64; 2], Error> {
+    let path = model.with_load_multiplier(up_to)?;
+    let start = rodcore::start::strategy(&path).0;
+    let mut reference = predicted * (1.0 - BELOW_PREDICTOR);
+    let mut last = f64::NAN;
+    for _ in 0..ON_SCHEME_ITERATIONS {
+        let at =
+            rodcore::solution::solve(model.with_load_multiplier(reference)?, &Generated, options)?;
+        let lin =
+            rodcore::buckling::linearised(&path, &Generated, &start, &at.x, reference / up_to, 1)?;
+        let Some(c) = lin.critical.first() else {
+            return Err(Error::NotLocated { predicted });
+        };
+        let estimate = up_to * c.lambda;
+        if (estimate - last).abs() <= ON_SCHEME_TOLERANCE * estimate {
+            return Ok([last, estimate]);
+        }
+        last = estimate;
+        reference = (reference + APPROACH * (estimate - reference)).min(estimate * (1.0 - NEAREST));
+    }
+    Err(Error::NotLocated { predicted })
 }
 
 /// The mode of `model` with its loads times `multiplier`: the state solved

@@ -39,6 +39,14 @@ pub enum Error {
     /// A linearised critical-load analysis that could not be made (the
     /// reference state, the count, the eigenproblem).
     Buckling(BucklingError),
+    /// A critical point the load path of a Hermite model's midpoint
+    /// predictor located that could not be placed on the model's own scheme
+    /// (no linearised critical point above the references, or the estimates
+    /// did not settle).
+    NotLocated {
+        /// The predictor's critical multiplier.
+        predicted: f64,
+    },
     /// A reference multiplier of a linearised critical-load analysis that is
     /// not finite, negative, or not below the largest multiplier searched.
     Reference {
@@ -79,6 +87,10 @@ impl fmt::Display for Error {
                 f,
                 "reference multiplier {value}: must be finite, at least 0 and below the largest multiplier searched ({up_to})"
             ),
+            Error::NotLocated { predicted } => write!(
+                f,
+                "the critical multiplier {predicted} of the midpoint predictor's load path could not be placed on the scene's Hermite scheme (no linearised critical point above references below it, or the estimates did not settle to 1e-9); try scheme = \"midpoint\""
+            ),
             Error::MissingEnd(end) => write!(
                 f,
                 "the problem has no conditions at {end}: give both ends (Problem::p0, Problem::pl)"
@@ -98,7 +110,10 @@ impl std::error::Error for Error {
             Error::Structure(e) => Some(e),
             Error::Solve(e) => Some(e),
             Error::Buckling(e) => Some(e),
-            Error::MissingEnd(_) | Error::NotConservative(_) | Error::Reference { .. } => None,
+            Error::MissingEnd(_)
+            | Error::NotConservative(_)
+            | Error::NotLocated { .. }
+            | Error::Reference { .. } => None,
         }
     }
 }

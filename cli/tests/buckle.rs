@@ -675,3 +675,38 @@ fn the_linearised_method_refuses_bad_input() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// On a Hermite mesh the load path is the midpoint predictor's, so its
+/// crossings are the predictor's critical points (6.5e-3 off on 32
+/// elements); each located one is placed on the scene's scheme by
+/// linearisations about the scheme's own equilibria below it. hermite6 on
+/// 32 elements: clamped-free 2.8e-13, clamped-clamped 1.1e-9,
+/// clamped-pinned 1.6e-10 relative; the scheme's sixth order shows (24
+/// elements: 6.4e-9, 64: 1.8e-11 on the clamped-clamped column).
+#[test]
+fn critical_loads_on_a_hermite_mesh_are_the_schemes() {
+    let d = dir("hermite");
+    let root = 4.493_409_457_909_064f64;
+    for (p0, pl, exact) in [
+        ("clamped", "free", PI * PI * A / (4.0 * L * L)),
+        ("clamped", "clamped", 4.0 * PI * PI * A / (L * L)),
+        ("clamped", "pinned", root * root * A / (L * L)),
+    ] {
+        let scene =
+            column(p0, pl).replace("elements = 1024", "elements = 32\nscheme = \"hermite6\"");
+        let (stdout, doc) = buckle(&d, &scene);
+        let first = &doc["critical_loads"][0];
+        let m = first["multiplier"].as_f64().unwrap();
+        eprintln!(
+            "hermite6 {p0}-{pl}: {m} against {exact}: {:e}",
+            (m - exact).abs() / exact
+        );
+        assert_eq!(first["kind"], "simple_bifurcation", "{stdout}");
+        assert!(
+            (m - exact).abs() < 1e-8 * exact,
+            "{p0}-{pl}: {m} against {exact}\n{stdout}"
+        );
+        assert!(first["mode"]["nodes"].as_array().is_some(), "{stdout}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
