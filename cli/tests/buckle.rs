@@ -708,5 +708,61 @@ fn critical_loads_on_a_hermite_mesh_are_the_schemes() {
         );
         assert!(first["mode"]["nodes"].as_array().is_some(), "{stdout}");
     }
+    // The pinned-pinned columns (A != B with the twist locked; A = B, a
+    // repeated eigenvalue), the column standing under its own weight, and
+    // the strip at A = 1e8 (its finite-A share, about 1.2 B / A, is then
+    // 1e-8): 1.8e-11, 1.8e-11, 4.6e-12 and 1.1e-8 relative.
+    let hermite =
+        |text: String| text.replace("elements = 1024", "elements = 32\nscheme = \"hermite6\"");
+    let pinned = column("pinned", "pinned");
+    let j = 1.866_350_858_873_895f64;
+    let strip = "[rod]\nlength = 1.0\nelements = 32\nscheme = \"hermite6\"\n[section]\n\
+                 bending_stiffness_1 = 1.0e8\nbending_stiffness_2 = 1.0\ntorsional_stiffness = 1.0\n\
+                 [ends.p0]\npreset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\n\
+                 tangent = [0.0, 0.0, 1.0]\nroll = 0.0\n[ends.pl]\npreset = \"free\"\n\
+                 position = [0.0, 0.0, 1.0]\ntangent = [0.0, 0.0, 1.0]\nroll = 0.0\n\
+                 y = { force = 1.0 }\n";
+    for (name, scene, exact, kind) in [
+        (
+            "pinned-pinned, A != B",
+            hermite(pinned.replacen("roll = 0.0\n", "roll = 0.0\nrz = { rotation = 0.0 }\n", 1)),
+            PI * PI * A / (L * L),
+            "simple_bifurcation",
+        ),
+        (
+            "pinned-pinned, A = B",
+            hermite(pinned.replace("bending_stiffness_2 = 200.0", "bending_stiffness_2 = 100.0")),
+            PI * PI * A / (L * L),
+            "repeated_eigenvalue",
+        ),
+        (
+            "standing",
+            hermite(column("clamped", "free").replace(
+                "z = { force = -1.0 }\n",
+                "[[effects]]\nkind = \"weight\"\nper_length = [0.0, 0.0, -0.1]\n",
+            )),
+            2.25 * j * j * A / (0.1 * L.powi(3)),
+            "simple_bifurcation",
+        ),
+        (
+            "strip",
+            strip.to_string(),
+            2.0 * 2.006_299_671_789_45,
+            "simple_bifurcation",
+        ),
+    ] {
+        let (stdout, doc) = buckle(&d, &scene);
+        let first = &doc["critical_loads"][0];
+        let m = first["multiplier"].as_f64().unwrap();
+        eprintln!(
+            "hermite6 {name}: {m} against {exact}: {:e}",
+            (m - exact).abs() / exact
+        );
+        assert_eq!(first["kind"], kind, "{name}: {stdout}");
+        assert!(
+            (m - exact).abs() < 1e-7 * exact,
+            "{name}: {m} against {exact}\n{stdout}"
+        );
+    }
     std::fs::remove_dir_all(&d).ok();
 }
