@@ -25,6 +25,12 @@ pub struct CriticalLoad {
     pub crossing: Crossing,
     /// Whether the bracket was refined.
     pub located: bool,
+    /// Where it was located: `"scheme"`, on the scene's own scheme (the
+    /// midpoint scheme's path, or a Hermite scheme's point placed by
+    /// [`on_scheme`]), or `"midpoint_predictor"`, a Hermite scene's point
+    /// that could not be placed (the predictor's path's, off by the midpoint
+    /// rule's error on the mesh).
+    pub located_on: &'static str,
     /// The mode at the bracket's upper end, when computed (the lowest
     /// `modes` located ones).
     pub mode: Option<Vec<ModeNode>>,
@@ -104,29 +110,36 @@ pub fn critical_loads(
                 kind: c.kind,
                 crossing: c.crossing,
                 located: c.located,
+                located_on: "scheme",
                 mode: None,
             }
         })
         .collect();
     critical_loads.sort_by(|a, b| a.multiplier.total_cmp(&b.multiplier));
-    if model.scheme() != rodcore::scheme::Scheme::Midpoint {
-        // A Hermite model's load path is its midpoint predictor's, so the
-        // crossings above are the predictor's critical points, off by the
-        // midpoint rule's error on this mesh: each located one is moved onto
-        // the scene's own scheme.
+    let predicted = path.predictor.is_some();
+    if predicted {
+        // A Hermite model's load path was its midpoint predictor's (not its
+        // own, `solve_on_own_path`), so the crossings above are the
+        // predictor's critical points, off by the midpoint rule's error on
+        // this mesh: each located one is moved onto the scene's own scheme.
         for c in critical_loads.iter_mut().filter(|c| c.located) {
-            let [lo, hi] = on_scheme(&model, up_to, c.multiplier, options)?;
-            c.bracket = [lo, hi];
-            c.multiplier = hi;
+            match on_scheme(&model, up_to, c.multiplier, options) {
+                Ok([lo, hi]) => {
+                    c.bracket = [lo, hi];
+                    c.multiplier = hi;
+                }
+                // Kept, labelled as the predictor's: the linearisation does
+                // not settle everywhere (a torqued shaft's pencil).
+                Err(_) => c.located_on = "midpoint_predictor",
+            }
         }
         critical_loads.sort_by(|a, b| a.multiplier.total_cmp(&b.multiplier));
     }
-    let hermite = model.scheme() != rodcore::scheme::Scheme::Midpoint;
     for c in critical_loads.iter_mut().filter(|c| c.located).take(modes) {
         // On a Hermite scheme the multiplier is the critical point itself to
         // rounding, where the Jacobian is singular: the mode is the near-null
         // vector at `NEAREST` below it.
-        let at = if hermite {
+        let at = if predicted && c.located_on == "scheme" {
             c.multiplier * (1.0 - NEAREST)
         } else {
             c.bracket[1]
@@ -437,6 +450,7 @@ pub fn render_json_of(nonlinear: Option<&Buckling>, linear: Option<&LinearisedBu
                         Crossing::PairedEigenvalues => "paired_eigenvalues",
                     },
                     "located": c.located,
+                    "located_on": c.located_on,
                     "mode": c.mode.as_ref().map(nodes_json),
                 })
             })

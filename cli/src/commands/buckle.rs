@@ -211,7 +211,12 @@ pub fn run(args: &Args) -> ExitCode {
                 i + 1,
                 c.multiplier,
                 c.kind.name(),
-                if c.located {
+                if c.located && c.located_on != "scheme" {
+                    format!(
+                        "located in [{:.9e}, {:.9e}] on the midpoint predictor's path only",
+                        c.bracket[0], c.bracket[1]
+                    )
+                } else if c.located {
                     format!("located in [{:.9e}, {:.9e}]", c.bracket[0], c.bracket[1])
                 } else {
                     format!(
