@@ -300,3 +300,103 @@ fn the_lifted_elastica_matches_a_shooting_solution() {
         previous = Some((elements, force_error, position_error));
     }
 }
+
+/// A rod lying on a plane sloped by 10° about Y (normal `n = (-sin a, 0,
+/// cos a)`, rising along `t = (cos a, 0, sin a)`), under its weight `w`
+/// (vertical): its upslope end PL pinned (twist held), its downslope end P0
+/// held on the plane along `n` and free along the slope (end axes `(t, e_y,
+/// n)`). The frictionless plane pushes only along `n`, so the pin alone
+/// holds the weight's along-slope component `w L sin a`, and the plane and
+/// the two ends share its normal component `w L cos a`: on 20 and 80
+/// elements both to 1e-9 relative, no force along `e_y`, the plane and the
+/// ends balancing the weight component by component to 1e-9, every node on
+/// the plane (within 1e-9 m), and each end's share along `n` half an
+/// element's, `w h cos a / 2` (the end nodes carry no contact row: their
+/// positions along `n` are prescribed, `docs/contact.md`), to 1e-9 of `w L`.
+#[test]
+fn a_rod_on_a_sloped_seabed_is_pushed_along_the_normal_and_the_pin_holds_the_rest() {
+    let (length, ei, w) = (10.0f64, 1.0e3, 50.0);
+    let angle = 10.0f64.to_radians();
+    let (s, c) = angle.sin_cos();
+    let (t, n) = ([c, 0.0, s], [-s, 0.0, c]);
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    for elements in [20, 80] {
+        let text = format!(
+            r#"
+            [rod]
+            length = {length}
+            elements = {elements}
+            [section]
+            bending_stiffness = {ei}
+            torsional_stiffness = {ei}
+            [ends.p0]
+            preset = "free"
+            position = [0.0, 0.0, 0.0]
+            tangent = {t:?}
+            axes = [{t:?}, [0.0, 1.0, 0.0], {n:?}]
+            y = {{ position = 0.0 }}
+            z = {{ position = 0.0 }}
+            [ends.pl]
+            preset = "pinned"
+            position = {top:?}
+            axes = [{t:?}, [0.0, 1.0, 0.0], {n:?}]
+            rx = {{ rotation = 0.0 }}
+            [[effects]]
+            kind = "weight"
+            per_length = [0.0, 0.0, -{w}]
+            [seabed]
+            z = 0.0
+            normal = {n:?}
+            "#,
+            top = t.map(|v| v * length)
+        );
+        let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+        let solution = spanrod::solve(model).unwrap();
+        let contact = Summary::of(&solution.model, &solution.x, &Generated);
+        let pin = solution.end_values().force[1];
+        let normal = w * length * c;
+        let along = w * length * s;
+        let seabed = solution.model.seabed().copied().unwrap();
+        let layout = solution.model.layout();
+        let mut highest = 0.0f64;
+        for i in 0..layout.nodes() {
+            let o = layout.node_offset(i);
+            let gap = seabed.gap([solution.x[o], solution.x[o + 1], solution.x[o + 2]]);
+            highest = highest.max(gap.abs());
+        }
+        // The summed contact force vector: each node's force along n.
+        let total = contact.total();
+        let vector = n.map(|v| v * total);
+        eprintln!(
+            "{elements} elements: contact {total:.12} N (w L cos a = {normal:.12}), pin along the \
+             slope {:.12} N (w L sin a = {along:.12}), ends along n {:.6} and {:.6} N, nodes \
+             within {highest:.1e} m of the plane, laid {} m",
+            dot(pin, t),
+            dot(solution.end_values().force[0], n),
+            dot(pin, n),
+            contact.laid_length
+        );
+        let ends = solution.end_values().force;
+        let share = [dot(ends[0], n), dot(ends[1], n)];
+        assert!(
+            ((total + share[0] + share[1] - normal) / normal).abs() <= 1e-9,
+            "{total} {share:?}"
+        );
+        let element = length / elements as f64;
+        // Each end node carries its half of its element's normal load.
+        for p in share {
+            let half = w * element * c / 2.0;
+            assert!((p - half).abs() <= 1e-9 * w * length, "{share:?}");
+        }
+        assert!(((dot(pin, t) - along) / along).abs() <= 1e-9, "{pin:?}");
+        assert!(dot(ends[0], t).abs() <= 1e-12 * along, "{:?}", ends[0]);
+        assert!(pin[1].abs() <= 1e-12 * normal && ends[0][1].abs() <= 1e-12 * normal);
+        let weight = [0.0, 0.0, -w * length];
+        for k in 0..3 {
+            // The plane, the ends and the weight balance, component by component.
+            let sum = vector[k] + ends[0][k] + ends[1][k] + weight[k];
+            assert!(sum.abs() <= 1e-9 * w * length, "{k}: {sum}");
+        }
+        assert!(highest <= 1e-9, "{highest}");
+    }
+}
