@@ -40,7 +40,12 @@ fn csv_column(csv: &Path, name: &str) -> Vec<f64> {
 /// up): `L - sqrt(ZF² + 2 a ZF)` with `a = HF / w` the root of
 /// `L - Ls + a asinh(Ls / a) = XF` (bisection).
 fn catenary_laid_length() -> f64 {
-    let (l, xf, zf) = (700.0f64, 600.0f64, 200.0f64);
+    catenary_laid_length_at(600.0)
+}
+
+/// The same with the fairlead `xf` (m) from the anchor.
+fn catenary_laid_length_at(xf: f64) -> f64 {
+    let (l, zf) = (700.0f64, 200.0f64);
     let ls = |a: f64| (zf * zf + 2.0 * a * zf).sqrt();
     let f = |a: f64| l - ls(a) + a * (ls(a) / a).asinh() - xf;
     let (mut lo, mut hi) = (1e-6, (l * l - zf * zf) / (2.0 * zf));
@@ -114,6 +119,76 @@ fn a_mooring_scene_reports_its_contact_force_touchdown_and_laid_length() {
     }
     let sum: f64 = force.iter().sum();
     assert!((sum - total).abs() <= 1e-9 * total);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `spanrod sweep` over the fairlead's offset of the example (540 to 640 m):
+/// the seabed columns `laid_length`, `touchdown_s` (m) and
+/// `total_contact_force` (N) follow `effective_tension_min`; the laid length
+/// falls as the fairlead moves away, within one element (10 m) of the
+/// inextensible seabed catenary's at every point; the line is grounded from
+/// the anchor, so the touchdown is at `s` = laid length; and the seabed and
+/// the two ends carry the weight (1e-8 of it) at every point.
+#[test]
+fn a_sweep_over_the_fairlead_offset_reports_the_laid_length_falling() {
+    let dir = scratch("sweep");
+    let csv = dir.join("sweep.csv");
+    let scene = example("mooring_seabed.toml");
+    spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"ends.pl.position.0=540:640:20",
+        &"--csv",
+        &csv,
+        &"--output",
+        &"laid_length",
+    ]);
+    let header = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = header.lines().next().unwrap().split(',').collect();
+    let after = header
+        .iter()
+        .position(|h| *h == "effective_tension_min")
+        .unwrap();
+    assert_eq!(
+        header[after + 1..after + 4],
+        ["laid_length", "touchdown_s", "total_contact_force"]
+    );
+    let xf = csv_column(&csv, "ends.pl.position.0");
+    let laid = csv_column(&csv, "laid_length");
+    let touchdown = csv_column(&csv, "touchdown_s");
+    let total = csv_column(&csv, "total_contact_force");
+    let (fz0, fzl) = (
+        csv_column(&csv, "force_p0_z"),
+        csv_column(&csv, "force_pl_z"),
+    );
+    assert_eq!(xf.len(), 6);
+    let weight = 1100.0 * 700.0;
+    for i in 0..xf.len() {
+        let reference = catenary_laid_length_at(xf[i]);
+        eprintln!(
+            "XF {} m: laid {} m (catenary {reference:.2}), touchdown s = {} m, contact {} N",
+            xf[i], laid[i], touchdown[i], total[i]
+        );
+        assert!(
+            (laid[i] - reference).abs() <= 10.0,
+            "{}: {}",
+            xf[i],
+            laid[i]
+        );
+        assert_eq!(touchdown[i], laid[i], "{}", xf[i]);
+        let balance = total[i] + fz0[i] + fzl[i] - weight;
+        assert!(balance.abs() <= 1e-8 * weight, "{}: {balance}", xf[i]);
+        if i > 0 {
+            assert!(
+                laid[i] < laid[i - 1],
+                "{}: {} after {}",
+                xf[i],
+                laid[i],
+                laid[i - 1]
+            );
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

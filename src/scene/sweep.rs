@@ -114,8 +114,18 @@ pub fn output_names(scene: &Scene) -> Vec<&'static str> {
     v.extend(END_LOAD_COLUMNS);
     v.extend(END_ANGLE_COLUMNS);
     v.push("effective_tension_min");
+    if scene.seabed.is_some() {
+        v.extend(SEABED_COLUMNS);
+    }
     v
 }
+
+/// The seabed's outputs, after `effective_tension_min` in a scene with a
+/// `[seabed]` (`rodcore::contact::Summary`): the laid length (m), the arc
+/// length of the touchdown nearest PL (m, NaN when no part of the rod both
+/// rests on the seabed and leaves it) and the total contact force (N, along
+/// the plane's normal).
+pub const SEABED_COLUMNS: [&str; 3] = ["laid_length", "touchdown_s", "total_contact_force"];
 
 /// A node quantity at an arc length, as a sweep output: `NAME@S`, e.g.
 /// `moment@500` (the bending moment's magnitude 500 m along the rod),
@@ -324,7 +334,10 @@ pub fn output_unit(name: &str) -> &'static str {
         "N m"
     } else if name.starts_with("angle") {
         "rad"
-    } else if name.ends_with("_pl") && name.len() == 4 {
+    } else if (name.ends_with("_pl") && name.len() == 4)
+        || name == "laid_length"
+        || name == "touchdown_s"
+    {
         "m"
     } else {
         "N"
@@ -401,6 +414,12 @@ fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
             })
             .fold(f64::INFINITY, f64::min),
     );
+    if scene.seabed.is_some() {
+        let contact = rodcore::contact::Summary::of(&solution.model, &solution.x, &Generated);
+        v.push(contact.laid_length);
+        v.push(contact.touchdown.last().map_or(f64::NAN, |t| t.0));
+        v.push(contact.total());
+    }
     v.extend(scene.probes.iter().map(|p| p.value(&nodes)));
     if !scene.stiffness_entries.is_empty() {
         // One factorisation for every entry asked; NaN where it cannot be had.
