@@ -340,16 +340,45 @@ fn cli_rejects_bad_input_and_leaves_no_partial_file() {
 /// The `seabed` study (run only when named): on 140 elements at EI = 1e4 and
 /// 1e3 N m² every solve converges, the fairlead forces are within 2e-4 of the
 /// elastic seabed catenary's, the anchor's horizontal force is the
-/// fairlead's, and the laid length is within one element; `all` leaves it
-/// out, so the full run is the one without a seabed.
+/// fairlead's, and the laid length is within one element; the lifted beam's
+/// lift force is within 2e-4 of the small-deflection closed form (80
+/// elements, h/a = 1e-3) and within `(element / a)²` of the elastica's (100
+/// elements, h/a = 0.26), each touchdown within one element; on the sloped
+/// seabed the pin's along-slope force and the normal forces are the weight's
+/// components to 1e-9; `all` leaves it out, so the full run is the one
+/// without a seabed.
 #[test]
 fn the_seabed_study_meets_the_elastic_seabed_catenary() {
     assert!(!Study::ALL.contains(&Study::Seabed));
     assert_eq!("seabed".parse::<Study>(), Ok(Study::Seabed));
     let doc = verify(&[Study::Seabed], Settings { quick: true }, &mut |_, _| {});
     assert!(doc.runs.is_empty());
-    assert_eq!(doc.seabed.len(), 2 * 4);
-    for solve in doc.seabed.chunks(4) {
+    let of = |case: &str| -> Vec<_> { doc.seabed.iter().filter(|r| r.case == case).collect() };
+    assert_eq!(of("seabed_catenary").len(), 2 * 4);
+    let find = |case: &str, q: &str| {
+        let rows = of(case);
+        assert_eq!(rows.len(), 2, "{case}");
+        rows.into_iter().find(|r| r.quantity == q).unwrap().clone()
+    };
+    let lift = find("lifted_beam", "lift_force");
+    assert!(lift.relative_error.unwrap() < 2e-4, "{lift:?}");
+    let td = find("lifted_beam", "touchdown_s");
+    assert!((td.computed.unwrap() - td.reference).abs() <= 2.0 / 80.0 + 1e-12);
+    let (lift, td) = (
+        find("lifted_elastica", "lift_force"),
+        find("lifted_elastica", "touchdown_s"),
+    );
+    let a = 4.0 - td.reference;
+    assert!(
+        lift.relative_error.unwrap() <= (0.04 / a).powi(2),
+        "{lift:?}"
+    );
+    assert!((td.computed.unwrap() - td.reference).abs() <= 0.04 + 1e-12);
+    for q in ["pin_along_slope", "normal_total"] {
+        let r = find("sloped_seabed", q);
+        assert!(r.relative_error.unwrap() <= 1e-9, "{r:?}");
+    }
+    for solve in of("seabed_catenary").chunks(4) {
         let value = |q: &str| solve.iter().find(|r| r.quantity == q).unwrap();
         for q in ["fairlead_hf", "fairlead_vf"] {
             let e = value(q).relative_error.unwrap();

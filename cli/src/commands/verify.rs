@@ -82,6 +82,13 @@ pub fn run(args: &Args) -> ExitCode {
     });
     if !doc.seabed.is_empty() {
         outln!("{}", verify::seabed::table(&doc.seabed));
+        let floor: Vec<_> = doc
+            .seabed
+            .iter()
+            .filter(|r| r.case != "seabed_catenary")
+            .cloned()
+            .collect();
+        outln!("{}", verify::floor::table(&floor));
     }
     outln!("{}", orders_table(&doc.orders, &doc.runs));
     let failed = doc.runs.iter().filter(|r| !r.converged).count();

@@ -8,6 +8,7 @@
 //! length (m), and the distances at s = 10, 20, 30, 40 m where a node lies there.
 
 pub mod cases;
+pub mod floor;
 pub mod plots;
 pub mod report;
 pub mod seabed;
@@ -30,8 +31,10 @@ pub struct Verification {
     pub seconds: f64,
     pub runs: Vec<Run>,
     pub orders: Vec<Orders>,
-    /// The `seabed` study's rows (empty unless it ran): computed against the
-    /// elastic seabed catenary, per solve and quantity.
+    /// The `seabed` study's rows (empty unless it ran), per solve and
+    /// quantity: `seabed_catenary` against the elastic seabed catenary
+    /// ([`seabed`]), then `lifted_beam`, `lifted_elastica` and
+    /// `sloped_seabed` ([`floor`]).
     pub seabed: Vec<seabed::SeabedRow>,
 }
 
@@ -47,6 +50,7 @@ pub fn verify(
     for &study in studies {
         if study == Study::Seabed {
             seabed_rows = seabed::run(settings.quick);
+            seabed_rows.extend(floor::run(settings.quick));
         }
         let done = study::run_study(study, settings, &mut |_| {});
         each(study, &done);

@@ -31,7 +31,8 @@ pub const AXIAL_STIFFNESS: f64 = 1.0e8;
 /// One quantity of one solve against the catenary.
 #[derive(Clone, Debug, Serialize)]
 pub struct SeabedRow {
-    /// `seabed_catenary`.
+    /// `seabed_catenary` here; `lifted_beam`, `lifted_elastica` or
+    /// `sloped_seabed` ([`super::floor`]).
     pub case: &'static str,
     /// Elements.
     pub n: usize,
@@ -178,7 +179,8 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
     rows
 }
 
-/// The study's table: one line per solve.
+/// The catenary's table: one line per solve (the rows of other cases,
+/// [`super::floor`], are left to [`super::floor::table`]).
 pub fn table(rows: &[SeabedRow]) -> String {
     let mut out = String::from(
         "seabed: line on a rigid frictionless seabed against the elastic seabed catenary \
@@ -188,6 +190,10 @@ pub fn table(rows: &[SeabedRow]) -> String {
         "{:>5} {:>9} {:>14} {:>14} {:>10} {:>14} {:>10} {:>12} {:>10} {:>9}\n",
         "n", "EI N m^2", "HF N", "HF ref N", "HF err", "VF N", "VF err", "laid m", "laid err", "s"
     ));
+    let rows: Vec<&SeabedRow> = rows
+        .iter()
+        .filter(|r| r.case == "seabed_catenary")
+        .collect();
     for solve in rows.chunks(4) {
         let [hf, vf, _, laid] = solve else { continue };
         let show = |v: Option<f64>| v.map_or("failed".to_string(), |v| format!("{v:.6e}"));
