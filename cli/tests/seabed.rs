@@ -2,7 +2,8 @@
 //! (`examples/mooring_seabed.toml`): the contact outputs of the JSON, the CSV
 //! and the printed report, their agreement with each other and with the
 //! global balance, and the laid length against the inextensible seabed
-//! catenary; a seabed on a Hermite scheme is refused naming `seabed`.
+//! catenary; the seabed columns of `spanrod sweep` over the fairlead offset;
+//! a seabed on a Hermite scheme is refused naming `seabed`.
 
 mod support;
 
