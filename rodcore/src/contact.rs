@@ -40,6 +40,9 @@ pub struct Seabed {
     offset: f64,
     complementarity: f64,
     smoothing: f64,
+    /// The soil's normal stiffness `k` (N/m²), `None` for the rigid plane
+    /// ([`Seabed::with_stiffness`]).
+    stiffness: Option<f64>,
     /// The plane's offset at load factor 0 on a load path: set from the
     /// start state by `System::anchor_start` to `min(d, n · rbar)` over the
     /// start's element midpoints, so that the start (which knows nothing of
@@ -99,6 +102,7 @@ impl Seabed {
             offset: n[2] * z,
             complementarity: COMPLEMENTARITY_FACTOR,
             smoothing: SMOOTHING_FACTOR,
+            stiffness: None,
             start: None,
         })
     }
@@ -136,6 +140,34 @@ impl Seabed {
         }
         self.smoothing = factor;
         Ok(self)
+    }
+
+    /// The same plane made of linear soil of normal stiffness `k` (N/m², as
+    /// OrcaFlex's seabed normal stiffness): a node whose gap `g` is negative
+    /// is pushed along `n` by `P = k h max(0, -g)` (N), `h` (m) its
+    /// tributary length, half of each element beside it (the length
+    /// [`Summary::node_per_length`] divides the node's force by, so that the
+    /// force per length of a penetrating node is `k max(0, -g)`). Every
+    /// node has the force, ends included (an end whose position is
+    /// prescribed takes it into its reaction). Without it the plane is rigid.
+    /// `k` must be positive and finite.
+    pub fn with_stiffness(mut self, k: f64) -> Result<Seabed, SeabedError> {
+        if !(k.is_finite() && k > 0.0) {
+            return Err(SeabedError {
+                field: "stiffness",
+                value: vec![k],
+                rule: "must be positive and finite (N/m², the normal reaction per length per metre \
+                       of penetration)",
+            });
+        }
+        self.stiffness = Some(k);
+        Ok(self)
+    }
+
+    /// The soil's normal stiffness (N/m², [`Seabed::with_stiffness`]);
+    /// `None` for the rigid plane.
+    pub fn stiffness(&self) -> Option<f64> {
+        self.stiffness
     }
 
     /// The smoothing factor ([`Seabed::with_smoothing_factor`]).
@@ -211,7 +243,10 @@ pub fn active_force(c: f64, gap: f64, normal_row: f64) -> Option<f64> {
 /// force `P = -n · R0` acts at that node as a point force does, so the moment
 /// rows gain `± (rb - ra) × n P / 2` (`+` at node b), on both branches (on
 /// the other one the normal row makes `P` zero at a solution).
-/// Returns the branch ([`active_force`]).
+/// On soil ([`Seabed::with_stiffness`]) the rows are instead those of
+/// [`soil_rows`]. Returns the contact force where there is one: the rigid
+/// row's active branch ([`active_force`]), or on soil the force the soil puts
+/// on the element where it is positive.
 pub(crate) fn transform_rows(
     seabed: &Seabed,
     rows: &RowConstants,
@@ -220,11 +255,16 @@ pub(crate) fn transform_rows(
     raw: Option<&mut [f64]>,
 ) -> Option<f64> {
     use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    if let Some(k) = seabed.stiffness {
+        let force = soil_rows(seabed, k, rows, xl, rl, raw);
+        return (force > 0.0).then_some(force);
+    }
     let RowConstants {
         lambda,
         c,
         mu,
         guards_b,
+        length: _,
     } = *rows;
     let n = seabed.normal;
     let (t1, t2) = seabed.tangents();
@@ -234,12 +274,12 @@ pub(crate) fn transform_rows(
     let gap = dot(n, node) - seabed.offset_at(lambda);
     let f = [rl[8], rl[9], rl[10]];
     let normal_row = dot(n, f);
-    let active = active_force(c, gap, normal_row);
     let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
     let arm = cross(dr, n);
     // The contact force `P = -n · R0` the normal balance leaves.
     let p = -normal_row;
     let (phi, da, db) = complementarity(c * gap, p, mu);
+    let active = active_force(c, gap, normal_row);
     rl[8] = dot(t1, f);
     rl[9] = dot(t2, f);
     rl[10] = -phi;
@@ -280,15 +320,85 @@ pub(crate) fn transform_rows(
     active
 }
 
-/// What the contact rows of one evaluation share: the load factor that places
+/// The soil's force on one element added to its rows (residual `rl`, dense
+/// block `raw` as in [`transform_rows`]). Soil is a force law, not a
+/// constraint, so no row is replaced and no complementarity is left to
+/// solve: each node of the element carries half the element's length,
+/// `P_a = k (h/2) max(0, -g_a)` and `P_b = k (h/2) max(0, -g_b)` (N, along
+/// `n`), so a node's force is `k` times its tributary length (half of each
+/// element beside it) times its penetration. Half at each node, rather than
+/// all at the guarded node as the rigid rows put it, leaves no couple
+/// `P h / 2` per element: a rod lying flat sinks by `w / k` exactly, where
+/// the lumped force bends it (by 30 % of `w / k` near a free end on 100
+/// elements, `tests/soil.rs`). `max(0, -g)` is written
+/// `-phi(k (h/2) g, 0; mu) / (k h/2)` ([`complementarity`]): exactly the
+/// semi-smooth `max` at full load, smoothed inside the load path as the rigid
+/// rows are. The force rows gain `(P_a + P_b) n`, the moment rows (about the
+/// midpoint, as for a point force) `(rb - ra) × n (P_b - P_a) / 2`.
+/// Returns `P_a + P_b` (N).
+fn soil_rows(
+    seabed: &Seabed,
+    k: f64,
+    rows: &RowConstants,
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+    raw: Option<&mut [f64]>,
+) -> f64 {
+    use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    let n = seabed.normal;
+    let kh = 0.5 * k * rows.length;
+    let offset = seabed.offset_at(rows.lambda);
+    // (force, d force / d gap) at node a (offset 0) and node b (offset N).
+    let node = |o: usize| {
+        let gap = dot(n, [xl[o], xl[o + 1], xl[o + 2]]) - offset;
+        let (phi, da, _) = complementarity(kh * gap, 0.0, rows.mu);
+        (-phi, -da * kh)
+    };
+    let ((pa, dpa), (pb, dpb)) = (node(0), node(N));
+    let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+    let arm = cross(dr, n);
+    let (sum, half) = (pa + pb, 0.5 * (pb - pa));
+    for j in 0..3 {
+        rl[8 + j] += n[j] * sum;
+        rl[11 + j] += arm[j] * half;
+    }
+    if let Some(raw) = raw {
+        for (o, dp, sign) in [(0, dpa, -1.0), (N, dpb, 1.0)] {
+            for c in 0..3 {
+                // d P / d r_c = dp n_c at the node.
+                let d = dp * n[c];
+                for j in 0..3 {
+                    raw[(8 + j) * W + o + c] += n[j] * d;
+                    raw[(11 + j) * W + o + c] += arm[j] * 0.5 * sign * d;
+                }
+            }
+        }
+        // d arm / d rb_c = e_c × n, d arm / d ra_c = -(e_c × n).
+        for c in 0..3 {
+            let mut e = [0.0; 3];
+            e[c] = 1.0;
+            let d = cross(e, n);
+            for j in 0..3 {
+                raw[(11 + j) * W + N + c] += d[j] * half;
+                raw[(11 + j) * W + c] -= d[j] * half;
+            }
+        }
+    }
+    sum
+}
+
+/// What the contact row of one element uses: the load factor that places
 /// the plane ([`Seabed::offset_at`]), the complementarity constant `c` (N/m),
-/// the smoothing `mu` (N, [`smoothing_at`]) and which node each row guards.
+/// the smoothing `mu` (N, [`smoothing_at`]), which node each row guards and
+/// the element's length `h` (m, half of it is each node's share of the
+/// soil's force, [`Seabed::with_stiffness`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct RowConstants {
     pub lambda: f64,
     pub c: f64,
     pub mu: f64,
     pub guards_b: bool,
+    pub length: f64,
 }
 
 /// The complementarity function of the contact row and its two partial
@@ -332,9 +442,11 @@ pub fn smoothing_at(mu0: f64, lambda: f64) -> f64 {
 
 /// The contact force on each element slot at state `x` (N, along the
 /// plane's normal; 0 where the element is off the seabed or has no contact
-/// row, every entry 0 without a seabed): `-n · R0` on the active branch of the
-/// element's complementarity row, with `R0` the sum of its terms' force rows
-/// evaluated by their kernels at full load, as the assembly sums them.
+/// row, every entry 0 without a seabed): on the rigid plane `-n · R0` on the
+/// active branch of the element's complementarity row, with `R0` the sum of
+/// its terms' force rows evaluated by their kernels at full load, as the
+/// assembly sums them; on soil the force the soil's law puts on the element,
+/// `k (h/2) (max(0, -g_a) + max(0, -g_b))` ([`soil_rows`]).
 pub fn element_forces(
     model: &crate::model::Model,
     x: &[f64],
@@ -374,20 +486,45 @@ pub fn element_forces(
             c,
             mu: 0.0,
             guards_b: model.contact_guards_b(),
+            length: model.rod.element_length(e),
         };
         out[e] = transform_rows(&seabed, &rows, xl, rl, None).unwrap_or(0.0);
     }
     out
 }
 
+/// On a soil seabed ([`Seabed::with_stiffness`]), the force at each node (N,
+/// along `n`: `k` times its tributary length, half of each element beside
+/// it, times its penetration `max(0, -g)`, as [`soil_rows`] applies it) and
+/// per length (N/m, `k max(0, -g)`); `None` without a seabed or on the rigid
+/// plane.
+pub fn soil_node_forces(model: &crate::model::Model, x: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+    let seabed = model.seabed?;
+    let k = seabed.stiffness?;
+    let layout = model.layout;
+    let nodes = layout.elements + 1;
+    let (mut force, mut per_length) = (vec![0.0; nodes], vec![0.0; nodes]);
+    for e in (0..layout.elements).filter(|&e| model.has_contact(e)) {
+        for i in [e, e + 1] {
+            let o = layout.node_offset(i);
+            let Some(r) = x.get(o..o + 3) else { continue };
+            let depth = (-seabed.gap([r[0], r[1], r[2]])).max(0.0);
+            force[i] += k * 0.5 * model.rod.element_length(e) * depth;
+            per_length[i] = k * depth;
+        }
+    }
+    Some((force, per_length))
+}
+
 /// Where and how hard a solved state rests on the seabed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
     /// The contact force of each element slot's row (N, along the normal),
-    /// acting at the node the row guards ([`crate::model::Model::contact_node`]).
+    /// acting at the node the row guards ([`crate::model::Model::contact_node`]);
+    /// on soil the soil's force on the element, half its length at each node.
     pub element_force: Vec<f64>,
     /// The contact force at each node (N, along the normal; 0 at the node no
-    /// row guards).
+    /// row guards; on soil [`soil_node_forces`]).
     pub node_force: Vec<f64>,
     /// The contact force per length at each node (N/m): the force at each
     /// guarded node over the length of the element whose row guards it,
@@ -396,7 +533,8 @@ pub struct Summary {
     /// row guards. The average removes the box scheme's alternating mode in a
     /// grounded run (nodal forces `w h (1 ± e)`, `docs/contact.md`) and is
     /// exact for a force per length linear in `s`; [`Summary::node_force`]
-    /// is the nodal force itself.
+    /// is the nodal force itself. On soil, `k max(0, -g)` at every node
+    /// ([`soil_node_forces`]).
     pub node_per_length: Vec<f64>,
     /// Each node rests on the seabed: it carries a contact force, or it is
     /// on the plane (gap at most [`ON_PLANE`] times the rod's length) between
@@ -431,7 +569,12 @@ impl Summary {
         let mut node_per_length = vec![0.0; nodes];
         let mut guarded = vec![false; nodes];
         let mut raw = vec![0.0; nodes];
-        for e in (0..ne).filter(|&e| model.has_contact(e)) {
+        let soil = soil_node_forces(model, x);
+        if let (Some((forces, per_length)), Some(_)) = (&soil, &model.seabed) {
+            node_force.clone_from(forces);
+            node_per_length.clone_from(per_length);
+        }
+        for e in (0..ne).filter(|&e| soil.is_none() && model.has_contact(e)) {
             let i = model.contact_node(e);
             node_force[i] = element_force[e];
             raw[i] = element_force[e] / rod.element_length(e);

@@ -233,7 +233,18 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
     }
     // The seabed's reactions (`crate::contact`): a force `P n` at each
     // grounded node, as the contact rows leave it.
-    if let Some(seabed) = model.seabed() {
+    if let Some((forces, _)) = crate::contact::soil_node_forces(model, x) {
+        // On soil, the force at each node (`contact::soil_node_forces`).
+        let n = model.seabed().map_or([0.0; 3], |s| s.normal());
+        for (i, p) in forces.into_iter().enumerate().filter(|(_, p)| *p != 0.0) {
+            let f = n.map(|v| p * v);
+            add(&mut force, f);
+            force_size += norm(f);
+            let arm = cross(sub(node(i), r0), f);
+            add(&mut moment, arm);
+            moment_size += norm(arm);
+        }
+    } else if let Some(seabed) = model.seabed() {
         let n = seabed.normal();
         for (e, p) in crate::contact::element_forces(model, x, set)
             .into_iter()

@@ -1,5 +1,5 @@
-//! The `[seabed]` table: a rigid, frictionless plane under the rod
-//! (`docs/scene.md`, `docs/contact.md`).
+//! The `[seabed]` table: a frictionless plane under the rod, rigid or of
+//! linear soil (`docs/scene.md`, `docs/contact.md`).
 
 use super::SceneError;
 use super::read::Table;
@@ -7,15 +7,18 @@ use rodcore::contact::Seabed;
 use rodcore::scheme::Scheme;
 
 /// Keys of `[seabed]`.
-pub const KEYS: [&str; 2] = ["z", "normal"];
+pub const KEYS: [&str; 3] = ["z", "normal", "stiffness"];
 
 /// The plane of a `[seabed]` table: `z` (m, inertial Z up, required) the
 /// height where it meets the Z axis, `normal` (optional, default
-/// `[0, 0, 1]`) its upward normal. A seabed is the midpoint scheme's only.
+/// `[0, 0, 1]`) its upward normal, `stiffness` (optional, N/m²) the linear
+/// soil's normal stiffness, absent for the rigid plane. A seabed is the
+/// midpoint scheme's only.
 pub fn read(t: &Table, scheme: Scheme) -> Result<Seabed, SceneError> {
     t.allow(&KEYS)?;
     let z = t.required("z", "m")?;
     let normal = t.array::<3>("normal")?.unwrap_or([0.0, 0.0, 1.0]);
+    let stiffness = t.real("stiffness")?;
     if scheme != Scheme::Midpoint {
         return Err(SceneError::new(
             "seabed",
@@ -26,8 +29,16 @@ pub fn read(t: &Table, scheme: Scheme) -> Result<Seabed, SceneError> {
             ),
         ));
     }
-    Seabed::plane(z, normal).map_err(|e| {
-        let key = if e.field == "z" { "z" } else { "normal" };
+    let plane = Seabed::plane(z, normal);
+    let seabed = match stiffness {
+        Some(k) => plane.and_then(|p| p.with_stiffness(k)),
+        None => plane,
+    };
+    seabed.map_err(|e| {
+        let key = match e.field {
+            "z" | "stiffness" => e.field,
+            _ => "normal",
+        };
         SceneError::new(t.path(key), format!("{:?} {}", e.value, e.rule))
     })
 }

@@ -225,6 +225,92 @@ fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branche
     }
 }
 
+/// On soil (`contact::soil_rows`) the stored Jacobian is the central
+/// difference of the residual too, on the horizontal and a sloped plane, at
+/// full load (the semi-smooth `max`) and inside the load path (smoothed),
+/// with nodes on both sides of the plane; and the soil's entries are not
+/// lost in the comparison (the soil changes the Jacobian by more than the
+/// tolerance).
+#[test]
+fn the_soil_rows_jacobian_is_the_derivative_of_their_residual() {
+    for (normal, lambda) in [
+        ([0.0, 0.0, 1.0], 1.0),
+        ([0.05, -0.03, 1.0], 1.0),
+        ([0.0, 0.0, 1.0], 0.5),
+        ([0.05, -0.03, 1.0], 0.5),
+    ] {
+        let (sys0, x) = system(true);
+        // The plane through the middle of the nodes' heights along it.
+        let layout = sys0.model().layout();
+        let mut heights: Vec<f64> = (0..layout.nodes())
+            .map(|i| {
+                let o = layout.node_offset(i);
+                crate::vec3::dot(normal, [x[o], x[o + 1], x[o + 2]]) / normal[2]
+            })
+            .collect();
+        heights.sort_by(f64::total_cmp);
+        // Distinct heights only (the rod is symmetric), so that no node is
+        // at the kink of `max(0, -g)`.
+        heights.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        let z = 0.5 * (heights[heights.len() / 2] + heights[heights.len() / 2 - 1]);
+        let plane = crate::contact::Seabed::plane(z, normal).expect("a valid plane");
+        let soil = plane.with_stiffness(1e3).expect("a stiffness");
+        let pressed = crate::contact::soil_node_forces(
+            &sys0.model().clone().with_seabed(soil).expect("midpoint"),
+            &x,
+        )
+        .expect("soil")
+        .0;
+        let count = pressed.iter().filter(|p| **p > 0.0).count();
+        assert!(
+            count > 0 && count < pressed.len(),
+            "{count} of {} nodes pressed",
+            pressed.len()
+        );
+        let mut without = System::new(sys0.model().clone(), &Reference);
+        let mut sys = System::new(
+            sys0.model().clone().with_seabed(soil).expect("midpoint"),
+            &Reference,
+        );
+        let (n, nnz) = (sys.unknowns(), sys.nnz());
+        let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
+        sys.evaluate_raw(&x, lambda, &mut res, Some(&mut vals));
+        let (mut res0, mut vals0) = (vec![0.0; without.unknowns()], vec![0.0; without.nnz()]);
+        without.evaluate_raw(&x, lambda, &mut res0, Some(&mut vals0));
+        let h = 1e-7;
+        let mut worst = 0.0f64;
+        let mut soil_part = 0.0f64;
+        let biggest = vals.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for j in 0..n {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+            sys.evaluate_raw(&xp, lambda, &mut rp, None);
+            sys.evaluate_raw(&xm, lambda, &mut rm, None);
+            for i in 0..n {
+                let fd = (rp[i] - rm[i]) / (2.0 * h);
+                let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
+                    .find(|&k| sys.col_idx[k] == j)
+                    .map_or(0.0, |k| vals[k]);
+                let bare = (without.row_ptr[i]..without.row_ptr[i + 1])
+                    .find(|&k| without.col_idx[k] == j)
+                    .map_or(0.0, |k| vals0[k]);
+                worst = worst.max((fd - stored).abs());
+                soil_part = soil_part.max((stored - bare).abs());
+            }
+        }
+        assert!(
+            worst < 1e-6 * biggest,
+            "normal {normal:?}, lambda {lambda}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
+        );
+        assert!(
+            soil_part > 1e3 * worst && soil_part > 1e-3 * biggest,
+            "the soil's entries ({soil_part}) against the error ({worst})"
+        );
+    }
+}
+
 /// Each contact row is `-min(c g, P)` of the guarded node's gap `g` and the
 /// force `P = -R0_z` the element's terms leave unbalanced, `R0_z` read from
 /// the same model without a seabed: so a state with `g = 0` where `P > 0` and

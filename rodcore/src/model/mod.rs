@@ -291,9 +291,10 @@ impl Model {
         }
     }
 
-    /// The model with a rigid, frictionless seabed plane under the rod
+    /// The model with a frictionless seabed plane under the rod
     /// (`crate::contact`, `docs/contact.md`): every element (not the joints)
-    /// gets a complementarity row against it. Midpoint scheme only: a
+    /// gets a complementarity row against the rigid plane, or the soil's
+    /// force on soil ([`Seabed::with_stiffness`]). Midpoint scheme only: a
     /// Hermite scheme is refused with [`SchemeError::UnsupportedEffect`]
     /// naming `seabed`.
     pub fn with_seabed(mut self, seabed: Seabed) -> Result<Model, ModelError> {
@@ -331,7 +332,12 @@ impl Model {
         } else {
             None
         };
-        if let Some(c) = end_element.and_then(|e| contact.get_mut(e)) {
+        // Soil is a force, not a constraint: every element has it, the end
+        // elements included.
+        if let Some(c) = end_element
+            .filter(|_| seabed.stiffness().is_none())
+            .and_then(|e| contact.get_mut(e))
+        {
             *c = false;
         }
         self.contact_guards_b = guards_b;

@@ -1,0 +1,151 @@
+//! A frictionless seabed of linear soil (`[seabed] stiffness = k`,
+//! `docs/contact.md`, "Soil"): a rod laid on it sinks by `w / k` wherever it
+//! lies flat, the soil's answer tends to the rigid plane's as `k` grows, and
+//! bad stiffnesses are refused naming the key, the value and the rule.
+
+use rodcore::contact::{Seabed, Summary};
+use spanrod::kernels::Generated;
+use spanrod::scene::Scene;
+
+/// A rod of length `length` clamped horizontally at the origin on the
+/// seabed `z = 0`, under weight `w` (N/m), its far end `pl` (a table body).
+fn beam(length: f64, elements: usize, w: f64, pl: &str, seabed: &str) -> String {
+    format!(
+        r#"
+        [rod]
+        length = {length}
+        elements = {elements}
+        [section]
+        bending_stiffness = 1.0e3
+        torsional_stiffness = 1.0e3
+        [ends.p0]
+        preset = "clamped"
+        position = [0.0, 0.0, 0.0]
+        tangent = [1.0, 0.0, 0.0]
+        [ends.pl]
+        {pl}
+        [[effects]]
+        kind = "weight"
+        per_length = [0.0, 0.0, -{w}]
+        [seabed]
+        z = 0.0
+        {seabed}
+        "#
+    )
+}
+
+/// A 20 m rod (EI = 1e3 N m², w = 100 N/m) clamped at the soil's surface
+/// and free at PL sinks into soil of k = 1e5 N/m² (a beam on an elastic
+/// foundation, decay length (4 EI / k)^(1/4) = 0.45 m) and, away from the
+/// clamp, lies flat at the depth `w / k` = 1 mm: every node past s = 15 m
+/// (33 decay lengths; at s = 10 m the clamp still shows at 2e-10)
+/// has gap `-w / k` to 1e-10 relative, and its force per length is `w`.
+#[test]
+fn a_rod_lying_on_soil_sinks_by_its_weight_over_the_stiffness() {
+    let (length, w, k) = (20.0, 100.0, 1.0e5);
+    for elements in [100, 137] {
+        let text = beam(
+            length,
+            elements,
+            w,
+            "preset = \"free\"",
+            &format!("stiffness = {k:e}"),
+        );
+        let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+        let solution = spanrod::solve(model).unwrap();
+        let contact = Summary::of(&solution.model, &solution.x, &Generated);
+        let seabed = *solution.model.seabed().unwrap();
+        let s = solution.model.rod().node_s();
+        let layout = solution.model.layout();
+        let (mut worst, mut worst_force): (f64, f64) = (0.0, 0.0);
+        for (i, &si) in s.iter().enumerate().filter(|(_, si)| **si > 15.0) {
+            let o = layout.node_offset(i);
+            let g = seabed.gap([solution.x[o], solution.x[o + 1], solution.x[o + 2]]);
+            worst = worst.max((g + w / k).abs() / (w / k));
+            worst_force = worst_force.max((contact.node_per_length[i] - w).abs() / w);
+            assert!(contact.grounded[i], "node {i} at s = {si}");
+        }
+        eprintln!(
+            "{elements} elements: penetration w / k to {worst:.1e} relative, force per \
+             length w to {worst_force:.1e}"
+        );
+        assert!(worst <= 1e-10, "{worst}");
+        assert!(worst_force <= 1e-10, "{worst_force}");
+    }
+}
+
+/// The heavy beam lifted off the floor (`tests/seabed.rs`: L = 3 m,
+/// EI = 1e3 N m², w = 100 N/m, PL lifted δ = 1 mm, 600 elements) on soil of
+/// growing stiffness: the lift force tends to the rigid floor's. Two effects
+/// of opposite sign make the difference: the laid part sinks by `w / k`,
+/// which lifts the end by more (the small-deflection lift force grows as
+/// `δ^(1/4)`), and the soil spreads the touchdown reaction over the
+/// foundation length `(4 EI / k)^(1/4)`, which lowers it. Below k = 1e5 the
+/// first dominates (k = 1e4: 33 % above the rigid force, `w / k` = 10 δ);
+/// from k = 1e6 (`w / k` = δ / 10) on the difference falls with every
+/// tenfold k by 3.7, 4.9, 5.9 and 11.9 (1.1e-2, 2.9e-3, 5.9e-4, 1.0e-4 and
+/// 8.5e-6 relative at k = 1e6 to 1e10 N/m²), asserted here as faster than
+/// `k^(-1/2)` (a ratio above `sqrt(10)` per decade). The rigid floor's own
+/// answer does not depend on any constant (`tests/seabed.rs`).
+#[test]
+fn the_soil_tends_to_the_rigid_floor_as_it_stiffens() {
+    let (length, elements, w) = (3.0, 600, 100.0);
+    let pl = "preset = \"free\"\nz = { position = 1.0e-3 }";
+    let lift = |seabed: &str| {
+        let text = beam(length, elements, w, pl, seabed);
+        let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+        spanrod::solve(model).unwrap().end_values().force[1][2]
+    };
+    let rigid = lift("");
+    let mut differences = vec![];
+    for k in [1e6, 1e7, 1e8, 1e9, 1e10] {
+        let soil = lift(&format!("stiffness = {k:e}"));
+        let d = (soil - rigid).abs() / rigid;
+        eprintln!("k = {k:e} N/m²: lift {soil} N, rigid {rigid} N, relative {d:.3e}");
+        differences.push(d);
+    }
+    for pair in differences.windows(2) {
+        let ratio = pair[0] / pair[1];
+        eprintln!("ratio {ratio:.3}");
+        assert!(ratio > 10f64.sqrt(), "{differences:?}");
+    }
+    assert!(differences[differences.len() - 1] < 1e-5, "{differences:?}");
+}
+
+/// Stiffnesses that are not positive and finite are refused, in the scene
+/// (the key `seabed.stiffness`, the value and the rule) and in the library.
+#[test]
+fn bad_stiffnesses_are_refused_naming_the_value_and_the_rule() {
+    for (value, says) in [
+        ("-1.0e5", "must be positive"),
+        ("0.0", "must be positive"),
+        ("nan", "not finite"),
+        ("inf", "not finite"),
+        ("\"soft\"", "expected a number"),
+    ] {
+        let text = beam(
+            3.0,
+            10,
+            1.0,
+            "preset = \"free\"",
+            &format!("stiffness = {value}"),
+        );
+        let e = Scene::from_toml_str(&text).unwrap_err();
+        assert_eq!(e.key, "seabed.stiffness", "{value}: {e}");
+        assert!(e.message.contains(says), "{value}: {e}");
+    }
+    let e = Scene::from_toml_str(&beam(3.0, 10, 1.0, "preset = \"free\"", "stiffness = -2.5"))
+        .unwrap_err();
+    assert!(
+        e.message.contains("-2.5") && e.message.contains("N/m²"),
+        "{e}"
+    );
+    let plane = Seabed::horizontal(0.0).unwrap();
+    for k in [-1.0, 0.0, f64::NAN, f64::INFINITY] {
+        let e = plane.with_stiffness(k).unwrap_err();
+        assert_eq!(e.field, "stiffness");
+        assert!(e.to_string().contains("positive and finite"), "{e}");
+    }
+    assert_eq!(plane.stiffness(), None);
+    assert_eq!(plane.with_stiffness(2.0).unwrap().stiffness(), Some(2.0));
+}
