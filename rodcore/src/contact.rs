@@ -1,5 +1,7 @@
-//! Unilateral, frictionless contact with a rigid seabed plane
-//! (`docs/contact.md`).
+//! Unilateral, frictionless contact with a seabed plane, rigid or of linear
+//! soil (`docs/contact.md`). What follows is the rigid plane's formulation;
+//! the soil's is a force law at each node ([`Seabed::with_stiffness`],
+//! `soil_rows`).
 //!
 //! The plane is `n · r = d`, `n` its unit upward normal. Each element's row
 //! guards one of its nodes (node b, or node a when only PL's position is
@@ -33,7 +35,9 @@ use crate::vec3::{cross, dot, norm};
 /// 1e6 it converges to the same state. The answer does not depend on it.
 pub const COMPLEMENTARITY_FACTOR: f64 = 1e3;
 
-/// A rigid, frictionless plane the rod cannot go through: `n · r >= d`.
+/// A frictionless plane the rod cannot go through, `n · r >= d` (rigid, the
+/// default), or that pushes it back in proportion to its penetration (linear
+/// soil, [`Seabed::with_stiffness`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Seabed {
     normal: [f64; 3],

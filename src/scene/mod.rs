@@ -83,7 +83,8 @@ pub struct Scene {
     /// Entries of the end stiffness a sweep reports after the probes
     /// (`spanrod sweep --output stiffness:ROW:COLUMN`); none from a scene file.
     pub stiffness_entries: Vec<sweep::StiffnessEntry>,
-    /// The rigid, frictionless seabed plane under the rod (`[seabed]`), if any.
+    /// The frictionless seabed plane under the rod (`[seabed]`), rigid or of
+    /// linear soil, if any.
     pub seabed: Option<rodcore::contact::Seabed>,
 }
 
