@@ -27,7 +27,7 @@ pub struct CriticalLoad {
     pub located: bool,
     /// Where it was located: `"scheme"`, on the scene's own scheme (the
     /// midpoint scheme's path, or a Hermite scheme's point placed by
-    /// [`on_scheme`]), or `"midpoint_predictor"`, a Hermite scene's point
+    /// `on_scheme`), or `"midpoint_predictor"`, a Hermite scene's point
     /// that could not be placed (the predictor's path's, off by the midpoint
     /// rule's error on the mesh).
     pub located_on: &'static str,

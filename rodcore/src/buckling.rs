@@ -9,7 +9,7 @@
 //! with the factors of `J0`). A critical point of that linear family is a
 //! `μ = λ - λ0` with `(J0 + μ J1) φ = 0`, that is `J0⁻¹ J1 φ = -(1/μ) φ`: the
 //! smallest positive `μ` are the largest negative eigenvalues of `J0⁻¹ J1`,
-//! found by subspace iteration with the factors of `J0` ([`crate::eigen`]).
+//! found by subspace iteration with the factors of `J0` (`crate::eigen`).
 //! `J` is not symmetric in this formulation (the unknowns carry the internal
 //! force and the attitude's derivative), so Ritz values may be complex: they
 //! are skipped and counted ([`Linearised::complex`]), as are the real ones

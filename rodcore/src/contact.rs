@@ -450,7 +450,7 @@ pub fn smoothing_at(mu0: f64, lambda: f64) -> f64 {
 /// active branch of the element's complementarity row, with `R0` the sum of
 /// its terms' force rows evaluated by their kernels at full load, as the
 /// assembly sums them; on soil the force the soil's law puts on the element,
-/// `k (h/2) (max(0, -g_a) + max(0, -g_b))` ([`soil_rows`]).
+/// `k (h/2) (max(0, -g_a) + max(0, -g_b))` (`soil_rows`).
 pub fn element_forces(
     model: &crate::model::Model,
     x: &[f64],
@@ -499,7 +499,7 @@ pub fn element_forces(
 
 /// On a soil seabed ([`Seabed::with_stiffness`]), the force at each node (N,
 /// along `n`: `k` times its tributary length, half of each element beside
-/// it, times its penetration `max(0, -g)`, as [`soil_rows`] applies it) and
+/// it, times its penetration `max(0, -g)`, as `soil_rows` applies it) and
 /// per length (N/m, `k max(0, -g)`); `None` without a seabed or on the rigid
 /// plane.
 pub fn soil_node_forces(model: &crate::model::Model, x: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {

@@ -125,7 +125,7 @@ fn curved(model: &Model) -> bool {
 /// straight) starts on its stress-free shape with the attitude continuous at
 /// every joint. Over a slot of length `h` from node a (P0 side) to node b,
 /// `q_b = q_a ⊗ exp(h w0 / 2)` and `r_b = r_a + A(q_a) ∫_0^h exp(σ [w0]×) e3 dσ`
-/// ([`chord`]); from PL the same steps run backward. Each node's `Q` is
+/// (`chord`); from PL the same steps run backward. Each node's `Q` is
 /// `q ⊗ (0, w0) / 2` with the `w0` of the slot it begins.
 pub fn stress_free(model: &Model, end: End) -> Vec<f64> {
     let layout = model.layout;

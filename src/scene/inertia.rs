@@ -4,12 +4,12 @@
 //!
 //! - Mass per length: a pipe section's wall `ρ_s S` and its contents `ρ_i
 //!   A_i` below the internal fluid's level, judged on the reference line as
-//!   the weight judges them ([`Pipe::mass_between`]), so that the mass is the
+//!   the weight judges them (`Pipe::mass_between`), so that the mass is the
 //!   one whose weight the static state carries. A section given by its
 //!   stiffnesses has no mass: a weight effect is not read as one (it may be
 //!   buoyed, or not the rod's).
 //! - Rotary inertia: a pipe's wall, `ρ_s IA`, `ρ_s IA`, `ρ_s IZ`
-//!   ([`Pipe::rotary_per_length`]); none for a section of stiffnesses.
+//!   (`Pipe::rotary_per_length`); none for a section of stiffnesses.
 //! - Added mass: with a `hydro` effect, `(C_M - 1) ρ_w π D² / 4` normal to
 //!   the tangent, `C_M` its `inertia_coefficient`, `D` its `diameter` or the
 //!   pipe's outer diameter, `ρ_w` the sea density, times the fraction of the
