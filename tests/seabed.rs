@@ -145,29 +145,10 @@ fn a_heavy_beam_lifts_off_the_floor_as_the_closed_form_says() {
     let lifted = (24.0 * ei * delta / w).powf(0.25);
     let force = w * lifted / 2.0;
     for (elements, tolerance) in [(60, 2e-3), (300, 2e-4), (600, 1e-4)] {
-        let text = format!(
-            r#"
-            [rod]
-            length = {length}
-            elements = {elements}
-            [section]
-            bending_stiffness = {ei}
-            torsional_stiffness = {ei}
-            [ends.p0]
-            preset = "clamped"
-            position = [0.0, 0.0, 0.0]
-            tangent = [1.0, 0.0, 0.0]
-            [ends.pl]
-            preset = "free"
-            z = {{ position = {delta} }}
-            [[effects]]
-            kind = "weight"
-            per_length = [0.0, 0.0, -{w}]
-            [seabed]
-            z = 0.0
-            "#
-        );
-        let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+        let model = spanrod_cli::verify::floor::lifted_scene(length, elements, ei, w, delta)
+            .unwrap()
+            .model()
+            .unwrap();
         let solution = spanrod::solve(model.clone()).unwrap();
         let lift = solution.end_values().force[1][2];
         let contact = Summary::of(&solution.model, &solution.x, &Generated);

@@ -50,30 +50,8 @@ fn try_beam(
     w: f64,
     h: f64,
 ) -> Result<spanrod::Solution, spanrod::Error> {
-    let text = format!(
-        r#"
-        [rod]
-        length = {length}
-        elements = {elements}
-        [section]
-        bending_stiffness = {ei}
-        torsional_stiffness = {ei}
-        [ends.p0]
-        preset = "clamped"
-        position = [0.0, 0.0, 0.0]
-        tangent = [1.0, 0.0, 0.0]
-        [ends.pl]
-        preset = "free"
-        z = {{ position = {h} }}
-        [[effects]]
-        kind = "weight"
-        per_length = [0.0, 0.0, -{w}]
-        [seabed]
-        z = 0.0
-        "#
-    );
-    let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
-    spanrod::solve(model)
+    let scene = spanrod_cli::verify::floor::lifted_scene(length, elements, ei, w, h).unwrap();
+    spanrod::solve(scene.model().unwrap())
 }
 
 /// The lift force (N, vertical), the horizontal force at PL (N) and the
@@ -321,35 +299,7 @@ fn a_rod_on_a_sloped_seabed_is_pushed_along_the_normal_and_the_pin_holds_the_res
     let (t, n) = ([c, 0.0, s], [-s, 0.0, c]);
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     for elements in [20, 80] {
-        let text = format!(
-            r#"
-            [rod]
-            length = {length}
-            elements = {elements}
-            [section]
-            bending_stiffness = {ei}
-            torsional_stiffness = {ei}
-            [ends.p0]
-            preset = "free"
-            position = [0.0, 0.0, 0.0]
-            tangent = {t:?}
-            axes = [{t:?}, [0.0, 1.0, 0.0], {n:?}]
-            y = {{ position = 0.0 }}
-            z = {{ position = 0.0 }}
-            [ends.pl]
-            preset = "pinned"
-            position = {top:?}
-            axes = [{t:?}, [0.0, 1.0, 0.0], {n:?}]
-            rx = {{ rotation = 0.0 }}
-            [[effects]]
-            kind = "weight"
-            per_length = [0.0, 0.0, -{w}]
-            [seabed]
-            z = 0.0
-            normal = {n:?}
-            "#,
-            top = t.map(|v| v * length)
-        );
+        let text = spanrod_cli::verify::floor::sloped_text(length, ei, w, angle, elements);
         let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
         let solution = spanrod::solve(model).unwrap();
         let contact = Summary::of(&solution.model, &solution.x, &Generated);

@@ -43,7 +43,17 @@ pub fn slope_meshes(quick: bool) -> &'static [usize] {
     if quick { &[20] } else { &[20, 80] }
 }
 
-fn lifted_scene(length: f64, elements: usize, ei: f64, w: f64, h: f64) -> Result<Scene, String> {
+/// The lifted beam's scene: a rod of `length` (m) on `elements` elements,
+/// `EI = ei` (N m²), weight `w` (N/m) down, clamped on the horizontal seabed
+/// `z = 0` at P0 along +X, PL free but lifted to `z = h` (m). Shared with
+/// `tests/seabed.rs` and `tests/seabed_beam.rs`.
+pub fn lifted_scene(
+    length: f64,
+    elements: usize,
+    ei: f64,
+    w: f64,
+    h: f64,
+) -> Result<Scene, String> {
     let text = format!(
         r#"
         [rod]
@@ -189,6 +199,45 @@ fn lifted(
     }
 }
 
+/// The sloped seabed's scene: a rod of `length` (m), `EI = ei`, weight `w`
+/// (N/m) down, lying on the plane through the origin tilted by `angle` (rad)
+/// about Y, its normal `(-sin, 0, cos)`; PL pinned up the slope (its twist
+/// held), P0 held along the normal and across only. Shared with
+/// `tests/seabed_beam.rs`.
+pub fn sloped_text(length: f64, ei: f64, w: f64, angle: f64, elements: usize) -> String {
+    let (s, c) = angle.sin_cos();
+    let (t, nrm) = ([c, 0.0, s], [-s, 0.0, c]);
+    format!(
+        r#"
+        [rod]
+        length = {length}
+        elements = {elements}
+        [section]
+        bending_stiffness = {ei}
+        torsional_stiffness = {ei}
+        [ends.p0]
+        preset = "free"
+        position = [0.0, 0.0, 0.0]
+        tangent = {t:?}
+        axes = [{t:?}, [0.0, 1.0, 0.0], {nrm:?}]
+        y = {{ position = 0.0 }}
+        z = {{ position = 0.0 }}
+        [ends.pl]
+        preset = "pinned"
+        position = {top:?}
+        axes = [{t:?}, [0.0, 1.0, 0.0], {nrm:?}]
+        rx = {{ rotation = 0.0 }}
+        [[effects]]
+        kind = "weight"
+        per_length = [0.0, 0.0, -{w}]
+        [seabed]
+        z = 0.0
+        normal = {nrm:?}
+        "#,
+        top = t.map(|v| v * length)
+    )
+}
+
 /// The sloped seabed per mesh: rows `pin_along_slope` and `normal_total` (N).
 fn sloped(meshes: &[usize], rows: &mut Vec<SeabedRow>) {
     let (length, ei, w) = (10.0f64, 1.0e3, 50.0);
@@ -196,35 +245,7 @@ fn sloped(meshes: &[usize], rows: &mut Vec<SeabedRow>) {
     let (t, nrm) = ([c, 0.0, s], [-s, 0.0, c]);
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     for &n in meshes {
-        let text = format!(
-            r#"
-            [rod]
-            length = {length}
-            elements = {n}
-            [section]
-            bending_stiffness = {ei}
-            torsional_stiffness = {ei}
-            [ends.p0]
-            preset = "free"
-            position = [0.0, 0.0, 0.0]
-            tangent = {t:?}
-            axes = [{t:?}, [0.0, 1.0, 0.0], {nrm:?}]
-            y = {{ position = 0.0 }}
-            z = {{ position = 0.0 }}
-            [ends.pl]
-            preset = "pinned"
-            position = {top:?}
-            axes = [{t:?}, [0.0, 1.0, 0.0], {nrm:?}]
-            rx = {{ rotation = 0.0 }}
-            [[effects]]
-            kind = "weight"
-            per_length = [0.0, 0.0, -{w}]
-            [seabed]
-            z = 0.0
-            normal = {nrm:?}
-            "#,
-            top = t.map(|v| v * length)
-        );
+        let text = sloped_text(length, ei, w, 10.0f64.to_radians(), n);
         let t0 = Instant::now();
         let solved = Scene::from_toml_str(&text)
             .map_err(|e| e.to_string())
