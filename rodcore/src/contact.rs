@@ -30,6 +30,9 @@
 pub use crate::bathymetry::Bathymetry;
 use crate::vec3::{cross, dot, norm};
 
+mod wellbore;
+pub use wellbore::{PathArc, Projection, Wellbore};
+
 /// The default factor of the complementarity constant `c` over the force
 /// scale per length scale. With `c` at the bare scale ratio a Newton iterate
 /// whose force rows are off by the force scale (early iterates are) puts a
@@ -78,6 +81,39 @@ impl std::fmt::Display for SeabedError {
 
 impl std::error::Error for SeabedError {}
 
+/// Why a wellbore could not be built: the field, its value and the rule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WellboreError {
+    /// The offending field.
+    pub field: &'static str,
+    /// Its value.
+    pub value: Vec<f64>,
+    /// The rule it breaks.
+    pub rule: &'static str,
+}
+
+impl std::fmt::Display for WellboreError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "wellbore {} = {:?}: {}",
+            self.field, self.value, self.rule
+        )
+    }
+}
+
+impl std::error::Error for WellboreError {}
+
+impl From<SeabedError> for WellboreError {
+    fn from(e: SeabedError) -> WellboreError {
+        WellboreError {
+            field: e.field,
+            value: e.value,
+            rule: e.rule,
+        }
+    }
+}
+
 /// The seabed a model rests on: a plane ([`Seabed`]) or a grid of heights,
 /// bilinear between its nodes ([`Bathymetry`]), each rigid or of linear
 /// soil, with the same contact rows (`docs/contact.md`).
@@ -87,6 +123,9 @@ pub enum Surface {
     Plane(Seabed),
     /// A bathymetry grid.
     Grid(Bathymetry),
+    /// The inside of a hole along a well path, the rod inside it
+    /// ([`Wellbore`]).
+    Hole(Wellbore),
 }
 
 impl Surface {
@@ -96,6 +135,7 @@ impl Surface {
         match self {
             Surface::Plane(s) => s.gap(r),
             Surface::Grid(b) => b.gap(r),
+            Surface::Hole(w) => w.gap(r),
         }
     }
 
@@ -106,6 +146,7 @@ impl Surface {
         match self {
             Surface::Plane(s) => s.normal(),
             Surface::Grid(b) => b.normal_at(r[0], r[1]),
+            Surface::Hole(w) => w.normal_at(r),
         }
     }
 
@@ -114,6 +155,7 @@ impl Surface {
         match self {
             Surface::Plane(s) => s.stiffness(),
             Surface::Grid(b) => b.stiffness(),
+            Surface::Hole(_) => None,
         }
     }
 
@@ -122,6 +164,7 @@ impl Surface {
         match self {
             Surface::Plane(s) => s.smoothing_factor(),
             Surface::Grid(b) => b.smoothing_factor(),
+            Surface::Hole(w) => w.smoothing_factor(),
         }
     }
 
@@ -130,6 +173,7 @@ impl Surface {
         match self {
             Surface::Plane(s) => s.complementarity_factor(),
             Surface::Grid(b) => b.complementarity_factor(),
+            Surface::Hole(w) => w.complementarity_factor(),
         }
     }
 }
@@ -349,6 +393,7 @@ pub(crate) fn transform_rows(
     match surface {
         Surface::Plane(seabed) => plane_rows(seabed, rows, xl, rl, raw),
         Surface::Grid(grid) => grid_rows(grid, rows, xl, rl, raw),
+        Surface::Hole(hole) => hole_rows(hole, rows, xl, rl, raw),
     }
 }
 
@@ -520,13 +565,73 @@ fn grid_rows(
     rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
     raw: Option<&mut [f64]>,
 ) -> Option<f64> {
-    use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    use crate::layout::NODE_UNKNOWNS as N;
     if let Some(k) = grid.stiffness() {
         let force = grid_soil_rows(grid, k, rows, xl, rl, raw);
         return (force > 0.0).then_some(force);
     }
+    let o = if rows.guards_b { N } else { 0 };
+    let local = grid.local([xl[o], xl[o + 1], xl[o + 2]], grid.shift_at(rows.lambda));
+    let point = PointContact {
+        gap: local.gap,
+        dgap: local.dgap,
+        normal: local.normal,
+        dnormal: local.dnormal,
+    };
+    curved_rows(point, rows, xl, rl, raw)
+}
+
+/// [`transform_rows`] in a wellbore ([`Wellbore`]): the rows of
+/// [`grid_rows`] with the hole's smooth gap `g = (c² - d²) / (2 c)` at the
+/// guarded node and the reaction along `(p - r) / c`, `p` the node's foot
+/// on the path and `c` the radial clearance at the load factor
+/// ([`Wellbore::clearance_at`]); the Jacobian carries the exact
+/// derivatives of the foot ([`Wellbore::local`]).
+fn hole_rows(
+    hole: &Wellbore,
+    rows: &RowConstants,
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+    raw: Option<&mut [f64]>,
+) -> Option<f64> {
+    use crate::layout::NODE_UNKNOWNS as N;
+    let o = if rows.guards_b { N } else { 0 };
+    let local = hole.local(
+        [xl[o], xl[o + 1], xl[o + 2]],
+        hole.clearance_at(rows.lambda),
+    );
+    let point = PointContact {
+        gap: local.gap,
+        dgap: local.dgap,
+        normal: local.normal,
+        dnormal: local.dnormal,
+    };
+    curved_rows(point, rows, xl, rl, raw)
+}
+
+/// A guarded node's gap against a surface whose normal turns with the
+/// node's position, and the direction of its reaction, with their
+/// derivatives with respect to the node's position.
+#[derive(Clone, Copy, Debug)]
+struct PointContact {
+    gap: f64,
+    dgap: [f64; 3],
+    normal: [f64; 3],
+    /// `dnormal[q] = ∂normal/∂r_q`.
+    dnormal: [[f64; 3]; 3],
+}
+
+/// The rows of [`grid_rows`] for a guarded node's [`PointContact`].
+fn curved_rows(
+    local: PointContact,
+    rows: &RowConstants,
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+    raw: Option<&mut [f64]>,
+) -> Option<f64> {
+    use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
     let RowConstants {
-        lambda,
+        lambda: _,
         c,
         mu,
         guards_b,
@@ -534,7 +639,6 @@ fn grid_rows(
     } = *rows;
     let o = if guards_b { N } else { 0 };
     let side = if guards_b { 0.5 } else { -0.5 };
-    let local = grid.local([xl[o], xl[o + 1], xl[o + 2]], grid.shift_at(lambda));
     let n = local.normal;
     let gap = local.gap;
     let f = [rl[8], rl[9], rl[10]];

@@ -46,7 +46,7 @@ pub mod vec3;
 
 // The layer's main types at its root; the modules hold the rest.
 pub use assembly::System;
-pub use contact::{Bathymetry, Seabed};
+pub use contact::{Bathymetry, Seabed, Wellbore};
 pub use effects::{Declared, Effect, Hydro};
 pub use ends::{Condition, Direction, End, EndConditions, EndInput, LoadFrame, Preset, resolve};
 pub use error::{ModelError, OptionsError, StructureChange};

@@ -432,7 +432,12 @@ fn own_path(
     run: &mut Run<'_>,
 ) -> Result<Solution, SolveError> {
     let candidates = start::candidates(&model);
-    let laid = start::laid(&model);
+    // On a seabed the rod laid on it; in a wellbore the rod along the well
+    // path.
+    let (laid, resting) = match start::along_well(&model) {
+        Some(x0) => (Some(x0), StartKind::AlongWell),
+        None => (start::laid(&model), StartKind::Laid),
+    };
     let mut system = System::new(model, set);
     let mut newton = Newton::new(&mut system, options)?;
     // The error to return if every start fails: the one that got furthest.
@@ -448,8 +453,13 @@ fn own_path(
             let result = newton.solve(&x0);
             newton.system.hold_distributed_loads = false;
             newton.system.rigid_contact_path = false;
-            let result = checked(&mut newton, result, StartKind::Laid, false, set);
-            let name = if rigid { "laid_rigid" } else { "laid" };
+            let result = checked(&mut newton, result, resting, false, set);
+            let name = match (resting, rigid) {
+                (StartKind::AlongWell, false) => "along_well",
+                (StartKind::AlongWell, true) => "along_well_rigid",
+                (_, false) => "laid",
+                (_, true) => "laid_rigid",
+            };
             let done = newton.iterations_done();
             if let Some(answer) = run.settle(name.into(), done, result, &mut telling) {
                 return answer;

@@ -36,12 +36,15 @@ pub enum StartKind {
     /// On the seabed under the full distributed loads ([`laid`]), then the end
     /// conditions ramped from its values (`docs/contact.md`).
     Laid,
+    /// Along the well path of a wellbore under the full distributed loads
+    /// ([`along_well`]), then the end conditions ramped from its values.
+    AlongWell,
 }
 
 impl StartKind {
     /// Lower-case name used in the report's list of starts and the JSON
     /// (`from_p0`, `from_pl`, `arc`, `hermite`, `homotopy`,
-    /// `isotropic_companion`, `laid`).
+    /// `isotropic_companion`, `laid`, `along_well`).
     pub fn name(self) -> &'static str {
         match self {
             StartKind::FromP0 => "from_p0",
@@ -51,6 +54,7 @@ impl StartKind {
             StartKind::Homotopy => "homotopy",
             StartKind::IsotropicCompanion => "isotropic_companion",
             StartKind::Laid => "laid",
+            StartKind::AlongWell => "along_well",
         }
     }
 }
@@ -305,6 +309,8 @@ pub fn laid(model: &Model) -> Option<Vec<f64>> {
     let tangent;
     let seabed = match model.surface()? {
         crate::contact::Surface::Plane(s) => s,
+        // In a hole the rod starts along the well path ([`along_well`]).
+        crate::contact::Surface::Hole(_) => return None,
         crate::contact::Surface::Grid(grid) => {
             let (a, b) = (model.ends.p0.position, model.ends.pl.position);
             let near = if grid.gap(a) <= grid.gap(b) { a } else { b };
@@ -386,6 +392,78 @@ pub fn laid(model: &Model) -> Option<Vec<f64>> {
         write_node(&mut x, o, r, quat::from_axes(d1, d2, d3), [0.0; 3]);
         for k in 0..3 {
             x[o + 11 + k] = sign * f[k];
+        }
+    }
+    Some(x)
+}
+
+/// The rod along the well path of the model's wellbore (`None` without
+/// one): node `i` at arc length `s0 + s_i` along the path, `s0` the foot of
+/// P0's reference position on it, its tangent the path's (P0 up the hole),
+/// body axis 1 carried along the path without twist from P0's attitude
+/// (parallel transport), the body curvature the path's, and the internal
+/// force the distributed loads below the node hang from it (the tension of
+/// a string hanging free from P0; the first Newton iterations at load
+/// factor 0 supply the rest). Every node is on the path's axis, inside the
+/// hole, so the load path starts with the hole's own clearance
+/// (`Wellbore::clearance_at`).
+pub fn along_well(model: &Model) -> Option<Vec<f64>> {
+    let hole = model.wellbore()?;
+    let s0 = hole.project(model.ends.p0.position).s;
+    let layout = model.layout;
+    let length = model.rod.length();
+    let mut weight = [0.0; 3];
+    for effect in &model.effects {
+        if let Effect::Weight { per_length } = effect {
+            for k in 0..3 {
+                weight[k] += per_length[k];
+            }
+        }
+    }
+    let mut x = vec![0.0; layout.unknowns()];
+    let a = model.ends.p0.attitude;
+    let (_, t_top) = hole.at(s0);
+    let seed = quat::director(a, 0);
+    let along = dot(seed, t_top);
+    let mut d1 = sub(seed, t_top.map(|v| along * v));
+    if norm(d1) < 1e-6 {
+        let e = if t_top[0].abs() < 0.9 {
+            [1.0, 0.0, 0.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        d1 = cross(t_top, e);
+    }
+    let l = norm(d1);
+    d1 = d1.map(|v| v / l);
+    let mut previous = t_top;
+    for (i, &si) in model.rod.node_s().iter().enumerate() {
+        let s = s0 + si;
+        let (r, t) = hole.at(s);
+        // Parallel transport of d1 from the previous tangent to this one.
+        let axis = cross(previous, t);
+        let sine = norm(axis);
+        if sine > 1e-15 {
+            let angle = sine.atan2(dot(previous, t));
+            d1 = quat::rotate(quat::axis_angle(axis.map(|v| v / sine), angle), d1);
+            let off = dot(d1, t);
+            d1 = sub(d1, t.map(|v| off * v));
+            let l = norm(d1);
+            d1 = d1.map(|v| v / l);
+        }
+        previous = t;
+        let d2 = cross(t, d1);
+        // The path's rate of turning, `t × dt/ds`, in the body axes.
+        let h = 1e-3;
+        let (_, ta) = hole.at(s - h);
+        let (_, tb) = hole.at(s + h);
+        let dt = sub(tb, ta).map(|v| v / (2.0 * h));
+        let omega = cross(t, dt);
+        let w = [dot(omega, d1), dot(omega, d2), 0.0];
+        let o = layout.node_offset(i);
+        write_node(&mut x, o, r, quat::from_axes(d1, d2, t), w);
+        for k in 0..3 {
+            x[o + 11 + k] = (length - si) * weight[k];
         }
     }
     Some(x)

@@ -858,6 +858,13 @@ impl<'k> System<'k> {
                     lowest = lowest.min(r[2] - grid.height_at(r[0], r[1]));
                 }
             }
+            // In a hole, the farthest node from the path
+            // (`Wellbore::clearance_at`): `lowest` is its distance.
+            Some(Surface::Hole(hole)) => {
+                lowest = guarded
+                    .map(|r| hole.project(r).distance)
+                    .fold(0.0, f64::max);
+            }
             None => {}
         }
         // And a margin below it: a start resting on the plane at zero load has
@@ -870,6 +877,14 @@ impl<'k> System<'k> {
                 seabed.start = Some(seabed.offset().min(lowest) - margin);
             }
             Some(Surface::Grid(grid)) => grid.start = Some(lowest.min(0.0) - margin),
+            // A start inside the hole keeps its clearance (no node is at the
+            // wall with zero force: the start is off the wall or the hole
+            // narrows onto it); one that is not widens the hole at load
+            // factor 0 to its farthest node and the margin.
+            Some(Surface::Hole(hole)) => {
+                let c = hole.clearance();
+                hole.start = Some(if lowest < c { c } else { lowest + margin });
+            }
             None => {}
         }
     }

@@ -495,3 +495,83 @@ fn the_grid_rows_jacobian_is_the_derivative_of_their_residual() {
         );
     }
 }
+
+/// The pinned-pinned rod of [`system`] inside a wellbore (`contact::Wellbore`)
+/// whose path, an arc then a straight section, leaves the rod's axis so
+/// that the nodes near P0 are inside the hole and those near PL are beyond
+/// its wall: the state has elements on both branches of the rows.
+fn hole_system() -> (System<'static>, Vec<f64>) {
+    use crate::contact::{PathArc, Wellbore};
+    let (sys, x) = system(true);
+    let dogleg: f64 = 0.012;
+    let hold = [dogleg.cos(), 0.0, dogleg.sin()];
+    let arcs = [
+        PathArc {
+            tangent: [1.0, 0.0, 0.0],
+            normal: [0.0, 0.0, 1.0],
+            dogleg,
+            length: 6.0,
+        },
+        PathArc {
+            tangent: hold,
+            normal: [0.0; 3],
+            dogleg: 0.0,
+            length: 10.0,
+        },
+    ];
+    let hole = Wellbore::new([-1.0, 0.002, 0.0], &arcs, 0.16, 0.1).expect("a valid hole");
+    let model = sys.model().clone().with_wellbore(hole).expect("midpoint");
+    (System::new(model, &Reference), x)
+}
+
+/// In a wellbore, at full load and inside the load path, the stored
+/// Jacobian is the central difference of the residual, with nodes on both
+/// branches; the entries from the derivatives of the foot on the path and
+/// of the reaction's direction with the node's position are part of what
+/// is compared (`contact::Wellbore::local`).
+#[test]
+fn the_hole_rows_jacobian_is_the_derivative_of_their_residual() {
+    for lambda in [1.0, 0.5] {
+        let (mut sys, x) = hole_system();
+        let model = sys.model().clone();
+        let hole = model.wellbore().expect("a hole").clone();
+        let layout = model.layout();
+        let outside = (0..layout.nodes())
+            .filter(|&i| {
+                let o = layout.node_offset(i);
+                hole.gap([x[o], x[o + 1], x[o + 2]]) < 0.0
+            })
+            .count();
+        let active = active_elements(&sys, &x);
+        assert!(
+            active > 0 && outside > 0 && outside < layout.nodes(),
+            "{active} active, {outside} of {} nodes outside",
+            layout.nodes()
+        );
+        let (n, nnz) = (sys.unknowns(), sys.nnz());
+        let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
+        sys.evaluate_raw(&x, lambda, &mut res, Some(&mut vals));
+        let h = 1e-7;
+        let mut worst = 0.0f64;
+        let biggest = vals.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for j in 0..n {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+            sys.evaluate_raw(&xp, lambda, &mut rp, None);
+            sys.evaluate_raw(&xm, lambda, &mut rm, None);
+            for i in 0..n {
+                let fd = (rp[i] - rm[i]) / (2.0 * h);
+                let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
+                    .find(|&k| sys.col_idx[k] == j)
+                    .map_or(0.0, |k| vals[k]);
+                worst = worst.max((fd - stored).abs());
+            }
+        }
+        assert!(
+            worst < 1e-6 * biggest,
+            "lambda {lambda}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
+        );
+    }
+}

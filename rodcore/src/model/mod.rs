@@ -17,7 +17,7 @@ mod tests;
 pub use blocks::{Ramped, SlotParams, TermBlock};
 pub use end_rows::{EndRowInstance, MovingReference, Quantity, Ramp, RowAxis, roll_is_gauge};
 
-use crate::contact::{Bathymetry, Seabed, Surface};
+use crate::contact::{Bathymetry, Seabed, Surface, Wellbore};
 use crate::effects::Effect;
 use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
 use crate::error::{ModelError, StructureChange};
@@ -347,6 +347,14 @@ impl Model {
         self.with_surface(Surface::Grid(grid))
     }
 
+    /// The model with the rod inside a hole along a well path ([`Wellbore`],
+    /// `docs/contact.md`, "Wellbore"): the rows of [`Model::with_seabed`]
+    /// with each guarded node's radial gap and its reaction toward the path.
+    /// Midpoint scheme only, as the plane.
+    pub fn with_wellbore(self, hole: Wellbore) -> Result<Model, ModelError> {
+        self.with_surface(Surface::Hole(hole))
+    }
+
     /// The model with `surface` under the rod ([`Model::with_seabed`],
     /// [`Model::with_bathymetry`]).
     pub fn with_surface(mut self, seabed: Surface) -> Result<Model, ModelError> {
@@ -425,6 +433,14 @@ impl Model {
     pub fn bathymetry(&self) -> Option<&Bathymetry> {
         match &self.seabed {
             Some(Surface::Grid(b)) => Some(b),
+            _ => None,
+        }
+    }
+
+    /// The wellbore the rod is inside, if the model's surface is one.
+    pub fn wellbore(&self) -> Option<&Wellbore> {
+        match &self.seabed {
+            Some(Surface::Hole(w)) => Some(w),
             _ => None,
         }
     }
