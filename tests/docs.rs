@@ -393,6 +393,15 @@ fn grid() -> String {
     )
 }
 
+/// The full scene with a `[wellbore]` in place of its seabed.
+fn well() -> String {
+    full().replacen(
+        "[seabed]\nz = -1000.0\n",
+        "[wellbore]\nstations = [[0.0, 0.0, 0.0], [100.0, 10.0, 0.0]]\nhole_diameter = 0.3\npipe_diameter = 0.1\ntop = [0.0, 0.0, 0.0]\n",
+        1,
+    )
+}
+
 /// The table ids of the declared effects, `effects.<kind>`, in FULL's order.
 fn declared_ids() -> Vec<String> {
     rodcore::kernel::EffectSpec::all()
@@ -474,6 +483,7 @@ fn probe_path(id: &str) -> (&'static str, Vec<String>) {
         "solver" => full(&["solver"]),
         "seabed" => full(&["seabed"]),
         "seabed.bathymetry" => ("grid", vec!["seabed".into(), "bathymetry".into()]),
+        "wellbore" => ("well", vec!["wellbore".into()]),
         "ends" => full(&["ends"]),
         "end" => full(&["ends", "pl"]),
         "direction" => full(&["ends", "p0", "x"]),
@@ -547,6 +557,7 @@ fn scene_md_documents_exactly_the_keys_the_reader_accepts() {
         "solver",
         "seabed",
         "seabed.bathymetry",
+        "wellbore",
         "ends",
         "end",
         "direction",
@@ -576,6 +587,7 @@ fn scene_md_documents_exactly_the_keys_the_reader_accepts() {
         let scene = match base {
             "full" => full(),
             "grid" => grid(),
+            "well" => well(),
             _ => SEGMENTS.to_string(),
         };
         let allowed = allowed_keys(&scene, &path);

@@ -33,6 +33,7 @@ pub mod seabed;
 pub mod section;
 pub mod solver;
 pub mod sweep;
+pub mod wellbore;
 
 pub use error::SceneError;
 
@@ -91,10 +92,13 @@ pub struct Scene {
     /// (`[seabed] bathymetry = {...}`), rigid or of linear soil, if any; a
     /// scene has this or [`Scene::seabed`], never both.
     pub bathymetry: Option<rodcore::contact::Bathymetry>,
+    /// The rigid, frictionless hole the rod is inside (`[wellbore]`), if
+    /// any; a scene has this or a seabed, never both.
+    pub wellbore: Option<rodcore::contact::Wellbore>,
 }
 
-const ROOT_KEYS: [&str; 8] = [
-    "rod", "section", "segments", "ends", "effects", "fluids", "solver", "seabed",
+const ROOT_KEYS: [&str; 9] = [
+    "rod", "section", "segments", "ends", "effects", "fluids", "solver", "seabed", "wellbore",
 ];
 const ROD_KEYS: [&str; 7] = [
     "length",
@@ -494,7 +498,18 @@ impl Scene {
         let (seabed, bathymetry) = match surface {
             Some(rodcore::contact::Surface::Plane(p)) => (Some(p), None),
             Some(rodcore::contact::Surface::Grid(g)) => (None, Some(g)),
-            None => (None, None),
+            _ => (None, None),
+        };
+        let wellbore = match root.table("wellbore")? {
+            Some(_) if root.has("seabed") => {
+                return Err(SceneError::new(
+                    "wellbore",
+                    "a scene has a seabed or a wellbore, not both (the contact rows take one \
+                     surface)",
+                ));
+            }
+            Some(t) => Some(wellbore::read(&t, scheme)?),
+            None => None,
         };
         // An end on the seabed is held along its normal there, for the
         // admissibility of the end conditions (`docs/contact.md`).
@@ -531,6 +546,7 @@ impl Scene {
         Ok(Scene {
             seabed,
             bathymetry,
+            wellbore,
             source,
             solver,
             rod,
@@ -565,11 +581,17 @@ impl Scene {
                 .with_seabed(seabed)
                 .map_err(|e| SceneError::new("seabed", e.to_string()))?,
         };
-        match &self.bathymetry {
-            None => Ok(model),
+        let model = match &self.bathymetry {
+            None => model,
             Some(grid) => model
                 .with_bathymetry(grid.clone())
-                .map_err(|e| SceneError::new("seabed", e.to_string())),
+                .map_err(|e| SceneError::new("seabed", e.to_string()))?,
+        };
+        match &self.wellbore {
+            None => Ok(model),
+            Some(hole) => model
+                .with_wellbore(hole.clone())
+                .map_err(|e| SceneError::new("wellbore", e.to_string())),
         }
     }
 

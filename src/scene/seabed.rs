@@ -27,7 +27,7 @@ pub const GRID_KEYS: [&str; 3] = ["x", "y", "z"];
 pub fn read(t: &Table, scheme: Scheme) -> Result<Seabed, SceneError> {
     match read_surface(t, scheme)? {
         Surface::Plane(plane) => Ok(plane),
-        Surface::Grid(_) => Err(SceneError::new(
+        _ => Err(SceneError::new(
             t.path("bathymetry"),
             "a bathymetry grid is not a plane (read the table with seabed::read_surface)",
         )),
@@ -91,6 +91,8 @@ pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
     let soil = match surface {
         Surface::Plane(p) => p.with_stiffness(k).map(Surface::Plane),
         Surface::Grid(g) => g.with_stiffness(k).map(Surface::Grid),
+        // `read_surface` reads no hole (`[wellbore]` does).
+        hole @ Surface::Hole(_) => Ok(hole),
     };
     soil.map_err(|e| SceneError::new(t.path("stiffness"), format!("{:?} {}", e.value, e.rule)))
 }

@@ -287,6 +287,38 @@ impl Survey {
         Self::build(out, tie_in.array(), None)
     }
 
+    /// The hole of diameter `hole_diameter` (m) along this survey's well
+    /// path, for a pipe of outer diameter `pipe_diameter` (m): the contact
+    /// surface of a stiff string inside it ([`rodcore::contact::Wellbore`],
+    /// `docs/contact.md`, "Wellbore"), on spanrod's inertial axes
+    /// ([`Nev::inertial`]), its top at the first station's position. One
+    /// diameter for the whole path (the per-section diameters of
+    /// [`Survey::with_hole_diameters`] are the soft string's); the hole must
+    /// be wider than the pipe.
+    pub fn hole(
+        &self,
+        hole_diameter: f64,
+        pipe_diameter: f64,
+    ) -> Result<rodcore::contact::Wellbore, rodcore::contact::WellboreError> {
+        let inertial = |v: [f64; 3]| Nev::from_array(v).inertial();
+        let arcs: Vec<rodcore::contact::PathArc> = self
+            .arcs
+            .iter()
+            .map(|a| rodcore::contact::PathArc {
+                tangent: inertial(a.t0),
+                normal: inertial(a.n),
+                dogleg: a.dogleg,
+                length: a.length,
+            })
+            .collect();
+        rodcore::contact::Wellbore::new(
+            inertial(self.positions[0]),
+            &arcs,
+            hole_diameter,
+            pipe_diameter,
+        )
+    }
+
     /// The same survey with its first station at `tie_in` (m, north, east,
     /// TVD), each component finite.
     pub fn with_tie_in(self, tie_in: Nev) -> Result<Survey, SurveyError> {
