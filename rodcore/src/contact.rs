@@ -31,7 +31,7 @@ pub use crate::bathymetry::Bathymetry;
 use crate::vec3::{cross, dot, norm};
 
 mod wellbore;
-pub use wellbore::{PathArc, Projection, Wellbore};
+pub use wellbore::{Friction, Motion, PathArc, Projection, Wellbore};
 
 /// The default factor of the complementarity constant `c` over the force
 /// scale per length scale. With `c` at the bare scale ratio a Newton iterate
@@ -147,6 +147,20 @@ impl Surface {
             Surface::Plane(s) => s.normal(),
             Surface::Grid(b) => b.normal_at(r[0], r[1]),
             Surface::Hole(w) => w.normal_at(r),
+        }
+    }
+
+    /// The load a contact force `p` (N) at a node at `r` puts on the rod:
+    /// the force (N) and its moment about the node (N m). On a seabed
+    /// `p n`, no moment; in a wellbore with friction the friction force and
+    /// couple too ([`Friction`]).
+    pub fn reaction(&self, r: [f64; 3], p: f64) -> ([f64; 3], [f64; 3]) {
+        match self {
+            Surface::Hole(w) => {
+                let l = w.local(r, w.clearance());
+                (l.direction.map(|v| p * v), l.couple.map(|v| p * v))
+            }
+            other => (other.normal_at(r).map(|v| p * v), [0.0; 3]),
         }
     }
 
@@ -572,12 +586,7 @@ fn grid_rows(
     }
     let o = if rows.guards_b { N } else { 0 };
     let local = grid.local([xl[o], xl[o + 1], xl[o + 2]], grid.shift_at(rows.lambda));
-    let point = PointContact {
-        gap: local.gap,
-        dgap: local.dgap,
-        normal: local.normal,
-        dnormal: local.dnormal,
-    };
+    let point = PointContact::frictionless(local.gap, local.dgap, local.normal, local.dnormal);
     curved_rows(point, rows, xl, rl, raw)
 }
 
@@ -585,8 +594,9 @@ fn grid_rows(
 /// [`grid_rows`] with the hole's smooth gap `g = (c² - d²) / (2 c)` at the
 /// guarded node and the reaction along `(p - r) / c`, `p` the node's foot
 /// on the path and `c` the radial clearance at the load factor
-/// ([`Wellbore::clearance_at`]); the Jacobian carries the exact
-/// derivatives of the foot ([`Wellbore::local`]).
+/// ([`Wellbore::clearance_at`]), and with its [`Friction`], the friction
+/// force and couple proportional to the contact force; the Jacobian
+/// carries the exact derivatives of the foot ([`Wellbore::local`]).
 fn hole_rows(
     hole: &Wellbore,
     rows: &RowConstants,
@@ -605,13 +615,20 @@ fn hole_rows(
         dgap: local.dgap,
         normal: local.normal,
         dnormal: local.dnormal,
+        direction: local.direction,
+        ddirection: local.ddirection,
+        couple: local.couple,
+        dcouple: local.dcouple,
     };
     curved_rows(point, rows, xl, rl, raw)
 }
 
 /// A guarded node's gap against a surface whose normal turns with the
-/// node's position, and the direction of its reaction, with their
-/// derivatives with respect to the node's position.
+/// node's position, the direction of its reaction, and the load the contact
+/// puts on the node per newton of contact force `Q`: the force `direction`
+/// (the normal, plus the friction a wellbore's [`Friction`] adds) and the
+/// moment `couple` about the node, with their derivatives with respect to
+/// the node's position.
 #[derive(Clone, Copy, Debug)]
 struct PointContact {
     gap: f64,
@@ -619,9 +636,34 @@ struct PointContact {
     normal: [f64; 3],
     /// `dnormal[q] = ∂normal/∂r_q`.
     dnormal: [[f64; 3]; 3],
+    direction: [f64; 3],
+    ddirection: [[f64; 3]; 3],
+    couple: [f64; 3],
+    dcouple: [[f64; 3]; 3],
 }
 
-/// The rows of [`grid_rows`] for a guarded node's [`PointContact`].
+impl PointContact {
+    /// A frictionless contact: the force along the normal, no couple.
+    fn frictionless(gap: f64, dgap: [f64; 3], normal: [f64; 3], dnormal: [[f64; 3]; 3]) -> Self {
+        PointContact {
+            gap,
+            dgap,
+            normal,
+            dnormal,
+            direction: normal,
+            ddirection: dnormal,
+            couple: [0.0; 3],
+            dcouple: [[0.0; 3]; 3],
+        }
+    }
+}
+
+/// The rows of [`grid_rows`] for a guarded node's [`PointContact`]: the
+/// force rows `R0 + d Q` and the moment rows plus `((rb - ra) × d Q) / 2`
+/// (the force at the node, about the midpoint) and the couple `m Q`, `d`
+/// and `m` the contact's load per newton of `Q`. `P = -n · R0` is unchanged
+/// by friction: the friction force is along the path's tangent, normal to
+/// `n`.
 fn curved_rows(
     local: PointContact,
     rows: &RowConstants,
@@ -640,19 +682,21 @@ fn curved_rows(
     let o = if guards_b { N } else { 0 };
     let side = if guards_b { 0.5 } else { -0.5 };
     let n = local.normal;
+    let d = local.direction;
+    let m = local.couple;
     let gap = local.gap;
     let f = [rl[8], rl[9], rl[10]];
     let normal_row = dot(n, f);
     let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
-    let arm = cross(dr, n);
+    let arm = cross(dr, d);
     let p = -normal_row;
     let (phi, da, db) = complementarity(c * gap, p, mu);
     let active = active_force(c, gap, normal_row);
     // The contact force along n.
     let q = p - phi;
     for k in 0..3 {
-        rl[8 + k] = f[k] + n[k] * q;
-        rl[11 + k] += side * arm[k] * q;
+        rl[8 + k] = f[k] + d[k] * q;
+        rl[11 + k] += side * arm[k] * q + m[k] * q;
     }
     if let Some(raw) = raw {
         // dQ = (1 - db) dP - da c dg, dP = -n · dR0 - (dn · R0).
@@ -660,29 +704,33 @@ fn curved_rows(
             let j = [raw[8 * W + col], raw[9 * W + col], raw[10 * W + col]];
             let dq = -(1.0 - db) * dot(n, j);
             for k in 0..3 {
-                raw[(8 + k) * W + col] = j[k] + n[k] * dq;
-                raw[(11 + k) * W + col] += side * arm[k] * dq;
+                raw[(8 + k) * W + col] = j[k] + d[k] * dq;
+                raw[(11 + k) * W + col] += side * arm[k] * dq + m[k] * dq;
             }
         }
-        // The guarded node's own columns also move the gap and the normal.
+        // The guarded node's own columns also move the gap, the normal and
+        // the load's direction.
         for qd in 0..3 {
             let col = o + qd;
             let dn = local.dnormal[qd];
+            let dd = local.ddirection[qd];
+            let dm = local.dcouple[qd];
             let dq = -(1.0 - db) * dot(dn, f) - da * c * local.dgap[qd];
-            let darm = cross(dr, dn);
+            let darm = cross(dr, dd);
             for k in 0..3 {
-                raw[(8 + k) * W + col] += dn[k] * q + n[k] * dq;
-                raw[(11 + k) * W + col] += side * (darm[k] * q + arm[k] * dq);
+                raw[(8 + k) * W + col] += dd[k] * q + d[k] * dq;
+                raw[(11 + k) * W + col] +=
+                    side * (darm[k] * q + arm[k] * dq) + dm[k] * q + m[k] * dq;
             }
         }
-        // d arm / d rb_j = e_j × n, d arm / d ra_j = -(e_j × n).
+        // d arm / d rb_j = e_j × d, d arm / d ra_j = -(e_j × d).
         for jdir in 0..3 {
             let mut e = [0.0; 3];
             e[jdir] = 1.0;
-            let d = cross(e, n);
+            let de = cross(e, d);
             for k in 0..3 {
-                raw[(11 + k) * W + N + jdir] += side * d[k] * q;
-                raw[(11 + k) * W + jdir] -= side * d[k] * q;
+                raw[(11 + k) * W + N + jdir] += side * de[k] * q;
+                raw[(11 + k) * W + jdir] -= side * de[k] * q;
             }
         }
     }

@@ -254,12 +254,14 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
                 continue;
             }
             let at = node(model.contact_node(e));
-            let f = seabed.normal_at(at).map(|v| p * v);
+            // With a wellbore's friction, its force and couple too.
+            let (f, couple) = seabed.reaction(at, p);
             add(&mut force, f);
             force_size += norm(f);
             let arm = cross(sub(at, r0), f);
             add(&mut moment, arm);
-            moment_size += norm(arm);
+            add(&mut moment, couple);
+            moment_size += norm(arm) + norm(couple);
         }
     }
     // Each end load against its prescribed value: measured against all the

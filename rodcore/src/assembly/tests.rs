@@ -500,7 +500,7 @@ fn the_grid_rows_jacobian_is_the_derivative_of_their_residual() {
 /// whose path, an arc then a straight section, leaves the rod's axis so
 /// that the nodes near P0 are inside the hole and those near PL are beyond
 /// its wall: the state has elements on both branches of the rows.
-fn hole_system() -> (System<'static>, Vec<f64>) {
+fn hole_system(friction: Option<crate::contact::Motion>) -> (System<'static>, Vec<f64>) {
     use crate::contact::{PathArc, Wellbore};
     let (sys, x) = system(true);
     let dogleg: f64 = 0.012;
@@ -519,7 +519,10 @@ fn hole_system() -> (System<'static>, Vec<f64>) {
             length: 10.0,
         },
     ];
-    let hole = Wellbore::new([-1.0, 0.002, 0.0], &arcs, 0.16, 0.1).expect("a valid hole");
+    let mut hole = Wellbore::new([-1.0, 0.002, 0.0], &arcs, 0.16, 0.1).expect("a valid hole");
+    if let Some(motion) = friction {
+        hole = hole.with_friction(0.3, 0.25, motion).expect("friction");
+    }
     let model = sys.model().clone().with_wellbore(hole).expect("midpoint");
     (System::new(model, &Reference), x)
 }
@@ -528,11 +531,20 @@ fn hole_system() -> (System<'static>, Vec<f64>) {
 /// Jacobian is the central difference of the residual, with nodes on both
 /// branches; the entries from the derivatives of the foot on the path and
 /// of the reaction's direction with the node's position are part of what
-/// is compared (`contact::Wellbore::local`).
+/// is compared (`contact::Wellbore::local`), and with friction those of
+/// the friction's force and couple with the contact force and the foot.
 #[test]
 fn the_hole_rows_jacobian_is_the_derivative_of_their_residual() {
-    for lambda in [1.0, 0.5] {
-        let (mut sys, x) = hole_system();
+    use crate::contact::Motion;
+    let cases = [
+        (1.0, None),
+        (0.5, None),
+        (1.0, Some(Motion::TrippingIn)),
+        (0.5, Some(Motion::TrippingOut)),
+        (1.0, Some(Motion::Rotating)),
+    ];
+    for (lambda, friction) in cases {
+        let (mut sys, x) = hole_system(friction);
         let model = sys.model().clone();
         let hole = model.wellbore().expect("a hole").clone();
         let layout = model.layout();
@@ -571,7 +583,7 @@ fn the_hole_rows_jacobian_is_the_derivative_of_their_residual() {
         }
         assert!(
             worst < 1e-6 * biggest,
-            "lambda {lambda}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
+            "lambda {lambda}, friction {friction:?}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
         );
     }
 }

@@ -104,6 +104,52 @@ pub struct Projection {
     /// `∂p/∂r` of the foot: `alpha t tᵀ` (`alpha` = 1 on a straight piece,
     /// `1 / (1 - κ (r - p) · N)` on an arc, 0 at a piece's end held).
     alpha: f64,
+    /// `κ N` at the foot (1/m): `dt/ds`, zero on a straight piece.
+    bend: [f64; 3],
+}
+
+/// How the string slides or turns in the hole, which sets the direction of
+/// its fully mobilised friction (`docs/contact.md`, "Friction").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motion {
+    /// Sliding down the hole (slacking off, running in): the axial friction
+    /// on the string points up the hole.
+    TrippingIn,
+    /// Sliding up the hole (picking up, pulling out): the axial friction
+    /// points down the hole.
+    TrippingOut,
+    /// Turning about the path's tangent, clockwise seen from above (right
+    /// handed about the tangent down the hole), without sliding along it:
+    /// a friction torque against the rotation, no axial friction.
+    Rotating,
+}
+
+impl Motion {
+    /// The names of the scene and the outputs: `tripping_in`,
+    /// `tripping_out`, `rotating`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Motion::TrippingIn => "tripping_in",
+            Motion::TrippingOut => "tripping_out",
+            Motion::Rotating => "rotating",
+        }
+    }
+}
+
+/// Coulomb friction between the string and the wall, fully mobilised along
+/// a stated motion: at a node pressed by a contact force `Q` (N), an axial
+/// friction force `mu_a Q` along the path's tangent against the sliding
+/// (acting at the contact point, the pipe's radius from the node toward the
+/// wall), or, rotating, a torque `mu_l Q r` about the tangent against the
+/// rotation, `r` the pipe's radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Friction {
+    /// The axial coefficient `mu_a`.
+    pub axial: f64,
+    /// The lateral (circumferential) coefficient `mu_l`.
+    pub lateral: f64,
+    /// The motion that mobilises it.
+    pub motion: Motion,
 }
 
 /// The row quantities of one node ([`Wellbore::local`]): the smooth gap
@@ -119,6 +165,22 @@ pub struct Local {
     pub normal: [f64; 3],
     /// `dnormal[q] = ∂normal/∂r_q` (1/m).
     pub dnormal: [[f64; 3]; 3],
+    /// The path's unit tangent at the foot.
+    pub tangent: [f64; 3],
+    /// `dtangent[q] = ∂tangent/∂r_q` (1/m): `alpha κ N t_q`.
+    pub dtangent: [[f64; 3]; 3],
+    /// The force the contact puts on the node per newton of contact force:
+    /// `normal` plus the friction's `-σ mu_a tangent` (`σ` = 1 tripping in,
+    /// -1 tripping out, 0 rotating).
+    pub direction: [f64; 3],
+    /// `ddirection[q] = ∂direction/∂r_q` (1/m).
+    pub ddirection: [[f64; 3]; 3],
+    /// The moment about the node per newton of contact force (m): the axial
+    /// friction's at the contact point, `σ mu_a r (normal × tangent)`, and
+    /// rotating, `-mu_l r tangent`.
+    pub couple: [f64; 3],
+    /// `dcouple[q] = ∂couple/∂r_q`.
+    pub dcouple: [[f64; 3]; 3],
 }
 
 /// A rigid, frictionless hole of constant diameter along a well path, the
@@ -130,6 +192,7 @@ pub struct Wellbore {
     pipe_diameter: f64,
     complementarity: f64,
     smoothing: f64,
+    friction: Option<Friction>,
     /// The radial clearance at load factor 0 on a load path (m, not less
     /// than the clearance): set by `System::anchor_start` so that the start
     /// is inside the hole, which then narrows with the load factor to the
@@ -229,8 +292,40 @@ impl Wellbore {
             pipe_diameter,
             complementarity: super::COMPLEMENTARITY_FACTOR,
             smoothing: super::SMOOTHING_FACTOR,
+            friction: None,
             start: None,
         })
+    }
+
+    /// The same hole with Coulomb friction of axial coefficient `axial` and
+    /// lateral coefficient `lateral`, fully mobilised along `motion`
+    /// ([`Friction`]). Each coefficient must be finite and not negative.
+    pub fn with_friction(
+        mut self,
+        axial: f64,
+        lateral: f64,
+        motion: Motion,
+    ) -> Result<Wellbore, WellboreError> {
+        for (field, v) in [("axial friction", axial), ("lateral friction", lateral)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(WellboreError {
+                    field,
+                    value: vec![v],
+                    rule: "must be finite and not negative (a Coulomb coefficient)",
+                });
+            }
+        }
+        self.friction = Some(Friction {
+            axial,
+            lateral,
+            motion,
+        });
+        Ok(self)
+    }
+
+    /// The hole's friction, `None` where it is frictionless.
+    pub fn friction(&self) -> Option<Friction> {
+        self.friction
     }
 
     /// The same hole with the complementarity factor `factor`, as
@@ -321,7 +416,7 @@ impl Wellbore {
     /// and on the two half-lines.
     pub fn project(&self, r: [f64; 3]) -> Projection {
         let mut best: Option<Projection> = None;
-        let mut consider = |s: f64, point: [f64; 3], tangent: [f64; 3], alpha: f64| {
+        let mut consider = |s: f64, point: [f64; 3], tangent: [f64; 3], alpha: f64, bend| {
             let distance = norm(sub(r, point));
             if best.is_none_or(|b| distance < b.distance) {
                 best = Some(Projection {
@@ -330,24 +425,26 @@ impl Wellbore {
                     tangent,
                     distance,
                     alpha,
+                    bend,
                 });
             }
         };
         for p in self.pieces.iter() {
             let (u, inside) = p.foot(r);
             let (point, tangent) = p.at(u);
-            let alpha = if !inside {
-                0.0
+            let (alpha, bend) = if !inside {
+                (0.0, [0.0; 3])
             } else if p.kappa == 0.0 {
-                1.0
+                (1.0, [0.0; 3])
             } else {
                 // The principal normal at the foot points to the centre.
                 let radius = 1.0 / p.kappa;
                 let centre: [f64; 3] = std::array::from_fn(|k| p.start[k] + radius * p.n[k]);
                 let normal = sub(centre, point).map(|v| v * p.kappa);
-                1.0 / (1.0 - p.kappa * dot(sub(r, point), normal))
+                let alpha = 1.0 / (1.0 - p.kappa * dot(sub(r, point), normal));
+                (alpha, normal.map(|v| v * p.kappa))
             };
-            consider(p.s0 + u, point, tangent, alpha);
+            consider(p.s0 + u, point, tangent, alpha, bend);
         }
         // The half-lines: above the top along -t0, below the bottom along
         // the last tangent.
@@ -355,14 +452,14 @@ impl Wellbore {
         let above = dot(sub(r, first.start), first.t0);
         if above < 0.0 {
             let point = std::array::from_fn(|k| first.start[k] + above * first.t0[k]);
-            consider(above, point, first.t0, 1.0);
+            consider(above, point, first.t0, 1.0, [0.0; 3]);
         }
         let length = self.length();
         let (end, t) = self.at(length);
         let below = dot(sub(r, end), t);
         if below > 0.0 {
             let point = std::array::from_fn(|k| end[k] + below * t[k]);
-            consider(length + below, point, t, 1.0);
+            consider(length + below, point, t, 1.0, [0.0; 3]);
         }
         best.expect("a path has at least one piece")
     }
@@ -405,17 +502,49 @@ impl Wellbore {
         let normal = rel.map(|v| -v / clearance);
         // ∂normal_j/∂r_q = -(δ_jq - alpha t_j t_q) / c.
         let t = p.tangent;
-        let dnormal = std::array::from_fn(|q| {
+        let dnormal: [[f64; 3]; 3] = std::array::from_fn(|q| {
             std::array::from_fn(|j| {
                 let delta = if j == q { 1.0 } else { 0.0 };
                 -(delta - p.alpha * t[j] * t[q]) / clearance
             })
+        });
+        // ∂t_j/∂r_q = (dt/ds)_j ∂s/∂r_q = κ N_j alpha t_q.
+        let dtangent: [[f64; 3]; 3] =
+            std::array::from_fn(|q| std::array::from_fn(|j| p.bend[j] * p.alpha * t[q]));
+        let (sigma, mu_a, torque) = match self.friction {
+            None => (0.0, 0.0, 0.0),
+            Some(f) => {
+                let r = 0.5 * self.pipe_diameter;
+                match f.motion {
+                    Motion::TrippingIn => (1.0, f.axial, 0.0),
+                    Motion::TrippingOut => (-1.0, f.axial, 0.0),
+                    Motion::Rotating => (0.0, 0.0, f.lateral * r),
+                }
+            }
+        };
+        let axial = sigma * mu_a;
+        let lever = axial * 0.5 * self.pipe_diameter;
+        let direction = std::array::from_fn(|j| normal[j] - axial * t[j]);
+        let ddirection =
+            std::array::from_fn(|q| std::array::from_fn(|j| dnormal[q][j] - axial * dtangent[q][j]));
+        let nt = cross(normal, t);
+        let couple = std::array::from_fn(|j| lever * nt[j] - torque * t[j]);
+        let dcouple = std::array::from_fn(|q| {
+            let a = cross(dnormal[q], t);
+            let b = cross(normal, dtangent[q]);
+            std::array::from_fn(|j| lever * (a[j] + b[j]) - torque * dtangent[q][j])
         });
         Local {
             gap,
             dgap: normal,
             normal,
             dnormal,
+            tangent: t,
+            dtangent,
+            direction,
+            ddirection,
+            couple,
+            dcouple,
         }
     }
 }
@@ -487,7 +616,17 @@ mod tests {
     /// a half-line.
     #[test]
     fn the_row_derivatives_are_central_differences() {
-        let w = well();
+        for (w, name) in [
+            (well(), "frictionless"),
+            (well().with_friction(0.3, 0.2, Motion::TrippingIn).unwrap(), "in"),
+            (well().with_friction(0.3, 0.2, Motion::TrippingOut).unwrap(), "out"),
+            (well().with_friction(0.3, 0.2, Motion::Rotating).unwrap(), "rotating"),
+        ] {
+            row_derivatives(&w, name);
+        }
+    }
+
+    fn row_derivatives(w: &Wellbore, name: &str) {
         let c = w.clearance();
         for (s, off) in [
             (600.0, [0.02, 0.01, 0.0]),
@@ -511,14 +650,20 @@ mod tests {
                     l.dgap[q]
                 );
                 for j in 0..3 {
-                    let dn = (la.normal[j] - lb.normal[j]) / (2.0 * h);
                     // Rounding of positions ~1e3 m over a step of 1e-6 m
                     // is ~1e-7 / c.
-                    assert!(
-                        (dn - l.dnormal[q][j]).abs() < 1e-6 / c,
-                        "s {s} q {q} j {j}: {dn} {}",
-                        l.dnormal[q][j]
-                    );
+                    for (what, fa, fb, exact) in [
+                        ("normal", la.normal[j], lb.normal[j], l.dnormal[q][j]),
+                        ("tangent", la.tangent[j], lb.tangent[j], l.dtangent[q][j]),
+                        ("direction", la.direction[j], lb.direction[j], l.ddirection[q][j]),
+                        ("couple", la.couple[j], lb.couple[j], l.dcouple[q][j]),
+                    ] {
+                        let fd = (fa - fb) / (2.0 * h);
+                        assert!(
+                            (fd - exact).abs() < 1e-6 / c,
+                            "{name} {what}: s {s} q {q} j {j}: {fd} {exact}"
+                        );
+                    }
                 }
             }
         }
