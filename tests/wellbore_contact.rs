@@ -20,6 +20,11 @@ const STATIONS: [[f64; 3]; 4] = [
 ];
 
 fn scene(ei: f64, elements: usize) -> Scene {
+    scene_with(ei, elements, "")
+}
+
+/// [`scene`] with `friction` (keys of `[wellbore]`) added.
+fn scene_with(ei: f64, elements: usize, friction: &str) -> Scene {
     let stations: Vec<String> = STATIONS
         .iter()
         .map(|s| format!("[{}, {}, {}]", s[0], s[1], s[2]))
@@ -31,7 +36,7 @@ fn scene(ei: f64, elements: usize) -> Scene {
         elements = {elements}
         [section]
         bending_stiffness = {ei}
-        torsional_stiffness = {ei}
+        torsional_stiffness = 0.95e6
         [ends.p0]
         preset = "clamped"
         position = [0.0, 0.0, 0.0]
@@ -45,6 +50,7 @@ fn scene(ei: f64, elements: usize) -> Scene {
         stations = [{}]
         hole_diameter = 0.216
         pipe_diameter = 0.127
+        {friction}
         "#,
         stations.join(", ")
     );
@@ -53,16 +59,66 @@ fn scene(ei: f64, elements: usize) -> Scene {
 
 /// The soft string's hook load picking up without friction (N).
 fn soft_hook_load() -> f64 {
+    soft(0.0, Operation::PickUp).0
+}
+
+/// The soft string's hook load (N) and surface torque (N m) with friction
+/// `mu` in `operation`, on a survey resampled every metre.
+fn soft(mu: f64, operation: Operation) -> (f64, f64) {
     let survey = Survey::from_degrees(&STATIONS).unwrap();
-    let string = SoftString::new(W, 0.0, 0.0635).unwrap();
-    string
+    let string = SoftString::new(W, mu, 0.0635).unwrap();
+    let out = string
         .torque_and_drag(
             &survey.resampled(1.0).unwrap(),
-            Operation::PickUp,
+            operation,
             BitLoads::OFF_BOTTOM,
         )
-        .unwrap()
-        .hook_load()
+        .unwrap();
+    (out.hook_load(), out.surface_torque())
+}
+
+/// With friction fully mobilised, the stiff string's hook load tripping in
+/// and out and its surface torque rotating tend to the soft string's as EI
+/// falls (`Operation::SlackOff`, `PickUp`, `Rotating`), within 1 % at the
+/// smallest EI.
+#[test]
+fn friction_tends_to_the_soft_string_torque_and_drag() {
+    let mu = 0.25;
+    for (motion, operation) in [
+        ("tripping_in", Operation::SlackOff),
+        ("tripping_out", Operation::PickUp),
+        ("rotating", Operation::Rotating),
+    ] {
+        let (hook, torque) = soft(mu, operation);
+        for ei in [1.23e6, 1e5, 1e4] {
+            let keys =
+                format!("axial_friction = {mu}\nlateral_friction = {mu}\nmotion = \"{motion}\"");
+            let solved = scene_with(ei, 140, &keys)
+                .solve(Default::default())
+                .unwrap();
+            let loads = solved.wellbore.unwrap();
+            let hook_error = (loads.hook_load - hook).abs() / hook;
+            let torque_error = if torque > 0.0 {
+                (loads.surface_torque - torque).abs() / torque
+            } else {
+                loads.surface_torque.abs()
+            };
+            eprintln!(
+                "{motion}, EI {ei:e}: hook load {:.1} N (soft {hook:.1}, {hook_error:.2e}), \
+                 torque {:.1} N m (soft {torque:.1}, {torque_error:.2e})",
+                loads.hook_load, loads.surface_torque
+            );
+            assert_eq!(loads.motion.map(|m| m.name()), Some(motion));
+            assert!(
+                hook_error < 1e-2,
+                "{motion}, EI {ei}: hook load {hook_error:e}"
+            );
+            assert!(
+                torque_error < 1e-2,
+                "{motion}, EI {ei}: torque {torque_error:e}"
+            );
+        }
+    }
 }
 
 /// On 140 and 280 elements, for EI from 1e6 N m² (5" drill pipe) down, no

@@ -126,6 +126,9 @@ pub fn render(r: &Results) -> String {
     if let (Some(c), Some(map)) = (r.contact, doc.as_object_mut()) {
         map.insert("seabed".into(), seabed(c));
     }
+    if let (Some(w), Some(map)) = (r.wellbore, doc.as_object_mut()) {
+        map.insert("wellbore".into(), wellbore(w));
+    }
     let mut s = serde_json::to_string_pretty(&doc).unwrap_or_default();
     s.push('\n');
     s
@@ -182,6 +185,20 @@ pub fn stiffness(
         "conservative": k.non_conservative().is_none(),
         "non_conservative": k.non_conservative(),
         "error": null,
+    })
+}
+
+/// The JSON's `wellbore` value: the motion friction is mobilised along
+/// (`null` frictionless), the coefficients, the hook load (N), the surface
+/// torque (N m) and the total side force (N).
+pub fn wellbore(w: &crate::wellbore::StringLoads) -> Value {
+    json!({
+        "motion": w.motion.map(|m| m.name()),
+        "axial_friction": w.axial_friction,
+        "lateral_friction": w.lateral_friction,
+        "hook_load": w.hook_load,
+        "surface_torque": w.surface_torque,
+        "total_side_force": w.total_side_force,
     })
 }
 

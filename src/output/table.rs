@@ -34,6 +34,9 @@ pub struct Results<'a> {
     pub stiffness: &'a Result<Stiffness, StiffnessError>,
     /// The seabed contact, when the scene has a seabed.
     pub contact: Option<&'a rodcore::contact::Summary>,
+    /// The hook load, surface torque and side force, when the scene has a
+    /// wellbore.
+    pub wellbore: Option<&'a crate::wellbore::StringLoads>,
 }
 
 impl Results<'_> {
@@ -106,6 +109,8 @@ pub struct Solved {
     pub stiffness: Result<Stiffness, StiffnessError>,
     /// Where and how hard the rod rests on the seabed, when the scene has one.
     pub contact: Option<rodcore::contact::Summary>,
+    /// The torque and drag of a string in a wellbore, when the scene has one.
+    pub wellbore: Option<crate::wellbore::StringLoads>,
 }
 
 impl Solved {
@@ -124,6 +129,7 @@ impl Solved {
             correction_iterations: predictor.map(|p| p.correction.iterations.len()),
             stiffness: &self.stiffness,
             contact: self.contact.as_ref(),
+            wellbore: self.wellbore.as_ref(),
         }
     }
 }

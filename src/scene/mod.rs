@@ -638,7 +638,11 @@ impl Scene {
         if let (Some(grid), Some(contact)) = (solution.model.bathymetry(), &contact) {
             off_grid(grid, contact, &nodes)?;
         }
+        let wellbore = contact.as_ref().and_then(|c| {
+            crate::wellbore::StringLoads::of(&solution.model, &solution.end_values(), c)
+        });
         Ok(Solved {
+            wellbore,
             contact,
             solution,
             nodes,

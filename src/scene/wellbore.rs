@@ -4,11 +4,22 @@
 use super::SceneError;
 use super::read::{Table, kind, number};
 use crate::wellbore::{Nev, StationField, Survey, SurveyError};
-use rodcore::contact::Wellbore;
+use rodcore::contact::{Motion, Wellbore};
 use rodcore::scheme::Scheme;
 
 /// Keys of `[wellbore]`.
-pub const KEYS: [&str; 4] = ["stations", "hole_diameter", "pipe_diameter", "top"];
+pub const KEYS: [&str; 7] = [
+    "stations",
+    "hole_diameter",
+    "pipe_diameter",
+    "top",
+    "axial_friction",
+    "lateral_friction",
+    "motion",
+];
+
+/// The motions `motion` names.
+const MOTIONS: [Motion; 3] = [Motion::TrippingIn, Motion::TrippingOut, Motion::Rotating];
 
 /// The hole of a `[wellbore]` table: `stations` (required) the survey,
 /// each `[measured depth (m), inclination (degrees), azimuth (degrees)]` as
@@ -17,8 +28,12 @@ pub const KEYS: [&str; 4] = ["stations", "hole_diameter", "pipe_diameter", "top"
 /// east `+x`, down `-z`), at least 2, measured depth strictly increasing;
 /// `hole_diameter` and `pipe_diameter` (m, required, the hole wider than
 /// the pipe); `top` (m, optional, default `[0, 0, 0]`) the first station's
-/// position on the inertial axes. The path between stations is minimum
-/// curvature's arc. A wellbore is the midpoint scheme's only.
+/// position on the inertial axes; `axial_friction` and `lateral_friction`
+/// (optional, default 0, finite and not negative) the Coulomb coefficients,
+/// fully mobilised along `motion` (`"tripping_in"`, `"tripping_out"` or
+/// `"rotating"`, required where a coefficient is positive). The path between
+/// stations is minimum curvature's arc. A wellbore is the midpoint scheme's
+/// only.
 pub fn read(t: &Table, scheme: Scheme) -> Result<Wellbore, SceneError> {
     t.allow(&KEYS)?;
     let key = t.path("stations");
@@ -69,6 +84,38 @@ pub fn read(t: &Table, scheme: Scheme) -> Result<Wellbore, SceneError> {
     let hole = t.required_positive("hole_diameter", "m")?;
     let pipe = t.required_positive("pipe_diameter", "m")?;
     let top = t.array::<3>("top")?.unwrap_or([0.0; 3]);
+    let axial = t.non_negative("axial_friction", "1")?.unwrap_or(0.0);
+    let lateral = t.non_negative("lateral_friction", "1")?.unwrap_or(0.0);
+    let motion =
+        match t.string("motion")? {
+            None => None,
+            Some(name) => Some(MOTIONS.into_iter().find(|m| m.name() == name).ok_or_else(
+                || {
+                    SceneError::new(
+                        t.path("motion"),
+                        format!(
+                            "\"{name}\" is not a motion (expected \"tripping_in\", \
+                             \"tripping_out\" or \"rotating\")"
+                        ),
+                    )
+                },
+            )?),
+        };
+    if motion.is_none() && (axial > 0.0 || lateral > 0.0) {
+        let key = if axial > 0.0 {
+            "axial_friction"
+        } else {
+            "lateral_friction"
+        };
+        let value = if axial > 0.0 { axial } else { lateral };
+        return Err(SceneError::new(
+            t.path(key),
+            format!(
+                "{value} needs motion (\"tripping_in\", \"tripping_out\" or \"rotating\"): \
+                 fully mobilised friction acts against a stated slip"
+            ),
+        ));
+    }
     if scheme != Scheme::Midpoint {
         return Err(SceneError::new(
             "wellbore",
@@ -92,12 +139,21 @@ pub fn read(t: &Table, scheme: Scheme) -> Result<Wellbore, SceneError> {
         SurveyError::TieIn { .. } => SceneError::new(t.path("top"), e.to_string()),
         other => SceneError::new(key.clone(), other.to_string()),
     })?;
-    survey.hole(hole, pipe).map_err(|e| {
+    let hole = survey.hole(hole, pipe).map_err(|e| {
         let field = match e.field {
             "pipe diameter" => "pipe_diameter",
             "hole diameter" => "hole_diameter",
             _ => "stations",
         };
         SceneError::new(t.path(field), format!("{:?} {}", e.value, e.rule))
-    })
+    })?;
+    match motion {
+        None => Ok(hole),
+        Some(m) => hole.with_friction(axial, lateral, m).map_err(|e| {
+            SceneError::new(
+                t.path("axial_friction"),
+                format!("{:?} {}", e.value, e.rule),
+            )
+        }),
+    }
 }

@@ -49,8 +49,10 @@
 
 mod error;
 mod soft_string;
+mod stiff;
 mod survey;
 
 pub use error::{SoftStringError, StationField, SurveyError};
 pub use soft_string::{BitLoads, Operation, SectionForce, SoftString, StationForce, TorqueDrag};
+pub use stiff::StringLoads;
 pub use survey::{Nev, Station, Survey, SurveyPoint, ratio_factor};

@@ -525,8 +525,9 @@ impl Wellbore {
         let axial = sigma * mu_a;
         let lever = axial * 0.5 * self.pipe_diameter;
         let direction = std::array::from_fn(|j| normal[j] - axial * t[j]);
-        let ddirection =
-            std::array::from_fn(|q| std::array::from_fn(|j| dnormal[q][j] - axial * dtangent[q][j]));
+        let ddirection = std::array::from_fn(|q| {
+            std::array::from_fn(|j| dnormal[q][j] - axial * dtangent[q][j])
+        });
         let nt = cross(normal, t);
         let couple = std::array::from_fn(|j| lever * nt[j] - torque * t[j]);
         let dcouple = std::array::from_fn(|q| {
@@ -618,9 +619,18 @@ mod tests {
     fn the_row_derivatives_are_central_differences() {
         for (w, name) in [
             (well(), "frictionless"),
-            (well().with_friction(0.3, 0.2, Motion::TrippingIn).unwrap(), "in"),
-            (well().with_friction(0.3, 0.2, Motion::TrippingOut).unwrap(), "out"),
-            (well().with_friction(0.3, 0.2, Motion::Rotating).unwrap(), "rotating"),
+            (
+                well().with_friction(0.3, 0.2, Motion::TrippingIn).unwrap(),
+                "in",
+            ),
+            (
+                well().with_friction(0.3, 0.2, Motion::TrippingOut).unwrap(),
+                "out",
+            ),
+            (
+                well().with_friction(0.3, 0.2, Motion::Rotating).unwrap(),
+                "rotating",
+            ),
         ] {
             row_derivatives(&w, name);
         }
@@ -655,7 +665,12 @@ mod tests {
                     for (what, fa, fb, exact) in [
                         ("normal", la.normal[j], lb.normal[j], l.dnormal[q][j]),
                         ("tangent", la.tangent[j], lb.tangent[j], l.dtangent[q][j]),
-                        ("direction", la.direction[j], lb.direction[j], l.ddirection[q][j]),
+                        (
+                            "direction",
+                            la.direction[j],
+                            lb.direction[j],
+                            l.ddirection[q][j],
+                        ),
                         ("couple", la.couple[j], lb.couple[j], l.dcouple[q][j]),
                     ] {
                         let fd = (fa - fb) / (2.0 * h);
