@@ -441,3 +441,30 @@ fn the_seabed_studys_bathymetry_cases_meet_the_plane_and_the_valley_cable() {
         assert!(r.relative_error.unwrap() <= 2e-4, "{r:?}");
     }
 }
+
+/// The `wellbore` study (run only when named): on 110 elements at EI = 1e4
+/// and 1.23e6 N m² every solve converges, and the stiff string's hook load
+/// tripping in, tripping out and rotating, and its surface torque rotating,
+/// are within 1 % of the Johancsik soft string's; tripping in weighs less
+/// at the hook than rotating, and rotating less than tripping out.
+#[test]
+fn the_wellbore_study_meets_the_soft_string() {
+    assert!(!Study::ALL.contains(&Study::Wellbore));
+    assert_eq!("wellbore".parse::<Study>(), Ok(Study::Wellbore));
+    let doc = verify(&[Study::Wellbore], Settings { quick: true }, &mut |_, _| {});
+    assert!(doc.runs.is_empty() && doc.seabed.is_empty());
+    eprintln!("{}", spanrod_cli::verify::wellbore::table(&doc.wellbore));
+    assert_eq!(doc.wellbore.len(), 3 * 2 + 2);
+    for r in &doc.wellbore {
+        let e = r.relative_error.unwrap_or_else(|| panic!("{r:?}"));
+        assert!(e < 1e-2, "{r:?}");
+    }
+    let hook = |motion: &str| {
+        doc.wellbore
+            .iter()
+            .find(|r| r.motion == motion && r.quantity == "hook_load")
+            .and_then(|r| r.computed)
+            .unwrap()
+    };
+    assert!(hook("tripping_in") < hook("rotating") && hook("rotating") < hook("tripping_out"));
+}

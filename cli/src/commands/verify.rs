@@ -10,7 +10,7 @@ use std::process::ExitCode;
 #[derive(clap::Args)]
 pub struct Args {
     /// Cases to run: circle, helix, convergence, price, cantilever, catenary, or
-    /// all (the default).
+    /// all (the default); seabed and wellbore run only when named.
     #[arg(value_name = "CASE")]
     cases: Vec<String>,
     /// Write one JSON object with `runs` and `orders` to FILE.
@@ -75,7 +75,7 @@ pub fn run(args: &Args) -> ExitCode {
     );
     outln!();
     let doc = verify::verify(&studies, settings, &mut |study, runs| {
-        if study == verify::Study::Seabed {
+        if study == verify::Study::Seabed || study == verify::Study::Wellbore {
             return;
         }
         outln!("{}", runs_table(study, runs));
@@ -96,6 +96,9 @@ pub fn run(args: &Args) -> ExitCode {
             .cloned()
             .collect();
         outln!("{}", verify::bathymetry::table(&grid));
+    }
+    if !doc.wellbore.is_empty() {
+        outln!("{}", verify::wellbore::table(&doc.wellbore));
     }
     outln!("{}", orders_table(&doc.orders, &doc.runs));
     let failed = doc.runs.iter().filter(|r| !r.converged).count();

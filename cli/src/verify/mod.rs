@@ -14,6 +14,7 @@ pub mod plots;
 pub mod report;
 pub mod seabed;
 pub mod study;
+pub mod wellbore;
 
 use serde::Serialize;
 use std::time::Instant;
@@ -38,6 +39,9 @@ pub struct Verification {
     /// `sloped_seabed` ([`floor`]), then `grid_slope` and `valley_cable`
     /// ([`bathymetry`]).
     pub seabed: Vec<seabed::SeabedRow>,
+    /// The `wellbore` study's rows (empty unless it ran): a drill string in
+    /// a build against the soft string ([`wellbore`]).
+    pub wellbore: Vec<wellbore::WellboreRow>,
 }
 
 /// Runs `studies` in order; `each` sees every study's runs when it is done.
@@ -49,7 +53,11 @@ pub fn verify(
     let t0 = Instant::now();
     let mut runs = Vec::new();
     let mut seabed_rows = Vec::new();
+    let mut wellbore_rows = Vec::new();
     for &study in studies {
+        if study == Study::Wellbore {
+            wellbore_rows = wellbore::run(settings.quick);
+        }
         if study == Study::Seabed {
             seabed_rows = seabed::run(settings.quick);
             seabed_rows.extend(floor::run(settings.quick));
@@ -68,5 +76,6 @@ pub fn verify(
         runs,
         orders,
         seabed: seabed_rows,
+        wellbore: wellbore_rows,
     }
 }

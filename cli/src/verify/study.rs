@@ -25,6 +25,9 @@ pub enum Study {
     /// A line on a rigid seabed against the elastic seabed catenary: its rows
     /// are `Verification::seabed` ([`super::seabed`]), not runs.
     Seabed,
+    /// A drill string in a wellbore against the soft string: its rows are
+    /// `Verification::wellbore` ([`super::wellbore`]), not runs.
+    Wellbore,
 }
 
 impl Study {
@@ -41,7 +44,7 @@ impl Study {
     /// Every study a case name may name: [`Study::ALL`] and `seabed`, which
     /// runs only when named (its rows are forces and laid lengths, not the
     /// position errors of the committed full run, `docs/verification.md`).
-    pub const NAMED: [Study; 7] = [
+    pub const NAMED: [Study; 8] = [
         Study::Circle,
         Study::Helix,
         Study::Convergence,
@@ -49,6 +52,7 @@ impl Study {
         Study::Cantilever,
         Study::Catenary,
         Study::Seabed,
+        Study::Wellbore,
     ];
 
     pub fn name(self) -> &'static str {
@@ -60,6 +64,7 @@ impl Study {
             Study::Cantilever => "cantilever",
             Study::Catenary => "catenary",
             Study::Seabed => "seabed",
+            Study::Wellbore => "wellbore",
         }
     }
 }
@@ -549,7 +554,7 @@ pub fn run_study(study: Study, settings: Settings, progress: &mut dyn FnMut(&Run
             }
         }
         // Its rows are not position errors: `super::seabed::run`.
-        Study::Seabed => {}
+        Study::Seabed | Study::Wellbore => {}
         Study::Catenary => {
             // From the type's own starting strategy, knowing nothing of the
             // answer: the sagged arc between the pins, whose attitude keeps the
