@@ -292,7 +292,7 @@ fn cases() -> Vec<(String, &'static str)> {
         ),
         (
             format!("{BASE}[extras]\n"),
-            "extras: unknown key (expected one of rod, section, segments, ends, effects, fluids, solver, seabed)",
+            "extras: unknown key (expected one of rod, section, segments, ends, effects, fluids, solver, seabed, wellbore)",
         ),
         (
             "[rod\nlength = 1".to_string(),
