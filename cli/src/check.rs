@@ -228,45 +228,22 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
         }
         ElementTerm::PointForce | ElementTerm::PointMoment => rng.vec3(100.0).to_vec(),
         ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro => {
-            let still = special == Special::StillWater;
-            let cdir = {
-                let a = rng.range(0.0, std::f64::consts::TAU);
-                [a.cos(), a.sin(), 0.0]
-            };
-            let beta = rng.range(0.0, std::f64::consts::TAU);
-            let (vm, vd, uw, aw) = if still {
-                (0.0, 0.0, 0.0, 0.0)
-            } else {
-                (
-                    rng.range(0.0, 2.0),
-                    rng.range(0.0, 1.0),
-                    rng.range(0.0, 3.0),
-                    rng.range(0.0, 2.0),
-                )
-            };
-            let mut p = vec![
-                h,
-                rng.range(1000.0, 1050.0),
-                rng.range(0.5, 1.5),
-                rng.range(1.0, 2.5),
-                rng.range(0.1, 1.0),
-                vm,
-                vd,
-                cdir[0],
-                cdir[1],
-                cdir[2],
-                rng.range(50.0, 2000.0),
-                rng.range(-5.0, 5.0),
-                uw,
-                aw,
-                rng.range(0.005, 0.2),
-                beta.cos(),
-                beta.sin(),
-                rng.range(-3.2, 3.2),
-            ];
-            // The two factors that follow from depth and k, as the model
-            // computes them.
-            p.extend(rodcore::effects::hydro_depth_factors(p[10], p[14]));
+            hydro_params(rng, h, special)
+        }
+        ElementTerm::Hermite4Current
+        | ElementTerm::Hermite4Hydro
+        | ElementTerm::Hermite6Current
+        | ElementTerm::Hermite6Hydro => {
+            // The Morison parameters (the first `h`), then the section, the
+            // weight and the intrinsic curvature as for the dry elements.
+            let mut p = hydro_params(rng, h, special);
+            p.extend([
+                rng.range(10.0, 1e3),
+                rng.range(10.0, 1e3),
+                rng.range(10.0, 1e3),
+            ]);
+            p.extend(rng.vec3(100.0));
+            p.extend(rng.vec3(0.5));
             p
         }
         // A declared effect draws each key from its declared range (a unit
@@ -274,6 +251,52 @@ fn element_params(rng: &mut Rng, term: ElementTerm, special: Special) -> Vec<f64
         // declaration fails the kernel check of every term.
         other => declared_params(rng, other, h),
     }
+}
+
+/// Morison parameters `[h, rho, cd, cm, D, vm, vd, cx, cy, cz, depth, zs,
+/// uw, aw, k, bx, by, phi0, wf, idepth]`: a random sea (still water: no
+/// current and no waves).
+fn hydro_params(rng: &mut Rng, h: f64, special: Special) -> Vec<f64> {
+    let still = special == Special::StillWater;
+    let cdir = {
+        let a = rng.range(0.0, std::f64::consts::TAU);
+        [a.cos(), a.sin(), 0.0]
+    };
+    let beta = rng.range(0.0, std::f64::consts::TAU);
+    let (vm, vd, uw, aw) = if still {
+        (0.0, 0.0, 0.0, 0.0)
+    } else {
+        (
+            rng.range(0.0, 2.0),
+            rng.range(0.0, 1.0),
+            rng.range(0.0, 3.0),
+            rng.range(0.0, 2.0),
+        )
+    };
+    let mut p = vec![
+        h,
+        rng.range(1000.0, 1050.0),
+        rng.range(0.5, 1.5),
+        rng.range(1.0, 2.5),
+        rng.range(0.1, 1.0),
+        vm,
+        vd,
+        cdir[0],
+        cdir[1],
+        cdir[2],
+        rng.range(50.0, 2000.0),
+        rng.range(-5.0, 5.0),
+        uw,
+        aw,
+        rng.range(0.005, 0.2),
+        beta.cos(),
+        beta.sin(),
+        rng.range(-3.2, 3.2),
+    ];
+    // The two factors that follow from depth and k, as the model
+    // computes them.
+    p.extend(rodcore::effects::hydro_depth_factors(p[10], p[14]));
+    p
 }
 
 /// A random element state and parameters for `term`.
@@ -295,7 +318,14 @@ pub fn element_state(
     };
     let a = random_node(rng, qa, curv);
     let mut b = random_node(rng, qb, curv);
-    if let ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro = term {
+    if let ElementTerm::HydroCurrent
+    | ElementTerm::HydroWave
+    | ElementTerm::Hydro
+    | ElementTerm::Hermite4Current
+    | ElementTerm::Hermite4Hydro
+    | ElementTerm::Hermite6Current
+    | ElementTerm::Hermite6Hydro = term
+    {
         // Place the element in the water column (a few states above the still
         // water line, where the load vanishes), away from the mudline.
         let (depth, zs) = (p[10], p[11]);

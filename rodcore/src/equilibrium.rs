@@ -10,15 +10,15 @@
 //!
 //! - every end direction with a prescribed load (dead or follower): the force
 //!   or moment the support applies along it equals the prescribed value;
-//! - the sum of forces: both supports' forces, the weight inside the Hermite
+//! - the sum of forces: both supports' forces, the loads inside the Hermite
 //!   kernels, and the force rows of every term declared as an applied load
 //!   ([`ElementTerm::applies_loads`]), evaluated by its kernel at the state;
 //! - the sum of moments about P0's solved position: both supports' moments
 //!   and the moments of their forces, and for each applied-load term
 //!   `rbar × f + m` (its force and moment rows `f`, `m`, the element's
-//!   midpoint `rbar`), and for a Hermite element its weight `h w` at the
-//!   point its own quadrature of `r × w` gives
-//!   (`reference::hermite::load_centre`). Each scheme balances
+//!   midpoint `rbar`), and for a Hermite element the loads per length it
+//!   carries (weight, Morison) as its own quadrature of `f` and `r × f`
+//!   sums them (`reference::hermite::applied_load`). Each scheme balances
 //!   exactly these: the midpoint element by `rb × nb - ra × na = (rb - ra) ×
 //!   nbar + rbar × (nb - na)`, the Hermite element because its moment rows
 //!   are the Hermite formula on `m + r × n` (`docs/discretisation.md`).
@@ -30,7 +30,7 @@
 //! spring law is not checked.
 
 use crate::ends::{Condition, Direction, End, LoadFrame};
-use crate::kernel::{ElementTerm, KernelSet, MAX_ELEMENT_PARAMS};
+use crate::kernel::{KernelSet, MAX_ELEMENT_PARAMS};
 use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 use crate::model::Model;
 use crate::quat;
@@ -178,27 +178,25 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
     for i in 0..layout.nodes() {
         span = span.max(norm(sub(node(i), r0)));
     }
-    let mut p = Vec::new();
     for (b, block) in model.blocks.iter().enumerate() {
         for (i, &e) in block.elements.iter().enumerate() {
-            model.element_params(b, i, 1.0, &mut p);
             let (f, at, m) = match block.term {
-                ElementTerm::Hermite4 | ElementTerm::Hermite6 => {
-                    // The weight the Hermite kernel carries (`[h, A, B, C, w,
-                    // w0]`), acting where the element's own quadrature of
-                    // `r × w` puts it: its moment rows telescope to exactly that.
+                // The distributed loads a Hermite kernel carries (dead load,
+                // Morison), summed by the element's own quadrature of `f` and
+                // of `r × f`: its force and moment rows telescope to exactly
+                // that. The moment is taken about node a.
+                term if term.is_hermite() => {
                     let o = layout.node_offset(e);
                     let Ok(xe) = <&[f64; ELEMENT_INPUTS]>::try_from(&x[o..o + ELEMENT_INPUTS])
                     else {
                         continue;
                     };
-                    let j = if block.term == ElementTerm::Hermite4 {
-                        2
-                    } else {
-                        3
-                    };
-                    let centre = crate::reference::hermite::load_centre(j, xe, &p);
-                    ([p[0] * p[4], p[0] * p[5], p[0] * p[6]], centre, [0.0; 3])
+                    let mut buffer = [0.0; MAX_ELEMENT_PARAMS];
+                    let params = model.element_params_at(b, i, 1.0, xe, &mut buffer);
+                    let (f, about_origin) =
+                        crate::reference::hermite::applied_load(term, xe, params);
+                    let ra = [xe[0], xe[1], xe[2]];
+                    (f, ra, sub(about_origin, cross(ra, f)))
                 }
                 // An applied load (as its declaration says): the kernel's
                 // force rows are the force on the element, its moment rows

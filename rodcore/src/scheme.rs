@@ -75,7 +75,7 @@ impl Scheme {
                 "point_moment",
                 "hydro",
             ],
-            Scheme::Hermite4 | Scheme::Hermite6 => &["weight", "intrinsic_curvature"],
+            Scheme::Hermite4 | Scheme::Hermite6 => &["weight", "intrinsic_curvature", "hydro"],
         };
         let declared = crate::kernel::EffectSpec::all()
             .filter(|(term, _)| term.schemes().contains(&self))

@@ -23,6 +23,15 @@ pub use terms::{ElementTerm, EndRow, MAX_ELEMENT_PARAMS};
 #[allow(unused_imports)] // used by the kernel sets behind the `verification` feature
 pub(crate) use terms::{element_term_indices, end_row_indices};
 
+impl ElementTerm {
+    /// Whether the term is a Hermite element: the whole element with every
+    /// load it carries, the only term of a Hermite scheme's elements (no
+    /// midpoint element runs it).
+    pub fn is_hermite(self) -> bool {
+        !self.schemes().contains(&crate::scheme::Scheme::Midpoint)
+    }
+}
+
 /// One parameter of a kernel: its name and its SI unit (`"1"` where it is
 /// dimensionless; a derived factor has the unit of its value).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

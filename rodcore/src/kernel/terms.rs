@@ -45,6 +45,20 @@ pub enum ElementTerm {
     /// Hermite-Obreschkoff element, 3 derivatives per node (order 6), under a dead load
     /// per length and with intrinsic curvature (each zero where absent).
     Hermite6,
+    /// The hermite4 element with Morison drag on a current at each node (normal
+    /// components), under a dead load per length and with intrinsic curvature.
+    Hermite4Current,
+    /// The hermite4 element with Morison drag on the summed current and wave velocity and
+    /// the wave inertia at each node, under a dead load per length and with intrinsic
+    /// curvature.
+    Hermite4Hydro,
+    /// The hermite6 element with Morison drag on a current at each node (normal
+    /// components), under a dead load per length and with intrinsic curvature.
+    Hermite6Current,
+    /// The hermite6 element with Morison drag on the summed current and wave velocity and
+    /// the wave inertia at each node, under a dead load per length and with intrinsic
+    /// curvature.
+    Hermite6Hydro,
     /// Zero-length joint at a change of section or intrinsic curvature: r, q, n and the
     /// internal moment continuous.
     Joint,
@@ -52,7 +66,7 @@ pub enum ElementTerm {
 
 impl ElementTerm {
     /// Every variant, in the order of the kernel tables (`self as usize` is the index).
-    pub const ALL: [ElementTerm; 15] = [
+    pub const ALL: [ElementTerm; 19] = [
         ElementTerm::Base,
         ElementTerm::Weight,
         ElementTerm::IntrinsicCurvature,
@@ -67,6 +81,10 @@ impl ElementTerm {
         ElementTerm::ElasticFoundation,
         ElementTerm::Hermite4,
         ElementTerm::Hermite6,
+        ElementTerm::Hermite4Current,
+        ElementTerm::Hermite4Hydro,
+        ElementTerm::Hermite6Current,
+        ElementTerm::Hermite6Hydro,
         ElementTerm::Joint,
     ];
 
@@ -87,6 +105,10 @@ impl ElementTerm {
             ElementTerm::ElasticFoundation => "elastic_foundation",
             ElementTerm::Hermite4 => "hermite4",
             ElementTerm::Hermite6 => "hermite6",
+            ElementTerm::Hermite4Current => "hermite4_current",
+            ElementTerm::Hermite4Hydro => "hermite4_hydro",
+            ElementTerm::Hermite6Current => "hermite6_current",
+            ElementTerm::Hermite6Hydro => "hermite6_hydro",
             ElementTerm::Joint => "joint",
         }
     }
@@ -108,6 +130,10 @@ impl ElementTerm {
             ElementTerm::ElasticFoundation => &ELASTIC_FOUNDATION_PARAMS,
             ElementTerm::Hermite4 => &HERMITE4_PARAMS,
             ElementTerm::Hermite6 => &HERMITE4_PARAMS,
+            ElementTerm::Hermite4Current => &HERMITE4_CURRENT_PARAMS,
+            ElementTerm::Hermite4Hydro => &HERMITE4_CURRENT_PARAMS,
+            ElementTerm::Hermite6Current => &HERMITE4_CURRENT_PARAMS,
+            ElementTerm::Hermite6Hydro => &HERMITE4_CURRENT_PARAMS,
             ElementTerm::Joint => &JOINT_PARAMS,
         }
     }
@@ -129,6 +155,10 @@ impl ElementTerm {
             ElementTerm::ElasticFoundation => &ELASTIC_FOUNDATION_NAMES,
             ElementTerm::Hermite4 => &HERMITE4_NAMES,
             ElementTerm::Hermite6 => &HERMITE4_NAMES,
+            ElementTerm::Hermite4Current => &HERMITE4_CURRENT_NAMES,
+            ElementTerm::Hermite4Hydro => &HERMITE4_CURRENT_NAMES,
+            ElementTerm::Hermite6Current => &HERMITE4_CURRENT_NAMES,
+            ElementTerm::Hermite6Hydro => &HERMITE4_CURRENT_NAMES,
             ElementTerm::Joint => &JOINT_NAMES,
         }
     }
@@ -155,6 +185,10 @@ impl ElementTerm {
             ElementTerm::ElasticFoundation => &[Scheme::Midpoint],
             ElementTerm::Hermite4 => &[Scheme::Hermite4],
             ElementTerm::Hermite6 => &[Scheme::Hermite6],
+            ElementTerm::Hermite4Current => &[Scheme::Hermite4],
+            ElementTerm::Hermite4Hydro => &[Scheme::Hermite4],
+            ElementTerm::Hermite6Current => &[Scheme::Hermite6],
+            ElementTerm::Hermite6Hydro => &[Scheme::Hermite6],
             ElementTerm::Joint => &[Scheme::Midpoint, Scheme::Hermite4, Scheme::Hermite6],
         }
     }
@@ -177,6 +211,10 @@ impl ElementTerm {
             ElementTerm::ElasticFoundation => true,
             ElementTerm::Hermite4 => false,
             ElementTerm::Hermite6 => false,
+            ElementTerm::Hermite4Current => false,
+            ElementTerm::Hermite4Hydro => false,
+            ElementTerm::Hermite6Current => false,
+            ElementTerm::Hermite6Hydro => false,
             ElementTerm::Joint => false,
         }
     }
@@ -199,6 +237,10 @@ impl ElementTerm {
             ElementTerm::ElasticFoundation => Some(&ELASTIC_FOUNDATION_EFFECT),
             ElementTerm::Hermite4 => None,
             ElementTerm::Hermite6 => None,
+            ElementTerm::Hermite4Current => None,
+            ElementTerm::Hermite4Hydro => None,
+            ElementTerm::Hermite6Current => None,
+            ElementTerm::Hermite6Hydro => None,
             ElementTerm::Joint => None,
         }
     }
@@ -206,7 +248,7 @@ impl ElementTerm {
 
 /// The most parameters an element term reads ([`ElementTerm::param_count`]): the assembly
 /// fills them into a buffer of this size on its stack.
-pub const MAX_ELEMENT_PARAMS: usize = 20;
+pub const MAX_ELEMENT_PARAMS: usize = 29;
 
 /// End-row kinds of `docs/theory.md` section 5, and the additive contributions to them
 /// (the end-row kernels).
@@ -457,6 +499,41 @@ const HERMITE4_PARAMS: [Param; 10] = [
 ];
 const HERMITE4_NAMES: [&str; 10] = param_names(&HERMITE4_PARAMS);
 
+/// The parameters of `hermite4_current`, `hermite4_hydro`, `hermite6_current` and
+/// `hermite6_hydro`.
+const HERMITE4_CURRENT_PARAMS: [Param; 29] = [
+    Param::new("h", "m"),
+    Param::new("rho", "kg/m^3"),
+    Param::new("cd", "1"),
+    Param::new("cm", "1"),
+    Param::new("D", "m"),
+    Param::new("vm", "m/s"),
+    Param::new("vd", "m/s"),
+    Param::new("cx", "1"),
+    Param::new("cy", "1"),
+    Param::new("cz", "1"),
+    Param::new("depth", "m"),
+    Param::new("zs", "m"),
+    Param::new("uw", "m/s"),
+    Param::new("aw", "m/s^2"),
+    Param::new("k", "1/m"),
+    Param::new("bx", "1"),
+    Param::new("by", "1"),
+    Param::new("phi0", "rad"),
+    Param::new("wf", "1"),
+    Param::new("idepth", "1/m"),
+    Param::new("A", "N m^2"),
+    Param::new("B", "N m^2"),
+    Param::new("C", "N m^2"),
+    Param::new("wx", "N/m"),
+    Param::new("wy", "N/m"),
+    Param::new("wz", "N/m"),
+    Param::new("w01", "1/m"),
+    Param::new("w02", "1/m"),
+    Param::new("w03", "1/m"),
+];
+const HERMITE4_CURRENT_NAMES: [&str; 29] = param_names(&HERMITE4_CURRENT_PARAMS);
+
 /// The parameters of `joint`.
 const JOINT_PARAMS: [Param; 12] = [
     Param::new("A_a", "N m^2"),
@@ -664,7 +741,7 @@ const GAUGE_TORQUE_NAMES: [&str; 3] = param_names(&GAUGE_TORQUE_PARAMS);
 #[allow(unused_macros)]
 macro_rules! element_term_indices {
     ($m:ident) => {
-        $m! { 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 }
+        $m! { 0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 }
     };
 }
 #[allow(unused_imports)]

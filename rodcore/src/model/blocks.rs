@@ -186,18 +186,7 @@ pub(super) fn hydro_blocks(
     };
     let (fixed, load): (SlotParams, SlotParams) = all
         .iter()
-        .map(|&e| {
-            let mut fixed = h.params(rod.element_length(e));
-            if let Some(d) = diameters {
-                // Parameter 4 is the hydrodynamic diameter.
-                fixed[4] = d.get(rod.given_element(e)).copied().unwrap_or(h.diameter);
-            }
-            let mut load = vec![0.0; fixed.len()];
-            // The load factor scales the water density: f = λ f(ρ).
-            load[1] = fixed[1];
-            fixed[1] = 0.0;
-            (fixed, load)
-        })
+        .map(|&e| hydro_params(rod, e, h, diameters))
         .unzip();
     terms
         .into_iter()
@@ -209,6 +198,28 @@ pub(super) fn hydro_blocks(
             current: h.current_table.clone(),
         })
         .collect()
+}
+
+/// The Morison parameters of element slot `e` (`Hydro::params`, with the
+/// slot's diameter where the effect has one per element), as the fixed part
+/// and the rate with the load factor: the load factor scales the water
+/// density, `f = λ f(ρ)`. The midpoint's Morison blocks and the Hermite
+/// kernels with water read the same 20.
+pub(super) fn hydro_params(
+    rod: &Rod,
+    e: usize,
+    h: &Hydro,
+    diameters: Option<&[f64]>,
+) -> (Vec<f64>, Vec<f64>) {
+    let mut fixed = h.params(rod.element_length(e));
+    if let Some(d) = diameters {
+        // Parameter 4 is the hydrodynamic diameter.
+        fixed[4] = d.get(rod.given_element(e)).copied().unwrap_or(h.diameter);
+    }
+    let mut load = vec![0.0; fixed.len()];
+    load[1] = fixed[1];
+    fixed[1] = 0.0;
+    (fixed, load)
 }
 
 /// The largest load per length a hydrodynamic effect can make (N/m, for the

@@ -18,7 +18,7 @@ pub use blocks::{Ramped, SlotParams, TermBlock};
 pub use end_rows::{EndRowInstance, MovingReference, Quantity, Ramp, RowAxis, roll_is_gauge};
 
 use crate::contact::{Bathymetry, Seabed, Surface};
-use crate::effects::Effect;
+use crate::effects::{Effect, Hydro, Superposition};
 use crate::ends::{Condition, End, EndConditions, EndSpec, LoadFrame};
 use crate::error::{ModelError, StructureChange};
 use crate::kernel::{ElementTerm, MAX_ELEMENT_PARAMS};
@@ -26,7 +26,7 @@ use crate::layout::Layout;
 use crate::rod::Rod;
 use crate::scheme::{Scheme, SchemeError};
 use crate::vec3::norm as norm3;
-use blocks::{base_block, joint_block};
+use blocks::{base_block, hydro_params, joint_block};
 use effect::LoadScale;
 use end_rows::end_rows;
 
@@ -145,15 +145,15 @@ impl Model {
         scheme: Scheme,
     ) -> Result<Model, ModelError> {
         check_effects(&rod, &effects)?;
-        let term = match scheme {
-            Scheme::Midpoint => return Ok(Model::build(rod, ends, effects)),
-            Scheme::Hermite4 => ElementTerm::Hermite4,
-            Scheme::Hermite6 => ElementTerm::Hermite6,
-        };
+        if scheme == Scheme::Midpoint {
+            return Ok(Model::build(rod, ends, effects));
+        }
         let mut weight: Option<[f64; 3]> = None;
         // A weight that varies by element (segments of different pipe), per
         // element as given to `Rod::new`; the kernel takes its weight per element.
         let mut profile: Option<Vec<[f64; 3]>> = None;
+        // The Morison effect (at most one), with its diameters per element.
+        let mut water: Option<(Hydro, Option<Vec<f64>>)> = None;
         for effect in &effects {
             match effect {
                 Effect::Weight { per_length } => {
@@ -168,6 +168,22 @@ impl Model {
                 }
                 // Per element slot from the model (`intrinsic_per_slot`).
                 Effect::IntrinsicCurvature { .. } | Effect::IntrinsicCurvatureProfile { .. } => {}
+                // The separately computed current and wave loads would need
+                // kernels of their own; the summed velocity is the load.
+                Effect::Hydro(h) | Effect::HydroProfile { hydro: h, .. }
+                    if h.has_current()
+                        && h.has_waves()
+                        && h.superposition == Superposition::SeparateLoads =>
+                {
+                    return Err(ModelError::Scheme(SchemeError::UnsupportedEffect {
+                        scheme,
+                        effect: "hydro with superposition \"separate\"",
+                    }));
+                }
+                Effect::Hydro(h) => water = Some((h.clone(), None)),
+                Effect::HydroProfile { hydro, diameters } => {
+                    water = Some((hydro.clone(), Some(diameters.clone())))
+                }
                 other => {
                     return Err(ModelError::Scheme(SchemeError::UnsupportedEffect {
                         scheme,
@@ -176,6 +192,18 @@ impl Model {
                 }
             }
         }
+        // The kernel: the scheme's, with the Morison variant of the water
+        // (waves without a current run the summed-velocity kernel with a zero
+        // current, which is the waves' load exactly).
+        let term = match (scheme, water.as_ref().map(|(h, _)| h.has_waves())) {
+            (Scheme::Hermite4, None) => ElementTerm::Hermite4,
+            (Scheme::Hermite6, None) => ElementTerm::Hermite6,
+            (Scheme::Hermite4, Some(false)) => ElementTerm::Hermite4Current,
+            (Scheme::Hermite4, Some(true)) => ElementTerm::Hermite4Hydro,
+            (Scheme::Hermite6, Some(false)) => ElementTerm::Hermite6Current,
+            (Scheme::Hermite6, Some(true)) => ElementTerm::Hermite6Hydro,
+            (Scheme::Midpoint, _) => unreachable!("returned above"),
+        };
         // End rows, layout and load-aware scales are the scheme's too: only the
         // element blocks differ.
         let mut model = Model::build(rod, ends, effects);
@@ -183,15 +211,25 @@ impl Model {
         let slots = rod.element_slots();
         // Parameters `[h, A, B, C]`, `[wx, wy, wz]` (ramped by the load factor),
         // `[w01, w02, w03]` (fixed), in the kernel's order; zero where absent.
+        // With water, the Morison parameters (as the midpoint's, the density
+        // ramped) take the place of `h`.
         let fixed = |e: usize| {
             let s = rod.section(e);
-            let mut p = vec![rod.element_length(e), s.a, s.b, s.c];
+            let mut p = match &water {
+                Some((h, diameters)) => hydro_params(rod, e, h, diameters.as_deref()).0,
+                None => vec![rod.element_length(e)],
+            };
+            p.extend([s.a, s.b, s.c]);
             p.extend([0.0; 3]);
             p.extend(model.intrinsic_curvature(e));
             p
         };
         let load = |e: usize| {
-            let mut p = vec![0.0; 4];
+            let mut p = match &water {
+                Some((h, diameters)) => hydro_params(rod, e, h, diameters.as_deref()).1,
+                None => vec![0.0],
+            };
+            p.extend([0.0; 3]);
             if let Some(mut w) = weight {
                 if let Some(v) = profile.as_ref().and_then(|v| v.get(rod.given_element(e))) {
                     for i in 0..3 {
@@ -210,7 +248,7 @@ impl Model {
             elements: slots.clone(),
             fixed: slots.iter().map(|&e| fixed(e)).collect(),
             load: slots.iter().map(|&e| load(e)).collect(),
-            current: None,
+            current: water.as_ref().and_then(|(h, _)| h.current_table.clone()),
         };
         // Joints take no load, so they are the same kernel in every scheme.
         let joints = joint_block(rod, &|e| model.intrinsic_curvature(e));

@@ -275,9 +275,7 @@ fn every_midpoint_term_comes_from_an_effect_the_scheme_lists() {
             ElementTerm::HydroCurrent => Effect::Hydro(hydro(1.0, 0.0, Superposition::default())),
             ElementTerm::HydroWave => Effect::Hydro(hydro(0.0, 2.0, Superposition::default())),
             ElementTerm::Hydro => Effect::Hydro(hydro(1.0, 2.0, Superposition::SummedVelocity)),
-            ElementTerm::Hermite4 | ElementTerm::Hermite6 => {
-                unreachable!("{term:?} is not a midpoint term")
-            }
+            term if term.is_hermite() => unreachable!("{term:?} is not a midpoint term"),
             // A declared effect, from its declaration; a term that is neither
             // listed here nor declared fails.
             other => {

@@ -72,8 +72,12 @@ pub fn element_residual<D: DualNum<Primitive = f64> + Copy>(
         ElementTerm::HydroCurrent => hydro(x, p, Hydro::Current),
         ElementTerm::HydroWave => hydro(x, p, Hydro::Wave),
         ElementTerm::Hydro => hydro(x, p, Hydro::Both),
-        ElementTerm::Hermite4 => hermite::residual(2, x, p),
-        ElementTerm::Hermite6 => hermite::residual(3, x, p),
+        ElementTerm::Hermite4
+        | ElementTerm::Hermite6
+        | ElementTerm::Hermite4Current
+        | ElementTerm::Hermite4Hydro
+        | ElementTerm::Hermite6Current
+        | ElementTerm::Hermite6Hydro => hermite::residual(term, x, p),
         ElementTerm::Joint => joint(x, p),
         ElementTerm::ElasticFoundation => elastic_foundation(x, p),
     }
@@ -238,8 +242,8 @@ fn point_moment<D: DualNum<Primitive = f64> + Copy>(p: &[f64]) -> [D; NODE_UNKNO
 }
 
 /// Which velocity field the Morison kernel sees.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Hydro {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Hydro {
     /// `u = uc`, no inertia term.
     Current,
     /// `u = uwv`, with inertia.
@@ -268,8 +272,26 @@ fn hydro<D: DualNum<Primitive = f64> + Copy>(
     p: &[f64],
     kind: Hydro,
 ) -> [D; NODE_UNKNOWNS] {
+    let (a, b) = (node(x, false), node(x, true));
+    let rm = scale3f(add3(a.r, b.r), 0.5);
+    let t = dbar3(qbar(&a, &b));
+    let mut res = [zero(); NODE_UNKNOWNS];
+    put3(&mut res, 8, scale3f(morison(p, rm, t, kind), p[0]));
+    res
+}
+
+/// Morison's load per length (N/m) at the point `rm` of a rod with unit
+/// tangent `t`, normal components: zero above the still water line. `p` as
+/// for [`hydro`] (its `h` is not read); the Hermite elements evaluate it at
+/// their nodes.
+pub(super) fn morison<D: DualNum<Primitive = f64> + Copy>(
+    p: &[f64],
+    rm: V3<D>,
+    t: V3<D>,
+    kind: Hydro,
+) -> V3<D> {
     let [
-        h,
+        _h,
         rho,
         cd,
         cm,
@@ -290,15 +312,10 @@ fn hydro<D: DualNum<Primitive = f64> + Copy>(
         wf,
         idepth,
     ] = std::array::from_fn::<f64, 20, _>(|i| p[i]);
-    let (a, b) = (node(x, false), node(x, true));
-    let rm = scale3f(add3(a.r, b.r), 0.5);
-    let t = dbar3(qbar(&a, &b));
-    let mut res = [zero(); NODE_UNKNOWNS];
-
     let d = -rm[2] + zs;
     // `wet` is piecewise constant: decided on the real part, no derivative.
     if d.re() < 0.0 {
-        return res;
+        return zero3();
     }
 
     let mut u = zero3();
@@ -324,6 +341,5 @@ fn hydro<D: DualNum<Primitive = f64> + Copy>(
     let un = sub3(u, scale3(t, dot3(u, t)));
     let drag = scale3f(abs_times(un), 0.5 * rho * cd * dia);
     let inertia = scale3f(an, rho * cm * std::f64::consts::PI * dia * dia / 4.0);
-    put3(&mut res, 8, scale3f(add3(drag, inertia), h));
-    res
+    add3(drag, inertia)
 }

@@ -8,24 +8,61 @@
 //! derivative `k` of `f(y(s))` depends only on `y', ..., y^(k)`, so two passes
 //! give `y''` and `y'''` exactly. The outer number type (`f64`, or
 //! `DualSVec64<28>` for the Jacobian) rides inside the `Dual3`.
+//!
+//! A Morison load per length depends on the node's position and tangent, so
+//! it rides through the same Taylor passes; the moment rows take the
+//! derivatives of `r × f_dist` by Leibniz's rule from those of `r` and of
+//! `f_dist = -n'`.
 
 use num_dual::{Dual3, DualNum};
 
+use super::element::{Hydro, morison};
 use super::math::*;
+use crate::kernel::ElementTerm;
 use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
 
 /// The loads of a Hermite element: dead load per length, intrinsic
-/// curvature (each zero where the scene has none).
+/// curvature (each zero where the scene has none), and the Morison variant
+/// with its 20 parameters where the element carries the water.
 #[derive(Clone, Copy)]
 struct Loads {
     weight: [f64; 3],
     w0: [f64; 3],
+    water: Option<(Hydro, [f64; 20])>,
+}
+
+/// A Hermite element term: its derivatives per node `j` and Morison variant.
+fn kind(term: ElementTerm) -> (usize, Option<Hydro>) {
+    match term {
+        ElementTerm::Hermite4 => (2, None),
+        ElementTerm::Hermite6 => (3, None),
+        ElementTerm::Hermite4Current => (2, Some(Hydro::Current)),
+        ElementTerm::Hermite4Hydro => (2, Some(Hydro::Both)),
+        ElementTerm::Hermite6Current => (3, Some(Hydro::Current)),
+        ElementTerm::Hermite6Hydro => (3, Some(Hydro::Both)),
+        other => panic!("{other:?} is not a Hermite element"),
+    }
+}
+
+/// `(j, h, K, loads)` of a Hermite term's parameters: `[h, A, B, C, wx, wy,
+/// wz, w01, w02, w03]` without water, the 20 Morison parameters (the first
+/// `h`) then `[A, B, C, wx, wy, wz, w01, w02, w03]` with it.
+fn unpack(term: ElementTerm, p: &[f64]) -> (usize, f64, [f64; 3], Loads) {
+    let (j, water) = kind(term);
+    let o = if water.is_some() { 19 } else { 0 };
+    let loads = Loads {
+        weight: [p[o + 4], p[o + 5], p[o + 6]],
+        w0: [p[o + 7], p[o + 8], p[o + 9]],
+        water: water.map(|w| (w, std::array::from_fn(|i| p[i]))),
+    };
+    (j, p[0], [p[o + 1], p[o + 2], p[o + 3]], loads)
 }
 
 /// `y' = f(y)` at one node: `r' = A(q) e3 / |q|²`, `q' = Q`,
-/// `Q' = ½ Q ⊗ (0, w) + ½ q ⊗ (0, w')`, `n' = -w_load`, with
+/// `Q' = ½ Q ⊗ (0, w) + ½ q ⊗ (0, w')`, `n' = -f_dist`, with
 /// `w = 2 vec(conj(q) ⊗ Q) / |q|²` and `w'` from `M' + w × M + e3 × F = 0`,
-/// `M = K (w - w0)`, `F = A(q)ᵀ n / |q|²`.
+/// `M = K (w - w0)`, `F = A(q)ᵀ n / |q|²`; `f_dist` the dead load plus the
+/// Morison load at `r` with the tangent `r'`.
 fn flow<D: DualNum<Primitive = f64> + Copy>(
     y: &[D; NODE_UNKNOWNS],
     k: [f64; 3],
@@ -57,7 +94,11 @@ fn flow<D: DualNum<Primitive = f64> + Copy>(
     out[3..7].copy_from_slice(&dq);
     out[7..11].copy_from_slice(&ddq);
     let l = loads.weight;
-    out[11..14].copy_from_slice(&[c(-l[0]), c(-l[1]), c(-l[2])]);
+    let mut dist = [c(l[0]), c(l[1]), c(l[2])];
+    if let Some((kind, p)) = loads.water {
+        dist = add3(dist, morison(&p, v3(y, 0), tangent, kind));
+    }
+    out[11..14].copy_from_slice(&scale3f(dist, -1.0));
     out
 }
 
@@ -84,6 +125,25 @@ fn node_derivatives<D: DualNum<Primitive = f64> + Copy>(
     [y1, y2, y3]
 }
 
+/// `f_dist^(i)` and `(r × f_dist)^(i)`, `i = 0..j`, at a node with unknowns
+/// `y` and derivatives `d` (`f_dist = -n'`; Leibniz's rule on `r × f_dist`).
+fn load_rates<D: DualNum<Primitive = f64> + Copy>(
+    y: &[D; NODE_UNKNOWNS],
+    d: &[[D; NODE_UNKNOWNS]; 3],
+) -> ([V3<D>; 3], [V3<D>; 3]) {
+    let f: [V3<D>; 3] = std::array::from_fn(|i| scale3f(v3(&d[i], 11), -1.0));
+    let r = [v3(y, 0), v3(&d[0], 0), v3(&d[1], 0)];
+    let moment = [
+        cross3(r[0], f[0]),
+        add3(cross3(r[1], f[0]), cross3(r[0], f[1])),
+        add3(
+            add3(cross3(r[2], f[0]), scale3f(cross3(r[1], f[1]), 2.0)),
+            cross3(r[0], f[2]),
+        ),
+    ];
+    (f, moment)
+}
+
 /// `c_i = j! (2j-i)! / ((2j)! i! (j-i)!)` for `j = 2, 3`, written out.
 fn coefficients(j: usize) -> [f64; 3] {
     match j {
@@ -92,19 +152,35 @@ fn coefficients(j: usize) -> [f64; 3] {
     }
 }
 
-/// The element residual with `j` derivatives per node (2: `hermite4`, 3:
-/// `hermite6`), parameters `[h, A, B, C, wx, wy, wz, w01, w02, w03]`.
-pub fn residual<D: DualNum<Primitive = f64> + Copy>(
+/// `Σ_{i=1..j} c_i h^i (a_(i-1) + (-1)^(i+1) b_(i-1))`, the formula's
+/// quadrature of a quantity whose derivatives at the nodes are `a`, `b`.
+fn quadrature<D: DualNum<Primitive = f64> + Copy>(
     j: usize,
+    h: f64,
+    a: &[V3<D>; 3],
+    b: &[V3<D>; 3],
+) -> V3<D> {
+    let cs = coefficients(j);
+    let mut out = zero3();
+    for i in 0..j {
+        let sum = if i % 2 == 0 {
+            add3(a[i], b[i])
+        } else {
+            sub3(a[i], b[i])
+        };
+        out = add3(out, scale3f(sum, cs[i] * h.powi(i as i32 + 1)));
+    }
+    out
+}
+
+/// The element residual of Hermite term `term` (`j = 2`: `hermite4`, 3:
+/// `hermite6`, with or without water), parameters as [`unpack`] reads them.
+pub fn residual<D: DualNum<Primitive = f64> + Copy>(
+    term: ElementTerm,
     x: &[D; ELEMENT_INPUTS],
     p: &[f64],
 ) -> [D; NODE_UNKNOWNS] {
-    let h = p[0];
-    let k = [p[1], p[2], p[3]];
-    let loads = Loads {
-        weight: [p[4], p[5], p[6]],
-        w0: [p[7], p[8], p[9]],
-    };
+    let (j, h, k, loads) = unpack(term, p);
     let ya: [D; NODE_UNKNOWNS] = std::array::from_fn(|i| x[i]);
     let yb: [D; NODE_UNKNOWNS] = std::array::from_fn(|i| x[NODE_UNKNOWNS + i]);
     let da = node_derivatives(&ya, k, loads, j);
@@ -120,7 +196,7 @@ pub fn residual<D: DualNum<Primitive = f64> + Copy>(
     });
     // Rows: Δr; Δq with its q_a component replaced by (|q_b|² - |q_a|²)/2;
     // q_b·Q_b (normalisation slot); Δn; the formula on μ = m + r × n, whose
-    // derivatives along the flow are μ^(i) = -r^(i-1) × w (moment slots).
+    // derivatives along the flow are μ^(i) = -(r × f_dist)^(i-1) (moment slots).
     let qa = q4(&ya, 3);
     let qb = q4(&yb, 3);
     let dqa = q4(&delta, 3);
@@ -135,22 +211,9 @@ pub fn residual<D: DualNum<Primitive = f64> + Copy>(
         );
         add3(sub3(m, m0), cross3(v3(y, 0), v3(y, 11)))
     };
-    let w = [c(loads.weight[0]), c(loads.weight[1]), c(loads.weight[2])];
-    let load = |r: [D; 3]| scale3f(cross3(r, w), -1.0);
-    let mut dmu = sub3(mu(&yb), mu(&ya));
-    for i in 0..j {
-        let (la, lb) = if i == 0 {
-            (load(v3(&ya, 0)), load(v3(&yb, 0)))
-        } else {
-            (load(v3(&da[i - 1], 0)), load(v3(&db[i - 1], 0)))
-        };
-        let sum = if i % 2 == 0 {
-            add3(la, lb)
-        } else {
-            sub3(la, lb)
-        };
-        dmu = sub3(dmu, scale3f(sum, cs[i] * h.powi(i as i32 + 1)));
-    }
+    let (_, ma) = load_rates(&ya, &da);
+    let (_, mb) = load_rates(&yb, &db);
+    let dmu = add3(sub3(mu(&yb), mu(&ya)), quadrature(j, h, &ma, &mb));
     let mut res = [zero(); NODE_UNKNOWNS];
     res[0..3].copy_from_slice(&delta[0..3]);
     for i in 0..4 {
@@ -162,30 +225,21 @@ pub fn residual<D: DualNum<Primitive = f64> + Copy>(
     res
 }
 
-/// Where the weight of a Hermite element acts, by the element's own
-/// quadrature of `r × w` (the sum its moment rows telescope to): with `j`
-/// derivatives per node and parameters as [`residual`]'s,
-/// `h r̄ = Σ_i c_i h^i (r_a^(i-1) + (-1)^(i+1) r_b^(i-1))`, so that the
-/// weight's moment about the origin is `r̄ × (h w)` exactly as the elements
-/// balance it (`docs/discretisation.md`, "Element residual").
-pub fn load_centre(j: usize, x: &[f64; ELEMENT_INPUTS], p: &[f64]) -> [f64; 3] {
-    let h = p[0];
-    let k = [p[1], p[2], p[3]];
-    let loads = Loads {
-        weight: [p[4], p[5], p[6]],
-        w0: [p[7], p[8], p[9]],
-    };
+/// The distributed loads a Hermite element applies, as its own quadrature
+/// sums them (the sums its force and moment rows telescope to): the force
+/// `Σ_i c_i h^i (f_a^(i-1) + (-1)^(i+1) f_b^(i-1))` (N) and its moment about
+/// the origin, the same formula on `r × f_dist` (N m), with `f_dist` the
+/// dead load and the Morison load the element carries
+/// (`docs/discretisation.md`, "Element residual").
+pub fn applied_load(
+    term: ElementTerm,
+    x: &[f64; ELEMENT_INPUTS],
+    p: &[f64],
+) -> ([f64; 3], [f64; 3]) {
+    let (j, h, k, loads) = unpack(term, p);
     let ya: [f64; NODE_UNKNOWNS] = std::array::from_fn(|i| x[i]);
     let yb: [f64; NODE_UNKNOWNS] = std::array::from_fn(|i| x[NODE_UNKNOWNS + i]);
-    let da = node_derivatives(&ya, k, loads, j);
-    let db = node_derivatives(&yb, k, loads, j);
-    let cs = coefficients(j);
-    std::array::from_fn(|comp| {
-        let mut r = cs[0] * (ya[comp] + yb[comp]);
-        for i in 1..j {
-            let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
-            r += cs[i] * h.powi(i as i32) * (da[i - 1][comp] + sign * db[i - 1][comp]);
-        }
-        r
-    })
+    let (fa, ma) = load_rates(&ya, &node_derivatives(&ya, k, loads, j));
+    let (fb, mb) = load_rates(&yb, &node_derivatives(&yb, k, loads, j));
+    (quadrature(j, h, &fa, &fb), quadrature(j, h, &ma, &mb))
 }

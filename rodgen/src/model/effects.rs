@@ -88,9 +88,12 @@ fn elastic_foundation(x: &[Ex], p: &[Ex]) -> Vec<Ex> {
 
 /// Which parts of the water velocity field a hydrodynamic kernel carries.
 #[derive(Clone, Copy, PartialEq, Eq)]
-enum Water {
+pub enum Water {
+    /// The current alone: drag, no inertia.
     Current,
+    /// The waves alone: drag and inertia.
     Wave,
+    /// One drag term on the summed current and wave velocity, and the wave inertia.
     Both,
 }
 
@@ -98,7 +101,7 @@ enum Water {
 /// factors that follow from `depth` and `k` and are computed once per element
 /// by `rodcore` (`hydro_depth_factors`), not at every evaluation: the wave's
 /// depth factor `wf = 1 / (1 - exp(-2 k depth))` and `idepth = 1 / depth`.
-const HYDRO_PARAMS: [(&str, &str); 20] = [
+pub const HYDRO_PARAMS: [(&str, &str); 20] = [
     ("h", "m"),
     ("rho", "kg/m^3"),
     ("cd", "1"),
@@ -121,12 +124,14 @@ const HYDRO_PARAMS: [(&str, &str); 20] = [
     ("idepth", "1/m"),
 ];
 
-/// Morison's equation on the element midpoint, normal components, with one drag
-/// term on the summed (current + wave) velocity.
-fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
-    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+/// Morison's equation per length at the point `r` of a rod with unit
+/// tangent `t`, normal components, with one drag term on the summed
+/// (current + wave) velocity: `(wet, f)`, the load per length being
+/// `wet f` (`wet` is 1 at or below the still water line, else 0). `p`
+/// holds [`HYDRO_PARAMS`] (its `h` is not read).
+pub fn morison(p: &[Ex], r: V3, t: V3, water: Water) -> (Ex, V3) {
     let [
-        h,
+        _h,
         rho,
         cd,
         cm,
@@ -147,16 +152,14 @@ fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
         wf,
         idepth,
     ] = std::array::from_fn(|i| p[i]);
-    let t = mean_tangent(&a, &b);
-    let rbar = mean(a.r, b.r);
-    let d = zs - rbar[2];
+    let d = zs - r[2];
     let wet = d.step();
     let current = || {
         let speed = vd + (vm - vd) * ((depth - d) * idepth);
         scale(speed, [cx, cy, cz])
     };
     let wave = || {
-        let chi = k * (bx * rbar[0] + by * rbar[1]) + phi0;
+        let chi = k * (bx * r[0] + by * r[1]) + phi0;
         let e1 = (-(k * d)).exp();
         let e2 = (-(k * (2.0 * depth - d))).exp();
         // `wf` is `1 / (1 - exp(-2 k depth))`.
@@ -185,7 +188,17 @@ fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
         let inertia_coef = rho * cm * (PI / 4.0 * (dia * dia));
         f = add(f, scale(inertia_coef, normal(acc)));
     }
-    let hw = h * wet;
+    (wet, f)
+}
+
+/// Morison's equation on the element midpoint, normal components, with one drag
+/// term on the summed (current + wave) velocity.
+fn hydro(x: &[Ex], p: &[Ex], water: Water) -> Vec<Ex> {
+    let (a, b) = (NodeVars::at(x, 0), NodeVars::at(x, 14));
+    let t = mean_tangent(&a, &b);
+    let rbar = mean(a.r, b.r);
+    let (wet, f) = morison(p, rbar, t, water);
+    let hw = p[0] * wet;
     Rows::new().set(FORCE, &scale(hw, f)).done()
 }
 

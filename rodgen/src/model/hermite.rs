@@ -17,9 +17,13 @@
 //! Loads enter `y''` and `y'''` through derivatives of `f`, so the residual is not
 //! additive over effects: each scheme is one kernel that carries every load
 //! it supports (weight, intrinsic curvature) as parameters, zero where absent
-//! (the formula with a zero load is the formula without it).
+//! (the formula with a zero load is the formula without it), and one kernel
+//! per Morison variant that carries the water as well: a load per length
+//! that depends on the node's position and tangent, differentiated along the
+//! flow like every other part of `f`.
 
 use super::algebra::*;
+use super::effects::{HYDRO_PARAMS, Water, morison};
 use super::element::moment;
 use super::{NodeVars, stiff};
 use crate::diff::Tangent;
@@ -33,6 +37,19 @@ struct Loads {
     weight: V3,
     /// Intrinsic curvature (1/m, body, constant): `M = K (w - w0)`.
     curvature: V3,
+    /// The Morison parameters (`HYDRO_PARAMS`) and the Morison variant,
+    /// where the kernel carries the water.
+    water: Option<([Ex; 20], Water)>,
+}
+
+/// The distributed load per length at a node (N/m, inertial): the dead load
+/// and the Morison loads at the node's position `r` and unit tangent.
+fn distributed(r: V3, tangent: V3, loads: Loads) -> V3 {
+    let Some((p, water)) = loads.water else {
+        return loads.weight;
+    };
+    let (wet, f) = morison(&p, r, tangent, water);
+    add(loads.weight, scale(wet, f))
 }
 
 /// The rod's ODE at one node: `(r', q', Q', n')` as 14 expressions.
@@ -58,7 +75,7 @@ fn flow(y: &NodeVars, k: V3, loads: Loads) -> [Ex; 14] {
         scale(c(0.5), qmul(dq, pure(w))),
         scale(c(0.5), qmul(q, pure(dw))),
     );
-    let dn = loads.weight.map(|x| -x);
+    let dn = distributed(y.r, tangent, loads).map(|x| -x);
     let mut out = [c(0.0); 14];
     out[0..3].copy_from_slice(&tangent);
     out[3..7].copy_from_slice(&dq);
@@ -67,8 +84,15 @@ fn flow(y: &NodeVars, k: V3, loads: Loads) -> [Ex; 14] {
     out
 }
 
-/// `y', y'', ..., y^(j)` at the node whose unknowns start at `x[offset]`.
-fn derivatives(x: &[Ex], offset: usize, k: V3, loads: Loads, j: usize) -> Vec<[Ex; 14]> {
+/// `y', y'', ..., y^(j)` at the node whose unknowns start at `x[offset]`, and
+/// the derivative along the flow there (for the moment rows' `μ`).
+fn derivatives(
+    x: &[Ex],
+    offset: usize,
+    k: V3,
+    loads: Loads,
+    j: usize,
+) -> (Vec<[Ex; 14]>, Tangent) {
     let node = NodeVars::at(x, offset);
     let first = flow(&node, k, loads);
     let seeds: Vec<(u16, crate::expr::Id)> = (0..14)
@@ -81,7 +105,7 @@ fn derivatives(x: &[Ex], offset: usize, k: V3, loads: Loads, j: usize) -> Vec<[E
         let next = last.map(|e| Ex(with_graph(|g| along.d(g, e.id()))));
         out.push(next);
     }
-    out
+    (out, along)
 }
 
 /// `c_i = j! (2j-i)! / ((2j)! i! (j-i)!)`, `i = 1..=j`.
@@ -100,11 +124,9 @@ pub fn coefficients(j: usize) -> Vec<f64> {
 /// (the flow's invariants, so every node keeps `|q| = 1`, `q · Q = 0`); the
 /// moment rows the formula on `μ = m + r × n` (N m), whose sum over the
 /// elements telescopes to the global moment balance.
-fn residual(x: &[Ex], p: &[Ex], j: usize, loads: Loads) -> Vec<Ex> {
-    let h = p[0];
-    let k = [p[1], p[2], p[3]];
-    let ya = derivatives(x, 0, k, loads, j);
-    let yb = derivatives(x, 14, k, loads, j);
+fn residual(x: &[Ex], h: Ex, k: V3, j: usize, loads: Loads) -> Vec<Ex> {
+    let (ya, mut along_a) = derivatives(x, 0, k, loads, j);
+    let (yb, mut along_b) = derivatives(x, 14, k, loads, j);
     let coef = coefficients(j);
     let delta: [Ex; 14] = std::array::from_fn(|comp| {
         let mut r = x[14 + comp] - x[comp];
@@ -129,24 +151,25 @@ fn residual(x: &[Ex], p: &[Ex], j: usize, loads: Loads) -> Vec<Ex> {
     let along = (c(0.5) * (dot(b.q, b.q) - qa2) - dot(a.q, dqa)) / qa2;
     let attitude = add(dqa, scale(along, a.q));
     // The moment rows: the formula on `μ = m + r × n` (`m = A(q) K (2 G(q) Q
-    // - w0)`), whose derivatives along the flow are `μ^(i) = -r^(i-1) × w`,
-    // so that the elements' moment balances telescope: the supports' moments
-    // balance the weight's moment by this quadrature exactly.
+    // - w0)`), whose first derivative along the flow is `μ' = -r × f_dist`
+    // (`f_dist = -n'`, the node's load per length) and whose higher ones are
+    // its derivatives along the flow (`-r^(i-1) × w` for a dead load), so
+    // that the elements' moment balances telescope: the supports' moments
+    // balance the loads' moments by this quadrature exactly.
     let mu = |v: &NodeVars| {
         let m = sub(moment(v, k), mat_vec(rot(v.q), stiff(k, loads.curvature)));
         add(m, cross(v.r, v.n))
     };
-    let load = |r: V3| cross(r, loads.weight).map(|e| -e);
-    let (ra, rb) = (a.r, b.r);
+    let load = |r: V3, y1: &[Ex; 14]| cross(r, v3(&y1[11..14]));
+    let (mut la, mut lb) = (load(a.r, &ya[0]), load(b.r, &yb[0]));
     let dmu: V3 = {
         let mut r = sub(mu(&b), mu(&a));
         let mut hi = h;
         for i in 1..=j {
-            let (la, lb) = if i == 1 {
-                (load(ra), load(rb))
-            } else {
-                (load(v3(&ya[i - 2][0..3])), load(v3(&yb[i - 2][0..3])))
-            };
+            if i > 1 {
+                la = la.map(|e| Ex(with_graph(|g| along_a.d(g, e.id()))));
+                lb = lb.map(|e| Ex(with_graph(|g| along_b.d(g, e.id()))));
+            }
             let sum = if i % 2 == 1 { add(la, lb) } else { sub(la, lb) };
             r = sub(r, scale(coef[i - 1] * hi, sum));
             hi = hi * h;
@@ -164,16 +187,9 @@ fn residual(x: &[Ex], p: &[Ex], j: usize, loads: Loads) -> Vec<Ex> {
     rows
 }
 
-/// Parameters `[h, A, B, C, wx, wy, wz, w01, w02, w03]`: the weight and the
-/// intrinsic curvature are always read, zero where the scene has none.
-fn loads(p: &[Ex]) -> Loads {
-    Loads {
-        weight: v3(&p[4..7]),
-        curvature: v3(&p[7..10]),
-    }
-}
-
-/// The parameters of both Hermite kernels.
+/// The parameters of both Hermite kernels without water: `[h, A, B, C, wx,
+/// wy, wz, w01, w02, w03]`, the weight and the intrinsic curvature always
+/// read, zero where the scene has none.
 const PARAMS: [(&str, &str); 10] = [
     ("h", "m"),
     ("A", "N m^2"),
@@ -202,16 +218,72 @@ const SCHEMES: [(&str, usize, &str); 2] = [
     ),
 ];
 
+/// The Hermite kernels that carry the water, in the order of `rodcore`'s
+/// `ElementTerm`: name, its scheme, derivatives per node, the Morison
+/// variant (that of the midpoint kernel `hydro_current` or `hydro`; waves
+/// without a current run `hydro` with a zero current), doc.
+const SEAS: [(&str, &str, usize, Water, &str); 4] = [
+    (
+        "hermite4_current",
+        "hermite4",
+        2,
+        Water::Current,
+        "The hermite4 element with Morison drag on a current at each node (normal components), under a dead load per length and with intrinsic curvature.",
+    ),
+    (
+        "hermite4_hydro",
+        "hermite4",
+        2,
+        Water::Both,
+        "The hermite4 element with Morison drag on the summed current and wave velocity and the wave inertia at each node, under a dead load per length and with intrinsic curvature.",
+    ),
+    (
+        "hermite6_current",
+        "hermite6",
+        3,
+        Water::Current,
+        "The hermite6 element with Morison drag on a current at each node (normal components), under a dead load per length and with intrinsic curvature.",
+    ),
+    (
+        "hermite6_hydro",
+        "hermite6",
+        3,
+        Water::Both,
+        "The hermite6 element with Morison drag on the summed current and wave velocity and the wave inertia at each node, under a dead load per length and with intrinsic curvature.",
+    ),
+];
+
+/// The parameters of the Hermite kernels with water: the Morison parameters
+/// (`HYDRO_PARAMS`, whose first is `h`), then `[A, B, C, wx, wy, wz, w01,
+/// w02, w03]`.
+fn wet_params() -> Vec<(&'static str, &'static str)> {
+    HYDRO_PARAMS.iter().chain(&PARAMS[1..]).copied().collect()
+}
+
 pub fn kernels() -> Vec<Kernel> {
-    SCHEMES
-        .iter()
-        .map(|&(name, j, doc)| {
-            Kernel::new(name, Family::Element, doc, &PARAMS, move |x, p| {
-                residual(x, p, j, loads(p))
-            })
-            .in_schemes(&[name])
+    let dry = SCHEMES.iter().map(|&(name, j, doc)| {
+        Kernel::new(name, Family::Element, doc, &PARAMS, move |x, p| {
+            let loads = Loads {
+                weight: v3(&p[4..7]),
+                curvature: v3(&p[7..10]),
+                water: None,
+            };
+            residual(x, p[0], [p[1], p[2], p[3]], j, loads)
         })
-        .collect()
+        .in_schemes(&[name])
+    });
+    let wet = SEAS.iter().map(|&(name, scheme, j, water, doc)| {
+        Kernel::new(name, Family::Element, doc, &wet_params(), move |x, p| {
+            let loads = Loads {
+                weight: v3(&p[23..26]),
+                curvature: v3(&p[26..29]),
+                water: Some((std::array::from_fn(|i| p[i]), water)),
+            };
+            residual(x, p[0], [p[20], p[21], p[22]], j, loads)
+        })
+        .in_schemes(&[scheme])
+    });
+    dry.chain(wet).collect()
 }
 
 #[cfg(test)]
