@@ -317,3 +317,85 @@ fn every_midpoint_term_comes_from_an_effect_the_scheme_lists() {
         );
     }
 }
+
+/// A Hermite scheme runs a Morison effect inside its one element kernel: the
+/// current-only variant without waves, the summed-velocity one with waves
+/// (with or without a current), the Morison parameters first (as the
+/// midpoint's, the density ramped), then the section, the weight (ramped)
+/// and the intrinsic curvature. The paper's separate superposition of
+/// current and waves has no Hermite kernel and is refused, naming it.
+#[test]
+fn a_hermite_scheme_carries_the_water_in_its_element_kernel() {
+    use crate::effects::Superposition;
+    let hydro = |current: f64, wave: f64, superposition| Hydro {
+        rho: 1025.0,
+        drag_coefficient: 1.2,
+        inertia_coefficient: 2.0,
+        diameter: 0.2,
+        current_surface: current,
+        current_mudline: current,
+        current_table: None,
+        superposition,
+        current_direction: [0.0, 1.0, 0.0],
+        depth: 100.0,
+        still_water_z: 0.0,
+        wave_height: wave,
+        wave_period: 8.0,
+        wavenumber: 0.06,
+        wave_direction: [1.0, 0.0],
+        phase: 0.0,
+    };
+    let rod = Rod::uniform(10.0, 4, Section::isotropic(100.0, 80.0)).unwrap();
+    let q = [1.0, 0.0, 0.0, 0.0];
+    let p0 = EndInput::new([0.0, 0.0, -50.0], q, Some(Preset::Clamped));
+    let pl = EndInput::new([0.0; 3], q, Some(Preset::Free));
+    let ends = resolve(&p0, &pl, true, 10.0).unwrap();
+    let weight = Effect::Weight {
+        per_length: [0.0, 0.0, -3.0],
+    };
+    let summed = Superposition::SummedVelocity;
+    for (scheme, current, waves) in [
+        (
+            Scheme::Hermite4,
+            ElementTerm::Hermite4Current,
+            ElementTerm::Hermite4Hydro,
+        ),
+        (
+            Scheme::Hermite6,
+            ElementTerm::Hermite6Current,
+            ElementTerm::Hermite6Hydro,
+        ),
+    ] {
+        assert!(scheme.effects().contains(&"hydro"));
+        for (sea, term) in [
+            (hydro(1.0, 0.0, summed), current),
+            (hydro(1.0, 2.0, summed), waves),
+            (hydro(0.0, 2.0, summed), waves),
+            (hydro(1.0, 0.0, Superposition::SeparateLoads), current),
+        ] {
+            let effects = vec![weight.clone(), Effect::Hydro(sea.clone())];
+            let m = Model::with_scheme(rod.clone(), ends.clone(), effects, scheme)
+                .unwrap_or_else(|e| panic!("{scheme}: {e}"));
+            let terms: Vec<ElementTerm> = m.blocks().iter().map(|b| b.term()).collect();
+            assert_eq!(terms, vec![term]);
+            let (fixed, load) = (&m.blocks()[0].fixed()[1], &m.blocks()[0].load()[1]);
+            let morison = sea.params(2.5);
+            assert_eq!(fixed[0], 2.5);
+            assert_eq!((fixed[1], load[1]), (0.0, 1025.0));
+            assert_eq!(fixed[2..20], morison[2..20]);
+            assert_eq!(fixed[20..23], [100.0, 100.0, 80.0]);
+            assert_eq!(fixed[23..26], [0.0; 3]);
+            assert_eq!(load[23..26], [0.0, 0.0, -3.0]);
+            assert_eq!(fixed[26..29], [0.0; 3]);
+        }
+        let separate = vec![Effect::Hydro(hydro(1.0, 2.0, Superposition::SeparateLoads))];
+        let e = Model::with_scheme(rod.clone(), ends.clone(), separate, scheme).unwrap_err();
+        assert_eq!(
+            e,
+            ModelError::Scheme(SchemeError::UnsupportedEffect {
+                scheme,
+                effect: "hydro with superposition \"separate\"",
+            })
+        );
+    }
+}
