@@ -121,7 +121,10 @@ fn the_riser_in_a_current_converges_at_the_schemes_orders() {
 #[test]
 fn the_riser_in_waves_converges_at_the_schemes_orders() {
     for (name, edit) in [
-        ("waves and current", &waves_and_current as &dyn Fn(&str) -> String),
+        (
+            "waves and current",
+            &waves_and_current as &dyn Fn(&str) -> String,
+        ),
         ("waves", &waves),
     ] {
         let reference = reference(edit);
@@ -129,7 +132,48 @@ fn the_riser_in_waves_converges_at_the_schemes_orders() {
         let (e6, o6) = orders(edit, reference, "hermite6", &[48, 64, 96]);
         println!("{name}: hermite4 errors {} orders {o4:.2?}", sci(&e4));
         println!("{name}: hermite6 errors {} orders {o6:.2?}", sci(&e6));
-        assert!(o4.iter().all(|&o| o > 3.7), "{name}: hermite4 orders {o4:?}");
-        assert!(o6.iter().all(|&o| o > 5.0), "{name}: hermite6 orders {o6:?}");
+        assert!(
+            o4.iter().all(|&o| o > 3.7),
+            "{name}: hermite4 orders {o4:?}"
+        );
+        assert!(
+            o6.iter().all(|&o| o > 5.0),
+            "{name}: hermite6 orders {o6:?}"
+        );
+    }
+}
+
+/// A tabulated current enters the Hermite kernels as its linear piece at
+/// each element's midpoint depth: a two-point table of the riser's own
+/// linear profile gives the linear profile's answer (to rounding), and a
+/// table that differs from it (a uniform 1 m/s down to half depth) a
+/// different one.
+#[test]
+fn a_current_table_of_the_linear_profile_gives_its_answer() {
+    let tabulated = |text: &str| {
+        let out = text.replace(
+            "current_surface = 1.0\ncurrent_mudline = 0.2\n",
+            "current_table = { depth = [0.0, 110.0], speed = [1.0, 0.2] }\n",
+        );
+        assert_ne!(out, text);
+        out
+    };
+    for scheme in ["hermite4", "hermite6"] {
+        let linear = quarters(&meshed(&current, scheme, 64));
+        let table = quarters(&meshed(&tabulated, scheme, 64));
+        let d = distance(linear, table);
+        println!("{scheme}: table against linear profile {d:.3e} m");
+        assert!(d < 1e-9, "{scheme}: {d:e} m");
+        let kinked = |text: &str| {
+            tabulated(text).replace(
+                "[0.0, 110.0], speed = [1.0, 0.2]",
+                "[0.0, 55.0, 110.0], speed = [1.0, 1.0, 0.2]",
+            )
+        };
+        let other = distance(linear, quarters(&meshed(&kinked, scheme, 64)));
+        assert!(
+            other > 1e-2,
+            "{scheme}: the kinked table moves the riser {other:e} m"
+        );
     }
 }

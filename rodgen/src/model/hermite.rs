@@ -86,13 +86,7 @@ fn flow(y: &NodeVars, k: V3, loads: Loads) -> [Ex; 14] {
 
 /// `y', y'', ..., y^(j)` at the node whose unknowns start at `x[offset]`, and
 /// the derivative along the flow there (for the moment rows' `μ`).
-fn derivatives(
-    x: &[Ex],
-    offset: usize,
-    k: V3,
-    loads: Loads,
-    j: usize,
-) -> (Vec<[Ex; 14]>, Tangent) {
+fn derivatives(x: &[Ex], offset: usize, k: V3, loads: Loads, j: usize) -> (Vec<[Ex; 14]>, Tangent) {
     let node = NodeVars::at(x, offset);
     let first = flow(&node, k, loads);
     let seeds: Vec<(u16, crate::expr::Id)> = (0..14)
