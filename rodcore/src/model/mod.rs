@@ -134,7 +134,9 @@ impl Model {
     /// The Hermite schemes are not additive over effects (loads enter the node
     /// derivatives `y''`, `y'''`), so each element is the scheme's one kernel,
     /// which carries the weight and the intrinsic curvature as parameters,
-    /// zero where the scene has none.
+    /// zero where the scene has none, and with a Morison effect the water too
+    /// (the scheme's kernel for a current alone, or for the summed current
+    /// and wave velocity; the separate superposition of both is refused).
     ///
     /// The effects are checked first ([`check_effects`]), so a bad effect is an
     /// error, never a panic.

@@ -185,18 +185,20 @@ fn params_by_name(rng: &mut Rng, names: &[&str], h: f64) -> Vec<f64> {
     p
 }
 
+/// Whether the term reads the 20 Morison parameters first (the midpoint
+/// Morison kernels and the Hermite elements with water).
 fn is_hydro(term: ElementTerm) -> bool {
-    matches!(
-        term,
-        ElementTerm::HydroCurrent | ElementTerm::HydroWave | ElementTerm::Hydro
-    )
+    Reference::element_kernel(term).params.get(1) == Some(&"rho")
 }
 
 fn element_params(rng: &mut Rng, term: ElementTerm, h: f64) -> Vec<f64> {
+    let names = Reference::element_kernel(term).params;
     if is_hydro(term) {
-        hydro_params(rng, h)
+        let mut p = hydro_params(rng, h);
+        p.extend(params_by_name(rng, &names[p.len()..], h));
+        p
     } else {
-        params_by_name(rng, Reference::element_kernel(term).params, h)
+        params_by_name(rng, names, h)
     }
 }
 
