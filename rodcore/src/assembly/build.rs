@@ -64,8 +64,14 @@ impl<'k> System<'k> {
             .map(|r| r.terms.iter().map(|(kind, _)| set.end_row(*kind)).collect())
             .collect();
 
-        let mut row_ptr = vec![0usize];
-        let mut col_idx = Vec::new();
+        // The pattern: row pointers, and the columns of the end rows' entries
+        // (the P0 rows' then the PL rows'). An element row's columns are
+        // the element pattern's shifted to its first node
+        // ([`System::column`]), so they are not stored: `col_idx` is built
+        // from these only when asked for ([`System::col_idx`]).
+        let mut row_ptr = Vec::with_capacity(n + 1);
+        row_ptr.push(0usize);
+        let mut end_cols = Vec::new();
         let mut end_maps = Vec::new();
         let mut end_row_index = Vec::new();
         let global_col = |row: &EndRowInstance, c: u8| -> usize {
@@ -79,16 +85,17 @@ impl<'k> System<'k> {
                 layout.tau_index().unwrap_or(0)
             }
         };
+        // `entries` counts every entry before the row (the CSR position).
         let mut push_end_row = |row: &EndRowInstance,
                                 ks: &Vec<&EndRowKernel>,
                                 row_ptr: &mut Vec<usize>,
-                                col_idx: &mut Vec<usize>| {
+                                end_cols: &mut Vec<usize>| {
             let cols: BTreeSet<usize> = ks
                 .iter()
                 .flat_map(|k| k.pattern.iter().map(|&c| global_col(row, c)))
                 .collect();
             let cols: Vec<usize> = cols.into_iter().collect();
-            let start = col_idx.len();
+            let start = *row_ptr.last().unwrap_or(&0);
             let maps = ks
                 .iter()
                 .map(|k| {
@@ -99,33 +106,31 @@ impl<'k> System<'k> {
                 })
                 .collect();
             end_row_index.push(row_ptr.len() - 1);
-            col_idx.extend(cols);
-            row_ptr.push(col_idx.len());
+            row_ptr.push(start + cols.len());
+            end_cols.extend(cols);
             end_maps.push(maps);
         };
         let n_p0 = model.p0_rows.len();
         for (i, row) in model.p0_rows.iter().enumerate() {
-            push_end_row(row, &end_kernels[i], &mut row_ptr, &mut col_idx);
+            push_end_row(row, &end_kernels[i], &mut row_ptr, &mut end_cols);
         }
-        let elem_base = col_idx.len();
+        let elem_base = *row_ptr.last().unwrap_or(&0);
         // The pattern is sorted row-major: each row's entries are one run.
-        // (Filtering the whole pattern for every row of every element was
-        // half the cost of `System::new` on a small rod.)
         let row_runs: [Range<usize>; NODE_UNKNOWNS] = std::array::from_fn(|r| {
             let start = elem_pattern.partition_point(|p| usize::from(p.0) < r);
             start..elem_pattern.partition_point(|p| usize::from(p.0) <= r)
         });
-        col_idx.reserve(layout.elements * elem_pattern.len());
         for e in 0..layout.elements {
-            let off = layout.node_offset(e);
+            let base = elem_base + e * elem_pattern.len();
             for run in &row_runs {
-                col_idx.extend(elem_pattern[run.clone()].iter().map(|p| off + p.1 as usize));
-                row_ptr.push(col_idx.len());
+                row_ptr.push(base + run.end);
             }
         }
+        let pl_entry = *row_ptr.last().unwrap_or(&0);
         for (i, row) in model.pl_rows.iter().enumerate() {
-            push_end_row(row, &end_kernels[n_p0 + i], &mut row_ptr, &mut col_idx);
+            push_end_row(row, &end_kernels[n_p0 + i], &mut row_ptr, &mut end_cols);
         }
+        let nnz = *row_ptr.last().unwrap_or(&0);
         debug_assert_eq!(row_ptr.len(), n + 1);
 
         let max_nnz = kernels
@@ -167,7 +172,10 @@ impl<'k> System<'k> {
             end_kernels,
             n,
             row_ptr,
-            col_idx,
+            col_idx: std::sync::OnceLock::new(),
+            end_cols,
+            nnz,
+            pl_entry,
             elem_pattern,
             elem_base,
             block_maps,
@@ -175,8 +183,8 @@ impl<'k> System<'k> {
             end_row_index,
             row_scale: vec![],
             col_scale: vec![],
-            load_rows: vec![],
-            entry_scale: vec![],
+            end_load_rows: vec![],
+            end_entry_scale: vec![],
             scratch: Scratch {
                 params: Vec::with_capacity(32),
                 jac: vec![0.0; max_nnz],
@@ -239,7 +247,7 @@ impl<'k> System<'k> {
         let model = &self.model;
         let layout = model.layout;
         let n = self.n;
-        let (row_ptr, col_idx, end_row_index) = (&self.row_ptr, &self.col_idx, &self.end_row_index);
+        let end_row_index = &self.end_row_index;
         let ne = layout.elements;
         // Scales: unknowns by their natural size, rows by the size of their terms.
         let sc = model.scales;
@@ -260,11 +268,9 @@ impl<'k> System<'k> {
             col_scale[t] = sc.moment;
         }
         let mut row_scale = vec![1.0; n];
-        let mut load_rows = Vec::new();
+        let mut end_load_rows = Vec::new();
         for e in 0..layout.elements {
             let o = layout.element_row(e);
-            load_rows.extend(rows::FORCE.map(|r| (o + r, false)));
-            load_rows.extend(rows::MOMENT.map(|r| (o + r, true)));
             for r in rows::POSITION {
                 row_scale[o + r] = sc.length;
             }
@@ -278,8 +284,8 @@ impl<'k> System<'k> {
         }
         for (i, row) in model.end_rows().enumerate() {
             match row.quantity {
-                Quantity::Force => load_rows.push((end_row_index[i], false)),
-                Quantity::Moment => load_rows.push((end_row_index[i], true)),
+                Quantity::Force => end_load_rows.push((end_row_index[i], false)),
+                Quantity::Moment => end_load_rows.push((end_row_index[i], true)),
                 _ => {}
             }
             row_scale[end_row_index[i]] = match row.quantity {
@@ -290,12 +296,14 @@ impl<'k> System<'k> {
                 Quantity::Rotation | Quantity::UnitNorm | Quantity::Roll => 1.0,
             };
         }
-        let mut entry_scale = vec![0.0; col_idx.len()];
-        for r in 0..n {
-            for k in row_ptr[r]..row_ptr[r + 1] {
-                entry_scale[k] = col_scale[col_idx[k]] / row_scale[r];
-            }
-        }
+        // The end rows' entries are scaled one by one (an element's through
+        // `dense_scale` or its own scales, [`System::assemble`]).
+        let end_entry_scale = (0..self.end_cols.len())
+            .map(|j| {
+                let k = self.end_entry(j);
+                col_scale[self.end_cols[j]] / row_scale[self.row_of(k)]
+            })
+            .collect();
         // Scales are per field and per equation, so every element shares one
         // set; checked rather than assumed.
         let (o0, r0) = (layout.node_offset(0), layout.element_row(0));
@@ -314,9 +322,9 @@ impl<'k> System<'k> {
             elem_row_scale.copy_from_slice(&row_scale[r0..r0 + NODE_UNKNOWNS]);
         }
         self.row_scale = row_scale;
-        self.load_rows = load_rows;
+        self.end_load_rows = end_load_rows;
         self.col_scale = col_scale;
-        self.entry_scale = entry_scale;
+        self.end_entry_scale = end_entry_scale;
         self.uniform_scales = uniform_scales;
         self.dense_scale = dense_scale;
         self.elem_row_scale = elem_row_scale;

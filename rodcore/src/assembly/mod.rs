@@ -112,7 +112,19 @@ pub struct System<'k> {
     end_kernels: Vec<Vec<&'k EndRowKernel>>,
     n: usize,
     pub(crate) row_ptr: Vec<usize>,
-    pub(crate) col_idx: Vec<usize>,
+    /// The columns of every entry (CSR), built from `end_cols` and the
+    /// element pattern the first time they are asked for
+    /// ([`System::col_idx`]): the banded solver and the assembly never need
+    /// them, and at 180 entries an element they cost a third of the band's
+    /// factors.
+    col_idx: std::sync::OnceLock<Vec<usize>>,
+    /// The columns of the end rows' entries: the P0 rows' (entries
+    /// `0..elem_base`), then the PL rows' (from `pl_entry`).
+    end_cols: Vec<usize>,
+    /// Stored entries in all.
+    nnz: usize,
+    /// The first entry of the PL rows.
+    pl_entry: usize,
     /// Local pattern shared by every element, row-major.
     elem_pattern: Vec<(u8, u8)>,
     /// Index of element 0's first entry.
@@ -125,10 +137,13 @@ pub struct System<'k> {
     end_row_index: Vec<usize>,
     pub(crate) row_scale: Vec<f64>,
     pub(crate) col_scale: Vec<f64>,
-    /// The force rows (`false`) and moment rows (`true`), elements' and ends':
-    /// the rows the convergence test also measures against the applied loads.
-    pub(crate) load_rows: Vec<(usize, bool)>,
-    entry_scale: Vec<f64>,
+    /// The end rows that are force rows (`false`) or moment rows (`true`);
+    /// with every element's force and moment rows, the rows the convergence
+    /// test also measures against the applied loads ([`System::load_rows`]).
+    end_load_rows: Vec<(usize, bool)>,
+    /// The scale of each end-row entry (`col_scale / row_scale`), in the
+    /// order of `end_cols`.
+    end_entry_scale: Vec<f64>,
     /// The calling thread's kernel scratch.
     scratch: Scratch,
     /// The element-by-element loop: each element's `(block, index in block)`
@@ -226,9 +241,47 @@ impl<'k> System<'k> {
         &self.row_ptr
     }
 
-    /// Column indices of the Jacobian's pattern (compressed rows).
+    /// Column indices of the Jacobian's pattern (compressed rows), built
+    /// on the first call (they follow from the structure alone, so they
+    /// stand for the system's life, [`System::set_model`] included).
     pub fn col_idx(&self) -> &[usize] {
-        &self.col_idx
+        self.col_idx
+            .get_or_init(|| (0..self.nnz).map(|k| self.column(k)).collect())
+    }
+
+    /// The column of entry `k` of the pattern (compressed rows): an end
+    /// row's from its stored columns, an element row's from the element
+    /// pattern shifted to the element's first node.
+    pub fn column(&self, k: usize) -> usize {
+        if k < self.elem_base {
+            return self.end_cols[k];
+        }
+        if k >= self.pl_entry {
+            return self.end_cols[self.elem_base + k - self.pl_entry];
+        }
+        let enz = self.elem_pattern.len();
+        let (e, j) = ((k - self.elem_base) / enz, (k - self.elem_base) % enz);
+        self.model.layout.node_offset(e) + usize::from(self.elem_pattern[j].1)
+    }
+
+    /// The CSR entry of end-row entry `j` (counted in `end_cols` order).
+    fn end_entry(&self, j: usize) -> usize {
+        if j < self.elem_base {
+            j
+        } else {
+            self.pl_entry + j - self.elem_base
+        }
+    }
+
+    /// The row holding entry `k`.
+    fn row_of(&self, k: usize) -> usize {
+        self.row_ptr.partition_point(|&p| p <= k) - 1
+    }
+
+    /// The scale of entry `k` (`col_scale / row_scale`): what
+    /// [`System::evaluate`] multiplies the raw value by.
+    pub fn entry_scale(&self, k: usize) -> f64 {
+        self.col_scale[self.column(k)] / self.row_scale[self.row_of(k)]
     }
 
     /// The scale of each equation: the assembly divides row `i` by `row_scale[i]`.
@@ -252,6 +305,20 @@ impl<'k> System<'k> {
         self.end_row_index[i]
     }
 
+    /// The force rows (`false`) and the moment rows (`true`): every
+    /// element's, then the end rows' that are loads.
+    pub(crate) fn load_rows(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
+        let layout = self.model.layout;
+        (0..layout.elements)
+            .flat_map(move |e| {
+                let o = layout.element_row(e);
+                rows::FORCE
+                    .map(move |r| (o + r, false))
+                    .chain(rows::MOMENT.map(move |r| (o + r, true)))
+            })
+            .chain(self.end_load_rows.iter().copied())
+    }
+
     /// Number of unknowns (and equations).
     pub fn unknowns(&self) -> usize {
         self.n
@@ -259,7 +326,7 @@ impl<'k> System<'k> {
 
     /// Number of stored Jacobian entries.
     pub fn nnz(&self) -> usize {
-        self.col_idx.len()
+        self.nnz
     }
 
     /// Entries per element block.
@@ -516,7 +583,9 @@ impl<'k> System<'k> {
             end_row_index,
             row_scale,
             col_scale,
-            entry_scale,
+            end_entry_scale,
+            elem_base,
+            pl_entry,
             element_terms,
             element_terms_ptr,
             element_kind,
@@ -574,7 +643,13 @@ impl<'k> System<'k> {
             res[gr - row0] = r / row_scale[gr];
             if let Some(sink) = sink.as_deref_mut() {
                 let v = &mut v[..entries.len()];
-                for (v, s) in v.iter_mut().zip(&entry_scale[entries.clone()]) {
+                let first = if entries.start < *elem_base {
+                    entries.start
+                } else {
+                    entries.start - pl_entry + elem_base
+                };
+                let scales = &end_entry_scale[first..first + entries.len()];
+                for (v, s) in v.iter_mut().zip(scales) {
                     *v *= s;
                 }
                 sink.end_row(gr, entries, v, res[gr - row0]);

@@ -47,8 +47,8 @@ fn element_by_element_evaluation_matches_the_raw_one_scaled_bit_for_bit() {
         for (r, s) in raw_res.iter_mut().zip(&sys.row_scale) {
             *r /= s;
         }
-        for (v, s) in raw_vals.iter_mut().zip(&sys.entry_scale) {
-            *v *= s;
+        for (k, v) in raw_vals.iter_mut().enumerate() {
+            *v *= sys.entry_scale(k);
         }
         // Stale values in the output buffers must not leak through.
         let (mut res, mut vals) = (vec![f64::NAN; n], vec![f64::NAN; nnz]);
@@ -194,7 +194,7 @@ fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branche
             assert_eq!(scaled[i], res[i] / sys.row_scale[i], "row {i}");
         }
         for k in 0..nnz {
-            assert_eq!(scaled_vals[k], vals[k] * sys.entry_scale[k], "entry {k}");
+            assert_eq!(scaled_vals[k], vals[k] * sys.entry_scale(k), "entry {k}");
         }
         // Central differences, column by column, against the stored entries
         // (the branches are far from their kinks at this state: a step of
@@ -212,7 +212,7 @@ fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branche
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx[k] == j)
+                    .find(|&k| sys.col_idx()[k] == j)
                     .map_or(0.0, |k| vals[k]);
                 worst = worst.max((fd - stored).abs());
             }
@@ -291,10 +291,10 @@ fn the_soil_rows_jacobian_is_the_derivative_of_their_residual() {
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx[k] == j)
+                    .find(|&k| sys.col_idx()[k] == j)
                     .map_or(0.0, |k| vals[k]);
                 let bare = (without.row_ptr[i]..without.row_ptr[i + 1])
-                    .find(|&k| without.col_idx[k] == j)
+                    .find(|&k| without.col_idx()[k] == j)
                     .map_or(0.0, |k| vals0[k]);
                 worst = worst.max((fd - stored).abs());
                 soil_part = soil_part.max((stored - bare).abs());
@@ -484,7 +484,7 @@ fn the_grid_rows_jacobian_is_the_derivative_of_their_residual() {
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx[k] == j)
+                    .find(|&k| sys.col_idx()[k] == j)
                     .map_or(0.0, |k| vals[k]);
                 worst = worst.max((fd - stored).abs());
             }

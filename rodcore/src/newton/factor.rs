@@ -29,6 +29,44 @@ impl Halves {
     }
 }
 
+/// The Jacobian's values in the pattern's CSR order, for faer's LU and the
+/// paths that assemble them (a sign at a point, a critical direction, faer's
+/// second opinion). The banded LU takes the assembled rows straight into its
+/// windows and never reads them, so the buffer is allocated the first time
+/// it is written to (`deref_mut`), not with the solver: 180 doubles an
+/// element of a midpoint rod, a third of the band's factors. Every read
+/// follows a write ([`System::evaluate`] into it); before the first the
+/// values are an empty slice.
+pub(super) struct CsrValues {
+    nnz: usize,
+    values: Vec<f64>,
+}
+
+impl CsrValues {
+    pub(super) fn new(nnz: usize) -> CsrValues {
+        CsrValues {
+            nnz,
+            values: Vec::new(),
+        }
+    }
+}
+
+impl std::ops::Deref for CsrValues {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        &self.values
+    }
+}
+
+impl std::ops::DerefMut for CsrValues {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        if self.values.len() != self.nnz {
+            self.values = vec![0.0; self.nnz];
+        }
+        &mut self.values
+    }
+}
+
 /// The factorisation in use, behind one interface.
 pub(super) enum Linear {
     Faer(Box<LinearSolver>),
@@ -61,7 +99,7 @@ impl SecondOpinion {
         x: &[f64],
         lambda: f64,
         res: &mut [f64],
-        vals: &mut [f64],
+        vals: &mut CsrValues,
     ) -> Result<f64, LinearError> {
         match (result, second) {
             (Err(LinearError::Singular { .. }), Some(o)) => {
@@ -79,7 +117,7 @@ impl SecondOpinion {
 
     pub(super) fn factor(&mut self, system: &System, vals: &[f64]) -> Result<f64, LinearError> {
         if self.faer.is_none() {
-            let l = LinearSolver::new(system.unknowns(), &system.row_ptr, &system.col_idx)
+            let l = LinearSolver::new(system.unknowns(), &system.row_ptr, system.col_idx())
                 .map_err(|_| LinearError::Failed)?;
             self.faer = Some(Box::new(l));
         }
@@ -128,7 +166,7 @@ impl Linear {
         x: &[f64],
         lambda: f64,
         res: &mut [f64],
-        vals: &mut [f64],
+        vals: &mut CsrValues,
         halves: &mut Option<Halves>,
     ) -> Result<f64, LinearError> {
         match self {
@@ -210,12 +248,14 @@ pub(super) fn analyse(
 ) -> Result<(Linear, Option<Halves>), SolveError> {
     let n = system.unknowns();
     let faer = |system: &System| {
-        LinearSolver::new(n, &system.row_ptr, &system.col_idx)
+        LinearSolver::new(n, &system.row_ptr, system.col_idx())
             .map(|l| Linear::Faer(Box::new(l)))
             .map_err(|_| SolveError::Analysis)
     };
     let banded = |system: &System, second: bool| {
-        BandedSolver::new(system.model.layout, &system.row_ptr, &system.col_idx).map(|b| {
+        BandedSolver::with_columns(system.model.layout, &system.row_ptr, |k| {
+            system.column(k)
+        }).map(|b| {
             let second = second.then_some(SecondOpinion {
                 faer: None,
                 active: false,

@@ -23,7 +23,7 @@ pub mod worker;
 use crate::assembly::{Part, Scratch, System};
 use crate::error::StructureChange;
 use crate::model::Model;
-use factor::{Halves, Linear, analyse};
+use factor::{CsrValues, Halves, Linear, analyse};
 use linear::LinearError;
 pub use options::{Branch, Elimination, LinearChoice, Options, Strategy};
 pub use report::{
@@ -110,7 +110,7 @@ pub struct Newton<'s, 'k> {
     linear: Linear,
     res: Vec<f64>,
     trial: Vec<f64>,
-    vals: Vec<f64>,
+    vals: CsrValues,
     dx: Vec<f64>,
     x_try: Vec<f64>,
     /// Continuation buffers: the previous converged point, the predictor, the
@@ -156,7 +156,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             linear,
             res: vec![0.0; n],
             trial: vec![0.0; n],
-            vals: vec![0.0; nnz],
+            vals: CsrValues::new(nnz),
             dx: vec![0.0; n],
             x_try: vec![0.0; n],
             x_prev: vec![0.0; n],
@@ -547,7 +547,7 @@ impl<'s, 'k> Newton<'s, 'k> {
         let moment = applied.moment.max(force * length).max(moment);
         let tol = self.options.tolerance;
         let scale = &self.system.row_scale;
-        self.system.load_rows.iter().all(|&(i, is_moment)| {
+        self.system.load_rows().all(|(i, is_moment)| {
             let limit = tol * if is_moment { moment } else { force };
             (res[i] * scale[i]).abs() <= limit
         })

@@ -54,6 +54,7 @@ use crate::isa::{Isa, IsaLevel, detect_isa};
 use crate::layout::{ELEMENT_INPUTS, Layout, NODE_UNKNOWNS};
 use std::fmt;
 use std::ops::Range;
+mod destinations;
 mod sink;
 #[cfg(test)]
 mod tests;
@@ -61,6 +62,7 @@ mod two_sided;
 mod window;
 
 pub use sink::Assembly;
+use destinations::Destinations;
 use sink::NewRows;
 use two_sided::Middle;
 pub use two_sided::{BackHalf, Bottom, BottomAssembly};
@@ -175,7 +177,7 @@ pub struct BandedSolver {
     /// Per panel, LAPACK-style: row `j` was swapped with row `pivot[j]` (local).
     pivot: Vec<u32>,
     /// Per CSR entry, its index in the store (raw rows).
-    dest: Vec<u32>,
+    dest: Destinations,
     /// Forward-substitution results, indexed by unknown.
     z: Vec<f64>,
     /// One window of the right-hand side.
@@ -201,6 +203,8 @@ pub struct BandedSolver {
     layout: Layout,
     /// The first CSR entry of the PL rows.
     pl_entry: usize,
+    /// CSR entries in all.
+    entries: usize,
 }
 
 /// Where a factorisation stands: panels done, sign and pivot range so far, the
@@ -231,6 +235,23 @@ impl BandedSolver {
         layout: Layout,
         row_ptr: &[usize],
         col_idx: &[usize],
+    ) -> Result<BandedSolver, PatternError> {
+        if row_ptr.last() != Some(&col_idx.len()) {
+            return Err(PatternError::Size {
+                expected: row_ptr.last().copied().unwrap_or(0),
+                got: col_idx.len(),
+            });
+        }
+        BandedSolver::with_columns(layout, row_ptr, |k| col_idx[k])
+    }
+
+    /// [`BandedSolver::new`] with the pattern's columns given entry by
+    /// entry (`column(k)`, entry `k` of the compressed rows `row_ptr`), so
+    /// that a pattern need not be stored whole ([`crate::assembly::System::column`]).
+    pub fn with_columns(
+        layout: Layout,
+        row_ptr: &[usize],
+        column: impl Fn(usize) -> usize,
     ) -> Result<BandedSolver, PatternError> {
         let n = layout.unknowns();
         if row_ptr.len() != n + 1 {
@@ -299,7 +320,7 @@ impl BandedSolver {
                 got: store_len,
             });
         }
-        let mut dest = vec![0u32; col_idx.len()];
+        let mut dest = vec![0u32; row_ptr[n]];
         for r in 0..n {
             // Window, local row and start of the raw row in the store.
             let (p, base) = if r < p0_end_rows {
@@ -318,13 +339,21 @@ impl BandedSolver {
                 (p, p.offset + (r - layout.element_row(e)) * p.cols)
             };
             for e in row_ptr[r]..row_ptr[r + 1] {
-                let c = col_idx[e];
+                let c = column(e);
                 if c < p.first_col || c >= p.first_col + p.cols {
                     return Err(PatternError::OutsideBand { row: r, col: c });
                 }
                 dest[e] = (base + c - p.first_col) as u32;
             }
         }
+        let slots: Vec<usize> = panels[..ne].iter().map(|p| p.offset).collect();
+        let dest = Destinations::compress(
+            dest,
+            row_ptr,
+            |e| layout.element_row(e),
+            &slots,
+            NODE_UNKNOWNS,
+        );
         let max_rows = panels.iter().map(|p| p.rows).max().unwrap_or(0);
         let max_cols = panels.iter().map(|p| p.cols).max().unwrap_or(0);
         let max_slot = panels.iter().map(Panel::slot_len).max().unwrap_or(0);
@@ -351,6 +380,7 @@ impl BandedSolver {
             two_sided_factors: false,
             layout,
             pl_entry: row_ptr[layout.pl_row()],
+            entries: row_ptr[n],
         })
     }
 
@@ -415,9 +445,8 @@ impl BandedSolver {
             self.store[p.offset..p.offset + NODE_UNKNOWNS * p.cols].fill(0.0);
         }
         self.store[self.ends_offset..].fill(0.0);
-        for (v, &d) in vals.iter().zip(&self.dest) {
-            self.store[d as usize] += v;
-        }
+        let panels = &self.panels;
+        self.dest.scatter(vals, &mut self.store, |e| panels[e].offset);
         self.factor_assembled()
     }
 

@@ -50,7 +50,7 @@ impl JacobianSink for Assembly<'_> {
             )
         };
         s.store[start..start + width].fill(0.0);
-        for (v, &d) in vals.iter().zip(&s.dest[entries]) {
+        for (v, &d) in vals.iter().zip(s.dest.end_rows(entries)) {
             s.store[d as usize] = *v;
         }
         s.end_rhs[index] = -res;

@@ -277,7 +277,9 @@ impl BandedSolver {
         // The PL rows' entries, from the top-down store map.
         let pl_base = self.ends_offset + self.p0_end_rows * self.panels[0].cols;
         let pl_first = self.pl_entry;
-        let pl_dest = self.dest[pl_first..]
+        let pl_dest = self
+            .dest
+            .end_rows(pl_first..self.entries)
             .iter()
             .map(|&d| d - pl_base as u32)
             .collect();
