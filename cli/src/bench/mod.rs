@@ -4,6 +4,7 @@
 
 pub mod cantilever;
 pub mod contact;
+pub mod overhead;
 pub mod scenes;
 pub mod stability;
 pub mod timing;

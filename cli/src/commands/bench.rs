@@ -1,6 +1,7 @@
 //! `spanrod bench`: kernels, Newton iterations and sweeps timed in one process.
 
 use spanrod_cli::bench::contact::{ContactCost, ContactRun};
+use spanrod_cli::bench::overhead::OverheadCost;
 use spanrod_cli::bench::stability::StabilityCost;
 use spanrod_cli::bench::{self, Report};
 use std::io::Write;
@@ -28,6 +29,79 @@ enum Part {
     /// What seabed contact costs: a 1 km mooring line solved with and
     /// without its seabed, times, iterations and their ratio.
     Contact,
+    /// What a solve costs beyond its iterations (a reused solver and a new
+    /// one), the riser's iteration against the cantilever's, and the peak
+    /// memory of a large solve per element against the band.
+    Overhead,
+}
+
+fn print_overhead(o: &OverheadCost) {
+    outln!(
+        "per-solve overhead (plain Newton from the converged state, midpoint): solve time less one evaluation factored, median:"
+    );
+    outln!(
+        "  {:<14} {:>4} {:>14} {:>14} {:>14} {:>14} {:>14}",
+        "scene",
+        "n",
+        "evaluation s",
+        "reused s",
+        "reused over s",
+        "cold s",
+        "cold over s"
+    );
+    for s in &o.solves {
+        outln!(
+            "  {:<14} {:>4} {:>14.3e} {:>14.3e} {:>14.3e} {:>14.3e} {:>14.3e}",
+            s.scene,
+            s.elements,
+            s.evaluation_seconds,
+            s.reused_solve_seconds,
+            s.reused_overhead_seconds,
+            s.cold_solve_seconds,
+            s.cold_overhead_seconds
+        );
+    }
+    outln!(
+        "Newton iteration at the converged state and `solve` (load path), riser against the 3D cantilever, midpoint:"
+    );
+    outln!(
+        "  {:>4} {:>14} {:>14} {:>7} {:>14} {:>14} {:>7} {:>7}",
+        "n",
+        "riser it s",
+        "riser solve s",
+        "its",
+        "cant. it s",
+        "cant. solve s",
+        "its",
+        "ratio"
+    );
+    for c in &o.iterations {
+        outln!(
+            "  {:>4} {:>14.3e} {:>14.3e} {:>7} {:>14.3e} {:>14.3e} {:>7} {:>7.2}",
+            c.elements,
+            c.riser.iteration_seconds,
+            c.riser.solve_seconds,
+            c.riser.solve_iterations,
+            c.cantilever3d.iteration_seconds,
+            c.cantilever3d.solve_seconds,
+            c.cantilever3d.solve_iterations,
+            c.iteration_ratio
+        );
+    }
+    let m = &o.memory;
+    let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
+    outln!(
+        "peak memory of `solve`, {} on {} elements ({} iterations): {} B per element; band factors {:.0} and unknowns {:.0} doubles per element = {:.0} B; ratio {}",
+        m.scene,
+        m.elements,
+        m.iterations,
+        opt(m.peak_bytes_per_element, 0),
+        m.band_doubles_per_element,
+        m.unknowns_per_element,
+        m.band_bytes_per_element,
+        opt(m.ratio, 2)
+    );
+    outln!("total {:.1} s", o.seconds);
 }
 
 fn print_contact(c: &ContactCost) {
@@ -405,6 +479,21 @@ pub fn run(args: &Args) -> ExitCode {
         print_contact(&c);
         return match json {
             Some((path, file)) => write_json(&c, path, file, discard),
+            None => ExitCode::SUCCESS,
+        };
+    }
+    if let Some(Part::Overhead) = args.only {
+        let o = match bench::overhead::run(args.quick) {
+            Ok(o) => o,
+            Err(e) => {
+                errln!("spanrod bench: {e}");
+                discard(json);
+                return ExitCode::FAILURE;
+            }
+        };
+        print_overhead(&o);
+        return match json {
+            Some((path, file)) => write_json(&o, path, file, discard),
             None => ExitCode::SUCCESS,
         };
     }

@@ -81,6 +81,15 @@ fn crossing(sign: f64, sign_now: f64, eigen_crossed: bool) -> Option<Crossing> {
     }
 }
 
+/// The solver's [`SectorPlan`], derived from the model on first use
+/// ([`Newton::eigen_crossed`]) and dropped with the model it was derived
+/// from ([`Newton::set_model`]).
+enum Sector {
+    NotDerived,
+    /// `None`: the model cannot have an axisymmetric state.
+    Derived(Option<SectorPlan>),
+}
+
 enum Fail {
     TurnedBack,
     Singular,
@@ -121,8 +130,10 @@ pub struct Newton<'s, 'k> {
     d_lambda: Vec<f64>,
     /// The blocks of the lateral sector, when the model can have an
     /// axisymmetric state (every section with `A = B`, [`SectorPlan::new`]),
-    /// where bending modes cross zero in pairs.
-    sector: Option<SectorPlan>,
+    /// where bending modes cross zero in pairs; derived the first time a
+    /// load path with stability tracking looks at a state, so that a solve
+    /// that never looks (plain Newton, tracking off) does not pay for it.
+    sector: Sector,
     /// The state at the upper end of a bracket being refined
     /// (`Newton::locate`).
     bracket: Vec<f64>,
@@ -151,7 +162,7 @@ impl<'s, 'k> Newton<'s, 'k> {
         let (linear, halves) = analyse(system, &options)?;
         let nnz = system.nnz();
         Ok(Newton {
-            sector: SectorPlan::new(system),
+            sector: Sector::NotDerived,
             system,
             linear,
             res: vec![0.0; n],
@@ -229,7 +240,7 @@ impl<'s, 'k> Newton<'s, 'k> {
     /// keeps its model.
     pub fn set_model(&mut self, model: Model) -> Result<(), StructureChange> {
         self.system.set_model(model)?;
-        self.sector = SectorPlan::new(self.system);
+        self.sector = Sector::NotDerived;
         if let Some(h) = self.halves.as_mut() {
             h.scratch = [self.system.scratch(), self.system.scratch()];
         }
@@ -275,6 +286,22 @@ impl<'s, 'k> Newton<'s, 'k> {
         trial_point(x, 1.0, &self.dx, &self.system.col_scale, &mut self.x_try);
         self.trial_residual(lambda);
         Ok(two_norm(&self.trial))
+    }
+
+    /// The residual and Jacobian at `x` and `lambda`, factored, as a Newton
+    /// iteration begins (and as a solve from a converged state checks it);
+    /// for benchmarks, which time what a solve spends beyond its
+    /// iterations. Returns the infinity norm of the scaled residual.
+    pub fn factor_at(&mut self, x: &[f64], lambda: f64) -> Result<f64, LinearError> {
+        self.linear.evaluate_factor(
+            self.system,
+            x,
+            lambda,
+            &mut self.res,
+            &mut self.vals,
+            &mut self.halves,
+        )?;
+        Ok(inf_norm(&self.res))
     }
 
     /// The scaled step of the last [`Newton::iteration`] (or Newton iteration).
@@ -623,7 +650,10 @@ impl<'s, 'k> Newton<'s, 'k> {
         if !self.tracking() {
             return false;
         }
-        let Some(plan) = self.sector.as_mut() else {
+        if let Sector::NotDerived = self.sector {
+            self.sector = Sector::Derived(SectorPlan::new(self.system));
+        }
+        let Sector::Derived(Some(plan)) = &mut self.sector else {
             return false;
         };
         if self.neutral.is_some() {
@@ -642,8 +672,10 @@ impl<'s, 'k> Newton<'s, 'k> {
 
     /// The point just computed is accepted on the path.
     fn commit_sector(&mut self) {
+        // A plan not yet derived has looked at nothing: the one derived
+        // later starts with nothing accepted, as this one would hold.
         if self.tracking()
-            && let Some(plan) = self.sector.as_mut()
+            && let Sector::Derived(Some(plan)) = &mut self.sector
         {
             plan.commit();
         }
