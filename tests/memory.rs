@@ -89,7 +89,16 @@ fn cantilever(elements: usize, section: Section, across: f64, along: f64) -> Mod
 #[test]
 fn a_solve_holds_little_more_than_the_band() {
     let elements = 2000;
-    let model = cantilever(elements, Section { a: 100.0, b: 150.0, c: 80.0 }, 3.0, -1.0);
+    let model = cantilever(
+        elements,
+        Section {
+            a: 100.0,
+            b: 150.0,
+            c: 80.0,
+        },
+        3.0,
+        -1.0,
+    );
     let start = rodcore::start::strategy(&model).0;
     let band = {
         let system = System::new(model.clone(), &Generated);
@@ -125,7 +134,11 @@ fn the_sector_plan_follows_the_model() {
     // EI = 100 N m^2, L = 10 m; 3 N along the axis passes it.
     let column = |section| cantilever(16, section, 0.0, -3.0);
     let (aniso, iso) = (
-        column(Section { a: 100.0, b: 150.0, c: 80.0 }),
+        column(Section {
+            a: 100.0,
+            b: 150.0,
+            c: 80.0,
+        }),
         column(Section::isotropic(100.0, 80.0)),
     );
     let start = |m: &Model| rodcore::start::strategy(m).0;

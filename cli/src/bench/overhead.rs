@@ -38,7 +38,8 @@ fn model(scene: &str, elements: usize) -> Result<Model, String> {
         .ok_or("the scene has no [rod] table")?;
     rod.insert("elements".into(), toml::Value::Integer(elements as i64));
     rod.insert("scheme".into(), toml::Value::String("midpoint".into()));
-    let scene = spanrod::scene::Scene::from_value(toml::Value::Table(t)).map_err(|e| e.to_string())?;
+    let scene =
+        spanrod::scene::Scene::from_value(toml::Value::Table(t)).map_err(|e| e.to_string())?;
     scene.model().map_err(|e| e.to_string())
 }
 
@@ -58,6 +59,10 @@ pub struct SolveOverhead {
     /// `reused_solve_seconds - evaluation_seconds`: what a reused solver
     /// pays per solve beyond its iterations.
     pub reused_overhead_seconds: f64,
+    /// Median seconds of `Newton::solve` alone on that solver (the model
+    /// kept), less `evaluation_seconds`: the solve's own part of the
+    /// overhead, without `set_model`'s.
+    pub solve_only_overhead_seconds: f64,
     /// Median seconds of `System::new`, `Newton::new` and the same solve.
     pub cold_solve_seconds: f64,
     /// `cold_solve_seconds - evaluation_seconds`.
@@ -96,6 +101,13 @@ fn solve_overhead(
         reused.push(t0.elapsed().as_secs_f64());
         black_box(solved);
     }
+    let mut again = Vec::with_capacity(reps);
+    for _ in 0..reps {
+        let t0 = Instant::now();
+        let solved = newton.solve(&x).map_err(err)?;
+        again.push(t0.elapsed().as_secs_f64());
+        black_box(solved);
+    }
     drop(newton);
     let models = vec![m; reps];
     let mut cold = Vec::with_capacity(reps);
@@ -115,6 +127,7 @@ fn solve_overhead(
         evaluation_seconds: evaluation,
         reused_solve_seconds: reused,
         reused_overhead_seconds: reused - evaluation,
+        solve_only_overhead_seconds: median(&mut again) - evaluation,
         cold_solve_seconds: cold,
         cold_overhead_seconds: cold - evaluation,
     })

@@ -40,23 +40,25 @@ fn print_overhead(o: &OverheadCost) {
         "per-solve overhead (plain Newton from the converged state, midpoint): solve time less one evaluation factored, median:"
     );
     outln!(
-        "  {:<14} {:>4} {:>14} {:>14} {:>14} {:>14} {:>14}",
+        "  {:<14} {:>4} {:>14} {:>14} {:>14} {:>14} {:>14} {:>14}",
         "scene",
         "n",
         "evaluation s",
         "reused s",
         "reused over s",
+        "solve over s",
         "cold s",
         "cold over s"
     );
     for s in &o.solves {
         outln!(
-            "  {:<14} {:>4} {:>14.3e} {:>14.3e} {:>14.3e} {:>14.3e} {:>14.3e}",
+            "  {:<14} {:>4} {:>14.3e} {:>14.3e} {:>14.3e} {:>14.3e} {:>14.3e} {:>14.3e}",
             s.scene,
             s.elements,
             s.evaluation_seconds,
             s.reused_solve_seconds,
             s.reused_overhead_seconds,
+            s.solve_only_overhead_seconds,
             s.cold_solve_seconds,
             s.cold_overhead_seconds
         );

@@ -253,16 +253,16 @@ pub(super) fn analyse(
             .map_err(|_| SolveError::Analysis)
     };
     let banded = |system: &System, second: bool| {
-        BandedSolver::with_columns(system.model.layout, &system.row_ptr, |k| {
-            system.column(k)
-        }).map(|b| {
-            let second = second.then_some(SecondOpinion {
-                faer: None,
-                active: false,
-                taken: 0,
-            });
-            Linear::Banded(Box::new(b), second)
-        })
+        BandedSolver::with_columns(system.model.layout, &system.row_ptr, |k| system.column(k)).map(
+            |b| {
+                let second = second.then_some(SecondOpinion {
+                    faer: None,
+                    active: false,
+                    taken: 0,
+                });
+                Linear::Banded(Box::new(b), second)
+            },
+        )
     };
     let mut linear = match options.linear {
         LinearChoice::Faer => faer(system)?,

@@ -87,7 +87,7 @@ fn crossing(sign: f64, sign_now: f64, eigen_crossed: bool) -> Option<Crossing> {
 enum Sector {
     NotDerived,
     /// `None`: the model cannot have an axisymmetric state.
-    Derived(Option<SectorPlan>),
+    Derived(Option<Box<SectorPlan>>),
 }
 
 enum Fail {
@@ -651,7 +651,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             return false;
         }
         if let Sector::NotDerived = self.sector {
-            self.sector = Sector::Derived(SectorPlan::new(self.system));
+            self.sector = Sector::Derived(SectorPlan::new(self.system).map(Box::new));
         }
         let Sector::Derived(Some(plan)) = &mut self.sector else {
             return false;

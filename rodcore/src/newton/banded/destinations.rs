@@ -120,7 +120,10 @@ impl Destinations {
                     store[d as usize] += v;
                 }
                 let per = first.len();
-                for (e, vals) in vals[*elem_base..*pl_entry].chunks_exact(per.max(1)).enumerate() {
+                for (e, vals) in vals[*elem_base..*pl_entry]
+                    .chunks_exact(per.max(1))
+                    .enumerate()
+                {
                     let map = if e == 0 { first } else { rest };
                     let base = slot(e);
                     for (v, &d) in vals.iter().zip(map) {

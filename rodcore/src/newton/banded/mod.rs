@@ -61,8 +61,8 @@ mod tests;
 mod two_sided;
 mod window;
 
-pub use sink::Assembly;
 use destinations::Destinations;
+pub use sink::Assembly;
 use sink::NewRows;
 use two_sided::Middle;
 pub use two_sided::{BackHalf, Bottom, BottomAssembly};
@@ -446,7 +446,8 @@ impl BandedSolver {
         }
         self.store[self.ends_offset..].fill(0.0);
         let panels = &self.panels;
-        self.dest.scatter(vals, &mut self.store, |e| panels[e].offset);
+        self.dest
+            .scatter(vals, &mut self.store, |e| panels[e].offset);
         self.factor_assembled()
     }
 
