@@ -48,6 +48,7 @@ impl Destinations {
         if per * ne != pl_entry - elem_base {
             return Destinations::Full(full);
         }
+        // Element `e`'s entries relative to its slot (`None`: not after it).
         let relative = |e: usize| -> Option<Vec<u32>> {
             let start = elem_base + e * per;
             if entry(e) != start {
@@ -61,7 +62,16 @@ impl Destinations {
         let (Some(first), Some(rest)) = (relative(0), relative(ne.min(2) - 1)) else {
             return Destinations::Full(full);
         };
-        if !(1..ne).all(|e| relative(e).as_ref() == Some(&rest)) {
+        // Every later element against `rest`, in place.
+        let periodic = (2..ne).all(|e| {
+            let start = elem_base + e * per;
+            entry(e) == start
+                && full[start..start + per]
+                    .iter()
+                    .zip(&rest)
+                    .all(|(&d, &r)| d as usize == slot[e] + r as usize)
+        });
+        if !periodic {
             return Destinations::Full(full);
         }
         let ends = full[..elem_base]
