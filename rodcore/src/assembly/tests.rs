@@ -576,7 +576,7 @@ fn the_hole_rows_jacobian_is_the_derivative_of_their_residual() {
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx[k] == j)
+                    .find(|&k| sys.col_idx()[k] == j)
                     .map_or(0.0, |k| vals[k]);
                 worst = worst.max((fd - stored).abs());
             }
