@@ -30,7 +30,9 @@
 pub use crate::bathymetry::Bathymetry;
 use crate::vec3::{cross, dot, norm};
 
+mod friction;
 mod wellbore;
+pub use friction::{SeabedFriction, Slide};
 pub use wellbore::{Friction, Motion, PathArc, Projection, Wellbore};
 
 /// The default factor of the complementarity constant `c` over the force
@@ -53,6 +55,9 @@ pub struct Seabed {
     /// The soil's normal stiffness `k` (N/m²), `None` for the rigid plane
     /// ([`Seabed::with_stiffness`]).
     stiffness: Option<f64>,
+    /// Axial Coulomb friction along a stated slide
+    /// ([`Seabed::with_friction`]), `None` for the frictionless plane.
+    friction: Option<SeabedFriction>,
     /// The plane's offset at load factor 0 on a load path: set from the
     /// start state by `System::anchor_start` to `min(d, n · rbar)` over the
     /// start's element midpoints, so that the start (which knows nothing of
@@ -150,15 +155,29 @@ impl Surface {
         }
     }
 
-    /// The load a contact force `p` (N) at a node at `r` puts on the rod:
-    /// the force (N) and its moment about the node (N m). On a seabed
-    /// `p n`, no moment; in a wellbore with friction the friction force and
-    /// couple too ([`Friction`]).
-    pub fn reaction(&self, r: [f64; 3], p: f64) -> ([f64; 3], [f64; 3]) {
+    /// The load a contact force `p` (N) at a node at `r` puts on the rod,
+    /// `chord` (m) the chord `rb - ra` of the element whose row guards the
+    /// node: the force (N) and its moment about the node (N m). On a seabed
+    /// `p n`, no moment, and on a plane with friction the friction
+    /// `-σ mu_a p t` too, `t` the chord's direction along the plane
+    /// ([`SeabedFriction`]); in a wellbore with friction the friction force
+    /// and couple ([`Friction`]).
+    pub fn reaction(&self, r: [f64; 3], chord: [f64; 3], p: f64) -> ([f64; 3], [f64; 3]) {
         match self {
             Surface::Hole(w) => {
                 let l = w.local(r, w.clearance());
                 (l.direction.map(|v| p * v), l.couple.map(|v| p * v))
+            }
+            Surface::Plane(s) => {
+                let n = s.normal();
+                let mut f = n.map(|v| p * v);
+                if let (Some(fr), Some((t, _))) = (s.friction, friction::in_plane(n, chord)) {
+                    let k = fr.coefficient();
+                    for j in 0..3 {
+                        f[j] += k * p * t[j];
+                    }
+                }
+                (f, [0.0; 3])
             }
             other => (other.normal_at(r).map(|v| p * v), [0.0; 3]),
         }
@@ -261,6 +280,7 @@ impl Seabed {
             complementarity: COMPLEMENTARITY_FACTOR,
             smoothing: SMOOTHING_FACTOR,
             stiffness: None,
+            friction: None,
             start: None,
         })
     }
@@ -275,6 +295,7 @@ impl Seabed {
             complementarity: COMPLEMENTARITY_FACTOR,
             smoothing: SMOOTHING_FACTOR,
             stiffness: None,
+            friction: None,
             start: None,
         }
     }
@@ -310,6 +331,13 @@ impl Seabed {
     /// prescribed takes it into its reaction). Without it the plane is rigid.
     /// `k` must be positive and finite.
     pub fn with_stiffness(mut self, k: f64) -> Result<Seabed, SeabedError> {
+        if let Some(f) = self.friction {
+            return Err(SeabedError {
+                field: "axial friction",
+                value: vec![f.axial],
+                rule: "friction on a soil seabed is not modelled: friction needs the rigid plane",
+            });
+        }
         self.stiffness = Some(check_stiffness(k)?);
         Ok(self)
     }
@@ -318,6 +346,37 @@ impl Seabed {
     /// `None` for the rigid plane.
     pub fn stiffness(&self) -> Option<f64> {
         self.stiffness
+    }
+
+    /// The same rigid plane with axial Coulomb friction of coefficient
+    /// `axial`, fully mobilised along `slide` ([`SeabedFriction`],
+    /// `docs/contact.md`, "Friction on the seabed"): at a node pressed with
+    /// a contact force `P` the friction `-σ mu_a P t`, `t` the rod's
+    /// direction of increasing `s` along the plane. `axial` must be finite
+    /// and not negative, and the plane rigid (friction on soil is not
+    /// modelled: [`Seabed::with_stiffness`] after or before this is refused).
+    pub fn with_friction(mut self, axial: f64, slide: Slide) -> Result<Seabed, SeabedError> {
+        if !(axial.is_finite() && axial >= 0.0) {
+            return Err(SeabedError {
+                field: "axial friction",
+                value: vec![axial],
+                rule: "must be finite and not negative (a Coulomb coefficient)",
+            });
+        }
+        if let Some(k) = self.stiffness {
+            return Err(SeabedError {
+                field: "stiffness",
+                value: vec![k],
+                rule: "friction on a soil seabed is not modelled: friction needs the rigid plane",
+            });
+        }
+        self.friction = Some(SeabedFriction { axial, slide });
+        Ok(self)
+    }
+
+    /// The plane's friction, `None` where it is frictionless.
+    pub fn friction(&self) -> Option<SeabedFriction> {
+        self.friction
     }
 
     /// The smoothing factor ([`Seabed::with_smoothing_factor`]).
@@ -440,7 +499,17 @@ fn plane_rows(
     let f = [rl[8], rl[9], rl[10]];
     let normal_row = dot(n, f);
     let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
-    let arm = cross(dr, n);
+    // With friction the load at the node per newton of `P` is
+    // `dir = n + k t` (`k = -σ mu_a`, `t` the chord's unit direction along
+    // the plane, `friction::in_plane`); without, `n` exactly.
+    let slip = seabed
+        .friction
+        .and_then(|fr| friction::in_plane(n, dr).map(|(t, l)| (fr.coefficient(), t, l)));
+    let dir = match slip {
+        Some((k, t, _)) => std::array::from_fn(|j| n[j] + k * t[j]),
+        None => n,
+    };
+    let arm = cross(dr, dir);
     // The contact force `P = -n · R0` the normal balance leaves.
     let p = -normal_row;
     let (phi, da, db) = complementarity(c * gap, p, mu);
@@ -448,6 +517,14 @@ fn plane_rows(
     rl[8] = dot(t1, f);
     rl[9] = dot(t2, f);
     rl[10] = -phi;
+    // The friction `k P t` is along the plane: it enters the two tangential
+    // rows only, and `P` (the normal balance) is unchanged by it. Like the
+    // moment below it uses `P` on both branches (zero at a solution where
+    // the node is free).
+    if let Some((k, t, _)) = slip {
+        rl[8] += k * p * dot(t1, t);
+        rl[9] += k * p * dot(t2, t);
+    }
     // The contact force's moment at its node, on both branches: zero at a
     // solution where the node is free, and the rows stay continuous where
     // the branches meet (with the term on the gap branch alone they would
@@ -461,6 +538,11 @@ fn plane_rows(
             let dn = dot(n, j);
             raw[8 * W + col] = dot(t1, j);
             raw[9 * W + col] = dot(t2, j);
+            if let Some((k, t, _)) = slip {
+                // d(k P t1 · t) through dP = -dn.
+                raw[8 * W + col] -= k * dn * dot(t1, t);
+                raw[9 * W + col] -= k * dn * dot(t2, t);
+            }
             // d(-phi) = -da c n · d r_node - db dP, dP = -n · dR0.
             raw[10 * W + col] = db * dn;
             // d(side arm P) = side (d arm P + arm dP).
@@ -471,14 +553,30 @@ fn plane_rows(
         for k in 0..3 {
             raw[10 * W + o + k] -= da * c * n[k];
         }
-        // d arm / d rb_j = e_j × n, d arm / d ra_j = -(e_j × n).
+        // d arm / d rb_j = e_j × dir + dr × d dir / d rb_j, and the negative
+        // for ra_j; d dir / d rb_j = k u_j with `u_j = d t / d rb_j =
+        // ((I - n nᵀ) e_j - t t_j) / l` (`l` the projected chord's length).
         for jdir in 0..3 {
             let mut e = [0.0; 3];
             e[jdir] = 1.0;
-            let d = cross(e, n);
+            let d = cross(e, dir);
             for k in 0..3 {
                 raw[(11 + k) * W + N + jdir] += side * d[k] * p;
                 raw[(11 + k) * W + jdir] -= side * d[k] * p;
+            }
+            if let Some((kf, t, l)) = slip {
+                let u: [f64; 3] =
+                    std::array::from_fn(|i| (e[i] - n[i] * n[jdir] - t[i] * t[jdir]) / l);
+                let du = cross(dr, u);
+                let (r8, r9) = (kf * p * dot(t1, u), kf * p * dot(t2, u));
+                raw[8 * W + N + jdir] += r8;
+                raw[8 * W + jdir] -= r8;
+                raw[9 * W + N + jdir] += r9;
+                raw[9 * W + jdir] -= r9;
+                for k in 0..3 {
+                    raw[(11 + k) * W + N + jdir] += side * kf * du[k] * p;
+                    raw[(11 + k) * W + jdir] -= side * kf * du[k] * p;
+                }
             }
         }
     }
@@ -1088,5 +1186,105 @@ mod tests {
         assert_eq!(smoothing_at(2.0, 0.0), 0.0);
         assert_eq!(smoothing_at(2.0, 1.0), 0.0);
         assert_eq!(smoothing_at(2.0, 0.5), 2.0);
+    }
+
+    /// With friction the plane's rows' stored Jacobian is the central
+    /// difference of their residual, on the horizontal and a sloped plane,
+    /// each slide, on the gap branch and the balance branch, unsmoothed and
+    /// smoothed. The element's rows without contact are a made-up affine
+    /// function of its inputs (its raw Jacobian the matrix), so that the
+    /// check is the rows' own; and the friction's derivative through the
+    /// chord's direction is not lost in it (without it the difference is
+    /// more than the tolerance).
+    #[test]
+    fn the_plane_rows_with_friction_have_their_derivative_as_jacobian() {
+        use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+        let a: Vec<f64> = (0..N * W)
+            .map(|i| ((i * 7919 % 1013) as f64 / 1013.0 - 0.5) * 3.0)
+            .collect();
+        let b: Vec<f64> = (0..N).map(|i| (i as f64 * 0.37).sin() * 2.0).collect();
+        let rows_of = |xl: &[f64; W]| {
+            let mut r = [0.0; N];
+            for i in 0..N {
+                r[i] = b[i] + (0..W).map(|j| a[i * W + j] * xl[j]).sum::<f64>();
+            }
+            r
+        };
+        let mut base = [0.0; W];
+        for (j, v) in base.iter_mut().enumerate() {
+            *v = (j as f64 * 0.61).cos() * 0.3;
+        }
+        // Node a at (0, 0, 0.2), node b about 1 m along x.
+        base[0..3].copy_from_slice(&[0.0, 0.0, 0.2]);
+        let mut worst_without_chord = 0.0f64;
+        for normal in [[0.0, 0.0, 1.0], [0.1, -0.05, 1.0]] {
+            for slide in Slide::ALL {
+                for (zb, mu) in [(-0.01, 0.0), (0.5, 0.0), (-0.01, 0.2), (0.5, 0.2)] {
+                    let mut xl = base;
+                    xl[N..N + 3].copy_from_slice(&[1.0, 0.2, zb]);
+                    let seabed = Seabed::plane(0.0, normal)
+                        .unwrap()
+                        .with_friction(0.4, slide)
+                        .unwrap();
+                    let surface = Surface::Plane(seabed);
+                    let rows = RowConstants {
+                        lambda: 1.0,
+                        c: 1.0,
+                        mu,
+                        guards_b: true,
+                        length: 1.0,
+                    };
+                    // R0 shifted along n by a constant so that P = -n · R0
+                    // is 3 N at the base state.
+                    let n = seabed.normal();
+                    let r0 = rows_of(&xl);
+                    let shift = -3.0 - dot(n, [r0[8], r0[9], r0[10]]);
+                    let eval = |x: &[f64; W], raw: Option<&mut [f64]>| {
+                        let mut r = rows_of(x);
+                        for k in 0..3 {
+                            r[8 + k] += shift * n[k];
+                        }
+                        transform_rows(&surface, &rows, x, &mut r, raw);
+                        r
+                    };
+                    let mut raw = a.clone();
+                    eval(&xl, Some(&mut raw));
+                    let h = 1e-6;
+                    let mut worst = 0.0f64;
+                    for j in 0..W {
+                        let (mut xp, mut xm) = (xl, xl);
+                        xp[j] += h;
+                        xm[j] -= h;
+                        let (rp, rm) = (eval(&xp, None), eval(&xm, None));
+                        for i in 0..N {
+                            let fd = (rp[i] - rm[i]) / (2.0 * h);
+                            worst = worst.max((fd - raw[i * W + j]).abs());
+                        }
+                    }
+                    assert!(
+                        worst < 1e-6,
+                        "normal {normal:?} {slide:?} zb {zb} mu {mu}: off by {worst}"
+                    );
+                    // The chord's part of the derivative is there to be checked:
+                    // rows 8 and 9 move with node b's x and y through t.
+                    let (mut xp, mut xm) = (xl, xl);
+                    xp[N + 1] += h;
+                    xm[N + 1] -= h;
+                    let frictionless = Surface::Plane(Seabed::plane(0.0, normal).unwrap());
+                    let plain = |x: &[f64; W]| {
+                        let mut r = rows_of(x);
+                        for k in 0..3 {
+                            r[8 + k] += shift * n[k];
+                        }
+                        transform_rows(&frictionless, &rows, x, &mut r, None);
+                        r
+                    };
+                    let with = (eval(&xp, None)[8] - eval(&xm, None)[8]) / (2.0 * h);
+                    let without = (plain(&xp)[8] - plain(&xm)[8]) / (2.0 * h);
+                    worst_without_chord = worst_without_chord.max((with - without).abs());
+                }
+            }
+        }
+        assert!(worst_without_chord > 1e-3, "{worst_without_chord}");
     }
 }

@@ -254,8 +254,10 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
                 continue;
             }
             let at = node(model.contact_node(e));
-            // With a wellbore's friction, its force and couple too.
-            let (f, couple) = seabed.reaction(at, p);
+            // With a wellbore's or a plane's friction, its force and couple
+            // too (the plane's along the element's chord).
+            let chord = sub(node(e + 1), node(e));
+            let (f, couple) = seabed.reaction(at, chord, p);
             add(&mut force, f);
             force_size += norm(f);
             let arm = cross(sub(at, r0), f);
