@@ -3,7 +3,7 @@
 
 use super::SceneError;
 use super::read::{Table, kind, number};
-use rodcore::contact::{Bathymetry, Seabed, Surface};
+use rodcore::contact::{Bathymetry, Seabed, Slide, Surface};
 use rodcore::scheme::Scheme;
 
 /// An end lies on the seabed, for the admissibility of the end conditions,
@@ -13,7 +13,15 @@ use rodcore::scheme::Scheme;
 pub const RESTING: f64 = 1e-9;
 
 /// Keys of `[seabed]`.
-pub const KEYS: [&str; 4] = ["z", "normal", "stiffness", "bathymetry"];
+pub const KEYS: [&str; 7] = [
+    "z",
+    "normal",
+    "stiffness",
+    "bathymetry",
+    "axial_friction",
+    "lateral_friction",
+    "motion",
+];
 
 /// Keys of `[seabed.bathymetry]`.
 pub const GRID_KEYS: [&str; 3] = ["x", "y", "z"];
@@ -40,9 +48,14 @@ pub fn read(t: &Table, scheme: Scheme) -> Result<Seabed, SceneError> {
 /// strictly increasing coordinates each, `z` (m) one row per `y`, each
 /// with one height per `x` (`z[j][i]` at `(x[i], y[j])`). The grid is given
 /// instead of `z` and `normal`, never with them; `stiffness` applies to
-/// either.
+/// either. `axial_friction` (1, not negative, default 0) with `motion`
+/// (`"toward_pl"` or `"toward_p0"`, required with a positive coefficient)
+/// is axial Coulomb friction fully mobilised along that slide of the
+/// grounded line ([`Seabed::with_friction`]), on the rigid plane only;
+/// `lateral_friction` is refused (not modelled).
 pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
     t.allow(&KEYS)?;
+    let friction = read_friction(t)?;
     let grid = t.table("bathymetry")?;
     if grid.is_some() {
         for key in ["z", "normal"] {
@@ -85,6 +98,29 @@ pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
             SceneError::new(t.path(key), format!("{:?} {}", e.value, e.rule))
         })?),
     };
+    if let Some((axial, slide)) = friction {
+        let key = t.path("axial_friction");
+        return match surface {
+            Surface::Plane(p) if stiffness.is_none() => p
+                .with_friction(axial, slide)
+                .map(Surface::Plane)
+                .map_err(|e| SceneError::new(key, format!("{:?} {}", e.value, e.rule))),
+            Surface::Plane(_) => Err(SceneError::new(
+                key,
+                format!(
+                    "{axial} with stiffness: friction on a soil seabed is not modelled (friction \
+                     needs the rigid plane: remove stiffness or axial_friction)"
+                ),
+            )),
+            _ => Err(SceneError::new(
+                key,
+                format!(
+                    "{axial} with bathymetry: friction on a bathymetry grid is not modelled \
+                     (friction needs a plane: z, normal)"
+                ),
+            )),
+        };
+    }
     let Some(k) = stiffness else {
         return Ok(surface);
     };
@@ -95,6 +131,49 @@ pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
         hole @ Surface::Hole(_) => Ok(hole),
     };
     soil.map_err(|e| SceneError::new(t.path("stiffness"), format!("{:?} {}", e.value, e.rule)))
+}
+
+/// The friction keys of a `[seabed]` table: `None` where the plane is
+/// frictionless (no coefficient, or 0 without a motion).
+fn read_friction(t: &Table) -> Result<Option<(f64, Slide)>, SceneError> {
+    if let Some(v) = t.real("lateral_friction")? {
+        return Err(SceneError::new(
+            t.path("lateral_friction"),
+            format!(
+                "{v}: lateral friction on the seabed is not modelled (an axial slide, motion, \
+                 defines no lateral slip for it to oppose); remove the key"
+            ),
+        ));
+    }
+    let axial = t.non_negative("axial_friction", "1")?.unwrap_or(0.0);
+    let slide = match t.string("motion")? {
+        None => None,
+        Some(name) => Some(
+            Slide::ALL
+                .into_iter()
+                .find(|m| m.name() == name)
+                .ok_or_else(|| {
+                    SceneError::new(
+                        t.path("motion"),
+                        format!(
+                            "\"{name}\" is not a seabed motion (expected \"toward_pl\": the \
+                             grounded line slides toward PL, the end at s = L, or \"toward_p0\")"
+                        ),
+                    )
+                })?,
+        ),
+    };
+    match slide {
+        Some(slide) => Ok(Some((axial, slide))),
+        None if axial > 0.0 => Err(SceneError::new(
+            t.path("axial_friction"),
+            format!(
+                "{axial} needs motion (\"toward_pl\" or \"toward_p0\"): fully mobilised \
+                 friction acts against a stated slide"
+            ),
+        )),
+        None => Ok(None),
+    }
 }
 
 /// What a `[seabed]` table gives: a plane's height and normal, or a grid.

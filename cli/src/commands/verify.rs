@@ -85,7 +85,10 @@ pub fn run(args: &Args) -> ExitCode {
         let floor: Vec<_> = doc
             .seabed
             .iter()
-            .filter(|r| r.case != "seabed_catenary" && !verify::bathymetry::CASES.contains(&r.case))
+            .filter(|r| {
+                !["seabed_catenary", "seabed_friction"].contains(&r.case)
+                    && !verify::bathymetry::CASES.contains(&r.case)
+            })
             .cloned()
             .collect();
         outln!("{}", verify::floor::table(&floor));

@@ -12,6 +12,29 @@
 //! the anchor force `HF`, horizontal. The rod's answer approaches it as the
 //! bending stiffness falls (the cable limit), on meshes that resolve the
 //! touchdown to a node (`docs/contact.md`).
+//!
+//! The `seabed_friction` case is the same line on the rigid plane with
+//! axial Coulomb friction `CB` fully mobilised as the grounded line slides
+//! toward the fairlead (`motion = "toward_pl"`, the line laid and then
+//! pulled): along the laid length the tension falls from `HF` at the
+//! touchdown by `CB w` per metre of unstretched length toward the anchor,
+//! `T(u) = HF - CB w (LB - u)` at `u` from the anchor. The suspended part's
+//! equations are unchanged; the laid part stretches by
+//! `∫ T / EA du = (HF LB - CB w LB² / 2) / EA` instead of `HF LB / EA`, so
+//!
+//! ```text
+//! XF = LB + (HF / w) asinh(VF / HF) + HF L / EA - CB w LB² / (2 EA),
+//! ZF = (HF / w) (sqrt(1 + (VF / HF)²) - 1) + VF² / (2 EA w),
+//! HA = HF - CB w LB,
+//! ```
+//!
+//! the anchor force `HA`, horizontal: MoorPy's `Catenary` with `CB > 0`
+//! where the whole laid length is in tension, `HF - CB w LB >= 0`
+//! ([`FRICTION`] is chosen so that it holds, `HA` is about 0.3 `HF`). The
+//! other regime, where part of the laid line is slack and the anchor force
+//! zero, is not reproduced: fully mobilised friction along the whole laid
+//! length would make the anchor compressive there, and the study's table
+//! says so of any solve whose anchor force is compressive.
 
 use serde::Serialize;
 use spanrod::scene::Scene;
@@ -27,11 +50,13 @@ pub const HEIGHT: f64 = 200.0;
 pub const WEIGHT: f64 = 1100.0;
 /// Axial stiffness (N): the stretch `HF L / EA` is about 0.9 m.
 pub const AXIAL_STIFFNESS: f64 = 1.0e8;
+/// The `seabed_friction` case's axial friction coefficient `CB`.
+pub const FRICTION: f64 = 0.2;
 
 /// One quantity of one solve against the catenary.
 #[derive(Clone, Debug, Serialize)]
 pub struct SeabedRow {
-    /// `seabed_catenary` here; `lifted_beam`, `lifted_elastica` or
+    /// `seabed_catenary` or `seabed_friction` here; `lifted_beam`, `lifted_elastica` or
     /// `sloped_seabed` ([`super::floor`]); `grid_slope` or `valley_cable`
     /// ([`super::bathymetry`]).
     pub case: &'static str,
@@ -67,6 +92,14 @@ pub fn meshes(quick: bool) -> &'static [usize] {
 /// equation is increasing in `VF` (bisection), and the `XF` equation with
 /// that `VF` is increasing in `HF` (bisection).
 pub fn catenary() -> (f64, f64) {
+    catenary_with_friction(0.0).map_or((f64::NAN, f64::NAN), |(hf, vf, _)| (hf, vf))
+}
+
+/// `(HF, VF, HA)` (N) of the elastic seabed catenary with axial seabed
+/// friction `cb` along the whole laid length (the module's equations),
+/// solved as [`catenary`]; `None` where the anchor force `HA = HF - cb w LB`
+/// comes out negative (part of the laid line slack: not this regime).
+pub fn catenary_with_friction(cb: f64) -> Option<(f64, f64, f64)> {
     let (l, w, ea) = (LENGTH, WEIGHT, AXIAL_STIFFNESS);
     let bisect = |f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64| {
         for _ in 0..200 {
@@ -87,13 +120,21 @@ pub fn catenary() -> (f64, f64) {
     };
     let x = |hf: f64| {
         let vf = vf_of(hf);
-        l - vf / w + (hf / w) * (vf / hf).asinh() + hf * l / ea - SPAN
+        let lb = l - vf / w;
+        lb + (hf / w) * (vf / hf).asinh() + hf * l / ea - 0.5 * cb * w * lb * lb / ea - SPAN
     };
     let hf = bisect(&x, 1e-6 * w * l, 10.0 * w * l);
-    (hf, vf_of(hf))
+    let vf = vf_of(hf);
+    let ha = hf - cb * w * (l - vf / w);
+    (ha >= 0.0).then_some((hf, vf, ha))
 }
 
-fn scene(ei: f64, n: usize) -> Result<Scene, String> {
+/// The line's scene; with `friction` the `[seabed]` keys of axial friction
+/// `CB` sliding toward the fairlead at PL.
+fn scene(ei: f64, n: usize, friction: Option<f64>) -> Result<Scene, String> {
+    let friction = friction.map_or(String::new(), |cb| {
+        format!("axial_friction = {cb:e}\n        motion = \"toward_pl\"")
+    });
     let text = format!(
         r#"
         [rod]
@@ -118,21 +159,39 @@ fn scene(ei: f64, n: usize) -> Result<Scene, String> {
         axial_stiffness = {AXIAL_STIFFNESS}
         [seabed]
         z = -200.0
+        {friction}
         "#,
         z = HEIGHT - 200.0
     );
     Scene::from_toml_str(&text).map_err(|e| e.to_string())
 }
 
-/// Every solve of the study, four rows each.
+/// Every solve of the study, four rows each: the frictionless line
+/// (`seabed_catenary`) on every mesh and stiffness, then the same with
+/// friction [`FRICTION`] (`seabed_friction`).
 pub fn run(quick: bool) -> Vec<SeabedRow> {
     let (hf, vf) = catenary();
-    let laid = LENGTH - vf / WEIGHT;
     let mut rows = vec![];
+    solves(quick, "seabed_catenary", None, [hf, vf, hf], &mut rows);
+    if let Some((hf, vf, ha)) = catenary_with_friction(FRICTION) {
+        solves(quick, "seabed_friction", Some(FRICTION), [hf, vf, ha], &mut rows);
+    }
+    rows
+}
+
+/// The solves of one case against `[HF, VF, HA]` (N), four rows each.
+fn solves(
+    quick: bool,
+    case: &'static str,
+    friction: Option<f64>,
+    [hf, vf, ha]: [f64; 3],
+    rows: &mut Vec<SeabedRow>,
+) {
+    let laid = LENGTH - vf / WEIGHT;
     for &n in meshes(quick) {
         for &ei in stiffnesses(quick) {
             let t0 = Instant::now();
-            let solved = scene(ei, n).and_then(|s| {
+            let solved = scene(ei, n, friction).and_then(|s| {
                 s.solve(rodcore::newton::Options::default())
                     .map_err(|e| e.to_string())
             });
@@ -156,7 +215,7 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
             for (k, (quantity, reference)) in [
                 ("fairlead_hf", hf),
                 ("fairlead_vf", vf),
-                ("anchor_h", hf),
+                ("anchor_h", ha),
                 ("laid_length", laid),
             ]
             .into_iter()
@@ -164,7 +223,7 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
             {
                 let computed = values.map(|v| v[k]);
                 rows.push(SeabedRow {
-                    case: "seabed_catenary",
+                    case,
                     n,
                     ei_n_m2: ei,
                     quantity,
@@ -177,7 +236,6 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
             }
         }
     }
-    rows
 }
 
 /// The catenary's table: one line per solve (the rows of other cases,
@@ -191,11 +249,11 @@ pub fn table(rows: &[SeabedRow]) -> String {
         "{:>5} {:>9} {:>14} {:>14} {:>10} {:>14} {:>10} {:>12} {:>10} {:>9}\n",
         "n", "EI N m^2", "HF N", "HF ref N", "HF err", "VF N", "VF err", "laid m", "laid err", "s"
     ));
-    let rows: Vec<&SeabedRow> = rows
+    let catenary: Vec<&SeabedRow> = rows
         .iter()
         .filter(|r| r.case == "seabed_catenary")
         .collect();
-    for solve in rows.chunks(4) {
+    for solve in catenary.chunks(4) {
         let [hf, vf, _, laid] = solve else { continue };
         let show = |v: Option<f64>| v.map_or("failed".to_string(), |v| format!("{v:.6e}"));
         let err = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2e}"));
@@ -211,6 +269,64 @@ pub fn table(rows: &[SeabedRow]) -> String {
             show(laid.computed),
             err(laid.relative_error),
             hf.seconds
+        ));
+    }
+    let friction: Vec<&SeabedRow> = rows
+        .iter()
+        .filter(|r| r.case == "seabed_friction")
+        .collect();
+    if friction.is_empty() {
+        return out;
+    }
+    out.push_str(&format!(
+        "\nseabed friction: the same line, axial friction CB = {FRICTION} sliding toward the \
+         fairlead (motion = \"toward_pl\"), against the elastic seabed catenary with friction \
+         (MoorPy's Catenary, CB > 0, whole laid length in tension)\n"
+    ));
+    out.push_str(&format!(
+        "{:>5} {:>9} {:>14} {:>10} {:>14} {:>10} {:>14} {:>14} {:>10} {:>12} {:>10} {:>9}\n",
+        "n",
+        "EI N m^2",
+        "HF N",
+        "HF err",
+        "VF N",
+        "VF err",
+        "HA N",
+        "HA ref N",
+        "HA err",
+        "laid m",
+        "laid err",
+        "s"
+    ));
+    let mut compressive = vec![];
+    for solve in friction.chunks(4) {
+        let [hf, vf, ha, laid] = solve else { continue };
+        let show = |v: Option<f64>| v.map_or("failed".to_string(), |v| format!("{v:.6e}"));
+        let err = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2e}"));
+        if ha.computed.is_some_and(|v| v < 0.0) {
+            compressive.push(format!("n = {}, EI = {:e}", ha.n, ha.ei_n_m2));
+        }
+        out.push_str(&format!(
+            "{:>5} {:>9.0e} {:>14} {:>10} {:>14} {:>10} {:>14} {:>14.6e} {:>10} {:>12} {:>10} {:>9.3}\n",
+            hf.n,
+            hf.ei_n_m2,
+            show(hf.computed),
+            err(hf.relative_error),
+            show(vf.computed),
+            err(vf.relative_error),
+            show(ha.computed),
+            ha.reference,
+            err(ha.relative_error),
+            show(laid.computed),
+            err(laid.relative_error),
+            hf.seconds
+        ));
+    }
+    if !compressive.is_empty() {
+        out.push_str(&format!(
+            "compressive anchor force (fully mobilised friction beyond the laid line's tension; \
+             the slack regime is not modelled): {}\n",
+            compressive.join("; ")
         ));
     }
     out
