@@ -1,0 +1,102 @@
+//! Axial Coulomb friction on the seabed plane: the `seabed` study's
+//! `seabed_friction` rows against the elastic seabed catenary with friction
+//! (`spanrod_cli::verify::seabed`), and the `[seabed]` friction keys' errors.
+
+use spanrod::scene::Scene;
+use spanrod_cli::verify::seabed;
+
+/// Quick (140 elements, EI = 1e4 and 1e3 N m²): every solve converges, the
+/// fairlead forces are within 3.5e-4 of the catenary with friction's (measured
+/// 2.4e-4 and 9.2e-5), the anchor force within 1.5e-2 (measured 1.3e-2: the
+/// friction of the element across the touchdown is missing, about `CB w h /
+/// 2`, first order in the element length), far below the frictionless
+/// anchor force `HF`, and the laid length within one element. The closed
+/// form is the frictionless one at `CB = 0`, and refuses the slack regime
+/// (`CB = 0.5`, where `HF - CB w LB < 0`).
+#[test]
+fn the_friction_rows_meet_the_seabed_catenary_with_friction() {
+    let (hf0, vf0) = seabed::catenary();
+    let (h, v, a) = seabed::catenary_with_friction(0.0).unwrap();
+    assert_eq!((h, v, a), (hf0, vf0, hf0));
+    assert!(seabed::catenary_with_friction(0.5).is_none());
+    let (_, _, ha) = seabed::catenary_with_friction(seabed::FRICTION).unwrap();
+    assert!(ha < 0.4 * hf0, "{ha} {hf0}");
+    let rows = seabed::run(true);
+    let friction: Vec<_> = rows
+        .iter()
+        .filter(|r| r.case == "seabed_friction")
+        .collect();
+    assert_eq!(friction.len(), 2 * 4);
+    for solve in friction.chunks(4) {
+        let value = |q: &str| *solve.iter().find(|r| r.quantity == q).unwrap();
+        for q in ["fairlead_hf", "fairlead_vf"] {
+            let e = value(q).relative_error.expect(q);
+            assert!(e < 3.5e-4, "EI {}: {q} {e}", solve[0].ei_n_m2);
+        }
+        let anchor = value("anchor_h");
+        assert!(anchor.relative_error.unwrap() < 1.5e-2, "{anchor:?}");
+        assert!(anchor.computed.unwrap() < 0.4 * hf0, "{anchor:?}");
+        let laid = value("laid_length");
+        assert!((laid.computed.unwrap() - laid.reference).abs() <= 700.0 / 140.0);
+    }
+    assert!(seabed::table(&rows).contains("seabed friction"));
+}
+
+fn scene(seabed_keys: &str) -> Result<Scene, String> {
+    let text = format!(
+        r#"
+        [rod]
+        length = 10.0
+        elements = 10
+        [section]
+        bending_stiffness = 100.0
+        torsional_stiffness = 100.0
+        [ends.p0]
+        preset = "pinned"
+        position = [0.0, 0.0, 0.0]
+        tangent = [1.0, 0.0, 0.0]
+        [ends.pl]
+        preset = "pinned"
+        position = [9.0, 0.0, 2.0]
+        tangent = [1.0, 0.0, 0.0]
+        [[effects]]
+        kind = "weight"
+        per_length = [0.0, 0.0, -10.0]
+        [seabed]
+        z = 0.0
+        {seabed_keys}
+        "#
+    );
+    Scene::from_toml_str(&text).map_err(|e| e.to_string())
+}
+
+/// Each friction key's rule is an error naming the key and the value:
+/// lateral friction is not modelled, a positive coefficient needs a motion,
+/// a motion is one of two names, a coefficient is not negative, and friction
+/// needs the rigid plane (not soil, not a grid). A valid table reads.
+#[test]
+fn the_seabed_friction_keys_are_checked() {
+    for (keys, key, says) in [
+        ("lateral_friction = 0.3", "seabed.lateral_friction", "not modelled"),
+        ("axial_friction = 0.3", "seabed.axial_friction", "needs motion"),
+        (
+            "axial_friction = 0.3\nmotion = \"pulled\"",
+            "seabed.motion",
+            "\"pulled\" is not a seabed motion",
+        ),
+        (
+            "axial_friction = -0.3\nmotion = \"toward_pl\"",
+            "seabed.axial_friction",
+            "-0.3",
+        ),
+        (
+            "axial_friction = 0.3\nmotion = \"toward_pl\"\nstiffness = 1e5",
+            "seabed.axial_friction",
+            "soil",
+        ),
+    ] {
+        let e = scene(keys).err().unwrap_or_else(|| panic!("{keys}: accepted"));
+        assert!(e.contains(key) && e.contains(says), "{keys}: {e}");
+    }
+    scene("axial_friction = 0.3\nmotion = \"toward_p0\"").unwrap();
+}
