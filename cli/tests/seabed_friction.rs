@@ -77,8 +77,16 @@ fn scene(seabed_keys: &str) -> Result<Scene, String> {
 #[test]
 fn the_seabed_friction_keys_are_checked() {
     for (keys, key, says) in [
-        ("lateral_friction = 0.3", "seabed.lateral_friction", "not modelled"),
-        ("axial_friction = 0.3", "seabed.axial_friction", "needs motion"),
+        (
+            "lateral_friction = 0.3",
+            "seabed.lateral_friction",
+            "not modelled",
+        ),
+        (
+            "axial_friction = 0.3",
+            "seabed.axial_friction",
+            "needs motion",
+        ),
         (
             "axial_friction = 0.3\nmotion = \"pulled\"",
             "seabed.motion",
@@ -95,7 +103,9 @@ fn the_seabed_friction_keys_are_checked() {
             "soil",
         ),
     ] {
-        let e = scene(keys).err().unwrap_or_else(|| panic!("{keys}: accepted"));
+        let e = scene(keys)
+            .err()
+            .unwrap_or_else(|| panic!("{keys}: accepted"));
         assert!(e.contains(key) && e.contains(says), "{keys}: {e}");
     }
     scene("axial_friction = 0.3\nmotion = \"toward_p0\"").unwrap();

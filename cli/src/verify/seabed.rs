@@ -174,7 +174,13 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
     let mut rows = vec![];
     solves(quick, "seabed_catenary", None, [hf, vf, hf], &mut rows);
     if let Some((hf, vf, ha)) = catenary_with_friction(FRICTION) {
-        solves(quick, "seabed_friction", Some(FRICTION), [hf, vf, ha], &mut rows);
+        solves(
+            quick,
+            "seabed_friction",
+            Some(FRICTION),
+            [hf, vf, ha],
+            &mut rows,
+        );
     }
     rows
 }
