@@ -12,7 +12,7 @@
 //!   or moment the support applies along it equals the prescribed value;
 //! - the sum of forces: both supports' forces, the loads inside the Hermite
 //!   kernels, and the force rows of every term declared as an applied load
-//!   ([`ElementTerm::applies_loads`]), evaluated by its kernel at the state;
+//!   ([`ElementTerm::applies_loads`](crate::kernel::ElementTerm::applies_loads)), evaluated by its kernel at the state;
 //! - the sum of moments about P0's solved position: both supports' moments
 //!   and the moments of their forces, and for each applied-load term
 //!   `rbar × f + m` (its force and moment rows `f`, `m`, the element's
