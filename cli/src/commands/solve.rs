@@ -387,7 +387,17 @@ pub fn run(args: &Args) -> ExitCode {
             nodes[i].s
         );
     }
-    if let Some(c) = results.contact {
+    if let Some(w) = results.wellbore {
+        // The contact summary's laid length and touchdowns are seabed terms;
+        // for a string in a hole the torque and drag are what is asked.
+        let motion = w.motion.map_or("no friction", |m| m.name());
+        outln!(
+            "wellbore   hook load {:.5e} N, surface torque {:.5e} N m, total side force {:.5e} N ({motion})",
+            w.hook_load,
+            w.surface_torque,
+            w.total_side_force
+        );
+    } else if let Some(c) = results.contact {
         let touchdown: Vec<String> = c.touchdown.iter().map(|(s, _)| format!("{s:.3}")).collect();
         outln!(
             "seabed     laid length {:.3} m, touchdown at s = [{}] m, total contact force {:.5e} N",
