@@ -468,27 +468,7 @@ fn the_grid_rows_jacobian_is_the_derivative_of_their_residual() {
             "stiffness {stiffness:?}: {pressed} pressed, {below} of {} nodes below",
             layout.nodes()
         );
-        let (n, nnz) = (sys.unknowns(), sys.nnz());
-        let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
-        sys.evaluate_raw(&x, lambda, &mut res, Some(&mut vals));
-        let h = 1e-7;
-        let mut worst = 0.0f64;
-        let biggest = vals.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for j in 0..n {
-            let (mut xp, mut xm) = (x.clone(), x.clone());
-            xp[j] += h;
-            xm[j] -= h;
-            let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
-            sys.evaluate_raw(&xp, lambda, &mut rp, None);
-            sys.evaluate_raw(&xm, lambda, &mut rm, None);
-            for i in 0..n {
-                let fd = (rp[i] - rm[i]) / (2.0 * h);
-                let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx()[k] == j)
-                    .map_or(0.0, |k| vals[k]);
-                worst = worst.max((fd - stored).abs());
-            }
-        }
+        let (worst, biggest) = finite_difference_error(&mut sys, &x, lambda);
         assert!(
             worst < 1e-6 * biggest,
             "stiffness {stiffness:?}, lambda {lambda}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
@@ -560,30 +540,38 @@ fn the_hole_rows_jacobian_is_the_derivative_of_their_residual() {
             "{active} active, {outside} of {} nodes outside",
             layout.nodes()
         );
-        let (n, nnz) = (sys.unknowns(), sys.nnz());
-        let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
-        sys.evaluate_raw(&x, lambda, &mut res, Some(&mut vals));
-        let h = 1e-7;
-        let mut worst = 0.0f64;
-        let biggest = vals.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for j in 0..n {
-            let (mut xp, mut xm) = (x.clone(), x.clone());
-            xp[j] += h;
-            xm[j] -= h;
-            let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
-            sys.evaluate_raw(&xp, lambda, &mut rp, None);
-            sys.evaluate_raw(&xm, lambda, &mut rm, None);
-            for i in 0..n {
-                let fd = (rp[i] - rm[i]) / (2.0 * h);
-                let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx()[k] == j)
-                    .map_or(0.0, |k| vals[k]);
-                worst = worst.max((fd - stored).abs());
-            }
-        }
+        let (worst, biggest) = finite_difference_error(&mut sys, &x, lambda);
         assert!(
             worst < 1e-6 * biggest,
             "lambda {lambda}, friction {friction:?}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
         );
     }
+}
+
+/// The largest gap between the assembled Jacobian of `sys` at `(x, lambda)`
+/// and its central differences (step 1e-7), and the Jacobian's largest
+/// entry: the contact rows' checks compare the two.
+fn finite_difference_error(sys: &mut System, x: &[f64], lambda: f64) -> (f64, f64) {
+    let (n, nnz) = (sys.unknowns(), sys.nnz());
+    let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
+    sys.evaluate_raw(x, lambda, &mut res, Some(&mut vals));
+    let h = 1e-7;
+    let mut worst = 0.0f64;
+    let biggest = vals.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for j in 0..n {
+        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+        xp[j] += h;
+        xm[j] -= h;
+        let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+        sys.evaluate_raw(&xp, lambda, &mut rp, None);
+        sys.evaluate_raw(&xm, lambda, &mut rm, None);
+        for i in 0..n {
+            let fd = (rp[i] - rm[i]) / (2.0 * h);
+            let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
+                .find(|&k| sys.col_idx()[k] == j)
+                .map_or(0.0, |k| vals[k]);
+            worst = worst.max((fd - stored).abs());
+        }
+    }
+    (worst, biggest)
 }
