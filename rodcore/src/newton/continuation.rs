@@ -133,6 +133,11 @@ impl Newton<'_, '_> {
         let cap = self.options.max_step.min(FOLLOWED_MAX_STEP);
         let mut capped = false;
         let mut dl = self.options.initial_step;
+        // The path's first step is the whole load (`Newton::survey`): plain
+        // Newton at full load from the unloaded equilibrium, kept only where
+        // nothing on the way could hide a critical point; otherwise the
+        // path starts again with `initial_step`.
+        let mut direct = true;
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
         let mut steps = 0;
@@ -192,7 +197,8 @@ impl Newton<'_, '_> {
             let before = report.iterations.len();
             match ds {
                 None => {
-                    let target = (lambda + dl).min(1.0);
+                    let first = std::mem::replace(&mut direct, false);
+                    let target = if first { 1.0 } else { (lambda + dl).min(1.0) };
                     self.guess.copy_from_slice(x);
                     if have_prev {
                         let t = (target - lambda) / (lambda - lambda_prev);
@@ -236,16 +242,35 @@ impl Newton<'_, '_> {
                         }
                         r => r,
                     };
+                    // The spacing at which a step is surveyed: `cap` onto
+                    // (or along) a compressed state, else `max_step`, the
+                    // longest step the path takes otherwise.
+                    let squeezed = follow
+                        && result.is_ok()
+                        && (capped || compressed(self.system.model.layout, &self.guess));
+                    let spacing = if squeezed { cap } else { self.options.max_step };
                     if result.is_ok()
-                        && follow
-                        && target - lambda > cap
-                        && compressed(self.system.model.layout, &self.guess)
+                        && tracking
+                        && target - lambda > spacing
+                        && !self.survey(x, lambda, target, sign, spacing)
                     {
-                        // Too long a step onto a compressed state: again,
-                        // at most `cap`, as every later step.
+                        // A step longer than `spacing` whose survey cannot
+                        // rule out a critical point inside it: again, at
+                        // most `spacing` (the direct step starts the path).
                         report.rejected_steps += 1;
-                        capped = true;
-                        dl = cap;
+                        report.survey_rejections += 1;
+                        capped = capped || squeezed;
+                        dl = if first {
+                            self.options.initial_step
+                        } else {
+                            spacing
+                        };
+                        continue;
+                    }
+                    if first && result.is_err() {
+                        // Plain Newton at full load did not converge: the
+                        // path from its first step.
+                        report.rejected_steps += 1;
                         continue;
                     }
                     match result {
@@ -256,7 +281,11 @@ impl Newton<'_, '_> {
                                 // Retry shorter: see `Options::crossing_step`.
                                 report.rejected_steps += 1;
                                 report.crossing_rejections += 1;
-                                dl = 0.5 * (target - lambda);
+                                dl = if first {
+                                    self.options.initial_step
+                                } else {
+                                    0.5 * (target - lambda)
+                                };
                                 continue;
                             }
                             if let Some(seen) = crossing {
@@ -349,8 +378,7 @@ impl Newton<'_, '_> {
                             report.path.push(lambda);
                             capped = capped || (follow && compressed(self.system.model.layout, x));
                             if report.iterations.len() - before <= QUICK_STEP_ITERATIONS {
-                                let most = if capped { cap } else { self.options.max_step };
-                                dl = (dl * 2.0).min(most);
+                                dl = (dl * 2.0).min(self.options.max_step);
                             }
                         }
                         Err(f) => {
@@ -544,6 +572,51 @@ impl Newton<'_, '_> {
             }
         }
         Ok(sign)
+    }
+
+    /// Whether the natural step from the accepted state `x` (load factor
+    /// `lambda`, sign of `det J` `sign`) to the converged state in `guess`
+    /// (load factor `target`) is free of critical points as far as signs at
+    /// `spacing` in load fraction can tell: at every interior point of the
+    /// step's division into steps no longer than `spacing`, the state
+    /// interpolated linearly between its ends, `J` factored there has the
+    /// sign `sign`, the lateral sector's determinant has not turned since
+    /// `x`, and the Newton correction from it is at most [`SURVEY_NEAR`]
+    /// (scaled unknowns): near the path, whose state there is a Newton step
+    /// away. Each point costs an evaluation, a factorisation and a solve,
+    /// no Newton iteration; a step that passes counts as that many steps
+    /// of `spacing` for the count (`docs/solver.md`, "The load path").
+    /// `guess` is unchanged.
+    fn survey(&mut self, x: &[f64], lambda: f64, target: f64, sign: f64, spacing: f64) -> bool {
+        let n = x.len();
+        let parts = ((target - lambda) / spacing).ceil().max(1.0) as usize;
+        let mut sample = std::mem::take(&mut self.x_try);
+        let mut clear = true;
+        for k in 1..parts {
+            let t = k as f64 / parts as f64;
+            for i in 0..n {
+                sample[i] = x[i] + t * (self.guess[i] - x[i]);
+            }
+            let at = lambda + t * (target - lambda);
+            let Ok(s) = self.sign_at(&sample, at) else {
+                clear = false;
+                break;
+            };
+            for i in 0..n {
+                self.dx[i] = -self.res[i];
+            }
+            self.linear.solve(&mut self.dx);
+            let near = inf_norm(&self.dx);
+            if std::env::var_os("SPANROD_SURVEY_DEBUG").is_some() {
+                eprintln!("survey {lambda} -> {target}: at {at} sign {s} (start {sign}) correction {near}");
+            }
+            if s != sign || !near.is_finite() || near > SURVEY_NEAR || self.eigen_crossed(At::State(&sample), at) {
+                clear = false;
+                break;
+            }
+        }
+        self.x_try = sample;
+        clear
     }
 
     /// Whether the step from `x` to the converged `guess` turned in the
@@ -754,6 +827,11 @@ pub const NATURAL_TURN_COS: f64 = 0.5;
 /// quick: the next step is twice as long, and its turn is not held against
 /// it ([`NATURAL_TURN_COS`]).
 pub const QUICK_STEP_ITERATIONS: usize = 5;
+
+/// The largest Newton correction (scaled unknowns, infinity norm) from a
+/// point of a survey (`Newton::survey`) for its sign to stand for the
+/// path's there.
+pub const SURVEY_NEAR: f64 = 0.25;
 
 /// The longest natural step onto a compressed state (`compressed`) of a
 /// path whose model has conservative loads. Two crossings of `det J` inside

@@ -12,7 +12,7 @@
 pub mod banded;
 mod branch;
 mod continuation;
-pub use continuation::{FOLLOWED_MAX_STEP, NATURAL_TURN_COS, QUICK_STEP_ITERATIONS};
+pub use continuation::{FOLLOWED_MAX_STEP, NATURAL_TURN_COS, QUICK_STEP_ITERATIONS, SURVEY_NEAR};
 mod factor;
 pub mod linear;
 mod options;

@@ -359,6 +359,11 @@ pub struct SolveReport {
     /// a step that left its branch without a crossing. Counted in
     /// `rejected_steps` too.
     pub jump_rejections: usize,
+    /// Steps rejected because their survey could not rule out a critical
+    /// point inside them (`docs/solver.md`, "The load path": the direct
+    /// step, and steps longer than the spacing of the cap onto a compressed
+    /// state). Counted in `rejected_steps` too.
+    pub survey_rejections: usize,
     /// The load path that shortens steps across critical points failed, and
     /// this solve is the second attempt, which steps across them: the
     /// equilibrium may lie on another branch than the one a slowly loaded rod
@@ -419,6 +424,7 @@ impl SolveReport {
             rejected_steps: 0,
             crossing_rejections: 0,
             jump_rejections: 0,
+            survey_rejections: 0,
             crossings_relaxed: false,
             continuation_steps: 0,
             arclength_from: None,
