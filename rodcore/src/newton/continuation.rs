@@ -252,7 +252,7 @@ impl Newton<'_, '_> {
                     if result.is_ok()
                         && tracking
                         && target - lambda > spacing
-                        && !self.survey(x, lambda, target, sign, spacing)
+                        && ((first && self.left_tangent(x)) || !self.survey(x, lambda, target, sign, spacing))
                     {
                         // A step longer than `spacing` whose survey cannot
                         // rule out a critical point inside it: again, at
@@ -617,6 +617,40 @@ impl Newton<'_, '_> {
         }
         self.x_try = sample;
         clear
+    }
+
+    /// Whether the direct step from the unloaded equilibrium `x` to the
+    /// converged `guess` (at full load) left the direction in which the load
+    /// path sets out from `x`: its shape turned from the path's tangent at
+    /// `x`, `dx/dlambda = -J⁻¹ ∂R/∂lambda`, by more than a right angle
+    /// ([`Newton::turned_in_state`]). Plain Newton from far can land on
+    /// another branch without a sign change between (an imperfect column
+    /// above its critical load, on the nearly straight branch opposite to
+    /// its imperfection, whose two near-paired unstable directions keep the
+    /// sign of `det J`); the path heads the other way from the start. Costs
+    /// one factorisation at `x`, an evaluation and a solve; overwrites
+    /// `x_prev` (no secant before the first accepted step). A Jacobian that
+    /// cannot be factored at `x` counts as turned.
+    fn left_tangent(&mut self, x: &[f64]) -> bool {
+        let n = x.len();
+        if self.sign_at(x, 0.0).is_err() {
+            return true;
+        }
+        let delta = 1e-6;
+        self.system.evaluate(x, delta, &mut self.trial, None);
+        for i in 0..n {
+            self.d_lambda[i] = (self.trial[i] - self.res[i]) / delta;
+        }
+        self.linear.solve(&mut self.d_lambda);
+        for i in 0..n {
+            // x_prev = x - dx/dlambda: the step before `x` along the tangent.
+            self.x_prev[i] = x[i] + self.d_lambda[i] * self.system.col_scale[i];
+        }
+        let turned = self.turned_in_state(x, 0.0);
+        if std::env::var_os("SPANROD_SURVEY_DEBUG").is_some() {
+            eprintln!("left_tangent: turned {turned}");
+        }
+        turned
     }
 
     /// Whether the step from `x` to the converged `guess` turned in the
