@@ -31,7 +31,7 @@ impl Newton<'_, '_> {
         let mut previous = f64::INFINITY;
         // A corrector that does not contract is rejected at once: a shorter
         // arclength step is cheaper than a long wander off the path.
-        for k in 0..=self.options.max_iterations.min(12) {
+        for k in 0..=self.options.max_iterations.min(STEP_ITERATIONS) {
             self.system
                 .evaluate(&self.guess, *lambda, &mut self.res, Some(&mut self.vals));
             let norm = inf_norm(&self.res);
@@ -194,6 +194,9 @@ impl Newton<'_, '_> {
                 fail!(Fail::StepLimit, lambda);
             }
             report.continuation_steps += 1;
+            if std::env::var_os("SPANROD_SURVEY_DEBUG").is_some() {
+                eprintln!("step {steps}: lambda {lambda} dl {dl} ds {ds:?} its {} rejected {} jumps {} crossings {}", report.iterations.len(), report.rejected_steps, report.jump_rejections, report.crossing_rejections);
+            }
             let before = report.iterations.len();
             match ds {
                 None => {
@@ -208,7 +211,18 @@ impl Newton<'_, '_> {
                     }
                     let mut guess = std::mem::take(&mut self.guess);
                     let factored = self.linear.factorizations();
+                    // A natural step's corrector gets at most
+                    // `STEP_ITERATIONS` (but for contact rows, whose
+                    // smoothing levels each take a Newton solve): from the
+                    // secant's prediction it converges in a few, and one
+                    // that has not by then is cheaper halved.
+                    self.options.max_iterations = if self.system.model.contact_smoothing() > 0.0 {
+                        per_step
+                    } else {
+                        per_step.min(STEP_ITERATIONS)
+                    };
                     let mut result = self.newton(&mut guess, target, report);
+                    self.options.max_iterations = per_step;
                     // With two or more factorisations the last was at an
                     // iterate past the first correction, whose internal
                     // forces are this load's: its sign is the converged
@@ -861,6 +875,13 @@ pub const NATURAL_TURN_COS: f64 = 0.5;
 /// quick: the next step is twice as long, and its turn is not held against
 /// it ([`NATURAL_TURN_COS`]).
 pub const QUICK_STEP_ITERATIONS: usize = 5;
+
+/// The most Newton iterations of a natural step's corrector
+/// (`Newton::load_path`; the arclength corrector's limit too): a step
+/// that has not converged in as many is halved. On the helix of
+/// `examples/helix.toml` each failed step took the 25 of `max_iterations`
+/// before it was halved, six of them 156 of its 318 iterations.
+pub const STEP_ITERATIONS: usize = 12;
 
 /// The largest Newton correction (scaled unknowns, infinity norm) from a
 /// point of a survey (`Newton::survey`) for its sign to stand for the
