@@ -221,8 +221,16 @@ impl Newton<'_, '_> {
                     } else {
                         per_step.min(STEP_ITERATIONS)
                     };
-                    let mut result = self.newton(&mut guess, target, report);
+                    let mut result = if first {
+                        self.direct_attempt(&mut guess, report)
+                    } else {
+                        self.newton(&mut guess, target, report)
+                    };
                     self.options.max_iterations = per_step;
+                    if first && std::env::var_os("SPANROD_SURVEY_DEBUG").is_some() {
+                        let damped = report.iterations[before..].iter().filter(|i| i.damping < 1.0).count();
+                        eprintln!("direct: {} its, {} damped, ok {}", report.iterations.len() - before, damped, result.is_ok());
+                    }
                     // With two or more factorisations the last was at an
                     // iterate past the first correction, whose internal
                     // forces are this load's: its sign is the converged
@@ -633,6 +641,32 @@ impl Newton<'_, '_> {
         clear
     }
 
+    /// Plain Newton at full load from `x` (the unloaded equilibrium), within
+    /// `options.max_iterations`, abandoned when each of its first
+    /// [`DIRECT_PROBE`] iterations was damped by the line search: from that
+    /// far the load path is cheaper (on the helix and the catenary of
+    /// `spanrod verify` every iteration of the direct attempt was damped
+    /// and it did not converge in 25; where it converged, on the baseline
+    /// suite, at most two of its 6 or 7 were).
+    fn direct_attempt(&mut self, x: &mut [f64], report: &mut SolveReport) -> Result<f64, Fail> {
+        let budget = self.options.max_iterations;
+        let before = report.iterations.len();
+        self.options.max_iterations = budget.min(DIRECT_PROBE - 1);
+        let probe = self.newton(x, 1.0, report);
+        self.options.max_iterations = budget;
+        if probe.is_ok() || budget < DIRECT_PROBE {
+            return probe;
+        }
+        let taken = &report.iterations[before..];
+        if taken.len() >= DIRECT_PROBE && taken.iter().all(|i| i.damping < 1.0) {
+            return probe;
+        }
+        self.options.max_iterations = budget - taken.len();
+        let result = self.newton(x, 1.0, report);
+        self.options.max_iterations = budget;
+        result
+    }
+
     /// Whether the direct step from the unloaded equilibrium `x` to the
     /// converged `guess` (at full load) left the direction in which the load
     /// path sets out from `x`: its shape turned from the path's tangent at
@@ -882,6 +916,11 @@ pub const QUICK_STEP_ITERATIONS: usize = 5;
 /// `examples/helix.toml` each failed step took the 25 of `max_iterations`
 /// before it was halved, six of them 156 of its 318 iterations.
 pub const STEP_ITERATIONS: usize = 12;
+
+/// The Newton iterations of the direct attempt (`Newton::load_path`'s first
+/// step, the whole load) after which it is abandoned if every one was
+/// damped.
+pub const DIRECT_PROBE: usize = 3;
 
 /// The largest Newton correction (scaled unknowns, infinity norm) from a
 /// point of a survey (`Newton::survey`) for its sign to stand for the
