@@ -459,3 +459,57 @@ fn greenhills_shaft_past_its_critical_torque_is_unstable_whatever_c() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// A compressed cantilever far below any critical load: the 3D cantilever
+/// of the baseline suite (`benches/baseline/scenes/cantilever3d.toml`:
+/// L = 1 m, A = 1, B = 2, C = 0.8 N m², a dead tip force (3, 2, -1) N, so
+/// 1 N of compression along the unloaded axis, below the clamped-free
+/// critical load pi² A / 4 L² = 2.47 N), on 20 midpoint elements. Its load
+/// path is the direct step alone (`docs/solver.md`, "The load path"): plain
+/// Newton at full load, whose survey at the cap's spacing (1/16) finds the
+/// sign of `det J` unchanged; the steps capped at 1/16 onto the compressed
+/// state took 16 steps. The answer is stable and no critical point is seen.
+#[test]
+fn a_compressed_cantilever_below_its_critical_load_takes_the_whole_load_in_one_step() {
+    let d = dir("direct");
+    let scene = "[rod]\nlength = 1.0\nelements = 20\n[section]\nbending_stiffness_1 = 1.0\n\
+                 bending_stiffness_2 = 2.0\ntorsional_stiffness = 0.8\n[ends.p0]\n\
+                 preset = \"clamped\"\nposition = [0.0, 0.0, 0.0]\n[ends.pl]\npreset = \"free\"\n\
+                 x = { force = 3.0 }\ny = { force = 2.0 }\nz = { force = -1.0 }\n";
+    let (stdout, doc) = solve(&d, scene);
+    assert_eq!(doc["stability"], "stable", "{stdout}");
+    assert_eq!(doc["unstable_directions"], 0, "{stdout}");
+    assert!(
+        doc["critical_points"].as_array().unwrap().is_empty(),
+        "{doc:#}"
+    );
+    // The path's converged load fractions: the start and full load.
+    assert_eq!(doc["load_steps"], 2, "{stdout}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
+/// The anisotropic column (B = 2 A) at 4 P_cr kept to the followed branch:
+/// the straight column passes both planes' critical loads, at load fractions
+/// 1/4 and 1/2, and plain Newton at full load converges to the straight
+/// state at once, with the sign of `det J` it started with (two eigenvalues
+/// crossed). The direct step's survey sees the sign change at 1/4 and the
+/// path follows with steps no longer than 1/16 across the compressed
+/// state: both crossings are located, and the answer has two unstable
+/// directions. Accepting the direct step would report it stable.
+#[test]
+fn the_direct_step_is_refused_across_two_critical_loads() {
+    let d = dir("two-crossings");
+    let scene =
+        column_scene(4.0 * critical(), 0.0, 40, ANISOTROPIC) + "[solver]\nbranch = \"followed\"\n";
+    let (stdout, doc) = solve(&d, &scene);
+    assert_eq!(doc["stability"], "unstable", "{stdout}");
+    assert_eq!(doc["unstable_directions"], 2, "{stdout}");
+    let points = doc["critical_points"].as_array().unwrap();
+    assert_eq!(points.len(), 2, "{doc:#}");
+    for (c, at) in points.iter().zip([0.25, 0.5]) {
+        let from = c["from_lambda"].as_f64().unwrap();
+        assert_eq!(c["located"], true, "{c}");
+        assert!((from - at).abs() < 2e-3 * at, "located at {from}, expected {at}");
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
