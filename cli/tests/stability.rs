@@ -509,7 +509,10 @@ fn the_direct_step_is_refused_across_two_critical_loads() {
     for (c, at) in points.iter().zip([0.25, 0.5]) {
         let from = c["from_lambda"].as_f64().unwrap();
         assert_eq!(c["located"], true, "{c}");
-        assert!((from - at).abs() < 2e-3 * at, "located at {from}, expected {at}");
+        assert!(
+            (from - at).abs() < 2e-3 * at,
+            "located at {from}, expected {at}"
+        );
     }
     std::fs::remove_dir_all(&d).ok();
 }

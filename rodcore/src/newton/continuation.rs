@@ -133,11 +133,13 @@ impl Newton<'_, '_> {
         let cap = self.options.max_step.min(FOLLOWED_MAX_STEP);
         let mut capped = false;
         let mut dl = self.options.initial_step;
-        // The path's first step is the whole load (`Newton::survey`): plain
-        // Newton at full load from the unloaded equilibrium, kept only where
-        // nothing on the way could hide a critical point; otherwise the
-        // path starts again with `initial_step`.
-        let mut direct = true;
+        // The path's first step is the whole load (`Newton::direct_attempt`,
+        // `Newton::survey`): plain Newton at full load from the unloaded
+        // equilibrium, kept only where nothing on the way could hide a
+        // critical point; otherwise the path starts again with
+        // `initial_step`. Not on a seabed: there the path is what changes
+        // the active set node by node (`docs/contact.md`, "Load path").
+        let mut direct = self.system.model.seabed.is_none();
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
         let mut steps = 0;
@@ -194,9 +196,6 @@ impl Newton<'_, '_> {
                 fail!(Fail::StepLimit, lambda);
             }
             report.continuation_steps += 1;
-            if std::env::var_os("SPANROD_SURVEY_DEBUG").is_some() {
-                eprintln!("step {steps}: lambda {lambda} dl {dl} ds {ds:?} its {} rejected {} jumps {} crossings {}", report.iterations.len(), report.rejected_steps, report.jump_rejections, report.crossing_rejections);
-            }
             let before = report.iterations.len();
             match ds {
                 None => {
@@ -227,10 +226,6 @@ impl Newton<'_, '_> {
                         self.newton(&mut guess, target, report)
                     };
                     self.options.max_iterations = per_step;
-                    if first && std::env::var_os("SPANROD_SURVEY_DEBUG").is_some() {
-                        let damped = report.iterations[before..].iter().filter(|i| i.damping < 1.0).count();
-                        eprintln!("direct: {} its, {} damped, ok {}", report.iterations.len() - before, damped, result.is_ok());
-                    }
                     // With two or more factorisations the last was at an
                     // iterate past the first correction, whose internal
                     // forces are this load's: its sign is the converged
@@ -274,7 +269,8 @@ impl Newton<'_, '_> {
                     if result.is_ok()
                         && tracking
                         && target - lambda > spacing
-                        && ((first && self.left_tangent(x)) || !self.survey(x, lambda, target, sign, spacing))
+                        && ((first && self.left_tangent(x))
+                            || !self.survey(x, lambda, target, sign, spacing))
                     {
                         // A step longer than `spacing` whose survey cannot
                         // rule out a critical point inside it: again, at
@@ -629,10 +625,11 @@ impl Newton<'_, '_> {
             }
             self.linear.solve(&mut self.dx);
             let near = inf_norm(&self.dx);
-            if std::env::var_os("SPANROD_SURVEY_DEBUG").is_some() {
-                eprintln!("survey {lambda} -> {target}: at {at} sign {s} (start {sign}) correction {near}");
-            }
-            if s != sign || !near.is_finite() || near > SURVEY_NEAR || self.eigen_crossed(At::State(&sample), at) {
+            if s != sign
+                || !near.is_finite()
+                || near > SURVEY_NEAR
+                || self.eigen_crossed(At::State(&sample), at)
+            {
                 clear = false;
                 break;
             }
@@ -694,11 +691,7 @@ impl Newton<'_, '_> {
             // x_prev = x - dx/dlambda: the step before `x` along the tangent.
             self.x_prev[i] = x[i] + self.d_lambda[i] * self.system.col_scale[i];
         }
-        let turned = self.turned_in_state(x, 0.0);
-        if std::env::var_os("SPANROD_SURVEY_DEBUG").is_some() {
-            eprintln!("left_tangent: turned {turned}");
-        }
-        turned
+        self.turned_in_state(x, 0.0)
     }
 
     /// Whether the step from `x` to the converged `guess` turned in the
