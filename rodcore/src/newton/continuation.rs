@@ -123,11 +123,13 @@ impl Newton<'_, '_> {
         report.path.push(0.0);
         let (mut lambda, mut lambda_prev, mut have_prev) = (0.0f64, 0.0f64, false);
         // Where the answer's stability can be told, natural steps onto a
-        // compressed state are kept short (`FOLLOWED_MAX_STEP`), from the
-        // first such state on: short enough for two crossings of `det J` (or
-        // two pair crossings of the sector) not to fall in one step, where
-        // its sign would not change (a column with B = 2 A at 4 P_cr passes
-        // both planes' critical loads, at load fractions 1/4 and 1/2).
+        // compressed state, from the first such state on, are surveyed at
+        // `FOLLOWED_MAX_STEP` when longer (`Newton::survey`): fine enough
+        // for two crossings of `det J` (or two pair crossings of the
+        // sector) not to fall between two of its points, where the sign
+        // would not change (a column with B = 2 A at 4 P_cr passes both
+        // planes' critical loads, at load fractions 1/4 and 1/2); a step
+        // whose survey fails is retried that long.
         let tracking = self.tracking();
         let follow = tracking && self.system.model.non_conservative().is_none();
         let cap = self.options.max_step.min(FOLLOWED_MAX_STEP);
@@ -731,7 +733,12 @@ impl Newton<'_, '_> {
     /// until the load factors at the bracket's ends differ by at most
     /// [`LOCATE_TOLERANCE`]. Near a fold the load factor is stationary in the
     /// arclength, so the bracket in load factor shrinks faster than the one in
-    /// arclength. Returns the load factors below and beyond the crossing, or
+    /// arclength, and at a fold (the load factor's vertex along the arc, from
+    /// a parabola through three corrected points, near the bracket) each
+    /// round tries two points close either side of the vertex instead of the
+    /// middle: a bracket about the vertex has ends of nearly equal load
+    /// factor (on the helix of `benches/baseline/scenes/helix.toml`, 13
+    /// correctors for its two folds where bisection took 20). Returns the load factors below and beyond the crossing, or
     /// `None` when a corrector failed; `guess` holds the step's end again on
     /// return, and the factors are those of the last point corrected.
     #[allow(clippy::too_many_arguments)]
@@ -749,26 +756,49 @@ impl Newton<'_, '_> {
         self.bracket.copy_from_slice(&self.guess);
         let (mut a, mut b) = (0.0f64, step);
         let (mut la, mut lb) = (lambda, l_end);
+        // Every point corrected, (arclength, load factor), for the vertex.
+        let mut seen: Vec<(f64, f64)> = vec![(a, la), (b, lb)];
         let mut located = true;
-        while (lb - la).abs() > LOCATE_TOLERANCE {
-            let mid = 0.5 * (a + b);
-            if !(mid > a && mid < b) {
+        'outer: while (lb - la).abs() > LOCATE_TOLERANCE {
+            let half = 0.5 * (a + b);
+            if !(half > a && half < b) {
                 located = false;
                 break;
             }
-            for i in 0..n {
-                self.x_try[i] = x[i] + mid * self.tangent[i] * self.system.col_scale[i];
-            }
-            let pred = lambda + mid * tl;
-            self.guess.copy_from_slice(&self.x_try);
-            let mut l = pred;
-            match self.arclength_newton(&mut l, pred, tl, report) {
-                Ok(s) if s != sign => (b, lb) = (mid, l),
-                Ok(_) => (a, la) = (mid, l),
-                Err(_) => {
-                    located = false;
-                    break;
+            // At a fold the load factor along the arc is a parabola about
+            // its vertex, and a bracket about the vertex has ends of nearly
+            // equal load factor however long it is: the two points
+            // `VERTEX_SPREAD` of the bracket either side of the vertex
+            // through the three points nearest the bracket's middle, when
+            // it lies within a bracket's length of it; else the middle.
+            // A vertex just outside, or too near an end, is moved in.
+            let d = VERTEX_SPREAD * (b - a);
+            let mids = match vertex(&seen, a, b) {
+                Some(v) if v > a - (b - a) && v < b + (b - a) => {
+                    let v = v.clamp(a + 2.0 * d, b - 2.0 * d);
+                    [Some(v - d), Some(v + d)]
                 }
+                _ => [Some(half), None],
+            };
+            for mid in mids.into_iter().flatten() {
+                if !(mid > a && mid < b) {
+                    continue;
+                }
+                for i in 0..n {
+                    self.x_try[i] = x[i] + mid * self.tangent[i] * self.system.col_scale[i];
+                }
+                let pred = lambda + mid * tl;
+                self.guess.copy_from_slice(&self.x_try);
+                let mut l = pred;
+                match self.arclength_newton(&mut l, pred, tl, report) {
+                    Ok(s) if s != sign => (b, lb) = (mid, l),
+                    Ok(_) => (a, la) = (mid, l),
+                    Err(_) => {
+                        located = false;
+                        break 'outer;
+                    }
+                }
+                seen.push((mid, l));
             }
         }
         self.guess.copy_from_slice(&self.bracket);
@@ -872,6 +902,26 @@ impl Newton<'_, '_> {
     }
 }
 
+/// The vertex in arclength of the parabola through the three points of
+/// `seen` (arclength, load factor) nearest the middle of `[a, b]`; `None`
+/// when there are not three distinct ones or the parabola is flat.
+fn vertex(seen: &[(f64, f64)], a: f64, b: f64) -> Option<f64> {
+    let middle = 0.5 * (a + b);
+    let mut inside: Vec<(f64, f64)> = seen.to_vec();
+    inside.sort_by(|p, q| (p.0 - middle).abs().total_cmp(&(q.0 - middle).abs()));
+    inside.dedup_by(|p, q| p.0 == q.0);
+    let [(x0, y0), (x1, y1), (x2, y2)] = inside.get(..3)?.try_into().ok()?;
+    let f01 = (y1 - y0) / (x1 - x0);
+    let f12 = (y2 - y1) / (x2 - x1);
+    let f012 = (f12 - f01) / (x2 - x0);
+    let v = 0.5 * (x0 + x1) - f01 / (2.0 * f012);
+    (f012 != 0.0 && v.is_finite()).then_some(v)
+}
+
+/// Where `Newton::locate_on_arc` places its two points about the vertex
+/// of a fold: this fraction of the bracket either side of it.
+const VERTEX_SPREAD: f64 = 0.01;
+
 /// The critical state a branch switch left, to return to.
 struct Fallback {
     x: Vec<f64>,
@@ -917,11 +967,16 @@ pub const DIRECT_PROBE: usize = 3;
 
 /// The largest Newton correction (scaled unknowns, infinity norm) from a
 /// point of a survey (`Newton::survey`) for its sign to stand for the
-/// path's there.
+/// path's there. Measured on the direct steps of the 3D baseline suite
+/// (`benches/baseline/scenes/`), the largest correction of a survey was
+/// 0.084 (the cantilever, 15 points), 0.196 (the 45-degree bend), 0.019
+/// (the curved rod) and 0.011 (the riser).
 pub const SURVEY_NEAR: f64 = 0.25;
 
-/// The longest natural step onto a compressed state (`compressed`) of a
-/// path whose model has conservative loads. Two crossings of `det J` inside
+/// The spacing at which a natural step onto a compressed state
+/// (`compressed`), and every step after one, of a path whose model has
+/// conservative loads is surveyed when it is longer (`Newton::survey`;
+/// a step whose survey fails is retried this long). Two crossings of `det J` inside
 /// one step leave its sign unchanged, and a column whose planes buckle at
 /// loads a factor 2 apart passes both inside a step of 1/2 (B = 2 A at
 /// 4 P_cr: load fractions 1/4 and 1/2); the sector's determinant likewise
@@ -929,7 +984,7 @@ pub const SURVEY_NEAR: f64 = 0.25;
 /// its critical weight on bit converges in one iteration a step and would
 /// pass its pair crossing inside a step of 0.5). Under conservative
 /// loads a rod loses stability through compression, so rods in tension
-/// everywhere keep their long steps. Crossings closer than this in load
+/// everywhere are surveyed at `max_step` only. Crossings closer than this in load
 /// fraction can still fall in one step (`docs/solver.md`, "What the count
 /// misses").
 pub const FOLLOWED_MAX_STEP: f64 = 1.0 / 16.0;
