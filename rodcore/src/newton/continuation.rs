@@ -212,16 +212,18 @@ impl Newton<'_, '_> {
                     }
                     let mut guess = std::mem::take(&mut self.guess);
                     let factored = self.linear.factorizations();
-                    // A natural step's corrector gets at most
-                    // `STEP_ITERATIONS` (but for contact rows, whose
-                    // smoothing levels each take a Newton solve): from the
-                    // secant's prediction it converges in a few, and one
-                    // that has not by then is cheaper halved.
-                    self.options.max_iterations = if self.system.model.contact_smoothing() > 0.0 {
-                        per_step
-                    } else {
-                        per_step.min(STEP_ITERATIONS)
-                    };
+                    // A natural step from a secant's prediction gets at
+                    // most `STEP_ITERATIONS` (but for contact rows, whose
+                    // smoothing levels each take a Newton solve): from
+                    // there it converges in a few, and one that has not by
+                    // then is cheaper halved. A step without a secant
+                    // starts from the last point's state, at the last load.
+                    self.options.max_iterations =
+                        if !have_prev || self.system.model.contact_smoothing() > 0.0 {
+                            per_step
+                        } else {
+                            per_step.min(STEP_ITERATIONS)
+                        };
                     let mut result = if first {
                         self.direct_attempt(&mut guess, report)
                     } else {
@@ -953,9 +955,9 @@ pub const NATURAL_TURN_COS: f64 = 0.5;
 /// it ([`NATURAL_TURN_COS`]).
 pub const QUICK_STEP_ITERATIONS: usize = 5;
 
-/// The most Newton iterations of a natural step's corrector
-/// (`Newton::load_path`; the arclength corrector's limit too): a step
-/// that has not converged in as many is halved. On the helix of
+/// The most Newton iterations of the corrector of a natural step from a
+/// secant's prediction (`Newton::load_path`; the arclength corrector's
+/// limit too): a step that has not converged in as many is halved. On the helix of
 /// `examples/helix.toml` each failed step took the 25 of `max_iterations`
 /// before it was halved, six of them 156 of its 318 iterations.
 pub const STEP_ITERATIONS: usize = 12;
