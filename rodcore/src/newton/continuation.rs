@@ -761,6 +761,10 @@ impl Newton<'_, '_> {
         // Every point corrected, (arclength, load factor), for the vertex.
         let mut seen: Vec<(f64, f64)> = vec![(a, la), (b, lb)];
         let mut located = true;
+        // After a round about the vertex that did not straddle the
+        // crossing, the next round bisects: the bracket at least halves
+        // every two rounds, as bisection's does every round.
+        let mut bisect = false;
         'outer: while (lb - la).abs() > LOCATE_TOLERANCE {
             let half = 0.5 * (a + b);
             if !(half > a && half < b) {
@@ -772,15 +776,21 @@ impl Newton<'_, '_> {
             // equal load factor however long it is: the two points
             // `VERTEX_SPREAD` of the bracket either side of the vertex
             // through the three points nearest the bracket's middle, when
-            // it lies within a bracket's length of it; else the middle.
+            // it lies within a tenth of the bracket's length of it; else
+            // the middle.
             // A vertex just outside, or too near an end, is moved in.
             let d = VERTEX_SPREAD * (b - a);
-            let mids = match vertex(&seen, a, b) {
-                Some(v) if v > a - (b - a) && v < b + (b - a) => {
+            let near = match vertex(&seen, a, b) {
+                Some(v) if !bisect && v > a - 0.1 * (b - a) && v < b + 0.1 * (b - a) => {
                     let v = v.clamp(a + 2.0 * d, b - 2.0 * d);
-                    [Some(v - d), Some(v + d)]
+                    Some([v - d, v + d]).filter(|&[p, q]| p > a && q < b && p < q)
                 }
-                _ => [Some(half), None],
+                _ => None,
+            };
+            bisect = near.is_some();
+            let mids = match near {
+                Some([p, q]) => [Some(p), Some(q)],
+                None => [Some(half), None],
             };
             for mid in mids.into_iter().flatten() {
                 if !(mid > a && mid < b) {
@@ -801,6 +811,13 @@ impl Newton<'_, '_> {
                     }
                 }
                 seen.push((mid, l));
+            }
+            if let Some([p, q]) = near
+                && a == p
+                && b == q
+            {
+                // Straddled: the next round about the vertex again.
+                bisect = false;
             }
         }
         self.guess.copy_from_slice(&self.bracket);
