@@ -739,8 +739,8 @@ impl Newton<'_, '_> {
     /// a parabola through three corrected points, near the bracket) each
     /// round tries two points close either side of the vertex instead of the
     /// middle: a bracket about the vertex has ends of nearly equal load
-    /// factor (on the helix of `benches/baseline/scenes/helix.toml`, 13
-    /// correctors for its two folds where bisection took 20). Returns the load factors below and beyond the crossing, or
+    /// factor (on the helix of `benches/baseline/scenes/helix.toml`, 225
+    /// Newton iterations in all where bisection took 248). Returns the load factors below and beyond the crossing, or
     /// `None` when a corrector failed; `guess` holds the step's end again on
     /// return, and the factors are those of the last point corrected.
     #[allow(clippy::too_many_arguments)]
