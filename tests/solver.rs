@@ -256,7 +256,10 @@ fn path_points_meet_path_tolerance_and_the_answer_meets_tolerance() {
         let options = Options::default()
             .with_tolerance(1e-13)
             .and_then(|o| o.with_path_tolerance(path_tolerance))
-            .expect("valid tolerances");
+            .expect("valid tolerances")
+            // The path's own points: without the direct step, which takes
+            // the whole load at once here.
+            .with_direct_step(false);
         let mut newton = Newton::new(&mut sys, options).expect("analysis");
         newton.solve(&x0).expect("the circle solves")
     };

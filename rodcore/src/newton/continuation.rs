@@ -141,7 +141,7 @@ impl Newton<'_, '_> {
         // critical point; otherwise the path starts again with
         // `initial_step`. Not on a seabed: there the path is what changes
         // the active set node by node (`docs/contact.md`, "Load path").
-        let mut direct = self.system.model.seabed.is_none();
+        let mut direct = self.options.direct_step && self.system.model.seabed.is_none();
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
         let mut steps = 0;

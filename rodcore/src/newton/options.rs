@@ -122,6 +122,9 @@ pub struct Options {
     /// Whether the load path counts the answer's stability
     /// ([`Options::with_stability_tracking`]).
     pub(crate) stability_tracking: bool,
+    /// Whether the load path's first step is the whole load
+    /// ([`Options::with_direct_step`]).
+    pub(crate) direct_step: bool,
 }
 
 impl Default for Options {
@@ -142,6 +145,7 @@ impl Default for Options {
             threads: 1,
             branch: Branch::Stable,
             stability_tracking: true,
+            direct_step: true,
         }
     }
 }
@@ -204,6 +208,20 @@ impl Options {
     /// `SolveReport::det_sign` is still set.
     pub fn with_stability_tracking(mut self, on: bool) -> Self {
         self.stability_tracking = on;
+        self
+    }
+
+    /// Whether the load path's first step is the whole load (the default;
+    /// `docs/solver.md`, "The direct step and the survey").
+    pub fn direct_step(&self) -> bool {
+        self.direct_step
+    }
+
+    /// Sets [`Options::direct_step`]. Off, the path starts with
+    /// `initial_step` (what it did before the direct step), for tests of the
+    /// path's own points and for comparison.
+    pub fn with_direct_step(mut self, on: bool) -> Self {
+        self.direct_step = on;
         self
     }
 
