@@ -60,14 +60,11 @@ fn a_torque_through_two_torsional_stiffnesses_is_carried_whole() {
     let (t, (l1, c1), (l2, c2)) = (1.0, (5.0, 80.0), (5.0, 240.0));
     for scheme in SCHEMES {
         let per = 5;
-        // Converged to round-off (the twist is compared with the Cayley
-        // rotation to 1e-13): the default 1e-10 leaves it at whatever the
-        // last iterate reached (5e-13 relative from the direct step).
         let text = segmented(
             scheme,
             per,
             &[(l1, 100.0, c1), (l2, 100.0, c2)],
-            &format!("rz = {{ moment = {t} }}\n[solver]\ntolerance = 1e-13\n"),
+            &format!("rz = {{ moment = {t} }}\n"),
         );
         let (scene, sol) = solve(&text);
         assert_eq!(scene.rod.joint_slots().len(), 1, "{scheme}");
