@@ -47,8 +47,8 @@ fn element_by_element_evaluation_matches_the_raw_one_scaled_bit_for_bit() {
         for (r, s) in raw_res.iter_mut().zip(&sys.row_scale) {
             *r /= s;
         }
-        for (v, s) in raw_vals.iter_mut().zip(&sys.entry_scale) {
-            *v *= s;
+        for (k, v) in raw_vals.iter_mut().enumerate() {
+            *v *= sys.entry_scale(k);
         }
         // Stale values in the output buffers must not leak through.
         let (mut res, mut vals) = (vec![f64::NAN; n], vec![f64::NAN; nnz]);
@@ -194,7 +194,7 @@ fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branche
             assert_eq!(scaled[i], res[i] / sys.row_scale[i], "row {i}");
         }
         for k in 0..nnz {
-            assert_eq!(scaled_vals[k], vals[k] * sys.entry_scale[k], "entry {k}");
+            assert_eq!(scaled_vals[k], vals[k] * sys.entry_scale(k), "entry {k}");
         }
         // Central differences, column by column, against the stored entries
         // (the branches are far from their kinks at this state: a step of
@@ -212,7 +212,7 @@ fn the_contact_rows_jacobian_is_the_derivative_of_their_residual_on_both_branche
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx[k] == j)
+                    .find(|&k| sys.col_idx()[k] == j)
                     .map_or(0.0, |k| vals[k]);
                 worst = worst.max((fd - stored).abs());
             }
@@ -291,10 +291,10 @@ fn the_soil_rows_jacobian_is_the_derivative_of_their_residual() {
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx[k] == j)
+                    .find(|&k| sys.col_idx()[k] == j)
                     .map_or(0.0, |k| vals[k]);
                 let bare = (without.row_ptr[i]..without.row_ptr[i + 1])
-                    .find(|&k| without.col_idx[k] == j)
+                    .find(|&k| without.col_idx()[k] == j)
                     .map_or(0.0, |k| vals0[k]);
                 worst = worst.max((fd - stored).abs());
                 soil_part = soil_part.max((stored - bare).abs());
@@ -484,7 +484,7 @@ fn the_grid_rows_jacobian_is_the_derivative_of_their_residual() {
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
-                    .find(|&k| sys.col_idx[k] == j)
+                    .find(|&k| sys.col_idx()[k] == j)
                     .map_or(0.0, |k| vals[k]);
                 worst = worst.max((fd - stored).abs());
             }
@@ -492,6 +492,98 @@ fn the_grid_rows_jacobian_is_the_derivative_of_their_residual() {
         assert!(
             worst < 1e-6 * biggest,
             "stiffness {stiffness:?}, lambda {lambda}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
+        );
+    }
+}
+
+/// The pinned-pinned rod of [`system`] inside a wellbore (`contact::Wellbore`)
+/// whose path, an arc then a straight section, leaves the rod's axis so
+/// that the nodes near P0 are inside the hole and those near PL are beyond
+/// its wall: the state has elements on both branches of the rows.
+fn hole_system(friction: Option<crate::contact::Motion>) -> (System<'static>, Vec<f64>) {
+    use crate::contact::{PathArc, Wellbore};
+    let (sys, x) = system(true);
+    let dogleg: f64 = 0.012;
+    let hold = [dogleg.cos(), 0.0, dogleg.sin()];
+    let arcs = [
+        PathArc {
+            tangent: [1.0, 0.0, 0.0],
+            normal: [0.0, 0.0, 1.0],
+            dogleg,
+            length: 6.0,
+        },
+        PathArc {
+            tangent: hold,
+            normal: [0.0; 3],
+            dogleg: 0.0,
+            length: 10.0,
+        },
+    ];
+    let mut hole = Wellbore::new([-1.0, 0.002, 0.0], &arcs, 0.16, 0.1).expect("a valid hole");
+    if let Some(motion) = friction {
+        hole = hole.with_friction(0.3, 0.25, motion).expect("friction");
+    }
+    let model = sys.model().clone().with_wellbore(hole).expect("midpoint");
+    (System::new(model, &Reference), x)
+}
+
+/// In a wellbore, at full load and inside the load path, the stored
+/// Jacobian is the central difference of the residual, with nodes on both
+/// branches; the entries from the derivatives of the foot on the path and
+/// of the reaction's direction with the node's position are part of what
+/// is compared (`contact::Wellbore::local`), and with friction those of
+/// the friction's force and couple with the contact force and the foot.
+#[test]
+fn the_hole_rows_jacobian_is_the_derivative_of_their_residual() {
+    use crate::contact::Motion;
+    let cases = [
+        (1.0, None),
+        (0.5, None),
+        (1.0, Some(Motion::TrippingIn)),
+        (0.5, Some(Motion::TrippingOut)),
+        (1.0, Some(Motion::Rotating)),
+    ];
+    for (lambda, friction) in cases {
+        let (mut sys, x) = hole_system(friction);
+        let model = sys.model().clone();
+        let hole = model.wellbore().expect("a hole").clone();
+        let layout = model.layout();
+        let outside = (0..layout.nodes())
+            .filter(|&i| {
+                let o = layout.node_offset(i);
+                hole.gap([x[o], x[o + 1], x[o + 2]]) < 0.0
+            })
+            .count();
+        let active = active_elements(&sys, &x);
+        assert!(
+            active > 0 && outside > 0 && outside < layout.nodes(),
+            "{active} active, {outside} of {} nodes outside",
+            layout.nodes()
+        );
+        let (n, nnz) = (sys.unknowns(), sys.nnz());
+        let (mut res, mut vals) = (vec![0.0; n], vec![0.0; nnz]);
+        sys.evaluate_raw(&x, lambda, &mut res, Some(&mut vals));
+        let h = 1e-7;
+        let mut worst = 0.0f64;
+        let biggest = vals.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for j in 0..n {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+            sys.evaluate_raw(&xp, lambda, &mut rp, None);
+            sys.evaluate_raw(&xm, lambda, &mut rm, None);
+            for i in 0..n {
+                let fd = (rp[i] - rm[i]) / (2.0 * h);
+                let stored = (sys.row_ptr[i]..sys.row_ptr[i + 1])
+                    .find(|&k| sys.col_idx()[k] == j)
+                    .map_or(0.0, |k| vals[k]);
+                worst = worst.max((fd - stored).abs());
+            }
+        }
+        assert!(
+            worst < 1e-6 * biggest,
+            "lambda {lambda}, friction {friction:?}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
         );
     }
 }
