@@ -338,8 +338,12 @@ pub struct LinearisedBuckling {
     /// The lowest linearised critical loads above the reference, ascending.
     pub critical_loads: Vec<LinearisedLoad>,
     /// Subspace iterations run (every multiplier settled between the last
-    /// two to [`rodcore::buckling::EIGEN_TOLERANCE`] relative).
+    /// two to [`rodcore::buckling::EIGEN_TOLERANCE`] relative, or to the
+    /// round-off floor `settled` states).
     pub iterations: usize,
+    /// The largest relative change of a multiplier between two iterations
+    /// that the loads are good to.
+    pub settled: f64,
     /// Complex Ritz values among the lowest, skipped.
     pub complex: usize,
     /// Real Ritz values at multipliers below the reference (critical under
@@ -423,6 +427,7 @@ pub fn linearised_critical_loads(
         reference_multiplier: reference,
         critical_loads,
         iterations: lin.iterations,
+        settled: lin.settled,
         complex: lin.complex,
         negative: lin.negative,
         seconds: t0.elapsed().as_secs_f64(),
@@ -490,6 +495,7 @@ pub fn render_json_of(nonlinear: Option<&Buckling>, linear: Option<&LinearisedBu
             json!({
                 "reference_multiplier": l.reference_multiplier,
                 "iterations": l.iterations,
+                "settled": l.settled,
                 "complex": l.complex,
                 "negative": l.negative,
                 "seconds": l.seconds,

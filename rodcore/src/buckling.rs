@@ -132,8 +132,13 @@ pub struct Linearised {
     /// The step `ε` in load fraction of the central difference for `J1`.
     pub step: f64,
     /// Subspace iterations run (every critical `λ` settled to
-    /// [`EIGEN_TOLERANCE`] relative between the last two).
+    /// [`EIGEN_TOLERANCE`] relative between the last two, or to the
+    /// round-off floor `settled` states).
     pub iterations: usize,
+    /// The largest relative change of a critical `λ`'s `-1/ν` between two
+    /// passes that the loads are good to (at most [`EIGEN_TOLERANCE`], or the
+    /// round-off floor when the solve with `J0` jitters above it).
+    pub settled: f64,
     /// Ritz values with an imaginary part among the lowest, skipped.
     pub complex: usize,
     /// Real Ritz values at `μ < 0` (critical under the reversed loads) among
@@ -323,6 +328,7 @@ pub fn linearised(
         critical,
         step,
         iterations: ritz.iterations,
+        settled: ritz.settled,
         complex: ritz.complex,
         negative: ritz.wrong_sign,
     })

@@ -18,13 +18,49 @@ pub(crate) struct Ritz {
     pub pairs: Pairs,
     /// Iterations run.
     pub iterations: usize,
-    /// Whether every reported value settled to the tolerance, relative,
-    /// between the last two iterations.
+    /// Whether every reported value settled: to the tolerance, relative,
+    /// between the last two iterations, or to the round-off floor that
+    /// `settled` states.
     pub converged: bool,
+    /// The largest relative change of a reported value between two passes
+    /// that the result is good to: the last change when it met the
+    /// tolerance, the largest over the last [`FLOOR_PASSES`] passes when the
+    /// iteration stopped at the round-off floor, the last change when it ran
+    /// out of iterations (infinite if no two passes kept the same count).
+    pub settled: f64,
     /// Ritz values with an imaginary part, skipped.
     pub complex: usize,
     /// Real Ritz values of the wrong sign (positive), skipped.
     pub wrong_sign: usize,
+}
+
+/// Passes in each of the two windows the round-off floor is judged on.
+/// Subspace iteration shrinks the change of the Ritz values by a constant
+/// factor every pass until round-off in `apply` (a solve with an
+/// ill-conditioned matrix: a nearly slack cable) makes them jitter at a
+/// level the tolerance may lie below. The changes have reached that floor
+/// when the last window's lowest is no lower than the window's before it
+/// (a converging iteration lowers it every pass) and no change in either
+/// exceeds [`FLOOR_CEILING`].
+pub(crate) const FLOOR_PASSES: usize = 5;
+
+/// The highest change accepted as a round-off floor: an iteration with a
+/// larger change in its last two windows has not settled (a transient: a
+/// dominant complex pair can throw the real values off again after they
+/// nearly met the tolerance).
+pub(crate) const FLOOR_CEILING: f64 = 1e-8;
+
+/// The largest of the last `2 FLOOR_PASSES` changes when they have reached
+/// the round-off floor ([`FLOOR_PASSES`]): what the values are good to.
+fn round_off_floor(changes: &[f64]) -> Option<f64> {
+    if changes.len() < 2 * FLOOR_PASSES {
+        return None;
+    }
+    let tail = &changes[changes.len() - 2 * FLOOR_PASSES..];
+    let (before, last) = tail.split_at(FLOOR_PASSES);
+    let low = |w: &[f64]| w.iter().copied().fold(f64::INFINITY, f64::min);
+    let high = tail.iter().copied().fold(0.0f64, f64::max);
+    (low(last) >= low(before) && high <= FLOOR_CEILING).then_some(high)
 }
 
 /// The `count` largest real negative eigenvalues of the `n × n` operator
@@ -33,7 +69,8 @@ pub(crate) struct Ritz {
 /// with every unknown present. It stops when `reported` of every kept Ritz
 /// value (the quantity the caller reports: a frequency, a multiplier)
 /// changes by at most `tolerance` relative between two iterations, at least
-/// one value kept, or after `max_iterations` (then `converged` is false).
+/// one value kept; or when that change has reached the round-off floor (see
+/// [`FLOOR_PASSES`]); or after `max_iterations` (then `converged` is false).
 pub(crate) fn subspace(
     n: usize,
     count: usize,
@@ -55,6 +92,9 @@ pub(crate) fn subspace(
     let mut last: Vec<f64> = vec![];
     let mut iterations = 0;
     let mut converged = false;
+    let mut settled: f64;
+    // The changes since the count of values kept last changed.
+    let mut changes: Vec<f64> = vec![];
     let mut ritz: Pairs;
     let mut skipped;
     // Each pass: the images of the orthonormal basis `v`, the Ritz pairs on
@@ -71,15 +111,27 @@ pub(crate) fn subspace(
         let values: Vec<f64> = ritz.iter().map(|(mu, _)| reported(*mu)).collect();
         // An empty set never settles: on the first passes the projection of
         // a non-normal operator may have no real value of the sign sought.
-        if !values.is_empty()
-            && values.len() == last.len()
-            && values
+        if !values.is_empty() && values.len() == last.len() {
+            let change = values
                 .iter()
                 .zip(&last)
-                .all(|(a, b)| (a - b).abs() <= tolerance * a.abs())
-        {
-            converged = true;
-            break;
+                .map(|(a, b)| (a - b).abs() / a.abs())
+                .fold(0.0f64, f64::max);
+            settled = change;
+            if change <= tolerance {
+                converged = true;
+                break;
+            }
+            changes.push(change);
+            if let Some(floor) = round_off_floor(&changes) {
+                settled = floor;
+                converged = true;
+                break;
+            }
+        } else {
+            // A change in the count of values kept restarts the record.
+            changes.clear();
+            settled = f64::INFINITY;
         }
         if iterations == max_iterations {
             break;
@@ -104,6 +156,7 @@ pub(crate) fn subspace(
         pairs,
         iterations,
         converged,
+        settled,
         complex: skipped.0,
         wrong_sign: skipped.1,
     }
@@ -233,5 +286,70 @@ mod tests {
             // 1.0e-7 when the values' change falls below 1e-12.
             assert!(residual < 1e-6, "{value}: residual {residual}");
         }
+    }
+
+    /// A diagonal operator whose action carries a relative round-off of about
+    /// 1e-11 (a deterministic jitter): its values cannot settle to 1e-12, and
+    /// the iteration stops at the floor it reaches, stating it, with the
+    /// values right to that floor. Without the floor rule it runs out of
+    /// passes unsettled.
+    #[test]
+    fn a_jittering_operator_settles_at_its_round_off_floor() {
+        let n = 40;
+        let diagonal: Vec<f64> = (0..n).map(|i| -1.0 / (1.0 + i as f64)).collect();
+        let mut pass = 0u64;
+        let r = subspace(
+            n,
+            3,
+            |v, out| {
+                pass += 1;
+                for i in 0..n {
+                    let k = (pass * 2_654_435_761 + i as u64 * 40_503) % 10_007;
+                    let jitter = 1e-11 * (k as f64 / 10_007.0 - 0.5);
+                    out[i] = diagonal[i] * v[i] * (1.0 + jitter);
+                }
+            },
+            |nu| nu,
+            1e-12,
+            200,
+        );
+        assert!(r.converged, "{} iterations", r.iterations);
+        assert!(r.iterations < 200, "{} iterations", r.iterations);
+        assert!(
+            r.settled > 1e-12 && r.settled <= FLOOR_CEILING,
+            "settled {:e}",
+            r.settled
+        );
+        for (k, (value, _)) in r.pairs.iter().enumerate() {
+            let exact = diagonal[k];
+            assert!(
+                ((value - exact) / exact).abs() < 1e-9,
+                "value {k}: {value} against {exact}"
+            );
+        }
+    }
+
+    /// A transient low (the values nearly meet the tolerance, then a
+    /// dominant pair throws them off) is not a floor; five passes of jitter
+    /// under the ceiling after their lowest are.
+    #[test]
+    fn the_floor_needs_two_quiet_windows() {
+        let jitter = [
+            2e-11, 3e-11, 2.5e-11, 4e-11, 2.1e-11, 3.5e-11, 2.2e-11, 2.9e-11, 2.6e-11,
+        ];
+        // Nine passes of jitter: not yet two windows.
+        assert_eq!(round_off_floor(&jitter), None);
+        let mut ten = jitter.to_vec();
+        ten.push(2.05e-11);
+        assert_eq!(round_off_floor(&ten), Some(4e-11));
+        // A new low in the last window: still converging.
+        ten.push(1e-11);
+        assert_eq!(round_off_floor(&ten), None);
+        // A transient low among large changes is no floor.
+        let transient = [3e-12, 4e-2, 1e-1, 1e-3, 2e-3, 5e-4, 1e-9, 2e-9, 1e-9, 3e-9];
+        assert_eq!(round_off_floor(&transient), None);
+        // Linear convergence sets a new low every pass.
+        let linear: Vec<f64> = (0..12).map(|k| 1e-9 * 0.7f64.powi(k)).collect();
+        assert_eq!(round_off_floor(&linear), None);
     }
 }

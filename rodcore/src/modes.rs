@@ -260,8 +260,14 @@ pub struct Modes {
     /// Subspace iterations run.
     pub iterations: usize,
     /// Whether every frequency reported settled to [`TOLERANCE`] relative
-    /// between the last two iterations.
+    /// between the last two iterations, or to the round-off floor `settled`
+    /// states.
     pub converged: bool,
+    /// The largest relative change of a frequency between two iterations
+    /// that the frequencies are good to: at most [`TOLERANCE`], or the
+    /// round-off floor of the solves with `J` (above it on a nearly slack
+    /// cable, whose `J` is ill-conditioned), at most 1e-8.
+    pub settled: f64,
     /// Ritz values with an imaginary part (not a real mode: loads that are not
     /// conservative) or of the wrong sign (an unstable direction), skipped.
     pub complex: usize,
@@ -376,6 +382,7 @@ pub fn modes(
         modes,
         iterations: ritz.iterations,
         converged: ritz.converged,
+        settled: ritz.settled,
         complex: ritz.complex + ritz.wrong_sign,
     })
 }

@@ -138,6 +138,7 @@ pub fn run(args: &Args) -> ExitCode {
             })).collect::<Vec<_>>(),
             "skipped": modes.complex,
             "iterations": modes.iterations,
+            "settled": modes.settled,
             "inertia": inertia_json(&inertia),
         });
         let mut body = serde_json::to_string_pretty(&doc).unwrap_or_default();
