@@ -541,11 +541,18 @@ impl<'s, 'k> Newton<'s, 'k> {
 
     /// The sign of `det J` at the state `x` and load factor `lambda`, from
     /// a factorisation there (without the neutral eigenvalue of a branch
-    /// that has one).
+    /// that has one). Assembled and factored as a Newton iteration is (the
+    /// banded solver's panels, not the CSR values it never reads: a survey
+    /// of the load path factors at many states).
     fn sign_at(&mut self, x: &[f64], lambda: f64) -> Result<f64, Fail> {
-        self.system
-            .evaluate(x, lambda, &mut self.res, Some(&mut self.vals));
-        match self.linear.factor(self.system, &self.vals) {
+        match self.linear.evaluate_factor(
+            self.system,
+            x,
+            lambda,
+            &mut self.res,
+            &mut self.vals,
+            &mut self.halves,
+        ) {
             Ok(s) => Ok(self.without_neutral(s)),
             Err(_) => Err(Fail::Singular),
         }
