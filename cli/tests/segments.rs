@@ -19,6 +19,19 @@ fn solve(text: &str) -> (Scene, Solution) {
     (scene, solution)
 }
 
+/// As [`solve`], with Newton run until the scaled residual is at round-off
+/// (1e-14) instead of the default 1e-10: for the comparisons that claim the
+/// discrete answer to round-off, which the default tolerance does not promise
+/// (where its last quadratic step lands below 1e-10 depends on the path).
+fn solve_to_round_off(text: &str) -> (Scene, Solution) {
+    let scene = Scene::from_toml_str(text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let model = scene.model().unwrap();
+    let options = spanrod::Options::default().with_tolerance(1e-14).unwrap();
+    let solution = rodcore::solution::solve(model, &spanrod::kernels::Generated, options)
+        .unwrap_or_else(|e| panic!("{e}\n{text}"));
+    (scene, solution)
+}
+
 fn norm(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
@@ -66,7 +79,7 @@ fn a_torque_through_two_torsional_stiffnesses_is_carried_whole() {
             &[(l1, 100.0, c1), (l2, 100.0, c2)],
             &format!("rz = {{ moment = {t} }}\n"),
         );
-        let (scene, sol) = solve(&text);
+        let (scene, sol) = solve_to_round_off(&text);
         assert_eq!(scene.rod.joint_slots().len(), 1, "{scheme}");
         let ends = sol.end_values();
         // The support at P0 takes the whole torque back (the defect: 1/3 of it).

@@ -31,7 +31,7 @@ impl Newton<'_, '_> {
         let mut previous = f64::INFINITY;
         // A corrector that does not contract is rejected at once: a shorter
         // arclength step is cheaper than a long wander off the path.
-        for k in 0..=self.options.max_iterations.min(12) {
+        for k in 0..=self.options.max_iterations.min(STEP_ITERATIONS) {
             self.system
                 .evaluate(&self.guess, *lambda, &mut self.res, Some(&mut self.vals));
             let norm = inf_norm(&self.res);
@@ -123,16 +123,25 @@ impl Newton<'_, '_> {
         report.path.push(0.0);
         let (mut lambda, mut lambda_prev, mut have_prev) = (0.0f64, 0.0f64, false);
         // Where the answer's stability can be told, natural steps onto a
-        // compressed state are kept short (`FOLLOWED_MAX_STEP`), from the
-        // first such state on: short enough for two crossings of `det J` (or
-        // two pair crossings of the sector) not to fall in one step, where
-        // its sign would not change (a column with B = 2 A at 4 P_cr passes
-        // both planes' critical loads, at load fractions 1/4 and 1/2).
+        // compressed state, from the first such state on, are surveyed at
+        // `FOLLOWED_MAX_STEP` when longer (`Newton::survey`): fine enough
+        // for two crossings of `det J` (or two pair crossings of the
+        // sector) not to fall between two of its points, where the sign
+        // would not change (a column with B = 2 A at 4 P_cr passes both
+        // planes' critical loads, at load fractions 1/4 and 1/2); a step
+        // whose survey fails is retried that long.
         let tracking = self.tracking();
         let follow = tracking && self.system.model.non_conservative().is_none();
         let cap = self.options.max_step.min(FOLLOWED_MAX_STEP);
         let mut capped = false;
         let mut dl = self.options.initial_step;
+        // The path's first step is the whole load (`Newton::direct_attempt`,
+        // `Newton::survey`): plain Newton at full load from the unloaded
+        // equilibrium, kept only where nothing on the way could hide a
+        // critical point; otherwise the path starts again with
+        // `initial_step`. Not on a seabed: there the path is what changes
+        // the active set node by node (`docs/contact.md`, "Load path").
+        let mut direct = self.options.direct_step && self.system.model.seabed.is_none();
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
         let mut steps = 0;
@@ -192,7 +201,8 @@ impl Newton<'_, '_> {
             let before = report.iterations.len();
             match ds {
                 None => {
-                    let target = (lambda + dl).min(1.0);
+                    let first = std::mem::replace(&mut direct, false);
+                    let target = if first { 1.0 } else { (lambda + dl).min(1.0) };
                     self.guess.copy_from_slice(x);
                     if have_prev {
                         let t = (target - lambda) / (lambda - lambda_prev);
@@ -202,7 +212,24 @@ impl Newton<'_, '_> {
                     }
                     let mut guess = std::mem::take(&mut self.guess);
                     let factored = self.linear.factorizations();
-                    let mut result = self.newton(&mut guess, target, report);
+                    // A natural step from a secant's prediction gets at
+                    // most `STEP_ITERATIONS` (but for contact rows, whose
+                    // smoothing levels each take a Newton solve): from
+                    // there it converges in a few, and one that has not by
+                    // then is cheaper halved. A step without a secant
+                    // starts from the last point's state, at the last load.
+                    self.options.max_iterations =
+                        if !have_prev || self.system.model.contact_smoothing() > 0.0 {
+                            per_step
+                        } else {
+                            per_step.min(STEP_ITERATIONS)
+                        };
+                    let mut result = if first {
+                        self.direct_attempt(&mut guess, report)
+                    } else {
+                        self.newton(&mut guess, target, report)
+                    };
+                    self.options.max_iterations = per_step;
                     // With two or more factorisations the last was at an
                     // iterate past the first correction, whose internal
                     // forces are this load's: its sign is the converged
@@ -236,16 +263,36 @@ impl Newton<'_, '_> {
                         }
                         r => r,
                     };
+                    // The spacing at which a step is surveyed: `cap` onto
+                    // (or along) a compressed state, else `max_step`, the
+                    // longest step the path takes otherwise.
+                    let squeezed = follow
+                        && result.is_ok()
+                        && (capped || compressed(self.system.model.layout, &self.guess));
+                    let spacing = if squeezed { cap } else { self.options.max_step };
                     if result.is_ok()
-                        && follow
-                        && target - lambda > cap
-                        && compressed(self.system.model.layout, &self.guess)
+                        && tracking
+                        && target - lambda > spacing
+                        && ((first && self.left_tangent(x))
+                            || !self.survey(x, lambda, target, sign, spacing))
                     {
-                        // Too long a step onto a compressed state: again,
-                        // at most `cap`, as every later step.
+                        // A step longer than `spacing` whose survey cannot
+                        // rule out a critical point inside it: again, at
+                        // most `spacing` (the direct step starts the path).
                         report.rejected_steps += 1;
-                        capped = true;
-                        dl = cap;
+                        report.survey_rejections += 1;
+                        capped = capped || squeezed;
+                        dl = if first {
+                            self.options.initial_step
+                        } else {
+                            spacing
+                        };
+                        continue;
+                    }
+                    if first && result.is_err() {
+                        // Plain Newton at full load did not converge: the
+                        // path from its first step.
+                        report.rejected_steps += 1;
                         continue;
                     }
                     match result {
@@ -256,7 +303,11 @@ impl Newton<'_, '_> {
                                 // Retry shorter: see `Options::crossing_step`.
                                 report.rejected_steps += 1;
                                 report.crossing_rejections += 1;
-                                dl = 0.5 * (target - lambda);
+                                dl = if first {
+                                    self.options.initial_step
+                                } else {
+                                    0.5 * (target - lambda)
+                                };
                                 continue;
                             }
                             if let Some(seen) = crossing {
@@ -349,8 +400,7 @@ impl Newton<'_, '_> {
                             report.path.push(lambda);
                             capped = capped || (follow && compressed(self.system.model.layout, x));
                             if report.iterations.len() - before <= QUICK_STEP_ITERATIONS {
-                                let most = if capped { cap } else { self.options.max_step };
-                                dl = (dl * 2.0).min(most);
+                                dl = (dl * 2.0).min(self.options.max_step);
                             }
                         }
                         Err(f) => {
@@ -546,6 +596,108 @@ impl Newton<'_, '_> {
         Ok(sign)
     }
 
+    /// Whether the natural step from the accepted state `x` (load factor
+    /// `lambda`, sign of `det J` `sign`) to the converged state in `guess`
+    /// (load factor `target`) is free of critical points as far as signs at
+    /// `spacing` in load fraction can tell: at every interior point of the
+    /// step's division into steps no longer than `spacing`, the state
+    /// interpolated linearly between its ends, `J` factored there has the
+    /// sign `sign`, the lateral sector's determinant has not turned since
+    /// `x`, and the Newton correction from it is at most [`SURVEY_NEAR`]
+    /// (scaled unknowns): near the path, whose state there is a Newton step
+    /// away. Each point costs an evaluation, a factorisation and a solve,
+    /// no Newton iteration; a step that passes counts as that many steps
+    /// of `spacing` for the count (`docs/solver.md`, "The load path").
+    /// `guess` is unchanged.
+    fn survey(&mut self, x: &[f64], lambda: f64, target: f64, sign: f64, spacing: f64) -> bool {
+        let n = x.len();
+        let parts = ((target - lambda) / spacing).ceil().max(1.0) as usize;
+        let mut sample = std::mem::take(&mut self.x_try);
+        let mut clear = true;
+        for k in 1..parts {
+            let t = k as f64 / parts as f64;
+            for i in 0..n {
+                sample[i] = x[i] + t * (self.guess[i] - x[i]);
+            }
+            let at = lambda + t * (target - lambda);
+            let Ok(s) = self.sign_at(&sample, at) else {
+                clear = false;
+                break;
+            };
+            for i in 0..n {
+                self.dx[i] = -self.res[i];
+            }
+            self.linear.solve(&mut self.dx);
+            let near = inf_norm(&self.dx);
+            if s != sign
+                || !near.is_finite()
+                || near > SURVEY_NEAR
+                || self.eigen_crossed(At::State(&sample), at)
+            {
+                clear = false;
+                break;
+            }
+        }
+        self.x_try = sample;
+        clear
+    }
+
+    /// Plain Newton at full load from `x` (the unloaded equilibrium), within
+    /// `options.max_iterations`, abandoned when each of its first
+    /// [`DIRECT_PROBE`] iterations was damped by the line search: from that
+    /// far the load path is cheaper (on the helix and the catenary of
+    /// `spanrod verify` every iteration of the direct attempt was damped
+    /// and it did not converge in 25; where it converged, on the baseline
+    /// suite, at most two of its 6 or 7 were).
+    fn direct_attempt(&mut self, x: &mut [f64], report: &mut SolveReport) -> Result<f64, Fail> {
+        let budget = self.options.max_iterations;
+        let before = report.iterations.len();
+        self.options.max_iterations = budget.min(DIRECT_PROBE - 1);
+        let probe = self.newton(x, 1.0, report);
+        self.options.max_iterations = budget;
+        if probe.is_ok() || budget < DIRECT_PROBE {
+            return probe;
+        }
+        let taken = &report.iterations[before..];
+        if taken.len() >= DIRECT_PROBE && taken.iter().all(|i| i.damping < 1.0) {
+            return probe;
+        }
+        self.options.max_iterations = budget - taken.len();
+        let result = self.newton(x, 1.0, report);
+        self.options.max_iterations = budget;
+        result
+    }
+
+    /// Whether the direct step from the unloaded equilibrium `x` to the
+    /// converged `guess` (at full load) left the direction in which the load
+    /// path sets out from `x`: its shape turned from the path's tangent at
+    /// `x`, `dx/dlambda = -J⁻¹ ∂R/∂lambda`, by more than a right angle
+    /// ([`Newton::turned_in_state`]). Plain Newton from far can land on
+    /// another branch without a sign change between (an imperfect column
+    /// above its critical load, on the nearly straight branch opposite to
+    /// its imperfection, whose two near-paired unstable directions keep the
+    /// sign of `det J`); the path heads the other way from the start. Costs
+    /// one factorisation at `x`, an evaluation and a solve; overwrites
+    /// `x_prev` (no secant before the first accepted step). A Jacobian that
+    /// cannot be factored at `x` counts as turned.
+    fn left_tangent(&mut self, x: &[f64]) -> bool {
+        let n = x.len();
+        if self.sign_at(x, 0.0).is_err() {
+            return true;
+        }
+        let delta = 1e-6;
+        self.system.evaluate(x, delta, &mut self.trial, None);
+        for i in 0..n {
+            self.d_lambda[i] = (self.trial[i] - self.res[i]) / delta;
+        }
+        self.linear.solve(&mut self.d_lambda);
+        for i in 0..n {
+            // x_prev = x - dx/dlambda: the step before `x` along the tangent.
+            self.x_prev[i] = x[i] + self.d_lambda[i] * self.system.col_scale[i];
+        }
+        self.turned_in_state(x, 0.0)
+    }
+
     /// Whether the step from `x` to the converged `guess` turned in the
     /// scaled shape from the step before it (`x_prev` to `x`) by more than
     /// the angle whose cosine is `least_cos`: along one branch the state moves on smoothly
@@ -583,7 +735,12 @@ impl Newton<'_, '_> {
     /// until the load factors at the bracket's ends differ by at most
     /// [`LOCATE_TOLERANCE`]. Near a fold the load factor is stationary in the
     /// arclength, so the bracket in load factor shrinks faster than the one in
-    /// arclength. Returns the load factors below and beyond the crossing, or
+    /// arclength, and at a fold (the load factor's vertex along the arc, from
+    /// a parabola through three corrected points, near the bracket) each
+    /// round tries two points close either side of the vertex instead of the
+    /// middle: a bracket about the vertex has ends of nearly equal load
+    /// factor (on the helix of `benches/baseline/scenes/helix.toml`, 225
+    /// Newton iterations in all where bisection took 248). Returns the load factors below and beyond the crossing, or
     /// `None` when a corrector failed; `guess` holds the step's end again on
     /// return, and the factors are those of the last point corrected.
     #[allow(clippy::too_many_arguments)]
@@ -601,26 +758,66 @@ impl Newton<'_, '_> {
         self.bracket.copy_from_slice(&self.guess);
         let (mut a, mut b) = (0.0f64, step);
         let (mut la, mut lb) = (lambda, l_end);
+        // Every point corrected, (arclength, load factor), for the vertex.
+        let mut seen: Vec<(f64, f64)> = vec![(a, la), (b, lb)];
         let mut located = true;
-        while (lb - la).abs() > LOCATE_TOLERANCE {
-            let mid = 0.5 * (a + b);
-            if !(mid > a && mid < b) {
+        // After a round about the vertex that did not straddle the
+        // crossing, the next round bisects: the bracket at least halves
+        // every two rounds, as bisection's does every round.
+        let mut bisect = false;
+        'outer: while (lb - la).abs() > LOCATE_TOLERANCE {
+            let half = 0.5 * (a + b);
+            if !(half > a && half < b) {
                 located = false;
                 break;
             }
-            for i in 0..n {
-                self.x_try[i] = x[i] + mid * self.tangent[i] * self.system.col_scale[i];
-            }
-            let pred = lambda + mid * tl;
-            self.guess.copy_from_slice(&self.x_try);
-            let mut l = pred;
-            match self.arclength_newton(&mut l, pred, tl, report) {
-                Ok(s) if s != sign => (b, lb) = (mid, l),
-                Ok(_) => (a, la) = (mid, l),
-                Err(_) => {
-                    located = false;
-                    break;
+            // At a fold the load factor along the arc is a parabola about
+            // its vertex, and a bracket about the vertex has ends of nearly
+            // equal load factor however long it is: the two points
+            // `VERTEX_SPREAD` of the bracket either side of the vertex
+            // through the three points nearest the bracket's middle, when
+            // it lies within a tenth of the bracket's length of it; else
+            // the middle.
+            // A vertex just outside, or too near an end, is moved in.
+            let d = VERTEX_SPREAD * (b - a);
+            let near = match vertex(&seen, a, b) {
+                Some(v) if !bisect && v > a - 0.1 * (b - a) && v < b + 0.1 * (b - a) => {
+                    let v = v.clamp(a + 2.0 * d, b - 2.0 * d);
+                    Some([v - d, v + d]).filter(|&[p, q]| p > a && q < b && p < q)
                 }
+                _ => None,
+            };
+            bisect = near.is_some();
+            let mids = match near {
+                Some([p, q]) => [Some(p), Some(q)],
+                None => [Some(half), None],
+            };
+            for mid in mids.into_iter().flatten() {
+                if !(mid > a && mid < b) {
+                    continue;
+                }
+                for i in 0..n {
+                    self.x_try[i] = x[i] + mid * self.tangent[i] * self.system.col_scale[i];
+                }
+                let pred = lambda + mid * tl;
+                self.guess.copy_from_slice(&self.x_try);
+                let mut l = pred;
+                match self.arclength_newton(&mut l, pred, tl, report) {
+                    Ok(s) if s != sign => (b, lb) = (mid, l),
+                    Ok(_) => (a, la) = (mid, l),
+                    Err(_) => {
+                        located = false;
+                        break 'outer;
+                    }
+                }
+                seen.push((mid, l));
+            }
+            if let Some([p, q]) = near
+                && a == p
+                && b == q
+            {
+                // Straddled: the next round about the vertex again.
+                bisect = false;
             }
         }
         self.guess.copy_from_slice(&self.bracket);
@@ -724,6 +921,26 @@ impl Newton<'_, '_> {
     }
 }
 
+/// The vertex in arclength of the parabola through the three points of
+/// `seen` (arclength, load factor) nearest the middle of `[a, b]`; `None`
+/// when there are not three distinct ones or the parabola is flat.
+fn vertex(seen: &[(f64, f64)], a: f64, b: f64) -> Option<f64> {
+    let middle = 0.5 * (a + b);
+    let mut inside: Vec<(f64, f64)> = seen.to_vec();
+    inside.sort_by(|p, q| (p.0 - middle).abs().total_cmp(&(q.0 - middle).abs()));
+    inside.dedup_by(|p, q| p.0 == q.0);
+    let [(x0, y0), (x1, y1), (x2, y2)] = inside.get(..3)?.try_into().ok()?;
+    let f01 = (y1 - y0) / (x1 - x0);
+    let f12 = (y2 - y1) / (x2 - x1);
+    let f012 = (f12 - f01) / (x2 - x0);
+    let v = 0.5 * (x0 + x1) - f01 / (2.0 * f012);
+    (f012 != 0.0 && v.is_finite()).then_some(v)
+}
+
+/// Where `Newton::locate_on_arc` places its two points about the vertex
+/// of a fold: this fraction of the bracket either side of it.
+const VERTEX_SPREAD: f64 = 0.01;
+
 /// The critical state a branch switch left, to return to.
 struct Fallback {
     x: Vec<f64>,
@@ -755,8 +972,30 @@ pub const NATURAL_TURN_COS: f64 = 0.5;
 /// it ([`NATURAL_TURN_COS`]).
 pub const QUICK_STEP_ITERATIONS: usize = 5;
 
-/// The longest natural step onto a compressed state (`compressed`) of a
-/// path whose model has conservative loads. Two crossings of `det J` inside
+/// The most Newton iterations of the corrector of a natural step from a
+/// secant's prediction (`Newton::load_path`; the arclength corrector's
+/// limit too): a step that has not converged in as many is halved. On the helix of
+/// `examples/helix.toml` each failed step took the 25 of `max_iterations`
+/// before it was halved, six of them 156 of its 318 iterations.
+pub const STEP_ITERATIONS: usize = 12;
+
+/// The Newton iterations of the direct attempt (`Newton::load_path`'s first
+/// step, the whole load) after which it is abandoned if every one was
+/// damped.
+pub const DIRECT_PROBE: usize = 3;
+
+/// The largest Newton correction (scaled unknowns, infinity norm) from a
+/// point of a survey (`Newton::survey`) for its sign to stand for the
+/// path's there. Measured on the direct steps of the 3D baseline suite
+/// (`benches/baseline/scenes/`), the largest correction of a survey was
+/// 0.084 (the cantilever, 15 points), 0.196 (the 45-degree bend), 0.019
+/// (the curved rod) and 0.011 (the riser).
+pub const SURVEY_NEAR: f64 = 0.25;
+
+/// The spacing at which a natural step onto a compressed state
+/// (`compressed`), and every step after one, of a path whose model has
+/// conservative loads is surveyed when it is longer (`Newton::survey`;
+/// a step whose survey fails is retried this long). Two crossings of `det J` inside
 /// one step leave its sign unchanged, and a column whose planes buckle at
 /// loads a factor 2 apart passes both inside a step of 1/2 (B = 2 A at
 /// 4 P_cr: load fractions 1/4 and 1/2); the sector's determinant likewise
@@ -764,7 +1003,7 @@ pub const QUICK_STEP_ITERATIONS: usize = 5;
 /// its critical weight on bit converges in one iteration a step and would
 /// pass its pair crossing inside a step of 0.5). Under conservative
 /// loads a rod loses stability through compression, so rods in tension
-/// everywhere keep their long steps. Crossings closer than this in load
+/// everywhere are surveyed at `max_step` only. Crossings closer than this in load
 /// fraction can still fall in one step (`docs/solver.md`, "What the count
 /// misses").
 pub const FOLLOWED_MAX_STEP: f64 = 1.0 / 16.0;
