@@ -6,6 +6,7 @@ pub mod cantilever;
 pub mod contact;
 pub mod overhead;
 pub mod scenes;
+pub mod sector;
 pub mod stability;
 pub mod timing;
 

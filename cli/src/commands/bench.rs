@@ -2,6 +2,7 @@
 
 use spanrod_cli::bench::contact::{ContactCost, ContactRun};
 use spanrod_cli::bench::overhead::OverheadCost;
+use spanrod_cli::bench::sector::SectorCost;
 use spanrod_cli::bench::stability::StabilityCost;
 use spanrod_cli::bench::{self, Report};
 use std::io::Write;
@@ -33,6 +34,45 @@ enum Part {
     /// one), the riser's iteration against the cantilever's, and the peak
     /// memory of a large solve per element against the band.
     Overhead,
+    /// What the eigenvalue-pair test of sections with `A = B` costs: cold
+    /// solves with `A = B` against `A` nudged by 1e-8, the plan and one
+    /// sector determinant timed apart.
+    Sector,
+}
+
+fn print_sector(c: &SectorCost) {
+    outln!(
+        "the pair test of A = B (cold `solve`, median): A = B against A nudged by {:e} (no test); overhead = iso / nudged - 1; plan = SectorPlan::new, det = one sector determinant at the solution:",
+        c.nudge
+    );
+    outln!(
+        "  {:<14} {:>4} {:>12} {:>12} {:>9} {:>5} {:>5} {:>12} {:>12}",
+        "scene",
+        "n",
+        "A = B s",
+        "nudged s",
+        "overhead",
+        "its",
+        "its",
+        "plan s",
+        "det s"
+    );
+    for r in &c.runs {
+        outln!(
+            "  {:<14} {:>4} {:>12.3e} {:>12.3e} {:>8.1}% {:>5} {:>5} {:>12.3e} {:>12}",
+            r.scene,
+            r.elements,
+            r.isotropic_seconds,
+            r.nudged_seconds,
+            100.0 * r.overhead,
+            r.isotropic_iterations,
+            r.nudged_iterations,
+            r.plan_seconds,
+            r.determinant_seconds
+                .map_or("-".to_string(), |v| format!("{v:.3e}"))
+        );
+    }
+    outln!("total {:.1} s", c.seconds);
 }
 
 fn print_overhead(o: &OverheadCost) {
@@ -496,6 +536,21 @@ pub fn run(args: &Args) -> ExitCode {
         print_overhead(&o);
         return match json {
             Some((path, file)) => write_json(&o, path, file, discard),
+            None => ExitCode::SUCCESS,
+        };
+    }
+    if let Some(Part::Sector) = args.only {
+        let c = match bench::sector::run(args.quick) {
+            Ok(c) => c,
+            Err(e) => {
+                errln!("spanrod bench: {e}");
+                discard(json);
+                return ExitCode::FAILURE;
+            }
+        };
+        print_sector(&c);
+        return match json {
+            Some((path, file)) => write_json(&c, path, file, discard),
             None => ExitCode::SUCCESS,
         };
     }
