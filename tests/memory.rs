@@ -82,23 +82,12 @@ fn cantilever(elements: usize, section: Section, across: f64, along: f64) -> Mod
 }
 
 /// The peak of the bytes live during a load-path solve of a 2000-element
-/// cantilever (`System::new`, `Newton::new`, `Newton::solve`), over what
-/// was live before, is within 1.5 times the band's factors and one copy of
-/// the unknowns. Sections with `A != B`: the lateral sector's plan, which
-/// only a model with an axisymmetric state derives, is not part of it.
-#[test]
-fn a_solve_holds_little_more_than_the_band() {
+/// cantilever (`System::new`, `Newton::new`, `Newton::solve`) with section
+/// `section`, over what was live before, over the band's factors and one
+/// copy of the unknowns.
+fn peak_over_band(section: Section) -> f64 {
     let elements = 2000;
-    let model = cantilever(
-        elements,
-        Section {
-            a: 100.0,
-            b: 150.0,
-            c: 80.0,
-        },
-        3.0,
-        -1.0,
-    );
+    let model = cantilever(elements, section, 3.0, -1.0);
     let start = rodcore::start::strategy(&model).0;
     let band = {
         let system = System::new(model.clone(), &Generated);
@@ -114,12 +103,38 @@ fn a_solve_holds_little_more_than_the_band() {
     let peak = PEAK.with(|p| p.get()) - before;
     drop(newton);
     assert!(x.iter().all(|v| v.is_finite()) && report.iterations.len() > 1);
-    let ratio = peak as f64 / band as f64;
+    peak as f64 / band as f64
+}
+
+/// A solve holds within 1.5 times the band's factors and one copy of the
+/// unknowns, sections with `A != B` (no lateral sector).
+#[test]
+fn a_solve_holds_little_more_than_the_band() {
+    let ratio = peak_over_band(Section {
+        a: 100.0,
+        b: 150.0,
+        c: 80.0,
+    });
+    assert!(ratio <= 1.5, "the peak is {ratio:.2} times the band");
+}
+
+/// The same with `A = B`, where the solver derives the lateral sector's
+/// plan: a cantilever bent at its first load step has one straight point
+/// (the unloaded state), so the plan never takes a determinant and holds
+/// nothing per element beyond copies of that state (two of 14 doubles a
+/// node, 0.054 of the band). Its peak is held to the `A != B` solve's plus
+/// 0.1 of the band (a per-entry map of the pattern alone is 0.4).
+#[test]
+fn an_isotropic_solve_holds_no_more_than_an_anisotropic_one() {
+    let aniso = peak_over_band(Section {
+        a: 100.0,
+        b: 150.0,
+        c: 80.0,
+    });
+    let iso = peak_over_band(Section::isotropic(100.0, 80.0));
     assert!(
-        ratio <= 1.5,
-        "peak {:.0} B per element against the band's {:.0} B: {ratio:.2} times",
-        peak as f64 / elements as f64,
-        band as f64 / elements as f64
+        iso <= aniso + 0.1,
+        "the peak is {iso:.3} times the band with A = B, {aniso:.3} with A != B"
     );
 }
 

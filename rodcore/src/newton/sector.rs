@@ -314,17 +314,42 @@ fn adapted_basis(block: &Block, e: [f64; 3], a: [f64; 3], q: [f64; 4]) -> Option
     Some(Basis { vectors, fixed })
 }
 
-/// The model's blocks of unknowns and equations, derived once per model.
+/// What the solver knows of a model that can have an axisymmetric state,
+/// derived once per model: the rod's size, and the blocks of the sector
+/// ([`Pattern`]) from the first determinant on. Until two neighbouring points
+/// of a path are both straight (a cantilever bent at its first step is one
+/// straight point), the plan holds nothing per element.
 pub struct SectorPlan {
-    columns: Vec<Block>,
-    equations: Vec<Block>,
     nodes: usize,
     length: f64,
+    pattern: Derived,
+    /// The path's last accepted point and last point looked at, each with
+    /// its state ([`SectorPlan::look`]; empty until a straight one).
+    committed: Point,
+    last: Point,
+    committed_state: Vec<f64>,
+    last_state: Vec<f64>,
+}
+
+/// The plan's [`Pattern`], derived at its first determinant.
+enum Derived {
+    NotYet,
+    /// The model's blocks do not split into the turned parts (their count
+    /// or sizes do not add up): no state is taken as axisymmetric.
+    Impossible,
+    Ready(Box<Pattern>),
+}
+
+/// The model's blocks of unknowns and equations and how the Jacobian's
+/// pattern couples them.
+struct Pattern {
+    columns: Vec<Block>,
+    equations: Vec<Block>,
     /// The pairs (equation block, unknown block) the Jacobian's pattern
     /// couples, each with its dense `k_r x k_c` stretch of `blocks`.
     slots: Vec<Slot>,
     /// Per entry of the pattern (CSR order): its place in `blocks`.
-    entry_slot: Vec<usize>,
+    entry_slot: Vec<u32>,
     /// Scratch: the raw residual and Jacobian values, the slots' dense
     /// blocks, the blocks' adapted bases, the band of `S`.
     res: Vec<f64>,
@@ -336,12 +361,6 @@ pub struct SectorPlan {
     equation_pair: Vec<usize>,
     row_max: Vec<f64>,
     band: Vec<Complex<f64>>,
-    /// The path's last accepted point and last point looked at, each with
-    /// its state ([`SectorPlan::look`]).
-    committed: Point,
-    last: Point,
-    committed_state: Vec<f64>,
-    last_state: Vec<f64>,
 }
 
 /// What the path knows of the sector at one of its points.
@@ -396,10 +415,11 @@ impl SectorDeterminant {
 }
 
 impl SectorPlan {
-    /// The blocks of `system`'s model, when it can have an axisymmetric
+    /// The plan of `system`'s model, when it can have an axisymmetric
     /// state: midpoint elements, every section with `A = B`, no bending
     /// part in an intrinsic curvature, no seabed (whose rows are taken in
-    /// the plane's frame).
+    /// the plane's frame). Nothing per element is derived here
+    /// ([`Pattern::new`] runs at the first determinant).
     pub fn new(system: &System) -> Option<SectorPlan> {
         let model = system.model();
         let rod = model.rod();
@@ -415,108 +435,14 @@ impl SectorPlan {
         }) {
             return None;
         }
-        let layout = model.layout();
-        let mut columns = Vec::new();
-        if let Some(t) = layout.tau_index() {
-            columns.push(Block::scalar(t));
-        }
-        for i in 0..layout.nodes() {
-            let o = layout.node_offset(i);
-            columns.push(Block::vector(o + node::R.start));
-            columns.push(Block::quaternion(o + node::Q.start, Attitude::Node(i)));
-            columns.push(Block::quaternion(o + node::DQ.start, Attitude::Node(i)));
-            columns.push(Block::vector(o + node::N.start));
-        }
-        let mut equations = Vec::new();
-        for e in 0..layout.elements {
-            let b = layout.element_row(e);
-            equations.push(Block::vector(b + rows::POSITION.start));
-            equations.push(Block::quaternion(
-                b + rows::ATTITUDE.start,
-                Attitude::Element(e),
-            ));
-            equations.push(Block::scalar(b + rows::NORMALISATION));
-            equations.push(Block::vector(b + rows::FORCE.start));
-            equations.push(Block::vector(b + rows::MOMENT.start));
-        }
-        equations.extend(end_blocks(model, system));
-        // Blocks in the order of their rows, so that the pairs, numbered in
-        // block order, keep `S` in the Jacobian's band (the end rows come
-        // first and last).
-        equations.sort_by_key(|b| b.indices.iter().copied().min().unwrap_or(0));
-        let n = system.unknowns();
-        let counted: usize = equations.iter().map(|b| b.indices.len()).sum();
-        if counted != n {
-            return None;
-        }
-        if columns
-            .iter()
-            .chain(&equations)
-            .any(|b| b.indices.len() > 4)
-        {
-            return None;
-        }
-        let place = |blocks: &[Block]| {
-            let mut place = vec![(usize::MAX, 0usize); n];
-            for (b, block) in blocks.iter().enumerate() {
-                for (p, &i) in block.indices.iter().enumerate() {
-                    place[i] = (b, p);
-                }
-            }
-            place
-        };
-        let (row_place, col_place) = (place(&equations), place(&columns));
-        if row_place
-            .iter()
-            .chain(&col_place)
-            .any(|p| p.0 == usize::MAX)
-        {
-            return None;
-        }
-        let (row_ptr, col_idx) = (system.row_ptr(), system.col_idx());
-        let mut slot_of = std::collections::HashMap::new();
-        let mut slots: Vec<Slot> = Vec::new();
-        let mut entry_slot = Vec::with_capacity(col_idx.len());
-        let mut offset = 0;
-        for r in 0..n {
-            let (rb, rp) = row_place[r];
-            for &c in &col_idx[row_ptr[r]..row_ptr[r + 1]] {
-                let (cb, cp) = col_place[c];
-                let slot = *slot_of.entry((rb, cb)).or_insert_with(|| {
-                    let kr = equations[rb].indices.len();
-                    let kc = columns[cb].indices.len();
-                    slots.push(Slot {
-                        equations: rb,
-                        unknowns: cb,
-                        offset,
-                    });
-                    offset += kr * kc;
-                    slots.len() - 1
-                });
-                let kc = columns[cb].indices.len();
-                entry_slot.push(slots[slot].offset + rp * kc + cp);
-            }
-        }
         Some(SectorPlan {
-            column_bases: vec![Basis::default(); columns.len()],
-            equation_bases: vec![Basis::default(); equations.len()],
-            column_pair: vec![0; columns.len()],
-            equation_pair: vec![0; equations.len()],
-            columns,
-            equations,
-            nodes: layout.nodes(),
+            nodes: model.layout().nodes(),
             length: rod.length(),
-            slots,
-            entry_slot,
-            res: vec![0.0; n],
-            vals: vec![0.0; system.nnz()],
-            blocks: vec![0.0; offset],
-            row_max: vec![0.0; n],
-            band: Vec::new(),
+            pattern: Derived::NotYet,
             committed: Point::Off,
             last: Point::Off,
-            committed_state: vec![0.0; n],
-            last_state: vec![0.0; n],
+            committed_state: Vec::new(),
+            last_state: Vec::new(),
         })
     }
 
@@ -531,7 +457,8 @@ impl SectorPlan {
             self.last = Point::Off;
             return false;
         }
-        self.last_state.copy_from_slice(x);
+        self.last_state.clear();
+        self.last_state.extend_from_slice(x);
         self.last = Point::Pending { lambda };
         if let Point::Pending { lambda: at } = self.committed {
             let state = std::mem::take(&mut self.committed_state);
@@ -609,6 +536,137 @@ impl SectorPlan {
         lambda: f64,
     ) -> Option<SectorDeterminant> {
         let e = self.axis(system, x)?;
+        if let Derived::NotYet = self.pattern {
+            self.pattern = match Pattern::new(system) {
+                Some(p) => Derived::Ready(Box::new(p)),
+                None => Derived::Impossible,
+            };
+        }
+        match &mut self.pattern {
+            Derived::Ready(p) => p.determinant(system, x, lambda, e),
+            _ => None,
+        }
+    }
+}
+
+impl Pattern {
+    /// The blocks of `system`'s model and the slots its Jacobian's pattern
+    /// fills; `None` when the blocks do not cover every unknown and
+    /// equation once, in blocks of at most four.
+    fn new(system: &System) -> Option<Pattern> {
+        let model = system.model();
+        let layout = model.layout();
+        let mut columns = Vec::new();
+        if let Some(t) = layout.tau_index() {
+            columns.push(Block::scalar(t));
+        }
+        for i in 0..layout.nodes() {
+            let o = layout.node_offset(i);
+            columns.push(Block::vector(o + node::R.start));
+            columns.push(Block::quaternion(o + node::Q.start, Attitude::Node(i)));
+            columns.push(Block::quaternion(o + node::DQ.start, Attitude::Node(i)));
+            columns.push(Block::vector(o + node::N.start));
+        }
+        let mut equations = Vec::new();
+        for e in 0..layout.elements {
+            let b = layout.element_row(e);
+            equations.push(Block::vector(b + rows::POSITION.start));
+            equations.push(Block::quaternion(
+                b + rows::ATTITUDE.start,
+                Attitude::Element(e),
+            ));
+            equations.push(Block::scalar(b + rows::NORMALISATION));
+            equations.push(Block::vector(b + rows::FORCE.start));
+            equations.push(Block::vector(b + rows::MOMENT.start));
+        }
+        equations.extend(end_blocks(model, system));
+        // Blocks in the order of their rows, so that the pairs, numbered in
+        // block order, keep `S` in the Jacobian's band (the end rows come
+        // first and last).
+        equations.sort_by_key(|b| b.indices.iter().copied().min().unwrap_or(0));
+        let n = system.unknowns();
+        let counted: usize = equations.iter().map(|b| b.indices.len()).sum();
+        if counted != n {
+            return None;
+        }
+        if columns
+            .iter()
+            .chain(&equations)
+            .any(|b| b.indices.len() > 4)
+        {
+            return None;
+        }
+        // Each index's block and place in it.
+        let place = |blocks: &[Block]| -> Option<Vec<(u32, u8)>> {
+            let mut place = vec![(u32::MAX, 0u8); n];
+            for (b, block) in blocks.iter().enumerate() {
+                for (p, &i) in block.indices.iter().enumerate() {
+                    *place.get_mut(i)? = (u32::try_from(b).ok()?, p as u8);
+                }
+            }
+            place.iter().all(|p| p.0 != u32::MAX).then_some(place)
+        };
+        let (row_place, col_place) = (place(&equations)?, place(&columns)?);
+        // The slots of one equation block at a time, found through the
+        // unknown block (`slot_of[cb]`, valid where `seen[cb]` is the
+        // equation block): the slots in the order of their first entry in
+        // the block's rows.
+        let (row_ptr, col_idx) = (system.row_ptr(), system.col_idx());
+        let mut slots: Vec<Slot> = Vec::new();
+        let mut entry_slot = vec![0u32; col_idx.len()];
+        let mut seen = vec![u32::MAX; columns.len()];
+        let mut slot_of = vec![0u32; columns.len()];
+        let mut offset = 0usize;
+        for (rb, block) in equations.iter().enumerate() {
+            let kr = block.indices.len();
+            for &r in &block.indices {
+                let rp = row_place[r].1 as usize;
+                for k in row_ptr[r]..row_ptr[r + 1] {
+                    let (cb, cp) = col_place[col_idx[k]];
+                    let (cb, cp) = (cb as usize, cp as usize);
+                    let kc = columns[cb].indices.len();
+                    if seen[cb] != rb as u32 {
+                        seen[cb] = rb as u32;
+                        slot_of[cb] = u32::try_from(slots.len()).ok()?;
+                        slots.push(Slot {
+                            equations: rb,
+                            unknowns: cb,
+                            offset,
+                        });
+                        offset += kr * kc;
+                    }
+                    let at = slots[slot_of[cb] as usize].offset + rp * kc + cp;
+                    entry_slot[k] = u32::try_from(at).ok()?;
+                }
+            }
+        }
+        Some(Pattern {
+            column_bases: vec![Basis::default(); columns.len()],
+            equation_bases: vec![Basis::default(); equations.len()],
+            column_pair: vec![0; columns.len()],
+            equation_pair: vec![0; equations.len()],
+            columns,
+            equations,
+            slots,
+            entry_slot,
+            res: vec![0.0; n],
+            vals: vec![0.0; system.nnz()],
+            blocks: vec![0.0; offset],
+            row_max: vec![0.0; n],
+            band: Vec::new(),
+        })
+    }
+
+    /// The determinant of the `+i` sector at `(x, lambda)`, a straight
+    /// state along `e`; `None` when the Jacobian does not commute with the
+    /// turn.
+    fn determinant(
+        &mut self,
+        system: &mut System,
+        x: &[f64],
+        lambda: f64,
+        e: [f64; 3],
+    ) -> Option<SectorDeterminant> {
         let model = system.model();
         let layout = model.layout();
         let end_rows: Vec<&EndRowInstance> =
@@ -690,7 +748,7 @@ impl SectorPlan {
         // `T = B_r J B_cᵀ`.
         self.blocks.fill(0.0);
         for (&at, &v) in self.entry_slot.iter().zip(&self.vals) {
-            self.blocks[at] += v;
+            self.blocks[at as usize] += v;
         }
         self.row_max.fill(0.0);
         for slot in &self.slots {
@@ -921,6 +979,93 @@ fn banded_determinant(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Straight isotropic rods along `z` with the end presets given.
+    fn straight(
+        p0: crate::ends::Preset,
+        pl: crate::ends::Preset,
+        elements: usize,
+    ) -> System<'static> {
+        use crate::ends::{EndInput, resolve};
+        let q = [1.0, 0.0, 0.0, 0.0];
+        let (p0, pl) = (
+            EndInput::new([0.0; 3], q, Some(p0)),
+            EndInput::new([0.0, 0.0, 9.0], q, Some(pl)),
+        );
+        let ends = resolve(&p0, &pl, true, 10.0).expect("ends resolve");
+        let rod =
+            crate::rod::Rod::uniform(10.0, elements, crate::rod::Section::isotropic(100.0, 80.0))
+                .expect("rod");
+        let model = Model::new(rod, ends, Vec::new()).expect("model");
+        System::new(model, &crate::reference::Reference)
+    }
+
+    /// The slots of the pattern place every entry of the Jacobian where the
+    /// per-entry map of (equation block, unknown block) pairs placed it,
+    /// the plan's construction before the per-block lookup (kept here as
+    /// the reference): the same entry in the same row and column of the
+    /// same pair of blocks, so the turned blocks, the band of `S` and its
+    /// determinant are the same numbers.
+    #[test]
+    fn the_slots_place_every_entry_as_the_per_entry_map_did() {
+        use crate::ends::Preset;
+        let cases = [
+            (Preset::Clamped, Preset::Free, 5),
+            (Preset::Pinned, Preset::Pinned, 7),
+            (Preset::Clamped, Preset::Clamped, 4),
+            (Preset::Clamped, Preset::Free, 1),
+        ];
+        for (p0, pl, elements) in cases {
+            let system = straight(p0, pl, elements);
+            let pattern = Pattern::new(&system).expect("a pattern");
+            let n = system.unknowns();
+            let place = |blocks: &[Block]| {
+                let mut place = vec![(usize::MAX, 0usize); n];
+                for (b, block) in blocks.iter().enumerate() {
+                    for (p, &i) in block.indices.iter().enumerate() {
+                        place[i] = (b, p);
+                    }
+                }
+                place
+            };
+            let (row_place, col_place) = (place(&pattern.equations), place(&pattern.columns));
+            // The reference: one map entry per pair, in CSR order.
+            let (row_ptr, col_idx) = (system.row_ptr(), system.col_idx());
+            let mut slot_of = std::collections::HashMap::new();
+            let mut reference = Vec::new();
+            for r in 0..n {
+                let (rb, rp) = row_place[r];
+                for &c in &col_idx[row_ptr[r]..row_ptr[r + 1]] {
+                    let (cb, cp) = col_place[c];
+                    let next = slot_of.len();
+                    slot_of.entry((rb, cb)).or_insert(next);
+                    reference.push((rb, cb, rp, cp));
+                }
+            }
+            assert_eq!(
+                slot_of.len(),
+                pattern.slots.len(),
+                "{p0:?} {pl:?} {elements}"
+            );
+            // Where the new plan put each entry, read back from its slots.
+            let mut by_offset: Vec<&Slot> = pattern.slots.iter().collect();
+            by_offset.sort_by_key(|s| s.offset);
+            for (k, &at) in pattern.entry_slot.iter().enumerate() {
+                let at = at as usize;
+                let i = by_offset.partition_point(|s| s.offset <= at) - 1;
+                let slot = by_offset[i];
+                let kc = pattern.columns[slot.unknowns].indices.len();
+                let within = at - slot.offset;
+                let got = (slot.equations, slot.unknowns, within / kc, within % kc);
+                assert_eq!(got, reference[k], "{p0:?} {pl:?} {elements}: entry {k}");
+            }
+            // Distinct entries, distinct places.
+            let mut places: Vec<u32> = pattern.entry_slot.clone();
+            places.sort_unstable();
+            places.dedup();
+            assert_eq!(places.len(), pattern.entry_slot.len());
+        }
+    }
 
     #[test]
     fn the_banded_determinant_is_the_dense_one() {
