@@ -5,7 +5,8 @@
 //! every point of the path, and with `A` nudged by a relative 1e-8, where
 //! the section is not isotropic and no plan is derived, side by side in one
 //! run, alternating. The parts of the test are timed apart: deriving the
-//! plan (`SectorPlan::new`) and one sector determinant at the solved state.
+//! plan (`SectorPlan::new`), one sector determinant at the solved state, and
+//! a new plan's first one (which derives its blocks and slots).
 //! Times are seconds (s), ratios dimensionless.
 
 use super::timing::median;
@@ -77,11 +78,23 @@ pub struct PairTestRun {
     /// Newton iterations of each (the same path when they agree).
     pub isotropic_iterations: usize,
     pub nudged_iterations: usize,
+    /// Factorisations of `J` of each (`SolveReport::factorizations`: the
+    /// iterations' and the survey's).
+    pub isotropic_factorizations: usize,
+    pub nudged_factorizations: usize,
     /// Median seconds of `SectorPlan::new` on the isotropic system.
     pub plan_seconds: f64,
     /// Median seconds of one `SectorPlan::determinant` at the solved state
     /// (`None` where the state is not axisymmetric: the bent cantilever).
     pub determinant_seconds: Option<f64>,
+    /// Median seconds of a new plan's first determinant there, which also
+    /// derives the plan's blocks and slots.
+    pub first_determinant_seconds: Option<f64>,
+    /// Median seconds of the residual and Jacobian evaluation
+    /// (`System::evaluate_raw`) there: the part of a determinant that
+    /// repeats the evaluation the survey's factorisation made; the rest is
+    /// the blocks turned into the adapted bases and the band LU of `S`.
+    pub evaluation_seconds: f64,
 }
 
 fn run_one(
@@ -101,15 +114,18 @@ fn run_one(
     };
     let (mut ti, mut tn) = (Vec::with_capacity(reps), Vec::with_capacity(reps));
     let (mut iso_its, mut nudged_its) = (0, 0);
+    let (mut iso_factors, mut nudged_factors) = (0, 0);
     let mut x = Vec::new();
     for _ in 0..reps {
         let (t, s) = solve(&iso)?;
         ti.push(t);
         iso_its = s.report.iterations.len();
+        iso_factors = s.report.factorizations;
         x = s.x;
         let (t, s) = solve(&nudged)?;
         tn.push(t);
         nudged_its = s.report.iterations.len();
+        nudged_factors = s.report.factorizations;
         black_box(s);
     }
     let mut system = System::new(iso, &Generated);
@@ -122,17 +138,37 @@ fn run_one(
         plan = p;
     }
     let mut plan = plan.ok_or_else(|| format!("{name}: no sector plan for A = B"))?;
-    let determinant_seconds = match plan.determinant(&mut system, &x, 1.0) {
-        Some(_) => {
-            let mut t = Vec::with_capacity(reps);
-            for _ in 0..reps {
-                let t0 = Instant::now();
-                black_box(plan.determinant(&mut system, &x, 1.0));
-                t.push(t0.elapsed().as_secs_f64());
+    let (determinant_seconds, first_determinant_seconds) =
+        match plan.determinant(&mut system, &x, 1.0) {
+            Some(_) => {
+                let mut t = Vec::with_capacity(reps);
+                for _ in 0..reps {
+                    let t0 = Instant::now();
+                    black_box(plan.determinant(&mut system, &x, 1.0));
+                    t.push(t0.elapsed().as_secs_f64());
+                }
+                let mut first = Vec::with_capacity(reps);
+                for _ in 0..reps {
+                    let mut fresh = SectorPlan::new(&system)
+                        .ok_or_else(|| format!("{name}: no sector plan for A = B"))?;
+                    let t0 = Instant::now();
+                    black_box(fresh.determinant(&mut system, &x, 1.0));
+                    first.push(t0.elapsed().as_secs_f64());
+                }
+                (Some(median(&mut t)), Some(median(&mut first)))
             }
-            Some(median(&mut t))
+            None => (None, None),
+        };
+    let evaluation_seconds = {
+        let (mut res, mut vals) = (vec![0.0; system.unknowns()], vec![0.0; system.nnz()]);
+        let mut t = Vec::with_capacity(reps);
+        for _ in 0..reps {
+            let t0 = Instant::now();
+            system.evaluate_raw(&x, 1.0, &mut res, Some(&mut vals));
+            t.push(t0.elapsed().as_secs_f64());
+            black_box(&vals);
         }
-        None => None,
+        median(&mut t)
     };
     let (isotropic_seconds, nudged_seconds) = (median(&mut ti), median(&mut tn));
     Ok(PairTestRun {
@@ -143,8 +179,12 @@ fn run_one(
         overhead: isotropic_seconds / nudged_seconds - 1.0,
         isotropic_iterations: iso_its,
         nudged_iterations: nudged_its,
+        isotropic_factorizations: iso_factors,
+        nudged_factorizations: nudged_factors,
         plan_seconds: median(&mut plan_times),
         determinant_seconds,
+        first_determinant_seconds,
+        evaluation_seconds,
     })
 }
 

@@ -42,34 +42,38 @@ enum Part {
 
 fn print_sector(c: &SectorCost) {
     outln!(
-        "the pair test of A = B (cold `solve`, median): A = B against A nudged by {:e} (no test); overhead = iso / nudged - 1; plan = SectorPlan::new, det = one sector determinant at the solution:",
+        "the pair test of A = B (cold `solve`, median): A = B against A nudged by {:e} (no test); overhead = iso / nudged - 1; plan = SectorPlan::new, det = one sector determinant at the solution, first = a new plan's first (it derives the blocks), eval = the evaluation a determinant makes:",
         c.nudge
     );
     outln!(
-        "  {:<14} {:>4} {:>12} {:>12} {:>9} {:>5} {:>5} {:>12} {:>12}",
+        "  {:<14} {:>4} {:>12} {:>12} {:>9} {:>9} {:>9} {:>12} {:>12} {:>12} {:>12}",
         "scene",
         "n",
         "A = B s",
         "nudged s",
         "overhead",
-        "its",
-        "its",
+        "its/fact",
+        "its/fact",
         "plan s",
-        "det s"
+        "det s",
+        "first s",
+        "eval s"
     );
+    let opt = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.3e}"));
     for r in &c.runs {
         outln!(
-            "  {:<14} {:>4} {:>12.3e} {:>12.3e} {:>8.1}% {:>5} {:>5} {:>12.3e} {:>12}",
+            "  {:<14} {:>4} {:>12.3e} {:>12.3e} {:>8.1}% {:>9} {:>9} {:>12.3e} {:>12} {:>12} {:>12.3e}",
             r.scene,
             r.elements,
             r.isotropic_seconds,
             r.nudged_seconds,
             100.0 * r.overhead,
-            r.isotropic_iterations,
-            r.nudged_iterations,
+            format!("{}/{}", r.isotropic_iterations, r.isotropic_factorizations),
+            format!("{}/{}", r.nudged_iterations, r.nudged_factorizations),
             r.plan_seconds,
-            r.determinant_seconds
-                .map_or("-".to_string(), |v| format!("{v:.3e}"))
+            opt(r.determinant_seconds),
+            opt(r.first_determinant_seconds),
+            r.evaluation_seconds
         );
     }
     outln!("total {:.1} s", c.seconds);
