@@ -46,6 +46,9 @@ fn column(nudge: f64) -> String {
     )
 }
 
+/// A scene's TOML text with `A` nudged by the given relative amount.
+type Scene = fn(f64) -> String;
+
 /// The nudge of `A` that turns the test off.
 pub const NUDGE: f64 = 1e-8;
 /// The meshes.
@@ -99,7 +102,7 @@ pub struct PairTestRun {
 
 fn run_one(
     name: &'static str,
-    scene: fn(f64) -> String,
+    scene: Scene,
     elements: usize,
     reps: usize,
 ) -> Result<PairTestRun, String> {
@@ -202,8 +205,7 @@ pub struct SectorCost {
 pub fn run(quick: bool) -> Result<SectorCost, String> {
     let t0 = Instant::now();
     let mut runs = Vec::new();
-    let scenes: [(&'static str, fn(f64) -> String); 2] =
-        [("cantilever3d", cantilever), ("column", column)];
+    let scenes: [(&'static str, Scene); 2] = [("cantilever3d", cantilever), ("column", column)];
     for (name, scene) in scenes {
         for elements in ELEMENTS {
             let reps = match (quick, elements) {
