@@ -244,6 +244,10 @@ fn columns<'py>(py: Python<'py>, r: &Results) -> PyResult<Bound<'py, PyDict>> {
     if let Some(c) = r.contact {
         put("contact_force", 1, c.node_force.clone())?;
         put("contact_force_per_length", 1, c.node_per_length.clone())?;
+        if let Some(f) = &c.friction {
+            put("friction_force", 1, f.force.clone())?;
+            put("friction_force_per_length", 1, f.per_length.clone())?;
+        }
     }
     Ok(d)
 }

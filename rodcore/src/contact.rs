@@ -183,6 +183,37 @@ impl Surface {
         }
     }
 
+    /// Whether the surface has Coulomb friction (a plane's
+    /// [`Seabed::with_friction`], a hole's [`Wellbore::with_friction`]).
+    pub fn has_friction(&self) -> bool {
+        match self {
+            Surface::Plane(s) => s.friction.is_some(),
+            Surface::Hole(w) => w.friction().is_some(),
+            Surface::Grid(_) => false,
+        }
+    }
+
+    /// The friction force (N) a contact force `p` (N) at a node at `r` puts
+    /// on the rod, `chord` (m) the chord of the element whose row guards the
+    /// node: [`Surface::reaction`]'s force less its part along the normal,
+    /// `-σ mu_a p t` on a plane (`t` the chord's direction along it) and in
+    /// a hole tripping in or out (`t` the path's tangent at the foot); zero
+    /// frictionless, on a grid, and in a rotating hole (whose friction is a
+    /// couple only).
+    pub fn friction_force(&self, r: [f64; 3], chord: [f64; 3], p: f64) -> [f64; 3] {
+        match self {
+            Surface::Hole(w) => {
+                let l = w.local(r, w.clearance());
+                std::array::from_fn(|j| p * (l.direction[j] - l.normal[j]))
+            }
+            Surface::Plane(s) => match (s.friction, friction::in_plane(s.normal(), chord)) {
+                (Some(fr), Some((t, _))) => t.map(|v| fr.coefficient() * p * v),
+                _ => [0.0; 3],
+            },
+            Surface::Grid(_) => [0.0; 3],
+        }
+    }
+
     /// The soil's normal stiffness (N/m²); `None` on a rigid surface.
     pub fn stiffness(&self) -> Option<f64> {
         match self {
@@ -1055,11 +1086,51 @@ pub struct Summary {
     /// between every other node, `docs/contact.md`), or it is an end node no
     /// row guards, on the plane.
     pub grounded: Vec<bool>,
+    /// The friction the surface puts on each node, where it has friction
+    /// ([`Surface::has_friction`]); `None` frictionless.
+    pub friction: Option<NodeFriction>,
     /// The length of the elements whose two nodes are grounded (m).
     pub laid_length: f64,
     /// Each node where a grounded run meets a suspended part: its arc
     /// length `s` (m) and position (m), P0 first.
     pub touchdown: Vec<(f64, [f64; 3])>,
+}
+
+/// The friction at each node of a solved state ([`Summary::friction`]), as
+/// a signed axial value: the magnitude of the friction force
+/// ([`Surface::friction_force`]), positive where it points toward increasing
+/// `s` (its component along the guarded element's chord `rb - ra` is
+/// positive), negative toward P0. The friction of both surfaces is along
+/// the rod's axis (a plane's along the chord's direction in the plane, a
+/// hole's along the path's tangent), so the value with the direction of
+/// increasing `s` is the force. 0 at a node no row guards or not pressed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeFriction {
+    /// The friction force at each node (N).
+    pub force: Vec<f64>,
+    /// The friction force per length at each node (N/m): averaged as
+    /// [`Summary::node_per_length`] is (weights 1/4, 1/2, 1/4 over the
+    /// guarded neighbours), so that it is the axial coefficient times the
+    /// contact force per length with the friction's sign.
+    pub per_length: Vec<f64>,
+}
+
+/// Each guarded node's value over its guarded neighbours with weights 1/4,
+/// 1/2, 1/4 (renormalised where a neighbour is missing); 0 elsewhere.
+fn neighbour_average(raw: &[f64], guarded: &[bool]) -> Vec<f64> {
+    let nodes = raw.len();
+    let mut out = vec![0.0; nodes];
+    for i in (0..nodes).filter(|&i| guarded[i]) {
+        let (mut sum, mut weight) = (2.0 * raw[i], 2.0);
+        for j in [i.wrapping_sub(1), i + 1] {
+            if j < nodes && guarded[j] {
+                sum += raw[j];
+                weight += 1.0;
+            }
+        }
+        out[i] = sum / weight;
+    }
+    out
 }
 
 /// The gap (relative to the rod's length) under which a node counts as on
@@ -1087,22 +1158,37 @@ impl Summary {
             node_force.clone_from(forces);
             node_per_length.clone_from(per_length);
         }
+        let position = |i: usize| {
+            let o = layout.node_offset(i);
+            [x[o], x[o + 1], x[o + 2]]
+        };
+        // Friction needs the rigid rows (friction on soil is refused).
+        let surface = model.surface().filter(|s| soil.is_none() && s.has_friction());
+        let mut friction = vec![0.0; nodes];
+        let mut raw_friction = vec![0.0; nodes];
         for e in (0..ne).filter(|&e| soil.is_none() && model.has_contact(e)) {
             let i = model.contact_node(e);
             node_force[i] = element_force[e];
             raw[i] = element_force[e] / rod.element_length(e);
             guarded[i] = true;
-        }
-        for i in (0..nodes).filter(|&i| guarded[i]) {
-            let (mut sum, mut weight) = (2.0 * raw[i], 2.0);
-            for j in [i.wrapping_sub(1), i + 1] {
-                if j < nodes && guarded[j] {
-                    sum += raw[j];
-                    weight += 1.0;
-                }
+            if let Some(surface) = surface
+                && element_force[e] != 0.0
+            {
+                let (ra, rb) = (position(e), position(e + 1));
+                let chord = [rb[0] - ra[0], rb[1] - ra[1], rb[2] - ra[2]];
+                let f = surface.friction_force(position(i), chord, element_force[e]);
+                let sign = if crate::vec3::dot(f, chord) < 0.0 { -1.0 } else { 1.0 };
+                friction[i] = sign * norm(f);
+                raw_friction[i] = friction[i] / rod.element_length(e);
             }
-            node_per_length[i] = sum / weight;
         }
+        if soil.is_none() {
+            node_per_length = neighbour_average(&raw, &guarded);
+        }
+        let friction = surface.map(|_| NodeFriction {
+            per_length: neighbour_average(&raw_friction, &guarded),
+            force: friction,
+        });
         let on_plane = |i: usize| match &model.seabed {
             Some(sb) => {
                 let o = layout.node_offset(i);
@@ -1144,6 +1230,7 @@ impl Summary {
             node_force,
             node_per_length,
             grounded,
+            friction,
             laid_length,
             touchdown,
         }
@@ -1152,6 +1239,13 @@ impl Summary {
     /// The total contact force (N).
     pub fn total(&self) -> f64 {
         self.element_force.iter().sum()
+    }
+
+    /// The sum of the nodal friction forces (N, each signed as
+    /// [`NodeFriction`]: positive toward increasing `s`); `None`
+    /// frictionless.
+    pub fn total_friction(&self) -> Option<f64> {
+        self.friction.as_ref().map(|f| f.force.iter().sum())
     }
 }
 

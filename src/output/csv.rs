@@ -41,6 +41,10 @@ pub fn render(r: &Results) -> String {
     if r.contact.is_some() {
         head.extend(["contact_force", "contact_force_per_length"]);
     }
+    let friction = r.contact.and_then(|c| c.friction.as_ref());
+    if friction.is_some() {
+        head.extend(["friction_force", "friction_force_per_length"]);
+    }
     out.push_str(&head.join(","));
     out.push('\n');
     for (i, n) in r.nodes.iter().enumerate() {
@@ -60,6 +64,9 @@ pub fn render(r: &Results) -> String {
         }
         if let Some(c) = r.contact {
             row.extend([c.node_force[i], c.node_per_length[i]]);
+        }
+        if let Some(f) = friction {
+            row.extend([f.force[i], f.per_length[i]]);
         }
         let cells: Vec<String> = row.iter().map(|v| format!("{v:e}")).collect();
         let _ = writeln!(out, "{}", cells.join(","));

@@ -38,6 +38,10 @@ pub fn render(r: &Results) -> String {
                     "contact_force_per_length".into(),
                     json!(c.node_per_length[i]),
                 );
+                if let Some(f) = &c.friction {
+                    map.insert("friction_force".into(), json!(f.force[i]));
+                    map.insert("friction_force_per_length".into(), json!(f.per_length[i]));
+                }
             }
             o
         })
@@ -203,16 +207,22 @@ pub fn wellbore(w: &crate::wellbore::StringLoads) -> Value {
 }
 
 /// The JSON's `seabed` value: the laid length (m), the touchdown points
-/// (`s` in m, `r` in m) and the total contact force (N).
+/// (`s` in m, `r` in m), the total contact force (N) and, on a seabed with
+/// friction, the total friction force (N, signed: positive toward
+/// increasing `s`).
 pub fn seabed(c: &rodcore::contact::Summary) -> Value {
     let touchdown: Vec<Value> = c
         .touchdown
         .iter()
         .map(|(s, p)| json!({ "s": s, "r": p }))
         .collect();
-    json!({
+    let mut v = json!({
         "laid_length": c.laid_length,
         "touchdown": touchdown,
         "total_contact_force": c.total(),
-    })
+    });
+    if let (Some(total), Some(map)) = (c.total_friction(), v.as_object_mut()) {
+        map.insert("total_friction_force".into(), json!(total));
+    }
+    v
 }

@@ -78,6 +78,14 @@ pub fn render(r: &Results) -> String {
             "contact_force_per_length",
             &mut c.node_per_length.iter().copied(),
         );
+        if let Some(f) = &c.friction {
+            scalar(&mut o, "friction_force", &mut f.force.iter().copied());
+            scalar(
+                &mut o,
+                "friction_force_per_length",
+                &mut f.per_length.iter().copied(),
+            );
+        }
     }
     o
 }

@@ -117,8 +117,31 @@ pub fn output_names(scene: &Scene) -> Vec<&'static str> {
     if scene.seabed.is_some() || scene.bathymetry.is_some() {
         v.extend(SEABED_COLUMNS);
     }
+    if scene.wellbore.is_some() {
+        v.extend(WELLBORE_COLUMNS);
+    }
+    if has_friction(scene) {
+        v.extend(FRICTION_COLUMNS);
+    }
     v
 }
+
+/// Whether the scene's seabed or wellbore has Coulomb friction.
+fn has_friction(scene: &Scene) -> bool {
+    scene.seabed.is_some_and(|s| s.friction().is_some())
+        || scene.wellbore.as_ref().is_some_and(|w| w.friction().is_some())
+}
+
+/// The wellbore's outputs, after the other columns in a scene with a
+/// `[wellbore]` (`spanrod::wellbore::StringLoads`, the JSON's `wellbore`):
+/// the hook load (N), the surface torque (N m) and the total side force (N).
+pub const WELLBORE_COLUMNS: [&str; 3] = ["hook_load", "surface_torque", "total_side_force"];
+
+/// The friction's output, last of the contact columns in a scene whose
+/// seabed or wellbore has friction: the sum of the nodal friction forces
+/// (N, each signed positive toward increasing `s`,
+/// `rodcore::contact::NodeFriction`).
+pub const FRICTION_COLUMNS: [&str; 1] = ["total_friction_force"];
 
 /// The seabed's outputs, after `effective_tension_min` in a scene with a
 /// `[seabed]`, plane or bathymetry grid (`rodcore::contact::Summary`): the
@@ -331,7 +354,7 @@ pub fn probe_names(scene: &Scene) -> Vec<String> {
 pub fn output_unit(name: &str) -> &'static str {
     if name.starts_with("mises") {
         "Pa"
-    } else if name.starts_with("moment") {
+    } else if name.starts_with("moment") || name == "surface_torque" {
         "N m"
     } else if name.starts_with("angle") {
         "rad"
@@ -415,11 +438,25 @@ fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
             })
             .fold(f64::INFINITY, f64::min),
     );
-    if scene.seabed.is_some() || scene.bathymetry.is_some() {
-        let contact = rodcore::contact::Summary::of(&solution.model, &solution.x, &Generated);
-        v.push(contact.laid_length);
-        v.push(contact.touchdown.last().map_or(f64::NAN, |t| t.0));
-        v.push(contact.total());
+    let contact = (scene.seabed.is_some()
+        || scene.bathymetry.is_some()
+        || scene.wellbore.is_some())
+    .then(|| rodcore::contact::Summary::of(&solution.model, &solution.x, &Generated));
+    if let Some(contact) = &contact {
+        if scene.seabed.is_some() || scene.bathymetry.is_some() {
+            v.push(contact.laid_length);
+            v.push(contact.touchdown.last().map_or(f64::NAN, |t| t.0));
+            v.push(contact.total());
+        }
+        if scene.wellbore.is_some() {
+            let loads = crate::wellbore::StringLoads::of(&solution.model, &ends, contact);
+            v.push(loads.map_or(f64::NAN, |l| l.hook_load));
+            v.push(loads.map_or(f64::NAN, |l| l.surface_torque));
+            v.push(loads.map_or(f64::NAN, |l| l.total_side_force));
+        }
+        if has_friction(scene) {
+            v.push(contact.total_friction().unwrap_or(f64::NAN));
+        }
     }
     v.extend(scene.probes.iter().map(|p| p.value(&nodes)));
     if !scene.stiffness_entries.is_empty() {
