@@ -334,6 +334,57 @@ impl<'k> System<'k> {
         self.elem_pattern.len()
     }
 
+    /// Whether each element's contact row is on its gap branch at state `x`
+    /// and load factor `lambda` (`c g < P`, the guarded node held on the
+    /// surface: [`crate::contact::active_force`]; on soil, the element
+    /// pressing into it), as the assembly evaluates the rows; `false` for an
+    /// element without a row, every entry `false` without a surface. For
+    /// the watch of an active set that does not settle
+    /// (`newton::active_set`), evaluated only when a run failed: it sums
+    /// each contact element's terms again, as [`System::evaluate_raw`] does.
+    pub(crate) fn contact_branches(&self, x: &[f64], lambda: f64) -> Vec<bool> {
+        let layout = self.model.layout;
+        let mut out = vec![false; layout.elements];
+        let Some(surface) = self.model.seabed.as_ref() else {
+            return out;
+        };
+        let le = if self.hold_distributed_loads {
+            1.0
+        } else {
+            lambda
+        };
+        let xe = |e: usize| {
+            let o = layout.node_offset(e);
+            <&[f64; ELEMENT_INPUTS]>::try_from(x.get(o..o + ELEMENT_INPUTS)?).ok()
+        };
+        let mut rows = vec![[0.0; NODE_UNKNOWNS]; layout.elements];
+        for (b, block) in self.model.blocks.iter().enumerate() {
+            let k = self.kernels[b];
+            for (i, &e) in block.elements.iter().enumerate() {
+                let Some(xl) = xe(e).filter(|_| self.model.has_contact(e)) else {
+                    continue;
+                };
+                let mut params = [0.0; MAX_ELEMENT_PARAMS];
+                let params = self.model.element_params_at(b, i, le, xl, &mut params);
+                (k.residual)(xl, params, &mut rows[e]);
+            }
+        }
+        let constants = |e: usize| crate::contact::RowConstants {
+            lambda: le,
+            c: self.model.contact_constant(),
+            mu: self.contact_mu(self.path_smoothing(), lambda),
+            guards_b: self.model.contact_guards_b(),
+            length: self.model.rod.element_length(e),
+        };
+        for (e, rl) in rows.iter_mut().enumerate() {
+            let Some(xl) = xe(e).filter(|_| self.model.has_contact(e)) else {
+                continue;
+            };
+            out[e] = crate::contact::transform_rows(surface, &constants(e), xl, rl, None).is_some();
+        }
+        out
+    }
+
     /// Unscaled residual, and (when `vals` is given) unscaled Jacobian values, at
     /// `x` and load factor `lambda`.
     pub fn evaluate_raw(

@@ -9,9 +9,12 @@
 //! and counted into the answer's [`Stability`] (`docs/solver.md`). The same
 //! solver runs with any [`KernelSet`](crate::kernel::KernelSet).
 
+mod active_set;
 pub mod banded;
 mod branch;
 mod continuation;
+pub use active_set::ACTIVE_SET_WINDOW;
+use active_set::ActiveSetWatch;
 pub use continuation::{FOLLOWED_MAX_STEP, NATURAL_TURN_COS, QUICK_STEP_ITERATIONS};
 mod factor;
 pub mod linear;
@@ -28,11 +31,23 @@ use linear::LinearError;
 pub use options::{Branch, Elimination, LinearChoice, Options, Strategy};
 pub use report::{
     Attempt, BranchSwitch, CriticalKind, Crossing, Iteration, LOCATE_TOLERANCE, Progress,
-    SignChange, SolveError, SolveReport, Stability, StopReason, Undetermined,
+    SignChange, SolveError, SolveReport, Stability, StopReason, Switching, Undetermined,
 };
 use sector::SectorPlan;
 use std::time::Instant;
 use worker::Worker;
+
+/// A Newton run at one load factor that ended without converging while
+/// contact rows still switched ([`Newton::newton`]).
+struct Unsettled {
+    /// The run's load factor.
+    lambda: f64,
+    /// The nodes whose rows switched in its last iterations.
+    nodes: Vec<Switching>,
+    /// The iterations the solve's report held when the run ended: the
+    /// failure a solve returns is this run's only if none came after.
+    iterations: usize,
+}
 
 /// Below this many elements [`Elimination::Auto`] stays top-down: handing
 /// work to the second thread costs a few microseconds, a whole iteration of
@@ -151,6 +166,14 @@ pub struct Newton<'s, 'k> {
     /// Iterations this solver has run since it was built (or since
     /// [`Newton::set_iterations_done`]): what the observer is told.
     done: usize,
+    /// The last iterates of the running Newton run, on a model with
+    /// contact rows ([`active_set`]).
+    watch: ActiveSetWatch,
+    /// The latest [`Newton::newton`] run, when it did not converge with
+    /// contact rows still switching: what [`SolveError::ContactUnsettled`]
+    /// is made of. `None` when the latest run converged or failed
+    /// otherwise.
+    unsettled: Option<Unsettled>,
 }
 
 impl<'s, 'k> Newton<'s, 'k> {
@@ -161,7 +184,10 @@ impl<'s, 'k> Newton<'s, 'k> {
         let n = system.unknowns();
         let (linear, halves) = analyse(system, &options)?;
         let nnz = system.nnz();
+        let watch = ActiveSetWatch::new(system);
         Ok(Newton {
+            watch,
+            unsettled: None,
             sector: Sector::NotDerived,
             system,
             linear,
@@ -351,6 +377,25 @@ impl<'s, 'k> Newton<'s, 'k> {
         lambda: f64,
         report: &mut SolveReport,
     ) -> Result<f64, Fail> {
+        self.unsettled = None;
+        let result = self.newton_smoothed(x, lambda, report);
+        // The switches seen in this run (plain, or a level of the
+        // smoothing) are its diagnosis only if it failed to converge.
+        match (&result, self.unsettled.as_mut()) {
+            (Err(Fail::NotConverged), Some(u)) => u.iterations = report.iterations.len(),
+            _ => self.unsettled = None,
+        }
+        result
+    }
+
+    /// [`Newton::newton`]'s run: plain Newton on the rows at `lambda`,
+    /// then along the smoothing where that fails on a model with contact.
+    fn newton_smoothed(
+        &mut self,
+        x: &mut [f64],
+        lambda: f64,
+        report: &mut SolveReport,
+    ) -> Result<f64, Fail> {
         let mu0 = self.system.model.contact_smoothing();
         if mu0 <= 0.0 {
             return self.newton_rows(x, lambda, report);
@@ -452,8 +497,10 @@ impl<'s, 'k> Newton<'s, 'k> {
         };
         // One record per iteration: reserved here, so the loop does not allocate.
         report.iterations.reserve(self.options.max_iterations + 1);
+        self.watch.clear();
         let mut sign = None;
         for k in 0..=self.options.max_iterations {
+            self.watch.push(x);
             if k > 0 {
                 // The line search left the residual at the new x in `res`.
                 let norm = inf_norm(&self.res);
@@ -536,7 +583,38 @@ impl<'s, 'k> Newton<'s, 'k> {
             x.copy_from_slice(&self.x_try);
             std::mem::swap(&mut self.res, &mut self.trial);
         }
+        // The last iterate, after the last step, is one the branches are
+        // decided at too.
+        self.watch.push(x);
+        let nodes = self.watch.switching(self.system, lambda);
+        if !nodes.is_empty() {
+            self.unsettled = Some(Unsettled {
+                lambda,
+                nodes,
+                iterations: report.iterations.len(),
+            });
+        }
         Err(Fail::NotConverged)
+    }
+
+    /// `e` as [`SolveError::ContactUnsettled`] when it is a
+    /// [`SolveError::NotConverged`] whose last Newton run (no iteration
+    /// after it in the report) ended with contact rows switching.
+    fn name_unsettled(&mut self, e: SolveError) -> SolveError {
+        match (e, self.unsettled.take()) {
+            (SolveError::NotConverged { lambda, report }, Some(u))
+                if u.iterations == report.iterations.len() =>
+            {
+                SolveError::ContactUnsettled {
+                    lambda,
+                    at: u.lambda,
+                    nodes: u.nodes,
+                    window: ACTIVE_SET_WINDOW,
+                    report,
+                }
+            }
+            (e, _) => e,
+        }
     }
 
     /// The sign of `det J` at the state `x` and load factor `lambda`, from
@@ -693,7 +771,10 @@ impl<'s, 'k> Newton<'s, 'k> {
             Strategy::Direct => {
                 match self.newton(&mut x, 1.0, &mut report) {
                     Ok(s) => report.det_sign = s,
-                    Err(f) => return Err(fail(f, 1.0, report, &self.linear)),
+                    Err(f) => {
+                        let e = fail(f, 1.0, report, &self.linear);
+                        return Err(self.name_unsettled(e));
+                    }
                 }
                 report.path.push(1.0);
                 report.stability = if self.tracking() {
@@ -727,7 +808,10 @@ impl<'s, 'k> Newton<'s, 'k> {
                 }
                 match result {
                     Ok(s) => report.det_sign = s,
-                    Err((f, lambda)) => return Err(fail(f, lambda, report, &self.linear)),
+                    Err((f, lambda)) => {
+                        let e = fail(f, lambda, report, &self.linear);
+                        return Err(self.name_unsettled(e));
+                    }
                 }
                 report.stability = if self.tracking() {
                     self.path_stability(&report)

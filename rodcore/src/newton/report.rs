@@ -565,6 +565,27 @@ pub enum SolveError {
         /// The record of the solve.
         report: Box<SolveReport>,
     },
+    /// Newton did not converge at load factor `lambda` on a model with
+    /// contact rows, and the rows' active set had not settled: `nodes` are
+    /// the contact nodes whose row switched branch (held on the surface, or
+    /// free) in the run's last `window` iterations
+    /// ([`crate::newton::ACTIVE_SET_WINDOW`], `docs/contact.md`, "An active
+    /// set that does not settle"). Where no row switched there, the failure
+    /// is [`SolveError::NotConverged`].
+    ContactUnsettled {
+        /// Load factor at which Newton failed (as
+        /// [`SolveError::NotConverged`]'s: on a load path the last it
+        /// converged at).
+        lambda: f64,
+        /// The load factor of the Newton run whose rows kept switching.
+        at: f64,
+        /// The nodes that switched, in node order.
+        nodes: Vec<Switching>,
+        /// The iterations the switches were counted over.
+        window: usize,
+        /// The record of the solve.
+        report: Box<SolveReport>,
+    },
     /// The pattern could not be analysed.
     Analysis,
     /// A start state of the wrong length was given.
@@ -576,11 +597,25 @@ pub enum SolveError {
     },
 }
 
+/// A contact node whose row switched branch (held on the surface, or free)
+/// in the last iterations of a Newton run that did not converge
+/// ([`SolveError::ContactUnsettled`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Switching {
+    /// The node (0 at P0).
+    pub node: usize,
+    /// Its arc length (m).
+    pub s: f64,
+    /// How many times its row switched in the window.
+    pub switches: usize,
+}
+
 impl SolveError {
     /// The solve's record, for the variants that carry one.
     pub fn report(&self) -> Option<&SolveReport> {
         match self {
             SolveError::NotConverged { report, .. }
+            | SolveError::ContactUnsettled { report, .. }
             | SolveError::Singular { report, .. }
             | SolveError::NonFinite { report, .. }
             | SolveError::Coordination { report, .. }
@@ -596,6 +631,7 @@ impl SolveError {
     pub(crate) fn report_mut(&mut self) -> Option<&mut SolveReport> {
         match self {
             SolveError::NotConverged { report, .. }
+            | SolveError::ContactUnsettled { report, .. }
             | SolveError::Singular { report, .. }
             | SolveError::NonFinite { report, .. }
             | SolveError::Coordination { report, .. }
@@ -617,6 +653,31 @@ impl std::fmt::Display for SolveError {
                 report.residual,
                 report.iterations.len()
             ),
+            SolveError::ContactUnsettled {
+                lambda,
+                at,
+                nodes,
+                window,
+                report,
+            } => {
+                write!(
+                    f,
+                    "Newton did not converge at load fraction {lambda:.4} (scaled residual {:.3e} after {} iterations): the contact's active set did not settle; in the last {window} iterations of the run at load fraction {at:.4}, {} node(s) switched between resting on the surface and leaving it:",
+                    report.residual,
+                    report.iterations.len(),
+                    nodes.len()
+                )?;
+                for w in nodes.iter().take(SWITCHING_LISTED) {
+                    write!(f, " node {} (s = {:.6} m) {} time(s);", w.node, w.s, w.switches)?;
+                }
+                if nodes.len() > SWITCHING_LISTED {
+                    write!(f, " and {} more;", nodes.len() - SWITCHING_LISTED)?;
+                }
+                write!(
+                    f,
+                    " allow more iterations ([solver] max_iterations) or refine the mesh there"
+                )
+            }
             SolveError::Singular { lambda, .. } => write!(
                 f,
                 "singular Jacobian at load fraction {lambda:.4}: a limit point of the load path or a free mode"
@@ -667,3 +728,7 @@ impl std::fmt::Display for SolveError {
 }
 
 impl std::error::Error for SolveError {}
+
+/// The switching nodes [`SolveError::ContactUnsettled`]'s message lists
+/// (the error holds them all).
+pub const SWITCHING_LISTED: usize = 30;
