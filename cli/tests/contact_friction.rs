@@ -342,3 +342,43 @@ fn a_wellbore_sweep_reports_the_hook_load_torque_and_side_force() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--plots` draws `contact` (SVG and PNG) on a seabed, with the friction
+/// per length beside the contact force per length where there is friction,
+/// and not without a seabed.
+#[test]
+fn the_contact_plot_draws_the_force_and_friction_per_length() {
+    let dir = scratch("plot");
+    for (name, scene, plotted, friction) in [
+        ("friction", MOORING.to_string(), true, true),
+        (
+            "frictionless",
+            MOORING.replace("axial_friction = 0.3\nmotion = \"toward_pl\"\n", ""),
+            true,
+            false,
+        ),
+        (
+            "suspended",
+            MOORING.replace("[seabed]\nz = -200.0\naxial_friction = 0.3\nmotion = \"toward_pl\"\n", ""),
+            false,
+            false,
+        ),
+    ] {
+        let path = dir.join(format!("{name}.toml"));
+        std::fs::write(&path, scene).unwrap();
+        let plots = dir.join(name);
+        let out = support::spanrod(&[&"solve", &path, &"--plots", &plots]);
+        if !plotted {
+            // The line without its seabed: no contact plot (whether or not
+            // it solves is not this test's matter).
+            assert!(!plots.join("contact.svg").exists(), "{name}");
+            continue;
+        }
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(plots.join("contact.png").exists(), "{name}");
+        let svg = std::fs::read_to_string(plots.join("contact.svg")).unwrap();
+        assert!(svg.contains("contact force per length"), "{name}");
+        assert_eq!(svg.contains("friction force per length"), friction, "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

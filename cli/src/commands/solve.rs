@@ -32,7 +32,7 @@ pub struct Args {
     #[arg(long)]
     vtk: Option<PathBuf>,
     /// A directory for plots, each as SVG and PNG (shape, lateral, forces,
-    /// moments, stress); created if missing.
+    /// moments, stress, contact); created if missing.
     #[arg(long)]
     plots: Option<PathBuf>,
     /// Threads of one solve, 1 or 2: with 2, meshes of at least 256 elements

@@ -178,8 +178,11 @@ fn chord_deflection(nodes: &[NodeResult]) -> ([String; 2], Vec<(f64, f64, f64)>)
     ([name(u), name(v)], points)
 }
 
-/// The file stems of [`solve_plots`], in order (`stress` for pipes only).
-pub const SOLVE_PLOTS: [&str; 5] = ["shape", "lateral", "forces", "moments", "stress"];
+/// The file stems of [`solve_plots`], in order (`stress` for pipes only,
+/// `contact` with a seabed or a wellbore only).
+pub const SOLVE_PLOTS: [&str; 6] = [
+    "shape", "lateral", "forces", "moments", "stress", "contact",
+];
 
 const FONT: &str = font::FAMILY;
 
@@ -342,6 +345,45 @@ impl Figure for Stress<'_> {
     }
 }
 
+/// The contact force per length along `s` (N/m, the output
+/// `contact_force_per_length`), and the friction force per length
+/// (`friction_force_per_length`, signed: positive toward increasing `s`)
+/// where the surface has friction, for a scene with a seabed or a wellbore.
+struct Contact<'a> {
+    r: &'a Results<'a>,
+    contact: &'a rodcore::contact::Summary,
+    title: &'a str,
+}
+
+impl Figure for Contact<'_> {
+    fn size(&self) -> (u32, u32) {
+        (800, 480)
+    }
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        let along = |v: &[f64]| -> Vec<(f64, f64)> {
+            self.r.nodes.iter().zip(v).map(|(p, &f)| (p.s, f)).collect()
+        };
+        let mut curves = vec![(
+            "contact force per length".to_string(),
+            along(&self.contact.node_per_length),
+        )];
+        if let Some(f) = &self.contact.friction {
+            curves.push((
+                "friction force per length (+ toward increasing s)".to_string(),
+                along(&f.per_length),
+            ));
+        }
+        lines(
+            root,
+            &format!("{}: contact along s", self.title),
+            "s (m)",
+            "force per length (N/m)",
+            &curves,
+            false,
+        )
+    }
+}
+
 /// The plots of one solve, each as SVG and as PNG: (file name, picture), with
 /// the file stems of [`SOLVE_PLOTS`].
 pub fn solve_plots(r: &Results, title: &str) -> Result<Vec<(String, Picture)>, String> {
@@ -377,6 +419,11 @@ pub fn solve_plots(r: &Results, title: &str) -> Result<Vec<(String, Picture)>, S
     if let Some(stresses) = r.stresses {
         add("stress", &|f| {
             picture::render(&Stress { r, stresses, title }, f)
+        })?;
+    }
+    if let Some(contact) = r.contact {
+        add("contact", &|f| {
+            picture::render(&Contact { r, contact, title }, f)
         })?;
     }
     Ok(out)
