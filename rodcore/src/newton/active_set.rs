@@ -17,14 +17,14 @@ use super::report::Switching;
 use crate::assembly::System;
 
 /// The iterations before a run's end over which the switches of each
-/// contact row are counted. Semi-smooth Newton converges within a few
-/// iterations of its active set settling (on a fixed branch it is Newton on
-/// smooth rows, quadratic near the root; the settled load steps of
-/// `tests/seabed.rs` take 3 to 5 iterations), so a row that still switched
-/// within the last 8 had not settled; and a row cycling between its two
-/// branches, as the rows of `docs/contact.md` ("Along the smoothing") did,
-/// switches 8 times in 8 iterations, which the count shows against a
-/// touchdown drifting node by node (once per node).
+/// contact row are counted. On a fixed branch semi-smooth Newton is Newton
+/// on smooth rows (quadratic near a root), so a run whose active set has
+/// settled needs few more iterations, and a row that still switched within
+/// the last 8 had not settled. A row cycling between its branches
+/// switches several times in 8 iterations, a touchdown drifting node by
+/// node once per node, which the count shows; the early, damped
+/// iterations of a run that then stalled for another reason fall outside
+/// the window (`docs/contact.md`, "An active set that does not settle").
 pub const ACTIVE_SET_WINDOW: usize = 8;
 
 /// The last iterates of one Newton run on a model with contact rows.
