@@ -104,7 +104,11 @@ fn a_contact_solve_that_cannot_settle_names_the_nodes_that_keep_switching() {
     }
     for w in &nodes {
         assert!(w.node >= 1, "P0 has no row: {message}");
-        assert!(w.s <= touchdown + 2.0 * h, "node {} off the floor: {message}", w.node);
+        assert!(
+            w.s <= touchdown + 2.0 * h,
+            "node {} off the floor: {message}",
+            w.node
+        );
         assert!((w.s - w.node as f64 * h).abs() <= 1e-12, "{w:?}");
         assert!((1..=ACTIVE_SET_WINDOW).contains(&w.switches), "{w:?}");
     }

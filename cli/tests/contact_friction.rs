@@ -55,7 +55,9 @@ fn column(table: &(Vec<String>, Vec<Vec<f64>>), name: &str) -> Vec<f64> {
 fn vtk_scalars(vtk: &Path) -> Vec<(String, Vec<f64>)> {
     let text = std::fs::read_to_string(vtk).unwrap();
     let mut lines = text.lines().skip_while(|l| !l.starts_with("POINT_DATA"));
-    let n: usize = lines.next().unwrap()["POINT_DATA ".len()..].parse().unwrap();
+    let n: usize = lines.next().unwrap()["POINT_DATA ".len()..]
+        .parse()
+        .unwrap();
     let mut out = vec![];
     while let Some(head) = lines.next() {
         let words: Vec<&str> = head.split_whitespace().collect();
@@ -138,7 +140,11 @@ fn check_friction_outputs(name: &str, scene: &str, mu: f64, sense: f64) -> serde
     let dir = scratch(name);
     let path = dir.join("scene.toml");
     std::fs::write(&path, scene).unwrap();
-    let (json, csv, vtk) = (dir.join("out.json"), dir.join("out.csv"), dir.join("out.vtk"));
+    let (json, csv, vtk) = (
+        dir.join("out.json"),
+        dir.join("out.csv"),
+        dir.join("out.vtk"),
+    );
     spanrod_ok(&[
         &"solve", &path, &"--json", &json, &"--csv", &csv, &"--vtk", &vtk,
     ]);
@@ -202,7 +208,10 @@ fn the_seabed_friction_is_written_per_node_against_the_slide() {
     let doc = check_friction_outputs("seabed", MOORING, 0.3, -1.0);
     let total = doc["seabed"]["total_friction_force"].as_f64().unwrap();
     let contact = doc["seabed"]["total_contact_force"].as_f64().unwrap();
-    assert!((total + 0.3 * contact).abs() <= 1e-9 * contact, "{total} {contact}");
+    assert!(
+        (total + 0.3 * contact).abs() <= 1e-9 * contact,
+        "{total} {contact}"
+    );
 }
 
 /// Pulled out of the hole the string's friction points down the hole, the
@@ -225,7 +234,13 @@ fn a_frictionless_seabed_has_no_friction_columns() {
     let (json, csv) = (dir.join("out.json"), dir.join("out.csv"));
     spanrod_ok(&[&"solve", &path, &"--json", &json, &"--csv", &csv]);
     let header = std::fs::read_to_string(&csv).unwrap();
-    assert!(header.lines().next().unwrap().ends_with("contact_force_per_length"));
+    assert!(
+        header
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with("contact_force_per_length")
+    );
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     assert!(doc["nodes"][0].get("friction_force").is_none());
@@ -359,7 +374,10 @@ fn the_contact_plot_draws_the_force_and_friction_per_length() {
         ),
         (
             "suspended",
-            MOORING.replace("[seabed]\nz = -200.0\naxial_friction = 0.3\nmotion = \"toward_pl\"\n", ""),
+            MOORING.replace(
+                "[seabed]\nz = -200.0\naxial_friction = 0.3\nmotion = \"toward_pl\"\n",
+                "",
+            ),
             false,
             false,
         ),
@@ -374,11 +392,19 @@ fn the_contact_plot_draws_the_force_and_friction_per_length() {
             assert!(!plots.join("contact.svg").exists(), "{name}");
             continue;
         }
-        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         assert!(plots.join("contact.png").exists(), "{name}");
         let svg = std::fs::read_to_string(plots.join("contact.svg")).unwrap();
         assert!(svg.contains("contact force per length"), "{name}");
-        assert_eq!(svg.contains("friction force per length"), friction, "{name}");
+        assert_eq!(
+            svg.contains("friction force per length"),
+            friction,
+            "{name}"
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

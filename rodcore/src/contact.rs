@@ -1163,7 +1163,9 @@ impl Summary {
             [x[o], x[o + 1], x[o + 2]]
         };
         // Friction needs the rigid rows (friction on soil is refused).
-        let surface = model.surface().filter(|s| soil.is_none() && s.has_friction());
+        let surface = model
+            .surface()
+            .filter(|s| soil.is_none() && s.has_friction());
         let mut friction = vec![0.0; nodes];
         let mut raw_friction = vec![0.0; nodes];
         for e in (0..ne).filter(|&e| soil.is_none() && model.has_contact(e)) {
@@ -1177,7 +1179,11 @@ impl Summary {
                 let (ra, rb) = (position(e), position(e + 1));
                 let chord = [rb[0] - ra[0], rb[1] - ra[1], rb[2] - ra[2]];
                 let f = surface.friction_force(position(i), chord, element_force[e]);
-                let sign = if crate::vec3::dot(f, chord) < 0.0 { -1.0 } else { 1.0 };
+                let sign = if crate::vec3::dot(f, chord) < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                };
                 friction[i] = sign * norm(f);
                 raw_friction[i] = friction[i] / rod.element_length(e);
             }

@@ -129,7 +129,10 @@ pub fn output_names(scene: &Scene) -> Vec<&'static str> {
 /// Whether the scene's seabed or wellbore has Coulomb friction.
 fn has_friction(scene: &Scene) -> bool {
     scene.seabed.is_some_and(|s| s.friction().is_some())
-        || scene.wellbore.as_ref().is_some_and(|w| w.friction().is_some())
+        || scene
+            .wellbore
+            .as_ref()
+            .is_some_and(|w| w.friction().is_some())
 }
 
 /// The wellbore's outputs, after the other columns in a scene with a
@@ -438,10 +441,9 @@ fn outputs(scene: &Scene, solution: &Solution) -> Vec<f64> {
             })
             .fold(f64::INFINITY, f64::min),
     );
-    let contact = (scene.seabed.is_some()
-        || scene.bathymetry.is_some()
-        || scene.wellbore.is_some())
-    .then(|| rodcore::contact::Summary::of(&solution.model, &solution.x, &Generated));
+    let contact =
+        (scene.seabed.is_some() || scene.bathymetry.is_some() || scene.wellbore.is_some())
+            .then(|| rodcore::contact::Summary::of(&solution.model, &solution.x, &Generated));
     if let Some(contact) = &contact {
         if scene.seabed.is_some() || scene.bathymetry.is_some() {
             v.push(contact.laid_length);

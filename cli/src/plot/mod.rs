@@ -180,9 +180,7 @@ fn chord_deflection(nodes: &[NodeResult]) -> ([String; 2], Vec<(f64, f64, f64)>)
 
 /// The file stems of [`solve_plots`], in order (`stress` for pipes only,
 /// `contact` with a seabed or a wellbore only).
-pub const SOLVE_PLOTS: [&str; 6] = [
-    "shape", "lateral", "forces", "moments", "stress", "contact",
-];
+pub const SOLVE_PLOTS: [&str; 6] = ["shape", "lateral", "forces", "moments", "stress", "contact"];
 
 const FONT: &str = font::FAMILY;
 

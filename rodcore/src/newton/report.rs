@@ -668,7 +668,11 @@ impl std::fmt::Display for SolveError {
                     nodes.len()
                 )?;
                 for w in nodes.iter().take(SWITCHING_LISTED) {
-                    write!(f, " node {} (s = {:.6} m) {} time(s);", w.node, w.s, w.switches)?;
+                    write!(
+                        f,
+                        " node {} (s = {:.6} m) {} time(s);",
+                        w.node, w.s, w.switches
+                    )?;
                 }
                 if nodes.len() > SWITCHING_LISTED {
                     write!(f, " and {} more;", nodes.len() - SWITCHING_LISTED)?;
