@@ -7,7 +7,8 @@
 //! alternating mode leaves every other node with both gap and force near
 //! zero (`docs/contact.md`, "The alternating mode"), and those rows switch
 //! branch from iteration to iteration: Newton stalls (scaled residual
-//! 4e-10 after 50 iterations) and the error is
+//! 4.3e-10 after 50 iterations; run with `--nocapture` for the counts)
+//! and the error is
 //! `SolveError::ContactUnsettled`, naming those nodes.
 
 use rodcore::contact::Summary;
@@ -93,8 +94,12 @@ fn a_contact_solve_that_cannot_settle_names_the_nodes_that_keep_switching() {
         panic!("not an unsettled active set: {message}");
     };
     eprintln!(
-        "{} nodes switched, touchdown at s = {touchdown} m: {message}",
-        nodes.len()
+        "{} nodes switched ({} of them odd), at most {} times, the last at s = {} m; \
+         touchdown at s = {touchdown} m",
+        nodes.len(),
+        nodes.iter().filter(|w| w.node % 2 == 1).count(),
+        nodes.iter().map(|w| w.switches).max().unwrap_or(0),
+        nodes.last().map_or(f64::NAN, |w| w.s),
     );
     assert_eq!((lambda, at, window), (1.0, 1.0, ACTIVE_SET_WINDOW));
     assert!(nodes.len() > 10, "{message}");

@@ -679,7 +679,7 @@ impl std::fmt::Display for SolveError {
                 }
                 write!(
                     f,
-                    " allow more iterations ([solver] max_iterations) or refine the mesh there"
+                    " more iterations ([solver] max_iterations) may let it settle"
                 )
             }
             SolveError::Singular { lambda, .. } => write!(
