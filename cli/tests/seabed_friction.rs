@@ -42,6 +42,35 @@ fn the_friction_rows_meet_the_seabed_catenary_with_friction() {
     assert!(seabed::table(&rows).contains("seabed friction"));
 }
 
+/// The anchor's force converges as the fairlead's does: on 280 and 560
+/// elements (EI = 1e3 N m²) within 5e-4 of the catenary with friction's `HA`
+/// (measured 1.6e-4 and 4.9e-6; without the plane's share of the anchor's
+/// support, 6.8e-3 and 3.5e-3, `CB w h / 2` too high), and the anchor carries
+/// no vertical force (the plane carries the anchor node's share of the laid
+/// run's weight; without it, `w h / 2`).
+#[test]
+fn the_anchor_force_converges_with_the_planes_share_of_the_anchor() {
+    let (hf, _, ha) = seabed::catenary_with_friction(seabed::FRICTION).unwrap();
+    for n in [280, 560] {
+        let solved = seabed::scene(1e3, n, Some(seabed::FRICTION))
+            .unwrap()
+            .solve(rodcore::newton::Options::default())
+            .unwrap();
+        let anchor = solved.solution.end_values().force[0];
+        let e = ((-anchor[0] - ha) / ha).abs();
+        assert!(
+            e < 5e-4,
+            "n = {n}: anchor force {} against {ha}: {e}",
+            -anchor[0]
+        );
+        assert!(
+            anchor[2].abs() <= 1e-9 * hf,
+            "n = {n}: vertical {}",
+            anchor[2]
+        );
+    }
+}
+
 fn scene(seabed_keys: &str) -> Result<Scene, String> {
     let text = format!(
         r#"

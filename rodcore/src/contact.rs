@@ -488,7 +488,8 @@ fn plane_rows(
         c,
         mu,
         guards_b,
-        length: _,
+        length,
+        anchor,
     } = *rows;
     let n = seabed.normal;
     let (t1, t2) = seabed.tangents();
@@ -532,7 +533,8 @@ fn plane_rows(
     for k in 0..3 {
         rl[11 + k] += side * arm[k] * p;
     }
-    if let Some(raw) = raw {
+    let mut raw = raw;
+    if let Some(raw) = raw.as_deref_mut() {
         for col in 0..W {
             let j = [raw[8 * W + col], raw[9 * W + col], raw[10 * W + col]];
             let dn = dot(n, j);
@@ -580,7 +582,130 @@ fn plane_rows(
             }
         }
     }
+    if let (true, Some((k, t, l))) = (anchor, slip) {
+        anchor_friction(seabed, lambda, length, guards_b, (k, t, l), xl, rl, raw);
+    }
     active
+}
+
+/// The friction of the plane's share of an end's support ([`anchor_share`])
+/// added to the rows of the element beside it: at the end node (node a when
+/// the rows guard node b, else node b) the force `k P t` (`k = -σ mu_a`, `t`
+/// the chord's direction along the plane, its length `l`), `P = max(0, Z)`
+/// and `Z` the normal component of the force the end's support and the plane
+/// put on the rod together, read from the end node's internal force
+/// (`Z = -n · n_a` at node a, `n · n_b` at node b); zero where the end node
+/// is off the plane at load factor `lambda` (by more than 1e-9 of the
+/// element's `length`). The force enters the tangential rows 8 and 9 (it is
+/// along the plane, so `P` of the guarded node is unchanged) and, with its
+/// moment about the midpoint, the moment rows; the Jacobian carries `dP`
+/// (through the end's internal force) and `dt`.
+#[allow(clippy::too_many_arguments)]
+fn anchor_friction(
+    seabed: &Seabed,
+    lambda: f64,
+    length: f64,
+    guards_b: bool,
+    (k, t, l): (f64, [f64; 3], f64),
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+    raw: Option<&mut [f64]>,
+) {
+    use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    let n = seabed.normal;
+    let (t1, t2) = seabed.tangents();
+    // The end node's offset, the sign of its internal force in `Z`, and the
+    // side of the midpoint it is on.
+    let (oe, zsign, side) = if guards_b {
+        (0, -1.0, -0.5)
+    } else {
+        (N, 1.0, 0.5)
+    };
+    let gap = dot(n, [xl[oe], xl[oe + 1], xl[oe + 2]]) - seabed.offset_at(lambda);
+    if gap > 1e-9 * length {
+        return;
+    }
+    let z = zsign * dot(n, [xl[oe + 11], xl[oe + 12], xl[oe + 13]]);
+    let p = z.max(0.0);
+    let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+    let arm = cross(dr, t);
+    let (a1, a2) = (dot(t1, t), dot(t2, t));
+    rl[8] += k * p * a1;
+    rl[9] += k * p * a2;
+    for j in 0..3 {
+        rl[11 + j] += side * k * p * arm[j];
+    }
+    let Some(raw) = raw else { return };
+    if z > 0.0 {
+        // dP / d n_end_j = zsign n_j.
+        for j in 0..3 {
+            let col = oe + 11 + j;
+            let dp = zsign * n[j];
+            raw[8 * W + col] += k * dp * a1;
+            raw[9 * W + col] += k * dp * a2;
+            for i in 0..3 {
+                raw[(11 + i) * W + col] += side * k * dp * arm[i];
+            }
+        }
+    }
+    // d t / d rb_j = u_j = ((I - n nᵀ) e_j - t t_j) / l = -d t / d ra_j, and
+    // d (dr × t) / d rb_j = e_j × t + dr × u_j.
+    for jdir in 0..3 {
+        let mut e = [0.0; 3];
+        e[jdir] = 1.0;
+        let u: [f64; 3] = std::array::from_fn(|i| (e[i] - n[i] * n[jdir] - t[i] * t[jdir]) / l);
+        let (r8, r9) = (k * p * dot(t1, u), k * p * dot(t2, u));
+        raw[8 * W + N + jdir] += r8;
+        raw[8 * W + jdir] -= r8;
+        raw[9 * W + N + jdir] += r9;
+        raw[9 * W + jdir] -= r9;
+        let et = cross(e, t);
+        let du = cross(dr, u);
+        for i in 0..3 {
+            let d = side * k * p * (et[i] + du[i]);
+            raw[(11 + i) * W + N + jdir] += d;
+            raw[(11 + i) * W + jdir] -= d;
+        }
+    }
+}
+
+/// The rigid plane's share of the support of the end no contact row guards,
+/// where that end is prescribed along the normal and rests on the plane
+/// ([`crate::model::Model::contact_anchor`]; the anchor of a line laid from
+/// it): the end's node, `P = max(0, Z)` (N) and the plane's force on the
+/// node, `P n` plus, with friction, `-σ mu_a P t` (N). `Z` is the normal
+/// component of the force the support and the plane put on the end node
+/// together (the end row cannot tell them apart): where it pushes the rod
+/// away from the plane the plane carries it, with the friction it mobilises,
+/// and the support only what is left (its pull toward the plane, or none).
+/// Without it the support would carry the node's share of a grounded run's
+/// weight (half an element, as the nodal contact forces lump it) and the
+/// friction of that share would be missing from the line's tension at the
+/// end: a first-order error of the anchor's force in the element length
+/// (`docs/contact.md`, "Friction on the seabed"). `None` without such an
+/// end, or where it is off the plane.
+pub fn anchor_share(model: &crate::model::Model, x: &[f64]) -> Option<(usize, f64, [f64; 3])> {
+    use crate::layout::NODE_UNKNOWNS as N;
+    let e = model.contact_anchor_element()?;
+    let seabed = model.seabed()?;
+    let layout = model.layout;
+    let o = layout.node_offset(e);
+    let xl = x.get(o..o + 2 * N)?;
+    let guards_b = model.contact_guards_b();
+    let (node, oe, zsign) = if guards_b {
+        (e, 0, -1.0)
+    } else {
+        (e + 1, N, 1.0)
+    };
+    let n = seabed.normal();
+    let gap = seabed.gap([xl[oe], xl[oe + 1], xl[oe + 2]]);
+    if gap > 1e-9 * model.rod.element_length(e) {
+        return None;
+    }
+    let p = (zsign * dot(n, [xl[oe + 11], xl[oe + 12], xl[oe + 13]])).max(0.0);
+    let chord = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+    let (force, _) = Surface::Plane(*seabed).reaction([0.0; 3], chord, p);
+    Some((node, p, force))
 }
 
 /// The soil's force on one element added to its rows (residual `rl`, dense
@@ -776,6 +901,7 @@ fn curved_rows(
         mu,
         guards_b,
         length: _,
+        anchor: _,
     } = *rows;
     let o = if guards_b { N } else { 0 };
     let side = if guards_b { 0.5 } else { -0.5 };
@@ -911,6 +1037,10 @@ pub(crate) struct RowConstants {
     pub mu: f64,
     pub guards_b: bool,
     pub length: f64,
+    /// The element's other node is an end prescribed along the normal on
+    /// the rigid plane: its row carries the friction of the plane's share of
+    /// that end's support ([`anchor_share`]).
+    pub anchor: bool,
 }
 
 /// The complementarity function of the contact row and its two partial
@@ -999,6 +1129,7 @@ pub fn element_forces(
             mu: 0.0,
             guards_b: model.contact_guards_b(),
             length: model.rod.element_length(e),
+            anchor: model.contact_anchor(e),
         };
         out[e] = transform_rows(seabed, &rows, xl, rl, None).unwrap_or(0.0);
     }
@@ -1036,8 +1167,10 @@ pub struct Summary {
     /// acting at the node the row guards ([`crate::model::Model::contact_node`]);
     /// on soil the soil's force on the element, half its length at each node.
     pub element_force: Vec<f64>,
-    /// The contact force at each node (N, along the normal; 0 at the node no
-    /// row guards; on soil [`soil_node_forces`]).
+    /// The contact force at each node (N, along the normal; on soil
+    /// [`soil_node_forces`]). At the node no row guards, 0, or on the rigid
+    /// plane the plane's share of that end's support where the end is
+    /// prescribed along the normal ([`anchor_share`]).
     pub node_force: Vec<f64>,
     /// The contact force per length at each node (N/m): the force at each
     /// guarded node over the length of the element whose row guards it,
@@ -1093,6 +1226,9 @@ impl Summary {
             raw[i] = element_force[e] / rod.element_length(e);
             guarded[i] = true;
         }
+        // The plane's share of an end's support (`anchor_share`), over the
+        // end node's half element.
+        let share = anchor_share(model, x);
         for i in (0..nodes).filter(|&i| guarded[i]) {
             let (mut sum, mut weight) = (2.0 * raw[i], 2.0);
             for j in [i.wrapping_sub(1), i + 1] {
@@ -1102,6 +1238,11 @@ impl Summary {
                 }
             }
             node_per_length[i] = sum / weight;
+        }
+        if let Some((i, p, _)) = share {
+            let e = if i == 0 { 0 } else { i - 1 };
+            node_force[i] = p;
+            node_per_length[i] = p / (0.5 * rod.element_length(e));
         }
         let on_plane = |i: usize| match &model.seabed {
             Some(sb) => {
@@ -1149,9 +1290,10 @@ impl Summary {
         }
     }
 
-    /// The total contact force (N).
+    /// The total contact force (N): the nodal forces', the plane's share of
+    /// an end's support ([`anchor_share`]) included.
     pub fn total(&self) -> f64 {
-        self.element_force.iter().sum()
+        self.node_force.iter().sum()
     }
 }
 
@@ -1233,6 +1375,7 @@ mod tests {
                         mu,
                         guards_b: true,
                         length: 1.0,
+                        anchor: false,
                     };
                     // R0 shifted along n by a constant so that P = -n · R0
                     // is 3 N at the base state.
@@ -1286,5 +1429,105 @@ mod tests {
             }
         }
         assert!(worst_without_chord > 1e-3, "{worst_without_chord}");
+    }
+
+    /// The rows of the element beside an anchor on the plane
+    /// (`RowConstants::anchor`): the end node's share `P = max(0, Z)` of its
+    /// support mobilises the friction `k P t` at the end node, and the stored
+    /// Jacobian is the central difference of the residual, with the end
+    /// node at node a (rows guarding b) and at node b, pushed (`Z > 0`) and
+    /// held down (`Z < 0`, no friction), on the horizontal and a sloped
+    /// plane. The rows differ from the same element's without the anchor by
+    /// `k P t` in the tangential rows exactly where `Z > 0` and the end
+    /// node is on the plane.
+    #[test]
+    fn the_anchor_rows_carry_the_friction_of_the_planes_share() {
+        use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+        let a: Vec<f64> = (0..N * W)
+            .map(|i| ((i * 6151 % 1009) as f64 / 1009.0 - 0.5) * 3.0)
+            .collect();
+        let rows_of = |xl: &[f64; W]| {
+            let mut r = [0.0; N];
+            for i in 0..N {
+                r[i] = (i as f64 * 0.29).cos() + (0..W).map(|j| a[i * W + j] * xl[j]).sum::<f64>();
+            }
+            r
+        };
+        for normal in [[0.0, 0.0, 1.0], [0.1, -0.05, 1.0]] {
+            let seabed = Seabed::plane(0.0, normal)
+                .unwrap()
+                .with_friction(0.4, Slide::TowardPl)
+                .unwrap();
+            let n = seabed.normal();
+            let (t1, _) = seabed.tangents();
+            let surface = Surface::Plane(seabed);
+            for guards_b in [true, false] {
+                for z in [2.5, -1.5] {
+                    let mut xl = [0.0; W];
+                    for (j, v) in xl.iter_mut().enumerate() {
+                        *v = (j as f64 * 0.61).cos() * 0.3;
+                    }
+                    // The end node just below the plane (so that the central
+                    // difference does not take it off), the guarded one 0.1 m
+                    // above, about 1 m along x.
+                    let (end, other) = if guards_b { (0, N) } else { (N, 0) };
+                    let on = [0.3, -0.2, 0.0];
+                    let h = seabed.height_at(on[0], on[1]) - 1e-4;
+                    xl[end..end + 3].copy_from_slice(&[on[0], on[1], h]);
+                    let off = [on[0] + if guards_b { 1.0 } else { -1.0 }, on[1] + 0.2, 0.0];
+                    let ho = seabed.height_at(off[0], off[1]) + 0.1;
+                    xl[other..other + 3].copy_from_slice(&[off[0], off[1], ho]);
+                    // The end node's internal force with `Z = z` along n.
+                    let zsign = if guards_b { -1.0 } else { 1.0 };
+                    let nf = [0.4, -0.7, 0.9];
+                    let along = dot(n, nf);
+                    for k in 0..3 {
+                        xl[end + 11 + k] = nf[k] + (zsign * z - along) * n[k];
+                    }
+                    let constants = |anchor| RowConstants {
+                        lambda: 1.0,
+                        c: 1.0,
+                        mu: 0.0,
+                        guards_b,
+                        length: 1.0,
+                        anchor,
+                    };
+                    let eval = |x: &[f64; W], anchor: bool, raw: Option<&mut [f64]>| {
+                        let mut r = rows_of(x);
+                        transform_rows(&surface, &constants(anchor), x, &mut r, raw);
+                        r
+                    };
+                    let mut raw = a.clone();
+                    eval(&xl, true, Some(&mut raw));
+                    let step = 1e-6;
+                    let mut worst = 0.0f64;
+                    for j in 0..W {
+                        let (mut xp, mut xm) = (xl, xl);
+                        xp[j] += step;
+                        xm[j] -= step;
+                        let (rp, rm) = (eval(&xp, true, None), eval(&xm, true, None));
+                        for i in 0..N {
+                            let fd = (rp[i] - rm[i]) / (2.0 * step);
+                            worst = worst.max((fd - raw[i * W + j]).abs());
+                        }
+                    }
+                    assert!(
+                        worst < 1e-6,
+                        "normal {normal:?} guards_b {guards_b} Z {z}: off by {worst}"
+                    );
+                    let chord = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+                    let (t, _) = friction::in_plane(n, chord).unwrap();
+                    let expected = -0.4 * z.max(0.0) * dot(t1, t);
+                    let with = eval(&xl, true, None)[8] - eval(&xl, false, None)[8];
+                    assert!(
+                        (with - expected).abs() < 1e-12,
+                        "normal {normal:?} guards_b {guards_b} Z {z}: {with} against {expected}"
+                    );
+                    if z > 0.0 {
+                        assert!(expected.abs() > 0.1, "{expected}");
+                    }
+                }
+            }
+        }
     }
 }

@@ -263,6 +263,14 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             add(&mut moment, couple);
             moment_size += norm(arm) + norm(couple);
         }
+        // The plane's share of an end's support, with its friction.
+        if let Some((i, _, f)) = crate::contact::anchor_share(model, x) {
+            add(&mut force, f);
+            force_size += norm(f);
+            let arm = cross(sub(node(i), r0), f);
+            add(&mut moment, arm);
+            moment_size += norm(arm);
+        }
     }
     // Each end load against its prescribed value: measured against all the
     // forces (moments) on the rod, prescribed ones included, so that a state

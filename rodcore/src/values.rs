@@ -82,7 +82,9 @@ pub struct EndValues {
     /// Rotation vector `Log(q ⊗ conj(q_ref))` of P0 and of PL relative to their
     /// reference attitudes (rad).
     pub rotation: [[f64; 3]; 2],
-    /// Force the support applies to the rod at P0 (`-n(0)`) and at PL (`n(L)`) (N).
+    /// Force the support applies to the rod at P0 (`-n(0)`) and at PL (`n(L)`) (N),
+    /// less the rigid plane's share of it at an end prescribed along the
+    /// plane's normal and resting on it (`contact::anchor_share`).
     pub force: [[f64; 3]; 2],
     /// Moment the support applies to the rod at P0 (`-m(0)`) and at PL (`m(L)`) (N m).
     pub moment: [[f64; 3]; 2],
@@ -111,6 +113,16 @@ impl EndValues {
             v.rotation[j] = rotation_vector([s[3], s[4], s[5], s[6]], qr);
             v.force[j] = [side * s[11], side * s[12], side * s[13]];
             v.moment[j] = moment(model, x, node).map(|m| side * m);
+        }
+        // The rigid plane's share of an end's support is the plane's, not
+        // the support's (`contact::anchor_share`).
+        if let Some((node, p, _)) = crate::contact::anchor_share(model, x)
+            && let Some(n) = model.seabed().map(|s| s.normal())
+        {
+            let j = usize::from(node != 0);
+            for (f, nk) in v.force[j].iter_mut().zip(n) {
+                *f -= p * nk;
+            }
         }
         v
     }

@@ -129,9 +129,10 @@ pub fn catenary_with_friction(cb: f64) -> Option<(f64, f64, f64)> {
     (ha >= 0.0).then_some((hf, vf, ha))
 }
 
-/// The line's scene; with `friction` the `[seabed]` keys of axial friction
-/// `CB` sliding toward the fairlead at PL.
-fn scene(ei: f64, n: usize, friction: Option<f64>) -> Result<Scene, String> {
+/// The line's scene on `n` elements with bending stiffness `ei` (N m²);
+/// with `friction` the `[seabed]` keys of axial friction `CB` sliding toward
+/// the fairlead at PL.
+pub fn scene(ei: f64, n: usize, friction: Option<f64>) -> Result<Scene, String> {
     let friction = friction.map_or(String::new(), |cb| {
         format!("axial_friction = {cb:e}\n        motion = \"toward_pl\"")
     });

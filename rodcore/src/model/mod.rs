@@ -86,6 +86,11 @@ pub struct Model {
     pub(crate) contact: Vec<bool>,
     /// Each contact row guards its element's node b (`true`) or node a.
     pub(crate) contact_guards_b: bool,
+    /// On the rigid plane, the element slot whose other node (the one its
+    /// row does not guard) is an end with a prescribed displacement along the
+    /// normal, the end no row guards: the plane's share of that end's support
+    /// (`crate::contact::anchor_share`). `None` otherwise.
+    pub(crate) contact_anchor: Option<usize>,
     /// Per element slot, the intrinsic curvature of the effects (1/m, body
     /// axes; a joint holds its P0 side's), `None` without one: derived once
     /// from the rod and the effects ([`intrinsic_per_slot`]) for the element
@@ -349,6 +354,7 @@ impl Model {
             seabed: None,
             contact: Vec::new(),
             contact_guards_b: true,
+            contact_anchor: None,
             intrinsic,
         }
     }
@@ -454,6 +460,19 @@ impl Model {
         {
             *c = false;
         }
+        // The element beside the end no row guards, when that end is
+        // prescribed along the normal (the anchor of a line laid from it) and
+        // the plane is rigid: its row carries the plane's share of that
+        // end's support and its friction (`crate::contact::anchor_share`).
+        let anchor = match (guards_b, p0_fixed, pl_fixed) {
+            (true, true, _) => Some(0),
+            (false, _, true) => ne.checked_sub(1),
+            _ => None,
+        };
+        self.contact_anchor = anchor.filter(|&e| {
+            matches!(&seabed, Surface::Plane(s) if s.stiffness().is_none())
+                && contact.get(e).copied().unwrap_or(false)
+        });
         self.contact_guards_b = guards_b;
         self.contact = contact;
         self.seabed = Some(seabed);
@@ -517,6 +536,19 @@ impl Model {
     /// The node element `e`'s contact row guards.
     pub fn contact_node(&self, e: usize) -> usize {
         e + usize::from(self.contact_guards_b)
+    }
+
+    /// Whether element slot `e`'s row carries the plane's share of the
+    /// support of the end its row does not guard
+    /// ([`crate::contact::anchor_share`]).
+    pub fn contact_anchor(&self, e: usize) -> bool {
+        self.contact_anchor == Some(e)
+    }
+
+    /// The element slot whose row carries the plane's share of an end's
+    /// support, if any ([`Model::contact_anchor`]).
+    pub fn contact_anchor_element(&self) -> Option<usize> {
+        self.contact_anchor
     }
 
     /// Whether element slot `e` has a contact row.
