@@ -288,9 +288,12 @@ fn the_lifted_elastica_matches_a_shooting_solution() {
 /// the two ends share its normal component `w L cos a`: on 20 and 80
 /// elements both to 1e-9 relative, no force along `e_y`, the plane and the
 /// ends balancing the weight component by component to 1e-9, every node on
-/// the plane (within 1e-9 m), and each end's share along `n` half an
-/// element's, `w h cos a / 2` (the end nodes carry no contact row: their
-/// positions along `n` are prescribed, `docs/contact.md`), to 1e-9 of `w L`.
+/// the plane (within 1e-9 m), and each end node's share along `n` half an
+/// element's, `w h cos a / 2`, to 1e-9 of `w L`: carried by the plane, not
+/// the end's support (the end nodes carry no contact row, their positions
+/// along `n` are prescribed, and the plane takes the push of their supports
+/// along `n`, `contact::anchor_shares`, `docs/contact.md`), so that the
+/// ends' forces along `n` are zero.
 #[test]
 fn a_rod_on_a_sloped_seabed_is_pushed_along_the_normal_and_the_pin_holds_the_rest() {
     let (length, ei, w) = (10.0f64, 1.0e3, 50.0);
@@ -333,10 +336,14 @@ fn a_rod_on_a_sloped_seabed_is_pushed_along_the_normal_and_the_pin_holds_the_res
             "{total} {share:?}"
         );
         let element = length / elements as f64;
-        // Each end node carries its half of its element's normal load.
-        for p in share {
+        // Each end node's half of its element's normal load is the plane's.
+        let last = layout.nodes() - 1;
+        for p in [contact.node_force[0], contact.node_force[last]] {
             let half = w * element * c / 2.0;
-            assert!((p - half).abs() <= 1e-9 * w * length, "{share:?}");
+            assert!((p - half).abs() <= 1e-9 * w * length, "{p} {share:?}");
+        }
+        for p in share {
+            assert!(p.abs() <= 1e-9 * w * length, "{share:?}");
         }
         assert!(((dot(pin, t) - along) / along).abs() <= 1e-9, "{pin:?}");
         assert!(dot(ends[0], t).abs() <= 1e-12 * along, "{:?}", ends[0]);

@@ -588,7 +588,7 @@ fn plane_rows(
     active
 }
 
-/// The friction of the plane's share of an end's support ([`anchor_share`])
+/// The friction of the plane's share of an end's support ([`anchor_shares`])
 /// added to the rows of the element beside it: at the end node (node a when
 /// the rows guard node b, else node b) the force `k P t` (`k = -σ mu_a`, `t`
 /// the chord's direction along the plane, its length `l`), `P = max(0, Z)`
@@ -669,43 +669,56 @@ fn anchor_friction(
     }
 }
 
-/// The rigid plane's share of the support of the end no contact row guards,
-/// where that end is prescribed along the normal and rests on the plane
-/// ([`crate::model::Model::contact_anchor`]; the anchor of a line laid from
-/// it): the end's node, `P = max(0, Z)` (N) and the plane's force on the
-/// node, `P n` plus, with friction, `-σ mu_a P t` (N). `Z` is the normal
-/// component of the force the support and the plane put on the end node
-/// together (the end row cannot tell them apart): where it pushes the rod
-/// away from the plane the plane carries it, with the friction it mobilises,
-/// and the support only what is left (its pull toward the plane, or none).
-/// Without it the support would carry the node's share of a grounded run's
-/// weight (half an element, as the nodal contact forces lump it) and the
-/// friction of that share would be missing from the line's tension at the
-/// end: a first-order error of the anchor's force in the element length
-/// (`docs/contact.md`, "Friction on the seabed"). `None` without such an
-/// end, or where it is off the plane.
-pub fn anchor_share(model: &crate::model::Model, x: &[f64]) -> Option<(usize, f64, [f64; 3])> {
+/// The rigid seabed's share of the support of each end prescribed along the
+/// normal that rests on the plane or grid
+/// ([`crate::model::Model::anchor_ends`]; the anchor of a line laid from it):
+/// the end's node, `P = max(0, Z)` (N) and the seabed's force on the node,
+/// `P n` (`n` the normal at the node) plus, on the plane with friction where
+/// the rows carry it (`anchor_friction`,
+/// [`crate::model::Model::contact_anchor`]), `-σ mu_a P t` (N). `Z` is the
+/// normal component of the force the support and the seabed put on the end
+/// node together (the end row cannot tell them apart): where it pushes the
+/// rod away from the seabed the seabed carries it, with the friction it
+/// mobilises, and the support only what is left (its pull toward the
+/// seabed, or none). Without it the support would carry the node's share of
+/// a grounded run's weight (half an element, as the nodal contact forces
+/// lump it) and the friction of that share would be missing from the line's
+/// tension at the end: a first-order error of the anchor's force in the
+/// element length (`docs/contact.md`, "Friction on the seabed"). Empty
+/// without such an end; an end off the seabed has none.
+pub fn anchor_shares(model: &crate::model::Model, x: &[f64]) -> Vec<(usize, f64, [f64; 3])> {
     use crate::layout::NODE_UNKNOWNS as N;
-    let e = model.contact_anchor_element()?;
-    let seabed = model.seabed()?;
-    let layout = model.layout;
-    let o = layout.node_offset(e);
-    let xl = x.get(o..o + 2 * N)?;
-    let guards_b = model.contact_guards_b();
-    let (node, oe, zsign) = if guards_b {
-        (e, 0, -1.0)
-    } else {
-        (e + 1, N, 1.0)
+    let mut out = Vec::new();
+    let Some(surface) = model.surface() else {
+        return out;
     };
-    let n = seabed.normal();
-    let gap = seabed.gap([xl[oe], xl[oe + 1], xl[oe + 2]]);
-    if gap > 1e-9 * model.rod.element_length(e) {
-        return None;
+    let layout = model.layout;
+    let Some(last) = layout.elements.checked_sub(1) else {
+        return out;
+    };
+    for (j, (e, oe, zsign)) in [(0, 0, -1.0), (last, N, 1.0)].into_iter().enumerate() {
+        if !model.anchor_ends()[j] {
+            continue;
+        }
+        let o = layout.node_offset(e);
+        let Some(xl) = x.get(o..o + 2 * N) else {
+            continue;
+        };
+        let r = [xl[oe], xl[oe + 1], xl[oe + 2]];
+        if surface.gap(r) > 1e-9 * model.rod.element_length(e) {
+            continue;
+        }
+        let n = surface.normal_at(r);
+        let p = (zsign * dot(n, [xl[oe + 11], xl[oe + 12], xl[oe + 13]])).max(0.0);
+        let force = if model.contact_anchor(e) {
+            let chord = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+            surface.reaction(r, chord, p).0
+        } else {
+            n.map(|v| p * v)
+        };
+        out.push((e + j, p, force));
     }
-    let p = (zsign * dot(n, [xl[oe + 11], xl[oe + 12], xl[oe + 13]])).max(0.0);
-    let chord = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
-    let (force, _) = Surface::Plane(*seabed).reaction([0.0; 3], chord, p);
-    Some((node, p, force))
+    out
 }
 
 /// The soil's force on one element added to its rows (residual `rl`, dense
@@ -1039,7 +1052,7 @@ pub(crate) struct RowConstants {
     pub length: f64,
     /// The element's other node is an end prescribed along the normal on
     /// the rigid plane: its row carries the friction of the plane's share of
-    /// that end's support ([`anchor_share`]).
+    /// that end's support ([`anchor_shares`]).
     pub anchor: bool,
 }
 
@@ -1170,7 +1183,7 @@ pub struct Summary {
     /// The contact force at each node (N, along the normal; on soil
     /// [`soil_node_forces`]). At the node no row guards, 0, or on the rigid
     /// plane the plane's share of that end's support where the end is
-    /// prescribed along the normal ([`anchor_share`]).
+    /// prescribed along the normal ([`anchor_shares`]).
     pub node_force: Vec<f64>,
     /// The contact force per length at each node (N/m): the force at each
     /// guarded node over the length of the element whose row guards it,
@@ -1226,9 +1239,9 @@ impl Summary {
             raw[i] = element_force[e] / rod.element_length(e);
             guarded[i] = true;
         }
-        // The plane's share of an end's support (`anchor_share`), over the
+        // The plane's share of an end's support (`anchor_shares`), over the
         // end node's half element.
-        let share = anchor_share(model, x);
+        let shares = anchor_shares(model, x);
         for i in (0..nodes).filter(|&i| guarded[i]) {
             let (mut sum, mut weight) = (2.0 * raw[i], 2.0);
             for j in [i.wrapping_sub(1), i + 1] {
@@ -1239,7 +1252,7 @@ impl Summary {
             }
             node_per_length[i] = sum / weight;
         }
-        if let Some((i, p, _)) = share {
+        for (i, p, _) in shares {
             let e = if i == 0 { 0 } else { i - 1 };
             node_force[i] = p;
             node_per_length[i] = p / (0.5 * rod.element_length(e));
@@ -1291,7 +1304,7 @@ impl Summary {
     }
 
     /// The total contact force (N): the nodal forces', the plane's share of
-    /// an end's support ([`anchor_share`]) included.
+    /// an end's support ([`anchor_shares`]) included.
     pub fn total(&self) -> f64 {
         self.node_force.iter().sum()
     }

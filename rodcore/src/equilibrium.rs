@@ -264,7 +264,7 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             moment_size += norm(arm) + norm(couple);
         }
         // The plane's share of an end's support, with its friction.
-        if let Some((i, _, f)) = crate::contact::anchor_share(model, x) {
+        for (i, _, f) in crate::contact::anchor_shares(model, x) {
             add(&mut force, f);
             force_size += norm(f);
             let arm = cross(sub(node(i), r0), f);

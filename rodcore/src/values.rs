@@ -83,8 +83,8 @@ pub struct EndValues {
     /// reference attitudes (rad).
     pub rotation: [[f64; 3]; 2],
     /// Force the support applies to the rod at P0 (`-n(0)`) and at PL (`n(L)`) (N),
-    /// less the rigid plane's share of it at an end prescribed along the
-    /// plane's normal and resting on it (`contact::anchor_share`).
+    /// less the rigid seabed's share of it at an end prescribed along the
+    /// seabed's normal and resting on it (`contact::anchor_shares`).
     pub force: [[f64; 3]; 2],
     /// Moment the support applies to the rod at P0 (`-m(0)`) and at PL (`m(L)`) (N m).
     pub moment: [[f64; 3]; 2],
@@ -114,11 +114,14 @@ impl EndValues {
             v.force[j] = [side * s[11], side * s[12], side * s[13]];
             v.moment[j] = moment(model, x, node).map(|m| side * m);
         }
-        // The rigid plane's share of an end's support is the plane's, not
-        // the support's (`contact::anchor_share`).
-        if let Some((node, p, _)) = crate::contact::anchor_share(model, x)
-            && let Some(n) = model.seabed().map(|s| s.normal())
-        {
+        // The rigid seabed's share of an end's support is the seabed's, not
+        // the support's (`contact::anchor_shares`).
+        for (node, p, _) in crate::contact::anchor_shares(model, x) {
+            let Some(surface) = model.surface() else {
+                break;
+            };
+            let o = layout.node_offset(node);
+            let n = surface.normal_at([x[o], x[o + 1], x[o + 2]]);
             let j = usize::from(node != 0);
             for (f, nk) in v.force[j].iter_mut().zip(n) {
                 *f -= p * nk;

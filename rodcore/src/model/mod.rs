@@ -86,11 +86,10 @@ pub struct Model {
     pub(crate) contact: Vec<bool>,
     /// Each contact row guards its element's node b (`true`) or node a.
     pub(crate) contact_guards_b: bool,
-    /// On the rigid plane, the element slot whose other node (the one its
-    /// row does not guard) is an end with a prescribed displacement along the
-    /// normal, the end no row guards: the plane's share of that end's support
-    /// (`crate::contact::anchor_share`). `None` otherwise.
-    pub(crate) contact_anchor: Option<usize>,
+    /// On a rigid plane or grid, whether P0 and PL have a prescribed
+    /// displacement along the normal: the seabed's share of such an end's
+    /// support is the seabed's (`crate::contact::anchor_shares`).
+    pub(crate) anchor_ends: [bool; 2],
     /// Per element slot, the intrinsic curvature of the effects (1/m, body
     /// axes; a joint holds its P0 side's), `None` without one: derived once
     /// from the rod and the effects ([`intrinsic_per_slot`]) for the element
@@ -354,7 +353,7 @@ impl Model {
             seabed: None,
             contact: Vec::new(),
             contact_guards_b: true,
-            contact_anchor: None,
+            anchor_ends: [false; 2],
             intrinsic,
         }
     }
@@ -460,19 +459,12 @@ impl Model {
         {
             *c = false;
         }
-        // The element beside the end no row guards, when that end is
-        // prescribed along the normal (the anchor of a line laid from it) and
-        // the plane is rigid: its row carries the plane's share of that
-        // end's support and its friction (`crate::contact::anchor_share`).
-        let anchor = match (guards_b, p0_fixed, pl_fixed) {
-            (true, true, _) => Some(0),
-            (false, _, true) => ne.checked_sub(1),
-            _ => None,
-        };
-        self.contact_anchor = anchor.filter(|&e| {
-            matches!(&seabed, Surface::Plane(s) if s.stiffness().is_none())
-                && contact.get(e).copied().unwrap_or(false)
-        });
+        // Each end prescribed along the normal (the anchor of a line laid
+        // from it) on a rigid seabed (plane or grid): the seabed carries its
+        // share of that end's support (`crate::contact::anchor_shares`).
+        let rigid =
+            matches!(&seabed, Surface::Plane(_) | Surface::Grid(_)) && seabed.stiffness().is_none();
+        self.anchor_ends = [rigid && p0_fixed, rigid && pl_fixed];
         self.contact_guards_b = guards_b;
         self.contact = contact;
         self.seabed = Some(seabed);
@@ -538,17 +530,24 @@ impl Model {
         e + usize::from(self.contact_guards_b)
     }
 
-    /// Whether element slot `e`'s row carries the plane's share of the
-    /// support of the end its row does not guard
-    /// ([`crate::contact::anchor_share`]).
+    /// Whether element slot `e`'s contact row carries the friction of the
+    /// plane's share of an end's support
+    /// ([`crate::contact::anchor_shares`]): `e` is beside an end prescribed
+    /// along the normal and its row guards its other node.
     pub fn contact_anchor(&self, e: usize) -> bool {
-        self.contact_anchor == Some(e)
+        let last = self.layout.elements.checked_sub(1);
+        self.has_contact(e)
+            && if self.contact_guards_b {
+                e == 0 && self.anchor_ends[0]
+            } else {
+                Some(e) == last && self.anchor_ends[1]
+            }
     }
 
-    /// The element slot whose row carries the plane's share of an end's
-    /// support, if any ([`Model::contact_anchor`]).
-    pub fn contact_anchor_element(&self) -> Option<usize> {
-        self.contact_anchor
+    /// Whether P0 (`0`) and PL (`1`) are prescribed along the normal of a
+    /// rigid seabed ([`crate::contact::anchor_shares`]).
+    pub fn anchor_ends(&self) -> [bool; 2] {
+        self.anchor_ends
     }
 
     /// Whether element slot `e` has a contact row.
