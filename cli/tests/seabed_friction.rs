@@ -7,10 +7,10 @@ use spanrod_cli::verify::seabed;
 
 /// Quick (140 elements, EI = 1e4 and 1e3 N m²): every solve converges, the
 /// fairlead forces are within 3.5e-4 of the catenary with friction's (measured
-/// 2.4e-4 and 9.2e-5), the anchor force within 1.5e-2 (measured 1.3e-2: the
-/// friction of the element across the touchdown is missing, about `CB w h /
-/// 2`, first order in the element length), far below the frictionless
-/// anchor force `HF`, and the laid length within one element. The closed
+/// 2.4e-4 and 9.2e-5), the anchor force within 1.5e-3 (measured 9.3e-4 and
+/// 8.4e-4; 1.3e-2 without the plane's share of the anchor's support, whose
+/// friction was missing), far below the frictionless anchor force `HF`, and
+/// the laid length within one element. The closed
 /// form is the frictionless one at `CB = 0`, and refuses the slack regime
 /// (`CB = 0.5`, where `HF - CB w LB < 0`).
 #[test]
@@ -34,7 +34,7 @@ fn the_friction_rows_meet_the_seabed_catenary_with_friction() {
             assert!(e < 3.5e-4, "EI {}: {q} {e}", solve[0].ei_n_m2);
         }
         let anchor = value("anchor_h");
-        assert!(anchor.relative_error.unwrap() < 1.5e-2, "{anchor:?}");
+        assert!(anchor.relative_error.unwrap() < 1.5e-3, "{anchor:?}");
         assert!(anchor.computed.unwrap() < 0.4 * hf0, "{anchor:?}");
         let laid = value("laid_length");
         assert!((laid.computed.unwrap() - laid.reference).abs() <= 700.0 / 140.0);

@@ -28,7 +28,10 @@
 //! HA = HF - CB w LB,
 //! ```
 //!
-//! the anchor force `HA`, horizontal: MoorPy's `Catenary` with `CB > 0`
+//! the anchor force `HA`, horizontal (the rod's is the anchor's support
+//! force less the plane's share of it, with that share's friction,
+//! `rodcore::contact::anchor_shares`: without it the anchor force is too
+//! high by `CB w h / 2`): MoorPy's `Catenary` with `CB > 0`
 //! where the whole laid length is in tension, `HF - CB w LB >= 0`
 //! ([`FRICTION`] is chosen so that it holds, `HA` is about 0.3 `HF`). The
 //! other regime, where part of the laid line is slack and the anchor force
