@@ -7,10 +7,10 @@ use spanrod_cli::verify::seabed;
 
 /// Quick (140 elements, EI = 1e4 and 1e3 N m²): every solve converges, the
 /// fairlead forces are within 3.5e-4 of the catenary with friction's (measured
-/// 2.4e-4 and 9.2e-5), the anchor force within 1.5e-2 (measured 1.3e-2: the
-/// friction of the element across the touchdown is missing, about `CB w h /
-/// 2`, first order in the element length), far below the frictionless
-/// anchor force `HF`, and the laid length within one element. The closed
+/// 2.4e-4 and 9.2e-5), the anchor force within 1.5e-3 (measured 9.3e-4 and
+/// 8.4e-4; 1.3e-2 without the plane's share of the anchor's support, whose
+/// friction was missing), far below the frictionless anchor force `HF`, and
+/// the laid length within one element. The closed
 /// form is the frictionless one at `CB = 0`, and refuses the slack regime
 /// (`CB = 0.5`, where `HF - CB w LB < 0`).
 #[test]
@@ -34,12 +34,41 @@ fn the_friction_rows_meet_the_seabed_catenary_with_friction() {
             assert!(e < 3.5e-4, "EI {}: {q} {e}", solve[0].ei_n_m2);
         }
         let anchor = value("anchor_h");
-        assert!(anchor.relative_error.unwrap() < 1.5e-2, "{anchor:?}");
+        assert!(anchor.relative_error.unwrap() < 1.5e-3, "{anchor:?}");
         assert!(anchor.computed.unwrap() < 0.4 * hf0, "{anchor:?}");
         let laid = value("laid_length");
         assert!((laid.computed.unwrap() - laid.reference).abs() <= 700.0 / 140.0);
     }
     assert!(seabed::table(&rows).contains("seabed friction"));
+}
+
+/// The anchor's force converges as the fairlead's does: on 280 and 560
+/// elements (EI = 1e3 N m²) within 5e-4 of the catenary with friction's `HA`
+/// (measured 1.6e-4 and 4.9e-6; without the plane's share of the anchor's
+/// support, 6.8e-3 and 3.5e-3, `CB w h / 2` too high), and the anchor carries
+/// no vertical force (the plane carries the anchor node's share of the laid
+/// run's weight; without it, `w h / 2`).
+#[test]
+fn the_anchor_force_converges_with_the_planes_share_of_the_anchor() {
+    let (hf, _, ha) = seabed::catenary_with_friction(seabed::FRICTION).unwrap();
+    for n in [280, 560] {
+        let solved = seabed::scene(1e3, n, Some(seabed::FRICTION))
+            .unwrap()
+            .solve(rodcore::newton::Options::default())
+            .unwrap();
+        let anchor = solved.solution.end_values().force[0];
+        let e = ((-anchor[0] - ha) / ha).abs();
+        assert!(
+            e < 5e-4,
+            "n = {n}: anchor force {} against {ha}: {e}",
+            -anchor[0]
+        );
+        assert!(
+            anchor[2].abs() <= 1e-9 * hf,
+            "n = {n}: vertical {}",
+            anchor[2]
+        );
+    }
 }
 
 fn scene(seabed_keys: &str) -> Result<Scene, String> {

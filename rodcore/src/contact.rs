@@ -519,7 +519,8 @@ fn plane_rows(
         c,
         mu,
         guards_b,
-        length: _,
+        length,
+        anchor,
     } = *rows;
     let n = seabed.normal;
     let (t1, t2) = seabed.tangents();
@@ -563,7 +564,8 @@ fn plane_rows(
     for k in 0..3 {
         rl[11 + k] += side * arm[k] * p;
     }
-    if let Some(raw) = raw {
+    let mut raw = raw;
+    if let Some(raw) = raw.as_deref_mut() {
         for col in 0..W {
             let j = [raw[8 * W + col], raw[9 * W + col], raw[10 * W + col]];
             let dn = dot(n, j);
@@ -611,7 +613,143 @@ fn plane_rows(
             }
         }
     }
+    if let (true, Some((k, t, l))) = (anchor, slip) {
+        anchor_friction(seabed, lambda, length, guards_b, (k, t, l), xl, rl, raw);
+    }
     active
+}
+
+/// The friction of the plane's share of an end's support ([`anchor_shares`])
+/// added to the rows of the element beside it: at the end node (node a when
+/// the rows guard node b, else node b) the force `k P t` (`k = -σ mu_a`, `t`
+/// the chord's direction along the plane, its length `l`), `P = max(0, Z)`
+/// and `Z` the normal component of the force the end's support and the plane
+/// put on the rod together, read from the end node's internal force
+/// (`Z = -n · n_a` at node a, `n · n_b` at node b); zero where the end node
+/// is off the plane at load factor `lambda` (by more than 1e-9 of the
+/// element's `length`). The force enters the tangential rows 8 and 9 (it is
+/// along the plane, so `P` of the guarded node is unchanged) and, with its
+/// moment about the midpoint, the moment rows; the Jacobian carries `dP`
+/// (through the end's internal force) and `dt`.
+#[allow(clippy::too_many_arguments)]
+fn anchor_friction(
+    seabed: &Seabed,
+    lambda: f64,
+    length: f64,
+    guards_b: bool,
+    (k, t, l): (f64, [f64; 3], f64),
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+    raw: Option<&mut [f64]>,
+) {
+    use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    let n = seabed.normal;
+    let (t1, t2) = seabed.tangents();
+    // The end node's offset, the sign of its internal force in `Z`, and the
+    // side of the midpoint it is on.
+    let (oe, zsign, side) = if guards_b {
+        (0, -1.0, -0.5)
+    } else {
+        (N, 1.0, 0.5)
+    };
+    let gap = dot(n, [xl[oe], xl[oe + 1], xl[oe + 2]]) - seabed.offset_at(lambda);
+    if gap > 1e-9 * length {
+        return;
+    }
+    let z = zsign * dot(n, [xl[oe + 11], xl[oe + 12], xl[oe + 13]]);
+    let p = z.max(0.0);
+    let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+    let arm = cross(dr, t);
+    let (a1, a2) = (dot(t1, t), dot(t2, t));
+    rl[8] += k * p * a1;
+    rl[9] += k * p * a2;
+    for j in 0..3 {
+        rl[11 + j] += side * k * p * arm[j];
+    }
+    let Some(raw) = raw else { return };
+    if z > 0.0 {
+        // dP / d n_end_j = zsign n_j.
+        for j in 0..3 {
+            let col = oe + 11 + j;
+            let dp = zsign * n[j];
+            raw[8 * W + col] += k * dp * a1;
+            raw[9 * W + col] += k * dp * a2;
+            for i in 0..3 {
+                raw[(11 + i) * W + col] += side * k * dp * arm[i];
+            }
+        }
+    }
+    // d t / d rb_j = u_j = ((I - n nᵀ) e_j - t t_j) / l = -d t / d ra_j, and
+    // d (dr × t) / d rb_j = e_j × t + dr × u_j.
+    for jdir in 0..3 {
+        let mut e = [0.0; 3];
+        e[jdir] = 1.0;
+        let u: [f64; 3] = std::array::from_fn(|i| (e[i] - n[i] * n[jdir] - t[i] * t[jdir]) / l);
+        let (r8, r9) = (k * p * dot(t1, u), k * p * dot(t2, u));
+        raw[8 * W + N + jdir] += r8;
+        raw[8 * W + jdir] -= r8;
+        raw[9 * W + N + jdir] += r9;
+        raw[9 * W + jdir] -= r9;
+        let et = cross(e, t);
+        let du = cross(dr, u);
+        for i in 0..3 {
+            let d = side * k * p * (et[i] + du[i]);
+            raw[(11 + i) * W + N + jdir] += d;
+            raw[(11 + i) * W + jdir] -= d;
+        }
+    }
+}
+
+/// The rigid seabed's share of the support of each end prescribed along the
+/// normal that rests on the plane or grid
+/// ([`crate::model::Model::anchor_ends`]; the anchor of a line laid from it):
+/// the end's node, `P = max(0, Z)` (N) and the seabed's force on the node,
+/// `P n` (`n` the normal at the node) plus, on the plane with friction where
+/// the rows carry it (`anchor_friction`,
+/// [`crate::model::Model::contact_anchor`]), `-σ mu_a P t` (N). `Z` is the
+/// normal component of the force the support and the seabed put on the end
+/// node together (the end row cannot tell them apart): where it pushes the
+/// rod away from the seabed the seabed carries it, with the friction it
+/// mobilises, and the support only what is left (its pull toward the
+/// seabed, or none). Without it the support would carry the node's share of
+/// a grounded run's weight (half an element, as the nodal contact forces
+/// lump it) and the friction of that share would be missing from the line's
+/// tension at the end: a first-order error of the anchor's force in the
+/// element length (`docs/contact.md`, "Friction on the seabed"). Empty
+/// without such an end; an end off the seabed has none.
+pub fn anchor_shares(model: &crate::model::Model, x: &[f64]) -> Vec<(usize, f64, [f64; 3])> {
+    use crate::layout::NODE_UNKNOWNS as N;
+    let mut out = Vec::new();
+    let Some(surface) = model.surface() else {
+        return out;
+    };
+    let layout = model.layout;
+    let Some(last) = layout.elements.checked_sub(1) else {
+        return out;
+    };
+    for (j, (e, oe, zsign)) in [(0, 0, -1.0), (last, N, 1.0)].into_iter().enumerate() {
+        if !model.anchor_ends()[j] {
+            continue;
+        }
+        let o = layout.node_offset(e);
+        let Some(xl) = x.get(o..o + 2 * N) else {
+            continue;
+        };
+        let r = [xl[oe], xl[oe + 1], xl[oe + 2]];
+        if surface.gap(r) > 1e-9 * model.rod.element_length(e) {
+            continue;
+        }
+        let n = surface.normal_at(r);
+        let p = (zsign * dot(n, [xl[oe + 11], xl[oe + 12], xl[oe + 13]])).max(0.0);
+        let force = if model.contact_anchor(e) {
+            let chord = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+            surface.reaction(r, chord, p).0
+        } else {
+            n.map(|v| p * v)
+        };
+        out.push((e + j, p, force));
+    }
+    out
 }
 
 /// The soil's force on one element added to its rows (residual `rl`, dense
@@ -807,6 +945,7 @@ fn curved_rows(
         mu,
         guards_b,
         length: _,
+        anchor: _,
     } = *rows;
     let o = if guards_b { N } else { 0 };
     let side = if guards_b { 0.5 } else { -0.5 };
@@ -942,6 +1081,10 @@ pub(crate) struct RowConstants {
     pub mu: f64,
     pub guards_b: bool,
     pub length: f64,
+    /// The element's other node is an end prescribed along the normal on
+    /// the rigid plane: its row carries the friction of the plane's share of
+    /// that end's support ([`anchor_shares`]).
+    pub anchor: bool,
 }
 
 /// The complementarity function of the contact row and its two partial
@@ -1030,6 +1173,7 @@ pub fn element_forces(
             mu: 0.0,
             guards_b: model.contact_guards_b(),
             length: model.rod.element_length(e),
+            anchor: model.contact_anchor(e),
         };
         out[e] = transform_rows(seabed, &rows, xl, rl, None).unwrap_or(0.0);
     }
@@ -1067,8 +1211,10 @@ pub struct Summary {
     /// acting at the node the row guards ([`crate::model::Model::contact_node`]);
     /// on soil the soil's force on the element, half its length at each node.
     pub element_force: Vec<f64>,
-    /// The contact force at each node (N, along the normal; 0 at the node no
-    /// row guards; on soil [`soil_node_forces`]).
+    /// The contact force at each node (N, along the normal; on soil
+    /// [`soil_node_forces`]). At the node no row guards, 0, or on the rigid
+    /// plane the plane's share of that end's support where the end is
+    /// prescribed along the normal ([`anchor_shares`]).
     pub node_force: Vec<f64>,
     /// The contact force per length at each node (N/m): the force at each
     /// guarded node over the length of the element whose row guards it,
@@ -1166,6 +1312,19 @@ impl Summary {
         let surface = model
             .surface()
             .filter(|s| soil.is_none() && s.has_friction());
+        let chord = |e: usize| {
+            let (ra, rb) = (position(e), position(e + 1));
+            [rb[0] - ra[0], rb[1] - ra[1], rb[2] - ra[2]]
+        };
+        // A friction force's size, positive along element `e`'s chord
+        // (toward increasing s).
+        let signed = |f: [f64; 3], e: usize| {
+            if crate::vec3::dot(f, chord(e)) < 0.0 {
+                -norm(f)
+            } else {
+                norm(f)
+            }
+        };
         let mut friction = vec![0.0; nodes];
         let mut raw_friction = vec![0.0; nodes];
         for e in (0..ne).filter(|&e| soil.is_none() && model.has_contact(e)) {
@@ -1176,23 +1335,32 @@ impl Summary {
             if let Some(surface) = surface
                 && element_force[e] != 0.0
             {
-                let (ra, rb) = (position(e), position(e + 1));
-                let chord = [rb[0] - ra[0], rb[1] - ra[1], rb[2] - ra[2]];
-                let f = surface.friction_force(position(i), chord, element_force[e]);
-                let sign = if crate::vec3::dot(f, chord) < 0.0 {
-                    -1.0
-                } else {
-                    1.0
-                };
-                friction[i] = sign * norm(f);
+                let f = surface.friction_force(position(i), chord(e), element_force[e]);
+                friction[i] = signed(f, e);
                 raw_friction[i] = friction[i] / rod.element_length(e);
             }
         }
         if soil.is_none() {
             node_per_length = neighbour_average(&raw, &guarded);
         }
+        let mut friction_per_length = neighbour_average(&raw_friction, &guarded);
+        // The plane's share of an end's support (`anchor_shares`), over the
+        // end node's half element, with the friction it mobilises (the
+        // seabed's force on the node less its normal part).
+        for (i, p, force) in anchor_shares(model, x) {
+            let e = if i == 0 { 0 } else { i - 1 };
+            let half = 0.5 * rod.element_length(e);
+            node_force[i] = p;
+            node_per_length[i] = p / half;
+            if let Some(surface) = surface {
+                let n = surface.normal_at(position(i));
+                let f = [0, 1, 2].map(|k| force[k] - p * n[k]);
+                friction[i] = signed(f, e);
+                friction_per_length[i] = friction[i] / half;
+            }
+        }
         let friction = surface.map(|_| NodeFriction {
-            per_length: neighbour_average(&raw_friction, &guarded),
+            per_length: friction_per_length,
             force: friction,
         });
         let on_plane = |i: usize| match &model.seabed {
@@ -1242,9 +1410,10 @@ impl Summary {
         }
     }
 
-    /// The total contact force (N).
+    /// The total contact force (N): the nodal forces', the plane's share of
+    /// an end's support ([`anchor_shares`]) included.
     pub fn total(&self) -> f64 {
-        self.element_force.iter().sum()
+        self.node_force.iter().sum()
     }
 
     /// The sum of the nodal friction forces (N, each signed as
@@ -1333,6 +1502,7 @@ mod tests {
                         mu,
                         guards_b: true,
                         length: 1.0,
+                        anchor: false,
                     };
                     // R0 shifted along n by a constant so that P = -n · R0
                     // is 3 N at the base state.
@@ -1386,5 +1556,105 @@ mod tests {
             }
         }
         assert!(worst_without_chord > 1e-3, "{worst_without_chord}");
+    }
+
+    /// The rows of the element beside an anchor on the plane
+    /// (`RowConstants::anchor`): the end node's share `P = max(0, Z)` of its
+    /// support mobilises the friction `k P t` at the end node, and the stored
+    /// Jacobian is the central difference of the residual, with the end
+    /// node at node a (rows guarding b) and at node b, pushed (`Z > 0`) and
+    /// held down (`Z < 0`, no friction), on the horizontal and a sloped
+    /// plane. The rows differ from the same element's without the anchor by
+    /// `k P t` in the tangential rows exactly where `Z > 0` and the end
+    /// node is on the plane.
+    #[test]
+    fn the_anchor_rows_carry_the_friction_of_the_planes_share() {
+        use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+        let a: Vec<f64> = (0..N * W)
+            .map(|i| ((i * 6151 % 1009) as f64 / 1009.0 - 0.5) * 3.0)
+            .collect();
+        let rows_of = |xl: &[f64; W]| {
+            let mut r = [0.0; N];
+            for i in 0..N {
+                r[i] = (i as f64 * 0.29).cos() + (0..W).map(|j| a[i * W + j] * xl[j]).sum::<f64>();
+            }
+            r
+        };
+        for normal in [[0.0, 0.0, 1.0], [0.1, -0.05, 1.0]] {
+            let seabed = Seabed::plane(0.0, normal)
+                .unwrap()
+                .with_friction(0.4, Slide::TowardPl)
+                .unwrap();
+            let n = seabed.normal();
+            let (t1, _) = seabed.tangents();
+            let surface = Surface::Plane(seabed);
+            for guards_b in [true, false] {
+                for z in [2.5, -1.5] {
+                    let mut xl = [0.0; W];
+                    for (j, v) in xl.iter_mut().enumerate() {
+                        *v = (j as f64 * 0.61).cos() * 0.3;
+                    }
+                    // The end node just below the plane (so that the central
+                    // difference does not take it off), the guarded one 0.1 m
+                    // above, about 1 m along x.
+                    let (end, other) = if guards_b { (0, N) } else { (N, 0) };
+                    let on = [0.3, -0.2, 0.0];
+                    let h = seabed.height_at(on[0], on[1]) - 1e-4;
+                    xl[end..end + 3].copy_from_slice(&[on[0], on[1], h]);
+                    let off = [on[0] + if guards_b { 1.0 } else { -1.0 }, on[1] + 0.2, 0.0];
+                    let ho = seabed.height_at(off[0], off[1]) + 0.1;
+                    xl[other..other + 3].copy_from_slice(&[off[0], off[1], ho]);
+                    // The end node's internal force with `Z = z` along n.
+                    let zsign = if guards_b { -1.0 } else { 1.0 };
+                    let nf = [0.4, -0.7, 0.9];
+                    let along = dot(n, nf);
+                    for k in 0..3 {
+                        xl[end + 11 + k] = nf[k] + (zsign * z - along) * n[k];
+                    }
+                    let constants = |anchor| RowConstants {
+                        lambda: 1.0,
+                        c: 1.0,
+                        mu: 0.0,
+                        guards_b,
+                        length: 1.0,
+                        anchor,
+                    };
+                    let eval = |x: &[f64; W], anchor: bool, raw: Option<&mut [f64]>| {
+                        let mut r = rows_of(x);
+                        transform_rows(&surface, &constants(anchor), x, &mut r, raw);
+                        r
+                    };
+                    let mut raw = a.clone();
+                    eval(&xl, true, Some(&mut raw));
+                    let step = 1e-6;
+                    let mut worst = 0.0f64;
+                    for j in 0..W {
+                        let (mut xp, mut xm) = (xl, xl);
+                        xp[j] += step;
+                        xm[j] -= step;
+                        let (rp, rm) = (eval(&xp, true, None), eval(&xm, true, None));
+                        for i in 0..N {
+                            let fd = (rp[i] - rm[i]) / (2.0 * step);
+                            worst = worst.max((fd - raw[i * W + j]).abs());
+                        }
+                    }
+                    assert!(
+                        worst < 1e-6,
+                        "normal {normal:?} guards_b {guards_b} Z {z}: off by {worst}"
+                    );
+                    let chord = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+                    let (t, _) = friction::in_plane(n, chord).unwrap();
+                    let expected = -0.4 * z.max(0.0) * dot(t1, t);
+                    let with = eval(&xl, true, None)[8] - eval(&xl, false, None)[8];
+                    assert!(
+                        (with - expected).abs() < 1e-12,
+                        "normal {normal:?} guards_b {guards_b} Z {z}: {with} against {expected}"
+                    );
+                    if z > 0.0 {
+                        assert!(expected.abs() > 0.1, "{expected}");
+                    }
+                }
+            }
+        }
     }
 }

@@ -28,7 +28,10 @@
 //! HA = HF - CB w LB,
 //! ```
 //!
-//! the anchor force `HA`, horizontal: MoorPy's `Catenary` with `CB > 0`
+//! the anchor force `HA`, horizontal (the rod's is the anchor's support
+//! force less the plane's share of it, with that share's friction,
+//! `rodcore::contact::anchor_shares`: without it the anchor force is too
+//! high by `CB w h / 2`): MoorPy's `Catenary` with `CB > 0`
 //! where the whole laid length is in tension, `HF - CB w LB >= 0`
 //! ([`FRICTION`] is chosen so that it holds, `HA` is about 0.3 `HF`). The
 //! other regime, where part of the laid line is slack and the anchor force
@@ -129,9 +132,10 @@ pub fn catenary_with_friction(cb: f64) -> Option<(f64, f64, f64)> {
     (ha >= 0.0).then_some((hf, vf, ha))
 }
 
-/// The line's scene; with `friction` the `[seabed]` keys of axial friction
-/// `CB` sliding toward the fairlead at PL.
-fn scene(ei: f64, n: usize, friction: Option<f64>) -> Result<Scene, String> {
+/// The line's scene on `n` elements with bending stiffness `ei` (N m²);
+/// with `friction` the `[seabed]` keys of axial friction `CB` sliding toward
+/// the fairlead at PL.
+pub fn scene(ei: f64, n: usize, friction: Option<f64>) -> Result<Scene, String> {
     let friction = friction.map_or(String::new(), |cb| {
         format!("axial_friction = {cb:e}\n        motion = \"toward_pl\"")
     });

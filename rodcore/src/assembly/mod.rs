@@ -375,6 +375,7 @@ impl<'k> System<'k> {
             mu: self.contact_mu(self.path_smoothing(), lambda),
             guards_b: self.model.contact_guards_b(),
             length: self.model.rod.element_length(e),
+            anchor: self.model.contact_anchor(e),
         };
         for (e, rl) in rows.iter_mut().enumerate() {
             let Some(xl) = xe(e).filter(|_| self.model.has_contact(e)) else {
@@ -472,6 +473,7 @@ impl<'k> System<'k> {
                                 mu,
                                 guards_b: self.model.contact_guards_b(),
                                 length: self.model.rod.element_length(e),
+                                anchor: self.model.contact_anchor(e),
                             },
                             xl,
                             rl,
@@ -490,6 +492,7 @@ impl<'k> System<'k> {
                                 mu,
                                 guards_b: self.model.contact_guards_b(),
                                 length: self.model.rod.element_length(e),
+                                anchor: self.model.contact_anchor(e),
                             },
                             xl,
                             rl,
@@ -782,6 +785,7 @@ impl<'k> System<'k> {
                         mu,
                         guards_b: model.contact_guards_b(),
                         length: model.rod.element_length(e),
+                        anchor: model.contact_anchor(e),
                     },
                     xl,
                     rl,

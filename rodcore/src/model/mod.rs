@@ -86,6 +86,10 @@ pub struct Model {
     pub(crate) contact: Vec<bool>,
     /// Each contact row guards its element's node b (`true`) or node a.
     pub(crate) contact_guards_b: bool,
+    /// On a rigid plane or grid, whether P0 and PL have a prescribed
+    /// displacement along the normal: the seabed's share of such an end's
+    /// support is the seabed's (`crate::contact::anchor_shares`).
+    pub(crate) anchor_ends: [bool; 2],
     /// Per element slot, the intrinsic curvature of the effects (1/m, body
     /// axes; a joint holds its P0 side's), `None` without one: derived once
     /// from the rod and the effects ([`intrinsic_per_slot`]) for the element
@@ -349,6 +353,7 @@ impl Model {
             seabed: None,
             contact: Vec::new(),
             contact_guards_b: true,
+            anchor_ends: [false; 2],
             intrinsic,
         }
     }
@@ -454,6 +459,12 @@ impl Model {
         {
             *c = false;
         }
+        // Each end prescribed along the normal (the anchor of a line laid
+        // from it) on a rigid seabed (plane or grid): the seabed carries its
+        // share of that end's support (`crate::contact::anchor_shares`).
+        let rigid =
+            matches!(&seabed, Surface::Plane(_) | Surface::Grid(_)) && seabed.stiffness().is_none();
+        self.anchor_ends = [rigid && p0_fixed, rigid && pl_fixed];
         self.contact_guards_b = guards_b;
         self.contact = contact;
         self.seabed = Some(seabed);
@@ -517,6 +528,26 @@ impl Model {
     /// The node element `e`'s contact row guards.
     pub fn contact_node(&self, e: usize) -> usize {
         e + usize::from(self.contact_guards_b)
+    }
+
+    /// Whether element slot `e`'s contact row carries the friction of the
+    /// plane's share of an end's support
+    /// ([`crate::contact::anchor_shares`]): `e` is beside an end prescribed
+    /// along the normal and its row guards its other node.
+    pub fn contact_anchor(&self, e: usize) -> bool {
+        let last = self.layout.elements.checked_sub(1);
+        self.has_contact(e)
+            && if self.contact_guards_b {
+                e == 0 && self.anchor_ends[0]
+            } else {
+                Some(e) == last && self.anchor_ends[1]
+            }
+    }
+
+    /// Whether P0 (`0`) and PL (`1`) are prescribed along the normal of a
+    /// rigid seabed ([`crate::contact::anchor_shares`]).
+    pub fn anchor_ends(&self) -> [bool; 2] {
+        self.anchor_ends
     }
 
     /// Whether element slot `e` has a contact row.
