@@ -142,6 +142,8 @@ impl Newton<'_, '_> {
         // `initial_step`. Not on a seabed: there the path is what changes
         // the active set node by node (`docs/contact.md`, "Load path").
         let mut direct = self.options.direct_step && self.system.model.seabed.is_none();
+        // Whether the path's first step has had its tangent predictor.
+        let mut predicted_start = false;
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
         let mut steps = 0;
@@ -199,9 +201,23 @@ impl Newton<'_, '_> {
             }
             report.continuation_steps += 1;
             let before = report.iterations.len();
+            if std::env::var_os("SPANROD_TRACE").is_some() {
+                eprintln!("STEP {} lambda={:.9} dl={} ds={:?} sign={} its={} rej={} jump={} cross={} survey={}", steps, lambda, dl, ds, sign, before, report.rejected_steps, report.jump_rejections, report.crossing_rejections, report.survey_rejections);
+            }
             match ds {
                 None => {
                     let first = std::mem::replace(&mut direct, false);
+                    if !first && !have_prev && !predicted_start {
+                        // The path's first step from the unloaded state is
+                        // predicted along its tangent, as later steps are
+                        // along their secant: `x_prev` is set one unit of
+                        // load back along it (`lambda_prev = -1`).
+                        predicted_start = true;
+                        if self.start_tangent(x, lambda) {
+                            lambda_prev = lambda - 1.0;
+                            have_prev = true;
+                        }
+                    }
                     let target = if first { 1.0 } else { (lambda + dl).min(1.0) };
                     self.guess.copy_from_slice(x);
                     if have_prev {
@@ -227,7 +243,13 @@ impl Newton<'_, '_> {
                     let mut result = if first {
                         self.direct_attempt(&mut guess, report)
                     } else {
-                        self.newton(&mut guess, target, report)
+                        // From a prediction, a damped iteration ends the
+                        // step (`Newton::give_up_damped`).
+                        self.give_up_damped =
+                            have_prev && self.system.model.contact_smoothing() <= 0.0;
+                        let r = self.newton(&mut guess, target, report);
+                        self.give_up_damped = false;
+                        r
                     };
                     self.options.max_iterations = per_step;
                     // With two or more factorisations the last was at an
@@ -387,7 +409,7 @@ impl Newton<'_, '_> {
                                 // A secant over a bracket far shorter than the
                                 // next step would amplify the points' own
                                 // convergence error: start from the point.
-                                have_prev = b - lambda_prev >= 0.5 * dl;
+                                have_prev = lambda_prev >= 0.0 && b - lambda_prev >= 0.5 * dl;
                                 continue;
                             }
                             sign = s;
@@ -406,7 +428,7 @@ impl Newton<'_, '_> {
                         Err(f) => {
                             report.rejected_steps += 1;
                             dl *= 0.5;
-                            if have_prev && dl < self.options.arclength_switch {
+                            if have_prev && lambda_prev >= 0.0 && dl < self.options.arclength_switch {
                                 // Switch to arclength, starting with the last
                                 // accepted step's length.
                                 let mut d2 = (lambda - lambda_prev).powi(2);
@@ -668,6 +690,29 @@ impl Newton<'_, '_> {
         result
     }
 
+    /// Sets `x_prev` one unit of load back from the converged state `x` (at
+    /// load factor `lambda`) along the path's tangent there, `x_prev = x - dx/dlambda` with
+    /// `dx/dlambda = -J⁻¹ ∂R/∂lambda` (one factorisation, an evaluation and
+    /// a solve, no Newton iteration), so that the secant predictor of the
+    /// path's first step is the tangent. `false` (and `x_prev` unset) when
+    /// `J` cannot be factored at `x`.
+    fn start_tangent(&mut self, x: &[f64], lambda: f64) -> bool {
+        let n = x.len();
+        if self.sign_at(x, lambda).is_err() {
+            return false;
+        }
+        let delta = 1e-6;
+        self.system.evaluate(x, lambda + delta, &mut self.trial, None);
+        for i in 0..n {
+            self.d_lambda[i] = (self.trial[i] - self.res[i]) / delta;
+        }
+        self.linear.solve(&mut self.d_lambda);
+        for i in 0..n {
+            self.x_prev[i] = x[i] + self.d_lambda[i] * self.system.col_scale[i];
+        }
+        self.d_lambda.iter().all(|v| v.is_finite())
+    }
+
     /// Whether the direct step from the unloaded equilibrium `x` to the
     /// converged `guess` (at full load) left the direction in which the load
     /// path sets out from `x`: its shape turned from the path's tangent at
@@ -681,21 +726,7 @@ impl Newton<'_, '_> {
     /// `x_prev` (no secant before the first accepted step). A Jacobian that
     /// cannot be factored at `x` counts as turned.
     fn left_tangent(&mut self, x: &[f64]) -> bool {
-        let n = x.len();
-        if self.sign_at(x, 0.0).is_err() {
-            return true;
-        }
-        let delta = 1e-6;
-        self.system.evaluate(x, delta, &mut self.trial, None);
-        for i in 0..n {
-            self.d_lambda[i] = (self.trial[i] - self.res[i]) / delta;
-        }
-        self.linear.solve(&mut self.d_lambda);
-        for i in 0..n {
-            // x_prev = x - dx/dlambda: the step before `x` along the tangent.
-            self.x_prev[i] = x[i] + self.d_lambda[i] * self.system.col_scale[i];
-        }
-        self.turned_in_state(x, 0.0)
+        !self.start_tangent(x, 0.0) || self.turned_in_state(x, 0.0)
     }
 
     /// Whether the step from `x` to the converged `guess` turned in the
@@ -758,6 +789,12 @@ impl Newton<'_, '_> {
         self.bracket.copy_from_slice(&self.guess);
         let (mut a, mut b) = (0.0f64, step);
         let (mut la, mut lb) = (lambda, l_end);
+        // The corrected states at the bracket's ends: each point's corrector
+        // starts from the chord between them, within the square of the
+        // bracket's length of the path (the secant from the step's base is
+        // off by the square of the distance from the base).
+        let mut xa = x.to_vec();
+        let mut xb = self.guess.clone();
         // Every point corrected, (arclength, load factor), for the vertex.
         let mut seen: Vec<(f64, f64)> = vec![(a, la), (b, lb)];
         let mut located = true;
@@ -796,21 +833,31 @@ impl Newton<'_, '_> {
                 if !(mid > a && mid < b) {
                     continue;
                 }
+                let w = (mid - a) / (b - a);
                 for i in 0..n {
                     self.x_try[i] = x[i] + mid * self.tangent[i] * self.system.col_scale[i];
+                    self.guess[i] = xa[i] + w * (xb[i] - xa[i]);
                 }
                 let pred = lambda + mid * tl;
-                self.guess.copy_from_slice(&self.x_try);
-                let mut l = pred;
+                let mut l = la + w * (lb - la);
                 match self.arclength_newton(&mut l, pred, tl, report) {
-                    Ok(s) if s != sign => (b, lb) = (mid, l),
-                    Ok(_) => (a, la) = (mid, l),
+                    Ok(s) if s != sign => {
+                        (b, lb) = (mid, l);
+                        xb.copy_from_slice(&self.guess);
+                    }
+                    Ok(_) => {
+                        (a, la) = (mid, l);
+                        xa.copy_from_slice(&self.guess);
+                    }
                     Err(_) => {
                         located = false;
                         break 'outer;
                     }
                 }
                 seen.push((mid, l));
+                if std::env::var_os("SPANROD_TRACE").is_some() {
+                    eprintln!("  ARC mid={mid} l={l:.12} a={a} b={b} la={la:.12} lb={lb:.12}");
+                }
             }
             if let Some([p, q]) = near
                 && a == p
