@@ -201,9 +201,6 @@ impl Newton<'_, '_> {
             }
             report.continuation_steps += 1;
             let before = report.iterations.len();
-            if std::env::var_os("SPANROD_TRACE").is_some() {
-                eprintln!("STEP {} lambda={:.9} dl={} ds={:?} sign={} its={} rej={} jump={} cross={} survey={}", steps, lambda, dl, ds, sign, before, report.rejected_steps, report.jump_rejections, report.crossing_rejections, report.survey_rejections);
-            }
             match ds {
                 None => {
                     let first = std::mem::replace(&mut direct, false);
@@ -855,9 +852,6 @@ impl Newton<'_, '_> {
                     }
                 }
                 seen.push((mid, l));
-                if std::env::var_os("SPANROD_TRACE").is_some() {
-                    eprintln!("  ARC mid={mid} l={l:.12} a={a} b={b} la={la:.12} lb={lb:.12}");
-                }
             }
             if let Some([p, q]) = near
                 && a == p

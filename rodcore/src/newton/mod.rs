@@ -212,9 +212,6 @@ impl<'s, 'k> Newton<'s, 'k> {
 
     /// Records one iteration in `report` and tells the observer.
     fn record(&mut self, report: &mut SolveReport, it: Iteration) {
-        if std::env::var_os("SPANROD_TRACE").is_some() {
-            eprintln!("    it l={:.9} r={:.3e} s={:.3e} d={}", it.lambda, it.residual, it.step, it.damping);
-        }
         report.iterations.push(it);
         self.done += 1;
         if let Some(observer) = self.observer {
