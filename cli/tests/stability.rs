@@ -324,6 +324,29 @@ fn the_helix_path_classifies_its_folds_and_leaves_stability_undetermined() {
     std::fs::remove_dir_all(&d).ok();
 }
 
+/// The helix of the 3D baseline suite (`benches/baseline/scenes/helix.toml`,
+/// hermite6 on 10 elements, its path on midpoint elements) passes the same
+/// two folds, both located, in at most 150 Newton iterations in all: the
+/// path's first step is predicted along its tangent, a natural step whose
+/// corrector the line search damps is halved at once, and the fold's
+/// points start from the chord between the bracket's ends
+/// (`docs/solver.md`, "The direct step and the survey": 138 measured).
+#[test]
+fn the_baseline_helix_locates_both_folds_in_at_most_150_iterations() {
+    let d = dir("helix_baseline");
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let (stdout, doc) = solve_file(&d, &manifest.join("../benches/baseline/scenes/helix.toml"));
+    let points = doc["critical_points"].as_array().unwrap();
+    assert_eq!(points.len(), 2, "{stdout}");
+    for p in points {
+        assert_eq!(p["kind"], "fold", "{p}");
+        assert_eq!(p["located"], true, "{p}");
+    }
+    let iterations = doc["iterations_all_starts"].as_u64().unwrap();
+    assert!(iterations <= 150, "{iterations} iterations\n{stdout}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
 /// A 200 m drill collar (OD 0.2032 m, ID 0.0714 m, steel, in air) hung from
 /// a clamp, the bit pinned at the bottom and pushed up by a weight on bit of
 /// 168 kN, stays straight on its load path (nothing bends it sideways), far

@@ -229,7 +229,9 @@ impl Newton<'_, '_> {
                     // most `STEP_ITERATIONS` (but for contact rows, whose
                     // smoothing levels each take a Newton solve): from
                     // there it converges in a few, and one that has not by
-                    // then is cheaper halved. A step without a secant
+                    // then is cheaper halved, as is one whose corrector
+                    // the line search damps (`give_up_damped` below). A
+                    // step without a secant (after a located crossing)
                     // starts from the last point's state, at the last load.
                     self.options.max_iterations =
                         if !have_prev || self.system.model.contact_smoothing() > 0.0 {
@@ -759,16 +761,21 @@ impl Newton<'_, '_> {
     /// `lambda`, sign of `det J` `sign`) along the unit secant held in
     /// `tangent` (load component `tl`), whose end (load factor `l_end`, the
     /// state in `guess`) lies across a sign change of `det J`: bisection in
-    /// the arclength, each point corrected from the same base and secant,
-    /// until the load factors at the bracket's ends differ by at most
+    /// the arclength, each point corrected from the same base and secant
+    /// (on the hyperplane at its arclength), its corrector started from the
+    /// chord between the corrected states at the bracket's ends (off the
+    /// path by the square of the bracket's length, where the secant from
+    /// the base is off by the square of the distance from the base: on the
+    /// helix of `benches/baseline/scenes/helix.toml` 2 or 3 iterations a
+    /// point where the secant's took 4), until the load factors at the
+    /// bracket's ends differ by at most
     /// [`LOCATE_TOLERANCE`]. Near a fold the load factor is stationary in the
     /// arclength, so the bracket in load factor shrinks faster than the one in
     /// arclength, and at a fold (the load factor's vertex along the arc, from
     /// a parabola through three corrected points, near the bracket) each
     /// round tries two points close either side of the vertex instead of the
     /// middle: a bracket about the vertex has ends of nearly equal load
-    /// factor (on the helix of `benches/baseline/scenes/helix.toml`, 225
-    /// Newton iterations in all where bisection took 248). Returns the load factors below and beyond the crossing, or
+    /// factor. Returns the load factors below and beyond the crossing, or
     /// `None` when a corrector failed; `guess` holds the step's end again on
     /// return, and the factors are those of the last point corrected.
     #[allow(clippy::too_many_arguments)]
