@@ -43,12 +43,14 @@ fn main() {
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/baseline/scenes");
     for name in ["cantilever3d", "helix", "bend45", "curved", "riser"] {
         let path = format!("{dir}/{name}.toml");
-        let text = std::fs::read_to_string(&path).expect("the baseline scenes are in the repository");
+        let text =
+            std::fs::read_to_string(&path).expect("the baseline scenes are in the repository");
         let model = Scene::from_toml_str(&text)
             .and_then(|s| s.model())
             .expect("a baseline scene builds its model");
         run(name, model);
     }
-    let planar = scenes::cantilever_scheme(6, 5.0, Scheme::Hermite6).expect("the planar cantilever");
+    let planar =
+        scenes::cantilever_scheme(6, 5.0, Scheme::Hermite6).expect("the planar cantilever");
     run("cantilever2d", planar.model);
 }

@@ -427,7 +427,8 @@ impl Newton<'_, '_> {
                         Err(f) => {
                             report.rejected_steps += 1;
                             dl *= 0.5;
-                            if have_prev && lambda_prev >= 0.0 && dl < self.options.arclength_switch {
+                            if have_prev && lambda_prev >= 0.0 && dl < self.options.arclength_switch
+                            {
                                 // Switch to arclength, starting with the last
                                 // accepted step's length.
                                 let mut d2 = (lambda - lambda_prev).powi(2);
@@ -701,7 +702,8 @@ impl Newton<'_, '_> {
             return false;
         }
         let delta = 1e-6;
-        self.system.evaluate(x, lambda + delta, &mut self.trial, None);
+        self.system
+            .evaluate(x, lambda + delta, &mut self.trial, None);
         for i in 0..n {
             self.d_lambda[i] = (self.trial[i] - self.res[i]) / delta;
         }
