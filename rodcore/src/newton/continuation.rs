@@ -142,8 +142,6 @@ impl Newton<'_, '_> {
         // `initial_step`. Not on a seabed: there the path is what changes
         // the active set node by node (`docs/contact.md`, "Load path").
         let mut direct = self.options.direct_step && self.system.model.seabed.is_none();
-        // Whether the path's first step has had its tangent predictor.
-        let mut predicted_start = false;
         // Arclength step (in the weighted path norm), once switched.
         let mut ds: Option<f64> = None;
         let mut steps = 0;
@@ -204,17 +202,6 @@ impl Newton<'_, '_> {
             match ds {
                 None => {
                     let first = std::mem::replace(&mut direct, false);
-                    if !first && !have_prev && !predicted_start {
-                        // The path's first step from the unloaded state is
-                        // predicted along its tangent, as later steps are
-                        // along their secant: `x_prev` is set one unit of
-                        // load back along it (`lambda_prev = -1`).
-                        predicted_start = true;
-                        if self.start_tangent(x, lambda) {
-                            lambda_prev = lambda - 1.0;
-                            have_prev = true;
-                        }
-                    }
                     let target = if first { 1.0 } else { (lambda + dl).min(1.0) };
                     self.guess.copy_from_slice(x);
                     if have_prev {
@@ -229,9 +216,7 @@ impl Newton<'_, '_> {
                     // most `STEP_ITERATIONS` (but for contact rows, whose
                     // smoothing levels each take a Newton solve): from
                     // there it converges in a few, and one that has not by
-                    // then is cheaper halved, as is one whose corrector
-                    // the line search damps (`give_up_damped` below). A
-                    // step without a secant (after a located crossing)
+                    // then is cheaper halved. A step without a secant
                     // starts from the last point's state, at the last load.
                     self.options.max_iterations =
                         if !have_prev || self.system.model.contact_smoothing() > 0.0 {
@@ -242,13 +227,7 @@ impl Newton<'_, '_> {
                     let mut result = if first {
                         self.direct_attempt(&mut guess, report)
                     } else {
-                        // From a prediction, a damped iteration ends the
-                        // step (`Newton::give_up_damped`).
-                        self.give_up_damped =
-                            have_prev && self.system.model.contact_smoothing() <= 0.0;
-                        let r = self.newton(&mut guess, target, report);
-                        self.give_up_damped = false;
-                        r
+                        self.newton(&mut guess, target, report)
                     };
                     self.options.max_iterations = per_step;
                     // With two or more factorisations the last was at an
@@ -408,7 +387,7 @@ impl Newton<'_, '_> {
                                 // A secant over a bracket far shorter than the
                                 // next step would amplify the points' own
                                 // convergence error: start from the point.
-                                have_prev = lambda_prev >= 0.0 && b - lambda_prev >= 0.5 * dl;
+                                have_prev = b - lambda_prev >= 0.5 * dl;
                                 continue;
                             }
                             sign = s;
@@ -427,8 +406,7 @@ impl Newton<'_, '_> {
                         Err(f) => {
                             report.rejected_steps += 1;
                             dl *= 0.5;
-                            if have_prev && lambda_prev >= 0.0 && dl < self.options.arclength_switch
-                            {
+                            if have_prev && dl < self.options.arclength_switch {
                                 // Switch to arclength, starting with the last
                                 // accepted step's length.
                                 let mut d2 = (lambda - lambda_prev).powi(2);
@@ -690,30 +668,6 @@ impl Newton<'_, '_> {
         result
     }
 
-    /// Sets `x_prev` one unit of load back from the converged state `x` (at
-    /// load factor `lambda`) along the path's tangent there, `x_prev = x - dx/dlambda` with
-    /// `dx/dlambda = -J⁻¹ ∂R/∂lambda` (one factorisation, an evaluation and
-    /// a solve, no Newton iteration), so that the secant predictor of the
-    /// path's first step is the tangent. `false` (and `x_prev` unset) when
-    /// `J` cannot be factored at `x`.
-    fn start_tangent(&mut self, x: &[f64], lambda: f64) -> bool {
-        let n = x.len();
-        if self.sign_at(x, lambda).is_err() {
-            return false;
-        }
-        let delta = 1e-6;
-        self.system
-            .evaluate(x, lambda + delta, &mut self.trial, None);
-        for i in 0..n {
-            self.d_lambda[i] = (self.trial[i] - self.res[i]) / delta;
-        }
-        self.linear.solve(&mut self.d_lambda);
-        for i in 0..n {
-            self.x_prev[i] = x[i] + self.d_lambda[i] * self.system.col_scale[i];
-        }
-        self.d_lambda.iter().all(|v| v.is_finite())
-    }
-
     /// Whether the direct step from the unloaded equilibrium `x` to the
     /// converged `guess` (at full load) left the direction in which the load
     /// path sets out from `x`: its shape turned from the path's tangent at
@@ -727,7 +681,21 @@ impl Newton<'_, '_> {
     /// `x_prev` (no secant before the first accepted step). A Jacobian that
     /// cannot be factored at `x` counts as turned.
     fn left_tangent(&mut self, x: &[f64]) -> bool {
-        !self.start_tangent(x, 0.0) || self.turned_in_state(x, 0.0)
+        let n = x.len();
+        if self.sign_at(x, 0.0).is_err() {
+            return true;
+        }
+        let delta = 1e-6;
+        self.system.evaluate(x, delta, &mut self.trial, None);
+        for i in 0..n {
+            self.d_lambda[i] = (self.trial[i] - self.res[i]) / delta;
+        }
+        self.linear.solve(&mut self.d_lambda);
+        for i in 0..n {
+            // x_prev = x - dx/dlambda: the step before `x` along the tangent.
+            self.x_prev[i] = x[i] + self.d_lambda[i] * self.system.col_scale[i];
+        }
+        self.turned_in_state(x, 0.0)
     }
 
     /// Whether the step from `x` to the converged `guess` turned in the
@@ -767,10 +735,8 @@ impl Newton<'_, '_> {
     /// (on the hyperplane at its arclength), its corrector started from the
     /// chord between the corrected states at the bracket's ends (off the
     /// path by the square of the bracket's length, where the secant from
-    /// the base is off by the square of the distance from the base: on the
-    /// helix of `benches/baseline/scenes/helix.toml` 2 or 3 iterations a
-    /// point where the secant's took 4), until the load factors at the
-    /// bracket's ends differ by at most
+    /// the base is off by the square of the distance from the base),
+    /// until the load factors at the bracket's ends differ by at most
     /// [`LOCATE_TOLERANCE`]. Near a fold the load factor is stationary in the
     /// arclength, so the bracket in load factor shrinks faster than the one in
     /// arclength, and at a fold (the load factor's vertex along the arc, from

@@ -151,12 +151,6 @@ pub struct Newton<'s, 'k> {
     /// Iterations this solver has run since it was built (or since
     /// [`Newton::set_iterations_done`]): what the observer is told.
     done: usize,
-    /// Whether a Newton solve gives up at its first damped iteration: set
-    /// by the load path for a natural step from a prediction
-    /// (`Newton::load_path`), whose corrector starts near the path; one
-    /// that the line search must damp has left it, and a shorter step is
-    /// cheaper than the damped iterations.
-    give_up_damped: bool,
 }
 
 impl<'s, 'k> Newton<'s, 'k> {
@@ -186,7 +180,6 @@ impl<'s, 'k> Newton<'s, 'k> {
             options,
             observer: None,
             done: 0,
-            give_up_damped: false,
         })
     }
 
@@ -542,9 +535,6 @@ impl<'s, 'k> Newton<'s, 'k> {
             );
             x.copy_from_slice(&self.x_try);
             std::mem::swap(&mut self.res, &mut self.trial);
-            if self.give_up_damped && alpha < 1.0 {
-                return Err(Fail::NotConverged);
-            }
         }
         Err(Fail::NotConverged)
     }
