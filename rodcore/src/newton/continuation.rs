@@ -812,6 +812,13 @@ impl Newton<'_, '_> {
                 }
                 let pred = lambda + mid * tl;
                 let mut l = la + w * (lb - la);
+                if self.neutral.is_some() {
+                    // On a branch with a neutral rotation (`Newton::without_neutral`)
+                    // the bracket's ends may be turned apart along it: from
+                    // the secant, as the step itself was.
+                    self.guess.copy_from_slice(&self.x_try);
+                    l = pred;
+                }
                 match self.arclength_newton(&mut l, pred, tl, report) {
                     Ok(s) if s != sign => {
                         (b, lb) = (mid, l);
