@@ -731,7 +731,11 @@ impl Newton<'_, '_> {
     /// `lambda`, sign of `det J` `sign`) along the unit secant held in
     /// `tangent` (load component `tl`), whose end (load factor `l_end`, the
     /// state in `guess`) lies across a sign change of `det J`: bisection in
-    /// the arclength, each point corrected from the same base and secant,
+    /// the arclength, each point corrected from the same base and secant
+    /// (on the hyperplane at its arclength), its corrector started from the
+    /// chord between the corrected states at the bracket's ends (off the
+    /// path by the square of the bracket's length, where the secant from
+    /// the base is off by the square of the distance from the base),
     /// until the load factors at the bracket's ends differ by at most
     /// [`LOCATE_TOLERANCE`]. Near a fold the load factor is stationary in the
     /// arclength, so the bracket in load factor shrinks faster than the one in
@@ -739,8 +743,7 @@ impl Newton<'_, '_> {
     /// a parabola through three corrected points, near the bracket) each
     /// round tries two points close either side of the vertex instead of the
     /// middle: a bracket about the vertex has ends of nearly equal load
-    /// factor (on the helix of `benches/baseline/scenes/helix.toml`, 225
-    /// Newton iterations in all where bisection took 248). Returns the load factors below and beyond the crossing, or
+    /// factor. Returns the load factors below and beyond the crossing, or
     /// `None` when a corrector failed; `guess` holds the step's end again on
     /// return, and the factors are those of the last point corrected.
     #[allow(clippy::too_many_arguments)]
@@ -758,6 +761,12 @@ impl Newton<'_, '_> {
         self.bracket.copy_from_slice(&self.guess);
         let (mut a, mut b) = (0.0f64, step);
         let (mut la, mut lb) = (lambda, l_end);
+        // The corrected states at the bracket's ends: each point's corrector
+        // starts from the chord between them, within the square of the
+        // bracket's length of the path (the secant from the step's base is
+        // off by the square of the distance from the base).
+        let mut xa = x.to_vec();
+        let mut xb = self.guess.clone();
         // Every point corrected, (arclength, load factor), for the vertex.
         let mut seen: Vec<(f64, f64)> = vec![(a, la), (b, lb)];
         let mut located = true;
@@ -796,15 +805,29 @@ impl Newton<'_, '_> {
                 if !(mid > a && mid < b) {
                     continue;
                 }
+                let w = (mid - a) / (b - a);
                 for i in 0..n {
                     self.x_try[i] = x[i] + mid * self.tangent[i] * self.system.col_scale[i];
+                    self.guess[i] = xa[i] + w * (xb[i] - xa[i]);
                 }
                 let pred = lambda + mid * tl;
-                self.guess.copy_from_slice(&self.x_try);
-                let mut l = pred;
+                let mut l = la + w * (lb - la);
+                if self.neutral.is_some() {
+                    // On a branch with a neutral rotation (`Newton::without_neutral`)
+                    // the bracket's ends may be turned apart along it: from
+                    // the secant, as the step itself was.
+                    self.guess.copy_from_slice(&self.x_try);
+                    l = pred;
+                }
                 match self.arclength_newton(&mut l, pred, tl, report) {
-                    Ok(s) if s != sign => (b, lb) = (mid, l),
-                    Ok(_) => (a, la) = (mid, l),
+                    Ok(s) if s != sign => {
+                        (b, lb) = (mid, l);
+                        xb.copy_from_slice(&self.guess);
+                    }
+                    Ok(_) => {
+                        (a, la) = (mid, l);
+                        xa.copy_from_slice(&self.guess);
+                    }
                     Err(_) => {
                         located = false;
                         break 'outer;
