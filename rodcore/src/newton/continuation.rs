@@ -997,9 +997,9 @@ pub const QUICK_STEP_ITERATIONS: usize = 5;
 
 /// The most Newton iterations of the corrector of a natural step from a
 /// secant's prediction (`Newton::load_path`; the arclength corrector's
-/// limit too): a step that has not converged in as many is halved. On the helix of
-/// `examples/helix.toml` each failed step took the 25 of `max_iterations`
-/// before it was halved, six of them 156 of its 318 iterations.
+/// limit too): a step that has not converged in as many is halved. Without
+/// this limit each failed step on the helix of `examples/helix.toml` ran
+/// the 25 of `max_iterations` before it was halved.
 pub const STEP_ITERATIONS: usize = 12;
 
 /// The Newton iterations of the direct attempt (`Newton::load_path`'s first

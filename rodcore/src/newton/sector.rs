@@ -316,7 +316,7 @@ fn adapted_basis(block: &Block, e: [f64; 3], a: [f64; 3], q: [f64; 4]) -> Option
 
 /// What the solver knows of a model that can have an axisymmetric state,
 /// derived once per model: the rod's size, and the blocks of the sector
-/// ([`Pattern`]) from the first determinant on. Until two neighbouring points
+/// (its private `Pattern`) from the first determinant on. Until two neighbouring points
 /// of a path are both straight (a cantilever bent at its first step is one
 /// straight point), the plan holds nothing per element.
 pub struct SectorPlan {
@@ -419,7 +419,7 @@ impl SectorPlan {
     /// state: midpoint elements, every section with `A = B`, no bending
     /// part in an intrinsic curvature, no seabed (whose rows are taken in
     /// the plane's frame). Nothing per element is derived here
-    /// ([`Pattern::new`] runs at the first determinant).
+    /// (the blocks' pattern is built at the first determinant).
     pub fn new(system: &System) -> Option<SectorPlan> {
         let model = system.model();
         let rod = model.rod();
