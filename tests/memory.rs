@@ -122,8 +122,9 @@ fn a_solve_holds_little_more_than_the_band() {
 /// plan: a cantilever bent at its first load step has one straight point
 /// (the unloaded state), so the plan never takes a determinant and holds
 /// nothing per element beyond copies of that state (two of 14 doubles a
-/// node, 0.054 of the band). Its peak is held to the `A != B` solve's plus
-/// 0.1 of the band (a per-entry map of the pattern alone is 0.4).
+/// node, 0.054 of the band). Its peak is held to 1.5 times the band, as the
+/// `A != B` solve's is, and to the `A != B` solve's plus 0.1 of the band (a
+/// per-entry map of the pattern alone is 0.4).
 #[test]
 fn an_isotropic_solve_holds_no_more_than_an_anisotropic_one() {
     let aniso = peak_over_band(Section {
@@ -132,6 +133,10 @@ fn an_isotropic_solve_holds_no_more_than_an_anisotropic_one() {
         c: 80.0,
     });
     let iso = peak_over_band(Section::isotropic(100.0, 80.0));
+    assert!(
+        iso <= 1.5,
+        "the peak is {iso:.3} times the band with A = B ({aniso:.3} with A != B)"
+    );
     assert!(
         iso <= aniso + 0.1,
         "the peak is {iso:.3} times the band with A = B, {aniso:.3} with A != B"
