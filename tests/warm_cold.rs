@@ -239,3 +239,80 @@ fn a_live_solver_given_a_new_model_solves_as_a_new_one() {
     assert_eq!(bits(&x_live), bits(&x_fresh));
     assert_eq!(report_live.iterations.len(), report_fresh.iterations.len());
 }
+
+/// The pinned-pinned riser in a sheared current of the 3D suite
+/// (`benches/baseline/scenes/riser.toml`) on 8 midpoint elements, with its
+/// submerged weight (N/m, along -Z), surface current (m/s) and top tension
+/// (N) set.
+fn riser(weight: f64, current: f64, tension: f64) -> spanrod::Model {
+    let text = include_str!("../benches/baseline/scenes/riser.toml");
+    let mut t: toml::Table = toml::from_str(text).unwrap();
+    let rod = t["rod"].as_table_mut().unwrap();
+    rod.insert("elements".into(), toml::Value::Integer(8));
+    rod.insert("scheme".into(), "midpoint".into());
+    t["ends"]["pl"]["z"]
+        .as_table_mut()
+        .unwrap()
+        .insert("force".into(), tension.into());
+    for effect in t["effects"].as_array_mut().unwrap() {
+        let effect = effect.as_table_mut().unwrap();
+        match effect["kind"].as_str() {
+            Some("weight") => {
+                effect.insert("per_length".into(), vec![0.0, 0.0, -weight].into());
+            }
+            Some("hydro") => {
+                effect.insert("current_surface".into(), current.into());
+            }
+            _ => {}
+        }
+    }
+    Scene::from_value(toml::Value::Table(t))
+        .unwrap()
+        .model()
+        .unwrap()
+}
+
+/// The riser's warm path (one system and solver given the next model by
+/// `set_model`, as `bench --only overhead` and a sweep run it) against cold
+/// ones, bit for bit: the residual and Jacobian at a state off equilibrium
+/// at several load factors, and the solve along its load path. The second
+/// model has another weight (the Morison block's neighbour's uniform load
+/// rate), current and top tension, so a system that kept any load rate,
+/// scale or end value of the first model assembles other numbers.
+#[test]
+fn a_riser_given_a_new_model_assembles_and_solves_as_a_new_one() {
+    use spanrod::kernels::Generated;
+    use spanrod::{Newton, Options, System};
+    let (first, second) = (riser(500.0, 1.0, 1.0e5), riser(650.0, 1.3, 1.2e5));
+    let start = |m: &spanrod::Model| rodcore::start::strategy(m).0;
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    // The assembly at a state off the answer, at several load factors.
+    let mut warm = System::new(first.clone(), &Generated);
+    warm.set_model(second.clone()).expect("the same structure");
+    let mut cold = System::new(second.clone(), &Generated);
+    let mut x = start(&second);
+    for (i, v) in x.iter_mut().enumerate() {
+        *v += 1e-3 * ((i * 7919) % 13) as f64;
+    }
+    let (n, nnz) = (cold.unknowns(), cold.nnz());
+    for lambda in [0.0, 0.4, 1.0] {
+        let (mut rw, mut vw) = (vec![0.0; n], vec![0.0; nnz]);
+        let (mut rc, mut vc) = (vec![0.0; n], vec![0.0; nnz]);
+        warm.evaluate(&x, lambda, &mut rw, Some(&mut vw));
+        cold.evaluate(&x, lambda, &mut rc, Some(&mut vc));
+        assert_eq!(bits(&rw), bits(&rc), "residual at lambda = {lambda}");
+        assert_eq!(bits(&vw), bits(&vc), "Jacobian at lambda = {lambda}");
+    }
+    // The solve: a live solver that solved the first riser, given the
+    // second, against a new solver.
+    let mut system = System::new(first.clone(), &Generated);
+    let mut live = Newton::new(&mut system, Options::default()).unwrap();
+    live.solve(&start(&first)).expect("the first riser");
+    live.set_model(second.clone()).expect("the same structure");
+    let (x_live, report_live) = live.solve(&start(&second)).expect("the second riser");
+    let mut fresh_system = System::new(second.clone(), &Generated);
+    let mut fresh = Newton::new(&mut fresh_system, Options::default()).unwrap();
+    let (x_fresh, report_fresh) = fresh.solve(&start(&second)).expect("the second riser");
+    assert_eq!(bits(&x_live), bits(&x_fresh));
+    assert_eq!(report_live.iterations.len(), report_fresh.iterations.len());
+}

@@ -165,8 +165,6 @@ impl<'k> System<'k> {
         let (element_kind, kind_lanes) =
             element_kinds(&element_terms, &element_terms_ptr, &kernels);
         let mut system = System {
-            static_params: vec![],
-            ramped_params: vec![],
             model,
             kernels,
             end_kernels,
@@ -212,10 +210,12 @@ impl<'k> System<'k> {
     /// Derives everything the system caches from the model's values, where
     /// [`System::new`] derived the rest from its structure: the scales of the
     /// unknowns, the rows and every entry (from the model's load-aware
-    /// scales), and per term block which parameters move with the load factor
-    /// and at what rate. [`System::new`] and [`System::set_model`] both end
-    /// here, so a system given a new model caches exactly what a new system
-    /// built from it would.
+    /// scales). Which parameters move with the load factor, and at what
+    /// rate, the model derives itself when it is built
+    /// ([`Model::ramped_params`]) and the assembly reads there, so a new
+    /// model brings its own. [`System::new`] and [`System::set_model`] both
+    /// end here, so a system given a new model caches exactly what a new
+    /// system built from it would.
     pub(super) fn derive_values(&mut self) {
         // The scales follow from the structure (which unknowns, which rows)
         // and the model's load-aware scales alone: derived again only when
@@ -223,22 +223,6 @@ impl<'k> System<'k> {
         if self.scaled_for != Some(self.model.scales) {
             self.derive_scales();
         }
-        let model = &self.model;
-        let static_params = model
-            .blocks
-            .iter()
-            .map(|b| {
-                b.current.is_none()
-                    && b.fixed.width() == b.load.width()
-                    && b.fixed.width() <= MAX_ELEMENT_PARAMS
-                    && b.load.iter().all(|l| l.iter().all(|&v| v == 0.0))
-            })
-            .collect();
-        let ramped_params = (0..model.blocks.len())
-            .map(|b| model.ramped_params(b))
-            .collect();
-        self.static_params = static_params;
-        self.ramped_params = ramped_params;
     }
 
     /// The scales of the unknowns, the rows and every entry, from the model's

@@ -166,13 +166,6 @@ pub struct System<'k> {
     isa: Isa,
     /// The CPU's vector level, for the kernels' vector copies.
     simd: Simd,
-    /// Per term block: no parameter moves with the load factor and no current
-    /// table rewrites any, so every evaluation reads the slot's parameters in
-    /// place instead of filling them.
-    static_params: Vec<bool>,
-    /// Per term block: the parameters that do move with the load factor
-    /// ([`Model::ramped_params`]), the only ones a fill computes.
-    ramped_params: Vec<Vec<crate::model::Ramped>>,
     /// Kernel evaluations per term, counted for tests that check an absent effect
     /// is never evaluated.
     evaluations: Vec<usize>,
@@ -649,8 +642,6 @@ impl<'k> System<'k> {
             uniform_scales,
             isa,
             simd,
-            static_params,
-            ramped_params,
             ..
         } = self;
         let Scratch { params, jac } = scratch;
@@ -747,7 +738,7 @@ impl<'k> System<'k> {
             let terms = &element_terms[element_terms_ptr[e]..element_terms_ptr[e + 1]];
             for (t, &(b, i)) in terms.iter().enumerate().skip(first) {
                 let k = kernels[b];
-                let p = if static_params[b] {
+                let p = if model.params_static(b) {
                     // No load rate and no current table: `fixed + λ · 0` is
                     // `fixed` (up to the sign of a zero), read in place.
                     model.blocks[b].fixed.get(i).unwrap_or(&[])
@@ -757,7 +748,7 @@ impl<'k> System<'k> {
                         i,
                         le,
                         xl,
-                        &ramped_params[b],
+                        model.ramped_params(b),
                         &mut element_params,
                     )
                 };
@@ -863,10 +854,10 @@ impl<'k> System<'k> {
                     for (((p, buf), &(b, i)), x) in
                         p.iter_mut().zip(&mut lane_params).zip(&slots).zip(xs)
                     {
-                        *p = if static_params[b] {
+                        *p = if model.params_static(b) {
                             model.blocks[b].fixed.get(i).unwrap_or(&[])
                         } else {
-                            model.element_params_ramped(b, i, le, x, &ramped_params[b], buf)
+                            model.element_params_ramped(b, i, le, x, model.ramped_params(b), buf)
                         };
                     }
                     let blocks = raws.each_mut().map(|r| &mut r.0);

@@ -95,6 +95,24 @@ pub struct Model {
     /// from the rod and the effects ([`intrinsic_per_slot`]) for the element
     /// blocks, the joints, the end rows, the starts and the reported moments.
     pub(crate) intrinsic: Option<Vec<[f64; 3]>>,
+    /// Per term block, which of its parameters move with the load factor:
+    /// derived from the blocks by [`Model::derive_rates`], the one place,
+    /// wherever the blocks are set ([`Model::ramped_params`],
+    /// [`Model::params_static`]).
+    rates: Vec<BlockRates>,
+    /// The ramped parameters of every block, block after block
+    /// (`rates[b].ramped` indexes it).
+    ramped: Vec<Ramped>,
+}
+
+/// What [`Model::derive_rates`] finds of one term block.
+#[derive(Clone, Debug, PartialEq)]
+struct BlockRates {
+    /// Its entries of [`Model`]'s `ramped`.
+    ramped: std::ops::Range<usize>,
+    /// No parameter moves with the load factor and no current table
+    /// rewrites any: the slot's parameters are read in place.
+    fixed: bool,
 }
 
 /// The intrinsic curvature of every element slot from the model's one
@@ -259,6 +277,7 @@ impl Model {
         // Joints take no load, so they are the same kernel in every scheme.
         let joints = joint_block(rod, &|e| model.intrinsic_curvature(e));
         model.blocks = std::iter::once(block).chain(joints).collect();
+        model.derive_rates();
         model.scheme = scheme;
         Ok(model)
     }
@@ -335,7 +354,7 @@ impl Model {
             p0_rows: 8,
             gauge,
         };
-        Model {
+        let mut model = Model {
             rod,
             ends,
             effects,
@@ -355,6 +374,46 @@ impl Model {
             contact_guards_b: true,
             anchor_ends: [false; 2],
             intrinsic,
+            rates: Vec::new(),
+            ramped: Vec::new(),
+        };
+        model.derive_rates();
+        model
+    }
+
+    /// Derives, per term block, which parameters move with the load factor
+    /// and at what rate, and whether the block's parameters are fixed: the
+    /// one derivation of [`Model::ramped_params`] and
+    /// [`Model::params_static`], run wherever the blocks are set (a model
+    /// is not changed afterwards), so every system built from or given
+    /// this model reads the same list.
+    fn derive_rates(&mut self) {
+        self.ramped.clear();
+        self.rates.clear();
+        for b in &self.blocks {
+            let load = &b.load;
+            let first = self.ramped.len();
+            self.ramped.extend(
+                (0..load.width().min(MAX_ELEMENT_PARAMS))
+                    .filter(|&k| load.iter().any(|l| l[k].to_bits() != 0))
+                    .map(|k| {
+                        let first = load.get(0).map(|l| l[k]);
+                        let uniform =
+                            first.filter(|r| load.iter().all(|l| l[k].to_bits() == r.to_bits()));
+                        Ramped {
+                            index: k,
+                            rate: uniform,
+                        }
+                    }),
+            );
+            let fixed = b.current.is_none()
+                && b.fixed.width() == load.width()
+                && b.fixed.width() <= MAX_ELEMENT_PARAMS
+                && load.iter().all(|l| l.iter().all(|&v| v == 0.0));
+            self.rates.push(BlockRates {
+                ramped: first..self.ramped.len(),
+                fixed,
+            });
         }
     }
 
@@ -842,20 +901,22 @@ impl Model {
     /// Positions of block `b`'s parameters whose load rate is not `+0.0` in
     /// some slot, the only ones [`Model::element_params_ramped`] has to
     /// compute (weight: its three components; Morison: the density alone),
-    /// each with its rate where every slot has the same one.
-    pub fn ramped_params(&self, b: usize) -> Vec<Ramped> {
-        let load = &self.blocks[b].load;
-        (0..load.width().min(MAX_ELEMENT_PARAMS))
-            .filter(|&k| load.iter().any(|l| l[k].to_bits() != 0))
-            .map(|k| {
-                let first = load.get(0).map(|l| l[k]);
-                let uniform = first.filter(|r| load.iter().all(|l| l[k].to_bits() == r.to_bits()));
-                Ramped {
-                    index: k,
-                    rate: uniform,
-                }
-            })
-            .collect()
+    /// each with its rate where every slot has the same one. Derived once
+    /// with the model ([`Model::derive_rates`]); empty for a block `b` the
+    /// model does not have.
+    pub fn ramped_params(&self, b: usize) -> &[Ramped] {
+        self.rates
+            .get(b)
+            .and_then(|r| self.ramped.get(r.ramped.clone()))
+            .unwrap_or(&[])
+    }
+
+    /// Whether no parameter of block `b` moves with the load factor and no
+    /// current table rewrites any, so that every evaluation reads the slot's
+    /// parameters in place ([`TermBlock::fixed`]) instead of filling them.
+    /// Derived once with the model ([`Model::derive_rates`]).
+    pub fn params_static(&self, b: usize) -> bool {
+        self.rates.get(b).is_some_and(|r| r.fixed)
     }
 
     /// [`Model::element_params_at`] with the positions that move with the

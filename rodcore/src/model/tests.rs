@@ -168,7 +168,7 @@ fn blocks_fit_the_assembly_parameter_buffer() {
         .expect("the profile's block");
     assert_eq!(
         model.ramped_params(profile),
-        vec![
+        [
             Ramped {
                 index: 2,
                 rate: Some(-0.0)
@@ -203,7 +203,7 @@ fn blocks_fit_the_assembly_parameter_buffer() {
                 let mut a = [f64::NAN; MAX_ELEMENT_PARAMS];
                 let mut r = [f64::NAN; MAX_ELEMENT_PARAMS];
                 let full = model.element_params_at(b, i, lambda, &x, &mut a);
-                let fill = model.element_params_ramped(b, i, lambda, &x, &ramped, &mut r);
+                let fill = model.element_params_ramped(b, i, lambda, &x, ramped, &mut r);
                 let bits = |v: &[f64]| v.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
                 assert_eq!(
                     bits(fill),
