@@ -1,13 +1,14 @@
 //! The derivation of everything a [`System`] caches from its model: the
 //! kernel instances, the pattern and its maps, the scales, the element loop's
-//! order and kinds, the parameter fills. [`System::new`] is the one place
-//! they are derived; [`System::set_model`] calls it again.
+//! order and kinds. [`System::new`] is the one place they are derived;
+//! [`System::set_model`] derives the values again. Which parameters move
+//! with the load factor is the model's own ([`Model::ramped_params`]).
 
 use super::*;
 
 impl<'k> System<'k> {
-    /// Builds the system of `model` with the kernels of `set`: the Jacobian pattern,
-    /// the row and unknown scales and every parameter fill, derived once here.
+    /// Builds the system of `model` with the kernels of `set`: the Jacobian pattern
+    /// and the row and unknown scales, derived once here.
     pub fn new(model: Model, set: &'k dyn KernelSet) -> System<'k> {
         let layout = model.layout;
         let n = layout.unknowns();

@@ -103,7 +103,8 @@ fn end_input(layout: &crate::layout::Layout, row: &EndRowInstance, x: &[f64]) ->
 /// The assembled system of one problem with one kernel set.
 ///
 /// Built once per model ([`System::new`]); every cached value (pattern, scales,
-/// kernel instances, parameter fills) is derived there from the model. A new
+/// kernel instances) is derived there from the model, and the parameters'
+/// load rates are read from the model ([`Model::ramped_params`]). A new
 /// model of the same structure replaces the old one only through
 /// [`System::set_model`], which derives them again.
 pub struct System<'k> {

@@ -105,7 +105,8 @@ fn loaded(a: f64, weight: f64, tip: f64, elements: usize, k: f64) -> Model {
 
 /// A system given a new model of the same structure assembles, bit for bit,
 /// what a new system built from that model assembles: every value derived
-/// from the model (scales, load rates, static parameters) is derived again.
+/// from the model is derived again (the scales) or read from the new model
+/// (the load rates and static parameters, [`Model::ramped_params`]).
 /// A model of another structure is refused and the system keeps its own.
 #[test]
 fn set_model_equals_a_new_system_bit_for_bit() {
