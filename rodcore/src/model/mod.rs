@@ -902,7 +902,7 @@ impl Model {
     /// some slot, the only ones [`Model::element_params_ramped`] has to
     /// compute (weight: its three components; Morison: the density alone),
     /// each with its rate where every slot has the same one. Derived once
-    /// with the model ([`Model::derive_rates`]); empty for a block `b` the
+    /// when the model is built (its private `derive_rates`); empty for a block `b` the
     /// model does not have.
     pub fn ramped_params(&self, b: usize) -> &[Ramped] {
         self.rates
@@ -914,7 +914,7 @@ impl Model {
     /// Whether no parameter of block `b` moves with the load factor and no
     /// current table rewrites any, so that every evaluation reads the slot's
     /// parameters in place ([`TermBlock::fixed`]) instead of filling them.
-    /// Derived once with the model ([`Model::derive_rates`]).
+    /// Derived once when the model is built (its private `derive_rates`).
     pub fn params_static(&self, b: usize) -> bool {
         self.rates.get(b).is_some_and(|r| r.fixed)
     }
