@@ -105,32 +105,6 @@ axial_friction = 0.3
 motion = "toward_pl"
 "#;
 
-/// A drill string in a well built to 60°, pulled out of the hole with axial
-/// friction 0.25 (`cli/tests/wellbore_solve.rs`).
-const STRING: &str = r#"
-[rod]
-length = 1400.0
-elements = 70
-[section]
-bending_stiffness = 1.23e6
-torsional_stiffness = 0.95e6
-[ends.p0]
-preset = "clamped"
-position = [0.0, 0.0, 0.0]
-tangent = [0.0, 0.0, -1.0]
-[ends.pl]
-preset = "free"
-[[effects]]
-kind = "weight"
-per_length = [0.0, 0.0, -250.0]
-[wellbore]
-stations = [[0.0, 0.0, 90.0], [300.0, 0.0, 90.0], [900.0, 60.0, 90.0], [1400.0, 60.0, 90.0]]
-hole_diameter = 0.216
-pipe_diameter = 0.127
-axial_friction = 0.25
-motion = "tripping_out"
-"#;
-
 /// Solves `scene` writing all three files; checks that the friction
 /// columns are in the CSV, the JSON and the VTK file with the same values,
 /// that at every node the friction is `sense × mu × contact force` (force
@@ -218,7 +192,7 @@ fn the_seabed_friction_is_written_per_node_against_the_slide() {
 /// direction of increasing `s`: `+0.25 Q` at every node the wall pushes.
 #[test]
 fn the_wellbore_friction_is_written_per_node_down_the_hole_tripping_out() {
-    check_friction_outputs("wellbore", STRING, 0.25, 1.0);
+    check_friction_outputs("wellbore", support::DRILL_STRING, 0.25, 1.0);
 }
 
 /// A scene without friction has no friction columns.
@@ -297,7 +271,7 @@ fn a_wellbore_sweep_reports_the_hook_load_torque_and_side_force() {
         dir.join("sweep.csv"),
         dir.join("out.json"),
     );
-    std::fs::write(&path, STRING).unwrap();
+    std::fs::write(&path, support::DRILL_STRING).unwrap();
     spanrod_ok(&[
         &"sweep",
         &path,

@@ -11,33 +11,7 @@ fn a_wellbore_solve_prints_the_hook_load_not_a_laid_length() {
     let dir = std::env::temp_dir().join(format!("spanrod-wellbore-solve-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (scene, json) = (dir.join("string.toml"), dir.join("out.json"));
-    std::fs::write(
-        &scene,
-        r#"
-        [rod]
-        length = 1400.0
-        elements = 70
-        [section]
-        bending_stiffness = 1.23e6
-        torsional_stiffness = 0.95e6
-        [ends.p0]
-        preset = "clamped"
-        position = [0.0, 0.0, 0.0]
-        tangent = [0.0, 0.0, -1.0]
-        [ends.pl]
-        preset = "free"
-        [[effects]]
-        kind = "weight"
-        per_length = [0.0, 0.0, -250.0]
-        [wellbore]
-        stations = [[0.0, 0.0, 90.0], [300.0, 0.0, 90.0], [900.0, 60.0, 90.0], [1400.0, 60.0, 90.0]]
-        hole_diameter = 0.216
-        pipe_diameter = 0.127
-        axial_friction = 0.25
-        motion = "tripping_out"
-        "#,
-    )
-    .unwrap();
+    std::fs::write(&scene, support::DRILL_STRING).unwrap();
     let stdout = spanrod_ok(&[&"solve", &scene, &"--json", &json]);
     assert!(!stdout.contains("laid length"), "{stdout}");
     let doc: serde_json::Value =
