@@ -32,8 +32,18 @@ impl Newton<'_, '_> {
         // A corrector that does not contract is rejected at once: a shorter
         // arclength step is cheaper than a long wander off the path.
         for k in 0..=self.options.max_iterations.min(STEP_ITERATIONS) {
-            self.system
-                .evaluate(&self.guess, *lambda, &mut self.res, Some(&mut self.vals));
+            // Residual and Jacobian factored in one pass, as a natural
+            // step's Newton does: the banded elimination takes each element's
+            // rows as they are assembled and reduces `-res` on the way, so
+            // the step below is a back substitution.
+            let factored = self.linear.evaluate_factor(
+                self.system,
+                &self.guess,
+                *lambda,
+                &mut self.res,
+                &mut self.vals,
+                &mut self.halves,
+            );
             let norm = inf_norm(&self.res);
             report.residual = norm;
             if !norm.is_finite() {
@@ -43,7 +53,7 @@ impl Newton<'_, '_> {
                 return Err(Fail::NotConverged);
             }
             previous = norm;
-            let sign = match self.linear.factor(self.system, &self.vals) {
+            let sign = match factored {
                 Ok(s) => s,
                 Err(_) => return Err(Fail::Singular),
             };
@@ -60,15 +70,16 @@ impl Newton<'_, '_> {
             }
             // dR/dlambda: the parameters are affine in lambda, so a difference is exact
             // up to rounding.
+            // The step first: the back substitution of the `-res` the
+            // elimination reduced (a full solve where it did not).
+            self.linear.step(&self.res, &mut self.dx, &self.halves);
             let delta = 1e-6;
             self.system
                 .evaluate(&self.guess, *lambda + delta, &mut self.trial, None);
             for i in 0..n {
                 self.d_lambda[i] = (self.trial[i] - self.res[i]) / delta;
-                self.dx[i] = -self.res[i];
             }
             self.linear.solve(&mut self.d_lambda);
-            self.linear.solve(&mut self.dx);
             let ta = self.path_dot(&self.tangent, 0.0, &self.d_lambda, 0.0);
             let tb = self.path_dot(&self.tangent, 0.0, &self.dx, 0.0);
             let denom = tangent_lambda - ta;
@@ -241,7 +252,10 @@ impl Newton<'_, '_> {
                     let mut result = if first {
                         self.direct_attempt(&mut guess, report)
                     } else {
-                        self.newton(&mut guess, target, report)
+                        self.corrector = have_prev && self.system.model.contact_smoothing() <= 0.0;
+                        let r = self.newton(&mut guess, target, report);
+                        self.corrector = false;
+                        r
                     };
                     self.options.max_iterations = per_step;
                     // With two or more factorisations the last was at an

@@ -123,6 +123,11 @@ pub const SMOOTHING_REDUCTION: f64 = 10.0;
 /// the model's largest (`Model::contact_smoothing`).
 pub const SMOOTHING_FLOOR: f64 = 1e-14;
 
+/// The line-search factor at which a load step's corrector from a secant
+/// predictor gives up (`Newton::load_path`): a Newton step cut this far is
+/// not in the corrector's region of fast convergence.
+pub const STEP_DAMPING_FLOOR: f64 = 1.0 / 8.0;
+
 /// Continuation steps of one load path before it is given up
 /// ([`SolveError::StepLimit`]).
 pub const MAX_CONTINUATION_STEPS: usize = 400;
@@ -179,6 +184,11 @@ pub struct Newton<'s, 'k> {
     /// are the Jacobian's at its solution and `res` is its residual there.
     /// Cleared when a run starts; read right after the run that set it.
     factors_at_solution: bool,
+    /// The running Newton run is a load step's corrector from a secant
+    /// predictor (`Newton::load_path`): it gives up at the first iteration
+    /// whose line search cuts the step to [`STEP_DAMPING_FLOOR`] or less.
+    /// Set and cleared around that one run.
+    corrector: bool,
 }
 
 impl<'s, 'k> Newton<'s, 'k> {
@@ -194,6 +204,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             watch,
             unsettled: None,
             factors_at_solution: false,
+            corrector: false,
             sector: Sector::NotDerived,
             system,
             linear,
@@ -588,6 +599,13 @@ impl<'s, 'k> Newton<'s, 'k> {
                     damping: alpha,
                 },
             );
+            if self.corrector && alpha <= STEP_DAMPING_FLOOR {
+                // A predictor this far from the path's point (or beyond a
+                // fold, where the natural step has no solution) costs the
+                // step's whole budget in damped steps that do not converge:
+                // a shorter step is cheaper.
+                return Err(Fail::NotConverged);
+            }
             x.copy_from_slice(&self.x_try);
             std::mem::swap(&mut self.res, &mut self.trial);
         }
