@@ -326,11 +326,13 @@ fn the_helix_path_classifies_its_folds_and_leaves_stability_undetermined() {
 
 /// The helix of the 3D baseline suite (`benches/baseline/scenes/helix.toml`,
 /// hermite6 on 10 elements, its path on midpoint elements) passes the same
-/// two folds, both located, in at most 210 Newton iterations in all: each
+/// two folds, both located, in at most 150 Newton iterations in all: each
 /// point of a fold's location starts from the chord between the bracket's
-/// ends (`docs/solver.md`, "The direct step and the survey": 205 measured).
+/// ends, and a natural step's corrector that needs a line-search cut to
+/// 1/8 gives up at once (`docs/solver.md`, "The direct step and the
+/// survey": 144 measured).
 #[test]
-fn the_baseline_helix_locates_both_folds_in_at_most_210_iterations() {
+fn the_baseline_helix_locates_both_folds_in_at_most_150_iterations() {
     let d = dir("helix_baseline");
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
     let (stdout, doc) = solve_file(&d, &manifest.join("../benches/baseline/scenes/helix.toml"));
@@ -341,7 +343,7 @@ fn the_baseline_helix_locates_both_folds_in_at_most_210_iterations() {
         assert_eq!(p["located"], true, "{p}");
     }
     let iterations = doc["iterations_all_starts"].as_u64().unwrap();
-    assert!(iterations <= 210, "{iterations} iterations\n{stdout}");
+    assert!(iterations <= 150, "{iterations} iterations\n{stdout}");
     std::fs::remove_dir_all(&d).ok();
 }
 
