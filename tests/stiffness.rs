@@ -345,3 +345,63 @@ fn stiffness_asymmetry_is_the_schemes_order() {
         );
     }
 }
+
+/// The stiffness taken by the solver that found the answer
+/// (`solve_with_stiffness`: its system and banded solver, refactored at the
+/// answer) is the one a new system and solver give (`Solution::stiffness`),
+/// bit for bit, and the answer is `solve`'s: on the two-stage Hermite solve
+/// (the correction's solver), on the midpoint's own path, with a pinned end,
+/// with the two-sided elimination's solver and with faer's (no banded
+/// solver to reuse).
+#[test]
+fn stiffness_from_the_live_solver_is_the_cold_one() {
+    use rodcore::newton::{Elimination, LinearChoice};
+    use rodcore::solution::solve_with_stiffness;
+    let two_sided = Options::default()
+        .with_elimination(Elimination::TwoSided)
+        .with_threads(2)
+        .expect("threads");
+    let faer = Options::default().with_linear(LinearChoice::Faer);
+    for (name, model, options) in [
+        (
+            "hermite6",
+            clamped_clamped(Scheme::Hermite6, 10),
+            Options::default(),
+        ),
+        (
+            "midpoint",
+            clamped_clamped(Scheme::Midpoint, 20),
+            Options::default(),
+        ),
+        (
+            "pinned hermite4",
+            pinned_clamped(Scheme::Hermite4, 8),
+            Options::default(),
+        ),
+        (
+            "two-sided",
+            clamped_clamped(Scheme::Midpoint, 20),
+            two_sided,
+        ),
+        ("faer", clamped_clamped(Scheme::Midpoint, 20), faer),
+    ] {
+        let cold = solve(model.clone(), &Generated, options).expect("solves");
+        let warm = solve_with_stiffness(model, &Generated, options, None).expect("solves");
+        assert_eq!(warm.solution.x, cold.x, "{name}: the answer");
+        let k = warm.stiffness.expect("stiffness");
+        assert_eq!(k, cold.stiffness(&Generated).expect("stiffness"), "{name}");
+        assert!(warm.stiffness_seconds >= 0.0, "{name}");
+    }
+}
+
+/// `Scene::solve` takes the end stiffness from the live solver: the same
+/// numbers as `Solution::stiffness` of its answer (the riser of the 3D
+/// suite: a gauge row, Morison drag, a hinge at P0).
+#[test]
+fn scene_stiffness_is_the_solutions() {
+    let text = include_str!("../benches/baseline/scenes/riser.toml");
+    let scene = spanrod::scene::Scene::from_toml_str(text).expect("scene");
+    let solved = scene.solve(Options::default()).expect("solves");
+    let k = solved.stiffness.clone().expect("stiffness");
+    assert_eq!(k, solved.solution.stiffness(&Generated).expect("stiffness"));
+}

@@ -12,6 +12,7 @@ use crate::newton::{Attempt, Newton, Options, Progress, SolveError, SolveReport,
 use crate::quat;
 use crate::scheme::Scheme;
 use crate::start::{self, StartKind};
+use crate::stiffness::{Stiffness, StiffnessError};
 use crate::values::EndValues;
 
 /// The equilibrium at one node, SI units. Internal force and moment are the
@@ -178,6 +179,52 @@ pub fn solve(model: Model, set: &dyn KernelSet, options: Options) -> Result<Solu
     solve_run(model, set, options, &mut Run::new(None))
 }
 
+/// What [`solve_with_stiffness`] returns: [`solve`]'s answer and its end
+/// stiffness.
+#[derive(Clone, Debug)]
+pub struct Stiffened {
+    /// [`solve`]'s answer.
+    pub solution: Solution,
+    /// The end stiffness of the answer: [`Solution::stiffness`] of it, bit
+    /// for bit.
+    pub stiffness: Result<Stiffness, StiffnessError>,
+    /// The wall time the stiffness took (s), a part of the call's: what a
+    /// caller that times the solve alone takes off.
+    pub stiffness_seconds: f64,
+}
+
+/// [`solve`] (or [`solve_observed`], with `observer`) and the end stiffness
+/// of its answer ([`Solution::stiffness`]), computed by the solver that found
+/// the answer before it is dropped: its system and its banded solver serve
+/// the stiffness's Jacobian at the answer (assembled and factored there
+/// afresh, so the numbers are [`Solution::stiffness`]'s), instead of a
+/// system and a band derived again from the same model.
+pub fn solve_with_stiffness(
+    model: Model,
+    set: &dyn KernelSet,
+    options: Options,
+    observer: Option<&dyn Fn(&Progress)>,
+) -> Result<Stiffened, SolveError> {
+    let mut run = Run::new(observer);
+    run.stiffness = Some(None);
+    let solution = solve_run(model, set, options, &mut run)?;
+    let (stiffness, stiffness_seconds) = match run.stiffness.flatten() {
+        Some(found) => found,
+        // Every answer is taken on a live solver; should one be missed,
+        // the stiffness is the same numbers from a new one.
+        None => {
+            let t0 = std::time::Instant::now();
+            let k = solution.stiffness(set);
+            (k, t0.elapsed().as_secs_f64())
+        }
+    };
+    Ok(Stiffened {
+        solution,
+        stiffness,
+        stiffness_seconds,
+    })
+}
+
 /// The critical mode of `model` at its state `x` at full load (a critical
 /// point of the load path, or a point within `LOCATE_TOLERANCE` of one):
 /// the null vector of the Jacobian there
@@ -228,6 +275,13 @@ struct Run<'a> {
     observer: Option<&'a dyn Fn(&Progress)>,
     done: usize,
     starts: Vec<Attempt>,
+    /// `Some` when the answer's end stiffness is wanted
+    /// ([`solve_with_stiffness`]): then, once found, the stiffness and the
+    /// seconds it took, from the solver that found the answer
+    /// ([`Run::answer`]). `None` too while a solve nested in this one runs
+    /// (a predictor's path, an isotropic companion's), whose answer is not
+    /// the answer.
+    stiffness: Option<Option<(Result<Stiffness, StiffnessError>, f64)>>,
 }
 
 impl<'a> Run<'a> {
@@ -236,7 +290,33 @@ impl<'a> Run<'a> {
             observer,
             done: 0,
             starts: Vec::new(),
+            stiffness: None,
         }
+    }
+
+    /// `answer`, the solve's, as it is; when its end stiffness is wanted
+    /// and it is a solution, the stiffness is taken first from `newton`,
+    /// the solver that found it ([`Newton::end_stiffness`]).
+    fn answer(
+        &mut self,
+        newton: &mut Newton<'_, '_>,
+        answer: Result<Solution, SolveError>,
+    ) -> Result<Solution, SolveError> {
+        if let (Some(slot), Ok(solution)) = (&mut self.stiffness, &answer) {
+            let t0 = std::time::Instant::now();
+            let k = newton.end_stiffness(&solution.x);
+            *slot = Some((k, t0.elapsed().as_secs_f64()));
+        }
+        answer
+    }
+
+    /// Runs `nested`, a solve whose answer is not this run's (a predictor's
+    /// path, an isotropic companion's), with the end stiffness not taken.
+    fn nested<T>(&mut self, nested: impl FnOnce(&mut Self) -> T) -> T {
+        let wanted = self.stiffness.take();
+        let result = nested(self);
+        self.stiffness = wanted;
+        result
     }
 
     /// `newton` counts on from this run's total and tells its observer.
@@ -352,7 +432,7 @@ fn solve_predicted(
         return None;
     }
     let first = run.starts.len();
-    let path = own_path(predictor, set, options, run);
+    let path = run.nested(|run| own_path(predictor, set, options, run));
     for a in &mut run.starts[first..] {
         a.start = format!("midpoint_{}", a.start);
     }
@@ -400,7 +480,7 @@ fn solve_predicted(
     }
     run.note("correction".into(), done, Ok(&correction));
     report.starts = run.starts.clone();
-    Some(Solution {
+    let solution = Solution {
         model: model.clone(),
         x,
         report,
@@ -410,7 +490,8 @@ fn solve_predicted(
             path: path.report,
             correction,
         }),
-    })
+    };
+    run.answer(&mut newton, Ok(solution)).ok()
 }
 
 /// [`solve`] with the model's own elements all along the load path (what
@@ -462,7 +543,7 @@ fn own_path(
             };
             let done = newton.iterations_done();
             if let Some(answer) = run.settle(name.into(), done, result, &mut telling) {
-                return answer;
+                return run.answer(&mut newton, answer);
             }
         }
     }
@@ -472,7 +553,7 @@ fn own_path(
         let result = checked(&mut newton, result, kind, true, set);
         let done = newton.iterations_done();
         if let Some(answer) = run.settle(kind.name().into(), done, result, &mut telling) {
-            return answer;
+            return run.answer(&mut newton, answer);
         }
     }
     // A both-pinned rod with A != B: from its isotropic companion's
@@ -480,7 +561,7 @@ fn own_path(
     if let Some(companion) = start::isotropic_companion(&newton.system.model) {
         let skip = companion.layout.node_offset(0);
         let first = run.starts.len();
-        let grown = own_path(companion, set, options, run);
+        let grown = run.nested(|run| own_path(companion, set, options, run));
         for a in &mut run.starts[first..] {
             a.start = format!("isotropic_{}", a.start);
         }
@@ -501,7 +582,7 @@ fn own_path(
             let name = StartKind::IsotropicCompanion.name().into();
             let done = newton.iterations_done();
             if let Some(answer) = run.settle(name, done, result, &mut None) {
-                return answer;
+                return run.answer(&mut newton, answer);
             }
         }
     }
@@ -560,7 +641,7 @@ fn own_path(
         match result {
             Ok(mut solution) => {
                 solution.report.starts = run.starts.clone();
-                return Ok(solution);
+                return run.answer(&mut newton, Ok(solution));
             }
             Err(mut e @ SolveError::Unbalanced { .. }) => {
                 if let Some(r) = e.report_mut() {

@@ -292,6 +292,21 @@ pub fn stiffness(
     set: &dyn KernelSet,
 ) -> Result<Stiffness, StiffnessError> {
     let mut system = System::new(model.clone(), set);
+    stiffness_on(&mut system, None, x)
+}
+
+/// [`stiffness`] of `system`'s model at `x`, assembled by `system` and
+/// factored by `banded` when given (a banded solver analysed for `system`'s
+/// pattern, as [`crate::newton::Newton`] holds one: its factors are
+/// overwritten), else by a banded solver analysed here. The Jacobian is
+/// assembled and factored at `x` whatever the solver held before, so the
+/// answer is [`stiffness`]'s, bit for bit (`tests/stiffness.rs`); what the
+/// caller saves is the system's and the band's derivation.
+pub(crate) fn stiffness_on(
+    system: &mut System,
+    banded: Option<&mut BandedSolver>,
+    x: &[f64],
+) -> Result<Stiffness, StiffnessError> {
     let n = system.unknowns();
     if x.len() != n {
         return Err(StiffnessError::State {
@@ -300,7 +315,9 @@ pub fn stiffness(
         });
     }
     // The scaled Jacobian `R⁻¹ J C` (the scales keep its pivots O(1)).
-    let mut lu = Factored::at(&mut system, x)?;
+    let mut lu = Factored::at(system, banded, x)?;
+    let system = &*system;
+    let model = system.model();
 
     let specs = [&model.ends.p0, &model.ends.pl];
     let axis = |c: usize| specs[c / 6].axes[c % 3];
@@ -385,27 +402,40 @@ pub fn stiffness(
 /// solver, with faer's LU behind it where the pattern is not banded or the
 /// band's windowed pivoting meets a pivot it calls zero (a matrix is singular
 /// only when faer agrees, as in the solve).
-enum Factored {
+enum Factored<'b> {
     Banded(Box<BandedSolver>),
+    Given(&'b mut BandedSolver),
     Faer(Box<LinearSolver>),
 }
 
-impl Factored {
+impl<'b> Factored<'b> {
     /// The scaled Jacobian of `system` at `x` and full load, factored: by
     /// the banded LU, its rows assembled straight into its windows (the
     /// factors of the CSR values, bit for bit: `tests/panel_assembly.rs`),
     /// else (a pattern it refuses, a pivot it calls zero) by faer's LU of
-    /// the CSR values.
-    fn at(system: &mut System, x: &[f64]) -> Result<Factored, StiffnessError> {
+    /// the CSR values. `given`, when there, is the banded solver to
+    /// factor with (analysed for `system`'s pattern), instead of one
+    /// analysed here.
+    fn at(
+        system: &mut System,
+        given: Option<&'b mut BandedSolver>,
+        x: &[f64],
+    ) -> Result<Factored<'b>, StiffnessError> {
         let layout = system.model().layout;
         let mut res = vec![0.0; system.unknowns()];
-        if let Ok(mut banded) =
-            BandedSolver::with_columns(layout, system.row_ptr(), |k| system.column(k))
-        {
-            let mut sink = banded.assembly(true);
-            system.evaluate_into(x, 1.0, &mut res, &mut sink);
-            if sink.finish().is_ok() {
-                return Ok(Factored::Banded(Box::new(banded)));
+        match given {
+            Some(b) => {
+                if factor_banded(b, system, x, &mut res) {
+                    return Ok(Factored::Given(b));
+                }
+            }
+            None => {
+                if let Ok(mut b) =
+                    BandedSolver::with_columns(layout, system.row_ptr(), |k| system.column(k))
+                    && factor_banded(&mut b, system, x, &mut res)
+                {
+                    return Ok(Factored::Banded(Box::new(b)));
+                }
             }
         }
         let mut vals = vec![0.0; system.nnz()];
@@ -419,9 +449,24 @@ impl Factored {
     fn solve(&mut self, rhs: &mut [f64]) {
         match self {
             Factored::Banded(b) => b.solve(rhs),
+            Factored::Given(b) => b.solve(rhs),
             Factored::Faer(l) => l.solve(rhs),
         }
     }
+}
+
+/// Assembles `system`'s scaled Jacobian at `x` and full load straight into
+/// `solver`'s windows, eliminating as it goes; `false` when the elimination
+/// meets a pivot it calls zero.
+fn factor_banded(
+    solver: &mut BandedSolver,
+    system: &mut System,
+    x: &[f64],
+    res: &mut [f64],
+) -> bool {
+    let mut sink = solver.assembly(true);
+    system.evaluate_into(x, 1.0, res, &mut sink);
+    sink.finish().is_ok()
 }
 
 /// `X` with `X D = L` (`D`, `L` square, row-major), by Gaussian elimination

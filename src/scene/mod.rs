@@ -632,21 +632,29 @@ impl Scene {
         let t0 = std::time::Instant::now();
         let options = self.solver.apply(options);
         let set = &crate::kernels::Generated;
-        let solution = match observer {
-            Some(o) => rodcore::solution::solve_observed(model, set, options, o)?,
-            None => rodcore::solution::solve(model, set, options)?,
-        };
-        let (solution, touchdown) = match self.touchdown {
-            None => (solution, None),
+        // Without a touchdown to resolve the answer is the solve's, and its
+        // end stiffness is taken by the solver that found it (the same
+        // numbers as `Solution::stiffness`); the time it takes is not the
+        // solve's.
+        let (solution, touchdown, stiffness, seconds) = match self.touchdown {
+            None => {
+                let found = rodcore::solution::solve_with_stiffness(model, set, options, observer)?;
+                let seconds = t0.elapsed().as_secs_f64() - found.stiffness_seconds;
+                (found.solution, None, found.stiffness, seconds)
+            }
             Some(settle) => {
+                let solution = match observer {
+                    Some(o) => rodcore::solution::solve_observed(model, set, options, o)?,
+                    None => rodcore::solution::solve(model, set, options)?,
+                };
                 let resolved = rodcore::contact::resolve_touchdown(solution, set, options, settle)?;
-                (resolved.solution, resolved.touchdown)
+                let seconds = t0.elapsed().as_secs_f64();
+                let stiffness = resolved.solution.stiffness(set);
+                (resolved.solution, resolved.touchdown, stiffness, seconds)
             }
         };
-        let seconds = t0.elapsed().as_secs_f64();
         let nodes = solution.nodes();
         let stresses = self.stresses(&nodes);
-        let stiffness = solution.stiffness(set);
         let contact = solution
             .model
             .surface()

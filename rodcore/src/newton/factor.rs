@@ -294,3 +294,39 @@ pub(super) fn analyse(
     });
     Ok((linear, halves))
 }
+
+impl Newton<'_, '_> {
+    /// The end stiffness of the solver's model at its equilibrium `x`
+    /// ([`crate::stiffness::stiffness`], bit for bit: `tests/stiffness.rs`),
+    /// assembled by the solver's own system and factored by its banded
+    /// solver where it has one, so that neither is derived again. The
+    /// Jacobian is assembled and factored at `x` and full load whatever the
+    /// solver last factored (its factors are overwritten: for a solve that
+    /// is done), on the model's own rows: the load path's settings of the
+    /// system (distributed loads held, rigid contact rows, a smoothing
+    /// override) are set aside for it and put back after.
+    pub(crate) fn end_stiffness(
+        &mut self,
+        x: &[f64],
+    ) -> Result<crate::stiffness::Stiffness, crate::stiffness::StiffnessError> {
+        let system = &mut *self.system;
+        let held = (
+            std::mem::take(&mut system.hold_distributed_loads),
+            std::mem::take(&mut system.rigid_contact_path),
+            system.smoothing_override.take(),
+        );
+        let banded = match &mut self.linear {
+            Linear::Banded(b, _) => Some(&mut **b),
+            Linear::Faer(_) => None,
+        };
+        let stiffness = crate::stiffness::stiffness_on(system, banded, x);
+        (
+            system.hold_distributed_loads,
+            system.rigid_contact_path,
+            system.smoothing_override,
+        ) = held;
+        // The factors in use are the stiffness's now.
+        self.factors_at_solution = false;
+        stiffness
+    }
+}
