@@ -421,7 +421,6 @@ impl<'b> Factored<'b> {
         given: Option<&'b mut BandedSolver>,
         x: &[f64],
     ) -> Result<Factored<'b>, StiffnessError> {
-        let layout = system.model().layout;
         let mut res = vec![0.0; system.unknowns()];
         match given {
             Some(b) => {
@@ -430,8 +429,7 @@ impl<'b> Factored<'b> {
                 }
             }
             None => {
-                if let Ok(mut b) =
-                    BandedSolver::with_columns(layout, system.row_ptr(), |k| system.column(k))
+                if let Ok(mut b) = system.banded_solver()
                     && factor_banded(&mut b, system, x, &mut res)
                 {
                     return Ok(Factored::Banded(Box::new(b)));

@@ -91,11 +91,14 @@ impl<'k> System<'k> {
                                 ks: &Vec<&EndRowKernel>,
                                 row_ptr: &mut Vec<usize>,
                                 end_cols: &mut Vec<usize>| {
-            let cols: BTreeSet<usize> = ks
+            // The union of the terms' columns, ascending (a few dozen: a
+            // sorted vector, not a tree).
+            let mut cols: Vec<usize> = ks
                 .iter()
                 .flat_map(|k| k.pattern.iter().map(|&c| global_col(row, c)))
                 .collect();
-            let cols: Vec<usize> = cols.into_iter().collect();
+            cols.sort_unstable();
+            cols.dedup();
             let start = *row_ptr.last().unwrap_or(&0);
             let maps = ks
                 .iter()

@@ -37,7 +37,6 @@ use crate::kernel::{
 use crate::layout::{ELEMENT_INPUTS, END_INPUTS, NODE_UNKNOWNS, node, rows};
 use crate::model::{EndRowInstance, Model, MovingReference, Quantity};
 use crate::quat;
-use std::collections::BTreeSet;
 use std::ops::Range;
 
 mod build;
@@ -286,6 +285,24 @@ impl<'k> System<'k> {
         let enz = self.elem_pattern.len();
         let (e, j) = ((k - self.elem_base) / enz, (k - self.elem_base) % enz);
         self.model.layout.node_offset(e) + usize::from(self.elem_pattern[j].1)
+    }
+
+    /// A banded solver analysed for the system's pattern
+    /// ([`BandedSolver::with_element_columns`]: the end rows' columns and
+    /// the element pattern, not every entry's column): what `Newton` and
+    /// the end stiffness factor with.
+    ///
+    /// [`BandedSolver::with_element_columns`]: crate::newton::banded::BandedSolver::with_element_columns
+    pub fn banded_solver(
+        &self,
+    ) -> Result<crate::newton::banded::BandedSolver, crate::newton::banded::PatternError> {
+        let layout = self.model.layout;
+        crate::newton::banded::BandedSolver::with_element_columns(
+            layout,
+            &self.row_ptr,
+            |k| self.column(k),
+            |j| usize::from(self.elem_pattern[j].1),
+        )
     }
 
     /// The CSR entry of end-row entry `j` (counted in `end_cols` order).

@@ -253,7 +253,7 @@ pub(super) fn analyse(
             .map_err(|_| SolveError::Analysis)
     };
     let banded = |system: &System, second: bool| {
-        BandedSolver::with_columns(system.model.layout, &system.row_ptr, |k| system.column(k)).map(
+        system.banded_solver().map(
             |b| {
                 let second = second.then_some(SecondOpinion {
                     faer: None,

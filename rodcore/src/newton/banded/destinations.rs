@@ -11,6 +11,7 @@
 //! index per entry.
 
 /// The map from CSR entries to store indices.
+#[derive(Debug, PartialEq)]
 pub(super) enum Destinations {
     /// One store index per entry.
     Full(Vec<u32>),

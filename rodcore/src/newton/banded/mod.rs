@@ -110,7 +110,7 @@ impl fmt::Display for PatternError {
 impl std::error::Error for PatternError {}
 
 /// One elimination window.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Panel {
     /// Rows carried in from the previous window (reduced to this window's block).
     carry: usize,
@@ -228,31 +228,22 @@ impl Progress {
     }
 }
 
-impl BandedSolver {
-    /// Builds the windows for `layout` and maps the pattern (CSR of `J`, the
-    /// assembly's order, `System::row_ptr` and `System::col_idx`) into them.
-    pub fn new(
-        layout: Layout,
-        row_ptr: &[usize],
-        col_idx: &[usize],
-    ) -> Result<BandedSolver, PatternError> {
-        if row_ptr.last() != Some(&col_idx.len()) {
-            return Err(PatternError::Size {
-                expected: row_ptr.last().copied().unwrap_or(0),
-                got: col_idx.len(),
-            });
-        }
-        BandedSolver::with_columns(layout, row_ptr, |k| col_idx[k])
-    }
+/// The elimination windows of a layout and where their raw rows and the end
+/// rows go in the store: what [`BandedSolver::with_columns`] and
+/// [`BandedSolver::with_element_columns`] derive from the layout alone.
+struct Windows {
+    panels: Vec<Panel>,
+    /// The first store index of the end rows' raw values.
+    ends_offset: usize,
+    store_len: usize,
+    /// Pivots in all.
+    pivots: usize,
+    p0_end_rows: usize,
+}
 
-    /// [`BandedSolver::new`] with the pattern's columns given entry by
-    /// entry (`column(k)`, entry `k` of the compressed rows `row_ptr`), so
-    /// that a pattern need not be stored whole ([`crate::assembly::System::column`]).
-    pub fn with_columns(
-        layout: Layout,
-        row_ptr: &[usize],
-        column: impl Fn(usize) -> usize,
-    ) -> Result<BandedSolver, PatternError> {
+impl Windows {
+    /// The windows of `layout`, for a pattern of `row_ptr`'s rows.
+    fn of(layout: Layout, row_ptr: &[usize]) -> Result<Windows, PatternError> {
         let n = layout.unknowns();
         if row_ptr.len() != n + 1 {
             return Err(PatternError::Size {
@@ -320,30 +311,83 @@ impl BandedSolver {
                 got: store_len,
             });
         }
+        Ok(Windows {
+            panels,
+            ends_offset,
+            store_len,
+            pivots: pivot_offset,
+            p0_end_rows,
+        })
+    }
+
+    /// P0 end row `r`'s window and the start of its raw row in the store.
+    fn p0_end_row(&self, r: usize) -> (Panel, usize) {
+        let p = self.panels[0];
+        (p, self.ends_offset + r * p.cols)
+    }
+
+    /// PL end row `local` (counted from the first PL row): its window and
+    /// the start of its raw row in the store.
+    fn pl_end_row(&self, local: usize) -> (Panel, usize) {
+        let p = self.panels[self.panels.len() - 1];
+        let start = self.ends_offset + self.p0_end_rows * self.panels[0].cols;
+        (p, start + local * NODE_UNKNOWNS)
+    }
+}
+
+/// The store index of row `row`'s entry in column `col`, its raw row
+/// starting at `base` in window `p`; an error when the column is outside
+/// the window.
+fn in_band(p: Panel, base: usize, row: usize, col: usize) -> Result<u32, PatternError> {
+    if col < p.first_col || col >= p.first_col + p.cols {
+        return Err(PatternError::OutsideBand { row, col });
+    }
+    Ok((base + col - p.first_col) as u32)
+}
+
+impl BandedSolver {
+    /// Builds the windows for `layout` and maps the pattern (CSR of `J`, the
+    /// assembly's order, `System::row_ptr` and `System::col_idx`) into them.
+    pub fn new(
+        layout: Layout,
+        row_ptr: &[usize],
+        col_idx: &[usize],
+    ) -> Result<BandedSolver, PatternError> {
+        if row_ptr.last() != Some(&col_idx.len()) {
+            return Err(PatternError::Size {
+                expected: row_ptr.last().copied().unwrap_or(0),
+                got: col_idx.len(),
+            });
+        }
+        BandedSolver::with_columns(layout, row_ptr, |k| col_idx[k])
+    }
+
+    /// [`BandedSolver::new`] with the pattern's columns given entry by
+    /// entry (`column(k)`, entry `k` of the compressed rows `row_ptr`), so
+    /// that a pattern need not be stored whole ([`crate::assembly::System::column`]).
+    pub fn with_columns(
+        layout: Layout,
+        row_ptr: &[usize],
+        column: impl Fn(usize) -> usize,
+    ) -> Result<BandedSolver, PatternError> {
+        let windows = Windows::of(layout, row_ptr)?;
+        let n = layout.unknowns();
+        let (ne, p0_end_rows) = (layout.elements, windows.p0_end_rows);
+        let panels = &windows.panels;
         let mut dest = vec![0u32; row_ptr[n]];
         for r in 0..n {
             // Window, local row and start of the raw row in the store.
             let (p, base) = if r < p0_end_rows {
-                let p = panels[0];
-                (p, ends_offset + r * p.cols)
+                windows.p0_end_row(r)
             } else if r >= layout.pl_row() {
-                let p = panels[ne];
-                let local = r - layout.pl_row();
-                (
-                    p,
-                    ends_offset + p0_end_rows * panels[0].cols + local * NODE_UNKNOWNS,
-                )
+                windows.pl_end_row(r - layout.pl_row())
             } else {
                 let e = (r - p0_end_rows) / NODE_UNKNOWNS;
                 let p = panels[e];
                 (p, p.offset + (r - layout.element_row(e)) * p.cols)
             };
             for e in row_ptr[r]..row_ptr[r + 1] {
-                let c = column(e);
-                if c < p.first_col || c >= p.first_col + p.cols {
-                    return Err(PatternError::OutsideBand { row: r, col: c });
-                }
-                dest[e] = (base + c - p.first_col) as u32;
+                dest[e] = in_band(p, base, r, column(e))?;
             }
         }
         let slots: Vec<usize> = panels[..ne].iter().map(|p| p.offset).collect();
@@ -354,10 +398,112 @@ impl BandedSolver {
             &slots,
             NODE_UNKNOWNS,
         );
+        Ok(BandedSolver::of_windows(layout, row_ptr, windows, dest))
+    }
+
+    /// [`BandedSolver::with_columns`] for a pattern whose element rows are
+    /// one element's pattern shifted to each element's first node, as
+    /// [`crate::assembly::System`] stores it: entry `j` of an element's
+    /// entries (counted from its first) is in column `node_offset(e) +
+    /// element_column(j)` of element `e`, and `column(k)` is asked only for
+    /// the end rows' entries. The same solver (the element map of
+    /// [`Destinations::Periodic`] is derived from the first two elements,
+    /// not from every entry and then compressed); a pattern whose element
+    /// rows do not repeat is mapped by [`BandedSolver::with_columns`].
+    pub fn with_element_columns(
+        layout: Layout,
+        row_ptr: &[usize],
+        column: impl Fn(usize) -> usize,
+        element_column: impl Fn(usize) -> usize,
+    ) -> Result<BandedSolver, PatternError> {
+        let windows = Windows::of(layout, row_ptr)?;
+        let n = layout.unknowns();
+        let ne = layout.elements;
+        let first_entry = |e: usize| row_ptr[layout.element_row(e)];
+        let (elem_base, pl_entry) = (first_entry(0), row_ptr[layout.pl_row()]);
+        let per = (pl_entry - elem_base) / ne;
+        let r0 = layout.element_row(0);
+        let repeats = per * ne == pl_entry - elem_base
+            && (0..ne).all(|e| {
+                let r = layout.element_row(e);
+                row_ptr[r] == elem_base + e * per
+                    && (0..=NODE_UNKNOWNS)
+                        .all(|i| row_ptr[r + i] - row_ptr[r] == row_ptr[r0 + i] - row_ptr[r0])
+            });
+        if !repeats {
+            let column = |k: usize| {
+                if k < elem_base || k >= pl_entry {
+                    column(k)
+                } else {
+                    let e = (k - elem_base) / per.max(1);
+                    layout.node_offset(e) + element_column(k - first_entry(e))
+                }
+            };
+            return BandedSolver::with_columns(layout, row_ptr, column);
+        }
+        // In `with_columns`' order: the P0 rows, the elements, the PL rows.
+        let mut ends = Vec::with_capacity(elem_base + row_ptr[n] - pl_entry);
+        for r in 0..windows.p0_end_rows {
+            let (p, base) = windows.p0_end_row(r);
+            for k in row_ptr[r]..row_ptr[r + 1] {
+                ends.push(in_band(p, base, r, column(k))?);
+            }
+        }
+        // Element `e`'s entries relative to its window's slot.
+        let relative = |e: usize| -> Result<Vec<u32>, PatternError> {
+            let p = windows.panels[e];
+            let mut map = Vec::with_capacity(per);
+            for local in 0..NODE_UNKNOWNS {
+                let r = layout.element_row(e) + local;
+                for k in row_ptr[r]..row_ptr[r + 1] {
+                    let c = layout.node_offset(e) + element_column(k - first_entry(e));
+                    debug_assert_eq!(c, column(k), "the element pattern's column of entry {k}");
+                    map.push(in_band(p, local * p.cols, r, c)?);
+                }
+            }
+            Ok(map)
+        };
+        // Every window after the first has the same columns at the same
+        // place relative to its element's first node: element 1 stands
+        // for all of them, as `Destinations::compress` finds.
+        let first = relative(0)?;
+        let rest = if ne >= 2 { relative(1)? } else { first.clone() };
+        for r in layout.pl_row()..n {
+            let (p, base) = windows.pl_end_row(r - layout.pl_row());
+            for k in row_ptr[r]..row_ptr[r + 1] {
+                ends.push(in_band(p, base, r, column(k))?);
+            }
+        }
+        let dest = Destinations::Periodic {
+            ends,
+            elem_base,
+            pl_entry,
+            first,
+            rest,
+        };
+        Ok(BandedSolver::of_windows(layout, row_ptr, windows, dest))
+    }
+
+    /// The solver of `windows` with the map `dest`, its buffers allocated.
+    fn of_windows(
+        layout: Layout,
+        row_ptr: &[usize],
+        windows: Windows,
+        dest: Destinations,
+    ) -> BandedSolver {
+        let n = layout.unknowns();
+        let Windows {
+            panels,
+            ends_offset,
+            store_len,
+            pivots,
+            p0_end_rows,
+        } = windows;
+        let pl_end_rows = n - layout.pl_row();
         let max_rows = panels.iter().map(|p| p.rows).max().unwrap_or(0);
         let max_cols = panels.iter().map(|p| p.cols).max().unwrap_or(0);
         let max_slot = panels.iter().map(Panel::slot_len).max().unwrap_or(0);
-        Ok(BandedSolver {
+        BandedSolver {
             n,
             panels,
             store: vec![0.0; store_len],
@@ -366,7 +512,7 @@ impl BandedSolver {
             pl_row: layout.pl_row(),
             work: vec![0.0; max_rows * max_cols],
             pack: vec![0.0; max_slot],
-            pivot: vec![0; pivot_offset],
+            pivot: vec![0; pivots],
             dest,
             z: vec![0.0; n],
             y: vec![0.0; max_rows],
@@ -381,7 +527,7 @@ impl BandedSolver {
             layout,
             pl_entry: row_ptr[layout.pl_row()],
             entries: row_ptr[n],
-        })
+        }
     }
 
     /// Name of the copy of the panel kernels in use ("portable", "avx2+fma",

@@ -268,3 +268,92 @@ fn entry_outside_the_band_is_rejected() {
         Some(PatternError::OutsideBand { row: 0, col: n - 1 })
     );
 }
+
+/// A band built from the element pattern (`with_element_columns`, what
+/// `System::banded_solver` builds) is the one built from every entry's
+/// column (`with_columns`): the same windows and the same map into them
+/// (periodic), on sparse element patterns with and without the gauge, with
+/// 0 to 14 P0 rows and 1 to 4 elements, and the same error for an end row
+/// outside the band.
+#[test]
+fn element_columns_map_the_pattern_as_every_column_does() {
+    let mut s = 777u64;
+    let mut bit = || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 33) % 3 != 0
+    };
+    let mut compared = 0;
+    for gauge in [false, true] {
+        for p0_rows in [0, 3, 7, 14] {
+            for elements in 1..=4 {
+                for outside in [false, true] {
+                    let layout = Layout {
+                        elements,
+                        p0_rows,
+                        gauge,
+                    };
+                    let n = layout.unknowns();
+                    let g = usize::from(gauge);
+                    let rejected = outside && p0_rows + g > 0 && elements >= 2;
+                    // One element's pattern: each local row a random subset
+                    // of the 28 columns (never empty).
+                    let local: Vec<Vec<usize>> = (0..NODE_UNKNOWNS)
+                        .map(|r| {
+                            (0..2 * NODE_UNKNOWNS)
+                                .filter(|&c| c == r || bit())
+                                .collect()
+                        })
+                        .collect();
+                    let element_columns: Vec<usize> = local.iter().flatten().copied().collect();
+                    let mut row_ptr = vec![0];
+                    let mut col_idx = Vec::new();
+                    for r in 0..n {
+                        if r < p0_rows + g {
+                            col_idx.extend((0..NODE_UNKNOWNS + g).filter(|&c| c == 0 || bit()));
+                            if rejected && r == 0 {
+                                // Node 2's first unknown: past the first window.
+                                col_idx.push(2 * NODE_UNKNOWNS + g);
+                            }
+                        } else if r >= layout.pl_row() {
+                            let o = layout.node_offset(elements);
+                            col_idx.extend((o..n).filter(|&c| c == o || bit()));
+                        } else {
+                            let e = (r - p0_rows - g) / NODE_UNKNOWNS;
+                            let lr = r - layout.element_row(e);
+                            col_idx.extend(local[lr].iter().map(|c| layout.node_offset(e) + c));
+                        }
+                        row_ptr.push(col_idx.len());
+                    }
+                    let every = BandedSolver::with_columns(layout, &row_ptr, |k| col_idx[k]);
+                    let shifted = BandedSolver::with_element_columns(
+                        layout,
+                        &row_ptr,
+                        |k| col_idx[k],
+                        |j| element_columns[j],
+                    );
+                    match (every, shifted) {
+                        (Ok(a), Ok(b)) => {
+                            assert!(!rejected);
+                            assert!(matches!(b.dest, Destinations::Periodic { .. }));
+                            assert_eq!(a.dest, b.dest, "{layout:?}");
+                            assert_eq!(a.panels, b.panels, "{layout:?}");
+                            assert_eq!(a.store.len(), b.store.len());
+                            assert_eq!(a.pivot.len(), b.pivot.len());
+                            assert_eq!((a.pl_entry, a.entries), (b.pl_entry, b.entries));
+                            compared += 1;
+                        }
+                        (Err(a), Err(b)) => {
+                            assert!(rejected, "{layout:?}: {a:?}");
+                            assert_eq!(a, b);
+                        }
+                        (a, b) => panic!("{layout:?}: {:?} against {:?}", a.err(), b.err()),
+                    }
+                }
+            }
+        }
+    }
+    // 64 cases, 21 with an entry outside the band.
+    assert_eq!(compared, 43);
+}
