@@ -253,16 +253,14 @@ pub(super) fn analyse(
             .map_err(|_| SolveError::Analysis)
     };
     let banded = |system: &System, second: bool| {
-        system.banded_solver().map(
-            |b| {
-                let second = second.then_some(SecondOpinion {
-                    faer: None,
-                    active: false,
-                    taken: 0,
-                });
-                Linear::Banded(Box::new(b), second)
-            },
-        )
+        system.banded_solver().map(|b| {
+            let second = second.then_some(SecondOpinion {
+                faer: None,
+                active: false,
+                taken: 0,
+            });
+            Linear::Banded(Box::new(b), second)
+        })
     };
     let mut linear = match options.linear {
         LinearChoice::Faer => faer(system)?,
