@@ -282,7 +282,7 @@ fn element_columns_map_the_pattern_as_every_column_does() {
         s = s
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
-        (s >> 33) % 3 != 0
+        !(s >> 33).is_multiple_of(3)
     };
     let mut compared = 0;
     for gauge in [false, true] {
