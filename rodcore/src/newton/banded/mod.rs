@@ -407,7 +407,7 @@ impl BandedSolver {
     /// entries (counted from its first) is in column `node_offset(e) +
     /// element_column(j)` of element `e`, and `column(k)` is asked only for
     /// the end rows' entries. The same solver (the element map of
-    /// [`Destinations::Periodic`] is derived from the first two elements,
+    /// `Destinations::Periodic` is derived from the first two elements,
     /// not from every entry and then compressed); a pattern whose element
     /// rows do not repeat is mapped by [`BandedSolver::with_columns`].
     pub fn with_element_columns(
