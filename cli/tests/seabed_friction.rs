@@ -189,8 +189,9 @@ fn the_seabed_friction_keys_are_checked() {
 /// where the tension vanishes within 0.2 m (measured 0.069 m), no element in
 /// compression, and the laid nodes more than an element before that point
 /// carry no friction.
-/// Fully mobilised friction (the rows before the slack regime) puts the
-/// anchor at `HF - CB w LB`, about -0.7 `HF`.
+/// Fully mobilised friction (the rows before the slack regime) would put
+/// the anchor at `HF - CB w LB`, about -0.7 `HF`; with it this solve's `HF`
+/// is off by 2.0e-3.
 #[test]
 fn the_slack_line_meets_moorpys_slack_regime() {
     let slack = seabed::catenary_slack(seabed::SLACK_FRICTION).unwrap();

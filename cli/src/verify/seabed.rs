@@ -305,7 +305,9 @@ pub fn resolved_meshes(quick: bool) -> &'static [usize] {
 /// resolved to a node; then both with a node put at the touchdown
 /// (`seabed_catenary_resolved`, `seabed_friction_resolved`: six rows each,
 /// the four, the laid length plus the bending length `sqrt(EI / HF)`
-/// against the cable's laid length, and the regrades made).
+/// against the cable's laid length, and the regrades made); then the slack
+/// line (`seabed_friction_slack`, [`SLACK_FRICTION`]) with a node at the
+/// touchdown.
 pub fn run(quick: bool) -> Vec<SeabedRow> {
     let (hf, vf) = catenary();
     let mut rows = vec![];
