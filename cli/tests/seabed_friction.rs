@@ -178,3 +178,56 @@ fn the_seabed_friction_keys_are_checked() {
     scene("lateral_friction = 0.3\nmotion = \"right\"").unwrap();
     scene("axial_friction = 0.2\nlateral_friction = 0.3\nslip = [-1.0, 2.0]").unwrap();
 }
+
+/// The slack regime: with `CB = 0.5` the friction capacity `CB w LB` is
+/// about 1.7 `HF`, and MoorPy's `Catenary` has the laid line slack from the
+/// anchor to `xB = LB - HF / (CB w)` (169.6 m) and the anchor force zero.
+/// The rod (140 elements, EI = 1 N m², a node at the touchdown) meets it:
+/// `HF` and `VF` within 4e-4 and 1.6e-4 (measured 1.90e-4 and 8.19e-5, the
+/// second-order error of the `seabed_friction_slack` rows on this mesh), the
+/// anchor force zero within 1e-9 `HF` (measured 5.6e-18 `HF`), the point
+/// where the tension vanishes within 0.2 m (measured 0.069 m), no element in
+/// compression, and the laid nodes more than an element before that point
+/// carry no friction.
+/// Fully mobilised friction (the rows before the slack regime) would put
+/// the anchor at `HF - CB w LB`, about -0.7 `HF`; with it this solve's `HF`
+/// is off by 2.0e-3.
+#[test]
+fn the_slack_line_meets_moorpys_slack_regime() {
+    let slack = seabed::catenary_slack(seabed::SLACK_FRICTION).unwrap();
+    assert!(seabed::catenary_slack(seabed::FRICTION).is_none());
+    assert!(seabed::catenary_with_friction(seabed::SLACK_FRICTION).is_none());
+    let w = seabed::WEIGHT;
+    assert!(seabed::SLACK_FRICTION * w * slack.laid > 1.5 * slack.hf);
+    let expected = slack.laid - slack.hf / (seabed::SLACK_FRICTION * w);
+    assert!((slack.zero - expected).abs() < 1e-9 * slack.laid);
+    let solved = seabed::scene(1.0, 140, Some(seabed::SLACK_FRICTION), true)
+        .unwrap()
+        .solve(rodcore::newton::Options::default())
+        .unwrap();
+    let ends = solved.solution.end_values();
+    let hf = ends.force[1][0];
+    let vf = ends.force[1][2];
+    let ha = -ends.force[0][0];
+    let e_hf = ((hf - slack.hf) / slack.hf).abs();
+    let e_vf = ((vf - slack.vf) / slack.vf).abs();
+    assert!(e_hf < 4e-4, "HF {hf} against {}: {e_hf}", slack.hf);
+    assert!(e_vf < 1.6e-4, "VF {vf} against {}: {e_vf}", slack.vf);
+    assert!(ha.abs() < 1e-9 * slack.hf, "HA {ha} against 0 (HF {hf})");
+    let nodes = solved.solution.nodes();
+    let zero = seabed::zero_tension_point(&nodes, slack.hf).unwrap();
+    assert!(
+        (zero - slack.zero).abs() < 0.2,
+        "zero tension at {zero} against {}",
+        slack.zero
+    );
+    for node in &nodes {
+        assert!(node.force[0] > -1e-9 * slack.hf, "compression {node:?}");
+    }
+    let friction = solved.contact.as_ref().unwrap().friction.as_ref().unwrap();
+    for (node, f) in nodes.iter().zip(&friction.force) {
+        if node.s < zero - 700.0 / 140.0 {
+            assert!(f.abs() < 1e-9 * slack.hf, "friction {f} at s = {}", node.s);
+        }
+    }
+}

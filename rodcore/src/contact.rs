@@ -549,7 +549,7 @@ pub(crate) fn transform_rows(
     raw: Option<&mut [f64]>,
 ) -> Option<f64> {
     match surface {
-        Surface::Plane(seabed) => plane_rows(seabed, rows, xl, rl, raw),
+        Surface::Plane(seabed) => plane_rows(seabed, rows, xl, rl, raw, None),
         Surface::Grid(grid) => grid_rows(grid, rows, xl, rl, raw),
         Surface::Hole(hole) => hole_rows(hole, rows, xl, rl, raw),
     }
@@ -562,6 +562,7 @@ fn plane_rows(
     xl: &[f64; crate::layout::ELEMENT_INPUTS],
     rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
     raw: Option<&mut [f64]>,
+    shares: Option<&mut Shares>,
 ) -> Option<f64> {
     use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
     if let Some(k) = seabed.stiffness {
@@ -628,10 +629,13 @@ fn plane_rows(
         rl[11 + k] += side * arm[k] * p;
     }
     let mut raw = raw;
+    // `dP = -n · dR0` per column, for the slack regime's correction.
+    let mut dp = [0.0; W];
     if let Some(raw) = raw.as_deref_mut() {
         for col in 0..W {
             let j = [raw[8 * W + col], raw[9 * W + col], raw[10 * W + col]];
             let dn = dot(n, j);
+            dp[col] = -dn;
             raw[8 * W + col] = dot(t1, j);
             raw[9 * W + col] = dot(t2, j);
             if let Some(w) = w {
@@ -686,13 +690,167 @@ fn plane_rows(
             }
         }
     }
+    // The slack regime (`friction::Far`): the friction of the guarded node
+    // is `g w` with `g = min(P, max(0, T / mu))` newtons of contact force,
+    // `T` the tension on its far side; the rows above carry `P w`, so they
+    // gain `-(P - g) w` where `g < P` (and nothing on the fully mobilised
+    // branch, whose rows are those above bit for bit).
+    let far = slip.and_then(|along| friction::Far::of(&along, guards_b, xl));
+    let mut guarded = None;
+    if let (Some(far), Some(along)) = (&far, &slip) {
+        let (g, dg) = far.share(p, &dp);
+        guarded = Some((g, dg));
+        if g != p {
+            let (delta, ddelta) = (p - g, std::array::from_fn(|c| dg[c] - dp[c]));
+            add_friction(
+                -delta,
+                &ddelta,
+                side,
+                seabed,
+                along,
+                stretch.as_ref(),
+                xl,
+                rl,
+                raw.as_deref_mut(),
+            );
+        }
+    }
+    let mut anchor_share = None;
     if let (true, Some(along)) = (anchor, slip) {
         let stretch = stretch.as_ref();
-        anchor_friction(
-            seabed, lambda, length, guards_b, &along, stretch, xl, rl, raw,
+        let end = anchor_friction(
+            seabed,
+            lambda,
+            length,
+            guards_b,
+            &along,
+            stretch,
+            xl,
+            rl,
+            raw.as_deref_mut(),
         );
+        // The anchor's share in the slack regime: `g_a = min(P_a, max(0,
+        // T_i / mu))`, `T_i = T - f` the element's tension on the guarded
+        // node's near side (`friction::Far`).
+        if let (Some((pa, dpa)), Some(far), Some((g, dg))) = (end, &far, guarded) {
+            let inner = far.value - g;
+            let ga = pa.min(inner.max(0.0));
+            anchor_share = Some(ga);
+            if ga != pa {
+                let ddelta: [f64; W] = std::array::from_fn(|c| {
+                    if inner > 0.0 {
+                        far.derivative[c] - dg[c] - dpa[c]
+                    } else {
+                        -dpa[c]
+                    }
+                });
+                add_friction(
+                    -(pa - ga),
+                    &ddelta,
+                    -side,
+                    seabed,
+                    &along,
+                    stretch,
+                    xl,
+                    rl,
+                    raw,
+                );
+            }
+        }
+    }
+    if let Some(shares) = shares {
+        *shares = Shares {
+            guarded: guarded.map(|(g, _)| g),
+            anchor: anchor_share,
+        };
     }
     active
+}
+
+/// The friction shares of one element's plane rows in the slack regime
+/// ([`friction_shares`]): the contact force (N) the friction of the guarded
+/// node is mobilised on, and that of the plane's share of the end beside it;
+/// `None` where the rows carry fully mobilised friction on the node's whole
+/// contact force whatever the state (`friction::Far`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Shares {
+    /// The guarded node's `g` (N): its friction is `g (k_a t + k_l m)`.
+    pub guarded: Option<f64>,
+    /// The end's `g_a` (N), where the element carries an end's share.
+    pub anchor: Option<f64>,
+}
+
+/// Adds the friction of `coef` newtons of contact force at one node of an
+/// element (`side` = 1/2 at node b, -1/2 at node a) to its rows: `coef w`
+/// (`w = k_a t + k_l m`, `along`) in the tangential rows 8 and 9, its moment
+/// about the midpoint `side (rb - ra) × coef w` in the moment rows, and on an
+/// extensible rod the stretch of that point force (`friction::Stretch`);
+/// the Jacobian (`raw`) carries `dcoef` (per column of the element's inputs),
+/// `dw` through the chord and the mean attitude's derivative.
+#[allow(clippy::too_many_arguments)]
+fn add_friction(
+    coef: f64,
+    dcoef: &[f64; crate::layout::ELEMENT_INPUTS],
+    side: f64,
+    seabed: &Seabed,
+    along: &friction::Along,
+    stretch: Option<&friction::Stretch>,
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+    raw: Option<&mut [f64]>,
+) {
+    use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    let (t1, t2) = seabed.tangents();
+    let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+    let w = along.per_newton();
+    let arm = cross(dr, w);
+    let (a1, a2) = (dot(t1, w), dot(t2, w));
+    rl[8] += coef * a1;
+    rl[9] += coef * a2;
+    for k in 0..3 {
+        rl[11 + k] += side * coef * arm[k];
+    }
+    if let Some(st) = stretch {
+        st.add(w.map(|v| side * coef * v), rl);
+    }
+    let Some(raw) = raw else { return };
+    for (col, &d) in dcoef.iter().enumerate().filter(|(_, d)| **d != 0.0) {
+        raw[8 * W + col] += d * a1;
+        raw[9 * W + col] += d * a2;
+        for k in 0..3 {
+            raw[(11 + k) * W + col] += side * d * arm[k];
+        }
+        if let Some(st) = stretch {
+            st.add_force_derivative(w.map(|v| side * d * v), col, raw);
+        }
+    }
+    if let Some(st) = stretch {
+        st.add_attitude_derivative(w.map(|v| side * coef * v), raw);
+    }
+    // d w / d rb_j = -d w / d ra_j (`friction::Along::derivative`), and
+    // d (dr × w) / d rb_j = e_j × w + dr × d w / d rb_j.
+    for jdir in 0..3 {
+        let mut e = [0.0; 3];
+        e[jdir] = 1.0;
+        let dw = along.derivative(jdir);
+        let (r8, r9) = (coef * dot(t1, dw), coef * dot(t2, dw));
+        raw[8 * W + N + jdir] += r8;
+        raw[8 * W + jdir] -= r8;
+        raw[9 * W + N + jdir] += r9;
+        raw[9 * W + jdir] -= r9;
+        let et = cross(e, w);
+        let du = cross(dr, dw);
+        for k in 0..3 {
+            let d = side * coef * (et[k] + du[k]);
+            raw[(11 + k) * W + N + jdir] += d;
+            raw[(11 + k) * W + jdir] -= d;
+        }
+        if let Some(st) = stretch {
+            let df = dw.map(|v| side * coef * v);
+            st.add_force_derivative(df, N + jdir, raw);
+            st.add_force_derivative(df.map(|v| -v), jdir, raw);
+        }
+    }
 }
 
 /// The friction of the plane's share of an end's support ([`anchor_shares`])
@@ -720,7 +878,7 @@ fn anchor_friction(
     xl: &[f64; crate::layout::ELEMENT_INPUTS],
     rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
     raw: Option<&mut [f64]>,
-) {
+) -> Option<(f64, [f64; crate::layout::ELEMENT_INPUTS])> {
     use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
     let n = seabed.normal;
     let (t1, t2) = seabed.tangents();
@@ -733,10 +891,16 @@ fn anchor_friction(
     };
     let gap = dot(n, [xl[oe], xl[oe + 1], xl[oe + 2]]) - seabed.offset_at(lambda);
     if gap > 1e-9 * length {
-        return;
+        return None;
     }
     let z = zsign * dot(n, [xl[oe + 11], xl[oe + 12], xl[oe + 13]]);
     let p = z.max(0.0);
+    let mut dpa = [0.0; W];
+    if z > 0.0 {
+        for j in 0..3 {
+            dpa[oe + 11 + j] = zsign * n[j];
+        }
+    }
     let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
     let w = along.per_newton();
     let arm = cross(dr, w);
@@ -749,7 +913,9 @@ fn anchor_friction(
     if let Some(st) = stretch {
         st.add(w.map(|v| side * p * v), rl);
     }
-    let Some(raw) = raw else { return };
+    let Some(raw) = raw else {
+        return Some((p, dpa));
+    };
     if z > 0.0 {
         // dP / d n_end_j = zsign n_j.
         for j in 0..3 {
@@ -792,6 +958,7 @@ fn anchor_friction(
             st.add_force_derivative(df.map(|v| -v), jdir, raw);
         }
     }
+    Some((p, dpa))
 }
 
 /// The rigid seabed's share of the support of each end prescribed along the
@@ -1225,6 +1392,66 @@ pub fn smoothing_at(mu0: f64, lambda: f64) -> f64 {
     }
 }
 
+/// Each element's friction shares on the rigid plane ([`Shares`]): where the
+/// slack regime applies (`docs/contact.md`, "The slack regime") the
+/// contact force (N) its guarded node's friction is mobilised on and that of
+/// the plane's share of an end beside it, at full load; default (both
+/// `None`, the friction on the whole contact force) elsewhere, and on every
+/// element off a plane with friction.
+pub fn friction_shares(
+    model: &crate::model::Model,
+    x: &[f64],
+    set: &dyn crate::kernel::KernelSet,
+) -> Vec<Shares> {
+    use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
+    let layout = model.layout;
+    let mut out = vec![Shares::default(); layout.elements];
+    let Some(Surface::Plane(seabed)) = model.seabed.as_ref() else {
+        return out;
+    };
+    if seabed.friction.is_none() || seabed.stiffness.is_some() {
+        return out;
+    }
+    let xe = |e: usize| {
+        let o = layout.node_offset(e);
+        <&[f64; ELEMENT_INPUTS]>::try_from(x.get(o..o + ELEMENT_INPUTS)?).ok()
+    };
+    // Every term block's rows of an element first (as [`element_forces`]).
+    let mut rows = vec![[0.0; NODE_UNKNOWNS]; layout.elements];
+    for (b, block) in model.blocks.iter().enumerate() {
+        let kernel = set.element(block.term);
+        for (i, &e) in block.elements.iter().enumerate() {
+            if !model.has_contact(e) {
+                continue;
+            }
+            let Some(xl) = xe(e) else { continue };
+            let mut buffer = [0.0; crate::kernel::MAX_ELEMENT_PARAMS];
+            let params = model.element_params_at(b, i, 1.0, xl, &mut buffer);
+            (kernel.residual)(xl, params, &mut rows[e]);
+        }
+    }
+    let c = model.contact_constant();
+    for (e, rl) in rows.iter_mut().enumerate() {
+        if !model.has_contact(e) {
+            continue;
+        }
+        let Some(xl) = xe(e) else { continue };
+        {
+            let rows = RowConstants {
+                lambda: 1.0,
+                c,
+                mu: 0.0,
+                guards_b: model.contact_guards_b(),
+                length: model.rod.element_length(e),
+                anchor: model.contact_anchor(e),
+                compliance: model.contact_compliance(e),
+            };
+            plane_rows(seabed, &rows, xl, rl, None, Some(&mut out[e]));
+        }
+    }
+    out
+}
+
 /// The contact force on each element slot at state `x` (N, along the
 /// plane's normal; 0 where the element is off the seabed or has no contact
 /// row, every entry 0 without a seabed): on the rigid plane `-n · R0` on the
@@ -1412,6 +1639,7 @@ impl Summary {
         let layout = model.layout;
         let rod = &model.rod;
         let element_force = element_forces(model, x, set);
+        let shares = friction_shares(model, x, set);
         let ne = layout.elements;
         let nodes = ne + 1;
         let mut node_force = vec![0.0; nodes];
@@ -1459,7 +1687,9 @@ impl Summary {
             if let Some(surface) = surface
                 && element_force[e] != 0.0
             {
-                let f = surface.friction_force(position(i), chord(e), element_force[e]);
+                // The slack regime's share where it applies.
+                let g = shares[e].guarded.unwrap_or(element_force[e]);
+                let f = surface.friction_force(position(i), chord(e), g);
                 (friction[i], lateral[i]) = components(f, e);
                 raw_friction[i] = friction[i] / rod.element_length(e);
                 raw_lateral[i] = lateral[i] / rod.element_length(e);
@@ -1480,7 +1710,11 @@ impl Summary {
             node_per_length[i] = p / half;
             if let Some(surface) = surface {
                 let n = surface.normal_at(position(i));
-                let f = [0, 1, 2].map(|k| force[k] - p * n[k]);
+                let mut f = [0, 1, 2].map(|k| force[k] - p * n[k]);
+                if let Some(g) = shares[e].anchor {
+                    let slack = surface.friction_force(position(i), chord(e), p - g);
+                    f = [0, 1, 2].map(|k| f[k] - slack[k]);
+                }
                 (friction[i], lateral[i]) = components(f, e);
                 friction_per_length[i] = friction[i] / half;
                 lateral_per_length[i] = lateral[i] / half;

@@ -244,6 +244,9 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             moment_size += norm(arm);
         }
     } else if let Some(seabed) = model.surface() {
+        // The plane's friction short of fully mobilised in the slack regime
+        // (`contact::friction_shares`).
+        let shares = crate::contact::friction_shares(model, x, set);
         for (e, p) in crate::contact::element_forces(model, x, set)
             .into_iter()
             .enumerate()
@@ -255,7 +258,10 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             // With a wellbore's or a plane's friction, its force and couple
             // too (the plane's along the element's chord).
             let chord = sub(node(e + 1), node(e));
-            let (f, couple) = seabed.reaction(at, chord, p);
+            let (mut f, couple) = seabed.reaction(at, chord, p);
+            if let Some(g) = shares[e].guarded {
+                f = sub(f, seabed.friction_force(at, chord, p - g));
+            }
             add(&mut force, f);
             force_size += norm(f);
             let arm = cross(sub(at, r0), f);
@@ -264,7 +270,12 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             moment_size += norm(arm) + norm(couple);
         }
         // The plane's share of an end's support, with its friction.
-        for (i, _, f) in crate::contact::anchor_shares(model, x) {
+        for (i, p, mut f) in crate::contact::anchor_shares(model, x) {
+            let e = i.saturating_sub(1);
+            if let Some(g) = shares.get(e).and_then(|s| s.anchor) {
+                let chord = sub(node(e + 1), node(e));
+                f = sub(f, seabed.friction_force(node(i), chord, p - g));
+            }
             add(&mut force, f);
             force_size += norm(f);
             let arm = cross(sub(node(i), r0), f);

@@ -35,11 +35,21 @@
 //! `rodcore::contact::anchor_shares`: without it the anchor force is too
 //! high by `CB w h / 2`): MoorPy's `Catenary` with `CB > 0`
 //! where the whole laid length is in tension, `HF - CB w LB >= 0`
-//! ([`FRICTION`] is chosen so that it holds, `HA` is about 0.3 `HF`). The
-//! other regime, where part of the laid line is slack and the anchor force
-//! zero, is not reproduced: fully mobilised friction along the whole laid
-//! length would make the anchor compressive there, and the study's table
-//! says so of any solve whose anchor force is compressive.
+//! ([`FRICTION`] is chosen so that it holds, `HA` is about 0.3 `HF`).
+//!
+//! The `seabed_friction_slack` case is the other regime, MoorPy's where
+//! `CB w LB > HF` ([`SLACK_FRICTION`]): the tension falls from `HF` at the
+//! touchdown by `CB w` per metre and reaches zero at
+//! `xB = LB - HF / (CB w)` from the anchor; from there to the anchor the
+//! line is slack, its friction below its capacity, and `HA = 0`. The laid
+//! part stretches by `∫ T / EA du = HF² / (2 CB w EA)`, so
+//!
+//! ```text
+//! XF = LB + (HF / w) asinh(VF / HF) + HF L / EA - CB w (LB² - xB²) / (2 EA),
+//! ```
+//!
+//! `ZF` as above ([`catenary_slack`]). The rod's rows get it from the
+//! friction's complementarity (`rodcore::contact`, the slack regime).
 
 use serde::Serialize;
 use spanrod::scene::Scene;
@@ -57,13 +67,18 @@ pub const WEIGHT: f64 = 1100.0;
 pub const AXIAL_STIFFNESS: f64 = 1.0e8;
 /// The `seabed_friction` case's axial friction coefficient `CB`.
 pub const FRICTION: f64 = 0.2;
+/// The `seabed_friction_slack` case's `CB`: the friction capacity
+/// `CB w LB` is about 1.7 `HF`, and the line is slack over its first
+/// 170 m from the anchor.
+pub const SLACK_FRICTION: f64 = 0.5;
 
 /// The cases of this module's rows ([`table`] shows them).
-pub const CASES: [&str; 4] = [
+pub const CASES: [&str; 5] = [
     "seabed_catenary",
     "seabed_friction",
     "seabed_catenary_resolved",
     "seabed_friction_resolved",
+    "seabed_friction_slack",
 ];
 
 /// One quantity of one solve against the catenary.
@@ -81,13 +96,17 @@ pub struct SeabedRow {
     /// `fairlead_hf`, `fairlead_vf`, `anchor_h` (N), `laid_length` (m), in
     /// the resolved cases also `laid_plus_bending_length` (m, the laid
     /// length plus `sqrt(EI / HF)`) and `regrades` (the regrades made,
-    /// against 0, no error).
+    /// against 0, no error); in `seabed_friction_slack` also
+    /// `zero_tension_point` (m, where the laid line's tension reaches zero,
+    /// from the anchor, [`zero_tension_point`]).
     pub quantity: &'static str,
     /// The rod's value (`None` when the solve failed).
     pub computed: Option<f64>,
     /// The catenary's.
     pub reference: f64,
-    /// `|computed - reference| / reference`.
+    /// `|computed - reference| / reference`; for `anchor_h` in
+    /// `seabed_friction_slack`, whose reference is zero, over the
+    /// catenary's `HF`.
     pub relative_error: Option<f64>,
     /// Wall time of the solve (s).
     pub seconds: f64,
@@ -144,6 +163,82 @@ pub fn catenary_with_friction(cb: f64) -> Option<(f64, f64, f64)> {
     let vf = vf_of(hf);
     let ha = hf - cb * w * (l - vf / w);
     (ha >= 0.0).then_some((hf, vf, ha))
+}
+
+/// The elastic seabed catenary with friction in the slack regime.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Slack {
+    /// The fairlead's horizontal force `HF` (N).
+    pub hf: f64,
+    /// The fairlead's vertical force `VF` (N).
+    pub vf: f64,
+    /// The laid length `LB = L - VF / w` (m, unstretched).
+    pub laid: f64,
+    /// `xB = LB - HF / (CB w)` (m, unstretched from the anchor): where the
+    /// tension reaches zero; the anchor force `HA` is zero.
+    pub zero: f64,
+}
+
+/// The elastic seabed catenary with axial seabed friction `cb` where part
+/// of the laid line is slack (MoorPy's `Catenary` where `CB w LB > HF`,
+/// the module's equations), solved as [`catenary`]; `None` where the whole
+/// laid length is in tension (`xB <= 0`, [`catenary_with_friction`]'s
+/// regime) or `cb` is not positive.
+pub fn catenary_slack(cb: f64) -> Option<Slack> {
+    let (l, w, ea) = (LENGTH, WEIGHT, AXIAL_STIFFNESS);
+    if cb.is_nan() || cb <= 0.0 {
+        return None;
+    }
+    let bisect = |f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64| {
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let vf_of = |hf: f64| {
+        let z = |vf: f64| {
+            (hf / w) * ((1.0 + (vf / hf).powi(2)).sqrt() - 1.0) + vf * vf / (2.0 * ea * w) - HEIGHT
+        };
+        bisect(&z, 0.0, w * l)
+    };
+    let zero = |hf: f64, lb: f64| (lb - hf / (cb * w)).max(0.0);
+    let x = |hf: f64| {
+        let vf = vf_of(hf);
+        let lb = l - vf / w;
+        let xb = zero(hf, lb);
+        lb + (hf / w) * (vf / hf).asinh() + hf * l / ea
+            - 0.5 * cb * w * (lb * lb - xb * xb) / ea
+            - SPAN
+    };
+    let hf = bisect(&x, 1e-6 * w * l, 10.0 * w * l);
+    let vf = vf_of(hf);
+    let laid = l - vf / w;
+    let xb = zero(hf, laid);
+    (xb > 0.0).then_some(Slack {
+        hf,
+        vf,
+        laid,
+        zero: xb,
+    })
+}
+
+/// Where the laid line's tension reaches zero (m of unstretched arc length
+/// from P0), from the rod's nodes: the first element whose axial force
+/// (along x, the laid line's direction) exceeds `1e-6 hf`, its force and
+/// the next element's extrapolated linearly to zero, each at its element's
+/// midpoint (a node's friction is a point force, so an element's force is
+/// the continuous line's at about its midpoint). `None` where no element
+/// is in tension or none after it.
+pub fn zero_tension_point(nodes: &[rodcore::solution::NodeResult], hf: f64) -> Option<f64> {
+    let j = (0..nodes.len().saturating_sub(2)).find(|&j| nodes[j].force[0] > 1e-6 * hf)?;
+    let mid = |j: usize| 0.5 * (nodes[j].s + nodes[j + 1].s);
+    let (t0, t1) = (nodes[j].force[0], nodes[j + 1].force[0]);
+    (t1 > t0).then(|| mid(j) - t0 * (mid(j + 1) - mid(j)) / (t1 - t0))
 }
 
 /// The line's scene on `n` elements with bending stiffness `ei` (N m²);
@@ -210,7 +305,9 @@ pub fn resolved_meshes(quick: bool) -> &'static [usize] {
 /// resolved to a node; then both with a node put at the touchdown
 /// (`seabed_catenary_resolved`, `seabed_friction_resolved`: six rows each,
 /// the four, the laid length plus the bending length `sqrt(EI / HF)`
-/// against the cable's laid length, and the regrades made).
+/// against the cable's laid length, and the regrades made); then the slack
+/// line (`seabed_friction_slack`, [`SLACK_FRICTION`]) with a node at the
+/// touchdown.
 pub fn run(quick: bool) -> Vec<SeabedRow> {
     let (hf, vf) = catenary();
     let mut rows = vec![];
@@ -243,7 +340,94 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
             &mut rows,
         );
     }
+    if let Some(slack) = catenary_slack(SLACK_FRICTION) {
+        slack_solves(quick, slack, &mut rows);
+    }
     rows
+}
+
+/// The meshes of the `seabed_friction_slack` rows.
+pub fn slack_meshes(quick: bool) -> &'static [usize] {
+    if quick {
+        &[140]
+    } else {
+        &[140, 280, 560, 1120]
+    }
+}
+
+/// The bending stiffness of the `seabed_friction_slack` rows (N m²).
+pub const SLACK_STIFFNESS: f64 = 1.0;
+
+/// The `seabed_friction_slack` solves: the line with [`SLACK_FRICTION`],
+/// the touchdown resolved to a node, on [`slack_meshes`] at
+/// [`SLACK_STIFFNESS`], seven rows each: `fairlead_hf`, `fairlead_vf`,
+/// `anchor_h` (against 0, its error over `HF`), `laid_length`,
+/// `laid_plus_bending_length`, `zero_tension_point` and `regrades`.
+fn slack_solves(quick: bool, slack: Slack, rows: &mut Vec<SeabedRow>) {
+    let case = "seabed_friction_slack";
+    let ei = SLACK_STIFFNESS;
+    for &n in slack_meshes(quick) {
+        let t0 = Instant::now();
+        let solved = scene(ei, n, Some(SLACK_FRICTION), true).and_then(|s| {
+            s.solve(rodcore::newton::Options::default())
+                .map_err(|e| e.to_string())
+        });
+        let seconds = t0.elapsed().as_secs_f64();
+        let (values, regrades, error) = match solved {
+            Ok(s) => {
+                let ends = s.solution.end_values();
+                let laid_rod = s.contact.as_ref().map_or(0.0, |c| c.laid_length);
+                let bending = (ei / ends.force[1][0]).sqrt();
+                let zero = zero_tension_point(&s.solution.nodes(), slack.hf);
+                (
+                    Some([
+                        Some(ends.force[1][0]),
+                        Some(ends.force[1][2]),
+                        Some(-ends.force[0][0]),
+                        Some(laid_rod),
+                        Some(laid_rod + bending),
+                        zero,
+                    ]),
+                    s.touchdown.as_ref().map(|t| t.iterations()),
+                    None,
+                )
+            }
+            Err(e) => (None, None, Some(e)),
+        };
+        let quantities = [
+            ("fairlead_hf", slack.hf, slack.hf),
+            ("fairlead_vf", slack.vf, slack.vf),
+            ("anchor_h", 0.0, slack.hf),
+            ("laid_length", slack.laid, slack.laid),
+            ("laid_plus_bending_length", slack.laid, slack.laid),
+            ("zero_tension_point", slack.zero, slack.zero),
+        ];
+        for (k, (quantity, reference, scale)) in quantities.into_iter().enumerate() {
+            let computed = values.and_then(|v| v[k]);
+            rows.push(SeabedRow {
+                case,
+                n,
+                ei_n_m2: ei,
+                quantity,
+                computed,
+                reference,
+                relative_error: computed.map(|c| ((c - reference) / scale).abs()),
+                seconds,
+                error: error.clone(),
+            });
+        }
+        rows.push(SeabedRow {
+            case,
+            n,
+            ei_n_m2: ei,
+            quantity: "regrades",
+            computed: regrades.map(|r| r as f64),
+            reference: 0.0,
+            relative_error: None,
+            seconds,
+            error: error.clone(),
+        });
+    }
 }
 
 /// The solves of one case on `meshes` and `stiffnesses` against
@@ -408,12 +592,89 @@ pub fn table(rows: &[SeabedRow]) -> String {
     }
     if !compressive.is_empty() {
         out.push_str(&format!(
-            "compressive anchor force (fully mobilised friction beyond the laid line's tension; \
-             the slack regime is not modelled): {}\n",
+            "compressive anchor force (the friction's complementarity leaves the slack line's \
+             tension zero, never negative: a compressive anchor is a failure): {}\n",
             compressive.join("; ")
         ));
     }
     out.push_str(&resolved_table(rows));
+    out.push_str(&slack_table(rows));
+    out
+}
+
+/// The `seabed_friction_slack` rows' table: signed errors, relative to
+/// each reference (`HA` over `HF`, its reference being zero).
+fn slack_table(rows: &[SeabedRow]) -> String {
+    let solves: Vec<&SeabedRow> = rows
+        .iter()
+        .filter(|r| r.case == "seabed_friction_slack")
+        .collect();
+    let Some(first) = solves.first() else {
+        return String::new();
+    };
+    let reference = |q: &str| {
+        solves
+            .iter()
+            .find(|r| r.quantity == q)
+            .map_or(f64::NAN, |r| r.reference)
+    };
+    let hf = reference("fairlead_hf");
+    let mut out = format!(
+        "\nseabed friction, slack: axial friction CB = {SLACK_FRICTION} toward the fairlead, \
+         a node at the touchdown, EI = {:e} N m^2, against MoorPy's slack regime (CB w LB > HF: \
+         HF {:.6e} N, VF {:.6e} N, HA 0, laid {:.6} m, zero tension at {:.6} m from the anchor); \
+         signed errors relative to each reference, HA's over HF\n",
+        first.ei_n_m2,
+        hf,
+        reference("fairlead_vf"),
+        reference("laid_length"),
+        reference("zero_tension_point"),
+    );
+    out.push_str(&format!(
+        "{:>5} {:>14} {:>10} {:>10} {:>12} {:>10} {:>10} {:>11} {:>12} {:>10} {:>8} {:>9}\n",
+        "n",
+        "HF N",
+        "HF err",
+        "VF err",
+        "HA N",
+        "HA err",
+        "laid err",
+        "laid+lambda",
+        "zero m",
+        "zero err",
+        "regrades",
+        "s"
+    ));
+    for solve in solves.chunks(7) {
+        let [hf_row, vf, ha, laid, plus, zero, regrades] = solve else {
+            continue;
+        };
+        let signed = |r: &SeabedRow, scale: f64| {
+            r.computed.map_or("failed".to_string(), |c| {
+                format!("{:.2e}", (c - r.reference) / scale)
+            })
+        };
+        let show = |v: Option<f64>, digits: usize| {
+            v.map_or("failed".to_string(), |v| format!("{v:.digits$e}"))
+        };
+        out.push_str(&format!(
+            "{:>5} {:>14} {:>10} {:>10} {:>12} {:>10} {:>10} {:>11} {:>12} {:>10} {:>8} {:>9.3}\n",
+            hf_row.n,
+            show(hf_row.computed, 6),
+            signed(hf_row, hf_row.reference),
+            signed(vf, vf.reference),
+            show(ha.computed, 3),
+            signed(ha, hf),
+            signed(laid, laid.reference),
+            signed(plus, plus.reference),
+            show(zero.computed, 6),
+            signed(zero, zero.reference),
+            regrades
+                .computed
+                .map_or("-".to_string(), |r| format!("{r}")),
+            hf_row.seconds
+        ));
+    }
     out
 }
 

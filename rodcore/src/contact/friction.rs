@@ -253,6 +253,96 @@ impl Along {
     }
 }
 
+/// The tension on the far side of an element's guarded node, per unit
+/// friction coefficient, for the slack regime of axial friction
+/// (`docs/contact.md`, "The slack regime").
+///
+/// The friction at a grounded node is `f ŵ`, `ŵ = w / mu` its unit
+/// direction and `f` in `[0, mu P]`: fully mobilised (`f = mu P`) or short
+/// of it where the tension on the node's near side (the side `ŵ` points to,
+/// toward the anchor of a line laid and then pulled) is zero. With `T` the
+/// tension on the far side (the side the line is pulled from), the node's
+/// balance along `ŵ` makes the near side's tension `T - f`, so the
+/// complementarity `min(mu P - f, c (T - f)) = 0` (any `c > 0`) with
+/// `f >= 0` is `f = min(mu P, max(0, T))` exactly: the friction is the
+/// fully mobilised `mu P` where the far side's tension reaches it, the far
+/// side's tension where it does not (the near side slack), and none under
+/// compression. In newtons of contact force, `g = f / mu =
+/// min(P, max(0, T / mu))` ([`Far::share`]); the rows carry the friction
+/// `g w` in place of `P w`.
+///
+/// The far side's tension is a node unknown where the guarded node's own
+/// internal force is on the far side: the rows guard node b and the line
+/// slides toward PL (`ŵ = -t`, `T = -ŵ · n_b`), or they guard node a and it
+/// slides toward P0 (`ŵ = t`, `T = ŵ · n_a`), the internal force being the
+/// action of the part beyond the node, outside the jump of the node's point
+/// force. Elsewhere (the other two pairings, any slip across the rod) there
+/// is no [`Far`] and the friction is fully mobilised.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Far {
+    /// `T / mu` (N).
+    pub value: f64,
+    /// Its derivative per column of the element's inputs.
+    pub derivative: [f64; crate::layout::ELEMENT_INPUTS],
+}
+
+impl Far {
+    /// The far side's tension over `mu` at `xl`, for the element's frame
+    /// `along` on the plane and the guarded node (`guards_b`); `None` where
+    /// the slack regime does not apply (see [`Far`]).
+    pub(crate) fn of(
+        along: &Along,
+        guards_b: bool,
+        xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    ) -> Option<Far> {
+        use crate::layout::NODE_UNKNOWNS as N;
+        if along.kl != 0.0
+            || !(if guards_b {
+                along.ka < 0.0
+            } else {
+                along.ka > 0.0
+            })
+        {
+            return None;
+        }
+        // `T / mu = sign (w · n_g) / mu²`, `n_g` the guarded node's internal
+        // force, `sign` -1 at node b (`ŵ = -t`) and 1 at node a.
+        let (o, sign) = if guards_b { (N, -1.0) } else { (0, 1.0) };
+        let scale = sign / (along.ka * along.ka);
+        let ng = [xl[o + 11], xl[o + 12], xl[o + 13]];
+        let w = along.per_newton();
+        let mut derivative = [0.0; crate::layout::ELEMENT_INPUTS];
+        for k in 0..3 {
+            derivative[o + 11 + k] = scale * w[k];
+            let d = scale * crate::vec3::dot(along.derivative(k), ng);
+            derivative[N + k] += d;
+            derivative[k] -= d;
+        }
+        Some(Far {
+            value: scale * crate::vec3::dot(w, ng),
+            derivative,
+        })
+    }
+
+    /// The guarded node's `g = min(P, max(0, T / mu))` (N) and its
+    /// derivative, for the contact force `p` of derivative `dp`: `p` itself
+    /// (bit for bit) on the fully mobilised branch `p <= max(0, T / mu)`.
+    pub(crate) fn share(
+        &self,
+        p: f64,
+        dp: &[f64; crate::layout::ELEMENT_INPUTS],
+    ) -> (f64, [f64; crate::layout::ELEMENT_INPUTS]) {
+        let t = self.value.max(0.0);
+        if p <= t {
+            (p, *dp)
+        } else if self.value > 0.0 {
+            (self.value, self.derivative)
+        } else {
+            (0.0, [0.0; crate::layout::ELEMENT_INPUTS])
+        }
+    }
+}
+
 /// The stretch of an extensible element under the friction at its nodes.
 ///
 /// A node's friction is a point force there, in the rows of the element
@@ -558,5 +648,149 @@ mod tests {
             }
         }
         assert_eq!(checked, 2 * 4 * 6);
+    }
+
+    /// In the slack regime ([`Far`]) the plane's rows' stored Jacobian is
+    /// the central difference of their residual on each branch of the
+    /// guarded node's `g = min(P, max(0, T / mu))` (fully mobilised, short
+    /// of it, none) and of the anchor's `g_a` (fully mobilised, short of
+    /// it, none), guarding node b with a slide toward PL and node a with one
+    /// toward P0, on the gap and the balance branch, with the element
+    /// extensible; and the rows carry `g w` (not `P w`): the tangential rows
+    /// differ from the fully mobilised ones by `(P - g) w` and the
+    /// anchor's `(P_a - g_a) w`.
+    #[test]
+    fn the_slack_rows_have_their_derivative_as_jacobian() {
+        use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+        let a: Vec<f64> = (0..N * W)
+            .map(|i| ((i * 7919 % 1013) as f64 / 1013.0 - 0.5) * 3.0)
+            .collect();
+        let b: Vec<f64> = (0..N).map(|i| (i as f64 * 0.37).sin() * 2.0).collect();
+        let rows_of = |xl: &[f64; W]| {
+            let mut r = [0.0; N];
+            for i in 0..N {
+                r[i] = b[i] + (0..W).map(|j| a[i * W + j] * xl[j]).sum::<f64>();
+            }
+            r
+        };
+        let mut branches = std::collections::BTreeSet::new();
+        for (guards_b, slide) in [(true, Slide::TowardPl), (false, Slide::TowardP0)] {
+            let seabed = Seabed::horizontal(0.0)
+                .unwrap()
+                .with_friction(0.4, slide)
+                .unwrap();
+            let n = seabed.normal();
+            let surface = Surface::Plane(seabed);
+            // The far side's tension `T`: fully mobilised with the anchor's
+            // too (3.0), with the anchor's short of it (2.0), short of it
+            // (0.6), compressive (-0.5); `mu P = 1.2`, `P_a = 2.5`.
+            for tension in [3.0, 2.0, 0.6, -0.5] {
+                for (zg, anchor) in [(-0.01, false), (0.5, false), (-0.01, true), (0.5, true)] {
+                    let mut xl = [0.0; W];
+                    for (j, v) in xl.iter_mut().enumerate() {
+                        *v = (j as f64 * 0.61).cos() * 0.3;
+                    }
+                    // The guarded node g and the other (end) node x.
+                    let (og, ox) = if guards_b { (N, 0) } else { (0, N) };
+                    let (rg, rx) = if guards_b {
+                        ([1.3, 0.2], [0.3, -0.2])
+                    } else {
+                        ([0.3, -0.2], [1.3, 0.2])
+                    };
+                    xl[og..og + 3].copy_from_slice(&[rg[0], rg[1], zg]);
+                    xl[ox..ox + 3].copy_from_slice(&[rx[0], rx[1], -1e-4]);
+                    // The end node's internal force: `Z = 2.5` along n.
+                    let zsign = if guards_b { -1.0 } else { 1.0 };
+                    xl[ox + 11..ox + 14].copy_from_slice(&[0.4, -0.7, zsign * 2.5]);
+                    // The guarded node's: `T` along the chord's t.
+                    let (t, _) = in_plane(n, [1.0, 0.4, 0.0]).unwrap();
+                    for k in 0..3 {
+                        xl[og + 11 + k] = tension * t[k] + 0.1 * n[k];
+                    }
+                    let rows = RowConstants {
+                        lambda: 1.0,
+                        c: 1.0,
+                        mu: 0.0,
+                        guards_b,
+                        length: 1.0,
+                        anchor,
+                        compliance: 0.3,
+                    };
+                    let r0 = rows_of(&xl);
+                    let shift = -3.0 - dot(n, [r0[8], r0[9], r0[10]]);
+                    let eval = |x: &[f64; W], raw: Option<&mut [f64]>| {
+                        let mut r = rows_of(x);
+                        for k in 0..3 {
+                            r[8 + k] += shift * n[k];
+                        }
+                        transform_rows(&surface, &rows, x, &mut r, raw);
+                        r
+                    };
+                    let mut shares = super::super::Shares::default();
+                    let mut r = rows_of(&xl);
+                    for k in 0..3 {
+                        r[8 + k] += shift * n[k];
+                    }
+                    let Surface::Plane(plane) = &surface else {
+                        unreachable!()
+                    };
+                    super::super::plane_rows(plane, &rows, &xl, &mut r, None, Some(&mut shares));
+                    let g = shares.guarded.unwrap();
+                    let expected = 3.0f64.min((tension / 0.4).max(0.0));
+                    assert!(
+                        (g - expected).abs() < 1e-12,
+                        "{tension}: g {g} against {expected}"
+                    );
+                    let ga = if anchor {
+                        let ga = shares.anchor.unwrap();
+                        let inner = (tension / 0.4).max(0.0) - g;
+                        let expected = 2.5f64.min(inner.max(0.0));
+                        assert!((ga - expected).abs() < 1e-12, "{tension}: g_a {ga}");
+                        ga
+                    } else {
+                        assert_eq!(shares.anchor, None);
+                        0.0
+                    };
+                    let kind = |v: f64, full: f64| match v {
+                        v if v == full => 0,
+                        0.0 => 2,
+                        _ => 1,
+                    };
+                    branches.insert((guards_b, anchor, kind(g, 3.0), kind(ga, 2.5)));
+                    // The tangential rows carry the friction `(g + g_a) w`
+                    // (along x on the horizontal plane, `t1 = e_x`), not
+                    // `(P + P_a) w`.
+                    let chord = std::array::from_fn(|k| xl[N + k] - xl[k]);
+                    let w = surface.friction_force([0.0; 3], chord, 1.0);
+                    let friction = r[8] - rows_of(&xl)[8];
+                    assert!(
+                        (friction - (g + ga) * w[0]).abs() < 1e-12,
+                        "{tension}: {friction} against {}",
+                        (g + ga) * w[0]
+                    );
+                    let mut raw = a.clone();
+                    eval(&xl, Some(&mut raw));
+                    let h = 1e-6;
+                    let mut worst = 0.0f64;
+                    for j in 0..W {
+                        let (mut xp, mut xm) = (xl, xl);
+                        xp[j] += h;
+                        xm[j] -= h;
+                        let (rp, rm) = (eval(&xp, None), eval(&xm, None));
+                        for i in 0..N {
+                            let fd = (rp[i] - rm[i]) / (2.0 * h);
+                            worst = worst.max((fd - raw[i * W + j]).abs());
+                        }
+                    }
+                    assert!(
+                        worst < 1e-6,
+                        "guards_b {guards_b} T {tension} zg {zg} anchor {anchor}: off by {worst}"
+                    );
+                }
+            }
+        }
+        // Each slide: g = P, short of it, zero without an anchor's share;
+        // with one, g_a = P_a and short of it (g = P), zero (g short, zero).
+        assert_eq!(branches.len(), 2 * (3 + 4), "{branches:?}");
     }
 }
