@@ -80,7 +80,11 @@ fn vtk_scalars(vtk: &Path) -> Vec<(String, Vec<f64>)> {
 }
 
 /// The mooring line of `examples/mooring_seabed.toml` on a rigid seabed with
-/// axial friction 0.3, the line pulled toward PL (the fairlead).
+/// axial friction 0.1, the line pulled toward PL (the fairlead): low
+/// enough that the friction capacity of the laid run, 0.1 w LB, is below
+/// the fairlead's horizontal tension, so the whole run is in tension and
+/// the friction is fully mobilised at every grounded node (with 0.3 the
+/// line is in the slack regime, `docs/contact.md`).
 const MOORING: &str = r#"
 [rod]
 length = 700.0
@@ -101,7 +105,7 @@ kind = "weight"
 per_length = [0.0, 0.0, -1100.0]
 [seabed]
 z = -200.0
-axial_friction = 0.3
+axial_friction = 0.1
 motion = "toward_pl"
 "#;
 
@@ -175,15 +179,15 @@ fn check_friction_outputs(name: &str, scene: &str, mu: f64, sense: f64) -> serde
 }
 
 /// On the seabed pulled toward PL the friction on the line points toward
-/// P0: `-0.3 P` at every pressed node, and the JSON's total is `-0.3` times
+/// P0: `-0.1 P` at every pressed node, and the JSON's total is `-0.1` times
 /// the total contact force.
 #[test]
 fn the_seabed_friction_is_written_per_node_against_the_slide() {
-    let doc = check_friction_outputs("seabed", MOORING, 0.3, -1.0);
+    let doc = check_friction_outputs("seabed", MOORING, 0.1, -1.0);
     let total = doc["seabed"]["total_friction_force"].as_f64().unwrap();
     let contact = doc["seabed"]["total_contact_force"].as_f64().unwrap();
     assert!(
-        (total + 0.3 * contact).abs() <= 1e-9 * contact,
+        (total + 0.1 * contact).abs() <= 1e-9 * contact,
         "{total} {contact}"
     );
 }
@@ -202,7 +206,7 @@ fn a_frictionless_seabed_has_no_friction_columns() {
     let path = dir.join("scene.toml");
     std::fs::write(
         &path,
-        MOORING.replace("axial_friction = 0.3\nmotion = \"toward_pl\"\n", ""),
+        MOORING.replace("axial_friction = 0.1\nmotion = \"toward_pl\"\n", ""),
     )
     .unwrap();
     let (json, csv) = (dir.join("out.json"), dir.join("out.csv"));
@@ -223,7 +227,7 @@ fn a_frictionless_seabed_has_no_friction_columns() {
 }
 
 /// A sweep of the seabed with friction over the fairlead offset has
-/// `total_friction_force` after the seabed columns, `-0.3` times the total
+/// `total_friction_force` after the seabed columns, `-0.1` times the total
 /// contact force at every point.
 #[test]
 fn a_seabed_sweep_with_friction_reports_the_total_friction() {
@@ -253,7 +257,7 @@ fn a_seabed_sweep_with_friction_reports_the_total_friction() {
     let friction = column(&table, "total_friction_force");
     assert_eq!(total.len(), 3);
     for (f, p) in friction.iter().zip(&total) {
-        assert!(*p > 0.0 && (f + 0.3 * p).abs() <= 1e-9 * p, "{f} {p}");
+        assert!(*p > 0.0 && (f + 0.1 * p).abs() <= 1e-9 * p, "{f} {p}");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -342,14 +346,14 @@ fn the_contact_plot_draws_the_force_and_friction_per_length() {
         ("friction", MOORING.to_string(), true, true),
         (
             "frictionless",
-            MOORING.replace("axial_friction = 0.3\nmotion = \"toward_pl\"\n", ""),
+            MOORING.replace("axial_friction = 0.1\nmotion = \"toward_pl\"\n", ""),
             true,
             false,
         ),
         (
             "suspended",
             MOORING.replace(
-                "[seabed]\nz = -200.0\naxial_friction = 0.3\nmotion = \"toward_pl\"\n",
+                "[seabed]\nz = -200.0\naxial_friction = 0.1\nmotion = \"toward_pl\"\n",
                 "",
             ),
             false,
