@@ -3,7 +3,8 @@
 //! and the printed report, their agreement with each other and with the
 //! global balance, and the laid length against the inextensible seabed
 //! catenary; the seabed point data of the VTK file; the seabed columns of
-//! `spanrod sweep` over the fairlead offset; a seabed on a Hermite scheme is
+//! `spanrod sweep` over the fairlead offset, node-resolved and with
+//! `touchdown = "resolved"` (each point the single solve's answer); a seabed on a Hermite scheme is
 //! refused naming `seabed`; the example's seabed as a bathymetry grid solves
 //! and writes the seabed outputs, and a bad grid, or a line resting beyond
 //! its grid, is refused with the key, the value and the rule, writing
@@ -410,6 +411,103 @@ fn bathymetry_grids_solve_and_bad_ones_are_refused_writing_nothing() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(expected), "case {k}: {err}");
         assert!(!json.exists() && !csv.exists(), "case {k} wrote output");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `spanrod sweep` with `touchdown = "resolved"`: every point of a sweep over
+/// the fairlead's offset is the answer `spanrod solve` gives for that point's
+/// scene alone (a node moved onto the touchdown and the line solved again),
+/// though the sweep's points start warm from their neighbours on the
+/// scene's own mesh: the fairlead's and the anchor's forces within 1e-9 of
+/// the fairlead's force, the touchdown's arc length and the laid length
+/// within 1e-6 m, and the touchdown's `s` the laid length (grounded from the
+/// anchor), within a bending length `sqrt(EI / HF)` plus 1 m of the
+/// inextensible seabed catenary's laid length where the node-resolved sweep
+/// is within one element (10 m).
+#[test]
+fn a_sweep_with_the_touchdown_resolved_gives_each_points_own_answer() {
+    let dir = scratch("sweep_resolved");
+    let text = std::fs::read_to_string(example("mooring_seabed.toml"))
+        .unwrap()
+        .replace("z = -200.0 ", "touchdown = \"resolved\"\nz = -200.0 ");
+    let scene = dir.join("resolved.toml");
+    std::fs::write(&scene, &text).unwrap();
+    let csv = dir.join("sweep.csv");
+    spanrod_ok(&[
+        &"sweep",
+        &scene,
+        &"--vary",
+        &"ends.pl.position.0=580:600:10",
+        &"--threads",
+        &"1",
+        &"--csv",
+        &csv,
+    ]);
+    let xf = csv_column(&csv, "ends.pl.position.0");
+    assert_eq!(xf.len(), 3);
+    let text_csv = std::fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text_csv.lines().next().unwrap().split(',').collect();
+    let w = header.iter().position(|h| *h == "warm").unwrap();
+    let warm: Vec<&str> = text_csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(w).unwrap())
+        .collect();
+    assert_eq!(warm, ["false", "true", "true"], "{text_csv}");
+    let columns = [
+        "force_pl_x",
+        "force_pl_z",
+        "force_p0_x",
+        "force_p0_z",
+        "laid_length",
+        "touchdown_s",
+    ];
+    let swept: Vec<Vec<f64>> = columns.iter().map(|c| csv_column(&csv, c)).collect();
+    for (i, x) in xf.iter().enumerate() {
+        let alone = dir.join(format!("alone{i}.toml"));
+        std::fs::write(
+            &alone,
+            text.replace(
+                "position = [600.0, 0.0, 0.0]",
+                &format!("position = [{x:?}, 0.0, 0.0]"),
+            ),
+        )
+        .unwrap();
+        let json = dir.join(format!("alone{i}.json"));
+        spanrod_ok(&[&"solve", &alone, &"--json", &json]);
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let end = |e: &str, k: usize| v["reactions"][e]["force"][k].as_f64().unwrap();
+        let seabed = &v["seabed"];
+        let laid = seabed["laid_length"].as_f64().unwrap();
+        let s_td = seabed["touchdown"][0]["s"].as_f64().unwrap();
+        let expected = [
+            end("pl", 0),
+            end("pl", 2),
+            end("p0", 0),
+            end("p0", 2),
+            laid,
+            s_td,
+        ];
+        let hf = expected[0].abs();
+        for (c, column) in columns.iter().enumerate() {
+            let tolerance = if c < 4 { 1e-9 * hf } else { 1e-6 };
+            assert!(
+                (swept[c][i] - expected[c]).abs() <= tolerance,
+                "XF {x} m, {column}: the sweep's {} against the solve's {}",
+                swept[c][i],
+                expected[c]
+            );
+        }
+        let bending = (1.0e4 / hf).sqrt();
+        let reference = catenary_laid_length_at(*x);
+        assert!(
+            (swept[4][i] - reference).abs() <= bending + 1.0,
+            "XF {x} m: laid {} m against the catenary's {reference} m",
+            swept[4][i]
+        );
+        assert_eq!(swept[5][i], swept[4][i], "XF {x} m");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -588,18 +588,6 @@ fn solve_chain(
         error: Some(e),
     };
     let names = output_names(&scenes[first].0).len() + probe_names(&scenes[first].0).len();
-    // A regraded mesh per point would change the structure the chain's warm
-    // starts share: refused, each point saying why.
-    if scenes[first].0.touchdown.is_some() {
-        for &p in chain {
-            let why = "seabed.touchdown: \"resolved\" is not applied along a sweep (each point \
-                       would have its own mesh); remove the key to sweep with the touchdown \
-                       resolved to a node";
-            out.push((p, failed(p, names, why.to_string())));
-            tick();
-        }
-        return out;
-    }
     let models: Vec<Result<Model, SceneError>> =
         chain.iter().map(|&p| scenes[p].0.model()).collect();
     let Ok(model0) = models[0].clone() else {
@@ -696,7 +684,25 @@ fn solve_chain(
             .and_then(|(solution, warm)| off_grid(&solution).map(|()| (solution, warm)));
         match result {
             Ok((solution, warm)) => {
-                each(p, &solution);
+                // With `touchdown = "resolved"` the point's answer is its
+                // state with a node moved onto the touchdown, as
+                // `Scene::solve` gives it; the chain's warm starts stay on
+                // the scene's own mesh, which every point shares (each
+                // regraded mesh is that point's own).
+                let shown = match scene.touchdown {
+                    None => Ok(None),
+                    Some(settle) => {
+                        let options = scene.solver.apply(Options::default());
+                        rodcore::contact::resolve_touchdown(
+                            solution.clone(),
+                            &Generated,
+                            options,
+                            settle,
+                        )
+                        .map(Some)
+                        .map_err(|e| format!("seabed.touchdown: {e}"))
+                    }
+                };
                 previous = Some(solution.x.clone());
                 previous_ends = Some(solution.model.ends().clone());
                 last_stability = Some((solution.report.stability, solution.report.det_sign));
@@ -704,19 +710,37 @@ fn solve_chain(
                 if history.len() > 2 {
                     history.remove(0);
                 }
-                out.push((
-                    p,
-                    Point {
-                        index: scenes[p].1,
-                        values: values(p),
-                        converged: true,
-                        warm,
-                        stability: Some(solution.report.stability),
-                        iterations: solution.report.iterations.len(),
-                        outputs: outputs(scene, &solution),
-                        error: None,
-                    },
-                ));
+                match shown {
+                    Ok(resolved) => {
+                        // The point's iterations are the solve's on the
+                        // scene's mesh and every regrade's.
+                        let (answer, regrades) = match &resolved {
+                            Some(r) => (
+                                &r.solution,
+                                r.touchdown
+                                    .as_ref()
+                                    .map_or(0, |t| t.newton_iterations.iter().sum()),
+                            ),
+                            None => (&solution, 0),
+                        };
+                        each(p, answer);
+                        let iterations = solution.report.iterations.len() + regrades;
+                        out.push((
+                            p,
+                            Point {
+                                index: scenes[p].1,
+                                values: values(p),
+                                converged: true,
+                                warm,
+                                stability: Some(answer.report.stability),
+                                iterations,
+                                outputs: outputs(scene, answer),
+                                error: None,
+                            },
+                        ));
+                    }
+                    Err(e) => out.push((p, failed(p, names, e))),
+                }
             }
             Err(e) => out.push((p, failed(p, names, e))),
         }
