@@ -214,19 +214,46 @@ pub fn solve_one(
 }
 
 /// Runs every combination from both starts.
-pub fn check(set: &dyn KernelSet, elements: usize) -> Result<(Reference, Vec<Record>), String> {
+pub fn check(
+    set: &(dyn KernelSet + Sync),
+    elements: usize,
+) -> Result<(Reference, Vec<Record>), String> {
     let r = reference(set, elements)?;
-    let mut out = Vec::with_capacity(2 * 729);
-    for (i, comb) in Combination::all().enumerate() {
-        let mut perturbed = solve_one(set, &r, &comb, true, 1000 + i as u64);
-        let strategy = solve_one(set, &r, &comb, false, 0);
-        if perturbed.converged && !perturbed.returned {
-            perturbed.explanation = explain(set, &r, &comb, &perturbed, &strategy);
-        }
-        out.push(perturbed);
-        out.push(strategy);
-    }
-    Ok((r, out))
+    let combinations: Vec<(usize, Combination)> = Combination::all().enumerate().collect();
+    // The combinations are independent (each perturbed start's noise is
+    // seeded by its index), so they are shared among the available cores in
+    // contiguous runs and the records put back in the combinations' order:
+    // the same records as one thread's.
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, combinations.len());
+    let per = combinations.len().div_ceil(threads);
+    let runs: Vec<Vec<Record>> = std::thread::scope(|scope| {
+        let r = &r;
+        let handles: Vec<_> = combinations
+            .chunks(per)
+            .map(|run| {
+                scope.spawn(move || {
+                    let mut out = Vec::with_capacity(2 * run.len());
+                    for (i, comb) in run {
+                        let mut perturbed = solve_one(set, r, comb, true, 1000 + *i as u64);
+                        let strategy = solve_one(set, r, comb, false, 0);
+                        if perturbed.converged && !perturbed.returned {
+                            perturbed.explanation = explain(set, r, comb, &perturbed, &strategy);
+                        }
+                        out.push(perturbed);
+                        out.push(strategy);
+                    }
+                    out
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    Ok((r, runs.into_iter().flatten().collect()))
 }
 
 /// Why a perturbed start converged to an equilibrium other than the
