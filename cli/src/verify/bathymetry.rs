@@ -115,28 +115,6 @@ fn solve(text: &str) -> Result<Answer, String> {
     })
 }
 
-/// One row: `relative_error` is `|computed - reference| / |reference|`.
-fn row(
-    case: &'static str,
-    (n, ei): (usize, f64),
-    quantity: &'static str,
-    computed: Option<f64>,
-    reference: f64,
-    (seconds, error): (f64, &Option<String>),
-) -> SeabedRow {
-    SeabedRow {
-        case,
-        n,
-        ei_n_m2: ei,
-        quantity,
-        computed,
-        reference,
-        relative_error: computed.map(|c| ((c - reference) / reference).abs()),
-        seconds,
-        error: error.clone(),
-    }
-}
-
 /// The largest difference of `a` from `b` and the largest magnitude of `b`.
 fn difference(a: &[f64], b: &[f64]) -> (f64, f64) {
     let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -186,6 +164,7 @@ fn grid_slope(meshes: &[usize], rows: &mut Vec<SeabedRow>) {
                 relative_error: d.map(|d| d.0 / d.1),
                 seconds,
                 error: error.clone(),
+                order: None,
             });
         }
         for (quantity, of) in [
@@ -195,7 +174,7 @@ fn grid_slope(meshes: &[usize], rows: &mut Vec<SeabedRow>) {
             ),
             ("total_contact_force", &|a: &Answer| a.contact.total()),
         ] {
-            rows.push(row(
+            rows.push(SeabedRow::against(
                 "grid_slope",
                 (n, ei),
                 quantity,
@@ -309,7 +288,7 @@ fn valley(meshes: &[usize], stiffnesses: &[f64], rows: &mut Vec<SeabedRow>) {
                 2.0 * WEIGHT * lf * cos,
             ];
             for (k, quantity) in VALLEY_QUANTITIES.into_iter().enumerate() {
-                rows.push(row(
+                rows.push(SeabedRow::against(
                     "valley_cable",
                     (n, ei),
                     quantity,

@@ -149,17 +149,14 @@ struct Solve {
 
 impl Solve {
     fn row(&self, quantity: &'static str, computed: Option<f64>, reference: f64) -> SeabedRow {
-        SeabedRow {
-            case: self.case,
-            n: self.n,
-            ei_n_m2: self.ei,
+        SeabedRow::against(
+            self.case,
+            (self.n, self.ei),
             quantity,
             computed,
             reference,
-            relative_error: computed.map(|c| ((c - reference) / reference).abs()),
-            seconds: self.seconds,
-            error: self.error.clone(),
-        }
+            (self.seconds, &self.error),
+        )
     }
 }
 

@@ -166,17 +166,14 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
                 Err(e) => (None, Some(e)),
             };
             let mut row = |quantity, computed: Option<f64>, reference: f64| {
-                rows.push(SeabedRow {
+                rows.push(SeabedRow::against(
                     case,
-                    n,
-                    ei_n_m2: ei,
+                    (n, ei),
                     quantity,
                     computed,
                     reference,
-                    relative_error: computed.map(|c| ((c - reference) / reference).abs()),
-                    seconds,
-                    error: error.clone(),
-                });
+                    (seconds, &error),
+                ));
             };
             row(
                 "midspan_deflection",

@@ -112,6 +112,11 @@ pub struct SeabedRow {
     pub seconds: f64,
     /// The solver's error, if it failed.
     pub error: Option<String>,
+    /// The observed order of the three finest meshes, in the
+    /// `_extrapolated` rows only ([`extrapolate`]; absent from the JSON
+    /// elsewhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub order: Option<f64>,
 }
 
 /// The bending stiffnesses of the study (N m²), toward the cable limit.
@@ -122,6 +127,29 @@ pub fn stiffnesses(quick: bool) -> &'static [f64] {
 /// The meshes of the study.
 pub fn meshes(quick: bool) -> &'static [usize] {
     if quick { &[140] } else { &[70, 140, 280, 560] }
+}
+
+/// The root of `f`, increasing, between `lo` and `hi` (200 bisections).
+fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The fairlead's `VF` (N) for a given `HF` (N): the root of the `ZF`
+/// equation, which friction leaves unchanged (bisection, `VF` in `[0, w L]`).
+fn fairlead_vertical(hf: f64) -> f64 {
+    let (l, w, ea) = (LENGTH, WEIGHT, AXIAL_STIFFNESS);
+    let z = |vf: f64| {
+        (hf / w) * ((1.0 + (vf / hf).powi(2)).sqrt() - 1.0) + vf * vf / (2.0 * ea * w) - HEIGHT
+    };
+    bisect(&z, 0.0, w * l)
 }
 
 /// `(HF, VF)` (N) of the elastic seabed catenary: for a given `HF` the `ZF`
@@ -137,30 +165,13 @@ pub fn catenary() -> (f64, f64) {
 /// comes out negative (part of the laid line slack: not this regime).
 pub fn catenary_with_friction(cb: f64) -> Option<(f64, f64, f64)> {
     let (l, w, ea) = (LENGTH, WEIGHT, AXIAL_STIFFNESS);
-    let bisect = |f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64| {
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) < 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
-    };
-    let vf_of = |hf: f64| {
-        let z = |vf: f64| {
-            (hf / w) * ((1.0 + (vf / hf).powi(2)).sqrt() - 1.0) + vf * vf / (2.0 * ea * w) - HEIGHT
-        };
-        bisect(&z, 0.0, w * l)
-    };
     let x = |hf: f64| {
-        let vf = vf_of(hf);
+        let vf = fairlead_vertical(hf);
         let lb = l - vf / w;
         lb + (hf / w) * (vf / hf).asinh() + hf * l / ea - 0.5 * cb * w * lb * lb / ea - SPAN
     };
     let hf = bisect(&x, 1e-6 * w * l, 10.0 * w * l);
-    let vf = vf_of(hf);
+    let vf = fairlead_vertical(hf);
     let ha = hf - cb * w * (l - vf / w);
     (ha >= 0.0).then_some((hf, vf, ha))
 }
@@ -189,26 +200,9 @@ pub fn catenary_slack(cb: f64) -> Option<Slack> {
     if cb.is_nan() || cb <= 0.0 {
         return None;
     }
-    let bisect = |f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64| {
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) < 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
-    };
-    let vf_of = |hf: f64| {
-        let z = |vf: f64| {
-            (hf / w) * ((1.0 + (vf / hf).powi(2)).sqrt() - 1.0) + vf * vf / (2.0 * ea * w) - HEIGHT
-        };
-        bisect(&z, 0.0, w * l)
-    };
     let zero = |hf: f64, lb: f64| (lb - hf / (cb * w)).max(0.0);
     let x = |hf: f64| {
-        let vf = vf_of(hf);
+        let vf = fairlead_vertical(hf);
         let lb = l - vf / w;
         let xb = zero(hf, lb);
         lb + (hf / w) * (vf / hf).asinh() + hf * l / ea
@@ -216,7 +210,7 @@ pub fn catenary_slack(cb: f64) -> Option<Slack> {
             - SPAN
     };
     let hf = bisect(&x, 1e-6 * w * l, 10.0 * w * l);
-    let vf = vf_of(hf);
+    let vf = fairlead_vertical(hf);
     let laid = l - vf / w;
     let xb = zero(hf, laid);
     (xb > 0.0).then_some(Slack {
@@ -307,12 +301,13 @@ pub fn resolved_meshes(quick: bool) -> &'static [usize] {
 /// the four, the laid length plus the bending length `sqrt(EI / HF)`
 /// against the cable's laid length, and the regrades made); then the slack
 /// line (`seabed_friction_slack`, [`SLACK_FRICTION`]) with a node at the
-/// touchdown.
+/// touchdown; last, from these rows and no solve of their own, the
+/// Richardson-extrapolated rows of the three resolved cases
+/// ([`extrapolate`]).
 pub fn run(quick: bool) -> Vec<SeabedRow> {
     let (hf, vf) = catenary();
     let mut rows = vec![];
     let node = (meshes(quick), stiffnesses(quick), false);
-    let resolved = (resolved_meshes(quick), resolved_stiffnesses(quick), true);
     solves(node, "seabed_catenary", None, [hf, vf, hf], &mut rows);
     let friction = catenary_with_friction(FRICTION);
     if let Some((hf, vf, ha)) = friction {
@@ -324,6 +319,26 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
             &mut rows,
         );
     }
+    rows.extend(resolved_rows(
+        resolved_meshes(quick),
+        resolved_stiffnesses(quick),
+    ));
+    if let Some(slack) = catenary_slack(SLACK_FRICTION) {
+        slack_solves(quick, slack, &mut rows);
+    }
+    let extrapolated = extrapolate(&rows);
+    rows.extend(extrapolated);
+    rows
+}
+
+/// The resolved rows on `meshes` and `stiffnesses`: the frictionless line
+/// (`seabed_catenary_resolved`), then with friction [`FRICTION`]
+/// (`seabed_friction_resolved`), a node put at the touchdown, six rows a
+/// solve ([`run`]; [`extrapolate`] takes them where the meshes double).
+pub fn resolved_rows(meshes: &[usize], stiffnesses: &[f64]) -> Vec<SeabedRow> {
+    let mut rows = vec![];
+    let (hf, vf) = catenary();
+    let resolved = (meshes, stiffnesses, true);
     solves(
         resolved,
         "seabed_catenary_resolved",
@@ -331,7 +346,7 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
         [hf, vf, hf],
         &mut rows,
     );
-    if let Some((hf, vf, ha)) = friction {
+    if let Some((hf, vf, ha)) = catenary_with_friction(FRICTION) {
         solves(
             resolved,
             "seabed_friction_resolved",
@@ -339,9 +354,6 @@ pub fn run(quick: bool) -> Vec<SeabedRow> {
             [hf, vf, ha],
             &mut rows,
         );
-    }
-    if let Some(slack) = catenary_slack(SLACK_FRICTION) {
-        slack_solves(quick, slack, &mut rows);
     }
     rows
 }
@@ -358,6 +370,114 @@ pub fn slack_meshes(quick: bool) -> &'static [usize] {
 /// The bending stiffness of the `seabed_friction_slack` rows (N m²).
 pub const SLACK_STIFFNESS: f64 = 1.0;
 
+/// What one solve of the line gives: the fairlead's forces, the anchor's,
+/// the laid length, the laid length plus the bending length, the
+/// zero-tension point and the regrades.
+#[derive(Clone, Copy, Debug)]
+struct Measured {
+    /// `[HF, VF, HA, laid length, laid + sqrt(EI / HF)]` (N, N, N, m, m).
+    values: [f64; 5],
+    /// [`zero_tension_point`] against the given `HF`.
+    zero: Option<f64>,
+    /// The touchdown's regrades, where it was resolved.
+    regrades: Option<usize>,
+}
+
+/// Solves the line of [`scene`] and reads [`Measured`] off it (`hf`, N,
+/// for [`zero_tension_point`]); the wall time of the solve (s), regrades
+/// included.
+fn measure(
+    ei: f64,
+    n: usize,
+    friction: Option<f64>,
+    resolved: bool,
+    hf: f64,
+) -> (Result<Measured, String>, f64) {
+    let t0 = Instant::now();
+    let solved = scene(ei, n, friction, resolved).and_then(|s| {
+        s.solve(rodcore::newton::Options::default())
+            .map_err(|e| e.to_string())
+    });
+    let seconds = t0.elapsed().as_secs_f64();
+    let measured = solved.map(|s| {
+        let ends = s.solution.end_values();
+        let laid_rod = s.contact.as_ref().map_or(0.0, |c| c.laid_length);
+        let bending = (ei / ends.force[1][0]).sqrt();
+        Measured {
+            values: [
+                ends.force[1][0],
+                ends.force[1][2],
+                -ends.force[0][0],
+                laid_rod,
+                laid_rod + bending,
+            ],
+            zero: zero_tension_point(&s.solution.nodes(), hf),
+            regrades: s.touchdown.as_ref().map(|t| t.iterations()),
+        }
+    });
+    (measured, seconds)
+}
+
+impl SeabedRow {
+    /// One quantity of one solve (`n` elements, `ei` N m²), its error
+    /// relative to `scale`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn scaled(
+        case: &'static str,
+        (n, ei): (usize, f64),
+        quantity: &'static str,
+        computed: Option<f64>,
+        reference: f64,
+        scale: f64,
+        (seconds, error): (f64, &Option<String>),
+    ) -> SeabedRow {
+        SeabedRow {
+            case,
+            n,
+            ei_n_m2: ei,
+            quantity,
+            computed,
+            reference,
+            relative_error: computed.map(|c| ((c - reference) / scale).abs()),
+            seconds,
+            error: error.clone(),
+            order: None,
+        }
+    }
+
+    /// One quantity of one solve, its error relative to its reference.
+    pub fn against(
+        case: &'static str,
+        mesh: (usize, f64),
+        quantity: &'static str,
+        computed: Option<f64>,
+        reference: f64,
+        solve: (f64, &Option<String>),
+    ) -> SeabedRow {
+        SeabedRow::scaled(case, mesh, quantity, computed, reference, reference, solve)
+    }
+
+    /// The `regrades` row of one solve (against 0, no error).
+    fn regrades(
+        case: &'static str,
+        mesh: (usize, f64),
+        regrades: Option<usize>,
+        solve: (f64, &Option<String>),
+    ) -> SeabedRow {
+        SeabedRow {
+            relative_error: None,
+            ..SeabedRow::against(
+                case,
+                mesh,
+                "regrades",
+                regrades.map(|r| r as f64),
+                0.0,
+                solve,
+            )
+        }
+    }
+}
+
 /// The `seabed_friction_slack` solves: the line with [`SLACK_FRICTION`],
 /// the touchdown resolved to a node, on [`slack_meshes`] at
 /// [`SLACK_STIFFNESS`], seven rows each: `fairlead_hf`, `fairlead_vf`,
@@ -367,33 +487,12 @@ fn slack_solves(quick: bool, slack: Slack, rows: &mut Vec<SeabedRow>) {
     let case = "seabed_friction_slack";
     let ei = SLACK_STIFFNESS;
     for &n in slack_meshes(quick) {
-        let t0 = Instant::now();
-        let solved = scene(ei, n, Some(SLACK_FRICTION), true).and_then(|s| {
-            s.solve(rodcore::newton::Options::default())
-                .map_err(|e| e.to_string())
+        let (measured, seconds) = measure(ei, n, Some(SLACK_FRICTION), true, slack.hf);
+        let error = measured.as_ref().err().cloned();
+        let values = measured.as_ref().ok().map(|m| {
+            let [hf, vf, ha, laid, plus] = m.values;
+            [Some(hf), Some(vf), Some(ha), Some(laid), Some(plus), m.zero]
         });
-        let seconds = t0.elapsed().as_secs_f64();
-        let (values, regrades, error) = match solved {
-            Ok(s) => {
-                let ends = s.solution.end_values();
-                let laid_rod = s.contact.as_ref().map_or(0.0, |c| c.laid_length);
-                let bending = (ei / ends.force[1][0]).sqrt();
-                let zero = zero_tension_point(&s.solution.nodes(), slack.hf);
-                (
-                    Some([
-                        Some(ends.force[1][0]),
-                        Some(ends.force[1][2]),
-                        Some(-ends.force[0][0]),
-                        Some(laid_rod),
-                        Some(laid_rod + bending),
-                        zero,
-                    ]),
-                    s.touchdown.as_ref().map(|t| t.iterations()),
-                    None,
-                )
-            }
-            Err(e) => (None, None, Some(e)),
-        };
         let quantities = [
             ("fairlead_hf", slack.hf, slack.hf),
             ("fairlead_vf", slack.vf, slack.vf),
@@ -404,29 +503,23 @@ fn slack_solves(quick: bool, slack: Slack, rows: &mut Vec<SeabedRow>) {
         ];
         for (k, (quantity, reference, scale)) in quantities.into_iter().enumerate() {
             let computed = values.and_then(|v| v[k]);
-            rows.push(SeabedRow {
+            rows.push(SeabedRow::scaled(
                 case,
-                n,
-                ei_n_m2: ei,
+                (n, ei),
                 quantity,
                 computed,
                 reference,
-                relative_error: computed.map(|c| ((c - reference) / scale).abs()),
-                seconds,
-                error: error.clone(),
-            });
+                scale,
+                (seconds, &error),
+            ));
         }
-        rows.push(SeabedRow {
+        let regrades = measured.as_ref().ok().and_then(|m| m.regrades);
+        rows.push(SeabedRow::regrades(
             case,
-            n,
-            ei_n_m2: ei,
-            quantity: "regrades",
-            computed: regrades.map(|r| r as f64),
-            reference: 0.0,
-            relative_error: None,
-            seconds,
-            error: error.clone(),
-        });
+            (n, ei),
+            regrades,
+            (seconds, &error),
+        ));
     }
 }
 
@@ -442,31 +535,8 @@ fn solves(
     let laid = LENGTH - vf / WEIGHT;
     for &n in meshes {
         for &ei in stiffnesses {
-            let t0 = Instant::now();
-            let solved = scene(ei, n, friction, resolved).and_then(|s| {
-                s.solve(rodcore::newton::Options::default())
-                    .map_err(|e| e.to_string())
-            });
-            let seconds = t0.elapsed().as_secs_f64();
-            let (values, regrades, error) = match solved {
-                Ok(s) => {
-                    let ends = s.solution.end_values();
-                    let laid_rod = s.contact.as_ref().map_or(0.0, |c| c.laid_length);
-                    let bending = (ei / ends.force[1][0]).sqrt();
-                    (
-                        Some([
-                            ends.force[1][0],
-                            ends.force[1][2],
-                            -ends.force[0][0],
-                            laid_rod,
-                            laid_rod + bending,
-                        ]),
-                        s.touchdown.as_ref().map(|t| t.iterations()),
-                        None,
-                    )
-                }
-                Err(e) => (None, None, Some(e)),
-            };
+            let (measured, seconds) = measure(ei, n, friction, resolved, hf);
+            let error = measured.as_ref().err().cloned();
             let quantities = [
                 ("fairlead_hf", hf),
                 ("fairlead_vf", vf),
@@ -476,34 +546,127 @@ fn solves(
             ];
             let kept = if resolved { 5 } else { 4 };
             for (k, (quantity, reference)) in quantities.into_iter().take(kept).enumerate() {
-                let computed = values.map(|v| v[k]);
-                rows.push(SeabedRow {
+                let computed = measured.as_ref().ok().map(|m| m.values[k]);
+                rows.push(SeabedRow::against(
                     case,
-                    n,
-                    ei_n_m2: ei,
+                    (n, ei),
                     quantity,
                     computed,
                     reference,
-                    relative_error: computed.map(|c| ((c - reference) / reference).abs()),
-                    seconds,
-                    error: error.clone(),
-                });
+                    (seconds, &error),
+                ));
             }
             if resolved {
-                rows.push(SeabedRow {
+                let regrades = measured.as_ref().ok().and_then(|m| m.regrades);
+                rows.push(SeabedRow::regrades(
                     case,
-                    n,
-                    ei_n_m2: ei,
-                    quantity: "regrades",
-                    computed: regrades.map(|r| r as f64),
-                    reference: 0.0,
-                    relative_error: None,
-                    seconds,
-                    error: error.clone(),
-                });
+                    (n, ei),
+                    regrades,
+                    (seconds, &error),
+                ));
             }
         }
     }
+}
+
+/// The Richardson extrapolation of a quantity converging as `h^p` from
+/// its values on three meshes each twice as fine as the one before,
+/// `coarse` (`4h`), `middle` (`2h`) and `fine` (`h`): the observed order
+/// `p = log2((f_4h - f_2h) / (f_2h - f_h))` and the value
+/// `f_2h + (f_h - f_2h) 2^p / (2^p - 1)`. `None` where the differences do
+/// not keep their sign or shrink (no order to extrapolate with).
+pub fn richardson(coarse: f64, middle: f64, fine: f64) -> Option<Richardson> {
+    let ratio = (coarse - middle) / (middle - fine);
+    if !ratio.is_finite() || ratio <= 1.0 {
+        return None;
+    }
+    let order = ratio.log2();
+    let gain = 2f64.powf(order);
+    Some(Richardson {
+        value: middle + (fine - middle) * gain / (gain - 1.0),
+        order,
+    })
+}
+
+/// A Richardson-extrapolated value and the observed order it used.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Richardson {
+    pub value: f64,
+    pub order: f64,
+}
+
+/// The extrapolated case of a resolved case (`<case>_extrapolated`).
+fn extrapolated_case(case: &str) -> Option<&'static str> {
+    match case {
+        "seabed_catenary_resolved" => Some("seabed_catenary_extrapolated"),
+        "seabed_friction_resolved" => Some("seabed_friction_extrapolated"),
+        "seabed_friction_slack" => Some("seabed_friction_slack_extrapolated"),
+        _ => None,
+    }
+}
+
+/// The Richardson-extrapolated rows of the resolved cases
+/// (`seabed_catenary_resolved`, `seabed_friction_resolved`,
+/// `seabed_friction_slack`), from the rows already solved, no solve of
+/// their own: per case, stiffness and quantity (all but `regrades`), the
+/// three finest meshes' values ([`richardson`], meshes doubling), a row
+/// with case `<...>_extrapolated` (`seabed_catenary_extrapolated`,
+/// `seabed_friction_extrapolated`, `seabed_friction_slack_extrapolated`),
+/// `n` the finest mesh, the extrapolated value, the reference and error as
+/// the case's rows have them, `order` the observed order, and `seconds` the
+/// three solves' together. None where fewer than three meshes solved or no
+/// order is observed.
+pub fn extrapolate(rows: &[SeabedRow]) -> Vec<SeabedRow> {
+    let mut out = vec![];
+    let mut keys: Vec<(&'static str, u64, &'static str)> = vec![];
+    for r in rows {
+        let key = (r.case, r.ei_n_m2.to_bits(), r.quantity);
+        if extrapolated_case(r.case).is_some() && r.quantity != "regrades" && !keys.contains(&key) {
+            keys.push(key);
+        }
+    }
+    for (case, ei, quantity) in keys {
+        let mut solved: Vec<&SeabedRow> = rows
+            .iter()
+            .filter(|r| (r.case, r.ei_n_m2.to_bits(), r.quantity) == (case, ei, quantity))
+            .filter(|r| r.computed.is_some())
+            .collect();
+        solved.sort_by_key(|r| r.n);
+        let [.., coarse, middle, fine] = solved[..] else {
+            continue;
+        };
+        if middle.n != 2 * coarse.n || fine.n != 2 * middle.n {
+            continue;
+        }
+        let value = |r: &SeabedRow| r.computed.unwrap_or(f64::NAN);
+        let Some(r) = richardson(value(coarse), value(middle), value(fine)) else {
+            continue;
+        };
+        // The case's scale: the reference, or where that is zero (the slack
+        // anchor) the fairlead's `HF`, as the case's rows have it.
+        let scale = if fine.reference == 0.0 {
+            rows.iter()
+                .find(|r| r.case == case && r.quantity == "fairlead_hf")
+                .map_or(f64::NAN, |r| r.reference)
+        } else {
+            fine.reference
+        };
+        let case = extrapolated_case(case).unwrap_or(case);
+        let seconds = coarse.seconds + middle.seconds + fine.seconds;
+        out.push(SeabedRow {
+            order: Some(r.order),
+            ..SeabedRow::scaled(
+                case,
+                (fine.n, fine.ei_n_m2),
+                quantity,
+                Some(r.value),
+                fine.reference,
+                scale,
+                (seconds, &None),
+            )
+        });
+    }
+    out
 }
 
 /// The catenary's table: one line per solve (the rows of other cases,
@@ -599,6 +762,7 @@ pub fn table(rows: &[SeabedRow]) -> String {
     }
     out.push_str(&resolved_table(rows));
     out.push_str(&slack_table(rows));
+    out.push_str(&extrapolated_table(rows));
     out
 }
 
@@ -733,6 +897,92 @@ fn resolved_table(rows: &[SeabedRow]) -> String {
                 hf.seconds
             ));
         }
+    }
+    out
+}
+
+/// The extrapolated rows' table ([`extrapolate`]): per case and stiffness,
+/// each quantity's signed error (relative to its reference, the slack
+/// anchor's to `HF`) and the observed order `p` of the three meshes.
+fn extrapolated_table(rows: &[SeabedRow]) -> String {
+    let cases = [
+        ("seabed_catenary_extrapolated", "frictionless"),
+        ("seabed_friction_extrapolated", "friction CB = 0.2"),
+        ("seabed_friction_slack_extrapolated", "slack CB = 0.5"),
+    ];
+    let quantities = [
+        "fairlead_hf",
+        "fairlead_vf",
+        "anchor_h",
+        "laid_length",
+        "laid_plus_bending_length",
+    ];
+    let mut lines = vec![];
+    for (case, title) in cases {
+        let of_case: Vec<&SeabedRow> = rows.iter().filter(|r| r.case == case).collect();
+        let hf = of_case
+            .iter()
+            .find(|r| r.quantity == "fairlead_hf")
+            .map_or(f64::NAN, |r| r.reference);
+        let mut stiffnesses: Vec<f64> = vec![];
+        for r in &of_case {
+            if !stiffnesses.contains(&r.ei_n_m2) {
+                stiffnesses.push(r.ei_n_m2);
+            }
+        }
+        for ei in stiffnesses {
+            let mut line = String::new();
+            let mut n = 0;
+            let mut seconds = 0.0;
+            for (k, q) in quantities.into_iter().enumerate() {
+                let row = of_case.iter().find(|r| r.ei_n_m2 == ei && r.quantity == q);
+                let (err, order) = row.map_or(("-".to_string(), "-".to_string()), |r| {
+                    n = r.n;
+                    seconds = r.seconds;
+                    let scale = if r.reference == 0.0 { hf } else { r.reference };
+                    let value = r.computed.unwrap_or(f64::NAN);
+                    (
+                        format!("{:.2e}", (value - r.reference) / scale),
+                        r.order.map_or("-".to_string(), |p| format!("{p:.2}")),
+                    )
+                });
+                let width = if k == 4 { 11 } else { 10 };
+                line.push_str(&format!(" {err:>width$} {order:>5}"));
+            }
+            let from = format!("{}-{}", n / 4, n);
+            lines.push(format!(
+                "{title:>18} {from:>9} {ei:>9.0e}{line} {seconds:>9.3}\n"
+            ));
+        }
+    }
+    if lines.is_empty() {
+        return String::new();
+    }
+    let mut out = String::from(
+        "\nseabed, Richardson-extrapolated (no solve of its own): per stiffness, from the three \
+         finest meshes n/4, n/2, n of the resolved rows above, f_2h + (f_h - f_2h) 2^p / (2^p - 1) \
+         with p the observed order of the three (printed per quantity); signed relative errors \
+         (the slack anchor's over HF); s is the three solves' wall times together\n",
+    );
+    out.push_str(&format!(
+        "{:>18} {:>9} {:>9} {:>10} {:>5} {:>10} {:>5} {:>10} {:>5} {:>10} {:>5} {:>11} {:>5} {:>9}\n",
+        "case",
+        "meshes",
+        "EI N m^2",
+        "HF err",
+        "p",
+        "VF err",
+        "p",
+        "HA err",
+        "p",
+        "laid err",
+        "p",
+        "laid+lambda",
+        "p",
+        "s"
+    ));
+    for line in lines {
+        out.push_str(&line);
     }
     out
 }
