@@ -73,19 +73,23 @@ pub const FRICTION: f64 = 0.2;
 pub const SLACK_FRICTION: f64 = 0.5;
 
 /// The cases of this module's rows ([`table`] shows them).
-pub const CASES: [&str; 5] = [
+pub const CASES: [&str; 8] = [
     "seabed_catenary",
     "seabed_friction",
     "seabed_catenary_resolved",
     "seabed_friction_resolved",
     "seabed_friction_slack",
+    "seabed_catenary_extrapolated",
+    "seabed_friction_extrapolated",
+    "seabed_friction_slack_extrapolated",
 ];
 
 /// One quantity of one solve against the catenary.
 #[derive(Clone, Debug, Serialize)]
 pub struct SeabedRow {
-    /// `seabed_catenary`, `seabed_friction` or either with `_resolved` here
-    /// ([`CASES`]); `lifted_beam`, `lifted_elastica` or
+    /// `seabed_catenary`, `seabed_friction` or either with `_resolved`,
+    /// `seabed_friction_slack`, or the three with `_extrapolated`
+    /// ([`extrapolate`]) here ([`CASES`]); `lifted_beam`, `lifted_elastica` or
     /// `sloped_seabed` ([`super::floor`]); `grid_slope` or `valley_cable`
     /// ([`super::bathymetry`]).
     pub case: &'static str,
@@ -903,7 +907,8 @@ fn resolved_table(rows: &[SeabedRow]) -> String {
 
 /// The extrapolated rows' table ([`extrapolate`]): per case and stiffness,
 /// each quantity's signed error (relative to its reference, the slack
-/// anchor's to `HF`) and the observed order `p` of the three meshes.
+/// anchor's to `HF`) and the observed order `p` of the three meshes
+/// (`zero err`, the zero-tension point, in the slack case only).
 fn extrapolated_table(rows: &[SeabedRow]) -> String {
     let cases = [
         ("seabed_catenary_extrapolated", "frictionless"),
@@ -916,6 +921,7 @@ fn extrapolated_table(rows: &[SeabedRow]) -> String {
         "anchor_h",
         "laid_length",
         "laid_plus_bending_length",
+        "zero_tension_point",
     ];
     let mut lines = vec![];
     for (case, title) in cases {
@@ -962,10 +968,10 @@ fn extrapolated_table(rows: &[SeabedRow]) -> String {
         "\nseabed, Richardson-extrapolated (no solve of its own): per stiffness, from the three \
          finest meshes n/4, n/2, n of the resolved rows above, f_2h + (f_h - f_2h) 2^p / (2^p - 1) \
          with p the observed order of the three (printed per quantity); signed relative errors \
-         (the slack anchor's over HF); s is the three solves' wall times together\n",
+         (the slack anchor's over HF; zero is the slack line's zero-tension point); s is the three solves' wall times together\n",
     );
     out.push_str(&format!(
-        "{:>18} {:>9} {:>9} {:>10} {:>5} {:>10} {:>5} {:>10} {:>5} {:>10} {:>5} {:>11} {:>5} {:>9}\n",
+        "{:>18} {:>9} {:>9} {:>10} {:>5} {:>10} {:>5} {:>10} {:>5} {:>10} {:>5} {:>11} {:>5} {:>10} {:>5} {:>9}\n",
         "case",
         "meshes",
         "EI N m^2",
@@ -978,6 +984,8 @@ fn extrapolated_table(rows: &[SeabedRow]) -> String {
         "laid err",
         "p",
         "laid+lambda",
+        "p",
+        "zero err",
         "p",
         "s"
     ));
