@@ -7,80 +7,21 @@
 use rodcore::contact::{TouchdownOptions, resolve_touchdown};
 use spanrod::kernels::Generated;
 use spanrod::scene::Scene;
-
-const L: f64 = 700.0;
-const XF: f64 = 600.0;
-const ZF: f64 = 200.0;
-const W: f64 = 1100.0;
-const EA: f64 = 1e8;
-
-fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) < 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
+use spanrod_cli::verify::seabed;
 
 /// `(HF, VF, HA, LB)` of the elastic seabed catenary with axial friction
-/// `cb` along the whole laid length.
+/// `cb` along the whole laid length (`seabed::catenary_with_friction`, the
+/// laid length `L - VF / w`).
 fn catenary(cb: f64) -> [f64; 4] {
-    let vf_of = |hf: f64| {
-        let z = |vf: f64| {
-            (hf / W) * ((1.0 + (vf / hf).powi(2)).sqrt() - 1.0) + vf * vf / (2.0 * EA * W) - ZF
-        };
-        bisect(&z, 0.0, W * L)
-    };
-    let x = |hf: f64| {
-        let vf = vf_of(hf);
-        let lb = L - vf / W;
-        lb + (hf / W) * (vf / hf).asinh() + hf * L / EA - 0.5 * cb * W * lb * lb / EA - XF
-    };
-    let hf = bisect(&x, 1e-6 * W * L, 10.0 * W * L);
-    let vf = vf_of(hf);
-    let lb = L - vf / W;
-    [hf, vf, hf - cb * W * lb, lb]
+    let (hf, vf, ha) = seabed::catenary_with_friction(cb).unwrap();
+    [hf, vf, ha, seabed::LENGTH - vf / seabed::WEIGHT]
 }
 
-fn scene(ei: f64, n: usize, cb: f64, seabed_keys: &str) -> Scene {
-    let friction = if cb > 0.0 {
-        format!("axial_friction = {cb:e}\nmotion = \"toward_pl\"")
-    } else {
-        String::new()
-    };
-    Scene::from_toml_str(&format!(
-        r#"
-        [rod]
-        length = {L}
-        elements = {n}
-        [section]
-        bending_stiffness = {ei}
-        torsional_stiffness = {ei}
-        [ends.p0]
-        preset = "pinned"
-        position = [0.0, 0.0, -200.0]
-        tangent = [1.0, 0.0, 0.0]
-        [ends.pl]
-        preset = "pinned"
-        position = [{XF}, 0.0, 0.0]
-        tangent = [1.0, 0.0, 0.0]
-        [[effects]]
-        kind = "weight"
-        per_length = [0.0, 0.0, -{W}]
-        [[effects]]
-        kind = "extensible"
-        axial_stiffness = {EA}
-        [seabed]
-        z = -200.0
-        {friction}
-        {seabed_keys}
-        "#
-    ))
-    .unwrap()
+/// The line of `spanrod verify seabed` (`seabed::scene`) on `n` elements
+/// at `EI = ei`, with axial friction `cb` toward the fairlead (none at
+/// `cb = 0`), with a node at the touchdown where `resolved`.
+fn scene(ei: f64, n: usize, cb: f64, resolved: bool) -> Scene {
+    seabed::scene(ei, n, (cb > 0.0).then_some(cb), resolved).unwrap()
 }
 
 /// `[HF, VF, HA, LB]` signed relative errors of a solution against
@@ -98,10 +39,11 @@ fn errors(solution: &rodcore::Solution, reference: [f64; 4]) -> [f64; 4] {
 }
 
 /// The frictionless line at `EI = 10 N m²` (bending length
-/// `sqrt(EI / HF)` = 8.8 mm) solved by the scene, with `keys` in its
-/// `[seabed]` table: the errors `[HF, VF, HA, LB]` and the touchdown's node.
-fn scene_errors(n: usize, keys: &str) -> ([f64; 4], Option<rodcore::contact::Touchdown>) {
-    friction_errors(n, 0.0, keys)
+/// `sqrt(EI / HF)` = 8.8 mm) solved by the scene, with a node at the
+/// touchdown where `resolved`: the errors `[HF, VF, HA, LB]` and the
+/// touchdown's node.
+fn scene_errors(n: usize, resolved: bool) -> ([f64; 4], Option<rodcore::contact::Touchdown>) {
+    friction_errors(n, 0.0, resolved)
 }
 
 /// [`scene_errors`] with axial friction `cb` toward the fairlead (none at
@@ -109,9 +51,11 @@ fn scene_errors(n: usize, keys: &str) -> ([f64; 4], Option<rodcore::contact::Tou
 fn friction_errors(
     n: usize,
     cb: f64,
-    keys: &str,
+    resolved: bool,
 ) -> ([f64; 4], Option<rodcore::contact::Touchdown>) {
-    let solved = scene(10.0, n, cb, keys).solve(Default::default()).unwrap();
+    let solved = scene(10.0, n, cb, resolved)
+        .solve(Default::default())
+        .unwrap();
     (errors(&solved.solution, catenary(cb)), solved.touchdown)
 }
 
@@ -119,15 +63,14 @@ fn friction_errors(
 /// bending length (to 1e-4 relative on 140 and 280 elements; the bending
 /// length is 2.2e-5 of it; measured 2.1e-5 and -8.9e-6), and the fairlead's
 /// `HF` falls at second order (its error divided by at least 3.5 from 140
-/// to 280 elements; measured 3.93). Resolved to a node (`keys` empty) the
+/// to 280 elements; measured 3.93). Resolved to a node (`resolved` false) the
 /// laid length is counted in whole elements, error -2.83e-3 on both
 /// meshes, and the laid assertion fails (seen); `HF`'s errors there are
 /// -8.55e-5 and 5.68e-5, a ratio of -1.5.
 #[test]
 fn a_node_at_the_touchdown_makes_the_errors_second_order() {
-    let keys = "touchdown = \"resolved\"";
-    let (coarse, t140) = scene_errors(140, keys);
-    let (fine, t280) = scene_errors(280, keys);
+    let (coarse, t140) = scene_errors(140, true);
+    let (fine, t280) = scene_errors(280, true);
     println!("140: {coarse:?} {t140:?}\n280: {fine:?} {t280:?}");
     for e in [coarse, fine] {
         assert!(e[3].abs() < 1e-4, "laid length error {e:?}");
@@ -162,9 +105,8 @@ fn a_node_at_the_touchdown_makes_the_errors_second_order() {
 /// are 3.20 (`HF`), 3.42 (`VF`) and 3.24 (`HA`) (seen).
 #[test]
 fn with_friction_a_node_at_the_touchdown_makes_the_errors_second_order() {
-    let keys = "touchdown = \"resolved\"";
-    let (coarse, _) = friction_errors(140, 0.2, keys);
-    let (fine, _) = friction_errors(280, 0.2, keys);
+    let (coarse, _) = friction_errors(140, 0.2, true);
+    let (fine, _) = friction_errors(280, 0.2, true);
     println!("140: {coarse:?}\n280: {fine:?}");
     for (k, name) in [(0, "HF"), (1, "VF"), (2, "HA")] {
         let ratio = coarse[k] / fine[k];
@@ -184,7 +126,7 @@ fn with_friction_a_node_at_the_touchdown_makes_the_errors_second_order() {
 /// with friction.
 #[test]
 fn the_resolved_touchdown_does_not_depend_on_the_contact_constants() {
-    let model = scene(10.0, 140, 0.2, "").model().unwrap();
+    let model = scene(10.0, 140, 0.2, false).model().unwrap();
     let resolve = |model: spanrod::Model| {
         let solution = spanrod::solve(model).unwrap();
         resolve_touchdown(
