@@ -12,6 +12,7 @@
 
 mod support;
 
+use spanrod_cli::verify::seabed;
 use std::path::{Path, PathBuf};
 use support::{spanrod, spanrod_ok};
 
@@ -54,16 +55,7 @@ fn catenary_laid_length_at(xf: f64) -> f64 {
     let (l, zf) = (700.0f64, 200.0f64);
     let ls = |a: f64| (zf * zf + 2.0 * a * zf).sqrt();
     let f = |a: f64| l - ls(a) + a * (ls(a) / a).asinh() - xf;
-    let (mut lo, mut hi) = (1e-6, (l * l - zf * zf) / (2.0 * zf));
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) < 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    l - ls(0.5 * (lo + hi))
+    l - ls(seabed::bisect(&f, 1e-6, (l * l - zf * zf) / (2.0 * zf)))
 }
 
 #[test]

@@ -133,8 +133,9 @@ pub fn meshes(quick: bool) -> &'static [usize] {
     if quick { &[140] } else { &[70, 140, 280, 560] }
 }
 
-/// The root of `f`, increasing, between `lo` and `hi` (200 bisections).
-fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+/// The root of `f`, increasing, between `lo` and `hi` (200 bisections):
+/// the catenaries' equations here, and the tests' closed forms.
+pub fn bisect(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     for _ in 0..200 {
         let mid = 0.5 * (lo + hi);
         if f(mid) < 0.0 {
