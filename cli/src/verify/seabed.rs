@@ -707,10 +707,20 @@ pub fn table(rows: &[SeabedRow]) -> String {
             hf.seconds
         ));
     }
+    out.push_str(&friction_table(rows));
+    out.push_str(&resolved_table(rows));
+    out.push_str(&slack_table(rows));
+    out.push_str(&extrapolated_table(rows));
+    out
+}
+
+/// The `seabed_friction` rows' table (empty without them).
+fn friction_table(rows: &[SeabedRow]) -> String {
     let friction: Vec<&SeabedRow> = rows
         .iter()
         .filter(|r| r.case == "seabed_friction")
         .collect();
+    let mut out = String::new();
     if friction.is_empty() {
         return out;
     }
@@ -765,9 +775,6 @@ pub fn table(rows: &[SeabedRow]) -> String {
             compressive.join("; ")
         ));
     }
-    out.push_str(&resolved_table(rows));
-    out.push_str(&slack_table(rows));
-    out.push_str(&extrapolated_table(rows));
     out
 }
 
@@ -994,4 +1001,36 @@ fn extrapolated_table(rows: &[SeabedRow]) -> String {
         out.push_str(&line);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Without `seabed_friction` rows (its reference not found, or a
+    /// document holding only other cases) the resolved table is still
+    /// printed: the friction table's absence does not end the page.
+    #[test]
+    fn the_resolved_table_shows_without_friction_rows() {
+        let solve = (0.5, &None);
+        let mesh = (64, 1.0);
+        let case = "seabed_catenary_resolved";
+        let rows: Vec<SeabedRow> = [
+            "fairlead_hf",
+            "fairlead_vf",
+            "anchor_h",
+            "laid_length",
+            "laid_plus_bending_length",
+        ]
+        .into_iter()
+        .map(|q| SeabedRow::against(case, mesh, q, Some(1.0), 1.0, solve))
+        .chain([SeabedRow::regrades(case, mesh, Some(2), solve)])
+        .collect();
+        let page = table(&rows);
+        assert!(
+            page.contains("touchdown = \"resolved\"), frictionless"),
+            "no resolved table in:\n{page}"
+        );
+        assert!(!page.contains("seabed friction: the same line"), "{page}");
+    }
 }
