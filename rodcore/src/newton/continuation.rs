@@ -252,9 +252,18 @@ impl Newton<'_, '_> {
                     let mut result = if first {
                         self.direct_attempt(&mut guess, report)
                     } else {
-                        self.corrector = have_prev && self.system.model.contact_smoothing() <= 0.0;
+                        // Without contact smoothing, whose levels each
+                        // take a run: from a predictor the corrector gives
+                        // up when damped, from the last point when its
+                        // residual runs away.
+                        self.give_up =
+                            match (self.system.model.contact_smoothing() <= 0.0, have_prev) {
+                                (false, _) => GiveUp::Never,
+                                (true, true) => GiveUp::Damped,
+                                (true, false) => GiveUp::Diverged,
+                            };
                         let r = self.newton(&mut guess, target, report);
-                        self.corrector = false;
+                        self.give_up = GiveUp::Never;
                         r
                     };
                     self.options.max_iterations = per_step;

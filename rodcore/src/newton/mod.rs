@@ -128,6 +128,36 @@ pub const SMOOTHING_FLOOR: f64 = 1e-14;
 /// not in the corrector's region of fast convergence.
 pub const STEP_DAMPING_FLOOR: f64 = 1.0 / 8.0;
 
+/// The growth of the scaled residual, over its value where the run began,
+/// at which a load step from the last point's state (no predictor) gives
+/// up (`Newton::load_path`). Such a step's line search takes its smallest
+/// step when no step reduces the residual, since near a fold the residual
+/// may have to rise before it falls; a rise to a thousand times the start
+/// has been seen on runs that then converged (a slack mooring line's first
+/// step, from the unloaded elastica to the hanging line), while a run
+/// whose residual grew a million-fold had left the start's basin and
+/// spent the rest of its iterations without converging. The halved step
+/// is cheaper.
+pub const DIVERGED_RESIDUAL_GROWTH: f64 = 1e6;
+
+/// When a running Newton run gives up before its iteration budget is
+/// spent (`Newton::load_path` sets it around one run).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum GiveUp {
+    /// Runs its whole budget: start solves, corrections, branch switches,
+    /// and every run on a model with contact smoothing (whose levels each
+    /// take a Newton solve).
+    Never,
+    /// A load step's corrector from a secant or tangent predictor: at the
+    /// first iteration whose line search cuts the step to
+    /// [`STEP_DAMPING_FLOOR`] or less.
+    Damped,
+    /// A load step from the last point's state: at the first iteration
+    /// whose residual has grown beyond [`DIVERGED_RESIDUAL_GROWTH`] times
+    /// the run's first.
+    Diverged,
+}
+
 /// Continuation steps of one load path before it is given up
 /// ([`SolveError::StepLimit`]).
 pub const MAX_CONTINUATION_STEPS: usize = 400;
@@ -184,11 +214,9 @@ pub struct Newton<'s, 'k> {
     /// are the Jacobian's at its solution and `res` is its residual there.
     /// Cleared when a run starts; read right after the run that set it.
     factors_at_solution: bool,
-    /// The running Newton run is a load step's corrector from a secant
-    /// predictor (`Newton::load_path`): it gives up at the first iteration
-    /// whose line search cuts the step to [`STEP_DAMPING_FLOOR`] or less.
-    /// Set and cleared around that one run.
-    corrector: bool,
+    /// When the running Newton run gives up early ([`GiveUp`]). Set around
+    /// one run of a load step, [`GiveUp::Never`] otherwise.
+    give_up: GiveUp,
 }
 
 impl<'s, 'k> Newton<'s, 'k> {
@@ -204,7 +232,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             watch,
             unsettled: None,
             factors_at_solution: false,
-            corrector: false,
+            give_up: GiveUp::Never,
             sector: Sector::NotDerived,
             system,
             linear,
@@ -517,6 +545,8 @@ impl<'s, 'k> Newton<'s, 'k> {
         self.watch.clear();
         self.factors_at_solution = false;
         let mut sign = None;
+        // The residual where the run began ([`GiveUp::Diverged`]).
+        let mut first = f64::INFINITY;
         for k in 0..=self.options.max_iterations {
             self.watch.push(x);
             if k > 0 {
@@ -525,6 +555,9 @@ impl<'s, 'k> Newton<'s, 'k> {
                 report.residual = norm;
                 if !norm.is_finite() {
                     return Err(Fail::NonFinite);
+                }
+                if self.give_up == GiveUp::Diverged && norm > DIVERGED_RESIDUAL_GROWTH * first {
+                    return Err(Fail::NotConverged);
                 }
                 if let Some(s) = sign
                     && norm <= tol
@@ -546,6 +579,9 @@ impl<'s, 'k> Newton<'s, 'k> {
             report.residual = norm;
             if !norm.is_finite() {
                 return Err(Fail::NonFinite);
+            }
+            if k == 0 {
+                first = norm;
             }
             let s = match factored {
                 Ok(s) => s,
@@ -599,7 +635,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                     damping: alpha,
                 },
             );
-            if self.corrector && alpha <= STEP_DAMPING_FLOOR {
+            if self.give_up == GiveUp::Damped && alpha <= STEP_DAMPING_FLOOR {
                 // A predictor this far from the path's point (or beyond a
                 // fold, where the natural step has no solution) costs the
                 // step's whole budget in damped steps that do not converge:
