@@ -123,23 +123,25 @@ fn the_catenary_solves_on_coarse_hermite_meshes() {
 /// The slack mooring line of `examples/mooring_line.toml` (700 m between a
 /// fairlead and an anchor 662 m apart, EI = 1e4 N m²): its unloaded state
 /// is a buckled elastica, which the first thousandth of the line's weight
-/// turns into a hanging line, so the load path halves its first step from
-/// 1/4 to 1/4096. Each halved step starts from the elastica, where no
+/// turns into a hanging line, so the load path's first step must be cut
+/// from 1/4 to 1/4096. Each cut step starts from the elastica, where no
 /// Newton step reduces the residual: the steps that cannot converge from
-/// there are given up once their residual has grown a million-fold
-/// (`newton::DIVERGED_RESIDUAL_GROWTH`, `docs/solver.md`), instead of each
-/// running its 25 iterations (253 in all before; 99 measured). The bound
-/// leaves room for ten more, not for one more step run to its budget.
+/// there are given up once their residual has grown a million-fold and cut
+/// by 4 (`newton::DIVERGED_RESIDUAL_GROWTH`, `DIVERGED_STEP_CUT`,
+/// `docs/solver.md`), instead of each running its 25 iterations and being
+/// halved (253 iterations in all before; 65 measured). The bound leaves
+/// room for ten more, not for one more step run to its budget.
 #[test]
 fn the_slack_mooring_line_gives_up_its_diverging_first_steps_quickly() {
     let text = include_str!("../examples/mooring_line.toml");
     let solution = solve(text);
     let report = &solution.report;
-    assert!(
-        report.rejected_steps >= 10,
-        "the path still halves its first step from 1/4 to 1/4096: {} rejected",
-        report.rejected_steps
+    assert_eq!(
+        report.path.get(1).copied(),
+        Some(1.0 / 4096.0),
+        "the path's first point is still the smallest step: {:?}",
+        report.path
     );
     let iterations = report.iterations.len();
-    assert!(iterations <= 110, "{iterations} iterations");
+    assert!(iterations <= 75, "{iterations} iterations");
 }

@@ -442,7 +442,11 @@ impl Newton<'_, '_> {
                         }
                         Err(f) => {
                             report.rejected_steps += 1;
-                            dl *= 0.5;
+                            dl *= if matches!(f, Fail::Diverged) {
+                                DIVERGED_STEP_CUT
+                            } else {
+                                0.5
+                            };
                             if have_prev && dl < self.options.arclength_switch {
                                 // Switch to arclength, starting with the last
                                 // accepted step's length.

@@ -109,6 +109,9 @@ enum Fail {
     TurnedBack,
     Singular,
     NotConverged,
+    /// A load step from the last point's state whose residual ran away
+    /// ([`GiveUp::Diverged`]): to a caller, not converged.
+    Diverged,
     NonFinite,
     /// The continuation took `MAX_CONTINUATION_STEPS` steps without reaching
     /// full load; every point it reached had converged.
@@ -154,9 +157,18 @@ pub(crate) enum GiveUp {
     Damped,
     /// A load step from the last point's state: at the first iteration
     /// whose residual has grown beyond [`DIVERGED_RESIDUAL_GROWTH`] times
-    /// the run's first.
+    /// the run's first ([`Fail::Diverged`]; the step is then cut by
+    /// [`DIVERGED_STEP_CUT`]).
     Diverged,
 }
+
+/// The factor by which the load path cuts a step given up as diverged
+/// ([`GiveUp::Diverged`]), where a failed step is otherwise halved: a
+/// residual that ran away a million-fold says the step reached far beyond
+/// the start's basin, not just past its edge, and the halved step's attempt
+/// often fails as well, after more iterations (on the slack mooring line,
+/// `docs/solver.md`, a halved step stalled for all its 25).
+pub const DIVERGED_STEP_CUT: f64 = 0.25;
 
 /// Continuation steps of one load path before it is given up
 /// ([`SolveError::StepLimit`]).
@@ -557,7 +569,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                     return Err(Fail::NonFinite);
                 }
                 if self.give_up == GiveUp::Diverged && norm > DIVERGED_RESIDUAL_GROWTH * first {
-                    return Err(Fail::NotConverged);
+                    return Err(Fail::Diverged);
                 }
                 if let Some(s) = sign
                     && norm <= tol
@@ -1113,7 +1125,7 @@ fn failure(f: Fail, lambda: f64, report: SolveReport, linear: &Linear, t0: Insta
         Fail::Singular => StopReason::Singular,
         Fail::NonFinite => StopReason::NonFinite,
         Fail::TurnedBack => StopReason::TurnedBack,
-        Fail::NotConverged => StopReason::MaxIterations,
+        Fail::NotConverged | Fail::Diverged => StopReason::MaxIterations,
         Fail::StepLimit => StopReason::StepLimit,
     };
     let report = Box::new(finish(report, linear, stop, t0));
@@ -1121,7 +1133,7 @@ fn failure(f: Fail, lambda: f64, report: SolveReport, linear: &Linear, t0: Insta
         Fail::Singular => SolveError::Singular { lambda, report },
         Fail::NonFinite => SolveError::NonFinite { lambda, report },
         Fail::TurnedBack => SolveError::PathTurnedBack { lambda, report },
-        Fail::NotConverged => SolveError::NotConverged { lambda, report },
+        Fail::NotConverged | Fail::Diverged => SolveError::NotConverged { lambda, report },
         Fail::StepLimit => SolveError::StepLimit {
             lambda,
             steps: MAX_CONTINUATION_STEPS,
