@@ -145,3 +145,66 @@ fn the_slack_mooring_line_gives_up_its_diverging_first_steps_quickly() {
     let iterations = report.iterations.len();
     assert!(iterations <= 75, "{iterations} iterations");
 }
+
+/// A chain-like line (700 m, `EI` = 1 N m², 1100 N/m, inextensible, 70
+/// elements) between pins at (0, 0, -200) and (600, 0, 0) m: the load path
+/// from every stress-free start fails at load fraction 2e-4 (its unloaded
+/// elastica would need a far smaller first step than `Options::min_step`),
+/// and the hanging start (`start::hanging`, the inextensible catenary with
+/// its tension) solves it, its stability undetermined (not from the
+/// unloaded rod). Its horizontal pull and both vertical reactions are the
+/// flexible cable's (`exact::catenary`) to 1e-4 of the pull, the midpoint
+/// discretisation's and the bending's share.
+#[test]
+fn a_chain_between_pins_solves_from_the_hanging_catenary() {
+    use rodcore::exact::catenary::Catenary;
+    use rodcore::newton::{Stability, Undetermined};
+    let text = r#"
+        [rod]
+        length = 700.0
+        elements = 70
+        [section]
+        bending_stiffness = 1.0
+        torsional_stiffness = 1.0
+        [ends.p0]
+        preset = "pinned"
+        position = [0.0, 0.0, -200.0]
+        tangent = [1.0, 0.0, 0.0]
+        [ends.pl]
+        preset = "pinned"
+        position = [600.0, 0.0, 0.0]
+        tangent = [1.0, 0.0, 0.0]
+        [[effects]]
+        kind = "weight"
+        per_length = [0.0, 0.0, -1100.0]
+    "#;
+    let solution = solve(text);
+    assert_eq!(solution.start, Some(StartKind::Hanging));
+    let starts = solution.report.starts();
+    assert!(
+        starts[..starts.len() - 1]
+            .iter()
+            .all(|a| a.error().is_some()),
+        "a start before the hanging one converged"
+    );
+    assert_eq!(
+        solution.report.stability,
+        Stability::Undetermined(Undetermined::StartNotUnloaded)
+    );
+    let cable = Catenary::new(
+        [0.0, 0.0, -200.0],
+        [600.0, 0.0, 0.0],
+        700.0,
+        1100.0,
+        [0.0, 0.0, -1.0],
+    )
+    .unwrap();
+    let h = cable.horizontal_tension();
+    let (pull, va, vb) = reactions(&solution);
+    let (ra, rb) = (cable.at(0.0).force[2], cable.at(700.0).force[2]);
+    let errors = [(pull - h) / h, (va + ra) / h, (vb - rb) / h];
+    println!("H {h} pull {pull} va {va} ({ra}) vb {vb} ({rb}): {errors:?}");
+    for e in errors {
+        assert!(e.abs() < 1e-4, "{errors:?}");
+    }
+}

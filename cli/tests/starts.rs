@@ -22,10 +22,15 @@ fn three_starts() -> String {
     catenary().replace("elements = 50", "elements = 5\nscheme = \"hermite4\"")
 }
 
-/// The catenary allowed one Newton iteration a load step: every start fails.
+/// The catenary allowed one Newton iteration a load step, and a tolerance
+/// (1e-15) below the rounding of its rows at full load: every start fails,
+/// the stress-free ones on their load paths (one iteration a step), the
+/// hanging catenary at full load (its first solve, at load fraction 0, has
+/// `start_iterations`, and reaches full load within one iteration a step;
+/// it stalls near 3e-14 there).
 fn every_start_fails() -> String {
     let mut text = catenary();
-    text.push_str("\n[solver]\nmax_iterations = 1\n");
+    text.push_str("\n[solver]\nmax_iterations = 1\ntolerance = 1e-15\n");
     text
 }
 
@@ -138,7 +143,7 @@ fn a_failure_lists_every_start_and_the_furthest_error() {
     // One line for all starts without --verbose.
     let line = short
         .lines()
-        .find(|l| l.starts_with("  starts     6 tried,"))
+        .find(|l| l.starts_with("  starts     7 tried,"))
         .unwrap_or_else(|| panic!("{short}"));
     assert!(line.contains("from_p0 failed") && line.contains("homotopy_pl failed"));
     // Each start's error on its own line with it.
@@ -150,6 +155,7 @@ fn a_failure_lists_every_start_and_the_furthest_error() {
         "from_p0",
         "from_pl",
         "hermite",
+        "hanging",
         "homotopy_p0",
         "homotopy_pl",
     ] {
@@ -165,7 +171,7 @@ fn a_failure_lists_every_start_and_the_furthest_error() {
         total += count;
     }
     assert!(
-        stderr.contains(&format!("6 tried, {total} Newton iterations")),
+        stderr.contains(&format!("7 tried, {total} Newton iterations")),
         "{stderr}"
     );
 }

@@ -586,6 +586,24 @@ fn own_path(
             }
         }
     }
+    // A slack line between two prescribed end positions whose load path
+    // from the stress-free starts (and the isotropic companion's) failed: from the catenary of its weight,
+    // the distributed loads held and the end rows ramped from its values
+    // (`start::hanging`); its stability is not vouched for.
+    if let Some(x0) = start::hanging(&newton.system.model) {
+        run.watch(&mut newton);
+        newton.system.hold_distributed_loads = true;
+        let result = newton.solve(&x0);
+        newton.system.hold_distributed_loads = false;
+        let result = checked(&mut newton, result, StartKind::Hanging, false, set);
+        let done = newton.iterations_done();
+        // Its load fraction ramps the end rows, not the loads: its error
+        // is not the one to report, as for the homotopy.
+        let name = StartKind::Hanging.name().into();
+        if let Some(answer) = run.settle(name, done, result, &mut None) {
+            return run.answer(&mut newton, answer);
+        }
+    }
     // Last resort: a boundary-condition homotopy. Solve the cantilever grown from
     // the strategy's end under the full distributed loads, then ramp the real end
     // rows from their values on it to their targets with the loads held.

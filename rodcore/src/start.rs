@@ -39,12 +39,15 @@ pub enum StartKind {
     /// Along the well path of a wellbore under the full distributed loads
     /// ([`along_well`]), then the end conditions ramped from its values.
     AlongWell,
+    /// The catenary of its weight between the two prescribed end positions
+    /// ([`hanging`]), under the full distributed loads.
+    Hanging,
 }
 
 impl StartKind {
     /// Lower-case name used in the report's list of starts and the JSON
     /// (`from_p0`, `from_pl`, `arc`, `hermite`, `homotopy`,
-    /// `isotropic_companion`, `laid`, `along_well`).
+    /// `isotropic_companion`, `laid`, `along_well`, `hanging`).
     pub fn name(self) -> &'static str {
         match self {
             StartKind::FromP0 => "from_p0",
@@ -55,6 +58,7 @@ impl StartKind {
             StartKind::IsotropicCompanion => "isotropic_companion",
             StartKind::Laid => "laid",
             StartKind::AlongWell => "along_well",
+            StartKind::Hanging => "hanging",
         }
     }
 }
@@ -340,14 +344,7 @@ pub fn laid(model: &Model) -> Option<Vec<f64>> {
     } else {
         seabed.tangents().0
     };
-    let mut weight = [0.0; 3];
-    for effect in &model.effects {
-        if let Effect::Weight { per_length } = effect {
-            for k in 0..3 {
-                weight[k] += per_length[k];
-            }
-        }
-    }
+    let weight = total_weight(model);
     let w = -dot(weight, n);
     let along = norm(sub(weight, n.map(|v| -w * v)));
     let height = seabed.gap(to);
@@ -397,6 +394,68 @@ pub fn laid(model: &Model) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// The sum of the model's weight effects (N/m, inertial axes).
+fn total_weight(model: &Model) -> [f64; 3] {
+    let mut weight = [0.0; 3];
+    for effect in &model.effects {
+        if let Effect::Weight { per_length } = effect {
+            for k in 0..3 {
+                weight[k] += per_length[k];
+            }
+        }
+    }
+    weight
+}
+
+/// The rod hanging between its two prescribed end positions as the
+/// inextensible catenary of its length under its weight (the sum of the
+/// model's weight effects), with the catenary's tension as internal force,
+/// body axis 1 normal to the catenary's plane and no curvature: a start
+/// for a slack cable whose unloaded state (between pins, a buckled
+/// elastica) the first thousandth of its weight already turns into a
+/// hanging line, where the load path from it may not reach full load
+/// (`solution::solve` tries it, with the distributed loads held, after the
+/// stress-free starts and the isotropic companion). `None` without a weight, on a model with a seabed
+/// or a wellbore (their own starts), unless all three position components
+/// are prescribed at both ends, or when no catenary exists
+/// ([`crate::exact::catenary::Catenary::new`]: the ends on one vertical, or
+/// the rod no longer than the chord).
+pub fn hanging(model: &Model) -> Option<Vec<f64>> {
+    if model.surface().is_some() {
+        return None;
+    }
+    let fixed = |c: &[Condition; 6]| {
+        c[..3]
+            .iter()
+            .all(|c| matches!(c, Condition::Displacement(_)))
+    };
+    if !fixed(&model.ends.p0.conditions) || !fixed(&model.ends.pl.conditions) {
+        return None;
+    }
+    let weight = total_weight(model);
+    let w = norm(weight);
+    if w.is_nan() || w <= 0.0 {
+        return None;
+    }
+    let a = target_position(model, End::P0, [0.0; 3]);
+    let b = target_position(model, End::PL, [0.0; 3]);
+    let catenary =
+        crate::exact::catenary::Catenary::new(a, b, model.rod.length(), w, weight).ok()?;
+    let up = weight.map(|v| -v / w);
+    let d1 = crate::vec3::cross(up, catenary.horizontal());
+    let layout = model.layout;
+    let mut x = vec![0.0; layout.unknowns()];
+    for (i, &si) in model.rod.node_s().iter().enumerate() {
+        let point = catenary.at(si);
+        let t = point.tangent;
+        let d2 = crate::vec3::cross(t, d1);
+        let o = layout.node_offset(i);
+        write_node(&mut x, o, point.r, quat::from_axes(d1, d2, t), [0.0; 3]);
+        x[o + 11..o + 14].copy_from_slice(&point.force);
+    }
+    Some(x)
+}
+
 /// The rod along the well path of the model's wellbore (`None` without
 /// one): node `i` at arc length `s0 + s_i` along the path, `s0` the foot of
 /// P0's reference position on it, its tangent the path's (P0 up the hole),
@@ -412,14 +471,7 @@ pub fn along_well(model: &Model) -> Option<Vec<f64>> {
     let s0 = hole.project(model.ends.p0.position).s;
     let layout = model.layout;
     let length = model.rod.length();
-    let mut weight = [0.0; 3];
-    for effect in &model.effects {
-        if let Effect::Weight { per_length } = effect {
-            for k in 0..3 {
-                weight[k] += per_length[k];
-            }
-        }
-    }
+    let weight = total_weight(model);
     let mut x = vec![0.0; layout.unknowns()];
     let a = model.ends.p0.attitude;
     let (_, t_top) = hole.at(s0);
@@ -785,14 +837,7 @@ pub fn hermite(model: &Model) -> Option<Vec<f64>> {
     let b = target_position(model, End::PL, [base[o_l], base[o_l + 1], base[o_l + 2]]);
     let t0 = tangent(model.ends.p0.attitude);
     let t1 = tangent(model.ends.pl.attitude);
-    let mut sag = [0.0; 3];
-    for e in &model.effects {
-        if let Effect::Weight { per_length } = e {
-            for k in 0..3 {
-                sag[k] += per_length[k];
-            }
-        }
-    }
+    let sag = total_weight(model);
     let chord = sub(b, a);
     let c = norm(chord);
     if c > length {

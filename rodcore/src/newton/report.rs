@@ -283,7 +283,7 @@ impl std::fmt::Display for Undetermined {
             }
             Undetermined::StartNotUnloaded => write!(
                 f,
-                "the load path began at a state whose stability is not known (a given state, the boundary-condition homotopy, a start laid on a seabed or along a wellbore)"
+                "the load path began at a state whose stability is not known (a given state, the boundary-condition homotopy, a start laid on a seabed, along a wellbore or hanging as a catenary)"
             ),
             Undetermined::CrossingsRelaxed => write!(
                 f,
