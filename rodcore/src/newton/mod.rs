@@ -163,7 +163,7 @@ pub(crate) enum GiveUp {
 }
 
 /// The factor by which the load path cuts a step given up as diverged
-/// ([`GiveUp::Diverged`]), where a failed step is otherwise halved: a
+/// (`GiveUp::Diverged`), where a failed step is otherwise halved: a
 /// residual that ran away a million-fold says the step reached far beyond
 /// the start's basin, not just past its edge, and the halved step's attempt
 /// often fails as well, after more iterations (on the slack mooring line,
