@@ -394,6 +394,40 @@ pub fn laid(model: &Model) -> Option<Vec<f64>> {
     Some(x)
 }
 
+/// The parameter `a = H / w` (m) of the inextensible catenary of length
+/// `length` hanging between two points `span` apart horizontally and
+/// `height` apart vertically: the root of `2 a sinh(span / (2 a)) =
+/// sqrt(length² - height²)`, by bisection on `ln a` (the left side falls
+/// from infinity to `span` as `a` rises). `None` unless the rod is longer
+/// than the chord and the span is not zero. The solver's own, apart from
+/// the closed form it is verified against (`exact::catenary`, built only
+/// with the `verification` feature).
+fn free_catenary(length: f64, span: f64, height: f64) -> Option<f64> {
+    let slack = ((length - height) * (length + height)).sqrt();
+    if span.is_nan() || span <= 0.0 || slack.is_nan() || slack <= span * (1.0 + 1e-12) {
+        return None;
+    }
+    // 2 a sinh(span / 2a) - slack, decreasing in a (infinite where sinh
+    // overflows).
+    let f = |ln_a: f64| {
+        let a = ln_a.exp();
+        2.0 * a * (span / (2.0 * a)).sinh() - slack
+    };
+    let (mut lo, mut hi) = ((1e-6 * span).ln(), (1e9 * length).ln());
+    if f(lo) <= 0.0 || f(hi) >= 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some((0.5 * (lo + hi)).exp())
+}
+
 /// The sum of the model's weight effects (N/m, inertial axes).
 fn total_weight(model: &Model) -> [f64; 3] {
     let mut weight = [0.0; 3];
@@ -418,8 +452,8 @@ fn total_weight(model: &Model) -> [f64; 3] {
 /// stress-free starts and the isotropic companion). `None` without a weight, on a model with a seabed
 /// or a wellbore (their own starts), unless all three position components
 /// are prescribed at both ends, or when no catenary exists
-/// ([`crate::exact::catenary::Catenary::new`]: the ends on one vertical, or
-/// the rod no longer than the chord).
+/// ([`free_catenary`]: the ends on one vertical, or the rod no longer than
+/// the chord).
 pub fn hanging(model: &Model) -> Option<Vec<f64>> {
     if model.surface().is_some() {
         return None;
@@ -437,21 +471,39 @@ pub fn hanging(model: &Model) -> Option<Vec<f64>> {
     if w.is_nan() || w <= 0.0 {
         return None;
     }
-    let a = target_position(model, End::P0, [0.0; 3]);
-    let b = target_position(model, End::PL, [0.0; 3]);
-    let catenary =
-        crate::exact::catenary::Catenary::new(a, b, model.rod.length(), w, weight).ok()?;
     let up = weight.map(|v| -v / w);
-    let d1 = crate::vec3::cross(up, catenary.horizontal());
+    let a0 = target_position(model, End::P0, [0.0; 3]);
+    let chord = sub(target_position(model, End::PL, [0.0; 3]), a0);
+    let length = model.rod.length();
+    let height = dot(chord, up);
+    let level = sub(chord, up.map(|v| height * v));
+    let span = norm(level);
+    if span.is_nan() || span <= 1e-9 * length {
+        return None;
+    }
+    let e = level.map(|v| v / span);
+    let a = free_catenary(length, span, height)?;
+    // The vertex's horizontal distance from P0 (it may lie outside the
+    // span) and the slope there, `sinh(x0 / a)`.
+    let x0 = 0.5 * span - a * (height / length).atanh();
+    let s0 = (x0 / a).sinh();
+    let d1 = crate::vec3::cross(up, e);
     let layout = model.layout;
     let mut x = vec![0.0; layout.unknowns()];
     for (i, &si) in model.rod.node_s().iter().enumerate() {
-        let point = catenary.at(si);
-        let t = point.tangent;
+        // From P0, s = a (sinh((x - x0) / a) + sinh(x0 / a)).
+        let sh = si / a - s0;
+        let ch = (1.0 + sh * sh).sqrt();
+        let (xi, zi) = (x0 + a * sh.asinh(), a * (ch - (1.0 + s0 * s0).sqrt()));
+        let r: [f64; 3] = std::array::from_fn(|k| a0[k] + xi * e[k] + zi * up[k]);
+        let t: [f64; 3] = std::array::from_fn(|k| (e[k] + sh * up[k]) / ch);
         let d2 = crate::vec3::cross(t, d1);
         let o = layout.node_offset(i);
-        write_node(&mut x, o, point.r, quat::from_axes(d1, d2, t), [0.0; 3]);
-        x[o + 11..o + 14].copy_from_slice(&point.force);
+        write_node(&mut x, o, r, quat::from_axes(d1, d2, t), [0.0; 3]);
+        // The tension along the tangent, `H cosh = w a ch`.
+        for k in 0..3 {
+            x[o + 11 + k] = w * a * ch * t[k];
+        }
     }
     Some(x)
 }
