@@ -881,7 +881,6 @@ fn anchor_friction(
 ) -> Option<(f64, [f64; crate::layout::ELEMENT_INPUTS])> {
     use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
     let n = seabed.normal;
-    let (t1, t2) = seabed.tangents();
     // The end node's offset, the sign of its internal force in `Z`, and the
     // side of the midpoint it is on.
     let (oe, zsign, side) = if guards_b {
@@ -901,63 +900,9 @@ fn anchor_friction(
             dpa[oe + 11 + j] = zsign * n[j];
         }
     }
-    let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
-    let w = along.per_newton();
-    let arm = cross(dr, w);
-    let (a1, a2) = (dot(t1, w), dot(t2, w));
-    rl[8] += p * a1;
-    rl[9] += p * a2;
-    for j in 0..3 {
-        rl[11 + j] += side * p * arm[j];
-    }
-    if let Some(st) = stretch {
-        st.add(w.map(|v| side * p * v), rl);
-    }
-    let Some(raw) = raw else {
-        return Some((p, dpa));
-    };
-    if z > 0.0 {
-        // dP / d n_end_j = zsign n_j.
-        for j in 0..3 {
-            let col = oe + 11 + j;
-            let dp = zsign * n[j];
-            raw[8 * W + col] += dp * a1;
-            raw[9 * W + col] += dp * a2;
-            for i in 0..3 {
-                raw[(11 + i) * W + col] += side * dp * arm[i];
-            }
-            if let Some(st) = stretch {
-                st.add_force_derivative(w.map(|v| side * dp * v), col, raw);
-            }
-        }
-    }
-    if let Some(st) = stretch {
-        st.add_attitude_derivative(w.map(|v| side * p * v), raw);
-    }
-    // d w / d rb_j = -d w / d ra_j (`friction::Along::derivative`), and
-    // d (dr × w) / d rb_j = e_j × w + dr × d w / d rb_j.
-    for jdir in 0..3 {
-        let mut e = [0.0; 3];
-        e[jdir] = 1.0;
-        let dw = along.derivative(jdir);
-        let (r8, r9) = (p * dot(t1, dw), p * dot(t2, dw));
-        raw[8 * W + N + jdir] += r8;
-        raw[8 * W + jdir] -= r8;
-        raw[9 * W + N + jdir] += r9;
-        raw[9 * W + jdir] -= r9;
-        let et = cross(e, w);
-        let du = cross(dr, dw);
-        for i in 0..3 {
-            let d = side * p * (et[i] + du[i]);
-            raw[(11 + i) * W + N + jdir] += d;
-            raw[(11 + i) * W + jdir] -= d;
-        }
-        if let Some(st) = stretch {
-            let df = dw.map(|v| side * p * v);
-            st.add_force_derivative(df, N + jdir, raw);
-            st.add_force_derivative(df.map(|v| -v), jdir, raw);
-        }
-    }
+    // The end's friction is that of `p` newtons at the end node, its
+    // derivative through `P` alone in `dpa`.
+    add_friction(p, &dpa, side, seabed, along, stretch, xl, rl, raw);
     Some((p, dpa))
 }
 
