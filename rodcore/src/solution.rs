@@ -586,10 +586,11 @@ fn own_path(
             }
         }
     }
-    // A slack line between two prescribed end positions whose load path
-    // from the stress-free starts (and the isotropic companion's) failed: from the catenary of its weight,
-    // the distributed loads held and the end rows ramped from its values
-    // (`start::hanging`); its stability is not vouched for.
+    // A slack line between two prescribed end positions whose load paths
+    // from the stress-free starts (and the isotropic companion's) failed:
+    // from the catenary of its weight, the distributed loads held and the
+    // end rows ramped from its values (`start::hanging`); its stability is
+    // not vouched for.
     if let Some(x0) = start::hanging(&newton.system.model) {
         run.watch(&mut newton);
         newton.system.hold_distributed_loads = true;

@@ -449,11 +449,11 @@ fn total_weight(model: &Model) -> [f64; 3] {
 /// elastica) the first thousandth of its weight already turns into a
 /// hanging line, where the load path from it may not reach full load
 /// (`solution::solve` tries it, with the distributed loads held, after the
-/// stress-free starts and the isotropic companion). `None` without a weight, on a model with a seabed
-/// or a wellbore (their own starts), unless all three position components
-/// are prescribed at both ends, or when no catenary exists
-/// ([`free_catenary`]: the ends on one vertical, or the rod no longer than
-/// the chord).
+/// stress-free starts and the isotropic companion). `None` without a
+/// weight, on a model with a seabed or a wellbore (their own starts),
+/// unless all three position components are prescribed at both ends, or
+/// when no catenary exists (`free_catenary`: the ends on one vertical, or
+/// the rod no longer than the chord).
 pub fn hanging(model: &Model) -> Option<Vec<f64>> {
     if model.surface().is_some() {
         return None;

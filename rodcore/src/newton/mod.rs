@@ -139,8 +139,8 @@ pub const STEP_DAMPING_FLOOR: f64 = 1.0 / 8.0;
 /// has been seen on runs that then converged (a slack mooring line's first
 /// step, from the unloaded elastica to the hanging line), while a run
 /// whose residual grew a million-fold had left the start's basin and
-/// spent the rest of its iterations without converging. The halved step
-/// is cheaper.
+/// spent the rest of its iterations without converging. The cut step
+/// ([`DIVERGED_STEP_CUT`]) is cheaper.
 pub const DIVERGED_RESIDUAL_GROWTH: f64 = 1e6;
 
 /// When a running Newton run gives up before its iteration budget is
@@ -151,7 +151,7 @@ pub(crate) enum GiveUp {
     /// and every run on a model with contact smoothing (whose levels each
     /// take a Newton solve).
     Never,
-    /// A load step's corrector from a secant or tangent predictor: at the
+    /// A load step's corrector from a secant predictor: at the
     /// first iteration whose line search cuts the step to
     /// [`STEP_DAMPING_FLOOR`] or less.
     Damped,
