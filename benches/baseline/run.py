@@ -41,12 +41,21 @@ does, load path included); the fastest of those timed the same way, median of
 --reps runs after one warm-up, two figures: the solve's own `seconds` from the
 JSON (model to solution, the scene already read) and the whole process's wall
 time (reading the scene, the solve, writing the JSON). The ratio is scipy over
-the solve's `seconds`.
+the solve's `seconds`: each such solve is the first in its process (its code
+and data not yet in cache), where scipy's are timed after a warm-up in this
+one. Where the spanrod Python package is importable, each scheme's mesh is
+also solved from this process as scipy is, `spanrod.solve(scene)` timed as
+the median of --reps calls after one warm-up (the call's wall time: the
+model built from the scene, the solve with its start strategy and load
+path, the solution's arrays); the second ratio is scipy over that call.
 
-Not run by CI. Needs numpy and scipy. Run from the repository root after
-`cargo build --release`:
+Not run by CI. Needs numpy and scipy (and, for the in-process figures, the
+package: `.ci/python` installs it in target/python-venv, then
+`target/python-venv/bin/python -m pip install scipy`). Run from the
+repository root after `cargo build --release`:
 
     python3 benches/baseline/run.py [--reps 11] [--json FILE] [--only NAME]
+    target/python-venv/bin/python benches/baseline/run.py [...]
 """
 
 import argparse
@@ -60,6 +69,11 @@ import time
 
 import numpy as np
 from scipy.integrate import solve_bvp, solve_ivp
+
+try:  # the package built from python/ (.ci/python leaves it in target/python-venv)
+    import spanrod as spanrod_py
+except ImportError:
+    spanrod_py = None
 
 GOAL = 1e-6  # position error over the rod length
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -373,6 +387,30 @@ def spanrod_run(template, scheme, elements, workdir):
         return json.load(f), wall
 
 
+def spanrod_in_process(template, scheme, elements, workdir, reps):
+    """The same solve called from this Python process through the spanrod
+    package, timed as scipy is (median of reps calls after one warm-up): the
+    call's wall time (the model built from the scene, the solve, the
+    solution's arrays) and the solve's own `seconds`. None without the
+    package."""
+    if spanrod_py is None:
+        return None
+    text = re.sub(r"(?m)^elements = .*$", f"elements = {elements}", template)
+    text = re.sub(r"(?m)^scheme = .*$", f'scheme = "{scheme}"', text)
+    scene_path = os.path.join(workdir, "in_process.toml")
+    with open(scene_path, "w") as f:
+        f.write(text)
+    scene = spanrod_py.Scene.from_toml(scene_path)
+    spanrod_py.solve(scene)  # warm-up
+    calls, solves = [], []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        sol = spanrod_py.solve(scene)
+        calls.append(time.perf_counter() - t0)
+        solves.append(sol.seconds)
+    return {"call_seconds": float(np.median(calls)), "solve_seconds": float(np.median(solves))}
+
+
 def nodal_error(result, ref):
     s = np.array([nd["s"] for nd in result["nodes"]])
     r = np.array([nd["r"] for nd in result["nodes"]]).T
@@ -485,18 +523,28 @@ def run_case(name, reps, workdir):
             walls.append(wall)
         found["seconds"] = float(np.median(secs))
         found["process_seconds"] = float(np.median(walls))
+        found["in_process"] = spanrod_in_process(template, scheme, found["elements"], workdir,
+                                                 reps)
         per_scheme.append(found)
+        inp = found["in_process"]
+        inp_text = (f", in-process call {inp['call_seconds']:.3e} s (solve {inp['solve_seconds']:.3e} s)"
+                    if inp else "")
         print(f"  spanrod {scheme}: n = {found['elements']}, error {found['error']:.3e} m, "
               f"{found['iterations']} iterations ({found['iterations_all_starts']} all starts), "
               f"{found['load_steps']} load steps, solve {found['seconds']:.3e} s, "
-              f"process {found['process_seconds']:.3e} s")
+              f"process {found['process_seconds']:.3e} s{inp_text}")
     best = min(per_scheme, key=lambda r: r["seconds"]) if per_scheme else None
     ratio = chosen["seconds"] / best["seconds"] if chosen and best else None
+    timed = [r for r in per_scheme if r["in_process"]]
+    best_in_process = min(timed, key=lambda r: r["in_process"]["call_seconds"]) if timed else None
+    ratio_in_process = (chosen["seconds"] / best_in_process["in_process"]["call_seconds"]
+                        if chosen and best_in_process else None)
     return {"case": name, "label": label, "length": rod.L, "goal": goal,
             "reference": ref_kind, "reference_check": check, "reference_tip": tip.tolist(),
             "scipy_scan": scan, "scipy": chosen, "spanrod": per_scheme, "refused": refused,
             "fastest": best,
-            "ratio": ratio}
+            "ratio": ratio, "fastest_in_process": best_in_process,
+            "ratio_in_process": ratio_in_process}
 
 
 def main():
@@ -508,6 +556,11 @@ def main():
     if not os.path.exists(BINARY):
         sys.exit(f"{BINARY} not found: run `cargo build --release` first")
     names = args.only or list(CASES)
+    import scipy
+    versions = {"python": sys.version.split()[0], "numpy": np.__version__,
+                "scipy": scipy.__version__,
+                "spanrod_package": "imported" if spanrod_py else "absent"}
+    print("versions: " + ", ".join(f"{k} {v}" for k, v in versions.items()))
     with tempfile.TemporaryDirectory() as workdir:
         results = [run_case(n, args.reps, workdir) for n in names]
     print("\n| case | goal (m) | reference | scipy tol | scipy nodes | scipy error (m) | scipy (s) "
@@ -526,9 +579,28 @@ def main():
     if ratios:
         print(f"\ngeometric mean of scipy / spanrod over {len(ratios)} cases: "
               f"{float(np.exp(np.mean(np.log(ratios)))):.2f}")
+    if any(r["fastest_in_process"] for r in results):
+        print("\nIn one process, both sides timed alike (median of the calls after one warm-up):\n")
+        print("| case | scipy (s) | spanrod scheme, n | spanrod call (s) | its solve's seconds (s) "
+              "| scipy / spanrod call |")
+        print("|---|---|---|---|---|---|")
+        for r in results:
+            sp, b = r["scipy"], r["fastest_in_process"]
+            if not (sp and b):
+                print(f"| {r['case']} | – | – | – | – | – |")
+                continue
+            inp = b["in_process"]
+            print(f"| {r['case']} | {sp['seconds']:.3e} | {b['scheme']}, {b['elements']} "
+                  f"| {inp['call_seconds']:.3e} | {inp['solve_seconds']:.3e} "
+                  f"| {r['ratio_in_process']:.2f} |")
+        ratios = [r["ratio_in_process"] for r in results if r["ratio_in_process"]]
+        print(f"\ngeometric mean of scipy / spanrod call over {len(ratios)} cases: "
+              f"{float(np.exp(np.mean(np.log(ratios)))):.2f}")
+    else:
+        print("\n(the spanrod Python package is not importable here: no in-process figures)")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump(results, f, indent=2)
+            json.dump([dict(r, versions=versions) for r in results], f, indent=2)
 
 
 if __name__ == "__main__":
