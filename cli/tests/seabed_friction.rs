@@ -103,8 +103,7 @@ fn scene(seabed_keys: &str) -> Result<Scene, String> {
 /// positive coefficient needs a motion or a slip, lateral friction a slip
 /// across the rod and axial friction one along it, a motion is one of four
 /// names, a slip is not zero and not given with a motion, a coefficient is
-/// not negative, and friction needs the rigid plane (not soil, not a grid).
-/// Valid tables read.
+/// not negative. Valid tables read, on the rigid plane and on soil.
 #[test]
 fn the_seabed_friction_keys_are_checked() {
     for (keys, key, says) in [
@@ -144,11 +143,6 @@ fn the_seabed_friction_keys_are_checked() {
             "-0.3",
         ),
         (
-            "lateral_friction = 0.3\nmotion = \"left\"\nstiffness = 1e5",
-            "seabed.lateral_friction",
-            "soil",
-        ),
-        (
             "axial_friction = 0.3",
             "seabed.axial_friction",
             "needs motion",
@@ -163,11 +157,6 @@ fn the_seabed_friction_keys_are_checked() {
             "seabed.axial_friction",
             "-0.3",
         ),
-        (
-            "axial_friction = 0.3\nmotion = \"toward_pl\"\nstiffness = 1e5",
-            "seabed.axial_friction",
-            "soil",
-        ),
     ] {
         let e = scene(keys)
             .err()
@@ -175,6 +164,9 @@ fn the_seabed_friction_keys_are_checked() {
         assert!(e.contains(key) && e.contains(says), "{keys}: {e}");
     }
     scene("axial_friction = 0.3\nmotion = \"toward_p0\"").unwrap();
+    // On soil too, whichever key comes first.
+    scene("axial_friction = 0.3\nmotion = \"toward_pl\"\nstiffness = 1e5").unwrap();
+    scene("stiffness = 1e5\nlateral_friction = 0.3\nmotion = \"left\"").unwrap();
     scene("lateral_friction = 0.3\nmotion = \"right\"").unwrap();
     scene("axial_friction = 0.2\nlateral_friction = 0.3\nslip = [-1.0, 2.0]").unwrap();
 }

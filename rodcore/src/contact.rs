@@ -369,18 +369,6 @@ impl Seabed {
     /// prescribed takes it into its reaction). Without it the plane is rigid.
     /// `k` must be positive and finite.
     pub fn with_stiffness(mut self, k: f64) -> Result<Seabed, SeabedError> {
-        if let Some(f) = self.friction {
-            let (field, value) = if f.axial > 0.0 {
-                ("axial friction", f.axial)
-            } else {
-                ("lateral friction", f.lateral)
-            };
-            return Err(SeabedError {
-                field,
-                value: vec![value],
-                rule: "friction on a soil seabed is not modelled: friction needs the rigid plane",
-            });
-        }
         self.stiffness = Some(check_stiffness(k)?);
         Ok(self)
     }
@@ -391,18 +379,19 @@ impl Seabed {
         self.stiffness
     }
 
-    /// The same rigid plane with axial Coulomb friction of coefficient
+    /// The same plane with axial Coulomb friction of coefficient
     /// `axial`, fully mobilised along `slide` ([`SeabedFriction`],
     /// `docs/contact.md`, "Friction on the seabed"): at a node pressed with
     /// a contact force `P` the friction `-σ mu_a P t`, `t` the rod's
     /// direction of increasing `s` along the plane. `axial` must be finite
-    /// and not negative, and the plane rigid (friction on soil is not
-    /// modelled: [`Seabed::with_stiffness`] after or before this is refused).
+    /// and not negative. On soil ([`Seabed::with_stiffness`], before or
+    /// after) `P` is the soil's force at the node (`docs/contact.md`,
+    /// "Friction on soil").
     pub fn with_friction(self, axial: f64, slide: Slide) -> Result<Seabed, SeabedError> {
         self.with_anisotropic_friction(axial, 0.0, slide.into())
     }
 
-    /// The same rigid plane with Coulomb friction of axial coefficient
+    /// The same plane with Coulomb friction of axial coefficient
     /// `axial` and lateral coefficient `lateral`, fully mobilised along
     /// `slip` ([`SeabedFriction`], `docs/contact.md`, "Friction on the
     /// seabed"): at a node pressed with a contact force `P` the friction
@@ -412,7 +401,7 @@ impl Seabed {
     /// be finite and not negative, a positive one needs a slip with a
     /// component along its direction (an axial coefficient a slip along the
     /// rod, a lateral one a slip across it: else it would oppose nothing and
-    /// be ignored), and the plane must be rigid.
+    /// be ignored). On soil `P` is the soil's force at the node.
     pub fn with_anisotropic_friction(
         mut self,
         axial: f64,
@@ -442,13 +431,6 @@ impl Seabed {
                 value: vec![lateral],
                 rule: "needs a slip across the rod (the slip is along it only, so lateral \
                        friction would oppose nothing)",
-            });
-        }
-        if let Some(k) = self.stiffness {
-            return Err(SeabedError {
-                field: "stiffness",
-                value: vec![k],
-                rule: "friction on a soil seabed is not modelled: friction needs the rigid plane",
             });
         }
         self.friction = Some(SeabedFriction {
@@ -577,6 +559,7 @@ fn plane_rows(
         length,
         anchor,
         compliance,
+        tributary: _,
     } = *rows;
     let n = seabed.normal;
     let (t1, t2) = seabed.tangents();
@@ -706,7 +689,7 @@ fn plane_rows(
                 -delta,
                 &ddelta,
                 side,
-                seabed,
+                ForceRows::Tangential(t1, t2),
                 along,
                 stretch.as_ref(),
                 xl,
@@ -748,7 +731,7 @@ fn plane_rows(
                     -(pa - ga),
                     &ddelta,
                     -side,
-                    seabed,
+                    ForceRows::Tangential(t1, t2),
                     &along,
                     stretch,
                     xl,
@@ -780,9 +763,41 @@ pub struct Shares {
     pub anchor: Option<f64>,
 }
 
+/// How a force at a node enters an element's force rows 8, 9 and 10.
+#[derive(Clone, Copy, Debug)]
+enum ForceRows {
+    /// The rigid plane's rows: 8 and 9 take the force's components along
+    /// the plane's tangents `t1`, `t2` ([`Seabed::tangents`]); row 10, the
+    /// complementarity row, takes nothing (a force along the plane leaves
+    /// the normal balance `P` alone).
+    Tangential([f64; 3], [f64; 3]),
+    /// Soil's rows, not transformed: 8, 9 and 10 take its inertial
+    /// components.
+    Inertial,
+}
+
+impl ForceRows {
+    /// Adds `scale f` to the force rows (8, 9, 10) in column `col` of `out`
+    /// (row-major, `width` wide; `width = 1` and `col = 0` for a residual).
+    fn add(self, scale: f64, f: [f64; 3], out: &mut [f64], width: usize, col: usize) {
+        match self {
+            ForceRows::Tangential(t1, t2) => {
+                out[8 * width + col] += scale * dot(t1, f);
+                out[9 * width + col] += scale * dot(t2, f);
+            }
+            ForceRows::Inertial => {
+                for (k, v) in f.iter().enumerate() {
+                    out[(8 + k) * width + col] += scale * v;
+                }
+            }
+        }
+    }
+}
+
 /// Adds the friction of `coef` newtons of contact force at one node of an
 /// element (`side` = 1/2 at node b, -1/2 at node a) to its rows: `coef w`
-/// (`w = k_a t + k_l m`, `along`) in the tangential rows 8 and 9, its moment
+/// (`w = k_a t + k_l m`, `along`) in the force rows as `frame` takes it
+/// ([`ForceRows`]), its moment
 /// about the midpoint `side (rb - ra) × coef w` in the moment rows, and on an
 /// extensible rod the stretch of that point force (`friction::Stretch`);
 /// the Jacobian (`raw`) carries `dcoef` (per column of the element's inputs),
@@ -792,7 +807,7 @@ fn add_friction(
     coef: f64,
     dcoef: &[f64; crate::layout::ELEMENT_INPUTS],
     side: f64,
-    seabed: &Seabed,
+    frame: ForceRows,
     along: &friction::Along,
     stretch: Option<&friction::Stretch>,
     xl: &[f64; crate::layout::ELEMENT_INPUTS],
@@ -800,13 +815,10 @@ fn add_friction(
     raw: Option<&mut [f64]>,
 ) {
     use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
-    let (t1, t2) = seabed.tangents();
     let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
     let w = along.per_newton();
     let arm = cross(dr, w);
-    let (a1, a2) = (dot(t1, w), dot(t2, w));
-    rl[8] += coef * a1;
-    rl[9] += coef * a2;
+    frame.add(coef, w, rl, 1, 0);
     for k in 0..3 {
         rl[11 + k] += side * coef * arm[k];
     }
@@ -815,8 +827,7 @@ fn add_friction(
     }
     let Some(raw) = raw else { return };
     for (col, &d) in dcoef.iter().enumerate().filter(|(_, d)| **d != 0.0) {
-        raw[8 * W + col] += d * a1;
-        raw[9 * W + col] += d * a2;
+        frame.add(d, w, raw, W, col);
         for k in 0..3 {
             raw[(11 + k) * W + col] += side * d * arm[k];
         }
@@ -833,11 +844,8 @@ fn add_friction(
         let mut e = [0.0; 3];
         e[jdir] = 1.0;
         let dw = along.derivative(jdir);
-        let (r8, r9) = (coef * dot(t1, dw), coef * dot(t2, dw));
-        raw[8 * W + N + jdir] += r8;
-        raw[8 * W + jdir] -= r8;
-        raw[9 * W + N + jdir] += r9;
-        raw[9 * W + jdir] -= r9;
+        frame.add(coef, dw, raw, W, N + jdir);
+        frame.add(-coef, dw, raw, W, jdir);
         let et = cross(e, w);
         let du = cross(dr, dw);
         for k in 0..3 {
@@ -902,7 +910,18 @@ fn anchor_friction(
     }
     // The end's friction is that of `p` newtons at the end node, its
     // derivative through `P` alone in `dpa`.
-    add_friction(p, &dpa, side, seabed, along, stretch, xl, rl, raw);
+    let (t1, t2) = seabed.tangents();
+    add_friction(
+        p,
+        &dpa,
+        side,
+        ForceRows::Tangential(t1, t2),
+        along,
+        stretch,
+        xl,
+        rl,
+        raw,
+    );
     Some((p, dpa))
 }
 
@@ -1000,6 +1019,10 @@ fn soil_rows(
         rl[8 + j] += n[j] * sum;
         rl[11 + j] += arm[j] * half;
     }
+    let mut raw = raw;
+    if let Some(fr) = seabed.friction {
+        soil_friction(&fr, n, offset, k, rows, xl, rl, raw.as_deref_mut());
+    }
     if let Some(raw) = raw {
         for (o, dp, sign) in [(0, dpa, -1.0), (N, dpb, 1.0)] {
             for c in 0..3 {
@@ -1023,6 +1046,122 @@ fn soil_rows(
         }
     }
     sum
+}
+
+/// The friction on a soil plane carried by one element's rows (residual
+/// `rl`, dense block `raw` as in [`transform_rows`]), added to them: at each
+/// node whose friction the element carries (`rows.tributary`, from
+/// [`crate::model::Model::contact_tributary`]) the point force `g w`,
+/// `w = k_a t + k_l m` in the element's frame on the plane
+/// (`friction::Along`) and `g` the node's soil force
+/// `P = k h_i max(0, -g_i)` (N; `h_i` its tributary length, smoothed inside
+/// the load path as the normal force is), or in the slack regime
+/// `min(P, max(0, T / mu))` with `T` the tension on the node's far side where
+/// that is the element's nodal force there (`friction::Far`; the other
+/// nodes are fully mobilised). With its moment about the midpoint and, on
+/// an extensible rod, its stretch (`add_friction`, in the inertial force
+/// rows). Returns the friction force (N) at node a and node b where the
+/// rows carry it.
+#[allow(clippy::too_many_arguments)]
+fn soil_friction(
+    fr: &SeabedFriction,
+    n: [f64; 3],
+    offset: f64,
+    k: f64,
+    rows: &RowConstants,
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+    mut raw: Option<&mut [f64]>,
+) -> [Option<[f64; 3]>; 2] {
+    use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+    let mut out = [None; 2];
+    if rows.tributary == [0.0; 2] {
+        return out;
+    }
+    let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+    let Some(along) = friction::Along::of(fr, n, dr) else {
+        return out;
+    };
+    let stretch = friction::Stretch::of(rows.compliance, xl);
+    for (i, (o, side)) in [(0, -0.5), (N, 0.5)].into_iter().enumerate() {
+        let h = rows.tributary[i];
+        if h == 0.0 {
+            continue;
+        }
+        let kh = k * h;
+        let gap = dot(n, [xl[o], xl[o + 1], xl[o + 2]]) - offset;
+        let (phi, da, _) = complementarity(kh * gap, 0.0, rows.mu);
+        let p = -phi;
+        let mut dp = [0.0; W];
+        for c in 0..3 {
+            dp[o + c] = -da * kh * n[c];
+        }
+        let (g, dg) = match friction::Far::of(&along, o == N, xl) {
+            Some(far) => far.share(p, &dp),
+            None => (p, dp),
+        };
+        add_friction(
+            g,
+            &dg,
+            side,
+            ForceRows::Inertial,
+            &along,
+            stretch.as_ref(),
+            xl,
+            rl,
+            raw.as_deref_mut(),
+        );
+        out[i] = Some(along.per_newton().map(|v| g * v));
+    }
+    out
+}
+
+/// The friction a soil plane puts on one node ([`soil_friction_forces`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CarriedFriction {
+    /// The element slot whose rows carry it
+    /// ([`crate::model::Model::contact_tributary`]).
+    pub element: usize,
+    /// The friction force (N).
+    pub force: [f64; 3],
+}
+
+/// On a soil plane with friction, the friction at each node of state `x` at
+/// full load, as the rows carrying it put it (`soil_friction`; `None` at a
+/// node without friction); `None` elsewhere.
+pub fn soil_friction_forces(
+    model: &crate::model::Model,
+    x: &[f64],
+) -> Option<Vec<Option<CarriedFriction>>> {
+    use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
+    let Some(Surface::Plane(seabed)) = model.seabed.as_ref() else {
+        return None;
+    };
+    let (k, fr) = (seabed.stiffness?, seabed.friction?);
+    let layout = model.layout;
+    let mut out = vec![None; layout.elements + 1];
+    for e in (0..layout.elements).filter(|&e| model.has_contact(e)) {
+        let o = layout.node_offset(e);
+        let Some(xl) = x
+            .get(o..o + ELEMENT_INPUTS)
+            .and_then(|v| <&[f64; ELEMENT_INPUTS]>::try_from(v).ok())
+        else {
+            continue;
+        };
+        let rows = RowConstants::of(model, e, 1.0, 0.0);
+        let mut scratch = [0.0; NODE_UNKNOWNS];
+        let offset = seabed.offset_at(1.0);
+        let forces = soil_friction(&fr, seabed.normal, offset, k, &rows, xl, &mut scratch, None);
+        for (i, f) in forces.into_iter().enumerate() {
+            if let Some(f) = f {
+                out[e + i] = Some(CarriedFriction {
+                    element: e,
+                    force: f,
+                });
+            }
+        }
+    }
+    Some(out)
 }
 
 /// [`transform_rows`] on a bathymetry grid (`crate::bathymetry`). The gap
@@ -1153,6 +1292,7 @@ fn curved_rows(
         length: _,
         anchor: _,
         compliance: _,
+        tributary: _,
     } = *rows;
     let o = if guards_b { N } else { 0 };
     let side = if guards_b { 0.5 } else { -0.5 };
@@ -1296,6 +1436,28 @@ pub(crate) struct RowConstants {
     /// plane's friction at a node stretches the element as a point force
     /// does (`friction::Stretch`).
     pub compliance: f64,
+    /// On a soil plane with friction, the tributary lengths (m) of node a
+    /// and node b whose friction the rows carry, 0 for a node whose
+    /// friction another element carries
+    /// ([`crate::model::Model::contact_tributary`]).
+    pub tributary: [f64; 2],
+}
+
+impl RowConstants {
+    /// Element slot `e`'s constants in `model` at load factor `lambda`
+    /// with smoothing `mu` (N): the one place they are read from the model.
+    pub(crate) fn of(model: &crate::model::Model, e: usize, lambda: f64, mu: f64) -> RowConstants {
+        RowConstants {
+            lambda,
+            c: model.contact_constant(),
+            mu,
+            guards_b: model.contact_guards_b(),
+            length: model.rod.element_length(e),
+            anchor: model.contact_anchor(e),
+            compliance: model.contact_compliance(e),
+            tributary: model.contact_tributary(e),
+        }
+    }
 }
 
 /// The complementarity function of the contact row and its two partial
@@ -1375,22 +1537,13 @@ pub fn friction_shares(
             (kernel.residual)(xl, params, &mut rows[e]);
         }
     }
-    let c = model.contact_constant();
     for (e, rl) in rows.iter_mut().enumerate() {
         if !model.has_contact(e) {
             continue;
         }
         let Some(xl) = xe(e) else { continue };
         {
-            let rows = RowConstants {
-                lambda: 1.0,
-                c,
-                mu: 0.0,
-                guards_b: model.contact_guards_b(),
-                length: model.rod.element_length(e),
-                anchor: model.contact_anchor(e),
-                compliance: model.contact_compliance(e),
-            };
+            let rows = RowConstants::of(model, e, 1.0, 0.0);
             plane_rows(seabed, &rows, xl, rl, None, Some(&mut out[e]));
         }
     }
@@ -1432,21 +1585,12 @@ pub fn element_forces(
             (kernel.residual)(xl, params, &mut rows[e]);
         }
     }
-    let c = model.contact_constant();
     for (e, rl) in rows.iter_mut().enumerate() {
         if !model.has_contact(e) {
             continue;
         }
         let Some(xl) = xe(e) else { continue };
-        let rows = RowConstants {
-            lambda: 1.0,
-            c,
-            mu: 0.0,
-            guards_b: model.contact_guards_b(),
-            length: model.rod.element_length(e),
-            anchor: model.contact_anchor(e),
-            compliance: model.contact_compliance(e),
-        };
+        let rows = RowConstants::of(model, e, 1.0, 0.0);
         out[e] = transform_rows(seabed, &rows, xl, rl, None).unwrap_or(0.0);
     }
     out
@@ -1600,10 +1744,9 @@ impl Summary {
             let o = layout.node_offset(i);
             [x[o], x[o + 1], x[o + 2]]
         };
-        // Friction needs the rigid rows (friction on soil is refused).
-        let surface = model
-            .surface()
-            .filter(|s| soil.is_none() && s.has_friction());
+        // The rigid rows' friction (on soil, `soil_friction_forces` below).
+        let has_friction = model.surface().is_some_and(|s| s.has_friction());
+        let surface = model.surface().filter(|_| soil.is_none() && has_friction);
         let chord = |e: usize| {
             let (ra, rb) = (position(e), position(e + 1));
             [rb[0] - ra[0], rb[1] - ra[1], rb[2] - ra[2]]
@@ -1645,6 +1788,27 @@ impl Summary {
         }
         let mut friction_per_length = neighbour_average(&raw_friction, &guarded);
         let mut lateral_per_length = neighbour_average(&raw_lateral, &guarded);
+        // On soil each node's friction over its tributary length, as its
+        // force per length is its force over that length.
+        for (i, carried) in soil_friction_forces(model, x)
+            .into_iter()
+            .flatten()
+            .enumerate()
+        {
+            let Some(CarriedFriction {
+                element: e,
+                force: f,
+            }) = carried
+            else {
+                continue;
+            };
+            (friction[i], lateral[i]) = components(f, e);
+            let h = model.contact_tributary(e)[i - e];
+            if h > 0.0 {
+                friction_per_length[i] = friction[i] / h;
+                lateral_per_length[i] = lateral[i] / h;
+            }
+        }
         // The plane's share of an end's support (`anchor_shares`), over the
         // end node's half element, with the friction it mobilises (the
         // seabed's force on the node less its normal part).
@@ -1669,7 +1833,7 @@ impl Summary {
             .seabed()
             .and_then(|s| s.friction())
             .is_some_and(|f| f.is_lateral());
-        let friction = surface.map(|_| NodeFriction {
+        let friction = has_friction.then(|| NodeFriction {
             per_length: friction_per_length,
             force: friction,
             lateral: is_lateral.then_some(LateralFriction {
@@ -1830,6 +1994,7 @@ mod tests {
                         length: 1.0,
                         anchor: false,
                         compliance: 0.3,
+                        tributary: [0.0; 2],
                     };
                     // R0 shifted along n by a constant so that P = -n · R0
                     // is 3 N at the base state.
@@ -1883,6 +2048,122 @@ mod tests {
             }
         }
         assert!(worst_without_chord > 1e-3, "{worst_without_chord}");
+    }
+
+    /// The soil plane's rows with friction (`soil_rows`, `soil_friction`)
+    /// have their central differences as Jacobian: both nodes in the soil
+    /// or one above it, sliding toward PL (the friction of node b carried,
+    /// its far side's tension read from its nodal force: the slack regime's
+    /// `min(P, max(0, T / mu))` on either branch, `T` below and above `mu P`)
+    /// and toward P0 (node a), a lateral and an oblique slip (fully
+    /// mobilised), each with
+    /// both nodes' friction carried (an element at an end) and with one,
+    /// exact and smoothed, on the horizontal and a sloped plane, the element
+    /// extensible (`h / EA = 0.3`). The friction is there to be checked: the
+    /// force rows differ from the frictionless soil's by more than 0.1 N where
+    /// a carried node is in the soil, and not at all (exact rows) where the
+    /// only carried node is above it.
+    #[test]
+    fn the_soil_rows_with_friction_have_their_derivative_as_jacobian() {
+        use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+        let mut base = [0.0; W];
+        for (j, v) in base.iter_mut().enumerate() {
+            *v = (j as f64 * 0.61).cos() * 0.3;
+        }
+        let mut checked = 0;
+        for normal in [[0.0, 0.0, 1.0], [0.1, -0.05, 1.0]] {
+            let oblique = Slip::new(-1.0, 1.0).unwrap();
+            for (slip, axial, lateral) in [
+                (Slip::TOWARD_PL, 0.4, 0.0),
+                (Slip::TOWARD_P0, 0.4, 0.0),
+                (Slip::LEFT, 0.0, 0.3),
+                (oblique, 0.4, 0.3),
+            ] {
+                for (za, zb) in [(-0.02, -0.01), (-0.02, 0.3)] {
+                    // The far side's force along the chord: the tension
+                    // `T / mu` below `P` (slack) and above it (mobilised).
+                    for tension in [0.5, 40.0] {
+                        for (tributary, mu) in
+                            [([0.5, 1.0], 0.0), ([0.0, 1.0], 0.0), ([0.5, 1.0], 0.2)]
+                        {
+                            let tributary = if slip == Slip::TOWARD_P0 {
+                                [tributary[1], tributary[0]]
+                            } else {
+                                tributary
+                            };
+                            let mut xl = base;
+                            xl[0..3].copy_from_slice(&[0.0, 0.0, za]);
+                            xl[N..N + 3].copy_from_slice(&[1.0, 0.2, zb]);
+                            // The nodal forces along the chord's direction:
+                            // the far side's tension `t · n` at node b toward
+                            // PL, at node a toward P0.
+                            for o in [0, N] {
+                                xl[o + 11] = tension;
+                                xl[o + 12] = 0.1 * tension;
+                            }
+                            let plane = Seabed::plane(0.0, normal)
+                                .unwrap()
+                                .with_stiffness(100.0)
+                                .unwrap();
+                            let seabed = plane
+                                .with_anisotropic_friction(axial, lateral, slip)
+                                .unwrap();
+                            let rows = RowConstants {
+                                lambda: 1.0,
+                                c: 1.0,
+                                mu,
+                                guards_b: true,
+                                length: 1.0,
+                                anchor: false,
+                                compliance: 0.3,
+                                tributary,
+                            };
+                            let eval =
+                                |x: &[f64; W], surface: &Surface, raw: Option<&mut [f64]>| {
+                                    let mut r = [0.0; N];
+                                    transform_rows(surface, &rows, x, &mut r, raw);
+                                    r
+                                };
+                            let surface = Surface::Plane(seabed);
+                            let mut raw = vec![0.0; N * W];
+                            eval(&xl, &surface, Some(&mut raw));
+                            let h = 1e-6;
+                            let mut worst = 0.0f64;
+                            for j in 0..W {
+                                let (mut xp, mut xm) = (xl, xl);
+                                xp[j] += h;
+                                xm[j] -= h;
+                                let (rp, rm) =
+                                    (eval(&xp, &surface, None), eval(&xm, &surface, None));
+                                for i in 0..N {
+                                    let fd = (rp[i] - rm[i]) / (2.0 * h);
+                                    worst = worst.max((fd - raw[i * W + j]).abs());
+                                }
+                            }
+                            assert!(
+                                worst < 1e-6,
+                                "normal {normal:?} {slip:?} z {za} {zb} T {tension} {tributary:?} \
+                                 mu {mu}: off by {worst}"
+                            );
+                            let without = eval(&xl, &Surface::Plane(plane), None);
+                            let with = eval(&xl, &surface, None);
+                            let moved = (8..11)
+                                .map(|i| (with[i] - without[i]).abs())
+                                .fold(0.0, f64::max);
+                            // A carried node in the soil.
+                            let gaps = [0, N].map(|o| plane.gap([xl[o], xl[o + 1], xl[o + 2]]));
+                            if (0..2).any(|i| tributary[i] > 0.0 && gaps[i] < 0.0) {
+                                assert!(moved > 0.1, "{slip:?} {tributary:?}: friction {moved}");
+                            } else if mu == 0.0 {
+                                assert_eq!(moved, 0.0, "{slip:?}: friction above the soil");
+                            }
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 2 * 4 * 2 * 2 * 3);
     }
 
     /// The rows of the element beside an anchor on the plane
@@ -1948,6 +2229,7 @@ mod tests {
                         length: 1.0,
                         anchor,
                         compliance: 0.3,
+                        tributary: [0.0; 2],
                     };
                     let eval = |x: &[f64; W], anchor: bool, raw: Option<&mut [f64]>| {
                         let mut r = rows_of(x);

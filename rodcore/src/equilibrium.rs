@@ -243,6 +243,20 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             add(&mut moment, arm);
             moment_size += norm(arm);
         }
+        // With friction, the friction at each node as its rows carry it
+        // (`contact::soil_friction_forces`).
+        for (i, f) in crate::contact::soil_friction_forces(model, x)
+            .into_iter()
+            .flatten()
+            .enumerate()
+            .filter_map(|(i, c)| c.map(|c| (i, c.force)))
+        {
+            add(&mut force, f);
+            force_size += norm(f);
+            let arm = cross(sub(node(i), r0), f);
+            add(&mut moment, arm);
+            moment_size += norm(arm);
+        }
     } else if let Some(seabed) = model.surface() {
         // The plane's friction short of fully mobilised in the slack regime
         // (`contact::friction_shares`).

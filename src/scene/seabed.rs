@@ -56,8 +56,9 @@ pub fn read(t: &Table, scheme: Scheme) -> Result<Seabed, SceneError> {
 /// `"right"`) or `slip` (`[along, left]`, the slip direction in the rod's
 /// frame), one of them required with a positive coefficient, are Coulomb
 /// friction fully mobilised along that slip of the grounded line
-/// ([`Seabed::with_anisotropic_friction`]), on the rigid plane only; a
-/// positive coefficient needs a slip with a component along its direction.
+/// ([`Seabed::with_anisotropic_friction`]), on the plane, rigid or of soil
+/// (not on a grid); a positive coefficient needs a slip with a component
+/// along its direction.
 pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
     t.allow(&KEYS)?;
     let friction = read_friction(t)?;
@@ -93,7 +94,7 @@ pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
             ),
         ));
     }
-    let surface = match given {
+    let mut surface = match given {
         Given::Grid(g) => Surface::Grid(read_grid(g)?),
         Given::Plane(z, normal) => Surface::Plane(Seabed::plane(z, normal).map_err(|e| {
             let key = match e.field {
@@ -117,8 +118,8 @@ pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
             ("lateral_friction", lateral)
         };
         let key = t.path(name);
-        return match surface {
-            Surface::Plane(p) if stiffness.is_none() => p
+        surface = match surface {
+            Surface::Plane(p) => p
                 .with_anisotropic_friction(axial, lateral, slip)
                 .map(Surface::Plane)
                 .map_err(|e| {
@@ -128,21 +129,16 @@ pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
                         _ => t.path("axial_friction"),
                     };
                     SceneError::new(key, format!("{:?} {}", e.value, e.rule))
-                }),
-            Surface::Plane(_) => Err(SceneError::new(
-                key,
-                format!(
-                    "{mu} with stiffness: friction on a soil seabed is not modelled (friction \
-                     needs the rigid plane: remove stiffness or {name})"
-                ),
-            )),
-            _ => Err(SceneError::new(
-                key,
-                format!(
-                    "{mu} with bathymetry: friction on a bathymetry grid is not modelled \
-                     (friction needs a plane: z, normal)"
-                ),
-            )),
+                })?,
+            _ => {
+                return Err(SceneError::new(
+                    key,
+                    format!(
+                        "{mu} with bathymetry: friction on a bathymetry grid is not modelled \
+                         (friction needs a plane: z, normal)"
+                    ),
+                ));
+            }
         };
     }
     let Some(k) = stiffness else {

@@ -251,6 +251,12 @@ pub fn scene(ei: f64, n: usize, friction: Option<f64>, resolved: bool) -> Result
     if resolved {
         friction.push_str("\n        touchdown = \"resolved\"");
     }
+    scene_with(ei, n, &friction)
+}
+
+/// The line's scene on `n` elements with bending stiffness `ei` (N m²) and
+/// `seabed_keys` (lines of the `[seabed]` table beside `z`).
+pub fn scene_with(ei: f64, n: usize, seabed_keys: &str) -> Result<Scene, String> {
     let text = format!(
         r#"
         [rod]
@@ -275,7 +281,7 @@ pub fn scene(ei: f64, n: usize, friction: Option<f64>, resolved: bool) -> Result
         axial_stiffness = {AXIAL_STIFFNESS}
         [seabed]
         z = -200.0
-        {friction}
+        {seabed_keys}
         "#,
         z = HEIGHT - 200.0
     );

@@ -410,15 +410,8 @@ impl<'k> System<'k> {
                 (k.residual)(xl, params, &mut rows[e]);
             }
         }
-        let constants = |e: usize| crate::contact::RowConstants {
-            lambda: le,
-            c: self.model.contact_constant(),
-            mu: self.contact_mu(self.path_smoothing(), lambda),
-            guards_b: self.model.contact_guards_b(),
-            length: self.model.rod.element_length(e),
-            anchor: self.model.contact_anchor(e),
-            compliance: self.model.contact_compliance(e),
-        };
+        let mu = self.contact_mu(self.path_smoothing(), lambda);
+        let constants = |e: usize| crate::contact::RowConstants::of(&self.model, e, le, mu);
         for (e, rl) in rows.iter_mut().enumerate() {
             let Some(xl) = xe(e).filter(|_| self.model.has_contact(e)) else {
                 continue;
@@ -482,7 +475,6 @@ impl<'k> System<'k> {
         // The contact rows, on each element's summed terms as the assembly
         // applies them: gathered into a dense block, transformed, put back.
         if let Some(seabed) = self.model.seabed.as_ref() {
-            let c = self.model.contact_constant();
             let mu = self.contact_mu(self.path_smoothing(), lambda);
             let le = if self.hold_distributed_loads {
                 1.0
@@ -509,15 +501,7 @@ impl<'k> System<'k> {
                         }
                         crate::contact::transform_rows(
                             seabed,
-                            &crate::contact::RowConstants {
-                                lambda: le,
-                                c,
-                                mu,
-                                guards_b: self.model.contact_guards_b(),
-                                length: self.model.rod.element_length(e),
-                                anchor: self.model.contact_anchor(e),
-                                compliance: self.model.contact_compliance(e),
-                            },
+                            &crate::contact::RowConstants::of(&self.model, e, le, mu),
                             xl,
                             rl,
                             Some(&mut dense),
@@ -529,15 +513,7 @@ impl<'k> System<'k> {
                     None => {
                         crate::contact::transform_rows(
                             seabed,
-                            &crate::contact::RowConstants {
-                                lambda: le,
-                                c,
-                                mu,
-                                guards_b: self.model.contact_guards_b(),
-                                length: self.model.rod.element_length(e),
-                                anchor: self.model.contact_anchor(e),
-                                compliance: self.model.contact_compliance(e),
-                            },
+                            &crate::contact::RowConstants::of(&self.model, e, le, mu),
                             xl,
                             rl,
                             None,
@@ -825,19 +801,10 @@ impl<'k> System<'k> {
             if let Some(seabed) = model.seabed.as_ref()
                 && model.has_contact(e)
             {
-                let c = model.contact_constant();
                 let raw = assembling.then_some(&mut raw[..]);
                 crate::contact::transform_rows(
                     seabed,
-                    &crate::contact::RowConstants {
-                        lambda: le,
-                        c,
-                        mu,
-                        guards_b: model.contact_guards_b(),
-                        length: model.rod.element_length(e),
-                        anchor: model.contact_anchor(e),
-                        compliance: model.contact_compliance(e),
-                    },
+                    &crate::contact::RowConstants::of(model, e, le, mu),
                     xl,
                     rl,
                     raw,

@@ -595,6 +595,7 @@ mod tests {
                         length: 1.0,
                         anchor,
                         compliance: 0.3,
+                        tributary: [0.0; 2],
                     };
                     // R0 shifted along n by a constant so that P = -n · R0
                     // is 3 N at the base state.
@@ -715,6 +716,7 @@ mod tests {
                         length: 1.0,
                         anchor,
                         compliance: 0.3,
+                        tributary: [0.0; 2],
                     };
                     let r0 = rows_of(&xl);
                     let shift = -3.0 - dot(n, [r0[8], r0[9], r0[10]]);

@@ -714,6 +714,57 @@ impl Model {
             .map_or(0.0, |c| c * self.rod.element_length(e))
     }
 
+    /// On a soil plane with friction, the tributary lengths (m) of element
+    /// slot `e`'s node a and node b whose friction its rows carry, 0 for a
+    /// node whose friction another element's rows carry (and on every
+    /// element elsewhere). A node's tributary length is half of each
+    /// element with contact beside it, as its soil force's
+    /// ([`crate::contact::soil_node_forces`]). Each node's friction is
+    /// carried by one element, the one on its P0 side (the node is its node
+    /// b) where the friction points toward P0 or across the rod, the one on
+    /// its PL side (its node a) where it points toward PL; where that
+    /// element has no contact (an end, a joint), by the other. The carrying
+    /// element's nodal internal force at the node is then the force on the
+    /// node's far side (`docs/contact.md`, "Friction on soil").
+    pub fn contact_tributary(&self, e: usize) -> [f64; 2] {
+        let Some(Surface::Plane(seabed)) = &self.seabed else {
+            return [0.0; 2];
+        };
+        let (Some(_), Some(friction)) = (seabed.stiffness(), seabed.friction()) else {
+            return [0.0; 2];
+        };
+        if !self.has_contact(e) {
+            return [0.0; 2];
+        }
+        let nodes = self.layout.elements + 1;
+        let tributary = |i: usize| {
+            [i.wrapping_sub(1), i]
+                .into_iter()
+                .filter(|&j| j < self.layout.elements && self.has_contact(j))
+                .map(|j| 0.5 * self.rod.element_length(j))
+                .sum::<f64>()
+        };
+        // The element that carries node i's friction.
+        let toward_pl = friction.per_newton().0 > 0.0;
+        let carrier = |i: usize| {
+            let (first, second) = if toward_pl {
+                (i, i.wrapping_sub(1))
+            } else {
+                (i.wrapping_sub(1), i)
+            };
+            [first, second]
+                .into_iter()
+                .find(|&j| j < self.layout.elements && self.has_contact(j))
+        };
+        [e, e + 1].map(|i| {
+            if i < nodes && carrier(i) == Some(e) {
+                tributary(i)
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// Whether P0 (`0`) and PL (`1`) are prescribed along the normal of a
     /// rigid seabed ([`crate::contact::anchor_shares`]).
     pub fn anchor_ends(&self) -> [bool; 2] {
