@@ -149,3 +149,121 @@ fn bad_stiffnesses_are_refused_naming_the_value_and_the_rule() {
     assert_eq!(plane.stiffness(), None);
     assert_eq!(plane.with_stiffness(2.0).unwrap().stiffness(), Some(2.0));
 }
+
+/// The small-deflection Winkler beam pinned at `x = 0` and free at
+/// `x = length`, `EI w'''' + k w = -q`: its deflection `w(x)` (m, positive
+/// up), from `w = -q / k + sum c_j g_j(x)`, `g_j` the real and imaginary
+/// parts of `exp(l x)` for `l = beta (1 + i)` and `beta (-1 + i)`,
+/// `beta = (k / 4 EI)^(1/4)`, with `w(0) = w''(0) = 0` and
+/// `w''(L) = w'''(L) = 0` solved for the four `c_j`.
+fn winkler_pinned_free(ei: f64, k: f64, q: f64, length: f64, x: f64) -> f64 {
+    let beta = (k / (4.0 * ei)).powf(0.25);
+    // The n-th derivative of g_j at x: Re / Im of l^n exp(l x).
+    let derivative = |j: usize, n: u32, x: f64| {
+        let (lr, li) = if j < 2 { (beta, beta) } else { (-beta, beta) };
+        let (mut pr, mut pi) = (1.0f64, 0.0f64);
+        for _ in 0..n {
+            (pr, pi) = (pr * lr - pi * li, pr * li + pi * lr);
+        }
+        let (er, ei_) = (
+            (lr * x).exp() * (li * x).cos(),
+            (lr * x).exp() * (li * x).sin(),
+        );
+        let (vr, vi) = (pr * er - pi * ei_, pr * ei_ + pi * er);
+        if j % 2 == 0 { vr } else { vi }
+    };
+    let rows = [(0, 0.0), (2, 0.0), (2, length), (3, length)];
+    let mut a = [[0.0f64; 5]; 4];
+    for (i, &(n, at)) in rows.iter().enumerate() {
+        for j in 0..4 {
+            a[i][j] = derivative(j, n, at);
+        }
+        a[i][4] = if n == 0 { q / k } else { 0.0 };
+    }
+    // Gaussian elimination with partial pivoting.
+    for c in 0..4 {
+        let p = (c..4)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap();
+        a.swap(c, p);
+        for i in c + 1..4 {
+            let f = a[i][c] / a[c][c];
+            for j in c..5 {
+                a[i][j] -= f * a[c][j];
+            }
+        }
+    }
+    let mut coef = [0.0; 4];
+    for c in (0..4).rev() {
+        coef[c] = (a[c][4] - (c + 1..4).map(|j| a[c][j] * coef[j]).sum::<f64>()) / a[c][c];
+    }
+    -q / k + (0..4).map(|j| coef[j] * derivative(j, 0, x)).sum::<f64>()
+}
+
+/// A stiff pipe (10 m, EI = 1e8 N m², w = 100 N/m, 40 elements) pinned at
+/// the surface of soil of k = 1e6 N/m² at P0, its far end free along the
+/// normal, has the soil as its only restraint along it beyond P0. Laid on
+/// the soil unloaded, every node at gap zero, it used to be a mechanism (the
+/// soil's free branch has no stiffness there), the laid starts failed with a
+/// singular Jacobian and the solve returned the pipe standing up from P0
+/// (an unstable equilibrium, no contact). The soil's stiffness at gap zero
+/// (`contact::soil_force`) holds it: it lies in the soil, as the Winkler
+/// beam pinned at one end and free at the other does (the small-deflection
+/// closed form: its deflection within 1e-2 of its largest, measured 2.2e-4),
+/// the soil carrying the weight P0 does not.
+#[test]
+fn a_pipe_held_along_the_normal_only_by_the_soil_lies_in_it() {
+    let (length, ei, w, k) = (10.0, 1.0e8, 100.0, 1.0e6);
+    let text = format!(
+        r#"
+        [rod]
+        length = {length}
+        elements = 40
+        [section]
+        bending_stiffness = {ei:e}
+        torsional_stiffness = {ei:e}
+        [ends.p0]
+        preset = "pinned"
+        position = [0.0, 0.0, 0.0]
+        tangent = [1.0, 0.0, 0.0]
+        rx = {{ rotation = 0.0 }}
+        [ends.pl]
+        preset = "free"
+        position = [{length}, 0.0, 0.0]
+        tangent = [1.0, 0.0, 0.0]
+        y = {{ position = 0.0 }}
+        [[effects]]
+        kind = "weight"
+        per_length = [0.0, 0.0, -{w}]
+        [seabed]
+        z = 0.0
+        stiffness = {k:e}
+        "#
+    );
+    let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+    let solution = spanrod::solve(model).unwrap();
+    let contact = Summary::of(&solution.model, &solution.x, &Generated);
+    let p0 = solution.end_values().force[0][2];
+    assert!(
+        (contact.total() + p0 - w * length).abs() < 1e-9 * w * length,
+        "soil {} and P0 {p0} against the weight",
+        contact.total()
+    );
+    let nodes = solution.nodes();
+    let largest = winkler_pinned_free(ei, k, w, length, length).abs();
+    let mut worst: f64 = 0.0;
+    for node in &nodes {
+        let exact = winkler_pinned_free(ei, k, w, length, node.s);
+        worst = worst.max((node.r[2] - exact).abs() / largest);
+    }
+    println!(
+        "soil {} N, P0 {p0} N, tip {} m (closed form {}), worst {worst:.2e}",
+        contact.total(),
+        nodes.last().unwrap().r[2],
+        -largest
+    );
+    assert!(
+        worst < 1e-2,
+        "deflection off the Winkler beam's by {worst} of its largest"
+    );
+}

@@ -1006,11 +1006,7 @@ fn soil_rows(
     let kh = 0.5 * k * rows.length;
     let offset = seabed.offset_at(rows.lambda);
     // (force, d force / d gap) at node a (offset 0) and node b (offset N).
-    let node = |o: usize| {
-        let gap = dot(n, [xl[o], xl[o + 1], xl[o + 2]]) - offset;
-        let (phi, da, _) = complementarity(kh * gap, 0.0, rows.mu);
-        (-phi, -da * kh)
-    };
+    let node = |o: usize| soil_force(kh, dot(n, [xl[o], xl[o + 1], xl[o + 2]]) - offset, rows.mu);
     let ((pa, dpa), (pb, dpb)) = (node(0), node(N));
     let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
     let arm = cross(dr, n);
@@ -1046,6 +1042,22 @@ fn soil_rows(
         }
     }
     sum
+}
+
+/// The soil's force `kh max(0, -gap)` (N) on a node of gap `gap` (m) and
+/// stiffness times length `kh` (N/m), written `-phi(kh gap, 0; mu)`
+/// ([`complementarity`], smoothed inside the load path), and its derivative
+/// in the gap. At full load a node exactly on the surface (`gap = 0`) takes
+/// the pressed branch's derivative `-kh`, not the free one's zero (both are
+/// the `max`'s generalised derivatives there, and the force is zero on
+/// either): a rod laid on the soil unloaded (the laid start's first solve,
+/// every node at gap zero) is then held by the soil's stiffness, where the
+/// free branch left it a mechanism wherever the soil is its only restraint
+/// along the normal, and the Jacobian singular.
+fn soil_force(kh: f64, gap: f64, mu: f64) -> (f64, f64) {
+    let (phi, da, _) = complementarity(kh * gap, 0.0, mu);
+    let da = if mu == 0.0 && gap == 0.0 { 1.0 } else { da };
+    (-phi, -da * kh)
 }
 
 /// The friction on a soil plane carried by one element's rows (residual
@@ -1089,12 +1101,10 @@ fn soil_friction(
             continue;
         }
         let kh = k * h;
-        let gap = dot(n, [xl[o], xl[o + 1], xl[o + 2]]) - offset;
-        let (phi, da, _) = complementarity(kh * gap, 0.0, rows.mu);
-        let p = -phi;
+        let (p, dpdg) = soil_force(kh, dot(n, [xl[o], xl[o + 1], xl[o + 2]]) - offset, rows.mu);
         let mut dp = [0.0; W];
         for c in 0..3 {
-            dp[o + c] = -da * kh * n[c];
+            dp[o + c] = dpdg * n[c];
         }
         let (g, dg) = match friction::Far::of(&along, o == N, xl) {
             Some(far) => far.share(p, &dp),
@@ -1371,8 +1381,8 @@ fn grid_soil_rows(
     let shift = grid.shift_at(rows.lambda);
     let node = |o: usize| {
         let local = grid.local([xl[o], xl[o + 1], xl[o + 2]], shift);
-        let (phi, da, _) = complementarity(kh * local.gap, 0.0, rows.mu);
-        (-phi, -da * kh, local)
+        let (p, dp) = soil_force(kh, local.gap, rows.mu);
+        (p, dp, local)
     };
     let ((pa, dpa, la), (pb, dpb, lb)) = (node(0), node(N));
     let fa = la.normal.map(|v| pa * v);
