@@ -270,3 +270,60 @@ fn a_pipe_dragged_sideways_on_soil_has_the_rigid_planes_friction() {
         );
     }
 }
+
+/// A sweep of the fairlead's offset (580, 600, 620 m) over the line on soil
+/// with friction (k = 1e6 N/m², `CB = 0.2`): every point after the first is
+/// warm-started from its neighbour, and each equals the same scene solved
+/// cold to 1e-9 of its largest value, in every node's position and friction
+/// force.
+#[test]
+fn a_sweep_on_soil_with_friction_keeps_its_warm_start_and_each_points_answer() {
+    use spanrod::scene::sweep::{self, Vary};
+    use std::sync::Mutex;
+    let keys = format!(
+        "axial_friction = {}\nmotion = \"toward_pl\"\nstiffness = 1e6",
+        seabed::FRICTION
+    );
+    let base: toml::Value = toml::from_str(&seabed::scene_text(1e3, 140, &keys)).unwrap();
+    type State = (Vec<f64>, Vec<f64>);
+    let run = |values: &[f64]| {
+        let vary = [Vary {
+            key: "ends.pl.position.0".to_string(),
+            values: values.to_vec(),
+        }];
+        let scenes = sweep::scenes(&base, &vary).unwrap();
+        let states: Mutex<Vec<Option<State>>> = Mutex::new(vec![None; values.len()]);
+        let points = sweep::run_observed(&scenes, &vary, 1, &|| {}, &|p, solution| {
+            let contact = Summary::of(&solution.model, &solution.x, &Generated);
+            let positions = solution.nodes().iter().flat_map(|n| n.r).collect();
+            let friction = contact.friction.unwrap().force;
+            states.lock().unwrap()[p] = Some((positions, friction));
+        });
+        (points, states.into_inner().unwrap())
+    };
+    let difference = |a: &[f64], b: &[f64]| {
+        let scale = b.iter().fold(f64::MIN_POSITIVE, |m, v| m.max(v.abs()));
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+            / scale
+    };
+    let values = [580.0, 600.0, 620.0];
+    let (points, states) = run(&values);
+    for (k, &value) in values.iter().enumerate() {
+        assert!(points[k].converged, "{value}: {:?}", points[k].error);
+        assert_eq!(points[k].warm, k > 0, "{value}");
+        let (cold_points, cold) = run(&[value]);
+        assert!(!cold_points[0].warm);
+        let (warm, cold) = (states[k].as_ref().unwrap(), cold[0].as_ref().unwrap());
+        let (dr, df) = (difference(&warm.0, &cold.0), difference(&warm.1, &cold.1));
+        println!(
+            "XF {value} m: {} iterations ({}), cold {}: positions {dr:.1e}, friction {df:.1e}",
+            points[k].iterations,
+            if points[k].warm { "warm" } else { "cold" },
+            cold_points[0].iterations
+        );
+        assert!(dr < 1e-9 && df < 1e-9, "{value}: {dr:e} {df:e}");
+    }
+}

@@ -257,7 +257,12 @@ pub fn scene(ei: f64, n: usize, friction: Option<f64>, resolved: bool) -> Result
 /// The line's scene on `n` elements with bending stiffness `ei` (N m²) and
 /// `seabed_keys` (lines of the `[seabed]` table beside `z`).
 pub fn scene_with(ei: f64, n: usize, seabed_keys: &str) -> Result<Scene, String> {
-    let text = format!(
+    Scene::from_toml_str(&scene_text(ei, n, seabed_keys)).map_err(|e| e.to_string())
+}
+
+/// The text of [`scene_with`].
+pub fn scene_text(ei: f64, n: usize, seabed_keys: &str) -> String {
+    format!(
         r#"
         [rod]
         length = {LENGTH}
@@ -284,8 +289,7 @@ pub fn scene_with(ei: f64, n: usize, seabed_keys: &str) -> Result<Scene, String>
         {seabed_keys}
         "#,
         z = HEIGHT - 200.0
-    );
-    Scene::from_toml_str(&text).map_err(|e| e.to_string())
+    )
 }
 
 /// The bending stiffnesses of the resolved rows (N m²): toward the cable
