@@ -170,15 +170,15 @@ fn winkler_pinned_free(ei: f64, k: f64, q: f64, length: f64, x: f64) -> f64 {
             (lr * x).exp() * (li * x).sin(),
         );
         let (vr, vi) = (pr * er - pi * ei_, pr * ei_ + pi * er);
-        if j % 2 == 0 { vr } else { vi }
+        if j.is_multiple_of(2) { vr } else { vi }
     };
     let rows = [(0, 0.0), (2, 0.0), (2, length), (3, length)];
     let mut a = [[0.0f64; 5]; 4];
-    for (i, &(n, at)) in rows.iter().enumerate() {
-        for j in 0..4 {
-            a[i][j] = derivative(j, n, at);
+    for (row, &(n, at)) in a.iter_mut().zip(&rows) {
+        for (j, v) in row.iter_mut().take(4).enumerate() {
+            *v = derivative(j, n, at);
         }
-        a[i][4] = if n == 0 { q / k } else { 0.0 };
+        row[4] = if n == 0 { q / k } else { 0.0 };
     }
     // Gaussian elimination with partial pivoting.
     for c in 0..4 {
@@ -186,10 +186,11 @@ fn winkler_pinned_free(ei: f64, k: f64, q: f64, length: f64, x: f64) -> f64 {
             .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
             .unwrap();
         a.swap(c, p);
-        for i in c + 1..4 {
-            let f = a[i][c] / a[c][c];
-            for j in c..5 {
-                a[i][j] -= f * a[c][j];
+        let pivot = a[c];
+        for row in a.iter_mut().skip(c + 1) {
+            let f = row[c] / pivot[c];
+            for (v, p) in row.iter_mut().zip(pivot).skip(c) {
+                *v -= f * p;
             }
         }
     }
