@@ -327,3 +327,39 @@ fn a_sweep_on_soil_with_friction_keeps_its_warm_start_and_each_points_answer() {
         assert!(dr < 1e-9 && df < 1e-9, "{value}: {dr:e} {df:e}");
     }
 }
+
+/// On soil the laid start is followed first along the rows without
+/// smoothing (`laid_rigid`, `docs/contact.md`, "Load path"): the line on
+/// soil of k = 1e6 N/m² (EI = 1e3 N m², 140 elements), frictionless, with
+/// friction and in the slack regime, solves from it at its first try in at
+/// most 30 Newton iterations (measured 13, 14 and 15; from the smoothed
+/// `laid` start first, 179, 250 and 299).
+#[test]
+fn the_line_on_soil_solves_first_from_the_laid_start_without_smoothing() {
+    for keys in [
+        String::new(),
+        format!(
+            "axial_friction = {}\nmotion = \"toward_pl\"",
+            seabed::FRICTION
+        ),
+        format!(
+            "axial_friction = {}\nmotion = \"toward_pl\"",
+            seabed::SLACK_FRICTION
+        ),
+    ] {
+        let solved = seabed::scene_with(1e3, 140, &format!("{keys}\nstiffness = 1e6"))
+            .unwrap()
+            .solve(Options::default())
+            .unwrap();
+        let report = &solved.solution.report;
+        let starts = report.starts();
+        println!(
+            "{keys:?}: {} from {}",
+            report.iterations_all_starts(),
+            starts[0].start()
+        );
+        assert_eq!(starts.len(), 1, "{keys:?}");
+        assert_eq!(starts[0].start(), "laid_rigid", "{keys:?}");
+        assert!(report.iterations_all_starts() <= 30, "{keys:?}");
+    }
+}

@@ -525,9 +525,19 @@ fn own_path(
     let mut telling: Option<SolveError> = None;
     // On a seabed, first the rod laid on it under the full distributed loads
     // (`docs/contact.md`, "Load path"), the end conditions ramped: along the
-    // smoothed contact rows, then along the rigid ones.
+    // smoothed contact rows, then along the rigid ones. On soil the other way
+    // round: its force law has no complementarity to smooth (its rows are
+    // semi-smooth only where a node meets the surface), and the smoothing,
+    // a force of the rigid rows' scale at every node near the surface,
+    // moves the laid line along the path far more than its weight does.
+    let soil = newton
+        .system
+        .model
+        .surface()
+        .is_some_and(|s| s.stiffness().is_some());
+    let order = if soil { [true, false] } else { [false, true] };
     if let Some(x0) = laid {
-        for rigid in [false, true] {
+        for rigid in order {
             run.watch(&mut newton);
             newton.system.hold_distributed_loads = true;
             newton.system.rigid_contact_path = rigid;
