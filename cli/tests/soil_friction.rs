@@ -328,12 +328,12 @@ fn a_sweep_on_soil_with_friction_keeps_its_warm_start_and_each_points_answer() {
     }
 }
 
-/// On soil the laid start is followed first along the rows without
-/// smoothing (`laid_rigid`, `docs/contact.md`, "Load path"): the line on
-/// soil of k = 1e6 N/m² (EI = 1e3 N m², 140 elements), frictionless, with
-/// friction and in the slack regime, solves from it at its first try in at
-/// most 30 Newton iterations (measured 13, 14 and 15; from the smoothed
-/// `laid` start first, 179, 250 and 299).
+/// On a seabed the laid start is followed first along the rows without
+/// smoothing (`laid_rigid`, `docs/contact.md`, "Load path"): the line on the
+/// rigid plane and on soil of k = 1e6 N/m² (EI = 1e3 N m², 140 elements),
+/// frictionless, with friction and in the slack regime, solves from it at
+/// its first try in at most 30 Newton iterations (measured 11 to 15; with
+/// the smoothed `laid` start first, 148 to 299 where measured).
 #[test]
 fn the_line_on_soil_solves_first_from_the_laid_start_without_smoothing() {
     for keys in [
@@ -346,8 +346,11 @@ fn the_line_on_soil_solves_first_from_the_laid_start_without_smoothing() {
             "axial_friction = {}\nmotion = \"toward_pl\"",
             seabed::SLACK_FRICTION
         ),
-    ] {
-        let solved = seabed::scene_with(1e3, 140, &format!("{keys}\nstiffness = 1e6"))
+    ]
+    .iter()
+    .flat_map(|keys| [keys.clone(), format!("{keys}\nstiffness = 1e6")])
+    {
+        let solved = seabed::scene_with(1e3, 140, &keys)
             .unwrap()
             .solve(Options::default())
             .unwrap();

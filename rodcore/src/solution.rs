@@ -525,17 +525,17 @@ fn own_path(
     let mut telling: Option<SolveError> = None;
     // On a seabed, first the rod laid on it under the full distributed loads
     // (`docs/contact.md`, "Load path"), the end conditions ramped: along the
-    // smoothed contact rows, then along the rigid ones. On soil the other way
-    // round: its force law has no complementarity to smooth (its rows are
-    // semi-smooth only where a node meets the surface), and the smoothing,
-    // a force of the rigid rows' scale at every node near the surface,
-    // moves the laid line along the path far more than its weight does.
-    let soil = newton
-        .system
-        .model
-        .surface()
-        .is_some_and(|s| s.stiffness().is_some());
-    let order = if soil { [true, false] } else { [false, true] };
+    // exact contact rows (each load step's solve along the smoothing where
+    // plain semi-smooth Newton fails, `Newton::along_smoothing`), then along
+    // the rows smoothed over the whole path. The laid line's active set is
+    // nearly its answer's, and the smoothing, a force of the rows' scale at
+    // every node near the surface, moved the line along the path far more
+    // than its weight did. In a wellbore the rod along the well path,
+    // smoothed first.
+    let order = match resting {
+        StartKind::AlongWell => [false, true],
+        _ => [true, false],
+    };
     if let Some(x0) = laid {
         for rigid in order {
             run.watch(&mut newton);
