@@ -126,6 +126,45 @@ fn check(values: &[f64], lifting: bool) {
     eprintln!(
         "warm points: {warm_iterations} iterations in all; the same points cold: {cold_iterations}"
     );
+    // A warm start is worth having only when it is cheaper than solving
+    // again: plain Newton from the neighbour takes full steps through the
+    // active set's change (`rodcore::newton::WATCHDOG_STEPS`), where a
+    // backtracking line search cut them to a few per cent and the point was
+    // followed along its end values instead, at several times a cold solve.
+    assert!(
+        warm_iterations < cold_iterations,
+        "warm points took {warm_iterations} iterations, the same points cold {cold_iterations}"
+    );
+}
+
+/// Plain Newton from the equilibrium at a fairlead offset of 600 m to the
+/// model at 610 m (the touchdown moves by about one element: four nodes
+/// lift off) converges with full steps, to the cold solve's state.
+#[test]
+fn plain_newton_from_a_neighbouring_equilibrium_follows_the_touchdown() {
+    use rodcore::assembly::System;
+    use rodcore::newton::{Newton, Options};
+    let model = |x: f64| {
+        let mut v = base();
+        spanrod::scene::path::set(&mut v, KEY, x).unwrap();
+        spanrod::scene::Scene::from_value(v)
+            .unwrap()
+            .model()
+            .unwrap()
+    };
+    let cold = |x: f64| rodcore::solution::solve(model(x), &Generated, Options::default()).unwrap();
+    let (from, to) = (cold(600.0), cold(610.0));
+    let mut system = System::new(model(600.0), &Generated);
+    let mut newton = Newton::new(&mut system, rodcore::solution::direct()).unwrap();
+    newton.set_model(model(610.0)).unwrap();
+    let (x, report) = newton
+        .solve(&from.x)
+        .unwrap_or_else(|e| panic!("plain Newton from 600 m: {e}"));
+    let iterations = report.iterations.len();
+    let dx = relative_difference(&x, &to.x);
+    eprintln!("600 m -> 610 m: {iterations} iterations, state within {dx:.1e} of the cold solve's");
+    assert!(iterations <= 12, "{iterations} iterations");
+    assert!(dx <= RELATIVE, "{dx:e}");
 }
 
 #[test]

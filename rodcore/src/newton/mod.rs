@@ -170,6 +170,19 @@ pub(crate) enum GiveUp {
 /// `docs/solver.md`, a halved step stalled for all its 25).
 pub const DIVERGED_STEP_CUT: f64 = 0.25;
 
+/// Full Newton steps a run on contact rows takes without a sufficient
+/// decrease of the residual below its best iterate's before it goes back
+/// to that iterate and backtracks from it (`Newton::newton_rows`, the
+/// watchdog). The rows are piecewise smooth: a step that changes the
+/// active set is the right one even where the residual rises on the way
+/// (semi-smooth Newton's full steps settle the branches; the backtracking
+/// line search, which sees only the rise, cuts them to a few per cent).
+/// A fairlead moved 10 m from a converged mooring line on a rigid seabed
+/// (`examples/mooring_seabed.toml`) went from 52 damped iterations without
+/// converging to 7 full ones, its residual rising two thousandfold for two
+/// of them.
+pub const WATCHDOG_STEPS: usize = 5;
+
 /// Continuation steps of one load path before it is given up
 /// ([`SolveError::StepLimit`]).
 pub const MAX_CONTINUATION_STEPS: usize = 400;
@@ -184,6 +197,11 @@ pub struct Newton<'s, 'k> {
     vals: CsrValues,
     dx: Vec<f64>,
     x_try: Vec<f64>,
+    /// The best iterate of the running Newton run and its residual, where a
+    /// run on contact rows goes back to when its full steps do not pay
+    /// ([`WATCHDOG_STEPS`]).
+    x_best: Vec<f64>,
+    res_best: Vec<f64>,
     /// Continuation buffers: the previous converged point, the predictor, the
     /// unit secant (scaled unknowns), and the bordered solves' right-hand sides.
     x_prev: Vec<f64>,
@@ -253,6 +271,8 @@ impl<'s, 'k> Newton<'s, 'k> {
             vals: CsrValues::new(nnz),
             dx: vec![0.0; n],
             x_try: vec![0.0; n],
+            x_best: vec![0.0; n],
+            res_best: vec![0.0; n],
             x_prev: vec![0.0; n],
             guess: vec![0.0; n],
             tangent: vec![0.0; n],
@@ -559,7 +579,36 @@ impl<'s, 'k> Newton<'s, 'k> {
         let mut sign = None;
         // The residual where the run began ([`GiveUp::Diverged`]).
         let mut first = f64::INFINITY;
+        // The watchdog ([`WATCHDOG_STEPS`]): on contact rows, in plain
+        // Newton from a caller's state (a warm start), full steps are taken where backtracking
+        // would cut them, for up to that many iterations; the run goes back
+        // to its best iterate (`x_best`, its scaled residual's 2-norm
+        // `best`) when none of them has decreased the residual sufficiently
+        // below it, when the residual has run away (non-finite, or grown by
+        // [`DIVERGED_RESIDUAL_GROWTH`] over the best) or the Jacobian is
+        // singular on the way, and backtracks from there for the rest of the
+        // run (`spent`): one excursion per run, so that a run whose full
+        // steps do not pay loses at most [`WATCHDOG_STEPS`] iterations.
+        let watchdog =
+            self.system.model.surface().is_some() && self.options.strategy == Strategy::Direct;
+        let mut best = f64::INFINITY;
+        let mut excursion = 0usize;
+        let mut spent = false;
         for k in 0..=self.options.max_iterations {
+            if watchdog && k > 0 {
+                let r = two_norm(&self.res);
+                if r.is_finite() && r <= (1.0 - 1e-4) * best {
+                    excursion = 0;
+                } else if excursion >= WATCHDOG_STEPS
+                    || !r.is_finite()
+                    || r > DIVERGED_RESIDUAL_GROWTH * best
+                {
+                    x.copy_from_slice(&self.x_best);
+                    self.res.copy_from_slice(&self.res_best);
+                    excursion = 0;
+                    spent = true;
+                }
+            }
             self.watch.push(x);
             if k > 0 {
                 // The line search left the residual at the new x in `res`.
@@ -597,6 +646,24 @@ impl<'s, 'k> Newton<'s, 'k> {
             }
             let s = match factored {
                 Ok(s) => s,
+                Err(LinearError::Singular { .. }) | Err(LinearError::Failed) if excursion > 0 => {
+                    // The excursion reached a singular Jacobian: back to
+                    // its best iterate, whose factors were regular.
+                    self.record(
+                        report,
+                        Iteration {
+                            lambda,
+                            residual: norm,
+                            step: f64::NAN,
+                            damping: 0.0,
+                        },
+                    );
+                    x.copy_from_slice(&self.x_best);
+                    self.res.copy_from_slice(&self.res_best);
+                    excursion = 0;
+                    spent = true;
+                    continue;
+                }
                 Err(LinearError::Singular { .. }) | Err(LinearError::Failed) => {
                     self.record(
                         report,
@@ -623,12 +690,21 @@ impl<'s, 'k> Newton<'s, 'k> {
             }
             // Backtracking on the scaled residual's 2-norm.
             let r0 = two_norm(&self.res);
+            if watchdog && excursion == 0 {
+                best = r0;
+                self.x_best.copy_from_slice(x);
+                self.res_best.copy_from_slice(&self.res);
+            }
             let mut alpha = 1.0;
             loop {
                 trial_point(x, alpha, &self.dx, &self.system.col_scale, &mut self.x_try);
                 self.trial_residual(lambda);
                 let r1 = two_norm(&self.trial);
                 if r1.is_finite() && r1 <= (1.0 - 1e-4 * alpha) * r0 {
+                    break;
+                }
+                if watchdog && !spent && alpha == 1.0 && r1.is_finite() {
+                    excursion += 1;
                     break;
                 }
                 alpha *= 0.5;
@@ -660,6 +736,12 @@ impl<'s, 'k> Newton<'s, 'k> {
         // The last iterate, after the last step, is one the branches are
         // decided at too.
         self.watch.push(x);
+        if excursion > 0 {
+            // A run that ends in a watchdog's excursion leaves its best
+            // iterate, as a run that backtracks does.
+            x.copy_from_slice(&self.x_best);
+            self.res.copy_from_slice(&self.res_best);
+        }
         let nodes = self.watch.switching(self.system, lambda);
         if !nodes.is_empty() {
             self.unsettled = Some(Unsettled {
