@@ -234,9 +234,6 @@ class Solution:
             "p0": {"force": np.array(f0), "moment": np.array(m0)},
             "pl": {"force": np.array(fl), "moment": np.array(ml)},
         }
-        fields["stiffness"] = json.loads(d.pop("stiffness_json"))
-        seabed = d.pop("seabed_json")
-        fields["seabed"] = None if seabed is None else json.loads(seabed)
         fields.update(d)
         return cls(fields)
 

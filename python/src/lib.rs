@@ -351,20 +351,55 @@ fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Boun
             (e.force[1].to_vec(), e.moment[1].to_vec()),
         ),
     )?;
-    // The JSON's `stiffness` value as JSON text, so that `to_dict` is the
-    // document `spanrod solve --json` writes, number for number.
+    // The JSON's `stiffness` value as Python objects, so that `to_dict` is
+    // the document `spanrod solve --json` writes, number for number.
     d.set_item(
-        "stiffness_json",
-        spanrod::output::json::stiffness(r.stiffness).to_string(),
+        "stiffness",
+        python_value(py, &spanrod::output::json::stiffness(r.stiffness))?,
     )?;
-    // The JSON's `seabed` value as JSON text, `None` without a seabed.
-    d.set_item(
-        "seabed_json",
-        r.contact
-            .map(|c| spanrod::output::json::seabed(c).to_string()),
-    )?;
+    // The JSON's `seabed` value, `None` without a seabed.
+    match r.contact {
+        Some(c) => d.set_item(
+            "seabed",
+            python_value(py, &spanrod::output::json::seabed(c))?,
+        )?,
+        None => d.set_item("seabed", py.None())?,
+    }
     d.set_item("columns", columns(py, &r)?)?;
     Ok(d)
+}
+
+/// `value` as the Python objects `json.loads` makes of its text (dict,
+/// list, str, int, float, bool, None), without the text: a JSON number
+/// that is an integer becomes an `int`, any other a `float` of the same
+/// `f64` (the text is the shortest that reads back as it).
+fn python_value<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use pyo3::IntoPyObjectExt;
+    use serde_json::Value;
+    match value {
+        Value::Null => Ok(py.None().into_bound(py)),
+        Value::Bool(b) => b.into_bound_py_any(py),
+        Value::Number(n) => match (n.as_u64(), n.as_i64()) {
+            (Some(u), _) => u.into_bound_py_any(py),
+            (None, Some(i)) => i.into_bound_py_any(py),
+            _ => n.as_f64().unwrap_or(f64::NAN).into_bound_py_any(py),
+        },
+        Value::String(s) => s.into_bound_py_any(py),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(python_value(py, item)?)?;
+            }
+            Ok(list.into_any())
+        }
+        Value::Object(map) => {
+            let dict = PyDict::new(py);
+            for (k, v) in map {
+                dict.set_item(k, python_value(py, v)?)?;
+            }
+            Ok(dict.into_any())
+        }
+    }
 }
 
 /// Solves a case table (`keys`, one row of values per case) in chains of
