@@ -56,7 +56,10 @@ fn friction_errors(
     let solved = scene(10.0, n, cb, resolved)
         .solve(Default::default())
         .unwrap();
-    (errors(&solved.solution, catenary(cb)), solved.touchdown)
+    (
+        errors(&solved.solution, catenary(cb)),
+        solved.touchdowns.first().cloned(),
+    )
 }
 
 /// With a node at the touchdown the laid length is the cable's less the
@@ -145,7 +148,7 @@ fn the_resolved_touchdown_does_not_depend_on_the_contact_constants() {
         .unwrap();
     let a = resolve(model.clone());
     let b = resolve(model.with_seabed(other).unwrap());
-    let (ta, tb) = (a.touchdown.unwrap(), b.touchdown.unwrap());
+    let (ta, tb) = (&a.touchdowns[0], &b.touchdowns[0]);
     println!("{ta:?}\n{tb:?}");
     assert_eq!(ta.node, tb.node);
     assert!((ta.s - tb.s).abs() <= 1e-9 * ta.s, "{} {}", ta.s, tb.s);
@@ -211,4 +214,107 @@ fn the_touchdown_keys_name_bad_values() {
         let e = Scene::from_toml_str(&base(keys)).unwrap_err().to_string();
         assert!(e.contains(key) && e.contains(words), "{keys}: {e}");
     }
+}
+
+/// A line of `n` elements lying on a rigid, frictionless seabed `z = 0`,
+/// clamped at P0, pulled along the seabed at PL by `TENSION`, lifted at its
+/// middle by `LIFT` (N, up), with `touchdown` (`"node"` or `"resolved"`).
+fn lifted_at_middle(n: usize, touchdown: &str) -> spanrod::output::table::Solved {
+    let text = format!(
+        r#"
+        [rod]
+        length = 100.0
+        elements = {n}
+        [section]
+        bending_stiffness = {BENDING}
+        torsional_stiffness = {BENDING}
+        [ends.p0]
+        preset = "clamped"
+        position = [0.0, 0.0, 0.0]
+        tangent = [1.0, 0.0, 0.0]
+        [ends.pl]
+        preset = "free"
+        x = {{ force = {TENSION} }}
+        y = {{ position = 0.0 }}
+        z = {{ position = 0.0 }}
+        [[effects]]
+        kind = "weight"
+        per_length = [0.0, 0.0, -{WEIGHT}]
+        [[effects]]
+        kind = "point_force"
+        s = 50.0
+        force = [0.0, 0.0, {LIFT}]
+        [seabed]
+        z = 0.0
+        touchdown = "{touchdown}"
+        "#
+    );
+    Scene::from_toml_str(&text)
+        .unwrap()
+        .solve(Default::default())
+        .unwrap()
+}
+
+const BENDING: f64 = 10.0;
+const TENSION: f64 = 1.0e4;
+const WEIGHT: f64 = 100.0;
+const LIFT: f64 = 2100.0;
+
+/// Two touchdowns, one each side of the lift: in the cable limit each
+/// lifted arch is a catenary from a tangent touchdown whose arc length to
+/// the load is the vertical force there over the weight per length,
+/// `F / (2 w)` = 10.5 m, and the bending length `sqrt(EI / T)` = 0.032 m
+/// lengthens each (as it shortens the mooring line's laid length). A node
+/// is put at each touchdown in the same regrades, and both land within
+/// 0.01 m of those places on 320 elements (0.31 m), where the nodes
+/// nearest them on the same mesh are 0.09 m off.
+#[test]
+fn a_line_lifted_at_its_middle_gets_a_node_at_each_of_its_two_touchdowns() {
+    let n = 320;
+    let arch = LIFT / (2.0 * WEIGHT) + (BENDING / TENSION).sqrt();
+    let expected = [50.0 - arch, 50.0 + arch];
+    let resolved = lifted_at_middle(n, "resolved");
+    let at: Vec<f64> = resolved.touchdowns.iter().map(|t| t.s).collect();
+    println!("expected {expected:?}, resolved {at:?}");
+    for t in &resolved.touchdowns {
+        println!("{t:?}");
+    }
+    assert_eq!(at.len(), 2, "{at:?}");
+    // Each touchdown's node is a node of the answer's mesh, at its `s`.
+    let s = resolved.solution.model.rod().node_s();
+    for t in &resolved.touchdowns {
+        assert_eq!(s[t.node], t.s);
+        assert_eq!(
+            t.newton_iterations,
+            resolved.touchdowns[0].newton_iterations
+        );
+    }
+    for k in 0..2 {
+        assert!(
+            (at[k] - expected[k]).abs() <= 0.01,
+            "touchdown {k}: {} against {}",
+            at[k],
+            expected[k]
+        );
+    }
+    let nodal = lifted_at_middle(n, "node");
+    let contact = nodal.contact.as_ref().unwrap();
+    let nearest: Vec<f64> = contact.touchdown.iter().map(|t| t.0).collect();
+    println!("the nearest nodes {nearest:?}");
+    assert_eq!(nearest.len(), 2);
+    for k in 0..2 {
+        assert!((nearest[k] - expected[k]).abs() > 0.05, "{nearest:?}");
+    }
+    // The JSON names both, the first also as before.
+    let doc: serde_json::Value =
+        serde_json::from_str(&spanrod::output::json::render(&resolved.results())).unwrap();
+    let all = doc["seabed"]["touchdown_resolutions"].as_array().unwrap();
+    assert_eq!(all.len(), 2);
+    assert_eq!(all[0], doc["seabed"]["touchdown_resolution"]);
+    let written = all[1]["s"].as_f64().unwrap();
+    assert!(
+        (written - at[1]).abs() <= 1e-12 * at[1],
+        "{written} {}",
+        at[1]
+    );
 }

@@ -136,8 +136,12 @@ pub fn render(r: &Results) -> String {
     });
     if let (Some(c), Some(map)) = (r.contact, doc.as_object_mut()) {
         let mut value = seabed(c);
-        if let (Some(t), Some(inner)) = (r.touchdown, value.as_object_mut()) {
+        if let (Some(t), Some(inner)) = (r.touchdowns.first(), value.as_object_mut()) {
             inner.insert("touchdown_resolution".into(), touchdown_resolution(t));
+            inner.insert(
+                "touchdown_resolutions".into(),
+                r.touchdowns.iter().map(touchdown_resolution).collect(),
+            );
         }
         map.insert("seabed".into(), value);
     }
@@ -217,10 +221,11 @@ pub fn wellbore(w: &crate::wellbore::StringLoads) -> Value {
     })
 }
 
-/// The JSON's `seabed.touchdown_resolution` (with `[seabed] touchdown =
-/// "resolved"`): the node put at the touchdown, its arc length `s` (m), the
-/// last estimate (m), the regrades made and each one's move of the node (m)
-/// and Newton iterations.
+/// One entry of the JSON's `seabed.touchdown_resolutions` (with `[seabed]
+/// touchdown = "resolved"`; the first is also `seabed.touchdown_resolution`):
+/// the node put at the touchdown, its arc length `s` (m), the last estimate
+/// (m), the regrades made and each one's move of the node (m) and Newton
+/// iterations.
 pub fn touchdown_resolution(t: &rodcore::contact::Touchdown) -> Value {
     json!({
         "node": t.node,

@@ -37,9 +37,10 @@ pub struct Results<'a> {
     /// The hook load, surface torque and side force, when the scene has a
     /// wellbore.
     pub wellbore: Option<&'a crate::wellbore::StringLoads>,
-    /// Where a node was put at the seabed's touchdown, when the scene asks
-    /// for it (`[seabed] touchdown = "resolved"`).
-    pub touchdown: Option<&'a rodcore::contact::Touchdown>,
+    /// Where a node was put at each of the seabed's touchdowns, in the order
+    /// of the arc length, when the scene asks for it (`[seabed] touchdown =
+    /// "resolved"`); empty otherwise.
+    pub touchdowns: &'a [rodcore::contact::Touchdown],
 }
 
 impl Results<'_> {
@@ -114,10 +115,11 @@ pub struct Solved {
     pub contact: Option<rodcore::contact::Summary>,
     /// The torque and drag of a string in a wellbore, when the scene has one.
     pub wellbore: Option<crate::wellbore::StringLoads>,
-    /// Where a node was put at the seabed's touchdown and the regrades it
-    /// took (`[seabed] touchdown = "resolved"`); `None` otherwise, or where
-    /// the state has no touchdown.
-    pub touchdown: Option<rodcore::contact::Touchdown>,
+    /// Where a node was put at each of the seabed's touchdowns and the
+    /// regrades it took, in the order of the arc length (`[seabed]
+    /// touchdown = "resolved"`); empty otherwise, or where the state has no
+    /// touchdown.
+    pub touchdowns: Vec<rodcore::contact::Touchdown>,
 }
 
 impl Solved {
@@ -136,7 +138,7 @@ impl Solved {
             correction_iterations: predictor.map(|p| p.correction.iterations.len()),
             stiffness: &self.stiffness,
             contact: self.contact.as_ref(),
-            touchdown: self.touchdown.as_ref(),
+            touchdowns: &self.touchdowns,
             wellbore: self.wellbore.as_ref(),
         }
     }

@@ -636,11 +636,11 @@ impl Scene {
         // end stiffness is taken by the solver that found it (the same
         // numbers as `Solution::stiffness`); the time it takes is not the
         // solve's.
-        let (solution, touchdown, stiffness, seconds) = match self.touchdown {
+        let (solution, touchdowns, stiffness, seconds) = match self.touchdown {
             None => {
                 let found = rodcore::solution::solve_with_stiffness(model, set, options, observer)?;
                 let seconds = t0.elapsed().as_secs_f64() - found.stiffness_seconds;
-                (found.solution, None, found.stiffness, seconds)
+                (found.solution, vec![], found.stiffness, seconds)
             }
             Some(settle) => {
                 let solution = match observer {
@@ -650,7 +650,7 @@ impl Scene {
                 let resolved = rodcore::contact::resolve_touchdown(solution, set, options, settle)?;
                 let seconds = t0.elapsed().as_secs_f64();
                 let stiffness = resolved.solution.stiffness(set);
-                (resolved.solution, resolved.touchdown, stiffness, seconds)
+                (resolved.solution, resolved.touchdowns, stiffness, seconds)
             }
         };
         let nodes = solution.nodes();
@@ -666,7 +666,7 @@ impl Scene {
             crate::wellbore::StringLoads::of(&solution.model, &solution.end_values(), c)
         });
         Ok(Solved {
-            touchdown,
+            touchdowns,
             wellbore,
             contact,
             solution,

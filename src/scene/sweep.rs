@@ -717,8 +717,8 @@ fn solve_chain(
                         let (answer, regrades) = match &resolved {
                             Some(r) => (
                                 &r.solution,
-                                r.touchdown
-                                    .as_ref()
+                                r.touchdowns
+                                    .first()
                                     .map_or(0, |t| t.newton_iterations.iter().sum()),
                             ),
                             None => (&solution, 0),

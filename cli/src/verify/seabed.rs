@@ -427,7 +427,7 @@ fn measure(
                 laid_rod + bending,
             ],
             zero: zero_tension_point(&s.solution.nodes(), hf),
-            regrades: s.touchdown.as_ref().map(|t| t.iterations()),
+            regrades: s.touchdowns.first().map(|t| t.iterations()),
         }
     });
     (measured, seconds)

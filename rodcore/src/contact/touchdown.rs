@@ -150,8 +150,12 @@ pub enum TouchdownError {
     },
     /// The model has no rigid seabed (plane or grid) to touch down on.
     NoSeabed,
-    /// The solved state has more than one touchdown; each arc length (m).
-    Several(Vec<f64>),
+    /// The number of touchdowns changed between two regrades: before,
+    /// after.
+    CountChanged(usize, usize),
+    /// Two touchdowns nearest the same node of the mesh that may move:
+    /// their estimates (m).
+    SameNode(f64, f64),
     /// The touchdown could not be estimated: why, at which node.
     Estimate {
         /// The touchdown node of the solved state.
@@ -187,12 +191,15 @@ impl std::fmt::Display for TouchdownError {
                 f,
                 "a node at the touchdown needs a rigid seabed (plane or bathymetry grid)"
             ),
-            TouchdownError::Several(s) => write!(
+            TouchdownError::CountChanged(before, after) => write!(
                 f,
-                "the solved state touches down {} times (s = {:?} m): a node is put at one \
-                 touchdown only",
-                s.len(),
-                s
+                "the number of touchdowns changed from {before} to {after} between two \
+                 regrades: the mesh is too coarse for where they are"
+            ),
+            TouchdownError::SameNode(a, b) => write!(
+                f,
+                "the touchdowns at s = {a} m and s = {b} m are nearest the same node: \
+                 a finer mesh puts a node at each"
             ),
             TouchdownError::Estimate { node, why } => {
                 write!(
@@ -217,22 +224,29 @@ impl std::fmt::Display for TouchdownError {
 
 impl std::error::Error for TouchdownError {}
 
-/// A converged solution with a node moved onto its touchdown, and where.
+/// A converged solution with a node moved onto each of its touchdowns, and
+/// where.
 #[derive(Clone, Debug)]
 pub struct Resolved {
     /// The solution on the regraded mesh (the given one where there is no
     /// touchdown).
     pub solution: Solution,
-    /// The node at the touchdown; `None` where the state has no touchdown
-    /// (fully suspended or fully grounded).
-    pub touchdown: Option<Touchdown>,
+    /// The node at each touchdown, in the order of the arc length; empty
+    /// where the state has no touchdown (fully suspended or fully
+    /// grounded). The regrades move every node at once, so each one's
+    /// `newton_iterations` are the same.
+    pub touchdowns: Vec<Touchdown>,
 }
 
-/// Moves a node of `solution`'s mesh onto its touchdown and solves again
-/// (the module's method), with `options` for each Newton solve (plain
+/// Moves a node of `solution`'s mesh onto each of its touchdowns and solves
+/// again (the module's method), with `options` for each Newton solve (plain
 /// Newton at full load from the mapped state) and `touchdown` for the
-/// outer loop. A state without a touchdown is returned as it is; one with
-/// several is refused ([`TouchdownError::Several`]).
+/// outer loop: every touchdown is estimated from the same state and its
+/// node moved in the same regrade, until each has settled to the
+/// tolerance. A state without a touchdown is returned as it is. Refused
+/// when the number of touchdowns changes between regrades
+/// ([`TouchdownError::CountChanged`]) or two of them are nearest the same
+/// node ([`TouchdownError::SameNode`]).
 pub fn resolve_touchdown(
     solution: Solution,
     set: &dyn KernelSet,
@@ -254,58 +268,83 @@ pub fn resolve_touchdown(
         ..options
     };
     let mut solution = solution;
-    let mut moves = vec![];
+    // Each touchdown's moves, and every regrade's Newton iterations.
+    let mut moves: Vec<Vec<f64>> = vec![];
     let mut newton_iterations = vec![];
     loop {
-        let Some(found) = touchdown_node(&solution, set)? else {
+        let found = touchdown_nodes(&solution, set);
+        if found.is_empty() {
             return Ok(Resolved {
                 solution,
-                touchdown: None,
+                touchdowns: vec![],
             });
-        };
-        let estimate = estimate(&solution, found)?;
+        }
+        if !moves.is_empty() && found.len() != moves.len() {
+            return Err(TouchdownError::CountChanged(moves.len(), found.len()));
+        }
         let s = solution.model.rod().node_s();
         let fixed = fixed_nodes(&solution.model);
-        let j = (0..s.len())
-            .filter(|&i| !fixed[i])
-            .min_by(|&a, &b| (s[a] - estimate).abs().total_cmp(&(s[b] - estimate).abs()))
-            .ok_or(TouchdownError::Estimate {
-                node: found.node,
-                why: "no node of the mesh may move",
-            })?;
-        let h = solution
-            .model
-            .rod()
-            .element_length(found.node.min(found.next));
-        let tolerance = touchdown.tolerance * h;
-        let shift = estimate - s[j];
-        if shift.abs() <= tolerance {
-            return Ok(Resolved {
-                solution,
-                touchdown: Some(Touchdown {
+        // Each touchdown: its estimate, the node nearest it that may move,
+        // and the tolerance on its move (of its suspended side's element).
+        let mut placed: Vec<(usize, f64, f64)> = Vec::with_capacity(found.len());
+        for f in &found {
+            let estimate = estimate(&solution, *f)?;
+            let j = (0..s.len())
+                .filter(|&i| !fixed[i])
+                .min_by(|&a, &b| (s[a] - estimate).abs().total_cmp(&(s[b] - estimate).abs()))
+                .ok_or(TouchdownError::Estimate {
+                    node: f.node,
+                    why: "no node of the mesh may move",
+                })?;
+            if let Some(&(_, other, _)) = placed.iter().find(|p| p.0 == j) {
+                return Err(TouchdownError::SameNode(other, estimate));
+            }
+            let h = solution.model.rod().element_length(f.node.min(f.next));
+            placed.push((j, estimate, touchdown.tolerance * h));
+        }
+        let settled = placed
+            .iter()
+            .all(|&(j, estimate, tolerance)| (estimate - s[j]).abs() <= tolerance);
+        if settled {
+            let touchdowns = placed
+                .iter()
+                .enumerate()
+                .map(|(k, &(j, estimate, _))| Touchdown {
                     node: j,
                     s: s[j],
                     estimate,
-                    moves,
-                    newton_iterations,
-                }),
+                    moves: moves.get(k).cloned().unwrap_or_default(),
+                    newton_iterations: newton_iterations.clone(),
+                })
+                .collect();
+            return Ok(Resolved {
+                solution,
+                touchdowns,
             });
         }
-        if moves.len() == touchdown.max_iterations {
+        if newton_iterations.len() == touchdown.max_iterations {
+            let tolerance = placed.iter().map(|p| p.2).fold(0.0, f64::max);
+            let moves = moves.into_iter().next().unwrap_or_default();
             return Err(TouchdownError::NotSettled { moves, tolerance });
         }
-        let (model, x) = regraded(&solution, &fixed, j, estimate)?;
-        let iteration = moves.len() + 1;
+        let targets: Vec<(usize, f64)> = placed.iter().map(|&(j, e, _)| (j, e)).collect();
+        let (model, x) = regraded(&solution, &fixed, &targets)?;
+        let iteration = newton_iterations.len() + 1;
         solution = solve_from(model, set, options, &x).map_err(|e| TouchdownError::Solve {
             iteration,
             error: Box::new(e),
         })?;
-        moves.push(shift);
+        if moves.is_empty() {
+            moves = vec![vec![]; placed.len()];
+        }
+        for (m, &(j, estimate, _)) in moves.iter_mut().zip(&placed) {
+            m.push(estimate - s[j]);
+        }
         newton_iterations.push(solution.report.iterations.len());
     }
 }
 
-/// The grounded node of a state's one touchdown and its suspended
+/// The grounded node of one touchdown of a state and its suspended
 /// neighbour.
 #[derive(Clone, Copy, Debug)]
 struct Found {
@@ -313,30 +352,27 @@ struct Found {
     next: usize,
 }
 
-fn touchdown_node(
-    solution: &Solution,
-    set: &dyn KernelSet,
-) -> Result<Option<Found>, TouchdownError> {
+/// Every touchdown of a state, in the order of the arc length: each change
+/// between a grounded node and a suspended one.
+fn touchdown_nodes(solution: &Solution, set: &dyn KernelSet) -> Vec<Found> {
     let summary = Summary::of(&solution.model, &solution.x, set);
     let g = &summary.grounded;
-    let changes: Vec<usize> = (1..g.len()).filter(|&i| g[i] != g[i - 1]).collect();
-    match changes.as_slice() {
-        [] => Ok(None),
-        [i] => Ok(Some(if g[*i] {
-            Found {
-                node: *i,
-                next: i - 1,
+    (1..g.len())
+        .filter(|&i| g[i] != g[i - 1])
+        .map(|i| {
+            if g[i] {
+                Found {
+                    node: i,
+                    next: i - 1,
+                }
+            } else {
+                Found {
+                    node: i - 1,
+                    next: i,
+                }
             }
-        } else {
-            Found {
-                node: i - 1,
-                next: *i,
-            }
-        })),
-        _ => Err(TouchdownError::Several(
-            summary.touchdown.iter().map(|t| t.0).collect(),
-        )),
-    }
+        })
+        .collect()
 }
 
 /// The shape of the gap at `u` (m) past the touchdown, up to its scale
@@ -472,35 +508,51 @@ fn fixed_nodes(model: &Model) -> Vec<bool> {
     fixed
 }
 
-/// The model with node `j` moved to `target` (m), the elements between the
-/// nearest fixed nodes on either side stretched uniformly, and the state
-/// mapped onto it (each node's unknowns interpolated linearly in `s` along
-/// the old mesh, its quaternion normalised).
+/// The model with each node `j` of `targets` moved to its target (m), the
+/// elements between two neighbouring nodes that stay (the fixed ones and
+/// the moved ones) stretched uniformly, and the state mapped onto it (each
+/// node's unknowns interpolated linearly in `s` along the old mesh, its
+/// quaternion normalised). `targets` are in the order of the arc length.
 fn regraded(
     solution: &Solution,
     fixed: &[bool],
-    j: usize,
-    target: f64,
+    targets: &[(usize, f64)],
 ) -> Result<(Model, Vec<f64>), TouchdownError> {
     let model = &solution.model;
     let rod = model.rod();
     let s = rod.node_s();
-    let a = (0..j).rev().find(|&i| fixed[i]).unwrap_or(0);
-    let b = (j + 1..s.len()).find(|&i| fixed[i]).unwrap_or(s.len() - 1);
-    if !(target > s[a] && target < s[b]) {
-        return Err(TouchdownError::Model(format!(
-            "the touchdown estimate s = {target} m is outside the nodes that may move, \
-             s = {} to {} m",
-            s[a], s[b]
-        )));
+    let last = s.len() - 1;
+    // The nodes that stay or move, each with its new arc length.
+    let mut anchors: Vec<(usize, f64)> = (0..s.len())
+        .filter(|&i| fixed[i])
+        .map(|i| (i, s[i]))
+        .chain(targets.iter().copied())
+        .collect();
+    anchors.sort_by_key(|a| a.0);
+    anchors.dedup_by_key(|a| a.0);
+    for &(j, target) in targets {
+        let a = (0..j).rev().find(|&i| fixed[i]).unwrap_or(0);
+        let b = (j + 1..s.len()).find(|&i| fixed[i]).unwrap_or(last);
+        let inside = anchors
+            .windows(3)
+            .any(|w| w[1].0 == j && target > w[0].1 && target < w[2].1);
+        if !(target > s[a] && target < s[b] && inside) {
+            return Err(TouchdownError::Model(format!(
+                "the touchdown estimate s = {target} m is outside the nodes that may move, \
+                 s = {} to {} m",
+                s[a], s[b]
+            )));
+        }
     }
     let mut new_s = s.clone();
-    for i in a + 1..b {
-        new_s[i] = if i <= j {
-            s[a] + (s[i] - s[a]) * (target - s[a]) / (s[j] - s[a])
-        } else {
-            target + (s[i] - s[j]) * (s[b] - target) / (s[b] - s[j])
-        };
+    for w in anchors.windows(2) {
+        let ((i0, t0), (i1, t1)) = (w[0], w[1]);
+        for i in i0..=i1 {
+            new_s[i] = t0 + (s[i] - s[i0]) * (t1 - t0) / (s[i1] - s[i0]);
+        }
+    }
+    for &(i, t) in &anchors {
+        new_s[i] = t;
     }
     // The given elements' lengths and sections.
     let slots = rod.element_slots();
@@ -519,9 +571,14 @@ fn regraded(
     .map_err(|e| TouchdownError::Model(e.to_string()))?;
     let layout = model.layout();
     let mut x = solution.x.clone();
-    for i in a + 1..b {
-        // The old element of the window holding new_s[i].
-        let k = (a..b).find(|&k| new_s[i] <= s[k + 1]).unwrap_or(b - 1);
+    for i in 1..last {
+        if new_s[i] == s[i] {
+            continue;
+        }
+        // The old element holding new_s[i].
+        let k = (0..last)
+            .find(|&k| new_s[i] <= s[k + 1])
+            .unwrap_or(last - 1);
         let f = (new_s[i] - s[k]) / (s[k + 1] - s[k]);
         let (ok, ok1, oi) = (
             layout.node_offset(k),
