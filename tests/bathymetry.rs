@@ -37,11 +37,11 @@ fn solve(text: &str) -> Answer {
         .unwrap()
         .solve(rodcore::newton::Options::default())
         .unwrap();
-    let contact = Summary::of(&solved.solution.model, &solved.solution.x, &Generated);
+    let contact = Summary::of(&solved.solution().model, &solved.solution().x, &Generated);
     Answer {
-        layout: solved.solution.model.layout(),
-        end_forces: solved.solution.end_values().force,
-        x: solved.solution.x,
+        layout: solved.solution().model.layout(),
+        end_forces: solved.solution().end_values().force,
+        x: solved.solution().x.clone(),
         contact,
     }
 }

@@ -366,7 +366,7 @@ fn an_anchor_free_along_the_normal_is_held_by_the_seabed_it_lies_on() {
     }
     let hf = 0.5 * (lo + hi);
     let zf = hf / w * ((1.0 + (vf / hf).powi(2)).sqrt() - 1.0);
-    let ends = solved.solution.end_values();
+    let ends = solved.solution().end_values();
     let nodes = &solved.nodes;
     let fairlead = nodes[nodes.len() - 1].r;
     let contact = solved.contact.as_ref().unwrap();

@@ -394,14 +394,29 @@ fn stiffness_from_the_live_solver_is_the_cold_one() {
     }
 }
 
-/// `Scene::solve` takes the end stiffness from the live solver: the same
-/// numbers as `Solution::stiffness` of its answer (the riser of the 3D
-/// suite: a gauge row, Morison drag, a hinge at P0).
+/// `Scene::solve` leaves the end stiffness to its first read
+/// (`Solved::stiffness`, not part of `seconds`): the numbers of
+/// `Solution::stiffness` of its answer, and those the live solver that found
+/// the answer takes (`solve_with_stiffness`), on the riser of the 3D suite
+/// (a gauge row, Morison drag, a hinge at P0).
 #[test]
 fn scene_stiffness_is_the_solutions() {
     let text = include_str!("../benches/baseline/scenes/riser.toml");
     let scene = spanrod::scene::Scene::from_toml_str(text).expect("scene");
     let solved = scene.solve(Options::default()).expect("solves");
-    let k = solved.stiffness.clone().expect("stiffness");
-    assert_eq!(k, solved.solution.stiffness(&Generated).expect("stiffness"));
+    let k = solved.stiffness().clone().expect("stiffness");
+    assert_eq!(
+        k,
+        solved.solution().stiffness(&Generated).expect("stiffness")
+    );
+    let options = scene.solver.apply(Options::default());
+    let live = rodcore::solution::solve_with_stiffness(
+        scene.model().expect("model"),
+        &Generated,
+        options,
+        None,
+    )
+    .expect("solves");
+    assert_eq!(live.solution.x, solved.solution().x);
+    assert_eq!(k, live.stiffness.expect("stiffness"));
 }

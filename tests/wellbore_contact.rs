@@ -132,9 +132,9 @@ fn a_drill_string_hangs_inside_the_hole_and_tends_to_the_soft_string() {
         let mut previous = f64::INFINITY;
         for ei in [1.23e6, 1e5, 1e4] {
             let solved = scene(ei, elements).solve(Default::default()).unwrap();
-            let model = &solved.solution.model;
+            let model = &solved.solution().model;
             let hole = model.wellbore().unwrap();
-            let x = &solved.solution.x;
+            let x = &solved.solution().x;
             let layout = model.layout();
             let c = hole.clearance();
             for i in 0..layout.nodes() {
@@ -151,7 +151,7 @@ fn a_drill_string_hangs_inside_the_hole_and_tends_to_the_soft_string() {
                 contact.total() > 0.0,
                 "{elements} elements, EI {ei}: no contact"
             );
-            let hook = solved.solution.end_values().force[0][2].abs();
+            let hook = solved.solution().end_values().force[0][2].abs();
             let error = (hook - soft).abs() / soft;
             eprintln!(
                 "{elements} elements, EI {ei:e}: hook load {hook:.1} N, soft string {soft:.1} N \

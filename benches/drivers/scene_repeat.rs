@@ -26,7 +26,7 @@ fn main() -> Result<(), String> {
         let t0 = Instant::now();
         let solved = scene.solve(Options::default()).map_err(|e| e.to_string())?;
         times.push(t0.elapsed().as_secs_f64());
-        iterations = solved.solution.report.iterations.len();
+        iterations = solved.solution().report.iterations.len();
     }
     times.sort_by(f64::total_cmp);
     println!(

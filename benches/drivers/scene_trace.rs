@@ -17,7 +17,7 @@ fn main() -> Result<(), String> {
     let solved = scene
         .solve(Options::default())
         .map_err(|e| format!("{path}: {e}"))?;
-    let r = &solved.solution.report;
+    let r = &solved.solution().report;
     println!("path (load factors accepted) {:?}", r.path);
     println!(
         "iterations {}, continuation steps {}, rejected {} (crossing {}, jump {}, survey {}), \

@@ -5,8 +5,9 @@ landing-string case table on one and on two dask worker processes.
     python benches/python/overhead.py [--repeat 200] [--cases 2000] [--chunk 50] [--json FILE]
 
 Needs the package installed (`pip install ./python`) with pandas and
-dask[distributed]. Every figure is a median over `--repeat` calls, or the
-best of three runs of the table; seconds (s) and ratios.
+dask[distributed]. Every figure is a median over `--repeat` calls (the
+overhead: in the least of three rounds), or the best of three runs of the
+table; seconds (s) and ratios.
 """
 
 import argparse
@@ -23,8 +24,12 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def overhead(scene, repeat):
-    """Median wall time of spanrod.solve from Python, and median of the
-    solve's own `seconds` (model to solution, in Rust)."""
+    """Median wall time of spanrod.solve from Python, median of the solve's
+    own `seconds` (in Rust; the model built before it), and the overhead: the median
+    over calls of each call's wall time less its own solve's `seconds`. The
+    difference of the two medians (`medians_difference_s`, beside it) mixes
+    two calls' spreads: the solve's own varies from call to call by more
+    than the overhead, which pairing each call with its solve removes."""
     spanrod.solve(scene)
     wall, inner = [], []
     for _ in range(repeat):
@@ -33,7 +38,24 @@ def overhead(scene, repeat):
         wall.append(time.perf_counter() - t0)
         inner.append(sol.seconds)
     w, s = statistics.median(wall), statistics.median(inner)
-    return {"call_s": w, "solve_s": s, "overhead_s": w - s, "overhead_fraction": (w - s) / s}
+    o = statistics.median(a - b for a, b in zip(wall, inner))
+    return {
+        "call_s": w,
+        "solve_s": s,
+        "overhead_s": o,
+        "overhead_fraction": o / s,
+        "medians_difference_s": w - s,
+    }
+
+
+def rounds(scene, repeat, count=3):
+    """`overhead` in `count` rounds: the round of least overhead (as timeit
+    takes its best: what the machine's other work did not add), with every
+    round's overhead beside it."""
+    runs = [overhead(scene, repeat) for _ in range(count)]
+    best = dict(min(runs, key=lambda r: r["overhead_s"]))
+    best["rounds_overhead_s"] = [r["overhead_s"] for r in runs]
+    return best
 
 
 def cases(n):
@@ -75,8 +97,8 @@ def main():
     landing = spanrod.Scene.from_toml(ROOT / "examples" / "landing_string.toml")
     tiny = spanrod.Scene.from_toml(ROOT / "examples" / "cantilever.toml").with_values({"rod.elements": 4})
     report = {
-        "landing_string": overhead(landing, a.repeat),
-        "tiny_cantilever_4_elements": overhead(tiny, a.repeat * 20),
+        "landing_string": rounds(landing, a.repeat),
+        "tiny_cantilever_4_elements": rounds(tiny, a.repeat * 20),
     }
     table = cases(a.cases)
     t0 = time.perf_counter()

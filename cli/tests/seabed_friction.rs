@@ -56,7 +56,7 @@ fn the_anchor_force_converges_with_the_planes_share_of_the_anchor() {
             .unwrap()
             .solve(rodcore::newton::Options::default())
             .unwrap();
-        let anchor = solved.solution.end_values().force[0];
+        let anchor = solved.solution().end_values().force[0];
         let e = ((-anchor[0] - ha) / ha).abs();
         assert!(
             e < 5e-4,
@@ -197,7 +197,7 @@ fn the_slack_line_meets_moorpys_slack_regime() {
         .unwrap()
         .solve(rodcore::newton::Options::default())
         .unwrap();
-    let ends = solved.solution.end_values();
+    let ends = solved.solution().end_values();
     let hf = ends.force[1][0];
     let vf = ends.force[1][2];
     let ha = -ends.force[0][0];
@@ -206,7 +206,7 @@ fn the_slack_line_meets_moorpys_slack_regime() {
     assert!(e_hf < 4e-4, "HF {hf} against {}: {e_hf}", slack.hf);
     assert!(e_vf < 1.6e-4, "VF {vf} against {}: {e_vf}", slack.vf);
     assert!(ha.abs() < 1e-9 * slack.hf, "HA {ha} against 0 (HF {hf})");
-    let nodes = solved.solution.nodes();
+    let nodes = solved.solution().nodes();
     let zero = seabed::zero_tension_point(&nodes, slack.hf).unwrap();
     assert!(
         (zero - slack.zero).abs() < 0.2,

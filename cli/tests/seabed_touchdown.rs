@@ -57,7 +57,7 @@ fn friction_errors(
         .solve(Default::default())
         .unwrap();
     (
-        errors(&solved.solution, catenary(cb)),
+        errors(solved.solution(), catenary(cb)),
         solved.touchdowns.first().cloned(),
     )
 }
@@ -281,7 +281,7 @@ fn a_line_lifted_at_its_middle_gets_a_node_at_each_of_its_two_touchdowns() {
     }
     assert_eq!(at.len(), 2, "{at:?}");
     // Each touchdown's node is a node of the answer's mesh, at its `s`.
-    let s = resolved.solution.model.rod().node_s();
+    let s = resolved.solution().model.rod().node_s();
     for t in &resolved.touchdowns {
         assert_eq!(s[t.node], t.s);
         assert_eq!(

@@ -18,10 +18,10 @@ fn solve(ei: f64, keys: &str) -> ([f64; 3], Vec<rodcore::solution::NodeResult>, 
         .unwrap()
         .solve(Options::default())
         .unwrap_or_else(|e| panic!("{keys}: {e}"));
-    let ends = solved.solution.end_values();
+    let ends = solved.solution().end_values();
     let forces = [ends.force[1][0], ends.force[1][2], -ends.force[0][0]];
-    let contact = Summary::of(&solved.solution.model, &solved.solution.x, &Generated);
-    (forces, solved.solution.nodes(), contact)
+    let contact = Summary::of(&solved.solution().model, &solved.solution().x, &Generated);
+    (forces, solved.solution().nodes(), contact)
 }
 
 fn relative(a: [f64; 3], b: [f64; 3], scale: f64) -> [f64; 3] {
@@ -213,7 +213,7 @@ fn a_pipe_dragged_sideways_on_soil_has_the_rigid_planes_friction() {
             .solve(Options::default())
             .unwrap_or_else(|e| panic!("{case}: {e}"));
         let values = |solved: &spanrod::output::table::Solved| {
-            let s = &solved.solution;
+            let s = &solved.solution();
             let c = Summary::of(&s.model, &s.x, &Generated);
             let mid = s.model.layout().node_offset(20);
             let ends = s.end_values().force;
@@ -354,7 +354,7 @@ fn the_line_on_soil_solves_first_from_the_laid_start_without_smoothing() {
             .unwrap()
             .solve(Options::default())
             .unwrap();
-        let report = &solved.solution.report;
+        let report = &solved.solution().report;
         let starts = report.starts();
         println!(
             "{keys:?}: {} from {}",

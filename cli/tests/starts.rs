@@ -57,7 +57,7 @@ fn the_observer_sees_every_iteration_of_every_start() {
         .solve_observed(rodcore::newton::Options::default(), &observer)
         .expect("solves");
     let seen = seen.into_inner();
-    let report = &solved.solution.report;
+    let report = &solved.solution().report;
     for (k, p) in seen.iter().enumerate() {
         assert_eq!(p.iterations(), k + 1, "counts rise by one a call");
         // An arclength corrector may pass full load on its way.
@@ -77,8 +77,8 @@ fn the_observer_sees_every_iteration_of_every_start() {
     let plain = scene
         .solve(rodcore::newton::Options::default())
         .expect("solves");
-    assert_eq!(plain.solution.x, solved.solution.x);
-    assert_eq!(plain.solution.report.starts(), report.starts());
+    assert_eq!(plain.solution().x, solved.solution().x);
+    assert_eq!(plain.solution().report.starts(), report.starts());
 }
 
 #[test]

@@ -209,7 +209,9 @@ class Solution:
     "pl": {...}}``, the loads the supports apply (N, N m); ``stiffness``: the
     stiffness of the equilibrium at its ends, the JSON's ``stiffness`` value
     (``matrix``, ``pl``, ``tangent``, ``components``, ``units``, ...;
-    ``docs/solver.md``); ``seabed``: the JSON's ``seabed`` value (laid
+    ``docs/solver.md``), computed the first time it is read (with the GIL
+    released; about one Newton iteration's work, not part of the call's
+    time); ``seabed``: the JSON's ``seabed`` value (laid
     length, touchdown, total contact force), ``None`` without a seabed, when
     the node arrays ``contact_force`` (N) and ``contact_force_per_length``
     (N/m) are ``None`` too; with friction ``friction_force`` (N) and
@@ -221,11 +223,16 @@ class Solution:
     """
 
     def __init__(self, fields: Dict[str, Any]):
+        fields = dict(fields)
+        if "stiffness" in fields:
+            fields["_stiffness"] = fields.pop("stiffness")
         self.__dict__.update(fields)
 
     @classmethod
     def _from_native(cls, d: Dict[str, Any]) -> "Solution":
+        # `_native` holds the solve itself until the stiffness is read.
         fields: Dict[str, Any] = {name: None for name in NODE_FIELDS}
+        fields["_native"] = d.pop("native")
         for name, (raw, width) in d.pop("columns").items():
             a = np.frombuffer(raw, dtype="<f8").astype(np.float64)
             fields[name] = a if width == 1 else a.reshape(-1, width)
@@ -236,6 +243,27 @@ class Solution:
         }
         fields.update(d)
         return cls(fields)
+
+    @property
+    def stiffness(self) -> Dict[str, Any]:
+        """The stiffness of the equilibrium at its ends, the JSON's
+        ``stiffness`` value; computed the first time it is read."""
+        try:
+            return self.__dict__["_stiffness"]
+        except KeyError:
+            k = self.__dict__["_native"].stiffness()
+            self.__dict__["_stiffness"] = k
+            # Nothing else needs the solve: let it go.
+            self.__dict__.pop("_native", None)
+            return k
+
+    def __getstate__(self) -> Dict[str, Any]:
+        # The solve itself does not pickle: the stiffness goes in its place.
+        self.stiffness
+        return {k: v for k, v in self.__dict__.items() if k != "_native"}
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        self.__dict__.update(state)
 
     @property
     def nodes(self) -> int:

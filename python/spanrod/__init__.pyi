@@ -63,7 +63,8 @@ class Solution:
     correction_iterations: Optional[int]
     elimination_threads: Optional[int]
     reactions: Dict[str, Dict[str, _Array]]
-    stiffness: Dict[str, Any]
+    @property
+    def stiffness(self) -> Dict[str, Any]: ...
     @property
     def nodes(self) -> int: ...
     def to_dict(self) -> Dict[str, Any]: ...

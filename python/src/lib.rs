@@ -351,12 +351,6 @@ fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Boun
             (e.force[1].to_vec(), e.moment[1].to_vec()),
         ),
     )?;
-    // The JSON's `stiffness` value as Python objects, so that `to_dict` is
-    // the document `spanrod solve --json` writes, number for number.
-    d.set_item(
-        "stiffness",
-        python_value(py, &spanrod::output::json::stiffness(r.stiffness))?,
-    )?;
     // The JSON's `seabed` value, `None` without a seabed.
     match r.contact {
         Some(c) => d.set_item(
@@ -366,7 +360,29 @@ fn solve<'py>(py: Python<'py>, scene: &PyScene, threads: usize) -> PyResult<Boun
         None => d.set_item("seabed", py.None())?,
     }
     d.set_item("columns", columns(py, &r)?)?;
+    // The solve itself, for what is computed only when asked: the end
+    // stiffness (`Solution.stiffness`).
+    d.set_item("native", PySolved { solved })?;
     Ok(d)
+}
+
+/// One converged solve, held by its `Solution` for what is computed only
+/// when asked for.
+#[pyclass(frozen, module = "spanrod._spanrod", name = "_Solved")]
+struct PySolved {
+    solved: spanrod::output::table::Solved,
+}
+
+#[pymethods]
+impl PySolved {
+    /// The JSON's `stiffness` value as Python objects (so that `to_dict` is
+    /// the document `spanrod solve --json` writes, number for number),
+    /// computed with the GIL released the first time it is asked for.
+    fn stiffness<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let solved = &self.solved;
+        let value = py.detach(|| spanrod::output::json::stiffness(solved.stiffness()));
+        python_value(py, &value)
+    }
 }
 
 /// `value` as the Python objects `json.loads` makes of its text (dict,
@@ -565,6 +581,7 @@ fn modes(
 #[pymodule]
 fn _spanrod(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyScene>()?;
+    m.add_class::<PySolved>()?;
     m.add_function(wrap_pyfunction!(scene_from_toml, m)?)?;
     m.add_function(wrap_pyfunction!(scene_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(solve, m)?)?;

@@ -131,7 +131,7 @@ pub fn render(r: &Results) -> String {
             "p0": { "force": e.force[0], "moment": e.moment[0] },
             "pl": { "force": e.force[1], "moment": e.moment[1] },
         },
-        "stiffness": stiffness(r.stiffness),
+        "stiffness": stiffness(r.stiffness()),
         "nodes": nodes,
     });
     if let (Some(c), Some(map)) = (r.contact, doc.as_object_mut()) {

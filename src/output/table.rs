@@ -6,6 +6,7 @@ use rodcore::newton::SolveReport;
 use rodcore::solution::NodeResult;
 use rodcore::stiffness::{Stiffness, StiffnessError};
 use rodcore::values::EndValues;
+use std::sync::OnceLock;
 
 /// Everything a writer needs from one converged solve.
 pub struct Results<'a> {
@@ -29,9 +30,9 @@ pub struct Results<'a> {
     pub correction_iterations: Option<usize>,
     /// The scaled-residual tolerance the full-load point met (`[solver]`).
     pub tolerance: f64,
-    /// The stiffness of the equilibrium at its ends (`rodcore::stiffness`), or
-    /// why it could not be computed.
-    pub stiffness: &'a Result<Stiffness, StiffnessError>,
+    /// The solve these results view, for what is computed only when asked
+    /// ([`Results::stiffness`]).
+    solved: &'a Solved,
     /// The seabed contact, when the scene has a seabed.
     pub contact: Option<&'a rodcore::contact::Summary>,
     /// The hook load, surface torque and side force, when the scene has a
@@ -43,7 +44,13 @@ pub struct Results<'a> {
     pub touchdowns: &'a [rodcore::contact::Touchdown],
 }
 
-impl Results<'_> {
+impl<'a> Results<'a> {
+    /// The stiffness of the equilibrium at its ends (`rodcore::stiffness`), or
+    /// why it could not be computed: [`Solved::stiffness`].
+    pub fn stiffness(&self) -> &'a Result<Stiffness, StiffnessError> {
+        self.solved.stiffness()
+    }
+
     /// Newton iterations in all (every load step).
     pub fn iterations(&self) -> usize {
         self.report.iterations.len()
@@ -93,8 +100,10 @@ pub use rodcore::vec3::norm;
 /// the view every writer (and the Python package) reads, so that they all
 /// show the same numbers.
 pub struct Solved {
-    /// The solution (the model, the unknowns, the solver's report).
-    pub solution: rodcore::solution::Solution,
+    /// The solution (the model, the unknowns, the solver's report): read
+    /// through [`Solved::solution`], so that the stiffness computed from it
+    /// stays its own.
+    pub(crate) solution: rodcore::solution::Solution,
     /// The equilibrium at every node, from P0 (both nodes of a joint listed).
     pub nodes: Vec<NodeResult>,
     /// The stresses at every node, for pipes; `None` otherwise.
@@ -108,9 +117,9 @@ pub struct Solved {
     /// The scheme of the scene's elements (the load path's unless a predictor
     /// followed it: [`Solved::results`] states that one).
     pub scheme: rodcore::scheme::Scheme,
-    /// The stiffness of the equilibrium at its ends, from the solution's exact
-    /// Jacobian factored once after the solve (not part of `seconds`).
-    pub stiffness: Result<Stiffness, StiffnessError>,
+    /// The stiffness of the equilibrium at its ends, computed the first time
+    /// it is asked for ([`Solved::stiffness`]).
+    pub(crate) stiffness: OnceLock<Result<Stiffness, StiffnessError>>,
     /// Where and how hard the rod rests on the seabed, when the scene has one.
     pub contact: Option<rodcore::contact::Summary>,
     /// The torque and drag of a string in a wellbore, when the scene has one.
@@ -123,6 +132,22 @@ pub struct Solved {
 }
 
 impl Solved {
+    /// The solution (the model, the unknowns, the solver's report).
+    pub fn solution(&self) -> &rodcore::solution::Solution {
+        &self.solution
+    }
+
+    /// The stiffness of the equilibrium at its ends, from the solution's exact
+    /// Jacobian factored at the answer ([`rodcore::solution::Solution::stiffness`]),
+    /// or why it could not be computed. It is computed the first time it is
+    /// asked for (about one Newton iteration's work and 12 back
+    /// substitutions), by a writer or a caller, and not part of `seconds`:
+    /// a caller that never reads it does not pay for it.
+    pub fn stiffness(&self) -> &Result<Stiffness, StiffnessError> {
+        self.stiffness
+            .get_or_init(|| self.solution.stiffness(&crate::kernels::Generated))
+    }
+
     /// The writers' view of this solve.
     pub fn results(&self) -> Results<'_> {
         let predictor = self.solution.predictor.as_ref();
@@ -136,7 +161,7 @@ impl Solved {
             tolerance: self.tolerance,
             load_path_scheme: predictor.map_or(self.scheme, |p| p.scheme).name(),
             correction_iterations: predictor.map(|p| p.correction.iterations.len()),
-            stiffness: &self.stiffness,
+            solved: self,
             contact: self.contact.as_ref(),
             touchdowns: &self.touchdowns,
             wellbore: self.wellbore.as_ref(),

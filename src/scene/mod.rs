@@ -632,27 +632,20 @@ impl Scene {
         let t0 = std::time::Instant::now();
         let options = self.solver.apply(options);
         let set = &crate::kernels::Generated;
-        // Without a touchdown to resolve the answer is the solve's, and its
-        // end stiffness is taken by the solver that found it (the same
-        // numbers as `Solution::stiffness`); the time it takes is not the
-        // solve's.
-        let (solution, touchdowns, stiffness, seconds) = match self.touchdown {
-            None => {
-                let found = rodcore::solution::solve_with_stiffness(model, set, options, observer)?;
-                let seconds = t0.elapsed().as_secs_f64() - found.stiffness_seconds;
-                (found.solution, vec![], found.stiffness, seconds)
-            }
+        // The end stiffness is not computed here: `Solved::stiffness` takes
+        // it the first time it is asked for, outside `seconds`.
+        let solution = match observer {
+            Some(o) => rodcore::solution::solve_observed(model, set, options, o)?,
+            None => rodcore::solution::solve(model, set, options)?,
+        };
+        let (solution, touchdowns) = match self.touchdown {
+            None => (solution, vec![]),
             Some(settle) => {
-                let solution = match observer {
-                    Some(o) => rodcore::solution::solve_observed(model, set, options, o)?,
-                    None => rodcore::solution::solve(model, set, options)?,
-                };
                 let resolved = rodcore::contact::resolve_touchdown(solution, set, options, settle)?;
-                let seconds = t0.elapsed().as_secs_f64();
-                let stiffness = resolved.solution.stiffness(set);
-                (resolved.solution, resolved.touchdowns, stiffness, seconds)
+                (resolved.solution, resolved.touchdowns)
             }
         };
+        let seconds = t0.elapsed().as_secs_f64();
         let nodes = solution.nodes();
         let stresses = self.stresses(&nodes);
         let contact = solution
@@ -676,7 +669,7 @@ impl Scene {
             pressures: self.fluids.is_some(),
             tolerance: self.solver.tolerance,
             scheme: self.scheme,
-            stiffness,
+            stiffness: std::sync::OnceLock::new(),
         })
     }
 

@@ -296,7 +296,7 @@ fn critical_load(reps: usize) -> Result<CriticalLoadCost, String> {
             .solve(Options::default())
             .map_err(|e| format!("solve: {e}"))?;
         ts.push(t.elapsed().as_secs_f64());
-        solve_iterations = s.solution.report.iterations.len();
+        solve_iterations = s.solution().report.iterations.len();
     }
     let (buckle_seconds, solve_seconds) = (median(&mut tb), median(&mut ts));
     Ok(CriticalLoadCost {

@@ -135,7 +135,7 @@ pub fn run(args: &Args) -> ExitCode {
         Err(e) => return fail(format!("{}: {e}", args.scene.display())),
     };
     let results = solved.results();
-    let (solution, nodes, stresses) = (&solved.solution, &solved.nodes, &solved.stresses);
+    let (solution, nodes, stresses) = (solved.solution(), &solved.nodes, &solved.stresses);
     let seconds = solved.seconds;
     // Render everything first.
     let title = args

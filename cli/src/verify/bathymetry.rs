@@ -105,10 +105,10 @@ fn solve(text: &str) -> Result<Answer, String> {
         .solve(rodcore::newton::Options::default())
         .map_err(|e| e.to_string())?;
     let seconds = t0.elapsed().as_secs_f64();
-    let contact = Summary::of(&solved.solution.model, &solved.solution.x, &Generated);
+    let contact = Summary::of(&solved.solution().model, &solved.solution().x, &Generated);
     Ok(Answer {
         positions: solved.nodes.iter().map(|n| n.r).collect(),
-        end_forces: solved.solution.end_values().force,
+        end_forces: solved.solution().end_values().force,
         nodes: solved.nodes,
         contact,
         seconds,

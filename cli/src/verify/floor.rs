@@ -177,9 +177,12 @@ fn lifted(
         let seconds = t0.elapsed().as_secs_f64();
         let (values, error) = match solved {
             Ok(s) => {
-                let contact = Summary::of(&s.solution.model, &s.solution.x, &Generated);
+                let contact = Summary::of(&s.solution().model, &s.solution().x, &Generated);
                 let touchdown = contact.touchdown.last().map_or(f64::NAN, |t| t.0);
-                (Some([s.solution.end_values().force[1][2], touchdown]), None)
+                (
+                    Some([s.solution().end_values().force[1][2], touchdown]),
+                    None,
+                )
             }
             Err(e) => (None, Some(e)),
         };
@@ -252,8 +255,8 @@ fn sloped(meshes: &[usize], rows: &mut Vec<SeabedRow>) {
         let seconds = t0.elapsed().as_secs_f64();
         let (values, error) = match solved {
             Ok(s) => {
-                let contact = Summary::of(&s.solution.model, &s.solution.x, &Generated);
-                let ends = s.solution.end_values().force;
+                let contact = Summary::of(&s.solution().model, &s.solution().x, &Generated);
+                let ends = s.solution().end_values().force;
                 let normal = contact.total() + dot(ends[0], nrm) + dot(ends[1], nrm);
                 (Some([dot(ends[1], t), normal]), None)
             }

@@ -129,7 +129,7 @@ pub fn solve(case: &str, n: usize) -> Result<Drag, String> {
     let solved = scene(n, case_keys(case))?
         .solve(rodcore::newton::Options::default())
         .map_err(|e| e.to_string())?;
-    let solution = &solved.solution;
+    let solution = &solved.solution();
     let contact = Summary::of(&solution.model, &solution.x, &Generated);
     let friction = contact.friction.as_ref().ok_or("no friction")?;
     let lateral = friction.lateral.as_ref().ok_or("no lateral friction")?;

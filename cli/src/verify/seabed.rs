@@ -415,7 +415,7 @@ fn measure(
     });
     let seconds = t0.elapsed().as_secs_f64();
     let measured = solved.map(|s| {
-        let ends = s.solution.end_values();
+        let ends = s.solution().end_values();
         let laid_rod = s.contact.as_ref().map_or(0.0, |c| c.laid_length);
         let bending = (ei / ends.force[1][0]).sqrt();
         Measured {
@@ -426,7 +426,7 @@ fn measure(
                 laid_rod,
                 laid_rod + bending,
             ],
-            zero: zero_tension_point(&s.solution.nodes(), hf),
+            zero: zero_tension_point(&s.solution().nodes(), hf),
             regrades: s.touchdowns.first().map(|t| t.iterations()),
         }
     });
