@@ -136,6 +136,10 @@ impl Newton<'_, '_> {
         // `initial_step`. Not on a seabed: there the path is what changes
         // the active set node by node (`docs/contact.md`, "Load path").
         let mut direct = self.options.direct_step && self.system.model.seabed.is_none();
+        // Whether the next natural step (the first after a failed direct
+        // attempt) is predicted along the tangent at the unloaded state,
+        // which `tangent_before` left in `x_prev`.
+        let mut tangent_start = false;
         // The direct step's tangent test needs `J` factored at the unloaded
         // equilibrium: where the unloaded solve converged at a factored
         // iterate (a start that already solves it, the stress-free rod), its
@@ -234,6 +238,13 @@ impl Newton<'_, '_> {
                         for i in 0..n {
                             self.guess[i] += t * (x[i] - self.x_prev[i]);
                         }
+                    } else if tangent_start {
+                        // The path's tangent at the unloaded state
+                        // (`x_prev = x - dx/dlambda`, `Newton::tangent_before`).
+                        let t = target - lambda;
+                        for i in 0..n {
+                            self.guess[i] += t * (x[i] - self.x_prev[i]);
+                        }
                     }
                     let mut guess = std::mem::take(&mut self.guess);
                     let factored = self.linear.factorizations();
@@ -329,6 +340,13 @@ impl Newton<'_, '_> {
                     if first && result.is_err() {
                         // Plain Newton at full load did not converge: the
                         // path from its first step.
+                        report.rejected_steps += 1;
+                        tangent_start = tangent_ready;
+                        continue;
+                    }
+                    if std::mem::replace(&mut tangent_start, false) && result.is_err() {
+                        // The tangent's prediction did not converge: the
+                        // same step again from the unloaded state.
                         report.rejected_steps += 1;
                         continue;
                     }
@@ -482,6 +500,21 @@ impl Newton<'_, '_> {
                         self.x_try[i] = x[i] + step * self.tangent[i] * self.system.col_scale[i];
                     }
                     let pred_lambda = lambda + step * tl;
+                    if pred_lambda >= 1.0
+                        && tl > 0.0
+                        && self.system.model.contact_smoothing() <= 0.0
+                        && let Some(s1) = self.land_ahead(x, lambda, tl, sign, per_step, report)
+                    {
+                        // The step's predictor crosses full load: landed on
+                        // it by a natural solve from the secant's point at
+                        // full load, without the corrector beyond it.
+                        sign = s1;
+                        self.commit_sector();
+                        x.copy_from_slice(&self.guess);
+                        lambda = 1.0;
+                        report.path.push(1.0);
+                        continue;
+                    }
                     self.guess.copy_from_slice(&self.x_try);
                     let mut l_new = pred_lambda;
                     match self.arclength_newton(&mut l_new, pred_lambda, tl, report) {
@@ -635,6 +668,56 @@ impl Newton<'_, '_> {
             }
         }
         Ok(sign)
+    }
+
+    /// An arclength step's landing at full load straight from its secant
+    /// (unit tangent in `tangent`, its load component `tl > 0`) from the
+    /// accepted state `x` at `lambda`, whose predictor reaches full load:
+    /// plain Newton at `lambda = 1` from the secant's point there, as a
+    /// natural step from a secant runs ([`STEP_ITERATIONS`], given up when
+    /// damped). Kept only where a natural step would be: it converged, its
+    /// shape did not turn from the path's heading (`turned_in_state`, as a
+    /// natural step's jump test), and neither `det J` nor the pair test saw
+    /// a crossing on the way (one is located by the arclength step, which
+    /// the caller then takes). Returns the sign of `det J` at the landing,
+    /// whose state is in `guess`; `None` when not kept. Saves the corrector
+    /// beyond full load and the interpolation back from it: on the helix of
+    /// `examples/helix.toml` the last step's corrector ran to a load factor
+    /// of 1.12 in five iterations before its landing took three.
+    #[allow(clippy::too_many_arguments)]
+    fn land_ahead(
+        &mut self,
+        x: &[f64],
+        lambda: f64,
+        tl: f64,
+        sign: f64,
+        per_step: usize,
+        report: &mut SolveReport,
+    ) -> Option<f64> {
+        let n = x.len();
+        let reach = (1.0 - lambda) / tl;
+        for i in 0..n {
+            self.guess[i] = x[i] + reach * self.tangent[i] * self.system.col_scale[i];
+        }
+        let before = report.iterations.len();
+        let mut guess = std::mem::take(&mut self.guess);
+        self.options.max_iterations = per_step.min(STEP_ITERATIONS);
+        self.give_up = GiveUp::Damped;
+        let result = self.newton(&mut guess, 1.0, report);
+        self.give_up = GiveUp::Never;
+        self.options.max_iterations = per_step;
+        self.guess = guess;
+        let s1 = result.ok()?;
+        let taken = report.iterations.len() - before;
+        if self.turned_in_state(x, 0.0)
+            || (taken > QUICK_STEP_ITERATIONS && self.turned_in_state(x, NATURAL_TURN_COS))
+        {
+            return None;
+        }
+        let crossed = self.eigen_crossed(At::Guess, 1.0);
+        self.crossing_seen(sign, s1, crossed)
+            .is_none()
+            .then_some(s1)
     }
 
     /// Whether the natural step from the accepted state `x` (load factor
