@@ -233,15 +233,17 @@ impl Newton<'_, '_> {
                     let first = std::mem::replace(&mut direct, false);
                     let target = if first { 1.0 } else { (lambda + dl).min(1.0) };
                     self.guess.copy_from_slice(x);
-                    if have_prev {
-                        let t = (target - lambda) / (lambda - lambda_prev);
-                        for i in 0..n {
-                            self.guess[i] += t * (x[i] - self.x_prev[i]);
-                        }
-                    } else if tangent_start {
-                        // The path's tangent at the unloaded state
-                        // (`x_prev = x - dx/dlambda`, `Newton::tangent_before`).
-                        let t = target - lambda;
+                    // The secant through the last two points, or the path's
+                    // tangent at the unloaded state (`x_prev = x -
+                    // dx/dlambda`, `Newton::tangent_before`): either way a
+                    // step from `x_prev` to `x` per this much load.
+                    let per_load = if have_prev {
+                        Some(lambda - lambda_prev)
+                    } else {
+                        tangent_start.then_some(1.0)
+                    };
+                    if let Some(per_load) = per_load {
+                        let t = (target - lambda) / per_load;
                         for i in 0..n {
                             self.guess[i] += t * (x[i] - self.x_prev[i]);
                         }
