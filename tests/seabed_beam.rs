@@ -388,7 +388,13 @@ fn the_lifted_elastica_on_400_elements_reaches_full_load_whatever_the_smoothing(
     let scene = spanrod_cli::verify::floor::lifted_scene(length, elements, ei, w, h).unwrap();
     let model = scene.model().unwrap();
     let solution = spanrod::solve(model.clone()).unwrap();
-    rodcore::equilibrium::check(&solution.model, &solution.x, &Generated).unwrap();
+    rodcore::equilibrium::check(
+        &solution.model,
+        &solution.x,
+        &Generated,
+        solution.report.residual,
+    )
+    .unwrap();
     let (lift, horizontal, touchdown) = lift_and_touchdown(&solution);
     let element = length / elements as f64;
     let force_error = ((lift - f) / f).abs();

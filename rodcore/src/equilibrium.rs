@@ -5,8 +5,9 @@
 //! Every solve checks it ([`crate::solution::solve`], `docs/solver.md`), so a
 //! state that meets the convergence test but does not carry its loads is an
 //! error ([`crate::newton::SolveError::Unbalanced`]), never an answer. Three
-//! checks, each relative to the size of the loads it sums
-//! ([`BALANCE_TOLERANCE`]):
+//! checks, each allowed [`BALANCE_TOLERANCE`] of the size of the loads it
+//! sums and what the state's residual leaves in the rows it sums
+//! ([`Allowance`]):
 //!
 //! - every end direction with a prescribed load (dead or follower): the force
 //!   or moment the support applies along it equals the prescribed value;
@@ -39,8 +40,81 @@ use crate::vec3::norm;
 
 /// A balance may be off by this much relative to the size of the loads it
 /// sums (the sum of their magnitudes, with the state's largest internal force
-/// and moment).
+/// and moment), beyond what the residual leaves in its rows ([`Allowance`]):
+/// the rounding of the values it compares.
 pub const BALANCE_TOLERANCE: f64 = 1e-9;
+
+/// What a state's scaled residual `r` (infinity norm, rows scaled as the
+/// solver scales them: `docs/theory.md` section 4) leaves in each balance.
+/// Each balance is a sum of rows: an end load's is that end row (within `r`
+/// times its scale, the force scale `Fs` or the moment scale `Ms`); the sum
+/// of forces is the sum of every element's three force rows (each element's
+/// within `sqrt 3 r Fs`), and the sum of moments about P0 that of every
+/// element's moment rows and of its force rows' moments (within `sqrt 3 r
+/// (Ms + a Fs)`, `a` the arm: the largest distance of a node from P0 plus
+/// P0's from the origin, about which the Hermite moment rows are written).
+/// The rows read a moment (and a follower load) through the attitude as it
+/// is, `A(q) K w` with `A(q) = |q|² R`, where the loads the check compares
+/// are read through the unit attitude `q / |q|` ([`EndValues`]): the two
+/// differ by `δ = max | |q|² - 1 |` over the nodes (which the residual sets:
+/// a closure row at P0, then each element's attitude rows) times the load,
+/// so an end load is allowed `δ |v|` more and the sum of moments `δ (|m(0)|
+/// + |m(L)|)`. A state that meets the convergence test can be off by that
+/// much however its rows telescope; a state that lost a load is off by its
+/// whole size. Where Newton converged well past its tolerance (the usual
+/// case: its last step is quadratic) the allowance is far below
+/// [`BALANCE_TOLERANCE`]'s share.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Allowance {
+    /// The scaled residual `r`.
+    pub residual: f64,
+    /// `δ`, the largest `| |q|² - 1 |` over the nodes.
+    pub drift: f64,
+    /// The force and moment scales `Fs` (N) and `Ms` (N m).
+    pub scales: [f64; 2],
+    /// The sum of forces' (N).
+    pub force: f64,
+    /// The sum of moments' (N m).
+    pub moment: f64,
+}
+
+impl Allowance {
+    /// The allowance of state `x` of `model` at scaled residual `residual`.
+    pub fn of(model: &Model, x: &[f64], residual: f64) -> Allowance {
+        let layout = model.layout;
+        let node = |i: usize| {
+            let o = layout.node_offset(i);
+            [x[o], x[o + 1], x[o + 2]]
+        };
+        let r0 = node(0);
+        let (mut span, mut drift) = (0.0f64, 0.0f64);
+        for i in 0..layout.nodes() {
+            span = span.max(norm(sub(node(i), r0)));
+            let o = layout.node_offset(i);
+            let q2: f64 = x[o + 3..o + 7].iter().map(|v| v * v).sum();
+            drift = drift.max((q2 - 1.0).abs());
+        }
+        let arm = span + norm(r0);
+        let r = residual.max(0.0);
+        let (fs, ms) = (model.scales.force, model.scales.moment);
+        let rows = 3f64.sqrt() * layout.elements as f64;
+        let end_moments = norm(crate::values::moment(model, x, 0))
+            + norm(crate::values::moment(model, x, layout.elements));
+        Allowance {
+            residual: r,
+            drift,
+            scales: [fs, ms],
+            force: rows * r * fs,
+            moment: rows * r * (ms + arm * fs) + drift * end_moments,
+        }
+    }
+
+    /// An end load's (N or N m): its row's `r Fs` (`r Ms` for a moment) and
+    /// `δ |value|`.
+    pub fn end_load(&self, value: f64, moment: bool) -> f64 {
+        self.residual * self.scales[usize::from(moment)] + self.drift * value.abs()
+    }
+}
 
 /// Which balance a state failed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,6 +151,9 @@ pub struct Imbalance {
     pub imbalance: f64,
     /// The size of the loads it sums (N or N m): the sum of their magnitudes.
     pub loads: f64,
+    /// How far it may be off (N or N m): [`BALANCE_TOLERANCE`] of `loads`
+    /// and the residual's [`Allowance`].
+    pub allowed: f64,
 }
 
 impl std::fmt::Display for Imbalance {
@@ -106,16 +183,21 @@ impl std::fmt::Display for Imbalance {
         }
         write!(
             f,
-            " (off by {:.3e} against loads of {:.3e})",
-            self.imbalance, self.loads
+            " (off by {:.3e} against loads of {:.3e}, where {:.3e} is allowed)",
+            self.imbalance, self.loads, self.allowed
         )
     }
 }
 
-/// Whether `imbalance` is within [`BALANCE_TOLERANCE`] of `loads` (`false`
-/// for a NaN).
-fn within(imbalance: f64, loads: f64) -> bool {
-    imbalance <= BALANCE_TOLERANCE * loads
+/// How far a balance of loads of size `loads` may be off, with `slack` what
+/// the residual leaves in its rows ([`Allowance`]).
+fn allowed(loads: f64, slack: f64) -> f64 {
+    BALANCE_TOLERANCE * loads + slack
+}
+
+/// Whether `imbalance` is within `allowed` (`false` for a NaN).
+fn within(imbalance: f64, allowed: f64) -> bool {
+    imbalance <= allowed
 }
 
 fn add(a: &mut [f64; 3], b: [f64; 3]) {
@@ -137,10 +219,20 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 /// Checks the global equilibrium of state `x` of `model` (the unknowns of its
-/// layout): the end loads, then the sum of forces, then the sum of moments;
-/// the first that is off by more than
-/// [`BALANCE_TOLERANCE`] times the size of its loads is the error.
-pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbalance> {
+/// layout), whose scaled residual (infinity norm, [`SolveReport::residual`])
+/// is `residual`: the end loads, then the sum of forces, then the sum of
+/// moments; the first that is off by more than [`BALANCE_TOLERANCE`] times
+/// the size of its loads and the residual's [`Allowance`] is the error (a
+/// NaN is off by more than anything).
+///
+/// [`SolveReport::residual`]: crate::newton::SolveReport::residual
+pub fn check(
+    model: &Model,
+    x: &[f64],
+    set: &dyn KernelSet,
+    residual: f64,
+) -> Result<(), Imbalance> {
+    let allowance = Allowance::of(model, x, residual);
     let layout = model.layout;
     let ends = EndValues::of(model, x);
     let node = |i: usize| {
@@ -326,9 +418,11 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
             } else {
                 (ends.force[j], force_loads)
             };
+            let slack = allowance.end_load(value, direction.is_rotation());
             let reported = dot(v, axis);
             let imbalance = (reported - value).abs();
-            if !within(imbalance, loads) {
+            let allowed = allowed(loads, slack);
+            if !within(imbalance, allowed) {
                 return Err(Imbalance {
                     balance: Balance::EndLoad {
                         end,
@@ -338,22 +432,27 @@ pub fn check(model: &Model, x: &[f64], set: &dyn KernelSet) -> Result<(), Imbala
                     },
                     imbalance,
                     loads,
+                    allowed,
                 });
             }
         }
     }
-    if !within(norm(force), force_loads) {
+    let allowed_force = allowed(force_loads, allowance.force);
+    if !within(norm(force), allowed_force) {
         return Err(Imbalance {
             balance: Balance::Force { sum: force },
             imbalance: norm(force),
             loads: force_loads,
+            allowed: allowed_force,
         });
     }
-    if !within(norm(moment), moment_loads) {
+    let allowed_moment = allowed(moment_loads, allowance.moment);
+    if !within(norm(moment), allowed_moment) {
         return Err(Imbalance {
             balance: Balance::Moment { sum: moment },
             imbalance: norm(moment),
             loads: moment_loads,
+            allowed: allowed_moment,
         });
     }
     Ok(())
@@ -406,10 +505,13 @@ mod tests {
     fn a_solved_state_balances_and_the_unloaded_one_does_not() {
         let model = cantilever(loads());
         let solved = crate::solution::solve(model.clone(), &Reference, Options::default()).unwrap();
-        assert_eq!(check(&model, &solved.x, &Reference), Ok(()));
+        assert_eq!(
+            check(&model, &solved.x, &Reference, solved.report.residual),
+            Ok(())
+        );
         // The straight, unloaded start: the tip load is missing.
         let (x0, _) = crate::start::strategy(&model);
-        let e = check(&model, &x0, &Reference).unwrap_err();
+        let e = check(&model, &x0, &Reference, 0.0).unwrap_err();
         assert!(
             matches!(
                 e.balance,
@@ -429,14 +531,14 @@ mod tests {
         // against the model with them: the end loads are right, the sums not.
         let bare =
             crate::solution::solve(cantilever(vec![]), &Reference, Options::default()).unwrap();
-        let e = check(&model, &bare.x, &Reference).unwrap_err();
+        let e = check(&model, &bare.x, &Reference, bare.report.residual).unwrap_err();
         assert!(matches!(e.balance, Balance::Force { .. }), "{e}");
         // Only the point moment missing: the force balance holds, the moments not.
         let mut some = loads();
         some.pop();
         let partial =
             crate::solution::solve(cantilever(some), &Reference, Options::default()).unwrap();
-        let e = check(&model, &partial.x, &Reference).unwrap_err();
+        let e = check(&model, &partial.x, &Reference, partial.report.residual).unwrap_err();
         assert!(matches!(e.balance, Balance::Moment { .. }), "{e}");
     }
 }

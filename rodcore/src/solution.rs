@@ -407,7 +407,7 @@ fn further(e: &SolveError, than: &SolveError) -> bool {
 /// `solution` if it balances its loads ([`crate::equilibrium::check`]),
 /// otherwise [`SolveError::Unbalanced`] with its report.
 fn balanced(solution: Solution, set: &dyn KernelSet) -> Result<Solution, SolveError> {
-    match crate::equilibrium::check(&solution.model, &solution.x, set) {
+    match crate::equilibrium::check(&solution.model, &solution.x, set, solution.report.residual) {
         Ok(()) => Ok(solution),
         Err(imbalance) => Err(SolveError::Unbalanced {
             imbalance,
@@ -468,7 +468,7 @@ fn solve_predicted(
     // end; the sign of `det J` of another scheme's Jacobian is not the
     // path's, and the correction keeps none.
     report.det_sign = correction.det_sign;
-    if let Err(imbalance) = crate::equilibrium::check(model, &x, set) {
+    if let Err(imbalance) = crate::equilibrium::check(model, &x, set, correction.residual) {
         let message = format!("the corrected state does not balance its loads: {imbalance}");
         run.push(
             "correction".into(),
