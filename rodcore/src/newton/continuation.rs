@@ -155,6 +155,9 @@ impl Newton<'_, '_> {
             self.tangent_before(x);
         }
         let mut sign = first.map_err(|f| (f, 0.0))?;
+        // The half-waves at the last point whose sign is compared, and the
+        // largest rise between two such points (`half_waves`).
+        let mut waves = half_waves(&self.system.model, x);
         self.eigen_crossed(At::State(x), 0.0);
         self.commit_sector();
         report.path.push(0.0);
@@ -215,6 +218,12 @@ impl Newton<'_, '_> {
             }};
         }
         while lambda < 1.0 {
+            // Points accepted by other means than a natural step (located
+            // crossings, arclength steps, branch switches): one interval
+            // from the last.
+            let now = half_waves(&self.system.model, x);
+            report.half_wave_rise = report.half_wave_rise.max((now - waves).abs());
+            waves = now;
             steps += 1;
             let budget = match &fallback {
                 // A bifurcated branch gets half of what is left: one that
@@ -449,6 +458,17 @@ impl Newton<'_, '_> {
                             }
                             sign = s;
                             self.commit_sector();
+                            // A surveyed step's signs were compared at each
+                            // point of its division (`Newton::survey`).
+                            let parts = if tracking && target - lambda > spacing {
+                                ((target - lambda) / spacing).ceil().max(1.0) as usize
+                            } else {
+                                1
+                            };
+                            let (rise, at_end) =
+                                half_wave_rise(&self.system.model, x, &self.guess, parts);
+                            report.half_wave_rise = report.half_wave_rise.max(rise);
+                            waves = at_end;
                             self.x_prev.copy_from_slice(x);
                             x.copy_from_slice(&self.guess);
                             lambda_prev = lambda;
@@ -669,6 +689,8 @@ impl Newton<'_, '_> {
                 }
             }
         }
+        let now = half_waves(&self.system.model, x);
+        report.half_wave_rise = report.half_wave_rise.max((now - waves).abs());
         Ok(sign)
     }
 
@@ -1196,6 +1218,73 @@ fn compressed(layout: crate::layout::Layout, x: &[f64]) -> bool {
     }
     least < -1e-6 * most
 }
+
+/// The half-waves of a straight column's buckling modes that the axial
+/// compression of state `x` fits along the rod: `Σ h sqrt(N / B) / π` over
+/// the elements, `h` the element's length, `N` the compression of its mean
+/// force along its chord (zero in tension) and `B` its section's smaller
+/// bending stiffness. A straight column's `k`-th critical load is where
+/// this reaches about `k` (`k - 1/2` clamped-free, `k` pinned, `k + 1`
+/// clamped): consecutive critical loads lie about one half-wave apart, so
+/// where it rises by one or more between two points whose signs of `det J`
+/// are compared, two crossings (or more) can lie between them unseen
+/// ([`HALF_WAVE_RESOLUTION`]).
+pub(crate) fn half_waves(model: &Model, x: &[f64]) -> f64 {
+    half_waves_between(model, x, x, 0.0)
+}
+
+/// [`half_waves`] of the state `xa + t (xb - xa)`, read from the two
+/// without forming it (no allocation on the path).
+fn half_waves_between(model: &Model, xa: &[f64], xb: &[f64], t: f64) -> f64 {
+    let layout = model.layout;
+    let at = |i: usize| xa[i] + t * (xb[i] - xa[i]);
+    let mut waves = 0.0;
+    for e in 0..layout.elements {
+        let (a, b) = (layout.node_offset(e), layout.node_offset(e + 1));
+        let chord = [at(b) - at(a), at(b + 1) - at(a + 1), at(b + 2) - at(a + 2)];
+        let length = crate::vec3::norm(chord);
+        if length.is_nan() || length <= 0.0 {
+            continue;
+        }
+        let mean = [
+            0.5 * (at(a + 11) + at(b + 11)),
+            0.5 * (at(a + 12) + at(b + 12)),
+            0.5 * (at(a + 13) + at(b + 13)),
+        ];
+        let compression = -crate::vec3::dot(mean, chord) / length;
+        let k = model.rod.section(e).as_array();
+        let bending = k[0].min(k[1]);
+        if compression > 0.0 && bending > 0.0 {
+            waves += model.rod.element_length(e) * (compression / bending).sqrt();
+        }
+    }
+    waves / std::f64::consts::PI
+}
+
+/// The largest rise of [`half_waves`] between neighbouring points of the
+/// division of the step from `xa` to `xb` into `parts` (the states between
+/// interpolated linearly, as the survey takes them), and its value at `xb`.
+fn half_wave_rise(model: &Model, xa: &[f64], xb: &[f64], parts: usize) -> (f64, f64) {
+    let parts = parts.max(1);
+    let mut before = half_waves(model, xa);
+    let mut rise = 0.0f64;
+    for k in 1..=parts {
+        let now = half_waves_between(model, xa, xb, k as f64 / parts as f64);
+        rise = rise.max((now - before).abs());
+        before = now;
+    }
+    (rise, before)
+}
+
+/// The rise of [`half_waves`] between two points of the load path whose
+/// signs are compared from which the count can no longer vouch that no two
+/// crossings lie between them: one half-wave, the spacing of a straight
+/// column's consecutive critical loads. A clamped rod a million times more
+/// flexible than its weight, stood up on its clamp by a start from its free
+/// end, gains about 1660 half-waves from one point of its path to the next
+/// (`tests/stability_count.rs`); the guide's cantilever hanging at any
+/// stiffness gains none (it is in tension).
+pub const HALF_WAVE_RESOLUTION: f64 = 1.0;
 
 /// The kind of a crossing seen between two points of the path, from whether
 /// the load factor rose before and after it.

@@ -15,7 +15,9 @@ mod branch;
 mod continuation;
 pub use active_set::ACTIVE_SET_WINDOW;
 use active_set::ActiveSetWatch;
-pub use continuation::{FOLLOWED_MAX_STEP, NATURAL_TURN_COS, QUICK_STEP_ITERATIONS, SURVEY_NEAR};
+pub use continuation::{
+    FOLLOWED_MAX_STEP, HALF_WAVE_RESOLUTION, NATURAL_TURN_COS, QUICK_STEP_ITERATIONS, SURVEY_NEAR,
+};
 mod factor;
 pub mod linear;
 mod options;
@@ -832,6 +834,13 @@ impl<'s, 'k> Newton<'s, 'k> {
         }
         if report.crossings_relaxed {
             return Stability::Undetermined(Undetermined::CrossingsRelaxed);
+        }
+        // The half-waves of a free column: a seabed or a wellbore holds the
+        // rod against the modes they count.
+        if report.half_wave_rise >= HALF_WAVE_RESOLUTION && self.system.model.surface().is_none() {
+            return Stability::Undetermined(Undetermined::CrossingsUnresolved {
+                half_waves: report.half_wave_rise.floor() as usize,
+            });
         }
         // On the branch of a repeated eigenvalue the sign of det J carries
         // the neutral rotation's rounding: a simple bifurcation seen there

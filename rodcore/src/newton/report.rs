@@ -223,6 +223,15 @@ pub enum Undetermined {
     /// The path that stops at critical points failed and the answer came
     /// from the path that steps across them (`crossings_relaxed`).
     CrossingsRelaxed,
+    /// Between two neighbouring points of the load path whose signs were
+    /// compared, the compression rose by this many half-waves of a straight
+    /// column's buckling modes or more
+    /// ([`SolveReport::half_wave_rise`]): two crossings or more may lie
+    /// between them unseen.
+    CrossingsUnresolved {
+        /// The rise, rounded down.
+        half_waves: usize,
+    },
     /// A fold where the load fell before it would leave fewer than zero
     /// unstable directions: the count has lost track.
     Inconsistent,
@@ -288,6 +297,10 @@ impl std::fmt::Display for Undetermined {
             Undetermined::CrossingsRelaxed => write!(
                 f,
                 "the load path stepped across critical points and may have changed branch"
+            ),
+            Undetermined::CrossingsUnresolved { half_waves } => write!(
+                f,
+                "between two points of the load path the compression rose by {half_waves} half-wave(s) of a straight column's buckling modes, so two critical points or more may lie between them unseen (a rod far more flexible than its loads; refine the path or check the stiffness's units)"
             ),
             Undetermined::Inconsistent => write!(
                 f,
@@ -369,6 +382,13 @@ pub struct SolveReport {
     /// equilibrium may lie on another branch than the one a slowly loaded rod
     /// follows. The crossings are in `sign_changes`.
     pub crossings_relaxed: bool,
+    /// The largest rise of the half-waves a straight column's buckling modes
+    /// fit in the compression (`newton::continuation::half_waves`) between
+    /// two neighbouring points of the load path whose signs of `det J` were
+    /// compared; from [`HALF_WAVE_RESOLUTION`](super::HALF_WAVE_RESOLUTION)
+    /// on, two crossings or more may lie between them unseen and the count
+    /// cannot vouch for the answer ([`Undetermined::CrossingsUnresolved`]).
+    pub half_wave_rise: f64,
     /// Continuation steps attempted (natural and arclength).
     pub continuation_steps: usize,
     /// Load factor at which the path switched to pseudo-arclength, if it did.
@@ -426,6 +446,7 @@ impl SolveReport {
             jump_rejections: 0,
             survey_rejections: 0,
             crossings_relaxed: false,
+            half_wave_rise: 0.0,
             continuation_steps: 0,
             arclength_from: None,
             factorizations: 0,
