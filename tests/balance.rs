@@ -69,7 +69,7 @@ fn a_state_without_its_loads_is_refused_at_a_loose_residual_too() {
         let model = scene.model().unwrap();
         let (x0, _) = rodcore::start::strategy(&model);
         for residual in [0.0, 1e-6, 1e-4] {
-            let e = check(&model, &x0, &Generated, residual)
+            let e = check(&model, &x0, &Generated, residual, residual.max(1e-10))
                 .expect_err("the unloaded start does not carry the loads");
             assert!(e.imbalance > e.allowed, "{name}: {e}");
             if let Balance::EndLoad { .. } = e.balance {
@@ -77,4 +77,25 @@ fn a_state_without_its_loads_is_refused_at_a_loose_residual_too() {
             }
         }
     }
+}
+
+/// On a rod far stiffer than its loads the scaled residual of a state that
+/// lost them is tiny (the force scale is `A / L²`, far above the loads), and
+/// what it leaves in the rows, `r Fs`, is the loads' own size: the check
+/// holds the rows to the convergence test's reference of the loads as well
+/// (`tolerance` times it), so the lost loads are refused.
+#[test]
+fn a_stiff_rod_without_its_loads_is_refused_at_its_tiny_scaled_residual() {
+    let text = include_str!("../examples/cantilever.toml")
+        .replace("bending_stiffness = 100.0", "bending_stiffness = 1e14")
+        .replace("torsional_stiffness = 80.0", "torsional_stiffness = 8e13");
+    let model = Scene::from_toml_str(&text).unwrap().model().unwrap();
+    let (x0, _) = rodcore::start::strategy(&model);
+    // The loads (5 N of weight, 2 N at the tip) over the force scale: about
+    // the unloaded state's scaled residual, below the default tolerance.
+    let residual = 2.0 * 7.0 / model.scales().force;
+    assert!(residual < 1e-10, "{residual}");
+    let e = check(&model, &x0, &Generated, residual, 1e-10)
+        .expect_err("the unloaded start does not carry the loads");
+    assert!(e.imbalance > 1e3 * e.allowed, "{e}");
 }

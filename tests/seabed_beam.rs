@@ -393,6 +393,7 @@ fn the_lifted_elastica_on_400_elements_reaches_full_load_whatever_the_smoothing(
         &solution.x,
         &Generated,
         solution.report.residual,
+        1e-10,
     )
     .unwrap();
     let (lift, horizontal, touchdown) = lift_and_touchdown(&solution);

@@ -44,34 +44,41 @@ use crate::vec3::norm;
 /// the rounding of the values it compares.
 pub const BALANCE_TOLERANCE: f64 = 1e-9;
 
-/// What a state's scaled residual `r` (infinity norm, rows scaled as the
-/// solver scales them: `docs/theory.md` section 4) leaves in each balance.
-/// Each balance is a sum of rows: an end load's is that end row (within `r`
-/// times its scale, the force scale `Fs` or the moment scale `Ms`); the sum
-/// of forces is the sum of every element's three force rows (each element's
-/// within `sqrt 3 r Fs`), and the sum of moments about P0 that of every
-/// element's moment rows and of its force rows' moments (within `sqrt 3 r
-/// (Ms + a Fs)`, `a` the arm: the largest distance of a node from P0 plus
-/// P0's from the origin, about which the Hermite moment rows are written).
-/// The rows read a moment (and a follower load) through the attitude as it
-/// is, `A(q) K w` with `A(q) = |q|² R`, where the loads the check compares
-/// are read through the unit attitude `q / |q|` ([`EndValues`]): the two
-/// differ by `δ = max | |q|² - 1 |` over the nodes (which the residual sets:
-/// a closure row at P0, then each element's attitude rows) times the load,
-/// so an end load is allowed `δ |v|` more and the sum of moments `δ (|m(0)|
-/// + |m(L)|)`. A state that meets the convergence test can be off by that
-/// much however its rows telescope; a state that lost a load is off by its
-/// whole size. Where Newton converged well past its tolerance (the usual
-/// case: its last step is quadratic) the allowance is far below
+/// What the convergence test leaves in each balance of a state whose scaled
+/// residual (infinity norm, rows scaled as the solver scales them:
+/// `docs/theory.md` section 4) is `r` and which met the tolerance `tol`.
+/// Each row of the state is within `r` times its scale (the force scale
+/// `Fs` for a force row, the moment scale `Ms` for a moment row) and, at
+/// full load in a model with loads, within `tol` times the convergence
+/// test's reference of the loads (`F`, `M`: `docs/solver.md`,
+/// "Convergence"): a force row within `e_f = min(r Fs, tol F)`, a moment row
+/// within `e_m = min(r Ms, tol M)` (`r Fs`, `r Ms` alone without loads).
+/// Each balance is a sum of rows: an end load's is that end row (within `e_f`
+/// or `e_m`); the sum of forces is the sum of every element's three force
+/// rows (each element's within `sqrt 3 e_f`), and the sum of moments about
+/// P0 that of every element's moment rows and of its force rows' moments
+/// (within `sqrt 3 (e_m + a e_f)`, `a` the arm: the largest distance of a
+/// node from P0 plus P0's from the origin, about which the Hermite moment
+/// rows are written). The rows read a moment (and a follower load) through
+/// the attitude as it is, `A(q) K w` with `A(q) = |q|² R`, where the loads
+/// the check compares are read through the unit attitude `q / |q|`
+/// ([`EndValues`]): the two differ by `δ = max | |q|² - 1 |` over the nodes
+/// (which the residual sets: a closure row at P0, then each element's
+/// attitude rows) times the load, so an end load is allowed `δ |v|` more and
+/// the sum of moments `δ (|m(0)| + |m(L)|)`. A state that meets the
+/// convergence test can be off by that much however its rows telescope; a
+/// state that lost a load is off by its whole size, which `tol F` keeps in
+/// view on a rod far stiffer than its loads (where `r Fs` alone would be
+/// the load's size). Where Newton converged well past its tolerance (the
+/// usual case: its last step is quadratic) the allowance is far below
 /// [`BALANCE_TOLERANCE`]'s share.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Allowance {
-    /// The scaled residual `r`.
-    pub residual: f64,
     /// `δ`, the largest `| |q|² - 1 |` over the nodes.
     pub drift: f64,
-    /// The force and moment scales `Fs` (N) and `Ms` (N m).
-    pub scales: [f64; 2],
+    /// `e_f` (N) and `e_m` (N m): what one force row and one moment row may
+    /// hold.
+    pub rows: [f64; 2],
     /// The sum of forces' (N).
     pub force: f64,
     /// The sum of moments' (N m).
@@ -79,8 +86,9 @@ pub struct Allowance {
 }
 
 impl Allowance {
-    /// The allowance of state `x` of `model` at scaled residual `residual`.
-    pub fn of(model: &Model, x: &[f64], residual: f64) -> Allowance {
+    /// The allowance of state `x` of `model` at scaled residual `residual`,
+    /// having met the tolerance `tolerance`.
+    pub fn of(model: &Model, x: &[f64], residual: f64, tolerance: f64) -> Allowance {
         let layout = model.layout;
         let node = |i: usize| {
             let o = layout.node_offset(i);
@@ -96,23 +104,29 @@ impl Allowance {
         }
         let arm = span + norm(r0);
         let r = residual.max(0.0);
-        let (fs, ms) = (model.scales.force, model.scales.moment);
-        let rows = 3f64.sqrt() * layout.elements as f64;
+        let mut rows = [r * model.scales.force, r * model.scales.moment];
+        let applied = model.applied_loads();
+        if applied.force != 0.0 || applied.moment != 0.0 {
+            let reference = crate::newton::load_references(model, x);
+            for (row, reference) in rows.iter_mut().zip(reference) {
+                *row = row.min(tolerance.max(0.0) * reference);
+            }
+        }
+        let elements = 3f64.sqrt() * layout.elements as f64;
         let end_moments = norm(crate::values::moment(model, x, 0))
             + norm(crate::values::moment(model, x, layout.elements));
         Allowance {
-            residual: r,
             drift,
-            scales: [fs, ms],
-            force: rows * r * fs,
-            moment: rows * r * (ms + arm * fs) + drift * end_moments,
+            rows,
+            force: elements * rows[0],
+            moment: elements * (rows[1] + arm * rows[0]) + drift * end_moments,
         }
     }
 
-    /// An end load's (N or N m): its row's `r Fs` (`r Ms` for a moment) and
+    /// An end load's (N or N m): its row's `e_f` (`e_m` for a moment) and
     /// `δ |value|`.
     pub fn end_load(&self, value: f64, moment: bool) -> f64 {
-        self.residual * self.scales[usize::from(moment)] + self.drift * value.abs()
+        self.rows[usize::from(moment)] + self.drift * value.abs()
     }
 }
 
@@ -220,19 +234,22 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 
 /// Checks the global equilibrium of state `x` of `model` (the unknowns of its
 /// layout), whose scaled residual (infinity norm, [`SolveReport::residual`])
-/// is `residual`: the end loads, then the sum of forces, then the sum of
-/// moments; the first that is off by more than [`BALANCE_TOLERANCE`] times
-/// the size of its loads and the residual's [`Allowance`] is the error (a
-/// NaN is off by more than anything).
+/// is `residual` and which met the convergence tolerance `tolerance`
+/// ([`Options::tolerance`]): the end loads, then the sum of forces, then the
+/// sum of moments; the first that is off by more than [`BALANCE_TOLERANCE`]
+/// times the size of its loads and the [`Allowance`] is the error (a NaN is
+/// off by more than anything).
 ///
 /// [`SolveReport::residual`]: crate::newton::SolveReport::residual
+/// [`Options::tolerance`]: crate::newton::Options::tolerance
 pub fn check(
     model: &Model,
     x: &[f64],
     set: &dyn KernelSet,
     residual: f64,
+    tolerance: f64,
 ) -> Result<(), Imbalance> {
-    let allowance = Allowance::of(model, x, residual);
+    let allowance = Allowance::of(model, x, residual, tolerance);
     let layout = model.layout;
     let ends = EndValues::of(model, x);
     let node = |i: usize| {
@@ -506,12 +523,12 @@ mod tests {
         let model = cantilever(loads());
         let solved = crate::solution::solve(model.clone(), &Reference, Options::default()).unwrap();
         assert_eq!(
-            check(&model, &solved.x, &Reference, solved.report.residual),
+            check(&model, &solved.x, &Reference, solved.report.residual, 1e-10),
             Ok(())
         );
         // The straight, unloaded start: the tip load is missing.
         let (x0, _) = crate::start::strategy(&model);
-        let e = check(&model, &x0, &Reference, 0.0).unwrap_err();
+        let e = check(&model, &x0, &Reference, 0.0, 1e-10).unwrap_err();
         assert!(
             matches!(
                 e.balance,
@@ -531,14 +548,21 @@ mod tests {
         // against the model with them: the end loads are right, the sums not.
         let bare =
             crate::solution::solve(cantilever(vec![]), &Reference, Options::default()).unwrap();
-        let e = check(&model, &bare.x, &Reference, bare.report.residual).unwrap_err();
+        let e = check(&model, &bare.x, &Reference, bare.report.residual, 1e-10).unwrap_err();
         assert!(matches!(e.balance, Balance::Force { .. }), "{e}");
         // Only the point moment missing: the force balance holds, the moments not.
         let mut some = loads();
         some.pop();
         let partial =
             crate::solution::solve(cantilever(some), &Reference, Options::default()).unwrap();
-        let e = check(&model, &partial.x, &Reference, partial.report.residual).unwrap_err();
+        let e = check(
+            &model,
+            &partial.x,
+            &Reference,
+            partial.report.residual,
+            1e-10,
+        )
+        .unwrap_err();
         assert!(matches!(e.balance, Balance::Moment { .. }), "{e}");
     }
 }

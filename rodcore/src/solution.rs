@@ -404,10 +404,21 @@ fn further(e: &SolveError, than: &SolveError) -> bool {
     reach(e) > reach(than)
 }
 
-/// `solution` if it balances its loads ([`crate::equilibrium::check`]),
-/// otherwise [`SolveError::Unbalanced`] with its report.
-fn balanced(solution: Solution, set: &dyn KernelSet) -> Result<Solution, SolveError> {
-    match crate::equilibrium::check(&solution.model, &solution.x, set, solution.report.residual) {
+/// `solution` if it balances its loads ([`crate::equilibrium::check`]; it
+/// met the convergence tolerance `tolerance`), otherwise
+/// [`SolveError::Unbalanced`] with its report.
+fn balanced(
+    solution: Solution,
+    set: &dyn KernelSet,
+    tolerance: f64,
+) -> Result<Solution, SolveError> {
+    match crate::equilibrium::check(
+        &solution.model,
+        &solution.x,
+        set,
+        solution.report.residual,
+        tolerance,
+    ) {
         Ok(()) => Ok(solution),
         Err(imbalance) => Err(SolveError::Unbalanced {
             imbalance,
@@ -468,7 +479,9 @@ fn solve_predicted(
     // end; the sign of `det J` of another scheme's Jacobian is not the
     // path's, and the correction keeps none.
     report.det_sign = correction.det_sign;
-    if let Err(imbalance) = crate::equilibrium::check(model, &x, set, correction.residual) {
+    if let Err(imbalance) =
+        crate::equilibrium::check(model, &x, set, correction.residual, options.tolerance)
+    {
         let message = format!("the corrected state does not balance its loads: {imbalance}");
         run.push(
             "correction".into(),
@@ -758,6 +771,7 @@ pub fn solve_from(
             predictor: None,
         },
         set,
+        newton.options.tolerance,
     )
 }
 
@@ -789,6 +803,7 @@ fn checked(
             predictor: None,
         },
         set,
+        newton.options.tolerance,
     )
 }
 

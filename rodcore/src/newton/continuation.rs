@@ -1276,10 +1276,12 @@ fn half_wave_rise(model: &Model, xa: &[f64], xb: &[f64], parts: usize) -> (f64, 
     (rise, before)
 }
 
-/// The rise of [`half_waves`] between two points of the load path whose
-/// signs are compared from which the count can no longer vouch that no two
-/// crossings lie between them: one half-wave, the spacing of a straight
-/// column's consecutive critical loads. A clamped rod a million times more
+/// The rise of the half-waves a straight column's buckling modes fit in
+/// the compression (`Σ h sqrt(N / B) / π` over the elements,
+/// [`SolveReport::half_wave_rise`]) between two points of the load path
+/// whose signs are compared from which the count can no longer vouch that
+/// no two crossings lie between them: one half-wave, the spacing of a
+/// straight column's consecutive critical loads. A clamped rod a million times more
 /// flexible than its weight, stood up on its clamp by a start from its free
 /// end, gains about 1660 half-waves from one point of its path to the next
 /// (`tests/stability_count.rs`); the guide's cantilever hanging at any

@@ -811,10 +811,7 @@ impl<'s, 'k> Newton<'s, 'k> {
         if lambda < 1.0 || (applied.force == 0.0 && applied.moment == 0.0) {
             return true;
         }
-        let (force, moment) = internal_size(model, x);
-        let length = model.scales.length;
-        let force = applied.force.max(applied.moment / length).max(force);
-        let moment = applied.moment.max(force * length).max(moment);
+        let [force, moment] = load_references(model, x);
         let tol = self.options.tolerance;
         let scale = &self.system.row_scale;
         self.system.load_rows().all(|(i, is_moment)| {
@@ -1167,6 +1164,20 @@ impl<'s, 'k> Newton<'s, 'k> {
             fresh = false;
         }
     }
+}
+
+/// The references of the convergence test's force and moment rows at full
+/// load (`Newton::balanced`), `[F, M]`: `F` the largest of the applied
+/// force, the applied moment over the length and the state's largest
+/// internal force (N); `M` the largest of the applied moment, `F L` and the
+/// state's internal moment (N m) ([`internal_size`], [`Model::applied_loads`]).
+pub(crate) fn load_references(model: &Model, x: &[f64]) -> [f64; 2] {
+    let applied = model.applied;
+    let (force, moment) = internal_size(model, x);
+    let length = model.scales.length;
+    let force = applied.force.max(applied.moment / length).max(force);
+    let moment = applied.moment.max(force * length).max(moment);
+    [force, moment]
 }
 
 /// The size of a state's internal loads: the largest `|n|` over the nodes
