@@ -208,6 +208,105 @@ fn a_grid_that_samples_a_plane_gives_the_planes_answer() {
     );
 }
 
+/// A grid that samples a plane with friction is that plane with friction:
+/// the states, the contact forces, the nodal friction (axial and lateral)
+/// and the end forces agree to 1e-9 relative, and a sweep has the plane's
+/// friction columns, on
+/// - the extensible mooring line of `spanrod verify seabed` (70 elements,
+///   `EI = 1e3 N m²`) sliding toward its fairlead with `CB` 0.2 (fully
+///   mobilised, the seabed's share of the anchor carrying friction) and 0.5
+///   (the slack regime from the anchor), on a horizontal grid;
+/// - the rod on a 10° slope (`verify::floor::sloped_text`) sliding down it
+///   with axial friction 0.1 (below `tan 10°`: in tension throughout), and
+///   dragged to its left across the slope with lateral friction 0.3.
+///
+/// The grids' lines fall between the nodes.
+#[test]
+fn a_grid_that_samples_a_plane_with_friction_gives_the_planes_answer() {
+    let compare = |name: &str, plane: &str, grid: &str| {
+        let (p, g) = (solve(plane), solve(grid));
+        agree(name, &p, &g, true);
+        let (pf, gf) = (
+            p.contact.friction.as_ref().expect("friction on the plane"),
+            g.contact.friction.as_ref().expect("friction on the grid"),
+        );
+        // Against the larger of the axial and the lateral friction (one of
+        // them is rounding where the slip is along or across the rod).
+        let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+        let scale = largest(&pf.force).max(pf.lateral.as_ref().map_or(0.0, |l| largest(&l.force)));
+        let off = |a: &[f64], b: &[f64]| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max)
+                / scale
+        };
+        let axial = off(&pf.force, &gf.force);
+        let ends: Vec<f64> = p.end_forces.iter().flatten().copied().collect();
+        let ends_grid: Vec<f64> = g.end_forces.iter().flatten().copied().collect();
+        let at_ends = relative(&ends, &ends_grid);
+        eprintln!(
+            "{name}: friction {axial:.1e} (largest {scale} N on the plane), end forces \
+             {at_ends:.1e}"
+        );
+        assert!(scale > 0.0, "{name}: no friction");
+        assert!(axial <= 1e-9, "{name}: friction differs by {axial:e}");
+        assert!(at_ends <= 1e-9, "{name}: end forces differ by {at_ends:e}");
+        // A sweep of the grid's scene reports the plane's friction columns.
+        let columns =
+            |text: &str| spanrod::scene::sweep::output_names(&Scene::from_toml_str(text).unwrap());
+        assert_eq!(columns(plane), columns(grid), "{name}");
+        assert!(columns(grid).contains(&"total_friction_force"), "{name}");
+        match (&pf.lateral, &gf.lateral) {
+            (Some(a), Some(b)) => {
+                let lateral = off(&a.force, &b.force);
+                assert!(
+                    lateral <= 1e-9,
+                    "{name}: lateral friction differs by {lateral:e}"
+                );
+            }
+            (None, None) => {}
+            _ => panic!("{name}: lateral friction on one only"),
+        }
+    };
+    let flat = |keys: &str| {
+        grid_table(
+            &[-50.0, 123.4, 377.7, 900.0],
+            &[-20.0, 3.3, 20.0],
+            |_, _| -200.0,
+            keys,
+        )
+    };
+    for cb in [0.2, 0.5] {
+        let keys = format!("axial_friction = {cb}\nmotion = \"toward_pl\"\n");
+        let plane = spanrod_cli::verify::seabed::scene_text(1e3, 70, &keys);
+        let grid = reseated(&plane, &flat(&keys));
+        compare(&format!("mooring line, CB = {cb}"), &plane, &grid);
+    }
+    let angle = 10.0f64.to_radians();
+    for keys in [
+        "axial_friction = 0.1\nmotion = \"toward_p0\"\n",
+        "lateral_friction = 0.3\nmotion = \"left\"\n",
+    ] {
+        let text = spanrod_cli::verify::floor::sloped_text(10.0, 1e3, 50.0, angle, 20);
+        let plane = text.replace("[seabed]\n", &format!("[seabed]\n{keys}"));
+        let grid = reseated(
+            &text,
+            &grid_table(
+                &[-2.0, 3.21, 7.7, 12.0],
+                &[-5.0, 0.5, 5.0],
+                |x, _| angle.tan() * x,
+                keys,
+            ),
+        );
+        compare(
+            &format!("rod on a 10 deg slope, {}", keys.trim()),
+            &plane,
+            &grid,
+        );
+    }
+}
+
 /// A heavy cable (`EI = 10 N m²`, 100 N/m, 30.3 m) pinned at both ends on
 /// the flanks of a V-shaped valley (`z = 0.2 |x|`, the ends at `x = ±15 m`,
 /// 3 m above the valley floor) is shorter than the path down one flank and

@@ -136,40 +136,59 @@ fn the_slack_line_on_soil_meets_moorpys_slack_regime() {
     }
 }
 
-/// Friction on a bathymetry grid is not modelled: refused naming the key.
+/// Friction on a soil bathymetry grid is not modelled: refused naming the
+/// stiffness, its value and the rule, with the friction keys before or
+/// after it in the table; the same keys on the rigid grid are read.
 #[test]
-fn friction_on_a_bathymetry_grid_is_refused() {
-    let keys = "bathymetry = { x = [-10.0, 700.0], y = [-10.0, 10.0], z = [[-200.0, -200.0], \
-                [-200.0, -200.0]] }\naxial_friction = 0.2\nmotion = \"toward_pl\"";
-    let read = spanrod::scene::Scene::from_toml_str(&format!(
-        r#"
-        [rod]
-        length = 10.0
-        elements = 10
-        [section]
-        bending_stiffness = 100.0
-        torsional_stiffness = 100.0
-        [ends.p0]
-        preset = "pinned"
-        position = [0.0, 0.0, 0.0]
-        [ends.pl]
-        preset = "pinned"
-        position = [9.0, 0.0, 2.0]
-        [[effects]]
-        kind = "weight"
-        per_length = [0.0, 0.0, -10.0]
-        [seabed]
-        {keys}
-        "#
-    ));
-    let Err(e) = read else {
-        panic!("friction on a grid accepted");
+fn friction_on_a_soil_bathymetry_grid_is_refused() {
+    let grid = "bathymetry = { x = [-10.0, 700.0], y = [-10.0, 10.0], z = [[-200.0, -200.0], \
+                [-200.0, -200.0]] }";
+    let friction = "axial_friction = 0.2\nmotion = \"toward_pl\"";
+    let read = |keys: &str| {
+        spanrod::scene::Scene::from_toml_str(&format!(
+            r#"
+            [rod]
+            length = 10.0
+            elements = 10
+            [section]
+            bending_stiffness = 100.0
+            torsional_stiffness = 100.0
+            [ends.p0]
+            preset = "pinned"
+            position = [0.0, 0.0, 0.0]
+            [ends.pl]
+            preset = "pinned"
+            position = [9.0, 0.0, 2.0]
+            [[effects]]
+            kind = "weight"
+            per_length = [0.0, 0.0, -10.0]
+            [seabed]
+            {keys}
+            "#
+        ))
     };
-    let e = e.to_string();
-    assert!(
-        e.contains("seabed.axial_friction") && e.contains("bathymetry"),
-        "{e}"
-    );
+    for keys in [
+        format!("stiffness = 1e5\n{grid}\n{friction}"),
+        format!("{friction}\n{grid}\nstiffness = 1e5"),
+    ] {
+        let Err(e) = read(&keys) else {
+            panic!("friction on a soil grid accepted");
+        };
+        let e = e.to_string();
+        assert!(
+            e.contains("seabed.stiffness")
+                && e.contains("[100000.0]")
+                && e.contains("friction on a soil bathymetry grid is not modelled"),
+            "{e}"
+        );
+    }
+    let rigid = read(&format!("{grid}\n{friction}")).expect("friction on a rigid grid");
+    let friction = rigid
+        .bathymetry
+        .expect("a grid")
+        .friction()
+        .expect("friction");
+    assert_eq!((friction.axial, friction.lateral), (0.2, 0.0));
 }
 
 /// The lateral cases of `spanrod verify seabed` (a straight pipe, EI =

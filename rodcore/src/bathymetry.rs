@@ -19,8 +19,21 @@
 //! (`spanrod solve`), and [`Bathymetry::contains`] tells a caller of the
 //! library.
 
-use crate::contact::{SeabedError, check_complementarity, check_smoothing, check_stiffness};
+use crate::contact::{
+    SeabedError, SeabedFriction, Slide, Slip, check_complementarity, check_smoothing,
+    check_stiffness,
+};
 use std::sync::Arc;
+
+/// The refusal of friction on a soil grid (stiffness `k`, N/m²).
+fn soil_friction(k: f64) -> SeabedError {
+    SeabedError {
+        field: "stiffness",
+        value: vec![k],
+        rule: "friction on a soil bathymetry grid is not modelled (friction on soil needs a \
+               plane: z, normal; a rigid grid takes friction)",
+    }
+}
 
 /// A grid of seabed heights, bilinear between its nodes, rigid (the
 /// default) or of linear soil ([`Bathymetry::with_stiffness`]); the
@@ -32,6 +45,9 @@ pub struct Bathymetry {
     complementarity: f64,
     smoothing: f64,
     stiffness: Option<f64>,
+    /// Coulomb friction along a stated slip, on the rigid grid
+    /// ([`Bathymetry::with_anisotropic_friction`]); `None` frictionless.
+    friction: Option<SeabedFriction>,
     /// The vertical shift of every height at load factor 0 on a load path
     /// (m, not positive): set from the start state by
     /// `System::anchor_start` so that the start is above the surface, which
@@ -130,6 +146,7 @@ impl Bathymetry {
             complementarity: crate::contact::COMPLEMENTARITY_FACTOR,
             smoothing: crate::contact::SMOOTHING_FACTOR,
             stiffness: None,
+            friction: None,
             start: None,
         })
     }
@@ -137,9 +154,52 @@ impl Bathymetry {
     /// The same grid made of linear soil of normal stiffness `k` (N/m²), as
     /// [`crate::contact::Seabed::with_stiffness`], the penetration being
     /// `max(0, -g)` with the grid's gap `g`. `k` must be positive and finite.
+    /// Friction on soil is the plane's only: a grid with friction is
+    /// refused.
     pub fn with_stiffness(mut self, k: f64) -> Result<Bathymetry, SeabedError> {
-        self.stiffness = Some(check_stiffness(k)?);
+        let k = check_stiffness(k)?;
+        if self.friction.is_some() {
+            return Err(soil_friction(k));
+        }
+        self.stiffness = Some(k);
         Ok(self)
+    }
+
+    /// The same grid with axial Coulomb friction of coefficient `axial`,
+    /// fully mobilised along `slide`, as
+    /// [`crate::contact::Seabed::with_friction`], each node's frame on the
+    /// grid's tangent plane there (`docs/contact.md`, "Friction on a
+    /// grid"). The grid must be rigid.
+    pub fn with_friction(self, axial: f64, slide: Slide) -> Result<Bathymetry, SeabedError> {
+        self.with_anisotropic_friction(axial, 0.0, slide.into())
+    }
+
+    /// The same grid with Coulomb friction of axial coefficient `axial` and
+    /// lateral coefficient `lateral`, fully mobilised along `slip`, as
+    /// [`crate::contact::Seabed::with_anisotropic_friction`] (the same
+    /// rules, [`SeabedFriction::new`]): at a node pressed with a contact
+    /// force `P` the friction `P (k_a t + k_l m)`, `t` the direction of the
+    /// guarded element's chord on the grid's tangent plane at the node and
+    /// `m = n × t`, `n` the grid's normal there. The grid must be rigid
+    /// (friction on soil is the plane's only, a [`SeabedError`] on the
+    /// field `stiffness`).
+    pub fn with_anisotropic_friction(
+        mut self,
+        axial: f64,
+        lateral: f64,
+        slip: Slip,
+    ) -> Result<Bathymetry, SeabedError> {
+        let friction = SeabedFriction::new(axial, lateral, slip)?;
+        if let Some(k) = self.stiffness {
+            return Err(soil_friction(k));
+        }
+        self.friction = Some(friction);
+        Ok(self)
+    }
+
+    /// The grid's friction, `None` where it is frictionless.
+    pub fn friction(&self) -> Option<SeabedFriction> {
+        self.friction
     }
 
     /// The same grid with the complementarity factor `factor`, as
@@ -372,5 +432,33 @@ mod tests {
         let e = Bathymetry::new(vec![0.0, 1.0], vec![0.0, 1.0], vec![vec![0.0; 2]; 2]).unwrap();
         assert!(e.clone().with_stiffness(-1.0).is_err());
         assert!(e.with_stiffness(1e5).unwrap().stiffness().is_some());
+    }
+
+    /// Friction on the rigid grid is taken with the plane's rules
+    /// (`SeabedFriction::new`); on a soil grid it is refused in either
+    /// order, naming the stiffness.
+    #[test]
+    fn friction_takes_the_planes_rules_and_a_rigid_grid() {
+        let g = valley().with_friction(0.3, Slide::TowardP0).unwrap();
+        assert_eq!(g.friction().map(|f| f.axial), Some(0.3));
+        let e = valley()
+            .with_anisotropic_friction(0.0, 0.3, Slip::TOWARD_PL)
+            .unwrap_err();
+        assert_eq!((e.field, e.value), ("lateral friction", vec![0.3]));
+        let e = valley()
+            .with_anisotropic_friction(-0.1, 0.0, Slip::TOWARD_PL)
+            .unwrap_err();
+        assert_eq!(e.field, "axial friction");
+        for e in [
+            g.clone().with_stiffness(1e4).unwrap_err(),
+            valley()
+                .with_stiffness(1e4)
+                .unwrap()
+                .with_friction(0.3, Slide::TowardPl)
+                .unwrap_err(),
+        ] {
+            assert_eq!((e.field, e.value.clone()), ("stiffness", vec![1e4]));
+            assert!(e.rule.contains("soil bathymetry grid"), "{e}");
+        }
     }
 }

@@ -164,10 +164,10 @@ impl Surface {
     /// The load a contact force `p` (N) at a node at `r` puts on the rod,
     /// `chord` (m) the chord `rb - ra` of the element whose row guards the
     /// node: the force (N) and its moment about the node (N m). On a seabed
-    /// `p n`, no moment, and on a plane with friction the friction
-    /// `p (k_a t + k_l m)` too, `t` the chord's direction along the plane and
-    /// `m = n × t` ([`SeabedFriction::per_newton`]); in a wellbore with
-    /// friction the friction force and couple ([`Friction`]).
+    /// `p n`, no moment, and with friction the friction `p (k_a t + k_l m)`
+    /// too, `t` the chord's direction along the plane (on a grid its tangent
+    /// plane at `r`) and `m = n × t` ([`SeabedFriction::per_newton`]); in a
+    /// wellbore with friction the friction force and couple ([`Friction`]).
     pub fn reaction(&self, r: [f64; 3], chord: [f64; 3], p: f64) -> ([f64; 3], [f64; 3]) {
         match self {
             Surface::Hole(w) => {
@@ -185,28 +185,49 @@ impl Surface {
                 }
                 (f, [0.0; 3])
             }
-            other => (other.normal_at(r).map(|v| p * v), [0.0; 3]),
+            Surface::Grid(b) => {
+                let n = b.normal_at(r[0], r[1]);
+                let mut f = n.map(|v| p * v);
+                let w = self.friction_force(r, chord, p);
+                for j in 0..3 {
+                    f[j] += w[j];
+                }
+                (f, [0.0; 3])
+            }
+        }
+    }
+
+    /// The seabed's Coulomb friction, on a plane
+    /// ([`Seabed::with_anisotropic_friction`]) or a grid
+    /// ([`Bathymetry::with_anisotropic_friction`]); `None` frictionless and
+    /// in a hole (whose friction is [`Wellbore::friction`]).
+    pub fn seabed_friction(&self) -> Option<SeabedFriction> {
+        match self {
+            Surface::Plane(s) => s.friction,
+            Surface::Grid(b) => b.friction(),
+            Surface::Hole(_) => None,
         }
     }
 
     /// Whether the surface has Coulomb friction (a plane's
-    /// [`Seabed::with_friction`], a hole's [`Wellbore::with_friction`]).
+    /// [`Seabed::with_friction`], a grid's [`Bathymetry::with_friction`], a
+    /// hole's [`Wellbore::with_friction`]).
     pub fn has_friction(&self) -> bool {
         match self {
             Surface::Plane(s) => s.friction.is_some(),
             Surface::Hole(w) => w.friction().is_some(),
-            Surface::Grid(_) => false,
+            Surface::Grid(b) => b.friction().is_some(),
         }
     }
 
     /// The friction force (N) a contact force `p` (N) at a node at `r` puts
     /// on the rod, `chord` (m) the chord of the element whose row guards the
     /// node: [`Surface::reaction`]'s force less its part along the normal,
-    /// `p (k_a t + k_l m)` on a plane (`t` the chord's direction along it,
-    /// `m = n × t`, [`SeabedFriction::per_newton`]) and in
-    /// a hole tripping in or out (`t` the path's tangent at the foot); zero
-    /// frictionless, on a grid, and in a rotating hole (whose friction is a
-    /// couple only).
+    /// `p (k_a t + k_l m)` on a plane or grid (`t` the chord's direction
+    /// along the plane, on a grid its tangent plane at `r`, `m = n × t`,
+    /// [`SeabedFriction::per_newton`]) and in a hole tripping in or out (`t`
+    /// the path's tangent at the foot); zero frictionless and in a rotating
+    /// hole (whose friction is a couple only).
     pub fn friction_force(&self, r: [f64; 3], chord: [f64; 3], p: f64) -> [f64; 3] {
         match self {
             Surface::Hole(w) => {
@@ -217,7 +238,10 @@ impl Surface {
                 .friction
                 .and_then(|fr| friction::Along::of(&fr, s.normal(), chord))
                 .map_or([0.0; 3], |along| along.per_newton().map(|v| p * v)),
-            Surface::Grid(_) => [0.0; 3],
+            Surface::Grid(b) => b
+                .friction()
+                .and_then(|fr| friction::Along::of(&fr, b.normal_at(r[0], r[1]), chord))
+                .map_or([0.0; 3], |along| along.per_newton().map(|v| p * v)),
         }
     }
 
@@ -408,36 +432,7 @@ impl Seabed {
         lateral: f64,
         slip: Slip,
     ) -> Result<Seabed, SeabedError> {
-        for (field, mu) in [("axial friction", axial), ("lateral friction", lateral)] {
-            if !(mu.is_finite() && mu >= 0.0) {
-                return Err(SeabedError {
-                    field,
-                    value: vec![mu],
-                    rule: "must be finite and not negative (a Coulomb coefficient)",
-                });
-            }
-        }
-        if axial > 0.0 && slip.along() == 0.0 {
-            return Err(SeabedError {
-                field: "axial friction",
-                value: vec![axial],
-                rule: "needs a slip along the rod (the slip is across it only, so axial friction \
-                       would oppose nothing)",
-            });
-        }
-        if lateral > 0.0 && slip.left() == 0.0 {
-            return Err(SeabedError {
-                field: "lateral friction",
-                value: vec![lateral],
-                rule: "needs a slip across the rod (the slip is along it only, so lateral \
-                       friction would oppose nothing)",
-            });
-        }
-        self.friction = Some(SeabedFriction {
-            axial,
-            lateral,
-            slip,
-        });
+        self.friction = Some(SeabedFriction::new(axial, lateral, slip)?);
         Ok(self)
     }
 
@@ -532,7 +527,7 @@ pub(crate) fn transform_rows(
 ) -> Option<f64> {
     match surface {
         Surface::Plane(seabed) => plane_rows(seabed, rows, xl, rl, raw, None),
-        Surface::Grid(grid) => grid_rows(grid, rows, xl, rl, raw),
+        Surface::Grid(grid) => grid_rows(grid, rows, xl, rl, raw, None),
         Surface::Hole(hole) => hole_rows(hole, rows, xl, rl, raw),
     }
 }
@@ -673,81 +668,139 @@ fn plane_rows(
             }
         }
     }
-    // The slack regime (`friction::Far`): the friction of the guarded node
-    // is `g w` with `g = min(P, max(0, T / mu))` newtons of contact force,
-    // `T` the tension on its far side; the rows above carry `P w`, so they
-    // gain `-(P - g) w` where `g < P` (and nothing on the fully mobilised
-    // branch, whose rows are those above bit for bit).
-    let far = slip.and_then(|along| friction::Far::of(&along, guards_b, xl));
-    let mut guarded = None;
-    if let (Some(far), Some(along)) = (&far, &slip) {
-        let (g, dg) = far.share(p, &dp);
-        guarded = Some((g, dg));
-        if g != p {
-            let (delta, ddelta) = (p - g, std::array::from_fn(|c| dg[c] - dp[c]));
-            add_friction(
-                -delta,
-                &ddelta,
-                side,
-                ForceRows::Tangential(t1, t2),
-                along,
-                stretch.as_ref(),
-                xl,
-                rl,
-                raw.as_deref_mut(),
-            );
+    // The slack regime and the plane's share of an end's support.
+    let Some(along) = slip else {
+        if let Some(shares) = shares {
+            *shares = Shares::default();
         }
+        return active;
+    };
+    let end = anchor
+        .then(|| {
+            let oe = if guards_b { 0 } else { N };
+            let gap = dot(n, [xl[oe], xl[oe + 1], xl[oe + 2]]) - seabed.offset_at(lambda);
+            (gap <= 1e-9 * length).then_some(AnchorEnd {
+                along,
+                dnormal: None,
+                frame: ForceRows::Tangential(t1, t2),
+            })
+        })
+        .flatten();
+    let carried = FrictionRows {
+        along: &along,
+        frame: ForceRows::Tangential(t1, t2),
+        stretch: stretch.as_ref(),
+        side,
+        guards_b,
+    };
+    let out = carried.slack_and_anchor(p, &dp, end.as_ref(), xl, rl, raw);
+    if let Some(shares) = shares {
+        *shares = out;
     }
-    let mut anchor_share = None;
-    if let (true, Some(along)) = (anchor, slip) {
-        let stretch = stretch.as_ref();
-        let end = anchor_friction(
-            seabed,
-            lambda,
-            length,
-            guards_b,
-            &along,
-            stretch,
-            xl,
-            rl,
-            raw.as_deref_mut(),
-        );
-        // The anchor's share in the slack regime: `g_a = min(P_a, max(0,
-        // T_i / mu))`, `T_i = T - f` the element's tension on the guarded
-        // node's near side (`friction::Far`).
-        if let (Some((pa, dpa)), Some(far), Some((g, dg))) = (end, &far, guarded) {
-            let inner = far.value - g;
-            let ga = pa.min(inner.max(0.0));
-            anchor_share = Some(ga);
-            if ga != pa {
-                let ddelta: [f64; W] = std::array::from_fn(|c| {
-                    if inner > 0.0 {
-                        far.derivative[c] - dg[c] - dpa[c]
-                    } else {
-                        -dpa[c]
-                    }
-                });
+    active
+}
+
+/// The friction a guarded node's rows carry, as the slack regime and an
+/// end's share need it: the node's frame (`w` and its derivatives), how its
+/// force enters the force rows, the element's stretch, the node's side of
+/// the midpoint (`side` = 1/2 at node b) and which node it is.
+struct FrictionRows<'a> {
+    along: &'a friction::Along,
+    frame: ForceRows,
+    stretch: Option<&'a friction::Stretch>,
+    side: f64,
+    guards_b: bool,
+}
+
+/// The end beside an element whose rows carry the friction of the
+/// surface's share of that end's support (`anchor_friction`): the frame of
+/// the chord at the end node, how the normal there turns with the end node's
+/// position (`None` on a plane) and how a force enters the force rows.
+struct AnchorEnd {
+    along: friction::Along,
+    dnormal: Option<[[f64; 3]; 3]>,
+    frame: ForceRows,
+}
+
+impl FrictionRows<'_> {
+    /// Given rows that carry the guarded node's friction on its whole
+    /// contact force `p` (N, derivative `dp`), adds the slack regime
+    /// (`friction::Far`): the friction of the guarded node is `g w` with
+    /// `g = min(P, max(0, T / mu))` newtons of contact force, `T` the
+    /// tension on its far side, so the rows gain `-(P - g) w` where `g < P`
+    /// (and nothing on the fully mobilised branch, whose rows are left bit
+    /// for bit); and, with `end`, the friction of the surface's share of
+    /// that end's support (`anchor_friction`) with its own slack share.
+    /// Returns the shares.
+    fn slack_and_anchor(
+        &self,
+        p: f64,
+        dp: &[f64; crate::layout::ELEMENT_INPUTS],
+        end: Option<&AnchorEnd>,
+        xl: &[f64; crate::layout::ELEMENT_INPUTS],
+        rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
+        raw: Option<&mut [f64]>,
+    ) -> Shares {
+        use crate::layout::ELEMENT_INPUTS as W;
+        let mut raw = raw;
+        let far = friction::Far::of(self.along, self.guards_b, xl);
+        let mut guarded = None;
+        if let Some(far) = &far {
+            let (g, dg) = far.share(p, dp);
+            guarded = Some((g, dg));
+            if g != p {
+                let (delta, ddelta) = (p - g, std::array::from_fn(|c| dg[c] - dp[c]));
                 add_friction(
-                    -(pa - ga),
+                    -delta,
                     &ddelta,
-                    -side,
-                    ForceRows::Tangential(t1, t2),
-                    &along,
-                    stretch,
+                    self.side,
+                    self.frame,
+                    self.along,
+                    self.stretch,
                     xl,
                     rl,
-                    raw,
+                    raw.as_deref_mut(),
                 );
             }
         }
-    }
-    if let Some(shares) = shares {
-        *shares = Shares {
+        let mut anchor_share = None;
+        if let Some(end) = end {
+            let (pa, dpa) =
+                anchor_friction(end, self.guards_b, self.stretch, xl, rl, raw.as_deref_mut());
+            // The anchor's share in the slack regime: `g_a = min(P_a, max(0,
+            // T_i / mu))`, `T_i = T - f` the element's tension on the guarded
+            // node's near side (`friction::Far`).
+            if let (Some(far), Some((g, dg))) = (&far, guarded) {
+                let inner = far.value - g;
+                let ga = pa.min(inner.max(0.0));
+                anchor_share = Some(ga);
+                if ga != pa {
+                    let ddelta: [f64; W] = std::array::from_fn(|c| {
+                        if inner > 0.0 {
+                            far.derivative[c] - dg[c] - dpa[c]
+                        } else {
+                            -dpa[c]
+                        }
+                    });
+                    add_friction(
+                        -(pa - ga),
+                        &ddelta,
+                        -self.side,
+                        end.frame,
+                        &end.along,
+                        self.stretch,
+                        xl,
+                        rl,
+                        raw,
+                    );
+                }
+            }
+        }
+        Shares {
             guarded: guarded.map(|(g, _)| g),
             anchor: anchor_share,
-        };
+        }
     }
-    active
 }
 
 /// The friction shares of one element's plane rows in the slack regime
@@ -859,36 +912,50 @@ fn add_friction(
             st.add_force_derivative(df.map(|v| -v), jdir, raw);
         }
     }
+    // On a grid `w` also turns with the normal's node
+    // (`friction::Along::node_derivative`).
+    if let Some(turn) = &along.turn {
+        for q in 0..3 {
+            let dw = along.node_derivative(q);
+            let col = turn.node + q;
+            frame.add(coef, dw, raw, W, col);
+            let du = cross(dr, dw);
+            for k in 0..3 {
+                raw[(11 + k) * W + col] += side * coef * du[k];
+            }
+            if let Some(st) = stretch {
+                st.add_force_derivative(dw.map(|v| side * coef * v), col, raw);
+            }
+        }
+    }
 }
 
-/// The friction of the plane's share of an end's support ([`anchor_shares`])
-/// added to the rows of the element beside it: at the end node (node a when
-/// the rows guard node b, else node b) the force `P w` (`w = k_a t + k_l m`
-/// in the chord's frame on the plane, `friction::Along`), `P = max(0, Z)`
-/// and `Z` the normal component of the force the end's support and the plane
-/// put on the rod together, read from the end node's internal force
-/// (`Z = -n · n_a` at node a, `n · n_b` at node b); zero where the end node
-/// is off the plane at load factor `lambda` (by more than 1e-9 of the
-/// element's `length`). The force enters the tangential rows 8 and 9 (it is
+/// The friction of the surface's share of an end's support
+/// ([`anchor_shares`]) added to the rows of the element beside it: at the
+/// end node (node a when the rows guard node b, else node b) the force
+/// `P w` (`w = k_a t + k_l m` in the chord's frame on the surface at the end
+/// node, `end.along`), `P = max(0, Z)` and `Z` the normal component of the
+/// force the end's support and the surface put on the rod together, read
+/// from the end node's internal force (`Z = -n · n_a` at node a, `n · n_b`
+/// at node b). The caller has checked that the end node is on the surface
+/// (to 1e-9 of the element's length). The force enters the force rows as
+/// `end.frame` takes it (on the plane the tangential rows 8 and 9: it is
 /// along the plane, so `P` of the guarded node is unchanged) and, with its
 /// moment about the midpoint, the moment rows, and on an extensible rod
 /// (`stretch`) the stretch of a point force at the end node
 /// (`friction::Stretch`); the Jacobian carries `dP` (through the end's
-/// internal force), `dw` (through the chord) and the mean attitude's.
-#[allow(clippy::too_many_arguments)]
+/// internal force and, on a grid, its normal), `dw` (through the chord and,
+/// on a grid, the normal) and the mean attitude's. Returns `P` and `dP`.
 fn anchor_friction(
-    seabed: &Seabed,
-    lambda: f64,
-    length: f64,
+    end: &AnchorEnd,
     guards_b: bool,
-    along: &friction::Along,
     stretch: Option<&friction::Stretch>,
     xl: &[f64; crate::layout::ELEMENT_INPUTS],
     rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
     raw: Option<&mut [f64]>,
-) -> Option<(f64, [f64; crate::layout::ELEMENT_INPUTS])> {
+) -> (f64, [f64; crate::layout::ELEMENT_INPUTS]) {
     use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
-    let n = seabed.normal;
+    let n = end.along.n;
     // The end node's offset, the sign of its internal force in `Z`, and the
     // side of the midpoint it is on.
     let (oe, zsign, side) = if guards_b {
@@ -896,33 +963,24 @@ fn anchor_friction(
     } else {
         (N, 1.0, 0.5)
     };
-    let gap = dot(n, [xl[oe], xl[oe + 1], xl[oe + 2]]) - seabed.offset_at(lambda);
-    if gap > 1e-9 * length {
-        return None;
-    }
-    let z = zsign * dot(n, [xl[oe + 11], xl[oe + 12], xl[oe + 13]]);
+    let ne = [xl[oe + 11], xl[oe + 12], xl[oe + 13]];
+    let z = zsign * dot(n, ne);
     let p = z.max(0.0);
     let mut dpa = [0.0; W];
     if z > 0.0 {
         for j in 0..3 {
             dpa[oe + 11 + j] = zsign * n[j];
         }
+        if let Some(dn) = &end.dnormal {
+            for q in 0..3 {
+                dpa[oe + q] = zsign * dot(dn[q], ne);
+            }
+        }
     }
     // The end's friction is that of `p` newtons at the end node, its
-    // derivative through `P` alone in `dpa`.
-    let (t1, t2) = seabed.tangents();
-    add_friction(
-        p,
-        &dpa,
-        side,
-        ForceRows::Tangential(t1, t2),
-        along,
-        stretch,
-        xl,
-        rl,
-        raw,
-    );
-    Some((p, dpa))
+    // derivative through `P` in `dpa`.
+    add_friction(p, &dpa, side, end.frame, &end.along, stretch, xl, rl, raw);
+    (p, dpa)
 }
 
 /// The rigid seabed's share of the support of each end prescribed along the
@@ -1200,16 +1258,72 @@ fn grid_rows(
     xl: &[f64; crate::layout::ELEMENT_INPUTS],
     rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
     raw: Option<&mut [f64]>,
+    shares: Option<&mut Shares>,
 ) -> Option<f64> {
     use crate::layout::NODE_UNKNOWNS as N;
     if let Some(k) = grid.stiffness() {
         let force = grid_soil_rows(grid, k, rows, xl, rl, raw);
         return (force > 0.0).then_some(force);
     }
+    let mut raw = raw;
     let o = if rows.guards_b { N } else { 0 };
-    let local = grid.local([xl[o], xl[o + 1], xl[o + 2]], grid.shift_at(rows.lambda));
+    let shift = grid.shift_at(rows.lambda);
+    let local = grid.local([xl[o], xl[o + 1], xl[o + 2]], shift);
     let point = PointContact::frictionless(local.gap, local.dgap, local.normal, local.dnormal);
-    curved_rows(point, rows, xl, rl, raw)
+    let (active, q, dq) = curved_rows(point, rows, xl, rl, raw.as_deref_mut());
+    // With friction, the guarded node's `q w` (`w` in the chord's frame on
+    // the grid's tangent plane at the node, turning with it), then the
+    // slack regime and the grid's share of an end beside the element, as
+    // on the plane but in the inertial rows.
+    let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+    let Some(along) = grid
+        .friction()
+        .and_then(|fr| friction::Along::turning(&fr, local.normal, local.dnormal, o, dr))
+    else {
+        if let Some(shares) = shares {
+            *shares = Shares::default();
+        }
+        return active;
+    };
+    let stretch = friction::Stretch::of(rows.compliance, xl);
+    let side = if rows.guards_b { 0.5 } else { -0.5 };
+    add_friction(
+        q,
+        &dq,
+        side,
+        ForceRows::Inertial,
+        &along,
+        stretch.as_ref(),
+        xl,
+        rl,
+        raw.as_deref_mut(),
+    );
+    let end = rows
+        .anchor
+        .then(|| {
+            let oe = if rows.guards_b { 0 } else { N };
+            let at = grid.local([xl[oe], xl[oe + 1], xl[oe + 2]], shift);
+            let fr = grid.friction()?;
+            (at.gap <= 1e-9 * rows.length).then_some(())?;
+            Some(AnchorEnd {
+                along: friction::Along::turning(&fr, at.normal, at.dnormal, oe, dr)?,
+                dnormal: Some(at.dnormal),
+                frame: ForceRows::Inertial,
+            })
+        })
+        .flatten();
+    let carried = FrictionRows {
+        along: &along,
+        frame: ForceRows::Inertial,
+        stretch: stretch.as_ref(),
+        side,
+        guards_b: rows.guards_b,
+    };
+    let out = carried.slack_and_anchor(q, &dq, end.as_ref(), xl, rl, raw);
+    if let Some(shares) = shares {
+        *shares = out;
+    }
+    active
 }
 
 /// [`transform_rows`] in a wellbore ([`Wellbore`]): the rows of
@@ -1242,7 +1356,7 @@ fn hole_rows(
         couple: local.couple,
         dcouple: local.dcouple,
     };
-    curved_rows(point, rows, xl, rl, raw)
+    curved_rows(point, rows, xl, rl, raw).0
 }
 
 /// A guarded node's gap against a surface whose normal turns with the
@@ -1292,7 +1406,7 @@ fn curved_rows(
     xl: &[f64; crate::layout::ELEMENT_INPUTS],
     rl: &mut [f64; crate::layout::NODE_UNKNOWNS],
     raw: Option<&mut [f64]>,
-) -> Option<f64> {
+) -> (Option<f64>, f64, [f64; crate::layout::ELEMENT_INPUTS]) {
     use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
     let RowConstants {
         lambda: _,
@@ -1323,11 +1437,13 @@ fn curved_rows(
         rl[8 + k] = f[k] + d[k] * q;
         rl[11 + k] += side * arm[k] * q + m[k] * q;
     }
+    let mut dqs = [0.0; W];
     if let Some(raw) = raw {
         // dQ = (1 - db) dP - da c dg, dP = -n · dR0 - (dn · R0).
         for col in 0..W {
             let j = [raw[8 * W + col], raw[9 * W + col], raw[10 * W + col]];
             let dq = -(1.0 - db) * dot(n, j);
+            dqs[col] = dq;
             for k in 0..3 {
                 raw[(8 + k) * W + col] = j[k] + d[k] * dq;
                 raw[(11 + k) * W + col] += side * arm[k] * dq + m[k] * dq;
@@ -1341,6 +1457,7 @@ fn curved_rows(
             let dd = local.ddirection[qd];
             let dm = local.dcouple[qd];
             let dq = -(1.0 - db) * dot(dn, f) - da * c * local.dgap[qd];
+            dqs[col] += dq;
             let darm = cross(dr, dd);
             for k in 0..3 {
                 raw[(8 + k) * W + col] += dd[k] * q + d[k] * dq;
@@ -1359,7 +1476,7 @@ fn curved_rows(
             }
         }
     }
-    active
+    (active, q, dqs)
 }
 
 /// The soil's force on one element on a bathymetry grid, as `soil_rows`
@@ -1509,12 +1626,12 @@ pub fn smoothing_at(mu0: f64, lambda: f64) -> f64 {
     }
 }
 
-/// Each element's friction shares on the rigid plane ([`Shares`]): where the
-/// slack regime applies (`docs/contact.md`, "The slack regime") the
+/// Each element's friction shares on the rigid plane or grid ([`Shares`]):
+/// where the slack regime applies (`docs/contact.md`, "The slack regime") the
 /// contact force (N) its guarded node's friction is mobilised on and that of
-/// the plane's share of an end beside it, at full load; default (both
+/// the surface's share of an end beside it, at full load; default (both
 /// `None`, the friction on the whole contact force) elsewhere, and on every
-/// element off a plane with friction.
+/// element off a rigid plane or grid with friction.
 pub fn friction_shares(
     model: &crate::model::Model,
     x: &[f64],
@@ -1523,10 +1640,10 @@ pub fn friction_shares(
     use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
     let layout = model.layout;
     let mut out = vec![Shares::default(); layout.elements];
-    let Some(Surface::Plane(seabed)) = model.seabed.as_ref() else {
+    let Some(surface @ (Surface::Plane(_) | Surface::Grid(_))) = model.seabed.as_ref() else {
         return out;
     };
-    if seabed.friction.is_none() || seabed.stiffness.is_some() {
+    if surface.seabed_friction().is_none() || surface.stiffness().is_some() {
         return out;
     }
     let xe = |e: usize| {
@@ -1552,10 +1669,12 @@ pub fn friction_shares(
             continue;
         }
         let Some(xl) = xe(e) else { continue };
-        {
-            let rows = RowConstants::of(model, e, 1.0, 0.0);
-            plane_rows(seabed, &rows, xl, rl, None, Some(&mut out[e]));
-        }
+        let rows = RowConstants::of(model, e, 1.0, 0.0);
+        match surface {
+            Surface::Plane(seabed) => plane_rows(seabed, &rows, xl, rl, None, Some(&mut out[e])),
+            Surface::Grid(grid) => grid_rows(grid, &rows, xl, rl, None, Some(&mut out[e])),
+            Surface::Hole(_) => None,
+        };
     }
     out
 }
@@ -1765,11 +1884,16 @@ impl Summary {
         // `e` (`NodeFriction`): on a plane its components along the chord's
         // direction `t` on the plane and along `n × t`; in a hole its size,
         // positive along the chord (toward increasing s).
-        let plane = model.seabed().map(|s| s.normal());
-        let components = |f: [f64; 3], e: usize| match plane {
-            Some(n) => friction::in_plane(n, chord(e)).map_or((0.0, 0.0), |(t, _)| {
-                (crate::vec3::dot(f, t), crate::vec3::dot(f, cross(n, t)))
-            }),
+        let on_seabed = model
+            .surface()
+            .filter(|s| matches!(s, Surface::Plane(_) | Surface::Grid(_)));
+        let components = |f: [f64; 3], e: usize, i: usize| match on_seabed {
+            Some(seabed) => {
+                let n = seabed.normal_at(position(i));
+                friction::in_plane(n, chord(e)).map_or((0.0, 0.0), |(t, _)| {
+                    (crate::vec3::dot(f, t), crate::vec3::dot(f, cross(n, t)))
+                })
+            }
             None if crate::vec3::dot(f, chord(e)) < 0.0 => (-norm(f), 0.0),
             None => (norm(f), 0.0),
         };
@@ -1788,7 +1912,7 @@ impl Summary {
                 // The slack regime's share where it applies.
                 let g = shares[e].guarded.unwrap_or(element_force[e]);
                 let f = surface.friction_force(position(i), chord(e), g);
-                (friction[i], lateral[i]) = components(f, e);
+                (friction[i], lateral[i]) = components(f, e, i);
                 raw_friction[i] = friction[i] / rod.element_length(e);
                 raw_lateral[i] = lateral[i] / rod.element_length(e);
             }
@@ -1812,7 +1936,7 @@ impl Summary {
             else {
                 continue;
             };
-            (friction[i], lateral[i]) = components(f, e);
+            (friction[i], lateral[i]) = components(f, e, i);
             let h = model.contact_tributary(e)[i - e];
             if h > 0.0 {
                 friction_per_length[i] = friction[i] / h;
@@ -1834,14 +1958,14 @@ impl Summary {
                     let slack = surface.friction_force(position(i), chord(e), p - g);
                     f = [0, 1, 2].map(|k| f[k] - slack[k]);
                 }
-                (friction[i], lateral[i]) = components(f, e);
+                (friction[i], lateral[i]) = components(f, e, i);
                 friction_per_length[i] = friction[i] / half;
                 lateral_per_length[i] = lateral[i] / half;
             }
         }
         let is_lateral = model
-            .seabed()
-            .and_then(|s| s.friction())
+            .surface()
+            .and_then(|s| s.seabed_friction())
             .is_some_and(|f| f.is_lateral());
         let friction = has_friction.then(|| NodeFriction {
             per_length: friction_per_length,
@@ -2278,5 +2402,160 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// On a twisted bathymetry grid with friction (`grid_rows`), the rows'
+    /// stored Jacobian is the central difference of their residual: node b
+    /// or node a guarded, sliding toward PL, toward P0 and dragged
+    /// obliquely (the coefficients apart), the guarded node below the grid
+    /// (the gap branch) and above it, exact and smoothed, its internal force
+    /// putting the slack regime's share `g = min(P, max(0, T / mu))` on each
+    /// of its three branches, with the grid's share of the end beside the
+    /// element (its `Z` pressing and lifting), the element extensible. The
+    /// grid turns the normal, and with it the friction's frame, with both
+    /// nodes' positions (`friction::Along::node_derivative`): the rows are
+    /// off their central differences by about 2e-2 without that part. Every
+    /// branch of the shares is reached.
+    #[test]
+    fn the_grid_rows_with_friction_have_their_derivative_as_jacobian() {
+        use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+        let a: Vec<f64> = (0..N * W)
+            .map(|i| ((i * 7919 % 1013) as f64 / 1013.0 - 0.5) * 3.0)
+            .collect();
+        let rows_of = |xl: &[f64; W]| {
+            let mut r = [0.0; N];
+            for i in 0..N {
+                r[i] = (i as f64 * 0.37).sin() * 2.0
+                    + (0..W).map(|j| a[i * W + j] * xl[j]).sum::<f64>();
+            }
+            r
+        };
+        let xs = vec![-2.0, -0.71, 0.93, 1.77, 3.0];
+        let ys = vec![-2.0, -0.43, 0.61, 2.0];
+        let z = ys
+            .iter()
+            .map(|&y| {
+                xs.iter()
+                    .map(|&x: &f64| 0.1 * x - 0.2 * y + 0.15 * (1.3 * x + 0.7 * y).sin())
+                    .collect()
+            })
+            .collect();
+        let grid = Bathymetry::new(xs, ys, z).unwrap();
+        let slips = [
+            (0.4, 0.0, Slip::TOWARD_PL),
+            (0.4, 0.0, Slip::TOWARD_P0),
+            (0.3, 0.5, Slip::new(1.0, -1.0).unwrap()),
+        ];
+        let mut reached = [0usize; 4];
+        for guards_b in [true, false] {
+            for (axial, lateral, slip) in slips {
+                let grid = grid
+                    .clone()
+                    .with_anisotropic_friction(axial, lateral, slip)
+                    .unwrap();
+                for (lift, mu, tension, z) in [
+                    (-0.01, 0.0, 0.2, 2.5),
+                    (-0.01, 0.2, 5.0, 2.5),
+                    (-0.01, 0.0, -1.0, -1.5),
+                    (0.3, 0.0, 5.0, 2.5),
+                    (0.3, 0.2, 0.2, -1.5),
+                    (-0.01, 0.0, 5.0, -1.5),
+                    (-0.01, 0.2, -1.0, 2.5),
+                ] {
+                    let mut xl = [0.0; W];
+                    for (j, v) in xl.iter_mut().enumerate() {
+                        *v = (j as f64 * 0.61).cos() * 0.3;
+                    }
+                    // The end node just below the grid, the guarded node
+                    // `lift` above it, about 1 m along x; no node near a
+                    // grid line.
+                    let (end, guarded) = if guards_b { (0, N) } else { (N, 0) };
+                    let on = [0.3, -0.2];
+                    let h = grid.height_at(on[0], on[1]) - 1e-4;
+                    xl[end..end + 3].copy_from_slice(&[on[0], on[1], h]);
+                    let off = [on[0] + if guards_b { 1.0 } else { -0.8 }, on[1] + 0.2];
+                    let ho = grid.height_at(off[0], off[1]) + lift;
+                    xl[guarded..guarded + 3].copy_from_slice(&[off[0], off[1], ho]);
+                    // The end node's internal force with `Z = z` along its
+                    // normal, the guarded node's scaled by `tension`.
+                    let ne = grid.normal_at(on[0], on[1]);
+                    let zsign = if guards_b { -1.0 } else { 1.0 };
+                    let nf = [0.4, -0.7, 0.9];
+                    let along = dot(ne, nf);
+                    for k in 0..3 {
+                        xl[end + 11 + k] = nf[k] + (zsign * z - along) * ne[k];
+                        xl[guarded + 11 + k] = tension * [1.0, 0.3, -0.2][k];
+                    }
+                    let rows = RowConstants {
+                        lambda: 1.0,
+                        c: 1.0,
+                        mu,
+                        guards_b,
+                        length: 1.0,
+                        anchor: true,
+                        compliance: 0.3,
+                        tributary: [0.0; 2],
+                    };
+                    // R0 shifted along the guarded node's normal so that
+                    // P = -n · R0 is 3 N at the base state.
+                    let n = grid.normal_at(off[0], off[1]);
+                    let r0 = rows_of(&xl);
+                    let shift = -3.0 - dot(n, [r0[8], r0[9], r0[10]]);
+                    let eval = |x: &[f64; W], raw: Option<&mut [f64]>, shares| {
+                        let mut r = rows_of(x);
+                        for k in 0..3 {
+                            r[8 + k] += shift * n[k];
+                        }
+                        grid_rows(&grid, &rows, x, &mut r, raw, shares);
+                        r
+                    };
+                    let mut raw = a.clone();
+                    let mut shares = Shares::default();
+                    eval(&xl, Some(&mut raw), Some(&mut shares));
+                    let step = 1e-6;
+                    let mut worst = 0.0f64;
+                    for j in 0..W {
+                        let (mut xp, mut xm) = (xl, xl);
+                        xp[j] += step;
+                        xm[j] -= step;
+                        let (rp, rm) = (eval(&xp, None, None), eval(&xm, None, None));
+                        for i in 0..N {
+                            let fd = (rp[i] - rm[i]) / (2.0 * step);
+                            worst = worst.max((fd - raw[i * W + j]).abs());
+                        }
+                    }
+                    assert!(
+                        worst < 1e-6,
+                        "guards_b {guards_b} {slip:?} lift {lift} mu {mu} tension {tension} \
+                         Z {z}: off by {worst}"
+                    );
+                    // Which share branch the case is on: the far side's
+                    // `T / mu` against the share.
+                    let fr = grid.friction().unwrap();
+                    let chord = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
+                    let local = grid.local([off[0], off[1], ho], 0.0);
+                    let along =
+                        friction::Along::turning(&fr, local.normal, local.dnormal, guarded, chord)
+                            .unwrap();
+                    if let (Some(g), Some(far)) =
+                        (shares.guarded, friction::Far::of(&along, guards_b, &xl))
+                    {
+                        let branch = if far.value <= 0.0 {
+                            1
+                        } else if g == far.value {
+                            2
+                        } else {
+                            0
+                        };
+                        assert!(branch != 1 || g == 0.0, "{g}");
+                        reached[branch] += 1;
+                    }
+                    if shares.anchor.is_some_and(|g| g > 0.0) {
+                        reached[3] += 1;
+                    }
+                }
+            }
+        }
+        assert!(reached.iter().all(|&k| k > 0), "{reached:?}");
     }
 }

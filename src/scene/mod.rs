@@ -85,12 +85,12 @@ pub struct Scene {
     /// Entries of the end stiffness a sweep reports after the probes
     /// (`spanrod sweep --output stiffness:ROW:COLUMN`); none from a scene file.
     pub stiffness_entries: Vec<sweep::StiffnessEntry>,
-    /// The frictionless seabed plane under the rod (`[seabed]`), rigid or of
-    /// linear soil, if any.
+    /// The seabed plane under the rod (`[seabed]`), rigid or of linear soil,
+    /// with or without friction, if any.
     pub seabed: Option<rodcore::contact::Seabed>,
-    /// The frictionless seabed given as a bathymetry grid
-    /// (`[seabed] bathymetry = {...}`), rigid or of linear soil, if any; a
-    /// scene has this or [`Scene::seabed`], never both.
+    /// The seabed given as a bathymetry grid (`[seabed] bathymetry =
+    /// {...}`), rigid (with or without friction) or of linear soil, if any;
+    /// a scene has this or [`Scene::seabed`], never both.
     pub bathymetry: Option<rodcore::contact::Bathymetry>,
     /// Whether a node is put at the seabed's touchdown after the solve
     /// (`[seabed] touchdown = "resolved"`, with its tolerance;
@@ -763,8 +763,6 @@ fn still_water_crossing(root: &Table, fluids: Option<&Table>, length: f64) -> Op
     (s.is_finite() && s > 1e-9 * length && s < length * (1.0 - 1e-9)).then_some(s)
 }
 
-/// The arc lengths of the scene's point loads strictly inside the rod (the
-/// effects' own checks report the others).
 /// A solved state resting on the seabed beyond its bathymetry grid, where
 /// the surface is only the edge value held (`rodcore::bathymetry`): an error
 /// naming the first such node, its position and the grid's extent, so that
@@ -785,7 +783,9 @@ fn off_grid(
     Err(SceneError::new(
         "seabed.bathymetry",
         format!(
-            "node {i} (s = {} m) rests on the seabed at (x, y) = ({}, {}) m, outside the grid              (x in [{}, {}] m, y in [{}, {}] m), where its heights are not given: extend the grid              under the rod",
+            "node {i} (s = {} m) rests on the seabed at (x, y) = ({}, {}) m, outside the grid \
+             (x in [{}, {}] m, y in [{}, {}] m), where its heights are not given: extend the grid \
+             under the rod",
             nodes[i].s,
             nodes[i].r[0],
             nodes[i].r[1],
@@ -798,6 +798,8 @@ fn off_grid(
     .into())
 }
 
+/// The arc lengths of the scene's point loads strictly inside the rod (the
+/// effects' own checks report the others).
 fn point_load_positions(root: &Table, length: f64) -> Vec<f64> {
     let Ok(tables) = root.tables("effects") else {
         return vec![];

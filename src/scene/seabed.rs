@@ -1,4 +1,4 @@
-//! The `[seabed]` table: a frictionless plane or bathymetry grid under the
+//! The `[seabed]` table: a plane or bathymetry grid under the
 //! rod, rigid or of linear soil (`docs/scene.md`, `docs/contact.md`).
 
 use super::SceneError;
@@ -56,9 +56,10 @@ pub fn read(t: &Table, scheme: Scheme) -> Result<Seabed, SceneError> {
 /// `"right"`) or `slip` (`[along, left]`, the slip direction in the rod's
 /// frame), one of them required with a positive coefficient, are Coulomb
 /// friction fully mobilised along that slip of the grounded line
-/// ([`Seabed::with_anisotropic_friction`]), on the plane, rigid or of soil
-/// (not on a grid); a positive coefficient needs a slip with a component
-/// along its direction.
+/// ([`Seabed::with_anisotropic_friction`]), on the plane, rigid or of soil,
+/// and on the rigid grid ([`Bathymetry::with_anisotropic_friction`]; a soil
+/// grid with friction is refused on `stiffness`); a positive coefficient
+/// needs a slip with a component along its direction.
 pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
     t.allow(&KEYS)?;
     let friction = read_friction(t)?;
@@ -110,35 +111,25 @@ pub fn read_surface(t: &Table, scheme: Scheme) -> Result<Surface, SceneError> {
         slip,
     }) = friction
     {
-        // The coefficient the errors name: the axial one where it is given
-        // positive (as before lateral friction was read), else the lateral.
-        let (name, mu) = if axial > 0.0 || lateral == 0.0 {
-            ("axial_friction", axial)
-        } else {
-            ("lateral_friction", lateral)
+        let named = |e: rodcore::contact::SeabedError| {
+            let key = match e.field {
+                "lateral friction" => t.path("lateral_friction"),
+                "slip" => t.path("slip"),
+                _ => t.path("axial_friction"),
+            };
+            SceneError::new(key, format!("{:?} {}", e.value, e.rule))
         };
-        let key = t.path(name);
         surface = match surface {
             Surface::Plane(p) => p
                 .with_anisotropic_friction(axial, lateral, slip)
                 .map(Surface::Plane)
-                .map_err(|e| {
-                    let key = match e.field {
-                        "lateral friction" => t.path("lateral_friction"),
-                        "slip" => t.path("slip"),
-                        _ => t.path("axial_friction"),
-                    };
-                    SceneError::new(key, format!("{:?} {}", e.value, e.rule))
-                })?,
-            _ => {
-                return Err(SceneError::new(
-                    key,
-                    format!(
-                        "{mu} with bathymetry: friction on a bathymetry grid is not modelled \
-                         (friction needs a plane: z, normal)"
-                    ),
-                ));
-            }
+                .map_err(named)?,
+            Surface::Grid(g) => g
+                .with_anisotropic_friction(axial, lateral, slip)
+                .map(Surface::Grid)
+                .map_err(named)?,
+            // `read_surface` reads no hole (`[wellbore]` does).
+            hole @ Surface::Hole(_) => hole,
         };
     }
     let Some(k) = stiffness else {

@@ -129,16 +129,21 @@ pub fn output_names(scene: &Scene) -> Vec<&'static str> {
     v
 }
 
-/// Whether the scene's seabed plane has friction, so that the sweep has
-/// [`LATERAL_FRICTION_COLUMNS`]: whatever its slip, so that the columns
-/// stay those of the first point where a sweep turns the slip.
+/// Whether the scene's seabed (plane or grid) has friction, so that the
+/// sweep has [`LATERAL_FRICTION_COLUMNS`]: whatever its slip, so that the
+/// columns stay those of the first point where a sweep turns the slip.
 fn has_lateral_friction(scene: &Scene) -> bool {
     scene.seabed.is_some_and(|s| s.friction().is_some())
+        || scene
+            .bathymetry
+            .as_ref()
+            .is_some_and(|g| g.friction().is_some())
 }
 
-/// Whether the scene's seabed or wellbore has Coulomb friction.
+/// Whether the scene's seabed (plane or grid) or wellbore has Coulomb
+/// friction.
 fn has_friction(scene: &Scene) -> bool {
-    scene.seabed.is_some_and(|s| s.friction().is_some())
+    has_lateral_friction(scene)
         || scene
             .wellbore
             .as_ref()
@@ -157,7 +162,7 @@ pub const WELLBORE_COLUMNS: [&str; 3] = ["hook_load", "surface_torque", "total_s
 pub const FRICTION_COLUMNS: [&str; 1] = ["total_friction_force"];
 
 /// The lateral friction's output, after [`FRICTION_COLUMNS`] in a scene
-/// whose seabed plane has friction: the sum of the nodal lateral friction
+/// whose seabed (plane or grid) has friction: the sum of the nodal lateral friction
 /// forces (N, each signed positive toward the rod's left,
 /// `rodcore::contact::LateralFriction`; 0 where the slip is along the rod).
 pub const LATERAL_FRICTION_COLUMNS: [&str; 1] = ["total_lateral_friction_force"];

@@ -151,6 +151,45 @@ pub struct SeabedFriction {
 }
 
 impl SeabedFriction {
+    /// The friction of axial coefficient `axial` and lateral coefficient
+    /// `lateral`, fully mobilised along `slip`: each coefficient finite and
+    /// not negative, a positive one with a slip that has a component along
+    /// its direction (else it would oppose nothing). The one rule of
+    /// [`crate::contact::Seabed::with_anisotropic_friction`] and
+    /// [`crate::bathymetry::Bathymetry::with_anisotropic_friction`].
+    pub fn new(axial: f64, lateral: f64, slip: Slip) -> Result<SeabedFriction, SeabedError> {
+        for (field, mu) in [("axial friction", axial), ("lateral friction", lateral)] {
+            if !(mu.is_finite() && mu >= 0.0) {
+                return Err(SeabedError {
+                    field,
+                    value: vec![mu],
+                    rule: "must be finite and not negative (a Coulomb coefficient)",
+                });
+            }
+        }
+        if axial > 0.0 && slip.along() == 0.0 {
+            return Err(SeabedError {
+                field: "axial friction",
+                value: vec![axial],
+                rule: "needs a slip along the rod (the slip is across it only, so axial friction \
+                       would oppose nothing)",
+            });
+        }
+        if lateral > 0.0 && slip.left() == 0.0 {
+            return Err(SeabedError {
+                field: "lateral friction",
+                value: vec![lateral],
+                rule: "needs a slip across the rod (the slip is along it only, so lateral \
+                       friction would oppose nothing)",
+            });
+        }
+        Ok(SeabedFriction {
+            axial,
+            lateral,
+            slip,
+        })
+    }
+
     /// The friction per newton of contact force, `(k_a, k_l)` along `t` and
     /// `m = n × t`, for the unit slip `(c_a, c_l)`: the anisotropic
     /// (elliptic) Coulomb rule of maximum dissipation,
@@ -218,6 +257,20 @@ pub(crate) struct Along {
     pub ka: f64,
     /// The friction per newton along `m`.
     pub kl: f64,
+    /// On a bathymetry grid, how the normal turns with the position of the
+    /// node it is taken at; `None` on a plane.
+    pub turn: Option<Turn>,
+}
+
+/// The normal of a frame on a grid as a function of one node's position:
+/// the node's offset in the element's inputs (0 for node a, `NODE_UNKNOWNS`
+/// for node b), `∂n/∂r_q` there ([`crate::bathymetry::Local::dnormal`]) and
+/// the chord's component along the normal, `a = n · (rb - ra)` (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Turn {
+    pub node: usize,
+    pub dnormal: [[f64; 3]; 3],
+    pub a: f64,
 }
 
 impl Along {
@@ -233,7 +286,47 @@ impl Along {
             l,
             ka,
             kl,
+            turn: None,
         })
+    }
+
+    /// The frame of `chord` on a grid's tangent plane at one node of the
+    /// element (offset `node` in its inputs), whose normal `n` turns with
+    /// that node's position by `dnormal` ([`crate::bathymetry::Local`]);
+    /// `None` where the chord is normal to it.
+    pub(crate) fn turning(
+        fr: &SeabedFriction,
+        n: [f64; 3],
+        dnormal: [[f64; 3]; 3],
+        node: usize,
+        chord: [f64; 3],
+    ) -> Option<Along> {
+        let mut along = Along::of(fr, n, chord)?;
+        along.turn = Some(Turn {
+            node,
+            dnormal,
+            a: crate::vec3::dot(n, chord),
+        });
+        Some(along)
+    }
+
+    /// `∂w/∂r_q` through the normal alone, `r` the position of the node the
+    /// normal is taken at ([`Turn`]); zero on a plane. With `v = ∂n/∂r_q`
+    /// (`n · v = 0`, `n` being a unit vector) and the chord `c = l t + a n`:
+    /// `∂t = -((c · v) n + a (v - t (t · v))) / l` and
+    /// `∂m = v × t + n × ∂t`, and `∂w = k_a ∂t + k_l ∂m`.
+    pub(crate) fn node_derivative(&self, q: usize) -> [f64; 3] {
+        let Some(turn) = &self.turn else {
+            return [0.0; 3];
+        };
+        let (n, t, v) = (self.n, self.t, turn.dnormal[q]);
+        let tv = crate::vec3::dot(t, v);
+        let cv = self.l * tv + turn.a * crate::vec3::dot(n, v);
+        let dt: [f64; 3] =
+            std::array::from_fn(|i| -(cv * n[i] + turn.a * (v[i] - t[i] * tv)) / self.l);
+        let vt = crate::vec3::cross(v, t);
+        let ndt = crate::vec3::cross(n, dt);
+        std::array::from_fn(|i| self.ka * dt[i] + self.kl * (vt[i] + ndt[i]))
     }
 
     /// `w = k_a t + k_l m`: the friction force per newton of contact force.
@@ -317,6 +410,12 @@ impl Far {
             let d = scale * crate::vec3::dot(along.derivative(k), ng);
             derivative[N + k] += d;
             derivative[k] -= d;
+        }
+        // On a grid `w` turns with the normal's node too.
+        if let Some(turn) = &along.turn {
+            for q in 0..3 {
+                derivative[turn.node + q] += scale * crate::vec3::dot(along.node_derivative(q), ng);
+            }
         }
         Some(Far {
             value: scale * crate::vec3::dot(w, ng),
