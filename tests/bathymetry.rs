@@ -215,10 +215,12 @@ fn a_grid_that_samples_a_plane_gives_the_planes_answer() {
 /// - the extensible mooring line of `spanrod verify seabed` (70 elements,
 ///   `EI = 1e3 N m²`) sliding toward its fairlead with `CB` 0.2 (fully
 ///   mobilised, the seabed's share of the anchor carrying friction) and 0.5
-///   (the slack regime from the anchor), on a horizontal grid;
+///   (the slack regime from the anchor), on a horizontal grid, rigid and of
+///   soil (`k = 1e6 N/m²`);
 /// - the rod on a 10° slope (`verify::floor::sloped_text`) sliding down it
 ///   with axial friction 0.1 (below `tan 10°`: in tension throughout), and
-///   dragged to its left across the slope with lateral friction 0.3.
+///   dragged to its left across the slope with lateral friction 0.3, rigid
+///   and (dragged) of soil.
 ///
 /// The grids' lines fall between the nodes.
 #[test]
@@ -277,16 +279,26 @@ fn a_grid_that_samples_a_plane_with_friction_gives_the_planes_answer() {
             keys,
         )
     };
-    for cb in [0.2, 0.5] {
-        let keys = format!("axial_friction = {cb}\nmotion = \"toward_pl\"\n");
+    for (cb, soil) in [
+        (0.2, ""),
+        (0.5, ""),
+        (0.2, "stiffness = 1e6\n"),
+        (0.5, "stiffness = 1e6\n"),
+    ] {
+        let keys = format!("{soil}axial_friction = {cb}\nmotion = \"toward_pl\"\n");
         let plane = spanrod_cli::verify::seabed::scene_text(1e3, 70, &keys);
         let grid = reseated(&plane, &flat(&keys));
-        compare(&format!("mooring line, CB = {cb}"), &plane, &grid);
+        compare(
+            &format!("mooring line, CB = {cb} {}", soil.trim()),
+            &plane,
+            &grid,
+        );
     }
     let angle = 10.0f64.to_radians();
     for keys in [
         "axial_friction = 0.1\nmotion = \"toward_p0\"\n",
         "lateral_friction = 0.3\nmotion = \"left\"\n",
+        "stiffness = 1e6\nlateral_friction = 0.3\nmotion = \"left\"\n",
     ] {
         let text = spanrod_cli::verify::floor::sloped_text(10.0, 1e3, 50.0, angle, 20);
         let plane = text.replace("[seabed]\n", &format!("[seabed]\n{keys}"));
@@ -427,6 +439,80 @@ fn a_cable_across_a_v_shaped_valley_rests_on_both_flanks() {
         (horizontal[0] + horizontal[1]).abs() <= 1e-8 * horizontal[0],
         "{horizontal:?}"
     );
+}
+
+/// The valley cable of the test above with friction on the flanks, rigid
+/// and of soil (`k = 1e6 N/m²`), sliding toward PL and dragged obliquely:
+/// each solve passes the global balance (the friction read back through
+/// `Surface::reaction` on each flank's own normal), the friction at every
+/// node is within the Coulomb bound `mu P` (to 1e-9 of it: the rows carry
+/// the friction of the contact force `Q`, which meets the reported `P` to
+/// the residual's tolerance; `mu` the larger coefficient where they are
+/// apart), and it is mobilised.
+#[test]
+fn a_cable_in_a_valley_with_friction_balances_within_the_coulomb_bound() {
+    let (w, length, elements) = (100.0, 30.3, 101usize);
+    for soil in ["", "stiffness = 1e6\n"] {
+        for (friction, mu) in [
+            ("axial_friction = 0.3\nmotion = \"toward_pl\"\n", 0.3),
+            (
+                "axial_friction = 0.3\nlateral_friction = 0.5\nslip = [1.0, 1.0]\n",
+                0.5,
+            ),
+        ] {
+            let valley = grid_table(
+                &[-20.0, 0.0, 20.0],
+                &[-5.0, 5.0],
+                |x, _| 0.2 * x.abs(),
+                &format!("{soil}{friction}"),
+            );
+            let text = format!(
+                r#"
+                [rod]
+                length = {length}
+                elements = {elements}
+                [section]
+                bending_stiffness = 10.0
+                torsional_stiffness = 10.0
+                [ends.p0]
+                preset = "pinned"
+                position = [-15.0, 0.0, 3.0]
+                tangent = [1.0, 0.0, 0.0]
+                [ends.pl]
+                preset = "pinned"
+                position = [15.0, 0.0, 3.0]
+                tangent = [1.0, 0.0, 0.0]
+                [[effects]]
+                kind = "weight"
+                per_length = [0.0, 0.0, -{w}]
+                {valley}
+                "#
+            );
+            let name = format!("{} {}", soil.trim(), friction.replace('\n', " "));
+            let a = solve(&text);
+            let c = &a.contact;
+            let f = c.friction.as_ref().expect("friction");
+            let lateral = f.lateral.as_ref().map(|l| l.force.clone());
+            let mut mobilised = 0.0f64;
+            for i in 0..=elements {
+                let along = f.force[i];
+                let across = lateral.as_ref().map_or(0.0, |l| l[i]);
+                let size = along.hypot(across);
+                let p = c.node_force[i];
+                assert!(
+                    size <= mu * p * (1.0 + 1e-9) + 1e-12,
+                    "{name}: node {i} {size} > {mu} {p}"
+                );
+                mobilised = mobilised.max(size);
+            }
+            eprintln!(
+                "valley, {name}: total contact {} N, friction {:?} N, largest nodal {mobilised} N",
+                c.total(),
+                c.total_friction()
+            );
+            assert!(mobilised > 0.1, "{name}: {mobilised}");
+        }
+    }
 }
 
 /// A scene's grid and its errors: each names the key, the value and the

@@ -3,8 +3,8 @@
 //! soil"): the mooring line of `spanrod verify seabed` on soil, against the
 //! same line on the rigid plane as the soil stiffens and against the
 //! elastic seabed catenary with friction (the formulas MoorPy's `Catenary`
-//! implements), in both of its regimes; and the keys friction on soil
-//! still refuses.
+//! implements), in both of its regimes; and the friction keys beside a
+//! bathymetry grid, rigid and on soil.
 
 use rodcore::contact::Summary;
 use rodcore::newton::Options;
@@ -136,11 +136,10 @@ fn the_slack_line_on_soil_meets_moorpys_slack_regime() {
     }
 }
 
-/// Friction on a soil bathymetry grid is not modelled: refused naming the
-/// stiffness, its value and the rule, with the friction keys before or
-/// after it in the table; the same keys on the rigid grid are read.
+/// The friction keys beside a bathymetry grid are read, on the rigid grid
+/// and on soil (`tests/bathymetry.rs` solves both against the plane).
 #[test]
-fn friction_on_a_soil_bathymetry_grid_is_refused() {
+fn friction_on_a_bathymetry_grid_is_read_rigid_and_on_soil() {
     let grid = "bathymetry = { x = [-10.0, 700.0], y = [-10.0, 10.0], z = [[-200.0, -200.0], \
                 [-200.0, -200.0]] }";
     let friction = "axial_friction = 0.2\nmotion = \"toward_pl\"";
@@ -166,29 +165,18 @@ fn friction_on_a_soil_bathymetry_grid_is_refused() {
             {keys}
             "#
         ))
-    };
-    for keys in [
-        format!("stiffness = 1e5\n{grid}\n{friction}"),
-        format!("{friction}\n{grid}\nstiffness = 1e5"),
-    ] {
-        let Err(e) = read(&keys) else {
-            panic!("friction on a soil grid accepted");
-        };
-        let e = e.to_string();
-        assert!(
-            e.contains("seabed.stiffness")
-                && e.contains("[100000.0]")
-                && e.contains("friction on a soil bathymetry grid is not modelled"),
-            "{e}"
-        );
-    }
-    let rigid = read(&format!("{grid}\n{friction}")).expect("friction on a rigid grid");
-    let friction = rigid
+        .expect("friction on a grid")
         .bathymetry
         .expect("a grid")
-        .friction()
-        .expect("friction");
-    assert_eq!((friction.axial, friction.lateral), (0.2, 0.0));
+    };
+    for (keys, stiffness) in [
+        (format!("{grid}\n{friction}"), None),
+        (format!("stiffness = 1e5\n{grid}\n{friction}"), Some(1e5)),
+    ] {
+        let g = read(&keys);
+        let f = g.friction().expect("friction");
+        assert_eq!((f.axial, f.lateral, g.stiffness()), (0.2, 0.0, stiffness));
+    }
 }
 
 /// The lateral cases of `spanrod verify seabed` (a straight pipe, EI =

@@ -25,16 +25,6 @@ use crate::contact::{
 };
 use std::sync::Arc;
 
-/// The refusal of friction on a soil grid (stiffness `k`, N/m²).
-fn soil_friction(k: f64) -> SeabedError {
-    SeabedError {
-        field: "stiffness",
-        value: vec![k],
-        rule: "friction on a soil bathymetry grid is not modelled (friction on soil needs a \
-               plane: z, normal; a rigid grid takes friction)",
-    }
-}
-
 /// A grid of seabed heights, bilinear between its nodes, rigid (the
 /// default) or of linear soil ([`Bathymetry::with_stiffness`]); the
 /// companion of the plane [`crate::contact::Seabed`], with the same
@@ -45,7 +35,7 @@ pub struct Bathymetry {
     complementarity: f64,
     smoothing: f64,
     stiffness: Option<f64>,
-    /// Coulomb friction along a stated slip, on the rigid grid
+    /// Coulomb friction along a stated slip
     /// ([`Bathymetry::with_anisotropic_friction`]); `None` frictionless.
     friction: Option<SeabedFriction>,
     /// The vertical shift of every height at load factor 0 on a load path
@@ -154,14 +144,8 @@ impl Bathymetry {
     /// The same grid made of linear soil of normal stiffness `k` (N/m²), as
     /// [`crate::contact::Seabed::with_stiffness`], the penetration being
     /// `max(0, -g)` with the grid's gap `g`. `k` must be positive and finite.
-    /// Friction on soil is the plane's only: a grid with friction is
-    /// refused.
     pub fn with_stiffness(mut self, k: f64) -> Result<Bathymetry, SeabedError> {
-        let k = check_stiffness(k)?;
-        if self.friction.is_some() {
-            return Err(soil_friction(k));
-        }
-        self.stiffness = Some(k);
+        self.stiffness = Some(check_stiffness(k)?);
         Ok(self)
     }
 
@@ -169,7 +153,7 @@ impl Bathymetry {
     /// fully mobilised along `slide`, as
     /// [`crate::contact::Seabed::with_friction`], each node's frame on the
     /// grid's tangent plane there (`docs/contact.md`, "Friction on a
-    /// grid"). The grid must be rigid.
+    /// grid"), rigid or of soil.
     pub fn with_friction(self, axial: f64, slide: Slide) -> Result<Bathymetry, SeabedError> {
         self.with_anisotropic_friction(axial, 0.0, slide.into())
     }
@@ -180,20 +164,18 @@ impl Bathymetry {
     /// rules, [`SeabedFriction::new`]): at a node pressed with a contact
     /// force `P` the friction `P (k_a t + k_l m)`, `t` the direction of the
     /// guarded element's chord on the grid's tangent plane at the node and
-    /// `m = n × t`, `n` the grid's normal there. The grid must be rigid
-    /// (friction on soil is the plane's only, a [`SeabedError`] on the
-    /// field `stiffness`).
+    /// `m = n × t`, `n` the grid's normal there. On soil
+    /// ([`Bathymetry::with_stiffness`], before or after) `P` is the soil's
+    /// force at the node and `t`, `m` the frame of the element that carries
+    /// the node's friction, on the tangent plane at the node
+    /// (`docs/contact.md`, "Friction on soil").
     pub fn with_anisotropic_friction(
         mut self,
         axial: f64,
         lateral: f64,
         slip: Slip,
     ) -> Result<Bathymetry, SeabedError> {
-        let friction = SeabedFriction::new(axial, lateral, slip)?;
-        if let Some(k) = self.stiffness {
-            return Err(soil_friction(k));
-        }
-        self.friction = Some(friction);
+        self.friction = Some(SeabedFriction::new(axial, lateral, slip)?);
         Ok(self)
     }
 
@@ -434,11 +416,10 @@ mod tests {
         assert!(e.with_stiffness(1e5).unwrap().stiffness().is_some());
     }
 
-    /// Friction on the rigid grid is taken with the plane's rules
-    /// (`SeabedFriction::new`); on a soil grid it is refused in either
-    /// order, naming the stiffness.
+    /// Friction on a grid is taken with the plane's rules
+    /// (`SeabedFriction::new`), rigid or of soil in either order.
     #[test]
-    fn friction_takes_the_planes_rules_and_a_rigid_grid() {
+    fn friction_takes_the_planes_rules() {
         let g = valley().with_friction(0.3, Slide::TowardP0).unwrap();
         assert_eq!(g.friction().map(|f| f.axial), Some(0.3));
         let e = valley()
@@ -449,16 +430,15 @@ mod tests {
             .with_anisotropic_friction(-0.1, 0.0, Slip::TOWARD_PL)
             .unwrap_err();
         assert_eq!(e.field, "axial friction");
-        for e in [
-            g.clone().with_stiffness(1e4).unwrap_err(),
-            valley()
-                .with_stiffness(1e4)
-                .unwrap()
-                .with_friction(0.3, Slide::TowardPl)
-                .unwrap_err(),
+        let soil = valley().with_stiffness(1e4).unwrap();
+        for g in [
+            g.clone().with_stiffness(1e4).unwrap(),
+            soil.with_friction(0.3, Slide::TowardP0).unwrap(),
         ] {
-            assert_eq!((e.field, e.value.clone()), ("stiffness", vec![1e4]));
-            assert!(e.rule.contains("soil bathymetry grid"), "{e}");
+            assert_eq!(
+                (g.stiffness(), g.friction().map(|f| f.axial)),
+                (Some(1e4), Some(0.3))
+            );
         }
     }
 }

@@ -1075,7 +1075,8 @@ fn soil_rows(
     }
     let mut raw = raw;
     if let Some(fr) = seabed.friction {
-        soil_friction(&fr, n, offset, k, rows, xl, rl, raw.as_deref_mut());
+        let at = |o: usize| plane_node(seabed, offset, xl, o);
+        soil_friction(&fr, &at, k, rows, xl, rl, raw.as_deref_mut());
     }
     if let Some(raw) = raw {
         for (o, dp, sign) in [(0, dpa, -1.0), (N, dpb, 1.0)] {
@@ -1102,6 +1103,40 @@ fn soil_rows(
     sum
 }
 
+/// The plane at node offset `o` of `xl` for [`soil_friction`]: the gap
+/// `n · r - offset`, its derivative `n`, the normal `n`.
+fn plane_node(
+    seabed: &Seabed,
+    offset: f64,
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    o: usize,
+) -> NodeSurface {
+    let n = seabed.normal;
+    NodeSurface {
+        gap: dot(n, [xl[o], xl[o + 1], xl[o + 2]]) - offset,
+        dgap: n,
+        normal: n,
+        dnormal: None,
+    }
+}
+
+/// The grid at node offset `o` of `xl` for [`soil_friction`], its heights
+/// shifted by `shift` (m, [`Bathymetry::shift_at`]).
+fn grid_node(
+    grid: &Bathymetry,
+    shift: f64,
+    xl: &[f64; crate::layout::ELEMENT_INPUTS],
+    o: usize,
+) -> NodeSurface {
+    let local = grid.local([xl[o], xl[o + 1], xl[o + 2]], shift);
+    NodeSurface {
+        gap: local.gap,
+        dgap: local.dgap,
+        normal: local.normal,
+        dnormal: Some(local.dnormal),
+    }
+}
+
 /// The soil's force `kh max(0, -gap)` (N) on a node of gap `gap` (m) and
 /// stiffness times length `kh` (N/m), written `-phi(kh gap, 0; mu)`
 /// ([`complementarity`], smoothed inside the load path), and its derivative
@@ -1118,12 +1153,13 @@ fn soil_force(kh: f64, gap: f64, mu: f64) -> (f64, f64) {
     (-phi, -da * kh)
 }
 
-/// The friction on a soil plane carried by one element's rows (residual
-/// `rl`, dense block `raw` as in [`transform_rows`]), added to them: at each
-/// node whose friction the element carries (`rows.tributary`, from
-/// [`crate::model::Model::contact_tributary`]) the point force `g w`,
-/// `w = k_a t + k_l m` in the element's frame on the plane
-/// (`friction::Along`) and `g` the node's soil force
+/// The friction on a soil plane or grid carried by one element's rows
+/// (residual `rl`, dense block `raw` as in [`transform_rows`]), added to
+/// them: at each node whose friction the element carries (`rows.tributary`,
+/// from [`crate::model::Model::contact_tributary`]) the point force `g w`,
+/// `w = k_a t + k_l m` in the element's frame on the plane, or on a grid on
+/// its tangent plane at the node (`friction::Along`; the surface at node
+/// offset `o` is `at(o)`), and `g` the node's soil force
 /// `P = k h_i max(0, -g_i)` (N; `h_i` its tributary length, smoothed inside
 /// the load path as the normal force is), or in the slack regime
 /// `min(P, max(0, T / mu))` with `T` the tension on the node's far side where
@@ -1132,11 +1168,9 @@ fn soil_force(kh: f64, gap: f64, mu: f64) -> (f64, f64) {
 /// an extensible rod, its stretch (`add_friction`, in the inertial force
 /// rows). Returns the friction force (N) at node a and node b where the
 /// rows carry it.
-#[allow(clippy::too_many_arguments)]
 fn soil_friction(
     fr: &SeabedFriction,
-    n: [f64; 3],
-    offset: f64,
+    at: &dyn Fn(usize) -> NodeSurface,
     k: f64,
     rows: &RowConstants,
     xl: &[f64; crate::layout::ELEMENT_INPUTS],
@@ -1149,20 +1183,27 @@ fn soil_friction(
         return out;
     }
     let dr = [xl[N] - xl[0], xl[N + 1] - xl[1], xl[N + 2] - xl[2]];
-    let Some(along) = friction::Along::of(fr, n, dr) else {
-        return out;
-    };
     let stretch = friction::Stretch::of(rows.compliance, xl);
     for (i, (o, side)) in [(0, -0.5), (N, 0.5)].into_iter().enumerate() {
         let h = rows.tributary[i];
         if h == 0.0 {
             continue;
         }
+        let surface = at(o);
+        // The node's frame on the surface: the plane's, or on a grid the
+        // tangent plane's at the node, turning with it.
+        let along = match surface.dnormal {
+            None => friction::Along::of(fr, surface.normal, dr),
+            Some(dn) => friction::Along::turning(fr, surface.normal, dn, o, dr),
+        };
+        let Some(along) = along else {
+            continue;
+        };
         let kh = k * h;
-        let (p, dpdg) = soil_force(kh, dot(n, [xl[o], xl[o + 1], xl[o + 2]]) - offset, rows.mu);
+        let (p, dpdg) = soil_force(kh, surface.gap, rows.mu);
         let mut dp = [0.0; W];
         for c in 0..3 {
-            dp[o + c] = dpdg * n[c];
+            dp[o + c] = dpdg * surface.dgap[c];
         }
         let (g, dg) = match friction::Far::of(&along, o == N, xl) {
             Some(far) => far.share(p, &dp),
@@ -1184,7 +1225,19 @@ fn soil_friction(
     out
 }
 
-/// The friction a soil plane puts on one node ([`soil_friction_forces`]).
+/// A node's gap against a soil surface (m), its derivative with respect to
+/// the node's position, the unit normal there and, on a grid, the normal's
+/// derivative (`None` on a plane, whose normal is fixed).
+#[derive(Clone, Copy, Debug)]
+struct NodeSurface {
+    gap: f64,
+    dgap: [f64; 3],
+    normal: [f64; 3],
+    dnormal: Option<[[f64; 3]; 3]>,
+}
+
+/// The friction a soil plane or grid puts on one node
+/// ([`soil_friction_forces`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CarriedFriction {
     /// The element slot whose rows carry it
@@ -1194,18 +1247,16 @@ pub struct CarriedFriction {
     pub force: [f64; 3],
 }
 
-/// On a soil plane with friction, the friction at each node of state `x` at
-/// full load, as the rows carrying it put it (`soil_friction`; `None` at a
-/// node without friction); `None` elsewhere.
+/// On a soil plane or grid with friction, the friction at each node of
+/// state `x` at full load, as the rows carrying it put it (`soil_friction`;
+/// `None` at a node without friction); `None` elsewhere.
 pub fn soil_friction_forces(
     model: &crate::model::Model,
     x: &[f64],
 ) -> Option<Vec<Option<CarriedFriction>>> {
     use crate::layout::{ELEMENT_INPUTS, NODE_UNKNOWNS};
-    let Some(Surface::Plane(seabed)) = model.seabed.as_ref() else {
-        return None;
-    };
-    let (k, fr) = (seabed.stiffness?, seabed.friction?);
+    let surface = model.seabed.as_ref()?;
+    let (k, fr) = (surface.stiffness()?, surface.seabed_friction()?);
     let layout = model.layout;
     let mut out = vec![None; layout.elements + 1];
     for e in (0..layout.elements).filter(|&e| model.has_contact(e)) {
@@ -1218,8 +1269,12 @@ pub fn soil_friction_forces(
         };
         let rows = RowConstants::of(model, e, 1.0, 0.0);
         let mut scratch = [0.0; NODE_UNKNOWNS];
-        let offset = seabed.offset_at(1.0);
-        let forces = soil_friction(&fr, seabed.normal, offset, k, &rows, xl, &mut scratch, None);
+        let at = |o: usize| match surface {
+            Surface::Grid(grid) => grid_node(grid, grid.shift_at(1.0), xl, o),
+            Surface::Plane(seabed) => plane_node(seabed, seabed.offset_at(1.0), xl, o),
+            Surface::Hole(_) => unreachable!("a hole has no soil"),
+        };
+        let forces = soil_friction(&fr, &at, k, &rows, xl, &mut scratch, None);
         for (i, f) in forces.into_iter().enumerate() {
             if let Some(f) = f {
                 out[e + i] = Some(CarriedFriction {
@@ -1514,6 +1569,11 @@ fn grid_soil_rows(
     for j in 0..3 {
         rl[8 + j] += fa[j] + fb[j];
         rl[11 + j] += moment[j];
+    }
+    let mut raw = raw;
+    if let Some(fr) = grid.friction() {
+        let at = |o: usize| grid_node(grid, shift, xl, o);
+        soil_friction(&fr, &at, k, rows, xl, rl, raw.as_deref_mut());
     }
     if let Some(raw) = raw {
         for (o, dp, local, p, sign) in [(0, dpa, la, pa, -1.0), (N, dpb, lb, pb, 1.0)] {

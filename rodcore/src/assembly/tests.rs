@@ -414,7 +414,10 @@ fn seabeds_are_checked_and_refused_by_the_hermite_schemes() {
 /// grid line, so each is inside one bilinear cell, where the rows'
 /// derivatives (of the gap, the normal and the tangents with the node's
 /// position) are exact.
-fn grid_system(stiffness: Option<f64>) -> (System<'static>, Vec<f64>) {
+fn grid_system(
+    stiffness: Option<f64>,
+    friction: Option<(f64, f64, crate::contact::Slip)>,
+) -> (System<'static>, Vec<f64>) {
     let (sys, x) = system(true);
     let xs = vec![-1.3, 2.7, 5.1, 10.4];
     let ys = vec![-0.9, 0.0057, 1.2];
@@ -432,20 +435,41 @@ fn grid_system(stiffness: Option<f64>) -> (System<'static>, Vec<f64>) {
     if let Some(k) = stiffness {
         grid = grid.with_stiffness(k).expect("a stiffness");
     }
+    if let Some((axial, lateral, slip)) = friction {
+        grid = grid
+            .with_anisotropic_friction(axial, lateral, slip)
+            .expect("friction");
+    }
     let model = sys.model().clone().with_bathymetry(grid).expect("midpoint");
     (System::new(model, &Reference), x)
 }
 
-/// On a bathymetry grid, rigid and of soil, at full load and inside the
-/// load path, the stored Jacobian is the central difference of the
-/// residual, with nodes on both branches (both sides of the surface). The
-/// grid is twisted and sloped, so the entries from the derivatives of the
-/// normal and the tangents with the node's position are part of what is
+/// On a bathymetry grid, rigid and of soil, frictionless and with friction
+/// (sliding toward PL, toward P0, dragged obliquely), at full load and
+/// inside the load path, the stored Jacobian is the central difference of
+/// the residual, with nodes on both branches (both sides of the surface).
+/// The grid is twisted and sloped, so the entries from the derivatives of
+/// the normal and the tangents with the node's position are part of what is
 /// compared (without them the test fails).
 #[test]
 fn the_grid_rows_jacobian_is_the_derivative_of_their_residual() {
-    for (stiffness, lambda) in [(None, 1.0), (None, 0.5), (Some(1e3), 1.0), (Some(1e3), 0.5)] {
-        let (mut sys, x) = grid_system(stiffness);
+    use crate::contact::Slip;
+    let slips = [
+        None,
+        Some((0.4, 0.0, Slip::TOWARD_PL)),
+        Some((0.4, 0.0, Slip::TOWARD_P0)),
+        Some((0.3, 0.5, Slip::new(1.0, -1.0).expect("a slip"))),
+    ];
+    let mut cases = vec![];
+    for friction in slips {
+        for stiffness in [None, Some(1e3)] {
+            for lambda in [1.0, 0.5] {
+                cases.push((stiffness, lambda, friction));
+            }
+        }
+    }
+    for (stiffness, lambda, friction) in cases {
+        let (mut sys, x) = grid_system(stiffness, friction);
         let model = sys.model().clone();
         let grid = model.bathymetry().expect("a grid").clone();
         let pressed = match stiffness {
@@ -472,7 +496,7 @@ fn the_grid_rows_jacobian_is_the_derivative_of_their_residual() {
         let (worst, biggest) = finite_difference_error(&mut sys, &x, lambda);
         assert!(
             worst < 1e-6 * biggest,
-            "stiffness {stiffness:?}, lambda {lambda}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
+            "stiffness {stiffness:?}, lambda {lambda}, friction {friction:?}: Jacobian off its finite differences by {worst} (largest entry {biggest})"
         );
     }
 }

@@ -714,7 +714,7 @@ impl Model {
             .map_or(0.0, |c| c * self.rod.element_length(e))
     }
 
-    /// On a soil plane with friction, the tributary lengths (m) of element
+    /// On a soil plane or grid with friction, the tributary lengths (m) of element
     /// slot `e`'s node a and node b whose friction its rows carry, 0 for a
     /// node whose friction another element's rows carry (and on every
     /// element elsewhere). A node's tributary length is half of each
@@ -727,10 +727,10 @@ impl Model {
     /// element's nodal internal force at the node is then the force on the
     /// node's far side (`docs/contact.md`, "Friction on soil").
     pub fn contact_tributary(&self, e: usize) -> [f64; 2] {
-        let Some(Surface::Plane(seabed)) = &self.seabed else {
+        let Some(seabed) = &self.seabed else {
             return [0.0; 2];
         };
-        let (Some(_), Some(friction)) = (seabed.stiffness(), seabed.friction()) else {
+        let (Some(_), Some(friction)) = (seabed.stiffness(), seabed.seabed_friction()) else {
             return [0.0; 2];
         };
         if !self.has_contact(e) {
