@@ -268,3 +268,39 @@ fn a_pipe_held_along_the_normal_only_by_the_soil_lies_in_it() {
         "deflection off the Winkler beam's by {worst} of its largest"
     );
 }
+
+/// A soil far stiffer than the loads' scale: the mooring line of
+/// `examples/mooring_seabed.toml` on `k = 1e8 N/m²` stalled at a scaled
+/// residual of 2.6e-10 against the tolerance of 1e-10 (the soil's force
+/// changes by `k (h/2) ulp(z)` per unit in the last place of a node's
+/// height) and was refused as not converged. Its soil rows are now held to
+/// that rounding (`docs/solver.md`, "Convergence"): it converges, and its
+/// answer is on the soil's `1 / k` trend toward the rigid plane's, the
+/// fairlead's horizontal force off the rigid one's about ten times less
+/// than on `k = 1e7`.
+#[test]
+fn a_very_stiff_soil_converges_to_the_rounding_of_its_force() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/mooring_seabed.toml"
+    ))
+    .unwrap();
+    let fairlead = |extra: &str| {
+        let solved = spanrod::scene::Scene::from_toml_str(&format!("{text}{extra}"))
+            .unwrap()
+            .solve(rodcore::newton::Options::default())
+            .unwrap_or_else(|e| panic!("{extra}: {e}"));
+        let report = &solved.solution().report;
+        (solved.solution().end_values().force[1][0], report.residual)
+    };
+    let (rigid, _) = fairlead("");
+    let (soft, r7) = fairlead("stiffness = 1e7\n");
+    let (stiff, r8) = fairlead("stiffness = 1e8\n");
+    let ratio = (soft - rigid) / (stiff - rigid);
+    eprintln!(
+        "HF rigid {rigid}, k 1e7 {soft} (residual {r7:e}), 1e8 {stiff} (residual {r8:e}): ratio {ratio}"
+    );
+    assert!(r7 <= 1e-10, "{r7}");
+    assert!(r8 < 1e-8, "{r8}");
+    assert!((5.0..20.0).contains(&ratio), "{ratio}");
+}

@@ -80,6 +80,14 @@ impl Layout {
         self.p0_rows + usize::from(self.gauge) + NODE_UNKNOWNS * e
     }
 
+    /// The element and its row (`0..NODE_UNKNOWNS`) that global row `i`
+    /// is, `None` for an end row or the gauge's.
+    pub fn element_of_row(&self, i: usize) -> Option<(usize, usize)> {
+        let k = i.checked_sub(self.element_row(0))?;
+        let e = k / NODE_UNKNOWNS;
+        (e < self.elements).then_some((e, k % NODE_UNKNOWNS))
+    }
+
     /// Index of the first PL end row.
     pub fn pl_row(&self) -> usize {
         self.element_row(self.elements)

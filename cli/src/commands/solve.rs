@@ -218,8 +218,15 @@ pub fn run(args: &Args) -> ExitCode {
             model_effects(&scene)
         }
     );
+    // Above the tolerance only in a stiff soil's rows, which met it to the
+    // rounding of the soil's force (`docs/solver.md`, "Convergence").
+    let rounding = if r.residual > scene.solver.tolerance {
+        "; the soil's rows to the rounding of its force"
+    } else {
+        ""
+    };
     outln!(
-        "converged  yes: {} Newton iterations over {} load steps ({} rejected), scaled residual {:.3e} (tolerance {:.0e}), {:.4} s",
+        "converged  yes: {} Newton iterations over {} load steps ({} rejected), scaled residual {:.3e} (tolerance {:.0e}{rounding}), {:.4} s",
         r.iterations.len(),
         r.path.len(),
         r.rejected_steps,

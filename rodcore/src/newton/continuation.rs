@@ -64,7 +64,7 @@ impl Newton<'_, '_> {
                     / self.system.col_scale[i]
                     / n as f64;
             }
-            if norm <= tol && constraint.abs() <= tol {
+            if self.meets(&self.guess, &self.res, norm, tol) && constraint.abs() <= tol {
                 self.record(report, Iteration::converged(*lambda, norm));
                 return Ok(self.without_neutral(sign));
             }

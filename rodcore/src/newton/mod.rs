@@ -554,7 +554,7 @@ impl<'s, 'k> Newton<'s, 'k> {
         let norm = inf_norm(&self.res);
         report.residual = norm;
         let s = factored.ok()?;
-        if !(norm <= tol && self.balanced(x, &self.res, lambda)) {
+        if !(self.meets(x, &self.res, norm, tol) && self.balanced(x, &self.res, lambda)) {
             return None;
         }
         self.record(report, Iteration::converged(lambda, norm));
@@ -623,7 +623,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                     return Err(Fail::Diverged);
                 }
                 if let Some(s) = sign
-                    && norm <= tol
+                    && self.meets(x, &self.res, norm, tol)
                     && self.balanced(x, &self.res, lambda)
                 {
                     self.record(report, Iteration::converged(lambda, norm));
@@ -680,7 +680,7 @@ impl<'s, 'k> Newton<'s, 'k> {
                 }
             };
             sign = Some(s);
-            if norm <= tol && self.balanced(x, &self.res, lambda) {
+            if self.meets(x, &self.res, norm, tol) && self.balanced(x, &self.res, lambda) {
                 self.record(report, Iteration::converged(lambda, norm));
                 self.factors_at_solution = true;
                 return Ok(self.without_neutral(s));
@@ -792,6 +792,71 @@ impl<'s, 'k> Newton<'s, 'k> {
             Ok(s) => Ok(self.without_neutral(s)),
             Err(_) => Err(Fail::Singular),
         }
+    }
+
+    /// The first half of the convergence test: every row of the scaled
+    /// residual `res` (inf-norm `norm`) at state `x` is within `tol`, or,
+    /// in a soil contact's force and moment rows, within the rounding of
+    /// the soil's force there ([`Newton::soil_rounding`]) where that is
+    /// larger. The soil's force `k (h/2) max(0, -g)` at a node changes by
+    /// `k (h/2) ulp(z)` when the node moves by one unit in the last place,
+    /// so with a soil far stiffer than the loads' scale no state reaches a
+    /// smaller residual in those rows (a mooring line on `k = 1e8 N/m²`
+    /// stalled at a scaled residual of 2.6e-10, on `1e9` at 2.6e-9, against
+    /// a tolerance of 1e-10). Without soil, `norm <= tol`.
+    fn meets(&self, x: &[f64], res: &[f64], norm: f64, tol: f64) -> bool {
+        if norm <= tol {
+            return true;
+        }
+        let model = &self.system.model;
+        let Some(k) = model.surface().and_then(|s| s.stiffness()) else {
+            return false;
+        };
+        if !norm.is_finite() {
+            return false;
+        }
+        let layout = model.layout;
+        let scale = &self.system.row_scale;
+        // Each row above `tol` must be a soil row within its rounding.
+        res.iter().enumerate().all(|(i, r)| {
+            if r.abs() <= tol {
+                return true;
+            }
+            let Some((e, j)) = layout
+                .element_of_row(i)
+                .filter(|&(e, j)| (8..14).contains(&j) && model.has_contact(e))
+            else {
+                return false;
+            };
+            let (force, moment) = self.soil_rounding(x, e, k);
+            let limit = if j < 11 { force } else { moment } / scale[i];
+            r.abs() <= limit
+        })
+    }
+
+    /// The rounding (N, N m) of the soil's force on element `e` of stiffness
+    /// `k` at state `x`, in its force rows and its moment rows: each node's
+    /// `k (h/2) max(0, -g)` with `g` resolved to `4 ε (|r|∞ + |z_s|)`, `z_s`
+    /// the surface's height below the node (its gap's two terms), summed
+    /// over the element's two nodes; in the moment rows times half the
+    /// chord's length (the force's arm about the midpoint).
+    fn soil_rounding(&self, x: &[f64], e: usize, k: f64) -> (f64, f64) {
+        let model = &self.system.model;
+        let layout = model.layout;
+        let h = model.rod.element_length(e);
+        let node = |i: usize| {
+            let o = layout.node_offset(i);
+            [x[o], x[o + 1], x[o + 2]]
+        };
+        let (ra, rb) = (node(e), node(e + 1));
+        let surface = model.surface().expect("a soil surface");
+        let resolution = |r: [f64; 3]| {
+            let size = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            4.0 * f64::EPSILON * (size + (r[2] - surface.gap(r)).abs())
+        };
+        let force = k * 0.5 * h * (resolution(ra) + resolution(rb));
+        let chord = crate::vec3::norm(std::array::from_fn(|j| rb[j] - ra[j]));
+        (force, 0.5 * chord * force)
     }
 
     /// The second half of the convergence test at full load: the force and
@@ -1098,7 +1163,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             if !norm.is_finite() {
                 return Err(Fail::NonFinite);
             }
-            let met = norm <= tol && self.balanced(x, &self.res, lambda);
+            let met = self.meets(x, &self.res, norm, tol) && self.balanced(x, &self.res, lambda);
             // The start (the predictor's end) is not accepted as it is: a
             // deformation far below `tolerance` times `L` (a very stiff rod)
             // leaves the other scheme's residual below the tolerance there,
@@ -1129,7 +1194,9 @@ impl<'s, 'k> Newton<'s, 'k> {
                     // residual's norm, which rounding in other rows dominates:
                     // the step is kept if its end meets the test too.
                     let end = inf_norm(&self.trial);
-                    if end <= tol && self.balanced(&self.x_try, &self.trial, lambda) {
+                    if self.meets(&self.x_try, &self.trial, end, tol)
+                        && self.balanced(&self.x_try, &self.trial, lambda)
+                    {
                         x.copy_from_slice(&self.x_try);
                         std::mem::swap(&mut self.res, &mut self.trial);
                         self.record(report, Iteration::converged(lambda, end));
