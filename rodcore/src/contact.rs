@@ -2432,18 +2432,7 @@ mod tests {
                     };
                     let mut raw = a.clone();
                     eval(&xl, true, Some(&mut raw));
-                    let step = 1e-6;
-                    let mut worst = 0.0f64;
-                    for j in 0..W {
-                        let (mut xp, mut xm) = (xl, xl);
-                        xp[j] += step;
-                        xm[j] -= step;
-                        let (rp, rm) = (eval(&xp, true, None), eval(&xm, true, None));
-                        for i in 0..N {
-                            let fd = (rp[i] - rm[i]) / (2.0 * step);
-                            worst = worst.max((fd - raw[i * W + j]).abs());
-                        }
-                    }
+                    let worst = central_difference_gap(&xl, &raw, |x| eval(x, true, None));
                     assert!(
                         worst < 1e-6,
                         "normal {normal:?} guards_b {guards_b} Z {z}: off by {worst}"
@@ -2462,6 +2451,30 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The largest gap between an element's stored Jacobian `raw` (row-major,
+    /// `NODE_UNKNOWNS` × `ELEMENT_INPUTS`) at `xl` and the central
+    /// differences (step 1e-6) of its rows `eval`.
+    fn central_difference_gap(
+        xl: &[f64; crate::layout::ELEMENT_INPUTS],
+        raw: &[f64],
+        eval: impl Fn(&[f64; crate::layout::ELEMENT_INPUTS]) -> [f64; crate::layout::NODE_UNKNOWNS],
+    ) -> f64 {
+        use crate::layout::{ELEMENT_INPUTS as W, NODE_UNKNOWNS as N};
+        let step = 1e-6;
+        let mut worst = 0.0f64;
+        for j in 0..W {
+            let (mut xp, mut xm) = (*xl, *xl);
+            xp[j] += step;
+            xm[j] -= step;
+            let (rp, rm) = (eval(&xp), eval(&xm));
+            for i in 0..N {
+                let fd = (rp[i] - rm[i]) / (2.0 * step);
+                worst = worst.max((fd - raw[i * W + j]).abs());
+            }
+        }
+        worst
     }
 
     /// On a twisted bathymetry grid with friction (`grid_rows`), the rows'
@@ -2572,18 +2585,7 @@ mod tests {
                     let mut raw = a.clone();
                     let mut shares = Shares::default();
                     eval(&xl, Some(&mut raw), Some(&mut shares));
-                    let step = 1e-6;
-                    let mut worst = 0.0f64;
-                    for j in 0..W {
-                        let (mut xp, mut xm) = (xl, xl);
-                        xp[j] += step;
-                        xm[j] -= step;
-                        let (rp, rm) = (eval(&xp, None, None), eval(&xm, None, None));
-                        for i in 0..N {
-                            let fd = (rp[i] - rm[i]) / (2.0 * step);
-                            worst = worst.max((fd - raw[i * W + j]).abs());
-                        }
-                    }
+                    let worst = central_difference_gap(&xl, &raw, |x| eval(x, None, None));
                     assert!(
                         worst < 1e-6,
                         "guards_b {guards_b} {slip:?} lift {lift} mu {mu} tension {tension} \
