@@ -319,22 +319,21 @@ fn a_grid_that_samples_a_plane_with_friction_gives_the_planes_answer() {
     }
 }
 
-/// A heavy cable (`EI = 10 N m²`, 100 N/m, 30.3 m) pinned at both ends on
-/// the flanks of a V-shaped valley (`z = 0.2 |x|`, the ends at `x = ±15 m`,
-/// 3 m above the valley floor) is shorter than the path down one flank and
-/// up the other (30.59 m) and longer than the chord: it rests on each flank
-/// from its end, spans the bottom clear of it, and is symmetric about
-/// `x = 0`. Each flank pushes along its own normal `(∓0.2, 0, 1) / |·|`, so
-/// the contact forces have horizontal components that cancel; the contact
-/// forces, the weight and the two pins balance to 1e-9, component by
-/// component.
-#[test]
-fn a_cable_across_a_v_shaped_valley_rests_on_both_flanks() {
-    // An odd number of elements: no node at the valley's floor, where the
-    // slope jumps (`docs/contact.md`, "Bathymetry").
-    let (w, length, elements) = (100.0, 30.3, 101usize);
-    let valley = grid_table(&[-20.0, 0.0, 20.0], &[-5.0, 5.0], |x, _| 0.2 * x.abs(), "");
-    let text = format!(
+/// The valley cable's weight (N/m), length (m) and elements.
+const VALLEY: (f64, f64, usize) = (100.0, 30.3, 101);
+
+/// The valley cable's scene, `seabed` lines in its `[seabed]` beside the
+/// grid of `z = 0.2 |x|`. An odd number of elements: no node at the
+/// valley's floor, where the slope jumps (`docs/contact.md`, "Bathymetry").
+fn valley_text(seabed: &str) -> String {
+    let (w, length, elements) = VALLEY;
+    let valley = grid_table(
+        &[-20.0, 0.0, 20.0],
+        &[-5.0, 5.0],
+        |x, _| 0.2 * x.abs(),
+        seabed,
+    );
+    format!(
         r#"
         [rod]
         length = {length}
@@ -355,7 +354,22 @@ fn a_cable_across_a_v_shaped_valley_rests_on_both_flanks() {
         per_length = [0.0, 0.0, -{w}]
         {valley}
         "#
-    );
+    )
+}
+
+/// A heavy cable (`EI = 10 N m²`, 100 N/m, 30.3 m) pinned at both ends on
+/// the flanks of a V-shaped valley (`z = 0.2 |x|`, the ends at `x = ±15 m`,
+/// 3 m above the valley floor) is shorter than the path down one flank and
+/// up the other (30.59 m) and longer than the chord: it rests on each flank
+/// from its end, spans the bottom clear of it, and is symmetric about
+/// `x = 0`. Each flank pushes along its own normal `(∓0.2, 0, 1) / |·|`, so
+/// the contact forces have horizontal components that cancel; the contact
+/// forces, the weight and the two pins balance to 1e-9, component by
+/// component.
+#[test]
+fn a_cable_across_a_v_shaped_valley_rests_on_both_flanks() {
+    let (w, length, elements) = VALLEY;
+    let text = valley_text("");
     let scene = Scene::from_toml_str(&text).unwrap();
     let grid = scene.bathymetry.clone().expect("a grid");
     let answer = solve(&text);
@@ -451,7 +465,7 @@ fn a_cable_across_a_v_shaped_valley_rests_on_both_flanks() {
 /// apart), and it is mobilised.
 #[test]
 fn a_cable_in_a_valley_with_friction_balances_within_the_coulomb_bound() {
-    let (w, length, elements) = (100.0, 30.3, 101usize);
+    let elements = VALLEY.2;
     for soil in ["", "stiffness = 1e6\n"] {
         for (friction, mu) in [
             ("axial_friction = 0.3\nmotion = \"toward_pl\"\n", 0.3),
@@ -460,34 +474,7 @@ fn a_cable_in_a_valley_with_friction_balances_within_the_coulomb_bound() {
                 0.5,
             ),
         ] {
-            let valley = grid_table(
-                &[-20.0, 0.0, 20.0],
-                &[-5.0, 5.0],
-                |x, _| 0.2 * x.abs(),
-                &format!("{soil}{friction}"),
-            );
-            let text = format!(
-                r#"
-                [rod]
-                length = {length}
-                elements = {elements}
-                [section]
-                bending_stiffness = 10.0
-                torsional_stiffness = 10.0
-                [ends.p0]
-                preset = "pinned"
-                position = [-15.0, 0.0, 3.0]
-                tangent = [1.0, 0.0, 0.0]
-                [ends.pl]
-                preset = "pinned"
-                position = [15.0, 0.0, 3.0]
-                tangent = [1.0, 0.0, 0.0]
-                [[effects]]
-                kind = "weight"
-                per_length = [0.0, 0.0, -{w}]
-                {valley}
-                "#
-            );
+            let text = valley_text(&format!("{soil}{friction}"));
             let name = format!("{} {}", soil.trim(), friction.replace('\n', " "));
             let a = solve(&text);
             let c = &a.contact;
