@@ -809,7 +809,7 @@ impl<'s, 'k> Newton<'s, 'k> {
             return true;
         }
         let model = &self.system.model;
-        let Some(k) = model.surface().and_then(|s| s.stiffness()) else {
+        let Some((surface, k)) = model.surface().and_then(|s| s.stiffness().map(|k| (s, k))) else {
             return false;
         };
         if !norm.is_finite() {
@@ -828,19 +828,26 @@ impl<'s, 'k> Newton<'s, 'k> {
             else {
                 return false;
             };
-            let (force, moment) = self.soil_rounding(x, e, k);
+            let (force, moment) = self.soil_rounding(surface, x, e, k);
             let limit = if j < 11 { force } else { moment } / scale[i];
             r.abs() <= limit
         })
     }
 
-    /// The rounding (N, N m) of the soil's force on element `e` of stiffness
-    /// `k` at state `x`, in its force rows and its moment rows: each node's
-    /// `k (h/2) max(0, -g)` with `g` resolved to `4 ε (|r|∞ + |z_s|)`, `z_s`
-    /// the surface's height below the node (its gap's two terms), summed
+    /// The rounding (N, N m) of the soil's force on element `e` of
+    /// `surface`, of stiffness `k`, at state `x`, in its force rows and its
+    /// moment rows: each node's `k (h/2) max(0, -g)` with `g` resolved to
+    /// `4 ε (|r|∞ + |z - g|)` (`z - g` the surface's height under the node
+    /// where it is horizontal, the size of the gap's other term), summed
     /// over the element's two nodes; in the moment rows times half the
     /// chord's length (the force's arm about the midpoint).
-    fn soil_rounding(&self, x: &[f64], e: usize, k: f64) -> (f64, f64) {
+    fn soil_rounding(
+        &self,
+        surface: &crate::contact::Surface,
+        x: &[f64],
+        e: usize,
+        k: f64,
+    ) -> (f64, f64) {
         let model = &self.system.model;
         let layout = model.layout;
         let h = model.rod.element_length(e);
@@ -849,7 +856,6 @@ impl<'s, 'k> Newton<'s, 'k> {
             [x[o], x[o + 1], x[o + 2]]
         };
         let (ra, rb) = (node(e), node(e + 1));
-        let surface = model.surface().expect("a soil surface");
         let resolution = |r: [f64; 3]| {
             let size = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             4.0 * f64::EPSILON * (size + (r[2] - surface.gap(r)).abs())
